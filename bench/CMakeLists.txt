@@ -1,0 +1,6 @@
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(sources)
+  add_executable(deconflict_bench ${sources})
+  target_link_libraries(deconflict_bench PRIVATE deconflict benchmark::benchmark_main)
+  target_compile_definitions(deconflict_bench PRIVATE DECONFLICT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -1,0 +1,37 @@
+#pragma once
+/// @file plan.hpp
+/// A planned path: the nominal motion from an initial state at constant speed, heading rate and climb
+/// angle, i.e. a helix about a vertical axis, or a straight line when the heading rate is zero.
+
+#include <deconflict/types.hpp>
+
+namespace deconflict::core {
+
+struct PlanSample {
+  Vec3 position_m;
+  Vec3 velocity_mps;
+  double heading_rad = 0.0;
+  double elevation_rad = 0.0;
+};
+
+class PlannedPath {
+ public:
+  PlannedPath() = default;
+  /// Throws PreconditionError on non-finite input or zero speed.
+  PlannedPath(const Vec3& position_m, const Vec3& velocity_mps, double heading_rate_rad_s);
+
+  /// The planned state at plan time t (seconds from the start); closed form, any t.
+  PlanSample at(double t_s) const noexcept;
+
+  double headingRate() const noexcept { return heading_rate_; }
+  double speed() const noexcept { return speed_; }
+
+ private:
+  Vec3 p0_ = Vec3::Zero();
+  double speed_ = 1.0;
+  double heading0_ = 0.0;
+  double elevation_ = 0.0;
+  double heading_rate_ = 0.0;
+};
+
+}  // namespace deconflict::core

@@ -1,0 +1,3 @@
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(deconflict_sim STATIC ${sources})
+target_link_libraries(deconflict_sim PUBLIC deconflict_options deconflict_model deconflict_core)
