@@ -30,11 +30,12 @@ add_subdirectory(src/model)
 add_subdirectory(src/sim)
 add_subdirectory(src/strategies)
 add_subdirectory(src/io)
+add_subdirectory(src/report)
 
 # The library as one target for embedding: #include <deconflict/deconflict.hpp>.
 add_library(deconflict INTERFACE)
 add_library(deconflict::deconflict ALIAS deconflict)
-target_link_libraries(deconflict INTERFACE deconflict_io deconflict_strategies deconflict_sim deconflict_model deconflict_core)
+target_link_libraries(deconflict INTERFACE $<TARGET_NAME_IF_EXISTS:deconflict_report> deconflict_io deconflict_strategies deconflict_sim deconflict_model deconflict_core)
 
 add_subdirectory(apps/deconflict)
 

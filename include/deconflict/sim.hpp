@@ -9,6 +9,7 @@
 #include <deconflict/strategy.hpp>
 
 #include <array>
+#include <map>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -39,6 +40,8 @@ struct Scenario {
   model::FixedWingLimits limits;
   OwnshipSpec ownship;
   std::vector<IntruderSpec> intruders;
+  /// Baseline parameters by strategy name, then key (SI values), from the scenario's `strategy_params` block.
+  std::map<std::string, std::map<std::string, double>> strategy_params;
   /// Throws PreconditionError naming the field on any invalid value (dt dividing t_sam, etc.).
   void validate() const;
   /// Number of integration steps per sample, t_sam / dt (validated to be a whole number).

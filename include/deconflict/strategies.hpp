@@ -7,6 +7,8 @@
 #include <deconflict/strategy.hpp>
 
 #include <cstddef>
+#include <map>
+#include <string>
 #include <memory>
 #include <string_view>
 #include <vector>
@@ -20,6 +22,9 @@ struct StrategyContext {
   core::GuidanceParams guidance;
   model::FixedWingLimits limits;
   std::size_t max_intruders = 0;
+  /// Per-strategy overrides of parameter defaults: strategy name -> key -> SI value. An unknown key throws
+  /// std::invalid_argument naming it.
+  std::map<std::string, std::map<std::string, double>> strategy_params;
 };
 
 /// Names accepted by makeStrategy, in display order.

@@ -1,0 +1,5 @@
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(sources)
+  add_library(deconflict_report STATIC ${sources})
+  target_link_libraries(deconflict_report PUBLIC deconflict_options nlohmann_json::nlohmann_json)
+endif()
