@@ -1,3 +1,8 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(deconflict_core STATIC ${sources})
-target_link_libraries(deconflict_core PUBLIC deconflict_options )
+if(sources)
+  add_library(deconflict_core STATIC ${sources})
+  target_link_libraries(deconflict_core PUBLIC deconflict_options )
+else()  # not written yet
+  add_library(deconflict_core INTERFACE)
+  target_link_libraries(deconflict_core INTERFACE deconflict_options )
+endif()

@@ -1,3 +1,8 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(deconflict_io STATIC ${sources})
-target_link_libraries(deconflict_io PUBLIC deconflict_options deconflict_strategies deconflict_sim deconflict_model deconflict_core yaml-cpp nlohmann_json::nlohmann_json)
+if(sources)
+  add_library(deconflict_io STATIC ${sources})
+  target_link_libraries(deconflict_io PUBLIC deconflict_options deconflict_strategies deconflict_sim deconflict_model deconflict_core yaml-cpp nlohmann_json::nlohmann_json)
+else()  # not written yet
+  add_library(deconflict_io INTERFACE)
+  target_link_libraries(deconflict_io INTERFACE deconflict_options deconflict_strategies deconflict_sim deconflict_model deconflict_core yaml-cpp nlohmann_json::nlohmann_json)
+endif()
