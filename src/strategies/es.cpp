@@ -1,0 +1,23 @@
+#include <deconflict/strategies.hpp>
+
+namespace deconflict::strategies {
+
+EsStrategy::EsStrategy(const StrategyContext& context)
+    : guidance_(context.guidance, context.plan, context.max_intruders) {}
+
+core::StrategyOutput EsStrategy::decide(const core::StrategyInput& input) {
+  last_ = guidance_.update(input.t_s, input.own, input.intruders);
+  core::StrategyOutput out;
+  out.heading_rad = last_.heading_rad;
+  out.elevation_rad = last_.elevation_rad;
+  out.speed_mps = input.own.velocity_mps.norm();  // ES never changes speed
+  out.phase = last_.phase;
+  out.stage = last_.stage;
+  out.mode = last_.mode;
+  out.status = last_.status;
+  out.conflict = last_.conflict;
+  out.plan_time_s = last_.plan_time_s;
+  return out;
+}
+
+}  // namespace deconflict::strategies
