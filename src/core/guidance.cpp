@@ -1,0 +1,216 @@
+#include <deconflict/guidance.hpp>
+#include <deconflict/strategy.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace deconflict::core {
+
+std::string_view toString(Phase p) noexcept {
+  switch (p) {
+    case Phase::kNominal: return "nominal";
+    case Phase::kAvoiding: return "avoiding";
+    case Phase::kHolding: return "holding";
+    case Phase::kRecovering: return "recovering";
+  }
+  return "?";
+}
+
+std::string_view toString(RecoveryStage s) noexcept {
+  switch (s) {
+    case RecoveryStage::kNone: return "none";
+    case RecoveryStage::kBypass: return "bypass";
+    case RecoveryStage::kApproach: return "approach";
+    case RecoveryStage::kAlign: return "align";
+  }
+  return "?";
+}
+
+std::string_view toString(AfterAvoidance a) noexcept {
+  return a == AfterAvoidance::kHold ? "hold" : "resume_plan";
+}
+
+std::string_view toString(Provenance p) noexcept {
+  switch (p) {
+    case Provenance::kPublished: return "published";
+    case Provenance::kReconstructed: return "reconstructed";
+    case Provenance::kBound: return "bound";
+  }
+  return "?";
+}
+
+void GuidanceParams::validate() const {
+  avoidance.validate();
+  auto positive = [](const char* field, double v) {
+    if (!std::isfinite(v) || v <= 0.0)
+      detail::throwPrecondition("GuidanceParams", std::string(field) + " = " + detail::str(v) + " must be > 0");
+  };
+  positive("t_sam_s", t_sam_s);
+  positive("turn_rate_max_rad_s", turn_rate_max_rad_s);
+  positive("align_heading_tol_rad", align_heading_tol_rad);
+  positive("align_elevation_tol_rad", align_elevation_tol_rad);
+  positive("recovery_horizon_s", recovery_horizon_s);
+}
+
+Guidance::Guidance(const GuidanceParams& params, const PlannedPath& plan, std::size_t max_intruders)
+    : params_(params), plan_(plan), assessments_(max_intruders), priority_(max_intruders), avoided_(max_intruders, 0) {
+  params_.validate();
+}
+
+GuidanceOutput Guidance::nominal(double t_s, GuidanceOutput out) const noexcept {
+  const double plan_t = t_s - plan_offset_s_;
+  // Aim at the planned angles one sample ahead: with the ideal response the UAV then flies the plan exactly.
+  const PlanSample next = plan_.at(plan_t + params_.t_sam_s);
+  out.heading_rad = next.heading_rad;
+  out.elevation_rad = next.elevation_rad;
+  out.phase = Phase::kNominal;
+  out.stage = RecoveryStage::kNone;
+  out.plan_time_s = plan_t;
+  return out;
+}
+
+GuidanceOutput Guidance::update(double t_s, const OwnshipState& own, std::span<const IntruderState> intruders) {
+  requireFinite("Guidance::update", "t_s", t_s);
+  if (intruders.size() > assessments_.size())
+    detail::throwPrecondition("Guidance::update", std::to_string(intruders.size()) + " intruders exceed max_intruders = " +
+                                                      std::to_string(assessments_.size()));
+  const AvoidanceParams& ap = params_.avoidance;
+  const Decision d = decide(own, intruders, ap, lock_, assessments_, priority_);
+  priority_count_ = d.priority_count;
+
+  GuidanceOutput out;
+  out.conflict = d.conflict;
+  out.most_urgent = d.most_urgent;
+  out.plan_time_s = t_s - plan_offset_s_;
+  const double heading = headingOf(own.velocity_mps);
+  const double elevation = elevationOf(own.velocity_mps);
+
+  if (d.conflict) {
+    if (phase_ == Phase::kNominal) {  // a new episode
+      std::fill(avoided_.begin(), avoided_.end(), 0);
+      lock_ = {};
+      previous_relative_speed_ = -1.0;
+    }
+    if (lock_.horizontal == 0) lock_.horizontal = d.side.horizontal;
+    if (lock_.vertical == 0) lock_.vertical = d.side.vertical;
+    for (std::size_t i = 0; i < intruders.size(); ++i)
+      if (assessments_[i].conflict || assessments_[i].inside) avoided_[i] = 1;
+    phase_ = Phase::kAvoiding;
+    stage_ = RecoveryStage::kNone;
+    out.phase = phase_;
+    out.heading_rad = d.command.heading_rad;
+    out.elevation_rad = d.command.elevation_rad;
+    out.mode = d.command.mode;
+    out.status = d.command.status;
+    out.predicted_min_miss_m = d.command.predicted_min_miss_m;
+    if (d.most_urgent >= 0) {
+      const auto u = static_cast<std::size_t>(d.most_urgent);
+      const IntruderAssessment& a = assessments_[u];
+      const Vec3 r_los = intruders[u].position_m - own.position_m;
+      const Vec3 v_ab = intruders[u].velocity_mps - own.velocity_mps;
+      const Vec3 v_ab_new =
+          intruders[u].velocity_mps - velocityFrom(own.velocity_mps.norm(), out.heading_rad, out.elevation_rad);
+      const double alert = ap.alertThreshold();
+      const bool outward = a.inside || coneMargin(r_los, v_ab_new, alert) <= coneMargin(r_los, v_ab, alert);
+      out.diagnostics = successDiagnostics(a.approach.tau_s, v_ab.norm(), previous_relative_speed_, a.approach.miss_m,
+                                           alert, params_.t_sam_s, outward);
+      previous_relative_speed_ = v_ab.norm();
+    }
+    return out;
+  }
+
+  if (phase_ == Phase::kAvoiding || phase_ == Phase::kHolding) {
+    bool still_approaching = false;
+    for (std::size_t i = 0; i < intruders.size(); ++i)
+      if (avoided_[i] && assessments_[i].approach.approach == Approach::kClosing) still_approaching = true;
+    if (still_approaching) {
+      phase_ = Phase::kHolding;
+      out.phase = phase_;
+      if (params_.after_avoidance == AfterAvoidance::kHold) {
+        out.heading_rad = heading;  // wings level: no heading change
+        out.elevation_rad = elevation;
+      } else {
+        out.heading_rad = wrapAngle(heading + plan_.headingRate() * params_.t_sam_s);
+        out.elevation_rad = plan_.at(out.plan_time_s).elevation_rad;
+      }
+      return out;
+    }
+    // Every avoided intruder is past its closest approach: recovery starts, aiming first at OP_a(k).
+    phase_ = Phase::kRecovering;
+    stage_ = RecoveryStage::kBypass;
+    recovery_start_plan_s_ = t_s - plan_offset_s_;
+    bypass_goal_ = plan_.at(recovery_start_plan_s_).position_m;
+    goal_index_ = -1;
+  }
+
+  if (phase_ == Phase::kRecovering) return recover(t_s, own, intruders, out);
+  return nominal(t_s, out);
+}
+
+GuidanceOutput Guidance::recover(double t_s, const OwnshipState& own, std::span<const IntruderState> intruders,
+                                 GuidanceOutput out) {
+  const AvoidanceParams& ap = params_.avoidance;
+  out.phase = Phase::kRecovering;
+  const double speed = own.velocity_mps.norm();
+
+  if (stage_ == RecoveryStage::kBypass) {
+    if (const auto cmd = bypassCommand(own, bypass_goal_, intruders, ap.r_safe_m, ap.climb_max_rad, ap.dive_max_rad)) {
+      out.stage = stage_;
+      out.heading_rad = cmd->heading_rad;
+      out.elevation_rad = cmd->elevation_rad;
+      return out;
+    }
+    stage_ = RecoveryStage::kApproach;
+    goal_index_ = -1;
+  }
+
+  if (stage_ == RecoveryStage::kApproach) {
+    if (goal_index_ >= 0 && (plan_.at(goal_plan_s_).position_m - own.position_m).dot(own.velocity_mps) <= 0.0)
+      goal_index_ = -1;  // the goal fell behind: select again
+    if (goal_index_ < 0) {
+      const int count = static_cast<int>(std::floor(params_.recovery_horizon_s / params_.t_sam_s)) + 1;
+      goal_index_ = selectApproachGoal(own, plan_, recovery_start_plan_s_, params_.t_sam_s, count,
+                                       params_.turn_rate_max_rad_s, ap.climb_max_rad, ap.dive_max_rad);
+      goal_plan_s_ = recovery_start_plan_s_ + goal_index_ * params_.t_sam_s;
+    }
+    if (goal_index_ < 0) {
+      // No planned point is ahead and reachable within the horizon: steer at the plan one sample ahead and
+      // select again next sample.
+      const Vec3 d = plan_.at(t_s - plan_offset_s_ + params_.t_sam_s).position_m - own.position_m;
+      out.stage = stage_;
+      out.heading_rad = headingOf(d);
+      out.elevation_rad = std::clamp(elevationOf(d), -ap.dive_max_rad, ap.climb_max_rad);
+      return out;
+    }
+    const Vec3 d = plan_.at(goal_plan_s_).position_m - own.position_m;
+    const double arrival_s = d.norm() / speed;
+    if (arrival_s >= params_.t_sam_s) {
+      out.stage = stage_;
+      out.heading_rad = headingOf(d);
+      out.elevation_rad = std::clamp(elevationOf(d), -ap.dive_max_rad, ap.climb_max_rad);
+      return out;
+    }
+    stage_ = RecoveryStage::kAlign;
+    arrival_s_ = t_s + arrival_s;
+  }
+
+  // Stage 3: align with the planned heading and elevation at the goal.
+  const PlanSample goal = plan_.at(goal_plan_s_);
+  const double heading_error = std::abs(wrapAngle(headingOf(own.velocity_mps) - goal.heading_rad));
+  const double elevation_error = std::abs(elevationOf(own.velocity_mps) - goal.elevation_rad);
+  if (heading_error <= params_.align_heading_tol_rad && elevation_error <= params_.align_elevation_tol_rad) {
+    // Recovered: fly the plan again, re-timed so that the goal's plan time falls on the arrival there.
+    plan_offset_s_ = arrival_s_ - goal_plan_s_;
+    phase_ = Phase::kNominal;
+    stage_ = RecoveryStage::kNone;
+    lock_ = {};
+    GuidanceOutput n = nominal(t_s, out);
+    return n;
+  }
+  out.stage = stage_;
+  out.heading_rad = goal.heading_rad;
+  out.elevation_rad = goal.elevation_rad;
+  return out;
+}
+
+}  // namespace deconflict::core

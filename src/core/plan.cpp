@@ -1,0 +1,33 @@
+#include <deconflict/plan.hpp>
+
+namespace deconflict::core {
+
+PlannedPath::PlannedPath(const Vec3& position_m, const Vec3& velocity_mps, double heading_rate_rad_s) {
+  requireFinite("PlannedPath", "position_m", position_m);
+  requireFinite("PlannedPath", "velocity_mps", velocity_mps);
+  requireFinite("PlannedPath", "heading_rate_rad_s", heading_rate_rad_s);
+  if (velocity_mps.norm() <= 0.0)
+    detail::throwPrecondition("PlannedPath", "velocity_mps = " + detail::str(velocity_mps) + " must be nonzero");
+  p0_ = position_m;
+  speed_ = velocity_mps.norm();
+  heading0_ = headingOf(velocity_mps);
+  elevation_ = elevationOf(velocity_mps);
+  heading_rate_ = heading_rate_rad_s;
+}
+
+PlanSample PlannedPath::at(double t_s) const noexcept {
+  const double v_h = speed_ * std::cos(elevation_);
+  const double half_turn = 0.5 * heading_rate_ * t_s;
+  // Chord of the helix: 2 sin(w t / 2) / w -> t as w -> 0, written so that it stays exact for a line.
+  const double chord = heading_rate_ == 0.0 ? t_s : 2.0 * std::sin(half_turn) / heading_rate_;
+  const double mid_heading = heading0_ + half_turn;
+  PlanSample s;
+  s.position_m = p0_ + Vec3(v_h * chord * std::cos(mid_heading), v_h * chord * std::sin(mid_heading),
+                            speed_ * std::sin(elevation_) * t_s);
+  s.heading_rad = wrapAngle(heading0_ + heading_rate_ * t_s);
+  s.elevation_rad = elevation_;
+  s.velocity_mps = velocityFrom(speed_, s.heading_rad, elevation_);
+  return s;
+}
+
+}  // namespace deconflict::core

@@ -1,0 +1,99 @@
+#include <deconflict/recovery.hpp>
+
+#include <algorithm>
+#include <limits>
+
+namespace deconflict::core {
+
+std::optional<Vec3> segmentSphereEntry(const Vec3& from, const Vec3& to, const Vec3& centre, double radius) noexcept {
+  const Vec3 d = to - from;
+  const Vec3 f = from - centre;
+  const double c = f.squaredNorm() - radius * radius;
+  if (c <= 0.0) return from;  // starts inside (or on) the sphere
+  const double a = d.squaredNorm();
+  if (a == 0.0) return std::nullopt;
+  const double b = 2.0 * d.dot(f);
+  const double disc = b * b - 4.0 * a * c;
+  if (disc < 0.0) return std::nullopt;
+  // With c > 0 both roots have the sign of -b; the nearer one is the entry.
+  const double s = (-b - std::sqrt(disc)) / (2.0 * a);
+  if (s < 0.0 || s > 1.0) return std::nullopt;
+  return from + s * d;
+}
+
+std::optional<BypassCommand> bypassCommand(const OwnshipState& own, const Vec3& goal_m,
+                                           std::span<const IntruderState> intruders, double r_safe_m,
+                                           double climb_max_rad, double dive_max_rad) noexcept {
+  int nearest = -1;
+  Vec3 entry = Vec3::Zero();
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < intruders.size(); ++i) {
+    const auto s = segmentSphereEntry(own.position_m, goal_m, intruders[i].position_m, r_safe_m);
+    if (!s) continue;
+    const double dist = (*s - own.position_m).norm();
+    if (dist < best) {
+      best = dist;
+      entry = *s;
+      nearest = static_cast<int>(i);
+    }
+  }
+  if (nearest < 0) return std::nullopt;
+
+  const IntruderState& b = intruders[static_cast<std::size_t>(nearest)];
+  const Vec3 to_goal = goal_m - own.position_m;
+  const Vec3 radial = entry - b.position_m;
+  // Horizontal direction perpendicular to S - P_b. Straight above or below the intruder every horizontal
+  // direction is perpendicular: take the one towards the goal.
+  Vec3 dir(-radial.y(), radial.x(), 0.0);
+  if (dir.norm() < 1e-9 * std::max(1.0, radial.norm())) dir = Vec3(to_goal.x(), to_goal.y(), 0.0);
+  // The ownship moves relative to b along -V_ab: pick the sign that carries it towards the goal. (The printed
+  // rule of eqs 44-45 depends on the frame and can point straight down.)
+  if (dir.dot(to_goal) > 0.0) dir = -dir;
+
+  BypassCommand cmd;
+  cmd.intruder = nearest;
+  cmd.heading_rad = headingOf(own.velocity_mps);
+  cmd.elevation_rad = elevationOf(own.velocity_mps);
+  const AngleSolution h = ownshipHeadingForRelativeHeading(own.velocity_mps, b.velocity_mps, headingOf(dir));
+  if (h.feasible) {
+    cmd.heading_rad = h.angle_rad;
+    return cmd;
+  }
+  const AngleSolution e =
+      ownshipElevationForRelativeElevation(own.velocity_mps, b.velocity_mps, 0.0, climb_max_rad, dive_max_rad);
+  if (e.feasible) cmd.elevation_rad = e.angle_rad;
+  return cmd;  // neither solves it: hold the current angles while the path stays blocked
+}
+
+bool isReachableGoal(const OwnshipState& own, const Vec3& point_m, double turn_rate_max_rad_s,
+                     double climb_max_rad, double dive_max_rad) noexcept {
+  const Vec3 d = point_m - own.position_m;
+  if (d.dot(own.velocity_mps) <= 0.0) return false;  // not ahead
+  const double elevation = elevationOf(d);
+  if (elevation > climb_max_rad || elevation < -dive_max_rad) return false;
+  const double v_h = std::hypot(own.velocity_mps.x(), own.velocity_mps.y());
+  const double r_min = v_h / turn_rate_max_rad_s;
+  const double heading = headingOf(own.velocity_mps);
+  const Eigen::Vector2d left(-std::sin(heading), std::cos(heading));
+  const Eigen::Vector2d p(d.x(), d.y());
+  // Outside both minimum-radius turn circles (centres r_min to the left and to the right).
+  return (p - r_min * left).norm() > r_min && (p + r_min * left).norm() > r_min;
+}
+
+int selectApproachGoal(const OwnshipState& own, const PlannedPath& plan, double t0_s, double t_sam_s, int count,
+                       double turn_rate_max_rad_s, double climb_max_rad, double dive_max_rad) noexcept {
+  int best = -1;
+  double best_dist = std::numeric_limits<double>::infinity();
+  for (int n = 0; n < count; ++n) {
+    const Vec3 p = plan.at(t0_s + n * t_sam_s).position_m;
+    if (!isReachableGoal(own, p, turn_rate_max_rad_s, climb_max_rad, dive_max_rad)) continue;
+    const double dist = (p - own.position_m).squaredNorm();
+    if (dist < best_dist) {
+      best_dist = dist;
+      best = n;
+    }
+  }
+  return best;
+}
+
+}  // namespace deconflict::core
