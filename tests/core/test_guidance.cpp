@@ -1,0 +1,146 @@
+// The Table 4 state machine: nominal -> avoiding -> holding -> recovering -> nominal.
+#include <deconflict/guidance.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+namespace deconflict::core {
+namespace {
+
+GuidanceParams paperParams() {
+  GuidanceParams p;
+  p.avoidance.r_safe_m = 556;
+  p.avoidance.c_r = 0.01;
+  return p;
+}
+
+// A crude kinematic ownship for exercising the state machine without the model layer: each sample the heading
+// and elevation move towards the command by at most the rate limits, then it flies straight for t_sam.
+struct Kinematic {
+  Vec3 p;
+  double speed, heading, elevation;
+  void fly(const GuidanceOutput& c, double t_sam) {
+    const double dh = std::clamp(wrapAngle(c.heading_rad - heading), -degToRad(10) * t_sam, degToRad(10) * t_sam);
+    const double de = std::clamp(c.elevation_rad - elevation, -degToRad(15) * t_sam, degToRad(15) * t_sam);
+    heading = wrapAngle(heading + dh);
+    elevation += de;
+    p += velocityFrom(speed, heading, elevation) * t_sam;
+  }
+  OwnshipState state() const { return {p, velocityFrom(speed, heading, elevation)}; }
+};
+
+TEST(Guidance, NominalAimsAtThePlanOneSampleAhead) {
+  const PlannedPath plan({0, 0, 0}, {0, 50, 0}, -0.05);
+  Guidance g(paperParams(), plan, 0);
+  const GuidanceOutput out = g.update(3.0, {plan.at(3.0).position_m, plan.at(3.0).velocity_mps}, {});
+  EXPECT_EQ(out.phase, Phase::kNominal);
+  EXPECT_NEAR(out.heading_rad, plan.at(4.0).heading_rad, 1e-12);
+  EXPECT_FALSE(out.conflict);
+}
+
+TEST(Guidance, TooManyIntrudersThrow) {
+  Guidance g(paperParams(), PlannedPath({0, 0, 0}, {50, 0, 0}, 0), 1);
+  std::vector<IntruderState> two(2, IntruderState{{5000, 0, 0}, {-50, 0, 0}});
+  EXPECT_THROW(g.update(0, {{0, 0, 0}, {50, 0, 0}}, two), PreconditionError);
+  EXPECT_THROW(g.update(NAN, {{0, 0, 0}, {50, 0, 0}}, std::span(two.data(), 1)), PreconditionError);
+}
+
+TEST(Guidance, BadParamsThrowAtConstruction) {
+  GuidanceParams p = paperParams();
+  p.t_sam_s = 0;
+  EXPECT_THROW(Guidance(p, PlannedPath({0, 0, 0}, {50, 0, 0}, 0), 1), PreconditionError);
+}
+
+// Head-on on a straight plan: the whole cycle, and the UAV ends back on its (re-timed) plan.
+TEST(Guidance, HeadOnEpisodeRunsEveryPhaseAndReturnsToPlan) {
+  const PlannedPath plan({0, 0, 0}, {50, 0, 0}, 0.0);
+  GuidanceParams params = paperParams();
+  Guidance g(params, plan, 1);
+  Kinematic own{{0, 0, 0}, 50, 0, 0};
+  std::vector<Phase> phases;
+  std::vector<RecoveryStage> stages;
+  double d_min = 1e9;
+  for (int k = 0; k <= 200; ++k) {
+    const double t = k;
+    const IntruderState b{{6000 - 50.0 * t, 30, 0}, {-50, 0, 0}};
+    d_min = std::min(d_min, (b.position_m - own.p).norm());
+    const GuidanceOutput out = g.update(t, own.state(), std::span(&b, 1));
+    if (phases.empty() || phases.back() != out.phase) phases.push_back(out.phase);
+    if (out.phase == Phase::kRecovering && (stages.empty() || stages.back() != out.stage)) stages.push_back(out.stage);
+    own.fly(out, 1.0);
+  }
+  ASSERT_GE(phases.size(), 4u);
+  EXPECT_EQ(phases[0], Phase::kNominal);
+  EXPECT_EQ(phases[1], Phase::kAvoiding);
+  EXPECT_EQ(phases.back(), Phase::kNominal);
+  EXPECT_NE(std::find(phases.begin(), phases.end(), Phase::kRecovering), phases.end());
+  EXPECT_NE(std::find(stages.begin(), stages.end(), RecoveryStage::kApproach), stages.end());
+  EXPECT_NE(std::find(stages.begin(), stages.end(), RecoveryStage::kAlign), stages.end());
+  // The crude sample-and-hold flight loses a little against the exact model, never much.
+  EXPECT_GT(d_min, 556.0 * 0.95);
+  // Back on the plan, as re-timed: within the distance flown in one sample.
+  EXPECT_LT((g.plannedAt(200).position_m - own.p).norm(), 60.0);
+  EXPECT_NEAR(own.p.y(), 0.0, 30.0);
+}
+
+TEST(Guidance, HoldsHeadingWingsLevelUntilTheIntruderPasses) {
+  const PlannedPath plan({0, 0, 0}, {50, 0, 0}, -0.03);
+  Guidance g(paperParams(), plan, 1);
+  Kinematic own{{0, 0, 0}, 50, 0, 0};
+  bool held = false;
+  for (int k = 0; k <= 120 && !held; ++k) {
+    const IntruderState b{{6000 - 50.0 * k, 30, 0}, {-50, 0, 0}};
+    const GuidanceOutput out = g.update(k, own.state(), std::span(&b, 1));
+    if (out.phase == Phase::kHolding) {
+      held = true;
+      EXPECT_NEAR(out.heading_rad, own.heading, 1e-12);
+      EXPECT_NEAR(out.elevation_rad, own.elevation, 1e-12);
+    }
+    own.fly(out, 1.0);
+  }
+  EXPECT_TRUE(held);
+}
+
+TEST(Guidance, ResumePlanTurnsAtThePlannedRateAfterAvoidance) {
+  GuidanceParams params = paperParams();
+  params.after_avoidance = AfterAvoidance::kResumePlan;
+  const PlannedPath plan({0, 0, 0}, {50, 0, 0}, -0.03);
+  Guidance g(params, plan, 1);
+  Kinematic own{{0, 0, 0}, 50, 0, 0};
+  bool held = false;
+  for (int k = 0; k <= 120 && !held; ++k) {
+    const IntruderState b{{6000 - 50.0 * k, 30, 0}, {-50, 0, 0}};
+    const GuidanceOutput out = g.update(k, own.state(), std::span(&b, 1));
+    if (out.phase == Phase::kHolding) {
+      held = true;
+      EXPECT_NEAR(wrapAngle(out.heading_rad - own.heading), -0.03, 1e-12);
+    }
+    own.fly(out, 1.0);
+  }
+  EXPECT_TRUE(held);
+}
+
+TEST(Guidance, SideIsLockedForTheEpisode) {
+  const PlannedPath plan({0, 0, 0}, {50, 0, 0}, 0.0);
+  Guidance g(paperParams(), plan, 1);
+  Kinematic own{{0, 0, 0}, 50, 0, 0};
+  int side = 0;
+  for (int k = 0; k <= 60; ++k) {
+    // An intruder that drifts across the ownship's track: unlocked, the preferred side would flip.
+    const IntruderState b{{5000 - 50.0 * k, 40 - 4.0 * k, 0}, {-50, -4, 0}};
+    const GuidanceOutput out = g.update(k, own.state(), std::span(&b, 1));
+    if (out.phase == Phase::kAvoiding && out.mode == Mode::kHorizontal) {
+      // The plan heads along +x: a locked side keeps every avoidance command on one side of it.
+      const int s = out.heading_rad > 0 ? 1 : -1;
+      if (side == 0) side = s;
+      EXPECT_EQ(s, side) << "at t = " << k;
+    }
+    own.fly(out, 1.0);
+  }
+  EXPECT_NE(side, 0);
+}
+
+}  // namespace
+}  // namespace deconflict::core

@@ -1,0 +1,107 @@
+// Planned paths and the geometric pieces of trajectory recovery (section VI).
+#include <deconflict/plan.hpp>
+#include <deconflict/recovery.hpp>
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace deconflict::core {
+namespace {
+
+TEST(PlannedPath, StraightLineWhenRateIsZero) {
+  const PlannedPath plan({1, 2, 3}, {10, 0, 1}, 0.0);
+  const PlanSample s = plan.at(5.0);
+  EXPECT_NEAR((s.position_m - Vec3(51, 2, 8)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(s.heading_rad, 0.0, 1e-15);
+  EXPECT_NEAR((s.velocity_mps - Vec3(10, 0, 1)).norm(), 0.0, 1e-12);
+}
+
+TEST(PlannedPath, HelixStaysOnItsCircle) {
+  // Paper case 1 ownship: a right turn of radius V_h / |w| about the origin.
+  const double w = -0.0523;
+  const PlannedPath plan({-983.1, 0, 50}, {0, 51.5, 5}, w);
+  const double radius = 51.5 / std::abs(w);
+  const Vec3 centre(-983.1 + radius, 0, 0);
+  for (double t = 0; t <= 200; t += 7.3) {
+    const PlanSample s = plan.at(t);
+    EXPECT_NEAR(std::hypot(s.position_m.x() - centre.x(), s.position_m.y() - centre.y()), radius, 1e-9);
+    EXPECT_NEAR(s.position_m.z(), 50 + 5 * t, 1e-9);
+    EXPECT_NEAR(s.heading_rad, wrapAngle(kPi / 2 + w * t), 1e-12);
+  }
+}
+
+TEST(PlannedPath, VelocityIsDerivativeOfPosition) {
+  const PlannedPath plan({0, 0, 0}, {30, 40, -3}, 0.07);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> t(0, 300);
+  for (int k = 0; k < 1000; ++k) {
+    const double tk = t(rng), h = 1e-4;
+    const Vec3 numeric = (plan.at(tk + h).position_m - plan.at(tk - h).position_m) / (2 * h);
+    EXPECT_NEAR((numeric - plan.at(tk).velocity_mps).norm(), 0.0, 1e-5);
+  }
+}
+
+TEST(PlannedPath, ZeroSpeedThrows) {
+  EXPECT_THROW(PlannedPath({0, 0, 0}, {0, 0, 0}, 0.0), PreconditionError);
+  EXPECT_THROW(PlannedPath({0, 0, NAN}, {1, 0, 0}, 0.0), PreconditionError);
+}
+
+TEST(SegmentSphere, MissesEntersAndStartsInside) {
+  const Vec3 c(0, 0, 0);
+  EXPECT_FALSE(segmentSphereEntry({-10, 5, 0}, {10, 5, 0}, c, 4.0));
+  const auto e = segmentSphereEntry({-10, 0, 0}, {10, 0, 0}, c, 4.0);
+  ASSERT_TRUE(e);
+  EXPECT_NEAR((*e - Vec3(-4, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_FALSE(segmentSphereEntry({-10, 0, 0}, {-6, 0, 0}, c, 4.0));  // stops short
+  const auto inside = segmentSphereEntry({1, 0, 0}, {10, 0, 0}, c, 4.0);
+  ASSERT_TRUE(inside);
+  EXPECT_EQ(*inside, Vec3(1, 0, 0));
+}
+
+TEST(SegmentSphere, LevelFlightIsNotSingular) {
+  // The printed q, p form of eq 40 divides by z_g - z_a, which is zero in level flight.
+  const auto e = segmentSphereEntry({-10, 1, 50}, {10, 1, 50}, {0, 0, 50}, 2.0);
+  ASSERT_TRUE(e);
+  EXPECT_NEAR(((*e) - Vec3(0, 0, 50)).norm(), 2.0, 1e-12);
+}
+
+TEST(Bypass, ClearPathNeedsNoBypass) {
+  OwnshipState own{{0, 0, 0}, {50, 0, 0}};
+  const IntruderState b{{0, 2000, 0}, {0, 50, 0}};
+  EXPECT_FALSE(bypassCommand(own, {1000, 0, 0}, std::span(&b, 1), 500, degToRad(30), degToRad(30)));
+}
+
+TEST(Bypass, BlockedPathTurnsAroundTheSphereTowardsTheGoal) {
+  OwnshipState own{{0, 0, 0}, {50, 0, 0}};
+  const IntruderState b{{1000, 100, 0}, {0, 0, 0}};  // stationary sphere just left of the path
+  const auto cmd = bypassCommand(own, {2000, 0, 0}, std::span(&b, 1), 500, degToRad(30), degToRad(30));
+  ASSERT_TRUE(cmd);
+  EXPECT_EQ(cmd->intruder, 0);
+  // Still progressing towards the goal, and tangent at the entry point: heading right of the intruder.
+  const Vec3 v = velocityFrom(50, cmd->heading_rad, cmd->elevation_rad);
+  EXPECT_GT(v.x(), 0.0);
+  EXPECT_LT(cmd->heading_rad, 0.0);
+}
+
+TEST(ApproachGoal, PicksNearestPointAheadOutsideTurnCircles) {
+  const PlannedPath plan({0, 0, 0}, {50, 0, 0}, 0.0);  // the plan: the x axis
+  OwnshipState own{{100, 300, 0}, {50, 0, 0}};          // 300 m left of the plan, flying parallel
+  const double w = degToRad(10);                        // r_min = 286 m
+  const int n = selectApproachGoal(own, plan, 0.0, 1.0, 100, w, degToRad(30), degToRad(30));
+  ASSERT_GE(n, 0);
+  const Vec3 p = plan.at(n).position_m;
+  EXPECT_GT(p.x(), own.position_m.x());
+  EXPECT_TRUE(isReachableGoal(own, p, w, degToRad(30), degToRad(30)));
+  EXPECT_FALSE(isReachableGoal(own, plan.at(n - 1).position_m, w, degToRad(30), degToRad(30)));
+}
+
+TEST(ApproachGoal, PointBehindOrTooSteepIsUnreachable) {
+  OwnshipState own{{0, 0, 0}, {50, 0, 0}};
+  EXPECT_FALSE(isReachableGoal(own, {-100, 0, 0}, 0.17, 0.5, 0.5));
+  EXPECT_FALSE(isReachableGoal(own, {1000, 0, 1000}, 0.17, 0.5, 0.5));
+  EXPECT_TRUE(isReachableGoal(own, {1000, 0, 100}, 0.17, 0.5, 0.5));
+}
+
+}  // namespace
+}  // namespace deconflict::core
