@@ -1,4 +1,4 @@
-file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/encounters/*.cpp)
 if(sources)
   add_library(deconflict_sim STATIC ${sources})
   target_link_libraries(deconflict_sim PUBLIC deconflict_options deconflict_model deconflict_core)
