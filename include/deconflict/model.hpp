@@ -96,9 +96,13 @@ struct IntruderMotion {
   Vec3 acceleration_mps2 = Vec3::Zero();
   double acceleration_period_s = 120.0;
 
+  /// Throws PreconditionError naming the field on non-finite values or a non-positive period.
   void validate() const;
   /// Position and velocity at time t, exactly.
   void stateAt(double t_s, Vec3& position_m, Vec3& velocity_mps) const noexcept;
+  /// True acceleration at time t (turn plus oscillating term), exactly. For traces and tests; the ownship
+  /// never sees it.
+  Vec3 accelerationAt(double t_s) const noexcept;
 };
 
 }  // namespace deconflict::model

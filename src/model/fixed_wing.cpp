@@ -1,0 +1,174 @@
+#include <deconflict/model.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace deconflict::model {
+
+namespace {
+
+constexpr double kHalfPi = kPi / 2.0;
+
+[[noreturn]] void fail(const char* function, const char* field, double value, const char* rule) {
+  detail::throwPrecondition(function, std::string(field) + " = " + detail::str(value) + " " + rule);
+}
+
+void requireInRange(const char* field, double value, double lo_exclusive, double hi_exclusive, const char* rule) {
+  if (!std::isfinite(value)) fail("FixedWingLimits::validate", field, value, "is not finite");
+  if (!(value > lo_exclusive && value < hi_exclusive)) fail("FixedWingLimits::validate", field, value, rule);
+}
+
+void requireNonNegative(const char* field, double value) {
+  if (!std::isfinite(value)) fail("FixedWingLimits::validate", field, value, "is not finite");
+  if (!(value >= 0.0)) fail("FixedWingLimits::validate", field, value, "must be >= 0 (0 = ideal response)");
+}
+
+// Moves `from` at the signed `rate` for `elapsed` seconds, stopping at `target`: the ideal response moves an
+// angle (or the speed) uniformly towards its command and holds it there once reached.
+double towards(double from, double target, double rate, double elapsed) noexcept {
+  const double v = from + rate * elapsed;
+  if (rate > 0.0) return std::min(v, target);
+  if (rate < 0.0) return std::max(v, target);
+  return from;
+}
+
+}  // namespace
+
+void FixedWingLimits::validate() const {
+  requireInRange("turn_rate_max_rad_s", turn_rate_max_rad_s, 0.0, HUGE_VAL, "must be > 0");
+  requireInRange("elevation_rate_max_rad_s", elevation_rate_max_rad_s, 0.0, HUGE_VAL, "must be > 0");
+  requireInRange("bank_max_rad", bank_max_rad, 0.0, kHalfPi, "must be in (0, pi/2)");
+  requireInRange("climb_max_rad", climb_max_rad, 0.0, kHalfPi, "must be in (0, pi/2)");
+  requireInRange("dive_max_rad", dive_max_rad, 0.0, kHalfPi, "must be in (0, pi/2)");
+  requireInRange("speed_min_mps", speed_min_mps, 0.0, HUGE_VAL, "must be > 0");
+  requireInRange("speed_max_mps", speed_max_mps, 0.0, HUGE_VAL, "must be > 0");
+  if (!(speed_min_mps < speed_max_mps)) {
+    fail("FixedWingLimits::validate", "speed_max_mps", speed_max_mps,
+         ("must be > speed_min_mps = " + detail::str(speed_min_mps)).c_str());
+  }
+  requireInRange("acceleration_max_mps2", acceleration_max_mps2, 0.0, HUGE_VAL, "must be > 0");
+  requireNonNegative("t_phi_s", t_phi_s);
+  requireNonNegative("t_theta_s", t_theta_s);
+}
+
+FixedWing::FixedWing(const FixedWingLimits& limits, double t_sam_s, const FixedWingState& initial)
+    : limits_(limits), t_sam_s_(t_sam_s), state_(initial) {
+  constexpr const char* kFn = "FixedWing::FixedWing";
+  limits_.validate();
+  requireFinite(kFn, "t_sam_s", t_sam_s);
+  if (!(t_sam_s > 0.0)) fail(kFn, "t_sam_s", t_sam_s, "must be > 0");
+  requireFinite(kFn, "initial.position_m", initial.position_m);
+  requireFinite(kFn, "initial.speed_mps", initial.speed_mps);
+  requireFinite(kFn, "initial.heading_rad", initial.heading_rad);
+  requireFinite(kFn, "initial.elevation_rad", initial.elevation_rad);
+  requireFinite(kFn, "initial.bank_rad", initial.bank_rad);
+  if (!(initial.speed_mps > 0.0)) fail(kFn, "initial.speed_mps", initial.speed_mps, "must be > 0");
+  // Eq 46d divides by V_h = |V| cos(theta) and multiplies by tan(phi): both angles must stay off +/- pi/2.
+  if (!(std::abs(initial.elevation_rad) < kHalfPi)) {
+    fail(kFn, "initial.elevation_rad", initial.elevation_rad, "must be in (-pi/2, pi/2)");
+  }
+  if (!(std::abs(initial.bank_rad) < kHalfPi)) fail(kFn, "initial.bank_rad", initial.bank_rad, "must be in (-pi/2, pi/2)");
+  state_.heading_rad = wrapAngle(initial.heading_rad);
+  // Until the first command the UAV holds what it has: current bank, elevation and speed.
+  bank_command_ = state_.bank_rad;
+  elevation_command_ = state_.elevation_rad;
+  speed_command_ = state_.speed_mps;
+}
+
+CommandRecord FixedWing::setCommand(double heading_rad, double elevation_rad, double speed_mps) {
+  constexpr const char* kFn = "FixedWing::setCommand";
+  requireFinite(kFn, "heading_rad", heading_rad);
+  requireFinite(kFn, "elevation_rad", elevation_rad);
+  requireFinite(kFn, "speed_mps", speed_mps);
+
+  CommandRecord c;
+  const double v_h = state_.speed_mps * std::cos(state_.elevation_rad);
+  c.turn_rate_requested_rad_s = wrapAngle(heading_rad - state_.heading_rad) / t_sam_s_;
+  c.turn_rate_applied_rad_s =
+      std::clamp(c.turn_rate_requested_rad_s, -limits_.turn_rate_max_rad_s, limits_.turn_rate_max_rad_s);
+  c.bank_requested_rad = std::atan(c.turn_rate_requested_rad_s * v_h / kGravity);
+  c.bank_applied_rad =
+      std::clamp(std::atan(c.turn_rate_applied_rad_s * v_h / kGravity), -limits_.bank_max_rad, limits_.bank_max_rad);
+  c.elevation_requested_rad = elevation_rad;
+  c.elevation_applied_rad = std::clamp(elevation_rad, -limits_.dive_max_rad, limits_.climb_max_rad);
+  c.speed_requested_mps = speed_mps;
+  c.speed_applied_mps = std::clamp(speed_mps, limits_.speed_min_mps, limits_.speed_max_mps);
+
+  bank_command_ = c.bank_applied_rad;
+  if (limits_.t_phi_s == 0.0) state_.bank_rad = bank_command_;  // ideal: the bank is there for the whole sample
+  elevation_command_ = c.elevation_applied_rad;
+  // Ideal elevation response: uniform over the sample, within the elevation-rate limit. (With a lag the rate is
+  // recomputed continuously in step().)
+  elevation_rate_ = std::clamp((elevation_command_ - state_.elevation_rad) / t_sam_s_,
+                               -limits_.elevation_rate_max_rad_s, limits_.elevation_rate_max_rad_s);
+  speed_command_ = c.speed_applied_mps;
+  speed_rate_ = std::clamp((speed_command_ - state_.speed_mps) / t_sam_s_, -limits_.acceleration_max_mps2,
+                           limits_.acceleration_max_mps2);
+  return c;
+}
+
+double FixedWing::turnRate() const noexcept {
+  return kGravity * std::tan(state_.bank_rad) / (state_.speed_mps * std::cos(state_.elevation_rad));
+}
+
+void FixedWing::step(double dt_s) noexcept {
+  // RK4 over the integrated states: position, heading, and (with lags) bank and elevation. Speed, and the
+  // ideal-response elevation, are known functions of the time into the step; the lagged bank has the exact
+  // solution of eq 49a, so it is evaluated in closed form rather than integrated.
+  const bool lag_phi = limits_.t_phi_s > 0.0;
+  const bool lag_theta = limits_.t_theta_s > 0.0;
+  const double v0 = state_.speed_mps;
+  const double theta0 = state_.elevation_rad;
+  const double phi0 = state_.bank_rad;
+
+  auto speedAt = [&](double s) noexcept { return towards(v0, speed_command_, speed_rate_, s); };
+  auto bankAt = [&](double s) noexcept {
+    if (!lag_phi) return phi0;
+    return bank_command_ + (phi0 - bank_command_) * std::exp(-s / limits_.t_phi_s);
+  };
+  auto idealThetaAt = [&](double s) noexcept { return towards(theta0, elevation_command_, elevation_rate_, s); };
+  auto lagThetaRate = [&](double theta) noexcept {
+    return std::clamp((elevation_command_ - theta) / limits_.t_theta_s, -limits_.elevation_rate_max_rad_s,
+                      limits_.elevation_rate_max_rad_s);
+  };
+
+  struct Rates {
+    Vec3 p;
+    double gamma;
+    double theta;  // used only with the elevation lag
+  };
+  // Derivative at time s into the step, with integrated heading `gamma` and (lagged) elevation `theta_state`.
+  auto f = [&](double s, double gamma, double theta_state) noexcept {
+    const double v = speedAt(s);
+    const double theta = lag_theta ? theta_state : idealThetaAt(s);
+    const double v_h = v * std::cos(theta);
+    Rates r;
+    r.p = Vec3(v_h * std::cos(gamma), v_h * std::sin(gamma), v * std::sin(theta));
+    r.gamma = kGravity * std::tan(bankAt(s)) / v_h;
+    r.theta = lag_theta ? lagThetaRate(theta_state) : 0.0;
+    return r;
+  };
+
+  const double h = dt_s;
+  const double g0 = state_.heading_rad;
+  const Rates k1 = f(0.0, g0, theta0);
+  const Rates k2 = f(0.5 * h, g0 + 0.5 * h * k1.gamma, theta0 + 0.5 * h * k1.theta);
+  const Rates k3 = f(0.5 * h, g0 + 0.5 * h * k2.gamma, theta0 + 0.5 * h * k2.theta);
+  const Rates k4 = f(h, g0 + h * k3.gamma, theta0 + h * k3.theta);
+
+  state_.position_m += (h / 6.0) * (k1.p + 2.0 * k2.p + 2.0 * k3.p + k4.p);
+  state_.heading_rad = wrapAngle(g0 + (h / 6.0) * (k1.gamma + 2.0 * k2.gamma + 2.0 * k3.gamma + k4.gamma));
+  if (lag_theta) {
+    state_.elevation_rad = theta0 + (h / 6.0) * (k1.theta + 2.0 * k2.theta + 2.0 * k3.theta + k4.theta);
+  } else {
+    state_.elevation_rad = idealThetaAt(h);
+    // Once there, stay: the next samples of this command keep the elevation exactly.
+    if (state_.elevation_rad == elevation_command_) elevation_rate_ = 0.0;
+  }
+  state_.speed_mps = speedAt(h);
+  if (state_.speed_mps == speed_command_) speed_rate_ = 0.0;
+  state_.bank_rad = bankAt(h);
+}
+
+}  // namespace deconflict::model

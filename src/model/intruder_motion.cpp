@@ -1,0 +1,65 @@
+#include <deconflict/model.hpp>
+
+#include <cmath>
+#include <string>
+
+namespace deconflict::model {
+
+namespace {
+
+// sin(u)/u. Below |u| = 1e-4 the Taylor series to u^4 is exact in double precision (the next term,
+// u^6/5040, is under 1e-27) and avoids the 0/0 of a straight line.
+double sinc(double u) noexcept {
+  if (std::abs(u) < 1e-4) {
+    const double u2 = u * u;
+    return 1.0 - u2 / 6.0 + u2 * u2 / 120.0;
+  }
+  return std::sin(u) / u;
+}
+
+}  // namespace
+
+void IntruderMotion::validate() const {
+  constexpr const char* kFn = "IntruderMotion::validate";
+  requireFinite(kFn, "position_m", position_m);
+  requireFinite(kFn, "velocity_mps", velocity_mps);
+  requireFinite(kFn, "heading_rate_rad_s", heading_rate_rad_s);
+  requireFinite(kFn, "acceleration_mps2", acceleration_mps2);
+  requireFinite(kFn, "acceleration_period_s", acceleration_period_s);
+  if (!(acceleration_period_s > 0.0)) {
+    detail::throwPrecondition(kFn, "acceleration_period_s = " + detail::str(acceleration_period_s) + " must be > 0");
+  }
+}
+
+void IntruderMotion::stateAt(double t_s, Vec3& position_m_out, Vec3& velocity_mps_out) const noexcept {
+  // Base motion: horizontal speed s turning at w about the vertical, constant v_z. With gamma(t) = gamma0 + w t,
+  // the horizontal displacement (s/w)(sin gamma - sin gamma0, cos gamma0 - cos gamma) equals
+  // s t sinc(w t / 2) (cos, sin)(gamma0 + w t / 2): one formula, free of 0/0, for the helix and the line.
+  const double s = std::hypot(velocity_mps.x(), velocity_mps.y());
+  const double gamma0 = headingOf(velocity_mps);
+  const double half = 0.5 * heading_rate_rad_s * t_s;
+  const double chord = s * t_s * sinc(half);
+  const double mid = gamma0 + half;
+  const double gamma = gamma0 + heading_rate_rad_s * t_s;
+  position_m_out = position_m + Vec3(chord * std::cos(mid), chord * std::sin(mid), velocity_mps.z() * t_s);
+  velocity_mps_out = Vec3(s * std::cos(gamma), s * std::sin(gamma), velocity_mps.z());
+
+  // Oscillating acceleration a0 cos(omega t), starting from rest: v += a0 sin(omega t) / omega,
+  // p += a0 (1 - cos(omega t)) / omega^2, with 1 - cos x written 2 sin^2(x/2) to keep its digits near t = 0.
+  const double omega = 2.0 * kPi / acceleration_period_s;
+  const double x = omega * t_s;
+  const double sh = std::sin(0.5 * x);
+  velocity_mps_out += acceleration_mps2 * (std::sin(x) / omega);
+  position_m_out += acceleration_mps2 * (2.0 * sh * sh / (omega * omega));
+}
+
+Vec3 IntruderMotion::accelerationAt(double t_s) const noexcept {
+  const double s = std::hypot(velocity_mps.x(), velocity_mps.y());
+  const double gamma = headingOf(velocity_mps) + heading_rate_rad_s * t_s;
+  const double omega = 2.0 * kPi / acceleration_period_s;
+  // Centripetal part of the turn, w times the base horizontal velocity rotated by +90 degrees.
+  const Vec3 turn(-heading_rate_rad_s * s * std::sin(gamma), heading_rate_rad_s * s * std::cos(gamma), 0.0);
+  return turn + acceleration_mps2 * std::cos(omega * t_s);
+}
+
+}  // namespace deconflict::model
