@@ -1,0 +1,92 @@
+#include <deconflict/sim.hpp>
+
+#include <cmath>
+#include <string>
+
+namespace deconflict::sim {
+
+namespace {
+
+constexpr const char* kFn = "Scenario::validate";
+
+// t_sam must be a whole number of steps; 1e-9 relative absorbs the decimal round-off of values such as
+// 1 / 0.01 (off by ~1e-16) and is far below any meaningful mismatch (a step of 1e-9 t_sam).
+constexpr double kWholeStepsTolerance = 1e-9;
+// Largest step count we accept: beyond it long arithmetic and the step * dt time base lose meaning.
+constexpr double kMaxSteps = 1e12;
+
+[[noreturn]] void fail(const std::string& field, double value, const std::string& rule) {
+  detail::throwPrecondition(kFn, field + " = " + detail::str(value) + " " + rule);
+}
+
+void requirePositive(const char* field, double value) {
+  requireFinite(kFn, field, value);
+  if (!(value > 0.0)) fail(field, value, "must be > 0");
+}
+
+// Re-throws a nested validation error with the field path in front, so the message says which part failed.
+template <class F>
+void withPrefix(const std::string& prefix, F&& check) {
+  try {
+    check();
+  } catch (const PreconditionError& e) {
+    throw PreconditionError(std::string(kFn) + ": " + prefix + ": " + e.what());
+  }
+}
+
+}  // namespace
+
+void Scenario::validate() const {
+  requirePositive("duration_s", duration_s);
+  requirePositive("dt_s", dt_s);
+  requirePositive("t_sam_s", t_sam_s);
+  const double ratio = t_sam_s / dt_s;
+  if (ratio < 1.0 - kWholeStepsTolerance ||
+      std::abs(std::round(ratio) * dt_s - t_sam_s) > kWholeStepsTolerance * t_sam_s) {
+    fail("t_sam_s", t_sam_s, "must be a whole multiple (>= 1) of dt_s = " + detail::str(dt_s));
+  }
+  if (!(duration_s / dt_s < kMaxSteps)) fail("duration_s", duration_s, "over 1e12 steps of dt_s");
+  if (std::llround(duration_s / dt_s) < 1) fail("duration_s", duration_s, "must be at least one step dt_s");
+
+  withPrefix("guidance", [&] { guidance.validate(); });
+  if (std::abs(guidance.t_sam_s - t_sam_s) > kWholeStepsTolerance * t_sam_s) {
+    fail("guidance.t_sam_s", guidance.t_sam_s, "must equal t_sam_s = " + detail::str(t_sam_s));
+  }
+  withPrefix("limits", [&] { limits.validate(); });
+
+  if (ownship.id.empty()) detail::throwPrecondition(kFn, "ownship.id is empty");
+  requireFinite(kFn, "ownship.position_m", ownship.position_m);
+  requireFinite(kFn, "ownship.velocity_mps", ownship.velocity_mps);
+  requireFinite(kFn, "ownship.heading_rate_rad_s", ownship.heading_rate_rad_s);
+  const double speed = ownship.velocity_mps.norm();
+  if (!(speed > 0.0)) fail("|ownship.velocity_mps|", speed, "must be > 0");
+  if (std::hypot(ownship.velocity_mps.x(), ownship.velocity_mps.y()) == 0.0) {
+    detail::throwPrecondition(kFn, "ownship.velocity_mps = " + detail::str(ownship.velocity_mps) +
+                                       " is vertical; a fixed wing needs horizontal speed");
+  }
+  // The model clips speed commands to the envelope, so a speed outside it would be changed silently.
+  if (speed < limits.speed_min_mps || speed > limits.speed_max_mps) {
+    fail("|ownship.velocity_mps|", speed,
+         "must be within [limits.speed_min_mps, limits.speed_max_mps] = [" + detail::str(limits.speed_min_mps) + ", " +
+             detail::str(limits.speed_max_mps) + "]");
+  }
+
+  for (std::size_t i = 0; i < intruders.size(); ++i) {
+    const IntruderSpec& b = intruders[i];
+    const std::string where = "intruders[" + std::to_string(i) + "] (id '" + b.id + "')";
+    if (b.id.empty()) detail::throwPrecondition(kFn, "intruders[" + std::to_string(i) + "].id is empty");
+    if (b.id == ownship.id) detail::throwPrecondition(kFn, where + ": id is the ownship's id");
+    for (std::size_t j = 0; j < i; ++j) {
+      if (intruders[j].id == b.id) {
+        detail::throwPrecondition(kFn, where + ": id is not unique (also intruders[" + std::to_string(j) + "])");
+      }
+    }
+    withPrefix(where + ".motion", [&] { b.motion.validate(); });
+  }
+}
+
+int Scenario::stepsPerSample() const { return static_cast<int>(std::lround(t_sam_s / dt_s)); }
+
+long Scenario::totalSteps() const { return std::lround(duration_s / dt_s); }
+
+}  // namespace deconflict::sim
