@@ -7,6 +7,7 @@ packages=(
   g++ cmake make pkg-config
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libboost-math-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libtbb-dev libopenmpi-dev openmpi-bin
   nodejs chromium
 )
 

@@ -1,0 +1,459 @@
+// Scenario YAML -> sim::Scenario. Every value is checked as it is read, so an error names the line of the
+// offending key; the validate() functions of the lower layers run afterwards as a second net.
+#include <deconflict/io.hpp>
+#include <deconflict/strategies.hpp>
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <initializer_list>
+#include <limits>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace deconflict::io {
+
+namespace {
+std::string formatError(const std::string& file, int line, const std::string& key, const std::string& what) {
+  std::string s = file;
+  if (line > 0) s += ":" + std::to_string(line);
+  s += ": ";
+  if (!key.empty()) s += key + ": ";
+  return s + what;
+}
+}  // namespace
+
+ScenarioError::ScenarioError(const std::string& file, int line, const std::string& key, const std::string& what)
+    : std::runtime_error(formatError(file, line, key, what)), file_(file), line_(line), key_(key) {}
+
+namespace {
+
+/// Shortest round-trip text of a double, for messages.
+std::string num(double x) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
+/// A value in the file: its node, its key path and the line it is reported at.
+struct Value {
+  YAML::Node node;
+  std::string path;
+  int line = 0;
+};
+
+std::string kindOf(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null: return "null";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a mapping";
+    case YAML::NodeType::Scalar: return n.Tag() == "!" ? "the string \"" + n.Scalar() + "\"" : "\"" + n.Scalar() + "\"";
+    default: return "nothing";
+  }
+}
+
+int lineOf(const YAML::Node& n, int fallback) {
+  const int line = n.Mark().line;
+  return line >= 0 ? line + 1 : fallback;
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+  const std::string& file() const { return file_; }
+
+  [[noreturn]] void fail(const Value& v, const std::string& what) const { throw ScenarioError(file_, v.line, v.path, what); }
+  void check(bool ok, const Value& v, const std::string& what) const {
+    if (!ok) fail(v, what);
+  }
+
+  double number(const Value& v) const {
+    const YAML::Node& n = v.node;
+    if (!n.IsScalar() || n.Tag() == "!") fail(v, "expected a number, got " + kindOf(n));
+    std::string s = n.Scalar();
+    std::string lower = s;
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (lower == ".inf" || lower == "+.inf" || lower == "-.inf" || lower == ".nan")
+      fail(v, "must be finite, got " + s);
+    const char* begin = s.c_str();
+    char* end = nullptr;
+    errno = 0;
+    const double x = std::strtod(begin, &end);
+    const bool all_used = end != begin && *end == '\0';
+    const bool plain = s.find_first_of("xXnN") == std::string::npos;  // no hex, inf or nan spellings
+    if (!all_used || !plain) {
+      if (!plain && all_used && !std::isfinite(x)) fail(v, "must be finite, got " + s);
+      fail(v, "expected a number, got " + kindOf(n));
+    }
+    if (!std::isfinite(x)) fail(v, "must be finite, got " + s);
+    return x;
+  }
+
+  double positive(const Value& v) const {
+    const double x = number(v);
+    check(x > 0.0, v, "must be > 0, got " + num(x));
+    return x;
+  }
+  double nonNegative(const Value& v) const {
+    const double x = number(v);
+    check(x >= 0.0, v, "must be >= 0, got " + num(x));
+    return x;
+  }
+  /// lo < x <= hi.
+  double inRange(const Value& v, double lo, double hi) const {
+    const double x = number(v);
+    check(x > lo && x <= hi, v, "must be in (" + num(lo) + ", " + num(hi) + "], got " + num(x));
+    return x;
+  }
+
+  Vec3 vec3(const Value& v) const {
+    const YAML::Node& n = v.node;
+    if (!n.IsSequence()) fail(v, "expected a list of 3 numbers, got " + kindOf(n));
+    if (n.size() != 3) fail(v, "expected a list of 3 numbers, got " + std::to_string(n.size()) + " elements");
+    Vec3 out;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const Value e{n[i], v.path + "[" + std::to_string(i) + "]", lineOf(n[i], v.line)};
+      out[static_cast<Eigen::Index>(i)] = number(e);
+    }
+    return out;
+  }
+
+  std::string string(const Value& v) const {
+    if (!v.node.IsScalar()) fail(v, "expected a string, got " + kindOf(v.node));
+    return v.node.Scalar();
+  }
+
+  /// Letters, digits, '_', '-', '.': safe in CSV fields and as a directory name.
+  std::string identifier(const Value& v) const {
+    const std::string s = string(v);
+    const bool ok = !s.empty() && s != "." && s != ".." && std::all_of(s.begin(), s.end(), [](unsigned char c) {
+      return std::isalnum(c) || c == '_' || c == '-' || c == '.';
+    });
+    check(ok, v, "\"" + s + "\" must be non-empty and use only letters, digits, '_', '-' and '.'");
+    return s;
+  }
+
+  bool boolean(const Value& v) const {
+    if (v.node.IsScalar() && v.node.Tag() != "!") {
+      std::string s = v.node.Scalar();
+      std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+      if (s == "true") return true;
+      if (s == "false") return false;
+    }
+    fail(v, "expected true or false, got " + kindOf(v.node));
+  }
+
+  std::uint64_t unsignedInteger(const Value& v) const {
+    if (v.node.IsScalar() && v.node.Tag() != "!") {
+      const std::string& s = v.node.Scalar();
+      std::uint64_t x = 0;
+      const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
+      if (r.ec == std::errc() && r.ptr == s.data() + s.size()) return x;
+    }
+    fail(v, "expected a whole number >= 0, got " + kindOf(v.node));
+  }
+
+  /// One of `names`; returns its index.
+  std::size_t choice(const Value& v, std::initializer_list<const char*> names) const {
+    const std::string s = string(v);
+    std::size_t i = 0;
+    std::string list;
+    for (const char* name : names) {
+      if (s == name) return i;
+      list += (i++ ? " | " : "") + std::string(name);
+    }
+    fail(v, "\"" + s + "\" is not one of " + list);
+  }
+
+ private:
+  std::string file_;
+};
+
+std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+
+/// A mapping whose keys are all known. Missing keys are reported at the line of the mapping's own key.
+class Map {
+ public:
+  Map(const Reader& r, const Value& self, std::initializer_list<const char*> known) : r_(r), self_(self) {
+    if (!self.node.IsMap()) r.fail(self, "expected a mapping, got " + kindOf(self.node));
+    std::set<std::string> seen;
+    for (auto it = self.node.begin(); it != self.node.end(); ++it) {
+      const YAML::Node key_node = it->first;
+      const int line = lineOf(key_node, self.line);
+      const std::string key = key_node.IsScalar() ? key_node.Scalar() : std::string("?");
+      const Value key_value{key_node, join(self.path, key), line};
+      if (!key_node.IsScalar()) r.fail(key_value, "a key must be a plain name");
+      if (std::find_if(known.begin(), known.end(), [&](const char* k) { return key == k; }) == known.end()) {
+        std::string list;
+        for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+        r.fail(key_value, "unknown key (known here: " + list + ")");
+      }
+      if (!seen.insert(key).second) r.fail(key_value, "duplicate key");
+      entries_.push_back({it->second, key_value.path, line});
+      keys_.push_back(key);
+    }
+  }
+
+  const Value* find(const std::string& key) const {
+    for (std::size_t i = 0; i < keys_.size(); ++i)
+      if (keys_[i] == key) return &entries_[i];
+    return nullptr;
+  }
+  const Value& require(const std::string& key) const {
+    if (const Value* v = find(key)) return *v;
+    r_.fail(self_, "missing required key '" + key + "'");
+  }
+  const Value& self() const { return self_; }
+
+  double number(const std::string& key, double fallback) const { return find(key) ? r_.number(*find(key)) : fallback; }
+
+ private:
+  const Reader& r_;
+  Value self_;
+  std::vector<Value> entries_;
+  std::vector<std::string> keys_;
+};
+
+void readLimits(const Reader& r, const Value& v, model::FixedWingLimits& lim) {
+  const Map m(r, v,
+              {"turn_rate_max_deg_s", "elevation_rate_max_deg_s", "bank_max_deg", "climb_max_deg", "dive_max_deg",
+               "speed_min_mps", "speed_max_mps", "acceleration_max_mps2", "t_phi_s", "t_theta_s"});
+  if (auto* e = m.find("turn_rate_max_deg_s")) lim.turn_rate_max_rad_s = degToRad(r.inRange(*e, 0.0, 360.0));
+  if (auto* e = m.find("elevation_rate_max_deg_s")) lim.elevation_rate_max_rad_s = degToRad(r.inRange(*e, 0.0, 360.0));
+  if (auto* e = m.find("bank_max_deg")) {
+    const double x = r.number(*e);
+    r.check(x > 0.0 && x < 90.0, *e, "must be in (0, 90), got " + num(x));
+    lim.bank_max_rad = degToRad(x);
+  }
+  if (auto* e = m.find("climb_max_deg")) lim.climb_max_rad = degToRad(r.inRange(*e, 0.0, 90.0));
+  if (auto* e = m.find("dive_max_deg")) lim.dive_max_rad = degToRad(r.inRange(*e, 0.0, 90.0));
+  if (auto* e = m.find("speed_min_mps")) lim.speed_min_mps = r.positive(*e);
+  if (auto* e = m.find("speed_max_mps")) {
+    lim.speed_max_mps = r.positive(*e);
+    r.check(lim.speed_max_mps >= lim.speed_min_mps, *e,
+            "must be >= speed_min_mps (" + num(lim.speed_min_mps) + "), got " + num(lim.speed_max_mps));
+  } else if (auto* e_min = m.find("speed_min_mps")) {
+    r.check(lim.speed_max_mps >= lim.speed_min_mps, *e_min,
+            "must be <= speed_max_mps (" + num(lim.speed_max_mps) + "), got " + num(lim.speed_min_mps));
+  }
+  if (auto* e = m.find("acceleration_max_mps2")) lim.acceleration_max_mps2 = r.positive(*e);
+  if (auto* e = m.find("t_phi_s")) lim.t_phi_s = r.nonNegative(*e);
+  if (auto* e = m.find("t_theta_s")) lim.t_theta_s = r.nonNegative(*e);
+  try {
+    lim.validate();
+  } catch (const std::invalid_argument& ex) {
+    r.fail(v, ex.what());
+  }
+}
+
+void readAvoidance(const Reader& r, const Value& v, core::GuidanceParams& g) {
+  const Map m(r, v,
+              {"r_safe_m", "c_r", "mode", "after_avoidance", "protect_approaching", "align_heading_tol_deg",
+               "align_elevation_tol_deg", "recovery_horizon_s"});
+  g.avoidance.r_safe_m = r.positive(m.require("r_safe_m"));
+  g.avoidance.c_r = r.nonNegative(m.require("c_r"));
+  if (auto* e = m.find("mode")) {
+    static constexpr core::ModePolicy kModes[] = {core::ModePolicy::kAuto, core::ModePolicy::kHorizontal,
+                                                  core::ModePolicy::kVertical, core::ModePolicy::kCombined};
+    g.avoidance.mode = kModes[r.choice(*e, {"auto", "horizontal", "vertical", "combined"})];
+  }
+  if (auto* e = m.find("after_avoidance"))
+    g.after_avoidance = r.choice(*e, {"hold", "resume_plan"}) == 0 ? core::AfterAvoidance::kHold
+                                                                    : core::AfterAvoidance::kResumePlan;
+  if (auto* e = m.find("protect_approaching")) g.avoidance.protect_approaching = r.boolean(*e);
+  if (auto* e = m.find("align_heading_tol_deg")) g.align_heading_tol_rad = degToRad(r.inRange(*e, 0.0, 180.0));
+  if (auto* e = m.find("align_elevation_tol_deg")) g.align_elevation_tol_rad = degToRad(r.inRange(*e, 0.0, 90.0));
+  if (auto* e = m.find("recovery_horizon_s")) g.recovery_horizon_s = r.positive(*e);
+}
+
+void readOwnship(const Reader& r, const Value& v, const model::FixedWingLimits& lim, const Value* limits_value,
+                 sim::OwnshipSpec& own) {
+  const Map m(r, v, {"id", "position_m", "velocity_mps", "heading_rate_rad_s"});
+  if (auto* e = m.find("id")) own.id = r.identifier(*e);
+  own.position_m = r.vec3(m.require("position_m"));
+  const Value& vel = m.require("velocity_mps");
+  own.velocity_mps = r.vec3(vel);
+  const double speed = own.velocity_mps.norm();
+  r.check(speed > 0.0, vel, "speed must be > 0, got 0");
+  const std::string limits_where = limits_value ? "limits" : "the default limits";
+  r.check(speed >= lim.speed_min_mps && speed <= lim.speed_max_mps, vel,
+          "speed " + num(speed) + " m/s is outside [speed_min_mps, speed_max_mps] = [" + num(lim.speed_min_mps) +
+              ", " + num(lim.speed_max_mps) + "] of " + limits_where);
+  const double elevation = elevationOf(own.velocity_mps);
+  r.check(elevation <= lim.climb_max_rad && -elevation <= lim.dive_max_rad, vel,
+          "elevation " + num(radToDeg(elevation)) + " deg is outside [-dive_max_deg, climb_max_deg] = [" +
+              num(-radToDeg(lim.dive_max_rad)) + ", " + num(radToDeg(lim.climb_max_rad)) + "] of " + limits_where);
+  if (auto* e = m.find("heading_rate_rad_s")) {
+    own.heading_rate_rad_s = r.number(*e);
+    r.check(std::abs(own.heading_rate_rad_s) <= lim.turn_rate_max_rad_s, *e,
+            "|heading rate| " + num(std::abs(own.heading_rate_rad_s)) + " rad/s exceeds turn_rate_max_deg_s (" +
+                num(lim.turn_rate_max_rad_s) + " rad/s) of " + limits_where);
+  }
+  try {
+    (void)own.plan();
+  } catch (const std::invalid_argument& ex) {
+    r.fail(v, ex.what());
+  }
+}
+
+sim::IntruderSpec readIntruder(const Reader& r, const Value& v) {
+  const Map m(r, v,
+              {"id", "position_m", "velocity_mps", "heading_rate_rad_s", "acceleration_mps2", "acceleration_period_s"});
+  sim::IntruderSpec spec;
+  spec.id = r.identifier(m.require("id"));
+  spec.motion.position_m = r.vec3(m.require("position_m"));
+  spec.motion.velocity_mps = r.vec3(m.require("velocity_mps"));
+  if (auto* e = m.find("heading_rate_rad_s")) spec.motion.heading_rate_rad_s = r.number(*e);
+  if (auto* e = m.find("acceleration_mps2")) spec.motion.acceleration_mps2 = r.vec3(*e);
+  if (auto* e = m.find("acceleration_period_s")) spec.motion.acceleration_period_s = r.positive(*e);
+  try {
+    spec.motion.validate();
+  } catch (const std::invalid_argument& ex) {
+    r.fail(v, ex.what());
+  }
+  return spec;
+}
+
+void readStrategyParams(const Reader& r, const Value& v, std::map<std::string, std::map<std::string, double>>& out) {
+  if (!v.node.IsMap()) r.fail(v, "expected a mapping of strategy name to parameters, got " + kindOf(v.node));
+  std::set<std::string> seen;
+  for (auto it = v.node.begin(); it != v.node.end(); ++it) {
+    const std::string name = it->first.IsScalar() ? it->first.Scalar() : "?";
+    const Value sv{it->second, join(v.path, name), lineOf(it->first, v.line)};
+    r.check(seen.insert(name).second, sv, "duplicate key");
+    if (!sv.node.IsMap()) r.fail(sv, "expected a mapping of parameter name to number, got " + kindOf(sv.node));
+    auto& params = out[name];
+    for (auto p = sv.node.begin(); p != sv.node.end(); ++p) {
+      const std::string key = p->first.IsScalar() ? p->first.Scalar() : "?";
+      const Value pv{p->second, join(sv.path, key), lineOf(p->first, sv.line)};
+      r.check(params.find(key) == params.end(), pv, "duplicate key");
+      params[key] = r.number(pv);
+    }
+  }
+}
+
+/// Builds the strategy to surface unknown names and parameters now, at the line that names them.
+void checkStrategy(const Reader& r, const Value& v, const std::string& name, const sim::Scenario& s) {
+  try {
+    (void)strategies::makeStrategy(name, strategyContext(s));
+  } catch (const std::invalid_argument& ex) {
+    r.fail(v, ex.what());
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> uavIds(const sim::Scenario& scenario) {
+  std::vector<std::string> ids{scenario.ownship.id};
+  for (const auto& i : scenario.intruders) ids.push_back(i.id);
+  return ids;
+}
+
+strategies::StrategyContext strategyContext(const sim::Scenario& s) {
+  strategies::StrategyContext c;
+  c.plan = s.ownship.plan();
+  c.guidance = s.guidance;
+  c.limits = s.limits;
+  c.max_intruders = s.intruders.size();
+  c.strategy_params = s.strategy_params;
+  return c;
+}
+
+LoadedScenario loadScenario(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  const Reader r(file);
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::BadFile&) {
+    throw ScenarioError(file, 0, "", "cannot open the file");
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "syntax", e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "syntax", e.msg);
+  }
+
+  LoadedScenario out;
+  out.path = path;
+  sim::Scenario& s = out.scenario;
+  const Value top{root, "", 1};
+  if (!root.IsMap()) r.fail(top, "expected a mapping of scenario keys at the top level, got " + kindOf(root));
+  const Map m(r, top,
+              {"name", "description", "duration_s", "dt_s", "t_sam_s", "seed", "strategy", "avoidance", "limits",
+               "ownship", "intruders", "strategy_params"});
+
+  s.name = r.identifier(m.require("name"));
+  if (auto* e = m.find("description")) out.description = r.string(*e);
+  s.duration_s = r.positive(m.require("duration_s"));
+  if (auto* e = m.find("dt_s")) s.dt_s = r.positive(*e);
+  if (auto* e = m.find("t_sam_s")) s.t_sam_s = r.positive(*e);
+  {
+    // dt must divide t_sam into a whole number of steps (DESIGN 3.6: decisions every t_sam, integration every dt).
+    const double ratio = s.t_sam_s / s.dt_s;
+    const double whole = std::round(ratio);
+    const Value* where = m.find("dt_s") ? m.find("dt_s") : (m.find("t_sam_s") ? m.find("t_sam_s") : &top);
+    const std::string rule = "dt_s (" + num(s.dt_s) + ") must divide t_sam_s (" + num(s.t_sam_s) +
+                             ") into a whole number of steps, got " + num(ratio);
+    r.check(whole >= 1.0 && std::abs(ratio - whole) <= 1e-9 * whole, *where, rule);
+    r.check(s.duration_s >= s.t_sam_s, m.require("duration_s"),
+            "must be >= t_sam_s (" + num(s.t_sam_s) + "), got " + num(s.duration_s));
+  }
+  if (auto* e = m.find("seed")) s.seed = r.unsignedInteger(*e);
+  if (auto* e = m.find("strategy")) out.strategy = r.string(*e);
+
+  const Value* limits_value = m.find("limits");
+  if (limits_value) readLimits(r, *limits_value, s.limits);
+  readAvoidance(r, m.require("avoidance"), s.guidance);
+  // The ES climb / dive limits and the recovery turn-rate limit follow the model limits.
+  s.guidance.avoidance.climb_max_rad = s.limits.climb_max_rad;
+  s.guidance.avoidance.dive_max_rad = s.limits.dive_max_rad;
+  s.guidance.turn_rate_max_rad_s = s.limits.turn_rate_max_rad_s;
+  s.guidance.t_sam_s = s.t_sam_s;
+  try {
+    s.guidance.validate();
+  } catch (const std::invalid_argument& ex) {
+    r.fail(m.require("avoidance"), ex.what());
+  }
+
+  readOwnship(r, m.require("ownship"), s.limits, limits_value, s.ownship);
+
+  const Value& intruders = m.require("intruders");
+  if (!intruders.node.IsSequence()) r.fail(intruders, "expected a list of intruders, got " + kindOf(intruders.node));
+  r.check(intruders.node.size() > 0, intruders, "at least one intruder is needed");
+  std::set<std::string> ids{s.ownship.id};
+  for (std::size_t i = 0; i < intruders.node.size(); ++i) {
+    const YAML::Node n = intruders.node[i];
+    const Value iv{n, intruders.path + "[" + std::to_string(i) + "]", lineOf(n, intruders.line)};
+    sim::IntruderSpec spec = readIntruder(r, iv);
+    if (!ids.insert(spec.id).second) {
+      const Map im(r, iv, {"id", "position_m", "velocity_mps", "heading_rate_rad_s", "acceleration_mps2",
+                           "acceleration_period_s"});
+      r.fail(im.require("id"), "\"" + spec.id + "\" is already used by another UAV of the scenario");
+    }
+    s.intruders.push_back(std::move(spec));
+  }
+
+  if (auto* e = m.find("strategy_params")) readStrategyParams(r, *e, s.strategy_params);
+
+  try {
+    s.validate();
+  } catch (const std::invalid_argument& ex) {
+    r.fail(top, ex.what());
+  }
+  checkStrategy(r, m.find("strategy") ? *m.find("strategy") : top, out.strategy, s);
+  if (auto* e = m.find("strategy_params")) {
+    for (auto it = e->node.begin(); it != e->node.end(); ++it) {
+      const std::string name = it->first.Scalar();
+      checkStrategy(r, Value{it->second, join(e->path, name), lineOf(it->first, e->line)}, name, s);
+    }
+  }
+  return out;
+}
+
+}  // namespace deconflict::io

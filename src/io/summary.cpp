@@ -1,0 +1,167 @@
+// summary.json and the run directory (trace.csv + summary.json) of one scenario.
+#include <deconflict/io.hpp>
+
+#include "detail.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace deconflict::io {
+
+namespace {
+using ojson = nlohmann::ordered_json;
+
+ojson number(double x) { return detail::rounded(x); }
+/// Null for the -1 sentinels of sim::Episode (a time that never happened).
+ojson optionalTime(double x) { return x < 0.0 ? ojson(nullptr) : number(x); }
+ojson degrees(double rad) { return number(radToDeg(rad)); }
+
+ojson episodeJson(const sim::Episode& e, double r_safe_m) {
+  ojson j;
+  j["start_s"] = number(e.start_s);
+  j["recovery_start_s"] = optionalTime(e.recovery_start_s);
+  j["end_s"] = optionalTime(e.end_s);
+  j["avoidance_duration_s"] = optionalTime(e.avoidanceDuration());
+  j["recovery_duration_s"] = optionalTime(e.recoveryDuration());
+  j["d_min_m"] = number(e.d_min_m);
+  j["d_min_minus_r_safe_m"] = number(e.d_min_m - r_safe_m);
+  j["t_d_min_s"] = number(e.t_d_min_s);
+  ojson modes;
+  static constexpr core::Mode kModes[] = {core::Mode::kNone, core::Mode::kHorizontal, core::Mode::kVertical,
+                                          core::Mode::kCombined};
+  for (std::size_t i = 0; i < 4; ++i) modes[std::string(core::toString(kModes[i]))] = e.mode_counts[i];
+  j["modes"] = modes;
+  j["infeasible_samples"] = e.infeasible_samples;
+  j["inside_samples"] = e.inside_samples;
+  return j;
+}
+
+ojson limitsJson(const model::FixedWingLimits& l) {
+  ojson j;
+  j["turn_rate_max_deg_s"] = degrees(l.turn_rate_max_rad_s);
+  j["elevation_rate_max_deg_s"] = degrees(l.elevation_rate_max_rad_s);
+  j["bank_max_deg"] = degrees(l.bank_max_rad);
+  j["climb_max_deg"] = degrees(l.climb_max_rad);
+  j["dive_max_deg"] = degrees(l.dive_max_rad);
+  j["speed_min_mps"] = number(l.speed_min_mps);
+  j["speed_max_mps"] = number(l.speed_max_mps);
+  j["acceleration_max_mps2"] = number(l.acceleration_max_mps2);
+  j["t_phi_s"] = number(l.t_phi_s);
+  j["t_theta_s"] = number(l.t_theta_s);
+  return j;
+}
+
+ojson paramsJson(const core::GuidanceParams& g) {
+  ojson j;
+  j["r_safe_m"] = number(g.avoidance.r_safe_m);
+  j["c_r"] = number(g.avoidance.c_r);
+  j["mode"] = std::string(core::toString(g.avoidance.mode));
+  j["climb_max_deg"] = degrees(g.avoidance.climb_max_rad);
+  j["dive_max_deg"] = degrees(g.avoidance.dive_max_rad);
+  j["protect_approaching"] = g.avoidance.protect_approaching;
+  j["after_avoidance"] = std::string(core::toString(g.after_avoidance));
+  j["t_sam_s"] = number(g.t_sam_s);
+  j["turn_rate_max_deg_s"] = degrees(g.turn_rate_max_rad_s);
+  j["align_heading_tol_deg"] = degrees(g.align_heading_tol_rad);
+  j["align_elevation_tol_deg"] = degrees(g.align_elevation_tol_rad);
+  j["recovery_horizon_s"] = number(g.recovery_horizon_s);
+  return j;
+}
+
+}  // namespace
+
+void detail::writeText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) throw std::runtime_error(path.string() + ": cannot write");
+  f << text;
+  f.close();
+  if (!f) throw std::runtime_error(path.string() + ": could not write");
+}
+
+std::string dumpJson(const nlohmann::ordered_json& j) { return j.dump(2) + "\n"; }
+
+nlohmann::ordered_json summaryJson(const LoadedScenario& loaded, const sim::RunResult& run,
+                                   std::string_view strategy_provenance, const sim::RunResult& no_avoidance) {
+  const sim::Scenario& s = loaded.scenario;
+  const sim::RunMetrics& m = run.metrics;
+  const double r_safe = s.guidance.avoidance.r_safe_m;
+  ojson j;
+  j["scenario"] = s.name;
+  j["description"] = loaded.description;
+  j["strategy"] = run.strategy;
+  j["strategy_provenance"] = std::string(strategy_provenance);
+  j["seed"] = s.seed;
+  j["r_safe_m"] = number(r_safe);
+  j["c_r"] = number(s.guidance.avoidance.c_r);
+  j["alert_threshold_m"] = number(s.guidance.avoidance.alertThreshold());
+  j["d_min_m"] = number(m.d_min_m);
+  j["d_min_minus_r_safe_m"] = number(m.d_min_m - r_safe);
+  j["t_d_min_s"] = number(m.t_d_min_s);
+  j["d_min_intruder"] = m.d_min_intruder >= 0 && static_cast<std::size_t>(m.d_min_intruder) < s.intruders.size()
+                            ? ojson(s.intruders[static_cast<std::size_t>(m.d_min_intruder)].id)
+                            : ojson(nullptr);
+  j["loss_of_separation"] = m.loss_of_separation;
+  ojson episodes = ojson::array();
+  for (const sim::Episode& e : m.episodes) episodes.push_back(episodeJson(e, r_safe));
+  j["episodes"] = episodes;
+  j["bank_cmd_requested_max_deg"] = degrees(m.bank_requested_max_rad);
+  j["bank_cmd_applied_max_deg"] = degrees(m.bank_applied_max_rad);
+  j["elevation_cmd_requested_max_deg"] = degrees(m.elevation_requested_max_rad);
+  j["elevation_cmd_applied_max_deg"] = degrees(m.elevation_applied_max_rad);
+  j["turn_rate_requested_max_deg_s"] = degrees(m.turn_rate_requested_max_rad_s);
+  j["turn_rate_applied_max_deg_s"] = degrees(m.turn_rate_applied_max_rad_s);
+  j["turn_rate_flown_max_deg_s"] = degrees(m.turn_rate_flown_max_rad_s);
+  j["speed_min_mps"] = number(m.speed_min_mps);
+  j["speed_max_mps"] = number(m.speed_max_mps);
+  j["max_path_deviation_m"] = number(m.max_path_deviation_m);
+  j["commands_within_limits"] = m.commands_within_limits;
+  j["decisions"] = m.decisions;
+  j["no_avoidance_d_min_m"] = number(no_avoidance.metrics.d_min_m);
+  j["no_avoidance_d_min_minus_r_safe_m"] = number(no_avoidance.metrics.d_min_m - r_safe);
+  j["no_avoidance_t_d_min_s"] = number(no_avoidance.metrics.t_d_min_s);
+  j["limits"] = limitsJson(s.limits);
+  j["params"] = paramsJson(s.guidance);
+  ojson sp = ojson::object();
+  for (const auto& [name, params] : s.strategy_params) {
+    ojson p = ojson::object();
+    for (const auto& [key, value] : params) p[key] = number(value);
+    sp[name] = p;
+  }
+  j["strategy_params"] = sp;
+  j["ownship"] = s.ownship.id;
+  ojson ids = ojson::array();
+  for (const auto& i : s.intruders) ids.push_back(i.id);
+  j["intruders"] = ids;
+  j["duration_s"] = number(s.duration_s);
+  j["dt_s"] = number(s.dt_s);
+  j["t_sam_s"] = number(s.t_sam_s);
+  return j;
+}
+
+RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy,
+                       const std::filesystem::path& out_dir) {
+  const sim::Scenario& s = loaded.scenario;
+  const strategies::StrategyContext context = strategyContext(s);
+  // Both strategies are built before anything is written, so a bad name leaves no directory behind.
+  auto flown = strategies::makeStrategy(strategy, context);
+  auto baseline = strategies::makeStrategy("none", context);
+
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw std::runtime_error(out_dir.string() + ": cannot create the directory: " + ec.message());
+
+  RunOutputs out;
+  {
+    CsvTraceSink sink(out_dir / "trace.csv", uavIds(s));
+    out.run = sim::simulate(s, *flown, &sink);
+    sink.close();
+  }
+  out.no_avoidance = sim::simulate(s, *baseline, nullptr);
+  out.summary = summaryJson(loaded, out.run, core::toString(flown->provenance()), out.no_avoidance);
+  detail::writeText(out_dir / "summary.json", dumpJson(out.summary));
+  return out;
+}
+
+}  // namespace deconflict::io

@@ -1,0 +1,85 @@
+// Trace CSV sink. Fixed precision so that the same run gives the same bytes.
+#include <deconflict/io.hpp>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace deconflict::io {
+
+namespace {
+// Precision of each kind of column; chosen far below anything the report or a reader resolves.
+constexpr const char* kOwnshipFormat =
+    "%.4f,%d,%s,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%s,%s,%s,%s,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,"
+    "%.4f,%.3f,%.3f,%.3f";
+constexpr const char* kIntruderFormat = "%.4f,%d,%s,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,,,,,,,,,,,,,,";
+
+/// Avoids "-0.0000" for tiny negatives so that the bytes do not depend on round-off signs.
+double clean(double x, double resolution) { return std::abs(x) < resolution ? 0.0 : x; }
+
+std::string sv(std::string_view s) { return std::string(s); }
+}  // namespace
+
+std::string formatTraceRow(const sim::TraceRow& row, const std::string& id) {
+  char buf[768];
+  const double speed = row.velocity_mps.norm();
+  int n = 0;
+  if (row.uav == 0) {
+    const model::CommandRecord& c = row.command;
+    n = std::snprintf(
+        buf, sizeof buf, kOwnshipFormat, clean(row.t_s, 5e-5), row.uav, id.c_str(), clean(row.position_m.x(), 5e-4),
+        clean(row.position_m.y(), 5e-4), clean(row.position_m.z(), 5e-4), clean(row.velocity_mps.x(), 5e-5),
+        clean(row.velocity_mps.y(), 5e-5), clean(row.velocity_mps.z(), 5e-5), clean(speed, 5e-5),
+        clean(radToDeg(row.heading_rad), 5e-5), clean(radToDeg(row.elevation_rad), 5e-5),
+        clean(radToDeg(row.bank_rad), 5e-5), clean(row.distance_m, 5e-4), sv(core::toString(row.phase)).c_str(),
+        sv(core::toString(row.stage)).c_str(), sv(core::toString(row.mode)).c_str(),
+        sv(core::toString(row.status)).c_str(), clean(radToDeg(c.turn_rate_requested_rad_s), 5e-6),
+        clean(radToDeg(c.turn_rate_applied_rad_s), 5e-6), clean(radToDeg(c.bank_requested_rad), 5e-5),
+        clean(radToDeg(c.bank_applied_rad), 5e-5), clean(radToDeg(c.elevation_requested_rad), 5e-5),
+        clean(radToDeg(c.elevation_applied_rad), 5e-5), clean(c.speed_applied_mps, 5e-5),
+        clean(row.planned_position_m.x(), 5e-4), clean(row.planned_position_m.y(), 5e-4),
+        clean(row.planned_position_m.z(), 5e-4));
+  } else {
+    n = std::snprintf(buf, sizeof buf, kIntruderFormat, clean(row.t_s, 5e-5), row.uav, id.c_str(),
+                      clean(row.position_m.x(), 5e-4), clean(row.position_m.y(), 5e-4),
+                      clean(row.position_m.z(), 5e-4), clean(row.velocity_mps.x(), 5e-5),
+                      clean(row.velocity_mps.y(), 5e-5), clean(row.velocity_mps.z(), 5e-5), clean(speed, 5e-5),
+                      clean(radToDeg(row.heading_rad), 5e-5), clean(radToDeg(row.elevation_rad), 5e-5),
+                      clean(radToDeg(row.bank_rad), 5e-5), clean(row.distance_m, 5e-4));
+  }
+  if (n < 0 || n >= static_cast<int>(sizeof buf)) throw std::runtime_error("trace row too long for uav " + id);
+  return std::string(buf, static_cast<std::size_t>(n));
+}
+
+CsvTraceSink::CsvTraceSink(const std::filesystem::path& path, std::vector<std::string> ids)
+    : path_(path), ids_(std::move(ids)) {
+  file_ = std::fopen(path.string().c_str(), "wb");
+  if (!file_) throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(errno));
+  std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
+  if (std::fprintf(file_, "%.*s\n", static_cast<int>(kTraceHeader.size()), kTraceHeader.data()) < 0) failed_ = true;
+}
+
+CsvTraceSink::~CsvTraceSink() {
+  if (file_) std::fclose(file_);
+}
+
+void CsvTraceSink::write(const sim::TraceRow& row) {
+  if (!file_) return;
+  const std::string& id =
+      row.uav >= 0 && static_cast<std::size_t>(row.uav) < ids_.size() ? ids_[static_cast<std::size_t>(row.uav)]
+                                                                       : std::to_string(row.uav);
+  const std::string line = formatTraceRow(row, id);
+  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fputc('\n', file_) == EOF)
+    failed_ = true;
+}
+
+void CsvTraceSink::close() {
+  if (!file_) return;
+  const bool flushed = std::fflush(file_) == 0;
+  const bool closed = std::fclose(file_) == 0;
+  file_ = nullptr;
+  if (failed_ || !flushed || !closed) throw std::runtime_error(path_.string() + ": could not write the trace");
+}
+
+}  // namespace deconflict::io
