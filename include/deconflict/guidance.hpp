@@ -35,6 +35,11 @@ struct GuidanceParams {
   double align_heading_tol_rad = degToRad(2.0);  ///< Stage 3 is done within these of the planned angles.
   double align_elevation_tol_rad = degToRad(1.0);
   double recovery_horizon_s = 600.0;  ///< How far along the plan stage 2 looks for a goal point.
+  /// Plan tracking in nominal flight (not in the paper, whose recovery ends aligned but possibly beside the
+  /// plan): steer along L V_plan + (P_plan - P), the planned velocity one sample ahead scaled by this lookahead
+  /// plus the position error. On the plan it is exactly the planned direction; off it the error decays with a
+  /// time constant of about L. 0 flies the planned angles open loop, as the paper does.
+  double track_lookahead_s = 10.0;
   void validate() const;
 };
 
@@ -70,7 +75,7 @@ class Guidance {
   std::span<const int> priority() const noexcept { return {priority_.data(), priority_count_}; }
 
  private:
-  GuidanceOutput nominal(double t_s, GuidanceOutput out) const noexcept;
+  GuidanceOutput nominal(double t_s, const OwnshipState& own, GuidanceOutput out) const noexcept;
   GuidanceOutput recover(double t_s, const OwnshipState& own, std::span<const IntruderState> intruders,
                          GuidanceOutput out);
 

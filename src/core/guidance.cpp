@@ -50,6 +50,8 @@ void GuidanceParams::validate() const {
   positive("align_heading_tol_rad", align_heading_tol_rad);
   positive("align_elevation_tol_rad", align_elevation_tol_rad);
   positive("recovery_horizon_s", recovery_horizon_s);
+  if (!std::isfinite(track_lookahead_s) || track_lookahead_s < 0.0)
+    detail::throwPrecondition("GuidanceParams", "track_lookahead_s = " + detail::str(track_lookahead_s) + " must be >= 0");
 }
 
 Guidance::Guidance(const GuidanceParams& params, const PlannedPath& plan, std::size_t max_intruders)
@@ -57,15 +59,20 @@ Guidance::Guidance(const GuidanceParams& params, const PlannedPath& plan, std::s
   params_.validate();
 }
 
-GuidanceOutput Guidance::nominal(double t_s, GuidanceOutput out) const noexcept {
+GuidanceOutput Guidance::nominal(double t_s, const OwnshipState& own, GuidanceOutput out) const noexcept {
   const double plan_t = t_s - plan_offset_s_;
-  // Aim at the planned angles one sample ahead: with the ideal response the UAV then flies the plan exactly.
-  const PlanSample next = plan_.at(plan_t + params_.t_sam_s);
-  out.heading_rad = next.heading_rad;
-  out.elevation_rad = next.elevation_rad;
   out.phase = Phase::kNominal;
   out.stage = RecoveryStage::kNone;
   out.plan_time_s = plan_t;
+  const PlanSample next = plan_.at(plan_t + params_.t_sam_s);
+  if (params_.track_lookahead_s > 0.0) {
+    const Vec3 d = params_.track_lookahead_s * next.velocity_mps + (plan_.at(plan_t).position_m - own.position_m);
+    out.heading_rad = headingOf(d);
+    out.elevation_rad = std::clamp(elevationOf(d), -params_.avoidance.dive_max_rad, params_.avoidance.climb_max_rad);
+  } else {
+    out.heading_rad = next.heading_rad;
+    out.elevation_rad = next.elevation_rad;
+  }
   return out;
 }
 
@@ -144,7 +151,7 @@ GuidanceOutput Guidance::update(double t_s, const OwnshipState& own, std::span<c
   }
 
   if (phase_ == Phase::kRecovering) return recover(t_s, own, intruders, out);
-  return nominal(t_s, out);
+  return nominal(t_s, own, out);
 }
 
 GuidanceOutput Guidance::recover(double t_s, const OwnshipState& own, std::span<const IntruderState> intruders,
@@ -204,7 +211,7 @@ GuidanceOutput Guidance::recover(double t_s, const OwnshipState& own, std::span<
     phase_ = Phase::kNominal;
     stage_ = RecoveryStage::kNone;
     lock_ = {};
-    GuidanceOutput n = nominal(t_s, out);
+    GuidanceOutput n = nominal(t_s, own, out);
     return n;
   }
   out.stage = stage_;

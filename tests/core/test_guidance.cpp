@@ -66,7 +66,9 @@ TEST(Guidance, HeadOnEpisodeRunsEveryPhaseAndReturnsToPlan) {
     const double t = k;
     const IntruderState b{{6000 - 50.0 * t, 30, 0}, {-50, 0, 0}};
     d_min = std::min(d_min, (b.position_m - own.p).norm());
-    const GuidanceOutput out = g.update(t, own.state(), std::span(&b, 1));
+    // The intruder is seen from t = 10 s on (ES alerts at any range once the miss is below A_t).
+    const std::span<const IntruderState> seen = k < 10 ? std::span<const IntruderState>() : std::span(&b, 1);
+    const GuidanceOutput out = g.update(t, own.state(), seen);
     if (phases.empty() || phases.back() != out.phase) phases.push_back(out.phase);
     if (out.phase == Phase::kRecovering && (stages.empty() || stages.back() != out.stage)) stages.push_back(out.stage);
     own.fly(out, 1.0);
@@ -80,9 +82,12 @@ TEST(Guidance, HeadOnEpisodeRunsEveryPhaseAndReturnsToPlan) {
   EXPECT_NE(std::find(stages.begin(), stages.end(), RecoveryStage::kAlign), stages.end());
   // The crude sample-and-hold flight loses a little against the exact model, never much.
   EXPECT_GT(d_min, 556.0 * 0.95);
-  // Back on the plan, as re-timed: within the distance flown in one sample.
-  EXPECT_LT((g.plannedAt(200).position_m - own.p).norm(), 60.0);
-  EXPECT_NEAR(own.p.y(), 0.0, 30.0);
+  // Back on the plan line: plan tracking removes the cross-track offset the align stage leaves. Along the track
+  // the UAV stays behind the re-timed plan by the extra length of the correction (the speed is constant).
+  EXPECT_NEAR(own.p.y(), 0.0, 1.0);
+  const Vec3 lag = g.plannedAt(200).position_m - own.p;
+  EXPECT_GT(lag.x(), 0.0);
+  EXPECT_LT(lag.x(), 2.0 * 50.0);
 }
 
 TEST(Guidance, HoldsHeadingWingsLevelUntilTheIntruderPasses) {

@@ -183,7 +183,7 @@ TEST(FixedWing, FirstOrderLagConverges) {
   flySample(uav, 500);
   EXPECT_NEAR(uav.state().bank_rad, c.bank_applied_rad, 1e-7);
   EXPECT_NEAR(uav.state().elevation_rad, degToRad(3.0), 1e-6);
-  EXPECT_NEAR(uav.turnRate(), kGravity * std::tan(c.bank_applied_rad) / (50.0 * std::cos(uav.state().elevation_rad)),
+  EXPECT_NEAR(uav.turnRate(), kGravity * std::tan(uav.state().bank_rad) / (50.0 * std::cos(uav.state().elevation_rad)),
               1e-12);
 }
 
