@@ -255,7 +255,7 @@ void readLimits(const Reader& r, const Value& v, model::FixedWingLimits& lim) {
 void readAvoidance(const Reader& r, const Value& v, core::GuidanceParams& g) {
   const Map m(r, v,
               {"r_safe_m", "c_r", "mode", "after_avoidance", "protect_approaching", "align_heading_tol_deg",
-               "align_elevation_tol_deg", "recovery_horizon_s"});
+               "align_elevation_tol_deg", "recovery_horizon_s", "track_lookahead_s"});
   g.avoidance.r_safe_m = r.positive(m.require("r_safe_m"));
   g.avoidance.c_r = r.nonNegative(m.require("c_r"));
   if (auto* e = m.find("mode")) {
@@ -270,6 +270,7 @@ void readAvoidance(const Reader& r, const Value& v, core::GuidanceParams& g) {
   if (auto* e = m.find("align_heading_tol_deg")) g.align_heading_tol_rad = degToRad(r.inRange(*e, 0.0, 180.0));
   if (auto* e = m.find("align_elevation_tol_deg")) g.align_elevation_tol_rad = degToRad(r.inRange(*e, 0.0, 90.0));
   if (auto* e = m.find("recovery_horizon_s")) g.recovery_horizon_s = r.positive(*e);
+  if (auto* e = m.find("track_lookahead_s")) g.track_lookahead_s = r.nonNegative(*e);
 }
 
 void readOwnship(const Reader& r, const Value& v, const model::FixedWingLimits& lim, const Value* limits_value,

@@ -88,12 +88,21 @@ CommandRecord FixedWing::setCommand(double heading_rad, double elevation_rad, do
   c.turn_rate_applied_rad_s =
       std::clamp(c.turn_rate_requested_rad_s, -limits_.turn_rate_max_rad_s, limits_.turn_rate_max_rad_s);
   c.bank_requested_rad = std::atan(c.turn_rate_requested_rad_s * v_h / kGravity);
-  c.bank_applied_rad =
-      std::clamp(std::atan(c.turn_rate_applied_rad_s * v_h / kGravity), -limits_.bank_max_rad, limits_.bank_max_rad);
   c.elevation_requested_rad = elevation_rad;
   c.elevation_applied_rad = std::clamp(elevation_rad, -limits_.dive_max_rad, limits_.climb_max_rad);
   c.speed_requested_mps = speed_mps;
   c.speed_applied_mps = std::clamp(speed_mps, limits_.speed_min_mps, limits_.speed_max_mps);
+  // The flown turn rate g tan(phi) / (V cos(theta)) grows as V cos(theta) shrinks during the sample (a climb
+  // steepening, the speed falling). Bound the bank with the smallest V cos(theta) the sample can reach, its
+  // ends, so that the flown turn rate stays within the limit, not only the commanded one.
+  const double speed_end = std::clamp(
+      c.speed_applied_mps, state_.speed_mps - limits_.acceleration_max_mps2 * t_sam_s_,
+      state_.speed_mps + limits_.acceleration_max_mps2 * t_sam_s_);
+  const double v_h_min = std::min(state_.speed_mps, speed_end) *
+                         std::min(std::cos(state_.elevation_rad), std::cos(c.elevation_applied_rad));
+  const double bank_for_rate_limit = std::atan(limits_.turn_rate_max_rad_s * v_h_min / kGravity);
+  const double bank_max = std::min(limits_.bank_max_rad, bank_for_rate_limit);
+  c.bank_applied_rad = std::clamp(std::atan(c.turn_rate_applied_rad_s * v_h / kGravity), -bank_max, bank_max);
 
   bank_command_ = c.bank_applied_rad;
   if (limits_.t_phi_s == 0.0) state_.bank_rad = bank_command_;  // ideal: the bank is there for the whole sample

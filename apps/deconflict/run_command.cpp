@@ -1,0 +1,60 @@
+// deconflict run SCENARIO.yaml [--strategy NAME] [--out DIR]: one scenario, trace and summary written.
+#include "commands.hpp"
+
+#include <deconflict/io.hpp>
+
+#include <cstdio>
+#include <string>
+
+namespace deconflict::app {
+namespace {
+
+struct RunOptions {
+  std::string scenario;
+  std::string strategy;
+  std::string out;
+};
+
+std::string fixed(const nlohmann::ordered_json& j, int decimals) {
+  if (!j.is_number()) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, j.get<double>());
+  return buf;
+}
+
+void run(const RunOptions& o) {
+  const io::LoadedScenario loaded = io::loadScenario(o.scenario);  // a bad file stops here, nothing written
+  const std::string strategy = o.strategy.empty() ? loaded.strategy : o.strategy;
+  const std::string out = o.out.empty() ? "out/" + loaded.scenario.name : o.out;
+  const io::RunOutputs r = io::runScenario(loaded, strategy, out);
+  const auto& s = r.summary;
+  std::printf("scenario %s, strategy %s (%s)\n", loaded.scenario.name.c_str(), strategy.c_str(),
+              s["strategy_provenance"].get<std::string>().c_str());
+  std::printf("  r_safe %s m, A_t %s m\n", fixed(s["r_safe_m"], 2).c_str(), fixed(s["alert_threshold_m"], 2).c_str());
+  std::printf("  d_min %s m at %s s (d_min - r_safe %s m), loss of separation: %s\n", fixed(s["d_min_m"], 2).c_str(),
+              fixed(s["t_d_min_s"], 2).c_str(), fixed(s["d_min_minus_r_safe_m"], 2).c_str(),
+              s["loss_of_separation"].get<bool>() ? "YES" : "no");
+  std::printf("  without avoidance: d_min %s m\n", fixed(s["no_avoidance_d_min_m"], 2).c_str());
+  std::printf("  commands within limits: %s\n", s["commands_within_limits"].get<bool>() ? "yes" : "NO");
+  int k = 0;
+  for (const auto& e : s["episodes"]) {
+    std::printf("  episode %d: start %s s, recovery start %s s, end %s s, avoidance %s s, recovery %s s, d_min %s m\n",
+                ++k, fixed(e["start_s"], 2).c_str(), fixed(e["recovery_start_s"], 2).c_str(),
+                fixed(e["end_s"], 2).c_str(), fixed(e["avoidance_duration_s"], 2).c_str(),
+                fixed(e["recovery_duration_s"], 2).c_str(), fixed(e["d_min_m"], 2).c_str());
+  }
+  std::printf("  wrote %s/trace.csv and %s/summary.json\n", out.c_str(), out.c_str());
+}
+
+const CommandRegistrar reg{10, [](CLI::App& root) {
+  auto opts = std::make_shared<RunOptions>();
+  CLI::App* sub = root.add_subcommand("run", "Fly one scenario; write DIR/trace.csv and DIR/summary.json");
+  sub->add_option("scenario", opts->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
+  sub->add_option("--strategy", opts->strategy, "Strategy name (default: the scenario's, else es)");
+  sub->add_option("--out", opts->out, "Output directory (default: out/<scenario name>)");
+  sub->footer("Example: deconflict run scenarios/paper/case1.yaml --out out/case1");
+  sub->callback([opts] { run(*opts); });
+}};
+
+}  // namespace
+}  // namespace deconflict::app
