@@ -32,6 +32,8 @@ constexpr std::uintmax_t kMaxRootIterations = 200;
 // Best-effort grid when nothing is feasible (DESIGN 3.2: maximise the miss distance).
 constexpr double kBestEffortHeadingStep_rad = degToRad(2.0);
 constexpr double kBestEffortElevationStep_rad = degToRad(2.5);
+// Scan step along the path from the current angles to a clear grid point, as a fraction of the path.
+constexpr double kPathScanStep = 0.02;
 // A combined candidate counts as clearing another intruder when its margin is at most this (cosine units):
 // cone margins of exactly tangent candidates are ~1e-16; a real conflict has a margin orders larger.
 constexpr double kMarginTolerance = 1e-12;
@@ -435,10 +437,33 @@ Decision decide(const OwnshipState& own, std::span<const IntruderState> intruder
   if (k.feasible) {
     d.command.status = Status::kOk;
   } else {
+    // The scans can step over a feasible gap narrower than their step; the grid then may still find a
+    // command that clears every constrained intruder (not tangent, but a resolution): that is ok too.
     k = bestEffort(c, own, params);
     d.command.status = Status::kInfeasible;
+    if (c.minMiss(velocityFrom(speed, k.heading_rad, k.elevation_rad)) >= alert) {
+      // Pull the grid point back along the straight path in (heading, elevation) from the current angles to the
+      // first clear point, which is exactly tangent.
+      const double theta_start = std::clamp(theta0, -params.dive_max_rad, params.climb_max_rad);
+      const double d_gamma = wrapAngle(k.heading_rad - gamma0);
+      const double d_theta = k.elevation_rad - theta_start;
+      const auto f = [&](double s) {
+        return c.margin(velocityFrom(speed, gamma0 + s * d_gamma, theta_start + s * d_theta));
+      };
+      double s = 1.0;
+      if (f(0.0) <= 0.0) {
+        s = 0.0;
+      } else if (!firstClear(f, 0.0, 1, 1.0, kPathScanStep, s)) {
+        s = 1.0;
+      }
+      k.heading_rad = wrapAngle(gamma0 + s * d_gamma);
+      k.elevation_rad = theta_start + s * d_theta;
+      k.side_h = signOf(wrapAngle(k.heading_rad - gamma0));
+      k.side_v = signOf(k.elevation_rad - theta0);
+      d.command.status = Status::kOk;
+    }
+    mode = modeOf(k, gamma0, theta0);
   }
-  if (d.command.status == Status::kInfeasible) mode = modeOf(k, gamma0, theta0);
   d.command.heading_rad = k.heading_rad;
   d.command.elevation_rad = k.elevation_rad;
   d.command.mode = mode == Mode::kNone ? modeOf(k, gamma0, theta0) : mode;

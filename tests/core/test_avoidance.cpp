@@ -1,0 +1,333 @@
+// One ES decision: exact tangency in every mode over random 3-D states, the Table 1 order, several intruders,
+// and the degenerate inputs (head-on, zero relative velocity, inside, vertical, far away, NaN).
+#include <deconflict/avoidance.hpp>
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace deconflict::core {
+namespace {
+
+constexpr double kTangencyTolerance_m = 1e-6;
+
+AvoidanceParams params(ModePolicy mode = ModePolicy::kAuto) {
+  AvoidanceParams p;
+  p.r_safe_m = 556.0;
+  p.c_r = 0.01;
+  p.mode = mode;
+  return p;
+}
+
+struct Result {
+  Decision d;
+  std::vector<IntruderAssessment> assessments;
+  std::vector<int> priority;
+};
+
+Result run(const OwnshipState& own, const std::vector<IntruderState>& intruders, const AvoidanceParams& p,
+           SideLock lock = {}) {
+  Result r;
+  r.assessments.resize(intruders.size());
+  r.priority.resize(intruders.size());
+  r.d = decide(own, intruders, p, lock, r.assessments, r.priority);
+  return r;
+}
+
+Vec3 commanded(const OwnshipState& own, const Decision& d) {
+  return velocityFrom(own.velocity_mps.norm(), d.command.heading_rad, d.command.elevation_rad);
+}
+
+// Miss distance after the command (current range when the pair then recedes).
+double missAfter(const OwnshipState& own, const IntruderState& b, const Vec3& v_a) {
+  const Vec3 r = b.position_m - own.position_m;
+  const ClosestApproach ca = closestApproach(r, b.velocity_mps - v_a);
+  return ca.approach == Approach::kClosing ? ca.miss_m : r.norm();
+}
+
+// A random conflict in general 3-D geometry: an ownship anywhere with speed 30-100 m/s and elevation within
+// +/-20 deg, an intruder 1.5-10 km away in any direction with any velocity of 20-100 m/s, kept when its miss
+// is below A_t.
+struct ConflictGenerator {
+  std::mt19937_64 rng;
+  explicit ConflictGenerator(std::uint64_t seed) : rng(seed) {}
+  double u(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
+  Vec3 direction() {
+    const double z = u(-1.0, 1.0);
+    const double phi = u(-kPi, kPi);
+    const double s = std::sqrt(1.0 - z * z);
+    return {s * std::cos(phi), s * std::sin(phi), z};
+  }
+  OwnshipState ownship() {
+    return {{u(-5e3, 5e3), u(-5e3, 5e3), u(0, 3e3)}, velocityFrom(u(30, 100), u(-kPi, kPi), degToRad(u(-20, 20)))};
+  }
+  IntruderState conflicting(const OwnshipState& own, double alert_m) {
+    for (;;) {
+      const double range = u(1.5e3, 1e4);
+      const Vec3 p = own.position_m + range * direction();
+      // Aim the relative velocity at a point within A_t of the ownship, so that most draws conflict.
+      const Vec3 aim = own.position_m + u(0.0, 0.98) * alert_m * direction();
+      const double closing = u(20, 200);
+      const Vec3 v_ab = closing * (aim - p).normalized();
+      const IntruderState b{p, own.velocity_mps + v_ab};
+      const double speed = b.velocity_mps.norm();
+      if (speed < 20 || speed > 100) continue;
+      if (assessIntruder(own, b, alert_m).conflict) return b;
+    }
+  }
+};
+
+// The central property: flying the command at constant speed gives a miss distance of exactly A_t.
+void expectExactTangency(ModePolicy mode, std::uint64_t seed) {
+  ConflictGenerator gen(seed);
+  const AvoidanceParams p = params(mode);
+  const double alert = p.alertThreshold();
+  int ok = 0;
+  int other = 0;
+  for (int i = 0; i < 10000; ++i) {
+    const OwnshipState own = gen.ownship();
+    const IntruderState b = gen.conflicting(own, alert);
+    const Result r = run(own, {b}, p);
+    ASSERT_TRUE(r.d.conflict);
+    const Decision& d = r.d;
+    ASSERT_TRUE(std::isfinite(d.command.heading_rad) && std::isfinite(d.command.elevation_rad));
+    const Vec3 v = commanded(own, d);
+    if (d.command.status != Status::kOk) {
+      ++other;
+      continue;
+    }
+    ++ok;
+    const Vec3 rel = b.velocity_mps - v;
+    const ClosestApproach ca = closestApproach(b.position_m - own.position_m, rel);
+    ASSERT_EQ(ca.approach, Approach::kClosing) << "state " << i;
+    ASSERT_NEAR(ca.miss_m, alert, kTangencyTolerance_m) << "state " << i << " mode " << toString(d.command.mode);
+    ASSERT_NEAR(d.command.predicted_min_miss_m, ca.miss_m, 1e-9);
+    if (mode == ModePolicy::kHorizontal) {
+      ASSERT_EQ(d.command.mode, Mode::kHorizontal);
+      ASSERT_NEAR(d.command.elevation_rad, elevationOf(own.velocity_mps), 1e-12);
+    }
+    if (mode == ModePolicy::kVertical) {
+      ASSERT_EQ(d.command.mode, Mode::kVertical);
+      ASSERT_NEAR(wrapAngle(d.command.heading_rad - headingOf(own.velocity_mps)), 0.0, 1e-12);
+    }
+    if (mode != ModePolicy::kHorizontal) {
+      ASSERT_LE(d.command.elevation_rad, p.climb_max_rad + 1e-12);
+      ASSERT_GE(d.command.elevation_rad, -p.dive_max_rad - 1e-12);
+    }
+  }
+  // Heading, and auto, always find a solution in these states; elevation and combined are bounded by the
+  // +/-30 deg limits and fail where the intruder is too fast or too level.
+  if (mode == ModePolicy::kAuto || mode == ModePolicy::kHorizontal) {
+    EXPECT_EQ(other, 0);
+  }
+  EXPECT_GT(ok, 2000) << "too few resolved states to test the property";
+}
+
+TEST(DecideProperty, HeadingModeIsExactlyTangentIn3D) { expectExactTangency(ModePolicy::kHorizontal, 1); }
+TEST(DecideProperty, ElevationModeIsExactlyTangentIn3D) { expectExactTangency(ModePolicy::kVertical, 2); }
+TEST(DecideProperty, CombinedModeIsExactlyTangentIn3D) { expectExactTangency(ModePolicy::kCombined, 3); }
+TEST(DecideProperty, AutoModeIsExactlyTangentIn3D) { expectExactTangency(ModePolicy::kAuto, 4); }
+
+TEST(DecideProperty, AutoFollowsTable1Order) {
+  // Heading first: in every state where the heading has a solution, auto uses it.
+  ConflictGenerator gen(5);
+  const AvoidanceParams p = params();
+  for (int i = 0; i < 2000; ++i) {
+    const OwnshipState own = gen.ownship();
+    const IntruderState b = gen.conflicting(own, p.alertThreshold());
+    const Result horizontal = run(own, {b}, params(ModePolicy::kHorizontal));
+    const Result automatic = run(own, {b}, p);
+    if (horizontal.d.command.status == Status::kOk) {
+      ASSERT_EQ(automatic.d.command.mode, Mode::kHorizontal);
+      ASSERT_DOUBLE_EQ(automatic.d.command.heading_rad, horizontal.d.command.heading_rad);
+    }
+  }
+}
+
+TEST(DecideProperty, SeveralIntrudersOkOnlyWhenEveryConflictEndsAtOrBeyondAt) {
+  ConflictGenerator gen(6);
+  int ok = 0;
+  int infeasible = 0;
+  for (int i = 0; i < 10000; ++i) {
+    const ModePolicy mode = std::array{ModePolicy::kAuto, ModePolicy::kHorizontal, ModePolicy::kVertical,
+                                       ModePolicy::kCombined}[static_cast<std::size_t>(i % 4)];
+    const AvoidanceParams p = params(mode);
+    const double alert = p.alertThreshold();
+    const OwnshipState own = gen.ownship();
+    std::vector<IntruderState> intruders;
+    const int n = 2 + i % 3;
+    for (int k = 0; k < n; ++k) intruders.push_back(gen.conflicting(own, alert));
+    const Result r = run(own, intruders, p);
+    const Vec3 v = commanded(own, r.d);
+    ASSERT_TRUE(v.allFinite());
+    double worst = 1e300;
+    for (const IntruderState& b : intruders) worst = std::min(worst, missAfter(own, b, v));
+    if (r.d.command.status == Status::kOk) {
+      ++ok;
+      ASSERT_GE(worst, alert - kTangencyTolerance_m) << "state " << i;
+    } else {
+      ++infeasible;
+      ASSERT_EQ(r.d.command.status, Status::kInfeasible);
+      ASSERT_LT(worst, alert) << "state " << i << ": an infeasible status with a command that resolves";
+      // Best effort: no worse than flying on.
+      ASSERT_GE(worst + 1e-9, predictedMinMiss(own.position_m, own.velocity_mps, intruders));
+    }
+    ASSERT_NEAR(r.d.command.predicted_min_miss_m, worst, 1e-6);
+  }
+  EXPECT_GT(ok, 1000);
+  EXPECT_GT(infeasible, 10);
+}
+
+TEST(DecidePriority, ConflictingByTauThenApproachingByResidual) {
+  const OwnshipState own{{0, 0, 0}, {50, 0, 0}};
+  const std::vector<IntruderState> intruders = {
+      {{8000, 100, 0}, {-50, 0, 0}},   // conflict, tau 80 s
+      {{4000, -100, 0}, {-50, 0, 0}},  // conflict, tau 40 s
+      {{3000, 3000, 0}, {0, 0, 0}},    // approaching, miss 3000 m (r_res < 0, larger)
+      {{-3000, 100, 0}, {0, 0, 0}},    // receding: not ranked
+      {{5000, 6000, 0}, {-50, 0, 0}},  // approaching, miss 6000 m
+  };
+  const Result r = run(own, intruders, params(ModePolicy::kHorizontal));
+  ASSERT_EQ(r.d.priority_count, 4u);
+  EXPECT_EQ(r.priority[0], 1);
+  EXPECT_EQ(r.priority[1], 0);
+  EXPECT_EQ(r.priority[2], 2);
+  EXPECT_EQ(r.priority[3], 4);
+  EXPECT_EQ(r.d.most_urgent, 1);
+}
+
+TEST(DecideSide, LockForcesTheTurnSide) {
+  const OwnshipState own{{0, 0, 0}, {50, 0, 0}};
+  const std::vector<IntruderState> b = {{{5000, 100, 0}, {-50, 0, 0}}};  // passes left: turning right is smaller
+  const Result free = run(own, b, params(ModePolicy::kHorizontal));
+  EXPECT_EQ(free.d.side.horizontal, -1);
+  EXPECT_LT(free.d.command.heading_rad, 0.0);
+  const Result locked = run(own, b, params(ModePolicy::kHorizontal), SideLock{+1, 0});
+  EXPECT_EQ(locked.d.command.status, Status::kOk);
+  EXPECT_EQ(locked.d.side.horizontal, +1);
+  EXPECT_GT(locked.d.command.heading_rad, 0.0);
+  EXPECT_NEAR(missAfter(own, b[0], commanded(own, locked.d)), params().alertThreshold(), kTangencyTolerance_m);
+}
+
+TEST(DecideDegenerate, ExactlyHeadOnTurnsRight) {
+  const OwnshipState own{{0, 0, 0}, {50, 0, 0}};
+  const std::vector<IntruderState> b = {{{5000, 0, 0}, {-50, 0, 0}}};
+  for (ModePolicy mode : {ModePolicy::kAuto, ModePolicy::kHorizontal, ModePolicy::kCombined}) {
+    const Result r = run(own, b, params(mode));
+    ASSERT_EQ(r.d.command.status, Status::kOk);
+    EXPECT_LT(wrapAngle(r.d.command.heading_rad), 0.0) << toString(mode);  // right turn: heading decreases
+    EXPECT_NEAR(missAfter(own, b[0], commanded(own, r.d)), params().alertThreshold(), kTangencyTolerance_m);
+  }
+  const Result v = run(own, b, params(ModePolicy::kVertical));
+  ASSERT_EQ(v.d.command.status, Status::kOk);
+  EXPECT_NEAR(missAfter(own, b[0], commanded(own, v.d)), params().alertThreshold(), kTangencyTolerance_m);
+}
+
+TEST(DecideDegenerate, CollinearOvertakeFromBehind) {
+  // The intruder is behind on the same line and faster: V_ab is along n exactly.
+  const OwnshipState own{{0, 0, 0}, {50, 0, 0}};
+  const std::vector<IntruderState> b = {{{-3000, 0, 0}, {90, 0, 0}}};
+  const Result r = run(own, b, params());
+  EXPECT_TRUE(r.d.conflict);
+  const Vec3 v = commanded(own, r.d);
+  ASSERT_TRUE(v.allFinite());
+  if (r.d.command.status == Status::kOk) {
+    EXPECT_GE(missAfter(own, b[0], v), params().alertThreshold() - kTangencyTolerance_m);
+  }
+}
+
+TEST(DecideDegenerate, ZeroRelativeVelocityIsNoConflict) {
+  const OwnshipState own{{0, 0, 0}, {50, 0, 0}};
+  const std::vector<IntruderState> b = {{{1000, 0, 0}, {50, 0, 0}}};
+  const Result r = run(own, b, params());
+  EXPECT_FALSE(r.d.conflict);
+  EXPECT_EQ(r.assessments[0].approach.approach, Approach::kNoRelativeMotion);
+  EXPECT_EQ(r.d.command.status, Status::kOk);
+  EXPECT_EQ(r.d.command.mode, Mode::kNone);
+  EXPECT_NEAR(r.d.command.predicted_min_miss_m, 1000.0, 1e-9);
+}
+
+TEST(DecideDegenerate, InsideTheAlertSphereFliesAwayFromTheIntruder) {
+  const OwnshipState own{{0, 0, 0}, {50, 0, 0}};
+  const std::vector<IntruderState> b = {{{300, 200, 0}, {-50, 0, 0}}};
+  const Result r = run(own, b, params());
+  EXPECT_TRUE(r.d.conflict);
+  EXPECT_EQ(r.d.command.status, Status::kInside);
+  EXPECT_NEAR(r.d.command.heading_rad, std::atan2(-200.0, -300.0), 1e-12);
+  // Inside and vertical only: only the elevation moves, away (down from an intruder above).
+  const std::vector<IntruderState> above = {{{100, 0, 200}, {-50, 0, 0}}};
+  const Result v = run(own, above, params(ModePolicy::kVertical));
+  EXPECT_EQ(v.d.command.status, Status::kInside);
+  EXPECT_DOUBLE_EQ(v.d.command.heading_rad, 0.0);
+  EXPECT_LT(v.d.command.elevation_rad, 0.0);
+  EXPECT_GE(v.d.command.elevation_rad, -params().dive_max_rad);
+}
+
+TEST(DecideDegenerate, PurelyVerticalApproach) {
+  // The intruder dives straight down onto the ownship's track ahead.
+  const OwnshipState own{{0, 0, 0}, {50, 0, 0}};
+  const std::vector<IntruderState> b = {{{2000, 0, 2000}, {0, 0, -50}}};
+  for (ModePolicy mode : {ModePolicy::kAuto, ModePolicy::kHorizontal, ModePolicy::kVertical, ModePolicy::kCombined}) {
+    const Result r = run(own, b, params(mode));
+    ASSERT_TRUE(r.d.conflict);
+    const Vec3 v = commanded(own, r.d);
+    ASSERT_TRUE(v.allFinite());
+    if (r.d.command.status == Status::kOk) {
+      EXPECT_GE(missAfter(own, b[0], v), params().alertThreshold() - kTangencyTolerance_m) << toString(mode);
+    }
+  }
+}
+
+TEST(DecideDegenerate, FarAwayIntruderOnCollisionCourseIsStillAConflict) {
+  const OwnshipState own{{0, 0, 0}, {50, 0, 0}};
+  const std::vector<IntruderState> b = {{{1e6, 10, 0}, {-50, 0, 0}}};
+  const Result r = run(own, b, params());
+  EXPECT_TRUE(r.d.conflict);
+  ASSERT_EQ(r.d.command.status, Status::kOk);
+  EXPECT_NEAR(missAfter(own, b[0], commanded(own, r.d)), params().alertThreshold(), 1e-5);
+}
+
+TEST(DecideDegenerate, NoIntrudersNoConflict) {
+  const Result r = run({{0, 0, 0}, {50, 0, 0}}, {}, params());
+  EXPECT_FALSE(r.d.conflict);
+  EXPECT_EQ(r.d.most_urgent, -1);
+  EXPECT_EQ(r.d.command.heading_rad, 0.0);
+}
+
+TEST(DecideDegenerate, VerticalOwnshipCannotUseHeading) {
+  // A (hypothetical) vertical ownship velocity: heading mode has no effect and must say infeasible, not NaN.
+  const OwnshipState own{{0, 0, 0}, {0, 0, 50}};
+  const std::vector<IntruderState> b = {{{0, 10, 3000}, {0, 0, -50}}};
+  const Result r = run(own, b, params(ModePolicy::kHorizontal));
+  EXPECT_TRUE(std::isfinite(r.d.command.heading_rad));
+  EXPECT_TRUE(std::isfinite(r.d.command.elevation_rad));
+  EXPECT_EQ(r.d.command.status, Status::kInfeasible);
+}
+
+TEST(DecidePreconditions, NonFiniteZeroSpeedAndShortSpansThrow) {
+  const std::vector<IntruderState> b = {{{3000, 0, 0}, {-50, 0, 0}}};
+  EXPECT_THROW(run({{NAN, 0, 0}, {50, 0, 0}}, b, params()), PreconditionError);
+  EXPECT_THROW(run({{0, 0, 0}, {INFINITY, 0, 0}}, b, params()), PreconditionError);
+  EXPECT_THROW(run({{0, 0, 0}, {0, 0, 0}}, b, params()), PreconditionError);
+  EXPECT_THROW(run({{0, 0, 0}, {50, 0, 0}}, {{{3000, NAN, 0}, {-50, 0, 0}}}, params()), PreconditionError);
+  AvoidanceParams bad = params();
+  bad.r_safe_m = -1;
+  EXPECT_THROW(run({{0, 0, 0}, {50, 0, 0}}, b, bad), PreconditionError);
+  bad = params();
+  bad.climb_max_rad = NAN;
+  EXPECT_THROW(run({{0, 0, 0}, {50, 0, 0}}, b, bad), PreconditionError);
+  std::vector<IntruderAssessment> a(0);
+  std::vector<int> pr(1);
+  EXPECT_THROW(decide({{0, 0, 0}, {50, 0, 0}}, b, params(), {}, a, pr), PreconditionError);
+  try {
+    run({{0, 0, 0}, {0, 0, 0}}, b, params());
+  } catch (const PreconditionError& e) {
+    EXPECT_NE(std::string(e.what()).find("own.velocity_mps"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace deconflict::core
