@@ -69,6 +69,12 @@ struct IntruderAssessment {
   double r_res_m = 0.0;   ///< A_t - |R_m|.
   bool conflict = false;  ///< tau >= 0 and r_res >= 0 (closing towards a miss inside A_t).
   bool inside = false;    ///< |R_los| <= A_t already.
+  /// The alert cone seen from the ownship: n = -R_los / |R_los| (the direction b approaches a from) and its
+  /// half-angle delta, sin(delta) = A_t / |R_los| (delta = pi/2 inside). A relative velocity is in conflict when
+  /// its angle to n is at most delta.
+  Vec3 cone_axis = Vec3::Zero();
+  double cos_delta = 0.0;
+  double sin_delta = 1.0;
 };
 
 IntruderAssessment assessIntruder(const OwnshipState& own, const IntruderState& intruder, double alert_m) noexcept;

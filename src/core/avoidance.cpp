@@ -22,16 +22,18 @@ namespace deconflict::core {
 
 namespace {
 
-// Heading scan step. A feasible gap between two intruders' conflict arcs narrower than this can be stepped
-// over; the result is then a larger (still exact) turn, never a wrong one.
-constexpr double kHeadingScanStep_rad = degToRad(2.0);
-constexpr double kElevationScanStep_rad = degToRad(1.0);
+// Smallest scan step of heading and elevation: the safe steps of Constrained::evaluate shrink next to the
+// tangency, and this floor ends the approach there with a bracket for toms748. Only a clear gap narrower than
+// this, right at the crossing, can be stepped over; the result is then a larger (still exact) turn.
+constexpr double kMinScanStep_rad = degToRad(0.25);
 // Angle tolerance of the refined root: 1e-13 rad moves a relative path by < 1e-9 m at 10 km.
 constexpr double kAngleTolerance_rad = 1e-13;
 constexpr std::uintmax_t kMaxRootIterations = 200;
 // Best-effort grid when nothing is feasible (DESIGN 3.2: maximise the miss distance).
-constexpr double kBestEffortHeadingStep_rad = degToRad(2.0);
-constexpr double kBestEffortElevationStep_rad = degToRad(2.5);
+// A coarse grid, then a pattern search around its best point down to the tolerance.
+constexpr double kBestEffortHeadingStep_rad = degToRad(10.0);
+constexpr double kBestEffortElevationStep_rad = degToRad(5.0);
+constexpr double kBestEffortRefineTolerance_rad = degToRad(0.05);
 // Scan step along the path from the current angles to a clear grid point, as a fraction of the path.
 constexpr double kPathScanStep = 0.02;
 // A combined candidate counts as clearing another intruder when its margin is at most this (cosine units):
@@ -41,10 +43,12 @@ constexpr double kMarginTolerance = 1e-12;
 using NoThrowPolicy = boost::math::policies::policy<boost::math::policies::domain_error<boost::math::policies::ignore_error>,
                                                      boost::math::policies::evaluation_error<boost::math::policies::ignore_error>>;
 
-// The constrained intruders of one decision: the first `count` entries of the priority order.
+// The constrained intruders of one decision: the first `count` entries of the priority order, with their
+// alert cones precomputed in the assessments.
 struct Constrained {
   const OwnshipState& own;
   std::span<const IntruderState> intruders;
+  std::span<const IntruderAssessment> cones;
   std::span<const int> order;
   double alert_m;
 
@@ -52,10 +56,42 @@ struct Constrained {
   double margin(const Vec3& v_a) const noexcept {
     double worst = -std::numeric_limits<double>::infinity();
     for (int i : order) {
-      const IntruderState& b = intruders[static_cast<std::size_t>(i)];
-      worst = std::max(worst, coneMargin(b.position_m - own.position_m, b.velocity_mps - v_a, alert_m));
+      const auto u = static_cast<std::size_t>(i);
+      const Vec3 v_ab = intruders[u].velocity_mps - v_a;
+      const double v = v_ab.norm();
+      const double m = v > 0.0 ? v_ab.dot(cones[u].cone_axis) / v - cones[u].cos_delta : -cones[u].cos_delta;
+      worst = std::max(worst, m);
     }
     return worst;
+  }
+
+  // The margin, and a step of the scanned angle that cannot reach the first tangency: the ownship velocity
+  // moves at `rate` m/s per radian of the scanned angle, so V_ab's direction turns by at most
+  // -ln(1 - rate s / |V_ab|) over a step s, and an intruder whose V_ab lies psi < delta inside its cone stays in
+  // conflict for s < |V_ab| / rate (1 - exp(-(delta - psi))). The joint margin stays positive while any one
+  // intruder does, so the largest such step is safe: no clear gap is stepped over.
+  struct Eval {
+    double margin;
+    double safe_step;
+  };
+  Eval evaluate(const Vec3& v_a, double rate) const noexcept {
+    Eval e{-std::numeric_limits<double>::infinity(), 0.0};
+    for (int i : order) {
+      const auto u = static_cast<std::size_t>(i);
+      const Vec3 v_ab = intruders[u].velocity_mps - v_a;
+      const double v = v_ab.norm();
+      const double cos_psi = v > 0.0 ? v_ab.dot(cones[u].cone_axis) / v : 0.0;
+      const double m = v > 0.0 ? cos_psi - cones[u].cos_delta : -cones[u].cos_delta;
+      e.margin = std::max(e.margin, m);
+      if (m > 0.0 && rate > 0.0) {
+        // Lower bounds keep the step safe without acos and exp: gap >= sin(gap) = sin(delta) cos(psi) -
+        // cos(delta) sin(psi), and 1 - exp(-x) >= x (1 - x / 2) for x >= 0.
+        const double sin_psi = std::sqrt(std::max(0.0, 1.0 - cos_psi * cos_psi));
+        const double gap = std::max(0.0, cones[u].sin_delta * cos_psi - cones[u].cos_delta * sin_psi);
+        e.safe_step = std::max(e.safe_step, v / rate * gap * (1.0 - 0.5 * gap));
+      }
+    }
+    return e;
   }
 
   // Smallest predicted miss (current range for receding ones) over the constrained intruders.
@@ -71,34 +107,35 @@ struct Constrained {
   }
 };
 
-// Scans x0 + side * t for t in (0, span] in steps of `step` until F <= 0, then refines the crossing.
-// Returns true with the clear end of the final bracket in `x`.
-template <class F>
-bool firstClear(const F& f, double x0, int side, double span, double step, double& x) noexcept {
+// Scans x0 + side * t for t in (0, span] until the joint margin is <= 0, then refines the crossing with toms748.
+// `eval(x)` gives the margin and a safe step (see Constrained::evaluate); steps are at least `min_step`, which
+// only matters next to the crossing, where the safe step shrinks. Returns true with the clear end of the final
+// bracket in `x`.
+template <class E>
+bool firstClear(const E& eval, double x0, int side, double span, double min_step, double& x) noexcept {
   if (!(span > 0.0)) return false;
-  const int steps = std::max(1, static_cast<int>(std::ceil(span / step)));
   double t_prev = 0.0;
-  double f_prev = f(x0);
-  for (int k = 1; k <= steps; ++k) {
-    const double t = k == steps ? span : span * k / steps;
-    const double x_t = x0 + side * t;
-    const double f_t = f(x_t);
-    if (f_t <= 0.0) {
-      if (f_t == 0.0 || !(f_prev > 0.0)) {
-        x = x_t;
+  Constrained::Eval e_prev = eval(x0);
+  while (t_prev < span) {
+    const double t = std::min(span, t_prev + std::max(min_step, e_prev.safe_step));
+    const Constrained::Eval e_t = eval(x0 + side * t);
+    if (e_t.margin <= 0.0) {
+      if (e_t.margin == 0.0 || !(e_prev.margin > 0.0)) {
+        x = x0 + side * t;
         return true;
       }
-      const auto g = [&](double s) { return f(x0 + side * s); };
+      const auto g = [&](double s) { return eval(x0 + side * s).margin; };
       std::uintmax_t iterations = kMaxRootIterations;
       const auto tol = [](double a, double b) { return std::fabs(b - a) <= kAngleTolerance_rad; };
-      const auto bracket = boost::math::tools::toms748_solve(g, t_prev, t, f_prev, f_t, tol, iterations, NoThrowPolicy());
-      // Take the end on the clear side (F <= 0); the far end t is clear by construction.
+      const auto bracket =
+          boost::math::tools::toms748_solve(g, t_prev, t, e_prev.margin, e_t.margin, tol, iterations, NoThrowPolicy());
+      // Take the end on the clear side (margin <= 0); the far end t is clear by construction.
       const double clear_t = g(bracket.first) <= 0.0 ? bracket.first : (g(bracket.second) <= 0.0 ? bracket.second : t);
       x = x0 + side * clear_t;
       return true;
     }
     t_prev = t;
-    f_prev = f_t;
+    e_prev = e_t;
   }
   return false;
 }
@@ -113,45 +150,30 @@ struct Candidate {
   int side_v = 0;
 };
 
-// Side of the ownship heading change that follows the most urgent intruder's smaller relative-heading change
-// (section 3.1). Exactly tied (head-on) it is the right turn (-1).
-int preferredHeadingSide(const OwnshipState& own, const IntruderState& b, double alert_m) noexcept {
-  const Vec3 r = b.position_m - own.position_m;
-  const Vec3 v_ab = b.velocity_mps - own.velocity_mps;
-  const AngleBranches t = relativeHeadingTargets(r, v_ab, alert_m);
-  if (!t.feasible) return -1;
-  const double gamma_ab = headingOf(v_ab);
-  const double d_plus = std::fabs(wrapAngle(t.plus_rad - gamma_ab));
-  const double d_minus = std::fabs(wrapAngle(t.minus_rad - gamma_ab));
-  const double target = d_plus < d_minus ? t.plus_rad : t.minus_rad;
-  if (d_plus == d_minus) return -1;
-  const AngleSolution s = ownshipHeadingForRelativeHeading(own.velocity_mps, b.velocity_mps, target);
-  if (!s.feasible) return -1;
-  const int side = signOf(wrapAngle(s.angle_rad - headingOf(own.velocity_mps)));
-  return side == 0 ? -1 : side;
+// The side of a manoeuvre: the direction of the scanned ownship angle in which the most urgent intruder's cone
+// margin falls, i.e. its V_ab leaves the alert cone with the smaller change (section 3.1). `t` is dV_a / dx of
+// the scanned angle x. With d(margin)/dx = 0 (exactly head-on, symmetric) it is `tie`.
+// d(margin)/dx = [-(t . n) |V_ab|^2 + (V_ab . n)(V_ab . t)] / |V_ab|^3, since dV_ab / dx = -t.
+int preferredSide(const IntruderState& b, const IntruderAssessment& a, const Vec3& v_a, const Vec3& t, int tie) noexcept {
+  const Vec3 v_ab = b.velocity_mps - v_a;
+  const double slope = -t.dot(a.cone_axis) * v_ab.squaredNorm() + v_ab.dot(a.cone_axis) * v_ab.dot(t);
+  // Relative to the scale of the terms, below round-off is a tie.
+  const double scale = t.norm() * v_ab.squaredNorm();
+  if (!(std::abs(slope) > 1e-12 * scale)) return tie;
+  return slope < 0.0 ? 1 : -1;
 }
 
-// Side of the ownship elevation change for the most urgent intruder's smaller relative-elevation change.
-// With no usable closed form: up when the intruder is below, else down (away from it).
-int preferredElevationSide(const OwnshipState& own, const IntruderState& b, const AvoidanceParams& p,
-                           double alert_m) noexcept {
-  const Vec3 r = b.position_m - own.position_m;
-  const Vec3 v_ab = b.velocity_mps - own.velocity_mps;
-  const int away = r.z() > 0.0 ? -1 : 1;
-  const AngleBranches t = relativeElevationTargets(r, v_ab, alert_m);
-  if (!t.feasible) return away;
-  const double theta_ab = elevationOf(v_ab);
-  const double d_plus = std::fabs(t.plus_rad - theta_ab);
-  const double d_minus = std::fabs(t.minus_rad - theta_ab);
-  const double first = d_plus <= d_minus ? t.plus_rad : t.minus_rad;
-  const double second = d_plus <= d_minus ? t.minus_rad : t.plus_rad;
-  const double theta_a = elevationOf(own.velocity_mps);
-  for (double target : {first, second}) {
-    const AngleSolution s =
-        ownshipElevationForRelativeElevation(own.velocity_mps, b.velocity_mps, target, p.climb_max_rad, p.dive_max_rad);
-    if (s.feasible && s.angle_rad != theta_a) return signOf(s.angle_rad - theta_a);
-  }
-  return away;
+int preferredHeadingSide(const OwnshipState& own, const IntruderState& b, const IntruderAssessment& a) noexcept {
+  const Vec3& v = own.velocity_mps;
+  return preferredSide(b, a, v, Vec3(-v.y(), v.x(), 0.0), -1);  // tie: turn right
+}
+
+// Elevation: with no slope, away from the intruder (up when it is below).
+int preferredElevationSide(const OwnshipState& own, const IntruderState& b, const IntruderAssessment& a) noexcept {
+  const Vec3& v = own.velocity_mps;
+  const double h = std::hypot(v.x(), v.y());
+  const Vec3 up = h > 0.0 ? Vec3(-v.z() * v.x() / h, -v.z() * v.y() / h, h) : Vec3(1.0, 0.0, 0.0);
+  return preferredSide(b, a, v, up, b.position_m.z() > own.position_m.z() ? -1 : 1);
 }
 
 Candidate solveHeading(const Constrained& c, const OwnshipState& own, int preferred, int locked) noexcept {
@@ -160,11 +182,13 @@ Candidate solveHeading(const Constrained& c, const OwnshipState& own, int prefer
   const double gamma0 = headingOf(own.velocity_mps);
   const double theta0 = elevationOf(own.velocity_mps);
   if (!(speed * std::cos(theta0) > 1e-9)) return out;  // a vertical ownship cannot turn its velocity by heading
-  const auto f = [&](double gamma) { return c.margin(velocityFrom(speed, gamma, theta0)); };
+  const double rate = speed * std::cos(theta0);  // |dV_a / dgamma|, the horizontal speed
+  const double climb = speed * std::sin(theta0);
+  const auto f = [&](double gamma) { return c.evaluate(Vec3(rate * std::cos(gamma), rate * std::sin(gamma), climb), rate); };
   const int first = locked != 0 ? locked : preferred;
   for (int side : {first, -first}) {
     double gamma = 0.0;
-    if (firstClear(f, gamma0, side, kPi, kHeadingScanStep_rad, gamma)) {
+    if (firstClear(f, gamma0, side, kPi, kMinScanStep_rad, gamma)) {
       out = {true, wrapAngle(gamma), theta0, side, 0};
       return out;
     }
@@ -178,8 +202,12 @@ Candidate solveElevation(const Constrained& c, const OwnshipState& own, const Av
   const double speed = own.velocity_mps.norm();
   const double gamma0 = headingOf(own.velocity_mps);
   const double theta0 = std::clamp(elevationOf(own.velocity_mps), -p.dive_max_rad, p.climb_max_rad);
-  const auto f = [&](double theta) { return c.margin(velocityFrom(speed, gamma0, theta)); };
-  if (f(theta0) <= 0.0) {  // only when the current elevation was outside the limits and clamping clears it
+  const Vec3 u = horizontalUnit(gamma0);
+  const auto f = [&](double theta) {
+    const double h = speed * std::cos(theta);
+    return c.evaluate(Vec3(h * u.x(), h * u.y(), speed * std::sin(theta)), speed);
+  };
+  if (f(theta0).margin <= 0.0) {  // only when the current elevation was outside the limits and clamping clears it
     out = {true, gamma0, theta0, 0, signOf(theta0 - elevationOf(own.velocity_mps))};
     return out;
   }
@@ -187,7 +215,7 @@ Candidate solveElevation(const Constrained& c, const OwnshipState& own, const Av
   for (int side : {first, -first}) {
     const double span = side > 0 ? p.climb_max_rad - theta0 : theta0 + p.dive_max_rad;
     double theta = 0.0;
-    if (firstClear(f, theta0, side, span, kElevationScanStep_rad, theta)) {
+    if (firstClear(f, theta0, side, span, kMinScanStep_rad, theta)) {
       out = {true, gamma0, theta, 0, side};
       return out;
     }
@@ -255,6 +283,32 @@ Candidate bestEffort(const Constrained& c, const OwnshipState& own, const Avoida
       }
     }
   }
+  // Refine around the best grid point: a pattern search with halving steps (deterministic, a few dozen
+  // evaluations), inside the elevation limits.
+  double step_h = turn ? kBestEffortHeadingStep_rad / 2.0 : 0.0;
+  double step_v = climb ? kBestEffortElevationStep_rad / 2.0 : 0.0;
+  while (std::max(step_h, step_v) > kBestEffortRefineTolerance_rad) {
+    bool moved = false;
+    for (int dh = -1; dh <= 1; ++dh) {
+      for (int dv = -1; dv <= 1; ++dv) {
+        if ((dh == 0 && dv == 0) || (dh != 0 && !turn) || (dv != 0 && !climb)) continue;
+        const double gamma = out.heading_rad + dh * step_h;
+        const double theta =
+            climb ? std::clamp(out.elevation_rad + dv * step_v, -p.dive_max_rad, p.climb_max_rad) : out.elevation_rad;
+        const double miss = c.minMiss(velocityFrom(speed, gamma, theta));
+        if (miss > best) {
+          best = miss;
+          out.heading_rad = wrapAngle(gamma);
+          out.elevation_rad = theta;
+          moved = true;
+        }
+      }
+    }
+    if (!moved) {
+      step_h /= 2.0;
+      step_v /= 2.0;
+    }
+  }
   out.side_h = signOf(wrapAngle(out.heading_rad - gamma0));
   out.side_v = signOf(out.elevation_rad - theta_now);
   return out;
@@ -278,6 +332,7 @@ void checkInputs(const OwnshipState& own, std::span<const IntruderState> intrude
   if (!(own.velocity_mps.squaredNorm() > 0.0))
     detail::throwPrecondition(fn, "own.velocity_mps = " + detail::str(own.velocity_mps) + " has zero speed");
   for (std::size_t i = 0; i < intruders.size(); ++i) {
+    if (intruders[i].position_m.allFinite() && intruders[i].velocity_mps.allFinite()) continue;  // no allocation
     const std::string name = "intruders[" + std::to_string(i) + "]";
     requireFinite(fn, (name + ".position_m").c_str(), intruders[i].position_m);
     requireFinite(fn, (name + ".velocity_mps").c_str(), intruders[i].velocity_mps);
@@ -339,6 +394,13 @@ IntruderAssessment assessIntruder(const OwnshipState& own, const IntruderState& 
   a.r_res_m = alert_m - a.approach.miss_m;
   a.conflict = a.approach.approach == Approach::kClosing && a.r_res_m >= 0.0;
   a.inside = a.range_m <= alert_m;
+  if (a.range_m > 0.0) {
+    a.cone_axis = -r / a.range_m;
+    a.cos_delta = a.inside ? 0.0 : std::sqrt((a.range_m - alert_m) * (a.range_m + alert_m)) / a.range_m;
+    a.sin_delta = a.inside ? 1.0 : alert_m / a.range_m;
+  } else {
+    a.sin_delta = 1.0;
+  }
   return a;
 }
 
@@ -411,8 +473,9 @@ Decision decide(const OwnshipState& own, std::span<const IntruderState> intruder
   }
 
   const std::size_t constrained_count = params.protect_approaching ? count : conflicting;
-  const Constrained c{own, intruders, std::span<const int>(priority.data(), constrained_count), alert};
+  const Constrained c{own, intruders, assessments, std::span<const int>(priority.data(), constrained_count), alert};
   const IntruderState& urgent = intruders[static_cast<std::size_t>(d.most_urgent)];
+  const IntruderAssessment& urgent_assessment = assessments[static_cast<std::size_t>(d.most_urgent)];
 
   Candidate k;
   Mode mode = Mode::kNone;
@@ -420,13 +483,13 @@ Decision decide(const OwnshipState& own, std::span<const IntruderState> intruder
   const bool try_v = params.mode == ModePolicy::kAuto || params.mode == ModePolicy::kVertical;
   const bool try_c = params.mode == ModePolicy::kAuto || params.mode == ModePolicy::kCombined;
   if (try_h) {
-    k = solveHeading(c, own, lock.horizontal != 0 ? lock.horizontal : preferredHeadingSide(own, urgent, alert),
+    k = solveHeading(c, own, lock.horizontal != 0 ? lock.horizontal : preferredHeadingSide(own, urgent, urgent_assessment),
                      lock.horizontal);
     mode = Mode::kHorizontal;
   }
   if (!k.feasible && try_v) {
     k = solveElevation(c, own, params,
-                       lock.vertical != 0 ? lock.vertical : preferredElevationSide(own, urgent, params, alert),
+                       lock.vertical != 0 ? lock.vertical : preferredElevationSide(own, urgent, urgent_assessment),
                        lock.vertical);
     mode = Mode::kVertical;
   }
@@ -447,11 +510,12 @@ Decision decide(const OwnshipState& own, std::span<const IntruderState> intruder
       const double theta_start = std::clamp(theta0, -params.dive_max_rad, params.climb_max_rad);
       const double d_gamma = wrapAngle(k.heading_rad - gamma0);
       const double d_theta = k.elevation_rad - theta_start;
+      const double rate = speed * std::hypot(d_gamma, d_theta);  // bounds |dV_a / ds|
       const auto f = [&](double s) {
-        return c.margin(velocityFrom(speed, gamma0 + s * d_gamma, theta_start + s * d_theta));
+        return c.evaluate(velocityFrom(speed, gamma0 + s * d_gamma, theta_start + s * d_theta), rate);
       };
       double s = 1.0;
-      if (f(0.0) <= 0.0) {
+      if (f(0.0).margin <= 0.0) {
         s = 0.0;
       } else if (!firstClear(f, 0.0, 1, 1.0, kPathScanStep, s)) {
         s = 1.0;

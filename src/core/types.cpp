@@ -3,6 +3,7 @@
 namespace deconflict {
 
 double wrapAngle(double a) noexcept {
+  if (a > -kPi && a <= kPi) return a;  // the common case, without the cost of remainder()
   if (!std::isfinite(a)) return a;
   double w = std::remainder(a, 2.0 * kPi);  // in [-pi, pi]
   if (w <= -kPi) w += 2.0 * kPi;            // map -pi to +pi

@@ -1,0 +1,22 @@
+// A paper case end to end (DESIGN.md section 8: under 5 ms), without writing files.
+#include <deconflict/io.hpp>
+#include <deconflict/strategies.hpp>
+
+#include <benchmark/benchmark.h>
+
+namespace {
+
+using namespace deconflict;
+
+void BM_PaperCase1(benchmark::State& st) {
+  const io::LoadedScenario loaded = io::loadScenario(DECONFLICT_SOURCE_DIR "/scenarios/paper/case1.yaml");
+  const strategies::StrategyContext context = io::strategyContext(loaded.scenario);
+  for (auto _ : st) {
+    auto es = strategies::makeStrategy("es", context);
+    benchmark::DoNotOptimize(sim::simulate(loaded.scenario, *es, nullptr).metrics.d_min_m);
+  }
+  st.SetLabel("100 s at dt 0.01 s, t_sam 1 s");
+}
+BENCHMARK(BM_PaperCase1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
