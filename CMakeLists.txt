@@ -41,4 +41,5 @@ add_subdirectory(apps/deconflict)
 
 enable_testing()
 add_subdirectory(tests)
+add_subdirectory(examples)
 add_subdirectory(bench)

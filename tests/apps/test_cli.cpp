@@ -1,0 +1,139 @@
+// The command-line contracts (DESIGN.md section 6), exercised through the real executable.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Output {
+  int status;
+  std::string text;
+};
+
+// Runs a shell command line, capturing stdout and stderr together.
+Output shell(const std::string& command) {
+  Output out{0, {}};
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
+  if (p == nullptr) return {-1, "popen failed"};
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p) != nullptr) out.text += buf.data();
+  out.status = pclose(p);
+  return out;
+}
+
+const std::string kCli = DECONFLICT_CLI;
+const std::string kScenarios = std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/paper";
+
+fs::path scratch(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / "deconflict_cli_test" / name;
+  fs::remove_all(d);
+  return d;
+}
+
+TEST(Cli, HelpListsEverySubcommand) {
+  const Output o = shell(kCli + " --help");
+  EXPECT_EQ(o.status, 0);
+  for (const char* sub : {"run", "decide", "paper"}) EXPECT_NE(o.text.find(sub), std::string::npos) << sub;
+  EXPECT_EQ(shell(kCli + " run --help").status, 0);
+  EXPECT_NE(shell(kCli).status, 0);  // a subcommand is required
+}
+
+TEST(Cli, RunWritesTraceAndSummary) {
+  const fs::path out = scratch("case1");
+  const Output o = shell(kCli + " run " + kScenarios + "/case1.yaml --out " + out.string());
+  ASSERT_EQ(o.status, 0) << o.text;
+  ASSERT_TRUE(fs::exists(out / "trace.csv"));
+  std::ifstream csv(out / "trace.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("t_s,uav,id,x_m,y_m,z_m,", 0), 0u);
+  std::ifstream js(out / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(js);
+  for (const char* key : {"scenario", "strategy", "seed", "r_safe_m", "alert_threshold_m", "d_min_m", "t_d_min_s",
+                          "loss_of_separation", "episodes", "commands_within_limits", "no_avoidance_d_min_m"})
+    EXPECT_TRUE(s.contains(key)) << key;
+  EXPECT_FALSE(s["loss_of_separation"].get<bool>());
+}
+
+TEST(Cli, RunIsDeterministicToTheByte) {
+  const fs::path a = scratch("det_a");
+  const fs::path b = scratch("det_b");
+  ASSERT_EQ(shell(kCli + " run " + kScenarios + "/case4.yaml --out " + a.string()).status, 0);
+  ASSERT_EQ(shell(kCli + " run " + kScenarios + "/case4.yaml --out " + b.string()).status, 0);
+  for (const char* f : {"trace.csv", "summary.json"}) {
+    std::ifstream fa(a / f), fb(b / f);
+    std::stringstream sa, sb;
+    sa << fa.rdbuf();
+    sb << fb.rdbuf();
+    EXPECT_EQ(sa.str(), sb.str()) << f;
+  }
+}
+
+TEST(Cli, BadScenarioStopsWithFileLineKeyAndWritesNothing) {
+  const fs::path dir = scratch("bad");
+  fs::create_directories(dir);
+  std::ifstream in(kScenarios + "/case1.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  yaml.replace(yaml.find("c_r: 0.01"), 9, "c_r: -3");
+  std::ofstream(dir / "bad.yaml") << yaml;
+  const fs::path out = dir / "out";
+  const Output o = shell(kCli + " run " + (dir / "bad.yaml").string() + " --out " + out.string());
+  EXPECT_NE(o.status, 0);
+  EXPECT_NE(o.text.find("bad.yaml:"), std::string::npos) << o.text;
+  EXPECT_NE(o.text.find("avoidance.c_r"), std::string::npos) << o.text;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, UnknownStrategyWritesNothing) {
+  const fs::path out = scratch("unknown");
+  const Output o = shell(kCli + " run " + kScenarios + "/case1.yaml --strategy zigzag --out " + out.string());
+  EXPECT_NE(o.status, 0);
+  EXPECT_NE(o.text.find("zigzag"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, DecideServesEveryLineAndSkipsBlankOnes) {
+  const fs::path dir = scratch("decide");
+  fs::create_directories(dir);
+  std::ofstream(dir / "in.jsonl")
+      << R"({"ownship":{"position_m":[0,0,0],"velocity_mps":[50,0,0]},"intruders":[{"id":"b","position_m":[3000,50,0],"velocity_mps":[-50,0,0]}]})"
+      << "\nnot json\n\n"
+      << R"({"ownship":{"position_m":[0,0,0],"velocity_mps":[50,0,0]},"intruders":[]})" << "\n";
+  const Output o = shell(kCli + " decide < " + (dir / "in.jsonl").string());
+  ASSERT_EQ(o.status, 0) << o.text;
+  std::istringstream lines(o.text);
+  std::string l1, l2, l3;
+  std::getline(lines, l1);
+  std::getline(lines, l2);
+  std::getline(lines, l3);
+  EXPECT_EQ(nlohmann::json::parse(l1)["command"]["status"], "ok");
+  EXPECT_EQ(nlohmann::json::parse(l2)["error"].get<std::string>().rfind("line 2: ", 0), 0u);
+  EXPECT_FALSE(nlohmann::json::parse(l3)["conflict"].get<bool>());
+}
+
+TEST(Cli, PaperWritesJsonAndMarkdown) {
+  const fs::path out = scratch("paper");
+  const Output o = shell(kCli + " paper --out " + out.string());
+  ASSERT_EQ(o.status, 0) << o.text;
+  EXPECT_TRUE(fs::exists(out / "paper.md"));
+  std::ifstream js(out / "paper.json");
+  const nlohmann::json p = nlohmann::json::parse(js);
+  ASSERT_EQ(p["cases"].size(), 7u);
+  ASSERT_EQ(p["table8"].size(), 10u);
+  EXPECT_DOUBLE_EQ(p["cases"][0]["paper"]["d_min_minus_r_safe_m"].get<double>(), 46.2);
+  EXPECT_TRUE(p["cases"][6]["paper"]["t_d_min_s"].is_null());
+  EXPECT_NE(o.text.find("| 1 | 46.2 |"), std::string::npos);
+}
+
+}  // namespace

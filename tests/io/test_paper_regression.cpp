@@ -1,0 +1,77 @@
+// Golden regression of the paper's seven cases and Table 8 (section VII), flown through the whole stack.
+// Stored values are ours (from `deconflict paper`), not the paper's: the paper's own figures sit beside them
+// in paper.json, and docs/paper-notes.md explains every difference. Tolerances: 0.05 m on distances (far
+// below any physical meaning, above libm differences), exact sample counts on durations.
+#include <deconflict/io.hpp>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace deconflict::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Golden {
+  int number;
+  double d_min_minus_r_safe_m, t_d_min_s, avoidance_s, recovery_s;
+};
+
+const PaperResult& paper() {
+  static const PaperResult r =
+      runPaper(fs::path(DECONFLICT_SOURCE_DIR) / "scenarios/paper", fs::temp_directory_path() / "deconflict_paper_test");
+  return r;
+}
+
+TEST(PaperRegression, SevenCasesMatchTheStoredValues) {
+  const Golden golden[] = {
+      {1, 44.673097, 26.31, 20, 49}, {2, 1.177699, 24.27, 12, 35}, {3, 2.309252, 29.43, 15, 41},
+      {4, 4.523353, 31.98, 32, 45},  {5, 4.368676, 27.93, 29, 27}, {6, 986.595409, 62.02, 61, 68},
+      {7, 39.903269, 26.32, 20, 48},
+  };
+  const auto& cases = paper().json["cases"];
+  ASSERT_EQ(cases.size(), 7u);
+  for (const Golden& g : golden) {
+    const auto& m = cases[static_cast<std::size_t>(g.number - 1)]["measured"];
+    SCOPED_TRACE("case " + std::to_string(g.number));
+    EXPECT_NEAR(m["d_min_minus_r_safe_m"].get<double>(), g.d_min_minus_r_safe_m, 0.05);
+    EXPECT_NEAR(m["t_d_min_s"].get<double>(), g.t_d_min_s, 0.02);
+    EXPECT_DOUBLE_EQ(m["avoidance_duration_s"].get<double>(), g.avoidance_s);
+    EXPECT_DOUBLE_EQ(m["recovery_duration_s"].get<double>(), g.recovery_s);
+    // What the paper promises: no loss of separation, commands within limits, recovery completed.
+    EXPECT_FALSE(m["loss_of_separation"].get<bool>());
+    EXPECT_TRUE(m["commands_within_limits"].get<bool>());
+    // Every case is a real conflict without avoidance.
+    EXPECT_LT(m["no_avoidance_d_min_minus_r_safe_m"].get<double>(), 0.0);
+  }
+}
+
+TEST(PaperRegression, CasesOneToThreeMeetNearTheTopOfTheCircleWithoutAvoidance) {
+  for (int n = 1; n <= 3; ++n) {
+    const fs::path dir = fs::temp_directory_path() / "deconflict_paper_test" / ("case" + std::to_string(n));
+    const LoadedScenario s = loadScenario(fs::path(DECONFLICT_SOURCE_DIR) / "scenarios/paper" /
+                                          ("case" + std::to_string(n) + ".yaml"));
+    auto none = strategies::makeStrategy("none", strategyContext(s.scenario));
+    const sim::RunResult r = sim::simulate(s.scenario, *none, nullptr);
+    EXPECT_NEAR(r.metrics.t_d_min_s, 30.0, 2.0) << n;
+    const Vec3 p = s.scenario.ownship.plan().at(r.metrics.t_d_min_s).position_m;
+    EXPECT_NEAR(p.x(), 0.0, 150.0) << n;
+    EXPECT_NEAR(p.y(), 983.0, 150.0) << n;
+  }
+}
+
+TEST(PaperRegression, Table8MatchesTheStoredValues) {
+  const double golden[] = {-2.22634, -0.600685, 1.177303, 3.00835,  4.853373,
+                           1.506379, 6.837913,  12.316947, 17.903812, 23.563255};
+  const auto& rows = paper().json["table8"];
+  ASSERT_EQ(rows.size(), 10u);
+  for (std::size_t i = 0; i < 10; ++i) {
+    EXPECT_NEAR(rows[i]["measured_m"].get<double>(), golden[i], 0.05) << "row " << i;
+    // Within about 1 m of the paper across the table.
+    EXPECT_NEAR(rows[i]["measured_m"].get<double>(), rows[i]["paper_m"].get<double>(), 1.0) << "row " << i;
+  }
+}
+
+}  // namespace
+}  // namespace deconflict::io

@@ -1,0 +1,119 @@
+// Scenario files: the paper's load, and every kind of bad value stops the load with file, line and key.
+#include <deconflict/io.hpp>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace deconflict::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kGood = R"(name: good
+duration_s: 100
+dt_s: 0.01
+t_sam_s: 1
+avoidance:
+  r_safe_m: 556
+  c_r: 0.01
+  mode: auto
+ownship:
+  id: a
+  position_m: [-983.1, 0, 50]
+  velocity_mps: [0, 51.5, 5]
+  heading_rate_rad_s: -0.0523
+intruders:
+  - id: b
+    position_m: [0, 3165.6, 50]
+    velocity_mps: [0, -51.5, 5]
+    acceleration_mps2: [0, -2, 0]
+    acceleration_period_s: 120
+)";
+
+fs::path writeFile(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / "deconflict_test_scenario";
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+// Loads `text` and expects a ScenarioError at `line` naming `key`, whose message contains `what`.
+void expectError(const std::string& text, int line, const std::string& key, const std::string& what) {
+  const fs::path p = writeFile("bad.yaml", text);
+  try {
+    loadScenario(p);
+    ADD_FAILURE() << "no error for key " << key;
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.file(), p.string());
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.key(), key) << e.what();
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(p.string() + ":" + std::to_string(line)), std::string::npos) << e.what();
+  }
+}
+
+TEST(LoadScenario, PaperCasesLoadWithTheirCorrections) {
+  for (int n = 1; n <= 7; ++n) {
+    const LoadedScenario s =
+        loadScenario(fs::path(DECONFLICT_SOURCE_DIR) / "scenarios/paper" / ("case" + std::to_string(n) + ".yaml"));
+    EXPECT_EQ(s.scenario.name, "case" + std::to_string(n));
+    EXPECT_FALSE(s.scenario.intruders.empty());
+  }
+  const LoadedScenario c1 = loadScenario(writeFile("good.yaml", kGood));
+  EXPECT_DOUBLE_EQ(c1.scenario.ownship.heading_rate_rad_s, -0.0523);
+  EXPECT_DOUBLE_EQ(c1.scenario.guidance.avoidance.alertThreshold(), 561.56);
+  EXPECT_DOUBLE_EQ(c1.scenario.intruders[0].motion.acceleration_mps2.y(), -2.0);
+}
+
+TEST(LoadScenario, MissingKeyNamesTheMappingItBelongsTo) {
+  expectError(replaced(kGood, "  c_r: 0.01\n", ""), 5, "avoidance", "c_r");
+}
+
+TEST(LoadScenario, UnknownKeyIsAnError) {
+  expectError(replaced(kGood, "  mode: auto\n", "  mode: auto\n  r_saf_m: 3\n"), 9, "avoidance.r_saf_m", "unknown");
+}
+
+TEST(LoadScenario, MistypedValueIsAnError) {
+  expectError(replaced(kGood, "r_safe_m: 556", "r_safe_m: five hundred"), 6, "avoidance.r_safe_m", "number");
+  expectError(replaced(kGood, "position_m: [-983.1, 0, 50]", "position_m: [-983.1, 0]"), 11, "ownship.position_m",
+              "3");
+}
+
+TEST(LoadScenario, NonFiniteValueIsAnError) {
+  expectError(replaced(kGood, "c_r: 0.01", "c_r: .nan"), 7, "avoidance.c_r", "finite");
+  expectError(replaced(kGood, "velocity_mps: [0, -51.5, 5]", "velocity_mps: [0, .inf, 5]"), 17,
+              "intruders[0].velocity_mps[1]", "finite");
+}
+
+TEST(LoadScenario, OutOfRangeValueIsAnError) {
+  expectError(replaced(kGood, "r_safe_m: 556", "r_safe_m: -556"), 6, "avoidance.r_safe_m", "> 0");
+  expectError(replaced(kGood, "mode: auto", "mode: sideways"), 8, "avoidance.mode", "sideways");
+  expectError(replaced(kGood, "dt_s: 0.01", "dt_s: 0.3"), 3, "dt_s", "whole number");
+  expectError(replaced(kGood, "velocity_mps: [0, 51.5, 5]", "velocity_mps: [0, 5, 0]"), 12, "ownship.velocity_mps",
+              "speed");
+}
+
+TEST(LoadScenario, SyntaxErrorNamesTheLine) {
+  expectError(replaced(kGood, "  mode: auto\n", "  mode: [auto\n"), 9, "syntax", "");
+}
+
+TEST(LoadScenario, MissingFileIsAnError) {
+  EXPECT_THROW(loadScenario("/nonexistent/deconflict.yaml"), ScenarioError);
+}
+
+TEST(LoadScenario, UnknownStrategyNamesItsLine) {
+  expectError("strategy: zigzag\n" + kGood, 1, "strategy", "zigzag");
+}
+
+}  // namespace
+}  // namespace deconflict::io
