@@ -1,6 +1,8 @@
 #pragma once
 /// @file report.hpp
 /// Self-contained interactive HTML reports of saved runs (trace.csv + summary.json in a run directory).
+/// Plotly is inlined into the page, so a report opens offline; the trace is decimated for plotting (the run
+/// directory's trace.csv keeps every sample). The same input gives the same bytes.
 
 #include <cstddef>
 #include <filesystem>
@@ -11,14 +13,25 @@ namespace deconflict::report {
 
 struct ReportOptions {
   std::string title = "deconflict report";
-  std::size_t max_points_per_trace = 3000;  ///< traces are decimated for plotting; the CSV keeps everything
-  std::filesystem::path paper_json;         ///< optional: a paper.json whose table is shown first
+  std::size_t max_points_per_trace = 3000;  ///< plotted samples per UAV and run; phase changes and minima are kept
+  std::filesystem::path paper_json;         ///< optional: a paper.json whose reproduction table is shown first
 };
 
-/// Builds one HTML file (Plotly inlined, opens offline) from one or more run directories. Runs of the same
-/// scenario overlay; runs of different scenarios get their own sections. Throws std::runtime_error naming the
-/// file when a run directory is unreadable.
+/// Builds one HTML file from one or more run directories. Runs of the same scenario (summary.json "scenario")
+/// overlay in one section, e.g. one run per strategy; runs of different scenarios get their own sections, in the
+/// order given. Creates the parent directory of out_html. Throws std::runtime_error naming the file (and line) when
+/// a run directory is unreadable, and when this build has no Plotly to embed.
 void writeReport(const std::vector<std::filesystem::path>& run_dirs, const std::filesystem::path& out_html,
                  const ReportOptions& options = {});
+
+/// The run directories of a paper directory (as written by io::runPaper): DIR/caseN for each case listed in
+/// DIR/paper.json that has a summary.json, in the order of paper.json. Throws std::runtime_error naming
+/// DIR/paper.json when it is missing or malformed.
+std::vector<std::filesystem::path> paperRunDirs(const std::filesystem::path& paper_dir);
+
+/// One report of every case of a paper directory with the reproduction table of DIR/paper.json first. An empty
+/// title becomes "deconflict: the paper's cases"; options.paper_json is ignored (DIR/paper.json is used).
+void writePaperReport(const std::filesystem::path& paper_dir, const std::filesystem::path& out_html,
+                      ReportOptions options = {});
 
 }  // namespace deconflict::report

@@ -1,5 +1,35 @@
-file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(sources)
-  add_library(deconflict_report STATIC ${sources})
-  target_link_libraries(deconflict_report PUBLIC deconflict_options nlohmann_json::nlohmann_json)
+# HTML reports. Plotly and the page template are embedded into the library at build time, so the CLI writes
+# self-contained reports wherever it runs. Plotly comes from node_modules (scripts/install-deps.sh runs npm ci);
+# nothing is downloaded here.
+set(DECONFLICT_PLOTLY_JS "${PROJECT_SOURCE_DIR}/node_modules/plotly.js-dist-min/plotly.min.js"
+    CACHE FILEPATH "plotly.min.js to embed into HTML reports (from npm: plotly.js-dist-min, pinned in package-lock.json)")
+
+add_executable(deconflict_embed_files tools/embed_files.cpp)
+target_link_libraries(deconflict_embed_files PRIVATE deconflict_options)
+
+set(web_dir "${PROJECT_SOURCE_DIR}/web")
+set(assets_cpp "${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp")
+set(asset_args kTemplateHtml=${web_dir}/report.html kReportJs=${web_dir}/report.js kReportCss=${web_dir}/report.css)
+set(asset_files ${web_dir}/report.html ${web_dir}/report.js ${web_dir}/report.css)
+if(EXISTS "${DECONFLICT_PLOTLY_JS}")
+  list(APPEND asset_args kPlotlyJs=${DECONFLICT_PLOTLY_JS})
+  list(APPEND asset_files ${DECONFLICT_PLOTLY_JS})
+  set(have_plotly 1)
+else()
+  # Others can still build and test; writeReport then fails with a message saying how to fix it.
+  message(WARNING "deconflict: ${DECONFLICT_PLOTLY_JS} not found; reports will be unavailable. "
+                  "Run scripts/install-deps.sh (npm ci) and reconfigure.")
+  set(have_plotly 0)
 endif()
+set(DECONFLICT_HAVE_PLOTLY ${have_plotly} PARENT_SCOPE)
+
+add_custom_command(OUTPUT ${assets_cpp}
+  COMMAND deconflict_embed_files ${assets_cpp} deconflict::report::assets ${asset_args}
+  DEPENDS deconflict_embed_files ${asset_files}
+  COMMENT "Embedding Plotly and the report template"
+  VERBATIM)
+
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(deconflict_report STATIC ${sources} ${assets_cpp})
+target_compile_definitions(deconflict_report PRIVATE DECONFLICT_HAVE_PLOTLY=${have_plotly})
+target_link_libraries(deconflict_report PUBLIC deconflict_options nlohmann_json::nlohmann_json)

@@ -1,0 +1,12 @@
+#pragma once
+// Files embedded into the library at build time (see CMakeLists.txt and tools/embed_files.cpp).
+#include <string_view>
+
+namespace deconflict::report::assets {
+extern const std::string_view kTemplateHtml;  // web/report.html
+extern const std::string_view kReportJs;      // web/report.js
+extern const std::string_view kReportCss;     // web/report.css
+#if DECONFLICT_HAVE_PLOTLY
+extern const std::string_view kPlotlyJs;  // node_modules/plotly.js-dist-min/plotly.min.js
+#endif
+}  // namespace deconflict::report::assets

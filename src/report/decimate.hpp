@@ -1,0 +1,19 @@
+#pragma once
+// Decimation of long traces for plotting. The full trace stays in the CSV; the report plots at most a fixed
+// number of samples per UAV, always including the samples that carry meaning.
+
+#include <cstddef>
+#include <vector>
+
+namespace deconflict::report {
+
+/// Chooses sample indices in [0, n) to plot, sorted and unique.
+/// - Every index when n <= max_points.
+/// - Otherwise: 0, n-1 and every index of `must` (e.g. the d_min sample) always; indices of `changes` (phase, mode,
+///   stage changes and the sample before each) as long as they take at most half of the budget, else an even
+///   subset of them; the rest of the budget evenly spaced over the run.
+/// The result has at most max(max_points, 2 + must.size()) indices.
+std::vector<std::size_t> decimateIndices(std::size_t n, const std::vector<std::size_t>& must,
+                                         const std::vector<std::size_t>& changes, std::size_t max_points);
+
+}  // namespace deconflict::report

@@ -1,0 +1,362 @@
+// The page's data: decimated series for the plots and, from the full-resolution trace, the phase intervals, the
+// events and the closest approaches. Everything the page shows is computed here, so the script only draws.
+#include "report/page_data.hpp"
+
+#include "report/decimate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <optional>
+
+namespace deconflict::report {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr std::size_t kMaxEventsPerRun = 300;  // a chattering run must not turn the table into the trace
+
+std::optional<double> number(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end() || !it->is_number()) return std::nullopt;
+  return it->get<double>();
+}
+
+std::string text(const nlohmann::json& j, const char* key, const std::string& fallback) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : fallback;
+}
+
+// Plot data needs no more digits than the eye or the hover box can use; fewer digits keep long runs small.
+double roundTo(double v, int decimals) {
+  if (!std::isfinite(v)) return kNaN;
+  const double scale = std::pow(10.0, decimals);
+  const double r = std::round(v * scale) / scale;
+  return r == 0.0 ? 0.0 : r;  // no "-0" in the page
+}
+
+std::string fixed(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+// NaN is written as null, which Plotly draws as a gap.
+nlohmann::json column(const std::vector<double>& values, const std::vector<std::size_t>& idx, int decimals) {
+  bool any = false;
+  auto out = nlohmann::json::array();
+  out.get_ref<nlohmann::json::array_t&>().reserve(idx.size());
+  for (const auto k : idx) {
+    const double v = k < values.size() ? roundTo(values[k], decimals) : kNaN;
+    any = any || std::isfinite(v);
+    out.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
+  }
+  return any ? out : nlohmann::json(nullptr);  // a column empty everywhere (e.g. an old trace) is left out
+}
+
+nlohmann::json codes(const std::vector<std::uint8_t>& values, const std::vector<std::size_t>& idx) {
+  auto out = nlohmann::json::array();
+  for (const auto k : idx) out.push_back(k < values.size() ? values[k] : 0);
+  return out;
+}
+
+std::size_t nearestIndex(const std::vector<double>& t, double time) {
+  const auto it = std::lower_bound(t.begin(), t.end(), time);
+  if (it == t.begin()) return 0;
+  if (it == t.end()) return t.size() - 1;
+  const auto k = static_cast<std::size_t>(it - t.begin());
+  return (t[k] - time < time - t[k - 1]) ? k : k - 1;
+}
+
+std::string word(Cat c, std::uint8_t code) {
+  const auto& vocab = kVocabulary[static_cast<std::size_t>(c)];
+  return code < vocab.size() ? std::string(vocab[code]) : "?";
+}
+
+nlohmann::json event(double t, const std::string& kind, const std::string& what) {
+  return {{"t_s", roundTo(t, 3)}, {"kind", kind}, {"text", what}};
+}
+
+// The ownship's phase as intervals [start_s, end_s): the page shades its time plots with them.
+nlohmann::json phaseIntervals(const Track& own) {
+  auto out = nlohmann::json::array();
+  const auto& t = own[Col::t];
+  const auto& phase = own[Cat::phase];
+  std::size_t begin = 0;
+  for (std::size_t k = 1; k <= own.size(); ++k) {
+    if (k == own.size() || phase[k] != phase[begin]) {
+      const double end = k == own.size() ? t.back() : t[k];
+      out.push_back({{"phase", word(Cat::phase, phase[begin])}, {"start_s", roundTo(t[begin], 3)},
+                     {"end_s", roundTo(end, 3)}});
+      begin = k;
+    }
+  }
+  return out;
+}
+
+nlohmann::json events(const Run& run, const std::vector<std::vector<double>>& distances,
+                      const std::vector<Approach>& approaches) {
+  const Track& own = run.trace.tracks.front();
+  const auto& t = own[Col::t];
+  std::vector<nlohmann::json> out;
+  out.push_back(event(t.front(), "start", "start, phase " + word(Cat::phase, own[Cat::phase].front())));
+  bool alerted = false;
+  for (std::size_t k = 1; k < own.size(); ++k) {
+    // All changes of one sample make one row: phase first, then recovery stage, mode and status.
+    std::string what;
+    std::string kind;
+    for (std::size_t c = 0; c < kNumCats; ++c) {
+      const auto cat = static_cast<Cat>(c);
+      const auto before = own.cat[c][k - 1], now = own.cat[c][k];
+      if (before == now) continue;
+      const std::string name = cat == Cat::stage ? "recovery stage" : std::string(kCategoryNames[c]);
+      if (kind.empty()) kind = std::string(kCategoryNames[c]);
+      if (!what.empty()) what += "; ";
+      what += name;
+      what += ' ';
+      what += word(cat, before);
+      what += " \u2192 ";
+      what += word(cat, now);
+    }
+    if (kind.empty()) continue;
+    if (!alerted && word(Cat::phase, own[Cat::phase][k]) == "avoiding") {
+      alerted = true;
+      kind = "alert";
+      what = "first alert, avoidance starts (mode " + word(Cat::mode, own[Cat::mode][k]) + "): " + what;
+    }
+    out.push_back(event(t[k], kind, what));
+  }
+
+  if (const auto r_safe = number(run.summary, "r_safe_m")) {
+    for (std::size_t k = 0; k < own.size(); ++k) {
+      std::optional<std::size_t> who;
+      for (std::size_t i = 0; i < distances.size() && !who; ++i)
+        if (distances[i][k] < *r_safe) who = i;
+      if (who) {
+        out.push_back(event(t[k], "los", "loss of separation: " + run.trace.tracks[*who + 1].id +
+                                             " inside r_safe (" + fixed(*r_safe, 1) + " m)"));
+        break;
+      }
+    }
+  }
+
+  for (const auto& a : approaches) {
+    out.push_back(event(a.t_s, "dmin", "closest approach to " + run.trace.tracks[a.intruder + 1].id + ": " +
+                                           fixed(a.distance_m, 2) + " m"));
+  }
+  out.push_back(event(t.back(), "end", "end of run"));
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    return a["t_s"].template get<double>() < b["t_s"].template get<double>();
+  });
+
+  auto result = nlohmann::json::object();
+  result["omitted"] = out.size() > kMaxEventsPerRun ? out.size() - kMaxEventsPerRun : 0;
+  if (out.size() > kMaxEventsPerRun) {
+    // Keep the earliest changes and the end, which the reader of the table looks for.
+    const auto last = out.back();
+    out.resize(kMaxEventsPerRun - 1);
+    out.push_back(last);
+  }
+  result["list"] = out;
+  return result;
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> intruderDistances(const Trace& trace) {
+  const Track& own = trace.tracks.front();
+  std::vector<std::vector<double>> out;
+  for (std::size_t i = 1; i < trace.tracks.size(); ++i) {
+    const Track& b = trace.tracks[i];
+    std::vector<double> d(own.size(), kNaN);
+    for (std::size_t k = 0; k < own.size() && k < b.size(); ++k) {
+      const double recorded = b[Col::distance][k];
+      if (std::isfinite(recorded)) {
+        d[k] = recorded;
+        continue;
+      }
+      const double dx = b[Col::x][k] - own[Col::x][k], dy = b[Col::y][k] - own[Col::y][k],
+                   dz = b[Col::z][k] - own[Col::z][k];
+      d[k] = std::sqrt(dx * dx + dy * dy + dz * dz);
+    }
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+std::vector<Approach> closestApproaches(const Trace& trace, const std::vector<std::vector<double>>& distances) {
+  std::vector<Approach> out;
+  const auto& t = trace.tracks.front()[Col::t];
+  for (std::size_t i = 0; i < distances.size(); ++i) {
+    Approach a{i, 0, std::numeric_limits<double>::infinity(), t.front()};
+    for (std::size_t k = 0; k < distances[i].size(); ++k) {
+      if (distances[i][k] < a.distance_m) {
+        a.distance_m = distances[i][k];
+        a.index = k;
+      }
+    }
+    if (std::isfinite(a.distance_m)) {
+      a.t_s = t[a.index];
+      out.push_back(a);
+    }
+  }
+  return out;
+}
+
+std::vector<std::size_t> phaseChangeIndices(const Track& own) {
+  std::vector<std::size_t> out;
+  const auto& phase = own[Cat::phase];
+  for (std::size_t k = 1; k < own.size(); ++k) {
+    if (phase[k] != phase[k - 1]) {
+      out.push_back(k - 1);
+      out.push_back(k);
+    }
+  }
+  return out;
+}
+
+std::vector<std::size_t> otherChangeIndices(const Track& own) {
+  std::vector<std::size_t> out;
+  const auto& phase = own[Cat::phase];
+  for (std::size_t k = 1; k < own.size(); ++k) {
+    if (phase[k] != phase[k - 1]) continue;
+    for (std::size_t c = 0; c < kNumCats; ++c) {
+      if (own.cat[c][k] != own.cat[c][k - 1]) {
+        out.push_back(k - 1);
+        out.push_back(k);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+nlohmann::json runData(const Run& run, const ReportOptions& options) {
+  const Trace& trace = run.trace;
+  const Track& own = trace.tracks.front();
+  const auto& t = own[Col::t];
+  const auto distances = intruderDistances(trace);
+  const auto approaches = closestApproaches(trace, distances);
+
+  // The closest approach overall: the intruder the summary names (by id) at the summary's time, since the summary
+  // is the authority; else the smallest distance found in the trace.
+  std::optional<std::size_t> dmin_intruder;
+  const std::string dmin_id = text(run.summary, "d_min_intruder", "");
+  for (std::size_t i = 1; i < trace.tracks.size() && !dmin_id.empty(); ++i)
+    if (trace.tracks[i].id == dmin_id) dmin_intruder = i - 1;
+  if (!dmin_intruder && !approaches.empty()) {
+    dmin_intruder = std::min_element(approaches.begin(), approaches.end(), [](const auto& a, const auto& b) {
+                      return a.distance_m < b.distance_m;
+                    })->intruder;
+  }
+  std::optional<std::size_t> dmin_index;
+  if (dmin_intruder) {
+    if (const auto td = number(run.summary, "t_d_min_s")) {
+      dmin_index = nearestIndex(t, *td);
+    } else {
+      for (const auto& a : approaches)
+        if (a.intruder == *dmin_intruder) dmin_index = a.index;
+    }
+  }
+
+  std::vector<std::size_t> must = phaseChangeIndices(own);
+  for (const auto& a : approaches) must.push_back(a.index);
+  if (dmin_index) must.push_back(*dmin_index);
+  const auto idx = decimateIndices(own.size(), must, otherChangeIndices(own), options.max_points_per_trace);
+
+  nlohmann::json run_json;
+  run_json["dir"] = run.dir.generic_string();
+  run_json["strategy"] = text(run.summary, "strategy", "run");
+  run_json["summary"] = run.summary;
+  run_json["samples"] = own.size();
+  run_json["plotted_samples"] = idx.size();
+  run_json["t"] = column(t, idx, 3);
+
+  // Only what the page draws or shows on hover: every column costs about 7 bytes per plotted sample.
+  nlohmann::json o;
+  o["id"] = own.id;
+  static constexpr std::pair<Col, int> kOwnCols[] = {
+      {Col::x, 1},         {Col::y, 1},           {Col::z, 1},      {Col::speed, 2},        {Col::heading, 2},
+      {Col::elevation, 2}, {Col::bank, 2},        {Col::bank_cmd_req, 2}, {Col::bank_cmd, 2}, {Col::elevation_cmd_req, 2},
+      {Col::elevation_cmd, 2}, {Col::plan_x, 1}, {Col::plan_y, 1}, {Col::plan_z, 1}};
+  for (const auto& [c, decimals] : kOwnCols)
+    o[std::string(kColumnNames[static_cast<std::size_t>(c)])] = column(own[c], idx, decimals);
+  for (std::size_t c = 0; c < kNumCats; ++c) o[std::string(kCategoryNames[c])] = codes(own.cat[c], idx);
+  run_json["ownship"] = o;
+  run_json["phases"] = phaseIntervals(own);
+
+  auto intruders = nlohmann::json::array();
+  for (std::size_t i = 1; i < trace.tracks.size(); ++i) {
+    const Track& b = trace.tracks[i];
+    nlohmann::json j;
+    j["id"] = b.id;
+    for (const auto& [c, decimals] : {std::pair{Col::x, 1}, {Col::y, 1}, {Col::z, 1}})
+      j[std::string(kColumnNames[static_cast<std::size_t>(c)])] = column(b[c], idx, decimals);
+    j["distance_m"] = column(distances[i - 1], idx, 2);
+    intruders.push_back(j);
+  }
+  run_json["intruders"] = intruders;
+
+  auto minima = nlohmann::json::array();
+  for (const auto& a : approaches)
+    minima.push_back({{"intruder", a.intruder}, {"d_m", roundTo(a.distance_m, 3)}, {"t_s", roundTo(a.t_s, 3)}});
+  run_json["minima"] = minima;
+
+  if (dmin_index && dmin_intruder) {
+    const std::size_t k = *dmin_index;
+    const Track& b = trace.tracks[*dmin_intruder + 1];
+    nlohmann::json d;
+    d["intruder"] = *dmin_intruder;
+    d["t_s"] = roundTo(t[k], 3);
+    d["d_m"] = roundTo(number(run.summary, "d_min_m").value_or(distances[*dmin_intruder][k]), 3);
+    d["ownship_m"] = {roundTo(own[Col::x][k], 2), roundTo(own[Col::y][k], 2), roundTo(own[Col::z][k], 2)};
+    if (k < b.size()) d["intruder_m"] = {roundTo(b[Col::x][k], 2), roundTo(b[Col::y][k], 2), roundTo(b[Col::z][k], 2)};
+    run_json["closest"] = d;
+  }
+  run_json["events"] = events(run, distances, approaches);
+  return run_json;
+}
+
+nlohmann::json pageData(const std::vector<Run>& runs, const ReportOptions& options, const nlohmann::json& paper) {
+  nlohmann::json page;
+  page["title"] = options.title;
+  page["paper"] = paper;
+  page["vocabulary"] = nlohmann::json::object();
+  for (std::size_t c = 0; c < kNumCats; ++c) {
+    auto words = nlohmann::json::array();
+    for (const auto w : kVocabulary[c]) words.push_back(std::string(w));
+    page["vocabulary"][std::string(kCategoryNames[c])] = words;
+  }
+  std::vector<std::string> order;
+  std::map<std::string, nlohmann::json> sections;
+  for (const auto& run : runs) {
+    const std::string scenario = text(run.summary, "scenario", run.dir.filename().string());
+    if (!sections.count(scenario)) {
+      order.push_back(scenario);
+      sections[scenario] = {{"scenario", scenario},
+                            {"description", text(run.summary, "description", "")},
+                            {"runs", nlohmann::json::array()}};
+    }
+    sections[scenario]["runs"].push_back(runData(run, options));
+  }
+  auto list = nlohmann::json::array();
+  for (const auto& s : order) {
+    auto& section = sections[s];
+    // Runs of one scenario are told apart by strategy; two runs of one strategy also by their directory.
+    std::map<std::string, int> uses;
+    for (const auto& r : section["runs"]) ++uses[r["strategy"].get<std::string>()];
+    for (auto& r : section["runs"]) {
+      const auto strategy = r["strategy"].get<std::string>();
+      r["label"] = uses[strategy] > 1
+                       ? strategy + " (" + std::filesystem::path(r["dir"].get<std::string>()).filename().string() + ")"
+                       : strategy;
+    }
+    list.push_back(std::move(section));
+  }
+  page["sections"] = list;
+  return page;
+}
+
+}  // namespace deconflict::report

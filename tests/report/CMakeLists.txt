@@ -1,0 +1,14 @@
+# Unit tests of the report library (trace reader, decimation, page data, HTML) and a helper that flies a scenario
+# into a run directory through the io layer.
+file(GLOB report_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+if(report_test_sources AND TARGET deconflict_report)
+  add_executable(report_tests ${report_test_sources})
+  target_link_libraries(report_tests PRIVATE deconflict deconflict_report GTest::gtest_main GTest::gmock)
+  target_compile_definitions(report_tests PRIVATE DECONFLICT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             DECONFLICT_REPORT_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                             DECONFLICT_HAVE_PLOTLY=${DECONFLICT_HAVE_PLOTLY})
+  gtest_discover_tests(report_tests DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()
+
+add_executable(report_make_run make_run.cpp)
+target_link_libraries(report_make_run PRIVATE deconflict)

@@ -1,0 +1,586 @@
+// deconflict report: draws the page from the JSON in #report-data (written by deconflict::report). Runs offline;
+// Plotly is inlined above. Angles in the data are degrees (as in trace.csv), lengths metres, times seconds.
+(function () {
+  'use strict';
+
+  var status = { ready: false, plots: 0, traces: 0, errors: [] };
+  window.deconflictReport = status;
+
+  function showError(message) {
+    status.errors.push(String(message));
+    var box = document.getElementById('errors');
+    if (box) {
+      box.hidden = false;
+      box.textContent = status.errors.join('\n');
+    }
+  }
+  window.addEventListener('error', function (e) { showError(e.message || e); });
+  window.addEventListener('unhandledrejection', function (e) { showError(e.reason || 'unhandled rejection'); });
+
+  var PHASE_COLORS = { nominal: '#1f77b4', avoiding: '#d62728', holding: '#ff7f0e', recovering: '#2ca02c' };
+  var INTRUDER_COLORS = ['#6b6b6b', '#9467bd', '#8c564b', '#e377c2', '#17becf', '#bcbd22', '#7f7f00', '#393b79'];
+  var RUN_COLORS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#17becf', '#e377c2'];
+  var RUN_DASH = ['solid', 'dot', 'dashdot', 'longdash', 'longdashdot'];
+  var R_SAFE_COLOR = '#c0392b';
+  var ALERT_COLOR = '#e69a00';
+  var LIMIT_COLOR = '#7a7a7a';
+  var CONFIG = { responsive: true, displaylogo: false, scrollZoom: false };
+  var FONT = { family: 'system-ui, -apple-system, "Segoe UI", Roboto, "DejaVu Sans", sans-serif', size: 12 };
+
+  var data = JSON.parse(document.getElementById('report-data').textContent);
+  var vocab = data.vocabulary;
+
+  // ---------------------------------------------------------------- small helpers
+
+  function el(tag, attrs, children) {
+    var e = document.createElement(tag);
+    if (attrs) {
+      Object.keys(attrs).forEach(function (k) {
+        if (k === 'text') e.textContent = attrs[k];
+        else if (k === 'className') e.className = attrs[k];
+        else e.setAttribute(k, attrs[k]);
+      });
+    }
+    (children || []).forEach(function (c) { if (c) e.appendChild(c); });
+    return e;
+  }
+
+  function isNum(v) { return typeof v === 'number' && isFinite(v); }
+
+  function fmt(v, decimals) {
+    if (v === null || v === undefined) return '\u2013';
+    if (typeof v === 'boolean') return v ? 'yes' : 'no';
+    if (typeof v !== 'number') return String(v);
+    if (decimals === undefined) decimals = Math.abs(v) >= 100 ? 1 : 2;
+    if (Number.isInteger(v)) return String(v);
+    return v.toFixed(decimals);
+  }
+
+  // Unit of a key from its suffix, as in the files (STYLE 3).
+  function unitOf(key) {
+    var suffixes = [['_deg_s', 'deg/s'], ['_rad_s', 'rad/s'], ['_mps2', 'm/s\u00b2'], ['_mps', 'm/s'], ['_deg', 'deg'],
+      ['_rad', 'rad'], ['_m', 'm'], ['_s', 's']];
+    for (var i = 0; i < suffixes.length; i++) {
+      var s = suffixes[i][0];
+      if (key.length > s.length && key.slice(-s.length) === s) return suffixes[i][1];
+    }
+    return '';
+  }
+
+  function slug(s) { return String(s).replace(/[^A-Za-z0-9_-]+/g, '-'); }
+
+  function runName(section, run, what) {
+    return section.runs.length > 1 ? run.label + ': ' + what : what;
+  }
+
+  function limitValue(run, key) {
+    var limits = run.summary && run.summary.limits;
+    return limits && isNum(limits[key]) ? limits[key] : null;
+  }
+
+  // A horizontal line as a trace (so it shows in the legend and on hover) spanning a run's time.
+  function hline(t, value, name, color, dash, group, showlegend) {
+    if (!isNum(value) || !t || !t.length) return null;
+    return {
+      type: 'scatter', mode: 'lines', name: name, x: [t[0], t[t.length - 1]], y: [value, value],
+      line: { color: color, dash: dash || 'dash', width: 1.2 }, legendgroup: group || name,
+      showlegend: showlegend !== false,
+      hovertemplate: name + ': %{y:.2f}<extra></extra>'
+    };
+  }
+
+  // Splits a path into one polyline per phase; consecutive segments share their boundary sample so the path
+  // stays continuous, and null samples separate segments of the same phase.
+  function phaseSegments(run, xs, ys, zs) {
+    var codes = run.ownship.phase;
+    var t = run.t;
+    var out = {};
+    var order = [];
+    function seg(code) {
+      var name = vocab.phase[code] || String(code);
+      if (!out[name]) {
+        out[name] = { x: [], y: [], z: [], t: [] };
+        order.push(name);
+      }
+      return out[name];
+    }
+    function push(s, k) {
+      s.x.push(xs[k]); s.y.push(ys[k]); if (zs) s.z.push(zs[k]); s.t.push(t[k]);
+    }
+    function gap(s) {
+      s.x.push(null); s.y.push(null); if (zs) s.z.push(null); s.t.push(null);
+    }
+    for (var k = 0; k < codes.length; k++) {
+      if (k > 0 && codes[k] !== codes[k - 1]) {
+        var prev = seg(codes[k - 1]);
+        push(prev, k);
+        gap(prev);
+      }
+      push(seg(codes[k]), k);
+    }
+    var phases = vocab.phase.filter(function (p) { return out[p]; });
+    return phases.map(function (p) { return { phase: p, points: out[p] }; });
+  }
+
+  // Breaks a wrapped angle series (deg) where it jumps across +-180 so no vertical line is drawn.
+  function breakWraps(t, values) {
+    var x = [], y = [];
+    for (var k = 0; k < values.length; k++) {
+      if (k > 0 && isNum(values[k]) && isNum(values[k - 1]) && Math.abs(values[k] - values[k - 1]) > 180) {
+        x.push(null); y.push(null);
+      }
+      x.push(t[k]); y.push(values[k]);
+    }
+    return { x: x, y: y };
+  }
+
+  function phaseShapes(run) {
+    return (run.phases || []).filter(function (p) { return p.phase !== 'nominal'; }).map(function (p) {
+      return {
+        type: 'rect', xref: 'x', yref: 'paper', x0: p.start_s, x1: p.end_s, y0: 0, y1: 1,
+        fillcolor: PHASE_COLORS[p.phase] || '#999', opacity: 0.1, line: { width: 0 }, layer: 'below'
+      };
+    });
+  }
+
+  function sphere(center, radius, name, color) {
+    var nu = 28, nv = 15, x = [], y = [], z = [];
+    for (var i = 0; i < nv; i++) {
+      var v = Math.PI * i / (nv - 1);
+      var rx = [], ry = [], rz = [];
+      for (var j = 0; j < nu; j++) {
+        var u = 2 * Math.PI * j / (nu - 1);
+        rx.push(center[0] + radius * Math.sin(v) * Math.cos(u));
+        ry.push(center[1] + radius * Math.sin(v) * Math.sin(u));
+        rz.push(center[2] + radius * Math.cos(v));
+      }
+      x.push(rx); y.push(ry); z.push(rz);
+    }
+    return {
+      type: 'surface', name: name, x: x, y: y, z: z, showscale: false, opacity: 0.18,
+      colorscale: [[0, color], [1, color]], showlegend: true, hoverinfo: 'name',
+      contours: { x: { highlight: false }, y: { highlight: false }, z: { highlight: false } }
+    };
+  }
+
+  function circle(center, radius, color, dash) {
+    return {
+      type: 'circle', xref: 'x', yref: 'y', x0: center[0] - radius, x1: center[0] + radius,
+      y0: center[1] - radius, y1: center[1] + radius, line: { color: color, dash: dash, width: 1.2 }, layer: 'below'
+    };
+  }
+
+  function baseLayout(title, xTitle, yTitle) {
+    return {
+      title: { text: title, font: { size: 14 }, x: 0.02, xanchor: 'left' },
+      font: FONT,
+      margin: { l: 60, r: 20, t: 40, b: 90 },
+      hovermode: 'closest',
+      legend: { orientation: 'h', x: 0, y: -0.2, yanchor: 'top', font: { size: 11 } },
+      xaxis: { title: { text: xTitle }, zeroline: false },
+      yaxis: { title: { text: yTitle }, zeroline: false }
+    };
+  }
+
+  // ---------------------------------------------------------------- the plots of one section (one scenario)
+
+  function trajectory3d(section) {
+    var traces = [];
+    section.runs.forEach(function (run, r) {
+      var o = run.ownship;
+      var dash = RUN_DASH[r % RUN_DASH.length];
+      if (r === 0 && o.plan_x_m) {
+        traces.push({
+          type: 'scatter3d', mode: 'lines', name: o.id + ' plan', x: o.plan_x_m, y: o.plan_y_m, z: o.plan_z_m,
+          customdata: run.t, line: { color: '#222', width: 3, dash: 'dash' },
+          hovertemplate: o.id + ' plan<br>t %{customdata:.2f} s<br>x %{x:.1f} m<br>y %{y:.1f} m<br>z %{z:.1f} m<extra></extra>'
+        });
+      }
+      phaseSegments(run, o.x_m, o.y_m, o.z_m).forEach(function (s) {
+        var name = runName(section, run, o.id + ' ' + s.phase);
+        traces.push({
+          type: 'scatter3d', mode: 'lines', name: name, x: s.points.x, y: s.points.y, z: s.points.z,
+          customdata: s.points.t, line: { color: PHASE_COLORS[s.phase], width: 6, dash: dash },
+          legendgroup: 'phase-' + s.phase,
+          hovertemplate: name + '<br>t %{customdata:.2f} s<br>x %{x:.1f} m<br>y %{y:.1f} m<br>z %{z:.1f} m<extra></extra>'
+        });
+      });
+      run.intruders.forEach(function (b, i) {
+        var name = runName(section, run, 'intruder ' + b.id);
+        traces.push({
+          type: 'scatter3d', mode: 'lines', name: name, x: b.x_m, y: b.y_m, z: b.z_m, customdata: run.t,
+          line: { color: INTRUDER_COLORS[i % INTRUDER_COLORS.length], width: 4, dash: dash },
+          hovertemplate: name + '<br>t %{customdata:.2f} s<br>x %{x:.1f} m<br>y %{y:.1f} m<br>z %{z:.1f} m<extra></extra>'
+        });
+      });
+      var c = run.closest;
+      if (c && c.intruder_m) {
+        var s = run.summary || {};
+        var label = runName(section, run, 'closest approach, t ' + fmt(c.t_s) + ' s, d_min ' + fmt(c.d_m) + ' m');
+        traces.push({
+          type: 'scatter3d', mode: 'lines+markers', name: label,
+          x: [c.ownship_m[0], c.intruder_m[0]], y: [c.ownship_m[1], c.intruder_m[1]], z: [c.ownship_m[2], c.intruder_m[2]],
+          line: { color: '#000', width: 2 }, marker: { size: 4, color: ['#1f77b4', '#000'] },
+          hovertemplate: label + '<br>x %{x:.1f} m<br>y %{y:.1f} m<br>z %{z:.1f} m<extra></extra>'
+        });
+        if (r === 0 && isNum(s.alert_threshold_m)) {
+          traces.push(sphere(c.intruder_m, s.alert_threshold_m, 'alert sphere A_t = ' + fmt(s.alert_threshold_m) + ' m', ALERT_COLOR));
+        }
+        if (r === 0 && isNum(s.r_safe_m)) {
+          traces.push(sphere(c.intruder_m, s.r_safe_m, 'safety sphere r_safe = ' + fmt(s.r_safe_m) + ' m', R_SAFE_COLOR));
+        }
+      }
+    });
+    var layout = {
+      title: { text: '3-D trajectories (spheres about the intruder at the closest approach)', font: { size: 14 }, x: 0.02, xanchor: 'left' },
+      font: FONT,
+      margin: { l: 0, r: 0, t: 40, b: 0 },
+      legend: { x: 0, y: 1, bgcolor: 'rgba(255,255,255,0.7)', font: { size: 11 } },
+      scene: {
+        aspectmode: 'data',
+        xaxis: { title: { text: 'x (m)' } }, yaxis: { title: { text: 'y (m)' } }, zaxis: { title: { text: 'z (m)' } },
+        camera: { eye: { x: -1.4, y: -1.4, z: 0.9 } }
+      }
+    };
+    return { kind: 'trajectory-3d', wide: true, traces: traces, layout: layout };
+  }
+
+  function planeXY(section) {
+    var traces = [], shapes = [];
+    section.runs.forEach(function (run, r) {
+      var o = run.ownship;
+      var dash = RUN_DASH[r % RUN_DASH.length];
+      if (r === 0 && o.plan_x_m) {
+        traces.push({
+          type: 'scatter', mode: 'lines', name: o.id + ' plan', x: o.plan_x_m, y: o.plan_y_m, customdata: run.t,
+          line: { color: '#222', width: 1.5, dash: 'dash' },
+          hovertemplate: o.id + ' plan<br>t %{customdata:.2f} s<br>x %{x:.1f} m<br>y %{y:.1f} m<extra></extra>'
+        });
+      }
+      phaseSegments(run, o.x_m, o.y_m, null).forEach(function (s) {
+        var name = runName(section, run, o.id + ' ' + s.phase);
+        traces.push({
+          type: 'scatter', mode: 'lines', name: name, x: s.points.x, y: s.points.y, customdata: s.points.t,
+          line: { color: PHASE_COLORS[s.phase], width: 2.5, dash: dash }, legendgroup: 'phase-' + s.phase,
+          hovertemplate: name + '<br>t %{customdata:.2f} s<br>x %{x:.1f} m<br>y %{y:.1f} m<extra></extra>'
+        });
+      });
+      run.intruders.forEach(function (b, i) {
+        var name = runName(section, run, 'intruder ' + b.id);
+        traces.push({
+          type: 'scatter', mode: 'lines', name: name, x: b.x_m, y: b.y_m, customdata: run.t,
+          line: { color: INTRUDER_COLORS[i % INTRUDER_COLORS.length], width: 2, dash: dash },
+          hovertemplate: name + '<br>t %{customdata:.2f} s<br>x %{x:.1f} m<br>y %{y:.1f} m<extra></extra>'
+        });
+      });
+      var c = run.closest;
+      if (c && c.intruder_m) {
+        var label = runName(section, run, 'closest approach (t ' + fmt(c.t_s) + ' s)');
+        traces.push({
+          type: 'scatter', mode: 'markers+lines', name: label, x: [c.ownship_m[0], c.intruder_m[0]],
+          y: [c.ownship_m[1], c.intruder_m[1]], line: { color: '#000', width: 1 },
+          marker: { size: 7, color: ['#1f77b4', '#000'], symbol: ['circle', 'x'] },
+          hovertemplate: label + '<br>x %{x:.1f} m<br>y %{y:.1f} m<extra></extra>'
+        });
+        var s = run.summary || {};
+        if (r === 0 && isNum(s.alert_threshold_m)) shapes.push(circle(c.intruder_m, s.alert_threshold_m, ALERT_COLOR, 'dot'));
+        if (r === 0 && isNum(s.r_safe_m)) shapes.push(circle(c.intruder_m, s.r_safe_m, R_SAFE_COLOR, 'solid'));
+      }
+    });
+    var layout = baseLayout('x-y plane (circles: r_safe solid, A_t dotted, about the intruder at the closest approach)', 'x (m)', 'y (m)');
+    layout.yaxis.scaleanchor = 'x';
+    layout.yaxis.scaleratio = 1;
+    layout.shapes = shapes;
+    return { kind: 'plane-xy', traces: traces, layout: layout };
+  }
+
+  function distancePlot(section) {
+    var traces = [], annotations = [];
+    section.runs.forEach(function (run, r) {
+      var dash = RUN_DASH[r % RUN_DASH.length];
+      run.intruders.forEach(function (b, i) {
+        if (!b.distance_m) return;
+        var name = runName(section, run, 'distance to ' + b.id);
+        traces.push({
+          type: 'scatter', mode: 'lines', name: name, x: run.t, y: b.distance_m,
+          line: { color: section.runs.length > 1 ? RUN_COLORS[r % RUN_COLORS.length] : INTRUDER_COLORS[i % INTRUDER_COLORS.length], width: 2, dash: dash },
+          hovertemplate: name + '<br>t %{x:.2f} s<br>%{y:.2f} m<extra></extra>'
+        });
+      });
+      (run.minima || []).forEach(function (m) {
+        var b = run.intruders[m.intruder];
+        var name = runName(section, run, 'minimum to ' + b.id + ': ' + fmt(m.d_m) + ' m at ' + fmt(m.t_s) + ' s');
+        traces.push({
+          type: 'scatter', mode: 'markers', name: name, x: [m.t_s], y: [m.d_m],
+          marker: { size: 10, symbol: 'x', color: '#000' },
+          hovertemplate: name + '<extra></extra>'
+        });
+        annotations.push({ x: m.t_s, y: m.d_m, text: 'd_min ' + fmt(m.d_m) + ' m', showarrow: true, arrowhead: 2, ax: 30, ay: -30, font: { size: 11 } });
+      });
+    });
+    var first = section.runs[0], s = first.summary || {};
+    var lines = [hline(first.t, s.alert_threshold_m, 'A_t = ' + fmt(s.alert_threshold_m) + ' m', ALERT_COLOR, 'dot'),
+      hline(first.t, s.r_safe_m, 'r_safe = ' + fmt(s.r_safe_m) + ' m', R_SAFE_COLOR, 'dash')];
+    lines.forEach(function (l) { if (l) traces.push(l); });
+    var layout = baseLayout('Distance to each intruder', 't (s)', 'distance (m)');
+    layout.shapes = phaseShapes(first);
+    layout.annotations = annotations;
+    layout.hovermode = 'x unified';
+    return { kind: 'distance', traces: traces, layout: layout };
+  }
+
+  // Requested and applied commands of one angle against time, the flown angle, and the command limits.
+  function commandPlot(section, kind, title, requestedKey, appliedKey, flownKey, upperKey, lowerKey, what) {
+    var traces = [];
+    section.runs.forEach(function (run, r) {
+      var o = run.ownship;
+      var color = RUN_COLORS[r % RUN_COLORS.length];
+      var series = [[requestedKey, 'requested', 'dot', 1.5, 0.9], [appliedKey, 'applied', 'solid', 2, 1],
+        [flownKey, 'flown', 'solid', 1, 0.45]];
+      series.forEach(function (sr) {
+        if (!o[sr[0]]) return;
+        var name = runName(section, run, what + ' ' + sr[1]);
+        traces.push({
+          type: 'scatter', mode: 'lines', name: name, x: run.t, y: o[sr[0]], opacity: sr[4],
+          line: { color: sr[1] === 'requested' ? '#e377c2' : color, width: sr[3], dash: sr[2], shape: sr[1] === 'flown' ? 'linear' : 'hv' },
+          hovertemplate: name + '<br>t %{x:.2f} s<br>%{y:.2f} deg<extra></extra>'
+        });
+      });
+    });
+    var first = section.runs[0];
+    var upper = limitValue(first, upperKey), lower = limitValue(first, lowerKey);
+    var l1 = hline(first.t, upper, 'limit ' + fmt(upper) + ' deg', LIMIT_COLOR, 'dash', 'limit-' + kind);
+    var l2 = hline(first.t, isNum(lower) ? -lower : null, 'limit ' + fmt(isNum(lower) ? -lower : null) + ' deg', LIMIT_COLOR, 'dash', 'limit-' + kind);
+    if (l1) traces.push(l1);
+    if (l2) traces.push(l2);
+    var layout = baseLayout(title, 't (s)', what + ' (deg)');
+    layout.shapes = phaseShapes(first);
+    return { kind: kind, traces: traces, layout: layout };
+  }
+
+  function attitudePlot(section) {
+    var traces = [];
+    section.runs.forEach(function (run, r) {
+      var o = run.ownship;
+      var dash = RUN_DASH[r % RUN_DASH.length];
+      if (o.heading_deg) {
+        var h = breakWraps(run.t, o.heading_deg);
+        var hn = runName(section, run, o.id + ' heading');
+        traces.push({
+          type: 'scatter', mode: 'lines', name: hn, x: h.x, y: h.y, line: { color: '#1f77b4', width: 2, dash: dash },
+          hovertemplate: hn + '<br>t %{x:.2f} s<br>%{y:.2f} deg<extra></extra>'
+        });
+      }
+      if (o.elevation_deg) {
+        var en = runName(section, run, o.id + ' elevation');
+        traces.push({
+          type: 'scatter', mode: 'lines', name: en, x: run.t, y: o.elevation_deg, yaxis: 'y2',
+          line: { color: '#2ca02c', width: 2, dash: dash },
+          hovertemplate: en + '<br>t %{x:.2f} s<br>%{y:.2f} deg<extra></extra>'
+        });
+      }
+    });
+    var layout = baseLayout('Heading and elevation of the ownship', 't (s)', 'heading (deg)');
+    layout.yaxis.range = [-180, 180];
+    layout.yaxis.dtick = 45;
+    layout.yaxis2 = { title: { text: 'elevation (deg)' }, overlaying: 'y', side: 'right', zeroline: false, showgrid: false };
+    layout.margin.r = 60;
+    layout.shapes = phaseShapes(section.runs[0]);
+    return { kind: 'attitude', traces: traces, layout: layout };
+  }
+
+  // ---------------------------------------------------------------- tables
+
+  function table(headers, rows, numericColumns) {
+    var head = el('tr', null, headers.map(function (h) { return el('th', { text: h }); }));
+    var body = rows.map(function (row) {
+      return el('tr', null, row.map(function (cell, i) {
+        var attrs = typeof cell === 'object' && cell !== null && !Array.isArray(cell) ? cell : { text: cell };
+        var td = el('td', { text: attrs.text === undefined ? '' : attrs.text });
+        var cls = [];
+        if (numericColumns && numericColumns.indexOf(i) >= 0) cls.push('num');
+        if (attrs.cls) cls.push(attrs.cls);
+        if (cls.length) td.className = cls.join(' ');
+        if (attrs.node) { td.textContent = ''; td.appendChild(attrs.node); }
+        return td;
+      }));
+    });
+    return el('table', null, [el('thead', null, [head]), el('tbody', null, body)]);
+  }
+
+  var SUMMARY_KEYS = [
+    ['d_min_m', 'minimum distance d_min'], ['d_min_minus_r_safe_m', 'd_min - r_safe'], ['t_d_min_s', 'time of d_min'],
+    ['d_min_intruder', 'closest intruder'], ['loss_of_separation', 'loss of separation'],
+    ['r_safe_m', 'safety radius r_safe'], ['c_r', 'c_r'], ['alert_threshold_m', 'alert threshold A_t'],
+    ['no_avoidance_d_min_m', 'd_min without avoidance'], ['no_avoidance_t_d_min_s', 'its time'],
+    ['bank_cmd_requested_max_deg', 'max |bank command| requested'], ['bank_cmd_applied_max_deg', 'max |bank command| applied'],
+    ['elevation_cmd_requested_max_deg', 'max |elevation command| requested'],
+    ['elevation_cmd_applied_max_deg', 'max |elevation command| applied'],
+    ['turn_rate_requested_max_deg_s', 'max |turn rate| requested'], ['turn_rate_applied_max_deg_s', 'max |turn rate| applied'],
+    ['commands_within_limits', 'commands within limits'], ['max_path_deviation_m', 'max deviation from the plan'],
+    ['speed_min_mps', 'min speed'], ['speed_max_mps', 'max speed'], ['decisions', 'decisions'],
+    ['duration_s', 'duration'], ['dt_s', 'dt'], ['t_sam_s', 't_sam'], ['seed', 'seed'], ['strategy_provenance', 'provenance']
+  ];
+
+  function summaryTable(section) {
+    var runs = section.runs;
+    var headers = ['figure'].concat(runs.map(function (r) { return r.label; })).concat(['unit']);
+    var rows = [];
+    SUMMARY_KEYS.forEach(function (kv) {
+      var key = kv[0];
+      if (!runs.some(function (r) { return r.summary && r.summary[key] !== undefined; })) return;
+      var row = [kv[1]];
+      runs.forEach(function (r) {
+        var v = r.summary ? r.summary[key] : undefined;
+        var cell = { text: fmt(v) };
+        if (key === 'loss_of_separation') cell.cls = v ? 'bad' : 'good';
+        if (key === 'commands_within_limits') cell.cls = v ? 'good' : 'bad';
+        row.push(cell);
+      });
+      row.push({ text: unitOf(key), cls: 'unit' });
+      rows.push(row);
+    });
+    var numeric = runs.map(function (_, i) { return i + 1; });
+    return table(headers, rows, numeric);
+  }
+
+  function episodesTable(run) {
+    var eps = (run.summary && run.summary.episodes) || [];
+    if (!eps.length) return el('p', { className: 'note', text: run.label + ': no avoidance episode.' });
+    var rows = eps.map(function (e, i) {
+      var modes = e.modes ? Object.keys(e.modes).filter(function (m) { return e.modes[m] > 0; })
+        .map(function (m) { return m + ' ' + e.modes[m]; }).join(', ') : '';
+      return [String(i + 1), fmt(e.start_s), fmt(e.recovery_start_s), fmt(e.end_s), fmt(e.avoidance_duration_s),
+        fmt(e.recovery_duration_s), fmt(e.d_min_m), fmt(e.t_d_min_s), modes];
+    });
+    return table(['episode', 'start (s)', 'recovery start (s)', 'end (s)', 'avoidance (s)', 'recovery (s)', 'd_min (m)',
+      't_d_min (s)', 'decisions per mode'], rows, [1, 2, 3, 4, 5, 6, 7]);
+  }
+
+  function eventsTable(run) {
+    var list = (run.events && run.events.list) || [];
+    var rows = list.map(function (e) {
+      return [fmt(e.t_s, 2), { node: el('span', { className: 'kind ' + e.kind, text: e.kind }) }, e.text];
+    });
+    var box = el('div', { className: 'events' }, [table(['t (s)', 'event', 'what'], rows, [0])]);
+    if (run.events && run.events.omitted) {
+      box.appendChild(el('p', { className: 'note', text: run.events.omitted + ' later events omitted (see trace.csv).' }));
+    }
+    return box;
+  }
+
+  function paperTable(paper) {
+    var wrap = el('section', { className: 'paper', id: 'paper' }, [el('h2', { text: "The paper's cases: paper versus measured" })]);
+    var keys = [['d_min_minus_r_safe_m', 'd_min - r_safe (m)'], ['t_d_min_s', 't_d_min (s)'],
+      ['avoidance_duration_s', 'avoidance (s)'], ['recovery_duration_s', 'recovery (s)']];
+    var headers = ['case'];
+    keys.forEach(function (k) { headers.push(k[1] + ' paper', 'measured', 'diff'); });
+    headers.push('loss of separation', 'within limits', 'no avoidance d_min - r_safe (m)');
+    var rows = (paper.cases || []).map(function (c) {
+      var p = c.paper || {}, m = c.measured || {};
+      var row = [{ node: el('a', { href: '#case' + c['case'], text: String(c['case']) }) }];
+      keys.forEach(function (k) {
+        var pv = p[k[0]], mv = m[k[0]];
+        row.push(fmt(pv), fmt(mv), isNum(pv) && isNum(mv) ? (mv - pv >= 0 ? '+' : '') + (mv - pv).toFixed(2) : '\u2013');
+      });
+      row.push({ text: fmt(m.loss_of_separation), cls: m.loss_of_separation ? 'bad' : 'good' },
+        { text: fmt(m.commands_within_limits), cls: m.commands_within_limits ? 'good' : 'bad' },
+        fmt(m.no_avoidance_d_min_minus_r_safe_m));
+      return row;
+    });
+    var numeric = [];
+    for (var i = 1; i <= 12; i++) numeric.push(i);
+    numeric.push(15);
+    wrap.appendChild(el('p', { className: 'note', text: 'Measured values are those of the first avoidance episode; diff = measured - paper.' }));
+    wrap.appendChild(table(headers, rows, numeric));
+    if (paper.table8 && paper.table8.length) {
+      wrap.appendChild(el('h3', { text: 'Table 8: case 2, d_min - r_safe for several r_safe and c_r' }));
+      wrap.appendChild(table(['r_safe (m)', 'c_r', 'paper (m)', 'measured (m)', 'diff (m)'], paper.table8.map(function (r) {
+        return [fmt(r.r_safe_m), fmt(r.c_r), fmt(r.paper_m), fmt(r.measured_m),
+          isNum(r.measured_m) && isNum(r.paper_m) ? (r.measured_m - r.paper_m >= 0 ? '+' : '') + (r.measured_m - r.paper_m).toFixed(2) : '\u2013'];
+      }), [0, 1, 2, 3, 4]));
+    }
+    return wrap;
+  }
+
+  // ---------------------------------------------------------------- the page
+
+  function sectionId(section, index) {
+    var m = /case\s*(\d+)/i.exec(section.scenario);
+    return m ? 'case' + m[1] : 'scenario-' + (index + 1) + '-' + slug(section.scenario);
+  }
+
+  var pending = [];
+
+  function addSection(main, section, index) {
+    var id = sectionId(section, index);
+    var node = el('section', { className: 'scenario', id: id });
+    node.appendChild(el('h2', { text: section.scenario }));
+    if (section.description) node.appendChild(el('p', { className: 'description', text: section.description }));
+    var runInfo = section.runs.map(function (r) {
+      return r.label + ': ' + r.dir + ' (' + r.samples + ' samples per UAV, ' + r.plotted_samples + ' plotted)';
+    }).join('; ');
+    node.appendChild(el('p', { className: 'note', text: runInfo }));
+
+    var left = el('div', null, [el('h3', { text: 'Summary' }), summaryTable(section)]);
+    var right = el('div', null, [el('h3', { text: 'Events' })]);
+    section.runs.forEach(function (r) {
+      if (section.runs.length > 1) right.appendChild(el('h3', { text: r.label }));
+      right.appendChild(eventsTable(r));
+    });
+    var episodes = el('div', null, [el('h3', { text: 'Avoidance episodes' })]);
+    section.runs.forEach(function (r) {
+      if (section.runs.length > 1) episodes.appendChild(el('p', { className: 'note', text: r.label }));
+      episodes.appendChild(episodesTable(r));
+    });
+    node.appendChild(el('div', { className: 'tables' }, [left, right]));
+    node.appendChild(episodes);
+
+    var plots = el('div', { className: 'plots' });
+    var specs = [
+      trajectory3d(section), planeXY(section), distancePlot(section),
+      commandPlot(section, 'bank', 'Bank command: requested, applied (clipped), flown; limits', 'bank_cmd_req_deg', 'bank_cmd_deg',
+        'bank_deg', 'bank_max_deg', 'bank_max_deg', 'bank'),
+      commandPlot(section, 'elevation-command', 'Elevation command: requested, applied (clipped), flown; limits',
+        'elevation_cmd_req_deg', 'elevation_cmd_deg', 'elevation_deg', 'climb_max_deg', 'dive_max_deg', 'elevation'),
+      attitudePlot(section)
+    ];
+    specs.forEach(function (spec) {
+      var div = el('div', { className: 'plot' + (spec.wide ? ' wide' : ''), id: id + '-' + spec.kind, 'data-kind': spec.kind });
+      plots.appendChild(div);
+      pending.push({ div: div, spec: spec });
+    });
+    node.appendChild(plots);
+    main.appendChild(node);
+    return { id: id, name: section.scenario };
+  }
+
+  function build() {
+    var main = document.getElementById('report');
+    main.textContent = '';
+    if (data.paper && data.paper.cases) main.appendChild(paperTable(data.paper));
+    var toc = document.getElementById('toc');
+    var links = (data.sections || []).map(function (s, i) { return addSection(main, s, i); });
+    if (links.length > 1 && toc) {
+      links.forEach(function (l) { toc.appendChild(el('a', { href: '#' + l.id, text: l.name })); });
+    }
+    // One plot after another keeps the page responsive while a long paper report draws.
+    var chain = Promise.resolve();
+    pending.forEach(function (p) {
+      chain = chain.then(function () {
+        return Plotly.newPlot(p.div, p.spec.traces, p.spec.layout, CONFIG).then(function () {
+          status.plots += 1;
+          status.traces += p.spec.traces.length;
+        });
+      });
+    });
+    return chain;
+  }
+
+  try {
+    build().then(function () { status.ready = true; }, function (e) { showError(e && e.stack || e); status.ready = true; });
+  } catch (e) {
+    showError(e && e.stack || e);
+    status.ready = true;
+  }
+})();
