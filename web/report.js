@@ -170,6 +170,25 @@
     };
   }
 
+  // Equal scales on the three axes (spheres look round) unless an axis spans less than a quarter of the longest,
+  // which is then stretched so that a climb or a dive stays visible.
+  function aspectRatio(traces) {
+    var lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+    traces.forEach(function (t) {
+      [t.x, t.y, t.z].forEach(function (values, axis) {
+        (values || []).forEach(function (v) {
+          (Array.isArray(v) ? v : [v]).forEach(function (w) {
+            if (isNum(w)) { lo[axis] = Math.min(lo[axis], w); hi[axis] = Math.max(hi[axis], w); }
+          });
+        });
+      });
+    });
+    var span = lo.map(function (l, i) { return isFinite(l) ? Math.max(hi[i] - l, 1) : 1; });
+    var longest = Math.max(span[0], span[1], span[2]);
+    var r = span.map(function (d) { return Math.max(d / longest, 0.25); });
+    return { x: r[0], y: r[1], z: r[2] };
+  }
+
   function baseLayout(title, xTitle, yTitle) {
     return {
       title: { text: title, font: { size: 14 }, x: 0.02, xanchor: 'left' },
@@ -237,9 +256,10 @@
       margin: { l: 0, r: 0, t: 40, b: 0 },
       legend: { x: 0, y: 1, bgcolor: 'rgba(255,255,255,0.7)', font: { size: 11 } },
       scene: {
-        aspectmode: 'data',
+        aspectmode: 'manual',
+        aspectratio: aspectRatio(traces),
         xaxis: { title: { text: 'x (m)' } }, yaxis: { title: { text: 'y (m)' } }, zaxis: { title: { text: 'z (m)' } },
-        camera: { eye: { x: -1.4, y: -1.4, z: 0.9 } }
+        camera: { eye: { x: -1.15, y: -1.15, z: 0.7 } }
       }
     };
     return { kind: 'trajectory-3d', wide: true, traces: traces, layout: layout };
@@ -295,11 +315,12 @@
   }
 
   function distancePlot(section) {
-    var traces = [], annotations = [];
+    var traces = [], annotations = [], top = 0, highest = 0;
     section.runs.forEach(function (run, r) {
       var dash = RUN_DASH[r % RUN_DASH.length];
       run.intruders.forEach(function (b, i) {
         if (!b.distance_m) return;
+        b.distance_m.forEach(function (d) { if (isNum(d)) highest = Math.max(highest, d); });
         var name = runName(section, run, 'distance to ' + b.id);
         traces.push({
           type: 'scatter', mode: 'lines', name: name, x: run.t, y: b.distance_m,
@@ -315,14 +336,21 @@
           marker: { size: 10, symbol: 'x', color: '#000' },
           hovertemplate: name + '<extra></extra>'
         });
-        annotations.push({ x: m.t_s, y: m.d_m, text: 'd_min ' + fmt(m.d_m) + ' m', showarrow: true, arrowhead: 2, ax: 30, ay: -30, font: { size: 11 } });
+        annotations.push({ x: m.t_s, y: m.d_m, text: (run.intruders.length > 1 ? b.id + ' ' : '') + 'd_min ' + fmt(m.d_m) + ' m',
+          showarrow: true, arrowhead: 2, ax: 30 + 10 * annotations.length, ay: -30 - 22 * annotations.length, font: { size: 11 } });
+        top = Math.max(top, m.d_m);
       });
     });
     var first = section.runs[0], s = first.summary || {};
     var lines = [hline(first.t, s.alert_threshold_m, 'A_t = ' + fmt(s.alert_threshold_m) + ' m', ALERT_COLOR, 'dot'),
       hline(first.t, s.r_safe_m, 'r_safe = ' + fmt(s.r_safe_m) + ' m', R_SAFE_COLOR, 'dash')];
     lines.forEach(function (l) { if (l) traces.push(l); });
-    var layout = baseLayout('Distance to each intruder', 't (s)', 'distance (m)');
+    // Long runs end kilometres away; the first view shows the encounter (double-click shows everything).
+    var near = Math.max(6 * (isNum(s.alert_threshold_m) ? s.alert_threshold_m : 0), 3 * top);
+    var zoomed = near > 0 && highest > 1.5 * near;
+    var layout = baseLayout('Distance to each intruder' + (zoomed ? ' (zoomed on the encounter; double-click for all)' : ''),
+      't (s)', 'distance (m)');
+    if (zoomed) layout.yaxis.range = [0, near];
     layout.shapes = phaseShapes(first);
     layout.annotations = annotations;
     layout.hovermode = 'x unified';
@@ -382,9 +410,10 @@
     });
     var layout = baseLayout('Heading and elevation of the ownship', 't (s)', 'heading (deg)');
     layout.yaxis.range = [-180, 180];
-    layout.yaxis.dtick = 45;
-    layout.yaxis2 = { title: { text: 'elevation (deg)' }, overlaying: 'y', side: 'right', zeroline: false, showgrid: false };
-    layout.margin.r = 60;
+    layout.yaxis.dtick = 90;
+    layout.yaxis.domain = [0.42, 1];
+    layout.yaxis2 = { title: { text: 'elevation (deg)' }, domain: [0, 0.34], zeroline: false };
+    layout.xaxis.anchor = 'y2';
     layout.shapes = phaseShapes(section.runs[0]);
     return { kind: 'attitude', traces: traces, layout: layout };
   }
