@@ -1,0 +1,173 @@
+// Reports of real runs: flown through the io layer from a fixture scenario and from paper case 6 (600 s), then
+// written, read back and checked for what the page needs, determinism, self-containment and size.
+#include "report/page_data.hpp"
+#include "report/trace.hpp"
+
+#include "test_support.hpp"
+
+#include <deconflict/io.hpp>
+#include <deconflict/report.hpp>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+namespace deconflict::report {
+namespace {
+
+namespace fs = std::filesystem;
+using test::readFile;
+using test::scratchDir;
+using test::writeFile;
+using ::testing::HasSubstr;
+
+const fs::path kFixture = fs::path(DECONFLICT_REPORT_TEST_DATA) / "encounter.yaml";
+
+fs::path flyFixture(const fs::path& dir, const std::string& strategy = "es") {
+  const auto loaded = io::loadScenario(kFixture);
+  io::runScenario(loaded, strategy, dir);
+  return dir;
+}
+
+void requirePlotly() {
+#if !DECONFLICT_HAVE_PLOTLY
+  GTEST_SKIP() << "this build has no plotly.min.js to embed (run scripts/install-deps.sh, then reconfigure)";
+#endif
+}
+
+bool containsTime(const nlohmann::json& t, double time) {
+  for (const auto& v : t)
+    if (v.is_number() && std::abs(v.get<double>() - time) < 1e-6) return true;
+  return false;
+}
+
+TEST(PageData, DecimatedRunKeepsPhaseChangesAndTheMinimum) {
+  const auto dir = flyFixture(scratchDir() / "run");
+  const report::Run run = readRun(dir);
+  ReportOptions options;
+  options.max_points_per_trace = 200;  // far below the 10001 samples, so decimation has to choose
+  const auto data = runData(run, options);
+
+  EXPECT_EQ(data["samples"], 10001);
+  EXPECT_LE(data["plotted_samples"].get<std::size_t>(), 200u + 12u);
+  const auto& t = data["t"];
+  // Every phase interval starts at a plotted sample, so the colouring changes exactly where the phase does.
+  ASSERT_GE(data["phases"].size(), 3u);  // nominal, avoiding, ..., nominal
+  EXPECT_EQ(data["phases"][0]["phase"], "nominal");
+  EXPECT_EQ(data["phases"][1]["phase"], "avoiding");
+  for (const auto& p : data["phases"]) EXPECT_TRUE(containsTime(t, p["start_s"].get<double>())) << p.dump();
+  // The closest approach is plotted, and agrees with the summary.
+  ASSERT_TRUE(data.contains("closest"));
+  const double t_min = data["closest"]["t_s"].get<double>();
+  EXPECT_NEAR(t_min, run.summary["t_d_min_s"].get<double>(), 0.006);
+  EXPECT_TRUE(containsTime(t, t_min));
+  ASSERT_EQ(data["minima"].size(), 1u);
+  EXPECT_NEAR(data["minima"][0]["d_m"].get<double>(), run.summary["d_min_m"].get<double>(), 0.01);
+  double plotted_min = 1e300;
+  for (const auto& d : data["intruders"][0]["distance_m"])
+    if (d.is_number()) plotted_min = std::min(plotted_min, d.get<double>());
+  EXPECT_NEAR(plotted_min, run.summary["d_min_m"].get<double>(), 0.01);  // the plotted curve reaches the minimum
+}
+
+TEST(PageData, EventsListFirstAlertStagesAndEnd) {
+  const auto dir = flyFixture(scratchDir() / "run");
+  const auto data = runData(readRun(dir), {});
+  std::string kinds;
+  for (const auto& e : data["events"]["list"]) kinds += e["kind"].get<std::string>() + " ";
+  EXPECT_THAT(kinds, HasSubstr("start alert"));
+  EXPECT_THAT(kinds, HasSubstr("stage"));
+  EXPECT_THAT(kinds, HasSubstr("dmin"));
+  EXPECT_THAT(kinds, ::testing::EndsWith("end "));
+  const auto& first_alert = data["events"]["list"][1];
+  EXPECT_EQ(first_alert["kind"], "alert");
+  EXPECT_NEAR(first_alert["t_s"].get<double>(), data["summary"]["episodes"][0]["start_s"].get<double>(), 1e-6);
+}
+
+TEST(PageData, RunsOfOneScenarioOverlayInOneSection) {
+  const auto root = scratchDir();
+  flyFixture(root / "es", "es");
+  flyFixture(root / "none", "none");
+  const auto page = pageData({readRun(root / "es"), readRun(root / "none")}, {}, nullptr);
+  ASSERT_EQ(page["sections"].size(), 1u);
+  ASSERT_EQ(page["sections"][0]["runs"].size(), 2u);
+  EXPECT_EQ(page["sections"][0]["runs"][0]["label"], "es");
+  EXPECT_EQ(page["sections"][0]["runs"][1]["label"], "none");
+}
+
+TEST(Report, SameInputSameBytesAndSelfContained) {
+  requirePlotly();
+  const auto root = scratchDir();
+  const auto dir = flyFixture(root / "run");
+  writeReport({dir}, root / "a.html");
+  writeReport({dir}, root / "b.html");
+  const std::string a = readFile(root / "a.html"), b = readFile(root / "b.html");
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+  EXPECT_THAT(a, HasSubstr("plotly.js v"));           // Plotly inlined
+  EXPECT_THAT(a, ::testing::Not(HasSubstr("<script src")));  // nothing fetched at view time
+  EXPECT_THAT(a, ::testing::Not(HasSubstr("<link")));
+  EXPECT_THAT(a, ::testing::Not(HasSubstr("DECONFLICT:")));  // every marker of the template filled
+  EXPECT_THAT(a, HasSubstr("<title>deconflict report</title>"));
+}
+
+TEST(Report, TitleAndDataAreEscaped) {
+  requirePlotly();
+  const auto root = scratchDir();
+  const auto dir = flyFixture(root / "run");
+  ReportOptions options;
+  options.title = "</script><b>x & y</b>";
+  writeReport({dir}, root / "r.html", options);
+  const std::string html = readFile(root / "r.html");
+  EXPECT_THAT(html, HasSubstr("&lt;/script&gt;&lt;b&gt;x &amp; y&lt;/b&gt;"));
+  EXPECT_THAT(html, ::testing::Not(HasSubstr("</script><b>")));  // the data element cannot be closed by the title
+}
+
+TEST(Report, LongRunStaysUnderTenMegabytes) {
+  requirePlotly();
+  const fs::path scenario = fs::path(DECONFLICT_SOURCE_DIR) / "scenarios" / "paper" / "case6.yaml";
+  if (!fs::exists(scenario)) GTEST_SKIP() << scenario << " not found";
+  const auto root = scratchDir();
+  io::runScenario(io::loadScenario(scenario), "es", root / "case6");
+  writeReport({root / "case6"}, root / "case6.html");
+  const auto bytes = fs::file_size(root / "case6.html");
+  EXPECT_LT(bytes, 10u * 1000u * 1000u);
+  const auto data = runData(readRun(root / "case6"), {});
+  EXPECT_GE(data["samples"].get<std::size_t>(), 60000u);
+  EXPECT_LE(data["plotted_samples"].get<std::size_t>(), 3000u + 40u);
+}
+
+TEST(Report, PaperDirectoryGivesOneSectionPerCaseAndTheTable) {
+  requirePlotly();
+  const auto root = scratchDir();
+  flyFixture(root / "case1");
+  flyFixture(root / "case3");
+  writeFile(root / "paper.json",
+            R"({"cases":[{"case":1,"paper":{"d_min_minus_r_safe_m":46.2},"measured":{"d_min_minus_r_safe_m":40.0}},)"
+            R"({"case":2,"paper":{},"measured":{}},{"case":3,"paper":{},"measured":{}}],"table8":[]})");
+  const auto dirs = paperRunDirs(root);
+  ASSERT_EQ(dirs.size(), 2u);  // case 2 has no directory
+  EXPECT_EQ(dirs[0], root / "case1");
+  EXPECT_EQ(dirs[1], root / "case3");
+  writePaperReport(root, root / "report.html");
+  const std::string html = readFile(root / "report.html");
+  EXPECT_THAT(html, HasSubstr("<title>deconflict: the paper's cases</title>"));
+  EXPECT_THAT(html, HasSubstr("\"d_min_minus_r_safe_m\":46.2"));
+}
+
+TEST(Report, ErrorsNameTheFile) {
+  const auto root = scratchDir();
+  EXPECT_THAT([&] { writeReport({root / "missing"}, root / "r.html"); },
+              ::testing::ThrowsMessage<std::runtime_error>(HasSubstr((root / "missing" / "summary.json").string())));
+  EXPECT_THAT([&] { (void)paperRunDirs(root); },
+              ::testing::ThrowsMessage<std::runtime_error>(HasSubstr((root / "paper.json").string() + ": cannot open")));
+  writeFile(root / "paper.json", R"({"cases": 3})");
+  EXPECT_THAT([&] { (void)paperRunDirs(root); },
+              ::testing::ThrowsMessage<std::runtime_error>(HasSubstr("paper.json: cases: expected a list")));
+  EXPECT_THAT([&] { writeReport({}, root / "r.html"); }, ::testing::ThrowsMessage<std::runtime_error>(HasSubstr("no run directory")));
+}
+
+}  // namespace
+}  // namespace deconflict::report
