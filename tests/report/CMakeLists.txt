@@ -1,5 +1,4 @@
-# Unit tests of the report library (trace reader, decimation, page data, HTML) and a helper that flies a scenario
-# into a run directory through the io layer.
+# Unit tests of the report library: trace reader, decimation, page data, HTML.
 file(GLOB report_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 if(report_test_sources AND TARGET deconflict_report)
   add_executable(report_tests ${report_test_sources})
@@ -9,6 +8,3 @@ if(report_test_sources AND TARGET deconflict_report)
                              DECONFLICT_HAVE_PLOTLY=${DECONFLICT_HAVE_PLOTLY})
   gtest_discover_tests(report_tests DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()
-
-add_executable(report_make_run make_run.cpp)
-target_link_libraries(report_make_run PRIVATE deconflict)
