@@ -254,12 +254,12 @@
       title: { text: '3-D trajectories (spheres about the intruder at the closest approach)', font: { size: 14 }, x: 0.02, xanchor: 'left' },
       font: FONT,
       margin: { l: 0, r: 0, t: 40, b: 0 },
-      legend: { x: 0, y: 1, bgcolor: 'rgba(255,255,255,0.7)', font: { size: 11 } },
+      legend: { x: 1, xanchor: 'right', y: 1, bgcolor: 'rgba(255,255,255,0.7)', font: { size: 11 } },
       scene: {
         aspectmode: 'manual',
         aspectratio: aspectRatio(traces),
         xaxis: { title: { text: 'x (m)' } }, yaxis: { title: { text: 'y (m)' } }, zaxis: { title: { text: 'z (m)' } },
-        camera: { eye: { x: -1.15, y: -1.15, z: 0.7 } }
+        camera: { eye: { x: -0.85, y: -0.85, z: 0.55 } }
       }
     };
     return { kind: 'trajectory-3d', wide: true, traces: traces, layout: layout };
