@@ -1,4 +1,5 @@
 #include <deconflict/strategies.hpp>
+#include <deconflict/strategies/baselines.hpp>
 
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,10 @@ std::unique_ptr<core::Strategy> make(const StrategyContext& context) {
 // Display order. Baselines add their entries here.
 constexpr Entry kEntries[] = {
     {"es", &make<EsStrategy>},
+    {"fftc", &make<FftcStrategy>},
+    {"dapf", &make<DapfStrategy>},
+    {"orca", &make<OrcaStrategy>},
+    {"mvp", &make<MvpStrategy>},
     {"none", &make<PlanFollower>},
 };
 }  // namespace
@@ -27,6 +32,14 @@ std::vector<std::string_view> strategyNames() {
   std::vector<std::string_view> names;
   for (const Entry& e : kEntries) names.push_back(e.name);
   return names;
+}
+
+ParameterList strategyParameters(const core::Strategy& strategy) {
+  if (const auto* s = dynamic_cast<const FftcStrategy*>(&strategy)) return s->params().list();
+  if (const auto* s = dynamic_cast<const DapfStrategy*>(&strategy)) return s->params().list();
+  if (const auto* s = dynamic_cast<const OrcaStrategy*>(&strategy)) return s->params().list();
+  if (const auto* s = dynamic_cast<const MvpStrategy*>(&strategy)) return s->params().list();
+  return {};
 }
 
 std::unique_ptr<core::Strategy> makeStrategy(std::string_view name, const StrategyContext& context) {

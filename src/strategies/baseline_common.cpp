@@ -1,0 +1,102 @@
+#include "baseline_common.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace deconflict::strategies {
+
+Vec3 planReturnVelocity(const core::PlannedPath& plan, double t_s, double t_sam_s, const Vec3& position_m,
+                        double gain_1_s) noexcept {
+  return plan.at(t_s + t_sam_s).velocity_mps + gain_1_s * (plan.at(t_s).position_m - position_m);
+}
+
+namespace detail {
+
+ParamReader::ParamReader(const StrategyContext& context, std::string_view strategy) : strategy_(strategy) {
+  const auto it = context.strategy_params.find(strategy_);
+  if (it != context.strategy_params.end()) overrides_ = &it->second;
+}
+
+double ParamReader::get(std::string_view key, double fallback) {
+  known_ += (known_.empty() ? "" : ", ") + std::string(key);
+  if (overrides_ == nullptr) return fallback;
+  const auto it = overrides_->find(std::string(key));
+  if (it == overrides_->end()) return fallback;
+  if (!std::isfinite(it->second)) fail(key, it->second, "must be finite");
+  return it->second;
+}
+
+void ParamReader::fail(std::string_view key, double value, std::string_view rule) const {
+  throw std::invalid_argument("strategy_params." + strategy_ + "." + std::string(key) + " = " +
+                              deconflict::detail::str(value) + " " + std::string(rule));
+}
+
+void ParamReader::requirePositive(std::string_view key, double value) const {
+  if (!(value > 0.0)) fail(key, value, "must be > 0");
+}
+void ParamReader::requireNonNegative(std::string_view key, double value) const {
+  if (!(value >= 0.0)) fail(key, value, "must be >= 0");
+}
+void ParamReader::requireOpenUnit(std::string_view key, double value) const {
+  if (!(value > 0.0 && value < 1.0)) fail(key, value, "must be in (0, 1)");
+}
+void ParamReader::requireFlag(std::string_view key, double value) const {
+  if (!(value == 0.0 || value == 1.0)) fail(key, value, "must be 0 or 1");
+}
+void ParamReader::requireWholeNonNegative(std::string_view key, double value) const {
+  if (!(value >= 0.0 && value == std::floor(value))) fail(key, value, "must be a whole number >= 0");
+}
+
+void ParamReader::finish() const {
+  if (overrides_ == nullptr) return;
+  for (const auto& [key, value] : *overrides_) {
+    bool found = false;
+    std::string_view rest = known_;
+    while (!rest.empty()) {
+      const std::size_t comma = rest.find(", ");
+      const std::string_view k = rest.substr(0, comma);
+      if (k == key) found = true;
+      rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 2);
+    }
+    if (!found) {
+      throw std::invalid_argument("strategy_params." + strategy_ + ": unknown parameter '" + key + "' (known: " +
+                                  known_ + ")");
+    }
+  }
+}
+
+void checkInput(const char* function, const core::StrategyInput& input, std::size_t max_intruders) {
+  requireFinite(function, "t_s", input.t_s);
+  requireFinite(function, "own.position_m", input.own.position_m);
+  requireFinite(function, "own.velocity_mps", input.own.velocity_mps);
+  requireFinite(function, "bank_rad", input.bank_rad);
+  if (input.intruders.size() > max_intruders) {
+    deconflict::detail::throwPrecondition(function, "intruders.size() = " + std::to_string(input.intruders.size()) +
+                                                        " exceeds max_intruders = " + std::to_string(max_intruders));
+  }
+  for (const core::IntruderState& b : input.intruders) {
+    requireFinite(function, "intruder.position_m", b.position_m);
+    requireFinite(function, "intruder.velocity_mps", b.velocity_mps);
+  }
+}
+
+core::StrategyOutput outputFromVelocity(const Vec3& desired_mps, const Vec3& current_mps, double speed_mps) {
+  core::StrategyOutput out;
+  const Vec3& v = desired_mps.norm() > kTinySpeed ? desired_mps : current_mps;
+  out.heading_rad = headingOf(v);
+  out.elevation_rad = elevationOf(v);
+  out.speed_mps = speed_mps;
+  return out;
+}
+
+core::StrategyOutput followPlan(const core::PlannedPath& plan, double t_s, double t_sam_s, const core::OwnshipState& own,
+                                double gain_1_s, const model::FixedWingLimits* speed_limits) {
+  const Vec3 v = planReturnVelocity(plan, t_s, t_sam_s, own.position_m, gain_1_s);
+  const double speed = speed_limits != nullptr ? clampSpeed(v.norm(), *speed_limits) : own.velocity_mps.norm();
+  core::StrategyOutput out = outputFromVelocity(v, own.velocity_mps, speed);
+  out.plan_time_s = t_s;
+  return out;
+}
+
+}  // namespace detail
+}  // namespace deconflict::strategies

@@ -1,0 +1,62 @@
+#pragma once
+// Private helpers shared by the baselines: parameter overrides with validation, input checks, and the
+// conversion of a desired velocity into the heading / elevation / speed the model flies.
+#include <deconflict/strategies/baselines.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <initializer_list>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace deconflict::strategies::detail {
+
+/// Reads `strategy_params.<strategy>` overrides. Every key must be one of those declared with get(); finish()
+/// throws std::invalid_argument naming an unknown key and the known ones.
+class ParamReader {
+ public:
+  ParamReader(const StrategyContext& context, std::string_view strategy);
+  /// The override of `key` or `fallback`; throws std::invalid_argument when the value breaks `rule`.
+  double get(std::string_view key, double fallback);
+  /// Rule helpers: each throws naming strategy, key, value and the rule.
+  void requirePositive(std::string_view key, double value) const;
+  void requireNonNegative(std::string_view key, double value) const;
+  void requireOpenUnit(std::string_view key, double value) const;          // in (0, 1)
+  void requireFlag(std::string_view key, double value) const;              // 0 or 1
+  void requireWholeNonNegative(std::string_view key, double value) const;  // 0, 1, 2, ...
+  void finish() const;
+
+ private:
+  [[noreturn]] void fail(std::string_view key, double value, std::string_view rule) const;
+  const std::map<std::string, double>* overrides_ = nullptr;
+  std::string strategy_;
+  std::string known_;
+};
+
+/// Throws PreconditionError on non-finite input or more intruders than the buffers hold.
+void checkInput(const char* function, const core::StrategyInput& input, std::size_t max_intruders);
+
+/// Heading, elevation and speed of a desired velocity. A (near) zero velocity keeps the current direction.
+core::StrategyOutput outputFromVelocity(const Vec3& desired_mps, const Vec3& current_mps, double speed_mps);
+
+/// The plan with a pull back to it. Speed-changing strategies (`speed_limits` given) fly the magnitude of the
+/// pull-back velocity within the limits, so they also catch up along the track; the others keep their speed.
+core::StrategyOutput followPlan(const core::PlannedPath& plan, double t_s, double t_sam_s, const core::OwnshipState& own,
+                                double gain_1_s, const model::FixedWingLimits* speed_limits);
+
+/// A speed inside the model's limits.
+inline double clampSpeed(double speed_mps, const model::FixedWingLimits& limits) noexcept {
+  return std::min(std::max(speed_mps, limits.speed_min_mps), limits.speed_max_mps);
+}
+
+/// Horizontal unit normal to the left of a heading, (-sin gamma, cos gamma, 0).
+inline Vec3 leftOf(double heading_rad) noexcept { return {-std::sin(heading_rad), std::cos(heading_rad), 0.0}; }
+
+/// Relative speeds below this (m/s) are treated as no relative motion: 1e-9 m/s moves a millimetre in 11 days,
+/// far below anything that matters, far above round-off of speeds of order 100 m/s (1e-14).
+inline constexpr double kTinySpeed = 1e-9;
+/// Distances below this (m) are treated as coincident positions, for the same reason.
+inline constexpr double kTinyDistance = 1e-9;
+
+}  // namespace deconflict::strategies::detail

@@ -1,0 +1,124 @@
+// DAPF, reconstructed (BASELINES.md): the paper's gains on the dynamic potential field of Ge and Cui (2002),
+// which acts on relative position and relative velocity. Heading (rate limited by w_max) and speed.
+#include "baseline_common.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace deconflict::strategies {
+
+DapfParams DapfParams::fromContext(const StrategyContext& context) {
+  DapfParams p;
+  detail::ParamReader r(context, "dapf");
+  p.k_p_att = r.get("k_p_att", p.k_p_att);
+  r.requireNonNegative("k_p_att", p.k_p_att);
+  p.k_v_att = r.get("k_v_att", p.k_v_att);
+  r.requireNonNegative("k_v_att", p.k_v_att);
+  p.k_p_rep = r.get("k_p_rep", p.k_p_rep);
+  r.requireNonNegative("k_p_rep", p.k_p_rep);
+  p.k_v_rep = r.get("k_v_rep", p.k_v_rep);
+  r.requireNonNegative("k_v_rep", p.k_v_rep);
+  p.k_damp = r.get("k_damp", p.k_damp);
+  r.requireNonNegative("k_damp", p.k_damp);
+  p.k_v = r.get("k_v", p.k_v);
+  r.requirePositive("k_v", p.k_v);
+  p.k_a = r.get("k_a", p.k_a);
+  r.requirePositive("k_a", p.k_a);
+  p.w_max_rad_s = r.get("w_max_rad_s", p.w_max_rad_s);
+  r.requirePositive("w_max_rad_s", p.w_max_rad_s);
+  p.rho_0_m = r.get("rho_0_m", p.rho_0_m);
+  r.requirePositive("rho_0_m", p.rho_0_m);
+  p.a_max_mps2 = r.get("a_max_mps2", p.a_max_mps2);
+  r.requireNonNegative("a_max_mps2", p.a_max_mps2);
+  p.min_clearance_m = r.get("min_clearance_m", p.min_clearance_m);
+  r.requirePositive("min_clearance_m", p.min_clearance_m);
+  p.return_gain_1_s = r.get("return_gain_1_s", p.return_gain_1_s);
+  r.requireNonNegative("return_gain_1_s", p.return_gain_1_s);
+  r.finish();
+  return p;
+}
+
+ParameterList DapfParams::list() const {
+  return {{"k_p_att", k_p_att}, {"k_v_att", k_v_att}, {"k_p_rep", k_p_rep},
+          {"k_v_rep", k_v_rep}, {"k_damp", k_damp},   {"k_v", k_v},
+          {"k_a", k_a},         {"w_max_rad_s", w_max_rad_s}, {"rho_0_m", rho_0_m},
+          {"a_max_mps2", a_max_mps2}, {"min_clearance_m", min_clearance_m}, {"return_gain_1_s", return_gain_1_s}};
+}
+
+Vec3 dapfRepulsion(const DapfParams& p, double r_safe_m, double a_max_mps2, const Vec3& own_position_m,
+                   const Vec3& own_velocity_mps, const core::IntruderState& intruder) noexcept {
+  const Vec3 los = intruder.position_m - own_position_m;
+  const double dist = los.norm();
+  if (dist <= detail::kTinyDistance) return Vec3::Zero();  // coincident: no direction to push along
+  const Vec3 n_ro = los / dist;
+  const Vec3 v_rel = own_velocity_mps - intruder.velocity_mps;  // ownship relative to the intruder
+  const double v_ro = v_rel.dot(n_ro);                          // approach speed
+  const double rho = dist - r_safe_m;
+  if (!(v_ro > 0.0) || rho >= p.rho_0_m) return Vec3::Zero();
+  const double rho_m = v_ro * v_ro / (2.0 * a_max_mps2);
+  // rho - rho_m <= 0: braking can no longer stop the approach; the field is floored instead of singular.
+  const double gap = std::max(rho - rho_m, p.min_clearance_m);
+  const double rho_c = std::max(rho, p.min_clearance_m);
+  const Vec3 across = v_rel - v_ro * n_ro;
+  const double v_perp = across.norm();
+  Vec3 f = -(p.k_p_rep + p.k_v_rep * v_ro) / (gap * gap) * n_ro;
+  // The second term pushes along the ownship's own drift across the LOS (away from the intruder's side).
+  if (v_perp > detail::kTinySpeed) f += p.k_v_rep * v_ro * v_perp / (rho_c * gap * gap) * (across / v_perp);
+  return f;
+}
+
+DapfStrategy::DapfStrategy(const StrategyContext& context)
+    : params_(DapfParams::fromContext(context)),
+      plan_(context.plan),
+      limits_(context.limits),
+      r_safe_m_(context.guidance.avoidance.r_safe_m),
+      t_sam_s_(context.guidance.t_sam_s),
+      a_max_mps2_(params_.a_max_mps2 > 0.0 ? params_.a_max_mps2
+                                           : context.plan.speed() * context.limits.turn_rate_max_rad_s),
+      max_intruders_(context.max_intruders) {}
+
+core::StrategyOutput DapfStrategy::decide(const core::StrategyInput& input) {
+  detail::checkInput("DapfStrategy::decide", input, max_intruders_);
+  const Vec3& p = input.own.position_m;
+  const Vec3& v = input.own.velocity_mps;
+
+  Vec3 f_rep = Vec3::Zero();
+  bool active = false;
+  for (const core::IntruderState& b : input.intruders) {
+    const Vec3 f = dapfRepulsion(params_, r_safe_m_, a_max_mps2_, p, v, b);
+    if (f.squaredNorm() > 0.0) active = true;
+    f_rep += f;
+  }
+  const Vec3 previous = has_previous_ ? previous_velocity_mps_ : v;
+  previous_velocity_mps_ = v;
+  has_previous_ = true;
+
+  // Outside every influence zone the field's attraction alone cannot even fly the planned turn (it would need a
+  // lateral force of k_a V gamma_dot, about 27 for case 7), so the shared plan tracker flies the plan there.
+  if (!active) return detail::followPlan(plan_, input.t_s, t_sam_s_, input.own, params_.return_gain_1_s, &limits_);
+
+  const core::PlanSample goal = plan_.at(input.t_s);
+  const Vec3 to_next = plan_.at(input.t_s + t_sam_s_).position_m - p;
+  const Vec3 v_goal = to_next.norm() > detail::kTinyDistance ? Vec3(plan_.speed() * to_next.normalized())
+                                                              : goal.velocity_mps;
+  const Vec3 f_att = params_.k_p_att * (goal.position_m - p) + params_.k_v_att * (v_goal - v);
+  const Vec3 f_damp = -params_.k_damp * (v - previous) / t_sam_s_;
+  const Vec3 f = f_att + f_rep + f_damp;
+
+  const double speed = std::max(v.norm(), detail::kTinySpeed);
+  const double gamma = headingOf(v);
+  const Vec3 e_v = v.norm() > detail::kTinySpeed ? Vec3(v / speed) : horizontalUnit(gamma);
+  const double w = std::clamp(f.dot(detail::leftOf(gamma)) / (params_.k_a * speed), -params_.w_max_rad_s,
+                              params_.w_max_rad_s);
+  core::StrategyOutput out;
+  out.heading_rad = wrapAngle(gamma + w * t_sam_s_);
+  out.elevation_rad = elevationOf(v);  // a horizontal method: the elevation is kept
+  out.speed_mps = detail::clampSpeed(v.norm() + f.dot(e_v) / params_.k_v, limits_);
+  out.phase = core::Phase::kAvoiding;
+  out.mode = core::Mode::kHorizontal;
+  out.conflict = true;
+  out.plan_time_s = input.t_s;
+  return out;
+}
+
+}  // namespace deconflict::strategies

@@ -1,0 +1,177 @@
+// FFTC, reconstructed (BASELINES.md): the sources' body could not be read, so this is a derivation with every
+// element its abstract names. Collision plane of r = P_b - P_a and V = V_b - V_a; e_l along the part of V normal
+// to the LOS (so sigma = sign V_l = +1), or, when V is along r, the horizontal normal to the left of the LOS
+// (which makes an exact head-on a right turn, the core's tie-break).
+#include "baseline_common.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace deconflict::strategies {
+
+namespace {
+// Inside the cone radius the reference rate |V_r| R / (r sqrt(r^2 - R^2)) is undefined; r^2 - R^2 is floored at
+// (1e-3 r)^2, which gives the largest (saturating) reference without a division by zero.
+constexpr double kInsideFloor = 1e-3;
+
+struct CollisionPlane {
+  double r = 0.0;         // range
+  Vec3 e_r, e_l;          // LOS and in-plane normal
+  double v_r = 0.0;       // dr/dt
+  double v_l = 0.0;       // r dlambda/dt (>= 0 by the choice of e_l)
+  double speed = 0.0;     // |V|
+};
+
+CollisionPlane collisionPlane(const Vec3& r_vec, const Vec3& v_rel, const Vec3& own_velocity) noexcept {
+  CollisionPlane c;
+  c.r = r_vec.norm();
+  if (c.r > detail::kTinyDistance) {
+    c.e_r = r_vec / c.r;
+  } else {  // coincident: take the ownship's direction as the LOS, any unit vector if it has none
+    const double v = own_velocity.norm();
+    c.e_r = v > detail::kTinySpeed ? Vec3(own_velocity / v) : Vec3::UnitX();
+  }
+  c.v_r = v_rel.dot(c.e_r);
+  c.speed = v_rel.norm();
+  const Vec3 normal = v_rel - c.v_r * c.e_r;
+  const double n = normal.norm();
+  if (n > detail::kTinySpeed) {
+    c.e_l = normal / n;
+  } else {
+    // V along r (or zero): the horizontal plane; the normal to the left of the LOS.
+    Vec3 left = Vec3::UnitZ().cross(c.e_r);
+    if (left.norm() < 1e-9) left = Vec3::UnitY();  // vertical LOS: any horizontal normal
+    c.e_l = left.normalized();
+  }
+  c.v_l = v_rel.dot(c.e_l);
+  return c;
+}
+
+double powSign(double s, double alpha) noexcept { return s == 0.0 ? 0.0 : std::copysign(std::pow(std::abs(s), alpha), s); }
+
+}  // namespace
+
+void FftcObserver::update(double measured_mps2, double l_1_s, double t_sam_s) noexcept {
+  const double a = std::exp(-l_1_s * t_sam_s);
+  d_hat_mps2 = a * d_hat_mps2 + (1.0 - a) * measured_mps2;
+}
+
+FftcParams FftcParams::fromContext(const StrategyContext& context) {
+  FftcParams p;
+  detail::ParamReader r(context, "fftc");
+  p.k1_1_s = r.get("k1_1_s", p.k1_1_s);
+  r.requireNonNegative("k1_1_s", p.k1_1_s);
+  p.k2 = r.get("k2", p.k2);
+  r.requireNonNegative("k2", p.k2);
+  p.alpha = r.get("alpha", p.alpha);
+  r.requireOpenUnit("alpha", p.alpha);
+  p.l_1_s = r.get("l_1_s", p.l_1_s);
+  r.requirePositive("l_1_s", p.l_1_s);
+  p.a_max_mps2 = r.get("a_max_mps2", p.a_max_mps2);
+  r.requireNonNegative("a_max_mps2", p.a_max_mps2);
+  p.reference_filter_s = r.get("reference_filter_s", p.reference_filter_s);
+  r.requireNonNegative("reference_filter_s", p.reference_filter_s);
+  p.radius_m = r.get("radius_m", p.radius_m);
+  r.requireNonNegative("radius_m", p.radius_m);
+  p.return_gain_1_s = r.get("return_gain_1_s", p.return_gain_1_s);
+  r.requireNonNegative("return_gain_1_s", p.return_gain_1_s);
+  r.finish();
+  return p;
+}
+
+ParameterList FftcParams::list() const {
+  return {{"k1_1_s", k1_1_s},     {"k2", k2},
+          {"alpha", alpha},       {"l_1_s", l_1_s},
+          {"a_max_mps2", a_max_mps2}, {"reference_filter_s", reference_filter_s},
+          {"radius_m", radius_m}, {"return_gain_1_s", return_gain_1_s}};
+}
+
+FftcStrategy::FftcStrategy(const StrategyContext& context)
+    : params_(FftcParams::fromContext(context)),
+      plan_(context.plan),
+      t_sam_s_(context.guidance.t_sam_s),
+      a_max_mps2_(params_.a_max_mps2 > 0.0 ? params_.a_max_mps2
+                                           : context.plan.speed() * context.limits.turn_rate_max_rad_s),
+      radius_m_(params_.radius_m > 0.0 ? params_.radius_m : context.guidance.avoidance.alertThreshold()),
+      track_(context.max_intruders) {}
+
+core::StrategyOutput FftcStrategy::decide(const core::StrategyInput& input) {
+  detail::checkInput("FftcStrategy::decide", input, track_.size());
+  const Vec3& p_a = input.own.position_m;
+  const Vec3& v_a = input.own.velocity_mps;
+  const double R = radius_m_;
+  const double filter = params_.reference_filter_s > 0.0 ? std::exp(-t_sam_s_ / params_.reference_filter_s) : 0.0;
+
+  // Every intruder's plane, observer and reference derivative are updated each sample, so they are warm when
+  // the intruder becomes the controlled one.
+  int controlled = -1;
+  double controlled_tau = std::numeric_limits<double>::infinity();
+  double u = 0.0;
+  Vec3 e_l_controlled = Vec3::Zero();
+  for (std::size_t i = 0; i < input.intruders.size(); ++i) {
+    const core::IntruderState& b = input.intruders[i];
+    Track& tr = track_[i];
+    const CollisionPlane c = collisionPlane(b.position_m - p_a, b.velocity_mps - v_a, v_a);
+    const double r = std::max(c.r, detail::kTinyDistance);
+    const double lambda_rate = c.v_l / r;
+
+    // Observer: the intruder's acceleration along e_l, sampled from its velocities.
+    if (tr.seen) tr.observer.update((b.velocity_mps - tr.previous_velocity_mps).dot(c.e_l) / t_sam_s_, params_.l_1_s, t_sam_s_);
+    tr.previous_velocity_mps = b.velocity_mps;
+
+    // Reference: the cone boundary on the side V leans to (sigma = +1 with our e_l).
+    const double root = std::sqrt(std::max(r * r - R * R, kInsideFloor * kInsideFloor * r * r));
+    const double ref_rate = std::abs(c.v_r) * R / (r * root);
+    if (tr.seen) {
+      const double raw = (ref_rate - tr.previous_ref_rate_rad_s) / t_sam_s_;
+      tr.ref_accel_rad_s2 = filter * tr.ref_accel_rad_s2 + (1.0 - filter) * raw;
+    }
+    tr.previous_ref_rate_rad_s = ref_rate;
+    tr.seen = true;
+
+    // Active from a conflict until the range opens.
+    const double miss = c.speed > detail::kTinySpeed ? r * std::abs(c.v_l) / c.speed : r;
+    if (c.v_r < 0.0 && miss < R) tr.active = true;
+    if (c.v_r >= 0.0) tr.active = false;
+    if (!tr.active) continue;
+
+    const double tau = c.speed > detail::kTinySpeed ? -c.v_r * r / (c.speed * c.speed) : 0.0;
+    if (controlled < 0 || tau < controlled_tau) {
+      controlled = static_cast<int>(i);
+      controlled_tau = tau;
+      const double s = lambda_rate - ref_rate;
+      last_s_ = s;
+      u = tr.observer.d_hat_mps2 - 2.0 * c.v_r * lambda_rate - r * tr.ref_accel_rad_s2 +
+          r * (params_.k1_1_s * s + params_.k2 * powSign(s, params_.alpha));
+      u = std::clamp(u, -a_max_mps2_, a_max_mps2_);
+      e_l_controlled = c.e_l;
+    }
+  }
+
+  if (controlled < 0) return detail::followPlan(plan_, input.t_s, t_sam_s_, input.own, params_.return_gain_1_s, nullptr);
+
+  // The ownship acceleration u e_l, projected normal to V_a, as heading and elevation rates at constant speed.
+  const double speed = v_a.norm();
+  const double gamma = headingOf(v_a);
+  const double theta = elevationOf(v_a);
+  const Vec3 e_v = velocityFrom(1.0, gamma, theta);
+  const Vec3 a_cmd = u * e_l_controlled;
+  const Vec3 a_perp = a_cmd - a_cmd.dot(e_v) * e_v;
+  const Vec3 e_up(-std::sin(theta) * std::cos(gamma), -std::sin(theta) * std::sin(gamma), std::cos(theta));
+  const double v_h = std::max(speed * std::cos(theta), detail::kTinySpeed);
+  const double heading_rate = a_perp.dot(detail::leftOf(gamma)) / v_h;
+  const double elevation_rate = a_perp.dot(e_up) / std::max(speed, detail::kTinySpeed);
+
+  core::StrategyOutput out;
+  out.heading_rad = wrapAngle(gamma + heading_rate * t_sam_s_);
+  out.elevation_rad = theta + elevation_rate * t_sam_s_;
+  out.speed_mps = speed;
+  out.phase = core::Phase::kAvoiding;
+  out.mode = std::abs(elevation_rate) < 1e-12 ? core::Mode::kHorizontal : core::Mode::kCombined;
+  out.conflict = true;
+  out.plan_time_s = input.t_s;
+  return out;
+}
+
+}  // namespace deconflict::strategies
