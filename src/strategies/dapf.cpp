@@ -73,8 +73,7 @@ DapfStrategy::DapfStrategy(const StrategyContext& context)
       limits_(context.limits),
       r_safe_m_(context.guidance.avoidance.r_safe_m),
       t_sam_s_(context.guidance.t_sam_s),
-      a_max_mps2_(params_.a_max_mps2 > 0.0 ? params_.a_max_mps2
-                                           : context.plan.speed() * context.limits.turn_rate_max_rad_s),
+      a_max_mps2_(params_.a_max_mps2 > 0.0 ? params_.a_max_mps2 : context.limits.acceleration_max_mps2),
       max_intruders_(context.max_intruders) {}
 
 core::StrategyOutput DapfStrategy::decide(const core::StrategyInput& input) {

@@ -100,8 +100,8 @@ struct DapfParams {
   double k_v = 800.0;
   double k_a = 10.0;
   double w_max_rad_s = degToRad(10.0);
-  double rho_0_m = 1500.0;          ///< influence distance beyond r_safe (not in the paper; chosen, see docs)
-  double a_max_mps2 = 0.0;          ///< braking acceleration of rho_m; 0 = plan speed x the turn-rate limit
+  double rho_0_m = 2500.0;          ///< influence distance beyond r_safe (not in the paper; chosen, see docs)
+  double a_max_mps2 = 0.0;          ///< braking acceleration of rho_m; 0 = the model's acceleration_max
   double min_clearance_m = 1.0;     ///< floor of rho - rho_m and of rho, so the field stays finite
   double return_gain_1_s = 0.05;
   static DapfParams fromContext(const StrategyContext& context);
