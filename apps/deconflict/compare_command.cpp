@@ -84,12 +84,17 @@ class OwnshipTrack final : public sim::TraceSink {
  public:
   void write(const sim::TraceRow& row) override {
     if (row.uav != 0) return;
+    if (row.phase == core::Phase::kAvoiding) {
+      avoidance_turn_rate_requested_max_rad_s =
+          std::max(avoidance_turn_rate_requested_max_rad_s, std::abs(row.command.turn_rate_requested_rad_s));
+    }
     if (count_++ % 10 != 0) return;
     t.push_back(row.t_s);
     p.push_back(row.position_m);
   }
   std::vector<double> t;
   std::vector<Vec3> p;
+  double avoidance_turn_rate_requested_max_rad_s = 0.0;  ///< what the avoidance logic asked for
 
  private:
   long count_ = 0;
@@ -122,38 +127,33 @@ ojson case7Row(const sim::Scenario& s, const std::string& name, Flown& f, const 
   const core::PlannedPath plan = s.ownship.plan();
   const double horizon = s.duration_s + 120.0;
 
-  // Avoidance time: every episode's avoidance phase (to the run's end if it never ended).
-  double avoidance = 0.0;
-  for (const sim::Episode& e : m.episodes) avoidance += (e.recovery_start_s >= 0.0 ? e.recovery_start_s : s.duration_s) - e.start_s;
+  // The first encounter: the first episode's avoidance phase (to the run's end if it never ended). Case 7's
+  // ownship circles back towards the intruder late in the run; later episodes are counted in "episodes".
+  const double avoidance = m.episodes.empty() ? 0.0
+                                              : (m.episodes.front().recovery_start_s >= 0.0 ? m.episodes.front().recovery_start_s
+                                                                                            : s.duration_s) -
+                                                    m.episodes.front().start_s;
+  const double window_end = m.episodes.size() > 1 ? m.episodes[1].start_s : s.duration_s;
 
-  // Path metrics from the positions every 0.1 s.
+  // Path metrics from the positions every 0.1 s; the deviation over the first encounter. Back on the plan: the first time after the end of the first
+  // avoidance phase that the UAV is within kReturnTolerance of its planned path (a later encounter may take it
+  // away again; the paper's question is whether the strategy brings it back at all).
   double max_dev = 0.0;
-  double t_return = -1.0;  // from here to the end of the run within kReturnTolerance of the path
-  const double first_start = m.episodes.empty() ? 0.0 : m.episodes.front().start_s;
+  double return_time = -1.0;
+  const double end_avoid = m.episodes.empty()
+                               ? 0.0
+                               : (m.episodes.front().recovery_start_s >= 0.0 ? m.episodes.front().recovery_start_s
+                                                                              : s.duration_s);
+  bool left_plan = false;
   for (std::size_t i = 0; i < track.t.size(); ++i) {
     const double d = pathDistance(plan, track.p[i], horizon);
-    max_dev = std::max(max_dev, d);
-    if (d <= kReturnTolerance) {
-      if (t_return < 0.0) t_return = track.t[i];
-    } else {
-      t_return = -1.0;
-    }
+    if (track.t[i] <= window_end) max_dev = std::max(max_dev, d);
+    if (d > kReturnTolerance) left_plan = true;
+    if (return_time < 0.0 && track.t[i] >= end_avoid && d <= kReturnTolerance && (left_plan || m.episodes.empty()))
+      return_time = track.t[i] - end_avoid;
   }
-  const bool returned = t_return >= 0.0;
-  double return_time = -1.0;
-  if (returned) {
-    if (m.episodes.empty()) {
-      return_time = 0.0;
-    } else {
-      // From the end of the last avoidance phase before the return.
-      double end_avoid = first_start;
-      for (const sim::Episode& e : m.episodes) {
-        const double ea = e.recovery_start_s >= 0.0 ? e.recovery_start_s : s.duration_s;
-        if (e.start_s <= t_return) end_avoid = ea;
-      }
-      return_time = std::max(0.0, t_return - end_avoid);
-    }
-  }
+  if (m.episodes.empty()) return_time = 0.0;
+  const bool returned = return_time >= 0.0;
   ojson row;
   row["strategy"] = name;
   row["provenance"] = f.provenance;
@@ -161,12 +161,13 @@ ojson case7Row(const sim::Scenario& s, const std::string& name, Flown& f, const 
   row["avoidance_duration_s"] = m.episodes.empty() ? ojson(nullptr) : num(avoidance);
   row["returned_to_plan"] = returned;
   row["return_time_s"] = returned ? num(return_time) : ojson(nullptr);
-  row["max_turn_rate_deg_s"] = num(radToDeg(m.turn_rate_requested_max_rad_s));
+  row["max_turn_rate_deg_s"] = num(radToDeg(track.avoidance_turn_rate_requested_max_rad_s));
   row["speed_min_mps"] = num(m.speed_min_mps);
   row["speed_max_mps"] = num(m.speed_max_mps);
   row["max_path_deviation_m"] = num(max_dev);
   // Beside the fields: what was flown (the model caps it at the limit) and the run's own checks.
   row["max_turn_rate_flown_deg_s"] = num(radToDeg(m.turn_rate_flown_max_rad_s));
+  row["max_turn_rate_requested_run_deg_s"] = num(radToDeg(m.turn_rate_requested_max_rad_s));
   row["d_min_m"] = num(m.d_min_m);
   row["t_d_min_s"] = num(m.t_d_min_s);
   row["episodes"] = m.episodes.size();
@@ -251,7 +252,7 @@ std::string markdown(const ojson& j) {
      << "Provenance is in every row.\n\n";
   md << "## Case 7\n\n";
   md << "| strategy | provenance | d_min - r_safe (m) | avoidance (s) | returned to plan | return time (s) | "
-        "max turn rate requested / flown (deg/s, limit "
+        "max turn rate requested in avoidance / flown (deg/s, limit "
      << fmt(j["turn_rate_limit_deg_s"], 0)
      << ") | speed min-max (m/s) | max path deviation (m) |\n|---|---|---:|---:|---|---:|---:|---:|---:|\n";
   for (const auto& r : j["case7"]) {

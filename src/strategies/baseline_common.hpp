@@ -3,6 +3,8 @@
 // conversion of a desired velocity into the heading / elevation / speed the model flies.
 #include <deconflict/strategies/baselines.hpp>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
