@@ -167,10 +167,15 @@ OrcaPlane orcaHalfSpace(const Vec3& p, const Vec3& own_velocity, const Vec3& w_r
       const Vec3 ww = w_rel - t * p;
       const double ww_len = ww.norm();
       Vec3 unit_w = unitOr(ww, Vec3::Zero());
-      if (ww_len == 0.0) {  // W on the cone's axis: any normal to P
-        Vec3 any = p.cross(Vec3::UnitZ());
-        if (any.squaredNorm() == 0.0) any = p.cross(Vec3::UnitX());
-        unit_w = any.normalized();
+      if (ww_len == 0.0) {
+        // W exactly on the cone's axis (exact head-on): every side is nearest. Take the cone's normal on the
+        // horizontal right of P (the core's head-on tie-break), tilted back by the half-angle delta, so that
+        // W + u is on the cone: u = |W| sin(delta) (cos(delta) right - sin(delta) P / |P|).
+        Vec3 right = p.cross(Vec3::UnitZ());
+        if (right.squaredNorm() == 0.0) right = p.cross(Vec3::UnitX());  // vertical P: any normal
+        const double sin_d = radius / std::sqrt(dist_sq);
+        const double cos_d = std::sqrt(1.0 - sin_d * sin_d);
+        unit_w = cos_d * right.normalized() - sin_d * p.normalized();
       }
       plane.normal = unit_w;
       u = (radius * t - ww_len) * unit_w;
