@@ -1,0 +1,171 @@
+// Every strategy: registered with its provenance, no NaN on the degenerate states of the core tests, no allocation
+// in decide(), and parameter overrides validated with errors that name the key.
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <string>
+#include <vector>
+
+// Counts heap allocations while `g_counting` is set (this test binary only).
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// GCC sees free() on memory from operator new and warns; here operator new is malloc, so they do match.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+
+namespace deconflict::strategies {
+namespace {
+
+const char* const kAll[] = {"es", "fftc", "dapf", "orca", "mvp", "none"};
+
+TEST(Registry, EveryStrategyByNameWithItsProvenance) {
+  const StrategyContext c = testing::context();
+  const std::vector<std::string_view> names = strategyNames();
+  for (const char* name : kAll) {
+    EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
+    const auto s = makeStrategy(name, c);
+    EXPECT_EQ(s->name(), name);
+  }
+  EXPECT_EQ(makeStrategy("fftc", c)->provenance(), core::Provenance::kReconstructed);
+  EXPECT_EQ(makeStrategy("dapf", c)->provenance(), core::Provenance::kReconstructed);
+  EXPECT_EQ(makeStrategy("orca", c)->provenance(), core::Provenance::kPublished);
+  EXPECT_EQ(makeStrategy("mvp", c)->provenance(), core::Provenance::kPublished);
+}
+
+struct Degenerate {
+  const char* regime;
+  Vec3 own_v;
+  core::IntruderState b;
+};
+
+std::vector<Degenerate> degenerateStates() {
+  const Vec3 v(51.5, 0, 0);
+  return {
+      {"HeadOnExactlyCollinear", v, {Vec3(3000, 0, 0), Vec3(-51.5, 0, 0)}},
+      {"ZeroRelativeVelocity", v, {Vec3(1000, 200, 0), v}},
+      {"InsideAlertSphere", v, {Vec3(300, 100, 0), Vec3(-51.5, 0, 0)}},
+      {"InsideAndCoincident", v, {Vec3(0, 0, 0), Vec3(-51.5, 0, 0)}},
+      {"VerticalApproach", v, {Vec3(0, 0, 2000), Vec3(51.5, 0, -60)}},
+      {"VerticalApproachStacked", Vec3(0.0, 0.0, 0.0) + v, {Vec3(0, 0, 600), Vec3(51.5, 0, 0)}},
+      {"FarAway", v, {Vec3(1e6, -1e6, 0), Vec3(0, 51.5, 0)}},
+      {"TailChaseSlowerIntruder", v, {Vec3(1500, 0, 0), Vec3(20, 0, 0)}},
+  };
+}
+
+TEST(EveryStrategy, NoNanOnDegenerateStates) {
+  for (const char* name : kAll) {
+    for (const Degenerate& d : degenerateStates()) {
+      auto s = makeStrategy(name, testing::context(Vec3::Zero(), Vec3(51.5, 0, 0), 1));
+      const std::vector<core::IntruderState> b{d.b};
+      // Several samples, so the stateful strategies (observer, damping, latches) see their second step too.
+      for (int k = 0; k < 3; ++k) {
+        core::StrategyOutput out;
+        ASSERT_NO_THROW(out = s->decide(testing::input(k, d.own_v * k, d.own_v, b))) << name << " " << d.regime;
+        EXPECT_TRUE(testing::finite(out)) << name << " " << d.regime << " k=" << k;
+      }
+    }
+  }
+}
+
+void expectNoAllocation(const char* name) {
+  {
+    auto s = makeStrategy(name, testing::context(Vec3::Zero(), Vec3(51.5, 0, 0), 3));
+    const std::vector<core::IntruderState> b{{Vec3(3000, 100, 0), Vec3(-51.5, 0, 0)},
+                                             {Vec3(2000, -1500, 0), Vec3(0, 51.5, 0)},
+                                             {Vec3(-500, 2500, 100), Vec3(10, -50, -1)}};
+    (void)s->decide(testing::input(0.0, Vec3::Zero(), Vec3(51.5, 0, 0), b));
+    g_allocations = 0;
+    g_counting = true;
+    for (int k = 1; k < 20; ++k) (void)s->decide(testing::input(k, Vec3(51.5 * k, 0, 0), Vec3(51.5, 0, 0), b));
+    g_counting = false;
+    EXPECT_EQ(g_allocations.load(), 0) << name;
+  }
+}
+
+TEST(EveryBaseline, DecideDoesNotAllocate) {
+  for (const char* name : {"fftc", "dapf", "orca", "mvp", "none"}) expectNoAllocation(name);
+}
+
+// ES (core::Guidance::update) allocates on every decision on main as of this writing: reported to the integrator,
+// not fixed here (src/core is not this branch's). Enable once the core is allocation-free.
+TEST(EveryStrategy, DISABLED_EsDecideDoesNotAllocate) { expectNoAllocation("es"); }
+
+TEST(EveryBaseline, MoreIntrudersThanBuffersIsAPreconditionError) {
+  const std::vector<core::IntruderState> b(2, {Vec3(3000, 0, 0), Vec3(-51.5, 0, 0)});
+  for (const char* name : {"fftc", "dapf", "orca", "mvp"}) {
+    auto s = makeStrategy(name, testing::context(Vec3::Zero(), Vec3(51.5, 0, 0), 1));
+    EXPECT_THROW(s->decide(testing::input(0.0, Vec3::Zero(), Vec3(51.5, 0, 0), b)), PreconditionError) << name;
+  }
+}
+
+TEST(Parameters, UnknownKeyNamesItAndTheKnownOnes) {
+  StrategyContext c = testing::context();
+  c.strategy_params["orca"]["time_horizon"] = 30.0;
+  try {
+    (void)makeStrategy("orca", c);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'time_horizon'"), std::string::npos) << what;
+    EXPECT_NE(what.find("time_horizon_s"), std::string::npos) << what;
+  }
+}
+
+TEST(Parameters, BadValueNamesKeyValueAndRule) {
+  StrategyContext c = testing::context();
+  c.strategy_params["fftc"]["alpha"] = 1.5;
+  try {
+    (void)makeStrategy("fftc", c);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "strategy_params.fftc.alpha = 1.5 must be in (0, 1)");
+  }
+  c = testing::context();
+  c.strategy_params["mvp"]["heading_only"] = 2.0;
+  EXPECT_THROW((void)makeStrategy("mvp", c), std::invalid_argument);
+  c = testing::context();
+  c.strategy_params["dapf"]["k_v"] = 0.0;
+  EXPECT_THROW((void)makeStrategy("dapf", c), std::invalid_argument);
+}
+
+TEST(Parameters, OverridesAreApplied) {
+  StrategyContext c = testing::context();
+  c.strategy_params["dapf"]["rho_0_m"] = 1234.0;
+  c.strategy_params["orca"]["time_horizon_s"] = 15.0;
+  c.strategy_params["mvp"]["heading_only"] = 1.0;
+  c.strategy_params["fftc"]["k1_1_s"] = 2.0;
+  EXPECT_EQ(DapfStrategy(c).params().rho_0_m, 1234.0);
+  EXPECT_EQ(OrcaStrategy(c).params().time_horizon_s, 15.0);
+  EXPECT_EQ(MvpStrategy(c).params().heading_only, 1.0);
+  EXPECT_EQ(FftcStrategy(c).params().k1_1_s, 2.0);
+  const ParameterList list = strategyParameters(*makeStrategy("dapf", c));
+  EXPECT_FALSE(list.empty());
+}
+
+TEST(MvpStrategy, HeadingOnlyKeepsTheSpeed) {
+  StrategyContext c = testing::context(Vec3::Zero(), Vec3(51.5, 0, 0), 1);
+  c.strategy_params["mvp"]["heading_only"] = 1.0;
+  MvpStrategy mvp(c);
+  const std::vector<core::IntruderState> b{{Vec3(2000, 100, 0), Vec3(-51.5, 0, 0)}};
+  const core::StrategyOutput out = mvp.decide(testing::input(0.0, Vec3::Zero(), Vec3(51.5, 0, 0), b));
+  EXPECT_EQ(out.phase, core::Phase::kAvoiding);
+  EXPECT_DOUBLE_EQ(out.speed_mps, 51.5);
+}
+
+}  // namespace
+}  // namespace deconflict::strategies
