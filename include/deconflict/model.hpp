@@ -10,6 +10,8 @@
 #include <deconflict/plan.hpp>
 #include <deconflict/types.hpp>
 
+#include <vector>
+
 namespace deconflict::model {
 
 struct FixedWingLimits {
@@ -95,6 +97,11 @@ struct IntruderMotion {
   double heading_rate_rad_s = 0.0;
   Vec3 acceleration_mps2 = Vec3::Zero();
   double acceleration_period_s = 120.0;
+  /// A further piecewise-linear acceleration profile (constant jerk between knots), added to the motion above:
+  /// knot k holds the acceleration at t = k * acceleration_knot_interval_s; after the last knot it stays at that
+  /// value. Empty: none. One knot: a constant acceleration (e.g. along the velocity). Zero before t = 0.
+  std::vector<Vec3> acceleration_knots_mps2;
+  double acceleration_knot_interval_s = 10.0;
 
   /// Throws PreconditionError naming the field on non-finite values or a non-positive period.
   void validate() const;

@@ -304,7 +304,8 @@ void readOwnship(const Reader& r, const Value& v, const model::FixedWingLimits& 
 
 sim::IntruderSpec readIntruder(const Reader& r, const Value& v) {
   const Map m(r, v,
-              {"id", "position_m", "velocity_mps", "heading_rate_rad_s", "acceleration_mps2", "acceleration_period_s"});
+              {"id", "position_m", "velocity_mps", "heading_rate_rad_s", "acceleration_mps2", "acceleration_period_s",
+               "acceleration_knots_mps2", "acceleration_knot_interval_s"});
   sim::IntruderSpec spec;
   spec.id = r.identifier(m.require("id"));
   spec.motion.position_m = r.vec3(m.require("position_m"));
@@ -312,6 +313,14 @@ sim::IntruderSpec readIntruder(const Reader& r, const Value& v) {
   if (auto* e = m.find("heading_rate_rad_s")) spec.motion.heading_rate_rad_s = r.number(*e);
   if (auto* e = m.find("acceleration_mps2")) spec.motion.acceleration_mps2 = r.vec3(*e);
   if (auto* e = m.find("acceleration_period_s")) spec.motion.acceleration_period_s = r.positive(*e);
+  if (auto* e = m.find("acceleration_knots_mps2")) {
+    if (!e->node.IsSequence()) r.fail(*e, "expected a list of [ax, ay, az] knots, got " + kindOf(e->node));
+    for (std::size_t k = 0; k < e->node.size(); ++k) {
+      const Value kv{e->node[k], e->path + "[" + std::to_string(k) + "]", lineOf(e->node[k], e->line)};
+      spec.motion.acceleration_knots_mps2.push_back(r.vec3(kv));
+    }
+  }
+  if (auto* e = m.find("acceleration_knot_interval_s")) spec.motion.acceleration_knot_interval_s = r.positive(*e);
   try {
     spec.motion.validate();
   } catch (const std::invalid_argument& ex) {
@@ -433,7 +442,7 @@ LoadedScenario loadScenario(const std::filesystem::path& path) {
     sim::IntruderSpec spec = readIntruder(r, iv);
     if (!ids.insert(spec.id).second) {
       const Map im(r, iv, {"id", "position_m", "velocity_mps", "heading_rate_rad_s", "acceleration_mps2",
-                           "acceleration_period_s"});
+                           "acceleration_period_s", "acceleration_knots_mps2", "acceleration_knot_interval_s"});
       r.fail(im.require("id"), "\"" + spec.id + "\" is already used by another UAV of the scenario");
     }
     s.intruders.push_back(std::move(spec));

@@ -1,5 +1,6 @@
 #include <deconflict/model.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -29,7 +30,48 @@ void IntruderMotion::validate() const {
   if (!(acceleration_period_s > 0.0)) {
     detail::throwPrecondition(kFn, "acceleration_period_s = " + detail::str(acceleration_period_s) + " must be > 0");
   }
+  for (const Vec3& a : acceleration_knots_mps2) requireFinite(kFn, "acceleration_knots_mps2[]", a);
+  requireFinite(kFn, "acceleration_knot_interval_s", acceleration_knot_interval_s);
+  if (!(acceleration_knot_interval_s > 0.0)) {
+    detail::throwPrecondition(kFn, "acceleration_knot_interval_s = " + detail::str(acceleration_knot_interval_s) +
+                                       " must be > 0");
+  }
 }
+
+namespace {
+
+// The piecewise-linear acceleration profile integrated once (velocity) and twice (position) from rest at t = 0,
+// segment by segment in closed form: over a segment of length h with a going linearly from a0 to a1,
+// dv = a0 s + (a1 - a0) s^2 / (2 h), dp = v s + a0 s^2 / 2 + (a1 - a0) s^3 / (6 h).
+void addKnotProfile(const std::vector<Vec3>& knots, double h, double t, Vec3& p, Vec3& v) noexcept {
+  if (knots.empty() || !(t > 0.0)) return;
+  Vec3 dv = Vec3::Zero();
+  Vec3 dp = Vec3::Zero();
+  double t0 = 0.0;
+  for (std::size_t k = 0; k < knots.size(); ++k) {
+    const Vec3& a0 = knots[k];
+    const bool last = k + 1 == knots.size();
+    const double s = last ? t - t0 : std::min(h, t - t0);
+    const Vec3 slope = last ? Vec3::Zero() : Vec3((knots[k + 1] - a0) / h);
+    dp += dv * s + a0 * (0.5 * s * s) + slope * (s * s * s / 6.0);
+    dv += a0 * s + slope * (0.5 * s * s);
+    t0 += h;
+    if (last || t <= t0) break;
+  }
+  p += dp;
+  v += dv;
+}
+
+Vec3 knotAcceleration(const std::vector<Vec3>& knots, double h, double t) noexcept {
+  if (knots.empty() || t < 0.0) return Vec3::Zero();
+  const double x = t / h;
+  const std::size_t k = static_cast<std::size_t>(x);
+  if (k + 1 >= knots.size()) return knots.back();
+  const double f = x - static_cast<double>(k);
+  return knots[k] + f * (knots[k + 1] - knots[k]);
+}
+
+}  // namespace
 
 void IntruderMotion::stateAt(double t_s, Vec3& position_m_out, Vec3& velocity_mps_out) const noexcept {
   // Base motion: horizontal speed s turning at w about the vertical, constant v_z. With gamma(t) = gamma0 + w t,
@@ -51,6 +93,7 @@ void IntruderMotion::stateAt(double t_s, Vec3& position_m_out, Vec3& velocity_mp
   const double sh = std::sin(0.5 * x);
   velocity_mps_out += acceleration_mps2 * (std::sin(x) / omega);
   position_m_out += acceleration_mps2 * (2.0 * sh * sh / (omega * omega));
+  addKnotProfile(acceleration_knots_mps2, acceleration_knot_interval_s, t_s, position_m_out, velocity_mps_out);
 }
 
 Vec3 IntruderMotion::accelerationAt(double t_s) const noexcept {
@@ -59,7 +102,8 @@ Vec3 IntruderMotion::accelerationAt(double t_s) const noexcept {
   const double omega = 2.0 * kPi / acceleration_period_s;
   // Centripetal part of the turn, w times the base horizontal velocity rotated by +90 degrees.
   const Vec3 turn(-heading_rate_rad_s * s * std::sin(gamma), heading_rate_rad_s * s * std::cos(gamma), 0.0);
-  return turn + acceleration_mps2 * std::cos(omega * t_s);
+  return turn + acceleration_mps2 * std::cos(omega * t_s) +
+         knotAcceleration(acceleration_knots_mps2, acceleration_knot_interval_s, t_s);
 }
 
 }  // namespace deconflict::model
