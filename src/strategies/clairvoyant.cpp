@@ -1,0 +1,204 @@
+// The clairvoyant bound (include/deconflict/clairvoyant.hpp): a search over a fixed manoeuvre family with the
+// intruders' true motion, flown with the same fixed-wing model as every strategy.
+#include <deconflict/clairvoyant.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace deconflict::strategies {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kHeadingOffsetsDeg[] = {0.0, 15.0, -15.0, 30.0, -30.0, 45.0, -45.0, 60.0, -60.0, 90.0, -90.0};
+constexpr double kElevationOffsetsDeg[] = {0.0, 10.0, -10.0, 20.0, -20.0, 30.0, -30.0};
+constexpr double kReturnAfterS[] = {5.0, 20.0, kInfinity};
+// Aligned with the plan again (phase back to nominal) within these, as ES's stage 3.
+constexpr double kAlignHeadingRad = degToRad(2.0);
+constexpr double kAlignElevationRad = degToRad(1.0);
+constexpr int kRootIterations = 40;
+
+double param(const StrategyContext& c, const char* key, double fallback) {
+  const auto it = c.strategy_params.find("clairvoyant");
+  if (it == c.strategy_params.end()) return fallback;
+  const auto p = it->second.find(key);
+  return p == it->second.end() ? fallback : p->second;
+}
+
+}  // namespace
+
+ClairvoyantStrategy::ClairvoyantStrategy(const StrategyContext& context)
+    : plan_(context.plan),
+      limits_(context.limits),
+      t_sam_s_(context.guidance.t_sam_s),
+      alert_m_(context.guidance.avoidance.alertThreshold()),
+      truth_(context.intruder_truth) {
+  if (const auto it = context.strategy_params.find("clairvoyant"); it != context.strategy_params.end()) {
+    for (const auto& [key, value] : it->second) {
+      if (key != "lookahead_s" && key != "steps_per_sample" && key != "horizon_s") {
+        throw std::invalid_argument("clairvoyant: unknown parameter '" + key +
+                                    "' (known: lookahead_s, steps_per_sample, horizon_s)");
+      }
+      if (!(std::isfinite(value) && value > 0.0)) {
+        throw std::invalid_argument("clairvoyant: " + key + " = " + detail::str(value) + " must be > 0");
+      }
+    }
+  }
+  horizon_s_ = param(context, "horizon_s", context.horizon_s > 0.0 ? context.horizon_s : 120.0);
+  lookahead_s_ = param(context, "lookahead_s", 20.0);
+  steps_per_sample_ = static_cast<int>(std::lround(param(context, "steps_per_sample", 2.0)));
+  if (steps_per_sample_ < 1) throw std::invalid_argument("clairvoyant: steps_per_sample must be >= 1");
+  limits_.validate();
+}
+
+ClairvoyantStrategy::Command ClairvoyantStrategy::command(const Manoeuvre& m, double t_s,
+                                                          const Vec3& position_m) const noexcept {
+  const core::PlanSample next = plan_.at(t_s + t_sam_s_);
+  if (t_s < m.return_s) {
+    return {wrapAngle(next.heading_rad + m.heading_offset_rad),
+            std::clamp(next.elevation_rad + m.elevation_offset_rad, -limits_.dive_max_rad, limits_.climb_max_rad),
+            false};
+  }
+  // Back to the plan: pursue the planned position lookahead_s ahead of now.
+  const Vec3 to = plan_.at(t_s + lookahead_s_).position_m - position_m;
+  return {headingOf(to), std::clamp(elevationOf(to), -limits_.dive_max_rad, limits_.climb_max_rad), true};
+}
+
+double ClairvoyantStrategy::predict(const Manoeuvre& m, const core::StrategyInput& input) const {
+  model::FixedWingState s0;
+  s0.position_m = input.own.position_m;
+  s0.speed_mps = input.own.velocity_mps.norm();
+  s0.heading_rad = headingOf(input.own.velocity_mps);
+  s0.elevation_rad = elevationOf(input.own.velocity_mps);
+  s0.bank_rad = input.bank_rad;
+  model::FixedWing own(limits_, t_sam_s_, s0);
+  const double h = t_sam_s_ / steps_per_sample_;
+  const long samples = std::lround((horizon_s_ - input.t_s) / t_sam_s_);
+  double d_min = kInfinity;
+  for (long k = 0; k <= samples; ++k) {
+    const double t = input.t_s + static_cast<double>(k) * t_sam_s_;
+    const Vec3 p = own.state().position_m;
+    const Vec3 v = own.state().velocity();
+    for (const auto& b : truth_) {
+      Vec3 bp, bv;
+      b.stateAt(t, bp, bv);
+      d_min = std::min(d_min, (bp - p).norm());
+    }
+    if (k == samples) break;
+    const Command c = command(m, t, p);
+    own.setCommand(c.heading_rad, c.elevation_rad, s0.speed_mps);
+    const model::FixedWing start = own;
+    for (int j = 0; j < steps_per_sample_; ++j) own.step(h);
+    // Closest approaches inside the sample, from the range rate's sign change (bisection on a state stepped
+    // from the sample start; coarser than the sweep's flight, enough to rank candidates).
+    const Vec3 pe = own.state().position_m;
+    const Vec3 ve = own.state().velocity();
+    for (const auto& b : truth_) {
+      Vec3 bp0, bv0, bp1, bv1;
+      b.stateAt(t, bp0, bv0);
+      b.stateAt(t + t_sam_s_, bp1, bv1);
+      if (!((bp0 - p).dot(bv0 - v) < 0.0 && (bp1 - pe).dot(bv1 - ve) > 0.0)) continue;
+      double lo = 0.0, hi = t_sam_s_;
+      for (int it = 0; it < kRootIterations && hi - lo > 1e-4; ++it) {
+        const double u = 0.5 * (lo + hi);
+        model::FixedWing w = start;
+        double done = 0.0;
+        while (done + h <= u) {
+          w.step(h);
+          done += h;
+        }
+        if (u - done > 0.0) w.step(u - done);
+        Vec3 bp, bv;
+        b.stateAt(t + u, bp, bv);
+        const Vec3 r = bp - w.state().position_m;
+        d_min = std::min(d_min, r.norm());
+        if (r.dot(bv - w.state().velocity()) < 0.0) lo = u; else hi = u;
+      }
+    }
+  }
+  return d_min;
+}
+
+void ClairvoyantStrategy::search(const core::StrategyInput& input) {
+  // t_last: the last nominal closest approach of any intruder, from the truth against the plan, on the t_sam grid.
+  double t_last = input.t_s;
+  for (const auto& b : truth_) {
+    double best = kInfinity, at = input.t_s;
+    for (double t = input.t_s; t <= horizon_s_; t += t_sam_s_) {
+      Vec3 bp, bv;
+      b.stateAt(t, bp, bv);
+      const double d = (bp - plan_.at(t).position_m).norm();
+      if (d < best) {
+        best = d;
+        at = t;
+      }
+    }
+    t_last = std::max(t_last, at);
+  }
+  std::vector<Manoeuvre> family;
+  std::vector<double> cost;
+  for (double dg : kHeadingOffsetsDeg)
+    for (double dt : kElevationOffsetsDeg)
+      for (double r : kReturnAfterS) {
+        family.push_back({degToRad(dg), degToRad(dt), t_last + r});
+        cost.push_back(std::abs(dg) + 1.5 * std::abs(dt));
+      }
+  std::vector<std::size_t> order(family.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (cost[a] != cost[b]) return cost[a] < cost[b];
+    return family[a].return_s < family[b].return_s;
+  });
+  double best = -kInfinity;
+  tried_ = 0;
+  for (std::size_t i : order) {
+    const double d = predict(family[i], input);
+    ++tried_;
+    if (d > best) {
+      best = d;
+      chosen_ = family[i];
+    }
+    if (d >= alert_m_) {
+      chosen_ = family[i];
+      best = d;
+      break;
+    }
+  }
+  predicted_d_min_m_ = best;
+  searched_ = true;
+}
+
+core::StrategyOutput ClairvoyantStrategy::decide(const core::StrategyInput& input) {
+  requireFinite("ClairvoyantStrategy::decide", "t_s", input.t_s);
+  requireFinite("ClairvoyantStrategy::decide", "own.position_m", input.own.position_m);
+  requireFinite("ClairvoyantStrategy::decide", "own.velocity_mps", input.own.velocity_mps);
+  if (!searched_) search(input);
+  const Command c = command(chosen_, input.t_s, input.own.position_m);
+  core::StrategyOutput out;
+  out.heading_rad = c.heading_rad;
+  out.elevation_rad = c.elevation_rad;
+  out.speed_mps = input.own.velocity_mps.norm();
+  out.plan_time_s = input.t_s;
+  const bool manoeuvres = chosen_.heading_offset_rad != 0.0 || chosen_.elevation_offset_rad != 0.0;
+  if (manoeuvres) {
+    if (!c.returning) {
+      out.phase = core::Phase::kAvoiding;
+      out.mode = chosen_.heading_offset_rad == 0.0   ? core::Mode::kVertical
+                 : chosen_.elevation_offset_rad == 0.0 ? core::Mode::kHorizontal
+                                                       : core::Mode::kCombined;
+      out.status = predicted_d_min_m_ >= alert_m_ ? core::Status::kOk : core::Status::kInfeasible;
+      out.conflict = true;
+    } else {
+      const Vec3 v = input.own.velocity_mps;
+      const bool aligned = std::abs(wrapAngle(headingOf(v) - c.heading_rad)) < kAlignHeadingRad &&
+                           std::abs(elevationOf(v) - c.elevation_rad) < kAlignElevationRad;
+      out.phase = aligned ? core::Phase::kNominal : core::Phase::kRecovering;
+    }
+  }
+  return out;
+}
+
+}  // namespace deconflict::strategies
