@@ -25,6 +25,10 @@ struct StrategyContext {
   /// Per-strategy overrides of parameter defaults: strategy name -> key -> SI value. An unknown key throws
   /// std::invalid_argument naming it.
   std::map<std::string, std::map<std::string, double>> strategy_params;
+  /// For `clairvoyant` only (a bound, not deployable; no real strategy may read these): every intruder's true
+  /// motion in scenario order, and the length of the run it is scored over (0: unknown).
+  std::vector<model::IntruderMotion> intruder_truth;
+  double horizon_s = 0.0;
 };
 
 /// Names accepted by makeStrategy, in display order.

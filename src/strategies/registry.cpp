@@ -1,3 +1,4 @@
+#include <deconflict/clairvoyant.hpp>
 #include <deconflict/strategies.hpp>
 
 #include <stdexcept>
@@ -20,6 +21,7 @@ std::unique_ptr<core::Strategy> make(const StrategyContext& context) {
 constexpr Entry kEntries[] = {
     {"es", &make<EsStrategy>},
     {"none", &make<PlanFollower>},
+    {"clairvoyant", &make<ClairvoyantStrategy>},
 };
 }  // namespace
 
