@@ -1,0 +1,314 @@
+// Encounter-model YAML -> encounters::EncounterModel, and an encounter -> scenario YAML. Errors name the file,
+// the line and the key, as the scenario loader's do.
+#include <deconflict/encounter_model.hpp>
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <initializer_list>
+#include <set>
+#include <sstream>
+#include <string>
+
+namespace deconflict::io {
+
+namespace {
+
+using encounters::EncounterModel;
+using encounters::Range;
+
+std::string num(double x) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
+struct Node {
+  YAML::Node node;
+  std::string path;
+  int line = 0;
+};
+
+int lineOf(const YAML::Node& n, int fallback) {
+  const int line = n.Mark().line;
+  return line >= 0 ? line + 1 : fallback;
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+  [[noreturn]] void fail(const Node& v, const std::string& what) const { throw ScenarioError(file_, v.line, v.path, what); }
+
+  double number(const Node& v) const {
+    if (!v.node.IsScalar() || v.node.Tag() == "!") fail(v, "expected a number");
+    const std::string s = v.node.Scalar();
+    const char* begin = s.c_str();
+    char* end = nullptr;
+    const double x = std::strtod(begin, &end);
+    if (end == begin || *end != '\0' || s.find_first_of("xXnN") != std::string::npos) {
+      fail(v, "expected a number, got \"" + s + "\"");
+    }
+    if (!std::isfinite(x)) fail(v, "must be finite, got " + s);
+    return x;
+  }
+  double probability(const Node& v) const {
+    const double x = number(v);
+    if (!(x >= 0.0 && x <= 1.0)) fail(v, "must be in [0, 1], got " + num(x));
+    return x;
+  }
+  double positive(const Node& v) const {
+    const double x = number(v);
+    if (!(x > 0.0)) fail(v, "must be > 0, got " + num(x));
+    return x;
+  }
+  /// A number (a constant) or [lo, hi] with lo <= hi; `scale` converts to SI (degrees).
+  Range range(const Node& v, double scale = 1.0) const {
+    if (v.node.IsSequence()) {
+      if (v.node.size() != 2) fail(v, "expected [lo, hi], got " + std::to_string(v.node.size()) + " elements");
+      const Node lo{v.node[0], v.path + "[0]", lineOf(v.node[0], v.line)};
+      const Node hi{v.node[1], v.path + "[1]", lineOf(v.node[1], v.line)};
+      Range r{number(lo) * scale, number(hi) * scale};
+      if (!(r.lo <= r.hi)) fail(v, "lo " + num(r.lo / scale) + " must be <= hi " + num(r.hi / scale));
+      return r;
+    }
+    const double x = number(v) * scale;
+    return {x, x};
+  }
+  std::vector<double> weights(const Node& v) const {
+    if (!v.node.IsSequence() || v.node.size() == 0) fail(v, "expected a non-empty list of weights");
+    std::vector<double> w;
+    for (std::size_t i = 0; i < v.node.size(); ++i) {
+      const Node e{v.node[i], v.path + "[" + std::to_string(i) + "]", lineOf(v.node[i], v.line)};
+      const double x = number(e);
+      if (x < 0.0) fail(e, "must be >= 0, got " + num(x));
+      w.push_back(x);
+    }
+    return w;
+  }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+/// A mapping whose keys are all known.
+class Map {
+ public:
+  Map(const Reader& r, const Node& self, std::initializer_list<const char*> known) : r_(r) {
+    if (!self.node.IsMap()) r.fail(self, "expected a mapping");
+    std::set<std::string> seen;
+    for (auto it = self.node.begin(); it != self.node.end(); ++it) {
+      const std::string key = it->first.IsScalar() ? it->first.Scalar() : "?";
+      const Node kv{it->second, self.path.empty() ? key : self.path + "." + key, lineOf(it->first, self.line)};
+      bool ok = false;
+      std::string list;
+      for (const char* k : known) {
+        ok = ok || key == k;
+        list += (list.empty() ? "" : ", ") + std::string(k);
+      }
+      if (!ok) r.fail(kv, "unknown key (known here: " + list + ")");
+      if (!seen.insert(key).second) r.fail(kv, "duplicate key");
+      entries_.push_back(kv);
+      keys_.push_back(key);
+    }
+  }
+  const Node* find(const std::string& key) const {
+    for (std::size_t i = 0; i < keys_.size(); ++i)
+      if (keys_[i] == key) return &entries_[i];
+    return nullptr;
+  }
+
+ private:
+  const Reader& r_;
+  std::vector<Node> entries_;
+  std::vector<std::string> keys_;
+};
+
+constexpr double kDeg = kPi / 180.0;
+
+}  // namespace
+
+EncounterModel loadEncounterModel(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  const Reader r(file);
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::BadFile&) {
+    throw ScenarioError(file, 0, "", "cannot open the file");
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "syntax", e.msg);
+  }
+  EncounterModel m;
+  const Node top{root, "", 1};
+  const Map t(r, top,
+              {"name", "description", "duration_s", "t_sam_s", "r_safe_m", "c_r", "r_collision_fraction", "ownship",
+               "intruders", "motion"});
+  if (auto* e = t.find("name")) {
+    if (!e->node.IsScalar()) r.fail(*e, "expected a string");
+    m.name = e->node.Scalar();
+  }
+  if (auto* e = t.find("duration_s")) m.duration_s = r.positive(*e);
+  if (auto* e = t.find("t_sam_s")) m.t_sam_s = r.positive(*e);
+  if (auto* e = t.find("r_safe_m")) m.r_safe_m = r.range(*e);
+  if (auto* e = t.find("c_r")) m.c_r = r.range(*e);
+  if (auto* e = t.find("r_collision_fraction")) m.r_collision_fraction = r.probability(*e);
+  if (auto* o = t.find("ownship")) {
+    const Map om(r, *o, {"speed_mps", "turn_probability", "turn_rate_deg_s", "climb_probability", "climb_deg"});
+    if (auto* e = om.find("speed_mps")) m.own_speed_mps = r.range(*e);
+    if (auto* e = om.find("turn_probability")) m.own_turn_probability = r.probability(*e);
+    if (auto* e = om.find("turn_rate_deg_s")) m.own_turn_rate_rad_s = r.range(*e, kDeg);
+    if (auto* e = om.find("climb_probability")) m.own_climb_probability = r.probability(*e);
+    if (auto* e = om.find("climb_deg")) m.own_climb_rad = r.range(*e, kDeg);
+  }
+  if (auto* i = t.find("intruders")) {
+    const Map im(r, *i,
+                 {"count_weights", "t_ca_s", "horizontal_miss_fraction", "vertical_miss_fraction", "miss_max_fraction",
+                  "speed_mps", "encounter_angle_deg", "climb_deg", "min_initial_range_factor", "speed_limits_mps"});
+    if (auto* e = im.find("count_weights")) {
+      m.intruder_count_weights = r.weights(*e);
+      if (m.intruder_count_weights.size() > encounters::kMaxIntruders) {
+        r.fail(*e, "at most " + std::to_string(encounters::kMaxIntruders) + " intruders");
+      }
+    }
+    if (auto* e = im.find("t_ca_s")) m.t_ca_s = r.range(*e);
+    if (auto* e = im.find("horizontal_miss_fraction")) m.horizontal_miss_fraction = r.range(*e);
+    if (auto* e = im.find("vertical_miss_fraction")) m.vertical_miss_fraction = r.range(*e);
+    if (auto* e = im.find("miss_max_fraction")) m.miss_max_fraction = r.probability(*e);
+    if (auto* e = im.find("speed_mps")) m.intruder_speed_mps = r.range(*e);
+    if (auto* e = im.find("encounter_angle_deg")) m.encounter_angle_rad = r.range(*e, kDeg);
+    if (auto* e = im.find("climb_deg")) m.intruder_climb_rad = r.range(*e, kDeg);
+    if (auto* e = im.find("min_initial_range_factor")) m.min_initial_range_factor = r.number(*e);
+    if (auto* e = im.find("speed_limits_mps")) m.intruder_speed_limits_mps = r.range(*e);
+  }
+  if (auto* mo = t.find("motion")) {
+    const Map mm(r, *mo, {"weights", "constant_acceleration", "paper", "constant_turn", "random_jerk"});
+    if (auto* w = mm.find("weights")) {
+      const Map wm(r, *w, {"none", "constant_acceleration", "paper", "constant_turn", "random_jerk"});
+      for (std::size_t k = 0; k < encounters::kMotionTypeCount; ++k) {
+        const std::string key(encounters::toString(static_cast<encounters::MotionType>(k)));
+        if (auto* e = wm.find(key)) {
+          m.motion_weights[k] = r.number(*e);
+          if (m.motion_weights[k] < 0.0) r.fail(*e, "must be >= 0, got " + num(m.motion_weights[k]));
+        }
+      }
+    }
+    if (auto* c = mm.find("constant_acceleration")) {
+      const Map cm(r, *c, {"along_mps2"});
+      if (auto* e = cm.find("along_mps2")) m.along_acceleration_mps2 = r.range(*e);
+    }
+    if (auto* c = mm.find("paper")) {
+      const Map cm(r, *c, {"amplitude_mps2", "vertical_fraction", "period_s"});
+      if (auto* e = cm.find("amplitude_mps2")) m.paper_amplitude_mps2 = r.range(*e);
+      if (auto* e = cm.find("vertical_fraction")) m.paper_vertical_fraction = r.probability(*e);
+      if (auto* e = cm.find("period_s")) m.paper_period_s = r.positive(*e);
+    }
+    if (auto* c = mm.find("constant_turn")) {
+      const Map cm(r, *c, {"turn_rate_deg_s"});
+      if (auto* e = cm.find("turn_rate_deg_s")) m.turn_rate_rad_s = r.range(*e, kDeg);
+    }
+    if (auto* c = mm.find("random_jerk")) {
+      const Map cm(r, *c, {"knot_interval_s", "acceleration_max_mps2", "vertical_fraction"});
+      if (auto* e = cm.find("knot_interval_s")) m.jerk_knot_interval_s = r.positive(*e);
+      if (auto* e = cm.find("acceleration_max_mps2")) m.jerk_acceleration_max_mps2 = r.number(*e);
+      if (auto* e = cm.find("vertical_fraction")) m.jerk_vertical_fraction = r.probability(*e);
+    }
+  }
+  try {
+    m.validate();
+  } catch (const std::invalid_argument& ex) {
+    // The rules that tie several keys together (speed ranges inside their limits, t_ca inside the run, ...).
+    r.fail(top, ex.what());
+  }
+  return m;
+}
+
+nlohmann::ordered_json encounterModelJson(const EncounterModel& m) {
+  auto range = [](const Range& x, double scale = 1.0) { return nlohmann::ordered_json::array({x.lo / scale, x.hi / scale}); };
+  nlohmann::ordered_json j;
+  j["name"] = m.name;
+  j["duration_s"] = m.duration_s;
+  j["t_sam_s"] = m.t_sam_s;
+  j["r_safe_m"] = range(m.r_safe_m);
+  j["c_r"] = range(m.c_r);
+  j["r_collision_fraction"] = m.r_collision_fraction;
+  j["ownship"] = {{"speed_mps", range(m.own_speed_mps)},
+                  {"turn_probability", m.own_turn_probability},
+                  {"turn_rate_deg_s", range(m.own_turn_rate_rad_s, kDeg)},
+                  {"climb_probability", m.own_climb_probability},
+                  {"climb_deg", range(m.own_climb_rad, kDeg)}};
+  j["intruders"] = {{"count_weights", m.intruder_count_weights},
+                    {"t_ca_s", range(m.t_ca_s)},
+                    {"horizontal_miss_fraction", range(m.horizontal_miss_fraction)},
+                    {"vertical_miss_fraction", range(m.vertical_miss_fraction)},
+                    {"miss_max_fraction", m.miss_max_fraction},
+                    {"speed_mps", range(m.intruder_speed_mps)},
+                    {"encounter_angle_deg", range(m.encounter_angle_rad, kDeg)},
+                    {"climb_deg", range(m.intruder_climb_rad, kDeg)},
+                    {"min_initial_range_factor", m.min_initial_range_factor},
+                    {"speed_limits_mps", range(m.intruder_speed_limits_mps)}};
+  nlohmann::ordered_json w;
+  for (std::size_t k = 0; k < encounters::kMotionTypeCount; ++k)
+    w[std::string(encounters::toString(static_cast<encounters::MotionType>(k)))] = m.motion_weights[k];
+  j["motion"] = {{"weights", w},
+                 {"constant_acceleration", {{"along_mps2", range(m.along_acceleration_mps2)}}},
+                 {"paper", {{"amplitude_mps2", range(m.paper_amplitude_mps2)},
+                            {"vertical_fraction", m.paper_vertical_fraction},
+                            {"period_s", m.paper_period_s}}},
+                 {"constant_turn", {{"turn_rate_deg_s", range(m.turn_rate_rad_s, kDeg)}}},
+                 {"random_jerk", {{"knot_interval_s", m.jerk_knot_interval_s},
+                                  {"acceleration_max_mps2", m.jerk_acceleration_max_mps2},
+                                  {"vertical_fraction", m.jerk_vertical_fraction}}}};
+  return j;
+}
+
+std::string encounterScenarioYaml(const encounters::Encounter& e, const std::string& strategy) {
+  const sim::Scenario& s = e.scenario;
+  auto vec = [](const Vec3& v) {
+    std::string out(1, '[');  // append, not "[" + ...: GCC 12 raises a false -Wrestrict on the latter
+    out.append(num(v.x())).append(", ").append(num(v.y())).append(", ").append(num(v.z())).append("]");
+    return out;
+  };
+  std::ostringstream y;
+  y << "# Encounter " << e.index << " of seed " << e.seed << ", written by `deconflict replay`.\n";
+  y << "# Doubles are shortest round-trip: loading this file gives the generated scenario bit for bit.\n";
+  y << "name: " << s.name << "\n";
+  y << "description: \"encounter " << e.index << " of seed " << e.seed << ":";
+  for (const auto& d : e.draws) y << " " << encounters::toString(d.motion);
+  y << "\"\n";
+  y << "duration_s: " << num(s.duration_s) << "\n";
+  y << "dt_s: " << num(s.dt_s) << "\n";
+  y << "t_sam_s: " << num(s.t_sam_s) << "\n";
+  y << "seed: " << s.seed << "\n";
+  y << "strategy: " << strategy << "\n";
+  y << "avoidance:\n";
+  y << "  r_safe_m: " << num(s.guidance.avoidance.r_safe_m) << "\n";
+  y << "  c_r: " << num(s.guidance.avoidance.c_r) << "\n";
+  y << "  mode: " << core::toString(s.guidance.avoidance.mode) << "\n";
+  y << "  after_avoidance: " << core::toString(s.guidance.after_avoidance) << "\n";
+  y << "ownship:\n";
+  y << "  id: " << s.ownship.id << "\n";
+  y << "  position_m: " << vec(s.ownship.position_m) << "\n";
+  y << "  velocity_mps: " << vec(s.ownship.velocity_mps) << "\n";
+  y << "  heading_rate_rad_s: " << num(s.ownship.heading_rate_rad_s) << "\n";
+  y << "intruders:\n";
+  for (const auto& b : s.intruders) {
+    const model::IntruderMotion& m = b.motion;
+    y << "  - id: " << b.id << "\n";
+    y << "    position_m: " << vec(m.position_m) << "\n";
+    y << "    velocity_mps: " << vec(m.velocity_mps) << "\n";
+    y << "    heading_rate_rad_s: " << num(m.heading_rate_rad_s) << "\n";
+    y << "    acceleration_mps2: " << vec(m.acceleration_mps2) << "\n";
+    y << "    acceleration_period_s: " << num(m.acceleration_period_s) << "\n";
+    if (!m.acceleration_knots_mps2.empty()) {
+      y << "    acceleration_knot_interval_s: " << num(m.acceleration_knot_interval_s) << "\n";
+      y << "    acceleration_knots_mps2:\n";
+      for (const Vec3& k : m.acceleration_knots_mps2) y << "      - " << vec(k) << "\n";
+    }
+  }
+  return y.str();
+}
+
+}  // namespace deconflict::io

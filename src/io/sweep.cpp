@@ -1,0 +1,405 @@
+// The sweep's records, JSON lines and summary. Everything here is a pure function of the records in (index,
+// strategy) order, so the bytes do not depend on how the encounters were split across threads or ranks.
+#include <deconflict/encounter_model.hpp>
+
+// GCC 12 at -O2 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329); the Markdown builder
+// below is all string concatenation.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <string>
+
+namespace deconflict::io {
+
+namespace {
+
+using encounters::MotionType;
+using nlohmann::ordered_json;
+
+// Six decimals: micrometres, microseconds; far below what any statistic here resolves, and it fixes the bytes.
+double round6(double x) { return std::round(x * 1e6) / 1e6; }
+ordered_json r6(double x) { return std::isfinite(x) ? ordered_json(round6(x)) : ordered_json(nullptr); }
+
+constexpr double kZ95 = 1.959963984540054;
+constexpr std::size_t kWorst = 20;
+
+// Linear interpolation between order statistics (Hyndman and Fan type 7) of a sorted, non-empty vector.
+double percentile(const std::vector<double>& sorted, double p) {
+  const double x = p * static_cast<double>(sorted.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(std::floor(x));
+  if (i + 1 >= sorted.size()) return sorted.back();
+  return sorted[i] + (x - static_cast<double>(i)) * (sorted[i + 1] - sorted[i]);
+}
+
+ordered_json percentiles(std::vector<double> v) {
+  ordered_json j = ordered_json::object();
+  if (v.empty()) return j;
+  std::sort(v.begin(), v.end());
+  j["min"] = r6(v.front());
+  for (double p : {0.01, 0.05, 0.10, 0.25, 0.50, 0.75, 0.90, 0.99}) {
+    char key[8];
+    std::snprintf(key, sizeof key, "p%02d", static_cast<int>(std::lround(p * 100)));
+    j[key] = r6(percentile(v, p));
+  }
+  j["max"] = r6(v.back());
+  return j;
+}
+
+ordered_json rate(std::uint64_t k, std::uint64_t n) {
+  const Interval w = wilsonInterval(k, n);
+  return {{"count", k},
+          {"rate", n ? r6(static_cast<double>(k) / static_cast<double>(n)) : ordered_json(nullptr)},
+          {"wilson95", ordered_json::array({r6(w.lo), r6(w.hi)})}};
+}
+
+bool nearCollision(const SweepRecord& r, double fraction) { return r.outcome.d_min_m < fraction * r.r_safe_m; }
+
+struct Group {
+  std::uint64_t n = 0, los = 0, near = 0;
+  std::vector<double> d_min_over_r_safe;
+};
+
+ordered_json groupJson(const Group& g) {
+  ordered_json j;
+  j["encounters"] = g.n;
+  j["loss_of_separation"] = rate(g.los, g.n);
+  j["near_collision"] = rate(g.near, g.n);
+  std::vector<double> v = g.d_min_over_r_safe;
+  std::sort(v.begin(), v.end());
+  j["d_min_over_r_safe_p50"] = v.empty() ? ordered_json(nullptr) : r6(percentile(v, 0.5));
+  return j;
+}
+
+double mean(const std::vector<double>& v) {
+  // Sequential sum in record order: deterministic.
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+ordered_json costJson(const std::vector<double>& v) {
+  std::vector<double> sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  return {{"mean", r6(mean(v))}, {"p95", sorted.empty() ? ordered_json(nullptr) : r6(percentile(sorted, 0.95))},
+          {"max", sorted.empty() ? ordered_json(nullptr) : r6(sorted.back())}};
+}
+
+}  // namespace
+
+Interval wilsonInterval(std::uint64_t k, std::uint64_t n, double z) noexcept {
+  if (n == 0) return {0.0, 1.0};
+  const double nn = static_cast<double>(n);
+  const double p = static_cast<double>(k) / nn;
+  const double z2 = z * z;
+  const double denom = 1.0 + z2 / nn;
+  const double centre = (p + z2 / (2.0 * nn)) / denom;
+  const double half = z * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn)) / denom;
+  // At k = 0 or k = n the exact bound is 0 or 1; the formula gives it up to round-off.
+  return {k == 0 ? 0.0 : std::max(0.0, centre - half), k == n ? 1.0 : std::min(1.0, centre + half)};
+}
+
+std::unique_ptr<core::Strategy> makeSweepStrategy(const std::string& name, const sim::Scenario& scenario) {
+  return strategies::makeStrategy(name, strategyContext(scenario));
+}
+
+std::string encounterJsonLine(const encounters::Encounter& e, const std::string& strategy, const SweepRecord& rec,
+                              double r_collision_fraction) {
+  const sim::Scenario& s = e.scenario;
+  const encounters::Outcome& o = rec.outcome;
+  ordered_json j;
+  j["index"] = e.index;
+  j["strategy"] = strategy;
+  j["r_safe_m"] = r6(s.guidance.avoidance.r_safe_m);
+  j["c_r"] = r6(s.guidance.avoidance.c_r);
+  j["own_speed_mps"] = r6(s.ownship.velocity_mps.norm());
+  j["own_turn_rate_deg_s"] = r6(radToDeg(s.ownship.heading_rate_rad_s));
+  j["own_climb_deg"] = r6(radToDeg(elevationOf(s.ownship.velocity_mps)));
+  ordered_json intruders = ordered_json::array();
+  for (std::size_t i = 0; i < e.draws.size(); ++i) {
+    const encounters::IntruderDraw& d = e.draws[i];
+    ordered_json b;
+    b["motion"] = std::string(encounters::toString(d.motion));
+    b["t_ca_s"] = r6(d.t_ca_s);
+    b["horizontal_miss_m"] = r6(d.horizontal_miss_m);
+    b["vertical_miss_m"] = r6(d.vertical_miss_m);
+    b["speed_mps"] = r6(d.speed_mps);
+    b["encounter_angle_deg"] = r6(radToDeg(d.encounter_angle_rad));
+    b["climb_deg"] = r6(radToDeg(d.climb_rad));
+    b["motion_parameter"] = r6(d.motion == MotionType::kConstantTurn ? radToDeg(d.motion_parameter) : d.motion_parameter);
+    b["d_min_m"] = r6(o.intruder_d_min_m[i]);
+    intruders.push_back(b);
+  }
+  j["intruders"] = intruders;
+  j["d_min_m"] = r6(o.d_min_m);
+  j["t_d_min_s"] = r6(o.t_d_min_s);
+  j["d_min_intruder"] = o.d_min_intruder >= 0 ? ordered_json(s.intruders[static_cast<std::size_t>(o.d_min_intruder)].id)
+                                              : ordered_json(nullptr);
+  j["loss_of_separation"] = o.loss_of_separation;
+  j["near_collision"] = nearCollision(rec, r_collision_fraction);
+  j["phase_at_d_min"] = std::string(core::toString(o.phase_at_d_min));
+  j["first_alert_s"] = o.first_alert_s >= 0.0 ? r6(o.first_alert_s) : ordered_json(nullptr);
+  j["modes"] = {{"horizontal", o.mode_counts[1]}, {"vertical", o.mode_counts[2]}, {"combined", o.mode_counts[3]}};
+  j["infeasible_samples"] = o.infeasible_samples;
+  j["inside_samples"] = o.inside_samples;
+  j["path_deviation_m"] = r6(o.max_path_deviation_m);
+  j["time_off_plan_s"] = r6(o.time_off_plan_s);
+  j["extra_distance_m"] = r6(o.extra_distance_m);
+  j["turn_effort_deg"] = r6(o.turn_effort_deg);
+  j["elevation_effort_deg_s"] = r6(o.elevation_effort_deg_s);
+  return j.dump();
+}
+
+void sweepEncounter(const encounters::EncounterModel& model, std::uint64_t seed, std::uint64_t index,
+                    const std::vector<std::string>& strategies, std::vector<SweepRecord>& records, std::string& jsonl) {
+  const encounters::Encounter e = encounters::generateEncounter(model, seed, index);
+  for (std::size_t k = 0; k < strategies.size(); ++k) {
+    const auto strategy = makeSweepStrategy(strategies[k], e.scenario);
+    SweepRecord rec;
+    rec.index = index;
+    rec.strategy = static_cast<std::uint32_t>(k);
+    rec.intruders = static_cast<std::uint32_t>(e.draws.size());
+    for (std::size_t i = 0; i < e.draws.size(); ++i) rec.motion[i] = static_cast<std::uint8_t>(e.draws[i].motion);
+    rec.r_safe_m = e.scenario.guidance.avoidance.r_safe_m;
+    rec.outcome = encounters::fly(e.scenario, *strategy);
+    jsonl += encounterJsonLine(e, strategies[k], rec, model.r_collision_fraction);
+    jsonl += '\n';
+    records.push_back(rec);
+  }
+}
+
+ordered_json sweepSummaryJson(const SweepSpec& spec, const std::vector<SweepRecord>& records) {
+  const double fraction = spec.model.r_collision_fraction;
+  ordered_json j;
+  j["tool"] = "deconflict sweep";
+  j["model_file"] = spec.model_file;
+  j["seed"] = spec.seed;
+  j["encounters"] = spec.encounters;
+  j["strategies"] = spec.strategies;
+  j["integration"] = "RK4, 2 steps per t_sam (ideal response), closest approach in continuous time";
+  j["r_collision"] = "d_min < r_collision_fraction * r_safe";
+  j["model"] = encounterModelJson(spec.model);
+
+  // Rates of `none`, for the risk ratios.
+  std::int64_t none_index = -1;
+  for (std::size_t k = 0; k < spec.strategies.size(); ++k)
+    if (spec.strategies[k] == "none") none_index = static_cast<std::int64_t>(k);
+  std::uint64_t none_n = 0, none_los = 0;
+  if (none_index >= 0) {
+    for (const auto& r : records)
+      if (r.strategy == static_cast<std::uint32_t>(none_index)) {
+        ++none_n;
+        none_los += r.outcome.loss_of_separation ? 1 : 0;
+      }
+  }
+
+  ordered_json per = ordered_json::array();
+  for (std::size_t k = 0; k < spec.strategies.size(); ++k) {
+    std::vector<const SweepRecord*> rs;
+    for (const auto& r : records)
+      if (r.strategy == k) rs.push_back(&r);
+    Group all;
+    std::vector<Group> by_count(encounters::kMaxIntruders + 1);
+    std::array<std::uint64_t, encounters::kMotionTypeCount> motion_n{}, motion_los{};
+    std::array<std::uint64_t, 4> los_phase{};
+    std::uint64_t los_with_infeasible = 0;
+    std::vector<double> d_min, d_ratio, dev, off, extra, turn, elev, alert;
+    for (const SweepRecord* r : rs) {
+      const encounters::Outcome& o = r->outcome;
+      const bool near = nearCollision(*r, fraction);
+      for (Group* g : {&all, &by_count[r->intruders]}) {
+        ++g->n;
+        g->los += o.loss_of_separation ? 1 : 0;
+        g->near += near ? 1 : 0;
+        g->d_min_over_r_safe.push_back(o.d_min_m / r->r_safe_m);
+      }
+      for (std::size_t i = 0; i < r->intruders; ++i) {
+        ++motion_n[r->motion[i]];
+        motion_los[r->motion[i]] += o.intruder_d_min_m[i] < r->r_safe_m ? 1 : 0;
+      }
+      if (o.loss_of_separation) {
+        ++los_phase[static_cast<std::size_t>(o.phase_at_d_min)];
+        los_with_infeasible += o.infeasible_samples > 0 ? 1 : 0;
+      }
+      d_min.push_back(o.d_min_m);
+      d_ratio.push_back(o.d_min_m / r->r_safe_m);
+      dev.push_back(o.max_path_deviation_m);
+      off.push_back(o.time_off_plan_s);
+      extra.push_back(o.extra_distance_m);
+      turn.push_back(o.turn_effort_deg);
+      elev.push_back(o.elevation_effort_deg_s);
+      if (o.first_alert_s >= 0.0) alert.push_back(o.first_alert_s);
+    }
+    ordered_json s;
+    s["strategy"] = spec.strategies[k];
+    std::string provenance = "unknown";
+    if (!records.empty()) {
+      // The provenance of a strategy does not depend on the scenario; any encounter builds it.
+      const encounters::Encounter e = encounters::generateEncounter(spec.model, spec.seed, records.front().index);
+      provenance = std::string(core::toString(makeSweepStrategy(spec.strategies[k], e.scenario)->provenance()));
+    }
+    s["provenance"] = provenance;
+    if (spec.strategies[k] == "clairvoyant") s["note"] = "a bound, not deployable: it reads the intruders' true future motion";
+    s["encounters"] = all.n;
+    s["loss_of_separation"] = rate(all.los, all.n);
+    s["near_collision"] = rate(all.near, all.n);
+    if (none_index >= 0 && none_los > 0 && all.n > 0) {
+      const double rr = (static_cast<double>(all.los) / static_cast<double>(all.n)) /
+                        (static_cast<double>(none_los) / static_cast<double>(none_n));
+      ordered_json rj;
+      rj["value"] = r6(rr);
+      if (all.los > 0) {
+        // Katz log interval.
+        const double se = std::sqrt(1.0 / static_cast<double>(all.los) - 1.0 / static_cast<double>(all.n) +
+                                    1.0 / static_cast<double>(none_los) - 1.0 / static_cast<double>(none_n));
+        rj["katz95"] = ordered_json::array({r6(rr * std::exp(-kZ95 * se)), r6(rr * std::exp(kZ95 * se))});
+      } else {
+        rj["katz95"] = nullptr;
+      }
+      s["risk_ratio_vs_none"] = rj;
+    } else {
+      s["risk_ratio_vs_none"] = nullptr;
+    }
+    s["d_min_m"] = percentiles(d_min);
+    s["d_min_over_r_safe"] = percentiles(d_ratio);
+    ordered_json bc = ordered_json::object();
+    for (std::size_t c = 1; c <= encounters::kMaxIntruders; ++c)
+      if (by_count[c].n > 0) bc[std::to_string(c)] = groupJson(by_count[c]);
+    s["by_intruder_count"] = bc;
+    ordered_json bm = ordered_json::object();
+    for (std::size_t t = 0; t < encounters::kMotionTypeCount; ++t) {
+      ordered_json mj;
+      mj["intruders"] = motion_n[t];
+      mj["loss_of_separation"] = rate(motion_los[t], motion_n[t]);
+      bm[std::string(encounters::toString(static_cast<MotionType>(t)))] = mj;
+    }
+    s["by_intruder_motion"] = bm;
+    s["by_intruder_motion_note"] = "per intruder: loss of separation against that intruder";
+    s["losses_by_phase_at_d_min"] = {{"nominal", los_phase[0]},
+                                     {"avoiding", los_phase[1]},
+                                     {"holding", los_phase[2]},
+                                     {"recovering", los_phase[3]}};
+    s["losses_with_infeasible_samples"] = los_with_infeasible;
+    s["manoeuvre_cost"] = {{"path_deviation_m", costJson(dev)},
+                           {"time_off_plan_s", costJson(off)},
+                           {"extra_distance_m", costJson(extra)},
+                           {"turn_effort_deg", costJson(turn)},
+                           {"elevation_effort_deg_s", costJson(elev)},
+                           {"alerted_encounters", alert.size()},
+                           {"first_alert_s_mean", alert.empty() ? ordered_json(nullptr) : r6(mean(alert))}};
+    std::vector<const SweepRecord*> worst = rs;
+    std::sort(worst.begin(), worst.end(), [](const SweepRecord* a, const SweepRecord* b) {
+      if (a->outcome.d_min_m != b->outcome.d_min_m) return a->outcome.d_min_m < b->outcome.d_min_m;
+      return a->index < b->index;
+    });
+    if (worst.size() > kWorst) worst.resize(kWorst);
+    ordered_json wj = ordered_json::array();
+    for (const SweepRecord* r : worst) {
+      ordered_json motions = ordered_json::array();
+      for (std::size_t i = 0; i < r->intruders; ++i)
+        motions.push_back(std::string(encounters::toString(static_cast<MotionType>(r->motion[i]))));
+      wj.push_back({{"index", r->index},
+                    {"d_min_m", r6(r->outcome.d_min_m)},
+                    {"r_safe_m", r6(r->r_safe_m)},
+                    {"t_d_min_s", r6(r->outcome.t_d_min_s)},
+                    {"intruders", motions},
+                    {"phase_at_d_min", std::string(core::toString(r->outcome.phase_at_d_min))},
+                    {"infeasible_samples", r->outcome.infeasible_samples}});
+    }
+    s["worst"] = wj;
+    per.push_back(s);
+  }
+  j["per_strategy"] = per;
+  return j;
+}
+
+namespace {
+std::string fmt(const ordered_json& x, int decimals = 4) {
+  if (x.is_null()) return "-";
+  if (x.is_number_integer() || x.is_number_unsigned()) return x.dump();
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, x.get<double>());
+  return buf;
+}
+std::string pct(const ordered_json& rate_json) {
+  if (rate_json["rate"].is_null()) return "-";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.2f %% [%.2f, %.2f]", 100.0 * rate_json["rate"].get<double>(),
+                100.0 * rate_json["wilson95"][0].get<double>(), 100.0 * rate_json["wilson95"][1].get<double>());
+  return buf;
+}
+}  // namespace
+
+std::string sweepSummaryMarkdown(const ordered_json& j) {
+  std::string md;
+  md += "# Sweep summary\n\n";
+  md += "Model `" + j["model_file"].get<std::string>() + "` (" + j["model"]["name"].get<std::string>() + "), seed " +
+        j["seed"].dump() + ", " + j["encounters"].dump() + " encounters. " + j["integration"].get<std::string>() +
+        ". Rates with 95 % Wilson intervals; near collision: d_min < " + fmt(j["model"]["r_collision_fraction"], 2) +
+        " r_safe.\n\n";
+  md += "| strategy | provenance | loss of separation | near collision | risk ratio vs none | d_min/r_safe p01 | p05 | p50 |\n";
+  md += "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : j["per_strategy"]) {
+    const auto& rr = s["risk_ratio_vs_none"];
+    md += "| " + s["strategy"].get<std::string>() + " | " + s["provenance"].get<std::string>() + " | " +
+          pct(s["loss_of_separation"]) + " | " + pct(s["near_collision"]) + " | " +
+          (rr.is_null() ? std::string("-") : fmt(rr["value"])) + " | " + fmt(s["d_min_over_r_safe"]["p01"], 3) +
+          " | " + fmt(s["d_min_over_r_safe"]["p05"], 3) + " | " + fmt(s["d_min_over_r_safe"]["p50"], 3) + " |\n";
+  }
+  md += "\n## Loss of separation by intruder count\n\n| strategy |";
+  for (int c = 1; c <= static_cast<int>(encounters::kMaxIntruders); ++c)
+    if (j["per_strategy"][0]["by_intruder_count"].contains(std::to_string(c))) md += " " + std::to_string(c) + " |";
+  md += "\n|---|";
+  for (int c = 1; c <= static_cast<int>(encounters::kMaxIntruders); ++c)
+    if (j["per_strategy"][0]["by_intruder_count"].contains(std::to_string(c))) md += "---|";
+  md += "\n";
+  for (const auto& s : j["per_strategy"]) {
+    md += "| " + s["strategy"].get<std::string>() + " |";
+    for (const auto& [c, g] : s["by_intruder_count"].items())
+      md += " " + pct(g["loss_of_separation"]) + " (n " + g["encounters"].dump() + ") |";
+    md += "\n";
+  }
+  md += "\n## Loss of separation against an intruder, by its motion\n\n| strategy |";
+  for (std::size_t t = 0; t < encounters::kMotionTypeCount; ++t)
+    md += " " + std::string(encounters::toString(static_cast<MotionType>(t))) + " |";
+  md += "\n|---|";
+  for (std::size_t t = 0; t < encounters::kMotionTypeCount; ++t) md += "---|";
+  md += "\n";
+  for (const auto& s : j["per_strategy"]) {
+    md += "| " + s["strategy"].get<std::string>() + " |";
+    for (const auto& [name, g] : s["by_intruder_motion"].items()) md += " " + pct(g["loss_of_separation"]) + " |";
+    md += "\n";
+  }
+  md += "\n## Losses by phase at the closest approach\n\n| strategy | nominal | avoiding | holding | recovering | with infeasible samples |\n|---|---|---|---|---|---|\n";
+  for (const auto& s : j["per_strategy"]) {
+    const auto& p = s["losses_by_phase_at_d_min"];
+    md += "| " + s["strategy"].get<std::string>() + " | " + p["nominal"].dump() + " | " + p["avoiding"].dump() + " | " +
+          p["holding"].dump() + " | " + p["recovering"].dump() + " | " + s["losses_with_infeasible_samples"].dump() +
+          " |\n";
+  }
+  md += "\n## Manoeuvre cost (mean / p95)\n\n| strategy | path deviation m | time off plan s | extra distance m | turn effort deg | elevation effort deg s |\n|---|---|---|---|---|---|\n";
+  for (const auto& s : j["per_strategy"]) {
+    const auto& c = s["manoeuvre_cost"];
+    auto two = [&](const char* k) { return fmt(c[k]["mean"], 1) + " / " + fmt(c[k]["p95"], 1); };
+    md += "| " + s["strategy"].get<std::string>() + " | " + two("path_deviation_m") + " | " + two("time_off_plan_s") +
+          " | " + two("extra_distance_m") + " | " + two("turn_effort_deg") + " | " + two("elevation_effort_deg_s") + " |\n";
+  }
+  for (const auto& s : j["per_strategy"]) {
+    md += "\n## Worst " + std::to_string(s["worst"].size()) + " encounters, " + s["strategy"].get<std::string>() +
+          "\n\n| index | d_min m | r_safe m | t_d_min s | intruders | phase | infeasible samples |\n|---|---|---|---|---|---|---|\n";
+    for (const auto& w : s["worst"]) {
+      std::string motions;
+      for (const auto& m : w["intruders"]) motions += (motions.empty() ? "" : ", ") + m.get<std::string>();
+      md += "| " + w["index"].dump() + " | " + fmt(w["d_min_m"], 3) + " | " + fmt(w["r_safe_m"], 1) + " | " +
+            fmt(w["t_d_min_s"], 2) + " | " + motions + " | " + w["phase_at_d_min"].get<std::string>() + " | " +
+            w["infeasible_samples"].dump() + " |\n";
+    }
+  }
+  return md;
+}
+
+}  // namespace deconflict::io
