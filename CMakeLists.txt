@@ -18,6 +18,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+# Monte Carlo sweeps: threads through TBB; ranks through MPI when it is installed (the sweep also runs without it).
+find_package(TBB REQUIRED)
+find_package(MPI COMPONENTS CXX)
 
 add_library(deconflict_options INTERFACE)
 target_compile_options(deconflict_options INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${DECONFLICT_WERROR}>:-Werror>)
