@@ -75,7 +75,6 @@ Outcome fly(const sim::Scenario& scenario, core::Strategy& strategy, const FlyOp
   const core::PlannedPath plan = scenario.ownship.plan();
 
   std::vector<core::IntruderState> now(n), next(n);
-  const std::span<const core::IntruderState> view(now.data(), n);
   std::vector<core::Phase> phases(static_cast<std::size_t>(samples), core::Phase::kNominal);
 
   Outcome o;
@@ -94,7 +93,7 @@ Outcome fly(const sim::Scenario& scenario, core::Strategy& strategy, const FlyOp
 
   for (long k = 0; k <= samples; ++k) {
     const double t = static_cast<double>(k) * t_sam;
-    const model::FixedWingState& a = own.state();
+    const model::FixedWingState a = own.state();  // a copy: `own` moves on below
     const Vec3 a_v = a.velocity();
     for (std::size_t i = 0; i < n; ++i) consider(i, t, (now[i].position_m - a.position_m).norm());
     if (k == samples) {
@@ -110,7 +109,7 @@ Outcome fly(const sim::Scenario& scenario, core::Strategy& strategy, const FlyOp
     input.own.position_m = a.position_m;
     input.own.velocity_mps = a_v;
     input.bank_rad = a.bank_rad;
-    input.intruders = view;
+    input.intruders = std::span<const core::IntruderState>(now.data(), n);  // `now` swaps buffers every sample
     const core::StrategyOutput out = strategy.decide(input);
     const model::CommandRecord c = own.setCommand(out.heading_rad, out.elevation_rad, out.speed_mps);
 

@@ -1,0 +1,335 @@
+// Encounter generator, sweep flight, statistics and the encounter-model loader.
+#include <deconflict/clairvoyant.hpp>
+#include <deconflict/encounter_model.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace deconflict {
+namespace {
+
+using encounters::EncounterModel;
+using encounters::MotionType;
+
+const std::string kDefaultModel = std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/encounters/default.yaml";
+
+EncounterModel defaultModel() { return io::loadEncounterModel(kDefaultModel); }
+
+bool sameScenario(const sim::Scenario& a, const sim::Scenario& b) {
+  if (a.intruders.size() != b.intruders.size()) return false;
+  if (a.ownship.position_m != b.ownship.position_m || a.ownship.velocity_mps != b.ownship.velocity_mps ||
+      a.ownship.heading_rate_rad_s != b.ownship.heading_rate_rad_s)
+    return false;
+  if (a.guidance.avoidance.r_safe_m != b.guidance.avoidance.r_safe_m || a.guidance.avoidance.c_r != b.guidance.avoidance.c_r)
+    return false;
+  for (std::size_t i = 0; i < a.intruders.size(); ++i) {
+    const auto& x = a.intruders[i].motion;
+    const auto& y = b.intruders[i].motion;
+    if (x.position_m != y.position_m || x.velocity_mps != y.velocity_mps || x.heading_rate_rad_s != y.heading_rate_rad_s ||
+        x.acceleration_mps2 != y.acceleration_mps2 || x.acceleration_period_s != y.acceleration_period_s ||
+        x.acceleration_knots_mps2 != y.acceleration_knots_mps2 ||
+        x.acceleration_knot_interval_s != y.acceleration_knot_interval_s)
+      return false;
+  }
+  return true;
+}
+
+// ---- generator -------------------------------------------------------------------------------------------------
+
+TEST(EncounterGenerator, BuiltClosestApproachIsAStationaryRangeAtTheDrawnMiss) {
+  const EncounterModel model = defaultModel();
+  for (std::uint64_t index = 0; index < 300; ++index) {
+    const auto e = encounters::generateEncounter(model, 11, index);
+    const core::PlannedPath plan = e.scenario.ownship.plan();
+    ASSERT_EQ(e.draws.size(), e.scenario.intruders.size());
+    for (std::size_t i = 0; i < e.draws.size(); ++i) {
+      const auto& d = e.draws[i];
+      const core::PlanSample own = plan.at(d.t_ca_s);
+      Vec3 p, v;
+      e.scenario.intruders[i].motion.stateAt(d.t_ca_s, p, v);
+      const Vec3 r = p - own.position_m;
+      EXPECT_NEAR(r.norm(), d.miss_m, 1e-6) << "index " << index << " intruder " << i;
+      // Range rate zero at t_ca: R . V_rel = 0 (relative to |R| |V_rel|).
+      EXPECT_NEAR(r.dot(v - own.velocity_mps) / (r.norm() * (v - own.velocity_mps).norm() + 1e-12), 0.0, 1e-9);
+      EXPECT_NEAR(v.norm(), d.speed_mps, 1e-6);
+      EXPECT_LT(d.miss_m, model.miss_max_fraction * e.scenario.guidance.avoidance.r_safe_m);  // a real conflict
+    }
+  }
+}
+
+TEST(EncounterGenerator, WithoutAvoidanceTheClosestApproachHappensWherePlaced) {
+  // Flown with `none`: against a constant-velocity intruder and a straight plan the relative motion is a line, so
+  // the built approach is the global minimum: same distance, same time. With any motion the distance never exceeds
+  // the built miss (the approach is at least that close) and every encounter is a loss of separation.
+  const EncounterModel model = defaultModel();
+  int exact_checked = 0;
+  for (std::uint64_t index = 0; index < 300; ++index) {
+    const auto e = encounters::generateEncounter(model, 3, index);
+    auto none = io::makeSweepStrategy("none", e.scenario);
+    const auto o = encounters::fly(e.scenario, *none);
+    EXPECT_TRUE(o.loss_of_separation) << "index " << index;
+    for (std::size_t i = 0; i < e.draws.size(); ++i) {
+      const auto& d = e.draws[i];
+      EXPECT_LE(o.intruder_d_min_m[i], d.miss_m + 1e-3) << "index " << index;
+      const bool line = e.scenario.ownship.heading_rate_rad_s == 0.0 && d.motion == MotionType::kNone;
+      if (line) {
+        EXPECT_NEAR(o.intruder_d_min_m[i], d.miss_m, 1e-3) << "index " << index;
+        ++exact_checked;
+      }
+    }
+  }
+  EXPECT_GT(exact_checked, 20);
+}
+
+TEST(EncounterGenerator, ReproducibleFromSeedAndIndexAlone) {
+  const EncounterModel model = defaultModel();
+  std::vector<encounters::Encounter> forward;
+  for (std::uint64_t i = 0; i < 50; ++i) forward.push_back(encounters::generateEncounter(model, 42, i));
+  for (std::uint64_t i = 50; i-- > 0;) {
+    const auto again = encounters::generateEncounter(model, 42, i);
+    EXPECT_TRUE(sameScenario(again.scenario, forward[i].scenario)) << "index " << i;
+    EXPECT_EQ(again.scenario.name, forward[i].scenario.name);
+  }
+  EXPECT_FALSE(sameScenario(forward[0].scenario, forward[1].scenario));
+  EXPECT_FALSE(sameScenario(forward[0].scenario, encounters::generateEncounter(model, 43, 0).scenario));
+}
+
+TEST(EncounterGenerator, IntrudersStartOutsideTheAlertRangeAndEveryMotionTypeOccurs) {
+  const EncounterModel model = defaultModel();
+  std::array<int, encounters::kMotionTypeCount> seen{};
+  std::array<int, 4> counts{};
+  for (std::uint64_t index = 0; index < 500; ++index) {
+    const auto e = encounters::generateEncounter(model, 5, index);
+    ++counts[e.draws.size()];
+    const double alert = e.scenario.guidance.avoidance.alertThreshold();
+    for (std::size_t i = 0; i < e.draws.size(); ++i) {
+      ++seen[static_cast<std::size_t>(e.draws[i].motion)];
+      Vec3 p, v;
+      e.scenario.intruders[i].motion.stateAt(0.0, p, v);
+      EXPECT_GE(p.norm(), model.min_initial_range_factor * alert);
+    }
+    EXPECT_NO_THROW(e.scenario.validate());
+  }
+  for (int s : seen) EXPECT_GT(s, 50);
+  EXPECT_GT(counts[1], counts[2]);
+  EXPECT_GT(counts[2], counts[3]);
+  EXPECT_GT(counts[3], 0);
+}
+
+TEST(EncounterGenerator, CounterRngIsUniformAndPortable) {
+  encounters::CounterRng a(1, 2), b(1, 2), c(1, 3);
+  EXPECT_EQ(a.next(), b.next());
+  EXPECT_NE(a.next(), c.next());
+  double sum = 0.0;
+  encounters::CounterRng r(9, 9);
+  for (int i = 0; i < 100000; ++i) {
+    const double u = r.uniform();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    sum += u;
+  }
+  EXPECT_NEAR(sum / 100000.0, 0.5, 0.005);
+}
+
+// ---- intruder knot profile (the motion the generator's accelerating kinds use) ------------------------------------
+
+TEST(IntruderKnotProfile, MatchesNumericalIntegrationOfTheAcceleration) {
+  model::IntruderMotion m;
+  m.position_m = Vec3(10, -20, 300);
+  m.velocity_mps = Vec3(40, 10, 1);
+  m.acceleration_knot_interval_s = 7.0;
+  m.acceleration_knots_mps2 = {Vec3(1, 0, 0), Vec3(-1, 2, 0.5), Vec3(0.5, -1, -0.2), Vec3(0, 0, 0.1)};
+  // Trapezoid-free check: integrate a(t) with fine midpoint steps.
+  Vec3 p = m.position_m, v = m.velocity_mps;
+  const double h = 1e-4;
+  for (int k = 0; k < 400000; ++k) {
+    const double t = (k + 0.5) * h;
+    const Vec3 a = m.accelerationAt(t);
+    p += v * h + 0.5 * a * h * h;
+    v += a * h;
+  }
+  Vec3 pe, ve;
+  m.stateAt(40.0, pe, ve);
+  EXPECT_LT((pe - p).norm(), 1e-5);
+  EXPECT_LT((ve - v).norm(), 1e-7);
+}
+
+// ---- the sweep's flight against a fine RK4 reference ---------------------------------------------------------------
+
+// Where ES's outcome is well conditioned, the sweep's flight (2 RK4 steps per sample, continuous closest approach)
+// gives the d_min of RK4 at dt = 1 ms to far better than 5 cm. In some encounters ES sits on a decision boundary:
+// moving the start by 1 um changes d_min by tens of metres (a different mode or side), and no integrator can
+// agree with another there. Those are detected by that perturbation, counted, and must stay a minority.
+TEST(EncounterFlight, DMinWithin5CmOfRk4AtOneMillisecond) {
+  const EncounterModel model = defaultModel();
+  for (const char* name : {"none", "es"}) {
+    int conditioned = 0, boundary = 0;
+    for (std::uint64_t index = 0; index < 12; ++index) {
+      const auto e = encounters::generateEncounter(model, 1, index);
+      auto fast = io::makeSweepStrategy(name, e.scenario);
+      const auto o = encounters::fly(e.scenario, *fast);
+      double sensitivity = 0.0;
+      for (double eps : {1e-6, -1e-6}) {
+        sim::Scenario moved = e.scenario;
+        moved.ownship.position_m.x() += eps;
+        auto s = io::makeSweepStrategy(name, moved);
+        sensitivity = std::max(sensitivity, std::abs(encounters::fly(moved, *s).d_min_m - o.d_min_m));
+      }
+      if (sensitivity > 1e-3) {
+        ++boundary;
+        continue;
+      }
+      ++conditioned;
+      sim::Scenario fine = e.scenario;
+      fine.dt_s = 0.001;
+      auto reference = io::makeSweepStrategy(name, fine);
+      const auto r = sim::simulate(fine, *reference);
+      EXPECT_NEAR(o.d_min_m, r.metrics.d_min_m, 0.05) << name << " index " << index;
+      EXPECT_NEAR(o.t_d_min_s, r.metrics.t_d_min_s, 0.002) << name << " index " << index;
+    }
+    if (std::string(name) == "none") {
+      EXPECT_EQ(boundary, 0);
+    }
+    EXPECT_GE(conditioned, 8) << name;
+    std::printf("%s: %d encounters compared, %d on a decision boundary\n", name, conditioned, boundary);
+  }
+}
+
+TEST(EncounterFlight, RejectsLaggedResponse) {
+  auto e = encounters::generateEncounter(defaultModel(), 1, 0);
+  e.scenario.limits.t_phi_s = 0.5;
+  auto s = io::makeSweepStrategy("none", e.scenario);
+  EXPECT_THROW(encounters::fly(e.scenario, *s), PreconditionError);
+}
+
+// ---- replay: the scenario YAML round trip --------------------------------------------------------------------------
+
+TEST(EncounterReplay, ScenarioYamlLoadsBackBitForBitAndReproducesDMin) {
+  const EncounterModel model = defaultModel();
+  const auto dir = std::filesystem::temp_directory_path() / "deconflict-test-replay";
+  std::filesystem::create_directories(dir);
+  for (std::uint64_t index = 0; index < 30; ++index) {
+    const auto e = encounters::generateEncounter(model, 2, index);
+    const auto path = dir / ("enc" + std::to_string(index) + ".yaml");
+    std::ofstream(path) << io::encounterScenarioYaml(e, "es");
+    const io::LoadedScenario loaded = io::loadScenario(path);
+    ASSERT_TRUE(sameScenario(loaded.scenario, e.scenario)) << "index " << index;
+    auto a = io::makeSweepStrategy("es", e.scenario);
+    auto b = io::makeSweepStrategy("es", loaded.scenario);
+    EXPECT_EQ(encounters::fly(e.scenario, *a).d_min_m, encounters::fly(loaded.scenario, *b).d_min_m);
+  }
+}
+
+// ---- clairvoyant ---------------------------------------------------------------------------------------------------
+
+TEST(Clairvoyant, IsABoundAndFliesWhatItPredicted) {
+  const EncounterModel model = defaultModel();
+  int safe = 0;
+  for (std::uint64_t index = 0; index < 40; ++index) {
+    const auto e = encounters::generateEncounter(model, 4, index);
+    auto s = io::makeSweepStrategy("clairvoyant", e.scenario);
+    EXPECT_EQ(s->provenance(), core::Provenance::kBound);
+    const auto o = encounters::fly(e.scenario, *s);
+    const auto& c = dynamic_cast<const strategies::ClairvoyantStrategy&>(*s);
+    // Same model, same sub-steps: the flight is the prediction (the predictor's bisection stops at 1e-4 s).
+    EXPECT_NEAR(o.d_min_m, c.predictedDMin(), 0.01) << "index " << index;
+    EXPECT_TRUE(o.d_min_m >= e.scenario.guidance.avoidance.r_safe_m || c.candidatesTried() > 100);
+    safe += o.loss_of_separation ? 0 : 1;
+  }
+  EXPECT_GE(safe, 38);
+}
+
+// ---- statistics ----------------------------------------------------------------------------------------------------
+
+TEST(WilsonInterval, MatchesNewcombesPublishedValues) {
+  // Newcombe (1998), Statistics in Medicine 17:857, table II, method 3 (score interval without correction).
+  struct Case {
+    std::uint64_t k, n;
+    double lo, hi;
+  };
+  for (const Case& c : {Case{81, 263, 0.2553, 0.3662}, Case{15, 148, 0.0624, 0.1605}, Case{0, 20, 0.0, 0.1611},
+                        Case{1, 29, 0.0061, 0.1718}}) {
+    const io::Interval w = io::wilsonInterval(c.k, c.n);
+    EXPECT_NEAR(w.lo, c.lo, 5e-5) << c.k << "/" << c.n;
+    EXPECT_NEAR(w.hi, c.hi, 5e-5) << c.k << "/" << c.n;
+  }
+  EXPECT_EQ(io::wilsonInterval(0, 0).lo, 0.0);
+  EXPECT_EQ(io::wilsonInterval(0, 0).hi, 1.0);
+  EXPECT_EQ(io::wilsonInterval(10, 10).hi, 1.0);
+  EXPECT_NEAR(io::wilsonInterval(10, 10).lo, 0.7225, 5e-5);
+}
+
+TEST(SweepSummary, SameRecordsSameBytes) {
+  const EncounterModel model = defaultModel();
+  io::SweepSpec spec;
+  spec.model_file = "default.yaml";
+  spec.model = model;
+  spec.seed = 8;
+  spec.encounters = 20;
+  spec.strategies = {"es", "none"};
+  std::vector<io::SweepRecord> a, b;
+  std::string ja, jb;
+  for (std::uint64_t i = 0; i < 20; ++i) io::sweepEncounter(model, 8, i, spec.strategies, a, ja);
+  for (std::uint64_t i = 0; i < 20; ++i) io::sweepEncounter(model, 8, i, spec.strategies, b, jb);
+  EXPECT_EQ(ja, jb);
+  const auto sa = io::dumpJson(io::sweepSummaryJson(spec, a));
+  EXPECT_EQ(sa, io::dumpJson(io::sweepSummaryJson(spec, b)));
+  const auto j = io::sweepSummaryJson(spec, a);
+  EXPECT_EQ(j["per_strategy"][1]["loss_of_separation"]["count"].get<int>(), 20);  // none: every one a conflict
+  EXPECT_EQ(j["per_strategy"][0]["risk_ratio_vs_none"]["value"].get<double>(),
+            j["per_strategy"][0]["loss_of_separation"]["rate"].get<double>());
+}
+
+// ---- model file errors ---------------------------------------------------------------------------------------------
+
+std::string errorOf(const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / "deconflict-test-bad-model.yaml";
+  std::ofstream(path) << text;
+  try {
+    (void)io::loadEncounterModel(path);
+  } catch (const io::ScenarioError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(EncounterModelFile, DefaultFileIsTheBuiltInDefault) {
+  const EncounterModel file = defaultModel();
+  const EncounterModel built;
+  EXPECT_EQ(file.r_safe_m.lo, built.r_safe_m.lo);
+  EXPECT_EQ(file.intruder_count_weights, built.intruder_count_weights);
+  EXPECT_EQ(file.motion_weights, built.motion_weights);
+  EXPECT_NEAR(file.turn_rate_rad_s.hi, built.turn_rate_rad_s.hi, 1e-15);
+  EXPECT_NEAR(file.encounter_angle_rad.lo, built.encounter_angle_rad.lo, 1e-15);
+}
+
+TEST(EncounterModelFile, BadFilesNameFileLineAndKey) {
+  EXPECT_NE(errorOf("name: x\nbogus: 3\n").find("deconflict-test-bad-model.yaml:2: bogus: unknown key"), std::string::npos)
+      << errorOf("name: x\nbogus: 3\n");
+  const std::string reversed = errorOf("ownship:\n  speed_mps: [60, 40]\n");
+  EXPECT_NE(reversed.find(":2: ownship.speed_mps: lo 60 must be <= hi 40"), std::string::npos) << reversed;
+  const std::string word = errorOf("intruders:\n  t_ca_s: soon\n");
+  EXPECT_NE(word.find(":2: intruders.t_ca_s: expected a number"), std::string::npos) << word;
+  const std::string prob = errorOf("ownship:\n  turn_probability: 1.5\n");
+  EXPECT_NE(prob.find(":2: ownship.turn_probability: must be in [0, 1]"), std::string::npos) << prob;
+  const std::string weight = errorOf("motion:\n  weights: {none: 1, spiral: 2}\n");
+  EXPECT_NE(weight.find(":2: motion.weights.spiral: unknown key"), std::string::npos) << weight;
+  const std::string cross = errorOf("duration_s: 50\nintruders:\n  t_ca_s: [30, 70]\n");
+  EXPECT_NE(cross.find("t_ca_s.hi = 70 must be <= 50"), std::string::npos) << cross;
+  const std::string missing = errorOf("[");
+  EXPECT_NE(missing.find("syntax"), std::string::npos) << missing;
+  try {
+    (void)io::loadEncounterModel("/nonexistent/model.yaml");
+    ADD_FAILURE();
+  } catch (const io::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/model.yaml: cannot open the file"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace deconflict
