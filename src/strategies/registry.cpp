@@ -1,3 +1,4 @@
+#include <deconflict/clairvoyant.hpp>
 #include <deconflict/strategies.hpp>
 #include <deconflict/strategies/baselines.hpp>
 
@@ -25,6 +26,7 @@ constexpr Entry kEntries[] = {
     {"orca", &make<OrcaStrategy>},
     {"mvp", &make<MvpStrategy>},
     {"none", &make<PlanFollower>},
+    {"clairvoyant", &make<ClairvoyantStrategy>},
 };
 }  // namespace
 
