@@ -2,6 +2,7 @@
 #include "commands.hpp"
 
 #include <deconflict/io.hpp>
+#include <deconflict/report.hpp>
 
 #include <iostream>
 #include <stdexcept>
@@ -22,6 +23,9 @@ void paper(const PaperOptions& o) {
   const io::PaperResult result = io::runPaper(scenarios, o.out);
   io::writePaperOutputs(result, o.out);
   std::cout << result.markdown << "\nwrote " << o.out << "/paper.json and " << o.out << "/paper.md\n";
+  const std::filesystem::path html = std::filesystem::path(o.out) / "report.html";
+  report::writePaperReport(o.out, html);
+  std::cout << "paper report: " << html.string() << '\n';
 }
 
 const CommandRegistrar reg{30, [](CLI::App& root) {

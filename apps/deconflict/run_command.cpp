@@ -2,6 +2,7 @@
 #include "commands.hpp"
 
 #include <deconflict/io.hpp>
+#include <deconflict/report.hpp>
 
 #include <cstdio>
 #include <string>
@@ -13,6 +14,7 @@ struct RunOptions {
   std::string scenario;
   std::string strategy;
   std::string out;
+  bool report = false;
 };
 
 std::string fixed(const nlohmann::ordered_json& j, int decimals) {
@@ -44,6 +46,12 @@ void run(const RunOptions& o) {
                 fixed(e["recovery_duration_s"], 2).c_str(), fixed(e["d_min_m"], 2).c_str());
   }
   std::printf("  wrote %s/trace.csv and %s/summary.json\n", out.c_str(), out.c_str());
+  if (o.report) {
+    report::ReportOptions options;
+    options.title = "deconflict: " + loaded.scenario.name + " (" + strategy + ")";
+    report::writeReport({out}, std::filesystem::path(out) / "report.html", options);
+    std::printf("  wrote %s/report.html\n", out.c_str());
+  }
 }
 
 const CommandRegistrar reg{10, [](CLI::App& root) {
@@ -52,7 +60,8 @@ const CommandRegistrar reg{10, [](CLI::App& root) {
   sub->add_option("scenario", opts->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
   sub->add_option("--strategy", opts->strategy, "Strategy name (default: the scenario's, else es)");
   sub->add_option("--out", opts->out, "Output directory (default: out/<scenario name>)");
-  sub->footer("Example: deconflict run scenarios/paper/case1.yaml --out out/case1");
+  sub->add_flag("--report", opts->report, "Also write DIR/report.html, the interactive report of the run");
+  sub->footer("Example: deconflict run scenarios/paper/case1.yaml --out out/case1 --report");
   sub->callback([opts] { run(*opts); });
 }};
 

@@ -62,6 +62,9 @@ TEST(Cli, RunWritesTraceAndSummary) {
                           "loss_of_separation", "episodes", "commands_within_limits", "no_avoidance_d_min_m"})
     EXPECT_TRUE(s.contains(key)) << key;
   EXPECT_FALSE(s["loss_of_separation"].get<bool>());
+  EXPECT_FALSE(fs::exists(out / "report.html"));  // only with --report
+  ASSERT_EQ(shell(kCli + " run " + kScenarios + "/case1.yaml --report --out " + out.string()).status, 0);
+  EXPECT_GT(fs::file_size(out / "report.html"), 1000000u);  // Plotly is inlined
 }
 
 TEST(Cli, RunIsDeterministicToTheByte) {
@@ -134,6 +137,8 @@ TEST(Cli, PaperWritesJsonAndMarkdown) {
   EXPECT_DOUBLE_EQ(p["cases"][0]["paper"]["d_min_minus_r_safe_m"].get<double>(), 46.2);
   EXPECT_TRUE(p["cases"][6]["paper"]["t_d_min_s"].is_null());
   EXPECT_NE(o.text.find("| 1 | 46.2 |"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+  EXPECT_NE(o.text.find("paper report: " + (out / "report.html").string()), std::string::npos) << o.text;
 }
 
 }  // namespace

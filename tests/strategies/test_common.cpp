@@ -101,9 +101,7 @@ TEST(EveryBaseline, DecideDoesNotAllocate) {
   for (const char* name : {"fftc", "dapf", "orca", "mvp", "none"}) expectNoAllocation(name);
 }
 
-// ES (core::Guidance::update) allocates on every decision on main as of this writing: reported to the integrator,
-// not fixed here (src/core is not this branch's). Enable once the core is allocation-free.
-TEST(EveryStrategy, DISABLED_EsDecideDoesNotAllocate) { expectNoAllocation("es"); }
+TEST(EveryStrategy, EsDecideDoesNotAllocate) { expectNoAllocation("es"); }
 
 TEST(EveryBaseline, MoreIntrudersThanBuffersIsAPreconditionError) {
   const std::vector<core::IntruderState> b(2, {Vec3(3000, 0, 0), Vec3(-51.5, 0, 0)});
