@@ -3,7 +3,7 @@
 (function () {
   'use strict';
 
-  var status = { ready: false, plots: 0, traces: 0, errors: [] };
+  var status = { ready: false, plots: 0, traces: 0, errors: [], timings: [] };
   window.deconflictReport = status;
 
   function showError(message) {
@@ -593,13 +593,18 @@
     if (links.length > 1 && toc) {
       links.forEach(function (l) { toc.appendChild(el('a', { href: '#' + l.id, text: l.name })); });
     }
-    // One plot after another keeps the page responsive while a long paper report draws.
+    // One plot after another, yielding to the browser in between, so the page shows and scrolls while a long
+    // paper report is still drawing.
     var chain = Promise.resolve();
     pending.forEach(function (p) {
       chain = chain.then(function () {
+        return new Promise(function (resolve) { setTimeout(resolve, 0); });
+      }).then(function () {
+        var started = Date.now();
         return Plotly.newPlot(p.div, p.spec.traces, p.spec.layout, CONFIG).then(function () {
           status.plots += 1;
           status.traces += p.spec.traces.length;
+          status.timings.push({ id: p.div.id, ms: Date.now() - started });
         });
       });
     });
