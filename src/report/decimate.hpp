@@ -9,9 +9,10 @@ namespace deconflict::report {
 
 /// Chooses sample indices in [0, n) to plot, sorted and unique.
 /// - Every index when n <= max_points.
-/// - Otherwise: 0, n-1 and every index of `must` (e.g. the d_min sample) always; indices of `changes` (phase, mode,
-///   stage changes and the sample before each) as long as they take at most half of the budget, else an even
-///   subset of them; the rest of the budget evenly spaced over the run.
+/// - Otherwise: 0, n-1 and every index of `must` (the report passes phase changes and minimum-distance samples)
+///   always; indices of `changes` (the report passes recovery-stage, mode and status changes) as long as they take
+///   at most half of the remaining budget, else an even subset of them; the rest evenly spaced over the run.
+///   Indices >= n are ignored.
 /// The result has at most max(max_points, 2 + must.size()) indices.
 std::vector<std::size_t> decimateIndices(std::size_t n, const std::vector<std::size_t>& must,
                                          const std::vector<std::size_t>& changes, std::size_t max_points);

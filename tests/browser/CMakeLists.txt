@@ -6,7 +6,7 @@ set(browser_work ${CMAKE_BINARY_DIR}/browser-test)
 # Paper case 1: the four figures of Figure 5 and the phase colouring; screenshot build/report-case1.png.
 add_test(NAME report_browser_case1
          COMMAND bash ${browser_script} $<TARGET_FILE:deconflict_cli> ${PROJECT_SOURCE_DIR} ${browser_work}
-                 ${CMAKE_BINARY_DIR}/report-case1.png case1)
+                 ${CMAKE_BINARY_DIR}/report-case1.png case1 0 nominal,avoiding,holding,recovering)
 # Paper case 6, a 600-s run: the report stays under 10 MB and renders.
 add_test(NAME report_browser_case6_long_run
          COMMAND bash ${browser_script} $<TARGET_FILE:deconflict_cli> ${PROJECT_SOURCE_DIR} ${browser_work}

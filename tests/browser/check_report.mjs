@@ -2,7 +2,9 @@
 // rendered: every plot container holds a Plotly graph with data, the expected plots are there, the browser console
 // has no errors and no request left the page. Saves a screenshot.
 //
-// Usage: node check_report.mjs REPORT.html SCREENSHOT.png [--sections N] [--chromium PATH]
+// Usage: node check_report.mjs REPORT.html SCREENSHOT.png [--sections N] [--expect-phases nominal,avoiding,...]
+//        [--chromium PATH] [--node-modules DIR]
+// --expect-phases: the flown path of the 3-D and x-y plots must have a trace of each of these phases.
 // Exit status: 0 pass, 1 fail (the reasons are printed), 2 usage.
 import { createRequire } from 'node:module';
 import { existsSync } from 'node:fs';
@@ -11,15 +13,16 @@ import { pathToFileURL } from 'node:url';
 
 const args = process.argv.slice(2);
 const positional = [];
-const options = { sections: 1, chromium: process.env.CHROMIUM || '/usr/bin/chromium', modules: null };
+const options = { sections: 1, chromium: process.env.CHROMIUM || '/usr/bin/chromium', modules: null, phases: [] };
 for (let i = 0; i < args.length; i++) {
   if (args[i] === '--sections') options.sections = Number(args[++i]);
   else if (args[i] === '--chromium') options.chromium = args[++i];
   else if (args[i] === '--node-modules') options.modules = args[++i];
+  else if (args[i] === '--expect-phases') options.phases = args[++i].split(',').filter(Boolean);
   else positional.push(args[i]);
 }
 if (positional.length !== 2 || !(options.sections >= 1)) {
-  console.error('usage: node check_report.mjs REPORT.html SCREENSHOT.png [--sections N] [--chromium PATH] [--node-modules DIR]');
+  console.error('usage: node check_report.mjs REPORT.html SCREENSHOT.png [--sections N] [--expect-phases a,b] [--chromium PATH] [--node-modules DIR]');
   process.exit(2);
 }
 const [reportPath, screenshotPath] = positional.map((p) => path.resolve(p));
@@ -83,6 +86,7 @@ try {
         traces: traces.length,
         tracesWithData: points.filter((n) => n >= 2).length,
         maxPoints: points.length ? Math.max(...points) : 0,
+        names: traces.map((t) => String(t.name || '')),
       };
     });
     return {
@@ -109,6 +113,11 @@ try {
     if (p.traces === 0 || p.tracesWithData === 0) failures.push(`${p.id}: no trace with data (${p.traces} traces)`);
     if (p.kind === 'trajectory-3d' && !p.webgl) failures.push(`${p.id}: no WebGL canvas for the 3-D scene`);
     if (p.kind === 'trajectory-3d' && p.traces < 4) failures.push(`${p.id}: expected plan, flown path, intruder and spheres, found ${p.traces} traces`);
+    if (p.kind === 'trajectory-3d' || p.kind === 'plane-xy') {
+      for (const phase of options.phases) {
+        if (!p.names.some((n) => n.endsWith(' ' + phase))) failures.push(`${p.id}: no flown-path trace of phase '${phase}'`);
+      }
+    }
     if (p.kind === 'distance' && p.maxPoints < 100) failures.push(`${p.id}: distance curve has only ${p.maxPoints} points`);
   }
   if (result.eventRows < 2) failures.push(`events table has ${result.eventRows} rows (expected at least start and end)`);
