@@ -30,6 +30,8 @@ fi
 
 # Front-end parts (Plotly for reports, playwright-core for the browser test), pinned by package-lock.json.
 here=$(cd "$(dirname "$0")/.." && pwd)
-if [ -f "$here/package.json" ] && [ ! -d "$here/node_modules" ]; then
+# Again when the lock file is newer than what npm last installed.
+if [ -f "$here/package.json" ] && { [ ! -d "$here/node_modules" ] ||
+  [ "$here/package-lock.json" -nt "$here/node_modules/.package-lock.json" ]; }; then
   (cd "$here" && npm ci --no-audit --no-fund --loglevel=error)
 fi
