@@ -1,0 +1,67 @@
+// BM_SweepEncounter: one generated 1-3 intruder, 100-s encounter flown with ES by the sweep's flight
+// (encounters::fly), strategy construction included; the encounters cycle through a fixed set drawn from the
+// default model. Target (issue 5): >= 1,000 encounters per second per core. The d_min accuracy of this flight
+// against RK4 at dt = 1 ms is checked by tests/encounters (EncounterFlight.DMinWithin5CmOfRk4AtOneMillisecond).
+#include <deconflict/encounter_model.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace deconflict;
+
+const std::vector<encounters::Encounter>& encounterSet() {
+  static const std::vector<encounters::Encounter> set = [] {
+    const auto model = io::loadEncounterModel(std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/encounters/default.yaml");
+    std::vector<encounters::Encounter> v;
+    for (std::uint64_t i = 0; i < 256; ++i) v.push_back(encounters::generateEncounter(model, 1, i));
+    return v;
+  }();
+  return set;
+}
+
+void flyWith(benchmark::State& state, const char* strategy) {
+  const auto& set = encounterSet();
+  std::size_t i = 0;
+  double sum = 0.0;
+  for (auto _ : state) {
+    const auto& e = set[i++ % set.size()];
+    auto s = io::makeSweepStrategy(strategy, e.scenario);
+    const auto o = encounters::fly(e.scenario, *s);
+    sum += o.d_min_m;
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["encounters_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+void BM_SweepEncounter(benchmark::State& state) { flyWith(state, "es"); }
+BENCHMARK(BM_SweepEncounter);
+
+void BM_SweepEncounterNone(benchmark::State& state) { flyWith(state, "none"); }
+BENCHMARK(BM_SweepEncounterNone);
+
+void BM_SweepEncounterClairvoyant(benchmark::State& state) { flyWith(state, "clairvoyant"); }
+BENCHMARK(BM_SweepEncounterClairvoyant);
+
+// Generation plus ES, none and clairvoyant with records and JSON lines: what one index of the default sweep costs.
+void BM_SweepIndexThreeStrategies(benchmark::State& state) {
+  const auto model = io::loadEncounterModel(std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/encounters/default.yaml");
+  const std::vector<std::string> strategies{"es", "none", "clairvoyant"};
+  std::uint64_t index = 0;
+  std::vector<io::SweepRecord> records;
+  std::string jsonl;
+  for (auto _ : state) {
+    records.clear();
+    jsonl.clear();
+    io::sweepEncounter(model, 1, index++ % 256, strategies, records, jsonl);
+    benchmark::DoNotOptimize(jsonl.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SweepIndexThreeStrategies);
+
+}  // namespace
