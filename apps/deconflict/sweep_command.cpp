@@ -178,6 +178,7 @@ void sweep(const SweepOptions& o) {
     spec.encounters = o.encounters;
     spec.strategies = splitList(o.strategy);
     if (spec.strategies.empty()) throw std::invalid_argument("--strategy: no strategy named");
+    if (o.encounters < 1) throw std::invalid_argument("--encounters must be >= 1");
     if (o.threads < 1) throw std::invalid_argument("--threads must be >= 1, got " + std::to_string(o.threads));
     {
       // Unknown names fail here, before any encounter is flown.

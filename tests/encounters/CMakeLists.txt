@@ -31,3 +31,13 @@ if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
   set_tests_properties(SweepDeterminism.TwoMpiRanks PROPERTIES FIXTURES_SETUP sweep_mpi2 PROCESSORS 2)
   set_tests_properties(SweepDeterminism.MpiSameBytes PROPERTIES FIXTURES_REQUIRED "sweep_t1;sweep_mpi2")
 endif()
+
+# replay rebuilds an encounter of that sweep and exits non-zero unless it reproduces the recorded d_min exactly.
+add_test(NAME SweepReplay.ReproducesRecordedDMin
+         COMMAND deconflict_cli replay ${CMAKE_BINARY_DIR}/test-sweep/t1 --encounter 17 --strategy es
+                 --out ${CMAKE_BINARY_DIR}/test-sweep/replay-17-es)
+set_tests_properties(SweepReplay.ReproducesRecordedDMin PROPERTIES FIXTURES_REQUIRED sweep_t1)
+add_test(NAME SweepReplay.ClairvoyantReproducesRecordedDMin
+         COMMAND deconflict_cli replay ${CMAKE_BINARY_DIR}/test-sweep/t1 --encounter 5 --strategy clairvoyant
+                 --out ${CMAKE_BINARY_DIR}/test-sweep/replay-5-clairvoyant)
+set_tests_properties(SweepReplay.ClairvoyantReproducesRecordedDMin PROPERTIES FIXTURES_REQUIRED sweep_t1)
