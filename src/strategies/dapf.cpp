@@ -74,7 +74,9 @@ DapfStrategy::DapfStrategy(const StrategyContext& context)
       r_safe_m_(context.guidance.avoidance.r_safe_m),
       t_sam_s_(context.guidance.t_sam_s),
       a_max_mps2_(params_.a_max_mps2 > 0.0 ? params_.a_max_mps2 : context.limits.acceleration_max_mps2),
-      max_intruders_(context.max_intruders) {}
+      max_intruders_(context.max_intruders) {
+  params_.a_max_mps2 = a_max_mps2_;  // params() reports the value in use
+}
 
 core::StrategyOutput DapfStrategy::decide(const core::StrategyInput& input) {
   detail::checkInput("DapfStrategy::decide", input, max_intruders_);

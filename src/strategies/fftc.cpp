@@ -94,7 +94,11 @@ FftcStrategy::FftcStrategy(const StrategyContext& context)
       a_max_mps2_(params_.a_max_mps2 > 0.0 ? params_.a_max_mps2
                                            : context.plan.speed() * context.limits.turn_rate_max_rad_s),
       radius_m_(params_.radius_m > 0.0 ? params_.radius_m : context.guidance.avoidance.alertThreshold()),
-      track_(context.max_intruders) {}
+      track_(context.max_intruders) {
+  // params() reports the values in use, derived ones included.
+  params_.a_max_mps2 = a_max_mps2_;
+  params_.radius_m = radius_m_;
+}
 
 core::StrategyOutput FftcStrategy::decide(const core::StrategyInput& input) {
   detail::checkInput("FftcStrategy::decide", input, track_.size());

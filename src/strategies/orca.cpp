@@ -247,7 +247,12 @@ OrcaStrategy::OrcaStrategy(const StrategyContext& context)
                          : context.max_intruders),
       planes_(context.max_intruders),
       scratch_(context.max_intruders),
-      neighbors_(context.max_intruders) {}
+      neighbors_(context.max_intruders) {
+  // params() reports the values in use, derived ones included.
+  params_.radius_m = radius_m_;
+  params_.max_speed_mps = max_speed_mps_;
+  params_.max_neighbors = static_cast<double>(max_neighbors_);
+}
 
 core::StrategyOutput OrcaStrategy::decide(const core::StrategyInput& input) {
   detail::checkInput("OrcaStrategy::decide", input, planes_.size());

@@ -6,6 +6,8 @@
 /// `strategy_params.<name>` overrides (SI values) and validates them, throwing std::invalid_argument that names
 /// the strategy, the key, its value and the rule. decide() never allocates: buffers are sized from
 /// StrategyContext::max_intruders at construction, and more intruders than that throw PreconditionError.
+/// A parameter whose default is 0 = "derived" (from the model limits or the avoidance block) is resolved at
+/// construction; params() and strategyParameters() report the value in use.
 ///
 /// Shared simplification: outside their avoidance logic the baselines fly the plan with a proportional pull back
 /// to the planned position, v = v_plan(t + t_sam) + k_return (p_plan(t) - p) (see planReturnVelocity). The
