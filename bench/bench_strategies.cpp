@@ -1,8 +1,7 @@
 // BM_Decide_<strategy>: one decision of each avoiding strategy on the same recorded decision states (Table 12 of
 // the paper, measured for real). The states are those every sample of paper case 7 flown without avoidance sees
 // from t = 0 to 30 s (the approach to the closest point, conflict from about 7 s on), recorded once. Each
-// iteration is one decide() on the next state, cycling; the strategy's internal state carries over from one cycle
-// to the next, as it would from one encounter to the next.
+// iteration is one decide() on the next state; after the last one the next pass starts with a fresh strategy.
 #include <deconflict/io.hpp>
 #include <deconflict/strategies/baselines.hpp>
 
@@ -56,12 +55,29 @@ const Recorded& recorded() {
 
 void decideBenchmark(benchmark::State& state, const char* name) {
   const Recorded& r = recorded();
-  auto strategy = strategies::makeStrategy(name, io::strategyContext(r.scenario));
-  std::size_t i = 0;
+  // Every pass over the states starts with a fresh strategy, so each pass is the same encounter from its start
+  // (carrying the state over would show it the t = 0 state again in the middle of an avoidance). The fresh ones
+  // are built in batches outside the timing, so the pause costs nothing per decision.
+  constexpr std::size_t kBatch = 256;
+  std::vector<std::unique_ptr<core::Strategy>> fresh;
+  auto refill = [&] {
+    fresh.clear();
+    for (std::size_t k = 0; k < kBatch; ++k) fresh.push_back(strategies::makeStrategy(name, io::strategyContext(r.scenario)));
+  };
+  refill();
+  std::size_t pass = 0, i = 0;
   for (auto _ : state) {
-    core::StrategyOutput out = strategy->decide(r.inputs[i]);
+    core::StrategyOutput out = fresh[pass]->decide(r.inputs[i]);
     benchmark::DoNotOptimize(out);
-    if (++i == r.inputs.size()) i = 0;
+    if (++i == r.inputs.size()) {
+      i = 0;
+      if (++pass == kBatch) {
+        state.PauseTiming();
+        refill();
+        pass = 0;
+        state.ResumeTiming();
+      }
+    }
   }
   state.counters["states"] = static_cast<double>(r.inputs.size());
 }

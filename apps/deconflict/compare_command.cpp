@@ -380,6 +380,7 @@ void compare(const CompareOptions& o, const std::string& command_line) {
         cell["speed_b_mps"] = num(vb);
         cell["d_min_m"] = num(f.run.metrics.d_min_m);
         cell["r_safe_m"] = num(r_safe);
+        cell["provenance"] = provenance[name];
         if (f.run.metrics.d_min_m < r_safe) ++count;
         cells.push_back(cell);
       }
