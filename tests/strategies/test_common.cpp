@@ -2,6 +2,8 @@
 // in decide(), and parameter overrides validated with errors that name the key.
 #include "test_support.hpp"
 
+#include <deconflict/sim.hpp>
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -163,6 +165,41 @@ TEST(MvpStrategy, HeadingOnlyKeepsTheSpeed) {
   const core::StrategyOutput out = mvp.decide(testing::input(0.0, Vec3::Zero(), Vec3(51.5, 0, 0), b));
   EXPECT_EQ(out.phase, core::Phase::kAvoiding);
   EXPECT_DOUBLE_EQ(out.speed_mps, 51.5);
+}
+
+}  // namespace
+}  // namespace deconflict::strategies
+
+namespace deconflict::strategies {
+namespace {
+
+TEST(EveryBaseline, FliesItsPlanWhenNoIntruderMatters) {
+  // Case 7's planned right-hand circle with the intruder 100 km away: every baseline stays on its plan.
+  sim::Scenario s;
+  s.name = "far";
+  s.duration_s = 60.0;
+  s.guidance.avoidance.r_safe_m = 556.0;
+  s.guidance.avoidance.c_r = 0.0;
+  s.ownship.position_m = Vec3(-983.1, 0, 50);
+  s.ownship.velocity_mps = Vec3(0, 51.5, 0);
+  s.ownship.heading_rate_rad_s = -0.0523;
+  sim::IntruderSpec b;
+  b.id = "b";
+  b.motion.position_m = Vec3(1e5, 1e5, 50);
+  b.motion.velocity_mps = Vec3(0, 51.5, 0);
+  s.intruders.push_back(b);
+  StrategyContext c;
+  c.plan = s.ownship.plan();
+  c.guidance = s.guidance;
+  c.limits = s.limits;
+  c.max_intruders = 1;
+  for (const char* name : {"fftc", "dapf", "orca", "mvp"}) {
+    auto strategy = makeStrategy(name, c);
+    const sim::RunResult r = sim::simulate(s, *strategy);
+    EXPECT_LT(r.metrics.max_path_deviation_m, 1.0) << name;
+    EXPECT_TRUE(r.metrics.episodes.empty()) << name;
+    EXPECT_NEAR(r.metrics.speed_min_mps, 51.5, 1e-6) << name;
+  }
 }
 
 }  // namespace
