@@ -3,14 +3,12 @@
 // Every mode is solved in the ownship's own angle, jointly over the constrained intruders: the joint margin
 // F(x) = max_i coneMargin(R_i, V_b,i - V_a(x), A_t) is positive while some constrained intruder would pass
 // inside A_t and zero at exact tangency. Heading mode scans x = heading from the current one on the chosen
-// side, elevation mode scans x = elevation inside the limits; the first sign change is refined with toms748,
-// and the clear end of the final bracket is returned. The closed forms of geometry.hpp pick the side (the
-// smaller change of the most urgent intruder's relative angle) and give the combined mode's candidates.
+// side, elevation mode scans x = elevation inside the limits; the first sign change is refined by safeguarded
+// Newton steps, and a clear point at the tangency is returned. The slope of the most urgent intruder's margin
+// picks the side (its V_ab leaves the cone with the smaller change); the closed forms of geometry.hpp give the
+// combined mode's candidates.
 // This replaces eqs 35-36's "largest turning angle" proxy, which is exact only for one intruder in the plane.
 #include <deconflict/avoidance.hpp>
-
-#include <boost/math/policies/policy.hpp>
-#include <boost/math/tools/toms748_solve.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -23,12 +21,15 @@ namespace deconflict::core {
 namespace {
 
 // Smallest scan step of heading and elevation: the safe steps of Constrained::evaluate shrink next to the
-// tangency, and this floor ends the approach there with a bracket for toms748. Only a clear gap narrower than
+// tangency, and this floor ends the approach there with a bracket for the refinement. Only a clear gap narrower than
 // this, right at the crossing, can be stepped over; the result is then a larger (still exact) turn.
 constexpr double kMinScanStep_rad = degToRad(0.25);
 // Angle tolerance of the refined root: 1e-13 rad moves a relative path by < 1e-9 m at 10 km.
 constexpr double kAngleTolerance_rad = 1e-13;
 constexpr std::uintmax_t kMaxRootIterations = 200;
+// A clear point whose cone margin is within this of 0 is the tangency: 1e-14 in cosine units moves the relative
+// path by < 1e-8 m at 10 km and an alert cone half-angle of 1 deg.
+constexpr double kRootMargin = 1e-14;
 // Best-effort grid when nothing is feasible (DESIGN 3.2: maximise the miss distance).
 // A coarse grid, then a pattern search around its best point down to the tolerance.
 constexpr double kBestEffortHeadingStep_rad = degToRad(10.0);
@@ -39,9 +40,6 @@ constexpr double kPathScanStep = 0.02;
 // A combined candidate counts as clearing another intruder when its margin is at most this (cosine units):
 // cone margins of exactly tangent candidates are ~1e-16; a real conflict has a margin orders larger.
 constexpr double kMarginTolerance = 1e-12;
-
-using NoThrowPolicy = boost::math::policies::policy<boost::math::policies::domain_error<boost::math::policies::ignore_error>,
-                                                     boost::math::policies::evaluation_error<boost::math::policies::ignore_error>>;
 
 // The constrained intruders of one decision: the first `count` entries of the priority order, with their
 // alert cones precomputed in the assessments.
@@ -70,19 +68,28 @@ struct Constrained {
   // -ln(1 - rate s / |V_ab|) over a step s, and an intruder whose V_ab lies psi < delta inside its cone stays in
   // conflict for s < |V_ab| / rate (1 - exp(-(delta - psi))). The joint margin stays positive while any one
   // intruder does, so the largest such step is safe: no clear gap is stepped over.
+  //
+  // `dv` = dV_a / dx of the scanned angle x; `slope` is d(margin)/dx of the intruder that sets the joint margin,
+  // [-(dv . n) |V_ab|^2 + (V_ab . n)(V_ab . dv)] / |V_ab|^3 since dV_ab / dx = -dv, for the Newton refinement.
   struct Eval {
     double margin;
     double safe_step;
+    double slope;
   };
-  Eval evaluate(const Vec3& v_a, double rate) const noexcept {
-    Eval e{-std::numeric_limits<double>::infinity(), 0.0};
+  Eval evaluate(const Vec3& v_a, double rate, const Vec3& dv) const noexcept {
+    Eval e{-std::numeric_limits<double>::infinity(), 0.0, 0.0};
     for (int i : order) {
       const auto u = static_cast<std::size_t>(i);
+      const Vec3& n = cones[u].cone_axis;
       const Vec3 v_ab = intruders[u].velocity_mps - v_a;
       const double v = v_ab.norm();
-      const double cos_psi = v > 0.0 ? v_ab.dot(cones[u].cone_axis) / v : 0.0;
+      const double along = v_ab.dot(n);
+      const double cos_psi = v > 0.0 ? along / v : 0.0;
       const double m = v > 0.0 ? cos_psi - cones[u].cos_delta : -cones[u].cos_delta;
-      e.margin = std::max(e.margin, m);
+      if (m > e.margin) {
+        e.margin = m;
+        e.slope = v > 0.0 ? (-dv.dot(n) * v * v + along * v_ab.dot(dv)) / (v * v * v) : 0.0;
+      }
       if (m > 0.0 && rate > 0.0) {
         // Lower bounds keep the step safe without acos and exp: gap >= sin(gap) = sin(delta) cos(psi) -
         // cos(delta) sin(psi), and 1 - exp(-x) >= x (1 - x / 2) for x >= 0.
@@ -107,10 +114,11 @@ struct Constrained {
   }
 };
 
-// Scans x0 + side * t for t in (0, span] until the joint margin is <= 0, then refines the crossing with toms748.
-// `eval(x)` gives the margin and a safe step (see Constrained::evaluate); steps are at least `min_step`, which
-// only matters next to the crossing, where the safe step shrinks. Returns true with the clear end of the final
-// bracket in `x`.
+// Scans x0 + side * t for t in (0, span] until the joint margin is <= 0, then refines the crossing.
+// `eval(x)` gives the margin, a safe step and the slope (see Constrained::evaluate); steps are at least
+// `min_step`, which only matters next to the crossing, where the safe step shrinks. The crossing is refined by
+// Newton steps on the slope of the binding intruder, kept inside the bracket (bisection otherwise). Returns true
+// with a clear point (margin <= 0) within kAngleTolerance_rad of the crossing in `x`.
 template <class E>
 bool firstClear(const E& eval, double x0, int side, double span, double min_step, double& x) noexcept {
   if (!(span > 0.0)) return false;
@@ -124,14 +132,28 @@ bool firstClear(const E& eval, double x0, int side, double span, double min_step
         x = x0 + side * t;
         return true;
       }
-      const auto g = [&](double s) { return eval(x0 + side * s).margin; };
-      std::uintmax_t iterations = kMaxRootIterations;
-      const auto tol = [](double a, double b) { return std::fabs(b - a) <= kAngleTolerance_rad; };
-      const auto bracket =
-          boost::math::tools::toms748_solve(g, t_prev, t, e_prev.margin, e_t.margin, tol, iterations, NoThrowPolicy());
-      // Take the end on the clear side (margin <= 0); the far end t is clear by construction.
-      const double clear_t = g(bracket.first) <= 0.0 ? bracket.first : (g(bracket.second) <= 0.0 ? bracket.second : t);
-      x = x0 + side * clear_t;
+      // Bracket [a, b]: margin > 0 at a (conflict), <= 0 at b (clear). Newton from the latest point.
+      double a = t_prev;
+      double b = t;
+      double p = t;
+      Constrained::Eval e_p = e_t;
+      for (std::uintmax_t k = 0; k < kMaxRootIterations && b - a > kAngleTolerance_rad; ++k) {
+        const double slope_t = side * e_p.slope;  // d(margin)/dt
+        double c = slope_t != 0.0 ? p - e_p.margin / slope_t : a - 1.0;
+        if (!(c > a && c < b)) c = 0.5 * (a + b);
+        const Constrained::Eval e_c = eval(x0 + side * c);
+        const double step = std::fabs(c - p);
+        if (e_c.margin <= 0.0) {
+          b = c;
+          // Converged on the clear side: a margin within kRootMargin of 0, or a Newton step below tolerance.
+          if (e_c.margin >= -kRootMargin || step <= kAngleTolerance_rad) break;
+        } else {
+          a = c;
+        }
+        p = c;
+        e_p = e_c;
+      }
+      x = x0 + side * b;
       return true;
     }
     t_prev = t;
@@ -184,7 +206,11 @@ Candidate solveHeading(const Constrained& c, const OwnshipState& own, int prefer
   if (!(speed * std::cos(theta0) > 1e-9)) return out;  // a vertical ownship cannot turn its velocity by heading
   const double rate = speed * std::cos(theta0);  // |dV_a / dgamma|, the horizontal speed
   const double climb = speed * std::sin(theta0);
-  const auto f = [&](double gamma) { return c.evaluate(Vec3(rate * std::cos(gamma), rate * std::sin(gamma), climb), rate); };
+  const auto f = [&](double gamma) {
+    const double cg = std::cos(gamma);
+    const double sg = std::sin(gamma);
+    return c.evaluate(Vec3(rate * cg, rate * sg, climb), rate, Vec3(-rate * sg, rate * cg, 0.0));
+  };
   const int first = locked != 0 ? locked : preferred;
   for (int side : {first, -first}) {
     double gamma = 0.0;
@@ -204,8 +230,10 @@ Candidate solveElevation(const Constrained& c, const OwnshipState& own, const Av
   const double theta0 = std::clamp(elevationOf(own.velocity_mps), -p.dive_max_rad, p.climb_max_rad);
   const Vec3 u = horizontalUnit(gamma0);
   const auto f = [&](double theta) {
-    const double h = speed * std::cos(theta);
-    return c.evaluate(Vec3(h * u.x(), h * u.y(), speed * std::sin(theta)), speed);
+    const double ct = std::cos(theta);
+    const double st = std::sin(theta);
+    return c.evaluate(Vec3(speed * ct * u.x(), speed * ct * u.y(), speed * st), speed,
+                      Vec3(-speed * st * u.x(), -speed * st * u.y(), speed * ct));
   };
   if (f(theta0).margin <= 0.0) {  // only when the current elevation was outside the limits and clamping clears it
     out = {true, gamma0, theta0, 0, signOf(theta0 - elevationOf(own.velocity_mps))};
@@ -512,7 +540,11 @@ Decision decide(const OwnshipState& own, std::span<const IntruderState> intruder
       const double d_theta = k.elevation_rad - theta_start;
       const double rate = speed * std::hypot(d_gamma, d_theta);  // bounds |dV_a / ds|
       const auto f = [&](double s) {
-        return c.evaluate(velocityFrom(speed, gamma0 + s * d_gamma, theta_start + s * d_theta), rate);
+        const double g = gamma0 + s * d_gamma;
+        const double th = theta_start + s * d_theta;
+        const double cg = std::cos(g), sg = std::sin(g), ct = std::cos(th), st = std::sin(th);
+        const Vec3 dv = speed * (d_gamma * Vec3(-ct * sg, ct * cg, 0.0) + d_theta * Vec3(-st * cg, -st * sg, ct));
+        return c.evaluate(Vec3(speed * ct * cg, speed * ct * sg, speed * st), rate, dv);
       };
       double s = 1.0;
       if (f(0.0).margin <= 0.0) {
