@@ -1,5 +1,6 @@
 // summary.json and the run directory (trace.csv + summary.json) of one scenario.
 #include <deconflict/io.hpp>
+#include <deconflict/strategies/baselines.hpp>
 
 #include "detail.hpp"
 
@@ -160,6 +161,10 @@ RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy
   }
   out.no_avoidance = sim::simulate(s, *baseline, nullptr);
   out.summary = summaryJson(loaded, out.run, core::toString(flown->provenance()), out.no_avoidance);
+  // The parameters the strategy ran with (defaults and derived values resolved), beside the scenario's overrides.
+  nlohmann::ordered_json in_use = nlohmann::ordered_json::object();
+  for (const auto& [key, value] : strategies::strategyParameters(*flown)) in_use[key] = detail::rounded(value);
+  out.summary["strategy_parameters"] = in_use;
   detail::writeText(out_dir / "summary.json", dumpJson(out.summary));
   return out;
 }

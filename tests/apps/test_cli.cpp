@@ -142,3 +142,31 @@ TEST(Cli, PaperWritesJsonAndMarkdown) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, CompareHasEveryStrategyTheGridAndCpu) {
+  const fs::path out = scratch("compare");
+  const Output o = shell(kCli + " compare --out " + out.string());
+  ASSERT_EQ(o.status, 0) << o.text;
+  std::ifstream js(out / "compare.json");
+  const nlohmann::json c = nlohmann::json::parse(js);
+  ASSERT_EQ(c["case7"].size(), 6u);
+  for (const auto& row : c["case7"]) {
+    for (const char* key : {"strategy", "provenance", "d_min_minus_r_safe_m", "avoidance_duration_s", "returned_to_plan",
+                            "return_time_s", "max_turn_rate_deg_s", "speed_min_mps", "speed_max_mps",
+                            "max_path_deviation_m"})
+      EXPECT_TRUE(row.contains(key)) << key;
+  }
+  EXPECT_EQ(c["grid"]["speeds_mps"], nlohmann::json({95, 97.5, 100, 102.5, 105}));
+  ASSERT_EQ(c["grid"]["cells"].size(), 125u);
+  int es_below = 0;
+  for (const auto& cell : c["grid"]["cells"])
+    if (cell["strategy"] == "es" && cell["d_min_m"].get<double>() < cell["r_safe_m"].get<double>()) ++es_below;
+  EXPECT_EQ(es_below, 0);
+  ASSERT_EQ(c["cpu"].size(), 5u);
+  for (const auto& row : c["cpu"]) EXPECT_GT(row["ns_per_decision"].get<double>(), 0.0) << row.dump();
+  EXPECT_TRUE(fs::exists(out / "compare.md"));
+}
+
+}  // namespace
