@@ -82,6 +82,10 @@ class FixedWing {
   double speed_command_ = 0.0;
 };
 
+/// The UAV `duration_s` ahead of `start` with its commands held, integrated in steps of `step_s` (whole steps,
+/// then one partial step): the state a sample's own integration passes through.
+FixedWing flownAhead(const FixedWing& start, double step_s, double duration_s) noexcept;
+
 /// Kinds of unknown intruder motion.
 enum class MotionKind {
   kConstantVelocity,

@@ -2,6 +2,8 @@
 // the line and the key, as the scenario loader's do.
 #include <deconflict/encounter_model.hpp>
 
+#include "yaml_reader.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
@@ -19,112 +21,41 @@ namespace {
 using encounters::EncounterModel;
 using encounters::Range;
 
-std::string num(double x) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
+using yaml::lineOf;
+using yaml::Map;
+using yaml::num;
+using yaml::Reader;
+using Node = yaml::Value;
+
+double probability(const Reader& r, const Node& v) {
+  const double x = r.number(v);
+  r.check(x >= 0.0 && x <= 1.0, v, "must be in [0, 1], got " + num(x));
+  return x;
 }
 
-struct Node {
-  YAML::Node node;
-  std::string path;
-  int line = 0;
-};
-
-int lineOf(const YAML::Node& n, int fallback) {
-  const int line = n.Mark().line;
-  return line >= 0 ? line + 1 : fallback;
+/// A number (a constant) or [lo, hi] with lo <= hi; `scale` converts to SI (degrees).
+Range range(const Reader& r, const Node& v, double scale = 1.0) {
+  if (v.node.IsSequence()) {
+    if (v.node.size() != 2) r.fail(v, "expected [lo, hi], got " + std::to_string(v.node.size()) + " elements");
+    const Node lo{v.node[0], v.path + "[0]", lineOf(v.node[0], v.line)};
+    const Node hi{v.node[1], v.path + "[1]", lineOf(v.node[1], v.line)};
+    const Range out{r.number(lo) * scale, r.number(hi) * scale};
+    r.check(out.lo <= out.hi, v, "lo " + num(out.lo / scale) + " must be <= hi " + num(out.hi / scale));
+    return out;
+  }
+  const double x = r.number(v) * scale;
+  return {x, x};
 }
 
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-  [[noreturn]] void fail(const Node& v, const std::string& what) const { throw ScenarioError(file_, v.line, v.path, what); }
-
-  double number(const Node& v) const {
-    if (!v.node.IsScalar() || v.node.Tag() == "!") fail(v, "expected a number");
-    const std::string s = v.node.Scalar();
-    const char* begin = s.c_str();
-    char* end = nullptr;
-    const double x = std::strtod(begin, &end);
-    if (end == begin || *end != '\0' || s.find_first_of("xXnN") != std::string::npos) {
-      fail(v, "expected a number, got \"" + s + "\"");
-    }
-    if (!std::isfinite(x)) fail(v, "must be finite, got " + s);
-    return x;
+std::vector<double> weights(const Reader& r, const Node& v) {
+  if (!v.node.IsSequence() || v.node.size() == 0) r.fail(v, "expected a non-empty list of weights");
+  std::vector<double> w;
+  for (std::size_t i = 0; i < v.node.size(); ++i) {
+    const Node e{v.node[i], v.path + "[" + std::to_string(i) + "]", lineOf(v.node[i], v.line)};
+    w.push_back(r.nonNegative(e));
   }
-  double probability(const Node& v) const {
-    const double x = number(v);
-    if (!(x >= 0.0 && x <= 1.0)) fail(v, "must be in [0, 1], got " + num(x));
-    return x;
-  }
-  double positive(const Node& v) const {
-    const double x = number(v);
-    if (!(x > 0.0)) fail(v, "must be > 0, got " + num(x));
-    return x;
-  }
-  /// A number (a constant) or [lo, hi] with lo <= hi; `scale` converts to SI (degrees).
-  Range range(const Node& v, double scale = 1.0) const {
-    if (v.node.IsSequence()) {
-      if (v.node.size() != 2) fail(v, "expected [lo, hi], got " + std::to_string(v.node.size()) + " elements");
-      const Node lo{v.node[0], v.path + "[0]", lineOf(v.node[0], v.line)};
-      const Node hi{v.node[1], v.path + "[1]", lineOf(v.node[1], v.line)};
-      Range r{number(lo) * scale, number(hi) * scale};
-      if (!(r.lo <= r.hi)) fail(v, "lo " + num(r.lo / scale) + " must be <= hi " + num(r.hi / scale));
-      return r;
-    }
-    const double x = number(v) * scale;
-    return {x, x};
-  }
-  std::vector<double> weights(const Node& v) const {
-    if (!v.node.IsSequence() || v.node.size() == 0) fail(v, "expected a non-empty list of weights");
-    std::vector<double> w;
-    for (std::size_t i = 0; i < v.node.size(); ++i) {
-      const Node e{v.node[i], v.path + "[" + std::to_string(i) + "]", lineOf(v.node[i], v.line)};
-      const double x = number(e);
-      if (x < 0.0) fail(e, "must be >= 0, got " + num(x));
-      w.push_back(x);
-    }
-    return w;
-  }
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-};
-
-/// A mapping whose keys are all known.
-class Map {
- public:
-  Map(const Reader& r, const Node& self, std::initializer_list<const char*> known) : r_(r) {
-    if (!self.node.IsMap()) r.fail(self, "expected a mapping");
-    std::set<std::string> seen;
-    for (auto it = self.node.begin(); it != self.node.end(); ++it) {
-      const std::string key = it->first.IsScalar() ? it->first.Scalar() : "?";
-      const Node kv{it->second, self.path.empty() ? key : self.path + "." + key, lineOf(it->first, self.line)};
-      bool ok = false;
-      std::string list;
-      for (const char* k : known) {
-        ok = ok || key == k;
-        list += (list.empty() ? "" : ", ") + std::string(k);
-      }
-      if (!ok) r.fail(kv, "unknown key (known here: " + list + ")");
-      if (!seen.insert(key).second) r.fail(kv, "duplicate key");
-      entries_.push_back(kv);
-      keys_.push_back(key);
-    }
-  }
-  const Node* find(const std::string& key) const {
-    for (std::size_t i = 0; i < keys_.size(); ++i)
-      if (keys_[i] == key) return &entries_[i];
-    return nullptr;
-  }
-
- private:
-  const Reader& r_;
-  std::vector<Node> entries_;
-  std::vector<std::string> keys_;
-};
+  return w;
+}
 
 constexpr double kDeg = kPi / 180.0;
 
@@ -133,14 +64,7 @@ constexpr double kDeg = kPi / 180.0;
 EncounterModel loadEncounterModel(const std::filesystem::path& path) {
   const std::string file = path.string();
   const Reader r(file);
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw ScenarioError(file, 0, "", "cannot open the file");
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "syntax", e.msg);
-  }
+  const YAML::Node root = yaml::loadFile(file);
   EncounterModel m;
   const Node top{root, "", 1};
   const Map t(r, top,
@@ -152,36 +76,36 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
   }
   if (auto* e = t.find("duration_s")) m.duration_s = r.positive(*e);
   if (auto* e = t.find("t_sam_s")) m.t_sam_s = r.positive(*e);
-  if (auto* e = t.find("r_safe_m")) m.r_safe_m = r.range(*e);
-  if (auto* e = t.find("c_r")) m.c_r = r.range(*e);
-  if (auto* e = t.find("r_collision_fraction")) m.r_collision_fraction = r.probability(*e);
+  if (auto* e = t.find("r_safe_m")) m.r_safe_m = range(r, *e);
+  if (auto* e = t.find("c_r")) m.c_r = range(r, *e);
+  if (auto* e = t.find("r_collision_fraction")) m.r_collision_fraction = probability(r, *e);
   if (auto* o = t.find("ownship")) {
     const Map om(r, *o, {"speed_mps", "turn_probability", "turn_rate_deg_s", "climb_probability", "climb_deg"});
-    if (auto* e = om.find("speed_mps")) m.own_speed_mps = r.range(*e);
-    if (auto* e = om.find("turn_probability")) m.own_turn_probability = r.probability(*e);
-    if (auto* e = om.find("turn_rate_deg_s")) m.own_turn_rate_rad_s = r.range(*e, kDeg);
-    if (auto* e = om.find("climb_probability")) m.own_climb_probability = r.probability(*e);
-    if (auto* e = om.find("climb_deg")) m.own_climb_rad = r.range(*e, kDeg);
+    if (auto* e = om.find("speed_mps")) m.own_speed_mps = range(r, *e);
+    if (auto* e = om.find("turn_probability")) m.own_turn_probability = probability(r, *e);
+    if (auto* e = om.find("turn_rate_deg_s")) m.own_turn_rate_rad_s = range(r, *e, kDeg);
+    if (auto* e = om.find("climb_probability")) m.own_climb_probability = probability(r, *e);
+    if (auto* e = om.find("climb_deg")) m.own_climb_rad = range(r, *e, kDeg);
   }
   if (auto* i = t.find("intruders")) {
     const Map im(r, *i,
                  {"count_weights", "t_ca_s", "horizontal_miss_fraction", "vertical_miss_fraction", "miss_max_fraction",
                   "speed_mps", "encounter_angle_deg", "climb_deg", "min_initial_range_factor", "speed_limits_mps"});
     if (auto* e = im.find("count_weights")) {
-      m.intruder_count_weights = r.weights(*e);
+      m.intruder_count_weights = weights(r, *e);
       if (m.intruder_count_weights.size() > encounters::kMaxIntruders) {
         r.fail(*e, "at most " + std::to_string(encounters::kMaxIntruders) + " intruders");
       }
     }
-    if (auto* e = im.find("t_ca_s")) m.t_ca_s = r.range(*e);
-    if (auto* e = im.find("horizontal_miss_fraction")) m.horizontal_miss_fraction = r.range(*e);
-    if (auto* e = im.find("vertical_miss_fraction")) m.vertical_miss_fraction = r.range(*e);
-    if (auto* e = im.find("miss_max_fraction")) m.miss_max_fraction = r.probability(*e);
-    if (auto* e = im.find("speed_mps")) m.intruder_speed_mps = r.range(*e);
-    if (auto* e = im.find("encounter_angle_deg")) m.encounter_angle_rad = r.range(*e, kDeg);
-    if (auto* e = im.find("climb_deg")) m.intruder_climb_rad = r.range(*e, kDeg);
+    if (auto* e = im.find("t_ca_s")) m.t_ca_s = range(r, *e);
+    if (auto* e = im.find("horizontal_miss_fraction")) m.horizontal_miss_fraction = range(r, *e);
+    if (auto* e = im.find("vertical_miss_fraction")) m.vertical_miss_fraction = range(r, *e);
+    if (auto* e = im.find("miss_max_fraction")) m.miss_max_fraction = probability(r, *e);
+    if (auto* e = im.find("speed_mps")) m.intruder_speed_mps = range(r, *e);
+    if (auto* e = im.find("encounter_angle_deg")) m.encounter_angle_rad = range(r, *e, kDeg);
+    if (auto* e = im.find("climb_deg")) m.intruder_climb_rad = range(r, *e, kDeg);
     if (auto* e = im.find("min_initial_range_factor")) m.min_initial_range_factor = r.number(*e);
-    if (auto* e = im.find("speed_limits_mps")) m.intruder_speed_limits_mps = r.range(*e);
+    if (auto* e = im.find("speed_limits_mps")) m.intruder_speed_limits_mps = range(r, *e);
   }
   if (auto* mo = t.find("motion")) {
     const Map mm(r, *mo, {"weights", "constant_acceleration", "paper", "constant_turn", "random_jerk"});
@@ -197,23 +121,23 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
     }
     if (auto* c = mm.find("constant_acceleration")) {
       const Map cm(r, *c, {"along_mps2"});
-      if (auto* e = cm.find("along_mps2")) m.along_acceleration_mps2 = r.range(*e);
+      if (auto* e = cm.find("along_mps2")) m.along_acceleration_mps2 = range(r, *e);
     }
     if (auto* c = mm.find("paper")) {
       const Map cm(r, *c, {"amplitude_mps2", "vertical_fraction", "period_s"});
-      if (auto* e = cm.find("amplitude_mps2")) m.paper_amplitude_mps2 = r.range(*e);
-      if (auto* e = cm.find("vertical_fraction")) m.paper_vertical_fraction = r.probability(*e);
+      if (auto* e = cm.find("amplitude_mps2")) m.paper_amplitude_mps2 = range(r, *e);
+      if (auto* e = cm.find("vertical_fraction")) m.paper_vertical_fraction = probability(r, *e);
       if (auto* e = cm.find("period_s")) m.paper_period_s = r.positive(*e);
     }
     if (auto* c = mm.find("constant_turn")) {
       const Map cm(r, *c, {"turn_rate_deg_s"});
-      if (auto* e = cm.find("turn_rate_deg_s")) m.turn_rate_rad_s = r.range(*e, kDeg);
+      if (auto* e = cm.find("turn_rate_deg_s")) m.turn_rate_rad_s = range(r, *e, kDeg);
     }
     if (auto* c = mm.find("random_jerk")) {
       const Map cm(r, *c, {"knot_interval_s", "acceleration_max_mps2", "vertical_fraction"});
       if (auto* e = cm.find("knot_interval_s")) m.jerk_knot_interval_s = r.positive(*e);
       if (auto* e = cm.find("acceleration_max_mps2")) m.jerk_acceleration_max_mps2 = r.number(*e);
-      if (auto* e = cm.find("vertical_fraction")) m.jerk_vertical_fraction = r.probability(*e);
+      if (auto* e = cm.find("vertical_fraction")) m.jerk_vertical_fraction = probability(r, *e);
     }
   }
   try {

@@ -3,6 +3,8 @@
 #include <deconflict/io.hpp>
 #include <deconflict/strategies.hpp>
 
+#include "yaml_reader.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -34,191 +36,13 @@ ScenarioError::ScenarioError(const std::string& file, int line, const std::strin
 
 namespace {
 
-/// Shortest round-trip text of a double, for messages.
-std::string num(double x) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
-
-/// A value in the file: its node, its key path and the line it is reported at.
-struct Value {
-  YAML::Node node;
-  std::string path;
-  int line = 0;
-};
-
-std::string kindOf(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null: return "null";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Scalar: return n.Tag() == "!" ? "the string \"" + n.Scalar() + "\"" : "\"" + n.Scalar() + "\"";
-    default: return "nothing";
-  }
-}
-
-int lineOf(const YAML::Node& n, int fallback) {
-  const int line = n.Mark().line;
-  return line >= 0 ? line + 1 : fallback;
-}
-
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-  const std::string& file() const { return file_; }
-
-  [[noreturn]] void fail(const Value& v, const std::string& what) const { throw ScenarioError(file_, v.line, v.path, what); }
-  void check(bool ok, const Value& v, const std::string& what) const {
-    if (!ok) fail(v, what);
-  }
-
-  double number(const Value& v) const {
-    const YAML::Node& n = v.node;
-    if (!n.IsScalar() || n.Tag() == "!") fail(v, "expected a number, got " + kindOf(n));
-    std::string s = n.Scalar();
-    std::string lower = s;
-    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (lower == ".inf" || lower == "+.inf" || lower == "-.inf" || lower == ".nan")
-      fail(v, "must be finite, got " + s);
-    const char* begin = s.c_str();
-    char* end = nullptr;
-    errno = 0;
-    const double x = std::strtod(begin, &end);
-    const bool all_used = end != begin && *end == '\0';
-    const bool plain = s.find_first_of("xXnN") == std::string::npos;  // no hex, inf or nan spellings
-    if (!all_used || !plain) {
-      if (!plain && all_used && !std::isfinite(x)) fail(v, "must be finite, got " + s);
-      fail(v, "expected a number, got " + kindOf(n));
-    }
-    if (!std::isfinite(x)) fail(v, "must be finite, got " + s);
-    return x;
-  }
-
-  double positive(const Value& v) const {
-    const double x = number(v);
-    check(x > 0.0, v, "must be > 0, got " + num(x));
-    return x;
-  }
-  double nonNegative(const Value& v) const {
-    const double x = number(v);
-    check(x >= 0.0, v, "must be >= 0, got " + num(x));
-    return x;
-  }
-  /// lo < x <= hi.
-  double inRange(const Value& v, double lo, double hi) const {
-    const double x = number(v);
-    check(x > lo && x <= hi, v, "must be in (" + num(lo) + ", " + num(hi) + "], got " + num(x));
-    return x;
-  }
-
-  Vec3 vec3(const Value& v) const {
-    const YAML::Node& n = v.node;
-    if (!n.IsSequence()) fail(v, "expected a list of 3 numbers, got " + kindOf(n));
-    if (n.size() != 3) fail(v, "expected a list of 3 numbers, got " + std::to_string(n.size()) + " elements");
-    Vec3 out;
-    for (std::size_t i = 0; i < 3; ++i) {
-      const Value e{n[i], v.path + "[" + std::to_string(i) + "]", lineOf(n[i], v.line)};
-      out[static_cast<Eigen::Index>(i)] = number(e);
-    }
-    return out;
-  }
-
-  std::string string(const Value& v) const {
-    if (!v.node.IsScalar()) fail(v, "expected a string, got " + kindOf(v.node));
-    return v.node.Scalar();
-  }
-
-  /// Letters, digits, '_', '-', '.': safe in CSV fields and as a directory name.
-  std::string identifier(const Value& v) const {
-    const std::string s = string(v);
-    const bool ok = !s.empty() && s != "." && s != ".." && std::all_of(s.begin(), s.end(), [](unsigned char c) {
-      return std::isalnum(c) || c == '_' || c == '-' || c == '.';
-    });
-    check(ok, v, "\"" + s + "\" must be non-empty and use only letters, digits, '_', '-' and '.'");
-    return s;
-  }
-
-  bool boolean(const Value& v) const {
-    if (v.node.IsScalar() && v.node.Tag() != "!") {
-      std::string s = v.node.Scalar();
-      std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-      if (s == "true") return true;
-      if (s == "false") return false;
-    }
-    fail(v, "expected true or false, got " + kindOf(v.node));
-  }
-
-  std::uint64_t unsignedInteger(const Value& v) const {
-    if (v.node.IsScalar() && v.node.Tag() != "!") {
-      const std::string& s = v.node.Scalar();
-      std::uint64_t x = 0;
-      const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
-      if (r.ec == std::errc() && r.ptr == s.data() + s.size()) return x;
-    }
-    fail(v, "expected a whole number >= 0, got " + kindOf(v.node));
-  }
-
-  /// One of `names`; returns its index.
-  std::size_t choice(const Value& v, std::initializer_list<const char*> names) const {
-    const std::string s = string(v);
-    std::size_t i = 0;
-    std::string list;
-    for (const char* name : names) {
-      if (s == name) return i;
-      list += (i++ ? " | " : "") + std::string(name);
-    }
-    fail(v, "\"" + s + "\" is not one of " + list);
-  }
-
- private:
-  std::string file_;
-};
-
-std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
-
-/// A mapping whose keys are all known. Missing keys are reported at the line of the mapping's own key.
-class Map {
- public:
-  Map(const Reader& r, const Value& self, std::initializer_list<const char*> known) : r_(r), self_(self) {
-    if (!self.node.IsMap()) r.fail(self, "expected a mapping, got " + kindOf(self.node));
-    std::set<std::string> seen;
-    for (auto it = self.node.begin(); it != self.node.end(); ++it) {
-      const YAML::Node key_node = it->first;
-      const int line = lineOf(key_node, self.line);
-      const std::string key = key_node.IsScalar() ? key_node.Scalar() : std::string("?");
-      const Value key_value{key_node, join(self.path, key), line};
-      if (!key_node.IsScalar()) r.fail(key_value, "a key must be a plain name");
-      if (std::find_if(known.begin(), known.end(), [&](const char* k) { return key == k; }) == known.end()) {
-        std::string list;
-        for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-        r.fail(key_value, "unknown key (known here: " + list + ")");
-      }
-      if (!seen.insert(key).second) r.fail(key_value, "duplicate key");
-      entries_.push_back({it->second, key_value.path, line});
-      keys_.push_back(key);
-    }
-  }
-
-  const Value* find(const std::string& key) const {
-    for (std::size_t i = 0; i < keys_.size(); ++i)
-      if (keys_[i] == key) return &entries_[i];
-    return nullptr;
-  }
-  const Value& require(const std::string& key) const {
-    if (const Value* v = find(key)) return *v;
-    r_.fail(self_, "missing required key '" + key + "'");
-  }
-  const Value& self() const { return self_; }
-
-  double number(const std::string& key, double fallback) const { return find(key) ? r_.number(*find(key)) : fallback; }
-
- private:
-  const Reader& r_;
-  Value self_;
-  std::vector<Value> entries_;
-  std::vector<std::string> keys_;
-};
+using yaml::join;
+using yaml::kindOf;
+using yaml::lineOf;
+using yaml::Map;
+using yaml::num;
+using yaml::Reader;
+using yaml::Value;
 
 void readLimits(const Reader& r, const Value& v, model::FixedWingLimits& lim) {
   const Map m(r, v,
@@ -380,16 +204,7 @@ strategies::StrategyContext strategyContext(const sim::Scenario& s) {
 LoadedScenario loadScenario(const std::filesystem::path& path) {
   const std::string file = path.string();
   const Reader r(file);
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw ScenarioError(file, 0, "", "cannot open the file");
-  } catch (const YAML::ParserException& e) {
-    throw ScenarioError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "syntax", e.msg);
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(file, e.mark.line >= 0 ? e.mark.line + 1 : 0, "syntax", e.msg);
-  }
+  const YAML::Node root = yaml::loadFile(file);
 
   LoadedScenario out;
   out.path = path;

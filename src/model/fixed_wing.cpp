@@ -180,4 +180,15 @@ void FixedWing::step(double dt_s) noexcept {
   state_.bank_rad = bankAt(h);
 }
 
+FixedWing flownAhead(const FixedWing& start, double step_s, double duration_s) noexcept {
+  FixedWing w = start;
+  double done = 0.0;
+  while (done + step_s <= duration_s) {
+    w.step(step_s);
+    done += step_s;
+  }
+  if (duration_s - done > 0.0) w.step(duration_s - done);
+  return w;
+}
+
 }  // namespace deconflict::model

@@ -104,13 +104,7 @@ double ClairvoyantStrategy::predict(const Manoeuvre& m, const core::StrategyInpu
       double lo = 0.0, hi = t_sam_s_;
       for (int it = 0; it < kRootIterations && hi - lo > 1e-4; ++it) {
         const double u = 0.5 * (lo + hi);
-        model::FixedWing w = start;
-        double done = 0.0;
-        while (done + h <= u) {
-          w.step(h);
-          done += h;
-        }
-        if (u - done > 0.0) w.step(u - done);
+        const model::FixedWing w = model::flownAhead(start, h, u);
         Vec3 bp, bv;
         b.stateAt(t + u, bp, bv);
         const Vec3 r = bp - w.state().position_m;

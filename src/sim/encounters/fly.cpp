@@ -28,19 +28,6 @@ RangeRate rangeRate(const Vec3& own_p, const Vec3& own_v, const Vec3& b_p, const
   return {r.norm(), r.dot(b_v - own_v)};
 }
 
-// The ownship state u seconds into a sample, from its state at the sample start, with the same sub-steps as the
-// sample's own integration (whole sub-steps, then one partial step).
-model::FixedWing stateInto(const model::FixedWing& start, double h, double u) noexcept {
-  model::FixedWing w = start;
-  double done = 0.0;
-  while (done + h <= u) {
-    w.step(h);
-    done += h;
-  }
-  if (u - done > 0.0) w.step(u - done);
-  return w;
-}
-
 }  // namespace
 
 Outcome fly(const sim::Scenario& scenario, core::Strategy& strategy, const FlyOptions& options) {
@@ -145,7 +132,7 @@ Outcome fly(const sim::Scenario& scenario, core::Strategy& strategy, const FlyOp
       for (int it = 0; it < kMaxRootIterations && u1 - u0 > options.time_tolerance_s; ++it) {
         double u = (u0 * g1 - u1 * g0) / (g1 - g0);
         if (!(u > u0 && u < u1)) u = 0.5 * (u0 + u1);
-        const model::FixedWing w = stateInto(start, h, u);
+        const model::FixedWing w = model::flownAhead(start, h, u);
         Vec3 bp, bv;
         motion.stateAt(t + u, bp, bv);
         const RangeRate r = rangeRate(w.state().position_m, w.state().velocity(), bp, bv);
