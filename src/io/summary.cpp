@@ -68,6 +68,7 @@ ojson paramsJson(const core::GuidanceParams& g) {
   j["align_heading_tol_deg"] = degrees(g.align_heading_tol_rad);
   j["align_elevation_tol_deg"] = degrees(g.align_elevation_tol_rad);
   j["recovery_horizon_s"] = number(g.recovery_horizon_s);
+  j["track_lookahead_s"] = number(g.track_lookahead_s);
   return j;
 }
 
