@@ -170,3 +170,24 @@ TEST(Cli, CompareHasEveryStrategyTheGridAndCpu) {
 }
 
 }  // namespace
+
+namespace {
+
+// The scenario format documented in the README stays a valid scenario.
+TEST(Cli, ReadmeScenarioExampleRuns) {
+  std::ifstream in(std::string(DECONFLICT_SOURCE_DIR) + "/README.md");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string readme = text.str();
+  const auto begin = readme.find("```yaml\n");
+  ASSERT_NE(begin, std::string::npos);
+  const auto end = readme.find("```", begin + 8);
+  const fs::path dir = scratch("readme");
+  fs::create_directories(dir);
+  std::ofstream(dir / "example.yaml") << readme.substr(begin + 8, end - begin - 8);
+  const Output o = shell(kCli + " run " + (dir / "example.yaml").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(o.status, 0) << o.text;
+  EXPECT_NE(o.text.find("loss of separation: no"), std::string::npos) << o.text;
+}
+
+}  // namespace
