@@ -11,6 +11,7 @@
 #include <deconflict/avoidance.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -27,9 +28,11 @@ constexpr double kMinScanStep_rad = degToRad(0.25);
 // Angle tolerance of the refined root: 1e-13 rad moves a relative path by < 1e-9 m at 10 km.
 constexpr double kAngleTolerance_rad = 1e-13;
 constexpr std::uintmax_t kMaxRootIterations = 200;
-// A clear point whose cone margin is within this of 0 is the tangency: 1e-14 in cosine units moves the relative
-// path by < 1e-8 m at 10 km and an alert cone half-angle of 1 deg.
-constexpr double kRootMargin = 1e-14;
+// A clear point whose cone margin is within this of 0 is the tangency: a few ulps of a cosine near 1. It moves
+// the relative path by about range^2 / A_t times this: 1e-10 m at 10 km, 1e-6 m at 1000 km.
+constexpr double kRootMargin = 5e-16;
+// The longest Newton jump of the scan.
+constexpr double kMaxNewtonStep_rad = degToRad(30.0);
 // Best-effort grid when nothing is feasible (DESIGN 3.2: maximise the miss distance).
 // A coarse grid, then a pattern search around its best point down to the tolerance.
 constexpr double kBestEffortHeadingStep_rad = degToRad(10.0);
@@ -49,6 +52,10 @@ struct Constrained {
   std::span<const IntruderAssessment> cones;
   std::span<const int> order;
   double alert_m;
+  // The ownship's speed, heading and elevation, computed once per decision.
+  double speed;
+  double gamma0;
+  double theta0;
 
   // Joint margin of an ownship velocity: > 0 while some constrained intruder passes inside A_t.
   double margin(const Vec3& v_a) const noexcept {
@@ -120,12 +127,18 @@ struct Constrained {
 // Newton steps on the slope of the binding intruder, kept inside the bracket (bisection otherwise). Returns true
 // with a clear point (margin <= 0) within kAngleTolerance_rad of the crossing in `x`.
 template <class E>
-bool firstClear(const E& eval, double x0, int side, double span, double min_step, double& x) noexcept {
+bool firstClear(const E& eval, double x0, const Constrained::Eval& e0, int side, double span, double min_step,
+                double& x) noexcept {
   if (!(span > 0.0)) return false;
   double t_prev = 0.0;
-  Constrained::Eval e_prev = eval(x0);
+  Constrained::Eval e_prev = e0;  // eval(x0), which the caller has
   while (t_prev < span) {
-    const double t = std::min(span, t_prev + std::max(min_step, e_prev.safe_step));
+    // The Newton step towards the zero of the binding margin (when it falls along the scan) usually lands at the
+    // tangency or just past it; taking it when it is longer than the safe step can only step over a clear gap of
+    // another intruder's (or the binding one's second) conflict arc, never give a wrong answer.
+    const double slope_prev = side * e_prev.slope;
+    const double newton = slope_prev < 0.0 ? 1.0000001 * e_prev.margin / -slope_prev : 0.0;
+    const double t = std::min(span, t_prev + std::max({min_step, e_prev.safe_step, std::min(newton, kMaxNewtonStep_rad)}));
     const Constrained::Eval e_t = eval(x0 + side * t);
     if (e_t.margin <= 0.0) {
       if (e_t.margin == 0.0 || !(e_prev.margin > 0.0)) {
@@ -198,11 +211,11 @@ int preferredElevationSide(const OwnshipState& own, const IntruderState& b, cons
   return preferredSide(b, a, v, up, b.position_m.z() > own.position_m.z() ? -1 : 1);
 }
 
-Candidate solveHeading(const Constrained& c, const OwnshipState& own, int preferred, int locked) noexcept {
+Candidate solveHeading(const Constrained& c, int preferred, int locked) noexcept {
   Candidate out;
-  const double speed = own.velocity_mps.norm();
-  const double gamma0 = headingOf(own.velocity_mps);
-  const double theta0 = elevationOf(own.velocity_mps);
+  const double speed = c.speed;
+  const double gamma0 = c.gamma0;
+  const double theta0 = c.theta0;
   if (!(speed * std::cos(theta0) > 1e-9)) return out;  // a vertical ownship cannot turn its velocity by heading
   const double rate = speed * std::cos(theta0);  // |dV_a / dgamma|, the horizontal speed
   const double climb = speed * std::sin(theta0);
@@ -211,10 +224,13 @@ Candidate solveHeading(const Constrained& c, const OwnshipState& own, int prefer
     const double sg = std::sin(gamma);
     return c.evaluate(Vec3(rate * cg, rate * sg, climb), rate, Vec3(-rate * sg, rate * cg, 0.0));
   };
+  // At the current heading V_a(gamma0) is the current velocity: no trigonometry needed.
+  const Vec3& v = c.own.velocity_mps;
+  const Constrained::Eval e0 = c.evaluate(v, rate, Vec3(-v.y(), v.x(), 0.0));
   const int first = locked != 0 ? locked : preferred;
   for (int side : {first, -first}) {
     double gamma = 0.0;
-    if (firstClear(f, gamma0, side, kPi, kMinScanStep_rad, gamma)) {
+    if (firstClear(f, gamma0, e0, side, kPi, kMinScanStep_rad, gamma)) {
       out = {true, wrapAngle(gamma), theta0, side, 0};
       return out;
     }
@@ -222,12 +238,12 @@ Candidate solveHeading(const Constrained& c, const OwnshipState& own, int prefer
   return out;
 }
 
-Candidate solveElevation(const Constrained& c, const OwnshipState& own, const AvoidanceParams& p, int preferred,
+Candidate solveElevation(const Constrained& c, const AvoidanceParams& p, int preferred,
                          int locked) noexcept {
   Candidate out;
-  const double speed = own.velocity_mps.norm();
-  const double gamma0 = headingOf(own.velocity_mps);
-  const double theta0 = std::clamp(elevationOf(own.velocity_mps), -p.dive_max_rad, p.climb_max_rad);
+  const double speed = c.speed;
+  const double gamma0 = c.gamma0;
+  const double theta0 = std::clamp(c.theta0, -p.dive_max_rad, p.climb_max_rad);
   const Vec3 u = horizontalUnit(gamma0);
   const auto f = [&](double theta) {
     const double ct = std::cos(theta);
@@ -235,15 +251,16 @@ Candidate solveElevation(const Constrained& c, const OwnshipState& own, const Av
     return c.evaluate(Vec3(speed * ct * u.x(), speed * ct * u.y(), speed * st), speed,
                       Vec3(-speed * st * u.x(), -speed * st * u.y(), speed * ct));
   };
-  if (f(theta0).margin <= 0.0) {  // only when the current elevation was outside the limits and clamping clears it
-    out = {true, gamma0, theta0, 0, signOf(theta0 - elevationOf(own.velocity_mps))};
+  const Constrained::Eval e0 = f(theta0);
+  if (e0.margin <= 0.0) {  // only when the current elevation was outside the limits and clamping clears it
+    out = {true, gamma0, theta0, 0, signOf(theta0 - c.theta0)};
     return out;
   }
   const int first = locked != 0 ? locked : preferred;
   for (int side : {first, -first}) {
     const double span = side > 0 ? p.climb_max_rad - theta0 : theta0 + p.dive_max_rad;
     double theta = 0.0;
-    if (firstClear(f, theta0, side, span, kMinScanStep_rad, theta)) {
+    if (firstClear(f, theta0, e0, side, span, kMinScanStep_rad, theta)) {
       out = {true, gamma0, theta, 0, side};
       return out;
     }
@@ -257,8 +274,8 @@ Candidate solveElevation(const Constrained& c, const OwnshipState& own, const Av
 Candidate solveCombined(const Constrained& c, const OwnshipState& own, const AvoidanceParams& p) noexcept {
   Candidate out;
   double best_change = std::numeric_limits<double>::infinity();
-  const double theta0 = elevationOf(own.velocity_mps);
-  const double gamma0 = headingOf(own.velocity_mps);
+  const double theta0 = c.theta0;
+  const double gamma0 = c.gamma0;
   for (int i : c.order) {
     const IntruderState& b = c.intruders[static_cast<std::size_t>(i)];
     const Vec3 r = b.position_m - own.position_m;
@@ -280,10 +297,10 @@ Candidate solveCombined(const Constrained& c, const OwnshipState& own, const Avo
 
 // Best effort when no allowed manoeuvre clears every constrained intruder: the grid point of the allowed
 // angles with the largest smallest predicted miss (ties: the smallest change, found first from the centre).
-Candidate bestEffort(const Constrained& c, const OwnshipState& own, const AvoidanceParams& p) noexcept {
-  const double speed = own.velocity_mps.norm();
-  const double gamma0 = headingOf(own.velocity_mps);
-  const double theta_now = elevationOf(own.velocity_mps);
+Candidate bestEffort(const Constrained& c, const AvoidanceParams& p) noexcept {
+  const double speed = c.speed;
+  const double gamma0 = c.gamma0;
+  const double theta_now = c.theta0;
   const double theta0 = std::clamp(theta_now, -p.dive_max_rad, p.climb_max_rad);
   const bool turn = p.mode != ModePolicy::kVertical;
   const bool climb = p.mode != ModePolicy::kHorizontal;
@@ -294,16 +311,30 @@ Candidate bestEffort(const Constrained& c, const OwnshipState& own, const Avoida
   double best = -1.0;
   // Headings 0, +1, -1, +2, -2, ... steps from the current one (nearer first, so ties keep the smaller turn);
   // the last step is +pi only, the same heading as -pi.
+  // The elevations of the grid and their sines and cosines, once (the limits are below pi/2, so at most
+  // 2 * 90 / 5 + 1 rows; no allocation).
+  constexpr int kMaxRows = static_cast<int>(kPi / kBestEffortElevationStep_rad) + 3;
+  std::array<double, kMaxRows> thetas{}, cos_t{}, sin_t{};
+  const int rows = std::min(kMaxRows, up_steps + down_steps + 1);
+  for (int v = 0; v < rows; ++v) {
+    double theta = theta_now;
+    if (climb) {
+      theta = v <= up_steps ? std::min(p.climb_max_rad, theta0 + v * kBestEffortElevationStep_rad)
+                            : std::max(-p.dive_max_rad, theta0 - (v - up_steps) * kBestEffortElevationStep_rad);
+    }
+    thetas[static_cast<std::size_t>(v)] = theta;
+    cos_t[static_cast<std::size_t>(v)] = speed * std::cos(theta);
+    sin_t[static_cast<std::size_t>(v)] = speed * std::sin(theta);
+  }
   for (int h = 0; h <= 2 * heading_steps - 1 || h == 0; ++h) {
     const int k = h % 2 == 1 ? (h + 1) / 2 : -(h / 2);
     const double gamma = gamma0 + k * kBestEffortHeadingStep_rad;
-    for (int v = 0; v <= up_steps + down_steps; ++v) {
-      double theta = theta_now;
-      if (climb) {
-        theta = v <= up_steps ? std::min(p.climb_max_rad, theta0 + v * kBestEffortElevationStep_rad)
-                              : std::max(-p.dive_max_rad, theta0 - (v - up_steps) * kBestEffortElevationStep_rad);
-      }
-      const double miss = c.minMiss(velocityFrom(speed, gamma, theta));
+    const double cg = std::cos(gamma);
+    const double sg = std::sin(gamma);
+    for (int v = 0; v < rows; ++v) {
+      const auto r = static_cast<std::size_t>(v);
+      const double theta = thetas[r];
+      const double miss = c.minMiss(Vec3(cos_t[r] * cg, cos_t[r] * sg, sin_t[r]));
       if (miss > best) {
         best = miss;
         out.heading_rad = wrapAngle(gamma);
@@ -479,8 +510,10 @@ Decision decide(const OwnshipState& own, std::span<const IntruderState> intruder
   const double theta0 = elevationOf(own.velocity_mps);
   d.command.heading_rad = gamma0;
   d.command.elevation_rad = theta0;
-  d.command.predicted_min_miss_m = predictedMinMiss(own.position_m, own.velocity_mps, intruders);
-  if (!d.conflict) return d;
+  if (!d.conflict) {
+    d.command.predicted_min_miss_m = predictedMinMiss(own.position_m, own.velocity_mps, intruders);
+    return d;
+  }
 
   if (nearest_inside >= 0) {
     // Already inside A_t: fly straight away from the nearest intruder, which opens the range fastest
@@ -501,7 +534,8 @@ Decision decide(const OwnshipState& own, std::span<const IntruderState> intruder
   }
 
   const std::size_t constrained_count = params.protect_approaching ? count : conflicting;
-  const Constrained c{own, intruders, assessments, std::span<const int>(priority.data(), constrained_count), alert};
+  const Constrained c{own, intruders, assessments, std::span<const int>(priority.data(), constrained_count), alert,
+                      speed, gamma0, theta0};
   const IntruderState& urgent = intruders[static_cast<std::size_t>(d.most_urgent)];
   const IntruderAssessment& urgent_assessment = assessments[static_cast<std::size_t>(d.most_urgent)];
 
@@ -511,12 +545,12 @@ Decision decide(const OwnshipState& own, std::span<const IntruderState> intruder
   const bool try_v = params.mode == ModePolicy::kAuto || params.mode == ModePolicy::kVertical;
   const bool try_c = params.mode == ModePolicy::kAuto || params.mode == ModePolicy::kCombined;
   if (try_h) {
-    k = solveHeading(c, own, lock.horizontal != 0 ? lock.horizontal : preferredHeadingSide(own, urgent, urgent_assessment),
+    k = solveHeading(c, lock.horizontal != 0 ? lock.horizontal : preferredHeadingSide(own, urgent, urgent_assessment),
                      lock.horizontal);
     mode = Mode::kHorizontal;
   }
   if (!k.feasible && try_v) {
-    k = solveElevation(c, own, params,
+    k = solveElevation(c, params,
                        lock.vertical != 0 ? lock.vertical : preferredElevationSide(own, urgent, urgent_assessment),
                        lock.vertical);
     mode = Mode::kVertical;
@@ -530,7 +564,7 @@ Decision decide(const OwnshipState& own, std::span<const IntruderState> intruder
   } else {
     // The scans can step over a feasible gap narrower than their step; the grid then may still find a
     // command that clears every constrained intruder (not tangent, but a resolution): that is ok too.
-    k = bestEffort(c, own, params);
+    k = bestEffort(c, params);
     d.command.status = Status::kInfeasible;
     if (c.minMiss(velocityFrom(speed, k.heading_rad, k.elevation_rad)) >= alert) {
       // Pull the grid point back along the straight path in (heading, elevation) from the current angles to the
@@ -547,9 +581,10 @@ Decision decide(const OwnshipState& own, std::span<const IntruderState> intruder
         return c.evaluate(Vec3(speed * ct * cg, speed * ct * sg, speed * st), rate, dv);
       };
       double s = 1.0;
-      if (f(0.0).margin <= 0.0) {
+      const Constrained::Eval e0 = f(0.0);
+      if (e0.margin <= 0.0) {
         s = 0.0;
-      } else if (!firstClear(f, 0.0, 1, 1.0, kPathScanStep, s)) {
+      } else if (!firstClear(f, 0.0, e0, 1, 1.0, kPathScanStep, s)) {
         s = 1.0;
       }
       k.heading_rad = wrapAngle(gamma0 + s * d_gamma);
