@@ -44,6 +44,20 @@ constexpr double kPathScanStep = 0.02;
 // cone margins of exactly tangent candidates are ~1e-16; a real conflict has a margin orders larger.
 constexpr double kMarginTolerance = 1e-12;
 
+// Predicted miss of one intruder with the ownship at p_a flying v_a: the closest-approach distance when the
+// pair closes, the current range otherwise.
+double predictedMiss(const Vec3& p_a, const Vec3& v_a, const IntruderState& b) noexcept {
+  const Vec3 r = b.position_m - p_a;
+  const ClosestApproach ca = closestApproach(r, b.velocity_mps - v_a);
+  return ca.approach == Approach::kClosing ? ca.miss_m : r.norm();
+}
+
+// d(margin)/dx times |V_ab|^3 for a cone of axis n, where dV_a/dx = dv (so dV_ab/dx = -dv):
+// d(margin)/dx = [-(dv . n) |V_ab|^2 + (V_ab . n)(V_ab . dv)] / |V_ab|^3.
+double marginSlopeTimesSpeedCubed(const Vec3& v_ab, const Vec3& n, const Vec3& dv) noexcept {
+  return -dv.dot(n) * v_ab.squaredNorm() + v_ab.dot(n) * v_ab.dot(dv);
+}
+
 // The constrained intruders of one decision: the first `count` entries of the priority order, with their
 // alert cones precomputed in the assessments.
 struct Constrained {
@@ -57,27 +71,14 @@ struct Constrained {
   double gamma0;
   double theta0;
 
-  // Joint margin of an ownship velocity: > 0 while some constrained intruder passes inside A_t.
-  double margin(const Vec3& v_a) const noexcept {
-    double worst = -std::numeric_limits<double>::infinity();
-    for (int i : order) {
-      const auto u = static_cast<std::size_t>(i);
-      const Vec3 v_ab = intruders[u].velocity_mps - v_a;
-      const double v = v_ab.norm();
-      const double m = v > 0.0 ? v_ab.dot(cones[u].cone_axis) / v - cones[u].cos_delta : -cones[u].cos_delta;
-      worst = std::max(worst, m);
-    }
-    return worst;
-  }
-
-  // The margin, and a step of the scanned angle that cannot reach the first tangency: the ownship velocity
+  // The joint margin of an ownship velocity (> 0 while some constrained intruder passes inside A_t), and a step of the scanned angle that cannot reach the first tangency: the ownship velocity
   // moves at `rate` m/s per radian of the scanned angle, so V_ab's direction turns by at most
   // -ln(1 - rate s / |V_ab|) over a step s, and an intruder whose V_ab lies psi < delta inside its cone stays in
   // conflict for s < |V_ab| / rate (1 - exp(-(delta - psi))). The joint margin stays positive while any one
   // intruder does, so the largest such step is safe: no clear gap is stepped over.
   //
-  // `dv` = dV_a / dx of the scanned angle x; `slope` is d(margin)/dx of the intruder that sets the joint margin,
-  // [-(dv . n) |V_ab|^2 + (V_ab . n)(V_ab . dv)] / |V_ab|^3 since dV_ab / dx = -dv, for the Newton refinement.
+  // `dv` = dV_a / dx of the scanned angle x; `slope` is d(margin)/dx of the intruder that sets the joint margin
+  // (marginSlopeTimesSpeedCubed), for the Newton steps. With rate 0 only the margin and slope are meaningful.
   struct Eval {
     double margin;
     double safe_step;
@@ -95,7 +96,7 @@ struct Constrained {
       const double m = v > 0.0 ? cos_psi - cones[u].cos_delta : -cones[u].cos_delta;
       if (m > e.margin) {
         e.margin = m;
-        e.slope = v > 0.0 ? (-dv.dot(n) * v * v + along * v_ab.dot(dv)) / (v * v * v) : 0.0;
+        e.slope = v > 0.0 ? marginSlopeTimesSpeedCubed(v_ab, n, dv) / (v * v * v) : 0.0;
       }
       if (m > 0.0 && rate > 0.0) {
         // Lower bounds keep the step safe without acos and exp: gap >= sin(gap) = sin(delta) cos(psi) -
@@ -111,12 +112,7 @@ struct Constrained {
   // Smallest predicted miss (current range for receding ones) over the constrained intruders.
   double minMiss(const Vec3& v_a) const noexcept {
     double worst = std::numeric_limits<double>::infinity();
-    for (int i : order) {
-      const IntruderState& b = intruders[static_cast<std::size_t>(i)];
-      const Vec3 r = b.position_m - own.position_m;
-      const ClosestApproach ca = closestApproach(r, b.velocity_mps - v_a);
-      worst = std::min(worst, ca.approach == Approach::kClosing ? ca.miss_m : r.norm());
-    }
+    for (int i : order) worst = std::min(worst, predictedMiss(own.position_m, v_a, intruders[static_cast<std::size_t>(i)]));
     return worst;
   }
 };
@@ -188,10 +184,9 @@ struct Candidate {
 // The side of a manoeuvre: the direction of the scanned ownship angle in which the most urgent intruder's cone
 // margin falls, i.e. its V_ab leaves the alert cone with the smaller change (section 3.1). `t` is dV_a / dx of
 // the scanned angle x. With d(margin)/dx = 0 (exactly head-on, symmetric) it is `tie`.
-// d(margin)/dx = [-(t . n) |V_ab|^2 + (V_ab . n)(V_ab . t)] / |V_ab|^3, since dV_ab / dx = -t.
 int preferredSide(const IntruderState& b, const IntruderAssessment& a, const Vec3& v_a, const Vec3& t, int tie) noexcept {
   const Vec3 v_ab = b.velocity_mps - v_a;
-  const double slope = -t.dot(a.cone_axis) * v_ab.squaredNorm() + v_ab.dot(a.cone_axis) * v_ab.dot(t);
+  const double slope = marginSlopeTimesSpeedCubed(v_ab, a.cone_axis, t);
   // Relative to the scale of the terms, below round-off is a tie.
   const double scale = t.norm() * v_ab.squaredNorm();
   if (!(std::abs(slope) > 1e-12 * scale)) return tie;
@@ -216,8 +211,8 @@ Candidate solveHeading(const Constrained& c, int preferred, int locked) noexcept
   const double speed = c.speed;
   const double gamma0 = c.gamma0;
   const double theta0 = c.theta0;
-  if (!(speed * std::cos(theta0) > 1e-9)) return out;  // a vertical ownship cannot turn its velocity by heading
   const double rate = speed * std::cos(theta0);  // |dV_a / dgamma|, the horizontal speed
+  if (!(rate > 1e-9)) return out;  // a vertical ownship cannot turn its velocity by heading
   const double climb = speed * std::sin(theta0);
   const auto f = [&](double gamma) {
     const double cg = std::cos(gamma);
@@ -284,7 +279,7 @@ Candidate solveCombined(const Constrained& c, const OwnshipState& own, const Avo
     if (!v.feasible) continue;
     const double theta = elevationOf(v.velocity_mps);
     if (theta > p.climb_max_rad || theta < -p.dive_max_rad) continue;
-    if (c.margin(v.velocity_mps) > kMarginTolerance) continue;
+    if (c.evaluate(v.velocity_mps, 0.0, Vec3::Zero()).margin > kMarginTolerance) continue;
     const double change = (v.velocity_mps - own.velocity_mps).squaredNorm();
     if (change < best_change) {
       best_change = change;
@@ -309,8 +304,6 @@ Candidate bestEffort(const Constrained& c, const AvoidanceParams& p) noexcept {
   const int down_steps = climb ? static_cast<int>(std::ceil((theta0 + p.dive_max_rad) / kBestEffortElevationStep_rad)) : 0;
   Candidate out{false, gamma0, climb ? theta0 : theta_now, 0, 0};
   double best = -1.0;
-  // Headings 0, +1, -1, +2, -2, ... steps from the current one (nearer first, so ties keep the smaller turn);
-  // the last step is +pi only, the same heading as -pi.
   // The elevations of the grid and their sines and cosines, once (the limits are below pi/2, so at most
   // 2 * 90 / 5 + 1 rows; no allocation).
   constexpr int kMaxRows = static_cast<int>(kPi / kBestEffortElevationStep_rad) + 3;
@@ -326,6 +319,8 @@ Candidate bestEffort(const Constrained& c, const AvoidanceParams& p) noexcept {
     cos_t[static_cast<std::size_t>(v)] = speed * std::cos(theta);
     sin_t[static_cast<std::size_t>(v)] = speed * std::sin(theta);
   }
+  // Headings 0, +1, -1, +2, -2, ... steps from the current one (nearer first, so ties keep the smaller turn);
+  // the last step is +pi only, the same heading as -pi.
   for (int h = 0; h <= 2 * heading_steps - 1 || h == 0; ++h) {
     const int k = h % 2 == 1 ? (h + 1) / 2 : -(h / 2);
     const double gamma = gamma0 + k * kBestEffortHeadingStep_rad;
@@ -466,11 +461,7 @@ IntruderAssessment assessIntruder(const OwnshipState& own, const IntruderState& 
 double predictedMinMiss(const Vec3& own_position_m, const Vec3& own_velocity_mps,
                         std::span<const IntruderState> intruders) noexcept {
   double worst = std::numeric_limits<double>::infinity();
-  for (const IntruderState& b : intruders) {
-    const Vec3 r = b.position_m - own_position_m;
-    const ClosestApproach ca = closestApproach(r, b.velocity_mps - own_velocity_mps);
-    worst = std::min(worst, ca.approach == Approach::kClosing ? ca.miss_m : r.norm());
-  }
+  for (const IntruderState& b : intruders) worst = std::min(worst, predictedMiss(own_position_m, own_velocity_mps, b));
   return worst;
 }
 
