@@ -1,6 +1,8 @@
 // The JSON-lines decision service: one stateless ES decision per line (DESIGN 6).
 #include <deconflict/io.hpp>
 
+#include "detail.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -21,11 +23,8 @@ struct LineError {
   std::string what;
 };
 
-std::string num(double x) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
+using detail::join;
+using detail::num;
 
 std::string typeOf(const json& j) {
   if (j.is_number()) return "a number";
@@ -36,7 +35,6 @@ std::string typeOf(const json& j) {
   return "null";
 }
 
-std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
 void checkKeys(const json& object, const std::string& path, std::initializer_list<const char*> known) {
   for (auto it = object.begin(); it != object.end(); ++it) {

@@ -3,6 +3,8 @@
 // read, so an error names the file, the line and the key path (ScenarioError). Internal to src/io.
 #include <deconflict/io.hpp>
 
+#include "detail.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -20,12 +22,8 @@
 
 namespace deconflict::io::yaml {
 
-/// Shortest round-trip text of a double, for messages.
-inline std::string num(double x) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, r.ptr);
-}
+using detail::join;
+using detail::num;
 
 /// A value in the file: its node, its key path and the line it is reported at.
 struct Value {
@@ -161,7 +159,6 @@ class Reader {
   std::string file_;
 };
 
-inline std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
 /// A mapping whose keys are all known. Missing keys are reported at the line of the mapping's own key.
 class Map {
