@@ -36,9 +36,9 @@ struct GuidanceParams {
   double align_elevation_tol_rad = degToRad(1.0);
   double recovery_horizon_s = 600.0;  ///< How far along the plan stage 2 looks for a goal point.
   /// Plan tracking in nominal flight (not in the paper, whose recovery ends aligned but possibly beside the
-  /// plan): steer along L V_plan + (P_plan - P), the planned velocity one sample ahead scaled by this lookahead
-  /// plus the position error. On the plan it is exactly the planned direction; off it the error decays with a
-  /// time constant of about L. 0 flies the planned angles open loop, as the paper does.
+  /// plan): steer along PlannedPath::returnVelocity with gain 1 / L, i.e. along L V_plan + (P_plan - P). On the
+  /// plan it is exactly the planned direction; off it the error decays with a time constant of about L. 0 flies
+  /// the planned angles open loop, as the paper does.
   double track_lookahead_s = 10.0;
   void validate() const;
 };

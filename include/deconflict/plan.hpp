@@ -23,6 +23,11 @@ class PlannedPath {
   /// The planned state at plan time t (seconds from the start); closed form, any t.
   PlanSample at(double t_s) const noexcept;
 
+  /// The velocity that flies the plan and pulls back onto it: v_plan(t + t_sam) + k (p_plan(t) - p). On the plan
+  /// it is the planned velocity one sample ahead, which the ideal-response model then flies exactly; off it the
+  /// position error decays with a time constant of about 1 / k. Used by ES's nominal flight and the baselines.
+  Vec3 returnVelocity(double t_s, double t_sam_s, const Vec3& position_m, double gain_1_s) const noexcept;
+
   double headingRate() const noexcept { return heading_rate_; }
   double speed() const noexcept { return speed_; }
 

@@ -64,12 +64,12 @@ GuidanceOutput Guidance::nominal(double t_s, const OwnshipState& own, GuidanceOu
   out.phase = Phase::kNominal;
   out.stage = RecoveryStage::kNone;
   out.plan_time_s = plan_t;
-  const PlanSample next = plan_.at(plan_t + params_.t_sam_s);
   if (params_.track_lookahead_s > 0.0) {
-    const Vec3 d = params_.track_lookahead_s * next.velocity_mps + (plan_.at(plan_t).position_m - own.position_m);
+    const Vec3 d = plan_.returnVelocity(plan_t, params_.t_sam_s, own.position_m, 1.0 / params_.track_lookahead_s);
     out.heading_rad = headingOf(d);
     out.elevation_rad = std::clamp(elevationOf(d), -params_.avoidance.dive_max_rad, params_.avoidance.climb_max_rad);
   } else {
+    const PlanSample next = plan_.at(plan_t + params_.t_sam_s);
     out.heading_rad = next.heading_rad;
     out.elevation_rad = next.elevation_rad;
   }

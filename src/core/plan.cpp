@@ -30,4 +30,8 @@ PlanSample PlannedPath::at(double t_s) const noexcept {
   return s;
 }
 
+Vec3 PlannedPath::returnVelocity(double t_s, double t_sam_s, const Vec3& position_m, double gain_1_s) const noexcept {
+  return at(t_s + t_sam_s).velocity_mps + gain_1_s * (at(t_s).position_m - position_m);
+}
+
 }  // namespace deconflict::core

@@ -5,11 +5,6 @@
 
 namespace deconflict::strategies {
 
-Vec3 planReturnVelocity(const core::PlannedPath& plan, double t_s, double t_sam_s, const Vec3& position_m,
-                        double gain_1_s) noexcept {
-  return plan.at(t_s + t_sam_s).velocity_mps + gain_1_s * (plan.at(t_s).position_m - position_m);
-}
-
 namespace detail {
 
 ParamReader::ParamReader(const StrategyContext& context, std::string_view strategy) : strategy_(strategy) {
@@ -91,7 +86,7 @@ core::StrategyOutput outputFromVelocity(const Vec3& desired_mps, const Vec3& cur
 
 core::StrategyOutput followPlan(const core::PlannedPath& plan, double t_s, double t_sam_s, const core::OwnshipState& own,
                                 double gain_1_s, const model::FixedWingLimits* speed_limits) {
-  const Vec3 v = planReturnVelocity(plan, t_s, t_sam_s, own.position_m, gain_1_s);
+  const Vec3 v = plan.returnVelocity(t_s, t_sam_s, own.position_m, gain_1_s);
   const double speed = speed_limits != nullptr ? clampSpeed(v.norm(), *speed_limits) : own.velocity_mps.norm();
   core::StrategyOutput out = outputFromVelocity(v, own.velocity_mps, speed);
   out.plan_time_s = t_s;

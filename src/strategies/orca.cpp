@@ -286,7 +286,7 @@ core::StrategyOutput OrcaStrategy::decide(const core::StrategyInput& input) {
                                params_.responsibility);
   }
 
-  Vec3 preferred = planReturnVelocity(plan_, input.t_s, t_sam_s_, p_a, params_.return_gain_1_s);
+  Vec3 preferred = plan_.returnVelocity(input.t_s, t_sam_s_, p_a, params_.return_gain_1_s);
   Vec3 v_new = preferred;
   const bool feasible = orcaSolve(planes_.data(), n, max_speed_mps_, preferred, scratch_.data(), v_new);
   last_velocity_ = v_new;

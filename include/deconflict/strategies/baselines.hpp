@@ -10,7 +10,7 @@
 /// construction; params() and strategyParameters() report the value in use.
 ///
 /// Shared simplification: outside their avoidance logic the baselines fly the plan with a proportional pull back
-/// to the planned position, v = v_plan(t + t_sam) + k_return (p_plan(t) - p) (see planReturnVelocity). The
+/// to the planned position, v = v_plan(t + t_sam) + k_return (p_plan(t) - p) (core::PlannedPath::returnVelocity). The
 /// sources have no recovery phase; this is the "back to the plan" of BASELINES.md, the same for all four.
 
 #include <deconflict/strategies.hpp>
@@ -27,11 +27,6 @@ using ParameterList = std::vector<std::pair<std::string, double>>;
 /// The parameters a strategy built by makeStrategy runs with (empty for `es` and `none`, whose parameters are
 /// the scenario's avoidance block).
 ParameterList strategyParameters(const core::Strategy& strategy);
-
-/// The velocity that flies the plan and pulls back to it: v_plan(t + t_sam) + k (p_plan(t) - p). On the plan it is
-/// the planned velocity one sample ahead, which the ideal-response model then flies exactly.
-Vec3 planReturnVelocity(const core::PlannedPath& plan, double t_s, double t_sam_s, const Vec3& position_m,
-                        double gain_1_s) noexcept;
 
 // ---------------------------------------------------------------------------------------------------------- FFTC
 /// FFTC (reconstructed; Zhang et al. 2019, body unread): collision-cone sliding mode with a fast finite-time
