@@ -43,12 +43,6 @@ struct CompareOptions {
   bool skip_cpu = false;
 };
 
-ojson num(double x) {
-  if (!std::isfinite(x)) return nullptr;
-  const double r = std::round(x * 1e6) / 1e6;
-  return r == 0.0 ? 0.0 : r;
-}
-
 std::string fmt(const ojson& j, int decimals) {
   if (j.is_boolean()) return j.get<bool>() ? "yes" : "no";
   if (!j.is_number()) return "-";
@@ -117,7 +111,7 @@ Flown fly(const sim::Scenario& s, const std::string& name, sim::TraceSink* sink)
 
 ojson paramsJson(const strategies::ParameterList& list) {
   ojson j = ojson::object();
-  for (const auto& [k, v] : list) j[k] = num(v);
+  for (const auto& [k, v] : list) j[k] = io::roundedJson(v);
   return j;
 }
 
@@ -157,19 +151,19 @@ ojson case7Row(const sim::Scenario& s, const std::string& name, Flown& f, const 
   ojson row;
   row["strategy"] = name;
   row["provenance"] = f.provenance;
-  row["d_min_minus_r_safe_m"] = num(m.d_min_m - r_safe);
-  row["avoidance_duration_s"] = m.episodes.empty() ? ojson(nullptr) : num(avoidance);
+  row["d_min_minus_r_safe_m"] = io::roundedJson(m.d_min_m - r_safe);
+  row["avoidance_duration_s"] = m.episodes.empty() ? ojson(nullptr) : io::roundedJson(avoidance);
   row["returned_to_plan"] = returned;
-  row["return_time_s"] = returned ? num(return_time) : ojson(nullptr);
-  row["max_turn_rate_deg_s"] = num(radToDeg(track.avoidance_turn_rate_requested_max_rad_s));
-  row["speed_min_mps"] = num(m.speed_min_mps);
-  row["speed_max_mps"] = num(m.speed_max_mps);
-  row["max_path_deviation_m"] = num(max_dev);
+  row["return_time_s"] = returned ? io::roundedJson(return_time) : ojson(nullptr);
+  row["max_turn_rate_deg_s"] = io::roundedJson(radToDeg(track.avoidance_turn_rate_requested_max_rad_s));
+  row["speed_min_mps"] = io::roundedJson(m.speed_min_mps);
+  row["speed_max_mps"] = io::roundedJson(m.speed_max_mps);
+  row["max_path_deviation_m"] = io::roundedJson(max_dev);
   // Beside the fields: what was flown (the model caps it at the limit) and the run's own checks.
-  row["max_turn_rate_flown_deg_s"] = num(radToDeg(m.turn_rate_flown_max_rad_s));
-  row["max_turn_rate_requested_run_deg_s"] = num(radToDeg(m.turn_rate_requested_max_rad_s));
-  row["d_min_m"] = num(m.d_min_m);
-  row["t_d_min_s"] = num(m.t_d_min_s);
+  row["max_turn_rate_flown_deg_s"] = io::roundedJson(radToDeg(m.turn_rate_flown_max_rad_s));
+  row["max_turn_rate_requested_run_deg_s"] = io::roundedJson(radToDeg(m.turn_rate_requested_max_rad_s));
+  row["d_min_m"] = io::roundedJson(m.d_min_m);
+  row["t_d_min_s"] = io::roundedJson(m.t_d_min_s);
   row["episodes"] = m.episodes.size();
   row["commands_within_limits"] = m.commands_within_limits;
   return row;
@@ -230,7 +224,7 @@ ojson runCpu(const fs::path& bench, std::string& context_note) {
       if (b.value("name", std::string()) != bm) continue;
       const std::string unit = b.value("time_unit", std::string("ns"));
       const double scale = unit == "ns" ? 1.0 : unit == "us" ? 1e3 : unit == "ms" ? 1e6 : 1e9;
-      row["ns_per_decision"] = num(b["cpu_time"].get<double>() * scale);
+      row["ns_per_decision"] = io::roundedJson(b["cpu_time"].get<double>() * scale);
       row["iterations"] = b.value("iterations", 0);
     }
     // The paper's Table 12 (MATLAB R2014a, Xeon E3-1225 v6 3.3 GHz): mean of ten runs, in 1e-5 s.
@@ -335,10 +329,10 @@ void compare(const CompareOptions& o, const std::string& command_line) {
   ojson j;
   j["command"] = command_line;
   j["scenario"] = scenario_path.string();
-  j["r_safe_m"] = num(r_safe);
-  j["turn_rate_limit_deg_s"] = num(radToDeg(case7.limits.turn_rate_max_rad_s));
-  j["speed_limits_mps"] = {num(case7.limits.speed_min_mps), num(case7.limits.speed_max_mps)};
-  j["return_tolerance_m"] = num(kReturnTolerance);
+  j["r_safe_m"] = io::roundedJson(r_safe);
+  j["turn_rate_limit_deg_s"] = io::roundedJson(radToDeg(case7.limits.turn_rate_max_rad_s));
+  j["speed_limits_mps"] = {io::roundedJson(case7.limits.speed_min_mps), io::roundedJson(case7.limits.speed_max_mps)};
+  j["return_tolerance_m"] = io::roundedJson(kReturnTolerance);
 
   ojson params = ojson::object();
   ojson rows = ojson::array();
@@ -354,7 +348,7 @@ void compare(const CompareOptions& o, const std::string& command_line) {
 
   ojson grid;
   grid["speeds_mps"] = ojson::array();
-  for (double v : kGridSpeeds) grid["speeds_mps"].push_back(num(v));
+  for (double v : kGridSpeeds) grid["speeds_mps"].push_back(io::roundedJson(v));
   grid["construction"] =
       "case 7 with UAV(a)'s and UAV(b)'s initial velocity vectors rescaled to the cell's speeds (directions kept); "
       "positions, UAV(a)'s planned heading rate, UAV(b)'s unknown acceleration, r_safe, c_r, limits and duration are "
@@ -376,10 +370,10 @@ void compare(const CompareOptions& o, const std::string& command_line) {
         const Flown f = fly(gridScenario(case7, va, vb), name, nullptr);
         ojson cell;
         cell["strategy"] = name;
-        cell["speed_a_mps"] = num(va);
-        cell["speed_b_mps"] = num(vb);
-        cell["d_min_m"] = num(f.run.metrics.d_min_m);
-        cell["r_safe_m"] = num(r_safe);
+        cell["speed_a_mps"] = io::roundedJson(va);
+        cell["speed_b_mps"] = io::roundedJson(vb);
+        cell["d_min_m"] = io::roundedJson(f.run.metrics.d_min_m);
+        cell["r_safe_m"] = io::roundedJson(r_safe);
         cell["provenance"] = provenance[name];
         if (f.run.metrics.d_min_m < r_safe) ++count;
         cells.push_back(cell);
@@ -389,7 +383,7 @@ void compare(const CompareOptions& o, const std::string& command_line) {
   }
   grid["cells"] = cells;
   grid["below_r_safe"] = below;
-  grid["no_avoidance_d_min_m"] = {{"min", num(none_min)}, {"max", num(none_max)}};
+  grid["no_avoidance_d_min_m"] = {{"min", io::roundedJson(none_min)}, {"max", io::roundedJson(none_max)}};
   j["grid"] = grid;
 
   std::string cpu_context = "not measured";
@@ -400,7 +394,7 @@ void compare(const CompareOptions& o, const std::string& command_line) {
   }
   j["cpu_context"] = cpu_context;
   j["parameters"] = params;
-  j["wall_time_s"] = num(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  j["wall_time_s"] = io::roundedJson(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 
   std::error_code ec;
   fs::create_directories(o.out, ec);

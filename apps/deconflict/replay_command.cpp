@@ -70,7 +70,7 @@ void replay(const ReplayOptions& o) {
   const auto record = findRecord(dir / "encounters.jsonl", o.encounter, strategy);
   if (!record.is_null()) {
     const double recorded = record["d_min_m"].get<double>();
-    const double rounded = std::round(replayed.d_min_m * 1e6) / 1e6;
+    const double rounded = io::round6(replayed.d_min_m);  // as the sweep wrote it
     std::printf("  sweep record: d_min %.6f m -> %s\n", recorded, rounded == recorded ? "reproduced exactly" : "DIFFERS");
     exact = exact && rounded == recorded;
   } else {

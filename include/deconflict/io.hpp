@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -17,6 +18,16 @@
 #include <vector>
 
 namespace deconflict::io {
+
+/// Six decimals (micrometres, microseconds): every double written to a summary, table or record is rounded so,
+/// far below what any metric resolves, which keeps the bytes independent of the last bits of round-off.
+inline double round6(double x) noexcept { return std::round(x * 1e6) / 1e6; }
+/// round6 as JSON: null when not finite, and never "-0.0".
+inline nlohmann::ordered_json roundedJson(double x) {
+  if (!std::isfinite(x)) return nullptr;
+  const double r = round6(x);
+  return r == 0.0 ? 0.0 : r;
+}
 
 /// A bad scenario file: names the file, the line and the key. Thrown before anything is simulated.
 /// what() reads "<file>:<line>: <key>: <what>".

@@ -9,14 +9,6 @@
 
 namespace deconflict::io::detail {
 
-/// Every double of a summary or paper table is rounded to 6 decimals (micrometres, microseconds): far below what
-/// any metric resolves, and it keeps the bytes independent of the last bits of round-off. Non-finite -> null.
-inline nlohmann::ordered_json rounded(double x) {
-  if (!std::isfinite(x)) return nullptr;
-  const double r = std::round(x * 1e6) / 1e6;
-  return r == 0.0 ? 0.0 : r;  // no "-0.0"
-}
-
 /// Shortest round-trip text of a double, for messages.
 inline std::string num(double x) {
   char buf[64];

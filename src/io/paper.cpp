@@ -12,7 +12,7 @@ namespace deconflict::io {
 namespace {
 using ojson = nlohmann::ordered_json;
 
-ojson optional(const std::optional<double>& x) { return x ? detail::rounded(*x) : ojson(nullptr); }
+ojson optional(const std::optional<double>& x) { return x ? roundedJson(*x) : ojson(nullptr); }
 std::optional<double> optionalTime(double x) { return x < 0.0 ? std::nullopt : std::optional<double>(x); }
 
 /// What the paper's tables compare: the first avoidance episode of a run (the whole run when it has none).
@@ -131,7 +131,7 @@ PaperResult runPaper(const std::filesystem::path& scenarios_dir, const std::file
     measured["recovery_duration_s"] = optional(m.recovery_duration_s);
     measured["loss_of_separation"] = run.run.metrics.loss_of_separation;
     measured["commands_within_limits"] = run.run.metrics.commands_within_limits;
-    measured["no_avoidance_d_min_minus_r_safe_m"] = detail::rounded(run.no_avoidance.metrics.d_min_m - r_safe);
+    measured["no_avoidance_d_min_minus_r_safe_m"] = roundedJson(run.no_avoidance.metrics.d_min_m - r_safe);
     ojson entry;
     entry["case"] = c.number;
     entry["paper"] = paper;

@@ -14,7 +14,7 @@ namespace deconflict::io {
 namespace {
 using ojson = nlohmann::ordered_json;
 
-ojson number(double x) { return detail::rounded(x); }
+ojson number(double x) { return roundedJson(x); }
 /// Null for the -1 sentinels of sim::Episode (a time that never happened).
 ojson optionalTime(double x) { return x < 0.0 ? ojson(nullptr) : number(x); }
 ojson degrees(double rad) { return number(radToDeg(rad)); }
@@ -164,7 +164,7 @@ RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy
   out.summary = summaryJson(loaded, out.run, core::toString(flown->provenance()), out.no_avoidance);
   // The parameters the strategy ran with (defaults and derived values resolved), beside the scenario's overrides.
   nlohmann::ordered_json in_use = nlohmann::ordered_json::object();
-  for (const auto& [key, value] : strategies::strategyParameters(*flown)) in_use[key] = detail::rounded(value);
+  for (const auto& [key, value] : strategies::strategyParameters(*flown)) in_use[key] = roundedJson(value);
   out.summary["strategy_parameters"] = in_use;
   detail::writeText(out_dir / "summary.json", dumpJson(out.summary));
   return out;

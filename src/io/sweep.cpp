@@ -21,8 +21,7 @@ namespace {
 using encounters::MotionType;
 using nlohmann::ordered_json;
 
-// Six decimals: micrometres, microseconds; far below what any statistic here resolves, and it fixes the bytes.
-double round6(double x) { return std::round(x * 1e6) / 1e6; }
+// round6 (io.hpp) as JSON, null when not finite.
 ordered_json r6(double x) { return std::isfinite(x) ? ordered_json(round6(x)) : ordered_json(nullptr); }
 
 constexpr double kZ95 = 1.959963984540054;
