@@ -45,10 +45,7 @@ struct CompareOptions {
 
 std::string fmt(const ojson& j, int decimals) {
   if (j.is_boolean()) return j.get<bool>() ? "yes" : "no";
-  if (!j.is_number()) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, j.get<double>());
-  return buf;
+  return io::tableCell(j, decimals);
 }
 
 // Distance from a point to the planned path (not to the planned position at the same time: a UAV that lags along

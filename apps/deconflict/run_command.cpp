@@ -17,13 +17,6 @@ struct RunOptions {
   bool report = false;
 };
 
-std::string fixed(const nlohmann::ordered_json& j, int decimals) {
-  if (!j.is_number()) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, j.get<double>());
-  return buf;
-}
-
 void run(const RunOptions& o) {
   const io::LoadedScenario loaded = io::loadScenario(o.scenario);  // a bad file stops here, nothing written
   const std::string strategy = o.strategy.empty() ? loaded.strategy : o.strategy;
@@ -32,18 +25,18 @@ void run(const RunOptions& o) {
   const auto& s = r.summary;
   std::printf("scenario %s, strategy %s (%s)\n", loaded.scenario.name.c_str(), strategy.c_str(),
               s["strategy_provenance"].get<std::string>().c_str());
-  std::printf("  r_safe %s m, A_t %s m\n", fixed(s["r_safe_m"], 2).c_str(), fixed(s["alert_threshold_m"], 2).c_str());
-  std::printf("  d_min %s m at %s s (d_min - r_safe %s m), loss of separation: %s\n", fixed(s["d_min_m"], 2).c_str(),
-              fixed(s["t_d_min_s"], 2).c_str(), fixed(s["d_min_minus_r_safe_m"], 2).c_str(),
+  std::printf("  r_safe %s m, A_t %s m\n", io::tableCell(s["r_safe_m"], 2).c_str(), io::tableCell(s["alert_threshold_m"], 2).c_str());
+  std::printf("  d_min %s m at %s s (d_min - r_safe %s m), loss of separation: %s\n", io::tableCell(s["d_min_m"], 2).c_str(),
+              io::tableCell(s["t_d_min_s"], 2).c_str(), io::tableCell(s["d_min_minus_r_safe_m"], 2).c_str(),
               s["loss_of_separation"].get<bool>() ? "YES" : "no");
-  std::printf("  without avoidance: d_min %s m\n", fixed(s["no_avoidance_d_min_m"], 2).c_str());
+  std::printf("  without avoidance: d_min %s m\n", io::tableCell(s["no_avoidance_d_min_m"], 2).c_str());
   std::printf("  commands within limits: %s\n", s["commands_within_limits"].get<bool>() ? "yes" : "NO");
   int k = 0;
   for (const auto& e : s["episodes"]) {
     std::printf("  episode %d: start %s s, recovery start %s s, end %s s, avoidance %s s, recovery %s s, d_min %s m\n",
-                ++k, fixed(e["start_s"], 2).c_str(), fixed(e["recovery_start_s"], 2).c_str(),
-                fixed(e["end_s"], 2).c_str(), fixed(e["avoidance_duration_s"], 2).c_str(),
-                fixed(e["recovery_duration_s"], 2).c_str(), fixed(e["d_min_m"], 2).c_str());
+                ++k, io::tableCell(e["start_s"], 2).c_str(), io::tableCell(e["recovery_start_s"], 2).c_str(),
+                io::tableCell(e["end_s"], 2).c_str(), io::tableCell(e["avoidance_duration_s"], 2).c_str(),
+                io::tableCell(e["recovery_duration_s"], 2).c_str(), io::tableCell(e["d_min_m"], 2).c_str());
   }
   std::printf("  wrote %s/trace.csv and %s/summary.json\n", out.c_str(), out.c_str());
   if (o.report) {

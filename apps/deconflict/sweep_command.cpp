@@ -145,12 +145,6 @@ std::vector<io::SweepRecord> recordsFrom(const std::string& b) {
   return r;
 }
 
-void writeFile(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream f(p, std::ios::binary);
-  f << text;
-  f.close();
-  if (!f) throw std::runtime_error("cannot write " + p.string());
-}
 
 std::string duration(double s) {
   char buf[32];
@@ -238,9 +232,9 @@ void sweep(const SweepOptions& o) {
   const auto summary = io::sweepSummaryJson(spec, all);
   const std::filesystem::path out(o.out);
   std::filesystem::create_directories(out);
-  writeFile(out / "encounters.jsonl", all_jsonl);
-  writeFile(out / "summary.json", io::dumpJson(summary));
-  writeFile(out / "summary.md", io::sweepSummaryMarkdown(summary));
+  io::writeText(out / "encounters.jsonl", all_jsonl);
+  io::writeText(out / "summary.json", io::dumpJson(summary));
+  io::writeText(out / "summary.md", io::sweepSummaryMarkdown(summary));
   std::filesystem::copy_file(o.model, out / "encounter_model.yaml", std::filesystem::copy_options::overwrite_existing);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 

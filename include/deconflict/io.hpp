@@ -22,6 +22,12 @@ namespace deconflict::io {
 /// Six decimals (micrometres, microseconds): every double written to a summary, table or record is rounded so,
 /// far below what any metric resolves, which keeps the bytes independent of the last bits of round-off.
 inline double round6(double x) noexcept { return std::round(x * 1e6) / 1e6; }
+/// A number of a printed table with `decimals` fixed decimals; "-" for null or anything that is not a number.
+std::string tableCell(const nlohmann::ordered_json& j, int decimals);
+
+/// Writes a whole file (truncating it); throws std::runtime_error naming it on failure.
+void writeText(const std::filesystem::path& path, const std::string& text);
+
 /// round6 as JSON: null when not finite, and never "-0.0".
 inline nlohmann::ordered_json roundedJson(double x) {
   if (!std::isfinite(x)) return nullptr;

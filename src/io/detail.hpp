@@ -19,7 +19,5 @@ inline std::string num(double x) {
 /// The dotted key path of `key` below `path` ("" is the top level).
 inline std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
-/// Writes a whole file; throws std::runtime_error naming it on failure.
-void writeText(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace deconflict::io::detail

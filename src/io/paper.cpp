@@ -38,15 +38,6 @@ Measured firstEpisode(const sim::RunMetrics& m, double r_safe_m) {
   return out;
 }
 
-std::string cell(const std::optional<double>& x, int decimals) {
-  if (!x) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, *x);
-  return buf;
-}
-std::string cell(const ojson& j, int decimals) {
-  return j.is_number() ? cell(std::optional<double>(j.get<double>()), decimals) : "-";
-}
 std::string diff(const ojson& measured, const ojson& paper, int decimals) {
   if (!measured.is_number() || !paper.is_number()) return "-";
   char buf[64];
@@ -67,18 +58,18 @@ std::string markdown(const ojson& j) {
     md += "| " + std::to_string(c["case"].get<int>());
     for (const char* key : {"d_min_minus_r_safe_m", "t_d_min_s", "avoidance_duration_s", "recovery_duration_s"}) {
       const int decimals = std::string(key) == "d_min_minus_r_safe_m" ? 1 : 2;
-      md += " | " + cell(p[key], decimals) + " | " + cell(m[key], 2) + " | " + diff(m[key], p[key], 2);
+      md += " | " + tableCell(p[key], decimals) + " | " + tableCell(m[key], 2) + " | " + diff(m[key], p[key], 2);
     }
     md += std::string(" | ") + (m["loss_of_separation"].get<bool>() ? "yes" : "no") + " | " +
           (m["commands_within_limits"].get<bool>() ? "yes" : "no") + " | " +
-          cell(m["no_avoidance_d_min_minus_r_safe_m"], 2) + " |\n";
+          tableCell(m["no_avoidance_d_min_minus_r_safe_m"], 2) + " |\n";
   }
   md += "\n## Table 8: case 2, d_min - r_safe (m) for several r_safe and c_r\n\n";
   md += "| r_safe (m) | c_r | paper (m) | measured (m) | diff (m) |\n";
   md += "|---:|---:|---:|---:|---:|\n";
   for (const ojson& r : j["table8"]) {
-    md += "| " + cell(r["r_safe_m"], 2) + " | " + cell(r["c_r"], 2) + " | " + cell(r["paper_m"], 2) + " | " +
-          cell(r["measured_m"], 2) + " | " + diff(r["measured_m"], r["paper_m"], 2) + " |\n";
+    md += "| " + tableCell(r["r_safe_m"], 2) + " | " + tableCell(r["c_r"], 2) + " | " + tableCell(r["paper_m"], 2) + " | " +
+          tableCell(r["measured_m"], 2) + " | " + diff(r["measured_m"], r["paper_m"], 2) + " |\n";
   }
   return md;
 }
@@ -167,8 +158,8 @@ void writePaperOutputs(const PaperResult& result, const std::filesystem::path& o
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw std::runtime_error(out_dir.string() + ": cannot create the directory: " + ec.message());
-  detail::writeText(out_dir / "paper.json", dumpJson(result.json));
-  detail::writeText(out_dir / "paper.md", result.markdown);
+  writeText(out_dir / "paper.json", dumpJson(result.json));
+  writeText(out_dir / "paper.md", result.markdown);
 }
 
 std::filesystem::path findPaperScenarios() {

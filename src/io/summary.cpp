@@ -74,7 +74,14 @@ ojson paramsJson(const core::GuidanceParams& g) {
 
 }  // namespace
 
-void detail::writeText(const std::filesystem::path& path, const std::string& text) {
+std::string tableCell(const nlohmann::ordered_json& j, int decimals) {
+  if (!j.is_number()) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, j.get<double>());
+  return buf;
+}
+
+void writeText(const std::filesystem::path& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary | std::ios::trunc);
   if (!f) throw std::runtime_error(path.string() + ": cannot write");
   f << text;
@@ -166,7 +173,7 @@ RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy
   nlohmann::ordered_json in_use = nlohmann::ordered_json::object();
   for (const auto& [key, value] : strategies::strategyParameters(*flown)) in_use[key] = roundedJson(value);
   out.summary["strategy_parameters"] = in_use;
-  detail::writeText(out_dir / "summary.json", dumpJson(out.summary));
+  writeText(out_dir / "summary.json", dumpJson(out.summary));
   return out;
 }
 

@@ -318,11 +318,8 @@ ordered_json sweepSummaryJson(const SweepSpec& spec, const std::vector<SweepReco
 
 namespace {
 std::string fmt(const ordered_json& x, int decimals = 4) {
-  if (x.is_null()) return "-";
   if (x.is_number_integer() || x.is_number_unsigned()) return x.dump();
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, x.get<double>());
-  return buf;
+  return tableCell(x, decimals);
 }
 std::string pct(const ordered_json& rate_json) {
   if (rate_json["rate"].is_null()) return "-";
