@@ -12,13 +12,16 @@ ParamReader::ParamReader(const StrategyContext& context, std::string_view strate
   if (it != context.strategy_params.end()) overrides_ = &it->second;
 }
 
-double ParamReader::get(std::string_view key, double fallback) {
-  known_ += (known_.empty() ? "" : ", ") + std::string(key);
-  if (overrides_ == nullptr) return fallback;
-  const auto it = overrides_->find(std::string(key));
-  if (it == overrides_->end()) return fallback;
-  if (!std::isfinite(it->second)) fail(key, it->second, "must be finite");
-  return it->second;
+void ParamReader::read(std::string_view key, double& value, bool ok(double), std::string_view rule) {
+  known_.emplace_back(key);
+  if (overrides_ != nullptr) {
+    const auto it = overrides_->find(std::string(key));
+    if (it != overrides_->end()) {
+      if (!std::isfinite(it->second)) fail(key, it->second, "must be finite");
+      value = it->second;
+    }
+  }
+  if (!ok(value)) fail(key, value, rule);
 }
 
 void ParamReader::fail(std::string_view key, double value, std::string_view rule) const {
@@ -26,37 +29,33 @@ void ParamReader::fail(std::string_view key, double value, std::string_view rule
                               deconflict::detail::str(value) + " " + std::string(rule));
 }
 
-void ParamReader::requirePositive(std::string_view key, double value) const {
-  if (!(value > 0.0)) fail(key, value, "must be > 0");
+void ParamReader::readPositive(std::string_view key, double& value) {
+  read(key, value, [](double v) { return v > 0.0; }, "must be > 0");
 }
-void ParamReader::requireNonNegative(std::string_view key, double value) const {
-  if (!(value >= 0.0)) fail(key, value, "must be >= 0");
+void ParamReader::readNonNegative(std::string_view key, double& value) {
+  read(key, value, [](double v) { return v >= 0.0; }, "must be >= 0");
 }
-void ParamReader::requireOpenUnit(std::string_view key, double value) const {
-  if (!(value > 0.0 && value < 1.0)) fail(key, value, "must be in (0, 1)");
+void ParamReader::readOpenUnit(std::string_view key, double& value) {
+  read(key, value, [](double v) { return v > 0.0 && v < 1.0; }, "must be in (0, 1)");
 }
-void ParamReader::requireFlag(std::string_view key, double value) const {
-  if (!(value == 0.0 || value == 1.0)) fail(key, value, "must be 0 or 1");
+void ParamReader::readUnitInterval(std::string_view key, double& value) {
+  read(key, value, [](double v) { return v > 0.0 && v <= 1.0; }, "must be in (0, 1]");
 }
-void ParamReader::requireWholeNonNegative(std::string_view key, double value) const {
-  if (!(value >= 0.0 && value == std::floor(value))) fail(key, value, "must be a whole number >= 0");
+void ParamReader::readFlag(std::string_view key, double& value) {
+  read(key, value, [](double v) { return v == 0.0 || v == 1.0; }, "must be 0 or 1");
+}
+void ParamReader::readWholeNonNegative(std::string_view key, double& value) {
+  read(key, value, [](double v) { return v >= 0.0 && v == std::floor(v); }, "must be a whole number >= 0");
 }
 
 void ParamReader::finish() const {
   if (overrides_ == nullptr) return;
   for (const auto& [key, value] : *overrides_) {
-    bool found = false;
-    std::string_view rest = known_;
-    while (!rest.empty()) {
-      const std::size_t comma = rest.find(", ");
-      const std::string_view k = rest.substr(0, comma);
-      if (k == key) found = true;
-      rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 2);
-    }
-    if (!found) {
-      throw std::invalid_argument("strategy_params." + strategy_ + ": unknown parameter '" + key + "' (known: " +
-                                  known_ + ")");
-    }
+    if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
+    std::string list;
+    for (const std::string& k : known_) list += (list.empty() ? "" : ", ") + k;
+    throw std::invalid_argument("strategy_params." + strategy_ + ": unknown parameter '" + key + "' (known: " + list +
+                                ")");
   }
 }
 

@@ -11,6 +11,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace deconflict::strategies::detail {
 
@@ -19,21 +20,23 @@ namespace deconflict::strategies::detail {
 class ParamReader {
  public:
   ParamReader(const StrategyContext& context, std::string_view strategy);
-  /// The override of `key` or `fallback`; throws std::invalid_argument when the value breaks `rule`.
-  double get(std::string_view key, double fallback);
-  /// Rule helpers: each throws naming strategy, key, value and the rule.
-  void requirePositive(std::string_view key, double value) const;
-  void requireNonNegative(std::string_view key, double value) const;
-  void requireOpenUnit(std::string_view key, double value) const;          // in (0, 1)
-  void requireFlag(std::string_view key, double value) const;              // 0 or 1
-  void requireWholeNonNegative(std::string_view key, double value) const;  // 0, 1, 2, ...
+  /// Replaces `value` (the default) by the override of `key`, if any, and checks the rule of the name; each throws
+  /// std::invalid_argument naming strategy, key, value and the rule (non-finite overrides included).
+  void readPositive(std::string_view key, double& value);
+  void readNonNegative(std::string_view key, double& value);
+  void readOpenUnit(std::string_view key, double& value);          // in (0, 1)
+  void readUnitInterval(std::string_view key, double& value);      // in (0, 1]
+  void readFlag(std::string_view key, double& value);              // 0 or 1
+  void readWholeNonNegative(std::string_view key, double& value);  // 0, 1, 2, ...
+  /// Throws std::invalid_argument for an override whose key none of the reads named, listing the known ones.
   void finish() const;
 
  private:
+  void read(std::string_view key, double& value, bool ok(double), std::string_view rule);
   [[noreturn]] void fail(std::string_view key, double value, std::string_view rule) const;
   const std::map<std::string, double>* overrides_ = nullptr;
   std::string strategy_;
-  std::string known_;
+  std::vector<std::string> known_;
 };
 
 /// Throws PreconditionError on non-finite input or more intruders than the buffers hold.

@@ -60,22 +60,14 @@ void FftcObserver::update(double measured_mps2, double l_1_s, double t_sam_s) no
 FftcParams FftcParams::fromContext(const StrategyContext& context) {
   FftcParams p;
   detail::ParamReader r(context, "fftc");
-  p.k1_1_s = r.get("k1_1_s", p.k1_1_s);
-  r.requireNonNegative("k1_1_s", p.k1_1_s);
-  p.k2 = r.get("k2", p.k2);
-  r.requireNonNegative("k2", p.k2);
-  p.alpha = r.get("alpha", p.alpha);
-  r.requireOpenUnit("alpha", p.alpha);
-  p.l_1_s = r.get("l_1_s", p.l_1_s);
-  r.requirePositive("l_1_s", p.l_1_s);
-  p.a_max_mps2 = r.get("a_max_mps2", p.a_max_mps2);
-  r.requireNonNegative("a_max_mps2", p.a_max_mps2);
-  p.reference_filter_s = r.get("reference_filter_s", p.reference_filter_s);
-  r.requireNonNegative("reference_filter_s", p.reference_filter_s);
-  p.radius_m = r.get("radius_m", p.radius_m);
-  r.requireNonNegative("radius_m", p.radius_m);
-  p.return_gain_1_s = r.get("return_gain_1_s", p.return_gain_1_s);
-  r.requireNonNegative("return_gain_1_s", p.return_gain_1_s);
+  r.readNonNegative("k1_1_s", p.k1_1_s);
+  r.readNonNegative("k2", p.k2);
+  r.readOpenUnit("alpha", p.alpha);
+  r.readPositive("l_1_s", p.l_1_s);
+  r.readNonNegative("a_max_mps2", p.a_max_mps2);
+  r.readNonNegative("reference_filter_s", p.reference_filter_s);
+  r.readNonNegative("radius_m", p.radius_m);
+  r.readNonNegative("return_gain_1_s", p.return_gain_1_s);
   r.finish();
   return p;
 }

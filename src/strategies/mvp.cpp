@@ -32,16 +32,11 @@ double entryTime(const Vec3& d, const Vec3& v, double r) noexcept {
 MvpParams MvpParams::fromContext(const StrategyContext& context) {
   MvpParams p;
   detail::ParamReader r(context, "mvp");
-  p.resolution_factor = r.get("resolution_factor", p.resolution_factor);
-  r.requirePositive("resolution_factor", p.resolution_factor);
-  p.lookahead_s = r.get("lookahead_s", p.lookahead_s);
-  r.requirePositive("lookahead_s", p.lookahead_s);
-  p.heading_only = r.get("heading_only", p.heading_only);
-  r.requireFlag("heading_only", p.heading_only);
-  p.horizontal_only = r.get("horizontal_only", p.horizontal_only);
-  r.requireFlag("horizontal_only", p.horizontal_only);
-  p.return_gain_1_s = r.get("return_gain_1_s", p.return_gain_1_s);
-  r.requireNonNegative("return_gain_1_s", p.return_gain_1_s);
+  r.readPositive("resolution_factor", p.resolution_factor);
+  r.readPositive("lookahead_s", p.lookahead_s);
+  r.readFlag("heading_only", p.heading_only);
+  r.readFlag("horizontal_only", p.horizontal_only);
+  r.readNonNegative("return_gain_1_s", p.return_gain_1_s);
   r.finish();
   return p;
 }

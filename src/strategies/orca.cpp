@@ -207,23 +207,13 @@ bool orcaSolve(const OrcaPlane* planes, std::size_t count, double max_speed, con
 OrcaParams OrcaParams::fromContext(const StrategyContext& context) {
   OrcaParams p;
   detail::ParamReader r(context, "orca");
-  p.neighbor_dist_m = r.get("neighbor_dist_m", p.neighbor_dist_m);
-  r.requirePositive("neighbor_dist_m", p.neighbor_dist_m);
-  p.max_neighbors = r.get("max_neighbors", p.max_neighbors);
-  r.requireWholeNonNegative("max_neighbors", p.max_neighbors);
-  p.time_horizon_s = r.get("time_horizon_s", p.time_horizon_s);
-  r.requirePositive("time_horizon_s", p.time_horizon_s);
-  p.radius_m = r.get("radius_m", p.radius_m);
-  r.requireNonNegative("radius_m", p.radius_m);
-  p.max_speed_mps = r.get("max_speed_mps", p.max_speed_mps);
-  r.requireNonNegative("max_speed_mps", p.max_speed_mps);
-  p.responsibility = r.get("responsibility", p.responsibility);
-  if (!(p.responsibility > 0.0 && p.responsibility <= 1.0)) {
-    throw std::invalid_argument("strategy_params.orca.responsibility = " + deconflict::detail::str(p.responsibility) +
-                                " must be in (0, 1]");
-  }
-  p.return_gain_1_s = r.get("return_gain_1_s", p.return_gain_1_s);
-  r.requireNonNegative("return_gain_1_s", p.return_gain_1_s);
+  r.readPositive("neighbor_dist_m", p.neighbor_dist_m);
+  r.readWholeNonNegative("max_neighbors", p.max_neighbors);
+  r.readPositive("time_horizon_s", p.time_horizon_s);
+  r.readNonNegative("radius_m", p.radius_m);
+  r.readNonNegative("max_speed_mps", p.max_speed_mps);
+  r.readUnitInterval("responsibility", p.responsibility);
+  r.readNonNegative("return_gain_1_s", p.return_gain_1_s);
   r.finish();
   return p;
 }
