@@ -52,10 +52,10 @@ double predictedMiss(const Vec3& p_a, const Vec3& v_a, const IntruderState& b) n
   return ca.approach == Approach::kClosing ? ca.miss_m : r.norm();
 }
 
-// d(margin)/dx times |V_ab|^3 for a cone of axis n, where dV_a/dx = dv (so dV_ab/dx = -dv):
+// d(margin)/dx times |V_ab|^3 for a cone of axis n, where dV_a/dx = dv (so dV_ab/dx = -dv) and v2 = |V_ab|^2:
 // d(margin)/dx = [-(dv . n) |V_ab|^2 + (V_ab . n)(V_ab . dv)] / |V_ab|^3.
-double marginSlopeTimesSpeedCubed(const Vec3& v_ab, const Vec3& n, const Vec3& dv) noexcept {
-  return -dv.dot(n) * v_ab.squaredNorm() + v_ab.dot(n) * v_ab.dot(dv);
+double marginSlopeTimesSpeedCubed(const Vec3& v_ab, double v2, const Vec3& n, const Vec3& dv) noexcept {
+  return -dv.dot(n) * v2 + v_ab.dot(n) * v_ab.dot(dv);
 }
 
 // The constrained intruders of one decision: the first `count` entries of the priority order, with their
@@ -96,7 +96,7 @@ struct Constrained {
       const double m = v > 0.0 ? cos_psi - cones[u].cos_delta : -cones[u].cos_delta;
       if (m > e.margin) {
         e.margin = m;
-        e.slope = v > 0.0 ? marginSlopeTimesSpeedCubed(v_ab, n, dv) / (v * v * v) : 0.0;
+        e.slope = v > 0.0 ? marginSlopeTimesSpeedCubed(v_ab, v * v, n, dv) / (v * v * v) : 0.0;
       }
       if (m > 0.0 && rate > 0.0) {
         // Lower bounds keep the step safe without acos and exp: gap >= sin(gap) = sin(delta) cos(psi) -
@@ -186,7 +186,7 @@ struct Candidate {
 // the scanned angle x. With d(margin)/dx = 0 (exactly head-on, symmetric) it is `tie`.
 int preferredSide(const IntruderState& b, const IntruderAssessment& a, const Vec3& v_a, const Vec3& t, int tie) noexcept {
   const Vec3 v_ab = b.velocity_mps - v_a;
-  const double slope = marginSlopeTimesSpeedCubed(v_ab, a.cone_axis, t);
+  const double slope = marginSlopeTimesSpeedCubed(v_ab, v_ab.squaredNorm(), a.cone_axis, t);
   // Relative to the scale of the terms, below round-off is a tie.
   const double scale = t.norm() * v_ab.squaredNorm();
   if (!(std::abs(slope) > 1e-12 * scale)) return tie;
