@@ -30,8 +30,25 @@ struct ClosestApproach {
 };
 
 /// Closest approach of a pair. Never divides by a vanishing |V_ab|^2. Inputs must be finite (not checked
-/// here: this is the innermost hot path; callers check once per decision).
-ClosestApproach closestApproach(const Vec3& r_los_m, const Vec3& v_ab_mps) noexcept;
+/// here: this is the innermost hot path, inline so that its callers' loops keep no call; callers check once
+/// per decision).
+inline ClosestApproach closestApproach(const Vec3& r_los_m, const Vec3& v_ab_mps) noexcept {
+  ClosestApproach ca;
+  const double v2 = v_ab_mps.squaredNorm();
+  if (v2 < kMinRelativeSpeedSq) {  // no relative motion: the range stays as it is
+    ca.tau_s = 0.0;
+    ca.miss_vector_m = r_los_m;
+    ca.miss_m = r_los_m.norm();
+    ca.approach = Approach::kNoRelativeMotion;
+    return ca;
+  }
+  ca.tau_s = -r_los_m.dot(v_ab_mps) / v2;
+  ca.miss_vector_m = r_los_m + ca.tau_s * v_ab_mps;
+  ca.miss_m = ca.miss_vector_m.norm();
+  ca.approach = ca.tau_s >= 0.0 ? Approach::kClosing : Approach::kReceding;
+  return ca;
+}
+
 
 /// A_t = r_safe (1 + c_r) (eqs 30-31). Throws PreconditionError unless r_safe > 0 and c_r >= 0, finite.
 double alertThreshold(double r_safe_m, double c_r);

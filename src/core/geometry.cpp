@@ -46,23 +46,6 @@ bool finite(const Vec3& v) noexcept { return v.allFinite(); }
 
 }  // namespace
 
-ClosestApproach closestApproach(const Vec3& r_los_m, const Vec3& v_ab_mps) noexcept {
-  ClosestApproach ca;
-  const double v2 = v_ab_mps.squaredNorm();
-  if (v2 < kMinRelativeSpeedSq) {  // no relative motion: the range stays as it is
-    ca.tau_s = 0.0;
-    ca.miss_vector_m = r_los_m;
-    ca.miss_m = r_los_m.norm();
-    ca.approach = Approach::kNoRelativeMotion;
-    return ca;
-  }
-  ca.tau_s = -r_los_m.dot(v_ab_mps) / v2;
-  ca.miss_vector_m = r_los_m + ca.tau_s * v_ab_mps;
-  ca.miss_m = ca.miss_vector_m.norm();
-  ca.approach = ca.tau_s >= 0.0 ? Approach::kClosing : Approach::kReceding;
-  return ca;
-}
-
 double alertThreshold(double r_safe_m, double c_r) {
   if (!std::isfinite(r_safe_m) || !(r_safe_m > 0.0))
     detail::throwPrecondition("alertThreshold", "r_safe_m = " + detail::str(r_safe_m) + " must be finite and > 0");
