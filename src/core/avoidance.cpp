@@ -109,10 +109,15 @@ struct Constrained {
     return e;
   }
 
-  // Smallest predicted miss (current range for receding ones) over the constrained intruders.
-  double minMiss(const Vec3& v_a) const noexcept {
+  // Smallest predicted miss (current range for receding ones) over the constrained intruders. The search
+  // stops at the first intruder whose miss is at or below `floor`: the caller only needs to know that the
+  // smallest miss does not exceed it (the most urgent intruders come first, so this is usually the first).
+  double minMiss(const Vec3& v_a, double floor = -1.0) const noexcept {
     double worst = std::numeric_limits<double>::infinity();
-    for (int i : order) worst = std::min(worst, predictedMiss(own.position_m, v_a, intruders[static_cast<std::size_t>(i)]));
+    for (int i : order) {
+      worst = std::min(worst, predictedMiss(own.position_m, v_a, intruders[static_cast<std::size_t>(i)]));
+      if (worst <= floor) break;
+    }
     return worst;
   }
 };
@@ -329,7 +334,7 @@ Candidate bestEffort(const Constrained& c, const AvoidanceParams& p) noexcept {
     for (int v = 0; v < rows; ++v) {
       const auto r = static_cast<std::size_t>(v);
       const double theta = thetas[r];
-      const double miss = c.minMiss(Vec3(cos_t[r] * cg, cos_t[r] * sg, sin_t[r]));
+      const double miss = c.minMiss(Vec3(cos_t[r] * cg, cos_t[r] * sg, sin_t[r]), best);
       if (miss > best) {
         best = miss;
         out.heading_rad = wrapAngle(gamma);
@@ -343,18 +348,33 @@ Candidate bestEffort(const Constrained& c, const AvoidanceParams& p) noexcept {
   double step_v = climb ? kBestEffortElevationStep_rad / 2.0 : 0.0;
   while (std::max(step_h, step_v) > kBestEffortRefineTolerance_rad) {
     bool moved = false;
+    // The poll's three headings and three elevations about the current point, with their trigonometry,
+    // computed again whenever the point moves.
+    std::array<double, 3> g{}, cg{}, sg{}, th{}, ct{}, st{};
+    const auto centre = [&] {
+      for (std::size_t k = 0; k < 3; ++k) {
+        const double step = static_cast<double>(k) - 1.0;
+        g[k] = out.heading_rad + step * step_h;
+        th[k] = climb ? std::clamp(out.elevation_rad + step * step_v, -p.dive_max_rad, p.climb_max_rad) : out.elevation_rad;
+        cg[k] = std::cos(g[k]);
+        sg[k] = std::sin(g[k]);
+        ct[k] = speed * std::cos(th[k]);
+        st[k] = speed * std::sin(th[k]);
+      }
+    };
+    centre();
     for (int dh = -1; dh <= 1; ++dh) {
       for (int dv = -1; dv <= 1; ++dv) {
         if ((dh == 0 && dv == 0) || (dh != 0 && !turn) || (dv != 0 && !climb)) continue;
-        const double gamma = out.heading_rad + dh * step_h;
-        const double theta =
-            climb ? std::clamp(out.elevation_rad + dv * step_v, -p.dive_max_rad, p.climb_max_rad) : out.elevation_rad;
-        const double miss = c.minMiss(velocityFrom(speed, gamma, theta));
+        const auto h = static_cast<std::size_t>(dh + 1);
+        const auto v = static_cast<std::size_t>(dv + 1);
+        const double miss = c.minMiss(Vec3(ct[v] * cg[h], ct[v] * sg[h], st[v]), best);
         if (miss > best) {
           best = miss;
-          out.heading_rad = wrapAngle(gamma);
-          out.elevation_rad = theta;
+          out.heading_rad = wrapAngle(g[h]);
+          out.elevation_rad = th[v];
           moved = true;
+          centre();
         }
       }
     }
