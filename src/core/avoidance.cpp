@@ -2,9 +2,11 @@
 //
 // Every mode is solved in the ownship's own angle, jointly over the constrained intruders: the joint margin
 // F(x) = max_i coneMargin(R_i, V_b,i - V_a(x), A_t) is positive while some constrained intruder would pass
-// inside A_t and zero at exact tangency. Heading mode scans x = heading from the current one on the chosen
-// side, elevation mode scans x = elevation inside the limits; the first sign change is refined by safeguarded
-// Newton steps, and a clear point at the tangency is returned. The slope of the most urgent intruder's margin
+// inside A_t and zero at exact tangency. Heading mode scans the turn from the current heading on the chosen
+// side, elevation mode the change of elevation inside the limits, both in tan(turn / 2) so that no step needs
+// trigonometry. Steps come from a quadratic model of the binding intruder's margin (cubic convergence) or from
+// a step that provably stays in conflict; the first sign change is refined inside its bracket, and a clear
+// point at the tangency is returned. The slope of the most urgent intruder's margin
 // picks the side (its V_ab leaves the cone with the smaller change); the closed forms of geometry.hpp give the
 // combined mode's candidates.
 // This replaces eqs 35-36's "largest turning angle" proxy, which is exact only for one intruder in the plane.
@@ -31,8 +33,9 @@ constexpr std::uintmax_t kMaxRootIterations = 200;
 // A clear point whose cone margin is within this of 0 is the tangency: a few ulps of a cosine near 1. It moves
 // the relative path by about range^2 / A_t times this: 1e-10 m at 10 km, 1e-6 m at 1000 km.
 constexpr double kRootMargin = 5e-16;
-// The longest Newton jump of the scan.
-constexpr double kMaxNewtonStep_rad = degToRad(30.0);
+// The longest root step of the scan, and how many root steps shorter than its floor it takes in a row.
+constexpr double kMaxRootStep_rad = degToRad(30.0);
+constexpr int kMaxShortSteps = 3;
 // Best-effort grid when nothing is feasible (DESIGN 3.2: maximise the miss distance).
 // A coarse grid, then a pattern search around its best point down to the tolerance.
 constexpr double kBestEffortHeadingStep_rad = degToRad(10.0);
@@ -71,40 +74,65 @@ struct Constrained {
   double gamma0;
   double theta0;
 
-  // The joint margin of an ownship velocity (> 0 while some constrained intruder passes inside A_t), and a step of the scanned angle that cannot reach the first tangency: the ownship velocity
-  // moves at `rate` m/s per radian of the scanned angle, so V_ab's direction turns by at most
-  // -ln(1 - rate s / |V_ab|) over a step s, and an intruder whose V_ab lies psi < delta inside its cone stays in
-  // conflict for s < |V_ab| / rate (1 - exp(-(delta - psi))). The joint margin stays positive while any one
-  // intruder does, so the largest such step is safe: no clear gap is stepped over.
+  // The joint margin of an ownship velocity V_a(x) (> 0 while some constrained intruder passes inside A_t),
+  // with its first two derivatives and a safe step of the scanned angle x.
   //
-  // `dv` = dV_a / dx of the scanned angle x; `slope` is d(margin)/dx of the intruder that sets the joint margin
-  // (marginSlopeTimesSpeedCubed), for the Newton steps. With rate 0 only the margin and slope are meaningful.
+  // `dv` and `ddv` are dV_a/dx and d2V_a/dx2. `slope` and `curvature` are those of the margin of the intruder
+  // that sets the joint margin (the binding one), for the root steps of firstClear.
+  //
+  // The safe step cannot reach the first tangency: the ownship velocity moves at most `rate` m/s per unit of x
+  // over the step, so V_ab's direction turns by at most -ln(1 - rate s / |V_ab|) over a step s, and an intruder
+  // whose V_ab lies psi < delta inside its cone stays in conflict for s < |V_ab| / rate (1 - exp(-(delta - psi))).
+  // The joint margin stays positive while any one intruder does, so the largest such step is safe: no clear gap
+  // is stepped over. The caller passes `inv_rate` = 1 / rate; 0 means no safe step.
+  //
+  // `per_rad` converts radians of the manoeuvre angle into units of x near this point (dx / dangle): the scan's
+  // floor, its root-step cap and the root tolerance are angles. The caller sets it when x is not the angle itself.
   struct Eval {
     double margin;
     double safe_step;
     double slope;
+    double curvature;
+    double per_rad = 1.0;
   };
-  Eval evaluate(const Vec3& v_a, double rate, const Vec3& dv) const noexcept {
-    Eval e{-std::numeric_limits<double>::infinity(), 0.0, 0.0};
+  Eval evaluate(const Vec3& v_a, double inv_rate = 0.0, const Vec3& dv = Vec3::Zero(),
+                const Vec3& ddv = Vec3::Zero()) const noexcept {
+    Eval e{-std::numeric_limits<double>::infinity(), 0.0, 0.0, 0.0};
+    std::size_t binding = 0;
+    Vec3 binding_v_ab = Vec3::Zero();
+    double binding_inv_v = 0.0;
     for (int i : order) {
       const auto u = static_cast<std::size_t>(i);
-      const Vec3& n = cones[u].cone_axis;
       const Vec3 v_ab = intruders[u].velocity_mps - v_a;
       const double v = v_ab.norm();
-      const double along = v_ab.dot(n);
-      const double cos_psi = v > 0.0 ? along / v : 0.0;
-      const double m = v > 0.0 ? cos_psi - cones[u].cos_delta : -cones[u].cos_delta;
+      const double inv_v = v > 0.0 ? 1.0 / v : 0.0;
+      const double cos_psi = v_ab.dot(cones[u].cone_axis) * inv_v;
+      const double m = cos_psi - cones[u].cos_delta;
       if (m > e.margin) {
         e.margin = m;
-        e.slope = v > 0.0 ? marginSlopeTimesSpeedCubed(v_ab, v * v, n, dv) / (v * v * v) : 0.0;
+        binding = u;
+        binding_v_ab = v_ab;
+        binding_inv_v = inv_v;
       }
-      if (m > 0.0 && rate > 0.0) {
+      if (m > 0.0 && inv_rate > 0.0) {
         // Lower bounds keep the step safe without acos and exp: gap >= sin(gap) = sin(delta) cos(psi) -
         // cos(delta) sin(psi), and 1 - exp(-x) >= x (1 - x / 2) for x >= 0.
         const double sin_psi = std::sqrt(std::max(0.0, 1.0 - cos_psi * cos_psi));
         const double gap = std::max(0.0, cones[u].sin_delta * cos_psi - cones[u].cos_delta * sin_psi);
-        e.safe_step = std::max(e.safe_step, v / rate * gap * (1.0 - 0.5 * gap));
+        e.safe_step = std::max(e.safe_step, v * inv_rate * gap * (1.0 - 0.5 * gap));
       }
+    }
+    if (binding_inv_v > 0.0) {
+      // The binding margin is f / g - cos(delta) with f = V_ab . n, g = |V_ab|, V_ab' = -dv, V_ab'' = -ddv:
+      // m' = f'/g - f g'/g^2 and m'' = f''/g - 2 f' g'/g^2 + f (2 g'^2 - g g'') / g^3, where
+      // g' = V_ab . V_ab' / g and g g'' = |V_ab'|^2 + V_ab . V_ab'' - g'^2.
+      const Vec3& n = cones[binding].cone_axis;
+      const double h = binding_inv_v;  // 1 / g
+      const double f = binding_v_ab.dot(n);
+      const double g1 = -binding_v_ab.dot(dv) * h;
+      const double gg2 = dv.squaredNorm() - binding_v_ab.dot(ddv) - g1 * g1;
+      e.slope = marginSlopeTimesSpeedCubed(binding_v_ab, binding_v_ab.squaredNorm(), n, dv) * (h * h * h);
+      e.curvature = (-ddv.dot(n) + (2.0 * dv.dot(n) * g1 + f * (2.0 * g1 * g1 - gg2) * h) * h) * h;
     }
     return e;
   }
@@ -122,45 +150,83 @@ struct Constrained {
   }
 };
 
+// Steps along t (x = x0 + side t) towards the tangency, from the binding margin's value m, slope m' and curvature
+// m'' at a point: the roots of the quadratic model m + m' s + m'' s^2 / 2 = -kRootMargin / 2, the middle of the
+// window firstClear accepts (aiming at 0 would let round-off put half the landings on the conflict side).
+// `nearest` is the root of smallest |s| (Cauchy's method, which converges cubically), `ahead` the smallest
+// positive one (for the scan; 0 when there is none). Without real roots both are Newton's step (not finite when
+// the slope is 0; the scan then has no step ahead).
+struct RootSteps {
+  double nearest;
+  double ahead;
+};
+inline RootSteps rootSteps(const Constrained::Eval& e, int side) noexcept {
+  const double m = e.margin + 0.5 * kRootMargin;
+  const double d1 = side * e.slope;  // d(margin)/dt; the curvature is the same in t and x
+  const double d2 = e.curvature;
+  const double disc = d1 * d1 - 2.0 * d2 * m;
+  const double q = d1 + std::copysign(std::sqrt(std::max(0.0, disc)), d1);
+  if (disc >= 0.0 && q != 0.0) {
+    const double near = -2.0 * m / q;
+    const double far = d2 != 0.0 ? -q / d2 : std::numeric_limits<double>::infinity();
+    const double ahead = near > 0.0 ? (far > 0.0 ? std::min(near, far) : near) : (far > 0.0 ? far : 0.0);
+    return {near, ahead};
+  }
+  const double newton = -m / d1;
+  return {newton, newton > 0.0 ? newton : 0.0};
+}
+
 // Scans x0 + side * t for t in (0, span] until the joint margin is <= 0, then refines the crossing.
-// `eval(x)` gives the margin, a safe step and the slope (see Constrained::evaluate); steps are at least
-// `min_step`, which only matters next to the crossing, where the safe step shrinks. The crossing is refined by
-// Newton steps on the slope of the binding intruder, kept inside the bracket (bisection otherwise). Returns true
-// with a clear point (margin <= 0) within kAngleTolerance_rad of the crossing in `x`.
+// `eval(x)` gives the margin, a safe step and the binding margin's slope and curvature (Constrained::evaluate).
+// Steps are the longest of the safe step, the root step ahead (capped at kMaxRootStep_rad) and `min_step`, which
+// only matters next to the crossing, where the safe step shrinks; there a root step shorter than `min_step` is
+// taken instead, but at most kMaxShortSteps times in a row, so the scan keeps advancing. The crossing
+// is refined by root steps kept inside the bracket (bisection otherwise). Returns true with a clear point
+// (margin in [-kRootMargin, 0], or within kAngleTolerance_rad of the crossing) in `x`. `min_step` is in radians
+// of the manoeuvre (scaled by Eval::per_rad).
 template <class E>
 bool firstClear(const E& eval, double x0, const Constrained::Eval& e0, int side, double span, double min_step,
                 double& x) noexcept {
   if (!(span > 0.0)) return false;
   double t_prev = 0.0;
   Constrained::Eval e_prev = e0;  // eval(x0), which the caller has
+  int short_steps = 0;  // root steps shorter than the floor taken in a row
   while (t_prev < span) {
-    // The Newton step towards the zero of the binding margin (when it falls along the scan) usually lands at the
-    // tangency or just past it; taking it when it is longer than the safe step can only step over a clear gap of
-    // another intruder's (or the binding one's second) conflict arc, never give a wrong answer.
-    const double slope_prev = side * e_prev.slope;
-    const double newton = slope_prev < 0.0 ? 1.0000001 * e_prev.margin / -slope_prev : 0.0;
-    const double t = std::min(span, t_prev + std::max({min_step, e_prev.safe_step, std::min(newton, kMaxNewtonStep_rad)}));
+    // The root step towards the zero of the binding margin (when it falls along the scan) usually lands at the
+    // tangency; taking it when it is longer than the safe step can only step over a clear gap of another
+    // intruder's (or the binding one's second) conflict arc, never give a wrong answer.
+    const double root = rootSteps(e_prev, side).ahead;
+    const double floor = min_step * e_prev.per_rad;
+    short_steps = root > 0.0 && root < floor && short_steps < kMaxShortSteps ? short_steps + 1 : 0;
+    const double step = short_steps > 0 ? std::max(root, e_prev.safe_step)
+                                        : std::max({floor, e_prev.safe_step, std::min(root, kMaxRootStep_rad * e_prev.per_rad)});
+    const double t = std::min(span, t_prev + step);
     const Constrained::Eval e_t = eval(x0 + side * t);
     if (e_t.margin <= 0.0) {
-      if (e_t.margin == 0.0 || !(e_prev.margin > 0.0)) {
+      if (e_t.margin >= -kRootMargin || !(e_prev.margin > 0.0)) {
         x = x0 + side * t;
         return true;
       }
-      // Bracket [a, b]: margin > 0 at a (conflict), <= 0 at b (clear). Newton from the latest point.
+      // Bracket [a, b]: margin > 0 at a (conflict), <= 0 at b (clear). Root steps from the latest point.
       double a = t_prev;
       double b = t;
       double p = t;
       Constrained::Eval e_p = e_t;
-      for (std::uintmax_t k = 0; k < kMaxRootIterations && b - a > kAngleTolerance_rad; ++k) {
-        const double slope_t = side * e_p.slope;  // d(margin)/dt
-        double c = slope_t != 0.0 ? p - e_p.margin / slope_t : a - 1.0;
-        if (!(c > a && c < b)) c = 0.5 * (a + b);
+      double step_before_last = 2.0 * (b - a);  // so that the first two root steps may cross the whole bracket
+      double last_step = 2.0 * (b - a);
+      for (std::uintmax_t k = 0; k < kMaxRootIterations && b - a > kAngleTolerance_rad * e_p.per_rad; ++k) {
+        double c = p + rootSteps(e_p, side).nearest;
+        // Bisect when the root step leaves the bracket or is not half the step before the last one: the margin
+        // is too flat or too curved there for the step's model (Numerical Recipes' rtsafe).
+        if (!(c > a && c < b) || std::fabs(c - p) > 0.5 * std::fabs(step_before_last)) c = 0.5 * (a + b);
+        step_before_last = last_step;
+        last_step = c - p;
         const Constrained::Eval e_c = eval(x0 + side * c);
         const double step = std::fabs(c - p);
         if (e_c.margin <= 0.0) {
           b = c;
-          // Converged on the clear side: a margin within kRootMargin of 0, or a Newton step below tolerance.
-          if (e_c.margin >= -kRootMargin || step <= kAngleTolerance_rad) break;
+          // Converged on the clear side: a margin within kRootMargin of 0, or a root step below tolerance.
+          if (e_c.margin >= -kRootMargin || step <= kAngleTolerance_rad * e_c.per_rad) break;
         } else {
           a = c;
         }
@@ -184,6 +250,7 @@ struct Candidate {
   double elevation_rad = 0.0;
   int side_h = 0;
   int side_v = 0;
+  Vec3 velocity_mps = Vec3::Zero();  // V_a of the command, whose predicted miss the decision reports
 };
 
 // The side of a manoeuvre: the direction of the scanned ownship angle in which the most urgent intruder's cone
@@ -211,27 +278,59 @@ int preferredElevationSide(const OwnshipState& own, const IntruderState& b, cons
   return preferredSide(b, a, v, up, b.position_m.z() > own.position_m.z() ? -1 : 1);
 }
 
+// A turn t of the ownship velocity from its starting value in the plane of one manoeuvre: V_a(t) = offset +
+// cos(t) base + sin(t) quarter, where quarter is base turned a right angle in that plane (a heading turn keeps
+// the climb rate as the offset; an elevation turn has none). The scans run in u = tan(t / 2), whose
+// cos t = (1 - u^2) / (1 + u^2) and sin t = 2 u / (1 + u^2) are rational, so no trigonometry is needed until the
+// answer. dV_a/du = 2 / (1 + u^2) (cos(t) quarter - sin(t) base) has length 2 |base| / (1 + u^2), which falls as
+// |u| grows: its value at the start of a scan step bounds it over the step (Constrained::evaluate's `rate`).
+struct HalfAngleTurn {
+  Vec3 offset;
+  Vec3 base;
+  Vec3 quarter;
+  double inv_base_norm = 1.0 / base.norm();
+  struct Angle {
+    double w;  // 1 / (1 + u^2)
+    double cos_t;
+    double sin_t;
+  };
+  static Angle of(double u) noexcept {
+    const double w = 1.0 / (1.0 + u * u);
+    return {w, (1.0 - u * u) * w, 2.0 * u * w};
+  }
+  Vec3 along(const Angle& a) const noexcept { return a.cos_t * base + a.sin_t * quarter; }  // V_a - offset
+  Vec3 velocity(double u) const noexcept { return offset + along(of(u)); }
+  Constrained::Eval operator()(const Constrained& c, double u) const noexcept {
+    const Angle a = of(u);
+    const double w = a.w;
+    const Vec3 turned = along(a);
+    const Vec3 across = a.cos_t * quarter - a.sin_t * base;  // dV_a/dt
+    // d2V_a/du2 = d(2 w)/du across - (2 w)^2 turned, with dw/du = -2 u w^2.
+    const double per_rad = 0.5 / w;  // du / dt
+    Constrained::Eval e = c.evaluate(offset + turned, per_rad * inv_base_norm, 2.0 * w * across,
+                                     -4.0 * w * w * (u * across + turned));
+    e.per_rad = per_rad;
+    return e;
+  }
+  static double angle(double u) noexcept { return 2.0 * std::atan(u); }
+};
+
+// Heading scans run to u = +/-kHalfTurnSpan, a turn of pi - 2e-9 rad to either side: together they cover every
+// heading but a gap of 4e-9 rad about the reverse one, far below the scan's floor.
+constexpr double kHalfTurnSpan = 1e9;
+
 Candidate solveHeading(const Constrained& c, int preferred, int locked) noexcept {
   Candidate out;
-  const double speed = c.speed;
-  const double gamma0 = c.gamma0;
-  const double theta0 = c.theta0;
-  const double rate = speed * std::cos(theta0);  // |dV_a / dgamma|, the horizontal speed
-  if (!(rate > 1e-9)) return out;  // a vertical ownship cannot turn its velocity by heading
-  const double climb = speed * std::sin(theta0);
-  const auto f = [&](double gamma) {
-    const double cg = std::cos(gamma);
-    const double sg = std::sin(gamma);
-    return c.evaluate(Vec3(rate * cg, rate * sg, climb), rate, Vec3(-rate * sg, rate * cg, 0.0));
-  };
-  // At the current heading V_a(gamma0) is the current velocity: no trigonometry needed.
   const Vec3& v = c.own.velocity_mps;
-  const Constrained::Eval e0 = c.evaluate(v, rate, Vec3(-v.y(), v.x(), 0.0));
+  if (!(v.x() * v.x() + v.y() * v.y() > 1e-18)) return out;  // a vertical ownship (below 1 nm/s level) cannot turn
+  const HalfAngleTurn turn{Vec3(0.0, 0.0, v.z()), Vec3(v.x(), v.y(), 0.0), Vec3(-v.y(), v.x(), 0.0)};
+  const auto f = [&](double u) { return turn(c, u); };
+  const Constrained::Eval e0 = f(0.0);
   const int first = locked != 0 ? locked : preferred;
   for (int side : {first, -first}) {
-    double gamma = 0.0;
-    if (firstClear(f, gamma0, e0, side, kPi, kMinScanStep_rad, gamma)) {
-      out = {true, wrapAngle(gamma), theta0, side, 0};
+    double u = 0.0;
+    if (firstClear(f, 0.0, e0, side, kHalfTurnSpan, kMinScanStep_rad, u)) {
+      out = {true, wrapAngle(c.gamma0 + HalfAngleTurn::angle(u)), c.theta0, side, 0, turn.velocity(u)};
       return out;
     }
   }
@@ -244,24 +343,24 @@ Candidate solveElevation(const Constrained& c, const AvoidanceParams& p, int pre
   const double speed = c.speed;
   const double gamma0 = c.gamma0;
   const double theta0 = std::clamp(c.theta0, -p.dive_max_rad, p.climb_max_rad);
-  const Vec3 u = horizontalUnit(gamma0);
-  const auto f = [&](double theta) {
-    const double ct = std::cos(theta);
-    const double st = std::sin(theta);
-    return c.evaluate(Vec3(speed * ct * u.x(), speed * ct * u.y(), speed * st), speed,
-                      Vec3(-speed * st * u.x(), -speed * st * u.y(), speed * ct));
-  };
-  const Constrained::Eval e0 = f(theta0);
+  const Vec3 u_h = horizontalUnit(gamma0);
+  const double ct = std::cos(theta0);
+  const double st = std::sin(theta0);
+  const HalfAngleTurn turn{Vec3::Zero(), speed * Vec3(ct * u_h.x(), ct * u_h.y(), st),
+                           speed * Vec3(-st * u_h.x(), -st * u_h.y(), ct)};
+  const auto f = [&](double u) { return turn(c, u); };
+  const Constrained::Eval e0 = f(0.0);
   if (e0.margin <= 0.0) {  // only when the current elevation was outside the limits and clamping clears it
-    out = {true, gamma0, theta0, 0, signOf(theta0 - c.theta0)};
+    out = {true, gamma0, theta0, 0, signOf(theta0 - c.theta0), turn.base};
     return out;
   }
   const int first = locked != 0 ? locked : preferred;
   for (int side : {first, -first}) {
     const double span = side > 0 ? p.climb_max_rad - theta0 : theta0 + p.dive_max_rad;
-    double theta = 0.0;
-    if (firstClear(f, theta0, e0, side, span, kMinScanStep_rad, theta)) {
-      out = {true, gamma0, theta, 0, side};
+    double u = 0.0;
+    if (firstClear(f, 0.0, e0, side, std::tan(0.5 * span), kMinScanStep_rad, u)) {
+      out = {true, gamma0, std::clamp(theta0 + HalfAngleTurn::angle(u), -p.dive_max_rad, p.climb_max_rad), 0, side,
+             turn.velocity(u)};
       return out;
     }
   }
@@ -284,12 +383,14 @@ Candidate solveCombined(const Constrained& c, const OwnshipState& own, const Avo
     if (!v.feasible) continue;
     const double theta = elevationOf(v.velocity_mps);
     if (theta > p.climb_max_rad || theta < -p.dive_max_rad) continue;
-    if (c.evaluate(v.velocity_mps, 0.0, Vec3::Zero()).margin > kMarginTolerance) continue;
+    if (c.evaluate(v.velocity_mps).margin > kMarginTolerance) continue;
     const double change = (v.velocity_mps - own.velocity_mps).squaredNorm();
     if (change < best_change) {
       best_change = change;
       const double gamma = headingOf(v.velocity_mps);
-      out = {true, gamma, theta, signOf(wrapAngle(gamma - gamma0)), signOf(theta - theta0)};
+      // The command is its angles, flown at the current speed (which the closed form keeps only to round-off).
+      out = {true, gamma, theta, signOf(wrapAngle(gamma - gamma0)), signOf(theta - theta0),
+             velocityFrom(c.speed, gamma, theta)};
     }
   }
   return out;
@@ -385,6 +486,7 @@ Candidate bestEffort(const Constrained& c, const AvoidanceParams& p) noexcept {
   }
   out.side_h = signOf(wrapAngle(out.heading_rad - gamma0));
   out.side_v = signOf(out.elevation_rad - theta_now);
+  out.velocity_mps = velocityFrom(speed, out.heading_rad, out.elevation_rad);
   return out;
 }
 
@@ -577,19 +679,23 @@ Decision decide(const OwnshipState& own, std::span<const IntruderState> intruder
     // command that clears every constrained intruder (not tangent, but a resolution): that is ok too.
     k = bestEffort(c, params);
     d.command.status = Status::kInfeasible;
-    if (c.minMiss(velocityFrom(speed, k.heading_rad, k.elevation_rad)) >= alert) {
+    if (c.minMiss(k.velocity_mps) >= alert) {
       // Pull the grid point back along the straight path in (heading, elevation) from the current angles to the
       // first clear point, which is exactly tangent.
       const double theta_start = std::clamp(theta0, -params.dive_max_rad, params.climb_max_rad);
       const double d_gamma = wrapAngle(k.heading_rad - gamma0);
       const double d_theta = k.elevation_rad - theta_start;
       const double rate = speed * std::hypot(d_gamma, d_theta);  // bounds |dV_a / ds|
+      const double inv_rate = rate > 0.0 ? 1.0 / rate : 0.0;
       const auto f = [&](double s) {
         const double g = gamma0 + s * d_gamma;
         const double th = theta_start + s * d_theta;
         const double cg = std::cos(g), sg = std::sin(g), ct = std::cos(th), st = std::sin(th);
         const Vec3 dv = speed * (d_gamma * Vec3(-ct * sg, ct * cg, 0.0) + d_theta * Vec3(-st * cg, -st * sg, ct));
-        return c.evaluate(Vec3(speed * ct * cg, speed * ct * sg, speed * st), rate, dv);
+        const Vec3 ddv = speed * (d_gamma * d_gamma * Vec3(-ct * cg, -ct * sg, 0.0) +
+                                  2.0 * d_gamma * d_theta * Vec3(st * sg, -st * cg, 0.0) +
+                                  d_theta * d_theta * Vec3(-ct * cg, -ct * sg, -st));
+        return c.evaluate(Vec3(speed * ct * cg, speed * ct * sg, speed * st), inv_rate, dv, ddv);
       };
       double s = 1.0;
       const Constrained::Eval e0 = f(0.0);
@@ -602,6 +708,7 @@ Decision decide(const OwnshipState& own, std::span<const IntruderState> intruder
       k.elevation_rad = theta_start + s * d_theta;
       k.side_h = signOf(wrapAngle(k.heading_rad - gamma0));
       k.side_v = signOf(k.elevation_rad - theta0);
+      k.velocity_mps = velocityFrom(speed, k.heading_rad, k.elevation_rad);
       d.command.status = Status::kOk;
     }
     mode = modeOf(k, gamma0, theta0);
@@ -609,7 +716,7 @@ Decision decide(const OwnshipState& own, std::span<const IntruderState> intruder
   d.command.heading_rad = k.heading_rad;
   d.command.elevation_rad = k.elevation_rad;
   d.command.mode = mode == Mode::kNone ? modeOf(k, gamma0, theta0) : mode;
-  d.command.predicted_min_miss_m = c.minMiss(velocityFrom(speed, k.heading_rad, k.elevation_rad));
+  d.command.predicted_min_miss_m = c.minMiss(k.velocity_mps);
   d.side.horizontal = k.side_h;
   d.side.vertical = k.side_v;
   return d;
