@@ -46,6 +46,12 @@ struct AvoidanceParams {
   /// Also keep intruders that are approaching but not (yet) in conflict outside A_t. The paper constrains only
   /// the conflicting ones; false reproduces it.
   bool protect_approaching = false;
+  /// A closing intruder is in conflict when its miss falls short of A_t by at least this (r_res >=
+  /// tangency_tolerance_m). Every resolution is exactly tangent, so at the next sample the same intruder's miss
+  /// is A_t give or take round-off (~1e-10 m); with the paper's r_res >= 0 that sample's verdict would be a coin
+  /// flip on round-off, and with it the rest of the flight. 1e-6 m is the accuracy the tangency is held to
+  /// (DESIGN.md: the miss of the commanded velocity equals A_t to 1e-6 m); 0 gives the paper's test.
+  double tangency_tolerance_m = 1e-6;
 
   double alertThreshold() const { return core::alertThreshold(r_safe_m, c_r); }
   /// Throws PreconditionError naming the field, its value and the rule.
@@ -67,7 +73,7 @@ struct IntruderAssessment {
   double range_m = 0.0;
   ClosestApproach approach;
   double r_res_m = 0.0;   ///< A_t - |R_m|.
-  bool conflict = false;  ///< tau >= 0 and r_res >= 0 (closing towards a miss inside A_t).
+  bool conflict = false;  ///< tau >= 0 and r_res >= tolerance (closing towards a miss inside A_t).
   bool inside = false;    ///< |R_los| <= A_t already.
   /// The alert cone seen from the ownship: n = -R_los / |R_los| (the direction b approaches a from) and its
   /// half-angle delta, sin(delta) = A_t / |R_los| (delta = pi/2 inside). A relative velocity is in conflict when
@@ -77,7 +83,9 @@ struct IntruderAssessment {
   double sin_delta = 1.0;
 };
 
-IntruderAssessment assessIntruder(const OwnshipState& own, const IntruderState& intruder, double alert_m) noexcept;
+/// Detection of one intruder; `tolerance_m` is AvoidanceParams::tangency_tolerance_m (0: the paper's r_res >= 0).
+IntruderAssessment assessIntruder(const OwnshipState& own, const IntruderState& intruder, double alert_m,
+                                  double tolerance_m) noexcept;
 
 /// The command of a decision.
 struct AvoidanceCommand {

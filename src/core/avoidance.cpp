@@ -326,6 +326,8 @@ Candidate solveHeading(const Constrained& c, int preferred, int locked) noexcept
   const HalfAngleTurn turn{Vec3(0.0, 0.0, v.z()), Vec3(v.x(), v.y(), 0.0), Vec3(-v.y(), v.x(), 0.0)};
   const auto f = [&](double u) { return turn(c, u); };
   const Constrained::Eval e0 = f(0.0);
+  // Already clear (a tangent heading whose miss round-off put just inside A_t): no turn.
+  if (e0.margin <= 0.0) return {true, c.gamma0, c.theta0, 0, 0, v};
   const int first = locked != 0 ? locked : preferred;
   for (int side : {first, -first}) {
     double u = 0.0;
@@ -560,15 +562,19 @@ void AvoidanceParams::validate() const {
     detail::throwPrecondition(fn, "climb_max_rad = " + detail::str(climb_max_rad) + " must lie in [0, pi/2)");
   if (!std::isfinite(dive_max_rad) || !(dive_max_rad >= 0.0) || !(dive_max_rad < kPi / 2.0))
     detail::throwPrecondition(fn, "dive_max_rad = " + detail::str(dive_max_rad) + " must lie in [0, pi/2)");
+  if (!std::isfinite(tangency_tolerance_m) || !(tangency_tolerance_m >= 0.0) || !(tangency_tolerance_m < r_safe_m))
+    detail::throwPrecondition(fn, "tangency_tolerance_m = " + detail::str(tangency_tolerance_m) +
+                                      " must be finite, >= 0 and below r_safe_m");
 }
 
-IntruderAssessment assessIntruder(const OwnshipState& own, const IntruderState& intruder, double alert_m) noexcept {
+IntruderAssessment assessIntruder(const OwnshipState& own, const IntruderState& intruder, double alert_m,
+                                  double tolerance_m) noexcept {
   IntruderAssessment a;
   const Vec3 r = intruder.position_m - own.position_m;
   a.range_m = r.norm();
   a.approach = closestApproach(r, intruder.velocity_mps - own.velocity_mps);
   a.r_res_m = alert_m - a.approach.miss_m;
-  a.conflict = a.approach.approach == Approach::kClosing && a.r_res_m >= 0.0;
+  a.conflict = a.approach.approach == Approach::kClosing && a.r_res_m >= tolerance_m;
   a.inside = a.range_m <= alert_m;
   if (a.range_m > 0.0) {
     a.cone_axis = -r / a.range_m;
@@ -598,7 +604,7 @@ Decision decide(const OwnshipState& own, std::span<const IntruderState> intruder
   std::size_t count = 0;
   int nearest_inside = -1;
   for (std::size_t i = 0; i < n; ++i) {
-    assessments[i] = assessIntruder(own, intruders[i], alert);
+    assessments[i] = assessIntruder(own, intruders[i], alert, params.tangency_tolerance_m);
     const IntruderAssessment& a = assessments[i];
     if (a.inside && (nearest_inside < 0 || a.range_m < assessments[static_cast<std::size_t>(nearest_inside)].range_m))
       nearest_inside = static_cast<int>(i);

@@ -79,7 +79,8 @@ core::AvoidanceParams readParams(const json& input) {
   p.dive_max_rad = degToRad(30.0);
   if (!input.contains("params")) return p;
   const json& j = object(input, "", "params");
-  checkKeys(j, "params", {"r_safe_m", "c_r", "mode", "climb_max_deg", "dive_max_deg", "protect_approaching"});
+  checkKeys(j, "params",
+            {"r_safe_m", "c_r", "mode", "climb_max_deg", "dive_max_deg", "protect_approaching", "tangency_tolerance_m"});
   if (j.contains("r_safe_m")) {
     p.r_safe_m = number(j["r_safe_m"], "params.r_safe_m");
     if (!(p.r_safe_m > 0.0)) throw LineError{"params.r_safe_m", "must be > 0, got " + num(p.r_safe_m)};
@@ -109,6 +110,11 @@ core::AvoidanceParams readParams(const json& input) {
     const json& b = j["protect_approaching"];
     if (!b.is_boolean()) throw LineError{"params.protect_approaching", "expected a boolean, got " + typeOf(b)};
     p.protect_approaching = b.get<bool>();
+  }
+  if (j.contains("tangency_tolerance_m")) {
+    p.tangency_tolerance_m = number(j["tangency_tolerance_m"], "params.tangency_tolerance_m");
+    if (!(p.tangency_tolerance_m >= 0.0))
+      throw LineError{"params.tangency_tolerance_m", "must be >= 0, got " + num(p.tangency_tolerance_m)};
   }
   try {
     p.validate();

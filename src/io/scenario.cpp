@@ -78,8 +78,8 @@ void readLimits(const Reader& r, const Value& v, model::FixedWingLimits& lim) {
 
 void readAvoidance(const Reader& r, const Value& v, core::GuidanceParams& g) {
   const Map m(r, v,
-              {"r_safe_m", "c_r", "mode", "after_avoidance", "protect_approaching", "align_heading_tol_deg",
-               "align_elevation_tol_deg", "recovery_horizon_s", "track_lookahead_s"});
+              {"r_safe_m", "c_r", "mode", "after_avoidance", "protect_approaching", "tangency_tolerance_m",
+               "align_heading_tol_deg", "align_elevation_tol_deg", "recovery_horizon_s", "track_lookahead_s"});
   g.avoidance.r_safe_m = r.positive(m.require("r_safe_m"));
   g.avoidance.c_r = r.nonNegative(m.require("c_r"));
   if (auto* e = m.find("mode")) {
@@ -91,6 +91,7 @@ void readAvoidance(const Reader& r, const Value& v, core::GuidanceParams& g) {
     g.after_avoidance = r.choice(*e, {"hold", "resume_plan"}) == 0 ? core::AfterAvoidance::kHold
                                                                     : core::AfterAvoidance::kResumePlan;
   if (auto* e = m.find("protect_approaching")) g.avoidance.protect_approaching = r.boolean(*e);
+  if (auto* e = m.find("tangency_tolerance_m")) g.avoidance.tangency_tolerance_m = r.nonNegative(*e);
   if (auto* e = m.find("align_heading_tol_deg")) g.align_heading_tol_rad = degToRad(r.inRange(*e, 0.0, 180.0));
   if (auto* e = m.find("align_elevation_tol_deg")) g.align_elevation_tol_rad = degToRad(r.inRange(*e, 0.0, 90.0));
   if (auto* e = m.find("recovery_horizon_s")) g.recovery_horizon_s = r.positive(*e);

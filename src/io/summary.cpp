@@ -62,6 +62,7 @@ ojson paramsJson(const core::GuidanceParams& g) {
   j["climb_max_deg"] = degrees(g.avoidance.climb_max_rad);
   j["dive_max_deg"] = degrees(g.avoidance.dive_max_rad);
   j["protect_approaching"] = g.avoidance.protect_approaching;
+  j["tangency_tolerance_m"] = number(g.avoidance.tangency_tolerance_m);
   j["after_avoidance"] = std::string(core::toString(g.after_avoidance));
   j["t_sam_s"] = number(g.t_sam_s);
   j["turn_rate_max_deg_s"] = degrees(g.turn_rate_max_rad_s);

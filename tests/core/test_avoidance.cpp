@@ -75,7 +75,7 @@ struct ConflictGenerator {
       const IntruderState b{p, own.velocity_mps + v_ab};
       const double speed = b.velocity_mps.norm();
       if (speed < 20 || speed > 100) continue;
-      if (assessIntruder(own, b, alert_m).conflict) return b;
+      if (assessIntruder(own, b, alert_m, 0.0).conflict) return b;
     }
   }
 };
@@ -307,6 +307,36 @@ TEST(DecideDegenerate, VerticalOwnshipCannotUseHeading) {
   EXPECT_EQ(r.d.command.status, Status::kInfeasible);
 }
 
+// After an exact resolution the next sample sees the same intruder at a miss of A_t give or take round-off.
+// With the default tangency tolerance that is no conflict, whichever way round-off falls; with the paper's
+// r_res >= 0 (tolerance 0) it may be one, but then the decision keeps the tangent heading (no jolt of a scan
+// step). Both hold in every random 3-D state.
+TEST(DecideTangency, AResolvedStateIsNoConflictAndNeverJoltsTheHeading) {
+  ConflictGenerator gen(11);
+  const AvoidanceParams p = params(ModePolicy::kHorizontal);
+  AvoidanceParams paper = p;
+  paper.tangency_tolerance_m = 0.0;
+  int resolved = 0;
+  int paper_conflicts = 0;
+  for (int i = 0; i < 10000; ++i) {
+    const OwnshipState own = gen.ownship();
+    const IntruderState b = gen.conflicting(own, p.alertThreshold());
+    const Result first = run(own, {b}, p);
+    if (first.d.command.status != Status::kOk) continue;
+    ++resolved;
+    const OwnshipState next{own.position_m, commanded(own, first.d)};
+    EXPECT_FALSE(run(next, {b}, p).d.conflict) << "state " << i;
+    const Result strict = run(next, {b}, paper);
+    if (strict.d.conflict) {
+      ++paper_conflicts;
+      EXPECT_NEAR(wrapAngle(strict.d.command.heading_rad - headingOf(next.velocity_mps)), 0.0, 1e-9) << "state " << i;
+    }
+  }
+  EXPECT_GT(resolved, 9000);
+  // Round-off puts a good share of the exactly tangent states inside A_t: the coin flip the tolerance removes.
+  EXPECT_GT(paper_conflicts, 100);
+}
+
 TEST(DecidePreconditions, NonFiniteZeroSpeedAndShortSpansThrow) {
   const std::vector<IntruderState> b = {{{3000, 0, 0}, {-50, 0, 0}}};
   EXPECT_THROW(run({{NAN, 0, 0}, {50, 0, 0}}, b, params()), PreconditionError);
@@ -318,6 +348,9 @@ TEST(DecidePreconditions, NonFiniteZeroSpeedAndShortSpansThrow) {
   EXPECT_THROW(run({{0, 0, 0}, {50, 0, 0}}, b, bad), PreconditionError);
   bad = params();
   bad.climb_max_rad = NAN;
+  EXPECT_THROW(run({{0, 0, 0}, {50, 0, 0}}, b, bad), PreconditionError);
+  bad = params();
+  bad.tangency_tolerance_m = -1e-6;
   EXPECT_THROW(run({{0, 0, 0}, {50, 0, 0}}, b, bad), PreconditionError);
   std::vector<IntruderAssessment> a(0);
   std::vector<int> pr(1);

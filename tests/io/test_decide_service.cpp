@@ -84,6 +84,11 @@ TEST(DecideService, BadLinesAnswerWithTheLineAndField) {
                   9)
                 .rfind("line 9: ", 0),
             0u);
+  EXPECT_EQ(error(R"({"ownship":{"position_m":[0,0,0],"velocity_mps":[50,0,0]},"intruders":[],
+                  "params":{"tangency_tolerance_m":-1e-6}})",
+                  10)
+                .rfind("line 10: params.tangency_tolerance_m", 0),
+            0u);
 }
 
 }  // namespace

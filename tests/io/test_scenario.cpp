@@ -98,6 +98,8 @@ TEST(LoadScenario, NonFiniteValueIsAnError) {
 TEST(LoadScenario, OutOfRangeValueIsAnError) {
   expectError(replaced(kGood, "r_safe_m: 556", "r_safe_m: -556"), 6, "avoidance.r_safe_m", "> 0");
   expectError(replaced(kGood, "mode: auto", "mode: sideways"), 8, "avoidance.mode", "sideways");
+  expectError(replaced(kGood, "mode: auto", "mode: auto\n  tangency_tolerance_m: -1.0e-6"), 9,
+              "avoidance.tangency_tolerance_m", ">= 0");
   expectError(replaced(kGood, "dt_s: 0.01", "dt_s: 0.3"), 3, "dt_s", "whole number");
   expectError(replaced(kGood, "velocity_mps: [0, 51.5, 5]", "velocity_mps: [0, 5, 0]"), 12, "ownship.velocity_mps",
               "speed");
