@@ -161,15 +161,16 @@ TEST(IntruderKnotProfile, MatchesNumericalIntegrationOfTheAcceleration) {
 
 // ---- the sweep's flight against a fine RK4 reference ---------------------------------------------------------------
 
-// Where ES's outcome is well conditioned, the sweep's flight (2 RK4 steps per sample, continuous closest approach)
-// gives the d_min of RK4 at dt = 1 ms to far better than 5 cm. In some encounters ES sits on a decision boundary:
-// moving the start by 1 um changes d_min by tens of metres (a different mode or side), and no integrator can
-// agree with another there. Those are detected by that perturbation, counted, and must stay a minority.
+// The sweep's flight (2 RK4 steps per sample, continuous closest approach) gives the d_min of RK4 at dt = 1 ms to
+// far better than 5 cm. That needs ES's outcome to be well conditioned: moving the start by 1 um must not move
+// d_min. Before the conflict test had its tangency tolerance (AvoidanceParams::tangency_tolerance_m), 4 of the
+// first 20 encounters failed that (the verdict at an exact tangency was a coin flip on round-off) and no two
+// integrators agreed there; now none may.
 TEST(EncounterFlight, DMinWithin5CmOfRk4AtOneMillisecond) {
   const EncounterModel model = defaultModel();
   for (const char* name : {"none", "es"}) {
     int conditioned = 0, boundary = 0;
-    for (std::uint64_t index = 0; index < 12; ++index) {
+    for (std::uint64_t index = 0; index < 24; ++index) {
       const auto e = encounters::generateEncounter(model, 1, index);
       auto fast = io::makeSweepStrategy(name, e.scenario);
       const auto o = encounters::fly(e.scenario, *fast);
@@ -181,6 +182,7 @@ TEST(EncounterFlight, DMinWithin5CmOfRk4AtOneMillisecond) {
         sensitivity = std::max(sensitivity, std::abs(encounters::fly(moved, *s).d_min_m - o.d_min_m));
       }
       if (sensitivity > 1e-3) {
+        ADD_FAILURE() << name << " index " << index << ": 1 um at the start moves d_min by " << sensitivity << " m";
         ++boundary;
         continue;
       }
@@ -192,10 +194,7 @@ TEST(EncounterFlight, DMinWithin5CmOfRk4AtOneMillisecond) {
       EXPECT_NEAR(o.d_min_m, r.metrics.d_min_m, 0.05) << name << " index " << index;
       EXPECT_NEAR(o.t_d_min_s, r.metrics.t_d_min_s, 0.002) << name << " index " << index;
     }
-    if (std::string(name) == "none") {
-      EXPECT_EQ(boundary, 0);
-    }
-    EXPECT_GE(conditioned, 8) << name;
+    EXPECT_EQ(boundary, 0) << name;
     std::printf("%s: %d encounters compared, %d on a decision boundary\n", name, conditioned, boundary);
   }
 }
