@@ -21,7 +21,8 @@ demo: build
 	$(BUILD)/bin/deconflict paper --out $(BUILD)/paper
 
 bench: build
-	$(BUILD)/bin/deconflict_bench --benchmark_out=$(BUILD)/bench.json --benchmark_out_format=json
+	$(BUILD)/bin/deconflict_bench --benchmark_repetitions=3 --benchmark_display_aggregates_only=true \
+	  --benchmark_out=$(BUILD)/bench.json --benchmark_out_format=json
 
 clean:
 	rm -rf $(BUILD)
