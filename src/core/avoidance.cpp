@@ -33,6 +33,11 @@ constexpr std::uintmax_t kMaxRootIterations = 200;
 // A clear point whose cone margin is within this of 0 is the tangency: a few ulps of a cosine near 1. It moves
 // the relative path by about range^2 / A_t times this: 1e-10 m at 10 km, 1e-6 m at 1000 km.
 constexpr double kRootMargin = 5e-16;
+// Beyond this distance flown to a closest approach (tau |V_a|), a few ulps of the ownship velocity move the miss by
+// more than 1e-8 m, and the scan's rational V_a(u) and the command (angles flown at the current speed) differ by
+// such ulps: there the tangency is refined again in the command's own form (polishInCommand).
+constexpr double kFarApproach_m = 1e7;
+constexpr int kMaxPolishSteps = 8;
 // The longest root step of the scan, and how many root steps shorter than its floor it takes in a row.
 constexpr double kMaxRootStep_rad = degToRad(30.0);
 constexpr int kMaxShortSteps = 3;
@@ -148,6 +153,17 @@ struct Constrained {
     }
     return worst;
   }
+
+  // Whether some constrained intruder's closest approach lies beyond kFarApproach_m of flight at this velocity:
+  // tau |V_a| > kFarApproach_m with tau = -R . V_ab / |V_ab|^2, multiplied out (no division, every input finite).
+  bool farApproach(const Vec3& v_a) const noexcept {
+    for (int i : order) {
+      const IntruderState& b = intruders[static_cast<std::size_t>(i)];
+      const Vec3 v_ab = b.velocity_mps - v_a;
+      if (-(b.position_m - own.position_m).dot(v_ab) * speed > kFarApproach_m * v_ab.squaredNorm()) return true;
+    }
+    return false;
+  }
 };
 
 // Steps along t (x = x0 + side t) towards the tangency, from the binding margin's value m, slope m' and curvature
@@ -174,6 +190,29 @@ inline RootSteps rootSteps(const Constrained::Eval& e, int side) noexcept {
   }
   const double newton = -m / d1;
   return {newton, newton > 0.0 ? newton : 0.0};
+}
+
+// Refines a tangency in the command's own form: `eval(x)` evaluates the joint margin at the velocity the
+// command x (a heading or an elevation) is flown with, so that what is checked is exactly what is flown. Root
+// steps from x until the margin is in [-kRootMargin, 0]. A step below the resolution of x moves it by one ulp:
+// so far out, one ulp of the angle can move the miss by more than the window, and the clear one of the two
+// neighbouring angles is then the answer. Returns the last clear point, or x when none was found.
+template <class E>
+double polishInCommand(const E& eval, double x) noexcept {
+  double clear = std::numeric_limits<double>::quiet_NaN();
+  double p = x;
+  for (int k = 0; k < kMaxPolishSteps; ++k) {
+    const Constrained::Eval e = eval(p);
+    if (e.margin <= 0.0) {
+      clear = p;
+      if (e.margin >= -kRootMargin) break;
+    }
+    const double step = rootSteps(e, 1).nearest;
+    if (!std::isfinite(step) || step == 0.0) break;
+    const double next = p + step;
+    p = next != p ? next : std::nextafter(p, step > 0.0 ? kPi * 4.0 : -kPi * 4.0);
+  }
+  return std::isnan(clear) ? x : clear;
 }
 
 // Scans x0 + side * t for t in (0, span] until the joint margin is <= 0, then refines the crossing.
@@ -333,6 +372,15 @@ Candidate solveHeading(const Constrained& c, int preferred, int locked) noexcept
     double u = 0.0;
     if (firstClear(f, 0.0, e0, side, kHalfTurnSpan, kMinScanStep_rad, u)) {
       out = {true, wrapAngle(c.gamma0 + HalfAngleTurn::angle(u)), c.theta0, side, 0, turn.velocity(u)};
+      if (c.farApproach(out.velocity_mps)) {
+        const double level = c.speed * std::cos(c.theta0);  // velocityFrom's horizontal speed
+        const auto flown = [&](double gamma) {
+          const Vec3 dv(-level * std::sin(gamma), level * std::cos(gamma), 0.0);
+          return c.evaluate(velocityFrom(c.speed, gamma, c.theta0), 0.0, dv, Vec3(-dv.y(), dv.x(), 0.0));
+        };
+        out.heading_rad = wrapAngle(polishInCommand(flown, out.heading_rad));
+        out.velocity_mps = velocityFrom(c.speed, out.heading_rad, c.theta0);
+      }
       return out;
     }
   }
@@ -363,6 +411,15 @@ Candidate solveElevation(const Constrained& c, const AvoidanceParams& p, int pre
     if (firstClear(f, 0.0, e0, side, std::tan(0.5 * span), kMinScanStep_rad, u)) {
       out = {true, gamma0, std::clamp(theta0 + HalfAngleTurn::angle(u), -p.dive_max_rad, p.climb_max_rad), 0, side,
              turn.velocity(u)};
+      if (c.farApproach(out.velocity_mps)) {
+        const auto flown = [&](double theta) {
+          const Vec3 v = velocityFrom(speed, gamma0, theta);
+          const Vec3 dv = speed * Vec3(-std::sin(theta) * u_h.x(), -std::sin(theta) * u_h.y(), std::cos(theta));
+          return c.evaluate(v, 0.0, dv, -v);
+        };
+        out.elevation_rad = std::clamp(polishInCommand(flown, out.elevation_rad), -p.dive_max_rad, p.climb_max_rad);
+        out.velocity_mps = velocityFrom(speed, gamma0, out.elevation_rad);
+      }
       return out;
     }
   }

@@ -131,6 +131,52 @@ TEST(DecideProperty, ElevationModeIsExactlyTangentIn3D) { expectExactTangency(Mo
 TEST(DecideProperty, CombinedModeIsExactlyTangentIn3D) { expectExactTangency(ModePolicy::kCombined, 3); }
 TEST(DecideProperty, AutoModeIsExactlyTangentIn3D) { expectExactTangency(ModePolicy::kAuto, 4); }
 
+// Far beyond the envelope of the other property tests: r_safe 10-2000 m, ranges up to 300 A_t, relative speeds
+// 0.01-600 m/s, ownship 5-300 m/s, 1-4 intruders, every mode. `ok` must leave every conflicting intruder at or
+// beyond A_t - 1e-6 m, and the binding one within 1e-6 m of A_t, or, where the approach is so far ahead that one
+// ulp of the commanded angle moves the miss by more (tau |V_a| of 1e9 m and more), on the clear side within that
+// resolution (tau |V_a| 1e-15).
+TEST(DecideProperty, ExtremeGeometriesAreExactOrClearToTheAngleResolution) {
+  ConflictGenerator gen(12);
+  const auto log_u = [&](double a, double b) { return std::exp(gen.u(std::log(a), std::log(b))); };
+  const ModePolicy modes[] = {ModePolicy::kAuto, ModePolicy::kHorizontal, ModePolicy::kVertical, ModePolicy::kCombined};
+  int ok = 0;
+  for (int i = 0; i < 100000; ++i) {
+    AvoidanceParams p = params(modes[i % 4]);
+    p.r_safe_m = log_u(10.0, 2000.0);
+    p.c_r = gen.u(0.0, 0.1);
+    const double alert = p.alertThreshold();
+    const OwnshipState own{{gen.u(-1e4, 1e4), gen.u(-1e4, 1e4), gen.u(0, 5e3)},
+                           velocityFrom(log_u(5.0, 300.0), gen.u(-kPi, kPi), degToRad(gen.u(-29, 29)))};
+    std::vector<IntruderState> intruders;
+    for (int k = 0; k < 1 + i % 4; ++k) {
+      const Vec3 at = own.position_m + log_u(1.01 * alert, 300.0 * alert) * gen.direction();
+      const Vec3 aim = own.position_m + gen.u(0.0, 0.99) * alert * gen.direction();
+      intruders.push_back({at, own.velocity_mps + log_u(0.01, 600.0) * (aim - at).normalized()});
+    }
+    const Result r = run(own, intruders, p);
+    ASSERT_TRUE(std::isfinite(r.d.command.heading_rad) && std::isfinite(r.d.command.elevation_rad)) << "state " << i;
+    ASSERT_TRUE(std::isfinite(r.d.command.predicted_min_miss_m)) << "state " << i;
+    if (r.d.command.status != Status::kOk || !r.d.conflict) continue;
+    ++ok;
+    const Vec3 v = commanded(own, r.d);
+    double worst = 1e300;
+    double resolution = 0.0;
+    for (std::size_t k = 0; k < intruders.size(); ++k) {
+      if (!r.assessments[k].conflict) continue;
+      const IntruderState& b = intruders[k];
+      worst = std::min(worst, missAfter(own, b, v));
+      const ClosestApproach ca = closestApproach(b.position_m - own.position_m, b.velocity_mps - v);
+      resolution = std::max(resolution, std::max(ca.tau_s, 0.0) * v.norm() * 1e-15);
+    }
+    ASSERT_GE(worst, alert - kTangencyTolerance_m) << "state " << i;
+    if (r.d.command.mode == Mode::kHorizontal || r.d.command.mode == Mode::kVertical) {
+      ASSERT_LE(worst, alert + std::max(kTangencyTolerance_m, resolution)) << "state " << i;
+    }
+  }
+  EXPECT_GT(ok, 80000);
+}
+
 TEST(DecideProperty, AutoFollowsTable1Order) {
   // Heading first: in every state where the heading has a solution, auto uses it.
   ConflictGenerator gen(5);
