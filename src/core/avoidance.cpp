@@ -155,7 +155,8 @@ struct Constrained {
   }
 
   // Whether some constrained intruder's closest approach lies beyond kFarApproach_m of flight at this velocity:
-  // tau |V_a| > kFarApproach_m with tau = -R . V_ab / |V_ab|^2, multiplied out (no division, every input finite).
+  // tau |V_a| > kFarApproach_m with tau = -R . V_ab / |V_ab|^2, multiplied out. closestApproach's division and
+  // square root, on every heading or elevation answer, measured 3 % of a one-intruder decision.
   bool farApproach(const Vec3& v_a) const noexcept {
     for (int i : order) {
       const IntruderState& b = intruders[static_cast<std::size_t>(i)];
@@ -210,7 +211,7 @@ double polishInCommand(const E& eval, double x) noexcept {
     const double step = rootSteps(e, 1).nearest;
     if (!std::isfinite(step) || step == 0.0) break;
     const double next = p + step;
-    p = next != p ? next : std::nextafter(p, step > 0.0 ? kPi * 4.0 : -kPi * 4.0);
+    p = next != p ? next : std::nextafter(p, std::copysign(std::numeric_limits<double>::infinity(), step));
   }
   return std::isnan(clear) ? x : clear;
 }
@@ -400,7 +401,7 @@ Candidate solveElevation(const Constrained& c, const AvoidanceParams& p, int pre
                            speed * Vec3(-st * u_h.x(), -st * u_h.y(), ct)};
   const auto f = [&](double u) { return turn(c, u); };
   const Constrained::Eval e0 = f(0.0);
-  if (e0.margin <= 0.0) {  // only when the current elevation was outside the limits and clamping clears it
+  if (e0.margin <= 0.0) {  // clamping into the limits cleared it, or round-off put a tangent miss just inside A_t
     out = {true, gamma0, theta0, 0, signOf(theta0 - c.theta0), turn.base};
     return out;
   }
