@@ -1,10 +1,12 @@
 // deconflict run SCENARIO.yaml [--strategy NAME] [--out DIR]: one scenario, trace and summary written.
 #include "commands.hpp"
 
+#include <deconflict/encounter_model.hpp>
 #include <deconflict/io.hpp>
 #include <deconflict/report.hpp>
 
 #include <cstdio>
+#include <optional>
 #include <string>
 
 namespace deconflict::app {
@@ -14,6 +16,7 @@ struct RunOptions {
   std::string scenario;
   std::string strategy;
   std::string out;
+  std::string integration = "fixed";
   bool report = false;
 };
 
@@ -21,10 +24,13 @@ void run(const RunOptions& o) {
   const io::LoadedScenario loaded = io::loadScenario(o.scenario);  // a bad file stops here, nothing written
   const std::string strategy = o.strategy.empty() ? loaded.strategy : o.strategy;
   const std::string out = o.out.empty() ? "out/" + loaded.scenario.name : o.out;
-  const io::RunOutputs r = io::runScenario(loaded, strategy, out);
+  const std::optional<sim::IntegrationPolicy> policy =
+      o.integration == "sweep" ? std::optional(encounters::sweepPolicy(loaded.scenario)) : std::nullopt;
+  const io::RunOutputs r = io::runScenario(loaded, strategy, out, policy);
   const auto& s = r.summary;
   std::printf("scenario %s, strategy %s (%s)\n", loaded.scenario.name.c_str(), strategy.c_str(),
               s["strategy_provenance"].get<std::string>().c_str());
+  std::printf("  integration: %s\n", s["integration"].get<std::string>().c_str());
   std::printf("  r_safe %s m, A_t %s m\n", io::tableCell(s["r_safe_m"], 2).c_str(), io::tableCell(s["alert_threshold_m"], 2).c_str());
   std::printf("  d_min %s m at %s s (d_min - r_safe %s m), loss of separation: %s\n", io::tableCell(s["d_min_m"], 2).c_str(),
               io::tableCell(s["t_d_min_s"], 2).c_str(), io::tableCell(s["d_min_minus_r_safe_m"], 2).c_str(),
@@ -53,6 +59,11 @@ const CommandRegistrar reg{10, [](CLI::App& root) {
   sub->add_option("scenario", opts->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
   sub->add_option("--strategy", opts->strategy, "Strategy name (default: the scenario's, else es)");
   sub->add_option("--out", opts->out, "Output directory (default: out/<scenario name>)");
+  sub->add_option("--integration", opts->integration,
+                  "fixed: RK4 at the scenario's dt_s, every step traced (default); sweep: the sweep's integration "
+                  "(a few RK4 steps per t_sam, samples traced), which reproduces a sweep line exactly")
+      ->check(CLI::IsMember({"fixed", "sweep"}))
+      ->capture_default_str();
   sub->add_flag("--report", opts->report, "Also write DIR/report.html, the interactive report of the run");
   sub->footer("Example: deconflict run scenarios/paper/case1.yaml --out out/case1 --report");
   sub->callback([opts] { run(*opts); });

@@ -66,6 +66,9 @@ struct OwnshipState {
 struct IntruderState {
   Vec3 position_m = Vec3::Zero();
   Vec3 velocity_mps = Vec3::Zero();
+  /// Who this is, stable across samples (the scenario's intruder index in the engine; a service maps its own ids).
+  /// ES and the baselines ignore it; strategies that keep tracks key them by it. -1: unknown.
+  int id = -1;
 };
 
 /// Conflict detection for one intruder (eqs 1-5 with A_t).

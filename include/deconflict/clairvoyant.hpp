@@ -14,9 +14,12 @@
 ///   intruder (from the true motion). Candidates are tried in order of cost |dgamma| + 1.5 |dtheta| (deg), then
 ///   return time; the first that clears A_t wins.
 ///
-/// Simplifications: the search runs once (the truth does not change); the predicted and the flown runs use the
-/// same model, so they agree to the integration's round-off when the flight uses the sweep's integration.
+/// Each candidate's future is flown by the flight engine (engine.hpp) with the same model, limits and integration
+/// policy as the sweep, so a sweep flight of the chosen candidate is its prediction, bit for bit.
+///
+/// Simplifications: the search runs once (the truth does not change).
 
+#include <deconflict/engine.hpp>
 #include <deconflict/strategies.hpp>
 
 #include <vector>
@@ -49,6 +52,7 @@ class ClairvoyantStrategy final : public core::Strategy {
     double heading_rad, elevation_rad;
     bool returning;
   };
+  class Candidate;
   Command command(const Manoeuvre& m, double t_s, const Vec3& position_m) const noexcept;
   double predict(const Manoeuvre& m, const core::StrategyInput& input) const;
   void search(const core::StrategyInput& input);
@@ -60,7 +64,8 @@ class ClairvoyantStrategy final : public core::Strategy {
   double horizon_s_ = 120.0;
   double lookahead_s_ = 20.0;
   int steps_per_sample_ = 2;
-  std::vector<model::IntruderMotion> truth_;
+  sim::IntegrationPolicy policy_;
+  std::vector<sim::IntruderSpec> truth_;
   bool searched_ = false;
   Manoeuvre chosen_;
   double predicted_d_min_m_ = 0.0;

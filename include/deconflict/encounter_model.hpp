@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,11 @@ std::unique_ptr<core::Strategy> makeSweepStrategy(const std::string& name, const
 /// trailing newline) per strategy.
 void sweepEncounter(const encounters::EncounterModel& model, std::uint64_t seed, std::uint64_t index,
                     const std::vector<std::string>& strategies, std::vector<SweepRecord>& records, std::string& jsonl);
+
+/// The outcome's fields as a sweep line writes them (d_min_m ... elevation_effort_deg_s, in that order), appended to
+/// `j`; `near_collision` is written only when given. summary.json's `flight` block is the same fields.
+void appendOutcomeJson(nlohmann::ordered_json& j, const encounters::Outcome& outcome, const sim::Scenario& scenario,
+                       std::optional<bool> near_collision);
 
 /// The JSON line of one record (no newline).
 std::string encounterJsonLine(const encounters::Encounter& encounter, const std::string& strategy,

@@ -13,7 +13,7 @@
 /// distribution), so any encounter is rebuilt from (seed, index) alone, on any machine and in any order.
 ///
 /// Simplifications: intruders do not react; the ownship starts at the origin in wings-level flight on its plan;
-/// the fixed-wing model has the ideal response (T_phi = T_theta = 0).
+/// the fixed-wing model has the ideal response (T_phi = T_theta = 0) unless the model file says otherwise.
 
 #include <deconflict/sim.hpp>
 
@@ -136,31 +136,21 @@ struct Outcome {
   int d_min_intruder = -1;
   bool loss_of_separation = false;  ///< d_min < r_safe
   core::Phase phase_at_d_min = core::Phase::kNominal;  ///< phase of the decision in force at t_d_min
-  double first_alert_s = -1.0;    ///< first sample with a conflict or a non-nominal phase; -1: never
-  std::array<int, 4> mode_counts{};  ///< avoidance samples per core::Mode
-  int infeasible_samples = 0;
-  int inside_samples = 0;
-  double max_path_deviation_m = 0.0;  ///< from the strategy's (re-timed) plan, at the samples
-  double time_off_plan_s = 0.0;       ///< samples in a non-nominal phase, times t_sam
-  double extra_distance_m = 0.0;      ///< along-track lag behind the original plan at the end of the run
-  double turn_effort_deg = 0.0;       ///< sum over samples of |applied turn rate - planned rate| * t_sam
-  double elevation_effort_deg_s = 0.0;  ///< sum over samples of |applied elevation - planned| * t_sam
+  sim::FlightCost cost;
   std::array<double, kMaxIntruders> intruder_d_min_m{};  ///< per intruder (scenario order)
 };
 
-/// How fly() integrates. Within a sample the ideal-response model is smooth (bank constant, elevation linear in
-/// time), so a few RK4 steps per sample reproduce a fine-step RK4 run; the closest approach between samples is
-/// found from the sign change of each intruder's range rate (regula falsi on the state stepped from the
-/// sample start), so d_min is a continuous-time minimum, not a sampled one.
-struct FlyOptions {
-  int steps_per_sample = 2;
-  /// Root tolerance on the time of a closest approach; 1e-6 s moves d_min by under 1e-6 m at 200 m/s closing.
-  double time_tolerance_s = 1e-6;
-};
+/// The sweep's integration: sim::IntegrationPolicy::perSample (2 RK4 steps per sample, more with a lagged
+/// response), the samples observed, closest approaches in continuous time.
+sim::IntegrationPolicy sweepPolicy(const sim::Scenario& scenario);
 
-/// Flies a scenario with a strategy (the scenario's dt_s is not used: see FlyOptions). Deterministic; allocates
-/// only a little per call. Throws PreconditionError on an invalid scenario or more than kMaxIntruders intruders,
-/// or the model's lagged response (T_phi, T_theta > 0), which it does not integrate.
-Outcome fly(const sim::Scenario& scenario, core::Strategy& strategy, const FlyOptions& options = {});
+/// Flies a scenario with a strategy (sim::simulate) under `policy`, by default the sweep's (the scenario's dt_s is
+/// then not used), and reduces the metrics to an Outcome. Deterministic; allocates only a little per call. Throws
+/// PreconditionError on an invalid scenario or more than kMaxIntruders intruders.
+Outcome fly(const sim::Scenario& scenario, core::Strategy& strategy);
+Outcome fly(const sim::Scenario& scenario, core::Strategy& strategy, const sim::IntegrationPolicy& policy);
+
+/// The Outcome of a flight's metrics (at most kMaxIntruders intruders are kept).
+Outcome outcomeOf(const sim::RunMetrics& metrics);
 
 }  // namespace deconflict::encounters

@@ -114,7 +114,9 @@ struct RunOutputs {
 
 /// Builds both strategies first (std::invalid_argument on an unknown name or parameter, before anything is
 /// written), then creates `out_dir`, flies the scenario into out_dir/trace.csv and writes out_dir/summary.json.
-RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy, const std::filesystem::path& out_dir);
+/// `integration`: the engine's policy, by default the scenario's fixed step (RK4 at dt_s, every step observed).
+RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy, const std::filesystem::path& out_dir,
+                       std::optional<sim::IntegrationPolicy> integration = std::nullopt);
 
 /// Serialises JSON with the bytes fixed (2-space indent, trailing newline).
 std::string dumpJson(const nlohmann::ordered_json& j);

@@ -1,9 +1,11 @@
 #pragma once
 /// @file sim.hpp
-/// Fixed-step world: every sample all guided UAVs decide from one snapshot, then everything moves. Time is
-/// step count times dt, never accumulated. Distances are sampled every dt. No I/O: traces go to a sink.
+/// Scenarios and what a flight of one measures: the observers of the flight engine (engine.hpp) for traces,
+/// episodes, limits and manoeuvre cost, and `simulate`, which flies a scenario with all of them. No I/O: traces go
+/// to a sink.
 
 #include <deconflict/avoidance.hpp>
+#include <deconflict/engine.hpp>
 #include <deconflict/guidance.hpp>
 #include <deconflict/model.hpp>
 #include <deconflict/strategy.hpp>
@@ -11,15 +13,12 @@
 #include <array>
 #include <map>
 #include <cstdint>
+#include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
 namespace deconflict::sim {
-
-struct IntruderSpec {
-  std::string id;
-  model::IntruderMotion motion;
-};
 
 struct OwnshipSpec {
   std::string id = "a";
@@ -47,6 +46,10 @@ struct Scenario {
   /// Number of integration steps per sample, t_sam / dt (validated to be a whole number).
   int stepsPerSample() const;
   long totalSteps() const;
+  /// The flight of this scenario from t = 0 (its intruders are referenced, not copied).
+  Flight flight() const;
+  /// `run`'s integration: RK4 at dt_s, every step observed.
+  IntegrationPolicy fixedStepPolicy() const { return IntegrationPolicy::fixedStep(dt_s, stepsPerSample()); }
 };
 
 /// One row of the trace: a UAV at one dt sample.
@@ -89,11 +92,26 @@ struct Episode {
   double recoveryDuration() const { return end_s >= 0 && recovery_start_s >= 0 ? end_s - recovery_start_s : -1.0; }
 };
 
+/// What a flight's manoeuvre cost and its decisions add up to, over the observed nodes and the decisions.
+struct FlightCost {
+  double first_alert_s = -1.0;        ///< first decision with a conflict or a non-nominal phase; -1: never
+  std::array<int, 4> mode_counts{};   ///< avoidance samples per core::Mode
+  int infeasible_samples = 0;
+  int inside_samples = 0;
+  double max_path_deviation_m = 0.0;  ///< from the strategy's (re-timed) plan, at the observed nodes
+  double time_off_plan_s = 0.0;       ///< decisions in a non-nominal phase, times t_sam
+  double extra_distance_m = 0.0;      ///< along-track lag behind the original plan at the end of the flight
+  double turn_effort_deg = 0.0;       ///< sum over decisions of |applied turn rate - planned rate| * t_sam
+  double elevation_effort_deg_s = 0.0;  ///< sum over decisions of |applied elevation - planned| * t_sam
+};
+
 struct RunMetrics {
-  double d_min_m = 0.0;
+  double d_min_m = 0.0;             ///< continuous-time minimum of the distance to the nearest intruder
   double t_d_min_s = 0.0;
   int d_min_intruder = -1;
+  core::Phase phase_at_d_min = core::Phase::kNominal;
   bool loss_of_separation = false;  ///< d_min < r_safe
+  std::vector<double> intruder_d_min_m;  ///< per intruder (scenario order)
   std::vector<Episode> episodes;
   // maxima of |command| over the run, radians
   double bank_requested_max_rad = 0.0, bank_applied_max_rad = 0.0;
@@ -102,16 +120,84 @@ struct RunMetrics {
   double turn_rate_flown_max_rad_s = 0.0;   ///< of the actual heading, from eq 46d
   double speed_min_mps = 0.0, speed_max_mps = 0.0;
   bool commands_within_limits = true;       ///< applied commands and flown rates inside every limit
-  double max_path_deviation_m = 0.0;        ///< distance from the (re-timed) planned position
+  FlightCost cost;
   int decisions = 0;
 };
 
 struct RunResult {
   std::string strategy;
+  std::string integration;  ///< IntegrationPolicy::describe()
   RunMetrics metrics;
 };
 
-/// Flies the scenario with the strategy. `sink` may be null. Deterministic.
+// ---- observers of the flight engine -----------------------------------------------------------------------------
+
+/// Episodes from the strategy's phase telemetry and the distances: an episode opens at an avoidance decision and
+/// closes at the first nominal decision after it. Its d_min covers the window from the previous episode's end
+/// (or the start) to its own end (or the flight's end), in continuous time.
+class EpisodeObserver final : public Observer {
+ public:
+  explicit EpisodeObserver(std::vector<Episode>& episodes) : episodes_(episodes) {}
+  void onDecision(const DecisionView& d) override;
+  void onNode(const NodeView& node) override;
+  void onApproach(const ApproachView& a) override;
+
+ private:
+  void distance(double t_s, double d_m) noexcept;
+  void closeWindow(Episode& e) const noexcept;
+  std::vector<Episode>& episodes_;
+  bool open_ = false;
+  core::Phase previous_ = core::Phase::kNominal;
+  double window_d_ = std::numeric_limits<double>::infinity();
+  double window_t_ = 0.0;
+  double last_d_ = std::numeric_limits<double>::infinity();
+  double last_t_ = 0.0;
+};
+
+/// Maxima of the commands, the flown rates and speeds, and whether all stayed inside the model's limits.
+class LimitsObserver final : public Observer {
+ public:
+  LimitsObserver(RunMetrics& metrics, const model::FixedWingLimits& limits, double initial_speed_mps,
+                 double initial_elevation_rad);
+  void onDecision(const DecisionView& d) override;
+  void onNode(const NodeView& node) override;
+
+ private:
+  RunMetrics& m_;
+  model::FixedWingLimits limits_;
+  double previous_elevation_rad_;
+  double previous_t_ = 0.0;
+  bool first_ = true;
+};
+
+/// The manoeuvre's cost against the original plan (FlightCost).
+class CostObserver final : public Observer {
+ public:
+  CostObserver(FlightCost& cost, const core::PlannedPath& plan, double t_sam_s)
+      : cost_(cost), plan_(plan), t_sam_s_(t_sam_s) {}
+  void onDecision(const DecisionView& d) override;
+  void onNode(const NodeView& node) override;
+
+ private:
+  FlightCost& cost_;
+  core::PlannedPath plan_;
+  double t_sam_s_;
+};
+
+/// Trace rows of every observed node to a sink: the ownship (with the decision in force), then each intruder.
+class TraceObserver final : public Observer {
+ public:
+  TraceObserver(TraceSink& sink, std::span<const IntruderSpec> intruders) : sink_(sink), intruders_(intruders) {}
+  void onNode(const NodeView& node) override;
+
+ private:
+  TraceSink& sink_;
+  std::span<const IntruderSpec> intruders_;
+};
+
+/// Flies the scenario with the strategy under `policy` (by default `run`'s, RK4 at dt_s with every step observed),
+/// with every observer above; `sink` may be null. Deterministic. Throws PreconditionError on an invalid scenario.
 RunResult simulate(const Scenario& scenario, core::Strategy& strategy, TraceSink* sink = nullptr);
+RunResult simulate(const Scenario& scenario, core::Strategy& strategy, TraceSink* sink, const IntegrationPolicy& policy);
 
 }  // namespace deconflict::sim

@@ -3,6 +3,7 @@
 /// The strategies behind core::Strategy: `es` (the paper's strategy, core::Guidance) and `none` (fly the
 /// plan). Baselines join here.
 
+#include <deconflict/engine.hpp>
 #include <deconflict/model.hpp>
 #include <deconflict/strategy.hpp>
 
@@ -27,7 +28,7 @@ struct StrategyContext {
   std::map<std::string, std::map<std::string, double>> strategy_params;
   /// For `clairvoyant` only (a bound, not deployable; no real strategy may read these): every intruder's true
   /// motion in scenario order, and the length of the run it is scored over (0: unknown).
-  std::vector<model::IntruderMotion> intruder_truth;
+  std::vector<sim::IntruderSpec> intruder_truth;
   double horizon_s = 0.0;
 };
 

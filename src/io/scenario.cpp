@@ -197,7 +197,7 @@ strategies::StrategyContext strategyContext(const sim::Scenario& s) {
   c.limits = s.limits;
   c.max_intruders = s.intruders.size();
   c.strategy_params = s.strategy_params;
-  for (const auto& i : s.intruders) c.intruder_truth.push_back(i.motion);
+  c.intruder_truth = s.intruders;
   c.horizon_s = s.duration_s;
   return c;
 }

@@ -1,4 +1,5 @@
 // summary.json and the run directory (trace.csv + summary.json) of one scenario.
+#include <deconflict/encounter_model.hpp>
 #include <deconflict/io.hpp>
 #include <deconflict/strategies/baselines.hpp>
 
@@ -125,7 +126,7 @@ nlohmann::ordered_json summaryJson(const LoadedScenario& loaded, const sim::RunR
   j["turn_rate_flown_max_deg_s"] = degrees(m.turn_rate_flown_max_rad_s);
   j["speed_min_mps"] = number(m.speed_min_mps);
   j["speed_max_mps"] = number(m.speed_max_mps);
-  j["max_path_deviation_m"] = number(m.max_path_deviation_m);
+  j["max_path_deviation_m"] = number(m.cost.max_path_deviation_m);
   j["commands_within_limits"] = m.commands_within_limits;
   j["decisions"] = m.decisions;
   j["no_avoidance_d_min_m"] = number(no_avoidance.metrics.d_min_m);
@@ -147,12 +148,23 @@ nlohmann::ordered_json summaryJson(const LoadedScenario& loaded, const sim::RunR
   j["duration_s"] = number(s.duration_s);
   j["dt_s"] = number(s.dt_s);
   j["t_sam_s"] = number(s.t_sam_s);
+  j["integration"] = run.integration;
+  // The flight's numbers as a sweep line gives them (same fields, same rounding): `run --integration sweep` on a
+  // replayed encounter reproduces its sweep line here.
+  ojson flight;
+  appendOutcomeJson(flight, encounters::outcomeOf(m), s, std::nullopt);
+  ojson per_intruder = ojson::object();
+  for (std::size_t i = 0; i < s.intruders.size(); ++i) per_intruder[s.intruders[i].id] = number(m.intruder_d_min_m[i]);
+  flight["intruder_d_min_m"] = per_intruder;
+  j["flight"] = flight;
   return j;
 }
 
 RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy,
-                       const std::filesystem::path& out_dir) {
+                       const std::filesystem::path& out_dir, std::optional<sim::IntegrationPolicy> integration) {
   const sim::Scenario& s = loaded.scenario;
+  s.validate();
+  const sim::IntegrationPolicy policy = integration.value_or(s.fixedStepPolicy());
   const strategies::StrategyContext context = strategyContext(s);
   // Both strategies are built before anything is written, so a bad name leaves no directory behind.
   auto flown = strategies::makeStrategy(strategy, context);
@@ -165,10 +177,10 @@ RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy
   RunOutputs out;
   {
     CsvTraceSink sink(out_dir / "trace.csv", uavIds(s));
-    out.run = sim::simulate(s, *flown, &sink);
+    out.run = sim::simulate(s, *flown, &sink, policy);
     sink.close();
   }
-  out.no_avoidance = sim::simulate(s, *baseline, nullptr);
+  out.no_avoidance = sim::simulate(s, *baseline, nullptr, policy);
   out.summary = summaryJson(loaded, out.run, core::toString(flown->provenance()), out.no_avoidance);
   // The parameters the strategy ran with (defaults and derived values resolved), beside the scenario's overrides.
   nlohmann::ordered_json in_use = nlohmann::ordered_json::object();

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+#include <optional>
 #include <string>
 
 namespace deconflict::io {
@@ -106,6 +107,26 @@ std::unique_ptr<core::Strategy> makeSweepStrategy(const std::string& name, const
   return strategies::makeStrategy(name, strategyContext(scenario));
 }
 
+void appendOutcomeJson(ordered_json& j, const encounters::Outcome& o, const sim::Scenario& s,
+                       std::optional<bool> near_collision) {
+  j["d_min_m"] = r6(o.d_min_m);
+  j["t_d_min_s"] = r6(o.t_d_min_s);
+  j["d_min_intruder"] = o.d_min_intruder >= 0 ? ordered_json(s.intruders[static_cast<std::size_t>(o.d_min_intruder)].id)
+                                              : ordered_json(nullptr);
+  j["loss_of_separation"] = o.loss_of_separation;
+  if (near_collision) j["near_collision"] = *near_collision;
+  j["phase_at_d_min"] = std::string(core::toString(o.phase_at_d_min));
+  j["first_alert_s"] = o.cost.first_alert_s >= 0.0 ? r6(o.cost.first_alert_s) : ordered_json(nullptr);
+  j["modes"] = {{"horizontal", o.cost.mode_counts[1]}, {"vertical", o.cost.mode_counts[2]}, {"combined", o.cost.mode_counts[3]}};
+  j["infeasible_samples"] = o.cost.infeasible_samples;
+  j["inside_samples"] = o.cost.inside_samples;
+  j["path_deviation_m"] = r6(o.cost.max_path_deviation_m);
+  j["time_off_plan_s"] = r6(o.cost.time_off_plan_s);
+  j["extra_distance_m"] = r6(o.cost.extra_distance_m);
+  j["turn_effort_deg"] = r6(o.cost.turn_effort_deg);
+  j["elevation_effort_deg_s"] = r6(o.cost.elevation_effort_deg_s);
+}
+
 std::string encounterJsonLine(const encounters::Encounter& e, const std::string& strategy, const SweepRecord& rec,
                               double r_collision_fraction) {
   const sim::Scenario& s = e.scenario;
@@ -134,22 +155,7 @@ std::string encounterJsonLine(const encounters::Encounter& e, const std::string&
     intruders.push_back(b);
   }
   j["intruders"] = intruders;
-  j["d_min_m"] = r6(o.d_min_m);
-  j["t_d_min_s"] = r6(o.t_d_min_s);
-  j["d_min_intruder"] = o.d_min_intruder >= 0 ? ordered_json(s.intruders[static_cast<std::size_t>(o.d_min_intruder)].id)
-                                              : ordered_json(nullptr);
-  j["loss_of_separation"] = o.loss_of_separation;
-  j["near_collision"] = nearCollision(rec, r_collision_fraction);
-  j["phase_at_d_min"] = std::string(core::toString(o.phase_at_d_min));
-  j["first_alert_s"] = o.first_alert_s >= 0.0 ? r6(o.first_alert_s) : ordered_json(nullptr);
-  j["modes"] = {{"horizontal", o.mode_counts[1]}, {"vertical", o.mode_counts[2]}, {"combined", o.mode_counts[3]}};
-  j["infeasible_samples"] = o.infeasible_samples;
-  j["inside_samples"] = o.inside_samples;
-  j["path_deviation_m"] = r6(o.max_path_deviation_m);
-  j["time_off_plan_s"] = r6(o.time_off_plan_s);
-  j["extra_distance_m"] = r6(o.extra_distance_m);
-  j["turn_effort_deg"] = r6(o.turn_effort_deg);
-  j["elevation_effort_deg_s"] = r6(o.elevation_effort_deg_s);
+  appendOutcomeJson(j, o, s, nearCollision(rec, r_collision_fraction));
   return j.dump();
 }
 
@@ -222,16 +228,16 @@ ordered_json sweepSummaryJson(const SweepSpec& spec, const std::vector<SweepReco
       }
       if (o.loss_of_separation) {
         ++los_phase[static_cast<std::size_t>(o.phase_at_d_min)];
-        los_with_infeasible += o.infeasible_samples > 0 ? 1 : 0;
+        los_with_infeasible += o.cost.infeasible_samples > 0 ? 1 : 0;
       }
       d_min.push_back(o.d_min_m);
       d_ratio.push_back(o.d_min_m / r->r_safe_m);
-      dev.push_back(o.max_path_deviation_m);
-      off.push_back(o.time_off_plan_s);
-      extra.push_back(o.extra_distance_m);
-      turn.push_back(o.turn_effort_deg);
-      elev.push_back(o.elevation_effort_deg_s);
-      if (o.first_alert_s >= 0.0) alert.push_back(o.first_alert_s);
+      dev.push_back(o.cost.max_path_deviation_m);
+      off.push_back(o.cost.time_off_plan_s);
+      extra.push_back(o.cost.extra_distance_m);
+      turn.push_back(o.cost.turn_effort_deg);
+      elev.push_back(o.cost.elevation_effort_deg_s);
+      if (o.cost.first_alert_s >= 0.0) alert.push_back(o.cost.first_alert_s);
     }
     ordered_json s;
     s["strategy"] = spec.strategies[k];
@@ -307,7 +313,7 @@ ordered_json sweepSummaryJson(const SweepSpec& spec, const std::vector<SweepReco
                     {"t_d_min_s", r6(r->outcome.t_d_min_s)},
                     {"intruders", motions},
                     {"phase_at_d_min", std::string(core::toString(r->outcome.phase_at_d_min))},
-                    {"infeasible_samples", r->outcome.infeasible_samples}});
+                    {"infeasible_samples", r->outcome.cost.infeasible_samples}});
     }
     s["worst"] = wj;
     per.push_back(s);

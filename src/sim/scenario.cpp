@@ -89,4 +89,19 @@ int Scenario::stepsPerSample() const { return static_cast<int>(std::lround(t_sam
 
 long Scenario::totalSteps() const { return std::lround(duration_s / dt_s); }
 
+Flight Scenario::flight() const {
+  Flight f;
+  f.own.position_m = ownship.position_m;
+  f.own.speed_mps = ownship.velocity_mps.norm();
+  f.own.heading_rad = headingOf(ownship.velocity_mps);
+  f.own.elevation_rad = elevationOf(ownship.velocity_mps);
+  f.own.bank_rad = 0.0;  // wings level at the start
+  f.limits = limits;
+  f.t_sam_s = t_sam_s;
+  f.t0_s = 0.0;
+  f.duration_s = duration_s;
+  f.intruders = intruders;
+  return f;
+}
+
 }  // namespace deconflict::sim

@@ -19,7 +19,6 @@ constexpr double kReturnAfterS[] = {5.0, 20.0, kInfinity};
 // Aligned with the plan again (phase back to nominal) within these, as ES's stage 3.
 constexpr double kAlignHeadingRad = degToRad(2.0);
 constexpr double kAlignElevationRad = degToRad(1.0);
-constexpr int kRootIterations = 40;
 
 double param(const StrategyContext& c, const char* key, double fallback) {
   const auto it = c.strategy_params.find("clairvoyant");
@@ -52,6 +51,7 @@ ClairvoyantStrategy::ClairvoyantStrategy(const StrategyContext& context)
   steps_per_sample_ = static_cast<int>(std::lround(param(context, "steps_per_sample", 2.0)));
   if (steps_per_sample_ < 1) throw std::invalid_argument("clairvoyant: steps_per_sample must be >= 1");
   limits_.validate();
+  policy_ = sim::IntegrationPolicy::perSample(t_sam_s_, limits_, steps_per_sample_);
 }
 
 ClairvoyantStrategy::Command ClairvoyantStrategy::command(const Manoeuvre& m, double t_s,
@@ -67,53 +67,47 @@ ClairvoyantStrategy::Command ClairvoyantStrategy::command(const Manoeuvre& m, do
   return {headingOf(to), std::clamp(elevationOf(to), -limits_.dive_max_rad, limits_.climb_max_rad), true};
 }
 
-double ClairvoyantStrategy::predict(const Manoeuvre& m, const core::StrategyInput& input) const {
-  model::FixedWingState s0;
-  s0.position_m = input.own.position_m;
-  s0.speed_mps = input.own.velocity_mps.norm();
-  s0.heading_rad = headingOf(input.own.velocity_mps);
-  s0.elevation_rad = elevationOf(input.own.velocity_mps);
-  s0.bank_rad = input.bank_rad;
-  model::FixedWing own(limits_, t_sam_s_, s0);
-  const double h = t_sam_s_ / steps_per_sample_;
-  const long samples = std::lround((horizon_s_ - input.t_s) / t_sam_s_);
-  double d_min = kInfinity;
-  for (long k = 0; k <= samples; ++k) {
-    const double t = input.t_s + static_cast<double>(k) * t_sam_s_;
-    const Vec3 p = own.state().position_m;
-    const Vec3 v = own.state().velocity();
-    for (const auto& b : truth_) {
-      Vec3 bp, bv;
-      b.stateAt(t, bp, bv);
-      d_min = std::min(d_min, (bp - p).norm());
-    }
-    if (k == samples) break;
-    const Command c = command(m, t, p);
-    own.setCommand(c.heading_rad, c.elevation_rad, s0.speed_mps);
-    const model::FixedWing start = own;
-    for (int j = 0; j < steps_per_sample_; ++j) own.step(h);
-    // Closest approaches inside the sample, from the range rate's sign change (bisection on a state stepped
-    // from the sample start; coarser than the sweep's flight, enough to rank candidates).
-    const Vec3 pe = own.state().position_m;
-    const Vec3 ve = own.state().velocity();
-    for (const auto& b : truth_) {
-      Vec3 bp0, bv0, bp1, bv1;
-      b.stateAt(t, bp0, bv0);
-      b.stateAt(t + t_sam_s_, bp1, bv1);
-      if (!((bp0 - p).dot(bv0 - v) < 0.0 && (bp1 - pe).dot(bv1 - ve) > 0.0)) continue;
-      double lo = 0.0, hi = t_sam_s_;
-      for (int it = 0; it < kRootIterations && hi - lo > 1e-4; ++it) {
-        const double u = 0.5 * (lo + hi);
-        const model::FixedWing w = model::flownAhead(start, h, u);
-        Vec3 bp, bv;
-        b.stateAt(t + u, bp, bv);
-        const Vec3 r = bp - w.state().position_m;
-        d_min = std::min(d_min, r.norm());
-        if (r.dot(bv - w.state().velocity()) < 0.0) lo = u; else hi = u;
-      }
-    }
+// A candidate of the family as a command source for the engine: the manoeuvre's command law at constant speed.
+class ClairvoyantStrategy::Candidate final : public core::Strategy {
+ public:
+  Candidate(const ClairvoyantStrategy& bound, const Manoeuvre& m, double speed_mps)
+      : bound_(bound), m_(m), speed_mps_(speed_mps) {}
+  std::string_view name() const noexcept override { return "clairvoyant-candidate"; }
+  core::Provenance provenance() const noexcept override { return core::Provenance::kBound; }
+  core::StrategyOutput decide(const core::StrategyInput& input) override {
+    const Command c = bound_.command(m_, input.t_s, input.own.position_m);
+    core::StrategyOutput out;
+    out.heading_rad = c.heading_rad;
+    out.elevation_rad = c.elevation_rad;
+    out.speed_mps = speed_mps_;
+    return out;
   }
-  return d_min;
+  core::PlanSample plannedAt(double t_s) const noexcept override { return bound_.plan_.at(t_s); }
+
+ private:
+  const ClairvoyantStrategy& bound_;
+  const Manoeuvre& m_;
+  double speed_mps_;
+};
+
+double ClairvoyantStrategy::predict(const Manoeuvre& m, const core::StrategyInput& input) const {
+  // The candidate's future flown by the engine with the same model, limits and integration as the sweep.
+  sim::Flight flight;
+  flight.own.position_m = input.own.position_m;
+  flight.own.speed_mps = input.own.velocity_mps.norm();
+  flight.own.heading_rad = headingOf(input.own.velocity_mps);
+  flight.own.elevation_rad = elevationOf(input.own.velocity_mps);
+  flight.own.bank_rad = input.bank_rad;
+  flight.limits = limits_;
+  flight.t_sam_s = t_sam_s_;
+  flight.t0_s = input.t_s;
+  flight.duration_s = static_cast<double>(std::max(0L, std::lround((horizon_s_ - input.t_s) / t_sam_s_))) * t_sam_s_;
+  flight.intruders = truth_;
+  Candidate candidate(*this, m, flight.own.speed_mps);
+  sim::SeparationObserver separation(truth_.size());
+  sim::Observer* observers[] = {&separation};
+  sim::fly(flight, candidate, policy_, observers);
+  return separation.dMin();
 }
 
 void ClairvoyantStrategy::search(const core::StrategyInput& input) {
@@ -123,7 +117,7 @@ void ClairvoyantStrategy::search(const core::StrategyInput& input) {
     double best = kInfinity, at = input.t_s;
     for (double t = input.t_s; t <= horizon_s_; t += t_sam_s_) {
       Vec3 bp, bv;
-      b.stateAt(t, bp, bv);
+      b.motion.stateAt(t, bp, bv);
       const double d = (bp - plan_.at(t).position_m).norm();
       if (d < best) {
         best = d;

@@ -190,4 +190,43 @@ TEST(Cli, ReadmeScenarioExampleRuns) {
   EXPECT_NE(o.text.find("loss of separation: no"), std::string::npos) << o.text;
 }
 
+// One engine: `run --integration sweep` on a replayed encounter gives its sweep line's numbers exactly, for every
+// strategy.
+TEST(Cli, RunWithTheSweepIntegrationReproducesASweepLine) {
+  const fs::path dir = scratch("sweep-line");
+  const std::string model = std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/encounters/default.yaml";
+  const Output sw = shell(kCli + " sweep --model " + model + " --encounters 12 --seed 5 --strategy es,mvp,clairvoyant --out " +
+                          (dir / "sweep").string());
+  ASSERT_EQ(sw.status, 0) << sw.text;
+  std::ifstream lines(dir / "sweep" / "encounters.jsonl");
+  std::string line;
+  int compared = 0;
+  while (std::getline(lines, line)) {
+    const nlohmann::json rec = nlohmann::json::parse(line);
+    const std::string strategy = rec["strategy"];
+    const std::string index = std::to_string(rec["index"].get<int>());
+    if (rec["index"].get<int>() % 4 != 1) continue;  // a few encounters keep the test short
+    const fs::path replay = dir / ("replay-" + index + "-" + strategy);
+    ASSERT_EQ(shell(kCli + " replay " + (dir / "sweep").string() + " --encounter " + index + " --strategy " + strategy +
+                    " --out " + replay.string()).status, 0);
+    const fs::path run = dir / ("run-" + index + "-" + strategy);
+    const Output r = shell(kCli + " run " + (replay / "encounter.yaml").string() + " --integration sweep --strategy " +
+                           strategy + " --out " + run.string());
+    ASSERT_EQ(r.status, 0) << r.text;
+    std::ifstream js(run / "summary.json");
+    const nlohmann::ordered_json flight = nlohmann::ordered_json::parse(js)["flight"];  // ids in scenario order
+    for (const char* key : {"d_min_m", "t_d_min_s", "d_min_intruder", "loss_of_separation", "phase_at_d_min",
+                            "first_alert_s", "modes", "infeasible_samples", "inside_samples", "path_deviation_m",
+                            "time_off_plan_s", "extra_distance_m", "turn_effort_deg", "elevation_effort_deg_s"}) {
+      EXPECT_EQ(nlohmann::json(flight[key]), rec[key]) << strategy << " encounter " << index << ": " << key;
+    }
+    std::size_t i = 0;
+    for (const auto& [id, d] : flight["intruder_d_min_m"].items()) {
+      EXPECT_EQ(d, rec["intruders"][i++]["d_min_m"]) << strategy << " encounter " << index << " intruder " << id;
+    }
+    ++compared;
+  }
+  EXPECT_EQ(compared, 9);  // encounters 1, 5, 9 x three strategies
+}
+
 }  // namespace

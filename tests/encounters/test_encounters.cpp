@@ -199,11 +199,29 @@ TEST(EncounterFlight, DMinWithin5CmOfRk4AtOneMillisecond) {
   }
 }
 
-TEST(EncounterFlight, RejectsLaggedResponse) {
-  auto e = encounters::generateEncounter(defaultModel(), 1, 0);
-  e.scenario.limits.t_phi_s = 0.5;
-  auto s = io::makeSweepStrategy("none", e.scenario);
-  EXPECT_THROW(encounters::fly(e.scenario, *s), PreconditionError);
+// The lagged bank and elevation response (T_phi, T_theta > 0) in the sweep's integration: the policy shortens its
+// steps to half the time constant, and d_min stays within 5 cm of RK4 at 1 ms.
+TEST(EncounterFlight, LaggedResponseWithin5CmOfRk4AtOneMillisecond) {
+  const EncounterModel model = defaultModel();
+  int compared = 0;
+  for (std::uint64_t index = 0; index < 12; ++index) {
+    auto e = encounters::generateEncounter(model, 1, index);
+    e.scenario.limits.t_phi_s = 0.5;
+    e.scenario.limits.t_theta_s = 0.3;
+    const sim::IntegrationPolicy policy = encounters::sweepPolicy(e.scenario);
+    EXPECT_GE(policy.steps_per_sample, 7);  // steps of at most T_theta / 2
+    for (const char* name : {"none", "es"}) {
+      auto fast = io::makeSweepStrategy(name, e.scenario);
+      const auto o = encounters::fly(e.scenario, *fast);
+      sim::Scenario fine = e.scenario;
+      fine.dt_s = 0.001;
+      auto reference = io::makeSweepStrategy(name, fine);
+      const auto r = sim::simulate(fine, *reference);
+      EXPECT_NEAR(o.d_min_m, r.metrics.d_min_m, 0.05) << name << " index " << index;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 24);
 }
 
 // ---- replay: the scenario YAML round trip --------------------------------------------------------------------------
@@ -235,8 +253,9 @@ TEST(Clairvoyant, IsABoundAndFliesWhatItPredicted) {
     EXPECT_EQ(s->provenance(), core::Provenance::kBound);
     const auto o = encounters::fly(e.scenario, *s);
     const auto& c = dynamic_cast<const strategies::ClairvoyantStrategy&>(*s);
-    // Same model, same sub-steps: the flight is the prediction (the predictor's bisection stops at 1e-4 s).
-    EXPECT_NEAR(o.d_min_m, c.predictedDMin(), 0.01) << "index " << index;
+    // The prediction is an engine flight with the sweep's policy from the same state (rebuilt from the position and
+    // velocity the strategy sees, so equal to a few ulps): the flight is the prediction.
+    EXPECT_NEAR(o.d_min_m, c.predictedDMin(), 1e-6) << "index " << index;
     EXPECT_TRUE(o.d_min_m >= e.scenario.guidance.avoidance.r_safe_m || c.candidatesTried() > 100);
     safe += o.loss_of_separation ? 0 : 1;
   }

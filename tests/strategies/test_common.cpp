@@ -196,7 +196,7 @@ TEST(EveryBaseline, FliesItsPlanWhenNoIntruderMatters) {
   for (const char* name : {"fftc", "dapf", "orca", "mvp"}) {
     auto strategy = makeStrategy(name, c);
     const sim::RunResult r = sim::simulate(s, *strategy);
-    EXPECT_LT(r.metrics.max_path_deviation_m, 1.0) << name;
+    EXPECT_LT(r.metrics.cost.max_path_deviation_m, 1.0) << name;
     EXPECT_TRUE(r.metrics.episodes.empty()) << name;
     EXPECT_NEAR(r.metrics.speed_min_mps, 51.5, 1e-6) << name;
   }

@@ -1,0 +1,236 @@
+// The flight engine (include/deconflict/engine.hpp): the sample loop, the integration policy and the continuous
+// closest approach between observed nodes.
+#include <deconflict/engine.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace deconflict::sim {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// Regula falsi with the Illinois modification converges superlinearly on the smooth range rate; 60 iterations
+// is far beyond what kApproachTimeTolerance needs and only bounds a pathological case.
+constexpr int kMaxRootIterations = 60;
+// steps_per_sample * step_s must be t_sam to this relative tolerance (decimal round-off of 1 / 0.01 is ~1e-16).
+constexpr double kWholeStepsTolerance = 1e-9;
+
+// R . V_rel: its sign is the sign of the range rate.
+double rangeRateTimesRange(const Vec3& own_p, const Vec3& own_v, const Vec3& b_p, const Vec3& b_v) noexcept {
+  return (b_p - own_p).dot(b_v - own_v);
+}
+
+struct Approach {
+  double u = 0.0;  // time after the interval start
+  double distance_m = kInfinity;
+};
+
+// The closest approach inside an interval of length `span_s` that starts at `start` (the ownship as the interval's
+// integration left it: commands set) and at t_start, given the range-rate signs at both ends. Regula falsi on
+// R . V_rel, every trial state flown from the interval start exactly as the integration flies it.
+Approach refineApproach(const model::FixedWing& start, double step_s, double t_start, double span_s,
+                        const model::IntruderMotion& motion, double g0, double g1) noexcept {
+  double u0 = 0.0, u1 = span_s;
+  Approach best;
+  int side = 0;
+  for (int it = 0; it < kMaxRootIterations && u1 - u0 > kApproachTimeTolerance; ++it) {
+    double u = (u0 * g1 - u1 * g0) / (g1 - g0);
+    if (!(u > u0 && u < u1)) u = 0.5 * (u0 + u1);
+    const model::FixedWing w = model::flownAhead(start, step_s, u);
+    Vec3 bp, bv;
+    motion.stateAt(t_start + u, bp, bv);
+    const Vec3 r = bp - w.state().position_m;
+    const double distance = r.norm();
+    const double g = r.dot(bv - w.state().velocity());
+    if (distance < best.distance_m) {
+      best.distance_m = distance;
+      best.u = u;
+    }
+    if (g < 0.0) {
+      u0 = u;
+      g0 = g;
+      if (side == -1) g1 *= 0.5;  // Illinois: halve the stale end
+      side = -1;
+    } else if (g > 0.0) {
+      u1 = u;
+      g1 = g;
+      if (side == 1) g0 *= 0.5;
+      side = 1;
+    } else {
+      break;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+IntegrationPolicy IntegrationPolicy::perSample(double t_sam_s, const model::FixedWingLimits& limits,
+                                               int steps_per_sample) {
+  int steps = steps_per_sample;
+  // A lagged response decays as exp(-s / T) inside the sample: RK4 resolves it well with steps of at most T / 2.
+  for (double tc : {limits.t_phi_s, limits.t_theta_s}) {
+    if (tc > 0.0) steps = std::max(steps, static_cast<int>(std::ceil(2.0 * t_sam_s / tc)));
+  }
+  return {t_sam_s / steps, steps, false};
+}
+
+void IntegrationPolicy::validate(double t_sam_s) const {
+  constexpr const char* kFn = "IntegrationPolicy::validate";
+  requireFinite(kFn, "step_s", step_s);
+  if (!(step_s > 0.0)) detail::throwPrecondition(kFn, "step_s = " + detail::str(step_s) + " must be > 0");
+  if (steps_per_sample < 1) {
+    detail::throwPrecondition(kFn, "steps_per_sample = " + std::to_string(steps_per_sample) + " must be >= 1");
+  }
+  if (std::abs(step_s * steps_per_sample - t_sam_s) > kWholeStepsTolerance * t_sam_s) {
+    detail::throwPrecondition(kFn, "steps_per_sample * step_s = " + std::to_string(steps_per_sample) + " * " +
+                                       detail::str(step_s) + " must equal t_sam_s = " + detail::str(t_sam_s));
+  }
+}
+
+std::string IntegrationPolicy::describe() const {
+  std::string s = "RK4, " + std::to_string(steps_per_sample) + (steps_per_sample == 1 ? " step" : " steps") +
+                  " per t_sam";
+  s += observe_steps ? ", observed at every step" : ", observed at the samples";
+  return s + ", closest approach in continuous time";
+}
+
+void fly(const Flight& flight, core::Strategy& strategy, const IntegrationPolicy& policy,
+         std::span<Observer* const> observers) {
+  constexpr const char* kFn = "sim::fly";
+  policy.validate(flight.t_sam_s);
+  requireFinite(kFn, "t0_s", flight.t0_s);
+  requireFinite(kFn, "duration_s", flight.duration_s);
+  const double h = policy.step_s;
+  const int steps = policy.steps_per_sample;
+  // Rounded to whole steps, as Scenario::totalSteps does; the bound keeps long arithmetic and the time base exact.
+  if (!(flight.duration_s >= 0.0 && flight.duration_s / h < 1e12)) {
+    detail::throwPrecondition(kFn, "duration_s = " + detail::str(flight.duration_s) + " must be in [0, 1e12 steps of " +
+                                       detail::str(h) + " s]");
+  }
+  const long total_steps = std::lround(flight.duration_s / h);
+  const std::size_t n = flight.intruders.size();
+
+  model::FixedWing own(flight.limits, flight.t_sam_s, flight.own);
+  model::FixedWing interval_start = own;  // the ownship at the last observed node, commands set
+
+  std::vector<core::IntruderState> truth(n), previous(n);
+  std::vector<double> distance(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) truth[i].id = static_cast<int>(i);
+
+  core::StrategyOutput decision;
+  model::CommandRecord command;
+  NodeView node;
+  node.own = &own;
+  node.intruders = truth;
+  node.distance_m = distance;
+  node.strategy = &strategy;
+  node.decision = &decision;
+  node.command = &command;
+  double previous_t = flight.t0_s;
+
+  for (long s = 0; s <= total_steps; ++s) {
+    const bool final = s == total_steps;
+    const bool at_sample = s % steps == 0 && !final;
+    if (at_sample || final || policy.observe_steps) {
+      const double t = flight.t0_s + static_cast<double>(s) * h;
+      const model::FixedWingState& a = own.state();
+      const Vec3 a_v = a.velocity();
+      node.nearest = -1;
+      node.nearest_m = kInfinity;
+      for (std::size_t i = 0; i < n; ++i) {
+        flight.intruders[i].motion.stateAt(t, truth[i].position_m, truth[i].velocity_mps);
+        distance[i] = (truth[i].position_m - a.position_m).norm();
+        if (distance[i] < node.nearest_m) {
+          node.nearest_m = distance[i];
+          node.nearest = static_cast<int>(i);
+        }
+      }
+
+      // A closest approach since the last observed node: the range rate went from closing to opening.
+      if (s > 0) {
+        const model::FixedWingState& b = interval_start.state();
+        const Vec3 b_v = b.velocity();
+        for (std::size_t i = 0; i < n; ++i) {
+          const double g0 = rangeRateTimesRange(b.position_m, b_v, previous[i].position_m, previous[i].velocity_mps);
+          const double g1 = rangeRateTimesRange(a.position_m, a_v, truth[i].position_m, truth[i].velocity_mps);
+          if (!(g0 < 0.0 && g1 > 0.0)) continue;
+          const Approach c =
+              refineApproach(interval_start, h, previous_t, t - previous_t, flight.intruders[i].motion, g0, g1);
+          const ApproachView view{static_cast<int>(i), previous_t + c.u, c.distance_m, node.sample, &decision};
+          for (Observer* o : observers) o->onApproach(view);
+        }
+      }
+
+      node.t_s = t;
+      node.at_sample = at_sample;
+      node.final = final;
+      if (at_sample) {
+        core::StrategyInput input;
+        input.t_s = t;
+        input.own.position_m = a.position_m;
+        input.own.velocity_mps = a_v;
+        input.bank_rad = a.bank_rad;
+        input.intruders = truth;
+        decision = strategy.decide(input);
+        command = own.setCommand(decision.heading_rad, decision.elevation_rad, decision.speed_mps);
+        node.sample = s / steps;
+        const DecisionView view{&node, &input};
+        for (Observer* o : observers) o->onDecision(view);
+      }
+      for (Observer* o : observers) o->onNode(node);
+
+      interval_start = own;
+      std::copy(truth.begin(), truth.end(), previous.begin());
+      previous_t = t;
+    }
+    if (!final) own.step(h);
+  }
+}
+
+SeparationObserver::SeparationObserver(std::size_t intruders)
+    : d_min_(intruders, kInfinity), t_min_(intruders, 0.0), phase_(intruders, core::Phase::kNominal) {}
+
+void SeparationObserver::consider(std::size_t i, double t, double d, core::Phase phase) noexcept {
+  if (d < d_min_[i]) {
+    d_min_[i] = d;
+    t_min_[i] = t;
+    phase_[i] = phase;
+  }
+}
+
+void SeparationObserver::onNode(const NodeView& node) {
+  for (std::size_t i = 0; i < d_min_.size(); ++i) consider(i, node.t_s, node.distance_m[i], node.decision->phase);
+}
+
+void SeparationObserver::onApproach(const ApproachView& a) {
+  consider(static_cast<std::size_t>(a.intruder), a.t_s, a.distance_m, a.decision->phase);
+}
+
+int SeparationObserver::dMinIntruder() const noexcept {
+  int best = -1;
+  for (std::size_t i = 0; i < d_min_.size(); ++i)
+    if (best < 0 || d_min_[i] < d_min_[static_cast<std::size_t>(best)]) best = static_cast<int>(i);
+  return best;
+}
+
+double SeparationObserver::dMin() const noexcept {
+  const int i = dMinIntruder();
+  return i < 0 ? kInfinity : d_min_[static_cast<std::size_t>(i)];
+}
+
+double SeparationObserver::tDMin() const noexcept {
+  const int i = dMinIntruder();
+  return i < 0 ? 0.0 : t_min_[static_cast<std::size_t>(i)];
+}
+
+core::Phase SeparationObserver::phaseAtDMin() const noexcept {
+  const int i = dMinIntruder();
+  return i < 0 ? core::Phase::kNominal : phase_[static_cast<std::size_t>(i)];
+}
+
+}  // namespace deconflict::sim

@@ -1,0 +1,181 @@
+// sim::simulate and its observers: episodes, limits, manoeuvre cost, the trace.
+#include <deconflict/sim.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace deconflict::sim {
+namespace {
+
+using core::Phase;
+
+// Flies straight on and reports a scripted phase per decision (the last one repeats), with an optional heading
+// offset (a turn the limits must clip).
+class Scripted final : public core::Strategy {
+ public:
+  explicit Scripted(std::vector<Phase> phases, double heading_offset_rad = 0.0)
+      : phases_(std::move(phases)), offset_(heading_offset_rad) {}
+  std::string_view name() const noexcept override { return "scripted"; }
+  core::Provenance provenance() const noexcept override { return core::Provenance::kPublished; }
+  core::StrategyOutput decide(const core::StrategyInput& in) override {
+    core::StrategyOutput out;
+    out.phase = phases_[std::min(k_++, phases_.size() - 1)];
+    out.heading_rad = headingOf(in.own.velocity_mps) + (out.phase == Phase::kAvoiding ? offset_ : 0.0);
+    out.elevation_rad = elevationOf(in.own.velocity_mps);
+    out.speed_mps = in.own.velocity_mps.norm();
+    if (out.phase == Phase::kAvoiding) {
+      out.mode = core::Mode::kHorizontal;
+      out.status = k_ % 2 == 0 ? core::Status::kInfeasible : core::Status::kOk;
+      out.conflict = true;
+    }
+    return out;
+  }
+  core::PlanSample plannedAt(double t_s) const noexcept override {
+    return core::PlannedPath(Vec3::Zero(), Vec3(50, 0, 0), 0.0).at(t_s);
+  }
+
+ private:
+  std::vector<Phase> phases_;
+  double offset_;
+  std::size_t k_ = 0;
+};
+
+class Rows final : public TraceSink {
+ public:
+  void write(const TraceRow& row) override { rows.push_back(row); }
+  std::vector<TraceRow> rows;
+};
+
+Scenario straightScenario(double duration_s) {
+  Scenario s;
+  s.name = "straight";
+  s.duration_s = duration_s;
+  s.dt_s = 0.1;
+  s.t_sam_s = 1.0;
+  s.ownship.velocity_mps = Vec3(50, 0, 0);
+  IntruderSpec b;
+  b.id = "b";
+  b.motion.position_m = Vec3(2000, 300, 0);  // passes 300 m to the left at t = 20 s
+  b.motion.velocity_mps = Vec3(-50, 0, 0);
+  s.intruders.push_back(b);
+  return s;
+}
+
+std::vector<Phase> phases(std::initializer_list<std::pair<int, Phase>> runs) {
+  std::vector<Phase> v;
+  for (const auto& [n, p] : runs) v.insert(v.end(), static_cast<std::size_t>(n), p);
+  return v;
+}
+
+TEST(EpisodeObserver, OpensAtAvoidanceAndClosesAtTheFirstNominalDecision) {
+  const Scenario s = straightScenario(40.0);
+  Scripted strategy(phases({{5, Phase::kNominal}, {4, Phase::kAvoiding}, {3, Phase::kHolding},
+                            {6, Phase::kRecovering}, {1, Phase::kNominal}}));
+  const RunResult r = simulate(s, strategy);
+  ASSERT_EQ(r.metrics.episodes.size(), 1u);
+  const Episode& e = r.metrics.episodes[0];
+  EXPECT_EQ(e.start_s, 5.0);
+  EXPECT_EQ(e.recovery_start_s, 12.0);
+  EXPECT_EQ(e.end_s, 18.0);
+  EXPECT_EQ(e.avoidanceDuration(), 7.0);
+  EXPECT_EQ(e.recoveryDuration(), 6.0);
+  EXPECT_EQ(e.mode_counts[static_cast<std::size_t>(core::Mode::kHorizontal)], 4);
+  EXPECT_EQ(e.infeasible_samples, 2);
+  // The window is [0, 18] s: the closest approach (300 m at 20 s) is outside it; the window's minimum is at its end.
+  EXPECT_NEAR(e.t_d_min_s, 18.0, 1e-9);
+  EXPECT_GT(e.d_min_m, 300.0);
+  EXPECT_NEAR(r.metrics.d_min_m, 300.0, 1e-6);
+  EXPECT_NEAR(r.metrics.t_d_min_s, 20.0, 1e-5);
+}
+
+TEST(EpisodeObserver, AvoidanceInterruptingRecoveryVoidsIt) {
+  const Scenario s = straightScenario(30.0);
+  Scripted strategy(phases({{2, Phase::kAvoiding}, {3, Phase::kRecovering}, {2, Phase::kAvoiding},
+                            {2, Phase::kRecovering}, {1, Phase::kNominal}}));
+  const RunResult r = simulate(s, strategy);
+  ASSERT_EQ(r.metrics.episodes.size(), 1u);
+  EXPECT_EQ(r.metrics.episodes[0].start_s, 0.0);
+  EXPECT_EQ(r.metrics.episodes[0].recovery_start_s, 7.0);  // the second recovery
+  EXPECT_EQ(r.metrics.episodes[0].end_s, 9.0);
+}
+
+TEST(EpisodeObserver, AnEpisodeStillOpenAtTheEndKeepsItsWindowToTheEnd) {
+  const Scenario s = straightScenario(30.0);
+  Scripted strategy(phases({{3, Phase::kNominal}, {1, Phase::kAvoiding}}));
+  const RunResult r = simulate(s, strategy);
+  ASSERT_EQ(r.metrics.episodes.size(), 1u);
+  EXPECT_FALSE(r.metrics.episodes[0].completed());
+  EXPECT_EQ(r.metrics.episodes[0].recovery_start_s, -1.0);
+  EXPECT_EQ(r.metrics.episodes[0].avoidanceDuration(), -1.0);
+  EXPECT_NEAR(r.metrics.episodes[0].d_min_m, r.metrics.d_min_m, 1e-9);  // the whole run is its window
+}
+
+TEST(EpisodeObserver, TheNextWindowStartsWhereTheLastEpisodeEnded) {
+  const Scenario s = straightScenario(40.0);
+  // Episode 1: 2-4 s; episode 2: 22-24 s, after the closest approach at 20 s, which lies in episode 2's window.
+  Scripted strategy(phases({{2, Phase::kNominal}, {2, Phase::kAvoiding}, {18, Phase::kNominal},
+                            {2, Phase::kAvoiding}, {1, Phase::kNominal}}));
+  const RunResult r = simulate(s, strategy);
+  ASSERT_EQ(r.metrics.episodes.size(), 2u);
+  EXPECT_EQ(r.metrics.episodes[0].end_s, 4.0);
+  EXPECT_NEAR(r.metrics.episodes[0].t_d_min_s, 4.0, 1e-9);
+  EXPECT_EQ(r.metrics.episodes[1].start_s, 22.0);
+  EXPECT_NEAR(r.metrics.episodes[1].d_min_m, 300.0, 1e-6);
+  EXPECT_NEAR(r.metrics.episodes[1].t_d_min_s, 20.0, 1e-5);
+}
+
+TEST(LimitsObserver, AHugeRequestedTurnIsClippedAndStillWithinLimits) {
+  const Scenario s = straightScenario(10.0);
+  Scripted strategy(phases({{1, Phase::kAvoiding}}), 2.5);  // asks for 143 deg in one sample
+  const RunResult r = simulate(s, strategy);
+  EXPECT_NEAR(r.metrics.turn_rate_requested_max_rad_s, 2.5, 0.2);
+  EXPECT_NEAR(r.metrics.turn_rate_applied_max_rad_s, s.limits.turn_rate_max_rad_s, 1e-12);
+  EXPECT_LE(r.metrics.turn_rate_flown_max_rad_s, s.limits.turn_rate_max_rad_s + 1e-9);
+  EXPECT_TRUE(r.metrics.commands_within_limits);
+  EXPECT_EQ(r.metrics.decisions, 10);
+}
+
+TEST(CostObserver, CountsTimeOffPlanFirstAlertAndPathDeviation) {
+  const Scenario s = straightScenario(20.0);
+  Scripted strategy(phases({{3, Phase::kNominal}, {4, Phase::kAvoiding}, {1, Phase::kNominal}}), 0.3);
+  const RunResult r = simulate(s, strategy);
+  const FlightCost& c = r.metrics.cost;
+  EXPECT_EQ(c.first_alert_s, 3.0);
+  EXPECT_EQ(c.time_off_plan_s, 4.0);
+  EXPECT_EQ(c.mode_counts[static_cast<std::size_t>(core::Mode::kHorizontal)], 4);
+  EXPECT_GT(c.max_path_deviation_m, 50.0);   // it turned off the straight plan and never came back
+  EXPECT_GT(c.extra_distance_m, 1.0);        // and lags behind it
+  EXPECT_GT(c.turn_effort_deg, 0.0);
+  EXPECT_EQ(c.elevation_effort_deg_s, 0.0);  // level throughout
+}
+
+TEST(Simulate, TraceHasEveryNodeOwnshipFirst) {
+  const Scenario s = straightScenario(5.0);
+  Scripted strategy(phases({{1, Phase::kNominal}}));
+  Rows sink;
+  simulate(s, strategy, &sink);
+  ASSERT_EQ(sink.rows.size(), 2u * 51u);  // 5 s at 0.1 s, 2 UAVs
+  EXPECT_EQ(sink.rows[0].uav, 0);
+  EXPECT_EQ(sink.rows[1].uav, 1);
+  EXPECT_EQ(sink.rows.back().t_s, 5.0);
+  EXPECT_NEAR(sink.rows[1].distance_m, std::hypot(2000.0, 300.0), 1e-9);
+  // Under the sweep's policy only the samples are traced.
+  Rows coarse;
+  Scripted again(phases({{1, Phase::kNominal}}));
+  simulate(s, again, &coarse, IntegrationPolicy::perSample(1.0, s.limits));
+  EXPECT_EQ(coarse.rows.size(), 2u * 6u);
+}
+
+TEST(Simulate, RejectsAnInvalidScenarioBeforeFlying) {
+  Scenario s = straightScenario(10.0);
+  s.dt_s = 0.3;  // does not divide t_sam
+  Scripted strategy(phases({{1, Phase::kNominal}}));
+  EXPECT_THROW(simulate(s, strategy), PreconditionError);
+}
+
+}  // namespace
+}  // namespace deconflict::sim
