@@ -27,7 +27,7 @@ target_compile_options(deconflict_options INTERFACE -Wall -Wextra -Wpedantic $<$
 target_include_directories(deconflict_options INTERFACE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(deconflict_options INTERFACE Eigen3::Eigen Boost::headers)
 
-# Layers, dependencies pointing down: core <- model <- sim <- strategies <- io <- apps (DESIGN.md section 1).
+# Layers, dependencies pointing down: core <- model <- sim <- strategies <- io <- apps (docs/design.md section 2).
 add_subdirectory(src/core)
 add_subdirectory(src/model)
 add_subdirectory(src/sim)

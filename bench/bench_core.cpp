@@ -1,4 +1,4 @@
-// Core hot paths (DESIGN.md section 8): closest approach, one ES decision against 1 and 10 intruders.
+// Core hot paths (docs/design.md section 10): closest approach, one ES decision against 1 and 10 intruders.
 #include <deconflict/avoidance.hpp>
 
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// A paper case end to end (DESIGN.md section 8: under 5 ms), without writing files.
+// A paper case end to end (docs/design.md section 10: under 5 ms), without writing files.
 #include <deconflict/io.hpp>
 #include <deconflict/strategies.hpp>
 

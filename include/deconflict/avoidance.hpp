@@ -50,7 +50,7 @@ struct AvoidanceParams {
   /// tangency_tolerance_m). Every resolution is exactly tangent, so at the next sample the same intruder's miss
   /// is A_t give or take round-off (~1e-10 m); with the paper's r_res >= 0 that sample's verdict would be a coin
   /// flip on round-off, and with it the rest of the flight. 1e-6 m is the accuracy the tangency is held to
-  /// (DESIGN.md: the miss of the commanded velocity equals A_t to 1e-6 m); 0 gives the paper's test.
+  /// (docs/design.md section 9.3: the miss of the commanded velocity equals A_t to 1e-6 m); 0 gives the paper's test.
   double tangency_tolerance_m = 1e-6;
 
   double alertThreshold() const { return core::alertThreshold(r_safe_m, c_r); }

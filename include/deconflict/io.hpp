@@ -63,7 +63,7 @@ struct LoadedScenario {
 /// ScenarioError.
 LoadedScenario loadScenario(const std::filesystem::path& path);
 
-/// Trace CSV (DESIGN 5): one row per dt sample per UAV, header kTraceHeader. Fixed precision: times 4
+/// Trace CSV (docs/design.md section 6.2): one row per dt sample per UAV, header kTraceHeader. Fixed precision: times 4
 /// decimals, positions / distances 3 (mm), velocities 4, angles 4 (deg), rates 5 (deg/s).
 /// Intruder rows leave every ownship-only column empty (phase, stage, mode, status, the commands and the
 /// plan): they have no guidance, and an empty field cannot be mistaken for a zero command.
@@ -100,7 +100,7 @@ std::vector<std::string> uavIds(const sim::Scenario& scenario);
 /// The context a strategy of this scenario is built from.
 strategies::StrategyContext strategyContext(const sim::Scenario& scenario);
 
-/// summary.json (DESIGN 6). Fixed key order; every double rounded to 6 decimals; null for what never happened
+/// summary.json (docs/design.md section 6.3). Fixed key order; every double rounded to 6 decimals; null for what never happened
 /// (recovery never started or completed, no intruder). `no_avoidance` is the same scenario flown with `none`.
 nlohmann::ordered_json summaryJson(const LoadedScenario& loaded, const sim::RunResult& run,
                                    std::string_view strategy_provenance, const sim::RunResult& no_avoidance);
@@ -119,12 +119,12 @@ RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy
 /// Serialises JSON with the bytes fixed (2-space indent, trailing newline).
 std::string dumpJson(const nlohmann::ordered_json& j);
 
-/// The JSON-lines decision service (DESIGN 6): one stateless core::decide per line. Returns the output line
+/// The JSON-lines decision service (docs/design.md section 6.4): one stateless core::decide per line. Returns the output line
 /// (no newline), `{"error":"line N: <field>: <what>"}` for a bad line, and an empty string for a blank line
 /// (skipped by the caller). Doubles are printed round-trip exact.
 std::string decideLine(const std::string& line, int line_number);
 
-/// Paper figures of one case (section VII); nullopt where the paper gives none.
+/// Paper figures of one case (section VIII); nullopt where the paper gives none.
 struct PaperFigures {
   std::optional<double> d_min_minus_r_safe_m;
   std::optional<double> t_d_min_s;

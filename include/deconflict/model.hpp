@@ -58,7 +58,7 @@ class FixedWing {
   /// Throws PreconditionError on bad limits, non-positive t_sam, or a non-finite / zero-speed state.
   FixedWing(const FixedWingLimits& limits, double t_sam_s, const FixedWingState& initial);
 
-  /// Guidance to commands (DESIGN 3.6): gamma_dot = wrap(heading* - heading) / t_sam clipped,
+  /// Guidance to commands (docs/design.md section 4.9): gamma_dot = wrap(heading* - heading) / t_sam clipped,
   /// phi_com = atan(gamma_dot V_h / g) clipped, theta_com = elevation* clipped, speed within limits.
   /// Non-finite desired values throw PreconditionError.
   CommandRecord setCommand(double heading_rad, double elevation_rad, double speed_mps);

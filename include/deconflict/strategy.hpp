@@ -1,6 +1,6 @@
 #pragma once
 /// @file strategy.hpp
-/// The one interface every strategy (ES and the baselines) sits behind (DESIGN.md section 7). Once per t_sam a
+/// The one interface every strategy (ES and the baselines) sits behind (docs/design.md section 8). Once per t_sam a
 /// strategy sees the ownship state and the intruders' positions and velocities (never accelerations) and
 /// returns desired heading, elevation and speed. The same fixed-wing model flies every strategy.
 

@@ -1,4 +1,4 @@
-# Paper case 1 (section VII, Table 5), corrected as DESIGN.md section 4 says: UAV(a) turns right at
+# Paper case 1 (section VIII, Table 5), corrected as docs/design.md section 5.7 says: UAV(a) turns right at
 # -0.0523 rad/s (a 983 m radius about the origin); UAV(b) flies straight at it with the unknown
 # acceleration (0, -2, 0) m/s^2 times cos(pi t / 60).
 name: case1

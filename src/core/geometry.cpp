@@ -1,4 +1,4 @@
-// Pairwise geometry of the paper (DESIGN.md section 3): closest approach, alert threshold, cone margin,
+// Pairwise geometry of the paper (docs/design.md section 4): closest approach, alert threshold, cone margin,
 // the closed forms for target relative angles and their conversion into ownship angles.
 #include <deconflict/geometry.hpp>
 

@@ -1,4 +1,4 @@
-// The JSON-lines decision service: one stateless ES decision per line (DESIGN 6).
+// The JSON-lines decision service: one stateless ES decision per line (docs/design.md section 6.4).
 #include <deconflict/io.hpp>
 
 #include "detail.hpp"

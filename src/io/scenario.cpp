@@ -222,7 +222,7 @@ LoadedScenario loadScenario(const std::filesystem::path& path) {
   if (auto* e = m.find("dt_s")) s.dt_s = r.positive(*e);
   if (auto* e = m.find("t_sam_s")) s.t_sam_s = r.positive(*e);
   {
-    // dt must divide t_sam into a whole number of steps (DESIGN 3.6: decisions every t_sam, integration every dt).
+    // dt must divide t_sam into a whole number of steps (docs/design.md section 5.4: decisions every t_sam, integration every dt).
     const double ratio = s.t_sam_s / s.dt_s;
     const double whole = std::round(ratio);
     const Value* where = m.find("dt_s") ? m.find("dt_s") : (m.find("t_sam_s") ? m.find("t_sam_s") : &top);

@@ -1,4 +1,4 @@
-// DAPF, reconstructed (BASELINES.md): the paper's gains on the dynamic potential field of Ge and Cui (2002),
+// DAPF, reconstructed (docs/baselines.md section 3): the paper's gains on the dynamic potential field of Ge and Cui (2002),
 // which acts on relative position and relative velocity. Heading (rate limited by w_max) and speed.
 #include "baseline_common.hpp"
 

@@ -1,4 +1,4 @@
-// FFTC, reconstructed (BASELINES.md): the sources' body could not be read, so this is a derivation with every
+// FFTC, reconstructed (docs/baselines.md section 2): the sources' body could not be read, so this is a derivation with every
 // element its abstract names. Collision plane of r = P_b - P_a and V = V_b - V_a; e_l along the part of V normal
 // to the LOS (so sigma = sign V_l = +1), or, when V is along r, the horizontal normal to the left of the LOS
 // (which makes an exact head-on a right turn, the core's tie-break).

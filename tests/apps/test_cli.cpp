@@ -1,4 +1,4 @@
-// The command-line contracts (DESIGN.md section 6), exercised through the real executable.
+// The command-line contracts (docs/design.md sections 6 and 7), exercised through the real executable.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>

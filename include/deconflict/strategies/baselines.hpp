@@ -1,6 +1,6 @@
 #pragma once
 /// @file baselines.hpp
-/// The strategies ES is compared against (BASELINES.md), behind core::Strategy: `fftc` and `dapf`
+/// The strategies ES is compared against (docs/baselines.md), behind core::Strategy: `fftc` and `dapf`
 /// (reconstructed: our derivation where the sources could not be read), `orca` (RVO2-3D) and `mvp` (BlueSky),
 /// both published. Each has a parameter struct with defaults; `fromContext` applies the scenario's
 /// `strategy_params.<name>` overrides (SI values) and validates them, throwing std::invalid_argument that names
@@ -11,7 +11,7 @@
 ///
 /// Shared simplification: outside their avoidance logic the baselines fly the plan with a proportional pull back
 /// to the planned position, v = v_plan(t + t_sam) + k_return (p_plan(t) - p) (core::PlannedPath::returnVelocity). The
-/// sources have no recovery phase; this is the "back to the plan" of BASELINES.md, the same for all four.
+/// sources have no recovery phase; this is the "back to the plan" of docs/baselines.md section 1, the same for all four.
 
 #include <deconflict/strategies.hpp>
 
@@ -105,7 +105,7 @@ struct DapfParams {
   ParameterList list() const;
 };
 
-/// The repulsive force of one intruder (Ge and Cui form of BASELINES.md); zero when it is not approaching or is
+/// The repulsive force of one intruder (the Ge and Cui form, docs/baselines.md section 3); zero when it is not approaching or is
 /// beyond the influence distance. Exposed for tests.
 Vec3 dapfRepulsion(const DapfParams& p, double r_safe_m, double a_max_mps2, const Vec3& own_position_m,
                    const Vec3& own_velocity_mps, const core::IntruderState& intruder) noexcept;
