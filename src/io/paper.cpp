@@ -1,4 +1,4 @@
-// The paper reproduction: the seven cases of section VII and Table 8, paper figures beside measured ones.
+// The paper reproduction: the seven cases of section VIII and Table 8, paper figures beside measured ones.
 // Only the paper's figures are written here; every measured value comes from the simulation.
 #include <deconflict/io.hpp>
 
@@ -76,7 +76,7 @@ std::string markdown(const ojson& j) {
 }  // namespace
 
 const std::vector<PaperCase>& paperCases() {
-  // Section VII of the paper: (d_min - r_safe, t_d_min, avoidance time, recovery time). Case 7 gives no time
+  // Section VIII of the paper: (d_min - r_safe, t_d_min, avoidance time, recovery time). Case 7 gives no time
   // of closest approach and no recovery time.
   static const std::vector<PaperCase> cases = {
       {1, "case1.yaml", {46.2, 27.0, 20.0, 33.0}},
