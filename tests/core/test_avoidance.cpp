@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace deconflict::core {
@@ -383,29 +384,44 @@ TEST(DecideTangency, AResolvedStateIsNoConflictAndNeverJoltsTheHeading) {
   EXPECT_GT(paper_conflicts, 100);
 }
 
-TEST(DecidePreconditions, NonFiniteZeroSpeedAndShortSpansThrow) {
+// The message of the PreconditionError that `f` throws. A test failure when it throws nothing (or something
+// else, which gtest reports as an uncaught exception).
+template <class F>
+std::string preconditionMessage(F&& f) {
+  try {
+    f();
+  } catch (const PreconditionError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no PreconditionError was thrown";
+  return {};
+}
+
+TEST(DecidePreconditions, NonFiniteZeroSpeedAndShortSpansThrowNamingFieldAndValue) {
   const std::vector<IntruderState> b = {{{3000, 0, 0}, {-50, 0, 0}}};
-  EXPECT_THROW(run({{NAN, 0, 0}, {50, 0, 0}}, b, params()), PreconditionError);
-  EXPECT_THROW(run({{0, 0, 0}, {INFINITY, 0, 0}}, b, params()), PreconditionError);
-  EXPECT_THROW(run({{0, 0, 0}, {0, 0, 0}}, b, params()), PreconditionError);
-  EXPECT_THROW(run({{0, 0, 0}, {50, 0, 0}}, {{{3000, NAN, 0}, {-50, 0, 0}}}, params()), PreconditionError);
+  const OwnshipState own{{0, 0, 0}, {50, 0, 0}};
+  EXPECT_EQ(preconditionMessage([&] { run({{NAN, 0, 0}, {50, 0, 0}}, b, params()); }),
+            "decide: own.position_m = (nan, 0, 0) is not finite");
+  EXPECT_EQ(preconditionMessage([&] { run({{0, 0, 0}, {INFINITY, 0, 0}}, b, params()); }),
+            "decide: own.velocity_mps = (inf, 0, 0) is not finite");
+  EXPECT_EQ(preconditionMessage([&] { run({{0, 0, 0}, {0, 0, 0}}, b, params()); }),
+            "decide: own.velocity_mps = (0, 0, 0) has zero speed");
+  EXPECT_EQ(preconditionMessage([&] { run(own, {{{3000, NAN, 0}, {-50, 0, 0}}}, params()); }),
+            "decide: intruders[0].position_m = (3000, nan, 0) is not finite");
   AvoidanceParams bad = params();
   bad.r_safe_m = -1;
-  EXPECT_THROW(run({{0, 0, 0}, {50, 0, 0}}, b, bad), PreconditionError);
+  EXPECT_EQ(preconditionMessage([&] { run(own, b, bad); }), "AvoidanceParams: r_safe_m = -1 must be finite and > 0");
   bad = params();
   bad.climb_max_rad = NAN;
-  EXPECT_THROW(run({{0, 0, 0}, {50, 0, 0}}, b, bad), PreconditionError);
+  EXPECT_EQ(preconditionMessage([&] { run(own, b, bad); }), "AvoidanceParams: climb_max_rad = nan must lie in [0, pi/2)");
   bad = params();
-  bad.tangency_tolerance_m = -1e-6;
-  EXPECT_THROW(run({{0, 0, 0}, {50, 0, 0}}, b, bad), PreconditionError);
+  bad.tangency_tolerance_m = -0.5;
+  EXPECT_EQ(preconditionMessage([&] { run(own, b, bad); }),
+            "AvoidanceParams: tangency_tolerance_m = -0.5 must be finite, >= 0 and below r_safe_m");
   std::vector<IntruderAssessment> a(0);
   std::vector<int> pr(1);
-  EXPECT_THROW(decide({{0, 0, 0}, {50, 0, 0}}, b, params(), {}, a, pr), PreconditionError);
-  try {
-    run({{0, 0, 0}, {0, 0, 0}}, b, params());
-  } catch (const PreconditionError& e) {
-    EXPECT_NE(std::string(e.what()).find("own.velocity_mps"), std::string::npos) << e.what();
-  }
+  EXPECT_EQ(preconditionMessage([&] { decide(own, b, params(), {}, a, pr); }),
+            "decide: assessments (0) and priority (1) must hold 1 intruders");
 }
 
 }  // namespace
