@@ -142,6 +142,7 @@ TEST(DecideProperty, ExtremeGeometriesAreExactOrClearToTheAngleResolution) {
   const auto log_u = [&](double a, double b) { return std::exp(gen.u(std::log(a), std::log(b))); };
   const ModePolicy modes[] = {ModePolicy::kAuto, ModePolicy::kHorizontal, ModePolicy::kVertical, ModePolicy::kCombined};
   int ok = 0;
+  int exact_checked = 0;  // ok commands of one axis, whose binding intruder must sit at A_t
   for (int i = 0; i < 100000; ++i) {
     AvoidanceParams p = params(modes[i % 4]);
     p.r_safe_m = log_u(10.0, 2000.0);
@@ -172,26 +173,31 @@ TEST(DecideProperty, ExtremeGeometriesAreExactOrClearToTheAngleResolution) {
     }
     ASSERT_GE(worst, alert - kTangencyTolerance_m) << "state " << i;
     if (r.d.command.mode == Mode::kHorizontal || r.d.command.mode == Mode::kVertical) {
+      ++exact_checked;
       ASSERT_LE(worst, alert + std::max(kTangencyTolerance_m, resolution)) << "state " << i;
     }
   }
   EXPECT_GT(ok, 80000);
+  EXPECT_GT(exact_checked, 60000) << "too few one-axis commands to test that the binding intruder sits at A_t";
 }
 
 TEST(DecideProperty, AutoFollowsTable1Order) {
   // Heading first: in every state where the heading has a solution, auto uses it.
   ConflictGenerator gen(5);
   const AvoidanceParams p = params();
+  int with_heading = 0;  // states where the heading has a solution, which the test is about
   for (int i = 0; i < 2000; ++i) {
     const OwnshipState own = gen.ownship();
     const IntruderState b = gen.conflicting(own, p.alertThreshold());
     const Result horizontal = run(own, {b}, params(ModePolicy::kHorizontal));
     const Result automatic = run(own, {b}, p);
     if (horizontal.d.command.status == Status::kOk) {
+      ++with_heading;
       ASSERT_EQ(automatic.d.command.mode, Mode::kHorizontal);
       ASSERT_DOUBLE_EQ(automatic.d.command.heading_rad, horizontal.d.command.heading_rad);
     }
   }
+  EXPECT_GT(with_heading, 1900) << "too few states with a heading solution to test the order";
 }
 
 TEST(DecideProperty, SeveralIntrudersOkOnlyWhenEveryConflictEndsAtOrBeyondAt) {
@@ -281,9 +287,11 @@ TEST(DecideDegenerate, CollinearOvertakeFromBehind) {
   EXPECT_TRUE(r.d.conflict);
   const Vec3 v = commanded(own, r.d);
   ASSERT_TRUE(v.allFinite());
-  if (r.d.command.status == Status::kOk) {
-    EXPECT_GE(missAfter(own, b[0], v), params().alertThreshold() - kTangencyTolerance_m);
-  }
+  // V_ab lies exactly along the cone's axis: neither side is nearer, and the tie-break turns right.
+  ASSERT_EQ(r.d.command.status, Status::kOk);
+  EXPECT_EQ(r.d.command.mode, Mode::kHorizontal);
+  EXPECT_LT(r.d.command.heading_rad, 0.0);
+  EXPECT_NEAR(missAfter(own, b[0], v), params().alertThreshold(), kTangencyTolerance_m);
 }
 
 TEST(DecideDegenerate, ZeroRelativeVelocityIsNoConflict) {
@@ -322,9 +330,9 @@ TEST(DecideDegenerate, PurelyVerticalApproach) {
     ASSERT_TRUE(r.d.conflict);
     const Vec3 v = commanded(own, r.d);
     ASSERT_TRUE(v.allFinite());
-    if (r.d.command.status == Status::kOk) {
-      EXPECT_GE(missAfter(own, b[0], v), params().alertThreshold() - kTangencyTolerance_m) << toString(mode);
-    }
+    // Every mode has an exact solution here: a status other than ok would leave nothing checked.
+    ASSERT_EQ(r.d.command.status, Status::kOk) << toString(mode);
+    EXPECT_NEAR(missAfter(own, b[0], v), params().alertThreshold(), kTangencyTolerance_m) << toString(mode);
   }
 }
 

@@ -63,17 +63,26 @@ TEST(AlertThreshold, Equation30And31) {
 TEST(ConeMargin, SignMatchesTheConflictTest) {
   Rng rng(12);
   const double alert = 561.56;
+  int checked = 0;
+  int conflicts = 0;
   for (int i = 0; i < 10000; ++i) {
     Vec3 r = rng.vec(1e4);
     if (r.norm() <= alert * 1.001) continue;
-    const Vec3 v = rng.vec(200);
+    // Half the relative velocities aim at a point within 2 A_t of the ownship, so that both signs are exercised
+    // (uniform ones conflict about once in a thousand).
+    Vec3 v = rng.vec(200);
+    if (i % 2 == 0) v = v.norm() * (rng.vec(2.0 * alert) - r).normalized();
     const ClosestApproach ca = closestApproach(r, v);
     const bool conflict = ca.approach == Approach::kClosing && ca.miss_m <= alert;
     const double m = coneMargin(r, v, alert);
     if (std::abs(ca.miss_m - alert) > 1e-6) {
+      ++checked;
+      conflicts += conflict ? 1 : 0;
       ASSERT_EQ(m >= 0.0, conflict) << i;
     }
   }
+  EXPECT_GT(checked, 9000);
+  EXPECT_GT(conflicts, 1000) << "too few conflicts to test the positive side of the margin";
 }
 
 TEST(RelativeHeadingTargets, PlanarCaseIsLosPlusPiPlusMinusDelta) {
@@ -179,9 +188,11 @@ TEST(OwnshipElevation, RaisingTheOwnshipLowersTheRelativeElevation) {
 TEST(MinimalTangentDirection, OnTheConeAndInThePlaneOfNAndVab) {
   Rng rng(16);
   const double alert = 561.56;
+  int checked = 0;
   for (int i = 0; i < 10000; ++i) {
     const Vec3 r = rng.vec(8000);
     if (r.norm() <= alert * 1.001) continue;
+    ++checked;
     const Vec3 vab = rng.vec(150);
     const Vec3 e = minimalTangentDirection(r, vab, {50, 0, 0}, alert);
     const Vec3 n = -r.normalized();
@@ -190,6 +201,7 @@ TEST(MinimalTangentDirection, OnTheConeAndInThePlaneOfNAndVab) {
     ASSERT_NEAR(e.dot(n.cross(vab).normalized()), 0.0, 1e-9);  // coplanar with n and V_ab
     ASSERT_NEAR(closestApproach(r, 100 * e).miss_m, alert, 1e-6);
   }
+  EXPECT_GT(checked, 9000);
 }
 
 TEST(MinimalTangentDirection, HeadOnTieBreakSwingsVabLeftSoTheOwnshipTurnsRight) {

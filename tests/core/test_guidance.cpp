@@ -128,23 +128,24 @@ TEST(Guidance, ResumePlanTurnsAtThePlannedRateAfterAvoidance) {
 }
 
 TEST(Guidance, SideIsLockedForTheEpisode) {
-  const PlannedPath plan({0, 0, 0}, {50, 0, 0}, 0.0);
-  Guidance g(paperParams(), plan, 1);
-  Kinematic own{{0, 0, 0}, 50, 0, 0};
-  int side = 0;
-  for (int k = 0; k <= 60; ++k) {
-    // An intruder that drifts across the ownship's track: unlocked, the preferred side would flip.
-    const IntruderState b{{5000 - 50.0 * k, 40 - 4.0 * k, 0}, {-50, -4, 0}};
-    const GuidanceOutput out = g.update(k, own.state(), std::span(&b, 1));
-    if (out.phase == Phase::kAvoiding && out.mode == Mode::kHorizontal) {
-      // The plan heads along +x: a locked side keeps every avoidance command on one side of it.
-      const int s = out.heading_rad > 0 ? 1 : -1;
-      if (side == 0) side = s;
-      EXPECT_EQ(s, side) << "at t = " << k;
-    }
-    own.fly(out, 1.0);
+  // Snapshots of one episode in which the intruder passes alternately left and right of the ownship (at the origin,
+  // flying +x). Unlocked, each decision turns away from the side the intruder passes on: right, left, right, ...
+  // Locked, every command of the episode turns the way the first one did: right.
+  Guidance g(paperParams(), PlannedPath({0, 0, 0}, {50, 0, 0}, 0.0), 1);
+  const OwnshipState own{{0, 0, 0}, {50, 0, 0}};
+  std::vector<IntruderAssessment> assessments(1);
+  std::vector<int> priority(1);
+  int flips = 0;  // samples at which the unlocked decision turns left: there the lock, not the geometry, decides
+  for (int k = 0; k < 10; ++k) {
+    const IntruderState b{{5000.0 - 100.0 * k, k % 2 == 0 ? 100.0 : -100.0, 0}, {-50, 0, 0}};
+    const GuidanceOutput out = g.update(k, own, std::span(&b, 1));
+    ASSERT_EQ(out.phase, Phase::kAvoiding) << "at t = " << k;
+    ASSERT_EQ(out.mode, Mode::kHorizontal) << "at t = " << k;
+    EXPECT_LT(out.heading_rad, 0.0) << "at t = " << k;
+    const Decision unlocked = decide(own, std::span(&b, 1), g.params().avoidance, {}, assessments, priority);
+    if (unlocked.command.heading_rad > 0.0) ++flips;
   }
-  EXPECT_NE(side, 0);
+  EXPECT_EQ(flips, 5);
 }
 
 }  // namespace
