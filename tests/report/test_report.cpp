@@ -32,11 +32,12 @@ fs::path flyFixture(const fs::path& dir, const std::string& strategy = "es") {
   return dir;
 }
 
-void requirePlotly() {
-#if !DECONFLICT_HAVE_PLOTLY
-  GTEST_SKIP() << "this build has no plotly.min.js to embed (run scripts/install-deps.sh, then reconfigure)";
-#endif
-}
+// Every build of this repository embeds Plotly (scripts/install-deps.sh runs npm ci; CMake only warns when it is
+// missing). A build without it is broken, so the tests that need it fail on it rather than skip. (An assertion,
+// not a helper: a failure or skip inside a helper returns to a test that keeps running.)
+constexpr bool kHavePlotly = DECONFLICT_HAVE_PLOTLY != 0;
+constexpr const char* kNoPlotly =
+    "this build has no plotly.min.js to embed (run scripts/install-deps.sh, then reconfigure)";
 
 bool containsTime(const nlohmann::json& t, double time) {
   for (const auto& v : t)
@@ -98,7 +99,7 @@ TEST(PageData, RunsOfOneScenarioOverlayInOneSection) {
 }
 
 TEST(Report, SameInputSameBytesAndSelfContained) {
-  requirePlotly();
+  ASSERT_TRUE(kHavePlotly) << kNoPlotly;
   const auto root = scratchDir();
   const auto dir = flyFixture(root / "run");
   writeReport({dir}, root / "a.html");
@@ -114,7 +115,7 @@ TEST(Report, SameInputSameBytesAndSelfContained) {
 }
 
 TEST(Report, TitleAndDataAreEscaped) {
-  requirePlotly();
+  ASSERT_TRUE(kHavePlotly) << kNoPlotly;
   const auto root = scratchDir();
   const auto dir = flyFixture(root / "run");
   ReportOptions options;
@@ -126,9 +127,9 @@ TEST(Report, TitleAndDataAreEscaped) {
 }
 
 TEST(Report, LongRunStaysUnderTenMegabytes) {
-  requirePlotly();
+  ASSERT_TRUE(kHavePlotly) << kNoPlotly;
   const fs::path scenario = fs::path(DECONFLICT_SOURCE_DIR) / "scenarios" / "paper" / "case6.yaml";
-  if (!fs::exists(scenario)) GTEST_SKIP() << scenario << " not found";
+  ASSERT_TRUE(fs::exists(scenario)) << scenario << " not found";
   const auto root = scratchDir();
   io::runScenario(io::loadScenario(scenario), "es", root / "case6");
   writeReport({root / "case6"}, root / "case6.html");
@@ -140,7 +141,7 @@ TEST(Report, LongRunStaysUnderTenMegabytes) {
 }
 
 TEST(Report, PaperDirectoryGivesOneSectionPerCaseAndTheTable) {
-  requirePlotly();
+  ASSERT_TRUE(kHavePlotly) << kNoPlotly;
   const auto root = scratchDir();
   flyFixture(root / "case1");
   flyFixture(root / "case3");
