@@ -1,7 +1,12 @@
-// Golden regression of the paper's seven cases and Table 8 (section VII), flown through the whole stack.
+// Golden regression of the paper's seven cases and Table 8 (section VIII), flown through the whole stack.
 // Stored values are ours (from `deconflict paper`), not the paper's: the paper's own figures sit beside them
 // in paper.json, and docs/paper-notes.md explains every difference. Tolerances: 0.05 m on distances (far
 // below any physical meaning, above libm differences), exact sample counts on durations.
+//
+// The blocks between the BEGIN GOLDEN and END GOLDEN comments are generated. After a change that moves the
+// simulation on purpose, rebuild and run
+//     scripts/regenerate-paper-golden.sh --build build --write
+// (without --write it prints the blocks), then say in the commit why the figures moved.
 #include <deconflict/io.hpp>
 
 #include <gtest/gtest.h>
@@ -25,11 +30,17 @@ const PaperResult& paper() {
 }
 
 TEST(PaperRegression, SevenCasesMatchTheStoredValues) {
+  // BEGIN GOLDEN CASES: written by scripts/regenerate-paper-golden.sh --write; do not edit by hand.
   const Golden golden[] = {
-      {1, 44.673097, 26.31, 20, 49}, {2, 1.177699, 24.27, 12, 35}, {3, 2.309252, 29.43, 15, 41},
-      {4, 4.523353, 31.98, 32, 45},  {5, 4.368676, 27.93, 29, 27}, {6, 986.595409, 62.02, 61, 68},
+      {1, 44.673097, 26.31, 20, 49},
+      {2, 1.177699, 24.27, 12, 35},
+      {3, 2.309252, 29.43, 15, 41},
+      {4, 4.523353, 31.98, 32, 45},
+      {5, 4.368676, 27.93, 29, 27},
+      {6, 986.595409, 62.02, 61, 68},
       {7, 39.903269, 26.32, 20, 48},
   };
+  // END GOLDEN CASES
   const auto& cases = paper().json["cases"];
   ASSERT_EQ(cases.size(), 7u);
   for (const Golden& g : golden) {
@@ -62,8 +73,20 @@ TEST(PaperRegression, CasesOneToThreeMeetNearTheTopOfTheCircleWithoutAvoidance) 
 }
 
 TEST(PaperRegression, Table8MatchesTheStoredValues) {
-  const double golden[] = {-2.22634, -0.600685, 1.177303, 3.00835,  4.853373,
-                           1.506379, 6.837913,  12.316947, 17.903812, 23.563255};
+  // BEGIN GOLDEN TABLE 8: written by scripts/regenerate-paper-golden.sh --write; do not edit by hand.
+  const double golden[] = {
+      -2.22634,  // r_safe 185.32 m, c_r 0.01
+      -0.600685,  // r_safe 370.64 m, c_r 0.01
+      1.177303,  // r_safe 555.96 m, c_r 0.01
+      3.00835,  // r_safe 741.28 m, c_r 0.01
+      4.853373,  // r_safe 926.6 m, c_r 0.01
+      1.506379,  // r_safe 185.32 m, c_r 0.03
+      6.837913,  // r_safe 370.64 m, c_r 0.03
+      12.316947,  // r_safe 555.96 m, c_r 0.03
+      17.903812,  // r_safe 741.28 m, c_r 0.03
+      23.563255,  // r_safe 926.6 m, c_r 0.03
+  };
+  // END GOLDEN TABLE 8
   const auto& rows = paper().json["table8"];
   ASSERT_EQ(rows.size(), 10u);
   for (std::size_t i = 0; i < 10; ++i) {
