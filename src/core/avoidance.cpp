@@ -12,10 +12,12 @@
 // This replaces eqs 35-36's "largest turning angle" proxy, which is exact only for one intruder in the plane.
 #include <deconflict/avoidance.hpp>
 
+#include "core/root_scan.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdint>
+#include <optional>
 #include <limits>
 #include <string>
 
@@ -23,24 +25,30 @@ namespace deconflict::core {
 
 namespace {
 
+using internal::polishRoot;
+using internal::RootScanSample;
+using internal::scanForRoot;
+
 // Smallest scan step of heading and elevation: the safe steps of Constrained::evaluate shrink next to the
 // tangency, and this floor ends the approach there with a bracket for the refinement. Only a clear gap narrower than
 // this, right at the crossing, can be stepped over; the result is then a larger (still exact) turn.
 constexpr double kMinScanStep_rad = degToRad(0.25);
-// Angle tolerance of the refined root: 1e-13 rad moves a relative path by < 1e-9 m at 10 km.
-constexpr double kAngleTolerance_rad = 1e-13;
-constexpr std::uintmax_t kMaxRootIterations = 200;
-// A clear point whose cone margin is within this of 0 is the tangency: a few ulps of a cosine near 1. It moves
-// the relative path by about range^2 / A_t times this: 1e-10 m at 10 km, 1e-6 m at 1000 km.
-constexpr double kRootMargin = 5e-16;
+// How the scans accept a tangency and stop (root_scan.hpp); steps in radians of the manoeuvre.
+constexpr internal::RootScanLimits kTangencyScan{
+    // A clear point whose cone margin is within this of 0 is the tangency: a few ulps of a cosine near 1. It moves
+    // the relative path by about range^2 / A_t times this: 1e-10 m at 10 km, 1e-6 m at 1000 km.
+    .window = 5e-16,
+    // 1e-13 rad moves a relative path by < 1e-9 m at 10 km.
+    .tolerance = 1e-13,
+    .max_root_step = degToRad(30.0),
+    .max_short_steps = 3,
+    .max_refinement_steps = 200,
+    .max_polish_steps = 8,
+};
 // Beyond this distance flown to a closest approach (tau |V_a|), a few ulps of the ownship velocity move the miss by
 // more than 1e-8 m, and the scan's rational V_a(u) and the command (angles flown at the current speed) differ by
-// such ulps: there the tangency is refined again in the command's own form (polishInCommand).
+// such ulps: there the tangency is refined again in the command's own form (polishRoot).
 constexpr double kFarApproach_m = 1e7;
-constexpr int kMaxPolishSteps = 8;
-// The longest root step of the scan, and how many root steps shorter than its floor it takes in a row.
-constexpr double kMaxRootStep_rad = degToRad(30.0);
-constexpr int kMaxShortSteps = 3;
 // Best-effort grid when nothing is feasible (DESIGN 3.2: maximise the miss distance).
 // A coarse grid, then a pattern search around its best point down to the tolerance.
 constexpr double kBestEffortHeadingStep_rad = degToRad(10.0);
@@ -83,7 +91,7 @@ struct Constrained {
   // with its first two derivatives and a safe step of the scanned angle x.
   //
   // `dv` and `ddv` are dV_a/dx and d2V_a/dx2. `slope` and `curvature` are those of the margin of the intruder
-  // that sets the joint margin (the binding one), for the root steps of firstClear.
+  // that sets the joint margin (the binding one), for the root steps of scanForRoot.
   //
   // The safe step cannot reach the first tangency: the ownship velocity moves at most `rate` m/s per unit of x
   // over the step, so V_ab's direction turns by at most -ln(1 - rate s / |V_ab|) over a step s, and an intruder
@@ -91,18 +99,11 @@ struct Constrained {
   // The joint margin stays positive while any one intruder does, so the largest such step is safe: no clear gap
   // is stepped over. The caller passes `inv_rate` = 1 / rate; 0 means no safe step.
   //
-  // `per_rad` converts radians of the manoeuvre angle into units of x near this point (dx / dangle): the scan's
-  // floor, its root-step cap and the root tolerance are angles. The caller sets it when x is not the angle itself.
-  struct Eval {
-    double margin;
-    double safe_step;
-    double slope;
-    double curvature;
-    double per_rad = 1.0;
-  };
-  Eval evaluate(const Vec3& v_a, double inv_rate = 0.0, const Vec3& dv = Vec3::Zero(),
-                const Vec3& ddv = Vec3::Zero()) const noexcept {
-    Eval e{-std::numeric_limits<double>::infinity(), 0.0, 0.0, 0.0};
+  // The sample's per_unit is left at 1 (x is the manoeuvre angle itself); a caller that scans another variable
+  // sets it to dx / dangle.
+  RootScanSample evaluate(const Vec3& v_a, double inv_rate = 0.0, const Vec3& dv = Vec3::Zero(),
+                          const Vec3& ddv = Vec3::Zero()) const noexcept {
+    RootScanSample e{.value = -std::numeric_limits<double>::infinity(), .safe_step = 0.0, .slope = 0.0, .curvature = 0.0};
     std::size_t binding = 0;
     Vec3 binding_v_ab = Vec3::Zero();
     double binding_inv_v = 0.0;
@@ -113,8 +114,8 @@ struct Constrained {
       const double inv_v = v > 0.0 ? 1.0 / v : 0.0;
       const double cos_psi = v_ab.dot(cones[u].cone_axis) * inv_v;
       const double m = cos_psi - cones[u].cos_delta;
-      if (m > e.margin) {
-        e.margin = m;
+      if (m > e.value) {
+        e.value = m;
         binding = u;
         binding_v_ab = v_ab;
         binding_inv_v = inv_v;
@@ -166,121 +167,6 @@ struct Constrained {
     return false;
   }
 };
-
-// Steps along t (x = x0 + side t) towards the tangency, from the binding margin's value m, slope m' and curvature
-// m'' at a point: the roots of the quadratic model m + m' s + m'' s^2 / 2 = -kRootMargin / 2, the middle of the
-// window firstClear accepts (aiming at 0 would let round-off put half the landings on the conflict side).
-// `nearest` is the root of smallest |s| (Cauchy's method, which converges cubically), `ahead` the smallest
-// positive one (for the scan; 0 when there is none). Without real roots both are Newton's step (not finite when
-// the slope is 0; the scan then has no step ahead).
-struct RootSteps {
-  double nearest;
-  double ahead;
-};
-inline RootSteps rootSteps(const Constrained::Eval& e, int side) noexcept {
-  const double m = e.margin + 0.5 * kRootMargin;
-  const double d1 = side * e.slope;  // d(margin)/dt; the curvature is the same in t and x
-  const double d2 = e.curvature;
-  const double disc = d1 * d1 - 2.0 * d2 * m;
-  const double q = d1 + std::copysign(std::sqrt(std::max(0.0, disc)), d1);
-  if (disc >= 0.0 && q != 0.0) {
-    const double near = -2.0 * m / q;
-    const double far = d2 != 0.0 ? -q / d2 : std::numeric_limits<double>::infinity();
-    const double ahead = near > 0.0 ? (far > 0.0 ? std::min(near, far) : near) : (far > 0.0 ? far : 0.0);
-    return {near, ahead};
-  }
-  const double newton = -m / d1;
-  return {newton, newton > 0.0 ? newton : 0.0};
-}
-
-// Refines a tangency in the command's own form: `eval(x)` evaluates the joint margin at the velocity the
-// command x (a heading or an elevation) is flown with, so that what is checked is exactly what is flown. Root
-// steps from x until the margin is in [-kRootMargin, 0]. A step below the resolution of x moves it by one ulp:
-// so far out, one ulp of the angle can move the miss by more than the window, and the clear one of the two
-// neighbouring angles is then the answer. Returns the last clear point, or x when none was found.
-template <class E>
-double polishInCommand(const E& eval, double x) noexcept {
-  double clear = std::numeric_limits<double>::quiet_NaN();
-  double p = x;
-  for (int k = 0; k < kMaxPolishSteps; ++k) {
-    const Constrained::Eval e = eval(p);
-    if (e.margin <= 0.0) {
-      clear = p;
-      if (e.margin >= -kRootMargin) break;
-    }
-    const double step = rootSteps(e, 1).nearest;
-    if (!std::isfinite(step) || step == 0.0) break;
-    const double next = p + step;
-    p = next != p ? next : std::nextafter(p, std::copysign(std::numeric_limits<double>::infinity(), step));
-  }
-  return std::isnan(clear) ? x : clear;
-}
-
-// Scans x0 + side * t for t in (0, span] until the joint margin is <= 0, then refines the crossing.
-// `eval(x)` gives the margin, a safe step and the binding margin's slope and curvature (Constrained::evaluate).
-// Steps are the longest of the safe step, the root step ahead (capped at kMaxRootStep_rad) and `min_step`, which
-// only matters next to the crossing, where the safe step shrinks; there a root step shorter than `min_step` is
-// taken instead, but at most kMaxShortSteps times in a row, so the scan keeps advancing. The crossing
-// is refined by root steps kept inside the bracket (bisection otherwise). Returns true with a clear point
-// (margin in [-kRootMargin, 0], or within kAngleTolerance_rad of the crossing) in `x`. `min_step` is in radians
-// of the manoeuvre (scaled by Eval::per_rad).
-template <class E>
-bool firstClear(const E& eval, double x0, const Constrained::Eval& e0, int side, double span, double min_step,
-                double& x) noexcept {
-  if (!(span > 0.0)) return false;
-  double t_prev = 0.0;
-  Constrained::Eval e_prev = e0;  // eval(x0), which the caller has
-  int short_steps = 0;  // root steps shorter than the floor taken in a row
-  while (t_prev < span) {
-    // The root step towards the zero of the binding margin (when it falls along the scan) usually lands at the
-    // tangency; taking it when it is longer than the safe step can only step over a clear gap of another
-    // intruder's (or the binding one's second) conflict arc, never give a wrong answer.
-    const double root = rootSteps(e_prev, side).ahead;
-    const double floor = min_step * e_prev.per_rad;
-    short_steps = root > 0.0 && root < floor && short_steps < kMaxShortSteps ? short_steps + 1 : 0;
-    const double step = short_steps > 0 ? std::max(root, e_prev.safe_step)
-                                        : std::max({floor, e_prev.safe_step, std::min(root, kMaxRootStep_rad * e_prev.per_rad)});
-    const double t = std::min(span, t_prev + step);
-    const Constrained::Eval e_t = eval(x0 + side * t);
-    if (e_t.margin <= 0.0) {
-      if (e_t.margin >= -kRootMargin || !(e_prev.margin > 0.0)) {
-        x = x0 + side * t;
-        return true;
-      }
-      // Bracket [a, b]: margin > 0 at a (conflict), <= 0 at b (clear). Root steps from the latest point.
-      double a = t_prev;
-      double b = t;
-      double p = t;
-      Constrained::Eval e_p = e_t;
-      double step_before_last = 2.0 * (b - a);  // so that the first two root steps may cross the whole bracket
-      double last_step = 2.0 * (b - a);
-      for (std::uintmax_t k = 0; k < kMaxRootIterations && b - a > kAngleTolerance_rad * e_p.per_rad; ++k) {
-        double c = p + rootSteps(e_p, side).nearest;
-        // Bisect when the root step leaves the bracket or is not half the step before the last one: the margin
-        // is too flat or too curved there for the step's model (Numerical Recipes' rtsafe).
-        if (!(c > a && c < b) || std::fabs(c - p) > 0.5 * std::fabs(step_before_last)) c = 0.5 * (a + b);
-        step_before_last = last_step;
-        last_step = c - p;
-        const Constrained::Eval e_c = eval(x0 + side * c);
-        const double step = std::fabs(c - p);
-        if (e_c.margin <= 0.0) {
-          b = c;
-          // Converged on the clear side: a margin within kRootMargin of 0, or a root step below tolerance.
-          if (e_c.margin >= -kRootMargin || step <= kAngleTolerance_rad * e_c.per_rad) break;
-        } else {
-          a = c;
-        }
-        p = c;
-        e_p = e_c;
-      }
-      x = x0 + side * b;
-      return true;
-    }
-    t_prev = t;
-    e_prev = e_t;
-  }
-  return false;
-}
 
 int signOf(double x) noexcept { return x > 0.0 ? 1 : (x < 0.0 ? -1 : 0); }
 
@@ -340,16 +226,16 @@ struct HalfAngleTurn {
   }
   Vec3 along(const Angle& a) const noexcept { return a.cos_t * base + a.sin_t * quarter; }  // V_a - offset
   Vec3 velocity(double u) const noexcept { return offset + along(of(u)); }
-  Constrained::Eval operator()(const Constrained& c, double u) const noexcept {
+  RootScanSample operator()(const Constrained& c, double u) const noexcept {
     const Angle a = of(u);
     const double w = a.w;
     const Vec3 turned = along(a);
     const Vec3 across = a.cos_t * quarter - a.sin_t * base;  // dV_a/dt
     // d2V_a/du2 = d(2 w)/du across - (2 w)^2 turned, with dw/du = -2 u w^2.
     const double per_rad = 0.5 / w;  // du / dt
-    Constrained::Eval e = c.evaluate(offset + turned, per_rad * inv_base_norm, 2.0 * w * across,
+    RootScanSample e = c.evaluate(offset + turned, per_rad * inv_base_norm, 2.0 * w * across,
                                      -4.0 * w * w * (u * across + turned));
-    e.per_rad = per_rad;
+    e.per_unit = per_rad;
     return e;
   }
   static double angle(double u) noexcept { return 2.0 * std::atan(u); }
@@ -365,21 +251,20 @@ Candidate solveHeading(const Constrained& c, int preferred, int locked) noexcept
   if (!(v.x() * v.x() + v.y() * v.y() > 1e-18)) return out;  // a vertical ownship (below 1 nm/s level) cannot turn
   const HalfAngleTurn turn{Vec3(0.0, 0.0, v.z()), Vec3(v.x(), v.y(), 0.0), Vec3(-v.y(), v.x(), 0.0)};
   const auto f = [&](double u) { return turn(c, u); };
-  const Constrained::Eval e0 = f(0.0);
+  const RootScanSample e0 = f(0.0);
   // Already clear (a tangent heading whose miss round-off put just inside A_t): no turn.
-  if (e0.margin <= 0.0) return {true, c.gamma0, c.theta0, 0, 0, v};
+  if (e0.value <= 0.0) return {true, c.gamma0, c.theta0, 0, 0, v};
   const int first = locked != 0 ? locked : preferred;
   for (int side : {first, -first}) {
-    double u = 0.0;
-    if (firstClear(f, 0.0, e0, side, kHalfTurnSpan, kMinScanStep_rad, u)) {
-      out = {true, wrapAngle(c.gamma0 + HalfAngleTurn::angle(u)), c.theta0, side, 0, turn.velocity(u)};
+    if (const std::optional<double> u = scanForRoot(f, 0.0, e0, side, kHalfTurnSpan, kMinScanStep_rad, kTangencyScan)) {
+      out = {true, wrapAngle(c.gamma0 + HalfAngleTurn::angle(*u)), c.theta0, side, 0, turn.velocity(*u)};
       if (c.farApproach(out.velocity_mps)) {
         const double level = c.speed * std::cos(c.theta0);  // velocityFrom's horizontal speed
         const auto flown = [&](double gamma) {
           const Vec3 dv(-level * std::sin(gamma), level * std::cos(gamma), 0.0);
           return c.evaluate(velocityFrom(c.speed, gamma, c.theta0), 0.0, dv, Vec3(-dv.y(), dv.x(), 0.0));
         };
-        out.heading_rad = wrapAngle(polishInCommand(flown, out.heading_rad));
+        out.heading_rad = wrapAngle(polishRoot(flown, out.heading_rad, kTangencyScan));
         out.velocity_mps = velocityFrom(c.speed, out.heading_rad, c.theta0);
       }
       return out;
@@ -400,25 +285,25 @@ Candidate solveElevation(const Constrained& c, const AvoidanceParams& p, int pre
   const HalfAngleTurn turn{Vec3::Zero(), speed * Vec3(ct * u_h.x(), ct * u_h.y(), st),
                            speed * Vec3(-st * u_h.x(), -st * u_h.y(), ct)};
   const auto f = [&](double u) { return turn(c, u); };
-  const Constrained::Eval e0 = f(0.0);
-  if (e0.margin <= 0.0) {  // clamping into the limits cleared it, or round-off put a tangent miss just inside A_t
+  const RootScanSample e0 = f(0.0);
+  if (e0.value <= 0.0) {  // clamping into the limits cleared it, or round-off put a tangent miss just inside A_t
     out = {true, gamma0, theta0, 0, signOf(theta0 - c.theta0), turn.base};
     return out;
   }
   const int first = locked != 0 ? locked : preferred;
   for (int side : {first, -first}) {
     const double span = side > 0 ? p.climb_max_rad - theta0 : theta0 + p.dive_max_rad;
-    double u = 0.0;
-    if (firstClear(f, 0.0, e0, side, std::tan(0.5 * span), kMinScanStep_rad, u)) {
-      out = {true, gamma0, std::clamp(theta0 + HalfAngleTurn::angle(u), -p.dive_max_rad, p.climb_max_rad), 0, side,
-             turn.velocity(u)};
+    if (const std::optional<double> u =
+            scanForRoot(f, 0.0, e0, side, std::tan(0.5 * span), kMinScanStep_rad, kTangencyScan)) {
+      out = {true, gamma0, std::clamp(theta0 + HalfAngleTurn::angle(*u), -p.dive_max_rad, p.climb_max_rad), 0, side,
+             turn.velocity(*u)};
       if (c.farApproach(out.velocity_mps)) {
         const auto flown = [&](double theta) {
           const Vec3 v = velocityFrom(speed, gamma0, theta);
           const Vec3 dv = speed * Vec3(-std::sin(theta) * u_h.x(), -std::sin(theta) * u_h.y(), std::cos(theta));
           return c.evaluate(v, 0.0, dv, -v);
         };
-        out.elevation_rad = std::clamp(polishInCommand(flown, out.elevation_rad), -p.dive_max_rad, p.climb_max_rad);
+        out.elevation_rad = std::clamp(polishRoot(flown, out.elevation_rad, kTangencyScan), -p.dive_max_rad, p.climb_max_rad);
         out.velocity_mps = velocityFrom(speed, gamma0, out.elevation_rad);
       }
       return out;
@@ -443,7 +328,7 @@ Candidate solveCombined(const Constrained& c, const OwnshipState& own, const Avo
     if (!v.feasible) continue;
     const double theta = elevationOf(v.velocity_mps);
     if (theta > p.climb_max_rad || theta < -p.dive_max_rad) continue;
-    if (c.evaluate(v.velocity_mps).margin > kMarginTolerance) continue;
+    if (c.evaluate(v.velocity_mps).value > kMarginTolerance) continue;
     const double change = (v.velocity_mps - own.velocity_mps).squaredNorm();
     if (change < best_change) {
       best_change = change;
@@ -761,13 +646,11 @@ Decision decide(const OwnshipState& own, std::span<const IntruderState> intruder
                                   d_theta * d_theta * Vec3(-ct * cg, -ct * sg, -st));
         return c.evaluate(Vec3(speed * ct * cg, speed * ct * sg, speed * st), inv_rate, dv, ddv);
       };
-      double s = 1.0;
-      const Constrained::Eval e0 = f(0.0);
-      if (e0.margin <= 0.0) {
-        s = 0.0;
-      } else if (!firstClear(f, 0.0, e0, 1, 1.0, kPathScanStep, s)) {
-        s = 1.0;
-      }
+      const RootScanSample e0 = f(0.0);
+      // Already clear at the start of the path (its elevation clamped into the limits); else the clear end when
+      // the scan steps over every crossing.
+      const double s =
+          e0.value <= 0.0 ? 0.0 : scanForRoot(f, 0.0, e0, 1, 1.0, kPathScanStep, kTangencyScan).value_or(1.0);
       k.heading_rad = wrapAngle(gamma0 + s * d_gamma);
       k.elevation_rad = theta_start + s * d_theta;
       k.side_h = signOf(wrapAngle(k.heading_rad - gamma0));

@@ -1,0 +1,164 @@
+#pragma once
+// Scan and refine for the first crossing of a scalar function of one variable (private to src/core).
+//
+// The scan walks x = x0 + side t, t in (0, span], from a point where f(x) > 0 to the first point where
+// f(x) <= 0, then refines the crossing inside its bracket. Each sample gives f's value, slope and curvature (a
+// quadratic model of f for the root steps) and a safe step: a step along the scan over which the caller knows f
+// stays > 0 (0 when it knows none). The ES decision scans the joint cone margin over a manoeuvre angle with it
+// (core/joint_margin.hpp); nothing here knows about cones.
+//
+// A sample that is not finite counts as not crossed: a NaN value never compares <= 0, and a root step from such a
+// sample is either not finite or NaN, which the scan treats as no step ahead and the refinement as a step out of
+// the bracket.
+//
+// Header only: the scan runs inside the decision's hot path, and its callers' lambdas must inline into it.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+
+namespace deconflict::core::internal {
+
+// f and its first two derivatives at one point x, with a safe step (in x) along the scan.
+struct RootScanSample {
+  double value;
+  double safe_step;
+  double slope;
+  double curvature;
+  // dx per unit of the scale the limits are given in (the ES scans give theirs in radians of the manoeuvre and
+  // run in another variable): converts the floor, the longest root step and the tolerance into units of x.
+  double per_unit = 1.0;
+};
+
+// How a scan accepts a root and when it stops. Steps and tolerances are in the limits' own scale (see per_unit).
+struct RootScanLimits {
+  // A point with value in [-window, 0] is a root: the crossing found is never on the f > 0 side, and the window
+  // absorbs the round-off of f next to it.
+  double window;
+  // The refinement stops when its bracket, or its last root step, is shorter than this.
+  double tolerance;
+  // The longest root step the scan takes, so that a model far from the crossing cannot jump over most of the span.
+  double max_root_step;
+  // How many root steps shorter than the floor the scan takes in a row before it steps by the floor again.
+  int max_short_steps;
+  std::uintmax_t max_refinement_steps;
+  int max_polish_steps;
+};
+
+// Steps along t (x = x0 + side t) towards the crossing, from a sample's value m, slope m' and curvature m'': the
+// roots of the quadratic model m + m' s + m'' s^2 / 2 = -window / 2, the middle of the window a root may lie in
+// (aiming at 0 would let round-off put half the landings on the f > 0 side).
+// `nearest` is the root of smallest |s| (Cauchy's method, which converges cubically), `ahead` the smallest
+// positive one (for the scan; 0 when there is none). Without real roots both are Newton's step (not finite when
+// the slope is 0; the scan then has no step ahead).
+struct RootSteps {
+  double nearest;
+  double ahead;
+};
+inline RootSteps stepsToRoot(const RootScanSample& e, int side, double window) noexcept {
+  const double m = e.value + 0.5 * window;
+  const double d1 = side * e.slope;  // df/dt; the curvature is the same in t and x
+  const double d2 = e.curvature;
+  const double disc = d1 * d1 - 2.0 * d2 * m;
+  const double q = d1 + std::copysign(std::sqrt(std::max(0.0, disc)), d1);
+  if (disc >= 0.0 && q != 0.0) {
+    const double near = -2.0 * m / q;
+    const double far = d2 != 0.0 ? -q / d2 : std::numeric_limits<double>::infinity();
+    const double ahead = near > 0.0 ? (far > 0.0 ? std::min(near, far) : near) : (far > 0.0 ? far : 0.0);
+    return {.nearest = near, .ahead = ahead};
+  }
+  const double newton = -m / d1;
+  return {.nearest = newton, .ahead = newton > 0.0 ? newton : 0.0};
+}
+
+// Refines the crossing inside the bracket t in [a, b], f > 0 at a and f <= 0 at b = t_b, whose sample is e_b: root
+// steps from the latest point, bisection when a step leaves the bracket or fails to halve the step before the
+// last one (f is too flat or too curved there for the model: Numerical Recipes' rtsafe). Returns the clear end
+// of the final bracket: value in [-window, 0], or within the tolerance of the crossing.
+template <class F>
+double refineBracket(const F& f, double x0, int side, double a, double t_b, const RootScanSample& e_b,
+                     const RootScanLimits& limits) noexcept {
+  double b = t_b;
+  double p = t_b;
+  RootScanSample e_p = e_b;
+  double step_before_last = 2.0 * (b - a);  // so that the first two root steps may cross the whole bracket
+  double last_step = 2.0 * (b - a);
+  for (std::uintmax_t k = 0; k < limits.max_refinement_steps && b - a > limits.tolerance * e_p.per_unit; ++k) {
+    double c = p + stepsToRoot(e_p, side, limits.window).nearest;
+    if (!(c > a && c < b) || std::fabs(c - p) > 0.5 * std::fabs(step_before_last)) c = 0.5 * (a + b);
+    step_before_last = last_step;
+    last_step = c - p;
+    const RootScanSample e_c = f(x0 + side * c);
+    const double step = std::fabs(c - p);
+    if (e_c.value <= 0.0) {
+      b = c;
+      if (e_c.value >= -limits.window || step <= limits.tolerance * e_c.per_unit) break;
+    } else {
+      a = c;
+    }
+    p = c;
+    e_p = e_c;
+  }
+  return b;
+}
+
+// Scans x0 + side t for t in (0, span] until f(x) <= 0, then refines the crossing. `e0` is f(x0), which the
+// caller has (its value is > 0, or the first clear point is returned unrefined).
+// Steps are the longest of the safe step, the root step ahead (capped at max_root_step) and the floor
+// `min_step`, which only matters next to the crossing, where a safe step shrinks; there a root step shorter than
+// the floor is taken instead, but at most max_short_steps times in a row, so the scan keeps advancing. The floor
+// can step over a clear gap narrower than itself, and a root step longer than the safe step over a clear gap that
+// begins inside it: the crossing found is then a later one, never a point with f > 0.
+// Returns a point with value in [-window, 0], or within the tolerance of a crossing; nothing when f stays > 0
+// (or not finite) over the span.
+template <class F>
+std::optional<double> scanForRoot(const F& f, double x0, const RootScanSample& e0, int side, double span,
+                                  double min_step, const RootScanLimits& limits) noexcept {
+  if (!(span > 0.0)) return std::nullopt;
+  double t_prev = 0.0;
+  RootScanSample e_prev = e0;
+  int short_steps = 0;  // root steps shorter than the floor taken in a row
+  while (t_prev < span) {
+    const double root = stepsToRoot(e_prev, side, limits.window).ahead;
+    const double floor = min_step * e_prev.per_unit;
+    short_steps = root > 0.0 && root < floor && short_steps < limits.max_short_steps ? short_steps + 1 : 0;
+    const double step = short_steps > 0
+                            ? std::max(root, e_prev.safe_step)
+                            : std::max({floor, e_prev.safe_step, std::min(root, limits.max_root_step * e_prev.per_unit)});
+    const double t = std::min(span, t_prev + step);
+    const RootScanSample e_t = f(x0 + side * t);
+    if (e_t.value <= 0.0) {
+      if (e_t.value >= -limits.window || !(e_prev.value > 0.0)) return x0 + side * t;
+      return x0 + side * refineBracket(f, x0, side, t_prev, t, e_t, limits);
+    }
+    t_prev = t;
+    e_prev = e_t;
+  }
+  return std::nullopt;
+}
+
+// Refines a root found in one form of f again in another (the ES decision: the scan's rational velocity, then the
+// velocity the command is flown with): root steps from x until the value is in [-window, 0]. A step below the
+// resolution of x moves it by one ulp instead, so where one ulp of x moves f by more than the window, the answer
+// is the clear one of the two neighbouring values of x. Returns the last point with f <= 0, or x when none was
+// found within max_polish_steps.
+template <class F>
+double polishRoot(const F& f, double x, const RootScanLimits& limits) noexcept {
+  double clear = std::numeric_limits<double>::quiet_NaN();
+  double p = x;
+  for (int k = 0; k < limits.max_polish_steps; ++k) {
+    const RootScanSample e = f(p);
+    if (e.value <= 0.0) {
+      clear = p;
+      if (e.value >= -limits.window) break;
+    }
+    const double step = stepsToRoot(e, 1, limits.window).nearest;
+    if (!std::isfinite(step) || step == 0.0) break;
+    const double next = p + step;
+    p = next != p ? next : std::nextafter(p, std::copysign(std::numeric_limits<double>::infinity(), step));
+  }
+  return std::isnan(clear) ? x : clear;
+}
+
+}  // namespace deconflict::core::internal
