@@ -11,7 +11,7 @@
 // sample is either not finite or NaN, which the scan treats as no step ahead and the refinement as a step out of
 // the bracket.
 //
-// Header only: the scan runs inside the decision's hot path, and its callers' lambdas must inline into it.
+// Header only: the scan runs inside the decision's hot path, and its callers' sample functions must inline into it.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -112,9 +112,13 @@ double refineBracket(const F& f, double x0, int side, double a, double t_b, cons
 // begins inside it: the crossing found is then a later one, never a point with f > 0.
 // Returns a point with value in [-window, 0], or within the tolerance of a crossing; nothing when f stays > 0
 // (or not finite) over the span.
+//
+// flatten: every sample of the scan and of its refinement is inlined into this loop. Left to its heuristics, g++ 12
+// calls the ES scans' sample function out of line once the refinement is a function of its own, and a decision
+// then reads 2-4 % slower (docs/performance.md, "The decision's files").
 template <class F>
-std::optional<double> scanForRoot(const F& f, double x0, const RootScanSample& e0, int side, double span,
-                                  double min_step, const RootScanLimits& limits) noexcept {
+[[gnu::flatten]] std::optional<double> scanForRoot(const F& f, double x0, const RootScanSample& e0, int side,
+                                                   double span, double min_step, const RootScanLimits& limits) noexcept {
   if (!(span > 0.0)) return std::nullopt;
   double t_prev = 0.0;
   RootScanSample e_prev = e0;
