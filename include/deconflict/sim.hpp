@@ -26,7 +26,14 @@ struct OwnshipSpec {
   Vec3 position_m = Vec3::Zero();
   Vec3 velocity_mps = Vec3::Zero();
   double heading_rate_rad_s = 0.0;  ///< planned heading rate (the plan is the nominal motion)
-  core::PlannedPath plan() const { return core::PlannedPath(position_m, velocity_mps, heading_rate_rad_s); }
+  /// A recorded plan (e.g. the ownship's path in a .daa file), in scenario time from 0. Empty: the plan is the
+  /// helix of the fields above. Not empty: position_m and velocity_mps are its first record's (the start state)
+  /// and heading_rate_rad_s stays 0.
+  std::vector<TimedState> recorded_plan;
+  core::PlannedPath plan() const {
+    return recorded_plan.empty() ? core::PlannedPath(position_m, velocity_mps, heading_rate_rad_s)
+                                 : core::PlannedPath(recorded_plan);
+  }
 };
 
 /// A scenario in SI units. Built by io from YAML, or by code.

@@ -22,6 +22,22 @@ double sinc(double u) noexcept {
 
 void IntruderMotion::validate() const {
   constexpr const char* kFn = "IntruderMotion::validate";
+  if (!records.empty()) {
+    validateRecords(kFn, "records", records);
+    // A recorded motion ignores the closed-form fields, so one that was set would be lost without a word.
+    const IntruderMotion closed_form;
+    const auto unchanged = [&](const char* field, bool same) {
+      if (!same) detail::throwPrecondition(kFn, std::string(field) + " must keep its default when records are given");
+    };
+    unchanged("position_m", position_m == closed_form.position_m);
+    unchanged("velocity_mps", velocity_mps == closed_form.velocity_mps);
+    unchanged("heading_rate_rad_s", heading_rate_rad_s == closed_form.heading_rate_rad_s);
+    unchanged("acceleration_mps2", acceleration_mps2 == closed_form.acceleration_mps2);
+    unchanged("acceleration_period_s", acceleration_period_s == closed_form.acceleration_period_s);
+    unchanged("acceleration_knots_mps2", acceleration_knots_mps2.empty());
+    unchanged("acceleration_knot_interval_s", acceleration_knot_interval_s == closed_form.acceleration_knot_interval_s);
+    return;
+  }
   requireFinite(kFn, "position_m", position_m);
   requireFinite(kFn, "velocity_mps", velocity_mps);
   requireFinite(kFn, "heading_rate_rad_s", heading_rate_rad_s);
@@ -74,6 +90,12 @@ Vec3 knotAcceleration(const std::vector<Vec3>& knots, double h, double t) noexce
 }  // namespace
 
 void IntruderMotion::stateAt(double t_s, Vec3& position_m_out, Vec3& velocity_mps_out) const noexcept {
+  if (!records.empty()) {
+    const RecordedSample r = recordedAt(records, t_s);
+    position_m_out = r.position_m;
+    velocity_mps_out = r.velocity_mps;
+    return;
+  }
   // Base motion: horizontal speed s turning at w about the vertical, constant v_z. With gamma(t) = gamma0 + w t,
   // the horizontal displacement (s/w)(sin gamma - sin gamma0, cos gamma0 - cos gamma) equals
   // s t sinc(w t / 2) (cos, sin)(gamma0 + w t / 2): one formula, free of 0/0, for the helix and the line.
@@ -97,6 +119,7 @@ void IntruderMotion::stateAt(double t_s, Vec3& position_m_out, Vec3& velocity_mp
 }
 
 Vec3 IntruderMotion::accelerationAt(double t_s) const noexcept {
+  if (!records.empty()) return recordedAt(records, t_s).acceleration_mps2;
   const double s = std::hypot(velocity_mps.x(), velocity_mps.y());
   const double gamma = headingOf(velocity_mps) + heading_rate_rad_s * t_s;
   const double omega = 2.0 * kPi / acceleration_period_s;

@@ -71,6 +71,20 @@ void Scenario::validate() const {
              detail::str(limits.speed_max_mps) + "]");
   }
 
+  if (!ownship.recorded_plan.empty()) {
+    withPrefix("ownship.recorded_plan", [&] { (void)ownship.plan(); });
+    const TimedState& first = ownship.recorded_plan.front();
+    if (first.t_s != 0.0) fail("ownship.recorded_plan[0].t_s", first.t_s, "must be 0 (the scenario's start)");
+    if (ownship.position_m != first.position_m || ownship.velocity_mps != first.velocity_mps) {
+      detail::throwPrecondition(kFn, "ownship.position_m = " + detail::str(ownship.position_m) +
+                                         " and velocity_mps = " + detail::str(ownship.velocity_mps) +
+                                         " must equal ownship.recorded_plan[0]'s " + detail::str(first.position_m) +
+                                         " and " + detail::str(first.velocity_mps));
+    }
+    if (ownship.heading_rate_rad_s != 0.0)
+      fail("ownship.heading_rate_rad_s", ownship.heading_rate_rad_s, "must be 0 with a recorded plan");
+  }
+
   for (std::size_t i = 0; i < intruders.size(); ++i) {
     const IntruderSpec& b = intruders[i];
     const std::string where = "intruders[" + std::to_string(i) + "] (id '" + b.id + "')";

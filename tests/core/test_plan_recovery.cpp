@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
+#include <vector>
 
 namespace deconflict::core {
 namespace {
@@ -45,6 +47,67 @@ TEST(PlannedPath, VelocityIsDerivativeOfPosition) {
 TEST(PlannedPath, ZeroSpeedThrows) {
   EXPECT_THROW(PlannedPath({0, 0, 0}, {0, 0, 0}, 0.0), PreconditionError);
   EXPECT_THROW(PlannedPath({0, 0, NAN}, {1, 0, 0}, 0.0), PreconditionError);
+}
+
+// Records of the helix of case 1 every `step` seconds, as a recorded ownship plan would hold them.
+std::vector<TimedState> helixRecords(const PlannedPath& helix, double step, double end) {
+  std::vector<TimedState> records;
+  for (double t = 0.0; t <= end + 1e-9; t += step) {
+    const PlanSample s = helix.at(t);
+    records.push_back({t, s.position_m, s.velocity_mps});
+  }
+  return records;
+}
+
+TEST(RecordedPlannedPath, EqualsTheRecordsAtTheRecordTimes) {
+  const PlannedPath helix({-983.1, 0, 50}, {0, 51.5, 5}, -0.0523);
+  const std::vector<TimedState> records = helixRecords(helix, 1.0, 60.0);
+  const PlannedPath recorded(records);
+  EXPECT_TRUE(recorded.recorded());
+  EXPECT_FALSE(helix.recorded());
+  for (const TimedState& r : records) {
+    const PlanSample s = recorded.at(r.t_s);
+    EXPECT_EQ(s.position_m, r.position_m);
+    EXPECT_EQ(s.velocity_mps, r.velocity_mps);
+    EXPECT_EQ(s.heading_rad, headingOf(r.velocity_mps));
+    EXPECT_EQ(s.elevation_rad, elevationOf(r.velocity_mps));
+  }
+}
+
+TEST(RecordedPlannedPath, FollowsTheRecordedHelixBetweenRecords) {
+  // Hermite error over a 1 s record interval on a 985 m radius turn: below a millimetre.
+  const double w = -0.0523;
+  const PlannedPath helix({-983.1, 0, 50}, {0, 51.5, 5}, w);
+  const PlannedPath recorded(helixRecords(helix, 1.0, 60.0));
+  for (double t = 0.0; t <= 60.0; t += 0.173) {
+    EXPECT_NEAR((recorded.at(t).position_m - helix.at(t).position_m).norm(), 0.0, 1e-3) << "t = " << t;
+    EXPECT_NEAR((recorded.at(t).velocity_mps - helix.at(t).velocity_mps).norm(), 0.0, 1e-2) << "t = " << t;
+    EXPECT_NEAR(wrapAngle(recorded.at(t).heading_rad - helix.at(t).heading_rad), 0.0, 1e-4) << "t = " << t;
+    EXPECT_NEAR(recorded.headingRateAt(t), w, 1e-3) << "t = " << t;
+  }
+  // headingRate() and speed() are the first record's; a helix's are its constants at every t.
+  EXPECT_DOUBLE_EQ(recorded.headingRate(), recorded.headingRateAt(0.0));
+  EXPECT_DOUBLE_EQ(recorded.speed(), Vec3(0, 51.5, 5).norm());
+  EXPECT_EQ(helix.headingRateAt(17.0), w);
+  // returnVelocity works on the recorded plan as on the helix: on the plan it is the next planned velocity.
+  const Vec3 on = recorded.at(10.0).position_m;
+  EXPECT_NEAR((recorded.returnVelocity(10.0, 1.0, on, 0.2) - recorded.at(11.0).velocity_mps).norm(), 0.0, 1e-12);
+}
+
+TEST(RecordedPlannedPath, BadRecordsThrowNamingTheRecord) {
+  const auto message = [](std::vector<TimedState> records) -> std::string {
+    try {
+      (void)PlannedPath(std::move(records));
+    } catch (const PreconditionError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(message({}).find("records is empty"), std::string::npos);
+  EXPECT_NE(message({{0, {0, 0, 0}, {50, 0, 0}}, {1, {50, 0, 0}, {0, 0, 0}}}).find("records[1].velocity_mps"),
+            std::string::npos);
+  EXPECT_NE(message({{0, {0, 0, 0}, {50, 0, 0}}, {0, {50, 0, 0}, {50, 0, 0}}}).find("records[1].t_s = 0 must be >"),
+            std::string::npos);
 }
 
 TEST(SegmentSphere, MissesEntersAndStartsInside) {

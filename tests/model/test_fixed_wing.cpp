@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <new>
 #include <string>
+#include <vector>
 
 // Counts heap allocations so that the no-allocation contract of step() and setCommand() can be checked.
 namespace {
@@ -294,6 +295,26 @@ TEST(FixedWing, StepAndCommandDoNotAllocate) {
     flySample(uav);
   }
   EXPECT_EQ(g_allocations.load(), before);
+}
+
+TEST(RecordedMotion, IntruderStateAndPlanSamplesDoNotAllocate) {
+  IntruderMotion motion;
+  std::vector<TimedState> path;
+  for (int k = 0; k <= 20; ++k) {
+    motion.records.push_back({1.0 * k, Vec3(10.0 * k, 0.1 * k * k, 0), Vec3(10, 0.2 * k, 0)});
+    path.push_back({1.0 * k, Vec3(0, 50.0 * k, 100), Vec3(0, 50, 0)});
+  }
+  const core::PlannedPath plan(path);
+  const core::PlannedPath copy = plan;  // shares the records
+  Vec3 p, v;
+  double sum = 0.0;
+  const long before = g_allocations.load();
+  for (double t = -1.0; t < 22.0; t += 0.01) {
+    motion.stateAt(t, p, v);
+    sum += p.x() + motion.accelerationAt(t).y() + copy.at(t).position_m.y() + copy.headingRateAt(t);
+  }
+  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_TRUE(std::isfinite(sum));
 }
 
 }  // namespace
