@@ -1,4 +1,4 @@
-#include "report/trace.hpp"
+#include "io/trace_reader.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -10,7 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace deconflict::report {
+namespace deconflict::io {
 
 const std::array<std::string_view, kNumCols> kColumnNames = {
     "t_s", "x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps", "speed_mps", "heading_deg", "elevation_deg",
@@ -190,4 +190,4 @@ Run readRun(const std::filesystem::path& dir) {
   return run;
 }
 
-}  // namespace deconflict::report
+}  // namespace deconflict::io
