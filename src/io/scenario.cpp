@@ -44,6 +44,10 @@ using yaml::num;
 using yaml::Reader;
 using yaml::Value;
 
+}  // namespace
+
+namespace yaml {
+
 void readLimits(const Reader& r, const Value& v, model::FixedWingLimits& lim) {
   const Map m(r, v,
               {"turn_rate_max_deg_s", "elevation_rate_max_deg_s", "bank_max_deg", "climb_max_deg", "dive_max_deg",
@@ -76,12 +80,12 @@ void readLimits(const Reader& r, const Value& v, model::FixedWingLimits& lim) {
   }
 }
 
-void readAvoidance(const Reader& r, const Value& v, core::GuidanceParams& g) {
+void readAvoidance(const Reader& r, const Value& v, core::GuidanceParams& g, bool radius_required) {
   const Map m(r, v,
               {"r_safe_m", "c_r", "mode", "after_avoidance", "protect_approaching", "tangency_tolerance_m",
                "align_heading_tol_deg", "align_elevation_tol_deg", "recovery_horizon_s", "track_lookahead_s"});
-  g.avoidance.r_safe_m = r.positive(m.require("r_safe_m"));
-  g.avoidance.c_r = r.nonNegative(m.require("c_r"));
+  if (radius_required || m.find("r_safe_m")) g.avoidance.r_safe_m = r.positive(m.require("r_safe_m"));
+  if (radius_required || m.find("c_r")) g.avoidance.c_r = r.nonNegative(m.require("c_r"));
   if (auto* e = m.find("mode")) {
     static constexpr core::ModePolicy kModes[] = {core::ModePolicy::kAuto, core::ModePolicy::kHorizontal,
                                                   core::ModePolicy::kVertical, core::ModePolicy::kCombined};
@@ -97,6 +101,56 @@ void readAvoidance(const Reader& r, const Value& v, core::GuidanceParams& g) {
   if (auto* e = m.find("recovery_horizon_s")) g.recovery_horizon_s = r.positive(*e);
   if (auto* e = m.find("track_lookahead_s")) g.track_lookahead_s = r.nonNegative(*e);
 }
+
+void checkTimeSteps(const Reader& r, const Map& m, double dt_s, double t_sam_s) {
+  // dt must divide t_sam into a whole number of steps (DESIGN 3.6: decisions every t_sam, integration every dt).
+  const Value& where = m.find("dt_s") ? *m.find("dt_s") : (m.find("t_sam_s") ? *m.find("t_sam_s") : m.self());
+  const double ratio = t_sam_s / dt_s;
+  const double whole = std::round(ratio);
+  const std::string rule = "dt_s (" + num(dt_s) + ") must divide t_sam_s (" + num(t_sam_s) +
+                           ") into a whole number of steps, got " + num(ratio);
+  r.check(whole >= 1.0 && std::abs(ratio - whole) <= 1e-9 * whole, where, rule);
+}
+
+void deriveGuidance(const model::FixedWingLimits& lim, double t_sam_s, core::GuidanceParams& g) {
+  // The ES climb / dive limits and the recovery turn-rate limit follow the model limits.
+  g.avoidance.climb_max_rad = lim.climb_max_rad;
+  g.avoidance.dive_max_rad = lim.dive_max_rad;
+  g.turn_rate_max_rad_s = lim.turn_rate_max_rad_s;
+  g.t_sam_s = t_sam_s;
+}
+
+void completeGuidance(const Reader& r, const Value& where, const model::FixedWingLimits& lim, double t_sam_s,
+                      core::GuidanceParams& g) {
+  deriveGuidance(lim, t_sam_s, g);
+  try {
+    g.validate();
+  } catch (const std::invalid_argument& ex) {
+    r.fail(where, ex.what());
+  }
+}
+
+void readStrategyParams(const Reader& r, const Value& v, std::map<std::string, std::map<std::string, double>>& out) {
+  if (!v.node.IsMap()) r.fail(v, "expected a mapping of strategy name to parameters, got " + kindOf(v.node));
+  std::set<std::string> seen;
+  for (auto it = v.node.begin(); it != v.node.end(); ++it) {
+    const std::string name = it->first.IsScalar() ? it->first.Scalar() : "?";
+    const Value sv{it->second, join(v.path, name), lineOf(it->first, v.line)};
+    r.check(seen.insert(name).second, sv, "duplicate key");
+    if (!sv.node.IsMap()) r.fail(sv, "expected a mapping of parameter name to number, got " + kindOf(sv.node));
+    auto& params = out[name];
+    for (auto p = sv.node.begin(); p != sv.node.end(); ++p) {
+      const std::string key = p->first.IsScalar() ? p->first.Scalar() : "?";
+      const Value pv{p->second, join(sv.path, key), lineOf(p->first, sv.line)};
+      r.check(params.find(key) == params.end(), pv, "duplicate key");
+      params[key] = r.number(pv);
+    }
+  }
+}
+
+}  // namespace yaml
+
+namespace {
 
 void readOwnship(const Reader& r, const Value& v, const model::FixedWingLimits& lim, const Value* limits_value,
                  sim::OwnshipSpec& own) {
@@ -155,24 +209,6 @@ sim::IntruderSpec readIntruder(const Reader& r, const Value& v) {
   return spec;
 }
 
-void readStrategyParams(const Reader& r, const Value& v, std::map<std::string, std::map<std::string, double>>& out) {
-  if (!v.node.IsMap()) r.fail(v, "expected a mapping of strategy name to parameters, got " + kindOf(v.node));
-  std::set<std::string> seen;
-  for (auto it = v.node.begin(); it != v.node.end(); ++it) {
-    const std::string name = it->first.IsScalar() ? it->first.Scalar() : "?";
-    const Value sv{it->second, join(v.path, name), lineOf(it->first, v.line)};
-    r.check(seen.insert(name).second, sv, "duplicate key");
-    if (!sv.node.IsMap()) r.fail(sv, "expected a mapping of parameter name to number, got " + kindOf(sv.node));
-    auto& params = out[name];
-    for (auto p = sv.node.begin(); p != sv.node.end(); ++p) {
-      const std::string key = p->first.IsScalar() ? p->first.Scalar() : "?";
-      const Value pv{p->second, join(sv.path, key), lineOf(p->first, sv.line)};
-      r.check(params.find(key) == params.end(), pv, "duplicate key");
-      params[key] = r.number(pv);
-    }
-  }
-}
-
 /// Builds the strategy to surface unknown names and parameters now, at the line that names them.
 void checkStrategy(const Reader& r, const Value& v, const std::string& name, const sim::Scenario& s) {
   try {
@@ -221,33 +257,16 @@ LoadedScenario loadScenario(const std::filesystem::path& path) {
   s.duration_s = r.positive(m.require("duration_s"));
   if (auto* e = m.find("dt_s")) s.dt_s = r.positive(*e);
   if (auto* e = m.find("t_sam_s")) s.t_sam_s = r.positive(*e);
-  {
-    // dt must divide t_sam into a whole number of steps (DESIGN 3.6: decisions every t_sam, integration every dt).
-    const double ratio = s.t_sam_s / s.dt_s;
-    const double whole = std::round(ratio);
-    const Value* where = m.find("dt_s") ? m.find("dt_s") : (m.find("t_sam_s") ? m.find("t_sam_s") : &top);
-    const std::string rule = "dt_s (" + num(s.dt_s) + ") must divide t_sam_s (" + num(s.t_sam_s) +
-                             ") into a whole number of steps, got " + num(ratio);
-    r.check(whole >= 1.0 && std::abs(ratio - whole) <= 1e-9 * whole, *where, rule);
-    r.check(s.duration_s >= s.t_sam_s, m.require("duration_s"),
-            "must be >= t_sam_s (" + num(s.t_sam_s) + "), got " + num(s.duration_s));
-  }
+  yaml::checkTimeSteps(r, m, s.dt_s, s.t_sam_s);
+  r.check(s.duration_s >= s.t_sam_s, m.require("duration_s"),
+          "must be >= t_sam_s (" + num(s.t_sam_s) + "), got " + num(s.duration_s));
   if (auto* e = m.find("seed")) s.seed = r.unsignedInteger(*e);
   if (auto* e = m.find("strategy")) out.strategy = r.string(*e);
 
   const Value* limits_value = m.find("limits");
-  if (limits_value) readLimits(r, *limits_value, s.limits);
-  readAvoidance(r, m.require("avoidance"), s.guidance);
-  // The ES climb / dive limits and the recovery turn-rate limit follow the model limits.
-  s.guidance.avoidance.climb_max_rad = s.limits.climb_max_rad;
-  s.guidance.avoidance.dive_max_rad = s.limits.dive_max_rad;
-  s.guidance.turn_rate_max_rad_s = s.limits.turn_rate_max_rad_s;
-  s.guidance.t_sam_s = s.t_sam_s;
-  try {
-    s.guidance.validate();
-  } catch (const std::invalid_argument& ex) {
-    r.fail(m.require("avoidance"), ex.what());
-  }
+  if (limits_value) yaml::readLimits(r, *limits_value, s.limits);
+  yaml::readAvoidance(r, m.require("avoidance"), s.guidance, true);
+  yaml::completeGuidance(r, m.require("avoidance"), s.limits, s.t_sam_s, s.guidance);
 
   readOwnship(r, m.require("ownship"), s.limits, limits_value, s.ownship);
 
@@ -267,7 +286,7 @@ LoadedScenario loadScenario(const std::filesystem::path& path) {
     s.intruders.push_back(std::move(spec));
   }
 
-  if (auto* e = m.find("strategy_params")) readStrategyParams(r, *e, s.strategy_params);
+  if (auto* e = m.find("strategy_params")) yaml::readStrategyParams(r, *e, s.strategy_params);
 
   try {
     s.validate();

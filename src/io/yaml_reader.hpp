@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <initializer_list>
+#include <map>
 #include <set>
 #include <string>
 #include <utility>
@@ -46,6 +47,15 @@ inline int lineOf(const YAML::Node& n, int fallback) {
   const int line = n.Mark().line;
   return line >= 0 ? line + 1 : fallback;
 }
+
+/// A UAV id or scenario name: non-empty, not "." or "..", only letters, digits, '_', '-' and '.', so that it is
+/// safe in CSV fields and as a directory name.
+inline bool isIdentifier(const std::string& s) {
+  return !s.empty() && s != "." && s != ".." && std::all_of(s.begin(), s.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '_' || c == '-' || c == '.';
+  });
+}
+inline constexpr const char* kIdentifierRule = "must be non-empty and use only letters, digits, '_', '-' and '.'";
 
 class Reader {
  public:
@@ -113,13 +123,10 @@ class Reader {
     return v.node.Scalar();
   }
 
-  /// Letters, digits, '_', '-', '.': safe in CSV fields and as a directory name.
+  /// Letters, digits, '_', '-', '.': safe in CSV fields and as a directory name (isIdentifier).
   std::string identifier(const Value& v) const {
     const std::string s = string(v);
-    const bool ok = !s.empty() && s != "." && s != ".." && std::all_of(s.begin(), s.end(), [](unsigned char c) {
-      return std::isalnum(c) || c == '_' || c == '-' || c == '.';
-    });
-    check(ok, v, "\"" + s + "\" must be non-empty and use only letters, digits, '_', '-' and '.'");
+    check(isIdentifier(s), v, "\"" + s + "\" " + kIdentifierRule);
     return s;
   }
 
@@ -202,6 +209,23 @@ class Map {
   std::vector<Value> entries_;
   std::vector<std::string> keys_;
 };
+
+
+// The run settings a scenario file shares with a .daa settings file (defined in scenario.cpp).
+
+/// `limits:` into `lim`, each key checked as read, then FixedWingLimits::validate (reported at `v`).
+void readLimits(const Reader& r, const Value& v, model::FixedWingLimits& lim);
+/// `avoidance:` into `g`; r_safe_m and c_r are required when `radius_required` (a scenario), optional otherwise.
+void readAvoidance(const Reader& r, const Value& v, core::GuidanceParams& g, bool radius_required);
+/// `strategy_params:`, strategy name to parameter name to number.
+void readStrategyParams(const Reader& r, const Value& v, std::map<std::string, std::map<std::string, double>>& out);
+/// dt_s must divide t_sam_s into a whole number of steps; reported at m's dt_s, else its t_sam_s, else m itself.
+void checkTimeSteps(const Reader& r, const Map& m, double dt_s, double t_sam_s);
+/// Sets the guidance limits that follow the model's (ES climb / dive, recovery turn rate) and t_sam.
+void deriveGuidance(const model::FixedWingLimits& lim, double t_sam_s, core::GuidanceParams& g);
+/// deriveGuidance, then GuidanceParams::validate, reported at `where`.
+void completeGuidance(const Reader& r, const Value& where, const model::FixedWingLimits& lim, double t_sam_s,
+                      core::GuidanceParams& g);
 
 /// Parses a whole YAML file; a missing file or a syntax error is a ScenarioError naming the file (and line).
 inline YAML::Node loadFile(const std::string& file) {
