@@ -21,6 +21,9 @@ find_package(benchmark REQUIRED)
 # Monte Carlo sweeps: threads through TBB; ranks through MPI when it is installed (the sweep also runs without it).
 find_package(TBB REQUIRED)
 find_package(MPI COMPONENTS CXX)
+# .daa geodetic frames. Debian's libgeographiclib-dev ships a find module (FindGeographicLib.cmake), no package config.
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib /usr/local/share/cmake/GeographicLib)
+find_package(GeographicLib REQUIRED)
 
 add_library(deconflict_options INTERFACE)
 target_compile_options(deconflict_options INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${DECONFLICT_WERROR}>:-Werror>)
