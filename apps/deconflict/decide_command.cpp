@@ -1,4 +1,4 @@
-// deconflict decide: the JSON-lines decision service (DESIGN.md section 6). One stateless decision per line.
+// deconflict decide: the JSON-lines decision service (docs/design.md section 6.4). One stateless decision per line.
 #include "commands.hpp"
 
 #include <deconflict/io.hpp>

@@ -1,4 +1,4 @@
-// One ES decision (Table 1, section V) with exact tangency in 3-D (DESIGN.md 3.1-3.3): detection, priority,
+// One ES decision (Table 1, section V) with exact tangency in 3-D (docs/design.md sections 4.1-4.5): detection, priority,
 // then heading, elevation and combined mode in that order, else the best effort.
 //
 // The pieces, each in its own file of src/core: the joint cone margin of a candidate ownship velocity and its
