@@ -1,6 +1,6 @@
 #pragma once
 // The best effort of one ES decision when no manoeuvre solver found an exact solution (private to src/core;
-// DESIGN 3.2: maximise the miss distance), and the pull-back of a best-effort point that clears after all.
+// docs/design.md section 4.5: maximise the miss distance), and the pull-back of a best-effort point that clears after all.
 #include "core/manoeuvres.hpp"
 
 namespace deconflict::core::internal {

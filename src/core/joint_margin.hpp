@@ -1,6 +1,6 @@
 #pragma once
 // The joint cone margin of a candidate ownship velocity against the constrained intruders of one ES decision,
-// and their predicted miss (private to src/core; DESIGN.md 3.1-3.3).
+// and their predicted miss (private to src/core; docs/design.md sections 4.1-4.5).
 //
 // The joint margin F(V_a) = max_i coneMargin(R_i, V_b,i - V_a, A_t) is positive while some constrained intruder
 // would pass inside A_t and zero at exact tangency; the manoeuvre solvers scan it over an ownship angle with

@@ -406,7 +406,7 @@ TEST(DaaFly, NoneReproducesTheRecordedIntruderAtTheRecords) {
   // And the ownship flies its recorded path: `none` holds the initial speed, while the example's positions, on
   // geodesics at 914 m above the ellipsoid, advance (R + h) / R = 1.00014 times the recorded ground speed, which
   // over its 7.7 km is 1.1 m.
-  EXPECT_LT(run.metrics.max_path_deviation_m, 1.5);
+  EXPECT_LT(run.metrics.cost.max_path_deviation_m, 1.5);
 }
 
 // ---- Write -> read: the same states to the file's precision. ----
