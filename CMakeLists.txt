@@ -34,6 +34,7 @@ target_link_libraries(deconflict_options INTERFACE Eigen3::Eigen Boost::headers)
 add_subdirectory(src/core)
 add_subdirectory(src/model)
 add_subdirectory(src/sim)
+add_subdirectory(src/robust)
 add_subdirectory(src/strategies)
 add_subdirectory(src/io)
 add_subdirectory(src/report)
@@ -41,7 +42,7 @@ add_subdirectory(src/report)
 # The library as one target for embedding: #include <deconflict/deconflict.hpp>.
 add_library(deconflict INTERFACE)
 add_library(deconflict::deconflict ALIAS deconflict)
-target_link_libraries(deconflict INTERFACE $<TARGET_NAME_IF_EXISTS:deconflict_report> deconflict_io deconflict_strategies deconflict_sim deconflict_model deconflict_core)
+target_link_libraries(deconflict INTERFACE $<TARGET_NAME_IF_EXISTS:deconflict_report> deconflict_io deconflict_strategies deconflict_robust deconflict_sim deconflict_model deconflict_core)
 
 add_subdirectory(apps/deconflict)
 

@@ -11,8 +11,9 @@
 
 namespace deconflict::core {
 
-/// Where a strategy's equations come from: taken from the source, or our derivation.
-enum class Provenance { kPublished, kReconstructed, kBound };
+/// Where a strategy's equations come from: taken from a source, reconstructed where the source could not be read,
+/// a bound (not deployable), or our own design.
+enum class Provenance { kPublished, kReconstructed, kBound, kOurs };
 std::string_view toString(Provenance p) noexcept;
 
 struct StrategyInput {

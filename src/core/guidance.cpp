@@ -34,6 +34,7 @@ std::string_view toString(Provenance p) noexcept {
   switch (p) {
     case Provenance::kPublished: return "published";
     case Provenance::kReconstructed: return "reconstructed";
+    case Provenance::kOurs: return "ours";
     case Provenance::kBound: return "bound";
   }
   return "?";

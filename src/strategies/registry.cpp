@@ -1,6 +1,7 @@
 #include <deconflict/clairvoyant.hpp>
 #include <deconflict/strategies.hpp>
 #include <deconflict/strategies/baselines.hpp>
+#include <deconflict/strategies/es_robust.hpp>
 
 #include <stdexcept>
 #include <string>
@@ -21,6 +22,7 @@ std::unique_ptr<core::Strategy> make(const StrategyContext& context) {
 // Display order. Baselines add their entries here.
 constexpr Entry kEntries[] = {
     {"es", &make<EsStrategy>},
+    {"es-robust", &make<EsRobustStrategy>},
     {"fftc", &make<FftcStrategy>},
     {"dapf", &make<DapfStrategy>},
     {"orca", &make<OrcaStrategy>},
@@ -41,6 +43,7 @@ ParameterList strategyParameters(const core::Strategy& strategy) {
   if (const auto* s = dynamic_cast<const DapfStrategy*>(&strategy)) return s->params().list();
   if (const auto* s = dynamic_cast<const OrcaStrategy*>(&strategy)) return s->params().list();
   if (const auto* s = dynamic_cast<const MvpStrategy*>(&strategy)) return s->params().list();
+  if (const auto* s = dynamic_cast<const EsRobustStrategy*>(&strategy)) return s->params().list();
   return {};
 }
 

@@ -1,6 +1,11 @@
 // The flight engine: time base, observed nodes, the continuous closest approach, policies.
 #include <deconflict/engine.hpp>
 
+// GCC 12 at -O2 reports a false -Wrestrict inside std::string's copy (GCC bug 105329) in the message helper below.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
+
 #include <Eigen/Geometry>
 
 #include <gtest/gtest.h>

@@ -1,0 +1,94 @@
+#pragma once
+/// @file planner.hpp
+/// The decision of es-robust (docs/robust.md section 4): among commands the ownship holds (turn at the limit to a
+/// heading, climb or dive to an elevation, speed within limits, then hold), the smallest change from the command it
+/// would fly without intruders (the plan-tracking law's) whose predicted
+/// path keeps every intruder model's tube at or beyond A_t over the horizon, in Table 1's order: heading on the
+/// locked side, then elevation, then both, then speed; with none clear, the command with the largest worst-case
+/// clearance (status infeasible). A chosen command is resolved to the boundary: its margin (clearance - A_t) is 0
+/// to kBoundaryToleranceM, on the clear side, whenever a change was needed.
+///
+/// Allocation: buffers are sized at construction (max intruders x models, horizon nodes); decide allocates nothing.
+
+#include <deconflict/avoidance.hpp>
+#include <deconflict/robust/prediction.hpp>
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+namespace deconflict::robust {
+
+/// The margin of an exact boundary is in [0, kBoundaryToleranceM] (the 1e-6 m, with room for round-off).
+inline constexpr double kBoundaryToleranceM = 1e-7;
+
+struct PlannerParams {
+  double horizon_s = 60.0;                    ///< look-ahead of conflict detection and of every candidate
+  double model_weight_min = 0.05;             ///< intruder models with less plausibility are left out of the set
+  double heading_step_rad = degToRad(5.0);    ///< scan step of the heading search
+  double elevation_step_rad = degToRad(2.0);  ///< scan step of the elevation search
+  double combined_elevation_weight = 1.5;     ///< cost |d heading| + this |d elevation| among combined commands
+  /// Throws PreconditionError naming the field, its value and the rule.
+  void validate() const;
+};
+
+/// What a search found.
+struct PlanResult {
+  HoldCommand command;
+  core::Mode mode = core::Mode::kNone;
+  core::Status status = core::Status::kOk;
+  double margin_m = 0.0;   ///< clearance - A_t of the command's predicted path (worst over the set)
+  int side_horizontal = 0;  ///< +1 left, -1 right, 0 unused
+  int side_vertical = 0;    ///< +1 up, -1 down, 0 unused
+  bool speed_changed = false;
+  int evaluations = 0;      ///< predicted paths evaluated
+};
+
+/// The predictions of one decision and the searches over them.
+class Planner {
+ public:
+  Planner() = default;
+  Planner(const PlannerParams& params, const TubeParams& tube, const model::FixedWingLimits& limits, double t_sam_s,
+          double alert_m, std::size_t max_intruders);
+
+  /// Rebuilds the set of intruder predictions from the tracker's estimates.
+  void predict(std::span<const MotionEstimate> estimates);
+  std::span<const IntruderPrediction> predictions() const noexcept { return {predictions_.data(), count_}; }
+
+  /// Worst margin (clearance - A_t) of a path over the set, from look-ahead s_from; +infinity with no intruder.
+  double margin(const SampledPath& path, double s_from = 0.0) const noexcept;
+  /// Margin of holding `c` from `start` (the path is left in scratch()).
+  double holdMargin(const OwnshipKinematics& start, const HoldCommand& c, double s_from = 0.0) const noexcept;
+  /// Margin of the plan-tracking law from `start` at plan time plan_t_s (the path is left in scratch()).
+  double trackMargin(const OwnshipKinematics& start, const core::PlannedPath& plan, double plan_t_s,
+                     double lookahead_s) const noexcept;
+
+  /// The search, in Table 1's order, with the episode's side lock (0: free; the result says what it used). Changes
+  /// are measured from `reference`, the command the ownship would fly without intruders (the way back to the plan):
+  /// the chosen command is the clear one nearest to it, so a manoeuvre shrinks back as the conflict eases.
+  PlanResult solve(const OwnshipKinematics& start, const HoldCommand& reference, core::SideLock lock) const noexcept;
+
+  const SampledPath& scratch() const noexcept { return scratch_; }
+  std::size_t nodes() const noexcept { return nodes_; }
+  const OwnshipPredictor& predictor() const noexcept { return predictor_; }
+  double alert() const noexcept { return alert_m_; }
+
+ private:
+  // The smallest change of one parameter (heading offset, elevation, speed) from `from` towards `to` whose margin is
+  // >= 0, resolved to the boundary; false when none in [from, to] is clear.
+  template <class MarginOf>
+  bool smallestClear(MarginOf&& margin_of, double from, double to, double step, double& x, double& m, int& evaluations) const noexcept;
+  PlanResult bestEffort(const OwnshipKinematics& start, const HoldCommand& reference, bool inside) const noexcept;
+
+  PlannerParams params_;
+  TubeParams tube_;
+  OwnshipPredictor predictor_;
+  double t_sam_s_ = 1.0;
+  double alert_m_ = 0.0;
+  std::size_t nodes_ = 0;
+  std::vector<IntruderPrediction> predictions_;
+  std::size_t count_ = 0;
+  mutable SampledPath scratch_;
+};
+
+}  // namespace deconflict::robust

@@ -1,0 +1,139 @@
+#pragma once
+/// @file prediction.hpp
+/// Prediction over a set (docs/robust.md section 3): each intruder's future as the paths of its plausible motion
+/// models plus a tube whose radius grows with look-ahead time, the ownship's future as it can fly a command (the
+/// fixed-wing model's turn, climb and speed limits, turn at the limit then hold), and the clearance between them:
+/// min over s in [0, horizon] of |P_a(s) - P_b(s)| - r(s).
+///
+/// Geometry: every path is sampled at nodes s_k = k ds (ds = t_sam) with positions and velocities; between nodes
+/// it is the cubic Hermite interpolant of those. That interpolant IS the predicted geometry: clearances, their
+/// times and the exact boundary of a chosen command (clearance = A_t to 1e-6 m) refer to it. It differs from the
+/// model's own motion by under a millimetre for turns of 10 deg/s at t_sam = 1 s (Hermite error V w^3 ds^4 / 384).
+///
+/// The tube: the true path of an intruder whose acceleration departs from its model's by at most a_h horizontally
+/// and a_v vertically, with the velocity departure bounded by dv_h and dv_v, stays within
+///   r_dev(s) = sqrt(r_h(s)^2 + r_v(s)^2),  r_x(s) = a_x s^2 / 2 (s <= dv_x / a_x), dv_x (s - dv_x / (2 a_x)) after,
+/// of the model's path (tests/robust: containment over thousands of seeded deviations). The estimate's own
+/// uncertainty adds k (sigma_p + sigma_v s + sigma_a s^2 / 2).
+
+#include <deconflict/model.hpp>
+#include <deconflict/plan.hpp>
+#include <deconflict/robust/tracker.hpp>
+
+#include <cstddef>
+#include <vector>
+
+namespace deconflict::robust {
+
+struct TubeParams {
+  double horizontal_acceleration_mps2 = 0.5;  ///< a_h: departure of the true horizontal acceleration from the model's
+  double vertical_acceleration_mps2 = 0.25;   ///< a_v
+  double horizontal_velocity_mps = 5.0;       ///< dv_h: bound of the horizontal velocity departure
+  double vertical_velocity_mps = 2.5;         ///< dv_v
+  double sigma_scale = 2.0;                   ///< k on the estimate's sigmas (about 95 %)
+  /// Throws PreconditionError naming the field, its value and the rule.
+  void validate() const;
+};
+
+/// The tube radius about an intruder's predicted path, s seconds ahead, and its rate.
+struct TubeRadius {
+  double r_m = 0.0;
+  double rate_mps = 0.0;
+};
+TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, double s) noexcept;
+/// The deviation part alone (no estimate uncertainty): the containment bound.
+double deviationRadius(const TubeParams& tube, double s) noexcept;
+
+/// Positions and velocities at nodes s_k = k ds, k = 0 .. nodes - 1, with the cubic Hermite interpolant between
+/// them. Capacity fixed at construction; refilling never allocates.
+class SampledPath {
+ public:
+  SampledPath() = default;
+  SampledPath(std::size_t capacity, double ds_s);
+  void resize(std::size_t nodes) noexcept { n_ = nodes; }
+  std::size_t nodes() const noexcept { return n_; }
+  std::size_t capacity() const noexcept { return p_.size(); }
+  double ds() const noexcept { return ds_; }
+  double horizon() const noexcept { return n_ > 0 ? static_cast<double>(n_ - 1) * ds_ : 0.0; }
+  Vec3& position(std::size_t k) noexcept { return p_[k]; }
+  Vec3& velocity(std::size_t k) noexcept { return v_[k]; }
+  const Vec3& position(std::size_t k) const noexcept { return p_[k]; }
+  const Vec3& velocity(std::size_t k) const noexcept { return v_[k]; }
+  /// Position and velocity at s in [0, horizon] (clamped) on the Hermite interpolant.
+  void at(double s, Vec3& position_m, Vec3& velocity_mps) const noexcept;
+
+ private:
+  std::vector<Vec3> p_, v_;
+  double ds_ = 1.0;
+  std::size_t n_ = 0;
+};
+
+/// An intruder model's prediction: the path and the tube radius at each node.
+struct IntruderPrediction {
+  int intruder = -1;                 ///< index into the tracker's estimates
+  MotionModel model = MotionModel::kConstantVelocity;
+  SampledPath path;
+  std::vector<TubeRadius> tube;      ///< per node
+  const MotionEstimate* estimate = nullptr;
+  TubeParams tube_params;
+};
+/// Fills `out` (capacity >= nodes) with model `m` of estimate `e` over `nodes` nodes.
+void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& tube, std::size_t nodes,
+                     IntruderPrediction& out) noexcept;
+
+/// The closest point of an ownship path to an intruder's tube: value = min over s of |P_a - P_b| - r.
+struct Clearance {
+  double value_m = std::numeric_limits<double>::infinity();
+  double s = 0.0;  ///< look-ahead time of the minimum
+};
+/// Over s in [s_from, horizon] (both paths share ds and nodes). Local minima between nodes are refined in continuous
+/// time (Illinois on the derivative) to kClearanceTimeTolerance.
+Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double s_from = 0.0) noexcept;
+inline constexpr double kClearanceTimeTolerance = 1e-9;
+
+/// What the ownship is asked to hold (absolute angles, SI).
+struct HoldCommand {
+  double heading_rad = 0.0;
+  double elevation_rad = 0.0;
+  double speed_mps = 0.0;
+};
+
+/// The ownship's state as the predictor integrates it.
+struct OwnshipKinematics {
+  Vec3 position_m = Vec3::Zero();
+  double speed_mps = 0.0;
+  double heading_rad = 0.0;
+  double elevation_rad = 0.0;
+  double bank_rad = 0.0;
+};
+
+/// The ownship flown in the head with the fixed-wing model's rules (model::FixedWing::setCommand, ideal or lagged
+/// response), one command per t_sam.
+class OwnshipPredictor {
+ public:
+  OwnshipPredictor() = default;
+  OwnshipPredictor(const model::FixedWingLimits& limits, double t_sam_s) : limits_(limits), t_sam_s_(t_sam_s) {}
+
+  /// Holding `c` from `start` over `nodes` nodes (the command repeated every sample: turn at the limit to the
+  /// heading, then hold).
+  void hold(const OwnshipKinematics& start, const HoldCommand& c, std::size_t nodes, SampledPath& out) const noexcept;
+
+  /// Flying the plan-tracking law (PlannedPath::returnVelocity with gain 1 / lookahead, the plan's speed) from
+  /// `start` at plan time `plan_t_s`, over `nodes` nodes.
+  void track(const OwnshipKinematics& start, const core::PlannedPath& plan, double plan_t_s, double lookahead_s,
+             std::size_t nodes, SampledPath& out) const noexcept;
+
+  /// One sample of the model under a command: the state t_sam later.
+  OwnshipKinematics step(const OwnshipKinematics& s, const HoldCommand& c) const noexcept;
+
+  const model::FixedWingLimits& limits() const noexcept { return limits_; }
+
+ private:
+  model::FixedWingLimits limits_;
+  double t_sam_s_ = 1.0;
+};
+
+/// The kinematic state of a position and velocity (bank given).
+OwnshipKinematics kinematicsOf(const Vec3& position_m, const Vec3& velocity_mps, double bank_rad) noexcept;
+
+}  // namespace deconflict::robust

@@ -1,0 +1,121 @@
+#pragma once
+/// @file tracker.hpp
+/// Intruder tracking for es-robust (docs/robust.md section 2): from the reports the ownship actually receives
+/// (positions and velocities, never accelerations), a per-intruder estimate of its motion under three models:
+///   - constant velocity (CV),
+///   - constant turn (CT): constant horizontal speed and turn rate, constant climb rate (a helix),
+///   - constant acceleration (CA): a constant acceleration vector,
+/// with a plausibility weight per model.
+///
+/// Method: a windowed weighted least-squares fit over the last reports (at most `window`, none older than
+/// `max_age_s`), not an interacting-multiple-model filter. Why: with exact reports a fit is exact for every model
+/// that holds (two reports give a constant turn rate to round-off, the test in tests/robust), an IMM's Kalman
+/// filters would need a process noise that makes them inexact; the window bounds the lag behind a change of
+/// motion to a few samples; the fit is deterministic, allocation-free and its covariance comes from the normal
+/// equations. Noise enters as the report sigmas, which weigh positions against velocities and give the estimate's
+/// own sigmas (they widen the prediction tube).
+///
+/// Model plausibility: the weighted residual sum of squares of each model over the window, turned into a weight
+/// exp(-chi2 / 2) with a penalty of one unit of chi2 per fitted parameter beyond CV's (an AIC-like preference for
+/// the simpler model), normalised. Residuals are floored at `sigma_floor` so that exact reports do not make the
+/// weights infinitely sharp.
+///
+/// Tracks are keyed by IntruderState::id, start at the first report, survive gaps and intruders that appear late,
+/// and are dropped after `drop_after_s` of silence. Capacity is fixed at construction; nothing is allocated
+/// afterwards.
+///
+/// Simplifications: the report time is the sample time (no latency); reports are taken as independent.
+
+#include <deconflict/avoidance.hpp>
+
+#include <array>
+#include <cstddef>
+#include <limits>
+#include <span>
+#include <vector>
+
+namespace deconflict::robust {
+
+enum class MotionModel { kConstantVelocity, kConstantTurn, kConstantAcceleration };
+inline constexpr std::size_t kMotionModels = 3;
+
+inline constexpr int kMaxWindow = 64;
+
+struct TrackerParams {
+  int window = 5;                    ///< reports per fit, in [2, kMaxWindow]
+  double max_age_s = 6.0;            ///< reports older than this (relative to the newest) leave the fit
+  double drop_after_s = 5.0;         ///< a track without a report for this long is dropped
+  double position_sigma_m = 0.0;     ///< 1-sigma noise of a reported position (0: exact sensing)
+  double velocity_sigma_mps = 0.0;   ///< 1-sigma noise of a reported velocity (0: exact sensing)
+  /// Residual floor of the model test (m/s): exact reports still leave round-off and the unmodelled part of a
+  /// real motion; 0.05 m/s is far above round-off and far below what separates the models after 2 s (a 1 deg/s
+  /// turn at 50 m/s moves the velocity by 0.9 m/s per second).
+  double sigma_floor_mps = 0.05;
+  /// Throws PreconditionError naming the field, its value and the rule.
+  void validate() const;
+};
+
+/// The motion of one intruder as the tracker sees it, at the time of its newest report.
+struct MotionEstimate {
+  int id = -1;
+  double t_s = 0.0;                   ///< time of the newest report
+  int reports = 0;                    ///< reports in the fit
+  Vec3 position_m = Vec3::Zero();     ///< at t_s, smoothed along the fitted motion
+  Vec3 velocity_mps = Vec3::Zero();   ///< CV's velocity at t_s
+  double turn_rate_rad_s = 0.0;       ///< CT: horizontal turn rate
+  double horizontal_speed_mps = 0.0;  ///< CT: horizontal speed
+  double heading_rad = 0.0;           ///< CT: heading at t_s
+  double climb_rate_mps = 0.0;        ///< CT: vertical speed
+  Vec3 ca_velocity_mps = Vec3::Zero();  ///< CA: velocity at t_s
+  Vec3 acceleration_mps2 = Vec3::Zero();  ///< CA: acceleration
+  std::array<double, kMotionModels> weight{1.0, 0.0, 0.0};  ///< plausibility per MotionModel, sums to 1
+  // 1-sigma uncertainty of the estimate itself (from the fit; 0 with exact reports).
+  double position_sigma_m = 0.0;
+  double velocity_sigma_mps = 0.0;
+  double acceleration_sigma_mps2 = 0.0;  ///< of CA's acceleration, and CT's V * sigma(turn rate)
+};
+
+/// Tracks of up to `capacity` intruders.
+class Tracker {
+ public:
+  /// Throws PreconditionError on bad params or capacity 0.
+  Tracker(const TrackerParams& params, std::size_t capacity);
+
+  /// Takes the reports of time t_s (one per intruder seen; ids must be >= 0 and distinct). Tracks silent for
+  /// drop_after_s are dropped first. Throws PreconditionError on a non-finite report, a time not after the
+  /// previous update's, a negative or repeated id, or more simultaneous tracks than the capacity.
+  void update(double t_s, std::span<const core::IntruderState> reports);
+
+  /// The estimates of the live tracks, in the order of their first report.
+  std::span<const MotionEstimate> estimates() const noexcept { return {estimates_.data(), live_}; }
+  /// The estimate of intruder `id`, or null.
+  const MotionEstimate* find(int id) const noexcept;
+  double lastUpdate() const noexcept { return last_t_; }
+  const TrackerParams& params() const noexcept { return params_; }
+
+ private:
+  struct Report {
+    double t_s;
+    Vec3 p, v;
+  };
+  struct Track {
+    int id = -1;
+    double last_s = 0.0;
+    std::size_t count = 0;  // reports held (<= window)
+    std::size_t head = 0;   // index of the newest in the ring
+    std::vector<Report> ring;
+  };
+  void fit(const Track& track, MotionEstimate& out) const noexcept;
+
+  TrackerParams params_;
+  std::vector<Track> tracks_;  // live tracks first, in first-report order
+  std::vector<MotionEstimate> estimates_;
+  std::size_t live_ = 0;
+  double last_t_ = -std::numeric_limits<double>::infinity();
+};
+
+/// Position and velocity of an estimate's model `m` at `s` seconds after its time (s >= 0; CA's speed is not
+/// bounded here: callers bound the horizon).
+void predictState(const MotionEstimate& e, MotionModel m, double s, Vec3& position_m, Vec3& velocity_mps) noexcept;
+
+}  // namespace deconflict::robust

@@ -1,0 +1,79 @@
+#pragma once
+/// @file es_robust.hpp
+/// `es-robust` (provenance: ours; docs/robust.md): ES's way of avoiding (smallest change first, heading before
+/// elevation, no speed change unless it must, one-sided episodes, recovery to the plan) with each cause of its
+/// losses removed:
+///   - intruders are tracked (robust/tracker.hpp) and predicted with their estimated turn or acceleration,
+///   - over a set: each plausible model's path plus a tube that grows with look-ahead (robust/prediction.hpp),
+///   - the ownship's candidates are flown in the head with the model's turn, climb and speed limits,
+///   - the choice is the smallest change clear of every tube over the horizon, resolved to the boundary, with the
+///     best worst-case clearance when none is clear (robust/planner.hpp),
+///   - recovery is the plan-tracking law, started only when its predicted path is clear of every tube by the
+///     hysteresis margin, and abandoned (back to avoidance) only when it is predicted in conflict.
+///
+/// Phases: nominal (tracking the plan) -> avoiding (a held command) -> recovering (tracking the re-timed plan) ->
+/// nominal once back on the plan. The side lock is set by the episode's first manoeuvre on each axis.
+
+#include <deconflict/robust/planner.hpp>
+#include <deconflict/robust/tracker.hpp>
+#include <deconflict/strategies/baselines.hpp>
+
+#include <string_view>
+
+namespace deconflict::strategies {
+
+struct EsRobustParams {
+  robust::PlannerParams planner;
+  robust::TrackerParams tracker;
+  robust::TubeParams tube;
+  /// Avoidance ends when the plan-tracking path is predicted clear of every tube by this beyond A_t; recovery goes
+  /// back to avoidance only when that path is predicted in conflict (margin < 0). The band in between is what
+  /// keeps alerting from chattering.
+  double hysteresis_m = 10.0;
+  double track_lookahead_s = 10.0;     ///< plan-tracking gain 1 / L, as ES's nominal flight
+  double on_plan_m = 10.0;             ///< recovery is complete within this of the (re-timed) plan
+  double on_plan_heading_rad = degToRad(2.0);
+  /// Reads `strategy_params.es-robust` (SI keys, listed by list()); throws std::invalid_argument naming a bad or
+  /// unknown key.
+  static EsRobustParams fromContext(const StrategyContext& context);
+  ParameterList list() const;
+};
+
+/// What the last decision saw and chose, for traces, reports and tests.
+struct EsRobustTelemetry {
+  double return_margin_m = 0.0;   ///< margin of the plan-tracking path (the conflict test)
+  robust::PlanResult plan;        ///< the search's result during avoidance
+};
+
+class EsRobustStrategy final : public core::Strategy {
+ public:
+  explicit EsRobustStrategy(const StrategyContext& context);
+  std::string_view name() const noexcept override { return "es-robust"; }
+  core::Provenance provenance() const noexcept override { return core::Provenance::kOurs; }
+  /// One decision; input.t_s must increase from call to call (tracks are kept between calls).
+  core::StrategyOutput decide(const core::StrategyInput& input) override;
+  core::PlanSample plannedAt(double t_s) const noexcept override { return plan_.at(t_s - plan_offset_s_); }
+
+  const EsRobustParams& params() const noexcept { return params_; }
+  const robust::Tracker& tracker() const noexcept { return tracker_; }
+  const robust::Planner& planner() const noexcept { return planner_; }
+  const EsRobustTelemetry& telemetry() const noexcept { return telemetry_; }
+
+ private:
+  core::StrategyOutput track(double plan_t_s, const core::StrategyInput& input, core::StrategyOutput out) const noexcept;
+  double nearestPlanTime(const Vec3& position_m, double guess_s) const noexcept;
+
+  EsRobustParams params_;
+  core::PlannedPath plan_;
+  model::FixedWingLimits limits_;
+  double t_sam_s_;
+  std::size_t max_intruders_;
+  robust::Tracker tracker_;
+  robust::Planner planner_;
+  core::Phase phase_ = core::Phase::kNominal;
+  core::SideLock lock_;
+  double plan_offset_s_ = 0.0;
+  EsRobustTelemetry telemetry_;
+};
+
+}  // namespace deconflict::strategies

@@ -1,0 +1,346 @@
+// The decision of es-robust (include/deconflict/robust/planner.hpp).
+#include <deconflict/robust/planner.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace deconflict::robust {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr int kMaxRootIterations = 100;
+// Two intruder models whose predicted paths end within this of each other are one member of the set: a CT with a
+// vanishing turn rate, or a CA with a vanishing acceleration, is the CV line again.
+constexpr double kSameModelPathM = 0.5;
+// Speed candidates are scanned in steps of this (m/s); the boundary is then resolved exactly.
+constexpr double kSpeedStepMps = 2.0;
+// The best-effort grid: heading offsets every 30 deg both ways, three elevations, then finer offsets round the best.
+constexpr int kBestEffortHeadings = 6;  // offsets k * 30 deg, k = -6 .. 6
+constexpr double kBestEffortHeadingStepRad = degToRad(30.0);
+
+}  // namespace
+
+void PlannerParams::validate() const {
+  constexpr const char* kFn = "PlannerParams::validate";
+  auto positive = [&](const char* name, double x) {
+    requireFinite(kFn, name, x);
+    if (!(x > 0.0)) detail::throwPrecondition(kFn, std::string(name) + " = " + detail::str(x) + " must be > 0");
+  };
+  positive("horizon_s", horizon_s);
+  if (!(horizon_s <= 3600.0)) detail::throwPrecondition(kFn, "horizon_s = " + detail::str(horizon_s) + " must be <= 3600");
+  positive("heading_step_rad", heading_step_rad);
+  positive("elevation_step_rad", elevation_step_rad);
+  requireFinite(kFn, "model_weight_min", model_weight_min);
+  if (!(model_weight_min >= 0.0 && model_weight_min < 1.0)) {
+    detail::throwPrecondition(kFn, "model_weight_min = " + detail::str(model_weight_min) + " must be in [0, 1)");
+  }
+  requireFinite(kFn, "combined_elevation_weight", combined_elevation_weight);
+  if (!(combined_elevation_weight >= 0.0)) {
+    detail::throwPrecondition(kFn, "combined_elevation_weight = " + detail::str(combined_elevation_weight) + " must be >= 0");
+  }
+}
+
+Planner::Planner(const PlannerParams& params, const TubeParams& tube, const model::FixedWingLimits& limits,
+                 double t_sam_s, double alert_m, std::size_t max_intruders)
+    : params_(params), tube_(tube), predictor_(limits, t_sam_s), t_sam_s_(t_sam_s), alert_m_(alert_m) {
+  params_.validate();
+  tube_.validate();
+  nodes_ = static_cast<std::size_t>(std::lround(params_.horizon_s / t_sam_s)) + 1;
+  predictions_.resize(std::max<std::size_t>(1, max_intruders) * kMotionModels);
+  for (IntruderPrediction& p : predictions_) {
+    p.path = SampledPath(nodes_, t_sam_s);
+    p.tube.resize(nodes_);
+  }
+  scratch_ = SampledPath(nodes_, t_sam_s);
+}
+
+void Planner::predict(std::span<const MotionEstimate> estimates) {
+  count_ = 0;
+  for (std::size_t i = 0; i < estimates.size(); ++i) {
+    const MotionEstimate& e = estimates[i];
+    const std::size_t first = count_;
+    for (std::size_t m = 0; m < kMotionModels; ++m) {
+      if (e.weight[m] < params_.model_weight_min) continue;
+      if (count_ == predictions_.size()) {
+        detail::throwPrecondition("Planner::predict", "more than " + std::to_string(predictions_.size() / kMotionModels) +
+                                                          " intruders");
+      }
+      IntruderPrediction& p = predictions_[count_];
+      p.intruder = static_cast<int>(i);
+      predictIntruder(e, static_cast<MotionModel>(m), tube_, nodes_, p);
+      bool duplicate = false;
+      for (std::size_t j = first; j < count_; ++j) {
+        duplicate = duplicate || (predictions_[j].path.position(nodes_ - 1) - p.path.position(nodes_ - 1)).norm() < kSameModelPathM;
+      }
+      if (!duplicate) ++count_;
+    }
+  }
+}
+
+double Planner::margin(const SampledPath& path, double s_from) const noexcept {
+  double m = kInfinity;
+  for (std::size_t i = 0; i < count_; ++i) m = std::min(m, clearance(path, predictions_[i], s_from).value_m);
+  return m - alert_m_;
+}
+
+double Planner::holdMargin(const OwnshipKinematics& start, const HoldCommand& c, double s_from) const noexcept {
+  predictor_.hold(start, c, nodes_, scratch_);
+  return margin(scratch_, s_from);
+}
+
+double Planner::trackMargin(const OwnshipKinematics& start, const core::PlannedPath& plan, double plan_t_s,
+                            double lookahead_s) const noexcept {
+  predictor_.track(start, plan, plan_t_s, lookahead_s, nodes_, scratch_);
+  return margin(scratch_);
+}
+
+template <class MarginOf>
+bool Planner::smallestClear(MarginOf&& margin_of, double from, double to, double step, double& x, double& m,
+                            int& evaluations) const noexcept {
+  // Decide the case first: already clear at `from`; a clear value further on (scan, then resolve the boundary); or
+  // nothing clear in [from, to].
+  double a = from;
+  double ma = margin_of(a);
+  ++evaluations;
+  if (ma >= 0.0) {
+    x = a;
+    m = ma;
+    return true;
+  }
+  const double dir = to >= from ? 1.0 : -1.0;
+  for (;;) {
+    double b = a + dir * step;
+    if ((b - to) * dir > 0.0) b = to;
+    double mb = margin_of(b);
+    ++evaluations;
+    if (mb >= 0.0) {
+      // The boundary in (a, b]: Illinois on the margin, keeping b on the clear side.
+      int side = 0;
+      for (int it = 0; it < kMaxRootIterations && mb > kBoundaryToleranceM && std::abs(b - a) > 1e-15 * (1.0 + std::abs(b)); ++it) {
+        double c = (a * mb - b * ma) / (mb - ma);
+        if (!(c > std::min(a, b) && c < std::max(a, b))) c = 0.5 * (a + b);
+        const double mc = margin_of(c);
+        ++evaluations;
+        if (mc >= 0.0) {
+          b = c;
+          mb = mc;
+          if (side == 1) ma *= 0.5;
+          side = 1;
+        } else {
+          a = c;
+          ma = mc;
+          if (side == -1) mb *= 0.5;
+          side = -1;
+        }
+      }
+      x = b;
+      m = margin_of(b);  // the stored mb may have been halved by Illinois
+      ++evaluations;
+      return true;
+    }
+    if (b == to) return false;
+    a = b;
+    ma = mb;
+  }
+}
+
+PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& reference, core::SideLock lock) const noexcept {
+  const model::FixedWingLimits& lim = predictor_.limits();
+  const double g0 = reference.heading_rad;
+  const double th0 = std::clamp(reference.elevation_rad, -lim.dive_max_rad, lim.climb_max_rad);
+  const double v0 = std::clamp(reference.speed_mps, lim.speed_min_mps, lim.speed_max_mps);
+  PlanResult r;
+  int ev = 0;
+
+  // Already inside a tube: no command can change the present; the best effort maximises the clearance from one
+  // sample on.
+  {
+    SampledPath& now = scratch_;
+    predictor_.hold(start, {g0, th0, v0}, nodes_, now);
+    double inside = kInfinity;
+    for (std::size_t i = 0; i < count_; ++i) {
+      const Vec3 d = now.position(0) - predictions_[i].path.position(0);
+      inside = std::min(inside, d.norm() - predictions_[i].tube[0].r_m - alert_m_);
+    }
+    ++ev;
+    if (inside < 0.0) {
+      r = bestEffort(start, reference, true);
+      r.evaluations += ev;
+      return r;
+    }
+  }
+
+  const int h_sides[2] = {lock.horizontal != 0 ? lock.horizontal : 1, lock.horizontal != 0 ? 0 : -1};
+  const int v_sides[2] = {lock.vertical != 0 ? lock.vertical : 1, lock.vertical != 0 ? 0 : -1};
+
+  // 1. Heading, the elevation and speed kept.
+  {
+    double best = kInfinity, best_m = 0.0;
+    int best_side = 0;
+    for (int side : h_sides) {
+      if (side == 0) continue;
+      double x, m;
+      if (smallestClear([&](double d) { return holdMargin(start, {g0 + side * d, th0, v0}); }, 0.0, kPi,
+                        params_.heading_step_rad, x, m, ev) &&
+          x < best) {
+        best = x;
+        best_m = m;
+        best_side = side;
+      }
+    }
+    if (std::isfinite(best)) {
+      r.command = {wrapAngle(g0 + best_side * best), th0, v0};
+      r.mode = core::Mode::kHorizontal;
+      r.margin_m = best_m;
+      r.side_horizontal = best > 0.0 ? best_side : 0;
+      r.evaluations = ev;
+      return r;
+    }
+  }
+  // 2. Elevation, the heading and speed kept.
+  {
+    double best = kInfinity, best_x = th0, best_m = 0.0;
+    int best_side = 0;
+    for (int side : v_sides) {
+      if (side == 0) continue;
+      const double target = side > 0 ? lim.climb_max_rad : -lim.dive_max_rad;
+      double x, m;
+      if (smallestClear([&](double th) { return holdMargin(start, {g0, th, v0}); }, th0, target, params_.elevation_step_rad,
+                        x, m, ev) &&
+          std::abs(x - th0) < best) {
+        best = std::abs(x - th0);
+        best_x = x;
+        best_m = m;
+        best_side = side;
+      }
+    }
+    if (std::isfinite(best)) {
+      r.command = {g0, best_x, v0};
+      r.mode = core::Mode::kVertical;
+      r.margin_m = best_m;
+      r.side_vertical = best_side;
+      r.evaluations = ev;
+      return r;
+    }
+  }
+  // 3. Both: at a third, two thirds and all of the elevation range on a side, the smallest heading change.
+  {
+    double best_cost = kInfinity;
+    for (int vs : v_sides) {
+      if (vs == 0) continue;
+      const double target = vs > 0 ? lim.climb_max_rad : -lim.dive_max_rad;
+      for (double f : {1.0 / 3.0, 2.0 / 3.0, 1.0}) {
+        const double th = th0 + f * (target - th0);
+        for (int hs : h_sides) {
+          if (hs == 0) continue;
+          double x, m;
+          if (!smallestClear([&](double d) { return holdMargin(start, {g0 + hs * d, th, v0}); }, 0.0, kPi,
+                             params_.heading_step_rad, x, m, ev))
+            continue;
+          const double cost = x + params_.combined_elevation_weight * std::abs(th - th0);
+          if (cost < best_cost) {
+            best_cost = cost;
+            r.command = {wrapAngle(g0 + hs * x), th, v0};
+            r.margin_m = m;
+            r.side_horizontal = x > 0.0 ? hs : 0;
+            r.side_vertical = vs;
+          }
+        }
+      }
+    }
+    if (std::isfinite(best_cost)) {
+      r.mode = core::Mode::kCombined;
+      r.evaluations = ev;
+      return r;
+    }
+  }
+  // 4. Speed within the limits, the heading and elevation kept; then speed with the heading.
+  for (double target : {lim.speed_min_mps, lim.speed_max_mps}) {
+    double x, m;
+    if (smallestClear([&](double v) { return holdMargin(start, {g0, th0, v}); }, v0, target, kSpeedStepMps, x, m, ev)) {
+      r.command = {g0, th0, x};
+      r.mode = core::Mode::kNone;
+      r.margin_m = m;
+      r.speed_changed = true;
+      r.evaluations = ev;
+      return r;
+    }
+  }
+  for (double target : {lim.speed_min_mps, lim.speed_max_mps}) {
+    for (int hs : h_sides) {
+      if (hs == 0) continue;
+      double x, m;
+      if (smallestClear([&](double d) { return holdMargin(start, {g0 + hs * d, th0, target}); }, 0.0, kPi,
+                        params_.heading_step_rad, x, m, ev)) {
+        r.command = {wrapAngle(g0 + hs * x), th0, target};
+        r.mode = core::Mode::kHorizontal;
+        r.margin_m = m;
+        r.side_horizontal = x > 0.0 ? hs : 0;
+        r.speed_changed = true;
+        r.evaluations = ev;
+        return r;
+      }
+    }
+  }
+  // 5. The locked side has nothing: the other side's heading before giving up (a reversal beats a loss).
+  if (lock.horizontal != 0) {
+    double x, m;
+    if (smallestClear([&](double d) { return holdMargin(start, {g0 - lock.horizontal * d, th0, v0}); }, 0.0, kPi,
+                      params_.heading_step_rad, x, m, ev)) {
+      r.command = {wrapAngle(g0 - lock.horizontal * x), th0, v0};
+      r.mode = core::Mode::kHorizontal;
+      r.margin_m = m;
+      r.side_horizontal = -lock.horizontal;
+      r.evaluations = ev;
+      return r;
+    }
+  }
+  r = bestEffort(start, reference, false);
+  r.evaluations += ev;
+  return r;
+}
+
+PlanResult Planner::bestEffort(const OwnshipKinematics& start, const HoldCommand& reference, bool inside) const noexcept {
+  const model::FixedWingLimits& lim = predictor_.limits();
+  const double g0 = reference.heading_rad;
+  const double th0 = std::clamp(reference.elevation_rad, -lim.dive_max_rad, lim.climb_max_rad);
+  const double v0 = std::clamp(reference.speed_mps, lim.speed_min_mps, lim.speed_max_mps);
+  const double s_from = inside ? t_sam_s_ : 0.0;
+  PlanResult r;
+  r.status = inside ? core::Status::kInside : core::Status::kInfeasible;
+  r.margin_m = -kInfinity;
+  double best_d = 0.0, best_th = th0;
+  auto consider = [&](double d, double th, double v) {
+    const double m = holdMargin(start, {g0 + d, th, v}, s_from);
+    ++r.evaluations;
+    if (m > r.margin_m) {
+      r.margin_m = m;
+      r.command = {wrapAngle(g0 + d), th, v};
+      best_d = d;
+      best_th = th;
+    }
+  };
+  for (double th : {th0, lim.climb_max_rad, -lim.dive_max_rad}) {
+    for (int k = -kBestEffortHeadings; k <= kBestEffortHeadings; ++k) consider(k * kBestEffortHeadingStepRad, th, v0);
+  }
+  // Finer offsets round the best, then the speed limits there.
+  for (double step = 0.5 * kBestEffortHeadingStepRad; step > degToRad(3.0); step *= 0.5) {
+    const double centre = best_d;
+    consider(centre + step, best_th, v0);
+    consider(centre - step, best_th, v0);
+  }
+  const double d = best_d, th = best_th;
+  consider(d, th, lim.speed_min_mps);
+  consider(d, th, lim.speed_max_mps);
+  r.speed_changed = r.command.speed_mps != v0;
+  r.mode = r.command.elevation_rad != th0 ? (std::abs(d) > 0.0 ? core::Mode::kCombined : core::Mode::kVertical)
+                                          : core::Mode::kHorizontal;
+  r.side_horizontal = d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
+  r.side_vertical = th > th0 ? 1 : (th < th0 ? -1 : 0);
+  return r;
+}
+
+}  // namespace deconflict::robust

@@ -1,0 +1,294 @@
+// Intruder tracking (include/deconflict/robust/tracker.hpp): a windowed weighted least-squares fit per track.
+#include <deconflict/robust/tracker.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace deconflict::robust {
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// Floors of the anchoring weights: they only keep 1/sigma^2 finite with exact reports (sigma = 0), where the
+// newest report must win outright; a micrometre is far below anything a position is used for.
+constexpr double kAnchorFloorM = 1e-6;
+constexpr double kAnchorFloorMps = 1e-6;
+// Deviation from the fitted motion assumed when older reports are carried forward to the newest time: it makes
+// an old report count less than a new one (the motion may have changed since). 0.5 m/s^2 is a gentle manoeuvre.
+constexpr double kUnmodelledAccelerationMps2 = 0.5;
+// Fitted parameters beyond CV's (per model): the penalty of the model test.
+constexpr double kExtraParameters[kMotionModels] = {0.0, 1.0, 3.0};
+
+double sinc(double u) noexcept {
+  // sin(u)/u; below |u| = 1e-4 the series to u^4 is exact in double precision.
+  if (std::abs(u) < 1e-4) {
+    const double u2 = u * u;
+    return 1.0 - u2 / 6.0 + u2 * u2 / 120.0;
+  }
+  return std::sin(u) / u;
+}
+
+// A horizontal rotation by `angle` of v's horizontal part; v_z kept.
+Vec3 rotateHorizontal(const Vec3& v, double angle) noexcept {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()};
+}
+
+// Displacement over `dt` of a helix with horizontal velocity (v.x, v.y), turn rate w and vertical speed v.z.
+Vec3 helixDisplacement(const Vec3& v, double w, double dt) noexcept {
+  const double half = 0.5 * w * dt;
+  const double c = std::cos(half), s = std::sin(half);
+  const double k = dt * sinc(half);
+  return {k * (c * v.x() - s * v.y()), k * (s * v.x() + c * v.y()), v.z() * dt};
+}
+
+}  // namespace
+
+void TrackerParams::validate() const {
+  constexpr const char* kFn = "TrackerParams::validate";
+  if (window < 2 || window > kMaxWindow) {
+    detail::throwPrecondition(kFn, "window = " + std::to_string(window) + " must be in [2, " + std::to_string(kMaxWindow) + "]");
+  }
+  auto positive = [&](const char* name, double x) {
+    requireFinite(kFn, name, x);
+    if (!(x > 0.0)) detail::throwPrecondition(kFn, std::string(name) + " = " + detail::str(x) + " must be > 0");
+  };
+  auto nonNegative = [&](const char* name, double x) {
+    requireFinite(kFn, name, x);
+    if (!(x >= 0.0)) detail::throwPrecondition(kFn, std::string(name) + " = " + detail::str(x) + " must be >= 0");
+  };
+  positive("max_age_s", max_age_s);
+  positive("drop_after_s", drop_after_s);
+  nonNegative("position_sigma_m", position_sigma_m);
+  nonNegative("velocity_sigma_mps", velocity_sigma_mps);
+  positive("sigma_floor_mps", sigma_floor_mps);
+}
+
+Tracker::Tracker(const TrackerParams& params, std::size_t capacity) : params_(params) {
+  params_.validate();
+  if (capacity == 0) detail::throwPrecondition("Tracker", "capacity must be >= 1");
+  tracks_.resize(capacity);
+  for (Track& t : tracks_) t.ring.resize(static_cast<std::size_t>(params_.window));
+  estimates_.resize(capacity);
+}
+
+const MotionEstimate* Tracker::find(int id) const noexcept {
+  for (std::size_t i = 0; i < live_; ++i)
+    if (estimates_[i].id == id) return &estimates_[i];
+  return nullptr;
+}
+
+void Tracker::update(double t_s, std::span<const core::IntruderState> reports) {
+  constexpr const char* kFn = "Tracker::update";
+  requireFinite(kFn, "t_s", t_s);
+  if (!(t_s > last_t_)) {
+    detail::throwPrecondition(kFn, "t_s = " + detail::str(t_s) + " must be after the previous update, " +
+                                       detail::str(last_t_));
+  }
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    const core::IntruderState& r = reports[i];
+    requireFinite(kFn, "reports[].position_m", r.position_m);
+    requireFinite(kFn, "reports[].velocity_mps", r.velocity_mps);
+    if (r.id < 0) detail::throwPrecondition(kFn, "reports[" + std::to_string(i) + "].id = " + std::to_string(r.id) + " must be >= 0");
+    for (std::size_t j = 0; j < i; ++j)
+      if (reports[j].id == r.id) detail::throwPrecondition(kFn, "id " + std::to_string(r.id) + " is reported twice");
+  }
+  // Drop silent tracks, keeping the others in first-report order.
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < live_; ++i) {
+    if (t_s - tracks_[i].last_s >= params_.drop_after_s) continue;
+    if (kept != i) std::swap(tracks_[kept], tracks_[i]);
+    ++kept;
+  }
+  live_ = kept;
+  for (const core::IntruderState& r : reports) {
+    std::size_t k = 0;
+    while (k < live_ && tracks_[k].id != r.id) ++k;
+    if (k == live_) {
+      if (live_ == tracks_.size()) {
+        detail::throwPrecondition(kFn, "more than " + std::to_string(tracks_.size()) + " tracks at t_s = " + detail::str(t_s));
+      }
+      Track& fresh = tracks_[live_++];
+      fresh.id = r.id;
+      fresh.count = 0;
+      fresh.head = 0;
+    }
+    Track& tr = tracks_[k];
+    tr.head = (tr.head + 1) % tr.ring.size();
+    tr.ring[tr.head] = {t_s, r.position_m, r.velocity_mps};
+    tr.count = std::min(tr.count + 1, tr.ring.size());
+    tr.last_s = t_s;
+  }
+  for (std::size_t i = 0; i < live_; ++i) fit(tracks_[i], estimates_[i]);
+  last_t_ = t_s;
+}
+
+void Tracker::fit(const Track& track, MotionEstimate& e) const noexcept {
+  // The reports of the fit, newest first: within max_age_s of the newest.
+  const std::size_t cap = track.ring.size();
+  const Report& newest = track.ring[track.head];
+  std::size_t m = 0;
+  std::array<const Report*, kMaxWindow> rs{};
+  for (std::size_t j = 0; j < track.count && j < rs.size(); ++j) {
+    const Report& r = track.ring[(track.head + cap - j) % cap];
+    if (newest.t_s - r.t_s > params_.max_age_s) break;
+    rs[m++] = &r;
+  }
+  e = MotionEstimate{};
+  e.id = track.id;
+  e.t_s = newest.t_s;
+  e.reports = static_cast<int>(m);
+  const double sp = params_.position_sigma_m, sv = params_.velocity_sigma_mps;
+
+  // ---- shape parameters from the velocity history (unweighted regressions in tau = t - t_newest) ----
+  double w_sum = 0.0, tau_mean = 0.0;
+  for (std::size_t i = 0; i < m; ++i) {
+    w_sum += 1.0;
+    tau_mean += rs[i]->t_s - newest.t_s;
+  }
+  tau_mean /= w_sum;
+  double s_tt = 0.0;
+  Vec3 v_mean = Vec3::Zero();
+  for (std::size_t i = 0; i < m; ++i) {
+    const double d = rs[i]->t_s - newest.t_s - tau_mean;
+    s_tt += d * d;
+    v_mean += rs[i]->v;
+  }
+  v_mean /= w_sum;
+  // CA: velocity linear in time.
+  Vec3 a = Vec3::Zero();
+  if (m >= 2 && s_tt > 0.0) {
+    for (std::size_t i = 0; i < m; ++i) a += (rs[i]->t_s - newest.t_s - tau_mean) * rs[i]->v;
+    a /= s_tt;
+  }
+  // CT: the horizontal heading linear in time (unwrapped from the newest backwards), speed and climb constant.
+  double w = 0.0, heading_mean = 0.0, speed_h = 0.0, climb = 0.0;
+  {
+    std::array<double, kMaxWindow> heading{};
+    double previous = headingOf(newest.v);
+    for (std::size_t i = 0; i < m; ++i) {
+      const double h = headingOf(rs[i]->v);
+      heading[i] = previous + wrapAngle(h - previous);
+      previous = heading[i];
+      heading_mean += heading[i];
+      speed_h += std::hypot(rs[i]->v.x(), rs[i]->v.y());
+      climb += rs[i]->v.z();
+    }
+    heading_mean /= w_sum;
+    speed_h /= w_sum;
+    climb /= w_sum;
+    if (m >= 2 && s_tt > 0.0) {
+      for (std::size_t i = 0; i < m; ++i) w += (rs[i]->t_s - newest.t_s - tau_mean) * (heading[i] - heading_mean);
+      w /= s_tt;
+    }
+    e.heading_rad = wrapAngle(heading_mean - w * tau_mean);
+  }
+
+  // ---- model test: residuals of each model's velocity history ----
+  const double sigma = std::max(sv, params_.sigma_floor_mps);
+  std::array<double, kMotionModels> chi2{};
+  for (std::size_t i = 0; i < m; ++i) {
+    const double tau = rs[i]->t_s - newest.t_s;
+    const Vec3& v = rs[i]->v;
+    chi2[0] += (v - v_mean).squaredNorm();
+    chi2[2] += (v - (v_mean + a * (tau - tau_mean))).squaredNorm();
+    const double h = e.heading_rad + w * tau;
+    chi2[1] += (v - Vec3(speed_h * std::cos(h), speed_h * std::sin(h), climb)).squaredNorm();
+  }
+  double best = kInfinity;
+  std::array<double, kMotionModels> score{};
+  for (std::size_t k = 0; k < kMotionModels; ++k) {
+    // A model with as many parameters as the window has velocity components' worth of constraints fits anything:
+    // with one report only CV is identifiable.
+    score[k] = (m >= 2 || k == 0) ? chi2[k] / (sigma * sigma) + 2.0 * kExtraParameters[k] : kInfinity;
+    best = std::min(best, score[k]);
+  }
+  double total = 0.0;
+  for (std::size_t k = 0; k < kMotionModels; ++k) {
+    e.weight[k] = std::isfinite(score[k]) ? std::exp(-0.5 * (score[k] - best)) : 0.0;
+    total += e.weight[k];
+  }
+  for (double& x : e.weight) x /= total;
+  const std::size_t winner = static_cast<std::size_t>(std::max_element(e.weight.begin(), e.weight.end()) - e.weight.begin());
+
+  // ---- the current state: every report carried forward to t_newest along the most plausible model, weighted by
+  // how much its carried-forward state can be off (report noise grown over the age, plus an unmodelled manoeuvre).
+  double wp_sum = 0.0, wv_sum = 0.0;
+  Vec3 p_acc = Vec3::Zero(), v_acc = Vec3::Zero(), vca_acc = Vec3::Zero();
+  const double q = kUnmodelledAccelerationMps2;
+  for (std::size_t i = 0; i < m; ++i) {
+    const double age = newest.t_s - rs[i]->t_s;
+    const Report& r = *rs[i];
+    Vec3 p_fwd = r.p;
+    switch (static_cast<MotionModel>(winner)) {
+      case MotionModel::kConstantVelocity:
+        p_fwd = r.p + r.v * age;
+        break;
+      case MotionModel::kConstantTurn:
+        p_fwd = r.p + helixDisplacement(r.v, w, age);
+        break;
+      case MotionModel::kConstantAcceleration:
+        p_fwd = r.p + r.v * age + 0.5 * age * age * a;
+        break;
+    }
+    const double var_p = sp * sp + sv * sv * age * age + 0.25 * q * q * age * age * age * age + kAnchorFloorM * kAnchorFloorM;
+    const double var_v = sv * sv + q * q * age * age + kAnchorFloorMps * kAnchorFloorMps;
+    p_acc += p_fwd / var_p;
+    wp_sum += 1.0 / var_p;
+    v_acc += r.v / var_v;  // CV: the velocity as reported
+    vca_acc += (r.v + a * age) / var_v;
+    wv_sum += 1.0 / var_v;
+  }
+  e.position_m = p_acc / wp_sum;
+  e.velocity_mps = v_acc / wv_sum;
+  e.ca_velocity_mps = vca_acc / wv_sum;
+  e.acceleration_mps2 = a;
+  e.turn_rate_rad_s = w;
+  e.horizontal_speed_mps = speed_h;
+  e.climb_rate_mps = climb;
+  // CT anchored on the newest heading and speed (exact for a helix; averaged as above for the speed).
+  if (m >= 1) {
+    double hs = 0.0, ws = 0.0, vz = 0.0;
+    for (std::size_t i = 0; i < m; ++i) {
+      const double age = newest.t_s - rs[i]->t_s;
+      const double var_v = sv * sv + q * q * age * age + kAnchorFloorMps * kAnchorFloorMps;
+      hs += std::hypot(rs[i]->v.x(), rs[i]->v.y()) / var_v;
+      vz += rs[i]->v.z() / var_v;
+      ws += 1.0 / var_v;
+    }
+    e.horizontal_speed_mps = hs / ws;
+    e.climb_rate_mps = vz / ws;
+  }
+
+  // ---- the estimate's own uncertainty (zero with exact reports) ----
+  e.position_sigma_m = (sp > 0.0 || sv > 0.0) ? std::sqrt(1.0 / wp_sum) : 0.0;
+  e.velocity_sigma_mps = sv > 0.0 ? std::sqrt(1.0 / wv_sum) : 0.0;
+  if (sv > 0.0 && m >= 2 && s_tt > 0.0) {
+    const double sigma_a = sv / std::sqrt(s_tt);
+    e.acceleration_sigma_mps2 = sigma_a;  // CT: V sigma(w) = V (sv / V) / sqrt(s_tt), the same number
+  }
+}
+
+void predictState(const MotionEstimate& e, MotionModel m, double s, Vec3& p, Vec3& v) noexcept {
+  switch (m) {
+    case MotionModel::kConstantVelocity:
+      p = e.position_m + e.velocity_mps * s;
+      v = e.velocity_mps;
+      return;
+    case MotionModel::kConstantTurn: {
+      const Vec3 v0(e.horizontal_speed_mps * std::cos(e.heading_rad), e.horizontal_speed_mps * std::sin(e.heading_rad),
+                    e.climb_rate_mps);
+      p = e.position_m + helixDisplacement(v0, e.turn_rate_rad_s, s);
+      v = rotateHorizontal(v0, e.turn_rate_rad_s * s);
+      return;
+    }
+    case MotionModel::kConstantAcceleration:
+      p = e.position_m + e.ca_velocity_mps * s + 0.5 * s * s * e.acceleration_mps2;
+      v = e.ca_velocity_mps + e.acceleration_mps2 * s;
+      return;
+  }
+}
+
+}  // namespace deconflict::robust
