@@ -82,7 +82,14 @@ void Planner::predict(std::span<const MotionEstimate> estimates) {
 
 double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   double m = kInfinity;
-  for (std::size_t i = 0; i < count_; ++i) m = std::min(m, clearance(path, predictions_[i], s_from).value_m);
+  binding_s_ = 0.0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const Clearance c = clearance(path, predictions_[i], s_from);
+    if (c.value_m < m) {
+      m = c.value_m;
+      binding_s_ = c.s;
+    }
+  }
   return m - alert_m_;
 }
 
@@ -176,26 +183,32 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   const int h_sides[2] = {lock.horizontal != 0 ? lock.horizontal : 1, lock.horizontal != 0 ? 0 : -1};
   const int v_sides[2] = {lock.vertical != 0 ? lock.vertical : 1, lock.vertical != 0 ? 0 : -1};
 
-  // 1. Heading, the elevation and speed kept.
+  // 1. Heading, the elevation and speed kept. Free to choose (the episode's first manoeuvre), the side is the one
+  // whose resolution takes the ownship least far off: the distance 2 sin(d / 2) V s between it and the reference
+  // after the look-ahead s of the binding clearance (V is common to both sides). The smaller angle alone can be a
+  // trap: turning onto a course beside the intruder's clears with a small angle but keeps the conflict for minutes.
   {
-    double best = kInfinity, best_m = 0.0;
+    double best = kInfinity, best_x = 0.0, best_m = 0.0;
     int best_side = 0;
     for (int side : h_sides) {
       if (side == 0) continue;
       double x, m;
-      if (smallestClear([&](double d) { return holdMargin(start, {g0 + side * d, th0, v0}); }, 0.0, kPi,
-                        params_.heading_step_rad, x, m, ev) &&
-          x < best) {
-        best = x;
+      if (!smallestClear([&](double d) { return holdMargin(start, {g0 + side * d, th0, v0}); }, 0.0, kPi,
+                         params_.heading_step_rad, x, m, ev))
+        continue;
+      const double excursion = 2.0 * std::sin(0.5 * x) * std::max(binding_s_, t_sam_s_);
+      if (excursion < best) {
+        best = excursion;
+        best_x = x;
         best_m = m;
         best_side = side;
       }
     }
     if (std::isfinite(best)) {
-      r.command = {wrapAngle(g0 + best_side * best), th0, v0};
+      r.command = {wrapAngle(g0 + best_side * best_x), th0, v0};
       r.mode = core::Mode::kHorizontal;
       r.margin_m = best_m;
-      r.side_horizontal = best > 0.0 ? best_side : 0;
+      r.side_horizontal = best_x > 0.0 ? best_side : 0;
       r.evaluations = ev;
       return r;
     }

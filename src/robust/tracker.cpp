@@ -64,6 +64,7 @@ void TrackerParams::validate() const {
   nonNegative("position_sigma_m", position_sigma_m);
   nonNegative("velocity_sigma_mps", velocity_sigma_mps);
   positive("sigma_floor_mps", sigma_floor_mps);
+  positive("acceleration_persistence_s", acceleration_persistence_s);
 }
 
 Tracker::Tracker(const TrackerParams& params, std::size_t capacity) : params_(params) {
@@ -245,6 +246,7 @@ void Tracker::fit(const Track& track, MotionEstimate& e) const noexcept {
   e.velocity_mps = v_acc / wv_sum;
   e.ca_velocity_mps = vca_acc / wv_sum;
   e.acceleration_mps2 = a;
+  e.acceleration_persistence_s = params_.acceleration_persistence_s;
   e.turn_rate_rad_s = w;
   e.horizontal_speed_mps = speed_h;
   e.climb_rate_mps = climb;
@@ -284,10 +286,16 @@ void predictState(const MotionEstimate& e, MotionModel m, double s, Vec3& p, Vec
       v = rotateHorizontal(v0, e.turn_rate_rad_s * s);
       return;
     }
-    case MotionModel::kConstantAcceleration:
-      p = e.position_m + e.ca_velocity_mps * s + 0.5 * s * s * e.acceleration_mps2;
-      v = e.ca_velocity_mps + e.acceleration_mps2 * s;
+    case MotionModel::kConstantAcceleration: {
+      // a(s) = a0 exp(-s / tau): v = v0 + a0 tau (1 - exp(-s / tau)), p = p0 + v0 s + a0 tau^2 (x - 1 + exp(-x)),
+      // x = s / tau; the last bracket written with expm1 to keep its digits at small x (it is x^2 / 2 there).
+      const double tau = e.acceleration_persistence_s;
+      const double x = s / tau;
+      const double em1 = std::expm1(-x);  // exp(-x) - 1
+      p = e.position_m + e.ca_velocity_mps * s + (tau * tau * (x + em1)) * e.acceleration_mps2;
+      v = e.ca_velocity_mps - (tau * em1) * e.acceleration_mps2;
       return;
+    }
   }
 }
 

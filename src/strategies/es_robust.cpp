@@ -11,11 +11,12 @@ namespace deconflict::strategies {
 namespace {
 // Newton steps for the plan time abeam a position: exact for a line in one, a helix needs two or three.
 constexpr int kNearestPlanTimeSteps = 4;
+// Three reports separate the three motion models (two fit CT and CA alike).
+constexpr int kReportsToLock = 3;
 }  // namespace
 
 EsRobustParams EsRobustParams::fromContext(const StrategyContext& context) {
   EsRobustParams p;
-  p.track_lookahead_s = context.guidance.track_lookahead_s > 0.0 ? context.guidance.track_lookahead_s : p.track_lookahead_s;
   detail::ParamReader r(context, "es-robust");
   r.readPositive("horizon_s", p.planner.horizon_s);
   r.readNonNegative("model_weight_min", p.planner.model_weight_min);
@@ -30,6 +31,7 @@ EsRobustParams EsRobustParams::fromContext(const StrategyContext& context) {
   r.readNonNegative("tracker_position_sigma_m", p.tracker.position_sigma_m);
   r.readNonNegative("tracker_velocity_sigma_mps", p.tracker.velocity_sigma_mps);
   r.readPositive("tracker_sigma_floor_mps", p.tracker.sigma_floor_mps);
+  r.readPositive("acceleration_persistence_s", p.tracker.acceleration_persistence_s);
   r.readNonNegative("tube_horizontal_acceleration_mps2", p.tube.horizontal_acceleration_mps2);
   r.readNonNegative("tube_vertical_acceleration_mps2", p.tube.vertical_acceleration_mps2);
   r.readNonNegative("tube_horizontal_velocity_mps", p.tube.horizontal_velocity_mps);
@@ -62,6 +64,7 @@ ParameterList EsRobustParams::list() const {
           {"tracker_position_sigma_m", tracker.position_sigma_m},
           {"tracker_velocity_sigma_mps", tracker.velocity_sigma_mps},
           {"tracker_sigma_floor_mps", tracker.sigma_floor_mps},
+          {"acceleration_persistence_s", tracker.acceleration_persistence_s},
           {"tube_horizontal_acceleration_mps2", tube.horizontal_acceleration_mps2},
           {"tube_vertical_acceleration_mps2", tube.vertical_acceleration_mps2},
           {"tube_horizontal_velocity_mps", tube.horizontal_velocity_mps},
@@ -145,8 +148,14 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
   const robust::PlanResult r =
       planner_.solve(start, {way_back.heading_rad, way_back.elevation_rad, input.own.velocity_mps.norm()}, lock_);
   telemetry_.plan = r;
-  if (r.side_horizontal != 0 && (lock_.horizontal == 0 || r.status == core::Status::kOk)) lock_.horizontal = r.side_horizontal;
-  if (r.side_vertical != 0 && (lock_.vertical == 0 || r.status == core::Status::kOk)) lock_.vertical = r.side_vertical;
+  // The sides are locked once every intruder's motion is identified (kReportsToLock reports: enough to tell a
+  // turn from an acceleration); a side chosen from a single report's straight-line guess does not bind the episode.
+  bool identified = true;
+  for (const robust::MotionEstimate& e : tracker_.estimates()) identified = identified && e.reports >= kReportsToLock;
+  if (identified) {
+    if (r.side_horizontal != 0 && (lock_.horizontal == 0 || r.status == core::Status::kOk)) lock_.horizontal = r.side_horizontal;
+    if (r.side_vertical != 0 && (lock_.vertical == 0 || r.status == core::Status::kOk)) lock_.vertical = r.side_vertical;
+  }
   out.heading_rad = r.command.heading_rad;
   out.elevation_rad = r.command.elevation_rad;
   out.speed_mps = r.command.speed_mps;

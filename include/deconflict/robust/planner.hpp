@@ -89,6 +89,7 @@ class Planner {
   std::vector<IntruderPrediction> predictions_;
   std::size_t count_ = 0;
   mutable SampledPath scratch_;
+  mutable double binding_s_ = 0.0;  // look-ahead of the worst clearance of the last margin()
 };
 
 }  // namespace deconflict::robust

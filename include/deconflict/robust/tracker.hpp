@@ -4,7 +4,9 @@
 /// (positions and velocities, never accelerations), a per-intruder estimate of its motion under three models:
 ///   - constant velocity (CV),
 ///   - constant turn (CT): constant horizontal speed and turn rate, constant climb rate (a helix),
-///   - constant acceleration (CA): a constant acceleration vector,
+///   - constant acceleration (CA): an acceleration vector that persists, fading with a correlation time (Singer's
+///     manoeuvre model, 1970: a(s) = a0 exp(-s / tau)), so that a prediction never runs to speeds no aircraft
+///     flies (a constant 1.5 m/s^2 for 60 s would add 90 m/s),
 /// with a plausibility weight per model.
 ///
 /// Method: a windowed weighted least-squares fit over the last reports (at most `window`, none older than
@@ -51,6 +53,9 @@ struct TrackerParams {
   /// real motion; 0.05 m/s is far above round-off and far below what separates the models after 2 s (a 1 deg/s
   /// turn at 50 m/s moves the velocity by 0.9 m/s per second).
   double sigma_floor_mps = 0.05;
+  /// tau of the CA model's fading acceleration: the velocity change it predicts is at most a0 tau. Singer gives
+  /// 10-20 s for an evasive manoeuvre and about 60 s for a lazy turn; 20 s.
+  double acceleration_persistence_s = 20.0;
   /// Throws PreconditionError naming the field, its value and the rule.
   void validate() const;
 };
@@ -67,7 +72,8 @@ struct MotionEstimate {
   double heading_rad = 0.0;           ///< CT: heading at t_s
   double climb_rate_mps = 0.0;        ///< CT: vertical speed
   Vec3 ca_velocity_mps = Vec3::Zero();  ///< CA: velocity at t_s
-  Vec3 acceleration_mps2 = Vec3::Zero();  ///< CA: acceleration
+  Vec3 acceleration_mps2 = Vec3::Zero();  ///< CA: acceleration at t_s
+  double acceleration_persistence_s = 20.0;  ///< CA: its correlation time (TrackerParams)
   std::array<double, kMotionModels> weight{1.0, 0.0, 0.0};  ///< plausibility per MotionModel, sums to 1
   // 1-sigma uncertainty of the estimate itself (from the fit; 0 with exact reports).
   double position_sigma_m = 0.0;
@@ -114,8 +120,7 @@ class Tracker {
   double last_t_ = -std::numeric_limits<double>::infinity();
 };
 
-/// Position and velocity of an estimate's model `m` at `s` seconds after its time (s >= 0; CA's speed is not
-/// bounded here: callers bound the horizon).
+/// Position and velocity of an estimate's model `m` at `s` seconds after its time (s >= 0).
 void predictState(const MotionEstimate& e, MotionModel m, double s, Vec3& position_m, Vec3& velocity_mps) noexcept;
 
 }  // namespace deconflict::robust

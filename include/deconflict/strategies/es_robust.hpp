@@ -30,7 +30,7 @@ struct EsRobustParams {
   /// back to avoidance only when that path is predicted in conflict (margin < 0). The band in between is what
   /// keeps alerting from chattering.
   double hysteresis_m = 10.0;
-  double track_lookahead_s = 10.0;     ///< plan-tracking gain 1 / L, as ES's nominal flight
+  double track_lookahead_s = 2.5;      ///< plan-tracking gain 1 / L (ES's nominal flight uses 10 s)
   double on_plan_m = 10.0;             ///< recovery is complete within this of the (re-timed) plan
   double on_plan_heading_rad = degToRad(2.0);
   /// Reads `strategy_params.es-robust` (SI keys, listed by list()); throws std::invalid_argument naming a bad or
