@@ -8,6 +8,7 @@
 #include <deconflict/types.hpp>
 
 #include <memory>
+#include <span>
 #include <vector>
 
 namespace deconflict::core {
@@ -18,6 +19,20 @@ struct PlanSample {
   double heading_rad = 0.0;
   double elevation_rad = 0.0;
 };
+
+/// The displacement over dt along a helix whose velocity is `velocity` at the start and whose horizontal velocity
+/// turns at `turn_rate` (vertical speed constant): the chord V_h dt sinc(w dt / 2) along the heading turned by
+/// w dt / 2. One formula for the helix and the line (sinc's series below |u| = 1e-4, where it is exact).
+Vec3 helixDisplacement(const Vec3& velocity_mps, double turn_rate_rad_s, double dt_s) noexcept;
+/// Moves (position, velocity) dt along that helix: the position by helixDisplacement, the velocity turned by w dt.
+/// One sine and cosine (of w dt / 2).
+void advanceOnHelix(Vec3& position_m, Vec3& velocity_mps, double turn_rate_rad_s, double dt_s) noexcept;
+/// `velocity` turned about the vertical by `angle` (v_z kept).
+Vec3 turnedHorizontally(const Vec3& velocity_mps, double angle_rad) noexcept;
+/// Positions and velocities of that helix at k ds from (p0, v0), k = 0 .. positions.size() - 1, by a rotation
+/// recurrence: one sine and cosine for the whole span.
+void sampleHelix(const Vec3& p0_m, const Vec3& v0_mps, double turn_rate_rad_s, double ds_s, std::span<Vec3> positions,
+                 std::span<Vec3> velocities) noexcept;
 
 class PlannedPath {
  public:
@@ -30,6 +45,11 @@ class PlannedPath {
 
   /// The planned state at plan time t (seconds from the start); closed form, any t. No allocation.
   PlanSample at(double t_s) const noexcept;
+
+  /// The planned positions and velocities at t0 + k ds, k = 0 .. positions.size() - 1 (both spans the same size):
+  /// at() at every node, the helix by a rotation recurrence (no trigonometry per node; it agrees with at() to a few
+  /// ulps per node). No allocation.
+  void sample(double t0_s, double ds_s, std::span<Vec3> positions, std::span<Vec3> velocities) const noexcept;
 
   /// The velocity that flies the plan and pulls back onto it: v_plan(t + t_sam) + k (p_plan(t) - p). On the plan
   /// it is the planned velocity one sample ahead, which the ideal-response model then flies exactly; off it the

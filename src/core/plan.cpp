@@ -1,9 +1,65 @@
 #include <deconflict/plan.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 #include <string>
 #include <utility>
 
 namespace deconflict::core {
+
+namespace {
+// sin(u) / u; below |u| = 1e-4 the series to u^4 is exact in double precision and avoids the 0/0 of a line.
+double sinc(double u) noexcept {
+  if (std::abs(u) < 1e-4) {
+    const double u2 = u * u;
+    return 1.0 - u2 / 6.0 + u2 * u2 / 120.0;
+  }
+  return std::sin(u) / u;
+}
+}  // namespace
+
+Vec3 turnedHorizontally(const Vec3& v, double angle) noexcept {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()};
+}
+
+Vec3 helixDisplacement(const Vec3& v, double w, double dt) noexcept {
+  const double half = 0.5 * w * dt;
+  const double c = std::cos(half), s = std::sin(half);
+  const double k = dt * sinc(half);
+  return {k * (c * v.x() - s * v.y()), k * (s * v.x() + c * v.y()), v.z() * dt};
+}
+
+void advanceOnHelix(Vec3& p, Vec3& v, double w, double dt) noexcept {
+  const double half = 0.5 * w * dt;
+  const double ch = std::cos(half), sh = std::sin(half);
+  const double k = dt * sinc(half);
+  p += Vec3(k * (ch * v.x() - sh * v.y()), k * (sh * v.x() + ch * v.y()), dt * v.z());
+  const double c = ch * ch - sh * sh, s = 2.0 * sh * ch;
+  v = Vec3(c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z());
+}
+
+void sampleHelix(const Vec3& p0, const Vec3& v0, double w, double ds, std::span<Vec3> positions,
+                 std::span<Vec3> velocities) noexcept {
+  const std::size_t n = std::min(positions.size(), velocities.size());
+  if (n == 0) return;
+  // Each step of ds turns the horizontal velocity by w ds and moves along the chord of that arc: the velocity at
+  // the step's start turned by w ds / 2, scaled by ds sinc(w ds / 2).
+  const double half = 0.5 * w * ds;
+  const double ch = std::cos(half), sh = std::sin(half);
+  const double c = ch * ch - sh * sh, s = 2.0 * sh * ch;
+  const double k = ds * sinc(half);
+  Vec3 p = p0, v = v0;
+  positions[0] = p;
+  velocities[0] = v;
+  for (std::size_t j = 1; j < n; ++j) {
+    p += Vec3(k * (ch * v.x() - sh * v.y()), k * (sh * v.x() + ch * v.y()), ds * v.z());
+    v = Vec3(c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z());
+    positions[j] = p;
+    velocities[j] = v;
+  }
+}
 
 PlannedPath::PlannedPath(const Vec3& position_m, const Vec3& velocity_mps, double heading_rate_rad_s) {
   requireFinite("PlannedPath", "position_m", position_m);
@@ -57,6 +113,21 @@ PlanSample PlannedPath::at(double t_s) const noexcept {
   s.elevation_rad = elevation_;
   s.velocity_mps = velocityFrom(speed_, s.heading_rad, elevation_);
   return s;
+}
+
+void PlannedPath::sample(double t0_s, double ds_s, std::span<Vec3> positions, std::span<Vec3> velocities) const noexcept {
+  const std::size_t n = std::min(positions.size(), velocities.size());
+  if (n == 0) return;
+  if (records_) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const PlanSample s = at(t0_s + static_cast<double>(k) * ds_s);
+      positions[k] = s.position_m;
+      velocities[k] = s.velocity_mps;
+    }
+    return;
+  }
+  const PlanSample first = at(t0_s);
+  sampleHelix(first.position_m, first.velocity_mps, heading_rate_, ds_s, positions.first(n), velocities.first(n));
 }
 
 double PlannedPath::headingRateAt(double t_s) const noexcept {

@@ -1,8 +1,11 @@
 // The decision of es-robust (include/deconflict/robust/planner.hpp).
 #include <deconflict/robust/planner.hpp>
 
+#include <deconflict/roots.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <limits>
 #include <string>
 
@@ -12,6 +15,9 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr int kMaxRootIterations = 100;
+// Between two decisions a boundary moves by a fraction of a degree: the bracket below the last decision's value is
+// this fraction of a scan step wide (a wider one costs root-finding steps, a narrower one more fallbacks).
+constexpr double kHintWindowFraction = 1.0;
 // Two intruder models whose predicted paths end within this of each other are one member of the set: a CT with a
 // vanishing turn rate, or a CA with a vanishing acceleration, is the CV line again.
 constexpr double kSameModelPathM = 0.5;
@@ -44,17 +50,19 @@ void PlannerParams::validate() const {
 }
 
 Planner::Planner(const PlannerParams& params, const TubeParams& tube, const model::FixedWingLimits& limits,
-                 double t_sam_s, double alert_m, std::size_t max_intruders)
-    : params_(params), tube_(tube), predictor_(limits, t_sam_s), t_sam_s_(t_sam_s), alert_m_(alert_m) {
+                 double t_sam_s, double alert_m, std::size_t max_intruders, double persistence_s)
+    : params_(params), tube_(tube), t_sam_s_(t_sam_s), alert_m_(alert_m) {
   params_.validate();
   tube_.validate();
   nodes_ = static_cast<std::size_t>(std::lround(params_.horizon_s / t_sam_s)) + 1;
+  predictor_ = OwnshipPredictor(limits, t_sam_s, nodes_);
   predictions_.resize(std::max<std::size_t>(1, max_intruders) * kMotionModels);
   for (IntruderPrediction& p : predictions_) {
     p.path = SampledPath(nodes_, t_sam_s);
     p.tube.resize(nodes_);
   }
   scratch_ = SampledPath(nodes_, t_sam_s);
+  tables_.build(nodes_, t_sam_s, persistence_s, tube_);
 }
 
 void Planner::predict(std::span<const MotionEstimate> estimates) {
@@ -70,7 +78,7 @@ void Planner::predict(std::span<const MotionEstimate> estimates) {
       }
       IntruderPrediction& p = predictions_[count_];
       p.intruder = static_cast<int>(i);
-      predictIntruder(e, static_cast<MotionModel>(m), tube_, nodes_, p);
+      predictIntruder(e, static_cast<MotionModel>(m), tube_, tables_, nodes_, p);
       bool duplicate = false;
       for (std::size_t j = first; j < count_; ++j) {
         duplicate = duplicate || (predictions_[j].path.position(nodes_ - 1) - p.path.position(nodes_ - 1)).norm() < kSameModelPathM;
@@ -84,7 +92,7 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   double m = kInfinity;
   binding_s_ = 0.0;
   for (std::size_t i = 0; i < count_; ++i) {
-    const Clearance c = clearance(path, predictions_[i], s_from);
+    const Clearance c = clearance(path, predictions_[i], s_from, m);
     if (c.value_m < m) {
       m = c.value_m;
       binding_s_ = c.s;
@@ -105,12 +113,36 @@ double Planner::trackMargin(const OwnshipKinematics& start, const core::PlannedP
 }
 
 template <class MarginOf>
-bool Planner::smallestClear(MarginOf&& margin_of, double from, double to, double step, double& x, double& m,
-                            int& evaluations) const noexcept {
-  // Decide the case first: already clear at `from`; a clear value further on (scan, then resolve the boundary); or
+core::Bracket Planner::resolveBoundary(MarginOf&& margin_of, double a, double ma, double b, double mb,
+                                       int& evaluations) const noexcept {
+  // The boundary between a (ma < 0) and b (mb >= 0), kept on the clear side.
+  return core::illinois(
+      [&](double x) noexcept {
+        ++evaluations;
+        return margin_of(x);
+      },
+      core::Bracket{a, ma, b, mb},
+      [](const core::Bracket& r) noexcept {
+        return r.f_pos <= kBoundaryToleranceM || std::abs(r.x_pos - r.x_neg) <= 1e-15 * (1.0 + std::abs(r.x_pos));
+      },
+      kMaxRootIterations);
+}
+
+template <class MarginOf>
+bool Planner::smallestClear(MarginOf&& margin_of, double from, double to, double step, double lipschitz,
+                            std::optional<double> hint, double& x, double& m, int& evaluations) const noexcept {
+  // Decide the case first: already clear at `from`; clear near the last decision's value (the boundary has moved
+  // by less than a step: resolve it there); a clear value further on (scan, then resolve the boundary); or
   // nothing clear in [from, to].
+  // Every value goes through `eval`, which remembers the last one: margin_of leaves that path's binding look-ahead
+  // in binding_s_, which the caller reads for the result.
+  double last = std::numeric_limits<double>::quiet_NaN();
+  auto eval = [&](double v) {
+    last = v;
+    return margin_of(v);
+  };
   double a = from;
-  double ma = margin_of(a);
+  double ma = eval(a);
   ++evaluations;
   if (ma >= 0.0) {
     x = a;
@@ -118,43 +150,49 @@ bool Planner::smallestClear(MarginOf&& margin_of, double from, double to, double
     return true;
   }
   const double dir = to >= from ? 1.0 : -1.0;
-  for (;;) {
-    double b = a + dir * step;
-    if ((b - to) * dir > 0.0) b = to;
-    double mb = margin_of(b);
-    ++evaluations;
-    if (mb >= 0.0) {
-      // The boundary in (a, b]: Illinois on the margin, keeping b on the clear side.
-      int side = 0;
-      for (int it = 0; it < kMaxRootIterations && mb > kBoundaryToleranceM && std::abs(b - a) > 1e-15 * (1.0 + std::abs(b)); ++it) {
-        double c = (a * mb - b * ma) / (mb - ma);
-        if (!(c > std::min(a, b) && c < std::max(a, b))) c = 0.5 * (a + b);
-        const double mc = margin_of(c);
-        ++evaluations;
-        if (mc >= 0.0) {
-          b = c;
-          mb = mc;
-          if (side == 1) ma *= 0.5;
-          side = 1;
-        } else {
-          a = c;
-          ma = mc;
-          if (side == -1) mb *= 0.5;
-          side = -1;
-        }
-      }
-      x = b;
-      m = margin_of(b);  // the stored mb may have been halved by Illinois
+  auto finish = [&](double lo, double m_lo, double hi, double m_hi) {
+    const core::Bracket r = resolveBoundary(eval, lo, m_lo, hi, m_hi, evaluations);
+    x = r.x_pos;
+    m = r.f_pos;
+    if (last != x) {  // binding_s_ must be the result's
+      m = eval(x);
       ++evaluations;
-      return true;
     }
+    return true;
+  };
+  if (hint && (*hint - from) * dir > 0.0 && (*hint - to) * dir <= 0.0) {
+    const double mh = eval(*hint);
+    ++evaluations;
+    if (mh >= 0.0) {
+      const double window = std::min(step, kHintWindowFraction * step);
+      const double below = (*hint - dir * window - from) * dir > 0.0 ? *hint - dir * window : from;
+      const double mb = below == from ? ma : eval(below);
+      evaluations += below == from ? 0 : 1;
+      if (mb < 0.0) return finish(below, mb, *hint, mh);
+      // Clear a step nearer `from` too: the boundary moved further; scan from the start.
+    } else {
+      // The last decision's value is no longer clear: the scan goes on from it (what lies nearer `from` was in
+      // conflict at the last decision and, the command being the first clear one then, still is).
+      a = *hint;
+      ma = mh;
+    }
+  }
+  for (;;) {
+    // At least `step`; further where the deficit is larger than the margin can make up over the step (|dm/dx| <=
+    // lipschitz), so that no clear value is stepped over that a step of `step` would have found.
+    double b = a + dir * std::max(step, -ma / lipschitz);
+    if ((b - to) * dir > 0.0) b = to;
+    const double mb = eval(b);
+    ++evaluations;
+    if (mb >= 0.0) return finish(a, ma, b, mb);
     if (b == to) return false;
     a = b;
     ma = mb;
   }
 }
 
-PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& reference, core::SideLock lock) const noexcept {
+PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& reference, core::SideLock lock,
+                          const PlanResult* previous) const noexcept {
   const model::FixedWingLimits& lim = predictor_.limits();
   const double g0 = reference.heading_rad;
   const double th0 = std::clamp(reference.elevation_rad, -lim.dive_max_rad, lim.climb_max_rad);
@@ -180,6 +218,9 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
     }
   }
 
+  // A change of heading or elevation by dx moves the held path's point at look-ahead s by at most V s dx, so the
+  // margin's slope in either angle is at most V times the horizon (and in speed, the horizon).
+  const double lipschitz_angle = std::max(start.speed_mps, lim.speed_max_mps) * params_.horizon_s;
   const int h_sides[2] = {lock.horizontal != 0 ? lock.horizontal : 1, lock.horizontal != 0 ? 0 : -1};
   const int v_sides[2] = {lock.vertical != 0 ? lock.vertical : 1, lock.vertical != 0 ? 0 : -1};
 
@@ -192,9 +233,15 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
     int best_side = 0;
     for (int side : h_sides) {
       if (side == 0) continue;
+      // The last decision's heading, as an offset on this side of the new reference.
+      std::optional<double> hint;
+      if (previous != nullptr && previous->mode == core::Mode::kHorizontal && previous->status == core::Status::kOk &&
+          !previous->speed_changed && previous->side_horizontal == side) {
+        hint = side * wrapAngle(previous->command.heading_rad - g0);
+      }
       double x, m;
       if (!smallestClear([&](double d) { return holdMargin(start, {g0 + side * d, th0, v0}); }, 0.0, kPi,
-                         params_.heading_step_rad, x, m, ev))
+                         params_.heading_step_rad, lipschitz_angle, hint, x, m, ev))
         continue;
       const double excursion = 2.0 * std::sin(0.5 * x) * std::max(binding_s_, t_sam_s_);
       if (excursion < best) {
@@ -221,8 +268,13 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
       if (side == 0) continue;
       const double target = side > 0 ? lim.climb_max_rad : -lim.dive_max_rad;
       double x, m;
+      std::optional<double> hint;
+      if (previous != nullptr && previous->mode == core::Mode::kVertical && previous->status == core::Status::kOk &&
+          previous->side_vertical == side) {
+        hint = previous->command.elevation_rad;
+      }
       if (smallestClear([&](double th) { return holdMargin(start, {g0, th, v0}); }, th0, target, params_.elevation_step_rad,
-                        x, m, ev) &&
+                        lipschitz_angle, hint, x, m, ev) &&
           std::abs(x - th0) < best) {
         best = std::abs(x - th0);
         best_x = x;
@@ -251,7 +303,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
           if (hs == 0) continue;
           double x, m;
           if (!smallestClear([&](double d) { return holdMargin(start, {g0 + hs * d, th, v0}); }, 0.0, kPi,
-                             params_.heading_step_rad, x, m, ev))
+                             params_.heading_step_rad, lipschitz_angle, std::nullopt, x, m, ev))
             continue;
           const double cost = x + params_.combined_elevation_weight * std::abs(th - th0);
           if (cost < best_cost) {
@@ -273,7 +325,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   // 4. Speed within the limits, the heading and elevation kept; then speed with the heading.
   for (double target : {lim.speed_min_mps, lim.speed_max_mps}) {
     double x, m;
-    if (smallestClear([&](double v) { return holdMargin(start, {g0, th0, v}); }, v0, target, kSpeedStepMps, x, m, ev)) {
+    if (smallestClear([&](double v) { return holdMargin(start, {g0, th0, v}); }, v0, target, kSpeedStepMps, params_.horizon_s, std::nullopt, x, m, ev)) {
       r.command = {g0, th0, x};
       r.mode = core::Mode::kNone;
       r.margin_m = m;
@@ -287,7 +339,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
       if (hs == 0) continue;
       double x, m;
       if (smallestClear([&](double d) { return holdMargin(start, {g0 + hs * d, th0, target}); }, 0.0, kPi,
-                        params_.heading_step_rad, x, m, ev)) {
+                        params_.heading_step_rad, lipschitz_angle, std::nullopt, x, m, ev)) {
         r.command = {wrapAngle(g0 + hs * x), th0, target};
         r.mode = core::Mode::kHorizontal;
         r.margin_m = m;
@@ -302,7 +354,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   if (lock.horizontal != 0) {
     double x, m;
     if (smallestClear([&](double d) { return holdMargin(start, {g0 - lock.horizontal * d, th0, v0}); }, 0.0, kPi,
-                      params_.heading_step_rad, x, m, ev)) {
+                      params_.heading_step_rad, lipschitz_angle, std::nullopt, x, m, ev)) {
       r.command = {wrapAngle(g0 - lock.horizontal * x), th0, v0};
       r.mode = core::Mode::kHorizontal;
       r.margin_m = m;

@@ -2,6 +2,8 @@
 // clearance between them.
 #include <deconflict/robust/prediction.hpp>
 
+#include <deconflict/roots.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,14 +22,6 @@ constexpr double kReachedHeadingRad = 1e-12;
 // metre and a milliradian are far below what the prediction is used to resolve (tubes of tens of metres).
 constexpr double kOnPlanM = 1.0;
 constexpr double kOnPlanRad = 1e-3;
-
-double sinc(double u) noexcept {
-  if (std::abs(u) < 1e-4) {
-    const double u2 = u * u;
-    return 1.0 - u2 / 6.0 + u2 * u2 / 120.0;
-  }
-  return std::sin(u) / u;
-}
 
 // Moves `from` at `rate` for `elapsed`, stopping at `target` (the model's ideal response).
 double towards(double from, double target, double rate, double elapsed) noexcept {
@@ -108,16 +102,60 @@ void SampledPath::at(double s, Vec3& position_m, Vec3& velocity_mps) const noexc
   velocity_mps = (d00 / ds_) * p_[k] + d10 * v_[k] + (d01 / ds_) * p_[k + 1] + d11 * v_[k + 1];
 }
 
-void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& tube, std::size_t nodes,
-                     IntruderPrediction& out) noexcept {
+void NodeTables::build(std::size_t nodes, double ds_s, double persistence_s, const TubeParams& tube) {
+  ca_position.resize(nodes);
+  ca_velocity.resize(nodes);
+  deviation.resize(nodes);
+  for (std::size_t k = 0; k < nodes; ++k) {
+    const double s = static_cast<double>(k) * ds_s;
+    const double x = s / persistence_s;
+    const double em1 = std::expm1(-x);
+    ca_position[k] = persistence_s * persistence_s * (x + em1);
+    ca_velocity[k] = -persistence_s * em1;
+    double rh, dh, rv, dv;
+    axisDeviation(tube.horizontal_acceleration_mps2, tube.horizontal_velocity_mps, s, rh, dh);
+    axisDeviation(tube.vertical_acceleration_mps2, tube.vertical_velocity_mps, s, rv, dv);
+    const double r = std::sqrt(rh * rh + rv * rv);
+    deviation[k] = {r, r > 0.0 ? (rh * dh + rv * dv) / r : 0.0};
+  }
+}
+
+void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& tube, const NodeTables& tables,
+                     std::size_t nodes, IntruderPrediction& out) noexcept {
   out.model = m;
   out.estimate = &e;
   out.tube_params = tube;
   out.path.resize(nodes);
-  for (std::size_t k = 0; k < nodes; ++k) {
-    const double s = static_cast<double>(k) * out.path.ds();
-    predictState(e, m, s, out.path.position(k), out.path.velocity(k));
-    out.tube[k] = tubeRadius(tube, e, s);
+  const double ds = out.path.ds();
+  out.speed_bound_mps = 0.0;
+  switch (m) {
+    case MotionModel::kConstantVelocity:
+      for (std::size_t k = 0; k < nodes; ++k) {
+        out.path.position(k) = e.position_m + e.velocity_mps * (static_cast<double>(k) * ds);
+        out.path.velocity(k) = e.velocity_mps;
+      }
+      break;
+    case MotionModel::kConstantTurn: {
+      const Vec3 v0(e.horizontal_speed_mps * std::cos(e.heading_rad), e.horizontal_speed_mps * std::sin(e.heading_rad),
+                    e.climb_rate_mps);
+      core::sampleHelix(e.position_m, v0, e.turn_rate_rad_s, ds, out.path.positions(), out.path.velocities());
+      break;
+    }
+    case MotionModel::kConstantAcceleration:
+      for (std::size_t k = 0; k < nodes; ++k) {
+        out.path.position(k) = e.position_m + e.ca_velocity_mps * (static_cast<double>(k) * ds) +
+                               tables.ca_position[k] * e.acceleration_mps2;
+        out.path.velocity(k) = e.ca_velocity_mps + tables.ca_velocity[k] * e.acceleration_mps2;
+      }
+      break;
+  }
+  for (std::size_t j = 0; j < nodes; ++j) out.speed_bound_mps = std::max(out.speed_bound_mps, out.path.velocity(j).norm());
+  const double k = tube.sigma_scale;
+  for (std::size_t j = 0; j < nodes; ++j) {
+    const double s = static_cast<double>(j) * ds;
+    out.tube[j] = {tables.deviation[j].r_m + k * (e.position_sigma_m + e.velocity_sigma_mps * s +
+                                                  0.5 * e.acceleration_sigma_mps2 * s * s),
+                   tables.deviation[j].rate_mps + k * (e.velocity_sigma_mps + e.acceleration_sigma_mps2 * s)};
   }
 }
 
@@ -148,8 +186,10 @@ Sample sampleNode(const SampledPath& own, const IntruderPrediction& b, std::size
 
 }  // namespace
 
-Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double s_from) noexcept {
+Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double s_from, double cutoff_m) noexcept {
   const std::size_t n = std::min(own.nodes(), b.path.nodes());
+  // |df/ds| <= |V_a - V_b| + r' <= this: a node far above the best cannot be followed closely by one below it.
+  const double rate_bound = own.speedBound() + b.speed_bound_mps + b.tube[n > 0 ? n - 1 : 0].rate_mps;
   Clearance best;
   if (n == 0) return best;
   const double ds = own.ds();
@@ -171,32 +211,32 @@ Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double 
     const double s = static_cast<double>(k) * ds;
     const Sample cur = sampleNode(own, b, k);
     if (cur.f < best.value_m) best = {cur.f, s};
-    if (prev.g < 0.0 && cur.g > 0.0) {
-      // A local minimum inside (s_prev, s): Illinois on the rate.
-      double u0 = s_prev, u1 = s, g0 = prev.g, g1 = cur.g;
-      int side = 0;
-      for (int it = 0; it < kMaxRootIterations && u1 - u0 > kClearanceTimeTolerance; ++it) {
-        double u = (u0 * g1 - u1 * g0) / (g1 - g0);
-        if (!(u > u0 && u < u1)) u = 0.5 * (u0 + u1);
-        const Sample x = sampleAt(own, b, u);
-        if (x.f < best.value_m) best = {x.f, u};
-        if (x.g < 0.0) {
-          u0 = u;
-          g0 = x.g;
-          if (side == -1) g1 *= 0.5;
-          side = -1;
-        } else if (x.g > 0.0) {
-          u1 = u;
-          g1 = x.g;
-          if (side == 1) g0 *= 0.5;
-          side = 1;
-        } else {
-          break;
-        }
-      }
+    // A local minimum inside (s_prev, s). Between nodes f falls below the lower end by at most its slope there
+    // times the interval (f' grows through the minimum): only such an interval can hold a new best.
+    if (prev.g < 0.0 && cur.g > 0.0 && std::min(prev.f, cur.f) + prev.g * (s - s_prev) < best.value_m) {
+      core::illinois(
+          [&](double u) noexcept {
+            const Sample x = sampleAt(own, b, u);
+            if (x.f < best.value_m) best = {x.f, u};
+            return x.g;
+          },
+          core::Bracket{s_prev, prev.g, s, cur.g},
+          [](const core::Bracket& r) noexcept { return r.x_pos - r.x_neg <= kClearanceTimeTolerance; }, kMaxRootIterations);
     }
     prev = cur;
     s_prev = s;
+    // Skip the nodes that cannot come below the best (or the caller's cutoff) within their look-ahead from here.
+    const double threshold = std::min(best.value_m, cutoff_m);
+    const double reach = (cur.f - threshold) / (rate_bound * ds);
+    if (reach > 3.0) {
+      const std::size_t jump = std::min(n - 1 - k, static_cast<std::size_t>(reach) - 1);
+      if (jump >= 2) {
+        k += jump;
+        s_prev = static_cast<double>(k) * ds;
+        prev = sampleNode(own, b, k);
+        if (prev.f < best.value_m) best = {prev.f, s_prev};
+      }
+    }
   }
   return best;
 }
@@ -250,10 +290,7 @@ OwnshipKinematics OwnshipPredictor::step(const OwnshipKinematics& s0, const Hold
     const double bank = lim.t_phi_s > 0.0 ? bank_c + (s0.bank_rad - bank_c) * std::exp(-mid / lim.t_phi_s) : bank_c;
     const double vh = speed * std::cos(theta);
     const double w = kGravity * std::tan(bank) / vh;
-    const double half = 0.5 * w * h;
-    const double chord = vh * h * sinc(half);
-    const double heading_mid = s.heading_rad + half;
-    s.position_m += Vec3(chord * std::cos(heading_mid), chord * std::sin(heading_mid), speed * std::sin(theta) * h);
+    s.position_m += core::helixDisplacement(Vec3(vh * std::cos(s.heading_rad), vh * std::sin(s.heading_rad), speed * std::sin(theta)), w, h);
     s.heading_rad = wrapAngle(s.heading_rad + w * h);
   }
   s.speed_mps = towards(s0.speed_mps, speed_c, speed_rate, t);
@@ -266,27 +303,46 @@ void OwnshipPredictor::hold(const OwnshipKinematics& start, const HoldCommand& c
                             SampledPath& out) const noexcept {
   out.resize(nodes);
   if (nodes == 0) return;
+  const model::FixedWingLimits& lim = limits_;
+  out.setSpeedBound(std::max({start.speed_mps, std::clamp(c.speed_mps, lim.speed_min_mps, lim.speed_max_mps)}));
   OwnshipKinematics s = start;
   out.position(0) = s.position_m;
   out.velocity(0) = velocityFrom(s.speed_mps, s.heading_rad, s.elevation_rad);
-  const double theta_c = std::clamp(c.elevation_rad, -limits_.dive_max_rad, limits_.climb_max_rad);
-  const double speed_c = std::clamp(c.speed_mps, limits_.speed_min_mps, limits_.speed_max_mps);
-  for (std::size_t k = 1; k < nodes; ++k) {
+  const double theta_c = std::clamp(c.elevation_rad, -lim.dive_max_rad, lim.climb_max_rad);
+  const double speed_c = std::clamp(c.speed_mps, lim.speed_min_mps, lim.speed_max_mps);
+  const double t = t_sam_s_;
+  std::size_t k = 1;
+  // The general case, a sample at a time, while the elevation, the speed or a lagged bank are still moving.
+  for (; k < nodes; ++k) {
+    const bool level_and_steady = s.elevation_rad == theta_c && s.speed_mps == speed_c && lim.t_phi_s == 0.0 && lim.t_theta_s == 0.0;
+    if (level_and_steady) break;
     s = step(s, c);
     out.position(k) = s.position_m;
     out.velocity(k) = velocityFrom(s.speed_mps, s.heading_rad, s.elevation_rad);
-    const bool steady = std::abs(wrapAngle(c.heading_rad - s.heading_rad)) < kReachedHeadingRad &&
-                        s.elevation_rad == theta_c && s.speed_mps == speed_c &&
-                        (limits_.t_phi_s == 0.0 || std::abs(s.bank_rad) < kReachedHeadingRad);
-    if (steady) {
-      // The rest is a straight line.
-      const Vec3 v = out.velocity(k);
-      for (std::size_t j = k + 1; j < nodes; ++j) {
-        out.position(j) = out.position(k) + v * (static_cast<double>(j - k) * t_sam_s_);
-        out.velocity(j) = v;
-      }
-      return;
-    }
+  }
+  if (k >= nodes) return;
+  // Then the turn at constant speed and elevation: every sample an exact arc at the commanded rate (its bank is
+  // not clipped below the rate limit, so the flown rate is the commanded one), carried by rotations; the full-rate
+  // samples share one rotation.
+  const double v_h = s.speed_mps * std::cos(s.elevation_rad);
+  const double rate_max = std::min(lim.turn_rate_max_rad_s, kGravity * std::tan(lim.bank_max_rad) / v_h);
+  Vec3 v = velocityFrom(s.speed_mps, s.heading_rad, s.elevation_rad);
+  double heading = s.heading_rad;
+  Vec3 p = s.position_m;
+  for (; k < nodes; ++k) {
+    const double remaining = wrapAngle(c.heading_rad - heading);
+    if (std::abs(remaining) < kReachedHeadingRad) break;
+    const double w = std::clamp(remaining / t, -rate_max, rate_max);
+    core::advanceOnHelix(p, v, w, t);
+    heading = wrapAngle(heading + w * t);
+    out.position(k) = p;
+    out.velocity(k) = v;
+  }
+  // The rest is a straight line.
+  for (std::size_t j = k; j < nodes; ++j) {
+    p += v * t;
+    out.position(j) = p;
+    out.velocity(j) = v;
   }
 }
 
@@ -294,25 +350,65 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
                              double lookahead_s, std::size_t nodes, SampledPath& out) const noexcept {
   out.resize(nodes);
   if (nodes == 0) return;
-  OwnshipKinematics s = start;
-  out.position(0) = s.position_m;
-  out.velocity(0) = velocityFrom(s.speed_mps, s.heading_rad, s.elevation_rad);
+  const model::FixedWingLimits& lim = limits_;
+  const double t = t_sam_s_;
+  // The plan at the nodes and one beyond (the law steers by the planned velocity one sample ahead).
+  plan_p_.resize(nodes + 1);
+  plan_v_.resize(nodes + 1);
+  plan.sample(plan_t_s, t, plan_p_, plan_v_);
+  out.setSpeedBound(std::max({start.speed_mps, std::clamp(plan.speed(), lim.speed_min_mps, lim.speed_max_mps),
+                              plan_v_.front().norm(), plan_v_.back().norm()}));
+  if (lim.t_phi_s > 0.0 || lim.t_theta_s > 0.0) {
+    // Lagged responses: the general model, a sample at a time.
+    OwnshipKinematics s = start;
+    out.position(0) = s.position_m;
+    out.velocity(0) = velocityFrom(s.speed_mps, s.heading_rad, s.elevation_rad);
+    for (std::size_t k = 1; k < nodes; ++k) {
+      const Vec3 d = plan_v_[k] + (plan_p_[k - 1] - s.position_m) / lookahead_s;
+      s = step(s, {headingOf(d), elevationOf(d), plan.speed()});
+      out.position(k) = s.position_m;
+      out.velocity(k) = velocityFrom(s.speed_mps, s.heading_rad, s.elevation_rad);
+    }
+    return;
+  }
+  // The ideal response: each sample the law's velocity d gives a turn (the angle from the horizontal velocity to
+  // d's, over t_sam, within the rate limit), an elevation (d's, within the limits and the elevation rate) and the
+  // plan's speed (within the acceleration limit); the sample is flown as an arc at the mid-sample elevation and
+  // speed, the velocity carried as a vector (two trigonometric calls per sample).
+  Vec3 p = start.position_m;
+  double speed = start.speed_mps, theta = start.elevation_rad;
+  Vec3 u(std::cos(start.heading_rad), std::sin(start.heading_rad), 0.0);  // horizontal unit vector of the heading
+  out.position(0) = p;
+  out.velocity(0) = velocityFrom(speed, start.heading_rad, theta);
+  const double speed_c = std::clamp(plan.speed(), lim.speed_min_mps, lim.speed_max_mps);
+  const double tan_bank = std::tan(lim.bank_max_rad);
   for (std::size_t k = 1; k < nodes; ++k) {
-    const double tau = plan_t_s + static_cast<double>(k - 1) * t_sam_s_;
-    const Vec3 d = plan.returnVelocity(tau, t_sam_s_, s.position_m, 1.0 / lookahead_s);
-    s = step(s, {headingOf(d), elevationOf(d), plan.speed()});
-    out.position(k) = s.position_m;
-    out.velocity(k) = velocityFrom(s.speed_mps, s.heading_rad, s.elevation_rad);
-    const core::PlanSample here = plan.at(tau + t_sam_s_);
-    const bool on_plan = (here.position_m - s.position_m).norm() < kOnPlanM &&
-                         std::abs(wrapAngle(here.heading_rad - s.heading_rad)) < kOnPlanRad &&
-                         std::abs(here.elevation_rad - s.elevation_rad) < kOnPlanRad;
+    const Vec3 d = plan_v_[k] + (plan_p_[k - 1] - p) / lookahead_s;
+    const double d_h = std::hypot(d.x(), d.y());
+    const double turn = d_h > 0.0 ? std::atan2(u.x() * d.y() - u.y() * d.x(), u.x() * d.x() + u.y() * d.y()) : 0.0;
+    const double theta_c = std::clamp(std::atan2(d.z(), d_h), -lim.dive_max_rad, lim.climb_max_rad);
+    const double theta_end = theta + std::clamp(theta_c - theta, -lim.elevation_rate_max_rad_s * t, lim.elevation_rate_max_rad_s * t);
+    const double speed_end = speed + std::clamp(speed_c - speed, -lim.acceleration_max_mps2 * t, lim.acceleration_max_mps2 * t);
+    const double theta_mid = 0.5 * (theta + theta_end), speed_mid = 0.5 * (speed + speed_end);
+    const double v_h = speed_mid * std::cos(theta_mid);
+    const double rate_max = std::min(lim.turn_rate_max_rad_s, kGravity * tan_bank / v_h);
+    const double w = std::clamp(turn / t, -rate_max, rate_max);
+    Vec3 v(v_h * u.x(), v_h * u.y(), speed_mid * std::sin(theta_mid));
+    core::advanceOnHelix(p, v, w, t);
+    u = Vec3(v.x(), v.y(), 0.0) / v_h;
+    theta = theta_end;
+    speed = speed_end;
+    const double vh_end = speed * std::cos(theta);
+    out.position(k) = p;
+    out.velocity(k) = Vec3(vh_end * u.x(), vh_end * u.y(), speed * std::sin(theta));
+    const Vec3& pv = plan_v_[k];
+    const bool on_plan = (plan_p_[k] - p).norm() < kOnPlanM &&
+                         out.velocity(k).dot(pv) > std::cos(kOnPlanRad) * out.velocity(k).norm() * pv.norm();
     if (on_plan) {
       // Converged: the rest is the plan.
       for (std::size_t j = k + 1; j < nodes; ++j) {
-        const core::PlanSample p = plan.at(plan_t_s + static_cast<double>(j) * t_sam_s_);
-        out.position(j) = p.position_m;
-        out.velocity(j) = p.velocity_mps;
+        out.position(j) = plan_p_[j];
+        out.velocity(j) = plan_v_[j];
       }
       return;
     }

@@ -1,6 +1,8 @@
 // Intruder tracking (include/deconflict/robust/tracker.hpp): a windowed weighted least-squares fit per track.
 #include <deconflict/robust/tracker.hpp>
 
+#include <deconflict/plan.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,29 +22,6 @@ constexpr double kAnchorFloorMps = 1e-6;
 constexpr double kUnmodelledAccelerationMps2 = 0.5;
 // Fitted parameters beyond CV's (per model): the penalty of the model test.
 constexpr double kExtraParameters[kMotionModels] = {0.0, 1.0, 3.0};
-
-double sinc(double u) noexcept {
-  // sin(u)/u; below |u| = 1e-4 the series to u^4 is exact in double precision.
-  if (std::abs(u) < 1e-4) {
-    const double u2 = u * u;
-    return 1.0 - u2 / 6.0 + u2 * u2 / 120.0;
-  }
-  return std::sin(u) / u;
-}
-
-// A horizontal rotation by `angle` of v's horizontal part; v_z kept.
-Vec3 rotateHorizontal(const Vec3& v, double angle) noexcept {
-  const double c = std::cos(angle), s = std::sin(angle);
-  return {c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()};
-}
-
-// Displacement over `dt` of a helix with horizontal velocity (v.x, v.y), turn rate w and vertical speed v.z.
-Vec3 helixDisplacement(const Vec3& v, double w, double dt) noexcept {
-  const double half = 0.5 * w * dt;
-  const double c = std::cos(half), s = std::sin(half);
-  const double k = dt * sinc(half);
-  return {k * (c * v.x() - s * v.y()), k * (s * v.x() + c * v.y()), v.z() * dt};
-}
 
 }  // namespace
 
@@ -228,7 +207,7 @@ void Tracker::fit(const Track& track, MotionEstimate& e) const noexcept {
         p_fwd = r.p + r.v * age;
         break;
       case MotionModel::kConstantTurn:
-        p_fwd = r.p + helixDisplacement(r.v, w, age);
+        p_fwd = r.p + core::helixDisplacement(r.v, w, age);
         break;
       case MotionModel::kConstantAcceleration:
         p_fwd = r.p + r.v * age + 0.5 * age * age * a;
@@ -282,8 +261,8 @@ void predictState(const MotionEstimate& e, MotionModel m, double s, Vec3& p, Vec
     case MotionModel::kConstantTurn: {
       const Vec3 v0(e.horizontal_speed_mps * std::cos(e.heading_rad), e.horizontal_speed_mps * std::sin(e.heading_rad),
                     e.climb_rate_mps);
-      p = e.position_m + helixDisplacement(v0, e.turn_rate_rad_s, s);
-      v = rotateHorizontal(v0, e.turn_rate_rad_s * s);
+      p = e.position_m + core::helixDisplacement(v0, e.turn_rate_rad_s, s);
+      v = core::turnedHorizontally(v0, e.turn_rate_rad_s * s);
       return;
     }
     case MotionModel::kConstantAcceleration: {

@@ -1,6 +1,7 @@
 // The flight engine (include/deconflict/engine.hpp): the sample loop, the integration policy and the continuous
 // closest approach between observed nodes.
 #include <deconflict/engine.hpp>
+#include <deconflict/roots.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -30,40 +31,27 @@ struct Approach {
 };
 
 // The closest approach inside an interval of length `span_s` that starts at `start` (the ownship as the interval's
-// integration left it: commands set) and at t_start, given the range-rate signs at both ends. Regula falsi on
-// R . V_rel, every trial state flown from the interval start exactly as the integration flies it.
+// integration left it: commands set) and at t_start, given the range-rate signs at both ends: the root of R . V_rel,
+// every trial state flown from the interval start exactly as the integration flies it; the nearest trial point is
+// the approach.
 Approach refineApproach(const model::FixedWing& start, double step_s, double t_start, double span_s,
                         const model::IntruderMotion& motion, double g0, double g1) noexcept {
-  double u0 = 0.0, u1 = span_s;
   Approach best;
-  int side = 0;
-  for (int it = 0; it < kMaxRootIterations && u1 - u0 > kApproachTimeTolerance; ++it) {
-    double u = (u0 * g1 - u1 * g0) / (g1 - g0);
-    if (!(u > u0 && u < u1)) u = 0.5 * (u0 + u1);
+  auto rate = [&](double u) noexcept {
     const model::FixedWing w = model::flownAhead(start, step_s, u);
     Vec3 bp, bv;
     motion.stateAt(t_start + u, bp, bv);
     const Vec3 r = bp - w.state().position_m;
     const double distance = r.norm();
-    const double g = r.dot(bv - w.state().velocity());
     if (distance < best.distance_m) {
       best.distance_m = distance;
       best.u = u;
     }
-    if (g < 0.0) {
-      u0 = u;
-      g0 = g;
-      if (side == -1) g1 *= 0.5;  // Illinois: halve the stale end
-      side = -1;
-    } else if (g > 0.0) {
-      u1 = u;
-      g1 = g;
-      if (side == 1) g0 *= 0.5;
-      side = 1;
-    } else {
-      break;
-    }
-  }
+    return r.dot(bv - w.state().velocity());
+  };
+  core::illinois(rate, {0.0, g0, span_s, g1},
+                 [](const core::Bracket& b) noexcept { return b.x_pos - b.x_neg <= kApproachTimeTolerance; },
+                 kMaxRootIterations);
   return best;
 }
 

@@ -84,7 +84,7 @@ EsRobustStrategy::EsRobustStrategy(const StrategyContext& context)
       max_intruders_(std::max<std::size_t>(1, context.max_intruders)),
       tracker_(params_.tracker, max_intruders_),
       planner_(params_.planner, params_.tube, context.limits, context.guidance.t_sam_s,
-               context.guidance.avoidance.alertThreshold(), max_intruders_) {
+               context.guidance.avoidance.alertThreshold(), max_intruders_, params_.tracker.acceleration_persistence_s) {
   limits_.validate();
 }
 
@@ -120,6 +120,7 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
   core::StrategyOutput out;
   const double t = input.t_s;
 
+  const bool was_avoiding = phase_ == core::Phase::kAvoiding;
   // The plan timing: kept in nominal flight; re-timed to the point abeam the ownship while avoiding (for the way
   // back) and recovering, so that the tracking law pulls sideways onto the path instead of chasing a point the
   // detour left behind.
@@ -145,8 +146,8 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
 
   // Avoiding: the smallest clear change on the episode's sides.
   const core::StrategyOutput way_back = track(plan_t, input, out);
-  const robust::PlanResult r =
-      planner_.solve(start, {way_back.heading_rad, way_back.elevation_rad, input.own.velocity_mps.norm()}, lock_);
+  const robust::PlanResult r = planner_.solve(start, {way_back.heading_rad, way_back.elevation_rad, input.own.velocity_mps.norm()},
+                                              lock_, was_avoiding ? &telemetry_.plan : nullptr);
   telemetry_.plan = r;
   // The sides are locked once every intruder's motion is identified (kReportsToLock reports: enough to tell a
   // turn from an acceleration); a side chosen from a single report's straight-line guess does not bind the episode.

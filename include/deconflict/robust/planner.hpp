@@ -11,9 +11,11 @@
 /// Allocation: buffers are sized at construction (max intruders x models, horizon nodes); decide allocates nothing.
 
 #include <deconflict/avoidance.hpp>
+#include <deconflict/roots.hpp>
 #include <deconflict/robust/prediction.hpp>
 
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -48,8 +50,9 @@ struct PlanResult {
 class Planner {
  public:
   Planner() = default;
+  /// `persistence_s`: the tracker's CA persistence (TrackerParams::acceleration_persistence_s).
   Planner(const PlannerParams& params, const TubeParams& tube, const model::FixedWingLimits& limits, double t_sam_s,
-          double alert_m, std::size_t max_intruders);
+          double alert_m, std::size_t max_intruders, double persistence_s);
 
   /// Rebuilds the set of intruder predictions from the tracker's estimates.
   void predict(std::span<const MotionEstimate> estimates);
@@ -66,7 +69,10 @@ class Planner {
   /// The search, in Table 1's order, with the episode's side lock (0: free; the result says what it used). Changes
   /// are measured from `reference`, the command the ownship would fly without intruders (the way back to the plan):
   /// the chosen command is the clear one nearest to it, so a manoeuvre shrinks back as the conflict eases.
-  PlanResult solve(const OwnshipKinematics& start, const HoldCommand& reference, core::SideLock lock) const noexcept;
+  /// `previous`: the last decision's result, if the last decision was an avoidance one; its boundary is tracked
+  /// from where it was (the scan from the reference runs when it has moved by more than a scan step).
+  PlanResult solve(const OwnshipKinematics& start, const HoldCommand& reference, core::SideLock lock,
+                   const PlanResult* previous = nullptr) const noexcept;
 
   const SampledPath& scratch() const noexcept { return scratch_; }
   std::size_t nodes() const noexcept { return nodes_; }
@@ -77,7 +83,10 @@ class Planner {
   // The smallest change of one parameter (heading offset, elevation, speed) from `from` towards `to` whose margin is
   // >= 0, resolved to the boundary; false when none in [from, to] is clear.
   template <class MarginOf>
-  bool smallestClear(MarginOf&& margin_of, double from, double to, double step, double& x, double& m, int& evaluations) const noexcept;
+  bool smallestClear(MarginOf&& margin_of, double from, double to, double step, double lipschitz,
+                     std::optional<double> hint, double& x, double& m, int& evaluations) const noexcept;
+  template <class MarginOf>
+  core::Bracket resolveBoundary(MarginOf&& margin_of, double a, double ma, double b, double mb, int& evaluations) const noexcept;
   PlanResult bestEffort(const OwnshipKinematics& start, const HoldCommand& reference, bool inside) const noexcept;
 
   PlannerParams params_;
@@ -86,6 +95,7 @@ class Planner {
   double t_sam_s_ = 1.0;
   double alert_m_ = 0.0;
   std::size_t nodes_ = 0;
+  NodeTables tables_;
   std::vector<IntruderPrediction> predictions_;
   std::size_t count_ = 0;
   mutable SampledPath scratch_;

@@ -21,6 +21,8 @@
 #include <deconflict/robust/tracker.hpp>
 
 #include <cstddef>
+#include <limits>
+#include <span>
 #include <vector>
 
 namespace deconflict::robust {
@@ -59,6 +61,11 @@ class SampledPath {
   Vec3& velocity(std::size_t k) noexcept { return v_[k]; }
   const Vec3& position(std::size_t k) const noexcept { return p_[k]; }
   const Vec3& velocity(std::size_t k) const noexcept { return v_[k]; }
+  /// A bound on the speed along the path (set by whoever fills it; clearance() prunes with it).
+  double speedBound() const noexcept { return speed_bound_; }
+  void setSpeedBound(double v) noexcept { speed_bound_ = v; }
+  std::span<Vec3> positions() noexcept { return {p_.data(), n_}; }
+  std::span<Vec3> velocities() noexcept { return {v_.data(), n_}; }
   /// Position and velocity at s in [0, horizon] (clamped) on the Hermite interpolant.
   void at(double s, Vec3& position_m, Vec3& velocity_mps) const noexcept;
 
@@ -66,6 +73,15 @@ class SampledPath {
   std::vector<Vec3> p_, v_;
   double ds_ = 1.0;
   std::size_t n_ = 0;
+  double speed_bound_ = 0.0;
+};
+
+/// What depends only on the look-ahead of a node, shared by every prediction of a decision.
+struct NodeTables {
+  std::vector<double> ca_position;     ///< tau^2 (x + expm1(-x)), x = s_k / tau: CA's displacement per unit a0
+  std::vector<double> ca_velocity;     ///< -tau expm1(-x): CA's velocity change per unit a0
+  std::vector<TubeRadius> deviation;   ///< deviationRadius(s_k) and its rate
+  void build(std::size_t nodes, double ds_s, double persistence_s, const TubeParams& tube);
 };
 
 /// An intruder model's prediction: the path and the tube radius at each node.
@@ -76,20 +92,26 @@ struct IntruderPrediction {
   std::vector<TubeRadius> tube;      ///< per node
   const MotionEstimate* estimate = nullptr;
   TubeParams tube_params;
+  double speed_bound_mps = 0.0;      ///< the largest speed along the path
 };
-/// Fills `out` (capacity >= nodes) with model `m` of estimate `e` over `nodes` nodes.
-void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& tube, std::size_t nodes,
-                     IntruderPrediction& out) noexcept;
+/// Fills `out` (capacity >= nodes) with model `m` of estimate `e` over `nodes` nodes (the tables built for the
+/// same nodes, tube and CA persistence).
+void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& tube, const NodeTables& tables,
+                     std::size_t nodes, IntruderPrediction& out) noexcept;
 
 /// The closest point of an ownship path to an intruder's tube: value = min over s of |P_a - P_b| - r.
 struct Clearance {
   double value_m = std::numeric_limits<double>::infinity();
   double s = 0.0;  ///< look-ahead time of the minimum
 };
-/// Over s in [s_from, horizon] (both paths share ds and nodes). Local minima between nodes are refined in continuous
-/// time (Illinois on the derivative) to kClearanceTimeTolerance.
-Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double s_from = 0.0) noexcept;
-inline constexpr double kClearanceTimeTolerance = 1e-9;
+/// Over s in [s_from, horizon] (both paths share ds and nodes). Local minima between nodes that can reach below the
+/// best node are refined in continuous time (Illinois on the derivative) to kClearanceTimeTolerance. Exact when the
+/// minimum is below `cutoff_m`; otherwise the value returned is only known to be >= cutoff_m (stretches that cannot
+/// come below it, by the speeds' bound on |df/ds|, are skipped).
+Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double s_from = 0.0,
+                    double cutoff_m = std::numeric_limits<double>::infinity()) noexcept;
+/// The minimum's time to this moves its value by under f'' dt^2 / 2 ~ 1e-9 m (f'' ~ V_rel^2 / d ~ 20 m/s^2).
+inline constexpr double kClearanceTimeTolerance = 1e-5;
 
 /// What the ownship is asked to hold (absolute angles, SI).
 struct HoldCommand {
@@ -112,7 +134,9 @@ struct OwnshipKinematics {
 class OwnshipPredictor {
  public:
   OwnshipPredictor() = default;
-  OwnshipPredictor(const model::FixedWingLimits& limits, double t_sam_s) : limits_(limits), t_sam_s_(t_sam_s) {}
+  /// `nodes`: the most nodes a path will have (buffers are sized here, never in hold or track).
+  OwnshipPredictor(const model::FixedWingLimits& limits, double t_sam_s, std::size_t nodes)
+      : limits_(limits), t_sam_s_(t_sam_s), plan_p_(nodes + 1), plan_v_(nodes + 1) {}
 
   /// Holding `c` from `start` over `nodes` nodes (the command repeated every sample: turn at the limit to the
   /// heading, then hold).
@@ -131,6 +155,8 @@ class OwnshipPredictor {
  private:
   model::FixedWingLimits limits_;
   double t_sam_s_ = 1.0;
+  // The plan's nodes for track().
+  mutable std::vector<Vec3> plan_p_, plan_v_;
 };
 
 /// The kinematic state of a position and velocity (bank given).
