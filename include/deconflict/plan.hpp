@@ -20,17 +20,24 @@ struct PlanSample {
   double elevation_rad = 0.0;
 };
 
-/// The displacement over dt along a helix whose velocity is `velocity` at the start and whose horizontal velocity
-/// turns at `turn_rate` (vertical speed constant): the chord V_h dt sinc(w dt / 2) along the heading turned by
-/// w dt / 2. One formula for the helix and the line (sinc's series below |u| = 1e-4, where it is exact).
+/// One step of dt along a helix whose horizontal velocity turns at w (vertical speed constant), its trigonometry
+/// computed once: apply() moves a position by the chord V_h dt sinc(w dt / 2) along the heading turned by w dt / 2
+/// and turns the velocity by w dt. One formula for the helix and the line (sinc's series below |u| = 1e-4, where it
+/// is exact).
+class HelixStep {
+ public:
+  HelixStep(double turn_rate_rad_s, double dt_s) noexcept;
+  void apply(Vec3& position_m, Vec3& velocity_mps) const noexcept;
+
+ private:
+  double ch_, sh_, c_, s_, k_, dt_;
+};
+/// The displacement over dt along that helix from a start velocity.
 Vec3 helixDisplacement(const Vec3& velocity_mps, double turn_rate_rad_s, double dt_s) noexcept;
-/// Moves (position, velocity) dt along that helix: the position by helixDisplacement, the velocity turned by w dt.
-/// One sine and cosine (of w dt / 2).
-void advanceOnHelix(Vec3& position_m, Vec3& velocity_mps, double turn_rate_rad_s, double dt_s) noexcept;
 /// `velocity` turned about the vertical by `angle` (v_z kept).
 Vec3 turnedHorizontally(const Vec3& velocity_mps, double angle_rad) noexcept;
-/// Positions and velocities of that helix at k ds from (p0, v0), k = 0 .. positions.size() - 1, by a rotation
-/// recurrence: one sine and cosine for the whole span.
+/// Positions and velocities of that helix at k ds from (p0, v0), k = 0 .. positions.size() - 1: one HelixStep
+/// applied over and over.
 void sampleHelix(const Vec3& p0_m, const Vec3& v0_mps, double turn_rate_rad_s, double ds_s, std::span<Vec3> positions,
                  std::span<Vec3> velocities) noexcept;
 

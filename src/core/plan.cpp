@@ -24,38 +24,36 @@ Vec3 turnedHorizontally(const Vec3& v, double angle) noexcept {
   return {c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()};
 }
 
-Vec3 helixDisplacement(const Vec3& v, double w, double dt) noexcept {
+HelixStep::HelixStep(double w, double dt) noexcept : dt_(dt) {
   const double half = 0.5 * w * dt;
-  const double c = std::cos(half), s = std::sin(half);
-  const double k = dt * sinc(half);
-  return {k * (c * v.x() - s * v.y()), k * (s * v.x() + c * v.y()), v.z() * dt};
+  ch_ = std::cos(half);
+  sh_ = std::sin(half);
+  c_ = ch_ * ch_ - sh_ * sh_;
+  s_ = 2.0 * sh_ * ch_;
+  k_ = dt * sinc(half);
 }
 
-void advanceOnHelix(Vec3& p, Vec3& v, double w, double dt) noexcept {
-  const double half = 0.5 * w * dt;
-  const double ch = std::cos(half), sh = std::sin(half);
-  const double k = dt * sinc(half);
-  p += Vec3(k * (ch * v.x() - sh * v.y()), k * (sh * v.x() + ch * v.y()), dt * v.z());
-  const double c = ch * ch - sh * sh, s = 2.0 * sh * ch;
-  v = Vec3(c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z());
+void HelixStep::apply(Vec3& p, Vec3& v) const noexcept {
+  p += Vec3(k_ * (ch_ * v.x() - sh_ * v.y()), k_ * (sh_ * v.x() + ch_ * v.y()), dt_ * v.z());
+  v = Vec3(c_ * v.x() - s_ * v.y(), s_ * v.x() + c_ * v.y(), v.z());
+}
+
+Vec3 helixDisplacement(const Vec3& v, double w, double dt) noexcept {
+  Vec3 p = Vec3::Zero(), u = v;
+  HelixStep(w, dt).apply(p, u);
+  return p;
 }
 
 void sampleHelix(const Vec3& p0, const Vec3& v0, double w, double ds, std::span<Vec3> positions,
                  std::span<Vec3> velocities) noexcept {
   const std::size_t n = std::min(positions.size(), velocities.size());
   if (n == 0) return;
-  // Each step of ds turns the horizontal velocity by w ds and moves along the chord of that arc: the velocity at
-  // the step's start turned by w ds / 2, scaled by ds sinc(w ds / 2).
-  const double half = 0.5 * w * ds;
-  const double ch = std::cos(half), sh = std::sin(half);
-  const double c = ch * ch - sh * sh, s = 2.0 * sh * ch;
-  const double k = ds * sinc(half);
+  const HelixStep step(w, ds);
   Vec3 p = p0, v = v0;
   positions[0] = p;
   velocities[0] = v;
   for (std::size_t j = 1; j < n; ++j) {
-    p += Vec3(k * (ch * v.x() - sh * v.y()), k * (sh * v.x() + ch * v.y()), ds * v.z());
-    v = Vec3(c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z());
+    step.apply(p, v);
     positions[j] = p;
     velocities[j] = v;
   }

@@ -39,6 +39,7 @@ void PlannerParams::validate() const {
   if (!(horizon_s <= 3600.0)) detail::throwPrecondition(kFn, "horizon_s = " + detail::str(horizon_s) + " must be <= 3600");
   positive("heading_step_rad", heading_step_rad);
   positive("elevation_step_rad", elevation_step_rad);
+  positive("node_spacing_s", node_spacing_s);
   requireFinite(kFn, "model_weight_min", model_weight_min);
   if (!(model_weight_min >= 0.0 && model_weight_min < 1.0)) {
     detail::throwPrecondition(kFn, "model_weight_min = " + detail::str(model_weight_min) + " must be in [0, 1)");
@@ -54,15 +55,21 @@ Planner::Planner(const PlannerParams& params, const TubeParams& tube, const mode
     : params_(params), tube_(tube), t_sam_s_(t_sam_s), alert_m_(alert_m) {
   params_.validate();
   tube_.validate();
-  nodes_ = static_cast<std::size_t>(std::lround(params_.horizon_s / t_sam_s)) + 1;
-  predictor_ = OwnshipPredictor(limits, t_sam_s, nodes_);
+  const long stride = std::lround(params_.node_spacing_s / t_sam_s);
+  if (stride < 1 || std::abs(static_cast<double>(stride) * t_sam_s - params_.node_spacing_s) > 1e-9 * params_.node_spacing_s) {
+    detail::throwPrecondition("Planner", "node_spacing_s = " + detail::str(params_.node_spacing_s) +
+                                             " must be a whole multiple of t_sam_s = " + detail::str(t_sam_s));
+  }
+  ds_ = params_.node_spacing_s;
+  nodes_ = static_cast<std::size_t>(std::ceil(params_.horizon_s / ds_ - 1e-9)) + 1;
+  predictor_ = OwnshipPredictor(limits, t_sam_s, nodes_, static_cast<std::size_t>(stride));
   predictions_.resize(std::max<std::size_t>(1, max_intruders) * kMotionModels);
   for (IntruderPrediction& p : predictions_) {
-    p.path = SampledPath(nodes_, t_sam_s);
+    p.path = SampledPath(nodes_, ds_);
     p.tube.resize(nodes_);
   }
-  scratch_ = SampledPath(nodes_, t_sam_s);
-  tables_.build(nodes_, t_sam_s, persistence_s, tube_);
+  scratch_ = SampledPath(nodes_, ds_);
+  tables_.build(nodes_, ds_, persistence_s, tube_);
 }
 
 void Planner::predict(std::span<const MotionEstimate> estimates) {
@@ -134,12 +141,13 @@ bool Planner::smallestClear(MarginOf&& margin_of, double from, double to, double
   // Decide the case first: already clear at `from`; clear near the last decision's value (the boundary has moved
   // by less than a step: resolve it there); a clear value further on (scan, then resolve the boundary); or
   // nothing clear in [from, to].
-  // Every value goes through `eval`, which remembers the last one: margin_of leaves that path's binding look-ahead
-  // in binding_s_, which the caller reads for the result.
-  double last = std::numeric_limits<double>::quiet_NaN();
+  // Every value goes through `eval`, which keeps the binding look-ahead (binding_s_, left by margin_of) of each
+  // clear value it sees: the caller reads the result's.
+  double binding_clear = 0.0;
   auto eval = [&](double v) {
-    last = v;
-    return margin_of(v);
+    const double mv = margin_of(v);
+    if (mv >= 0.0) binding_clear = binding_s_;
+    return mv;
   };
   double a = from;
   double ma = eval(a);
@@ -154,10 +162,7 @@ bool Planner::smallestClear(MarginOf&& margin_of, double from, double to, double
     const core::Bracket r = resolveBoundary(eval, lo, m_lo, hi, m_hi, evaluations);
     x = r.x_pos;
     m = r.f_pos;
-    if (last != x) {  // binding_s_ must be the result's
-      m = eval(x);
-      ++evaluations;
-    }
+    binding_s_ = binding_clear;  // x_pos is the last clear value Illinois saw
     return true;
   };
   if (hint && (*hint - from) * dir > 0.0 && (*hint - to) * dir <= 0.0) {
@@ -256,6 +261,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
       r.mode = core::Mode::kHorizontal;
       r.margin_m = best_m;
       r.side_horizontal = best_x > 0.0 ? best_side : 0;
+      r.at_reference = best_x == 0.0;
       r.evaluations = ev;
       return r;
     }

@@ -23,6 +23,9 @@ constexpr double kReachedHeadingRad = 1e-12;
 constexpr double kOnPlanM = 1.0;
 constexpr double kOnPlanRad = 1e-3;
 
+// +1 for a non-negative angle (wrapped), -1 otherwise: the direction a held heading turns.
+double remainingSign(double angle) noexcept { return wrapAngle(angle) >= 0.0 ? 1.0 : -1.0; }
+
 // Moves `from` at `rate` for `elapsed`, stopping at `target` (the model's ideal response).
 double towards(double from, double target, double rate, double elapsed) noexcept {
   const double v = from + rate * elapsed;
@@ -127,18 +130,19 @@ void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& t
   out.tube_params = tube;
   out.path.resize(nodes);
   const double ds = out.path.ds();
-  out.speed_bound_mps = 0.0;
   switch (m) {
     case MotionModel::kConstantVelocity:
       for (std::size_t k = 0; k < nodes; ++k) {
         out.path.position(k) = e.position_m + e.velocity_mps * (static_cast<double>(k) * ds);
         out.path.velocity(k) = e.velocity_mps;
       }
+      out.speed_bound_mps = e.velocity_mps.norm();
       break;
     case MotionModel::kConstantTurn: {
       const Vec3 v0(e.horizontal_speed_mps * std::cos(e.heading_rad), e.horizontal_speed_mps * std::sin(e.heading_rad),
                     e.climb_rate_mps);
       core::sampleHelix(e.position_m, v0, e.turn_rate_rad_s, ds, out.path.positions(), out.path.velocities());
+      out.speed_bound_mps = v0.norm();
       break;
     }
     case MotionModel::kConstantAcceleration:
@@ -147,9 +151,10 @@ void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& t
                                tables.ca_position[k] * e.acceleration_mps2;
         out.path.velocity(k) = e.ca_velocity_mps + tables.ca_velocity[k] * e.acceleration_mps2;
       }
+      // |v0 + c a|^2 is a parabola in c, and c grows with s: its largest value over the nodes is at an end.
+      out.speed_bound_mps = std::max(out.path.velocity(0).norm(), out.path.velocity(nodes - 1).norm());
       break;
   }
-  for (std::size_t j = 0; j < nodes; ++j) out.speed_bound_mps = std::max(out.speed_bound_mps, out.path.velocity(j).norm());
   const double k = tube.sigma_scale;
   for (std::size_t j = 0; j < nodes; ++j) {
     const double s = static_cast<double>(j) * ds;
@@ -214,11 +219,24 @@ Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double 
     // A local minimum inside (s_prev, s). Between nodes f falls below the lower end by at most its slope there
     // times the interval (f' grows through the minimum): only such an interval can hold a new best.
     if (prev.g < 0.0 && cur.g > 0.0 && std::min(prev.f, cur.f) + prev.g * (s - s_prev) < best.value_m) {
+      // Inside a node interval (s_from aside, which starts one) both paths are cubic Hermite curves, so their
+      // difference is one cubic in the fraction x of the interval: c0 + x (c1 + x (c2 + x c3)).
+      const std::size_t j = k - 1;
+      const double h = ds;
+      const double s_j = static_cast<double>(j) * ds;
+      const Vec3 p0 = own.position(j) - b.path.position(j), v0 = h * (own.velocity(j) - b.path.velocity(j));
+      const Vec3 p1 = own.position(k) - b.path.position(k), v1 = h * (own.velocity(k) - b.path.velocity(k));
+      const Vec3 c2 = 3.0 * (p1 - p0) - 2.0 * v0 - v1, c3 = 2.0 * (p0 - p1) + v0 + v1;
       core::illinois(
           [&](double u) noexcept {
-            const Sample x = sampleAt(own, b, u);
-            if (x.f < best.value_m) best = {x.f, u};
-            return x.g;
+            const double x = (u - s_j) / h;
+            const Vec3 dp = p0 + x * (v0 + x * (c2 + x * c3));
+            const Vec3 dv = (v0 + x * (2.0 * c2 + 3.0 * x * c3)) / h;
+            const TubeRadius r = tubeRadius(b.tube_params, *b.estimate, u);
+            const double d = dp.norm();
+            const double f = d - r.r_m;
+            if (f < best.value_m) best = {f, u};
+            return (d > 0.0 ? dp.dot(dv) / d : 0.0) - r.rate_mps;
           },
           core::Bracket{s_prev, prev.g, s, cur.g},
           [](const core::Bracket& r) noexcept { return r.x_pos - r.x_neg <= kClearanceTimeTolerance; }, kMaxRootIterations);
@@ -250,6 +268,7 @@ OwnshipKinematics kinematicsOf(const Vec3& position_m, const Vec3& velocity_mps,
   k.heading_rad = headingOf(velocity_mps);
   k.elevation_rad = elevationOf(velocity_mps);
   k.bank_rad = bank_rad;
+  k.velocity_mps = velocity_mps;
   return k;
 }
 
@@ -296,6 +315,7 @@ OwnshipKinematics OwnshipPredictor::step(const OwnshipKinematics& s0, const Hold
   s.speed_mps = towards(s0.speed_mps, speed_c, speed_rate, t);
   s.elevation_rad = lim.t_theta_s > 0.0 ? theta_lag : towards(s0.elevation_rad, theta_c, theta_rate, t);
   s.bank_rad = lim.t_phi_s > 0.0 ? bank_c + (s0.bank_rad - bank_c) * std::exp(-t / lim.t_phi_s) : bank_c;
+  s.velocity_mps = velocityFrom(s.speed_mps, s.heading_rad, s.elevation_rad);
   return s;
 }
 
@@ -307,41 +327,51 @@ void OwnshipPredictor::hold(const OwnshipKinematics& start, const HoldCommand& c
   out.setSpeedBound(std::max({start.speed_mps, std::clamp(c.speed_mps, lim.speed_min_mps, lim.speed_max_mps)}));
   OwnshipKinematics s = start;
   out.position(0) = s.position_m;
-  out.velocity(0) = velocityFrom(s.speed_mps, s.heading_rad, s.elevation_rad);
+  out.velocity(0) = s.velocity_mps;
   const double theta_c = std::clamp(c.elevation_rad, -lim.dive_max_rad, lim.climb_max_rad);
   const double speed_c = std::clamp(c.speed_mps, lim.speed_min_mps, lim.speed_max_mps);
   const double t = t_sam_s_;
-  std::size_t k = 1;
+  const std::size_t samples = (nodes - 1) * stride_;
+  // Sample i ends at node i / stride when it is a multiple of the stride.
+  auto emit = [&](std::size_t i, const Vec3& p, const Vec3& v) {
+    if (i % stride_ != 0) return;
+    out.position(i / stride_) = p;
+    out.velocity(i / stride_) = v;
+  };
+  std::size_t i = 1;
   // The general case, a sample at a time, while the elevation, the speed or a lagged bank are still moving.
-  for (; k < nodes; ++k) {
+  for (; i <= samples; ++i) {
     const bool level_and_steady = s.elevation_rad == theta_c && s.speed_mps == speed_c && lim.t_phi_s == 0.0 && lim.t_theta_s == 0.0;
     if (level_and_steady) break;
     s = step(s, c);
-    out.position(k) = s.position_m;
-    out.velocity(k) = velocityFrom(s.speed_mps, s.heading_rad, s.elevation_rad);
+    emit(i, s.position_m, s.velocity_mps);
   }
-  if (k >= nodes) return;
+  if (i > samples) return;
   // Then the turn at constant speed and elevation: every sample an exact arc at the commanded rate (its bank is
-  // not clipped below the rate limit, so the flown rate is the commanded one), carried by rotations; the full-rate
-  // samples share one rotation.
+  // not clipped below the rate limit, so the flown rate is the commanded one), carried by rotations.
   const double v_h = s.speed_mps * std::cos(s.elevation_rad);
   const double rate_max = std::min(lim.turn_rate_max_rad_s, kGravity * std::tan(lim.bank_max_rad) / v_h);
-  Vec3 v = velocityFrom(s.speed_mps, s.heading_rad, s.elevation_rad);
+  Vec3 v = s.velocity_mps;
   double heading = s.heading_rad;
   Vec3 p = s.position_m;
-  for (; k < nodes; ++k) {
+  // The samples at the full rate share one step.
+  const double full = remainingSign(c.heading_rad - heading) * rate_max;
+  const core::HelixStep full_step(full, t);
+  for (; i <= samples; ++i) {
     const double remaining = wrapAngle(c.heading_rad - heading);
     if (std::abs(remaining) < kReachedHeadingRad) break;
     const double w = std::clamp(remaining / t, -rate_max, rate_max);
-    core::advanceOnHelix(p, v, w, t);
+    if (w == full) {
+      full_step.apply(p, v);
+    } else {
+      core::HelixStep(w, t).apply(p, v);
+    }
     heading = wrapAngle(heading + w * t);
-    out.position(k) = p;
-    out.velocity(k) = v;
+    emit(i, p, v);
   }
-  // The rest is a straight line.
-  for (std::size_t j = k; j < nodes; ++j) {
-    p += v * t;
-    out.position(j) = p;
+  // The rest is a straight line: p is the state of sample i - 1.
+  for (std::size_t j = (i + stride_ - 1) / stride_; j < nodes; ++j) {
+    out.position(j) = p + v * (static_cast<double>(j * stride_ - (i - 1)) * t);
     out.velocity(j) = v;
   }
 }
@@ -352,9 +382,10 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
   if (nodes == 0) return;
   const model::FixedWingLimits& lim = limits_;
   const double t = t_sam_s_;
-  // The plan at the nodes and one beyond (the law steers by the planned velocity one sample ahead).
-  plan_p_.resize(nodes + 1);
-  plan_v_.resize(nodes + 1);
+  // The plan at every sample and one beyond (the law steers by the planned velocity one sample ahead).
+  const std::size_t samples = (nodes - 1) * stride_;
+  plan_p_.resize(samples + 2);
+  plan_v_.resize(samples + 2);
   plan.sample(plan_t_s, t, plan_p_, plan_v_);
   out.setSpeedBound(std::max({start.speed_mps, std::clamp(plan.speed(), lim.speed_min_mps, lim.speed_max_mps),
                               plan_v_.front().norm(), plan_v_.back().norm()}));
@@ -362,12 +393,13 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
     // Lagged responses: the general model, a sample at a time.
     OwnshipKinematics s = start;
     out.position(0) = s.position_m;
-    out.velocity(0) = velocityFrom(s.speed_mps, s.heading_rad, s.elevation_rad);
-    for (std::size_t k = 1; k < nodes; ++k) {
+    out.velocity(0) = s.velocity_mps;
+    for (std::size_t k = 1; k <= samples; ++k) {
       const Vec3 d = plan_v_[k] + (plan_p_[k - 1] - s.position_m) / lookahead_s;
       s = step(s, {headingOf(d), elevationOf(d), plan.speed()});
-      out.position(k) = s.position_m;
-      out.velocity(k) = velocityFrom(s.speed_mps, s.heading_rad, s.elevation_rad);
+      if (k % stride_ != 0) continue;
+      out.position(k / stride_) = s.position_m;
+      out.velocity(k / stride_) = s.velocity_mps;
     }
     return;
   }
@@ -379,14 +411,15 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
   double speed = start.speed_mps, theta = start.elevation_rad;
   Vec3 u(std::cos(start.heading_rad), std::sin(start.heading_rad), 0.0);  // horizontal unit vector of the heading
   out.position(0) = p;
-  out.velocity(0) = velocityFrom(speed, start.heading_rad, theta);
+  out.velocity(0) = start.velocity_mps;
   const double speed_c = std::clamp(plan.speed(), lim.speed_min_mps, lim.speed_max_mps);
   const double tan_bank = std::tan(lim.bank_max_rad);
-  for (std::size_t k = 1; k < nodes; ++k) {
+  for (std::size_t k = 1; k <= samples; ++k) {
     const Vec3 d = plan_v_[k] + (plan_p_[k - 1] - p) / lookahead_s;
-    const double d_h = std::hypot(d.x(), d.y());
+    const double d_h = std::sqrt(d.x() * d.x() + d.y() * d.y());
     const double turn = d_h > 0.0 ? std::atan2(u.x() * d.y() - u.y() * d.x(), u.x() * d.x() + u.y() * d.y()) : 0.0;
-    const double theta_c = std::clamp(std::atan2(d.z(), d_h), -lim.dive_max_rad, lim.climb_max_rad);
+    // Level flight on a level plan (d_z = 0) needs no elevation arithmetic.
+    const double theta_c = d.z() == 0.0 ? 0.0 : std::clamp(std::atan2(d.z(), d_h), -lim.dive_max_rad, lim.climb_max_rad);
     const double theta_end = theta + std::clamp(theta_c - theta, -lim.elevation_rate_max_rad_s * t, lim.elevation_rate_max_rad_s * t);
     const double speed_end = speed + std::clamp(speed_c - speed, -lim.acceleration_max_mps2 * t, lim.acceleration_max_mps2 * t);
     const double theta_mid = 0.5 * (theta + theta_end), speed_mid = 0.5 * (speed + speed_end);
@@ -394,21 +427,24 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
     const double rate_max = std::min(lim.turn_rate_max_rad_s, kGravity * tan_bank / v_h);
     const double w = std::clamp(turn / t, -rate_max, rate_max);
     Vec3 v(v_h * u.x(), v_h * u.y(), speed_mid * std::sin(theta_mid));
-    core::advanceOnHelix(p, v, w, t);
+    core::HelixStep(w, t).apply(p, v);
     u = Vec3(v.x(), v.y(), 0.0) / v_h;
     theta = theta_end;
     speed = speed_end;
     const double vh_end = speed * std::cos(theta);
-    out.position(k) = p;
-    out.velocity(k) = Vec3(vh_end * u.x(), vh_end * u.y(), speed * std::sin(theta));
+    const Vec3 v_end(vh_end * u.x(), vh_end * u.y(), speed * std::sin(theta));
+    if (k % stride_ == 0) {
+      out.position(k / stride_) = p;
+      out.velocity(k / stride_) = v_end;
+    }
     const Vec3& pv = plan_v_[k];
     const bool on_plan = (plan_p_[k] - p).norm() < kOnPlanM &&
-                         out.velocity(k).dot(pv) > std::cos(kOnPlanRad) * out.velocity(k).norm() * pv.norm();
+                         v_end.dot(pv) > std::cos(kOnPlanRad) * v_end.norm() * pv.norm();
     if (on_plan) {
       // Converged: the rest is the plan.
-      for (std::size_t j = k + 1; j < nodes; ++j) {
-        out.position(j) = plan_p_[j];
-        out.velocity(j) = plan_v_[j];
+      for (std::size_t j = k / stride_ + 1; j < nodes; ++j) {
+        out.position(j) = plan_p_[j * stride_];
+        out.velocity(j) = plan_v_[j * stride_];
       }
       return;
     }

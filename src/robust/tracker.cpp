@@ -97,7 +97,8 @@ void Tracker::update(double t_s, std::span<const core::IntruderState> reports) {
     }
     Track& tr = tracks_[k];
     tr.head = (tr.head + 1) % tr.ring.size();
-    tr.ring[tr.head] = {t_s, r.position_m, r.velocity_mps};
+    tr.ring[tr.head] = {t_s, r.position_m, r.velocity_mps, headingOf(r.velocity_mps),
+                        std::sqrt(r.velocity_mps.x() * r.velocity_mps.x() + r.velocity_mps.y() * r.velocity_mps.y())};
     tr.count = std::min(tr.count + 1, tr.ring.size());
     tr.last_s = t_s;
   }
@@ -147,13 +148,13 @@ void Tracker::fit(const Track& track, MotionEstimate& e) const noexcept {
   double w = 0.0, heading_mean = 0.0, speed_h = 0.0, climb = 0.0;
   {
     std::array<double, kMaxWindow> heading{};
-    double previous = headingOf(newest.v);
+    double previous = newest.heading_rad;
     for (std::size_t i = 0; i < m; ++i) {
-      const double h = headingOf(rs[i]->v);
+      const double h = rs[i]->heading_rad;
       heading[i] = previous + wrapAngle(h - previous);
       previous = heading[i];
       heading_mean += heading[i];
-      speed_h += std::hypot(rs[i]->v.x(), rs[i]->v.y());
+      speed_h += rs[i]->speed_h_mps;
       climb += rs[i]->v.z();
     }
     heading_mean /= w_sum;
@@ -235,7 +236,7 @@ void Tracker::fit(const Track& track, MotionEstimate& e) const noexcept {
     for (std::size_t i = 0; i < m; ++i) {
       const double age = newest.t_s - rs[i]->t_s;
       const double var_v = sv * sv + q * q * age * age + kAnchorFloorMps * kAnchorFloorMps;
-      hs += std::hypot(rs[i]->v.x(), rs[i]->v.y()) / var_v;
+      hs += rs[i]->speed_h_mps / var_v;
       vz += rs[i]->v.z() / var_v;
       ws += 1.0 / var_v;
     }

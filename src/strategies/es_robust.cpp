@@ -23,6 +23,7 @@ EsRobustParams EsRobustParams::fromContext(const StrategyContext& context) {
   r.readPositive("heading_step_rad", p.planner.heading_step_rad);
   r.readPositive("elevation_step_rad", p.planner.elevation_step_rad);
   r.readNonNegative("combined_elevation_weight", p.planner.combined_elevation_weight);
+  r.readPositive("node_spacing_s", p.planner.node_spacing_s);
   double window = p.tracker.window;
   r.readWholeNonNegative("tracker_window", window);
   p.tracker.window = static_cast<int>(window);
@@ -58,6 +59,7 @@ ParameterList EsRobustParams::list() const {
           {"heading_step_rad", planner.heading_step_rad},
           {"elevation_step_rad", planner.elevation_step_rad},
           {"combined_elevation_weight", planner.combined_elevation_weight},
+          {"node_spacing_s", planner.node_spacing_s},
           {"tracker_window", static_cast<double>(tracker.window)},
           {"tracker_max_age_s", tracker.max_age_s},
           {"tracker_drop_after_s", tracker.drop_after_s},
@@ -92,7 +94,7 @@ double EsRobustStrategy::nearestPlanTime(const Vec3& p, double guess_s) const no
   // Newton on (P_plan(t) - p) . V_plan(t) = 0, whose derivative is |V_plan|^2 plus a curvature term dropped here;
   // each step is bounded so a far-off position cannot send it round the helix.
   double t = guess_s;
-  const double bound = planner_.nodes() * t_sam_s_;
+  const double bound = planner_.params().horizon_s;
   for (int i = 0; i < kNearestPlanTimeSteps; ++i) {
     const core::PlanSample s = plan_.at(t);
     const double step = -(s.position_m - p).dot(s.velocity_mps) / s.velocity_mps.squaredNorm();
@@ -103,6 +105,7 @@ double EsRobustStrategy::nearestPlanTime(const Vec3& p, double guess_s) const no
 
 core::StrategyOutput EsRobustStrategy::track(double plan_t_s, const core::StrategyInput& input,
                                              core::StrategyOutput out) const noexcept {
+  out.phase = phase_;
   const Vec3 d = plan_.returnVelocity(plan_t_s, t_sam_s_, input.own.position_m, 1.0 / params_.track_lookahead_s);
   out.heading_rad = headingOf(d);
   out.elevation_rad = std::clamp(elevationOf(d), -limits_.dive_max_rad, limits_.climb_max_rad);
@@ -126,11 +129,12 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
   // detour left behind.
   const double plan_t = phase_ == core::Phase::kNominal ? t - plan_offset_s_
                                                         : nearestPlanTime(input.own.position_m, t - plan_offset_s_);
-  telemetry_.return_margin_m = planner_.trackMargin(start, plan_, plan_t, params_.track_lookahead_s);
-  // Nominal or recovering: the conflict test is the tracking law's predicted path. Avoiding: that path is the way
-  // back, taken once it is clear by the hysteresis margin.
-  const double needed = phase_ == core::Phase::kAvoiding ? params_.hysteresis_m : 0.0;
-  if (telemetry_.return_margin_m >= needed) {
+  const core::StrategyOutput way_back = track(plan_t, input, out);
+  // Leaves avoidance (hysteresis: clear by hysteresis_m) or stays out of it (clear at all) when the tracking law's
+  // predicted path is clear.
+  auto wayBackClear = [&](double needed) {
+    telemetry_.return_margin_m = planner_.trackMargin(start, plan_, plan_t, params_.track_lookahead_s);
+    if (telemetry_.return_margin_m < needed) return false;
     if (phase_ != core::Phase::kNominal) {
       plan_offset_s_ = t - plan_t;
       const core::PlanSample here = plan_.at(plan_t);
@@ -138,16 +142,28 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
                         std::abs(wrapAngle(here.heading_rad - headingOf(input.own.velocity_mps))) < params_.on_plan_heading_rad;
       phase_ = back ? core::Phase::kNominal : core::Phase::kRecovering;
     }
-    out.phase = phase_;
-    return track(plan_t, input, out);
+    return true;
+  };
+  // Nominal or recovering: the conflict test is the tracking law's path.
+  if (!was_avoiding) {
+    if (wayBackClear(0.0)) {
+      out.phase = phase_;
+      return way_back;
+    }
+    if (phase_ == core::Phase::kNominal) lock_ = {};  // a new episode
+    phase_ = core::Phase::kAvoiding;
   }
-  if (phase_ == core::Phase::kNominal) lock_ = {};  // a new episode
-  phase_ = core::Phase::kAvoiding;
 
-  // Avoiding: the smallest clear change on the episode's sides.
-  const core::StrategyOutput way_back = track(plan_t, input, out);
+  // Avoiding: the smallest clear change on the episode's sides, from the way back's command.
   const robust::PlanResult r = planner_.solve(start, {way_back.heading_rad, way_back.elevation_rad, input.own.velocity_mps.norm()},
                                               lock_, was_avoiding ? &telemetry_.plan : nullptr);
+  // The way back is taken only once its first command is itself clear (nothing to change from it) and its whole
+  // path is clear by the hysteresis margin.
+  if (was_avoiding && r.at_reference && wayBackClear(params_.hysteresis_m)) {
+    core::StrategyOutput back = way_back;
+    back.phase = phase_;
+    return back;
+  }
   telemetry_.plan = r;
   // The sides are locked once every intruder's motion is identified (kReportsToLock reports: enough to tell a
   // turn from an acceleration); a side chosen from a single report's straight-line guess does not bind the episode.

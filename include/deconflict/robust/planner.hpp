@@ -30,6 +30,10 @@ struct PlannerParams {
   double heading_step_rad = degToRad(5.0);    ///< scan step of the heading search
   double elevation_step_rad = degToRad(2.0);  ///< scan step of the elevation search
   double combined_elevation_weight = 1.5;     ///< cost |d heading| + this |d elevation| among combined commands
+  /// Spacing of the predicted paths' nodes, a whole multiple of t_sam: the ownship is flown in the head a sample at
+  /// a time, the clearance is taken on the Hermite curve through these nodes (within a centimetre of 1-s nodes for
+  /// turns of 10 deg/s: the error grows as ds^4).
+  double node_spacing_s = 2.0;
   /// Throws PreconditionError naming the field, its value and the rule.
   void validate() const;
 };
@@ -43,6 +47,7 @@ struct PlanResult {
   int side_horizontal = 0;  ///< +1 left, -1 right, 0 unused
   int side_vertical = 0;    ///< +1 up, -1 down, 0 unused
   bool speed_changed = false;
+  bool at_reference = false;  ///< the reference command itself is clear (the command is the reference)
   int evaluations = 0;      ///< predicted paths evaluated
 };
 
@@ -78,6 +83,7 @@ class Planner {
   std::size_t nodes() const noexcept { return nodes_; }
   const OwnshipPredictor& predictor() const noexcept { return predictor_; }
   double alert() const noexcept { return alert_m_; }
+  const PlannerParams& params() const noexcept { return params_; }
 
  private:
   // The smallest change of one parameter (heading offset, elevation, speed) from `from` towards `to` whose margin is
@@ -93,6 +99,7 @@ class Planner {
   TubeParams tube_;
   OwnshipPredictor predictor_;
   double t_sam_s_ = 1.0;
+  double ds_ = 1.0;
   double alert_m_ = 0.0;
   std::size_t nodes_ = 0;
   NodeTables tables_;

@@ -127,6 +127,7 @@ struct OwnshipKinematics {
   double heading_rad = 0.0;
   double elevation_rad = 0.0;
   double bank_rad = 0.0;
+  Vec3 velocity_mps = Vec3::Zero();  ///< velocityFrom(speed, heading, elevation), kept with them
 };
 
 /// The ownship flown in the head with the fixed-wing model's rules (model::FixedWing::setCommand, ideal or lagged
@@ -134,9 +135,10 @@ struct OwnshipKinematics {
 class OwnshipPredictor {
  public:
   OwnshipPredictor() = default;
-  /// `nodes`: the most nodes a path will have (buffers are sized here, never in hold or track).
-  OwnshipPredictor(const model::FixedWingLimits& limits, double t_sam_s, std::size_t nodes)
-      : limits_(limits), t_sam_s_(t_sam_s), plan_p_(nodes + 1), plan_v_(nodes + 1) {}
+  /// `nodes`: the most nodes a path will have (buffers are sized here, never in hold or track); `stride`: samples
+  /// per node (the paths' ds is stride * t_sam).
+  OwnshipPredictor(const model::FixedWingLimits& limits, double t_sam_s, std::size_t nodes, std::size_t stride)
+      : limits_(limits), t_sam_s_(t_sam_s), stride_(stride), plan_p_((nodes - 1) * stride + 2), plan_v_((nodes - 1) * stride + 2) {}
 
   /// Holding `c` from `start` over `nodes` nodes (the command repeated every sample: turn at the limit to the
   /// heading, then hold).
@@ -155,7 +157,8 @@ class OwnshipPredictor {
  private:
   model::FixedWingLimits limits_;
   double t_sam_s_ = 1.0;
-  // The plan's nodes for track().
+  std::size_t stride_ = 1;
+  // The plan at every sample, for track().
   mutable std::vector<Vec3> plan_p_, plan_v_;
 };
 

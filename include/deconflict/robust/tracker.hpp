@@ -103,6 +103,8 @@ class Tracker {
   struct Report {
     double t_s;
     Vec3 p, v;
+    double heading_rad;  // of v, computed once when the report arrives
+    double speed_h_mps;  // |v_h|
   };
   struct Track {
     int id = -1;
