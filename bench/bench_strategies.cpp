@@ -41,24 +41,67 @@ class Recorder final : public core::Strategy {
   Recorded& out_;
 };
 
+// The states `flown_by` sees every sample of the scenario from t = 0 to 30 s.
+Recorded record(sim::Scenario scenario, const char* flown_by = "none") {
+  Recorded rec;
+  rec.scenario = std::move(scenario);
+  Recorder recorder(strategies::makeStrategy(flown_by, io::strategyContext(rec.scenario)), rec);
+  (void)sim::simulate(rec.scenario, recorder, nullptr);
+  for (std::size_t i = 0; i < rec.inputs.size(); ++i) rec.inputs[i].intruders = rec.intruders[i];
+  return rec;
+}
+
 const Recorded& recorded() {
+  static const Recorded r =
+      record(io::loadScenario(std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/paper/case7.yaml").scenario);
+  return r;
+}
+
+// es-robust's own flight of case 7: the states its decisions see when it flies its commands (a fresh strategy
+// replays them in order, so every pass is that flight's first 30 s, avoidance from the first sample).
+const Recorded& recordedRobust() {
+  static const Recorded r =
+      record(io::loadScenario(std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/paper/case7.yaml").scenario, "es-robust");
+  return r;
+}
+
+// Ten intruders converging on case 7's ownship from every side, a third turning (1-5 deg/s), a third accelerating
+// (the paper's cosine, 1-2 m/s^2), the rest straight, with closest approaches 25-52 s ahead 0.3 r_safe above the
+// plan; the states es-robust's own flight sees.
+const Recorded& recordedTen() {
   static const Recorded r = [] {
-    Recorded rec;
-    rec.scenario = io::loadScenario(std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/paper/case7.yaml").scenario;
-    Recorder recorder(strategies::makeStrategy("none", io::strategyContext(rec.scenario)), rec);
-    (void)sim::simulate(rec.scenario, recorder, nullptr);
-    for (std::size_t i = 0; i < rec.inputs.size(); ++i) rec.inputs[i].intruders = rec.intruders[i];
-    return rec;
+    sim::Scenario s = io::loadScenario(std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/paper/case7.yaml").scenario;
+    s.intruders.clear();
+    const core::PlannedPath plan = s.ownship.plan();
+    for (int i = 0; i < 10; ++i) {
+      const double t_ca = 25.0 + 3.0 * i;
+      const double angle = degToRad(60.0 + 24.0 * i);
+      const core::PlanSample at = plan.at(t_ca);
+      sim::IntruderSpec b;
+      b.id = "b" + std::to_string(i);
+      b.motion.velocity_mps = velocityFrom(45.0 + 3.0 * i, at.heading_rad + angle, degToRad(2.0 * (i % 3) - 2.0));
+      b.motion.heading_rate_rad_s = i % 3 == 0 ? degToRad(1.0 + 0.5 * i) : 0.0;
+      if (i % 3 == 1) b.motion.acceleration_mps2 = Vec3(1.0 + 0.1 * i, 0.5, 0.0);
+      // Placed so that under its true motion it passes 0.3 r_safe from the plan at t_ca.
+      Vec3 p, v;
+      b.motion.position_m = Vec3::Zero();
+      b.motion.stateAt(t_ca, p, v);
+      const Vec3 offset(0.0, 0.0, 0.3 * s.guidance.avoidance.r_safe_m);
+      b.motion.position_m = at.position_m + offset - p;
+      s.intruders.push_back(b);
+    }
+    return record(s, "es-robust");
   }();
   return r;
 }
 
-void decideBenchmark(benchmark::State& state, const char* name) {
-  const Recorded& r = recorded();
+void decideBenchmark(benchmark::State& state, const char* name, const Recorded& r = recorded()) {
   // Every pass over the states starts with a fresh strategy, so each pass is the same encounter from its start
   // (carrying the state over would show it the t = 0 state again in the middle of an avoidance). The fresh ones
-  // are built in batches outside the timing, so the pause costs nothing per decision.
-  constexpr std::size_t kBatch = 256;
+  // are built in batches outside the timing, so the pause costs little per decision; a small batch, because a
+  // strategy that keeps tracks and predictions (es-robust: ~100 kB) would otherwise be timed with cold caches,
+  // which no embedded strategy object, used sample after sample, has.
+  constexpr std::size_t kBatch = 8;
   std::vector<std::unique_ptr<core::Strategy>> fresh;
   auto refill = [&] {
     fresh.clear();
@@ -92,5 +135,15 @@ BENCHMARK(BM_Decide_fftc);
 BENCHMARK(BM_Decide_dapf);
 BENCHMARK(BM_Decide_orca);
 BENCHMARK(BM_Decide_mvp);
+
+// es-robust on the states above (case 7 flown without avoidance: a conflict that only grows, which a stateful
+// strategy never meets in its own flight), and on its own flights of case 7 and of ten intruders (the targets:
+// 20 us and 200 us per decision).
+void BM_Decide_es_robust(benchmark::State& s) { decideBenchmark(s, "es-robust"); }
+void BM_DecideRobustOneIntruder(benchmark::State& s) { decideBenchmark(s, "es-robust", recordedRobust()); }
+void BM_DecideRobustTenIntruders(benchmark::State& s) { decideBenchmark(s, "es-robust", recordedTen()); }
+BENCHMARK(BM_Decide_es_robust)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DecideRobustOneIntruder)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DecideRobustTenIntruders)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -41,6 +41,10 @@ void flyWith(benchmark::State& state, const char* strategy) {
 void BM_SweepEncounter(benchmark::State& state) { flyWith(state, "es"); }
 BENCHMARK(BM_SweepEncounter);
 
+// es-robust: target >= 1,000 encounters per second per core.
+void BM_SweepEncounterRobust(benchmark::State& state) { flyWith(state, "es-robust"); }
+BENCHMARK(BM_SweepEncounterRobust);
+
 void BM_SweepEncounterNone(benchmark::State& state) { flyWith(state, "none"); }
 BENCHMARK(BM_SweepEncounterNone);
 

@@ -15,15 +15,19 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr int kMaxRootIterations = 100;
-// Between two decisions a boundary moves by a fraction of a degree: the bracket below the last decision's value is
-// this fraction of a scan step wide (a wider one costs root-finding steps, a narrower one more fallbacks).
-constexpr double kHintWindowFraction = 1.0;
+// A cubic Hermite curve strays from the chord of its end positions by at most 4/27 of the interval times each end
+// velocity (the extrema of the h10 and h11 basis functions), 0.3 ds for both together.
+constexpr double kHermiteVelocityWeight = 0.3;
 // Two intruder models whose predicted paths end within this of each other are one member of the set: a CT with a
 // vanishing turn rate, or a CA with a vanishing acceleration, is the CV line again.
 constexpr double kSameModelPathM = 0.5;
 // Speed candidates are scanned in steps of this (m/s); the boundary is then resolved exactly.
 constexpr double kSpeedStepMps = 2.0;
-// The best-effort grid: heading offsets every 30 deg both ways, three elevations, then finer offsets round the best.
+// The searches after the first two (combined, speed with heading) scan their heading at this many heading steps:
+// they are reached only when heading and elevation alone found nothing, and each scans several levels.
+constexpr double kCoarseScanFactor = 2.0;
+// The best-effort grid when already inside: heading offsets every 30 deg both ways, three elevations, then finer
+// offsets round the best.
 constexpr int kBestEffortHeadings = 6;  // offsets k * 30 deg, k = -6 .. 6
 constexpr double kBestEffortHeadingStepRad = degToRad(30.0);
 
@@ -43,6 +47,9 @@ void PlannerParams::validate() const {
   requireFinite(kFn, "model_weight_min", model_weight_min);
   if (!(model_weight_min >= 0.0 && model_weight_min < 1.0)) {
     detail::throwPrecondition(kFn, "model_weight_min = " + detail::str(model_weight_min) + " must be in [0, 1)");
+  }
+  if (max_evaluations < 10) {
+    detail::throwPrecondition(kFn, "max_evaluations = " + std::to_string(max_evaluations) + " must be >= 10");
   }
   requireFinite(kFn, "combined_elevation_weight", combined_elevation_weight);
   if (!(combined_elevation_weight >= 0.0)) {
@@ -70,10 +77,15 @@ Planner::Planner(const PlannerParams& params, const TubeParams& tube, const mode
   }
   scratch_ = SampledPath(nodes_, ds_);
   tables_.build(nodes_, ds_, persistence_s, tube_);
+  cache_p_.resize(nodes_);
+  cache_v_.resize(nodes_);
+  cache_bound_.assign(predictions_.size(), -kInfinity);
 }
 
 void Planner::predict(std::span<const MotionEstimate> estimates) {
   count_ = 0;
+  cache_valid_ = false;
+  std::fill(cache_bound_.begin(), cache_bound_.end(), -kInfinity);
   for (std::size_t i = 0; i < estimates.size(); ++i) {
     const MotionEstimate& e = estimates[i];
     const std::size_t first = count_;
@@ -96,21 +108,53 @@ void Planner::predict(std::span<const MotionEstimate> estimates) {
 }
 
 double Planner::margin(const SampledPath& path, double s_from) const noexcept {
+  // Clearances move by no more than the path does: each prediction's lower bound from the last path evaluated,
+  // minus how far this path is from it (on the Hermite curve: the nodes' distance plus 0.3 ds times the velocities'),
+  // is a lower bound now. A prediction whose bound is above the smallest clearance so far cannot be the binding
+  // one and is not evaluated; the others are, and give the new bounds.
+  const std::size_t n = path.nodes();
+  double shift = kInfinity;
+  if (cache_valid_ && cache_s_from_ == s_from && cache_nodes_ == n) {
+    double dp = 0.0, dv = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      dp = std::max(dp, (path.position(k) - cache_p_[k]).squaredNorm());
+      dv = std::max(dv, (path.velocity(k) - cache_v_[k]).squaredNorm());
+    }
+    shift = std::sqrt(dp) + kHermiteVelocityWeight * path.ds() * std::sqrt(dv);
+  }
   double m = kInfinity;
   binding_s_ = 0.0;
   for (std::size_t i = 0; i < count_; ++i) {
+    const double bound = cache_bound_[i] - shift;
+    if (bound >= m) {
+      cache_bound_[i] = bound;
+      continue;
+    }
     const Clearance c = clearance(path, predictions_[i], s_from, m);
+    cache_bound_[i] = c.value_m;  // exact, or a lower bound >= m
     if (c.value_m < m) {
       m = c.value_m;
       binding_s_ = c.s;
     }
   }
+  for (std::size_t k = 0; k < n; ++k) {
+    cache_p_[k] = path.position(k);
+    cache_v_[k] = path.velocity(k);
+  }
+  cache_valid_ = true;
+  cache_s_from_ = s_from;
+  cache_nodes_ = n;
   return m - alert_m_;
 }
 
 double Planner::holdMargin(const OwnshipKinematics& start, const HoldCommand& c, double s_from) const noexcept {
+  // The search's budget: once spent, nothing more is evaluated (a candidate then counts as in conflict).
+  if (budget_left_ <= 0) return -kInfinity;
+  --budget_left_;
   predictor_.hold(start, c, nodes_, scratch_);
-  return margin(scratch_, s_from);
+  const double m = margin(scratch_, s_from);
+  if (m > best_seen_.margin_m) best_seen_ = {c, m};
+  return m;
 }
 
 double Planner::trackMargin(const OwnshipKinematics& start, const core::PlannedPath& plan, double plan_t_s,
@@ -138,9 +182,9 @@ core::Bracket Planner::resolveBoundary(MarginOf&& margin_of, double a, double ma
 template <class MarginOf>
 bool Planner::smallestClear(MarginOf&& margin_of, double from, double to, double step, double lipschitz,
                             std::optional<double> hint, double& x, double& m, int& evaluations) const noexcept {
-  // Decide the case first: already clear at `from`; clear near the last decision's value (the boundary has moved
-  // by less than a step: resolve it there); a clear value further on (scan, then resolve the boundary); or
-  // nothing clear in [from, to].
+  // Decide the case first: already clear at `from`; clear at the last decision's value (resolve the boundary
+  // between the two: from one decision to the next it moves a little, so the secant starts close); a clear value
+  // further on (scan, then resolve the boundary); or nothing clear in [from, to].
   // Every value goes through `eval`, which keeps the binding look-ahead (binding_s_, left by margin_of) of each
   // clear value it sees: the caller reads the result's.
   double binding_clear = 0.0;
@@ -169,12 +213,8 @@ bool Planner::smallestClear(MarginOf&& margin_of, double from, double to, double
     const double mh = eval(*hint);
     ++evaluations;
     if (mh >= 0.0) {
-      const double window = std::min(step, kHintWindowFraction * step);
-      const double below = (*hint - dir * window - from) * dir > 0.0 ? *hint - dir * window : from;
-      const double mb = below == from ? ma : eval(below);
-      evaluations += below == from ? 0 : 1;
-      if (mb < 0.0) return finish(below, mb, *hint, mh);
-      // Clear a step nearer `from` too: the boundary moved further; scan from the start.
+      // The boundary lies between `from` (in conflict) and the last decision's value (clear): resolve it there.
+      return finish(from, ma, *hint, mh);
     } else {
       // The last decision's value is no longer clear: the scan goes on from it (what lies nearer `from` was in
       // conflict at the last decision and, the command being the first clear one then, still is).
@@ -204,24 +244,21 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   const double v0 = std::clamp(reference.speed_mps, lim.speed_min_mps, lim.speed_max_mps);
   PlanResult r;
   int ev = 0;
+  budget_left_ = params_.max_evaluations;
+  best_seen_ = {{}, -kInfinity};
 
-  // Already inside a tube: no command can change the present; the best effort maximises the clearance from one
-  // sample on.
-  {
-    SampledPath& now = scratch_;
-    predictor_.hold(start, {g0, th0, v0}, nodes_, now);
-    double inside = kInfinity;
-    for (std::size_t i = 0; i < count_; ++i) {
-      const Vec3 d = now.position(0) - predictions_[i].path.position(0);
-      inside = std::min(inside, d.norm() - predictions_[i].tube[0].r_m - alert_m_);
-    }
-    ++ev;
-    if (inside < 0.0) {
-      r = bestEffort(start, reference, true);
-      r.evaluations += ev;
-      return r;
-    }
+  // Already within A_t of a tube: no command changes the present and none is clear; the best effort opens the
+  // clearance from one sample on.
+  double now = kInfinity;
+  for (std::size_t i = 0; i < count_; ++i) {
+    now = std::min(now, (start.position_m - predictions_[i].path.position(0)).norm() - predictions_[i].tube[0].r_m);
   }
+  if (now < alert_m_) {
+    r = bestEffort(start, reference, true);
+    r.evaluations += ev;
+    return r;
+  }
+  const double s_from = 0.0;
 
   // A change of heading or elevation by dx moves the held path's point at look-ahead s by at most V s dx, so the
   // margin's slope in either angle is at most V times the horizon (and in speed, the horizon).
@@ -240,12 +277,12 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
       if (side == 0) continue;
       // The last decision's heading, as an offset on this side of the new reference.
       std::optional<double> hint;
-      if (previous != nullptr && previous->mode == core::Mode::kHorizontal && previous->status == core::Status::kOk &&
+      if (previous != nullptr && previous->mode == core::Mode::kHorizontal && previous->status != core::Status::kInfeasible &&
           !previous->speed_changed && previous->side_horizontal == side) {
         hint = side * wrapAngle(previous->command.heading_rad - g0);
       }
       double x, m;
-      if (!smallestClear([&](double d) { return holdMargin(start, {g0 + side * d, th0, v0}); }, 0.0, kPi,
+      if (!smallestClear([&](double d) { return holdMargin(start, {g0 + side * d, th0, v0}, s_from); }, 0.0, kPi,
                          params_.heading_step_rad, lipschitz_angle, hint, x, m, ev))
         continue;
       const double excursion = 2.0 * std::sin(0.5 * x) * std::max(binding_s_, t_sam_s_);
@@ -275,11 +312,11 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
       const double target = side > 0 ? lim.climb_max_rad : -lim.dive_max_rad;
       double x, m;
       std::optional<double> hint;
-      if (previous != nullptr && previous->mode == core::Mode::kVertical && previous->status == core::Status::kOk &&
+      if (previous != nullptr && previous->mode == core::Mode::kVertical && previous->status != core::Status::kInfeasible &&
           previous->side_vertical == side) {
         hint = previous->command.elevation_rad;
       }
-      if (smallestClear([&](double th) { return holdMargin(start, {g0, th, v0}); }, th0, target, params_.elevation_step_rad,
+      if (smallestClear([&](double th) { return holdMargin(start, {g0, th, v0}, s_from); }, th0, target, params_.elevation_step_rad,
                         lipschitz_angle, hint, x, m, ev) &&
           std::abs(x - th0) < best) {
         best = std::abs(x - th0);
@@ -308,8 +345,8 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
         for (int hs : h_sides) {
           if (hs == 0) continue;
           double x, m;
-          if (!smallestClear([&](double d) { return holdMargin(start, {g0 + hs * d, th, v0}); }, 0.0, kPi,
-                             params_.heading_step_rad, lipschitz_angle, std::nullopt, x, m, ev))
+          if (!smallestClear([&](double d) { return holdMargin(start, {g0 + hs * d, th, v0}, s_from); }, 0.0, kPi,
+                             kCoarseScanFactor * params_.heading_step_rad, lipschitz_angle, std::nullopt, x, m, ev))
             continue;
           const double cost = x + params_.combined_elevation_weight * std::abs(th - th0);
           if (cost < best_cost) {
@@ -331,7 +368,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   // 4. Speed within the limits, the heading and elevation kept; then speed with the heading.
   for (double target : {lim.speed_min_mps, lim.speed_max_mps}) {
     double x, m;
-    if (smallestClear([&](double v) { return holdMargin(start, {g0, th0, v}); }, v0, target, kSpeedStepMps, params_.horizon_s, std::nullopt, x, m, ev)) {
+    if (smallestClear([&](double v) { return holdMargin(start, {g0, th0, v}, s_from); }, v0, target, kSpeedStepMps, params_.horizon_s, std::nullopt, x, m, ev)) {
       r.command = {g0, th0, x};
       r.mode = core::Mode::kNone;
       r.margin_m = m;
@@ -344,8 +381,8 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
     for (int hs : h_sides) {
       if (hs == 0) continue;
       double x, m;
-      if (smallestClear([&](double d) { return holdMargin(start, {g0 + hs * d, th0, target}); }, 0.0, kPi,
-                        params_.heading_step_rad, lipschitz_angle, std::nullopt, x, m, ev)) {
+      if (smallestClear([&](double d) { return holdMargin(start, {g0 + hs * d, th0, target}, s_from); }, 0.0, kPi,
+                        kCoarseScanFactor * params_.heading_step_rad, lipschitz_angle, std::nullopt, x, m, ev)) {
         r.command = {wrapAngle(g0 + hs * x), th0, target};
         r.mode = core::Mode::kHorizontal;
         r.margin_m = m;
@@ -359,7 +396,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   // 5. The locked side has nothing: the other side's heading before giving up (a reversal beats a loss).
   if (lock.horizontal != 0) {
     double x, m;
-    if (smallestClear([&](double d) { return holdMargin(start, {g0 - lock.horizontal * d, th0, v0}); }, 0.0, kPi,
+    if (smallestClear([&](double d) { return holdMargin(start, {g0 - lock.horizontal * d, th0, v0}, s_from); }, 0.0, kPi,
                       params_.heading_step_rad, lipschitz_angle, std::nullopt, x, m, ev)) {
       r.command = {wrapAngle(g0 - lock.horizontal * x), th0, v0};
       r.mode = core::Mode::kHorizontal;
@@ -369,13 +406,34 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
       return r;
     }
   }
+  // 6. Nothing clear: the best worst-case clearance, from the escape grid or among every command the searches
+  // evaluated, whichever is larger.
+  const Seen seen = best_seen_;
   r = bestEffort(start, reference, false);
   r.evaluations += ev;
+  if (seen.margin_m > r.margin_m) {
+    r.command = seen.command;
+    r.margin_m = seen.margin_m;
+    classify(r, reference);
+  }
   return r;
+}
+
+void Planner::classify(PlanResult& r, const HoldCommand& reference) const noexcept {
+  const model::FixedWingLimits& lim = predictor_.limits();
+  const double th0 = std::clamp(reference.elevation_rad, -lim.dive_max_rad, lim.climb_max_rad);
+  const double v0 = std::clamp(reference.speed_mps, lim.speed_min_mps, lim.speed_max_mps);
+  r.command.heading_rad = wrapAngle(r.command.heading_rad);
+  const double d = wrapAngle(r.command.heading_rad - reference.heading_rad);
+  r.speed_changed = r.command.speed_mps != v0;
+  r.mode = r.command.elevation_rad != th0 ? (d != 0.0 ? core::Mode::kCombined : core::Mode::kVertical) : core::Mode::kHorizontal;
+  r.side_horizontal = d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
+  r.side_vertical = r.command.elevation_rad > th0 ? 1 : (r.command.elevation_rad < th0 ? -1 : 0);
 }
 
 PlanResult Planner::bestEffort(const OwnshipKinematics& start, const HoldCommand& reference, bool inside) const noexcept {
   const model::FixedWingLimits& lim = predictor_.limits();
+  budget_left_ = params_.max_evaluations;
   const double g0 = reference.heading_rad;
   const double th0 = std::clamp(reference.elevation_rad, -lim.dive_max_rad, lim.climb_max_rad);
   const double v0 = std::clamp(reference.speed_mps, lim.speed_min_mps, lim.speed_max_mps);
@@ -406,11 +464,7 @@ PlanResult Planner::bestEffort(const OwnshipKinematics& start, const HoldCommand
   const double d = best_d, th = best_th;
   consider(d, th, lim.speed_min_mps);
   consider(d, th, lim.speed_max_mps);
-  r.speed_changed = r.command.speed_mps != v0;
-  r.mode = r.command.elevation_rad != th0 ? (std::abs(d) > 0.0 ? core::Mode::kCombined : core::Mode::kVertical)
-                                          : core::Mode::kHorizontal;
-  r.side_horizontal = d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
-  r.side_vertical = th > th0 ? 1 : (th < th0 ? -1 : 0);
+  classify(r, reference);
   return r;
 }
 

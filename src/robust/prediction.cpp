@@ -170,7 +170,8 @@ namespace {
 
 struct Sample {
   double f;  // |dP| - r
-  double g;  // its rate
+  double g;  // its rate times |dP| (the same sign and roots, without a division)
+  double d;  // |dP|
 };
 
 Sample sampleAt(const SampledPath& own, const IntruderPrediction& b, double s) noexcept {
@@ -180,13 +181,13 @@ Sample sampleAt(const SampledPath& own, const IntruderPrediction& b, double s) n
   const TubeRadius r = tubeRadius(b.tube_params, *b.estimate, s);
   const Vec3 dp = pa - pb;
   const double d = dp.norm();
-  return {d - r.r_m, (d > 0.0 ? dp.dot(va - vb) / d : 0.0) - r.rate_mps};
+  return {d - r.r_m, dp.dot(va - vb) - r.rate_mps * d, d};
 }
 
 Sample sampleNode(const SampledPath& own, const IntruderPrediction& b, std::size_t k) noexcept {
   const Vec3 dp = own.position(k) - b.path.position(k);
   const double d = dp.norm();
-  return {d - b.tube[k].r_m, (d > 0.0 ? dp.dot(own.velocity(k) - b.path.velocity(k)) / d : 0.0) - b.tube[k].rate_mps};
+  return {d - b.tube[k].r_m, dp.dot(own.velocity(k) - b.path.velocity(k)) - b.tube[k].rate_mps * d, d};
 }
 
 }  // namespace
@@ -217,8 +218,8 @@ Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double 
     const Sample cur = sampleNode(own, b, k);
     if (cur.f < best.value_m) best = {cur.f, s};
     // A local minimum inside (s_prev, s). Between nodes f falls below the lower end by at most its slope there
-    // times the interval (f' grows through the minimum): only such an interval can hold a new best.
-    if (prev.g < 0.0 && cur.g > 0.0 && std::min(prev.f, cur.f) + prev.g * (s - s_prev) < best.value_m) {
+    // (g / |dP|) times the interval (f' grows through the minimum): only such an interval can hold a new best.
+    if (prev.g < 0.0 && cur.g > 0.0 && std::min(prev.f, cur.f) + prev.g / prev.d * (s - s_prev) < best.value_m) {
       // Inside a node interval (s_from aside, which starts one) both paths are cubic Hermite curves, so their
       // difference is one cubic in the fraction x of the interval: c0 + x (c1 + x (c2 + x c3)).
       const std::size_t j = k - 1;
@@ -236,7 +237,7 @@ Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double 
             const double d = dp.norm();
             const double f = d - r.r_m;
             if (f < best.value_m) best = {f, u};
-            return (d > 0.0 ? dp.dot(dv) / d : 0.0) - r.rate_mps;
+            return dp.dot(dv) - r.rate_mps * d;
           },
           core::Bracket{s_prev, prev.g, s, cur.g},
           [](const core::Bracket& r) noexcept { return r.x_pos - r.x_neg <= kClearanceTimeTolerance; }, kMaxRootIterations);

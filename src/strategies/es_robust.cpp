@@ -24,6 +24,9 @@ EsRobustParams EsRobustParams::fromContext(const StrategyContext& context) {
   r.readPositive("elevation_step_rad", p.planner.elevation_step_rad);
   r.readNonNegative("combined_elevation_weight", p.planner.combined_elevation_weight);
   r.readPositive("node_spacing_s", p.planner.node_spacing_s);
+  double max_evaluations = p.planner.max_evaluations;
+  r.readWholeNonNegative("max_evaluations", max_evaluations);
+  p.planner.max_evaluations = static_cast<int>(std::min(max_evaluations, 1e6));
   double window = p.tracker.window;
   r.readWholeNonNegative("tracker_window", window);
   p.tracker.window = static_cast<int>(window);
@@ -60,6 +63,7 @@ ParameterList EsRobustParams::list() const {
           {"elevation_step_rad", planner.elevation_step_rad},
           {"combined_elevation_weight", planner.combined_elevation_weight},
           {"node_spacing_s", planner.node_spacing_s},
+          {"max_evaluations", static_cast<double>(planner.max_evaluations)},
           {"tracker_window", static_cast<double>(tracker.window)},
           {"tracker_max_age_s", tracker.max_age_s},
           {"tracker_drop_after_s", tracker.drop_after_s},

@@ -31,9 +31,14 @@ struct PlannerParams {
   double elevation_step_rad = degToRad(2.0);  ///< scan step of the elevation search
   double combined_elevation_weight = 1.5;     ///< cost |d heading| + this |d elevation| among combined commands
   /// Spacing of the predicted paths' nodes, a whole multiple of t_sam: the ownship is flown in the head a sample at
-  /// a time, the clearance is taken on the Hermite curve through these nodes (within a centimetre of 1-s nodes for
-  /// turns of 10 deg/s: the error grows as ds^4).
-  double node_spacing_s = 2.0;
+  /// a time, the clearance is taken on the Hermite curve through these nodes. One sample: a held command changes
+  /// its turn rate at sample times, and a node spacing of two samples put the Hermite curve decimetres off such a
+  /// path, enough to end a boundary resolution just inside A_t when c_r is 0.
+  double node_spacing_s = 1.0;
+  /// The searches of a decision evaluate at most this many predicted paths (a bound on its cost for real time):
+  /// the search in Table 1's order stops there, and with nothing clear found the best effort follows (its grid
+  /// has its own fixed size).
+  int max_evaluations = 150;
   /// Throws PreconditionError naming the field, its value and the rule.
   void validate() const;
 };
@@ -94,6 +99,8 @@ class Planner {
   template <class MarginOf>
   core::Bracket resolveBoundary(MarginOf&& margin_of, double a, double ma, double b, double mb, int& evaluations) const noexcept;
   PlanResult bestEffort(const OwnshipKinematics& start, const HoldCommand& reference, bool inside) const noexcept;
+  // Sets mode and sides from the command's change against the reference.
+  void classify(PlanResult& r, const HoldCommand& reference) const noexcept;
 
   PlannerParams params_;
   TubeParams tube_;
@@ -106,7 +113,19 @@ class Planner {
   std::vector<IntruderPrediction> predictions_;
   std::size_t count_ = 0;
   mutable SampledPath scratch_;
+  // margin()'s pruning: the last path evaluated and each prediction's lower bound on its clearance.
+  mutable std::vector<Vec3> cache_p_, cache_v_;
+  mutable std::vector<double> cache_bound_;
+  mutable bool cache_valid_ = false;
+  mutable double cache_s_from_ = 0.0;
+  mutable std::size_t cache_nodes_ = 0;
   mutable double binding_s_ = 0.0;  // look-ahead of the worst clearance of the last margin()
+  struct Seen {
+    HoldCommand command;
+    double margin_m;
+  };
+  mutable Seen best_seen_{{}, 0.0};  // the best command a search has evaluated
+  mutable int budget_left_ = 0;
 };
 
 }  // namespace deconflict::robust
