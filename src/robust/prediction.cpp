@@ -377,46 +377,68 @@ void OwnshipPredictor::hold(const OwnshipKinematics& start, const HoldCommand& c
   }
 }
 
+TrackingCommand trackingCommand(const core::PlannedPath& plan, const Vec3& position_m, double plan_t_guess_s,
+                                double t_sam_s, double lookahead_s) noexcept {
+  // One Newton step: its derivative |V_plan|^2 drops the curvature term (exact for a line; a helix's abeam point
+  // moves by a sample's worth per call, which one step follows to micrometres).
+  const core::PlanSample guess = plan.at(plan_t_guess_s);
+  TrackingCommand c;
+  c.plan_t_s = plan_t_guess_s - (guess.position_m - position_m).dot(guess.velocity_mps) / guess.velocity_mps.squaredNorm();
+  c.velocity_mps = plan.returnVelocity(c.plan_t_s, t_sam_s, position_m, 1.0 / lookahead_s);
+  return c;
+}
+
 void OwnshipPredictor::track(const OwnshipKinematics& start, const core::PlannedPath& plan, double plan_t_s,
                              double lookahead_s, std::size_t nodes, SampledPath& out) const noexcept {
   out.resize(nodes);
   if (nodes == 0) return;
   const model::FixedWingLimits& lim = limits_;
   const double t = t_sam_s_;
-  // The plan at every sample and one beyond (the law steers by the planned velocity one sample ahead).
   const std::size_t samples = (nodes - 1) * stride_;
-  plan_p_.resize(samples + 2);
-  plan_v_.resize(samples + 2);
-  plan.sample(plan_t_s, t, plan_p_, plan_v_);
-  out.setSpeedBound(std::max({start.speed_mps, std::clamp(plan.speed(), lim.speed_min_mps, lim.speed_max_mps),
-                              plan_v_.front().norm(), plan_v_.back().norm()}));
+  const double speed_c = std::clamp(plan.speed(), lim.speed_min_mps, lim.speed_max_mps);
+  out.setSpeedBound(std::max({start.speed_mps, speed_c, plan.at(plan_t_s).velocity_mps.norm()}));
+  out.position(0) = start.position_m;
+  out.velocity(0) = start.velocity_mps;
+  double tau = plan_t_s;  // the plan time of the law's last command (re-timed each sample)
+  // Converged onto the plan at sample k: the rest of the path is the plan's, from the plan time then.
+  auto rest = [&](std::size_t k, double plan_t) {
+    for (std::size_t j = k / stride_ + 1; j < nodes; ++j) {
+      const core::PlanSample at = plan.at(plan_t + static_cast<double>(j * stride_ - k) * t);
+      out.position(j) = at.position_m;
+      out.velocity(j) = at.velocity_mps;
+    }
+  };
+  auto onPlan = [&](const Vec3& p, const Vec3& v, double plan_t) {
+    const core::PlanSample here = plan.at(plan_t);
+    return (here.position_m - p).norm() < kOnPlanM &&
+           v.dot(here.velocity_mps) > std::cos(kOnPlanRad) * v.norm() * here.velocity_mps.norm();
+  };
   if (lim.t_phi_s > 0.0 || lim.t_theta_s > 0.0) {
     // Lagged responses: the general model, a sample at a time.
     OwnshipKinematics s = start;
-    out.position(0) = s.position_m;
-    out.velocity(0) = s.velocity_mps;
     for (std::size_t k = 1; k <= samples; ++k) {
-      const Vec3 d = plan_v_[k] + (plan_p_[k - 1] - s.position_m) / lookahead_s;
-      s = step(s, {headingOf(d), elevationOf(d), plan.speed()});
-      if (k % stride_ != 0) continue;
-      out.position(k / stride_) = s.position_m;
-      out.velocity(k / stride_) = s.velocity_mps;
+      const TrackingCommand cmd = trackingCommand(plan, s.position_m, tau, t, lookahead_s);
+      tau = cmd.plan_t_s + t;
+      s = step(s, {headingOf(cmd.velocity_mps), elevationOf(cmd.velocity_mps), plan.speed()});
+      if (k % stride_ == 0) {
+        out.position(k / stride_) = s.position_m;
+        out.velocity(k / stride_) = s.velocity_mps;
+      }
     }
     return;
   }
   // The ideal response: each sample the law's velocity d gives a turn (the angle from the horizontal velocity to
   // d's, over t_sam, within the rate limit), an elevation (d's, within the limits and the elevation rate) and the
   // plan's speed (within the acceleration limit); the sample is flown as an arc at the mid-sample elevation and
-  // speed, the velocity carried as a vector (two trigonometric calls per sample).
+  // speed, the velocity carried as a vector.
   Vec3 p = start.position_m;
   double speed = start.speed_mps, theta = start.elevation_rad;
   Vec3 u(std::cos(start.heading_rad), std::sin(start.heading_rad), 0.0);  // horizontal unit vector of the heading
-  out.position(0) = p;
-  out.velocity(0) = start.velocity_mps;
-  const double speed_c = std::clamp(plan.speed(), lim.speed_min_mps, lim.speed_max_mps);
   const double tan_bank = std::tan(lim.bank_max_rad);
   for (std::size_t k = 1; k <= samples; ++k) {
-    const Vec3 d = plan_v_[k] + (plan_p_[k - 1] - p) / lookahead_s;
+    const TrackingCommand cmd = trackingCommand(plan, p, tau, t, lookahead_s);
+    tau = cmd.plan_t_s + t;
+    const Vec3& d = cmd.velocity_mps;
     const double d_h = std::sqrt(d.x() * d.x() + d.y() * d.y());
     const double turn = d_h > 0.0 ? std::atan2(u.x() * d.y() - u.y() * d.x(), u.x() * d.x() + u.y() * d.y()) : 0.0;
     // Level flight on a level plan (d_z = 0) needs no elevation arithmetic.
@@ -438,15 +460,8 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
       out.position(k / stride_) = p;
       out.velocity(k / stride_) = v_end;
     }
-    const Vec3& pv = plan_v_[k];
-    const bool on_plan = (plan_p_[k] - p).norm() < kOnPlanM &&
-                         v_end.dot(pv) > std::cos(kOnPlanRad) * v_end.norm() * pv.norm();
-    if (on_plan) {
-      // Converged: the rest is the plan.
-      for (std::size_t j = k / stride_ + 1; j < nodes; ++j) {
-        out.position(j) = plan_p_[j * stride_];
-        out.velocity(j) = plan_v_[j * stride_];
-      }
+    if (onPlan(p, v_end, tau)) {
+      rest(k, tau);
       return;
     }
   }

@@ -9,8 +9,6 @@
 namespace deconflict::strategies {
 
 namespace {
-// Newton steps for the plan time abeam a position: exact for a line in one, a helix needs two or three.
-constexpr int kNearestPlanTimeSteps = 4;
 // Three reports separate the three motion models (two fit CT and CA alike).
 constexpr int kReportsToLock = 3;
 }  // namespace
@@ -94,27 +92,12 @@ EsRobustStrategy::EsRobustStrategy(const StrategyContext& context)
   limits_.validate();
 }
 
-double EsRobustStrategy::nearestPlanTime(const Vec3& p, double guess_s) const noexcept {
-  // Newton on (P_plan(t) - p) . V_plan(t) = 0, whose derivative is |V_plan|^2 plus a curvature term dropped here;
-  // each step is bounded so a far-off position cannot send it round the helix.
-  double t = guess_s;
-  const double bound = planner_.params().horizon_s;
-  for (int i = 0; i < kNearestPlanTimeSteps; ++i) {
-    const core::PlanSample s = plan_.at(t);
-    const double step = -(s.position_m - p).dot(s.velocity_mps) / s.velocity_mps.squaredNorm();
-    t += std::clamp(step, -bound, bound);
-  }
-  return t;
-}
-
-core::StrategyOutput EsRobustStrategy::track(double plan_t_s, const core::StrategyInput& input,
-                                             core::StrategyOutput out) const noexcept {
+core::StrategyOutput EsRobustStrategy::track(const robust::TrackingCommand& c, core::StrategyOutput out) const noexcept {
   out.phase = phase_;
-  const Vec3 d = plan_.returnVelocity(plan_t_s, t_sam_s_, input.own.position_m, 1.0 / params_.track_lookahead_s);
-  out.heading_rad = headingOf(d);
-  out.elevation_rad = std::clamp(elevationOf(d), -limits_.dive_max_rad, limits_.climb_max_rad);
+  out.heading_rad = headingOf(c.velocity_mps);
+  out.elevation_rad = std::clamp(elevationOf(c.velocity_mps), -limits_.dive_max_rad, limits_.climb_max_rad);
   out.speed_mps = plan_.speed();
-  out.plan_time_s = plan_t_s;
+  out.plan_time_s = c.plan_t_s;
   return out;
 }
 
@@ -128,19 +111,21 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
   const double t = input.t_s;
 
   const bool was_avoiding = phase_ == core::Phase::kAvoiding;
-  // The plan timing: kept in nominal flight; re-timed to the point abeam the ownship while avoiding (for the way
-  // back) and recovering, so that the tracking law pulls sideways onto the path instead of chasing a point the
-  // detour left behind.
-  const double plan_t = phase_ == core::Phase::kNominal ? t - plan_offset_s_
-                                                        : nearestPlanTime(input.own.position_m, t - plan_offset_s_);
-  const core::StrategyOutput way_back = track(plan_t, input, out);
+  // The way back: the plan-tracking law, its plan time re-timed to the point abeam the ownship.
+  const robust::TrackingCommand law = robust::trackingCommand(
+      plan_, input.own.position_m, std::isfinite(law_plan_t_s_) ? law_plan_t_s_ + (t - law_t_s_) : t, t_sam_s_,
+      params_.track_lookahead_s);
+  law_plan_t_s_ = law.plan_t_s;
+  law_t_s_ = t;
+  const double plan_t = law.plan_t_s;
+  plan_offset_s_ = t - plan_t;
+  const core::StrategyOutput way_back = track(law, out);
   // Leaves avoidance (hysteresis: clear by hysteresis_m) or stays out of it (clear at all) when the tracking law's
   // predicted path is clear.
   auto wayBackClear = [&](double needed) {
     telemetry_.return_margin_m = planner_.trackMargin(start, plan_, plan_t, params_.track_lookahead_s);
     if (telemetry_.return_margin_m < needed) return false;
     if (phase_ != core::Phase::kNominal) {
-      plan_offset_s_ = t - plan_t;
       const core::PlanSample here = plan_.at(plan_t);
       const bool back = (here.position_m - input.own.position_m).norm() < params_.on_plan_m &&
                         std::abs(wrapAngle(here.heading_rad - headingOf(input.own.velocity_mps))) < params_.on_plan_heading_rad;

@@ -120,6 +120,18 @@ struct HoldCommand {
   double speed_mps = 0.0;
 };
 
+/// The plan-tracking law of es-robust, the one function both its flight and its predictions use. The plan is
+/// re-timed to the point abeam the ownship (one Newton step on (P_plan(t) - p) . V_plan(t) = 0 from `plan_t_guess`),
+/// so that the law pulls sideways onto the path rather than after a point a detour left behind, and the velocity
+/// to fly is V_plan(t + t_sam) + (P_plan(t) - p) / lookahead (PlannedPath::returnVelocity): on the plan, exactly
+/// the plan; off it, an approach whose error decays with a time constant of about `lookahead`.
+struct TrackingCommand {
+  double plan_t_s = 0.0;            ///< the re-timed plan time
+  Vec3 velocity_mps = Vec3::Zero();  ///< the velocity to fly (its heading and elevation are the command)
+};
+TrackingCommand trackingCommand(const core::PlannedPath& plan, const Vec3& position_m, double plan_t_guess_s,
+                                double t_sam_s, double lookahead_s) noexcept;
+
 /// The ownship's state as the predictor integrates it.
 struct OwnshipKinematics {
   Vec3 position_m = Vec3::Zero();
@@ -138,14 +150,16 @@ class OwnshipPredictor {
   /// `nodes`: the most nodes a path will have (buffers are sized here, never in hold or track); `stride`: samples
   /// per node (the paths' ds is stride * t_sam).
   OwnshipPredictor(const model::FixedWingLimits& limits, double t_sam_s, std::size_t nodes, std::size_t stride)
-      : limits_(limits), t_sam_s_(t_sam_s), stride_(stride), plan_p_((nodes - 1) * stride + 2), plan_v_((nodes - 1) * stride + 2) {}
+      : limits_(limits), t_sam_s_(t_sam_s), stride_(stride) {
+    (void)nodes;
+  }
 
   /// Holding `c` from `start` over `nodes` nodes (the command repeated every sample: turn at the limit to the
   /// heading, then hold).
   void hold(const OwnshipKinematics& start, const HoldCommand& c, std::size_t nodes, SampledPath& out) const noexcept;
 
-  /// Flying the plan-tracking law (PlannedPath::returnVelocity with gain 1 / lookahead, the plan's speed) from
-  /// `start` at plan time `plan_t_s`, over `nodes` nodes.
+  /// Flying the plan-tracking law (trackingCommand, at the plan's speed) from `start`, the plan time re-timed every
+  /// sample from `plan_t_s`, over `nodes` nodes.
   void track(const OwnshipKinematics& start, const core::PlannedPath& plan, double plan_t_s, double lookahead_s,
              std::size_t nodes, SampledPath& out) const noexcept;
 
@@ -158,8 +172,6 @@ class OwnshipPredictor {
   model::FixedWingLimits limits_;
   double t_sam_s_ = 1.0;
   std::size_t stride_ = 1;
-  // The plan at every sample, for track().
-  mutable std::vector<Vec3> plan_p_, plan_v_;
 };
 
 /// The kinematic state of a position and velocity (bank given).

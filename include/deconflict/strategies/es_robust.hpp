@@ -18,6 +18,7 @@
 #include <deconflict/robust/tracker.hpp>
 #include <deconflict/strategies/baselines.hpp>
 
+#include <limits>
 #include <string_view>
 
 namespace deconflict::strategies {
@@ -52,6 +53,8 @@ class EsRobustStrategy final : public core::Strategy {
   core::Provenance provenance() const noexcept override { return core::Provenance::kOurs; }
   /// One decision; input.t_s must increase from call to call (tracks are kept between calls).
   core::StrategyOutput decide(const core::StrategyInput& input) override;
+  /// The plan as the tracking law re-times it (the point abeam the ownship at the last decision; ES re-times only
+  /// when a recovery starts): the reference of the path-deviation metric.
   core::PlanSample plannedAt(double t_s) const noexcept override { return plan_.at(t_s - plan_offset_s_); }
 
   const EsRobustParams& params() const noexcept { return params_; }
@@ -60,8 +63,7 @@ class EsRobustStrategy final : public core::Strategy {
   const EsRobustTelemetry& telemetry() const noexcept { return telemetry_; }
 
  private:
-  core::StrategyOutput track(double plan_t_s, const core::StrategyInput& input, core::StrategyOutput out) const noexcept;
-  double nearestPlanTime(const Vec3& position_m, double guess_s) const noexcept;
+  core::StrategyOutput track(const robust::TrackingCommand& c, core::StrategyOutput out) const noexcept;
 
   EsRobustParams params_;
   core::PlannedPath plan_;
@@ -72,7 +74,9 @@ class EsRobustStrategy final : public core::Strategy {
   robust::Planner planner_;
   core::Phase phase_ = core::Phase::kNominal;
   core::SideLock lock_;
-  double plan_offset_s_ = 0.0;
+  double plan_offset_s_ = 0.0;  // plan time = t - offset: the tracking law's re-timing at the last decision
+  double law_plan_t_s_ = std::numeric_limits<double>::quiet_NaN();  // the tracking law's last plan time
+  double law_t_s_ = 0.0;                                             // and the time it was taken at
   EsRobustTelemetry telemetry_;
 };
 

@@ -1,0 +1,201 @@
+// Prediction over a set: tube containment, the clearance against a brute-force minimum, the ownship predictor
+// against the fixed-wing model it stands for.
+#include <deconflict/model.hpp>
+#include <deconflict/robust/prediction.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace deconflict::robust {
+namespace {
+
+MotionEstimate straightEstimate(const Vec3& p, const Vec3& v) {
+  MotionEstimate e;
+  e.position_m = p;
+  e.velocity_mps = v;
+  e.ca_velocity_mps = v;
+  e.horizontal_speed_mps = std::hypot(v.x(), v.y());
+  e.heading_rad = headingOf(v);
+  e.climb_rate_mps = v.z();
+  e.reports = 5;
+  return e;
+}
+
+// The containment test: the true path of an intruder whose acceleration departs from its model's within
+// the tube's bounds (a_h horizontally, a_v vertically, the velocity departure within dv_h, dv_v) stays inside the
+// predicted tube, over thousands of seeded departures that switch direction at random times.
+TEST(Tube, TruePathsWithinTheBoundsStayInside) {
+  const TubeParams tube;  // the defaults
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), when(0.5, 8.0);
+  const double h = 0.01;
+  int checked = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    // The departure from the model path: an acceleration of random direction, at the bound or below, whose
+    // direction and size change at random times; the accumulated velocity departure is clipped at its bound.
+    Vec3 dp = Vec3::Zero(), dv = Vec3::Zero(), a = Vec3::Zero();
+    double next = 0.0;
+    double worst = 0.0;
+    for (int k = 1; k <= 6000; ++k) {
+      const double s = k * h;
+      if (s >= next) {
+        const Vec3 dir(u(rng), u(rng), 0.0);
+        const double ah = tube.horizontal_acceleration_mps2 * std::min(1.0, 0.5 + std::abs(u(rng)));
+        a = dir.norm() > 0 ? Vec3(Vec3(dir.x(), dir.y(), 0.0).normalized() * ah) : Vec3(Vec3::Zero());
+        a.z() = tube.vertical_acceleration_mps2 * (u(rng) > 0 ? 1.0 : -1.0) * std::min(1.0, std::abs(u(rng)) + 0.3);
+        next = s + when(rng);
+      }
+      const Vec3 dv_before = dv;
+      dv += a * h;
+      // Keep the velocity departure inside its bounds (horizontal norm, vertical size).
+      const double vh = std::hypot(dv.x(), dv.y());
+      if (vh > tube.horizontal_velocity_mps) {
+        dv.x() *= tube.horizontal_velocity_mps / vh;
+        dv.y() *= tube.horizontal_velocity_mps / vh;
+      }
+      dv.z() = std::clamp(dv.z(), -tube.vertical_velocity_mps, tube.vertical_velocity_mps);
+      dp += 0.5 * (dv_before + dv) * h;  // trapezoidal: exact for a constant acceleration
+      worst = std::max(worst, dp.norm() / deviationRadius(tube, s));
+      ++checked;
+    }
+    EXPECT_LE(worst, 1.0 + 1e-9) << "trial " << trial;
+  }
+  EXPECT_EQ(checked, 2000 * 6000);
+}
+
+TEST(Tube, RadiusGrowsQuadraticallyThenLinearly) {
+  TubeParams tube;
+  tube.vertical_acceleration_mps2 = 0.0;
+  EXPECT_DOUBLE_EQ(deviationRadius(tube, 4.0), 0.5 * 0.5 * 16.0);
+  EXPECT_DOUBLE_EQ(deviationRadius(tube, 10.0), 0.5 * 0.5 * 100.0);    // dv / a = 10 s
+  EXPECT_DOUBLE_EQ(deviationRadius(tube, 30.0), 5.0 * (30.0 - 5.0));   // linear beyond
+  MotionEstimate e = straightEstimate(Vec3::Zero(), Vec3(50, 0, 0));
+  e.position_sigma_m = 10.0;
+  e.velocity_sigma_mps = 1.0;
+  const TubeRadius r = tubeRadius(tube, e, 30.0);
+  EXPECT_DOUBLE_EQ(r.r_m, 125.0 + 2.0 * (10.0 + 30.0));
+  EXPECT_DOUBLE_EQ(r.rate_mps, 5.0 + 2.0 * 1.0);
+}
+
+// The clearance is the minimum of |P_a - P_b| - r over the predicted geometry (the Hermite curves): a dense scan
+// of that geometry never finds a smaller value, and none is more than the scan's resolution above it, over random
+// crossing geometries.
+TEST(Clearance, EqualsABruteForceMinimumOfThePredictedGeometry) {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const model::FixedWingLimits limits;
+  const OwnshipPredictor predictor(limits, 1.0, 61, 1);
+  NodeTables tables;
+  const TubeParams tube;
+  tables.build(61, 1.0, 20.0, tube);
+  int checked = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    const OwnshipKinematics own = kinematicsOf(Vec3::Zero(), velocityFrom(50.0, 0.0, 0.0), 0.0);
+    SampledPath path(61, 1.0);
+    predictor.hold(own, {degToRad(60.0) * u(rng), degToRad(10.0) * u(rng), 50.0}, 61, path);
+    MotionEstimate e = straightEstimate(Vec3(2500.0 + 1000.0 * u(rng), 1500.0 * u(rng), 100.0 * u(rng)),
+                                        Vec3(-60.0 + 20.0 * u(rng), 30.0 * u(rng), 3.0 * u(rng)));
+    e.turn_rate_rad_s = degToRad(4.0) * u(rng);
+    e.acceleration_mps2 = Vec3(u(rng), u(rng), 0.2 * u(rng));
+    e.acceleration_persistence_s = 20.0;
+    for (std::size_t m = 0; m < kMotionModels; ++m) {
+      IntruderPrediction b;
+      b.path = SampledPath(61, 1.0);
+      b.tube.resize(61);
+      predictIntruder(e, static_cast<MotionModel>(m), tube, tables, 61, b);
+      const Clearance c = clearance(path, b);
+      double brute = std::numeric_limits<double>::infinity();
+      for (int k = 0; k <= 60000; ++k) {
+        const double s = k * 1e-3;
+        Vec3 pa, va, pb, vb;
+        path.at(s, pa, va);
+        b.path.at(s, pb, vb);
+        brute = std::min(brute, (pa - pb).norm() - tubeRadius(tube, e, s).r_m);
+      }
+      EXPECT_LE(c.value_m, brute + 1e-7) << "trial " << trial << " model " << m;
+      // The scan's 1 ms grid overshoots a minimum by under f'' (0.5 ms)^2 / 2, micrometres.
+      EXPECT_GE(c.value_m, brute - 1e-4) << "trial " << trial << " model " << m;
+      ++checked;
+      if (trial >= 20) break;  // the dense scan is slow: every model for 20 trials, CV for the rest
+    }
+  }
+  EXPECT_EQ(checked, 20 * 3 + 480);
+}
+
+// With a cutoff the value is exact below it and only a lower bound above it.
+TEST(Clearance, CutoffKeepsTheValueExactBelowIt) {
+  const model::FixedWingLimits limits;
+  const OwnshipPredictor predictor(limits, 1.0, 61, 1);
+  NodeTables tables;
+  tables.build(61, 1.0, 20.0, {});
+  SampledPath path(61, 1.0);
+  predictor.hold(kinematicsOf(Vec3::Zero(), Vec3(50, 0, 0), 0.0), {0.0, 0.0, 50.0}, 61, path);
+  IntruderPrediction b;
+  b.path = SampledPath(61, 1.0);
+  b.tube.resize(61);
+  const MotionEstimate e = straightEstimate(Vec3(3000, 400, 0), Vec3(-50, 0, 0));
+  predictIntruder(e, MotionModel::kConstantVelocity, {}, tables, 61, b);
+  const Clearance exact = clearance(path, b);
+  EXPECT_EQ(clearance(path, b, 0.0, exact.value_m + 1.0).value_m, exact.value_m);
+  EXPECT_GE(clearance(path, b, 0.0, exact.value_m - 50.0).value_m, exact.value_m - 50.0);
+  // 3000 m closing at 100 m/s, 400 m apart at 30 s; the tube still grows there (5 m/s), so the minimum of
+  // |dP| - r comes where the range rate 1e4 (s - 30) / d catches up with it: s - 30 = 5 d / 1e4 = 0.2 s.
+  EXPECT_NEAR(exact.s, 30.2, 0.03);
+}
+
+// The predictor flies a held command as model::FixedWing does (ideal response), sample by sample.
+TEST(OwnshipPredictor, HoldMatchesTheFixedWingModel) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const model::FixedWingLimits limits;
+  const OwnshipPredictor predictor(limits, 1.0, 61, 1);
+  double worst = 0.0;
+  for (int trial = 0; trial < 300; ++trial) {
+    model::FixedWingState s0;
+    s0.speed_mps = 45.0 + 10.0 * u(rng);
+    s0.heading_rad = kPi * u(rng);
+    s0.elevation_rad = degToRad(5.0) * u(rng);
+    const HoldCommand c{s0.heading_rad + kPi * u(rng), degToRad(20.0) * u(rng), s0.speed_mps + 15.0 * u(rng)};
+    SampledPath path(61, 1.0);
+    predictor.hold(kinematicsOf(s0.position_m, s0.velocity(), 0.0), c, 61, path);
+    model::FixedWing uav(limits, 1.0, s0);
+    for (int k = 1; k <= 60; ++k) {
+      uav.setCommand(c.heading_rad, c.elevation_rad, c.speed_mps);
+      for (int j = 0; j < 100; ++j) uav.step(0.01);
+      worst = std::max(worst, (uav.state().position_m - path.position(static_cast<std::size_t>(k))).norm());
+    }
+  }
+  // A few centimetres after 60 s: the predictor takes the turn rate at the mid-sample speed and elevation.
+  EXPECT_LT(worst, 0.5);
+}
+
+TEST(OwnshipPredictor, HoldOfTheCurrentHeadingIsAStraightLine) {
+  const OwnshipPredictor predictor({}, 1.0, 61, 1);
+  SampledPath path(61, 1.0);
+  const Vec3 v = velocityFrom(50.0, 0.3, 0.05);
+  predictor.hold(kinematicsOf(Vec3(1, 2, 3), v, 0.0), {0.3, 0.05, 50.0}, 61, path);
+  for (std::size_t k = 0; k < 61; ++k) {
+    EXPECT_LT((path.position(k) - (Vec3(1, 2, 3) + v * static_cast<double>(k))).norm(), 1e-9);
+  }
+}
+
+// The plan-tracking law's path converges onto the plan and then is the plan.
+TEST(OwnshipPredictor, TrackConvergesOntoThePlan) {
+  const core::PlannedPath plan(Vec3::Zero(), Vec3(50, 0, 0), degToRad(2.0));
+  const OwnshipPredictor predictor({}, 1.0, 61, 1);
+  SampledPath path(61, 1.0);
+  const core::PlanSample at = plan.at(0.0);
+  predictor.track(kinematicsOf(at.position_m + Vec3(0, 400, 0), at.velocity_mps, 0.0), plan, 0.0, 2.5, 61, path);
+  EXPECT_GT((path.position(1) - plan.at(1.0).position_m).norm(), 300.0);
+  // On the path after a minute (the law re-times the plan to the point abeam, so the ownship lags its timing).
+  const TrackingCommand abeam = trackingCommand(plan, path.position(60), 55.0, 1.0, 2.5);
+  const TrackingCommand again = trackingCommand(plan, path.position(60), abeam.plan_t_s, 1.0, 2.5);
+  EXPECT_LT((path.position(60) - plan.at(again.plan_t_s).position_m).norm(), 1.0);
+  EXPECT_LT(again.plan_t_s, 59.0);
+}
+
+}  // namespace
+}  // namespace deconflict::robust

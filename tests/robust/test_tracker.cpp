@@ -1,0 +1,210 @@
+// Intruder tracking: convergence per motion model with exact reports, track bookkeeping, noise, bad input.
+#include <deconflict/model.hpp>
+#include <deconflict/robust/tracker.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace deconflict::robust {
+namespace {
+
+core::IntruderState report(const model::IntruderMotion& m, double t, int id) {
+  core::IntruderState s;
+  m.stateAt(t, s.position_m, s.velocity_mps);
+  s.id = id;
+  return s;
+}
+
+model::IntruderMotion turning(double rate_rad_s) {
+  model::IntruderMotion m;
+  m.position_m = Vec3(2000.0, 500.0, 100.0);
+  m.velocity_mps = Vec3(-60.0, 10.0, 2.0);
+  m.heading_rate_rad_s = rate_rad_s;
+  return m;
+}
+
+// The test: with exact sensing a constant-turn intruder's turn rate is known to 1e-6 rad/s after two
+// samples, over many random turns, speeds and climbs.
+TEST(Tracker, ConstantTurnRateExactAfterTwoSamples) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> rate(-0.15, 0.15), speed(20.0, 150.0), heading(-kPi, kPi), climb(-8.0, 8.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    model::IntruderMotion m;
+    m.position_m = Vec3(1000.0, -300.0, 50.0);
+    m.velocity_mps = velocityFrom(speed(rng), heading(rng), 0.0);
+    m.velocity_mps.z() = climb(rng);
+    m.heading_rate_rad_s = rate(rng);
+    Tracker tracker({}, 4);
+    const double t0 = 3.0 * trial;
+    tracker.update(t0, std::vector{report(m, t0, 7)});
+    tracker.update(t0 + 1.0, std::vector{report(m, t0 + 1.0, 7)});
+    const MotionEstimate* e = tracker.find(7);
+    ASSERT_NE(e, nullptr);
+    EXPECT_EQ(e->reports, 2);
+    EXPECT_NEAR(e->turn_rate_rad_s, m.heading_rate_rad_s, 1e-6) << "trial " << trial;
+    EXPECT_NEAR(e->climb_rate_mps, m.velocity_mps.z(), 1e-9);
+  }
+}
+
+TEST(Tracker, ConstantTurnIsTheModelAfterThreeSamplesAndPredictsTheHelix) {
+  const model::IntruderMotion m = turning(degToRad(5.0));
+  Tracker tracker({}, 2);
+  for (int k = 0; k < 5; ++k) tracker.update(k, std::vector{report(m, k, 0)});
+  const MotionEstimate& e = tracker.estimates()[0];
+  EXPECT_GT(e.weight[static_cast<std::size_t>(MotionModel::kConstantTurn)], 0.99);
+  // The CT prediction 40 s ahead is the truth (the helix is exact in both).
+  for (double s : {1.0, 10.0, 40.0}) {
+    Vec3 p, v, pt, vt;
+    predictState(e, MotionModel::kConstantTurn, s, p, v);
+    m.stateAt(4.0 + s, pt, vt);
+    EXPECT_LT((p - pt).norm(), 1e-6) << s;
+    EXPECT_LT((v - vt).norm(), 1e-8) << s;
+  }
+}
+
+TEST(Tracker, ConstantAccelerationIsTheModelAndItsAccelerationIsExact) {
+  model::IntruderMotion m;
+  m.position_m = Vec3(-1500.0, 800.0, 0.0);
+  m.velocity_mps = Vec3(40.0, -20.0, 1.0);
+  m.acceleration_knots_mps2 = {Vec3(0.6, 0.3, 0.05)};  // one knot: a constant acceleration
+  Tracker tracker({}, 2);
+  for (int k = 0; k < 5; ++k) tracker.update(k, std::vector{report(m, k, 3)});
+  const MotionEstimate& e = tracker.estimates()[0];
+  EXPECT_GT(e.weight[static_cast<std::size_t>(MotionModel::kConstantAcceleration)], 0.99);
+  EXPECT_LT((e.acceleration_mps2 - Vec3(0.6, 0.3, 0.05)).norm(), 1e-9);
+  Vec3 p, v, pt, vt;
+  m.stateAt(4.0, pt, vt);
+  EXPECT_LT((e.position_m - pt).norm(), 1e-6);
+  EXPECT_LT((e.ca_velocity_mps - vt).norm(), 1e-9);
+  // The prediction fades the acceleration (Singer): at s the velocity change is a0 tau (1 - exp(-s / tau)).
+  predictState(e, MotionModel::kConstantAcceleration, 30.0, p, v);
+  const double tau = e.acceleration_persistence_s;
+  EXPECT_LT((v - (vt + Vec3(0.6, 0.3, 0.05) * tau * (1.0 - std::exp(-30.0 / tau)))).norm(), 1e-9);
+}
+
+TEST(Tracker, StraightIntruderIsStraightWhateverTheModel) {
+  model::IntruderMotion m;
+  m.position_m = Vec3(3000.0, 0.0, 0.0);
+  m.velocity_mps = Vec3(-70.0, 5.0, 0.0);
+  Tracker tracker({}, 1);
+  for (int k = 0; k < 5; ++k) tracker.update(k, std::vector{report(m, k, 1)});
+  const MotionEstimate& e = tracker.estimates()[0];
+  EXPECT_GT(e.weight[static_cast<std::size_t>(MotionModel::kConstantVelocity)], 0.5);  // the simplest wins ties
+  EXPECT_NEAR(e.turn_rate_rad_s, 0.0, 1e-12);
+  EXPECT_LT(e.acceleration_mps2.norm(), 1e-12);
+  for (std::size_t k = 0; k < kMotionModels; ++k) {
+    Vec3 p, v, pt, vt;
+    predictState(e, static_cast<MotionModel>(k), 25.0, p, v);
+    m.stateAt(29.0, pt, vt);
+    EXPECT_LT((p - pt).norm(), 1e-6) << k;
+  }
+}
+
+TEST(Tracker, OneReportIsConstantVelocity) {
+  Tracker tracker({}, 1);
+  tracker.update(0.0, std::vector{report(turning(0.1), 0.0, 5)});
+  const MotionEstimate& e = tracker.estimates()[0];
+  EXPECT_EQ(e.reports, 1);
+  EXPECT_EQ(e.weight[0], 1.0);
+  EXPECT_EQ(e.weight[1], 0.0);
+  EXPECT_EQ(e.weight[2], 0.0);
+}
+
+TEST(Tracker, TracksAreKeyedByIdStartLateAndDropAfterSilence) {
+  TrackerParams p;
+  p.drop_after_s = 3.0;
+  Tracker tracker(p, 3);
+  const model::IntruderMotion a = turning(0.02), b = turning(-0.05), c = turning(0.0);
+  tracker.update(0.0, std::vector{report(a, 0.0, 10)});
+  tracker.update(1.0, std::vector{report(a, 1.0, 10), report(b, 1.0, 20)});  // b appears late
+  ASSERT_EQ(tracker.estimates().size(), 2u);
+  EXPECT_EQ(tracker.estimates()[0].id, 10);
+  EXPECT_EQ(tracker.estimates()[1].id, 20);
+  EXPECT_EQ(tracker.find(20)->reports, 1);
+  // a goes silent; its track survives the gap while shorter than drop_after_s.
+  tracker.update(2.0, std::vector{report(b, 2.0, 20)});
+  tracker.update(3.5, std::vector{report(b, 3.5, 20), report(c, 3.5, 30)});
+  ASSERT_NE(tracker.find(10), nullptr);
+  EXPECT_EQ(tracker.find(10)->t_s, 1.0);
+  tracker.update(4.5, std::vector{report(b, 4.5, 20)});  // 3.5 s after a's last report: dropped
+  EXPECT_EQ(tracker.find(10), nullptr);
+  ASSERT_NE(tracker.find(20), nullptr);
+  EXPECT_EQ(tracker.find(20)->reports, 4);
+  EXPECT_NEAR(tracker.find(20)->turn_rate_rad_s, -0.05, 1e-9);  // uneven report times are fine
+  // a comes back: a new track.
+  tracker.update(5.0, std::vector{report(a, 5.0, 10)});
+  EXPECT_EQ(tracker.find(10)->reports, 1);
+}
+
+TEST(Tracker, NoisyReportsGiveBoundedEstimatesAndHonestSigmas) {
+  // adsb-good-like noise: 15 m, 1.5 m/s. A 3 deg/s turn: the fit's turn rate stays within a few sigma, and the
+  // estimate's own sigmas are positive and shrink as the window fills.
+  TrackerParams p;
+  p.position_sigma_m = 15.0;
+  p.velocity_sigma_mps = 1.5;
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> pn(0.0, 15.0), vn(0.0, 1.5);
+  const model::IntruderMotion m = turning(degToRad(3.0));
+  double worst_rate = 0.0, worst_position = 0.0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Tracker tracker(p, 1);
+    double sigma_two = 0.0;
+    for (int k = 0; k < 8; ++k) {
+      core::IntruderState s = report(m, k, 0);
+      s.position_m += Vec3(pn(rng), pn(rng), pn(rng));
+      s.velocity_mps += Vec3(vn(rng), vn(rng), vn(rng));
+      tracker.update(100.0 * trial + k, std::vector{s});
+      if (k == 1) sigma_two = tracker.estimates()[0].velocity_sigma_mps;
+    }
+    const MotionEstimate& e = tracker.estimates()[0];
+    EXPECT_GT(e.position_sigma_m, 0.0);
+    EXPECT_LT(e.velocity_sigma_mps, sigma_two);
+    EXPECT_GT(e.acceleration_sigma_mps2, 0.0);
+    Vec3 pt, vt;
+    m.stateAt(7.0, pt, vt);
+    worst_rate = std::max(worst_rate, std::abs(e.turn_rate_rad_s - degToRad(3.0)));
+    worst_position = std::max(worst_position, (e.position_m - pt).norm());
+    for (double w : e.weight) EXPECT_TRUE(std::isfinite(w));
+  }
+  EXPECT_LT(worst_rate, degToRad(6.0));   // never wild: a 1.5 m/s velocity noise over a 4-s window
+  EXPECT_LT(worst_position, 5 * 15.0 * std::sqrt(3.0));
+}
+
+TEST(Tracker, BadInputThrowsNamingIt) {
+  Tracker tracker({}, 1);
+  core::IntruderState s;
+  s.id = 1;
+  s.velocity_mps = Vec3(50, 0, 0);
+  tracker.update(1.0, std::vector{s});
+  auto message = [&](double t, std::vector<core::IntruderState> r) {
+    try {
+      tracker.update(t, r);
+    } catch (const PreconditionError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  EXPECT_NE(message(1.0, {s}).find("must be after the previous update"), std::string::npos);
+  EXPECT_NE(message(0.5, {s}).find("must be after the previous update"), std::string::npos);
+  core::IntruderState bad = s;
+  bad.position_m.x() = std::nan("");
+  EXPECT_NE(message(2.0, {bad}).find("position_m"), std::string::npos);
+  core::IntruderState anonymous = s;
+  anonymous.id = -1;
+  EXPECT_NE(message(3.0, {anonymous}).find("id = -1"), std::string::npos);
+  EXPECT_NE(message(4.0, {s, s}).find("reported twice"), std::string::npos);
+  core::IntruderState other = s;
+  other.id = 2;
+  EXPECT_NE(message(5.0, {s, other}).find("more than 1 tracks"), std::string::npos);
+  TrackerParams p;
+  p.window = 1;
+  EXPECT_THROW(Tracker(p, 1), PreconditionError);
+  EXPECT_THROW(Tracker({}, 0), PreconditionError);
+}
+
+}  // namespace
+}  // namespace deconflict::robust
