@@ -15,6 +15,9 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr int kMaxRootIterations = 100;
+// How far short of the heading opposite the current one a side's offsets stop: a micro-radian, far below any
+// command's resolution, far above the round-off of the wrap.
+constexpr double kOppositeMarginRad = 1e-6;
 // A cubic Hermite curve strays from the chord of its end positions by at most 4/27 of the interval times each end
 // velocity (the extrema of the h10 and h11 basis functions), 0.3 ds for both together.
 constexpr double kHermiteVelocityWeight = 0.3;
@@ -148,9 +151,7 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
 }
 
 double Planner::holdMargin(const OwnshipKinematics& start, const HoldCommand& c, double s_from) const noexcept {
-  // The search's budget: once spent, nothing more is evaluated (a candidate then counts as in conflict).
-  if (budget_left_ <= 0) return -kInfinity;
-  --budget_left_;
+  --budget_left_;  // the searches stop scanning once it is spent (see smallestClear)
   predictor_.hold(start, c, nodes_, scratch_);
   const double m = margin(scratch_, s_from);
   if (m > best_seen_.margin_m) best_seen_ = {c, m};
@@ -193,6 +194,8 @@ bool Planner::smallestClear(MarginOf&& margin_of, double from, double to, double
     if (mv >= 0.0) binding_clear = binding_s_;
     return mv;
   };
+  // The budget stops scans, not a boundary resolution once it has begun (that takes a handful of evaluations).
+  if (budget_left_ <= 0) return false;
   double a = from;
   double ma = eval(a);
   ++evaluations;
@@ -223,6 +226,7 @@ bool Planner::smallestClear(MarginOf&& margin_of, double from, double to, double
     }
   }
   for (;;) {
+    if (budget_left_ <= 0) return false;
     // At least `step`; further where the deficit is larger than the margin can make up over the step (|dm/dx| <=
     // lipschitz), so that no clear value is stepped over that a step of `step` would have found.
     double b = a + dir * std::max(step, -ma / lipschitz);
@@ -244,6 +248,11 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   const double v0 = std::clamp(reference.speed_mps, lim.speed_min_mps, lim.speed_max_mps);
   PlanResult r;
   int ev = 0;
+  // The budget holds for this search only; holdMargin is unlimited outside it.
+  struct Budget {
+    int& left;
+    ~Budget() { left = std::numeric_limits<int>::max(); }
+  } budget{budget_left_};
   budget_left_ = params_.max_evaluations;
   best_seen_ = {{}, -kInfinity};
 
@@ -263,6 +272,13 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   // A change of heading or elevation by dx moves the held path's point at look-ahead s by at most V s dx, so the
   // margin's slope in either angle is at most V times the horizon (and in speed, the horizon).
   const double lipschitz_angle = std::max(start.speed_mps, lim.speed_max_mps) * params_.horizon_s;
+  // A held heading is reached the short way round from the current one, so the path jumps from a turn one way to a
+  // turn the other where the target passes the heading opposite the current one. A side's offsets stop short of
+  // that point (or of pi): within them the held path, and so the margin, moves continuously with the offset.
+  auto reach = [&](int side) {
+    const double opposite = std::fmod(side * (start.heading_rad - g0) + 3.0 * kPi, 2.0 * kPi);  // in [0, 2 pi)
+    return std::min(kPi, (opposite > 0.0 ? opposite : 2.0 * kPi) - kOppositeMarginRad);
+  };
   const int h_sides[2] = {lock.horizontal != 0 ? lock.horizontal : 1, lock.horizontal != 0 ? 0 : -1};
   const int v_sides[2] = {lock.vertical != 0 ? lock.vertical : 1, lock.vertical != 0 ? 0 : -1};
 
@@ -282,7 +298,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
         hint = side * wrapAngle(previous->command.heading_rad - g0);
       }
       double x, m;
-      if (!smallestClear([&](double d) { return holdMargin(start, {g0 + side * d, th0, v0}, s_from); }, 0.0, kPi,
+      if (!smallestClear([&](double d) { return holdMargin(start, {wrapAngle(g0 + side * d), th0, v0}, s_from); }, 0.0, reach(side),
                          params_.heading_step_rad, lipschitz_angle, hint, x, m, ev))
         continue;
       const double excursion = 2.0 * std::sin(0.5 * x) * std::max(binding_s_, t_sam_s_);
@@ -345,7 +361,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
         for (int hs : h_sides) {
           if (hs == 0) continue;
           double x, m;
-          if (!smallestClear([&](double d) { return holdMargin(start, {g0 + hs * d, th, v0}, s_from); }, 0.0, kPi,
+          if (!smallestClear([&](double d) { return holdMargin(start, {wrapAngle(g0 + hs * d), th, v0}, s_from); }, 0.0, reach(hs),
                              kCoarseScanFactor * params_.heading_step_rad, lipschitz_angle, std::nullopt, x, m, ev))
             continue;
           const double cost = x + params_.combined_elevation_weight * std::abs(th - th0);
@@ -381,7 +397,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
     for (int hs : h_sides) {
       if (hs == 0) continue;
       double x, m;
-      if (smallestClear([&](double d) { return holdMargin(start, {g0 + hs * d, th0, target}, s_from); }, 0.0, kPi,
+      if (smallestClear([&](double d) { return holdMargin(start, {wrapAngle(g0 + hs * d), th0, target}, s_from); }, 0.0, reach(hs),
                         kCoarseScanFactor * params_.heading_step_rad, lipschitz_angle, std::nullopt, x, m, ev)) {
         r.command = {wrapAngle(g0 + hs * x), th0, target};
         r.mode = core::Mode::kHorizontal;
@@ -396,7 +412,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   // 5. The locked side has nothing: the other side's heading before giving up (a reversal beats a loss).
   if (lock.horizontal != 0) {
     double x, m;
-    if (smallestClear([&](double d) { return holdMargin(start, {g0 - lock.horizontal * d, th0, v0}, s_from); }, 0.0, kPi,
+    if (smallestClear([&](double d) { return holdMargin(start, {wrapAngle(g0 - lock.horizontal * d), th0, v0}, s_from); }, 0.0, reach(-lock.horizontal),
                       params_.heading_step_rad, lipschitz_angle, std::nullopt, x, m, ev)) {
       r.command = {wrapAngle(g0 - lock.horizontal * x), th0, v0};
       r.mode = core::Mode::kHorizontal;
@@ -433,7 +449,7 @@ void Planner::classify(PlanResult& r, const HoldCommand& reference) const noexce
 
 PlanResult Planner::bestEffort(const OwnshipKinematics& start, const HoldCommand& reference, bool inside) const noexcept {
   const model::FixedWingLimits& lim = predictor_.limits();
-  budget_left_ = params_.max_evaluations;
+  budget_left_ = params_.max_evaluations;  // its own, fixed grid (solve() restores the unlimited budget after)
   const double g0 = reference.heading_rad;
   const double th0 = std::clamp(reference.elevation_rad, -lim.dive_max_rad, lim.climb_max_rad);
   const double v0 = std::clamp(reference.speed_mps, lim.speed_min_mps, lim.speed_max_mps);
@@ -443,7 +459,7 @@ PlanResult Planner::bestEffort(const OwnshipKinematics& start, const HoldCommand
   r.margin_m = -kInfinity;
   double best_d = 0.0, best_th = th0;
   auto consider = [&](double d, double th, double v) {
-    const double m = holdMargin(start, {g0 + d, th, v}, s_from);
+    const double m = holdMargin(start, {wrapAngle(g0 + d), th, v}, s_from);
     ++r.evaluations;
     if (m > r.margin_m) {
       r.margin_m = m;

@@ -20,6 +20,8 @@ constexpr double kAnchorFloorMps = 1e-6;
 // Deviation from the fitted motion assumed when older reports are carried forward to the newest time: it makes
 // an old report count less than a new one (the motion may have changed since). 0.5 m/s^2 is a gentle manoeuvre.
 constexpr double kUnmodelledAccelerationMps2 = 0.5;
+// Velocity residuals below this (m/s) are round-off of exact reports, not an unexplained motion.
+constexpr double kResidualRoundOffMps = 1e-9;
 // Fitted parameters beyond CV's (per model): the penalty of the model test.
 constexpr double kExtraParameters[kMotionModels] = {0.0, 1.0, 3.0};
 
@@ -244,12 +246,17 @@ void Tracker::fit(const Track& track, MotionEstimate& e) const noexcept {
     e.climb_rate_mps = vz / ws;
   }
 
-  // ---- the estimate's own uncertainty (zero with exact reports) ----
+  // ---- the estimate's own uncertainty (zero with exact reports of a motion the models hold) ----
   e.position_sigma_m = (sp > 0.0 || sv > 0.0) ? std::sqrt(1.0 / wp_sum) : 0.0;
   e.velocity_sigma_mps = sv > 0.0 ? std::sqrt(1.0 / wv_sum) : 0.0;
-  if (sv > 0.0 && m >= 2 && s_tt > 0.0) {
-    const double sigma_a = sv / std::sqrt(s_tt);
-    e.acceleration_sigma_mps2 = sigma_a;  // CT: V sigma(w) = V (sv / V) / sqrt(s_tt), the same number
+  if (m >= 2 && s_tt > 0.0) {
+    // The regression slope's standard error, with the velocity scatter about the most plausible model's fit: the
+    // report noise, or, when larger, what no model explains (an intruder whose acceleration keeps changing). With
+    // exact reports of a CV, CT or CA motion the residual is round-off and this is ~0. The residual is per velocity
+    // component, over the fit's degrees of freedom (3 m values, at most 9 fitted).
+    const double dof = std::max(1.0, 3.0 * static_cast<double>(m) - 3.0 - 3.0 * kExtraParameters[winner] / 3.0);
+    const double residual = std::sqrt(chi2[winner] / dof);
+    e.acceleration_sigma_mps2 = std::max(sv, residual > kResidualRoundOffMps ? residual : 0.0) / std::sqrt(s_tt);
   }
 }
 

@@ -86,6 +86,7 @@ EsRobustStrategy::EsRobustStrategy(const StrategyContext& context)
       limits_(context.limits),
       t_sam_s_(context.guidance.t_sam_s),
       max_intruders_(std::max<std::size_t>(1, context.max_intruders)),
+      numbered_(max_intruders_),
       tracker_(params_.tracker, max_intruders_),
       planner_(params_.planner, params_.tube, context.limits, context.guidance.t_sam_s,
                context.guidance.avoidance.alertThreshold(), max_intruders_, params_.tracker.acceleration_persistence_s) {
@@ -103,7 +104,16 @@ core::StrategyOutput EsRobustStrategy::track(const robust::TrackingCommand& c, c
 
 core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) {
   detail::checkInput("EsRobustStrategy::decide", input, max_intruders_);
-  tracker_.update(input.t_s, input.intruders);
+  // Intruders without an id (-1) are tracked by their place in the list.
+  std::span<const core::IntruderState> reports = input.intruders;
+  if (std::any_of(reports.begin(), reports.end(), [](const core::IntruderState& b) { return b.id < 0; })) {
+    for (std::size_t i = 0; i < reports.size(); ++i) {
+      numbered_[i] = reports[i];
+      if (numbered_[i].id < 0) numbered_[i].id = static_cast<int>(i);
+    }
+    reports = std::span<const core::IntruderState>(numbered_.data(), reports.size());
+  }
+  tracker_.update(input.t_s, reports);
   planner_.predict(tracker_.estimates());
   const robust::OwnshipKinematics start = robust::kinematicsOf(input.own.position_m, input.own.velocity_mps, input.bank_rad);
 

@@ -33,7 +33,7 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace deconflict::strategies {
 namespace {
 
-const char* const kAll[] = {"es", "fftc", "dapf", "orca", "mvp", "none"};
+const char* const kAll[] = {"es", "es-robust", "fftc", "dapf", "orca", "mvp", "none"};
 
 TEST(Registry, EveryStrategyByNameWithItsProvenance) {
   const StrategyContext c = testing::context();
@@ -47,6 +47,7 @@ TEST(Registry, EveryStrategyByNameWithItsProvenance) {
   EXPECT_EQ(makeStrategy("dapf", c)->provenance(), core::Provenance::kReconstructed);
   EXPECT_EQ(makeStrategy("orca", c)->provenance(), core::Provenance::kPublished);
   EXPECT_EQ(makeStrategy("mvp", c)->provenance(), core::Provenance::kPublished);
+  EXPECT_EQ(makeStrategy("es-robust", c)->provenance(), core::Provenance::kOurs);
 }
 
 struct Degenerate {
@@ -104,6 +105,8 @@ TEST(EveryBaseline, DecideDoesNotAllocate) {
 }
 
 TEST(EveryStrategy, EsDecideDoesNotAllocate) { expectNoAllocation("es"); }
+
+TEST(EveryStrategy, EsRobustDecideDoesNotAllocate) { expectNoAllocation("es-robust"); }
 
 TEST(EveryBaseline, MoreIntrudersThanBuffersIsAPreconditionError) {
   const std::vector<core::IntruderState> b(2, {Vec3(3000, 0, 0), Vec3(-51.5, 0, 0)});

@@ -15,6 +15,7 @@
 #include <deconflict/robust/prediction.hpp>
 
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <span>
 #include <vector>
@@ -125,7 +126,7 @@ class Planner {
     double margin_m;
   };
   mutable Seen best_seen_{{}, 0.0};  // the best command a search has evaluated
-  mutable int budget_left_ = 0;
+  mutable int budget_left_ = std::numeric_limits<int>::max();
 };
 
 }  // namespace deconflict::robust

@@ -19,6 +19,7 @@
 #include <deconflict/strategies/baselines.hpp>
 
 #include <limits>
+#include <vector>
 #include <string_view>
 
 namespace deconflict::strategies {
@@ -51,7 +52,8 @@ class EsRobustStrategy final : public core::Strategy {
   explicit EsRobustStrategy(const StrategyContext& context);
   std::string_view name() const noexcept override { return "es-robust"; }
   core::Provenance provenance() const noexcept override { return core::Provenance::kOurs; }
-  /// One decision; input.t_s must increase from call to call (tracks are kept between calls).
+  /// One decision; input.t_s must increase from call to call (tracks are kept between calls, keyed by
+  /// IntruderState::id; an intruder with id -1 is keyed by its place in the list).
   core::StrategyOutput decide(const core::StrategyInput& input) override;
   /// The plan as the tracking law re-times it (the point abeam the ownship at the last decision; ES re-times only
   /// when a recovery starts): the reference of the path-deviation metric.
@@ -70,6 +72,7 @@ class EsRobustStrategy final : public core::Strategy {
   model::FixedWingLimits limits_;
   double t_sam_s_;
   std::size_t max_intruders_;
+  std::vector<core::IntruderState> numbered_;  // the reports with an id for each intruder that has none
   robust::Tracker tracker_;
   robust::Planner planner_;
   core::Phase phase_ = core::Phase::kNominal;

@@ -1,0 +1,226 @@
+// es-robust: the exact boundary of its commands, its hysteresis, its flights of the paper's cases and of generated
+// encounters, its parameters.
+#include "test_support.hpp"
+
+#include <deconflict/encounter_model.hpp>
+#include <deconflict/io.hpp>
+#include <deconflict/strategies/es_robust.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace deconflict::strategies {
+namespace {
+
+const std::string kSource = DECONFLICT_SOURCE_DIR;
+
+// Random states of general 3-D geometry: an ownship at the origin (40-60 m/s, any heading, elevation within
+// 5 deg) and 1-3 intruders 1.5-4 km away on courses towards its path ahead (a miss of up to 300 m at 20-50 s), each
+// straight, turning (up to 5 deg/s) or accelerating (up to 1 m/s^2). The strategy sees three reports of them (at
+// t = 0, 1, 2 s, the ownship flying straight), so every motion is identified when it decides at t = 2 s.
+struct RandomState {
+  StrategyContext context;
+  std::vector<std::vector<core::IntruderState>> reports;  // per time
+  std::vector<core::StrategyInput> inputs;
+};
+
+RandomState randomState(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  RandomState r;
+  const double speed = 40.0 + 20.0 * u(rng);
+  const Vec3 v = velocityFrom(speed, kPi * (2.0 * u(rng) - 1.0), degToRad(5.0) * (2.0 * u(rng) - 1.0));
+  const int n = 1 + static_cast<int>(3.0 * u(rng));
+  r.context = testing::context(Vec3::Zero(), v, static_cast<std::size_t>(n));
+  r.context.guidance.avoidance.r_safe_m = 300.0 + 300.0 * u(rng);
+  r.context.guidance.avoidance.c_r = 0.03 * u(rng);
+  std::vector<model::IntruderMotion> motions;
+  for (int i = 0; i < n; ++i) {
+    const double t_ca = 20.0 + 30.0 * u(rng);
+    const Vec3 target = v * t_ca + Vec3(300.0 * (2.0 * u(rng) - 1.0), 300.0 * (2.0 * u(rng) - 1.0), 100.0 * (2.0 * u(rng) - 1.0));
+    model::IntruderMotion m;
+    const double range = 1500.0 + 2500.0 * u(rng);
+    const Vec3 dir = velocityFrom(1.0, kPi * (2.0 * u(rng) - 1.0), degToRad(8.0) * (2.0 * u(rng) - 1.0));
+    m.position_m = target + dir * range;
+    m.velocity_mps = (target - m.position_m) / t_ca;
+    const double kind = u(rng);
+    if (kind < 0.33) m.heading_rate_rad_s = degToRad(5.0) * (2.0 * u(rng) - 1.0);
+    else if (kind < 0.66) m.acceleration_knots_mps2 = {Vec3(2.0 * u(rng) - 1.0, 2.0 * u(rng) - 1.0, 0.0)};
+    motions.push_back(m);
+  }
+  r.reports.resize(3);
+  for (int k = 0; k < 3; ++k) {
+    for (int i = 0; i < n; ++i) {
+      core::IntruderState s;
+      motions[static_cast<std::size_t>(i)].stateAt(k, s.position_m, s.velocity_mps);
+      s.id = i;
+      r.reports[static_cast<std::size_t>(k)].push_back(s);
+    }
+  }
+  for (int k = 0; k < 3; ++k) r.inputs.push_back(testing::input(k, v * k, v, r.reports[static_cast<std::size_t>(k)]));
+  return r;
+}
+
+// The exact property of es-robust: a command that needed a change (not the reference itself) and is clear keeps
+// the worst intruder model's tube at exactly A_t: its margin is in [0, 1e-6] m on the predicted geometry. Over
+// thousands of random states; on a subset the margin is checked against a dense scan of that geometry.
+TEST(EsRobustProperty, ClearCommandsAreExactlyAtTheBoundary) {
+  std::mt19937_64 rng(31);
+  int boundary = 0, dense = 0, modes[4] = {0, 0, 0, 0};
+  for (int trial = 0; trial < 3000; ++trial) {
+    RandomState r = randomState(rng);
+    EsRobustStrategy s(r.context);
+    core::StrategyOutput out;
+    for (const auto& in : r.inputs) out = s.decide(in);
+    if (out.phase != core::Phase::kAvoiding || out.status != core::Status::kOk || s.telemetry().plan.at_reference) continue;
+    if (s.telemetry().plan.speed_changed) continue;  // the speed searches resolve their boundary the same way
+    ++boundary;
+    ++modes[static_cast<std::size_t>(out.mode)];
+    const robust::Planner& planner = s.planner();
+    const robust::OwnshipKinematics start =
+        robust::kinematicsOf(r.inputs.back().own.position_m, r.inputs.back().own.velocity_mps, 0.0);
+    const robust::HoldCommand c{out.heading_rad, out.elevation_rad, out.speed_mps};
+    const double m = planner.holdMargin(start, c);
+    EXPECT_GE(m, 0.0) << "trial " << trial << " mode " << static_cast<int>(out.mode);
+    EXPECT_LE(m, 1e-6) << "trial " << trial << " mode " << static_cast<int>(out.mode) << " margin " << s.telemetry().plan.margin_m;
+    if (trial % 20 == 0) {
+      // Dense scan of the same geometry (1 ms steps; its own resolution error is micrometres).
+      const robust::SampledPath& path = planner.scratch();
+      double worst = std::numeric_limits<double>::infinity();
+      for (const robust::IntruderPrediction& b : planner.predictions()) {
+        for (int k = 0; k <= 60000; ++k) {
+          const double t = 1e-3 * k;
+          Vec3 pa, va, pb, vb;
+          path.at(t, pa, va);
+          b.path.at(t, pb, vb);
+          worst = std::min(worst, (pa - pb).norm() - robust::tubeRadius(b.tube_params, *b.estimate, t).r_m);
+        }
+      }
+      EXPECT_NEAR(worst - planner.alert(), m, 2e-5) << "trial " << trial;
+      ++dense;
+    }
+  }
+  // The property was exercised, in more than one mode.
+  EXPECT_GT(boundary, 800);
+  EXPECT_GT(dense, 30);
+  EXPECT_GT(modes[static_cast<std::size_t>(core::Mode::kHorizontal)], 500);
+  std::printf("boundary commands: %d (horizontal %d, vertical %d, combined %d); dense checks %d\n", boundary, modes[1],
+              modes[2], modes[3], dense);
+}
+
+// Records the phase of every decision.
+class PhaseLog final : public core::Strategy {
+ public:
+  explicit PhaseLog(std::unique_ptr<core::Strategy> inner) : inner_(std::move(inner)) {}
+  std::string_view name() const noexcept override { return inner_->name(); }
+  core::Provenance provenance() const noexcept override { return inner_->provenance(); }
+  core::StrategyOutput decide(const core::StrategyInput& input) override {
+    const core::StrategyOutput out = inner_->decide(input);
+    phases.push_back(out.phase);
+    return out;
+  }
+  core::PlanSample plannedAt(double t_s) const noexcept override { return inner_->plannedAt(t_s); }
+  std::vector<core::Phase> phases;
+
+ private:
+  std::unique_ptr<core::Strategy> inner_;
+};
+
+// Hysteresis: over a seeded set of default encounters, avoidance never stops for one sample and starts again, nor
+// starts for a single sample; and no encounter loses separation.
+TEST(EsRobustRegression, NoEpisodeFlipsOnConsecutiveSamples) {
+  const encounters::EncounterModel model = io::loadEncounterModel(kSource + "/scenarios/encounters/default.yaml");
+  int flips = 0, blips = 0, episodes = 0, losses = 0;
+  for (std::uint64_t index = 0; index < 300; ++index) {
+    const encounters::Encounter e = encounters::generateEncounter(model, 1, index);
+    PhaseLog log(io::makeSweepStrategy("es-robust", e.scenario));
+    const encounters::Outcome o = encounters::fly(e.scenario, log);
+    losses += o.loss_of_separation ? 1 : 0;
+    const auto& p = log.phases;
+    for (std::size_t k = 0; k + 2 < p.size(); ++k) {
+      const bool a0 = p[k] == core::Phase::kAvoiding, a1 = p[k + 1] == core::Phase::kAvoiding,
+                 a2 = p[k + 2] == core::Phase::kAvoiding;
+      flips += a0 && !a1 && a2 ? 1 : 0;
+      blips += !a0 && a1 && !a2 ? 1 : 0;
+      episodes += !a0 && a1 ? 1 : 0;
+    }
+    episodes += p.front() == core::Phase::kAvoiding ? 1 : 0;
+  }
+  EXPECT_EQ(flips, 0);
+  EXPECT_EQ(blips, 0);
+  EXPECT_GT(episodes, 290);  // every encounter is a conflict
+  EXPECT_EQ(losses, 0);
+}
+
+// The paper's seven cases under es-robust: no loss of separation, commands within limits, and the closest
+// approaches of this version (golden values; a change of es-robust that moves them must say why).
+TEST(EsRobustRegression, PaperCases) {
+  const double golden[7] = {561.689891, 561.858024, 561.72092, 454.563108, 454.690686, 468.10623, 556.141102};
+  for (int c = 1; c <= 7; ++c) {
+    const io::LoadedScenario loaded = io::loadScenario(kSource + "/scenarios/paper/case" + std::to_string(c) + ".yaml");
+    auto s = makeStrategy("es-robust", io::strategyContext(loaded.scenario));
+    const sim::RunResult r = sim::simulate(loaded.scenario, *s);
+    EXPECT_FALSE(r.metrics.loss_of_separation) << "case " << c;
+    EXPECT_GT(r.metrics.d_min_m, loaded.scenario.guidance.avoidance.r_safe_m) << "case " << c;
+    EXPECT_TRUE(r.metrics.commands_within_limits) << "case " << c;
+    EXPECT_NEAR(r.metrics.d_min_m, golden[c - 1], 1e-3) << "case " << c;
+  }
+}
+
+// Intruders that appear late and leave: tracks start at their first report and the decisions stay finite.
+TEST(EsRobust, IntrudersThatComeAndGo) {
+  StrategyContext c = testing::context(Vec3::Zero(), Vec3(50, 0, 0), 3);
+  EsRobustStrategy s(c);
+  const Vec3 v(50, 0, 0);
+  for (int k = 0; k < 40; ++k) {
+    std::vector<core::IntruderState> b;
+    if (k >= 5 && k < 30) b.push_back({Vec3(3000.0 - 50.0 * k, 80.0, 0.0), Vec3(-50.0, 0.0, 0.0), 7});
+    if (k >= 10) b.push_back({Vec3(1500.0, 2000.0 - 40.0 * (k - 10), 0.0), Vec3(0.0, -40.0, 0.0), 3});
+    const core::StrategyOutput out = s.decide(testing::input(k, v * k, v, b));
+    ASSERT_TRUE(testing::finite(out)) << k;
+    if (k == 12) {
+      ASSERT_NE(s.tracker().find(7), nullptr);
+      EXPECT_EQ(s.tracker().find(7)->reports, 5);  // 8 reports so far, the window's 5 in the fit
+      EXPECT_EQ(s.tracker().find(3)->reports, 3);
+    }
+  }
+  EXPECT_EQ(s.tracker().find(7), nullptr);  // silent for 10 s: dropped
+  EXPECT_NE(s.tracker().find(3), nullptr);
+}
+
+TEST(EsRobust, TimeGoingBackwardsIsAPreconditionError) {
+  EsRobustStrategy s(testing::context());
+  const std::vector<core::IntruderState> b{{Vec3(3000, 0, 0), Vec3(-50, 0, 0), 1}};
+  (void)s.decide(testing::input(5.0, Vec3::Zero(), Vec3(50, 0, 0), b));
+  EXPECT_THROW((void)s.decide(testing::input(5.0, Vec3::Zero(), Vec3(50, 0, 0), b)), PreconditionError);
+  EXPECT_THROW((void)s.decide(testing::input(4.0, Vec3::Zero(), Vec3(50, 0, 0), b)), PreconditionError);
+}
+
+TEST(EsRobustParameters, OverridesAreValidatedAndListed) {
+  StrategyContext c = testing::context();
+  c.strategy_params["es-robust"]["horizon_s"] = 45.0;
+  c.strategy_params["es-robust"]["tube_horizontal_acceleration_mps2"] = 1.0;
+  const EsRobustStrategy s(c);
+  EXPECT_EQ(s.params().planner.horizon_s, 45.0);
+  EXPECT_EQ(s.params().tube.horizontal_acceleration_mps2, 1.0);
+  EXPECT_EQ(strategyParameters(s).front().first, "horizon_s");
+  c.strategy_params["es-robust"]["horizon"] = 45.0;
+  try {
+    (void)EsRobustStrategy(c);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'horizon'"), std::string::npos) << e.what();
+  }
+  c = testing::context();
+  c.strategy_params["es-robust"]["tracker_window"] = 1.0;
+  EXPECT_THROW((void)EsRobustStrategy(c), std::invalid_argument);
+  c = testing::context();
+  c.strategy_params["es-robust"]["hysteresis_m"] = -1.0;
+  EXPECT_THROW((void)EsRobustStrategy(c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace deconflict::strategies
