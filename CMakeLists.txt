@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(deconflict VERSION 0.1.0 DESCRIPTION "3-D collision avoidance for fixed-wing UAVs with unknown accelerations" LANGUAGES CXX)
+project(deconflict VERSION 0.2.0 DESCRIPTION "3-D collision avoidance for fixed-wing UAVs with unknown accelerations" LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -10,43 +10,92 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(DECONFLICT_WERROR "Treat warnings as errors (CI builds)" OFF)
+# What the library does not need; each is on here (and in the Makefile), and the library and the CLI configure and
+# build with all four off (tests/install: BuildWithoutOptionalDependencies).
+option(DECONFLICT_TESTS "Build the tests (GoogleTest)" ON)
+option(DECONFLICT_BENCHMARKS "Build the benchmarks (Google Benchmark)" ON)
+option(DECONFLICT_TBB "Fly sweeps on threads with TBB (serially without it)" ON)
+option(DECONFLICT_MPI "Split sweeps across MPI ranks in the CLI" ON)
 
+include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(yaml-cpp REQUIRED)
-find_package(CLI11 REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
-# Monte Carlo sweeps: threads through TBB; ranks through MPI when it is installed (the sweep also runs without it).
-find_package(TBB REQUIRED)
-find_package(MPI COMPONENTS CXX)
-# .daa geodetic frames. Debian's libgeographiclib-dev ships a find module (FindGeographicLib.cmake), no package config.
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+# .daa geodetic frames (Debian ships a find module and no package config; cmake/ wraps it in a target).
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib /usr/local/share/cmake/GeographicLib)
 find_package(GeographicLib REQUIRED)
+include(cmake/deconflictGeographicLibTarget.cmake)
+if(DECONFLICT_TBB)
+  find_package(TBB REQUIRED)
+endif()
+if(DECONFLICT_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 
+# Warnings for the code of this repository only; never exported.
 add_library(deconflict_options INTERFACE)
 target_compile_options(deconflict_options INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${DECONFLICT_WERROR}>:-Werror>)
-target_include_directories(deconflict_options INTERFACE ${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(deconflict_options INTERFACE Eigen3::Eigen Boost::headers)
 
-# Layers, dependencies pointing down: core <- model <- sim <- strategies <- io <- apps (docs/design.md section 2).
+# One static library per layer, dependencies pointing down (docs/architecture.md):
+#   core <- model <- sim <- {robust, encounters} <- strategies <- eval <- io <- report <- apps
+# Each sees the public headers and its own src/<layer> (private); `uses` are the layers (and packages) its public
+# headers need, `private_uses` what only its sources need.
+function(deconflict_layer layer)
+  cmake_parse_arguments(arg "" "" "USES;PRIVATE_USES;SOURCES" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${layer}/*.cpp)
+  add_library(deconflict_${layer} STATIC ${sources} ${arg_SOURCES})
+  target_include_directories(deconflict_${layer}
+                             PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                             PRIVATE ${PROJECT_SOURCE_DIR}/src/${layer})
+  target_link_libraries(deconflict_${layer} PUBLIC ${arg_USES} PRIVATE $<BUILD_INTERFACE:deconflict_options> ${arg_PRIVATE_USES})
+  set_target_properties(deconflict_${layer} PROPERTIES EXPORT_NAME ${layer})
+  set_property(GLOBAL APPEND PROPERTY deconflict_layers deconflict_${layer})
+endfunction()
+
 add_subdirectory(src/core)
 add_subdirectory(src/model)
 add_subdirectory(src/sim)
 add_subdirectory(src/robust)
+add_subdirectory(src/encounters)
 add_subdirectory(src/strategies)
+add_subdirectory(src/eval)
 add_subdirectory(src/io)
 add_subdirectory(src/report)
 
-# The library as one target for embedding: #include <deconflict/deconflict.hpp>.
+# The library as one target for embedding: #include <deconflict/deconflict.hpp> (everything) or
+# <deconflict/embed.hpp> (core, model, sim, strategies; no JSON, YAML or CLI).
 add_library(deconflict INTERFACE)
 add_library(deconflict::deconflict ALIAS deconflict)
-target_link_libraries(deconflict INTERFACE $<TARGET_NAME_IF_EXISTS:deconflict_report> deconflict_io deconflict_strategies deconflict_robust deconflict_sim deconflict_model deconflict_core)
+target_link_libraries(deconflict INTERFACE deconflict_report deconflict_io deconflict_eval deconflict_strategies
+                      deconflict_encounters deconflict_robust deconflict_sim deconflict_model deconflict_core)
 
 add_subdirectory(apps/deconflict)
 
-enable_testing()
-add_subdirectory(tests)
-add_subdirectory(examples)
-add_subdirectory(bench)
+# Installed: the libraries, the headers, the CLI and a CMake package (find_package(deconflict) gives
+# deconflict::deconflict; tests/install builds examples/ against a staged install).
+include(CMakePackageConfigHelpers)
+get_property(layers GLOBAL PROPERTY deconflict_layers)
+install(TARGETS deconflict ${layers} EXPORT deconflictTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/deconflict DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(package_dir ${CMAKE_INSTALL_LIBDIR}/cmake/deconflict)
+install(EXPORT deconflictTargets NAMESPACE deconflict:: DESTINATION ${package_dir})
+configure_package_config_file(cmake/deconflictConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/deconflictConfig.cmake
+                              INSTALL_DESTINATION ${package_dir})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/deconflictConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/deconflictConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/deconflictConfigVersion.cmake
+              cmake/deconflictGeographicLibTarget.cmake
+        DESTINATION ${package_dir})
+
+if(DECONFLICT_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+  add_subdirectory(examples)
+endif()
+if(DECONFLICT_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,5 +1,5 @@
 // Core hot paths (docs/design.md section 10): closest approach, one ES decision against 1 and 10 intruders.
-#include <deconflict/avoidance.hpp>
+#include <deconflict/core/avoidance.hpp>
 
 #include <benchmark/benchmark.h>
 

@@ -1,6 +1,7 @@
 // A paper case end to end (docs/design.md section 10: under 5 ms), without writing files.
-#include <deconflict/io.hpp>
-#include <deconflict/strategies.hpp>
+#include <deconflict/io/scenario.hpp>
+#include <deconflict/sim/simulate.hpp>
+#include <deconflict/strategies/registry.hpp>
 
 #include <benchmark/benchmark.h>
 
@@ -10,7 +11,7 @@ using namespace deconflict;
 
 void BM_PaperCase1(benchmark::State& st) {
   const io::LoadedScenario loaded = io::loadScenario(DECONFLICT_SOURCE_DIR "/scenarios/paper/case1.yaml");
-  const strategies::StrategyContext context = io::strategyContext(loaded.scenario);
+  const strategies::StrategyContext context = strategies::contextFor(loaded.scenario);
   for (auto _ : st) {
     auto es = strategies::makeStrategy("es", context);
     benchmark::DoNotOptimize(sim::simulate(loaded.scenario, *es, nullptr).metrics.d_min_m);

@@ -2,8 +2,9 @@
 // the paper, measured for real). The states are those every sample of paper case 7 flown without avoidance sees
 // from t = 0 to 30 s (the approach to the closest point, conflict from about 7 s on), recorded once. Each
 // iteration is one decide() on the next state; after the last one the next pass starts with a fresh strategy.
-#include <deconflict/io.hpp>
-#include <deconflict/strategies/baselines.hpp>
+#include <deconflict/io/scenario.hpp>
+#include <deconflict/sim/simulate.hpp>
+#include <deconflict/strategies/registry.hpp>
 
 #include <benchmark/benchmark.h>
 
@@ -22,11 +23,9 @@ struct Recorded {
 };
 
 // Delegates to `none` and keeps every input it is given.
-class Recorder final : public core::Strategy {
+class Recorder final : public sim::Pilot {
  public:
-  Recorder(std::unique_ptr<core::Strategy> inner, Recorded& out) : inner_(std::move(inner)), out_(out) {}
-  std::string_view name() const noexcept override { return inner_->name(); }
-  core::Provenance provenance() const noexcept override { return inner_->provenance(); }
+  Recorder(std::unique_ptr<strategies::Strategy> inner, Recorded& out) : inner_(std::move(inner)), out_(out) {}
   core::StrategyOutput decide(const core::StrategyInput& input) override {
     if (input.t_s <= 30.0) {
       out_.intruders.emplace_back(input.intruders.begin(), input.intruders.end());
@@ -37,7 +36,7 @@ class Recorder final : public core::Strategy {
   core::PlanSample plannedAt(double t_s) const noexcept override { return inner_->plannedAt(t_s); }
 
  private:
-  std::unique_ptr<core::Strategy> inner_;
+  std::unique_ptr<strategies::Strategy> inner_;
   Recorded& out_;
 };
 
@@ -45,7 +44,7 @@ const Recorded& recorded() {
   static const Recorded r = [] {
     Recorded rec;
     rec.scenario = io::loadScenario(std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/paper/case7.yaml").scenario;
-    Recorder recorder(strategies::makeStrategy("none", io::strategyContext(rec.scenario)), rec);
+    Recorder recorder(strategies::makeStrategy("none", rec.scenario), rec);
     (void)sim::simulate(rec.scenario, recorder, nullptr);
     for (std::size_t i = 0; i < rec.inputs.size(); ++i) rec.inputs[i].intruders = rec.intruders[i];
     return rec;
@@ -59,10 +58,10 @@ void decideBenchmark(benchmark::State& state, const char* name) {
   // (carrying the state over would show it the t = 0 state again in the middle of an avoidance). The fresh ones
   // are built in batches outside the timing, so the pause costs nothing per decision.
   constexpr std::size_t kBatch = 256;
-  std::vector<std::unique_ptr<core::Strategy>> fresh;
+  std::vector<std::unique_ptr<strategies::Strategy>> fresh;
   auto refill = [&] {
     fresh.clear();
-    for (std::size_t k = 0; k < kBatch; ++k) fresh.push_back(strategies::makeStrategy(name, io::strategyContext(r.scenario)));
+    for (std::size_t k = 0; k < kBatch; ++k) fresh.push_back(strategies::makeStrategy(name, r.scenario));
   };
   refill();
   std::size_t pass = 0, i = 0;

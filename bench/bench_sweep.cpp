@@ -1,8 +1,11 @@
 // BM_SweepEncounter: one generated 1-3 intruder, 100-s encounter flown with ES by the sweep's flight
-// (encounters::fly), strategy construction included; the encounters cycle through a fixed set drawn from the
+// (eval::flyEncounter), strategy construction included; the encounters cycle through a fixed set drawn from the
 // default model. Target (issue 5): >= 1,000 encounters per second per core. The d_min accuracy of this flight
 // against RK4 at dt = 1 ms is checked by tests/encounters (EncounterFlight.DMinWithin5CmOfRk4AtOneMillisecond).
-#include <deconflict/encounter_model.hpp>
+#include <deconflict/eval/sweep.hpp>
+#include <deconflict/io/encounter_model.hpp>
+#include <deconflict/io/sweep.hpp>
+#include <deconflict/strategies/registry.hpp>
 
 #include <benchmark/benchmark.h>
 
@@ -29,8 +32,8 @@ void flyWith(benchmark::State& state, const char* strategy) {
   double sum = 0.0;
   for (auto _ : state) {
     const auto& e = set[i++ % set.size()];
-    auto s = io::makeSweepStrategy(strategy, e.scenario);
-    const auto o = encounters::fly(e.scenario, *s);
+    auto s = strategies::makeStrategy(strategy, e.scenario);
+    const auto o = eval::flyEncounter(e.scenario, *s);
     sum += o.d_min_m;
     benchmark::DoNotOptimize(sum);
   }
@@ -49,15 +52,19 @@ BENCHMARK(BM_SweepEncounterClairvoyant);
 
 // Generation plus ES, none and clairvoyant with records and JSON lines: what one index of the default sweep costs.
 void BM_SweepIndexThreeStrategies(benchmark::State& state) {
-  const auto model = io::loadEncounterModel(std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/encounters/default.yaml");
-  const std::vector<std::string> strategies{"es", "none", "clairvoyant"};
+  eval::SweepSpec spec;
+  spec.model = io::loadEncounterModel(std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/encounters/default.yaml");
+  spec.seed = 1;
+  spec.strategies = {"es", "none", "clairvoyant"};
+  const eval::EncounterText lines = io::encounterJsonLines(spec);
   std::uint64_t index = 0;
-  std::vector<io::SweepRecord> records;
+  std::vector<eval::SweepRecord> records;
   std::string jsonl;
   for (auto _ : state) {
     records.clear();
     jsonl.clear();
-    io::sweepEncounter(model, 1, index++ % 256, strategies, records, jsonl);
+    const encounters::Encounter e = eval::sweepEncounter(spec, index++ % 256, records);
+    lines(e, records, jsonl);
     benchmark::DoNotOptimize(jsonl.data());
   }
   state.SetItemsProcessed(state.iterations());

@@ -1,8 +1,9 @@
 // Embedding deconflict: one decision from the core, then a whole encounter flown by the simulator with ES.
 // Built and run under ctest (it exits non-zero if the conflict is not resolved).
-#include <deconflict/deconflict.hpp>
+#include <deconflict/embed.hpp>
 
 #include <cstdio>
+#include <string>
 #include <vector>
 
 int main() {
@@ -36,12 +37,7 @@ int main() {
   s.intruders.push_back(b);
   s.guidance.avoidance = params;
   s.validate();
-  strategies::StrategyContext context;
-  context.plan = s.ownship.plan();
-  context.guidance = s.guidance;
-  context.limits = s.limits;
-  context.max_intruders = s.intruders.size();
-  auto es = strategies::makeStrategy("es", context);
+  auto es = strategies::makeStrategy("es", s);
   const sim::RunResult r = sim::simulate(s, *es);
   std::printf("flown: d_min %.2f m at %.2f s (r_safe %.0f m), loss of separation: %s\n", r.metrics.d_min_m,
               r.metrics.t_d_min_s, params.r_safe_m, r.metrics.loss_of_separation ? "yes" : "no");

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the golden values of tests/io/test_paper_regression.cpp from `deconflict paper`.
+# Regenerates the golden values of tests/eval/test_paper_regression.cpp from `deconflict paper`.
 #
 #   scripts/regenerate-paper-golden.sh [--build DIR] [--write]
 #
@@ -32,7 +32,7 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$cli" paper --scenarios "$here/scenarios/paper" --out "$out" >/dev/null
 
-python3 - "$out/paper.json" "$here/tests/io/test_paper_regression.cpp" "$write" <<'PY'
+python3 - "$out/paper.json" "$here/tests/eval/test_paper_regression.cpp" "$write" <<'PY'
 import json
 import re
 import sys

@@ -1,16 +1,24 @@
 include(GoogleTest)
-# One test executable per layer folder; each file in it covers one module.
+# One test executable per folder (a folder with its own CMakeLists.txt adds its own); each file in it covers one
+# module. A folder that tests a layer's private headers names that layer: its src/<layer> is added to that test's
+# include path (and to no one else's).
 function(deconflict_test_folder folder)
+  cmake_parse_arguments(arg "" "" "PRIVATE_OF" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(sources)
     add_executable(${folder}_tests ${sources})
-    target_link_libraries(${folder}_tests PRIVATE deconflict GTest::gtest_main GTest::gmock ${ARGN})
+    target_link_libraries(${folder}_tests PRIVATE deconflict deconflict_options GTest::gtest_main GTest::gmock)
+    foreach(layer ${arg_PRIVATE_OF})
+      target_include_directories(${folder}_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/${layer})
+    endforeach()
     target_compile_definitions(${folder}_tests PRIVATE DECONFLICT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                DECONFLICT_CLI="$<TARGET_FILE:deconflict_cli>")
+    add_dependencies(${folder}_tests deconflict_cli)
     gtest_discover_tests(${folder}_tests DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   endif()
 endfunction()
-foreach(folder core model sim robust strategies io apps)
+deconflict_test_folder(core PRIVATE_OF core)
+foreach(folder model sim robust strategies eval io apps)
   deconflict_test_folder(${folder})
 endforeach()
 file(GLOB extra_test_dirs CONFIGURE_DEPENDS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)

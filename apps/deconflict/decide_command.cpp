@@ -1,7 +1,7 @@
 // deconflict decide: the JSON-lines decision service (docs/design.md section 6.4). One stateless decision per line.
 #include "commands.hpp"
 
-#include <deconflict/io.hpp>
+#include <deconflict/io/decide.hpp>
 
 #include <iostream>
 #include <string>

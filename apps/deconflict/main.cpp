@@ -1,9 +1,11 @@
 // deconflict: one CLI over the library. Each subcommand lives in its own *_command.cpp file.
 #include "commands.hpp"
+#include "version.hpp"
 
 #include <algorithm>
 #include <exception>
 #include <iostream>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -26,6 +28,8 @@ void addRegisteredCommands(CLI::App& root) {
 
 int main(int argc, char** argv) {
   CLI::App app{"deconflict: real-time 3-D collision avoidance for fixed-wing UAVs with unknown accelerations"};
+  app.set_version_flag("--version", std::string("deconflict ") + deconflict::app::kVersion + " (commit " +
+                                        deconflict::app::kCommit + ")");
   app.require_subcommand(1);
   deconflict::app::addRegisteredCommands(app);
   try {

@@ -1,8 +1,9 @@
 // deconflict paper [--out DIR]: the paper's seven cases and Table 8, paper versus measured.
 #include "commands.hpp"
 
-#include <deconflict/io.hpp>
-#include <deconflict/report.hpp>
+#include <deconflict/io/paper.hpp>
+#include <deconflict/io/scenario.hpp>
+#include <deconflict/report/report.hpp>
 
 #include <iostream>
 #include <stdexcept>

@@ -3,7 +3,11 @@
 // match the sweep's record exactly) and flies it once more with the standard simulator (trace.csv, summary.json).
 #include "commands.hpp"
 
-#include <deconflict/encounter_model.hpp>
+#include <deconflict/eval/sweep.hpp>
+#include <deconflict/io/encounter_model.hpp>
+#include <deconflict/io/format.hpp>
+#include <deconflict/io/summary.hpp>
+#include <deconflict/strategies/registry.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -51,17 +55,13 @@ void replay(const ReplayOptions& o) {
 
   const encounters::Encounter e = encounters::generateEncounter(model, seed, o.encounter);
   const std::filesystem::path yaml = out / "encounter.yaml";
-  {
-    std::ofstream f(yaml);
-    f << io::encounterScenarioYaml(e, strategy);
-    if (!f) throw std::runtime_error("cannot write " + yaml.string());
-  }
+  io::writeText(yaml, io::encounterScenarioYaml(e, strategy));
   // Re-fly from the file, as `run` would load it, with the sweep's integration.
   const io::LoadedScenario loaded = io::loadScenario(yaml);
-  const auto from_file = io::makeSweepStrategy(strategy, loaded.scenario);
-  const encounters::Outcome replayed = encounters::fly(loaded.scenario, *from_file);
-  const auto generated = io::makeSweepStrategy(strategy, e.scenario);
-  const encounters::Outcome direct = encounters::fly(e.scenario, *generated);
+  const auto from_file = strategies::makeStrategy(strategy, loaded.scenario);
+  const eval::Outcome replayed = eval::flyEncounter(loaded.scenario, *from_file);
+  const auto generated = strategies::makeStrategy(strategy, e.scenario);
+  const eval::Outcome direct = eval::flyEncounter(e.scenario, *generated);
 
   std::printf("encounter %llu of seed %llu, strategy %s: wrote %s\n", static_cast<unsigned long long>(o.encounter),
               static_cast<unsigned long long>(seed), strategy.c_str(), yaml.string().c_str());
@@ -79,7 +79,7 @@ void replay(const ReplayOptions& o) {
   // The standard simulator (RK4 at the YAML's dt, distances sampled every dt): trace and summary for the report.
   const io::RunOutputs run = io::runScenario(loaded, strategy, out);
   std::printf("  deconflict run (RK4 dt %.3g s, sampled d_min): d_min %.6f m; wrote %s/trace.csv and summary.json\n",
-              loaded.scenario.dt_s, run.run.metrics.d_min_m, out.string().c_str());
+              loaded.scenario.dt_s, run.flown.run.metrics.d_min_m, out.string().c_str());
   if (!exact) throw std::runtime_error("the replay did not reproduce the sweep's d_min");
 }
 

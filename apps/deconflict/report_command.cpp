@@ -1,7 +1,7 @@
 // deconflict report RUN_DIR [RUN_DIR...] -o FILE.html: one self-contained HTML report of saved runs.
 #include "commands.hpp"
 
-#include <deconflict/report.hpp>
+#include <deconflict/report/report.hpp>
 
 #include <cstdio>
 #include <filesystem>

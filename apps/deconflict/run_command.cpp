@@ -1,9 +1,10 @@
 // deconflict run SCENARIO.yaml [--strategy NAME] [--out DIR]: one scenario, trace and summary written.
 #include "commands.hpp"
 
-#include <deconflict/encounter_model.hpp>
-#include <deconflict/io.hpp>
-#include <deconflict/report.hpp>
+#include <deconflict/eval/sweep.hpp>
+#include <deconflict/io/format.hpp>
+#include <deconflict/io/summary.hpp>
+#include <deconflict/report/report.hpp>
 
 #include <cstdio>
 #include <optional>
@@ -25,7 +26,7 @@ void run(const RunOptions& o) {
   const std::string strategy = o.strategy.empty() ? loaded.strategy : o.strategy;
   const std::string out = o.out.empty() ? "out/" + loaded.scenario.name : o.out;
   const std::optional<sim::IntegrationPolicy> policy =
-      o.integration == "sweep" ? std::optional(encounters::sweepPolicy(loaded.scenario)) : std::nullopt;
+      o.integration == "sweep" ? std::optional(eval::sweepPolicy(loaded.scenario)) : std::nullopt;
   const io::RunOutputs r = io::runScenario(loaded, strategy, out, policy);
   const auto& s = r.summary;
   std::printf("scenario %s, strategy %s (%s)\n", loaded.scenario.name.c_str(), strategy.c_str(),

@@ -47,7 +47,6 @@ class PreconditionError : public std::invalid_argument {
 
 namespace detail {
 [[noreturn]] void throwPrecondition(const char* function, const std::string& what);
-inline bool allFinite(const Vec3& v) { return v.allFinite(); }
 inline std::string str(const Vec3& v) {
   std::ostringstream s;
   s.precision(17);

@@ -1,8 +1,2 @@
-file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(sources)
-  add_library(deconflict_core STATIC ${sources})
-  target_link_libraries(deconflict_core PUBLIC deconflict_options )
-else()  # not written yet
-  add_library(deconflict_core INTERFACE)
-  target_link_libraries(deconflict_core INTERFACE deconflict_options )
-endif()
+# Closest approach, the alert cone, the ES decision and guidance, the strategy vocabulary.
+deconflict_layer(core USES Eigen3::Eigen PRIVATE_USES Boost::headers)

@@ -4,11 +4,11 @@
 // The pieces, each in its own file of src/core: the joint cone margin of a candidate ownship velocity and its
 // predicted miss (joint_margin), the scan for the margin's first zero along one variable (root_scan), the
 // manoeuvre solvers and the side choice (manoeuvres), and the best effort with its pull-back (best_effort).
-#include <deconflict/avoidance.hpp>
+#include <deconflict/core/avoidance.hpp>
 
-#include "core/best_effort.hpp"
-#include "core/joint_margin.hpp"
-#include "core/manoeuvres.hpp"
+#include "best_effort.hpp"
+#include "joint_margin.hpp"
+#include "manoeuvres.hpp"
 
 #include <algorithm>
 #include <cmath>

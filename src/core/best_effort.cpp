@@ -1,5 +1,5 @@
 // The best-effort search and the pull-back to the tangency (core/best_effort.hpp).
-#include "core/best_effort.hpp"
+#include "best_effort.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,7 +1,7 @@
 #pragma once
 // The best effort of one ES decision when no manoeuvre solver found an exact solution (private to src/core;
 // docs/design.md section 4.5: maximise the miss distance), and the pull-back of a best-effort point that clears after all.
-#include "core/manoeuvres.hpp"
+#include "manoeuvres.hpp"
 
 namespace deconflict::core::internal {
 

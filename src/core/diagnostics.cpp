@@ -1,5 +1,5 @@
 // Success-condition diagnostics of section IV (eqs 24-29), with A_t in place of r_safe (eq 30).
-#include <deconflict/diagnostics.hpp>
+#include <deconflict/core/diagnostics.hpp>
 
 #include <algorithm>
 #include <cmath>

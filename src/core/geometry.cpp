@@ -1,6 +1,6 @@
 // Pairwise geometry of the paper (docs/design.md section 4): closest approach, alert threshold, cone margin,
 // the closed forms for target relative angles and their conversion into ownship angles.
-#include <deconflict/geometry.hpp>
+#include <deconflict/core/geometry.hpp>
 
 #include <boost/math/policies/policy.hpp>
 #include <boost/math/tools/toms748_solve.hpp>

@@ -1,43 +1,12 @@
-#include <deconflict/guidance.hpp>
-#include <deconflict/strategy.hpp>
+#include <deconflict/core/guidance.hpp>
 
 #include <algorithm>
 #include <cmath>
 
 namespace deconflict::core {
 
-std::string_view toString(Phase p) noexcept {
-  switch (p) {
-    case Phase::kNominal: return "nominal";
-    case Phase::kAvoiding: return "avoiding";
-    case Phase::kHolding: return "holding";
-    case Phase::kRecovering: return "recovering";
-  }
-  return "?";
-}
-
-std::string_view toString(RecoveryStage s) noexcept {
-  switch (s) {
-    case RecoveryStage::kNone: return "none";
-    case RecoveryStage::kBypass: return "bypass";
-    case RecoveryStage::kApproach: return "approach";
-    case RecoveryStage::kAlign: return "align";
-  }
-  return "?";
-}
-
 std::string_view toString(AfterAvoidance a) noexcept {
   return a == AfterAvoidance::kHold ? "hold" : "resume_plan";
-}
-
-std::string_view toString(Provenance p) noexcept {
-  switch (p) {
-    case Provenance::kPublished: return "published";
-    case Provenance::kReconstructed: return "reconstructed";
-    case Provenance::kOurs: return "ours";
-    case Provenance::kBound: return "bound";
-  }
-  return "?";
 }
 
 void GuidanceParams::validate() const {
@@ -127,13 +96,13 @@ GuidanceOutput Guidance::update(double t_s, const OwnshipState& own, std::span<c
     return out;
   }
 
-  if (phase_ == Phase::kAvoiding || phase_ == Phase::kHolding) {
+  if (phase_ == Phase::kAvoiding) {
     bool still_approaching = false;
     for (std::size_t i = 0; i < intruders.size(); ++i)
       if (avoided_[i] && assessments_[i].approach.approach == Approach::kClosing) still_approaching = true;
     if (still_approaching) {
-      phase_ = Phase::kHolding;
       out.phase = phase_;
+      out.holding = true;
       if (params_.after_avoidance == AfterAvoidance::kHold) {
         out.heading_rad = heading;  // wings level: no heading change
         out.elevation_rad = elevation;

@@ -1,5 +1,5 @@
 // The parts of the joint margin that run once per answer, not per scan step (core/joint_margin.hpp).
-#include "core/joint_margin.hpp"
+#include "joint_margin.hpp"
 
 namespace deconflict::core {
 

@@ -6,9 +6,9 @@
 // would pass inside A_t and zero at exact tangency; the manoeuvre solvers scan it over an ownship angle with
 // root_scan.hpp. Its evaluation and the predicted miss are the innermost loops of a decision, so they are inline
 // here; the rest is in joint_margin.cpp.
-#include <deconflict/avoidance.hpp>
+#include <deconflict/core/avoidance.hpp>
 
-#include "core/root_scan.hpp"
+#include "root_scan.hpp"
 
 #include <algorithm>
 #include <cmath>

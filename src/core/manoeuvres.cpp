@@ -5,7 +5,7 @@
 // (core/root_scan.hpp), in tan(turn / 2) so that no step needs trigonometry. The slope of the most urgent
 // intruder's margin picks the side; the closed forms of geometry.hpp give the combined mode's candidates.
 // This replaces eqs 35-36's "largest turning angle" proxy, which is exact only for one intruder in the plane.
-#include "core/manoeuvres.hpp"
+#include "manoeuvres.hpp"
 
 #include <algorithm>
 #include <cmath>

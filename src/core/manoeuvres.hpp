@@ -2,7 +2,7 @@
 // The manoeuvre solvers of one ES decision (heading, elevation, combined) and the choice of side (private to
 // src/core). Each returns the candidate command that puts every constrained intruder at or beyond A_t, the binding
 // one exactly at A_t, or a candidate that is not feasible.
-#include "core/joint_margin.hpp"
+#include "joint_margin.hpp"
 
 namespace deconflict::core::internal {
 

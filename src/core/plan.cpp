@@ -1,4 +1,4 @@
-#include <deconflict/plan.hpp>
+#include <deconflict/core/plan.hpp>
 
 #include <string>
 #include <utility>

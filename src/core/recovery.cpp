@@ -1,4 +1,4 @@
-#include <deconflict/recovery.hpp>
+#include <deconflict/core/recovery.hpp>
 
 #include <algorithm>
 #include <limits>

@@ -3,9 +3,10 @@
 // names, a row of units, then one row per aircraft and time. Where DAIDALUS guesses (no units row: default units;
 // an aircraft missing at a time: no state for it then), this reader refuses, because a recorded encounter flown
 // from a guess is not the encounter.
-#include <deconflict/daa.hpp>
+#include <deconflict/io/daa.hpp>
 
-#include "io/trace_reader.hpp"
+#include <deconflict/io/format.hpp>
+#include <deconflict/io/trace_reader.hpp>
 #include "yaml_reader.hpp"
 
 #include <GeographicLib/LocalCartesian.hpp>

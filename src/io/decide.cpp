@@ -1,5 +1,9 @@
 // The JSON-lines decision service: one stateless ES decision per line (docs/design.md section 6.4).
-#include <deconflict/io.hpp>
+#include <deconflict/io/decide.hpp>
+
+#include <deconflict/core/avoidance.hpp>
+
+#include <nlohmann/json.hpp>
 
 #include "detail.hpp"
 

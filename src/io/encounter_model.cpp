@@ -1,6 +1,6 @@
 // Encounter-model YAML -> encounters::EncounterModel, and an encounter -> scenario YAML. Errors name the file,
 // the line and the key, as the scenario loader's do.
-#include <deconflict/encounter_model.hpp>
+#include <deconflict/io/encounter_model.hpp>
 
 #include "yaml_reader.hpp"
 

@@ -1,7 +1,8 @@
 // Scenario YAML -> sim::Scenario. Every value is checked as it is read, so an error names the line of the
 // offending key; the validate() functions of the lower layers run afterwards as a second net.
-#include <deconflict/io.hpp>
-#include <deconflict/strategies.hpp>
+#include <deconflict/io/scenario.hpp>
+
+#include <deconflict/strategies/registry.hpp>
 
 #include "yaml_reader.hpp"
 
@@ -12,10 +13,12 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <initializer_list>
 #include <limits>
 #include <set>
 #include <string>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -130,20 +133,22 @@ void completeGuidance(const Reader& r, const Value& where, const model::FixedWin
   }
 }
 
-void readStrategyParams(const Reader& r, const Value& v, std::map<std::string, std::map<std::string, double>>& out) {
+void readStrategyParams(const Reader& r, const Value& v, sim::StrategyParams& out) {
   if (!v.node.IsMap()) r.fail(v, "expected a mapping of strategy name to parameters, got " + kindOf(v.node));
   std::set<std::string> seen;
   for (auto it = v.node.begin(); it != v.node.end(); ++it) {
     const std::string name = it->first.IsScalar() ? it->first.Scalar() : "?";
     const Value sv{it->second, join(v.path, name), lineOf(it->first, v.line)};
     r.check(seen.insert(name).second, sv, "duplicate key");
-    if (!sv.node.IsMap()) r.fail(sv, "expected a mapping of parameter name to number, got " + kindOf(sv.node));
+    if (!sv.node.IsMap()) r.fail(sv, "expected a mapping of parameter name to value, got " + kindOf(sv.node));
     auto& params = out[name];
     for (auto p = sv.node.begin(); p != sv.node.end(); ++p) {
       const std::string key = p->first.IsScalar() ? p->first.Scalar() : "?";
       const Value pv{p->second, join(sv.path, key), lineOf(p->first, sv.line)};
       r.check(params.find(key) == params.end(), pv, "duplicate key");
-      params[key] = r.number(pv);
+      // A flag may be given as true / false; whether the key takes one is the strategy's to say (checkStrategy).
+      if (r.isBoolean(pv)) params[key] = r.boolean(pv);
+      else params[key] = r.number(pv);
     }
   }
 }
@@ -212,31 +217,13 @@ sim::IntruderSpec readIntruder(const Reader& r, const Value& v) {
 /// Builds the strategy to surface unknown names and parameters now, at the line that names them.
 void checkStrategy(const Reader& r, const Value& v, const std::string& name, const sim::Scenario& s) {
   try {
-    (void)strategies::makeStrategy(name, strategyContext(s));
+    (void)strategies::makeStrategy(name, s);
   } catch (const std::invalid_argument& ex) {
     r.fail(v, ex.what());
   }
 }
 
 }  // namespace
-
-std::vector<std::string> uavIds(const sim::Scenario& scenario) {
-  std::vector<std::string> ids{scenario.ownship.id};
-  for (const auto& i : scenario.intruders) ids.push_back(i.id);
-  return ids;
-}
-
-strategies::StrategyContext strategyContext(const sim::Scenario& s) {
-  strategies::StrategyContext c;
-  c.plan = s.ownship.plan();
-  c.guidance = s.guidance;
-  c.limits = s.limits;
-  c.max_intruders = s.intruders.size();
-  c.strategy_params = s.strategy_params;
-  c.intruder_truth = s.intruders;
-  c.horizon_s = s.duration_s;
-  return c;
-}
 
 LoadedScenario loadScenario(const std::filesystem::path& path) {
   const std::string file = path.string();
@@ -302,5 +289,24 @@ LoadedScenario loadScenario(const std::filesystem::path& path) {
   }
   return out;
 }
+
+std::filesystem::path findScenarioFile(const std::filesystem::path& relative) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::vector<fs::path> starts;
+  starts.push_back(fs::current_path(ec));
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) starts.push_back(exe.parent_path());
+  for (fs::path dir : starts) {
+    for (; !dir.empty(); dir = dir.parent_path()) {
+      const fs::path candidate = dir / "scenarios" / relative;
+      if (fs::exists(candidate, ec)) return candidate;
+      if (dir == dir.parent_path()) break;
+    }
+  }
+  return {};
+}
+
+std::filesystem::path findPaperScenarios() { return findScenarioFile("paper/case1.yaml").parent_path(); }
 
 }  // namespace deconflict::io

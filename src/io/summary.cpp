@@ -1,14 +1,14 @@
 // summary.json and the run directory (trace.csv + summary.json) of one scenario.
-#include <deconflict/encounter_model.hpp>
-#include <deconflict/io.hpp>
-#include <deconflict/strategies/baselines.hpp>
+#include <deconflict/io/summary.hpp>
 
-#include "detail.hpp"
+#include <deconflict/eval/sweep.hpp>
+#include <deconflict/io/format.hpp>
+#include <deconflict/io/sweep.hpp>
+#include <deconflict/io/trace_csv.hpp>
+#include <deconflict/strategies/registry.hpp>
 
-#include <cmath>
-#include <fstream>
-#include <stdexcept>
-#include <system_error>
+#include <string>
+#include <variant>
 
 namespace deconflict::io {
 
@@ -19,6 +19,11 @@ ojson number(double x) { return roundedJson(x); }
 /// Null for the -1 sentinels of sim::Episode (a time that never happened).
 ojson optionalTime(double x) { return x < 0.0 ? ojson(nullptr) : number(x); }
 ojson degrees(double rad) { return number(radToDeg(rad)); }
+/// A scenario's override as its file gave it: a number (rounded as every double) or a flag.
+ojson overrideJson(const sim::ParameterValue& v) {
+  if (const bool* flag = std::get_if<bool>(&v)) return *flag;
+  return parameterJson(v);
+}
 
 ojson episodeJson(const sim::Episode& e, double r_safe_m) {
   ojson j;
@@ -76,33 +81,17 @@ ojson paramsJson(const core::GuidanceParams& g) {
 
 }  // namespace
 
-std::string tableCell(const nlohmann::ordered_json& j, int decimals) {
-  if (!j.is_number()) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, j.get<double>());
-  return buf;
-}
-
-void writeText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw std::runtime_error(path.string() + ": cannot write");
-  f << text;
-  f.close();
-  if (!f) throw std::runtime_error(path.string() + ": could not write");
-}
-
-std::string dumpJson(const nlohmann::ordered_json& j) { return j.dump(2) + "\n"; }
-
-nlohmann::ordered_json summaryJson(const LoadedScenario& loaded, const sim::RunResult& run,
-                                   std::string_view strategy_provenance, const sim::RunResult& no_avoidance) {
+nlohmann::ordered_json summaryJson(const LoadedScenario& loaded, const eval::ScenarioRun& flown) {
   const sim::Scenario& s = loaded.scenario;
+  const sim::RunResult& run = flown.run;
+  const sim::RunResult& no_avoidance = flown.no_avoidance;
   const sim::RunMetrics& m = run.metrics;
   const double r_safe = s.guidance.avoidance.r_safe_m;
   ojson j;
   j["scenario"] = s.name;
   j["description"] = loaded.description;
-  j["strategy"] = run.strategy;
-  j["strategy_provenance"] = std::string(strategy_provenance);
+  j["strategy"] = flown.strategy;
+  j["strategy_provenance"] = std::string(strategies::toString(flown.provenance));
   j["seed"] = s.seed;
   j["r_safe_m"] = number(r_safe);
   j["c_r"] = number(s.guidance.avoidance.c_r);
@@ -137,7 +126,7 @@ nlohmann::ordered_json summaryJson(const LoadedScenario& loaded, const sim::RunR
   ojson sp = ojson::object();
   for (const auto& [name, params] : s.strategy_params) {
     ojson p = ojson::object();
-    for (const auto& [key, value] : params) p[key] = number(value);
+    for (const auto& [key, value] : params) p[key] = overrideJson(value);
     sp[name] = p;
   }
   j["strategy_params"] = sp;
@@ -152,11 +141,13 @@ nlohmann::ordered_json summaryJson(const LoadedScenario& loaded, const sim::RunR
   // The flight's numbers as a sweep line gives them (same fields, same rounding): `run --integration sweep` on a
   // replayed encounter reproduces its sweep line here.
   ojson flight;
-  appendOutcomeJson(flight, encounters::outcomeOf(m), s, std::nullopt);
+  appendOutcomeJson(flight, eval::outcomeOf(m), s, std::nullopt);
   ojson per_intruder = ojson::object();
   for (std::size_t i = 0; i < s.intruders.size(); ++i) per_intruder[s.intruders[i].id] = number(m.intruder_d_min_m[i]);
   flight["intruder_d_min_m"] = per_intruder;
   j["flight"] = flight;
+  // The parameters the strategy ran with (defaults and derived values resolved), beside the scenario's overrides.
+  j["strategy_parameters"] = parametersJson(flown.parameters);
   return j;
 }
 
@@ -165,27 +156,16 @@ RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy
   const sim::Scenario& s = loaded.scenario;
   s.validate();
   const sim::IntegrationPolicy policy = integration.value_or(s.fixedStepPolicy());
-  const strategies::StrategyContext context = strategyContext(s);
-  // Both strategies are built before anything is written, so a bad name leaves no directory behind.
-  auto flown = strategies::makeStrategy(strategy, context);
-  auto baseline = strategies::makeStrategy("none", context);
-
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) throw std::runtime_error(out_dir.string() + ": cannot create the directory: " + ec.message());
-
+  // Built before anything is written, so a bad name leaves no directory behind.
+  auto flown = strategies::makeStrategy(strategy, s);
+  createDirectories(out_dir);
   RunOutputs out;
   {
     CsvTraceSink sink(out_dir / "trace.csv", uavIds(s));
-    out.run = sim::simulate(s, *flown, &sink, policy);
+    out.flown = eval::flyScenario(s, *flown, &sink, policy);
     sink.close();
   }
-  out.no_avoidance = sim::simulate(s, *baseline, nullptr, policy);
-  out.summary = summaryJson(loaded, out.run, core::toString(flown->provenance()), out.no_avoidance);
-  // The parameters the strategy ran with (defaults and derived values resolved), beside the scenario's overrides.
-  nlohmann::ordered_json in_use = nlohmann::ordered_json::object();
-  for (const auto& [key, value] : strategies::strategyParameters(*flown)) in_use[key] = roundedJson(value);
-  out.summary["strategy_parameters"] = in_use;
+  out.summary = summaryJson(loaded, out.flown);
   writeText(out_dir / "summary.json", dumpJson(out.summary));
   return out;
 }

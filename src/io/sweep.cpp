@@ -1,6 +1,11 @@
 // The sweep's records, JSON lines and summary. Everything here is a pure function of the records in (index,
 // strategy) order, so the bytes do not depend on how the encounters were split across threads or ranks.
-#include <deconflict/encounter_model.hpp>
+#include <deconflict/io/sweep.hpp>
+
+#include <deconflict/eval/statistics.hpp>
+#include <deconflict/io/encounter_model.hpp>
+#include <deconflict/io/format.hpp>
+#include <deconflict/strategies/registry.hpp>
 
 // GCC 12 at -O2 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329); the Markdown builder
 // below is all string concatenation.
@@ -20,21 +25,13 @@ namespace deconflict::io {
 namespace {
 
 using encounters::MotionType;
+using eval::SweepRecord;
 using nlohmann::ordered_json;
 
 // round6 (io.hpp) as JSON, null when not finite.
 ordered_json r6(double x) { return std::isfinite(x) ? ordered_json(round6(x)) : ordered_json(nullptr); }
 
-constexpr double kZ95 = 1.959963984540054;
 constexpr std::size_t kWorst = 20;
-
-// Linear interpolation between order statistics (Hyndman and Fan type 7) of a sorted, non-empty vector.
-double percentile(const std::vector<double>& sorted, double p) {
-  const double x = p * static_cast<double>(sorted.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(std::floor(x));
-  if (i + 1 >= sorted.size()) return sorted.back();
-  return sorted[i] + (x - static_cast<double>(i)) * (sorted[i + 1] - sorted[i]);
-}
 
 ordered_json percentiles(std::vector<double> v) {
   ordered_json j = ordered_json::object();
@@ -44,14 +41,14 @@ ordered_json percentiles(std::vector<double> v) {
   for (double p : {0.01, 0.05, 0.10, 0.25, 0.50, 0.75, 0.90, 0.99}) {
     char key[8];
     std::snprintf(key, sizeof key, "p%02d", static_cast<int>(std::lround(p * 100)));
-    j[key] = r6(percentile(v, p));
+    j[key] = r6(eval::percentile(v, p));
   }
   j["max"] = r6(v.back());
   return j;
 }
 
 ordered_json rate(std::uint64_t k, std::uint64_t n) {
-  const Interval w = wilsonInterval(k, n);
+  const eval::Interval w = eval::wilsonInterval(k, n);
   return {{"count", k},
           {"rate", n ? r6(static_cast<double>(k) / static_cast<double>(n)) : ordered_json(nullptr)},
           {"wilson95", ordered_json::array({r6(w.lo), r6(w.hi)})}};
@@ -71,43 +68,21 @@ ordered_json groupJson(const Group& g) {
   j["near_collision"] = rate(g.near, g.n);
   std::vector<double> v = g.d_min_over_r_safe;
   std::sort(v.begin(), v.end());
-  j["d_min_over_r_safe_p50"] = v.empty() ? ordered_json(nullptr) : r6(percentile(v, 0.5));
+  j["d_min_over_r_safe_p50"] = v.empty() ? ordered_json(nullptr) : r6(eval::percentile(v, 0.5));
   return j;
-}
-
-double mean(const std::vector<double>& v) {
-  // Sequential sum in record order: deterministic.
-  double s = 0.0;
-  for (double x : v) s += x;
-  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
 ordered_json costJson(const std::vector<double>& v) {
   std::vector<double> sorted = v;
   std::sort(sorted.begin(), sorted.end());
-  return {{"mean", r6(mean(v))}, {"p95", sorted.empty() ? ordered_json(nullptr) : r6(percentile(sorted, 0.95))},
+  return {{"mean", r6(eval::mean(v))},
+          {"p95", sorted.empty() ? ordered_json(nullptr) : r6(eval::percentile(sorted, 0.95))},
           {"max", sorted.empty() ? ordered_json(nullptr) : r6(sorted.back())}};
 }
 
 }  // namespace
 
-Interval wilsonInterval(std::uint64_t k, std::uint64_t n, double z) noexcept {
-  if (n == 0) return {0.0, 1.0};
-  const double nn = static_cast<double>(n);
-  const double p = static_cast<double>(k) / nn;
-  const double z2 = z * z;
-  const double denom = 1.0 + z2 / nn;
-  const double centre = (p + z2 / (2.0 * nn)) / denom;
-  const double half = z * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn)) / denom;
-  // At k = 0 or k = n the exact bound is 0 or 1; the formula gives it up to round-off.
-  return {k == 0 ? 0.0 : std::max(0.0, centre - half), k == n ? 1.0 : std::min(1.0, centre + half)};
-}
-
-std::unique_ptr<core::Strategy> makeSweepStrategy(const std::string& name, const sim::Scenario& scenario) {
-  return strategies::makeStrategy(name, strategyContext(scenario));
-}
-
-void appendOutcomeJson(ordered_json& j, const encounters::Outcome& o, const sim::Scenario& s,
+void appendOutcomeJson(ordered_json& j, const eval::Outcome& o, const sim::Scenario& s,
                        std::optional<bool> near_collision) {
   j["d_min_m"] = r6(o.d_min_m);
   j["t_d_min_s"] = r6(o.t_d_min_s);
@@ -130,7 +105,7 @@ void appendOutcomeJson(ordered_json& j, const encounters::Outcome& o, const sim:
 std::string encounterJsonLine(const encounters::Encounter& e, const std::string& strategy, const SweepRecord& rec,
                               double r_collision_fraction) {
   const sim::Scenario& s = e.scenario;
-  const encounters::Outcome& o = rec.outcome;
+  const eval::Outcome& o = rec.outcome;
   ordered_json j;
   j["index"] = e.index;
   j["strategy"] = strategy;
@@ -159,25 +134,16 @@ std::string encounterJsonLine(const encounters::Encounter& e, const std::string&
   return j.dump();
 }
 
-void sweepEncounter(const encounters::EncounterModel& model, std::uint64_t seed, std::uint64_t index,
-                    const std::vector<std::string>& strategies, std::vector<SweepRecord>& records, std::string& jsonl) {
-  const encounters::Encounter e = encounters::generateEncounter(model, seed, index);
-  for (std::size_t k = 0; k < strategies.size(); ++k) {
-    const auto strategy = makeSweepStrategy(strategies[k], e.scenario);
-    SweepRecord rec;
-    rec.index = index;
-    rec.strategy = static_cast<std::uint32_t>(k);
-    rec.intruders = static_cast<std::uint32_t>(e.draws.size());
-    for (std::size_t i = 0; i < e.draws.size(); ++i) rec.motion[i] = static_cast<std::uint8_t>(e.draws[i].motion);
-    rec.r_safe_m = e.scenario.guidance.avoidance.r_safe_m;
-    rec.outcome = encounters::fly(e.scenario, *strategy);
-    jsonl += encounterJsonLine(e, strategies[k], rec, model.r_collision_fraction);
-    jsonl += '\n';
-    records.push_back(rec);
-  }
+eval::EncounterText encounterJsonLines(const eval::SweepSpec& spec) {
+  return [&spec](const encounters::Encounter& e, std::span<const SweepRecord> records, std::string& out) {
+    for (const SweepRecord& r : records) {
+      out += encounterJsonLine(e, spec.strategies[r.strategy], r, spec.model.r_collision_fraction);
+      out += '\n';
+    }
+  };
 }
 
-ordered_json sweepSummaryJson(const SweepSpec& spec, const std::vector<SweepRecord>& records) {
+ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<SweepRecord>& records) {
   const double fraction = spec.model.r_collision_fraction;
   ordered_json j;
   j["tool"] = "deconflict sweep";
@@ -210,11 +176,11 @@ ordered_json sweepSummaryJson(const SweepSpec& spec, const std::vector<SweepReco
     Group all;
     std::vector<Group> by_count(encounters::kMaxIntruders + 1);
     std::array<std::uint64_t, encounters::kMotionTypeCount> motion_n{}, motion_los{};
-    std::array<std::uint64_t, 4> los_phase{};
+    std::array<std::uint64_t, core::kReportedPhaseCount> los_phase{};
     std::uint64_t los_with_infeasible = 0;
     std::vector<double> d_min, d_ratio, dev, off, extra, turn, elev, alert;
     for (const SweepRecord* r : rs) {
-      const encounters::Outcome& o = r->outcome;
+      const eval::Outcome& o = r->outcome;
       const bool near = nearCollision(*r, fraction);
       for (Group* g : {&all, &by_count[r->intruders]}) {
         ++g->n;
@@ -245,7 +211,8 @@ ordered_json sweepSummaryJson(const SweepSpec& spec, const std::vector<SweepReco
     if (!records.empty()) {
       // The provenance of a strategy does not depend on the scenario; any encounter builds it.
       const encounters::Encounter e = encounters::generateEncounter(spec.model, spec.seed, records.front().index);
-      provenance = std::string(core::toString(makeSweepStrategy(spec.strategies[k], e.scenario)->provenance()));
+      const auto strategy = strategies::makeStrategy(spec.strategies[k], e.scenario);
+      provenance = std::string(strategies::toString(strategy->provenance()));
     }
     s["provenance"] = provenance;
     if (spec.strategies[k] == "clairvoyant") s["note"] = "a bound, not deployable: it reads the intruders' true future motion";
@@ -253,18 +220,10 @@ ordered_json sweepSummaryJson(const SweepSpec& spec, const std::vector<SweepReco
     s["loss_of_separation"] = rate(all.los, all.n);
     s["near_collision"] = rate(all.near, all.n);
     if (none_index >= 0 && none_los > 0 && all.n > 0) {
-      const double rr = (static_cast<double>(all.los) / static_cast<double>(all.n)) /
-                        (static_cast<double>(none_los) / static_cast<double>(none_n));
+      const eval::RiskRatio rr = eval::riskRatio(all.los, all.n, none_los, none_n);
       ordered_json rj;
-      rj["value"] = r6(rr);
-      if (all.los > 0) {
-        // Katz log interval.
-        const double se = std::sqrt(1.0 / static_cast<double>(all.los) - 1.0 / static_cast<double>(all.n) +
-                                    1.0 / static_cast<double>(none_los) - 1.0 / static_cast<double>(none_n));
-        rj["katz95"] = ordered_json::array({r6(rr * std::exp(-kZ95 * se)), r6(rr * std::exp(kZ95 * se))});
-      } else {
-        rj["katz95"] = nullptr;
-      }
+      rj["value"] = r6(rr.value);
+      rj["katz95"] = rr.katz ? ordered_json::array({r6(rr.katz->lo), r6(rr.katz->hi)}) : ordered_json(nullptr);
       s["risk_ratio_vs_none"] = rj;
     } else {
       s["risk_ratio_vs_none"] = nullptr;
@@ -284,10 +243,10 @@ ordered_json sweepSummaryJson(const SweepSpec& spec, const std::vector<SweepReco
     }
     s["by_intruder_motion"] = bm;
     s["by_intruder_motion_note"] = "per intruder: loss of separation against that intruder";
-    s["losses_by_phase_at_d_min"] = {{"nominal", los_phase[0]},
-                                     {"avoiding", los_phase[1]},
-                                     {"holding", los_phase[2]},
-                                     {"recovering", los_phase[3]}};
+    ordered_json by_phase;
+    for (std::size_t p = 0; p < core::kReportedPhaseCount; ++p)
+      by_phase[std::string(core::toString(static_cast<core::ReportedPhase>(p)))] = los_phase[p];
+    s["losses_by_phase_at_d_min"] = by_phase;
     s["losses_with_infeasible_samples"] = los_with_infeasible;
     s["manoeuvre_cost"] = {{"path_deviation_m", costJson(dev)},
                            {"time_off_plan_s", costJson(off)},
@@ -295,7 +254,7 @@ ordered_json sweepSummaryJson(const SweepSpec& spec, const std::vector<SweepReco
                            {"turn_effort_deg", costJson(turn)},
                            {"elevation_effort_deg_s", costJson(elev)},
                            {"alerted_encounters", alert.size()},
-                           {"first_alert_s_mean", alert.empty() ? ordered_json(nullptr) : r6(mean(alert))}};
+                           {"first_alert_s_mean", alert.empty() ? ordered_json(nullptr) : r6(eval::mean(alert))}};
     std::vector<const SweepRecord*> worst = rs;
     std::sort(worst.begin(), worst.end(), [](const SweepRecord* a, const SweepRecord* b) {
       if (a->outcome.d_min_m != b->outcome.d_min_m) return a->outcome.d_min_m < b->outcome.d_min_m;
@@ -402,6 +361,18 @@ std::string sweepSummaryMarkdown(const ordered_json& j) {
     }
   }
   return md;
+}
+
+ordered_json writeSweep(const eval::SweepSpec& spec, const std::vector<SweepRecord>& records, const std::string& jsonl,
+                        const std::filesystem::path& out_dir) {
+  const ordered_json summary = sweepSummaryJson(spec, records);
+  createDirectories(out_dir);
+  writeText(out_dir / "encounters.jsonl", jsonl);
+  writeText(out_dir / "summary.json", dumpJson(summary));
+  writeText(out_dir / "summary.md", sweepSummaryMarkdown(summary));
+  std::filesystem::copy_file(spec.model_file, out_dir / "encounter_model.yaml",
+                             std::filesystem::copy_options::overwrite_existing);
+  return summary;
 }
 
 }  // namespace deconflict::io

@@ -1,5 +1,5 @@
 // Trace CSV sink. Fixed precision so that the same run gives the same bytes.
-#include <deconflict/io.hpp>
+#include <deconflict/io/trace_csv.hpp>
 
 #include <cerrno>
 #include <cmath>
@@ -80,6 +80,12 @@ void CsvTraceSink::close() {
   const bool closed = std::fclose(file_) == 0;
   file_ = nullptr;
   if (failed_ || !flushed || !closed) throw std::runtime_error(path_.string() + ": could not write the trace");
+}
+
+std::vector<std::string> uavIds(const sim::Scenario& scenario) {
+  std::vector<std::string> ids{scenario.ownship.id};
+  for (const auto& i : scenario.intruders) ids.push_back(i.id);
+  return ids;
 }
 
 }  // namespace deconflict::io

@@ -1,4 +1,4 @@
-#include "io/trace_reader.hpp"
+#include <deconflict/io/trace_reader.hpp>
 
 #include <algorithm>
 #include <charconv>

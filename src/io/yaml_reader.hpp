@@ -1,7 +1,7 @@
 #pragma once
 // The checked YAML reading shared by the scenario and encounter-model loaders: every value is checked as it is
 // read, so an error names the file, the line and the key path (ScenarioError). Internal to src/io.
-#include <deconflict/io.hpp>
+#include <deconflict/io/scenario.hpp>
 
 #include "detail.hpp"
 
@@ -130,14 +130,17 @@ class Reader {
     return s;
   }
 
+  /// True when `v` is the word true or false (any case, unquoted).
+  bool isBoolean(const Value& v) const {
+    if (!v.node.IsScalar() || v.node.Tag() == "!") return false;
+    std::string s = v.node.Scalar();
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+    return s == "true" || s == "false";
+  }
+
   bool boolean(const Value& v) const {
-    if (v.node.IsScalar() && v.node.Tag() != "!") {
-      std::string s = v.node.Scalar();
-      std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-      if (s == "true") return true;
-      if (s == "false") return false;
-    }
-    fail(v, "expected true or false, got " + kindOf(v.node));
+    if (!isBoolean(v)) fail(v, "expected true or false, got " + kindOf(v.node));
+    return std::tolower(static_cast<unsigned char>(v.node.Scalar().front())) == 't';
   }
 
   std::uint64_t unsignedInteger(const Value& v) const {
@@ -217,8 +220,8 @@ class Map {
 void readLimits(const Reader& r, const Value& v, model::FixedWingLimits& lim);
 /// `avoidance:` into `g`; r_safe_m and c_r are required when `radius_required` (a scenario), optional otherwise.
 void readAvoidance(const Reader& r, const Value& v, core::GuidanceParams& g, bool radius_required);
-/// `strategy_params:`, strategy name to parameter name to number.
-void readStrategyParams(const Reader& r, const Value& v, std::map<std::string, std::map<std::string, double>>& out);
+/// `strategy_params:`, strategy name to parameter name to a number or true / false.
+void readStrategyParams(const Reader& r, const Value& v, sim::StrategyParams& out);
 /// dt_s must divide t_sam_s into a whole number of steps; reported at m's dt_s, else its t_sam_s, else m itself.
 void checkTimeSteps(const Reader& r, const Map& m, double dt_s, double t_sam_s);
 /// Sets the guidance limits that follow the model's (ES climb / dive, recovery turn rate) and t_sam.

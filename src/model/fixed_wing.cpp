@@ -1,4 +1,4 @@
-#include <deconflict/model.hpp>
+#include <deconflict/model/fixed_wing.hpp>
 
 #include <algorithm>
 #include <cmath>

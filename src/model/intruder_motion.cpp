@@ -1,4 +1,4 @@
-#include <deconflict/model.hpp>
+#include <deconflict/model/intruder_motion.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -29,8 +29,6 @@ add_custom_command(OUTPUT ${assets_cpp}
   COMMENT "Embedding Plotly and the report template"
   VERBATIM)
 
-file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(deconflict_report STATIC ${sources} ${assets_cpp})
-target_compile_definitions(deconflict_report PRIVATE DECONFLICT_HAVE_PLOTLY=${have_plotly})
 # Runs are read back with io's trace reader (shared with the .daa export).
-target_link_libraries(deconflict_report PUBLIC deconflict_options deconflict_io nlohmann_json::nlohmann_json)
+deconflict_layer(report SOURCES ${assets_cpp} USES deconflict_io nlohmann_json::nlohmann_json)
+target_compile_definitions(deconflict_report PRIVATE DECONFLICT_HAVE_PLOTLY=${have_plotly})

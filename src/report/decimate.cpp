@@ -1,4 +1,4 @@
-#include "report/decimate.hpp"
+#include "decimate.hpp"
 
 #include <algorithm>
 

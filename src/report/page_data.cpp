@@ -1,8 +1,8 @@
 // The page's data: decimated series for the plots and, from the full-resolution trace, the phase intervals, the
 // events and the closest approaches. Everything the page shows is computed here, so the script only draws.
-#include "report/page_data.hpp"
+#include "page_data.hpp"
 
-#include "report/decimate.hpp"
+#include "decimate.hpp"
 
 #include <algorithm>
 #include <cmath>

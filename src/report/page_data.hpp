@@ -2,9 +2,9 @@
 // What the page's script draws: one JSON document with every run, decimated for plotting, and the events found in
 // the full-resolution trace. Private to the report library; exposed here for tests.
 
-#include "report/trace.hpp"
+#include "trace.hpp"
 
-#include <deconflict/report.hpp>
+#include <deconflict/report/report.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cstddef>

@@ -1,9 +1,9 @@
 // Writing reports: the HTML template filled with the embedded CSS, Plotly, data and page script.
-#include <deconflict/report.hpp>
+#include <deconflict/report/report.hpp>
 
-#include "report/assets.hpp"
-#include "report/page_data.hpp"
-#include "report/trace.hpp"
+#include "assets.hpp"
+#include "page_data.hpp"
+#include "trace.hpp"
 
 #include <algorithm>
 #include <fstream>

@@ -2,7 +2,7 @@
 // Saved runs as the report reads them. The reader lives in io (io/trace_reader.hpp), which the .daa export
 // shares; the report uses it under its own names.
 
-#include "io/trace_reader.hpp"
+#include <deconflict/io/trace_reader.hpp>
 
 namespace deconflict::report {
 

@@ -1,6 +1,6 @@
-// The flight engine (include/deconflict/engine.hpp): the sample loop, the integration policy and the continuous
+// The flight engine (include/deconflict/sim/engine.hpp): the sample loop, the integration policy and the continuous
 // closest approach between observed nodes.
-#include <deconflict/engine.hpp>
+#include <deconflict/sim/engine.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -99,7 +99,7 @@ std::string IntegrationPolicy::describe() const {
   return s + ", closest approach in continuous time";
 }
 
-void fly(const Flight& flight, core::Strategy& strategy, const IntegrationPolicy& policy,
+void fly(const Flight& flight, Pilot& pilot, const IntegrationPolicy& policy,
          std::span<Observer* const> observers) {
   constexpr const char* kFn = "sim::fly";
   policy.validate(flight.t_sam_s);
@@ -128,7 +128,7 @@ void fly(const Flight& flight, core::Strategy& strategy, const IntegrationPolicy
   node.own = &own;
   node.intruders = truth;
   node.distance_m = distance;
-  node.strategy = &strategy;
+  node.pilot = &pilot;
   node.decision = &decision;
   node.command = &command;
   double previous_t = flight.t0_s;
@@ -176,7 +176,7 @@ void fly(const Flight& flight, core::Strategy& strategy, const IntegrationPolicy
         input.own.velocity_mps = a_v;
         input.bank_rad = a.bank_rad;
         input.intruders = truth;
-        decision = strategy.decide(input);
+        decision = pilot.decide(input);
         command = own.setCommand(decision.heading_rad, decision.elevation_rad, decision.speed_mps);
         node.sample = s / steps;
         const DecisionView view{&node, &input};
@@ -193,9 +193,9 @@ void fly(const Flight& flight, core::Strategy& strategy, const IntegrationPolicy
 }
 
 SeparationObserver::SeparationObserver(std::size_t intruders)
-    : d_min_(intruders, kInfinity), t_min_(intruders, 0.0), phase_(intruders, core::Phase::kNominal) {}
+    : d_min_(intruders, kInfinity), t_min_(intruders, 0.0), phase_(intruders, core::ReportedPhase::kNominal) {}
 
-void SeparationObserver::consider(std::size_t i, double t, double d, core::Phase phase) noexcept {
+void SeparationObserver::consider(std::size_t i, double t, double d, core::ReportedPhase phase) noexcept {
   if (d < d_min_[i]) {
     d_min_[i] = d;
     t_min_[i] = t;
@@ -204,11 +204,11 @@ void SeparationObserver::consider(std::size_t i, double t, double d, core::Phase
 }
 
 void SeparationObserver::onNode(const NodeView& node) {
-  for (std::size_t i = 0; i < d_min_.size(); ++i) consider(i, node.t_s, node.distance_m[i], node.decision->phase);
+  for (std::size_t i = 0; i < d_min_.size(); ++i) consider(i, node.t_s, node.distance_m[i], node.decision->reported());
 }
 
 void SeparationObserver::onApproach(const ApproachView& a) {
-  consider(static_cast<std::size_t>(a.intruder), a.t_s, a.distance_m, a.decision->phase);
+  consider(static_cast<std::size_t>(a.intruder), a.t_s, a.distance_m, a.decision->reported());
 }
 
 int SeparationObserver::dMinIntruder() const noexcept {
@@ -228,9 +228,9 @@ double SeparationObserver::tDMin() const noexcept {
   return i < 0 ? 0.0 : t_min_[static_cast<std::size_t>(i)];
 }
 
-core::Phase SeparationObserver::phaseAtDMin() const noexcept {
+core::ReportedPhase SeparationObserver::phaseAtDMin() const noexcept {
   const int i = dMinIntruder();
-  return i < 0 ? core::Phase::kNominal : phase_[static_cast<std::size_t>(i)];
+  return i < 0 ? core::ReportedPhase::kNominal : phase_[static_cast<std::size_t>(i)];
 }
 
 }  // namespace deconflict::sim

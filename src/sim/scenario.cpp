@@ -1,4 +1,4 @@
-#include <deconflict/sim.hpp>
+#include <deconflict/sim/scenario.hpp>
 
 #include <cmath>
 #include <string>

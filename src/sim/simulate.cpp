@@ -1,6 +1,6 @@
 // The observers of a scenario's flight (episodes, limits, manoeuvre cost, trace) and `simulate`, which flies a
 // scenario with all of them through the engine.
-#include <deconflict/sim.hpp>
+#include <deconflict/sim/simulate.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -72,11 +72,11 @@ void EpisodeObserver::onDecision(const DecisionView& d) {
         // Avoidance interrupting a recovery makes that recovery void: the recovery start reported is the
         // last one before the end of the episode.
         if (previous_ == core::Phase::kRecovering) e.recovery_start_s = -1.0;
+        // ES's holding is part of the episode's avoidance time but takes no avoidance decision: not counted.
+        if (out.reported() == core::ReportedPhase::kHolding) break;
         ++e.mode_counts[static_cast<std::size_t>(out.mode)];
         if (out.status == core::Status::kInfeasible) ++e.infeasible_samples;
         if (out.status == core::Status::kInside) ++e.inside_samples;
-        break;
-      case core::Phase::kHolding:
         break;
       case core::Phase::kRecovering:
         if (previous_ != core::Phase::kRecovering) e.recovery_start_s = t_s;
@@ -153,7 +153,8 @@ void CostObserver::onDecision(const DecisionView& d) {
   const model::CommandRecord& c = *d.node->command;
   const double t = d.node->t_s;
   if (cost_.first_alert_s < 0.0 && (out.conflict || out.phase != core::Phase::kNominal)) cost_.first_alert_s = t;
-  if (out.phase == core::Phase::kAvoiding) {
+  // As in the episodes: ES's holding samples take no avoidance decision.
+  if (out.reported() == core::ReportedPhase::kAvoiding) {
     ++cost_.mode_counts[static_cast<std::size_t>(out.mode)];
     if (out.status == core::Status::kInfeasible) ++cost_.infeasible_samples;
     if (out.status == core::Status::kInside) ++cost_.inside_samples;
@@ -166,7 +167,7 @@ void CostObserver::onDecision(const DecisionView& d) {
 void CostObserver::onNode(const NodeView& node) {
   const Vec3& p = node.own->state().position_m;
   cost_.max_path_deviation_m =
-      std::max(cost_.max_path_deviation_m, (p - node.strategy->plannedAt(node.t_s).position_m).norm());
+      std::max(cost_.max_path_deviation_m, (p - node.pilot->plannedAt(node.t_s).position_m).norm());
   if (node.final) {
     // Along-track lag behind the original (not re-timed) plan at the end.
     const core::PlanSample end = plan_.at(node.t_s);
@@ -188,12 +189,12 @@ void TraceObserver::onNode(const NodeView& node) {
   row.elevation_rad = a.elevation_rad;
   row.bank_rad = a.bank_rad;
   row.distance_m = node.nearest_m;
-  row.phase = last.phase;
-  row.stage = last.stage;
+  row.phase = last.reported();
+  row.stage = last.es.stage;
   row.mode = last.mode;
   row.status = last.status;
   row.command = *node.command;
-  row.planned_position_m = node.strategy->plannedAt(node.t_s).position_m;
+  row.planned_position_m = node.pilot->plannedAt(node.t_s).position_m;
   sink_.write(row);
   for (std::size_t i = 0; i < node.intruders.size(); ++i) {
     TraceRow b;
@@ -212,18 +213,17 @@ void TraceObserver::onNode(const NodeView& node) {
 
 // ---- simulate ---------------------------------------------------------------------------------------------------
 
-RunResult simulate(const Scenario& scenario, core::Strategy& strategy, TraceSink* sink) {
+RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink) {
   scenario.validate();
-  return simulate(scenario, strategy, sink, scenario.fixedStepPolicy());
+  return simulate(scenario, pilot, sink, scenario.fixedStepPolicy());
 }
 
-RunResult simulate(const Scenario& scenario, core::Strategy& strategy, TraceSink* sink, const IntegrationPolicy& policy) {
+RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink, const IntegrationPolicy& policy) {
   scenario.validate();
   const Flight flight = scenario.flight();
   const std::size_t n = scenario.intruders.size();
 
   RunResult result;
-  result.strategy = std::string(strategy.name());
   result.integration = policy.describe();
   RunMetrics& m = result.metrics;
 
@@ -235,7 +235,7 @@ RunResult simulate(const Scenario& scenario, core::Strategy& strategy, TraceSink
   std::optional<TraceObserver> trace;
   if (sink != nullptr) observers.push_back(&trace.emplace(*sink, scenario.intruders));
 
-  fly(flight, strategy, policy, observers);
+  fly(flight, pilot, policy, observers);
 
   m.d_min_m = separation.dMin();
   m.t_d_min_s = separation.tDMin();

@@ -1,8 +1,2 @@
-file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(sources)
-  add_library(deconflict_strategies STATIC ${sources})
-  target_link_libraries(deconflict_strategies PUBLIC deconflict_options deconflict_robust deconflict_sim deconflict_model deconflict_core)
-else()  # not written yet
-  add_library(deconflict_strategies INTERFACE)
-  target_link_libraries(deconflict_strategies INTERFACE deconflict_options deconflict_robust deconflict_sim deconflict_model deconflict_core)
-endif()
+# ES, es-robust, the baselines and the clairvoyant bound behind one interface, and the registry by name.
+deconflict_layer(strategies USES deconflict_robust deconflict_sim deconflict_model deconflict_core)

@@ -1,32 +1,59 @@
 #include "baseline_common.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <variant>
 
 namespace deconflict::strategies {
 
 namespace detail {
+
+namespace {
+// A count or a number as a double; flags are refused by the callers first.
+double numeric(const sim::ParameterValue& v) {
+  return std::holds_alternative<int>(v) ? std::get<int>(v) : std::get<double>(v);
+}
+}  // namespace
 
 ParamReader::ParamReader(const StrategyContext& context, std::string_view strategy) : strategy_(strategy) {
   const auto it = context.strategy_params.find(strategy_);
   if (it != context.strategy_params.end()) overrides_ = &it->second;
 }
 
-void ParamReader::read(std::string_view key, double& value, bool ok(double), std::string_view rule) {
+const sim::ParameterValue* ParamReader::find(std::string_view key) {
   known_.emplace_back(key);
-  if (overrides_ != nullptr) {
-    const auto it = overrides_->find(std::string(key));
-    if (it != overrides_->end()) {
-      if (!std::isfinite(it->second)) fail(key, it->second, "must be finite");
-      value = it->second;
-    }
-  }
-  if (!ok(value)) fail(key, value, rule);
+  if (overrides_ == nullptr) return nullptr;
+  const auto it = overrides_->find(std::string(key));
+  return it == overrides_->end() ? nullptr : &it->second;
 }
 
-void ParamReader::fail(std::string_view key, double value, std::string_view rule) const {
-  throw std::invalid_argument("strategy_params." + strategy_ + "." + std::string(key) + " = " +
-                              deconflict::detail::str(value) + " " + std::string(rule));
+std::optional<double> ParamReader::number(std::string_view key) {
+  const sim::ParameterValue* v = find(key);
+  if (v == nullptr) return std::nullopt;
+  if (const bool* flag = std::get_if<bool>(v)) fail(key, *flag ? "true" : "false", "must be a number");
+  const double x = numeric(*v);
+  if (!std::isfinite(x)) fail(key, deconflict::detail::str(x), "must be finite");
+  return x;
+}
+
+void ParamReader::read(std::string_view key, double& value, bool ok(double), std::string_view rule) {
+  if (const auto x = number(key)) value = *x;
+  if (!ok(value)) fail(key, deconflict::detail::str(value), rule);
+}
+
+void ParamReader::readWhole(std::string_view key, int& value, double min, std::string_view rule) {
+  const auto x = number(key);
+  if (!x) return;
+  const double largest = std::numeric_limits<int>::max();  // a count no strategy could use beyond
+  if (!(*x >= min && *x == std::floor(*x) && *x <= largest)) fail(key, deconflict::detail::str(*x), rule);
+  value = static_cast<int>(*x);
+}
+
+void ParamReader::fail(std::string_view key, const std::string& value, std::string_view rule) const {
+  throw std::invalid_argument("strategy_params." + strategy_ + "." + std::string(key) + " = " + value + " " +
+                              std::string(rule));
 }
 
 void ParamReader::readPositive(std::string_view key, double& value) {
@@ -41,11 +68,23 @@ void ParamReader::readOpenUnit(std::string_view key, double& value) {
 void ParamReader::readUnitInterval(std::string_view key, double& value) {
   read(key, value, [](double v) { return v > 0.0 && v <= 1.0; }, "must be in (0, 1]");
 }
-void ParamReader::readFlag(std::string_view key, double& value) {
-  read(key, value, [](double v) { return v == 0.0 || v == 1.0; }, "must be 0 or 1");
+void ParamReader::readFlag(std::string_view key, bool& value) {
+  const sim::ParameterValue* v = find(key);
+  if (v == nullptr) return;
+  if (const bool* flag = std::get_if<bool>(v)) {
+    value = *flag;
+    return;
+  }
+  // 1 / 0 as numbers too: scenario files written before flags were typed say so.
+  const double x = numeric(*v);
+  if (x != 0.0 && x != 1.0) fail(key, deconflict::detail::str(x), "must be true or false (or 1 or 0)");
+  value = x == 1.0;
 }
-void ParamReader::readWholeNonNegative(std::string_view key, double& value) {
-  read(key, value, [](double v) { return v >= 0.0 && v == std::floor(v); }, "must be a whole number >= 0");
+void ParamReader::readWholeNonNegative(std::string_view key, int& value) {
+  readWhole(key, value, 0.0, "must be a whole number >= 0");
+}
+void ParamReader::readWholePositive(std::string_view key, int& value) {
+  readWhole(key, value, 1.0, "must be a whole number >= 1");
 }
 
 void ParamReader::finish() const {

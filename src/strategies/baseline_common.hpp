@@ -1,5 +1,5 @@
 #pragma once
-// Private helpers shared by the baselines: parameter overrides with validation, input checks, and the
+// Private helpers shared by the strategies: parameter overrides with validation, input checks, and the
 // conversion of a desired velocity into the heading / elevation / speed the model flies.
 #include <deconflict/strategies/baselines.hpp>
 
@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -15,26 +17,33 @@
 
 namespace deconflict::strategies::detail {
 
-/// Reads `strategy_params.<strategy>` overrides. Every key must be one of those declared with get(); finish()
+/// Reads `strategy_params.<strategy>` overrides. Every key must be one of those declared with a read; finish()
 /// throws std::invalid_argument naming an unknown key and the known ones.
 class ParamReader {
  public:
   ParamReader(const StrategyContext& context, std::string_view strategy);
   /// Replaces `value` (the default) by the override of `key`, if any, and checks the rule of the name; each throws
-  /// std::invalid_argument naming strategy, key, value and the rule (non-finite overrides included).
+  /// std::invalid_argument naming strategy, key, value and the rule (non-finite overrides and a flag given for a
+  /// number included).
   void readPositive(std::string_view key, double& value);
   void readNonNegative(std::string_view key, double& value);
-  void readOpenUnit(std::string_view key, double& value);          // in (0, 1)
-  void readUnitInterval(std::string_view key, double& value);      // in (0, 1]
-  void readFlag(std::string_view key, double& value);              // 0 or 1
-  void readWholeNonNegative(std::string_view key, double& value);  // 0, 1, 2, ...
+  void readOpenUnit(std::string_view key, double& value);       // in (0, 1)
+  void readUnitInterval(std::string_view key, double& value);   // in (0, 1]
+  void readFlag(std::string_view key, bool& value);             // true / false, or 1 / 0
+  void readWholeNonNegative(std::string_view key, int& value);  // 0, 1, 2, ...
+  void readWholePositive(std::string_view key, int& value);     // 1, 2, 3, ...
   /// Throws std::invalid_argument for an override whose key none of the reads named, listing the known ones.
   void finish() const;
 
  private:
+  /// The override of `key`, or null; remembers the key as known.
+  const sim::ParameterValue* find(std::string_view key);
+  /// The override of `key` as a number (a flag throws), or nullopt.
+  std::optional<double> number(std::string_view key);
   void read(std::string_view key, double& value, bool ok(double), std::string_view rule);
-  [[noreturn]] void fail(std::string_view key, double value, std::string_view rule) const;
-  const std::map<std::string, double>* overrides_ = nullptr;
+  void readWhole(std::string_view key, int& value, double min, std::string_view rule);
+  [[noreturn]] void fail(std::string_view key, const std::string& value, std::string_view rule) const;
+  const std::map<std::string, sim::ParameterValue>* overrides_ = nullptr;
   std::string strategy_;
   std::vector<std::string> known_;
 };

@@ -1,11 +1,12 @@
-// The clairvoyant bound (include/deconflict/clairvoyant.hpp): a search over a fixed manoeuvre family with the
+// The clairvoyant bound (include/deconflict/strategies/clairvoyant.hpp): a search over a fixed manoeuvre family with the
 // intruders' true motion, flown with the same fixed-wing model as every strategy.
-#include <deconflict/clairvoyant.hpp>
+#include <deconflict/strategies/clairvoyant.hpp>
+
+#include "baseline_common.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <string>
 
 namespace deconflict::strategies {
@@ -20,13 +21,6 @@ constexpr double kReturnAfterS[] = {5.0, 20.0, kInfinity};
 constexpr double kAlignHeadingRad = degToRad(2.0);
 constexpr double kAlignElevationRad = degToRad(1.0);
 
-double param(const StrategyContext& c, const char* key, double fallback) {
-  const auto it = c.strategy_params.find("clairvoyant");
-  if (it == c.strategy_params.end()) return fallback;
-  const auto p = it->second.find(key);
-  return p == it->second.end() ? fallback : p->second;
-}
-
 }  // namespace
 
 ClairvoyantStrategy::ClairvoyantStrategy(const StrategyContext& context)
@@ -35,21 +29,12 @@ ClairvoyantStrategy::ClairvoyantStrategy(const StrategyContext& context)
       t_sam_s_(context.guidance.t_sam_s),
       alert_m_(context.guidance.avoidance.alertThreshold()),
       truth_(context.intruder_truth) {
-  if (const auto it = context.strategy_params.find("clairvoyant"); it != context.strategy_params.end()) {
-    for (const auto& [key, value] : it->second) {
-      if (key != "lookahead_s" && key != "steps_per_sample" && key != "horizon_s") {
-        throw std::invalid_argument("clairvoyant: unknown parameter '" + key +
-                                    "' (known: lookahead_s, steps_per_sample, horizon_s)");
-      }
-      if (!(std::isfinite(value) && value > 0.0)) {
-        throw std::invalid_argument("clairvoyant: " + key + " = " + detail::str(value) + " must be > 0");
-      }
-    }
-  }
-  horizon_s_ = param(context, "horizon_s", context.horizon_s > 0.0 ? context.horizon_s : 120.0);
-  lookahead_s_ = param(context, "lookahead_s", 20.0);
-  steps_per_sample_ = static_cast<int>(std::lround(param(context, "steps_per_sample", 2.0)));
-  if (steps_per_sample_ < 1) throw std::invalid_argument("clairvoyant: steps_per_sample must be >= 1");
+  if (context.horizon_s > 0.0) horizon_s_ = context.horizon_s;
+  detail::ParamReader r(context, "clairvoyant");
+  r.readPositive("lookahead_s", lookahead_s_);
+  r.readWholePositive("steps_per_sample", steps_per_sample_);
+  r.readPositive("horizon_s", horizon_s_);
+  r.finish();
   limits_.validate();
   policy_ = sim::IntegrationPolicy::perSample(t_sam_s_, limits_, steps_per_sample_);
 }
@@ -67,13 +52,11 @@ ClairvoyantStrategy::Command ClairvoyantStrategy::command(const Manoeuvre& m, do
   return {headingOf(to), std::clamp(elevationOf(to), -limits_.dive_max_rad, limits_.climb_max_rad), true};
 }
 
-// A candidate of the family as a command source for the engine: the manoeuvre's command law at constant speed.
-class ClairvoyantStrategy::Candidate final : public core::Strategy {
+// A candidate of the family as a pilot for the engine: the manoeuvre's command law at constant speed.
+class ClairvoyantStrategy::Candidate final : public sim::Pilot {
  public:
   Candidate(const ClairvoyantStrategy& bound, const Manoeuvre& m, double speed_mps)
       : bound_(bound), m_(m), speed_mps_(speed_mps) {}
-  std::string_view name() const noexcept override { return "clairvoyant-candidate"; }
-  core::Provenance provenance() const noexcept override { return core::Provenance::kBound; }
   core::StrategyOutput decide(const core::StrategyInput& input) override {
     const Command c = bound_.command(m_, input.t_s, input.own.position_m);
     core::StrategyOutput out;

@@ -1,4 +1,4 @@
-#include <deconflict/strategies.hpp>
+#include <deconflict/strategies/es.hpp>
 
 namespace deconflict::strategies {
 
@@ -12,7 +12,7 @@ core::StrategyOutput EsStrategy::decide(const core::StrategyInput& input) {
   out.elevation_rad = last_.elevation_rad;
   out.speed_mps = input.own.velocity_mps.norm();  // ES never changes speed
   out.phase = last_.phase;
-  out.stage = last_.stage;
+  out.es = {last_.holding, last_.stage};
   out.mode = last_.mode;
   out.status = last_.status;
   out.conflict = last_.conflict;

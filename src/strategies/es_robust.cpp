@@ -22,9 +22,7 @@ EsRobustParams EsRobustParams::fromContext(const StrategyContext& context) {
   r.readPositive("heading_step_rad", p.planner.heading_step_rad);
   r.readPositive("elevation_step_rad", p.planner.elevation_step_rad);
   r.readNonNegative("combined_elevation_weight", p.planner.combined_elevation_weight);
-  double window = p.tracker.window;
-  r.readWholeNonNegative("tracker_window", window);
-  p.tracker.window = static_cast<int>(window);
+  r.readWholeNonNegative("tracker_window", p.tracker.window);
   r.readPositive("tracker_max_age_s", p.tracker.max_age_s);
   r.readPositive("tracker_drop_after_s", p.tracker.drop_after_s);
   r.readNonNegative("tracker_position_sigma_m", p.tracker.position_sigma_m);
@@ -56,7 +54,7 @@ ParameterList EsRobustParams::list() const {
           {"heading_step_rad", planner.heading_step_rad},
           {"elevation_step_rad", planner.elevation_step_rad},
           {"combined_elevation_weight", planner.combined_elevation_weight},
-          {"tracker_window", static_cast<double>(tracker.window)},
+          {"tracker_window", tracker.window},
           {"tracker_max_age_s", tracker.max_age_s},
           {"tracker_drop_after_s", tracker.drop_after_s},
           {"tracker_position_sigma_m", tracker.position_sigma_m},

@@ -48,6 +48,11 @@ CollisionPlane collisionPlane(const Vec3& r_vec, const Vec3& v_rel, const Vec3& 
   return c;
 }
 
+double measuredDisturbance(const CollisionPlane& c, const Vec3& previous_velocity_mps, const Vec3& velocity_mps,
+                           double t_sam_s) noexcept {
+  return (velocity_mps - previous_velocity_mps).dot(c.e_l) / t_sam_s;
+}
+
 double powSign(double s, double alpha) noexcept { return s == 0.0 ? 0.0 : std::copysign(std::pow(std::abs(s), alpha), s); }
 
 }  // namespace
@@ -55,6 +60,13 @@ double powSign(double s, double alpha) noexcept { return s == 0.0 ? 0.0 : std::c
 void FftcObserver::update(double measured_mps2, double l_1_s, double t_sam_s) noexcept {
   const double a = std::exp(-l_1_s * t_sam_s);
   d_hat_mps2 = a * d_hat_mps2 + (1.0 - a) * measured_mps2;
+}
+
+double fftcMeasuredDisturbance(const Vec3& relative_position_m, const Vec3& relative_velocity_mps,
+                               const Vec3& own_velocity_mps, const Vec3& previous_intruder_velocity_mps,
+                               const Vec3& intruder_velocity_mps, double t_sam_s) noexcept {
+  return measuredDisturbance(collisionPlane(relative_position_m, relative_velocity_mps, own_velocity_mps),
+                             previous_intruder_velocity_mps, intruder_velocity_mps, t_sam_s);
 }
 
 FftcParams FftcParams::fromContext(const StrategyContext& context) {
@@ -113,7 +125,10 @@ core::StrategyOutput FftcStrategy::decide(const core::StrategyInput& input) {
     const double lambda_rate = c.v_l / r;
 
     // Observer: the intruder's acceleration along e_l, sampled from its velocities.
-    if (tr.seen) tr.observer.update((b.velocity_mps - tr.previous_velocity_mps).dot(c.e_l) / t_sam_s_, params_.l_1_s, t_sam_s_);
+    if (tr.seen) {
+      tr.observer.update(measuredDisturbance(c, tr.previous_velocity_mps, b.velocity_mps, t_sam_s_), params_.l_1_s,
+                         t_sam_s_);
+    }
     tr.previous_velocity_mps = b.velocity_mps;
 
     // Reference: the cone boundary on the side V leans to (sigma = +1 with our e_l).
@@ -137,7 +152,6 @@ core::StrategyOutput FftcStrategy::decide(const core::StrategyInput& input) {
       controlled = static_cast<int>(i);
       controlled_tau = tau;
       const double s = lambda_rate - ref_rate;
-      last_s_ = s;
       u = tr.observer.d_hat_mps2 - 2.0 * c.v_r * lambda_rate - r * tr.ref_accel_rad_s2 +
           r * (params_.k1_1_s * s + params_.k2 * powSign(s, params_.alpha));
       u = std::clamp(u, -a_max_mps2_, a_max_mps2_);

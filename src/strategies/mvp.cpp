@@ -86,7 +86,7 @@ Vec3 mvpResolution(const MvpParams& p, double r_safe_m, const core::OwnshipState
     dv.y() = i_h * dcpa_y / (abs_t * d_h);
   }
 
-  if (p.horizontal_only == 0.0) {
+  if (!p.horizontal_only) {
     // Vertical, as BlueSky.
     const double t_los_raw = entryTime(drel, vrel, r_safe_m);
     const double t_los = std::max(t_los_raw >= 0.0 ? t_los_raw : abs_t, kMinTime);
@@ -141,7 +141,7 @@ core::StrategyOutput MvpStrategy::decide(const core::StrategyInput& input) {
   const Vec3 v_new = v_a - dv;
   core::StrategyOutput out;
   out.heading_rad = std::hypot(v_new.x(), v_new.y()) > detail::kTinySpeed ? headingOf(v_new) : headingOf(v_a);
-  if (params_.heading_only != 0.0) {
+  if (params_.heading_only) {
     out.speed_mps = v_a.norm();
     out.elevation_rad = elevationOf(v_a);
   } else {
@@ -149,7 +149,7 @@ core::StrategyOutput MvpStrategy::decide(const core::StrategyInput& input) {
     out.elevation_rad = elevationOf(v_new);
   }
   out.phase = core::Phase::kAvoiding;
-  out.mode = params_.horizontal_only != 0.0 ? core::Mode::kHorizontal : core::Mode::kCombined;
+  out.mode = params_.horizontal_only ? core::Mode::kHorizontal : core::Mode::kCombined;
   out.status = inside ? core::Status::kInside : core::Status::kOk;
   out.conflict = true;
   out.plan_time_s = input.t_s;

@@ -232,7 +232,7 @@ OrcaStrategy::OrcaStrategy(const StrategyContext& context)
       t_sam_s_(context.guidance.t_sam_s),
       radius_m_(params_.radius_m > 0.0 ? params_.radius_m : context.guidance.avoidance.r_safe_m),
       max_speed_mps_(params_.max_speed_mps > 0.0 ? params_.max_speed_mps : context.limits.speed_max_mps),
-      max_neighbors_(params_.max_neighbors > 0.0
+      max_neighbors_(params_.max_neighbors > 0
                          ? std::min(static_cast<std::size_t>(params_.max_neighbors), context.max_intruders)
                          : context.max_intruders),
       planes_(context.max_intruders),
@@ -241,7 +241,7 @@ OrcaStrategy::OrcaStrategy(const StrategyContext& context)
   // params() reports the values in use, derived ones included.
   params_.radius_m = radius_m_;
   params_.max_speed_mps = max_speed_mps_;
-  params_.max_neighbors = static_cast<double>(max_neighbors_);
+  params_.max_neighbors = static_cast<int>(max_neighbors_);
 }
 
 core::StrategyOutput OrcaStrategy::decide(const core::StrategyInput& input) {
@@ -279,7 +279,6 @@ core::StrategyOutput OrcaStrategy::decide(const core::StrategyInput& input) {
   Vec3 preferred = plan_.returnVelocity(input.t_s, t_sam_s_, p_a, params_.return_gain_1_s);
   Vec3 v_new = preferred;
   const bool feasible = orcaSolve(planes_.data(), n, max_speed_mps_, preferred, scratch_.data(), v_new);
-  last_velocity_ = v_new;
 
   core::StrategyOutput out = detail::outputFromVelocity(v_new, v_a, detail::clampSpeed(v_new.norm(), limits_));
   out.plan_time_s = input.t_s;

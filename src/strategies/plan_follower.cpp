@@ -1,4 +1,4 @@
-#include <deconflict/strategies.hpp>
+#include <deconflict/strategies/es.hpp>
 
 namespace deconflict::strategies {
 

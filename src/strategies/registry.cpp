@@ -1,7 +1,8 @@
-#include <deconflict/clairvoyant.hpp>
-#include <deconflict/strategies.hpp>
 #include <deconflict/strategies/baselines.hpp>
+#include <deconflict/strategies/clairvoyant.hpp>
+#include <deconflict/strategies/es.hpp>
 #include <deconflict/strategies/es_robust.hpp>
+#include <deconflict/strategies/registry.hpp>
 
 #include <stdexcept>
 #include <string>
@@ -11,15 +12,15 @@ namespace deconflict::strategies {
 namespace {
 struct Entry {
   std::string_view name;
-  std::unique_ptr<core::Strategy> (*make)(const StrategyContext&);
+  std::unique_ptr<Strategy> (*make)(const StrategyContext&);
 };
 
 template <class T>
-std::unique_ptr<core::Strategy> make(const StrategyContext& context) {
+std::unique_ptr<Strategy> make(const StrategyContext& context) {
   return std::make_unique<T>(context);
 }
 
-// Display order. Baselines add their entries here.
+// Display order.
 constexpr Entry kEntries[] = {
     {"es", &make<EsStrategy>},
     {"es-robust", &make<EsRobustStrategy>},
@@ -32,27 +33,44 @@ constexpr Entry kEntries[] = {
 };
 }  // namespace
 
+std::string_view toString(Provenance p) noexcept {
+  switch (p) {
+    case Provenance::kPublished: return "published";
+    case Provenance::kReconstructed: return "reconstructed";
+    case Provenance::kOurs: return "ours";
+    case Provenance::kBound: return "bound";
+  }
+  return "?";
+}
+
 std::vector<std::string_view> strategyNames() {
   std::vector<std::string_view> names;
   for (const Entry& e : kEntries) names.push_back(e.name);
   return names;
 }
 
-ParameterList strategyParameters(const core::Strategy& strategy) {
-  if (const auto* s = dynamic_cast<const FftcStrategy*>(&strategy)) return s->params().list();
-  if (const auto* s = dynamic_cast<const DapfStrategy*>(&strategy)) return s->params().list();
-  if (const auto* s = dynamic_cast<const OrcaStrategy*>(&strategy)) return s->params().list();
-  if (const auto* s = dynamic_cast<const MvpStrategy*>(&strategy)) return s->params().list();
-  if (const auto* s = dynamic_cast<const EsRobustStrategy*>(&strategy)) return s->params().list();
-  return {};
+StrategyContext contextFor(const sim::Scenario& s) {
+  StrategyContext c;
+  c.plan = s.ownship.plan();
+  c.guidance = s.guidance;
+  c.limits = s.limits;
+  c.max_intruders = s.intruders.size();
+  c.strategy_params = s.strategy_params;
+  c.intruder_truth = s.intruders;
+  c.horizon_s = s.duration_s;
+  return c;
 }
 
-std::unique_ptr<core::Strategy> makeStrategy(std::string_view name, const StrategyContext& context) {
+std::unique_ptr<Strategy> makeStrategy(std::string_view name, const StrategyContext& context) {
   for (const Entry& e : kEntries)
     if (e.name == name) return e.make(context);
   std::string known;
   for (const Entry& e : kEntries) known += (known.empty() ? "" : ", ") + std::string(e.name);
   throw std::invalid_argument("unknown strategy '" + std::string(name) + "' (known: " + known + ")");
+}
+
+std::unique_ptr<Strategy> makeStrategy(std::string_view name, const sim::Scenario& scenario) {
+  return makeStrategy(name, contextFor(scenario));
 }
 
 }  // namespace deconflict::strategies

@@ -1,6 +1,6 @@
 // One ES decision: exact tangency in every mode over random 3-D states, the Table 1 order, several intruders,
 // and the degenerate inputs (head-on, zero relative velocity, inside, vertical, far away, NaN).
-#include <deconflict/avoidance.hpp>
+#include <deconflict/core/avoidance.hpp>
 
 #include <gtest/gtest.h>
 

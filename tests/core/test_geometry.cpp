@@ -1,6 +1,6 @@
 // Pairwise geometry: closest approach, A_t, cone margin, the closed forms and their conversions to ownship angles.
-#include <deconflict/diagnostics.hpp>
-#include <deconflict/geometry.hpp>
+#include <deconflict/core/diagnostics.hpp>
+#include <deconflict/core/geometry.hpp>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>

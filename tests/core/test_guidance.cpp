@@ -1,5 +1,5 @@
 // The Table 4 state machine: nominal -> avoiding -> holding -> recovering -> nominal.
-#include <deconflict/guidance.hpp>
+#include <deconflict/core/guidance.hpp>
 
 #include <gtest/gtest.h>
 
@@ -98,7 +98,7 @@ TEST(Guidance, HoldsHeadingWingsLevelUntilTheIntruderPasses) {
   for (int k = 0; k <= 120 && !held; ++k) {
     const IntruderState b{{6000 - 50.0 * k, 30, 0}, {-50, 0, 0}};
     const GuidanceOutput out = g.update(k, own.state(), std::span(&b, 1));
-    if (out.phase == Phase::kHolding) {
+    if (out.holding) {
       held = true;
       EXPECT_NEAR(out.heading_rad, own.heading, 1e-12);
       EXPECT_NEAR(out.elevation_rad, own.elevation, 1e-12);
@@ -118,7 +118,7 @@ TEST(Guidance, ResumePlanTurnsAtThePlannedRateAfterAvoidance) {
   for (int k = 0; k <= 120 && !held; ++k) {
     const IntruderState b{{6000 - 50.0 * k, 30, 0}, {-50, 0, 0}};
     const GuidanceOutput out = g.update(k, own.state(), std::span(&b, 1));
-    if (out.phase == Phase::kHolding) {
+    if (out.holding) {
       held = true;
       EXPECT_NEAR(wrapAngle(out.heading_rad - own.heading), -0.03, 1e-12);
     }

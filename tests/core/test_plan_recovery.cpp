@@ -1,6 +1,6 @@
 // Planned paths and the geometric pieces of trajectory recovery (section VI).
-#include <deconflict/plan.hpp>
-#include <deconflict/recovery.hpp>
+#include <deconflict/core/plan.hpp>
+#include <deconflict/core/recovery.hpp>
 
 #include <gtest/gtest.h>
 

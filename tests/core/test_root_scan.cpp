@@ -1,7 +1,7 @@
 // The scan for the first crossing of a scalar function (src/core/root_scan.hpp) on functions with known roots:
 // simple and several roots, tangency and near-double roots, no root in range, flat stretches, root steps that
 // leave the bracket, non-finite samples, and the polish below the resolution of x.
-#include "core/root_scan.hpp"
+#include "root_scan.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
-# Encounter generator, sweep flight, statistics, model loader, and the sweep CLI's determinism (threads, MPI).
+# The encounter generator, and the sweep CLI's determinism (threads, MPI) and replay.
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(encounters_tests ${sources})
-target_link_libraries(encounters_tests PRIVATE deconflict GTest::gtest_main)
+target_link_libraries(encounters_tests PRIVATE deconflict deconflict_options GTest::gtest_main)
 target_compile_definitions(encounters_tests PRIVATE DECONFLICT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            DECONFLICT_CLI="$<TARGET_FILE:deconflict_cli>")
 add_dependencies(encounters_tests deconflict_cli)
@@ -20,7 +20,7 @@ add_test(NAME SweepDeterminism.ThreadsSameBytes
 set_tests_properties(SweepDeterminism.OneThread PROPERTIES FIXTURES_SETUP sweep_t1)
 set_tests_properties(SweepDeterminism.TwoThreads PROPERTIES FIXTURES_SETUP sweep_t2)
 set_tests_properties(SweepDeterminism.ThreadsSameBytes PROPERTIES FIXTURES_REQUIRED "sweep_t1;sweep_t2")
-if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+if(DECONFLICT_MPI AND MPIEXEC_EXECUTABLE)
   # As root OpenMPI needs --allow-run-as-root; --oversubscribe lets 2 ranks start on a machine with fewer free slots.
   add_test(NAME SweepDeterminism.TwoMpiRanks
            COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:deconflict_cli>

@@ -1,6 +1,9 @@
-// Encounter generator, sweep flight, statistics and the encounter-model loader.
-#include <deconflict/clairvoyant.hpp>
-#include <deconflict/encounter_model.hpp>
+// The encounter generator, its model file, and an encounter as a scenario YAML (the replay's round trip).
+#include <deconflict/encounters/generator.hpp>
+#include <deconflict/eval/sweep.hpp>
+#include <deconflict/io/encounter_model.hpp>
+#include <deconflict/io/scenario.hpp>
+#include <deconflict/strategies/registry.hpp>
 
 #include <gtest/gtest.h>
 
@@ -70,8 +73,8 @@ TEST(EncounterGenerator, WithoutAvoidanceTheClosestApproachHappensWherePlaced) {
   int exact_checked = 0;
   for (std::uint64_t index = 0; index < 300; ++index) {
     const auto e = encounters::generateEncounter(model, 3, index);
-    auto none = io::makeSweepStrategy("none", e.scenario);
-    const auto o = encounters::fly(e.scenario, *none);
+    auto none = strategies::makeStrategy("none", e.scenario);
+    const auto o = eval::flyEncounter(e.scenario, *none);
     EXPECT_TRUE(o.loss_of_separation) << "index " << index;
     for (std::size_t i = 0; i < e.draws.size(); ++i) {
       const auto& d = e.draws[i];
@@ -159,71 +162,6 @@ TEST(IntruderKnotProfile, MatchesNumericalIntegrationOfTheAcceleration) {
   EXPECT_LT((ve - v).norm(), 1e-7);
 }
 
-// ---- the sweep's flight against a fine RK4 reference ---------------------------------------------------------------
-
-// The sweep's flight (2 RK4 steps per sample, continuous closest approach) gives the d_min of RK4 at dt = 1 ms to
-// far better than 5 cm. That needs ES's outcome to be well conditioned: moving the start by 1 um must not move
-// d_min. Before the conflict test had its tangency tolerance (AvoidanceParams::tangency_tolerance_m), 4 of the
-// first 20 encounters failed that (the verdict at an exact tangency was a coin flip on round-off) and no two
-// integrators agreed there; now none may.
-TEST(EncounterFlight, DMinWithin5CmOfRk4AtOneMillisecond) {
-  const EncounterModel model = defaultModel();
-  for (const char* name : {"none", "es"}) {
-    int conditioned = 0, boundary = 0;
-    for (std::uint64_t index = 0; index < 24; ++index) {
-      const auto e = encounters::generateEncounter(model, 1, index);
-      auto fast = io::makeSweepStrategy(name, e.scenario);
-      const auto o = encounters::fly(e.scenario, *fast);
-      double sensitivity = 0.0;
-      for (double eps : {1e-6, -1e-6}) {
-        sim::Scenario moved = e.scenario;
-        moved.ownship.position_m.x() += eps;
-        auto s = io::makeSweepStrategy(name, moved);
-        sensitivity = std::max(sensitivity, std::abs(encounters::fly(moved, *s).d_min_m - o.d_min_m));
-      }
-      if (sensitivity > 1e-3) {
-        ADD_FAILURE() << name << " index " << index << ": 1 um at the start moves d_min by " << sensitivity << " m";
-        ++boundary;
-        continue;
-      }
-      ++conditioned;
-      sim::Scenario fine = e.scenario;
-      fine.dt_s = 0.001;
-      auto reference = io::makeSweepStrategy(name, fine);
-      const auto r = sim::simulate(fine, *reference);
-      EXPECT_NEAR(o.d_min_m, r.metrics.d_min_m, 0.05) << name << " index " << index;
-      EXPECT_NEAR(o.t_d_min_s, r.metrics.t_d_min_s, 0.002) << name << " index " << index;
-    }
-    EXPECT_EQ(boundary, 0) << name;
-    std::printf("%s: %d encounters compared, %d on a decision boundary\n", name, conditioned, boundary);
-  }
-}
-
-// The lagged bank and elevation response (T_phi, T_theta > 0) in the sweep's integration: the policy shortens its
-// steps to half the time constant, and d_min stays within 5 cm of RK4 at 1 ms.
-TEST(EncounterFlight, LaggedResponseWithin5CmOfRk4AtOneMillisecond) {
-  const EncounterModel model = defaultModel();
-  int compared = 0;
-  for (std::uint64_t index = 0; index < 12; ++index) {
-    auto e = encounters::generateEncounter(model, 1, index);
-    e.scenario.limits.t_phi_s = 0.5;
-    e.scenario.limits.t_theta_s = 0.3;
-    const sim::IntegrationPolicy policy = encounters::sweepPolicy(e.scenario);
-    EXPECT_GE(policy.steps_per_sample, 7);  // steps of at most T_theta / 2
-    for (const char* name : {"none", "es"}) {
-      auto fast = io::makeSweepStrategy(name, e.scenario);
-      const auto o = encounters::fly(e.scenario, *fast);
-      sim::Scenario fine = e.scenario;
-      fine.dt_s = 0.001;
-      auto reference = io::makeSweepStrategy(name, fine);
-      const auto r = sim::simulate(fine, *reference);
-      EXPECT_NEAR(o.d_min_m, r.metrics.d_min_m, 0.05) << name << " index " << index;
-      ++compared;
-    }
-  }
-  EXPECT_EQ(compared, 24);
-}
-
 // ---- replay: the scenario YAML round trip --------------------------------------------------------------------------
 
 TEST(EncounterReplay, ScenarioYamlLoadsBackBitForBitAndReproducesDMin) {
@@ -236,71 +174,10 @@ TEST(EncounterReplay, ScenarioYamlLoadsBackBitForBitAndReproducesDMin) {
     std::ofstream(path) << io::encounterScenarioYaml(e, "es");
     const io::LoadedScenario loaded = io::loadScenario(path);
     ASSERT_TRUE(sameScenario(loaded.scenario, e.scenario)) << "index " << index;
-    auto a = io::makeSweepStrategy("es", e.scenario);
-    auto b = io::makeSweepStrategy("es", loaded.scenario);
-    EXPECT_EQ(encounters::fly(e.scenario, *a).d_min_m, encounters::fly(loaded.scenario, *b).d_min_m);
+    auto a = strategies::makeStrategy("es", e.scenario);
+    auto b = strategies::makeStrategy("es", loaded.scenario);
+    EXPECT_EQ(eval::flyEncounter(e.scenario, *a).d_min_m, eval::flyEncounter(loaded.scenario, *b).d_min_m);
   }
-}
-
-// ---- clairvoyant ---------------------------------------------------------------------------------------------------
-
-TEST(Clairvoyant, IsABoundAndFliesWhatItPredicted) {
-  const EncounterModel model = defaultModel();
-  int safe = 0;
-  for (std::uint64_t index = 0; index < 40; ++index) {
-    const auto e = encounters::generateEncounter(model, 4, index);
-    auto s = io::makeSweepStrategy("clairvoyant", e.scenario);
-    EXPECT_EQ(s->provenance(), core::Provenance::kBound);
-    const auto o = encounters::fly(e.scenario, *s);
-    const auto& c = dynamic_cast<const strategies::ClairvoyantStrategy&>(*s);
-    // The prediction is an engine flight with the sweep's policy from the same state (rebuilt from the position and
-    // velocity the strategy sees, so equal to a few ulps): the flight is the prediction.
-    EXPECT_NEAR(o.d_min_m, c.predictedDMin(), 1e-6) << "index " << index;
-    EXPECT_TRUE(o.d_min_m >= e.scenario.guidance.avoidance.r_safe_m || c.candidatesTried() > 100);
-    safe += o.loss_of_separation ? 0 : 1;
-  }
-  EXPECT_GE(safe, 38);
-}
-
-// ---- statistics ----------------------------------------------------------------------------------------------------
-
-TEST(WilsonInterval, MatchesNewcombesPublishedValues) {
-  // Newcombe (1998), Statistics in Medicine 17:857, table II, method 3 (score interval without correction).
-  struct Case {
-    std::uint64_t k, n;
-    double lo, hi;
-  };
-  for (const Case& c : {Case{81, 263, 0.2553, 0.3662}, Case{15, 148, 0.0624, 0.1605}, Case{0, 20, 0.0, 0.1611},
-                        Case{1, 29, 0.0061, 0.1718}}) {
-    const io::Interval w = io::wilsonInterval(c.k, c.n);
-    EXPECT_NEAR(w.lo, c.lo, 5e-5) << c.k << "/" << c.n;
-    EXPECT_NEAR(w.hi, c.hi, 5e-5) << c.k << "/" << c.n;
-  }
-  EXPECT_EQ(io::wilsonInterval(0, 0).lo, 0.0);
-  EXPECT_EQ(io::wilsonInterval(0, 0).hi, 1.0);
-  EXPECT_EQ(io::wilsonInterval(10, 10).hi, 1.0);
-  EXPECT_NEAR(io::wilsonInterval(10, 10).lo, 0.7225, 5e-5);
-}
-
-TEST(SweepSummary, SameRecordsSameBytes) {
-  const EncounterModel model = defaultModel();
-  io::SweepSpec spec;
-  spec.model_file = "default.yaml";
-  spec.model = model;
-  spec.seed = 8;
-  spec.encounters = 20;
-  spec.strategies = {"es", "none"};
-  std::vector<io::SweepRecord> a, b;
-  std::string ja, jb;
-  for (std::uint64_t i = 0; i < 20; ++i) io::sweepEncounter(model, 8, i, spec.strategies, a, ja);
-  for (std::uint64_t i = 0; i < 20; ++i) io::sweepEncounter(model, 8, i, spec.strategies, b, jb);
-  EXPECT_EQ(ja, jb);
-  const auto sa = io::dumpJson(io::sweepSummaryJson(spec, a));
-  EXPECT_EQ(sa, io::dumpJson(io::sweepSummaryJson(spec, b)));
-  const auto j = io::sweepSummaryJson(spec, a);
-  EXPECT_EQ(j["per_strategy"][1]["loss_of_separation"]["count"].get<int>(), 20);  // none: every one a conflict
-  EXPECT_EQ(j["per_strategy"][0]["risk_ratio_vs_none"]["value"].get<double>(),
-            j["per_strategy"][0]["loss_of_separation"]["rate"].get<double>());
 }
 
 // ---- model file errors ---------------------------------------------------------------------------------------------

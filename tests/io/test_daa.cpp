@@ -1,8 +1,12 @@
 // DAIDALUS .daa files: units, frames and the rounding of a round trip; a hand-checked geodetic example; every
 // malformed file stops with file:line: column: what; the example encounter flown with es and none.
-#include <deconflict/daa.hpp>
+#include <deconflict/io/daa.hpp>
 
-#include "io/trace_reader.hpp"
+#include <deconflict/io/summary.hpp>
+#include <deconflict/io/trace_csv.hpp>
+#include <deconflict/io/trace_reader.hpp>
+#include <deconflict/sim/simulate.hpp>
+#include <deconflict/strategies/registry.hpp>
 
 #include <gtest/gtest.h>
 
@@ -11,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace deconflict::io {
@@ -225,7 +230,7 @@ TEST(DaaRead, OptionsAndSettingsFileSetWhatTheFileDoesNotSay) {
   EXPECT_EQ(options.guidance.avoidance.mode, core::ModePolicy::kHorizontal);
   EXPECT_EQ(options.limits.speed_max_mps, 150.0);
   EXPECT_EQ(options.t_sam_s, 0.5);
-  EXPECT_EQ(options.strategy_params.at("orca").at("horizon_s"), 20.0);
+  EXPECT_EQ(std::get<double>(options.strategy_params.at("orca").at("horizon_s")), 20.0);
   const sim::Scenario s = loadDaa(writeFile("good.daa", kGood), options).scenario;
   EXPECT_EQ(s.guidance.avoidance.r_safe_m, 500.0);
   EXPECT_EQ(s.guidance.avoidance.c_r, 0.02);
@@ -362,11 +367,11 @@ TEST(DaaFly, ExampleIsAConflictThatEsResolves) {
   EXPECT_DOUBLE_EQ(s.duration_s, 100.0);
   const double r_safe = s.guidance.avoidance.r_safe_m;
 
-  auto none = strategies::makeStrategy("none", strategyContext(s));
+  auto none = strategies::makeStrategy("none", s);
   const sim::RunResult flown_none = sim::simulate(s, *none);
   EXPECT_LT(flown_none.metrics.d_min_m, r_safe);  // a real conflict without avoidance
 
-  auto es = strategies::makeStrategy("es", strategyContext(s));
+  auto es = strategies::makeStrategy("es", s);
   const sim::RunResult flown_es = sim::simulate(s, *es);
   EXPECT_GT(flown_es.metrics.d_min_m, r_safe);
   EXPECT_FALSE(flown_es.metrics.loss_of_separation);
@@ -393,7 +398,7 @@ TEST(DaaFly, NoneReproducesTheRecordedIntruderAtTheRecords) {
     EXPECT_EQ(v, r.velocity_mps);
   }
   // The run samples it at k dt, the double nearest each record time: the same to far below the file's 0.1 m.
-  auto none = strategies::makeStrategy("none", strategyContext(s));
+  auto none = strategies::makeStrategy("none", s);
   IntruderRows sink;
   const sim::RunResult run = sim::simulate(s, *none, &sink);
   const int steps_per_record = static_cast<int>(std::lround(1.0 / s.dt_s));

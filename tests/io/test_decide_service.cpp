@@ -1,5 +1,7 @@
 // The JSON-lines decision service: exact tangency on random 3-D states, honest statuses, an error per bad line.
-#include <deconflict/io.hpp>
+#include <deconflict/io/decide.hpp>
+
+#include <deconflict/core/geometry.hpp>
 
 #include <gtest/gtest.h>
 

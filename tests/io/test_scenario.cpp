@@ -1,11 +1,12 @@
 // Scenario files: the paper's load, and every kind of bad value stops the load with file, line and key.
-#include <deconflict/io.hpp>
+#include <deconflict/io/scenario.hpp>
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <variant>
 
 namespace deconflict::io {
 namespace {
@@ -115,6 +116,17 @@ TEST(LoadScenario, MissingFileIsAnError) {
 
 TEST(LoadScenario, UnknownStrategyNamesItsLine) {
   expectError("strategy: zigzag\n" + kGood, 1, "strategy", "zigzag");
+}
+
+TEST(LoadScenario, StrategyFlagsMayBeTrueOrFalse) {
+  const LoadedScenario s =
+      loadScenario(writeFile("flags.yaml", kGood + "strategy_params:\n  mvp: {heading_only: true, lookahead_s: 200}\n"));
+  const auto& mvp = s.scenario.strategy_params.at("mvp");
+  EXPECT_EQ(std::get<bool>(mvp.at("heading_only")), true);
+  EXPECT_EQ(std::get<double>(mvp.at("lookahead_s")), 200.0);
+  // A flag where a number belongs is refused at its line, by the strategy's rule.
+  expectError(kGood + "strategy_params:\n  orca:\n    time_horizon_s: true\n", 21, "strategy_params.orca",
+              "time_horizon_s = true must be a number");
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // The fixed-wing point-mass model: guidance-to-command clipping (eq 50), ideal and lagged responses (eq 49),
 // RK4 kinematics (eqs 46a-46d).
-#include <deconflict/model.hpp>
-#include <deconflict/plan.hpp>
+#include <deconflict/model/fixed_wing.hpp>
+#include <deconflict/model/intruder_motion.hpp>
+#include <deconflict/core/plan.hpp>
 
 #include <gtest/gtest.h>
 

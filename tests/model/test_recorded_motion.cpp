@@ -1,6 +1,6 @@
 // Recorded intruder motion (model::IntruderMotion::records): exact at the records, continuous between them,
 // constant velocity outside them, and validated field by field.
-#include <deconflict/model.hpp>
+#include <deconflict/model/intruder_motion.hpp>
 
 #include <gtest/gtest.h>
 

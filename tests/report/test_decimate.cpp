@@ -1,7 +1,7 @@
 // Decimation of long traces for plotting: the samples that carry meaning (phase changes, the minimum distance,
 // first and last) always survive, and the output never exceeds its budget.
-#include "report/decimate.hpp"
-#include "report/page_data.hpp"
+#include "decimate.hpp"
+#include "page_data.hpp"
 
 #include <gtest/gtest.h>
 

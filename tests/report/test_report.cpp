@@ -1,12 +1,13 @@
 // Reports of real runs: flown through the io layer from a fixture scenario and from paper case 6 (600 s), then
 // written, read back and checked for what the page needs, determinism, self-containment and size.
-#include "report/page_data.hpp"
-#include "report/trace.hpp"
+#include "page_data.hpp"
+#include "trace.hpp"
 
 #include "test_support.hpp"
 
-#include <deconflict/io.hpp>
-#include <deconflict/report.hpp>
+#include <deconflict/io/scenario.hpp>
+#include <deconflict/io/summary.hpp>
+#include <deconflict/report/report.hpp>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
 // The trace.csv and summary.json reader of the report: columns by header name, empty fields, and errors that name
 // the file, the line and the field.
-#include "report/trace.hpp"
+#include "trace.hpp"
 
 #include "test_support.hpp"
 
-#include <deconflict/io.hpp>
+#include <deconflict/io/trace_csv.hpp>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // The flight engine: time base, observed nodes, the continuous closest approach, policies.
-#include <deconflict/engine.hpp>
+#include <deconflict/sim/engine.hpp>
 
 // GCC 12 at -O2 reports a false -Wrestrict inside std::string's copy (GCC bug 105329) in the message helper below.
 #if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
@@ -18,10 +18,8 @@ namespace deconflict::sim {
 namespace {
 
 // Flies straight on at the current heading, elevation and speed.
-class Straight final : public core::Strategy {
+class Straight final : public Pilot {
  public:
-  std::string_view name() const noexcept override { return "straight"; }
-  core::Provenance provenance() const noexcept override { return core::Provenance::kPublished; }
   core::StrategyOutput decide(const core::StrategyInput& in) override {
     ++decisions;
     times.push_back(in.t_s);

@@ -1,5 +1,5 @@
 // sim::simulate and its observers: episodes, limits, manoeuvre cost, the trace.
-#include <deconflict/sim.hpp>
+#include <deconflict/sim/simulate.hpp>
 
 #include <gtest/gtest.h>
 
@@ -11,23 +11,26 @@
 namespace deconflict::sim {
 namespace {
 
-using core::Phase;
+// The phases as a strategy reports them; kHolding is ES's holding (the generic avoiding phase, es.holding set).
+using Phase = core::ReportedPhase;
 
 // Flies straight on and reports a scripted phase per decision (the last one repeats), with an optional heading
 // offset (a turn the limits must clip).
-class Scripted final : public core::Strategy {
+class Scripted final : public Pilot {
  public:
   explicit Scripted(std::vector<Phase> phases, double heading_offset_rad = 0.0)
       : phases_(std::move(phases)), offset_(heading_offset_rad) {}
-  std::string_view name() const noexcept override { return "scripted"; }
-  core::Provenance provenance() const noexcept override { return core::Provenance::kPublished; }
   core::StrategyOutput decide(const core::StrategyInput& in) override {
     core::StrategyOutput out;
-    out.phase = phases_[std::min(k_++, phases_.size() - 1)];
-    out.heading_rad = headingOf(in.own.velocity_mps) + (out.phase == Phase::kAvoiding ? offset_ : 0.0);
+    const Phase p = phases_[std::min(k_++, phases_.size() - 1)];
+    out.phase = p == Phase::kNominal      ? core::Phase::kNominal
+                : p == Phase::kRecovering ? core::Phase::kRecovering
+                                          : core::Phase::kAvoiding;
+    out.es.holding = p == Phase::kHolding;
+    out.heading_rad = headingOf(in.own.velocity_mps) + (p == Phase::kAvoiding ? offset_ : 0.0);
     out.elevation_rad = elevationOf(in.own.velocity_mps);
     out.speed_mps = in.own.velocity_mps.norm();
-    if (out.phase == Phase::kAvoiding) {
+    if (p == Phase::kAvoiding) {
       out.mode = core::Mode::kHorizontal;
       out.status = k_ % 2 == 0 ? core::Status::kInfeasible : core::Status::kOk;
       out.conflict = true;

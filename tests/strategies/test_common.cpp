@@ -2,14 +2,17 @@
 // in decide(), and parameter overrides validated with errors that name the key.
 #include "test_support.hpp"
 
-#include <deconflict/sim.hpp>
+#include <deconflict/sim/simulate.hpp>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <new>
+#include <stdexcept>
 #include <string>
+#include <variant>
 #include <vector>
 
 // Counts heap allocations while `g_counting` is set (this test binary only).
@@ -43,10 +46,10 @@ TEST(Registry, EveryStrategyByNameWithItsProvenance) {
     const auto s = makeStrategy(name, c);
     EXPECT_EQ(s->name(), name);
   }
-  EXPECT_EQ(makeStrategy("fftc", c)->provenance(), core::Provenance::kReconstructed);
-  EXPECT_EQ(makeStrategy("dapf", c)->provenance(), core::Provenance::kReconstructed);
-  EXPECT_EQ(makeStrategy("orca", c)->provenance(), core::Provenance::kPublished);
-  EXPECT_EQ(makeStrategy("mvp", c)->provenance(), core::Provenance::kPublished);
+  EXPECT_EQ(makeStrategy("fftc", c)->provenance(), Provenance::kReconstructed);
+  EXPECT_EQ(makeStrategy("dapf", c)->provenance(), Provenance::kReconstructed);
+  EXPECT_EQ(makeStrategy("orca", c)->provenance(), Provenance::kPublished);
+  EXPECT_EQ(makeStrategy("mvp", c)->provenance(), Provenance::kPublished);
 }
 
 struct Degenerate {
@@ -151,10 +154,42 @@ TEST(Parameters, OverridesAreApplied) {
   c.strategy_params["fftc"]["k1_1_s"] = 2.0;
   EXPECT_EQ(DapfStrategy(c).params().rho_0_m, 1234.0);
   EXPECT_EQ(OrcaStrategy(c).params().time_horizon_s, 15.0);
-  EXPECT_EQ(MvpStrategy(c).params().heading_only, 1.0);
+  EXPECT_TRUE(MvpStrategy(c).params().heading_only);
   EXPECT_EQ(FftcStrategy(c).params().k1_1_s, 2.0);
-  const ParameterList list = strategyParameters(*makeStrategy("dapf", c));
+  const ParameterList list = makeStrategy("dapf", c)->parameters();
   EXPECT_FALSE(list.empty());
+}
+
+TEST(Parameters, CountsAndFlagsAreTyped) {
+  StrategyContext c = testing::context();
+  c.strategy_params["mvp"]["heading_only"] = true;     // a scenario file's `true`
+  c.strategy_params["mvp"]["horizontal_only"] = 0.0;   // and the 0 / 1 files said before
+  c.strategy_params["orca"]["max_neighbors"] = 2.0;
+  const MvpStrategy mvp(c);
+  EXPECT_TRUE(mvp.params().heading_only);
+  EXPECT_FALSE(mvp.params().horizontal_only);
+  EXPECT_EQ(OrcaStrategy(c).params().max_neighbors, 2);
+  const ParameterList list = mvp.parameters();
+  const auto flag = std::find_if(list.begin(), list.end(), [](const auto& p) { return p.first == "heading_only"; });
+  ASSERT_NE(flag, list.end());
+  EXPECT_EQ(std::get<bool>(flag->second), true);
+
+  c = testing::context();
+  c.strategy_params["orca"]["max_neighbors"] = 2.5;
+  try {
+    (void)makeStrategy("orca", c);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "strategy_params.orca.max_neighbors = 2.5 must be a whole number >= 0");
+  }
+  c = testing::context();
+  c.strategy_params["orca"]["time_horizon_s"] = true;  // a flag where a number belongs
+  try {
+    (void)makeStrategy("orca", c);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "strategy_params.orca.time_horizon_s = true must be a number");
+  }
 }
 
 TEST(MvpStrategy, HeadingOnlyKeepsTheSpeed) {

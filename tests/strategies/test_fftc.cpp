@@ -2,7 +2,7 @@
 // the miss distance near the cone radius R in a head-on encounter with a sinusoidal intruder acceleration.
 #include "test_support.hpp"
 
-#include <deconflict/sim.hpp>
+#include <deconflict/sim/simulate.hpp>
 
 #include <gtest/gtest.h>
 
@@ -22,19 +22,21 @@ TEST(FftcObserver, ConvergesToAConstantDisturbance) {
   EXPECT_NEAR(slow.d_hat_mps2, -1.5, 1e-10);
 }
 
-TEST(FftcStrategy, ObserverEstimatesTheIntrudersLateralAcceleration) {
+TEST(FftcObserver, EstimatesTheIntrudersLateralAcceleration) {
   // Head-on along x, the intruder accelerating at a constant 1.5 m/s^2 sideways (+y). Its acceleration normal to
-  // the LOS (the disturbance d) is 1.5 m/s^2 to within the small LOS tilt.
-  const StrategyContext c = testing::context(Vec3::Zero(), Vec3(50, 0, 0), 1);
-  FftcStrategy f(c);
+  // the LOS (the disturbance d) is 1.5 m/s^2 to within the small LOS tilt: the observer fed with what FFTC measures
+  // every sample converges to it.
   const double a = 1.5;
-  for (int k = 0; k <= 12; ++k) {
+  FftcObserver o;
+  Vec3 previous(-50.0, 0.0, 0.0);
+  for (int k = 1; k <= 12; ++k) {
     const double t = k;
-    const std::vector<core::IntruderState> b{
-        {Vec3(8000.0 - 50.0 * t, 200.0 + 0.5 * a * t * t, 0.0), Vec3(-50.0, a * t, 0.0)}};
-    (void)f.decide(testing::input(t, Vec3(50.0 * t, 0, 0), Vec3(50, 0, 0), b));
+    const Vec3 own_p(50.0 * t, 0, 0), own_v(50, 0, 0);
+    const Vec3 b_p(8000.0 - 50.0 * t, 200.0 + 0.5 * a * t * t, 0.0), b_v(-50.0, a * t, 0.0);
+    o.update(fftcMeasuredDisturbance(b_p - own_p, b_v - own_v, own_v, previous, b_v, 1.0), 5.0, 1.0);
+    previous = b_v;
   }
-  EXPECT_NEAR(f.disturbanceEstimate(0), a, 0.02 * a);
+  EXPECT_NEAR(o.d_hat_mps2, a, 0.02 * a);
 }
 
 sim::Scenario headOn() {

@@ -110,8 +110,9 @@ TEST(OrcaStrategy, HeadOnLeavesTheVelocityObstacle) {
   const std::vector<core::IntruderState> b{{Vec3(3000, 0, 0), Vec3(-51.5, 0, 0)}};
   const core::StrategyOutput out = orca.decide(testing::input(0.0, Vec3::Zero(), Vec3(51.5, 0, 0), b));
   EXPECT_EQ(out.phase, core::Phase::kAvoiding);
-  // The new relative velocity passes the safety sphere within the horizon at r_safe or more (1e-6 m: round-off).
-  const Vec3 w = orca.lastVelocity() - b[0].velocity_mps;
+  // The new relative velocity passes the safety sphere within the horizon at r_safe or more (1e-6 m: round-off of
+  // the LP and of the velocity rebuilt from the command).
+  const Vec3 w = velocityFrom(out.speed_mps, out.heading_rad, out.elevation_rad) - b[0].velocity_mps;
   const double t = std::clamp(w.dot(b[0].position_m) / w.squaredNorm(), 0.0, orca.params().time_horizon_s);
   EXPECT_GE((w * t - b[0].position_m).norm(), 556.0 - 1e-6);
 }

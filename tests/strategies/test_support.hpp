@@ -1,6 +1,8 @@
 #pragma once
 // Shared builders for the strategy tests: a context with room for a few intruders and a straight plan.
 #include <deconflict/strategies/baselines.hpp>
+#include <deconflict/strategies/es.hpp>
+#include <deconflict/strategies/registry.hpp>
 
 #include <cmath>
 

@@ -10,7 +10,7 @@
 ///
 /// Allocation: buffers are sized at construction (max intruders x models, horizon nodes); decide allocates nothing.
 
-#include <deconflict/avoidance.hpp>
+#include <deconflict/core/avoidance.hpp>
 #include <deconflict/robust/prediction.hpp>
 
 #include <cstddef>

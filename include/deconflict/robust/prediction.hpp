@@ -16,8 +16,8 @@
 /// of the model's path (tests/robust: containment over thousands of seeded deviations). The estimate's own
 /// uncertainty adds k (sigma_p + sigma_v s + sigma_a s^2 / 2).
 
-#include <deconflict/model.hpp>
-#include <deconflict/plan.hpp>
+#include <deconflict/core/plan.hpp>
+#include <deconflict/model/fixed_wing.hpp>
 #include <deconflict/robust/tracker.hpp>
 
 #include <cstddef>

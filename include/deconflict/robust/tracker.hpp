@@ -26,7 +26,7 @@
 ///
 /// Simplifications: the report time is the sample time (no latency); reports are taken as independent.
 
-#include <deconflict/avoidance.hpp>
+#include <deconflict/core/avoidance.hpp>
 
 #include <array>
 #include <cstddef>

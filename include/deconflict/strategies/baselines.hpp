@@ -1,32 +1,27 @@
 #pragma once
 /// @file baselines.hpp
-/// The strategies ES is compared against (docs/baselines.md), behind core::Strategy: `fftc` and `dapf`
+/// The strategies ES is compared against (docs/baselines.md), behind strategies::Strategy: `fftc` and `dapf`
 /// (reconstructed: our derivation where the sources could not be read), `orca` (RVO2-3D) and `mvp` (BlueSky),
 /// both published. Each has a parameter struct with defaults; `fromContext` applies the scenario's
 /// `strategy_params.<name>` overrides (SI values) and validates them, throwing std::invalid_argument that names
 /// the strategy, the key, its value and the rule. decide() never allocates: buffers are sized from
 /// StrategyContext::max_intruders at construction, and more intruders than that throw PreconditionError.
 /// A parameter whose default is 0 = "derived" (from the model limits or the avoidance block) is resolved at
-/// construction; params() and strategyParameters() report the value in use.
+/// construction; params() and parameters() report the value in use.
 ///
 /// Shared simplification: outside their avoidance logic the baselines fly the plan with a proportional pull back
 /// to the planned position, v = v_plan(t + t_sam) + k_return (p_plan(t) - p) (core::PlannedPath::returnVelocity). The
 /// sources have no recovery phase; this is the "back to the plan" of docs/baselines.md section 1, the same for all four.
 
-#include <deconflict/strategies.hpp>
+#include <deconflict/core/plan.hpp>
+#include <deconflict/model/fixed_wing.hpp>
+#include <deconflict/strategies/strategy.hpp>
 
-#include <string>
+#include <cstddef>
 #include <utility>
 #include <vector>
 
 namespace deconflict::strategies {
-
-/// A strategy's parameters as (key, SI value) pairs, in a fixed order, for summaries and compare outputs.
-using ParameterList = std::vector<std::pair<std::string, double>>;
-
-/// The parameters a strategy built by makeStrategy runs with (empty for `es` and `none`, whose parameters are
-/// the scenario's avoidance block).
-ParameterList strategyParameters(const core::Strategy& strategy);
 
 // ---------------------------------------------------------------------------------------------------------- FFTC
 /// FFTC (reconstructed; Zhang et al. 2019, body unread): collision-cone sliding mode with a fast finite-time
@@ -48,24 +43,29 @@ struct FftcParams {
 /// dz/dt = -l (z + l V_l) + l (V_r dlambda/dt + u) makes d(d_hat)/dt = l (d - d_hat); with l = 5 1/s and
 /// t_sam = 1 s its Euler step (l t_sam = 5 > 2) is unstable, so we use the exact zero-order-hold equivalent
 /// d_hat(k) = a d_hat(k-1) + (1 - a) d_meas(k), a = exp(-l t_sam), where d_meas is the sampled intruder
-/// acceleration along e_l (the derivative the continuous observer differentiates implicitly). d_hat(0) = 0,
-/// which is z(0) = -l V_l(0).
+/// acceleration along e_l (the derivative the continuous observer differentiates implicitly; fftcMeasuredDisturbance).
+/// d_hat(0) = 0, which is z(0) = -l V_l(0).
 struct FftcObserver {
   double d_hat_mps2 = 0.0;
   void update(double measured_mps2, double l_1_s, double t_sam_s) noexcept;
 };
 
-class FftcStrategy final : public core::Strategy {
+/// d_meas of the observer: the intruder's velocity change over one sample along e_l, the unit normal to the LOS in
+/// the collision plane of r = P_b - P_a and V = V_b - V_a (the horizontal normal to the left of the LOS when V is
+/// along r), divided by t_sam.
+double fftcMeasuredDisturbance(const Vec3& relative_position_m, const Vec3& relative_velocity_mps,
+                               const Vec3& own_velocity_mps, const Vec3& previous_intruder_velocity_mps,
+                               const Vec3& intruder_velocity_mps, double t_sam_s) noexcept;
+
+class FftcStrategy final : public Strategy {
  public:
   explicit FftcStrategy(const StrategyContext& context);
   std::string_view name() const noexcept override { return "fftc"; }
-  core::Provenance provenance() const noexcept override { return core::Provenance::kReconstructed; }
+  Provenance provenance() const noexcept override { return Provenance::kReconstructed; }
+  ParameterList parameters() const override { return params_.list(); }
   core::StrategyOutput decide(const core::StrategyInput& input) override;
   core::PlanSample plannedAt(double t_s) const noexcept override { return plan_.at(t_s); }
   const FftcParams& params() const noexcept { return params_; }
-  /// Last decision's disturbance estimate and sliding variable of the controlled intruder (for tests).
-  double disturbanceEstimate(std::size_t intruder) const noexcept { return track_[intruder].observer.d_hat_mps2; }
-  double lastSlidingVariable() const noexcept { return last_s_; }
 
  private:
   struct Track {
@@ -82,7 +82,6 @@ class FftcStrategy final : public core::Strategy {
   double a_max_mps2_;
   double radius_m_;
   std::vector<Track> track_;
-  double last_s_ = 0.0;
 };
 
 // ---------------------------------------------------------------------------------------------------------- DAPF
@@ -110,11 +109,12 @@ struct DapfParams {
 Vec3 dapfRepulsion(const DapfParams& p, double r_safe_m, double a_max_mps2, const Vec3& own_position_m,
                    const Vec3& own_velocity_mps, const core::IntruderState& intruder) noexcept;
 
-class DapfStrategy final : public core::Strategy {
+class DapfStrategy final : public Strategy {
  public:
   explicit DapfStrategy(const StrategyContext& context);
   std::string_view name() const noexcept override { return "dapf"; }
-  core::Provenance provenance() const noexcept override { return core::Provenance::kReconstructed; }
+  Provenance provenance() const noexcept override { return Provenance::kReconstructed; }
+  ParameterList parameters() const override { return params_.list(); }
   core::StrategyOutput decide(const core::StrategyInput& input) override;
   core::PlanSample plannedAt(double t_s) const noexcept override { return plan_.at(t_s); }
   const DapfParams& params() const noexcept { return params_; }
@@ -136,7 +136,7 @@ class DapfStrategy final : public core::Strategy {
 /// takes the whole change (responsibility 1).
 struct OrcaParams {
   double neighbor_dist_m = 10000.0;
-  double max_neighbors = 0.0;       ///< 0 = every intruder (max_intruders)
+  int max_neighbors = 0;            ///< 0 = every intruder (max_intruders)
   double time_horizon_s = 60.0;
   double radius_m = 0.0;            ///< combined radius; 0 = r_safe (ownship a point against the safety sphere)
   double max_speed_mps = 0.0;       ///< 0 = the model's speed_max
@@ -165,16 +165,15 @@ OrcaPlane orcaHalfSpace(const Vec3& relative_position_m, const Vec3& own_velocit
 bool orcaSolve(const OrcaPlane* planes, std::size_t count, double max_speed_mps, const Vec3& preferred_mps,
                OrcaPlane* scratch, Vec3& result) noexcept;
 
-class OrcaStrategy final : public core::Strategy {
+class OrcaStrategy final : public Strategy {
  public:
   explicit OrcaStrategy(const StrategyContext& context);
   std::string_view name() const noexcept override { return "orca"; }
-  core::Provenance provenance() const noexcept override { return core::Provenance::kPublished; }
+  Provenance provenance() const noexcept override { return Provenance::kPublished; }
+  ParameterList parameters() const override { return params_.list(); }
   core::StrategyOutput decide(const core::StrategyInput& input) override;
   core::PlanSample plannedAt(double t_s) const noexcept override { return plan_.at(t_s); }
   const OrcaParams& params() const noexcept { return params_; }
-  /// The velocity of the last decision (what the model is asked to track).
-  const Vec3& lastVelocity() const noexcept { return last_velocity_; }
 
  private:
   OrcaParams params_;
@@ -187,7 +186,6 @@ class OrcaStrategy final : public core::Strategy {
   std::vector<OrcaPlane> planes_;
   std::vector<OrcaPlane> scratch_;
   std::vector<std::pair<double, std::size_t>> neighbors_;
-  Vec3 last_velocity_ = Vec3::Zero();
 };
 
 // ----------------------------------------------------------------------------------------------------------- MVP
@@ -195,8 +193,8 @@ class OrcaStrategy final : public core::Strategy {
 struct MvpParams {
   double resolution_factor = 1.05;  ///< R_m = H_m = r_safe x this
   double lookahead_s = 300.0;       ///< conflict detection horizon (BlueSky default)
-  double heading_only = 0.0;        ///< 1: keep the speed and use the heading of the new velocity only
-  double horizontal_only = 1.0;     ///< 1: BlueSky's default horizontal resolution (no vertical term)
+  bool heading_only = false;        ///< keep the speed and use the heading of the new velocity only
+  bool horizontal_only = true;      ///< BlueSky's default horizontal resolution (no vertical term)
   double return_gain_1_s = 0.05;
   static MvpParams fromContext(const StrategyContext& context);
   ParameterList list() const;
@@ -207,11 +205,12 @@ struct MvpParams {
 Vec3 mvpResolution(const MvpParams& p, double r_safe_m, const core::OwnshipState& own,
                    const core::IntruderState& intruder) noexcept;
 
-class MvpStrategy final : public core::Strategy {
+class MvpStrategy final : public Strategy {
  public:
   explicit MvpStrategy(const StrategyContext& context);
   std::string_view name() const noexcept override { return "mvp"; }
-  core::Provenance provenance() const noexcept override { return core::Provenance::kPublished; }
+  Provenance provenance() const noexcept override { return Provenance::kPublished; }
+  ParameterList parameters() const override { return params_.list(); }
   core::StrategyOutput decide(const core::StrategyInput& input) override;
   core::PlanSample plannedAt(double t_s) const noexcept override { return plan_.at(t_s); }
   const MvpParams& params() const noexcept { return params_; }

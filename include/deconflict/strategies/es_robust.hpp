@@ -45,11 +45,12 @@ struct EsRobustTelemetry {
   robust::PlanResult plan;        ///< the search's result during avoidance
 };
 
-class EsRobustStrategy final : public core::Strategy {
+class EsRobustStrategy final : public Strategy {
  public:
   explicit EsRobustStrategy(const StrategyContext& context);
   std::string_view name() const noexcept override { return "es-robust"; }
-  core::Provenance provenance() const noexcept override { return core::Provenance::kOurs; }
+  Provenance provenance() const noexcept override { return Provenance::kOurs; }
+  ParameterList parameters() const override { return params_.list(); }
   /// One decision; input.t_s must increase from call to call (tracks are kept between calls).
   core::StrategyOutput decide(const core::StrategyInput& input) override;
   core::PlanSample plannedAt(double t_s) const noexcept override { return plan_.at(t_s - plan_offset_s_); }

@@ -1,0 +1,106 @@
+#pragma once
+/// @file compare.hpp
+/// The paper's comparison run for real on the same fixed-wing model (docs/comparison.md): case 7 flown by ES, the
+/// two baselines of the paper (FFTC, DAPF, reconstructed), two published peers (ORCA as in RVO2-3D, MVP as in
+/// BlueSky) and `none`; the 5 x 5 grid of initial speeds of Tables 9-11; CPU per decision (Table 12) from
+/// benchmark times measured elsewhere. compare.json and compare.md are io's.
+
+#include <deconflict/sim/scenario.hpp>
+#include <deconflict/strategies/strategy.hpp>
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace deconflict::eval {
+
+/// Strategies flown in case 7, in the table's order, and those flown over the grid and timed.
+inline constexpr std::string_view kCase7Strategies[] = {"es", "fftc", "dapf", "orca", "mvp", "none"};
+inline constexpr std::string_view kAvoidingStrategies[] = {"es", "fftc", "dapf", "orca", "mvp"};
+/// The speeds of UAV(a) and UAV(b) over the grid (m/s).
+inline constexpr double kGridSpeedsMps[] = {95.0, 97.5, 100.0, 102.5, 105.0};
+/// Within this distance of the planned path (m) the UAV counts as back on its plan: a tenth of a second of flight at
+/// 100 m/s, well below the hundreds of metres an avoidance moves it, well above the path-tracking ripple.
+inline constexpr double kReturnToleranceM = 10.0;
+inline constexpr std::string_view kGridConstruction =
+    "case 7 with UAV(a)'s and UAV(b)'s initial velocity vectors rescaled to the cell's speeds (directions kept); "
+    "positions, UAV(a)'s planned heading rate, UAV(b)'s unknown acceleration, r_safe, c_r, limits and duration are "
+    "case 7's";
+
+/// Case 7 flown by one strategy.
+struct Case7Row {
+  std::string strategy;
+  strategies::Provenance provenance = strategies::Provenance::kPublished;
+  double d_min_minus_r_safe_m = 0.0;
+  std::optional<double> avoidance_duration_s;  ///< the first episode's avoidance; none without an episode
+  bool returned_to_plan = false;
+  std::optional<double> return_time_s;         ///< from the end of the first avoidance back within the tolerance
+  double avoidance_turn_rate_requested_max_rad_s = 0.0;  ///< what the avoidance logic asked for
+  double speed_min_mps = 0.0;
+  double speed_max_mps = 0.0;
+  double max_path_deviation_m = 0.0;           ///< from the planned path, over the first encounter
+  double turn_rate_flown_max_rad_s = 0.0;
+  double turn_rate_requested_max_rad_s = 0.0;  ///< over the whole run
+  double d_min_m = 0.0;
+  double t_d_min_s = 0.0;
+  std::size_t episodes = 0;
+  bool commands_within_limits = true;
+};
+
+/// One cell of the grid: case 7 at the speeds of UAV(a) and UAV(b), flown by one strategy.
+struct GridCell {
+  std::string strategy;
+  double speed_a_mps = 0.0;
+  double speed_b_mps = 0.0;
+  double d_min_m = 0.0;
+};
+
+/// CPU per decision measured by the Google Benchmarks BM_Decide_<strategy> (bench/bench_strategies.cpp).
+struct BenchmarkTime {
+  double ns_per_decision = 0.0;
+  std::int64_t iterations = 0;
+};
+struct BenchmarkTimes {
+  std::string context;                          ///< the machine and the benchmark library, one line
+  std::map<std::string, BenchmarkTime> by_name;  ///< benchmark name -> time
+};
+
+struct CpuRow {
+  std::string strategy;
+  std::string benchmark;                    ///< BM_Decide_<strategy>
+  std::optional<BenchmarkTime> time;        ///< none when the benchmark did not run
+  std::optional<double> paper_matlab_us;    ///< Table 12, where the paper has the strategy
+};
+
+struct CompareResult {
+  double r_safe_m = 0.0;
+  double turn_rate_limit_rad_s = 0.0;
+  double speed_min_mps = 0.0;
+  double speed_max_mps = 0.0;
+  std::vector<Case7Row> case7;
+  /// Every avoiding strategy over the grid: by strategy, UAV(b)'s speed, then UAV(a)'s.
+  std::vector<GridCell> grid;
+  /// Without avoidance, the least and the largest d_min over the grid.
+  double none_d_min_min_m = 0.0;
+  double none_d_min_max_m = 0.0;
+  std::vector<CpuRow> cpu;                  ///< empty when not measured
+  std::string cpu_context = "not measured";
+  /// The parameters every strategy of case 7 ran with, in case 7's order.
+  std::vector<std::pair<std::string, strategies::ParameterList>> parameters;
+
+  strategies::Provenance provenanceOf(std::string_view strategy) const;
+  /// Grid cells of `strategy` below r_safe.
+  int cellsBelowRSafe(std::string_view strategy) const;
+};
+
+/// Flies case 7 with every strategy of kCase7Strategies and the grid with kAvoidingStrategies (and `none`), and
+/// pairs the benchmark times, when given, with Table 12. Every strategy is built before anything is flown: a bad
+/// name or parameter throws std::invalid_argument first. Throws std::invalid_argument unless case 7 has exactly one
+/// intruder.
+CompareResult runCompare(const sim::Scenario& case7, const std::optional<BenchmarkTimes>& cpu = std::nullopt);
+
+}  // namespace deconflict::eval

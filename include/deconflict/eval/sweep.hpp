@@ -1,0 +1,94 @@
+#pragma once
+/// @file sweep.hpp
+/// The Monte Carlo sweep (docs/encounters.md, docs/safety.md): an encounter flown the sweep's way, one encounter
+/// flown with every strategy of a sweep, and the driver over a range of encounter indices, on threads (TBB) when
+/// the library is built with DECONFLICT_TBB, else serially. The records are plain data; their file formats
+/// (JSON lines, summary.json) are io's.
+
+#include <deconflict/core/strategy_io.hpp>
+#include <deconflict/encounters/generator.hpp>
+#include <deconflict/sim/engine.hpp>
+#include <deconflict/sim/pilot.hpp>
+#include <deconflict/sim/scenario.hpp>
+#include <deconflict/sim/simulate.hpp>
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace deconflict::eval {
+
+/// Outcome of one encounter flown with one strategy. Plain data (copied between MPI ranks as bytes).
+struct Outcome {
+  double d_min_m = 0.0;           ///< continuous-time minimum over the run of the nearest-intruder distance
+  double t_d_min_s = 0.0;
+  int d_min_intruder = -1;
+  bool loss_of_separation = false;  ///< d_min < r_safe
+  core::ReportedPhase phase_at_d_min = core::ReportedPhase::kNominal;  ///< of the decision in force at t_d_min
+  sim::FlightCost cost;
+  std::array<double, encounters::kMaxIntruders> intruder_d_min_m{};  ///< per intruder (scenario order)
+};
+
+/// The sweep's integration: sim::IntegrationPolicy::perSample (2 RK4 steps per sample, more with a lagged
+/// response), the samples observed, closest approaches in continuous time.
+sim::IntegrationPolicy sweepPolicy(const sim::Scenario& scenario);
+
+/// Flies a scenario with a pilot (sim::simulate) under `policy`, by default the sweep's (the scenario's dt_s is
+/// then not used), and reduces the metrics to an Outcome. Deterministic; allocates only a little per call. Throws
+/// PreconditionError on an invalid scenario or more than encounters::kMaxIntruders intruders.
+Outcome flyEncounter(const sim::Scenario& scenario, sim::Pilot& pilot);
+Outcome flyEncounter(const sim::Scenario& scenario, sim::Pilot& pilot, const sim::IntegrationPolicy& policy);
+
+/// The Outcome of a flight's metrics (at most encounters::kMaxIntruders intruders are kept).
+Outcome outcomeOf(const sim::RunMetrics& metrics);
+
+/// One encounter flown with one strategy: what the summary needs. Plain data.
+struct SweepRecord {
+  std::uint64_t index = 0;
+  std::uint32_t strategy = 0;   ///< position in the sweep's strategy list
+  std::uint32_t intruders = 0;
+  std::array<std::uint8_t, encounters::kMaxIntruders> motion{};  ///< encounters::MotionType per intruder
+  double r_safe_m = 0.0;
+  Outcome outcome;
+};
+
+/// What a sweep flies: encounters 0 .. encounters - 1 of the stream `seed` of `model`, each with every strategy.
+struct SweepSpec {
+  std::string model_file;  ///< as given (written into the summary)
+  encounters::EncounterModel model;
+  std::uint64_t seed = 0;
+  std::uint64_t encounters = 0;
+  std::vector<std::string> strategies;
+};
+
+/// Throws std::invalid_argument unless the spec names at least one strategy, every one known (built for encounter
+/// 0, so a bad name or parameter fails before anything is flown), and at least one encounter.
+void checkSweepSpec(const SweepSpec& spec);
+
+/// Generates encounter `index` and flies it with every strategy of the spec, appending one record per strategy in
+/// the spec's order. Returns the encounter.
+encounters::Encounter sweepEncounter(const SweepSpec& spec, std::uint64_t index, std::vector<SweepRecord>& records);
+
+/// Text kept per encounter beside its records (io's JSON lines): appends to `out`. Called on worker threads, one
+/// encounter at a time per call; must not touch shared state.
+using EncounterText =
+    std::function<void(const encounters::Encounter& encounter, std::span<const SweepRecord> records, std::string& out)>;
+/// Progress after each block of encounters: done of total, in index order. Called on the calling thread.
+using SweepProgress = std::function<void(std::uint64_t done, std::uint64_t total)>;
+
+/// The records of a range of encounters in (index, strategy) order, and their text in index order.
+struct SweepSlice {
+  std::vector<SweepRecord> records;
+  std::string text;
+};
+
+/// Flies encounters [first, last) of the spec on up to `threads` threads (TBB; serially when the library is built
+/// without it, or with threads = 1). The result depends only on the spec and the range, never on the thread count.
+/// `text` and `progress` may be empty. Throws std::invalid_argument on a bad spec or threads < 1.
+SweepSlice runSweep(const SweepSpec& spec, std::uint64_t first, std::uint64_t last, int threads,
+                    const EncounterText& text = {}, const SweepProgress& progress = {});
+
+}  // namespace deconflict::eval

@@ -1,0 +1,52 @@
+#pragma once
+/// @file daa.hpp
+/// DAIDALUS encounter files (.daa): read one into a scenario that flies the recorded encounter, and write a
+/// flown run back as one. The format, the column mapping, the frames and what is lost on the way are in
+/// docs/interop.md.
+
+#include <deconflict/core/guidance.hpp>
+#include <deconflict/io/scenario.hpp>
+#include <deconflict/model/fixed_wing.hpp>
+#include <deconflict/sim/scenario.hpp>
+
+#include <filesystem>
+#include <string>
+
+namespace deconflict::io {
+
+/// What a .daa file does not say: how to avoid, the ownship's limits and the time steps. The defaults are the
+/// library's (guidance.avoidance.r_safe_m = 556 m, c_r = 0.01, t_sam 1 s, dt 0.01 s); --r-safe-m and --c-r set
+/// guidance.avoidance.r_safe_m and guidance.avoidance.c_r, --settings FILE.yaml anything here (loadDaaSettings).
+struct DaaOptions {
+  /// Avoidance and recovery parameters. Its climb / dive limits, turn-rate limit and t_sam follow `limits` and
+  /// `t_sam_s` when the scenario is built, as in a scenario YAML.
+  core::GuidanceParams guidance;
+  model::FixedWingLimits limits;
+  double t_sam_s = 1.0;
+  double dt_s = 0.01;
+  sim::StrategyParams strategy_params;
+};
+
+/// Reads a settings YAML into `options`, over the values already there. Keys, all optional, as in a scenario
+/// YAML: `avoidance` (r_safe_m and c_r optional here), `limits`, `t_sam_s`, `dt_s`, `strategy_params`. Every value
+/// is checked as it is read; throws ScenarioError naming the file, line and key, and leaves `options` unchanged.
+void loadDaaSettings(const std::filesystem::path& path, DaaOptions& options);
+
+/// Parses a .daa file: a row of column names, a row of units, then one row per aircraft and time (comments after
+/// '#'; fields separated by commas, semicolons, spaces or tabs). The first aircraft of the file is the ownship
+/// (DAIDALUS's rule), its recorded path the plan; every other aircraft is an intruder following its records
+/// (model::IntruderMotion::records) under its .daa name. Geodetic positions go to the local east-north-up frame
+/// of GeographicLib::LocalCartesian with its origin at the ownship's first latitude and longitude, height 0;
+/// Euclidean positions (sx, sy, sz: east, north, up) are kept as they are. Times start at 0 at the file's
+/// first time; the duration is the last time minus the first. Strategy "es".
+/// Throws ScenarioError "file:line: column: what" on any malformed or unsupported input, before anything is
+/// simulated.
+LoadedScenario loadDaa(const std::filesystem::path& path, const DaaOptions& options = {});
+
+/// Writes the run in `run_dir` (trace.csv and summary.json, as io::runScenario writes them) as a .daa file: Euclidean
+/// columns NAME sx sy sz vx vy vz time in [m], [m/s] and [s], one row per UAV at every decision sample (every
+/// t_sam), the ownship first, at the trace's precision (positions 3 decimals, velocities and times 4). Throws
+/// std::runtime_error naming the file on a missing or malformed run.
+void writeDaa(const std::filesystem::path& run_dir, const std::filesystem::path& out_file);
+
+}  // namespace deconflict::io

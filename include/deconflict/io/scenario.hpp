@@ -1,0 +1,48 @@
+#pragma once
+/// @file scenario.hpp
+/// Scenario YAML in (docs/design.md section 6.1), and where the repository's scenario files are found.
+
+#include <deconflict/sim/scenario.hpp>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+namespace deconflict::io {
+
+/// A bad scenario file: names the file, the line and the key. Thrown before anything is simulated.
+/// what() reads "<file>:<line>: <key>: <what>".
+class ScenarioError : public std::runtime_error {
+ public:
+  ScenarioError(const std::string& file, int line, const std::string& key, const std::string& what);
+  const std::string& file() const noexcept { return file_; }
+  int line() const noexcept { return line_; }
+  const std::string& key() const noexcept { return key_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string key_;
+};
+
+/// Scenario with the strategy name the file asks for ("es" when absent).
+struct LoadedScenario {
+  sim::Scenario scenario;
+  std::string strategy = "es";
+  std::string description;
+  std::filesystem::path path;
+};
+
+/// Parses and validates a scenario file. Every key must be known; every value is checked as it is read
+/// (type, vector length, finiteness, range), so the error names the line of the offending key. Throws
+/// ScenarioError.
+LoadedScenario loadScenario(const std::filesystem::path& path);
+
+/// scenarios/<relative> of this repository: searched upwards from the current directory, then from the
+/// executable's. Empty when not found.
+std::filesystem::path findScenarioFile(const std::filesystem::path& relative);
+/// The scenarios/paper directory (the one holding case1.yaml), found as findScenarioFile finds files. Empty when
+/// not found.
+std::filesystem::path findPaperScenarios();
+
+}  // namespace deconflict::io

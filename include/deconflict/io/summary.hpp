@@ -1,0 +1,34 @@
+#pragma once
+/// @file summary.hpp
+/// A run directory: trace.csv and summary.json (docs/design.md section 6.3) of one scenario flown by `run`.
+
+#include <deconflict/eval/flight.hpp>
+#include <deconflict/io/scenario.hpp>
+#include <deconflict/sim/engine.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace deconflict::io {
+
+/// summary.json. Fixed key order; every double rounded to 6 decimals; null for what never happened (recovery never
+/// started or completed, no intruder); last, the parameters the strategy ran with.
+nlohmann::ordered_json summaryJson(const LoadedScenario& loaded, const eval::ScenarioRun& run);
+
+/// One scenario flown with a strategy and with `none`, as written to a run directory.
+struct RunOutputs {
+  eval::ScenarioRun flown;
+  nlohmann::ordered_json summary;
+};
+
+/// Builds the strategy first (std::invalid_argument on an unknown name or parameter, before anything is written),
+/// then creates `out_dir`, flies the scenario into out_dir/trace.csv (eval::flyScenario) and writes
+/// out_dir/summary.json. `integration`: the engine's policy, by default the scenario's fixed step (RK4 at dt_s,
+/// every step observed).
+RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy, const std::filesystem::path& out_dir,
+                       std::optional<sim::IntegrationPolicy> integration = std::nullopt);
+
+}  // namespace deconflict::io

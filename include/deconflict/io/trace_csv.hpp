@@ -1,0 +1,49 @@
+#pragma once
+/// @file trace_csv.hpp
+/// The trace CSV (docs/design.md section 6.2): one row per dt sample per UAV, header kTraceHeader. Fixed precision:
+/// times 4 decimals, positions / distances 3 (mm), velocities 4, angles 4 (deg), rates 5 (deg/s). Intruder rows
+/// leave every ownship-only column empty (phase, stage, mode, status, the commands and the plan): they have no
+/// guidance, and an empty field cannot be mistaken for a zero command.
+
+#include <deconflict/sim/scenario.hpp>
+#include <deconflict/sim/simulate.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace deconflict::io {
+
+inline constexpr std::string_view kTraceHeader =
+    "t_s,uav,id,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,speed_mps,heading_deg,elevation_deg,bank_deg,distance_m,phase,"
+    "stage,mode,status,turn_rate_cmd_req_deg_s,turn_rate_cmd_deg_s,bank_cmd_req_deg,bank_cmd_deg,"
+    "elevation_cmd_req_deg,elevation_cmd_deg,speed_cmd_mps,plan_x_m,plan_y_m,plan_z_m";
+
+class CsvTraceSink final : public sim::TraceSink {
+ public:
+  /// `ids[uav]` is the id written for TraceRow::uav (0 = ownship, then the intruders in scenario order).
+  /// Opens (truncates) the file and writes the header; throws std::runtime_error naming the file on failure.
+  CsvTraceSink(const std::filesystem::path& path, std::vector<std::string> ids);
+  ~CsvTraceSink() override;
+  CsvTraceSink(const CsvTraceSink&) = delete;
+  CsvTraceSink& operator=(const CsvTraceSink&) = delete;
+  void write(const sim::TraceRow& row) override;
+  /// Flushes and closes; throws std::runtime_error if anything could not be written.
+  void close();
+
+ private:
+  std::filesystem::path path_;
+  std::vector<std::string> ids_;
+  std::FILE* file_ = nullptr;
+  bool failed_ = false;
+};
+
+/// Formats one trace row (no newline), as the sink writes it.
+std::string formatTraceRow(const sim::TraceRow& row, const std::string& id);
+
+/// The ids of a scenario's UAVs in trace order (ownship first).
+std::vector<std::string> uavIds(const sim::Scenario& scenario);
+
+}  // namespace deconflict::io

@@ -1,0 +1,65 @@
+#pragma once
+/// @file trace_reader.hpp
+/// Saved runs read back: trace.csv (by header name, so column order and extra columns do not matter) and
+/// summary.json. The report and the .daa export read runs so; the trace's writer is trace_csv.hpp.
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace deconflict::io {
+
+/// Numeric trace columns the report uses. Missing columns and empty fields read as NaN.
+enum class Col : std::size_t {
+  t, x, y, z, vx, vy, vz, speed, heading, elevation, bank, distance,
+  turn_rate_cmd_req, turn_rate_cmd, bank_cmd_req, bank_cmd, elevation_cmd_req, elevation_cmd, speed_cmd,
+  plan_x, plan_y, plan_z,
+  count
+};
+inline constexpr std::size_t kNumCols = static_cast<std::size_t>(Col::count);
+/// CSV header name of each Col, in enum order.
+extern const std::array<std::string_view, kNumCols> kColumnNames;
+
+/// Categorical columns, stored as an index into their vocabulary (the first word is the default for empty fields).
+enum class Cat : std::size_t { phase, stage, mode, status, count };
+inline constexpr std::size_t kNumCats = static_cast<std::size_t>(Cat::count);
+extern const std::array<std::string_view, kNumCats> kCategoryNames;
+extern const std::array<std::vector<std::string_view>, kNumCats> kVocabulary;
+
+/// One UAV's samples in file order (uav 0 is the ownship).
+struct Track {
+  int uav = 0;
+  std::string id;
+  std::array<std::vector<double>, kNumCols> col;
+  std::array<std::vector<std::uint8_t>, kNumCats> cat;
+
+  std::size_t size() const { return col[0].size(); }
+  const std::vector<double>& operator[](Col c) const { return col[static_cast<std::size_t>(c)]; }
+  const std::vector<std::uint8_t>& operator[](Cat c) const { return cat[static_cast<std::size_t>(c)]; }
+};
+
+struct Trace {
+  std::vector<Track> tracks;  ///< ordered by uav number; tracks[0] is the ownship
+};
+
+/// Parses trace.csv by header name. Throws std::runtime_error "FILE:LINE: what" on any malformed line, unknown
+/// category word, missing required column (t_s, uav, x_m, y_m, z_m) or an empty trace.
+Trace readTrace(const std::filesystem::path& csv);
+
+/// A saved run: its directory, summary.json as read and trace.csv.
+struct Run {
+  std::filesystem::path dir;
+  nlohmann::json summary;
+  Trace trace;
+};
+
+/// Reads DIR/summary.json and DIR/trace.csv. Throws std::runtime_error naming the file.
+Run readRun(const std::filesystem::path& dir);
+
+}  // namespace deconflict::io

@@ -1,0 +1,86 @@
+#pragma once
+/// @file fixed_wing.hpp
+/// Fixed-wing point-mass model (section VII, eqs 46-50).
+///
+/// Simplifications of the fixed-wing model: a point mass with no wind; speed changes only when a strategy asks
+/// for it (ES never does), uniformly within an acceleration limit; bank and elevation respond to their commands
+/// either ideally (T = 0: the angles move uniformly over the sample, within the rate limits) or as first-order
+/// lags (eq 49); the turn rate follows the bank through eq 46d.
+
+#include <deconflict/types.hpp>
+
+namespace deconflict::model {
+
+struct FixedWingLimits {
+  double turn_rate_max_rad_s = degToRad(10.0);
+  double elevation_rate_max_rad_s = degToRad(15.0);
+  double bank_max_rad = degToRad(45.0);
+  double climb_max_rad = degToRad(30.0);  ///< elevation command range [-dive_max, climb_max]
+  double dive_max_rad = degToRad(30.0);
+  double speed_min_mps = 40.0;            ///< for speed-changing strategies
+  double speed_max_mps = 110.0;
+  double acceleration_max_mps2 = 5.0;     ///< |dV/dt| limit for speed changes (not in the paper)
+  double t_phi_s = 0.0;                   ///< bank time constant; 0 = ideal response
+  double t_theta_s = 0.0;                 ///< elevation time constant; 0 = ideal response
+  /// Throws PreconditionError naming the field, its value and the rule.
+  void validate() const;
+};
+
+struct FixedWingState {
+  Vec3 position_m = Vec3::Zero();
+  double speed_mps = 0.0;
+  double heading_rad = 0.0;
+  double elevation_rad = 0.0;
+  double bank_rad = 0.0;
+  Vec3 velocity() const noexcept { return velocityFrom(speed_mps, heading_rad, elevation_rad); }
+};
+
+/// The commands of one sample: what guidance asked for and what the limits let through.
+struct CommandRecord {
+  double turn_rate_requested_rad_s = 0.0;
+  double turn_rate_applied_rad_s = 0.0;
+  double bank_requested_rad = 0.0;   ///< atan(gamma_dot_requested V_h / g), before any clipping
+  double bank_applied_rad = 0.0;     ///< after the turn-rate and bank limits (eq 50)
+  double elevation_requested_rad = 0.0;
+  double elevation_applied_rad = 0.0;
+  double speed_requested_mps = 0.0;
+  double speed_applied_mps = 0.0;
+};
+
+/// One UAV flown by guidance. Commands are set once per t_sam (setCommand), then step(dt) integrates
+/// eqs 46a-46d with RK4.
+class FixedWing {
+ public:
+  FixedWing() = default;
+  /// Throws PreconditionError on bad limits, non-positive t_sam, or a non-finite / zero-speed state.
+  FixedWing(const FixedWingLimits& limits, double t_sam_s, const FixedWingState& initial);
+
+  /// Guidance to commands (docs/design.md section 4.9): gamma_dot = wrap(heading* - heading) / t_sam clipped,
+  /// phi_com = atan(gamma_dot V_h / g) clipped, theta_com = elevation* clipped, speed within limits.
+  /// Non-finite desired values throw PreconditionError.
+  CommandRecord setCommand(double heading_rad, double elevation_rad, double speed_mps);
+
+  /// Advances by dt with one RK4 step. No allocation.
+  void step(double dt_s) noexcept;
+
+  const FixedWingState& state() const noexcept { return state_; }
+  const FixedWingLimits& limits() const noexcept { return limits_; }
+  /// Current heading rate from eq 46d.
+  double turnRate() const noexcept;
+
+ private:
+  FixedWingLimits limits_;
+  double t_sam_s_ = 1.0;
+  FixedWingState state_;
+  double bank_command_ = 0.0;
+  double elevation_command_ = 0.0;
+  double elevation_rate_ = 0.0;  // ideal response: uniform rate over the sample
+  double speed_rate_ = 0.0;
+  double speed_command_ = 0.0;
+};
+
+/// The UAV `duration_s` ahead of `start` with its commands held, integrated in steps of `step_s` (whole steps,
+/// then one partial step): the state a sample's own integration passes through.
+FixedWing flownAhead(const FixedWing& start, double step_s, double duration_s) noexcept;
+
+}  // namespace deconflict::model

@@ -1,0 +1,64 @@
+#pragma once
+/// @file scenario.hpp
+/// A scenario in SI units: the ownship and its plan, the intruders' true motion, the avoidance, guidance and model
+/// parameters, and per-strategy parameter overrides. Built by io from YAML, by the encounter generator, or by code.
+
+#include <deconflict/core/guidance.hpp>
+#include <deconflict/model/fixed_wing.hpp>
+#include <deconflict/recorded.hpp>
+#include <deconflict/sim/engine.hpp>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace deconflict::sim {
+
+/// A strategy parameter's value: a number (SI), a count or a flag.
+using ParameterValue = std::variant<double, int, bool>;
+/// Per-strategy parameter overrides: strategy name -> key -> value (a scenario's `strategy_params` block: numbers
+/// as double, true / false as bool).
+using StrategyParams = std::map<std::string, std::map<std::string, ParameterValue>>;
+
+struct OwnshipSpec {
+  std::string id = "a";
+  Vec3 position_m = Vec3::Zero();
+  Vec3 velocity_mps = Vec3::Zero();
+  double heading_rate_rad_s = 0.0;  ///< planned heading rate (the plan is the nominal motion)
+  /// A recorded plan (e.g. the ownship's path in a .daa file), in scenario time from 0. Empty: the plan is the
+  /// helix of the fields above. Not empty: position_m and velocity_mps are its first record's (the start state)
+  /// and heading_rate_rad_s stays 0.
+  std::vector<TimedState> recorded_plan;
+  core::PlannedPath plan() const {
+    return recorded_plan.empty() ? core::PlannedPath(position_m, velocity_mps, heading_rate_rad_s)
+                                 : core::PlannedPath(recorded_plan);
+  }
+};
+
+/// A scenario in SI units. Built by io from YAML, or by code.
+struct Scenario {
+  std::string name;
+  double duration_s = 100.0;
+  double dt_s = 0.01;
+  double t_sam_s = 1.0;
+  std::uint64_t seed = 0;
+  core::GuidanceParams guidance;   ///< ES parameters (avoidance, after_avoidance, recovery)
+  model::FixedWingLimits limits;
+  OwnshipSpec ownship;
+  std::vector<IntruderSpec> intruders;
+  /// Strategy parameters by strategy name, then key, from the scenario's `strategy_params` block.
+  StrategyParams strategy_params;
+  /// Throws PreconditionError naming the field on any invalid value (dt dividing t_sam, etc.).
+  void validate() const;
+  /// Number of integration steps per sample, t_sam / dt (validated to be a whole number).
+  int stepsPerSample() const;
+  long totalSteps() const;
+  /// The flight of this scenario from t = 0 (its intruders are referenced, not copied).
+  Flight flight() const;
+  /// `run`'s integration: RK4 at dt_s, every step observed.
+  IntegrationPolicy fixedStepPolicy() const { return IntegrationPolicy::fixedStep(dt_s, stepsPerSample()); }
+};
+
+}  // namespace deconflict::sim

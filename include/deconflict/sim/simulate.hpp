@@ -1,0 +1,166 @@
+#pragma once
+/// @file simulate.hpp
+/// What a flight of a scenario measures: the observers of the flight engine (engine.hpp) for traces, episodes,
+/// limits and manoeuvre cost, and `simulate`, which flies a scenario with all of them. No I/O: traces go to a sink.
+
+#include <deconflict/core/strategy_io.hpp>
+#include <deconflict/sim/engine.hpp>
+#include <deconflict/sim/scenario.hpp>
+
+#include <array>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace deconflict::sim {
+
+/// One row of the trace: a UAV at one dt sample.
+struct TraceRow {
+  double t_s = 0.0;
+  int uav = 0;                  ///< 0 = ownship, 1.. = intruders in scenario order
+  Vec3 position_m;
+  Vec3 velocity_mps;
+  double heading_rad = 0.0;
+  double elevation_rad = 0.0;
+  double bank_rad = 0.0;
+  double distance_m = 0.0;      ///< intruders: distance to the ownship; ownship: to the nearest intruder
+  // ownship only (zeros for intruders)
+  core::ReportedPhase phase = core::ReportedPhase::kNominal;
+  core::RecoveryStage stage = core::RecoveryStage::kNone;
+  core::Mode mode = core::Mode::kNone;
+  core::Status status = core::Status::kOk;
+  model::CommandRecord command;
+  Vec3 planned_position_m;      ///< where the plan (as re-timed) puts the ownship
+};
+
+class TraceSink {
+ public:
+  virtual ~TraceSink() = default;
+  virtual void write(const TraceRow& row) = 0;
+};
+
+/// An avoidance episode: from the first avoidance sample to the end of recovery (or of the run).
+struct Episode {
+  double start_s = 0.0;
+  double recovery_start_s = -1.0;  ///< -1: recovery never started
+  double end_s = -1.0;             ///< -1: recovery never completed
+  double d_min_m = 0.0;            ///< from the end of the previous episode (or 0) to this one's end
+  double t_d_min_s = 0.0;
+  std::array<int, 4> mode_counts{};  ///< avoidance samples per core::Mode (none, horizontal, vertical, combined)
+  int infeasible_samples = 0;
+  int inside_samples = 0;
+  bool completed() const { return end_s >= 0.0; }
+  double avoidanceDuration() const { return recovery_start_s >= 0 ? recovery_start_s - start_s : -1.0; }
+  double recoveryDuration() const { return end_s >= 0 && recovery_start_s >= 0 ? end_s - recovery_start_s : -1.0; }
+};
+
+/// What a flight's manoeuvre cost and its decisions add up to, over the observed nodes and the decisions.
+struct FlightCost {
+  double first_alert_s = -1.0;        ///< first decision with a conflict or a non-nominal phase; -1: never
+  std::array<int, 4> mode_counts{};   ///< avoidance samples per core::Mode
+  int infeasible_samples = 0;
+  int inside_samples = 0;
+  double max_path_deviation_m = 0.0;  ///< from the strategy's (re-timed) plan, at the observed nodes
+  double time_off_plan_s = 0.0;       ///< decisions in a non-nominal phase, times t_sam
+  double extra_distance_m = 0.0;      ///< along-track lag behind the original plan at the end of the flight
+  double turn_effort_deg = 0.0;       ///< sum over decisions of |applied turn rate - planned rate| * t_sam
+  double elevation_effort_deg_s = 0.0;  ///< sum over decisions of |applied elevation - planned| * t_sam
+};
+
+struct RunMetrics {
+  double d_min_m = 0.0;             ///< continuous-time minimum of the distance to the nearest intruder
+  double t_d_min_s = 0.0;
+  int d_min_intruder = -1;
+  core::ReportedPhase phase_at_d_min = core::ReportedPhase::kNominal;
+  bool loss_of_separation = false;  ///< d_min < r_safe
+  std::vector<double> intruder_d_min_m;  ///< per intruder (scenario order)
+  std::vector<Episode> episodes;
+  // maxima of |command| over the run, radians
+  double bank_requested_max_rad = 0.0, bank_applied_max_rad = 0.0;
+  double elevation_requested_max_rad = 0.0, elevation_applied_max_rad = 0.0;
+  double turn_rate_requested_max_rad_s = 0.0, turn_rate_applied_max_rad_s = 0.0;
+  double turn_rate_flown_max_rad_s = 0.0;   ///< of the actual heading, from eq 46d
+  double speed_min_mps = 0.0, speed_max_mps = 0.0;
+  bool commands_within_limits = true;       ///< applied commands and flown rates inside every limit
+  FlightCost cost;
+  int decisions = 0;
+};
+
+struct RunResult {
+  std::string integration;  ///< IntegrationPolicy::describe()
+  RunMetrics metrics;
+};
+
+// ---- observers of the flight engine -----------------------------------------------------------------------------
+
+/// Episodes from the strategy's phase telemetry and the distances: an episode opens at an avoidance decision and
+/// closes at the first nominal decision after it. Its d_min covers the window from the previous episode's end
+/// (or the start) to its own end (or the flight's end), in continuous time.
+class EpisodeObserver final : public Observer {
+ public:
+  explicit EpisodeObserver(std::vector<Episode>& episodes) : episodes_(episodes) {}
+  void onDecision(const DecisionView& d) override;
+  void onNode(const NodeView& node) override;
+  void onApproach(const ApproachView& a) override;
+
+ private:
+  void distance(double t_s, double d_m) noexcept;
+  void closeWindow(Episode& e) const noexcept;
+  std::vector<Episode>& episodes_;
+  bool open_ = false;
+  core::Phase previous_ = core::Phase::kNominal;
+  double window_d_ = std::numeric_limits<double>::infinity();
+  double window_t_ = 0.0;
+  double last_d_ = std::numeric_limits<double>::infinity();
+  double last_t_ = 0.0;
+};
+
+/// Maxima of the commands, the flown rates and speeds, and whether all stayed inside the model's limits.
+class LimitsObserver final : public Observer {
+ public:
+  LimitsObserver(RunMetrics& metrics, const model::FixedWingLimits& limits, double initial_speed_mps,
+                 double initial_elevation_rad);
+  void onDecision(const DecisionView& d) override;
+  void onNode(const NodeView& node) override;
+
+ private:
+  RunMetrics& m_;
+  model::FixedWingLimits limits_;
+  double previous_elevation_rad_;
+  double previous_t_ = 0.0;
+  bool first_ = true;
+};
+
+/// The manoeuvre's cost against the original plan (FlightCost).
+class CostObserver final : public Observer {
+ public:
+  CostObserver(FlightCost& cost, const core::PlannedPath& plan, double t_sam_s)
+      : cost_(cost), plan_(plan), t_sam_s_(t_sam_s) {}
+  void onDecision(const DecisionView& d) override;
+  void onNode(const NodeView& node) override;
+
+ private:
+  FlightCost& cost_;
+  core::PlannedPath plan_;
+  double t_sam_s_;
+};
+
+/// Trace rows of every observed node to a sink: the ownship (with the decision in force), then each intruder.
+class TraceObserver final : public Observer {
+ public:
+  TraceObserver(TraceSink& sink, std::span<const IntruderSpec> intruders) : sink_(sink), intruders_(intruders) {}
+  void onNode(const NodeView& node) override;
+
+ private:
+  TraceSink& sink_;
+  std::span<const IntruderSpec> intruders_;
+};
+
+/// Flies the scenario with the pilot (a strategy) under `policy` (by default `run`'s, RK4 at dt_s with every step
+/// observed), with every observer above; `sink` may be null. Deterministic. Throws PreconditionError on an invalid
+/// scenario.
+RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink = nullptr);
+RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink, const IntegrationPolicy& policy);
+
+}  // namespace deconflict::sim

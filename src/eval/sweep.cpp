@@ -1,0 +1,97 @@
+// The sweep driver: encounters flown with every strategy, in blocks whose results are kept in index order, so the
+// records and their text do not depend on how many threads flew them.
+#include <deconflict/eval/sweep.hpp>
+
+#include <deconflict/strategies/registry.hpp>
+
+#if DECONFLICT_HAVE_TBB
+#include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#endif
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace deconflict::eval {
+
+namespace {
+// Encounters between progress reports. Each block's results are appended in index order once it is done.
+constexpr std::uint64_t kBlock = 1024;
+// Encounters a worker takes at a time: enough to amortise the scheduling, few enough to balance 1-3 intruders.
+constexpr std::uint64_t kGrain = 4;
+}  // namespace
+
+void checkSweepSpec(const SweepSpec& spec) {
+  if (spec.strategies.empty()) throw std::invalid_argument("sweep: no strategy named");
+  if (spec.encounters < 1) throw std::invalid_argument("sweep: encounters must be >= 1");
+  // Unknown names and bad parameters fail here, before any encounter is flown.
+  const encounters::Encounter e = encounters::generateEncounter(spec.model, spec.seed, 0);
+  for (const auto& s : spec.strategies) (void)strategies::makeStrategy(s, e.scenario);
+}
+
+encounters::Encounter sweepEncounter(const SweepSpec& spec, std::uint64_t index, std::vector<SweepRecord>& records) {
+  encounters::Encounter e = encounters::generateEncounter(spec.model, spec.seed, index);
+  for (std::size_t k = 0; k < spec.strategies.size(); ++k) {
+    const auto strategy = strategies::makeStrategy(spec.strategies[k], e.scenario);
+    SweepRecord rec;
+    rec.index = index;
+    rec.strategy = static_cast<std::uint32_t>(k);
+    rec.intruders = static_cast<std::uint32_t>(e.draws.size());
+    for (std::size_t i = 0; i < e.draws.size(); ++i) rec.motion[i] = static_cast<std::uint8_t>(e.draws[i].motion);
+    rec.r_safe_m = e.scenario.guidance.avoidance.r_safe_m;
+    rec.outcome = flyEncounter(e.scenario, *strategy);
+    records.push_back(rec);
+  }
+  return e;
+}
+
+SweepSlice runSweep(const SweepSpec& spec, std::uint64_t first, std::uint64_t last, int threads,
+                    const EncounterText& text, const SweepProgress& progress) {
+  checkSweepSpec(spec);
+  if (threads < 1) throw std::invalid_argument("sweep: threads must be >= 1, got " + std::to_string(threads));
+  if (first > last) {
+    throw std::invalid_argument("sweep: first index " + std::to_string(first) + " is after last " +
+                                std::to_string(last));
+  }
+  std::vector<std::vector<SweepRecord>> slot_records(kBlock);
+  std::vector<std::string> slot_text(kBlock);
+  auto flyOne = [&](std::uint64_t i, std::uint64_t block_start) {
+    auto& records = slot_records[i - block_start];
+    auto& out = slot_text[i - block_start];
+    records.clear();
+    out.clear();
+    const encounters::Encounter e = sweepEncounter(spec, i, records);
+    if (text) text(e, records, out);
+  };
+#if DECONFLICT_HAVE_TBB
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+#endif
+  auto flyBlock = [&](std::uint64_t b0, std::uint64_t b1) {
+#if DECONFLICT_HAVE_TBB
+    if (threads > 1) {
+      using Range = tbb::blocked_range<std::uint64_t>;
+      tbb::parallel_for(Range(b0, b1, kGrain), [&](const Range& r) {
+        for (std::uint64_t i = r.begin(); i != r.end(); ++i) flyOne(i, b0);
+      });
+      return;
+    }
+#endif
+    for (std::uint64_t i = b0; i < b1; ++i) flyOne(i, b0);
+  };
+
+  SweepSlice slice;
+  for (std::uint64_t b0 = first; b0 < last; b0 += kBlock) {
+    const std::uint64_t b1 = std::min(last, b0 + kBlock);
+    flyBlock(b0, b1);
+    for (std::uint64_t i = b0; i < b1; ++i) {
+      slice.records.insert(slice.records.end(), slot_records[i - b0].begin(), slot_records[i - b0].end());
+      slice.text += slot_text[i - b0];
+    }
+    if (progress) progress(b1 - first, last - first);
+  }
+  return slice;
+}
+
+}  // namespace deconflict::eval

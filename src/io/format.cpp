@@ -1,0 +1,47 @@
+// The fixed bytes of every file io writes.
+#include <deconflict/io/format.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+#include <variant>
+
+namespace deconflict::io {
+
+nlohmann::ordered_json parameterJson(const sim::ParameterValue& value) {
+  if (const bool* flag = std::get_if<bool>(&value)) return roundedJson(*flag ? 1.0 : 0.0);
+  if (const int* count = std::get_if<int>(&value)) return roundedJson(static_cast<double>(*count));
+  return roundedJson(std::get<double>(value));
+}
+
+nlohmann::ordered_json parametersJson(const strategies::ParameterList& list) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& [key, value] : list) j[key] = parameterJson(value);
+  return j;
+}
+
+std::string tableCell(const nlohmann::ordered_json& j, int decimals) {
+  if (!j.is_number()) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, j.get<double>());
+  return buf;
+}
+
+std::string dumpJson(const nlohmann::ordered_json& j) { return j.dump(2) + "\n"; }
+
+void writeText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) throw std::runtime_error(path.string() + ": cannot write");
+  f << text;
+  f.close();
+  if (!f) throw std::runtime_error(path.string() + ": could not write");
+}
+
+void createDirectories(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir.string() + ": cannot create the directory: " + ec.message());
+}
+
+}  // namespace deconflict::io

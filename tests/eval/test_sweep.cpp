@@ -1,0 +1,132 @@
+// The sweep's flight of an encounter (against a fine RK4 reference, with a lagged response), the clairvoyant bound
+// flown by it, and the sweep driver's determinism.
+#include <deconflict/eval/sweep.hpp>
+#include <deconflict/io/encounter_model.hpp>
+#include <deconflict/io/format.hpp>
+#include <deconflict/io/sweep.hpp>
+#include <deconflict/strategies/clairvoyant.hpp>
+#include <deconflict/strategies/registry.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace deconflict::eval {
+namespace {
+
+using encounters::EncounterModel;
+
+EncounterModel defaultModel() {
+  return io::loadEncounterModel(std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/encounters/default.yaml");
+}
+
+// ---- the sweep's flight against a fine RK4 reference ---------------------------------------------------------------
+
+// The sweep's flight (2 RK4 steps per sample, continuous closest approach) gives the d_min of RK4 at dt = 1 ms to
+// far better than 5 cm. That needs ES's outcome to be well conditioned: moving the start by 1 um must not move
+// d_min. Before the conflict test had its tangency tolerance (AvoidanceParams::tangency_tolerance_m), 4 of the
+// first 20 encounters failed that (the verdict at an exact tangency was a coin flip on round-off) and no two
+// integrators agreed there; now none may.
+TEST(EncounterFlight, DMinWithin5CmOfRk4AtOneMillisecond) {
+  const EncounterModel model = defaultModel();
+  for (const char* name : {"none", "es"}) {
+    int conditioned = 0, boundary = 0;
+    for (std::uint64_t index = 0; index < 24; ++index) {
+      const auto e = encounters::generateEncounter(model, 1, index);
+      auto fast = strategies::makeStrategy(name, e.scenario);
+      const auto o = eval::flyEncounter(e.scenario, *fast);
+      double sensitivity = 0.0;
+      for (double eps : {1e-6, -1e-6}) {
+        sim::Scenario moved = e.scenario;
+        moved.ownship.position_m.x() += eps;
+        auto s = strategies::makeStrategy(name, moved);
+        sensitivity = std::max(sensitivity, std::abs(eval::flyEncounter(moved, *s).d_min_m - o.d_min_m));
+      }
+      if (sensitivity > 1e-3) {
+        ADD_FAILURE() << name << " index " << index << ": 1 um at the start moves d_min by " << sensitivity << " m";
+        ++boundary;
+        continue;
+      }
+      ++conditioned;
+      sim::Scenario fine = e.scenario;
+      fine.dt_s = 0.001;
+      auto reference = strategies::makeStrategy(name, fine);
+      const auto r = sim::simulate(fine, *reference);
+      EXPECT_NEAR(o.d_min_m, r.metrics.d_min_m, 0.05) << name << " index " << index;
+      EXPECT_NEAR(o.t_d_min_s, r.metrics.t_d_min_s, 0.002) << name << " index " << index;
+    }
+    EXPECT_EQ(boundary, 0) << name;
+    std::printf("%s: %d encounters compared, %d on a decision boundary\n", name, conditioned, boundary);
+  }
+}
+
+// The lagged bank and elevation response (T_phi, T_theta > 0) in the sweep's integration: the policy shortens its
+// steps to half the time constant, and d_min stays within 5 cm of RK4 at 1 ms.
+TEST(EncounterFlight, LaggedResponseWithin5CmOfRk4AtOneMillisecond) {
+  const EncounterModel model = defaultModel();
+  int compared = 0;
+  for (std::uint64_t index = 0; index < 12; ++index) {
+    auto e = encounters::generateEncounter(model, 1, index);
+    e.scenario.limits.t_phi_s = 0.5;
+    e.scenario.limits.t_theta_s = 0.3;
+    const sim::IntegrationPolicy policy = sweepPolicy(e.scenario);
+    EXPECT_GE(policy.steps_per_sample, 7);  // steps of at most T_theta / 2
+    for (const char* name : {"none", "es"}) {
+      auto fast = strategies::makeStrategy(name, e.scenario);
+      const auto o = eval::flyEncounter(e.scenario, *fast);
+      sim::Scenario fine = e.scenario;
+      fine.dt_s = 0.001;
+      auto reference = strategies::makeStrategy(name, fine);
+      const auto r = sim::simulate(fine, *reference);
+      EXPECT_NEAR(o.d_min_m, r.metrics.d_min_m, 0.05) << name << " index " << index;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 24);
+}
+
+// ---- clairvoyant ---------------------------------------------------------------------------------------------------
+
+TEST(Clairvoyant, IsABoundAndFliesWhatItPredicted) {
+  const EncounterModel model = defaultModel();
+  int safe = 0;
+  for (std::uint64_t index = 0; index < 40; ++index) {
+    const auto e = encounters::generateEncounter(model, 4, index);
+    auto s = strategies::makeStrategy("clairvoyant", e.scenario);
+    EXPECT_EQ(s->provenance(), strategies::Provenance::kBound);
+    const auto o = eval::flyEncounter(e.scenario, *s);
+    const auto& c = dynamic_cast<const strategies::ClairvoyantStrategy&>(*s);
+    // The prediction is an engine flight with the sweep's policy from the same state (rebuilt from the position and
+    // velocity the strategy sees, so equal to a few ulps): the flight is the prediction.
+    EXPECT_NEAR(o.d_min_m, c.predictedDMin(), 1e-6) << "index " << index;
+    EXPECT_TRUE(o.d_min_m >= e.scenario.guidance.avoidance.r_safe_m || c.candidatesTried() > 100);
+    safe += o.loss_of_separation ? 0 : 1;
+  }
+  EXPECT_GE(safe, 38);
+}
+
+TEST(SweepSummary, SameRecordsSameBytes) {
+  const EncounterModel model = defaultModel();
+  SweepSpec spec;
+  spec.model_file = "default.yaml";
+  spec.model = model;
+  spec.seed = 8;
+  spec.encounters = 20;
+  spec.strategies = {"es", "none"};
+  // One thread and two: the same records and lines, hence the same summary bytes.
+  const SweepSlice a = runSweep(spec, 0, 20, 1, io::encounterJsonLines(spec));
+  const SweepSlice b = runSweep(spec, 0, 20, 2, io::encounterJsonLines(spec));
+  EXPECT_EQ(a.text, b.text);
+  const auto sa = io::dumpJson(io::sweepSummaryJson(spec, a.records));
+  EXPECT_EQ(sa, io::dumpJson(io::sweepSummaryJson(spec, b.records)));
+  const auto j = io::sweepSummaryJson(spec, a.records);
+  EXPECT_EQ(j["per_strategy"][1]["loss_of_separation"]["count"].get<int>(), 20);  // none: every one a conflict
+  EXPECT_EQ(j["per_strategy"][0]["risk_ratio_vs_none"]["value"].get<double>(),
+            j["per_strategy"][0]["loss_of_separation"]["rate"].get<double>());
+}
+
+}  // namespace
+}  // namespace deconflict::eval

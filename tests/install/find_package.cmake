@@ -1,0 +1,12 @@
+# Stages `cmake --install` of the build in BUILD_DIR/stage, then configures and builds examples/ out of the tree
+# against it (find_package(deconflict), deconflict::deconflict) and runs the example, which fails unless it resolves
+# its encounter. cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DBUILD_TYPE=... -P find_package.cmake
+set(stage ${BUILD_DIR}/stage)
+set(examples ${BUILD_DIR}/examples-installed)
+file(REMOVE_RECURSE ${stage} ${examples})
+execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${stage} COMMAND_ERROR_IS_FATAL ANY)
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples -B ${examples} -DCMAKE_PREFIX_PATH=${stage}
+                        -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF
+                COMMAND_ERROR_IS_FATAL ANY)
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${examples} -j 2 COMMAND_ERROR_IS_FATAL ANY)
+execute_process(COMMAND ${examples}/example_embed COMMAND_ERROR_IS_FATAL ANY)
