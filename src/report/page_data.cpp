@@ -29,6 +29,13 @@ std::string text(const nlohmann::json& j, const char* key, const std::string& fa
   return it != j.end() && it->is_string() ? it->get<std::string>() : fallback;
 }
 
+// The last component of a run directory, "out/case1/" and "out/case1" alike.
+std::string runName(const std::filesystem::path& dir) {
+  std::filesystem::path p = dir.lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  return p.filename().string();
+}
+
 // Plot data needs no more digits than the eye or the hover box can use; fewer digits keep long runs small.
 double roundTo(double v, int decimals) {
   if (!std::isfinite(v)) return kNaN;
@@ -267,7 +274,8 @@ nlohmann::json runData(const Run& run, const ReportOptions& options) {
   const auto idx = decimateIndices(own.size(), must, otherChangeIndices(own), options.max_points_per_trace);
 
   nlohmann::json run_json;
-  run_json["dir"] = run.dir.generic_string();
+  // The run directory's name only: a report is shared, and the path it was made under is nobody else's business.
+  run_json["dir"] = runName(run.dir);
   run_json["strategy"] = text(run.summary, "strategy", "run");
   run_json["summary"] = run.summary;
   run_json["samples"] = own.size();
@@ -332,7 +340,7 @@ nlohmann::json pageData(const std::vector<Run>& runs, const ReportOptions& optio
   std::vector<std::string> order;
   std::map<std::string, nlohmann::json> sections;
   for (const auto& run : runs) {
-    const std::string scenario = text(run.summary, "scenario", run.dir.filename().string());
+    const std::string scenario = text(run.summary, "scenario", runName(run.dir));
     if (!sections.count(scenario)) {
       order.push_back(scenario);
       sections[scenario] = {{"scenario", scenario},
@@ -350,7 +358,7 @@ nlohmann::json pageData(const std::vector<Run>& runs, const ReportOptions& optio
     for (auto& r : section["runs"]) {
       const auto strategy = r["strategy"].get<std::string>();
       r["label"] = uses[strategy] > 1
-                       ? strategy + " (" + std::filesystem::path(r["dir"].get<std::string>()).filename().string() + ")"
+                       ? strategy + " (" + r["dir"].get<std::string>() + ")"
                        : strategy;
     }
     list.push_back(std::move(section));

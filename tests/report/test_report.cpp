@@ -46,6 +46,15 @@ bool containsTime(const nlohmann::json& t, double time) {
   return false;
 }
 
+TEST(PageData, ARunIsNamedByItsDirectoryNotByItsPath) {
+  const auto dir = flyFixture(scratchDir() / "named-run");
+  report::Run run = readRun(dir);
+  EXPECT_EQ(runData(run, {})["dir"], "named-run");
+  run.dir = dir.string() + "/";  // as a shell completes it
+  EXPECT_EQ(runData(run, {})["dir"], "named-run");
+  EXPECT_THAT(pageData({run}, {}, nullptr).dump(), ::testing::Not(HasSubstr(dir.parent_path().string())));
+}
+
 TEST(PageData, DecimatedRunKeepsPhaseChangesAndTheMinimum) {
   const auto dir = flyFixture(scratchDir() / "run");
   const report::Run run = readRun(dir);
