@@ -50,7 +50,9 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 
 // Loads `text` and expects a ScenarioError at `line` naming `key`, whose message contains `what`.
 void expectError(const std::string& text, int line, const std::string& key, const std::string& what) {
-  const fs::path p = writeFile("bad.yaml", text);
+  // One file per test: ctest runs the tests of this file in parallel processes.
+  const fs::path p = writeFile(std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".yaml",
+                               text);
   try {
     loadScenario(p);
     ADD_FAILURE() << "no error for key " << key;
