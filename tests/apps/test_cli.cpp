@@ -47,6 +47,25 @@ TEST(Cli, HelpListsEverySubcommand) {
   EXPECT_NE(shell(kCli).status, 0);  // a subcommand is required
 }
 
+TEST(Cli, VersionNamesTheVersionAndTheCommit) {
+  const Output o = shell(kCli + " --version");
+  EXPECT_EQ(o.status, 0);
+  EXPECT_EQ(o.text.rfind("deconflict ", 0), 0u) << o.text;
+  EXPECT_NE(o.text.find(" (commit "), std::string::npos) << o.text;
+}
+
+TEST(Cli, SweepWithoutModelUsesTheDefaultModel) {
+  // From a directory outside the repository: the model is found from the executable's directory upwards.
+  const fs::path out = scratch("sweep-default-model");
+  const Output o = shell("cd " + fs::temp_directory_path().string() + " && " + kCli +
+                         " sweep --encounters 3 --strategy none --out " + out.string());
+  ASSERT_EQ(o.status, 0) << o.text;
+  std::ifstream f(out / "summary.json");
+  const auto summary = nlohmann::json::parse(f);
+  const std::string model = summary["model_file"].get<std::string>();
+  EXPECT_NE(model.find("scenarios/encounters/default.yaml"), std::string::npos) << model;
+}
+
 TEST(Cli, RunWritesTraceAndSummary) {
   const fs::path out = scratch("case1");
   const Output o = shell(kCli + " run " + kScenarios + "/case1.yaml --out " + out.string());
