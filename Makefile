@@ -1,7 +1,9 @@
 # Two commands on a fresh Debian 12 machine: `make demo` and `make test`. Both install what is missing first.
 BUILD ?= build
 JOBS ?= $(shell nproc)
-CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release $(if $(CI),-DDECONFLICT_WERROR=ON)
+# Tests, benchmarks, TBB and MPI are optional for the library; this repository builds all of them.
+CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release $(if $(CI),-DDECONFLICT_WERROR=ON) -DDECONFLICT_TESTS=ON \
+  -DDECONFLICT_BENCHMARKS=ON -DDECONFLICT_TBB=ON -DDECONFLICT_MPI=ON
 
 .PHONY: deps configure build test demo bench clean
 
