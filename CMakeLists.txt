@@ -46,10 +46,11 @@ function(deconflict_layer layer)
   cmake_parse_arguments(arg "" "" "USES;PRIVATE_USES;SOURCES" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${layer}/*.cpp)
   add_library(deconflict_${layer} STATIC ${sources} ${arg_SOURCES})
-  target_include_directories(deconflict_${layer}
-                             PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-                             PRIVATE ${PROJECT_SOURCE_DIR}/src/${layer})
-  target_link_libraries(deconflict_${layer} PUBLIC ${arg_USES} PRIVATE $<BUILD_INTERFACE:deconflict_options> ${arg_PRIVATE_USES})
+  target_include_directories(deconflict_${layer} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+                                                PRIVATE ${PROJECT_SOURCE_DIR}/src/${layer})
+  target_link_libraries(deconflict_${layer} PUBLIC ${arg_USES}
+                                            PRIVATE $<BUILD_INTERFACE:deconflict_options> ${arg_PRIVATE_USES})
   set_target_properties(deconflict_${layer} PROPERTIES EXPORT_NAME ${layer})
   set_property(GLOBAL APPEND PROPERTY deconflict_layers deconflict_${layer})
 endfunction()
@@ -85,8 +86,8 @@ configure_package_config_file(cmake/deconflictConfig.cmake.in ${CMAKE_CURRENT_BI
                               INSTALL_DESTINATION ${package_dir})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/deconflictConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/deconflictConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/deconflictConfigVersion.cmake
-              cmake/deconflictGeographicLibTarget.cmake
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/deconflictConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/deconflictConfigVersion.cmake cmake/deconflictGeographicLibTarget.cmake
         DESTINATION ${package_dir})
 
 if(DECONFLICT_TESTS)

@@ -76,8 +76,9 @@ void sweep(const SweepOptions& o) {
     const bool show = ranks.rank() == 0 && isatty(STDERR_FILENO);
     auto progress = [&](std::uint64_t done, std::uint64_t total) {
       const double rate = static_cast<double>(done) / secondsSince(t0);
-      std::fprintf(stderr, "\r  %llu/%llu encounters (rank 0), %.0f/s, ETA %s   ", static_cast<unsigned long long>(done),
-                   static_cast<unsigned long long>(total), rate, duration(static_cast<double>(total - done) / rate).c_str());
+      std::fprintf(stderr, "\r  %llu/%llu encounters (rank 0), %.0f/s, ETA %s   ",
+                   static_cast<unsigned long long>(done), static_cast<unsigned long long>(total), rate,
+                   duration(static_cast<double>(total - done) / rate).c_str());
       if (done == total) std::fprintf(stderr, "\n");
     };
     slice = eval::runSweep(spec, first, last, o.threads, io::encounterJsonLines(spec),

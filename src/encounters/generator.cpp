@@ -238,7 +238,7 @@ Encounter generateEncounter(const EncounterModel& model, std::uint64_t seed, std
   // std::string::append rather than operator+ on a literal: GCC 12 raises a false -Wrestrict on the latter.
   s.name.append("enc-").append(std::to_string(seed)).append("-").append(std::to_string(index));
   s.duration_s = model.duration_s;
-  s.dt_s = 0.01;  // for `deconflict run` on a replayed encounter; the sweep's own integration is encounters::sweepPolicy
+  s.dt_s = 0.01;  // for `deconflict run` on a replayed encounter; the sweep's own integration is eval::sweepPolicy
   s.t_sam_s = model.t_sam_s;
   s.seed = rng.key();
   s.guidance.t_sam_s = model.t_sam_s;

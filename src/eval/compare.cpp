@@ -179,9 +179,12 @@ CompareResult runCompare(const sim::Scenario& case7, const std::optional<Benchma
       out.none_d_min_max_m = std::max(out.none_d_min_max_m, d);
     }
   }
-  for (std::string_view name : kAvoidingStrategies)
-    for (double vb : kGridSpeedsMps)
-      for (double va : kGridSpeedsMps) out.grid.push_back({std::string(name), va, vb, dMin(gridScenario(case7, va, vb), name)});
+  for (std::string_view name : kAvoidingStrategies) {
+    for (double vb : kGridSpeedsMps) {
+      for (double va : kGridSpeedsMps)
+        out.grid.push_back({std::string(name), va, vb, dMin(gridScenario(case7, va, vb), name)});
+    }
+  }
 
   if (cpu) {
     out.cpu = cpuRows(*cpu);

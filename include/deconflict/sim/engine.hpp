@@ -3,9 +3,9 @@
 /// The flight engine: the one sample loop every flight in deconflict uses (`run`, `sweep`, `replay`, the paper
 /// cases, `compare`, and the clairvoyant bound's candidate futures).
 ///
-/// Each decision sample k (t_k = t0 + k t_sam) is two-phase: the pilot (a strategy) decides from one snapshot of the world,
-/// then everything moves to t_{k+1} with RK4 steps of the model (model::FixedWing) and the intruders' closed-form
-/// true motion. What is measured is up to observers, which see
+/// Each decision sample k (t_k = t0 + k t_sam) is two-phase: the pilot (a strategy) decides from one snapshot of
+/// the world, then everything moves to t_{k+1} with RK4 steps of the model (model::FixedWing) and the intruders'
+/// closed-form true motion. What is measured is up to observers, which see
 ///   - a decision event at every sample (input, output, the commands the limits let through),
 ///   - a node event at every observed integration node (the world after that node's decision, if any),
 ///   - an approach event for every closest approach found between two observed nodes, in continuous time.
