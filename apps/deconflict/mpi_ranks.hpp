@@ -18,14 +18,14 @@ class Ranks {
   int rank() const { return rank_; }
   int size() const { return size_; }
 
-  /// This rank's contiguous slice [first, last) of n indices; the first n % size ranks take one more.
+  // This rank's contiguous slice [first, last) of n indices; the first n % size ranks take one more.
   std::uint64_t first(std::uint64_t n) const;
   std::uint64_t last(std::uint64_t n) const;
 
-  /// Concatenates every rank's bytes on rank 0, in rank order. Other ranks get an empty string.
+  // Concatenates every rank's bytes on rank 0, in rank order. Other ranks get an empty string.
   std::string gather(const std::string& mine) const;
 
-  /// Every rank's plain-data records on rank 0, in rank order (sent as bytes). Other ranks get none.
+  // Every rank's plain-data records on rank 0, in rank order (sent as bytes). Other ranks get none.
   template <class T>
   std::vector<T> gather(const std::vector<T>& mine) const {
     static_assert(std::is_trivially_copyable_v<T>, "records travel between ranks as bytes");
@@ -35,7 +35,7 @@ class Ranks {
     return out;
   }
 
-  /// Every rank learns whether any rank failed (so none waits forever in a gather).
+  // Every rank learns whether any rank failed (so none waits forever in a gather).
   bool anyFailed(bool failed) const;
 
  private:

@@ -52,7 +52,7 @@ class OwnshipTrack final : public sim::TraceSink {
   }
   std::vector<double> t;
   std::vector<Vec3> p;
-  double avoidance_turn_rate_requested_max_rad_s = 0.0;  ///< what the avoidance logic asked for
+  double avoidance_turn_rate_requested_max_rad_s = 0.0;  // what the avoidance logic asked for
 
  private:
   long count_ = 0;

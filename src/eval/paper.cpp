@@ -4,7 +4,6 @@
 
 #include <deconflict/strategies/registry.hpp>
 
-#include <stdexcept>
 #include <string>
 
 namespace deconflict::eval {
@@ -74,8 +73,8 @@ CaseFigures firstEpisode(const sim::RunMetrics& m, double r_safe_m) {
 PaperRun runPaper(std::span<const sim::Scenario> scenarios, CaseRecorder* recorder) {
   const std::vector<PaperCase>& cases = paperCases();
   if (scenarios.size() != cases.size()) {
-    throw std::invalid_argument("runPaper: " + std::to_string(scenarios.size()) + " scenarios for " +
-                                std::to_string(cases.size()) + " paper cases");
+    detail::throwPrecondition("eval::runPaper", "scenarios.size() = " + std::to_string(scenarios.size()) +
+                                                    " must be the " + std::to_string(cases.size()) + " paper cases");
   }
   PaperRun out;
   for (std::size_t i = 0; i < cases.size(); ++i) {

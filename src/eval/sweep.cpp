@@ -49,12 +49,12 @@ encounters::Encounter sweepEncounter(const SweepSpec& spec, std::uint64_t index,
 
 SweepSlice runSweep(const SweepSpec& spec, std::uint64_t first, std::uint64_t last, int threads,
                     const EncounterText& text, const SweepProgress& progress) {
-  checkSweepSpec(spec);
-  if (threads < 1) throw std::invalid_argument("sweep: threads must be >= 1, got " + std::to_string(threads));
+  if (threads < 1) detail::throwPrecondition("eval::runSweep", "threads = " + std::to_string(threads) + " must be >= 1");
   if (first > last) {
-    throw std::invalid_argument("sweep: first index " + std::to_string(first) + " is after last " +
-                                std::to_string(last));
+    detail::throwPrecondition("eval::runSweep", "first = " + std::to_string(first) + " must be <= last = " +
+                                                    std::to_string(last));
   }
+  checkSweepSpec(spec);
   std::vector<std::vector<SweepRecord>> slot_records(kBlock);
   std::vector<std::string> slot_text(kBlock);
   auto flyOne = [&](std::uint64_t i, std::uint64_t block_start) {

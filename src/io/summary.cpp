@@ -19,7 +19,7 @@ ojson number(double x) { return roundedJson(x); }
 /// Null for the -1 sentinels of sim::Episode (a time that never happened).
 ojson optionalTime(double x) { return x < 0.0 ? ojson(nullptr) : number(x); }
 ojson degrees(double rad) { return number(radToDeg(rad)); }
-/// A scenario's override as its file gave it: a number (rounded as every double) or a flag.
+// A scenario's override as its file gave it: a number (rounded as every double) or a flag.
 ojson overrideJson(const sim::ParameterValue& v) {
   if (const bool* flag = std::get_if<bool>(&v)) return *flag;
   return parameterJson(v);

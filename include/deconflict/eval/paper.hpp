@@ -96,8 +96,8 @@ class CaseRecorder {
 };
 
 /// Flies every case, `scenarios[i]` being paperCases()[i] (with ES and with `none`, the scenario's own integration),
-/// then Table 8 (case 2 with each row's r_safe and c_r, ES only, metrics only). Throws std::invalid_argument unless
-/// there is one scenario per case, and PreconditionError on an invalid one.
+/// then Table 8 (case 2 with each row's r_safe and c_r, ES only, metrics only). Throws PreconditionError unless
+/// there is one scenario per case, and on an invalid one.
 PaperRun runPaper(std::span<const sim::Scenario> scenarios, CaseRecorder* recorder = nullptr);
 
 }  // namespace deconflict::eval

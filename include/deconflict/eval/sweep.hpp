@@ -87,7 +87,8 @@ struct SweepSlice {
 
 /// Flies encounters [first, last) of the spec on up to `threads` threads (TBB; serially when the library is built
 /// without it, or with threads = 1). The result depends only on the spec and the range, never on the thread count.
-/// `text` and `progress` may be empty. Throws std::invalid_argument on a bad spec or threads < 1.
+/// `text` and `progress` may be empty. Throws std::invalid_argument on a bad spec (checkSweepSpec), and
+/// PreconditionError unless threads >= 1 and first <= last.
 SweepSlice runSweep(const SweepSpec& spec, std::uint64_t first, std::uint64_t last, int threads,
                     const EncounterText& text = {}, const SweepProgress& progress = {});
 
