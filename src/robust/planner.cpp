@@ -1,7 +1,7 @@
 // The decision of es-robust (include/deconflict/robust/planner.hpp).
 #include <deconflict/robust/planner.hpp>
 
-#include <deconflict/roots.hpp>
+#include <deconflict/core/roots.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -2,7 +2,7 @@
 // clearance between them.
 #include <deconflict/robust/prediction.hpp>
 
-#include <deconflict/roots.hpp>
+#include <deconflict/core/roots.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // Intruder tracking (include/deconflict/robust/tracker.hpp): a windowed weighted least-squares fit per track.
 #include <deconflict/robust/tracker.hpp>
 
-#include <deconflict/plan.hpp>
+#include <deconflict/core/plan.hpp>
 
 #include <algorithm>
 #include <cmath>

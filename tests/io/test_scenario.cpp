@@ -1,11 +1,12 @@
 // Scenario files: the paper's load, and every kind of bad value stops the load with file, line and key.
-#include <deconflict/io.hpp>
+#include <deconflict/io/scenario.hpp>
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <variant>
 
 namespace deconflict::io {
 namespace {
@@ -49,7 +50,9 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 
 // Loads `text` and expects a ScenarioError at `line` naming `key`, whose message contains `what`.
 void expectError(const std::string& text, int line, const std::string& key, const std::string& what) {
-  const fs::path p = writeFile("bad.yaml", text);
+  // One file per test: ctest runs the tests of this file in parallel processes.
+  const fs::path p = writeFile(std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".yaml",
+                               text);
   try {
     loadScenario(p);
     ADD_FAILURE() << "no error for key " << key;
@@ -115,6 +118,17 @@ TEST(LoadScenario, MissingFileIsAnError) {
 
 TEST(LoadScenario, UnknownStrategyNamesItsLine) {
   expectError("strategy: zigzag\n" + kGood, 1, "strategy", "zigzag");
+}
+
+TEST(LoadScenario, StrategyFlagsMayBeTrueOrFalse) {
+  const LoadedScenario s =
+      loadScenario(writeFile("flags.yaml", kGood + "strategy_params:\n  mvp: {heading_only: true, lookahead_s: 200}\n"));
+  const auto& mvp = s.scenario.strategy_params.at("mvp");
+  EXPECT_EQ(std::get<bool>(mvp.at("heading_only")), true);
+  EXPECT_EQ(std::get<double>(mvp.at("lookahead_s")), 200.0);
+  // A flag where a number belongs is refused at its line, by the strategy's rule.
+  expectError(kGood + "strategy_params:\n  orca:\n    time_horizon_s: true\n", 21, "strategy_params.orca",
+              "time_horizon_s = true must be a number");
 }
 
 }  // namespace

@@ -1,12 +1,13 @@
 // Reports of real runs: flown through the io layer from a fixture scenario and from paper case 6 (600 s), then
 // written, read back and checked for what the page needs, determinism, self-containment and size.
-#include "report/page_data.hpp"
-#include "report/trace.hpp"
+#include "page_data.hpp"
+#include "trace.hpp"
 
 #include "test_support.hpp"
 
-#include <deconflict/io.hpp>
-#include <deconflict/report.hpp>
+#include <deconflict/io/scenario.hpp>
+#include <deconflict/io/summary.hpp>
+#include <deconflict/report/report.hpp>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -43,6 +44,15 @@ bool containsTime(const nlohmann::json& t, double time) {
   for (const auto& v : t)
     if (v.is_number() && std::abs(v.get<double>() - time) < 1e-6) return true;
   return false;
+}
+
+TEST(PageData, ARunIsNamedByItsDirectoryNotByItsPath) {
+  const auto dir = flyFixture(scratchDir() / "named-run");
+  report::Run run = readRun(dir);
+  EXPECT_EQ(runData(run, {})["dir"], "named-run");
+  run.dir = dir.string() + "/";  // as a shell completes it
+  EXPECT_EQ(runData(run, {})["dir"], "named-run");
+  EXPECT_THAT(pageData({run}, {}, nullptr).dump(), ::testing::Not(HasSubstr(dir.parent_path().string())));
 }
 
 TEST(PageData, DecimatedRunKeepsPhaseChangesAndTheMinimum) {

@@ -1,6 +1,7 @@
 // Prediction over a set: tube containment, the clearance against a brute-force minimum, the ownship predictor
 // against the fixed-wing model it stands for.
-#include <deconflict/model.hpp>
+#include <deconflict/model/fixed_wing.hpp>
+#include <deconflict/model/intruder_motion.hpp>
 #include <deconflict/robust/prediction.hpp>
 
 #include <gtest/gtest.h>

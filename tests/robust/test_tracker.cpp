@@ -1,5 +1,6 @@
 // Intruder tracking: convergence per motion model with exact reports, track bookkeeping, noise, bad input.
-#include <deconflict/model.hpp>
+#include <deconflict/model/fixed_wing.hpp>
+#include <deconflict/model/intruder_motion.hpp>
 #include <deconflict/robust/tracker.hpp>
 
 #include <gtest/gtest.h>

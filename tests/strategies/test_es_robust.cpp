@@ -2,8 +2,12 @@
 // encounters, its parameters.
 #include "test_support.hpp"
 
-#include <deconflict/encounter_model.hpp>
-#include <deconflict/io.hpp>
+#include <deconflict/encounters/generator.hpp>
+#include <deconflict/eval/flight.hpp>
+#include <deconflict/io/encounter_model.hpp>
+#include <deconflict/io/scenario.hpp>
+#include <deconflict/sim/simulate.hpp>
+#include <deconflict/strategies/registry.hpp>
 #include <deconflict/strategies/es_robust.hpp>
 
 #include <gtest/gtest.h>

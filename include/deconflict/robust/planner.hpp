@@ -10,8 +10,8 @@
 ///
 /// Allocation: buffers are sized at construction (max intruders x models, horizon nodes); decide allocates nothing.
 
-#include <deconflict/avoidance.hpp>
-#include <deconflict/roots.hpp>
+#include <deconflict/core/avoidance.hpp>
+#include <deconflict/core/roots.hpp>
 #include <deconflict/robust/prediction.hpp>
 
 #include <cstddef>
