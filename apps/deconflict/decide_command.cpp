@@ -1,34 +1,47 @@
-// deconflict decide: the JSON-lines decision service (docs/design.md section 6.4). One stateless decision per line.
+// deconflict decide: the JSON-lines decision services (docs/design.md section 6.4): one stateless ES decision per
+// line, or a stateful es-robust session (--strategy es-robust).
 #include "commands.hpp"
 
 #include <deconflict/io/decide.hpp>
 
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <string>
 
 namespace deconflict::app {
 namespace {
 
-void serve() {
+void serve(const std::string& strategy) {
   std::ios::sync_with_stdio(false);
+  std::optional<io::RobustDecideSession> session;
+  if (strategy == "es-robust") session.emplace();
   std::string line;
   for (int number = 1; std::getline(std::cin, line); ++number) {
-    const std::string answer = io::decideLine(line, number);
+    const std::string answer = session ? session->line(line, number) : io::decideLine(line, number);
     if (answer.empty()) continue;  // blank line
     std::cout << answer << '\n' << std::flush;
   }
 }
 
 const CommandRegistrar reg{20, [](CLI::App& root) {
-  CLI::App* sub = root.add_subcommand("decide", "Answer one ES decision per JSON line on stdin, on stdout");
+  auto strategy = std::make_shared<std::string>("es");
+  CLI::App* sub = root.add_subcommand("decide", "Answer one decision per JSON line on stdin, on stdout");
+  sub->add_option("--strategy", *strategy,
+                  "es: one stateless ES decision per line (default); es-robust: a stateful session, tracks kept "
+                  "from line to line (each line needs t_s)")
+      ->check(CLI::IsMember({"es", "es-robust"}))
+      ->capture_default_str();
   sub->footer(
       "Input line: {\"ownship\":{\"position_m\":[x,y,z],\"velocity_mps\":[vx,vy,vz]},\"intruders\":[{\"id\":\"b1\","
       "\"position_m\":[...],\"velocity_mps\":[...]}],\"params\":{\"r_safe_m\":556,\"c_r\":0.01,\"mode\":\"auto\","
       "\"climb_max_deg\":30,\"dive_max_deg\":30}}\n"
       "A bad line answers {\"error\":\"line N: <field>: <what>\"} and the service goes on.\n"
       "Example: echo '{\"ownship\":{\"position_m\":[0,0,0],\"velocity_mps\":[50,0,0]},\"intruders\":[{\"id\":\"b\","
-      "\"position_m\":[3000,50,0],\"velocity_mps\":[-50,0,0]}]}' | deconflict decide");
-  sub->callback([] { serve(); });
+      "\"position_m\":[3000,50,0],\"velocity_mps\":[-50,0,0]}]}' | deconflict decide\n"
+      "es-robust: the same line with \"t_s\":0 (then 1, 2, ...), optional \"plan\":{\"position_m\":[...],"
+      "\"velocity_mps\":[...],\"heading_rate_deg_s\":0} on the first line; see docs/design.md section 6.4.");
+  sub->callback([strategy] { serve(*strategy); });
 }};
 
 }  // namespace

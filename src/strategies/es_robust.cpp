@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace deconflict::strategies {
 
@@ -115,6 +116,7 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
 
   core::StrategyOutput out;
   const double t = input.t_s;
+  telemetry_.return_margin_m = std::numeric_limits<double>::quiet_NaN();  // set when the way back is predicted
 
   const bool was_avoiding = phase_ == core::Phase::kAvoiding;
   // The way back: the plan-tracking law, its plan time re-timed to the point abeam the ownship.

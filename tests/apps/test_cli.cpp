@@ -144,6 +144,29 @@ TEST(Cli, DecideServesEveryLineAndSkipsBlankOnes) {
   EXPECT_FALSE(nlohmann::json::parse(l3)["conflict"].get<bool>());
 }
 
+TEST(Cli, DecideEsRobustKeepsTracksFromLineToLine) {
+  const fs::path dir = scratch("decide-robust");
+  fs::create_directories(dir);
+  std::ofstream in(dir / "in.jsonl");
+  for (int t = 0; t < 3; ++t) {
+    in << R"({"t_s":)" << t << R"(,"ownship":{"position_m":[)" << 50 * t
+       << R"(,0,0],"velocity_mps":[50,0,0]},"intruders":[{"id":"b","position_m":[)" << 3000 - 100 * t
+       << R"(,50,0],"velocity_mps":[-50,0,0]}]})" << "\n";
+  }
+  in << R"({"t_s":1,"ownship":{"position_m":[0,0,0],"velocity_mps":[50,0,0]},"intruders":[]})" << "\n";
+  in.close();
+  const Output o = shell(kCli + " decide --strategy es-robust < " + (dir / "in.jsonl").string());
+  ASSERT_EQ(o.status, 0) << o.text;
+  std::istringstream lines(o.text);
+  std::vector<nlohmann::json> out;
+  for (std::string l; std::getline(lines, l);) out.push_back(nlohmann::json::parse(l));
+  ASSERT_EQ(out.size(), 4u) << o.text;
+  EXPECT_EQ(out[2]["tracks"][0]["reports"], 3);
+  EXPECT_EQ(out[2]["phase"], "avoiding");
+  EXPECT_EQ(out[3]["error"].get<std::string>().rfind("line 4: t_s: must be after", 0), 0u) << out[3].dump();
+  EXPECT_NE(shell(kCli + " decide --strategy fftc < /dev/null").status, 0);
+}
+
 TEST(Cli, PaperWritesJsonAndMarkdown) {
   const fs::path out = scratch("paper");
   const Output o = shell(kCli + " paper --out " + out.string());

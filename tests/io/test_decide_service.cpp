@@ -95,3 +95,103 @@ TEST(DecideService, BadLinesAnswerWithTheLineAndField) {
 
 }  // namespace
 }  // namespace deconflict::io
+
+// ---- the stateful es-robust session -------------------------------------------------------------------------------
+
+namespace deconflict::io {
+namespace {
+
+// An ownship at 50 m/s along +x and, by id, intruders whose states at time t the caller gives.
+json robustLine(double t, const json& intruders) {
+  return {{"t_s", t},
+          {"ownship", {{"position_m", {50.0 * t, 0.0, 0.0}}, {"velocity_mps", {50.0, 0.0, 0.0}}}},
+          {"intruders", intruders}};
+}
+
+json turningIntruder(double t, const char* id, double rate_rad_s) {
+  // A helix of 60 m/s horizontal speed about (2500, 500), starting towards -x.
+  const double g = kPi + rate_rad_s * t;
+  const Vec3 c(2500.0, 500.0 + 60.0 / rate_rad_s, 0.0);
+  const Vec3 p = c + (60.0 / rate_rad_s) * Vec3(std::sin(g - kPi), -std::cos(g - kPi), 0.0);
+  return {{"id", id}, {"position_m", {p.x(), p.y(), p.z()}}, {"velocity_mps", {60.0 * std::cos(g), 60.0 * std::sin(g), 0.0}}};
+}
+
+json sessionLine(RobustDecideSession& s, const json& in, int n) { return json::parse(s.line(in.dump(), n)); }
+
+TEST(RobustDecideSession, TracksPersistAcrossLinesAndEstimateTheTurn) {
+  RobustDecideSession s;
+  const double rate = degToRad(4.0);
+  json out;
+  for (int k = 0; k < 3; ++k) out = sessionLine(s, robustLine(k, json::array({turningIntruder(k, "b7", rate)})), k + 1);
+  ASSERT_FALSE(out.contains("error")) << out.dump();
+  ASSERT_EQ(out["tracks"].size(), 1u);
+  EXPECT_EQ(out["tracks"][0]["id"], "b7");
+  EXPECT_EQ(out["tracks"][0]["reports"], 3);
+  EXPECT_NEAR(out["tracks"][0]["turn_rate_rad_s"].get<double>(), rate, 1e-6);
+  EXPECT_GT(out["tracks"][0]["model_weights"]["ct"].get<double>(), 0.9);
+  for (const char* key : {"heading_rad", "elevation_rad", "speed_mps", "mode", "status", "velocity_mps"}) {
+    EXPECT_TRUE(out["command"].contains(key)) << key;
+  }
+  EXPECT_TRUE(out.contains("phase"));
+}
+
+TEST(RobustDecideSession, TimeGoingBackwardsOrRepeatingIsAnErrorAndChangesNothing) {
+  RobustDecideSession s;
+  const json b = json::array({{{"id", "b"}, {"position_m", {3000, 50, 0}}, {"velocity_mps", {-50, 0, 0}}}});
+  const json first = sessionLine(s, robustLine(10.0, b), 1);
+  ASSERT_FALSE(first.contains("error")) << first.dump();
+  for (double t : {10.0, 9.0}) {
+    const json bad = sessionLine(s, robustLine(t, b), 2);
+    ASSERT_TRUE(bad.contains("error"));
+    EXPECT_NE(bad["error"].get<std::string>().find("line 2: t_s: must be after the previous line's t_s = 10"),
+              std::string::npos)
+        << bad.dump();
+  }
+  // The track saw one report: the bad lines did not touch it.
+  const json next = sessionLine(s, robustLine(11.0, b), 3);
+  EXPECT_EQ(next["tracks"][0]["reports"], 2);
+}
+
+TEST(RobustDecideSession, LateIntruderStartsATrackAndASilentOneIsDropped) {
+  RobustDecideSession s;
+  const json a = {{"id", "early"}, {"position_m", {4000, 900, 0}}, {"velocity_mps", {-50, 0, 0}}};
+  const json late = {{"id", "late"}, {"position_m", {-2000, 3000, 0}}, {"velocity_mps", {10, -40, 0}}};
+  sessionLine(s, robustLine(0, json::array({a})), 1);
+  json out = sessionLine(s, robustLine(1, json::array({a, late})), 2);
+  ASSERT_EQ(out["tracks"].size(), 2u);
+  EXPECT_EQ(out["tracks"][1]["id"], "late");
+  EXPECT_EQ(out["tracks"][1]["reports"], 1);
+  // "early" stops reporting; after the tracker's 5 s of silence its track is gone.
+  for (int k = 2; k <= 7; ++k) out = sessionLine(s, robustLine(k, json::array({late})), k + 1);
+  ASSERT_EQ(out["tracks"].size(), 1u);
+  EXPECT_EQ(out["tracks"][0]["id"], "late");
+  // And it may come back: a new track, one report.
+  out = sessionLine(s, robustLine(8, json::array({late, a})), 9);
+  EXPECT_EQ(out["tracks"][1]["id"], "early");
+  EXPECT_EQ(out["tracks"][1]["reports"], 1);
+}
+
+TEST(RobustDecideSession, BadLinesNameTheirField) {
+  RobustDecideSession s;
+  auto error = [&](const json& in) { return sessionLine(s, in, 4)["error"].get<std::string>(); };
+  json in = robustLine(0, json::array());
+  in.erase("t_s");
+  EXPECT_EQ(error(in), "line 4: t_s: missing (a stateful session needs the time of every line)");
+  in = robustLine(0, json::array({{{"id", "b"}, {"position_m", {1, 2, 3}}, {"velocity_mps", {1, 2, 3}}},
+                                  {{"id", "b"}, {"position_m", {4, 5, 6}}, {"velocity_mps", {1, 2, 3}}}}));
+  EXPECT_EQ(error(in), "line 4: intruders[1].id: \"b\" appears twice");
+  EXPECT_EQ(s.line("", 5), "");
+  EXPECT_NE(s.line("{nope", 6).find("line 6: json: not valid JSON"), std::string::npos);
+  // The session opens with the first good line's params; a later line may not change them.
+  in = robustLine(0, json::array());
+  in["params"] = {{"r_safe_m", 400}};
+  EXPECT_FALSE(sessionLine(s, in, 7).contains("error"));
+  in = robustLine(1, json::array());
+  in["params"] = {{"r_safe_m", 500}};
+  EXPECT_EQ(error(in), "line 4: params: cannot change within a session (the first line's hold)");
+  in["params"] = {{"r_safe_m", 400}};
+  EXPECT_FALSE(sessionLine(s, in, 8).contains("error"));
+}
+
+}  // namespace
+}  // namespace deconflict::io

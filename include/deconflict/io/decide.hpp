@@ -1,7 +1,9 @@
 #pragma once
 /// @file decide.hpp
-/// The JSON-lines decision service (docs/design.md section 6.4): one stateless core::decide per line.
+/// The JSON-lines decision services (docs/design.md section 6.4): one stateless ES decision (core::decide) per
+/// line, or a stateful es-robust session whose tracks persist from line to line.
 
+#include <memory>
 #include <string>
 
 namespace deconflict::io {
@@ -9,5 +11,28 @@ namespace deconflict::io {
 /// Returns the output line (no newline), `{"error":"line N: <field>: <what>"}` for a bad line, and an empty string
 /// for a blank line (skipped by the caller). Doubles are printed round-trip exact.
 std::string decideLine(const std::string& line, int line_number);
+
+/// `deconflict decide --strategy es-robust`: an es-robust strategy fed one line at a time. Each line carries `t_s`
+/// (increasing), the ownship (`position_m`, `velocity_mps`, optional `bank_deg`) and the intruders (string `id`,
+/// `position_m`, `velocity_mps`); tracks are keyed by the intruder ids and persist across lines (an intruder may
+/// appear late or leave; a track silent for the tracker's drop time is dropped). The first good line opens the
+/// session with its `params` (the keys of the stateless service) and `plan` (`position_m`, `velocity_mps`,
+/// `heading_rate_deg_s`; default: the ownship's state then, flown straight on), which later lines may repeat but not
+/// change. The answer has the stateless service's command fields plus `speed_mps`, the phase, the way back's
+/// margin and each track's estimated motion. A bad line, or one whose time goes backwards or repeats, is answered
+/// with `{"error":"line N: <field>: <what>"}` and changes nothing.
+class RobustDecideSession {
+ public:
+  RobustDecideSession();
+  ~RobustDecideSession();
+  RobustDecideSession(RobustDecideSession&&) noexcept;
+  RobustDecideSession& operator=(RobustDecideSession&&) noexcept;
+  /// The output line (no newline); empty for a blank line.
+  std::string line(const std::string& text, int line_number);
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 }  // namespace deconflict::io

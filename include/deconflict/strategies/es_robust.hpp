@@ -43,7 +43,9 @@ struct EsRobustParams {
 
 /// What the last decision saw and chose, for traces, reports and tests.
 struct EsRobustTelemetry {
-  double return_margin_m = 0.0;   ///< margin of the plan-tracking path (the conflict test)
+  /// Margin of the plan-tracking path (the conflict test), when this decision predicted it (NaN otherwise: while
+  /// avoiding it is predicted only once the reference itself is clear).
+  double return_margin_m = 0.0;
   robust::PlanResult plan;        ///< the search's result during avoidance
 };
 
