@@ -3,7 +3,7 @@
 #include "test_support.hpp"
 
 #include <deconflict/encounters/generator.hpp>
-#include <deconflict/eval/flight.hpp>
+#include <deconflict/eval/sweep.hpp>
 #include <deconflict/io/encounter_model.hpp>
 #include <deconflict/io/scenario.hpp>
 #include <deconflict/sim/simulate.hpp>
@@ -116,11 +116,9 @@ TEST(EsRobustProperty, ClearCommandsAreExactlyAtTheBoundary) {
 }
 
 // Records the phase of every decision.
-class PhaseLog final : public core::Strategy {
+class PhaseLog final : public sim::Pilot {
  public:
-  explicit PhaseLog(std::unique_ptr<core::Strategy> inner) : inner_(std::move(inner)) {}
-  std::string_view name() const noexcept override { return inner_->name(); }
-  core::Provenance provenance() const noexcept override { return inner_->provenance(); }
+  explicit PhaseLog(std::unique_ptr<Strategy> inner) : inner_(std::move(inner)) {}
   core::StrategyOutput decide(const core::StrategyInput& input) override {
     const core::StrategyOutput out = inner_->decide(input);
     phases.push_back(out.phase);
@@ -130,7 +128,7 @@ class PhaseLog final : public core::Strategy {
   std::vector<core::Phase> phases;
 
  private:
-  std::unique_ptr<core::Strategy> inner_;
+  std::unique_ptr<Strategy> inner_;
 };
 
 // Hysteresis: over a seeded set of default encounters, avoidance never stops for one sample and starts again, nor
@@ -140,8 +138,8 @@ TEST(EsRobustRegression, NoEpisodeFlipsOnConsecutiveSamples) {
   int flips = 0, blips = 0, episodes = 0, losses = 0;
   for (std::uint64_t index = 0; index < 300; ++index) {
     const encounters::Encounter e = encounters::generateEncounter(model, 1, index);
-    PhaseLog log(io::makeSweepStrategy("es-robust", e.scenario));
-    const encounters::Outcome o = encounters::fly(e.scenario, log);
+    PhaseLog log(makeStrategy("es-robust", e.scenario));
+    const eval::Outcome o = eval::flyEncounter(e.scenario, log);
     losses += o.loss_of_separation ? 1 : 0;
     const auto& p = log.phases;
     for (std::size_t k = 0; k + 2 < p.size(); ++k) {
@@ -165,7 +163,7 @@ TEST(EsRobustRegression, PaperCases) {
   const double golden[7] = {561.689891, 561.858024, 561.72092, 454.563108, 454.690686, 468.10623, 556.141102};
   for (int c = 1; c <= 7; ++c) {
     const io::LoadedScenario loaded = io::loadScenario(kSource + "/scenarios/paper/case" + std::to_string(c) + ".yaml");
-    auto s = makeStrategy("es-robust", io::strategyContext(loaded.scenario));
+    auto s = makeStrategy("es-robust", loaded.scenario);
     const sim::RunResult r = sim::simulate(loaded.scenario, *s);
     EXPECT_FALSE(r.metrics.loss_of_separation) << "case " << c;
     EXPECT_GT(r.metrics.d_min_m, loaded.scenario.guidance.avoidance.r_safe_m) << "case " << c;
@@ -210,7 +208,7 @@ TEST(EsRobustParameters, OverridesAreValidatedAndListed) {
   const EsRobustStrategy s(c);
   EXPECT_EQ(s.params().planner.horizon_s, 45.0);
   EXPECT_EQ(s.params().tube.horizontal_acceleration_mps2, 1.0);
-  EXPECT_EQ(strategyParameters(s).front().first, "horizon_s");
+  EXPECT_EQ(s.parameters().front().first, "horizon_s");
   c.strategy_params["es-robust"]["horizon"] = 45.0;
   try {
     (void)EsRobustStrategy(c);
