@@ -128,6 +128,17 @@ void PlannedPath::sample(double t0_s, double ds_s, std::span<Vec3> positions, st
   sampleHelix(first.position_m, first.velocity_mps, heading_rate_, ds_s, positions.first(n), velocities.first(n));
 }
 
+double PlannedPath::abeamTime(const Vec3& position_m, double t_guess_s, int steps) const noexcept {
+  double t = t_guess_s;
+  for (int k = 0; k < steps; ++k) {
+    const PlanSample g = at(t);
+    const double step = (g.position_m - position_m).dot(g.velocity_mps) / g.velocity_mps.squaredNorm();
+    t -= step;
+    if (!(std::abs(step) >= 1e-9)) break;
+  }
+  return t;
+}
+
 double PlannedPath::headingRateAt(double t_s) const noexcept {
   if (!records_) return heading_rate_;
   return recordedAt(*records_, t_s).headingRate();

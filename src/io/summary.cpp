@@ -116,6 +116,7 @@ nlohmann::ordered_json summaryJson(const LoadedScenario& loaded, const eval::Sce
   j["speed_min_mps"] = number(m.speed_min_mps);
   j["speed_max_mps"] = number(m.speed_max_mps);
   j["max_path_deviation_m"] = number(m.cost.max_path_deviation_m);
+  j["max_plan_offset_m"] = number(m.cost.max_plan_offset_m);
   j["commands_within_limits"] = m.commands_within_limits;
   j["decisions"] = m.decisions;
   j["no_avoidance_d_min_m"] = number(no_avoidance.metrics.d_min_m);

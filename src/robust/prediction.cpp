@@ -379,11 +379,9 @@ void OwnshipPredictor::hold(const OwnshipKinematics& start, const HoldCommand& c
 
 TrackingCommand trackingCommand(const core::PlannedPath& plan, const Vec3& position_m, double plan_t_guess_s,
                                 double t_sam_s, double lookahead_s) noexcept {
-  // One Newton step: its derivative |V_plan|^2 drops the curvature term (exact for a line; a helix's abeam point
-  // moves by a sample's worth per call, which one step follows to micrometres).
-  const core::PlanSample guess = plan.at(plan_t_guess_s);
+  // One step (a helix's abeam point moves by a sample's worth per call, which one step follows to micrometres).
   TrackingCommand c;
-  c.plan_t_s = plan_t_guess_s - (guess.position_m - position_m).dot(guess.velocity_mps) / guess.velocity_mps.squaredNorm();
+  c.plan_t_s = plan.abeamTime(position_m, plan_t_guess_s);
   c.velocity_mps = plan.returnVelocity(c.plan_t_s, t_sam_s, position_m, 1.0 / lookahead_s);
   return c;
 }

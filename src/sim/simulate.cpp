@@ -168,6 +168,12 @@ void CostObserver::onNode(const NodeView& node) {
   const Vec3& p = node.own->state().position_m;
   cost_.max_path_deviation_m =
       std::max(cost_.max_path_deviation_m, (p - node.pilot->plannedAt(node.t_s).position_m).norm());
+  // Warm-started from the last node's abeam time; eight steps reach a nanosecond unless the ownship is farther from
+  // a helix than its turn radius, where "the nearest point of the path" stops being one point.
+  abeam_t_s_ = plan_.abeamTime(p, first_node_ ? node.t_s : abeam_t_s_ + (node.t_s - last_node_t_s_), 8);
+  last_node_t_s_ = node.t_s;
+  first_node_ = false;
+  cost_.max_plan_offset_m = std::max(cost_.max_plan_offset_m, (p - plan_.at(abeam_t_s_).position_m).norm());
   if (node.final) {
     // Along-track lag behind the original (not re-timed) plan at the end.
     const core::PlanSample end = plan_.at(node.t_s);

@@ -44,6 +44,29 @@ TEST(PlannedPath, VelocityIsDerivativeOfPosition) {
   }
 }
 
+// The point abeam: one step is exact for a line; for a helix, a few steps from a guess 10 s off reach the point
+// whose tangent is orthogonal to the offset, at the offset's distance, over seeded offsets below the turn radius.
+TEST(PlannedPath, AbeamTimeFindsThePointWhoseTangentIsOrthogonal) {
+  const PlannedPath line(Vec3(10, -5, 100), Vec3(30, 40, 2), 0.0);
+  const Vec3 off = line.at(17.0).position_m + Vec3(-40, 30, 0) * 3.0;  // horizontal, orthogonal to the track
+  EXPECT_NEAR(line.abeamTime(off, 3.0), 17.0, 1e-12);
+
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const PlannedPath helix(Vec3(0, 0, 500), Vec3(50, 0, 3), 0.05);  // turn radius about 1 km
+  for (int k = 0; k < 2000; ++k) {
+    const double t = 100.0 * u(rng);
+    const PlanSample at = helix.at(t);
+    Vec3 n = Vec3(u(rng), u(rng), u(rng)).normalized();
+    n -= n.dot(at.velocity_mps.normalized()) * at.velocity_mps.normalized();  // orthogonal to the tangent
+    const double d = 300.0 * std::abs(u(rng));
+    const Vec3 p = at.position_m + d * n.normalized();
+    const double found = helix.abeamTime(p, t + 10.0 * u(rng), 40);
+    EXPECT_NEAR(found, t, 1e-6) << k;
+    EXPECT_NEAR((p - helix.at(found).position_m).norm(), d, 1e-6) << k;
+  }
+}
+
 TEST(PlannedPath, ZeroSpeedThrows) {
   EXPECT_THROW(PlannedPath({0, 0, 0}, {0, 0, 0}, 0.0), PreconditionError);
   EXPECT_THROW(PlannedPath({0, 0, NAN}, {1, 0, 0}, 0.0), PreconditionError);

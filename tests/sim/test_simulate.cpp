@@ -152,6 +152,9 @@ TEST(CostObserver, CountsTimeOffPlanFirstAlertAndPathDeviation) {
   EXPECT_EQ(c.mode_counts[static_cast<std::size_t>(core::Mode::kHorizontal)], 4);
   EXPECT_GT(c.max_path_deviation_m, 50.0);   // it turned off the straight plan and never came back
   EXPECT_GT(c.extra_distance_m, 1.0);        // and lags behind it
+  // The offset from the plan's path ignores the lag: it is the sideways part of the deviation.
+  EXPECT_GT(c.max_plan_offset_m, 50.0);
+  EXPECT_LE(c.max_plan_offset_m, c.max_path_deviation_m + 1e-9);
   EXPECT_GT(c.turn_effort_deg, 0.0);
   EXPECT_EQ(c.elevation_effort_deg_s, 0.0);  // level throughout
 }

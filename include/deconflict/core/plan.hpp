@@ -58,6 +58,12 @@ class PlannedPath {
   /// ulps per node). No allocation.
   void sample(double t0_s, double ds_s, std::span<Vec3> positions, std::span<Vec3> velocities) const noexcept;
 
+  /// The plan time of the point abeam `position` ((P(t) - p) . V(t) = 0): `steps` Gauss-Newton steps from
+  /// `t_guess`, each t -= (P(t) - p) . V(t) / |V(t)|^2 (exact in one step for a line; for a helix each step shrinks
+  /// the error by about (distance to the path) / (turn radius)), stopping early once a step is below 1 ns. No
+  /// allocation.
+  double abeamTime(const Vec3& position_m, double t_guess_s, int steps = 1) const noexcept;
+
   /// The velocity that flies the plan and pulls back onto it: v_plan(t + t_sam) + k (p_plan(t) - p). On the plan
   /// it is the planned velocity one sample ahead, which the ideal-response model then flies exactly; off it the
   /// position error decays with a time constant of about 1 / k. Used by ES's nominal flight and the baselines.

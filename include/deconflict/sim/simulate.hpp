@@ -62,6 +62,9 @@ struct FlightCost {
   int infeasible_samples = 0;
   int inside_samples = 0;
   double max_path_deviation_m = 0.0;  ///< from the strategy's (re-timed) plan, at the observed nodes
+  /// From the original plan's path, timing ignored (the distance to its point abeam the ownship): the same yardstick
+  /// for every strategy, whatever it re-times its plan to.
+  double max_plan_offset_m = 0.0;
   double time_off_plan_s = 0.0;       ///< decisions in a non-nominal phase, times t_sam
   double extra_distance_m = 0.0;      ///< along-track lag behind the original plan at the end of the flight
   double turn_effort_deg = 0.0;       ///< sum over decisions of |applied turn rate - planned rate| * t_sam
@@ -144,6 +147,8 @@ class CostObserver final : public Observer {
   FlightCost& cost_;
   core::PlannedPath plan_;
   double t_sam_s_;
+  double abeam_t_s_ = 0.0, last_node_t_s_ = 0.0;  // the plan time abeam the ownship at the last node
+  bool first_node_ = true;
 };
 
 /// Trace rows of every observed node to a sink: the ownship (with the decision in force), then each intruder.
