@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace deconflict::encounters {
@@ -121,10 +122,18 @@ void EncounterModel::validate() const {
   }
   if (!(total > 0.0)) fail("sum of intruder_count_weights", total, "must be > 0");
   checkRange("t_ca_s", t_ca_s, t_sam_s, duration_s);
-  checkRange("horizontal_miss_fraction", horizontal_miss_fraction, 0.0, 1.0);
-  checkRange("vertical_miss_fraction", vertical_miss_fraction, -1.0, 1.0);
+  checkRange("horizontal_miss_fraction", horizontal_miss_fraction, 0.0, 10.0);
+  checkRange("vertical_miss_fraction", vertical_miss_fraction, -10.0, 10.0);
+  requireFinite(kFn, "miss_min_fraction", miss_min_fraction);
+  if (!(miss_min_fraction >= 0.0 && miss_min_fraction < 10.0)) fail("miss_min_fraction", miss_min_fraction, "must be in [0, 10)");
   requireFinite(kFn, "miss_max_fraction", miss_max_fraction);
-  if (!(miss_max_fraction > 0.0 && miss_max_fraction <= 1.0)) fail("miss_max_fraction", miss_max_fraction, "must be in (0, 1]");
+  if (!(miss_max_fraction > miss_min_fraction && miss_max_fraction <= 10.0)) {
+    fail("miss_max_fraction", miss_max_fraction, "must be in (miss_min_fraction = " + detail::str(miss_min_fraction) + ", 10]");
+  }
+  requireFinite(kFn, "plan_clearance_min_fraction", plan_clearance_min_fraction);
+  if (!(plan_clearance_min_fraction >= 0.0 && plan_clearance_min_fraction <= 10.0)) {
+    fail("plan_clearance_min_fraction", plan_clearance_min_fraction, "must be in [0, 10]");
+  }
   checkRange("intruder_speed_mps", intruder_speed_mps, 1.0, 1000.0);
   checkRange("encounter_angle_rad", encounter_angle_rad, -kPi, kPi);
   checkRange("intruder_climb_rad", intruder_climb_rad, -degToRad(60.0), degToRad(60.0));
@@ -162,6 +171,17 @@ bool speedInside(const model::IntruderMotion& m, double duration_s, const Range&
     const double s = v.norm();
     if (s < limits.lo || s > limits.hi) return false;
     if (t >= duration_s) return true;
+  }
+}
+
+// The smallest distance between an intruder's true path and the ownship's plan, at t = 0, every dt and at the end.
+double closestToPlan(const model::IntruderMotion& m, const core::PlannedPath& plan, double duration_s, double dt_s) {
+  double closest = std::numeric_limits<double>::infinity();
+  for (double t = 0.0;; t = std::min(t + dt_s, duration_s)) {
+    Vec3 p, v;
+    m.stateAt(t, p, v);
+    closest = std::min(closest, (p - plan.at(t).position_m).norm());
+    if (t >= duration_s) return closest;
   }
 }
 
@@ -290,7 +310,7 @@ Encounter generateEncounter(const EncounterModel& model, std::uint64_t seed, std
       const double along = -d.vertical_miss_m * v_rel.z() / v_rel_h;
       const Vec3 miss = d.horizontal_miss_m * n_h + d.vertical_miss_m * Vec3::UnitZ() + along * u_h;
       d.miss_m = miss.norm();
-      if (!(d.miss_m < model.miss_max_fraction * r_safe)) continue;
+      if (!(d.miss_m < model.miss_max_fraction * r_safe && d.miss_m >= model.miss_min_fraction * r_safe)) continue;
 
       model::IntruderMotion m =
           buildMotion(model, rng, d.motion, own.position_m + miss, v_b, d.t_ca_s, d.motion_parameter);
@@ -299,6 +319,10 @@ Encounter generateEncounter(const EncounterModel& model, std::uint64_t seed, std
       if (!((p0 - s.ownship.position_m).norm() >= model.min_initial_range_factor * alert)) continue;
       if (d.motion != MotionType::kNone && d.motion != MotionType::kConstantTurn &&
           !speedInside(m, model.duration_s, model.intruder_speed_limits_mps)) {
+        continue;
+      }
+      if (model.plan_clearance_min_fraction > 0.0 &&
+          closestToPlan(m, plan, model.duration_s, 0.1 * model.t_sam_s) < model.plan_clearance_min_fraction * r_safe) {
         continue;
       }
       sim::IntruderSpec spec;

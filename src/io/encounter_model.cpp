@@ -89,8 +89,8 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
   }
   if (auto* i = t.find("intruders")) {
     const Map im(r, *i,
-                 {"count_weights", "t_ca_s", "horizontal_miss_fraction", "vertical_miss_fraction", "miss_max_fraction",
-                  "speed_mps", "encounter_angle_deg", "climb_deg", "min_initial_range_factor", "speed_limits_mps"});
+                 {"count_weights", "t_ca_s", "horizontal_miss_fraction", "vertical_miss_fraction", "miss_min_fraction",
+                  "miss_max_fraction", "plan_clearance_min_fraction", "speed_mps", "encounter_angle_deg", "climb_deg", "min_initial_range_factor", "speed_limits_mps"});
     if (auto* e = im.find("count_weights")) {
       m.intruder_count_weights = weights(r, *e);
       if (m.intruder_count_weights.size() > encounters::kMaxIntruders) {
@@ -100,7 +100,9 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
     if (auto* e = im.find("t_ca_s")) m.t_ca_s = range(r, *e);
     if (auto* e = im.find("horizontal_miss_fraction")) m.horizontal_miss_fraction = range(r, *e);
     if (auto* e = im.find("vertical_miss_fraction")) m.vertical_miss_fraction = range(r, *e);
-    if (auto* e = im.find("miss_max_fraction")) m.miss_max_fraction = probability(r, *e);
+    if (auto* e = im.find("miss_min_fraction")) m.miss_min_fraction = r.nonNegative(*e);
+    if (auto* e = im.find("miss_max_fraction")) m.miss_max_fraction = r.nonNegative(*e);
+    if (auto* e = im.find("plan_clearance_min_fraction")) m.plan_clearance_min_fraction = r.nonNegative(*e);
     if (auto* e = im.find("speed_mps")) m.intruder_speed_mps = range(r, *e);
     if (auto* e = im.find("encounter_angle_deg")) m.encounter_angle_rad = range(r, *e, kDeg);
     if (auto* e = im.find("climb_deg")) m.intruder_climb_rad = range(r, *e, kDeg);
@@ -167,7 +169,9 @@ nlohmann::ordered_json encounterModelJson(const EncounterModel& m) {
                     {"t_ca_s", range(m.t_ca_s)},
                     {"horizontal_miss_fraction", range(m.horizontal_miss_fraction)},
                     {"vertical_miss_fraction", range(m.vertical_miss_fraction)},
+                    {"miss_min_fraction", m.miss_min_fraction},
                     {"miss_max_fraction", m.miss_max_fraction},
+                    {"plan_clearance_min_fraction", m.plan_clearance_min_fraction},
                     {"speed_mps", range(m.intruder_speed_mps)},
                     {"encounter_angle_deg", range(m.encounter_angle_rad, kDeg)},
                     {"climb_deg", range(m.intruder_climb_rad, kDeg)},

@@ -89,6 +89,27 @@ TEST(EncounterGenerator, WithoutAvoidanceTheClosestApproachHappensWherePlaced) {
   EXPECT_GT(exact_checked, 20);
 }
 
+// The near-miss model: every built miss in [1.2, 3) r_safe, and flown with `none` no intruder ever comes within
+// 1.2 r_safe (the plan clearance is checked every t_sam / 10; the continuous minimum may dip below by the sampling's
+// curvature term, a few centimetres at these speeds).
+TEST(EncounterGenerator, NearMissModelHasNoRealConflict) {
+  const EncounterModel model =
+      io::loadEncounterModel(std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/encounters/near-miss.yaml");
+  EXPECT_EQ(model.miss_min_fraction, 1.2);
+  for (std::uint64_t index = 0; index < 300; ++index) {
+    const auto e = encounters::generateEncounter(model, 2, index);
+    const double r_safe = e.scenario.guidance.avoidance.r_safe_m;
+    auto none = strategies::makeStrategy("none", e.scenario);
+    const auto o = eval::flyEncounter(e.scenario, *none);
+    EXPECT_FALSE(o.loss_of_separation) << "index " << index;
+    for (std::size_t i = 0; i < e.draws.size(); ++i) {
+      EXPECT_GE(e.draws[i].miss_m, 1.2 * r_safe) << "index " << index;
+      EXPECT_LT(e.draws[i].miss_m, 3.0 * r_safe) << "index " << index;
+      EXPECT_GT(o.intruder_d_min_m[i], 1.2 * r_safe - 0.1) << "index " << index;
+    }
+  }
+}
+
 TEST(EncounterGenerator, ReproducibleFromSeedAndIndexAlone) {
   const EncounterModel model = defaultModel();
   std::vector<encounters::Encounter> forward;
@@ -216,6 +237,10 @@ TEST(EncounterModelFile, BadFilesNameFileLineAndKey) {
   EXPECT_NE(weight.find(":2: motion.weights.spiral: unknown key"), std::string::npos) << weight;
   const std::string cross = errorOf("duration_s: 50\nintruders:\n  t_ca_s: [30, 70]\n");
   EXPECT_NE(cross.find("t_ca_s.hi = 70 must be <= 50"), std::string::npos) << cross;
+  const std::string band = errorOf("intruders:\n  miss_min_fraction: 2\n  miss_max_fraction: 1.5\n");
+  EXPECT_NE(band.find("miss_max_fraction = 1.5 must be in (miss_min_fraction = 2, 10]"), std::string::npos) << band;
+  const std::string negative = errorOf("intruders:\n  plan_clearance_min_fraction: -1\n");
+  EXPECT_NE(negative.find(":2: intruders.plan_clearance_min_fraction"), std::string::npos) << negative;
   const std::string missing = errorOf("[");
   EXPECT_NE(missing.find("syntax"), std::string::npos) << missing;
   try {

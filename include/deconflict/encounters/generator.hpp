@@ -6,8 +6,10 @@
 /// Every encounter is built backwards from chosen closest approaches on the ownship's planned path: for each
 /// intruder a time t_ca, a horizontal and a vertical miss, a speed, an encounter angle and a climb are drawn,
 /// the intruder is put at the planned ownship position at t_ca plus the miss vector (orthogonal to the relative
-/// velocity there), and its true motion is run back to t = 0. Without avoidance every intruder is therefore a
-/// real conflict (the miss is below r_safe), with a stationary range at t_ca.
+/// velocity there), and its true motion is run back to t = 0. With the default model every intruder is therefore a
+/// real conflict (the miss is below r_safe), with a stationary range at t_ca; a model whose misses lie above
+/// r_safe and whose plan clearance keeps every true path away from the plan (scenarios/encounters/near-miss.yaml)
+/// has no real conflict at all, and measures nuisance manoeuvres.
 ///
 /// Randomness: one counter-based stream per (seed, index) (SplitMix64 over a counter, portable, no library
 /// distribution), so any encounter is rebuilt from (seed, index) alone, on any machine and in any order.
@@ -65,7 +67,11 @@ struct EncounterModel {
   Range t_ca_s{30.0, 70.0};
   Range horizontal_miss_fraction{0.0, 0.9};  ///< |horizontal miss| / r_safe; the side is a fair coin
   Range vertical_miss_fraction{-0.3, 0.3};   ///< vertical miss / r_safe
+  double miss_min_fraction = 0.0;            ///< |miss vector| / r_safe is at least this (redrawn otherwise)
   double miss_max_fraction = 0.95;           ///< |miss vector| / r_safe stays below this (redrawn otherwise)
+  /// With > 0, an intruder whose true path comes within this * r_safe of the ownship's plan at any time of the
+  /// run (checked every t_sam / 10) is redrawn: no real conflict, whatever the motion does away from t_ca.
+  double plan_clearance_min_fraction = 0.0;
   Range intruder_speed_mps{30.0, 80.0};
   Range encounter_angle_rad{-kPi, kPi};      ///< intruder heading minus ownship heading at t_ca
   Range intruder_climb_rad{degToRad(-10.0), degToRad(10.0)};
