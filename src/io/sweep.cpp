@@ -96,6 +96,7 @@ void appendOutcomeJson(ordered_json& j, const eval::Outcome& o, const sim::Scena
   j["infeasible_samples"] = o.cost.infeasible_samples;
   j["inside_samples"] = o.cost.inside_samples;
   j["path_deviation_m"] = r6(o.cost.max_path_deviation_m);
+  j["plan_offset_m"] = r6(o.cost.max_plan_offset_m);
   j["time_off_plan_s"] = r6(o.cost.time_off_plan_s);
   j["extra_distance_m"] = r6(o.cost.extra_distance_m);
   j["turn_effort_deg"] = r6(o.cost.turn_effort_deg);
@@ -178,7 +179,8 @@ ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<Swe
     std::array<std::uint64_t, encounters::kMotionTypeCount> motion_n{}, motion_los{};
     std::array<std::uint64_t, core::kReportedPhaseCount> los_phase{};
     std::uint64_t los_with_infeasible = 0;
-    std::vector<double> d_min, d_ratio, dev, off, extra, turn, elev, alert;
+    std::vector<double> d_min, d_ratio, dev, offset, off, extra, turn, elev, alert;
+    std::vector<double> dev_manoeuvred, offset_manoeuvred;  // over the encounters where it left the plan
     for (const SweepRecord* r : rs) {
       const eval::Outcome& o = r->outcome;
       const bool near = nearCollision(*r, fraction);
@@ -199,6 +201,11 @@ ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<Swe
       d_min.push_back(o.d_min_m);
       d_ratio.push_back(o.d_min_m / r->r_safe_m);
       dev.push_back(o.cost.max_path_deviation_m);
+      offset.push_back(o.cost.max_plan_offset_m);
+      if (o.cost.time_off_plan_s > 0.0) {
+        dev_manoeuvred.push_back(o.cost.max_path_deviation_m);
+        offset_manoeuvred.push_back(o.cost.max_plan_offset_m);
+      }
       off.push_back(o.cost.time_off_plan_s);
       extra.push_back(o.cost.extra_distance_m);
       turn.push_back(o.cost.turn_effort_deg);
@@ -249,15 +256,23 @@ ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<Swe
     s["losses_by_phase_at_d_min"] = by_phase;
     s["losses_with_infeasible_samples"] = los_with_infeasible;
     s["manoeuvre_cost"] = {{"path_deviation_m", costJson(dev)},
+                           {"plan_offset_m", costJson(offset)},
                            {"time_off_plan_s", costJson(off)},
                            {"extra_distance_m", costJson(extra)},
                            {"turn_effort_deg", costJson(turn)},
                            {"elevation_effort_deg_s", costJson(elev)},
                            {"alerted_encounters", alert.size()},
                            {"first_alert_s_mean", alert.empty() ? ordered_json(nullptr) : r6(eval::mean(alert))}};
+    // How often it manoeuvres (any decision off the nominal phase) and how far when it does: on a model without
+    // real conflicts (scenarios/encounters/near-miss.yaml), the nuisance rate.
+    s["manoeuvres"] = {{"encounters", rate(dev_manoeuvred.size(), all.n)},
+                       {"path_deviation_m", costJson(dev_manoeuvred)},
+                       {"plan_offset_m", costJson(offset_manoeuvred)}};
+    // Deepest intrusions first (d_min / r_safe), so that a strategy's losses are the ones listed whatever their r_safe.
     std::vector<const SweepRecord*> worst = rs;
     std::sort(worst.begin(), worst.end(), [](const SweepRecord* a, const SweepRecord* b) {
-      if (a->outcome.d_min_m != b->outcome.d_min_m) return a->outcome.d_min_m < b->outcome.d_min_m;
+      const double da = a->outcome.d_min_m / a->r_safe_m, db = b->outcome.d_min_m / b->r_safe_m;
+      if (da != db) return da < db;
       return a->index < b->index;
     });
     if (worst.size() > kWorst) worst.resize(kWorst);
@@ -267,6 +282,7 @@ ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<Swe
       for (std::size_t i = 0; i < r->intruders; ++i)
         motions.push_back(std::string(encounters::toString(static_cast<MotionType>(r->motion[i]))));
       wj.push_back({{"index", r->index},
+                    {"d_min_over_r_safe", r6(r->outcome.d_min_m / r->r_safe_m)},
                     {"d_min_m", r6(r->outcome.d_min_m)},
                     {"r_safe_m", r6(r->r_safe_m)},
                     {"t_d_min_s", r6(r->outcome.t_d_min_s)},
@@ -342,20 +358,28 @@ std::string sweepSummaryMarkdown(const ordered_json& j) {
           p["holding"].dump() + " | " + p["recovering"].dump() + " | " + s["losses_with_infeasible_samples"].dump() +
           " |\n";
   }
-  md += "\n## Manoeuvre cost (mean / p95)\n\n| strategy | path deviation m | time off plan s | extra distance m | turn effort deg | elevation effort deg s |\n|---|---|---|---|---|---|\n";
+  md += "\n## Manoeuvre cost (mean / p95)\n\nPath deviation is from the plan as the strategy re-times it; plan offset from the original plan's path, timing ignored (the same yardstick for every strategy).\n\n| strategy | path deviation m | plan offset m | time off plan s | extra distance m | turn effort deg | elevation effort deg s |\n|---|---|---|---|---|---|---|\n";
   for (const auto& s : j["per_strategy"]) {
     const auto& c = s["manoeuvre_cost"];
     auto two = [&](const char* k) { return fmt(c[k]["mean"], 1) + " / " + fmt(c[k]["p95"], 1); };
-    md += "| " + s["strategy"].get<std::string>() + " | " + two("path_deviation_m") + " | " + two("time_off_plan_s") +
+    md += "| " + s["strategy"].get<std::string>() + " | " + two("path_deviation_m") + " | " + two("plan_offset_m") +
+          " | " + two("time_off_plan_s") +
           " | " + two("extra_distance_m") + " | " + two("turn_effort_deg") + " | " + two("elevation_effort_deg_s") + " |\n";
+  }
+  md += "\n## Manoeuvres: how often and how far\n\nAn encounter counts when any decision leaves the nominal phase; deviation and offset (mean / p95) over those encounters.\n\n| strategy | manoeuvred | path deviation m | plan offset m |\n|---|---|---|---|\n";
+  for (const auto& s : j["per_strategy"]) {
+    const auto& m = s["manoeuvres"];
+    md += "| " + s["strategy"].get<std::string>() + " | " + pct(m["encounters"]) + " | " +
+          fmt(m["path_deviation_m"]["mean"], 1) + " / " + fmt(m["path_deviation_m"]["p95"], 1) + " | " +
+          fmt(m["plan_offset_m"]["mean"], 1) + " / " + fmt(m["plan_offset_m"]["p95"], 1) + " |\n";
   }
   for (const auto& s : j["per_strategy"]) {
     md += "\n## Worst " + std::to_string(s["worst"].size()) + " encounters, " + s["strategy"].get<std::string>() +
-          "\n\n| index | d_min m | r_safe m | t_d_min s | intruders | phase | infeasible samples |\n|---|---|---|---|---|---|---|\n";
+ " (deepest intrusion first)\n\n| index | d_min/r_safe | d_min m | r_safe m | t_d_min s | intruders | phase | infeasible samples |\n|---|---|---|---|---|---|---|---|\n";
     for (const auto& w : s["worst"]) {
       std::string motions;
       for (const auto& m : w["intruders"]) motions += (motions.empty() ? "" : ", ") + m.get<std::string>();
-      md += "| " + w["index"].dump() + " | " + fmt(w["d_min_m"], 3) + " | " + fmt(w["r_safe_m"], 1) + " | " +
+      md += "| " + w["index"].dump() + " | " + fmt(w["d_min_over_r_safe"], 3) + " | " + fmt(w["d_min_m"], 3) + " | " + fmt(w["r_safe_m"], 1) + " | " +
             fmt(w["t_d_min_s"], 2) + " | " + motions + " | " + w["phase_at_d_min"].get<std::string>() + " | " +
             w["infeasible_samples"].dump() + " |\n";
     }
