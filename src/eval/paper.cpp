@@ -70,6 +70,20 @@ CaseFigures firstEpisode(const sim::RunMetrics& m, double r_safe_m) {
   return out;
 }
 
+namespace {
+StrategyOnCase onCase(std::string strategy, const sim::RunMetrics& m, double r_safe_m) {
+  StrategyOnCase c;
+  c.strategy = std::move(strategy);
+  c.d_min_minus_r_safe_m = m.d_min_m - r_safe_m;
+  c.t_d_min_s = m.t_d_min_s;
+  c.loss_of_separation = m.loss_of_separation;
+  c.commands_within_limits = m.commands_within_limits;
+  c.time_off_plan_s = m.cost.time_off_plan_s;
+  c.max_plan_offset_m = m.cost.max_plan_offset_m;
+  return c;
+}
+}  // namespace
+
 PaperRun runPaper(std::span<const sim::Scenario> scenarios, CaseRecorder* recorder) {
   const std::vector<PaperCase>& cases = paperCases();
   if (scenarios.size() != cases.size()) {
@@ -89,6 +103,9 @@ PaperRun runPaper(std::span<const sim::Scenario> scenarios, CaseRecorder* record
     c.loss_of_separation = run.run.metrics.loss_of_separation;
     c.commands_within_limits = run.run.metrics.commands_within_limits;
     c.no_avoidance_d_min_minus_r_safe_m = run.no_avoidance.metrics.d_min_m - r_safe;
+    c.es = onCase("es", run.run.metrics, r_safe);
+    auto robust = strategies::makeStrategy("es-robust", s);
+    c.es_robust = onCase("es-robust", sim::simulate(s, *robust, nullptr).metrics, r_safe);
     out.cases.push_back(c);
   }
 

@@ -28,6 +28,18 @@ ojson figuresJson(const eval::CaseFigures& f) {
   return j;
 }
 
+ojson onCaseJson(const eval::StrategyOnCase& c) {
+  ojson j;
+  j["strategy"] = c.strategy;
+  j["d_min_minus_r_safe_m"] = roundedJson(c.d_min_minus_r_safe_m);
+  j["t_d_min_s"] = roundedJson(c.t_d_min_s);
+  j["loss_of_separation"] = c.loss_of_separation;
+  j["commands_within_limits"] = c.commands_within_limits;
+  j["time_off_plan_s"] = roundedJson(c.time_off_plan_s);
+  j["max_plan_offset_m"] = roundedJson(c.max_plan_offset_m);
+  return j;
+}
+
 std::string diff(const ojson& measured, const ojson& paper, int decimals) {
   if (!measured.is_number() || !paper.is_number()) return "-";
   char buf[64];
@@ -74,6 +86,7 @@ ojson paperJson(const eval::PaperRun& run) {
     entry["case"] = c.paper.number;
     entry["paper"] = figuresJson(c.paper.paper);
     entry["measured"] = measured;
+    entry["whole_run"] = ojson::array({onCaseJson(c.es), onCaseJson(c.es_robust)});
     cases.push_back(entry);
   }
   ojson table8 = ojson::array();
@@ -109,6 +122,22 @@ std::string paperMarkdown(const ojson& j) {
     md += std::string(" | ") + (m["loss_of_separation"].get<bool>() ? "yes" : "no") + " | " +
           (m["commands_within_limits"].get<bool>() ? "yes" : "no") + " | " +
           tableCell(m["no_avoidance_d_min_minus_r_safe_m"], 2) + " |\n";
+  }
+  md += "\n## es-robust beside es on the seven cases (whole run)\n\n";
+  md += "The paper's method (es) and ours (es-robust, docs/robust.md), each over the whole run: d_min - r_safe, when, "
+        "the time off the plan and the largest offset from the plan's path.\n\n";
+  md += "| case | es d_min - r_safe (m) | es-robust (m) | es t_d_min (s) | es-robust (s) | es off plan (s) | es-robust (s) "
+        "| es plan offset (m) | es-robust (m) | es-robust loss of separation | es-robust within limits |\n";
+  md += "|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|:---:|\n";
+  for (const ojson& c : j["cases"]) {
+    const ojson& e = c["whole_run"][0];
+    const ojson& r = c["whole_run"][1];
+    md += "| " + std::to_string(c["case"].get<int>());
+    for (const char* key : {"d_min_minus_r_safe_m", "t_d_min_s", "time_off_plan_s", "max_plan_offset_m"})
+      md += " | " + tableCell(e[key], key == std::string("t_d_min_s") ? 2 : 1) + " | " +
+            tableCell(r[key], key == std::string("t_d_min_s") ? 2 : 1);
+    md += std::string(" | ") + (r["loss_of_separation"].get<bool>() ? "yes" : "no") + " | " +
+          (r["commands_within_limits"].get<bool>() ? "yes" : "no") + " |\n";
   }
   md += "\n## Table 8: case 2, d_min - r_safe (m) for several r_safe and c_r\n\n";
   md += "| r_safe (m) | c_r | paper (m) | measured (m) | diff (m) |\n";

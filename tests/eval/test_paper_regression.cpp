@@ -71,6 +71,22 @@ TEST(PaperRegression, SevenCasesMatchTheStoredValues) {
   }
 }
 
+// The paper run's es-robust column: separation kept in every case, within the limits, and the same golden d_min as
+// the strategy's own regression (tests/strategies/test_es_robust.cpp); es's whole run agrees with its first episode
+// wherever the first episode holds the run's closest approach.
+TEST(PaperRegression, EsRobustKeepsSeparationInEveryCase) {
+  for (const PaperCaseResult& c : paper().cases) {
+    SCOPED_TRACE("case " + std::to_string(c.paper.number));
+    EXPECT_EQ(c.es_robust.strategy, "es-robust");
+    EXPECT_FALSE(c.es_robust.loss_of_separation);
+    EXPECT_GT(c.es_robust.d_min_minus_r_safe_m, 0.0);
+    EXPECT_TRUE(c.es_robust.commands_within_limits);
+    EXPECT_GT(c.es_robust.time_off_plan_s, 0.0);  // every case is a real conflict: it manoeuvres
+    EXPECT_EQ(c.es.strategy, "es");
+    EXPECT_LE(c.es.d_min_minus_r_safe_m, c.measured.d_min_minus_r_safe_m.value() + 1e-9);
+  }
+}
+
 TEST(PaperRegression, CasesOneToThreeMeetNearTheTopOfTheCircleWithoutAvoidance) {
   for (int n = 1; n <= 3; ++n) {
     const sim::Scenario s = paperCase(n);

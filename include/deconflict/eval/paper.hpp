@@ -66,13 +66,26 @@ const std::vector<Table12Row>& table12Rows();
 /// What the paper's tables compare: the first avoidance episode of a run (the whole run when it has none).
 CaseFigures firstEpisode(const sim::RunMetrics& metrics, double r_safe_m);
 
-/// One case flown with ES, beside the paper's figures.
+/// A case flown by another strategy than the paper's (es-robust): the whole run, not only its first episode.
+struct StrategyOnCase {
+  std::string strategy;
+  double d_min_minus_r_safe_m = 0.0;
+  double t_d_min_s = 0.0;
+  bool loss_of_separation = false;
+  bool commands_within_limits = true;
+  double time_off_plan_s = 0.0;
+  double max_plan_offset_m = 0.0;  ///< from the original plan's path, timing ignored
+};
+
+/// One case flown with ES, beside the paper's figures, and with es-robust beside ES.
 struct PaperCaseResult {
   PaperCase paper;
   CaseFigures measured;
   bool loss_of_separation = false;
   bool commands_within_limits = true;
   double no_avoidance_d_min_minus_r_safe_m = 0.0;
+  StrategyOnCase es;      ///< ES's whole run, for the comparison with es_robust
+  StrategyOnCase es_robust;
 };
 
 struct Table8Result {
@@ -95,8 +108,8 @@ class CaseRecorder {
   virtual void end(const PaperCase& c, const ScenarioRun& run) = 0;
 };
 
-/// Flies every case, `scenarios[i]` being paperCases()[i] (with ES and with `none`, the scenario's own integration),
-/// then Table 8 (case 2 with each row's r_safe and c_r, ES only, metrics only). Throws PreconditionError unless
+/// Flies every case, `scenarios[i]` being paperCases()[i] (with ES and with `none`, the scenario's own integration,
+/// and with es-robust, metrics only), then Table 8 (case 2 with each row's r_safe and c_r, ES only, metrics only). Throws PreconditionError unless
 /// there is one scenario per case, and on an invalid one.
 PaperRun runPaper(std::span<const sim::Scenario> scenarios, CaseRecorder* recorder = nullptr);
 
