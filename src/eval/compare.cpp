@@ -128,6 +128,7 @@ std::vector<CpuRow> cpuRows(const BenchmarkTimes& times) {
     CpuRow row;
     row.strategy = std::string(name);
     row.benchmark = "BM_Decide_" + row.strategy;
+    std::replace(row.benchmark.begin(), row.benchmark.end(), '-', '_');
     if (const auto it = times.by_name.find(row.benchmark); it != times.by_name.end()) row.time = it->second;
     for (const Table12Row& paper : table12Rows())
       if (paper.strategy == name) row.paper_matlab_us = paper.matlab_us;

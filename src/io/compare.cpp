@@ -155,7 +155,8 @@ std::string compareMarkdown(const ojson& j) {
   md << "# deconflict compare\n\n";
   md << "Command: `" << j["command"].get<std::string>() << "`. Scenario: `" << j["scenario"].get<std::string>()
      << "`, r_safe " << fmt(j["r_safe_m"], 0) << " m. FFTC and DAPF are **reconstructed** (our derivation; the "
-     << "sources' bodies could not be read); ORCA, MVP and ES are **published** algorithms, in our code. "
+     << "sources' bodies could not be read); ORCA, MVP and ES are **published** algorithms, in our code; es-robust is "
+     << "**ours** (docs/robust.md). "
      << "Provenance is in every row.\n\n";
   md << "## Case 7\n\n";
   md << "| strategy | provenance | d_min - r_safe (m) | avoidance (s) | returned to plan | return time (s) | "

@@ -193,7 +193,7 @@ TEST(Cli, CompareHasEveryStrategyTheGridAndCpu) {
   ASSERT_EQ(o.status, 0) << o.text;
   std::ifstream js(out / "compare.json");
   const nlohmann::json c = nlohmann::json::parse(js);
-  ASSERT_EQ(c["case7"].size(), 6u);
+  ASSERT_EQ(c["case7"].size(), 7u);
   for (const auto& row : c["case7"]) {
     for (const char* key : {"strategy", "provenance", "d_min_minus_r_safe_m", "avoidance_duration_s", "returned_to_plan",
                             "return_time_s", "max_turn_rate_deg_s", "speed_min_mps", "speed_max_mps",
@@ -201,12 +201,20 @@ TEST(Cli, CompareHasEveryStrategyTheGridAndCpu) {
       EXPECT_TRUE(row.contains(key)) << key;
   }
   EXPECT_EQ(c["grid"]["speeds_mps"], nlohmann::json({95, 97.5, 100, 102.5, 105}));
-  ASSERT_EQ(c["grid"]["cells"].size(), 125u);
-  int es_below = 0;
-  for (const auto& cell : c["grid"]["cells"])
-    if (cell["strategy"] == "es" && cell["d_min_m"].get<double>() < cell["r_safe_m"].get<double>()) ++es_below;
+  ASSERT_EQ(c["grid"]["cells"].size(), 150u);  // 25 speed cells x 6 avoiding strategies
+  int es_below = 0, robust_below = 0, robust_cells = 0;
+  for (const auto& cell : c["grid"]["cells"]) {
+    const bool below = cell["d_min_m"].get<double>() < cell["r_safe_m"].get<double>();
+    if (cell["strategy"] == "es" && below) ++es_below;
+    if (cell["strategy"] == "es-robust") {
+      ++robust_cells;
+      robust_below += below ? 1 : 0;
+    }
+  }
   EXPECT_EQ(es_below, 0);
-  ASSERT_EQ(c["cpu"].size(), 5u);
+  EXPECT_EQ(robust_cells, 25);
+  EXPECT_EQ(robust_below, 0);
+  ASSERT_EQ(c["cpu"].size(), 6u);
   for (const auto& row : c["cpu"]) EXPECT_GT(row["ns_per_decision"].get<double>(), 0.0) << row.dump();
   EXPECT_TRUE(fs::exists(out / "compare.md"));
 }

@@ -1,7 +1,7 @@
 #pragma once
 /// @file compare.hpp
-/// The paper's comparison run for real on the same fixed-wing model (docs/comparison.md): case 7 flown by ES, the
-/// two baselines of the paper (FFTC, DAPF, reconstructed), two published peers (ORCA as in RVO2-3D, MVP as in
+/// The paper's comparison run for real on the same fixed-wing model (docs/comparison.md): case 7 flown by ES, ours
+/// (es-robust, docs/robust.md), the two baselines of the paper (FFTC, DAPF, reconstructed), two published peers (ORCA as in RVO2-3D, MVP as in
 /// BlueSky) and `none`; the 5 x 5 grid of initial speeds of Tables 9-11; CPU per decision (Table 12) from
 /// benchmark times measured elsewhere. compare.json and compare.md are io's.
 
@@ -19,8 +19,8 @@
 namespace deconflict::eval {
 
 /// Strategies flown in case 7, in the table's order, and those flown over the grid and timed.
-inline constexpr std::string_view kCase7Strategies[] = {"es", "fftc", "dapf", "orca", "mvp", "none"};
-inline constexpr std::string_view kAvoidingStrategies[] = {"es", "fftc", "dapf", "orca", "mvp"};
+inline constexpr std::string_view kCase7Strategies[] = {"es", "es-robust", "fftc", "dapf", "orca", "mvp", "none"};
+inline constexpr std::string_view kAvoidingStrategies[] = {"es", "es-robust", "fftc", "dapf", "orca", "mvp"};
 /// The speeds of UAV(a) and UAV(b) over the grid (m/s).
 inline constexpr double kGridSpeedsMps[] = {95.0, 97.5, 100.0, 102.5, 105.0};
 /// Within this distance of the planned path (m) the UAV counts as back on its plan: a tenth of a second of flight at
@@ -59,7 +59,8 @@ struct GridCell {
   double d_min_m = 0.0;
 };
 
-/// CPU per decision measured by the Google Benchmarks BM_Decide_<strategy> (bench/bench_strategies.cpp).
+/// CPU per decision measured by the Google Benchmarks BM_Decide_<strategy> (bench/bench_strategies.cpp; a '-' of the
+/// strategy's name is '_' in the benchmark's).
 struct BenchmarkTime {
   double ns_per_decision = 0.0;
   std::int64_t iterations = 0;
@@ -71,7 +72,7 @@ struct BenchmarkTimes {
 
 struct CpuRow {
   std::string strategy;
-  std::string benchmark;                    ///< BM_Decide_<strategy>
+  std::string benchmark;                    ///< BM_Decide_<strategy>, '-' as '_'
   std::optional<BenchmarkTime> time;        ///< none when the benchmark did not run
   std::optional<double> paper_matlab_us;    ///< Table 12, where the paper has the strategy
 };
