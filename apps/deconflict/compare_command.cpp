@@ -45,7 +45,7 @@ void compare(const CompareOptions& o, const std::string& command_line) {
 const CommandRegistrar reg{50, [](CLI::App& root) {
   auto opts = std::make_shared<CompareOptions>();
   CLI::App* sub = root.add_subcommand(
-      "compare", "Case 7, the speed grid (Tables 9-11) and CPU per decision (Table 12) for es, fftc, dapf, orca, mvp, none");
+      "compare", "Case 7, the speed grid (Tables 9-11) and CPU per decision (Table 12) for es, es-robust, fftc, dapf, orca, mvp, none");
   sub->add_option("--out", opts->out, "Output directory")->capture_default_str();
   sub->add_option("--scenario", opts->scenario, "Case 7 scenario (default: scenarios/paper/case7.yaml)");
   sub->add_option("--bench", opts->bench, "deconflict_bench executable (default: next to this one)");
