@@ -357,6 +357,50 @@
     return { kind: 'distance', traces: traces, layout: layout };
   }
 
+  // es-robust's estimate of each intruder's motion (tracks.json) against the truth, over the decisions.
+  function trackPlot(section, kind, title, yTitle, estKey, trueKey, unit) {
+    var traces = [];
+    section.runs.forEach(function (run, r) {
+      (run.tracks || []).forEach(function (b, i) {
+        var color = section.runs.length > 1 ? RUN_COLORS[r % RUN_COLORS.length] : INTRUDER_COLORS[i % INTRUDER_COLORS.length];
+        [[estKey, 'estimated', 'solid'], [trueKey, 'true', 'dot']].forEach(function (k) {
+          var name = runName(section, run, b.id + ' ' + k[1]);
+          traces.push({
+            type: 'scatter', mode: 'lines', name: name, x: b.t_s, y: b[k[0]],
+            line: { color: color, width: 2, dash: k[2] },
+            hovertemplate: name + '<br>t %{x:.2f} s<br>%{y:.4f} ' + unit + '<extra></extra>'
+          });
+        });
+      });
+    });
+    var layout = baseLayout(title, 't (s)', yTitle);
+    layout.shapes = phaseShapes(section.runs[0]);
+    layout.hovermode = 'x unified';
+    return { kind: kind, traces: traces, layout: layout };
+  }
+
+  // The tube es-robust predicted, at each decision, for the intruder's closest approach: its radius against the
+  // distance from the predicted to the true position there (inside while the error stays below the radius).
+  function tubePlot(section) {
+    var traces = [];
+    section.runs.forEach(function (run, r) {
+      (run.tracks || []).forEach(function (b, i) {
+        var color = section.runs.length > 1 ? RUN_COLORS[r % RUN_COLORS.length] : INTRUDER_COLORS[i % INTRUDER_COLORS.length];
+        var radius = runName(section, run, b.id + ' tube radius at its closest approach (t ' + fmt(b.t_cpa_s) + ' s)');
+        var error = runName(section, run, b.id + ' predicted - true position there');
+        traces.push({ type: 'scatter', mode: 'lines', name: radius, x: b.t_s, y: b.cpa_tube_radius_m,
+          line: { color: color, width: 2 }, hovertemplate: radius + '<br>t %{x:.2f} s<br>%{y:.2f} m<extra></extra>' });
+        traces.push({ type: 'scatter', mode: 'lines+markers', name: error, x: b.t_s, y: b.cpa_error_m,
+          line: { color: color, width: 1, dash: 'dot' }, marker: { size: 4 },
+          hovertemplate: error + '<br>t %{x:.2f} s<br>%{y:.2f} m<extra></extra>' });
+      });
+    });
+    var layout = baseLayout('Predicted tube at the closest approach: radius against the true position\'s distance from the prediction',
+      'decision time t (s)', 'm');
+    layout.hovermode = 'x unified';
+    return { kind: 'tube', traces: traces, layout: layout };
+  }
+
   // Requested and applied commands of one angle against time, the flown angle, and the command limits.
   function commandPlot(section, kind, title, requestedKey, appliedKey, flownKey, upperKey, lowerKey, what) {
     var traces = [];
@@ -574,6 +618,13 @@
         'elevation_cmd_req_deg', 'elevation_cmd_deg', 'elevation_deg', 'climb_max_deg', 'dive_max_deg', 'elevation'),
       attitudePlot(section)
     ];
+    if (section.runs.some(function (r) { return r.tracks && r.tracks.length; })) {
+      specs.push(trackPlot(section, 'turn-rate-estimate', 'es-robust: each intruder\'s turn rate, estimated (CT) and true',
+        'turn rate (deg/s)', 'turn_rate_est_deg_s', 'turn_rate_true_deg_s', 'deg/s'));
+      specs.push(trackPlot(section, 'acceleration-estimate', 'es-robust: each intruder\'s |acceleration|, estimated (CA) and true',
+        '|a| (m/s^2)', 'acceleration_est_mps2', 'acceleration_true_mps2', 'm/s^2'));
+      specs.push(tubePlot(section));
+    }
     specs.forEach(function (spec) {
       var div = el('div', { className: 'plot' + (spec.wide ? ' wide' : ''), id: id + '-' + spec.kind, 'data-kind': spec.kind });
       plots.appendChild(div);

@@ -6,12 +6,12 @@
 namespace deconflict::eval {
 
 ScenarioRun flyScenario(const sim::Scenario& scenario, strategies::Strategy& strategy, sim::TraceSink* sink,
-                        const sim::IntegrationPolicy& policy) {
+                        const sim::IntegrationPolicy& policy, std::span<sim::Observer* const> extra) {
   auto none = strategies::makeStrategy("none", scenario);
   ScenarioRun out;
   out.strategy = std::string(strategy.name());
   out.provenance = strategy.provenance();
-  out.run = sim::simulate(scenario, strategy, sink, policy);
+  out.run = sim::simulate(scenario, strategy, sink, policy, extra);
   out.parameters = strategy.parameters();
   out.no_avoidance = sim::simulate(scenario, *none, nullptr, policy);
   return out;

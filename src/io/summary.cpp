@@ -2,6 +2,7 @@
 #include <deconflict/io/summary.hpp>
 
 #include <deconflict/eval/sweep.hpp>
+#include <deconflict/eval/track_log.hpp>
 #include <deconflict/io/format.hpp>
 #include <deconflict/io/sweep.hpp>
 #include <deconflict/io/trace_csv.hpp>
@@ -152,6 +153,38 @@ nlohmann::ordered_json summaryJson(const LoadedScenario& loaded, const eval::Sce
   return j;
 }
 
+nlohmann::ordered_json tracksJson(const sim::Scenario& scenario, const std::vector<eval::IntruderTrackLog>& logs) {
+  ojson intruders = ojson::array();
+  for (const eval::IntruderTrackLog& log : logs) {
+    const auto column = [](const auto& values, double scale = 1.0) {
+      ojson c = ojson::array();
+      for (const auto v : values) c.push_back(number(scale * static_cast<double>(v)));
+      return c;
+    };
+    ojson j;
+    j["id"] = scenario.intruders[static_cast<std::size_t>(log.intruder)].id;
+    j["t_cpa_s"] = number(log.t_cpa_s);
+    j["t_s"] = column(log.t_s);
+    j["reports"] = log.reports;
+    j["weight_cv"] = column(log.weight_cv);
+    j["weight_ct"] = column(log.weight_ct);
+    j["weight_ca"] = column(log.weight_ca);
+    j["turn_rate_est_deg_s"] = column(log.turn_rate_est_rad_s, radToDeg(1.0));
+    j["turn_rate_true_deg_s"] = column(log.turn_rate_true_rad_s, radToDeg(1.0));
+    j["acceleration_est_mps2"] = column(log.acceleration_est_mps2);
+    j["acceleration_true_mps2"] = column(log.acceleration_true_mps2);
+    j["lookahead_s"] = column(log.lookahead_s);
+    j["cpa_error_m"] = column(log.cpa_error_m);
+    j["cpa_tube_radius_m"] = column(log.cpa_tube_radius_m);
+    j["cpa_inside"] = log.cpa_inside;
+    intruders.push_back(std::move(j));
+  }
+  ojson out;
+  out["strategy"] = "es-robust";
+  out["intruders"] = std::move(intruders);
+  return out;
+}
+
 RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy,
                        const std::filesystem::path& out_dir, std::optional<sim::IntegrationPolicy> integration) {
   const sim::Scenario& s = loaded.scenario;
@@ -161,13 +194,17 @@ RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy
   auto flown = strategies::makeStrategy(strategy, s);
   createDirectories(out_dir);
   RunOutputs out;
+  eval::TrackLogObserver track_log(s.intruders.size());
   {
     CsvTraceSink sink(out_dir / "trace.csv", uavIds(s));
-    out.flown = eval::flyScenario(s, *flown, &sink, policy);
+    sim::Observer* extra[] = {&track_log};
+    out.flown = eval::flyScenario(s, *flown, &sink, policy, extra);
     sink.close();
   }
   out.summary = summaryJson(loaded, out.flown);
   writeText(out_dir / "summary.json", dumpJson(out.summary));
+  const std::vector<eval::IntruderTrackLog> logs = track_log.finish(out.flown.run.metrics.intruder_t_d_min_s);
+  if (!logs.empty()) writeText(out_dir / "tracks.json", dumpJson(tracksJson(s, logs)));
   return out;
 }
 

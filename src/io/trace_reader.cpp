@@ -174,19 +174,32 @@ Trace readTrace(const std::filesystem::path& csv) {
   return trace;
 }
 
+nlohmann::json readJson(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path.string() + ": cannot open");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path.string() + ": " + e.what());
+  }
+}
+
 Run readRun(const std::filesystem::path& dir) {
   Run run;
   run.dir = dir;
   const auto summary_path = dir / "summary.json";
-  std::ifstream in(summary_path, std::ios::binary);
-  if (!in) throw std::runtime_error(summary_path.string() + ": cannot open (is " + dir.string() + " a run directory?)");
-  try {
-    run.summary = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(summary_path.string() + ": " + e.what());
+  if (!std::filesystem::exists(summary_path)) {
+    throw std::runtime_error(summary_path.string() + ": cannot open (is " + dir.string() + " a run directory?)");
   }
+  run.summary = readJson(summary_path);
   if (!run.summary.is_object()) throw std::runtime_error(summary_path.string() + ": expected a JSON object");
   run.trace = readTrace(dir / "trace.csv");
+  if (const auto tracks = dir / "tracks.json"; std::filesystem::exists(tracks)) {
+    run.tracks = readJson(tracks);
+    if (!run.tracks.is_object() || !run.tracks.contains("intruders") || !run.tracks["intruders"].is_array()) {
+      throw std::runtime_error(tracks.string() + ": expected an object with an \"intruders\" array");
+    }
+  }
   return run;
 }
 

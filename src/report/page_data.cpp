@@ -324,6 +324,7 @@ nlohmann::json runData(const Run& run, const ReportOptions& options) {
     run_json["closest"] = d;
   }
   run_json["events"] = events(run, distances, approaches);
+  if (!run.tracks.is_null()) run_json["tracks"] = run.tracks["intruders"];  // es-robust's beliefs against the truth
   return run_json;
 }
 

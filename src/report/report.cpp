@@ -96,16 +96,6 @@ std::string renderHtml(const nlohmann::json& data, const std::string& title) {
 }
 
 namespace {
-nlohmann::json readJsonFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(path.string() + ": " + e.what());
-  }
-}
-
 void writeFile(const std::filesystem::path& path, const std::string& bytes) {
   if (path.has_parent_path()) {
     std::error_code ec;
@@ -128,13 +118,13 @@ void writeReport(const std::vector<std::filesystem::path>& run_dirs, const std::
                              std::to_string(options.max_points_per_trace));
   std::vector<Run> runs;
   for (const auto& dir : run_dirs) runs.push_back(readRun(dir));
-  const nlohmann::json paper = options.paper_json.empty() ? nlohmann::json(nullptr) : readJsonFile(options.paper_json);
+  const nlohmann::json paper = options.paper_json.empty() ? nlohmann::json(nullptr) : io::readJson(options.paper_json);
   writeFile(out_html, renderHtml(pageData(runs, options, paper), options.title));
 }
 
 std::vector<std::filesystem::path> paperRunDirs(const std::filesystem::path& paper_dir) {
   const auto json_path = paper_dir / "paper.json";
-  const nlohmann::json paper = readJsonFile(json_path);
+  const nlohmann::json paper = io::readJson(json_path);
   const auto cases = paper.is_object() ? paper.find("cases") : paper.end();
   if (!paper.is_object() || cases == paper.end() || !cases->is_array())
     throw std::runtime_error(json_path.string() + ": cases: expected a list of cases");

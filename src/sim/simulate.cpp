@@ -224,7 +224,8 @@ RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink) {
   return simulate(scenario, pilot, sink, scenario.fixedStepPolicy());
 }
 
-RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink, const IntegrationPolicy& policy) {
+RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink, const IntegrationPolicy& policy,
+                   std::span<Observer* const> extra) {
   scenario.validate();
   const Flight flight = scenario.flight();
   const std::size_t n = scenario.intruders.size();
@@ -240,6 +241,7 @@ RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink, cons
   std::vector<Observer*> observers{&separation, &episodes, &limits, &cost};
   std::optional<TraceObserver> trace;
   if (sink != nullptr) observers.push_back(&trace.emplace(*sink, scenario.intruders));
+  observers.insert(observers.end(), extra.begin(), extra.end());
 
   fly(flight, pilot, policy, observers);
 
@@ -249,7 +251,11 @@ RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink, cons
   m.phase_at_d_min = separation.phaseAtDMin();
   m.loss_of_separation = separation.lossOfSeparation(scenario.guidance.avoidance.r_safe_m);
   m.intruder_d_min_m.resize(n);
-  for (std::size_t i = 0; i < n; ++i) m.intruder_d_min_m[i] = separation.intruderDMin(i);
+  m.intruder_t_d_min_s.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    m.intruder_d_min_m[i] = separation.intruderDMin(i);
+    m.intruder_t_d_min_s[i] = separation.intruderTDMin(i);
+  }
   return result;
 }
 

@@ -21,10 +21,11 @@ struct ScenarioRun {
   sim::RunResult no_avoidance;             ///< the same scenario flown with `none`
 };
 
-/// Flies `scenario` with `strategy` (trace rows to `sink`, which may be null) and with `none` (no trace), both under
-/// `policy`. Throws PreconditionError on an invalid scenario, and whatever the strategy throws.
+/// Flies `scenario` with `strategy` (trace rows to `sink`, which may be null; `extra` observers beside the run's own)
+/// and with `none` (no trace), both under `policy`. Throws PreconditionError on an invalid scenario, and whatever the
+/// strategy throws.
 ScenarioRun flyScenario(const sim::Scenario& scenario, strategies::Strategy& strategy, sim::TraceSink* sink,
-                        const sim::IntegrationPolicy& policy);
+                        const sim::IntegrationPolicy& policy, std::span<sim::Observer* const> extra = {});
 /// The same under the scenario's own integration (RK4 at dt_s, every step observed).
 ScenarioRun flyScenario(const sim::Scenario& scenario, strategies::Strategy& strategy, sim::TraceSink* sink);
 

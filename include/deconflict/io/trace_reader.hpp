@@ -52,14 +52,18 @@ struct Trace {
 /// category word, missing required column (t_s, uav, x_m, y_m, z_m) or an empty trace.
 Trace readTrace(const std::filesystem::path& csv);
 
-/// A saved run: its directory, summary.json as read and trace.csv.
+/// A saved run: its directory, summary.json as read, trace.csv, and tracks.json where the strategy wrote one.
 struct Run {
   std::filesystem::path dir;
   nlohmann::json summary;
   Trace trace;
+  nlohmann::json tracks;  ///< null without tracks.json (io/summary.hpp: es-robust's estimates against the truth)
 };
 
-/// Reads DIR/summary.json and DIR/trace.csv. Throws std::runtime_error naming the file.
+/// Parses a JSON file. Throws std::runtime_error "FILE: what" when it cannot be opened or parsed.
+nlohmann::json readJson(const std::filesystem::path& path);
+
+/// Reads DIR/summary.json, DIR/trace.csv and DIR/tracks.json if present. Throws std::runtime_error naming the file.
 Run readRun(const std::filesystem::path& dir);
 
 }  // namespace deconflict::io

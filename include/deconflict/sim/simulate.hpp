@@ -78,6 +78,7 @@ struct RunMetrics {
   core::ReportedPhase phase_at_d_min = core::ReportedPhase::kNominal;
   bool loss_of_separation = false;  ///< d_min < r_safe
   std::vector<double> intruder_d_min_m;  ///< per intruder (scenario order)
+  std::vector<double> intruder_t_d_min_s;  ///< when each intruder's minimum occurs
   std::vector<Episode> episodes;
   // maxima of |command| over the run, radians
   double bank_requested_max_rad = 0.0, bank_applied_max_rad = 0.0;
@@ -163,9 +164,10 @@ class TraceObserver final : public Observer {
 };
 
 /// Flies the scenario with the pilot (a strategy) under `policy` (by default `run`'s, RK4 at dt_s with every step
-/// observed), with every observer above; `sink` may be null. Deterministic. Throws PreconditionError on an invalid
-/// scenario.
+/// observed), with every observer above and then `extra` (the caller's own, e.g. a strategy's track log); `sink` may
+/// be null. Deterministic. Throws PreconditionError on an invalid scenario.
 RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink = nullptr);
-RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink, const IntegrationPolicy& policy);
+RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink, const IntegrationPolicy& policy,
+                   std::span<Observer* const> extra = {});
 
 }  // namespace deconflict::sim
