@@ -24,6 +24,16 @@ inline constexpr double kGravity = 9.80665;  ///< m/s^2, standard gravity used b
 constexpr double degToRad(double deg) { return deg * kPi / 180.0; }
 constexpr double radToDeg(double rad) { return rad * 180.0 / kPi; }
 
+/// sin(u) / u, the chord factor of a turn. Below |u| = 1e-4 the series to u^4 is exact in double precision (the next
+/// term, u^6 / 5040, is under 1e-27) and avoids the 0/0 of a straight line.
+inline double sinc(double u) noexcept {
+  if (std::abs(u) < 1e-4) {
+    const double u2 = u * u;
+    return 1.0 - u2 / 6.0 + u2 * u2 / 120.0;
+  }
+  return std::sin(u) / u;
+}
+
 /// Wraps an angle to (-pi, pi]. The one helper for every wrap in the code base.
 double wrapAngle(double angle_rad) noexcept;
 

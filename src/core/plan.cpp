@@ -8,17 +8,6 @@
 
 namespace deconflict::core {
 
-namespace {
-// sin(u) / u; below |u| = 1e-4 the series to u^4 is exact in double precision and avoids the 0/0 of a line.
-double sinc(double u) noexcept {
-  if (std::abs(u) < 1e-4) {
-    const double u2 = u * u;
-    return 1.0 - u2 / 6.0 + u2 * u2 / 120.0;
-  }
-  return std::sin(u) / u;
-}
-}  // namespace
-
 Vec3 turnedHorizontally(const Vec3& v, double angle) noexcept {
   const double c = std::cos(angle), s = std::sin(angle);
   return {c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()};

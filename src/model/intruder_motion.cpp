@@ -6,20 +6,6 @@
 
 namespace deconflict::model {
 
-namespace {
-
-// sin(u)/u. Below |u| = 1e-4 the Taylor series to u^4 is exact in double precision (the next term,
-// u^6/5040, is under 1e-27) and avoids the 0/0 of a straight line.
-double sinc(double u) noexcept {
-  if (std::abs(u) < 1e-4) {
-    const double u2 = u * u;
-    return 1.0 - u2 / 6.0 + u2 * u2 / 120.0;
-  }
-  return std::sin(u) / u;
-}
-
-}  // namespace
-
 void IntruderMotion::validate() const {
   constexpr const char* kFn = "IntruderMotion::validate";
   if (!records.empty()) {
