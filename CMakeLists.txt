@@ -11,11 +11,12 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(DECONFLICT_WERROR "Treat warnings as errors (CI builds)" OFF)
 # What the library does not need; each is on here (and in the Makefile), and the library and the CLI configure and
-# build with all four off (tests/install: BuildWithoutOptionalDependencies).
+# build with all five off (tests/install: BuildWithoutOptionalDependencies).
 option(DECONFLICT_TESTS "Build the tests (GoogleTest)" ON)
 option(DECONFLICT_BENCHMARKS "Build the benchmarks (Google Benchmark)" ON)
 option(DECONFLICT_TBB "Fly sweeps on threads with TBB (serially without it)" ON)
 option(DECONFLICT_MPI "Split sweeps across MPI ranks in the CLI" ON)
+option(DECONFLICT_PYTHON "Build the Python module `import deconflict` (pybind11, numpy)" ON)
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -32,6 +33,10 @@ if(DECONFLICT_TBB)
 endif()
 if(DECONFLICT_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+if(DECONFLICT_PYTHON)
+  # The Python module is a shared object that links the layers' static libraries, so they must be PIC.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 
 # Warnings for the code of this repository only; never exported.
@@ -73,6 +78,9 @@ target_link_libraries(deconflict INTERFACE deconflict_report deconflict_io decon
                       deconflict_encounters deconflict_robust deconflict_sim deconflict_model deconflict_core)
 
 add_subdirectory(apps/deconflict)
+if(DECONFLICT_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # Installed: the libraries, the headers, the CLI and a CMake package (find_package(deconflict) gives
 # deconflict::deconflict; tests/install builds examples/ against a staged install).

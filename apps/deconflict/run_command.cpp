@@ -1,7 +1,8 @@
-// deconflict run SCENARIO.yaml [--strategy NAME] [--out DIR]: one scenario, trace and summary written.
+// deconflict run SCENARIO.yaml|FILE.daa [--strategy NAME] [--out DIR]: one scenario, trace and summary written.
 #include "commands.hpp"
 
 #include <deconflict/eval/sweep.hpp>
+#include <deconflict/io/daa.hpp>
 #include <deconflict/io/format.hpp>
 #include <deconflict/io/summary.hpp>
 #include <deconflict/report/report.hpp>
@@ -19,10 +20,11 @@ struct RunOptions {
   std::string out;
   std::string integration = "fixed";
   bool report = false;
+  io::DaaRunOptions daa;  // for a .daa file: --settings, --r-safe-m, --c-r
 };
 
 void run(const RunOptions& o) {
-  const io::LoadedScenario loaded = io::loadScenario(o.scenario);  // a bad file stops here, nothing written
+  const io::LoadedScenario loaded = io::loadRunFile(o.scenario, o.daa);  // a bad file stops here, nothing written
   const std::string strategy = o.strategy.empty() ? loaded.strategy : o.strategy;
   const std::string out = o.out.empty() ? "out/" + loaded.scenario.name : o.out;
   const std::optional<sim::IntegrationPolicy> policy =
@@ -57,7 +59,9 @@ void run(const RunOptions& o) {
 const CommandRegistrar reg{10, [](CLI::App& root) {
   auto opts = std::make_shared<RunOptions>();
   CLI::App* sub = root.add_subcommand("run", "Fly one scenario; write DIR/trace.csv and DIR/summary.json");
-  sub->add_option("scenario", opts->scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
+  sub->add_option("scenario", opts->scenario, "Scenario YAML file, or a DAIDALUS .daa encounter (docs/interop.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
   sub->add_option("--strategy", opts->strategy, "Strategy name (default: the scenario's, else es)");
   sub->add_option("--out", opts->out, "Output directory (default: out/<scenario name>)");
   sub->add_option("--integration", opts->integration,
@@ -66,7 +70,16 @@ const CommandRegistrar reg{10, [](CLI::App& root) {
       ->check(CLI::IsMember({"fixed", "sweep"}))
       ->capture_default_str();
   sub->add_flag("--report", opts->report, "Also write DIR/report.html, the interactive report of the run");
-  sub->footer("Example: deconflict run scenarios/paper/case1.yaml --out out/case1 --report");
+  sub->add_option("--r-safe-m", opts->daa.r_safe_m, ".daa only: the safety radius (default 556 m)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--c-r", opts->daa.c_r, ".daa only: the alert threshold's c_r (default 0.01)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--settings", opts->daa.settings,
+                  ".daa only: a YAML of what the file does not hold (avoidance, limits, t_sam_s, dt_s, "
+                  "strategy_params), as a scenario names them; --r-safe-m and --c-r go over it")
+      ->check(CLI::ExistingFile);
+  sub->footer("Examples: deconflict run scenarios/paper/case1.yaml --out out/case1 --report\n"
+              "          deconflict run scenarios/daa/head_on.daa --r-safe-m 500 --strategy es --out out/head_on");
   sub->callback([opts] { run(*opts); });
 }};
 

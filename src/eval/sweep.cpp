@@ -23,18 +23,25 @@ constexpr std::uint64_t kBlock = 1024;
 constexpr std::uint64_t kGrain = 4;
 }  // namespace
 
+std::unique_ptr<strategies::Strategy> makeSweepStrategy(const SweepSpec& spec, std::size_t k,
+                                                        const sim::Scenario& scenario) {
+  const std::string& name = spec.strategies.at(k);
+  const auto maker = spec.makers.find(name);
+  return maker != spec.makers.end() ? maker->second(scenario) : strategies::makeStrategy(name, scenario);
+}
+
 void checkSweepSpec(const SweepSpec& spec) {
   if (spec.strategies.empty()) throw std::invalid_argument("sweep: no strategy named");
   if (spec.encounters < 1) throw std::invalid_argument("sweep: encounters must be >= 1");
   // Unknown names and bad parameters fail here, before any encounter is flown.
   const encounters::Encounter e = encounters::generateEncounter(spec.model, spec.seed, 0);
-  for (const auto& s : spec.strategies) (void)strategies::makeStrategy(s, e.scenario);
+  for (std::size_t k = 0; k < spec.strategies.size(); ++k) (void)makeSweepStrategy(spec, k, e.scenario);
 }
 
 encounters::Encounter sweepEncounter(const SweepSpec& spec, std::uint64_t index, std::vector<SweepRecord>& records) {
   encounters::Encounter e = encounters::generateEncounter(spec.model, spec.seed, index);
   for (std::size_t k = 0; k < spec.strategies.size(); ++k) {
-    const auto strategy = strategies::makeStrategy(spec.strategies[k], e.scenario);
+    const auto strategy = makeSweepStrategy(spec, k, e.scenario);
     SweepRecord rec;
     rec.index = index;
     rec.strategy = static_cast<std::uint32_t>(k);

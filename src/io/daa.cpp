@@ -473,6 +473,37 @@ void loadDaaSettings(const std::filesystem::path& path, DaaOptions& options) {
   options = std::move(out);
 }
 
+DaaOptions daaOptions(const DaaRunOptions& run) {
+  DaaOptions options;
+  if (!run.settings.empty()) loadDaaSettings(run.settings, options);
+  if (run.r_safe_m) {
+    if (!(*run.r_safe_m > 0.0 && std::isfinite(*run.r_safe_m)))
+      throw std::invalid_argument("r_safe_m must be a finite number > 0, got " + num(*run.r_safe_m));
+    options.guidance.avoidance.r_safe_m = *run.r_safe_m;
+  }
+  if (run.c_r) {
+    if (!(*run.c_r >= 0.0 && std::isfinite(*run.c_r)))
+      throw std::invalid_argument("c_r must be a finite number >= 0, got " + num(*run.c_r));
+    options.guidance.avoidance.c_r = *run.c_r;
+  }
+  return options;
+}
+
+bool isDaaFile(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".daa";
+}
+
+LoadedScenario loadRunFile(const std::filesystem::path& path, const DaaRunOptions& options) {
+  if (isDaaFile(path)) return loadDaa(path, daaOptions(options));
+  if (!options.settings.empty() || options.r_safe_m || options.c_r) {
+    throw std::invalid_argument(path.string() + ": settings, r_safe_m and c_r are for .daa files; a scenario YAML "
+                                "gives them in its own keys (avoidance.r_safe_m, avoidance.c_r, ...)");
+  }
+  return loadScenario(path);
+}
+
 LoadedScenario loadDaa(const std::filesystem::path& path, const DaaOptions& options) {
   const std::string file = path.string();
   const std::vector<Line> lines = readLines(file);
@@ -543,7 +574,7 @@ LoadedScenario loadDaa(const std::filesystem::path& path, const DaaOptions& opti
   return out;
 }
 
-void writeDaa(const std::filesystem::path& run_dir, const std::filesystem::path& out_file) {
+std::filesystem::path writeDaa(const std::filesystem::path& run_dir, const std::filesystem::path& out_file) {
   const Run run = readRun(run_dir);
   const std::string summary = (run_dir / "summary.json").string();
   const std::string trace = (run_dir / "trace.csv").string();
@@ -588,7 +619,11 @@ void writeDaa(const std::filesystem::path& run_dir, const std::filesystem::path&
       text += buf;
     }
   }
-  writeText(out_file, text);
+  // The default name is the scenario's, which summary.json holds (a run directory may be named anything).
+  const std::filesystem::path target =
+      out_file.empty() ? run_dir / (run.summary.value("scenario", std::string("run")) + ".daa") : out_file;
+  writeText(target, text);
+  return target;
 }
 
 }  // namespace deconflict::io

@@ -223,15 +223,8 @@ void checkStrategy(const Reader& r, const Value& v, const std::string& name, con
   }
 }
 
-}  // namespace
-
-LoadedScenario loadScenario(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  const Reader r(file);
-  const YAML::Node root = yaml::loadFile(file);
-
+LoadedScenario readScenario(const YAML::Node& root, const Reader& r) {
   LoadedScenario out;
-  out.path = path;
   sim::Scenario& s = out.scenario;
   const Value top{root, "", 1};
   if (!root.IsMap()) r.fail(top, "expected a mapping of scenario keys at the top level, got " + kindOf(root));
@@ -288,6 +281,19 @@ LoadedScenario loadScenario(const std::filesystem::path& path) {
     }
   }
   return out;
+}
+
+}  // namespace
+
+LoadedScenario loadScenario(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  LoadedScenario out = readScenario(yaml::loadFile(file), Reader(file));
+  out.path = path;
+  return out;
+}
+
+LoadedScenario loadScenarioText(const std::string& yaml_text, const std::string& source) {
+  return readScenario(yaml::loadText(yaml_text, source), Reader(source));
 }
 
 std::filesystem::path findScenarioFile(const std::filesystem::path& relative) {

@@ -152,19 +152,43 @@ nlohmann::ordered_json summaryJson(const LoadedScenario& loaded, const eval::Sce
   return j;
 }
 
+namespace {
+/// The trace to the file and to the caller's sink.
+class TeeSink final : public sim::TraceSink {
+ public:
+  TeeSink(sim::TraceSink& first, sim::TraceSink* second) : first_(first), second_(second) {}
+  void write(const sim::TraceRow& row) override {
+    first_.write(row);
+    if (second_) second_->write(row);
+  }
+
+ private:
+  sim::TraceSink& first_;
+  sim::TraceSink* second_;
+};
+}  // namespace
+
 RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy,
                        const std::filesystem::path& out_dir, std::optional<sim::IntegrationPolicy> integration) {
+  loaded.scenario.validate();
+  // Built before anything is written, so a bad name leaves no directory behind.
+  auto flown = strategies::makeStrategy(strategy, loaded.scenario);
+  return runScenario(loaded, *flown, out_dir, integration);
+}
+
+RunOutputs runScenario(const LoadedScenario& loaded, strategies::Strategy& strategy,
+                       const std::filesystem::path& out_dir, std::optional<sim::IntegrationPolicy> integration,
+                       sim::TraceSink* also) {
   const sim::Scenario& s = loaded.scenario;
   s.validate();
   const sim::IntegrationPolicy policy = integration.value_or(s.fixedStepPolicy());
-  // Built before anything is written, so a bad name leaves no directory behind.
-  auto flown = strategies::makeStrategy(strategy, s);
   createDirectories(out_dir);
   RunOutputs out;
   {
-    CsvTraceSink sink(out_dir / "trace.csv", uavIds(s));
-    out.flown = eval::flyScenario(s, *flown, &sink, policy);
-    sink.close();
+    CsvTraceSink file(out_dir / "trace.csv", uavIds(s));
+    TeeSink sink(file, also);
+    out.flown = eval::flyScenario(s, strategy, &sink, policy);
+    file.close();
   }
   out.summary = summaryJson(loaded, out.flown);
   writeText(out_dir / "summary.json", dumpJson(out.summary));

@@ -5,7 +5,6 @@
 #include <deconflict/eval/statistics.hpp>
 #include <deconflict/io/encounter_model.hpp>
 #include <deconflict/io/format.hpp>
-#include <deconflict/strategies/registry.hpp>
 
 // GCC 12 at -O2 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329); the Markdown builder
 // below is all string concatenation.
@@ -218,7 +217,7 @@ ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<Swe
     if (!records.empty()) {
       // The provenance of a strategy does not depend on the scenario; any encounter builds it.
       const encounters::Encounter e = encounters::generateEncounter(spec.model, spec.seed, records.front().index);
-      const auto strategy = strategies::makeStrategy(spec.strategies[k], e.scenario);
+      const auto strategy = eval::makeSweepStrategy(spec, k, e.scenario);
       provenance = std::string(strategies::toString(strategy->provenance()));
     }
     s["provenance"] = provenance;

@@ -241,4 +241,13 @@ inline YAML::Node loadFile(const std::string& file) {
   }
 }
 
+/// YAML text that did not come from a file (the Python bindings' dicts); `source` stands for the file in errors.
+inline YAML::Node loadText(const std::string& text, const std::string& source) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(source, e.mark.line >= 0 ? e.mark.line + 1 : 0, "syntax", e.msg);
+  }
+}
+
 }  // namespace deconflict::io::yaml

@@ -39,6 +39,7 @@ std::string_view toString(Provenance p) noexcept {
     case Provenance::kReconstructed: return "reconstructed";
     case Provenance::kOurs: return "ours";
     case Provenance::kBound: return "bound";
+    case Provenance::kUser: return "user";
   }
   return "?";
 }

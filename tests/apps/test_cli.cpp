@@ -3,8 +3,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include <array>
-#include <cstdio>
+#include "cli_support.hpp"
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -12,32 +12,7 @@
 
 namespace {
 
-namespace fs = std::filesystem;
-
-struct Output {
-  int status;
-  std::string text;
-};
-
-// Runs a shell command line, capturing stdout and stderr together.
-Output shell(const std::string& command) {
-  Output out{0, {}};
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
-  if (p == nullptr) return {-1, "popen failed"};
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p) != nullptr) out.text += buf.data();
-  out.status = pclose(p);
-  return out;
-}
-
-const std::string kCli = DECONFLICT_CLI;
-const std::string kScenarios = std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/paper";
-
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / "deconflict_cli_test" / name;
-  fs::remove_all(d);
-  return d;
-}
+using namespace deconflict::cli_test;
 
 TEST(Cli, HelpListsEverySubcommand) {
   const Output o = shell(kCli + " --help");

@@ -11,10 +11,13 @@
 #include <deconflict/sim/pilot.hpp>
 #include <deconflict/sim/scenario.hpp>
 #include <deconflict/sim/simulate.hpp>
+#include <deconflict/strategies/strategy.hpp>
 
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -55,6 +58,10 @@ struct SweepRecord {
   Outcome outcome;
 };
 
+/// Builds, for one encounter's scenario, a strategy the registry does not know (one written in Python, through the
+/// bindings).
+using StrategyMaker = std::function<std::unique_ptr<strategies::Strategy>(const sim::Scenario& scenario)>;
+
 /// What a sweep flies: encounters 0 .. encounters - 1 of the stream `seed` of `model`, each with every strategy.
 struct SweepSpec {
   std::string model_file;  ///< as given (written into the summary)
@@ -62,7 +69,15 @@ struct SweepSpec {
   std::uint64_t seed = 0;
   std::uint64_t encounters = 0;
   std::vector<std::string> strategies;
+  /// Strategies of `strategies` that the registry does not know, by their name there; flown, measured and
+  /// summarised like the registry's. With threads > 1 a maker, and the strategies it builds, are called on several
+  /// threads at once.
+  std::map<std::string, StrategyMaker, std::less<>> makers;
 };
+
+/// Strategy `k` of the spec built for `scenario`: by its maker when it has one, else by strategies::makeStrategy.
+std::unique_ptr<strategies::Strategy> makeSweepStrategy(const SweepSpec& spec, std::size_t k,
+                                                        const sim::Scenario& scenario);
 
 /// Throws std::invalid_argument unless the spec names at least one strategy, every one known (built for encounter
 /// 0, so a bad name or parameter fails before anything is flown), and at least one encounter.

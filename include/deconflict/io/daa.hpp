@@ -10,6 +10,7 @@
 #include <deconflict/sim/scenario.hpp>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace deconflict::io {
@@ -32,6 +33,24 @@ struct DaaOptions {
 /// is checked as it is read; throws ScenarioError naming the file, line and key, and leaves `options` unchanged.
 void loadDaaSettings(const std::filesystem::path& path, DaaOptions& options);
 
+/// What `run FILE.daa` is told on top of the file: a settings YAML (`--settings`), then r_safe and c_r over it
+/// (`--r-safe-m`, `--c-r`).
+struct DaaRunOptions {
+  std::filesystem::path settings;   ///< empty: none
+  std::optional<double> r_safe_m;
+  std::optional<double> c_r;
+};
+/// DaaOptions from them: the library's defaults, the settings file over them, then r_safe_m and c_r. Throws
+/// ScenarioError from the settings file, std::invalid_argument unless r_safe_m > 0 and c_r >= 0 (finite).
+DaaOptions daaOptions(const DaaRunOptions& run);
+
+/// True for a path ending in ".daa" (any case).
+bool isDaaFile(const std::filesystem::path& path);
+/// The file `run` flies: a .daa file with loadDaa under daaOptions(options), anything else a scenario YAML
+/// (loadScenario). A scenario YAML holds its own avoidance settings, so `options` must then be empty
+/// (std::invalid_argument otherwise). Throws ScenarioError on a bad file.
+LoadedScenario loadRunFile(const std::filesystem::path& path, const DaaRunOptions& options = {});
+
 /// Parses a .daa file: a row of column names, a row of units, then one row per aircraft and time (comments after
 /// '#'; fields separated by commas, semicolons, spaces or tabs). The first aircraft of the file is the ownship
 /// (DAIDALUS's rule), its recorded path the plan; every other aircraft is an intruder following its records
@@ -45,8 +64,9 @@ LoadedScenario loadDaa(const std::filesystem::path& path, const DaaOptions& opti
 
 /// Writes the run in `run_dir` (trace.csv and summary.json, as io::runScenario writes them) as a .daa file: Euclidean
 /// columns NAME sx sy sz vx vy vz time in [m], [m/s] and [s], one row per UAV at every decision sample (every
-/// t_sam), the ownship first, at the trace's precision (positions 3 decimals, velocities and times 4). Throws
-/// std::runtime_error naming the file on a missing or malformed run.
-void writeDaa(const std::filesystem::path& run_dir, const std::filesystem::path& out_file);
+/// t_sam), the ownship first, at the trace's precision (positions 3 decimals, velocities and times 4). An empty
+/// `out_file` writes run_dir/<scenario>.daa (the scenario's name from summary.json). Returns the path written.
+/// Throws std::runtime_error naming the file on a missing or malformed run.
+std::filesystem::path writeDaa(const std::filesystem::path& run_dir, const std::filesystem::path& out_file = {});
 
 }  // namespace deconflict::io

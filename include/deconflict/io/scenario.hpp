@@ -37,6 +37,9 @@ struct LoadedScenario {
 /// (type, vector length, finiteness, range), so the error names the line of the offending key. Throws
 /// ScenarioError.
 LoadedScenario loadScenario(const std::filesystem::path& path);
+/// The same from YAML text (JSON is YAML too); `source` stands for the file name in errors (the Python bindings pass
+/// "<dict>"). The result's path is empty.
+LoadedScenario loadScenarioText(const std::string& yaml_text, const std::string& source);
 
 /// scenarios/<relative> of this repository: searched upwards from the current directory, then from the
 /// executable's. Empty when not found.

@@ -30,5 +30,10 @@ struct RunOutputs {
 /// every step observed).
 RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy, const std::filesystem::path& out_dir,
                        std::optional<sim::IntegrationPolicy> integration = std::nullopt);
+/// The same with a strategy the caller built (one written in Python, through the bindings); the trace rows also go
+/// to `also`, when given.
+RunOutputs runScenario(const LoadedScenario& loaded, strategies::Strategy& strategy,
+                       const std::filesystem::path& out_dir, std::optional<sim::IntegrationPolicy> integration,
+                       sim::TraceSink* also = nullptr);
 
 }  // namespace deconflict::io

@@ -5,11 +5,15 @@
 /// leave every ownship-only column empty (phase, stage, mode, status, the commands and the plan): they have no
 /// guidance, and an empty field cannot be mistaken for a zero command.
 
+#include <deconflict/io/trace_reader.hpp>
 #include <deconflict/sim/scenario.hpp>
 #include <deconflict/sim/simulate.hpp>
 
+#include <array>
+#include <cstddef>
 #include <cstdio>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -39,6 +43,24 @@ class CsvTraceSink final : public sim::TraceSink {
   std::FILE* file_ = nullptr;
   bool failed_ = false;
 };
+
+/// A column of kTraceHeader: its name, what it holds and, for numbers and words, its place in traceValues and
+/// traceWords.
+struct TraceColumn {
+  enum class Kind { kUav, kId, kNumber, kWord };
+  std::string_view name;
+  Kind kind = Kind::kNumber;
+  std::size_t index = 0;  ///< a Col for numbers, a Cat for words
+  int decimals = 0;       ///< printed precision of a number
+};
+/// The columns of kTraceHeader, in its order.
+std::span<const TraceColumn> traceColumns();
+
+/// One row's numbers in the file's units (degrees where the name says so), unrounded, indexed by Col; NaN where the
+/// file leaves the field empty (the ownship-only columns of an intruder row).
+std::array<double, kNumCols> traceValues(const sim::TraceRow& row);
+/// One row's words (phase, stage, mode, status), indexed by Cat; empty for an intruder row.
+std::array<std::string_view, kNumCats> traceWords(const sim::TraceRow& row);
 
 /// Formats one trace row (no newline), as the sink writes it.
 std::string formatTraceRow(const sim::TraceRow& row, const std::string& id);

@@ -19,8 +19,9 @@
 namespace deconflict::strategies {
 
 /// Where a strategy's equations come from: taken from a source, reconstructed where the source could not be read,
-/// a bound (not deployable), or our own design.
-enum class Provenance { kPublished, kReconstructed, kBound, kOurs };
+/// a bound (not deployable), our own design, or the user's (a strategy the caller brings, e.g. one written in
+/// Python and flown through the bindings).
+enum class Provenance { kPublished, kReconstructed, kBound, kOurs, kUser };
 std::string_view toString(Provenance p) noexcept;
 
 /// A strategy's parameters as (key, value) pairs in a fixed order, SI values, counts and flags typed.

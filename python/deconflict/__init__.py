@@ -1,0 +1,109 @@
+"""deconflict for Python: the C++ library's decision, flights and Monte Carlo sweep (docs/python.md).
+
+    import deconflict
+    summary, trace = deconflict.run("scenarios/paper/case1.yaml", strategy="es")
+    records, summary, _ = deconflict.sweep(encounters=1000, strategies=["es", "none"])
+
+Every result is the library's own, under the names of the CLI's files: decide() answers with the JSON fields of
+`deconflict decide`, run() with summary.json and the columns of trace.csv, sweep() with the fields of
+encounters.jsonl and summary.json. Bring your own strategy: any class with decide(input) -> (heading_rad,
+elevation_rad, speed_mps[, phase]) flies in run() and sweep() beside the built-in ones.
+"""
+
+import os
+import pathlib
+from collections import namedtuple
+
+import numpy as np
+
+from . import _deconflict
+from ._deconflict import (  # noqa: F401  (the public names)
+    FixedWingLimits,
+    FlightContext,
+    Intruder,
+    PlanSample,
+    PreconditionError,
+    RobustDecider,
+    ScenarioError,
+    StrategyInput,
+    __version__,
+    export_daa,
+    report,
+    strategy_names,
+)
+
+RunResult = namedtuple("RunResult", "summary trace")
+RunResult.__doc__ = "summary: summary.json as a dict; trace: the columns of trace.csv as numpy arrays."
+SweepResult = namedtuple("SweepResult", "records summary intruders")
+SweepResult.__doc__ = (
+    "records: one row per encounter and strategy (the scalars of encounters.jsonl) as a numpy structured array; "
+    "summary: summary.json as a dict; intruders: one row per intruder of each record.")
+
+DEFAULT_MODEL = pathlib.Path("scenarios", "encounters", "default.yaml")
+
+
+def decide(ownship, intruders, params=None):
+    """One stateless ES decision, as one line of `deconflict decide` (docs/design.md section 6.4).
+
+    ownship: {"position_m": [x, y, z], "velocity_mps": [vx, vy, vz]}; intruders: [{"id", "position_m",
+    "velocity_mps"}, ...]; params: {"r_safe_m", "c_r", "mode", ...} or None. Returns the answer as a dict with the
+    JSON field names (conflict, alert_threshold_m, intruders, priority, most_urgent, command). Raises ValueError
+    "field: what" on bad input.
+    """
+    return _deconflict.decide(ownship, intruders, params)
+
+
+def run(scenario, strategy=None, *, out=None, report=False, integration="fixed", r_safe_m=None, c_r=None,
+        settings=None):
+    """Flies one scenario as `deconflict run` does; returns RunResult(summary, trace).
+
+    scenario: a scenario YAML, a .daa file, or a dict with a scenario YAML's keys. strategy: a name (default: the
+    scenario's, else es), or a Python strategy (a class, built per flight as cls(context), or an object; see
+    docs/python.md). out: also write out/trace.csv and out/summary.json (and out/report.html with report=True).
+    integration: "fixed" (RK4 at dt_s) or "sweep" (the sweep's). r_safe_m, c_r, settings (a YAML file): for .daa
+    files, as --r-safe-m, --c-r, --settings. Raises ScenarioError "file:line: key: what" on a bad scenario.
+    """
+    summary, trace = _deconflict.run(scenario, strategy, out, report, integration, r_safe_m, c_r, settings)
+    return RunResult(summary, trace)
+
+
+def default_model():
+    """scenarios/encounters/default.yaml, searched upwards from the current directory, then from this package (the
+    build tree's build/python sits in the repository). None when not found."""
+    for start in (pathlib.Path.cwd(), pathlib.Path(__file__).resolve().parent):
+        for directory in (start, *start.parents):
+            candidate = directory / DEFAULT_MODEL
+            if candidate.is_file():
+                return str(candidate)
+    return None
+
+
+def _structured(columns):
+    """A dict of equally long numpy arrays as one structured array, fields in the dict's order."""
+    if not columns:
+        return np.zeros(0, dtype=[])
+    rows = len(next(iter(columns.values())))
+    table = np.empty(rows, dtype=[(name, values.dtype) for name, values in columns.items()])
+    for name, values in columns.items():
+        table[name] = values
+    return table
+
+
+def sweep(model=None, *, encounters=1000, seed=1, strategies=("es", "none"), threads=1, out=None, progress=False):
+    """The Monte Carlo sweep of `deconflict sweep`; returns SweepResult(records, summary, intruders).
+
+    model: an encounter-model YAML (default: scenarios/encounters/default.yaml, found as default_model() finds it).
+    strategies: names and Python strategies (classes, or objects when threads == 1), flown on every encounter.
+    threads: TBB worker threads; a Python strategy holds the GIL while it decides, so it flies one decision at a
+    time while the built-in strategies fly in parallel. out: also write the CLI's files into that directory.
+    records holds every scalar of an encounters.jsonl line under its name (modes_horizontal for the modes' counts,
+    NaN or "" for null), intruders the per-intruder fields with the record's index and strategy.
+    """
+    if model is None:
+        model = default_model()
+        if model is None:
+            raise FileNotFoundError(f"{DEFAULT_MODEL} not found above {os.getcwd()} or this package; pass model=")
+    if isinstance(strategies, str):
+        strategies = [s for s in strategies.split(",") if s]
+    tables, summary = _deconflict.sweep(model, encounters, seed, list(strategies), threads, out, progress)
+    return SweepResult(_structured(tables.get("", {})), summary, _structured(tables.get("intruders", {})))

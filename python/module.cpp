@@ -1,0 +1,254 @@
+// deconflict._deconflict: the library for Python (docs/python.md). The package deconflict/ (pure Python) puts the
+// friendly signatures and numpy's structured arrays around it. Every result is the library's own: decide's answer,
+// summary.json, the trace's columns, the sweep's lines, converted to Python objects under the same names; the GIL is
+// released while C++ runs.
+#include "columns.hpp"
+#include "convert.hpp"
+#include "python_strategy.hpp"
+
+#include <deconflict/eval/flight.hpp>
+#include <deconflict/eval/sweep.hpp>
+#include <deconflict/io/daa.hpp>
+#include <deconflict/io/decide.hpp>
+#include <deconflict/io/encounter_model.hpp>
+#include <deconflict/io/scenario.hpp>
+#include <deconflict/io/summary.hpp>
+#include <deconflict/io/sweep.hpp>
+#include <deconflict/io/trace_csv.hpp>
+#include <deconflict/report/report.hpp>
+#include <deconflict/strategies/registry.hpp>
+
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace deconflict::python {
+namespace {
+
+using ojson = nlohmann::ordered_json;
+using namespace pybind11::literals;
+
+std::string fspath(py::handle path) { return py::str(py::module_::import("os").attr("fspath")(path)); }
+
+/// What `run` flies: a path (scenario YAML or .daa) or a dict with a scenario YAML's keys ("<dict>" in errors).
+io::LoadedScenario loadScenario(py::handle scenario, const io::DaaRunOptions& daa) {
+  if (py::isinstance<py::dict>(scenario)) {
+    if (!daa.settings.empty() || daa.r_safe_m || daa.c_r)
+      throw py::value_error("r_safe_m, c_r and settings are for .daa files; a scenario dict has avoidance.r_safe_m, ...");
+    const std::string text = yamlText(scenario, "scenario");
+    py::gil_scoped_release nogil;
+    return io::loadScenarioText(text, "<dict>");
+  }
+  const std::string path = fspath(scenario);
+  py::gil_scoped_release nogil;
+  return io::loadRunFile(path, daa);
+}
+
+py::tuple run(py::handle scenario, py::handle strategy, py::handle out, bool with_report, const std::string& integration,
+              std::optional<double> r_safe_m, std::optional<double> c_r, py::handle settings) {
+  if (integration != "fixed" && integration != "sweep")
+    throw py::value_error("integration: expected \"fixed\" or \"sweep\", got \"" + integration + "\"");
+  if (with_report && out.is_none()) throw py::value_error("report=True needs out=DIR (the report is DIR/report.html)");
+  io::DaaRunOptions daa{settings.is_none() ? std::filesystem::path() : std::filesystem::path(fspath(settings)), r_safe_m, c_r};
+  const io::LoadedScenario loaded = loadScenario(scenario, daa);
+  const sim::Scenario& s = loaded.scenario;
+  std::unique_ptr<strategies::Strategy> flown;
+  if (strategy.is_none() || py::isinstance<py::str>(strategy)) {
+    flown = strategies::makeStrategy(strategy.is_none() ? loaded.strategy : strategy.cast<std::string>(), s);
+  } else {
+    flown = makePythonStrategy(pythonStrategySpec(strategy), s);
+  }
+  const sim::IntegrationPolicy policy = integration == "sweep" ? eval::sweepPolicy(s) : s.fixedStepPolicy();
+  const std::string dir = out.is_none() ? std::string() : fspath(out);
+  TraceColumns trace;
+  ojson summary;
+  {
+    py::gil_scoped_release nogil;
+    if (dir.empty()) {
+      summary = io::summaryJson(loaded, eval::flyScenario(s, *flown, &trace, policy));
+    } else {
+      summary = io::runScenario(loaded, *flown, dir, policy, &trace).summary;
+      if (with_report) {
+        report::ReportOptions options;
+        options.title = "deconflict: " + s.name + " (" + std::string(flown->name()) + ")";
+        report::writeReport({dir}, std::filesystem::path(dir) / "report.html", options);
+      }
+    }
+  }
+  return py::make_tuple(toPython(summary), trace.arrays(io::uavIds(s)));
+}
+
+py::tuple sweep(py::handle model, std::uint64_t encounters, std::uint64_t seed, py::handle strategies, int threads,
+                py::handle out, bool progress) {
+  eval::SweepSpec spec;
+  spec.model_file = fspath(model);
+  spec.encounters = encounters;
+  spec.seed = seed;
+  const std::vector<std::string_view> known = strategies::strategyNames();
+  for (py::handle item : strategies) {
+    if (py::isinstance<py::str>(item)) {
+      spec.strategies.push_back(item.cast<std::string>());
+      continue;
+    }
+    auto python = std::make_shared<PythonStrategySpec>(pythonStrategySpec(item));
+    if (std::find(known.begin(), known.end(), python->name) != known.end() ||
+        std::find(spec.strategies.begin(), spec.strategies.end(), python->name) != spec.strategies.end())
+      throw py::value_error("strategy name '" + python->name + "' is taken; give the class a `name` of its own");
+    // One object flown on several threads at once would mix the flights' states.
+    if (threads > 1 && !python->is_class)
+      throw py::value_error("with threads > 1 a Python strategy must be a class (one instance per encounter), got "
+                            "an instance of " + python->name);
+    spec.strategies.push_back(python->name);
+    // The spec (and its Python object) is shared, not copied: copies would touch Python's counts without the GIL.
+    spec.makers[python->name] = [python](const sim::Scenario& s) { return makePythonStrategy(*python, s); };
+  }
+  const std::string dir = out.is_none() ? std::string() : fspath(out);
+  const auto started = std::chrono::steady_clock::now();
+  // After each block of encounters: Ctrl-C stops the sweep (Python sees signals only when it holds the GIL).
+  const eval::SweepProgress report_progress = [&](std::uint64_t done, std::uint64_t total) {
+    if (progress) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      std::fprintf(stderr, "\r  %llu/%llu encounters, %.0f/s   %s", static_cast<unsigned long long>(done),
+                   static_cast<unsigned long long>(total), static_cast<double>(done) / s, done == total ? "\n" : "");
+    }
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  };
+  JsonTables records;
+  ojson summary;
+  {
+    py::gil_scoped_release nogil;
+    spec.model = io::loadEncounterModel(spec.model_file);
+    const eval::SweepSlice slice =
+        eval::runSweep(spec, 0, spec.encounters, threads, io::encounterJsonLines(spec), report_progress);
+    summary = dir.empty() ? io::sweepSummaryJson(spec, slice.records) : io::writeSweep(spec, slice.records, slice.text, dir);
+    // The records are the sweep's own lines (encounters.jsonl), field for field.
+    for (std::size_t begin = 0; begin < slice.text.size();) {
+      const std::size_t end = std::min(slice.text.find('\n', begin), slice.text.size());
+      records.addRow(ojson::parse(slice.text.begin() + static_cast<std::ptrdiff_t>(begin),
+                                  slice.text.begin() + static_cast<std::ptrdiff_t>(end)));
+      begin = end + 1;
+    }
+  }
+  return py::make_tuple(records.arrays(), toPython(summary));
+}
+
+/// The answer of one line of a decision service as Python objects; its error as ValueError "field: what" (the
+/// service's "line N: " says nothing about one call).
+py::object answer(const std::string& text, int line_number) {
+  const ojson result = ojson::parse(text);
+  if (result.contains("error")) {
+    std::string what = result["error"].get<std::string>();
+    const std::string prefix = "line " + std::to_string(line_number) + ": ";
+    if (what.rfind(prefix, 0) == 0) what.erase(0, prefix.size());
+    throw py::value_error(what);
+  }
+  return toPython(result);
+}
+
+py::object decide(py::handle ownship, py::handle intruders, py::handle params) {
+  ojson line;
+  line["ownship"] = toJson(ownship, "ownship");
+  line["intruders"] = toJson(intruders, "intruders");
+  if (!params.is_none()) line["params"] = toJson(params, "params");
+  const std::string text = line.dump();
+  std::string out;
+  {
+    py::gil_scoped_release nogil;
+    out = io::decideLine(text, 1);
+  }
+  return answer(out, 1);
+}
+
+/// deconflict.RobustDecider: the stateful es-robust service of `deconflict decide --strategy es-robust`, one call a
+/// line, for one caller at a time (a session is one ownship's memory).
+class RobustDecider {
+ public:
+  RobustDecider(py::handle params, py::handle plan)
+      : params_(params.is_none() ? ojson() : toJson(params, "params")),
+        plan_(plan.is_none() ? ojson() : toJson(plan, "plan")) {}
+  py::object decide(double t_s, py::handle ownship, py::handle intruders) {
+    ojson line;
+    line["t_s"] = t_s;
+    line["ownship"] = toJson(ownship, "ownship");
+    line["intruders"] = toJson(intruders, "intruders");
+    if (!params_.is_null()) line["params"] = params_;
+    if (!plan_.is_null()) line["plan"] = plan_;
+    const std::string text = line.dump();
+    std::string out;
+    int number = 0;
+    {
+      py::gil_scoped_release nogil;
+      const std::lock_guard<std::mutex> lock(*mutex_);
+      number = ++lines_;
+      out = session_.line(text, number);
+    }
+    return answer(out, number);
+  }
+
+ private:
+  ojson params_, plan_;  // sent with every line: a session takes them from its first and checks the others
+  io::RobustDecideSession session_;
+  int lines_ = 0;
+  std::unique_ptr<std::mutex> mutex_ = std::make_unique<std::mutex>();
+};
+
+}  // namespace
+}  // namespace deconflict::python
+
+PYBIND11_MODULE(_deconflict, m) {
+  namespace py = pybind11;
+  using namespace deconflict;
+  using namespace deconflict::python;
+  using namespace pybind11::literals;
+  m.doc() = "deconflict's C++ library (use the package deconflict; docs/python.md)";
+  m.attr("__version__") = DECONFLICT_VERSION;
+  // Bad files name file:line: key, as the CLI prints them; broken preconditions name the function and the value.
+  py::register_exception<io::ScenarioError>(m, "ScenarioError", PyExc_ValueError);
+  py::register_exception<PreconditionError>(m, "PreconditionError", PyExc_ValueError);
+  bindStrategyTypes(m);
+
+  m.def("run", &run, "scenario"_a, "strategy"_a = py::none(), "out"_a = py::none(), "report"_a = false,
+        "integration"_a = "fixed", "r_safe_m"_a = py::none(), "c_r"_a = py::none(), "settings"_a = py::none());
+  m.def("sweep", &sweep, "model"_a, "encounters"_a, "seed"_a, "strategies"_a, "threads"_a, "out"_a = py::none(),
+        "progress"_a = false);
+  m.def("decide", &decide, "ownship"_a, "intruders"_a, "params"_a = py::none());
+  m.def("strategy_names", [] {
+    std::vector<std::string> names;
+    for (std::string_view n : strategies::strategyNames()) names.emplace_back(n);
+    return names;
+  });
+  m.def(
+      "export_daa",
+      [](py::handle run_dir, py::handle out) {
+        const std::string dir = fspath(run_dir);
+        const std::string file = out.is_none() ? std::string() : fspath(out);
+        py::gil_scoped_release nogil;
+        return io::writeDaa(dir, file).string();
+      },
+      "run_dir"_a, "out"_a = py::none());
+  m.def(
+      "report",
+      [](const std::vector<std::string>& run_dirs, py::handle out, const std::string& title) {
+        std::vector<std::filesystem::path> dirs(run_dirs.begin(), run_dirs.end());
+        report::ReportOptions options;
+        if (!title.empty()) options.title = title;
+        const std::string file = fspath(out);
+        py::gil_scoped_release nogil;
+        report::writeReport(dirs, file, options);
+        return file;
+      },
+      "run_dirs"_a, "out"_a, "title"_a = "");
+
+  py::class_<RobustDecider>(m, "RobustDecider")
+      .def(py::init<py::handle, py::handle>(), "params"_a = py::none(), "plan"_a = py::none())
+      .def("decide", &RobustDecider::decide, "t_s"_a, "ownship"_a, "intruders"_a);
+}
