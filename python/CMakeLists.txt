@@ -14,7 +14,9 @@ find_package(pybind11 2.10 CONFIG REQUIRED)
 
 set(package_dir ${CMAKE_BINARY_DIR}/python/deconflict)
 file(GLOB module_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-pybind11_add_module(deconflict_python ${module_sources})
+# NO_EXTRAS: no link-time optimisation of the module (the layers' libraries are not built for it, and GCC's LTO
+# wrapper warns on every link) and no stripping.
+pybind11_add_module(deconflict_python NO_EXTRAS ${module_sources})
 set_target_properties(deconflict_python PROPERTIES OUTPUT_NAME _deconflict LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(deconflict_python PRIVATE deconflict deconflict_options nlohmann_json::nlohmann_json)
 target_compile_definitions(deconflict_python PRIVATE DECONFLICT_VERSION="${PROJECT_VERSION}")
