@@ -2,7 +2,8 @@
 # dependencies. Both configure and build other trees, so they take a while.
 add_test(NAME Install.FindPackageBuildsAndRunsTheExamples
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-                 -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package.cmake)
+                 -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DPYTHON=$<$<BOOL:${DECONFLICT_PYTHON}>:${Python3_EXECUTABLE}>
+                 -DPYTHON_SITE=${DECONFLICT_PYTHON_INSTALL_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package.cmake)
 add_test(NAME Install.BuildsWithoutOptionalDependencies
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DWERROR=${DECONFLICT_WERROR}

@@ -1,6 +1,7 @@
 # Stages `cmake --install` of the build in BUILD_DIR/stage, then configures and builds examples/ out of the tree
 # against it (find_package(deconflict), deconflict::deconflict) and runs the example, which fails unless it resolves
-# its encounter. cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DBUILD_TYPE=... -P find_package.cmake
+# its encounter; with -DPYTHON=... -DPYTHON_SITE=... also imports the installed Python package from the stage.
+# cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DBUILD_TYPE=... [-DPYTHON=... -DPYTHON_SITE=...] -P find_package.cmake
 set(stage ${BUILD_DIR}/stage)
 set(examples ${BUILD_DIR}/examples-installed)
 file(REMOVE_RECURSE ${stage} ${examples})
@@ -10,3 +11,8 @@ execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples -B ${examples
                 COMMAND_ERROR_IS_FATAL ANY)
 execute_process(COMMAND ${CMAKE_COMMAND} --build ${examples} -j 2 COMMAND_ERROR_IS_FATAL ANY)
 execute_process(COMMAND ${examples}/example_embed COMMAND_ERROR_IS_FATAL ANY)
+if(PYTHON)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${stage}/${PYTHON_SITE} ${PYTHON} -c
+                          "import deconflict; assert deconflict.__file__.startswith('${stage}/'), deconflict.__file__; print(deconflict.run('${SOURCE_DIR}/scenarios/paper/case1.yaml').summary['d_min_m'])"
+                  COMMAND_ERROR_IS_FATAL ANY)
+endif()
