@@ -24,9 +24,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -111,9 +113,30 @@ py::tuple sweep(py::handle model, std::uint64_t encounters, std::uint64_t seed, 
     spec.makers[python->name] = [python](const sim::Scenario& s) { return makePythonStrategy(*python, s); };
   }
   const std::string dir = out.is_none() ? std::string() : fspath(out);
+  // The records are the sweep's lines (encounters.jsonl) field for field, taken as JSON objects before they are
+  // printed (io::encounterJson, the lines' one source), not parsed back. An encounter's objects wait here until its
+  // block of encounters is done (on a worker thread, in any order), then join the tables in index order.
+  JsonTables records;
+  std::mutex pending_mutex;
+  std::map<std::uint64_t, std::vector<ojson>> pending;
+  const eval::EncounterText lines = [&](const encounters::Encounter& e, std::span<const eval::SweepRecord> done,
+                                        std::string& text) {
+    std::vector<ojson> objects;
+    objects.reserve(done.size());
+    for (const eval::SweepRecord& r : done) {
+      objects.push_back(io::encounterJson(e, spec.strategies[r.strategy], r, spec.model.r_collision_fraction));
+      if (!dir.empty()) text.append(objects.back().dump()).append(1, '\n');  // as io::encounterJsonLines
+    }
+    const std::lock_guard<std::mutex> lock(pending_mutex);
+    pending.emplace(e.index, std::move(objects));
+  };
   const auto started = std::chrono::steady_clock::now();
-  // After each block of encounters: Ctrl-C stops the sweep (Python sees signals only when it holds the GIL).
+  // After each block of encounters (on this thread): its records into the tables, then Ctrl-C stops the sweep
+  // (Python sees signals only when it holds the GIL).
   const eval::SweepProgress report_progress = [&](std::uint64_t done, std::uint64_t total) {
+    for (const auto& [index, objects] : pending)
+      for (const ojson& object : objects) records.addRow(object);
+    pending.clear();
     if (progress) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
       std::fprintf(stderr, "\r  %llu/%llu encounters, %.0f/s   %s", static_cast<unsigned long long>(done),
@@ -122,21 +145,12 @@ py::tuple sweep(py::handle model, std::uint64_t encounters, std::uint64_t seed, 
     py::gil_scoped_acquire gil;
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
   };
-  JsonTables records;
   ojson summary;
   {
     py::gil_scoped_release nogil;
     spec.model = io::loadEncounterModel(spec.model_file);
-    const eval::SweepSlice slice =
-        eval::runSweep(spec, 0, spec.encounters, threads, io::encounterJsonLines(spec), report_progress);
+    const eval::SweepSlice slice = eval::runSweep(spec, 0, spec.encounters, threads, lines, report_progress);
     summary = dir.empty() ? io::sweepSummaryJson(spec, slice.records) : io::writeSweep(spec, slice.records, slice.text, dir);
-    // The records are the sweep's own lines (encounters.jsonl), field for field.
-    for (std::size_t begin = 0; begin < slice.text.size();) {
-      const std::size_t end = std::min(slice.text.find('\n', begin), slice.text.size());
-      records.addRow(ojson::parse(slice.text.begin() + static_cast<std::ptrdiff_t>(begin),
-                                  slice.text.begin() + static_cast<std::ptrdiff_t>(end)));
-      begin = end + 1;
-    }
   }
   return py::make_tuple(records.arrays(), toPython(summary));
 }

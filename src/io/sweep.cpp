@@ -102,8 +102,8 @@ void appendOutcomeJson(ordered_json& j, const eval::Outcome& o, const sim::Scena
   j["elevation_effort_deg_s"] = r6(o.cost.elevation_effort_deg_s);
 }
 
-std::string encounterJsonLine(const encounters::Encounter& e, const std::string& strategy, const SweepRecord& rec,
-                              double r_collision_fraction) {
+ordered_json encounterJson(const encounters::Encounter& e, const std::string& strategy, const SweepRecord& rec,
+                           double r_collision_fraction) {
   const sim::Scenario& s = e.scenario;
   const eval::Outcome& o = rec.outcome;
   ordered_json j;
@@ -131,7 +131,12 @@ std::string encounterJsonLine(const encounters::Encounter& e, const std::string&
   }
   j["intruders"] = intruders;
   appendOutcomeJson(j, o, s, nearCollision(rec, r_collision_fraction));
-  return j.dump();
+  return j;
+}
+
+std::string encounterJsonLine(const encounters::Encounter& e, const std::string& strategy, const SweepRecord& rec,
+                              double r_collision_fraction) {
+  return encounterJson(e, strategy, rec, r_collision_fraction).dump();
 }
 
 eval::EncounterText encounterJsonLines(const eval::SweepSpec& spec) {

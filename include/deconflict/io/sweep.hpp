@@ -21,7 +21,10 @@ namespace deconflict::io {
 void appendOutcomeJson(nlohmann::ordered_json& j, const eval::Outcome& outcome, const sim::Scenario& scenario,
                        std::optional<bool> near_collision);
 
-/// The JSON line of one record (no newline).
+/// One record as the JSON object its line holds (the Python bindings take the records so, unprinted).
+nlohmann::ordered_json encounterJson(const encounters::Encounter& encounter, const std::string& strategy,
+                                     const eval::SweepRecord& record, double r_collision_fraction);
+/// The JSON line of one record (no newline): encounterJson printed.
 std::string encounterJsonLine(const encounters::Encounter& encounter, const std::string& strategy,
                               const eval::SweepRecord& record, double r_collision_fraction);
 
