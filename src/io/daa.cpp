@@ -622,6 +622,7 @@ std::filesystem::path writeDaa(const std::filesystem::path& run_dir, const std::
   // The default name is the scenario's, which summary.json holds (a run directory may be named anything).
   const std::filesystem::path target =
       out_file.empty() ? run_dir / (run.summary.value("scenario", std::string("run")) + ".daa") : out_file;
+  if (target.has_parent_path()) createDirectories(target.parent_path());  // as run --out creates its directory
   writeText(target, text);
   return target;
 }

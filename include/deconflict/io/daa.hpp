@@ -65,7 +65,8 @@ LoadedScenario loadDaa(const std::filesystem::path& path, const DaaOptions& opti
 /// Writes the run in `run_dir` (trace.csv and summary.json, as io::runScenario writes them) as a .daa file: Euclidean
 /// columns NAME sx sy sz vx vy vz time in [m], [m/s] and [s], one row per UAV at every decision sample (every
 /// t_sam), the ownship first, at the trace's precision (positions 3 decimals, velocities and times 4). An empty
-/// `out_file` writes run_dir/<scenario>.daa (the scenario's name from summary.json). Returns the path written.
+/// `out_file` writes run_dir/<scenario>.daa (the scenario's name from summary.json); the file's directory is
+/// created. Returns the path written.
 /// Throws std::runtime_error naming the file on a missing or malformed run.
 std::filesystem::path writeDaa(const std::filesystem::path& run_dir, const std::filesystem::path& out_file = {});
 
