@@ -18,6 +18,8 @@
 #include <variant>
 #include <vector>
 
+#include <unistd.h>
+
 namespace deconflict::io {
 namespace {
 
@@ -25,8 +27,16 @@ namespace fs = std::filesystem;
 
 const fs::path kExample = fs::path(DECONFLICT_SOURCE_DIR) / "scenarios" / "daa" / "head_on.daa";
 
+// One directory per test and process: ctest runs this file's tests in parallel processes (and another checkout's
+// tests may run at the same time), so a shared scratch file would be rewritten under a running test.
 fs::path tempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "deconflict_test_daa" / name;
+  const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string unique = std::string(test->test_suite_name())
+                                 .append(".")
+                                 .append(test->name())
+                                 .append(".")
+                                 .append(std::to_string(::getpid()));
+  const fs::path dir = fs::temp_directory_path() / "deconflict_test_daa" / unique / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
