@@ -5,7 +5,6 @@
 #include <deconflict/eval/statistics.hpp>
 #include <deconflict/io/encounter_model.hpp>
 #include <deconflict/io/format.hpp>
-#include <deconflict/strategies/registry.hpp>
 
 // GCC 12 at -O2 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329); the Markdown builder
 // below is all string concatenation.
@@ -103,8 +102,8 @@ void appendOutcomeJson(ordered_json& j, const eval::Outcome& o, const sim::Scena
   j["elevation_effort_deg_s"] = r6(o.cost.elevation_effort_deg_s);
 }
 
-std::string encounterJsonLine(const encounters::Encounter& e, const std::string& strategy, const SweepRecord& rec,
-                              double r_collision_fraction) {
+ordered_json encounterJson(const encounters::Encounter& e, const std::string& strategy, const SweepRecord& rec,
+                           double r_collision_fraction) {
   const sim::Scenario& s = e.scenario;
   const eval::Outcome& o = rec.outcome;
   ordered_json j;
@@ -132,7 +131,12 @@ std::string encounterJsonLine(const encounters::Encounter& e, const std::string&
   }
   j["intruders"] = intruders;
   appendOutcomeJson(j, o, s, nearCollision(rec, r_collision_fraction));
-  return j.dump();
+  return j;
+}
+
+std::string encounterJsonLine(const encounters::Encounter& e, const std::string& strategy, const SweepRecord& rec,
+                              double r_collision_fraction) {
+  return encounterJson(e, strategy, rec, r_collision_fraction).dump();
 }
 
 eval::EncounterText encounterJsonLines(const eval::SweepSpec& spec) {
@@ -218,7 +222,7 @@ ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<Swe
     if (!records.empty()) {
       // The provenance of a strategy does not depend on the scenario; any encounter builds it.
       const encounters::Encounter e = encounters::generateEncounter(spec.model, spec.seed, records.front().index);
-      const auto strategy = strategies::makeStrategy(spec.strategies[k], e.scenario);
+      const auto strategy = eval::makeSweepStrategy(spec, k, e.scenario);
       provenance = std::string(strategies::toString(strategy->provenance()));
     }
     s["provenance"] = provenance;
