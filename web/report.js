@@ -201,6 +201,25 @@
     };
   }
 
+  // What the strategy saw (reports.csv) as dots beside the true paths: one trace per UAV with reports.
+  function reportTraces(section, run, r, threeD) {
+    return (run.reports || []).filter(function (rep) { return rep.t && rep.t.length; }).map(function (rep) {
+      var color = rep.uav === 0 ? PHASE_COLORS.nominal : INTRUDER_COLORS[(rep.uav - 1) % INTRUDER_COLORS.length];
+      var name = runName(section, run, (rep.uav === 0 ? 'navigation estimate of ' : 'reports of ') + rep.id);
+      var age = rep.t.map(function (t, k) { return isNum(rep.report_time_s[k]) ? t - rep.report_time_s[k] : null; });
+      var trace = {
+        type: threeD ? 'scatter3d' : 'scatter', mode: 'markers', name: name, x: rep.x_m, y: rep.y_m,
+        customdata: rep.t.map(function (t, k) { return [t, age[k]]; }),
+        marker: { color: color, size: threeD ? 2.5 : 5, opacity: 0.65, symbol: threeD ? 'circle' : 'circle-open' },
+        legendgroup: 'reports-' + r + '-' + rep.uav,
+        hovertemplate: name + '<br>decision t %{customdata[0]:.2f} s<br>report age %{customdata[1]:.2f} s<br>x %{x:.1f} m<br>y %{y:.1f} m' +
+          (threeD ? '<br>z %{z:.1f} m' : '') + '<extra></extra>'
+      };
+      if (threeD) trace.z = rep.z_m;
+      return trace;
+    });
+  }
+
   // ---------------------------------------------------------------- the plots of one section (one scenario)
 
   function trajectory3d(section) {
@@ -232,6 +251,7 @@
           hovertemplate: name + '<br>t %{customdata:.2f} s<br>x %{x:.1f} m<br>y %{y:.1f} m<br>z %{z:.1f} m<extra></extra>'
         });
       });
+      reportTraces(section, run, r, true).forEach(function (t) { traces.push(t); });
       var c = run.closest;
       if (c && c.intruder_m) {
         var s = run.summary || {};
@@ -293,6 +313,7 @@
           hovertemplate: name + '<br>t %{customdata:.2f} s<br>x %{x:.1f} m<br>y %{y:.1f} m<extra></extra>'
         });
       });
+      reportTraces(section, run, r, false).forEach(function (t) { traces.push(t); });
       var c = run.closest;
       if (c && c.intruder_m) {
         var label = runName(section, run, 'closest approach (t ' + fmt(c.t_s) + ' s)');
@@ -532,6 +553,58 @@
     return wrap;
   }
 
+  // ---------------------------------------------------------------- deconflict degrade
+
+  function pctText(r) {
+    if (!r || !isNum(r.rate)) return '\u2013';
+    return (100 * r.rate).toFixed(2) + ' % [' + (100 * r.wilson95[0]).toFixed(2) + ', ' + (100 * r.wilson95[1]).toFixed(2) + ']';
+  }
+
+  function degradeSection(d) {
+    var wrap = el('section', { className: 'paper', id: 'degrade' }, [el('h2', { text: 'Loss of separation as the world gets harder' })]);
+    wrap.appendChild(el('p', { className: 'note', text: 'Model ' + d.model_file + ', seed ' + d.seed + ', ' + d.encounters +
+      ' encounters per level, the same at every level. Loss of separation: d_min < r_safe on the true states; bars and brackets: 95 % Wilson intervals.' }));
+    var names = d.levels.map(function (l) { return l.name; });
+    function cell(level, strategy) {
+      return (d.results || []).filter(function (r) { return r.level === level && r.strategy === strategy; })[0];
+    }
+    var rows = d.strategies.map(function (s) {
+      return [s].concat(names.map(function (n) { return pctText((cell(n, s) || {}).loss_of_separation); }));
+    });
+    wrap.appendChild(table(['strategy'].concat(names), rows, names.map(function (_, i) { return i + 1; })));
+    var levelRows = d.levels.map(function (l) {
+      var s = l.sensing, w = l.wind;
+      var wind = (w.speed_mps || w.gust_sigma_h_mps || w.gust_sigma_v_mps)
+        ? fmt(w.speed_mps, 1) + ' m/s, gusts ' + fmt(w.gust_sigma_h_mps) + ' / ' + fmt(w.gust_sigma_v_mps) + ' m/s, tau ' + fmt(w.gust_correlation_s) + ' s'
+        : 'none';
+      return [l.name, s.preset, fmt(s.position_sigma_h_m, 1) + ' / ' + fmt(s.position_sigma_v_m, 1), fmt(s.velocity_sigma_h_mps) + ' / ' + fmt(s.velocity_sigma_v_mps),
+        fmt(s.latency_s), s.update_period_s ? fmt(s.update_period_s) : 't_sam', fmt(s.dropout_probability, 3),
+        s.detection_range_m ? fmt(s.detection_range_m, 0) : 'unlimited', wind, fmt(l.limits.t_phi_s), fmt(l.limits.t_theta_s)];
+    });
+    wrap.appendChild(el('h3', { text: 'Levels' }));
+    wrap.appendChild(table(['level', 'sensing', 'position sigma h / v (m)', 'velocity sigma h / v (m/s)', 'latency (s)', 'update (s)',
+      'dropout probability', 'detection range (m)', 'wind', 'T_phi (s)', 'T_theta (s)'], levelRows, [2, 3, 4, 5, 6, 7, 9, 10]));
+    var traces = d.strategies.map(function (s, k) {
+      var cs = names.map(function (n) { return (cell(n, s) || {}).loss_of_separation || {}; });
+      var y = cs.map(function (c) { return isNum(c.rate) ? 100 * c.rate : null; });
+      return {
+        type: 'scatter', mode: 'lines+markers', name: s, x: names, y: y,
+        line: { color: RUN_COLORS[k % RUN_COLORS.length], width: 2 }, marker: { size: 8 },
+        error_y: { type: 'data', symmetric: false, visible: true,
+          array: cs.map(function (c, i) { return isNum(c.rate) ? 100 * c.wilson95[1] - y[i] : null; }),
+          arrayminus: cs.map(function (c, i) { return isNum(c.rate) ? y[i] - 100 * c.wilson95[0] : null; }) },
+        hovertemplate: s + '<br>%{x}<br>%{y:.2f} %<extra></extra>'
+      };
+    });
+    var layout = baseLayout('Loss-of-separation rate against the level (95 % Wilson intervals)', 'level', 'loss of separation (%)');
+    layout.xaxis.type = 'category';
+    layout.yaxis.rangemode = 'tozero';
+    var div = el('div', { className: 'plot wide', id: 'degrade-plot', 'data-kind': 'degrade' });
+    wrap.appendChild(el('div', { className: 'plots' }, [div]));
+    pending.push({ div: div, spec: { kind: 'degrade', traces: traces, layout: layout } });
+    return wrap;
+  }
+
   // ---------------------------------------------------------------- the page
 
   function sectionId(section, index) {
@@ -550,6 +623,18 @@
       return r.label + ': ' + r.dir + ' (' + r.samples + ' samples per UAV, ' + r.plotted_samples + ' plotted)';
     }).join('; ');
     node.appendChild(el('p', { className: 'note', text: runInfo }));
+    var world = section.runs.map(function (r) {
+      var s = r.summary || {}, parts = [];
+      if (s.sensing) parts.push('sensing ' + s.sensing.preset + ' (dots: what the strategy saw; the lines are the truth)');
+      if (s.wind) {
+        var w = s.wind;
+        parts.push('wind ' + fmt(w.speed_mps, 1) + ' m/s toward (' + w.velocity_mps.map(function (v) { return fmt(v, 1); }).join(', ') +
+          ')' + (w.gust_sigma_h_mps || w.gust_sigma_v_mps ? ', gusts ' + fmt(w.gust_sigma_h_mps) + ' / ' + fmt(w.gust_sigma_v_mps) +
+          ' m/s (h / v), tau ' + fmt(w.gust_correlation_s) + ' s' : ''));
+      }
+      return parts.length ? (section.runs.length > 1 ? r.label + ': ' : '') + parts.join('; ') : '';
+    }).filter(function (t) { return t; });
+    if (world.length) node.appendChild(el('p', { className: 'note world', text: 'World: ' + world.join(' | ') + '.' }));
 
     var left = el('div', null, [el('h3', { text: 'Summary' }), summaryTable(section)]);
     var right = el('div', null, [el('h3', { text: 'Events' })]);
@@ -588,6 +673,11 @@
     var main = document.getElementById('report');
     main.textContent = '';
     if (data.paper && data.paper.cases) main.appendChild(paperTable(data.paper));
+    if (data.degrade) {
+      var note = document.querySelector('.legend-note');
+      if (note) note.hidden = true;  // no flown path on this page
+      main.appendChild(degradeSection(data.degrade));
+    }
     var toc = document.getElementById('toc');
     var links = (data.sections || []).map(function (s, i) { return addSection(main, s, i); });
     if (links.length > 1 && toc) {

@@ -7,6 +7,7 @@
 #include <deconflict/io/encounter_model.hpp>
 #include <deconflict/io/format.hpp>
 #include <deconflict/io/summary.hpp>
+#include <deconflict/io/world.hpp>
 #include <deconflict/strategies/registry.hpp>
 
 #include <cstdio>
@@ -45,7 +46,10 @@ nlohmann::ordered_json findRecord(const std::filesystem::path& jsonl, std::uint6
 void replay(const ReplayOptions& o) {
   const std::filesystem::path dir(o.dir);
   const auto summary = readJson(dir / "summary.json");
-  const encounters::EncounterModel model = io::loadEncounterModel(dir / "encounter_model.yaml");
+  encounters::EncounterModel model = io::loadEncounterModel(dir / "encounter_model.yaml");
+  // A sweep run with --sensing flew the model with that preset in place of its own sensing block.
+  if (summary.contains("sensing") && summary["sensing"].value("source", std::string("model")) == "--sensing")
+    model.sensing = io::sensingPresetOrThrow(summary["sensing"]["preset"].get<std::string>());
   const std::uint64_t seed = summary["seed"].get<std::uint64_t>();
   const std::string strategy =
       o.strategy.empty() ? summary["strategies"][0].get<std::string>() : o.strategy;

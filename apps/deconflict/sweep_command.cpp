@@ -9,6 +9,7 @@
 #include <deconflict/io/encounter_model.hpp>
 #include <deconflict/io/scenario.hpp>
 #include <deconflict/io/sweep.hpp>
+#include <deconflict/io/world.hpp>
 
 #include <unistd.h>
 
@@ -29,6 +30,7 @@ struct SweepOptions {
   std::string strategy = "es,none";
   int threads = 1;
   std::string out = "out/sweep";
+  std::string sensing;  // a preset replacing the model's sensing; empty: the model's
 };
 
 using Clock = std::chrono::steady_clock;
@@ -69,6 +71,11 @@ void sweep(const SweepOptions& o) {
       throw std::runtime_error("scenarios/encounters/default.yaml not found above the current directory or the "
                                "executable; pass --model");
     spec.model = io::loadEncounterModel(spec.model_file);
+    if (!o.sensing.empty()) {
+      spec.model.sensing = io::sensingPresetOrThrow(o.sensing);
+      spec.model.validate();
+      spec.sensing_override = o.sensing;
+    }
     spec.seed = o.seed;
     spec.encounters = o.encounters;
     spec.strategies = splitList(o.strategy);
@@ -96,6 +103,7 @@ void sweep(const SweepOptions& o) {
 
   std::printf("sweep: %llu encounters, seed %llu, model %s\n", static_cast<unsigned long long>(o.encounters),
               static_cast<unsigned long long>(o.seed), spec.model_file.c_str());
+  if (const std::string world = io::worldNote(summary); !world.empty()) std::printf("  %s\n", world.c_str());
   std::printf("  %-12s %-12s %-28s %-28s\n", "strategy", "provenance", "loss of separation [95%]", "near collision [95%]");
   for (const auto& s : summary["per_strategy"]) {
     std::printf("  %-12s %-12s %-28s %-28s\n", s["strategy"].get<std::string>().c_str(),
@@ -117,6 +125,8 @@ const CommandRegistrar reg{60, [](CLI::App& root) {
   sub->add_option("--strategy", opts->strategy, "Comma-separated strategy names")->capture_default_str();
   sub->add_option("--threads", opts->threads, "Worker threads (TBB)")->capture_default_str();
   sub->add_option("--out", opts->out, "Output directory")->capture_default_str();
+  sub->add_option("--sensing", opts->sensing,
+                  "Sensing preset replacing the model's sensing: block (perfect, adsb-good, adsb-poor, radar)");
   sub->footer("Example: deconflict sweep --model scenarios/encounters/default.yaml --encounters 1000 --seed 1 "
               "--strategy es,none,clairvoyant --threads 2 --out out/sweep\n"
               "Under MPI: mpirun -np 2 deconflict sweep ... splits the indices across ranks; same bytes.");

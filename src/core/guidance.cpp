@@ -46,7 +46,21 @@ GuidanceOutput Guidance::nominal(double t_s, const OwnshipState& own, GuidanceOu
   return out;
 }
 
+namespace {
+// An intruder's place in the episode's memory: its id when it is one of the engine's (0 .. max - 1), so that an
+// intruder stays remembered when others come and go from the reports; else its position in the list.
+std::size_t avoidedSlot(std::span<const IntruderState> intruders, std::size_t i, std::size_t slots) noexcept {
+  const int id = intruders[i].id;
+  return id >= 0 && static_cast<std::size_t>(id) < slots ? static_cast<std::size_t>(id) : i;
+}
+}  // namespace
+
 GuidanceOutput Guidance::update(double t_s, const OwnshipState& own, std::span<const IntruderState> intruders) {
+  return update(t_s, own, intruders, own.velocity_mps);
+}
+
+GuidanceOutput Guidance::update(double t_s, const OwnshipState& own, std::span<const IntruderState> intruders,
+                                const Vec3& air_velocity_mps) {
   requireFinite("Guidance::update", "t_s", t_s);
   if (intruders.size() > assessments_.size())
     detail::throwPrecondition("Guidance::update", std::to_string(intruders.size()) + " intruders exceed max_intruders = " +
@@ -59,8 +73,9 @@ GuidanceOutput Guidance::update(double t_s, const OwnshipState& own, std::span<c
   out.conflict = d.conflict;
   out.most_urgent = d.most_urgent;
   out.plan_time_s = t_s - plan_offset_s_;
-  const double heading = headingOf(own.velocity_mps);
-  const double elevation = elevationOf(own.velocity_mps);
+  // Holding keeps the airframe's own heading and elevation: under wind the ground track is not what it flies.
+  const double heading = headingOf(air_velocity_mps);
+  const double elevation = elevationOf(air_velocity_mps);
 
   if (d.conflict) {
     if (phase_ == Phase::kNominal) {  // a new episode
@@ -71,7 +86,7 @@ GuidanceOutput Guidance::update(double t_s, const OwnshipState& own, std::span<c
     if (lock_.horizontal == 0) lock_.horizontal = d.side.horizontal;
     if (lock_.vertical == 0) lock_.vertical = d.side.vertical;
     for (std::size_t i = 0; i < intruders.size(); ++i)
-      if (assessments_[i].conflict || assessments_[i].inside) avoided_[i] = 1;
+      if (assessments_[i].conflict || assessments_[i].inside) avoided_[avoidedSlot(intruders, i, avoided_.size())] = 1;
     phase_ = Phase::kAvoiding;
     stage_ = RecoveryStage::kNone;
     out.phase = phase_;
@@ -99,7 +114,8 @@ GuidanceOutput Guidance::update(double t_s, const OwnshipState& own, std::span<c
   if (phase_ == Phase::kAvoiding) {
     bool still_approaching = false;
     for (std::size_t i = 0; i < intruders.size(); ++i)
-      if (avoided_[i] && assessments_[i].approach.approach == Approach::kClosing) still_approaching = true;
+      if (avoided_[avoidedSlot(intruders, i, avoided_.size())] && assessments_[i].approach.approach == Approach::kClosing)
+        still_approaching = true;
     if (still_approaching) {
       out.phase = phase_;
       out.holding = true;

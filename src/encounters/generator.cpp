@@ -12,19 +12,14 @@ namespace {
 
 constexpr const char* kFn = "EncounterModel::validate";
 
-// SplitMix64 finaliser (Steele, Lea, Flood 2014): a bijective 64-bit mix with full avalanche.
-constexpr std::uint64_t mix64(std::uint64_t z) noexcept {
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-constexpr std::uint64_t kGolden = 0x9e3779b97f4a7c15ULL;
-
 // Redraw budget: a model whose constraints reject almost everything is a configuration error, reported as such
 // rather than looping forever. With the default model under 2 % of draws are rejected.
 constexpr int kMaxAttempts = 1000;
 // Below this horizontal relative speed the horizontal miss direction is ill-defined: redraw.
 constexpr double kMinHorizontalRelativeSpeed = 1.0;
+
+// A uniform draw on the model's range [lo, hi].
+double draw(CounterRng& rng, const Range& r) noexcept { return rng.uniform(r.lo, r.hi); }
 
 [[noreturn]] void fail(const std::string& field, double value, const std::string& rule) {
   detail::throwPrecondition(kFn, field + " = " + detail::str(value) + " " + rule);
@@ -72,28 +67,6 @@ bool parseMotionType(std::string_view s, MotionType& out) noexcept {
   return false;
 }
 
-CounterRng::CounterRng(std::uint64_t seed, std::uint64_t index) noexcept
-    : key_(mix64(mix64(seed + kGolden) ^ (index * 0xd1b54a32d192ed03ULL + 0x8cb92ba72f3d8dd7ULL))) {}
-
-std::uint64_t CounterRng::next() noexcept { return mix64(key_ + (++counter_) * kGolden); }
-
-double CounterRng::uniform() noexcept { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-
-std::size_t CounterRng::pick(const double* weights, std::size_t n) noexcept {
-  double total = 0.0;
-  for (std::size_t i = 0; i < n; ++i) total += weights[i];
-  const double u = uniform() * total;
-  double acc = 0.0;
-  std::size_t last_positive = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (weights[i] <= 0.0) continue;
-    acc += weights[i];
-    last_positive = i;
-    if (u < acc) return i;
-  }
-  return last_positive;  // u == total up to round-off
-}
-
 void EncounterModel::validate() const {
   checkPositive("duration_s", duration_s);
   checkPositive("t_sam_s", t_sam_s);
@@ -104,11 +77,12 @@ void EncounterModel::validate() const {
   checkRange("r_safe_m", r_safe_m, 1e-3, 1e6);
   checkRange("c_r", c_r, 0.0, 10.0);
   checkProbability("r_collision_fraction", r_collision_fraction);
-  checkRange("own_speed_mps", own_speed_mps, 40.0, 110.0);  // inside the default model limits
+  limits.validate();
+  checkRange("own_speed_mps", own_speed_mps, limits.speed_min_mps, limits.speed_max_mps);  // inside the model limits
   checkProbability("own_turn_probability", own_turn_probability);
-  checkRange("own_turn_rate_rad_s", own_turn_rate_rad_s, 0.0, degToRad(10.0));
+  checkRange("own_turn_rate_rad_s", own_turn_rate_rad_s, 0.0, limits.turn_rate_max_rad_s);
   checkProbability("own_climb_probability", own_climb_probability);
-  checkRange("own_climb_rad", own_climb_rad, -degToRad(30.0), degToRad(30.0));
+  checkRange("own_climb_rad", own_climb_rad, -limits.dive_max_rad, limits.climb_max_rad);
   if (intruder_count_weights.empty() || intruder_count_weights.size() > kMaxIntruders) {
     fail("intruder_count_weights (size)", static_cast<double>(intruder_count_weights.size()),
          "must be in [1, " + std::to_string(kMaxIntruders) + "]");
@@ -150,6 +124,8 @@ void EncounterModel::validate() const {
   if (intruder_speed_mps.lo < intruder_speed_limits_mps.lo || intruder_speed_mps.hi > intruder_speed_limits_mps.hi) {
     fail("intruder_speed_mps.hi", intruder_speed_mps.hi, "must lie inside intruder_speed_limits_mps");
   }
+  sensing.validate(t_sam_s);
+  wind.validate();
 }
 
 namespace {
@@ -175,22 +151,22 @@ model::IntruderMotion buildMotion(const EncounterModel& model, CounterRng& rng, 
     case MotionType::kNone:
       break;
     case MotionType::kConstantAcceleration: {
-      const double a = rng.uniform(model.along_acceleration_mps2);
+      const double a = draw(rng, model.along_acceleration_mps2);
       parameter = a;
       m.acceleration_knots_mps2.push_back(a * v_ca.normalized());
       break;
     }
     case MotionType::kPaper: {
-      const double amp = rng.uniform(model.paper_amplitude_mps2);
-      const double dir = rng.uniform(Range{-kPi, kPi});
-      const double vz = model.paper_vertical_fraction * amp * rng.uniform(Range{-1.0, 1.0});
+      const double amp = draw(rng, model.paper_amplitude_mps2);
+      const double dir = rng.uniform(-kPi, kPi);
+      const double vz = model.paper_vertical_fraction * amp * rng.uniform(-1.0, 1.0);
       parameter = amp;
       m.acceleration_mps2 = Vec3(amp * std::cos(dir), amp * std::sin(dir), vz);
       m.acceleration_period_s = model.paper_period_s;
       break;
     }
     case MotionType::kConstantTurn: {
-      const double w = rng.sign() * rng.uniform(model.turn_rate_rad_s);
+      const double w = rng.sign() * draw(rng, model.turn_rate_rad_s);
       parameter = w;
       m.heading_rate_rad_s = w;
       // The helix reaches heading gamma_ca at t_ca: start t_ca * w earlier.
@@ -206,8 +182,8 @@ model::IntruderMotion buildMotion(const EncounterModel& model, CounterRng& rng, 
       for (int k = 0; k < knots; ++k) {
         // Uniform in the horizontal disc: radius max * sqrt(u).
         const double r = model.jerk_acceleration_max_mps2 * std::sqrt(rng.uniform());
-        const double dir = rng.uniform(Range{-kPi, kPi});
-        const double az = model.jerk_vertical_fraction * model.jerk_acceleration_max_mps2 * rng.uniform(Range{-1.0, 1.0});
+        const double dir = rng.uniform(-kPi, kPi);
+        const double az = model.jerk_vertical_fraction * model.jerk_acceleration_max_mps2 * rng.uniform(-1.0, 1.0);
         m.acceleration_knots_mps2.emplace_back(r * std::cos(dir), r * std::sin(dir), az);
       }
       break;
@@ -241,9 +217,12 @@ Encounter generateEncounter(const EncounterModel& model, std::uint64_t seed, std
   s.dt_s = 0.01;  // for `deconflict run` on a replayed encounter; the sweep's own integration is eval::sweepPolicy
   s.t_sam_s = model.t_sam_s;
   s.seed = rng.key();
+  s.limits = model.limits;
+  s.sensing = model.sensing;
+  s.wind = model.wind;
   s.guidance.t_sam_s = model.t_sam_s;
-  s.guidance.avoidance.r_safe_m = rng.uniform(model.r_safe_m);
-  s.guidance.avoidance.c_r = rng.uniform(model.c_r);
+  s.guidance.avoidance.r_safe_m = draw(rng, model.r_safe_m);
+  s.guidance.avoidance.c_r = draw(rng, model.c_r);
   s.guidance.avoidance.climb_max_rad = s.limits.climb_max_rad;
   s.guidance.avoidance.dive_max_rad = s.limits.dive_max_rad;
   s.guidance.turn_rate_max_rad_s = s.limits.turn_rate_max_rad_s;
@@ -251,13 +230,13 @@ Encounter generateEncounter(const EncounterModel& model, std::uint64_t seed, std
   const double alert = s.guidance.avoidance.alertThreshold();
 
   // Ownship: at the origin, on its plan.
-  const double speed = rng.uniform(model.own_speed_mps);
-  const double heading = rng.uniform(Range{-kPi, kPi});
+  const double speed = draw(rng, model.own_speed_mps);
+  const double heading = rng.uniform(-kPi, kPi);
   const bool turns = rng.uniform() < model.own_turn_probability;
   const double turn_sign = rng.sign();
-  const double turn_rate = rng.uniform(model.own_turn_rate_rad_s);
+  const double turn_rate = draw(rng, model.own_turn_rate_rad_s);
   const bool climbs = rng.uniform() < model.own_climb_probability;
-  const double climb = rng.uniform(model.own_climb_rad);
+  const double climb = draw(rng, model.own_climb_rad);
   // The ownship keeps OwnshipSpec's default id "a" (assigning the literal trips GCC 12's false -Wrestrict).
   s.ownship.position_m = Vec3::Zero();
   s.ownship.velocity_mps = velocityFrom(speed, heading, climbs ? climb : 0.0);
@@ -271,12 +250,12 @@ Encounter generateEncounter(const EncounterModel& model, std::uint64_t seed, std
     for (int attempt = 0; attempt < kMaxAttempts && !placed; ++attempt) {
       IntruderDraw d;
       d.motion = static_cast<MotionType>(rng.pick(model.motion_weights.data(), kMotionTypeCount));
-      d.t_ca_s = rng.uniform(model.t_ca_s);
-      d.horizontal_miss_m = rng.sign() * r_safe * rng.uniform(model.horizontal_miss_fraction);
-      d.vertical_miss_m = r_safe * rng.uniform(model.vertical_miss_fraction);
-      d.speed_mps = rng.uniform(model.intruder_speed_mps);
-      d.encounter_angle_rad = rng.uniform(model.encounter_angle_rad);
-      d.climb_rad = rng.uniform(model.intruder_climb_rad);
+      d.t_ca_s = draw(rng, model.t_ca_s);
+      d.horizontal_miss_m = rng.sign() * r_safe * draw(rng, model.horizontal_miss_fraction);
+      d.vertical_miss_m = r_safe * draw(rng, model.vertical_miss_fraction);
+      d.speed_mps = draw(rng, model.intruder_speed_mps);
+      d.encounter_angle_rad = draw(rng, model.encounter_angle_rad);
+      d.climb_rad = draw(rng, model.intruder_climb_rad);
 
       const core::PlanSample own = plan.at(d.t_ca_s);
       const Vec3 v_b = velocityFrom(d.speed_mps, wrapAngle(own.heading_rad + d.encounter_angle_rad), d.climb_rad);

@@ -33,6 +33,7 @@ void checkSweepSpec(const SweepSpec& spec) {
 
 encounters::Encounter sweepEncounter(const SweepSpec& spec, std::uint64_t index, std::vector<SweepRecord>& records) {
   encounters::Encounter e = encounters::generateEncounter(spec.model, spec.seed, index);
+  const model::WindField wind = e.scenario.windField();  // once for every strategy's flight
   for (std::size_t k = 0; k < spec.strategies.size(); ++k) {
     const auto strategy = strategies::makeStrategy(spec.strategies[k], e.scenario);
     SweepRecord rec;
@@ -41,7 +42,7 @@ encounters::Encounter sweepEncounter(const SweepSpec& spec, std::uint64_t index,
     rec.intruders = static_cast<std::uint32_t>(e.draws.size());
     for (std::size_t i = 0; i < e.draws.size(); ++i) rec.motion[i] = static_cast<std::uint8_t>(e.draws[i].motion);
     rec.r_safe_m = e.scenario.guidance.avoidance.r_safe_m;
-    rec.outcome = flyEncounter(e.scenario, *strategy);
+    rec.outcome = flyEncounter(e.scenario, *strategy, sweepPolicy(e.scenario), wind);
     records.push_back(rec);
   }
   return e;

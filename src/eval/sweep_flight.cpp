@@ -15,13 +15,19 @@ Outcome flyEncounter(const sim::Scenario& scenario, sim::Pilot& pilot) {
 }
 
 Outcome flyEncounter(const sim::Scenario& scenario, sim::Pilot& pilot, const sim::IntegrationPolicy& policy) {
+  scenario.validate();
+  return flyEncounter(scenario, pilot, policy, scenario.windField());
+}
+
+Outcome flyEncounter(const sim::Scenario& scenario, sim::Pilot& pilot, const sim::IntegrationPolicy& policy,
+                     const model::WindField& wind) {
   const std::size_t n = scenario.intruders.size();
   if (n > encounters::kMaxIntruders) {
     detail::throwPrecondition("eval::flyEncounter", "intruders = " + std::to_string(n) + " exceeds kMaxIntruders = " +
                                                         std::to_string(encounters::kMaxIntruders));
   }
   // The same flight and observers as `run`: `run --integration sweep` gives this outcome bit for bit.
-  return outcomeOf(sim::simulate(scenario, pilot, nullptr, policy).metrics);
+  return outcomeOf(sim::simulate(scenario, pilot, nullptr, policy, wind).metrics);
 }
 
 Outcome outcomeOf(const sim::RunMetrics& m) {

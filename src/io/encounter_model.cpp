@@ -1,6 +1,7 @@
 // Encounter-model YAML -> encounters::EncounterModel, and an encounter -> scenario YAML. Errors name the file,
 // the line and the key, as the scenario loader's do.
 #include <deconflict/io/encounter_model.hpp>
+#include <deconflict/io/world.hpp>
 
 #include "yaml_reader.hpp"
 
@@ -69,7 +70,7 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
   const Node top{root, "", 1};
   const Map t(r, top,
               {"name", "description", "duration_s", "t_sam_s", "r_safe_m", "c_r", "r_collision_fraction", "ownship",
-               "intruders", "motion"});
+               "intruders", "motion", "limits", "sensing", "wind"});
   if (auto* e = t.find("name")) {
     if (!e->node.IsScalar()) r.fail(*e, "expected a string");
     m.name = e->node.Scalar();
@@ -140,6 +141,9 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
       if (auto* e = cm.find("vertical_fraction")) m.jerk_vertical_fraction = probability(r, *e);
     }
   }
+  if (auto* e = t.find("limits")) yaml::readLimits(r, *e, m.limits);
+  if (auto* e = t.find("sensing")) yaml::readSensing(r, *e, m.t_sam_s, m.sensing);
+  if (auto* e = t.find("wind")) yaml::readWind(r, *e, m.wind);
   try {
     m.validate();
   } catch (const std::invalid_argument& ex) {
@@ -232,6 +236,8 @@ std::string encounterScenarioYaml(const encounters::Encounter& e, const std::str
       for (const Vec3& k : m.acceleration_knots_mps2) y << "      - " << vec(k) << "\n";
     }
   }
+  // The world the model flies it in, when it is not the still, perfectly seen one (nothing is written then).
+  y << limitsYaml(s.limits) << sensingYaml(s.sensing) << windYaml(s.wind);
   return y.str();
 }
 

@@ -2,8 +2,10 @@
 // offending key; the validate() functions of the lower layers run afterwards as a second net.
 #include <deconflict/io/scenario.hpp>
 
+#include <deconflict/io/world.hpp>
 #include <deconflict/strategies/registry.hpp>
 
+#include "sensing_fields.hpp"
 #include "yaml_reader.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -17,6 +19,7 @@
 #include <initializer_list>
 #include <limits>
 #include <set>
+#include <string_view>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -78,6 +81,50 @@ void readLimits(const Reader& r, const Value& v, model::FixedWingLimits& lim) {
   if (auto* e = m.find("t_theta_s")) lim.t_theta_s = r.nonNegative(*e);
   try {
     lim.validate();
+  } catch (const std::invalid_argument& ex) {
+    r.fail(v, ex.what());
+  }
+}
+
+void readSensing(const Reader& r, const Value& v, double t_sam_s, sim::Sensing& out) {
+  static const std::vector<const char*> kKnown = [] {
+    std::vector<const char*> k{"preset"};
+    for (const io::detail::SensingField& f : io::detail::kSensingFields) k.push_back(f.key);
+    return k;
+  }();
+  const Map m(r, v, kKnown);
+  if (auto* e = m.find("preset")) {
+    try {
+      out = sensingPresetOrThrow(r.string(*e));
+    } catch (const std::invalid_argument& ex) {
+      r.fail(*e, ex.what());
+    }
+  }
+  for (const io::detail::SensingField& f : io::detail::kSensingFields) {
+    const Value* e = m.find(f.key);
+    if (e == nullptr) continue;
+    const std::string_view key(f.key);
+    const bool is_probability = key.ends_with("_probability");
+    const double x = r.nonNegative(*e);
+    if (is_probability) r.check(x < 1.0, *e, "must be in [0, 1), got " + num(x));
+    out.*f.value = x;
+  }
+  try {
+    out.validate(t_sam_s);
+  } catch (const std::invalid_argument& ex) {
+    r.fail(v, ex.what());
+  }
+}
+
+void readWind(const Reader& r, const Value& v, sim::Wind& out) {
+  const Map m(r, v, {"velocity_mps", "gust_sigma_h_mps", "gust_sigma_v_mps", "gust_correlation_s", "gust_step_s"});
+  if (auto* e = m.find("velocity_mps")) out.velocity_mps = r.vec3(*e);
+  if (auto* e = m.find("gust_sigma_h_mps")) out.gust_sigma_h_mps = r.nonNegative(*e);
+  if (auto* e = m.find("gust_sigma_v_mps")) out.gust_sigma_v_mps = r.nonNegative(*e);
+  if (auto* e = m.find("gust_correlation_s")) out.gust_correlation_s = r.positive(*e);
+  if (auto* e = m.find("gust_step_s")) out.gust_step_s = r.positive(*e);
+  try {
+    out.validate();
   } catch (const std::invalid_argument& ex) {
     r.fail(v, ex.what());
   }
@@ -237,7 +284,7 @@ LoadedScenario loadScenario(const std::filesystem::path& path) {
   if (!root.IsMap()) r.fail(top, "expected a mapping of scenario keys at the top level, got " + kindOf(root));
   const Map m(r, top,
               {"name", "description", "duration_s", "dt_s", "t_sam_s", "seed", "strategy", "avoidance", "limits",
-               "ownship", "intruders", "strategy_params"});
+               "ownship", "intruders", "strategy_params", "sensing", "wind"});
 
   s.name = r.identifier(m.require("name"));
   if (auto* e = m.find("description")) out.description = r.string(*e);
@@ -274,6 +321,8 @@ LoadedScenario loadScenario(const std::filesystem::path& path) {
   }
 
   if (auto* e = m.find("strategy_params")) yaml::readStrategyParams(r, *e, s.strategy_params);
+  if (auto* e = m.find("sensing")) yaml::readSensing(r, *e, s.t_sam_s, s.sensing);
+  if (auto* e = m.find("wind")) yaml::readWind(r, *e, s.wind);
 
   try {
     s.validate();

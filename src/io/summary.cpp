@@ -5,6 +5,7 @@
 #include <deconflict/io/format.hpp>
 #include <deconflict/io/sweep.hpp>
 #include <deconflict/io/trace_csv.hpp>
+#include <deconflict/io/world.hpp>
 #include <deconflict/strategies/registry.hpp>
 
 #include <string>
@@ -42,21 +43,6 @@ ojson episodeJson(const sim::Episode& e, double r_safe_m) {
   j["modes"] = modes;
   j["infeasible_samples"] = e.infeasible_samples;
   j["inside_samples"] = e.inside_samples;
-  return j;
-}
-
-ojson limitsJson(const model::FixedWingLimits& l) {
-  ojson j;
-  j["turn_rate_max_deg_s"] = degrees(l.turn_rate_max_rad_s);
-  j["elevation_rate_max_deg_s"] = degrees(l.elevation_rate_max_rad_s);
-  j["bank_max_deg"] = degrees(l.bank_max_rad);
-  j["climb_max_deg"] = degrees(l.climb_max_rad);
-  j["dive_max_deg"] = degrees(l.dive_max_rad);
-  j["speed_min_mps"] = number(l.speed_min_mps);
-  j["speed_max_mps"] = number(l.speed_max_mps);
-  j["acceleration_max_mps2"] = number(l.acceleration_max_mps2);
-  j["t_phi_s"] = number(l.t_phi_s);
-  j["t_theta_s"] = number(l.t_theta_s);
   return j;
 }
 
@@ -122,6 +108,9 @@ nlohmann::ordered_json summaryJson(const LoadedScenario& loaded, const eval::Sce
   j["no_avoidance_d_min_minus_r_safe_m"] = number(no_avoidance.metrics.d_min_m - r_safe);
   j["no_avoidance_t_d_min_s"] = number(no_avoidance.metrics.t_d_min_s);
   j["limits"] = limitsJson(s.limits);
+  // Only when they are not the defaults, so that a run in the still, perfectly seen world keeps its bytes.
+  if (!s.sensing.perfect()) j["sensing"] = sensingJson(s.sensing);
+  if (!s.wind.calm()) j["wind"] = windJson(s.wind);
   j["params"] = paramsJson(s.guidance);
   ojson sp = ojson::object();
   for (const auto& [name, params] : s.strategy_params) {
@@ -161,7 +150,10 @@ RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy
   createDirectories(out_dir);
   RunOutputs out;
   {
-    CsvTraceSink sink(out_dir / "trace.csv", uavIds(s));
+    // What the strategy saw, beside the truth, when it did not see the truth; never a stale file of another run.
+    const std::filesystem::path reports = out_dir / "reports.csv";
+    if (s.sensing.perfect()) std::filesystem::remove(reports);
+    CsvTraceSink sink(out_dir / "trace.csv", uavIds(s), s.sensing.perfect() ? std::filesystem::path() : reports);
     out.flown = eval::flyScenario(s, *flown, &sink, policy);
     sink.close();
   }

@@ -5,6 +5,7 @@
 #include <deconflict/eval/statistics.hpp>
 #include <deconflict/io/encounter_model.hpp>
 #include <deconflict/io/format.hpp>
+#include <deconflict/io/world.hpp>
 #include <deconflict/strategies/registry.hpp>
 
 // GCC 12 at -O2 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329); the Markdown builder
@@ -82,6 +83,35 @@ ordered_json costJson(const std::vector<double>& v) {
 
 }  // namespace
 
+std::string integrationNote(const model::FixedWingLimits& limits) {
+  if (limits.t_phi_s == 0.0 && limits.t_theta_s == 0.0)
+    return "RK4, 2 steps per t_sam (ideal response), closest approach in continuous time";
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "RK4, steps of at most half the shortest time constant (lagged response: T_phi %g s, T_theta %g s), "
+                "closest approach in continuous time",
+                limits.t_phi_s, limits.t_theta_s);
+  return buf;
+}
+
+std::string worldNote(const nlohmann::ordered_json& summary) {
+  std::string out;
+  const auto& s = summary.value("sensing", ordered_json());
+  const auto& w = summary.value("wind", ordered_json());
+  if (s.is_object() && s.value("preset", std::string("perfect")) != "perfect")
+    out += "Sensing " + s["preset"].get<std::string>() +
+           (s.value("source", std::string()) == "--sensing" ? " (--sensing)" : "") + ". ";
+  if (w.is_object() && (w.value("speed_mps", 0.0) != 0.0 || w.value("gust_sigma_h_mps", 0.0) != 0.0 ||
+                        w.value("gust_sigma_v_mps", 0.0) != 0.0)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "Wind %.1f m/s, gusts %.2g / %.2g m/s (h / v), tau %.3g s. ",
+                  w["speed_mps"].get<double>(), w["gust_sigma_h_mps"].get<double>(),
+                  w["gust_sigma_v_mps"].get<double>(), w["gust_correlation_s"].get<double>());
+    out += buf;
+  }
+  return out;
+}
+
 void appendOutcomeJson(ordered_json& j, const eval::Outcome& o, const sim::Scenario& s,
                        std::optional<bool> near_collision) {
   j["d_min_m"] = r6(o.d_min_m);
@@ -151,9 +181,15 @@ ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<Swe
   j["seed"] = spec.seed;
   j["encounters"] = spec.encounters;
   j["strategies"] = spec.strategies;
-  j["integration"] = "RK4, 2 steps per t_sam (ideal response), closest approach in continuous time";
+  j["integration"] = integrationNote(spec.model.limits);
   j["r_collision"] = "d_min < r_collision_fraction * r_safe";
   j["model"] = encounterModelJson(spec.model);
+  // The world the encounters were flown in: what the strategies saw, the wind and the airframe's limits and lags.
+  ordered_json sensing = sensingJson(spec.model.sensing);
+  sensing["source"] = spec.sensing_override.empty() ? "model" : "--sensing";
+  j["sensing"] = sensing;
+  j["wind"] = windJson(spec.model.wind);
+  j["limits"] = limitsJson(spec.model.limits);
 
   // Rates of `none`, for the risk ratios.
   std::int64_t none_index = -1;
@@ -299,8 +335,8 @@ std::string sweepSummaryMarkdown(const ordered_json& j) {
   std::string md;
   md += "# Sweep summary\n\n";
   md += "Model `" + j["model_file"].get<std::string>() + "` (" + j["model"]["name"].get<std::string>() + "), seed " +
-        j["seed"].dump() + ", " + j["encounters"].dump() + " encounters. " + j["integration"].get<std::string>() +
-        ". Rates with 95 % Wilson intervals; near collision: d_min < " + fmt(j["model"]["r_collision_fraction"], 2) +
+        j["seed"].dump() + ", " + j["encounters"].dump() + " encounters. " + worldNote(j) +
+        j["integration"].get<std::string>() + ". Rates with 95 % Wilson intervals; near collision: d_min < " + fmt(j["model"]["r_collision_fraction"], 2) +
         " r_safe.\n\n";
   md += "| strategy | provenance | loss of separation | near collision | risk ratio vs none | d_min/r_safe p01 | p05 | p50 |\n";
   md += "|---|---|---|---|---|---|---|---|\n";

@@ -52,34 +52,90 @@ std::string formatTraceRow(const sim::TraceRow& row, const std::string& id) {
   return std::string(buf, static_cast<std::size_t>(n));
 }
 
-CsvTraceSink::CsvTraceSink(const std::filesystem::path& path, std::vector<std::string> ids)
-    : path_(path), ids_(std::move(ids)) {
-  file_ = std::fopen(path.string().c_str(), "wb");
-  if (!file_) throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(errno));
-  std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
-  if (std::fprintf(file_, "%.*s\n", static_cast<int>(kTraceHeader.size()), kTraceHeader.data()) < 0) failed_ = true;
+std::string formatReportRow(const sim::ReportRow& row, const std::string& id) {
+  char buf[256];
+  int n = 0;
+  if (row.seen) {
+    n = std::snprintf(buf, sizeof buf, "%.4f,%d,%s,%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,%.4f,1", clean(row.t_s, 5e-5), row.uav,
+                      id.c_str(), clean(row.position_m.x(), 5e-4), clean(row.position_m.y(), 5e-4),
+                      clean(row.position_m.z(), 5e-4), clean(row.velocity_mps.x(), 5e-5),
+                      clean(row.velocity_mps.y(), 5e-5), clean(row.velocity_mps.z(), 5e-5),
+                      clean(row.report_time_s, 5e-5));
+  } else {
+    n = std::snprintf(buf, sizeof buf, "%.4f,%d,%s,,,,,,,,0", clean(row.t_s, 5e-5), row.uav, id.c_str());
+  }
+  if (n < 0 || n >= static_cast<int>(sizeof buf)) throw std::runtime_error("report row too long for uav " + id);
+  return std::string(buf, static_cast<std::size_t>(n));
+}
+
+namespace {
+std::FILE* openCsv(const std::filesystem::path& path, std::string_view header, bool& failed) {
+  std::FILE* f = std::fopen(path.string().c_str(), "wb");
+  if (!f) throw std::runtime_error(path.string() + ": cannot write: " + std::strerror(errno));
+  std::setvbuf(f, nullptr, _IOFBF, 1 << 20);
+  if (std::fprintf(f, "%.*s\n", static_cast<int>(header.size()), header.data()) < 0) failed = true;
+  return f;
+}
+
+bool writeLine(std::FILE* f, const std::string& line) {
+  return std::fwrite(line.data(), 1, line.size(), f) == line.size() && std::fputc('\n', f) != EOF;
+}
+
+// Flushes and closes; false on any failure.
+bool closeFile(std::FILE*& f) {
+  if (!f) return true;
+  const bool flushed = std::fflush(f) == 0;
+  const bool closed = std::fclose(f) == 0;
+  f = nullptr;
+  return flushed && closed;
+}
+}  // namespace
+
+CsvTraceSink::CsvTraceSink(const std::filesystem::path& path, std::vector<std::string> ids,
+                           const std::filesystem::path& reports_path)
+    : path_(path), reports_path_(reports_path), ids_(std::move(ids)) {
+  file_ = openCsv(path, kTraceHeader, failed_);
+  if (!reports_path.empty()) {
+    try {
+      reports_ = openCsv(reports_path, kReportsHeader, failed_);
+    } catch (...) {
+      std::fclose(file_);
+      file_ = nullptr;
+      throw;
+    }
+  }
 }
 
 CsvTraceSink::~CsvTraceSink() {
   if (file_) std::fclose(file_);
+  if (reports_) std::fclose(reports_);
 }
+
+namespace {
+const std::string& idOf(const std::vector<std::string>& ids, int uav, std::string& scratch) {
+  if (uav >= 0 && static_cast<std::size_t>(uav) < ids.size()) return ids[static_cast<std::size_t>(uav)];
+  scratch = std::to_string(uav);
+  return scratch;
+}
+}  // namespace
 
 void CsvTraceSink::write(const sim::TraceRow& row) {
   if (!file_) return;
-  const std::string& id =
-      row.uav >= 0 && static_cast<std::size_t>(row.uav) < ids_.size() ? ids_[static_cast<std::size_t>(row.uav)]
-                                                                       : std::to_string(row.uav);
-  const std::string line = formatTraceRow(row, id);
-  if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fputc('\n', file_) == EOF)
-    failed_ = true;
+  std::string scratch;
+  if (!writeLine(file_, formatTraceRow(row, idOf(ids_, row.uav, scratch)))) failed_ = true;
+}
+
+void CsvTraceSink::writeReport(const sim::ReportRow& row) {
+  if (!reports_) return;
+  std::string scratch;
+  if (!writeLine(reports_, formatReportRow(row, idOf(ids_, row.uav, scratch)))) failed_ = true;
 }
 
 void CsvTraceSink::close() {
-  if (!file_) return;
-  const bool flushed = std::fflush(file_) == 0;
-  const bool closed = std::fclose(file_) == 0;
-  file_ = nullptr;
-  if (failed_ || !flushed || !closed) throw std::runtime_error(path_.string() + ": could not write the trace");
+  const bool trace_ok = closeFile(file_);
+  const bool reports_ok = closeFile(reports_);
+  if (failed_ || !trace_ok) throw std::runtime_error(path_.string() + ": could not write the trace");
+  if (!reports_ok) throw std::runtime_error(reports_path_.string() + ": could not write the reports");
 }
 
 std::vector<std::string> uavIds(const sim::Scenario& scenario) {

@@ -187,7 +187,64 @@ Run readRun(const std::filesystem::path& dir) {
   }
   if (!run.summary.is_object()) throw std::runtime_error(summary_path.string() + ": expected a JSON object");
   run.trace = readTrace(dir / "trace.csv");
+  std::error_code ec;
+  if (std::filesystem::exists(dir / "reports.csv", ec)) run.reports = readReports(dir / "reports.csv");
   return run;
+}
+
+std::vector<ReportTrack> readReports(const std::filesystem::path& csv) {
+  std::ifstream in(csv, std::ios::binary);
+  if (!in) throw std::runtime_error(csv.string() + ": cannot open");
+  std::string line;
+  std::size_t line_no = 1;
+  if (!std::getline(in, line)) fail(csv, 1, "empty file, expected a header line");
+  std::vector<std::string> fields;
+  splitLine(line, fields);
+  std::map<std::string, std::size_t, std::less<>> header;
+  for (std::size_t i = 0; i < fields.size(); ++i) header.emplace(std::string(trim(fields[i])), i);
+  const std::size_t num_fields = fields.size();
+  auto require = [&](std::string_view name) {
+    const auto it = header.find(name);
+    if (it == header.end()) fail(csv, 1, "missing required column '" + std::string(name) + "'");
+    return it->second;
+  };
+  const std::size_t t = require("t_s"), uav = require("uav"), x = require("x_m"), y = require("y_m"), z = require("z_m"),
+                    when = require("report_time_s"), seen = require("seen");
+  const auto id_it = header.find("id");
+  std::map<int, ReportTrack> by_uav;
+  auto value = [&](std::size_t field, const char* name) {
+    const auto v = parseNumber(fields[field]);
+    if (!v) fail(csv, line_no, std::string(name) + ": not a number: '" + fields[field] + "'");
+    return *v;
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (trim(line).empty()) continue;
+    if (!splitLine(line, fields)) fail(csv, line_no, "unclosed double quote");
+    if (fields.size() != num_fields) {
+      fail(csv, line_no, "expected " + std::to_string(num_fields) + " fields as in the header, found " +
+                             std::to_string(fields.size()));
+    }
+    const double u = value(uav, "uav");
+    if (!std::isfinite(u) || u < 0 || u != std::floor(u)) fail(csv, line_no, "uav: expected a non-negative integer");
+    ReportTrack& r = by_uav[static_cast<int>(u)];
+    r.uav = static_cast<int>(u);
+    if (id_it != header.end()) r.id = std::string(trim(fields[id_it->second]));
+    const double s = value(seen, "seen");
+    if (s != 0.0 && s != 1.0) fail(csv, line_no, "seen: expected 0 or 1");
+    if (s == 0.0) {
+      ++r.unseen;
+      continue;
+    }
+    r.t_s.push_back(value(t, "t_s"));
+    r.x_m.push_back(value(x, "x_m"));
+    r.y_m.push_back(value(y, "y_m"));
+    r.z_m.push_back(value(z, "z_m"));
+    r.report_time_s.push_back(value(when, "report_time_s"));
+  }
+  std::vector<ReportTrack> out;
+  for (auto& [k, r] : by_uav) out.push_back(std::move(r));
+  return out;
 }
 
 }  // namespace deconflict::io

@@ -17,6 +17,7 @@
 #include <initializer_list>
 #include <map>
 #include <set>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -173,7 +174,10 @@ class Reader {
 /// A mapping whose keys are all known. Missing keys are reported at the line of the mapping's own key.
 class Map {
  public:
-  Map(const Reader& r, const Value& self, std::initializer_list<const char*> known) : r_(r), self_(self) {
+  Map(const Reader& r, const Value& self, std::initializer_list<const char*> known)
+      : Map(r, self, std::span<const char* const>(known.begin(), known.size())) {}
+  /// The same with the known keys in a list built elsewhere (a table of fields).
+  Map(const Reader& r, const Value& self, std::span<const char* const> known) : r_(r), self_(self) {
     if (!self.node.IsMap()) r.fail(self, "expected a mapping, got " + kindOf(self.node));
     std::set<std::string> seen;
     for (auto it = self.node.begin(); it != self.node.end(); ++it) {
@@ -218,6 +222,12 @@ class Map {
 
 /// `limits:` into `lim`, each key checked as read, then FixedWingLimits::validate (reported at `v`).
 void readLimits(const Reader& r, const Value& v, model::FixedWingLimits& lim);
+/// `sensing:` into `out`: an optional `preset` (sim::sensingPreset names), then any of Sensing's keys overriding it,
+/// each checked as read, then Sensing::validate at `t_sam_s` (reported at `v`). An unknown preset names the known.
+void readSensing(const Reader& r, const Value& v, double t_sam_s, sim::Sensing& out);
+/// `wind:` into `out` (velocity_mps, gust_sigma_h_mps, gust_sigma_v_mps, gust_correlation_s, gust_step_s), then
+/// Wind::validate (reported at `v`).
+void readWind(const Reader& r, const Value& v, sim::Wind& out);
 /// `avoidance:` into `g`; r_safe_m and c_r are required when `radius_required` (a scenario), optional otherwise.
 void readAvoidance(const Reader& r, const Value& v, core::GuidanceParams& g, bool radius_required);
 /// `strategy_params:`, strategy name to parameter name to a number or true / false.

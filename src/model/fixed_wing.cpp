@@ -178,6 +178,19 @@ void FixedWing::step(double dt_s) noexcept {
   state_.speed_mps = speedAt(h);
   if (state_.speed_mps == speed_command_) speed_rate_ = 0.0;
   state_.bank_rad = bankAt(h);
+  // The air mass carries the UAV: its drift over the step is the wind's exact integral, whatever the step.
+  if (wind_ != nullptr) state_.position_m += wind_->displacementAt(time_s_ + h) - wind_->displacementAt(time_s_);
+  time_s_ += h;
+}
+
+void FixedWing::setWind(const WindField* wind, double t_s) noexcept {
+  wind_ = wind != nullptr && !wind->calm() ? wind : nullptr;
+  time_s_ = t_s;
+}
+
+Vec3 FixedWing::groundVelocity() const noexcept {
+  const Vec3 v = state_.velocity();
+  return wind_ != nullptr ? Vec3(v + wind_->velocityAt(time_s_)) : v;
 }
 
 FixedWing flownAhead(const FixedWing& start, double step_s, double duration_s) noexcept {

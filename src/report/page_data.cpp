@@ -324,6 +324,18 @@ nlohmann::json runData(const Run& run, const ReportOptions& options) {
     run_json["closest"] = d;
   }
   run_json["events"] = events(run, distances, approaches);
+  // What the strategy saw (reports.csv), beside the truth: every seen report of each UAV, at the decisions.
+  if (!run.reports.empty()) {
+    auto reports = nlohmann::json::array();
+    for (const io::ReportTrack& r : run.reports) {
+      std::vector<std::size_t> all(r.t_s.size());
+      for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+      reports.push_back({{"uav", r.uav}, {"id", r.id}, {"t", column(r.t_s, all, 3)}, {"x_m", column(r.x_m, all, 1)},
+                         {"y_m", column(r.y_m, all, 1)}, {"z_m", column(r.z_m, all, 1)},
+                         {"report_time_s", column(r.report_time_s, all, 3)}, {"unseen", r.unseen}});
+    }
+    run_json["reports"] = reports;
+  }
   return run_json;
 }
 

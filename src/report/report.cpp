@@ -152,6 +152,14 @@ std::vector<std::filesystem::path> paperRunDirs(const std::filesystem::path& pap
   return dirs;
 }
 
+void writeDegradeReport(const nlohmann::json& degrade, const std::filesystem::path& out_html, const std::string& title) {
+  // The run pages' data with no run: the page script draws the degrade section alone.
+  nlohmann::json page = pageData({}, ReportOptions{}, nullptr);
+  page["title"] = title;
+  page["degrade"] = degrade;
+  writeFile(out_html, renderHtml(page, title));
+}
+
 void writePaperReport(const std::filesystem::path& paper_dir, const std::filesystem::path& out_html,
                       ReportOptions options) {
   options.paper_json = paper_dir / "paper.json";

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,19 +36,20 @@ struct Approach {
 // every trial state flown from the interval start exactly as the integration flies it; the nearest trial point is
 // the approach.
 Approach refineApproach(const model::FixedWing& start, double step_s, double t_start, double span_s,
-                        const model::IntruderMotion& motion, double g0, double g1) noexcept {
+                        const model::IntruderMotion& motion, const model::WindField* wind, double g0,
+                        double g1) noexcept {
   Approach best;
   auto rate = [&](double u) noexcept {
     const model::FixedWing w = model::flownAhead(start, step_s, u);
-    Vec3 bp, bv;
-    motion.stateAt(t_start + u, bp, bv);
-    const Vec3 r = bp - w.state().position_m;
+    core::IntruderState b;
+    trueIntruderState(motion, wind, t_start + u, b);
+    const Vec3 r = b.position_m - w.state().position_m;
     const double distance = r.norm();
     if (distance < best.distance_m) {
       best.distance_m = distance;
       best.u = u;
     }
-    return r.dot(bv - w.state().velocity());
+    return r.dot(b.velocity_mps - w.groundVelocity());
   };
   core::illinois(rate, {0.0, g0, span_s, g1},
                  [](const core::Bracket& b) noexcept { return b.x_pos - b.x_neg <= kApproachTimeTolerance; },
@@ -103,8 +105,17 @@ void fly(const Flight& flight, Pilot& pilot, const IntegrationPolicy& policy,
   const long total_steps = std::lround(flight.duration_s / h);
   const std::size_t n = flight.intruders.size();
 
+  // Still air takes exactly the paths it always took: no wind pointer anywhere.
+  const model::WindField* wind = flight.wind != nullptr && !flight.wind->calm() ? flight.wind : nullptr;
   model::FixedWing own(flight.limits, flight.t_sam_s, flight.own);
+  own.setWind(wind, flight.t0_s);
   model::FixedWing interval_start = own;  // the ownship at the last observed node, commands set
+  // Perfect sensing passes the truth itself; so does a bound that reads it.
+  std::optional<Sensor> sensor;
+  if (flight.sensing != nullptr && !flight.sensing->perfect() && !pilot.readsTruth())
+    sensor.emplace(*flight.sensing, flight.seed, flight.intruders, wind, flight.t_sam_s, flight.t0_s);
+  // The airframe's own velocity differs from what the pilot is told of it under wind or a navigation error.
+  const bool tell_air_velocity = wind != nullptr || sensor.has_value();
 
   std::vector<core::IntruderState> truth(n), previous(n);
   std::vector<double> distance(n, 0.0);
@@ -127,11 +138,11 @@ void fly(const Flight& flight, Pilot& pilot, const IntegrationPolicy& policy,
     if (at_sample || final || policy.observe_steps) {
       const double t = flight.t0_s + static_cast<double>(s) * h;
       const model::FixedWingState& a = own.state();
-      const Vec3 a_v = a.velocity();
+      const Vec3 a_v = own.groundVelocity();
       node.nearest = -1;
       node.nearest_m = kInfinity;
       for (std::size_t i = 0; i < n; ++i) {
-        flight.intruders[i].motion.stateAt(t, truth[i].position_m, truth[i].velocity_mps);
+        trueIntruderState(flight.intruders[i].motion, wind, t, truth[i]);
         distance[i] = (truth[i].position_m - a.position_m).norm();
         if (distance[i] < node.nearest_m) {
           node.nearest_m = distance[i];
@@ -142,13 +153,13 @@ void fly(const Flight& flight, Pilot& pilot, const IntegrationPolicy& policy,
       // A closest approach since the last observed node: the range rate went from closing to opening.
       if (s > 0) {
         const model::FixedWingState& b = interval_start.state();
-        const Vec3 b_v = b.velocity();
+        const Vec3 b_v = interval_start.groundVelocity();
         for (std::size_t i = 0; i < n; ++i) {
           const double g0 = rangeRateTimesRange(b.position_m, b_v, previous[i].position_m, previous[i].velocity_mps);
           const double g1 = rangeRateTimesRange(a.position_m, a_v, truth[i].position_m, truth[i].velocity_mps);
           if (!(g0 < 0.0 && g1 > 0.0)) continue;
           const Approach c =
-              refineApproach(interval_start, h, previous_t, t - previous_t, flight.intruders[i].motion, g0, g1);
+              refineApproach(interval_start, h, previous_t, t - previous_t, flight.intruders[i].motion, wind, g0, g1);
           const ApproachView view{static_cast<int>(i), previous_t + c.u, c.distance_m, node.sample, &decision};
           for (Observer* o : observers) o->onApproach(view);
         }
@@ -158,16 +169,22 @@ void fly(const Flight& flight, Pilot& pilot, const IntegrationPolicy& policy,
       node.at_sample = at_sample;
       node.final = final;
       if (at_sample) {
+        node.sample = s / steps;
         core::StrategyInput input;
         input.t_s = t;
-        input.own.position_m = a.position_m;
-        input.own.velocity_mps = a_v;
         input.bank_rad = a.bank_rad;
-        input.intruders = truth;
+        if (sensor) {
+          input.own = sensor->navigation(node.sample, a.position_m, a_v);
+          input.intruders = sensor->observe(t, a.position_m, truth);
+        } else {
+          input.own.position_m = a.position_m;
+          input.own.velocity_mps = a_v;
+          input.intruders = truth;
+        }
+        if (tell_air_velocity) input.air_velocity_mps = a.velocity();
         decision = pilot.decide(input);
         command = own.setCommand(decision.heading_rad, decision.elevation_rad, decision.speed_mps);
-        node.sample = s / steps;
-        const DecisionView view{&node, &input};
+        const DecisionView view{&node, &input, sensor ? &*sensor : nullptr};
         for (Observer* o : observers) o->onDecision(view);
       }
       for (Observer* o : observers) o->onNode(node);
@@ -176,7 +193,10 @@ void fly(const Flight& flight, Pilot& pilot, const IntegrationPolicy& policy,
       std::copy(truth.begin(), truth.end(), previous.begin());
       previous_t = t;
     }
-    if (!final) own.step(h);
+    if (!final) {
+      if (wind != nullptr) own.setTime(flight.t0_s + static_cast<double>(s) * h);  // never accumulated
+      own.step(h);
+    }
   }
 }
 

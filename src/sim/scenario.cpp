@@ -97,13 +97,17 @@ void Scenario::validate() const {
     }
     withPrefix(where + ".motion", [&] { b.motion.validate(); });
   }
+  withPrefix("sensing", [&] { sensing.validate(t_sam_s); });
+  withPrefix("wind", [&] { wind.validate(); });
 }
+
+model::WindField Scenario::windField() const { return sim::windField(wind, seed, duration_s); }
 
 int Scenario::stepsPerSample() const { return static_cast<int>(std::lround(t_sam_s / dt_s)); }
 
 long Scenario::totalSteps() const { return std::lround(duration_s / dt_s); }
 
-Flight Scenario::flight() const {
+Flight Scenario::flight(const model::WindField* wind_field) const {
   Flight f;
   f.own.position_m = ownship.position_m;
   f.own.speed_mps = ownship.velocity_mps.norm();
@@ -115,6 +119,9 @@ Flight Scenario::flight() const {
   f.t0_s = 0.0;
   f.duration_s = duration_s;
   f.intruders = intruders;
+  f.wind = wind_field;
+  f.sensing = &sensing;
+  f.seed = seed;
   return f;
 }
 

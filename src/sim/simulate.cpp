@@ -184,7 +184,7 @@ void TraceObserver::onNode(const NodeView& node) {
   row.t_s = node.t_s;
   row.uav = 0;
   row.position_m = a.position_m;
-  row.velocity_mps = a.velocity();
+  row.velocity_mps = node.own->groundVelocity();
   row.heading_rad = a.heading_rad;
   row.elevation_rad = a.elevation_rad;
   row.bank_rad = a.bank_rad;
@@ -211,6 +211,32 @@ void TraceObserver::onNode(const NodeView& node) {
   }
 }
 
+void TraceObserver::onDecision(const DecisionView& d) {
+  if (d.sensor == nullptr) return;
+  const double t = d.node->t_s;
+  ReportRow own;
+  own.t_s = t;
+  own.uav = 0;
+  own.seen = true;
+  own.position_m = d.input->own.position_m;
+  own.velocity_mps = d.input->own.velocity_mps;
+  own.report_time_s = t;
+  sink_.writeReport(own);
+  for (std::size_t i = 0; i < d.sensor->size(); ++i) {
+    ReportRow r;
+    r.t_s = t;
+    r.uav = static_cast<int>(i) + 1;
+    r.seen = d.sensor->seen(i);
+    if (r.seen) {
+      const core::IntruderState& b = d.sensor->report(i);
+      r.position_m = b.position_m;
+      r.velocity_mps = b.velocity_mps;
+      r.report_time_s = b.time_s;
+    }
+    sink_.writeReport(r);
+  }
+}
+
 // ---- simulate ---------------------------------------------------------------------------------------------------
 
 RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink) {
@@ -220,7 +246,13 @@ RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink) {
 
 RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink, const IntegrationPolicy& policy) {
   scenario.validate();
-  const Flight flight = scenario.flight();
+  return simulate(scenario, pilot, sink, policy, scenario.windField());
+}
+
+RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink, const IntegrationPolicy& policy,
+                   const model::WindField& wind) {
+  scenario.validate();
+  const Flight flight = scenario.flight(&wind);
   const std::size_t n = scenario.intruders.size();
 
   RunResult result;

@@ -122,11 +122,13 @@ core::StrategyOutput outputFromVelocity(const Vec3& desired_mps, const Vec3& cur
   return out;
 }
 
-core::StrategyOutput followPlan(const core::PlannedPath& plan, double t_s, double t_sam_s, const core::OwnshipState& own,
-                                double gain_1_s, const model::FixedWingLimits* speed_limits) {
-  const Vec3 v = plan.returnVelocity(t_s, t_sam_s, own.position_m, gain_1_s);
-  const double speed = speed_limits != nullptr ? clampSpeed(v.norm(), *speed_limits) : own.velocity_mps.norm();
-  core::StrategyOutput out = outputFromVelocity(v, own.velocity_mps, speed);
+core::StrategyOutput followPlan(const core::PlannedPath& plan, double t_s, double t_sam_s,
+                                const core::StrategyInput& input, double gain_1_s,
+                                const model::FixedWingLimits* speed_limits) {
+  const Vec3 v = plan.returnVelocity(t_s, t_sam_s, input.own.position_m, gain_1_s);
+  const Vec3& air = input.airVelocity();
+  const double speed = speed_limits != nullptr ? clampSpeed(v.norm(), *speed_limits) : air.norm();
+  core::StrategyOutput out = outputFromVelocity(v, air, speed);
   out.plan_time_s = t_s;
   return out;
 }

@@ -54,10 +54,12 @@ void checkInput(const char* function, const core::StrategyInput& input, std::siz
 /// Heading, elevation and speed of a desired velocity. A (near) zero velocity keeps the current direction.
 core::StrategyOutput outputFromVelocity(const Vec3& desired_mps, const Vec3& current_mps, double speed_mps);
 
-/// The plan with a pull back to it. Speed-changing strategies (`speed_limits` given) fly the magnitude of the
-/// pull-back velocity within the limits, so they also catch up along the track; the others keep their speed.
-core::StrategyOutput followPlan(const core::PlannedPath& plan, double t_s, double t_sam_s, const core::OwnshipState& own,
-                                double gain_1_s, const model::FixedWingLimits* speed_limits);
+/// The plan with a pull back to it, from the input's position. Speed-changing strategies (`speed_limits` given) fly
+/// the magnitude of the pull-back velocity within the limits, so they also catch up along the track; the others
+/// keep their (air)speed.
+core::StrategyOutput followPlan(const core::PlannedPath& plan, double t_s, double t_sam_s,
+                                const core::StrategyInput& input, double gain_1_s,
+                                const model::FixedWingLimits* speed_limits);
 
 /// A speed inside the model's limits.
 inline double clampSpeed(double speed_mps, const model::FixedWingLimits& limits) noexcept {

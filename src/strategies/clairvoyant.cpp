@@ -37,6 +37,9 @@ ClairvoyantStrategy::ClairvoyantStrategy(const StrategyContext& context)
   r.finish();
   limits_.validate();
   policy_ = sim::IntegrationPolicy::perSample(t_sam_s_, limits_, steps_per_sample_);
+  // The flight's own field: its gusts are drawn knot by knot from t = 0, so any length gives the same knots.
+  if (!context.wind_truth.calm())
+    wind_ = sim::windField(context.wind_truth, context.wind_seed, std::max(horizon_s_, context.horizon_s));
 }
 
 ClairvoyantStrategy::Command ClairvoyantStrategy::command(const Manoeuvre& m, double t_s,
@@ -76,16 +79,18 @@ class ClairvoyantStrategy::Candidate final : public sim::Pilot {
 double ClairvoyantStrategy::predict(const Manoeuvre& m, const core::StrategyInput& input) const {
   // The candidate's future flown by the engine with the same model, limits and integration as the sweep.
   sim::Flight flight;
+  const Vec3& air = input.airVelocity();  // the model's state is its velocity through the air
   flight.own.position_m = input.own.position_m;
-  flight.own.speed_mps = input.own.velocity_mps.norm();
-  flight.own.heading_rad = headingOf(input.own.velocity_mps);
-  flight.own.elevation_rad = elevationOf(input.own.velocity_mps);
+  flight.own.speed_mps = air.norm();
+  flight.own.heading_rad = headingOf(air);
+  flight.own.elevation_rad = elevationOf(air);
   flight.own.bank_rad = input.bank_rad;
   flight.limits = limits_;
   flight.t_sam_s = t_sam_s_;
   flight.t0_s = input.t_s;
   flight.duration_s = static_cast<double>(std::max(0L, std::lround((horizon_s_ - input.t_s) / t_sam_s_))) * t_sam_s_;
   flight.intruders = truth_;
+  flight.wind = wind_.calm() ? nullptr : &wind_;
   Candidate candidate(*this, m, flight.own.speed_mps);
   sim::SeparationObserver separation(truth_.size());
   sim::Observer* observers[] = {&separation};
@@ -99,9 +104,9 @@ void ClairvoyantStrategy::search(const core::StrategyInput& input) {
   for (const auto& b : truth_) {
     double best = kInfinity, at = input.t_s;
     for (double t = input.t_s; t <= horizon_s_; t += t_sam_s_) {
-      Vec3 bp, bv;
-      b.motion.stateAt(t, bp, bv);
-      const double d = (bp - plan_.at(t).position_m).norm();
+      core::IntruderState truth;
+      sim::trueIntruderState(b.motion, wind_.calm() ? nullptr : &wind_, t, truth);
+      const double d = (truth.position_m - plan_.at(t).position_m).norm();
       if (d < best) {
         best = d;
         at = t;
@@ -151,7 +156,7 @@ core::StrategyOutput ClairvoyantStrategy::decide(const core::StrategyInput& inpu
   core::StrategyOutput out;
   out.heading_rad = c.heading_rad;
   out.elevation_rad = c.elevation_rad;
-  out.speed_mps = input.own.velocity_mps.norm();
+  out.speed_mps = input.airVelocity().norm();
   out.plan_time_s = input.t_s;
   const bool manoeuvres = chosen_.heading_offset_rad != 0.0 || chosen_.elevation_offset_rad != 0.0;
   if (manoeuvres) {
@@ -163,7 +168,7 @@ core::StrategyOutput ClairvoyantStrategy::decide(const core::StrategyInput& inpu
       out.status = predicted_d_min_m_ >= alert_m_ ? core::Status::kOk : core::Status::kInfeasible;
       out.conflict = true;
     } else {
-      const Vec3 v = input.own.velocity_mps;
+      const Vec3& v = input.airVelocity();
       const bool aligned = std::abs(wrapAngle(headingOf(v) - c.heading_rad)) < kAlignHeadingRad &&
                            std::abs(elevationOf(v) - c.elevation_rad) < kAlignElevationRad;
       out.phase = aligned ? core::Phase::kNominal : core::Phase::kRecovering;

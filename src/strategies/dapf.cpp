@@ -84,7 +84,7 @@ core::StrategyOutput DapfStrategy::decide(const core::StrategyInput& input) {
 
   // Outside every influence zone the field's attraction alone cannot even fly the planned turn (it would need a
   // lateral force of k_a V gamma_dot, about 27 for case 7), so the shared plan tracker flies the plan there.
-  if (!active) return detail::followPlan(plan_, input.t_s, t_sam_s_, input.own, params_.return_gain_1_s, &limits_);
+  if (!active) return detail::followPlan(plan_, input.t_s, t_sam_s_, input, params_.return_gain_1_s, &limits_);
 
   const core::PlanSample goal = plan_.at(input.t_s);
   const Vec3 to_next = plan_.at(input.t_s + t_sam_s_).position_m - p;
@@ -94,15 +94,17 @@ core::StrategyOutput DapfStrategy::decide(const core::StrategyInput& input) {
   const Vec3 f_damp = -params_.k_damp * (v - previous) / t_sam_s_;
   const Vec3 f = f_att + f_rep + f_damp;
 
-  const double speed = std::max(v.norm(), detail::kTinySpeed);
-  const double gamma = headingOf(v);
-  const Vec3 e_v = v.norm() > detail::kTinySpeed ? Vec3(v / speed) : horizontalUnit(gamma);
+  // The force turns and speeds up the airframe's velocity through the air; the field is over the ground.
+  const Vec3& v_air = input.airVelocity();
+  const double speed = std::max(v_air.norm(), detail::kTinySpeed);
+  const double gamma = headingOf(v_air);
+  const Vec3 e_v = v_air.norm() > detail::kTinySpeed ? Vec3(v_air / speed) : horizontalUnit(gamma);
   const double w = std::clamp(f.dot(detail::leftOf(gamma)) / (params_.k_a * speed), -params_.w_max_rad_s,
                               params_.w_max_rad_s);
   core::StrategyOutput out;
   out.heading_rad = wrapAngle(gamma + w * t_sam_s_);
-  out.elevation_rad = elevationOf(v);  // a horizontal method: the elevation is kept
-  out.speed_mps = detail::clampSpeed(v.norm() + f.dot(e_v) / params_.k_v, limits_);
+  out.elevation_rad = elevationOf(v_air);  // a horizontal method: the elevation is kept
+  out.speed_mps = detail::clampSpeed(v_air.norm() + f.dot(e_v) / params_.k_v, limits_);
   out.phase = core::Phase::kAvoiding;
   out.mode = core::Mode::kHorizontal;
   out.conflict = true;

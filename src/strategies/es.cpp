@@ -6,11 +6,11 @@ EsStrategy::EsStrategy(const StrategyContext& context)
     : guidance_(context.guidance, context.plan, context.max_intruders) {}
 
 core::StrategyOutput EsStrategy::decide(const core::StrategyInput& input) {
-  last_ = guidance_.update(input.t_s, input.own, input.intruders);
+  last_ = guidance_.update(input.t_s, input.own, input.intruders, input.airVelocity());
   core::StrategyOutput out;
   out.heading_rad = last_.heading_rad;
   out.elevation_rad = last_.elevation_rad;
-  out.speed_mps = input.own.velocity_mps.norm();  // ES never changes speed
+  out.speed_mps = input.airVelocity().norm();  // ES never changes its (air)speed
   out.phase = last_.phase;
   out.es = {last_.holding, last_.stage};
   out.mode = last_.mode;

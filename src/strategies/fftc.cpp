@@ -159,12 +159,14 @@ core::StrategyOutput FftcStrategy::decide(const core::StrategyInput& input) {
     }
   }
 
-  if (controlled < 0) return detail::followPlan(plan_, input.t_s, t_sam_s_, input.own, params_.return_gain_1_s, nullptr);
+  if (controlled < 0) return detail::followPlan(plan_, input.t_s, t_sam_s_, input, params_.return_gain_1_s, nullptr);
 
-  // The ownship acceleration u e_l, projected normal to V_a, as heading and elevation rates at constant speed.
-  const double speed = v_a.norm();
-  const double gamma = headingOf(v_a);
-  const double theta = elevationOf(v_a);
+  // The ownship acceleration u e_l, projected normal to its velocity through the air (what it turns), as heading
+  // and elevation rates at constant speed.
+  const Vec3& v_air = input.airVelocity();
+  const double speed = v_air.norm();
+  const double gamma = headingOf(v_air);
+  const double theta = elevationOf(v_air);
   const Vec3 e_v = velocityFrom(1.0, gamma, theta);
   const Vec3 a_cmd = u * e_l_controlled;
   const Vec3 a_perp = a_cmd - a_cmd.dot(e_v) * e_v;

@@ -136,14 +136,16 @@ core::StrategyOutput MvpStrategy::decide(const core::StrategyInput& input) {
     any = true;
     dv += mvpResolution(params_, r_safe_m_, input.own, b);
   }
-  if (!any) return detail::followPlan(plan_, input.t_s, t_sam_s_, input.own, params_.return_gain_1_s, &limits_);
+  if (!any) return detail::followPlan(plan_, input.t_s, t_sam_s_, input, params_.return_gain_1_s, &limits_);
 
-  const Vec3 v_new = v_a - dv;
+  // The resolution changes the velocity the airframe flies (through the air); the geometry above is over the ground.
+  const Vec3& v_air = input.airVelocity();
+  const Vec3 v_new = v_air - dv;
   core::StrategyOutput out;
-  out.heading_rad = std::hypot(v_new.x(), v_new.y()) > detail::kTinySpeed ? headingOf(v_new) : headingOf(v_a);
+  out.heading_rad = std::hypot(v_new.x(), v_new.y()) > detail::kTinySpeed ? headingOf(v_new) : headingOf(v_air);
   if (params_.heading_only) {
-    out.speed_mps = v_a.norm();
-    out.elevation_rad = elevationOf(v_a);
+    out.speed_mps = v_air.norm();
+    out.elevation_rad = elevationOf(v_air);
   } else {
     out.speed_mps = detail::clampSpeed(v_new.norm(), limits_);
     out.elevation_rad = elevationOf(v_new);

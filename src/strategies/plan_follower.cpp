@@ -9,7 +9,7 @@ core::StrategyOutput PlanFollower::decide(const core::StrategyInput& input) {
   core::StrategyOutput out;
   out.heading_rad = next.heading_rad;
   out.elevation_rad = next.elevation_rad;
-  out.speed_mps = input.own.velocity_mps.norm();
+  out.speed_mps = input.airVelocity().norm();
   out.plan_time_s = input.t_s;
   return out;
 }

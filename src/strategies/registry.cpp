@@ -56,8 +56,12 @@ StrategyContext contextFor(const sim::Scenario& s) {
   c.limits = s.limits;
   c.max_intruders = s.intruders.size();
   c.strategy_params = s.strategy_params;
+  c.sensor_accuracy = sim::nominalAccuracy(s.sensing);
+  c.wind_estimate_mps = s.wind.velocity_mps;
   c.intruder_truth = s.intruders;
   c.horizon_s = s.duration_s;
+  c.wind_truth = s.wind;
+  c.wind_seed = s.seed;
   return c;
 }
 

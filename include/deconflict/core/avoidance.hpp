@@ -10,6 +10,7 @@
 #include <deconflict/core/geometry.hpp>
 
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <string_view>
 
@@ -69,6 +70,10 @@ struct IntruderState {
   /// Who this is, stable across samples (the scenario's intruder index in the engine; a service maps its own ids).
   /// ES and the baselines ignore it; strategies that keep tracks key them by it. -1: unknown.
   int id = -1;
+  /// The time the state describes: a surveillance report describes the intruder some time ago (its latency), or at
+  /// its last update when reports are rarer than t_sam. NaN: now (states built by hand, perfect sensing). ES and
+  /// the baselines use the state as it is, as the paper does (docs/design.md section 8).
+  double time_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Conflict detection for one intruder (eqs 1-5 with A_t).

@@ -63,6 +63,11 @@ class Guidance {
   /// One decision at time t_s from a snapshot. Throws PreconditionError on non-finite input or more
   /// intruders than max_intruders.
   GuidanceOutput update(double t_s, const OwnshipState& own, std::span<const IntruderState> intruders);
+  /// The same, with the airframe's velocity through the air (core::StrategyInput::airVelocity): holding keeps its
+  /// heading and elevation (wings level), which under wind differ from those of the ground velocity. The decision's
+  /// geometry stays in the ground frame.
+  GuidanceOutput update(double t_s, const OwnshipState& own, std::span<const IntruderState> intruders,
+                        const Vec3& air_velocity_mps);
 
   const GuidanceParams& params() const noexcept { return params_; }
   const PlannedPath& plan() const noexcept { return plan_; }
@@ -82,7 +87,7 @@ class Guidance {
   std::vector<IntruderAssessment> assessments_;
   std::vector<int> priority_;
   std::size_t priority_count_ = 0;
-  std::vector<char> avoided_;       // intruders avoided in the current episode
+  std::vector<char> avoided_;       // intruders avoided in the current episode, by avoidedSlot
   Phase phase_ = Phase::kNominal;
   RecoveryStage stage_ = RecoveryStage::kNone;
   SideLock lock_;

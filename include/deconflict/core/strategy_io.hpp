@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <string_view>
 
@@ -44,9 +45,16 @@ ReportedPhase reportedPhase(Phase phase, const EsSteps& es) noexcept;
 
 struct StrategyInput {
   double t_s = 0.0;
-  OwnshipState own;                        ///< Position and velocity.
+  OwnshipState own;                        ///< Position and velocity over the ground (the navigation estimate).
   double bank_rad = 0.0;                   ///< Current bank angle.
-  std::span<const IntruderState> intruders;
+  std::span<const IntruderState> intruders;  ///< What the ownship's surveillance reports (intruders it sees).
+  /// The airframe's velocity through the air (heading, elevation and airspeed, as its attitude and air-data sensors
+  /// know them): what a command changes. NaN (the default): the same as own.velocity_mps, as in still air with
+  /// exact navigation. Under wind, own.velocity_mps is the air velocity plus the wind.
+  Vec3 air_velocity_mps = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  /// air_velocity_mps, or own.velocity_mps when it is not given. What a strategy keeps when it keeps its speed,
+  /// heading or elevation, and what its changes of velocity apply to; geometry stays in the ground frame.
+  const Vec3& airVelocity() const noexcept { return air_velocity_mps.allFinite() ? air_velocity_mps : own.velocity_mps; }
 };
 
 struct StrategyOutput {

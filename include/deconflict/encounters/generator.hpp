@@ -12,9 +12,15 @@
 /// Randomness: one counter-based stream per (seed, index) (SplitMix64 over a counter, portable, no library
 /// distribution), so any encounter is rebuilt from (seed, index) alone, on any machine and in any order.
 ///
+/// The model also carries what the ownship's strategy sees (sensing), the wind everyone flies in and the fixed-wing
+/// limits (bank and elevation lags included); every generated scenario takes them as they are. Encounters are
+/// placed in the air mass: with wind, intruders and an ownship that flies its plan's angles drift together, and
+/// their geometry is the still-air one (docs/encounters.md, "Wind and sensing").
+///
 /// Simplifications: intruders do not react; the ownship starts at the origin in wings-level flight on its plan;
 /// the fixed-wing model has the ideal response (T_phi = T_theta = 0) unless the model file says otherwise.
 
+#include <deconflict/sim/random.hpp>
 #include <deconflict/sim/scenario.hpp>
 
 #include <array>
@@ -82,6 +88,10 @@ struct EncounterModel {
   double jerk_vertical_fraction = 0.25;      ///< random_jerk: knot a_z = this * max * uniform(-1, 1)
   Range intruder_speed_limits_mps{20.0, 150.0};  ///< accelerating intruders stay inside over the run (redrawn)
 
+  model::FixedWingLimits limits;  ///< the ownship's model, lags included (`limits:`)
+  sim::Sensing sensing;           ///< what its strategy sees (`sensing:`; default perfect)
+  sim::Wind wind;                 ///< the air mass (`wind:`; default still air)
+
   /// Throws PreconditionError naming the field, its value and the rule.
   void validate() const;
 };
@@ -110,24 +120,8 @@ struct Encounter {
 /// Throws PreconditionError on an invalid model.
 Encounter generateEncounter(const EncounterModel& model, std::uint64_t seed, std::uint64_t index);
 
-/// Counter-based random numbers: value i of stream (seed, index) is SplitMix64(key + i * golden), with key a
-/// SplitMix64 hash of seed and index. Portable: no std distribution is used.
-class CounterRng {
- public:
-  CounterRng(std::uint64_t seed, std::uint64_t index) noexcept;
-  std::uint64_t next() noexcept;
-  /// Uniform in [0, 1) with 53 random bits.
-  double uniform() noexcept;
-  double uniform(const Range& r) noexcept { return r.lo + (r.hi - r.lo) * uniform(); }
-  /// -1 or +1.
-  double sign() noexcept { return (next() >> 63) ? 1.0 : -1.0; }
-  /// Index drawn with probabilities proportional to `weights` (non-negative, positive sum).
-  std::size_t pick(const double* weights, std::size_t n) noexcept;
-  std::uint64_t key() const noexcept { return key_; }
+/// The counter-based generator encounters are drawn from (sim/random.hpp): one stream per (seed, index).
+using sim::CounterRng;
 
- private:
-  std::uint64_t key_;
-  std::uint64_t counter_ = 0;
-};
 
 }  // namespace deconflict::encounters

@@ -41,6 +41,9 @@ sim::IntegrationPolicy sweepPolicy(const sim::Scenario& scenario);
 /// PreconditionError on an invalid scenario or more than encounters::kMaxIntruders intruders.
 Outcome flyEncounter(const sim::Scenario& scenario, sim::Pilot& pilot);
 Outcome flyEncounter(const sim::Scenario& scenario, sim::Pilot& pilot, const sim::IntegrationPolicy& policy);
+/// The same in the scenario's wind field built once by the caller (scenario.windField()).
+Outcome flyEncounter(const sim::Scenario& scenario, sim::Pilot& pilot, const sim::IntegrationPolicy& policy,
+                     const model::WindField& wind);
 
 /// The Outcome of a flight's metrics (at most encounters::kMaxIntruders intruders are kept).
 Outcome outcomeOf(const sim::RunMetrics& metrics);
@@ -62,6 +65,8 @@ struct SweepSpec {
   std::uint64_t seed = 0;
   std::uint64_t encounters = 0;
   std::vector<std::string> strategies;
+  /// The sensing preset that replaced the model file's `sensing:` (`sweep --sensing`); empty: the model's own.
+  std::string sensing_override;
 };
 
 /// Throws std::invalid_argument unless the spec names at least one strategy, every one known (built for encounter

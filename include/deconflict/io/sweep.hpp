@@ -16,6 +16,12 @@
 
 namespace deconflict::io {
 
+/// summary.json's `integration`: the sweep's policy in words, with the lags when the model has them.
+std::string integrationNote(const model::FixedWingLimits& limits);
+/// summary.md's sentence on the world (sensing preset, wind) from summary.json; empty for the still, perfectly
+/// seen world.
+std::string worldNote(const nlohmann::ordered_json& summary);
+
 /// The outcome's fields as a sweep line writes them (d_min_m ... elevation_effort_deg_s, in that order), appended to
 /// `j`; `near_collision` is written only when given. summary.json's `flight` block is the same fields.
 void appendOutcomeJson(nlohmann::ordered_json& j, const eval::Outcome& outcome, const sim::Scenario& scenario,

@@ -21,24 +21,38 @@ inline constexpr std::string_view kTraceHeader =
     "stage,mode,status,turn_rate_cmd_req_deg_s,turn_rate_cmd_deg_s,bank_cmd_req_deg,bank_cmd_deg,"
     "elevation_cmd_req_deg,elevation_cmd_deg,speed_cmd_mps,plan_x_m,plan_y_m,plan_z_m";
 
+/// reports.csv: what the strategy saw at each decision when sensing is not perfect (sim::ReportRow), one row per UAV
+/// per decision: the ownship's navigation estimate (uav 0) and each intruder's report, `seen` 0 with empty fields
+/// when it saw nothing of it. Times 4 decimals, positions 3, velocities 4.
+inline constexpr std::string_view kReportsHeader =
+    "t_s,uav,id,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,report_time_s,seen";
+
 class CsvTraceSink final : public sim::TraceSink {
  public:
   /// `ids[uav]` is the id written for TraceRow::uav (0 = ownship, then the intruders in scenario order).
-  /// Opens (truncates) the file and writes the header; throws std::runtime_error naming the file on failure.
-  CsvTraceSink(const std::filesystem::path& path, std::vector<std::string> ids);
+  /// Opens (truncates) the file and writes the header, and the same for `reports_path` (reports.csv) when it is not
+  /// empty; throws std::runtime_error naming the file on failure.
+  CsvTraceSink(const std::filesystem::path& path, std::vector<std::string> ids,
+               const std::filesystem::path& reports_path = {});
   ~CsvTraceSink() override;
   CsvTraceSink(const CsvTraceSink&) = delete;
   CsvTraceSink& operator=(const CsvTraceSink&) = delete;
   void write(const sim::TraceRow& row) override;
+  void writeReport(const sim::ReportRow& row) override;
   /// Flushes and closes; throws std::runtime_error if anything could not be written.
   void close();
 
  private:
   std::filesystem::path path_;
+  std::filesystem::path reports_path_;
   std::vector<std::string> ids_;
   std::FILE* file_ = nullptr;
+  std::FILE* reports_ = nullptr;
   bool failed_ = false;
 };
+
+/// Formats one reports.csv row (no newline), as the sink writes it.
+std::string formatReportRow(const sim::ReportRow& row, const std::string& id);
 
 /// Formats one trace row (no newline), as the sink writes it.
 std::string formatTraceRow(const sim::TraceRow& row, const std::string& id);

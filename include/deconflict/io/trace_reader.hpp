@@ -52,14 +52,29 @@ struct Trace {
 /// category word, missing required column (t_s, uav, x_m, y_m, z_m) or an empty trace.
 Trace readTrace(const std::filesystem::path& csv);
 
-/// A saved run: its directory, summary.json as read and trace.csv.
+/// What a UAV's strategy saw of it (reports.csv, written when sensing is not perfect): the rows it was seen in.
+struct ReportTrack {
+  int uav = 0;
+  std::string id;
+  std::vector<double> t_s;            ///< the decision
+  std::vector<double> x_m, y_m, z_m;  ///< the reported position
+  std::vector<double> report_time_s;  ///< the time the report describes
+  std::size_t unseen = 0;             ///< decisions at which nothing was seen of it
+};
+
+/// Parses reports.csv by header name, ordered by uav. Throws std::runtime_error "FILE:LINE: what" on a malformed
+/// line or a missing column (t_s, uav, x_m, y_m, z_m, report_time_s, seen).
+std::vector<ReportTrack> readReports(const std::filesystem::path& csv);
+
+/// A saved run: its directory, summary.json as read, trace.csv and, when the directory has one, reports.csv.
 struct Run {
   std::filesystem::path dir;
   nlohmann::json summary;
   Trace trace;
+  std::vector<ReportTrack> reports;  ///< empty without reports.csv (perfect sensing)
 };
 
-/// Reads DIR/summary.json and DIR/trace.csv. Throws std::runtime_error naming the file.
+/// Reads DIR/summary.json, DIR/trace.csv and DIR/reports.csv if present. Throws std::runtime_error naming the file.
 Run readRun(const std::filesystem::path& dir);
 
 }  // namespace deconflict::io

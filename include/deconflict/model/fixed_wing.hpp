@@ -2,11 +2,14 @@
 /// @file fixed_wing.hpp
 /// Fixed-wing point-mass model (section VII, eqs 46-50).
 ///
-/// Simplifications of the fixed-wing model: a point mass with no wind; speed changes only when a strategy asks
-/// for it (ES never does), uniformly within an acceleration limit; bank and elevation respond to their commands
-/// either ideally (T = 0: the angles move uniformly over the sample, within the rate limits) or as first-order
-/// lags (eq 49); the turn rate follows the bank through eq 46d.
+/// Simplifications of the fixed-wing model: a point mass; speed changes only when a strategy asks for it (ES never
+/// does), uniformly within an acceleration limit; bank and elevation respond to their commands either ideally
+/// (T = 0: the angles move uniformly over the sample, within the rate limits) or as first-order lags (eq 49); the
+/// turn rate follows the bank through eq 46d. Speed, heading and elevation are those of the velocity through the
+/// air; in a wind (wind.hpp) the ground position moves with that velocity plus the wind, whose integral is exact,
+/// and the wind does not disturb the attitude.
 
+#include <deconflict/model/wind.hpp>
 #include <deconflict/types.hpp>
 
 namespace deconflict::model {
@@ -60,8 +63,17 @@ class FixedWing {
   /// Non-finite desired values throw PreconditionError.
   CommandRecord setCommand(double heading_rad, double elevation_rad, double speed_mps);
 
-  /// Advances by dt with one RK4 step. No allocation.
+  /// Advances by dt with one RK4 step (the air-relative motion), plus the wind's exact displacement over the step.
+  /// No allocation.
   void step(double dt_s) noexcept;
+
+  /// Flies in `wind` from time t_s on (null: still air). The wind must outlive the model and its copies.
+  void setWind(const WindField* wind, double t_s) noexcept;
+  /// Re-anchors the model's clock, which step() advances, at an exact time (time is step count times step).
+  void setTime(double t_s) noexcept { time_s_ = t_s; }
+  double time() const noexcept { return time_s_; }
+  /// Velocity over the ground: state().velocity() (through the air) plus the wind now.
+  Vec3 groundVelocity() const noexcept;
 
   const FixedWingState& state() const noexcept { return state_; }
   const FixedWingLimits& limits() const noexcept { return limits_; }
@@ -77,6 +89,8 @@ class FixedWing {
   double elevation_rate_ = 0.0;  // ideal response: uniform rate over the sample
   double speed_rate_ = 0.0;
   double speed_command_ = 0.0;
+  const WindField* wind_ = nullptr;  // null: still air
+  double time_s_ = 0.0;              // for the wind only
 };
 
 /// The UAV `duration_s` ahead of `start` with its commands held, integrated in steps of `step_s` (whole steps,

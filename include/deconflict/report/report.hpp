@@ -4,6 +4,8 @@
 /// Plotly is inlined into the page, so a report opens offline; the trace is decimated for plotting (the run
 /// directory's trace.csv keeps every sample). The same input gives the same bytes.
 
+#include <nlohmann/json.hpp>
+
 #include <cstddef>
 #include <filesystem>
 #include <string>
@@ -33,5 +35,12 @@ std::vector<std::filesystem::path> paperRunDirs(const std::filesystem::path& pap
 /// title becomes "deconflict: the paper's cases"; options.paper_json is ignored (DIR/paper.json is used).
 void writePaperReport(const std::filesystem::path& paper_dir, const std::filesystem::path& out_html,
                       ReportOptions options = {});
+
+/// The page of `deconflict degrade`: the loss-of-separation rate with its Wilson interval against the level, per
+/// strategy (a plot and a table), from degrade.json (io::degradeJson), self-contained like every report. Creates
+/// the parent directory. Throws std::runtime_error when this build has no Plotly to embed or the file cannot be
+/// written.
+void writeDegradeReport(const nlohmann::json& degrade, const std::filesystem::path& out_html,
+                        const std::string& title = "deconflict: loss of separation as the world gets harder");
 
 }  // namespace deconflict::report

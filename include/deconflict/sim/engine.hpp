@@ -19,24 +19,25 @@
 ///
 /// Time is never accumulated: node (k, j) is at t0 + (k steps_per_sample + j) step_s.
 ///
-/// Simplifications: intruders follow their true motion and never react; the world has no wind and sensing is exact
-/// (the pilot sees the true intruder states).
+/// The world is the flight's wind (Flight::wind: the ownship and the intruders drift with the same air mass) and the
+/// pilot sees it through the flight's sensing (Flight::sensing, sensing.hpp): reports of the intruders and a
+/// navigation estimate of itself, never the truth, unless it is a bound (Pilot::readsTruth). Observers see the truth.
+///
+/// Simplifications: intruders follow their true motion through the air and never react.
 
 #include <deconflict/model/fixed_wing.hpp>
 #include <deconflict/model/intruder_motion.hpp>
+#include <deconflict/sim/intruder_spec.hpp>
 #include <deconflict/sim/pilot.hpp>
+#include <deconflict/sim/sensing.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
 
 namespace deconflict::sim {
-
-struct IntruderSpec {
-  std::string id;
-  model::IntruderMotion motion;
-};
 
 /// Root tolerance on the time of a closest approach; 1e-6 s moves d_min by under 1e-6 m at 200 m/s closing.
 inline constexpr double kApproachTimeTolerance = 1e-6;
@@ -70,7 +71,10 @@ struct Flight {
   double t0_s = 0.0;
   /// The flight ends at t0 + duration rounded to whole policy steps; decisions at every t0 + k t_sam before it.
   double duration_s = 0.0;
-  std::span<const IntruderSpec> intruders;  ///< true motion, in the order observers index them
+  std::span<const IntruderSpec> intruders;  ///< true motion through the air, in the order observers index them
+  const model::WindField* wind = nullptr;   ///< the air mass every aircraft flies in; null: still air
+  const Sensing* sensing = nullptr;         ///< what the pilot sees; null or perfect: the truth
+  std::uint64_t seed = 0;                   ///< key of the sensing noise streams
 };
 
 /// The world at an observed node, after that node's decision (if it is a sample).
@@ -92,7 +96,8 @@ struct NodeView {
 /// One decision.
 struct DecisionView {
   const NodeView* node = nullptr;   ///< the world the decision was taken from (decision fields already set)
-  const core::StrategyInput* input = nullptr;
+  const core::StrategyInput* input = nullptr;  ///< what the pilot saw
+  const Sensor* sensor = nullptr;   ///< the sensor that produced it (per-intruder reports); null: the truth was seen
 };
 
 /// A closest approach of one intruder strictly between two observed nodes, in continuous time.

@@ -16,6 +16,9 @@ class Pilot {
   virtual core::StrategyOutput decide(const core::StrategyInput& input) = 0;
   /// Where the pilot believes the plan puts the UAV at time t (for path-deviation metrics and the trace).
   virtual core::PlanSample plannedAt(double t_s) const noexcept = 0;
+  /// A bound that is given the truth (the clairvoyant bound): the engine then passes the true states, whatever the
+  /// flight's sensing. Every real strategy sees reports.
+  virtual bool readsTruth() const noexcept { return false; }
 };
 
 }  // namespace deconflict::sim

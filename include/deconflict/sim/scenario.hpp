@@ -50,13 +50,20 @@ struct Scenario {
   std::vector<IntruderSpec> intruders;
   /// Strategy parameters by strategy name, then key, from the scenario's `strategy_params` block.
   StrategyParams strategy_params;
+  /// What the ownship's strategy sees (default: perfect sensing) and the wind everyone flies in (default: still
+  /// air); their noise and gusts are drawn from streams keyed by `seed`.
+  Sensing sensing;
+  Wind wind;
   /// Throws PreconditionError naming the field on any invalid value (dt dividing t_sam, etc.).
   void validate() const;
   /// Number of integration steps per sample, t_sam / dt (validated to be a whole number).
   int stepsPerSample() const;
   long totalSteps() const;
-  /// The flight of this scenario from t = 0 (its intruders are referenced, not copied).
-  Flight flight() const;
+  /// The wind field of this scenario (sim::windField of `wind`, `seed` and the duration); calm by default.
+  model::WindField windField() const;
+  /// The flight of this scenario from t = 0 in `wind` (null: still air; its intruders and sensing are referenced,
+  /// not copied).
+  Flight flight(const model::WindField* wind = nullptr) const;
   /// `run`'s integration: RK4 at dt_s, every step observed.
   IntegrationPolicy fixedStepPolicy() const { return IntegrationPolicy::fixedStep(dt_s, stepsPerSample()); }
 };

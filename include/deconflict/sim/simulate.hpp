@@ -34,10 +34,23 @@ struct TraceRow {
   Vec3 planned_position_m;      ///< where the plan (as re-timed) puts the ownship
 };
 
+/// What the strategy saw of one UAV at one decision, when the flight's sensing is not perfect: the ownship's
+/// navigation estimate (uav 0) or an intruder's report (uav 1..).
+struct ReportRow {
+  double t_s = 0.0;             ///< the decision's time
+  int uav = 0;                  ///< 0 = ownship, 1.. = intruders in scenario order
+  bool seen = false;            ///< an intruder was reported (the ownship always is)
+  Vec3 position_m = Vec3::Zero();
+  Vec3 velocity_mps = Vec3::Zero();
+  double report_time_s = 0.0;   ///< the time the report describes (the decision's for the ownship)
+};
+
 class TraceSink {
  public:
   virtual ~TraceSink() = default;
   virtual void write(const TraceRow& row) = 0;
+  /// Reports, one row per UAV per decision, only when the flight's sensing is not perfect. By default dropped.
+  virtual void writeReport(const ReportRow&) {}
 };
 
 /// An avoidance episode: from the first avoidance sample to the end of recovery (or of the run).
@@ -146,10 +159,12 @@ class CostObserver final : public Observer {
   double t_sam_s_;
 };
 
-/// Trace rows of every observed node to a sink: the ownship (with the decision in force), then each intruder.
+/// Trace rows of every observed node to a sink: the ownship (with the decision in force), then each intruder; and,
+/// when the pilot saw reports rather than the truth, what it saw at each decision (ReportRow).
 class TraceObserver final : public Observer {
  public:
   TraceObserver(TraceSink& sink, std::span<const IntruderSpec> intruders) : sink_(sink), intruders_(intruders) {}
+  void onDecision(const DecisionView& d) override;
   void onNode(const NodeView& node) override;
 
  private:
@@ -162,5 +177,9 @@ class TraceObserver final : public Observer {
 /// scenario.
 RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink = nullptr);
 RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink, const IntegrationPolicy& policy);
+/// The same in a wind field built once by the caller (scenario.windField(), shared by the flights of several
+/// strategies of one encounter).
+RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink, const IntegrationPolicy& policy,
+                   const model::WindField& wind);
 
 }  // namespace deconflict::sim

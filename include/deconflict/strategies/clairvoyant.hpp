@@ -17,10 +17,14 @@
 /// Each candidate's future is flown by the flight engine (engine.hpp) with the same model, limits and integration
 /// policy as the sweep, so a sweep flight of the chosen candidate is its prediction, bit for bit.
 ///
+/// A bound sees the truth (readsTruth): the engine gives it the true states whatever the flight's sensing, and its
+/// candidates fly in the flight's true wind, gusts included.
+///
 /// Simplifications: the search runs once (the truth does not change).
 
 #include <deconflict/core/plan.hpp>
 #include <deconflict/model/fixed_wing.hpp>
+#include <deconflict/model/wind.hpp>
 #include <deconflict/sim/engine.hpp>
 #include <deconflict/strategies/strategy.hpp>
 
@@ -45,6 +49,7 @@ class ClairvoyantStrategy final : public Strategy {
   ParameterList parameters() const override { return {}; }
   core::StrategyOutput decide(const core::StrategyInput& input) override;
   core::PlanSample plannedAt(double t_s) const noexcept override { return plan_.at(t_s); }
+  bool readsTruth() const noexcept override { return true; }
 
   /// After the first decision: the manoeuvre chosen and the d_min it predicted.
   const Manoeuvre& chosen() const noexcept { return chosen_; }
@@ -70,6 +75,7 @@ class ClairvoyantStrategy final : public Strategy {
   int steps_per_sample_ = 2;
   sim::IntegrationPolicy policy_;
   std::vector<sim::IntruderSpec> truth_;
+  model::WindField wind_;
   bool searched_ = false;
   Manoeuvre chosen_;
   double predicted_d_min_m_ = 0.0;

@@ -11,6 +11,7 @@
 #include <deconflict/sim/scenario.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -36,10 +37,19 @@ struct StrategyContext {
   /// Per-strategy overrides of parameter defaults: strategy name -> key -> value. An unknown key throws
   /// std::invalid_argument naming it.
   sim::StrategyParams strategy_params;
+  /// What a real system knows about its own sensors: the nominal 1-sigma accuracy of the intruder reports and of
+  /// its navigation, the reports' latency and update period (the scenario's sensing settings; all 0 with perfect
+  /// sensing). ES and the baselines do not read it; they use each report as the state (docs/design.md section 8).
+  sim::SensorAccuracy sensor_accuracy;
+  /// The wind a real system would estimate: the constant part of the scenario's wind (the gusts are not known).
+  Vec3 wind_estimate_mps = Vec3::Zero();
   /// For `clairvoyant` only (a bound, not deployable; no real strategy may read these): every intruder's true
-  /// motion in scenario order, and the length of the run it is scored over (0: unknown).
+  /// motion in scenario order, the length of the run it is scored over (0: unknown), and the true wind with the
+  /// key of its gusts (sim::windField(wind_truth, wind_seed, horizon_s) is the flight's wind field).
   std::vector<sim::IntruderSpec> intruder_truth;
   double horizon_s = 0.0;
+  sim::Wind wind_truth;
+  std::uint64_t wind_seed = 0;
 };
 
 class Strategy : public sim::Pilot {
