@@ -71,14 +71,22 @@ double deviationRadius(const TubeParams& tube, double s) noexcept {
   return std::sqrt(rh * rh + rv * rv);
 }
 
-TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, double s) noexcept {
+namespace {
+
+// The deviation part of the tube s after the report (the motion may have departed from the model since then).
+TubeRadius deviationTube(const TubeParams& tube, double s) noexcept {
   double rh, dh, rv, dv;
   axisDeviation(tube.horizontal_acceleration_mps2, tube.horizontal_velocity_mps, s, rh, dh);
   axisDeviation(tube.vertical_acceleration_mps2, tube.vertical_velocity_mps, s, rv, dv);
   const double dev = std::sqrt(rh * rh + rv * rv);
-  TubeRadius r;
-  r.r_m = dev;
-  r.rate_mps = dev > 0.0 ? (rh * dh + rv * dv) / dev : 0.0;
+  return {dev, dev > 0.0 ? (rh * dh + rv * dv) / dev : 0.0};
+}
+
+}  // namespace
+
+TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, double s) noexcept {
+  // s after the update is age + s after the report the estimate comes from.
+  TubeRadius r = deviationTube(tube, e.age_s > 0.0 ? e.age_s + s : s);
   const double k = tube.sigma_scale;
   r.r_m += k * (e.position_sigma_m + e.velocity_sigma_mps * s + 0.5 * e.acceleration_sigma_mps2 * s * s);
   r.rate_mps += k * (e.velocity_sigma_mps + e.acceleration_sigma_mps2 * s);
@@ -141,13 +149,13 @@ void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& t
     case MotionModel::kConstantTurn: {
       const Vec3 v0(e.horizontal_speed_mps * std::cos(e.heading_rad), e.horizontal_speed_mps * std::sin(e.heading_rad),
                     e.climb_rate_mps);
-      core::sampleHelix(e.position_m, v0, e.turn_rate_rad_s, ds, out.path.positions(), out.path.velocities());
+      core::sampleHelix(e.position_m + e.ct_offset_m, v0, e.turn_rate_rad_s, ds, out.path.positions(), out.path.velocities());
       out.speed_bound_mps = v0.norm();
       break;
     }
     case MotionModel::kConstantAcceleration:
       for (std::size_t k = 0; k < nodes; ++k) {
-        out.path.position(k) = e.position_m + e.ca_velocity_mps * (static_cast<double>(k) * ds) +
+        out.path.position(k) = e.position_m + e.ca_offset_m + e.ca_velocity_mps * (static_cast<double>(k) * ds) +
                                tables.ca_position[k] * e.acceleration_mps2;
         out.path.velocity(k) = e.ca_velocity_mps + tables.ca_velocity[k] * e.acceleration_mps2;
       }
@@ -158,9 +166,9 @@ void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& t
   const double k = tube.sigma_scale;
   for (std::size_t j = 0; j < nodes; ++j) {
     const double s = static_cast<double>(j) * ds;
-    out.tube[j] = {tables.deviation[j].r_m + k * (e.position_sigma_m + e.velocity_sigma_mps * s +
-                                                  0.5 * e.acceleration_sigma_mps2 * s * s),
-                   tables.deviation[j].rate_mps + k * (e.velocity_sigma_mps + e.acceleration_sigma_mps2 * s)};
+    const TubeRadius dev = e.age_s > 0.0 ? deviationTube(tube, e.age_s + s) : tables.deviation[j];
+    out.tube[j] = {dev.r_m + k * (e.position_sigma_m + e.velocity_sigma_mps * s + 0.5 * e.acceleration_sigma_mps2 * s * s),
+                   dev.rate_mps + k * (e.velocity_sigma_mps + e.acceleration_sigma_mps2 * s)};
   }
 }
 

@@ -74,6 +74,10 @@ void Tracker::update(double t_s, std::span<const core::IntruderState> reports) {
     requireFinite(kFn, "reports[].position_m", r.position_m);
     requireFinite(kFn, "reports[].velocity_mps", r.velocity_mps);
     if (r.id < 0) detail::throwPrecondition(kFn, "reports[" + std::to_string(i) + "].id = " + std::to_string(r.id) + " must be >= 0");
+    if (!std::isnan(r.time_s) && !(std::isfinite(r.time_s) && r.time_s <= t_s)) {
+      detail::throwPrecondition(kFn, "reports[" + std::to_string(i) + "].time_s = " + detail::str(r.time_s) +
+                                         " must be finite and <= t_s = " + detail::str(t_s));
+    }
     for (std::size_t j = 0; j < i; ++j)
       if (reports[j].id == r.id) detail::throwPrecondition(kFn, "id " + std::to_string(r.id) + " is reported twice");
   }
@@ -98,13 +102,18 @@ void Tracker::update(double t_s, std::span<const core::IntruderState> reports) {
       fresh.head = 0;
     }
     Track& tr = tracks_[k];
+    tr.last_s = t_s;
+    const double described_s = std::isnan(r.time_s) ? t_s : r.time_s;
+    if (tr.count > 0 && !(described_s > tr.ring[tr.head].t_s)) continue;  // held again, or older: nothing new
     tr.head = (tr.head + 1) % tr.ring.size();
-    tr.ring[tr.head] = {t_s, r.position_m, r.velocity_mps, headingOf(r.velocity_mps),
+    tr.ring[tr.head] = {described_s, r.position_m, r.velocity_mps, headingOf(r.velocity_mps),
                         std::sqrt(r.velocity_mps.x() * r.velocity_mps.x() + r.velocity_mps.y() * r.velocity_mps.y())};
     tr.count = std::min(tr.count + 1, tr.ring.size());
-    tr.last_s = t_s;
   }
-  for (std::size_t i = 0; i < live_; ++i) fit(tracks_[i], estimates_[i]);
+  for (std::size_t i = 0; i < live_; ++i) {
+    fit(tracks_[i], estimates_[i]);
+    carry(estimates_[i], t_s - estimates_[i].t_s);
+  }
   last_t_ = t_s;
 }
 
@@ -260,6 +269,24 @@ void Tracker::fit(const Track& track, MotionEstimate& e) const noexcept {
   }
 }
 
+void Tracker::carry(MotionEstimate& e, double age_s) noexcept {
+  e.age_s = age_s;
+  if (!(age_s > 0.0)) return;  // perfect sensing: the estimate already describes the update's time
+  // Each model carries its own state (the models part over the age); the sigmas grow as the tube would grow them
+  // over the age, so the tube at s ahead of the update is the tube at age + s ahead of the report.
+  Vec3 ct_p, ct_v, ca_p, ca_v;
+  predictState(e, MotionModel::kConstantTurn, age_s, ct_p, ct_v);
+  predictState(e, MotionModel::kConstantAcceleration, age_s, ca_p, ca_v);
+  e.ca_velocity_mps = ca_v;
+  e.acceleration_mps2 *= std::exp(-age_s / e.acceleration_persistence_s);
+  e.heading_rad = wrapAngle(e.heading_rad + e.turn_rate_rad_s * age_s);
+  e.position_m += e.velocity_mps * age_s;
+  e.ct_offset_m = ct_p - e.position_m;
+  e.ca_offset_m = ca_p - e.position_m;
+  e.position_sigma_m += e.velocity_sigma_mps * age_s + 0.5 * e.acceleration_sigma_mps2 * age_s * age_s;
+  e.velocity_sigma_mps += e.acceleration_sigma_mps2 * age_s;
+}
+
 void predictState(const MotionEstimate& e, MotionModel m, double s, Vec3& p, Vec3& v) noexcept {
   switch (m) {
     case MotionModel::kConstantVelocity:
@@ -269,7 +296,7 @@ void predictState(const MotionEstimate& e, MotionModel m, double s, Vec3& p, Vec
     case MotionModel::kConstantTurn: {
       const Vec3 v0(e.horizontal_speed_mps * std::cos(e.heading_rad), e.horizontal_speed_mps * std::sin(e.heading_rad),
                     e.climb_rate_mps);
-      p = e.position_m + core::helixDisplacement(v0, e.turn_rate_rad_s, s);
+      p = e.position_m + e.ct_offset_m + core::helixDisplacement(v0, e.turn_rate_rad_s, s);
       v = core::turnedHorizontally(v0, e.turn_rate_rad_s * s);
       return;
     }
@@ -279,7 +306,7 @@ void predictState(const MotionEstimate& e, MotionModel m, double s, Vec3& p, Vec
       const double tau = e.acceleration_persistence_s;
       const double x = s / tau;
       const double em1 = std::expm1(-x);  // exp(-x) - 1
-      p = e.position_m + e.ca_velocity_mps * s + (tau * tau * (x + em1)) * e.acceleration_mps2;
+      p = e.position_m + e.ca_offset_m + e.ca_velocity_mps * s + (tau * tau * (x + em1)) * e.acceleration_mps2;
       v = e.ca_velocity_mps - (tau * em1) * e.acceleration_mps2;
       return;
     }

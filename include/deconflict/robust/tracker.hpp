@@ -26,7 +26,14 @@
 /// and are dropped after `drop_after_s` of silence. Capacity is fixed at construction; nothing is allocated
 /// afterwards.
 ///
-/// Simplifications: the report time is the sample time (no latency); reports are taken as independent.
+/// Report times: a report describes its intruder at IntruderState::time_s (NaN: at the update's own time), which is
+/// earlier than the decision when the sensor has latency, and a report that is held between rare updates comes
+/// again, unchanged, at the following decisions. The fit runs on the report times; a report not newer than the
+/// track's newest is not a new measurement and adds nothing (its track stays alive). The estimate is then carried
+/// from its newest report to the update's time along each model (age_s), its sigmas growing with it, so that a
+/// prediction starts at the decision (with perfect sensing age_s = 0 and nothing is carried).
+///
+/// Simplifications: reports are taken as independent (white noise).
 
 #include <deconflict/core/avoidance.hpp>
 
@@ -61,18 +68,22 @@ struct TrackerParams {
 };
 
 /// The motion of one intruder as the tracker sees it, at the time of its newest report.
+/// Its state fields describe the time of the last update, t_s + age_s (the decision that fed it).
 struct MotionEstimate {
   int id = -1;
-  double t_s = 0.0;                   ///< time of the newest report
+  double t_s = 0.0;                   ///< time of the newest report (the time it describes)
+  double age_s = 0.0;                 ///< how long before the last update that was: the state is carried this far
   int reports = 0;                    ///< reports in the fit
-  Vec3 position_m = Vec3::Zero();     ///< at t_s, smoothed along the fitted motion
-  Vec3 velocity_mps = Vec3::Zero();   ///< CV's velocity at t_s
+  Vec3 position_m = Vec3::Zero();     ///< CV's position, smoothed along the fitted motion
+  Vec3 velocity_mps = Vec3::Zero();   ///< CV's velocity
   double turn_rate_rad_s = 0.0;       ///< CT: horizontal turn rate
   double horizontal_speed_mps = 0.0;  ///< CT: horizontal speed
-  double heading_rad = 0.0;           ///< CT: heading at t_s
+  double heading_rad = 0.0;           ///< CT: heading
   double climb_rate_mps = 0.0;        ///< CT: vertical speed
-  Vec3 ca_velocity_mps = Vec3::Zero();  ///< CA: velocity at t_s
-  Vec3 acceleration_mps2 = Vec3::Zero();  ///< CA: acceleration at t_s
+  Vec3 ct_offset_m = Vec3::Zero();    ///< CT: its position minus position_m (the models part over age_s; 0 at age 0)
+  Vec3 ca_offset_m = Vec3::Zero();    ///< CA: likewise
+  Vec3 ca_velocity_mps = Vec3::Zero();  ///< CA: velocity
+  Vec3 acceleration_mps2 = Vec3::Zero();  ///< CA: acceleration
   double acceleration_persistence_s = 20.0;  ///< CA: its correlation time (TrackerParams)
   std::array<double, kMotionModels> weight{1.0, 0.0, 0.0};  ///< plausibility per MotionModel, sums to 1
   // 1-sigma uncertainty of the estimate itself (from the fit; 0 with exact reports).
@@ -87,9 +98,10 @@ class Tracker {
   /// Throws PreconditionError on bad params or capacity 0.
   Tracker(const TrackerParams& params, std::size_t capacity);
 
-  /// Takes the reports of time t_s (one per intruder seen; ids must be >= 0 and distinct). Tracks silent for
-  /// drop_after_s are dropped first. Throws PreconditionError on a non-finite report, a time not after the
-  /// previous update's, a negative or repeated id, or more simultaneous tracks than the capacity.
+  /// Takes the reports seen at time t_s (one per intruder seen; ids must be >= 0 and distinct; each describes its
+  /// time_s <= t_s, NaN meaning t_s). Tracks silent for drop_after_s are dropped first. Throws PreconditionError on
+  /// a non-finite report, a report time after t_s, a time not after the previous update's, a negative or repeated
+  /// id, or more simultaneous tracks than the capacity.
   void update(double t_s, std::span<const core::IntruderState> reports);
 
   /// The estimates of the live tracks, in the order of their first report.
@@ -114,6 +126,7 @@ class Tracker {
     std::vector<Report> ring;
   };
   void fit(const Track& track, MotionEstimate& out) const noexcept;
+  static void carry(MotionEstimate& e, double age_s) noexcept;
 
   TrackerParams params_;
   std::vector<Track> tracks_;  // live tracks first, in first-report order
@@ -122,7 +135,7 @@ class Tracker {
   double last_t_ = -std::numeric_limits<double>::infinity();
 };
 
-/// Position and velocity of an estimate's model `m` at `s` seconds after its time (s >= 0).
+/// Position and velocity of an estimate's model `m` at `s` seconds after the time its state describes (s >= 0).
 void predictState(const MotionEstimate& e, MotionModel m, double s, Vec3& position_m, Vec3& velocity_mps) noexcept;
 
 }  // namespace deconflict::robust
