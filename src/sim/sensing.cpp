@@ -178,6 +178,7 @@ SensorAccuracy nominalAccuracy(const Sensing& s) noexcept {
   SensorAccuracy a;
   a.position_sigma_h_m = s.position_sigma_h_m;
   a.position_sigma_v_m = s.position_sigma_v_m;
+  a.position_sigma_per_km_m = s.position_sigma_per_km_m;
   a.velocity_sigma_h_mps = s.velocity_sigma_h_mps;
   a.velocity_sigma_v_mps = s.velocity_sigma_v_mps;
   a.latency_s = s.latency_s;

@@ -12,10 +12,24 @@ namespace deconflict::strategies {
 namespace {
 // Three reports separate the three motion models (two fit CT and CA alike).
 constexpr int kReportsToLock = 3;
+// Range at which a radar's range-proportional sigma is taken for the tracker: about where conflicts are resolved
+// (a 25 s look-ahead at 100 m/s closing).
+constexpr double kSigmaRangeM = 2500.0;
+
 }  // namespace
 
 EsRobustParams EsRobustParams::fromContext(const StrategyContext& context) {
   EsRobustParams p;
+  // The tracker's report sigmas default to the sensors' nominal accuracy (all 0 with perfect sensing): the larger
+  // of the horizontal and vertical sigmas of the report, with the ownship's navigation error added in quadrature
+  // (a conflict is a relative geometry). The radar's range-proportional part is taken at kSigmaRangeM.
+  const sim::SensorAccuracy& a = context.sensor_accuracy;
+  const double report_p = std::max(a.position_sigma_h_m, a.position_sigma_v_m) + a.position_sigma_per_km_m * kSigmaRangeM / 1000.0;
+  const double report_v = std::max(a.velocity_sigma_h_mps, a.velocity_sigma_v_mps);
+  const double nav_p = std::max(a.nav_position_sigma_h_m, a.nav_position_sigma_v_m);
+  const double nav_v = std::max(a.nav_velocity_sigma_h_mps, a.nav_velocity_sigma_v_mps);
+  p.tracker.position_sigma_m = std::hypot(report_p, nav_p);
+  p.tracker.velocity_sigma_mps = std::hypot(report_v, nav_v);
   detail::ParamReader r(context, "es-robust");
   r.readPositive("horizon_s", p.planner.horizon_s);
   r.readNonNegative("model_weight_min", p.planner.model_weight_min);

@@ -85,6 +85,7 @@ std::string sensingPresetName(const Sensing& s);
 struct SensorAccuracy {
   double position_sigma_h_m = 0.0;
   double position_sigma_v_m = 0.0;
+  double position_sigma_per_km_m = 0.0;  ///< added per km of range (radar)
   double velocity_sigma_h_mps = 0.0;
   double velocity_sigma_v_mps = 0.0;
   double latency_s = 0.0;
