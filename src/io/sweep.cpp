@@ -185,12 +185,17 @@ ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<Swe
   j["integration"] = integrationNote(spec.model.limits);
   j["r_collision"] = "d_min < r_collision_fraction * r_safe";
   j["model"] = encounterModelJson(spec.model);
-  // The world the encounters were flown in: what the strategies saw, the wind and the airframe's limits and lags.
-  ordered_json sensing = sensingJson(spec.model.sensing);
-  sensing["source"] = spec.sensing_override.empty() ? "model" : "--sensing";
-  j["sensing"] = sensing;
-  j["wind"] = windJson(spec.model.wind);
-  j["limits"] = limitsJson(spec.model.limits);
+  // The world the encounters were flown in: what the strategies saw, the wind and the airframe's limits and lags;
+  // only when it is not the ideal one (perfect sensing, still air, T_phi = T_theta = 0), so that a sweep of the
+  // ideal world keeps its bytes. Absent means ideal.
+  const bool lagged = spec.model.limits.t_phi_s > 0.0 || spec.model.limits.t_theta_s > 0.0;
+  if (!spec.model.sensing.perfect() || !spec.sensing_override.empty()) {
+    ordered_json sensing = sensingJson(spec.model.sensing);
+    sensing["source"] = spec.sensing_override.empty() ? "model" : "--sensing";
+    j["sensing"] = sensing;
+  }
+  if (!spec.model.wind.calm()) j["wind"] = windJson(spec.model.wind);
+  if (lagged) j["limits"] = limitsJson(spec.model.limits);
 
   // Rates of `none`, for the risk ratios.
   std::int64_t none_index = -1;
