@@ -36,7 +36,7 @@ void probability(const char* field, double p) {
   if (!(p >= 0.0 && p < 1.0)) fail(kSensingFn, field, p, "must be in [0, 1)");
 }
 
-// The presets' figures and their sources are in docs/safety.md ("Sensing presets").
+// The presets' figures and their sources are in docs/sensing.md (section 2).
 Sensing adsbGood() {
   Sensing s;
   s.position_sigma_h_m = 30.0 / kHorizontal95;   // NACp 9: EPU < 30 m

@@ -72,7 +72,7 @@ struct IntruderState {
   int id = -1;
   /// The time the state describes: a surveillance report describes the intruder some time ago (its latency), or at
   /// its last update when reports are rarer than t_sam. NaN: now (states built by hand, perfect sensing). ES and
-  /// the baselines use the state as it is, as the paper does (docs/design.md section 8).
+  /// the baselines use the state as it is, as the paper does (docs/sensing.md section 3).
   double time_s = std::numeric_limits<double>::quiet_NaN();
 };
 

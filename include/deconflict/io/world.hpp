@@ -1,7 +1,7 @@
 #pragma once
 /// @file world.hpp
 /// The world a flight is flown in, as files write it: the sensing, the wind and the fixed-wing limits as JSON (for
-/// summaries: run, sweep, degrade) and as YAML blocks of a scenario file (for replay). docs/design.md section 5.8.
+/// summaries: run, sweep, degrade) and as YAML blocks of a scenario file (for replay). docs/sensing.md.
 
 #include <deconflict/model/fixed_wing.hpp>
 #include <deconflict/sim/sensing.hpp>

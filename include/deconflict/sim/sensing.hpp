@@ -1,6 +1,6 @@
 #pragma once
 /// @file sensing.hpp
-/// The world as the ownship perceives it, and the wind it flies in (docs/design.md section 5.8).
+/// The world as the ownship perceives it, and the wind it flies in (docs/sensing.md).
 ///
 /// Sensing: each decision sample, the sensor turns the intruders' true states into the reports a strategy sees
 /// (surveillance: noise, latency, update period, dropouts and bursts, detection range) and the ownship's true state
@@ -72,7 +72,7 @@ struct Sensing {
   bool operator==(const Sensing&) const = default;
 };
 
-/// Names of the presets, in display order: perfect, adsb-good, adsb-poor, radar (docs/safety.md gives the figures
+/// Names of the presets, in display order: perfect, adsb-good, adsb-poor, radar (docs/sensing.md gives the figures
 /// and their sources).
 std::vector<std::string_view> sensingPresetNames();
 /// The preset of that name; nullopt when unknown.

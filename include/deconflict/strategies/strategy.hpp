@@ -39,7 +39,7 @@ struct StrategyContext {
   sim::StrategyParams strategy_params;
   /// What a real system knows about its own sensors: the nominal 1-sigma accuracy of the intruder reports and of
   /// its navigation, the reports' latency and update period (the scenario's sensing settings; all 0 with perfect
-  /// sensing). ES and the baselines do not read it; they use each report as the state (docs/design.md section 8).
+  /// sensing). ES and the baselines do not read it; they use each report as the state (docs/sensing.md section 3).
   sim::SensorAccuracy sensor_accuracy;
   /// The wind a real system would estimate: the constant part of the scenario's wind (the gusts are not known).
   Vec3 wind_estimate_mps = Vec3::Zero();
