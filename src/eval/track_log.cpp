@@ -79,7 +79,7 @@ std::vector<IntruderTrackLog> TrackLogObserver::finish(const std::vector<double>
     log.acceleration_est_mps2.push_back(e.acceleration_mps2.norm());
     log.acceleration_true_mps2.push_back(a.norm());
     const std::size_t k = cpa_node[i];
-    const double s = node_t_[k] - e.t_s;
+    const double s = node_t_[k] - (e.t_s + e.age_s);  // from the time the state describes (the decision)
     if (!(node_t_[k] > node_t_[en.node]) || !(s >= 0.0)) {
       log.lookahead_s.push_back(kNaN);
       log.cpa_error_m.push_back(kNaN);

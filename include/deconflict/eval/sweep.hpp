@@ -44,6 +44,9 @@ sim::IntegrationPolicy sweepPolicy(const sim::Scenario& scenario);
 /// PreconditionError on an invalid scenario or more than encounters::kMaxIntruders intruders.
 Outcome flyEncounter(const sim::Scenario& scenario, sim::Pilot& pilot);
 Outcome flyEncounter(const sim::Scenario& scenario, sim::Pilot& pilot, const sim::IntegrationPolicy& policy);
+/// The same in the scenario's wind field built once by the caller (scenario.windField()).
+Outcome flyEncounter(const sim::Scenario& scenario, sim::Pilot& pilot, const sim::IntegrationPolicy& policy,
+                     const model::WindField& wind);
 
 /// The Outcome of a flight's metrics (at most encounters::kMaxIntruders intruders are kept).
 Outcome outcomeOf(const sim::RunMetrics& metrics);
@@ -73,6 +76,8 @@ struct SweepSpec {
   /// summarised like the registry's. With threads > 1 a maker, and the strategies it builds, are called on several
   /// threads at once.
   std::map<std::string, StrategyMaker, std::less<>> makers;
+  /// The sensing preset that replaced the model file's `sensing:` (`sweep --sensing`); empty: the model's own.
+  std::string sensing_override;
 };
 
 /// Strategy `k` of the spec built for `scenario`: by its maker when it has one, else by strategies::makeStrategy.
