@@ -5,7 +5,13 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release $(if $(CI),-DDECONFLICT_WERROR=ON) -DDECONFLICT_TESTS=ON \
   -DDECONFLICT_BENCHMARKS=ON -DDECONFLICT_TBB=ON -DDECONFLICT_MPI=ON
 
-.PHONY: deps configure build test demo bench clean
+# The reliability builds (docs/reliability.md), each in its own tree: sanitizers over the whole ctest suite, and
+# libFuzzer (clang) running each fuzz target for FUZZ_SECONDS.
+SANITIZE_BUILD ?= build-sanitize
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+
+.PHONY: deps configure build test demo bench clean test-sanitize fuzz
 
 deps:
 	bash scripts/install-deps.sh
@@ -26,5 +32,16 @@ bench: build
 	$(BUILD)/bin/deconflict_bench --benchmark_repetitions=3 --benchmark_display_aggregates_only=true \
 	  --benchmark_out=$(BUILD)/bench.json --benchmark_out_format=json
 
+test-sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD) $(CMAKE_FLAGS) -DDECONFLICT_SANITIZE=ON
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS)
+
+fuzz: deps
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DDECONFLICT_FUZZ=ON \
+	  -DDECONFLICT_TESTS=OFF -DDECONFLICT_BENCHMARKS=OFF -DDECONFLICT_TBB=OFF -DDECONFLICT_MPI=OFF
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_targets
+	bash fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(SANITIZE_BUILD) $(FUZZ_BUILD)

@@ -77,7 +77,7 @@ const Recorded& recordedTen() {
       const double angle = degToRad(60.0 + 24.0 * i);
       const core::PlanSample at = plan.at(t_ca);
       sim::IntruderSpec b;
-      b.id = "b" + std::to_string(i);
+      b.id.append("b").append(std::to_string(i));  // not "b" + ...: GCC 12's false -Wrestrict (bug 105329)
       b.motion.velocity_mps = velocityFrom(45.0 + 3.0 * i, at.heading_rad + angle, degToRad(2.0 * (i % 3) - 2.0));
       b.motion.heading_rate_rad_s = i % 3 == 0 ? degToRad(1.0 + 0.5 * i) : 0.0;
       if (i % 3 == 1) b.motion.acceleration_mps2 = Vec3(1.0 + 0.1 * i, 0.5, 0.0);

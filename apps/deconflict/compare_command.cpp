@@ -5,6 +5,7 @@
 
 #include <deconflict/eval/compare.hpp>
 #include <deconflict/io/compare.hpp>
+#include <deconflict/io/output_dir.hpp>
 #include <deconflict/io/scenario.hpp>
 
 #include <chrono>
@@ -22,10 +23,12 @@ struct CompareOptions {
   std::string scenario;
   std::string bench;
   bool skip_cpu = false;
+  bool force = false;
 };
 
 void compare(const CompareOptions& o, const std::string& command_line) {
   const auto start = std::chrono::steady_clock::now();
+  io::guardOutputDirectory(o.out, io::toolIdentity("deconflict compare"), o.force);
   std::filesystem::path scenario = o.scenario;
   if (scenario.empty()) {
     const std::filesystem::path dir = io::findPaperScenarios();
@@ -50,6 +53,7 @@ const CommandRegistrar reg{50, [](CLI::App& root) {
   sub->add_option("--scenario", opts->scenario, "Case 7 scenario (default: scenarios/paper/case7.yaml)");
   sub->add_option("--bench", opts->bench, "deconflict_bench executable (default: next to this one)");
   sub->add_flag("--no-cpu", opts->skip_cpu, "Skip the CPU benchmarks (Table 12)");
+  sub->add_flag("--force", opts->force, "Write into DIR even if it holds another command's outputs");
   sub->footer("Example: deconflict compare --out build/compare");
   sub->callback([opts, sub] {
     std::string cmd = "deconflict compare";

@@ -36,6 +36,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const deconflict::app::ExitStatus& e) {
+    std::cerr << "deconflict: " << e.what() << '\n';
+    return e.status;
   } catch (const std::exception& e) {
     std::cerr << "deconflict: " << e.what() << '\n';
     return 1;

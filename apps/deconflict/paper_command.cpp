@@ -1,6 +1,7 @@
 // deconflict paper [--out DIR]: the paper's seven cases and Table 8, paper versus measured.
 #include "commands.hpp"
 
+#include <deconflict/io/output_dir.hpp>
 #include <deconflict/io/paper.hpp>
 #include <deconflict/io/scenario.hpp>
 #include <deconflict/report/report.hpp>
@@ -15,12 +16,14 @@ namespace {
 struct PaperOptions {
   std::string out = "out/paper";
   std::string scenarios;
+  bool force = false;
 };
 
 void paper(const PaperOptions& o) {
   const std::filesystem::path scenarios = o.scenarios.empty() ? io::findPaperScenarios() : std::filesystem::path(o.scenarios);
   if (scenarios.empty())
     throw std::runtime_error("scenarios/paper not found above the current directory or the executable; pass --scenarios");
+  io::guardOutputDirectory(o.out, io::toolIdentity("deconflict paper"), o.force);
   const io::PaperResult result = io::runPaper(scenarios, o.out);
   io::writePaperOutputs(result, o.out);
   std::cout << result.markdown << "\nwrote " << o.out << "/paper.json and " << o.out << "/paper.md\n";
@@ -34,6 +37,7 @@ const CommandRegistrar reg{30, [](CLI::App& root) {
   CLI::App* sub = root.add_subcommand("paper", "Run the paper's cases and Table 8; print paper versus measured");
   sub->add_option("--out", opts->out, "Output directory")->capture_default_str();
   sub->add_option("--scenarios", opts->scenarios, "Directory of case1.yaml ... case7.yaml (default: scenarios/paper)");
+  sub->add_flag("--force", opts->force, "Write into DIR even if it holds another command's outputs");
   sub->footer("Example: deconflict paper --out build/paper");
   sub->callback([opts] { paper(*opts); });
 }};

@@ -6,6 +6,7 @@
 #include <deconflict/eval/sweep.hpp>
 #include <deconflict/io/encounter_model.hpp>
 #include <deconflict/io/format.hpp>
+#include <deconflict/io/output_dir.hpp>
 #include <deconflict/io/summary.hpp>
 #include <deconflict/strategies/registry.hpp>
 
@@ -23,6 +24,7 @@ struct ReplayOptions {
   std::uint64_t encounter = 0;
   std::string strategy;
   std::string out;
+  bool force = false;
 };
 
 nlohmann::ordered_json readJson(const std::filesystem::path& p) {
@@ -51,9 +53,9 @@ void replay(const ReplayOptions& o) {
       o.strategy.empty() ? summary["strategies"][0].get<std::string>() : o.strategy;
   const std::filesystem::path out =
       o.out.empty() ? dir / ("replay-" + std::to_string(o.encounter) + "-" + strategy) : std::filesystem::path(o.out);
-  std::filesystem::create_directories(out);
-
   const encounters::Encounter e = encounters::generateEncounter(model, seed, o.encounter);
+  io::guardOutputDirectory(out, io::runIdentity(e.scenario.name, strategy), o.force);
+  io::createDirectories(out);
   const std::filesystem::path yaml = out / "encounter.yaml";
   io::writeText(yaml, io::encounterScenarioYaml(e, strategy));
   // Re-fly from the file, as `run` would load it, with the sweep's integration.
@@ -90,6 +92,7 @@ const CommandRegistrar reg{61, [](CLI::App& root) {
   sub->add_option("--encounter", opts->encounter, "Encounter index")->required();
   sub->add_option("--strategy", opts->strategy, "Strategy (default: the sweep's first)");
   sub->add_option("--out", opts->out, "Output directory (default: DIR/replay-<index>-<strategy>)");
+  sub->add_flag("--force", opts->force, "Write into the output directory even if it holds another run's outputs");
   sub->footer("Example: deconflict replay out/sweep --encounter 17 --strategy es; then deconflict run "
               "out/sweep/replay-17-es/encounter.yaml");
   sub->callback([opts] { replay(*opts); });

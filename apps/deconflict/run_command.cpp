@@ -3,6 +3,7 @@
 
 #include <deconflict/eval/sweep.hpp>
 #include <deconflict/io/format.hpp>
+#include <deconflict/io/output_dir.hpp>
 #include <deconflict/io/summary.hpp>
 #include <deconflict/report/report.hpp>
 
@@ -19,12 +20,14 @@ struct RunOptions {
   std::string out;
   std::string integration = "fixed";
   bool report = false;
+  bool force = false;
 };
 
 void run(const RunOptions& o) {
   const io::LoadedScenario loaded = io::loadScenario(o.scenario);  // a bad file stops here, nothing written
   const std::string strategy = o.strategy.empty() ? loaded.strategy : o.strategy;
   const std::string out = o.out.empty() ? "out/" + loaded.scenario.name : o.out;
+  io::guardOutputDirectory(out, io::runIdentity(loaded.scenario.name, strategy), o.force);
   const std::optional<sim::IntegrationPolicy> policy =
       o.integration == "sweep" ? std::optional(eval::sweepPolicy(loaded.scenario)) : std::nullopt;
   const io::RunOutputs r = io::runScenario(loaded, strategy, out, policy);
@@ -66,6 +69,7 @@ const CommandRegistrar reg{10, [](CLI::App& root) {
       ->check(CLI::IsMember({"fixed", "sweep"}))
       ->capture_default_str();
   sub->add_flag("--report", opts->report, "Also write DIR/report.html, the interactive report of the run");
+  sub->add_flag("--force", opts->force, "Write into DIR even if it holds another run's or sweep's outputs");
   sub->footer("Example: deconflict run scenarios/paper/case1.yaml --out out/case1 --report");
   sub->callback([opts] { run(*opts); });
 }};

@@ -1,19 +1,26 @@
-// deconflict sweep [--model FILE] --encounters N --seed S --strategy es,none --threads T --out DIR
-// Monte Carlo over generated encounters (eval::runSweep). Under mpirun each rank flies a contiguous slice of the
-// indices and rank 0 gathers and writes everything; the outputs depend only on the records in index order, so
-// 1 thread, T threads and K ranks give the same bytes.
+// deconflict sweep [--model FILE] --encounters N --seed S --strategy es,none --threads T --out DIR [--force]
+// deconflict sweep --resume DIR [--threads T]
+// Monte Carlo over generated encounters (eval::runSweep) written into DIR as it goes (io::SweepDirectory). Under
+// mpirun each rank flies a contiguous slice of the indices and rank 0 gathers and writes everything; the outputs
+// depend only on the records in index order, so 1 thread, T threads, K ranks and an interrupted-then-resumed sweep
+// give the same bytes. SIGINT or SIGTERM stops it with complete lines and a summary of what was done.
 #include "commands.hpp"
 #include "mpi_ranks.hpp"
 
 #include <deconflict/eval/sweep.hpp>
 #include <deconflict/io/encounter_model.hpp>
+#include <deconflict/io/output_dir.hpp>
 #include <deconflict/io/scenario.hpp>
 #include <deconflict/io/sweep.hpp>
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -29,6 +36,10 @@ struct SweepOptions {
   std::string strategy = "es,none";
   int threads = 1;
   std::string out = "out/sweep";
+  std::string resume;
+  bool force = false;
+  // Which options the command line gave (a resumed sweep refuses those that disagree with its directory).
+  bool given_model = false, given_encounters = false, given_seed = false, given_strategy = false, given_out = false;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -57,45 +68,154 @@ std::string percent(const nlohmann::ordered_json& r) {
   return buf;
 }
 
+// SIGINT and SIGTERM while the sweep flies: the first asks it to stop (eval::SweepControl::stop) and restores the
+// default action, so that a second one ends the program at once (the checkpoint still lets --resume go on).
+std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
+static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
+
+void onStopSignal(int signal) {
+  g_signal = signal;
+  g_stop.store(true, std::memory_order_relaxed);
+}
+
+class StopOnSignal {
+ public:
+  StopOnSignal() {
+    struct sigaction sa {};
+    sa.sa_handler = onStopSignal;
+    sa.sa_flags = SA_RESETHAND;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopOnSignal() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+  const std::atomic<bool>* flag() const { return &g_stop; }
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// A resumed sweep flies with its directory's settings; an option given on the command line must agree with them.
+void requireAgreement(const SweepOptions& o, const eval::SweepSpec& spec) {
+  const auto disagree = [&](const std::string& option, const std::string& value, const std::string& recorded) {
+    throw std::runtime_error("sweep --resume " + o.resume + ": " + option + " " + value + " disagrees with the sweep's " +
+                             recorded + " (options may be left out: the directory has them)");
+  };
+  if (o.given_encounters && o.encounters != spec.encounters)
+    disagree("--encounters", std::to_string(o.encounters), std::to_string(spec.encounters));
+  if (o.given_seed && o.seed != spec.seed) disagree("--seed", std::to_string(o.seed), std::to_string(spec.seed));
+  if (o.given_strategy && splitList(o.strategy) != spec.strategies) {
+    std::string recorded;
+    for (const auto& s : spec.strategies) recorded += (recorded.empty() ? "" : ",") + s;
+    disagree("--strategy", o.strategy, recorded);
+  }
+  if (o.given_model && io::encounterModelJson(io::loadEncounterModel(o.model)) != io::encounterModelJson(spec.model))
+    disagree("--model", o.model, "model (" + o.resume + "/encounter_model.yaml)");
+  if (o.given_out && std::filesystem::weakly_canonical(o.out) != std::filesystem::weakly_canonical(o.resume))
+    disagree("--out", o.out, "directory");
+}
+
+eval::SweepSpec specOf(const SweepOptions& o) {
+  eval::SweepSpec spec;
+  spec.model_file = o.model.empty() ? io::findScenarioFile("encounters/default.yaml").string() : o.model;
+  if (spec.model_file.empty())
+    throw std::runtime_error("scenarios/encounters/default.yaml not found above the current directory or the "
+                             "executable; pass --model");
+  spec.model = io::loadEncounterModel(spec.model_file);
+  spec.seed = o.seed;
+  spec.encounters = o.encounters;
+  spec.strategies = splitList(o.strategy);
+  return spec;
+}
+
 void sweep(const SweepOptions& o) {
   Ranks ranks;
   const auto t0 = Clock::now();
+  const std::filesystem::path dir = o.resume.empty() ? o.out : o.resume;
   eval::SweepSpec spec;
-  eval::SweepSlice slice;
+  std::uint64_t done = 0;                // encounters already in the directory (a resumed sweep's)
+  std::optional<io::SweepDirectory> files;  // rank 0's
   std::string error;
   try {
-    spec.model_file = o.model.empty() ? io::findScenarioFile("encounters/default.yaml").string() : o.model;
-    if (spec.model_file.empty())
-      throw std::runtime_error("scenarios/encounters/default.yaml not found above the current directory or the "
-                               "executable; pass --model");
-    spec.model = io::loadEncounterModel(spec.model_file);
-    spec.seed = o.seed;
-    spec.encounters = o.encounters;
-    spec.strategies = splitList(o.strategy);
-    const std::uint64_t first = ranks.first(o.encounters), last = ranks.last(o.encounters);
-    const bool show = ranks.rank() == 0 && isatty(STDERR_FILENO);
-    auto progress = [&](std::uint64_t done, std::uint64_t total) {
-      const double rate = static_cast<double>(done) / secondsSince(t0);
-      std::fprintf(stderr, "\r  %llu/%llu encounters (rank 0), %.0f/s, ETA %s   ",
-                   static_cast<unsigned long long>(done), static_cast<unsigned long long>(total), rate,
-                   duration(static_cast<double>(total - done) / rate).c_str());
-      if (done == total) std::fprintf(stderr, "\n");
-    };
-    slice = eval::runSweep(spec, first, last, o.threads, io::encounterJsonLines(spec),
-                           show ? eval::SweepProgress(progress) : eval::SweepProgress());
+    if (!o.resume.empty()) {
+      io::SweepCheckpoint checkpoint = io::SweepDirectory::read(dir);  // every rank flies with the same settings
+      requireAgreement(o, checkpoint.spec);
+      spec = std::move(checkpoint.spec);
+      done = checkpoint.done;
+      if (ranks.rank() == 0) files = io::SweepDirectory::resume(dir);
+    } else {
+      spec = specOf(o);
+      eval::checkSweepSpec(spec);  // a bad strategy name fails before the directory is touched
+      if (ranks.rank() == 0) {
+        io::guardOutputDirectory(dir, io::sweepIdentity(io::sweepSettingsJson(spec)), o.force);
+        files = io::SweepDirectory::create(spec, dir);
+      }
+    }
   } catch (const std::exception& e) {
     error = e.what();
   }
   if (ranks.anyFailed(!error.empty())) throw std::runtime_error(error.empty() ? "another rank failed" : error);
 
-  const std::vector<eval::SweepRecord> records = ranks.gather(slice.records);
-  const std::string jsonl = ranks.gather(slice.text);
+  const StopOnSignal stop;
+  const std::uint64_t first = done + ranks.first(spec.encounters - done);
+  const std::uint64_t last = done + ranks.last(spec.encounters - done);
+  eval::SweepSlice slice;
+  try {
+    const bool show = ranks.rank() == 0 && isatty(STDERR_FILENO);
+    auto progress = [&](std::uint64_t n, std::uint64_t total) {
+      const double rate = static_cast<double>(n) / secondsSince(t0);
+      std::fprintf(stderr, "\r  %llu/%llu encounters (rank 0), %.0f/s, ETA %s   ", static_cast<unsigned long long>(n),
+                   static_cast<unsigned long long>(total), rate,
+                   duration(static_cast<double>(total - n) / rate).c_str());
+      if (n == total) std::fprintf(stderr, "\n");
+    };
+    eval::SweepControl control{.stop = stop.flag(), .commit = {}};
+    // One process writes each block as it is done; ranks gather at the end, and rank 0 writes then.
+    if (ranks.size() == 1) {
+      control.commit = [&](std::uint64_t, std::uint64_t to, std::span<const eval::SweepRecord> records,
+                           const std::string& text) { files->append(to, records, text); };
+    }
+    slice = eval::runSweep(spec, first, last, o.threads, io::encounterJsonLines(spec),
+                           show ? eval::SweepProgress(progress) : eval::SweepProgress(), control);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  if (ranks.anyFailed(!error.empty())) throw std::runtime_error(error.empty() ? "another rank failed" : error);
+
+  if (ranks.size() > 1) {
+    // Each rank flew a prefix of its slice (all of it unless stopped); what is written is the part of their
+    // concatenation that is a prefix of the whole range: after a rank that stopped early, the later ranks' work is
+    // dropped (and flown again on resume).
+    const std::vector<std::uint64_t> extents =
+        ranks.gather(std::vector<std::uint64_t>{first, first + slice.done, last, slice.text.size()});
+    const std::vector<eval::SweepRecord> records = ranks.gather(slice.records);
+    const std::string text = ranks.gather(slice.text);
+    if (ranks.rank() == 0) {
+      std::uint64_t to = done;
+      std::size_t n_records = 0, n_text = 0;
+      for (std::size_t r = 0; r + 3 < extents.size(); r += 4) {
+        if (extents[r] != to) break;
+        to = extents[r + 1];
+        n_records += (extents[r + 1] - extents[r]) * spec.strategies.size();
+        n_text += extents[r + 3];
+        if (extents[r + 1] != extents[r + 2]) break;
+      }
+      files->append(to, std::span<const eval::SweepRecord>(records).first(n_records), text.substr(0, n_text));
+    }
+  }
   if (ranks.rank() != 0) return;
-  const auto summary = io::writeSweep(spec, records, jsonl, o.out);
+  const auto summary = files->writeSummary();
   const double wall = secondsSince(t0);
 
-  std::printf("sweep: %llu encounters, seed %llu, model %s\n", static_cast<unsigned long long>(o.encounters),
-              static_cast<unsigned long long>(o.seed), spec.model_file.c_str());
+  std::printf("sweep: %llu encounters, seed %llu, model %s\n", static_cast<unsigned long long>(spec.encounters),
+              static_cast<unsigned long long>(spec.seed), spec.model_file.c_str());
   std::printf("  %-12s %-12s %-28s %-28s\n", "strategy", "provenance", "loss of separation [95%]", "near collision [95%]");
   for (const auto& s : summary["per_strategy"]) {
     std::printf("  %-12s %-12s %-28s %-28s\n", s["strategy"].get<std::string>().c_str(),
@@ -103,7 +223,14 @@ void sweep(const SweepOptions& o) {
                 percent(s["near_collision"]).c_str());
   }
   std::printf("  wall time %s (%.2f s) with %d thread(s) x %d rank(s); wrote %s/{encounters.jsonl,summary.json,summary.md}\n",
-              duration(wall).c_str(), wall, o.threads, ranks.size(), o.out.c_str());
+              duration(wall).c_str(), wall, o.threads, ranks.size(), dir.string().c_str());
+  if (!summary["complete"].get<bool>()) {
+    const int signal = g_signal;
+    throw ExitStatus(128 + (signal != 0 ? signal : SIGINT),
+                     std::string("sweep interrupted by ") + (signal == SIGTERM ? "SIGTERM" : "SIGINT") + " after " +
+                         summary["encounters_done"].dump() + " of " + summary["encounters"].dump() +
+                         " encounters; `deconflict sweep --resume " + dir.string() + "` finishes it");
+  }
 }
 
 const CommandRegistrar reg{60, [](CLI::App& root) {
@@ -117,10 +244,24 @@ const CommandRegistrar reg{60, [](CLI::App& root) {
   sub->add_option("--strategy", opts->strategy, "Comma-separated strategy names")->capture_default_str();
   sub->add_option("--threads", opts->threads, "Worker threads (TBB)")->capture_default_str();
   sub->add_option("--out", opts->out, "Output directory")->capture_default_str();
+  sub->add_option("--resume", opts->resume,
+                  "Finish the interrupted sweep in DIR with its own settings (other options may be left out; given, "
+                  "they must agree)")
+      ->check(CLI::ExistingDirectory);
+  sub->add_flag("--force", opts->force, "Write into DIR even if it holds another run's or sweep's outputs");
   sub->footer("Example: deconflict sweep --model scenarios/encounters/default.yaml --encounters 1000 --seed 1 "
               "--strategy es,none,clairvoyant --threads 2 --out out/sweep\n"
-              "Under MPI: mpirun -np 2 deconflict sweep ... splits the indices across ranks; same bytes.");
-  sub->callback([opts] { sweep(*opts); });
+              "Under MPI: mpirun -np 2 deconflict sweep ... splits the indices across ranks; same bytes.\n"
+              "Ctrl-C (SIGINT) or SIGTERM stops it with complete lines and a summary marked incomplete; "
+              "deconflict sweep --resume out/sweep finishes it with the bytes of an uninterrupted sweep.");
+  sub->callback([opts, sub] {
+    opts->given_model = sub->count("--model") > 0;
+    opts->given_encounters = sub->count("--encounters") > 0;
+    opts->given_seed = sub->count("--seed") > 0;
+    opts->given_strategy = sub->count("--strategy") > 0;
+    opts->given_out = sub->count("--out") > 0;
+    sweep(*opts);
+  });
 }};
 
 }  // namespace

@@ -25,6 +25,7 @@
 #include <deconflict/io/decide.hpp>
 #include <deconflict/io/encounter_model.hpp>
 #include <deconflict/io/format.hpp>
+#include <deconflict/io/output_dir.hpp>
 #include <deconflict/io/paper.hpp>
 #include <deconflict/io/scenario.hpp>
 #include <deconflict/io/summary.hpp>

@@ -4,6 +4,7 @@
 /// flight engine and scenarios (sim), and every strategy by name (strategies). No JSON, YAML or command line:
 /// link deconflict::deconflict and include this.
 
+#include <deconflict/bounds.hpp>
 #include <deconflict/types.hpp>
 
 #include <deconflict/core/avoidance.hpp>

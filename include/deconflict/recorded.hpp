@@ -10,6 +10,7 @@
 /// jump at a record). Before the first record and after the last the motion goes on at the end record's
 /// velocity (constant-velocity extrapolation, zero acceleration).
 
+#include <deconflict/bounds.hpp>
 #include <deconflict/types.hpp>
 
 #include <algorithm>
@@ -51,6 +52,9 @@ inline void validateRecords(const char* function, const std::string& field, std:
     if (!std::isfinite(r.t_s)) detail::throwPrecondition(function, at + ".t_s = " + detail::str(r.t_s) + " is not finite");
     requireFinite(function, (at + ".position_m").c_str(), r.position_m);
     requireFinite(function, (at + ".velocity_mps").c_str(), r.velocity_mps);
+    requireWithin(function, (at + ".t_s").c_str(), kTimeBound, r.t_s);
+    requireWithin(function, (at + ".position_m").c_str(), kPositionBound, r.position_m);
+    requireWithin(function, (at + ".velocity_mps").c_str(), kSpeedBound, r.velocity_mps);
     if (k > 0 && !(r.t_s > records[k - 1].t_s)) {
       detail::throwPrecondition(function, at + ".t_s = " + detail::str(r.t_s) + " must be > " + field + "[" +
                                               std::to_string(k - 1) + "].t_s = " + detail::str(records[k - 1].t_s));

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <charconv>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -58,6 +59,15 @@ inline std::string str(double x) {
   s.precision(17);
   s << x;
   return s.str();
+}
+/// The shortest text that reads back to the same double (1e+300, not 1.0000000000000001e+300).
+inline std::string shortest(double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+inline std::string shortest(const Vec3& v) {
+  return '(' + shortest(v.x()) + ", " + shortest(v.y()) + ", " + shortest(v.z()) + ')';
 }
 }  // namespace detail
 

@@ -6,6 +6,8 @@
 // manoeuvre solvers and the side choice (manoeuvres), and the best effort with its pull-back (best_effort).
 #include <deconflict/core/avoidance.hpp>
 
+#include <deconflict/bounds.hpp>
+
 #include "best_effort.hpp"
 #include "joint_margin.hpp"
 #include "manoeuvres.hpp"
@@ -45,13 +47,18 @@ void checkInputs(const OwnshipState& own, std::span<const IntruderState> intrude
   params.validate();
   requireFinite(fn, "own.position_m", own.position_m);
   requireFinite(fn, "own.velocity_mps", own.velocity_mps);
+  requireWithin(fn, "own.position_m", kPositionBound, own.position_m);
+  requireWithin(fn, "own.velocity_mps", kSpeedBound, own.velocity_mps);
   if (!(own.velocity_mps.squaredNorm() > 0.0))
     detail::throwPrecondition(fn, "own.velocity_mps = " + detail::str(own.velocity_mps) + " has zero speed");
   for (std::size_t i = 0; i < intruders.size(); ++i) {
-    if (intruders[i].position_m.allFinite() && intruders[i].velocity_mps.allFinite()) continue;  // no allocation
+    const IntruderState& b = intruders[i];
+    if (within(kPositionBound, b.position_m) && within(kSpeedBound, b.velocity_mps)) continue;  // no allocation
     const std::string name = "intruders[" + std::to_string(i) + "]";
-    requireFinite(fn, (name + ".position_m").c_str(), intruders[i].position_m);
-    requireFinite(fn, (name + ".velocity_mps").c_str(), intruders[i].velocity_mps);
+    requireFinite(fn, (name + ".position_m").c_str(), b.position_m);
+    requireFinite(fn, (name + ".velocity_mps").c_str(), b.velocity_mps);
+    requireWithin(fn, (name + ".position_m").c_str(), kPositionBound, b.position_m);
+    requireWithin(fn, (name + ".velocity_mps").c_str(), kSpeedBound, b.velocity_mps);
   }
   if (assessments.size() < intruders.size() || priority.size() < intruders.size())
     detail::throwPrecondition(fn, "assessments (" + std::to_string(assessments.size()) + ") and priority (" +
@@ -144,8 +151,10 @@ void AvoidanceParams::validate() const {
   constexpr const char* fn = "AvoidanceParams";
   if (!std::isfinite(r_safe_m) || !(r_safe_m > 0.0))
     detail::throwPrecondition(fn, "r_safe_m = " + detail::str(r_safe_m) + " must be finite and > 0");
+  requireWithin(fn, "r_safe_m", kSafetyRadiusBound, r_safe_m);
   if (!std::isfinite(c_r) || !(c_r >= 0.0))
     detail::throwPrecondition(fn, "c_r = " + detail::str(c_r) + " must be finite and >= 0");
+  requireWithin(fn, "c_r", kAlertFactorBound, c_r);
   if (!std::isfinite(climb_max_rad) || !(climb_max_rad >= 0.0) || !(climb_max_rad < kPi / 2.0))
     detail::throwPrecondition(fn, "climb_max_rad = " + detail::str(climb_max_rad) + " must lie in [0, pi/2)");
   if (!std::isfinite(dive_max_rad) || !(dive_max_rad >= 0.0) || !(dive_max_rad < kPi / 2.0))

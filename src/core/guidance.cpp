@@ -1,5 +1,7 @@
 #include <deconflict/core/guidance.hpp>
 
+#include <deconflict/bounds.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -22,6 +24,10 @@ void GuidanceParams::validate() const {
   positive("recovery_horizon_s", recovery_horizon_s);
   if (!std::isfinite(track_lookahead_s) || track_lookahead_s < 0.0)
     detail::throwPrecondition("GuidanceParams", "track_lookahead_s = " + detail::str(track_lookahead_s) + " must be >= 0");
+  requireWithin("GuidanceParams", "t_sam_s", kDurationBound, t_sam_s);
+  requireWithin("GuidanceParams", "turn_rate_max_rad_s", kTurnRateBound, turn_rate_max_rad_s);
+  requireWithin("GuidanceParams", "recovery_horizon_s", kDurationBound, recovery_horizon_s);
+  requireWithin("GuidanceParams", "track_lookahead_s", kDurationBound, track_lookahead_s);
 }
 
 Guidance::Guidance(const GuidanceParams& params, const PlannedPath& plan, std::size_t max_intruders)
@@ -48,6 +54,7 @@ GuidanceOutput Guidance::nominal(double t_s, const OwnshipState& own, GuidanceOu
 
 GuidanceOutput Guidance::update(double t_s, const OwnshipState& own, std::span<const IntruderState> intruders) {
   requireFinite("Guidance::update", "t_s", t_s);
+  requireWithin("Guidance::update", "t_s", kTimeBound, t_s);
   if (intruders.size() > assessments_.size())
     detail::throwPrecondition("Guidance::update", std::to_string(intruders.size()) + " intruders exceed max_intruders = " +
                                                       std::to_string(assessments_.size()));

@@ -1,5 +1,7 @@
 #include <deconflict/core/plan.hpp>
 
+#include <deconflict/bounds.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -63,6 +65,9 @@ PlannedPath::PlannedPath(const Vec3& position_m, const Vec3& velocity_mps, doubl
   requireFinite("PlannedPath", "position_m", position_m);
   requireFinite("PlannedPath", "velocity_mps", velocity_mps);
   requireFinite("PlannedPath", "heading_rate_rad_s", heading_rate_rad_s);
+  requireWithin("PlannedPath", "position_m", kPositionBound, position_m);
+  requireWithin("PlannedPath", "velocity_mps", kSpeedBound, velocity_mps);
+  requireWithin("PlannedPath", "heading_rate_rad_s", kTurnRateBound, heading_rate_rad_s);
   if (velocity_mps.norm() <= 0.0)
     detail::throwPrecondition("PlannedPath", "velocity_mps = " + detail::str(velocity_mps) + " must be nonzero");
   p0_ = position_m;

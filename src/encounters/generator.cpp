@@ -2,6 +2,8 @@
 // to t = 0. Every draw comes from one counter-based stream per (seed, index), in a fixed order.
 #include <deconflict/encounters/generator.hpp>
 
+#include <deconflict/bounds.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -46,6 +48,12 @@ void checkProbability(const char* field, double p) {
 void checkPositive(const char* field, double x) {
   requireFinite(kFn, field, x);
   if (!(x > 0.0)) fail(field, x, "must be > 0");
+}
+
+// A positive duration within kDurationBound.
+void checkDuration(const char* field, double x) {
+  checkPositive(field, x);
+  requireWithin(kFn, field, kDurationBound, x);
 }
 
 }  // namespace
@@ -95,14 +103,14 @@ std::size_t CounterRng::pick(const double* weights, std::size_t n) noexcept {
 }
 
 void EncounterModel::validate() const {
-  checkPositive("duration_s", duration_s);
-  checkPositive("t_sam_s", t_sam_s);
+  checkDuration("duration_s", duration_s);
+  checkDuration("t_sam_s", t_sam_s);
   const double samples = duration_s / t_sam_s;
   if (std::abs(samples - std::round(samples)) > 1e-9 * samples) {
     fail("duration_s", duration_s, "must be a whole multiple of t_sam_s = " + detail::str(t_sam_s));
   }
-  checkRange("r_safe_m", r_safe_m, 1e-3, 1e6);
-  checkRange("c_r", c_r, 0.0, 10.0);
+  checkRange("r_safe_m", r_safe_m, 1e-3, kSafetyRadiusBound.max);
+  checkRange("c_r", c_r, 0.0, kAlertFactorBound.max);
   checkProbability("r_collision_fraction", r_collision_fraction);
   checkRange("own_speed_mps", own_speed_mps, 40.0, 110.0);  // inside the default model limits
   checkProbability("own_turn_probability", own_turn_probability);
@@ -125,7 +133,7 @@ void EncounterModel::validate() const {
   checkRange("vertical_miss_fraction", vertical_miss_fraction, -1.0, 1.0);
   requireFinite(kFn, "miss_max_fraction", miss_max_fraction);
   if (!(miss_max_fraction > 0.0 && miss_max_fraction <= 1.0)) fail("miss_max_fraction", miss_max_fraction, "must be in (0, 1]");
-  checkRange("intruder_speed_mps", intruder_speed_mps, 1.0, 1000.0);
+  checkRange("intruder_speed_mps", intruder_speed_mps, 1.0, kSpeedBound.max);
   checkRange("encounter_angle_rad", encounter_angle_rad, -kPi, kPi);
   checkRange("intruder_climb_rad", intruder_climb_rad, -degToRad(60.0), degToRad(60.0));
   requireFinite(kFn, "min_initial_range_factor", min_initial_range_factor);
@@ -140,13 +148,14 @@ void EncounterModel::validate() const {
   checkRange("along_acceleration_mps2", along_acceleration_mps2, -20.0, 20.0);
   checkRange("paper_amplitude_mps2", paper_amplitude_mps2, 0.0, 20.0);
   checkProbability("paper_vertical_fraction", paper_vertical_fraction);
-  checkPositive("paper_period_s", paper_period_s);
+  checkDuration("paper_period_s", paper_period_s);
   checkRange("turn_rate_rad_s", turn_rate_rad_s, 0.0, degToRad(30.0));
-  checkPositive("jerk_knot_interval_s", jerk_knot_interval_s);
+  checkDuration("jerk_knot_interval_s", jerk_knot_interval_s);
   requireFinite(kFn, "jerk_acceleration_max_mps2", jerk_acceleration_max_mps2);
   if (!(jerk_acceleration_max_mps2 >= 0.0)) fail("jerk_acceleration_max_mps2", jerk_acceleration_max_mps2, "must be >= 0");
+  requireWithin(kFn, "jerk_acceleration_max_mps2", kAccelerationBound, jerk_acceleration_max_mps2);
   checkProbability("jerk_vertical_fraction", jerk_vertical_fraction);
-  checkRange("intruder_speed_limits_mps", intruder_speed_limits_mps, 0.0, 1e4);
+  checkRange("intruder_speed_limits_mps", intruder_speed_limits_mps, 0.0, kSpeedBound.max);
   if (intruder_speed_mps.lo < intruder_speed_limits_mps.lo || intruder_speed_mps.hi > intruder_speed_limits_mps.hi) {
     fail("intruder_speed_mps.hi", intruder_speed_mps.hi, "must lie inside intruder_speed_limits_mps");
   }

@@ -48,7 +48,7 @@ encounters::Encounter sweepEncounter(const SweepSpec& spec, std::uint64_t index,
 }
 
 SweepSlice runSweep(const SweepSpec& spec, std::uint64_t first, std::uint64_t last, int threads,
-                    const EncounterText& text, const SweepProgress& progress) {
+                    const EncounterText& text, const SweepProgress& progress, const SweepControl& control) {
   if (threads < 1) detail::throwPrecondition("eval::runSweep", "threads = " + std::to_string(threads) + " must be >= 1");
   if (first > last) {
     detail::throwPrecondition("eval::runSweep", "first = " + std::to_string(first) + " must be <= last = " +
@@ -57,13 +57,19 @@ SweepSlice runSweep(const SweepSpec& spec, std::uint64_t first, std::uint64_t la
   checkSweepSpec(spec);
   std::vector<std::vector<SweepRecord>> slot_records(kBlock);
   std::vector<std::string> slot_text(kBlock);
+  std::vector<char> slot_flown(kBlock, 0);  // char, not bool: threads write neighbouring slots
+  const auto stopped = [&] { return control.stop != nullptr && control.stop->load(std::memory_order_relaxed); };
   auto flyOne = [&](std::uint64_t i, std::uint64_t block_start) {
-    auto& records = slot_records[i - block_start];
-    auto& out = slot_text[i - block_start];
+    const std::uint64_t slot = i - block_start;
+    auto& records = slot_records[slot];
+    auto& out = slot_text[slot];
     records.clear();
     out.clear();
+    slot_flown[slot] = 0;
+    if (stopped()) return;  // dropped: flown again on resume
     const encounters::Encounter e = sweepEncounter(spec, i, records);
     if (text) text(e, records, out);
+    slot_flown[slot] = 1;
   };
 #if DECONFLICT_HAVE_TBB
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
@@ -82,12 +88,28 @@ SweepSlice runSweep(const SweepSpec& spec, std::uint64_t first, std::uint64_t la
   };
 
   SweepSlice slice;
-  for (std::uint64_t b0 = first; b0 < last; b0 += kBlock) {
-    const std::uint64_t b1 = std::min(last, b0 + kBlock);
+  std::string block_text;
+  for (std::uint64_t b0 = first; b0 < last && !stopped(); b0 += kBlock) {
+    std::uint64_t b1 = std::min(last, b0 + kBlock);
     flyBlock(b0, b1);
+    // After a stop only the flown prefix of the block counts: the slice stays a whole prefix of the range.
+    for (std::uint64_t i = b0; i < b1; ++i) {
+      if (!slot_flown[i - b0]) {
+        b1 = i;
+        break;
+      }
+    }
+    const std::size_t records_before = slice.records.size();
+    block_text.clear();
     for (std::uint64_t i = b0; i < b1; ++i) {
       slice.records.insert(slice.records.end(), slot_records[i - b0].begin(), slot_records[i - b0].end());
-      slice.text += slot_text[i - b0];
+      block_text += slot_text[i - b0];
+    }
+    slice.done = b1 - first;
+    if (control.commit) {
+      control.commit(b0, b1, std::span<const SweepRecord>(slice.records).subspan(records_before), block_text);
+    } else {
+      slice.text += block_text;
     }
     if (progress) progress(b1 - first, last - first);
   }

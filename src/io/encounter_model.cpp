@@ -33,17 +33,19 @@ double probability(const Reader& r, const Node& v) {
   return x;
 }
 
-/// A number (a constant) or [lo, hi] with lo <= hi; `scale` converts to SI (degrees).
-Range range(const Reader& r, const Node& v, double scale = 1.0) {
+/// A number (a constant) or [lo, hi] with lo <= hi, each within `bound` (in the file's unit) when one is given;
+/// `scale` converts to SI (degrees). Fractions and angles have tighter rules of their own (EncounterModel::validate).
+Range range(const Reader& r, const Node& v, const Bound* bound = nullptr, double scale = 1.0) {
+  const auto read = [&](const Node& n) { return (bound ? r.number(n, *bound) : r.number(n)) * scale; };
   if (v.node.IsSequence()) {
     if (v.node.size() != 2) r.fail(v, "expected [lo, hi], got " + std::to_string(v.node.size()) + " elements");
     const Node lo{v.node[0], v.path + "[0]", lineOf(v.node[0], v.line)};
     const Node hi{v.node[1], v.path + "[1]", lineOf(v.node[1], v.line)};
-    const Range out{r.number(lo) * scale, r.number(hi) * scale};
+    const Range out{read(lo), read(hi)};
     r.check(out.lo <= out.hi, v, "lo " + num(out.lo / scale) + " must be <= hi " + num(out.hi / scale));
     return out;
   }
-  const double x = r.number(v) * scale;
+  const double x = read(v);
   return {x, x};
 }
 
@@ -74,18 +76,18 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
     if (!e->node.IsScalar()) r.fail(*e, "expected a string");
     m.name = e->node.Scalar();
   }
-  if (auto* e = t.find("duration_s")) m.duration_s = r.positive(*e);
-  if (auto* e = t.find("t_sam_s")) m.t_sam_s = r.positive(*e);
-  if (auto* e = t.find("r_safe_m")) m.r_safe_m = range(r, *e);
-  if (auto* e = t.find("c_r")) m.c_r = range(r, *e);
+  if (auto* e = t.find("duration_s")) m.duration_s = r.positive(*e, kDurationBound);
+  if (auto* e = t.find("t_sam_s")) m.t_sam_s = r.positive(*e, kDurationBound);
+  if (auto* e = t.find("r_safe_m")) m.r_safe_m = range(r, *e, &kSafetyRadiusBound);
+  if (auto* e = t.find("c_r")) m.c_r = range(r, *e, &kAlertFactorBound);
   if (auto* e = t.find("r_collision_fraction")) m.r_collision_fraction = probability(r, *e);
   if (auto* o = t.find("ownship")) {
     const Map om(r, *o, {"speed_mps", "turn_probability", "turn_rate_deg_s", "climb_probability", "climb_deg"});
-    if (auto* e = om.find("speed_mps")) m.own_speed_mps = range(r, *e);
+    if (auto* e = om.find("speed_mps")) m.own_speed_mps = range(r, *e, &kSpeedBound);
     if (auto* e = om.find("turn_probability")) m.own_turn_probability = probability(r, *e);
-    if (auto* e = om.find("turn_rate_deg_s")) m.own_turn_rate_rad_s = range(r, *e, kDeg);
+    if (auto* e = om.find("turn_rate_deg_s")) m.own_turn_rate_rad_s = range(r, *e, &detail::kTurnRateDegBound, kDeg);
     if (auto* e = om.find("climb_probability")) m.own_climb_probability = probability(r, *e);
-    if (auto* e = om.find("climb_deg")) m.own_climb_rad = range(r, *e, kDeg);
+    if (auto* e = om.find("climb_deg")) m.own_climb_rad = range(r, *e, nullptr, kDeg);
   }
   if (auto* i = t.find("intruders")) {
     const Map im(r, *i,
@@ -97,15 +99,15 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
         r.fail(*e, "at most " + std::to_string(encounters::kMaxIntruders) + " intruders");
       }
     }
-    if (auto* e = im.find("t_ca_s")) m.t_ca_s = range(r, *e);
+    if (auto* e = im.find("t_ca_s")) m.t_ca_s = range(r, *e, &kDurationBound);
     if (auto* e = im.find("horizontal_miss_fraction")) m.horizontal_miss_fraction = range(r, *e);
     if (auto* e = im.find("vertical_miss_fraction")) m.vertical_miss_fraction = range(r, *e);
     if (auto* e = im.find("miss_max_fraction")) m.miss_max_fraction = probability(r, *e);
-    if (auto* e = im.find("speed_mps")) m.intruder_speed_mps = range(r, *e);
-    if (auto* e = im.find("encounter_angle_deg")) m.encounter_angle_rad = range(r, *e, kDeg);
-    if (auto* e = im.find("climb_deg")) m.intruder_climb_rad = range(r, *e, kDeg);
+    if (auto* e = im.find("speed_mps")) m.intruder_speed_mps = range(r, *e, &kSpeedBound);
+    if (auto* e = im.find("encounter_angle_deg")) m.encounter_angle_rad = range(r, *e, nullptr, kDeg);
+    if (auto* e = im.find("climb_deg")) m.intruder_climb_rad = range(r, *e, nullptr, kDeg);
     if (auto* e = im.find("min_initial_range_factor")) m.min_initial_range_factor = r.number(*e);
-    if (auto* e = im.find("speed_limits_mps")) m.intruder_speed_limits_mps = range(r, *e);
+    if (auto* e = im.find("speed_limits_mps")) m.intruder_speed_limits_mps = range(r, *e, &kSpeedBound);
   }
   if (auto* mo = t.find("motion")) {
     const Map mm(r, *mo, {"weights", "constant_acceleration", "paper", "constant_turn", "random_jerk"});
@@ -121,22 +123,22 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
     }
     if (auto* c = mm.find("constant_acceleration")) {
       const Map cm(r, *c, {"along_mps2"});
-      if (auto* e = cm.find("along_mps2")) m.along_acceleration_mps2 = range(r, *e);
+      if (auto* e = cm.find("along_mps2")) m.along_acceleration_mps2 = range(r, *e, &kAccelerationBound);
     }
     if (auto* c = mm.find("paper")) {
       const Map cm(r, *c, {"amplitude_mps2", "vertical_fraction", "period_s"});
-      if (auto* e = cm.find("amplitude_mps2")) m.paper_amplitude_mps2 = range(r, *e);
+      if (auto* e = cm.find("amplitude_mps2")) m.paper_amplitude_mps2 = range(r, *e, &kAccelerationBound);
       if (auto* e = cm.find("vertical_fraction")) m.paper_vertical_fraction = probability(r, *e);
-      if (auto* e = cm.find("period_s")) m.paper_period_s = r.positive(*e);
+      if (auto* e = cm.find("period_s")) m.paper_period_s = r.positive(*e, kDurationBound);
     }
     if (auto* c = mm.find("constant_turn")) {
       const Map cm(r, *c, {"turn_rate_deg_s"});
-      if (auto* e = cm.find("turn_rate_deg_s")) m.turn_rate_rad_s = range(r, *e, kDeg);
+      if (auto* e = cm.find("turn_rate_deg_s")) m.turn_rate_rad_s = range(r, *e, &detail::kTurnRateDegBound, kDeg);
     }
     if (auto* c = mm.find("random_jerk")) {
       const Map cm(r, *c, {"knot_interval_s", "acceleration_max_mps2", "vertical_fraction"});
-      if (auto* e = cm.find("knot_interval_s")) m.jerk_knot_interval_s = r.positive(*e);
-      if (auto* e = cm.find("acceleration_max_mps2")) m.jerk_acceleration_max_mps2 = r.number(*e);
+      if (auto* e = cm.find("knot_interval_s")) m.jerk_knot_interval_s = r.positive(*e, kDurationBound);
+      if (auto* e = cm.find("acceleration_max_mps2")) m.jerk_acceleration_max_mps2 = r.number(*e, kAccelerationBound);
       if (auto* e = cm.find("vertical_fraction")) m.jerk_vertical_fraction = probability(r, *e);
     }
   }

@@ -1,5 +1,6 @@
 #pragma once
 // The JSON-lines services' line reading: typed field access whose errors name the field (private to io).
+#include <deconflict/bounds.hpp>
 #include <deconflict/core/avoidance.hpp>
 #include <deconflict/types.hpp>
 
@@ -69,6 +70,20 @@ inline Vec3 vec3(const json& parent, const std::string& path, const char* key) {
   return v;
 }
 
+/// number() within a bound of bounds.hpp: the error names the field and the bound.
+inline double number(const json& j, const std::string& field, const Bound& b) {
+  const double x = number(j, field);
+  if (!within(b, x)) throw LineError{field, beyond(b, std::abs(x))};
+  return x;
+}
+
+/// vec3() with its magnitude within a bound of bounds.hpp.
+inline Vec3 vec3(const json& parent, const std::string& path, const char* key, const Bound& b) {
+  const Vec3 v = vec3(parent, path, key);
+  if (!within(b, v)) throw LineError{detail::join(path, key), beyond(b, magnitude(v))};
+  return v;
+}
+
 inline ojson vecJson(const Vec3& v) { return ojson::array({v.x(), v.y(), v.z()}); }
 
 inline std::string errorLine(int line_number, const std::string& field, const std::string& what) {
@@ -105,8 +120,8 @@ inline OwnshipLine ownship(const json& input, std::initializer_list<const char*>
   const json& own_j = object(input, "", "ownship");
   checkKeys(own_j, "ownship", known);
   OwnshipLine own;
-  own.position_m = vec3(own_j, "ownship", "position_m");
-  own.velocity_mps = vec3(own_j, "ownship", "velocity_mps");
+  own.position_m = vec3(own_j, "ownship", "position_m", kPositionBound);
+  own.velocity_mps = vec3(own_j, "ownship", "velocity_mps", kSpeedBound);
   if (!(own.velocity_mps.norm() > 0.0)) throw LineError{"ownship.velocity_mps", "speed must be > 0, got 0"};
   return own;
 }
@@ -131,8 +146,8 @@ inline std::vector<IntruderLine> intruders(const json& input) {
     if (!item["id"].is_string()) throw LineError{path + ".id", "expected a string, got " + typeOf(item["id"])};
     IntruderLine b;
     b.id = item["id"].get<std::string>();
-    b.position_m = vec3(item, path, "position_m");
-    b.velocity_mps = vec3(item, path, "velocity_mps");
+    b.position_m = vec3(item, path, "position_m", kPositionBound);
+    b.velocity_mps = vec3(item, path, "velocity_mps", kSpeedBound);
     out.push_back(b);
   }
   return out;
@@ -148,11 +163,11 @@ inline core::AvoidanceParams avoidanceParams(const json& input) {
   checkKeys(j, "params",
             {"r_safe_m", "c_r", "mode", "climb_max_deg", "dive_max_deg", "protect_approaching", "tangency_tolerance_m"});
   if (j.contains("r_safe_m")) {
-    p.r_safe_m = number(j["r_safe_m"], "params.r_safe_m");
+    p.r_safe_m = number(j["r_safe_m"], "params.r_safe_m", kSafetyRadiusBound);
     if (!(p.r_safe_m > 0.0)) throw LineError{"params.r_safe_m", "must be > 0, got " + detail::num(p.r_safe_m)};
   }
   if (j.contains("c_r")) {
-    p.c_r = number(j["c_r"], "params.c_r");
+    p.c_r = number(j["c_r"], "params.c_r", kAlertFactorBound);
     if (!(p.c_r >= 0.0)) throw LineError{"params.c_r", "must be >= 0, got " + detail::num(p.c_r)};
   }
   if (j.contains("mode")) {

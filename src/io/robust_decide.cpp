@@ -53,7 +53,7 @@ std::string RobustDecideSession::line(const std::string& text, int line_number) 
     if (input.is_null()) return {};
     checkKeys(input, "", {"id", "t_s", "ownship", "intruders", "params", "plan"});
     if (!input.contains("t_s")) throw LineError{"t_s", "missing (a stateful session needs the time of every line)"};
-    const double t = number(input["t_s"], "t_s");
+    const double t = number(input["t_s"], "t_s", kTimeBound);
     const OwnshipLine own = ownship(input, {"position_m", "velocity_mps", "bank_deg"});
     double bank_rad = 0.0;
     if (input["ownship"].contains("bank_deg")) {
@@ -82,10 +82,11 @@ std::string RobustDecideSession::line(const std::string& text, int line_number) 
       if (input.contains("plan")) {
         const json& pj = object(input, "", "plan");
         checkKeys(pj, "plan", {"position_m", "velocity_mps", "heading_rate_deg_s"});
-        plan_p = vec3(pj, "plan", "position_m");
-        plan_v = vec3(pj, "plan", "velocity_mps");
+        plan_p = vec3(pj, "plan", "position_m", kPositionBound);
+        plan_v = vec3(pj, "plan", "velocity_mps", kSpeedBound);
         if (!(plan_v.norm() > 0.0)) throw LineError{"plan.velocity_mps", "speed must be > 0, got 0"};
-        if (pj.contains("heading_rate_deg_s")) plan_rate = degToRad(number(pj["heading_rate_deg_s"], "plan.heading_rate_deg_s"));
+        if (pj.contains("heading_rate_deg_s"))
+          plan_rate = degToRad(number(pj["heading_rate_deg_s"], "plan.heading_rate_deg_s", detail::kTurnRateDegBound));
       }
       context.plan = core::PlannedPath(plan_p, plan_v, plan_rate);
       context.guidance.avoidance = st.avoidance;

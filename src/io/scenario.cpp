@@ -64,18 +64,18 @@ void readLimits(const Reader& r, const Value& v, model::FixedWingLimits& lim) {
   }
   if (auto* e = m.find("climb_max_deg")) lim.climb_max_rad = degToRad(r.inRange(*e, 0.0, 90.0));
   if (auto* e = m.find("dive_max_deg")) lim.dive_max_rad = degToRad(r.inRange(*e, 0.0, 90.0));
-  if (auto* e = m.find("speed_min_mps")) lim.speed_min_mps = r.positive(*e);
+  if (auto* e = m.find("speed_min_mps")) lim.speed_min_mps = r.positive(*e, kSpeedBound);
   if (auto* e = m.find("speed_max_mps")) {
-    lim.speed_max_mps = r.positive(*e);
+    lim.speed_max_mps = r.positive(*e, kSpeedBound);
     r.check(lim.speed_max_mps >= lim.speed_min_mps, *e,
             "must be >= speed_min_mps (" + num(lim.speed_min_mps) + "), got " + num(lim.speed_max_mps));
   } else if (auto* e_min = m.find("speed_min_mps")) {
     r.check(lim.speed_max_mps >= lim.speed_min_mps, *e_min,
             "must be <= speed_max_mps (" + num(lim.speed_max_mps) + "), got " + num(lim.speed_min_mps));
   }
-  if (auto* e = m.find("acceleration_max_mps2")) lim.acceleration_max_mps2 = r.positive(*e);
-  if (auto* e = m.find("t_phi_s")) lim.t_phi_s = r.nonNegative(*e);
-  if (auto* e = m.find("t_theta_s")) lim.t_theta_s = r.nonNegative(*e);
+  if (auto* e = m.find("acceleration_max_mps2")) lim.acceleration_max_mps2 = r.positive(*e, kAccelerationBound);
+  if (auto* e = m.find("t_phi_s")) lim.t_phi_s = r.nonNegative(*e, kDurationBound);
+  if (auto* e = m.find("t_theta_s")) lim.t_theta_s = r.nonNegative(*e, kDurationBound);
   try {
     lim.validate();
   } catch (const std::invalid_argument& ex) {
@@ -87,8 +87,8 @@ void readAvoidance(const Reader& r, const Value& v, core::GuidanceParams& g, boo
   const Map m(r, v,
               {"r_safe_m", "c_r", "mode", "after_avoidance", "protect_approaching", "tangency_tolerance_m",
                "align_heading_tol_deg", "align_elevation_tol_deg", "recovery_horizon_s", "track_lookahead_s"});
-  if (radius_required || m.find("r_safe_m")) g.avoidance.r_safe_m = r.positive(m.require("r_safe_m"));
-  if (radius_required || m.find("c_r")) g.avoidance.c_r = r.nonNegative(m.require("c_r"));
+  if (radius_required || m.find("r_safe_m")) g.avoidance.r_safe_m = r.positive(m.require("r_safe_m"), kSafetyRadiusBound);
+  if (radius_required || m.find("c_r")) g.avoidance.c_r = r.nonNegative(m.require("c_r"), kAlertFactorBound);
   if (auto* e = m.find("mode")) {
     static constexpr core::ModePolicy kModes[] = {core::ModePolicy::kAuto, core::ModePolicy::kHorizontal,
                                                   core::ModePolicy::kVertical, core::ModePolicy::kCombined};
@@ -101,8 +101,8 @@ void readAvoidance(const Reader& r, const Value& v, core::GuidanceParams& g, boo
   if (auto* e = m.find("tangency_tolerance_m")) g.avoidance.tangency_tolerance_m = r.nonNegative(*e);
   if (auto* e = m.find("align_heading_tol_deg")) g.align_heading_tol_rad = degToRad(r.inRange(*e, 0.0, 180.0));
   if (auto* e = m.find("align_elevation_tol_deg")) g.align_elevation_tol_rad = degToRad(r.inRange(*e, 0.0, 90.0));
-  if (auto* e = m.find("recovery_horizon_s")) g.recovery_horizon_s = r.positive(*e);
-  if (auto* e = m.find("track_lookahead_s")) g.track_lookahead_s = r.nonNegative(*e);
+  if (auto* e = m.find("recovery_horizon_s")) g.recovery_horizon_s = r.positive(*e, kDurationBound);
+  if (auto* e = m.find("track_lookahead_s")) g.track_lookahead_s = r.nonNegative(*e, kDurationBound);
 }
 
 void checkTimeSteps(const Reader& r, const Map& m, double dt_s, double t_sam_s) {
@@ -161,9 +161,9 @@ void readOwnship(const Reader& r, const Value& v, const model::FixedWingLimits& 
                  sim::OwnshipSpec& own) {
   const Map m(r, v, {"id", "position_m", "velocity_mps", "heading_rate_rad_s"});
   if (auto* e = m.find("id")) own.id = r.identifier(*e);
-  own.position_m = r.vec3(m.require("position_m"));
+  own.position_m = r.vec3(m.require("position_m"), kPositionBound);
   const Value& vel = m.require("velocity_mps");
-  own.velocity_mps = r.vec3(vel);
+  own.velocity_mps = r.vec3(vel, kSpeedBound);
   const double speed = own.velocity_mps.norm();
   r.check(speed > 0.0, vel, "speed must be > 0, got 0");
   const std::string limits_where = limits_value ? "limits" : "the default limits";
@@ -175,7 +175,7 @@ void readOwnship(const Reader& r, const Value& v, const model::FixedWingLimits& 
           "elevation " + num(radToDeg(elevation)) + " deg is outside [-dive_max_deg, climb_max_deg] = [" +
               num(-radToDeg(lim.dive_max_rad)) + ", " + num(radToDeg(lim.climb_max_rad)) + "] of " + limits_where);
   if (auto* e = m.find("heading_rate_rad_s")) {
-    own.heading_rate_rad_s = r.number(*e);
+    own.heading_rate_rad_s = r.number(*e, kTurnRateBound);
     r.check(std::abs(own.heading_rate_rad_s) <= lim.turn_rate_max_rad_s, *e,
             "|heading rate| " + num(std::abs(own.heading_rate_rad_s)) + " rad/s exceeds turn_rate_max_deg_s (" +
                 num(lim.turn_rate_max_rad_s) + " rad/s) of " + limits_where);
@@ -193,19 +193,20 @@ sim::IntruderSpec readIntruder(const Reader& r, const Value& v) {
                "acceleration_knots_mps2", "acceleration_knot_interval_s"});
   sim::IntruderSpec spec;
   spec.id = r.identifier(m.require("id"));
-  spec.motion.position_m = r.vec3(m.require("position_m"));
-  spec.motion.velocity_mps = r.vec3(m.require("velocity_mps"));
-  if (auto* e = m.find("heading_rate_rad_s")) spec.motion.heading_rate_rad_s = r.number(*e);
-  if (auto* e = m.find("acceleration_mps2")) spec.motion.acceleration_mps2 = r.vec3(*e);
-  if (auto* e = m.find("acceleration_period_s")) spec.motion.acceleration_period_s = r.positive(*e);
+  spec.motion.position_m = r.vec3(m.require("position_m"), kPositionBound);
+  spec.motion.velocity_mps = r.vec3(m.require("velocity_mps"), kSpeedBound);
+  if (auto* e = m.find("heading_rate_rad_s")) spec.motion.heading_rate_rad_s = r.number(*e, kTurnRateBound);
+  if (auto* e = m.find("acceleration_mps2")) spec.motion.acceleration_mps2 = r.vec3(*e, kAccelerationBound);
+  if (auto* e = m.find("acceleration_period_s")) spec.motion.acceleration_period_s = r.positive(*e, kDurationBound);
   if (auto* e = m.find("acceleration_knots_mps2")) {
     if (!e->node.IsSequence()) r.fail(*e, "expected a list of [ax, ay, az] knots, got " + kindOf(e->node));
     for (std::size_t k = 0; k < e->node.size(); ++k) {
       const Value kv{e->node[k], e->path + "[" + std::to_string(k) + "]", lineOf(e->node[k], e->line)};
-      spec.motion.acceleration_knots_mps2.push_back(r.vec3(kv));
+      spec.motion.acceleration_knots_mps2.push_back(r.vec3(kv, kAccelerationBound));
     }
   }
-  if (auto* e = m.find("acceleration_knot_interval_s")) spec.motion.acceleration_knot_interval_s = r.positive(*e);
+  if (auto* e = m.find("acceleration_knot_interval_s"))
+    spec.motion.acceleration_knot_interval_s = r.positive(*e, kDurationBound);
   try {
     spec.motion.validate();
   } catch (const std::invalid_argument& ex) {
@@ -241,9 +242,9 @@ LoadedScenario loadScenario(const std::filesystem::path& path) {
 
   s.name = r.identifier(m.require("name"));
   if (auto* e = m.find("description")) out.description = r.string(*e);
-  s.duration_s = r.positive(m.require("duration_s"));
-  if (auto* e = m.find("dt_s")) s.dt_s = r.positive(*e);
-  if (auto* e = m.find("t_sam_s")) s.t_sam_s = r.positive(*e);
+  s.duration_s = r.positive(m.require("duration_s"), kDurationBound);
+  if (auto* e = m.find("dt_s")) s.dt_s = r.positive(*e, kDurationBound);
+  if (auto* e = m.find("t_sam_s")) s.t_sam_s = r.positive(*e, kDurationBound);
   yaml::checkTimeSteps(r, m, s.dt_s, s.t_sam_s);
   r.check(s.duration_s >= s.t_sam_s, m.require("duration_s"),
           "must be >= t_sam_s (" + num(s.t_sam_s) + "), got " + num(s.duration_s));

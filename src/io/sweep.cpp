@@ -16,9 +16,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <numeric>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <system_error>
 
 namespace deconflict::io {
 
@@ -150,6 +153,10 @@ ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<Swe
   j["model_file"] = spec.model_file;
   j["seed"] = spec.seed;
   j["encounters"] = spec.encounters;
+  // An interrupted sweep's summary is of the encounters done, 0 .. encounters_done - 1 (`sweep --resume` goes on).
+  const std::uint64_t done = spec.strategies.empty() ? 0 : records.size() / spec.strategies.size();
+  j["complete"] = done == spec.encounters;
+  j["encounters_done"] = done;
   j["strategies"] = spec.strategies;
   j["integration"] = "RK4, 2 steps per t_sam (ideal response), closest approach in continuous time";
   j["r_collision"] = "d_min < r_collision_fraction * r_safe";
@@ -298,6 +305,10 @@ std::string pct(const ordered_json& rate_json) {
 std::string sweepSummaryMarkdown(const ordered_json& j) {
   std::string md;
   md += "# Sweep summary\n\n";
+  if (!j["complete"].get<bool>()) {
+    md += "**Incomplete**: " + j["encounters_done"].dump() + " of " + j["encounters"].dump() +
+          " encounters done (the sweep was interrupted); `deconflict sweep --resume DIR` finishes it.\n\n";
+  }
   md += "Model `" + j["model_file"].get<std::string>() + "` (" + j["model"]["name"].get<std::string>() + "), seed " +
         j["seed"].dump() + ", " + j["encounters"].dump() + " encounters. " + j["integration"].get<std::string>() +
         ". Rates with 95 % Wilson intervals; near collision: d_min < " + fmt(j["model"]["r_collision_fraction"], 2) +
@@ -363,16 +374,150 @@ std::string sweepSummaryMarkdown(const ordered_json& j) {
   return md;
 }
 
+ordered_json sweepSettingsJson(const eval::SweepSpec& spec) {
+  return {{"model_file", spec.model_file},
+          {"seed", spec.seed},
+          {"encounters", spec.encounters},
+          {"strategies", spec.strategies}};
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The checkpoint's files, beside the outputs; gone once the sweep is complete.
+const fs::path kCheckpoint = "checkpoint";
+const fs::path kState = kCheckpoint / "state.json";
+const fs::path kRecords = kCheckpoint / "records.bin";
+// Records are stored as the bytes of eval::SweepRecord (as MPI ranks send them): a checkpoint is resumed by the
+// build that wrote it, and the size and format version guard against any other.
+constexpr int kCheckpointFormat = 1;
+
+void appendBytes(const fs::path& file, const char* data, std::size_t size) {
+  std::ofstream f(file, std::ios::binary | std::ios::app);
+  f.write(data, static_cast<std::streamsize>(size));
+  f.close();
+  if (!f) throw std::runtime_error(file.string() + ": could not write");
+}
+
+std::uintmax_t fileSize(const fs::path& file) {
+  std::error_code ec;
+  const std::uintmax_t n = fs::file_size(file, ec);
+  if (ec) throw std::runtime_error(file.string() + ": " + ec.message());
+  return n;
+}
+
+}  // namespace
+
+SweepDirectory::SweepDirectory(fs::path dir, SweepCheckpoint state) : dir_(std::move(dir)), state_(std::move(state)) {}
+
+SweepDirectory SweepDirectory::create(const eval::SweepSpec& spec, const fs::path& dir) {
+  createDirectories(dir / kCheckpoint);
+  fs::copy_file(spec.model_file, dir / "encounter_model.yaml", fs::copy_options::overwrite_existing);
+  writeText(dir / "encounters.jsonl", "");
+  writeText(dir / kRecords, "");
+  SweepCheckpoint state;
+  state.spec = spec;
+  SweepDirectory d(dir, std::move(state));
+  d.writeState();
+  return d;
+}
+
+void SweepDirectory::writeState() const {
+  ordered_json j;
+  j["tool"] = "deconflict sweep checkpoint";
+  j["format"] = kCheckpointFormat;
+  j["record_bytes"] = sizeof(SweepRecord);
+  j["settings"] = sweepSettingsJson(state_.spec);
+  j["encounters_done"] = state_.done;
+  j["jsonl_bytes"] = state_.jsonl_bytes;
+  j["records_bytes"] = state_.records_bytes;
+  // Written aside and renamed: a kill leaves the old checkpoint or the new one, never half of one.
+  const fs::path tmp = dir_ / kCheckpoint / "state.json.tmp";
+  writeText(tmp, dumpJson(j));
+  std::error_code ec;
+  fs::rename(tmp, dir_ / kState, ec);
+  if (ec) throw std::runtime_error((dir_ / kState).string() + ": could not write: " + ec.message());
+}
+
+SweepCheckpoint SweepDirectory::read(const fs::path& dir) {
+  std::ifstream f(dir / kState);
+  if (!f) {
+    std::ifstream summary(dir / "summary.json");
+    const ordered_json s = summary ? ordered_json::parse(summary, nullptr, false) : ordered_json();
+    if (s.is_object() && s.value("complete", false))
+      throw std::runtime_error(dir.string() + " holds a complete sweep; there is nothing to resume");
+    throw std::runtime_error(dir.string() + " holds no interrupted sweep (no " + kState.string() + ")");
+  }
+  const ordered_json j = ordered_json::parse(f, nullptr, false);
+  const auto bad = [&](const std::string& what) {
+    return std::runtime_error((dir / kState).string() + ": " + what + "; start the sweep again");
+  };
+  if (j.is_discarded() || j.value("tool", "") != "deconflict sweep checkpoint") throw bad("not a sweep checkpoint");
+  if (j.value("format", 0) != kCheckpointFormat || j.value("record_bytes", std::size_t{0}) != sizeof(SweepRecord))
+    throw bad("written by another build of deconflict");
+  SweepCheckpoint c;
+  try {
+    const ordered_json& settings = j.at("settings");
+    c.spec.model_file = settings.at("model_file").get<std::string>();
+    c.spec.seed = settings.at("seed").get<std::uint64_t>();
+    c.spec.encounters = settings.at("encounters").get<std::uint64_t>();
+    c.spec.strategies = settings.at("strategies").get<std::vector<std::string>>();
+    c.done = j.at("encounters_done").get<std::uint64_t>();
+    c.jsonl_bytes = j.at("jsonl_bytes").get<std::uintmax_t>();
+    c.records_bytes = j.at("records_bytes").get<std::uintmax_t>();
+  } catch (const ordered_json::exception& e) {
+    throw bad(e.what());
+  }
+  c.spec.model = loadEncounterModel(dir / "encounter_model.yaml");
+  if (c.done > c.spec.encounters || c.records_bytes != c.done * c.spec.strategies.size() * sizeof(SweepRecord))
+    throw bad("its counts disagree");
+  if (fileSize(dir / "encounters.jsonl") < c.jsonl_bytes || fileSize(dir / kRecords) < c.records_bytes)
+    throw bad("its files are shorter than it says");
+  c.records.resize(c.done * c.spec.strategies.size());
+  std::ifstream r(dir / kRecords, std::ios::binary);
+  r.read(reinterpret_cast<char*>(c.records.data()), static_cast<std::streamsize>(c.records_bytes));
+  if (!r) throw bad("cannot read " + kRecords.string());
+  return c;
+}
+
+SweepDirectory SweepDirectory::resume(const fs::path& dir) {
+  SweepCheckpoint c = read(dir);
+  // What a kill between two writes left beyond the checkpoint is flown again.
+  fs::resize_file(dir / "encounters.jsonl", c.jsonl_bytes);
+  fs::resize_file(dir / kRecords, c.records_bytes);
+  return SweepDirectory(dir, std::move(c));
+}
+
+void SweepDirectory::append(std::uint64_t to, std::span<const SweepRecord> records, const std::string& text) {
+  if (to < state_.done || to > state_.spec.encounters || records.size() != (to - state_.done) * state_.spec.strategies.size()) {
+    deconflict::detail::throwPrecondition("io::SweepDirectory::append", "encounters [" + std::to_string(state_.done) + ", " +
+                                                                std::to_string(to) + ") with " +
+                                                                std::to_string(records.size()) + " records");
+  }
+  const std::size_t bytes = records.size() * sizeof(SweepRecord);
+  appendBytes(dir_ / "encounters.jsonl", text.data(), text.size());
+  appendBytes(dir_ / kRecords, reinterpret_cast<const char*>(records.data()), bytes);
+  state_.records.insert(state_.records.end(), records.begin(), records.end());
+  state_.done = to;
+  state_.jsonl_bytes += text.size();
+  state_.records_bytes += bytes;
+  writeState();
+}
+
+ordered_json SweepDirectory::writeSummary() {
+  const ordered_json summary = sweepSummaryJson(state_.spec, state_.records);
+  writeText(dir_ / "summary.json", dumpJson(summary));
+  writeText(dir_ / "summary.md", sweepSummaryMarkdown(summary));
+  if (state_.done == state_.spec.encounters) fs::remove_all(dir_ / kCheckpoint);
+  return summary;
+}
+
 ordered_json writeSweep(const eval::SweepSpec& spec, const std::vector<SweepRecord>& records, const std::string& jsonl,
                         const std::filesystem::path& out_dir) {
-  const ordered_json summary = sweepSummaryJson(spec, records);
-  createDirectories(out_dir);
-  writeText(out_dir / "encounters.jsonl", jsonl);
-  writeText(out_dir / "summary.json", dumpJson(summary));
-  writeText(out_dir / "summary.md", sweepSummaryMarkdown(summary));
-  std::filesystem::copy_file(spec.model_file, out_dir / "encounter_model.yaml",
-                             std::filesystem::copy_options::overwrite_existing);
-  return summary;
+  SweepDirectory d = SweepDirectory::create(spec, out_dir);
+  d.append(spec.encounters, records, jsonl);
+  return d.writeSummary();
 }
 
 }  // namespace deconflict::io

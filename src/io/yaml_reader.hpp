@@ -3,6 +3,8 @@
 // read, so an error names the file, the line and the key path (ScenarioError). Internal to src/io.
 #include <deconflict/io/scenario.hpp>
 
+#include <deconflict/bounds.hpp>
+
 #include "detail.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -106,6 +108,16 @@ class Reader {
     return x;
   }
 
+  /// The readings above with the magnitude within a bound of bounds.hpp, reported at `v` with the bound.
+  double number(const Value& v, const Bound& b) const { return bounded(v, number(v), b); }
+  double positive(const Value& v, const Bound& b) const { return bounded(v, positive(v), b); }
+  double nonNegative(const Value& v, const Bound& b) const { return bounded(v, nonNegative(v), b); }
+  Vec3 vec3(const Value& v, const Bound& b) const {
+    const Vec3 x = vec3(v);
+    check(within(b, x), v, beyond(b, magnitude(x)));
+    return x;
+  }
+
   Vec3 vec3(const Value& v) const {
     const YAML::Node& n = v.node;
     if (!n.IsSequence()) fail(v, "expected a list of 3 numbers, got " + kindOf(n));
@@ -166,6 +178,10 @@ class Reader {
   }
 
  private:
+  double bounded(const Value& v, double x, const Bound& b) const {
+    check(within(b, x), v, beyond(b, std::abs(x)));
+    return x;
+  }
   std::string file_;
 };
 

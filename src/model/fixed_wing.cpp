@@ -1,5 +1,7 @@
 #include <deconflict/model/fixed_wing.hpp>
 
+#include <deconflict/bounds.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -50,6 +52,13 @@ void FixedWingLimits::validate() const {
   requireInRange("acceleration_max_mps2", acceleration_max_mps2, 0.0, HUGE_VAL, "must be > 0");
   requireNonNegative("t_phi_s", t_phi_s);
   requireNonNegative("t_theta_s", t_theta_s);
+  constexpr const char* kFn = "FixedWingLimits::validate";
+  requireWithin(kFn, "turn_rate_max_rad_s", kTurnRateBound, turn_rate_max_rad_s);
+  requireWithin(kFn, "elevation_rate_max_rad_s", kTurnRateBound, elevation_rate_max_rad_s);
+  requireWithin(kFn, "speed_max_mps", kSpeedBound, speed_max_mps);
+  requireWithin(kFn, "acceleration_max_mps2", kAccelerationBound, acceleration_max_mps2);
+  requireWithin(kFn, "t_phi_s", kDurationBound, t_phi_s);
+  requireWithin(kFn, "t_theta_s", kDurationBound, t_theta_s);
 }
 
 FixedWing::FixedWing(const FixedWingLimits& limits, double t_sam_s, const FixedWingState& initial)
@@ -63,6 +72,9 @@ FixedWing::FixedWing(const FixedWingLimits& limits, double t_sam_s, const FixedW
   requireFinite(kFn, "initial.heading_rad", initial.heading_rad);
   requireFinite(kFn, "initial.elevation_rad", initial.elevation_rad);
   requireFinite(kFn, "initial.bank_rad", initial.bank_rad);
+  requireWithin(kFn, "t_sam_s", kDurationBound, t_sam_s);
+  requireWithin(kFn, "initial.position_m", kPositionBound, initial.position_m);
+  requireWithin(kFn, "initial.speed_mps", kSpeedBound, initial.speed_mps);
   if (!(initial.speed_mps > 0.0)) fail(kFn, "initial.speed_mps", initial.speed_mps, "must be > 0");
   // Eq 46d divides by V_h = |V| cos(theta) and multiplies by tan(phi): both angles must stay off +/- pi/2.
   if (!(std::abs(initial.elevation_rad) < kHalfPi)) {

@@ -1,5 +1,7 @@
 #include <deconflict/model/intruder_motion.hpp>
 
+#include <deconflict/bounds.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -52,6 +54,13 @@ void IntruderMotion::validate() const {
     detail::throwPrecondition(kFn, "acceleration_knot_interval_s = " + detail::str(acceleration_knot_interval_s) +
                                        " must be > 0");
   }
+  requireWithin(kFn, "position_m", kPositionBound, position_m);
+  requireWithin(kFn, "velocity_mps", kSpeedBound, velocity_mps);
+  requireWithin(kFn, "heading_rate_rad_s", kTurnRateBound, heading_rate_rad_s);
+  requireWithin(kFn, "acceleration_mps2", kAccelerationBound, acceleration_mps2);
+  requireWithin(kFn, "acceleration_period_s", kDurationBound, acceleration_period_s);
+  for (const Vec3& a : acceleration_knots_mps2) requireWithin(kFn, "acceleration_knots_mps2[]", kAccelerationBound, a);
+  requireWithin(kFn, "acceleration_knot_interval_s", kDurationBound, acceleration_knot_interval_s);
 }
 
 namespace {

@@ -3,6 +3,8 @@
 #include <deconflict/core/roots.hpp>
 #include <deconflict/sim/engine.hpp>
 
+#include <deconflict/bounds.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -93,6 +95,8 @@ void fly(const Flight& flight, Pilot& pilot, const IntegrationPolicy& policy,
   policy.validate(flight.t_sam_s);
   requireFinite(kFn, "t0_s", flight.t0_s);
   requireFinite(kFn, "duration_s", flight.duration_s);
+  requireWithin(kFn, "t0_s", kTimeBound, flight.t0_s);
+  requireWithin(kFn, "duration_s", kDurationBound, flight.duration_s);
   const double h = policy.step_s;
   const int steps = policy.steps_per_sample;
   // Rounded to whole steps, as Scenario::totalSteps does; the bound keeps long arithmetic and the time base exact.

@@ -1,5 +1,7 @@
 #include <deconflict/sim/scenario.hpp>
 
+#include <deconflict/bounds.hpp>
+
 #include <cmath>
 #include <string>
 
@@ -40,6 +42,8 @@ void Scenario::validate() const {
   requirePositive("duration_s", duration_s);
   requirePositive("dt_s", dt_s);
   requirePositive("t_sam_s", t_sam_s);
+  requireWithin(kFn, "duration_s", kDurationBound, duration_s);
+  requireWithin(kFn, "t_sam_s", kDurationBound, t_sam_s);
   const double ratio = t_sam_s / dt_s;
   if (ratio < 1.0 - kWholeStepsTolerance ||
       std::abs(std::round(ratio) * dt_s - t_sam_s) > kWholeStepsTolerance * t_sam_s) {
@@ -58,6 +62,9 @@ void Scenario::validate() const {
   requireFinite(kFn, "ownship.position_m", ownship.position_m);
   requireFinite(kFn, "ownship.velocity_mps", ownship.velocity_mps);
   requireFinite(kFn, "ownship.heading_rate_rad_s", ownship.heading_rate_rad_s);
+  requireWithin(kFn, "ownship.position_m", kPositionBound, ownship.position_m);
+  requireWithin(kFn, "ownship.velocity_mps", kSpeedBound, ownship.velocity_mps);
+  requireWithin(kFn, "ownship.heading_rate_rad_s", kTurnRateBound, ownship.heading_rate_rad_s);
   const double speed = ownship.velocity_mps.norm();
   if (!(speed > 0.0)) fail("|ownship.velocity_mps|", speed, "must be > 0");
   if (std::hypot(ownship.velocity_mps.x(), ownship.velocity_mps.y()) == 0.0) {

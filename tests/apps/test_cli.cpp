@@ -1,6 +1,9 @@
 // The command-line contracts (docs/design.md sections 6 and 7), exercised through the real executable.
 #include <gtest/gtest.h>
 
+#include <deconflict/io/encounter_model.hpp>
+#include <deconflict/io/sweep.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -269,6 +272,91 @@ TEST(Cli, RunWithTheSweepIntegrationReproducesASweepLine) {
     ++compared;
   }
   EXPECT_EQ(compared, 9);  // encounters 1, 5, 9 x three strategies
+}
+
+std::string fileText(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// The directory guard (docs/design.md section 7): another run's outputs are never overwritten without --force; the
+// same run may write its own directory again.
+TEST(Cli, RunRefusesAnotherRunsDirectoryUnlessForced) {
+  const fs::path out = scratch("guard-run");
+  ASSERT_EQ(shell(kCli + " run " + kScenarios + "/case1.yaml --out " + out.string()).status, 0);
+  const std::string case1 = fileText(out / "summary.json");
+  // The same run again: allowed.
+  ASSERT_EQ(shell(kCli + " run " + kScenarios + "/case1.yaml --out " + out.string()).status, 0);
+  EXPECT_EQ(fileText(out / "summary.json"), case1);
+  // Another scenario, or the same with another strategy: refused, and nothing is touched.
+  for (const std::string& other : {kScenarios + "/case2.yaml", kScenarios + "/case1.yaml --strategy none"}) {
+    const Output o = shell(kCli + " run " + other + " --out " + out.string());
+    EXPECT_NE(o.status, 0) << other;
+    EXPECT_NE(o.text.find("holds a run of scenario case1 with es"), std::string::npos) << o.text;
+    EXPECT_NE(o.text.find("--force"), std::string::npos) << o.text;
+    EXPECT_EQ(fileText(out / "summary.json"), case1);
+  }
+  // Forced: overwritten.
+  ASSERT_EQ(shell(kCli + " run " + kScenarios + "/case2.yaml --force --out " + out.string()).status, 0);
+  EXPECT_NE(fileText(out / "summary.json").find("\"scenario\": \"case2\""), std::string::npos);
+  // A sweep's directory is another run's too.
+  const Output o = shell(kCli + " sweep --encounters 2 --strategy none --out " + out.string());
+  EXPECT_NE(o.status, 0);
+  EXPECT_NE(o.text.find("holds a run of scenario case2 with es"), std::string::npos) << o.text;
+}
+
+TEST(Cli, SweepRefusesAnotherSweepsDirectoryUnlessForced) {
+  const fs::path out = scratch("guard-sweep");
+  const std::string sweep = kCli + " sweep --encounters 3 --strategy none --out " + out.string();
+  ASSERT_EQ(shell(sweep + " --seed 1").status, 0);
+  const std::string first = fileText(out / "summary.json");
+  ASSERT_EQ(shell(sweep + " --seed 1").status, 0);  // the same sweep: allowed, the same bytes
+  EXPECT_EQ(fileText(out / "summary.json"), first);
+  const Output o = shell(sweep + " --seed 2");
+  EXPECT_NE(o.status, 0);
+  EXPECT_NE(o.text.find("holds a sweep of 3 encounters, seed 1"), std::string::npos) << o.text;
+  EXPECT_EQ(fileText(out / "summary.json"), first);
+  EXPECT_NE(shell(kCli + " run " + kScenarios + "/case1.yaml --out " + out.string()).status, 0);
+  ASSERT_EQ(shell(sweep + " --seed 2 --force").status, 0);
+  EXPECT_NE(fileText(out / "summary.json"), first);
+  // replay writes the encounter's run into the sweep's directory, and may do so again.
+  const std::string replay = kCli + " replay " + out.string() + " --encounter 1 --strategy none";
+  ASSERT_EQ(shell(replay).status, 0) << shell(replay).text;
+  ASSERT_EQ(shell(replay).status, 0);
+  const Output other = shell(kCli + " replay " + out.string() + " --encounter 2 --strategy none --out " +
+                             (out / "replay-1-none").string());
+  EXPECT_NE(other.status, 0);
+  EXPECT_NE(other.text.find("holds a run of scenario enc-2-1 with none"), std::string::npos) << other.text;
+}
+
+TEST(Cli, SweepResumeTakesTheDirectorysSettingsAndRefusesOptionsThatDisagree) {
+  const fs::path out = scratch("resume-options");
+  // A sweep interrupted before its first block: its directory as io::SweepDirectory leaves it.
+  deconflict::eval::SweepSpec spec;
+  spec.model_file = std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/encounters/default.yaml";
+  spec.model = deconflict::io::loadEncounterModel(spec.model_file);
+  spec.seed = 5;
+  spec.encounters = 3;
+  spec.strategies = {"none"};
+  (void)deconflict::io::SweepDirectory::create(spec, out);
+  for (const std::string& bad : {std::string(" --seed 6"), std::string(" --encounters 4"),
+                                 std::string(" --strategy es"), std::string(" --out ") + (out / "elsewhere").string()}) {
+    const Output o = shell(kCli + " sweep --resume " + out.string() + bad);
+    EXPECT_NE(o.status, 0) << bad;
+    EXPECT_NE(o.text.find("disagrees with the sweep's"), std::string::npos) << o.text;
+  }
+  // Agreeing options, or none: it finishes with the directory's settings.
+  Output o = shell(kCli + " sweep --resume " + out.string() + " --seed 5 --strategy none");
+  ASSERT_EQ(o.status, 0) << o.text;
+  const nlohmann::json summary = nlohmann::json::parse(fileText(out / "summary.json"));
+  EXPECT_TRUE(summary["complete"].get<bool>());
+  EXPECT_EQ(summary["encounters_done"], 3);
+  EXPECT_EQ(summary["model_file"], spec.model_file);
+  o = shell(kCli + " sweep --resume " + out.string());
+  EXPECT_NE(o.status, 0);
+  EXPECT_NE(o.text.find("complete sweep; there is nothing to resume"), std::string::npos) << o.text;
 }
 
 }  // namespace

@@ -432,5 +432,31 @@ TEST(DecidePreconditions, NonFiniteZeroSpeedAndShortSpansThrowNamingFieldAndValu
             "decide: assessments (0) and priority (1) must hold 1 intruders");
 }
 
+// Finite but absurd values (docs/design.md section 5.8): refused with the field, the value and the bound, not
+// decided as if they were real (a speed of 1e300 m/s once overflowed into a closest approach at tau = 0).
+TEST(DecidePreconditions, ValuesPastTheirBoundsThrowNamingFieldValueAndBound) {
+  const std::vector<IntruderState> b = {{{3000, 0, 0}, {-50, 0, 0}}};
+  const OwnshipState own{{0, 0, 0}, {50, 0, 0}};
+  EXPECT_EQ(preconditionMessage([&] { run({{0, 0, 0}, {1e300, 0, 0}}, b, params()); }),
+            "decide: own.velocity_mps = (1e+300, 0, 0): speed 1e+300 m/s exceeds the bound 1000 m/s");
+  EXPECT_EQ(preconditionMessage([&] { run({{1e12, 0, 0}, {50, 0, 0}}, b, params()); }),
+            "decide: own.position_m = (1e+12, 0, 0): distance from the origin 1e+12 m exceeds the bound 1e+07 m");
+  EXPECT_EQ(preconditionMessage([&] { run(own, {{{1e12, 0, 0}, {-50, 0, 0}}}, params()); }),
+            "decide: intruders[0].position_m = (1e+12, 0, 0): distance from the origin 1e+12 m exceeds the bound "
+            "1e+07 m");
+  EXPECT_EQ(preconditionMessage([&] { run(own, {{{3000, 0, 0}, {0, -1e300, 0}}}, params()); }),
+            "decide: intruders[0].velocity_mps = (0, -1e+300, 0): speed 1e+300 m/s exceeds the bound 1000 m/s");
+  AvoidanceParams bad = params();
+  bad.r_safe_m = 1e9;
+  EXPECT_EQ(preconditionMessage([&] { run(own, b, bad); }),
+            "AvoidanceParams: r_safe_m = 1e+09: r_safe 1e+09 m exceeds the bound 1e+05 m");
+  bad = params();
+  bad.c_r = 11.0;
+  EXPECT_EQ(preconditionMessage([&] { run(own, b, bad); }), "AvoidanceParams: c_r = 11: c_r 11 exceeds the bound 10");
+  // At the bounds exactly: decided.
+  EXPECT_NO_THROW(run({{1e7, 0, 0}, {1000, 0, 0}}, {{{0, 0, 0}, {0, 1000, 0}}}, params()));
+  EXPECT_THROW(run(own, {{{3000, 0, 0}, {std::nextafter(1000.0, 2000.0), 0, 0}}}, params()), PreconditionError);
+}
+
 }  // namespace
 }  // namespace deconflict::core

@@ -41,3 +41,9 @@ add_test(NAME SweepReplay.ClairvoyantReproducesRecordedDMin
          COMMAND deconflict_cli replay ${CMAKE_BINARY_DIR}/test-sweep/t1 --encounter 5 --strategy clairvoyant
                  --out ${CMAKE_BINARY_DIR}/test-sweep/replay-5-clairvoyant)
 set_tests_properties(SweepReplay.ClairvoyantReproducesRecordedDMin PROPERTIES FIXTURES_REQUIRED sweep_t1)
+
+# SIGINT mid-sweep, then --resume: complete lines, an incomplete summary, then the uninterrupted sweep's bytes.
+add_test(NAME SweepInterrupt.ResumeGivesTheUninterruptedBytes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_resume.sh $<TARGET_FILE:deconflict_cli>
+                 ${PROJECT_SOURCE_DIR}/scenarios/encounters/default.yaml ${CMAKE_BINARY_DIR}/test-sweep-interrupt)
+set_tests_properties(SweepInterrupt.ResumeGivesTheUninterruptedBytes PROPERTIES TIMEOUT 600 PROCESSORS 2)

@@ -226,5 +226,15 @@ TEST(EncounterModelFile, BadFilesNameFileLineAndKey) {
   }
 }
 
+TEST(EncounterModelFile, ValuesPastTheirBoundsNameTheKeyAndTheBound) {
+  const std::string r_safe = errorOf("r_safe_m: [100, 1e9]\n");
+  EXPECT_NE(r_safe.find(":1: r_safe_m[1]: r_safe 1e+09 m exceeds the bound 1e+05 m"), std::string::npos) << r_safe;
+  const std::string speed = errorOf("intruders:\n  speed_mps: [30, 1e300]\n");
+  EXPECT_NE(speed.find(":2: intruders.speed_mps[1]: speed 1e+300 m/s exceeds the bound 1000 m/s"), std::string::npos)
+      << speed;
+  const std::string duration = errorOf("duration_s: 1e9\n");
+  EXPECT_NE(duration.find(":1: duration_s: duration 1e+09 s exceeds the bound 1e+06 s"), std::string::npos) << duration;
+}
+
 }  // namespace
 }  // namespace deconflict

@@ -9,8 +9,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -126,6 +131,86 @@ TEST(SweepSummary, SameRecordsSameBytes) {
   EXPECT_EQ(j["per_strategy"][1]["loss_of_separation"]["count"].get<int>(), 20);  // none: every one a conflict
   EXPECT_EQ(j["per_strategy"][0]["risk_ratio_vs_none"]["value"].get<double>(),
             j["per_strategy"][0]["loss_of_separation"]["rate"].get<double>());
+}
+
+// ---- stopping and resuming -----------------------------------------------------------------------------------------
+
+std::string fileText(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+SweepSpec stopSpec() {
+  SweepSpec spec;
+  spec.model_file = std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/encounters/default.yaml";
+  spec.model = defaultModel();
+  spec.seed = 4;
+  spec.encounters = 2500;  // three blocks
+  spec.strategies = {"none"};
+  return spec;
+}
+
+TEST(SweepStop, AStopLeavesAWholePrefixWhicheverEncounterItComesAt) {
+  const SweepSpec spec = stopSpec();
+  for (const int threads : {1, 2})
+  for (const std::uint64_t at : {0ull, 700ull, 1500ull}) {
+    std::atomic<bool> stop{false};
+    // Set by a worker while it writes encounter `at`'s text: the encounters after it may be in flight or not.
+    const EncounterText lines = [&, inner = io::encounterJsonLines(spec)](const encounters::Encounter& e,
+                                                                         std::span<const SweepRecord> r, std::string& out) {
+      inner(e, r, out);
+      if (e.index == at) stop = true;
+    };
+    const SweepSlice slice = runSweep(spec, 0, spec.encounters, threads, lines, {}, {.stop = &stop, .commit = {}});
+    // On one thread the stop falls right after `at`; on two, the other thread may not have reached encounters
+    // before it, and the prefix ends at the first of those.
+    if (threads == 1) EXPECT_EQ(slice.done, at + 1);
+    EXPECT_LT(slice.done, spec.encounters);
+    ASSERT_EQ(slice.records.size(), slice.done);
+    for (std::uint64_t i = 0; i < slice.done; ++i) ASSERT_EQ(slice.records[i].index, i);
+    EXPECT_EQ(std::count(slice.text.begin(), slice.text.end(), '\n'), static_cast<long>(slice.done));
+  }
+}
+
+TEST(SweepStop, AStoppedSweepResumedWritesTheBytesOfAnUninterruptedOne) {
+  const SweepSpec spec = stopSpec();
+  const std::filesystem::path base = std::filesystem::temp_directory_path() / "deconflict_test_sweep_stop";
+  std::filesystem::remove_all(base);
+  const SweepSlice whole = runSweep(spec, 0, spec.encounters, 1, io::encounterJsonLines(spec));
+  io::writeSweep(spec, whole.records, whole.text, base / "whole");
+
+  // Stopped after the first block is written: a summary of what was done, marked incomplete.
+  std::atomic<bool> stop{false};
+  io::SweepDirectory cut = io::SweepDirectory::create(spec, base / "cut");
+  const SweepCommit commit = [&](std::uint64_t, std::uint64_t to, std::span<const SweepRecord> r, const std::string& t) {
+    cut.append(to, r, t);
+    stop = true;
+  };
+  runSweep(spec, 0, spec.encounters, 2, io::encounterJsonLines(spec), {}, {.stop = &stop, .commit = commit});
+  EXPECT_EQ(cut.done(), 1024u);
+  const auto partial = cut.writeSummary();
+  EXPECT_FALSE(partial["complete"].get<bool>());
+  EXPECT_EQ(partial["encounters_done"].get<std::uint64_t>(), 1024u);
+  EXPECT_EQ(partial["per_strategy"][0]["encounters"].get<std::uint64_t>(), 1024u);
+  // A kill between two writes leaves more than the checkpoint says: resume cuts it back.
+  {
+    std::ofstream extra(base / "cut" / "encounters.jsonl", std::ios::app);
+    extra << "{\"index\":1024,\"strat";
+  }
+
+  io::SweepDirectory resumed = io::SweepDirectory::resume(base / "cut");
+  EXPECT_EQ(resumed.done(), 1024u);
+  EXPECT_EQ(resumed.spec().model_file, spec.model_file);
+  const SweepCommit append = [&](std::uint64_t, std::uint64_t to, std::span<const SweepRecord> r, const std::string& t) {
+    resumed.append(to, r, t);
+  };
+  runSweep(resumed.spec(), resumed.done(), spec.encounters, 2, io::encounterJsonLines(resumed.spec()), {},
+           {.stop = nullptr, .commit = append});
+  EXPECT_TRUE(resumed.writeSummary()["complete"].get<bool>());
+  for (const char* f : {"encounters.jsonl", "summary.json", "summary.md", "encounter_model.yaml"})
+    EXPECT_EQ(fileText(base / "cut" / f), fileText(base / "whole" / f)) << f;
+  EXPECT_FALSE(std::filesystem::exists(base / "cut" / "checkpoint"));
+  EXPECT_THROW(io::SweepDirectory::read(base / "cut"), std::runtime_error);  // complete: nothing to resume
 }
 
 }  // namespace

@@ -193,5 +193,23 @@ TEST(RobustDecideSession, BadLinesNameTheirField) {
   EXPECT_FALSE(sessionLine(s, in, 8).contains("error"));
 }
 
+TEST(DecideService, ValuesPastTheirBoundsAreRefusedNamingFieldAndBound) {
+  const auto error = [](const std::string& l) { return json::parse(decideLine(l, 3))["error"].get<std::string>(); };
+  // Once answered as if a velocity of 1e300 m/s were real.
+  EXPECT_EQ(error(R"({"ownship":{"position_m":[0,0,0],"velocity_mps":[1e300,0,0]},"intruders":[]})"),
+            "line 3: ownship.velocity_mps: speed 1e+300 m/s exceeds the bound 1000 m/s");
+  EXPECT_EQ(error(R"({"ownship":{"position_m":[0,0,0],"velocity_mps":[50,0,0]},"intruders":[{"id":"b",
+                  "position_m":[1e12,0,0],"velocity_mps":[-50,0,0]}]})"),
+            "line 3: intruders[0].position_m: distance from the origin 1e+12 m exceeds the bound 1e+07 m");
+  EXPECT_EQ(error(R"({"ownship":{"position_m":[0,0,0],"velocity_mps":[50,0,0]},"intruders":[],"params":{"r_safe_m":1e9}})"),
+            "line 3: params.r_safe_m: r_safe 1e+09 m exceeds the bound 1e+05 m");
+  EXPECT_EQ(error(R"({"ownship":{"position_m":[0,0,0],"velocity_mps":[50,0,0]},"intruders":[],"params":{"c_r":20}})"),
+            "line 3: params.c_r: c_r 20 exceeds the bound 10");
+  RobustDecideSession s;
+  EXPECT_EQ(json::parse(s.line(R"({"t_s":1e11,"ownship":{"position_m":[0,0,0],"velocity_mps":[50,0,0]},"intruders":[]})", 4))
+                ["error"],
+            "line 4: t_s: time 1e+11 s exceeds the bound 1e+10 s");
+}
+
 }  // namespace
 }  // namespace deconflict::io

@@ -131,5 +131,18 @@ TEST(LoadScenario, StrategyFlagsMayBeTrueOrFalse) {
               "time_horizon_s = true must be a number");
 }
 
+TEST(LoadScenario, ValuesPastTheirBoundsNameTheKeyAndTheBound) {
+  expectError(replaced(kGood, "velocity_mps: [0, 51.5, 5]", "velocity_mps: [0, 1e300, 5]"), 12, "ownship.velocity_mps",
+              "speed 1e+300 m/s exceeds the bound 1000 m/s");
+  expectError(replaced(kGood, "position_m: [0, 3165.6, 50]", "position_m: [1e12, 3165.6, 50]"), 16,
+              "intruders[0].position_m", "distance from the origin 1e+12 m exceeds the bound 1e+07 m");
+  expectError(replaced(kGood, "r_safe_m: 556", "r_safe_m: 1e9"), 6, "avoidance.r_safe_m",
+              "r_safe 1e+09 m exceeds the bound 1e+05 m");
+  expectError(replaced(kGood, "duration_s: 100", "duration_s: 1e7"), 2, "duration_s",
+              "duration 1e+07 s exceeds the bound 1e+06 s");
+  expectError(replaced(kGood, "acceleration_mps2: [0, -2, 0]", "acceleration_mps2: [0, -2e3, 0]"), 18,
+              "intruders[0].acceleration_mps2", "acceleration 2000 m/s^2 exceeds the bound 100 m/s^2");
+}
+
 }  // namespace
 }  // namespace deconflict::io

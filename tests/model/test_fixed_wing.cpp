@@ -318,5 +318,18 @@ TEST(RecordedMotion, IntruderStateAndPlanSamplesDoNotAllocate) {
   EXPECT_TRUE(std::isfinite(sum));
 }
 
+TEST(FixedWingLimits, ValuesPastTheirBoundsNameTheBound) {
+  FixedWingLimits limits;
+  limits.speed_max_mps = 1e300;
+  EXPECT_EQ(thrownMessage(limits),
+            "FixedWingLimits::validate: speed_max_mps = 1e+300: speed 1e+300 m/s exceeds the bound 1000 m/s");
+  limits = {};
+  limits.acceleration_max_mps2 = 1e6;
+  EXPECT_NE(thrownMessage(limits).find("acceleration 1e+06 m/s^2 exceeds the bound 100 m/s^2"), std::string::npos);
+  limits = {};
+  limits.t_phi_s = 1e7;
+  EXPECT_NE(thrownMessage(limits).find("t_phi_s = 1e+07: duration 1e+07 s exceeds the bound 1e+06 s"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace deconflict::model

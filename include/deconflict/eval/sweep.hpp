@@ -13,6 +13,7 @@
 #include <deconflict/sim/simulate.hpp>
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -78,18 +79,32 @@ using EncounterText =
     std::function<void(const encounters::Encounter& encounter, std::span<const SweepRecord> records, std::string& out)>;
 /// Progress after each block of encounters: done of total, in index order. Called on the calling thread.
 using SweepProgress = std::function<void(std::uint64_t done, std::uint64_t total)>;
+/// Each block of encounters once flown, on the calling thread: encounters [from, to), their records in (index,
+/// strategy) order and their text in index order. What a sweep writes as it goes (io::SweepDirectory).
+using SweepCommit = std::function<void(std::uint64_t from, std::uint64_t to, std::span<const SweepRecord> records,
+                                       const std::string& text)>;
 
 /// The records of a range of encounters in (index, strategy) order, and their text in index order.
 struct SweepSlice {
   std::vector<SweepRecord> records;
-  std::string text;
+  std::string text;        ///< empty when a commit took it block by block
+  std::uint64_t done = 0;  ///< encounters [first, first + done) flown; below last - first only when stopped
+};
+
+/// How a sweep is driven besides its range. `stop`, when set (by a signal handler, say), stops the sweep: no
+/// encounter starts after it, those in flight finish, and the slice ends at the first encounter not flown, so
+/// that it is always a whole prefix of the range. `commit` receives each block as it is done.
+struct SweepControl {
+  const std::atomic<bool>* stop = nullptr;
+  SweepCommit commit;
 };
 
 /// Flies encounters [first, last) of the spec on up to `threads` threads (TBB; serially when the library is built
-/// without it, or with threads = 1). The result depends only on the spec and the range, never on the thread count.
-/// `text` and `progress` may be empty. Throws std::invalid_argument on a bad spec (checkSweepSpec), and
-/// PreconditionError unless threads >= 1 and first <= last.
+/// without it, or with threads = 1). The result depends only on the spec and the range, never on the thread count,
+/// nor on when a stop came (it only decides how long a prefix is flown). `text` and `progress` may be empty. Throws
+/// std::invalid_argument on a bad spec (checkSweepSpec), and PreconditionError unless threads >= 1 and first <= last.
 SweepSlice runSweep(const SweepSpec& spec, std::uint64_t first, std::uint64_t last, int threads,
-                    const EncounterText& text = {}, const SweepProgress& progress = {});
+                    const EncounterText& text = {}, const SweepProgress& progress = {},
+                    const SweepControl& control = {});
 
 }  // namespace deconflict::eval

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <span>
@@ -34,8 +35,60 @@ nlohmann::ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::
 /// summary.md from the summary JSON.
 std::string sweepSummaryMarkdown(const nlohmann::ordered_json& summary);
 
-/// Writes out_dir/encounters.jsonl, out_dir/summary.json, out_dir/summary.md and out_dir/encounter_model.yaml (a
-/// copy of the model file). Returns the summary.
+/// The settings that decide a sweep's records, as summary.json and the checkpoint hold them: model_file, seed,
+/// encounters, strategies. Every option that changes the records belongs here: `sweep --resume` compares the
+/// command's options with it, and the directory guard (output_dir.hpp) tells one sweep from another by it.
+nlohmann::ordered_json sweepSettingsJson(const eval::SweepSpec& spec);
+
+/// What a sweep directory's checkpoint holds: the sweep's spec (its model read from the directory's
+/// encounter_model.yaml), how many encounters are done and their records.
+struct SweepCheckpoint {
+  eval::SweepSpec spec;
+  std::uint64_t done = 0;
+  std::vector<eval::SweepRecord> records;
+  std::uintmax_t jsonl_bytes = 0;    ///< encounters.jsonl's size with exactly the done encounters
+  std::uintmax_t records_bytes = 0;  ///< checkpoint/records.bin's
+};
+
+/// A sweep's output directory, written as the sweep goes (docs/encounters.md, "Interruption and resume"): the
+/// lines of each block of encounters are appended to encounters.jsonl as it is done, their records to
+/// checkpoint/records.bin, and then checkpoint/state.json says how far both go. A sweep stopped at any point
+/// therefore leaves complete lines in index order; a kill between two writes leaves files longer than the
+/// checkpoint says, and resume cuts them back. summary.json and summary.md are written by writeSummary(): of what
+/// is done, marked "complete": false until every encounter is; the checkpoint is removed once it is.
+class SweepDirectory {
+ public:
+  /// Starts the sweep's files in `dir` (created if need be): encounter_model.yaml (a copy of spec.model_file), an
+  /// empty encounters.jsonl and a checkpoint with nothing done. Whether `dir` may be written is the caller's
+  /// question (guardOutputDirectory).
+  static SweepDirectory create(const eval::SweepSpec& spec, const std::filesystem::path& dir);
+  /// Reads the checkpoint of the interrupted sweep in `dir`, changing nothing. Throws std::runtime_error naming the
+  /// directory when it holds no interrupted sweep (none at all, or a complete one).
+  static SweepCheckpoint read(const std::filesystem::path& dir);
+  /// Opens the interrupted sweep in `dir` to go on with it: read(), then encounters.jsonl and the records cut back
+  /// to what the checkpoint says is done.
+  static SweepDirectory resume(const std::filesystem::path& dir);
+
+  const eval::SweepSpec& spec() const { return state_.spec; }
+  /// Encounters [0, done()) are in the files.
+  std::uint64_t done() const { return state_.done; }
+  const std::vector<eval::SweepRecord>& records() const { return state_.records; }
+
+  /// Appends encounters [done(), to): their lines (text, in index order) and records, then the checkpoint.
+  void append(std::uint64_t to, std::span<const eval::SweepRecord> records, const std::string& text);
+  /// Writes summary.json and summary.md of the encounters done, and removes the checkpoint when all are. Returns
+  /// the summary.
+  nlohmann::ordered_json writeSummary();
+
+ private:
+  SweepDirectory(std::filesystem::path dir, SweepCheckpoint state);
+  void writeState() const;
+  std::filesystem::path dir_;
+  SweepCheckpoint state_;
+};
+
+/// The whole sweep at once, as SweepDirectory writes it: out_dir/encounters.jsonl, summary.json, summary.md and
+/// encounter_model.yaml (a copy of the model file). Returns the summary.
 nlohmann::ordered_json writeSweep(const eval::SweepSpec& spec, const std::vector<eval::SweepRecord>& records,
                                   const std::string& jsonl, const std::filesystem::path& out_dir);
 

@@ -1,0 +1,2 @@
+name: x
+duration_s: [1, 2
