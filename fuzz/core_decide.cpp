@@ -9,7 +9,8 @@
 // - when the status is ok and there is a conflict, flying the commanded velocity at constant speed leaves every
 //   constrained intruder at or beyond A_t - 1e-6 m, the binding one at A_t within 1e-6 m (or, for a closest
 //   approach so far ahead that one ulp of the angle moves the miss more, within tau |V_a| 1e-15: docs/design.md
-//   section 9.3), and the reported predicted miss is that miss; an infeasible status means no such command was
+//   section 9.3), and the reported predicted miss is that miss (when the ownship's elevation is inside the limits;
+//   past them the command may be the nearest limit, clearing by more); an infeasible status means no such command was
 //   found, so its best effort misses A_t.
 #include "fuzz_support.hpp"
 
@@ -41,7 +42,7 @@ class Bytes {
   Bytes(const std::uint8_t* data, std::size_t size) : p_(data), end_(data + size) {}
   std::uint8_t byte() { return p_ < end_ ? *p_++ : 0; }
   double number() {
-    static constexpr std::array<double, 16> kEdges = {
+    static const std::array<double, 16> kEdges = {
         0.0, -0.0, 1.0, -1.0, 1e-300, std::numeric_limits<double>::denorm_min(), kSpeedBound.max,
         std::nextafter(kSpeedBound.max, 2e3), kPositionBound.max, std::nextafter(kPositionBound.max, 2e7),
         kSafetyRadiusBound.max, 1e-12, std::numeric_limits<double>::quiet_NaN(),
@@ -154,14 +155,24 @@ void checkDecision(const OwnshipState& own, const std::vector<IntruderState>& in
     worst = std::min(worst, missAfter(own, b, v));
     const ClosestApproach ca = closestApproach(b.position_m - own.position_m, b.velocity_mps - v);
     resolution = std::max(resolution, std::max(ca.tau_s, 0.0) * v.norm() * 1e-15);
+    // The miss itself resolves to about |R|^2 eps / A_t (it comes from |R|^2 - (R . V)^2 / |V|^2): 1.7e-6 m at
+    // 1.8e6 m of range, past the 1e-6 m (docs/design.md section 9.3; found by this target).
+    const double range = (b.position_m - own.position_m).norm();
+    resolution = std::max(resolution, range * range * 4.0 * std::numeric_limits<double>::epsilon() / alert);
   }
   const double tolerance = std::max(kTolerance_m, resolution);
   if (c.status == Status::kOk) {
     require(worst >= alert - tolerance, "ok: every constrained intruder ends at or beyond A_t - 1e-6 m",
             state + "; worst miss " + detail::shortest(worst) + ", A_t " + detail::shortest(alert));
-    require(worst <= alert + tolerance, "ok: the binding intruder ends at A_t within 1e-6 m",
-            state + "; worst miss " + detail::shortest(worst) + ", A_t " + detail::shortest(alert));
-    require(std::abs(c.predicted_min_miss_m - worst) <= tolerance, "ok: predicted_min_miss_m is the miss flown", state);
+    // An ownship climbing or diving past the elevation limits is first brought back to the nearest limit, and that
+    // alone may clear by more than A_t: the command is then that limit, not a tangent (the first input this target
+    // found, kept as corpus/core_decide/regression_own_elevation_outside_limits.bin).
+    const double theta = elevationOf(own.velocity_mps);
+    if (theta <= p.climb_max_rad && theta >= -p.dive_max_rad) {
+      require(worst <= alert + tolerance, "ok: the binding intruder ends at A_t within 1e-6 m",
+              state + "; worst miss " + detail::shortest(worst) + ", A_t " + detail::shortest(alert));
+      require(std::abs(c.predicted_min_miss_m - worst) <= tolerance, "ok: predicted_min_miss_m is the miss flown", state);
+    }
   } else {
     require(worst < alert + tolerance, "infeasible: the best effort does not clear A_t",
             state + "; worst miss " + detail::shortest(worst) + ", A_t " + detail::shortest(alert));

@@ -164,7 +164,9 @@ TEST(SweepStop, AStopLeavesAWholePrefixWhicheverEncounterItComesAt) {
     const SweepSlice slice = runSweep(spec, 0, spec.encounters, threads, lines, {}, {.stop = &stop, .commit = {}});
     // On one thread the stop falls right after `at`; on two, the other thread may not have reached encounters
     // before it, and the prefix ends at the first of those.
-    if (threads == 1) EXPECT_EQ(slice.done, at + 1);
+    if (threads == 1) {
+      EXPECT_EQ(slice.done, at + 1);
+    }
     EXPECT_LT(slice.done, spec.encounters);
     ASSERT_EQ(slice.records.size(), slice.done);
     for (std::uint64_t i = 0; i < slice.done; ++i) ASSERT_EQ(slice.records[i].index, i);
