@@ -89,7 +89,9 @@ inline ojson vecJson(const Vec3& v) { return ojson::array({v.x(), v.y(), v.z()})
 inline std::string errorLine(int line_number, const std::string& field, const std::string& what) {
   ojson e;
   e["error"] = "line " + std::to_string(line_number) + ": " + field + ": " + what;
-  return e.dump();
+  // The message may quote the line's bytes (a parse error's "last read", an unknown key), which need not be UTF-8:
+  // written with U+FFFD in their place, not thrown as nlohmann's type_error 316 (found by fuzz target decide_line).
+  return e.dump(-1, ' ', false, ojson::error_handler_t::replace);
 }
 
 /// nlohmann's messages start with "[json.exception.parse_error.101] "; the tag says nothing to a user.

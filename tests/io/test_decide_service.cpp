@@ -211,5 +211,17 @@ TEST(DecideService, ValuesPastTheirBoundsAreRefusedNamingFieldAndBound) {
             "line 4: t_s: time 1e+11 s exceeds the bound 1e+10 s");
 }
 
+// Found by fuzz targets decide_line and decide_session: a line whose bytes are not UTF-8 made the error line's
+// writer throw (nlohmann's type_error 316) out of decideLine and RobustDecideSession::line. The error now says
+// where the line broke, the bad bytes written as U+FFFD.
+TEST(DecideService, ALineThatIsNotUtf8GetsAnErrorLine) {
+  const std::string bad = "{\"ownsh\xb1\xb1ip\":";
+  for (const std::string& answer : {decideLine(bad, 5), RobustDecideSession().line(bad, 5)}) {
+    const json out = json::parse(answer);
+    ASSERT_TRUE(out["error"].is_string()) << answer;
+    EXPECT_EQ(out["error"].get<std::string>().rfind("line 5: ", 0), 0u) << answer;
+  }
+}
+
 }  // namespace
 }  // namespace deconflict::io
