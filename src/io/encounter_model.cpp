@@ -73,8 +73,7 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
               {"name", "description", "duration_s", "t_sam_s", "r_safe_m", "c_r", "r_collision_fraction", "ownship",
                "intruders", "motion"});
   if (auto* e = t.find("name")) {
-    if (!e->node.IsScalar()) r.fail(*e, "expected a string");
-    m.name = e->node.Scalar();
+    m.name = r.string(*e);
   }
   if (auto* e = t.find("duration_s")) m.duration_s = r.positive(*e, kDurationBound);
   if (auto* e = t.find("t_sam_s")) m.t_sam_s = r.positive(*e, kDurationBound);

@@ -132,6 +132,9 @@ class Reader {
 
   std::string string(const Value& v) const {
     if (!v.node.IsScalar()) fail(v, "expected a string, got " + kindOf(v.node));
+    // Strings reach summary.json and the other JSON outputs, which hold UTF-8 only (found by fuzz target
+    // scenario_yaml: a description with a stray byte made summary.json's writer throw).
+    check(detail::validUtf8(v.node.Scalar()), v, "expected UTF-8 text, got bytes that are not");
     return v.node.Scalar();
   }
 

@@ -144,5 +144,12 @@ TEST(LoadScenario, ValuesPastTheirBoundsNameTheKeyAndTheBound) {
               "intruders[0].acceleration_mps2", "acceleration 2000 m/s^2 exceeds the bound 100 m/s^2");
 }
 
+// Found by fuzz target scenario_yaml: a description holding a byte that is not UTF-8 was loaded, and writing
+// summary.json then threw (nlohmann's type_error 316). The reader refuses it at its line.
+TEST(LoadScenario, TextThatIsNotUtf8IsRefusedAtItsLine) {
+  expectError(replaced(kGood, "duration_s: 100", "description: \"head-\x94n\"\nduration_s: 100"), 2, "description",
+              "expected UTF-8 text, got bytes that are not");
+}
+
 }  // namespace
 }  // namespace deconflict::io
