@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# A sweep stopped by SIGINT mid-run leaves complete JSON lines and a summary marked incomplete, exits 130, and
-# `sweep --resume DIR` then finishes it with the bytes of an uninterrupted sweep of the same arguments
-# (docs/encounters.md, "Interruption and resume"). Usage: interrupt_resume.sh CLI MODEL WORK
+# A sweep stopped by SIGINT mid-run leaves complete JSON lines and a summary marked incomplete and exits 130;
+# `sweep --resume DIR`, stopped again by SIGTERM (exit 143) and resumed once more, then finishes it with the bytes
+# of an uninterrupted sweep of the same arguments (docs/encounters.md, "Interruption and resume"). Usage: interrupt_resume.sh CLI MODEL WORK
 set -euo pipefail
 cli=$1
 model=$2
@@ -45,7 +45,25 @@ assert "Incomplete" in open(f"{d}/summary.md").read()
 print(f"interrupted after {done} encounters, {len(lines)} complete lines")
 PY
 
-"$cli" sweep --resume "$work/cut" --threads 2 >/dev/null
+# The resumed sweep stopped again, by SIGTERM this time (exit 143), then resumed to the end.
+before=$(stat -c %s "$work/cut/encounters.jsonl")
+"$cli" sweep --resume "$work/cut" --threads 2 >"$work/cut2.log" 2>&1 &
+pid=$!
+for _ in $(seq 600); do
+  [ "$(stat -c %s "$work/cut/encounters.jsonl")" -gt "$before" ] && break
+  sleep 0.05
+done
+kill -TERM "$pid"
+status=0
+wait "$pid" || status=$?
+cat "$work/cut2.log"
+if [ "$status" -eq 143 ]; then
+  python3 -c 'import json,sys; s=json.load(open(sys.argv[1])); assert s["complete"] is False' "$work/cut/summary.json"
+  "$cli" sweep --resume "$work/cut" --threads 2 >/dev/null
+elif [ "$status" -ne 0 ]; then
+  echo "FAIL: the resumed sweep stopped by SIGTERM exited $status, not 143"
+  exit 1
+fi  # 0: it finished before the signal came; the comparison below still holds
 for f in encounters.jsonl summary.json summary.md encounter_model.yaml; do
   cmp "$work/whole/$f" "$work/cut/$f" || { echo "FAIL: $f differs from the uninterrupted sweep's"; exit 1; }
 done
