@@ -4,6 +4,7 @@
 #include <deconflict/eval/sweep.hpp>
 #include <deconflict/io/daa.hpp>
 #include <deconflict/io/format.hpp>
+#include <deconflict/io/output_dir.hpp>
 #include <deconflict/io/summary.hpp>
 #include <deconflict/report/report.hpp>
 
@@ -21,12 +22,14 @@ struct RunOptions {
   std::string integration = "fixed";
   bool report = false;
   io::DaaRunOptions daa;  // for a .daa file: --settings, --r-safe-m, --c-r
+  bool force = false;
 };
 
 void run(const RunOptions& o) {
   const io::LoadedScenario loaded = io::loadRunFile(o.scenario, o.daa);  // a bad file stops here, nothing written
   const std::string strategy = o.strategy.empty() ? loaded.strategy : o.strategy;
   const std::string out = o.out.empty() ? "out/" + loaded.scenario.name : o.out;
+  io::guardOutputDirectory(out, io::runIdentity(loaded.scenario.name, strategy), o.force);
   const std::optional<sim::IntegrationPolicy> policy =
       o.integration == "sweep" ? std::optional(eval::sweepPolicy(loaded.scenario)) : std::nullopt;
   const io::RunOutputs r = io::runScenario(loaded, strategy, out, policy);
@@ -70,6 +73,7 @@ const CommandRegistrar reg{10, [](CLI::App& root) {
       ->check(CLI::IsMember({"fixed", "sweep"}))
       ->capture_default_str();
   sub->add_flag("--report", opts->report, "Also write DIR/report.html, the interactive report of the run");
+  sub->add_flag("--force", opts->force, "Write into DIR even if it holds another run's or sweep's outputs");
   sub->add_option("--r-safe-m", opts->daa.r_safe_m, ".daa only: the safety radius (default 556 m)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--c-r", opts->daa.c_r, ".daa only: the alert threshold's c_r (default 0.01)")

@@ -26,9 +26,9 @@ struct IntruderTrackLog {
   std::vector<double> weight_cv, weight_ct, weight_ca;
   std::vector<double> turn_rate_est_rad_s, turn_rate_true_rad_s;    ///< CT's estimate; true (v_x a_y - v_y a_x) / v_h^2
   std::vector<double> acceleration_est_mps2, acceleration_true_mps2;  ///< |CA's acceleration|; |true acceleration|
-  /// At the closest approach (NaN for decisions at or after it): look-ahead from the time the estimate describes, the distance
-  /// from the most plausible model's predicted position to the true one, that model's tube radius, and whether some
-  /// model in the planner's set (weight >= model_weight_min) held the truth inside its tube.
+  /// At the closest approach (NaN for decisions at or after it): look-ahead from the time the estimate describes,
+  /// the distance from the most plausible model's predicted position to the true one, that model's tube radius, and
+  /// whether some model in the planner's set (weight >= model_weight_min) held the truth inside its tube.
   std::vector<double> lookahead_s, cpa_error_m, cpa_tube_radius_m;
   std::vector<int> cpa_inside;             ///< 1, 0, or -1 where not predicted
   double t_cpa_s = 0.0;                    ///< the intruder's continuous-time closest approach
