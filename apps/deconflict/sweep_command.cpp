@@ -6,6 +6,7 @@
 // give the same bytes. SIGINT or SIGTERM stops it with complete lines and a summary of what was done.
 #include "commands.hpp"
 #include "mpi_ranks.hpp"
+#include "stop_signal.hpp"
 
 #include <deconflict/eval/sweep.hpp>
 #include <deconflict/io/encounter_model.hpp>
@@ -69,40 +70,6 @@ std::string percent(const nlohmann::ordered_json& r) {
                 100.0 * r["wilson95"][0].get<double>(), 100.0 * r["wilson95"][1].get<double>());
   return buf;
 }
-
-// SIGINT and SIGTERM while the sweep flies: the first asks it to stop (eval::SweepControl::stop) and restores the
-// default action, so that a second one ends the program at once (the checkpoint still lets --resume go on).
-std::atomic<bool> g_stop{false};
-volatile std::sig_atomic_t g_signal = 0;
-static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
-
-void onStopSignal(int signal) {
-  g_signal = signal;
-  g_stop.store(true, std::memory_order_relaxed);
-}
-
-class StopOnSignal {
- public:
-  StopOnSignal() {
-    struct sigaction sa {};
-    sa.sa_handler = onStopSignal;
-    sa.sa_flags = SA_RESETHAND;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int_);
-    sigaction(SIGTERM, &sa, &old_term_);
-  }
-  ~StopOnSignal() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopOnSignal(const StopOnSignal&) = delete;
-  StopOnSignal& operator=(const StopOnSignal&) = delete;
-  const std::atomic<bool>* flag() const { return &g_stop; }
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
 
 // A resumed sweep flies with its directory's settings; an option given on the command line must agree with them.
 void requireAgreement(const SweepOptions& o, const eval::SweepSpec& spec) {
@@ -236,7 +203,7 @@ void sweep(const SweepOptions& o) {
   std::printf("  wall time %s (%.2f s) with %d thread(s) x %d rank(s); wrote %s/{encounters.jsonl,summary.json,summary.md}\n",
               duration(wall).c_str(), wall, o.threads, ranks.size(), dir.string().c_str());
   if (!summary["complete"].get<bool>()) {
-    const int signal = g_signal;
+    const int signal = StopOnSignal::received();
     throw ExitStatus(128 + (signal != 0 ? signal : SIGINT),
                      std::string("sweep interrupted by ") + (signal == SIGTERM ? "SIGTERM" : "SIGINT") + " after " +
                          summary["encounters_done"].dump() + " of " + summary["encounters"].dump() +

@@ -79,75 +79,94 @@ std::optional<double> parseNumber(std::string_view s) {
   return v;
 }
 
+// A CSV file read by header name: opens it, reads the header, then gives each non-blank row with as many fields as
+// the header, naming the file and line of anything wrong.
+class CsvByHeader {
+ public:
+  explicit CsvByHeader(const std::filesystem::path& csv) : csv_(csv), in_(csv, std::ios::binary) {
+    if (!in_) throw std::runtime_error(csv.string() + ": cannot open");
+    if (!std::getline(in_, line_)) fail(csv_, 1, "empty file, expected a header line");
+    splitLine(line_, fields_);
+    for (std::size_t i = 0; i < fields_.size(); ++i) header_.emplace(std::string(trim(fields_[i])), i);
+    num_fields_ = fields_.size();
+  }
+  std::optional<std::size_t> find(std::string_view name) const {
+    const auto it = header_.find(name);
+    if (it == header_.end()) return std::nullopt;
+    return it->second;
+  }
+  std::size_t require(std::string_view name) const {
+    const auto i = find(name);
+    if (!i) fail(csv_, 1, "missing required column '" + std::string(name) + "'");
+    return *i;
+  }
+  /// The next non-blank row's fields; false at the end of the file.
+  bool next() {
+    while (std::getline(in_, line_)) {
+      ++line_no_;
+      if (trim(line_).empty()) continue;
+      if (!splitLine(line_, fields_)) fail(csv_, line_no_, "unclosed double quote");
+      if (fields_.size() != num_fields_) {
+        fail(csv_, line_no_, "expected " + std::to_string(num_fields_) + " fields as in the header, found " +
+                                 std::to_string(fields_.size()));
+      }
+      return true;
+    }
+    return false;
+  }
+  const std::string& field(std::size_t i) const { return fields_[i]; }
+  std::size_t line() const { return line_no_; }
+  [[noreturn]] void error(const std::string& what) const { fail(csv_, line_no_, what); }
+
+ private:
+  std::filesystem::path csv_;
+  std::ifstream in_;
+  std::string line_;
+  std::size_t line_no_ = 1;
+  std::vector<std::string> fields_;
+  std::map<std::string, std::size_t, std::less<>> header_;
+  std::size_t num_fields_ = 0;
+};
+
 }  // namespace
 
 Trace readTrace(const std::filesystem::path& csv) {
-  std::ifstream in(csv, std::ios::binary);
-  if (!in) throw std::runtime_error(csv.string() + ": cannot open");
-
-  std::string line;
-  std::size_t line_no = 1;
-  if (!std::getline(in, line)) fail(csv, 1, "empty file, expected a header line");
-  std::vector<std::string> fields;
-  splitLine(line, fields);
-  std::map<std::string, std::size_t, std::less<>> header;
-  for (std::size_t i = 0; i < fields.size(); ++i) header.emplace(std::string(trim(fields[i])), i);
-  const std::size_t num_fields = fields.size();
-
-  auto find = [&](std::string_view name) -> std::optional<std::size_t> {
-    const auto it = header.find(name);
-    if (it == header.end()) return std::nullopt;
-    return it->second;
-  };
-  auto require = [&](std::string_view name) {
-    const auto i = find(name);
-    if (!i) fail(csv, 1, "missing required column '" + std::string(name) + "'");
-    return *i;
-  };
-  const std::size_t uav_field = require("uav");
-  for (const auto name : {"t_s", "x_m", "y_m", "z_m"}) require(name);
-  const auto id_field = find("id");
+  CsvByHeader file(csv);
+  const std::size_t uav_field = file.require("uav");
+  for (const auto name : {"t_s", "x_m", "y_m", "z_m"}) file.require(name);
+  const auto id_field = file.find("id");
   std::array<std::optional<std::size_t>, kNumCols> col_field;
-  for (std::size_t c = 0; c < kNumCols; ++c) col_field[c] = find(kColumnNames[c]);
+  for (std::size_t c = 0; c < kNumCols; ++c) col_field[c] = file.find(kColumnNames[c]);
   std::array<std::optional<std::size_t>, kNumCats> cat_field;
-  for (std::size_t c = 0; c < kNumCats; ++c) cat_field[c] = find(kCategoryNames[c]);
+  for (std::size_t c = 0; c < kNumCats; ++c) cat_field[c] = file.find(kCategoryNames[c]);
 
   std::map<int, Track> by_uav;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (trim(line).empty()) continue;
-    if (!splitLine(line, fields)) fail(csv, line_no, "unclosed double quote");
-    if (fields.size() != num_fields) {
-      fail(csv, line_no, "expected " + std::to_string(num_fields) + " fields as in the header, found " +
-                             std::to_string(fields.size()));
-    }
-    const auto uav_value = parseNumber(fields[uav_field]);
+  while (file.next()) {
+    const auto uav_value = parseNumber(file.field(uav_field));
     if (!uav_value || !std::isfinite(*uav_value) || *uav_value < 0 || *uav_value != std::floor(*uav_value)) {
-      fail(csv, line_no, "uav: expected a non-negative integer, found '" + fields[uav_field] + "'");
+      file.error("uav: expected a non-negative integer, found '" + file.field(uav_field) + "'");
     }
     const int uav = static_cast<int>(*uav_value);
     auto [it, inserted] = by_uav.try_emplace(uav);
     Track& track = it->second;
     if (inserted) {
       track.uav = uav;
-      track.id = id_field ? std::string(trim(fields[*id_field])) : std::to_string(uav);
+      track.id = id_field ? std::string(trim(file.field(*id_field))) : std::to_string(uav);
     }
     for (std::size_t c = 0; c < kNumCols; ++c) {
       double v = std::numeric_limits<double>::quiet_NaN();
       if (col_field[c]) {
-        const auto parsed = parseNumber(fields[*col_field[c]]);
-        if (!parsed) {
-          fail(csv, line_no, std::string(kColumnNames[c]) + ": not a number: '" + fields[*col_field[c]] + "'");
-        }
+        const auto parsed = parseNumber(file.field(*col_field[c]));
+        if (!parsed) file.error(std::string(kColumnNames[c]) + ": not a number: '" + file.field(*col_field[c]) + "'");
         v = *parsed;
       }
       track.col[c].push_back(v);
     }
-    if (!std::isfinite(track.col[0].back())) fail(csv, line_no, "t_s: expected a finite time");
+    if (!std::isfinite(track.col[0].back())) file.error("t_s: expected a finite time");
     for (std::size_t c = 0; c < kNumCats; ++c) {
       std::uint8_t code = 0;
       if (cat_field[c]) {
-        const std::string_view word = trim(fields[*cat_field[c]]);
+        const std::string_view word = trim(file.field(*cat_field[c]));
         if (!word.empty()) {
           const auto& vocab = kVocabulary[c];
           const auto w = std::find(vocab.begin(), vocab.end(), word);
@@ -157,8 +176,7 @@ Trace readTrace(const std::filesystem::path& csv) {
               if (!allowed.empty()) allowed += '|';
               allowed += v;
             }
-            fail(csv, line_no,
-                 std::string(kCategoryNames[c]) + ": '" + std::string(word) + "' is not one of " + allowed);
+            file.error(std::string(kCategoryNames[c]) + ": '" + std::string(word) + "' is not one of " + allowed);
           }
           code = static_cast<std::uint8_t>(w - vocab.begin());
         }
@@ -167,7 +185,7 @@ Trace readTrace(const std::filesystem::path& csv) {
     }
   }
 
-  if (by_uav.empty()) fail(csv, line_no, "no data rows");
+  if (by_uav.empty()) file.error("no data rows");
   if (by_uav.begin()->first != 0) fail(csv, 2, "no rows for uav 0 (the ownship)");
   Trace trace;
   for (auto& [uav, track] : by_uav) trace.tracks.push_back(std::move(track));
@@ -206,45 +224,25 @@ Run readRun(const std::filesystem::path& dir) {
 }
 
 std::vector<ReportTrack> readReports(const std::filesystem::path& csv) {
-  std::ifstream in(csv, std::ios::binary);
-  if (!in) throw std::runtime_error(csv.string() + ": cannot open");
-  std::string line;
-  std::size_t line_no = 1;
-  if (!std::getline(in, line)) fail(csv, 1, "empty file, expected a header line");
-  std::vector<std::string> fields;
-  splitLine(line, fields);
-  std::map<std::string, std::size_t, std::less<>> header;
-  for (std::size_t i = 0; i < fields.size(); ++i) header.emplace(std::string(trim(fields[i])), i);
-  const std::size_t num_fields = fields.size();
-  auto require = [&](std::string_view name) {
-    const auto it = header.find(name);
-    if (it == header.end()) fail(csv, 1, "missing required column '" + std::string(name) + "'");
-    return it->second;
-  };
-  const std::size_t t = require("t_s"), uav = require("uav"), x = require("x_m"), y = require("y_m"), z = require("z_m"),
-                    when = require("report_time_s"), seen = require("seen");
-  const auto id_it = header.find("id");
+  CsvByHeader file(csv);
+  const std::size_t t = file.require("t_s"), uav = file.require("uav"), x = file.require("x_m"),
+                    y = file.require("y_m"), z = file.require("z_m"), when = file.require("report_time_s"),
+                    seen = file.require("seen");
+  const auto id_field = file.find("id");
   std::map<int, ReportTrack> by_uav;
   auto value = [&](std::size_t field, const char* name) {
-    const auto v = parseNumber(fields[field]);
-    if (!v) fail(csv, line_no, std::string(name) + ": not a number: '" + fields[field] + "'");
+    const auto v = parseNumber(file.field(field));
+    if (!v) file.error(std::string(name) + ": not a number: '" + file.field(field) + "'");
     return *v;
   };
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (trim(line).empty()) continue;
-    if (!splitLine(line, fields)) fail(csv, line_no, "unclosed double quote");
-    if (fields.size() != num_fields) {
-      fail(csv, line_no, "expected " + std::to_string(num_fields) + " fields as in the header, found " +
-                             std::to_string(fields.size()));
-    }
+  while (file.next()) {
     const double u = value(uav, "uav");
-    if (!std::isfinite(u) || u < 0 || u != std::floor(u)) fail(csv, line_no, "uav: expected a non-negative integer");
+    if (!std::isfinite(u) || u < 0 || u != std::floor(u)) file.error("uav: expected a non-negative integer");
     ReportTrack& r = by_uav[static_cast<int>(u)];
     r.uav = static_cast<int>(u);
-    if (id_it != header.end()) r.id = std::string(trim(fields[id_it->second]));
+    if (id_field) r.id = std::string(trim(file.field(*id_field)));
     const double s = value(seen, "seen");
-    if (s != 0.0 && s != 1.0) fail(csv, line_no, "seen: expected 0 or 1");
+    if (s != 0.0 && s != 1.0) file.error("seen: expected 0 or 1");
     if (s == 0.0) {
       ++r.unseen;
       continue;
