@@ -60,13 +60,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   require(answer.empty() == blank, "a blank line, and only a blank line, gets no answer", text);
   if (blank) return 0;
   require(answer.find('\n') == std::string::npos, "an answer is one line", answer);
-  json out;
-  try {
-    out = json::parse(answer);
-  } catch (const json::exception& e) {
-    fail("every answer is JSON", answer + " (" + e.what() + ")");
-  }
-  require(out.is_object(), "every answer is a JSON object", answer);
+  const json out = parseAnswerObject(answer);
   if (out.contains("error")) {
     requireLineError(out, kLine, answer);
     return 0;

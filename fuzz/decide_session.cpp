@@ -43,13 +43,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const bool blank = std::all_of(text.begin(), text.end(), [](unsigned char ch) { return std::isspace(ch); });
     require(answer.empty() == blank, "a blank line, and only a blank line, gets no answer", text);
     if (blank) continue;
-    json out;
-    try {
-      out = json::parse(answer);
-    } catch (const json::exception& e) {
-      fail("every answer is JSON", answer + " (" + e.what() + ")");
-    }
-    require(out.is_object(), "every answer is a JSON object", answer);
+    const json out = parseAnswerObject(answer);
     if (out.contains("error")) {
       requireLineError(out, n, answer);
       continue;

@@ -61,6 +61,18 @@ inline std::string lastKey(const std::string& path) {
 }
 
 /// A service's error line: the only key is "error", and it reads "line N: <field>: <what>".
+/// An answer line parsed as the JSON object every answer must be.
+inline nlohmann::json parseAnswerObject(const std::string& answer) {
+  nlohmann::json out;
+  try {
+    out = nlohmann::json::parse(answer);
+  } catch (const nlohmann::json::exception& e) {
+    fail("every answer is JSON", answer + " (" + e.what() + ")");
+  }
+  require(out.is_object(), "every answer is a JSON object", answer);
+  return out;
+}
+
 inline void requireLineError(const nlohmann::json& out, int line_number, const std::string& raw) {
   require(out.size() == 1 && out["error"].is_string(), "an error line holds only \"error\"", raw);
   const std::string e = out["error"].get<std::string>();

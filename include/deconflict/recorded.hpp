@@ -34,12 +34,7 @@ struct RecordedSample {
   Vec3 velocity_mps = Vec3::Zero();
   Vec3 acceleration_mps2 = Vec3::Zero();
   /// Heading rate d/dt atan2(v_y, v_x) = (v_x a_y - v_y a_x) / v_h^2; 0 without horizontal speed.
-  double headingRate() const noexcept {
-    const Vec3& v = velocity_mps;
-    const Vec3& a = acceleration_mps2;
-    const double h2 = v.x() * v.x() + v.y() * v.y();
-    return h2 > 0.0 ? (v.x() * a.y() - v.y() * a.x()) / h2 : 0.0;
-  }
+  double headingRate() const noexcept { return deconflict::headingRate(velocity_mps, acceleration_mps2); }
 };
 
 /// Throws PreconditionError from `function` naming `field[k]` unless there is at least one record, every value

@@ -25,6 +25,13 @@ inline constexpr double kGravity = 9.80665;  ///< m/s^2, standard gravity used b
 constexpr double degToRad(double deg) { return deg * kPi / 180.0; }
 constexpr double radToDeg(double rad) { return rad * 180.0 / kPi; }
 
+/// Heading rate d/dt atan2(v_y, v_x) = (v_x a_y - v_y a_x) / v_h^2 of velocity v under acceleration a; 0 without
+/// horizontal speed.
+inline double headingRate(const Vec3& v, const Vec3& a) noexcept {
+  const double h2 = v.x() * v.x() + v.y() * v.y();
+  return h2 > 0.0 ? (v.x() * a.y() - v.y() * a.x()) / h2 : 0.0;
+}
+
 /// sin(u) / u, the chord factor of a turn. Below |u| = 1e-4 the series to u^4 is exact in double precision (the next
 /// term, u^6 / 5040, is under 1e-27) and avoids the 0/0 of a straight line.
 inline double sinc(double u) noexcept {

@@ -13,11 +13,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double horizontalTurnRate(const Vec3& v, const Vec3& a) noexcept {
-  const double vh2 = v.x() * v.x() + v.y() * v.y();
-  return vh2 > 0.0 ? (v.x() * a.y() - v.y() * a.x()) / vh2 : 0.0;
-}
-
 }  // namespace
 
 void TrackLogObserver::onDecision(const sim::DecisionView& d) {
@@ -75,7 +70,7 @@ std::vector<IntruderTrackLog> TrackLogObserver::finish(const std::vector<double>
     log.weight_ct.push_back(e.weight[1]);
     log.weight_ca.push_back(e.weight[2]);
     log.turn_rate_est_rad_s.push_back(e.turn_rate_rad_s);
-    log.turn_rate_true_rad_s.push_back(horizontalTurnRate(v, a));
+    log.turn_rate_true_rad_s.push_back(headingRate(v, a));
     log.acceleration_est_mps2.push_back(e.acceleration_mps2.norm());
     log.acceleration_true_mps2.push_back(a.norm());
     const std::size_t k = cpa_node[i];
