@@ -64,6 +64,14 @@ PlannedPath::PlannedPath(const Vec3& position_m, const Vec3& velocity_mps, doubl
   heading0_ = headingOf(velocity_mps);
   elevation_ = elevationOf(velocity_mps);
   heading_rate_ = heading_rate_rad_s;
+  horizontal_speed_ = speed_ * std::cos(elevation_);
+  vertical_speed_ = speed_ * std::sin(elevation_);
+  // What at() computes for a line at any t: its mid-sample heading is heading0_ + 0.5 * 0 * t (heading0_ != 0).
+  const double mid_heading = heading0_ + 0.0;
+  cos_heading0_ = std::cos(mid_heading);
+  sin_heading0_ = std::sin(mid_heading);
+  wrapped_heading0_ = wrapAngle(heading0_ + 0.0);
+  velocity0_ = velocityFrom(speed_, wrapped_heading0_, elevation_);
 }
 
 PlannedPath::PlannedPath(std::vector<TimedState> records) {
@@ -93,14 +101,24 @@ PlanSample PlannedPath::at(double t_s) const noexcept {
     s.elevation_rad = elevationOf(r.velocity_mps);
     return s;
   }
-  const double v_h = speed_ * std::cos(elevation_);
+  const double v_h = horizontal_speed_;
+  if (heading_rate_ == 0.0 && heading0_ != 0.0) {
+    // A line: the formulas below with their trigonometry from the constructor, the same bits (a heading of +/-0
+    // is left to them: heading0_ + 0.5 * 0 * t is -0 or +0 with the sign of t there).
+    PlanSample s;
+    s.position_m = p0_ + Vec3(v_h * t_s * cos_heading0_, v_h * t_s * sin_heading0_, vertical_speed_ * t_s);
+    s.heading_rad = wrapped_heading0_;
+    s.elevation_rad = elevation_;
+    s.velocity_mps = velocity0_;
+    return s;
+  }
   const double half_turn = 0.5 * heading_rate_ * t_s;
   // Chord of the helix: 2 sin(w t / 2) / w -> t as w -> 0, written so that it stays exact for a line.
   const double chord = heading_rate_ == 0.0 ? t_s : 2.0 * std::sin(half_turn) / heading_rate_;
   const double mid_heading = heading0_ + half_turn;
   PlanSample s;
   s.position_m = p0_ + Vec3(v_h * chord * std::cos(mid_heading), v_h * chord * std::sin(mid_heading),
-                            speed_ * std::sin(elevation_) * t_s);
+                            vertical_speed_ * t_s);
   s.heading_rad = wrapAngle(heading0_ + heading_rate_ * t_s);
   s.elevation_rad = elevation_;
   s.velocity_mps = velocityFrom(speed_, s.heading_rad, elevation_);
@@ -122,11 +140,14 @@ void PlannedPath::sample(double t0_s, double ds_s, std::span<Vec3> positions, st
   sampleHelix(first.position_m, first.velocity_mps, heading_rate_, ds_s, positions.first(n), velocities.first(n));
 }
 
+double PlannedPath::abeamStep(const PlanSample& g, const Vec3& position_m) noexcept {
+  return (g.position_m - position_m).dot(g.velocity_mps) / g.velocity_mps.squaredNorm();
+}
+
 double PlannedPath::abeamTime(const Vec3& position_m, double t_guess_s, int steps) const noexcept {
   double t = t_guess_s;
   for (int k = 0; k < steps; ++k) {
-    const PlanSample g = at(t);
-    const double step = (g.position_m - position_m).dot(g.velocity_mps) / g.velocity_mps.squaredNorm();
+    const double step = abeamStep(at(t), position_m);
     t -= step;
     if (!(std::abs(step) >= 1e-9)) break;
   }
@@ -139,7 +160,12 @@ double PlannedPath::headingRateAt(double t_s) const noexcept {
 }
 
 Vec3 PlannedPath::returnVelocity(double t_s, double t_sam_s, const Vec3& position_m, double gain_1_s) const noexcept {
-  return at(t_s + t_sam_s).velocity_mps + gain_1_s * (at(t_s).position_m - position_m);
+  return returnVelocity(at(t_s), at(t_s + t_sam_s), position_m, gain_1_s);
+}
+
+Vec3 PlannedPath::returnVelocity(const PlanSample& here, const PlanSample& ahead, const Vec3& position_m,
+                                 double gain_1_s) noexcept {
+  return ahead.velocity_mps + gain_1_s * (here.position_m - position_m);
 }
 
 }  // namespace deconflict::core

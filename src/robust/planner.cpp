@@ -29,6 +29,8 @@ constexpr double kSpeedStepMps = 2.0;
 // The searches after the first two (combined, speed with heading) scan their heading at this many heading steps:
 // they are reached only when heading and elevation alone found nothing, and each scans several levels.
 constexpr double kCoarseScanFactor = 2.0;
+// How far past the predicted boundary the probe of a tracked boundary steps, in units of its predicted distance.
+constexpr double kProbeOvershoot = 1.5;
 // The best-effort grid when already inside: heading offsets every 30 deg both ways, three elevations, then finer
 // offsets round the best.
 constexpr int kBestEffortHeadings = 6;  // offsets k * 30 deg, k = -6 .. 6
@@ -87,6 +89,7 @@ Planner::Planner(const PlannerParams& params, const TubeParams& tube, const mode
 
 void Planner::predict(std::span<const MotionEstimate> estimates) {
   count_ = 0;
+  binding_prediction_ = 0;
   cache_valid_ = false;
   std::fill(cache_bound_.begin(), cache_bound_.end(), -kInfinity);
   for (std::size_t i = 0; i < estimates.size(); ++i) {
@@ -115,9 +118,11 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   // minus how far this path is from it (on the Hermite curve: the nodes' distance plus 0.3 ds times the velocities'),
   // is a lower bound now. A prediction whose bound is above the smallest clearance so far cannot be the binding
   // one and is not evaluated; the others are, and give the new bounds.
+  // With one prediction there is nothing to prune (the first is always evaluated), and nothing is cached.
   const std::size_t n = path.nodes();
+  const bool pruning = count_ > 1;
   double shift = kInfinity;
-  if (cache_valid_ && cache_s_from_ == s_from && cache_nodes_ == n) {
+  if (pruning && cache_valid_ && cache_s_from_ == s_from && cache_nodes_ == n) {
     double dp = 0.0, dv = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
       dp = std::max(dp, (path.position(k) - cache_p_[k]).squaredNorm());
@@ -125,21 +130,28 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
     }
     shift = std::sqrt(dp) + kHermiteVelocityWeight * path.ds() * std::sqrt(dv);
   }
+  // The prediction that bound the last path first: its clearance is then the cutoff the others are pruned with.
   double m = kInfinity;
   binding_s_ = 0.0;
-  for (std::size_t i = 0; i < count_; ++i) {
+  std::size_t binding = binding_prediction_ < count_ ? binding_prediction_ : 0;
+  for (std::size_t j = 0; j < count_; ++j) {
+    const std::size_t i = (binding_prediction_ + j) % count_;
     const double bound = cache_bound_[i] - shift;
     if (bound >= m) {
       cache_bound_[i] = bound;
       continue;
     }
     const Clearance c = clearance(path, predictions_[i], s_from, m);
-    cache_bound_[i] = c.value_m;  // exact, or a lower bound >= m
+    // Exact below m; at or above it, known only to be >= m (a lower bound for the next path).
+    cache_bound_[i] = std::min(c.value_m, m);
     if (c.value_m < m) {
       m = c.value_m;
       binding_s_ = c.s;
+      binding = i;
     }
   }
+  binding_prediction_ = binding;
+  if (!pruning) return m - alert_m_;
   for (std::size_t k = 0; k < n; ++k) {
     cache_p_[k] = path.position(k);
     cache_v_[k] = path.velocity(k);
@@ -182,7 +194,8 @@ core::Bracket Planner::resolveBoundary(MarginOf&& margin_of, double a, double ma
 
 template <class MarginOf>
 bool Planner::smallestClear(MarginOf&& margin_of, double from, double to, double step, double lipschitz,
-                            std::optional<double> hint, double& x, double& m, int& evaluations) const noexcept {
+                            std::optional<double> hint, double hint_slope, double& x, double& m,
+                            int& evaluations) const noexcept {
   // Decide the case first: already clear at `from`; clear at the last decision's value (resolve the boundary
   // between the two: from one decision to the next it moves a little, so the secant starts close); a clear value
   // further on (scan, then resolve the boundary); or nothing clear in [from, to].
@@ -209,6 +222,7 @@ bool Planner::smallestClear(MarginOf&& margin_of, double from, double to, double
     const core::Bracket r = resolveBoundary(eval, lo, m_lo, hi, m_hi, evaluations);
     x = r.x_pos;
     m = r.f_pos;
+    boundary_slope_ = r.x_pos != r.x_neg ? std::abs((r.f_pos - r.f_neg) / (r.x_pos - r.x_neg)) : 0.0;
     binding_s_ = binding_clear;  // x_pos is the last clear value Illinois saw
     return true;
   };
@@ -216,7 +230,17 @@ bool Planner::smallestClear(MarginOf&& margin_of, double from, double to, double
     const double mh = eval(*hint);
     ++evaluations;
     if (mh >= 0.0) {
-      // The boundary lies between `from` (in conflict) and the last decision's value (clear): resolve it there.
+      // The boundary lies between `from` (in conflict) and the last decision's value (clear). It has moved little
+      // since: a step back from the value by 1.5 times its margin over the last boundary's slope lands just past
+      // it, a bracket far tighter than [from, value]; if it is still clear, the boundary is nearer `from`.
+      if (mh > kBoundaryToleranceM && hint_slope > 0.0) {
+        const double probe = *hint - dir * kProbeOvershoot * mh / hint_slope;
+        if ((probe - from) * dir > 0.0) {
+          const double mp = eval(probe);
+          ++evaluations;
+          return mp < 0.0 ? finish(probe, mp, *hint, mh) : finish(from, ma, probe, mp);
+        }
+      }
       return finish(from, ma, *hint, mh);
     } else {
       // The last decision's value is no longer clear: the scan goes on from it (what lies nearer `from` was in
@@ -287,7 +311,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   // after the look-ahead s of the binding clearance (V is common to both sides). The smaller angle alone can be a
   // trap: turning onto a course beside the intruder's clears with a small angle but keeps the conflict for minutes.
   {
-    double best = kInfinity, best_x = 0.0, best_m = 0.0;
+    double best = kInfinity, best_x = 0.0, best_m = 0.0, best_slope = 0.0;
     int best_side = 0;
     for (int side : h_sides) {
       if (side == 0) continue;
@@ -298,14 +322,16 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
         hint = side * wrapAngle(previous->command.heading_rad - g0);
       }
       double x, m;
+      boundary_slope_ = 0.0;
       if (!smallestClear([&](double d) { return holdMargin(start, {wrapAngle(g0 + side * d), th0, v0}, s_from); }, 0.0, reach(side),
-                         params_.heading_step_rad, lipschitz_angle, hint, x, m, ev))
+                         params_.heading_step_rad, lipschitz_angle, hint, hint ? previous->boundary_slope : 0.0, x, m, ev))
         continue;
       const double excursion = 2.0 * std::sin(0.5 * x) * std::max(binding_s_, t_sam_s_);
       if (excursion < best) {
         best = excursion;
         best_x = x;
         best_m = m;
+        best_slope = boundary_slope_;
         best_side = side;
       }
     }
@@ -313,6 +339,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
       r.command = {wrapAngle(g0 + best_side * best_x), th0, v0};
       r.mode = core::Mode::kHorizontal;
       r.margin_m = best_m;
+      r.boundary_slope = best_slope;
       r.side_horizontal = best_x > 0.0 ? best_side : 0;
       r.at_reference = best_x == 0.0;
       r.evaluations = ev;
@@ -321,7 +348,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   }
   // 2. Elevation, the heading and speed kept.
   {
-    double best = kInfinity, best_x = th0, best_m = 0.0;
+    double best = kInfinity, best_x = th0, best_m = 0.0, best_slope = 0.0;
     int best_side = 0;
     for (int side : v_sides) {
       if (side == 0) continue;
@@ -332,10 +359,12 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
           previous->side_vertical == side) {
         hint = previous->command.elevation_rad;
       }
+      boundary_slope_ = 0.0;
       if (smallestClear([&](double th) { return holdMargin(start, {g0, th, v0}, s_from); }, th0, target, params_.elevation_step_rad,
-                        lipschitz_angle, hint, x, m, ev) &&
+                        lipschitz_angle, hint, hint ? previous->boundary_slope : 0.0, x, m, ev) &&
           std::abs(x - th0) < best) {
         best = std::abs(x - th0);
+        best_slope = boundary_slope_;
         best_x = x;
         best_m = m;
         best_side = side;
@@ -345,6 +374,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
       r.command = {g0, best_x, v0};
       r.mode = core::Mode::kVertical;
       r.margin_m = best_m;
+      r.boundary_slope = best_slope;
       r.side_vertical = best_side;
       r.evaluations = ev;
       return r;
@@ -362,7 +392,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
           if (hs == 0) continue;
           double x, m;
           if (!smallestClear([&](double d) { return holdMargin(start, {wrapAngle(g0 + hs * d), th, v0}, s_from); }, 0.0, reach(hs),
-                             kCoarseScanFactor * params_.heading_step_rad, lipschitz_angle, std::nullopt, x, m, ev))
+                             kCoarseScanFactor * params_.heading_step_rad, lipschitz_angle, std::nullopt, 0.0, x, m, ev))
             continue;
           const double cost = x + params_.combined_elevation_weight * std::abs(th - th0);
           if (cost < best_cost) {
@@ -384,7 +414,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   // 4. Speed within the limits, the heading and elevation kept; then speed with the heading.
   for (double target : {lim.speed_min_mps, lim.speed_max_mps}) {
     double x, m;
-    if (smallestClear([&](double v) { return holdMargin(start, {g0, th0, v}, s_from); }, v0, target, kSpeedStepMps, params_.horizon_s, std::nullopt, x, m, ev)) {
+    if (smallestClear([&](double v) { return holdMargin(start, {g0, th0, v}, s_from); }, v0, target, kSpeedStepMps, params_.horizon_s, std::nullopt, 0.0, x, m, ev)) {
       r.command = {g0, th0, x};
       r.mode = core::Mode::kNone;
       r.margin_m = m;
@@ -398,7 +428,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
       if (hs == 0) continue;
       double x, m;
       if (smallestClear([&](double d) { return holdMargin(start, {wrapAngle(g0 + hs * d), th0, target}, s_from); }, 0.0, reach(hs),
-                        kCoarseScanFactor * params_.heading_step_rad, lipschitz_angle, std::nullopt, x, m, ev)) {
+                        kCoarseScanFactor * params_.heading_step_rad, lipschitz_angle, std::nullopt, 0.0, x, m, ev)) {
         r.command = {wrapAngle(g0 + hs * x), th0, target};
         r.mode = core::Mode::kHorizontal;
         r.margin_m = m;
@@ -413,7 +443,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   if (lock.horizontal != 0) {
     double x, m;
     if (smallestClear([&](double d) { return holdMargin(start, {wrapAngle(g0 - lock.horizontal * d), th0, v0}, s_from); }, 0.0, reach(-lock.horizontal),
-                      params_.heading_step_rad, lipschitz_angle, std::nullopt, x, m, ev)) {
+                      params_.heading_step_rad, lipschitz_angle, std::nullopt, 0.0, x, m, ev)) {
       r.command = {wrapAngle(g0 - lock.horizontal * x), th0, v0};
       r.mode = core::Mode::kHorizontal;
       r.margin_m = m;

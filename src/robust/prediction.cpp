@@ -144,13 +144,11 @@ void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& t
         out.path.position(k) = e.position_m + e.velocity_mps * (static_cast<double>(k) * ds);
         out.path.velocity(k) = e.velocity_mps;
       }
-      out.speed_bound_mps = e.velocity_mps.norm();
       break;
     case MotionModel::kConstantTurn: {
       const Vec3 v0(e.horizontal_speed_mps * std::cos(e.heading_rad), e.horizontal_speed_mps * std::sin(e.heading_rad),
                     e.climb_rate_mps);
       core::sampleHelix(e.position_m + e.ct_offset_m, v0, e.turn_rate_rad_s, ds, out.path.positions(), out.path.velocities());
-      out.speed_bound_mps = v0.norm();
       break;
     }
     case MotionModel::kConstantAcceleration:
@@ -159,8 +157,6 @@ void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& t
                                tables.ca_position[k] * e.acceleration_mps2;
         out.path.velocity(k) = e.ca_velocity_mps + tables.ca_velocity[k] * e.acceleration_mps2;
       }
-      // |v0 + c a|^2 is a parabola in c, and c grows with s: its largest value over the nodes is at an end.
-      out.speed_bound_mps = std::max(out.path.velocity(0).norm(), out.path.velocity(nodes - 1).norm());
       break;
   }
   const double k = tube.sigma_scale;
@@ -192,7 +188,7 @@ Sample sampleAt(const SampledPath& own, const IntruderPrediction& b, double s) n
   return {d - r.r_m, dp.dot(va - vb) - r.rate_mps * d, d};
 }
 
-Sample sampleNode(const SampledPath& own, const IntruderPrediction& b, std::size_t k) noexcept {
+inline Sample sampleNode(const SampledPath& own, const IntruderPrediction& b, std::size_t k) noexcept {
   const Vec3 dp = own.position(k) - b.path.position(k);
   const double d = dp.norm();
   return {d - b.tube[k].r_m, dp.dot(own.velocity(k) - b.path.velocity(k)) - b.tube[k].rate_mps * d, d};
@@ -202,8 +198,6 @@ Sample sampleNode(const SampledPath& own, const IntruderPrediction& b, std::size
 
 Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double s_from, double cutoff_m) noexcept {
   const std::size_t n = std::min(own.nodes(), b.path.nodes());
-  // |df/ds| <= |V_a - V_b| + r' <= this: a node far above the best cannot be followed closely by one below it.
-  const double rate_bound = own.speedBound() + b.speed_bound_mps + b.tube[n > 0 ? n - 1 : 0].rate_mps;
   Clearance best;
   if (n == 0) return best;
   const double ds = own.ds();
@@ -221,48 +215,48 @@ Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double 
     best = {prev.f, 0.0};
     k0 = 1;
   }
-  for (std::size_t k = k0; k < n; ++k) {
-    const double s = static_cast<double>(k) * ds;
-    const Sample cur = sampleNode(own, b, k);
-    if (cur.f < best.value_m) best = {cur.f, s};
-    // A local minimum inside (s_prev, s). Between nodes f falls below the lower end by at most its slope there
-    // (g / |dP|) times the interval (f' grows through the minimum): only such an interval can hold a new best.
-    if (prev.g < 0.0 && cur.g > 0.0 && std::min(prev.f, cur.f) + prev.g / prev.d * (s - s_prev) < best.value_m) {
-      // Inside a node interval (s_from aside, which starts one) both paths are cubic Hermite curves, so their
-      // difference is one cubic in the fraction x of the interval: c0 + x (c1 + x (c2 + x c3)).
-      const std::size_t j = k - 1;
-      const double h = ds;
-      const double s_j = static_cast<double>(j) * ds;
-      const Vec3 p0 = own.position(j) - b.path.position(j), v0 = h * (own.velocity(j) - b.path.velocity(j));
-      const Vec3 p1 = own.position(k) - b.path.position(k), v1 = h * (own.velocity(k) - b.path.velocity(k));
-      const Vec3 c2 = 3.0 * (p1 - p0) - 2.0 * v0 - v1, c3 = 2.0 * (p0 - p1) + v0 + v1;
-      core::illinois(
-          [&](double u) noexcept {
-            const double x = (u - s_j) / h;
-            const Vec3 dp = p0 + x * (v0 + x * (c2 + x * c3));
-            const Vec3 dv = (v0 + x * (2.0 * c2 + 3.0 * x * c3)) / h;
-            const TubeRadius r = tubeRadius(b.tube_params, *b.estimate, u);
-            const double d = dp.norm();
-            const double f = d - r.r_m;
-            if (f < best.value_m) best = {f, u};
-            return dp.dot(dv) - r.rate_mps * d;
-          },
-          core::Bracket{s_prev, prev.g, s, cur.g},
-          [](const core::Bracket& r) noexcept { return r.x_pos - r.x_neg <= kClearanceTimeTolerance; }, kMaxRootIterations);
-    }
-    prev = cur;
-    s_prev = s;
-    // Skip the nodes that cannot come below the best (or the caller's cutoff) within their look-ahead from here.
-    const double threshold = std::min(best.value_m, cutoff_m);
-    const double reach = (cur.f - threshold) / (rate_bound * ds);
-    if (reach > 3.0) {
-      const std::size_t jump = std::min(n - 1 - k, static_cast<std::size_t>(reach) - 1);
-      if (jump >= 2) {
-        k += jump;
-        s_prev = static_cast<double>(k) * ds;
-        prev = sampleNode(own, b, k);
-        if (prev.f < best.value_m) best = {prev.f, s_prev};
+  // The nodes a block at a time: first every node's sample, a loop without branches whose square roots overlap,
+  // then the scan over them (cheaper than skipping nodes, which made each depend on the last).
+  constexpr std::size_t kBlock = 32;
+  Sample block[kBlock];
+  for (std::size_t first = k0; first < n; first += kBlock) {
+    const std::size_t count = std::min(kBlock, n - first);
+    for (std::size_t i = 0; i < count; ++i) block[i] = sampleNode(own, b, first + i);
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t k = first + i;
+      const double s = static_cast<double>(k) * ds;
+      const Sample& cur = block[i];
+      if (cur.f < best.value_m) best = {cur.f, s};
+      // A local minimum inside (s_prev, s). Between nodes f falls below the lower end by at most its slope there
+      // (g / |dP|) times the interval (f' grows through the minimum): only such an interval can hold a new best,
+      // and only one that can come below the caller's cutoff needs it exactly.
+      if (prev.g < 0.0 && cur.g > 0.0 &&
+          std::min(prev.f, cur.f) + prev.g / prev.d * (s - s_prev) < std::min(best.value_m, cutoff_m)) {
+        // Inside a node interval (s_from aside, which starts one) both paths are cubic Hermite curves, so their
+        // difference is one cubic in the fraction x of the interval: c0 + x (c1 + x (c2 + x c3)).
+        const std::size_t j = k - 1;
+        const double h = ds;
+        const double s_j = static_cast<double>(j) * ds;
+        const Vec3 p0 = own.position(j) - b.path.position(j), v0 = h * (own.velocity(j) - b.path.velocity(j));
+        const Vec3 p1 = own.position(k) - b.path.position(k), v1 = h * (own.velocity(k) - b.path.velocity(k));
+        const Vec3 c2 = 3.0 * (p1 - p0) - 2.0 * v0 - v1, c3 = 2.0 * (p0 - p1) + v0 + v1;
+        core::illinois(
+            [&](double u) noexcept {
+              const double x = (u - s_j) / h;
+              const Vec3 dp = p0 + x * (v0 + x * (c2 + x * c3));
+              const Vec3 dv = (v0 + x * (2.0 * c2 + 3.0 * x * c3)) / h;
+              const TubeRadius r = tubeRadius(b.tube_params, *b.estimate, u);
+              const double d = dp.norm();
+              const double f = d - r.r_m;
+              if (f < best.value_m) best = {f, u};
+              return dp.dot(dv) - r.rate_mps * d;
+            },
+            core::Bracket{s_prev, prev.g, s, cur.g},
+            [](const core::Bracket& r) noexcept { return r.x_pos - r.x_neg <= kClearanceTimeTolerance; },
+            kMaxRootIterations);
       }
+      prev = cur;
+      s_prev = s;
     }
   }
   return best;
@@ -280,6 +274,67 @@ OwnshipKinematics kinematicsOf(const Vec3& position_m, const Vec3& velocity_mps,
   k.velocity_mps = velocity_mps;
   return k;
 }
+
+namespace {
+
+// The predictor's state under the ideal response: the heading carried as its horizontal unit vector.
+struct ArcState {
+  Vec3 p;
+  Vec3 u;  // (cos heading, sin heading, 0)
+  double speed;
+  double theta;
+  double cos_theta;
+};
+
+ArcState arcStateOf(const OwnshipKinematics& k) noexcept {
+  return {.p = k.position_m,
+          .u = Vec3(std::cos(k.heading_rad), std::sin(k.heading_rad), 0.0),
+          .speed = k.speed_mps,
+          .theta = k.elevation_rad,
+          .cos_theta = std::cos(k.elevation_rad)};
+}
+
+// `target` when within `max_step` of `from` (exactly: the hold's steady phase starts on equality), else a step towards.
+double approach(double from, double target, double max_step) noexcept {
+  if (std::abs(target - from) <= max_step) return target;
+  return target > from ? from + max_step : from - max_step;
+}
+
+// One sample of model::FixedWing under a command with the ideal response, as one arc. As setCommand: the turn wanted
+// over the sample (`turn_rad`, within the rate limit) sets the bank from the horizontal speed at the start, bounded by
+// the bank limit and by the limit rate's bank at the smallest horizontal speed the sample can reach
+// (`cos_theta_c`: cos of the clamped elevation command); the elevation and the speed move at their rates towards
+// their commands. Each half of the sample is an arc turning at g tan(bank) / V_h at its mid-point elevation and speed,
+// so that no angle is needed but the elevation's. Returns the velocity at the end.
+Vec3 idealSample(ArcState& x, double turn_rad, double theta_c, double cos_theta_c, double speed_c,
+                 const model::FixedWingLimits& lim, double t, double g_tan_bank_max) noexcept {
+  const double theta_end = approach(x.theta, theta_c, lim.elevation_rate_max_rad_s * t);
+  const double speed_end = approach(x.speed, speed_c, lim.acceleration_max_mps2 * t);
+  const double v_h_start = x.speed * x.cos_theta;
+  const double v_h_min = std::min(x.speed, std::clamp(speed_c, x.speed - lim.acceleration_max_mps2 * t,
+                                                      x.speed + lim.acceleration_max_mps2 * t)) *
+                         std::min(x.cos_theta, cos_theta_c);
+  // g tan(bank): the applied rate's, within g tan(bank_max) for both of the bank's bounds.
+  const double turn = std::clamp(turn_rad / t, -lim.turn_rate_max_rad_s, lim.turn_rate_max_rad_s);
+  const double g_tan_max = std::min(g_tan_bank_max, lim.turn_rate_max_rad_s * v_h_min);
+  const double g_tan_bank = std::clamp(turn * v_h_start, -g_tan_max, g_tan_max);
+  // Two half-sample arcs, each at its mid-point elevation and speed (both move linearly over the sample).
+  const double h = 0.5 * t;
+  for (const double f : {0.25, 0.75}) {
+    const double theta = x.theta + f * (theta_end - x.theta), speed = x.speed + f * (speed_end - x.speed);
+    const double v_h = speed * std::cos(theta);
+    Vec3 v(v_h * x.u.x(), v_h * x.u.y(), speed * std::sin(theta));
+    core::HelixStep(g_tan_bank / v_h, h).apply(x.p, v);
+    x.u = Vec3(v.x(), v.y(), 0.0) / v_h;
+  }
+  x.theta = theta_end;
+  x.speed = speed_end;
+  x.cos_theta = std::cos(theta_end);
+  const double vh_end = x.speed * x.cos_theta;
+  return {vh_end * x.u.x(), vh_end * x.u.y(), x.speed * std::sin(theta_end)};
+}
+
+}  // namespace
 
 OwnshipKinematics OwnshipPredictor::step(const OwnshipKinematics& s0, const HoldCommand& c) const noexcept {
   // The commands of model::FixedWing::setCommand.
@@ -333,7 +388,6 @@ void OwnshipPredictor::hold(const OwnshipKinematics& start, const HoldCommand& c
   out.resize(nodes);
   if (nodes == 0) return;
   const model::FixedWingLimits& lim = limits_;
-  out.setSpeedBound(std::max({start.speed_mps, std::clamp(c.speed_mps, lim.speed_min_mps, lim.speed_max_mps)}));
   OwnshipKinematics s = start;
   out.position(0) = s.position_m;
   out.velocity(0) = s.velocity_mps;
@@ -348,21 +402,36 @@ void OwnshipPredictor::hold(const OwnshipKinematics& start, const HoldCommand& c
     out.velocity(i / stride_) = v;
   };
   std::size_t i = 1;
-  // The general case, a sample at a time, while the elevation, the speed or a lagged bank are still moving.
-  for (; i <= samples; ++i) {
-    const bool level_and_steady = s.elevation_rad == theta_c && s.speed_mps == speed_c && lim.t_phi_s == 0.0 && lim.t_theta_s == 0.0;
-    if (level_and_steady) break;
-    s = step(s, c);
-    emit(i, s.position_m, s.velocity_mps);
+  if (lim.t_phi_s > 0.0 || lim.t_theta_s > 0.0) {
+    // Lagged responses: the general model, a sample at a time.
+    for (; i <= samples; ++i) {
+      s = step(s, c);
+      emit(i, s.position_m, s.velocity_mps);
+    }
+    return;
   }
-  if (i > samples) return;
-  // Then the turn at constant speed and elevation: every sample an exact arc at the commanded rate (its bank is
-  // not clipped below the rate limit, so the flown rate is the commanded one), carried by rotations.
-  const double v_h = s.speed_mps * std::cos(s.elevation_rad);
-  const double rate_max = std::min(lim.turn_rate_max_rad_s, kGravity * std::tan(lim.bank_max_rad) / v_h);
+  const double g_tan_bank_max = kGravity * std::tan(lim.bank_max_rad);
+  // While the elevation or the speed is still moving: a sample at a time (idealSample).
   Vec3 v = s.velocity_mps;
   double heading = s.heading_rad;
   Vec3 p = s.position_m;
+  if (s.elevation_rad != theta_c || s.speed_mps != speed_c) {
+    ArcState x = arcStateOf(s);
+    const Vec3 d(std::cos(c.heading_rad), std::sin(c.heading_rad), 0.0);
+    const double cos_theta_c = std::cos(theta_c);
+    for (; i <= samples && (x.theta != theta_c || x.speed != speed_c); ++i) {
+      const double turn = std::atan2(x.u.x() * d.y() - x.u.y() * d.x(), x.u.x() * d.x() + x.u.y() * d.y());
+      v = idealSample(x, turn, theta_c, cos_theta_c, speed_c, lim, t, g_tan_bank_max);
+      emit(i, x.p, v);
+    }
+    p = x.p;
+    heading = std::atan2(x.u.y(), x.u.x());
+    if (i > samples) return;
+  }
+  // Then the turn at constant speed and elevation: every sample an exact arc at the commanded rate (its bank is
+  // not clipped below the rate limit, so the flown rate is the commanded one), carried by rotations.
+  const double v_h = speed_c * std::cos(theta_c);
+  const double rate_max = std::min(lim.turn_rate_max_rad_s, g_tan_bank_max / v_h);
   // The samples at the full rate share one step.
   const double full = remainingSign(c.heading_rad - heading) * rate_max;
   const core::HelixStep full_step(full, t);
@@ -387,10 +456,17 @@ void OwnshipPredictor::hold(const OwnshipKinematics& start, const HoldCommand& c
 
 TrackingCommand trackingCommand(const core::PlannedPath& plan, const Vec3& position_m, double plan_t_guess_s,
                                 double t_sam_s, double lookahead_s) noexcept {
-  // One step (a helix's abeam point moves by a sample's worth per call, which one step follows to micrometres).
+  return trackingCommand(plan, position_m, plan_t_guess_s, plan.at(plan_t_guess_s), t_sam_s, lookahead_s);
+}
+
+TrackingCommand trackingCommand(const core::PlannedPath& plan, const Vec3& position_m, double plan_t_guess_s,
+                                const core::PlanSample& at_guess, double t_sam_s, double lookahead_s) noexcept {
+  // One step of PlannedPath::abeamTime (a helix's abeam point moves by a sample's worth per call, which one step
+  // follows to micrometres), then PlannedPath::returnVelocity.
   TrackingCommand c;
-  c.plan_t_s = plan.abeamTime(position_m, plan_t_guess_s);
-  c.velocity_mps = plan.returnVelocity(c.plan_t_s, t_sam_s, position_m, 1.0 / lookahead_s);
+  c.plan_t_s = plan_t_guess_s - core::PlannedPath::abeamStep(at_guess, position_m);
+  c.ahead = plan.at(c.plan_t_s + t_sam_s);
+  c.velocity_mps = core::PlannedPath::returnVelocity(plan.at(c.plan_t_s), c.ahead, position_m, 1.0 / lookahead_s);
   return c;
 }
 
@@ -402,20 +478,20 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
   const double t = t_sam_s_;
   const std::size_t samples = (nodes - 1) * stride_;
   const double speed_c = std::clamp(plan.speed(), lim.speed_min_mps, lim.speed_max_mps);
-  out.setSpeedBound(std::max({start.speed_mps, speed_c, plan.at(plan_t_s).velocity_mps.norm()}));
+  double tau = plan_t_s;  // the plan time of the law's last command (re-timed each sample)
+  core::PlanSample at_tau = plan.at(tau);
   out.position(0) = start.position_m;
   out.velocity(0) = start.velocity_mps;
-  double tau = plan_t_s;  // the plan time of the law's last command (re-timed each sample)
-  // Converged onto the plan at sample k: the rest of the path is the plan's, from the plan time then.
+  // Converged onto the plan at sample k: the rest of the path is the plan's, from the plan time then (its nodes by
+  // PlannedPath::sample's rotation recurrence).
   auto rest = [&](std::size_t k, double plan_t) {
-    for (std::size_t j = k / stride_ + 1; j < nodes; ++j) {
-      const core::PlanSample at = plan.at(plan_t + static_cast<double>(j * stride_ - k) * t);
-      out.position(j) = at.position_m;
-      out.velocity(j) = at.velocity_mps;
-    }
+    const std::size_t first = k / stride_ + 1;
+    if (first >= nodes) return;
+    plan.sample(plan_t + static_cast<double>(first * stride_ - k) * t, static_cast<double>(stride_) * t,
+                out.positions().subspan(first), out.velocities().subspan(first));
   };
-  auto onPlan = [&](const Vec3& p, const Vec3& v, double plan_t) {
-    const core::PlanSample here = plan.at(plan_t);
+  // `here` is the plan at the law's plan time (the last command's `ahead`).
+  auto onPlan = [&](const Vec3& p, const Vec3& v, const core::PlanSample& here) {
     return (here.position_m - p).norm() < kOnPlanM &&
            v.dot(here.velocity_mps) > std::cos(kOnPlanRad) * v.norm() * here.velocity_mps.norm();
   };
@@ -423,8 +499,9 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
     // Lagged responses: the general model, a sample at a time.
     OwnshipKinematics s = start;
     for (std::size_t k = 1; k <= samples; ++k) {
-      const TrackingCommand cmd = trackingCommand(plan, s.position_m, tau, t, lookahead_s);
+      const TrackingCommand cmd = trackingCommand(plan, s.position_m, tau, at_tau, t, lookahead_s);
       tau = cmd.plan_t_s + t;
+      at_tau = cmd.ahead;
       s = step(s, {headingOf(cmd.velocity_mps), elevationOf(cmd.velocity_mps), plan.speed()});
       if (k % stride_ == 0) {
         out.position(k / stride_) = s.position_m;
@@ -435,38 +512,26 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
   }
   // The ideal response: each sample the law's velocity d gives a turn (the angle from the horizontal velocity to
   // d's, over t_sam, within the rate limit), an elevation (d's, within the limits and the elevation rate) and the
-  // plan's speed (within the acceleration limit); the sample is flown as an arc at the mid-sample elevation and
-  // speed, the velocity carried as a vector.
-  Vec3 p = start.position_m;
-  double speed = start.speed_mps, theta = start.elevation_rad;
-  Vec3 u(std::cos(start.heading_rad), std::sin(start.heading_rad), 0.0);  // horizontal unit vector of the heading
-  const double tan_bank = std::tan(lim.bank_max_rad);
+  // plan's speed (within the acceleration limit); the sample is flown as idealSample's arcs.
+  ArcState x = arcStateOf(start);
+  const double g_tan_bank_max = kGravity * std::tan(lim.bank_max_rad);
   for (std::size_t k = 1; k <= samples; ++k) {
-    const TrackingCommand cmd = trackingCommand(plan, p, tau, t, lookahead_s);
+    const TrackingCommand cmd = trackingCommand(plan, x.p, tau, at_tau, t, lookahead_s);
     tau = cmd.plan_t_s + t;
+    at_tau = cmd.ahead;
     const Vec3& d = cmd.velocity_mps;
     const double d_h = std::sqrt(d.x() * d.x() + d.y() * d.y());
+    const Vec3& u = x.u;
     const double turn = d_h > 0.0 ? std::atan2(u.x() * d.y() - u.y() * d.x(), u.x() * d.x() + u.y() * d.y()) : 0.0;
     // Level flight on a level plan (d_z = 0) needs no elevation arithmetic.
     const double theta_c = d.z() == 0.0 ? 0.0 : std::clamp(std::atan2(d.z(), d_h), -lim.dive_max_rad, lim.climb_max_rad);
-    const double theta_end = theta + std::clamp(theta_c - theta, -lim.elevation_rate_max_rad_s * t, lim.elevation_rate_max_rad_s * t);
-    const double speed_end = speed + std::clamp(speed_c - speed, -lim.acceleration_max_mps2 * t, lim.acceleration_max_mps2 * t);
-    const double theta_mid = 0.5 * (theta + theta_end), speed_mid = 0.5 * (speed + speed_end);
-    const double v_h = speed_mid * std::cos(theta_mid);
-    const double rate_max = std::min(lim.turn_rate_max_rad_s, kGravity * tan_bank / v_h);
-    const double w = std::clamp(turn / t, -rate_max, rate_max);
-    Vec3 v(v_h * u.x(), v_h * u.y(), speed_mid * std::sin(theta_mid));
-    core::HelixStep(w, t).apply(p, v);
-    u = Vec3(v.x(), v.y(), 0.0) / v_h;
-    theta = theta_end;
-    speed = speed_end;
-    const double vh_end = speed * std::cos(theta);
-    const Vec3 v_end(vh_end * u.x(), vh_end * u.y(), speed * std::sin(theta));
+    const double cos_theta_c = d.z() == 0.0 ? 1.0 : std::cos(theta_c);
+    const Vec3 v_end = idealSample(x, turn, theta_c, cos_theta_c, speed_c, lim, t, g_tan_bank_max);
     if (k % stride_ == 0) {
-      out.position(k / stride_) = p;
+      out.position(k / stride_) = x.p;
       out.velocity(k / stride_) = v_end;
     }
-    if (onPlan(p, v_end, tau)) {
+    if (onPlan(x.p, v_end, at_tau)) {
       rest(k, tau);
       return;
     }

@@ -63,11 +63,16 @@ class PlannedPath {
   /// the error by about (distance to the path) / (turn radius)), stopping early once a step is below 1 ns. No
   /// allocation.
   double abeamTime(const Vec3& position_m, double t_guess_s, int steps = 1) const noexcept;
+  /// One of abeamTime's steps from g = at(t): the plan time t - abeamStep(g, position) (for a caller that has g).
+  static double abeamStep(const PlanSample& g, const Vec3& position_m) noexcept;
 
   /// The velocity that flies the plan and pulls back onto it: v_plan(t + t_sam) + k (p_plan(t) - p). On the plan
   /// it is the planned velocity one sample ahead, which the ideal-response model then flies exactly; off it the
   /// position error decays with a time constant of about 1 / k. Used by ES's nominal flight and the baselines.
   Vec3 returnVelocity(double t_s, double t_sam_s, const Vec3& position_m, double gain_1_s) const noexcept;
+  /// The same from here = at(t) and ahead = at(t + t_sam) (for a caller that has them).
+  static Vec3 returnVelocity(const PlanSample& here, const PlanSample& ahead, const Vec3& position_m,
+                             double gain_1_s) noexcept;
 
   /// The planned heading rate: the helix's constant rate; for a recorded path, the rate at its first record
   /// (callers that fly a recorded path for long want headingRateAt).
@@ -86,6 +91,11 @@ class PlannedPath {
   double heading0_ = 0.0;
   double elevation_ = 0.0;
   double heading_rate_ = 0.0;
+  // The trigonometry at() would otherwise repeat on every call (the same values it computes): the speed's
+  // components, and a line's heading.
+  double horizontal_speed_ = 1.0, vertical_speed_ = 0.0;
+  double cos_heading0_ = 1.0, sin_heading0_ = 0.0, wrapped_heading0_ = 0.0;
+  Vec3 velocity0_ = Vec3::UnitX();
   std::shared_ptr<const std::vector<TimedState>> records_;  // null: the closed form above
 };
 

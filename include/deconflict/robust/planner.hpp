@@ -55,6 +55,9 @@ struct PlanResult {
   bool speed_changed = false;
   bool at_reference = false;  ///< the reference command itself is clear (the command is the reference)
   int evaluations = 0;      ///< predicted paths evaluated
+  /// |d margin / d parameter| at the resolved boundary of a heading or elevation command (the secant of the last
+  /// bracket; per radian), 0 when none was resolved: the next decision's first guess of where the boundary moved.
+  double boundary_slope = 0.0;
 };
 
 /// The predictions of one decision and the searches over them.
@@ -93,10 +96,11 @@ class Planner {
 
  private:
   // The smallest change of one parameter (heading offset, elevation, speed) from `from` towards `to` whose margin is
-  // >= 0, resolved to the boundary; false when none in [from, to] is clear.
+  // >= 0, resolved to the boundary; false when none in [from, to] is clear. `hint`: the last decision's value, with
+  // `hint_slope` its boundary's |d margin / dx| (0: unknown); a resolved boundary leaves its own in boundary_slope_.
   template <class MarginOf>
   bool smallestClear(MarginOf&& margin_of, double from, double to, double step, double lipschitz,
-                     std::optional<double> hint, double& x, double& m, int& evaluations) const noexcept;
+                     std::optional<double> hint, double hint_slope, double& x, double& m, int& evaluations) const noexcept;
   template <class MarginOf>
   core::Bracket resolveBoundary(MarginOf&& margin_of, double a, double ma, double b, double mb, int& evaluations) const noexcept;
   PlanResult bestEffort(const OwnshipKinematics& start, const HoldCommand& reference, bool inside) const noexcept;
@@ -121,6 +125,8 @@ class Planner {
   mutable double cache_s_from_ = 0.0;
   mutable std::size_t cache_nodes_ = 0;
   mutable double binding_s_ = 0.0;  // look-ahead of the worst clearance of the last margin()
+  mutable std::size_t binding_prediction_ = 0;  // the prediction that gave it (margin() starts there)
+  mutable double boundary_slope_ = 0.0;         // of the last boundary smallestClear resolved
   struct Seen {
     HoldCommand command;
     double margin_m;

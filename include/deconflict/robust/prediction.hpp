@@ -61,9 +61,6 @@ class SampledPath {
   Vec3& velocity(std::size_t k) noexcept { return v_[k]; }
   const Vec3& position(std::size_t k) const noexcept { return p_[k]; }
   const Vec3& velocity(std::size_t k) const noexcept { return v_[k]; }
-  /// A bound on the speed along the path (set by whoever fills it; clearance() prunes with it).
-  double speedBound() const noexcept { return speed_bound_; }
-  void setSpeedBound(double v) noexcept { speed_bound_ = v; }
   std::span<Vec3> positions() noexcept { return {p_.data(), n_}; }
   std::span<Vec3> velocities() noexcept { return {v_.data(), n_}; }
   /// Position and velocity at s in [0, horizon] (clamped) on the Hermite interpolant.
@@ -73,7 +70,6 @@ class SampledPath {
   std::vector<Vec3> p_, v_;
   double ds_ = 1.0;
   std::size_t n_ = 0;
-  double speed_bound_ = 0.0;
 };
 
 /// What depends only on the look-ahead of a node, shared by every prediction of a decision.
@@ -92,7 +88,6 @@ struct IntruderPrediction {
   std::vector<TubeRadius> tube;      ///< per node
   const MotionEstimate* estimate = nullptr;
   TubeParams tube_params;
-  double speed_bound_mps = 0.0;      ///< the largest speed along the path
 };
 /// Fills `out` (capacity >= nodes) with model `m` of estimate `e` over `nodes` nodes (the tables built for the
 /// same nodes, tube and CA persistence).
@@ -106,8 +101,8 @@ struct Clearance {
 };
 /// Over s in [s_from, horizon] (both paths share ds and nodes). Local minima between nodes that can reach below the
 /// best node are refined in continuous time (Illinois on the derivative) to kClearanceTimeTolerance. Exact when the
-/// minimum is below `cutoff_m`; otherwise the value returned is only known to be >= cutoff_m (stretches that cannot
-/// come below it, by the speeds' bound on |df/ds|, are skipped).
+/// minimum is below `cutoff_m`; otherwise the value returned is only known to be >= cutoff_m (local minima that cannot
+/// come below it are not refined).
 Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double s_from = 0.0,
                     double cutoff_m = std::numeric_limits<double>::infinity()) noexcept;
 /// The minimum's time to this moves its value by under f'' dt^2 / 2 ~ 1e-9 m (f'' ~ V_rel^2 / d ~ 20 m/s^2).
@@ -128,9 +123,13 @@ struct HoldCommand {
 struct TrackingCommand {
   double plan_t_s = 0.0;            ///< the re-timed plan time
   Vec3 velocity_mps = Vec3::Zero();  ///< the velocity to fly (its heading and elevation are the command)
+  core::PlanSample ahead;           ///< the plan at plan_t_s + t_sam (where the next sample's guess is)
 };
 TrackingCommand trackingCommand(const core::PlannedPath& plan, const Vec3& position_m, double plan_t_guess_s,
                                 double t_sam_s, double lookahead_s) noexcept;
+/// The same with the plan at the guess given (plan.at(plan_t_guess_s), e.g. the last command's `ahead`).
+TrackingCommand trackingCommand(const core::PlannedPath& plan, const Vec3& position_m, double plan_t_guess_s,
+                                const core::PlanSample& at_guess, double t_sam_s, double lookahead_s) noexcept;
 
 /// The ownship's state as the predictor integrates it.
 struct OwnshipKinematics {
