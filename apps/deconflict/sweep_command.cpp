@@ -10,6 +10,7 @@
 
 #include <deconflict/eval/sweep.hpp>
 #include <deconflict/io/encounter_model.hpp>
+#include <deconflict/io/format.hpp>
 #include <deconflict/io/output_dir.hpp>
 #include <deconflict/io/scenario.hpp>
 #include <deconflict/io/sweep.hpp>
@@ -60,14 +61,6 @@ std::string duration(double s) {
   char buf[32];
   if (s >= 60.0) std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s / 60.0), static_cast<int>(s) % 60);
   else std::snprintf(buf, sizeof buf, "%.1fs", s);
-  return buf;
-}
-
-std::string percent(const nlohmann::ordered_json& r) {
-  if (r["rate"].is_null()) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2f%% [%.2f, %.2f]", 100.0 * r["rate"].get<double>(),
-                100.0 * r["wilson95"][0].get<double>(), 100.0 * r["wilson95"][1].get<double>());
   return buf;
 }
 
@@ -197,8 +190,8 @@ void sweep(const SweepOptions& o) {
   std::printf("  %-12s %-12s %-28s %-28s\n", "strategy", "provenance", "loss of separation [95%]", "near collision [95%]");
   for (const auto& s : summary["per_strategy"]) {
     std::printf("  %-12s %-12s %-28s %-28s\n", s["strategy"].get<std::string>().c_str(),
-                s["provenance"].get<std::string>().c_str(), percent(s["loss_of_separation"]).c_str(),
-                percent(s["near_collision"]).c_str());
+                s["provenance"].get<std::string>().c_str(), io::percentCell(s["loss_of_separation"], "%").c_str(),
+                io::percentCell(s["near_collision"], "%").c_str());
   }
   std::printf("  wall time %s (%.2f s) with %d thread(s) x %d rank(s); wrote %s/{encounters.jsonl,summary.json,summary.md}\n",
               duration(wall).c_str(), wall, o.threads, ranks.size(), dir.string().c_str());

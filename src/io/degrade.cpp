@@ -10,7 +10,6 @@
 #pragma GCC diagnostic ignored "-Wrestrict"
 #endif
 
-#include <cstdio>
 #include <string>
 
 namespace deconflict::io {
@@ -22,14 +21,6 @@ ojson rate(std::uint64_t k, std::uint64_t n, const eval::Interval& w) {
   return {{"count", k},
           {"rate", n ? roundedJson(static_cast<double>(k) / static_cast<double>(n)) : ojson(nullptr)},
           {"wilson95", ojson::array({roundedJson(w.lo), roundedJson(w.hi)})}};
-}
-
-std::string percentCell(const ojson& r) {
-  if (r["rate"].is_null()) return "-";
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "%.2f %% [%.2f, %.2f]", 100.0 * r["rate"].get<double>(),
-                100.0 * r["wilson95"][0].get<double>(), 100.0 * r["wilson95"][1].get<double>());
-  return buf;
 }
 
 std::string number(const ojson& j, const char* key, int decimals) {

@@ -28,6 +28,14 @@ std::string tableCell(const nlohmann::ordered_json& j, int decimals) {
   return buf;
 }
 
+std::string percentCell(const nlohmann::ordered_json& rate, const char* sign) {
+  if (rate["rate"].is_null()) return "-";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.2f%s [%.2f, %.2f]", 100.0 * rate["rate"].get<double>(), sign,
+                100.0 * rate["wilson95"][0].get<double>(), 100.0 * rate["wilson95"][1].get<double>());
+  return buf;
+}
+
 std::string dumpJson(const nlohmann::ordered_json& j) { return j.dump(2) + "\n"; }
 
 void writeText(const std::filesystem::path& path, const std::string& text) {

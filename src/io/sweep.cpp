@@ -355,13 +355,6 @@ std::string fmt(const ordered_json& x, int decimals = 4) {
   if (x.is_number_integer() || x.is_number_unsigned()) return x.dump();
   return tableCell(x, decimals);
 }
-std::string pct(const ordered_json& rate_json) {
-  if (rate_json["rate"].is_null()) return "-";
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "%.2f %% [%.2f, %.2f]", 100.0 * rate_json["rate"].get<double>(),
-                100.0 * rate_json["wilson95"][0].get<double>(), 100.0 * rate_json["wilson95"][1].get<double>());
-  return buf;
-}
 }  // namespace
 
 std::string sweepSummaryMarkdown(const ordered_json& j) {
@@ -380,7 +373,7 @@ std::string sweepSummaryMarkdown(const ordered_json& j) {
   for (const auto& s : j["per_strategy"]) {
     const auto& rr = s["risk_ratio_vs_none"];
     md += "| " + s["strategy"].get<std::string>() + " | " + s["provenance"].get<std::string>() + " | " +
-          pct(s["loss_of_separation"]) + " | " + pct(s["near_collision"]) + " | " +
+          percentCell(s["loss_of_separation"]) + " | " + percentCell(s["near_collision"]) + " | " +
           (rr.is_null() ? std::string("-") : fmt(rr["value"])) + " | " + fmt(s["d_min_over_r_safe"]["p01"], 3) +
           " | " + fmt(s["d_min_over_r_safe"]["p05"], 3) + " | " + fmt(s["d_min_over_r_safe"]["p50"], 3) + " |\n";
   }
@@ -394,7 +387,7 @@ std::string sweepSummaryMarkdown(const ordered_json& j) {
   for (const auto& s : j["per_strategy"]) {
     md += "| " + s["strategy"].get<std::string>() + " |";
     for (const auto& [c, g] : s["by_intruder_count"].items())
-      md += " " + pct(g["loss_of_separation"]) + " (n " + g["encounters"].dump() + ") |";
+      md += " " + percentCell(g["loss_of_separation"]) + " (n " + g["encounters"].dump() + ") |";
     md += "\n";
   }
   md += "\n## Loss of separation against an intruder, by its motion\n\n| strategy |";
@@ -405,7 +398,7 @@ std::string sweepSummaryMarkdown(const ordered_json& j) {
   md += "\n";
   for (const auto& s : j["per_strategy"]) {
     md += "| " + s["strategy"].get<std::string>() + " |";
-    for (const auto& [name, g] : s["by_intruder_motion"].items()) md += " " + pct(g["loss_of_separation"]) + " |";
+    for (const auto& [name, g] : s["by_intruder_motion"].items()) md += " " + percentCell(g["loss_of_separation"]) + " |";
     md += "\n";
   }
   md += "\n## Losses by phase at the closest approach\n\n| strategy | nominal | avoiding | holding | recovering | with infeasible samples |\n|---|---|---|---|---|---|\n";
@@ -426,7 +419,7 @@ std::string sweepSummaryMarkdown(const ordered_json& j) {
   md += "\n## Manoeuvres: how often and how far\n\nAn encounter counts when any decision leaves the nominal phase; deviation and offset (mean / p95) over those encounters.\n\n| strategy | manoeuvred | path deviation m | plan offset m |\n|---|---|---|---|\n";
   for (const auto& s : j["per_strategy"]) {
     const auto& m = s["manoeuvres"];
-    md += "| " + s["strategy"].get<std::string>() + " | " + pct(m["encounters"]) + " | " +
+    md += "| " + s["strategy"].get<std::string>() + " | " + percentCell(m["encounters"]) + " | " +
           fmt(m["path_deviation_m"]["mean"], 1) + " / " + fmt(m["path_deviation_m"]["p95"], 1) + " | " +
           fmt(m["plan_offset_m"]["mean"], 1) + " / " + fmt(m["plan_offset_m"]["p95"], 1) + " |\n";
   }

@@ -34,6 +34,9 @@ nlohmann::ordered_json parametersJson(const strategies::ParameterList& list);
 
 /// A number of a printed table with `decimals` fixed decimals; "-" for null or anything that is not a number.
 std::string tableCell(const nlohmann::ordered_json& j, int decimals);
+/// A rate as the summaries write it ({"rate", "wilson95"}), in percent with its 95 % interval: "8.50 % [5.37, 13.19]";
+/// "-" when the rate is null (nothing counted). `sign` follows the rate: the terminal's table has "%", closer.
+std::string percentCell(const nlohmann::ordered_json& rate, const char* sign = " %");
 
 /// Serialises JSON with the bytes fixed (2-space indent, trailing newline).
 std::string dumpJson(const nlohmann::ordered_json& j);
