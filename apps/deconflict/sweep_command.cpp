@@ -9,22 +9,18 @@
 #include "stop_signal.hpp"
 
 #include <deconflict/eval/sweep.hpp>
-#include <deconflict/io/encounter_model.hpp>
 #include <deconflict/io/format.hpp>
-#include <deconflict/io/output_dir.hpp>
-#include <deconflict/io/scenario.hpp>
 #include <deconflict/io/sweep.hpp>
 #include <deconflict/io/world.hpp>
 
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,30 +28,13 @@
 namespace deconflict::app {
 namespace {
 
-struct SweepOptions {
-  std::string model;
-  std::uint64_t encounters = 1000;
-  std::uint64_t seed = 1;
-  std::string strategy = "es,none";
+struct Options {
+  io::SweepOptions sweep;
   int threads = 1;
-  std::string out = "out/sweep";
-  std::string sensing;  // a preset replacing the model's sensing; empty: the model's
-  std::string resume;
-  bool force = false;
-  // Which options the command line gave (a resumed sweep refuses those that disagree with its directory).
-  bool given_model = false, given_encounters = false, given_seed = false, given_strategy = false, given_out = false;
 };
 
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
 
 std::string duration(double s) {
   char buf[32];
@@ -64,74 +43,21 @@ std::string duration(double s) {
   return buf;
 }
 
-// A resumed sweep flies with its directory's settings; an option given on the command line must agree with them.
-void requireAgreement(const SweepOptions& o, const eval::SweepSpec& spec) {
-  const auto disagree = [&](const std::string& option, const std::string& value, const std::string& recorded) {
-    throw std::runtime_error("sweep --resume " + o.resume + ": " + option + " " + value + " disagrees with the sweep's " +
-                             recorded + " (options may be left out: the directory has them)");
-  };
-  if (o.given_encounters && o.encounters != spec.encounters)
-    disagree("--encounters", std::to_string(o.encounters), std::to_string(spec.encounters));
-  if (o.given_seed && o.seed != spec.seed) disagree("--seed", std::to_string(o.seed), std::to_string(spec.seed));
-  if (o.given_strategy && splitList(o.strategy) != spec.strategies) {
-    std::string recorded;
-    for (const auto& s : spec.strategies) recorded += (recorded.empty() ? "" : ",") + s;
-    disagree("--strategy", o.strategy, recorded);
-  }
-  if (o.given_model && io::encounterModelJson(io::loadEncounterModel(o.model)) != io::encounterModelJson(spec.model))
-    disagree("--model", o.model, "model (" + o.resume + "/encounter_model.yaml)");
-  if (!o.sensing.empty() && o.sensing != spec.sensing_override)
-    disagree("--sensing", o.sensing,
-             "sensing (" + (spec.sensing_override.empty() ? "the model's" : spec.sensing_override) + ")");
-  if (o.given_out && std::filesystem::weakly_canonical(o.out) != std::filesystem::weakly_canonical(o.resume))
-    disagree("--out", o.out, "directory");
-}
-
-eval::SweepSpec specOf(const SweepOptions& o) {
-  eval::SweepSpec spec;
-  spec.model_file = o.model.empty() ? io::findScenarioFile("encounters/default.yaml").string() : o.model;
-  if (spec.model_file.empty())
-    throw std::runtime_error("scenarios/encounters/default.yaml not found above the current directory or the "
-                             "executable; pass --model");
-  spec.model = io::loadEncounterModel(spec.model_file);
-  if (!o.sensing.empty()) {
-    spec.model.sensing = io::sensingPresetOrThrow(o.sensing);
-    spec.model.validate();
-    spec.sensing_override = o.sensing;
-  }
-  spec.seed = o.seed;
-  spec.encounters = o.encounters;
-  spec.strategies = splitList(o.strategy);
-  return spec;
-}
-
-void sweep(const SweepOptions& o) {
+void sweep(const Options& o) {
   Ranks ranks;
   const auto t0 = Clock::now();
-  const std::filesystem::path dir = o.resume.empty() ? o.out : o.resume;
-  eval::SweepSpec spec;
-  std::uint64_t done = 0;                // encounters already in the directory (a resumed sweep's)
-  std::optional<io::SweepDirectory> files;  // rank 0's
+  const std::filesystem::path dir = o.sweep.resume.empty() ? o.sweep.out : o.sweep.resume;
+  io::OpenedSweep opened;  // every rank flies with the same settings; rank 0 writes
   std::string error;
   try {
-    if (!o.resume.empty()) {
-      io::SweepCheckpoint checkpoint = io::SweepDirectory::read(dir);  // every rank flies with the same settings
-      requireAgreement(o, checkpoint.spec);
-      spec = std::move(checkpoint.spec);
-      done = checkpoint.done;
-      if (ranks.rank() == 0) files = io::SweepDirectory::resume(dir);
-    } else {
-      spec = specOf(o);
-      eval::checkSweepSpec(spec);  // a bad strategy name fails before the directory is touched
-      if (ranks.rank() == 0) {
-        io::guardOutputDirectory(dir, io::sweepIdentity(io::sweepSettingsJson(spec)), o.force);
-        files = io::SweepDirectory::create(spec, dir);
-      }
-    }
+    opened = io::openSweep(o.sweep, ranks.rank() == 0);
   } catch (const std::exception& e) {
     error = e.what();
   }
   if (ranks.anyFailed(!error.empty())) throw std::runtime_error(error.empty() ? "another rank failed" : error);
+  const eval::SweepSpec& spec = opened.spec;
+  const std::uint64_t done = opened.done;
+  std::optional<io::SweepDirectory>& files = opened.files;
 
   const StopOnSignal stop;
   const std::uint64_t first = done + ranks.first(spec.encounters - done);
@@ -205,34 +131,35 @@ void sweep(const SweepOptions& o) {
 }
 
 const CommandRegistrar reg{60, [](CLI::App& root) {
-  auto opts = std::make_shared<SweepOptions>();
+  auto opts = std::make_shared<Options>();
+  io::SweepOptions& o = opts->sweep;
   CLI::App* sub = root.add_subcommand("sweep", "Monte Carlo over generated encounters; write DIR/encounters.jsonl, "
                                                "DIR/summary.json and DIR/summary.md");
-  sub->add_option("--model", opts->model, "Encounter-model YAML (default: scenarios/encounters/default.yaml)")
+  sub->add_option("--model", o.model, "Encounter-model YAML (default: scenarios/encounters/default.yaml)")
       ->check(CLI::ExistingFile);
-  sub->add_option("--encounters", opts->encounters, "Number of encounters (indices 0..N-1)")->capture_default_str();
-  sub->add_option("--seed", opts->seed, "Seed of the encounter stream")->capture_default_str();
-  sub->add_option("--strategy", opts->strategy, "Comma-separated strategy names")->capture_default_str();
+  sub->add_option("--encounters", o.encounters, "Number of encounters (indices 0..N-1)")->capture_default_str();
+  sub->add_option("--seed", o.seed, "Seed of the encounter stream")->capture_default_str();
+  sub->add_option("--strategy", o.strategy, "Comma-separated strategy names")->capture_default_str();
   sub->add_option("--threads", opts->threads, "Worker threads (TBB)")->capture_default_str();
-  sub->add_option("--out", opts->out, "Output directory")->capture_default_str();
-  sub->add_option("--sensing", opts->sensing,
+  sub->add_option("--out", o.out, "Output directory")->capture_default_str();
+  sub->add_option("--sensing", o.sensing,
                   "Sensing preset replacing the model's sensing: block (perfect, adsb-good, adsb-poor, radar)");
-  sub->add_option("--resume", opts->resume,
+  sub->add_option("--resume", o.resume,
                   "Finish the interrupted sweep in DIR with its own settings (other options may be left out; given, "
                   "they must agree)")
       ->check(CLI::ExistingDirectory);
-  sub->add_flag("--force", opts->force, "Write into DIR even if it holds another run's or sweep's outputs");
+  sub->add_flag("--force", o.force, "Write into DIR even if it holds another run's or sweep's outputs");
   sub->footer("Example: deconflict sweep --model scenarios/encounters/default.yaml --encounters 1000 --seed 1 "
               "--strategy es,none,clairvoyant --threads 2 --out out/sweep\n"
               "Under MPI: mpirun -np 2 deconflict sweep ... splits the indices across ranks; same bytes.\n"
               "Ctrl-C (SIGINT) or SIGTERM stops it with complete lines and a summary marked incomplete; "
               "deconflict sweep --resume out/sweep finishes it with the bytes of an uninterrupted sweep.");
   sub->callback([opts, sub] {
-    opts->given_model = sub->count("--model") > 0;
-    opts->given_encounters = sub->count("--encounters") > 0;
-    opts->given_seed = sub->count("--seed") > 0;
-    opts->given_strategy = sub->count("--strategy") > 0;
-    opts->given_out = sub->count("--out") > 0;
+    opts->sweep.given_model = sub->count("--model") > 0;
+    opts->sweep.given_encounters = sub->count("--encounters") > 0;
+    opts->sweep.given_seed = sub->count("--seed") > 0;
+    opts->sweep.given_strategy = sub->count("--strategy") > 0;
+    opts->sweep.given_out = sub->count("--out") > 0;
     sweep(*opts);
   });
 }};

@@ -101,4 +101,39 @@ class SweepDirectory {
 nlohmann::ordered_json writeSweep(const eval::SweepSpec& spec, const std::vector<eval::SweepRecord>& records,
                                   const std::string& jsonl, const std::filesystem::path& out_dir);
 
+/// The options of `deconflict sweep` that decide what it flies and where, as its command line spells them (with its
+/// defaults), and which of them it gave: a resumed sweep flies with its directory's settings, and a given option
+/// must agree with them.
+struct SweepOptions {
+  std::string model;  ///< encounter-model YAML; empty: scenarios/encounters/default.yaml (findScenarioFile)
+  std::uint64_t encounters = 1000;
+  std::uint64_t seed = 1;
+  std::string strategy = "es,none";  ///< comma-separated strategy names (empty ones are skipped)
+  std::string sensing;               ///< a sensing preset replacing the model's; empty: the model's (and not given)
+  std::string out = "out/sweep";     ///< a new sweep's directory
+  std::string resume;                ///< the interrupted sweep's directory, to finish; empty: a new sweep into `out`
+  bool force = false;                ///< a new sweep may write into a directory holding another run's outputs
+  bool given_model = false, given_encounters = false, given_seed = false, given_strategy = false, given_out = false;
+};
+
+/// A sweep opened to fly: its spec, how far its directory already goes, and the directory when this process writes.
+struct OpenedSweep {
+  eval::SweepSpec spec;
+  std::uint64_t done = 0;               ///< encounters [0, done) are in the directory (a resumed sweep's)
+  std::optional<SweepDirectory> files;  ///< set when opened with `write`
+};
+
+/// Opens the sweep the options ask for. Every process of a sweep opens it (they fly with the same spec); one, with
+/// `write`, also opens its directory.
+/// - options.resume set: the interrupted sweep there (SweepDirectory::read, and with `write` resume). Throws
+///   std::runtime_error "sweep --resume DIR: OPTION VALUE disagrees with the sweep's RECORDED (options may be left
+///   out: the directory has them)" for the first given option that disagrees with the directory, in the order
+///   --encounters, --seed, --strategy, --model, --sensing, --out: strategies compared as names, models as their
+///   settings, directories as canonical paths.
+/// - Else a new sweep: the model loaded, the sensing preset in place of its own, the spec checked
+///   (eval::checkSweepSpec) before the directory is touched; with `write` the directory guarded
+///   (guardOutputDirectory, options.force) and created. Throws std::runtime_error when no model is given and the
+///   default one is not found.
+OpenedSweep openSweep(const SweepOptions& options, bool write);
+
 }  // namespace deconflict::io

@@ -1,0 +1,91 @@
+// `deconflict sweep`'s options opened as a sweep: a new one's spec, or an interrupted one's directory, with which the
+// options given must agree.
+#include <deconflict/io/sweep.hpp>
+
+#include <deconflict/io/encounter_model.hpp>
+#include <deconflict/io/output_dir.hpp>
+#include <deconflict/io/scenario.hpp>
+#include <deconflict/io/world.hpp>
+
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace deconflict::io {
+
+namespace {
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+// A resumed sweep flies with its directory's settings; an option given on the command line must agree with them.
+void requireAgreement(const SweepOptions& o, const eval::SweepSpec& spec) {
+  const auto disagree = [&](const std::string& option, const std::string& value, const std::string& recorded) {
+    throw std::runtime_error("sweep --resume " + o.resume + ": " + option + " " + value + " disagrees with the sweep's " +
+                             recorded + " (options may be left out: the directory has them)");
+  };
+  if (o.given_encounters && o.encounters != spec.encounters)
+    disagree("--encounters", std::to_string(o.encounters), std::to_string(spec.encounters));
+  if (o.given_seed && o.seed != spec.seed) disagree("--seed", std::to_string(o.seed), std::to_string(spec.seed));
+  if (o.given_strategy && splitList(o.strategy) != spec.strategies) {
+    std::string recorded;
+    for (const auto& s : spec.strategies) recorded += (recorded.empty() ? "" : ",") + s;
+    disagree("--strategy", o.strategy, recorded);
+  }
+  if (o.given_model && encounterModelJson(loadEncounterModel(o.model)) != encounterModelJson(spec.model))
+    disagree("--model", o.model, "model (" + o.resume + "/encounter_model.yaml)");
+  if (!o.sensing.empty() && o.sensing != spec.sensing_override)
+    disagree("--sensing", o.sensing,
+             "sensing (" + (spec.sensing_override.empty() ? "the model's" : spec.sensing_override) + ")");
+  if (o.given_out && std::filesystem::weakly_canonical(o.out) != std::filesystem::weakly_canonical(o.resume))
+    disagree("--out", o.out, "directory");
+}
+
+eval::SweepSpec specOf(const SweepOptions& o) {
+  eval::SweepSpec spec;
+  spec.model_file = o.model.empty() ? findScenarioFile("encounters/default.yaml").string() : o.model;
+  if (spec.model_file.empty())
+    throw std::runtime_error("scenarios/encounters/default.yaml not found above the current directory or the "
+                             "executable; pass --model");
+  spec.model = loadEncounterModel(spec.model_file);
+  if (!o.sensing.empty()) {
+    spec.model.sensing = sensingPresetOrThrow(o.sensing);
+    spec.model.validate();
+    spec.sensing_override = o.sensing;
+  }
+  spec.seed = o.seed;
+  spec.encounters = o.encounters;
+  spec.strategies = splitList(o.strategy);
+  return spec;
+}
+
+}  // namespace
+
+OpenedSweep openSweep(const SweepOptions& options, bool write) {
+  OpenedSweep sweep;
+  if (!options.resume.empty()) {
+    SweepCheckpoint checkpoint = SweepDirectory::read(options.resume);
+    requireAgreement(options, checkpoint.spec);
+    sweep.spec = std::move(checkpoint.spec);
+    sweep.done = checkpoint.done;
+    if (write) sweep.files = SweepDirectory::resume(options.resume);
+  } else {
+    sweep.spec = specOf(options);
+    eval::checkSweepSpec(sweep.spec);  // a bad strategy name fails before the directory is touched
+    if (write) {
+      guardOutputDirectory(options.out, sweepIdentity(sweepSettingsJson(sweep.spec)), options.force);
+      sweep.files = SweepDirectory::create(sweep.spec, options.out);
+    }
+  }
+  return sweep;
+}
+
+}  // namespace deconflict::io
