@@ -3,6 +3,8 @@
 // gathered on rank 0. Started by hand (or built without MPI) it is one rank and never touches MPI.
 #include <cstdint>
 #include <cstring>
+#include <exception>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -37,6 +39,19 @@ class Ranks {
 
   // Every rank learns whether any rank failed (so none waits forever in a gather).
   bool anyFailed(bool failed) const;
+
+  // Runs `step` on this rank; when it threw on any rank, every rank throws (this rank's message, else "another rank
+  // failed"), so that none goes on to wait forever in a gather.
+  template <class Step>
+  void together(const Step& step) const {
+    std::string error;
+    try {
+      step();
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    if (anyFailed(!error.empty())) throw std::runtime_error(error.empty() ? "another rank failed" : error);
+  }
 
  private:
   int rank_ = 0;

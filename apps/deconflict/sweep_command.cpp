@@ -5,8 +5,8 @@
 // depend only on the records in index order, so 1 thread, T threads, K ranks and an interrupted-then-resumed sweep
 // give the same bytes. SIGINT or SIGTERM stops it with complete lines and a summary of what was done.
 #include "commands.hpp"
-#include "mpi_ranks.hpp"
 #include "stop_signal.hpp"
+#include "sweep_ranks.hpp"
 
 #include <deconflict/eval/sweep.hpp>
 #include <deconflict/io/format.hpp>
@@ -20,10 +20,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <optional>
-#include <stdexcept>
 #include <string>
-#include <vector>
 
 namespace deconflict::app {
 namespace {
@@ -48,66 +45,19 @@ void sweep(const Options& o) {
   const auto t0 = Clock::now();
   const std::filesystem::path dir = o.sweep.resume.empty() ? o.sweep.out : o.sweep.resume;
   io::OpenedSweep opened;  // every rank flies with the same settings; rank 0 writes
-  std::string error;
-  try {
-    opened = io::openSweep(o.sweep, ranks.rank() == 0);
-  } catch (const std::exception& e) {
-    error = e.what();
-  }
-  if (ranks.anyFailed(!error.empty())) throw std::runtime_error(error.empty() ? "another rank failed" : error);
-  const eval::SweepSpec& spec = opened.spec;
-  const std::uint64_t done = opened.done;
-  std::optional<io::SweepDirectory>& files = opened.files;
-
+  ranks.together([&] { opened = io::openSweep(o.sweep, ranks.rank() == 0); });
+  const auto progress = [&](std::uint64_t n, std::uint64_t total) {
+    const double rate = static_cast<double>(n) / secondsSince(t0);
+    std::fprintf(stderr, "\r  %llu/%llu encounters (rank 0), %.0f/s, ETA %s   ", static_cast<unsigned long long>(n),
+                 static_cast<unsigned long long>(total), rate, duration(static_cast<double>(total - n) / rate).c_str());
+    if (n == total) std::fprintf(stderr, "\n");
+  };
+  const bool show = ranks.rank() == 0 && isatty(STDERR_FILENO);
   const StopOnSignal stop;
-  const std::uint64_t first = done + ranks.first(spec.encounters - done);
-  const std::uint64_t last = done + ranks.last(spec.encounters - done);
-  eval::SweepSlice slice;
-  try {
-    const bool show = ranks.rank() == 0 && isatty(STDERR_FILENO);
-    auto progress = [&](std::uint64_t n, std::uint64_t total) {
-      const double rate = static_cast<double>(n) / secondsSince(t0);
-      std::fprintf(stderr, "\r  %llu/%llu encounters (rank 0), %.0f/s, ETA %s   ", static_cast<unsigned long long>(n),
-                   static_cast<unsigned long long>(total), rate,
-                   duration(static_cast<double>(total - n) / rate).c_str());
-      if (n == total) std::fprintf(stderr, "\n");
-    };
-    eval::SweepControl control{.stop = stop.flag(), .commit = {}};
-    // One process writes each block as it is done; ranks gather at the end, and rank 0 writes then.
-    if (ranks.size() == 1) {
-      control.commit = [&](std::uint64_t, std::uint64_t to, std::span<const eval::SweepRecord> records,
-                           const std::string& text) { files->append(to, records, text); };
-    }
-    slice = eval::runSweep(spec, first, last, o.threads, io::encounterJsonLines(spec),
-                           show ? eval::SweepProgress(progress) : eval::SweepProgress(), control);
-  } catch (const std::exception& e) {
-    error = e.what();
-  }
-  if (ranks.anyFailed(!error.empty())) throw std::runtime_error(error.empty() ? "another rank failed" : error);
-
-  if (ranks.size() > 1) {
-    // Each rank flew a prefix of its slice (all of it unless stopped); what is written is the part of their
-    // concatenation that is a prefix of the whole range: after a rank that stopped early, the later ranks' work is
-    // dropped (and flown again on resume).
-    const std::vector<std::uint64_t> extents =
-        ranks.gather(std::vector<std::uint64_t>{first, first + slice.done, last, slice.text.size()});
-    const std::vector<eval::SweepRecord> records = ranks.gather(slice.records);
-    const std::string text = ranks.gather(slice.text);
-    if (ranks.rank() == 0) {
-      std::uint64_t to = done;
-      std::size_t n_records = 0, n_text = 0;
-      for (std::size_t r = 0; r + 3 < extents.size(); r += 4) {
-        if (extents[r] != to) break;
-        to = extents[r + 1];
-        n_records += (extents[r + 1] - extents[r]) * spec.strategies.size();
-        n_text += extents[r + 3];
-        if (extents[r + 1] != extents[r + 2]) break;
-      }
-      files->append(to, std::span<const eval::SweepRecord>(records).first(n_records), text.substr(0, n_text));
-    }
-  }
+  flySweep(ranks, opened, o.threads, show ? eval::SweepProgress(progress) : eval::SweepProgress(), stop.flag());
   if (ranks.rank() != 0) return;
-  const auto summary = files->writeSummary();
+  const auto summary = opened.files->writeSummary();
+  const eval::SweepSpec& spec = opened.spec;
   const double wall = secondsSince(t0);
 
   std::printf("sweep: %llu encounters, seed %llu, model %s\n", static_cast<unsigned long long>(spec.encounters),
