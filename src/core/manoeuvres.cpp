@@ -24,8 +24,31 @@ constexpr double kMinScanStep_rad = degToRad(0.25);
 // heading but a gap of 4e-9 rad about the reverse one, far below the scan's floor.
 constexpr double kHalfTurnSpan = 1e9;
 // A combined candidate counts as clearing another intruder when its margin is at most this (cosine units):
-// cone margins of exactly tangent candidates are ~1e-16; a real conflict has a margin orders larger.
+// cone margins of exactly tangent candidates are ~1e-16; a real conflict has a margin orders larger while the cones
+// are wide. It is absolute, and a margin m leaves a miss short of A_t by about m range^2 / A_t: 4e-8 m at 5 km with
+// A_t = 562 m, but past range^2 / A_t = 1e6 m more than 1e-6 m, and needle-thin cones (range / A_t of 1e3-1e6, whose
+// whole margin 1 - cos(delta) ~ (A_t / range)^2 / 2 is 5e-13 at 1e6) fit inside it entirely. So a candidate that
+// passes it is also checked in distance (clearsInDistance; docs/reliability.md, finding 5).
 constexpr double kMarginTolerance = 1e-12;
+// How far short of A_t a combined candidate may leave a constrained intruder: 1e-6 m, or, for a closest approach so
+// far ahead that one ulp of the command's angles moves the miss by more, tau |V_a| 1e-15 (docs/design.md section
+// 9.3). The miss of a given velocity is R + tau V_ab, computed to about eps |R| (no cosine near 1 in it), so this
+// holds at any range.
+constexpr double kMissTolerance_m = 1e-6;
+constexpr double kAngleResolutionPerMetre = 1e-15;
+
+// Whether the ownship flying v_a (the command, as flown) leaves every constrained intruder at or beyond A_t to the
+// tolerance above. An intruder that then recedes, or has no relative motion, stays at its range, beyond A_t.
+bool clearsInDistance(const Constrained& c, const Vec3& v_a) noexcept {
+  for (int i : c.order) {
+    const IntruderState& b = c.intruders[static_cast<std::size_t>(i)];
+    const ClosestApproach ca = closestApproach(b.position_m - c.own.position_m, b.velocity_mps - v_a);
+    if (ca.approach != Approach::kClosing) continue;
+    const double tolerance = std::max(kMissTolerance_m, kAngleResolutionPerMetre * ca.tau_s * c.speed);
+    if (ca.miss_m < c.alert_m - tolerance) return false;
+  }
+  return true;
+}
 
 // `t` is dV_a / dx of the scanned angle x. With d(margin)/dx = 0 (exactly head-on, symmetric) the side is `tie`.
 int preferredSide(const IntruderState& b, const IntruderAssessment& a, const Vec3& v_a, const Vec3& t, int tie) noexcept {
@@ -168,8 +191,8 @@ Candidate solveElevation(const Constrained& c, const AvoidanceParams& p, int pre
 }
 
 // Each constrained intruder's closed form (minimal rotation of its V_ab onto its alert cone, eqs 18a-18b) is a
-// candidate; keep those inside the elevation limits that clear every other constrained intruder, then the
-// smallest change of the ownship velocity.
+// candidate; keep those inside the elevation limits that clear every other constrained intruder (in cone margin,
+// then in distance), then the smallest change of the ownship velocity.
 Candidate solveCombined(const Constrained& c, const AvoidanceParams& p) noexcept {
   const OwnshipState& own = c.own;
   Candidate out;
@@ -184,17 +207,18 @@ Candidate solveCombined(const Constrained& c, const AvoidanceParams& p) noexcept
     if (theta > p.climb_max_rad || theta < -p.dive_max_rad) continue;
     if (c.evaluate(v.velocity_mps).value > kMarginTolerance) continue;
     const double change = (v.velocity_mps - own.velocity_mps).squaredNorm();
-    if (change < best_change) {
-      best_change = change;
-      const double gamma = headingOf(v.velocity_mps);
-      // The command is its angles, flown at the current speed (which the closed form keeps only to round-off).
-      out = {.feasible = true,
-             .heading_rad = gamma,
-             .elevation_rad = theta,
-             .side_h = signOf(wrapAngle(gamma - c.gamma0)),
-             .side_v = signOf(theta - c.theta0),
-             .velocity_mps = velocityFrom(c.speed, gamma, theta)};
-    }
+    if (!(change < best_change)) continue;
+    const double gamma = headingOf(v.velocity_mps);
+    // The command is its angles, flown at the current speed (which the closed form keeps only to round-off).
+    const Vec3 flown = velocityFrom(c.speed, gamma, theta);
+    if (!clearsInDistance(c, flown)) continue;
+    best_change = change;
+    out = {.feasible = true,
+           .heading_rad = gamma,
+           .elevation_rad = theta,
+           .side_h = signOf(wrapAngle(gamma - c.gamma0)),
+           .side_v = signOf(theta - c.theta0),
+           .velocity_mps = flown};
   }
   return out;
 }

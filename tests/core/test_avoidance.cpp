@@ -6,6 +6,8 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -391,6 +393,89 @@ TEST(DecideTangency, AResolvedStateIsNoConflictAndNeverJoltsTheHeading) {
   // Round-off puts a good share of the exactly tangent states inside A_t: the coin flip the tolerance removes.
   EXPECT_GT(paper_conflicts, 100);
 }
+
+// Combined mode with needle-thin cones (range / A_t of 7e3 to 1.6e6): the states of the core_decide fuzz inputs
+// of docs/reliability.md finding 5 (fuzz/corpus/core_decide/regression_combined_needle_*.bin), with the sub-1e-30
+// noise of their coordinates set to 0 and limits of ~1e-308 rad to 0. Every one has intruders nearly dead ahead
+// at different ranges, so their cones nest: the closed form tangent to the farther (thinner) cone is the smaller
+// change, and its margin against the nearer cone, below 1e-12, once passed as clear while it left that intruder
+// short of A_t by up to 0.35 m. The command must leave every constrained intruder at or beyond A_t - 1e-6 m and the
+// binding one at A_t within section 9.3's resolution at that range (4 eps range^2 / A_t).
+struct NeedleCase {
+  const char* name;  // the regression input's name after regression_combined_needle_
+  OwnshipState own;
+  double r_safe_m;
+  double c_r;
+  bool protect_approaching;
+  double tangency_tolerance_m;
+  double climb_max_rad;
+  double dive_max_rad;
+  SideLock lock;
+  std::vector<IntruderState> intruders;
+};
+
+std::ostream& operator<<(std::ostream& os, const NeedleCase& c) { return os << c.name; }
+
+std::vector<NeedleCase> needleCases() {
+  const double limit = degToRad(30.0);
+  // The listed intruders, then `at_origin` stationary ones at the origin (the inputs repeat one there).
+  const auto with = [](std::vector<IntruderState> first, int at_origin) {
+    for (int k = 0; k < at_origin; ++k) first.push_back({});
+    return first;
+  };
+  return {
+      {"nearer_intruder_not_cleared", {{-1018166.784, 0, 0}, {0.256, 0, 0}}, 1, 0, true, 0.127, 0, 0, {-1, -1},
+       with({{{536676.352, 0, 0}, {0, 0, 0}}}, 2)},
+      {"fork_run_1", {{0, -1339969.36, 0}, {0, 1.968, 0}}, 185.32, 0, false, 1e-6, limit, limit, {},
+       with({{{0, 63.067, 0}, {0, 0, 0}}}, 3)},
+      {"fork_run_4", {{-1018150.4, 0, 0}, {10.24, 0, 0}}, 1, 0.161, true, 0.127, 0, 0, {-1, -1},
+       with({{{1976.5, 0, 0}, {0, 0, 0}}}, 3)},
+      {"fork_run_5", {{-1018166.784, 0, 0}, {0.256, 0, 0}}, 1, 0, true, 0.127, 0, 0, {0, 1},
+       with({{{-16711.936, 0, 0}, {0, 0, 0}}}, 3)},
+      {"fork_run_6", {{-1610612.736, 0, 0}, {0.25, 0, 0}}, 37.12, 0, false, 1e-6, limit, limit, {},
+       with({{{0, 0, 0}, {100, 0, 0}}, {{72.96, 0, 0}, {0, 0, 0}}}, 2)},
+      {"fork_run_7", {{-1018166.784, 0, 0}, {0.256, 0, 0}}, 1, 0, true, 0.127, 0, 0, {-1, 0},
+       with({{{1022.25, 0, 0}, {0, 0, 0}}}, 1)},
+      {"fork_run_9", {{-1018166.784, 0, 0}, {0.256, 0, 0}}, 1, 0, true, 0.111, 0, 0, {-1, -1},
+       with({{{0, 0, 0}, {0, 1, 0}}, {{4202.752, 0, 0}, {0, 0, 0}}}, 1)},
+      {"fork_run_10", {{-1018166.784, 0, 0}, {0.256, 0, 0}}, 1, 0.161, true, 0.127, 0, 0, {-1, 0},
+       with({{{151634.944, 0, 0}, {0, 0, 0}}}, 3)},
+  };
+}
+
+class DecideNeedleCones : public testing::TestWithParam<NeedleCase> {};
+
+TEST_P(DecideNeedleCones, CombinedModeLeavesEveryNestedConeAtOrBeyondAt) {
+  const NeedleCase& c = GetParam();
+  AvoidanceParams p = params(ModePolicy::kCombined);
+  p.r_safe_m = c.r_safe_m;
+  p.c_r = c.c_r;
+  p.protect_approaching = c.protect_approaching;
+  p.tangency_tolerance_m = c.tangency_tolerance_m;
+  p.climb_max_rad = c.climb_max_rad;
+  p.dive_max_rad = c.dive_max_rad;
+  const double alert = p.alertThreshold();
+  const Result r = run(c.own, c.intruders, p, c.lock);
+  ASSERT_TRUE(r.d.conflict);
+  ASSERT_EQ(r.d.command.status, Status::kOk);
+  const Vec3 v = commanded(c.own, r.d);
+  double worst = 1e300;
+  double resolution = kTangencyTolerance_m;
+  for (std::size_t k = 0; k < r.d.priority_count; ++k) {
+    const std::size_t i = static_cast<std::size_t>(r.priority[k]);
+    if (!p.protect_approaching && !r.assessments[i].conflict) continue;
+    const double miss = missAfter(c.own, c.intruders[i], v);
+    EXPECT_GE(miss, alert - kTangencyTolerance_m) << "intruder " << i << " left inside A_t";
+    worst = std::min(worst, miss);
+    const double range = r.assessments[i].range_m;
+    resolution = std::max(resolution, 4.0 * std::numeric_limits<double>::epsilon() * range * range / alert);
+  }
+  EXPECT_LE(worst, alert + resolution) << "the binding intruder is not at A_t";
+  EXPECT_NEAR(r.d.command.predicted_min_miss_m, worst, 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(FuzzInputs, DecideNeedleCones, testing::ValuesIn(needleCases()),
+                         [](const testing::TestParamInfo<NeedleCase>& info) { return std::string(info.param.name); });
 
 // The message of the PreconditionError that `f` throws. A test failure when it throws nothing (or something
 // else, which gtest reports as an uncaught exception).
