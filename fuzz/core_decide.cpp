@@ -8,10 +8,11 @@
 //   intruders, the conflicting ones first, and most_urgent is the first of them;
 // - when the status is ok and there is a conflict, flying the commanded velocity at constant speed leaves every
 //   constrained intruder at or beyond A_t - 1e-6 m, the binding one at A_t within 1e-6 m (or, for a closest
-//   approach so far ahead that one ulp of the angle moves the miss more, within tau |V_a| 1e-15: docs/design.md
-//   section 9.3), and the reported predicted miss is that miss (when the ownship's elevation is inside the limits;
-//   past them the command may be the nearest limit, clearing by more); an infeasible status means no such command was
-//   found, so its best effort misses A_t.
+//   approach so far ahead that one ulp of the angle moves the miss more, within tau |V_a| 1e-15, and far away within
+//   the resolution of a cone margin: docs/design.md section 9.3), and the reported predicted miss is that miss (when
+//   the ownship's elevation is inside the limits; past them the command may be the nearest limit, clearing by more;
+//   and no intruder need be at A_t when the command leaves one without relative motion); an infeasible status means
+//   no such command was found, so its best effort misses A_t.
 #include "fuzz_support.hpp"
 
 #include <deconflict/bounds.hpp>
@@ -150,13 +151,16 @@ void checkDecision(const OwnshipState& own, const std::vector<IntruderState>& in
   const std::size_t constrained = p.protect_approaching ? d.priority_count : conflicting;
   const double alert = p.alertThreshold();
   double worst = std::numeric_limits<double>::infinity(), resolution = 0.0;
+  bool co_moving = false;  // some constrained intruder left without relative motion
   for (std::size_t k = 0; k < constrained; ++k) {
     const IntruderState& b = intruders[static_cast<std::size_t>(priority[k])];
     worst = std::min(worst, missAfter(own, b, v));
     const ClosestApproach ca = closestApproach(b.position_m - own.position_m, b.velocity_mps - v);
+    co_moving = co_moving || ca.approach == Approach::kNoRelativeMotion;
     resolution = std::max(resolution, std::max(ca.tau_s, 0.0) * v.norm() * 1e-15);
-    // The miss itself resolves to about |R|^2 eps / A_t (it comes from |R|^2 - (R . V)^2 / |V|^2): 1.7e-6 m at
-    // 1.8e6 m of range, past the 1e-6 m (docs/design.md section 9.3; found by this target).
+    // A tangency found through cone margins resolves to about |R|^2 eps / A_t (a margin compares cosines near 1, and
+    // one ulp of it moves the miss by about |R|^2 / A_t times that): 1.7e-6 m at 1.8e6 m of range, past the 1e-6 m
+    // (docs/design.md section 9.3; found by this target).
     const double range = (b.position_m - own.position_m).norm();
     resolution = std::max(resolution, range * range * 4.0 * std::numeric_limits<double>::epsilon() / alert);
   }
@@ -167,10 +171,17 @@ void checkDecision(const OwnshipState& own, const std::vector<IntruderState>& in
     // An ownship climbing or diving past the elevation limits is first brought back to the nearest limit, and that
     // alone may clear by more than A_t: the command is then that limit, not a tangent (the first input this target
     // found, kept as corpus/core_decide/regression_own_elevation_outside_limits.bin).
+    // A command that leaves a constrained intruder without relative motion (|V_ab| below 1e-6 m/s: design.md section
+    // 4.1) leaves it at its range, so the binding one need not be at A_t. Against an intruder flying almost as the
+    // ownship does, the command that clears (the smallest change, or the first clear point of the best effort's path)
+    // can be such a command: a V_ab on the cone but slower than 1e-6 m/s, or the co-moving velocity itself where V_ab
+    // passes through zero and its direction jumps from inside the cone to outside (docs/reliability.md finding 6;
+    // corpus/core_decide/regression_co_moving_*.bin).
     const double theta = elevationOf(own.velocity_mps);
     if (theta <= p.climb_max_rad && theta >= -p.dive_max_rad) {
-      require(worst <= alert + tolerance, "ok: the binding intruder ends at A_t within 1e-6 m",
-              state + "; worst miss " + detail::shortest(worst) + ", A_t " + detail::shortest(alert));
+      if (!co_moving)
+        require(worst <= alert + tolerance, "ok: the binding intruder ends at A_t within 1e-6 m",
+                state + "; worst miss " + detail::shortest(worst) + ", A_t " + detail::shortest(alert));
       require(std::abs(c.predicted_min_miss_m - worst) <= tolerance, "ok: predicted_min_miss_m is the miss flown", state);
     }
   } else {

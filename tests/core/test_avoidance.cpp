@@ -477,6 +477,69 @@ TEST_P(DecideNeedleCones, CombinedModeLeavesEveryNestedConeAtOrBeyondAt) {
 INSTANTIATE_TEST_SUITE_P(FuzzInputs, DecideNeedleCones, testing::ValuesIn(needleCases()),
                          [](const testing::TestParamInfo<NeedleCase>& info) { return std::string(info.param.name); });
 
+// An intruder flying almost as the ownship does: the states of the core_decide fuzz inputs of docs/reliability.md
+// finding 6 (fuzz/corpus/core_decide/regression_co_moving_*.bin), noise below 1e-30 set to 0. The command that clears
+// leaves V_ab slower than 1e-6 m/s, which section 4.1 counts as no relative motion: the intruder stays at its range,
+// beyond A_t, and no intruder ends at A_t. In `fork_run_2` (the closed form's nearer root) and `fork_run_8` (the
+// heading scan) V_ab lies on the alert cone, tangent but slower than 1e-6 m/s; in `fork_run_3` the best effort's path
+// ends at the co-moving heading, where V_ab passes through zero and its direction jumps out of the cone.
+struct CoMovingCase {
+  const char* name;  // the regression input's name after regression_co_moving_
+  OwnshipState own;
+  double r_safe_m;
+  double c_r;
+  ModePolicy mode;
+  std::vector<IntruderState> intruders;
+  int co_moving;     // the intruder left without relative motion
+  bool on_the_cone;  // its V_ab, however slow, is tangent to its alert cone
+};
+
+std::ostream& operator<<(std::ostream& os, const CoMovingCase& c) { return os << c.name; }
+
+class DecideCoMoving : public testing::TestWithParam<CoMovingCase> {};
+
+TEST_P(DecideCoMoving, OkLeavesTheCoMovingIntruderAtItsRange) {
+  const CoMovingCase& c = GetParam();
+  AvoidanceParams p = params(c.mode);
+  p.r_safe_m = c.r_safe_m;
+  p.c_r = c.c_r;
+  const double alert = p.alertThreshold();
+  const Result r = run(c.own, c.intruders, p);
+  ASSERT_TRUE(r.d.conflict);
+  ASSERT_EQ(r.d.command.status, Status::kOk);
+  const Vec3 v = commanded(c.own, r.d);
+  double worst = 1e300;
+  for (std::size_t i = 0; i < c.intruders.size(); ++i) {
+    if (!r.assessments[i].conflict) continue;
+    const double miss = missAfter(c.own, c.intruders[i], v);
+    EXPECT_GT(miss, alert) << "intruder " << i;
+    worst = std::min(worst, miss);
+  }
+  EXPECT_NEAR(r.d.command.predicted_min_miss_m, worst, 1e-9);
+  const IntruderState& b = c.intruders[static_cast<std::size_t>(c.co_moving)];
+  const Vec3 v_ab = b.velocity_mps - v;
+  ASSERT_TRUE(r.assessments[static_cast<std::size_t>(c.co_moving)].conflict);
+  EXPECT_LT(v_ab.squaredNorm(), kMinRelativeSpeedSq);
+  EXPECT_EQ(missAfter(c.own, b, v), r.assessments[static_cast<std::size_t>(c.co_moving)].range_m);
+  if (c.on_the_cone) {
+    // V_ab is a difference of velocities of |V_a|, so its direction resolves only to a few eps |V_a| / |V_ab|.
+    const IntruderAssessment& a = r.assessments[static_cast<std::size_t>(c.co_moving)];
+    const double resolution = 8.0 * std::numeric_limits<double>::epsilon() * v.norm() / v_ab.norm();
+    EXPECT_NEAR(v_ab.normalized().dot(a.cone_axis), a.cos_delta, resolution) << "V_ab is not tangent to the cone";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    FuzzInputs, DecideCoMoving,
+    testing::Values(CoMovingCase{"fork_run_2", {{0, 327.68, 0}, {0.25, 0, 0}}, 185.32, 0.158, ModePolicy::kCombined,
+                                 {{{0, 0, 0}, {0.512, 0, 289.125}}, {{0, 0, 0}, {0.25, 3.0517578125e-05, 0}}}, 1, true},
+                    CoMovingCase{"fork_run_3", {{-3884, 115.465, 289.125}, {289.125, 0, 0}}, 3735.552, 0,
+                                 ModePolicy::kCombined, {{{0, 0, 0.25}, {0, 0, 0}}, {{-1, 556, 0}, {0, 289.125, 0}}}, 1,
+                                 false},
+                    CoMovingCase{"fork_run_8", {{556, 556, 556}, {556, -0.001693487167401031, 0}}, 556, 0.01,
+                                 ModePolicy::kAuto, {{{0, 0, 556}, {556, 0, 0}}}, 0, true}),
+    [](const testing::TestParamInfo<CoMovingCase>& info) { return std::string(info.param.name); });
+
 // The message of the PreconditionError that `f` throws. A test failure when it throws nothing (or something
 // else, which gtest reports as an uncaught exception).
 template <class F>
