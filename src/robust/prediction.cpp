@@ -300,7 +300,7 @@ double approach(double from, double target, double max_step) noexcept {
   return target > from ? from + max_step : from - max_step;
 }
 
-// One sample of model::FixedWing under a command with the ideal response, as one arc. As setCommand: the turn wanted
+// One sample of model::FixedWing under a command with the ideal response, flown as two arcs. As setCommand: the turn wanted
 // over the sample (`turn_rad`, within the rate limit) sets the bank from the horizontal speed at the start, bounded by
 // the bank limit and by the limit rate's bank at the smallest horizontal speed the sample can reach
 // (`cos_theta_c`: cos of the clamped elevation command); the elevation and the speed move at their rates towards
@@ -311,9 +311,7 @@ Vec3 idealSample(ArcState& x, double turn_rad, double theta_c, double cos_theta_
   const double theta_end = approach(x.theta, theta_c, lim.elevation_rate_max_rad_s * t);
   const double speed_end = approach(x.speed, speed_c, lim.acceleration_max_mps2 * t);
   const double v_h_start = x.speed * x.cos_theta;
-  const double v_h_min = std::min(x.speed, std::clamp(speed_c, x.speed - lim.acceleration_max_mps2 * t,
-                                                      x.speed + lim.acceleration_max_mps2 * t)) *
-                         std::min(x.cos_theta, cos_theta_c);
+  const double v_h_min = std::min(x.speed, speed_end) * std::min(x.cos_theta, cos_theta_c);
   // g tan(bank): the applied rate's, within g tan(bank_max) for both of the bank's bounds.
   const double turn = std::clamp(turn_rad / t, -lim.turn_rate_max_rad_s, lim.turn_rate_max_rad_s);
   const double g_tan_max = std::min(g_tan_bank_max, lim.turn_rate_max_rad_s * v_h_min);
