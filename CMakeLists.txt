@@ -92,6 +92,10 @@ add_library(deconflict INTERFACE)
 add_library(deconflict::deconflict ALIAS deconflict)
 target_link_libraries(deconflict INTERFACE deconflict_report deconflict_io deconflict_eval deconflict_strategies
                       deconflict_encounters deconflict_robust deconflict_sim deconflict_model deconflict_core)
+if(DECONFLICT_SANITIZE)
+  # Instrumented libraries need the sanitizer runtimes: an installed sanitizer build passes them on to whoever links it.
+  target_link_options(deconflict INTERFACE -fsanitize=address,undefined)
+endif()
 
 add_subdirectory(apps/deconflict)
 if(DECONFLICT_PYTHON)

@@ -29,6 +29,12 @@ if(DECONFLICT_MPI AND MPIEXEC_EXECUTABLE)
            COMMAND ${CMAKE_COMMAND} -E compare_files ${CMAKE_BINARY_DIR}/test-sweep/t1/summary.json
                    ${CMAKE_BINARY_DIR}/test-sweep/mpi2/summary.json)
   set_tests_properties(SweepDeterminism.TwoMpiRanks PROPERTIES FIXTURES_SETUP sweep_mpi2 PROCESSORS 2)
+  if(DECONFLICT_SANITIZE)
+    # Open MPI does not free what MPI_Init allocates (its components are unloaded first, so LeakSanitizer cannot
+    # even name them for a suppression). Leaks are checked on the single-process sweeps above; memory errors and
+    # undefined behaviour still stop this one.
+    set_tests_properties(SweepDeterminism.TwoMpiRanks PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  endif()
   set_tests_properties(SweepDeterminism.MpiSameBytes PROPERTIES FIXTURES_REQUIRED "sweep_t1;sweep_mpi2")
 endif()
 
