@@ -38,8 +38,7 @@ struct DegradeOptions {
 
 void degrade(const DegradeOptions& o) {
   eval::DegradeSpec spec;
-  spec.model_file = o.model.empty() ? io::findScenarioFile("encounters/default.yaml").string() : o.model;
-  if (spec.model_file.empty()) throw std::runtime_error("scenarios/encounters/default.yaml not found; pass --model");
+  spec.model_file = io::encounterModelFileOrDefault(o.model);
   spec.model = io::loadEncounterModel(spec.model_file);
   spec.seed = o.seed;
   spec.encounters = o.encounters;

@@ -19,6 +19,7 @@
 #include <initializer_list>
 #include <limits>
 #include <set>
+#include <stdexcept>
 #include <string_view>
 #include <string>
 #include <system_error>
@@ -364,5 +365,15 @@ std::filesystem::path findScenarioFile(const std::filesystem::path& relative) {
 }
 
 std::filesystem::path findPaperScenarios() { return findScenarioFile("paper/case1.yaml").parent_path(); }
+
+std::string encounterModelFileOrDefault(const std::string& given) {
+  if (!given.empty()) return given;
+  const std::filesystem::path found = findScenarioFile("encounters/default.yaml");
+  if (found.empty()) {
+    throw std::runtime_error("scenarios/encounters/default.yaml not found above the current directory or the "
+                             "executable; pass --model");
+  }
+  return found.string();
+}
 
 }  // namespace deconflict::io

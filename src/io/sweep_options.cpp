@@ -51,10 +51,7 @@ void requireAgreement(const SweepOptions& o, const eval::SweepSpec& spec) {
 
 eval::SweepSpec specOf(const SweepOptions& o) {
   eval::SweepSpec spec;
-  spec.model_file = o.model.empty() ? findScenarioFile("encounters/default.yaml").string() : o.model;
-  if (spec.model_file.empty())
-    throw std::runtime_error("scenarios/encounters/default.yaml not found above the current directory or the "
-                             "executable; pass --model");
+  spec.model_file = encounterModelFileOrDefault(o.model);
   spec.model = loadEncounterModel(spec.model_file);
   if (!o.sensing.empty()) {
     spec.model.sensing = sensingPresetOrThrow(o.sensing);

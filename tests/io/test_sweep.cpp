@@ -3,6 +3,7 @@
 #include <deconflict/io/sweep.hpp>
 
 #include <deconflict/io/encounter_model.hpp>
+#include <deconflict/io/scenario.hpp>
 #include <deconflict/io/world.hpp>
 
 #include <gtest/gtest.h>
@@ -155,6 +156,17 @@ TEST(SweepOpen, ABadStrategyNameFailsBeforeTheDirectoryIsTouched) {
   o.out = dir.string();
   EXPECT_THROW((void)openSweep(o, true), std::invalid_argument);
   EXPECT_FALSE(fs::exists(dir));
+}
+
+// Without --model, sweep and degrade fly the repository's default model, found from the working directory (the
+// tests run in the build tree, inside the repository) as findScenarioFile finds files.
+TEST(SweepOpen, WithoutAModelTheDefaultOneIsFound) {
+  EXPECT_EQ(encounterModelFileOrDefault("given.yaml"), "given.yaml");
+  const fs::path found = encounterModelFileOrDefault("");
+  EXPECT_EQ(found.filename(), "default.yaml");
+  EXPECT_EQ(fs::canonical(found), fs::canonical(kModels + "/default.yaml"));
+  SweepOptions o;
+  EXPECT_EQ(fs::canonical(openSweep(o, false).spec.model_file), fs::canonical(found));
 }
 
 }  // namespace

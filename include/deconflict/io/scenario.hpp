@@ -47,5 +47,8 @@ std::filesystem::path findScenarioFile(const std::filesystem::path& relative);
 /// The scenarios/paper directory (the one holding case1.yaml), found as findScenarioFile finds files. Empty when
 /// not found.
 std::filesystem::path findPaperScenarios();
+/// The encounter model a command flies: `given` when not empty, else scenarios/encounters/default.yaml as
+/// findScenarioFile finds it. Throws std::runtime_error (ending "pass --model") when that is not found.
+std::string encounterModelFileOrDefault(const std::string& given);
 
 }  // namespace deconflict::io

@@ -105,7 +105,7 @@ nlohmann::ordered_json writeSweep(const eval::SweepSpec& spec, const std::vector
 /// defaults), and which of them it gave: a resumed sweep flies with its directory's settings, and a given option
 /// must agree with them.
 struct SweepOptions {
-  std::string model;  ///< encounter-model YAML; empty: scenarios/encounters/default.yaml (findScenarioFile)
+  std::string model;  ///< encounter-model YAML; empty: scenarios/encounters/default.yaml (encounterModelFileOrDefault)
   std::uint64_t encounters = 1000;
   std::uint64_t seed = 1;
   std::string strategy = "es,none";  ///< comma-separated strategy names (empty ones are skipped)
