@@ -24,13 +24,23 @@ inline constexpr RootScanLimits kTangencyScan{
     // A clear point whose cone margin is within this of 0 is the tangency: a few ulps of a cosine near 1. It moves
     // the relative path by about range^2 / A_t times this: 1e-10 m at 10 km, 1e-6 m at 1000 km.
     .window = 5e-16,
-    // 1e-13 rad moves a relative path by < 1e-9 m at 10 km.
+    // 1e-13 rad moves a relative path by < 1e-9 m at 10 km while the ownship turns V_ab by no more than it turns
+    // itself; where it turns it by far more (an intruder flying almost as the command does), the samples ask for
+    // a finer resolution (kMissResolution_m).
     .tolerance = 1e-13,
     .max_root_step = degToRad(30.0),
     .max_short_steps = 3,
     .max_refinement_steps = 200,
     .max_polish_steps = 8,
 };
+
+// How far from the tangency, in miss distance, the scans' refinement may stop. Near a command that flies almost as
+// an intruder does, |V_ab| is far below |V_a|: one radian of the manoeuvre turns V_ab's direction by up to
+// |dV_a/dx| / |V_ab| rad, and the limits' 1e-13 rad can then move the miss by micrometres (3735 m of range at
+// 0.01 m/s of V_ab against 289 m/s of ownship: 1e-5 m; docs/reliability.md finding 7). Each sample of
+// Constrained::evaluate gives the step in its x that moves the binding miss by at most this; ordinary geometry
+// needs more than |R| |V_a| / |V_ab| = 1e6 m before it is finer than the limits' tolerance.
+inline constexpr double kMissResolution_m = 1e-7;
 
 // Beyond this distance flown to a closest approach (tau |V_a|), a few ulps of the ownship velocity move the miss by
 // more than 1e-8 m, and the scan's rational V_a(u) and the command (angles flown at the current speed) differ by
@@ -113,9 +123,13 @@ struct Constrained {
       const double h = binding_inv_v;  // 1 / g
       const double f = binding_v_ab.dot(n);
       const double g1 = -binding_v_ab.dot(dv) * h;
-      const double gg2 = dv.squaredNorm() - binding_v_ab.dot(ddv) - g1 * g1;
+      const double dv2 = dv.squaredNorm();
+      const double gg2 = dv2 - binding_v_ab.dot(ddv) - g1 * g1;
       e.slope = marginSlopeTimesSpeedCubed(binding_v_ab, binding_v_ab.squaredNorm(), n, dv) * (h * h * h);
       e.curvature = (-ddv.dot(n) + (2.0 * dv.dot(n) * g1 + f * (2.0 * g1 * g1 - gg2) * h) * h) * h;
+      // V_ab's direction turns by at most |dv| / |V_ab| per unit of x, which moves the miss by |R| times that.
+      const double miss_per_x = cones[binding].range_m * std::sqrt(dv2) * h;
+      if (miss_per_x > 0.0) e.resolution = kMissResolution_m / miss_per_x;
     }
     return e;
   }

@@ -29,6 +29,10 @@ struct RootScanSample {
   // dx per unit of the scale the limits are given in (the ES scans give theirs in radians of the manoeuvre and
   // run in another variable): converts the floor, the longest root step and the tolerance into units of x.
   double per_unit = 1.0;
+  // The longest step in x that still resolves the crossing as finely as the caller needs (infinite: the limits'
+  // tolerance does). The refinement stops at the shorter of the two, but never below a few ulps of x: where one
+  // ulp of x moves what the caller cares about by more, that is as near as x can get.
+  double resolution = std::numeric_limits<double>::infinity();
 };
 
 // How a scan accepts a root and when it stops. Steps and tolerances are in the limits' own scale (see per_unit).
@@ -72,6 +76,13 @@ inline RootSteps stepsToRoot(const RootScanSample& e, int side, double window) n
   return {.nearest = newton, .ahead = newton > 0.0 ? newton : 0.0};
 }
 
+// The step below which the refinement of a crossing near x stops, from its latest sample e (see
+// RootScanSample::resolution).
+inline double stopStep(const RootScanSample& e, double x, const RootScanLimits& limits) noexcept {
+  return std::max(std::min(limits.tolerance * e.per_unit, e.resolution),
+                  4.0 * std::numeric_limits<double>::epsilon() * std::fabs(x));
+}
+
 // Refines the crossing inside the bracket t in [a, b], f > 0 at a and f <= 0 at b = t_b, whose sample is e_b: root
 // steps from the latest point, bisection when a step leaves the bracket or fails to halve the step before the
 // last one (f is too flat or too curved there for the model: Numerical Recipes' rtsafe). Returns the clear end
@@ -84,7 +95,7 @@ double refineBracket(const F& f, double x0, int side, double a, double t_b, cons
   RootScanSample e_p = e_b;
   double step_before_last = 2.0 * (b - a);  // so that the first two root steps may cross the whole bracket
   double last_step = 2.0 * (b - a);
-  for (std::uintmax_t k = 0; k < limits.max_refinement_steps && b - a > limits.tolerance * e_p.per_unit; ++k) {
+  for (std::uintmax_t k = 0; k < limits.max_refinement_steps && b - a > stopStep(e_p, x0 + side * b, limits); ++k) {
     double c = p + stepsToRoot(e_p, side, limits.window).nearest;
     if (!(c > a && c < b) || std::fabs(c - p) > 0.5 * std::fabs(step_before_last)) c = 0.5 * (a + b);
     step_before_last = last_step;
@@ -93,7 +104,7 @@ double refineBracket(const F& f, double x0, int side, double a, double t_b, cons
     const double step = std::fabs(c - p);
     if (e_c.value <= 0.0) {
       b = c;
-      if (e_c.value >= -limits.window || step <= limits.tolerance * e_c.per_unit) break;
+      if (e_c.value >= -limits.window || step <= stopStep(e_c, x0 + side * c, limits)) break;
     } else {
       a = c;
     }

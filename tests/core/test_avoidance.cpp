@@ -540,6 +540,75 @@ INSTANTIATE_TEST_SUITE_P(
                                  ModePolicy::kAuto, {{{0, 0, 556}, {556, 0, 0}}}, 0, true}),
     [](const testing::TestParamInfo<CoMovingCase>& info) { return std::string(info.param.name); });
 
+// An intruder flying almost as the command does, with V_ab a few cm/s against an ownship of 289 m/s: one radian of
+// the turn then turns V_ab's direction by |V_a| / |V_ab| = 3e4 rad, and a tangency refined to 1e-13 rad of heading
+// left the miss 7 um from A_t (docs/reliability.md finding 7, the core_decide input
+// fuzz/corpus/core_decide/regression_nearly_co_moving_pull_back.bin, noise below 1e-30 set to 0). The scans now refine
+// to 1e-7 m of miss. The case, then 2,000 seeded variations of it: the second intruder's velocity moved by up to
+// 5 cm/s per axis and both intruders by up to 200 m. Every `ok` answer leaves the binding intruder at A_t to 1e-6 m
+// (the resolution of one ulp of the angles, tau |V_a| 1e-15, is 1e-7 m here).
+struct NearlyCoMoving {
+  OwnshipState own{{-3884, 115.465, 289.125}, {289.125, 0, 0}};
+  std::vector<IntruderState> intruders{{{0, 0, 0.25}, {0, -1, -1}}, {{556, -22, 131.073}, {0, 289.125, 0.009000000000000001}}};
+};
+
+// The smallest miss over the constrained intruders when the command is flown, and the tolerance of the exactness
+// property for it (docs/design.md section 9.3); nothing when some intruder is left without relative motion.
+struct FlownMiss {
+  double worst = 1e300;
+  double tolerance = kTangencyTolerance_m;
+  bool co_moving = false;
+};
+FlownMiss flownMiss(const OwnshipState& own, const std::vector<IntruderState>& intruders, const AvoidanceParams& p,
+                    const Result& r) {
+  FlownMiss out;
+  const Vec3 v = commanded(own, r.d);
+  for (std::size_t k = 0; k < r.d.priority_count; ++k) {
+    const IntruderState& b = intruders[static_cast<std::size_t>(r.priority[k])];
+    if (!p.protect_approaching && !r.assessments[static_cast<std::size_t>(r.priority[k])].conflict) continue;
+    out.worst = std::min(out.worst, missAfter(own, b, v));
+    const ClosestApproach ca = closestApproach(b.position_m - own.position_m, b.velocity_mps - v);
+    out.co_moving = out.co_moving || ca.approach == Approach::kNoRelativeMotion;
+    out.tolerance = std::max(out.tolerance, std::max(ca.tau_s, 0.0) * v.norm() * 1e-15);
+  }
+  return out;
+}
+
+TEST(DecideNearlyCoMoving, FuzzInputLeavesTheBindingIntruderAtAt) {
+  const NearlyCoMoving c;
+  AvoidanceParams p = params(ModePolicy::kCombined);
+  p.r_safe_m = 3735.552;
+  p.c_r = 0.0;
+  const Result r = run(c.own, c.intruders, p);
+  ASSERT_TRUE(r.d.conflict);
+  ASSERT_EQ(r.d.command.status, Status::kOk);
+  const FlownMiss m = flownMiss(c.own, c.intruders, p, r);
+  ASSERT_FALSE(m.co_moving);
+  EXPECT_NEAR(m.worst, p.alertThreshold(), kTangencyTolerance_m);
+}
+
+TEST(DecideNearlyCoMoving, SeededVariationsLeaveTheBindingIntruderAtAt) {
+  std::mt19937_64 rng(7);
+  const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  int ok = 0;
+  for (int n = 0; n < 2000; ++n) {
+    NearlyCoMoving c;
+    for (IntruderState& b : c.intruders) b.position_m += Vec3(u(-200, 200), u(-200, 200), u(-200, 200));
+    c.intruders[1].velocity_mps += Vec3(u(-0.05, 0.05), u(-0.05, 0.05), u(-0.05, 0.05));
+    AvoidanceParams p = params(n % 2 == 0 ? ModePolicy::kCombined : ModePolicy::kAuto);
+    p.r_safe_m = 3735.552;
+    p.c_r = 0.0;
+    const Result r = run(c.own, c.intruders, p);
+    if (!r.d.conflict || r.d.command.status != Status::kOk) continue;
+    const FlownMiss m = flownMiss(c.own, c.intruders, p, r);
+    if (m.co_moving) continue;
+    ++ok;
+    EXPECT_GE(m.worst, p.alertThreshold() - m.tolerance) << "variation " << n;
+    EXPECT_LE(m.worst, p.alertThreshold() + m.tolerance) << "variation " << n;
+  }
+  EXPECT_GT(ok, 1000);
+}
+
 // The message of the PreconditionError that `f` throws. A test failure when it throws nothing (or something
 // else, which gtest reports as an uncaught exception).
 template <class F>
