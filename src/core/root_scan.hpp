@@ -30,8 +30,8 @@ struct RootScanSample {
   // run in another variable): converts the floor, the longest root step and the tolerance into units of x.
   double per_unit = 1.0;
   // The longest step in x that still resolves the crossing as finely as the caller needs (infinite: the limits'
-  // tolerance does). The refinement stops at the shorter of the two, but never below a few ulps of x: where one
-  // ulp of x moves what the caller cares about by more, that is as near as x can get.
+  // tolerance does). The refinement stops at the shorter of the two, but never below an ulp of x: where one ulp
+  // of x moves what the caller cares about by more, the neighbouring values of x are as near as it can get.
   double resolution = std::numeric_limits<double>::infinity();
 };
 
@@ -80,7 +80,7 @@ inline RootSteps stepsToRoot(const RootScanSample& e, int side, double window) n
 // RootScanSample::resolution).
 inline double stopStep(const RootScanSample& e, double x, const RootScanLimits& limits) noexcept {
   return std::max(std::min(limits.tolerance * e.per_unit, e.resolution),
-                  4.0 * std::numeric_limits<double>::epsilon() * std::fabs(x));
+                  std::numeric_limits<double>::epsilon() * std::fabs(x));
 }
 
 // Refines the crossing inside the bracket t in [a, b], f > 0 at a and f <= 0 at b = t_b, whose sample is e_b: root

@@ -544,13 +544,20 @@ INSTANTIATE_TEST_SUITE_P(
 // the turn then turns V_ab's direction by |V_a| / |V_ab| = 3e4 rad, and a tangency refined to 1e-13 rad of heading
 // left the miss 7 um from A_t (docs/reliability.md finding 7, the core_decide input
 // fuzz/corpus/core_decide/regression_nearly_co_moving_pull_back.bin, noise below 1e-30 set to 0). The scans now refine
-// to 1e-7 m of miss. The case, then 2,000 seeded variations of it: the second intruder's velocity moved by up to
-// 5 cm/s per axis and both intruders by up to 200 m. Every `ok` answer leaves the binding intruder at A_t to 1e-6 m
-// (the resolution of one ulp of the angles, tau |V_a| 1e-15, is 1e-7 m here).
+// to 1e-7 m of miss, or to the neighbouring values of their variable where one ulp of it moves the miss by more (a
+// second input, at 1.3e-4 m/s: one ulp of heading moves the miss by 1e-6 m). The first case, then 2,000 seeded
+// variations of it: the second intruder's velocity moved by 1e-5 to 0.1 m/s and both intruders by up to 200 m. Every
+// `ok` answer leaves the binding intruder at A_t to 1e-6 m, or to tau |V_a| 1e-15 (a few ulps of the angles) where
+// that is more.
 struct NearlyCoMoving {
   OwnshipState own{{-3884, 115.465, 289.125}, {289.125, 0, 0}};
   std::vector<IntruderState> intruders{{{0, 0, 0.25}, {0, -1, -1}}, {{556, -22, 131.073}, {0, 289.125, 0.009000000000000001}}};
 };
+// The second input (fuzz/corpus/core_decide/regression_nearly_co_moving_ulp.bin): the command leaves V_ab at
+// 1.3e-4 m/s, tau |V_a| is 5.4e9 m, and one ulp of heading moves the miss by 1e-6 m. Stopping 4 ulps of the path's
+// variable short left it 6 ulps of heading (5.9e-6 m) outside A_t.
+const NearlyCoMoving kSecondInput{{{-3884, 68.291, 289.125}, {289.125, 0.25, 0}},
+                                  {{{0, 0, 158.75}, {0, 0, 0}}, {{556, 0, 1.125}, {0, 289.125, 0}}}};
 
 // The smallest miss over the constrained intruders when the command is flown, and the tolerance of the exactness
 // property for it (docs/design.md section 9.3); nothing when some intruder is left without relative motion.
@@ -574,17 +581,19 @@ FlownMiss flownMiss(const OwnshipState& own, const std::vector<IntruderState>& i
   return out;
 }
 
-TEST(DecideNearlyCoMoving, FuzzInputLeavesTheBindingIntruderAtAt) {
-  const NearlyCoMoving c;
-  AvoidanceParams p = params(ModePolicy::kCombined);
-  p.r_safe_m = 3735.552;
-  p.c_r = 0.0;
-  const Result r = run(c.own, c.intruders, p);
-  ASSERT_TRUE(r.d.conflict);
-  ASSERT_EQ(r.d.command.status, Status::kOk);
-  const FlownMiss m = flownMiss(c.own, c.intruders, p, r);
-  ASSERT_FALSE(m.co_moving);
-  EXPECT_NEAR(m.worst, p.alertThreshold(), kTangencyTolerance_m);
+TEST(DecideNearlyCoMoving, FuzzInputsLeaveTheBindingIntruderAtAt) {
+  for (const NearlyCoMoving& c : {NearlyCoMoving{}, kSecondInput}) {
+    AvoidanceParams p = params(ModePolicy::kCombined);
+    p.r_safe_m = 3735.552;
+    p.c_r = 0.0;
+    const Result r = run(c.own, c.intruders, p);
+    ASSERT_TRUE(r.d.conflict);
+    ASSERT_EQ(r.d.command.status, Status::kOk);
+    const FlownMiss m = flownMiss(c.own, c.intruders, p, r);
+    ASSERT_FALSE(m.co_moving);
+    EXPECT_GE(m.worst, p.alertThreshold() - m.tolerance);
+    EXPECT_LE(m.worst, p.alertThreshold() + m.tolerance);
+  }
 }
 
 TEST(DecideNearlyCoMoving, SeededVariationsLeaveTheBindingIntruderAtAt) {
@@ -594,7 +603,9 @@ TEST(DecideNearlyCoMoving, SeededVariationsLeaveTheBindingIntruderAtAt) {
   for (int n = 0; n < 2000; ++n) {
     NearlyCoMoving c;
     for (IntruderState& b : c.intruders) b.position_m += Vec3(u(-200, 200), u(-200, 200), u(-200, 200));
-    c.intruders[1].velocity_mps += Vec3(u(-0.05, 0.05), u(-0.05, 0.05), u(-0.05, 0.05));
+    // |V_ab| from about 1e-5 to 0.1 m/s: each axis moved by up to a size drawn log-uniform over that range.
+    const double size = std::pow(10.0, u(-5.0, -1.0));
+    c.intruders[1].velocity_mps += size * Vec3(u(-1, 1), u(-1, 1), u(-1, 1));
     AvoidanceParams p = params(n % 2 == 0 ? ModePolicy::kCombined : ModePolicy::kAuto);
     p.r_safe_m = 3735.552;
     p.c_r = 0.0;
