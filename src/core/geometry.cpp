@@ -234,6 +234,10 @@ Vec3 minimalTangentDirection(const Vec3& r_los_m, const Vec3& v_ab_mps, const Ve
       if (w.norm() > 1e-6) break;
     }
   }
+  // w is a difference of nearly equal vectors when V_ab lies near the axis: its round-off along n, eps |V_ab|, is
+  // then a large part of it, and tilts e off the cone by up to sin(delta) eps / sin(psi). A second projection takes
+  // it out ("twice is enough"; docs/reliability.md finding 9).
+  w -= w.dot(n) * n;
   w.normalize();
   return cos_delta * n + sin_delta * w;
 }

@@ -577,6 +577,8 @@ FlownMiss flownMiss(const OwnshipState& own, const std::vector<IntruderState>& i
     const ClosestApproach ca = closestApproach(b.position_m - own.position_m, b.velocity_mps - v);
     out.co_moving = out.co_moving || ca.approach == Approach::kNoRelativeMotion;
     out.tolerance = std::max(out.tolerance, std::max(ca.tau_s, 0.0) * v.norm() * 1e-15);
+    const double range = (b.position_m - own.position_m).norm();
+    out.tolerance = std::max(out.tolerance, 4.0 * std::numeric_limits<double>::epsilon() * range * range / p.alertThreshold());
   }
   return out;
 }
@@ -616,6 +618,42 @@ TEST(DecideNearlyCoMoving, SeededVariationsLeaveTheBindingIntruderAtAt) {
     ++ok;
     EXPECT_GE(m.worst, p.alertThreshold() - m.tolerance) << "variation " << n;
     EXPECT_LE(m.worst, p.alertThreshold() + m.tolerance) << "variation " << n;
+  }
+  EXPECT_GT(ok, 1000);
+}
+
+// A relative velocity almost along the cone axis (an intruder nearly dead ahead): the combined mode's closed form
+// tilts V_ab off the axis in the plane of the two, and that plane's normal came from V_ab minus its part along the
+// axis, a difference of nearly equal vectors. Its round-off along the axis tilted the answer off the cone: the
+// core_decide input fuzz/corpus/core_decide/regression_combined_nearly_on_axis.bin (docs/reliability.md finding 9),
+// a stationary intruder 67 km dead ahead and 1 mm below, was left 3.1e-6 m outside A_t. Then 2,000 seeded
+// variations in `combined` mode: ranges of 5-70 km, the intruder off the ownship's axis by 1e-9 to 1e-2 of the
+// range, flying along it at up to 20 m/s. Every answer of the closed form leaves the intruder at A_t to 1e-6 m (or the
+// resolution of section 9.3 far away).
+TEST(DecideCombinedNearlyOnAxis, FuzzInputAndSeededVariationsEndAtAt) {
+  const OwnshipState own{{57.539, 0, 0.001}, {556, 0, 0}};
+  AvoidanceParams p = params(ModePolicy::kCombined);
+  p.r_safe_m = 3735.552;
+  p.c_r = 0.0;
+  std::vector<std::pair<OwnshipState, std::vector<IntruderState>>> cases{{own, {{{67109.385, 0, 0}, {0, 0, 0}}}}};
+  std::mt19937_64 rng(11);
+  const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  for (int n = 0; n < 2000; ++n) {
+    const double range = u(5e3, 7e4);
+    const double off = range * std::pow(10.0, u(-9.0, -2.0));
+    const double phi = u(-kPi, kPi);
+    const Vec3 at(range, off * std::cos(phi), off * std::sin(phi));
+    cases.push_back({{{0, 0, 0}, {u(30.0, 600.0), 0, 0}}, {{at, {u(-20.0, 20.0), 0, 0}}}});
+  }
+  int ok = 0;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const auto& [o, b] = cases[k];
+    const Result r = run(o, b, p);
+    if (!r.d.conflict || r.d.command.status != Status::kOk || r.d.command.mode != Mode::kCombined) continue;
+    ++ok;
+    const FlownMiss m = flownMiss(o, b, p, r);
+    EXPECT_GE(m.worst, p.alertThreshold() - m.tolerance) << "case " << k;
+    EXPECT_LE(m.worst, p.alertThreshold() + m.tolerance) << "case " << k;
   }
   EXPECT_GT(ok, 1000);
 }
