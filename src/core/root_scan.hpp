@@ -156,8 +156,10 @@ template <class F>
 // Refines a root found in one form of f again in another (the ES decision: the scan's rational velocity, then the
 // velocity the command is flown with): root steps from x until the value is in [-window, 0]. A step below the
 // resolution of x moves it by one ulp instead, so where one ulp of x moves f by more than the window, the answer
-// is the clear one of the two neighbouring values of x. Returns the last point with f <= 0, or x when none was
-// found within max_polish_steps.
+// is the clear one of the two neighbouring values of x. The two forms differ by round-off, so their roots lie within
+// the scan's tolerance of each other: a step that would take the polish farther than twice that from x is heading
+// for another crossing (or, where f jumps, for none) and ends it (docs/reliability.md finding 10). Returns the last
+// point with f <= 0, or x when none was found within max_polish_steps.
 template <class F>
 double polishRoot(const F& f, double x, const RootScanLimits& limits) noexcept {
   double clear = std::numeric_limits<double>::quiet_NaN();
@@ -171,6 +173,7 @@ double polishRoot(const F& f, double x, const RootScanLimits& limits) noexcept {
     const double step = stepsToRoot(e, 1, limits.window).nearest;
     if (!std::isfinite(step) || step == 0.0) break;
     const double next = p + step;
+    if (std::fabs(next - x) > 2.0 * limits.tolerance * e.per_unit) break;
     p = next != p ? next : std::nextafter(p, std::copysign(std::numeric_limits<double>::infinity(), step));
   }
   return std::isnan(clear) ? x : clear;

@@ -658,6 +658,49 @@ TEST(DecideCombinedNearlyOnAxis, FuzzInputAndSeededVariationsEndAtAt) {
   EXPECT_GT(ok, 1000);
 }
 
+// The polish of a far-ahead tangency (a closest approach beyond 1e7 m of flight) wandered: an intruder 2 km below
+// flying as the ownship does, closing at 3e-5 m/s, and a second one 1.3e6 m away that `protect_approaching` adds.
+// Where the first one's V_ab passes through zero its margin jumps, the root steps took the elevation far past the
+// dive limit to a point clear in the flown form, and the limit it was clamped back to left the first intruder at
+// 535 m, 26 m inside A_t, as `ok` (the core_decide input fuzz/corpus/core_decide/regression_polish_wandered.bin,
+// docs/reliability.md finding 10). The polish is now local. The input, then 2,000 seeded variations of its kind:
+// every `ok` answer leaves every constrained intruder at or beyond A_t - 1e-6 m.
+TEST(DecidePolishStaysLocal, FuzzInputAndSeededVariationsLeaveNoIntruderInsideAt) {
+  struct Case {
+    OwnshipState own;
+    std::vector<IntruderState> intruders;
+    ModePolicy mode;
+  };
+  std::vector<Case> cases{{{{-4.5778258952244855e-05, 5.4683415028735875e-304, 2068.25}, {556, 556, -3.0517585512868095e-05}},
+                           {{{1e-300, 1.8218573260440787e-307, 2.559255941235156e-307}, {556, 556, 0}},
+                            {{1291845.632, 0, 0}, {0, 0, 0}}},
+                           ModePolicy::kVertical}};
+  std::mt19937_64 rng(13);
+  const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  const ModePolicy modes[] = {ModePolicy::kVertical, ModePolicy::kHorizontal, ModePolicy::kAuto, ModePolicy::kCombined};
+  for (int n = 0; n < 2000; ++n) {
+    const double speed = u(30.0, 600.0), gamma = u(-kPi, kPi), far = std::pow(10.0, u(5.0, 6.3)), bearing = u(-kPi, kPi);
+    const Vec3 v_b(speed * std::cos(gamma), speed * std::sin(gamma), 0.0);
+    const double closing = std::pow(10.0, u(-5.5, -3.0)) * (u(0, 1) < 0.5 ? -1.0 : 1.0);
+    const double height = u(700.0, 3000.0) * (closing < 0.0 ? 1.0 : -1.0);  // above and sinking, or below and rising
+    cases.push_back({{{u(-1e-3, 1e-3), u(-1e-3, 1e-3), height}, v_b + Vec3(0, 0, closing)},
+                     {{{0, 0, 0}, v_b}, {{far * std::cos(bearing), far * std::sin(bearing), 0}, {0, 0, 0}}},
+                     modes[n % 4]});
+  }
+  int ok = 0;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    AvoidanceParams p = params(c.mode);
+    p.protect_approaching = true;
+    const Result r = run(c.own, c.intruders, p);
+    if (!r.d.conflict || r.d.command.status != Status::kOk) continue;
+    ++ok;
+    const FlownMiss m = flownMiss(c.own, c.intruders, p, r);
+    EXPECT_GE(m.worst, p.alertThreshold() - m.tolerance) << "case " << k;
+  }
+  EXPECT_GT(ok, 1000);
+}
+
 // The message of the PreconditionError that `f` throws. A test failure when it throws nothing (or something
 // else, which gtest reports as an uncaught exception).
 template <class F>

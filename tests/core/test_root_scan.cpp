@@ -250,8 +250,21 @@ TEST(RootScanNonFinite, ANaNInsideTheBracketIsNeverReturned) {
 
 TEST(RootScanPolish, RootStepsEndInsideTheWindowFromEitherSide) {
   const Sampled f = twoMinusSquare();
-  expectInsideTheWindow(f, polishRoot(f, 1.3, kLimits));
-  expectInsideTheWindow(f, polishRoot(f, 1.5, kLimits));
+  const double root = std::sqrt(2.0);
+  for (double offset : {-1.5 * kLimits.tolerance, -0.3 * kLimits.tolerance, 0.4 * kLimits.tolerance, 1.9 * kLimits.tolerance})
+    expectInsideTheWindow(f, polishRoot(f, root + offset, kLimits));
+}
+
+// The polish refines a root found in another form of f, which lies within the scan's tolerance: a step that would
+// take it farther than twice that from the start ends it (docs/reliability.md finding 10), with the last clear point
+// it reached, or the start.
+TEST(RootScanPolish, AStepFartherThanTwiceTheToleranceEndsIt) {
+  const Sampled f = twoMinusSquare();
+  EXPECT_EQ(polishRoot(f, 1.3, kLimits), 1.3);  // 0.11 from the root, and not clear
+  EXPECT_EQ(polishRoot(f, 1.5, kLimits), 1.5);  // clear, 0.09 past the root
+  f.sampled_at.clear();
+  polishRoot(f, 1.3, kLimits);
+  EXPECT_EQ(f.sampled_at.size(), 1u);
 }
 
 TEST(RootScanPolish, BelowTheResolutionOfXTheClearNeighbourIsReturned) {
