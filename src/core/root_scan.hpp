@@ -76,26 +76,29 @@ inline RootSteps stepsToRoot(const RootScanSample& e, int side, double window) n
   return {.nearest = newton, .ahead = newton > 0.0 ? newton : 0.0};
 }
 
-// The step below which the refinement of a crossing near x stops, from its latest sample e (see
-// RootScanSample::resolution).
-inline double stopStep(const RootScanSample& e, double x, const RootScanLimits& limits) noexcept {
-  return std::max(std::min(limits.tolerance * e.per_unit, e.resolution),
+// The step below which the refinement of a crossing near x stops, from its latest sample e and the resolution
+// asked for at the bracket's f > 0 end (see RootScanSample::resolution). Both count: a sample on the clear side
+// may take its resolution from another part of f than the one crossing (the ES scans: the binding intruder there
+// is not the one whose cone is being left; docs/reliability.md finding 11).
+inline double stopStep(const RootScanSample& e, double resolution_above, double x, const RootScanLimits& limits) noexcept {
+  return std::max(std::min({limits.tolerance * e.per_unit, e.resolution, resolution_above}),
                   std::numeric_limits<double>::epsilon() * std::fabs(x));
 }
 
-// Refines the crossing inside the bracket t in [a, b], f > 0 at a and f <= 0 at b = t_b, whose sample is e_b: root
+// Refines the crossing inside the bracket t in [a, b], f > 0 at a (whose sample is e_a) and f <= 0 at b = t_b (e_b): root
 // steps from the latest point, bisection when a step leaves the bracket or fails to halve the step before the
 // last one (f is too flat or too curved there for the model: Numerical Recipes' rtsafe). Returns the clear end
 // of the final bracket: value in [-window, 0], or within the tolerance of the crossing.
 template <class F>
-double refineBracket(const F& f, double x0, int side, double a, double t_b, const RootScanSample& e_b,
-                     const RootScanLimits& limits) noexcept {
+double refineBracket(const F& f, double x0, int side, double a, const RootScanSample& e_a, double t_b,
+                     const RootScanSample& e_b, const RootScanLimits& limits) noexcept {
+  double resolution_above = e_a.resolution;
   double b = t_b;
   double p = t_b;
   RootScanSample e_p = e_b;
   double step_before_last = 2.0 * (b - a);  // so that the first two root steps may cross the whole bracket
   double last_step = 2.0 * (b - a);
-  for (std::uintmax_t k = 0; k < limits.max_refinement_steps && b - a > stopStep(e_p, x0 + side * b, limits); ++k) {
+  for (std::uintmax_t k = 0; k < limits.max_refinement_steps && b - a > stopStep(e_p, resolution_above, x0 + side * b, limits); ++k) {
     double c = p + stepsToRoot(e_p, side, limits.window).nearest;
     if (!(c > a && c < b) || std::fabs(c - p) > 0.5 * std::fabs(step_before_last)) c = 0.5 * (a + b);
     step_before_last = last_step;
@@ -104,9 +107,10 @@ double refineBracket(const F& f, double x0, int side, double a, double t_b, cons
     const double step = std::fabs(c - p);
     if (e_c.value <= 0.0) {
       b = c;
-      if (e_c.value >= -limits.window || step <= stopStep(e_c, x0 + side * c, limits)) break;
+      if (e_c.value >= -limits.window || step <= stopStep(e_c, resolution_above, x0 + side * c, limits)) break;
     } else {
       a = c;
+      resolution_above = e_c.resolution;
     }
     p = c;
     e_p = e_c;
@@ -145,7 +149,7 @@ template <class F>
     const RootScanSample e_t = f(x0 + side * t);
     if (e_t.value <= 0.0) {
       if (e_t.value >= -limits.window || !(e_prev.value > 0.0)) return x0 + side * t;
-      return x0 + side * refineBracket(f, x0, side, t_prev, t, e_t, limits);
+      return x0 + side * refineBracket(f, x0, side, t_prev, e_prev, t, e_t, limits);
     }
     t_prev = t;
     e_prev = e_t;

@@ -701,6 +701,51 @@ TEST(DecidePolishStaysLocal, FuzzInputAndSeededVariationsLeaveNoIntruderInsideAt
   EXPECT_GT(ok, 1000);
 }
 
+// The refinement stopped on the clear side's resolution: an intruder 2 km below flying as the ownship does, closing at
+// 3e-5 m/s, so that one ulp of heading moves its miss by 5e-6 m, and a second one 1.6e6 m below climbing at 556 m/s
+// with a miss of 626 m, clear. Just past the first one's tangency its margin falls so fast that the second one's
+// sets the joint margin, and that one asked only for the resolution it needs itself: the answer stopped 290 ulps of
+// heading short, 1.5e-3 m outside A_t (the core_decide input fuzz/corpus/core_decide/regression_clear_side_resolution.bin,
+// docs/reliability.md finding 11). The bracket's f > 0 end now counts too. The input, then 2,000 seeded variations
+// of its kind: every `ok` answer leaves the binding intruder at A_t within the property's tolerance.
+TEST(DecideRefinementResolution, FuzzInputAndSeededVariationsEndAtAt) {
+  struct Case {
+    OwnshipState own;
+    std::vector<IntruderState> intruders;
+    ModePolicy mode;
+  };
+  std::vector<Case> cases{{{{1.379380153486e-312, 1e-12, 2052.5}, {556, 556, -3.105402731584661e-05}},
+                           {{{1e-300, 1.8217936238705e-307, 1.40679832941517e-309}, {556, 556, 0}},
+                            {{-288.125, 556, -1566399.745}, {556, 556, 556}}},
+                           ModePolicy::kAuto}};
+  std::mt19937_64 rng(17);
+  const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  const double alert = params().alertThreshold();
+  for (int n = 0; n < 2000; ++n) {
+    const double speed = u(100.0, 600.0), gamma = u(-kPi, kPi), bearing = u(-kPi, kPi);
+    const Vec3 v_b(speed * std::cos(gamma), speed * std::sin(gamma), 0.0);
+    const double closing = std::pow(10.0, u(-5.5, -3.5));
+    const double below = std::pow(10.0, u(5.0, 6.5)), off = alert * u(1.0, 1.3);
+    cases.push_back({{{0, 0, u(1000.0, 3000.0)}, v_b - Vec3(0, 0, closing)},
+                     {{{0, 0, 0}, v_b}, {{off * std::cos(bearing), off * std::sin(bearing), -below}, v_b + Vec3(0, 0, u(100.0, 600.0))}},
+                     n % 2 == 0 ? ModePolicy::kAuto : ModePolicy::kHorizontal});
+  }
+  int ok = 0;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    AvoidanceParams p = params(c.mode);
+    p.protect_approaching = true;
+    const Result r = run(c.own, c.intruders, p);
+    if (!r.d.conflict || r.d.command.status != Status::kOk) continue;
+    const FlownMiss m = flownMiss(c.own, c.intruders, p, r);
+    if (m.co_moving) continue;
+    ++ok;
+    EXPECT_GE(m.worst, p.alertThreshold() - m.tolerance) << "case " << k;
+    EXPECT_LE(m.worst, p.alertThreshold() + m.tolerance) << "case " << k;
+  }
+  EXPECT_GT(ok, 1000);
+}
+
 // The message of the PreconditionError that `f` throws. A test failure when it throws nothing (or something
 // else, which gtest reports as an uncaught exception).
 template <class F>
