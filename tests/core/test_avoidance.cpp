@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <ostream>
 #include <random>
 #include <string>
@@ -583,6 +584,33 @@ FlownMiss flownMiss(const OwnshipState& own, const std::vector<IntruderState>& i
   return out;
 }
 
+// One decision's input, for the families of seeded states below.
+struct DecisionCase {
+  OwnshipState own;
+  std::vector<IntruderState> intruders;
+  AvoidanceParams params;
+};
+
+// Decides every case and checks each `ok` answer (of mode `only`, when given) flown: every constrained intruder at or
+// beyond A_t less the tolerance of flownMiss, and, when `binding_at_at` and no intruder is left without relative
+// motion, the binding one at A_t within it. Returns how many answers it checked.
+int expectExactOkAnswers(const std::vector<DecisionCase>& cases, bool binding_at_at, std::optional<Mode> only = {}) {
+  int checked = 0;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const DecisionCase& c = cases[k];
+    const Result r = run(c.own, c.intruders, c.params);
+    if (!r.d.conflict || r.d.command.status != Status::kOk || (only && r.d.command.mode != *only)) continue;
+    ++checked;
+    const FlownMiss m = flownMiss(c.own, c.intruders, c.params, r);
+    const double alert = c.params.alertThreshold();
+    EXPECT_GE(m.worst, alert - m.tolerance) << "case " << k;
+    if (binding_at_at && !m.co_moving) {
+      EXPECT_LE(m.worst, alert + m.tolerance) << "case " << k;
+    }
+  }
+  return checked;
+}
+
 TEST(DecideNearlyCoMoving, FuzzInputsLeaveTheBindingIntruderAtAt) {
   for (const NearlyCoMoving& c : {NearlyCoMoving{}, kSecondInput}) {
     AvoidanceParams p = params(ModePolicy::kCombined);
@@ -601,7 +629,7 @@ TEST(DecideNearlyCoMoving, FuzzInputsLeaveTheBindingIntruderAtAt) {
 TEST(DecideNearlyCoMoving, SeededVariationsLeaveTheBindingIntruderAtAt) {
   std::mt19937_64 rng(7);
   const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
-  int ok = 0;
+  std::vector<DecisionCase> cases;
   for (int n = 0; n < 2000; ++n) {
     NearlyCoMoving c;
     for (IntruderState& b : c.intruders) b.position_m += Vec3(u(-200, 200), u(-200, 200), u(-200, 200));
@@ -611,15 +639,9 @@ TEST(DecideNearlyCoMoving, SeededVariationsLeaveTheBindingIntruderAtAt) {
     AvoidanceParams p = params(n % 2 == 0 ? ModePolicy::kCombined : ModePolicy::kAuto);
     p.r_safe_m = 3735.552;
     p.c_r = 0.0;
-    const Result r = run(c.own, c.intruders, p);
-    if (!r.d.conflict || r.d.command.status != Status::kOk) continue;
-    const FlownMiss m = flownMiss(c.own, c.intruders, p, r);
-    if (m.co_moving) continue;
-    ++ok;
-    EXPECT_GE(m.worst, p.alertThreshold() - m.tolerance) << "variation " << n;
-    EXPECT_LE(m.worst, p.alertThreshold() + m.tolerance) << "variation " << n;
+    cases.push_back({c.own, c.intruders, p});
   }
-  EXPECT_GT(ok, 1000);
+  EXPECT_GT(expectExactOkAnswers(cases, true), 1000);
 }
 
 // A relative velocity almost along the cone axis (an intruder nearly dead ahead): the combined mode's closed form
@@ -631,11 +653,10 @@ TEST(DecideNearlyCoMoving, SeededVariationsLeaveTheBindingIntruderAtAt) {
 // range, flying along it at up to 20 m/s. Every answer of the closed form leaves the intruder at A_t to 1e-6 m (or the
 // resolution of section 9.3 far away).
 TEST(DecideCombinedNearlyOnAxis, FuzzInputAndSeededVariationsEndAtAt) {
-  const OwnshipState own{{57.539, 0, 0.001}, {556, 0, 0}};
   AvoidanceParams p = params(ModePolicy::kCombined);
   p.r_safe_m = 3735.552;
   p.c_r = 0.0;
-  std::vector<std::pair<OwnshipState, std::vector<IntruderState>>> cases{{own, {{{67109.385, 0, 0}, {0, 0, 0}}}}};
+  std::vector<DecisionCase> cases{{{{57.539, 0, 0.001}, {556, 0, 0}}, {{{67109.385, 0, 0}, {0, 0, 0}}}, p}};
   std::mt19937_64 rng(11);
   const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
   for (int n = 0; n < 2000; ++n) {
@@ -643,19 +664,9 @@ TEST(DecideCombinedNearlyOnAxis, FuzzInputAndSeededVariationsEndAtAt) {
     const double off = range * std::pow(10.0, u(-9.0, -2.0));
     const double phi = u(-kPi, kPi);
     const Vec3 at(range, off * std::cos(phi), off * std::sin(phi));
-    cases.push_back({{{0, 0, 0}, {u(30.0, 600.0), 0, 0}}, {{at, {u(-20.0, 20.0), 0, 0}}}});
+    cases.push_back({{{0, 0, 0}, {u(30.0, 600.0), 0, 0}}, {{at, {u(-20.0, 20.0), 0, 0}}}, p});
   }
-  int ok = 0;
-  for (std::size_t k = 0; k < cases.size(); ++k) {
-    const auto& [o, b] = cases[k];
-    const Result r = run(o, b, p);
-    if (!r.d.conflict || r.d.command.status != Status::kOk || r.d.command.mode != Mode::kCombined) continue;
-    ++ok;
-    const FlownMiss m = flownMiss(o, b, p, r);
-    EXPECT_GE(m.worst, p.alertThreshold() - m.tolerance) << "case " << k;
-    EXPECT_LE(m.worst, p.alertThreshold() + m.tolerance) << "case " << k;
-  }
-  EXPECT_GT(ok, 1000);
+  EXPECT_GT(expectExactOkAnswers(cases, true, Mode::kCombined), 1000);
 }
 
 // The polish of a far-ahead tangency (a closest approach beyond 1e7 m of flight) wandered: an intruder 2 km below
@@ -666,15 +677,15 @@ TEST(DecideCombinedNearlyOnAxis, FuzzInputAndSeededVariationsEndAtAt) {
 // docs/reliability.md finding 10). The polish is now local. The input, then 2,000 seeded variations of its kind:
 // every `ok` answer leaves every constrained intruder at or beyond A_t - 1e-6 m.
 TEST(DecidePolishStaysLocal, FuzzInputAndSeededVariationsLeaveNoIntruderInsideAt) {
-  struct Case {
-    OwnshipState own;
-    std::vector<IntruderState> intruders;
-    ModePolicy mode;
+  const auto protecting = [](ModePolicy mode) {
+    AvoidanceParams p = params(mode);
+    p.protect_approaching = true;
+    return p;
   };
-  std::vector<Case> cases{{{{-4.5778258952244855e-05, 5.4683415028735875e-304, 2068.25}, {556, 556, -3.0517585512868095e-05}},
-                           {{{1e-300, 1.8218573260440787e-307, 2.559255941235156e-307}, {556, 556, 0}},
-                            {{1291845.632, 0, 0}, {0, 0, 0}}},
-                           ModePolicy::kVertical}};
+  std::vector<DecisionCase> cases{{{{-4.5778258952244855e-05, 5.4683415028735875e-304, 2068.25}, {556, 556, -3.0517585512868095e-05}},
+                                   {{{1e-300, 1.8218573260440787e-307, 2.559255941235156e-307}, {556, 556, 0}},
+                                    {{1291845.632, 0, 0}, {0, 0, 0}}},
+                                   protecting(ModePolicy::kVertical)}};
   std::mt19937_64 rng(13);
   const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
   const ModePolicy modes[] = {ModePolicy::kVertical, ModePolicy::kHorizontal, ModePolicy::kAuto, ModePolicy::kCombined};
@@ -685,20 +696,9 @@ TEST(DecidePolishStaysLocal, FuzzInputAndSeededVariationsLeaveNoIntruderInsideAt
     const double height = u(700.0, 3000.0) * (closing < 0.0 ? 1.0 : -1.0);  // above and sinking, or below and rising
     cases.push_back({{{u(-1e-3, 1e-3), u(-1e-3, 1e-3), height}, v_b + Vec3(0, 0, closing)},
                      {{{0, 0, 0}, v_b}, {{far * std::cos(bearing), far * std::sin(bearing), 0}, {0, 0, 0}}},
-                     modes[n % 4]});
+                     protecting(modes[n % 4])});
   }
-  int ok = 0;
-  for (std::size_t k = 0; k < cases.size(); ++k) {
-    const Case& c = cases[k];
-    AvoidanceParams p = params(c.mode);
-    p.protect_approaching = true;
-    const Result r = run(c.own, c.intruders, p);
-    if (!r.d.conflict || r.d.command.status != Status::kOk) continue;
-    ++ok;
-    const FlownMiss m = flownMiss(c.own, c.intruders, p, r);
-    EXPECT_GE(m.worst, p.alertThreshold() - m.tolerance) << "case " << k;
-  }
-  EXPECT_GT(ok, 1000);
+  EXPECT_GT(expectExactOkAnswers(cases, false), 1000);
 }
 
 // The refinement stopped on the clear side's resolution: an intruder 2 km below flying as the ownship does, closing at
@@ -709,15 +709,15 @@ TEST(DecidePolishStaysLocal, FuzzInputAndSeededVariationsLeaveNoIntruderInsideAt
 // docs/reliability.md finding 11). The bracket's f > 0 end now counts too. The input, then 2,000 seeded variations
 // of its kind: every `ok` answer leaves the binding intruder at A_t within the property's tolerance.
 TEST(DecideRefinementResolution, FuzzInputAndSeededVariationsEndAtAt) {
-  struct Case {
-    OwnshipState own;
-    std::vector<IntruderState> intruders;
-    ModePolicy mode;
+  const auto protecting = [](ModePolicy mode) {
+    AvoidanceParams p = params(mode);
+    p.protect_approaching = true;
+    return p;
   };
-  std::vector<Case> cases{{{{1.379380153486e-312, 1e-12, 2052.5}, {556, 556, -3.105402731584661e-05}},
-                           {{{1e-300, 1.8217936238705e-307, 1.40679832941517e-309}, {556, 556, 0}},
-                            {{-288.125, 556, -1566399.745}, {556, 556, 556}}},
-                           ModePolicy::kAuto}};
+  std::vector<DecisionCase> cases{{{{1.379380153486e-312, 1e-12, 2052.5}, {556, 556, -3.105402731584661e-05}},
+                                   {{{1e-300, 1.8217936238705e-307, 1.40679832941517e-309}, {556, 556, 0}},
+                                    {{-288.125, 556, -1566399.745}, {556, 556, 556}}},
+                                   protecting(ModePolicy::kAuto)}};
   std::mt19937_64 rng(17);
   const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
   const double alert = params().alertThreshold();
@@ -728,22 +728,9 @@ TEST(DecideRefinementResolution, FuzzInputAndSeededVariationsEndAtAt) {
     const double below = std::pow(10.0, u(5.0, 6.5)), off = alert * u(1.0, 1.3);
     cases.push_back({{{0, 0, u(1000.0, 3000.0)}, v_b - Vec3(0, 0, closing)},
                      {{{0, 0, 0}, v_b}, {{off * std::cos(bearing), off * std::sin(bearing), -below}, v_b + Vec3(0, 0, u(100.0, 600.0))}},
-                     n % 2 == 0 ? ModePolicy::kAuto : ModePolicy::kHorizontal});
+                     protecting(n % 2 == 0 ? ModePolicy::kAuto : ModePolicy::kHorizontal)});
   }
-  int ok = 0;
-  for (std::size_t k = 0; k < cases.size(); ++k) {
-    const Case& c = cases[k];
-    AvoidanceParams p = params(c.mode);
-    p.protect_approaching = true;
-    const Result r = run(c.own, c.intruders, p);
-    if (!r.d.conflict || r.d.command.status != Status::kOk) continue;
-    const FlownMiss m = flownMiss(c.own, c.intruders, p, r);
-    if (m.co_moving) continue;
-    ++ok;
-    EXPECT_GE(m.worst, p.alertThreshold() - m.tolerance) << "case " << k;
-    EXPECT_LE(m.worst, p.alertThreshold() + m.tolerance) << "case " << k;
-  }
-  EXPECT_GT(ok, 1000);
+  EXPECT_GT(expectExactOkAnswers(cases, true), 1000);
 }
 
 // The message of the PreconditionError that `f` throws. A test failure when it throws nothing (or something
