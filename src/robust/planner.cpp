@@ -133,7 +133,8 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   // The prediction that bound the last path first: its clearance is then the cutoff the others are pruned with.
   double m = kInfinity;
   binding_s_ = 0.0;
-  std::size_t binding = binding_prediction_;  // < count_: predict() resets it, and only an index is stored
+  // Below count_: predict() resets it, and margin() stores only indices below count_.
+  std::size_t binding = binding_prediction_;
   for (std::size_t j = 0; j < count_; ++j) {
     const std::size_t i = (binding_prediction_ + j) % count_;
     const double bound = cache_bound_[i] - shift;
