@@ -12,15 +12,23 @@ void onStopSignal(int signal) {
   g_stop.store(true, std::memory_order_relaxed);
 }
 
-}  // namespace
-
-StopOnSignal::StopOnSignal() {
+// A signal the process was started ignoring stays ignored (POSIX's rule for interactive signals: a shell without
+// job control starts background commands with SIGINT ignored, so that Ctrl-C on the script leaves them running).
+void catchUnlessIgnored(int signal, struct sigaction* old) {
+  sigaction(signal, nullptr, old);
+  if (old->sa_handler == SIG_IGN) return;
   struct sigaction sa {};
   sa.sa_handler = onStopSignal;
   sa.sa_flags = SA_RESETHAND;
   sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old_int_);
-  sigaction(SIGTERM, &sa, &old_term_);
+  sigaction(signal, &sa, nullptr);
+}
+
+}  // namespace
+
+StopOnSignal::StopOnSignal() {
+  catchUnlessIgnored(SIGINT, &old_int_);
+  catchUnlessIgnored(SIGTERM, &old_term_);
 }
 
 StopOnSignal::~StopOnSignal() {

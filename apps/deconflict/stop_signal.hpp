@@ -7,7 +7,8 @@
 
 namespace deconflict::app {
 
-/// Installs the handlers for its lifetime (the previous ones are restored after). One at a time per process.
+/// Installs the handlers for its lifetime (the previous ones are restored after), except for a signal the process
+/// was started ignoring, which stays ignored. One at a time per process.
 class StopOnSignal {
  public:
   StopOnSignal();

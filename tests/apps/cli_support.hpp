@@ -1,5 +1,7 @@
 #pragma once
 // What the CLI tests share: running the real executable and a scratch directory per test.
+#include <nlohmann/json.hpp>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -43,6 +45,22 @@ inline std::string fileText(const fs::path& p) {
   std::stringstream s;
   s << f.rdbuf();
   return s.str();
+}
+
+// A JSON file's value (throws when it cannot be parsed).
+inline nlohmann::json jsonFile(const fs::path& p) { return nlohmann::json::parse(fileText(p)); }
+
+// Starts `command` in the background with its stdout and stderr into `log`, sends it SIGINT once the shell test
+// `ready` holds (or after 30 s), and returns its exit status (-1 if the shell said nothing). With job control on
+// (`set -m`) the command gets SIGINT's default disposition, as a foreground command under a terminal does; off, a
+// shell starts it with SIGINT ignored, as scripts start their background commands.
+inline int interruptedWhen(const std::string& command, const fs::path& log, const std::string& ready,
+                           bool job_control = true) {
+  const Output o = shell(std::string("bash -c '") + (job_control ? "set -m; " : "set +m; ") + command + " >" +
+                         log.string() + " 2>&1 & pid=$!; for i in $(seq 3000); do " + ready +
+                         " && break; sleep 0.01; done; kill -INT $pid; wait $pid; echo status=$?'");
+  const auto at = o.text.rfind("status=");
+  return at == std::string::npos ? -1 : std::stoi(o.text.substr(at + 7));
 }
 
 }  // namespace deconflict::cli_test

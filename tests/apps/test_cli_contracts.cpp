@@ -22,17 +22,6 @@ using namespace deconflict::cli_test;
 
 const std::string kModel = std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/encounters/default.yaml";
 
-nlohmann::json jsonFile(const fs::path& p) { return nlohmann::json::parse(fileText(p)); }
-
-// Starts `command` in the background with its stdout and stderr into `log`, sends it SIGINT once the shell test
-// `ready` holds (or after 30 s), and returns its exit status (-1 if the shell said nothing).
-int interruptedWhen(const std::string& command, const fs::path& log, const std::string& ready) {
-  const Output o = shell("bash -c '" + command + " >" + log.string() + " 2>&1 & pid=$!; for i in $(seq 3000); do " +
-                         ready + " && break; sleep 0.01; done; kill -INT $pid; wait $pid; echo status=$?'");
-  const auto at = o.text.rfind("status=");
-  return at == std::string::npos ? -1 : std::stoi(o.text.substr(at + 7));
-}
-
 // Each refused before anything is written; once "-1" became seed 18446744073709551615 silently, and 0 threads or a 0
 // gust time reached the library's preconditions ("eval::runSweep: threads = 0 must be >= 1", "Wind::validate: ...").
 TEST(CliContracts, BadNumbersAreRefusedNamingTheOptionAsTyped) {
@@ -215,6 +204,22 @@ TEST(CliContracts, AnInterruptedSweepSaysHowFarItGot) {
       << text;
 }
 
+
+// Once the handler was installed over an ignored SIGINT: a script's background sweep stopped on the Ctrl-C meant for
+// the script. Started ignoring SIGINT, it keeps ignoring it and finishes, complete.
+TEST(CliContracts, ASweepStartedIgnoringSigintRunsToTheEnd) {
+  const fs::path out = scratch("ignored-sigint");
+  const fs::path log = scratch("ignored-sigint.log");
+  const int status = interruptedWhen(kCli + " sweep --model " + kModel + " --encounters 3000 --strategy es,none --out " +
+                                         out.string(),
+                                     log, "[ -s " + (out / "encounters.jsonl").string() + " ]", /*job_control=*/false);
+  const std::string text = fileText(log);
+  ASSERT_EQ(status, 0) << text;
+  const nlohmann::json summary = jsonFile(out / "summary.json");
+  EXPECT_TRUE(summary["complete"].get<bool>());
+  EXPECT_EQ(summary["encounters_done"], 3000);
+  EXPECT_NE(text.find("sweep: 3000 encounters"), std::string::npos) << text;
+}
 
 // Once "intruders: at least one intruder is needed": a plan flown alone is a fair thing to ask, with every strategy.
 // Nothing to avoid: no episode, d_min and its time and intruder null (JSON has no infinity), the ownship alone in

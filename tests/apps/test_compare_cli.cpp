@@ -16,21 +16,11 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-nlohmann::json readJsonFile(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-std::string readText(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
 TEST(CompareCli, StrategyListFliesThoseInThatOrderSpacesTrimmed) {
   const fs::path out = scratch("compare-list");
   const Output o = shell(kCli + " compare --no-cpu --strategy 'es-robust, es,none' --out " + out.string());
   ASSERT_EQ(o.status, 0) << o.text;
-  const nlohmann::json c = readJsonFile(out / "compare.json");
+  const nlohmann::json c = jsonFile(out / "compare.json");
   std::vector<std::string> case7;
   for (const auto& r : c["case7"]) case7.push_back(r["strategy"]);
   EXPECT_EQ(case7, (std::vector<std::string>{"es-robust", "es", "none"}));
@@ -39,8 +29,8 @@ TEST(CompareCli, StrategyListFliesThoseInThatOrderSpacesTrimmed) {
   EXPECT_EQ(c["grid"]["below_r_safe"][0]["strategy"], "es-robust");
   EXPECT_EQ(c["grid"]["below_r_safe"][1]["strategy"], "es");
   EXPECT_THAT(c["command"].get<std::string>(), HasSubstr("--strategy es-robust,es,none"));
-  EXPECT_THAT(readText(out / "compare.md"), HasSubstr("### es-robust (ours): 0 of 25 cells below r_safe"));
-  EXPECT_THAT(readText(out / "compare.md"), Not(HasSubstr("### fftc")));
+  EXPECT_THAT(fileText(out / "compare.md"), HasSubstr("### es-robust (ours): 0 of 25 cells below r_safe"));
+  EXPECT_THAT(fileText(out / "compare.md"), Not(HasSubstr("### fftc")));
   EXPECT_THAT(o.text, HasSubstr((out / "compare.html").string()));
 }
 
@@ -66,7 +56,7 @@ TEST(CompareCli, ParametersArePrintedAsTheyAre) {
   EXPECT_THAT(o.text, HasSubstr(" max_neighbors = 1;"));
   EXPECT_THAT(o.text, HasSubstr(" resolution_factor = 1.05;"));
   EXPECT_THAT(o.text, Not(HasSubstr(".0000")));
-  const nlohmann::json c = readJsonFile(out / "compare.json");
+  const nlohmann::json c = jsonFile(out / "compare.json");
   EXPECT_TRUE(c["parameters"]["mvp"]["heading_only"].is_boolean());
   EXPECT_TRUE(c["parameters"]["es-robust"]["max_evaluations"].is_number_integer());
   EXPECT_TRUE(c["parameters"]["es-robust"]["horizon_s"].is_number_float());
@@ -76,12 +66,12 @@ TEST(CompareCli, WritesItsPageAndReportOfItsDirectoryGivesThePage) {
   const fs::path out = scratch("compare-page");
   const Output o = shell(kCli + " compare --no-cpu --strategy es,none --out " + out.string());
   ASSERT_EQ(o.status, 0) << o.text;
-  const std::string page = readText(out / "compare.html");
+  const std::string page = fileText(out / "compare.html");
   EXPECT_THAT(page, HasSubstr("<title>deconflict compare: case 7, the speed grid and CPU per decision</title>"));
   EXPECT_THAT(page, HasSubstr("\"compare\":{"));
   const Output r = shell(kCli + " report " + out.string() + " -o " + (out / "again.html").string());
   ASSERT_EQ(r.status, 0) << r.text;
-  EXPECT_EQ(readText(out / "again.html"), page);  // the same page, byte for byte
+  EXPECT_EQ(fileText(out / "again.html"), page);  // the same page, byte for byte
 }
 
 // Once exit 130 and nothing written. Interrupted once case 7 is flown by es: what was flown is written, whole, and
@@ -90,12 +80,10 @@ TEST(CompareCli, AnInterruptedCompareWritesWhatWasFlownAndSaysSo) {
   const fs::path out = scratch("compare-cut");
   const fs::path log = scratch("compare-cut.log");
   const std::string command = kCli + " compare --no-cpu --out " + out.string();
-  const Output o = shell("bash -c '" + command + " >" + log.string() + " 2>&1 & pid=$!; for i in $(seq 3000); do " +
-                         "grep -q \"compare: case 7 es (1 of 7)\" " + log.string() +
-                         " && break; sleep 0.01; done; kill -INT $pid; wait $pid; echo status=$?'");
-  const std::string text = readText(log);
-  ASSERT_NE(o.text.find("status=130"), std::string::npos) << o.text << text;
-  const nlohmann::json c = readJsonFile(out / "compare.json");
+  const int status = interruptedWhen(command, log, "grep -q \"compare: case 7 es (1 of 7)\" " + log.string());
+  const std::string text = fileText(log);
+  ASSERT_EQ(status, 130) << text;
+  const nlohmann::json c = jsonFile(out / "compare.json");
   ASSERT_FALSE(c["complete"].get<bool>());
   const nlohmann::json& done = c["done"];
   EXPECT_EQ(done["of"], (nlohmann::json{"es", "es-robust", "fftc", "dapf", "orca", "mvp", "none"}));
@@ -109,24 +97,24 @@ TEST(CompareCli, AnInterruptedCompareWritesWhatWasFlownAndSaysSo) {
   EXPECT_EQ(c["grid"].contains("no_avoidance_d_min_m"), done["no_avoidance_grid"].get<bool>());
   const std::string what = c["incomplete"].get<std::string>();
   EXPECT_THAT(what, HasSubstr("case 7 flown for " + std::to_string(done["case7"].size()) + " of 7 strategies (es"));
-  EXPECT_THAT(readText(out / "compare.md"), HasSubstr("**Incomplete**: interrupted; " + what + ". "));
+  EXPECT_THAT(fileText(out / "compare.md"), HasSubstr("**Incomplete**: interrupted; " + what + ". "));
   const std::string title = "<title>deconflict compare: case 7, the speed grid and CPU per decision";
   // (find, not HasSubstr: a failure would print the whole page, Plotly included)
-  EXPECT_NE(readText(out / "compare.html").find(title + " (INCOMPLETE: " + what + ")</title>"), std::string::npos) << what;
+  EXPECT_NE(fileText(out / "compare.html").find(title + " (INCOMPLETE: " + what + ")</title>"), std::string::npos) << what;
   EXPECT_THAT(text, HasSubstr("compare interrupted by SIGINT: " + what + "; " + out.string() + " holds what was done"));
   // Its page again from the directory, byte for byte; then the whole comparison, no mark left.
   const Output r = shell(kCli + " report " + out.string() + " -o " + (out / "again.html").string());
   ASSERT_EQ(r.status, 0) << r.text;
-  EXPECT_EQ(readText(out / "again.html"), readText(out / "compare.html"));
+  EXPECT_EQ(fileText(out / "again.html"), fileText(out / "compare.html"));
   const Output again = shell(command);
   ASSERT_EQ(again.status, 0) << again.text;
-  const nlohmann::json whole = readJsonFile(out / "compare.json");
+  const nlohmann::json whole = jsonFile(out / "compare.json");
   EXPECT_FALSE(whole.contains("complete"));
   EXPECT_FALSE(whole.contains("done"));
   EXPECT_EQ(whole["case7"].size(), 7u);
   EXPECT_EQ(whole["grid"]["cells"].size(), 150u);
-  EXPECT_THAT(readText(out / "compare.md"), Not(HasSubstr("Incomplete")));
-  EXPECT_NE(readText(out / "compare.html").find(title + "</title>"), std::string::npos);
+  EXPECT_THAT(fileText(out / "compare.md"), Not(HasSubstr("Incomplete")));
+  EXPECT_NE(fileText(out / "compare.html").find(title + "</title>"), std::string::npos);
 }
 
 }  // namespace
