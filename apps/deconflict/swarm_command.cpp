@@ -42,7 +42,7 @@ void swarm(const SwarmOptions& o) {
   std::printf("  %zu decisions, p50 %s us, p99 %s us; %s s of flight in %s s wall\n", s.decisions,
               io::tableCell(s.agent_decision_p50_us, 2).c_str(), io::tableCell(s.agent_decision_p99_us, 2).c_str(),
               io::tableCell(s.simulated_s, 0).c_str(), io::tableCell(s.wall_s, 2).c_str());
-  std::printf("  wrote %s/scenario.yaml, summary.json, pairs.csv and trace.csv\n", out.c_str());
+  std::printf("  wrote %s/scenario.yaml, summary.json, pairs.csv, arrivals.csv and trace.csv\n", out.c_str());
 }
 
 const CommandRegistrar reg{75, [](CLI::App& root) {

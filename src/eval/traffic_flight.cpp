@@ -245,7 +245,9 @@ TrafficSummary flyScenarioTraffic(const sim::Scenario& scenario, const TrafficFl
     out.d_min_m = separation.aircraftDMin(k);
     if (k >= equipped) continue;
     for (std::size_t b = 0; b < kBins; ++b) merged[b] += timed[k]->histogram[b];
-    sum.flight_hours += progress.flownUntil(k) / 3600.0;  // the flight starts at t = 0
+    out.flight_s = progress.flownUntil(k);
+    sum.flight_hours += out.flight_s / 3600.0;  // the flight starts at t = 0
+    if (out.has_destination) out.route_s = plans[k].routeDuration();
     if (!out.has_destination) {
       ++sum.without_destination;
     } else if (out.arrived) {

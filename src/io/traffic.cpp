@@ -158,6 +158,30 @@ std::string aircraftScenarioYaml(const sim::Scenario& s, const std::string& stra
   return y;
 }
 
+std::string trafficArrivalsCsv(const eval::TrafficSummary& s) {
+  std::string out = "id,equipped,has_destination,arrived,arrival_s,route_s,arrival_ratio,flight_s,flown_m,extra_distance_m,"
+                    "extra_time_s\n";
+  for (const eval::AircraftOutcome& o : s.outcomes) {
+    const bool timed = o.arrived && o.route_s > 0.0;
+    out += o.id + "," + (o.equipped ? "1," : "0,") + (o.has_destination ? "1," : "0,") + (o.arrived ? "1," : "0,") +
+           (o.arrived ? fixed(round6(o.arrival_s), 3) : std::string()) + "," +
+           (o.has_destination ? fixed(round6(o.route_s), 3) : std::string()) + "," +
+           (timed ? fixed(round6(o.arrival_s / o.route_s), 4) : std::string()) + "," +
+           (o.equipped ? fixed(round6(o.flight_s), 3) : std::string()) + "," + fixed(round6(o.flown_m), 1) +
+           "," + (o.arrived ? fixed(round6(o.extra_distance_m), 1) : std::string()) + "," +
+           (o.arrived ? fixed(round6(o.extra_time_s), 3) : std::string()) + "\n";
+  }
+  return out;
+}
+
+ojson workloadJson(std::string_view workload, const eval::WorkloadParams& p) {
+  return {{"name", std::string(workload)}, {"agents", p.agents}, {"seed", p.seed}, {"speed_mps", roundedJson(p.speed_mps)},
+          {"altitude_m", roundedJson(p.altitude_m)}, {"radius_m", roundedJson(p.radius_m)},
+          {"density_per_km3", roundedJson(p.density_per_km3)}, {"band_m", roundedJson(p.band_m)},
+          {"length_m", roundedJson(p.length_m)}, {"width_m", roundedJson(p.width_m)}, {"flows", p.flows},
+          {"duration_s", roundedJson(p.duration_s)}};
+}
+
 eval::TrafficSummary runTraffic(const LoadedScenario& loaded, const std::filesystem::path& out_dir,
                                 const sim::IntegrationPolicy& policy, TrafficRunOptions options) {
   createDirectories(out_dir);
@@ -167,8 +191,11 @@ eval::TrafficSummary runTraffic(const LoadedScenario& loaded, const std::filesys
   options.flight.sink = &tee;
   const eval::TrafficSummary s = eval::flyScenarioTraffic(loaded.scenario, options.flight, policy);
   trace.reset();
-  writeText(out_dir / "summary.json", dumpJson(trafficSummaryJson(loaded, s, options.tool)));
+  ojson summary = trafficSummaryJson(loaded, s, options.tool);
+  if (!options.workload.is_null()) summary["workload"] = options.workload;
+  writeText(out_dir / "summary.json", dumpJson(summary));
   writeText(out_dir / "pairs.csv", trafficPairsCsv(s));
+  writeText(out_dir / "arrivals.csv", trafficArrivalsCsv(s));
   return s;
 }
 
@@ -196,10 +223,12 @@ SwarmRun runSwarm(std::string_view workload, const eval::WorkloadParams& params,
     r.loaded = loadScenario(out_dir / "scenario.yaml");
   }
   options.flight.strategy = r.loaded.strategy;
+  options.workload = workloadJson(workload, params);
   const sim::IntegrationPolicy policy = eval::sweepPolicy(r.loaded.scenario);
   r.summary = out_dir.empty() ? eval::flyScenarioTraffic(r.loaded.scenario, options.flight, policy)
                               : runTraffic(r.loaded, out_dir, policy, options);
   r.summary_json = trafficSummaryJson(r.loaded, r.summary, options.tool);
+  r.summary_json["workload"] = options.workload;
   return r;
 }
 

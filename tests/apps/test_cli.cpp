@@ -346,22 +346,33 @@ TEST(Cli, SwarmWritesItsScenarioAndRunFliesItAgainToTheSameFigures) {
   const fs::path dir = scratch("swarm_circle");
   const Output o = shell(kCli + " swarm circle --agents 4 --strategy es --out " + dir.string());
   ASSERT_EQ(o.status, 0) << o.text;
-  for (const char* f : {"scenario.yaml", "summary.json", "pairs.csv", "trace.csv"})
+  for (const char* f : {"scenario.yaml", "summary.json", "pairs.csv", "arrivals.csv", "trace.csv"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   EXPECT_NE(o.text.find("swarm circle: 4 aircraft"), std::string::npos) << o.text;
   const fs::path again = scratch("swarm_circle_run");
   const Output r = shell(kCli + " run " + (dir / "scenario.yaml").string() + " --integration sweep --out " + again.string());
   ASSERT_EQ(r.status, 0) << r.text;
+  // Every figure but the timings, the tool and the workload's parameters (which only `swarm` knows).
   auto without_wall = [](const fs::path& p) {
     std::ifstream in(p);
-    std::string line, kept;
-    while (std::getline(in, line))
-      if (line.find("wall") == std::string::npos && line.find("\"tool\"") == std::string::npos &&
-          line.find("\"p50\"") == std::string::npos && line.find("\"p99\"") == std::string::npos)
-        kept += line + "\n";
-    return kept;
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(in);
+    for (const char* key : {"wall_s", "sim_s_per_wall_s", "tool", "agent_decision_us", "workload"}) j.erase(key);
+    return j.dump(2);
   };
   EXPECT_EQ(without_wall(again / "summary.json"), without_wall(dir / "summary.json"));
+  const auto swarm_summary = nlohmann::json::parse(std::ifstream(dir / "summary.json"));
+  EXPECT_EQ(swarm_summary["workload"]["name"], "circle");
+  EXPECT_EQ(swarm_summary["workload"]["agents"], 4);
+  // arrivals.csv: one line per aircraft, its arrival against its route's straight-line time.
+  std::ifstream arrivals(dir / "arrivals.csv");
+  std::string header;
+  std::getline(arrivals, header);
+  EXPECT_EQ(header, "id,equipped,has_destination,arrived,arrival_s,route_s,arrival_ratio,flight_s,flown_m,extra_distance_m,extra_time_s");
+  std::size_t lines = 0, arrived = 0;
+  for (std::string l; std::getline(arrivals, l); ++lines)
+    if (l.find(",1,1,1,") != std::string::npos) ++arrived;
+  EXPECT_EQ(lines, 4u);
+  EXPECT_EQ(arrived, swarm_summary["arrived"].get<std::size_t>());
   std::ifstream a(dir / "trace.csv"), b(again / "trace.csv");
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(a), {}), std::string(std::istreambuf_iterator<char>(b), {}));
   // A bad workload is refused before anything is written.

@@ -58,6 +58,8 @@ struct AircraftOutcome {
   double flown_m = 0.0;          ///< along its observed nodes, to arrival or the end
   double extra_distance_m = 0.0; ///< arrived: flown minus the route's length
   double extra_time_s = 0.0;     ///< arrived: arrival minus the route's duration
+  double route_s = 0.0;          ///< a route: its duration at its speed (the straight-line time), else 0
+  double flight_s = 0.0;         ///< equipped: time flown, to arrival or the end (its share of flight_hours)
   double d_min_m = std::numeric_limits<double>::infinity();  ///< to any other aircraft, within the pair range
 };
 

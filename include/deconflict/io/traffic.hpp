@@ -21,6 +21,12 @@ nlohmann::ordered_json trafficSummaryJson(const LoadedScenario& loaded, const ev
                                           const std::string& tool);
 /// pairs.csv: a,b,kind,d_min_m,t_d_min_s,first_s,nmac, one line per losing pair, by the time it first lost.
 std::string trafficPairsCsv(const eval::TrafficSummary& s);
+/// arrivals.csv: id,equipped,has_destination,arrived,arrival_s,route_s,arrival_ratio,flight_s,flown_m,extra_distance_m,
+/// extra_time_s, one line per aircraft in the scenario's order (empty cells where a figure does not apply: no arrival,
+/// no route).
+std::string trafficArrivalsCsv(const eval::TrafficSummary& s);
+/// summary.json's "workload" of a generated swarm: its name and every parameter (the report's density axis).
+nlohmann::ordered_json workloadJson(std::string_view workload, const eval::WorkloadParams& params);
 /// An aircraft: scenario file that loadScenario reads back into the same scenario (numbers to 9 significant
 /// decimals of a metre, second or metre per second).
 std::string aircraftScenarioYaml(const sim::Scenario& s, const std::string& strategy, const std::string& description);
@@ -28,13 +34,15 @@ std::string aircraftScenarioYaml(const sim::Scenario& s, const std::string& stra
 struct TrafficRunOptions {
   eval::TrafficFlightOptions flight;  ///< its sink, if any, gets the trace rows too
   std::string tool = "deconflict run";
+  /// Written into summary.json as "workload" when not null (runSwarm: workloadJson).
+  nlohmann::ordered_json workload;
   /// runSwarm: write into a directory holding another run's outputs (guardOutputDirectory), and how the front end
   /// spells that.
   bool force = false;
   std::string force_option = "--force";
 };
 
-/// Flies the scenario's traffic and writes summary.json, pairs.csv and trace.csv into `out_dir` (created). Returns
+/// Flies the scenario's traffic and writes summary.json, pairs.csv, arrivals.csv and trace.csv into `out_dir` (created). Returns
 /// the summary.
 eval::TrafficSummary runTraffic(const LoadedScenario& loaded, const std::filesystem::path& out_dir,
                                 const sim::IntegrationPolicy& policy, TrafficRunOptions options);
