@@ -223,6 +223,22 @@ Run readRun(const std::filesystem::path& dir) {
   return run;
 }
 
+void forEachCsvRow(const std::filesystem::path& csv, const std::vector<std::string_view>& columns,
+                   const std::function<void(const std::vector<std::string_view>& fields, std::size_t line)>& row) {
+  CsvByHeader file(csv);
+  std::vector<std::size_t> at;
+  for (const std::string_view c : columns) at.push_back(file.require(c));
+  std::vector<std::string_view> fields(columns.size());
+  while (file.next()) {
+    for (std::size_t i = 0; i < at.size(); ++i) fields[i] = trim(file.field(at[i]));
+    row(fields, file.line());
+  }
+}
+
+std::optional<double> parseCsvNumber(std::string_view field) { return parseNumber(field); }
+
+void csvError(const std::filesystem::path& csv, std::size_t line, const std::string& what) { fail(csv, line, what); }
+
 std::vector<ReportTrack> readReports(const std::filesystem::path& csv) {
   CsvByHeader file(csv);
   const std::size_t t = file.require("t_s"), uav = file.require("uav"), x = file.require("x_m"),

@@ -9,6 +9,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -79,6 +81,17 @@ struct Run {
 
 /// Parses a JSON file. Throws std::runtime_error "FILE: what" when it cannot be opened or parsed.
 nlohmann::json readJson(const std::filesystem::path& path);
+
+/// Reads a CSV file by header name (trace.csv's reader: quoted fields, blank lines skipped), calling
+/// row(fields, line) for every row with the fields of `columns`, in that order. Throws std::runtime_error
+/// "FILE:LINE: what" on a malformed line or a missing column; row may throw through csvError.
+void forEachCsvRow(const std::filesystem::path& csv, const std::vector<std::string_view>& columns,
+                   const std::function<void(const std::vector<std::string_view>& fields, std::size_t line)>& row);
+/// A CSV field as a number (surrounding blanks ignored, a leading '+' allowed); an empty field is NaN; nullopt when
+/// it is not a number.
+std::optional<double> parseCsvNumber(std::string_view field);
+/// "FILE:LINE: what" as a std::runtime_error.
+[[noreturn]] void csvError(const std::filesystem::path& csv, std::size_t line, const std::string& what);
 
 /// Reads DIR/summary.json, DIR/trace.csv, and DIR/reports.csv and DIR/tracks.json if present. Throws
 /// std::runtime_error naming the file.
