@@ -4,18 +4,7 @@
   'use strict';
 
   var status = { ready: false, plots: 0, traces: 0, errors: [], timings: [], snapshots: {} };
-  window.deconflictReport = status;
-
-  function showError(message) {
-    status.errors.push(String(message));
-    var box = document.getElementById('errors');
-    if (box) {
-      box.hidden = false;
-      box.textContent = status.errors.join('\n');
-    }
-  }
-  window.addEventListener('error', function (e) { showError(e.message || e); });
-  window.addEventListener('unhandledrejection', function (e) { showError(e.reason || 'unhandled rejection'); });
+  var showError = DeconflictPage.start(status);  // web/page.js
 
   var PHASE_COLORS = { nominal: '#1f77b4', avoiding: '#d62728', holding: '#ff7f0e', recovering: '#2ca02c' };
   var INTRUDER_COLORS = ['#6b6b6b', '#9467bd', '#8c564b', '#e377c2', '#17becf', '#bcbd22', '#7f7f00', '#393b79'];
@@ -1067,10 +1056,5 @@
     return chain;
   }
 
-  try {
-    build().then(function () { status.ready = true; }, function (e) { showError(e && e.stack || e); status.ready = true; });
-  } catch (e) {
-    showError(e && e.stack || e);
-    status.ready = true;
-  }
+  DeconflictPage.run(build, status, showError);
 })();

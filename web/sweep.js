@@ -5,25 +5,13 @@
   'use strict';
 
   var status = { ready: false, plots: 0, traces: 0, errors: [], kind: null };
-  window.deconflictReport = status;
-
-  function showError(message) {
-    status.errors.push(String(message));
-    var box = document.getElementById('errors');
-    if (box) {
-      box.hidden = false;
-      box.textContent = status.errors.join('\n');
-    }
-  }
-  window.addEventListener('error', function (e) { showError(e.message || e); });
-  window.addEventListener('unhandledrejection', function (e) { showError(e.reason || 'unhandled rejection'); });
+  var showError = DeconflictPage.start(status);  // web/page.js
 
   var COLORS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#17becf', '#e377c2', '#7f7f7f', '#bcbd22'];
   var KIND_COLORS = { induced: '#d62728', resolved: '#2ca02c', both: '#ff7f0e', neither: '#9aa3ad' };
   var R_SAFE_COLOR = '#c0392b';
   var NMAC_COLOR = '#6a1b9a';
   var CONFIG = { responsive: true, displaylogo: false, scrollZoom: false, modeBarButtonsToRemove: ['select2d', 'lasso2d'] };
-  var FONT = { family: 'system-ui, -apple-system, "Segoe UI", Roboto, "DejaVu Sans", sans-serif', size: 12 };
   // encounters::MotionType order (the object keys of the data need not keep it).
   var MOTIONS = ['none', 'constant_acceleration', 'paper', 'constant_turn', 'random_jerk'];
   var COST_LABELS = { path_deviation_m: 'path deviation (m)', plan_offset_m: 'plan offset (m)',
@@ -35,24 +23,8 @@
 
   // ---------------------------------------------------------------- helpers
 
-  function el(tag, attrs, children) {
-    var e = document.createElement(tag);
-    if (attrs) {
-      Object.keys(attrs).forEach(function (k) {
-        if (k === 'text') e.textContent = attrs[k];
-        else if (k === 'className') e.className = attrs[k];
-        else e.setAttribute(k, attrs[k]);
-      });
-    }
-    (children || []).forEach(function (c) { if (c) e.appendChild(typeof c === 'string' ? document.createTextNode(c) : c); });
-    return e;
-  }
-  function isNum(v) { return typeof v === 'number' && isFinite(v); }
-  function fmt(v, d) {
-    if (!isNum(v)) return '\u2013';
-    if (Number.isInteger(v) && d === undefined) return String(v);
-    return v.toFixed(d === undefined ? 2 : d);
-  }
+  var el = DeconflictPage.el, isNum = DeconflictPage.isNum, table = DeconflictPage.table;  // web/page.js
+  var section = DeconflictPage.section, fmt = DeconflictPage.fmt, layout = DeconflictPage.layout;
   function pct(r) {
     if (!r || !isNum(r.rate)) return '\u2013';
     return (100 * r.rate).toFixed(2) + ' % [' + (100 * r.wilson95[0]).toFixed(2) + ', ' + (100 * r.wilson95[1]).toFixed(2) + ']';
@@ -74,41 +46,7 @@
       hovertemplate: name + '<br>%{x}: %{y:.2f} %<extra></extra>'
     };
   }
-  function layout(title, xTitle, yTitle) {
-    return {
-      title: { text: title, font: { size: 14 }, x: 0.01, xanchor: 'left', y: 0.98, yanchor: 'top' },
-      font: FONT, margin: { l: 64, r: 16, t: 64, b: 56 },
-      xaxis: { title: { text: xTitle }, zeroline: false, automargin: true },
-      yaxis: { title: { text: yTitle }, zeroline: false, automargin: true },
-      legend: { orientation: 'h', x: 0, y: 1.0, yanchor: 'bottom', font: { size: 11 } },
-      hovermode: 'closest'
-    };
-  }
-  function table(head, rows, numeric) {
-    var t = el('table');
-    t.appendChild(el('thead', null, [el('tr', null, head.map(function (h) { return el('th', { text: h }); }))]));
-    var body = el('tbody');
-    rows.forEach(function (r) {
-      body.appendChild(el('tr', null, r.map(function (c, i) {
-        var td = el('td', { className: numeric && numeric.indexOf(i) >= 0 ? 'num' : '' });
-        if (c && c.nodeType) td.appendChild(c); else td.textContent = c;
-        return td;
-      })));
-    });
-    t.appendChild(body);
-    return t;
-  }
-  function plot(container, id, spec, wide) {
-    var div = el('div', { className: 'plot' + (wide ? ' wide' : ''), id: id, 'data-kind': spec.kind });
-    container.appendChild(div);
-    pending.push({ div: div, spec: spec });
-  }
-  function section(main, id, title, toc) {
-    var s = el('section', { className: 'block', id: id }, [el('h2', { text: title })]);
-    main.appendChild(s);
-    if (toc) toc.appendChild(el('a', { href: '#' + id, text: title }));
-    return s;
-  }
+  function plot(container, id, spec, wide) { DeconflictPage.plot(pending, container, id, spec, wide); }
   function shellQuote(s) { return /^[A-Za-z0-9_\/.,:=+-]+$/.test(s) ? s : "'" + s.replace(/'/g, "'\\''") + "'"; }
 
   // ---------------------------------------------------------------- the sweep
@@ -331,24 +269,8 @@
     if (data.kind === 'sweep') sweepPage(main, toc);
     else if (data.kind === 'degrade') degradePage(main, toc);
     else throw new Error('unknown page kind ' + data.kind);
-    var chain = Promise.resolve();
-    pending.forEach(function (p) {
-      chain = chain.then(function () {
-        return new Promise(function (resolve) { setTimeout(resolve, 0); });
-      }).then(function () {
-        return Plotly.newPlot(p.div, p.spec.traces, p.spec.layout, CONFIG).then(function () {
-          status.plots += 1;
-          status.traces += p.spec.traces.length;
-        });
-      });
-    });
-    return chain;
+    return DeconflictPage.drawInTurn(pending, CONFIG, status);
   }
 
-  try {
-    build().then(function () { status.ready = true; }, function (e) { showError(e && e.stack || e); status.ready = true; });
-  } catch (e) {
-    showError(e && e.stack || e);
-    status.ready = true;
-  }
+  DeconflictPage.run(build, status, showError);
 })();

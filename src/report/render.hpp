@@ -16,7 +16,8 @@ struct Page {
   std::string_view snapshot = {};  ///< web/snapshot.js where the template has its marker (the run report)
 };
 
-/// The template filled: title (HTML-escaped), CSS, Plotly, the data (escaped for a <script> element) and the script.
+/// The template filled: title (HTML-escaped), CSS, Plotly, web/page.js (every template has its marker), the data
+/// (escaped for a <script> element) and the script.
 /// Throws std::runtime_error when this build has no Plotly to embed.
 std::string renderPage(const Page& page, const nlohmann::json& data, const std::string& title);
 

@@ -86,9 +86,11 @@ std::string renderPage(const Page& page, const nlohmann::json& data, const std::
   const std::string plotly = escapeScript(assets::kPlotlyJs);
   const std::string script = escapeScript(page.script);
   const std::string snapshot = escapeScript(page.snapshot);
+  const std::string common = escapeScript(assets::kPageJs);
   std::vector<std::pair<std::string_view, std::string_view>> fills = {{"<!--DECONFLICT:TITLE-->", safe_title},
                                                                       {"/*DECONFLICT:CSS*/", page.css},
                                                                       {"/*DECONFLICT:PLOTLY*/", plotly},
+                                                                      {"/*DECONFLICT:PAGE*/", common},
                                                                       {"DECONFLICT:DATA", escaped},
                                                                       {"/*DECONFLICT:SCRIPT*/", script}};
   if (!page.snapshot.empty()) fills.emplace_back("/*DECONFLICT:SNAPSHOT*/", snapshot);
