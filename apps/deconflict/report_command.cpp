@@ -1,10 +1,12 @@
 // deconflict report RUN_DIR [RUN_DIR...] -o FILE.html: one self-contained HTML report of saved runs; of a paper, a
-// sweep or a degrade directory given alone, that directory's page (DIR/report.html unless -o says otherwise).
+// sweep or a degrade directory given alone, that directory's page (DIR/report.html unless -o says otherwise); of swarm
+// runs (or a directory of them), the swarm page.
 #include "commands.hpp"
 
 #include <deconflict/io/output_dir.hpp>
 #include <deconflict/io/trace_reader.hpp>
 #include <deconflict/report/report.hpp>
+#include <deconflict/report/swarm_page.hpp>
 #include <deconflict/report/sweep_page.hpp>
 
 #include <cstdio>
@@ -41,8 +43,13 @@ void writeReportCommand(ReportCommandOptions o) {
       throw std::runtime_error("report: -o FILE.html is needed with several directories");
     o.out = (std::filesystem::path(o.run_dirs.front()) / "report.html").string();
   }
+  // Swarm runs, or one directory holding them (a study), give the swarm page (report/swarm_page.hpp).
+  const std::vector<std::filesystem::path> given(o.run_dirs.begin(), o.run_dirs.end());
+  const std::vector<std::filesystem::path> swarms = report::swarmRunDirs(given);
   // A paper, sweep or degrade directory alone gives its own page; anything else must be run directories.
-  if (o.run_dirs.size() == 1 && first == OutputKind::kPaper && o.paper_json.empty()) {
+  if (!swarms.empty() && o.paper_json.empty()) {
+    report::writeSwarmReport(swarms, o.out, o.title);
+  } else if (o.run_dirs.size() == 1 && first == OutputKind::kPaper && o.paper_json.empty()) {
     report::writePaperReport(o.run_dirs.front(), o.out, options);
   } else if (o.run_dirs.size() == 1 && first == OutputKind::kSweep) {
     report::writeSweepReport(o.run_dirs.front(), o.out, o.title);
@@ -55,7 +62,12 @@ void writeReportCommand(ReportCommandOptions o) {
     else report::writeCompareReport(compare, o.out, o.title);
   } else {
     // Anything but runs among several (or with --paper-json) is refused, saying what it is (io's one rule).
-    for (const std::string& dir : o.run_dirs) io::requireOutputsOf(dir, "deconflict run", "report", kReportWants);
+    for (const std::string& dir : o.run_dirs) {
+      io::requireOutputsOf(dir, "deconflict run", "report", kReportWants);
+      if (report::outputKindOf(dir) == OutputKind::kTraffic)
+        throw std::runtime_error(dir + " holds a swarm run; report wants " + std::string(kReportWants) +
+                                 " (swarm runs together, without run directories or --paper-json)");
+    }
     std::vector<std::filesystem::path> dirs(o.run_dirs.begin(), o.run_dirs.end());
     report::writeReport(dirs, o.out, options);
   }
@@ -71,7 +83,9 @@ const CommandRegistrar reg{40, [](CLI::App& root) {
                   "Run directories (trace.csv + summary.json); runs of one scenario overlay. A single paper "
                   "directory (paper.json + caseN/) gives the report of every case; a single sweep directory "
                   "(summary.json + encounters.jsonl), degrade directory (degrade.json) or compare directory "
-                  "(compare.json) its page")
+                  "(compare.json) its page. Swarm runs (deconflict swarm) give the swarm page, the first animated; "
+                  "so does one directory whose subdirectories are swarm runs (a study: losses per flight hour "
+                  "against density per strategy)")
       ->required()
       ->check(CLI::ExistingDirectory);
   sub->add_option("-o,--out", opts->out, "Output HTML file (default with one directory: DIR/report.html)");
@@ -81,7 +95,7 @@ const CommandRegistrar reg{40, [](CLI::App& root) {
   sub->add_option("--max-points", opts->max_points, "Plotted samples per UAV and run (the CSV keeps all)")
       ->check(CLI::Range(std::size_t{2}, std::size_t{1000000}));
   sub->footer("Example: deconflict report out/case1 -o out/case1/report.html; deconflict report out/sweep (writes "
-              "out/sweep/report.html)");
+              "out/sweep/report.html); deconflict report out/flows-study (its swarm runs on one page)");
   sub->callback([opts] { writeReportCommand(*opts); });
 }};
 

@@ -10,6 +10,10 @@ extern const std::string_view kSnapshotJs;    // web/snapshot.js, the time-slide
 extern const std::string_view kSweepHtml;     // web/sweep.html: the sweep and degrade pages
 extern const std::string_view kSweepJs;       // web/sweep.js
 extern const std::string_view kSweepCss;      // web/sweep.css
+extern const std::string_view kSwarmHtml;     // web/swarm.html: the swarm page
+extern const std::string_view kSwarmJs;       // web/swarm.js
+extern const std::string_view kSwarmCss;      // web/swarm.css
+extern const std::string_view kPageJs;        // web/page.js: every page's status object and error plumbing
 #if DECONFLICT_HAVE_PLOTLY
 extern const std::string_view kPlotlyJs;  // node_modules/plotly.js-dist-min/plotly.min.js
 #endif

@@ -36,7 +36,11 @@ OutputKind outputKindOf(const fs::path& dir) {
   // io's reading of a directory's identity (output_dir.hpp), the one every command asks.
   const nlohmann::ordered_json identity = io::outputIdentity(dir);
   const std::string tool = identity.is_object() ? identity.value("tool", "") : std::string();
-  if (tool == "deconflict run") return OutputKind::kRun;
+  if (tool == "deconflict run") {
+    // A traffic flight's summary (io/traffic.hpp) counts pairs; a run's does not.
+    const json summary = io::readJson(dir / "summary.json");
+    return summary.is_object() && summary.contains("los_pairs") ? OutputKind::kTraffic : OutputKind::kRun;
+  }
   if (tool == "deconflict sweep") return OutputKind::kSweep;
   if (tool == "deconflict paper") return OutputKind::kPaper;
   if (tool == "deconflict degrade") return OutputKind::kDegrade;

@@ -21,6 +21,7 @@ enum class OutputKind {
   kSweep,    ///< `sweep`: summary.json of a sweep and encounters.jsonl (or an interrupted sweep's checkpoint)
   kDegrade,  ///< `degrade`: degrade.json
   kCompare,  ///< `compare`: compare.json
+  kTraffic,  ///< `swarm`, or `run` of several equipped aircraft: summary.json of a traffic flight, pairs.csv, trace.csv
 };
 /// Throws std::runtime_error when a summary.json or checkpoint there cannot be read (io::outputIdentity).
 OutputKind outputKindOf(const std::filesystem::path& dir);
