@@ -49,3 +49,14 @@ add_test(NAME report_browser_degrade_page
                  ${CMAKE_BINARY_DIR}/report-degrade.png)
 set_tests_properties(report_browser_sweep_page report_browser_degrade_page PROPERTIES
                      SKIP_RETURN_CODE 77 TIMEOUT 600 RESOURCE_LOCK chromium LABELS browser)
+# The swarm page (issue 17 section 7): a study of flows runs (es and none at two densities) and a single circle run:
+# the animation's frames, conflicts and losses as the data has them, the loss rate and arrivals as summary.json.
+set(swarm_page_script ${CMAKE_CURRENT_SOURCE_DIR}/run_swarm_page_test.sh)
+add_test(NAME report_browser_swarm_study
+         COMMAND bash ${swarm_page_script} $<TARGET_FILE:deconflict_cli> ${PROJECT_SOURCE_DIR} ${browser_work} study
+                 ${CMAKE_BINARY_DIR}/report-swarm-study.png)
+add_test(NAME report_browser_swarm_single
+         COMMAND bash ${swarm_page_script} $<TARGET_FILE:deconflict_cli> ${PROJECT_SOURCE_DIR} ${browser_work} single
+                 ${CMAKE_BINARY_DIR}/report-swarm-single.png)
+set_tests_properties(report_browser_swarm_study report_browser_swarm_single PROPERTIES
+                     SKIP_RETURN_CODE 77 TIMEOUT 600 RESOURCE_LOCK chromium LABELS browser)

@@ -16,23 +16,20 @@
 // --compare: the page of `deconflict compare` (no run section): its tables and heat maps show compare.json's
 //   figures, and its parameters are shown as they are (no "150.0000").
 // Exit status: 0 pass, 1 fail (the reasons are printed), 2 usage.
-import { createRequire } from 'node:module';
-import { existsSync } from 'node:fs';
 import path from 'node:path';
-import { pathToFileURL } from 'node:url';
+import { browserOptions, checkPage, takeBrowserOption } from './page_check.mjs';
 
 const args = process.argv.slice(2);
 const positional = [];
-const options = { sections: 1, chromium: process.env.CHROMIUM || '/usr/bin/chromium', modules: null, phases: [],
-  firstAlert: null, seed: null, robustTable: false };
+const options = { sections: 1, phases: [], firstAlert: null, seed: null, robustTable: false, ...browserOptions() };
 for (let i = 0; i < args.length; i++) {
-  if (args[i] === '--sections') options.sections = Number(args[++i]);
+  const taken = takeBrowserOption(args, i, options);
+  if (taken >= 0) i = taken;
+  else if (args[i] === '--sections') options.sections = Number(args[++i]);
   else if (args[i] === '--expect-first-alert') options.firstAlert = Number(args[++i]);
   else if (args[i] === '--expect-seed') options.seed = args[++i];
   else if (args[i] === '--expect-es-robust-table') options.robustTable = true;
   else if (args[i] === '--compare') { options.compare = true; options.sections = 0; }
-  else if (args[i] === '--chromium') options.chromium = args[++i];
-  else if (args[i] === '--node-modules') options.modules = args[++i];
   else if (args[i] === '--expect-phases') options.phases = args[++i].split(',').filter(Boolean);
   else positional.push(args[i]);
 }
@@ -42,53 +39,11 @@ if (positional.length !== 2 || !(options.sections >= 1 || options.compare)) {
 }
 const [reportPath, screenshotPath] = positional.map((p) => path.resolve(p));
 
-// playwright-core lives in the repository's node_modules, which need not be beside this script's working directory.
-const modulesDir = options.modules ? path.resolve(options.modules)
-  : path.resolve(path.dirname(new URL(import.meta.url).pathname), '..', '..', 'node_modules');
-const require = createRequire(path.join(modulesDir, 'noop.js'));
-const { chromium } = require('playwright-core');
-
 const PLOTS_PER_SECTION = ['trajectory-3d', 'plane-xy', 'distance', 'bank', 'elevation-command', 'attitude', 'snapshot'];
 const ROBUST_PLOTS = ['turn-rate-estimate', 'acceleration-estimate', 'tube'];  // sections with an es-robust run
 const TIME_PLOTS = ['distance', 'bank', 'elevation-command', 'attitude'];
 const PHASE_COLORS = ['#1f77b4', '#d62728', '#ff7f0e', '#2ca02c'];
-const failures = [];
-const consoleErrors = [];
-const outsideRequests = [];
-
-if (!existsSync(reportPath)) {
-  console.error(`check_report: ${reportPath}: no such file`);
-  process.exit(1);
-}
-if (!existsSync(options.chromium)) {
-  console.error(`check_report: ${options.chromium}: no chromium there (scripts/install-deps.sh installs Debian's chromium)`);
-  process.exit(1);
-}
-
-const browser = await chromium.launch({
-  executablePath: options.chromium,
-  headless: true,
-  // CI runs as root, where chromium's sandbox cannot start. WebGL (the 3-D plot) runs on SwiftShader, headless.
-  args: ['--no-sandbox', '--disable-dev-shm-usage', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-});
-let exitCode = 0;
-try {
-  const page = await browser.newPage({ viewport: { width: 1400, height: 1000 }, deviceScaleFactor: 1 });
-  page.on('console', (msg) => {
-    if (msg.type() === 'error') consoleErrors.push(msg.text());
-  });
-  page.on('pageerror', (err) => consoleErrors.push(`page error: ${err.message}`));
-  // The report must be self-contained: anything but the file itself (and data: URLs) is a failure.
-  await page.route('**/*', (route) => {
-    const url = route.request().url();
-    if (url.startsWith('file:') || url.startsWith('data:') || url.startsWith('blob:')) return route.continue();
-    outsideRequests.push(url);
-    return route.abort();
-  });
-
-  await page.goto(pathToFileURL(reportPath).href, { waitUntil: 'load', timeout: 120000 });
-  await page.waitForFunction(() => window.deconflictReport && window.deconflictReport.ready, null, { timeout: 180000 });
-
+await checkPage('check_report', reportPath, options, async (page, failures) => {
   const result = await page.evaluate(() => {
     const plots = Array.from(document.querySelectorAll('.plot')).map((div) => {
       const traces = Array.isArray(div.data) ? div.data : [];
@@ -145,8 +100,6 @@ try {
     if (p.kind === 'distance' && p.maxPoints < 100) failures.push(`${p.id}: distance curve has only ${p.maxPoints} points`);
   }
   if (!options.compare && result.eventRows < 2) failures.push(`events table has ${result.eventRows} rows (expected at least start and end)`);
-  if (consoleErrors.length) failures.push(`browser console errors: ${consoleErrors.join(' | ')}`);
-  if (outsideRequests.length) failures.push(`requests outside the file: ${outsideRequests.join(', ')}`);
 
   failures.push(...await truthChecks(page, options));
 
@@ -154,12 +107,9 @@ try {
 
   const byKind = result.plots.map((p) => `${p.kind}:${p.traces}`).join(' ');
   console.log(`check_report: ${result.sections} section(s), ${result.plots.length} plots (${byKind}), ${s.traces} traces, ` +
-    `${result.eventRows} event rows, ${consoleErrors.length} console errors; screenshot ${screenshotPath}`);
-} catch (e) {
-  failures.push(`browser check failed: ${e && e.stack ? e.stack : e}`);
-} finally {
-  await browser.close();
-}
+    `${result.eventRows} event rows, screenshot ${screenshotPath}`);
+});
+
 // ---------------------------------------------------------------------------------------------------------- truth
 
 function overlap(a, b) {
@@ -404,11 +354,3 @@ async function snapshotChecks(page) {
   }
   return out;
 }
-
-if (failures.length) {
-  console.error('check_report: FAIL\n  ' + failures.join('\n  '));
-  exitCode = 1;
-} else {
-  console.log('check_report: PASS');
-}
-process.exit(exitCode);

@@ -7,20 +7,19 @@
 // --summary: the sweep's summary.json; the page's rates table must show its figures, cell for cell.
 // --replayed: the worst encounter replayed with --report; its row must link to that report, which must exist.
 // Exit status: 0 pass, 1 fail (the reasons are printed), 2 usage.
-import { createRequire } from 'node:module';
 import { existsSync, readFileSync } from 'node:fs';
 import path from 'node:path';
-import { pathToFileURL } from 'node:url';
+import { browserOptions, checkPage, takeBrowserOption } from './page_check.mjs';
 
 const args = process.argv.slice(2);
 const positional = [];
-const options = { kind: null, summary: null, replayed: null, chromium: process.env.CHROMIUM || '/usr/bin/chromium', modules: null };
+const options = { kind: null, summary: null, replayed: null, ...browserOptions() };
 for (let i = 0; i < args.length; i++) {
-  if (args[i] === '--kind') options.kind = args[++i];
+  const taken = takeBrowserOption(args, i, options);
+  if (taken >= 0) i = taken;
+  else if (args[i] === '--kind') options.kind = args[++i];
   else if (args[i] === '--summary') options.summary = args[++i];
   else if (args[i] === '--replayed') options.replayed = args[++i];
-  else if (args[i] === '--chromium') options.chromium = args[++i];
-  else if (args[i] === '--node-modules') options.modules = args[++i];
   else positional.push(args[i]);
 }
 if (positional.length !== 2 || !['sweep', 'degrade'].includes(options.kind)) {
@@ -28,45 +27,13 @@ if (positional.length !== 2 || !['sweep', 'degrade'].includes(options.kind)) {
   process.exit(2);
 }
 const [pagePath, screenshotPath] = positional.map((p) => path.resolve(p));
-const modulesDir = options.modules ? path.resolve(options.modules)
-  : path.resolve(path.dirname(new URL(import.meta.url).pathname), '..', '..', 'node_modules');
-const require = createRequire(path.join(modulesDir, 'noop.js'));
-const { chromium } = require('playwright-core');
-
-const failures = [];
-const consoleErrors = [];
-const outsideRequests = [];
-for (const [file, what] of [[pagePath, 'page'], [options.chromium, 'chromium']]) {
-  if (!existsSync(file)) {
-    console.error(`check_sweep_page: ${file}: no ${what} there`);
-    process.exit(1);
-  }
-}
 
 function pct(r) {
   if (!r || typeof r.rate !== 'number') return '\u2013';
   return (100 * r.rate).toFixed(2) + ' % [' + (100 * r.wilson95[0]).toFixed(2) + ', ' + (100 * r.wilson95[1]).toFixed(2) + ']';
 }
 
-const browser = await chromium.launch({
-  executablePath: options.chromium,
-  headless: true,
-  args: ['--no-sandbox', '--disable-dev-shm-usage', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-});
-let exitCode = 0;
-try {
-  const page = await browser.newPage({ viewport: { width: 1400, height: 1000 }, deviceScaleFactor: 1 });
-  page.on('console', (msg) => { if (msg.type() === 'error') consoleErrors.push(msg.text()); });
-  page.on('pageerror', (err) => consoleErrors.push(`page error: ${err.message}`));
-  await page.route('**/*', (route) => {
-    const url = route.request().url();
-    if (url.startsWith('file:') || url.startsWith('data:') || url.startsWith('blob:')) return route.continue();
-    outsideRequests.push(url);
-    return route.abort();
-  });
-  await page.goto(pathToFileURL(pagePath).href, { waitUntil: 'load', timeout: 120000 });
-  await page.waitForFunction(() => window.deconflictReport && window.deconflictReport.ready, null, { timeout: 180000 });
-
+await checkPage('check_sweep_page', pagePath, options, async (page, failures) => {
   const result = await page.evaluate(() => {
     const plots = Array.from(document.querySelectorAll('.plot')).map((div) => {
       const traces = Array.isArray(div.data) ? div.data : [];
@@ -160,21 +127,8 @@ try {
     if (radar && !/\+ 10\.0 per km/.test(radar[2])) failures.push(`radar's position sigma lacks "+10 per km": ${radar[2]}`);
     if (!result.levels.every((r) => /bursts/.test(r[6]))) failures.push('the levels table drops the burst dropouts');
   }
-  if (consoleErrors.length) failures.push(`browser console errors: ${consoleErrors.join(' | ')}`);
-  if (outsideRequests.length) failures.push(`requests outside the file: ${outsideRequests.join(', ')}`);
 
   await page.screenshot({ path: screenshotPath, fullPage: true });
   console.log(`check_sweep_page: ${options.kind}, ${result.plots.length} plots (` +
     result.plots.map((p) => `${p.kind}:${p.traces.length}`).join(' ') + `); screenshot ${screenshotPath}`);
-} catch (e) {
-  failures.push(`browser check failed: ${e && e.stack ? e.stack : e}`);
-} finally {
-  await browser.close();
-}
-if (failures.length) {
-  console.error('check_sweep_page: FAIL\n  ' + failures.join('\n  '));
-  exitCode = 1;
-} else {
-  console.log('check_sweep_page: PASS');
-}
-process.exit(exitCode);
+});
