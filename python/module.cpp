@@ -28,6 +28,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -156,8 +157,73 @@ class TrafficColumns final : public eval::TrafficTraceSink {
   std::vector<eval::TrafficTraceRow> rows_;
 };
 
+// pairs.csv's columns (every losing pair) and arrivals.csv's (every aircraft), as numpy arrays; NaN where arrivals.csv
+// leaves a cell empty.
+py::dict lossColumns(const eval::TrafficSummary& s) {
+  const auto n = static_cast<py::ssize_t>(s.losses.size());
+  py::array_t<double> d_min(n), t_d_min(n), first(n);
+  py::array_t<bool> nmac(n);
+  py::list a, b, kind;
+  for (py::ssize_t k = 0; k < n; ++k) {
+    const eval::TrafficLoss& l = s.losses[static_cast<std::size_t>(k)];
+    a.append(l.a);
+    b.append(l.b);
+    kind.append(sim::toString(l.kind));
+    d_min.mutable_at(k) = l.d_min_m;
+    t_d_min.mutable_at(k) = l.t_d_min_s;
+    first.mutable_at(k) = l.first_s;
+    nmac.mutable_at(k) = l.nmac;
+  }
+  py::module_ np = py::module_::import("numpy");
+  py::dict d;
+  d["a"] = np.attr("array")(a, "dtype"_a = "str");
+  d["b"] = np.attr("array")(b, "dtype"_a = "str");
+  d["kind"] = np.attr("array")(kind, "dtype"_a = "str");
+  d["d_min_m"] = d_min;
+  d["t_d_min_s"] = t_d_min;
+  d["first_s"] = first;
+  d["nmac"] = nmac;
+  return d;
+}
+
+py::dict arrivalColumns(const eval::TrafficSummary& s) {
+  const auto n = static_cast<py::ssize_t>(s.outcomes.size());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  py::array_t<bool> equipped(n), has_destination(n), arrived(n);
+  py::array_t<double> arrival(n), route(n), ratio(n), flight(n), flown(n), extra_d(n), extra_t(n);
+  py::list ids;
+  for (py::ssize_t k = 0; k < n; ++k) {
+    const eval::AircraftOutcome& o = s.outcomes[static_cast<std::size_t>(k)];
+    ids.append(o.id);
+    equipped.mutable_at(k) = o.equipped;
+    has_destination.mutable_at(k) = o.has_destination;
+    arrived.mutable_at(k) = o.arrived;
+    arrival.mutable_at(k) = o.arrived ? o.arrival_s : nan;
+    route.mutable_at(k) = o.has_destination ? o.route_s : nan;
+    ratio.mutable_at(k) = o.arrived && o.route_s > 0.0 ? o.arrival_s / o.route_s : nan;
+    flight.mutable_at(k) = o.equipped ? o.flight_s : nan;
+    flown.mutable_at(k) = o.flown_m;
+    extra_d.mutable_at(k) = o.arrived ? o.extra_distance_m : nan;
+    extra_t.mutable_at(k) = o.arrived ? o.extra_time_s : nan;
+  }
+  py::module_ np = py::module_::import("numpy");
+  py::dict d;
+  d["id"] = np.attr("array")(ids, "dtype"_a = "str");
+  d["equipped"] = equipped;
+  d["has_destination"] = has_destination;
+  d["arrived"] = arrived;
+  d["arrival_s"] = arrival;
+  d["route_s"] = route;
+  d["arrival_ratio"] = ratio;
+  d["flight_s"] = flight;
+  d["flown_m"] = flown;
+  d["extra_distance_m"] = extra_d;
+  d["extra_time_s"] = extra_t;
+  return d;
+}
+
 py::tuple swarm(const std::string& workload, std::size_t agents, const std::string& strategy, std::uint64_t seed,
-                py::handle out, int threads, bool force, const py::dict& params) {
+                py::handle out, int threads, bool force, std::size_t trace_max_aircraft, const py::dict& params) {
   eval::WorkloadParams p;
   p.agents = agents;
   p.seed = seed;
@@ -187,6 +253,7 @@ py::tuple swarm(const std::string& workload, std::size_t agents, const std::stri
   options.tool = "deconflict swarm";
   options.flight.threads = threads;
   options.flight.sink = &trace;
+  options.flight.trace_max_aircraft = trace_max_aircraft;
   options.force = force;
   options.force_option = kForce;
   std::optional<io::SwarmRun> r;
@@ -194,7 +261,8 @@ py::tuple swarm(const std::string& workload, std::size_t agents, const std::stri
     py::gil_scoped_release nogil;
     r.emplace(io::runSwarm(workload, p, strategy, dir, options));
   }
-  return py::make_tuple(toPython(r->summary_json), trace.arrays(r->loaded.scenario));
+  return py::make_tuple(toPython(r->summary_json), trace.arrays(r->loaded.scenario), lossColumns(r->summary),
+                        arrivalColumns(r->summary));
 }
 
 py::tuple sweep(py::handle model, std::uint64_t encounters, std::uint64_t seed, py::handle strategies, int threads,
@@ -379,7 +447,8 @@ PYBIND11_MODULE(_deconflict, m) {
   m.def("sweep", &sweep, "model"_a, "encounters"_a, "seed"_a, "strategies"_a, "threads"_a, "out"_a = py::none(),
         "progress"_a = false, "force"_a = false);
   m.def("decide", &decide, "ownship"_a, "intruders"_a, "params"_a = py::none());
-  m.def("swarm", &swarm, "workload"_a, "agents"_a, "strategy"_a, "seed"_a, "out"_a, "threads"_a, "force"_a, "params"_a);
+  m.def("swarm", &swarm, "workload"_a, "agents"_a, "strategy"_a, "seed"_a, "out"_a, "threads"_a, "force"_a,
+        "trace_max_aircraft"_a, "params"_a);
   m.def("strategy_names", [] {
     std::vector<std::string> names;
     for (std::string_view n : strategies::strategyNames()) names.emplace_back(n);

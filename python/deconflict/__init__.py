@@ -34,9 +34,11 @@ from ._deconflict import (  # noqa: F401  (the public names)
 
 RunResult = namedtuple("RunResult", "summary trace")
 RunResult.__doc__ = "summary: summary.json as a dict; trace: the columns of trace.csv as numpy arrays."
-SwarmResult = namedtuple("SwarmResult", "summary trace")
+SwarmResult = namedtuple("SwarmResult", "summary trace losses arrivals")
 SwarmResult.__doc__ = ("summary: summary.json of the swarm as a dict; trace: the columns of its trace.csv (every "
-                       "sample, at most 1000 aircraft) as numpy arrays.")
+                       "sample, at most trace_max_aircraft aircraft) as numpy arrays; losses: pairs.csv's columns "
+                       "(every pair that lost separation); arrivals: arrivals.csv's (every aircraft; NaN where a "
+                       "figure does not apply).")
 SweepResult = namedtuple("SweepResult", "records summary intruders")
 SweepResult.__doc__ = (
     "records: one row per encounter and strategy (the scalars of encounters.jsonl) as a numpy structured array; "
@@ -98,17 +100,21 @@ def run(scenario, strategy=None, *, out=None, report=False, integration="fixed",
     return RunResult(summary, trace)
 
 
-def swarm(workload, *, agents=16, strategy="es-robust", seed=1, out=None, threads=1, force=False, **params):
-    """A generated swarm flown as `deconflict swarm` flies it (docs/swarm.md); returns SwarmResult(summary, trace).
+def swarm(workload, *, agents=16, strategy="es-robust", seed=1, out=None, threads=1, force=False,
+          trace_max_aircraft=1000, **params):
+    """A generated swarm flown as `deconflict swarm` flies it (docs/swarm.md); returns SwarmResult(summary, trace,
+    losses, arrivals), each table a dict of numpy columns.
 
     workload: circle, sphere, flows, corridor or merge. params: the workload's parameters under the names of the
     CLI's options (speed_mps, altitude_m, r_safe_m, radius_m, density_per_km3, band_m, length_m, width_m, flows,
-    duration_s, conflict_range_m, max_neighbours). out: also write out/scenario.yaml, summary.json, pairs.csv and
-    trace.csv; force: even if out holds another run's outputs (refused otherwise, as the CLI refuses without
-    --force). Raises ValueError on an unknown workload or parameter.
+    duration_s, conflict_range_m, max_neighbours). out: also write out/scenario.yaml, summary.json, pairs.csv,
+    arrivals.csv and trace.csv; force: even if out holds another run's outputs (refused otherwise, as the CLI refuses
+    without --force). trace_max_aircraft: as --trace-max-aircraft (every k-th aircraft beyond it). Raises ValueError
+    on an unknown workload or parameter.
     """
-    summary, trace = _deconflict.swarm(workload, agents, strategy, seed, out, threads, _flag("force", force), params)
-    return SwarmResult(summary, trace)
+    trace_max_aircraft = _whole_number("trace_max_aircraft", trace_max_aircraft, 0)
+    return SwarmResult(*_deconflict.swarm(workload, agents, strategy, seed, out, threads, _flag("force", force),
+                                          trace_max_aircraft, params))
 
 
 def report(run_dirs, out, title=""):

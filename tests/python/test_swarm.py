@@ -31,3 +31,29 @@ def test_swarm_refuses_unknown_parameters_and_workloads(deconflict):
         deconflict.swarm("circle", agents=4, radius=3.0)
     with pytest.raises(ValueError, match="unknown swarm workload 'spiral'"):
         deconflict.swarm("spiral", agents=4)
+
+
+def test_swarm_returns_its_losses_and_arrivals_as_the_files_have_them(deconflict, tmp_path):
+    result = deconflict.swarm("flows", agents=30, strategy="none", density_per_km3=30.0, duration_s=90.0,
+                              out=tmp_path / "flows", trace_max_aircraft=10)
+    assert set(result.trace["id"]) == {f"u{i}" for i in range(0, 30, 3)}  # every 3rd of 30
+    pairs = read_trace(tmp_path / "flows" / "pairs.csv")
+    losses = result.losses
+    assert result.summary["los_pairs"] > 0
+    assert len(losses["a"]) == len(pairs["a"])
+    assert list(losses["a"]) == pairs["a"] and list(losses["kind"]) == pairs["kind"]
+    assert [f"{v:.3f}" for v in losses["d_min_m"]] == pairs["d_min_m"]
+    assert [bool(int(v)) for v in pairs["nmac"]] == list(losses["nmac"])
+    assert (losses["d_min_m"] < result.summary["r_safe_m"]).all()
+    files = read_trace(tmp_path / "flows" / "arrivals.csv")
+    arrivals = result.arrivals
+    assert list(arrivals["id"]) == files["id"] == [f"u{i}" for i in range(30)]
+    assert int(arrivals["arrived"].sum()) == result.summary["arrived"]
+    assert [f"{v:.3f}" if v == v else "" for v in arrivals["arrival_s"]] == files["arrival_s"]
+    assert abs(arrivals["flight_s"].sum() / 3600.0 - result.summary["flight_hours"]) < 1e-6
+    assert result.summary["workload"]["density_per_km3"] == 30.0
+
+
+def test_swarm_refuses_a_bad_trace_max_aircraft(deconflict):
+    with pytest.raises(TypeError, match="trace_max_aircraft: expected a whole number"):
+        deconflict.swarm("circle", agents=4, trace_max_aircraft=2.5)
