@@ -1,6 +1,7 @@
 // The traffic engine at scale (docs/swarm.md): one sample of N equipped aircraft (BM_SwarmSample/N), and the
 // neighbour index it stands on, the uniform grid against a nanoflann k-d tree over the same points and queries
 // (BM_SwarmIndexGrid/N, BM_SwarmIndexKdTree/N), which is how the grid was chosen.
+#include <deconflict/robust/tracker.hpp>
 #include <deconflict/sim/random.hpp>
 #include <deconflict/sim/traffic.hpp>
 #include <deconflict/strategies/registry.hpp>
@@ -14,6 +15,8 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <string>
+#include <string_view>
 #include <vector>
 
 namespace {
@@ -42,9 +45,14 @@ struct Flows {
   }
 };
 
-// One sample: every aircraft decides (es, its own instance), moves, and every pair within 2 km is observed.
-void BM_SwarmSample(benchmark::State& st) {
+// One sample: every aircraft decides (its own instance of `strategy`), moves, and every pair within 2 km is observed.
+void swarmSample(benchmark::State& st, const char* strategy) {
   const auto n = static_cast<std::size_t>(st.range(0));
+  // es-robust keeps a silent track for its tracker's drop time: room for the neighbours of that many decisions, as
+  // makeStrategies builds it in a swarm.
+  const std::size_t tracks = std::string_view(strategy) == "es-robust"
+                                 ? strategies::tracksForNeighbours(kMaxNeighbours, 1.0, robust::TrackerParams{}.drop_after_s)
+                                 : kMaxNeighbours;
   const Flows flows(n);
   std::vector<std::unique_ptr<strategies::Strategy>> pilots;
   std::vector<sim::EquippedAircraft> equipped(n);
@@ -59,8 +67,8 @@ void BM_SwarmSample(benchmark::State& st) {
       c.plan = core::PlannedPath(flows.position[i], v, 0.0);
       c.guidance.avoidance.r_safe_m = 150.0;
       c.guidance.t_sam_s = 1.0;
-      c.max_intruders = kMaxNeighbours;
-      pilots.push_back(strategies::makeStrategy("es", c));
+      c.max_intruders = tracks;
+      pilots.push_back(strategies::makeStrategy(strategy, c));
       equipped[i].initial.position_m = flows.position[i];
       equipped[i].initial.speed_mps = flows.speed[i];
       equipped[i].initial.heading_rad = flows.heading[i];
@@ -84,9 +92,14 @@ void BM_SwarmSample(benchmark::State& st) {
   }
   st.counters["agent_decision_us"] = flown_s / static_cast<double>(decisions) * 1e6;
   st.counters["sim_s_per_wall_s"] = samples * static_cast<double>(st.iterations()) / flown_s;
-  st.SetLabel("es, flows at 1 per km^3 in a 300 m band, 2 km conflict range, 8 neighbours, 5 samples per iteration");
+  st.SetLabel(std::string(strategy) + ", flows at 1 per km^3 in a 300 m band, 2 km conflict range, 8 neighbours, 5 samples per iteration");
 }
+
+void BM_SwarmSample(benchmark::State& st) { swarmSample(st, "es"); }
 BENCHMARK(BM_SwarmSample)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseManualTime();
+// es-robust, the target's 10,000 aircraft (docs/swarm.md section 6.4).
+void BM_SwarmSampleRobust(benchmark::State& st) { swarmSample(st, "es-robust"); }
+BENCHMARK(BM_SwarmSampleRobust)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseManualTime();
 
 // The index alone: build over N points, then one radius query per point (counting what it finds).
 void BM_SwarmIndexGrid(benchmark::State& st) {
