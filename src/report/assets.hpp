@@ -7,10 +7,9 @@ extern const std::string_view kTemplateHtml;  // web/report.html
 extern const std::string_view kReportJs;      // web/report.js
 extern const std::string_view kReportCss;     // web/report.css
 extern const std::string_view kSnapshotJs;    // web/snapshot.js, the time-slider view of every aircraft
-extern const std::string_view kSweepHtml;     // web/sweep.html: the sweep and degrade pages
+extern const std::string_view kSweepHtml;     // web/sweep.html: the sweep, degrade and swarm pages
 extern const std::string_view kSweepJs;       // web/sweep.js
 extern const std::string_view kSweepCss;      // web/sweep.css
-extern const std::string_view kSwarmHtml;     // web/swarm.html: the swarm page
 extern const std::string_view kSwarmJs;       // web/swarm.js
 extern const std::string_view kSwarmCss;      // web/swarm.css
 extern const std::string_view kPageJs;        // web/page.js: every page's status object and error plumbing

@@ -480,9 +480,9 @@ void writeSwarmReport(const std::vector<fs::path>& run_dirs, const fs::path& out
                                   first["strategy"].get<std::string>();
   }
   page["title"] = t;
-  // The sweep page's style, and the swarm page's own rules after it.
+  // The sweep page's template and style, and the swarm page's own rules after it.
   const std::string css = std::string(assets::kSweepCss) + "\n" + std::string(assets::kSwarmCss);
-  writePage(out_html, renderPage({assets::kSwarmHtml, css, assets::kSwarmJs}, page, t));
+  writePage(out_html, renderPage({assets::kSweepHtml, css, assets::kSwarmJs}, page, t));
 }
 
 }  // namespace deconflict::report

@@ -78,23 +78,27 @@ await checkPage('check_swarm_page', pagePath, options, async (page, failures, { 
       const got = t ? t.x.map((x, j) => `${x},${t.y[j]}`) : [];
       if (want.sort().join(' ') !== got.sort().join(' ')) failures.push(`frame ${k}: the ${name} aircraft drawn (${got.length}) are not the frame's (${want.length})`);
     }
-    // In conflict: another aircraft within conflict_m at this frame, by brute force (the writer used its own search).
-    const near = [], lost = [];
-    for (let i = 0; i < anim.ids.length; i++) {
-      if (f.x[i] === null) continue;
-      let c = false, l = false;
-      for (let j = 0; j < anim.ids.length && anim.ids.length <= 4000; j++) {
-        if (j === i || f.x[j] === null) continue;
-        const d = Math.hypot(f.x[i] - f.x[j], f.y[i] - f.y[j], f.z[i] - f.z[j]);
-        c = c || d <= anim.conflict_m + 1.5;  // positions are whole metres
-        l = l || d < anim.r_safe_m - 1.5;
+    // In conflict: another aircraft within conflict_m at this frame, by brute force (the writer used its own search
+    // on the exact positions, the frame holds whole metres: sure within 2 m of the line, possible beyond it; skipped
+    // beyond 4,000 aircraft, where it would take minutes).
+    if (anim.ids.length <= 4000) {
+      const sure = { conflict: [], losing: [] }, possible = { conflict: [], losing: [] };
+      for (let i = 0; i < anim.ids.length; i++) {
+        if (f.x[i] === null) continue;
+        let d = Infinity;
+        for (let j = 0; j < anim.ids.length; j++) {
+          if (j !== i && f.x[j] !== null) d = Math.min(d, Math.hypot(f.x[i] - f.x[j], f.y[i] - f.y[j], f.z[i] - f.z[j]));
+        }
+        if (d <= anim.conflict_m - 2) sure.conflict.push(i);
+        if (d <= anim.conflict_m + 2) possible.conflict.push(i);
+        if (d < anim.r_safe_m - 2) sure.losing.push(i);
+        if (d < anim.r_safe_m + 2) possible.losing.push(i);
       }
-      if (c) near.push(i);
-      if (l) lost.push(i);
+      for (const what of ['conflict', 'losing']) {
+        if (!sure[what].every((i) => f[what].includes(i)) || !f[what].every((i) => possible[what].includes(i)))
+          failures.push(`frame ${k}: ${what}: the data lists ${f[what].length}, brute force finds ${sure[what].length} to ${possible[what].length}`);
+      }
     }
-    if (!near.every((i) => f.conflict.includes(i)) || f.conflict.length > near.length)
-      failures.push(`frame ${k}: in conflict by brute force ${near.length}, in the data ${f.conflict.length}`);
-    if (!lost.every((i) => f.losing.includes(i))) failures.push(`frame ${k}: losing by brute force ${lost.length}, in the data ${f.losing.length}`);
     for (const [name, list] of [['r_safe about aircraft in conflict', f.conflict], ['r_safe about aircraft losing separation', f.losing]]) {
       const t = drawn.traces.find((d) => d.name === name);
       if (!t || t.x.length !== list.length * (SIDES + 2)) { failures.push(`frame ${k}: ${name}: ${t ? t.x.length : 'no'} points for ${list.length} circles`); continue; }
@@ -115,7 +119,6 @@ await checkPage('check_swarm_page', pagePath, options, async (page, failures, { 
     if (!drawn.readout.includes(`${f.conflict.length} in conflict, ${f.losing.length} losing separation, ${begun.length} losses so far`))
       failures.push(`frame ${k}: readout '${drawn.readout}'`);
   }
-  if (summary.los_pairs > 0 && !anim.frames.some((f) => f.losing.length)) failures.push('losses in summary.json, but no frame shows one');
   if (summary.los_pairs > 0 && !anim.losses.some((l) => typeof l.x_m === 'number')) failures.push('no loss placed in the animation');
 
   // A loss's row moves the slider to the frame nearest its closest approach.

@@ -20,12 +20,7 @@ done
 [ $# -gt 0 ] && shift
 check_args=("$@")
 
-if [ ! -d "$src/node_modules/playwright-core" ] || [ ! -f "$src/node_modules/plotly.js-dist-min/plotly.min.js" ]; then
-  echo "SKIP: $src/node_modules is absent (playwright-core, plotly.js-dist-min); run scripts/install-deps.sh, or npm ci, and reconfigure"
-  exit 77
-fi
-node_bin=${NODE:-node}
-command -v "$node_bin" >/dev/null || { echo "FAIL: node not found (scripts/install-deps.sh installs nodejs)"; exit 1; }
+. "$src/tests/browser/node_env.sh"  # skips without node_modules; $node_bin
 
 [ -f "$src/$scenario" ] || { echo "FAIL: $src/$scenario not found"; exit 1; }
 

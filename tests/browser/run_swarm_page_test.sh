@@ -7,12 +7,7 @@
 set -euo pipefail
 cli=$1 src=$2 work=$3 kind=$4 screenshot=$5
 
-if [ ! -d "$src/node_modules/playwright-core" ] || [ ! -f "$src/node_modules/plotly.js-dist-min/plotly.min.js" ]; then
-  echo "SKIP: $src/node_modules is absent (playwright-core, plotly.js-dist-min); run scripts/install-deps.sh, or npm ci, and reconfigure"
-  exit 77
-fi
-node_bin=${NODE:-node}
-command -v "$node_bin" >/dev/null || { echo "FAIL: node not found (scripts/install-deps.sh installs nodejs)"; exit 1; }
+. "$src/tests/browser/node_env.sh"  # skips without node_modules; $node_bin
 dir="$work/swarm-$kind"
 rm -rf "$dir"
 mkdir -p "$dir"
