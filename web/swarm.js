@@ -175,7 +175,10 @@
         'Losses begin between the two densities of a row; "none flown" where every density flown has losses (or none has).' }));
     }
     var shown = anim.losses.slice(0, 200);
-    s.appendChild(el('h3', { text: 'Losing pairs of ' + data.runs[0].dir + (anim.losses.length > shown.length ? ' (the first ' + shown.length + ' of ' + anim.losses.length + ')' : '') }));
+    var details = el('details', { id: 'loss-list' }, [el('summary', { text: 'Losing pairs of ' + data.runs[0].dir + ': ' +
+      (anim.losses.length > shown.length ? 'the first ' + shown.length + ' of ' + anim.losses.length : anim.losses.length) +
+      ' (a row shows its loss in the animation)' })]);
+    s.appendChild(details);
     var t = table(['a', 'b', 'kind', 'd_min (m)', 't at d_min (s)', 'began (s)', 'near collision'], shown.map(function (l) {
       return [l.a, l.b, l.kind, fmt(l.d_min_m, 1), fmt(l.t_d_min_s, 1), fmt(l.first_s, 1), l.nmac ? 'yes' : 'no'];
     }), [3, 4, 5]);
@@ -191,7 +194,7 @@
         document.getElementById('animation').scrollIntoView();
       });
     });
-    s.appendChild(t);
+    details.appendChild(t);
   }
 
   // ---------------------------------------------------------------- arrivals

@@ -123,6 +123,7 @@ await checkPage('check_swarm_page', pagePath, options, async (page, failures, { 
 
   // A loss's row moves the slider to the frame nearest its closest approach.
   if (anim.losses.length) {
+    await page.evaluate(() => { document.getElementById('loss-list').open = true; });
     await page.click('#loss-table tbody tr');
     let best = 0;
     anim.frames.forEach((f, k) => { if (Math.abs(f.t_s - anim.losses[0].t_d_min_s) < Math.abs(anim.frames[best].t_s - anim.losses[0].t_d_min_s)) best = k; });
