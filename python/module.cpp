@@ -19,6 +19,7 @@
 #include <deconflict/io/trace_csv.hpp>
 #include <deconflict/io/traffic.hpp>
 #include <deconflict/report/report.hpp>
+#include <deconflict/report/swarm_page.hpp>
 #include <deconflict/strategies/registry.hpp>
 
 #include <pybind11/numpy.h>
@@ -472,7 +473,9 @@ PYBIND11_MODULE(_deconflict, m) {
         if (!title.empty()) options.title = title;
         const std::string file = fspath(out);
         py::gil_scoped_release nogil;
-        report::writeReport(dirs, file, options);
+        // Swarm runs (or one directory of them) get the swarm page, as `deconflict report` gives them.
+        if (const auto swarms = report::swarmRunDirs(dirs); !swarms.empty()) report::writeSwarmReport(swarms, file, title);
+        else report::writeReport(dirs, file, options);
         return file;
       },
       "run_dirs"_a, "out"_a, "title"_a = "");

@@ -120,7 +120,8 @@ def swarm(workload, *, agents=16, strategy="es-robust", seed=1, out=None, thread
 def report(run_dirs, out, title=""):
     """One self-contained HTML report of saved runs, as `deconflict report` writes it; returns the path written.
 
-    run_dirs: one run directory or a list of them (several runs of a scenario overlay); out: the HTML file.
+    run_dirs: one run directory or a list of them (several runs of a scenario overlay); swarm runs (or one
+    directory holding them) give the swarm page (docs/swarm.md section 7); out: the HTML file.
     """
     if isinstance(run_dirs, (str, os.PathLike)):
         run_dirs = [run_dirs]

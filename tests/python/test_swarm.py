@@ -57,3 +57,14 @@ def test_swarm_returns_its_losses_and_arrivals_as_the_files_have_them(deconflict
 def test_swarm_refuses_a_bad_trace_max_aircraft(deconflict):
     with pytest.raises(TypeError, match="trace_max_aircraft: expected a whole number"):
         deconflict.swarm("circle", agents=4, trace_max_aircraft=2.5)
+
+
+def test_report_of_swarm_runs_is_the_swarm_page(deconflict, tmp_path):
+    deconflict.swarm("circle", agents=4, strategy="es", out=tmp_path / "study" / "es")
+    deconflict.swarm("circle", agents=4, strategy="none", out=tmp_path / "study" / "none")
+    page = deconflict.report(tmp_path / "study", tmp_path / "study.html")
+    cli("report", tmp_path / "study", "-o", tmp_path / "cli.html")
+    html = (tmp_path / "study.html").read_text()
+    assert '"kind":"swarm"' in html
+    assert html == (tmp_path / "cli.html").read_text()
+    assert page == str(tmp_path / "study.html")
