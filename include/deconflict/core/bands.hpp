@@ -1,0 +1,147 @@
+#pragma once
+/// @file bands.hpp
+/// Bands (docs/design.md section 4.12): for one decision state, which values of one manoeuvre dimension keep the
+/// ownship clear of every intruder within the lookahead, and which do not, each range with a region name as
+/// DAIDALUS names them.
+///
+/// Naming and units: s = P_b - P_a, v = V_b - V_a (well_clear.hpp). Metres, seconds, radians. Directions in the
+/// project's heading convention (counter-clockwise from +x, docs/conventions.md), the circle cut at +-pi.
+///
+/// Dimensions (each varies one thing, the rest of the ownship's velocity kept, as DAIDALUS's bands do):
+///   - horizontal direction (track) theta in [-pi, pi]: V_a = (g cos theta, g sin theta, v_z), g = |V_a,h|;
+///   - horizontal speed g in [speed_min, speed_max], the track and v_z kept;
+///   - vertical speed v_z in [-vertical_speed_max, vertical_speed_max], the horizontal velocity kept;
+///   - altitude z in [z_a - altitude_span, z_a + altitude_span]: the horizontal velocity kept, the ownship climbs
+///     or descends at vertical_rate to z and levels off there.
+///
+/// Manoeuvres: instantaneous (the new value at once; an altitude is flown to at vertical_rate reached at once) or
+/// kinematic (the value reached at the airframe's limit: a turn at turn_rate the shorter way round, a speed change
+/// at horizontal_accel, a vertical-speed change at vertical_accel, an altitude change at vertical_rate reached at
+/// vertical_accel). A kinematic path is flown as chords of kinematic_step_s with exact end points, then a line.
+///
+/// Conflict of a value at a level: some intruder (constant velocity) enters the level's volume along the
+/// ownship's path within min(level time, lookahead): WellClearVolume::entryTime, the one test alerting uses.
+/// Region of a value: the highest conflicting level's (levels counted from the top: the highest is near, the one
+/// below mid, the one below that far), none when no level conflicts. Recovery: when every value of a dimension is
+/// near, the values whose path stays out of the recovery volume (DO-365's NMAC cylinder by default) within the
+/// lookahead are recovery.
+///
+/// Edges: each level's conflict test is evaluated on a scan of the dimension (step_*), and every change between
+/// two scan points is refined by bisection of the exact test to edge_tolerance (1e-10 rad, m/s or m), so an edge
+/// is the conflict test's own boundary, not a grid point. A conflicting (or free) interval narrower than the scan
+/// step can be missed; at the default steps (0.05 deg, 0.05 m/s, 1 m) the tests find none in thousands of states.
+///
+/// Simplifications: intruders fly on at constant velocity; no wind; no sensor-uncertainty widening; DAIDALUS's
+/// recovery bands search the shortest recovery time with shrinking volumes, ours use one fixed recovery volume.
+
+#include <deconflict/core/alerting.hpp>
+#include <deconflict/core/avoidance.hpp>
+#include <deconflict/core/well_clear.hpp>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+namespace deconflict::core {
+
+enum class BandRegion : std::uint8_t { kNone, kFar, kMid, kNear, kRecovery };
+std::string_view toString(BandRegion r) noexcept;
+
+enum class BandDimension : std::uint8_t { kHorizontalDirection, kHorizontalSpeed, kVerticalSpeed, kAltitude };
+std::string_view toString(BandDimension d) noexcept;
+inline constexpr std::array<BandDimension, 4> kBandDimensions{BandDimension::kHorizontalDirection,
+                                                             BandDimension::kHorizontalSpeed,
+                                                             BandDimension::kVerticalSpeed, BandDimension::kAltitude};
+
+enum class Manoeuvre : std::uint8_t { kInstantaneous, kKinematic };
+std::string_view toString(Manoeuvre m) noexcept;
+
+/// One range of a dimension: [lower, upper] in rad, m/s or m.
+struct Band {
+  double lower = 0.0;
+  double upper = 0.0;
+  BandRegion region = BandRegion::kNone;
+  bool operator==(const Band&) const = default;
+};
+
+/// One level's conflict test: the volume, and how far ahead (min(time_s, lookahead_s); +infinity allowed).
+struct BandLevel {
+  WellClearVolume volume;
+  double time_s = 0.0;
+  bool operator==(const BandLevel&) const = default;
+};
+
+struct BandsParams {
+  std::array<BandLevel, kMaxAlertLevels> levels{};
+  int level_count = 0;  ///< levels[0 .. level_count): lowest (far when three) to highest (near)
+  double lookahead_s = 180.0;  ///< +infinity: unlimited
+  WellClearVolume recovery_volume = WellClearVolume::nmac();
+
+  double speed_min_mps = 40.0;
+  double speed_max_mps = 110.0;
+  double vertical_speed_max_mps = 20.0;  ///< the vertical-speed band spans +-this
+  double vertical_rate_mps = 10.0;       ///< the rate an altitude is flown to
+  double altitude_span_m = 1000.0;       ///< the altitude band spans the ownship's altitude +-this
+
+  double turn_rate_rad_s = degToRad(10.0);  ///< kinematic limits
+  double horizontal_accel_mps2 = 5.0;
+  double vertical_accel_mps2 = 5.0;
+  double kinematic_step_s = 1.0;
+
+  double step_direction_rad = degToRad(0.05);  ///< the scan steps
+  double step_speed_mps = 0.05;
+  double step_vertical_speed_mps = 0.05;
+  double step_altitude_m = 1.0;
+  double edge_tolerance = 1e-10;
+
+  /// The alert levels' volumes and alerting times (DO-365B's by default: preventive far, corrective mid, warning
+  /// near) and their lookahead.
+  static BandsParams fromAlerting(const AlertingParams& alerting);
+  /// Throws PreconditionError naming the field, its value and the rule: 1..3 levels with valid volumes and times
+  /// > 0 (+infinity allowed), lookahead > 0, 0 < speed_min < speed_max, the rates, spans, accelerations and steps
+  /// finite and > 0, kinematic_step_s > 0, edge_tolerance in (0, smallest step).
+  void validate() const;
+  bool operator==(const BandsParams&) const = default;
+};
+
+/// The bands of one dimension, lowest value first, adjacent ranges of different regions, covering the dimension.
+using BandList = std::span<const Band>;
+
+/// Computes bands. Buffers sized once (for the scan and at most max_intruders intruders), so compute() allocates
+/// nothing. Not thread-safe: one per thread.
+class BandsSolver {
+ public:
+  /// Throws PreconditionError on invalid params.
+  BandsSolver(const BandsParams& params, std::size_t max_intruders);
+
+  /// The bands of one dimension for the decision state. Valid until the next call. Throws PreconditionError on
+  /// non-finite input or more intruders than max_intruders.
+  BandList compute(BandDimension dimension, Manoeuvre manoeuvre, const OwnshipState& own,
+                   std::span<const IntruderState> intruders);
+
+  /// The region of one value of a dimension (the test the edges are the boundary of), ignoring recovery: for the
+  /// tests' brute force and for callers that ask one value. Inputs as compute().
+  BandRegion regionOf(BandDimension dimension, Manoeuvre manoeuvre, const OwnshipState& own,
+                      std::span<const IntruderState> intruders, double value) const;
+
+  /// The range a dimension spans for this ownship.
+  std::array<double, 2> range(BandDimension dimension, const OwnshipState& own) const noexcept;
+
+  const BandsParams& params() const noexcept { return params_; }
+
+ private:
+  std::uint8_t conflictMask(BandDimension dimension, Manoeuvre manoeuvre, const OwnshipState& own,
+                            std::span<const IntruderState> intruders, double value) const noexcept;
+
+  BandsParams params_;
+  std::size_t max_intruders_;
+  std::vector<std::uint8_t> masks_;
+  std::vector<double> edges_;
+  std::vector<std::uint8_t> interval_masks_;
+  std::vector<Band> bands_;
+};
+
+}  // namespace deconflict::core

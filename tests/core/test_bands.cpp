@@ -1,0 +1,261 @@
+// Bands: hand-computed edges (a stationary intruder's cone, a level intruder's altitude slab), degenerate states,
+// the edges against a brute-force sampling of the same conflict test over thousands of seeded states, and ES's
+// command on an edge of its own heading band.
+#include <deconflict/core/bands.hpp>
+
+#include <deconflict/core/avoidance.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace deconflict::core {
+namespace {
+
+constexpr double kFoot = 0.3048;
+
+// One level: a sphere of radius r over `time_s` (the lookahead the same).
+BandsParams sphereParams(double r, double time_s) {
+  BandsParams p;
+  p.level_count = 1;
+  p.levels[0] = {WellClearVolume::sphere(r), time_s};
+  p.lookahead_s = time_s;
+  return p;
+}
+
+BandRegion regionAt(BandList bands, double x) {
+  for (const Band& b : bands)
+    if (x >= b.lower && x <= b.upper) return b.region;
+  return BandRegion::kNone;
+}
+
+// Recovery relabels near values (regionOf ignores it): the brute force compares without it.
+BandRegion withoutRecovery(BandRegion r) { return r == BandRegion::kRecovery ? BandRegion::kNear : r; }
+
+TEST(Bands, NoIntrudersIsOneNoneBandPerDimension) {
+  BandsSolver solver(BandsParams::fromAlerting(AlertingParams::do365b()), 4);
+  const OwnshipState own{{0, 0, 1000}, {50, 0, 0}};
+  for (const BandDimension dim : kBandDimensions) {
+    for (const Manoeuvre man : {Manoeuvre::kInstantaneous, Manoeuvre::kKinematic}) {
+      const BandList bands = solver.compute(dim, man, own, {});
+      ASSERT_EQ(bands.size(), 1u) << toString(dim);
+      EXPECT_EQ(bands[0].region, BandRegion::kNone);
+      const auto r = solver.range(dim, own);
+      EXPECT_EQ(bands[0].lower, r[0]);
+      EXPECT_EQ(bands[0].upper, r[1]);
+    }
+  }
+}
+
+TEST(Bands, CoLocatedIntruderIsNearEverywhereWithNoRecovery) {
+  BandsSolver solver(BandsParams::fromAlerting(AlertingParams::do365b()), 1);
+  const OwnshipState own{{0, 0, 1000}, {50, 0, 0}};
+  const IntruderState b{.position_m = {0, 0, 1000}, .velocity_mps = {-50, 0, 0}};
+  for (const BandDimension dim : kBandDimensions) {
+    const BandList bands = solver.compute(dim, Manoeuvre::kInstantaneous, own, std::span(&b, 1));
+    ASSERT_EQ(bands.size(), 1u) << toString(dim);
+    EXPECT_EQ(bands[0].region, BandRegion::kNear) << toString(dim);
+  }
+}
+
+TEST(Bands, NonFiniteInputThrowsWithTheValue) {
+  BandsSolver solver(BandsParams::fromAlerting(AlertingParams::do365b()), 1);
+  const OwnshipState own{{0, 0, 0}, {50, 0, 0}};
+  IntruderState b{.position_m = {1000, std::nan(""), 0}, .velocity_mps = {0, 0, 0}};
+  try {
+    solver.compute(BandDimension::kHorizontalDirection, Manoeuvre::kInstantaneous, own, std::span(&b, 1));
+    FAIL() << "no throw";
+  } catch (const PreconditionError& e) {
+    EXPECT_STREQ(e.what(), "BandsSolver::compute: intruders[0].position_m = (1000, nan, 0) is not finite");
+  }
+  const OwnshipState bad{{0, 0, 0}, {std::numeric_limits<double>::infinity(), 0, 0}};
+  EXPECT_THROW(solver.compute(BandDimension::kAltitude, Manoeuvre::kKinematic, bad, {}), PreconditionError);
+  const IntruderState two[2]{};
+  EXPECT_THROW(solver.compute(BandDimension::kAltitude, Manoeuvre::kKinematic, own, two), PreconditionError);
+  BandsParams p = BandsParams::fromAlerting(AlertingParams::do365b());
+  p.speed_min_mps = 200.0;
+  try {
+    BandsSolver s(p, 1);
+    FAIL() << "no throw";
+  } catch (const PreconditionError& e) {
+    EXPECT_STREQ(e.what(), "BandsParams::validate: speed_min_mps = 200 must be < speed_max_mps = 110");
+  }
+}
+
+TEST(Bands, StationaryIntruderConeEdgesAreItsTangents) {
+  // A still intruder 5000 m ahead: the directions within asin(R / d) of it hit the sphere (unlimited lookahead).
+  const double d = 5000.0, r = 600.0;
+  BandsSolver solver(sphereParams(r, std::numeric_limits<double>::infinity()), 1);
+  const OwnshipState own{{0, 0, 0}, {50, 0, 0}};
+  const IntruderState b{.position_m = {d, 0, 0}, .velocity_mps = {0, 0, 0}};
+  const BandList bands = solver.compute(BandDimension::kHorizontalDirection, Manoeuvre::kInstantaneous, own, std::span(&b, 1));
+  ASSERT_EQ(bands.size(), 3u);
+  const double half = std::asin(r / d);
+  EXPECT_EQ(bands[0].region, BandRegion::kNone);
+  EXPECT_EQ(bands[1].region, BandRegion::kNear);
+  EXPECT_EQ(bands[2].region, BandRegion::kNone);
+  EXPECT_NEAR(bands[1].lower, -half, 1e-9);
+  EXPECT_NEAR(bands[1].upper, half, 1e-9);
+}
+
+TEST(Bands, LevelHeadOnAltitudeBandsAreDo365BsVerticalThresholds) {
+  // Co-altitude head-on at 1000 m, 8000 m apart, closing at 100 m/s: DO-365's horizontal test is first met when
+  // tau_mod = 35 s, at r = (3500 + sqrt(3500^2 + 4 DMOD^2)) / 2 = 3884.4 m, t_h = 41.2 s: inside the preventive
+  // and corrective alerting times (55 s), outside the warning's (25 s). Flown to at 10 m/s, any altitude more than
+  // ZTHR away is more than ZTHR away by t_h (10 t_h = 412 m > 700 ft), and the separation only grows after: the
+  // corrective (mid) band is 1000 m +- 450 ft, the preventive (far) one +- 700 ft, the rest none.
+  BandsSolver solver(BandsParams::fromAlerting(AlertingParams::do365b()), 1);
+  const OwnshipState own{{0, 0, 1000}, {50, 0, 0}};
+  const IntruderState b{.position_m = {8000, 0, 1000}, .velocity_mps = {-50, 0, 0}};
+  const BandList bands = solver.compute(BandDimension::kAltitude, Manoeuvre::kInstantaneous, own, std::span(&b, 1));
+  ASSERT_EQ(bands.size(), 5u);
+  const BandRegion expected[5]{BandRegion::kNone, BandRegion::kFar, BandRegion::kMid, BandRegion::kFar, BandRegion::kNone};
+  const double edges[4]{1000 - 700 * kFoot, 1000 - 450 * kFoot, 1000 + 450 * kFoot, 1000 + 700 * kFoot};
+  for (int j = 0; j < 5; ++j) EXPECT_EQ(bands[j].region, expected[j]) << j;
+  for (int j = 0; j < 4; ++j) EXPECT_NEAR(bands[j].upper, edges[j], 1e-6) << j;
+}
+
+// A random decision state: an ownship and 1-3 intruders converging within the lookahead (some not).
+struct State {
+  OwnshipState own;
+  std::vector<IntruderState> intruders;
+};
+
+State randomState(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0), speed(40.0, 110.0), t(10.0, 120.0);
+  std::uniform_int_distribution<int> count(1, 3);
+  State s;
+  const double g = speed(rng);
+  s.own.position_m = {0, 0, 1000};
+  s.own.velocity_mps = {g * std::cos(kPi * u(rng)), g * std::sin(kPi * u(rng)), 5.0 * u(rng)};
+  const int n = count(rng);
+  for (int i = 0; i < n; ++i) {
+    // Aimed at a point near where the ownship will be after t, with a miss of up to 3 km and 300 m vertically.
+    const double tc = t(rng);
+    const Vec3 meet = s.own.position_m + s.own.velocity_mps * tc + Vec3(1500 * u(rng), 1500 * u(rng), 150 * u(rng));
+    const double gb = speed(rng), hb = kPi * u(rng);
+    const Vec3 vb(gb * std::cos(hb), gb * std::sin(hb), 5.0 * u(rng));
+    IntruderState b;
+    b.velocity_mps = vb;
+    b.position_m = meet - vb * tc;
+    s.intruders.push_back(b);
+  }
+  return s;
+}
+
+// Checks one dimension's bands against the test they are the boundary of: every edge between two regions is a
+// change of the brute-force region 1e-6 either side, and every sample of a dense brute-force sampling (offset from
+// the solver's own scan, so narrow intervals it missed would show) lies in a band of its region. Returns the number
+// of edges checked.
+int checkAgainstBruteForce(BandsSolver& solver, BandDimension dim, Manoeuvre man, const State& s, int samples,
+                           std::mt19937_64& rng) {
+  const BandList bands = solver.compute(dim, man, s.own, s.intruders);
+  const auto range = solver.range(dim, s.own);
+  EXPECT_FALSE(bands.empty());
+  if (bands.empty()) return 0;
+  EXPECT_EQ(bands.front().lower, range[0]);
+  EXPECT_EQ(bands.back().upper, range[1]);
+  int edges = 0;
+  constexpr double kEps = 1e-6;
+  for (std::size_t j = 0; j + 1 < bands.size(); ++j) {
+    EXPECT_EQ(bands[j].upper, bands[j + 1].lower);
+    EXPECT_NE(bands[j].region, bands[j + 1].region);
+    const BandRegion left = withoutRecovery(bands[j].region), right = withoutRecovery(bands[j + 1].region);
+    if (left == right) continue;
+    const double e = bands[j].upper;
+    if (bands[j].upper - bands[j].lower > 2 * kEps) {
+      EXPECT_EQ(solver.regionOf(dim, man, s.own, s.intruders, e - kEps), left) << toString(dim) << " edge " << e;
+    }
+    if (bands[j + 1].upper - bands[j + 1].lower > 2 * kEps) {
+      EXPECT_EQ(solver.regionOf(dim, man, s.own, s.intruders, e + kEps), right) << toString(dim) << " edge " << e;
+    }
+    ++edges;
+  }
+  std::uniform_real_distribution<double> where(range[0], range[1]);
+  for (int k = 0; k < samples; ++k) {
+    const double x = where(rng);
+    bool near_edge = false;
+    for (const Band& b : bands) near_edge = near_edge || std::abs(x - b.lower) < kEps || std::abs(x - b.upper) < kEps;
+    if (near_edge) continue;
+    EXPECT_EQ(withoutRecovery(regionAt(bands, x)), solver.regionOf(dim, man, s.own, s.intruders, x))
+        << toString(dim) << ' ' << toString(man) << " at " << x;
+  }
+  return edges;
+}
+
+TEST(BandsProperty, InstantaneousEdgesAgreeWithBruteForceSampling) {
+  std::mt19937_64 rng(19);
+  BandsSolver solver(BandsParams::fromAlerting(AlertingParams::do365b()), 3);
+  int edges = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const State s = randomState(rng);
+    for (const BandDimension dim : kBandDimensions) edges += checkAgainstBruteForce(solver, dim, Manoeuvre::kInstantaneous, s, 40, rng);
+    if (::testing::Test::HasFailure()) break;
+  }
+  EXPECT_GT(edges, 2000);  // vacuity guard: the states do have edges
+}
+
+TEST(BandsProperty, KinematicEdgesAgreeWithBruteForceSampling) {
+  std::mt19937_64 rng(365);
+  BandsSolver solver(BandsParams::fromAlerting(AlertingParams::do365b()), 3);
+  int edges = 0;
+  for (int k = 0; k < 300; ++k) {
+    const State s = randomState(rng);
+    for (const BandDimension dim : kBandDimensions) edges += checkAgainstBruteForce(solver, dim, Manoeuvre::kKinematic, s, 20, rng);
+    if (::testing::Test::HasFailure()) break;
+  }
+  EXPECT_GT(edges, 300);
+}
+
+TEST(BandsProperty, DenseGridBetweenScanPointsFindsNoMissedInterval) {
+  // The brute force on a grid offset by half the solver's step: an interval narrower than the step, missed by the
+  // scan, would be caught here.
+  std::mt19937_64 rng(2026);
+  BandsParams p = BandsParams::fromAlerting(AlertingParams::do365b());
+  BandsSolver solver(p, 3);
+  int checked = 0;
+  for (int k = 0; k < 100; ++k) {
+    const State s = randomState(rng);
+    const BandList bands = solver.compute(BandDimension::kHorizontalDirection, Manoeuvre::kInstantaneous, s.own, s.intruders);
+    const std::vector<Band> copy(bands.begin(), bands.end());
+    for (double x = -kPi + 0.5 * p.step_direction_rad; x < kPi; x += p.step_direction_rad) {
+      EXPECT_EQ(withoutRecovery(regionAt(copy, x)),
+                solver.regionOf(BandDimension::kHorizontalDirection, Manoeuvre::kInstantaneous, s.own, s.intruders, x))
+          << "state " << k << " at " << x;
+      ++checked;
+    }
+    if (::testing::Test::HasFailure()) break;
+  }
+  EXPECT_GT(checked, 100 * 7000);
+}
+
+TEST(BandsProperty, EsCommandLiesOnAnEdgeOfItsOwnHeadingBand) {
+  // ES's horizontal resolution is tangent to the alert sphere A_t with speed and elevation kept (so horizontal
+  // speed and vertical speed kept): the heading band of a sphere of A_t with unlimited lookahead has an edge there.
+  std::mt19937_64 rng(4);
+  AvoidanceParams es;
+  es.mode = ModePolicy::kHorizontal;
+  BandsSolver solver(sphereParams(es.alertThreshold(), std::numeric_limits<double>::infinity()), 1);
+  int checked = 0;
+  for (int k = 0; k < 3000; ++k) {
+    State s = randomState(rng);
+    s.intruders.resize(1);
+    IntruderAssessment assessment[1];
+    int priority[1];
+    const Decision d = decide(s.own, s.intruders, es, SideLock{}, assessment, priority);
+    if (!d.conflict || d.command.status != Status::kOk || d.command.mode != Mode::kHorizontal) continue;
+    const BandList bands = solver.compute(BandDimension::kHorizontalDirection, Manoeuvre::kInstantaneous, s.own, s.intruders);
+    double nearest = 1e9;
+    for (std::size_t j = 0; j + 1 < bands.size(); ++j)
+      nearest = std::min(nearest, std::abs(wrapAngle(bands[j].upper - d.command.heading_rad)));
+    EXPECT_LT(nearest, 1e-6) << "state " << k << " heading " << d.command.heading_rad;
+    ++checked;
+  }
+  EXPECT_GT(checked, 500);
+}
+
+}  // namespace
+}  // namespace deconflict::core
