@@ -12,6 +12,7 @@
 
 #include <cstdio>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 namespace deconflict::app {
@@ -25,6 +26,7 @@ struct RunOptions {
   bool report = false;
   io::DaaRunOptions daa;  // for a .daa file: --settings, --r-safe-m, --c-r
   bool force = false;
+  bool bands = false;  // --bands: also DIR/bands.csv
 };
 
 // A value with its unit, or a word for a null one ("recovery start none", not "recovery start - s").
@@ -43,6 +45,8 @@ void run(const RunOptions& o) {
                                : loaded.scenario.equippedCount() == 1 && !own_strategy.empty() ? own_strategy
                                                                                                 : loaded.strategy;
   const std::string out = o.out.empty() ? "out/" + loaded.scenario.name : o.out;
+  if (o.bands && loaded.scenario.equippedCount() > 1)
+    throw std::runtime_error("--bands: bands are computed for one equipped ownship; this scenario has several");
   io::guardOutputDirectory(out, io::runIdentity(loaded.scenario.name, strategy), o.force);
   const std::optional<sim::IntegrationPolicy> policy =
       o.integration == "sweep" ? std::optional(eval::sweepPolicy(loaded.scenario)) : std::nullopt;
@@ -60,7 +64,7 @@ void run(const RunOptions& o) {
     std::printf("  wrote %s/summary.json, pairs.csv and trace.csv\n", out.c_str());
     return;
   }
-  const io::RunOutputs r = io::runScenario(loaded, strategy, out, policy);
+  const io::RunOutputs r = io::runScenario(loaded, strategy, out, policy, o.bands);
   const auto& s = r.summary;
   std::printf("scenario %s, strategy %s (%s)\n", loaded.scenario.name.c_str(), strategy.c_str(),
               s["strategy_provenance"].get<std::string>().c_str());
@@ -84,6 +88,7 @@ void run(const RunOptions& o) {
                 withUnit(e["d_min_m"], "m").c_str());
   }
   std::printf("  wrote %s/trace.csv and %s/summary.json\n", out.c_str(), out.c_str());
+  if (o.bands) std::printf("  wrote %s/bands.csv\n", out.c_str());
   if (o.report) {
     report::ReportOptions options;
     options.title = "deconflict: " + loaded.scenario.name + " (" + strategy + ")";
@@ -106,6 +111,9 @@ const CommandRegistrar reg{10, [](CLI::App& root) {
       ->check(CLI::IsMember({"fixed", "sweep"}))
       ->capture_default_str();
   sub->add_flag("--report", opts->report, "Also write DIR/report.html, the interactive report of the run");
+  sub->add_flag("--bands", opts->bands,
+                "Also write DIR/bands.csv: the track, speed, vertical-speed and altitude bands of every decision, "
+                "instantaneous and kinematic (docs/design.md section 4.12)");
   sub->add_flag("--force", opts->force, "Write into DIR even if it holds another run's or sweep's outputs");
   sub->add_option("--r-safe-m", opts->daa.r_safe_m, ".daa only: the safety radius (default 556 m)")
       ->check(nonNegativeNumber(true, kSafetyRadiusBound));

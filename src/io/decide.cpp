@@ -3,6 +3,9 @@
 
 #include <deconflict/core/alerting.hpp>
 #include <deconflict/core/avoidance.hpp>
+#include <deconflict/core/bands.hpp>
+#include <deconflict/model/fixed_wing.hpp>
+#include <deconflict/sim/bands_observer.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -31,9 +34,33 @@ std::string_view approachName(core::Approach a) {
   }
   return "none";
 }
+
+// The bands of one manoeuvre, in the contract's names: directions in rad (heading convention), speeds in m/s,
+// altitudes in m.
+ojson bandsJson(core::BandsSolver& solver, core::Manoeuvre man, const core::OwnshipState& own,
+                std::span<const core::IntruderState> intruders) {
+  ojson out;
+  for (const core::BandDimension dim : core::kBandDimensions) {
+    const char* unit = dim == core::BandDimension::kHorizontalDirection ? "rad"
+                       : dim == core::BandDimension::kAltitude          ? "m"
+                                                                        : "mps";
+    ojson list = ojson::array();
+    for (const core::Band& b : solver.compute(dim, man, own, intruders)) {
+      ojson item;
+      item[std::string("lower_") + unit] = b.lower;
+      item[std::string("upper_") + unit] = b.upper;
+      item["region"] = std::string(core::toString(b.region));
+      list.push_back(item);
+    }
+    out[std::string(core::toString(dim))] = list;
+  }
+  return out;
+}
 }  // namespace
 
-std::string decideLine(const std::string& text, int line_number) {
+std::string decideLine(const std::string& text, int line_number) { return decideLine(text, line_number, false); }
+
+std::string decideLine(const std::string& text, int line_number, bool bands) {
   try {
     const json input = parseObject(text);
     checkKeys(input, "", {"id", "ownship", "intruders", "params"});
@@ -110,6 +137,15 @@ std::string decideLine(const std::string& text, int line_number) {
     cmd["velocity_mps"] = vecJson(velocityFrom(own.velocity_mps.norm(), c.heading_rad, c.elevation_rad));
     out["command"] = cmd;
     out["alert_level"] = alert_level;
+    if (bands) {
+      // A line has no airframe: the default one's limits, at the ownship's speed (zero speed is refused by decide).
+      core::AlertingParams alerting = kAlerting;
+      if (params.lookahead_s > 0.0) alerting.lookahead_s = params.lookahead_s;
+      core::BandsSolver solver(sim::bandsParamsFor(alerting, model::FixedWingLimits{}, own.velocity_mps.norm()),
+                               intruders.size());
+      out["bands"] = bandsJson(solver, core::Manoeuvre::kInstantaneous, own, intruders);
+      out["kinematic_bands"] = bandsJson(solver, core::Manoeuvre::kKinematic, own, intruders);
+    }
     // nlohmann prints doubles as the shortest text that reads back to the same bits: full precision.
     return out.dump();
   } catch (const LineError& e) {

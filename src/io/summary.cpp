@@ -3,6 +3,7 @@
 
 #include <deconflict/eval/sweep.hpp>
 #include <deconflict/eval/track_log.hpp>
+#include <deconflict/io/bands_csv.hpp>
 #include <deconflict/io/format.hpp>
 #include <deconflict/io/sweep.hpp>
 #include <deconflict/io/trace_csv.hpp>
@@ -254,18 +255,22 @@ class TeeSink final : public sim::TraceSink {
 }  // namespace
 
 RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy,
-                       const std::filesystem::path& out_dir, std::optional<sim::IntegrationPolicy> integration) {
+                       const std::filesystem::path& out_dir, std::optional<sim::IntegrationPolicy> integration,
+                       bool write_bands) {
   loaded.scenario.validate();
   // Built before anything is written, so a bad name leaves no directory behind.
   auto flown = strategies::makeStrategy(strategy, loaded.scenario);
-  return runScenario(loaded, *flown, out_dir, integration);
+  return runScenario(loaded, *flown, out_dir, integration, nullptr, write_bands);
 }
 
 RunOutputs runScenario(const LoadedScenario& loaded, strategies::Strategy& strategy,
                        const std::filesystem::path& out_dir, std::optional<sim::IntegrationPolicy> integration,
-                       sim::TraceSink* also) {
+                       sim::TraceSink* also, bool write_bands) {
   const sim::Scenario& s = loaded.scenario;
   s.validate();
+  // Checked before anything is written.
+  const std::optional<core::BandsParams> bands_params =
+      write_bands ? std::optional(sim::bandsParamsFor(s.alerting, s.limits, s.ownship.velocity_mps.norm())) : std::nullopt;
   const sim::IntegrationPolicy policy = integration.value_or(s.fixedStepPolicy());
   createDirectories(out_dir);
   RunOutputs out;
@@ -276,9 +281,18 @@ RunOutputs runScenario(const LoadedScenario& loaded, strategies::Strategy& strat
     if (s.sensing.perfect()) std::filesystem::remove(reports);
     CsvTraceSink file(out_dir / "trace.csv", uavIds(s), s.sensing.perfect() ? std::filesystem::path() : reports);
     TeeSink sink(file, also);
-    sim::Observer* extra[] = {&track_log};
-    out.flown = eval::flyScenario(s, strategy, &sink, policy, extra);
+    const std::filesystem::path bands_path = out_dir / "bands.csv";
+    std::optional<CsvBandsSink> bands_file;
+    std::optional<sim::BandsObserver> bands;
+    if (bands_params) {
+      bands.emplace(*bands_params, s.intruders.size(), bands_file.emplace(bands_path));
+    } else {
+      std::filesystem::remove(bands_path);  // never a stale file of another run
+    }
+    sim::Observer* extra[] = {&track_log, bands ? static_cast<sim::Observer*>(&*bands) : nullptr};
+    out.flown = eval::flyScenario(s, strategy, &sink, policy, std::span(extra, bands ? 2 : 1));
     file.close();
+    if (bands_file) bands_file->close();
   }
   out.summary = summaryJson(loaded, out.flown);
   writeText(out_dir / "summary.json", dumpJson(out.summary));

@@ -1,5 +1,7 @@
 #include <deconflict/io/trace_reader.hpp>
 
+#include <deconflict/io/bands_csv.hpp>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -256,6 +258,40 @@ std::vector<ReportTrack> readReports(const std::filesystem::path& csv) {
   std::vector<ReportTrack> out;
   for (auto& [k, r] : by_uav) out.push_back(std::move(r));
   return out;
+}
+
+}  // namespace deconflict::io
+
+// bands.csv (io/bands_csv.hpp), read with the same CSV reader.
+namespace deconflict::io {
+
+std::vector<BandsCsvRow> readBandsCsv(const std::filesystem::path& csv) {
+  CsvByHeader file(csv);
+  const std::size_t t = file.require("t_s"), man = file.require("manoeuvre"), dim = file.require("dimension"),
+                    lo = file.require("lower"), hi = file.require("upper"), unit = file.require("unit"),
+                    region = file.require("region");
+  auto value = [&](std::size_t field, const char* name) {
+    const auto v = parseNumber(file.field(field));
+    if (!v || !std::isfinite(*v)) file.error(std::string(name) + ": not a finite number: '" + file.field(field) + "'");
+    return *v;
+  };
+  std::vector<BandsCsvRow> rows;
+  while (file.next()) {
+    BandsCsvRow r;
+    r.t_s = value(t, "t_s");
+    r.manoeuvre = std::string(trim(file.field(man)));
+    r.dimension = std::string(trim(file.field(dim)));
+    r.unit = std::string(trim(file.field(unit)));
+    r.region = std::string(trim(file.field(region)));
+    r.lower = value(lo, "lower");
+    r.upper = value(hi, "upper");
+    if (r.manoeuvre != "instantaneous" && r.manoeuvre != "kinematic")
+      file.error("manoeuvre: expected instantaneous or kinematic, got '" + r.manoeuvre + "'");
+    if (r.region != "none" && r.region != "far" && r.region != "mid" && r.region != "near" && r.region != "recovery")
+      file.error("region: expected none, far, mid, near or recovery, got '" + r.region + "'");
+    rows.push_back(std::move(r));
+  }
+  return rows;
 }
 
 }  // namespace deconflict::io

@@ -12,6 +12,12 @@ namespace deconflict::io {
 /// every line is answered, so that answers line up with requests). Intruder ids must differ. Doubles are printed
 /// round-trip exact.
 std::string decideLine(const std::string& line, int line_number);
+/// The same; with `bands` the answer also holds `"bands"` (instantaneous manoeuvres) and `"kinematic_bands"` (at the
+/// default airframe's limits, sim::bandsParamsFor at the ownship's speed), each
+/// `{"horizontal_direction": [{"lower_rad", "upper_rad", "region"}], "horizontal_speed": [{"lower_mps",
+/// "upper_mps", "region"}], "vertical_speed": [...], "altitude": [{"lower_m", "upper_m", "region"}]}` under
+/// DO-365B's levels with the params' lookahead_s when bounded (else the levels' 180 s) (docs/design.md 6.4).
+std::string decideLine(const std::string& line, int line_number, bool bands);
 
 /// `deconflict decide --strategy es-robust`: an es-robust strategy fed one line at a time. Each line carries `t_s`
 /// (increasing), the ownship (`position_m`, `velocity_mps`, optional `bank_deg`) and the intruders (string `id`,

@@ -35,11 +35,13 @@ struct RunOutputs {
 /// out_dir/summary.json, and out_dir/tracks.json when the strategy is es-robust. `integration`: the engine's policy, by default the scenario's fixed step (RK4 at dt_s,
 /// every step observed).
 RunOutputs runScenario(const LoadedScenario& loaded, const std::string& strategy, const std::filesystem::path& out_dir,
-                       std::optional<sim::IntegrationPolicy> integration = std::nullopt);
+                       std::optional<sim::IntegrationPolicy> integration = std::nullopt, bool write_bands = false);
+/// `write_bands`: also out_dir/bands.csv (io/bands_csv.hpp; sim::BandsObserver with the scenario's alerting and
+/// limits); without it a stale bands.csv of another run is removed.
 /// The same with a strategy the caller built (one written in Python, through the bindings); the trace rows also go
 /// to `also`, when given.
 RunOutputs runScenario(const LoadedScenario& loaded, strategies::Strategy& strategy,
                        const std::filesystem::path& out_dir, std::optional<sim::IntegrationPolicy> integration,
-                       sim::TraceSink* also = nullptr);
+                       sim::TraceSink* also = nullptr, bool write_bands = false);
 
 }  // namespace deconflict::io
