@@ -957,6 +957,125 @@
     return box;
   }
 
+  // ---- alert levels and bands (issue 19) ----------------------------------------------------------------------
+  var ALERT_LEVEL_NAMES = ['none', 'preventive', 'corrective', 'warning'];
+  var ALERT_LEVEL_COLORS = ['#d9d9d9', '#ffd84d', '#f4a100', '#b2182b'];
+  var REGION_COLORS = { none: '#d9f0d3', far: '#ffd84d', mid: '#f4a100', near: '#b2182b', recovery: '#1a9850' };
+  var REGION_ORDER = ['none', 'far', 'mid', 'near', 'recovery'];
+
+  // The overall alert level over time (trace.csv's alert_level), one strip per run: a thick line per interval in its
+  // level's colour, from the intervals page_data.cpp found in the full-resolution trace.
+  function alertStrip(section) {
+    var traces = [], labels = [];
+    section.runs.forEach(function (run) {
+      var label = section.runs.length > 1 ? run.label : 'overall';
+      labels.push(label);
+      ALERT_LEVEL_NAMES.forEach(function (name, level) {
+        var xs = [], ys = [];
+        (run.alert_levels || []).forEach(function (iv) {
+          if (iv.level !== level) return;
+          xs.push(iv.start_s, iv.end_s, null);
+          ys.push(label, label, null);
+        });
+        if (!xs.length) return;
+        traces.push({ type: 'scatter', mode: 'lines', name: runName(section, run, 'alert level ' + level + ' ' + name), x: xs, y: ys,
+          line: { color: ALERT_LEVEL_COLORS[level], width: 22 }, legendgroup: 'level ' + level,
+          hovertemplate: 'alert level ' + level + ' (' + name + ')<br>t %{x:.2f} s<extra></extra>' });
+      });
+    });
+    var layout = baseLayout('Alert level over time (trace.csv alert_level: 0 none, 1 preventive, 2 corrective, 3 warning)',
+      't (s)', '');
+    layout.yaxis = { type: 'category', categoryarray: labels, automargin: true, fixedrange: true };
+    layout.height = 150 + 40 * labels.length;
+    return { kind: 'alert-level', traces: traces, layout: layout, wide: true };
+  }
+
+  // The decision in force at time t: the last bands sample at or before it (the first before the first decision).
+  function bandsIndexAt(bands, t) {
+    var j = 0;
+    for (var k = 0; k < bands.t.length; ++k) if (bands.t[k] <= t + 1e-9) j = k;
+    return j;
+  }
+
+  // A track compass (polar, 0 deg along +x, counter-clockwise: the heading convention) and a vertical-speed tape,
+  // each band drawn in its region's colour, with the ownship's track and vertical speed at the decision.
+  function bandsFigure(run, j) {
+    var b = run.bands, traces = [];
+    REGION_ORDER.forEach(function (region) {
+      var theta = [], width = [];
+      b.horizontal_direction_deg[j].forEach(function (band) {
+        if (band[2] !== region) return;
+        theta.push((band[0] + band[1]) / 2);
+        width.push(band[1] - band[0]);
+      });
+      if (theta.length) {
+        traces.push({ type: 'barpolar', name: 'track ' + region, theta: theta, width: width, r: theta.map(function () { return 1; }),
+          base: theta.map(function () { return 0.55; }), marker: { color: REGION_COLORS[region], line: { width: 0 } },
+          hovertemplate: 'track ' + region + '<extra></extra>', subplot: 'polar' });
+      }
+      var xs = [], base = [], height = [];
+      b.vertical_speed_mps[j].forEach(function (band) {
+        if (band[2] !== region) return;
+        xs.push(0);
+        base.push(band[0]);
+        height.push(band[1] - band[0]);
+      });
+      if (xs.length) {
+        traces.push({ type: 'bar', name: 'vertical speed ' + region, x: xs, y: height, base: base, width: 0.8,
+          marker: { color: REGION_COLORS[region], line: { width: 0 } }, xaxis: 'x', yaxis: 'y',
+          hovertemplate: 'vertical speed ' + region + ': %{base:.2f} to %{y:.2f} m/s<extra></extra>' });
+      }
+    });
+    var track = b.track_deg[j], vz = b.vertical_speed_now_mps[j];
+    traces.push({ type: 'scatterpolar', name: 'ownship track ' + fmt(track, 1) + ' deg', theta: [track, track], r: [0, 1.6],
+      mode: 'lines', line: { color: '#000', width: 3 }, subplot: 'polar', hoverinfo: 'name' });
+    traces.push({ type: 'scatter', name: 'ownship vertical speed ' + fmt(vz, 2) + ' m/s', x: [-0.5, 0.5], y: [vz, vz], mode: 'lines',
+      line: { color: '#000', width: 3 }, xaxis: 'x', yaxis: 'y', hoverinfo: 'name' });
+    var layout = {
+      font: FONT, showlegend: false, margin: { l: 60, r: 20, t: TOOLBAR_PX, b: 30 }, height: 360, barmode: 'overlay',
+      polar: { domain: { x: [0, 0.62], y: [0, 1] }, radialaxis: { visible: false, range: [0, 1.6] },
+        angularaxis: { rotation: 0, direction: 'counterclockwise', dtick: 30 } },
+      xaxis: { domain: [0.75, 1], range: [-0.6, 0.6], showticklabels: false, fixedrange: true, zeroline: false },
+      yaxis: { title: { text: 'vertical speed (m/s)' }, zeroline: true, fixedrange: true },
+      annotations: [{ xref: 'paper', yref: 'paper', x: 0, y: 1.02, showarrow: false, xanchor: 'left',
+        text: 'decision t = ' + fmt(b.t[j], 2) + ' s (' + b.manoeuvre + ')' }]
+    };
+    return { traces: traces, layout: layout };
+  }
+
+  // The bands of the run shown in the snapshot view, at the snapshot's instant: it follows the view's data-t
+  // attribute, which the time slider, the play button and the run choice all set.
+  function bandsBox(section, id) {
+    if (!section.runs.some(function (r) { return r.bands && r.bands.t.length; })) return null;
+    var box = el('figure', { className: 'plot-box wide bands', id: id + '-bands' }, [el('figcaption', { className: 'plot-title',
+      text: 'Bands at the snapshot\'s instant (bands.csv), as DAIDALUS draws them: the track compass (0 deg along +x, ' +
+        'counter-clockwise) and the vertical-speed tape; none light green, far yellow, mid orange, near red, recovery green; ' +
+        'black: the ownship\'s track and vertical speed' })]);
+    var div = el('div', { className: 'plot', id: id + '-bands-plot', 'data-kind': 'bands' });
+    box.appendChild(div);
+    pending.push({ draw: function () {
+      var holder = document.querySelector('#' + id + '-snapshot .snapshot-holder');
+      var choice = document.querySelector('#' + id + '-snapshot .snapshot-run');
+      var drawing = Promise.resolve();
+      var view = { index: -1, t_s: null, run: -1, drawn: function () { return drawing; } };
+      status.bands = status.bands || {};
+      status.bands[id] = view;
+      function draw() {
+        var r = choice ? Number(choice.value) : 0, run = section.runs[r];
+        var t = holder ? Number(holder.getAttribute('data-t')) : 0;
+        if (!run.bands || !run.bands.t.length) { div.textContent = 'no bands.csv for ' + run.label; return drawing; }
+        var j = bandsIndexAt(run.bands, isNum(t) ? t : 0);
+        view.index = j; view.t_s = run.bands.t[j]; view.run = r;
+        var fig = bandsFigure(run, j);
+        drawing = drawing.then(function () { return Plotly.react(div, fig.traces, fig.layout, CONFIG); });
+        return drawing;
+      }
+      if (holder) new MutationObserver(function () { draw(); }).observe(holder, { attributes: true, attributeFilter: ['data-t'] });
+      return draw();
+    } });
+    return box;
+  }
+
   // A plot and its title, as a caption above it; queued to be drawn.
   function plotBox(id, spec) {
     var title = spec.layout.title && spec.layout.title.text;
@@ -1020,9 +1139,12 @@
         '|a| (m/s^2)', 'acceleration_est_mps2', 'acceleration_true_mps2', 'm/s^2'));
       specs.push(tubePlot(section));
     }
+    if (section.runs.some(function (r) { return r.alert_levels && r.alert_levels.length; })) specs.push(alertStrip(section));
     specs.forEach(function (spec) { plots.appendChild(plotBox(id + '-' + spec.kind, spec)); });
     node.appendChild(plots);
     node.appendChild(snapshotBox(section, id));
+    var bands = bandsBox(section, id);
+    if (bands) node.appendChild(bands);
     main.appendChild(node);
     return { id: id, name: section.scenario };
   }

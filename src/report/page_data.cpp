@@ -4,6 +4,8 @@
 
 #include "decimate.hpp"
 
+#include <deconflict/io/bands_csv.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -102,6 +104,57 @@ nlohmann::json phaseIntervals(const Track& own) {
     }
   }
   return out;
+}
+
+// The ownship's overall alert level (trace.csv's alert_level) as intervals [start_s, end_s), from the full-resolution
+// trace; none when the trace has no such column (a run older than the alert monitor).
+nlohmann::json alertLevelIntervals(const Track& own) {
+  auto out = nlohmann::json::array();
+  const auto& t = own[Col::t];
+  const auto& level = own[Col::alert_level];
+  if (level.empty() || std::none_of(level.begin(), level.end(), [](double v) { return std::isfinite(v); })) return out;
+  auto at = [&](std::size_t k) { return std::isfinite(level[k]) ? static_cast<int>(level[k]) : 0; };
+  std::size_t begin = 0;
+  for (std::size_t k = 1; k <= own.size(); ++k) {
+    if (k == own.size() || at(k) != at(begin)) {
+      const double end = k == own.size() ? t.back() : t[k];
+      out.push_back({{"level", at(begin)}, {"start_s", roundTo(t[begin], 3)}, {"end_s", roundTo(end, 3)}});
+      begin = k;
+    }
+  }
+  return out;
+}
+
+// bands.csv (run --bands) as the page draws it: the kinematic bands when the file has them (what the airframe can
+// fly), else the instantaneous ones; per decision its time, the track (deg) and vertical-speed (m/s) bands as
+// [lower, upper, region], and the ownship's track and vertical speed then (the trace's sample at that time).
+nlohmann::json bandsData(const Run& run) {
+  const std::filesystem::path file = run.dir / "bands.csv";
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return nullptr;
+  const std::vector<io::BandsCsvRow> rows = io::readBandsCsv(file);
+  const bool kinematic = std::any_of(rows.begin(), rows.end(), [](const auto& r) { return r.manoeuvre == "kinematic"; });
+  const std::string manoeuvre = kinematic ? "kinematic" : "instantaneous";
+  const Track& own = run.trace.tracks.front();
+  auto t = nlohmann::json::array(), direction = nlohmann::json::array(), vertical = nlohmann::json::array(),
+       track = nlohmann::json::array(), vz = nlohmann::json::array();
+  for (const io::BandsCsvRow& r : rows) {
+    if (r.manoeuvre != manoeuvre) continue;
+    if (t.empty() || t.back().get<double>() != roundTo(r.t_s, 3)) {
+      t.push_back(roundTo(r.t_s, 3));
+      direction.push_back(nlohmann::json::array());
+      vertical.push_back(nlohmann::json::array());
+      const std::size_t k = nearestIndex(own[Col::t], r.t_s);
+      const double vx = own[Col::vx][k], vy = own[Col::vy][k];
+      track.push_back(roundTo(radToDeg(std::atan2(vy, vx)), 2));
+      vz.push_back(roundTo(own[Col::vz][k], 2));
+    }
+    const nlohmann::json band = {roundTo(r.lower, 3), roundTo(r.upper, 3), r.region};
+    if (r.dimension == "horizontal_direction") direction.back().push_back(band);
+    if (r.dimension == "vertical_speed") vertical.back().push_back(band);
+  }
+  return {{"manoeuvre", manoeuvre}, {"t", t}, {"horizontal_direction_deg", direction}, {"vertical_speed_mps", vertical},
+          {"track_deg", track}, {"vertical_speed_now_mps", vz}};
 }
 
 // The text of the first alert at sample k: avoidance starts there unless the phase is something else already.
@@ -420,6 +473,8 @@ nlohmann::json runData(const Run& run, const ReportOptions& options) {
     run_json["reports"] = reports;
   }
   if (!run.tracks.is_null()) run_json["tracks"] = run.tracks["intruders"];  // es-robust's beliefs against the truth
+  run_json["alert_levels"] = alertLevelIntervals(own);
+  if (nlohmann::json bands = bandsData(run); !bands.is_null()) run_json["bands"] = std::move(bands);
   return run_json;
 }
 

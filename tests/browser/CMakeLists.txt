@@ -35,8 +35,14 @@ add_test(NAME report_browser_compare
          COMMAND bash ${browser_script} ${browser_cli} ${PROJECT_SOURCE_DIR} ${browser_work}
                  ${CMAKE_BINARY_DIR}/report-compare.png compare 0 scenarios/paper/case7.yaml
                  compare:es,es-robust,fftc,mvp,orca,none -- --compare)
+# Paper case 1 flown with --bands (issue 19): the alert-level strip, and the track compass and vertical-speed tape
+# following the time slider, each band drawn as bands.csv has it.
+add_test(NAME report_browser_bands
+         COMMAND bash ${browser_script} ${browser_cli} ${PROJECT_SOURCE_DIR} ${browser_work}
+                 ${CMAKE_BINARY_DIR}/report-bands.png bands 0 scenarios/paper/case1.yaml - -- --expect-bands)
+set_tests_properties(report_browser_bands PROPERTIES ENVIRONMENT "RUN_OPTIONS=--bands")
 set_tests_properties(report_browser_case1 report_browser_case6_long_run report_browser_case5_alert_at_start
-                     report_browser_overlay report_browser_seed_and_sensing report_browser_compare PROPERTIES
+                     report_browser_overlay report_browser_seed_and_sensing report_browser_compare report_browser_bands PROPERTIES
                      SKIP_RETURN_CODE 77 TIMEOUT 600 RESOURCE_LOCK chromium LABELS browser)
 # The sweep and degrade pages (issue 20): rates with Wilson bars, log histograms with the r_safe and near-collision
 # lines, the scatter against none, the replay commands and links; the degrade levels as categories.

@@ -12,6 +12,7 @@
 // --expect-phases: the flown path of the 3-D and x-y plots must have a trace of each of these phases.
 // --expect-first-alert T: every run's events have exactly one first alert, at T s, and the summary says T.
 // --expect-seed S: the summary shows the seed S, digit for digit.
+// --expect-bands: every section has a run with bands.csv, drawn as a track compass and a vertical-speed tape.
 // --expect-es-robust-table: the paper table of es-robust beside es is there, with the paper.json's figures.
 // --compare: the page of `deconflict compare` (no run section): its tables and heat maps show compare.json's
 //   figures, and its parameters are shown as they are (no "150.0000").
@@ -31,6 +32,7 @@ for (let i = 0; i < args.length; i++) {
   else if (args[i] === '--expect-seed') options.seed = args[++i];
   else if (args[i] === '--expect-es-robust-table') options.robustTable = true;
   else if (args[i] === '--compare') { options.compare = true; options.sections = 0; }
+  else if (args[i] === '--expect-bands') options.bands = true;
   else if (args[i] === '--chromium') options.chromium = args[++i];
   else if (args[i] === '--node-modules') options.modules = args[++i];
   else if (args[i] === '--expect-phases') options.phases = args[++i].split(',').filter(Boolean);
@@ -48,7 +50,8 @@ const modulesDir = options.modules ? path.resolve(options.modules)
 const require = createRequire(path.join(modulesDir, 'noop.js'));
 const { chromium } = require('playwright-core');
 
-const PLOTS_PER_SECTION = ['trajectory-3d', 'plane-xy', 'distance', 'bank', 'elevation-command', 'attitude', 'snapshot'];
+const PLOTS_PER_SECTION = ['trajectory-3d', 'plane-xy', 'distance', 'bank', 'elevation-command', 'attitude', 'alert-level', 'snapshot'];
+const BANDS_PLOTS = ['bands'];  // sections with a run of bands.csv (run --bands)
 const ROBUST_PLOTS = ['turn-rate-estimate', 'acceleration-estimate', 'tube'];  // sections with an es-robust run
 const TIME_PLOTS = ['distance', 'bank', 'elevation-command', 'attitude'];
 const PHASE_COLORS = ['#1f77b4', '#d62728', '#ff7f0e', '#2ca02c'];
@@ -111,6 +114,7 @@ try {
     return {
       status: window.deconflictReport,
       robustSections: (data.sections || []).filter((sec) => sec.runs.some((r) => r.tracks && r.tracks.length)).length,
+      bandsSections: (data.sections || []).filter((sec) => sec.runs.some((r) => r.bands && r.bands.t.length)).length,
       comparePlots: document.querySelectorAll('#compare .plot').length,
       sections: document.querySelectorAll('section.scenario').length,
       tables: document.querySelectorAll('table').length,
@@ -123,7 +127,9 @@ try {
   if (s.errors.length) failures.push(`report script errors: ${s.errors.join(' | ')}`);
   if (result.sections !== options.sections) failures.push(`expected ${options.sections} section(s), found ${result.sections}`);
   const robustSections = result.robustSections;
+  if (options.bands && result.bandsSections !== options.sections) failures.push(`expected bands in every section, found ${result.bandsSections}`);
   const expectedPlots = options.sections * PLOTS_PER_SECTION.length + robustSections * ROBUST_PLOTS.length +
+    result.bandsSections * BANDS_PLOTS.length +
     (options.compare ? result.comparePlots : 0);
   if (options.compare && result.comparePlots < 2) failures.push(`the compare page has ${result.comparePlots} plots`);
   if (result.plots.length !== expectedPlots) failures.push(`expected ${expectedPlots} plot containers, found ${result.plots.length}`);
@@ -250,6 +256,7 @@ async function truthChecks(page, opts) {
     return bad;
   }, { PHASE_COLORS, TIME_PLOTS }));
   out.push(...await snapshotChecks(page));
+  out.push(...await alertAndBandsChecks(page));
   if (opts.compare) out.push(...await page.evaluate(() => {
     const bad = [];
     const c = JSON.parse(document.getElementById('report-data').textContent).compare;
@@ -340,6 +347,66 @@ async function truthChecks(page, opts) {
     }
     return bad;
   }, opts));
+  return out;
+}
+
+// The alert-level strip shows each run's intervals as the data have them, in their level's colour; the bands view
+// follows the snapshot's slider: moved to every tenth decision as a user would, it shows that decision's track and
+// vertical-speed bands (centre and width of each, region by colour) and the ownship's track.
+async function alertAndBandsChecks(page) {
+  const sections = await page.$$('section.scenario');
+  const out = [];
+  const LEVEL_COLORS = ['#d9d9d9', '#ffd84d', '#f4a100', '#b2182b'];
+  const REGION_COLORS = { none: '#d9f0d3', far: '#ffd84d', mid: '#f4a100', near: '#b2182b', recovery: '#1a9850' };
+  for (let si = 0; si < sections.length; si++) {
+    out.push(...await sections[si].evaluate(async (node, { si, LEVEL_COLORS, REGION_COLORS }) => {
+      const bad = [];
+      const data = JSON.parse(document.getElementById('report-data').textContent);
+      const section = data.sections[si], id = node.id;
+      const strip = node.querySelector('.plot[data-kind="alert-level"]');
+      if (strip) {
+        section.runs.forEach((run) => {
+          (run.alert_levels || []).forEach((iv) => {
+            const trace = strip.data.find((t) => t.line && t.line.color === LEVEL_COLORS[iv.level] &&
+              (section.runs.length === 1 || String(t.name).startsWith(run.label)));
+            const at = trace ? trace.x.findIndex((x, q) => x === iv.start_s && trace.x[q + 1] === iv.end_s) : -1;
+            if (at < 0) bad.push(`${id} alert strip: level ${iv.level} from ${iv.start_s} to ${iv.end_s} s not drawn`);
+          });
+        });
+      }
+      const run = section.runs[0];
+      if (!run.bands || !run.bands.t.length) return bad;
+      const slider = node.querySelector('.snapshot-slider');
+      const view = window.deconflictReport.bands[id];
+      if (!view) { bad.push(`${id}: bands.csv read but no bands view`); return bad; }
+      const plot = node.querySelector('.plot[data-kind="bands"]');
+      let checked = 0;
+      for (let k = 0; k < run.t.length; k += Math.max(1, Math.floor(run.t.length / 12))) {
+        slider.value = String(k);
+        slider.dispatchEvent(new Event('input'));
+        await window.deconflictReport.snapshots[id].drawn();
+        await view.drawn();
+        let j = 0;
+        run.bands.t.forEach((t, q) => { if (t <= run.t[k] + 1e-9) j = q; });
+        if (view.index !== j) { bad.push(`${id} bands: at t ${run.t[k]} the view shows decision ${view.index}, expected ${j}`); continue; }
+        for (const [list, type] of [[run.bands.horizontal_direction_deg[j], 'barpolar'], [run.bands.vertical_speed_mps[j], 'bar']]) {
+          for (const band of list) {
+            const trace = plot.data.find((t) => t.type === type && t.marker.color === REGION_COLORS[band[2]]);
+            const ok = trace && (type === 'barpolar'
+              ? trace.theta.some((c, q) => Math.abs(c - (band[0] + band[1]) / 2) < 1e-9 && Math.abs(trace.width[q] - (band[1] - band[0])) < 1e-9)
+              : trace.base.some((b0, q) => b0 === band[0] && Math.abs(trace.y[q] - (band[1] - band[0])) < 1e-9));
+            if (!ok) bad.push(`${id} bands at t ${run.bands.t[j]}: ${type} band [${band[0]}, ${band[1]}] ${band[2]} not drawn`);
+          }
+        }
+        const own = plot.data.find((t) => t.type === 'scatterpolar');
+        if (!own || own.theta[0] !== run.bands.track_deg[j]) bad.push(`${id} bands: the ownship's track is not ${run.bands.track_deg[j]} deg`);
+        ++checked;
+      }
+      if (checked < 5) bad.push(`${id} bands: only ${checked} instants checked`);
+      if (!run.bands.horizontal_direction_deg.some((l) => l.some((b) => b[2] !== 'none'))) bad.push(`${id} bands: never anything but none`);
+      return bad;
+    }, { si, LEVEL_COLORS, REGION_COLORS }));
+  }
   return out;
 }
 

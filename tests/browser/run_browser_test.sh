@@ -39,7 +39,9 @@ if [ "${strategies#compare:}" != "$strategies" ]; then
   cp "$out/compare/compare.html" "$out/report.html"
 elif [ "$strategies" = "-" ]; then
   run_dirs+=("$out/run")
-  "$cli" run "$src/$scenario" --out "$out/run" >/dev/null
+  # RUN_OPTIONS (the environment): more options for `deconflict run`, e.g. --bands.
+  # shellcheck disable=SC2086
+  "$cli" run "$src/$scenario" --out "$out/run" ${RUN_OPTIONS:-} >/dev/null
 else
   IFS=, read -r -a list <<<"$strategies"
   for s in "${list[@]}"; do
