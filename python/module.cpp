@@ -9,6 +9,7 @@
 #include <deconflict/eval/flight.hpp>
 #include <deconflict/eval/sweep.hpp>
 #include <deconflict/eval/sweep_summary.hpp>
+#include <deconflict/io/bands_csv.hpp>
 #include <deconflict/io/daa.hpp>
 #include <deconflict/io/decide.hpp>
 #include <deconflict/io/encounter_model.hpp>
@@ -71,10 +72,12 @@ void refuseTakenName(const std::string& name, const std::vector<std::string>& ot
 constexpr const char* kForce = "force=True";
 
 py::tuple run(py::handle scenario, py::handle strategy, py::handle out, bool with_report, const std::string& integration,
-              std::optional<double> r_safe_m, std::optional<double> c_r, py::handle settings, bool force) {
+              std::optional<double> r_safe_m, std::optional<double> c_r, py::handle settings, bool force,
+              bool with_bands) {
   if (integration != "fixed" && integration != "sweep")
     throw py::value_error("integration: expected \"fixed\" or \"sweep\", got \"" + integration + "\"");
   if (with_report && out.is_none()) throw py::value_error("report=True needs out=DIR (the report is DIR/report.html)");
+  if (with_bands && out.is_none()) throw py::value_error("bands=True needs out=DIR (the bands are DIR/bands.csv)");
   io::DaaRunOptions daa;
   if (!settings.is_none()) daa.settings = std::filesystem::path(fspath(settings));
   daa.r_safe_m = r_safe_m;
@@ -99,7 +102,7 @@ py::tuple run(py::handle scenario, py::handle strategy, py::handle out, bool wit
     if (dir.empty()) {
       summary = io::summaryJson(loaded, eval::flyScenario(s, *flown, &trace, policy));
     } else {
-      summary = io::runScenario(loaded, *flown, dir, policy, &trace).summary;
+      summary = io::runScenario(loaded, *flown, dir, policy, &trace, with_bands).summary;
       if (with_report) {
         report::ReportOptions options;
         options.title = "deconflict: " + s.name + " (" + std::string(flown->name()) + ")";
@@ -311,18 +314,83 @@ py::object answer(const std::string& text, int line_number) {
   return toPython(result);
 }
 
-py::object decide(py::handle ownship, py::handle intruders, py::handle params) {
+// One stateless decision line's answer text (`bands`: with decide --bands's bands).
+std::string decideText(py::handle ownship, py::handle intruders, py::handle params, bool bands) {
   ojson line;
   line["ownship"] = toJson(ownship, "ownship");
   line["intruders"] = toJson(intruders, "intruders");
   if (!params.is_none()) line["params"] = toJson(params, "params");
   const std::string text = line.dump();
-  std::string out;
-  {
-    py::gil_scoped_release nogil;
-    out = io::decideLine(text, 1);
+  py::gil_scoped_release nogil;
+  return io::decideLine(text, 1, bands);
+}
+
+py::object decide(py::handle ownship, py::handle intruders, py::handle params, bool bands) {
+  return answer(decideText(ownship, intruders, params, bands), 1);
+}
+
+/// deconflict.bands: decide --bands's bands as numpy arrays: manoeuvre ("instantaneous", "kinematic") -> dimension
+/// -> {"lower_<unit>", "upper_<unit>": float64, "region": str}, the units of the contract (rad, mps, m).
+py::dict bands(py::handle ownship, py::handle intruders, py::handle params) {
+  const std::string text = decideText(ownship, intruders, params, true);
+  (void)answer(text, 1);  // an error line raises, as decide does
+  const ojson result = ojson::parse(text);
+  py::module_ np = py::module_::import("numpy");
+  py::dict out;
+  for (const auto& [manoeuvre, key] : {std::pair{"instantaneous", "bands"}, std::pair{"kinematic", "kinematic_bands"}}) {
+    py::dict dims;
+    for (const auto& [dim, list] : result[key].items()) {
+      const auto n = static_cast<py::ssize_t>(list.size());
+      std::string lo_key, hi_key;
+      for (const auto& [k, v] : list.front().items()) {
+        if (k.rfind("lower_", 0) == 0) lo_key = k;
+        if (k.rfind("upper_", 0) == 0) hi_key = k;
+      }
+      py::array_t<double> lo(n), hi(n);
+      py::list regions;
+      for (py::ssize_t j = 0; j < n; ++j) {
+        const ojson& b = list[static_cast<std::size_t>(j)];
+        lo.mutable_at(j) = b[lo_key].get<double>();
+        hi.mutable_at(j) = b[hi_key].get<double>();
+        regions.append(b["region"].get<std::string>());
+      }
+      py::dict d;
+      d[py::str(lo_key)] = lo;
+      d[py::str(hi_key)] = hi;
+      d["region"] = np.attr("array")(regions, "dtype"_a = "str");
+      dims[py::str(dim)] = d;
+    }
+    out[manoeuvre] = dims;
   }
-  return answer(out, 1);
+  return out;
+}
+
+/// deconflict.read_bands: a run's bands.csv (run(..., bands=True)) as numpy columns under the file's names.
+py::dict readBands(py::handle run_dir) {
+  const std::vector<io::BandsCsvRow> rows = io::readBandsCsv(std::filesystem::path(fspath(run_dir)) / "bands.csv");
+  const auto n = static_cast<py::ssize_t>(rows.size());
+  py::array_t<double> t(n), lo(n), hi(n);
+  py::list man, dim, unit, region;
+  for (py::ssize_t k = 0; k < n; ++k) {
+    const io::BandsCsvRow& r = rows[static_cast<std::size_t>(k)];
+    t.mutable_at(k) = r.t_s;
+    lo.mutable_at(k) = r.lower;
+    hi.mutable_at(k) = r.upper;
+    man.append(r.manoeuvre);
+    dim.append(r.dimension);
+    unit.append(r.unit);
+    region.append(r.region);
+  }
+  py::module_ np = py::module_::import("numpy");
+  py::dict d;
+  d["t_s"] = t;
+  d["manoeuvre"] = np.attr("array")(man, "dtype"_a = "str");
+  d["dimension"] = np.attr("array")(dim, "dtype"_a = "str");
+  d["lower"] = lo;
+  d["upper"] = hi;
+  d["unit"] = np.attr("array")(unit, "dtype"_a = "str");
+  d["region"] = np.attr("array")(region, "dtype"_a = "str");
+  return d;
 }
 
 /// deconflict.RobustDecider: the stateful es-robust service of `deconflict decide --strategy es-robust`, one call a
@@ -375,10 +443,12 @@ PYBIND11_MODULE(_deconflict, m) {
 
   m.def("run", &run, "scenario"_a, "strategy"_a = py::none(), "out"_a = py::none(), "report"_a = false,
         "integration"_a = "fixed", "r_safe_m"_a = py::none(), "c_r"_a = py::none(), "settings"_a = py::none(),
-        "force"_a = false);
+        "force"_a = false, "bands"_a = false);
   m.def("sweep", &sweep, "model"_a, "encounters"_a, "seed"_a, "strategies"_a, "threads"_a, "out"_a = py::none(),
         "progress"_a = false, "force"_a = false);
-  m.def("decide", &decide, "ownship"_a, "intruders"_a, "params"_a = py::none());
+  m.def("decide", &decide, "ownship"_a, "intruders"_a, "params"_a = py::none(), "bands"_a = false);
+  m.def("bands", &bands, "ownship"_a, "intruders"_a, "params"_a = py::none());
+  m.def("read_bands", &readBands, "run_dir"_a);
   m.def("swarm", &swarm, "workload"_a, "agents"_a, "strategy"_a, "seed"_a, "out"_a, "threads"_a, "force"_a, "params"_a);
   m.def("strategy_names", [] {
     std::vector<std::string> names;

@@ -45,15 +45,32 @@ SweepResult.__doc__ = (
 DEFAULT_MODEL = pathlib.Path("scenarios", "encounters", "default.yaml")
 
 
-def decide(ownship, intruders, params=None):
+def decide(ownship, intruders, params=None, *, bands=False):
     """One stateless ES decision, as one line of `deconflict decide` (docs/design.md section 6.4).
 
     ownship: {"position_m": [x, y, z], "velocity_mps": [vx, vy, vz]}; intruders: [{"id", "position_m",
     "velocity_mps"}, ...]; params: {"r_safe_m", "c_r", "mode", ...} or None. Returns the answer as a dict with the
-    JSON field names (conflict, alert_threshold_m, intruders, priority, most_urgent, command). Raises ValueError
-    "field: what" on bad input.
+    JSON field names (conflict, alert_threshold_m, intruders, priority, most_urgent, command; with bands=True also
+    bands and kinematic_bands, as `deconflict decide --bands`). Raises ValueError "field: what" on bad input.
     """
-    return _deconflict.decide(ownship, intruders, params)
+    return _deconflict.decide(ownship, intruders, params, _flag("bands", bands))
+
+
+def bands(ownship, intruders, params=None):
+    """The bands of one decision state (docs/design.md section 4.12) as numpy arrays.
+
+    Arguments as decide(). Returns {"instantaneous": {...}, "kinematic": {...}}, each {"horizontal_direction":
+    {"lower_rad", "upper_rad", "region"}, "horizontal_speed": {"lower_mps", "upper_mps", "region"},
+    "vertical_speed": {...mps...}, "altitude": {"lower_m", "upper_m", "region"}}: float64 arrays, one element a
+    band, and an array of region names (none, far, mid, near, recovery).
+    """
+    return _deconflict.bands(ownship, intruders, params)
+
+
+def read_bands(run_dir):
+    """A run's bands.csv (run(..., out=DIR, bands=True)) as numpy columns under the file's names (t_s, manoeuvre,
+    dimension, lower, upper, unit, region)."""
+    return _deconflict.read_bands(run_dir)
 
 
 def _whole_number(name, value, minimum, maximum=2**64 - 1):
@@ -79,7 +96,7 @@ def _number_or_none(name, value):
 
 
 def run(scenario, strategy=None, *, out=None, report=False, integration="fixed", r_safe_m=None, c_r=None,
-        settings=None, force=False):
+        settings=None, force=False, bands=False):
     """Flies one scenario as `deconflict run` does; returns RunResult(summary, trace).
 
     scenario: a scenario YAML, a .daa file, or a dict with a scenario YAML's keys. strategy: a name (default: the
@@ -87,14 +104,15 @@ def run(scenario, strategy=None, *, out=None, report=False, integration="fixed",
     docs/python.md). out: also write out/trace.csv and out/summary.json (and out/report.html with report=True).
     integration: "fixed" (RK4 at dt_s) or "sweep" (the sweep's). r_safe_m, c_r, settings (a YAML file): for .daa
     files, as --r-safe-m, --c-r, --settings. force: write into out even if it holds another run's or sweep's outputs
-    (refused otherwise, as `deconflict run` refuses without --force). Raises ScenarioError "file:line: key: what" on
-    a bad scenario.
+    (refused otherwise, as `deconflict run` refuses without --force). bands: also write out/bands.csv, as
+    `deconflict run --bands` (read it with read_bands). Raises ScenarioError "file:line: key: what" on a bad
+    scenario.
     """
     if not isinstance(integration, str):
         raise TypeError(f"integration: expected \"fixed\" or \"sweep\", got {integration!r}")
     summary, trace = _deconflict.run(scenario, strategy, out, _flag("report", report), integration,
                                      _number_or_none("r_safe_m", r_safe_m), _number_or_none("c_r", c_r), settings,
-                                     _flag("force", force))
+                                     _flag("force", force), _flag("bands", bands))
     return RunResult(summary, trace)
 
 

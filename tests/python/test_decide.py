@@ -60,3 +60,23 @@ def test_robust_session_refuses_time_going_back_and_goes_on(deconflict):
     with pytest.raises(ValueError, match="t_s"):
         session.decide(*lines[0])
     session.decide(*lines[2])  # the bad line changed nothing
+
+
+def test_bands_are_the_services_as_arrays(deconflict):
+    import numpy as np  # noqa: PLC0415
+
+    line = json.dumps({"ownship": OWN, "intruders": INTRUDERS, "params": PARAMS})
+    expected = json.loads(cli("decide", "--bands", stdin=line + "\n"))
+    assert deconflict.decide(OWN, INTRUDERS, PARAMS, bands=True) == expected
+    assert "bands" not in deconflict.decide(OWN, INTRUDERS, PARAMS)
+    arrays = deconflict.bands(OWN, INTRUDERS, PARAMS)
+    for manoeuvre, key in (("instantaneous", "bands"), ("kinematic", "kinematic_bands")):
+        for dim, unit in (("horizontal_direction", "rad"), ("horizontal_speed", "mps"), ("vertical_speed", "mps"),
+                          ("altitude", "m")):
+            got, want = arrays[manoeuvre][dim], expected[key][dim]
+            assert got[f"lower_{unit}"].dtype == np.float64
+            assert list(got[f"lower_{unit}"]) == [b[f"lower_{unit}"] for b in want]
+            assert list(got[f"upper_{unit}"]) == [b[f"upper_{unit}"] for b in want]
+            assert list(got["region"]) == [b["region"] for b in want]
+    with pytest.raises(ValueError, match=r"^ownship.position_m"):
+        deconflict.bands({"position_m": [0, 0], "velocity_mps": [50, 0, 0]}, INTRUDERS)

@@ -4,7 +4,7 @@ import json
 import numpy as np
 import pytest
 
-from conftest import PAPER, cli, read_json, read_trace
+from conftest import PAPER, SOURCE, cli, read_json, read_trace
 
 
 def as_csv_field(value, decimals):
@@ -113,3 +113,16 @@ def test_bad_arguments_raise(deconflict):
         deconflict.run(42)
     with pytest.raises(deconflict.ScenarioError, match="^no/such/file.yaml: cannot open the file"):
         deconflict.run("no/such/file.yaml")
+
+
+def test_bands_writes_the_clis_bands_csv(deconflict, tmp_path):
+    scenario = SOURCE / "scenarios" / "daa" / "head_on.daa"
+    cli("run", scenario, "--bands", "--out", tmp_path / "cli")
+    deconflict.run(scenario, out=tmp_path / "py", bands=True)
+    assert (tmp_path / "py" / "bands.csv").read_bytes() == (tmp_path / "cli" / "bands.csv").read_bytes()
+    columns = deconflict.read_bands(tmp_path / "py")
+    assert set(columns) == {"t_s", "manoeuvre", "dimension", "lower", "upper", "unit", "region"}
+    assert len(columns["t_s"]) == len((tmp_path / "cli" / "bands.csv").read_text().splitlines()) - 1
+    assert set(columns["manoeuvre"]) == {"instantaneous", "kinematic"}
+    with pytest.raises(ValueError, match="bands=True needs out=DIR"):
+        deconflict.run(scenario, bands=True)
