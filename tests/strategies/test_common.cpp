@@ -2,6 +2,7 @@
 // in decide(), and parameter overrides validated with errors that name the key.
 #include "test_support.hpp"
 
+#include <deconflict/sim/bands_observer.hpp>
 #include <deconflict/sim/simulate.hpp>
 #include <deconflict/sim/traffic.hpp>
 
@@ -112,6 +113,32 @@ TEST(EveryBaseline, DecideDoesNotAllocate) {
 TEST(EveryStrategy, EsDecideDoesNotAllocate) { expectNoAllocation("es"); }
 
 TEST(EveryStrategy, EsRobustDecideDoesNotAllocate) { expectNoAllocation("es-robust"); }
+
+// The bands of run --bands, computed at every decision (sim::BandsObserver): every dimension, both manoeuvres, with
+// three intruders in conflict at every level, without a heap allocation once built.
+TEST(BandsObserver, OnDecisionDoesNotAllocate) {
+  struct CountingSink final : sim::BandsSink {
+    std::size_t bands = 0;
+    void write(double, core::BandDimension, core::Manoeuvre, core::BandList b) override { bands += b.size(); }
+  } sink;
+  sim::BandsObserver observer(sim::bandsParamsFor(core::AlertingParams::do365b(), model::FixedWingLimits{}, 51.5), 3, sink);
+  const std::vector<core::IntruderState> b{{Vec3(3000, 100, 0), Vec3(-51.5, 0, 0)},
+                                           {Vec3(2000, -1500, 0), Vec3(0, 51.5, 0)},
+                                           {Vec3(-500, 2500, 100), Vec3(10, -50, -1)}};
+  core::StrategyInput input = testing::input(0.0, Vec3::Zero(), Vec3(51.5, 0, 0), b);
+  sim::DecisionView view;
+  view.input = &input;
+  observer.onDecision(view);
+  g_allocations = 0;
+  g_counting = true;
+  for (int k = 1; k < 5; ++k) {
+    input = testing::input(k, Vec3(51.5 * k, 0, 0), Vec3(51.5, 0, 0), b);
+    observer.onDecision(view);
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_GT(sink.bands, 5u * 8u * 2u);  // not vacuous: conflicts split the dimensions
+}
 
 // Counts allocations from the end of the first node to the final node of a traffic flight.
 class CountAfterFirstNode final : public sim::TrafficObserver {
