@@ -23,6 +23,16 @@ void requirePositive(const std::string& field, double x, bool infinity_allowed =
   if (!(x > 0.0)) detail::throwPrecondition(kValidate, field + " = " + detail::str(x) + " must be > 0");
 }
 
+double scanStep(const BandsParams& p, BandDimension dim) noexcept {
+  switch (dim) {
+    case BandDimension::kHorizontalDirection: return p.step_direction_rad;
+    case BandDimension::kHorizontalSpeed: return p.step_speed_mps;
+    case BandDimension::kVerticalSpeed: return p.step_vertical_speed_mps;
+    case BandDimension::kAltitude: return p.step_altitude_m;
+  }
+  return p.step_altitude_m;
+}
+
 // One piece of the ownship's path: from t0 for `duration` at constant velocity, starting at p.
 struct Segment {
   double t0 = 0.0;
@@ -217,10 +227,7 @@ BandsSolver::BandsSolver(const BandsParams& params, std::size_t max_intruders)
   std::size_t points = 0;
   for (const BandDimension dim : kBandDimensions) {
     const std::array<double, 2> r = range(dim, OwnshipState{});
-    const double step = dim == BandDimension::kHorizontalDirection ? params_.step_direction_rad
-                        : dim == BandDimension::kHorizontalSpeed   ? params_.step_speed_mps
-                        : dim == BandDimension::kVerticalSpeed     ? params_.step_vertical_speed_mps
-                                                                   : params_.step_altitude_m;
+    const double step = scanStep(params_, dim);
     points = std::max(points, static_cast<std::size_t>(std::ceil((r[1] - r[0]) / step)) + 1);
   }
   masks_.reserve(points);
@@ -308,10 +315,7 @@ BandList BandsSolver::compute(BandDimension dim, Manoeuvre man, const OwnshipSta
                               std::span<const IntruderState> intruders) {
   checkInput(own, intruders, max_intruders_);
   const std::array<double, 2> r = range(dim, own);
-  const double step = dim == BandDimension::kHorizontalDirection ? params_.step_direction_rad
-                      : dim == BandDimension::kHorizontalSpeed   ? params_.step_speed_mps
-                      : dim == BandDimension::kVerticalSpeed     ? params_.step_vertical_speed_mps
-                                                                 : params_.step_altitude_m;
+  const double step = scanStep(params_, dim);
   const auto n = static_cast<std::size_t>(std::ceil((r[1] - r[0]) / step));
   auto at = [&](std::size_t i) { return i == n ? r[1] : r[0] + (r[1] - r[0]) * static_cast<double>(i) / static_cast<double>(n); };
   auto mask = [&](double x) { return conflictMask(dim, man, own, intruders, x); };
