@@ -211,25 +211,31 @@ TEST(BandsProperty, KinematicEdgesAgreeWithBruteForceSampling) {
 }
 
 TEST(BandsProperty, DenseGridBetweenScanPointsFindsNoMissedInterval) {
-  // The brute force on a grid offset by half the solver's step: an interval narrower than the step, missed by the
-  // scan, would be caught here.
+  // The brute force on a grid offset by half the solver's step, in every dimension: an interval narrower than the
+  // step, missed by the scan, would be caught here.
   std::mt19937_64 rng(2026);
   BandsParams p = BandsParams::fromAlerting(AlertingParams::do365b());
   BandsSolver solver(p, 3);
-  int checked = 0;
-  for (int k = 0; k < 100; ++k) {
+  const double steps[4]{p.step_direction_rad, p.step_speed_mps, p.step_vertical_speed_mps, p.step_altitude_m};
+  long checked = 0;
+  for (int k = 0; k < 120; ++k) {
     const State s = randomState(rng);
-    const BandList bands = solver.compute(BandDimension::kHorizontalDirection, Manoeuvre::kInstantaneous, s.own, s.intruders);
-    const std::vector<Band> copy(bands.begin(), bands.end());
-    for (double x = -kPi + 0.5 * p.step_direction_rad; x < kPi; x += p.step_direction_rad) {
-      EXPECT_EQ(withoutRecovery(regionAt(copy, x)),
-                solver.regionOf(BandDimension::kHorizontalDirection, Manoeuvre::kInstantaneous, s.own, s.intruders, x))
-          << "state " << k << " at " << x;
-      ++checked;
+    // Kinematic on every fourth state (its paths cost more to test).
+    const Manoeuvre man = k % 4 == 3 ? Manoeuvre::kKinematic : Manoeuvre::kInstantaneous;
+    for (std::size_t d = 0; d < kBandDimensions.size(); ++d) {
+      const BandDimension dim = kBandDimensions[d];
+      const BandList bands = solver.compute(dim, man, s.own, s.intruders);
+      const std::vector<Band> copy(bands.begin(), bands.end());
+      const auto range = solver.range(dim, s.own);
+      for (double x = range[0] + 0.5 * steps[d]; x < range[1]; x += steps[d]) {
+        EXPECT_EQ(withoutRecovery(regionAt(copy, x)), solver.regionOf(dim, man, s.own, s.intruders, x))
+            << "state " << k << ' ' << toString(dim) << ' ' << toString(man) << " at " << x;
+        ++checked;
+      }
     }
     if (::testing::Test::HasFailure()) break;
   }
-  EXPECT_GT(checked, 100 * 7000);
+  EXPECT_GT(checked, 120L * 11000);
 }
 
 TEST(BandsProperty, EsCommandLiesOnAnEdgeOfItsOwnHeadingBand) {
