@@ -118,6 +118,24 @@ TEST(Bands, LevelHeadOnAltitudeBandsAreDo365BsVerticalThresholds) {
   for (int j = 0; j < 4; ++j) EXPECT_NEAR(bands[j].upper, edges[j], 1e-6) << j;
 }
 
+TEST(Bands, RecoveryVerticalSpeedsAreThoseThatClearTheNmacCylinder) {
+  // A level crossing 40 s before the collision: relative to the ownship the intruder closes head-on along the
+  // diagonal at c = 60 sqrt(2) from r0 = 40 c, inside DO-365's tau_mod already, so every vertical speed is near. The
+  // NMAC cylinder (500 ft, 100 ft) is entered at t_n = (r0 - 500 ft) / c: a vertical speed clears it exactly when
+  // |v_z| t_n > 100 ft, and those are recovery.
+  BandsSolver solver(BandsParams::fromAlerting(AlertingParams::do365b()), 1);
+  const OwnshipState own{{0, 3600, 1000}, {0, 60, 0}};
+  const IntruderState b{.position_m = {2400, 6000, 1000}, .velocity_mps = {-60, 0, 0}};
+  const double c = 60.0 * std::sqrt(2.0), t_n = (40.0 * c - 500 * kFoot) / c, edge = 100 * kFoot / t_n;
+  const BandList bands = solver.compute(BandDimension::kVerticalSpeed, Manoeuvre::kInstantaneous, own, std::span(&b, 1));
+  ASSERT_EQ(bands.size(), 3u);
+  EXPECT_EQ(bands[0].region, BandRegion::kRecovery);
+  EXPECT_EQ(bands[1].region, BandRegion::kNear);
+  EXPECT_EQ(bands[2].region, BandRegion::kRecovery);
+  EXPECT_NEAR(bands[1].lower, -edge, 1e-6);
+  EXPECT_NEAR(bands[1].upper, edge, 1e-6);
+}
+
 // A random decision state: an ownship and 1-3 intruders converging within the lookahead (some not).
 struct State {
   OwnshipState own;
