@@ -17,6 +17,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::uint8_t kRecoveryBit = 1u << kMaxAlertLevels;
 // Below this (m) an altitude is the ownship's own: no climb to fly (a micrometre, far below any altimeter).
 constexpr double kSameAltitude_m = 1e-6;
+// The scan looks this far either side of a closed-form track edge (rad): well above the round-off of the edge's
+// closed form (~1e-15 rad) and well below the 1e-6 rad the edges are held to, so an interval between two edges
+// narrower than the scan step is still seen, and one narrower than 2e-9 rad is taken as a point.
+constexpr double kSeedOffset_rad = 1e-9;
 
 void requirePositive(const std::string& field, double x, bool infinity_allowed = false) {
   if (!(infinity_allowed && x == kInf)) requireFinite(kValidate, field.c_str(), x);
@@ -31,6 +35,41 @@ double scanStep(const BandsParams& p, BandDimension dim) noexcept {
     case BandDimension::kAltitude: return p.step_altitude_m;
   }
   return p.step_altitude_m;
+}
+
+// Closed-form track edges of one intruder for one horizontal radius R (cylinder's dthr, DO-365's DMOD and HMD), for
+// an instantaneous track change at horizontal speed g: where the relative line s + w t is tangent to the circle of
+// R (the miss distance is R: w along one of the two tangent directions e of the cone about -s, so the ownship's
+// horizontal velocity u = v_b - lambda e with |u| = g, a quadratic in lambda), and where the relative position at
+// the horizon T is on it (|s + w T| = R: u on the circle about v_b + s / T of radius R / T, met with |u| = g).
+// Each is a boundary of the conflict test; the scan adds the values just either side of them, so that an interval
+// between two of them, however narrow, is seen. Returns how many angles it wrote.
+int trackTangencies(const Vec3& s3, const Vec3& vb3, double g, double radius, double horizon, double* out) noexcept {
+  int n = 0;
+  const double sx = s3.x(), sy = s3.y(), vx = vb3.x(), vy = vb3.y();
+  const double d = std::hypot(sx, sy);
+  if (!(g > 0.0) || !(d > radius)) return 0;
+  const double half = std::asin(radius / d), base = std::atan2(-sy, -sx);
+  for (const double side : {-1.0, 1.0}) {
+    const double ex = std::cos(base + side * half), ey = std::sin(base + side * half);
+    const double ve = vx * ex + vy * ey, disc = ve * ve - (vx * vx + vy * vy) + g * g;
+    if (disc < 0.0) continue;
+    for (const double root : {-1.0, 1.0}) {
+      const double lambda = ve + root * std::sqrt(disc);
+      out[n++] = std::atan2(vy - lambda * ey, vx - lambda * ex);
+    }
+  }
+  if (std::isfinite(horizon) && horizon > 0.0) {
+    // |u - c| = R / T with c = v_b + s / T, and |u| = g: two circles.
+    const double cx = vx + sx / horizon, cy = vy + sy / horizon, rc = radius / horizon, dc = std::hypot(cx, cy);
+    if (dc > 0.0 && dc <= g + rc && dc >= std::abs(g - rc)) {
+      const double a = std::acos(std::clamp((g * g + dc * dc - rc * rc) / (2.0 * g * dc), -1.0, 1.0));
+      const double toward = std::atan2(cy, cx);
+      out[n++] = toward - a;
+      out[n++] = toward + a;
+    }
+  }
+  return n;
 }
 
 // One piece of the ownship's path: from t0 for `duration` at constant velocity, starting at p.
@@ -230,9 +269,12 @@ BandsSolver::BandsSolver(const BandsParams& params, std::size_t max_intruders)
     const double step = scanStep(params_, dim);
     points = std::max(points, static_cast<std::size_t>(std::ceil((r[1] - r[0]) / step)) + 1);
   }
-  masks_.reserve(points);
+  // The track's closed-form edges: per intruder and volume (levels and recovery) up to 3 radii x 6 angles x 2 sides.
+  const std::size_t seeds = max_intruders * static_cast<std::size_t>(params_.level_count + 1) * 36;
+  points_.reserve(points + seeds);
+  masks_.reserve(points + seeds);
   // Every scan interval holds at most one change per bit (level_count levels and recovery), plus the two ends.
-  const std::size_t edges = points * static_cast<std::size_t>(params_.level_count + 1) + 2;
+  const std::size_t edges = (points + seeds) * static_cast<std::size_t>(params_.level_count + 1) + 2;
   edges_.reserve(edges);
   bands_.reserve(edges);
   interval_masks_.reserve(edges);
@@ -321,15 +363,40 @@ BandList BandsSolver::compute(BandDimension dim, Manoeuvre man, const OwnshipSta
   auto mask = [&](double x) { return conflictMask(dim, man, own, intruders, x); };
 
   // The scan, then each change of each bit refined to the test's boundary.
+  // The scan's points: the grid, and for an instantaneous track the values either side of each closed-form edge.
+  points_.clear();
+  for (std::size_t i = 0; i <= n; ++i) points_.push_back(at(i));
+  if (dim == BandDimension::kHorizontalDirection && man == Manoeuvre::kInstantaneous) {
+    const double g = std::hypot(own.velocity_mps.x(), own.velocity_mps.y());
+    for (const IntruderState& b : intruders) {
+      for (int k = 0; k <= params_.level_count; ++k) {
+        const WellClearVolume& w = k < params_.level_count ? params_.levels[static_cast<std::size_t>(k)].volume : params_.recovery_volume;
+        const double horizon = k < params_.level_count ? std::min(params_.levels[static_cast<std::size_t>(k)].time_s, params_.lookahead_s) : params_.lookahead_s;
+        const Vec3 rel = b.position_m - own.position_m;
+        for (const double radius : {w.dthr_m, w.dmod_m, w.hmd_m}) {
+          if (!(radius > 0.0)) continue;
+          std::array<double, 6> angles{};
+          const int m = trackTangencies(rel, b.velocity_mps, g, radius, horizon, angles.data());
+          for (int j = 0; j < m; ++j) {
+            for (const double side : {-1.0, 1.0}) {
+              const double x = wrapAngle(angles[static_cast<std::size_t>(j)]) + side * kSeedOffset_rad;
+              if (x > r[0] && x < r[1]) points_.push_back(x);
+            }
+          }
+        }
+      }
+    }
+    std::sort(points_.begin(), points_.end());
+  }
   masks_.clear();
-  for (std::size_t i = 0; i <= n; ++i) masks_.push_back(mask(at(i)));
+  for (const double x : points_) masks_.push_back(mask(x));
   edges_.clear();
   edges_.push_back(r[0]);
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i + 1 < points_.size(); ++i) {
     const std::uint8_t changed = masks_[i] ^ masks_[i + 1];
     for (std::uint8_t bit = 1; bit != 0 && bit <= kRecoveryBit; bit = static_cast<std::uint8_t>(bit << 1)) {
       if (!(changed & bit)) continue;
-      double lo = at(i), hi = at(i + 1);
+      double lo = points_[i], hi = points_[i + 1];
       const bool lo_set = (masks_[i] & bit) != 0;
       while (hi - lo > params_.edge_tolerance) {
         const double mid = 0.5 * (lo + hi);
@@ -346,9 +413,17 @@ BandList BandsSolver::compute(BandDimension dim, Manoeuvre man, const OwnshipSta
   bands_.clear();
   interval_masks_.clear();
   bool all_near = true;
+  double carry = edges_.front();  // the lower end of the next band (a point-like interval joins its neighbour)
   for (std::size_t j = 0; j + 1 < edges_.size(); ++j) {
-    const double lo = edges_[j], hi = edges_[j + 1];
-    if (!(hi > lo)) continue;
+    const double lo = carry, hi = edges_[j + 1];
+    // An interval no wider than the scan's look either side of a closed-form edge is a touching point (a line
+    // exactly tangent to a threshold), not a range anyone can fly: it joins the band before it (or after it).
+    if (!(hi - lo > 4.0 * kSeedOffset_rad)) {
+      if (!bands_.empty()) bands_.back().upper = hi; else continue;
+      carry = hi;
+      continue;
+    }
+    carry = hi;
     const std::uint8_t m = mask(0.5 * (lo + hi));
     const BandRegion region = regionOfMask(m, params_.level_count);
     all_near = all_near && region == BandRegion::kNear;

@@ -101,6 +101,25 @@ TEST(Bands, StationaryIntruderConeEdgesAreItsTangents) {
   EXPECT_NEAR(bands[1].upper, half, 1e-9);
 }
 
+TEST(Bands, TrackIntervalNarrowerThanTheScanStepIsFoundFromItsClosedFormEdges) {
+  // A still intruder 100 km away in a 30 m cylinder: the conflicting tracks are within asin(30 / 1e5) = 3e-4 rad of
+  // it, an interval narrower than the 0.05 deg (8.7e-4 rad) scan step, centred between two scan points so that no
+  // scan point falls in it. The tangencies of the cylinder's cone are closed-form edges the scan looks either side of.
+  BandsParams p;
+  p.level_count = 1;
+  p.levels[0] = {WellClearVolume::cylinder(30.0, 30.0), std::numeric_limits<double>::infinity()};
+  p.lookahead_s = std::numeric_limits<double>::infinity();
+  BandsSolver solver(p, 1);
+  const double at = -kPi + 1234.5 * p.step_direction_rad, d = 1e5, half = std::asin(30.0 / d);
+  const OwnshipState own{{0, 0, 1000}, {50, 0, 0}};
+  const IntruderState b{.position_m = {d * std::cos(at), d * std::sin(at), 1000}, .velocity_mps = {0, 0, 0}};
+  const BandList bands = solver.compute(BandDimension::kHorizontalDirection, Manoeuvre::kInstantaneous, own, std::span(&b, 1));
+  ASSERT_EQ(bands.size(), 3u);
+  EXPECT_EQ(bands[1].region, BandRegion::kNear);
+  EXPECT_NEAR(bands[1].lower, at - half, 1e-9);
+  EXPECT_NEAR(bands[1].upper, at + half, 1e-9);
+}
+
 TEST(Bands, LevelHeadOnAltitudeBandsAreDo365BsVerticalThresholds) {
   // Co-altitude head-on at 1000 m, 8000 m apart, closing at 100 m/s: DO-365's horizontal test is first met when
   // tau_mod = 35 s, at r = (3500 + sqrt(3500^2 + 4 DMOD^2)) / 2 = 3884.4 m, t_h = 41.2 s: inside the preventive

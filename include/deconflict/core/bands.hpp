@@ -28,8 +28,12 @@
 ///
 /// Edges: each level's conflict test is evaluated on a scan of the dimension (step_*), and every change between
 /// two scan points is refined by bisection of the exact test to edge_tolerance (1e-10 rad, m/s or m), so an edge
-/// is the conflict test's own boundary, not a grid point. A conflicting (or free) interval narrower than the scan
-/// step can be missed; at the default steps (0.05 deg, 0.05 m/s, 1 m) the tests find none in thousands of states.
+/// is the conflict test's own boundary, not a grid point. For an instantaneous track the scan also looks just either
+/// side (1e-9 rad) of each closed-form edge of every horizontal threshold (the cone tangencies of dthr, DMOD and
+/// HMD, and the threshold's circle at the level's horizon), so an interval between two of them is found however
+/// narrow; an interval of at most 4e-9 (a line exactly tangent to a threshold) is a touching point and joins its
+/// neighbour. Elsewhere an interval narrower than the scan step could be missed; at the default steps (0.05 deg,
+/// 0.05 m/s, 1 m) the tests find none in a dense grid between the scan points.
 ///
 /// Simplifications: intruders fly on at constant velocity; no wind; no sensor-uncertainty widening; DAIDALUS's
 /// recovery bands search the shortest recovery time with shrinking volumes, ours use one fixed recovery volume.
@@ -138,6 +142,7 @@ class BandsSolver {
 
   BandsParams params_;
   std::size_t max_intruders_;
+  std::vector<double> points_;
   std::vector<std::uint8_t> masks_;
   std::vector<double> edges_;
   std::vector<std::uint8_t> interval_masks_;
