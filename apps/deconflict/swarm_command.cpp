@@ -74,6 +74,9 @@ const CommandRegistrar reg{75, [](CLI::App& root) {
   sub->add_option("--conflict-range-m", o->params.conflict_range_m, "Neighbours each aircraft decides about (perfect sensing)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   sub->add_option("--max-neighbours", o->params.max_neighbours, "At most this many, the nearest (0: no cap)")->capture_default_str();
+  sub->add_option("--right-of-way", o->params.right_of_way,
+                  "Right-of-way rule of the strategy (es, es-robust; docs/swarm.md): none, rules-of-the-air or id")
+      ->check(CLI::IsMember({"none", "rules-of-the-air", "id"}));
   sub->add_option("--threads", o->threads, "Threads over aircraft within a sample (same bytes for any)")
       ->check(CLI::Range(1, 1024))->capture_default_str();
   sub->add_option("--trace-max-aircraft", o->trace_max_aircraft, "Trace at most this many aircraft (every k-th)")

@@ -97,6 +97,15 @@ const CommandRegistrar reg{60, [](CLI::App& root) {
   sub->add_option("--out", o.out, "Output directory")->capture_default_str();
   sub->add_option("--sensing", o.sensing,
                   "Sensing preset replacing the model's sensing: block (perfect, adsb-good, adsb-poor, radar)");
+  sub->add_option("--equipage", o.equipage,
+                  "Who flies the strategy: own (the ownship alone, default), all (every intruder too, its plan its "
+                  "scripted motion), own,all (all, with own flown on the same encounters for the table of both)")
+      ->check(CLI::IsMember({"own", "all", "own,all"}))
+      ->capture_default_str();
+  sub->add_option("--right-of-way", o.right_of_way,
+                  "Right-of-way rule of es and es-robust (docs/swarm.md): none, rules-of-the-air or id; not given: "
+                  "their default")
+      ->check(CLI::IsMember({"none", "rules-of-the-air", "id"}));
   sub->add_option("--resume", o.resume,
                   "Finish the interrupted sweep in DIR with its own settings (other options may be left out; given, "
                   "they must agree)")
@@ -113,6 +122,7 @@ const CommandRegistrar reg{60, [](CLI::App& root) {
     opts->sweep.given_seed = sub->count("--seed") > 0;
     opts->sweep.given_strategy = sub->count("--strategy") > 0;
     opts->sweep.given_out = sub->count("--out") > 0;
+    opts->sweep.given_equipage = sub->count("--equipage") > 0;
     sweep(*opts);
   });
 }};

@@ -73,7 +73,17 @@ GuidanceOutput Guidance::update(double t_s, const OwnshipState& own, std::span<c
     detail::throwPrecondition("Guidance::update", std::to_string(intruders.size()) + " intruders exceed max_intruders = " +
                                                       std::to_string(assessments_.size()));
   const AvoidanceParams& ap = params_.avoidance;
-  const Decision d = decide(own, intruders, ap, lock_, assessments_, priority_);
+  Decision d = decide(own, intruders, ap, lock_, assessments_, priority_);
+  if (right_of_way_ != RightOfWay::kNone && d.conflict && d.most_urgent >= 0 && (lock_.horizontal == 0 || lock_.vertical == 0)) {
+    // The rule's sides against the most urgent intruder, where the episode has not locked one yet.
+    const IntruderState& b = intruders[static_cast<std::size_t>(d.most_urgent)];
+    const PreferredSides rule = rightOfWaySides(right_of_way_, own.position_m, own.velocity_mps, own_number_, b.position_m,
+                                                b.velocity_mps, trafficNumberOf(own_number_, b.id));
+    const SideLock ruled{lock_.horizontal != 0 ? lock_.horizontal : rule.horizontal,
+                         lock_.vertical != 0 ? lock_.vertical : rule.vertical};
+    if (ruled.horizontal != lock_.horizontal || ruled.vertical != lock_.vertical)
+      d = decide(own, intruders, ap, ruled, assessments_, priority_);
+  }
   priority_count_ = d.priority_count;
 
   GuidanceOutput out;

@@ -24,11 +24,25 @@ constexpr std::uint64_t kGrain = 4;
 }  // namespace
 
 std::unique_ptr<strategies::Strategy> makeSweepStrategy(const SweepSpec& spec, std::size_t k,
-                                                        const sim::Scenario& scenario) {
+                                                        const sim::Scenario& scenario, int aircraft_number) {
   const std::string& name = spec.strategies.at(k);
   const auto maker = spec.makers.find(name);
-  return maker != spec.makers.end() ? maker->second(scenario) : strategies::makeStrategy(name, scenario);
+  if (maker != spec.makers.end()) return maker->second(scenario);
+  strategies::StrategyContext context = strategies::contextFor(scenario);
+  context.aircraft_number = aircraft_number;
+  return strategies::makeStrategy(name, context);
 }
+
+bool takesRightOfWay(std::string_view strategy) noexcept { return strategy == "es" || strategy == "es-robust"; }
+
+namespace {
+// The sweep's right-of-way rule into the encounter's strategy parameters, for the strategies that take one.
+void applyRightOfWay(const SweepSpec& spec, sim::Scenario& scenario) {
+  if (spec.right_of_way.empty()) return;
+  for (const std::string& name : spec.strategies)
+    if (takesRightOfWay(name)) scenario.strategy_params[name]["right_of_way"] = spec.right_of_way;
+}
+}  // namespace
 
 void checkSweepSpec(const SweepSpec& spec) {
   if (spec.strategies.empty()) throw std::invalid_argument("sweep: no strategy named");
@@ -37,23 +51,66 @@ void checkSweepSpec(const SweepSpec& spec) {
     if (std::find(spec.strategies.begin(), spec.strategies.begin() + static_cast<std::ptrdiff_t>(k), spec.strategies[k]) !=
         spec.strategies.begin() + static_cast<std::ptrdiff_t>(k))
       throw std::invalid_argument("sweep: strategy " + spec.strategies[k] + " is named twice");
+  if (spec.equipage == Equipage::kAll) {
+    for (const std::string& name : spec.strategies) {
+      if (name == "clairvoyant") {
+        throw std::invalid_argument(
+            "sweep --equipage all: clairvoyant cannot fly every aircraft of an encounter: it needs every aircraft's "
+            "future, and equipped aircraft choose theirs as they fly; sweep it with --equipage own");
+      }
+    }
+  }
+  if (spec.with_own && spec.equipage != Equipage::kAll)
+    throw std::invalid_argument("sweep: with_own (--equipage own,all) needs the equipage all");
   // Unknown names and bad parameters fail here, before any encounter is flown.
-  const encounters::Encounter e = encounters::generateEncounter(spec.model, spec.seed, 0);
+  encounters::Encounter e = encounters::generateEncounter(spec.model, spec.seed, 0);
+  applyRightOfWay(spec, e.scenario);
   for (std::size_t k = 0; k < spec.strategies.size(); ++k) (void)makeSweepStrategy(spec, k, e.scenario);
 }
 
 encounters::Encounter sweepEncounter(const SweepSpec& spec, std::uint64_t index, std::vector<SweepRecord>& records) {
   encounters::Encounter e = encounters::generateEncounter(spec.model, spec.seed, index);
+  applyRightOfWay(spec, e.scenario);
   const model::WindField wind = e.scenario.windField();  // once for every strategy's flight
+  const bool all = spec.equipage == Equipage::kAll;
+  std::vector<sim::AircraftSpec> equipped;
+  std::vector<sim::Scenario> intruder_scenarios;
+  if (all) {
+    equipped = reciprocalIntruders(e.scenario);
+    for (std::size_t i = 0; i < equipped.size(); ++i) intruder_scenarios.push_back(intruderScenario(e.scenario, equipped, i));
+  }
   for (std::size_t k = 0; k < spec.strategies.size(); ++k) {
-    const auto strategy = makeSweepStrategy(spec, k, e.scenario);
     SweepRecord rec;
     rec.index = index;
     rec.strategy = static_cast<std::uint32_t>(k);
     rec.intruders = static_cast<std::uint32_t>(e.draws.size());
     for (std::size_t i = 0; i < e.draws.size(); ++i) rec.motion[i] = static_cast<std::uint8_t>(e.draws[i].motion);
     rec.r_safe_m = e.scenario.guidance.avoidance.r_safe_m;
-    rec.outcome = flyEncounter(e.scenario, *strategy, sweepPolicy(e.scenario), wind);
+    if (!all || spec.with_own) {
+      const auto strategy = makeSweepStrategy(spec, k, e.scenario);
+      rec.outcome = flyEncounter(e.scenario, *strategy, sweepPolicy(e.scenario), wind);
+    }
+    if (all) {
+      rec.has_own = spec.with_own;
+      rec.own_loss_of_separation = rec.outcome.loss_of_separation;
+      rec.own_d_min_m = rec.outcome.d_min_m;
+      std::vector<std::unique_ptr<strategies::Strategy>> strategies;
+      std::vector<sim::Pilot*> pilots;
+      strategies.push_back(makeSweepStrategy(spec, k, e.scenario));
+      for (std::size_t i = 0; i < intruder_scenarios.size(); ++i)
+        strategies.push_back(makeSweepStrategy(spec, k, intruder_scenarios[i], static_cast<int>(i) + 1));
+      for (const auto& st : strategies) pilots.push_back(st.get());
+      const ReciprocalOutcome r =
+          flyReciprocal(e.scenario, equipped, pilots, sweepPolicy(e.scenario), wind, spec.model.r_collision_fraction);
+      rec.outcome = r.own;
+      rec.equipped_pairs = r.pairs;
+      rec.equipped_pair_losses = r.losses;
+      rec.equipped_pair_near_collisions = r.near_collisions;
+      if (!rec.has_own) {
+        rec.own_loss_of_separation = false;
+        rec.own_d_min_m = 0.0;
+      }
+    }
     records.push_back(rec);
   }
   return e;

@@ -204,6 +204,27 @@ SweepSummary summarizeSweep(const SweepSpec& spec, const std::vector<SweepRecord
       s.worst.push_back(std::move(w));
     }
 
+    if (spec.equipage == Equipage::kAll) {
+      std::uint64_t pairs = 0, losses = 0, near_pairs = 0, encounters_lost = 0;
+      std::uint64_t own_los = 0, own_near = 0, both = 0, only_all = 0, only_own = 0;
+      for (const SweepRecord* r : rs) {
+        pairs += r->equipped_pairs;
+        losses += r->equipped_pair_losses;
+        near_pairs += r->equipped_pair_near_collisions;
+        encounters_lost += r->equipped_pair_losses > 0 ? 1 : 0;
+        const bool own_lost = r->own_loss_of_separation, all_lost = r->outcome.loss_of_separation;
+        own_los += own_lost ? 1 : 0;
+        own_near += r->own_d_min_m < fraction * r->r_safe_m ? 1 : 0;
+        both += own_lost && all_lost ? 1 : 0;
+        only_all += all_lost && !own_lost ? 1 : 0;
+        only_own += own_lost && !all_lost ? 1 : 0;
+      }
+      s.equipped_pairs = EquippedPairStats{pairs, rateOf(losses, pairs), rateOf(near_pairs, pairs),
+                                           rateOf(encounters_lost, all.n)};
+      if (spec.with_own)
+        s.own_against_all = OwnAgainstAll{rateOf(own_los, all.n), rateOf(own_near, all.n), both, only_all, only_own};
+    }
+
     // Paired with `none`: the records of one encounter are consecutive, in the spec's strategy order.
     if (out.none_index) {
       std::uint64_t both = 0, induced = 0, resolved = 0, closer = 0;

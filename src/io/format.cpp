@@ -12,6 +12,7 @@ namespace deconflict::io {
 nlohmann::ordered_json parameterJson(const sim::ParameterValue& value, ParameterTypes types) {
   const bool kept = types == ParameterTypes::kKept;
   if (const bool* flag = std::get_if<bool>(&value)) return kept ? nlohmann::ordered_json(*flag) : roundedJson(*flag ? 1.0 : 0.0);
+  if (const std::string* word = std::get_if<std::string>(&value)) return *word;
   if (const int* count = std::get_if<int>(&value))
     return kept ? nlohmann::ordered_json(*count) : roundedJson(static_cast<double>(*count));
   return roundedJson(std::get<double>(value));

@@ -183,6 +183,21 @@ void completeGuidance(const Reader& r, const Value& where, const model::FixedWin
   }
 }
 
+namespace {
+// A choice's word: a letter, then letters, digits, '-' and '_' (rules-of-the-air); no number is one.
+bool isWord(const std::string& s) {
+  if (s.empty() || !std::isalpha(static_cast<unsigned char>(s[0]))) return false;
+  for (const char c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_')) return false;
+  const std::string lower = [&] {
+    std::string l = s;
+    for (char& c : l) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return l;
+  }();
+  return lower != "inf" && lower != "nan" && lower != "infinity";
+}
+}  // namespace
+
 void readStrategyParams(const Reader& r, const Value& v, sim::StrategyParams& out) {
   if (!v.node.IsMap()) r.fail(v, "expected a mapping of strategy name to parameters, got " + kindOf(v.node));
   std::set<std::string> seen;
@@ -197,7 +212,10 @@ void readStrategyParams(const Reader& r, const Value& v, sim::StrategyParams& ou
       const Value pv{p->second, join(sv.path, key), lineOf(p->first, sv.line)};
       r.check(params.find(key) == params.end(), pv, "duplicate key");
       // A flag may be given as true / false; whether the key takes one is the strategy's to say (checkStrategy).
+      // A word that is not a number is a choice (right_of_way: rules-of-the-air); whether the key takes one is the
+      // strategy's to say too (a number's key refuses it, naming it).
       if (r.isBoolean(pv)) params[key] = r.boolean(pv);
+      else if (pv.node.IsScalar() && isWord(pv.node.Scalar())) params[key] = r.string(pv);
       else params[key] = r.number(pv);
     }
   }

@@ -176,10 +176,28 @@ std::string encounterJsonLine(const encounters::Encounter& e, const std::string&
   return encounterJson(e, strategy, rec, r_collision_fraction).dump();
 }
 
+namespace {
+// An encounter flown with every aircraft equipped adds its equipped pairs (and, with `own,all`, the ownship's
+// d_min and loss with it alone equipped) to its line; a sweep of `own` writes none of it.
+void appendEquipageJson(ordered_json& j, const SweepRecord& rec) {
+  j["equipage"] = "all";
+  j["equipped_pairs"] = rec.equipped_pairs;
+  j["equipped_pair_losses"] = rec.equipped_pair_losses;
+  j["equipped_pair_near_collisions"] = rec.equipped_pair_near_collisions;
+  if (rec.has_own) j["own"] = {{"d_min_m", r6(rec.own_d_min_m)}, {"loss_of_separation", rec.own_loss_of_separation}};
+}
+}  // namespace
+
 eval::EncounterText encounterJsonLines(const eval::SweepSpec& spec) {
   return [&spec](const encounters::Encounter& e, std::span<const SweepRecord> records, std::string& out) {
     for (const SweepRecord& r : records) {
-      out += encounterJsonLine(e, spec.strategies[r.strategy], r, spec.model.r_collision_fraction);
+      if (spec.equipage == eval::Equipage::kOwn) {
+        out += encounterJsonLine(e, spec.strategies[r.strategy], r, spec.model.r_collision_fraction);
+      } else {
+        ordered_json j = encounterJson(e, spec.strategies[r.strategy], r, spec.model.r_collision_fraction);
+        appendEquipageJson(j, r);
+        out += j.dump();
+      }
       out += '\n';
     }
   };
@@ -196,6 +214,14 @@ ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<Swe
   j["complete"] = summary.complete;
   j["encounters_done"] = summary.encounters_done;
   j["strategies"] = spec.strategies;
+  // Who flew the strategies: absent for `own` (the sweep's bytes as they always were), else `all` or `own,all`.
+  if (!spec.right_of_way.empty()) j["right_of_way"] = spec.right_of_way;  // absent: each strategy's default
+  if (spec.equipage != eval::Equipage::kOwn) {
+    j["equipage"] = equipageText(spec);
+    j["equipage_note"] =
+        "all: every intruder flies its own instance of the strategy, its plan its scripted motion; the rates are the "
+        "ownship's, and equipped_pairs counts every pair of the encounter (all are equipped)";
+  }
   j["integration"] = integrationNote(spec.model.limits);
   j["r_collision"] = "d_min < r_collision_fraction * r_safe";
   j["model"] = encounterModelJson(spec.model);
@@ -281,6 +307,21 @@ ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<Swe
                     {"infeasible_samples", w.infeasible_samples}});
     }
     s["worst"] = wj;
+    if (st.equipped_pairs) {
+      const eval::EquippedPairStats& e = *st.equipped_pairs;
+      s["equipped_pairs"] = {{"pairs", e.pairs},
+                             {"loss_of_separation", rateJson(e.losses)},
+                             {"near_collision", rateJson(e.near_collisions)},
+                             {"encounters_with_loss", rateJson(e.encounters_with_loss)}};
+    }
+    if (st.own_against_all) {
+      const eval::OwnAgainstAll& o = *st.own_against_all;
+      s["own"] = {{"loss_of_separation", rateJson(o.own_loss_of_separation)},
+                  {"near_collision", rateJson(o.own_near_collision)},
+                  {"lost_by_both", o.lost_by_both},
+                  {"lost_only_with_all", o.lost_only_all},
+                  {"lost_only_with_own", o.lost_only_own}};
+    }
     per.push_back(s);
   }
   j["per_strategy"] = per;
@@ -319,7 +360,7 @@ std::string sweepSummaryMarkdown(const ordered_json& j) {
   md += "Model `" + j["model_file"].get<std::string>() + "` (" + j["model"]["name"].get<std::string>() + "), seed " +
         j["seed"].dump() + ", " + j["encounters"].dump() + " encounters. " + worldNote(j) +
         j["integration"].get<std::string>() + ". Rates with 95 % Wilson intervals; near collision: d_min < " + fmt(j["model"]["r_collision_fraction"], 2) +
-        " r_safe.\n\n";
+        " r_safe." + (j.contains("right_of_way") ? " Right of way of es and es-robust: `" + j["right_of_way"].get<std::string>() + "`." : std::string()) + "\n\n";
   md += "| strategy | provenance | loss of separation | near collision | induced loss | risk ratio vs none [95 %] | "
         "d_min/r_safe p01 | p05 | p50 |\n";
   md += "|---|---|---|---|---|---|---|---|---|\n";
@@ -329,6 +370,34 @@ std::string sweepSummaryMarkdown(const ordered_json& j) {
           versusNoneCell(s, "induced_loss_of_separation") + " | " + riskRatioCell(s) + " | " +
           fmt(s["d_min_over_r_safe"]["p01"], 3) + " | " + fmt(s["d_min_over_r_safe"]["p05"], 3) + " | " +
           fmt(s["d_min_over_r_safe"]["p50"], 3) + " |\n";
+  }
+  if (j.contains("equipage")) {
+    md += "\n## Every aircraft equipped\n\nEquipage `" + j["equipage"].get<std::string>() +
+          "`: every intruder flies its own instance of the strategy, its plan its scripted motion; the rates above are "
+          "the ownship's. Equipped pairs: every pair of an encounter (all are equipped), rates of the pairs; "
+          "encounters with a losing pair, of the encounters.\n\n";
+    md += "| strategy | pairs | pairs losing separation | pairs in near collision | encounters with a losing pair |\n"
+          "|---|---|---|---|---|\n";
+    for (const auto& s : j["per_strategy"]) {
+      const auto& e = s["equipped_pairs"];
+      md += "| " + s["strategy"].get<std::string>() + " | " + e["pairs"].dump() + " | " +
+            percentCell(e["loss_of_separation"]) + " | " + percentCell(e["near_collision"]) + " | " +
+            percentCell(e["encounters_with_loss"]) + " |\n";
+    }
+    if (j["per_strategy"].size() > 0 && j["per_strategy"][0].contains("own")) {
+      md += "\n## `own` against `all` on the same encounters\n\nThe ownship's loss of separation and near collision "
+            "with it alone equipped (`own`) and with every aircraft equipped (`all`), and the encounters lost by "
+            "both, only with `all`, only with `own`.\n\n";
+      md += "| strategy | loss own | loss all | near collision own | near collision all | lost by both | only all | only own |\n"
+            "|---|---|---|---|---|---|---|---|\n";
+      for (const auto& s : j["per_strategy"]) {
+        const auto& o = s["own"];
+        md += "| " + s["strategy"].get<std::string>() + " | " + percentCell(o["loss_of_separation"]) + " | " +
+              percentCell(s["loss_of_separation"]) + " | " + percentCell(o["near_collision"]) + " | " +
+              percentCell(s["near_collision"]) + " | " + o["lost_by_both"].dump() + " | " +
+              o["lost_only_with_all"].dump() + " | " + o["lost_only_with_own"].dump() + " |\n";
+      }
+    }
   }
   if (j["per_strategy"].size() > 0 && j["per_strategy"][0].contains("risk_ratio") &&
       !j["per_strategy"][0]["risk_ratio"].is_null()) {
@@ -404,12 +473,28 @@ std::string sweepSummaryMarkdown(const ordered_json& j) {
   return md;
 }
 
+std::string equipageText(const eval::SweepSpec& spec) {
+  if (spec.equipage == eval::Equipage::kOwn) return "own";
+  return spec.with_own ? "own,all" : "all";
+}
+
+void parseEquipage(const std::string& text, eval::SweepSpec& spec, const std::string& option) {
+  if (text == "own" || text == "all" || text == "own,all" || text == "all,own") {
+    spec.equipage = text == "own" ? eval::Equipage::kOwn : eval::Equipage::kAll;
+    spec.with_own = text.find(',') != std::string::npos;
+    return;
+  }
+  throw std::invalid_argument(option + ": '" + text + "' is not own, all or own,all");
+}
+
 ordered_json sweepSettingsJson(const eval::SweepSpec& spec) {
   ordered_json j = {{"model_file", spec.model_file},
                     {"seed", spec.seed},
                     {"encounters", spec.encounters},
                     {"strategies", spec.strategies}};
   if (!spec.sensing_override.empty()) j["sensing_override"] = spec.sensing_override;  // `--sensing`
+  if (spec.equipage != eval::Equipage::kOwn) j["equipage"] = equipageText(spec);     // absent: own
+  if (!spec.right_of_way.empty()) j["right_of_way"] = spec.right_of_way;             // `--right-of-way`
   return j;
 }
 
@@ -496,6 +581,8 @@ SweepCheckpoint SweepDirectory::read(const fs::path& dir) {
     c.spec.encounters = settings.at("encounters").get<std::uint64_t>();
     c.spec.strategies = settings.at("strategies").get<std::vector<std::string>>();
     c.spec.sensing_override = settings.value("sensing_override", std::string());
+    parseEquipage(settings.value("equipage", std::string("own")), c.spec, "settings.equipage");
+    c.spec.right_of_way = settings.value("right_of_way", std::string());
     c.done = j.at("encounters_done").get<std::uint64_t>();
     c.jsonl_bytes = j.at("jsonl_bytes").get<std::uintmax_t>();
     c.records_bytes = j.at("records_bytes").get<std::uintmax_t>();

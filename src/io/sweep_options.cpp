@@ -40,6 +40,14 @@ void requireAgreement(const SweepOptions& o, const eval::SweepSpec& spec) {
   if (!o.sensing.empty() && o.sensing != spec.sensing_override)
     disagree("--sensing", o.sensing,
              "sensing (" + (spec.sensing_override.empty() ? "the model's" : spec.sensing_override) + ")");
+  if (o.given_equipage) {
+    eval::SweepSpec given_spec;
+    parseEquipage(o.equipage, given_spec, "--equipage");
+    if (given_spec.equipage != spec.equipage || given_spec.with_own != spec.with_own)
+      disagree("--equipage", o.equipage, "equipage (" + equipageText(spec) + ")");
+  }
+  if (!o.right_of_way.empty() && o.right_of_way != spec.right_of_way)
+    disagree("--right-of-way", o.right_of_way, "right of way (" + (spec.right_of_way.empty() ? "none given" : spec.right_of_way) + ")");
   if (o.given_out && std::filesystem::weakly_canonical(o.out) != std::filesystem::weakly_canonical(o.resume))
     disagree("--out", o.out, "directory");
 }
@@ -56,6 +64,8 @@ eval::SweepSpec specOf(const SweepOptions& o) {
   spec.seed = o.seed;
   spec.encounters = o.encounters;
   spec.strategies = eval::withReference(nameList(o.strategy, "--strategy"));
+  parseEquipage(o.equipage, spec, "--equipage");
+  spec.right_of_way = o.right_of_way;
   return spec;
 }
 

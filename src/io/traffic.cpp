@@ -136,8 +136,15 @@ std::string aircraftScenarioYaml(const sim::Scenario& s, const std::string& stra
   y += "duration_s: " + fixed(s.duration_s, 6) + "\ndt_s: " + fixed(s.dt_s, 6) + "\nt_sam_s: " + fixed(s.t_sam_s, 6) +
        "\nseed: " + std::to_string(s.seed) + "\nstrategy: " + strategy + "\navoidance:\n  r_safe_m: " +
        fixed(a0.r_safe_m, 6) + "\n  c_r: " + fixed(a0.c_r, 6) + "\ntraffic:\n  conflict_range_m: " +
-       fixed(s.traffic.conflict_range_m, 6) + "\n  max_neighbours: " + std::to_string(s.traffic.max_neighbours) +
-       "\naircraft:\n";
+       fixed(s.traffic.conflict_range_m, 6) + "\n  max_neighbours: " + std::to_string(s.traffic.max_neighbours) + "\n";
+  if (!s.strategy_params.empty()) {
+    y += "strategy_params:\n";
+    for (const auto& [name, params] : s.strategy_params) {
+      y += "  " + name + ":\n";
+      for (const auto& [key, value] : params) y += "    " + key + ": " + parameterJson(value, ParameterTypes::kKept).dump() + "\n";
+    }
+  }
+  y += "aircraft:\n";
   for (const sim::AircraftSpec& a : s.aircraft) {
     y += "  - id: " + a.id + "\n";
     if (a.scripted) {
@@ -178,7 +185,8 @@ namespace deconflict::io {
 
 SwarmRun runSwarm(std::string_view workload, const eval::WorkloadParams& params, const std::string& strategy,
                   const std::filesystem::path& out_dir, TrafficRunOptions options) {
-  const sim::Scenario generated = eval::makeWorkload(workload, params);
+  sim::Scenario generated = eval::makeWorkload(workload, params);
+  if (!params.right_of_way.empty()) generated.strategy_params[strategy]["right_of_way"] = params.right_of_way;
   // The file is the scenario: what is flown is read back from it, so that `run DIR/scenario.yaml` flies the same.
   const std::string yaml = aircraftScenarioYaml(generated, strategy,
                                                 "deconflict swarm " + std::string(workload) + " --agents " +

@@ -269,40 +269,49 @@ RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink, cons
   return simulate(scenario, pilot, sink, policy, scenario.windField(), extra);
 }
 
+OwnshipObservers::OwnshipObservers(const Scenario& scenario, const Flight& flight, RunMetrics& metrics)
+    : metrics_(metrics),
+      r_safe_m_(scenario.guidance.avoidance.r_safe_m),
+      intruders_(scenario.intruders.size()),
+      separation_(scenario.intruders.size()),
+      episodes_(metrics.episodes),
+      limits_(metrics, scenario.limits, flight.own.speed_mps, flight.own.elevation_rad),
+      cost_(metrics.cost, scenario.ownship.plan(), scenario.t_sam_s),
+      alerts_(scenario.alerting, scenario.intruders.size()),
+      list_{&separation_, &episodes_, &limits_, &cost_, &alerts_} {}
+
+void OwnshipObservers::finish() {
+  RunMetrics& m = metrics_;
+  const std::size_t n = intruders_;
+  m.first_alert_level_s = alerts_.firstAtLevel();
+  m.d_min_m = separation_.dMin();
+  m.t_d_min_s = separation_.tDMin();
+  m.d_min_intruder = separation_.dMinIntruder();
+  m.phase_at_d_min = separation_.phaseAtDMin();
+  m.loss_of_separation = separation_.lossOfSeparation(r_safe_m_);
+  m.intruder_d_min_m.resize(n);
+  m.intruder_t_d_min_s.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    m.intruder_d_min_m[i] = separation_.intruderDMin(i);
+    m.intruder_t_d_min_s[i] = separation_.intruderTDMin(i);
+  }
+}
+
 RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink, const IntegrationPolicy& policy,
                    const model::WindField& wind, std::span<Observer* const> extra) {
   scenario.validate();
   const Flight flight = scenario.flight(&wind);
-  const std::size_t n = scenario.intruders.size();
 
   RunResult result;
   result.integration = policy.describe();
-  RunMetrics& m = result.metrics;
-
-  SeparationObserver separation(n);
-  EpisodeObserver episodes(m.episodes);
-  LimitsObserver limits(m, scenario.limits, flight.own.speed_mps, flight.own.elevation_rad);
-  CostObserver cost(m.cost, scenario.ownship.plan(), scenario.t_sam_s);
-  AlertObserver alerts(scenario.alerting, n);
-  std::vector<Observer*> observers{&separation, &episodes, &limits, &cost, &alerts};
+  OwnshipObservers measured(scenario, flight, result.metrics);
+  std::vector<Observer*> observers(measured.list().begin(), measured.list().end());
   std::optional<TraceObserver> trace;
-  if (sink != nullptr) observers.push_back(&trace.emplace(*sink, scenario.intruders, &alerts));
+  if (sink != nullptr) observers.push_back(&trace.emplace(*sink, scenario.intruders, &measured.alerts()));
   observers.insert(observers.end(), extra.begin(), extra.end());
 
   fly(flight, pilot, policy, observers);
-
-  m.first_alert_level_s = alerts.firstAtLevel();
-  m.d_min_m = separation.dMin();
-  m.t_d_min_s = separation.tDMin();
-  m.d_min_intruder = separation.dMinIntruder();
-  m.phase_at_d_min = separation.phaseAtDMin();
-  m.loss_of_separation = separation.lossOfSeparation(scenario.guidance.avoidance.r_safe_m);
-  m.intruder_d_min_m.resize(n);
-  m.intruder_t_d_min_s.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    m.intruder_d_min_m[i] = separation.intruderDMin(i);
-    m.intruder_t_d_min_s[i] = separation.intruderTDMin(i);
-  }
+  measured.finish();
   return result;
 }
 

@@ -33,6 +33,7 @@ std::optional<double> ParamReader::number(std::string_view key) {
   const sim::ParameterValue* v = find(key);
   if (v == nullptr) return std::nullopt;
   if (const bool* flag = std::get_if<bool>(v)) fail(key, *flag ? "true" : "false", "must be a number");
+  if (const std::string* word = std::get_if<std::string>(v)) fail(key, *word, "must be a number");
   const double x = numeric(*v);
   if (!std::isfinite(x)) fail(key, deconflict::detail::str(x), "must be finite");
   return x;
@@ -75,6 +76,7 @@ void ParamReader::readFlag(std::string_view key, bool& value) {
     value = *flag;
     return;
   }
+  if (const std::string* word = std::get_if<std::string>(v)) fail(key, *word, "must be true or false (or 1 or 0)");
   // 1 / 0 as numbers too: scenario files written before flags were typed say so.
   const double x = numeric(*v);
   if (x != 0.0 && x != 1.0) fail(key, deconflict::detail::str(x), "must be true or false (or 1 or 0)");
@@ -85,6 +87,19 @@ void ParamReader::readWholeNonNegative(std::string_view key, int& value) {
 }
 void ParamReader::readWholePositive(std::string_view key, int& value) {
   readWhole(key, value, 1.0, "must be a whole number >= 1");
+}
+
+void ParamReader::readRightOfWay(std::string_view key, core::RightOfWay& value) {
+  const sim::ParameterValue* v = find(key);
+  if (v == nullptr) return;
+  const std::string* word = std::get_if<std::string>(v);
+  const auto rule = word ? core::parseRightOfWay(*word) : std::nullopt;
+  if (!rule) {
+    const std::string given = word ? *word : std::holds_alternative<bool>(*v) ? (std::get<bool>(*v) ? "true" : "false")
+                                                                             : deconflict::detail::str(numeric(*v));
+    fail(key, given, "must be none, rules-of-the-air or id");
+  }
+  value = *rule;
 }
 
 void ParamReader::finish() const {

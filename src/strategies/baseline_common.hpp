@@ -2,6 +2,7 @@
 // Private helpers shared by the strategies: parameter overrides with validation, input checks, and the
 // conversion of a desired velocity into the heading / elevation / speed the model flies.
 #include <deconflict/core/geometry.hpp>
+#include <deconflict/core/right_of_way.hpp>
 #include <deconflict/strategies/baselines.hpp>
 
 #include <Eigen/Geometry>
@@ -33,6 +34,7 @@ class ParamReader {
   void readFlag(std::string_view key, bool& value);             // true / false, or 1 / 0
   void readWholeNonNegative(std::string_view key, int& value);  // 0, 1, 2, ...
   void readWholePositive(std::string_view key, int& value);     // 1, 2, 3, ...
+  void readRightOfWay(std::string_view key, core::RightOfWay& value);  // none, rules-of-the-air, id
   /// Throws std::invalid_argument for an override whose key none of the reads named, listing the known ones.
   void finish() const;
 

@@ -63,6 +63,7 @@ EsRobustParams EsRobustParams::fromContext(const StrategyContext& context) {
   r.readPositive("track_lookahead_s", p.track_lookahead_s);
   r.readPositive("on_plan_m", p.on_plan_m);
   r.readPositive("on_plan_heading_rad", p.on_plan_heading_rad);
+  r.readRightOfWay("right_of_way", p.right_of_way);
   r.finish();
   try {
     p.planner.validate();
@@ -75,7 +76,7 @@ EsRobustParams EsRobustParams::fromContext(const StrategyContext& context) {
 }
 
 ParameterList EsRobustParams::list() const {
-  return {{"horizon_s", planner.horizon_s},
+  ParameterList list{{"horizon_s", planner.horizon_s},
           {"model_weight_min", planner.model_weight_min},
           {"heading_step_rad", planner.heading_step_rad},
           {"elevation_step_rad", planner.elevation_step_rad},
@@ -98,6 +99,9 @@ ParameterList EsRobustParams::list() const {
           {"track_lookahead_s", track_lookahead_s},
           {"on_plan_m", on_plan_m},
           {"on_plan_heading_rad", on_plan_heading_rad}};
+  // Only when set: the summaries of es-robust without a rule keep their bytes.
+  if (right_of_way != core::RightOfWay::kNone) list.emplace_back("right_of_way", std::string(core::toString(right_of_way)));
+  return list;
 }
 
 EsRobustStrategy::EsRobustStrategy(const StrategyContext& context)
@@ -112,6 +116,7 @@ EsRobustStrategy::EsRobustStrategy(const StrategyContext& context)
                context.guidance.avoidance.alertThreshold(), max_intruders_, params_.tracker.acceleration_persistence_s) {
   limits_.validate();
   wind_given_mps_ = context.wind_estimate_mps;
+  own_number_ = context.aircraft_number;
 }
 
 Vec3 EsRobustStrategy::windOf(const core::StrategyInput& input) noexcept {
@@ -199,8 +204,25 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
   }
 
   // Avoiding: the smallest clear change on the episode's sides, from the way back's command.
+  core::SideLock lock = lock_;
+  if (params_.right_of_way != core::RightOfWay::kNone && (lock.horizontal == 0 || lock.vertical == 0)) {
+    // The rule's sides against the nearest intruder shown, where the episode has locked none yet.
+    const core::IntruderState* nearest = nullptr;
+    for (const core::IntruderState& b : input.intruders) {
+      if (nearest == nullptr || (b.position_m - input.own.position_m).squaredNorm() <
+                                    (nearest->position_m - input.own.position_m).squaredNorm())
+        nearest = &b;
+    }
+    if (nearest != nullptr) {
+      const core::PreferredSides sides =
+          core::rightOfWaySides(params_.right_of_way, input.own.position_m, input.own.velocity_mps, own_number_,
+                                nearest->position_m, nearest->velocity_mps, core::trafficNumberOf(own_number_, nearest->id));
+      if (lock.horizontal == 0) lock.horizontal = sides.horizontal;
+      if (lock.vertical == 0) lock.vertical = sides.vertical;
+    }
+  }
   const robust::PlanResult r = planner_.solve(start, {way_back.heading_rad, way_back.elevation_rad, own_air.norm()},
-                                              lock_, was_avoiding ? &telemetry_.plan : nullptr);
+                                              lock, was_avoiding ? &telemetry_.plan : nullptr);
   // The way back is taken only once its first command is itself clear (nothing to change from it) and its whole
   // path is clear by the hysteresis margin.
   if (was_avoiding && r.at_reference && wayBackClear(params_.hysteresis_m)) {

@@ -95,8 +95,10 @@ std::size_t tracksForNeighbours(std::size_t neighbours, double t_sam_s, double d
   return neighbours * (static_cast<std::size_t>(std::ceil(drop_after_s / t_sam_s)) + 1);
 }
 
-StrategyContext contextForAircraft(const sim::Scenario& s, const sim::AircraftSpec& a, std::size_t max_intruders) {
+StrategyContext contextForAircraft(const sim::Scenario& s, const sim::AircraftSpec& a, std::size_t max_intruders,
+                                   int aircraft_number) {
   StrategyContext c;
+  c.aircraft_number = aircraft_number;
   c.plan = a.plan();
   c.guidance = s.guidance;
   c.limits = a.limits;
@@ -139,6 +141,7 @@ std::vector<std::unique_ptr<Strategy>> makeStrategies(const sim::Scenario& s, st
   // shown by its place in the input, so the neighbours shown at once is all they need.
   const std::size_t tracks =
       s.traffic.max_neighbours == 0 ? shown : tracksForNeighbours(shown, s.t_sam_s, drop_after_s);
+  int number = 0;  // the engine's: equipped aircraft in list order
   for (const sim::AircraftSpec& a : s.aircraft) {
     if (a.scripted) continue;
     const std::string_view name = a.strategy.empty() ? default_name : std::string_view(a.strategy);
@@ -147,7 +150,7 @@ std::vector<std::unique_ptr<Strategy>> makeStrategies(const sim::Scenario& s, st
                                   " equipped aircraft: it needs every aircraft's future, and equipped aircraft choose "
                                   "theirs as they fly (aircraft \"" + a.id + "\"); give it one equipped aircraft");
     }
-    out.push_back(makeStrategy(name, contextForAircraft(s, a, name == "es-robust" ? tracks : shown)));
+    out.push_back(makeStrategy(name, contextForAircraft(s, a, name == "es-robust" ? tracks : shown, number++)));
   }
   return out;
 }

@@ -38,6 +38,40 @@ if(DECONFLICT_MPI AND MPIEXEC_EXECUTABLE)
   set_tests_properties(SweepDeterminism.MpiSameBytes PROPERTIES FIXTURES_REQUIRED "sweep_t1;sweep_mpi2")
 endif()
 
+# The reciprocal sweep (every aircraft equipped, own flown beside it) with 1 thread, 2 threads and 2 MPI ranks: the
+# same summary.json and encounters.jsonl byte for byte.
+set(reciprocal_args sweep --model ${PROJECT_SOURCE_DIR}/scenarios/encounters/default.yaml --encounters 60 --seed 11
+    --strategy es-robust,es,orca,mvp --equipage own,all)
+add_test(NAME SweepDeterminism.ReciprocalOneThread
+         COMMAND deconflict_cli ${reciprocal_args} --threads 1 --out ${CMAKE_BINARY_DIR}/test-sweep-all/t1)
+add_test(NAME SweepDeterminism.ReciprocalTwoThreads
+         COMMAND deconflict_cli ${reciprocal_args} --threads 2 --out ${CMAKE_BINARY_DIR}/test-sweep-all/t2)
+set_tests_properties(SweepDeterminism.ReciprocalOneThread PROPERTIES FIXTURES_SETUP sweep_all_t1)
+set_tests_properties(SweepDeterminism.ReciprocalTwoThreads PROPERTIES FIXTURES_SETUP sweep_all_t2)
+foreach(file summary.json encounters.jsonl)
+  add_test(NAME SweepDeterminism.ReciprocalThreadsSameBytes.${file}
+           COMMAND ${CMAKE_COMMAND} -E compare_files ${CMAKE_BINARY_DIR}/test-sweep-all/t1/${file}
+                   ${CMAKE_BINARY_DIR}/test-sweep-all/t2/${file})
+  set_tests_properties(SweepDeterminism.ReciprocalThreadsSameBytes.${file} PROPERTIES
+                       FIXTURES_REQUIRED "sweep_all_t1;sweep_all_t2")
+endforeach()
+if(DECONFLICT_MPI AND MPIEXEC_EXECUTABLE)
+  add_test(NAME SweepDeterminism.ReciprocalTwoMpiRanks
+           COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:deconflict_cli>
+                   ${reciprocal_args} --threads 1 --out ${CMAKE_BINARY_DIR}/test-sweep-all/mpi2)
+  set_tests_properties(SweepDeterminism.ReciprocalTwoMpiRanks PROPERTIES FIXTURES_SETUP sweep_all_mpi2 PROCESSORS 2)
+  if(DECONFLICT_SANITIZE)
+    set_tests_properties(SweepDeterminism.ReciprocalTwoMpiRanks PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  foreach(file summary.json encounters.jsonl)
+    add_test(NAME SweepDeterminism.ReciprocalMpiSameBytes.${file}
+             COMMAND ${CMAKE_COMMAND} -E compare_files ${CMAKE_BINARY_DIR}/test-sweep-all/t1/${file}
+                     ${CMAKE_BINARY_DIR}/test-sweep-all/mpi2/${file})
+    set_tests_properties(SweepDeterminism.ReciprocalMpiSameBytes.${file} PROPERTIES
+                         FIXTURES_REQUIRED "sweep_all_t1;sweep_all_mpi2")
+  endforeach()
+endif()
+
 # replay rebuilds an encounter of that sweep and exits non-zero unless it reproduces the recorded d_min exactly.
 add_test(NAME SweepReplay.ReproducesRecordedDMin
          COMMAND deconflict_cli replay ${CMAKE_BINARY_DIR}/test-sweep/t1 --encounter 17 --strategy es

@@ -217,3 +217,138 @@ TEST(SweepStop, AStoppedSweepResumedWritesTheBytesOfAnUninterruptedOne) {
 
 }  // namespace
 }  // namespace deconflict::eval
+
+// ---- every aircraft equipped (sweep --equipage) ---------------------------------------------------------------------
+
+namespace deconflict::eval {
+namespace {
+
+SweepSpec equipageSpec(const std::string& equipage, std::vector<std::string> strategies) {
+  SweepSpec spec;
+  spec.model_file = "default.yaml";
+  spec.model = defaultModel();
+  spec.seed = 12;
+  spec.encounters = 12;
+  spec.strategies = std::move(strategies);
+  io::parseEquipage(equipage, spec, "--equipage");
+  return spec;
+}
+
+// `own` is the default and writes nothing of the equipage: a sweep's bytes as they were.
+TEST(SweepEquipage, OwnIsTheDefaultAndWritesNoEquipage) {
+  SweepSpec spec = equipageSpec("own", {"es", "none"});
+  EXPECT_EQ(spec.equipage, Equipage::kOwn);
+  EXPECT_FALSE(spec.with_own);
+  const SweepSlice a = runSweep(spec, 0, 6, 1, io::encounterJsonLines(spec));
+  EXPECT_EQ(a.text.find("equipage"), std::string::npos);
+  const auto j = io::sweepSummaryJson(spec, a.records);
+  EXPECT_FALSE(j.contains("equipage"));
+  EXPECT_FALSE(j["per_strategy"][0].contains("equipped_pairs"));
+  EXPECT_FALSE(io::sweepSettingsJson(spec).contains("equipage"));
+  for (const SweepRecord& r : a.records) EXPECT_EQ(r.equipped_pairs, 0u);
+}
+
+// With own,all each record carries the own flight of the same encounter, bit for bit what a sweep of `own` records,
+// and the equipped pairs of the encounter ((n + 1) n / 2 of them).
+TEST(SweepEquipage, OwnBesideAllIsTheOwnSweepEncounterByEncounter) {
+  const SweepSpec own = equipageSpec("own", {"es-robust", "none"});
+  const SweepSpec both = equipageSpec("own,all", {"es-robust", "none"});
+  EXPECT_EQ(both.equipage, Equipage::kAll);
+  EXPECT_TRUE(both.with_own);
+  const SweepSlice a = runSweep(own, 0, 12, 1);
+  const SweepSlice b = runSweep(both, 0, 12, 2, io::encounterJsonLines(both));
+  ASSERT_EQ(a.records.size(), b.records.size());
+  std::uint64_t all_lost_by_none = 0;
+  for (std::size_t k = 0; k < a.records.size(); ++k) {
+    const SweepRecord& x = a.records[k];
+    const SweepRecord& y = b.records[k];
+    EXPECT_TRUE(y.has_own);
+    EXPECT_EQ(y.own_d_min_m, x.outcome.d_min_m) << "record " << k;
+    EXPECT_EQ(y.own_loss_of_separation, x.outcome.loss_of_separation);
+    EXPECT_EQ(y.equipped_pairs, (y.intruders + 1) * y.intruders / 2);
+    EXPECT_LE(y.equipped_pair_near_collisions, y.equipped_pair_losses);
+    EXPECT_LE(y.equipped_pair_losses, y.equipped_pairs);
+    // The ownship's loss is a loss of one of the equipped pairs.
+    if (y.outcome.loss_of_separation) {
+      EXPECT_GE(y.equipped_pair_losses, 1u);
+    }
+    if (y.strategy == 1) all_lost_by_none += y.outcome.loss_of_separation ? 1 : 0;
+  }
+  EXPECT_GT(all_lost_by_none, 6u);  // none flies through its conflicts, equipped or not
+  const auto j = io::sweepSummaryJson(both, b.records);
+  EXPECT_EQ(j["equipage"], "own,all");
+  EXPECT_EQ(io::sweepSettingsJson(both)["equipage"], "own,all");
+  const auto& s = j["per_strategy"][0];
+  EXPECT_TRUE(s["equipped_pairs"].contains("loss_of_separation"));
+  EXPECT_EQ(s["own"]["loss_of_separation"]["count"].get<std::uint64_t>(),
+            io::sweepSummaryJson(own, a.records)["per_strategy"][0]["loss_of_separation"]["count"].get<std::uint64_t>());
+  const std::string md = io::sweepSummaryMarkdown(j);
+  EXPECT_NE(md.find("## `own` against `all` on the same encounters"), std::string::npos);
+  EXPECT_NE(b.text.find("\"equipage\":\"all\""), std::string::npos);
+}
+
+TEST(SweepEquipage, ClairvoyantRefusesEveryAircraftEquippedAndBadEquipagesAreNamed) {
+  const SweepSpec spec = equipageSpec("all", {"clairvoyant"});
+  try {
+    checkSweepSpec(spec);
+    FAIL() << "clairvoyant flew --equipage all";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "sweep --equipage all: clairvoyant cannot fly every aircraft of an encounter: it needs every "
+                 "aircraft's future, and equipped aircraft choose theirs as they fly; sweep it with --equipage own");
+  }
+  SweepSpec bad;
+  try {
+    io::parseEquipage("everyone", bad, "--equipage");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "--equipage: 'everyone' is not own, all or own,all");
+  }
+}
+
+// An equipped intruder plans its scripted motion (exactly, at the records) within limits that contain it; flown
+// with `none` and every intruder at constant velocity in still air, it flies that motion, so the ownship's d_min is
+// the scripted sweep's to a millimetre.
+TEST(ReciprocalIntruders, PlansTheScriptedMotionWithinLimitsThatContainIt) {
+  const EncounterModel model = defaultModel();
+  int straight = 0;
+  for (std::uint64_t index = 0; index < 200; ++index) {
+    const encounters::Encounter e = encounters::generateEncounter(model, 21, index);
+    const std::vector<sim::AircraftSpec> equipped = reciprocalIntruders(e.scenario);
+    ASSERT_EQ(equipped.size(), e.scenario.intruders.size());
+    bool all_straight = true;
+    for (std::size_t i = 0; i < equipped.size(); ++i) {
+      const core::PlannedPath plan = equipped[i].plan();
+      const model::FixedWingLimits& lim = equipped[i].limits;
+      for (double t = 0.0; t <= e.scenario.duration_s; t += 7.5) {
+        Vec3 p, v;
+        e.scenario.intruders[i].motion.stateAt(t, p, v);
+        const core::PlanSample s = plan.at(t);
+        EXPECT_LT((s.position_m - p).norm(), 1e-9) << index << " intruder " << i << " t " << t;
+        EXPECT_LE(v.norm(), lim.speed_max_mps);
+        EXPECT_GE(v.norm(), lim.speed_min_mps);
+        EXPECT_LE(elevationOf(v), lim.climb_max_rad);
+        EXPECT_LE(-elevationOf(v), lim.dive_max_rad);
+      }
+      all_straight = all_straight && e.draws[i].motion == encounters::MotionType::kNone;
+    }
+    if (!all_straight) continue;
+    ++straight;
+    const sim::IntegrationPolicy policy = sweepPolicy(e.scenario);
+    const model::WindField wind = e.scenario.windField();
+    std::vector<std::unique_ptr<strategies::Strategy>> made;
+    std::vector<sim::Pilot*> pilots;
+    made.push_back(strategies::makeStrategy("none", e.scenario));
+    for (std::size_t i = 0; i < equipped.size(); ++i)
+      made.push_back(strategies::makeStrategy("none", intruderScenario(e.scenario, equipped, i)));
+    for (const auto& m : made) pilots.push_back(m.get());
+    const ReciprocalOutcome r = flyReciprocal(e.scenario, equipped, pilots, policy, wind, 0.1);
+    const auto own = strategies::makeStrategy("none", e.scenario);
+    const Outcome o = flyEncounter(e.scenario, *own, policy, wind);
+    EXPECT_NEAR(r.own.d_min_m, o.d_min_m, 1e-3) << "encounter " << index;
+  }
+  EXPECT_GT(straight, 3);
+}
+
+}  // namespace
+}  // namespace deconflict::eval

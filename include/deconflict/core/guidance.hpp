@@ -7,6 +7,7 @@
 #include <deconflict/core/diagnostics.hpp>
 #include <deconflict/core/plan.hpp>
 #include <deconflict/core/recovery.hpp>
+#include <deconflict/core/right_of_way.hpp>
 #include <deconflict/core/strategy_io.hpp>
 
 #include <cstddef>
@@ -69,6 +70,13 @@ class Guidance {
   GuidanceOutput update(double t_s, const OwnshipState& own, std::span<const IntruderState> intruders,
                         const Vec3& air_velocity_mps);
 
+  /// The right-of-way rule (right_of_way.hpp) and this aircraft's number in the traffic: at an episode's first
+  /// conflict, the sides the rule prefers against the most urgent intruder are the ones tried first (the decision
+  /// is taken again with them when they differ from its own). kNone (the default): the paper's ES.
+  void setRightOfWay(RightOfWay rule, int own_number) noexcept {
+    right_of_way_ = rule;
+    own_number_ = own_number;
+  }
   const GuidanceParams& params() const noexcept { return params_; }
   const PlannedPath& plan() const noexcept { return plan_; }
   /// Planned position the UAV should be at, at simulation time t_s (with the current re-timing).
@@ -91,6 +99,8 @@ class Guidance {
   Phase phase_ = Phase::kNominal;
   RecoveryStage stage_ = RecoveryStage::kNone;
   SideLock lock_;
+  RightOfWay right_of_way_ = RightOfWay::kNone;
+  int own_number_ = 0;
   double plan_offset_s_ = 0.0;      // plan time = t - plan_offset
   Vec3 bypass_goal_ = Vec3::Zero(); // OP_a(k) at recovery start
   double recovery_start_plan_s_ = 0.0;

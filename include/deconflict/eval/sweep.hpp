@@ -25,6 +25,13 @@
 
 namespace deconflict::eval {
 
+/// Who flies the strategy in a sweep's encounters (`sweep --equipage`): the ownship alone against scripted intruders
+/// (`own`, the sweep as it always was), or every aircraft of the encounter (`all`): each intruder flies its own
+/// instance of the same strategy, its plan being its scripted motion (reciprocalIntruders), with the same sensing of
+/// the others, so that two equipped aircraft meet as ACAS X is judged, equipped against equipped.
+enum class Equipage : std::uint8_t { kOwn = 0, kAll = 1 };
+const char* toString(Equipage e) noexcept;
+
 /// Outcome of one encounter flown with one strategy. Plain data (copied between MPI ranks as bytes).
 struct Outcome {
   double d_min_m = 0.0;           ///< continuous-time minimum over the run of the nearest-intruder distance
@@ -59,7 +66,15 @@ struct SweepRecord {
   std::uint32_t intruders = 0;
   std::array<std::uint8_t, encounters::kMaxIntruders> motion{};  ///< encounters::MotionType per intruder
   double r_safe_m = 0.0;
-  Outcome outcome;
+  Outcome outcome;  ///< the ownship's, under the sweep's equipage
+  /// Equipage::kAll: the pairs of equipped aircraft (every pair of the encounter, (n + 1) n / 2), those whose
+  /// separation fell below r_safe, and those below the model's near-collision fraction of it. 0 with kOwn.
+  std::uint32_t equipped_pairs = 0, equipped_pair_losses = 0, equipped_pair_near_collisions = 0;
+  /// SweepSpec::with_own: the same encounter flown with the ownship alone equipped (its d_min and loss), for the
+  /// table of `own` against `all`, encounter by encounter. has_own false otherwise.
+  bool has_own = false;
+  bool own_loss_of_separation = false;
+  double own_d_min_m = 0.0;
 };
 
 /// Builds, for one encounter's scenario, a strategy the registry does not know (one written in Python, through the
@@ -79,11 +94,54 @@ struct SweepSpec {
   std::map<std::string, StrategyMaker, std::less<>> makers;
   /// The sensing preset that replaced the model file's `sensing:` (`sweep --sensing`); empty: the model's own.
   std::string sensing_override;
+  /// Who flies the strategies (`sweep --equipage`); kOwn keeps every byte of the sweep as it was.
+  Equipage equipage = Equipage::kOwn;
+  /// With kAll: also fly each encounter with the ownship alone equipped (`--equipage own,all`), kept in the records
+  /// for the table of `own` against `all`.
+  bool with_own = false;
+  /// `sweep --right-of-way`: the rule es and es-robust fly with (strategy_params.<name>.right_of_way of every
+  /// encounter; core/right_of_way.hpp); empty: their default (none). The other strategies have no such rule.
+  std::string right_of_way;
 };
 
+/// The strategies `sweep --right-of-way` reaches: those that take a right_of_way parameter.
+bool takesRightOfWay(std::string_view strategy) noexcept;
+
+/// The equipped intruders of an encounter under Equipage::kAll, in scenario order: each starts where its scripted
+/// motion is at t0, with the velocity through the air it has there, and plans that motion: a recorded plan
+/// (core::PlannedPath of records), sampled every t_sam / 2 from 0 to the run's end plus 120 s, over the ground in the
+/// wind's constant part, so the strategy's tracking law follows its turns, climbs and accelerations of path while it
+/// does not avoid (a strategy that keeps its speed, as ES does, keeps the speed it starts at). Its limits are the
+/// model's widened to what the motion flies over the run (speeds, turn rate and the bank it takes, climb and dive,
+/// acceleration), so that flying its own plan is within them. Deterministic; throws PreconditionError on an invalid
+/// scenario.
+std::vector<sim::AircraftSpec> reciprocalIntruders(const sim::Scenario& scenario);
+
+/// The scenario a strategy of equipped intruder `i` is built from: the encounter's, with that intruder as its ownship
+/// (plan and limits of reciprocalIntruders) and the others (the ownship's plan as a closed-form motion, then the
+/// other intruders) as its intruders, so that it is sized for them.
+sim::Scenario intruderScenario(const sim::Scenario& scenario, std::span<const sim::AircraftSpec> equipped_intruders,
+                               std::size_t i);
+
+/// What an encounter flown with every aircraft equipped measures: the ownship's outcome (the same observers as
+/// flyEncounter, every other aircraft its intruder in scenario order) and the equipped pairs.
+struct ReciprocalOutcome {
+  Outcome own;
+  std::uint32_t pairs = 0, losses = 0, near_collisions = 0;
+};
+/// Flies the encounter through the traffic engine with every aircraft equipped: `pilots[0]` the ownship's, then one
+/// per intruder of `equipped_intruders` (reciprocalIntruders), every one seeing the others through the scenario's
+/// sensing. Near collision: below `near_fraction` r_safe. Deterministic. Throws PreconditionError on mismatched
+/// sizes or an invalid scenario.
+ReciprocalOutcome flyReciprocal(const sim::Scenario& scenario, std::span<const sim::AircraftSpec> equipped_intruders,
+                                std::span<sim::Pilot* const> pilots, const sim::IntegrationPolicy& policy,
+                                const model::WindField& wind, double near_fraction);
+
 /// Strategy `k` of the spec built for `scenario`: by its maker when it has one, else by strategies::makeStrategy.
+/// `aircraft_number`: its number in the encounter's traffic (0 the ownship, i + 1 equipped intruder i), the
+/// right-of-way rule's identity (StrategyContext::aircraft_number); a maker is not told it.
 std::unique_ptr<strategies::Strategy> makeSweepStrategy(const SweepSpec& spec, std::size_t k,
-                                                        const sim::Scenario& scenario);
+                                                        const sim::Scenario& scenario, int aircraft_number = 0);
 
 /// Throws std::invalid_argument unless the spec names at least one strategy, every one known (built for encounter
 /// 0, so a bad name or parameter fails before anything is flown), and at least one encounter.

@@ -106,6 +106,21 @@ struct ManoeuvreCost {
   std::optional<double> first_alert_s_mean;
 };
 
+/// Equipage::kAll: the pairs of equipped aircraft over the encounters (every pair of each encounter).
+struct EquippedPairStats {
+  std::uint64_t pairs = 0;
+  Rate losses;                ///< losing pairs of the pairs
+  Rate near_collisions;       ///< pairs below the near-collision fraction of r_safe, of the pairs
+  Rate encounters_with_loss;  ///< encounters with a losing pair, of the encounters
+};
+
+/// SweepSpec::with_own: the ownship's losses with it alone equipped against those with every aircraft equipped, on
+/// the same encounters, paired by index.
+struct OwnAgainstAll {
+  Rate own_loss_of_separation, own_near_collision;
+  std::uint64_t lost_by_both = 0, lost_only_all = 0, lost_only_own = 0;
+};
+
 struct StrategySummary {
   std::string strategy;
   std::string provenance = "unknown";  ///< strategies::toString of its provenance; "unknown" with no record
@@ -122,6 +137,8 @@ struct StrategySummary {
   CostStats manoeuvred_path_deviation_m, manoeuvred_plan_offset_m;
   std::vector<WorstEncounter> worst;
   std::optional<VersusNone> versus_none;  ///< when `none` was flown in the same sweep
+  std::optional<EquippedPairStats> equipped_pairs;  ///< Equipage::kAll
+  std::optional<OwnAgainstAll> own_against_all;     ///< SweepSpec::with_own
 };
 
 struct SweepSummary {

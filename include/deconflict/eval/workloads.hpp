@@ -36,6 +36,9 @@ struct WorkloadParams {
   double duration_s = 0.0;         ///< 0: the workload's own time limit
   double conflict_range_m = 3000.0;
   std::size_t max_neighbours = 16;
+  /// The right-of-way rule of every aircraft's strategy (strategy_params.<strategy>.right_of_way, written into the
+  /// scenario file; core/right_of_way.hpp); empty: the strategy's default.
+  std::string right_of_way;
 };
 
 /// circle, sphere, flows, corridor, merge.

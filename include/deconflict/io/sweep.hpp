@@ -54,6 +54,12 @@ std::string riskRatioCell(const nlohmann::ordered_json& holder);
 /// summary.md from the summary JSON.
 std::string sweepSummaryMarkdown(const nlohmann::ordered_json& summary);
 
+/// `sweep --equipage` as the command line spells it: "own", "all" or "own,all".
+std::string equipageText(const eval::SweepSpec& spec);
+/// Sets spec.equipage and spec.with_own from "own", "all", "own,all" (or "all,own"); throws std::invalid_argument
+/// "OPTION: 'TEXT' is not own, all or own,all".
+void parseEquipage(const std::string& text, eval::SweepSpec& spec, const std::string& option);
+
 /// The settings that decide a sweep's records, as summary.json and the checkpoint hold them: model_file, seed,
 /// encounters, strategies. Every option that changes the records belongs here: `sweep --resume` compares the
 /// command's options with it, and the directory guard (output_dir.hpp) tells one sweep from another by it.
@@ -120,10 +126,13 @@ struct SweepOptions {
   std::uint64_t seed = 1;
   std::string strategy = "es,none";  ///< comma-separated strategy names (empty ones are skipped)
   std::string sensing;               ///< a sensing preset replacing the model's; empty: the model's (and not given)
+  std::string equipage = "own";      ///< who flies the strategies: own, all or own,all (eval::Equipage)
+  std::string right_of_way;          ///< es and es-robust's right-of-way rule; empty: their default
   std::string out = "out/sweep";     ///< a new sweep's directory
   std::string resume;                ///< the interrupted sweep's directory, to finish; empty: a new sweep into `out`
   bool force = false;                ///< a new sweep may write into a directory holding another run's outputs
   bool given_model = false, given_encounters = false, given_seed = false, given_strategy = false, given_out = false;
+  bool given_equipage = false;
 };
 
 /// A comma-separated list of names as a command line gives it (`--strategy "es, none"`): each name trimmed of
@@ -146,7 +155,7 @@ struct OpenedSweep {
 /// - options.resume set: the interrupted sweep there (SweepDirectory::read, and with `write` resume). Throws
 ///   std::runtime_error "sweep --resume DIR: OPTION VALUE disagrees with the sweep's RECORDED (options may be left
 ///   out: the directory has them)" for the first given option that disagrees with the directory, in the order
-///   --encounters, --seed, --strategy, --model, --sensing, --out: strategies compared as names, models as their
+///   --encounters, --seed, --strategy, --model, --sensing, --equipage, --out: strategies compared as names, models as their
 ///   settings, directories as canonical paths.
 /// - Else a new sweep: the model loaded, the sensing preset in place of its own, the spec checked
 ///   (eval::checkSweepSpec) before the directory is touched; with `write` the directory guarded

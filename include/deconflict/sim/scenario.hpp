@@ -17,10 +17,10 @@
 
 namespace deconflict::sim {
 
-/// A strategy parameter's value: a number (SI), a count or a flag.
-using ParameterValue = std::variant<double, int, bool>;
+/// A strategy parameter's value: a number (SI), a count, a flag or a word (a choice such as right_of_way's).
+using ParameterValue = std::variant<double, int, bool, std::string>;
 /// Per-strategy parameter overrides: strategy name -> key -> value (a scenario's `strategy_params` block: numbers
-/// as double, true / false as bool).
+/// as double, true / false as bool, any other word as a string).
 using StrategyParams = std::map<std::string, std::map<std::string, ParameterValue>>;
 
 struct OwnshipSpec {

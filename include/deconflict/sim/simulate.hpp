@@ -187,6 +187,32 @@ class TraceObserver final : public Observer {
   const AlertObserver* alerts_;
 };
 
+/// The observers every flight of a scenario's ownship is measured by (separation, episodes, limits, cost, alerts,
+/// in that order) and the RunMetrics they add up to: `simulate`'s, and those of an ownship flown among other
+/// equipped aircraft (eval's reciprocal sweep), whose Observer events see every other aircraft as an intruder in
+/// scenario order. Holds references: `metrics` must outlive it.
+class OwnshipObservers {
+ public:
+  OwnshipObservers(const Scenario& scenario, const Flight& flight, RunMetrics& metrics);
+  OwnshipObservers(const OwnshipObservers&) = delete;
+  OwnshipObservers& operator=(const OwnshipObservers&) = delete;
+  std::span<Observer* const> list() const noexcept { return list_; }
+  const AlertObserver& alerts() const noexcept { return alerts_; }
+  /// After the flight: the distances and alerts into the metrics (episodes, limits and cost are there already).
+  void finish();
+
+ private:
+  RunMetrics& metrics_;
+  double r_safe_m_;
+  std::size_t intruders_;
+  SeparationObserver separation_;
+  EpisodeObserver episodes_;
+  LimitsObserver limits_;
+  CostObserver cost_;
+  AlertObserver alerts_;
+  std::array<Observer*, 5> list_;
+};
+
 /// Flies the scenario with the pilot (a strategy) under `policy` (by default `run`'s, RK4 at dt_s with every step
 /// observed), with every observer above and then `extra` (the caller's own, e.g. a strategy's track log); `sink` may
 /// be null. Deterministic. Throws PreconditionError on an invalid scenario.

@@ -13,7 +13,8 @@ class EsStrategy final : public Strategy {
   explicit EsStrategy(const StrategyContext& context);
   std::string_view name() const noexcept override { return "es"; }
   Provenance provenance() const noexcept override { return Provenance::kPublished; }
-  ParameterList parameters() const override { return {}; }
+  /// Empty, or right_of_way when strategy_params.es sets a rule other than none.
+  ParameterList parameters() const override;
   core::StrategyOutput decide(const core::StrategyInput& input) override;
   core::PlanSample plannedAt(double t_s) const noexcept override { return guidance_.plannedAt(t_s); }
   /// The last decision in full: ES's success diagnostics (docs/design.md section 4.7) and the most urgent intruder.
@@ -22,6 +23,7 @@ class EsStrategy final : public Strategy {
  private:
   core::Guidance guidance_;
   core::GuidanceOutput last_;
+  core::RightOfWay right_of_way_ = core::RightOfWay::kNone;
 };
 
 /// `none`: flies the plan and ignores every intruder.

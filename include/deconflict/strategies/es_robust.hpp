@@ -14,6 +14,7 @@
 /// Phases: nominal (tracking the plan) -> avoiding (a held command) -> recovering (tracking the re-timed plan) ->
 /// nominal once back on the plan. The side lock is set by the episode's first manoeuvre on each axis.
 
+#include <deconflict/core/right_of_way.hpp>
 #include <deconflict/robust/planner.hpp>
 #include <deconflict/robust/tracker.hpp>
 #include <deconflict/strategies/baselines.hpp>
@@ -35,6 +36,10 @@ struct EsRobustParams {
   double track_lookahead_s = 2.5;      ///< plan-tracking gain 1 / L (ES's nominal flight uses 10 s)
   double on_plan_m = 10.0;             ///< recovery is complete within this of the (re-timed) plan
   double on_plan_heading_rad = degToRad(2.0);
+  /// The right-of-way rule (core/right_of_way.hpp): at an episode's decisions before its sides are locked, the
+  /// sides it prefers against the nearest intruder shown are the ones the search keeps to (the planner's locked
+  /// side, with its fallback to the other heading side). Listed by list() only when not none.
+  core::RightOfWay right_of_way = core::RightOfWay::kNone;
   /// Reads `strategy_params.es-robust` (SI keys, listed by list()); throws std::invalid_argument naming a bad or
   /// unknown key.
   static EsRobustParams fromContext(const StrategyContext& context);
@@ -84,6 +89,7 @@ class EsRobustStrategy final : public Strategy {
   robust::Planner planner_;
   core::Phase phase_ = core::Phase::kNominal;
   core::SideLock lock_;
+  int own_number_ = 0;          // StrategyContext::aircraft_number, the right-of-way rule's identity
   double plan_offset_s_ = 0.0;  // plan time = t - offset: the tracking law's re-timing at the last decision
   double law_plan_t_s_ = std::numeric_limits<double>::quiet_NaN();  // the tracking law's last plan time
   double law_t_s_ = 0.0;                                             // and the time it was taken at

@@ -27,7 +27,7 @@ std::size_t tracksForNeighbours(std::size_t neighbours, double t_sam_s, double d
 /// guidance, parameters, sensing and wind estimate, and room for `max_intruders` intruders. No intruder truth: the
 /// clairvoyant bound cannot fly several equipped aircraft (makeStrategies refuses it).
 StrategyContext contextForAircraft(const sim::Scenario& scenario, const sim::AircraftSpec& aircraft,
-                                   std::size_t max_intruders);
+                                   std::size_t max_intruders, int aircraft_number = 0);
 
 /// One strategy instance per equipped aircraft of the scenario, in the order of its `aircraft:` list (its own
 /// `strategy`, else `default_name`). For an `ownship:` + `intruders:` scenario, one: makeStrategy(default_name,

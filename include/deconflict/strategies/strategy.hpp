@@ -35,6 +35,10 @@ struct StrategyContext {
   core::GuidanceParams guidance;
   model::FixedWingLimits limits;
   std::size_t max_intruders = 0;
+  /// This aircraft's number in the traffic (sim/traffic.hpp: equipped aircraft 0 .. E-1, then scripted ones; 0 for
+  /// the single ownship), as a broadcast identity: the right-of-way rule's tie-break (core/right_of_way.hpp) compares
+  /// it with the others', which it recovers from the ids it sees them under (core::trafficNumberOf).
+  int aircraft_number = 0;
   /// Per-strategy overrides of parameter defaults: strategy name -> key -> value. An unknown key throws
   /// std::invalid_argument naming it.
   sim::StrategyParams strategy_params;

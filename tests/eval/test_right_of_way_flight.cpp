@@ -1,0 +1,93 @@
+// The right-of-way rule flown (core/right_of_way.hpp): two equipped aircraft head-on choose complementary
+// manoeuvres (both turn right), and the mirror-symmetric swap that es-robust lost without it is kept apart.
+#include <deconflict/eval/sweep.hpp>
+#include <deconflict/eval/traffic.hpp>
+#include <deconflict/eval/workloads.hpp>
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace deconflict::eval {
+namespace {
+
+struct Rows final : TrafficTraceSink {
+  void write(const TrafficTraceRow& row) override { by_aircraft[row.aircraft].push_back(row); }
+  std::map<int, std::vector<TrafficTraceRow>> by_aircraft;
+};
+
+sim::Scenario headOnPair(const std::string& strategy, const std::string& rule) {
+  WorkloadParams p;
+  p.agents = 2;  // two aircraft on a circle, each to the other's start: exactly head-on, mirror-symmetric
+  sim::Scenario s = makeWorkload("circle", p);
+  if (!rule.empty()) s.strategy_params[strategy]["right_of_way"] = rule;
+  return s;
+}
+
+// The first avoidance of each aircraft turns it right: its velocity a few samples on is clockwise of the one it
+// started avoiding with (both right: their relative velocity turns the same way for both, and they pass).
+TEST(RightOfWayFlight, TwoEquippedAircraftHeadOnBothTurnRight) {
+  for (const std::string strategy : {"es-robust", "es"}) {
+    const sim::Scenario s = headOnPair(strategy, "rules-of-the-air");
+    Rows rows;
+    TrafficFlightOptions o;
+    o.strategy = strategy;
+    o.sink = &rows;
+    const TrafficSummary t = flyScenarioTraffic(s, o, sweepPolicy(s));
+    ASSERT_EQ(rows.by_aircraft.size(), 2u);
+    for (const auto& [aircraft, trace] : rows.by_aircraft) {
+      std::size_t first = trace.size();
+      for (std::size_t k = 0; k < trace.size(); ++k) {
+        if (trace[k].phase == core::ReportedPhase::kAvoiding) {
+          first = k;
+          break;
+        }
+      }
+      ASSERT_LT(first + 3, trace.size()) << strategy << " aircraft " << aircraft << " never avoided";
+      const Vec3 before = first > 0 ? trace[first - 1].velocity_mps : trace[first].velocity_mps;
+      const Vec3 after = trace[first + 3].velocity_mps;
+      EXPECT_LT(before.x() * after.y() - before.y() * after.x(), 0.0) << strategy << " aircraft " << aircraft;
+    }
+    EXPECT_EQ(t.los_pairs, 0u) << strategy;
+  }
+}
+
+// es-robust without a rule loses the exact swap of two aircraft (docs/swarm.md 6.2: both pick the same sense of a
+// vertical or horizontal side in a mirror); with the rules of the air, and with the id rule, it keeps them apart and
+// both arrive.
+TEST(RightOfWayFlight, TheMirrorSymmetricPairNoLongerMirrorsIntoALoss) {
+  TrafficFlightOptions o;
+  o.strategy = "es-robust";
+  const sim::Scenario bare = headOnPair("es-robust", "");
+  EXPECT_GE(flyScenarioTraffic(bare, o, sweepPolicy(bare)).los_pairs, 1u);
+  for (const std::string rule : {"rules-of-the-air", "id"}) {
+    const sim::Scenario s = headOnPair("es-robust", rule);
+    const TrafficSummary t = flyScenarioTraffic(s, o, sweepPolicy(s));
+    EXPECT_EQ(t.los_pairs, 0u) << rule;
+    EXPECT_EQ(t.arrived, 2u) << rule;
+  }
+}
+
+// The rule is a parameter of es and es-robust alone, named in their parameters only when set; any other word is
+// refused naming the key, and a strategy without the rule refuses the key.
+TEST(RightOfWayFlight, TheRuleIsADocumentedParameterAndABadOneIsNamed) {
+  sim::Scenario s = headOnPair("es-robust", "rules-of-the-air");
+  TrafficFlightOptions o;
+  o.strategy = "es-robust";
+  s.strategy_params["es-robust"]["right_of_way"] = std::string("left");
+  try {
+    (void)flyScenarioTraffic(s, o, sweepPolicy(s));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "strategy_params.es-robust.right_of_way = left must be none, rules-of-the-air or id");
+  }
+  s.strategy_params.clear();
+  s.strategy_params["orca"]["right_of_way"] = std::string("id");
+  o.strategy = "orca";
+  EXPECT_THROW((void)flyScenarioTraffic(s, o, sweepPolicy(s)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace deconflict::eval
