@@ -20,6 +20,7 @@ constexpr double kLimitMargin = 1.1;
 // The widest bank, climb and dive the widened limits take (the model's own limits stay if they are wider).
 constexpr double kBankCeilingRad = degToRad(80.0);
 constexpr double kAngleCeilingRad = degToRad(85.0);
+constexpr double kTurnRateCeilingRadS = degToRad(90.0);
 }  // namespace
 
 const char* toString(Equipage e) noexcept { return e == Equipage::kAll ? "all" : "own"; }
@@ -45,24 +46,25 @@ std::vector<sim::AircraftSpec> reciprocalIntruders(const sim::Scenario& scenario
       Vec3 p, v;
       b.motion.stateAt(t, p, v);
       a.own.recorded_plan.push_back({t, p + wind * t, v + wind});
-      const Vec3 acc = b.motion.accelerationAt(t);
       const double speed = v.norm(), horizontal = std::hypot(v.x(), v.y());
       v_lo = std::min(v_lo, speed);
       v_hi = std::max(v_hi, speed);
-      if (horizontal > 0.0) {
-        const double w = std::abs(v.x() * acc.y() - v.y() * acc.x()) / (horizontal * horizontal);
-        turn = std::max(turn, w);
-        bank = std::max(bank, std::atan(w * horizontal / kGravity));
-      }
       const double elevation = elevationOf(v);
       climb = std::max(climb, elevation);
       dive = std::max(dive, -elevation);
-      if (speed > 0.0) accel = std::max(accel, std::abs(v.dot(acc)) / speed);
+      if (k > 0) {
+        // Rates over the half sample: what a fixed-wing flying the records must turn and accelerate by.
+        const Vec3& u = a.own.recorded_plan[k - 1].velocity_mps - wind;
+        const double w = std::abs(wrapAngle(headingOf(v) - headingOf(u))) / ds;
+        turn = std::max(turn, w);
+        bank = std::max(bank, std::atan(w * horizontal / kGravity));
+        accel = std::max(accel, std::abs(speed - u.norm()) / ds);
+      }
     }
     b.motion.stateAt(0.0, a.own.position_m, a.own.velocity_mps);  // through the air at t0: the record's less the wind
     lim.speed_min_mps = std::min(lim.speed_min_mps, v_lo / kLimitMargin);
     lim.speed_max_mps = std::max(lim.speed_max_mps, v_hi * kLimitMargin);
-    lim.turn_rate_max_rad_s = std::max(lim.turn_rate_max_rad_s, turn * kLimitMargin);
+    lim.turn_rate_max_rad_s = std::max(lim.turn_rate_max_rad_s, std::min(kTurnRateCeilingRadS, turn * kLimitMargin));
     lim.bank_max_rad = std::max(lim.bank_max_rad, std::min(kBankCeilingRad, bank * kLimitMargin));
     lim.climb_max_rad = std::max(lim.climb_max_rad, std::min(kAngleCeilingRad, climb * kLimitMargin));
     lim.dive_max_rad = std::max(lim.dive_max_rad, std::min(kAngleCeilingRad, dive * kLimitMargin));

@@ -348,6 +348,12 @@ TEST(ReciprocalIntruders, PlansTheScriptedMotionWithinLimitsThatContainIt) {
     EXPECT_NEAR(r.own.d_min_m, o.d_min_m, 1e-3) << "encounter " << index;
   }
   EXPECT_GT(straight, 3);
+  // Every encounter of a block of the default model's stream 1 gets limits that validate: one of them (in
+  // 7168 .. 8191) once had its turn rate read off the motion's acceleration at an instant, past the bound.
+  for (std::uint64_t index = 7168; index < 8192; ++index) {
+    const encounters::Encounter e = encounters::generateEncounter(model, 1, index);
+    EXPECT_NO_THROW((void)reciprocalIntruders(e.scenario)) << index;
+  }
 }
 
 }  // namespace

@@ -131,6 +131,18 @@ TEST(LoadScenario, StrategyFlagsMayBeTrueOrFalse) {
               "time_horizon_s = true must be a number");
 }
 
+// A word is a choice (right_of_way); es and es-robust take it, a number's key refuses it, a bad word is named.
+TEST(LoadScenario, StrategyChoicesAreWords) {
+  const LoadedScenario s = loadScenario(writeFile(
+      "words.yaml", kGood + "strategy_params:\n  es-robust: {right_of_way: rules-of-the-air}\n  es: {right_of_way: \"id\"}\n"));
+  EXPECT_EQ(std::get<std::string>(s.scenario.strategy_params.at("es-robust").at("right_of_way")), "rules-of-the-air");
+  EXPECT_EQ(std::get<std::string>(s.scenario.strategy_params.at("es").at("right_of_way")), "id");
+  expectError(kGood + "strategy_params:\n  orca:\n    time_horizon_s: soon\n", 21, "strategy_params.orca",
+              "time_horizon_s = soon must be a number");
+  expectError(kGood + "strategy_params:\n  es-robust:\n    right_of_way: 2\n", 21, "strategy_params.es-robust",
+              "right_of_way = 2 must be none, rules-of-the-air or id");
+}
+
 TEST(LoadScenario, ValuesPastTheirBoundsNameTheKeyAndTheBound) {
   expectError(replaced(kGood, "velocity_mps: [0, 51.5, 5]", "velocity_mps: [0, 1e300, 5]"), 12, "ownship.velocity_mps",
               "speed 1e+300 m/s exceeds the bound 1000 m/s");
