@@ -54,7 +54,7 @@ std::vector<sim::AircraftSpec> reciprocalIntruders(const sim::Scenario& scenario
       dive = std::max(dive, -elevation);
       if (k > 0) {
         // Rates over the half sample: what a fixed-wing flying the records must turn and accelerate by.
-        const Vec3& u = a.own.recorded_plan[k - 1].velocity_mps - wind;
+        const Vec3 u = a.own.recorded_plan[k - 1].velocity_mps - wind;
         const double w = std::abs(wrapAngle(headingOf(v) - headingOf(u))) / ds;
         turn = std::max(turn, w);
         bank = std::max(bank, std::atan(w * horizontal / kGravity));
