@@ -84,13 +84,68 @@ TubeRadius deviationTube(const TubeParams& tube, double s) noexcept {
 
 }  // namespace
 
-TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, double s) noexcept {
+namespace {
+
+// The filter's k-sigma part of the tube s after the update along model m (tracker.hpp: its per-axis covariance of
+// [p, v, a]): the position error p + v s + a c(s), c = 0 for CV (no acceleration), s^2 / 2 for CT (its turn
+// acceleration's error, an upper bound of (1 - cos ws) / w^2), Singer's tau^2 (x + e^-x - 1) for CA; the variance
+// of the worst axis. `c` and `dc` (its rate) are passed by the node loop, which has them tabled.
+TubeRadius filteredSigma(const MotionEstimate& e, MotionModel m, double k_sigma, double s, double c, double dc) noexcept {
+  double var = 0.0, dvar = 0.0;
+  for (const MotionEstimate::Spread& q : e.spread[static_cast<std::size_t>(m)]) {
+    const double v = q.pp + 2.0 * s * q.pv + s * s * q.vv + 2.0 * c * q.pa + 2.0 * s * c * q.va + c * c * q.aa;
+    if (v > var) {
+      var = v;
+      dvar = 2.0 * q.pv + 2.0 * s * q.vv + 2.0 * dc * q.pa + 2.0 * (c + s * dc) * q.va + 2.0 * c * dc * q.aa;
+    }
+  }
+  const double sigma = std::sqrt(var);
+  return {k_sigma * sigma, sigma > 0.0 ? k_sigma * dvar / (2.0 * sigma) : 0.0};
+}
+
+void accelerationFactor(MotionModel m, double s, double persistence_s, double& c, double& dc) noexcept {
+  switch (m) {
+    case MotionModel::kConstantVelocity:
+      c = dc = 0.0;
+      return;
+    case MotionModel::kConstantTurn:
+      c = 0.5 * s * s;
+      dc = s;
+      return;
+    case MotionModel::kConstantAcceleration: {
+      const double x = s / persistence_s, em1 = std::expm1(-x);
+      c = persistence_s * persistence_s * (x + em1);
+      dc = -persistence_s * em1;
+      return;
+    }
+  }
+  c = dc = 0.0;
+}
+
+}  // namespace
+
+TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, MotionModel m, double s) noexcept {
+  const double k = tube.sigma_scale;
+  if (e.filtered) {
+    // The filter's covariance already holds the departure up to the update: the deviation bound runs from it.
+    TubeRadius r = deviationTube(tube, s);
+    double c, dc;
+    accelerationFactor(m, s, e.acceleration_persistence_s, c, dc);
+    const TubeRadius u = filteredSigma(e, m, k, s, c, dc);
+    r.r_m += u.r_m;
+    r.rate_mps += u.rate_mps;
+    return r;
+  }
   // s after the update is age + s after the report the estimate comes from.
   TubeRadius r = deviationTube(tube, e.age_s > 0.0 ? e.age_s + s : s);
-  const double k = tube.sigma_scale;
   r.r_m += k * (e.position_sigma_m + e.velocity_sigma_mps * s + 0.5 * e.acceleration_sigma_mps2 * s * s);
   r.rate_mps += k * (e.velocity_sigma_mps + e.acceleration_sigma_mps2 * s);
   return r;
+}
+
+TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, double s) noexcept {
+  const auto most = std::max_element(e.weight.begin(), e.weight.end()) - e.weight.begin();
+  return tubeRadius(tube, e, static_cast<MotionModel>(most), s);
 }
 
 // ---- sampled paths ------------------------------------------------------------------------------------------------
@@ -160,6 +215,20 @@ void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& t
       break;
   }
   const double k = tube.sigma_scale;
+  if (e.filtered) {
+    for (std::size_t j = 0; j < nodes; ++j) {
+      const double s = static_cast<double>(j) * ds;
+      const double c = m == MotionModel::kConstantAcceleration ? tables.ca_position[j]
+                       : m == MotionModel::kConstantTurn      ? 0.5 * s * s
+                                                              : 0.0;
+      const double dc = m == MotionModel::kConstantAcceleration ? tables.ca_velocity[j]
+                        : m == MotionModel::kConstantTurn      ? s
+                                                               : 0.0;
+      const TubeRadius u = filteredSigma(e, m, k, s, c, dc);
+      out.tube[j] = {tables.deviation[j].r_m + u.r_m, tables.deviation[j].rate_mps + u.rate_mps};
+    }
+    return;
+  }
   for (std::size_t j = 0; j < nodes; ++j) {
     const double s = static_cast<double>(j) * ds;
     const TubeRadius dev = e.age_s > 0.0 ? deviationTube(tube, e.age_s + s) : tables.deviation[j];
@@ -182,7 +251,7 @@ Sample sampleAt(const SampledPath& own, const IntruderPrediction& b, double s) n
   Vec3 pa, va, pb, vb;
   own.at(s, pa, va);
   b.path.at(s, pb, vb);
-  const TubeRadius r = tubeRadius(b.tube_params, *b.estimate, s);
+  const TubeRadius r = tubeRadius(b.tube_params, *b.estimate, b.model, s);
   const Vec3 dp = pa - pb;
   const double d = dp.norm();
   return {d - r.r_m, dp.dot(va - vb) - r.rate_mps * d, d};
@@ -245,7 +314,7 @@ Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double 
               const double x = (u - s_j) / h;
               const Vec3 dp = p0 + x * (v0 + x * (c2 + x * c3));
               const Vec3 dv = (v0 + x * (2.0 * c2 + 3.0 * x * c3)) / h;
-              const TubeRadius r = tubeRadius(b.tube_params, *b.estimate, u);
+              const TubeRadius r = tubeRadius(b.tube_params, *b.estimate, b.model, u);
               const double d = dp.norm();
               const double f = d - r.r_m;
               if (f < best.value_m) best = {f, u};

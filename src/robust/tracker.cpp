@@ -1,4 +1,5 @@
-// Intruder tracking (include/deconflict/robust/tracker.hpp): a windowed weighted least-squares fit per track.
+// Intruder tracking (include/deconflict/robust/tracker.hpp): a windowed weighted least-squares fit per track for exact
+// reports, an interacting-multiple-model filter for noisy ones.
 #include <deconflict/robust/tracker.hpp>
 
 #include <deconflict/core/plan.hpp>
@@ -33,6 +34,100 @@ double reportSigma(double stated_h, double stated_v, double nav, double nominal)
   return std::hypot(stated, nav);
 }
 
+// The filter's per-axis sigma of one component: what the report states on that axis (the other axis's figure when
+// it states only one), or the nominal less the navigation part it includes.
+double axisSigma(double stated, double other, double nav, double nominal) noexcept {
+  if (std::isnan(stated) && std::isnan(other)) return std::sqrt(std::max(0.0, nominal * nominal - nav * nav));
+  return std::isnan(stated) ? other : stated;
+}
+
+constexpr double kGravityMps2 = 9.80665;
+// The unmodelled acceleration's density is a_u^2 times this (s): a velocity walk of a_u per second's sqrt.
+constexpr double kUnmodelledTimeS = 1.0;
+// Below this horizontal speed (m/s) a turn rate is not defined: the CT model flies straight.
+constexpr double kTurnSpeedMinMps = 1.0;
+// The smallest variance a filtered position may be measured with (m^2): keeps the innovation covariance invertible
+// when a correlated error leaves no white part (its own variance carries the error).
+constexpr double kWhiteFloorM2 = 1e-6;
+
+// The one-axis transition of model m over dt (state [p, v, a, b]), and its process noise.
+struct AxisModel {
+  Eigen::Matrix4d F;
+  Eigen::Matrix4d Q;
+};
+AxisModel axisModel(MotionModel m, bool vertical, double dt, double w, double tau, double unmodelled_var,
+                    double jerk_density, double bias_phi, double bias_var) noexcept {
+  AxisModel am{Eigen::Matrix4d::Identity(), Eigen::Matrix4d::Zero()};
+  Eigen::Matrix4d& F = am.F;
+  Eigen::Matrix4d& Q = am.Q;
+  const double dt2 = dt * dt, dt3 = dt2 * dt;
+  // Every model: an unmodelled continuous white acceleration of density q (m^2/s^3: the velocity walks by sqrt(q)
+  // per sqrt(s)), consistent over any step, so that rare, late and irregular reports see the same process.
+  Q(0, 0) = unmodelled_var * dt3 / 3.0;
+  Q(0, 1) = Q(1, 0) = unmodelled_var * dt2 / 2.0;
+  Q(1, 1) = unmodelled_var * dt;
+  const MotionModel k = (vertical && m == MotionModel::kConstantTurn) ? MotionModel::kConstantVelocity : m;
+  switch (k) {
+    case MotionModel::kConstantVelocity:
+      F(0, 1) = dt;
+      F(2, 2) = 0.0;  // no acceleration
+      break;
+    case MotionModel::kConstantTurn: {
+      // da/dt = -w^2 v (a planar turn at w, per axis), integrated exactly; w -> 0 is the constant-acceleration line.
+      const double wt = w * dt;
+      double s_w, c_w2;  // sin(w dt) / w, (1 - cos(w dt)) / w^2
+      if (std::abs(wt) < 1e-4) {
+        s_w = dt * (1.0 - wt * wt / 6.0);
+        c_w2 = dt2 / 2.0 * (1.0 - wt * wt / 12.0);
+      } else {
+        s_w = std::sin(wt) / w;
+        c_w2 = (1.0 - std::cos(wt)) / (w * w);
+      }
+      const double c = std::cos(wt);
+      F(0, 1) = s_w;
+      F(0, 2) = c_w2;
+      F(1, 1) = c;
+      F(1, 2) = s_w;
+      F(2, 1) = -w * w * s_w;
+      F(2, 2) = c;
+      break;
+    }
+    case MotionModel::kConstantAcceleration: {
+      // Singer: a fades with tau; p and v integrate it exactly.
+      const double x = dt / tau, em1 = std::expm1(-x);
+      F(0, 1) = dt;
+      F(0, 2) = tau * tau * (x + em1);
+      F(1, 2) = -tau * em1;
+      F(2, 2) = 1.0 + em1;
+      break;
+    }
+  }
+  if (k != MotionModel::kConstantVelocity) {
+    // The acceleration's own change: a white jerk of the manoeuvre's spectral density (dt small against tau).
+    const double q = jerk_density;
+    Q(0, 0) += q * dt3 * dt2 / 20.0;
+    Q(0, 1) += q * dt2 * dt2 / 8.0;
+    Q(0, 2) += q * dt3 / 6.0;
+    Q(1, 1) += q * dt3 / 3.0;
+    Q(1, 2) += q * dt2 / 2.0;
+    Q(2, 2) += q * dt;
+    Q(1, 0) = Q(0, 1);
+    Q(2, 0) = Q(0, 2);
+    Q(2, 1) = Q(1, 2);
+  }
+  // The correlated report error: first-order Gauss-Markov between reports.
+  F(3, 3) = bias_phi;
+  Q(3, 3) = bias_var * (1.0 - bias_phi * bias_phi);
+  return am;
+}
+
+// CT's turn rate from its own mean: (v x a)_z / |v_h|^2.
+double turnRateOf(const std::array<Eigen::Vector4d, 3>& x) noexcept {
+  const double vx = x[0](1), vy = x[1](1), ax = x[0](2), ay = x[1](2);
+  const double v2 = vx * vx + vy * vy;
+  return v2 > kTurnSpeedMinMps * kTurnSpeedMinMps ? (vx * ay - vy * ax) / v2 : 0.0;
+}
+
 }  // namespace
 
 void TrackerParams::validate() const {
@@ -57,14 +152,49 @@ void TrackerParams::validate() const {
   nonNegative("position_correlation_s", position_correlation_s);
   positive("sigma_floor_mps", sigma_floor_mps);
   positive("acceleration_persistence_s", acceleration_persistence_s);
+  nonNegative("unmodelled_acceleration_h_mps2", unmodelled_acceleration_h_mps2);
+  nonNegative("unmodelled_acceleration_v_mps2", unmodelled_acceleration_v_mps2);
+  requireFinite(kFn, "manoeuvre_bank_rad", manoeuvre_bank_rad);
+  if (!(manoeuvre_bank_rad >= 0.0 && manoeuvre_bank_rad < 1.5)) {
+    detail::throwPrecondition(kFn, "manoeuvre_bank_rad = " + detail::str(manoeuvre_bank_rad) + " must be in [0, 1.5)");
+  }
+  requireFinite(kFn, "non_manoeuvring_probability", non_manoeuvring_probability);
+  if (!(non_manoeuvring_probability >= 0.0 && non_manoeuvring_probability <= 1.0)) {
+    detail::throwPrecondition(kFn, "non_manoeuvring_probability = " + detail::str(non_manoeuvring_probability) +
+                                       " must be in [0, 1]");
+  }
 }
 
 Tracker::Tracker(const TrackerParams& params, std::size_t capacity) : params_(params) {
   params_.validate();
   if (capacity == 0) detail::throwPrecondition("Tracker", "capacity must be >= 1");
   tracks_.resize(capacity);
-  for (Track& t : tracks_) t.ring.resize(static_cast<std::size_t>(params_.window));
+  for (Track& t : tracks_) {
+    t.ring.resize(static_cast<std::size_t>(params_.window));
+    t.after.resize(static_cast<std::size_t>(params_.window));
+  }
   estimates_.resize(capacity);
+  // The filter's process noise from the physical bounds (tracker.hpp): Singer's sigma_m^2 = a_max^2 (1 - P_0) / 3,
+  // a_max = g tan(bank) horizontally and half of it vertically, a jerk density of 2 sigma_m^2 / tau.
+  const double unmodelled[2] = {params_.unmodelled_acceleration_h_mps2, params_.unmodelled_acceleration_v_mps2};
+  for (int k = 0; k < 2; ++k) {
+    jerk_density_[k] = 2.0 * manoeuvreAccelerationVariance(params_, k == 1) / params_.acceleration_persistence_s;
+    unmodelled_var_[k] = unmodelled[k] * unmodelled[k] * kUnmodelledTimeS;
+  }
+}
+
+AxisTransition axisTransition(const TrackerParams& params, MotionModel m, bool vertical, double dt_s, double w) noexcept {
+  const double a_max = kGravityMps2 * std::tan(params.manoeuvre_bank_rad) * (vertical ? 0.5 : 1.0);
+  const double sigma_m2 = a_max * a_max * (1.0 - params.non_manoeuvring_probability) / 3.0;
+  const double u = vertical ? params.unmodelled_acceleration_v_mps2 : params.unmodelled_acceleration_h_mps2;
+  const AxisModel am = axisModel(m, vertical, dt_s, w, params.acceleration_persistence_s, u * u * kUnmodelledTimeS,
+                                 2.0 * sigma_m2 / params.acceleration_persistence_s, 0.0, 0.0);
+  return {am.F.topLeftCorner<3, 3>(), am.Q.topLeftCorner<3, 3>()};
+}
+
+double manoeuvreAccelerationVariance(const TrackerParams& params, bool vertical) noexcept {
+  const double a_max = kGravityMps2 * std::tan(params.manoeuvre_bank_rad) * (vertical ? 0.5 : 1.0);
+  return a_max * a_max * (1.0 - params.non_manoeuvring_probability) / 3.0;
 }
 
 const MotionEstimate* Tracker::find(int id) const noexcept {
@@ -120,21 +250,74 @@ void Tracker::update(double t_s, std::span<const core::IntruderState> reports) {
       fresh.id = r.id;
       fresh.count = 0;
       fresh.head = 0;
+      fresh.filtering = false;
     }
     Track& tr = tracks_[k];
     tr.last_s = t_s;
     const double described_s = std::isnan(r.time_s) ? t_s : r.time_s;
-    if (tr.count > 0 && !(described_s > tr.ring[tr.head].t_s)) continue;  // held again, or older: nothing new
-    tr.head = (tr.head + 1) % tr.ring.size();
-    tr.ring[tr.head] = {described_s, r.position_m, r.velocity_mps, headingOf(r.velocity_mps),
+    // A report older than max_age_s at the update is stale: it describes a motion no longer worth fitting.
+    if (t_s - described_s > params_.max_age_s) continue;
+    const auto axis3 = [](double h, double v) { return std::array<double, 3>{h, h, v}; };
+    const double nav_p = params_.nav_position_sigma_m, nav_v = params_.nav_velocity_sigma_mps;
+    const double rph = axisSigma(r.position_sigma_h_m, r.position_sigma_v_m, nav_p, params_.position_sigma_m);
+    const double rpv = axisSigma(r.position_sigma_v_m, r.position_sigma_h_m, nav_p, params_.position_sigma_m);
+    const double rvh = axisSigma(r.velocity_sigma_h_mps, r.velocity_sigma_v_mps, nav_v, params_.velocity_sigma_mps);
+    const double rvv = axisSigma(r.velocity_sigma_v_mps, r.velocity_sigma_h_mps, nav_v, params_.velocity_sigma_mps);
+    const Report report{described_s, r.position_m, r.velocity_mps, headingOf(r.velocity_mps),
                         std::sqrt(r.velocity_mps.x() * r.velocity_mps.x() + r.velocity_mps.y() * r.velocity_mps.y()),
-                        reportSigma(r.position_sigma_h_m, r.position_sigma_v_m, params_.nav_position_sigma_m, params_.position_sigma_m),
-                        reportSigma(r.velocity_sigma_h_mps, r.velocity_sigma_v_mps, params_.nav_velocity_sigma_mps, params_.velocity_sigma_mps)};
-    tr.count = std::min(tr.count + 1, tr.ring.size());
+                        reportSigma(r.position_sigma_h_m, r.position_sigma_v_m, nav_p, params_.position_sigma_m),
+                        reportSigma(r.velocity_sigma_h_mps, r.velocity_sigma_v_mps, nav_v, params_.velocity_sigma_mps),
+                        axis3(rph, rpv),
+                        axis3(params_.position_correlation_s > 0.0 ? 0.0 : rph, params_.position_correlation_s > 0.0 ? 0.0 : rpv),
+                        axis3(rvh, rvv)};
+    const bool noisy = report.sigma_p > 0.0 || report.sigma_v > 0.0;
+    const std::size_t cap = tr.ring.size();
+    auto slot = [&](std::size_t age) { return (tr.head + cap - age) % cap; };
+    if (tr.count > 0 && !(described_s > tr.ring[tr.head].t_s)) {
+      // Held again (the same time), or out of order: an older report goes in at its time, and the filter re-runs
+      // from the state after the newest report before it. Older than every report held: nothing to restart from.
+      std::size_t j = 0;
+      while (j < tr.count && tr.ring[slot(j)].t_s > described_s) ++j;
+      if (j == 0 || j == tr.count || tr.ring[slot(j)].t_s == described_s) continue;
+      for (std::size_t a = 0; a < j; ++a) {
+        tr.ring[(slot(a) + 1) % cap] = tr.ring[slot(a)];
+        tr.after[(slot(a) + 1) % cap] = tr.after[slot(a)];
+      }
+      tr.head = (tr.head + 1) % cap;
+      tr.count = std::min(tr.count + 1, cap);
+      tr.ring[slot(j)] = report;
+      // Re-filter from the state after report j + 1 (unmoved), through the new one and every newer one.
+      bool ok = tr.filtering && noisy;
+      for (std::size_t a = j + 1; ok && a-- > 0;) ok = tr.ring[slot(a)].sigma_p > 0.0 || tr.ring[slot(a)].sigma_v > 0.0;
+      if (ok) {
+        tr.imm = tr.after[slot(j + 1)];
+        for (std::size_t a = j + 1; a-- > 0;) {
+          filterStep(tr.imm, tr.ring[slot(a)]);
+          tr.after[slot(a)] = tr.imm;
+        }
+      }
+      continue;
+    }
+    tr.head = (tr.head + 1) % cap;
+    tr.ring[tr.head] = report;
+    tr.count = std::min(tr.count + 1, cap);
+    if (noisy) {
+      if (tr.filtering && tr.count > 1) {
+        filterStep(tr.imm, report);
+      } else {
+        filterStart(tr.imm, report);
+      }
+      tr.after[tr.head] = tr.imm;
+    }
+    tr.filtering = noisy;
   }
   for (std::size_t i = 0; i < live_; ++i) {
-    fit(tracks_[i], estimates_[i]);
-    carry(estimates_[i], t_s - estimates_[i].t_s);
+    if (tracks_[i].filtering) {
+      filterEstimate(tracks_[i], t_s, estimates_[i]);
+    } else {
+      fit(tracks_[i], estimates_[i]);
+      carry(estimates_[i], t_s - estimates_[i].t_s);
+    }
   }
   last_t_ = t_s;
 }
@@ -319,6 +502,175 @@ void Tracker::fit(const Track& track, MotionEstimate& e) const noexcept {
     const double dof = std::max(1.0, 3.0 * static_cast<double>(m) - 3.0 - 3.0 * kExtraParameters[winner] / 3.0);
     const double residual = std::sqrt(raw[winner] / dof);
     e.acceleration_sigma_mps2 = std::max(sv, residual > kResidualRoundOffMps ? residual : 0.0) / std::sqrt(s_tt);
+  }
+}
+
+// ---- the interacting-multiple-model filter ------------------------------------------------------------------------
+
+void Tracker::filterStart(Imm& f, const Report& r) const noexcept {
+  f.t_s = r.t_s;
+  f.mu.fill(1.0 / static_cast<double>(kMotionModels));
+  const bool correlated = params_.position_correlation_s > 0.0;
+  for (std::size_t m = 0; m < kMotionModels; ++m) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::size_t h = k < 2 ? 0 : 1;
+      // The manoeuvre's acceleration variance as the prior of CT's and CA's (CV has none).
+      const double a_var = m == 0 ? 0.0 : jerk_density_[h] * params_.acceleration_persistence_s / 2.0;
+      const double bias_var = correlated ? r.report_p[k] * r.report_p[k] : 0.0;
+      const double white = r.white_p[k] * r.white_p[k];
+      f.x[m][k] = Eigen::Vector4d(r.p[static_cast<Eigen::Index>(k)], r.v[static_cast<Eigen::Index>(k)], 0.0, 0.0);
+      Eigen::Matrix4d& P = f.P[m][k];
+      P.setZero();
+      // p is the report less its correlated error b (estimated 0): p's error is b + white, b's is -b.
+      P(0, 0) = white + bias_var;
+      P(0, 3) = P(3, 0) = -bias_var;
+      P(3, 3) = bias_var;
+      P(1, 1) = r.sigma_v_axis[k] * r.sigma_v_axis[k];
+      P(2, 2) = a_var;
+    }
+  }
+}
+
+void Tracker::filterStep(Imm& f, const Report& r) const noexcept {
+  const double dt = r.t_s - f.t_s;
+  const double tau = params_.acceleration_persistence_s;
+  // Markov switching: a model is left after a mean sojourn of tau, to either other alike.
+  const double stay = std::exp(-dt / tau), leave = 0.5 * (1.0 - stay);
+  std::array<double, kMotionModels> c{};
+  for (std::size_t j = 0; j < kMotionModels; ++j)
+    for (std::size_t i = 0; i < kMotionModels; ++i) c[j] += (i == j ? stay : leave) * f.mu[i];
+  // Mixing: each model starts from the mixture the switching gives it.
+  std::array<std::array<Eigen::Vector4d, 3>, kMotionModels> x0;
+  std::array<std::array<Eigen::Matrix4d, 3>, kMotionModels> P0;
+  for (std::size_t j = 0; j < kMotionModels; ++j) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      x0[j][k].setZero();
+      for (std::size_t i = 0; i < kMotionModels; ++i) x0[j][k] += ((i == j ? stay : leave) * f.mu[i] / c[j]) * f.x[i][k];
+      P0[j][k].setZero();
+      for (std::size_t i = 0; i < kMotionModels; ++i) {
+        const Eigen::Vector4d d = f.x[i][k] - x0[j][k];
+        P0[j][k] += ((i == j ? stay : leave) * f.mu[i] / c[j]) * (f.P[i][k] + d * d.transpose());
+      }
+    }
+  }
+  const bool correlated = params_.position_correlation_s > 0.0;
+  const double bias_phi = correlated ? std::exp(-dt / params_.position_correlation_s) : 0.0;
+  std::array<double, kMotionModels> log_likelihood{};
+  for (std::size_t j = 0; j < kMotionModels; ++j) {
+    const MotionModel m = static_cast<MotionModel>(j);
+    const double w = m == MotionModel::kConstantTurn ? turnRateOf(x0[j]) : 0.0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::size_t h = k < 2 ? 0 : 1;
+      const AxisModel am = axisModel(m, k == 2, dt, w, tau, unmodelled_var_[h], jerk_density_[h], bias_phi,
+                                     correlated ? r.report_p[k] * r.report_p[k] : 0.0);
+      Eigen::Vector4d x = am.F * x0[j][k];
+      Eigen::Matrix4d P = am.F * P0[j][k] * am.F.transpose() + am.Q;
+      // The report: z = [p + b, v] with white noise.
+      const double nu_p = r.p[static_cast<Eigen::Index>(k)] - (x(0) + x(3));
+      const double nu_v = r.v[static_cast<Eigen::Index>(k)] - x(1);
+      Eigen::Matrix<double, 4, 2> PHt;
+      PHt.col(0) = P.col(0) + P.col(3);
+      PHt.col(1) = P.col(1);
+      const double s00 = PHt(0, 0) + PHt(3, 0) + std::max(r.white_p[k] * r.white_p[k], kWhiteFloorM2);
+      const double s01 = PHt(0, 1) + PHt(3, 1);
+      const double s11 = PHt(1, 1) + r.sigma_v_axis[k] * r.sigma_v_axis[k] + kWhiteFloorM2;
+      const double det = s00 * s11 - s01 * s01;
+      const double i00 = s11 / det, i01 = -s01 / det, i11 = s00 / det;
+      const double a0 = i00 * nu_p + i01 * nu_v, a1 = i01 * nu_p + i11 * nu_v;  // S^-1 nu
+      x += PHt.col(0) * a0 + PHt.col(1) * a1;
+      Eigen::Matrix2d Si;
+      Si << i00, i01, i01, i11;
+      P -= PHt * Si * PHt.transpose();
+      f.x[j][k] = x;
+      f.P[j][k] = 0.5 * (P + P.transpose());
+      log_likelihood[j] += -0.5 * (nu_p * a0 + nu_v * a1 + std::log(det));
+    }
+  }
+  const double best = *std::max_element(log_likelihood.begin(), log_likelihood.end());
+  double total = 0.0;
+  for (std::size_t j = 0; j < kMotionModels; ++j) {
+    f.mu[j] = c[j] * std::exp(log_likelihood[j] - best);
+    total += f.mu[j];
+  }
+  for (double& mu : f.mu) mu /= total;
+  f.t_s = r.t_s;
+}
+
+void Tracker::filterEstimate(const Track& track, double t_s, MotionEstimate& e) const noexcept {
+  const Imm& f = track.imm;
+  const double age = t_s - f.t_s;
+  const double tau = params_.acceleration_persistence_s;
+  e = MotionEstimate{};
+  e.id = track.id;
+  e.t_s = f.t_s;
+  e.age_s = age;
+  e.reports = static_cast<int>(track.count);
+  e.filtered = true;
+  e.acceleration_persistence_s = tau;
+  // Each model predicted from its newest report to the update (no switching within the prediction), the mode
+  // probabilities by the switching over the age.
+  std::array<std::array<Eigen::Vector4d, 3>, kMotionModels> x = f.x;
+  std::array<std::array<Eigen::Matrix4d, 3>, kMotionModels> P = f.P;
+  const double stay = std::exp(-age / tau), leave = 0.5 * (1.0 - stay);
+  const bool correlated = params_.position_correlation_s > 0.0;
+  for (std::size_t j = 0; j < kMotionModels; ++j) {
+    e.weight[j] = 0.0;
+    for (std::size_t i = 0; i < kMotionModels; ++i) e.weight[j] += (i == j ? stay : leave) * f.mu[i];
+    if (!(age > 0.0)) continue;
+    const MotionModel m = static_cast<MotionModel>(j);
+    const double w = m == MotionModel::kConstantTurn ? turnRateOf(x[j]) : 0.0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::size_t h = k < 2 ? 0 : 1;
+      const AxisModel am = axisModel(m, k == 2, age, w, tau, unmodelled_var_[h], jerk_density_[h],
+                                     correlated ? std::exp(-age / params_.position_correlation_s) : 0.0, 0.0);
+      x[j][k] = am.F * x[j][k];
+      P[j][k] = am.F * P[j][k] * am.F.transpose() + am.Q;
+    }
+  }
+  auto position = [&](std::size_t j) { return Vec3(x[j][0](0), x[j][1](0), x[j][2](0)); };
+  auto velocity = [&](std::size_t j) { return Vec3(x[j][0](1), x[j][1](1), x[j][2](1)); };
+  constexpr std::size_t kCv = 0, kCt = 1, kCa = 2;
+  e.position_m = position(kCv);
+  e.velocity_mps = velocity(kCv);
+  const Vec3 v_ct = velocity(kCt);
+  e.heading_rad = std::atan2(v_ct.y(), v_ct.x());
+  e.horizontal_speed_mps = std::hypot(v_ct.x(), v_ct.y());
+  e.climb_rate_mps = v_ct.z();
+  e.turn_rate_rad_s = turnRateOf(x[kCt]);
+  e.ct_offset_m = position(kCt) - e.position_m;
+  e.ca_offset_m = position(kCa) - e.position_m;
+  e.ca_velocity_mps = velocity(kCa);
+  e.acceleration_mps2 = Vec3(x[kCa][0](2), x[kCa][1](2), x[kCa][2](2));
+  // The spreads the tube grows from, the ownship's navigation error added (the geometry is relative).
+  const double nav_p2 = params_.nav_position_sigma_m * params_.nav_position_sigma_m;
+  const double nav_v2 = params_.nav_velocity_sigma_mps * params_.nav_velocity_sigma_mps;
+  double pp = 0.0, vv = 0.0, aa = 0.0;
+  for (std::size_t j = 0; j < kMotionModels; ++j) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Eigen::Matrix4d& Q = P[j][k];
+      e.spread[j][k] = {Q(0, 0) + nav_p2, Q(0, 1), Q(1, 1) + nav_v2, Q(0, 2), Q(1, 2), Q(2, 2)};
+      if (j == kCv) {
+        pp = std::max(pp, e.spread[j][k].pp);
+        vv = std::max(vv, e.spread[j][k].vv);
+      }
+      if (j == kCa) aa = std::max(aa, Q(2, 2));
+    }
+  }
+  e.position_sigma_m = std::sqrt(pp);
+  e.velocity_sigma_mps = std::sqrt(vv);
+  e.acceleration_sigma_mps2 = std::sqrt(aa);
+  // CT's turn rate (v x a)_z / V^2 linearised: its gradient per axis in (v, a), the axes' blocks independent.
+  const double vx = x[kCt][0](1), vy = x[kCt][1](1), ax = x[kCt][0](2), ay = x[kCt][1](2);
+  const double v2 = vx * vx + vy * vy;
+  if (v2 > kTurnSpeedMinMps * kTurnSpeedMinMps) {
+    const double w = e.turn_rate_rad_s;
+    const double g[2][2] = {{(ay - 2.0 * vx * w) / v2, -vy / v2}, {(-ax - 2.0 * vy * w) / v2, vx / v2}};
+    double var = 0.0;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const Eigen::Matrix4d& Q = P[kCt][k];
+      var += g[k][0] * g[k][0] * Q(1, 1) + 2.0 * g[k][0] * g[k][1] * Q(1, 2) + g[k][1] * g[k][1] * Q(2, 2);
+    }
+    e.turn_rate_sigma_rad_s = std::sqrt(std::max(var, 0.0));
   }
 }
 

@@ -143,8 +143,9 @@ TEST(Tracker, TracksAreKeyedByIdStartLateAndDropAfterSilence) {
 }
 
 TEST(Tracker, NoisyReportsGiveBoundedEstimatesAndHonestSigmas) {
-  // adsb-good-like noise: 15 m, 1.5 m/s. A 3 deg/s turn: the fit's turn rate stays within a few sigma, and the
-  // estimate's own sigmas are positive and shrink as the window fills.
+  // adsb-good-like noise: 15 m, 1.5 m/s. A 3 deg/s turn: the filter's turn rate stays within a few sigma, and the
+  // estimate's own sigmas are positive and below the first report's (the filter's steady state, set by its process
+  // noise, is reached within a few reports; the NEES tests check it is the right one).
   TrackerParams p;
   p.position_sigma_m = 15.0;
   p.velocity_sigma_mps = 1.5;
@@ -160,7 +161,7 @@ TEST(Tracker, NoisyReportsGiveBoundedEstimatesAndHonestSigmas) {
       s.position_m += Vec3(pn(rng), pn(rng), pn(rng));
       s.velocity_mps += Vec3(vn(rng), vn(rng), vn(rng));
       tracker.update(100.0 * trial + k, std::vector{s});
-      if (k == 1) sigma_two = tracker.estimates()[0].velocity_sigma_mps;
+      if (k == 0) sigma_two = tracker.estimates()[0].velocity_sigma_mps;
     }
     const MotionEstimate& e = tracker.estimates()[0];
     EXPECT_GT(e.position_sigma_m, 0.0);
@@ -208,9 +209,11 @@ TEST(Tracker, StatedReportAccuracyReplacesTheNominal) {
   TrackerParams with_nav = other;
   with_nav.nav_position_sigma_m = 9.0;
   with_nav.nav_velocity_sigma_mps = 0.8;
-  TrackerParams nominal_nav;
+  TrackerParams nominal_nav;  // a nominal includes the navigation part (EsRobustParams::fromContext)
   nominal_nav.position_sigma_m = std::hypot(15.0, 9.0);
   nominal_nav.velocity_sigma_mps = std::hypot(1.5, 0.8);
+  nominal_nav.nav_position_sigma_m = 9.0;
+  nominal_nav.nav_velocity_sigma_mps = 0.8;
   const double nan = std::nan("");
   for (std::uint64_t seed = 1; seed <= 50; ++seed) {
     Tracker a(nominal, 1), b(other, 1), c(other, 1), d(with_nav, 1), e(nominal_nav, 1);
@@ -227,8 +230,9 @@ TEST(Tracker, StatedReportAccuracyReplacesTheNominal) {
       EXPECT_NEAR(x->acceleration_sigma_mps2, y->acceleration_sigma_mps2, 1e-9);
       for (std::size_t k = 0; k < kMotionModels; ++k) EXPECT_NEAR(x->weight[k], y->weight[k], 1e-9);
     }
-    // Stating nothing leaves the nominal 80 m / 6 m/s: a wider estimate than the stated 15 m / 1.5 m/s.
-    EXPECT_GT(silent.velocity_sigma_mps, 3.0 * stated.velocity_sigma_mps);
+    // Stating nothing leaves the nominal 80 m / 6 m/s: a wider estimate than the stated 15 m / 1.5 m/s (by less
+    // than the reports' ratio of 4: the filter's process noise is the same in both).
+    EXPECT_GT(silent.velocity_sigma_mps, 2.0 * stated.velocity_sigma_mps);
   }
 }
 

@@ -42,6 +42,12 @@ struct TubeRadius {
   double r_m = 0.0;
   double rate_mps = 0.0;
 };
+/// Of model m. For a filtered estimate (MotionEstimate::filtered) the estimate's part is k sqrt(Var) of the
+/// position error p + v s + a c(s) along the model (c: 0 for CV, s^2 / 2 for CT, Singer's for CA) from the filter's
+/// covariance, on its worst axis, and the deviation runs from the update (the covariance holds the departure up
+/// to it); for the exact fit, k (sigma_p + sigma_v s + sigma_a s^2 / 2) with the deviation from the report.
+TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, MotionModel m, double s) noexcept;
+/// Of the estimate's most plausible model.
 TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, double s) noexcept;
 /// The deviation part alone (no estimate uncertainty): the containment bound.
 double deviationRadius(const TubeParams& tube, double s) noexcept;

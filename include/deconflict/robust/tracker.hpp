@@ -9,18 +9,22 @@
 ///     flies (a constant 1.5 m/s^2 for 60 s would add 90 m/s),
 /// with a plausibility weight per model.
 ///
-/// Method: a windowed weighted least-squares fit over the last reports (at most `window`, none older than
-/// `max_age_s`), not an interacting-multiple-model filter. Why: with exact reports a fit is exact for every model
-/// that holds (two reports give a constant turn rate to round-off, the test in tests/robust), an IMM's Kalman
-/// filters would need a process noise that makes them inexact; the window bounds the lag behind a change of
-/// motion to a few samples; the fit is deterministic, allocation-free and its covariance comes from the normal
-/// equations. Noise enters as the report sigmas, which weigh positions against velocities and give the estimate's
-/// own sigmas (they widen the prediction tube).
+/// Method, two estimators for two kinds of report:
+///   - exact reports (a report stating, or nominally having, zero sigmas: perfect sensing): a windowed fit over the
+///     last reports (at most `window`, none older than `max_age_s`), exact for every model that holds (two reports
+///     give a constant turn rate to round-off, the test in tests/robust);
+///   - noisy reports (sigma > 0): an interacting-multiple-model filter (Blom and Bar-Shalom 1988) of the same three
+///     models on the state [p, v, a] per axis (the CT model as the Wiener-acceleration oscillator da/dt = -w^2 v with
+///     w = (v x a)_z / |v_h|^2 from the model's own mean, Li and Jilkov's 3-D CT), Markov switching with a mean
+///     sojourn of acceleration_persistence_s, process noise from the stated physical bounds of TrackerParams, each
+///     report filtered at the time it describes (an older report than the newest re-runs the filter from the state
+///     before it), the estimate predicted from the newest report to the update's time. The axes are filtered
+///     separately (the cross-axis covariance that mixing would add is dropped: each axis's block is kept).
 ///
-/// Model plausibility: the weighted residual sum of squares of each model over the window, turned into a weight
-/// exp(-chi2 / 2) with a penalty of one unit of chi2 per fitted parameter beyond CV's (an AIC-like preference for
-/// the simpler model), normalised. Residuals are floored at `sigma_floor` so that exact reports do not make the
-/// weights infinitely sharp.
+/// Model plausibility: the fit's weighted residual sum of squares of each model over the window, turned into a
+/// weight exp(-chi2 / 2) with a penalty of one unit of chi2 per fitted parameter beyond CV's (an AIC-like
+/// preference for the simpler model), normalised, residuals floored at `sigma_floor`; the filter's mode
+/// probabilities.
 ///
 /// Tracks are keyed by IntruderState::id, start at the first report, survive gaps and intruders that appear late,
 /// and are dropped after `drop_after_s` of silence. Capacity is fixed at construction; nothing is allocated
@@ -37,8 +41,10 @@
 /// weighed by them, the larger of its horizontal and vertical figure with the navigation sigma in quadrature;
 /// one that states nothing by the nominal sigmas of TrackerParams.
 ///
-/// Simplifications: reports are taken as independent (white noise) in the fit's weights; a position error
-/// correlated over position_correlation_s is counted in the estimate's position sigma only.
+/// Simplifications: reports are taken as independent (white noise) in the fit's weights and in the filter; a
+/// position error correlated over position_correlation_s is counted in the estimate's position sigma only (the fit:
+/// the weighted mean's true variance; the filter: the variance a white-noise filter leaves of a drifting error,
+/// see Tracker.cpp). The ownship's navigation error is taken as part of each report's (the geometry is relative).
 
 #include <deconflict/core/avoidance.hpp>
 
@@ -77,6 +83,17 @@ struct TrackerParams {
   /// tau of the CA model's fading acceleration: the velocity change it predicts is at most a0 tau. Singer gives
   /// 10-20 s for an evasive manoeuvre and about 60 s for a lazy turn; 20 s.
   double acceleration_persistence_s = 20.0;
+  // ---- the filter's physical bounds (docs/robust.md section 2) ----
+  /// Acceleration no model explains, per horizontal axis and vertically (1-sigma of a white acceleration, m/s^2):
+  /// the tube's a_h and a_v (TubeParams), the same bound of the same departure.
+  double unmodelled_acceleration_h_mps2 = 0.5;
+  double unmodelled_acceleration_v_mps2 = 0.25;
+  /// A manoeuvre's acceleration (Singer 1970): uniform in [-a_max, a_max] when manoeuvring, zero otherwise, with
+  /// a_max = g tan(manoeuvre_bank) horizontally (a coordinated turn at that bank) and half of it vertically; the
+  /// CA model's RMS acceleration sigma_m^2 = a_max^2 (1 - non_manoeuvring_probability) / 3, its jerk spectral
+  /// density 2 sigma_m^2 / acceleration_persistence_s; the CT model's turn acceleration changes with the same.
+  double manoeuvre_bank_rad = 0.5235987755982988;  ///< 30 deg: the bank of a steep routine turn
+  double non_manoeuvring_probability = 0.5;
   /// Throws PreconditionError naming the field, its value and the rule.
   void validate() const;
 };
@@ -104,6 +121,15 @@ struct MotionEstimate {
   double position_sigma_m = 0.0;
   double velocity_sigma_mps = 0.0;
   double acceleration_sigma_mps2 = 0.0;  ///< of CA's acceleration, and CT's V * sigma(turn rate)
+  /// The filter's estimate (noisy reports): its covariance, per model and axis (x, y, z), of [p, v, a] at the
+  /// update's time, which the tube grows from (prediction.hpp). Unused (false) for the exact fit, whose sigmas are
+  /// the three above.
+  bool filtered = false;
+  struct Spread {
+    double pp = 0.0, pv = 0.0, vv = 0.0, pa = 0.0, va = 0.0, aa = 0.0;  ///< the symmetric 3x3's upper triangle
+  };
+  std::array<std::array<Spread, 3>, kMotionModels> spread{};
+  double turn_rate_sigma_rad_s = 0.0;  ///< CT's turn-rate 1-sigma (the filter; linearised from its covariance)
 };
 
 /// Tracks of up to `capacity` intruders.
@@ -131,25 +157,55 @@ class Tracker {
     Vec3 p, v;
     double heading_rad;  // of v, computed once when the report arrives
     double speed_h_mps;  // |v_h|
-    double sigma_p;      // its position and velocity 1-sigma (stated, or the nominal)
+    double sigma_p;      // its position and velocity 1-sigma (stated, or the nominal), the navigation's included
     double sigma_v;
+    // The filter's: per axis (x, y, z) 1-sigma of the report itself (stated, or the nominal) and of its white part.
+    std::array<double, 3> report_p, white_p, sigma_v_axis;
+  };
+  // The filter's state per model and axis: [p, v, a, b] (b: the report's correlated position error; 0 when white).
+  struct Imm {
+    double t_s = 0.0;
+    std::array<double, kMotionModels> mu{};
+    std::array<std::array<Eigen::Vector4d, 3>, kMotionModels> x{};
+    std::array<std::array<Eigen::Matrix4d, 3>, kMotionModels> P{};
   };
   struct Track {
     int id = -1;
     double last_s = 0.0;
     std::size_t count = 0;  // reports held (<= window)
     std::size_t head = 0;   // index of the newest in the ring
+    bool filtering = false;  // the filter holds the newest report (it was noisy)
     std::vector<Report> ring;
+    std::vector<Imm> after;  // the filter's state after each ring report (the state an older report restarts from)
+    Imm imm;
   };
   void fit(const Track& track, MotionEstimate& out) const noexcept;
   static void carry(MotionEstimate& e, double age_s) noexcept;
+  // The filter: started on a report, or moved to it and updated by it.
+  void filterStart(Imm& f, const Report& r) const noexcept;
+  void filterStep(Imm& f, const Report& r) const noexcept;
+  // The estimate at t_s from the filter's state.
+  void filterEstimate(const Track& track, double t_s, MotionEstimate& out) const noexcept;
 
   TrackerParams params_;
   std::vector<Track> tracks_;  // live tracks first, in first-report order
   std::vector<MotionEstimate> estimates_;
   std::size_t live_ = 0;
   double last_t_ = -std::numeric_limits<double>::infinity();
+  // The filter's constants from the params (per horizontal axis [0] and vertically [1]).
+  std::array<double, 2> unmodelled_var_{}, jerk_density_{};
 };
+
+/// The filter's process model of one axis (state [p, v, a]) over dt_s: its transition and process noise, for model
+/// m (CT at turn rate w; the vertical axis of CT is CV's). What the tracker predicts with; the consistency tests
+/// fly their truth by it.
+struct AxisTransition {
+  Eigen::Matrix3d F;
+  Eigen::Matrix3d Q;
+};
+AxisTransition axisTransition(const TrackerParams& params, MotionModel m, bool vertical, double dt_s, double w) noexcept;
+/// Singer's sigma_m^2 of a manoeuvre's acceleration, horizontally (per axis) or vertically (tracker.hpp).
+double manoeuvreAccelerationVariance(const TrackerParams& params, bool vertical) noexcept;
 
 /// Position and velocity of an estimate's model `m` at `s` seconds after the time its state describes (s >= 0).
 void predictState(const MotionEstimate& e, MotionModel m, double s, Vec3& position_m, Vec3& velocity_mps) noexcept;

@@ -1,0 +1,203 @@
+// The tracker's filter checked for consistency, not assumed (issue 18): normalised estimation error squared (NEES)
+// of the state and of the turn rate over seeded runs at each sensing preset, within the chi-square 95 % band, and
+// the same test failing when the covariance is scaled by 2 or 0.5.
+//
+// The truth flies the filter's own process (axisTransition: the three models, Markov switching with a mean sojourn
+// of acceleration_persistence_s, the process noise of the stated physical bounds), sampled every 0.1 s; the reports
+// are the preset's: its sigmas (the radar's at the range), latency, update period with a random phase, dropouts,
+// its correlated position error. The NEES is taken at one decision per run (independent runs): the state's of the
+// IMM's mixture (the models' means and covariances weighted by their probabilities), 6 degrees of freedom (position
+// and velocity per axis); the turn rate's of runs that fly CT from start to end, 1 degree of freedom.
+#include <deconflict/robust/tracker.hpp>
+#include <deconflict/sim/sensing.hpp>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace deconflict::robust {
+namespace {
+
+constexpr double kTruthStepS = 0.1;
+constexpr double kEvalS = 40.0;  // the decision the NEES is taken at (the track settled)
+constexpr int kRuns = 400;
+
+// Wilson-Hilferty: the chi-square quantile of dof d at the standard normal quantile z.
+double chi2Quantile(double d, double z) {
+  const double c = 2.0 / (9.0 * d);
+  return d * std::pow(1.0 - c + z * std::sqrt(c), 3.0);
+}
+
+double turnRateOfTruth(const std::array<Eigen::Vector3d, 3>& x) {
+  const double v2 = x[0](1) * x[0](1) + x[1](1) * x[1](1);
+  return v2 > 1.0 ? (x[0](1) * x[1](2) - x[1](1) * x[0](2)) / v2 : 0.0;
+}
+
+struct Nees {
+  double state = 0.0;  // sum over runs
+  int state_runs = 0;
+  double turn = 0.0;
+  int turn_runs = 0;
+};
+
+// NEES sums over seeded runs at preset `name`, the filter's covariance multiplied by `scale` (1: as it is).
+// `ct_only`: every run flies CT throughout (for the turn rate).
+Nees runPreset(const std::string& name, double scale, bool ct_only) {
+  const sim::Sensing s = *sim::sensingPreset(name);
+  TrackerParams tp;
+  tp.position_correlation_s = s.position_correlation_s;
+  const double period = s.updatePeriod(1.0);
+  Nees out;
+  std::mt19937_64 rng(ct_only ? 7 : 1);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double tau = tp.acceleration_persistence_s;
+  for (int run = 0; run < kRuns; ++run) {
+    Tracker tracker(tp, 1);
+    // The truth: [p, v, a] per axis, a mode.
+    std::array<Eigen::Vector3d, 3> x;
+    x[0] = Eigen::Vector3d(3000.0 + 200.0 * n01(rng), -50.0 + 5.0 * n01(rng), 0.0);
+    x[1] = Eigen::Vector3d(200.0 * n01(rng), 10.0 * n01(rng), 0.0);
+    x[2] = Eigen::Vector3d(500.0, 2.0 * n01(rng), 0.0);
+    int mode = ct_only ? 1 : static_cast<int>(u01(rng) * 3.0) % 3;
+    if (mode != 0) {
+      // A manoeuvre under way: its acceleration from the prior the filter starts with.
+      for (int k = 0; k < 3; ++k) x[static_cast<std::size_t>(k)](2) = std::sqrt(manoeuvreAccelerationVariance(tp, k == 2)) * n01(rng);
+    }
+    const double phase = u01(rng) * period;
+    std::array<double, 3> error{};  // the correlated report error, per axis, in sigmas
+    for (double& e : error) e = n01(rng);
+    long next_update = 0;
+    core::IntruderState held;
+    bool have = false;
+    std::vector<std::array<Eigen::Vector3d, 3>> history;  // truth at every truth step (reports describe the past)
+    history.push_back(x);
+    const int steps_per_decision = static_cast<int>(std::lround(1.0 / kTruthStepS));
+    for (int decision = 1; decision <= static_cast<int>(kEvalS); ++decision) {
+      for (int i = 0; i < steps_per_decision; ++i) {
+        if (!ct_only && u01(rng) < 1.0 - std::exp(-kTruthStepS / tau)) mode = (mode + 1 + static_cast<int>(u01(rng) * 2.0) % 2) % 3;
+        const double w = mode == 1 ? turnRateOfTruth(x) : 0.0;
+        for (int k = 0; k < 3; ++k) {
+          const AxisTransition at = axisTransition(tp, static_cast<MotionModel>(mode), k == 2, kTruthStepS, w);
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(at.Q);
+          const Eigen::Vector3d n(n01(rng), n01(rng), n01(rng));
+          const Eigen::Vector3d root = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+          x[static_cast<std::size_t>(k)] = at.F * x[static_cast<std::size_t>(k)] + es.eigenvectors() * root.cwiseProduct(n);
+        }
+        history.push_back(x);
+      }
+      const double t = decision;
+      // Updates up to t: each describes the truth a latency earlier.
+      while (phase + static_cast<double>(next_update) * period <= t + 1e-9) {
+        const double u = phase + static_cast<double>(next_update) * period;
+        const double phi = s.position_correlation_s > 0.0 ? std::exp(-period / s.position_correlation_s) : 0.0;
+        for (double& e : error) e = phi * e + std::sqrt(1.0 - phi * phi) * n01(rng);
+        ++next_update;
+        const double described = u - s.latency_s;
+        if (described < 0.0 || u01(rng) < s.dropout_probability) continue;
+        const auto& xt = history[static_cast<std::size_t>(std::lround(described / kTruthStepS))];
+        const Vec3 p(xt[0](0), xt[1](0), xt[2](0)), v(xt[0](1), xt[1](1), xt[2](1));
+        const double per_km = s.position_sigma_per_km_m * p.norm() / 1000.0;
+        const double sh = s.position_sigma_h_m + per_km, sv = s.position_sigma_v_m + per_km;
+        held = core::IntruderState{};
+        held.id = 0;
+        held.time_s = described;
+        held.position_m = p + Vec3(sh * error[0], sh * error[1], sv * error[2]);
+        if (s.position_correlation_s == 0.0) held.position_m = p + Vec3(sh * n01(rng), sh * n01(rng), sv * n01(rng));
+        held.velocity_mps = v + Vec3(s.velocity_sigma_h_mps * n01(rng), s.velocity_sigma_h_mps * n01(rng),
+                                     s.velocity_sigma_v_mps * n01(rng));
+        held.position_sigma_h_m = sh;
+        held.position_sigma_v_m = sv;
+        held.velocity_sigma_h_mps = s.velocity_sigma_h_mps;
+        held.velocity_sigma_v_mps = s.velocity_sigma_v_mps;
+        have = true;
+      }
+      if (have && t - held.time_s > s.validity_s) have = false;
+      tracker.update(t, have ? std::vector{held} : std::vector<core::IntruderState>{});
+    }
+    const MotionEstimate* e = tracker.find(0);
+    if (e == nullptr || !e->filtered || e->reports < 3) continue;
+    // The mixture per axis: [p, v] of each model, weighted.
+    const Vec3 p_of[3] = {e->position_m, e->position_m + e->ct_offset_m, e->position_m + e->ca_offset_m};
+    const Vec3 v_of[3] = {e->velocity_mps,
+                          Vec3(e->horizontal_speed_mps * std::cos(e->heading_rad),
+                               e->horizontal_speed_mps * std::sin(e->heading_rad), e->climb_rate_mps),
+                          e->ca_velocity_mps};
+    double nees = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+      for (int m = 0; m < 3; ++m) mean += e->weight[static_cast<std::size_t>(m)] * Eigen::Vector2d(p_of[m](k), v_of[m](k));
+      Eigen::Matrix2d P = Eigen::Matrix2d::Zero();
+      for (int m = 0; m < 3; ++m) {
+        const MotionEstimate::Spread& q = e->spread[static_cast<std::size_t>(m)][static_cast<std::size_t>(k)];
+        Eigen::Matrix2d Pm;
+        Pm << q.pp, q.pv, q.pv, q.vv;
+        const Eigen::Vector2d d = Eigen::Vector2d(p_of[m](k), v_of[m](k)) - mean;
+        P += e->weight[static_cast<std::size_t>(m)] * (Pm + d * d.transpose());
+      }
+      P *= scale;
+      const Eigen::Vector2d err = mean - Eigen::Vector2d(x[static_cast<std::size_t>(k)](0), x[static_cast<std::size_t>(k)](1));
+      nees += err.dot(P.ldlt().solve(err));
+    }
+    out.state += nees;
+    ++out.state_runs;
+    if (ct_only && e->turn_rate_sigma_rad_s > 0.0) {
+      const double d = e->turn_rate_rad_s - turnRateOfTruth(x);
+      out.turn += d * d / (scale * e->turn_rate_sigma_rad_s * e->turn_rate_sigma_rad_s);
+      if (std::getenv("NEES_DEBUG") && run < 8) std::printf("w %g true %g sigma %g mu %g %g %g acc %g %g\n", e->turn_rate_rad_s, turnRateOfTruth(x), e->turn_rate_sigma_rad_s, e->weight[0], e->weight[1], e->weight[2], x[0](2), x[1](2));
+      ++out.turn_runs;
+    }
+  }
+  return out;
+}
+
+// Whether a NEES sum over `runs` runs of `dof` each is inside the two-sided chi-square 95 % band.
+bool inBand(double sum, int runs, double dof) {
+  const double d = dof * runs;
+  return sum >= chi2Quantile(d, -1.959963984540054) && sum <= chi2Quantile(d, 1.959963984540054);
+}
+
+class Consistency : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Consistency, StateNeesIsInTheChiSquareBandAndFailsAtTwiceOrHalfTheCovariance) {
+  const Nees ok = runPreset(GetParam(), 1.0, false);
+  ASSERT_GT(ok.state_runs, kRuns * 9 / 10);
+  EXPECT_TRUE(inBand(ok.state, ok.state_runs, 6.0))
+      << GetParam() << ": mean NEES " << ok.state / ok.state_runs << " of 6 over " << ok.state_runs << " runs";
+  for (const double scale : {2.0, 0.5}) {
+    const Nees bad = runPreset(GetParam(), scale, false);
+    EXPECT_FALSE(inBand(bad.state, bad.state_runs, 6.0))
+        << GetParam() << " with the covariance x" << scale << ": mean NEES " << bad.state / bad.state_runs;
+  }
+}
+
+TEST_P(Consistency, TurnRateNeesIsInTheChiSquareBandAndFailsAtTwiceOrHalfTheVariance) {
+  const Nees ok = runPreset(GetParam(), 1.0, true);
+  ASSERT_GT(ok.turn_runs, kRuns * 9 / 10);
+  EXPECT_TRUE(inBand(ok.turn, ok.turn_runs, 1.0))
+      << GetParam() << ": mean turn-rate NEES " << ok.turn / ok.turn_runs << " of 1 over " << ok.turn_runs << " runs";
+  for (const double scale : {2.0, 0.5}) {
+    const Nees bad = runPreset(GetParam(), scale, true);
+    EXPECT_FALSE(inBand(bad.turn, bad.turn_runs, 1.0))
+        << GetParam() << " with the variance x" << scale << ": mean NEES " << bad.turn / bad.turn_runs;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Presets, Consistency,
+                         ::testing::Values("adsb-good", "adsb-poor", "radar", "adsb-good-correlated"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& c : n)
+                             if (c == '-') c = '_';
+                           return n;
+                         });
+
+}  // namespace
+}  // namespace deconflict::robust
