@@ -5,6 +5,7 @@
 #include <deconflict/core/roots.hpp>
 
 #include <algorithm>
+#include <numbers>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -87,9 +88,9 @@ TubeRadius deviationTube(const TubeParams& tube, double s) noexcept {
 namespace {
 
 // The filter's k-sigma part of the tube s after the update along model m (tracker.hpp: its per-axis covariance of
-// [p, v, a]): the position error p + v s + a c(s), c = 0 for CV (no acceleration), s^2 / 2 for CT (its turn
-// acceleration's error, an upper bound of (1 - cos ws) / w^2), Singer's tau^2 (x + e^-x - 1) for CA; the variance
-// of the worst axis. `c` and `dc` (its rate) are passed by the node loop, which has them tabled.
+// [p, v, a]): the position error p + v s + a c(s), c = 0 for CV (no acceleration), Singer's tau^2 (x + e^-x - 1)
+// for CT and CA (an acceleration error persists as long as its model: CA's fades with tau, a turn is left after a
+// mean sojourn of tau, the filter's switching); the variance of the worst axis. `c` and `dc` (its rate) are passed by the node loop, which has them tabled.
 TubeRadius filteredSigma(const MotionEstimate& e, MotionModel m, double k_sigma, double s, double c, double dc) noexcept {
   double var = 0.0, dvar = 0.0;
   for (const MotionEstimate::Spread& q : e.spread[static_cast<std::size_t>(m)]) {
@@ -109,9 +110,6 @@ void accelerationFactor(MotionModel m, double s, double persistence_s, double& c
       c = dc = 0.0;
       return;
     case MotionModel::kConstantTurn:
-      c = 0.5 * s * s;
-      dc = s;
-      return;
     case MotionModel::kConstantAcceleration: {
       const double x = s / persistence_s, em1 = std::expm1(-x);
       c = persistence_s * persistence_s * (x + em1);
@@ -123,6 +121,23 @@ void accelerationFactor(MotionModel m, double s, double persistence_s, double& c
 }
 
 }  // namespace
+
+double allocatedSigmaScale(double sigma_scale, double probability) noexcept {
+  // The miss budget alpha = P(|N(0, 1)| > k) of one model's tube, shared by the models: model m may miss with
+  // t_m = alpha / (M mu_m) given it is the true one, so that sum_m mu_m t_m <= alpha; k_m = the normal quantile of
+  // t_m (Newton on erfc from k, monotone and convex there: a few steps to 1e-12).
+  const double alpha = std::erfc(sigma_scale / std::numbers::sqrt2);
+  const double t = alpha / (static_cast<double>(kMotionModels) * probability);
+  if (!(t < 1.0)) return 0.0;
+  double k = sigma_scale;
+  for (int i = 0; i < 50; ++i) {
+    const double f = std::erfc(k / std::numbers::sqrt2) - t;
+    const double step = f / (std::sqrt(2.0 / std::numbers::pi) * std::exp(-0.5 * k * k));
+    k = std::max(0.0, k + step);
+    if (std::abs(step) < 1e-12) break;
+  }
+  return k;
+}
 
 TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, MotionModel m, double s) noexcept {
   const double k = tube.sigma_scale;
@@ -214,16 +229,14 @@ void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& t
       }
       break;
   }
-  const double k = tube.sigma_scale;
+  if (e.filtered) out.tube_params.sigma_scale = allocatedSigmaScale(tube.sigma_scale, e.weight[static_cast<std::size_t>(m)]);
+  const double k = out.tube_params.sigma_scale;
   if (e.filtered) {
     for (std::size_t j = 0; j < nodes; ++j) {
       const double s = static_cast<double>(j) * ds;
-      const double c = m == MotionModel::kConstantAcceleration ? tables.ca_position[j]
-                       : m == MotionModel::kConstantTurn      ? 0.5 * s * s
-                                                              : 0.0;
-      const double dc = m == MotionModel::kConstantAcceleration ? tables.ca_velocity[j]
-                        : m == MotionModel::kConstantTurn      ? s
-                                                               : 0.0;
+      const bool accelerating = m != MotionModel::kConstantVelocity;
+      const double c = accelerating ? tables.ca_position[j] : 0.0;
+      const double dc = accelerating ? tables.ca_velocity[j] : 0.0;
       const TubeRadius u = filteredSigma(e, m, k, s, c, dc);
       out.tube[j] = {tables.deviation[j].r_m + u.r_m, tables.deviation[j].rate_mps + u.rate_mps};
     }

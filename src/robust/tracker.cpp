@@ -103,8 +103,10 @@ AxisModel axisModel(MotionModel m, bool vertical, double dt, double w, double ta
     }
   }
   if (k != MotionModel::kConstantVelocity) {
-    // The acceleration's own change: a white jerk of the manoeuvre's spectral density (dt small against tau).
-    const double q = jerk_density;
+    // The acceleration's own change, a white jerk (dt small against tau): CA's of the manoeuvre's spectral
+    // density; CT's holds its turn (entering and leaving one is the switching), its acceleration walking by the
+    // unmodelled a_u per sqrt(s).
+    const double q = k == MotionModel::kConstantTurn ? unmodelled_var : jerk_density;
     Q(0, 0) += q * dt3 * dt2 / 20.0;
     Q(0, 1) += q * dt2 * dt2 / 8.0;
     Q(0, 2) += q * dt3 / 6.0;

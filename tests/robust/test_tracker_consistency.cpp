@@ -67,14 +67,21 @@ Nees runPreset(const std::string& name, double scale, bool ct_only) {
     x[1] = Eigen::Vector3d(200.0 * n01(rng), 10.0 * n01(rng), 0.0);
     x[2] = Eigen::Vector3d(500.0, 2.0 * n01(rng), 0.0);
     int mode = ct_only ? 1 : static_cast<int>(u01(rng) * 3.0) % 3;
-    if (mode != 0) {
+    if (ct_only) {
+      // A coordinated turn under way: a = w x v, w from the manoeuvre's acceleration at this speed.
+      const double w0 = std::sqrt(manoeuvreAccelerationVariance(tp, false)) * n01(rng) / 50.0;
+      x[0](2) = -w0 * x[1](1);
+      x[1](2) = w0 * x[0](1);
+    } else if (mode != 0) {
       // A manoeuvre under way: its acceleration from the prior the filter starts with.
       for (int k = 0; k < 3; ++k) x[static_cast<std::size_t>(k)](2) = std::sqrt(manoeuvreAccelerationVariance(tp, k == 2)) * n01(rng);
     }
-    const double phase = u01(rng) * period;
+    // On the truth's grid, so that a report describes a truth sample (latencies are multiples of it too).
+    const double phase = std::floor(u01(rng) * period / kTruthStepS) * kTruthStepS;
     std::array<double, 3> error{};  // the correlated report error, per axis, in sigmas
     for (double& e : error) e = n01(rng);
     long next_update = 0;
+    double w_held = 0.0;
     core::IntruderState held;
     bool have = false;
     std::vector<std::array<Eigen::Vector3d, 3>> history;  // truth at every truth step (reports describe the past)
@@ -83,7 +90,10 @@ Nees runPreset(const std::string& name, double scale, bool ct_only) {
     for (int decision = 1; decision <= static_cast<int>(kEvalS); ++decision) {
       for (int i = 0; i < steps_per_decision; ++i) {
         if (!ct_only && u01(rng) < 1.0 - std::exp(-kTruthStepS / tau)) mode = (mode + 1 + static_cast<int>(u01(rng) * 2.0) % 2) % 3;
-        const double w = mode == 1 ? turnRateOfTruth(x) : 0.0;
+        // CT's turn rate: the state's (v x a)_z / |v_h|^2, held through a CT-only run (its own turn, linear, so
+        // that a walk of the acceleration cannot run the rate away as the speed walks).
+        if (ct_only && w_held == 0.0) w_held = turnRateOfTruth(x);
+        const double w = mode == 1 ? (ct_only ? w_held : turnRateOfTruth(x)) : 0.0;
         for (int k = 0; k < 3; ++k) {
           const AxisTransition at = axisTransition(tp, static_cast<MotionModel>(mode), k == 2, kTruthStepS, w);
           Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(at.Q);

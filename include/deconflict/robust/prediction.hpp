@@ -43,10 +43,15 @@ struct TubeRadius {
   double rate_mps = 0.0;
 };
 /// Of model m. For a filtered estimate (MotionEstimate::filtered) the estimate's part is k sqrt(Var) of the
-/// position error p + v s + a c(s) along the model (c: 0 for CV, s^2 / 2 for CT, Singer's for CA) from the filter's
-/// covariance, on its worst axis, and the deviation runs from the update (the covariance holds the departure up
-/// to it); for the exact fit, k (sigma_p + sigma_v s + sigma_a s^2 / 2) with the deviation from the report.
+/// position error p + v s + a c(s) along the model (c: 0 for CV, Singer's for CT and CA) from the filter's
+/// covariance, on its worst axis (c: Singer's for CT too: a turn lasts a mean sojourn of the persistence), and the
+/// deviation runs from the update (the covariance holds the departure up to it); for the exact fit, k (sigma_p + sigma_v s + sigma_a s^2 / 2) with the deviation from the report.
 TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, MotionModel m, double s) noexcept;
+/// The k of a model of probability `probability` when every model's tube at k = sigma_scale would miss with
+/// alpha = P(|N(0,1)| > sigma_scale): the miss budget shared, t = alpha / (3 probability), so that the models
+/// together miss with at most alpha; 0 when t >= 1 (the model is too improbable to need a tube of its own).
+/// predictIntruder gives a filtered estimate's model this k (IntruderPrediction::tube_params.sigma_scale).
+double allocatedSigmaScale(double sigma_scale, double probability) noexcept;
 /// Of the estimate's most plausible model.
 TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, double s) noexcept;
 /// The deviation part alone (no estimate uncertainty): the containment bound.
