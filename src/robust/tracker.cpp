@@ -123,12 +123,33 @@ AxisModel axisModel(MotionModel m, bool vertical, double dt, double w, double ta
   return am;
 }
 
-// CT's turn rate from its own mean: (v x a)_z / |v_h|^2.
-double turnRateOf(const std::array<Eigen::Vector4d, 3>& x) noexcept {
+// CT's turn rate from its own mean: (v x a)_z / |v_h|^2, within the manoeuvre's bound a_max / |v_h| (a turn at
+// the bank of the stated bound; a mean beyond it is noise, not a turn any aircraft of the class flies).
+double turnRateOf(const std::array<Eigen::Vector4d, 3>& x, double a_max) noexcept {
   const double vx = x[0](1), vy = x[1](1), ax = x[0](2), ay = x[1](2);
   const double v2 = vx * vx + vy * vy;
-  return v2 > kTurnSpeedMinMps * kTurnSpeedMinMps ? (vx * ay - vy * ax) / v2 : 0.0;
+  if (!(v2 > kTurnSpeedMinMps * kTurnSpeedMinMps)) return 0.0;
+  const double bound = a_max / std::sqrt(v2);
+  return std::clamp((vx * ay - vy * ax) / v2, -bound, bound);
 }
+
+// The variance of CT's turn rate (v x a)_z / V^2 at its mean w, linearised from the [v, a] blocks of the two
+// horizontal axes (independent, as the filter keeps them): the gradient per axis in (v, a).
+double turnRateVariance(const std::array<Eigen::Vector4d, 3>& x, const std::array<Eigen::Matrix4d, 3>& P, double w) noexcept {
+  const double vx = x[0](1), vy = x[1](1), ax = x[0](2), ay = x[1](2);
+  const double v2 = vx * vx + vy * vy;
+  if (!(v2 > kTurnSpeedMinMps * kTurnSpeedMinMps)) return 0.0;
+  const double g[2][2] = {{(ay - 2.0 * vx * w) / v2, -vy / v2}, {(-ax - 2.0 * vy * w) / v2, vx / v2}};
+  double var = 0.0;
+  for (std::size_t k = 0; k < 2; ++k) {
+    const Eigen::Matrix4d& Q = P[k];
+    var += g[k][0] * g[k][0] * Q(1, 1) + 2.0 * g[k][0] * g[k][1] * Q(1, 2) + g[k][1] * g[k][1] * Q(2, 2);
+  }
+  return std::max(var, 0.0);
+}
+
+// The turn-rate step of the derivative of CT's transition in w (central difference; F is smooth in w).
+constexpr double kTurnRateStepRadS = 1e-4;
 
 }  // namespace
 
@@ -178,6 +199,7 @@ Tracker::Tracker(const TrackerParams& params, std::size_t capacity) : params_(pa
   estimates_.resize(capacity);
   // The filter's process noise from the physical bounds (tracker.hpp): Singer's sigma_m^2 = a_max^2 (1 - P_0) / 3,
   // a_max = g tan(bank) horizontally and half of it vertically, a jerk density of 2 sigma_m^2 / tau.
+  a_max_h_ = kGravityMps2 * std::tan(params_.manoeuvre_bank_rad);
   const double unmodelled[2] = {params_.unmodelled_acceleration_h_mps2, params_.unmodelled_acceleration_v_mps2};
   for (int k = 0; k < 2; ++k) {
     jerk_density_[k] = 2.0 * manoeuvreAccelerationVariance(params_, k == 1) / params_.acceleration_persistence_s;
@@ -192,6 +214,10 @@ AxisTransition axisTransition(const TrackerParams& params, MotionModel m, bool v
   const AxisModel am = axisModel(m, vertical, dt_s, w, params.acceleration_persistence_s, u * u * kUnmodelledTimeS,
                                  2.0 * sigma_m2 / params.acceleration_persistence_s, 0.0, 0.0);
   return {am.F.topLeftCorner<3, 3>(), am.Q.topLeftCorner<3, 3>()};
+}
+
+double manoeuvreAcceleration(const TrackerParams& params) noexcept {
+  return kGravityMps2 * std::tan(params.manoeuvre_bank_rad);
 }
 
 double manoeuvreAccelerationVariance(const TrackerParams& params, bool vertical) noexcept {
@@ -560,13 +586,23 @@ void Tracker::filterStep(Imm& f, const Report& r) const noexcept {
   std::array<double, kMotionModels> log_likelihood{};
   for (std::size_t j = 0; j < kMotionModels; ++j) {
     const MotionModel m = static_cast<MotionModel>(j);
-    const double w = m == MotionModel::kConstantTurn ? turnRateOf(x0[j]) : 0.0;
+    const bool turn = m == MotionModel::kConstantTurn;
+    const double w = turn ? turnRateOf(x0[j], a_max_h_) : 0.0;
+    // CT flies its mean turn rate, which is uncertain: the EKF's term (dF/dw x) var(w) (dF/dw x)^T joins its noise.
+    const double var_w = turn ? turnRateVariance(x0[j], P0[j], w) : 0.0;
     for (std::size_t k = 0; k < 3; ++k) {
       const std::size_t h = k < 2 ? 0 : 1;
-      const AxisModel am = axisModel(m, k == 2, dt, w, tau, unmodelled_var_[h], jerk_density_[h], bias_phi,
-                                     correlated ? r.report_p[k] * r.report_p[k] : 0.0);
+      const double bias_var = correlated ? r.report_p[k] * r.report_p[k] : 0.0;
+      const AxisModel am = axisModel(m, k == 2, dt, w, tau, unmodelled_var_[h], jerk_density_[h], bias_phi, bias_var);
       Eigen::Vector4d x = am.F * x0[j][k];
       Eigen::Matrix4d P = am.F * P0[j][k] * am.F.transpose() + am.Q;
+      if (turn && k < 2 && var_w > 0.0) {
+        const double dw = kTurnRateStepRadS;
+        const Eigen::Matrix4d dF = (axisModel(m, false, dt, w + dw, tau, 0.0, 0.0, bias_phi, 0.0).F -
+                                    axisModel(m, false, dt, w - dw, tau, 0.0, 0.0, bias_phi, 0.0).F) / (2.0 * dw);
+        const Eigen::Vector4d J = dF * x0[j][k];
+        P += var_w * (J * J.transpose());
+      }
       // The report: z = [p + b, v] with white noise.
       const double nu_p = r.p[static_cast<Eigen::Index>(k)] - (x(0) + x(3));
       const double nu_v = r.v[static_cast<Eigen::Index>(k)] - x(1);
@@ -620,7 +656,7 @@ void Tracker::filterEstimate(const Track& track, double t_s, MotionEstimate& e) 
     for (std::size_t i = 0; i < kMotionModels; ++i) e.weight[j] += (i == j ? stay : leave) * f.mu[i];
     if (!(age > 0.0)) continue;
     const MotionModel m = static_cast<MotionModel>(j);
-    const double w = m == MotionModel::kConstantTurn ? turnRateOf(x[j]) : 0.0;
+    const double w = m == MotionModel::kConstantTurn ? turnRateOf(x[j], a_max_h_) : 0.0;
     for (std::size_t k = 0; k < 3; ++k) {
       const std::size_t h = k < 2 ? 0 : 1;
       const AxisModel am = axisModel(m, k == 2, age, w, tau, unmodelled_var_[h], jerk_density_[h],
@@ -638,7 +674,7 @@ void Tracker::filterEstimate(const Track& track, double t_s, MotionEstimate& e) 
   e.heading_rad = std::atan2(v_ct.y(), v_ct.x());
   e.horizontal_speed_mps = std::hypot(v_ct.x(), v_ct.y());
   e.climb_rate_mps = v_ct.z();
-  e.turn_rate_rad_s = turnRateOf(x[kCt]);
+  e.turn_rate_rad_s = turnRateOf(x[kCt], a_max_h_);
   e.ct_offset_m = position(kCt) - e.position_m;
   e.ca_offset_m = position(kCa) - e.position_m;
   e.ca_velocity_mps = velocity(kCa);
@@ -661,19 +697,7 @@ void Tracker::filterEstimate(const Track& track, double t_s, MotionEstimate& e) 
   e.position_sigma_m = std::sqrt(pp);
   e.velocity_sigma_mps = std::sqrt(vv);
   e.acceleration_sigma_mps2 = std::sqrt(aa);
-  // CT's turn rate (v x a)_z / V^2 linearised: its gradient per axis in (v, a), the axes' blocks independent.
-  const double vx = x[kCt][0](1), vy = x[kCt][1](1), ax = x[kCt][0](2), ay = x[kCt][1](2);
-  const double v2 = vx * vx + vy * vy;
-  if (v2 > kTurnSpeedMinMps * kTurnSpeedMinMps) {
-    const double w = e.turn_rate_rad_s;
-    const double g[2][2] = {{(ay - 2.0 * vx * w) / v2, -vy / v2}, {(-ax - 2.0 * vy * w) / v2, vx / v2}};
-    double var = 0.0;
-    for (std::size_t k = 0; k < 2; ++k) {
-      const Eigen::Matrix4d& Q = P[kCt][k];
-      var += g[k][0] * g[k][0] * Q(1, 1) + 2.0 * g[k][0] * g[k][1] * Q(1, 2) + g[k][1] * g[k][1] * Q(2, 2);
-    }
-    e.turn_rate_sigma_rad_s = std::sqrt(std::max(var, 0.0));
-  }
+  e.turn_rate_sigma_rad_s = std::sqrt(turnRateVariance(x[kCt], P[kCt], e.turn_rate_rad_s));
 }
 
 void Tracker::carry(MotionEstimate& e, double age_s) noexcept {

@@ -194,6 +194,7 @@ class Tracker {
   double last_t_ = -std::numeric_limits<double>::infinity();
   // The filter's constants from the params (per horizontal axis [0] and vertically [1]).
   std::array<double, 2> unmodelled_var_{}, jerk_density_{};
+  double a_max_h_ = 0.0;  // the manoeuvre's acceleration bound, g tan(manoeuvre_bank): CT's turn rate is within a_max / V
 };
 
 /// The filter's process model of one axis (state [p, v, a]) over dt_s: its transition and process noise, for model
@@ -204,6 +205,8 @@ struct AxisTransition {
   Eigen::Matrix3d Q;
 };
 AxisTransition axisTransition(const TrackerParams& params, MotionModel m, bool vertical, double dt_s, double w) noexcept;
+/// The manoeuvre's horizontal acceleration bound a_max = g tan(manoeuvre_bank_rad): CT's turn rate stays within a_max / V.
+double manoeuvreAcceleration(const TrackerParams& params) noexcept;
 /// Singer's sigma_m^2 of a manoeuvre's acceleration, horizontally (per axis) or vertically (tracker.hpp).
 double manoeuvreAccelerationVariance(const TrackerParams& params, bool vertical) noexcept;
 
