@@ -310,6 +310,75 @@ TEST(Tracker, CorrelatedPositionErrorsKeepThePositionSigmaHonest) {
   EXPECT_GT(meanNormalisedSquare(0.0), 3.0);
 }
 
+// Noisy reports of a turning intruder, each describing t = k (stating 15 m and 1.5 m/s), for the filter's tests.
+core::IntruderState noisyReport(const model::IntruderMotion& m, int k, std::mt19937_64& rng) {
+  std::normal_distribution<double> pn(0.0, 15.0), vn(0.0, 1.5);
+  core::IntruderState s = report(m, k, 0);
+  s.position_m += Vec3(pn(rng), pn(rng), pn(rng));
+  s.velocity_mps += Vec3(vn(rng), vn(rng), vn(rng));
+  s.time_s = k;
+  s.position_sigma_h_m = s.position_sigma_v_m = 15.0;
+  s.velocity_sigma_h_mps = s.velocity_sigma_v_mps = 1.5;
+  return s;
+}
+
+void expectSameEstimate(const MotionEstimate& a, const MotionEstimate& b, std::uint64_t seed) {
+  EXPECT_NEAR((a.position_m - b.position_m).norm(), 0.0, 1e-9) << "seed " << seed;
+  EXPECT_NEAR((a.velocity_mps - b.velocity_mps).norm(), 0.0, 1e-9) << "seed " << seed;
+  EXPECT_NEAR(a.turn_rate_rad_s, b.turn_rate_rad_s, 1e-12) << "seed " << seed;
+  EXPECT_NEAR(a.position_sigma_m, b.position_sigma_m, 1e-9) << "seed " << seed;
+  for (std::size_t k = 0; k < kMotionModels; ++k) EXPECT_NEAR(a.weight[k], b.weight[k], 1e-12) << "seed " << seed;
+  EXPECT_EQ(a.reports, b.reports);
+}
+
+// A report that arrives after a newer one is filtered at the time it describes: the filter re-runs from its state
+// before that time, and the estimate is the one of the reports received in order (200 seeds).
+TEST(Tracker, AnOutOfOrderReportIsFilteredAtTheTimeItDescribes) {
+  const model::IntruderMotion m = turning(degToRad(3.0));
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::vector<core::IntruderState> r;
+    for (int k = 0; k < 8; ++k) r.push_back(noisyReport(m, k, rng));
+    Tracker in_order(TrackerParams{}, 1), late(TrackerParams{}, 1);
+    for (int k = 0; k < 8; ++k) in_order.update(k + 0.25, std::vector{r[static_cast<std::size_t>(k)]});
+    for (int k = 0; k < 8; ++k) {
+      if (k == 4) continue;  // report 4 comes after report 5
+      late.update(k + 0.25, std::vector{r[static_cast<std::size_t>(k)]});
+      if (k == 5) late.update(5.5, std::vector{r[4]});
+    }
+    ASSERT_TRUE(late.estimates()[0].filtered);
+    expectSameEstimate(late.estimates()[0], in_order.estimates()[0], seed);
+  }
+}
+
+// A report older than max_age_s at its update is stale: it adds nothing (its track stays alive); a report older
+// than every report held cannot be placed and adds nothing either.
+TEST(Tracker, StaleReportsAddNothing) {
+  const model::IntruderMotion m = turning(degToRad(2.0));
+  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::vector<core::IntruderState> r;
+    for (int k = 0; k < 20; ++k) r.push_back(noisyReport(m, k, rng));
+    TrackerParams p;
+    p.window = 3;
+    Tracker clean(p, 1), stale(p, 1);
+    for (int k = 10; k < 16; ++k) {
+      clean.update(k, std::vector{r[static_cast<std::size_t>(k)]});
+      stale.update(k, std::vector{r[static_cast<std::size_t>(k)]});
+    }
+    core::IntruderState old = r[2];  // 14 s old at t = 16 (max_age_s = 6)
+    old.time_s = 2.0;
+    stale.update(16.0, std::vector{old});
+    clean.update(16.0, std::vector<core::IntruderState>{});
+    ASSERT_NE(stale.find(0), nullptr);
+    expectSameEstimate(*stale.find(0), *clean.find(0), seed);
+    core::IntruderState older = r[11];  // older than the 3 held (13, 14, 15), within max_age_s
+    stale.update(16.5, std::vector{older});
+    clean.update(16.5, std::vector<core::IntruderState>{});
+    expectSameEstimate(*stale.find(0), *clean.find(0), seed);
+  }
+}
+
 TEST(Tracker, BadInputThrowsNamingIt) {
   Tracker tracker({}, 1);
   core::IntruderState s;
