@@ -3,6 +3,7 @@
 // from t = 0 to 30 s (the approach to the closest point, conflict from about 7 s on), recorded once. Each
 // iteration is one decide() on the next state; after the last one the next pass starts with a fresh strategy.
 #include <deconflict/io/scenario.hpp>
+#include <deconflict/robust/tracker.hpp>
 #include <deconflict/sim/simulate.hpp>
 #include <deconflict/strategies/registry.hpp>
 
@@ -142,5 +143,37 @@ void BM_DecideRobustTenIntruders(benchmark::State& s) { decideBenchmark(s, "es-r
 BENCHMARK(BM_Decide_es_robust)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DecideRobustOneIntruder)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DecideRobustTenIntruders)->Unit(benchmark::kMicrosecond);
+
+// The tracker's filter (noisy reports, issue 18): one update of three intruders, each with a fresh adsb-good-like
+// report (15 m, 1.5 m/s stated) half a second late; the tracks settled first. Per update.
+void BM_TrackerUpdateNoisyThreeIntruders(benchmark::State& state) {
+  robust::Tracker tracker(robust::TrackerParams{}, 3);
+  std::vector<core::IntruderState> reports(3);
+  double t = 0.0;
+  auto fill = [&] {
+    for (int i = 0; i < 3; ++i) {
+      core::IntruderState& r = reports[static_cast<std::size_t>(i)];
+      const double w = 0.02 * (i - 1);
+      r.id = i;
+      r.time_s = t - 0.5;
+      r.velocity_mps = Vec3(50.0 * std::cos(w * t), 50.0 * std::sin(w * t), 1.0);
+      r.position_m = Vec3(1000.0 * i + 50.0 * t, 0.0, 100.0);
+      r.position_sigma_h_m = r.position_sigma_v_m = 15.0;
+      r.velocity_sigma_h_mps = r.velocity_sigma_v_mps = 1.5;
+    }
+  };
+  for (int k = 0; k < 20; ++k) {
+    t += 1.0;
+    fill();
+    tracker.update(t, reports);
+  }
+  for (auto _ : state) {
+    t += 1.0;
+    fill();
+    tracker.update(t, reports);
+    benchmark::DoNotOptimize(tracker.estimates().data());
+  }
+}
+BENCHMARK(BM_TrackerUpdateNoisyThreeIntruders)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <deconflict/eval/sweep.hpp>
 #include <deconflict/io/encounter_model.hpp>
 #include <deconflict/io/sweep.hpp>
+#include <deconflict/sim/sensing.hpp>
 #include <deconflict/strategies/registry.hpp>
 
 #include <benchmark/benchmark.h>
@@ -16,9 +17,10 @@ namespace {
 
 using namespace deconflict;
 
-std::vector<encounters::Encounter> drawEncounters(double t_phi_s) {
+std::vector<encounters::Encounter> drawEncounters(double t_phi_s, const char* sensing = "perfect") {
   auto model = io::loadEncounterModel(std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/encounters/default.yaml");
   model.limits.t_phi_s = t_phi_s;
+  model.sensing = *sim::sensingPreset(sensing);
   std::vector<encounters::Encounter> v;
   for (std::uint64_t i = 0; i < 256; ++i) v.push_back(encounters::generateEncounter(model, 1, i));
   return v;
@@ -33,6 +35,12 @@ const std::vector<encounters::Encounter>& encounterSet() {
 // lagged rows fly them.
 const std::vector<encounters::Encounter>& laggedEncounterSet() {
   static const std::vector<encounters::Encounter> set = drawEncounters(0.5);
+  return set;
+}
+
+// The same encounters seen through adsb-poor's reports (every 2 s, 1.2 s late, noisy: the tracker's filter).
+const std::vector<encounters::Encounter>& adsbPoorEncounterSet() {
+  static const std::vector<encounters::Encounter> set = drawEncounters(0.0, "adsb-poor");
   return set;
 }
 
@@ -60,6 +68,10 @@ BENCHMARK(BM_SweepEncounterRobust);
 // es-robust with T_phi = 0.5 s: target (issue 18) at most 1.5 times BM_SweepEncounterRobust's time.
 void BM_SweepEncounterRobustLagged(benchmark::State& state) { flyWith(state, "es-robust", laggedEncounterSet()); }
 BENCHMARK(BM_SweepEncounterRobustLagged);
+
+// es-robust at adsb-poor: target (issue 18) at most 3 times BM_SweepEncounterRobust's time.
+void BM_SweepEncounterRobustAdsbPoor(benchmark::State& state) { flyWith(state, "es-robust", adsbPoorEncounterSet()); }
+BENCHMARK(BM_SweepEncounterRobustAdsbPoor);
 
 void BM_SweepEncounterNone(benchmark::State& state) { flyWith(state, "none"); }
 BENCHMARK(BM_SweepEncounterNone);
