@@ -14,8 +14,8 @@
 ///     last reports (at most `window`, none older than `max_age_s`), exact for every model that holds (two reports
 ///     give a constant turn rate to round-off, the test in tests/robust);
 ///   - noisy reports (sigma > 0): an interacting-multiple-model filter (Blom and Bar-Shalom 1988) of the same three
-///     models on the state [p, v, a] per axis (the CT model as the Wiener-acceleration oscillator da/dt = -w^2 v with
-///     w = (v x a)_z / |v_h|^2 from the model's own mean, Li and Jilkov's 3-D CT), Markov switching with a mean
+///     models on the state [p, v, a, b] per axis (b: the report's correlated position error; the CT model as the Wiener-acceleration oscillator da/dt = -w^2 v with
+///     w = (v x a)_z / |v_h|^2 from the model's own mean, within a_max / |v_h|, Li and Jilkov's 3-D CT), Markov switching with a mean
 ///     sojourn of acceleration_persistence_s, process noise from the stated physical bounds of TrackerParams, each
 ///     report filtered at the time it describes (an older report than the newest re-runs the filter from the state
 ///     before it), the estimate predicted from the newest report to the update's time. The axes are filtered
@@ -32,19 +32,22 @@
 ///
 /// Report times: a report describes its intruder at IntruderState::time_s (NaN: at the update's own time), which is
 /// earlier than the decision when the sensor has latency, and a report that is held between rare updates comes
-/// again, unchanged, at the following decisions. The fit runs on the report times; a report not newer than the
-/// track's newest is not a new measurement and adds nothing (its track stays alive). The estimate is then carried
-/// from its newest report to the update's time along each model (age_s), its sigmas growing with it, so that a
-/// prediction starts at the decision (with perfect sensing age_s = 0 and nothing is carried).
+/// again, unchanged, at the following decisions: it adds nothing (its track stays alive). A report older than the
+/// track's newest is put in its place (the fit's window stays in time order; the filter re-runs from its state after
+/// the newest report before it); one older than every report held, or older than max_age_s at its update, is stale
+/// and adds nothing. The fit's estimate is carried from its newest report to the update's time along each model
+/// (age_s), its sigmas growing with it; the filter's is each model predicted there (its covariance growing by the
+/// process noise), so that a prediction starts at the decision (with perfect sensing age_s = 0).
 ///
 /// Per-report accuracy: a report that states its own sigmas (NACp / NACv, a radar track's, a .daa SUM column) is
-/// weighed by them, the larger of its horizontal and vertical figure with the navigation sigma in quadrature;
-/// one that states nothing by the nominal sigmas of TrackerParams.
+/// weighed by them: in the fit the larger of its horizontal and vertical figure with the navigation sigma in
+/// quadrature, in the filter per axis, without the navigation sigma (which is the ownship's, not the report's: it is
+/// added to the estimate's spread, the geometry being relative); one that states nothing by the nominal sigmas of
+/// TrackerParams (which include the navigation part; the filter takes it out).
 ///
-/// Simplifications: reports are taken as independent (white noise) in the fit's weights and in the filter; a
-/// position error correlated over position_correlation_s is counted in the estimate's position sigma only (the fit:
-/// the weighted mean's true variance; the filter: the variance a white-noise filter leaves of a drifting error,
-/// see Tracker.cpp). The ownship's navigation error is taken as part of each report's (the geometry is relative).
+/// Simplifications: the fit's weights take reports as independent; a position error correlated over
+/// position_correlation_s enters the fit's position sigma only (the weighted mean's true variance), the filter as
+/// its Gauss-Markov state b. The filter's axes are independent (the cross-axis covariance is dropped).
 
 #include <deconflict/core/avoidance.hpp>
 
