@@ -5,6 +5,7 @@
 #include <deconflict/core/roots.hpp>
 
 #include <algorithm>
+#include <numbers>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -84,13 +85,82 @@ TubeRadius deviationTube(const TubeParams& tube, double s) noexcept {
 
 }  // namespace
 
-TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, double s) noexcept {
+namespace {
+
+// The filter's k-sigma part of the tube s after the update along model m (tracker.hpp: its per-axis covariance of
+// [p, v, a]): the position error p + v s + a c(s), c = 0 for CV (no acceleration), Singer's tau^2 (x + e^-x - 1)
+// for CT and CA (an acceleration error persists as long as its model: CA's fades with tau, a turn is left after a
+// mean sojourn of tau, the filter's switching); the variance of the worst axis. `c` and `dc` (its rate) are passed by the node loop, which has them tabled.
+TubeRadius filteredSigma(const MotionEstimate& e, MotionModel m, double k_sigma, double s, double c, double dc) noexcept {
+  double var = 0.0, dvar = 0.0;
+  for (const MotionEstimate::Spread& q : e.spread[static_cast<std::size_t>(m)]) {
+    const double v = q.pp + 2.0 * s * q.pv + s * s * q.vv + 2.0 * c * q.pa + 2.0 * s * c * q.va + c * c * q.aa;
+    if (v > var) {
+      var = v;
+      dvar = 2.0 * q.pv + 2.0 * s * q.vv + 2.0 * dc * q.pa + 2.0 * (c + s * dc) * q.va + 2.0 * c * dc * q.aa;
+    }
+  }
+  const double sigma = std::sqrt(var);
+  return {k_sigma * sigma, sigma > 0.0 ? k_sigma * dvar / (2.0 * sigma) : 0.0};
+}
+
+void accelerationFactor(MotionModel m, double s, double persistence_s, double& c, double& dc) noexcept {
+  switch (m) {
+    case MotionModel::kConstantVelocity:
+      c = dc = 0.0;
+      return;
+    case MotionModel::kConstantTurn:
+    case MotionModel::kConstantAcceleration: {
+      const double x = s / persistence_s, em1 = std::expm1(-x);
+      c = persistence_s * persistence_s * (x + em1);
+      dc = -persistence_s * em1;
+      return;
+    }
+  }
+  c = dc = 0.0;
+}
+
+}  // namespace
+
+double allocatedSigmaScale(double sigma_scale, double probability) noexcept {
+  // The miss budget alpha = P(|N(0, 1)| > k) of one model's tube, shared by the models: model m may miss with
+  // t_m = alpha / (M mu_m) given it is the true one, so that sum_m mu_m t_m <= alpha; k_m = the normal quantile of
+  // t_m (Newton on erfc from k, monotone and convex there: a few steps to 1e-12).
+  const double alpha = std::erfc(sigma_scale / std::numbers::sqrt2);
+  const double t = alpha / (static_cast<double>(kMotionModels) * probability);
+  if (!(t < 1.0)) return 0.0;
+  double k = sigma_scale;
+  for (int i = 0; i < 50; ++i) {
+    const double f = std::erfc(k / std::numbers::sqrt2) - t;
+    const double step = f / (std::sqrt(2.0 / std::numbers::pi) * std::exp(-0.5 * k * k));
+    k = std::max(0.0, k + step);
+    if (std::abs(step) < 1e-12) break;
+  }
+  return k;
+}
+
+TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, MotionModel m, double s) noexcept {
+  const double k = tube.sigma_scale;
+  if (e.filtered) {
+    // The filter's covariance already holds the departure up to the update: the deviation bound runs from it.
+    TubeRadius r = deviationTube(tube, s);
+    double c, dc;
+    accelerationFactor(m, s, e.acceleration_persistence_s, c, dc);
+    const TubeRadius u = filteredSigma(e, m, k, s, c, dc);
+    r.r_m += u.r_m;
+    r.rate_mps += u.rate_mps;
+    return r;
+  }
   // s after the update is age + s after the report the estimate comes from.
   TubeRadius r = deviationTube(tube, e.age_s > 0.0 ? e.age_s + s : s);
-  const double k = tube.sigma_scale;
   r.r_m += k * (e.position_sigma_m + e.velocity_sigma_mps * s + 0.5 * e.acceleration_sigma_mps2 * s * s);
   r.rate_mps += k * (e.velocity_sigma_mps + e.acceleration_sigma_mps2 * s);
   return r;
+}
+
+TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, double s) noexcept {
+  const auto most = std::max_element(e.weight.begin(), e.weight.end()) - e.weight.begin();
+  return tubeRadius(tube, e, static_cast<MotionModel>(most), s);
 }
 
 // ---- sampled paths ------------------------------------------------------------------------------------------------
@@ -159,7 +229,19 @@ void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& t
       }
       break;
   }
-  const double k = tube.sigma_scale;
+  if (e.filtered) out.tube_params.sigma_scale = allocatedSigmaScale(tube.sigma_scale, e.weight[static_cast<std::size_t>(m)]);
+  const double k = out.tube_params.sigma_scale;
+  if (e.filtered) {
+    for (std::size_t j = 0; j < nodes; ++j) {
+      const double s = static_cast<double>(j) * ds;
+      const bool accelerating = m != MotionModel::kConstantVelocity;
+      const double c = accelerating ? tables.ca_position[j] : 0.0;
+      const double dc = accelerating ? tables.ca_velocity[j] : 0.0;
+      const TubeRadius u = filteredSigma(e, m, k, s, c, dc);
+      out.tube[j] = {tables.deviation[j].r_m + u.r_m, tables.deviation[j].rate_mps + u.rate_mps};
+    }
+    return;
+  }
   for (std::size_t j = 0; j < nodes; ++j) {
     const double s = static_cast<double>(j) * ds;
     const TubeRadius dev = e.age_s > 0.0 ? deviationTube(tube, e.age_s + s) : tables.deviation[j];
@@ -182,7 +264,7 @@ Sample sampleAt(const SampledPath& own, const IntruderPrediction& b, double s) n
   Vec3 pa, va, pb, vb;
   own.at(s, pa, va);
   b.path.at(s, pb, vb);
-  const TubeRadius r = tubeRadius(b.tube_params, *b.estimate, s);
+  const TubeRadius r = tubeRadius(b.tube_params, *b.estimate, b.model, s);
   const Vec3 dp = pa - pb;
   const double d = dp.norm();
   return {d - r.r_m, dp.dot(va - vb) - r.rate_mps * d, d};
@@ -245,7 +327,7 @@ Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double 
               const double x = (u - s_j) / h;
               const Vec3 dp = p0 + x * (v0 + x * (c2 + x * c3));
               const Vec3 dv = (v0 + x * (2.0 * c2 + 3.0 * x * c3)) / h;
-              const TubeRadius r = tubeRadius(b.tube_params, *b.estimate, u);
+              const TubeRadius r = tubeRadius(b.tube_params, *b.estimate, b.model, u);
               const double d = dp.norm();
               const double f = d - r.r_m;
               if (f < best.value_m) best = {f, u};

@@ -143,8 +143,9 @@ TEST(Tracker, TracksAreKeyedByIdStartLateAndDropAfterSilence) {
 }
 
 TEST(Tracker, NoisyReportsGiveBoundedEstimatesAndHonestSigmas) {
-  // adsb-good-like noise: 15 m, 1.5 m/s. A 3 deg/s turn: the fit's turn rate stays within a few sigma, and the
-  // estimate's own sigmas are positive and shrink as the window fills.
+  // adsb-good-like noise: 15 m, 1.5 m/s. A 3 deg/s turn: the filter's turn rate stays within a few sigma, and the
+  // estimate's own sigmas are positive and below the first report's (the filter's steady state, set by its process
+  // noise, is reached within a few reports; the NEES tests check it is the right one).
   TrackerParams p;
   p.position_sigma_m = 15.0;
   p.velocity_sigma_mps = 1.5;
@@ -160,7 +161,7 @@ TEST(Tracker, NoisyReportsGiveBoundedEstimatesAndHonestSigmas) {
       s.position_m += Vec3(pn(rng), pn(rng), pn(rng));
       s.velocity_mps += Vec3(vn(rng), vn(rng), vn(rng));
       tracker.update(100.0 * trial + k, std::vector{s});
-      if (k == 1) sigma_two = tracker.estimates()[0].velocity_sigma_mps;
+      if (k == 0) sigma_two = tracker.estimates()[0].velocity_sigma_mps;
     }
     const MotionEstimate& e = tracker.estimates()[0];
     EXPECT_GT(e.position_sigma_m, 0.0);
@@ -208,9 +209,11 @@ TEST(Tracker, StatedReportAccuracyReplacesTheNominal) {
   TrackerParams with_nav = other;
   with_nav.nav_position_sigma_m = 9.0;
   with_nav.nav_velocity_sigma_mps = 0.8;
-  TrackerParams nominal_nav;
+  TrackerParams nominal_nav;  // a nominal includes the navigation part (EsRobustParams::fromContext)
   nominal_nav.position_sigma_m = std::hypot(15.0, 9.0);
   nominal_nav.velocity_sigma_mps = std::hypot(1.5, 0.8);
+  nominal_nav.nav_position_sigma_m = 9.0;
+  nominal_nav.nav_velocity_sigma_mps = 0.8;
   const double nan = std::nan("");
   for (std::uint64_t seed = 1; seed <= 50; ++seed) {
     Tracker a(nominal, 1), b(other, 1), c(other, 1), d(with_nav, 1), e(nominal_nav, 1);
@@ -227,8 +230,9 @@ TEST(Tracker, StatedReportAccuracyReplacesTheNominal) {
       EXPECT_NEAR(x->acceleration_sigma_mps2, y->acceleration_sigma_mps2, 1e-9);
       for (std::size_t k = 0; k < kMotionModels; ++k) EXPECT_NEAR(x->weight[k], y->weight[k], 1e-9);
     }
-    // Stating nothing leaves the nominal 80 m / 6 m/s: a wider estimate than the stated 15 m / 1.5 m/s.
-    EXPECT_GT(silent.velocity_sigma_mps, 3.0 * stated.velocity_sigma_mps);
+    // Stating nothing leaves the nominal 80 m / 6 m/s: a wider estimate than the stated 15 m / 1.5 m/s (by less
+    // than the reports' ratio of 4: the filter's process noise is the same in both).
+    EXPECT_GT(silent.velocity_sigma_mps, 2.0 * stated.velocity_sigma_mps);
   }
 }
 
@@ -304,6 +308,75 @@ TEST(Tracker, CorrelatedPositionErrorsKeepThePositionSigmaHonest) {
   EXPECT_GT(honest, 0.9);
   EXPECT_LT(honest, 1.1);
   EXPECT_GT(meanNormalisedSquare(0.0), 3.0);
+}
+
+// Noisy reports of a turning intruder, each describing t = k (stating 15 m and 1.5 m/s), for the filter's tests.
+core::IntruderState noisyReport(const model::IntruderMotion& m, int k, std::mt19937_64& rng) {
+  std::normal_distribution<double> pn(0.0, 15.0), vn(0.0, 1.5);
+  core::IntruderState s = report(m, k, 0);
+  s.position_m += Vec3(pn(rng), pn(rng), pn(rng));
+  s.velocity_mps += Vec3(vn(rng), vn(rng), vn(rng));
+  s.time_s = k;
+  s.position_sigma_h_m = s.position_sigma_v_m = 15.0;
+  s.velocity_sigma_h_mps = s.velocity_sigma_v_mps = 1.5;
+  return s;
+}
+
+void expectSameEstimate(const MotionEstimate& a, const MotionEstimate& b, std::uint64_t seed) {
+  EXPECT_NEAR((a.position_m - b.position_m).norm(), 0.0, 1e-9) << "seed " << seed;
+  EXPECT_NEAR((a.velocity_mps - b.velocity_mps).norm(), 0.0, 1e-9) << "seed " << seed;
+  EXPECT_NEAR(a.turn_rate_rad_s, b.turn_rate_rad_s, 1e-12) << "seed " << seed;
+  EXPECT_NEAR(a.position_sigma_m, b.position_sigma_m, 1e-9) << "seed " << seed;
+  for (std::size_t k = 0; k < kMotionModels; ++k) EXPECT_NEAR(a.weight[k], b.weight[k], 1e-12) << "seed " << seed;
+  EXPECT_EQ(a.reports, b.reports);
+}
+
+// A report that arrives after a newer one is filtered at the time it describes: the filter re-runs from its state
+// before that time, and the estimate is the one of the reports received in order (200 seeds).
+TEST(Tracker, AnOutOfOrderReportIsFilteredAtTheTimeItDescribes) {
+  const model::IntruderMotion m = turning(degToRad(3.0));
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::vector<core::IntruderState> r;
+    for (int k = 0; k < 8; ++k) r.push_back(noisyReport(m, k, rng));
+    Tracker in_order(TrackerParams{}, 1), late(TrackerParams{}, 1);
+    for (int k = 0; k < 8; ++k) in_order.update(k + 0.25, std::vector{r[static_cast<std::size_t>(k)]});
+    for (int k = 0; k < 8; ++k) {
+      if (k == 4) continue;  // report 4 comes after report 5
+      late.update(k + 0.25, std::vector{r[static_cast<std::size_t>(k)]});
+      if (k == 5) late.update(5.5, std::vector{r[4]});
+    }
+    ASSERT_TRUE(late.estimates()[0].filtered);
+    expectSameEstimate(late.estimates()[0], in_order.estimates()[0], seed);
+  }
+}
+
+// A report older than max_age_s at its update is stale: it adds nothing (its track stays alive); a report older
+// than every report held cannot be placed and adds nothing either.
+TEST(Tracker, StaleReportsAddNothing) {
+  const model::IntruderMotion m = turning(degToRad(2.0));
+  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::vector<core::IntruderState> r;
+    for (int k = 0; k < 20; ++k) r.push_back(noisyReport(m, k, rng));
+    TrackerParams p;
+    p.window = 3;
+    Tracker clean(p, 1), stale(p, 1);
+    for (int k = 10; k < 16; ++k) {
+      clean.update(k, std::vector{r[static_cast<std::size_t>(k)]});
+      stale.update(k, std::vector{r[static_cast<std::size_t>(k)]});
+    }
+    core::IntruderState old = r[2];  // 14 s old at t = 16 (max_age_s = 6)
+    old.time_s = 2.0;
+    stale.update(16.0, std::vector{old});
+    clean.update(16.0, std::vector<core::IntruderState>{});
+    ASSERT_NE(stale.find(0), nullptr);
+    expectSameEstimate(*stale.find(0), *clean.find(0), seed);
+    core::IntruderState older = r[11];  // older than the 3 held (13, 14, 15), within max_age_s
+    stale.update(16.5, std::vector{older});
+    clean.update(16.5, std::vector<core::IntruderState>{});
+    expectSameEstimate(*stale.find(0), *clean.find(0), seed);
+  }
 }
 
 TEST(Tracker, BadInputThrowsNamingIt) {
