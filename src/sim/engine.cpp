@@ -39,6 +39,10 @@ constexpr double kWholeStepsTolerance = 1e-9;
 // one interval (at most t_sam, 1 s by default) the model changes speed by at most its acceleration limit (5 m/s
 // against 40 m/s and more) and a scripted intruder by its own acceleration, so 25 % covers both with room.
 constexpr double kSpeedMargin = 1.25;
+// Up to this many aircraft a decision's neighbours are found by a scan of the snapshot rather than the spatial index:
+// the same neighbours (the same squared distances tested against the same radius), without building the index at
+// each sample (27 cells probed per query and a counting sort per build cost more than a few dozen distances).
+constexpr std::size_t kScanNeighboursUpTo = 32;
 
 // R . V_rel: its sign is the sign of the range rate.
 double rangeRateTimesRange(const Vec3& own_p, const Vec3& own_v, const Vec3& b_p, const Vec3& b_v) noexcept {
@@ -209,6 +213,7 @@ class TrafficRun {
   void decide(std::size_t v, double t, long sample);
   void pairs(double t, bool first, double reach_m);
   bool needGrid(bool at_sample) const noexcept;
+  bool scanNeighbours() const noexcept { return n_ <= kScanNeighboursUpTo; }
 
   const Traffic& traffic_;
   IntegrationPolicy policy_;
@@ -323,7 +328,7 @@ TrafficRun::TrafficRun(const Traffic& traffic, const IntegrationPolicy& policy,
       g.node.command = &commands_[v];
     }
   }
-  if (pair_range_m_ > 0.0 || max_radius_m_ > 0.0) grid_.emplace(n_);
+  if (pair_range_m_ > 0.0 || (max_radius_m_ > 0.0 && !scanNeighbours())) grid_.emplace(n_);
   if (traffic.threads < 0) {
     detail::throwPrecondition(kFn, "threads = " + std::to_string(traffic.threads) + " must be >= 0");
   }
@@ -367,7 +372,7 @@ void TrafficRun::snapshot(double t) {
 }
 
 bool TrafficRun::needGrid(bool at_sample) const noexcept {
-  return grid_.has_value() && (pair_range_m_ > 0.0 || (at_sample && max_radius_m_ > 0.0));
+  return grid_.has_value() && (pair_range_m_ > 0.0 || (at_sample && max_radius_m_ > 0.0 && !scanNeighbours()));
 }
 
 // Aircraft v's own observers: its view of every other aircraft and the closest approaches since the last node.
@@ -376,26 +381,25 @@ void TrafficRun::ownObserversBefore(std::size_t v, double t, bool first) {
   const Vec3& p = position_[v];
   g.node.nearest = -1;
   g.node.nearest_m = kInfinity;
+  // One pass: the node's view of aircraft a, then a closest approach since the last observed node (the range rate
+  // went from closing to opening). An approach's observers read none of the node's view.
   for (std::size_t a = 0, i = 0; a < n_; ++a) {
     if (a == v) continue;
+    const bool here = present(a, t);
     g.all[i].position_m = position_[a];
     g.all[i].velocity_mps = velocity_[a];
-    g.distance[i] = present(a, t) ? (position_[a] - p).norm() : kInfinity;
+    g.distance[i] = here ? (position_[a] - p).norm() : kInfinity;
     if (g.distance[i] < g.node.nearest_m) {
       g.node.nearest_m = g.distance[i];
       g.node.nearest = static_cast<int>(i);
     }
     ++i;
-  }
-  if (first) return;
-  // A closest approach since the last observed node: the range rate went from closing to opening.
-  for (std::size_t a = 0; a < n_; ++a) {
-    if (a == v) continue;
+    if (first) continue;
     const double g0 = rangeRateTimesRange(previous_position_[v], previous_velocity_[v], previous_position_[a],
                                           previous_velocity_[a]);
     const double g1 = rangeRateTimesRange(p, velocity_[v], position_[a], velocity_[a]);
     if (!(g0 < 0.0 && g1 > 0.0)) continue;
-    if (!(present(a, previous_t_) && present(a, t))) continue;  // no closest approach across an absence
+    if (!(present(a, previous_t_) && here)) continue;  // no closest approach across an absence
     const Approach c = refineApproach(mover(v), mover(a), policy_.step_s, previous_t_, t - previous_t_, wind_, g0, g1);
     const ApproachView view{othersId(a, v), previous_t_ + c.u, c.distance_m, sample_, &decisions_[v]};
     for (Observer* o : traffic_.equipped[v].observers) o->onApproach(view);
@@ -411,8 +415,9 @@ void TrafficRun::decide(std::size_t v, double t, long sample) {
     for (std::size_t a = 0; a < n_ && g.near.size() < cap; ++a)
       if (a != v && present(a, t)) g.near.push_back({static_cast<std::uint32_t>(a), 0.0});
   } else {
-    // The nearest `cap` within the radius: a max-heap on "nearer" once full.
-    grid_->forEachWithin(p, g.radius_m, [&](std::uint32_t a, double d2) {
+    // The nearest `cap` within the radius: a max-heap on "nearer" once full (the nearest `cap` under a total order
+    // are one set, whatever the order they are offered in).
+    const auto offer = [&](std::uint32_t a, double d2) {
       if (a == v || cap == 0 || !present(a, t)) return;
       const Neighbour x{a, d2};
       if (g.near.size() < cap) {
@@ -423,7 +428,17 @@ void TrafficRun::decide(std::size_t v, double t, long sample) {
         g.near.back() = x;
         std::push_heap(g.near.begin(), g.near.end(), nearer);
       }
-    });
+    };
+    if (scanNeighbours()) {
+      // The index's own test: |points[j] - p|^2 <= r^2.
+      const double r2 = g.radius_m * g.radius_m;
+      for (std::size_t a = 0; a < n_; ++a) {
+        const double d2 = (position_[a] - p).squaredNorm();
+        if (d2 <= r2) offer(static_cast<std::uint32_t>(a), d2);
+      }
+    } else {
+      grid_->forEachWithin(p, g.radius_m, offer);
+    }
     std::sort(g.near.begin(), g.near.end(),
               [](const Neighbour& x, const Neighbour& y) { return x.index < y.index; });
   }
@@ -435,7 +450,7 @@ void TrafficRun::decide(std::size_t v, double t, long sample) {
     b.velocity_mps = velocity_[x.index];
     b.id = othersId(x.index, v);
     // A recorded intruder's report states the accuracy its record carried (.daa SUM columns); NaN otherwise.
-    if (x.index >= e_) statedAccuracy(scripted(x.index), t, b);
+    if (x.index >= e_ && !scripted(x.index).record_uncertainty.empty()) statedAccuracy(scripted(x.index), t, b);
     g.seen.push_back(b);
   }
 
