@@ -77,14 +77,31 @@ class GoalReach {
     r_min_ = v_h / turn_rate_max_rad_s;
     const double heading = headingOf(own.velocity_mps);
     left_ = Eigen::Vector2d(-std::sin(heading), std::cos(heading));
+    speed_ = own.velocity_mps.norm();
   }
   bool operator()(const Vec3& point_m) const noexcept {
+    double depth_m = 0.0;
+    return reachable(point_m, depth_m);
+  }
+  // The same test; when the point is behind or inside a turn circle, depth_m is how far it would have to move to
+  // leave that region (how far behind the ownship's abeam plane, how deep inside the circle): a point within that
+  // distance of it is unreachable too. 0 when the point is reachable or only too steep.
+  bool reachable(const Vec3& point_m, double& depth_m) const noexcept {
+    depth_m = 0.0;
     const Vec3 d = point_m - own_.position_m;
-    if (d.dot(own_.velocity_mps) <= 0.0) return false;  // not ahead
+    const double along = d.dot(own_.velocity_mps);
+    if (along <= 0.0) {  // not ahead
+      depth_m = -along / speed_;
+      return false;
+    }
     // Outside both minimum-radius turn circles (centres r_min to the left and to the right); tested before the
     // elevation, whose atan2 is the dearer test.
     const Eigen::Vector2d p(d.x(), d.y());
-    if (!((p - r_min_ * left_).norm() > r_min_ && (p + r_min_ * left_).norm() > r_min_)) return false;
+    const double to_left = (p - r_min_ * left_).norm(), to_right = (p + r_min_ * left_).norm();
+    if (!(to_left > r_min_ && to_right > r_min_)) {
+      depth_m = r_min_ - std::min(to_left, to_right);
+      return false;
+    }
     const double elevation = elevationOf(d);
     return !(elevation > climb_max_ || elevation < -dive_max_);
   }
@@ -93,6 +110,7 @@ class GoalReach {
   const OwnshipState& own_;
   double climb_max_, dive_max_;
   double r_min_ = 0.0;
+  double speed_ = 0.0;
   Eigen::Vector2d left_ = Eigen::Vector2d::Zero();
 };
 
@@ -106,23 +124,33 @@ bool isReachableGoal(const OwnshipState& own, const Vec3& point_m, double turn_r
 int selectApproachGoal(const OwnshipState& own, const PlannedPath& plan, double t0_s, double t_sam_s, int count,
                        double turn_rate_max_rad_s, double climb_max_rad, double dive_max_rad) noexcept {
   const GoalReach reachable(own, turn_rate_max_rad_s, climb_max_rad, dive_max_rad);
-  // A pruning that keeps the answer: a closed-form plan moves |V| t_sam between its points, so while the last
-  // point computed, at distance d_k, minus that much per point since exceeds the best distance so far, a point can
-  // be neither nearer nor chosen, whether reachable or not. The margin (1e-6 m and 1e-9 relative) is far above
-  // the round-off of these distances. A recorded plan's speed varies: every point of it is computed.
+  // Two prunings that keep the answer: a closed-form plan moves at most |V| t_sam between its points, so
+  // - while the last point computed, at distance d_k, minus that much per point since exceeds the best distance so
+  //   far, a point can be neither nearer nor chosen, whether reachable or not;
+  // - while the last point computed was behind the ownship or inside a turn circle by more than that much per point
+  //   since, a point is still there: unreachable (the scan from a recovery's start runs through the points the
+  //   ownship has passed).
+  // The margin (1e-6 m and 1e-9 relative) is far above the round-off of these distances. A recorded plan's speed
+  // varies: every point of it is computed.
   const double spacing_m = plan.recorded() ? 0.0 : plan.speed() * t_sam_s;
   int best = -1;
   double best_dist = std::numeric_limits<double>::infinity();  // squared
   double skip_above_m = std::numeric_limits<double>::infinity();
-  double last_m = 0.0;
+  double last_m = 0.0, unreachable_within_m = 0.0;
   int last = 0;
   for (int n = 0; n < count; ++n) {
-    if (spacing_m > 0.0 && last_m - spacing_m * (n - last) > skip_above_m) continue;
+    if (spacing_m > 0.0 && (last_m - spacing_m * (n - last) > skip_above_m ||
+                            spacing_m * (n - last) < unreachable_within_m)) {
+      continue;
+    }
     const Vec3 p = plan.positionAt(t0_s + n * t_sam_s);
     const double dist = (p - own.position_m).squaredNorm();
     last_m = std::sqrt(dist);
     last = n;
-    if (!reachable(p)) continue;
+    double depth_m = 0.0;
+    const bool ok = reachable.reachable(p, depth_m);
+    unreachable_within_m = depth_m * (1.0 - 1e-9) - 1e-6 - 1e-9 * last_m;
+    if (!ok) continue;
     if (dist < best_dist) {
       best_dist = dist;
       best = n;

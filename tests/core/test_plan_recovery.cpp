@@ -225,7 +225,8 @@ TEST(ApproachGoal, SameIndexAsAScanOfEveryPointOverSeededStates) {
     const double t_own = 50.0 * std::abs(u(rng));
     const Vec3 offset = Vec3(u(rng), u(rng), 0.2 * u(rng)) * 3000.0 * std::abs(u(rng));
     const OwnshipState own{plan.at(t_own).position_m + offset, velocityFrom(50, kPi * u(rng), 0.3 * u(rng))};
-    const double t0 = t_own - 30.0 * std::abs(u(rng));
+    // A quarter start far behind the ownship (the scan from a recovery's start after a long avoidance).
+    const double t0 = t_own - (k % 4 == 1 ? 400.0 : 30.0) * std::abs(u(rng));
     const double t_sam = k % 2 == 0 ? 1.0 : 0.37;
     const int count = 1 + static_cast<int>(600.0 * std::abs(u(rng)));
     const double turn_max = degToRad(10), climb = degToRad(30), dive = degToRad(25);
