@@ -168,6 +168,11 @@ PlanSample PlannedPath::at(double t_s) const noexcept {
   return s;
 }
 
+double PlannedPath::elevationAt(double t_s) const noexcept {
+  if (route_ || records_) return at(t_s).elevation_rad;
+  return elevation_;
+}
+
 Vec3 PlannedPath::positionAt(double t_s) const noexcept {
   if (records_) return recordedAt(*records_, t_s).position_m;
   const double v_h = horizontal_speed_;

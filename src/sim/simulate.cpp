@@ -161,7 +161,7 @@ void CostObserver::onDecision(const DecisionView& d) {
   }
   if (out.phase != core::Phase::kNominal) cost_.time_off_plan_s += t_sam_s_;
   cost_.turn_effort_deg += radToDeg(std::abs(c.turn_rate_applied_rad_s - plan_.headingRate()) * t_sam_s_);
-  cost_.elevation_effort_deg_s += radToDeg(std::abs(c.elevation_applied_rad - plan_.at(t).elevation_rad) * t_sam_s_);
+  cost_.elevation_effort_deg_s += radToDeg(std::abs(c.elevation_applied_rad - plan_.elevationAt(t)) * t_sam_s_);
 }
 
 void CostObserver::onNode(const NodeView& node) {

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
@@ -145,6 +146,31 @@ TEST(RecordedPlannedPath, FollowsTheRecordedHelixBetweenRecords) {
   // returnVelocity works on the recorded plan as on the helix: on the plan it is the next planned velocity.
   const Vec3 on = recorded.at(10.0).position_m;
   EXPECT_NEAR((recorded.returnVelocity(10.0, 1.0, on, 0.2) - recorded.at(11.0).velocity_mps).norm(), 0.0, 1e-12);
+}
+
+// elevationAt is at()'s elevation bit for bit: helices, lines, a climbing route and a recorded plan, at seeded times
+// and at infinite and NaN times.
+TEST(PlannedPath, ElevationAtIsAtsElevationBitForBitOverSeededPlansAndTimes) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<PlannedPath> plans;
+  for (int k = 0; k < 20; ++k)
+    plans.emplace_back(Vec3(0, 0, 500), Vec3(40 + 20 * u(rng), 10 * u(rng), 5 * u(rng)), k % 3 == 0 ? 0.0 : 0.1 * u(rng));
+  plans.push_back(PlannedPath::route(Vec3(0, 0, 0), {Vec3(300, 400, 0), Vec3(300, 400, 120), Vec3(0, 0, 50)}, 50.0));
+  const std::vector<TimedState> records = helixRecords(PlannedPath(Vec3(0, 0, 1000), Vec3(55, 0, 3), 0.05), 1.0, 60.0);
+  plans.emplace_back(records);
+  int checked = 0;
+  for (const PlannedPath& plan : plans) {
+    std::vector<double> times{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                              std::numeric_limits<double>::quiet_NaN(), 0.0, -0.0};
+    for (int k = 0; k < 200; ++k) times.push_back(100.0 * u(rng));
+    for (double t : times) {
+      const double a = plan.at(t).elevation_rad, b = plan.elevationAt(t);
+      ASSERT_TRUE(std::memcmp(&a, &b, sizeof a) == 0) << t;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 22 * 205);
 }
 
 TEST(RecordedPlannedPath, BadRecordsThrowNamingTheRecord) {

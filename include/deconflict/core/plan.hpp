@@ -61,6 +61,8 @@ class PlannedPath {
   PlanSample at(double t_s) const noexcept;
   /// at(t).position_m, without the velocity's trigonometry. No allocation.
   Vec3 positionAt(double t_s) const noexcept;
+  /// at(t_s).elevation_rad, the same bits, without the rest of the sample (a constant for the helix).
+  double elevationAt(double t_s) const noexcept;
 
   /// The planned positions and velocities at t0 + k ds, k = 0 .. positions.size() - 1 (both spans the same size):
   /// at() at every node, the helix by a rotation recurrence (no trigonometry per node; it agrees with at() to a few
