@@ -174,6 +174,7 @@ double PlannedPath::elevationAt(double t_s) const noexcept {
 }
 
 Vec3 PlannedPath::positionAt(double t_s) const noexcept {
+  if (route_) return routeAt(t_s).position_m;
   if (records_) return recordedAt(*records_, t_s).position_m;
   const double v_h = horizontal_speed_;
   if (heading_rate_ == 0.0 && heading0_ != 0.0) {

@@ -148,9 +148,9 @@ TEST(RecordedPlannedPath, FollowsTheRecordedHelixBetweenRecords) {
   EXPECT_NEAR((recorded.returnVelocity(10.0, 1.0, on, 0.2) - recorded.at(11.0).velocity_mps).norm(), 0.0, 1e-12);
 }
 
-// elevationAt is at()'s elevation bit for bit: helices, lines, a climbing route and a recorded plan, at seeded times
-// and at infinite and NaN times.
-TEST(PlannedPath, ElevationAtIsAtsElevationBitForBitOverSeededPlansAndTimes) {
+// elevationAt and positionAt are at()'s elevation and position bit for bit: helices, lines, a climbing route with a
+// turn (past its first leg too) and a recorded plan, at seeded times and at infinite and NaN times.
+TEST(PlannedPath, ElevationAtAndPositionAtAreAtsBitForBitOverSeededPlansAndTimes) {
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<PlannedPath> plans;
@@ -167,6 +167,8 @@ TEST(PlannedPath, ElevationAtIsAtsElevationBitForBitOverSeededPlansAndTimes) {
     for (double t : times) {
       const double a = plan.at(t).elevation_rad, b = plan.elevationAt(t);
       ASSERT_TRUE(std::memcmp(&a, &b, sizeof a) == 0) << t;
+      const Vec3 p = plan.at(t).position_m, q = plan.positionAt(t);
+      ASSERT_TRUE(std::memcmp(p.data(), q.data(), sizeof(double) * 3) == 0) << t << " " << plan.isRoute();
       ++checked;
     }
   }
