@@ -167,7 +167,7 @@ void CostObserver::onDecision(const DecisionView& d) {
 void CostObserver::onNode(const NodeView& node) {
   const Vec3& p = node.own->state().position_m;
   cost_.max_path_deviation_m =
-      std::max(cost_.max_path_deviation_m, (p - node.pilot->plannedAt(node.t_s).position_m).norm());
+      std::max(cost_.max_path_deviation_m, (p - node.pilot->plannedPositionAt(node.t_s)).norm());
   // Warm-started from the last node's abeam time: exact for a line, one Newton iteration for a helix at run's 10-ms
   // nodes (a few at the sweep's 1-s nodes); up to eight where the ownship is nearly a turn radius inside the turn,
   // where "the nearest point of the path" stops being one point.
@@ -202,7 +202,7 @@ void TraceObserver::onNode(const NodeView& node) {
   row.mode = last.mode;
   row.status = last.status;
   row.command = *node.command;
-  row.planned_position_m = node.pilot->plannedAt(node.t_s).position_m;
+  row.planned_position_m = node.pilot->plannedPositionAt(node.t_s);
   row.alert_level = alerts_ ? alerts_->level() : 0;
   sink_.write(row);
   for (std::size_t i = 0; i < node.intruders.size(); ++i) {

@@ -11,6 +11,7 @@
 #include <memory>
 #include <atomic>
 #include <cstdlib>
+#include <cstring>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -88,6 +89,25 @@ TEST(EveryStrategy, NoNanOnDegenerateStates) {
       }
     }
   }
+}
+
+// Every strategy's plannedPositionAt (what the cost and trace observers read at every node) is its plannedAt's
+// position bit for bit, through its avoidance and re-timing: states flown against a head-on intruder, every name.
+TEST(EveryStrategy, PlannedPositionIsThePlannedSamplesPositionBitForBit) {
+  int checked = 0;
+  for (const std::string_view name : strategyNames()) {
+    auto s = makeStrategy(name, testing::context(Vec3::Zero(), Vec3(51.5, 0, 0), 1));
+    const std::vector<core::IntruderState> b{{Vec3(3000, 40, 0), Vec3(-51.5, 0, 0)}};
+    for (int k = 0; k < 60; ++k) {
+      (void)s->decide(testing::input(k, Vec3(51.5 * k, 0, 0), Vec3(51.5, 0, 0), b));
+      for (const double t : {k - 0.5, k + 0.0, k + 0.25, 1e3 * k}) {
+        const Vec3 p = s->plannedAt(t).position_m, q = s->plannedPositionAt(t);
+        ASSERT_TRUE(std::memcmp(p.data(), q.data(), sizeof(double) * 3) == 0) << name << " t = " << t;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, static_cast<int>(strategyNames().size()) * 60 * 4);
 }
 
 void expectNoAllocation(const char* name) {

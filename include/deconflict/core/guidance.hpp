@@ -73,6 +73,8 @@ class Guidance {
   const PlannedPath& plan() const noexcept { return plan_; }
   /// Planned position the UAV should be at, at simulation time t_s (with the current re-timing).
   PlanSample plannedAt(double t_s) const noexcept { return plan_.at(t_s - plan_offset_s_); }
+  /// plannedAt(t_s).position_m, the same bits (PlannedPath::positionAt).
+  Vec3 plannedPositionAt(double t_s) const noexcept { return plan_.positionAt(t_s - plan_offset_s_); }
   /// The last decision's per-intruder assessments and priority order.
   std::span<const IntruderAssessment> assessments() const noexcept { return assessments_; }
   std::span<const int> priority() const noexcept { return {priority_.data(), priority_count_}; }

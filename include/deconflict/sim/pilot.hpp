@@ -16,6 +16,9 @@ class Pilot {
   virtual core::StrategyOutput decide(const core::StrategyInput& input) = 0;
   /// Where the pilot believes the plan puts the UAV at time t (for path-deviation metrics and the trace).
   virtual core::PlanSample plannedAt(double t_s) const noexcept = 0;
+  /// plannedAt(t_s).position_m, the same bits; a pilot overrides it where the position costs less than the sample
+  /// (the observers of every node read only the position).
+  virtual Vec3 plannedPositionAt(double t_s) const noexcept { return plannedAt(t_s).position_m; }
   /// A bound that is given the truth (the clairvoyant bound): the engine then passes the true states, whatever the
   /// flight's sensing. Every real strategy sees reports.
   virtual bool readsTruth() const noexcept { return false; }

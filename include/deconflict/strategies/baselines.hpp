@@ -65,6 +65,7 @@ class FftcStrategy final : public Strategy {
   ParameterList parameters() const override { return params_.list(); }
   core::StrategyOutput decide(const core::StrategyInput& input) override;
   core::PlanSample plannedAt(double t_s) const noexcept override { return plan_.at(t_s); }
+  Vec3 plannedPositionAt(double t_s) const noexcept override { return plan_.positionAt(t_s); }
   const FftcParams& params() const noexcept { return params_; }
 
  private:
@@ -118,6 +119,7 @@ class DapfStrategy final : public Strategy {
   ParameterList parameters() const override { return params_.list(); }
   core::StrategyOutput decide(const core::StrategyInput& input) override;
   core::PlanSample plannedAt(double t_s) const noexcept override { return plan_.at(t_s); }
+  Vec3 plannedPositionAt(double t_s) const noexcept override { return plan_.positionAt(t_s); }
   const DapfParams& params() const noexcept { return params_; }
 
  private:
@@ -175,6 +177,7 @@ class OrcaStrategy final : public Strategy {
   ParameterList parameters() const override { return params_.list(); }
   core::StrategyOutput decide(const core::StrategyInput& input) override;
   core::PlanSample plannedAt(double t_s) const noexcept override { return plan_.at(t_s); }
+  Vec3 plannedPositionAt(double t_s) const noexcept override { return plan_.positionAt(t_s); }
   const OrcaParams& params() const noexcept { return params_; }
 
  private:
@@ -216,6 +219,7 @@ class MvpStrategy final : public Strategy {
   ParameterList parameters() const override { return params_.list(); }
   core::StrategyOutput decide(const core::StrategyInput& input) override;
   core::PlanSample plannedAt(double t_s) const noexcept override { return plan_.at(t_s); }
+  Vec3 plannedPositionAt(double t_s) const noexcept override { return plan_.positionAt(t_s); }
   const MvpParams& params() const noexcept { return params_; }
 
  private:

@@ -16,6 +16,7 @@ class EsStrategy final : public Strategy {
   ParameterList parameters() const override { return {}; }
   core::StrategyOutput decide(const core::StrategyInput& input) override;
   core::PlanSample plannedAt(double t_s) const noexcept override { return guidance_.plannedAt(t_s); }
+  Vec3 plannedPositionAt(double t_s) const noexcept override { return guidance_.plannedPositionAt(t_s); }
   /// The last decision in full: ES's success diagnostics (docs/design.md section 4.7) and the most urgent intruder.
   const core::GuidanceOutput& last() const noexcept { return last_; }
 
@@ -33,6 +34,7 @@ class PlanFollower final : public Strategy {
   ParameterList parameters() const override { return {}; }
   core::StrategyOutput decide(const core::StrategyInput& input) override;
   core::PlanSample plannedAt(double t_s) const noexcept override { return plan_.at(t_s); }
+  Vec3 plannedPositionAt(double t_s) const noexcept override { return plan_.positionAt(t_s); }
 
  private:
   core::PlannedPath plan_;

@@ -61,6 +61,7 @@ class EsRobustStrategy final : public Strategy {
   /// The plan as the tracking law re-times it (the point abeam the ownship at the last decision; ES re-times only
   /// when a recovery starts): the reference of the path-deviation metric.
   core::PlanSample plannedAt(double t_s) const noexcept override { return plan_.at(t_s - plan_offset_s_); }
+  Vec3 plannedPositionAt(double t_s) const noexcept override { return plan_.positionAt(t_s - plan_offset_s_); }
 
   const EsRobustParams& params() const noexcept { return params_; }
   const robust::Tracker& tracker() const noexcept { return tracker_; }
