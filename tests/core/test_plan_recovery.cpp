@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
@@ -147,6 +148,33 @@ TEST(RecordedPlannedPath, FollowsTheRecordedHelixBetweenRecords) {
   EXPECT_NEAR((recorded.returnVelocity(10.0, 1.0, on, 0.2) - recorded.at(11.0).velocity_mps).norm(), 0.0, 1e-12);
 }
 
+// elevationAt and positionAt are at()'s elevation and position bit for bit: helices, lines, a climbing route with a
+// turn (past its first leg too) and a recorded plan, at seeded times and at infinite and NaN times.
+TEST(PlannedPath, ElevationAtAndPositionAtAreAtsBitForBitOverSeededPlansAndTimes) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<PlannedPath> plans;
+  for (int k = 0; k < 20; ++k)
+    plans.emplace_back(Vec3(0, 0, 500), Vec3(40 + 20 * u(rng), 10 * u(rng), 5 * u(rng)), k % 3 == 0 ? 0.0 : 0.1 * u(rng));
+  plans.push_back(PlannedPath::route(Vec3(0, 0, 0), {Vec3(300, 400, 0), Vec3(300, 400, 120), Vec3(0, 0, 50)}, 50.0));
+  const std::vector<TimedState> records = helixRecords(PlannedPath(Vec3(0, 0, 1000), Vec3(55, 0, 3), 0.05), 1.0, 60.0);
+  plans.emplace_back(records);
+  int checked = 0;
+  for (const PlannedPath& plan : plans) {
+    std::vector<double> times{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                              std::numeric_limits<double>::quiet_NaN(), 0.0, -0.0};
+    for (int k = 0; k < 200; ++k) times.push_back(100.0 * u(rng));
+    for (double t : times) {
+      const double a = plan.at(t).elevation_rad, b = plan.elevationAt(t);
+      ASSERT_TRUE(std::memcmp(&a, &b, sizeof a) == 0) << t;
+      const Vec3 p = plan.at(t).position_m, q = plan.positionAt(t);
+      ASSERT_TRUE(std::memcmp(p.data(), q.data(), sizeof(double) * 3) == 0) << t << " " << plan.isRoute();
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 22 * 205);
+}
+
 TEST(RecordedPlannedPath, BadRecordsThrowNamingTheRecord) {
   const auto message = [](std::vector<TimedState> records) -> std::string {
     try {
@@ -225,7 +253,8 @@ TEST(ApproachGoal, SameIndexAsAScanOfEveryPointOverSeededStates) {
     const double t_own = 50.0 * std::abs(u(rng));
     const Vec3 offset = Vec3(u(rng), u(rng), 0.2 * u(rng)) * 3000.0 * std::abs(u(rng));
     const OwnshipState own{plan.at(t_own).position_m + offset, velocityFrom(50, kPi * u(rng), 0.3 * u(rng))};
-    const double t0 = t_own - 30.0 * std::abs(u(rng));
+    // A quarter start far behind the ownship (the scan from a recovery's start after a long avoidance).
+    const double t0 = t_own - (k % 4 == 1 ? 400.0 : 30.0) * std::abs(u(rng));
     const double t_sam = k % 2 == 0 ? 1.0 : 0.37;
     const int count = 1 + static_cast<int>(600.0 * std::abs(u(rng)));
     const double turn_max = degToRad(10), climb = degToRad(30), dive = degToRad(25);
