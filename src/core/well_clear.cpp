@@ -185,4 +185,73 @@ std::optional<double> WellClearVolume::entryTime(const Vec3& s, const Vec3& v, d
   return first;
 }
 
+double WellClearVolume::ratio(const Vec3& s, const Vec3& v) const noexcept {
+  switch (kind) {
+    case VolumeKind::kSphere: return s.norm() / radius_m;
+    case VolumeKind::kCylinder: return std::max(std::hypot(s.x(), s.y()) / dthr_m, std::abs(s.z()) / zthr_m);
+    case VolumeKind::kDo365: {
+      const double r = std::hypot(s.x(), s.y());
+      const double sv = s.x() * v.x() + s.y() * v.y();
+      double d2 = dmod_m * dmod_m;
+      if (sv < 0.0) {
+        const double vv = v.x() * v.x() + v.y() * v.y();
+        const double t_cpa = -sv / vv;
+        if (std::hypot(s.x() + t_cpa * v.x(), s.y() + t_cpa * v.y()) <= hmd_m) d2 += tthr_s * -sv;
+      }
+      const double z = s.z() * v.z() <= 0.0 ? std::max(zthr_m, std::abs(v.z()) * tcoa_s) : zthr_m;
+      return std::max(r / std::sqrt(d2), std::abs(s.z()) / z);
+    }
+  }
+  return kInf;
+}
+
+WellClearVolume::RatioMinimum WellClearVolume::minimumRatio(const Vec3& s, const Vec3& v, double duration_s) const noexcept {
+  RatioMinimum best{ratio(s, v), 0.0};
+  const auto consider = [&](double t) {
+    if (!(t > 0.0 && t <= duration_s)) return;  // 0 is the start, already in; NaN and out of range dropped
+    const double q = ratio(s + v * t, v);
+    if (q < best.ratio) best = {q, t};
+  };
+  consider(duration_s);
+  const double vv = v.x() * v.x() + v.y() * v.y(), sv = s.x() * v.x() + s.y() * v.y();
+  if (vv >= kMinRelativeSpeedSq) consider(-sv / vv);                    // horizontal closest approach
+  if (std::abs(v.z()) >= kMinVerticalSpeed) consider(-s.z() / v.z());  // co-altitude
+  switch (kind) {
+    case VolumeKind::kSphere:
+      if (v.squaredNorm() >= kMinRelativeSpeedSq) consider(-s.dot(v) / v.squaredNorm());
+      break;
+    case VolumeKind::kCylinder: {
+      // The minimum of the larger of two convex functions is at one's minimum or where they cross:
+      // r(t)^2 zthr^2 = s_z(t)^2 dthr^2, a quadratic in t.
+      const double z2 = zthr_m * zthr_m, d2 = dthr_m * dthr_m;
+      const double a = vv * z2 - v.z() * v.z() * d2;
+      const double b = 2.0 * (sv * z2 - s.z() * v.z() * d2);
+      const double c = (s.x() * s.x() + s.y() * s.y()) * z2 - s.z() * s.z() * d2;
+      if (std::abs(a) > 0.0) {
+        const double disc = b * b - 4.0 * a * c;
+        if (disc >= 0.0) {
+          const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+          if (q != 0.0) consider(c / q);
+          consider(q / a);
+        }
+      } else if (b != 0.0) {
+        consider(-c / b);
+      }
+      break;
+    }
+    case VolumeKind::kDo365: {
+      // Inside a violation interval the ratio is <= 1: its middle makes the minimum < 1 whenever the segment passes
+      // strictly inside, whatever the shape of the ratio between the candidates.
+      const Interval vertical = intersect(verticalSet(*this, s, v), Interval{0.0, duration_s});
+      if (vertical.empty()) break;
+      for (const Interval& h : horizontalSet(*this, s, v)) {
+        const Interval in = intersect(h, vertical);
+        if (!in.empty()) consider(0.5 * (in.lo + in.hi));
+      }
+      break;
+    }
+  }
+  return best;
+}
+
 }  // namespace deconflict::core

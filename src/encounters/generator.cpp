@@ -249,6 +249,9 @@ Encounter generateEncounter(const EncounterModel& model, std::uint64_t seed, std
   s.limits = model.limits;
   s.sensing = model.sensing;
   s.wind = model.wind;
+  s.well_clear = model.well_clear;
+  s.nmac = model.nmac;
+  s.alerting = model.alerting;
   s.guidance.t_sam_s = model.t_sam_s;
   s.guidance.avoidance.r_safe_m = draw(rng, model.r_safe_m);
   s.guidance.avoidance.c_r = draw(rng, model.c_r);

@@ -36,11 +36,16 @@ Outcome outcomeOf(const sim::RunMetrics& m) {
   o.t_d_min_s = m.t_d_min_s;
   o.d_min_intruder = m.d_min_intruder;
   o.loss_of_separation = m.loss_of_separation;
+  o.volume = m.volume;
+  o.well_clear_ratio = m.well_clear_ratio;
+  o.nmac = m.nmac;
   o.phase_at_d_min = m.phase_at_d_min;
   o.cost = m.cost;
   o.intruder_d_min_m.fill(std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < m.intruder_d_min_m.size() && i < encounters::kMaxIntruders; ++i)
     o.intruder_d_min_m[i] = m.intruder_d_min_m[i];
+  for (std::size_t i = 0; i < m.intruder_loss.size() && i < encounters::kMaxIntruders; ++i)
+    o.intruder_loss[i] = m.intruder_loss[i] != 0;
   return o;
 }
 

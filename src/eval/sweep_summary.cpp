@@ -141,18 +141,18 @@ SweepSummary summarizeSweep(const SweepSpec& spec, const std::vector<SweepRecord
         ++g->n;
         g->los += o.loss_of_separation ? 1 : 0;
         g->near += near ? 1 : 0;
-        g->d_min_over_r_safe.push_back(o.d_min_m / r->r_safe_m);
+        g->d_min_over_r_safe.push_back(o.well_clear_ratio);
       }
       for (std::size_t i = 0; i < r->intruders; ++i) {
         ++motion_n[r->motion[i]];
-        motion_los[r->motion[i]] += o.intruder_d_min_m[i] < r->r_safe_m ? 1 : 0;
+        motion_los[r->motion[i]] += o.intruder_loss[i] ? 1 : 0;
       }
       if (o.loss_of_separation) {
         ++s.losses_by_phase_at_d_min[static_cast<std::size_t>(o.phase_at_d_min)];
         s.losses_with_infeasible_samples += o.cost.infeasible_samples > 0 ? 1 : 0;
       }
       d_min.push_back(o.d_min_m);
-      d_ratio.push_back(o.d_min_m / r->r_safe_m);
+      d_ratio.push_back(o.well_clear_ratio);
       dev.push_back(o.cost.max_path_deviation_m);
       offset.push_back(o.cost.max_plan_offset_m);
       if (o.cost.time_off_plan_s > 0.0) {
@@ -183,10 +183,11 @@ SweepSummary summarizeSweep(const SweepSpec& spec, const std::vector<SweepRecord
     s.manoeuvred_path_deviation_m = costStatsOf(dev_manoeuvred);
     s.manoeuvred_plan_offset_m = costStatsOf(offset_manoeuvred);
 
-    // Deepest intrusions first (d_min / r_safe), so that a strategy's losses are the ones listed whatever their r_safe.
+    // Deepest intrusions first (d_min / r_safe, the well-clear ratio of other volumes), so that a strategy's losses
+    // are the ones listed whatever their r_safe.
     std::vector<const SweepRecord*> worst = rs;
     std::sort(worst.begin(), worst.end(), [](const SweepRecord* a, const SweepRecord* b) {
-      const double da = a->outcome.d_min_m / a->r_safe_m, db = b->outcome.d_min_m / b->r_safe_m;
+      const double da = a->outcome.well_clear_ratio, db = b->outcome.well_clear_ratio;
       if (da != db) return da < db;
       return a->index < b->index;
     });
@@ -194,7 +195,7 @@ SweepSummary summarizeSweep(const SweepSpec& spec, const std::vector<SweepRecord
     for (const SweepRecord* r : worst) {
       WorstEncounter w;
       w.index = r->index;
-      w.d_min_over_r_safe = r->outcome.d_min_m / r->r_safe_m;
+      w.d_min_over_r_safe = r->outcome.well_clear_ratio;
       w.d_min_m = r->outcome.d_min_m;
       w.r_safe_m = r->r_safe_m;
       w.t_d_min_s = r->outcome.t_d_min_s;

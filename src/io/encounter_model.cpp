@@ -72,7 +72,7 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
   const Node top{root, "", 1};
   const Map t(r, top,
               {"name", "description", "duration_s", "t_sam_s", "r_safe_m", "c_r", "r_collision_fraction", "ownship",
-               "intruders", "motion", "limits", "sensing", "wind"});
+               "intruders", "motion", "limits", "sensing", "wind", "well_clear", "alerting"});
   if (auto* e = t.find("name")) {
     m.name = r.string(*e);
   }
@@ -147,6 +147,8 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
   if (auto* e = t.find("limits")) yaml::readLimits(r, *e, m.limits);
   if (auto* e = t.find("sensing")) yaml::readSensing(r, *e, m.t_sam_s, m.sensing);
   if (auto* e = t.find("wind")) yaml::readWind(r, *e, m.wind);
+  if (auto* e = t.find("well_clear")) yaml::readWellClear(r, *e, m.well_clear, m.nmac);
+  if (auto* e = t.find("alerting")) yaml::readAlerting(r, *e, m.alerting);
   try {
     m.validate();
   } catch (const std::invalid_argument& ex) {
@@ -194,6 +196,14 @@ nlohmann::ordered_json encounterModelJson(const EncounterModel& m) {
                  {"random_jerk", {{"knot_interval_s", m.jerk_knot_interval_s},
                                   {"acceleration_max_mps2", m.jerk_acceleration_max_mps2},
                                   {"vertical_fraction", m.jerk_vertical_fraction}}}};
+  // Only when not the defaults, so that every existing sweep keeps its bytes.
+  if (m.well_clear.kind != core::VolumeKind::kSphere || !(m.nmac == core::WellClearVolume::nmac())) {
+    nlohmann::ordered_json w = wellClearJson(m.well_clear);
+    if (m.well_clear.kind == core::VolumeKind::kSphere) w.erase("radius_m");  // r_safe's, drawn per encounter
+    w["nmac"] = wellClearJson(m.nmac);
+    j["well_clear"] = w;
+  }
+  if (!(m.alerting == core::AlertingParams::do365b())) j["alerting"] = alertingJson(m.alerting);
   return j;
 }
 
@@ -242,7 +252,7 @@ std::string encounterScenarioYaml(const encounters::Encounter& e, const std::str
     }
   }
   // The world the model flies it in, when it is not the still, perfectly seen one (nothing is written then).
-  y << limitsYaml(s.limits) << sensingYaml(s.sensing) << windYaml(s.wind);
+  y << limitsYaml(s.limits) << sensingYaml(s.sensing) << windYaml(s.wind) << wellClearYaml(s.well_clear, s.nmac);
   return y.str();
 }
 

@@ -292,7 +292,8 @@ LoadedScenario readScenario(const YAML::Node& root, const Reader& r) {
   if (!root.IsMap()) r.fail(top, "expected a mapping of scenario keys at the top level, got " + kindOf(root));
   const Map m(r, top,
               {"name", "description", "duration_s", "dt_s", "t_sam_s", "seed", "strategy", "avoidance", "limits",
-               "ownship", "intruders", "strategy_params", "sensing", "wind", "aircraft", "traffic"});
+               "ownship", "intruders", "strategy_params", "sensing", "wind", "aircraft", "traffic",
+               "well_clear", "alerting"});
 
   s.name = r.identifier(m.require("name"));
   if (auto* e = m.find("description")) out.description = r.string(*e);
@@ -342,6 +343,8 @@ LoadedScenario readScenario(const YAML::Node& root, const Reader& r) {
   if (auto* e = m.find("strategy_params")) yaml::readStrategyParams(r, *e, s.strategy_params);
   if (auto* e = m.find("sensing")) yaml::readSensing(r, *e, s.t_sam_s, s.sensing);
   if (auto* e = m.find("wind")) yaml::readWind(r, *e, s.wind);
+  if (auto* e = m.find("well_clear")) yaml::readWellClear(r, *e, s.well_clear, s.nmac);
+  if (auto* e = m.find("alerting")) yaml::readAlerting(r, *e, s.alerting);
 
   try {
     s.validate();

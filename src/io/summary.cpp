@@ -71,47 +71,6 @@ ojson paramsJson(const core::GuidanceParams& g) {
   return j;
 }
 
-// A well-clear volume with the thresholds of its kind.
-ojson volumeJson(const core::WellClearVolume& w) {
-  ojson j;
-  j["volume"] = std::string(core::toString(w.kind));
-  switch (w.kind) {
-    case core::VolumeKind::kSphere: j["radius_m"] = number(w.radius_m); break;
-    case core::VolumeKind::kCylinder:
-      j["dthr_m"] = number(w.dthr_m);
-      j["zthr_m"] = number(w.zthr_m);
-      break;
-    case core::VolumeKind::kDo365:
-      j["dmod_m"] = number(w.dmod_m);
-      j["hmd_m"] = number(w.hmd_m);
-      j["zthr_m"] = number(w.zthr_m);
-      j["tthr_s"] = number(w.tthr_s);
-      j["tcoa_s"] = number(w.tcoa_s);
-      break;
-  }
-  return j;
-}
-
-// The alert monitor's parameters (core/alerting.hpp), for the record and for export-daa --conf.
-ojson alertingJson(const core::AlertingParams& a) {
-  ojson j;
-  j["lookahead_s"] = std::isfinite(a.lookahead_s) ? number(a.lookahead_s) : ojson(nullptr);
-  j["hysteresis_s"] = number(a.hysteresis_s);
-  j["persistence_s"] = number(a.persistence_s);
-  j["alerting_m"] = a.m;
-  j["alerting_n"] = a.n;
-  ojson levels = ojson::array();
-  for (int k = 0; k < a.level_count; ++k) {
-    const core::AlertLevelSpec& l = a.levels[static_cast<std::size_t>(k)];
-    ojson level = volumeJson(l.volume);
-    level["alerting_time_s"] = number(l.alerting_time_s);
-    level["early_alerting_time_s"] = number(l.early_alerting_time_s);
-    levels.push_back(level);
-  }
-  j["levels"] = levels;
-  return j;
-}
-
 }  // namespace
 
 nlohmann::ordered_json summaryJson(const LoadedScenario& loaded, const eval::ScenarioRun& flown) {
@@ -143,8 +102,20 @@ nlohmann::ordered_json summaryJson(const LoadedScenario& loaded, const eval::Sce
     first_level[std::to_string(k + 1)] = t >= 0.0 ? number(t) : ojson(nullptr);
   }
   j["first_alert_level_s"] = first_level;
-  // The volume a loss of separation is counted against (today r_safe's sphere), and the alert monitor's levels.
-  j["well_clear"] = volumeJson(core::WellClearVolume::sphere(r_safe));
+  // The volume a loss of separation is counted against, and the alert monitor's levels. With a cylinder or do365,
+  // the least normalised range against it (sim::VolumeObserver; < 1: inside) and the NMAC cylinder's.
+  ojson well_clear = wellClearJson(s.separationVolume());
+  if (s.separationVolume().kind != core::VolumeKind::kSphere) {
+    well_clear["ratio_min"] = std::isfinite(m.well_clear_ratio) ? number(m.well_clear_ratio) : ojson(nullptr);
+    well_clear["t_ratio_min_s"] = closestTime(m.well_clear_ratio, m.t_well_clear_ratio_s);
+    well_clear["no_avoidance_ratio_min"] =
+        std::isfinite(no_avoidance.metrics.well_clear_ratio) ? number(no_avoidance.metrics.well_clear_ratio) : ojson(nullptr);
+    ojson nmac = wellClearJson(s.nmac);
+    nmac["ratio_min"] = std::isfinite(m.nmac_ratio) ? number(m.nmac_ratio) : ojson(nullptr);
+    nmac["nmac"] = m.nmac;
+    well_clear["nmac"] = nmac;
+  }
+  j["well_clear"] = well_clear;
   j["alerting"] = alertingJson(s.alerting);
   ojson episodes = ojson::array();
   for (const sim::Episode& e : m.episodes) episodes.push_back(episodeJson(e, r_safe));

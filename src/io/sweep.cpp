@@ -55,12 +55,18 @@ ordered_json percentilesJson(const eval::Percentiles& p) {
 
 ordered_json optionalJson(const std::optional<double>& x) { return x ? r6(*x) : ordered_json(nullptr); }
 
-ordered_json groupJson(const eval::GroupStats& g) {
+// The name of the depth figure: d_min / r_safe for the sphere (every existing sweep's key), the well-clear ratio
+// (core::WellClearVolume::ratio) of the other volumes.
+std::string ratioKey(core::VolumeKind volume) {
+  return volume == core::VolumeKind::kSphere ? "d_min_over_r_safe" : "well_clear_ratio";
+}
+
+ordered_json groupJson(const eval::GroupStats& g, core::VolumeKind volume) {
   ordered_json j;
   j["encounters"] = g.encounters;
   j["loss_of_separation"] = rateJson(g.loss_of_separation);
   j["near_collision"] = rateJson(g.near_collision);
-  j["d_min_over_r_safe_p50"] = optionalJson(g.d_min_over_r_safe_p50);
+  j[ratioKey(volume) + "_p50"] = optionalJson(g.d_min_over_r_safe_p50);
   return j;
 }
 
@@ -126,6 +132,10 @@ void appendOutcomeJson(ordered_json& j, const eval::Outcome& o, const sim::Scena
                                               : ordered_json(nullptr);
   j["loss_of_separation"] = o.loss_of_separation;
   if (near_collision) j["near_collision"] = *near_collision;
+  if (o.volume != core::VolumeKind::kSphere) {  // absent with the sphere: every existing line keeps its bytes
+    j["well_clear_ratio"] = std::isfinite(o.well_clear_ratio) ? r6(o.well_clear_ratio) : ordered_json(nullptr);
+    j["nmac"] = o.nmac;
+  }
   j["phase_at_d_min"] = std::string(core::toString(o.phase_at_d_min));
   j["first_alert_s"] = o.cost.first_alert_s >= 0.0 ? r6(o.cost.first_alert_s) : ordered_json(nullptr);
   j["modes"] = {{"horizontal", o.cost.mode_counts[1]}, {"vertical", o.cost.mode_counts[2]}, {"combined", o.cost.mode_counts[3]}};
@@ -197,7 +207,17 @@ ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<Swe
   j["encounters_done"] = summary.encounters_done;
   j["strategies"] = spec.strategies;
   j["integration"] = integrationNote(spec.model.limits);
-  j["r_collision"] = "d_min < r_collision_fraction * r_safe";
+  const core::VolumeKind volume = spec.model.well_clear.kind;
+  const std::string ratio_key = ratioKey(volume);
+  if (volume == core::VolumeKind::kSphere) {
+    j["r_collision"] = "d_min < r_collision_fraction * r_safe";
+  } else {
+    j["r_collision"] = "inside the NMAC cylinder: horizontal distance < " + deconflict::detail::shortest(spec.model.nmac.dthr_m) +
+                       " m and vertical < " + deconflict::detail::shortest(spec.model.nmac.zthr_m) + " m";
+    j["loss_of_separation_definition"] =
+        "well-clear ratio < 1: inside the " + std::string(core::toString(volume)) +
+        " volume (model.well_clear) at some time; the ratio is max(horizontal, vertical) range over its threshold";
+  }
   j["model"] = encounterModelJson(spec.model);
   // The world the encounters were flown in: what the strategies saw, the wind and the airframe's limits and lags;
   // only when it is not the ideal one (perfect sensing, still air, T_phi = T_theta = 0), so that a sweep of the
@@ -236,10 +256,10 @@ ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<Swe
     // Against none on the same encounters; null when none was not flown (a sweep directory of an older build).
     appendVersusNoneJson(s, st.versus_none);
     s["d_min_m"] = percentilesJson(st.d_min_m);
-    s["d_min_over_r_safe"] = percentilesJson(st.d_min_over_r_safe);
+    s[ratio_key] = percentilesJson(st.d_min_over_r_safe);
     ordered_json bc = ordered_json::object();
     for (std::size_t c = 1; c <= encounters::kMaxIntruders; ++c)
-      if (st.by_intruder_count[c].encounters > 0) bc[std::to_string(c)] = groupJson(st.by_intruder_count[c]);
+      if (st.by_intruder_count[c].encounters > 0) bc[std::to_string(c)] = groupJson(st.by_intruder_count[c], volume);
     s["by_intruder_count"] = bc;
     ordered_json bm = ordered_json::object();
     for (std::size_t t = 0; t < encounters::kMotionTypeCount; ++t) {
@@ -272,7 +292,7 @@ ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<Swe
       ordered_json motions = ordered_json::array();
       for (const MotionType m : w.intruders) motions.push_back(std::string(encounters::toString(m)));
       wj.push_back({{"index", w.index},
-                    {"d_min_over_r_safe", r6(w.d_min_over_r_safe)},
+                    {ratio_key, r6(w.d_min_over_r_safe)},
                     {"d_min_m", r6(w.d_min_m)},
                     {"r_safe_m", r6(w.r_safe_m)},
                     {"t_d_min_s", r6(w.t_d_min_s)},
@@ -316,19 +336,26 @@ std::string sweepSummaryMarkdown(const ordered_json& j) {
     md += "**Incomplete**: " + j["encounters_done"].dump() + " of " + j["encounters"].dump() +
           " encounters done (the sweep was interrupted); `deconflict sweep --resume DIR` finishes it.\n\n";
   }
+  // A volume other than the sphere: losses against it, the depth its well-clear ratio, near collision the NMAC's.
+  const bool sphere = !j["model"].contains("well_clear");
+  const std::string ratio_key = sphere ? "d_min_over_r_safe" : "well_clear_ratio";
+  const std::string ratio_title = sphere ? "d_min/r_safe" : "well-clear ratio";
   md += "Model `" + j["model_file"].get<std::string>() + "` (" + j["model"]["name"].get<std::string>() + "), seed " +
         j["seed"].dump() + ", " + j["encounters"].dump() + " encounters. " + worldNote(j) +
-        j["integration"].get<std::string>() + ". Rates with 95 % Wilson intervals; near collision: d_min < " + fmt(j["model"]["r_collision_fraction"], 2) +
-        " r_safe.\n\n";
-  md += "| strategy | provenance | loss of separation | near collision | induced loss | risk ratio vs none [95 %] | "
-        "d_min/r_safe p01 | p05 | p50 |\n";
+        j["integration"].get<std::string>() + ". Rates with 95 % Wilson intervals; near collision: " +
+        (sphere ? "d_min < " + fmt(j["model"]["r_collision_fraction"], 2) + " r_safe"
+                : j["r_collision"].get<std::string>() + "; loss of separation: " +
+                      j["loss_of_separation_definition"].get<std::string>()) +
+        ".\n\n";
+  md += "| strategy | provenance | loss of separation | near collision | induced loss | risk ratio vs none [95 %] | " +
+        ratio_title + " p01 | p05 | p50 |\n";
   md += "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : j["per_strategy"]) {
     md += "| " + s["strategy"].get<std::string>() + " | " + s["provenance"].get<std::string>() + " | " +
           percentCell(s["loss_of_separation"]) + " | " + percentCell(s["near_collision"]) + " | " +
           versusNoneCell(s, "induced_loss_of_separation") + " | " + riskRatioCell(s) + " | " +
-          fmt(s["d_min_over_r_safe"]["p01"], 3) + " | " + fmt(s["d_min_over_r_safe"]["p05"], 3) + " | " +
-          fmt(s["d_min_over_r_safe"]["p50"], 3) + " |\n";
+          fmt(s[ratio_key]["p01"], 3) + " | " + fmt(s[ratio_key]["p05"], 3) + " | " +
+          fmt(s[ratio_key]["p50"], 3) + " |\n";
   }
   if (j["per_strategy"].size() > 0 && j["per_strategy"][0].contains("risk_ratio") &&
       !j["per_strategy"][0]["risk_ratio"].is_null()) {
@@ -392,11 +419,11 @@ std::string sweepSummaryMarkdown(const ordered_json& j) {
   }
   for (const auto& s : j["per_strategy"]) {
     md += "\n## Worst " + std::to_string(s["worst"].size()) + " encounters, " + s["strategy"].get<std::string>() +
- " (deepest intrusion first)\n\n| index | d_min/r_safe | d_min m | r_safe m | t_d_min s | intruders | phase | infeasible samples |\n|---|---|---|---|---|---|---|---|\n";
+ " (deepest intrusion first)\n\n| index | " + ratio_title + " | d_min m | r_safe m | t_d_min s | intruders | phase | infeasible samples |\n|---|---|---|---|---|---|---|---|\n";
     for (const auto& w : s["worst"]) {
       std::string motions;
       for (const auto& m : w["intruders"]) motions += (motions.empty() ? "" : ", ") + m.get<std::string>();
-      md += "| " + w["index"].dump() + " | " + fmt(w["d_min_over_r_safe"], 3) + " | " + fmt(w["d_min_m"], 3) + " | " + fmt(w["r_safe_m"], 1) + " | " +
+      md += "| " + w["index"].dump() + " | " + fmt(w[ratio_key], 3) + " | " + fmt(w["d_min_m"], 3) + " | " + fmt(w["r_safe_m"], 1) + " | " +
             fmt(w["t_d_min_s"], 2) + " | " + motions + " | " + w["phase_at_d_min"].get<std::string>() + " | " +
             w["infeasible_samples"].dump() + " |\n";
     }

@@ -247,6 +247,15 @@ void readSensing(const Reader& r, const Value& v, double t_sam_s, sim::Sensing& 
 /// `wind:` into `out` (velocity_mps, gust_sigma_h_mps, gust_sigma_v_mps, gust_correlation_s, gust_step_s), then
 /// Wind::validate (reported at `v`).
 void readWind(const Reader& r, const Value& v, sim::Wind& out);
+/// The volume keys of `m` (`volume:` sphere | cylinder | do365 and its kind's thresholds; a key of another kind is
+/// refused by name): do365's unset keys are DO-365's (or, with `noncooperative: true`, the non-cooperative
+/// variant's); the sphere takes `radius_m` when `radius_given` (an alert level), else it is r_safe's.
+core::WellClearVolume readVolume(const Reader& r, const Map& m, bool radius_given);
+/// `well_clear:` (a volume, and `nmac: {dthr_m, zthr_m}`) into `volume` and `nmac`.
+void readWellClear(const Reader& r, const Value& v, core::WellClearVolume& volume, core::WellClearVolume& nmac);
+/// `alerting:` (lookahead_s (0: unlimited), hysteresis_s, persistence_s, m, n, levels: a list of 1..3 volumes with
+/// alerting_time_s and early_alerting_time_s) over `out`, then AlertingParams::validate (reported at `v`).
+void readAlerting(const Reader& r, const Value& v, core::AlertingParams& out);
 /// `avoidance:` into `g`; r_safe_m and c_r are required when `radius_required` (a scenario), optional otherwise.
 void readAvoidance(const Reader& r, const Value& v, core::GuidanceParams& g, bool radius_required);
 /// `strategy_params:`, strategy name to parameter name to a number or true / false.

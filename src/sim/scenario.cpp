@@ -155,6 +155,16 @@ void Scenario::validate() const {
   withPrefix("sensing", [&] { sensing.validate(t_sam_s); });
   withPrefix("wind", [&] { wind.validate(); });
   withPrefix("alerting", [&] { alerting.validate(); });
+  withPrefix("well_clear", [&] { separationVolume().validate(); });
+  if (nmac.kind != core::VolumeKind::kCylinder) {
+    detail::throwPrecondition("Scenario::validate", "well_clear.nmac: must be a cylinder, not " + std::string(core::toString(nmac.kind)));
+  }
+  withPrefix("well_clear.nmac", [&] { nmac.validate(); });
+}
+
+core::WellClearVolume Scenario::separationVolume() const {
+  if (well_clear.kind == core::VolumeKind::kSphere) return core::WellClearVolume::sphere(guidance.avoidance.r_safe_m);
+  return well_clear;
 }
 
 model::WindField Scenario::windField() const { return sim::windField(wind, seed, duration_s); }

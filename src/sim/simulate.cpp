@@ -2,6 +2,8 @@
 // scenario with all of them through the engine.
 #include <deconflict/sim/simulate.hpp>
 
+#include <deconflict/sim/volume_observer.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -284,7 +286,9 @@ RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink, cons
   LimitsObserver limits(m, scenario.limits, flight.own.speed_mps, flight.own.elevation_rad);
   CostObserver cost(m.cost, scenario.ownship.plan(), scenario.t_sam_s);
   AlertObserver alerts(scenario.alerting, n);
-  std::vector<Observer*> observers{&separation, &episodes, &limits, &cost, &alerts};
+  const core::WellClearVolume volume = scenario.separationVolume();
+  VolumeObserver volumes(volume, scenario.nmac, n);
+  std::vector<Observer*> observers{&separation, &episodes, &limits, &cost, &alerts, &volumes};
   std::optional<TraceObserver> trace;
   if (sink != nullptr) observers.push_back(&trace.emplace(*sink, scenario.intruders, &alerts));
   observers.insert(observers.end(), extra.begin(), extra.end());
@@ -296,12 +300,24 @@ RunResult simulate(const Scenario& scenario, Pilot& pilot, TraceSink* sink, cons
   m.t_d_min_s = separation.tDMin();
   m.d_min_intruder = separation.dMinIntruder();
   m.phase_at_d_min = separation.phaseAtDMin();
-  m.loss_of_separation = separation.lossOfSeparation(scenario.guidance.avoidance.r_safe_m);
+  const double r_safe = scenario.guidance.avoidance.r_safe_m;
+  const bool sphere = volume.kind == core::VolumeKind::kSphere;
+  m.volume = volume.kind;
+  // The sphere's figures are d_min's (continuous, refined at the closest approach), so its bytes stay.
+  m.well_clear_ratio = sphere ? m.d_min_m / r_safe : volumes.ratio();
+  m.t_well_clear_ratio_s = sphere ? m.t_d_min_s : volumes.tRatio();
+  m.loss_of_separation = sphere ? separation.lossOfSeparation(r_safe) : volumes.ratio() < 1.0;
+  m.nmac_ratio = volumes.nmacRatio();
+  m.nmac = m.nmac_ratio < 1.0;
   m.intruder_d_min_m.resize(n);
   m.intruder_t_d_min_s.resize(n);
+  m.intruder_well_clear_ratio.resize(n);
+  m.intruder_loss.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     m.intruder_d_min_m[i] = separation.intruderDMin(i);
     m.intruder_t_d_min_s[i] = separation.intruderTDMin(i);
+    m.intruder_well_clear_ratio[i] = sphere ? m.intruder_d_min_m[i] / r_safe : volumes.intruderRatio(i);
+    m.intruder_loss[i] = sphere ? m.intruder_d_min_m[i] < r_safe : volumes.intruderRatio(i) < 1.0;
   }
   return result;
 }

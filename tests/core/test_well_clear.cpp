@@ -100,5 +100,76 @@ TEST(WellClearVolumeProperty, EntryTimeAgreesWithDenseSamplingOfTheViolationTest
   EXPECT_GT(none, 1000);
 }
 
+
+// The normalised range is <= 1 exactly when the volume is violated (to round-off at the boundary), for every kind,
+// over thousands of seeded states, and it is the hand value in the regimes it is defined by.
+TEST(WellClearVolumeProperty, RatioAtMostOneExactlyWhenViolated) {
+  std::mt19937_64 rng(1919);
+  const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  WellClearVolume tcoa = WellClearVolume::do365();
+  tcoa.tcoa_s = 20.0;
+  const WellClearVolume volumes[] = {WellClearVolume::sphere(556), WellClearVolume::cylinder(900, 150),
+                                     WellClearVolume::do365(), WellClearVolume::do365NonCooperative(), tcoa};
+  int inside = 0, outside = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const Vec3 s(u(-4000, 4000), u(-4000, 4000), u(-400, 400));
+    const Vec3 v(u(-150, 150), u(-150, 150), u(-15, 15));
+    for (const WellClearVolume& w : volumes) {
+      const double q = w.ratio(s, v);
+      ASSERT_TRUE(std::isfinite(q) && q >= 0.0);
+      if (std::abs(q - 1.0) < 1e-12) continue;  // the boundary itself: either answer is round-off
+      ASSERT_EQ(q < 1.0, w.violated(s, v)) << toString(w.kind) << " state " << i << " ratio " << q;
+      (q < 1.0 ? inside : outside) += 1;
+    }
+  }
+  EXPECT_GT(inside, 500);  // vacuity guard: both answers occur (about 900 and 24000 of 25000)
+  EXPECT_GT(outside, 10000);
+}
+
+TEST(WellClearVolume, RatioHandValues) {
+  // 500 ft above, level: the do365 ratio is 500 / 450, the sphere's 152.4 / 556, the cylinder's max of the two parts.
+  EXPECT_NEAR(WellClearVolume::do365().ratio({0, 0, 500 * kFoot}, {-100, 0, 0}), 500.0 / 450.0, 1e-12);
+  EXPECT_NEAR(WellClearVolume::sphere(556).ratio({0, 0, 500 * kFoot}, {0, 0, 0}), 152.4 / 556.0, 1e-12);
+  EXPECT_NEAR(WellClearVolume::cylinder(900, 150).ratio({450, 0, 30}, {0, 0, 0}), 0.5, 1e-12);
+  // Head-on closing at 100 m/s at r = 3000 m: D^2 = DMOD^2 + 35 * 100 * 3000.
+  const double d = WellClearVolume::do365().dmod_m;
+  EXPECT_NEAR(WellClearVolume::do365().ratio({3000, 0, 0}, {-100, 0, 0}), 3000.0 / std::sqrt(d * d + 35.0 * 3e5),
+              1e-12);
+  // Opening: the time test does not stretch DMOD.
+  EXPECT_NEAR(WellClearVolume::do365().ratio({3000, 0, 0}, {100, 0, 0}), 3000.0 / d, 1e-12);
+}
+
+// The least ratio along a segment against a dense sampling of the ratio (every 1e-4 of the segment): never above
+// the sampled minimum (to 1e-9) for the sphere and the cylinder (exact there), never below the true minimum for any
+// kind, and below 1 for do365 whenever a sample is strictly inside.
+TEST(WellClearVolumeProperty, MinimumRatioAgreesWithDenseSampling) {
+  std::mt19937_64 rng(365);
+  const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  const WellClearVolume volumes[] = {WellClearVolume::sphere(556), WellClearVolume::cylinder(900, 150),
+                                     WellClearVolume::do365()};
+  int crossed = 0;
+  for (int i = 0; i < 1500; ++i) {
+    const Vec3 s(u(-3000, 3000), u(-3000, 3000), u(-300, 300));
+    const Vec3 v(u(-150, 150), u(-150, 150), u(-15, 15));
+    const double h = u(0.5, 40.0);
+    for (const WellClearVolume& w : volumes) {
+      const WellClearVolume::RatioMinimum m = w.minimumRatio(s, v, h);
+      ASSERT_GE(m.t_s, 0.0);
+      ASSERT_LE(m.t_s, h);
+      ASSERT_NEAR(m.ratio, w.ratio(s + v * m.t_s, v), 1e-12);
+      double sampled = w.ratio(s, v);
+      for (int k = 1; k <= 10000; ++k) sampled = std::min(sampled, w.ratio(s + v * (h * k / 10000.0), v));
+      if (w.kind != VolumeKind::kDo365) {
+        ASSERT_LE(m.ratio, sampled + 1e-9) << toString(w.kind) << " state " << i;
+      }
+      if (sampled < 1.0 - 1e-9) {
+        ++crossed;
+        ASSERT_LT(m.ratio, 1.0) << toString(w.kind) << " state " << i;
+      }
+    }
+  }
+  EXPECT_GT(crossed, 500);  // vacuity guard
+}
+
 }  // namespace
 }  // namespace deconflict::core

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -251,6 +252,72 @@ TEST(LoadScenario, AircraftListErrorsNameFileLineAndKey) {
               "aircraft[2].waypoints_m", "unknown key");
   expectError(replaced(kAircraft, "  max_neighbours: 6\n", "  max_neighbours: -1\n"), 11, "traffic.max_neighbours",
               "");
+}
+
+// ---- well_clear: and alerting: ----
+
+TEST(LoadScenario, WellClearBlockChoosesTheVolumeWithDo365sDefaults) {
+  const fs::path p = writeFile("well_clear_do365.yaml", kGood + "well_clear:\n  volume: do365\n  tthr_s: 30\n"
+                                                          "  nmac: {dthr_m: 160, zthr_m: 35}\n");
+  const sim::Scenario s = loadScenario(p).scenario;
+  core::WellClearVolume expected = core::WellClearVolume::do365();
+  expected.tthr_s = 30.0;
+  EXPECT_EQ(s.well_clear, expected);
+  EXPECT_EQ(s.nmac, core::WellClearVolume::cylinder(160, 35));
+  const fs::path q = writeFile("well_clear_noncoop.yaml", kGood + "well_clear:\n  volume: do365\n  noncooperative: true\n");
+  EXPECT_EQ(loadScenario(q).scenario.well_clear, core::WellClearVolume::do365NonCooperative());
+  const fs::path c = writeFile("well_clear_cyl.yaml", kGood + "well_clear: {volume: cylinder, dthr_m: 900, zthr_m: 150}\n");
+  EXPECT_EQ(loadScenario(c).scenario.separationVolume(), core::WellClearVolume::cylinder(900, 150));
+  // Without the block: r_safe's sphere.
+  EXPECT_EQ(loadScenario(writeFile("well_clear_none.yaml", kGood)).scenario.separationVolume(),
+            core::WellClearVolume::sphere(556));
+}
+
+TEST(LoadScenario, WellClearBadKeysAndValuesNameTheirLine) {
+  expectError(kGood + "well_clear:\n  volume: torus\n", 21, "well_clear.volume", "\"torus\" is not one of sphere | cylinder | do365");
+  expectError(kGood + "well_clear:\n  dthr_m: 3\n", 20, "well_clear", "missing required key 'volume'");
+  expectError(kGood + "well_clear:\n  volume: cylinder\n  dthr_m: 900\n", 20, "well_clear", "missing required key 'zthr_m'");
+  expectError(kGood + "well_clear:\n  volume: cylinder\n  dthr_m: 900\n  zthr_m: 150\n  tthr_s: 3\n", 24,
+              "well_clear.tthr_s", "not a parameter of volume cylinder");
+  expectError(kGood + "well_clear:\n  volume: sphere\n  radius_m: 3\n", 22, "well_clear.radius_m",
+              "not a parameter of volume sphere (its radius is avoidance.r_safe_m)");
+  expectError(kGood + "well_clear:\n  volume: do365\n  dmod_m: -5\n", 22, "well_clear.dmod_m", "must be > 0, got -5");
+  expectError(kGood + "well_clear:\n  volume: do365\n  tau_s: 5\n", 22, "well_clear.tau_s", "unknown key");
+  expectError(kGood + "well_clear:\n  volume: do365\n  nmac: {dthr_m: 150}\n", 22, "well_clear.nmac", "missing required key 'zthr_m'");
+}
+
+TEST(LoadScenario, AlertingBlockReplacesTheLevels) {
+  const fs::path p = writeFile("alerting_levels.yaml", kGood + R"(alerting:
+  lookahead_s: 120
+  hysteresis_s: 2
+  persistence_s: 0
+  m: 1
+  n: 1
+  levels:
+    - {volume: cylinder, dthr_m: 2000, zthr_m: 300, alerting_time_s: 60, early_alerting_time_s: 80}
+    - {volume: do365, alerting_time_s: 30}
+)");
+  const core::AlertingParams a = loadScenario(p).scenario.alerting;
+  EXPECT_EQ(a.level_count, 2);
+  EXPECT_EQ(a.levels[0].volume, core::WellClearVolume::cylinder(2000, 300));
+  EXPECT_EQ(a.levels[0].early_alerting_time_s, 80.0);
+  EXPECT_EQ(a.levels[1].volume, core::WellClearVolume::do365());
+  EXPECT_EQ(a.levels[1].early_alerting_time_s, 30.0);  // unset: the alerting time
+  EXPECT_EQ(a.lookahead_s, 120.0);
+  EXPECT_EQ(a.m, 1);
+  const fs::path u = writeFile("alerting_unlimited.yaml", kGood + "alerting: {lookahead_s: 0}\n");
+  EXPECT_TRUE(std::isinf(loadScenario(u).scenario.alerting.lookahead_s));
+}
+
+TEST(LoadScenario, AlertingBadKeysAndValuesNameTheirLine) {
+  expectError(kGood + "alerting:\n  m: 5\n  n: 4\n", 21, "alerting.m", "m = 5 must be <= n = 4");
+  expectError(kGood + "alerting:\n  n: 40\n", 21, "alerting.n", "must be in [1, 16], got 40");
+  expectError(kGood + "alerting:\n  levels: []\n", 21, "alerting.levels", "expected 1 to 3 levels, got 0");
+  expectError(kGood + "alerting:\n  levels:\n    - {volume: do365, alerting_time_s: 30, early_alerting_time_s: 20}\n", 22,
+              "alerting.levels.[0].early_alerting_time_s", "must be >= alerting_time_s = 30, got 20");
+  expectError(kGood + "alerting:\n  levels:\n    - {volume: do365}\n", 22, "alerting.levels.[0]",
+              "missing required key 'alerting_time_s'");
+  expectError(kGood + "alerting:\n  hysteresis_s: -1\n", 21, "alerting.hysteresis_s", "must be >= 0, got -1");
 }
 
 }  // namespace

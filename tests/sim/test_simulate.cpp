@@ -185,6 +185,70 @@ TEST(Simulate, RejectsAnInvalidScenarioBeforeFlying) {
   EXPECT_THROW(simulate(s, strategy), PreconditionError);
 }
 
+// ---- separation against a volume ----
+
+TEST(VolumeObserver, CylinderCountsTheLossAndItsRatioBetweenSamplesInContinuousTime) {
+  // Passing 300 m abeam and 40 m above at t = 20.25 s (between two samples of the sweep's policy): the cylinder's
+  // least ratio is max(300 / dthr, 40 / zthr) there, found on the chord between the samples.
+  Scenario s = straightScenario(40.0);
+  s.intruders[0].motion.position_m = Vec3(2025, 300, 40);
+  s.guidance.avoidance.r_safe_m = 556.0;
+  Scripted pilot({Phase::kNominal});
+  s.well_clear = core::WellClearVolume::cylinder(350, 50);
+  for (const IntegrationPolicy& policy : {s.fixedStepPolicy(), IntegrationPolicy::perSample(1.0, s.limits)}) {
+    const RunMetrics m = simulate(s, pilot, nullptr, policy).metrics;
+    EXPECT_EQ(m.volume, core::VolumeKind::kCylinder);
+    EXPECT_NEAR(m.well_clear_ratio, 300.0 / 350.0, 1e-9);  // > 40 / 50
+    EXPECT_NEAR(m.t_well_clear_ratio_s, 20.25, 1e-9);
+    EXPECT_TRUE(m.loss_of_separation);
+    ASSERT_EQ(m.intruder_loss.size(), 1u);
+    EXPECT_EQ(m.intruder_loss[0], 1);
+    EXPECT_NEAR(m.d_min_m, std::hypot(300.0, 40.0), 1e-6);  // the distance is still reported as it is
+  }
+  s.well_clear = core::WellClearVolume::cylinder(250, 50);
+  for (const IntegrationPolicy& policy : {s.fixedStepPolicy(), IntegrationPolicy::perSample(1.0, s.limits)}) {
+    const RunMetrics m = simulate(s, pilot, nullptr, policy).metrics;
+    EXPECT_NEAR(m.well_clear_ratio, 1.2, 1e-9);  // 300 / 250, at the horizontal closest approach
+    EXPECT_NEAR(m.t_well_clear_ratio_s, 20.25, 1e-9);
+    EXPECT_FALSE(m.loss_of_separation);  // though d_min = 302.6 m is well inside the 556 m sphere
+    EXPECT_EQ(m.intruder_loss[0], 0);
+  }
+  s.well_clear = core::WellClearVolume{};  // the sphere: r_safe's, d_min's figures
+  const RunMetrics m = simulate(s, pilot, nullptr, IntegrationPolicy::perSample(1.0, s.limits)).metrics;
+  EXPECT_TRUE(m.loss_of_separation);
+  EXPECT_EQ(m.well_clear_ratio, m.d_min_m / 556.0);
+  EXPECT_EQ(m.t_well_clear_ratio_s, m.t_d_min_s);
+}
+
+TEST(VolumeObserver, FiveHundredFeetAboveIsWellClearOfDo365AndNotAnNmac) {
+  Scenario s = straightScenario(40.0);
+  s.intruders[0].motion.position_m = Vec3(2025, 0, 500 * 0.3048);
+  s.guidance.avoidance.r_safe_m = 556.0;
+  Scripted pilot({Phase::kNominal});
+  RunMetrics m = simulate(s, pilot).metrics;
+  EXPECT_TRUE(m.loss_of_separation);  // the sphere
+  s.well_clear = core::WellClearVolume::do365();
+  m = simulate(s, pilot).metrics;
+  EXPECT_FALSE(m.loss_of_separation);
+  EXPECT_NEAR(m.well_clear_ratio, 500.0 / 450.0, 1e-9);
+  EXPECT_FALSE(m.nmac);
+  EXPECT_NEAR(m.nmac_ratio, 5.0, 1e-9);  // 500 ft over the NMAC's 100 ft
+  // 400 ft above: a loss of DO-365's well clear; 20 m above and straight over: an NMAC too.
+  s.intruders[0].motion.position_m = Vec3(2025, 0, 400 * 0.3048);
+  EXPECT_TRUE(simulate(s, pilot).metrics.loss_of_separation);
+  s.intruders[0].motion.position_m = Vec3(2025, 100, 20);
+  m = simulate(s, pilot).metrics;
+  EXPECT_TRUE(m.nmac);
+  EXPECT_NEAR(m.nmac_ratio, 100.0 / 152.4, 1e-9);
+}
+
+TEST(VolumeObserver, RejectsAnNmacThatIsNotACylinder) {
+  Scenario s = straightScenario(10.0);
+  s.nmac = core::WellClearVolume::do365();
+  Scripted pilot({Phase::kNominal});
+  EXPECT_THROW(simulate(s, pilot), PreconditionError);
+}
+
 // ---- the alert monitor ----
 
 TEST(AlertObserver, HeadOnRisesThroughTheLevelsAtTheHandComputedSamples) {

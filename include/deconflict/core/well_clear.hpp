@@ -21,6 +21,16 @@
 /// form: each test is a quadratic (or linear) inequality in t, so the violation set is a union of at most two
 /// intervals intersected with one. No iteration, no allocation.
 ///
+/// Normalised range (ratio): one number per volume, < 1 strictly inside, 1 on the boundary, > 1 outside, so that
+/// "how deep" is comparable across volumes as d / r_safe is for the sphere (docs/design.md, well-clear volumes):
+///   - sphere:   |s| / radius_m;
+///   - cylinder: max(r / dthr_m, |s_z| / zthr_m);
+///   - do365:    max(r / D, |s_z| / Z), where D is the horizontal threshold the time test stretches to,
+///               D^2 = dmod^2 + tthr max(0, -s_h . v_h) when HMD holds (closing, miss distance <= hmd_m), else
+///               dmod^2 (tau_mod <= TTHR is r^2 <= D^2), and Z = max(zthr, |v_z| tcoa) when closing vertically
+///               (time to co-altitude <= TCOA is |s_z| <= |v_z| TCOA), else zthr.
+/// ratio <= 1 exactly when violated() (to round-off at the boundary).
+///
 /// Simplifications: constant velocities over the horizon (as DAIDALUS's detectors assume); no sensor-uncertainty
 /// mitigation (DAIDALUS's SUM) in the geometry itself.
 
@@ -64,6 +74,18 @@ struct WellClearVolume {
   /// The first t in [0, horizon_s] (horizon_s may be +infinity) at which s + v t violates the volume; nullopt when
   /// it does not within the horizon. 0 when violated now. Inputs finite except the horizon (not checked).
   std::optional<double> entryTime(const Vec3& s_m, const Vec3& v_mps, double horizon_s) const noexcept;
+  /// The normalised range of s with relative velocity v (above). Inputs finite (not checked: a hot path).
+  double ratio(const Vec3& s_m, const Vec3& v_mps) const noexcept;
+  /// The least ratio along s + v t, t in [0, duration_s], and where: the least of the ratio at candidate times in
+  /// closed form (the ends, the horizontal and vertical closest approaches, the 3-D one for the sphere, the times
+  /// the horizontal and vertical parts of a cylinder's ratio cross, and the middle of every violation interval
+  /// of entryTime's sets). Exact for the sphere and the cylinder; for do365 the least at those times, an upper
+  /// bound of the minimum that is < 1 whenever the segment passes strictly inside. No allocation.
+  struct RatioMinimum {
+    double ratio = 0.0;
+    double t_s = 0.0;
+  };
+  RatioMinimum minimumRatio(const Vec3& s_m, const Vec3& v_mps, double duration_s) const noexcept;
   bool operator==(const WellClearVolume&) const = default;
 };
 

@@ -97,6 +97,11 @@ struct EncounterModel {
   model::FixedWingLimits limits;  ///< the ownship's model, lags included (`limits:`)
   sim::Sensing sensing;           ///< what its strategy sees (`sensing:`; default perfect)
   sim::Wind wind;                 ///< the air mass (`wind:`; default still air)
+  /// The volume losses are counted against and the NMAC cylinder (`well_clear:`; sim::Scenario::well_clear), and
+  /// the alert monitor's levels (`alerting:`; DO-365B's by default).
+  core::WellClearVolume well_clear;
+  core::WellClearVolume nmac = core::WellClearVolume::nmac();
+  core::AlertingParams alerting = core::AlertingParams::do365b();
 
   /// Throws PreconditionError naming the field, its value and the rule.
   void validate() const;

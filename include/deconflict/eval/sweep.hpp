@@ -30,7 +30,13 @@ struct Outcome {
   double d_min_m = 0.0;           ///< continuous-time minimum over the run of the nearest-intruder distance
   double t_d_min_s = 0.0;
   int d_min_intruder = -1;
-  bool loss_of_separation = false;  ///< d_min < r_safe
+  bool loss_of_separation = false;  ///< d_min < r_safe (sphere); a well-clear ratio below 1 (cylinder, do365)
+  /// The volume losses are counted against and the least normalised range against it (d_min / r_safe for the
+  /// sphere; sim::RunMetrics::well_clear_ratio), with whether the NMAC cylinder was entered.
+  core::VolumeKind volume = core::VolumeKind::kSphere;
+  double well_clear_ratio = 0.0;
+  bool nmac = false;
+  std::array<bool, encounters::kMaxIntruders> intruder_loss{};  ///< a loss against intruder i
   core::ReportedPhase phase_at_d_min = core::ReportedPhase::kNominal;  ///< of the decision in force at t_d_min
   sim::FlightCost cost;
   std::array<double, encounters::kMaxIntruders> intruder_d_min_m{};  ///< per intruder (scenario order)

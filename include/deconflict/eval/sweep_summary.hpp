@@ -135,8 +135,10 @@ struct SweepSummary {
 /// and the sweep's directory hold them). Throws PreconditionError when the records are not whole encounters.
 SweepSummary summarizeSweep(const SweepSpec& spec, const std::vector<SweepRecord>& records);
 
-/// Whether a record is a near collision: d_min < fraction * r_safe.
+/// Whether a record is a near collision: d_min < fraction * r_safe with the sphere; with a cylinder or do365, the
+/// NMAC cylinder entered (sim::Scenario::nmac).
 inline bool nearCollision(const SweepRecord& r, double fraction) noexcept {
+  if (r.outcome.volume != core::VolumeKind::kSphere) return r.outcome.nmac;
   return r.outcome.d_min_m < fraction * r.r_safe_m;
 }
 

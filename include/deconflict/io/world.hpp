@@ -3,6 +3,8 @@
 /// The world a flight is flown in, as files write it: the sensing, the wind and the fixed-wing limits as JSON (for
 /// summaries: run, sweep, degrade) and as YAML blocks of a scenario file (for replay). docs/sensing.md.
 
+#include <deconflict/core/alerting.hpp>
+#include <deconflict/core/well_clear.hpp>
 #include <deconflict/model/fixed_wing.hpp>
 #include <deconflict/sim/sensing.hpp>
 
@@ -25,6 +27,14 @@ nlohmann::ordered_json limitsJson(const model::FixedWingLimits& limits);
 std::string sensingYaml(const sim::Sensing& sensing);
 std::string windYaml(const sim::Wind& wind);
 std::string limitsYaml(const model::FixedWingLimits& limits);
+
+/// A well-clear volume: `volume` and its kind's thresholds (summary.json's `well_clear`, the alert levels).
+nlohmann::ordered_json wellClearJson(const core::WellClearVolume& volume);
+/// The alert monitor's parameters (core/alerting.hpp): lookahead (null: unlimited), hysteresis, persistence, M of N
+/// and the levels, each a wellClearJson with its alerting times.
+nlohmann::ordered_json alertingJson(const core::AlertingParams& alerting);
+/// The `well_clear:` block of a scenario file; empty for the sphere with the default NMAC cylinder.
+std::string wellClearYaml(const core::WellClearVolume& volume, const core::WellClearVolume& nmac);
 
 /// The sensing preset of that name; throws std::invalid_argument naming it and the known presets.
 sim::Sensing sensingPresetOrThrow(const std::string& name);

@@ -90,6 +90,14 @@ struct Scenario {
   Wind wind;
   /// The alert monitor's levels (sim::AlertObserver; DO-365B's by default). It observes every flight and steers none.
   core::AlertingParams alerting = core::AlertingParams::do365b();
+  /// The volume a loss of separation is counted against (`well_clear:`, core/well_clear.hpp): by default the sphere,
+  /// whose radius is always guidance.avoidance.r_safe_m (its radius_m here is not read: separationVolume()).
+  core::WellClearVolume well_clear;
+  /// The near mid-air collision cylinder (`well_clear: nmac:`), DO-365's 500 ft / 100 ft by default. With the sphere
+  /// the sweep's near collision stays d_min < r_collision_fraction r_safe (the bytes of every existing sweep).
+  core::WellClearVolume nmac = core::WellClearVolume::nmac();
+  /// well_clear, with the sphere's radius r_safe.
+  core::WellClearVolume separationVolume() const;
   /// The `aircraft:` list, when the scenario was given as one (empty for `ownship:` + `intruders:`). Then
   /// `ownship` is its first equipped aircraft and `intruders` its scripted ones, so that a list with one equipped
   /// aircraft is the single-ownship flight it always was.

@@ -93,7 +93,18 @@ struct RunMetrics {
   double t_d_min_s = 0.0;
   int d_min_intruder = -1;
   core::ReportedPhase phase_at_d_min = core::ReportedPhase::kNominal;
-  bool loss_of_separation = false;  ///< d_min < r_safe
+  /// d_min < r_safe with the sphere; with a cylinder or do365, a least well-clear ratio below 1.
+  bool loss_of_separation = false;
+  /// Against the scenario's well-clear volume (VolumeObserver): the least normalised range (d_min / r_safe with the
+  /// sphere), its time and per intruder; +infinity without intruders.
+  core::VolumeKind volume = core::VolumeKind::kSphere;
+  double well_clear_ratio = std::numeric_limits<double>::infinity();
+  double t_well_clear_ratio_s = 0.0;
+  std::vector<double> intruder_well_clear_ratio;
+  std::vector<char> intruder_loss;  ///< a loss of separation against intruder i (as loss_of_separation)
+  /// Against the NMAC cylinder: the least ratio, and whether it is below 1.
+  double nmac_ratio = std::numeric_limits<double>::infinity();
+  bool nmac = false;
   std::vector<double> intruder_d_min_m;  ///< per intruder (scenario order)
   std::vector<double> intruder_t_d_min_s;  ///< when each intruder's minimum occurs
   std::vector<Episode> episodes;
