@@ -253,6 +253,7 @@ Encounter generateEncounter(const EncounterModel& model, std::uint64_t seed, std
   s.nmac = model.nmac;
   s.alerting = model.alerting;
   s.guidance.t_sam_s = model.t_sam_s;
+  s.guidance.avoidance.lookahead_s = model.lookahead_s;
   s.guidance.avoidance.r_safe_m = draw(rng, model.r_safe_m);
   s.guidance.avoidance.c_r = draw(rng, model.c_r);
   s.guidance.avoidance.climb_max_rad = s.limits.climb_max_rad;

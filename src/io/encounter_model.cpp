@@ -72,7 +72,7 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
   const Node top{root, "", 1};
   const Map t(r, top,
               {"name", "description", "duration_s", "t_sam_s", "r_safe_m", "c_r", "r_collision_fraction", "ownship",
-               "intruders", "motion", "limits", "sensing", "wind", "well_clear", "alerting"});
+               "intruders", "motion", "limits", "sensing", "wind", "well_clear", "alerting", "lookahead_s"});
   if (auto* e = t.find("name")) {
     m.name = r.string(*e);
   }
@@ -81,6 +81,7 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
   if (auto* e = t.find("r_safe_m")) m.r_safe_m = range(r, *e, &kSafetyRadiusBound);
   if (auto* e = t.find("c_r")) m.c_r = range(r, *e, &kAlertFactorBound);
   if (auto* e = t.find("r_collision_fraction")) m.r_collision_fraction = probability(r, *e);
+  if (auto* e = t.find("lookahead_s")) m.lookahead_s = r.nonNegative(*e, kDurationBound);
   if (auto* o = t.find("ownship")) {
     const Map om(r, *o, {"speed_mps", "turn_probability", "turn_rate_deg_s", "climb_probability", "climb_deg"});
     if (auto* e = om.find("speed_mps")) m.own_speed_mps = range(r, *e, &kSpeedBound);
@@ -167,6 +168,7 @@ nlohmann::ordered_json encounterModelJson(const EncounterModel& m) {
   j["r_safe_m"] = range(m.r_safe_m);
   j["c_r"] = range(m.c_r);
   j["r_collision_fraction"] = m.r_collision_fraction;
+  if (m.lookahead_s > 0.0) j["lookahead_s"] = m.lookahead_s;  // bounded only: unlimited models keep their bytes
   j["ownship"] = {{"speed_mps", range(m.own_speed_mps)},
                   {"turn_probability", m.own_turn_probability},
                   {"turn_rate_deg_s", range(m.own_turn_rate_rad_s, kDeg)},
@@ -231,6 +233,7 @@ std::string encounterScenarioYaml(const encounters::Encounter& e, const std::str
   y << "  c_r: " << num(s.guidance.avoidance.c_r) << "\n";
   y << "  mode: " << core::toString(s.guidance.avoidance.mode) << "\n";
   y << "  after_avoidance: " << core::toString(s.guidance.after_avoidance) << "\n";
+  if (s.guidance.avoidance.lookahead_s > 0.0) y << "  lookahead_s: " << num(s.guidance.avoidance.lookahead_s) << "\n";
   y << "ownship:\n";
   y << "  id: " << s.ownship.id << "\n";
   y << "  position_m: " << vec(s.ownship.position_m) << "\n";

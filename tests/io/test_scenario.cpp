@@ -1,4 +1,5 @@
 // Scenario files: the paper's load, and every kind of bad value stops the load with file, line and key.
+#include <deconflict/io/encounter_model.hpp>
 #include <deconflict/io/scenario.hpp>
 
 #include <gtest/gtest.h>
@@ -318,6 +319,20 @@ TEST(LoadScenario, AlertingBadKeysAndValuesNameTheirLine) {
   expectError(kGood + "alerting:\n  levels:\n    - {volume: do365}\n", 22, "alerting.levels.[0]",
               "missing required key 'alerting_time_s'");
   expectError(kGood + "alerting:\n  hysteresis_s: -1\n", 21, "alerting.hysteresis_s", "must be >= 0, got -1");
+}
+
+TEST(LoadEncounterModel, WellClearAlertingAndLookaheadReachEveryEncounter) {
+  const fs::path p = writeFile("model_well_clear.yaml", "name: m\nlookahead_s: 55\nwell_clear: {volume: do365}\n"
+                                                         "alerting: {m: 1, n: 1}\n");
+  const encounters::EncounterModel m = loadEncounterModel(p);
+  const sim::Scenario s = encounters::generateEncounter(m, 1, 0).scenario;
+  EXPECT_EQ(s.well_clear, core::WellClearVolume::do365());
+  EXPECT_EQ(s.guidance.avoidance.lookahead_s, 55.0);
+  EXPECT_EQ(s.alerting.m, 1);
+  EXPECT_TRUE(encounterModelJson(m).contains("well_clear"));
+  // The defaults write nothing new: every existing sweep keeps its bytes.
+  const nlohmann::ordered_json d = encounterModelJson(loadEncounterModel(writeFile("model_plain.yaml", "name: m\n")));
+  EXPECT_FALSE(d.contains("well_clear") || d.contains("alerting") || d.contains("lookahead_s"));
 }
 
 }  // namespace

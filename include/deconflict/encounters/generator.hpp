@@ -62,6 +62,9 @@ struct EncounterModel {
   Range r_safe_m{300.0, 600.0};
   Range c_r{0.0, 0.05};
   double r_collision_fraction = 0.1;  ///< near collision: d_min < this * r_safe
+  /// Every encounter's avoidance.lookahead_s (`lookahead_s:`): strategies manoeuvre only for conflicts within it;
+  /// 0 unlimited (the paper's ES).
+  double lookahead_s = 0.0;
 
   Range own_speed_mps{40.0, 60.0};
   double own_turn_probability = 0.5;                  ///< planned path is a helix with this probability
