@@ -185,24 +185,38 @@ std::optional<double> WellClearVolume::entryTime(const Vec3& s, const Vec3& v, d
   return first;
 }
 
-double WellClearVolume::ratio(const Vec3& s, const Vec3& v) const noexcept {
+WellClearVolume::Thresholds WellClearVolume::thresholds(const Vec3& s, const Vec3& v) const noexcept {
   switch (kind) {
-    case VolumeKind::kSphere: return s.norm() / radius_m;
-    case VolumeKind::kCylinder: return std::max(std::hypot(s.x(), s.y()) / dthr_m, std::abs(s.z()) / zthr_m);
+    case VolumeKind::kSphere: return {radius_m, radius_m};
+    case VolumeKind::kCylinder: return {dthr_m, zthr_m};
     case VolumeKind::kDo365: {
-      const double r = std::hypot(s.x(), s.y());
       const double sv = s.x() * v.x() + s.y() * v.y();
       double d2 = dmod_m * dmod_m;
-      if (sv < 0.0) {
+      if (sv < 0.0) {  // closing (so v_h is not zero): the time test holds with HMD, and stretches DMOD
         const double vv = v.x() * v.x() + v.y() * v.y();
         const double t_cpa = -sv / vv;
         if (std::hypot(s.x() + t_cpa * v.x(), s.y() + t_cpa * v.y()) <= hmd_m) d2 += tthr_s * -sv;
       }
-      const double z = s.z() * v.z() <= 0.0 ? std::max(zthr_m, std::abs(v.z()) * tcoa_s) : zthr_m;
-      return std::max(r / std::sqrt(d2), std::abs(s.z()) / z);
+      return {std::sqrt(d2), s.z() * v.z() <= 0.0 ? std::max(zthr_m, std::abs(v.z()) * tcoa_s) : zthr_m};
     }
   }
-  return kInf;
+  return {0.0, 0.0};
+}
+
+double WellClearVolume::ratio(const Vec3& s, const Vec3& v) const noexcept {
+  if (kind == VolumeKind::kSphere) return s.norm() / radius_m;
+  const Thresholds t = thresholds(s, v);
+  return std::max(std::hypot(s.x(), s.y()) / t.horizontal_m, std::abs(s.z()) / t.vertical_m);
+}
+
+WellClearVolume WellClearVolume::scaled(double factor) const noexcept {
+  WellClearVolume w = *this;
+  w.radius_m *= factor;
+  w.dthr_m *= factor;
+  w.zthr_m *= factor;
+  w.dmod_m *= factor;
+  w.hmd_m *= factor;
+  return w;
 }
 
 WellClearVolume::RatioMinimum WellClearVolume::minimumRatio(const Vec3& s, const Vec3& v, double duration_s) const noexcept {

@@ -113,7 +113,46 @@ void Planner::predict(std::span<const MotionEstimate> estimates) {
   }
 }
 
+void Planner::setVolume(const core::WellClearVolume& volume, double inflation) {
+  volume.validate();
+  if (!(std::isfinite(inflation) && inflation >= 1.0)) {
+    detail::throwPrecondition("Planner::setVolume", "inflation = " + detail::str(inflation) + " must be finite and >= 1");
+  }
+  volume_ = volume;
+  alert_volume_ = volume.scaled(inflation);
+  cache_valid_ = false;
+}
+
+double Planner::volumeMarginAt(const Vec3& own_p, const Vec3& own_v, const Vec3& b_p, const Vec3& b_v,
+                               double tube_r_m) const noexcept {
+  const Vec3 s = b_p - own_p, v = b_v - own_v;
+  const core::WellClearVolume::Thresholds t = alert_volume_.thresholds(s, v);
+  return std::max(std::hypot(s.x(), s.y()) - tube_r_m - t.horizontal_m, std::abs(s.z()) - tube_r_m - t.vertical_m);
+}
+
+double Planner::volumeMargin(const SampledPath& path, double s_from) const noexcept {
+  // Case: no pruning and no curve between the nodes: the node test over every prediction.
+  double m = kInfinity;
+  binding_s_ = 0.0;
+  const double ds = path.ds();
+  const std::size_t k0 = s_from > 0.0 ? static_cast<std::size_t>(std::ceil(s_from / ds - 1e-12)) : 0;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const IntruderPrediction& b = predictions_[i];
+    const std::size_t n = std::min(path.nodes(), b.path.nodes());
+    for (std::size_t k = k0; k < n; ++k) {
+      const double mk = volumeMarginAt(path.position(k), path.velocity(k), b.path.position(k), b.path.velocity(k), b.tube[k].r_m);
+      if (mk < m) {
+        m = mk;
+        binding_s_ = static_cast<double>(k) * ds;
+        binding_prediction_ = i;
+      }
+    }
+  }
+  return m;
+}
+
 double Planner::margin(const SampledPath& path, double s_from) const noexcept {
+  if (volume_.kind != core::VolumeKind::kSphere) return volumeMargin(path, s_from);
   // Clearances move by no more than the path does: each prediction's lower bound from the last path evaluated,
   // minus how far this path is from it (on the Hermite curve: the nodes' distance plus 0.3 ds times the velocities'),
   // is a lower bound now. A prediction whose bound is above the smallest clearance so far cannot be the binding
@@ -287,7 +326,17 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   for (std::size_t i = 0; i < count_; ++i) {
     now = std::min(now, (start.position_m - predictions_[i].path.position(0)).norm() - predictions_[i].tube[0].r_m);
   }
-  if (now < alert_m_) {
+  // A cylinder or do365: inside its inflated volume now (the sphere's test above is then not the one).
+  bool inside = now < alert_m_;
+  if (volume_.kind != core::VolumeKind::kSphere) {
+    inside = false;
+    for (std::size_t i = 0; i < count_; ++i) {
+      const IntruderPrediction& b = predictions_[i];
+      inside = inside || volumeMarginAt(start.position_m, start.velocity_mps, b.path.position(0), b.path.velocity(0),
+                                        b.tube[0].r_m) < 0.0;
+    }
+  }
+  if (inside) {
     r = bestEffort(start, reference, true);
     r.evaluations += ev;
     return r;

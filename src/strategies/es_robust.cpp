@@ -112,6 +112,11 @@ EsRobustStrategy::EsRobustStrategy(const StrategyContext& context)
                context.guidance.avoidance.alertThreshold(), max_intruders_, params_.tracker.acceleration_persistence_s) {
   limits_.validate();
   wind_given_mps_ = context.wind_estimate_mps;
+  // A cylinder or do365 replaces the sphere of A_t in the tube test, with its distances times A_t / r_safe.
+  if (context.well_clear.kind != core::VolumeKind::kSphere) {
+    const core::AvoidanceParams& a = context.guidance.avoidance;
+    planner_.setVolume(context.well_clear, a.alertThreshold() / a.r_safe_m);
+  }
 }
 
 Vec3 EsRobustStrategy::windOf(const core::StrategyInput& input) noexcept {

@@ -64,6 +64,7 @@ StrategyContext contextFor(const sim::Scenario& s) {
   c.strategy_params = s.strategy_params;
   c.sensor_accuracy = sim::nominalAccuracy(s.sensing);
   c.wind_estimate_mps = s.wind.velocity_mps;
+  c.well_clear = s.separationVolume();
   c.intruder_truth = s.intruders;
   c.horizon_s = s.duration_s;
   c.wind_truth = s.wind;
@@ -104,6 +105,7 @@ StrategyContext contextForAircraft(const sim::Scenario& s, const sim::AircraftSp
   c.strategy_params = s.strategy_params;
   c.sensor_accuracy = sim::nominalAccuracy(s.sensing);
   c.wind_estimate_mps = s.wind.velocity_mps;
+  c.well_clear = s.separationVolume();
   c.horizon_s = s.duration_s;
   return c;
 }

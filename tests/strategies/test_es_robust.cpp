@@ -116,6 +116,64 @@ TEST(EsRobustProperty, ClearCommandsAreExactlyAtTheBoundary) {
               modes[2], modes[3], dense);
 }
 
+// The exact property against a well-clear volume other than the sphere: a command answered ok leaves every intruder
+// model's tube, at every node of the predicted paths, on or outside the volume (its distances times A_t / r_safe)
+// to 1e-6 m, checked here with the volume's definition written out; with the cylinder, a command that needed a
+// change is at the boundary (margin <= 1e-6 m). do365's margin jumps where the miss distance crosses HMD, so its
+// boundary may be a jump: only the clear side is asserted there.
+TEST(EsRobustProperty, ClearCommandsKeepEveryTubeOutsideTheChosenVolume) {
+  const core::WellClearVolume volumes[] = {core::WellClearVolume::cylinder(900, 150), core::WellClearVolume::do365()};
+  for (const core::WellClearVolume& volume : volumes) {
+    std::mt19937_64 rng(1365);
+    int ok = 0, boundary = 0, inside_avoided = 0;
+    for (int trial = 0; trial < 1500; ++trial) {
+      RandomState r = randomState(rng);
+      r.context.well_clear = volume;
+      EsRobustStrategy s(r.context);
+      core::StrategyOutput out;
+      for (const auto& in : r.inputs) out = s.decide(in);
+      if (out.phase != core::Phase::kAvoiding || out.status != core::Status::kOk) continue;
+      ++ok;
+      const robust::Planner& planner = s.planner();
+      const robust::OwnshipKinematics start =
+          robust::kinematicsOf(r.inputs.back().own.position_m, r.inputs.back().own.velocity_mps, 0.0);
+      const double m = planner.holdMargin(start, {out.heading_rad, out.elevation_rad, out.speed_mps});
+      const robust::SampledPath& path = planner.scratch();
+      const double f = r.context.guidance.avoidance.alertThreshold() / r.context.guidance.avoidance.r_safe_m;
+      double worst = std::numeric_limits<double>::infinity();
+      for (const robust::IntruderPrediction& b : planner.predictions()) {
+        for (std::size_t k = 0; k < std::min(path.nodes(), b.path.nodes()); ++k) {
+          const Vec3 sr = b.path.position(k) - path.position(k), vr = b.path.velocity(k) - path.velocity(k);
+          const double rh = std::hypot(sr.x(), sr.y()), tube = b.tube[k].r_m;
+          double dh = f * volume.dthr_m, dz = f * volume.zthr_m;
+          if (volume.kind == core::VolumeKind::kDo365) {
+            // DMOD stretched by tau_mod's test when closing with the miss distance within HMD; TCOA 0.
+            const double sv = sr.x() * vr.x() + sr.y() * vr.y(), vv = vr.x() * vr.x() + vr.y() * vr.y();
+            const double hmd = sv < 0.0 ? std::hypot(sr.x() - sv / vv * vr.x(), sr.y() - sv / vv * vr.y()) : 0.0;
+            dh = std::sqrt(std::pow(f * volume.dmod_m, 2) + (sv < 0.0 && hmd <= f * volume.hmd_m ? -volume.tthr_s * sv : 0.0));
+          }
+          worst = std::min(worst, std::max(rh - tube - dh, std::abs(sr.z()) - tube - dz));
+        }
+      }
+      ASSERT_GE(worst, -1e-6) << core::toString(volume.kind) << " trial " << trial;
+      EXPECT_NEAR(worst, m, 1e-9) << core::toString(volume.kind) << " trial " << trial;
+      if (volume.kind == core::VolumeKind::kCylinder && !s.telemetry().plan.at_reference &&
+          !s.telemetry().plan.speed_changed) {
+        ++boundary;
+        EXPECT_LE(m, 1e-6) << "trial " << trial;
+      }
+      inside_avoided += s.telemetry().plan.at_reference ? 0 : 1;
+    }
+    EXPECT_GT(ok, 300) << core::toString(volume.kind);  // vacuity guards
+    EXPECT_GT(inside_avoided, 200) << core::toString(volume.kind);
+    if (volume.kind == core::VolumeKind::kCylinder) {
+      EXPECT_GT(boundary, 200);
+    }
+    std::printf("%s: ok commands %d, changed %d, at the boundary %d\n", std::string(core::toString(volume.kind)).c_str(),
+                ok, inside_avoided, boundary);
+  }
+}
+
 // Records the phase of every decision.
 class PhaseLog final : public sim::Pilot {
  public:

@@ -74,8 +74,18 @@ struct WellClearVolume {
   /// The first t in [0, horizon_s] (horizon_s may be +infinity) at which s + v t violates the volume; nullopt when
   /// it does not within the horizon. 0 when violated now. Inputs finite except the horizon (not checked).
   std::optional<double> entryTime(const Vec3& s_m, const Vec3& v_mps, double horizon_s) const noexcept;
+  /// The thresholds the ratio divides by (above): for a cylinder dthr and zthr; for do365 D and Z, which depend on
+  /// the relative velocity; for the sphere its radius twice. One formula for the ratio and es-robust's tube test.
+  struct Thresholds {
+    double horizontal_m = 0.0;
+    double vertical_m = 0.0;
+  };
+  Thresholds thresholds(const Vec3& s_m, const Vec3& v_mps) const noexcept;
   /// The normalised range of s with relative velocity v (above). Inputs finite (not checked: a hot path).
   double ratio(const Vec3& s_m, const Vec3& v_mps) const noexcept;
+  /// The same volume with its distances (radius, dthr, zthr, dmod, hmd) times `factor` (> 0) and its times kept:
+  /// the alert volume of a strategy that alerts at A_t = (1 + c_r) r_safe.
+  WellClearVolume scaled(double factor) const noexcept;
   /// The least ratio along s + v t, t in [0, duration_s], and where: the least of the ratio at candidate times in
   /// closed form (the ends, the horizontal and vertical closest approaches, the 3-D one for the sphere, the times
   /// the horizontal and vertical parts of a cylinder's ratio cross, and the middle of every violation interval

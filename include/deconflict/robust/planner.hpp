@@ -12,6 +12,7 @@
 
 #include <deconflict/core/avoidance.hpp>
 #include <deconflict/core/roots.hpp>
+#include <deconflict/core/well_clear.hpp>
 #include <deconflict/robust/prediction.hpp>
 
 #include <cstddef>
@@ -94,6 +95,18 @@ class Planner {
   /// The wind the ownship's paths are predicted in (OwnshipPredictor::setWind); starts are then air states.
   void setWind(const Vec3& wind_mps) noexcept { predictor_.setWind(wind_mps); }
   double alert() const noexcept { return alert_m_; }
+  /// The volume the tube test keeps clear (core/well_clear.hpp; sim::Scenario::well_clear). The sphere, the
+  /// default, is the test above: the clearance to each tube against A_t, on the Hermite curves. A cylinder or do365
+  /// is taken with its distances times A_t / r_safe (`inflation`, 1 + c_r) and widened by the tube's radius: at
+  /// every node k of the paths the margin is volumeMarginAt of the ownship's and the intruder model's states there,
+  /// and a path's margin is the least over the nodes (from s_from's) and the set. Throws PreconditionError on an
+  /// invalid volume or an inflation not finite and >= 1.
+  void setVolume(const core::WellClearVolume& volume, double inflation);
+  const core::WellClearVolume& volume() const noexcept { return volume_; }
+  /// The margin of one node against the inflated volume, in metres: max(r - tube - D, |s_z| - tube - Z) with D and
+  /// Z the inflated volume's thresholds (WellClearVolume::thresholds, so do365's D grows with the closing speed);
+  /// >= 0 exactly when the intruder's tube there lies on or outside the volume's boundary.
+  double volumeMarginAt(const Vec3& own_p, const Vec3& own_v, const Vec3& b_p, const Vec3& b_v, double tube_r_m) const noexcept;
   const PlannerParams& params() const noexcept { return params_; }
 
  private:
@@ -109,8 +122,12 @@ class Planner {
   // Sets mode and sides from the command's change against the reference.
   void classify(PlanResult& r, const HoldCommand& reference) const noexcept;
 
+  // The node test of a cylinder or do365 (setVolume).
+  double volumeMargin(const SampledPath& path, double s_from) const noexcept;
   PlannerParams params_;
   TubeParams tube_;
+  core::WellClearVolume volume_;  // the sphere: the tube clearance against A_t
+  core::WellClearVolume alert_volume_;  // volume_ scaled by the inflation
   OwnshipPredictor predictor_;
   double t_sam_s_ = 1.0;
   double ds_ = 1.0;

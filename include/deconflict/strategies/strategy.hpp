@@ -44,6 +44,9 @@ struct StrategyContext {
   sim::SensorAccuracy sensor_accuracy;
   /// The wind a real system would estimate: the constant part of the scenario's wind (the gusts are not known).
   Vec3 wind_estimate_mps = Vec3::Zero();
+  /// The well-clear volume to keep (sim::Scenario::separationVolume). ES keeps the paper's sphere of r_safe for its
+  /// own geometry whatever this is; es-robust's tube test checks it (robust::Planner::setVolume).
+  core::WellClearVolume well_clear = core::WellClearVolume::sphere(556.0);
   /// For `clairvoyant` only (a bound, not deployable; no real strategy may read these): every intruder's true
   /// motion in scenario order, the length of the run it is scored over (0: unknown), and the true wind with the
   /// key of its gusts (sim::windField(wind_truth, wind_seed, horizon_s) is the flight's wind field).
