@@ -3,6 +3,7 @@
 
 #include <deconflict/core/alerting.hpp>
 #include <deconflict/core/avoidance.hpp>
+#include <deconflict/io/world.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -14,6 +15,7 @@
 #include <charconv>
 #include <cmath>
 #include <initializer_list>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,12 +64,23 @@ std::string decideLine(const std::string& text, int line_number) {
       throw LineError{"decide", e.what()};
     }
 
-    // The alert level of each intruder and overall (core/alerting.hpp, DO-365B's levels): one line is one instant,
-    // so no level is in force and no M-of-N history exists; the level is the raw one.
-    static const core::AlertingParams kAlerting = core::AlertingParams::do365b();
+    // The alert level of each intruder and overall (core/alerting.hpp, DO-365B's levels unless params.alerting):
+    // one line is one instant, so no level is in force and no M-of-N history exists; the level is the raw one.
+    core::AlertingParams alerting = core::AlertingParams::do365b();
+    std::optional<core::WellClearVolume> well_clear;
+    core::WellClearVolume nmac = core::WellClearVolume::nmac();
+    if (input.contains("params")) {
+      const json& pj = input["params"];
+      if (pj.contains("alerting")) readAlerting(pj["alerting"], "params.alerting", alerting);
+      if (pj.contains("well_clear")) {
+        well_clear.emplace();
+        readWellClear(pj["well_clear"], "params.well_clear", *well_clear, nmac);
+        if (well_clear->kind == core::VolumeKind::kSphere) *well_clear = core::WellClearVolume::sphere(params.r_safe_m);
+      }
+    }
     const std::vector<int> in_force(intruders.size(), 0);
     std::vector<int> alert_levels(intruders.size(), 0);
-    const int alert_level = core::rawAlertLevels(kAlerting, own, intruders, in_force, alert_levels);
+    const int alert_level = core::rawAlertLevels(alerting, own, intruders, in_force, alert_levels);
 
     ojson out;
     if (input.contains("id")) out["id"] = input["id"];
@@ -86,6 +99,12 @@ std::string decideLine(const std::string& text, int line_number) {
       item["inside"] = a.inside;
       item["approach"] = std::string(approachName(a.approach.approach));
       item["alert_level"] = alert_levels[i];
+      // With params.well_clear: the normalised range against it now (< 1: inside; WellClearVolume::ratio).
+      if (well_clear) {
+        const Vec3 s = intruders[i].position_m - own.position_m, v = intruders[i].velocity_mps - own.velocity_mps;
+        item["well_clear_ratio"] = well_clear->ratio(s, v);
+        item["well_clear_violated"] = well_clear->violated(s, v);
+      }
       list_out.push_back(item);
     }
     out["intruders"] = list_out;
@@ -110,6 +129,7 @@ std::string decideLine(const std::string& text, int line_number) {
     cmd["velocity_mps"] = vecJson(velocityFrom(own.velocity_mps.norm(), c.heading_rad, c.elevation_rad));
     out["command"] = cmd;
     out["alert_level"] = alert_level;
+    if (well_clear) out["well_clear"] = wellClearJson(*well_clear);
     // nlohmann prints doubles as the shortest text that reads back to the same bits: full precision.
     return out.dump();
   } catch (const LineError& e) {

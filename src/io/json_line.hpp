@@ -1,6 +1,7 @@
 #pragma once
 // The JSON-lines services' line reading: typed field access whose errors name the field (private to io).
 #include <deconflict/bounds.hpp>
+#include <deconflict/core/alerting.hpp>
 #include <deconflict/core/avoidance.hpp>
 #include <deconflict/types.hpp>
 
@@ -224,6 +225,11 @@ inline std::vector<IntruderLine> intruders(const json& input) {
 }
 
 /// The line's `params` (ES's avoidance parameters, degrees where the key says so), validated; defaults without it.
+/// params.well_clear and params.alerting: the JSON objects read by the scenario file's readers (JSON is YAML's flow
+/// style: one reader of their meaning), a bad one a LineError naming the field (io/well_clear_yaml.cpp).
+void readWellClear(const json& j, const std::string& field, core::WellClearVolume& volume, core::WellClearVolume& nmac);
+void readAlerting(const json& j, const std::string& field, core::AlertingParams& out);
+
 inline core::AvoidanceParams avoidanceParams(const json& input) {
   core::AvoidanceParams p;
   p.climb_max_rad = degToRad(30.0);
@@ -232,7 +238,7 @@ inline core::AvoidanceParams avoidanceParams(const json& input) {
   const json& j = object(input, "", "params");
   checkKeys(j, "params",
             {"r_safe_m", "c_r", "mode", "climb_max_deg", "dive_max_deg", "protect_approaching", "tangency_tolerance_m",
-             "lookahead_s"});
+             "lookahead_s", "well_clear", "alerting"});
   if (j.contains("r_safe_m")) {
     p.r_safe_m = number(j["r_safe_m"], "params.r_safe_m", kSafetyRadiusBound);
     if (!(p.r_safe_m > 0.0)) throw LineError{"params.r_safe_m", "must be > 0, got " + detail::num(p.r_safe_m)};

@@ -93,6 +93,13 @@ std::string RobustDecideSession::line(const std::string& text, int line_number) 
       context.limits.climb_max_rad = st.avoidance.climb_max_rad;
       context.limits.dive_max_rad = st.avoidance.dive_max_rad;
       context.max_intruders = kSessionIntruders;
+      // The volume its tube test keeps (robust::Planner::setVolume); r_safe's sphere by default.
+      context.well_clear = core::WellClearVolume::sphere(st.avoidance.r_safe_m);
+      if (input.contains("params") && input["params"].is_object() && input["params"].contains("well_clear")) {
+        core::WellClearVolume nmac;
+        readWellClear(input["params"]["well_clear"], "params.well_clear", context.well_clear, nmac);
+        if (context.well_clear.kind == core::VolumeKind::kSphere) context.well_clear = core::WellClearVolume::sphere(st.avoidance.r_safe_m);
+      }
       try {
         st.strategy.emplace(context);
       } catch (const std::invalid_argument& e) {

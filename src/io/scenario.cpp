@@ -39,7 +39,7 @@ std::string formatError(const std::string& file, int line, const std::string& ke
 }  // namespace
 
 ScenarioError::ScenarioError(const std::string& file, int line, const std::string& key, const std::string& what)
-    : std::runtime_error(formatError(file, line, key, what)), file_(file), line_(line), key_(key) {}
+    : std::runtime_error(formatError(file, line, key, what)), file_(file), line_(line), key_(key), message_(what) {}
 
 namespace {
 

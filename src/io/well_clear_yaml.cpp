@@ -3,6 +3,7 @@
 #include <deconflict/io/format.hpp>
 #include <deconflict/io/world.hpp>
 
+#include "json_line.hpp"
 #include "yaml_reader.hpp"
 
 #include <cmath>
@@ -119,6 +120,32 @@ void readAlerting(const Reader& r, const Value& v, core::AlertingParams& out) {
 }
 
 }  // namespace yaml
+
+namespace line {
+
+namespace {
+// The JSON object as YAML, read by `read`; a ScenarioError becomes the line's error, naming the field's path.
+template <class Read>
+void viaYaml(const json& j, const std::string& field, Read&& read) {
+  if (!j.is_object()) throw LineError{field, "expected an object, got " + typeOf(j)};
+  try {
+    const YAML::Node node = YAML::Load(j.dump());
+    read(yaml::Reader("<line>"), yaml::Value{node, field, 1});
+  } catch (const ScenarioError& e) {
+    throw LineError{e.key(), e.message()};
+  }
+}
+}  // namespace
+
+void readWellClear(const json& j, const std::string& field, core::WellClearVolume& volume, core::WellClearVolume& nmac) {
+  viaYaml(j, field, [&](const yaml::Reader& r, const yaml::Value& v) { yaml::readWellClear(r, v, volume, nmac); });
+}
+
+void readAlerting(const json& j, const std::string& field, core::AlertingParams& out) {
+  viaYaml(j, field, [&](const yaml::Reader& r, const yaml::Value& v) { yaml::readAlerting(r, v, out); });
+}
+
+}  // namespace line
 
 ojson wellClearJson(const core::WellClearVolume& w) {
   ojson j;

@@ -36,6 +36,37 @@ TEST(DecideService, AnswersTheAlertLevelPerIntruderAndOverall) {
     EXPECT_TRUE(out.contains(key)) << key;
 }
 
+TEST(DecideService, ParamsWellClearAndAlertingAreReadAsTheScenarioBlocks) {
+  json in = {{"ownship", {{"position_m", {0, 0, 1000}}, {"velocity_mps", {50, 0, 0}}}},
+             {"intruders", {{{"id", "over"}, {"position_m", {2000, 100, 1152.4}}, {"velocity_mps", {-50, 0, 0}}}}}};
+  // Without the blocks nothing new is answered.
+  json out = line(in);
+  EXPECT_FALSE(out.contains("well_clear"));
+  EXPECT_FALSE(out["intruders"][0].contains("well_clear_ratio"));
+  // 500 ft above, 2 km ahead: outside DO-365's 450 ft, its ratio 500 / 450 (the horizontal one, r / D, is 0.69); a
+  // one-level alerter on a 1000 ft cylinder alerts.
+  in["params"] = {{"well_clear", {{"volume", "do365"}}},
+                  {"alerting", {{"levels", {{{"volume", "cylinder"}, {"dthr_m", 2000}, {"zthr_m", 304.8}, {"alerting_time_s", 60}}}}}}};
+  out = line(in);
+  ASSERT_FALSE(out.contains("error")) << out.dump();
+  EXPECT_EQ(out["well_clear"]["volume"], "do365");
+  EXPECT_NEAR(out["intruders"][0]["well_clear_ratio"].get<double>(), 500.0 / 450.0, 1e-9);
+  EXPECT_EQ(out["intruders"][0]["well_clear_violated"], false);
+  EXPECT_EQ(out["alert_level"], 1);
+  const auto error = [&](const json& params) {
+    json bad = in;
+    bad["params"] = params;
+    return line(bad, 7)["error"].get<std::string>();
+  };
+  EXPECT_EQ(error({{"well_clear", {{"volume", "torus"}}}}),
+            "line 7: params.well_clear.volume: \"torus\" is not one of sphere | cylinder | do365");
+  EXPECT_EQ(error({{"well_clear", {{"volume", "cylinder"}, {"dthr_m", 900}}}}),
+            "line 7: params.well_clear: missing required key 'zthr_m'");
+  EXPECT_EQ(error({{"well_clear", 5}}), "line 7: params.well_clear: expected an object, got a number");
+  EXPECT_EQ(error({{"alerting", {{"m", 3}, {"n", 2}}}}), "line 7: params.alerting.m: m = 3 must be <= n = 2");
+  EXPECT_EQ(error({{"alerting", {{"hysteresis_s", -1}}}}), "line 7: params.alerting.hysteresis_s: must be >= 0, got -1");
+}
+
 TEST(DecideService, RandomStatesAreExactlyTangent) {
   std::mt19937_64 rng(21);
   auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };

@@ -19,11 +19,14 @@ class ScenarioError : public std::runtime_error {
   const std::string& file() const noexcept { return file_; }
   int line() const noexcept { return line_; }
   const std::string& key() const noexcept { return key_; }
+  /// What is wrong, without the file, line and key.
+  const std::string& message() const noexcept { return message_; }
 
  private:
   std::string file_;
   int line_;
   std::string key_;
+  std::string message_;
 };
 
 /// Scenario with the strategy name the file asks for ("es" when absent).
