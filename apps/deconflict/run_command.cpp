@@ -73,6 +73,13 @@ void run(const RunOptions& o) {
                 withUnit(s["t_d_min_s"], "s").c_str(), withUnit(s["d_min_minus_r_safe_m"], "m").c_str(),
                 s["loss_of_separation"].get<bool>() ? "YES" : "no");
     std::printf("  without avoidance: d_min %s\n", withUnit(s["no_avoidance_d_min_m"], "m").c_str());
+    // A cylinder or do365: the loss above is against it (its least well-clear ratio below 1), not r_safe.
+    if (const auto& w = s["well_clear"]; w.contains("ratio_min")) {
+      std::printf("  well clear (%s): least ratio %s at %s, without avoidance %s; NMAC: %s\n",
+                  w["volume"].get<std::string>().c_str(), io::tableCell(w["ratio_min"], 3).c_str(),
+                  withUnit(w["t_ratio_min_s"], "s").c_str(), io::tableCell(w["no_avoidance_ratio_min"], 3).c_str(),
+                  w["nmac"]["nmac"].get<bool>() ? "YES" : "no");
+    }
   }
   std::printf("  commands within limits: %s\n", s["commands_within_limits"].get<bool>() ? "yes" : "NO");
   int k = 0;
