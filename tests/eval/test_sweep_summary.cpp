@@ -35,6 +35,8 @@ SweepRecord record(std::uint64_t index, std::uint32_t strategy, double d_min_m, 
   r.outcome.d_min_m = d_min_m;
   r.outcome.intruder_d_min_m[0] = d_min_m;
   r.outcome.loss_of_separation = d_min_m < r_safe_m;
+  r.outcome.well_clear_ratio = d_min_m / r_safe_m;  // the sphere's, as sim::simulate gives it
+  r.outcome.intruder_loss[0] = r.outcome.loss_of_separation;
   return r;
 }
 
@@ -171,6 +173,42 @@ TEST(SweepSummary, SummaryJsonAndMarkdownRenderTheStruct) {
                     "1.0000 [0.2501, 3.9984] |"),
             std::string::npos)
       << md;
+}
+
+// Against a cylinder or do365 the tables count the volume's losses, its ratio under its own name, and near
+// collisions as the NMAC cylinder's, whatever d_min says.
+TEST(SweepSummary, AnotherVolumeIsCountedAndNamedAsItself) {
+  SweepSpec spec = specOf({"es", "none"}, 2);
+  spec.model.well_clear = core::WellClearVolume::do365();
+  std::vector<SweepRecord> records;
+  for (std::uint64_t e = 0; e < 2; ++e) {
+    for (std::uint32_t k = 0; k < 2; ++k) {
+      SweepRecord r = record(e, k, 50.0);  // inside r_safe's sphere and 0.1 r_safe: the sphere's loss and near collision
+      r.outcome.volume = core::VolumeKind::kDo365;
+      r.outcome.well_clear_ratio = k == 0 ? 1.5 : 0.5;  // es well clear of do365, none not
+      r.outcome.loss_of_separation = r.outcome.well_clear_ratio < 1.0;
+      r.outcome.intruder_loss[0] = r.outcome.loss_of_separation;
+      r.outcome.nmac = k == 1 && e == 0;
+      records.push_back(r);
+    }
+  }
+  const SweepSummary s = summarizeSweep(spec, records);
+  EXPECT_EQ(s.per_strategy[0].loss_of_separation.count, 0u);
+  EXPECT_EQ(s.per_strategy[1].loss_of_separation.count, 2u);
+  EXPECT_EQ(s.per_strategy[0].near_collision.count, 0u);
+  EXPECT_EQ(s.per_strategy[1].near_collision.count, 1u);
+  EXPECT_EQ(s.per_strategy[1].by_intruder_motion[0].loss_of_separation.count, 2u);
+  const auto j = io::sweepSummaryJson(spec, records);
+  const auto& es = j["per_strategy"][0];
+  EXPECT_FALSE(es.contains("d_min_over_r_safe"));
+  EXPECT_EQ(es["well_clear_ratio"]["p50"], 1.5);
+  EXPECT_EQ(es["worst"][0]["well_clear_ratio"], 1.5);
+  EXPECT_EQ(es["by_intruder_count"]["1"]["well_clear_ratio_p50"], 1.5);
+  EXPECT_EQ(j["model"]["well_clear"]["volume"], "do365");
+  EXPECT_EQ(j["r_collision"], "inside the NMAC cylinder: horizontal distance < 152.4 m and vertical < 30.48 m");
+  const std::string md = io::sweepSummaryMarkdown(j);
+  EXPECT_NE(md.find("well-clear ratio p01"), std::string::npos) << md;
+  EXPECT_EQ(md.find("d_min/r_safe"), std::string::npos) << md;
 }
 
 }  // namespace
