@@ -72,7 +72,7 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
   const Node top{root, "", 1};
   const Map t(r, top,
               {"name", "description", "duration_s", "t_sam_s", "r_safe_m", "c_r", "r_collision_fraction", "ownship",
-               "intruders", "motion", "limits", "sensing", "wind"});
+               "intruders", "motion", "limits", "sensing", "wind", "well_clear", "alerting", "lookahead_s"});
   if (auto* e = t.find("name")) {
     m.name = r.string(*e);
   }
@@ -81,6 +81,7 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
   if (auto* e = t.find("r_safe_m")) m.r_safe_m = range(r, *e, &kSafetyRadiusBound);
   if (auto* e = t.find("c_r")) m.c_r = range(r, *e, &kAlertFactorBound);
   if (auto* e = t.find("r_collision_fraction")) m.r_collision_fraction = probability(r, *e);
+  if (auto* e = t.find("lookahead_s")) m.lookahead_s = r.nonNegative(*e, kDurationBound);
   if (auto* o = t.find("ownship")) {
     const Map om(r, *o, {"speed_mps", "turn_probability", "turn_rate_deg_s", "climb_probability", "climb_deg"});
     if (auto* e = om.find("speed_mps")) m.own_speed_mps = range(r, *e, &kSpeedBound);
@@ -147,6 +148,8 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
   if (auto* e = t.find("limits")) yaml::readLimits(r, *e, m.limits);
   if (auto* e = t.find("sensing")) yaml::readSensing(r, *e, m.t_sam_s, m.sensing);
   if (auto* e = t.find("wind")) yaml::readWind(r, *e, m.wind);
+  if (auto* e = t.find("well_clear")) yaml::readWellClear(r, *e, m.well_clear, m.nmac);
+  if (auto* e = t.find("alerting")) yaml::readAlerting(r, *e, m.alerting);
   try {
     m.validate();
   } catch (const std::invalid_argument& ex) {
@@ -165,6 +168,7 @@ nlohmann::ordered_json encounterModelJson(const EncounterModel& m) {
   j["r_safe_m"] = range(m.r_safe_m);
   j["c_r"] = range(m.c_r);
   j["r_collision_fraction"] = m.r_collision_fraction;
+  if (m.lookahead_s > 0.0) j["lookahead_s"] = m.lookahead_s;  // bounded only: unlimited models keep their bytes
   j["ownship"] = {{"speed_mps", range(m.own_speed_mps)},
                   {"turn_probability", m.own_turn_probability},
                   {"turn_rate_deg_s", range(m.own_turn_rate_rad_s, kDeg)},
@@ -194,6 +198,14 @@ nlohmann::ordered_json encounterModelJson(const EncounterModel& m) {
                  {"random_jerk", {{"knot_interval_s", m.jerk_knot_interval_s},
                                   {"acceleration_max_mps2", m.jerk_acceleration_max_mps2},
                                   {"vertical_fraction", m.jerk_vertical_fraction}}}};
+  // Only when not the defaults, so that every existing sweep keeps its bytes.
+  if (m.well_clear.kind != core::VolumeKind::kSphere || !(m.nmac == core::WellClearVolume::nmac())) {
+    nlohmann::ordered_json w = wellClearJson(m.well_clear);
+    if (m.well_clear.kind == core::VolumeKind::kSphere) w.erase("radius_m");  // r_safe's, drawn per encounter
+    w["nmac"] = wellClearJson(m.nmac);
+    j["well_clear"] = w;
+  }
+  if (!(m.alerting == core::AlertingParams::do365b())) j["alerting"] = alertingJson(m.alerting);
   return j;
 }
 
@@ -221,6 +233,7 @@ std::string encounterScenarioYaml(const encounters::Encounter& e, const std::str
   y << "  c_r: " << num(s.guidance.avoidance.c_r) << "\n";
   y << "  mode: " << core::toString(s.guidance.avoidance.mode) << "\n";
   y << "  after_avoidance: " << core::toString(s.guidance.after_avoidance) << "\n";
+  if (s.guidance.avoidance.lookahead_s > 0.0) y << "  lookahead_s: " << num(s.guidance.avoidance.lookahead_s) << "\n";
   y << "ownship:\n";
   y << "  id: " << s.ownship.id << "\n";
   y << "  position_m: " << vec(s.ownship.position_m) << "\n";
@@ -242,7 +255,7 @@ std::string encounterScenarioYaml(const encounters::Encounter& e, const std::str
     }
   }
   // The world the model flies it in, when it is not the still, perfectly seen one (nothing is written then).
-  y << limitsYaml(s.limits) << sensingYaml(s.sensing) << windYaml(s.wind);
+  y << limitsYaml(s.limits) << sensingYaml(s.sensing) << windYaml(s.wind) << wellClearYaml(s.well_clear, s.nmac);
   return y.str();
 }
 

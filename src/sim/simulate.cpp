@@ -2,6 +2,8 @@
 // scenario with all of them through the engine.
 #include <deconflict/sim/simulate.hpp>
 
+#include <deconflict/sim/volume_observer.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -278,7 +280,9 @@ OwnshipObservers::OwnshipObservers(const Scenario& scenario, const Flight& fligh
       limits_(metrics, scenario.limits, flight.own.speed_mps, flight.own.elevation_rad),
       cost_(metrics.cost, scenario.ownship.plan(), scenario.t_sam_s),
       alerts_(scenario.alerting, scenario.intruders.size()),
-      list_{&separation_, &episodes_, &limits_, &cost_, &alerts_} {}
+      volume_(scenario.separationVolume()),
+      volumes_(volume_, scenario.nmac, scenario.intruders.size()),
+      list_{&separation_, &episodes_, &limits_, &cost_, &alerts_, &volumes_} {}
 
 void OwnshipObservers::finish() {
   RunMetrics& m = metrics_;
@@ -288,12 +292,23 @@ void OwnshipObservers::finish() {
   m.t_d_min_s = separation_.tDMin();
   m.d_min_intruder = separation_.dMinIntruder();
   m.phase_at_d_min = separation_.phaseAtDMin();
-  m.loss_of_separation = separation_.lossOfSeparation(r_safe_m_);
+  const bool sphere = volume_.kind == core::VolumeKind::kSphere;
+  m.volume = volume_.kind;
+  // The sphere's figures are d_min's (continuous, refined at the closest approach), so its bytes stay.
+  m.well_clear_ratio = sphere ? m.d_min_m / r_safe_m_ : volumes_.ratio();
+  m.t_well_clear_ratio_s = sphere ? m.t_d_min_s : volumes_.tRatio();
+  m.loss_of_separation = sphere ? separation_.lossOfSeparation(r_safe_m_) : volumes_.ratio() < 1.0;
+  m.nmac_ratio = volumes_.nmacRatio();
+  m.nmac = m.nmac_ratio < 1.0;
   m.intruder_d_min_m.resize(n);
   m.intruder_t_d_min_s.resize(n);
+  m.intruder_well_clear_ratio.resize(n);
+  m.intruder_loss.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     m.intruder_d_min_m[i] = separation_.intruderDMin(i);
     m.intruder_t_d_min_s[i] = separation_.intruderTDMin(i);
+    m.intruder_well_clear_ratio[i] = sphere ? m.intruder_d_min_m[i] / r_safe_m_ : volumes_.intruderRatio(i);
+    m.intruder_loss[i] = sphere ? m.intruder_d_min_m[i] < r_safe_m_ : volumes_.intruderRatio(i) < 1.0;
   }
 }
 

@@ -7,6 +7,7 @@
 #include <deconflict/sim/alert_observer.hpp>
 #include <deconflict/sim/engine.hpp>
 #include <deconflict/sim/scenario.hpp>
+#include <deconflict/sim/volume_observer.hpp>
 
 #include <array>
 #include <limits>
@@ -93,7 +94,18 @@ struct RunMetrics {
   double t_d_min_s = 0.0;
   int d_min_intruder = -1;
   core::ReportedPhase phase_at_d_min = core::ReportedPhase::kNominal;
-  bool loss_of_separation = false;  ///< d_min < r_safe
+  /// d_min < r_safe with the sphere; with a cylinder or do365, a least well-clear ratio below 1.
+  bool loss_of_separation = false;
+  /// Against the scenario's well-clear volume (VolumeObserver): the least normalised range (d_min / r_safe with the
+  /// sphere), its time and per intruder; +infinity without intruders.
+  core::VolumeKind volume = core::VolumeKind::kSphere;
+  double well_clear_ratio = std::numeric_limits<double>::infinity();
+  double t_well_clear_ratio_s = 0.0;
+  std::vector<double> intruder_well_clear_ratio;
+  std::vector<char> intruder_loss;  ///< a loss of separation against intruder i (as loss_of_separation)
+  /// Against the NMAC cylinder: the least ratio, and whether it is below 1.
+  double nmac_ratio = std::numeric_limits<double>::infinity();
+  bool nmac = false;
   std::vector<double> intruder_d_min_m;  ///< per intruder (scenario order)
   std::vector<double> intruder_t_d_min_s;  ///< when each intruder's minimum occurs
   std::vector<Episode> episodes;
@@ -210,7 +222,9 @@ class OwnshipObservers {
   LimitsObserver limits_;
   CostObserver cost_;
   AlertObserver alerts_;
-  std::array<Observer*, 5> list_;
+  core::WellClearVolume volume_;
+  VolumeObserver volumes_;
+  std::array<Observer*, 6> list_;
 };
 
 /// Flies the scenario with the pilot (a strategy) under `policy` (by default `run`'s, RK4 at dt_s with every step
