@@ -24,20 +24,7 @@
 
   // ---------------------------------------------------------------- small helpers
 
-  function el(tag, attrs, children) {
-    var e = document.createElement(tag);
-    if (attrs) {
-      Object.keys(attrs).forEach(function (k) {
-        if (k === 'text') e.textContent = attrs[k];
-        else if (k === 'className') e.className = attrs[k];
-        else e.setAttribute(k, attrs[k]);
-      });
-    }
-    (children || []).forEach(function (c) { if (c) e.appendChild(c); });
-    return e;
-  }
-
-  function isNum(v) { return typeof v === 'number' && isFinite(v); }
+  var el = DeconflictPage.el, isNum = DeconflictPage.isNum;  // web/page.js (el also takes text children)
 
   function fmt(v, decimals) {
     if (v === null || v === undefined) return '\u2013';

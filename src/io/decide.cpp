@@ -158,9 +158,10 @@ std::string decideLine(const std::string& text, int line_number, bool bands) {
     out["alert_level"] = alert_level;
     if (bands) {
       // A line has no airframe: the default one's limits, at the ownship's speed (zero speed is refused by decide).
-      core::AlertingParams alerting = kAlerting;
-      if (params.lookahead_s > 0.0) alerting.lookahead_s = params.lookahead_s;
-      core::BandsSolver solver(sim::bandsParamsFor(alerting, model::FixedWingLimits{}, own.velocity_mps.norm()),
+      // The levels the answer's alert_level used (params.alerting, else DO-365B's), bounded by the lookahead.
+      core::AlertingParams band_alerting = alerting;
+      if (params.lookahead_s > 0.0) band_alerting.lookahead_s = params.lookahead_s;
+      core::BandsSolver solver(sim::bandsParamsFor(band_alerting, model::FixedWingLimits{}, own.velocity_mps.norm()),
                                intruders.size());
       out["bands"] = bandsJson(solver, core::Manoeuvre::kInstantaneous, own, intruders);
       out["kinematic_bands"] = bandsJson(solver, core::Manoeuvre::kKinematic, own, intruders);

@@ -3,6 +3,9 @@
 # `sweep --resume DIR`, stopped again by SIGTERM (exit 143) and resumed once more, then finishes it with the bytes
 # of an uninterrupted sweep of the same arguments (docs/encounters.md, "Interruption and resume"). Usage: interrupt_resume.sh CLI MODEL WORK
 set -euo pipefail
+# Job control: the background sweeps get SIGINT's default disposition, as under a terminal (a shell without it starts
+# them with SIGINT ignored, and deconflict keeps an ignored signal ignored).
+set -m
 cli=$1
 model=$2
 work=$3
