@@ -282,7 +282,8 @@ OwnshipObservers::OwnshipObservers(const Scenario& scenario, const Flight& fligh
       alerts_(scenario.alerting, scenario.intruders.size()),
       volume_(scenario.separationVolume()),
       volumes_(volume_, scenario.nmac, scenario.intruders.size()),
-      list_{&separation_, &episodes_, &limits_, &cost_, &alerts_, &volumes_} {}
+      list_{&separation_, &episodes_, &limits_, &cost_, &alerts_, &volumes_},
+      observers_(volume_.kind == core::VolumeKind::kSphere ? 5 : 6) {}
 
 void OwnshipObservers::finish() {
   RunMetrics& m = metrics_;
@@ -298,7 +299,7 @@ void OwnshipObservers::finish() {
   m.well_clear_ratio = sphere ? m.d_min_m / r_safe_m_ : volumes_.ratio();
   m.t_well_clear_ratio_s = sphere ? m.t_d_min_s : volumes_.tRatio();
   m.loss_of_separation = sphere ? separation_.lossOfSeparation(r_safe_m_) : volumes_.ratio() < 1.0;
-  m.nmac_ratio = volumes_.nmacRatio();
+  m.nmac_ratio = sphere ? std::numeric_limits<double>::infinity() : volumes_.nmacRatio();  // not measured: unused
   m.nmac = m.nmac_ratio < 1.0;
   m.intruder_d_min_m.resize(n);
   m.intruder_t_d_min_s.resize(n);

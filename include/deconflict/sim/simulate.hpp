@@ -208,7 +208,7 @@ class OwnshipObservers {
   OwnshipObservers(const Scenario& scenario, const Flight& flight, RunMetrics& metrics);
   OwnshipObservers(const OwnshipObservers&) = delete;
   OwnshipObservers& operator=(const OwnshipObservers&) = delete;
-  std::span<Observer* const> list() const noexcept { return list_; }
+  std::span<Observer* const> list() const noexcept { return {list_.data(), observers_}; }
   const AlertObserver& alerts() const noexcept { return alerts_; }
   /// After the flight: the distances and alerts into the metrics (episodes, limits and cost are there already).
   void finish();
@@ -225,6 +225,7 @@ class OwnshipObservers {
   core::WellClearVolume volume_;
   VolumeObserver volumes_;
   std::array<Observer*, 6> list_;
+  std::size_t observers_;  // the volume observer only for a cylinder or do365: the sphere's figures are d_min's
 };
 
 /// Flies the scenario with the pilot (a strategy) under `policy` (by default `run`'s, RK4 at dt_s with every step
