@@ -223,7 +223,7 @@ void loadDaaSettings(const std::filesystem::path& path, DaaOptions& options) {
     r.fail(top, "expected a mapping of settings at the top level, got " + yaml::kindOf(root) +
                     " (a DAIDALUS configuration is read as one when its name ends in .conf)");
   }
-  const yaml::Map m(r, top, {"avoidance", "limits", "t_sam_s", "dt_s", "strategy_params"});
+  const yaml::Map m(r, top, {"avoidance", "limits", "t_sam_s", "dt_s", "strategy_params", "well_clear", "alerting"});
   DaaOptions out = options;
   if (auto* e = m.find("t_sam_s")) out.t_sam_s = r.positive(*e);
   if (auto* e = m.find("dt_s")) out.dt_s = r.positive(*e);
@@ -232,6 +232,8 @@ void loadDaaSettings(const std::filesystem::path& path, DaaOptions& options) {
   if (auto* e = m.find("avoidance")) yaml::readAvoidance(r, *e, out.guidance, false);
   yaml::completeGuidance(r, m.find("avoidance") ? *m.find("avoidance") : top, out.limits, out.t_sam_s, out.guidance);
   if (auto* e = m.find("strategy_params")) yaml::readStrategyParams(r, *e, out.strategy_params);
+  if (auto* e = m.find("well_clear")) yaml::readWellClear(r, *e, out.well_clear, out.nmac);
+  if (auto* e = m.find("alerting")) yaml::readAlerting(r, *e, out.alerting);
   options = std::move(out);
 }
 
@@ -388,6 +390,8 @@ LoadedScenario loadDaa(const std::filesystem::path& path, const DaaOptions& give
   s.guidance = options.guidance;
   s.strategy_params = options.strategy_params;
   s.alerting = options.alerting;
+  s.well_clear = options.well_clear;
+  s.nmac = options.nmac;
   yaml::deriveGuidance(s.limits, s.t_sam_s, s.guidance);
   if (s.duration_s < s.t_sam_s) {
     throw ScenarioError(file, times[own_last].rows.front().line, time_key,

@@ -78,6 +78,17 @@ const std::vector<Mapping>& mappings() {
        [](const std::string& f, const Parameter& p, DaaOptions& o) {
          o.limits.speed_max_mps = quantity(f, p, Kind::kSpeed, "[knot]");
        }},
+      // DAIDALUS's collision avoidance cylinder: our near mid-air collision (`well_clear: nmac:`).
+      {"horizontal_nmac",
+       [](const std::string& f, const Parameter& p, DaaOptions& o) {
+         o.nmac.dthr_m = quantity(f, p, Kind::kLength, "[ft]");
+         if (!(o.nmac.dthr_m > 0.0)) throw ScenarioError(f, p.line, p.key, "must be > 0, got " + num(o.nmac.dthr_m));
+       }},
+      {"vertical_nmac",
+       [](const std::string& f, const Parameter& p, DaaOptions& o) {
+         o.nmac.zthr_m = quantity(f, p, Kind::kLength, "[ft]");
+         if (!(o.nmac.zthr_m > 0.0)) throw ScenarioError(f, p.line, p.key, "must be > 0, got " + num(o.nmac.zthr_m));
+       }},
       // Alerting (core/alerting.hpp).
       {"lookahead_time",
        [](const std::string& f, const Parameter& p, DaaOptions& o) {
@@ -117,23 +128,39 @@ const std::vector<Mapping>& mappings() {
 //   A_alert_K_alerting_time, A_alert_K_early_alerting_time, A_alert_K_detector = det_J,
 //   A_det_J_WCV_DTHR / _WCV_ZTHR / _WCV_TTHR / _WCV_TCOA (WCV_TAUMOD, WCV_TAUMOD_SUM: our do365),
 //   A_det_J_D / _H (CDCylinder: our cylinder), A_load_core_detection_det_J = the detector's class.
-// Keys of the other alerters, and A's regions and spreads (bands), are not used.
+// A_alert_K_region and corrective_region choose the loss volume (applyAlerter). Keys of the other alerters, and
+// A's spreads (bands), are not used.
 struct LevelKeys {
   const Parameter* alerting_time = nullptr;
   const Parameter* early_alerting_time = nullptr;
   const Parameter* detector = nullptr;
 };
 
+// DAIDALUS's bands regions in their order of severity (BandsRegion::orderOfConflictRegion), as a level's region and
+// corrective_region name them.
+int regionOrder(const std::string& file, const Parameter& p) {
+  static constexpr const char* kRegions[] = {"NONE", "FAR", "MID", "NEAR"};
+  for (int k = 0; k < 4; ++k)
+    if (p.value == kRegions[k]) return k;
+  throw ScenarioError(file, p.line, p.key, "expected a region NONE, FAR, MID or NEAR, got '" + p.value + "'");
+}
+
 const Parameter* findKey(const std::vector<Parameter>& ps, const std::string& key) {
   const auto it = std::find_if(ps.begin(), ps.end(), [&](const Parameter& p) { return p.key == key; });
   return it == ps.end() ? nullptr : &*it;
 }
 
-// Reads the first alerter into o.alerting and marks the keys it used.
+// Reads the first alerter into o.alerting, and its corrective level's volume into o.well_clear (the loss of well
+// clear: DAIDALUS's corrective level is the first whose region is corrective_region, NEAR by default
+// (Alerter::alertLevelForRegion); without such a level, the most severe one), and marks the keys it used.
 void applyAlerter(const std::string& file, const std::vector<Parameter>& ps, DaaOptions& o, std::vector<bool>& used) {
   const Parameter* alerters = findKey(ps, "alerters");
   if (!alerters) return;
   used[static_cast<std::size_t>(alerters - ps.data())] = true;
+  const Parameter* corrective_key = findKey(ps, "corrective_region");
+  if (corrective_key) used[static_cast<std::size_t>(corrective_key - ps.data())] = true;
+  const int corrective = corrective_key ? regionOrder(file, *corrective_key) : 3;
+  int corrective_level = 0;
   const std::vector<std::string_view> names = splitFields(alerters->value);
   if (names.empty()) throw ScenarioError(file, alerters->line, "alerters", "no alerter named");
   const std::string a(names.front());
@@ -155,6 +182,8 @@ void applyAlerter(const std::string& file, const std::vector<Parameter>& ps, Daa
     for (const auto& [p, name] : {std::pair{keys.alerting_time, "alerting_time"}, std::pair{keys.detector, "detector"}}) {
       if (!p) throw ScenarioError(file, alerters->line, level + name, "missing for alerter " + a + "'s level " + std::to_string(k));
     }
+    if (const Parameter* region = take(level + "region"); region && corrective_level == 0 && regionOrder(file, *region) == corrective)
+      corrective_level = k;
     core::AlertLevelSpec spec;
     spec.alerting_time_s = quantity(file, *keys.alerting_time, Kind::kTime, "[s]");
     spec.early_alerting_time_s =
@@ -197,6 +226,7 @@ void applyAlerter(const std::string& file, const std::vector<Parameter>& ps, Daa
     throw ScenarioError(file, alerters->line, "alerters", ex.what());
   }
   o.alerting = out;
+  o.well_clear = out.levels[static_cast<std::size_t>((corrective_level > 0 ? corrective_level : count) - 1)].volume;
 }
 
 }  // namespace

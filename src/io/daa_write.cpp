@@ -140,9 +140,25 @@ std::filesystem::path writeDaaConf(const std::filesystem::path& run_dir, const s
     line("min_hs", numberAt(*l, "speed_min_mps", file, "limits."), "m/s");
     line("max_hs", numberAt(*l, "speed_max_mps", file, "limits."), "m/s");
   }
-  text += "alerters = deconflict\n";
   static constexpr const char* kRegions[] = {"NONE", "MID", "NEAR"};  // DAIDALUS's regions of DO-365's three levels
   const nlohmann::json levels = a->value("levels", nlohmann::json::array());
+  // DAIDALUS's well clear is its corrective level's volume (the first level of region corrective_region), which is
+  // how --settings reads a .conf's loss volume back: the first level whose volume is the run's well clear.
+  if (const auto w = summary.find("well_clear"); w != summary.end() && w->is_object()) {
+    std::size_t match = levels.size();
+    for (std::size_t k = 0; k < levels.size() && match == levels.size(); ++k) {
+      bool same = levels[k].is_object();
+      for (const auto& [key, value] : levels[k].items())
+        same = same && (key == "alerting_time_s" || key == "early_alerting_time_s" || (w->contains(key) && (*w)[key] == value));
+      if (same) match = k;
+    }
+    if (match < levels.size()) {
+      text += std::string("corrective_region = ") + kRegions[std::min<std::size_t>(match, 2)] + "\n";
+    } else {
+      text += "# the run's well clear (" + describeVolume(*w) + ") is no level's volume: DAIDALUS takes the corrective level's\n";
+    }
+  }
+  text += "alerters = deconflict\n";
   for (std::size_t k = 0; k < levels.size(); ++k) {
     const nlohmann::json& l = levels[k];
     const std::string where = "alerting.levels[" + std::to_string(k) + "].";

@@ -255,7 +255,8 @@ std::string encounterScenarioYaml(const encounters::Encounter& e, const std::str
     }
   }
   // The world the model flies it in, when it is not the still, perfectly seen one (nothing is written then).
-  y << limitsYaml(s.limits) << sensingYaml(s.sensing) << windYaml(s.wind) << wellClearYaml(s.well_clear, s.nmac);
+  y << limitsYaml(s.limits) << sensingYaml(s.sensing) << windYaml(s.wind) << wellClearYaml(s.well_clear, s.nmac)
+    << alertingYaml(s.alerting);
   return y.str();
 }
 

@@ -187,13 +187,16 @@ nlohmann::ordered_json alertingJson(const core::AlertingParams& a) {
   return j;
 }
 
-std::string wellClearYaml(const core::WellClearVolume& w, const core::WellClearVolume& nmac) {
-  const bool default_nmac = nmac == core::WellClearVolume::nmac();
-  if (w.kind == core::VolumeKind::kSphere && default_nmac) return {};
-  std::string y = "well_clear:\n  volume: " + std::string(core::toString(w.kind)) + "\n";
-  auto add = [&y](const char* key, double value) { y.append("  ").append(key).append(": ").append(detail::num(value)).append("\n"); };
+namespace {
+// A volume's `volume:` and thresholds as YAML lines at `indent` (the first after `first`), doubles shortest
+// round-trip; a sphere's radius only when `sphere_radius` (the well_clear sphere's is r_safe).
+std::string volumeYaml(const core::WellClearVolume& w, const std::string& first, const std::string& indent, bool sphere_radius) {
+  std::string y = first + "volume: " + std::string(core::toString(w.kind)) + "\n";
+  auto add = [&](const char* key, double value) { y.append(indent).append(key).append(": ").append(detail::num(value)).append("\n"); };
   switch (w.kind) {
-    case core::VolumeKind::kSphere: break;
+    case core::VolumeKind::kSphere:
+      if (sphere_radius) add("radius_m", w.radius_m);
+      break;
     case core::VolumeKind::kCylinder:
       add("dthr_m", w.dthr_m);
       add("zthr_m", w.zthr_m);
@@ -206,7 +209,34 @@ std::string wellClearYaml(const core::WellClearVolume& w, const core::WellClearV
       add("tcoa_s", w.tcoa_s);
       break;
   }
+  return y;
+}
+}  // namespace
+
+std::string wellClearYaml(const core::WellClearVolume& w, const core::WellClearVolume& nmac) {
+  const bool default_nmac = nmac == core::WellClearVolume::nmac();
+  if (w.kind == core::VolumeKind::kSphere && default_nmac) return {};
+  std::string y = "well_clear:\n" + volumeYaml(w, "  ", "  ", false);
   if (!default_nmac) y += "  nmac: {dthr_m: " + detail::num(nmac.dthr_m) + ", zthr_m: " + detail::num(nmac.zthr_m) + "}\n";
+  return y;
+}
+
+std::string alertingYaml(const core::AlertingParams& a) {
+  if (a == core::AlertingParams::do365b()) return {};
+  const auto num = [](double x) { return detail::num(x); };
+  std::string y = "alerting:\n";
+  y += "  lookahead_s: " + (std::isfinite(a.lookahead_s) ? num(a.lookahead_s) : std::string("0")) + "\n";
+  y += "  hysteresis_s: " + num(a.hysteresis_s) + "\n";
+  y += "  persistence_s: " + num(a.persistence_s) + "\n";
+  y += "  m: " + std::to_string(a.m) + "\n";
+  y += "  n: " + std::to_string(a.n) + "\n";
+  y += "  levels:\n";
+  for (int k = 0; k < a.level_count; ++k) {
+    const core::AlertLevelSpec& l = a.levels[static_cast<std::size_t>(k)];
+    y += volumeYaml(l.volume, "    - ", "      ", true);
+    y += "      alerting_time_s: " + num(l.alerting_time_s) + "\n";
+    y += "      early_alerting_time_s: " + num(l.early_alerting_time_s) + "\n";
+  }
   return y;
 }
 

@@ -105,6 +105,30 @@ TEST(DaaCli, ADaidalusConfIsReadAndItsUnmappedKeysWarnedInOneLine) {
   EXPECT_EQ(s["warnings"], nlohmann::json::array({warning}));
 }
 
+TEST(DaaCli, AConfsWellClearThresholdsSetTheLossVolume) {
+  // DWC thresholds of our own (DTHR 2000 ft, ZTHR 600 ft, TTHR 20 s) on a corrective level: head_on's intruder
+  // passes 150 m aside and 0 ft at 60 s, a loss of that volume, reported against it. The old reader kept the sphere.
+  const fs::path dir = scratch("daa-conf-dwc");
+  fs::create_directories(dir);
+  const fs::path conf = dir / "dwc.conf";
+  std::ofstream(conf) << "alerters = Mine\nMine_alert_1_region = NEAR\nMine_alert_1_alerting_time = 40 [s]\n"
+                         "Mine_alert_1_detector = det_1\nMine_det_1_WCV_DTHR = 2000 [ft]\nMine_det_1_WCV_ZTHR = 600 [ft]\n"
+                         "Mine_det_1_WCV_TTHR = 20 [s]\nMine_det_1_WCV_TCOA = 0 [s]\n"
+                         "Mine_load_core_detection_det_1 = gov.nasa.larcfm.ACCoRD.WCV_TAUMOD\n"
+                         "step_hdir = 1.0 [deg]\nrecovery_hs = true\n";
+  const fs::path out = dir / "run";
+  const Output o = shell(kCli + " run " + kHeadOn + " --strategy none --settings " + conf.string() + " --out " + out.string());
+  ASSERT_EQ(o.status, 0) << o.text;
+  EXPECT_NE(o.text.find("warning: " + conf.string() + ": 2 DAIDALUS keys do not map onto deconflict's settings and are "
+                        "not used: step_hdir, recovery_hs\n"), std::string::npos) << o.text;
+  const auto s = summaryOf(out);
+  EXPECT_EQ(s["well_clear"]["volume"], "do365");
+  EXPECT_NEAR(s["well_clear"]["dmod_m"].get<double>(), 609.6, 1e-9);
+  EXPECT_NEAR(s["well_clear"]["zthr_m"].get<double>(), 182.88, 1e-9);
+  EXPECT_NEAR(s["well_clear"]["tthr_s"].get<double>(), 20.0, 1e-9);
+  EXPECT_EQ(s["alerting"]["levels"][0]["dmod_m"], s["well_clear"]["dmod_m"]);
+}
+
 TEST(DaaCli, OwnshipDurationAndReplayFlags) {
   const fs::path out = scratch("daa-flags");
   const Output o = shell(kCli + " run " + kHeadOn + " --ownship Intruder --duration-s 120 --strategy none "
@@ -165,9 +189,11 @@ TEST(DaaCli, ExportDaaConfWritesAConfigurationThatSettingsReadsBack) {
   const fs::path again = scratch("daa-export-conf-again");
   const Output r = shell(kCli + " run " + kHeadOn + " --strategy none --settings " + conf.string() + " --out " + again.string());
   ASSERT_EQ(r.status, 0) << r.text;
-  // Every key it writes maps back but the levels' bands regions (DAIDALUS needs them; our alerting does not).
-  EXPECT_NE(r.text.find("not used: deconflict_alert_1_region, deconflict_alert_2_region, deconflict_alert_3_region\n"),
-            std::string::npos) << r.text;
+  // Every key it writes maps back, the levels' regions too. The run's sphere is no level's volume: the conf says so,
+  // and DAIDALUS (and --settings) take the corrective level's (NEAR: the third) as the loss volume.
+  EXPECT_EQ(r.text.find("not used"), std::string::npos) << r.text;
+  EXPECT_NE(fileText(conf).find("# the run's well clear (sphere radius_m 556) is no level's volume"), std::string::npos);
+  EXPECT_EQ(summaryOf(again)["well_clear"]["volume"], "do365");
   EXPECT_EQ(summaryOf(again)["alerting"], summaryOf(out)["alerting"]);
   EXPECT_EQ(summaryOf(again)["first_alert_level_s"], summaryOf(out)["first_alert_level_s"]);
 }

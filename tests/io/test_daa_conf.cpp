@@ -104,9 +104,11 @@ TEST(DaaConf, TheFirstAlerterAndItsLevelsBecomeTheAlertMonitors) {
   EXPECT_DOUBLE_EQ(a.levels[0].early_alerting_time_s, 60);
   EXPECT_EQ(a.levels[1].volume, core::WellClearVolume::cylinder(304.8, 60.96));
   EXPECT_DOUBLE_EQ(a.levels[1].early_alerting_time_s, 20);  // none given: the alerting time
+  // No level has the corrective region (NEAR by default): the loss volume is the most severe level's.
+  EXPECT_EQ(o.well_clear, a.levels[1].volume);
   ASSERT_EQ(o.warnings.size(), 1u);
-  EXPECT_EQ(o.warnings[0], p.string() + ": 2 DAIDALUS keys do not map onto deconflict's settings and are not used: "
-                                        "Ours_alert_1_region, Spare_alert_1_alerting_time");
+  EXPECT_EQ(o.warnings[0], p.string() + ": 1 DAIDALUS key does not map onto deconflict's settings and is not used: "
+                                        "Spare_alert_1_alerting_time");
   // A detector we do not have is refused by its key.
   std::string other = kAlerterConf;
   other.replace(other.find("ACCoRD.CDCylinder"), 17, "ACCoRD.WCV_TEP");
@@ -214,10 +216,10 @@ TEST(DaaConf, ExportedConfReadsBackToTheRunsAlertingAndLimits) {
   const fs::path conf = writeDaaConf(dir, dir / "out" / "run.conf");
   DaaOptions back;
   loadDaaSettings(conf, back);
-  // Only the levels' bands regions, which DAIDALUS needs and our alerting has no use for, are left unread.
-  ASSERT_EQ(back.warnings.size(), 1u);
-  EXPECT_EQ(back.warnings[0], conf.string() + ": 2 DAIDALUS keys do not map onto deconflict's settings and are not "
-                                              "used: deconflict_alert_1_region, deconflict_alert_2_region");
+  // Every key maps back, the levels' regions and corrective_region too: they give the loss volume back.
+  EXPECT_EQ(back.warnings, std::vector<std::string>{});
+  EXPECT_EQ(loaded.scenario.well_clear, core::WellClearVolume::cylinder(304.8, 60.96));
+  EXPECT_EQ(back.well_clear, loaded.scenario.well_clear);
   const core::AlertingParams& a = back.alerting;
   const core::AlertingParams& b = loaded.scenario.alerting;
   ASSERT_EQ(a.level_count, b.level_count);
@@ -240,10 +242,136 @@ TEST(DaaConf, ExportedConfReadsBackToTheRunsAlertingAndLimits) {
   const fs::path exported = writeDaa(dir, dir / "out" / "run.daa");
   std::ifstream in(exported);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("# well clear (loss of separation): sphere radius_m 556\n"), std::string::npos) << text.substr(0, 600);
+  EXPECT_NE(text.find("# well clear (loss of separation): cylinder dthr_m 304.8 zthr_m 60.96\n"), std::string::npos) << text.substr(0, 600);
   EXPECT_NE(text.find("# alert level 1: do365 dmod_m 926 hmd_m 926 zthr_m 152.4 tthr_s 20 tcoa_s 5, alerting 40 s, early 60 s"), std::string::npos)
       << text.substr(0, 600);
   EXPECT_NE(text.find("# alert level 2: cylinder dthr_m 304.8 zthr_m 60.96"), std::string::npos);
+}
+
+// The loss volume of a .conf is its first alerter's corrective level's (DAIDALUS's well clear): the first level whose
+// region is corrective_region, NEAR by default. The old reader left the loss volume the sphere and warned about the
+// regions.
+TEST(DaaConf, TheCorrectiveLevelsVolumeIsTheLossVolume) {
+  const std::string conf =
+      "alerters = Ours\n"                                        // line 1
+      "corrective_region = MID\n"                                // line 2
+      "Ours_alert_1_region = NONE\n"
+      "Ours_alert_1_alerting_time = 55 [s]\n"
+      "Ours_alert_1_detector = det_1\n"
+      "Ours_det_1_WCV_DTHR = 1.0 [nmi]\n"
+      "Ours_det_1_WCV_ZTHR = 700 [ft]\n"
+      "Ours_alert_2_region = MID\n"                              // line 8
+      "Ours_alert_2_alerting_time = 45 [s]\n"
+      "Ours_alert_2_detector = det_2\n"
+      "Ours_det_2_WCV_DTHR = 4000 [ft]\n"
+      "Ours_det_2_WCV_ZTHR = 400 [ft]\n"
+      "Ours_det_2_WCV_TTHR = 30 [s]\n"
+      "Ours_alert_3_region = NEAR\n"
+      "Ours_alert_3_alerting_time = 25 [s]\n"
+      "Ours_alert_3_detector = det_3\n"
+      "Ours_det_3_D = 2000 [ft]\n"
+      "Ours_det_3_H = 300 [ft]\n"
+      "Ours_load_core_detection_det_3 = gov.nasa.larcfm.ACCoRD.CDCylinder\n"
+      "horizontal_nmac = 600 [ft]\n"
+      "vertical_nmac = 120 [ft]\n";
+  DaaOptions o;
+  const fs::path p = writeFile("corrective.conf", conf);
+  loadDaaSettings(p, o);
+  EXPECT_EQ(o.warnings, std::vector<std::string>{});
+  // WCV_TAUMOD (the default detector) is do365 with one DTHR for DMOD and HMD; left-out keys take DAIDALUS's
+  // (DO-365's) values: TCOA 0 s here.
+  core::WellClearVolume mid = core::WellClearVolume::do365();
+  mid.dmod_m = mid.hmd_m = 4000 * 0.3048;
+  mid.zthr_m = 400 * 0.3048;
+  mid.tthr_s = 30;
+  EXPECT_EQ(o.well_clear, mid);
+  EXPECT_EQ(o.alerting.levels[1].volume, mid);
+  EXPECT_EQ(o.nmac, core::WellClearVolume::cylinder(600 * 0.3048, 120 * 0.3048));
+  // Without corrective_region: NEAR, the third level's cylinder (only distance thresholds: D, H).
+  std::string near = conf;
+  near.replace(near.find("corrective_region = MID"), 23, "# corrective_region   ");
+  DaaOptions q;
+  loadDaaSettings(writeFile("near.conf", near), q);
+  EXPECT_EQ(q.well_clear, core::WellClearVolume::cylinder(2000 * 0.3048, 300 * 0.3048));
+  // A region DAIDALUS does not have is refused by its line and key, and nothing is set.
+  std::string bad = conf;
+  bad.replace(bad.find("Ours_alert_2_region = MID"), 25, "Ours_alert_2_region = MIDDLE");
+  DaaOptions r;
+  try {
+    loadDaaSettings(writeFile("bad.conf", bad), r);
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.line(), 8);
+    EXPECT_EQ(e.key(), "Ours_alert_2_region");
+    EXPECT_NE(std::string(e.what()).find("expected a region NONE, FAR, MID or NEAR, got 'MIDDLE'"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(r.well_clear, core::WellClearVolume{});
+  EXPECT_EQ(r.alerting, core::AlertingParams::do365b());
+}
+
+// The parameter lines of a .daa are read by the same reader: an alerter there sets the flight's loss volume.
+TEST(DaaConf, AnAlerterAtTheTopOfADaaSetsTheFlightsLossVolume) {
+  const std::string daa =
+      "alerters = A\nA_alert_1_alerting_time = 30 [s]\nA_alert_1_detector = det_1\n"
+      "A_det_1_D = 1500 [ft]\nA_det_1_H = 250 [ft]\nA_load_core_detection_det_1 = gov.nasa.larcfm.ACCoRD.CDCylinder\n"
+      "vertical_nmac = 150 [ft]\nstep_hs = 5 [knot]\n"
+      "NAME sx sy sz vx vy vz time\n[none] [m] [m] [m] [m/s] [m/s] [m/s] [s]\n"
+      "Own, 0, 0, 1000, 50, 0, 0, 0\nOther, 6000, 0, 1000, -50, 0, 0, 0\n"
+      "Own, 2000, 0, 1000, 50, 0, 0, 40\nOther, 4000, 0, 1000, -50, 0, 0, 40\n";
+  const fs::path p = writeFile("alerter.daa", daa);
+  const LoadedScenario loaded = loadDaa(p);
+  EXPECT_EQ(loaded.scenario.well_clear, core::WellClearVolume::cylinder(1500 * 0.3048, 250 * 0.3048));
+  EXPECT_EQ(loaded.scenario.nmac, core::WellClearVolume::cylinder(500 * 0.3048, 150 * 0.3048));
+  ASSERT_EQ(loaded.scenario.alerting.level_count, 1);
+  EXPECT_EQ(loaded.warnings, std::vector<std::string>{p.string() + ": 1 DAIDALUS key does not map onto deconflict's "
+                                                                   "settings and is not used: step_hs"});
+}
+
+// A settings YAML takes the scenario file's well_clear: and alerting: blocks, read by their one reader; the old one
+// refused both keys.
+TEST(DaaConf, ASettingsYamlTakesWellClearAndAlertingBlocks) {
+  const std::string yaml =
+      "t_sam_s: 1\n"
+      "well_clear:\n"
+      "  volume: cylinder\n"
+      "  dthr_m: 600\n"
+      "  zthr_m: 140\n"
+      "  nmac: {dthr_m: 160, zthr_m: 40}\n"
+      "alerting:\n"
+      "  lookahead_s: 0\n"
+      "  m: 2\n"
+      "  n: 3\n"
+      "  levels:\n"
+      "    - {volume: cylinder, dthr_m: 900, zthr_m: 200, alerting_time_s: 40, early_alerting_time_s: 50}\n";
+  DaaOptions o;
+  loadDaaSettings(writeFile("s.yaml", yaml), o);
+  EXPECT_EQ(o.well_clear, core::WellClearVolume::cylinder(600, 140));
+  EXPECT_EQ(o.nmac, core::WellClearVolume::cylinder(160, 40));
+  EXPECT_TRUE(std::isinf(o.alerting.lookahead_s));
+  EXPECT_EQ(o.alerting.m, 2);
+  EXPECT_EQ(o.alerting.n, 3);
+  ASSERT_EQ(o.alerting.level_count, 1);
+  EXPECT_EQ(o.alerting.levels[0].volume, core::WellClearVolume::cylinder(900, 200));
+  EXPECT_DOUBLE_EQ(o.alerting.levels[0].early_alerting_time_s, 50);
+  const std::string daa =
+      "NAME sx sy sz vx vy vz time\n[none] [m] [m] [m] [m/s] [m/s] [m/s] [s]\n"
+      "Own, 0, 0, 1000, 50, 0, 0, 0\nOther, 6000, 0, 1000, -50, 0, 0, 0\n"
+      "Own, 2000, 0, 1000, 50, 0, 0, 40\nOther, 4000, 0, 1000, -50, 0, 0, 40\n";
+  const sim::Scenario s = loadDaa(writeFile("x.daa", daa), o).scenario;
+  EXPECT_EQ(s.well_clear, o.well_clear);
+  EXPECT_EQ(s.nmac, o.nmac);
+  EXPECT_EQ(s.alerting, o.alerting);
+  // A bad key in the block names file, line and path, and leaves the options alone.
+  DaaOptions q;
+  const fs::path bad = writeFile("bad.yaml", "well_clear:\n  volume: cylinder\n  dthr_m: 600\n  zthr_m: 140\n  tthr_s: 3\n");
+  try {
+    loadDaaSettings(bad, q);
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.line(), 5);
+    EXPECT_EQ(e.key(), "well_clear.tthr_s");
+  }
+  EXPECT_EQ(q.well_clear, core::WellClearVolume{});
 }
 
 }  // namespace

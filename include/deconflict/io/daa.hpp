@@ -30,6 +30,12 @@ struct DaaOptions {
   sim::StrategyParams strategy_params;
   /// The alert monitor's levels (sim::Scenario::alerting): DO-365B's unless a .conf gives an alerter.
   core::AlertingParams alerting = core::AlertingParams::do365b();
+  /// The loss-of-separation volume (sim::Scenario::well_clear; the sphere of r_safe by default): a settings YAML's
+  /// `well_clear:`, or a .conf alerter's corrective level (docs/interop.md has the rule).
+  core::WellClearVolume well_clear;
+  /// The near mid-air collision cylinder (sim::Scenario::nmac): `well_clear: nmac:`, or horizontal_nmac /
+  /// vertical_nmac of a .conf.
+  core::WellClearVolume nmac = core::WellClearVolume::nmac();
   /// DAIDALUS's vertical_rate and vertical_accel (a .conf): the climb / dive limit asin(rate / V) and the elevation
   /// rate limit accel / V at the ownship's first recorded airspeed V, set when the file is read.
   std::optional<double> vertical_rate_mps;
@@ -47,7 +53,7 @@ struct DaaOptions {
 
 /// Reads a settings file into `options`, over the values already there, and leaves `options` unchanged on error.
 /// A settings YAML has, all optional, the keys of a scenario YAML: `avoidance` (r_safe_m and c_r optional here),
-/// `limits`, `t_sam_s`, `dt_s`, `strategy_params`. A DAIDALUS configuration (a `.conf` file, or any file other than
+/// `limits`, `t_sam_s`, `dt_s`, `strategy_params`, `well_clear`, `alerting` (read as a scenario's are). A DAIDALUS configuration (a `.conf` file, or any file other than
 /// .yaml / .yml whose first line is `key = value`) sets the keys that map onto ours (docs/interop.md has the table);
 /// the others are listed in one line of `options.warnings`. Every value is checked as it is read; throws
 /// ScenarioError naming the file, line and key.

@@ -35,6 +35,8 @@ nlohmann::ordered_json wellClearJson(const core::WellClearVolume& volume);
 nlohmann::ordered_json alertingJson(const core::AlertingParams& alerting);
 /// The `well_clear:` block of a scenario file; empty for the sphere with the default NMAC cylinder.
 std::string wellClearYaml(const core::WellClearVolume& volume, const core::WellClearVolume& nmac);
+/// The `alerting:` block of a scenario file (lookahead 0 for unlimited); empty for DO-365B's default alerting.
+std::string alertingYaml(const core::AlertingParams& alerting);
 
 /// The sensing preset of that name; throws std::invalid_argument naming it and the known presets.
 sim::Sensing sensingPresetOrThrow(const std::string& name);
