@@ -58,8 +58,17 @@ ojson degradeJson(const eval::DegradeSpec& spec, const eval::DegradeResult& resu
   j["seed"] = spec.seed;
   j["encounters"] = spec.encounters;
   j["strategies"] = spec.strategies;
-  j["r_collision"] = "d_min < r_collision_fraction * r_safe";
-  j["r_collision_fraction"] = roundedJson(spec.model.r_collision_fraction);
+  // Losses and near collisions against the model's volume, which a volume other than the sphere names (a sphere
+  // degrade keeps its bytes).
+  appendVolumeDefinitions(j, spec.model);
+  if (spec.model.well_clear.kind == core::VolumeKind::kSphere) {
+    j["r_collision_fraction"] = roundedJson(spec.model.r_collision_fraction);
+  } else {
+    ojson w = wellClearJson(spec.model.well_clear);
+    w["nmac"] = wellClearJson(spec.model.nmac);
+    j["well_clear"] = w;
+  }
+  const std::string depth = depthFigureKey(spec.model.well_clear.kind) + "_p50";
   ojson levels = ojson::array();
   for (const eval::DegradeLevel& l : spec.levels) {
     ojson lj;
@@ -80,7 +89,7 @@ ojson degradeJson(const eval::DegradeSpec& spec, const eval::DegradeResult& resu
     r["encounters"] = c.encounters;
     r["loss_of_separation"] = rate(c.losses, c.encounters, c.loss_wilson95);
     r["near_collision"] = rate(c.near_collisions, c.encounters, eval::wilsonInterval(c.near_collisions, c.encounters));
-    r["d_min_over_r_safe_p50"] = roundedJson(c.d_min_over_r_safe_p50);
+    r[depth] = roundedJson(c.d_min_over_r_safe_p50);  // the summary's depth figure: the well-clear ratio off the sphere
     appendVersusNoneJson(r, c.versus_none);  // against none at the same level; null when none was not flown
     results.push_back(r);
   }
@@ -126,7 +135,8 @@ eval::DegradeResult readDegradeProgress(const std::filesystem::path& dir, const 
     c.losses = r.at("loss_of_separation").at("count").get<std::uint64_t>();
     c.near_collisions = r.at("near_collision").at("count").get<std::uint64_t>();
     c.loss_wilson95 = eval::wilsonInterval(c.losses, c.encounters);
-    c.d_min_over_r_safe_p50 = r.at("d_min_over_r_safe_p50").get<double>();  // rounded as written: rewritten the same
+    // Rounded as written: rewritten the same.
+    c.d_min_over_r_safe_p50 = r.at(depthFigureKey(spec.model.well_clear.kind) + "_p50").get<double>();
     // The paired figures are functions of their counts: rebuilt from them, they are written the same.
     if (r.contains("risk_ratio") && r["risk_ratio"].is_object()) {
       c.versus_none = eval::versusNoneOf(c.encounters, r.at("risk_ratio").at("lost_by_both").get<std::uint64_t>(),
@@ -142,8 +152,11 @@ eval::DegradeResult readDegradeProgress(const std::filesystem::path& dir, const 
 std::string degradeMarkdown(const ojson& j) {
   std::string md = "# Loss of separation as the world gets harder\n\n";
   md += "Model `" + j["model_file"].get<std::string>() + "`, seed " + j["seed"].dump() + ", " +
-        j["encounters"].dump() + " encounters per level, the same at every level. Loss of separation: d_min < "
-        "r_safe, on the true states; 95 % Wilson intervals.\n\n";
+        j["encounters"].dump() + " encounters per level, the same at every level. Loss of separation: " +
+        (j.contains("loss_of_separation_definition") ? j["loss_of_separation_definition"].get<std::string>() +
+                                                           "; near collision: " + j["r_collision"].get<std::string>()
+                                                     : std::string("d_min < r_safe")) +
+        ", on the true states; 95 % Wilson intervals.\n\n";
   md += "| level | sensing | position sigma h / v m | velocity sigma h / v m/s | latency s | update s | dropouts | "
         "range m | wind | T_phi s | T_theta s |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& l : j["levels"]) {

@@ -55,11 +55,7 @@ ordered_json percentilesJson(const eval::Percentiles& p) {
 
 ordered_json optionalJson(const std::optional<double>& x) { return x ? r6(*x) : ordered_json(nullptr); }
 
-// The name of the depth figure: d_min / r_safe for the sphere (every existing sweep's key), the well-clear ratio
-// (core::WellClearVolume::ratio) of the other volumes.
-std::string ratioKey(core::VolumeKind volume) {
-  return volume == core::VolumeKind::kSphere ? "d_min_over_r_safe" : "well_clear_ratio";
-}
+std::string ratioKey(core::VolumeKind volume) { return depthFigureKey(volume); }
 
 ordered_json groupJson(const eval::GroupStats& g, core::VolumeKind volume) {
   ordered_json j;
@@ -93,6 +89,23 @@ void appendVersusNoneJson(ordered_json& j, const std::optional<eval::VersusNone>
                      {"ci95", intervalJson(v.risk_ratio.ci95)},
                      {"lost_by_both", v.both_lost}};
   j["closer_than_none"] = rateJson(v.closer);
+}
+
+std::string depthFigureKey(core::VolumeKind volume) {
+  return volume == core::VolumeKind::kSphere ? "d_min_over_r_safe" : "well_clear_ratio";
+}
+
+void appendVolumeDefinitions(ordered_json& j, const encounters::EncounterModel& model) {
+  const core::VolumeKind volume = model.well_clear.kind;
+  if (volume == core::VolumeKind::kSphere) {
+    j["r_collision"] = "d_min < r_collision_fraction * r_safe";
+    return;
+  }
+  j["r_collision"] = "inside the NMAC cylinder: horizontal distance < " + deconflict::detail::shortest(model.nmac.dthr_m) +
+                     " m and vertical < " + deconflict::detail::shortest(model.nmac.zthr_m) + " m";
+  j["loss_of_separation_definition"] =
+      "well-clear ratio < 1: inside the " + std::string(core::toString(volume)) +
+      " volume (model.well_clear) at some time; the ratio is max(horizontal, vertical) range over its threshold";
 }
 
 std::string integrationNote(const model::FixedWingLimits& limits) {
@@ -235,15 +248,7 @@ ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<Swe
   j["integration"] = integrationNote(spec.model.limits);
   const core::VolumeKind volume = spec.model.well_clear.kind;
   const std::string ratio_key = ratioKey(volume);
-  if (volume == core::VolumeKind::kSphere) {
-    j["r_collision"] = "d_min < r_collision_fraction * r_safe";
-  } else {
-    j["r_collision"] = "inside the NMAC cylinder: horizontal distance < " + deconflict::detail::shortest(spec.model.nmac.dthr_m) +
-                       " m and vertical < " + deconflict::detail::shortest(spec.model.nmac.zthr_m) + " m";
-    j["loss_of_separation_definition"] =
-        "well-clear ratio < 1: inside the " + std::string(core::toString(volume)) +
-        " volume (model.well_clear) at some time; the ratio is max(horizontal, vertical) range over its threshold";
-  }
+  appendVolumeDefinitions(j, spec.model);
   j["model"] = encounterModelJson(spec.model);
   // The world the encounters were flown in: what the strategies saw, the wind and the airframe's limits and lags;
   // only when it is not the ideal one (perfect sensing, still air, T_phi = T_theta = 0), so that a sweep of the

@@ -45,7 +45,7 @@ struct DegradeCell {
   std::uint64_t losses = 0;  ///< d_min < r_safe
   std::uint64_t near_collisions = 0;
   Interval loss_wilson95;
-  double d_min_over_r_safe_p50 = 0.0;
+  double d_min_over_r_safe_p50 = 0.0;  ///< the sweep summary's depth figure: the well-clear ratio off the sphere
   std::optional<VersusNone> versus_none;  ///< against `none` at the same level, when it is among the strategies
 };
 

@@ -41,6 +41,13 @@ eval::EncounterText encounterJsonLines(const eval::SweepSpec& spec);
 
 /// summary.json of a sweep from every record in (index, strategy) order. Fixed key order, doubles rounded to
 /// 6 decimals: the same records give the same bytes (no thread count, rank count or clock in it).
+/// The depth figure's name: d_min_over_r_safe for the sphere (every existing sweep's key), well_clear_ratio for the
+/// other volumes (core::WellClearVolume::ratio).
+std::string depthFigureKey(core::VolumeKind volume);
+/// What a loss and a near collision are under the model's volume, as the sweep's and degrade's JSON say it:
+/// `r_collision`, and with a volume other than the sphere `loss_of_separation_definition`.
+void appendVolumeDefinitions(nlohmann::ordered_json& j, const encounters::EncounterModel& model);
+
 nlohmann::ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<eval::SweepRecord>& records);
 /// The paired comparison with `none` as summary.json and degrade.json write it, appended to `j`:
 /// induced_loss_of_separation, resolved_loss_of_separation, risk_ratio {value, ci95, lost_by_both} and
