@@ -6,9 +6,11 @@
 
 #include "cli_support.hpp"
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -127,6 +129,60 @@ TEST(DaaCli, AConfsWellClearThresholdsSetTheLossVolume) {
   EXPECT_NEAR(s["well_clear"]["zthr_m"].get<double>(), 182.88, 1e-9);
   EXPECT_NEAR(s["well_clear"]["tthr_s"].get<double>(), 20.0, 1e-9);
   EXPECT_EQ(s["alerting"]["levels"][0]["dmod_m"], s["well_clear"]["dmod_m"]);
+}
+
+// docs/interop.md's alert table: `run --strategy none`'s first_alert_level_s on every encounter of the table against
+// the figures scripts/alert-first-times.py computes by hand from DO-365's definitions (its own violation test on each
+// sample's straight-line projection, 2 of 4). The six straight-line encounters are written here as that script
+// writes them; the recorded ones (several intruders, a turning intruder, late traffic) are scenarios/daa files, flown
+// with --replay-ownship.
+TEST(DaaCli, FirstAlertLevelTimesAreTheHandFiguresOfTheInteropTable) {
+  struct Case {
+    std::string name;
+    std::string file;  // a scenarios/daa file, or empty: the straight-line encounter `yaml` below
+    std::string yaml;
+    std::array<double, 3> hand;  // -1: never (null)
+  };
+  const auto straight = [](const std::string& own, const std::string& intruder) {
+    return "duration_s: 150\ndt_s: 0.01\nt_sam_s: 1\navoidance: {r_safe_m: 556, c_r: 0.0}\nownship: {id: own, " + own +
+           "}\nintruders:\n  - {id: b, " + intruder + "}\nwell_clear: {volume: do365}\n";
+  };
+  const std::string own50 = "position_m: [0, 0, 1000], velocity_mps: [50, 0, 0]";
+  const std::vector<Case> cases = {
+      {"head-on", "", straight(own50, "position_m: [10000, 0, 1000], velocity_mps: [-50, 0, 0]"), {8, 8, 38}},
+      {"crossing", "", straight("position_m: [-6000, 0, 1000], velocity_mps: [50, 0, 0]",
+                                "position_m: [0, -7200, 1000], velocity_mps: [0, 60, 0]"), {26, 26, 56}},
+      {"overtaking", "", straight("position_m: [0, 0, 1000], velocity_mps: [60, 0, 0]",
+                                  "position_m: [5000, 100, 1000], velocity_mps: [30, 0, 0]"), {51, 51, 81}},
+      {"vertical", "", straight(own50, "position_m: [0, 0, 1304.8], velocity_mps: [50, 0, -2]"), {0, 30, 60}},
+      {"near-miss-1300m", "", straight(own50, "position_m: [8000, 1300, 1000], velocity_mps: [-50, 0, 0]"), {-1, -1, -1}},
+      {"climbing-head-on", "", straight(own50, "position_m: [9000, 200, 700], velocity_mps: [-50, 0, 3]"), {0, 0, 31}},
+      {"two_intruders", "two_intruders.daa", "", {0, 28, 58}},
+      {"turning_intruder", "turning_intruder.daa", "", {49, 49, 58}},
+      {"late_traffic", "late_traffic.daa", "", {41, 41, 41}},
+  };
+  const fs::path dir = scratch("alert-table");
+  fs::create_directories(dir);
+  for (const Case& c : cases) {
+    std::string input = (fs::path(DECONFLICT_SOURCE_DIR) / "scenarios" / "daa" / c.file).string() + " --replay-ownship";
+    if (c.file.empty()) {
+      input = (dir / (c.name + ".yaml")).string();
+      std::ofstream(input) << "name: " << c.name << "\n" << c.yaml;
+    }
+    const fs::path out = dir / c.name;
+    const Output o = shell(kCli + " run " + input + " --strategy none --out " + out.string());
+    ASSERT_EQ(o.status, 0) << c.name << ": " << o.text;
+    const nlohmann::json first = summaryOf(out)["first_alert_level_s"];
+    for (int level = 1; level <= 3; ++level) {
+      const nlohmann::json& got = first[std::to_string(level)];
+      const double want = c.hand[static_cast<std::size_t>(level - 1)];
+      if (want < 0.0) {
+        EXPECT_TRUE(got.is_null()) << c.name << " level " << level << ": " << got;
+      } else {
+        EXPECT_EQ(got, want) << c.name << " level " << level;
+      }
+    }
+  }
 }
 
 TEST(DaaCli, OwnshipDurationAndReplayFlags) {
