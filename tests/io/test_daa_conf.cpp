@@ -18,6 +18,17 @@
 namespace deconflict::io {
 namespace {
 
+// What loadDaaSettings throws on a file `name` holding `text`, into `o` (a test failure when it throws nothing).
+ScenarioError settingsErrorOf(const std::string& name, const std::string& text, DaaOptions& o) {
+  try {
+    loadDaaSettings(writeFile(name, text), o);
+  } catch (const ScenarioError& e) {
+    return e;
+  }
+  ADD_FAILURE() << name << ": no error";
+  return ScenarioError(name, 0, "", "no error");
+}
+
 const std::string kConf =
     "# Our own configuration, in DAIDALUS's syntax\n"
     "lookahead_time = 120.0 [s]\n"              // line 2
@@ -113,13 +124,9 @@ TEST(DaaConf, TheFirstAlerterAndItsLevelsBecomeTheAlertMonitors) {
   std::string other = kAlerterConf;
   other.replace(other.find("ACCoRD.CDCylinder"), 17, "ACCoRD.WCV_TEP");
   DaaOptions q;
-  try {
-    loadDaaSettings(writeFile("tep.conf", other), q);
-    ADD_FAILURE() << "no error";
-  } catch (const ScenarioError& e) {
-    EXPECT_EQ(e.key(), "Ours_load_core_detection_det_2");
-    EXPECT_EQ(e.line(), 20);
-  }
+  const ScenarioError e = settingsErrorOf("tep.conf", other, q);
+  EXPECT_EQ(e.key(), "Ours_load_core_detection_det_2");
+  EXPECT_EQ(e.line(), 20);
   EXPECT_EQ(q.alerting, core::AlertingParams::do365b());
 }
 
@@ -297,14 +304,10 @@ TEST(DaaConf, TheCorrectiveLevelsVolumeIsTheLossVolume) {
   std::string bad = conf;
   bad.replace(bad.find("Ours_alert_2_region = MID"), 25, "Ours_alert_2_region = MIDDLE");
   DaaOptions r;
-  try {
-    loadDaaSettings(writeFile("bad.conf", bad), r);
-    ADD_FAILURE() << "no error";
-  } catch (const ScenarioError& e) {
-    EXPECT_EQ(e.line(), 8);
-    EXPECT_EQ(e.key(), "Ours_alert_2_region");
-    EXPECT_NE(std::string(e.what()).find("expected a region NONE, FAR, MID or NEAR, got 'MIDDLE'"), std::string::npos) << e.what();
-  }
+  const ScenarioError e = settingsErrorOf("bad.conf", bad, r);
+  EXPECT_EQ(e.line(), 8);
+  EXPECT_EQ(e.key(), "Ours_alert_2_region");
+  EXPECT_NE(std::string(e.what()).find("expected a region NONE, FAR, MID or NEAR, got 'MIDDLE'"), std::string::npos) << e.what();
   EXPECT_EQ(r.well_clear, core::WellClearVolume{});
   EXPECT_EQ(r.alerting, core::AlertingParams::do365b());
 }
@@ -363,14 +366,9 @@ TEST(DaaConf, ASettingsYamlTakesWellClearAndAlertingBlocks) {
   EXPECT_EQ(s.alerting, o.alerting);
   // A bad key in the block names file, line and path, and leaves the options alone.
   DaaOptions q;
-  const fs::path bad = writeFile("bad.yaml", "well_clear:\n  volume: cylinder\n  dthr_m: 600\n  zthr_m: 140\n  tthr_s: 3\n");
-  try {
-    loadDaaSettings(bad, q);
-    ADD_FAILURE() << "no error";
-  } catch (const ScenarioError& e) {
-    EXPECT_EQ(e.line(), 5);
-    EXPECT_EQ(e.key(), "well_clear.tthr_s");
-  }
+  const ScenarioError e = settingsErrorOf("bad.yaml", "well_clear:\n  volume: cylinder\n  dthr_m: 600\n  zthr_m: 140\n  tthr_s: 3\n", q);
+  EXPECT_EQ(e.line(), 5);
+  EXPECT_EQ(e.key(), "well_clear.tthr_s");
   EXPECT_EQ(q.well_clear, core::WellClearVolume{});
 }
 
