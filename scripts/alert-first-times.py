@@ -5,11 +5,9 @@
 # the DO-365 definitions evaluated here independently of deconflict's code: at every 1 s sample, each intruder's
 # straight-line projection from its state then (its recorded state, for the .daa files: sampled from the file, turns
 # and late appearances as recorded) is scanned for the entry time of each level's volume (10 ms steps, the first hit
-# refined to 1 ms); raw level = the highest level entered within its alerting time; per intruder 2 of 4 with the
-# first sample taken as it is, an aircraft absent at a sample counting as raw 0 (our rule: every aircraft of the file
-# from the first sample); overall = the highest per intruder. With --daidalus-reset, DAIDALUS's rule instead: an
-# aircraft's M of N starts afresh when it is first reported (DaidalusCore's per-aircraft HysteresisData), printed as
-# a third column for the .daa files.
+# refined to 1 ms); raw level = the highest level entered within its alerting time; per intruder 2 of 4, its window
+# started, with the first value taken as it is, when the aircraft is first reported (DAIDALUS's per-aircraft
+# hysteresis); an aircraft not reported at a sample is not traffic then; overall = the highest per intruder.
 import json, math, os, subprocess, sys
 FT, NMI = 0.3048, 1852.0
 D = 0.66 * NMI
@@ -41,26 +39,22 @@ class Filter:  # M of N over one intruder's raw levels, the first sample taken a
     def update(self, raw):
         self.window = [raw] * M if self.window is None else (self.window + [raw])[-N:]
         return max([L for L in (1, 2, 3) if sum(1 for x in self.window if x >= L) >= M], default=0)
-def first_times(states, times, names, fresh_on_appearance=False):
-    # states(t) -> (own (p, v), {intruder: (p, v)} present at t); names: every intruder of the encounter
-    filters, firsts = ({} if fresh_on_appearance else {n: Filter() for n in names}), [None, None, None]
+def first_times(states, times):
+    # states(t) -> (own (p, v), {intruder: (p, v)} reported at t). DAIDALUS's rule: an aircraft's M of N starts
+    # when it is first reported; one not reported at a sample is not traffic then (no alert, its window waits).
+    filters, firsts = {}, [None, None, None]
     for t in times:
         (op, ov), intruders = states(t)
         overall = 0
-        for name in sorted(set(filters) | set(intruders)):
-            f = filters.setdefault(name, Filter())
-            if name in intruders:
-                ip, iv = intruders[name]
-                raw = raw_level([ip[i] - op[i] for i in range(3)], [iv[i] - ov[i] for i in range(3)])
-            else:
-                raw = 0
-            overall = max(overall, f.update(raw))
+        for name, (ip, iv) in sorted(intruders.items()):
+            raw = raw_level([ip[i] - op[i] for i in range(3)], [iv[i] - ov[i] for i in range(3)])
+            overall = max(overall, filters.setdefault(name, Filter()).update(raw))
         for L in (1, 2, 3):
             if firsts[L - 1] is None and overall >= L: firsts[L - 1] = t
     return firsts
 def straight_hand(own, intr, duration):
     line = lambda p, v, t: ([p[i] + v[i] * t for i in range(3)], v)
-    return first_times(lambda t: (line(own[0], own[1], t), {"b": line(intr[0], intr[1], t)}), range(int(duration) + 1), ["b"])
+    return first_times(lambda t: (line(own[0], own[1], t), {"b": line(intr[0], intr[1], t)}), range(int(duration) + 1))
 fmt = lambda xs: " / ".join("-" if x is None else f"{x:g}" for x in xs)
 
 # ---- recorded encounters (.daa, Euclidean, 1 s records over 150 s): their motion as functions of time ----
@@ -105,11 +99,9 @@ def read_daa(path):  # the file's records, as the file says them: {time: {name: 
         first = first or f[0]
         records.setdefault(float(f[7]), {})[f[0]] = ([float(x) for x in f[1:4]], [float(x) for x in f[4:7]])
     return records, first
-def daa_hand(path, fresh_on_appearance=False):
+def daa_hand(path):
     records, own = read_daa(path)
-    names = sorted({k for r in records.values() for k in r if k != own})
-    return first_times(lambda t: (records[t][own], {k: x for k, x in records[t].items() if k != own}), sorted(records),
-                       names, fresh_on_appearance)
+    return first_times(lambda t: (records[t][own], {k: x for k, x in records[t].items() if k != own}), sorted(records))
 def ours(binary, args, out):
     subprocess.run([binary, "run"] + args + ["--strategy", "none", "--out", out, "--force"], check=True, capture_output=True)
     j = json.load(open(f"{out}/summary.json"))
@@ -125,8 +117,7 @@ CASES = {
 }
 if sys.argv[1] == "--write-daa":
     write_daa(sys.argv[2]); sys.exit(0)
-daidalus = "--daidalus-reset" in sys.argv
-binary, out = [a for a in sys.argv[1:] if a != "--daidalus-reset"]
+binary, out = sys.argv[1:]
 scenarios = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scenarios", "daa")
 print("| encounter | ours 1 / 2 / 3 s | by hand 1 / 2 / 3 s |\n|---|---|---|")
 for name, (op, ov, ip, iv) in CASES.items():
@@ -137,5 +128,4 @@ intruders:\n  - {{id: b, position_m: {ip}, velocity_mps: {iv}}}\nwell_clear: {{v
     print(f"| {name} | {fmt(ours(binary, [f], f'{out}/{name}'))} | {fmt(straight_hand([op, ov], [ip, iv], 150))} |")
 for name in DAA_CASES:
     f = os.path.normpath(os.path.join(scenarios, name + ".daa"))
-    extra = f" {fmt(daa_hand(f, True))} |" if daidalus else ""
-    print(f"| {name} | {fmt(ours(binary, [f, '--replay-ownship'], f'{out}/{name}'))} | {fmt(daa_hand(f))} |{extra}")
+    print(f"| {name} | {fmt(ours(binary, [f, '--replay-ownship'], f'{out}/{name}'))} | {fmt(daa_hand(f))} |")

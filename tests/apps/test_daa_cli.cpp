@@ -159,7 +159,7 @@ TEST(DaaCli, FirstAlertLevelTimesAreTheHandFiguresOfTheInteropTable) {
       {"climbing-head-on", "", straight(own50, "position_m: [9000, 200, 700], velocity_mps: [-50, 0, 3]"), {0, 0, 31}},
       {"two_intruders", "two_intruders.daa", "", {0, 28, 58}},
       {"turning_intruder", "turning_intruder.daa", "", {49, 49, 58}},
-      {"late_traffic", "late_traffic.daa", "", {41, 41, 41}},
+      {"late_traffic", "late_traffic.daa", "", {40, 40, 40}},
   };
   const fs::path dir = scratch("alert-table");
   fs::create_directories(dir);

@@ -284,5 +284,29 @@ TEST(AlertObserver, ALevelNeverReachedIsMinusOne) {
   EXPECT_EQ(simulate(s, pilot).metrics.first_alert_level_s, (std::array<double, 3>{-1.0, -1.0, -1.0}));
 }
 
+TEST(AlertObserver, AnUnreportedIntruderIsNotTrafficAndItsWindowWaits) {
+  // Head-on 100 m/s closure, 3 km apart: raw level 3 (DO-365's volume entered within the warning's 25 s) whenever
+  // shown. Shown at t = 0 and 1, hidden at 2 and 3 (within the 5 s hysteresis), shown at 4: two of four raise the
+  // output at t = 0 (a fresh window takes its first value as it is) and keep it when the intruder is back; while
+  // hidden there is no alert and the window neither advances nor takes zeros.
+  AlertObserver monitor(core::AlertingParams::do365b(), 1);
+  const auto decide = [&](double t, bool shown) {
+    const core::IntruderState intruder{.position_m = Vec3(3000.0 - 50.0 * t, 0, 0), .velocity_mps = Vec3(-50, 0, 0),
+                                       .id = 0};
+    core::StrategyInput input;
+    input.t_s = t;
+    input.own = {.position_m = Vec3(50.0 * t, 0, 0), .velocity_mps = Vec3(50, 0, 0)};
+    if (shown) input.intruders = std::span<const core::IntruderState>(&intruder, 1);
+    monitor.onDecision(DecisionView{.node = nullptr, .input = &input, .sensor = nullptr});
+    return std::pair{monitor.level(), monitor.intruderLevel(0)};
+  };
+  EXPECT_EQ(decide(0.0, true), std::pair(3, 3));
+  EXPECT_EQ(decide(1.0, true), std::pair(3, 3));
+  EXPECT_EQ(decide(2.0, false), std::pair(0, 0));
+  EXPECT_EQ(decide(3.0, false), std::pair(0, 0));
+  EXPECT_EQ(decide(4.0, true), std::pair(3, 3));
+  EXPECT_EQ(monitor.firstAtLevel(), (std::array<double, 3>{0.0, 0.0, 0.0}));
+}
+
 }  // namespace
 }  // namespace deconflict::sim
