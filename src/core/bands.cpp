@@ -21,6 +21,8 @@ constexpr double kSameAltitude_m = 1e-6;
 // closed form (~1e-15 rad) and well below the 1e-6 rad the edges are held to, so an interval between two edges
 // narrower than the scan step is still seen, and one narrower than 2e-9 rad is taken as a point.
 constexpr double kSeedOffset_rad = 1e-9;
+// An upper bound on the closed-form edges of one intruder and one volume (closedFormEdges; about 30 at most).
+constexpr std::size_t kCandidatesPerVolume = 64;
 
 void requirePositive(const std::string& field, double x, bool infinity_allowed = false) {
   if (!(infinity_allowed && x == kInf)) requireFinite(kValidate, field.c_str(), x);
@@ -37,18 +39,73 @@ double scanStep(const BandsParams& p, BandDimension dim) noexcept {
   return p.step_altitude_m;
 }
 
-// Closed-form track edges of one intruder for one horizontal radius R (cylinder's dthr, DO-365's DMOD and HMD), for
-// an instantaneous track change at horizontal speed g: where the relative line s + w t is tangent to the circle of
-// R (the miss distance is R: w along one of the two tangent directions e of the cone about -s, so the ownship's
-// horizontal velocity u = v_b - lambda e with |u| = g, a quadratic in lambda), and where the relative position at
-// the horizon T is on it (|s + w T| = R: u on the circle about v_b + s / T of radius R / T, met with |u| = g).
-// Each is a boundary of the conflict test; the scan adds the values just either side of them, so that an interval
-// between two of them, however narrow, is seen. Returns how many angles it wrote.
-int trackTangencies(const Vec3& s3, const Vec3& vb3, double g, double radius, double horizon, double* out) noexcept {
-  int n = 0;
-  const double sx = s3.x(), sy = s3.y(), vx = vb3.x(), vy = vb3.y();
+// ---- Closed-form edges (instantaneous manoeuvres) ------------------------------------------------------------------
+// For one intruder, one volume and one horizon H, the value x of a dimension conflicts when the sets of
+// WellClearVolume::violationTimes (a horizontal one, the union of at most two intervals, and a vertical one; the
+// sphere's one 3-D interval) meet each other and the window [0, H]. As x moves, that can only change where an end of
+// one set crosses an end of another (or 0, or H), where a set appears or vanishes (a tangency: its quadratic's
+// double root), or where a test switches form (the do365 HMD test, the no-relative-motion thresholds). Every such
+// value is solved in closed form below and handed to `add`; the solver then takes each interval between two
+// consecutive values as one region (its middle's). Extra values are harmless (two intervals of one region merge);
+// a missing one would merge two regions, which the brute-force tests look for.
+//
+// For the track and the horizontal speed only the horizontal relative velocity w = v_b,h - u moves (u the ownship's
+// horizontal velocity), and each crossing of a horizontal end with a fixed time T is a conic in w:
+//   alpha |w|^2 + beta . w + gamma = 0,
+// substituted u = g (cos theta, sin theta) a linear equation in (cos theta, sin theta) (two angles), u = x e a
+// quadratic in x. For the vertical speed only w_z = v_b,z - v_z moves and each crossing is linear in it (a quadratic
+// for the sphere); for the altitude the level-off point moves and each crossing is linear in the altitude.
+
+// The real roots of a x^2 + b x + c = 0 (a linear equation when a is 0; nothing when a and b are): the stable form.
+template <typename Add>
+void quadraticRoots(double a, double b, double c, Add&& add) {
+  if (a == 0.0) {
+    if (b != 0.0) add(-c / b);
+    return;
+  }
+  const double disc = b * b - 4.0 * a * c;
+  if (disc < 0.0) return;
+  const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));
+  add(q / a);
+  if (q != 0.0) add(c / q);
+}
+
+// A conic in w: alpha |w|^2 + beta . w + gamma = 0, beta = (bx, by).
+struct Conic {
+  double alpha = 0.0, bx = 0.0, by = 0.0, gamma = 0.0;
+};
+// The conic of the horizontal range at time T being `radius`: |s + w T|^2 = radius^2.
+Conic rangeAt(double sx, double sy, double t, double radius_sq) { return {t * t, 2.0 * t * sx, 2.0 * t * sy, sx * sx + sy * sy - radius_sq}; }
+
+// Where the ownship's horizontal velocity u, with w = v_b,h - u, puts w on the conic:
+//   alpha |u|^2 - n . u + k = 0,  n = 2 alpha v_b,h + beta,  k = alpha |v_b,h|^2 + beta . v_b,h + gamma.
+// Track (|u| = g): n . u = alpha g^2 + k, two angles about the direction of n.
+template <typename Add>
+void trackOnConic(const Conic& c, double vx, double vy, double g, Add&& add) {
+  const double nx = 2.0 * c.alpha * vx + c.bx, ny = 2.0 * c.alpha * vy + c.by;
+  const double k = c.alpha * (vx * vx + vy * vy) + c.bx * vx + c.by * vy + c.gamma;
+  const double n = std::hypot(nx, ny), rhs = c.alpha * g * g + k;
+  if (!(n > 0.0) || !(g > 0.0) || std::abs(rhs) > g * n) return;
+  const double toward = std::atan2(ny, nx), half = std::acos(std::clamp(rhs / (g * n), -1.0, 1.0));
+  add(toward - half);
+  add(toward + half);
+}
+// Horizontal speed (u = x e): alpha x^2 - (n . e) x + k = 0.
+template <typename Add>
+void speedOnConic(const Conic& c, double vx, double vy, double ex, double ey, Add&& add) {
+  const double nx = 2.0 * c.alpha * vx + c.bx, ny = 2.0 * c.alpha * vy + c.by;
+  const double k = c.alpha * (vx * vx + vy * vy) + c.bx * vx + c.by * vy + c.gamma;
+  quadraticRoots(c.alpha, -(nx * ex + ny * ey), k, add);
+}
+
+// The track angles at which the relative line s + w t is tangent to the circle of `radius` (its miss distance is the
+// radius): w along one of the two tangent directions e of the cone about -s, so u = v_b - lambda e with |u| = g, a
+// quadratic in lambda. Only when the intruder is outside the circle (inside, the horizontal set holds t = 0
+// whatever the track, and no tangency changes anything).
+template <typename Add>
+void trackTangencies(double sx, double sy, double vx, double vy, double g, double radius, Add&& add) {
   const double d = std::hypot(sx, sy);
-  if (!(g > 0.0) || !(d > radius)) return 0;
+  if (!(g > 0.0) || !(d > radius)) return;
   const double half = std::asin(radius / d), base = std::atan2(-sy, -sx);
   for (const double side : {-1.0, 1.0}) {
     const double ex = std::cos(base + side * half), ey = std::sin(base + side * half);
@@ -56,20 +113,198 @@ int trackTangencies(const Vec3& s3, const Vec3& vb3, double g, double radius, do
     if (disc < 0.0) continue;
     for (const double root : {-1.0, 1.0}) {
       const double lambda = ve + root * std::sqrt(disc);
-      out[n++] = std::atan2(vy - lambda * ey, vx - lambda * ex);
+      add(std::atan2(vy - lambda * ey, vx - lambda * ex));
     }
   }
-  if (std::isfinite(horizon) && horizon > 0.0) {
-    // |u - c| = R / T with c = v_b + s / T, and |u| = g: two circles.
-    const double cx = vx + sx / horizon, cy = vy + sy / horizon, rc = radius / horizon, dc = std::hypot(cx, cy);
-    if (dc > 0.0 && dc <= g + rc && dc >= std::abs(g - rc)) {
-      const double a = std::acos(std::clamp((g * g + dc * dc - rc * rc) / (2.0 * g * dc), -1.0, 1.0));
-      const double toward = std::atan2(cy, cx);
-      out[n++] = toward - a;
-      out[n++] = toward + a;
+}
+// The same for the horizontal speed: (s x w)^2 = radius^2 |w|^2 with w = v_b - x e, a quadratic in x.
+template <typename Add>
+void speedTangencies(double sx, double sy, double vx, double vy, double ex, double ey, double radius, Add&& add) {
+  if (!(std::hypot(sx, sy) > radius)) return;
+  const double s0 = sx * vy - sy * vx, se = sx * ey - sy * ex, r2 = radius * radius;
+  quadraticRoots(se * se - r2, -2.0 * s0 * se + 2.0 * r2 * (vx * ex + vy * ey), s0 * s0 - r2 * (vx * vx + vy * vy), add);
+}
+
+// Whether a dimension's instantaneous edges have a closed form for every volume of the params: the do365 HMD test
+// with hmd_m > dmod_m adds the vanishing of the tau_mod set alone (a quartic in the track or the speed), the sphere's
+// cone in the track is a quartic in the angle too, and DO-365's time to co-altitude on the altitude's two-piece path
+// is left to the scan.
+bool hasClosedForm(const BandsParams& p, BandDimension dim) noexcept {
+  for (int k = 0; k <= p.level_count; ++k) {
+    const WellClearVolume& w = k < p.level_count ? p.levels[static_cast<std::size_t>(k)].volume : p.recovery_volume;
+    const bool horizontal_dim = dim == BandDimension::kHorizontalDirection || dim == BandDimension::kHorizontalSpeed;
+    if (w.kind == VolumeKind::kDo365 && w.hmd_m > w.dmod_m && horizontal_dim) return false;
+    if (w.kind == VolumeKind::kSphere && dim == BandDimension::kHorizontalDirection) return false;
+    if (w.kind == VolumeKind::kDo365 && w.tcoa_s > 0.0 && dim == BandDimension::kAltitude) return false;
+  }
+  return true;
+}
+
+// The closed-form candidate edges of one intruder for one volume within horizon H (see above), for an instantaneous
+// change of `dim`; `vertical_rate` is the rate an altitude is flown to.
+template <typename Add>
+void closedFormEdges(BandDimension dim, const WellClearVolume& w, const OwnshipState& own, const IntruderState& b,
+                     double horizon, double vertical_rate, Add&& add) {
+  const Vec3 s = b.position_m - own.position_m;
+  const Vec3& v0 = own.velocity_mps;
+  const Vec3 vrel = b.velocity_mps - v0;
+  const double sx = s.x(), sy = s.y(), sz = s.z(), vbx = b.velocity_mps.x(), vby = b.velocity_mps.y();
+  const double vbz = b.velocity_mps.z();
+  const bool finite_horizon = std::isfinite(horizon);
+  // The times a moving end may meet: the horizon and the fixed set's ends inside (0, H].
+  std::array<double, 8> times{};
+  std::size_t nt = 0;
+  auto addTime = [&](double t) {
+    if (t > 0.0 && t <= horizon && std::isfinite(t) && nt < times.size()) times[nt++] = t;
+  };
+  if (finite_horizon) addTime(horizon);
+
+  switch (dim) {
+    case BandDimension::kHorizontalDirection:
+    case BandDimension::kHorizontalSpeed: {
+      const double g = std::hypot(v0.x(), v0.y());
+      const Vec3 e = horizontalUnit(headingOf(v0));
+      auto onConic = [&](const Conic& c) {
+        if (dim == BandDimension::kHorizontalDirection) trackOnConic(c, vbx, vby, g, add);
+        else speedOnConic(c, vbx, vby, e.x(), e.y(), add);
+      };
+      auto tangent = [&](double radius) {
+        if (dim == BandDimension::kHorizontalDirection) trackTangencies(sx, sy, vbx, vby, g, radius, add);
+        else speedTangencies(sx, sy, vbx, vby, e.x(), e.y(), radius, add);
+      };
+      if (w.kind == VolumeKind::kSphere) {
+        // The 3-D interval's tangency (the speed only: in the track a quartic, left to the scan, which these values
+        // seed), its entry at H, no relative motion.
+        const double wz = vrel.z(), kk = s.squaredNorm() - w.radius_m * w.radius_m;
+        if (kk > 0.0 && dim == BandDimension::kHorizontalSpeed) {
+          const double p0 = sx * vbx + sy * vby + sz * wz, qe = sx * e.x() + sy * e.y();
+          quadraticRoots(qe * qe - kk, -2.0 * p0 * qe + 2.0 * kk * (vbx * e.x() + vby * e.y()),
+                         p0 * p0 - kk * (vbx * vbx + vby * vby + wz * wz), add);
+        }
+        if (finite_horizon) onConic(rangeAt(sx, sy, horizon, w.radius_m * w.radius_m - (sz + wz * horizon) * (sz + wz * horizon)));
+        onConic({1.0, 0.0, 0.0, wz * wz - kMinRelativeSpeedSq});
+        return;
+      }
+      // The vertical set does not move: its ends are fixed times.
+      const WellClearVolume::ViolationTimes sets = w.violationTimes(s, vrel);
+      addTime(sets.vertical.lo);
+      addTime(sets.vertical.hi);
+      const double radius = w.kind == VolumeKind::kCylinder ? w.dthr_m : w.dmod_m;
+      tangent(radius);
+      if (w.kind == VolumeKind::kDo365) tangent(w.hmd_m);  // the HMD test switches
+      onConic({1.0, 0.0, 0.0, -kMinRelativeSpeedSq});       // no relative motion
+      for (std::size_t i = 0; i < nt; ++i) {
+        const double t = times[i];
+        onConic(rangeAt(sx, sy, t, radius * radius));
+        if (w.kind == VolumeKind::kDo365) {
+          // tau_mod = TTHR at T: r(T)^2 + TTHR s(T) . w = DMOD^2; and the closest approach at T: s(T) . w = 0.
+          onConic({t * (t + w.tthr_s), (2.0 * t + w.tthr_s) * sx, (2.0 * t + w.tthr_s) * sy, sx * sx + sy * sy - radius * radius});
+          onConic({t, sx, sy, 0.0});
+        }
+      }
+      if (w.kind == VolumeKind::kDo365 && w.tthr_s > 0.0) onConic({0.0, w.tthr_s * sx, w.tthr_s * sy, sx * sx + sy * sy - radius * radius});
+      return;
+    }
+    case BandDimension::kVerticalSpeed: {
+      // x = v_z, the relative w_z = v_b,z - x.
+      auto addWz = [&](double wz) { add(vbz - wz); };
+      addWz(kMinVerticalSpeed_mps);
+      addWz(-kMinVerticalSpeed_mps);
+      if (w.kind == VolumeKind::kSphere) {
+        const double wx = vrel.x(), wy = vrel.y(), ww = wx * wx + wy * wy, r2 = w.radius_m * w.radius_m;
+        const double kk = s.squaredNorm() - r2, p0 = sx * wx + sy * wy;
+        if (kk > 0.0) quadraticRoots(sz * sz - kk, 2.0 * p0 * sz, p0 * p0 - kk * ww, addWz);
+        if (finite_horizon) {
+          const double hx = sx + wx * horizon, hy = sy + wy * horizon, left = r2 - hx * hx - hy * hy;
+          if (left >= 0.0) {
+            addWz((-sz + std::sqrt(left)) / horizon);
+            addWz((-sz - std::sqrt(left)) / horizon);
+          }
+        }
+        if (kMinRelativeSpeedSq - ww >= 0.0) {
+          addWz(std::sqrt(kMinRelativeSpeedSq - ww));
+          addWz(-std::sqrt(kMinRelativeSpeedSq - ww));
+        }
+        return;
+      }
+      // The horizontal sets do not move: their ends are fixed times; the vertical set's ends are linear in 1 / w_z.
+      const WellClearVolume::ViolationTimes sets = w.violationTimes(s, vrel);
+      for (const TimeInterval& h : sets.horizontal) {
+        addTime(h.lo);
+        addTime(h.hi);
+      }
+      for (std::size_t i = 0; i < nt; ++i) {
+        addWz((w.zthr_m - sz) / times[i]);
+        addWz((-w.zthr_m - sz) / times[i]);
+      }
+      if (w.kind == VolumeKind::kDo365 && w.tcoa_s > 0.0) {
+        // The time-to-co-altitude window's start at T (0 too): -s_z / w_z - TCOA = T; and where it takes over.
+        addWz(-sz / w.tcoa_s);
+        for (std::size_t i = 0; i < nt; ++i) addWz(-sz / (times[i] + w.tcoa_s));
+        addWz(w.zthr_m / w.tcoa_s);
+        addWz(-w.zthr_m / w.tcoa_s);
+      }
+      return;
+    }
+    case BandDimension::kAltitude: {
+      // x = the altitude flown to at vertical_rate (sign of x - z_a), reached at t_r = (x - z_a) / rate, then level.
+      const double za = own.position_m.z();
+      add(za + kSameAltitude_m);
+      add(za - kSameAltitude_m);
+      const Vec3 level(vrel.x(), vrel.y(), vbz);
+      const WellClearVolume::ViolationTimes sets = w.violationTimes(s, level);
+      std::size_t fixed = nt;
+      if (w.kind != VolumeKind::kSphere) {
+        for (const TimeInterval& h : sets.horizontal) {
+          addTime(h.lo);
+          addTime(h.hi);
+        }
+        fixed = nt;
+      }
+      for (const double rate : {vertical_rate, -vertical_rate}) {
+        // The climb: the same path for every x on this side until t_r; it conflicts once t_r passes its entry.
+        const Vec3 climb(vrel.x(), vrel.y(), vbz - rate);
+        if (const std::optional<double> entry = w.entryTime(s, climb, horizon)) add(za + rate * *entry);
+        for (std::size_t i = 0; i < fixed; ++i) add(za + rate * times[i]);  // t_r meets a fixed time
+        if (w.kind == VolumeKind::kSphere) {
+          // Level at x from t_r: at t_r on the sphere (a quadratic in t_r), at H on it, tangent to it.
+          const double wx = vrel.x(), wy = vrel.y(), r2 = w.radius_m * w.radius_m, dz = vbz - rate;
+          quadraticRoots(wx * wx + wy * wy + dz * dz, 2.0 * (sx * wx + sy * wy + sz * dz), sx * sx + sy * sy + sz * sz - r2,
+                         [&](double tr) { if (tr >= 0.0) add(za + rate * tr); });
+          continue;
+        }
+        // Level at x from t_r: |z_b(t) - x| = ZTHR at t = t_r, z_b(t) = z_a + s_z + v_b,z t with t_r = (x - z_a) / rate.
+        const double den = 1.0 - vbz / rate;
+        if (den != 0.0) {
+          add((za + sz + w.zthr_m) / den - (vbz / rate) * za / den);
+          add((za + sz - w.zthr_m) / den - (vbz / rate) * za / den);
+        }
+      }
+      if (w.kind == VolumeKind::kSphere) {
+        const double wx = vrel.x(), wy = vrel.y(), ww = wx * wx + wy * wy, r2 = w.radius_m * w.radius_m;
+        if (finite_horizon) {
+          const double hx = sx + wx * horizon, hy = sy + wy * horizon, left = r2 - hx * hx - hy * hy;
+          if (left >= 0.0) {
+            add(za + sz + vbz * horizon + std::sqrt(left));
+            add(za + sz + vbz * horizon - std::sqrt(left));
+          }
+        }
+        // The level line's miss distance is the radius: y = z_a + s_z - x, y^2 |w_h|^2 - 2 y v_b,z P + c = 0.
+        const double bb = ww + vbz * vbz, p0 = sx * wx + sy * wy;
+        if (bb >= kMinRelativeSpeedSq) {
+          quadraticRoots(ww, -2.0 * vbz * p0, (sx * sx + sy * sy) * bb - p0 * p0 - r2 * bb,
+                         [&](double y) { add(za + sz - y); });
+        }
+        return;
+      }
+      // Level at x, a fixed time T inside: x = z_b(T) +- ZTHR.
+      for (std::size_t i = 0; i < nt; ++i) {
+        add(za + sz + vbz * times[i] + w.zthr_m);
+        add(za + sz + vbz * times[i] - w.zthr_m);
+      }
+      return;
     }
   }
-  return n;
 }
 
 // One piece of the ownship's path: from t0 for `duration` at constant velocity, starting at p.
@@ -263,14 +498,16 @@ void BandsParams::validate() const {
 BandsSolver::BandsSolver(const BandsParams& params, std::size_t max_intruders)
     : params_(params), max_intruders_(max_intruders) {
   params_.validate();
+  for (const BandDimension dim : kBandDimensions) closed_form_[static_cast<std::size_t>(dim)] = hasClosedForm(params_, dim);
   std::size_t points = 0;
   for (const BandDimension dim : kBandDimensions) {
     const std::array<double, 2> r = range(dim, OwnshipState{});
     const double step = scanStep(params_, dim);
     points = std::max(points, static_cast<std::size_t>(std::ceil((r[1] - r[0]) / step)) + 1);
   }
-  // The track's closed-form edges: per intruder and volume (levels and recovery) up to 3 radii x 6 angles x 2 sides.
-  const std::size_t seeds = max_intruders * static_cast<std::size_t>(params_.level_count + 1) * 36;
+  // The closed-form edges: per intruder and volume (levels and recovery) at most kCandidatesPerVolume, each seeding
+  // the scan twice where the scan is kept.
+  const std::size_t seeds = max_intruders * static_cast<std::size_t>(params_.level_count + 1) * 2 * kCandidatesPerVolume;
   points_.reserve(points + seeds);
   masks_.reserve(points + seeds);
   // Every scan interval holds at most one change per bit (level_count levels and recovery), plus the two ends.
@@ -362,48 +599,54 @@ BandList BandsSolver::compute(BandDimension dim, Manoeuvre man, const OwnshipSta
   auto at = [&](std::size_t i) { return i == n ? r[1] : r[0] + (r[1] - r[0]) * static_cast<double>(i) / static_cast<double>(n); };
   auto mask = [&](double x) { return conflictMask(dim, man, own, intruders, x); };
 
-  // The scan, then each change of each bit refined to the test's boundary.
-  // The scan's points: the grid, and for an instantaneous track the values either side of each closed-form edge.
-  points_.clear();
-  for (std::size_t i = 0; i <= n; ++i) points_.push_back(at(i));
-  if (dim == BandDimension::kHorizontalDirection && man == Manoeuvre::kInstantaneous) {
-    const double g = std::hypot(own.velocity_mps.x(), own.velocity_mps.y());
+  // Every closed-form edge of every intruder and volume, handed to `add` (closedFormEdges).
+  auto forEachClosedFormEdge = [&](auto&& add) {
     for (const IntruderState& b : intruders) {
       for (int k = 0; k <= params_.level_count; ++k) {
-        const WellClearVolume& w = k < params_.level_count ? params_.levels[static_cast<std::size_t>(k)].volume : params_.recovery_volume;
-        const double horizon = k < params_.level_count ? std::min(params_.levels[static_cast<std::size_t>(k)].time_s, params_.lookahead_s) : params_.lookahead_s;
-        const Vec3 rel = b.position_m - own.position_m;
-        for (const double radius : {w.dthr_m, w.dmod_m, w.hmd_m}) {
-          if (!(radius > 0.0)) continue;
-          std::array<double, 6> angles{};
-          const int m = trackTangencies(rel, b.velocity_mps, g, radius, horizon, angles.data());
-          for (int j = 0; j < m; ++j) {
-            for (const double side : {-1.0, 1.0}) {
-              const double x = wrapAngle(angles[static_cast<std::size_t>(j)]) + side * kSeedOffset_rad;
-              if (x > r[0] && x < r[1]) points_.push_back(x);
-            }
-          }
-        }
+        const auto ks = static_cast<std::size_t>(k);
+        const WellClearVolume& w = k < params_.level_count ? params_.levels[ks].volume : params_.recovery_volume;
+        const double horizon = k < params_.level_count ? std::min(params_.levels[ks].time_s, params_.lookahead_s) : params_.lookahead_s;
+        closedFormEdges(dim, w, own, b, horizon, params_.vertical_rate_mps, [&](double x) {
+          if (dim == BandDimension::kHorizontalDirection) x = wrapAngle(x);
+          if (x > r[0] && x < r[1]) add(x);
+        });
       }
     }
-    std::sort(points_.begin(), points_.end());
-  }
-  masks_.clear();
-  for (const double x : points_) masks_.push_back(mask(x));
+  };
+
   edges_.clear();
   edges_.push_back(r[0]);
-  for (std::size_t i = 0; i + 1 < points_.size(); ++i) {
-    const std::uint8_t changed = masks_[i] ^ masks_[i + 1];
-    for (std::uint8_t bit = 1; bit != 0 && bit <= kRecoveryBit; bit = static_cast<std::uint8_t>(bit << 1)) {
-      if (!(changed & bit)) continue;
-      double lo = points_[i], hi = points_[i + 1];
-      const bool lo_set = (masks_[i] & bit) != 0;
-      while (hi - lo > params_.edge_tolerance) {
-        const double mid = 0.5 * (lo + hi);
-        if (mid <= lo || mid >= hi) break;  // no double between them
-        if (((mask(mid) & bit) != 0) == lo_set) lo = mid; else hi = mid;
+  if (man == Manoeuvre::kInstantaneous && closed_form_[static_cast<std::size_t>(dim)]) {
+    // Closed form: the edges are the candidates; each interval between two takes its middle's region below.
+    forEachClosedFormEdge([&](double x) { edges_.push_back(x); });
+  } else {
+    // The scan, then each change of each bit refined to the test's boundary. The scan's points: the grid, and for
+    // an instantaneous manoeuvre the values either side of each closed-form edge there is, so that an interval
+    // between two of them is seen however narrow.
+    points_.clear();
+    for (std::size_t i = 0; i <= n; ++i) points_.push_back(at(i));
+    if (man == Manoeuvre::kInstantaneous) {
+      forEachClosedFormEdge([&](double x) {
+        for (const double side : {-1.0, 1.0})
+          if (x + side * kSeedOffset_rad > r[0] && x + side * kSeedOffset_rad < r[1]) points_.push_back(x + side * kSeedOffset_rad);
+      });
+      std::sort(points_.begin(), points_.end());
+    }
+    masks_.clear();
+    for (const double x : points_) masks_.push_back(mask(x));
+    for (std::size_t i = 0; i + 1 < points_.size(); ++i) {
+      const std::uint8_t changed = masks_[i] ^ masks_[i + 1];
+      for (std::uint8_t bit = 1; bit != 0 && bit <= kRecoveryBit; bit = static_cast<std::uint8_t>(bit << 1)) {
+        if (!(changed & bit)) continue;
+        double lo = points_[i], hi = points_[i + 1];
+        const bool lo_set = (masks_[i] & bit) != 0;
+        while (hi - lo > params_.edge_tolerance) {
+          const double mid = 0.5 * (lo + hi);
+          if (mid <= lo || mid >= hi) break;  // no double between them
+          if (((mask(mid) & bit) != 0) == lo_set) lo = mid; else hi = mid;
+        }
+        edges_.push_back(0.5 * (lo + hi));
       }
-      edges_.push_back(0.5 * (lo + hi));
     }
   }
   edges_.push_back(r[1]);

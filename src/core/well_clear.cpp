@@ -16,14 +16,9 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kFoot = 0.3048;
 constexpr double kNauticalMile = 1852.0;
-// |v_z| below this (m/s) is no vertical relative motion: a micrometre per second, as kMinRelativeSpeedSq is for the
-// relative velocity; the altitude difference then stays as it is for any horizon we fly.
-constexpr double kMinVerticalSpeed = 1e-6;
+constexpr double kMinVerticalSpeed = kMinVerticalSpeed_mps;
 
-struct Interval {
-  double lo = kInf, hi = -kInf;  // empty by default
-  bool empty() const noexcept { return !(lo <= hi); }
-};
+using Interval = TimeInterval;
 constexpr Interval kAlways{-kInf, kInf};
 constexpr Interval kNever{};
 
@@ -169,16 +164,19 @@ bool WellClearVolume::violated(const Vec3& s, const Vec3& v) const noexcept {
   return false;
 }
 
+WellClearVolume::ViolationTimes WellClearVolume::violationTimes(const Vec3& s, const Vec3& v) const noexcept {
+  if (kind == VolumeKind::kSphere)
+    return {{quadraticBelowZero(v.squaredNorm(), 2.0 * s.dot(v), s.squaredNorm() - radius_m * radius_m), kNever}, kAlways};
+  return {horizontalSet(*this, s, v), verticalSet(*this, s, v)};
+}
+
 std::optional<double> WellClearVolume::entryTime(const Vec3& s, const Vec3& v, double horizon_s) const noexcept {
   const Interval window{0.0, horizon_s};
-  if (kind == VolumeKind::kSphere) {
-    const Interval in = intersect(quadraticBelowZero(v.squaredNorm(), 2.0 * s.dot(v), s.squaredNorm() - radius_m * radius_m), window);
-    return in.empty() ? std::nullopt : std::optional<double>(in.lo);
-  }
-  const Interval vertical = intersect(verticalSet(*this, s, v), window);
+  const ViolationTimes sets = violationTimes(s, v);
+  const Interval vertical = intersect(sets.vertical, window);
   if (vertical.empty()) return std::nullopt;
   std::optional<double> first;
-  for (const Interval& h : horizontalSet(*this, s, v)) {
+  for (const Interval& h : sets.horizontal) {
     const Interval in = intersect(h, vertical);
     if (!in.empty() && (!first || in.lo < *first)) first = in.lo;
   }

@@ -142,6 +142,7 @@ class BandsSolver {
 
   BandsParams params_;
   std::size_t max_intruders_;
+  std::array<bool, kBandDimensions.size()> closed_form_{};  ///< per dimension: instantaneous edges in closed form
   std::vector<double> points_;
   std::vector<std::uint8_t> masks_;
   std::vector<double> edges_;

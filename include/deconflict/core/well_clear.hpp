@@ -36,10 +36,23 @@
 
 #include <deconflict/types.hpp>
 
+#include <array>
+#include <limits>
 #include <optional>
 #include <string_view>
 
 namespace deconflict::core {
+
+/// |v_z| below this (m/s) is no vertical relative motion: a micrometre per second, as kMinRelativeSpeedSq is for the
+/// relative velocity; the altitude difference then stays as it is for any horizon we fly.
+inline constexpr double kMinVerticalSpeed_mps = 1e-6;
+
+/// A closed interval of times [lo, hi], possibly unbounded; empty when lo > hi (the default).
+struct TimeInterval {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
+  bool empty() const noexcept { return !(lo <= hi); }
+};
 
 enum class VolumeKind { kSphere, kCylinder, kDo365 };
 std::string_view toString(VolumeKind k) noexcept;
@@ -74,6 +87,14 @@ struct WellClearVolume {
   /// The first t in [0, horizon_s] (horizon_s may be +infinity) at which s + v t violates the volume; nullopt when
   /// it does not within the horizon. 0 when violated now. Inputs finite except the horizon (not checked).
   std::optional<double> entryTime(const Vec3& s_m, const Vec3& v_mps, double horizon_s) const noexcept;
+  /// The sets entryTime intersects with [0, horizon]: s + v t violates the volume exactly when t lies in `vertical`
+  /// and in horizontal[0] or horizontal[1] (the sphere: its one set in horizontal[0], `vertical` every time). Times
+  /// unbounded. The bands' closed-form edges are where these ends meet each other, 0 or the horizon.
+  struct ViolationTimes {
+    std::array<TimeInterval, 2> horizontal;
+    TimeInterval vertical;
+  };
+  ViolationTimes violationTimes(const Vec3& s_m, const Vec3& v_mps) const noexcept;
   /// The thresholds the ratio divides by (above): for a cylinder dthr and zthr; for do365 D and Z, which depend on
   /// the relative velocity; for the sphere its radius twice. One formula for the ratio and es-robust's tube test.
   struct Thresholds {
