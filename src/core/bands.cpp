@@ -498,7 +498,7 @@ void BandsParams::validate() const {
 BandsSolver::BandsSolver(const BandsParams& params, std::size_t max_intruders)
     : params_(params), max_intruders_(max_intruders) {
   params_.validate();
-  for (const BandDimension dim : kBandDimensions) closed_form_[static_cast<std::size_t>(dim)] = hasClosedForm(params_, dim);
+  for (const BandDimension dim : kBandDimensions) closed_form_[static_cast<std::size_t>(dim)] = params_.closed_form_edges && hasClosedForm(params_, dim);
   std::size_t points = 0;
   for (const BandDimension dim : kBandDimensions) {
     const std::array<double, 2> r = range(dim, OwnshipState{});

@@ -155,6 +155,91 @@ TEST(Bands, RecoveryVerticalSpeedsAreThoseThatClearTheNmacCylinder) {
   EXPECT_NEAR(bands[1].upper, edge, 1e-6);
 }
 
+// One level of `volume` over `time_s` (the lookahead the same), the recovery volume the NMAC cylinder.
+BandsParams oneLevel(const WellClearVolume& volume, double time_s) {
+  BandsParams p;
+  p.level_count = 1;
+  p.levels[0] = {volume, time_s};
+  p.lookahead_s = time_s;
+  return p;
+}
+
+// The hand-computed edges below are held to 1e-7: an edge 1e-5 off fails.
+constexpr double kHandTolerance = 1e-7;
+
+TEST(BandsClosedForm, Do365TrackEdgesAreTheDmodConeOfAStillIntruder) {
+  // A still co-altitude intruder 9000 m away, DO-365's volume, unlimited lookahead: the horizontal set is not empty
+  // exactly when the miss distance is at most HMD = DMOD, the tracks within asin(DMOD / d) of it.
+  const WellClearVolume w = WellClearVolume::do365();
+  BandsSolver solver(oneLevel(w, std::numeric_limits<double>::infinity()), 1);
+  const double d = 9000.0, at = 0.3, half = std::asin(w.dmod_m / d);
+  const OwnshipState own{{0, 0, 1000}, {60, 0, 0}};
+  const IntruderState b{.position_m = {d * std::cos(at), d * std::sin(at), 1000}, .velocity_mps = {0, 0, 0}};
+  const BandList bands = solver.compute(BandDimension::kHorizontalDirection, Manoeuvre::kInstantaneous, own, std::span(&b, 1));
+  ASSERT_EQ(bands.size(), 3u);
+  EXPECT_EQ(bands[1].region, BandRegion::kNear);
+  EXPECT_NEAR(bands[1].lower, at - half, kHandTolerance);
+  EXPECT_NEAR(bands[1].upper, at + half, kHandTolerance);
+}
+
+TEST(BandsClosedForm, CylinderSpeedEdgeIsTheSpeedThatReachesTheThresholdAtTheHorizon) {
+  // A still intruder 5000 m straight ahead, a 500 m cylinder over 60 s: the speeds at which the ownship covers
+  // 4500 m within 60 s conflict, the edge (d - R) / H = 75 m/s.
+  BandsSolver solver(oneLevel(WellClearVolume::cylinder(500.0, 100.0), 60.0), 1);
+  const OwnshipState own{{0, 0, 1000}, {50, 0, 0}};
+  const IntruderState b{.position_m = {5000, 0, 1000}, .velocity_mps = {0, 0, 0}};
+  const BandList bands = solver.compute(BandDimension::kHorizontalSpeed, Manoeuvre::kInstantaneous, own, std::span(&b, 1));
+  ASSERT_EQ(bands.size(), 2u);
+  EXPECT_EQ(bands[0].region, BandRegion::kNone);
+  EXPECT_EQ(bands[1].region, BandRegion::kNear);
+  EXPECT_NEAR(bands[0].upper, 75.0, kHandTolerance);
+}
+
+TEST(BandsClosedForm, Do365SpeedEdgeIsWhereTauModReachesTthrAtTheHorizon) {
+  // The same still intruder 8000 m ahead, DO-365's volume over 55 s: at speed x the range at H is r = d - x H and
+  // tau_mod = (r^2 - DMOD^2) / (x r) <= TTHR there first; the edge solves (d - x H)^2 - TTHR x (d - x H) = DMOD^2,
+  // x^2 (H^2 + H TTHR) - x d (2 H + TTHR) + d^2 - DMOD^2 = 0.
+  const WellClearVolume w = WellClearVolume::do365();
+  const double d = 8000.0, h = 55.0, a = h * h + h * w.tthr_s, bq = -d * (2.0 * h + w.tthr_s);
+  const double c = d * d - w.dmod_m * w.dmod_m, edge = (-bq - std::sqrt(bq * bq - 4.0 * a * c)) / (2.0 * a);
+  ASSERT_GT(edge, 40.0);
+  ASSERT_GT(d - edge * h, w.dmod_m);  // outside DMOD at H: the tau_mod part decides
+  BandsSolver solver(oneLevel(w, h), 1);
+  const OwnshipState own{{0, 0, 1000}, {50, 0, 0}};
+  const IntruderState b{.position_m = {d, 0, 1000}, .velocity_mps = {0, 0, 0}};
+  const BandList bands = solver.compute(BandDimension::kHorizontalSpeed, Manoeuvre::kInstantaneous, own, std::span(&b, 1));
+  ASSERT_EQ(bands.size(), 2u);
+  EXPECT_EQ(bands[1].region, BandRegion::kNear);
+  EXPECT_NEAR(bands[0].upper, edge, kHandTolerance);
+}
+
+TEST(BandsClosedForm, CylinderVerticalSpeedEdgesClearZthrByTheHorizontalEntry) {
+  // A still co-altitude intruder 5000 m ahead at 50 m/s, a 500 m / 100 m cylinder over 120 s: the horizontal set is
+  // [90 s, 110 s]; a vertical speed clears it when |v_z| 90 s > 100 m.
+  BandsSolver solver(oneLevel(WellClearVolume::cylinder(500.0, 100.0), 120.0), 1);
+  const OwnshipState own{{0, 0, 1000}, {50, 0, 0}};
+  const IntruderState b{.position_m = {5000, 0, 1000}, .velocity_mps = {0, 0, 0}};
+  const BandList bands = solver.compute(BandDimension::kVerticalSpeed, Manoeuvre::kInstantaneous, own, std::span(&b, 1));
+  ASSERT_EQ(bands.size(), 3u);
+  EXPECT_EQ(bands[1].region, BandRegion::kNear);
+  EXPECT_NEAR(bands[1].lower, -100.0 / 90.0, kHandTolerance);
+  EXPECT_NEAR(bands[1].upper, 100.0 / 90.0, kHandTolerance);
+}
+
+TEST(BandsClosedForm, CylinderAltitudeEdgesFollowAClimbingIntruderOverTheHorizontalSet) {
+  // The horizontal set [90 s, 110 s] again; the intruder starts 300 m above and climbs at 1 m/s, so over the set it
+  // is 390-410 m above; levelled off (10 m/s reaches any altitude here by 90 s) the conflicting altitudes are
+  // z_a + 390 - 100 to z_a + 410 + 100.
+  BandsSolver solver(oneLevel(WellClearVolume::cylinder(500.0, 100.0), 120.0), 1);
+  const OwnshipState own{{0, 0, 1000}, {50, 0, 0}};
+  const IntruderState b{.position_m = {5000, 0, 1300}, .velocity_mps = {0, 0, 1}};
+  const BandList bands = solver.compute(BandDimension::kAltitude, Manoeuvre::kInstantaneous, own, std::span(&b, 1));
+  ASSERT_EQ(bands.size(), 3u);
+  EXPECT_EQ(bands[1].region, BandRegion::kNear);
+  EXPECT_NEAR(bands[1].lower, 1290.0, kHandTolerance);
+  EXPECT_NEAR(bands[1].upper, 1510.0, kHandTolerance);
+}
+
 // A random decision state: an ownship and 1-3 intruders converging within the lookahead (some not).
 struct State {
   OwnshipState own;
@@ -233,6 +318,46 @@ TEST(BandsProperty, InstantaneousEdgesAgreeWithBruteForceSampling) {
     if (::testing::Test::HasFailure()) break;
   }
   EXPECT_GT(edges, 2000);  // vacuity guard: the states do have edges
+}
+
+TEST(BandsProperty, ClosedFormEdgesAgreeWithScanAndBisection) {
+  // The closed-form edges against the numerical method they replaced (the scan, then bisection to 1e-10), over
+  // thousands of seeded states, for DO-365B's levels, cylinders and spheres: the same regions in the same order, the
+  // edges within 1e-8. Counted per dimension, so that no dimension passes vacuously.
+  std::mt19937_64 rng(1965);
+  std::vector<BandsParams> sets{BandsParams::fromAlerting(AlertingParams::do365b())};
+  BandsParams cylinders = BandsParams::fromAlerting(AlertingParams::do365b());
+  cylinders.levels[0].volume = WellClearVolume::cylinder(1500.0, 250.0);
+  cylinders.levels[1].volume = WellClearVolume::cylinder(1200.0, 150.0);
+  cylinders.levels[2].volume = WellClearVolume::cylinder(800.0, 120.0);
+  sets.push_back(cylinders);
+  BandsParams spheres = cylinders;
+  for (int k = 0; k < 3; ++k) spheres.levels[static_cast<std::size_t>(k)].volume = WellClearVolume::sphere(600.0 + 300.0 * k);
+  sets.push_back(spheres);
+  std::array<int, 4> edges{};
+  for (const BandsParams& p : sets) {
+    BandsParams numerical = p;
+    numerical.closed_form_edges = false;
+    BandsSolver closed(p, 3), scanned(numerical, 3);
+    for (int k = 0; k < 800; ++k) {
+      const State s = randomState(rng);
+      for (std::size_t d = 0; d < kBandDimensions.size(); ++d) {
+        const BandDimension dim = kBandDimensions[d];
+        const BandList a = closed.compute(dim, Manoeuvre::kInstantaneous, s.own, s.intruders);
+        const std::vector<Band> copy(a.begin(), a.end());
+        const BandList b = scanned.compute(dim, Manoeuvre::kInstantaneous, s.own, s.intruders);
+        ASSERT_EQ(copy.size(), b.size()) << "state " << k << ' ' << toString(dim);
+        for (std::size_t j = 0; j < b.size(); ++j) {
+          EXPECT_EQ(copy[j].region, b[j].region) << "state " << k << ' ' << toString(dim) << " band " << j;
+          EXPECT_NEAR(copy[j].lower, b[j].lower, 1e-8) << "state " << k << ' ' << toString(dim) << " band " << j;
+          EXPECT_NEAR(copy[j].upper, b[j].upper, 1e-8) << "state " << k << ' ' << toString(dim) << " band " << j;
+        }
+        edges[d] += static_cast<int>(b.size()) - 1;
+      }
+      if (::testing::Test::HasFailure()) return;
+    }
+  }
+  for (std::size_t d = 0; d < edges.size(); ++d) EXPECT_GT(edges[d], 800) << toString(kBandDimensions[d]);
 }
 
 TEST(BandsProperty, KinematicEdgesAgreeWithBruteForceSampling) {

@@ -100,6 +100,9 @@ struct BandsParams {
   double step_vertical_speed_mps = 0.05;
   double step_altitude_m = 1.0;
   double edge_tolerance = 1e-10;
+  /// Instantaneous edges in closed form where they have one (the default); false: every edge by the scan and
+  /// bisection, the numerical method the closed forms are tested against.
+  bool closed_form_edges = true;
 
   /// The alert levels' volumes and alerting times (DO-365B's by default: preventive far, corrective mid, warning
   /// near) and their lookahead.
