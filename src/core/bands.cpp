@@ -315,25 +315,77 @@ struct Segment {
   Vec3 v = Vec3::Zero();
 };
 
+// The changing phase of a kinematic track, speed or vertical-speed change: how long it lasts and its signed rate
+// (rad/s or m/s^2). What every chord depends on besides its time is the path's start (BandPathStart).
+using Start = BandPathStart;
+struct Change {
+  double duration = 0.0;
+  double rate = 0.0;
+};
+Change changeOf(const BandsParams& p, BandDimension dim, const Start& st, double value) noexcept {
+  switch (dim) {
+    case BandDimension::kHorizontalDirection: {
+      if (!(st.g0 > 0.0)) return {};
+      const double turn = wrapAngle(value - st.h0);
+      return {std::abs(turn) / p.turn_rate_rad_s, std::copysign(p.turn_rate_rad_s, turn)};
+    }
+    case BandDimension::kHorizontalSpeed:
+      return {std::abs(value - st.g0) / p.horizontal_accel_mps2, std::copysign(p.horizontal_accel_mps2, value - st.g0)};
+    case BandDimension::kVerticalSpeed:
+      return {std::abs(value - st.v0.z()) / p.vertical_accel_mps2, std::copysign(p.vertical_accel_mps2, value - st.v0.z())};
+    case BandDimension::kAltitude: return {};
+  }
+  return {};
+}
+// The chord velocity over [ts, ts + d] of a change at `rate`: the speed and the vertical speed change linearly, the
+// track turns at a constant rate (a chord of a turn from heading h over dh is g dt sinc(dh / 2) along h + dh / 2).
+Vec3 chordVelocity(BandDimension dim, const Start& st, double rate, double ts, double d) noexcept {
+  switch (dim) {
+    case BandDimension::kHorizontalDirection: {
+      const double dh = rate * d;
+      const double mid = st.h0 + rate * ts + 0.5 * dh;
+      return {st.g0 * sinc(0.5 * dh) * std::cos(mid), st.g0 * sinc(0.5 * dh) * std::sin(mid), st.v0.z()};
+    }
+    case BandDimension::kHorizontalSpeed: {
+      const double g = st.g0 + rate * (ts + 0.5 * d);
+      return {g * st.u.x(), g * st.u.y(), st.v0.z()};
+    }
+    case BandDimension::kVerticalSpeed: return {st.v0.x(), st.v0.y(), st.v0.z() + rate * (ts + 0.5 * d)};
+    case BandDimension::kAltitude: break;
+  }
+  return st.v0;
+}
+
 // The ownship's path for one value, as segments handed to `visit` (which returns true to stop), up to `horizon`.
-// Kinematic changes are chords of `step` with exact end points: speed and vertical speed change linearly, the track
-// turns at a constant rate (a chord of a turn from heading h over dh is g dt sinc(dh / 2) along h + dh / 2).
-template <typename Visit>
+// Kinematic changes are chords of `step` with exact end points (chordVelocity). With `prefixes` (the left/decrease
+// and right/increase tables), the full chords a table holds are not flown again: the path starts after them and
+// `skipped` is handed their conflict bits.
+template <typename Visit, typename Skipped>
 void forEachSegment(const BandsParams& p, BandDimension dim, Manoeuvre man, const OwnshipState& own, double value,
-                    double horizon, Visit&& visit) {
+                    double horizon, const Start& st, Visit&& visit, const std::array<BandChordPrefix, 2>* prefixes,
+                    Skipped&& skipped) {
   const Vec3& v0 = own.velocity_mps;
-  const double g0 = std::hypot(v0.x(), v0.y());
-  const double h0 = headingOf(v0);
+  const double g0 = st.g0;
   Vec3 pos = own.position_m;
   double t = 0.0;
   const double dt = p.kinematic_step_s;
-  // The changing phase, chord by chord; `chord(t, dt)` gives the chord velocity over [t, t + dt].
-  auto changing = [&](double duration, auto&& chord) {
-    while (t < duration && t < horizon) {
-      const double d = std::min(dt, duration - t);
-      const Vec3 c = chord(t, d);
-      if (visit(Segment{t, d, pos, c})) return true;
-      pos += c * d;
+  // The changing phase, chord by chord.
+  auto changing = [&](const Change& c) {
+    if (prefixes != nullptr) {
+      const BandChordPrefix& table = (*prefixes)[c.rate > 0.0 ? 1 : 0];
+      std::size_t k = 0;
+      while (k + 1 < table.t.size() && table.t[k] < horizon && c.duration - table.t[k] >= dt) ++k;
+      if (k > 0) {
+        t = table.t[k];
+        pos = table.pos[k];
+        skipped(table.bits[k]);
+      }
+    }
+    while (t < c.duration && t < horizon) {
+      const double d = std::min(dt, c.duration - t);
+      const Vec3 chord = chordVelocity(dim, st, c.rate, t, d);
+      if (visit(Segment{t, d, pos, chord})) return true;
+      pos += chord * d;
       t += d;
     }
     return false;
@@ -343,41 +395,19 @@ void forEachSegment(const BandsParams& p, BandDimension dim, Manoeuvre man, cons
   switch (dim) {
     case BandDimension::kHorizontalDirection: {
       const Vec3 v1(g0 * std::cos(value), g0 * std::sin(value), v0.z());
-      if (man == Manoeuvre::kKinematic && g0 > 0.0) {
-        const double turn = wrapAngle(value - h0);
-        const double rate = std::copysign(p.turn_rate_rad_s, turn);
-        if (changing(std::abs(turn) / p.turn_rate_rad_s, [&](double ts, double d) {
-              const double dh = rate * d;
-              const double mid = h0 + rate * ts + 0.5 * dh;
-              return Vec3(g0 * sinc(0.5 * dh) * std::cos(mid), g0 * sinc(0.5 * dh) * std::sin(mid), v0.z());
-            }))
-          return;
-      }
+      if (man == Manoeuvre::kKinematic && changing(changeOf(p, dim, st, value))) return;
       straight(v1);
       return;
     }
     case BandDimension::kHorizontalSpeed: {
-      const Vec3 u = horizontalUnit(h0);
-      const Vec3 v1(value * u.x(), value * u.y(), v0.z());
-      if (man == Manoeuvre::kKinematic) {
-        const double a = std::copysign(p.horizontal_accel_mps2, value - g0);
-        if (changing(std::abs(value - g0) / p.horizontal_accel_mps2, [&](double ts, double d) {
-              const double g = g0 + a * (ts + 0.5 * d);
-              return Vec3(g * u.x(), g * u.y(), v0.z());
-            }))
-          return;
-      }
+      const Vec3 v1(value * st.u.x(), value * st.u.y(), v0.z());
+      if (man == Manoeuvre::kKinematic && changing(changeOf(p, dim, st, value))) return;
       straight(v1);
       return;
     }
     case BandDimension::kVerticalSpeed: {
       const Vec3 v1(v0.x(), v0.y(), value);
-      if (man == Manoeuvre::kKinematic) {
-        const double a = std::copysign(p.vertical_accel_mps2, value - v0.z());
-        if (changing(std::abs(value - v0.z()) / p.vertical_accel_mps2,
-                     [&](double ts, double d) { return Vec3(v0.x(), v0.y(), v0.z() + a * (ts + 0.5 * d)); }))
-          return;
-      }
+      if (man == Manoeuvre::kKinematic && changing(changeOf(p, dim, st, value))) return;
       straight(v1);
       return;
     }
@@ -499,6 +529,31 @@ BandsSolver::BandsSolver(const BandsParams& params, std::size_t max_intruders)
     : params_(params), max_intruders_(max_intruders) {
   params_.validate();
   for (const BandDimension dim : kBandDimensions) closed_form_[static_cast<std::size_t>(dim)] = params_.closed_form_edges && hasClosedForm(params_, dim);
+  for (int k = 0; k <= params_.level_count; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    horizons_[ks] = k < params_.level_count ? std::min(params_.levels[ks].time_s, params_.lookahead_s) : params_.lookahead_s;
+    longest_ = std::max(longest_, horizons_[ks]);
+  }
+  auto volumeOf = [&](int k) -> const WellClearVolume& {
+    return k < params_.level_count ? params_.levels[static_cast<std::size_t>(k)].volume : params_.recovery_volume;
+  };
+  for (int k = 0; k <= params_.level_count; ++k) {
+    int twin = k;
+    for (int j = 0; j < k && twin == k; ++j)
+      if (volumeOf(j).sameHorizontalTest(volumeOf(k))) twin = horizontal_twin_[static_cast<std::size_t>(j)];
+    horizontal_twin_[static_cast<std::size_t>(k)] = twin;
+  }
+  // The chord tables: the longest change of any dimension (a half turn; the speed or vertical-speed range end to
+  // end), chord by chord; a longer one (an ownship outside its speed range) shares as many chords as fit.
+  const double longest_change = std::max({kPi / params_.turn_rate_rad_s,
+                                          (params_.speed_max_mps - params_.speed_min_mps) / params_.horizontal_accel_mps2,
+                                          2.0 * params_.vertical_speed_max_mps / params_.vertical_accel_mps2});
+  const auto chords = static_cast<std::size_t>(std::ceil(longest_change / params_.kinematic_step_s)) + 2;
+  for (BandChordPrefix& table : prefixes_) {
+    table.t.reserve(chords);
+    table.pos.reserve(chords);
+    table.bits.reserve(chords);
+  }
   std::size_t points = 0;
   for (const BandDimension dim : kBandDimensions) {
     const std::array<double, 2> r = range(dim, OwnshipState{});
@@ -528,33 +583,91 @@ std::array<double, 2> BandsSolver::range(BandDimension dim, const OwnshipState& 
   return {0.0, 0.0};
 }
 
-std::uint8_t BandsSolver::conflictMask(BandDimension dim, Manoeuvre man, const OwnshipState& own,
-                                       std::span<const IntruderState> intruders, double value) const noexcept {
+std::uint8_t BandsSolver::segmentBits(double t0, double duration, const Vec3& p, const Vec3& v_own,
+                                      std::span<const IntruderState> intruders, std::uint8_t known) const noexcept {
   const int levels = params_.level_count;
-  std::array<double, kMaxAlertLevels + 1> horizon{};
-  double longest = 0.0;
-  for (int k = 0; k <= levels; ++k) {
-    horizon[static_cast<std::size_t>(k)] =
-        k < levels ? std::min(params_.levels[static_cast<std::size_t>(k)].time_s, params_.lookahead_s) : params_.lookahead_s;
-    longest = std::max(longest, horizon[static_cast<std::size_t>(k)]);
-  }
-  const std::uint8_t all = static_cast<std::uint8_t>(((1u << levels) - 1u) | kRecoveryBit);
-  std::uint8_t mask = 0;
-  forEachSegment(params_, dim, man, own, value, longest, [&](const Segment& seg) {
-    for (const IntruderState& b : intruders) {
-      const Vec3 s = b.position_m + b.velocity_mps * seg.t0 - seg.p;
-      const Vec3 v = b.velocity_mps - seg.v;
-      for (int k = 0; k <= levels; ++k) {
-        const std::uint8_t bit = k < levels ? static_cast<std::uint8_t>(1u << k) : kRecoveryBit;
-        const double h = horizon[static_cast<std::size_t>(k)];
-        if ((mask & bit) || h <= seg.t0) continue;
-        const WellClearVolume& w = k < levels ? params_.levels[static_cast<std::size_t>(k)].volume : params_.recovery_volume;
-        if (w.entryTime(s, v, std::min(seg.duration, h - seg.t0))) mask |= bit;
+  std::uint8_t mask = known;
+  for (const IntruderState& b : intruders) {
+    const Vec3 s = b.position_m + b.velocity_mps * t0 - p;
+    const Vec3 v = b.velocity_mps - v_own;
+    // The horizontal sets, each computed once for the volumes that share it (DO-365B's three levels do), and only
+    // when a vertical set meets its window.
+    std::array<std::array<TimeInterval, 2>, kMaxAlertLevels + 1> horizontal;
+    std::array<bool, kMaxAlertLevels + 1> have{};
+    for (int k = 0; k <= levels; ++k) {
+      const auto ks = static_cast<std::size_t>(k);
+      const std::uint8_t bit = k < levels ? static_cast<std::uint8_t>(1u << k) : kRecoveryBit;
+      const double h = horizons_[ks];
+      if ((mask & bit) || h <= t0) continue;
+      const WellClearVolume& w = k < levels ? params_.levels[ks].volume : params_.recovery_volume;
+      const double window = std::min(duration, h - t0);
+      const TimeInterval vertical = w.verticalTimes(s, v);
+      if (!(std::max(vertical.lo, 0.0) <= std::min(vertical.hi, window))) continue;
+      const auto twin = static_cast<std::size_t>(horizontal_twin_[ks]);
+      if (!have[twin]) {
+        horizontal[twin] = w.horizontalTimes(s, v);
+        have[twin] = true;
       }
+      if (WellClearVolume::firstEntry({horizontal[twin], vertical}, window)) mask |= bit;
     }
-    return mask == all;
-  });
+  }
   return mask;
+}
+
+std::uint8_t BandsSolver::conflictMask(BandDimension dim, Manoeuvre man, const OwnshipState& own,
+                                       std::span<const IntruderState> intruders, double value, const BandPathStart& start,
+                                       const std::array<BandChordPrefix, 2>* prefixes) const noexcept {
+  const std::uint8_t all = static_cast<std::uint8_t>(((1u << params_.level_count) - 1u) | kRecoveryBit);
+  std::uint8_t mask = 0;
+  forEachSegment(
+      params_, dim, man, own, value, longest_, start,
+      [&](const Segment& seg) {
+        mask = segmentBits(seg.t0, seg.duration, seg.p, seg.v, intruders, mask);
+        return mask == all;
+      },
+      prefixes, [&](std::uint8_t bits) { mask |= bits; });
+  return mask;
+}
+
+void BandsSolver::buildPrefixes(BandDimension dim, const OwnshipState& own, const BandPathStart& st,
+                                std::span<const IntruderState> intruders) {
+  const double dt = params_.kinematic_step_s;
+  for (int side = 0; side < 2; ++side) {
+    BandChordPrefix& table = prefixes_[static_cast<std::size_t>(side)];
+    table.clear();
+    // The longest change this way: the half turn, or to the end of the speed or vertical-speed range.
+    const double sign = side == 1 ? 1.0 : -1.0;
+    Change c;
+    switch (dim) {
+      case BandDimension::kHorizontalDirection:
+        if (st.g0 > 0.0) c = {kPi / params_.turn_rate_rad_s, sign * params_.turn_rate_rad_s};
+        break;
+      case BandDimension::kHorizontalSpeed:
+        c = changeOf(params_, dim, st, side == 1 ? params_.speed_max_mps : params_.speed_min_mps);
+        break;
+      case BandDimension::kVerticalSpeed:
+        c = changeOf(params_, dim, st, sign * params_.vertical_speed_max_mps);
+        break;
+      case BandDimension::kAltitude: break;
+    }
+    if (c.rate * sign <= 0.0) c = {};  // the range lies the other way
+    double t = 0.0;
+    Vec3 pos = own.position_m;
+    std::uint8_t bits = 0;
+    table.t.push_back(t);
+    table.pos.push_back(pos);
+    table.bits.push_back(bits);
+    // Full chords only (a last, shorter one belongs to one value), as many as the tables were sized for.
+    while (t < c.duration && t < longest_ && c.duration - t >= dt && table.t.size() < table.t.capacity()) {
+      const Vec3 chord = chordVelocity(dim, st, c.rate, t, dt);
+      bits = segmentBits(t, dt, pos, chord, intruders, bits);
+      pos += chord * dt;
+      t += dt;
+      table.t.push_back(t);
+      table.pos.push_back(pos);
+      table.bits.push_back(bits);
+    }
+  }
 }
 
 namespace {
@@ -587,7 +700,7 @@ BandRegion BandsSolver::regionOf(BandDimension dim, Manoeuvre man, const Ownship
                                  std::span<const IntruderState> intruders, double value) const {
   checkInput(own, intruders, max_intruders_);
   requireFinite("BandsSolver::regionOf", "value", value);
-  return regionOfMask(conflictMask(dim, man, own, intruders, value), params_.level_count);
+  return regionOfMask(conflictMask(dim, man, own, intruders, value, BandPathStart(own.velocity_mps), nullptr), params_.level_count);
 }
 
 BandList BandsSolver::compute(BandDimension dim, Manoeuvre man, const OwnshipState& own,
@@ -597,7 +710,10 @@ BandList BandsSolver::compute(BandDimension dim, Manoeuvre man, const OwnshipSta
   const double step = scanStep(params_, dim);
   const auto n = static_cast<std::size_t>(std::ceil((r[1] - r[0]) / step));
   auto at = [&](std::size_t i) { return i == n ? r[1] : r[0] + (r[1] - r[0]) * static_cast<double>(i) / static_cast<double>(n); };
-  auto mask = [&](double x) { return conflictMask(dim, man, own, intruders, x); };
+  const bool shared_chords = man == Manoeuvre::kKinematic && dim != BandDimension::kAltitude;
+  const BandPathStart start(own.velocity_mps);
+  if (shared_chords) buildPrefixes(dim, own, start, intruders);
+  auto mask = [&](double x) { return conflictMask(dim, man, own, intruders, x, start, shared_chords ? &prefixes_ : nullptr); };
 
   // Every closed-form edge of every intruder and volume, handed to `add` (closedFormEdges).
   auto forEachClosedFormEdge = [&](auto&& add) {

@@ -164,16 +164,22 @@ bool WellClearVolume::violated(const Vec3& s, const Vec3& v) const noexcept {
   return false;
 }
 
-WellClearVolume::ViolationTimes WellClearVolume::violationTimes(const Vec3& s, const Vec3& v) const noexcept {
+std::array<TimeInterval, 2> WellClearVolume::horizontalTimes(const Vec3& s, const Vec3& v) const noexcept {
   if (kind == VolumeKind::kSphere)
-    return {{quadraticBelowZero(v.squaredNorm(), 2.0 * s.dot(v), s.squaredNorm() - radius_m * radius_m), kNever}, kAlways};
-  return {horizontalSet(*this, s, v), verticalSet(*this, s, v)};
+    return {quadraticBelowZero(v.squaredNorm(), 2.0 * s.dot(v), s.squaredNorm() - radius_m * radius_m), kNever};
+  return horizontalSet(*this, s, v);
 }
 
-std::optional<double> WellClearVolume::entryTime(const Vec3& s, const Vec3& v, double horizon_s) const noexcept {
-  const Interval window{0.0, horizon_s};
-  const ViolationTimes sets = violationTimes(s, v);
-  const Interval vertical = intersect(sets.vertical, window);
+TimeInterval WellClearVolume::verticalTimes(const Vec3& s, const Vec3& v) const noexcept {
+  return kind == VolumeKind::kSphere ? kAlways : verticalSet(*this, s, v);
+}
+
+WellClearVolume::ViolationTimes WellClearVolume::violationTimes(const Vec3& s, const Vec3& v) const noexcept {
+  return {horizontalTimes(s, v), verticalTimes(s, v)};
+}
+
+std::optional<double> WellClearVolume::firstEntry(const ViolationTimes& sets, double horizon_s) noexcept {
+  const Interval vertical = intersect(sets.vertical, Interval{0.0, horizon_s});
   if (vertical.empty()) return std::nullopt;
   std::optional<double> first;
   for (const Interval& h : sets.horizontal) {
@@ -181,6 +187,23 @@ std::optional<double> WellClearVolume::entryTime(const Vec3& s, const Vec3& v, d
     if (!in.empty() && (!first || in.lo < *first)) first = in.lo;
   }
   return first;
+}
+
+std::optional<double> WellClearVolume::entryTime(const Vec3& s, const Vec3& v, double horizon_s) const noexcept {
+  // The vertical set first: when it misses the window, the horizontal one is not needed.
+  const TimeInterval vertical = verticalTimes(s, v);
+  if (intersect(vertical, Interval{0.0, horizon_s}).empty()) return std::nullopt;
+  return firstEntry({horizontalTimes(s, v), vertical}, horizon_s);
+}
+
+bool WellClearVolume::sameHorizontalTest(const WellClearVolume& o) const noexcept {
+  if (kind != o.kind) return false;
+  switch (kind) {
+    case VolumeKind::kSphere: return false;  // one 3-D test: no horizontal part to share
+    case VolumeKind::kCylinder: return dthr_m == o.dthr_m;
+    case VolumeKind::kDo365: return dmod_m == o.dmod_m && hmd_m == o.hmd_m && tthr_s == o.tthr_s;
+  }
+  return false;
 }
 
 WellClearVolume::Thresholds WellClearVolume::thresholds(const Vec3& s, const Vec3& v) const noexcept {

@@ -43,6 +43,7 @@
 #include <deconflict/core/well_clear.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -114,6 +115,30 @@ struct BandsParams {
   bool operator==(const BandsParams&) const = default;
 };
 
+/// BandsSolver's internal record of where the ownship's path starts (public only so that its implementation file can
+/// name it): the velocity, its horizontal speed, heading and horizontal unit, computed once per compute().
+struct BandPathStart {
+  Vec3 v0 = Vec3::Zero();
+  double g0 = 0.0;
+  double h0 = 0.0;
+  Vec3 u = Vec3::Zero();
+  explicit BandPathStart(const Vec3& v) : v0(v), g0(std::hypot(v.x(), v.y())), h0(headingOf(v)), u(horizontalUnit(h0)) {}
+};
+
+/// BandsSolver's internal table (public only so that its implementation file can name it): the full chords of one direction of kinematic change (a left or right turn, a speed or vertical-speed increase or
+/// decrease) for one decision state: the same for every value whose change lasts longer, so a scan flies them once.
+/// After k chords: the time t[k], the position pos[k] and the OR of the chords' conflict bits bits[k] (k = 0: none).
+struct BandChordPrefix {
+  std::vector<double> t;
+  std::vector<Vec3> pos;
+  std::vector<std::uint8_t> bits;
+  void clear() noexcept {
+    t.clear();
+    pos.clear();
+    bits.clear();
+  }
+};
+
 /// The bands of one dimension, lowest value first, adjacent ranges of different regions, covering the dimension.
 using BandList = std::span<const Band>;
 
@@ -141,11 +166,21 @@ class BandsSolver {
 
  private:
   std::uint8_t conflictMask(BandDimension dimension, Manoeuvre manoeuvre, const OwnshipState& own,
-                            std::span<const IntruderState> intruders, double value) const noexcept;
+                            std::span<const IntruderState> intruders, double value, const BandPathStart& start,
+                            const std::array<BandChordPrefix, 2>* prefixes) const noexcept;
+  /// The conflict bits of one piece of the ownship's path (from t0 for duration at v_own from p) over `known`.
+  std::uint8_t segmentBits(double t0, double duration, const Vec3& p, const Vec3& v_own,
+                           std::span<const IntruderState> intruders, std::uint8_t known) const noexcept;
+  void buildPrefixes(BandDimension dimension, const OwnshipState& own, const BandPathStart& start,
+                     std::span<const IntruderState> intruders);
 
   BandsParams params_;
   std::size_t max_intruders_;
   std::array<bool, kBandDimensions.size()> closed_form_{};  ///< per dimension: instantaneous edges in closed form
+  std::array<double, kMaxAlertLevels + 1> horizons_{};      ///< per level, then recovery: min(time, lookahead)
+  double longest_ = 0.0;
+  std::array<int, kMaxAlertLevels + 1> horizontal_twin_{};  ///< the first volume with the same horizontal test
+  std::array<BandChordPrefix, 2> prefixes_;         ///< decrease (left), increase (right)
   std::vector<double> points_;
   std::vector<std::uint8_t> masks_;
   std::vector<double> edges_;

@@ -95,6 +95,13 @@ struct WellClearVolume {
     TimeInterval vertical;
   };
   ViolationTimes violationTimes(const Vec3& s_m, const Vec3& v_mps) const noexcept;
+  /// Its two parts on their own (volumes with the same horizontal thresholds share the first), and the first time
+  /// in [0, horizon_s] in both, as entryTime gives it: entryTime(s, v, T) = firstEntry(violationTimes(s, v), T).
+  std::array<TimeInterval, 2> horizontalTimes(const Vec3& s_m, const Vec3& v_mps) const noexcept;
+  TimeInterval verticalTimes(const Vec3& s_m, const Vec3& v_mps) const noexcept;
+  static std::optional<double> firstEntry(const ViolationTimes& sets, double horizon_s) noexcept;
+  /// Whether two volumes' horizontal parts are the same test (kind and horizontal thresholds).
+  bool sameHorizontalTest(const WellClearVolume& other) const noexcept;
   /// The thresholds the ratio divides by (above): for a cylinder dthr and zthr; for do365 D and Z, which depend on
   /// the relative velocity; for the sphere its radius twice. One formula for the ratio and es-robust's tube test.
   struct Thresholds {
