@@ -344,7 +344,8 @@ Vec3 chordVelocity(BandDimension dim, const Start& st, double rate, double ts, d
     case BandDimension::kHorizontalDirection: {
       const double dh = rate * d;
       const double mid = st.h0 + rate * ts + 0.5 * dh;
-      return {st.g0 * sinc(0.5 * dh) * std::cos(mid), st.g0 * sinc(0.5 * dh) * std::sin(mid), st.v0.z()};
+      const double chord = st.g0 * sinc(0.5 * dh);
+      return {chord * std::cos(mid), chord * std::sin(mid), st.v0.z()};
     }
     case BandDimension::kHorizontalSpeed: {
       const double g = st.g0 + rate * (ts + 0.5 * d);
