@@ -17,7 +17,8 @@
 /// Manoeuvres: instantaneous (the new value at once; an altitude is flown to at vertical_rate reached at once) or
 /// kinematic (the value reached at the airframe's limit: a turn at turn_rate the shorter way round, a speed change
 /// at horizontal_accel, a vertical-speed change at vertical_accel, an altitude change at vertical_rate reached at
-/// vertical_accel). A kinematic path is flown as chords of kinematic_step_s with exact end points, then a line.
+/// vertical_accel). A kinematic path is flown as chords of kinematic_step_s with exact end points, then a line; a
+/// scan flies the chords its values share once.
 ///
 /// Conflict of a value at a level: some intruder (constant velocity) enters the level's volume along the
 /// ownship's path within min(level time, lookahead): WellClearVolume::entryTime, the one test alerting uses.
@@ -26,14 +27,18 @@
 /// near, the values whose path stays out of the recovery volume (DO-365's NMAC cylinder by default) within the
 /// lookahead are recovery.
 ///
-/// Edges: each level's conflict test is evaluated on a scan of the dimension (step_*), and every change between
-/// two scan points is refined by bisection of the exact test to edge_tolerance (1e-10 rad, m/s or m), so an edge
-/// is the conflict test's own boundary, not a grid point. For an instantaneous track the scan also looks just either
-/// side (1e-9 rad) of each closed-form edge of every horizontal threshold (the cone tangencies of dthr, DMOD and
-/// HMD, and the threshold's circle at the level's horizon), so an interval between two of them is found however
-/// narrow; an interval of at most 4e-9 (a line exactly tangent to a threshold) is a touching point and joins its
-/// neighbour. Elsewhere an interval narrower than the scan step could be missed; at the default steps (0.05 deg,
-/// 0.05 m/s, 1 m) the tests find none in a dense grid between the scan points.
+/// Edges: for an instantaneous manoeuvre, in closed form wherever the geometry allows: every value at which an end
+/// of one of WellClearVolume::violationTimes's sets can cross another's (or 0, or the level's horizon), a set can
+/// appear or vanish (a tangency), or a test switch form, solved per intruder and volume (a linear or quadratic
+/// equation in the value, two angles for the track), and each interval between two consecutive values takes its
+/// middle's region. Elsewhere (kinematic paths; the track against a sphere and the track and speed against a DO-365
+/// volume with hmd_m > dmod_m, quartics; the altitude against DO-365 with tcoa_s > 0) each level's conflict test is
+/// evaluated on a scan of the dimension (step_*), the closed-form values that exist seed it 1e-9 either side, and
+/// every change between two scan points is refined by bisection of the exact test to edge_tolerance (1e-10 rad, m/s
+/// or m). Either way an edge is the conflict test's own boundary, not a grid point; an interval of at most 4e-9 (a
+/// line exactly tangent to a threshold) is a touching point and joins its neighbour. A scan could miss an interval
+/// narrower than its step that no seed brackets; at the default steps (0.05 deg, 0.05 m/s, 1 m) the tests find none
+/// in a dense grid between the scan points. docs/design.md section 4.12 lists the closed forms.
 ///
 /// Simplifications: intruders fly on at constant velocity; no wind; no sensor-uncertainty widening; DAIDALUS's
 /// recovery bands search the shortest recovery time with shrinking volumes, ours use one fixed recovery volume.
