@@ -585,8 +585,7 @@ std::array<double, 2> BandsSolver::range(BandDimension dim, const OwnshipState& 
 }
 
 std::uint8_t BandsSolver::segmentBits(double t0, double duration, const Vec3& p, const Vec3& v_own,
-                                      std::span<const IntruderState> intruders, std::uint8_t known,
-                                      std::uint8_t wanted) const noexcept {
+                                      std::span<const IntruderState> intruders, std::uint8_t known) const noexcept {
   const int levels = params_.level_count;
   std::uint8_t mask = known;
   for (const IntruderState& b : intruders) {
@@ -600,7 +599,7 @@ std::uint8_t BandsSolver::segmentBits(double t0, double duration, const Vec3& p,
       const auto ks = static_cast<std::size_t>(k);
       const std::uint8_t bit = k < levels ? static_cast<std::uint8_t>(1u << k) : kRecoveryBit;
       const double h = horizons_[ks];
-      if ((mask & bit) || !(wanted & bit) || h <= t0) continue;
+      if ((mask & bit) || h <= t0) continue;
       const WellClearVolume& w = k < levels ? params_.levels[ks].volume : params_.recovery_volume;
       const double window = std::min(duration, h - t0);
       const TimeInterval vertical = w.verticalTimes(s, v);
@@ -618,20 +617,21 @@ std::uint8_t BandsSolver::segmentBits(double t0, double duration, const Vec3& p,
 
 std::uint8_t BandsSolver::conflictMask(BandDimension dim, Manoeuvre man, const OwnshipState& own,
                                        std::span<const IntruderState> intruders, double value, const BandPathStart& start,
-                                       const std::array<BandChordPrefix, 2>* prefixes, std::uint8_t wanted) const noexcept {
+                                       const std::array<BandChordPrefix, 2>* prefixes) const noexcept {
+  const std::uint8_t all = static_cast<std::uint8_t>(((1u << params_.level_count) - 1u) | kRecoveryBit);
   std::uint8_t mask = 0;
   forEachSegment(
       params_, dim, man, own, value, longest_, start,
       [&](const Segment& seg) {
-        mask = segmentBits(seg.t0, seg.duration, seg.p, seg.v, intruders, mask, wanted);
-        return mask == wanted;
+        mask = segmentBits(seg.t0, seg.duration, seg.p, seg.v, intruders, mask);
+        return mask == all;
       },
       prefixes, [&](std::uint8_t bits) { mask |= bits; });
   return mask;
 }
 
 void BandsSolver::buildPrefixes(BandDimension dim, const OwnshipState& own, const BandPathStart& st,
-                                std::span<const IntruderState> intruders, std::uint8_t wanted) {
+                                std::span<const IntruderState> intruders) {
   const double dt = params_.kinematic_step_s;
   for (int side = 0; side < 2; ++side) {
     BandChordPrefix& table = prefixes_[static_cast<std::size_t>(side)];
@@ -661,7 +661,7 @@ void BandsSolver::buildPrefixes(BandDimension dim, const OwnshipState& own, cons
     // Full chords only (a last, shorter one belongs to one value), as many as the tables were sized for.
     while (t < c.duration && t < longest_ && c.duration - t >= dt && table.t.size() < table.t.capacity()) {
       const Vec3 chord = chordVelocity(dim, st, c.rate, t, dt);
-      bits = segmentBits(t, dt, pos, chord, intruders, bits, wanted);
+      bits = segmentBits(t, dt, pos, chord, intruders, bits);
       pos += chord * dt;
       t += dt;
       table.t.push_back(t);
@@ -672,8 +672,6 @@ void BandsSolver::buildPrefixes(BandDimension dim, const OwnshipState& own, cons
 }
 
 namespace {
-std::uint8_t levelBits(int levels) noexcept { return static_cast<std::uint8_t>((1u << levels) - 1u); }
-
 BandRegion regionOfMask(std::uint8_t mask, int levels) noexcept {
   for (int k = levels - 1; k >= 0; --k) {
     if (mask & (1u << k)) {
@@ -703,8 +701,7 @@ BandRegion BandsSolver::regionOf(BandDimension dim, Manoeuvre man, const Ownship
                                  std::span<const IntruderState> intruders, double value) const {
   checkInput(own, intruders, max_intruders_);
   requireFinite("BandsSolver::regionOf", "value", value);
-  return regionOfMask(conflictMask(dim, man, own, intruders, value, BandPathStart(own.velocity_mps), nullptr, levelBits(params_.level_count)),
-                      params_.level_count);
+  return regionOfMask(conflictMask(dim, man, own, intruders, value, BandPathStart(own.velocity_mps), nullptr), params_.level_count);
 }
 
 BandList BandsSolver::compute(BandDimension dim, Manoeuvre man, const OwnshipState& own,
@@ -716,18 +713,16 @@ BandList BandsSolver::compute(BandDimension dim, Manoeuvre man, const OwnshipSta
   auto at = [&](std::size_t i) { return i == n ? r[1] : r[0] + (r[1] - r[0]) * static_cast<double>(i) / static_cast<double>(n); };
   const bool shared_chords = man == Manoeuvre::kKinematic && dim != BandDimension::kAltitude;
   const BandPathStart start(own.velocity_mps);
-  // The levels' bits first; the recovery test only when every value is near (it decides nothing otherwise).
-  std::uint8_t wanted = levelBits(params_.level_count);
-  auto mask = [&](double x) { return conflictMask(dim, man, own, intruders, x, start, shared_chords ? &prefixes_ : nullptr, wanted); };
+  if (shared_chords) buildPrefixes(dim, own, start, intruders);
+  auto mask = [&](double x) { return conflictMask(dim, man, own, intruders, x, start, shared_chords ? &prefixes_ : nullptr); };
 
   // Every closed-form edge of every intruder and volume, handed to `add` (closedFormEdges).
   auto forEachClosedFormEdge = [&](auto&& add) {
     for (const IntruderState& b : intruders) {
       for (int k = 0; k <= params_.level_count; ++k) {
         const auto ks = static_cast<std::size_t>(k);
-        if (k == params_.level_count && !(wanted & kRecoveryBit)) continue;
         const WellClearVolume& w = k < params_.level_count ? params_.levels[ks].volume : params_.recovery_volume;
-        const double horizon = horizons_[ks];
+        const double horizon = k < params_.level_count ? std::min(params_.levels[ks].time_s, params_.lookahead_s) : params_.lookahead_s;
         closedFormEdges(dim, w, own, b, horizon, params_.vertical_rate_mps, [&](double x) {
           if (dim == BandDimension::kHorizontalDirection) x = wrapAngle(x);
           if (x > r[0] && x < r[1]) add(x);
@@ -736,75 +731,64 @@ BandList BandsSolver::compute(BandDimension dim, Manoeuvre man, const OwnshipSta
     }
   };
 
-  // One pass: the edges of the wanted bits, then the bands between them, each with its middle's mask; whether every
-  // band is near.
-  auto pass = [&] {
-    if (shared_chords) buildPrefixes(dim, own, start, intruders, wanted);
-    edges_.clear();
-    edges_.push_back(r[0]);
-    if (man == Manoeuvre::kInstantaneous && closed_form_[static_cast<std::size_t>(dim)]) {
-      // Closed form: the edges are the candidates; each interval between two takes its middle's region below.
-      forEachClosedFormEdge([&](double x) { edges_.push_back(x); });
-    } else {
-      // The scan, then each change of each bit refined to the test's boundary. The scan's points: the grid, and for
-      // an instantaneous manoeuvre the values either side of each closed-form edge there is, so that an interval
-      // between two of them is seen however narrow.
-      points_.clear();
-      for (std::size_t i = 0; i <= n; ++i) points_.push_back(at(i));
-      if (man == Manoeuvre::kInstantaneous) {
-        forEachClosedFormEdge([&](double x) {
-          for (const double side : {-1.0, 1.0})
-            if (x + side * kSeedOffset_rad > r[0] && x + side * kSeedOffset_rad < r[1]) points_.push_back(x + side * kSeedOffset_rad);
-        });
-        std::sort(points_.begin(), points_.end());
-      }
-      masks_.clear();
-      for (const double x : points_) masks_.push_back(mask(x));
-      for (std::size_t i = 0; i + 1 < points_.size(); ++i) {
-        const std::uint8_t changed = masks_[i] ^ masks_[i + 1];
-        for (std::uint8_t bit = 1; bit != 0 && bit <= kRecoveryBit; bit = static_cast<std::uint8_t>(bit << 1)) {
-          if (!(changed & bit)) continue;
-          double lo = points_[i], hi = points_[i + 1];
-          const bool lo_set = (masks_[i] & bit) != 0;
-          while (hi - lo > params_.edge_tolerance) {
-            const double mid = 0.5 * (lo + hi);
-            if (mid <= lo || mid >= hi) break;  // no double between them
-            if (((mask(mid) & bit) != 0) == lo_set) lo = mid; else hi = mid;
-          }
-          edges_.push_back(0.5 * (lo + hi));
+  edges_.clear();
+  edges_.push_back(r[0]);
+  if (man == Manoeuvre::kInstantaneous && closed_form_[static_cast<std::size_t>(dim)]) {
+    // Closed form: the edges are the candidates; each interval between two takes its middle's region below.
+    forEachClosedFormEdge([&](double x) { edges_.push_back(x); });
+  } else {
+    // The scan, then each change of each bit refined to the test's boundary. The scan's points: the grid, and for
+    // an instantaneous manoeuvre the values either side of each closed-form edge there is, so that an interval
+    // between two of them is seen however narrow.
+    points_.clear();
+    for (std::size_t i = 0; i <= n; ++i) points_.push_back(at(i));
+    if (man == Manoeuvre::kInstantaneous) {
+      forEachClosedFormEdge([&](double x) {
+        for (const double side : {-1.0, 1.0})
+          if (x + side * kSeedOffset_rad > r[0] && x + side * kSeedOffset_rad < r[1]) points_.push_back(x + side * kSeedOffset_rad);
+      });
+      std::sort(points_.begin(), points_.end());
+    }
+    masks_.clear();
+    for (const double x : points_) masks_.push_back(mask(x));
+    for (std::size_t i = 0; i + 1 < points_.size(); ++i) {
+      const std::uint8_t changed = masks_[i] ^ masks_[i + 1];
+      for (std::uint8_t bit = 1; bit != 0 && bit <= kRecoveryBit; bit = static_cast<std::uint8_t>(bit << 1)) {
+        if (!(changed & bit)) continue;
+        double lo = points_[i], hi = points_[i + 1];
+        const bool lo_set = (masks_[i] & bit) != 0;
+        while (hi - lo > params_.edge_tolerance) {
+          const double mid = 0.5 * (lo + hi);
+          if (mid <= lo || mid >= hi) break;  // no double between them
+          if (((mask(mid) & bit) != 0) == lo_set) lo = mid; else hi = mid;
         }
+        edges_.push_back(0.5 * (lo + hi));
       }
     }
-    edges_.push_back(r[1]);
-    std::sort(edges_.begin(), edges_.end());
+  }
+  edges_.push_back(r[1]);
+  std::sort(edges_.begin(), edges_.end());
 
-    // Each interval between two edges takes the mask of its middle; recovery only when every value is near.
-    bands_.clear();
-    interval_masks_.clear();
-    bool all_near = true;
-    double carry = edges_.front();  // the lower end of the next band (a point-like interval joins its neighbour)
-    for (std::size_t j = 0; j + 1 < edges_.size(); ++j) {
-      const double lo = carry, hi = edges_[j + 1];
-      // An interval no wider than the scan's look either side of a closed-form edge is a touching point (a line
-      // exactly tangent to a threshold), not a range anyone can fly: it joins the band before it (or after it).
-      if (!(hi - lo > 4.0 * kSeedOffset_rad)) {
-        if (!bands_.empty()) bands_.back().upper = hi; else continue;
-        carry = hi;
-        continue;
-      }
+  // Each interval between two edges takes the mask of its middle; recovery only when every value is near.
+  bands_.clear();
+  interval_masks_.clear();
+  bool all_near = true;
+  double carry = edges_.front();  // the lower end of the next band (a point-like interval joins its neighbour)
+  for (std::size_t j = 0; j + 1 < edges_.size(); ++j) {
+    const double lo = carry, hi = edges_[j + 1];
+    // An interval no wider than the scan's look either side of a closed-form edge is a touching point (a line
+    // exactly tangent to a threshold), not a range anyone can fly: it joins the band before it (or after it).
+    if (!(hi - lo > 4.0 * kSeedOffset_rad)) {
+      if (!bands_.empty()) bands_.back().upper = hi; else continue;
       carry = hi;
-      const std::uint8_t m = mask(0.5 * (lo + hi));
-      const BandRegion region = regionOfMask(m, params_.level_count);
-      all_near = all_near && region == BandRegion::kNear;
-      bands_.push_back({lo, hi, region});
-      interval_masks_.push_back(m);
+      continue;
     }
-    return all_near;
-  };
-  bool all_near = pass();
-  if (all_near) {
-    wanted = static_cast<std::uint8_t>(wanted | kRecoveryBit);
-    all_near = pass();
+    carry = hi;
+    const std::uint8_t m = mask(0.5 * (lo + hi));
+    const BandRegion region = regionOfMask(m, params_.level_count);
+    all_near = all_near && region == BandRegion::kNear;
+    bands_.push_back({lo, hi, region});
+    interval_masks_.push_back(m);
   }
   std::size_t out = 0;
   for (std::size_t j = 0; j < bands_.size(); ++j) {

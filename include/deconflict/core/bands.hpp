@@ -172,13 +172,12 @@ class BandsSolver {
  private:
   std::uint8_t conflictMask(BandDimension dimension, Manoeuvre manoeuvre, const OwnshipState& own,
                             std::span<const IntruderState> intruders, double value, const BandPathStart& start,
-                            const std::array<BandChordPrefix, 2>* prefixes, std::uint8_t wanted) const noexcept;
-  /// The conflict bits of one piece of the ownship's path (from t0 for duration at v_own from p) over `known`, of the
-  /// `wanted` levels (and recovery).
+                            const std::array<BandChordPrefix, 2>* prefixes) const noexcept;
+  /// The conflict bits of one piece of the ownship's path (from t0 for duration at v_own from p) over `known`.
   std::uint8_t segmentBits(double t0, double duration, const Vec3& p, const Vec3& v_own,
-                           std::span<const IntruderState> intruders, std::uint8_t known, std::uint8_t wanted) const noexcept;
+                           std::span<const IntruderState> intruders, std::uint8_t known) const noexcept;
   void buildPrefixes(BandDimension dimension, const OwnshipState& own, const BandPathStart& start,
-                     std::span<const IntruderState> intruders, std::uint8_t wanted);
+                     std::span<const IntruderState> intruders);
 
   BandsParams params_;
   std::size_t max_intruders_;
