@@ -17,7 +17,8 @@
 /// Manoeuvres: instantaneous (the new value at once; an altitude is flown to at vertical_rate reached at once) or
 /// kinematic (the value reached at the airframe's limit: a turn at turn_rate the shorter way round, a speed change
 /// at horizontal_accel, a vertical-speed change at vertical_accel, an altitude change at vertical_rate reached at
-/// vertical_accel). A kinematic path is flown as chords of kinematic_step_s with exact end points, then a line.
+/// vertical_accel). A kinematic path is flown as chords of kinematic_step_s with exact end points, then a line; a
+/// scan flies the chords its values share once.
 ///
 /// Conflict of a value at a level: some intruder (constant velocity) enters the level's volume along the
 /// ownship's path within min(level time, lookahead): WellClearVolume::entryTime, the one test alerting uses.
@@ -26,14 +27,18 @@
 /// near, the values whose path stays out of the recovery volume (DO-365's NMAC cylinder by default) within the
 /// lookahead are recovery.
 ///
-/// Edges: each level's conflict test is evaluated on a scan of the dimension (step_*), and every change between
-/// two scan points is refined by bisection of the exact test to edge_tolerance (1e-10 rad, m/s or m), so an edge
-/// is the conflict test's own boundary, not a grid point. For an instantaneous track the scan also looks just either
-/// side (1e-9 rad) of each closed-form edge of every horizontal threshold (the cone tangencies of dthr, DMOD and
-/// HMD, and the threshold's circle at the level's horizon), so an interval between two of them is found however
-/// narrow; an interval of at most 4e-9 (a line exactly tangent to a threshold) is a touching point and joins its
-/// neighbour. Elsewhere an interval narrower than the scan step could be missed; at the default steps (0.05 deg,
-/// 0.05 m/s, 1 m) the tests find none in a dense grid between the scan points.
+/// Edges: for an instantaneous manoeuvre, in closed form wherever the geometry allows: every value at which an end
+/// of one of WellClearVolume::violationTimes's sets can cross another's (or 0, or the level's horizon), a set can
+/// appear or vanish (a tangency), or a test switch form, solved per intruder and volume (a linear or quadratic
+/// equation in the value, two angles for the track), and each interval between two consecutive values takes its
+/// middle's region. Elsewhere (kinematic paths; the track against a sphere and the track and speed against a DO-365
+/// volume with hmd_m > dmod_m, quartics; the altitude against DO-365 with tcoa_s > 0) each level's conflict test is
+/// evaluated on a scan of the dimension (step_*), the closed-form values that exist seed it 1e-9 either side, and
+/// every change between two scan points is refined by bisection of the exact test to edge_tolerance (1e-10 rad, m/s
+/// or m). Either way an edge is the conflict test's own boundary, not a grid point; an interval of at most 4e-9 (a
+/// line exactly tangent to a threshold) is a touching point and joins its neighbour. A scan could miss an interval
+/// narrower than its step that no seed brackets; at the default steps (0.05 deg, 0.05 m/s, 1 m) the tests find none
+/// in a dense grid between the scan points. docs/design.md section 4.12 lists the closed forms.
 ///
 /// Simplifications: intruders fly on at constant velocity; no wind; no sensor-uncertainty widening; DAIDALUS's
 /// recovery bands search the shortest recovery time with shrinking volumes, ours use one fixed recovery volume.
@@ -43,6 +48,7 @@
 #include <deconflict/core/well_clear.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -100,6 +106,9 @@ struct BandsParams {
   double step_vertical_speed_mps = 0.05;
   double step_altitude_m = 1.0;
   double edge_tolerance = 1e-10;
+  /// Instantaneous edges in closed form where they have one (the default); false: every edge by the scan and
+  /// bisection, the numerical method the closed forms are tested against.
+  bool closed_form_edges = true;
 
   /// The alert levels' volumes and alerting times (DO-365B's by default: preventive far, corrective mid, warning
   /// near) and their lookahead.
@@ -109,6 +118,30 @@ struct BandsParams {
   /// finite and > 0, kinematic_step_s > 0, edge_tolerance in (0, smallest step).
   void validate() const;
   bool operator==(const BandsParams&) const = default;
+};
+
+/// BandsSolver's internal record of where the ownship's path starts (public only so that its implementation file can
+/// name it): the velocity, its horizontal speed, heading and horizontal unit, computed once per compute().
+struct BandPathStart {
+  Vec3 v0 = Vec3::Zero();
+  double g0 = 0.0;
+  double h0 = 0.0;
+  Vec3 u = Vec3::Zero();
+  explicit BandPathStart(const Vec3& v) : v0(v), g0(std::hypot(v.x(), v.y())), h0(headingOf(v)), u(horizontalUnit(h0)) {}
+};
+
+/// BandsSolver's internal table (public only so that its implementation file can name it): the full chords of one direction of kinematic change (a left or right turn, a speed or vertical-speed increase or
+/// decrease) for one decision state: the same for every value whose change lasts longer, so a scan flies them once.
+/// After k chords: the time t[k], the position pos[k] and the OR of the chords' conflict bits bits[k] (k = 0: none).
+struct BandChordPrefix {
+  std::vector<double> t;
+  std::vector<Vec3> pos;
+  std::vector<std::uint8_t> bits;
+  void clear() noexcept {
+    t.clear();
+    pos.clear();
+    bits.clear();
+  }
 };
 
 /// The bands of one dimension, lowest value first, adjacent ranges of different regions, covering the dimension.
@@ -138,10 +171,21 @@ class BandsSolver {
 
  private:
   std::uint8_t conflictMask(BandDimension dimension, Manoeuvre manoeuvre, const OwnshipState& own,
-                            std::span<const IntruderState> intruders, double value) const noexcept;
+                            std::span<const IntruderState> intruders, double value, const BandPathStart& start,
+                            const std::array<BandChordPrefix, 2>* prefixes) const noexcept;
+  /// The conflict bits of one piece of the ownship's path (from t0 for duration at v_own from p) over `known`.
+  std::uint8_t segmentBits(double t0, double duration, const Vec3& p, const Vec3& v_own,
+                           std::span<const IntruderState> intruders, std::uint8_t known) const noexcept;
+  void buildPrefixes(BandDimension dimension, const OwnshipState& own, const BandPathStart& start,
+                     std::span<const IntruderState> intruders);
 
   BandsParams params_;
   std::size_t max_intruders_;
+  std::array<bool, kBandDimensions.size()> closed_form_{};  ///< per dimension: instantaneous edges in closed form
+  std::array<double, kMaxAlertLevels + 1> horizons_{};      ///< per level, then recovery: min(time, lookahead)
+  double longest_ = 0.0;
+  std::array<int, kMaxAlertLevels + 1> horizontal_twin_{};  ///< the first volume with the same horizontal test
+  std::array<BandChordPrefix, 2> prefixes_;         ///< decrease (left), increase (right)
   std::vector<double> points_;
   std::vector<std::uint8_t> masks_;
   std::vector<double> edges_;
