@@ -4,6 +4,8 @@
 
 #include <deconflict/core/plan.hpp>
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -102,11 +104,10 @@ AxisModel axisModel(MotionModel m, bool vertical, double dt, double w, double ta
       break;
     }
   }
-  if (k != MotionModel::kConstantVelocity) {
-    // The acceleration's own change, a white jerk (dt small against tau): CA's of the manoeuvre's spectral
-    // density; CT's holds its turn (entering and leaving one is the switching), its acceleration walking by the
-    // unmodelled a_u per sqrt(s).
-    const double q = k == MotionModel::kConstantTurn ? unmodelled_var : jerk_density;
+  if (k == MotionModel::kConstantAcceleration) {
+    // The acceleration's own change, a white jerk (dt small against tau) of the manoeuvre's spectral density. (CT's
+    // turn-rate walk is its filter's, turnPredict: here CT is the exact turn at w with the unmodelled noise.)
+    const double q = jerk_density;
     Q(0, 0) += q * dt3 * dt2 / 20.0;
     Q(0, 1) += q * dt2 * dt2 / 8.0;
     Q(0, 2) += q * dt3 / 6.0;
@@ -123,33 +124,136 @@ AxisModel axisModel(MotionModel m, bool vertical, double dt, double w, double ta
   return am;
 }
 
-// CT's turn rate from its own mean: (v x a)_z / |v_h|^2, within the manoeuvre's bound a_max / |v_h| (a turn at
-// the bank of the stated bound; a mean beyond it is noise, not a turn any aircraft of the class flies).
-double turnRateOf(const std::array<Eigen::Vector4d, 3>& x, double a_max) noexcept {
-  const double vx = x[0](1), vy = x[1](1), ax = x[0](2), ay = x[1](2);
-  const double v2 = vx * vx + vy * vy;
-  if (!(v2 > kTurnSpeedMinMps * kTurnSpeedMinMps)) return 0.0;
-  const double bound = a_max / std::sqrt(v2);
-  return std::clamp((vx * ay - vy * ax) / v2, -bound, bound);
-}
+// ---- CT's horizontal filter: a nearly-coordinated turn with the turn rate in the state ----
+// State [p_x, p_y, v_x, v_y, w, b_x, b_y]: the velocity turns at w (its along-track part never changes: a
+// coordinated turn holds its speed), w walks (turn_bank_wander), b is the correlated report error as per axis.
+using TurnVector = Eigen::Matrix<double, 7, 1>;
+using TurnMatrix = Eigen::Matrix<double, 7, 7>;
+constexpr Eigen::Index kTw = 4;  // w's index
 
-// The variance of CT's turn rate (v x a)_z / V^2 at its mean w, linearised from the [v, a] blocks of the two
-// horizontal axes (independent, as the filter keeps them): the gradient per axis in (v, a).
-double turnRateVariance(const std::array<Eigen::Vector4d, 3>& x, const std::array<Eigen::Matrix4d, 3>& P, double w) noexcept {
-  const double vx = x[0](1), vy = x[1](1), ax = x[0](2), ay = x[1](2);
+// The per-axis [p, v, a, b] states of x and y as CT's: w = (v x a)_z / |v_h|^2 within the bound, linearised (the
+// along-track part of a is a speed change, which a coordinated turn does not make: it is dropped).
+void toTurn(const Eigen::Vector4d& ex, const Eigen::Matrix4d& Px, const Eigen::Vector4d& ey, const Eigen::Matrix4d& Py,
+            double a_max, TurnVector& h, TurnMatrix& P) noexcept {
+  const double vx = ex(1), vy = ey(1), ax = ex(2), ay = ey(2);
   const double v2 = vx * vx + vy * vy;
-  if (!(v2 > kTurnSpeedMinMps * kTurnSpeedMinMps)) return 0.0;
-  const double g[2][2] = {{(ay - 2.0 * vx * w) / v2, -vy / v2}, {(-ax - 2.0 * vy * w) / v2, vx / v2}};
-  double var = 0.0;
-  for (std::size_t k = 0; k < 2; ++k) {
-    const Eigen::Matrix4d& Q = P[k];
-    var += g[k][0] * g[k][0] * Q(1, 1) + 2.0 * g[k][0] * g[k][1] * Q(1, 2) + g[k][1] * g[k][1] * Q(2, 2);
+  double w = 0.0;
+  Eigen::Matrix<double, 7, 8> J = Eigen::Matrix<double, 7, 8>::Zero();
+  J(0, 0) = J(1, 4) = J(2, 1) = J(3, 5) = J(5, 3) = J(6, 7) = 1.0;
+  if (v2 > kTurnSpeedMinMps * kTurnSpeedMinMps) {
+    const double bound = a_max / std::sqrt(v2);
+    w = std::clamp((vx * ay - vy * ax) / v2, -bound, bound);
+    J(kTw, 1) = (ay - 2.0 * vx * w) / v2;
+    J(kTw, 2) = -vy / v2;
+    J(kTw, 5) = (-ax - 2.0 * vy * w) / v2;
+    J(kTw, 6) = vx / v2;
   }
-  return std::max(var, 0.0);
+  h << ex(0), ey(0), vx, vy, w, ex(3), ey(3);
+  Eigen::Matrix<double, 8, 8> B = Eigen::Matrix<double, 8, 8>::Zero();
+  B.topLeftCorner<4, 4>() = Px;
+  B.bottomRightCorner<4, 4>() = Py;
+  P = J * B * J.transpose();
 }
 
-// The turn-rate step of the derivative of CT's transition in w (central difference; F is smooth in w).
-constexpr double kTurnRateStepRadS = 1e-4;
+// CT's state as per-axis [p, v, a, b] of x and y: a = w x v (linearised), the x-y covariance dropped.
+void fromTurn(const TurnVector& h, const TurnMatrix& P, Eigen::Vector4d& ex, Eigen::Matrix4d& Px, Eigen::Vector4d& ey,
+              Eigen::Matrix4d& Py) noexcept {
+  const double vx = h(2), vy = h(3), w = h(kTw);
+  ex << h(0), vx, -w * vy, h(5);
+  ey << h(1), vy, w * vx, h(6);
+  Eigen::Matrix<double, 8, 7> J = Eigen::Matrix<double, 8, 7>::Zero();
+  J(0, 0) = J(1, 2) = J(3, 5) = 1.0;
+  J(2, 3) = -w;
+  J(2, kTw) = -vy;
+  J(4, 1) = J(5, 3) = J(7, 6) = 1.0;
+  J(6, 2) = w;
+  J(6, kTw) = vx;
+  const Eigen::Matrix<double, 8, 8> B = J * P * J.transpose();
+  Px = B.topLeftCorner<4, 4>();
+  Py = B.bottomRightCorner<4, 4>();
+}
+
+// CT's horizontal state over dt (an EKF step): the exact turn at w, its Jacobian in w; the process noise the
+// unmodelled white acceleration per axis (density q_u), the turn rate's walk (cross-track acceleration density q_n,
+// w's q_n / |v_h|^2, with what it does to v and p within the step), the correlated error's Gauss-Markov step.
+void turnPredict(TurnVector& h, TurnMatrix& P, double dt, double q_u, double q_n, double bias_phi, double bias_var) noexcept {
+  const double vx = h(2), vy = h(3), w = h(kTw);
+  const double wt = w * dt, dt2 = dt * dt, dt3 = dt2 * dt;
+  double sw, cw, dsw, dcw;  // sin(w dt) / w, (1 - cos(w dt)) / w, and their derivatives in w
+  if (std::abs(wt) < 1e-4) {
+    sw = dt * (1.0 - wt * wt / 6.0);
+    cw = dt * wt / 2.0 * (1.0 - wt * wt / 12.0);
+    dsw = -w * dt3 / 3.0;
+    dcw = dt2 / 2.0 * (1.0 - wt * wt / 4.0);
+  } else {
+    sw = std::sin(wt) / w;
+    cw = (1.0 - std::cos(wt)) / w;
+    dsw = (dt * std::cos(wt) - sw) / w;
+    dcw = (dt * std::sin(wt) - cw) / w;
+  }
+  const double s = std::sin(wt), c = std::cos(wt);
+  const double vx1 = c * vx - s * vy, vy1 = s * vx + c * vy;
+  TurnMatrix F = TurnMatrix::Identity();
+  F(0, 2) = sw;
+  F(0, 3) = -cw;
+  F(0, kTw) = dsw * vx - dcw * vy;
+  F(1, 2) = cw;
+  F(1, 3) = sw;
+  F(1, kTw) = dcw * vx + dsw * vy;
+  F(2, 2) = c;
+  F(2, 3) = -s;
+  F(2, kTw) = -dt * vy1;
+  F(3, 2) = s;
+  F(3, 3) = c;
+  F(3, kTw) = dt * vx1;
+  F(5, 5) = F(6, 6) = bias_phi;
+  h(0) += sw * vx - cw * vy;
+  h(1) += cw * vx + sw * vy;
+  h(2) = vx1;
+  h(3) = vy1;
+  h(5) *= bias_phi;
+  h(6) *= bias_phi;
+  TurnMatrix Q = TurnMatrix::Zero();
+  for (Eigen::Index k = 0; k < 2; ++k) {
+    Q(k, k) = q_u * dt3 / 3.0;
+    Q(k, k + 2) = Q(k + 2, k) = q_u * dt2 / 2.0;
+    Q(k + 2, k + 2) = q_u * dt;
+  }
+  const double v2 = vx * vx + vy * vy;
+  if (q_n > 0.0 && v2 > kTurnSpeedMinMps * kTurnSpeedMinMps) {
+    // A white change of w at density q_w: the velocity's change is it times g = (-v_y, v_x) (a = w x v), integrated.
+    const double q_w = q_n / v2;
+    const double g[2] = {-vy, vx};
+    Q(kTw, kTw) += q_w * dt;
+    for (Eigen::Index i = 0; i < 2; ++i) {
+      const double gi = g[static_cast<std::size_t>(i)];
+      Q(i + 2, kTw) += q_w * dt2 / 2.0 * gi;
+      Q(i, kTw) += q_w * dt3 / 6.0 * gi;
+      Q(kTw, i + 2) = Q(i + 2, kTw);
+      Q(kTw, i) = Q(i, kTw);
+      for (Eigen::Index j = 0; j < 2; ++j) {
+        const double gg = gi * g[static_cast<std::size_t>(j)];
+        Q(i, j) += q_w * dt3 * dt2 / 20.0 * gg;
+        Q(i, j + 2) += q_w * dt2 * dt2 / 8.0 * gg;
+        Q(j + 2, i) = Q(i, j + 2);
+        Q(i + 2, j + 2) += q_w * dt3 / 3.0 * gg;
+      }
+    }
+  }
+  Q(5, 5) = Q(6, 6) = bias_var * (1.0 - bias_phi * bias_phi);
+  P = F * P * F.transpose() + Q;
+}
+
+// w within the bound a_max / |v_h| (a mean beyond it is noise, not a turn an aircraft of the class flies).
+void clampTurnRate(TurnVector& h, double a_max) noexcept {
+  const double v2 = h(2) * h(2) + h(3) * h(3);
+  if (!(v2 > kTurnSpeedMinMps * kTurnSpeedMinMps)) {
+    h(kTw) = 0.0;
+    return;
+  }
+  const double bound = a_max / std::sqrt(v2);
+  h(kTw) = std::clamp(h(kTw), -bound, bound);
+}
 
 }  // namespace
 
@@ -181,6 +285,10 @@ void TrackerParams::validate() const {
   if (!(manoeuvre_bank_rad >= 0.0 && manoeuvre_bank_rad < 1.5)) {
     detail::throwPrecondition(kFn, "manoeuvre_bank_rad = " + detail::str(manoeuvre_bank_rad) + " must be in [0, 1.5)");
   }
+  requireFinite(kFn, "turn_bank_wander_rad", turn_bank_wander_rad);
+  if (!(turn_bank_wander_rad >= 0.0 && turn_bank_wander_rad < 1.5)) {
+    detail::throwPrecondition(kFn, "turn_bank_wander_rad = " + detail::str(turn_bank_wander_rad) + " must be in [0, 1.5)");
+  }
   requireFinite(kFn, "non_manoeuvring_probability", non_manoeuvring_probability);
   if (!(non_manoeuvring_probability >= 0.0 && non_manoeuvring_probability <= 1.0)) {
     detail::throwPrecondition(kFn, "non_manoeuvring_probability = " + detail::str(non_manoeuvring_probability) +
@@ -205,6 +313,9 @@ Tracker::Tracker(const TrackerParams& params, std::size_t capacity) : params_(pa
     jerk_density_[k] = 2.0 * manoeuvreAccelerationVariance(params_, k == 1) / params_.acceleration_persistence_s;
     unmodelled_var_[k] = unmodelled[k] * unmodelled[k] * kUnmodelledTimeS;
   }
+  turn_density_ = turnAccelerationDensity(params_);
+  const double p0 = params_.non_manoeuvring_probability;
+  mode_prior_ = {p0, 0.5 * (1.0 - p0), 0.5 * (1.0 - p0)};
 }
 
 AxisTransition axisTransition(const TrackerParams& params, MotionModel m, bool vertical, double dt_s, double w) noexcept {
@@ -218,6 +329,11 @@ AxisTransition axisTransition(const TrackerParams& params, MotionModel m, bool v
 
 double manoeuvreAcceleration(const TrackerParams& params) noexcept {
   return kGravityMps2 * std::tan(params.manoeuvre_bank_rad);
+}
+
+double turnAccelerationDensity(const TrackerParams& params) noexcept {
+  const double a = kGravityMps2 * params.turn_bank_wander_rad;
+  return a * a / params.acceleration_persistence_s;
 }
 
 double manoeuvreAccelerationVariance(const TrackerParams& params, bool vertical) noexcept {
@@ -537,13 +653,13 @@ void Tracker::fit(const Track& track, MotionEstimate& e) const noexcept {
 
 void Tracker::filterStart(Imm& f, const Report& r) const noexcept {
   f.t_s = r.t_s;
-  f.mu.fill(1.0 / static_cast<double>(kMotionModels));
+  f.mu = mode_prior_;  // the stated prior: not manoeuvring with non_manoeuvring_probability
   const bool correlated = params_.position_correlation_s > 0.0;
   for (std::size_t m = 0; m < kMotionModels; ++m) {
     for (std::size_t k = 0; k < 3; ++k) {
       const std::size_t h = k < 2 ? 0 : 1;
-      // The manoeuvre's acceleration variance as the prior of CT's and CA's (CV has none).
-      const double a_var = m == 0 ? 0.0 : jerk_density_[h] * params_.acceleration_persistence_s / 2.0;
+      // The manoeuvre's acceleration variance as the prior of CA's (CV has none; CT's is its turn rate's below).
+      const double a_var = m == 2 ? jerk_density_[h] * params_.acceleration_persistence_s / 2.0 : 0.0;
       const double bias_var = correlated ? r.report_p[k] * r.report_p[k] : 0.0;
       const double white = r.white_p[k] * r.white_p[k];
       f.x[m][k] = Eigen::Vector4d(r.p[static_cast<Eigen::Index>(k)], r.v[static_cast<Eigen::Index>(k)], 0.0, 0.0);
@@ -557,52 +673,92 @@ void Tracker::filterStart(Imm& f, const Report& r) const noexcept {
       P(2, 2) = a_var;
     }
   }
+  // CT: the same position, velocity and error; the turn rate 0 at the manoeuvre's prior, sigma_m / |v_h| (the
+  // acceleration of CA's prior, across the track).
+  const std::size_t kCt = 1;
+  Eigen::Matrix4d Pa = f.P[kCt][0], Pb = f.P[kCt][1];
+  Pa(2, 2) = Pb(2, 2) = jerk_density_[0] * params_.acceleration_persistence_s / 2.0;
+  toTurn(f.x[kCt][0], Pa, f.x[kCt][1], Pb, a_max_h_, f.turn_x, f.turn_P);
+  f.turn_P(kTw, kTw) = Pa(2, 2) / std::max(r.speed_h_mps * r.speed_h_mps, kTurnSpeedMinMps * kTurnSpeedMinMps);
+}
+
+void Tracker::filterPredict(const Imm& f, double dt, const std::array<double, 3>& bias_var, Imm& out) const noexcept {
+  out = f;
+  out.t_s = f.t_s + dt;
+  if (!(dt > 0.0)) return;
+  const double tau = params_.acceleration_persistence_s;
+  constexpr std::size_t kCt = 1;
+  // Markov switching: at a rate of 1 / tau the aircraft takes a new mode, drawn from the stated prior (not
+  // manoeuvring with non_manoeuvring_probability, else turning or accelerating alike), which is then the stationary
+  // distribution too: P(i -> j over dt) = [i = j] exp(-dt / tau) + (1 - exp(-dt / tau)) prior_j.
+  const double stay = std::exp(-dt / tau), redraw = 1.0 - stay;
+  const auto T = [&](std::size_t i, std::size_t j) { return (i == j ? stay : 0.0) + redraw * mode_prior_[j]; };
+  std::array<double, kMotionModels> c{};
+  for (std::size_t j = 0; j < kMotionModels; ++j)
+    for (std::size_t i = 0; i < kMotionModels; ++i) c[j] += T(i, j) * f.mu[i];
+  // The mixing weight of model i in model j's start (a model of prior 0 that nothing reaches keeps its own).
+  const auto mix = [&](std::size_t i, std::size_t j) { return c[j] > 0.0 ? T(i, j) * f.mu[i] / c[j] : (i == j ? 1.0 : 0.0); };
+  // Each model's state in the others' spaces: CT's horizontal as per-axis [p, v, a, b] (a = w x v), CV's and CA's
+  // as CT's (w from their v and a).
+  std::array<std::array<Eigen::Vector4d, 3>, kMotionModels> xs = f.x;
+  std::array<std::array<Eigen::Matrix4d, 3>, kMotionModels> Ps = f.P;
+  fromTurn(f.turn_x, f.turn_P, xs[kCt][0], Ps[kCt][0], xs[kCt][1], Ps[kCt][1]);
+  std::array<TurnVector, kMotionModels> hs;
+  std::array<TurnMatrix, kMotionModels> Phs;
+  for (std::size_t i = 0; i < kMotionModels; ++i) {
+    if (i == kCt) {
+      hs[i] = f.turn_x;
+      Phs[i] = f.turn_P;
+    } else {
+      toTurn(f.x[i][0], f.P[i][0], f.x[i][1], f.P[i][1], a_max_h_, hs[i], Phs[i]);
+    }
+  }
+  // Mixing: each model starts from the mixture the switching gives it, in its own space.
+  const bool correlated = params_.position_correlation_s > 0.0;
+  const double bias_phi = correlated ? std::exp(-dt / params_.position_correlation_s) : 0.0;
+  for (std::size_t j = 0; j < kMotionModels; ++j) {
+    const MotionModel m = static_cast<MotionModel>(j);
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (j == kCt && k < 2) continue;  // CT's horizontal: its own space, below
+      Eigen::Vector4d x0 = Eigen::Vector4d::Zero();
+      for (std::size_t i = 0; i < kMotionModels; ++i) x0 += mix(i, j) * xs[i][k];
+      Eigen::Matrix4d P0 = Eigen::Matrix4d::Zero();
+      for (std::size_t i = 0; i < kMotionModels; ++i) {
+        const Eigen::Vector4d d = xs[i][k] - x0;
+        P0 += mix(i, j) * (Ps[i][k] + d * d.transpose());
+      }
+      const std::size_t h = k < 2 ? 0 : 1;
+      const AxisModel am = axisModel(m, k == 2, dt, 0.0, tau, unmodelled_var_[h], jerk_density_[h], bias_phi, bias_var[k]);
+      out.x[j][k] = am.F * x0;
+      out.P[j][k] = am.F * P0 * am.F.transpose() + am.Q;
+    }
+  }
+  TurnVector h0 = TurnVector::Zero();
+  TurnMatrix Ph0 = TurnMatrix::Zero();
+  for (std::size_t i = 0; i < kMotionModels; ++i) h0 += mix(i, kCt) * hs[i];
+  for (std::size_t i = 0; i < kMotionModels; ++i) {
+    const TurnVector d = hs[i] - h0;
+    Ph0 += mix(i, kCt) * (Phs[i] + d * d.transpose());
+  }
+  turnPredict(h0, Ph0, dt, unmodelled_var_[0], turn_density_, bias_phi, bias_var[0]);
+  out.turn_x = h0;
+  out.turn_P = Ph0;
+  out.mu = c;
 }
 
 void Tracker::filterStep(Imm& f, const Report& r) const noexcept {
-  const double dt = r.t_s - f.t_s;
-  const double tau = params_.acceleration_persistence_s;
-  // Markov switching: a model is left after a mean sojourn of tau, to either other alike.
-  const double stay = std::exp(-dt / tau), leave = 0.5 * (1.0 - stay);
-  std::array<double, kMotionModels> c{};
-  for (std::size_t j = 0; j < kMotionModels; ++j)
-    for (std::size_t i = 0; i < kMotionModels; ++i) c[j] += (i == j ? stay : leave) * f.mu[i];
-  // Mixing: each model starts from the mixture the switching gives it.
-  std::array<std::array<Eigen::Vector4d, 3>, kMotionModels> x0;
-  std::array<std::array<Eigen::Matrix4d, 3>, kMotionModels> P0;
-  for (std::size_t j = 0; j < kMotionModels; ++j) {
-    for (std::size_t k = 0; k < 3; ++k) {
-      x0[j][k].setZero();
-      for (std::size_t i = 0; i < kMotionModels; ++i) x0[j][k] += ((i == j ? stay : leave) * f.mu[i] / c[j]) * f.x[i][k];
-      P0[j][k].setZero();
-      for (std::size_t i = 0; i < kMotionModels; ++i) {
-        const Eigen::Vector4d d = f.x[i][k] - x0[j][k];
-        P0[j][k] += ((i == j ? stay : leave) * f.mu[i] / c[j]) * (f.P[i][k] + d * d.transpose());
-      }
-    }
-  }
+  constexpr std::size_t kCt = 1;
   const bool correlated = params_.position_correlation_s > 0.0;
-  const double bias_phi = correlated ? std::exp(-dt / params_.position_correlation_s) : 0.0;
+  std::array<double, 3> bias_var{};
+  for (std::size_t k = 0; k < 3; ++k) bias_var[k] = correlated ? r.report_p[k] * r.report_p[k] : 0.0;
+  Imm p;
+  filterPredict(f, r.t_s - f.t_s, bias_var, p);
   std::array<double, kMotionModels> log_likelihood{};
   for (std::size_t j = 0; j < kMotionModels; ++j) {
-    const MotionModel m = static_cast<MotionModel>(j);
-    const bool turn = m == MotionModel::kConstantTurn;
-    const double w = turn ? turnRateOf(x0[j], a_max_h_) : 0.0;
-    // CT flies its mean turn rate, which is uncertain: the EKF's term (dF/dw x) var(w) (dF/dw x)^T joins its noise.
-    const double var_w = turn ? turnRateVariance(x0[j], P0[j], w) : 0.0;
     for (std::size_t k = 0; k < 3; ++k) {
-      const std::size_t h = k < 2 ? 0 : 1;
-      const double bias_var = correlated ? r.report_p[k] * r.report_p[k] : 0.0;
-      const AxisModel am = axisModel(m, k == 2, dt, w, tau, unmodelled_var_[h], jerk_density_[h], bias_phi, bias_var);
-      Eigen::Vector4d x = am.F * x0[j][k];
-      Eigen::Matrix4d P = am.F * P0[j][k] * am.F.transpose() + am.Q;
-      if (turn && k < 2 && var_w > 0.0) {
-        const double dw = kTurnRateStepRadS;
-        const Eigen::Matrix4d dF = (axisModel(m, false, dt, w + dw, tau, 0.0, 0.0, bias_phi, 0.0).F -
-                                    axisModel(m, false, dt, w - dw, tau, 0.0, 0.0, bias_phi, 0.0).F) / (2.0 * dw);
-        const Eigen::Vector4d J = dF * x0[j][k];
-        P += var_w * (J * J.transpose());
-      }
+      if (j == kCt && k < 2) continue;  // CT's horizontal: its own update, below
+      Eigen::Vector4d x = p.x[j][k];
+      Eigen::Matrix4d P = p.P[j][k];
       // The report: z = [p + b, v] with white noise.
       const double nu_p = r.p[static_cast<Eigen::Index>(k)] - (x(0) + x(3));
       const double nu_v = r.v[static_cast<Eigen::Index>(k)] - x(1);
@@ -624,10 +780,33 @@ void Tracker::filterStep(Imm& f, const Report& r) const noexcept {
       log_likelihood[j] += -0.5 * (nu_p * a0 + nu_v * a1 + std::log(det));
     }
   }
+  {
+    // CT's horizontal EKF update by z = [p_x + b_x, p_y + b_y, v_x, v_y].
+    TurnVector h = p.turn_x;
+    TurnMatrix Ph = p.turn_P;
+    Eigen::Matrix<double, 4, 7> H = Eigen::Matrix<double, 4, 7>::Zero();
+    H(0, 0) = H(0, 5) = H(1, 1) = H(1, 6) = H(2, 2) = H(3, 3) = 1.0;
+    const Eigen::Vector4d z(r.p.x(), r.p.y(), r.v.x(), r.v.y());
+    const Eigen::Vector4d nu = z - H * h;
+    const Eigen::Matrix<double, 7, 4> PHt = Ph * H.transpose();
+    Eigen::Matrix4d S = H * PHt;
+    S(0, 0) += std::max(r.white_p[0] * r.white_p[0], kWhiteFloorM2);
+    S(1, 1) += std::max(r.white_p[1] * r.white_p[1], kWhiteFloorM2);
+    S(2, 2) += r.sigma_v_axis[0] * r.sigma_v_axis[0] + kWhiteFloorM2;
+    S(3, 3) += r.sigma_v_axis[1] * r.sigma_v_axis[1] + kWhiteFloorM2;
+    const Eigen::LDLT<Eigen::Matrix4d> ldlt(S);
+    const Eigen::Vector4d Sinu = ldlt.solve(nu);
+    h += PHt * Sinu;
+    Ph -= PHt * ldlt.solve(PHt.transpose());
+    clampTurnRate(h, a_max_h_);
+    f.turn_x = h;
+    f.turn_P = 0.5 * (Ph + Ph.transpose());
+    log_likelihood[kCt] += -0.5 * (nu.dot(Sinu) + std::log(ldlt.vectorD().prod()));
+  }
   const double best = *std::max_element(log_likelihood.begin(), log_likelihood.end());
   double total = 0.0;
   for (std::size_t j = 0; j < kMotionModels; ++j) {
-    f.mu[j] = c[j] * std::exp(log_likelihood[j] - best);
+    f.mu[j] = p.mu[j] * std::exp(log_likelihood[j] - best);
     total += f.mu[j];
   }
   for (double& mu : f.mu) mu /= total;
@@ -635,46 +814,32 @@ void Tracker::filterStep(Imm& f, const Report& r) const noexcept {
 }
 
 void Tracker::filterEstimate(const Track& track, double t_s, MotionEstimate& e) const noexcept {
-  const Imm& f = track.imm;
-  const double age = t_s - f.t_s;
-  const double tau = params_.acceleration_persistence_s;
+  const double age = t_s - track.imm.t_s;
   e = MotionEstimate{};
   e.id = track.id;
-  e.t_s = f.t_s;
+  e.t_s = track.imm.t_s;
   e.age_s = age;
   e.reports = static_cast<int>(track.count);
   e.filtered = true;
-  e.acceleration_persistence_s = tau;
-  // Each model predicted from its newest report to the update (no switching within the prediction), the mode
-  // probabilities by the switching over the age.
-  std::array<std::array<Eigen::Vector4d, 3>, kMotionModels> x = f.x;
-  std::array<std::array<Eigen::Matrix4d, 3>, kMotionModels> P = f.P;
-  const double stay = std::exp(-age / tau), leave = 0.5 * (1.0 - stay);
-  const bool correlated = params_.position_correlation_s > 0.0;
-  for (std::size_t j = 0; j < kMotionModels; ++j) {
-    e.weight[j] = 0.0;
-    for (std::size_t i = 0; i < kMotionModels; ++i) e.weight[j] += (i == j ? stay : leave) * f.mu[i];
-    if (!(age > 0.0)) continue;
-    const MotionModel m = static_cast<MotionModel>(j);
-    const double w = m == MotionModel::kConstantTurn ? turnRateOf(x[j], a_max_h_) : 0.0;
-    for (std::size_t k = 0; k < 3; ++k) {
-      const std::size_t h = k < 2 ? 0 : 1;
-      const AxisModel am = axisModel(m, k == 2, age, w, tau, unmodelled_var_[h], jerk_density_[h],
-                                     correlated ? std::exp(-age / params_.position_correlation_s) : 0.0, 0.0);
-      x[j][k] = am.F * x[j][k];
-      P[j][k] = am.F * P[j][k] * am.F.transpose() + am.Q;
-    }
-  }
+  e.acceleration_persistence_s = params_.acceleration_persistence_s;
+  constexpr std::size_t kCv = 0, kCt = 1, kCa = 2;
+  // The filter predicted from its newest report to the update, as a step would before the next report: the
+  // models mixed by the switching over the age, each predicted (a turn entered since the report is in CT's state).
+  Imm f;
+  filterPredict(track.imm, age, {0.0, 0.0, 0.0}, f);
+  e.weight = f.mu;
+  std::array<std::array<Eigen::Vector4d, 3>, kMotionModels>& x = f.x;
+  std::array<std::array<Eigen::Matrix4d, 3>, kMotionModels>& P = f.P;
+  fromTurn(f.turn_x, f.turn_P, x[kCt][0], P[kCt][0], x[kCt][1], P[kCt][1]);
   auto position = [&](std::size_t j) { return Vec3(x[j][0](0), x[j][1](0), x[j][2](0)); };
   auto velocity = [&](std::size_t j) { return Vec3(x[j][0](1), x[j][1](1), x[j][2](1)); };
-  constexpr std::size_t kCv = 0, kCt = 1, kCa = 2;
   e.position_m = position(kCv);
   e.velocity_mps = velocity(kCv);
   const Vec3 v_ct = velocity(kCt);
   e.heading_rad = std::atan2(v_ct.y(), v_ct.x());
   e.horizontal_speed_mps = std::hypot(v_ct.x(), v_ct.y());
   e.climb_rate_mps = v_ct.z();
-  e.turn_rate_rad_s = turnRateOf(x[kCt], a_max_h_);
+  e.turn_rate_rad_s = f.turn_x(kTw);
   e.ct_offset_m = position(kCt) - e.position_m;
   e.ca_offset_m = position(kCa) - e.position_m;
   e.ca_velocity_mps = velocity(kCa);
@@ -697,7 +862,7 @@ void Tracker::filterEstimate(const Track& track, double t_s, MotionEstimate& e) 
   e.position_sigma_m = std::sqrt(pp);
   e.velocity_sigma_mps = std::sqrt(vv);
   e.acceleration_sigma_mps2 = std::sqrt(aa);
-  e.turn_rate_sigma_rad_s = std::sqrt(turnRateVariance(x[kCt], P[kCt], e.turn_rate_rad_s));
+  e.turn_rate_sigma_rad_s = std::sqrt(std::max(f.turn_P(kTw, kTw), 0.0));
 }
 
 void Tracker::carry(MotionEstimate& e, double age_s) noexcept {

@@ -97,6 +97,12 @@ struct TrackerParams {
   /// density 2 sigma_m^2 / acceleration_persistence_s; the CT model's turn acceleration changes with the same.
   double manoeuvre_bank_rad = 0.5235987755982988;  ///< 30 deg: the bank of a steep routine turn
   double non_manoeuvring_probability = 0.5;
+  /// How steadily a turn is held (the CT model's turn-rate process noise): over a turn's mean sojourn
+  /// (acceleration_persistence_s) its bank wanders by this much (1-sigma), so its cross-track acceleration g tan(bank)
+  /// by about g x this, a random walk of density (g x turn_bank_wander)^2 / acceleration_persistence_s (m^2/s^5), the
+  /// turn rate's (that over |v_h|^2). 2 deg: an autopilot or a pilot holding a bank (entering and leaving a turn is
+  /// the models' switching, and a bank change in progress is CA's manoeuvre, not CT's wander).
+  double turn_bank_wander_rad = 0.03490658503988659;
   /// Throws PreconditionError naming the field, its value and the rule.
   void validate() const;
 };
@@ -171,6 +177,10 @@ class Tracker {
     std::array<double, kMotionModels> mu{};
     std::array<std::array<Eigen::Vector4d, 3>, kMotionModels> x{};
     std::array<std::array<Eigen::Matrix4d, 3>, kMotionModels> P{};
+    // CT's horizontal state, the turn rate in it (a nearly-coordinated turn): [p_x, p_y, v_x, v_y, w, b_x, b_y];
+    // its vertical axis is x[CT][2] (CV's). x[CT][0..1] are unused.
+    Eigen::Matrix<double, 7, 1> turn_x = Eigen::Matrix<double, 7, 1>::Zero();
+    Eigen::Matrix<double, 7, 7> turn_P = Eigen::Matrix<double, 7, 7>::Zero();
   };
   struct Track {
     int id = -1;
@@ -187,6 +197,9 @@ class Tracker {
   // The filter: started on a report, or moved to it and updated by it.
   void filterStart(Imm& f, const Report& r) const noexcept;
   void filterStep(Imm& f, const Report& r) const noexcept;
+  // The filter's prediction over dt (the models mixed by the switching, each predicted; out.mu the predicted
+  // probabilities), the correlated errors' stationary variances per axis `bias_var` (0: not grown).
+  void filterPredict(const Imm& f, double dt, const std::array<double, 3>& bias_var, Imm& out) const noexcept;
   // The estimate at t_s from the filter's state.
   void filterEstimate(const Track& track, double t_s, MotionEstimate& out) const noexcept;
 
@@ -197,12 +210,16 @@ class Tracker {
   double last_t_ = -std::numeric_limits<double>::infinity();
   // The filter's constants from the params (per horizontal axis [0] and vertically [1]).
   std::array<double, 2> unmodelled_var_{}, jerk_density_{};
+  double turn_density_ = 0.0;  // CT's cross-track acceleration walk (turnAccelerationDensity)
+  std::array<double, kMotionModels> mode_prior_{};  // the models' prior: P_0, (1 - P_0) / 2 each
   double a_max_h_ = 0.0;  // the manoeuvre's acceleration bound, g tan(manoeuvre_bank): CT's turn rate is within a_max / V
 };
 
 /// The filter's process model of one axis (state [p, v, a]) over dt_s: its transition and process noise, for model
-/// m (CT at turn rate w; the vertical axis of CT is CV's). What the tracker predicts with; the consistency tests
-/// fly their truth by it.
+/// m (CT at turn rate w; the vertical axis of CT is CV's). What the tracker's CV and CA predict with; the
+/// consistency tests fly their truth by it. CT's F is the exact coordinated turn at w per axis (da/dt = -w^2 v, exact
+/// when a = w x v), its Q the unmodelled acceleration only: the turn rate's own walk is turnAccelerationDensity's,
+/// which the tracker's CT filter carries in its turn-rate state.
 struct AxisTransition {
   Eigen::Matrix3d F;
   Eigen::Matrix3d Q;
@@ -212,6 +229,9 @@ AxisTransition axisTransition(const TrackerParams& params, MotionModel m, bool v
 double manoeuvreAcceleration(const TrackerParams& params) noexcept;
 /// Singer's sigma_m^2 of a manoeuvre's acceleration, horizontally (per axis) or vertically (tracker.hpp).
 double manoeuvreAccelerationVariance(const TrackerParams& params, bool vertical) noexcept;
+/// CT's cross-track acceleration random walk, (g turn_bank_wander)^2 / acceleration_persistence_s (m^2/s^5): the
+/// turn rate w walks with density this / |v_h|^2.
+double turnAccelerationDensity(const TrackerParams& params) noexcept;
 
 /// Position and velocity of an estimate's model `m` at `s` seconds after the time its state describes (s >= 0).
 void predictState(const MotionEstimate& e, MotionModel m, double s, Vec3& position_m, Vec3& velocity_mps) noexcept;
