@@ -14,12 +14,17 @@
 ///     last reports (at most `window`, none older than `max_age_s`), exact for every model that holds (two reports
 ///     give a constant turn rate to round-off, the test in tests/robust);
 ///   - noisy reports (sigma > 0): an interacting-multiple-model filter (Blom and Bar-Shalom 1988) of the same three
-///     models on the state [p, v, a, b] per axis (b: the report's correlated position error; the CT model as the Wiener-acceleration oscillator da/dt = -w^2 v with
-///     w = (v x a)_z / |v_h|^2 from the model's own mean, within a_max / |v_h|, Li and Jilkov's 3-D CT), Markov switching with a mean
-///     sojourn of acceleration_persistence_s, process noise from the stated physical bounds of TrackerParams, each
-///     report filtered at the time it describes (an older report than the newest re-runs the filter from the state
-///     before it), the estimate predicted from the newest report to the update's time. The axes are filtered
-///     separately (the cross-axis covariance that mixing would add is dropped: each axis's block is kept).
+///     models: CV and CA on the state [p, v, a, b] per axis (b: the report's correlated position error), filtered
+///     per axis; CT as a nearly-coordinated turn with the turn rate in its state, [p_x, p_y, v_x, v_y, w, b_x, b_y]
+///     (an EKF step: the exact turn at w, w walking at turnAccelerationDensity / |v_h|^2, within a_max / |v_h|),
+///     vertically CV's axis. Mixing converts between the spaces (a = w x v one way, w = (v x a)_z / |v_h|^2 the
+///     other, linearised). Switching: at a rate 1 / acceleration_persistence_s the mode is redrawn from the stated
+///     prior (not manoeuvring with non_manoeuvring_probability, else CT or CA alike), which the first report starts
+///     from too. Process noise from the stated physical bounds of TrackerParams, each report filtered at the time it
+///     describes (an older report than the newest re-runs the filter from the state before it), the estimate the
+///     filter predicted from the newest report to the update's time as a step would (mixed by the switching over
+///     that age). The cross-axis covariance of CV's and CA's axes, and of CT's horizontal with its vertical, is
+///     dropped (each block is kept; CT's horizontal is handed on per axis).
 ///
 /// Model plausibility: the fit's weighted residual sum of squares of each model over the window, turned into a
 /// weight exp(-chi2 / 2) with a penalty of one unit of chi2 per fitted parameter beyond CV's (an AIC-like
