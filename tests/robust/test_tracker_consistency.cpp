@@ -10,6 +10,7 @@
 // and velocity per axis); the turn rate's (CT's estimate, given CT) over 8,000 runs of which those whose truth is in
 // CT at the decision, 1 degree of freedom. CT's truth is a coordinated turn (a = w x v) whose w walks at
 // turnAccelerationDensity / V^2; entering CT takes w from the acceleration (0 from CV).
+#include <deconflict/robust/prediction.hpp>
 #include <deconflict/robust/tracker.hpp>
 #include <deconflict/sim/sensing.hpp>
 
@@ -19,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <array>
 #include <random>
 #include <string>
@@ -247,6 +249,75 @@ INSTANTIATE_TEST_SUITE_P(Presets, Consistency,
                              if (c == '-') c = '_';
                            return n;
                          });
+
+// The mean tube radius of each model 30 s ahead (its k from its probability) over 200 seeded straight tracks at
+// `name`, `seen_s` after first sight, and the mean probabilities.
+struct TubeWidths {
+  std::array<double, 3> radius{}, mu{};
+};
+TubeWidths straightTrackTubes(const std::string& name, int seen_s) {
+  const sim::Sensing s = *sim::sensingPreset(name);
+  const TrackerParams tp;
+  const double period = s.updatePeriod(1.0);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  constexpr int kTracks = 200;
+  TubeWidths out;
+  for (int run = 0; run < kTracks; ++run) {
+    Tracker tracker(tp, 1);
+    core::IntruderState held;
+    bool have = false;
+    double next = 0.0;
+    for (int d = 1; d <= seen_s; ++d) {
+      const double t = d;
+      while (next <= t + 1e-9) {
+        const double described = next - s.latency_s;
+        next += period;
+        if (described < 0.0) continue;
+        const Vec3 p(3000.0 - 50.0 * described, 0.0, 500.0), v(-50.0, 0.0, 0.0);
+        const double per_km = s.position_sigma_per_km_m * p.norm() / 1000.0;
+        const double sh = s.position_sigma_h_m + per_km, sv = s.position_sigma_v_m + per_km;
+        held = core::IntruderState{};
+        held.id = 0;
+        held.time_s = described;
+        held.position_m = p + Vec3(sh * n01(rng), sh * n01(rng), sv * n01(rng));
+        held.velocity_mps = v + Vec3(s.velocity_sigma_h_mps * n01(rng), s.velocity_sigma_h_mps * n01(rng),
+                                     s.velocity_sigma_v_mps * n01(rng));
+        held.position_sigma_h_m = sh;
+        held.position_sigma_v_m = sv;
+        held.velocity_sigma_h_mps = s.velocity_sigma_h_mps;
+        held.velocity_sigma_v_mps = s.velocity_sigma_v_mps;
+        have = true;
+      }
+      tracker.update(t, have ? std::vector{held} : std::vector<core::IntruderState>{});
+    }
+    const MotionEstimate* e = tracker.find(0);
+    if (e == nullptr) continue;
+    for (std::size_t m = 0; m < 3; ++m) {
+      TubeParams tube;
+      tube.sigma_scale = allocatedSigmaScale(TubeParams{}.sigma_scale, e->weight[m]);
+      out.radius[m] += tubeRadius(tube, *e, static_cast<MotionModel>(m), 30.0).r_m / kTracks;
+      out.mu[m] += e->weight[m] / kTracks;
+    }
+  }
+  return out;
+}
+
+// A settled straight track's turn tube is about as narrow as its straight one: CT knows the turn rate it does not
+// fly. The first IMM (main at 60dc271, CT's acceleration two free components walking at a_u) fails it at every
+// preset: 456 / 570 / 793 m against CV's 201 / 232 / 283 m at adsb-good / radar / adsb-poor; this one 270 / 322 / 409.
+TEST(TrackerTubes, ASettledStraightTrackHasATurnTubeNearlyAsNarrowAsItsStraightOne) {
+  for (const char* name : {"adsb-good", "radar", "adsb-poor"}) {
+    for (int seen_s : {3, 40}) {
+      const TubeWidths w = straightTrackTubes(name, seen_s);
+      std::printf("%s, %d s after first sight: tube radius 30 s ahead CV %.0f m, CT %.0f m, CA %.0f m; mu %.2f %.2f %.2f\n",
+                  name, seen_s, w.radius[0], w.radius[1], w.radius[2], w.mu[0], w.mu[1], w.mu[2]);
+      if (seen_s == 40) {
+        EXPECT_LT(w.radius[1], 1.5 * w.radius[0]) << name << ": CT " << w.radius[1] << " m, CV " << w.radius[0] << " m";
+      }
+    }
+  }
+}
 
 }  // namespace
 }  // namespace deconflict::robust
