@@ -143,7 +143,7 @@ struct MotionEstimate {
     double pp = 0.0, pv = 0.0, vv = 0.0, pa = 0.0, va = 0.0, aa = 0.0;  ///< the symmetric 3x3's upper triangle
   };
   std::array<std::array<Spread, 3>, kMotionModels> spread{};
-  double turn_rate_sigma_rad_s = 0.0;  ///< CT's turn-rate 1-sigma (the filter; linearised from its covariance)
+  double turn_rate_sigma_rad_s = 0.0;  ///< CT's turn-rate 1-sigma (the filter: its state's own)
 };
 
 /// Tracks of up to `capacity` intruders.
