@@ -14,12 +14,17 @@
 ///     last reports (at most `window`, none older than `max_age_s`), exact for every model that holds (two reports
 ///     give a constant turn rate to round-off, the test in tests/robust);
 ///   - noisy reports (sigma > 0): an interacting-multiple-model filter (Blom and Bar-Shalom 1988) of the same three
-///     models on the state [p, v, a, b] per axis (b: the report's correlated position error; the CT model as the Wiener-acceleration oscillator da/dt = -w^2 v with
-///     w = (v x a)_z / |v_h|^2 from the model's own mean, within a_max / |v_h|, Li and Jilkov's 3-D CT), Markov switching with a mean
-///     sojourn of acceleration_persistence_s, process noise from the stated physical bounds of TrackerParams, each
-///     report filtered at the time it describes (an older report than the newest re-runs the filter from the state
-///     before it), the estimate predicted from the newest report to the update's time. The axes are filtered
-///     separately (the cross-axis covariance that mixing would add is dropped: each axis's block is kept).
+///     models: CV and CA on the state [p, v, a, b] per axis (b: the report's correlated position error), filtered
+///     per axis; CT as a nearly-coordinated turn with the turn rate in its state, [p_x, p_y, v_x, v_y, w, b_x, b_y]
+///     (an EKF step: the exact turn at w, w walking at turnAccelerationDensity / |v_h|^2, within a_max / |v_h|),
+///     vertically CV's axis. Mixing converts between the spaces (a = w x v one way, w = (v x a)_z / |v_h|^2 the
+///     other, linearised). Switching: at a rate 1 / acceleration_persistence_s the mode is redrawn from the stated
+///     prior (not manoeuvring with non_manoeuvring_probability, else CT or CA alike), which the first report starts
+///     from too. Process noise from the stated physical bounds of TrackerParams, each report filtered at the time it
+///     describes (an older report than the newest re-runs the filter from the state before it), the estimate the
+///     filter predicted from the newest report to the update's time as a step would (mixed by the switching over
+///     that age). The cross-axis covariance of CV's and CA's axes, and of CT's horizontal with its vertical, is
+///     dropped (each block is kept; CT's horizontal is handed on per axis).
 ///
 /// Model plausibility: the fit's weighted residual sum of squares of each model over the window, turned into a
 /// weight exp(-chi2 / 2) with a penalty of one unit of chi2 per fitted parameter beyond CV's (an AIC-like
@@ -97,6 +102,12 @@ struct TrackerParams {
   /// density 2 sigma_m^2 / acceleration_persistence_s; the CT model's turn acceleration changes with the same.
   double manoeuvre_bank_rad = 0.5235987755982988;  ///< 30 deg: the bank of a steep routine turn
   double non_manoeuvring_probability = 0.5;
+  /// How steadily a turn is held (the CT model's turn-rate process noise): over a turn's mean sojourn
+  /// (acceleration_persistence_s) its bank wanders by this much (1-sigma), so its cross-track acceleration g tan(bank)
+  /// by about g x this, a random walk of density (g x turn_bank_wander)^2 / acceleration_persistence_s (m^2/s^5), the
+  /// turn rate's (that over |v_h|^2). 2 deg: an autopilot or a pilot holding a bank (entering and leaving a turn is
+  /// the models' switching, and a bank change in progress is CA's manoeuvre, not CT's wander).
+  double turn_bank_wander_rad = 0.03490658503988659;
   /// Throws PreconditionError naming the field, its value and the rule.
   void validate() const;
 };
@@ -132,7 +143,7 @@ struct MotionEstimate {
     double pp = 0.0, pv = 0.0, vv = 0.0, pa = 0.0, va = 0.0, aa = 0.0;  ///< the symmetric 3x3's upper triangle
   };
   std::array<std::array<Spread, 3>, kMotionModels> spread{};
-  double turn_rate_sigma_rad_s = 0.0;  ///< CT's turn-rate 1-sigma (the filter; linearised from its covariance)
+  double turn_rate_sigma_rad_s = 0.0;  ///< CT's turn-rate 1-sigma (the filter: its state's own)
 };
 
 /// Tracks of up to `capacity` intruders.
@@ -171,6 +182,10 @@ class Tracker {
     std::array<double, kMotionModels> mu{};
     std::array<std::array<Eigen::Vector4d, 3>, kMotionModels> x{};
     std::array<std::array<Eigen::Matrix4d, 3>, kMotionModels> P{};
+    // CT's horizontal state, the turn rate in it (a nearly-coordinated turn): [p_x, p_y, v_x, v_y, w, b_x, b_y];
+    // its vertical axis is x[CT][2] (CV's). x[CT][0..1] are unused.
+    Eigen::Matrix<double, 7, 1> turn_x = Eigen::Matrix<double, 7, 1>::Zero();
+    Eigen::Matrix<double, 7, 7> turn_P = Eigen::Matrix<double, 7, 7>::Zero();
   };
   struct Track {
     int id = -1;
@@ -187,6 +202,9 @@ class Tracker {
   // The filter: started on a report, or moved to it and updated by it.
   void filterStart(Imm& f, const Report& r) const noexcept;
   void filterStep(Imm& f, const Report& r) const noexcept;
+  // The filter's prediction over dt (the models mixed by the switching, each predicted; out.mu the predicted
+  // probabilities), the correlated errors' stationary variances per axis `bias_var` (0: not grown).
+  void filterPredict(const Imm& f, double dt, const std::array<double, 3>& bias_var, Imm& out) const noexcept;
   // The estimate at t_s from the filter's state.
   void filterEstimate(const Track& track, double t_s, MotionEstimate& out) const noexcept;
 
@@ -197,12 +215,16 @@ class Tracker {
   double last_t_ = -std::numeric_limits<double>::infinity();
   // The filter's constants from the params (per horizontal axis [0] and vertically [1]).
   std::array<double, 2> unmodelled_var_{}, jerk_density_{};
+  double turn_density_ = 0.0;  // CT's cross-track acceleration walk (turnAccelerationDensity)
+  std::array<double, kMotionModels> mode_prior_{};  // the models' prior: P_0, (1 - P_0) / 2 each
   double a_max_h_ = 0.0;  // the manoeuvre's acceleration bound, g tan(manoeuvre_bank): CT's turn rate is within a_max / V
 };
 
 /// The filter's process model of one axis (state [p, v, a]) over dt_s: its transition and process noise, for model
-/// m (CT at turn rate w; the vertical axis of CT is CV's). What the tracker predicts with; the consistency tests
-/// fly their truth by it.
+/// m (CT at turn rate w; the vertical axis of CT is CV's). What the tracker's CV and CA predict with; the
+/// consistency tests fly their truth by it. CT's F is the exact coordinated turn at w per axis (da/dt = -w^2 v, exact
+/// when a = w x v), its Q the unmodelled acceleration only: the turn rate's own walk is turnAccelerationDensity's,
+/// which the tracker's CT filter carries in its turn-rate state.
 struct AxisTransition {
   Eigen::Matrix3d F;
   Eigen::Matrix3d Q;
@@ -212,6 +234,9 @@ AxisTransition axisTransition(const TrackerParams& params, MotionModel m, bool v
 double manoeuvreAcceleration(const TrackerParams& params) noexcept;
 /// Singer's sigma_m^2 of a manoeuvre's acceleration, horizontally (per axis) or vertically (tracker.hpp).
 double manoeuvreAccelerationVariance(const TrackerParams& params, bool vertical) noexcept;
+/// CT's cross-track acceleration random walk, (g turn_bank_wander)^2 / acceleration_persistence_s (m^2/s^5): the
+/// turn rate w walks with density this / |v_h|^2.
+double turnAccelerationDensity(const TrackerParams& params) noexcept;
 
 /// Position and velocity of an estimate's model `m` at `s` seconds after the time its state describes (s >= 0).
 void predictState(const MotionEstimate& e, MotionModel m, double s, Vec3& position_m, Vec3& velocity_mps) noexcept;
