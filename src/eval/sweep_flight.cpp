@@ -2,10 +2,12 @@
 #include <deconflict/eval/sweep.hpp>
 
 #include <deconflict/sim/traffic.hpp>
+#include <deconflict/sim/volume_observer.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -132,17 +134,25 @@ ReciprocalOutcome flyReciprocal(const sim::Scenario& scenario, std::span<const s
   traffic.wind = &wind;
   traffic.seed = scenario.seed;
   traffic.parallel_from = std::numeric_limits<std::size_t>::max();  // a sweep's threads are over its encounters
+  // The pairs against the scenario's volume as the ownship is measured (OwnshipObservers): the sphere by the
+  // continuous d_min (near collisions below near_fraction r_safe), a cylinder or do365 by the volume observers' chords
+  // (near collisions inside the NMAC cylinder).
   const double r_safe = scenario.guidance.avoidance.r_safe_m;
+  const core::WellClearVolume volume = scenario.separationVolume();
+  const bool sphere = volume.kind == core::VolumeKind::kSphere;
   sim::TrafficSeparationObserver pairs(n + 1, r_safe, r_safe);
-  sim::TrafficObserver* observers[] = {&pairs};
-  sim::flyTraffic(traffic, policy, observers);
+  std::optional<sim::TrafficVolumeObserver> volumes;
+  if (!sphere) volumes.emplace(volume, scenario.nmac, n + 1);
+  sim::TrafficObserver* observers[] = {&pairs, volumes ? &*volumes : nullptr};
+  sim::flyTraffic(traffic, policy, std::span<sim::TrafficObserver* const>(observers, sphere ? 1 : 2));
   measured.finish();
 
   ReciprocalOutcome out;
   out.own = outcomeOf(metrics);
   out.pairs = static_cast<std::uint32_t>((n + 1) * n / 2);
-  out.losses = static_cast<std::uint32_t>(pairs.count(sim::PairKind::kEquippedEquipped, r_safe));
-  out.near_collisions = static_cast<std::uint32_t>(pairs.count(sim::PairKind::kEquippedEquipped, near_fraction * r_safe));
+  out.losses = static_cast<std::uint32_t>(sphere ? pairs.count(sim::PairKind::kEquippedEquipped, r_safe) : volumes->losses());
+  out.near_collisions = static_cast<std::uint32_t>(
+      sphere ? pairs.count(sim::PairKind::kEquippedEquipped, near_fraction * r_safe) : volumes->nmacs());
   return out;
 }
 

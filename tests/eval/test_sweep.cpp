@@ -356,5 +356,49 @@ TEST(ReciprocalIntruders, PlansTheScriptedMotionWithinLimitsThatContainIt) {
   }
 }
 
+// The equipped pairs are measured against the scenario's volume as the ownship is: with everyone flying `none`, a
+// one-intruder encounter's one pair is the ownship's pair, so a cylinder's (or do365's) pair loss is the ownship's
+// loss against it and a pair near collision its NMAC; with the sphere, its d_min below r_safe and 0.1 r_safe.
+TEST(ReciprocalOutcome, EquippedPairsAreMeasuredAgainstTheChosenVolume) {
+  const EncounterModel model = defaultModel();
+  int single = 0, cylinder_losses = 0, differ = 0;
+  for (std::uint64_t index = 0; index < 300; ++index) {
+    encounters::Encounter e = encounters::generateEncounter(model, 5, index);
+    const std::vector<sim::AircraftSpec> equipped = reciprocalIntruders(e.scenario);
+    const sim::IntegrationPolicy policy = sweepPolicy(e.scenario);
+    const model::WindField wind = e.scenario.windField();
+    const double r_safe = e.scenario.guidance.avoidance.r_safe_m;
+    auto fly = [&](const sim::Scenario& s) {
+      std::vector<std::unique_ptr<strategies::Strategy>> made;
+      std::vector<sim::Pilot*> pilots;
+      made.push_back(strategies::makeStrategy("none", s));
+      for (std::size_t i = 0; i < equipped.size(); ++i)
+        made.push_back(strategies::makeStrategy("none", intruderScenario(s, equipped, i)));
+      for (const auto& m : made) pilots.push_back(m.get());
+      return flyReciprocal(s, equipped, pilots, policy, wind, 0.1);
+    };
+    const ReciprocalOutcome sphere = fly(e.scenario);
+    e.scenario.well_clear = core::WellClearVolume::cylinder(1.5 * r_safe, 0.3 * r_safe);
+    const ReciprocalOutcome cylinder = fly(e.scenario);
+    EXPECT_EQ(cylinder.own.volume, core::VolumeKind::kCylinder);
+    EXPECT_EQ(cylinder.pairs, sphere.pairs);
+    if (equipped.size() == 1) {
+      ++single;
+      EXPECT_EQ(sphere.losses, sphere.own.loss_of_separation ? 1u : 0u) << index;
+      EXPECT_EQ(sphere.near_collisions, sphere.own.d_min_m < 0.1 * r_safe ? 1u : 0u) << index;
+      EXPECT_EQ(cylinder.losses, cylinder.own.loss_of_separation ? 1u : 0u) << index;
+      EXPECT_EQ(cylinder.near_collisions, cylinder.own.nmac ? 1u : 0u) << index;
+    }
+    std::uint32_t own_losses = 0;
+    for (std::size_t i = 0; i < equipped.size(); ++i) own_losses += cylinder.own.intruder_loss[i] ? 1 : 0;
+    EXPECT_GE(cylinder.losses, own_losses) << index;  // the ownship's pairs are among the equipped pairs
+    cylinder_losses += static_cast<int>(cylinder.losses);
+    differ += cylinder.losses != sphere.losses ? 1 : 0;
+  }
+  EXPECT_GT(single, 50);
+  EXPECT_GT(cylinder_losses, 10);  // not vacuous
+  EXPECT_GT(differ, 0);            // the volume, not the sphere, decided
+}
+
 }  // namespace
 }  // namespace deconflict::eval

@@ -2,6 +2,7 @@
 // neighbours from the spatial index, every pair's separation in continuous time, bytes for any thread count.
 #include <deconflict/sim/random.hpp>
 #include <deconflict/sim/traffic.hpp>
+#include <deconflict/sim/volume_observer.hpp>
 
 #include <gtest/gtest.h>
 
@@ -275,6 +276,72 @@ TEST(Traffic, PairsFromTheIndexMissNoApproachAnAllPairsSearchFinds) {
     }
   }
   EXPECT_GT(compared, 200);
+}
+
+TEST(TrafficVolumeObserver, HeadOnEquippedPairInsideACylinderBetweenSamplesIsALossAndAnNmac) {
+  // The head-on pair of SeparationOfEveryKindOfPairInContinuousTime: a 60 m lateral miss at t = 10.5 s, between two
+  // samples. A 100 m x 50 m cylinder: least ratio 0.6 there (a loss); the NMAC cylinder's 60 / 152.4 (a near
+  // collision). A 50 m cylinder: ratio 1.2, neither, though the 60 m d_min is inside a 150 m sphere.
+  Recording p0, p1;
+  const double t_ca = 10.5;
+  const std::vector<EquippedAircraft> e{equipped(Vec3(-50 * t_ca, 0, 0), 0.0, p0),
+                                        equipped(Vec3(50 * t_ca, 60, 0), kPi, p1)};
+  for (const double dthr : {100.0, 50.0}) {
+    TrafficVolumeObserver volumes(core::WellClearVolume::cylinder(dthr, 50.0), core::WellClearVolume::nmac(), 2);
+    TrafficObserver* obs[] = {&volumes};
+    flyTraffic(traffic(e, {}, 20.0), IntegrationPolicy::perSample(1.0, {}), obs);
+    EXPECT_NEAR(volumes.pair(0, 1).wellClear().ratio, 60.0 / dthr, 1e-9) << dthr;
+    EXPECT_NEAR(volumes.pair(0, 1).wellClear().t_s, t_ca, 1e-6) << dthr;
+    EXPECT_NEAR(volumes.pair(0, 1).nmac().ratio, 60.0 / 152.4, 1e-9);
+    EXPECT_EQ(volumes.losses(), dthr == 100.0 ? 1u : 0u);
+    EXPECT_EQ(volumes.nmacs(), 1u);
+  }
+  TrafficVolumeObserver three(core::WellClearVolume::cylinder(100.0, 50.0), core::WellClearVolume::nmac(), 3);
+  TrafficObserver* obs[] = {&three};
+  EXPECT_THROW(flyTraffic(traffic(e, {}, 20.0), IntegrationPolicy::perSample(1.0, {}), obs), PreconditionError);
+  EXPECT_THROW(TrafficVolumeObserver(core::WellClearVolume::cylinder(0.0, 50.0), core::WellClearVolume::nmac(), 2),
+               PreconditionError);
+}
+
+TEST(TrafficVolumeObserver, EveryEquippedPairIsMeasuredAsTheOwnshipsVolumeObserverMeasuresItsIntruders) {
+  // One code for the ownship and the equipped pairs: each aircraft's own VolumeObserver (every other aircraft its
+  // intruder) and the traffic observer's pairs give the same least ratios and times, bit for bit, for a cylinder
+  // and do365, over random traffic of turning aircraft (the first observed node, chords at every sample after).
+  int pairs = 0, inside = 0;
+  for (const core::WellClearVolume& volume : {core::WellClearVolume::cylinder(600.0, 150.0), core::WellClearVolume::do365()}) {
+    for (std::uint64_t seed = 200; seed < 215; ++seed) {
+      RandomTraffic r(seed, 12);
+      const std::size_t e = r.equipped.size();
+      std::vector<std::unique_ptr<VolumeObserver>> own;
+      std::vector<std::vector<Observer*>> lists(e);
+      for (std::size_t v = 0; v < e; ++v) {
+        own.push_back(std::make_unique<VolumeObserver>(volume, core::WellClearVolume::nmac(), 11));
+        lists[v] = {own.back().get()};
+        r.equipped[v].observers = lists[v];
+      }
+      TrafficVolumeObserver volumes(volume, core::WellClearVolume::nmac(), e);
+      TrafficObserver* obs[] = {&volumes};
+      flyTraffic(traffic(r.equipped, r.scripted, 40.0), IntegrationPolicy::perSample(1.0, {}), obs);
+      std::size_t losses = 0, nmacs = 0;
+      for (std::size_t a = 0; a < e; ++a)
+        for (std::size_t b = a + 1; b < e; ++b) {
+          const VolumeChord& c = volumes.pair(a, b);
+          const std::size_t i = b - 1;  // b in a's others order
+          EXPECT_EQ(c.wellClear().ratio, own[a]->intruderRatio(i)) << seed << " " << a << " " << b;
+          EXPECT_EQ(c.wellClear().t_s, own[a]->intruderTRatio(i)) << seed << " " << a << " " << b;
+          EXPECT_EQ(c.nmac().ratio, own[a]->intruderNmacRatio(i)) << seed << " " << a << " " << b;
+          EXPECT_EQ(c.wellClear().ratio, own[b]->intruderRatio(a)) << seed << " " << a << " " << b;  // either way round
+          losses += c.wellClear().ratio < 1.0 ? 1 : 0;
+          nmacs += c.nmac().ratio < 1.0 ? 1 : 0;
+          ++pairs;
+        }
+      EXPECT_EQ(volumes.losses(), losses);
+      EXPECT_EQ(volumes.nmacs(), nmacs);
+      inside += static_cast<int>(losses);
+    }
+  }
+  EXPECT_GT(pairs, 1000);
+  EXPECT_GT(inside, 10);  // not vacuous: some pairs came inside the volume
 }
 
 TEST(Traffic, SameBytesForAnyThreadCount) {

@@ -137,7 +137,9 @@ struct ReciprocalOutcome {
 };
 /// Flies the encounter through the traffic engine with every aircraft equipped: `pilots[0]` the ownship's, then one
 /// per intruder of `equipped_intruders` (reciprocalIntruders), every one seeing the others through the scenario's
-/// sensing. Near collision: below `near_fraction` r_safe. Deterministic. Throws PreconditionError on mismatched
+/// sensing. The pairs are measured against the scenario's well-clear volume as the ownship is: the sphere by their
+/// continuous d_min (a loss below r_safe, a near collision below `near_fraction` r_safe), a cylinder or do365 by
+/// sim::TrafficVolumeObserver (a loss at a least ratio below 1, a near collision inside the NMAC cylinder). Deterministic. Throws PreconditionError on mismatched
 /// sizes or an invalid scenario.
 ReciprocalOutcome flyReciprocal(const sim::Scenario& scenario, std::span<const sim::AircraftSpec> equipped_intruders,
                                 std::span<sim::Pilot* const> pilots, const sim::IntegrationPolicy& policy,
