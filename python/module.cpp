@@ -270,11 +270,13 @@ py::tuple swarm(const std::string& workload, std::size_t agents, const std::stri
 }
 
 py::tuple sweep(py::handle model, std::uint64_t encounters, std::uint64_t seed, py::handle strategies, int threads,
-                py::handle out, bool progress, bool force) {
+                py::handle out, bool progress, bool force, const std::string& equipage, const std::string& right_of_way) {
   eval::SweepSpec spec;
   spec.model_file = fspath(model);
   spec.encounters = encounters;
   spec.seed = seed;
+  io::parseEquipage(equipage, spec, "equipage");  // as the CLI's --equipage: own, all or own,all
+  spec.right_of_way = right_of_way;
   // "es, none" as the CLI's --strategy reads it; a list of names and Python strategies item by item.
   const py::object items =
       py::isinstance<py::str>(strategies) ? py::cast(io::nameList(strategies.cast<std::string>(), "strategies"))
@@ -308,7 +310,7 @@ py::tuple sweep(py::handle model, std::uint64_t encounters, std::uint64_t seed, 
     std::vector<ojson> objects;
     objects.reserve(done.size());
     for (const eval::SweepRecord& r : done) {
-      objects.push_back(io::encounterJson(e, spec.strategies[r.strategy], r, spec.model.r_collision_fraction));
+      objects.push_back(io::sweepLineJson(spec, e, r));
       if (!dir.empty()) text.append(objects.back().dump()).append(1, '\n');  // as io::encounterJsonLines
     }
     const std::lock_guard<std::mutex> lock(pending_mutex);
@@ -514,7 +516,7 @@ PYBIND11_MODULE(_deconflict, m) {
         "integration"_a = "fixed", "r_safe_m"_a = py::none(), "c_r"_a = py::none(), "settings"_a = py::none(),
         "force"_a = false, "bands"_a = false);
   m.def("sweep", &sweep, "model"_a, "encounters"_a, "seed"_a, "strategies"_a, "threads"_a, "out"_a = py::none(),
-        "progress"_a = false, "force"_a = false);
+        "progress"_a = false, "force"_a = false, "equipage"_a = "own", "right_of_way"_a = "");
   m.def("decide", &decide, "ownship"_a, "intruders"_a, "params"_a = py::none(), "bands"_a = false);
   m.def("bands", &bands, "ownship"_a, "intruders"_a, "params"_a = py::none());
   m.def("read_bands", &readBands, "run_dir"_a);

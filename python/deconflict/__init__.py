@@ -91,6 +91,12 @@ def _flag(name, value):
     return value
 
 
+def _text(name, value):
+    if not isinstance(value, str):
+        raise TypeError(f"{name}: expected a string, got {value!r}")
+    return value
+
+
 def _number_or_none(name, value):
     if value is not None and (isinstance(value, bool) or not isinstance(value, numbers.Real)):
         raise TypeError(f"{name}: expected a number or None, got {value!r}")
@@ -171,7 +177,7 @@ def _structured(columns):
 
 
 def sweep(model=None, *, encounters=1000, seed=1, strategies=("es", "none"), threads=1, out=None, progress=False,
-          force=False):
+          force=False, equipage="own", right_of_way=None):
     """The Monte Carlo sweep of `deconflict sweep`; returns SweepResult(records, summary, intruders).
 
     model: an encounter-model YAML (default: scenarios/encounters/default.yaml, found as default_model() finds it).
@@ -181,7 +187,10 @@ def sweep(model=None, *, encounters=1000, seed=1, strategies=("es", "none"), thr
     by block as the CLI does: Ctrl-C (KeyboardInterrupt) leaves the encounters done there with a summary marked
     incomplete, which `deconflict sweep --resume out` finishes. force: write into out even if it holds another
     run's or sweep's outputs (refused otherwise, as the CLI refuses without --force). strategies: each name once; a
-    string is a comma-separated list ("es, none").
+    string is a comma-separated list ("es, none"). equipage: who flies the strategies, as `--equipage`: "own" (the
+    ownship alone), "all" (every intruder too; the records then carry the equipped pairs and the summary
+    equipped_pairs, as the CLI's), "own,all" (all, with own flown on the same encounters). right_of_way: es's and
+    es-robust's rule, as `--right-of-way` ("none", "rules-of-the-air", "id"; None: their default).
     records holds every scalar of an encounters.jsonl line under its name (modes_horizontal for the modes' counts,
     NaN or "" for null), intruders the per-intruder fields with the record's index and strategy.
     """
@@ -194,5 +203,6 @@ def sweep(model=None, *, encounters=1000, seed=1, strategies=("es", "none"), thr
     tables, summary = _deconflict.sweep(model, _whole_number("encounters", encounters, 1),
                                         _whole_number("seed", seed, 0), strategies,
                                         _whole_number("threads", threads, 1, 1024), out, _flag("progress", progress),
-                                        _flag("force", force))
+                                        _flag("force", force), _text("equipage", equipage),
+                                        "" if right_of_way is None else _text("right_of_way", right_of_way))
     return SweepResult(_structured(tables.get("", {})), summary, _structured(tables.get("intruders", {})))

@@ -198,18 +198,15 @@ void appendEquipageJson(ordered_json& j, const SweepRecord& rec) {
 }
 }  // namespace
 
+ordered_json sweepLineJson(const eval::SweepSpec& spec, const encounters::Encounter& e, const SweepRecord& r) {
+  ordered_json j = encounterJson(e, spec.strategies[r.strategy], r, spec.model.r_collision_fraction);
+  if (spec.equipage != eval::Equipage::kOwn) appendEquipageJson(j, r);
+  return j;
+}
+
 eval::EncounterText encounterJsonLines(const eval::SweepSpec& spec) {
   return [&spec](const encounters::Encounter& e, std::span<const SweepRecord> records, std::string& out) {
-    for (const SweepRecord& r : records) {
-      if (spec.equipage == eval::Equipage::kOwn) {
-        out += encounterJsonLine(e, spec.strategies[r.strategy], r, spec.model.r_collision_fraction);
-      } else {
-        ordered_json j = encounterJson(e, spec.strategies[r.strategy], r, spec.model.r_collision_fraction);
-        appendEquipageJson(j, r);
-        out += j.dump();
-      }
-      out += '\n';
-    }
+    for (const SweepRecord& r : records) out.append(sweepLineJson(spec, e, r).dump()).append(1, '\n');
   };
 }
 

@@ -84,3 +84,51 @@ def test_bad_sweeps_raise(deconflict, tmp_path):
     bad.write_text(MODEL.read_text() + "\nno_such_key: 1\n")
     with pytest.raises(deconflict.ScenarioError, match=f"^{bad}:\\d+: no_such_key"):
         deconflict.sweep(bad, encounters=2, strategies=["es"])
+
+
+@pytest.fixture(name="cli_reciprocal", scope="module")
+def cli_reciprocal_sweep(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cli-reciprocal")
+    cli("sweep", "--model", MODEL, "--encounters", 20, "--seed", 4, "--strategy", "es,orca", "--equipage", "own,all",
+        "--right-of-way", "rules-of-the-air", "--out", out)
+    return out
+
+
+def test_equipage_all_is_the_clis(deconflict, cli_reciprocal, tmp_path):
+    # The summary (its equipage and equipped_pairs per strategy, the own-against-all table's figures) and every
+    # line, the equipped pairs included, are those of `deconflict sweep --equipage own,all`; out= writes its bytes.
+    records, summary, _ = deconflict.sweep(MODEL, encounters=20, seed=4, strategies="es,orca", equipage="own,all",
+                                           right_of_way="rules-of-the-air", out=tmp_path)
+    expected = read_json(cli_reciprocal / "summary.json")
+    assert summary == expected
+    assert summary["equipage"] == "own,all"
+    assert summary["right_of_way"] == "rules-of-the-air"
+    assert [s["strategy"] for s in summary["per_strategy"]] == ["es", "orca", "none"]
+    assert all("equipped_pairs" in s and "own" in s for s in summary["per_strategy"])
+    for name in ("encounters.jsonl", "summary.json", "summary.md"):
+        assert (tmp_path / name).read_bytes() == (cli_reciprocal / name).read_bytes(), name
+    with open(cli_reciprocal / "encounters.jsonl", encoding="utf-8") as f:
+        lines = [flatten(json.loads(line)) for line in f]
+    assert len(records) == len(lines) == 20 * 3
+    for record, line in zip(records, lines):
+        assert set(records.dtype.names) == set(line)
+        for name, value in line.items():
+            assert same(record[name], value), (line["index"], line["strategy"], name)
+    assert records["equipped_pairs"].sum() > 0
+    assert set(records["equipage"]) == {"all"}
+
+
+def test_equipage_own_is_the_default_and_bad_equipages_raise(deconflict):
+    default, s_default, _ = deconflict.sweep(MODEL, encounters=4, seed=2, strategies=["es"])
+    own, s_own, _ = deconflict.sweep(MODEL, encounters=4, seed=2, strategies=["es"], equipage="own")
+    assert s_default == s_own and "equipage" not in s_own
+    assert default.tobytes() == own.tobytes()
+    assert "equipped_pairs" not in own.dtype.names
+    with pytest.raises(ValueError, match="^equipage: 'everyone' is not own, all or own,all$"):
+        deconflict.sweep(MODEL, encounters=2, strategies=["es"], equipage="everyone")
+    with pytest.raises(TypeError, match="^equipage: expected a string"):
+        deconflict.sweep(MODEL, encounters=2, strategies=["es"], equipage=1)
+    with pytest.raises(ValueError, match="clairvoyant cannot fly every aircraft"):
+        deconflict.sweep(MODEL, encounters=2, strategies=["clairvoyant"], equipage="all")
+    with pytest.raises(ValueError, match="right_of_way"):
+        deconflict.sweep(MODEL, encounters=2, strategies=["es"], equipage="all", right_of_way="left")

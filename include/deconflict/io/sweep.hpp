@@ -36,6 +36,11 @@ nlohmann::ordered_json encounterJson(const encounters::Encounter& encounter, con
 std::string encounterJsonLine(const encounters::Encounter& encounter, const std::string& strategy,
                               const eval::SweepRecord& record, double r_collision_fraction);
 
+/// One record as its line of the sweep `spec` holds it: encounterJson, with the equipped pairs (and `own`) of an
+/// `--equipage all` sweep (the Python bindings take the records so).
+nlohmann::ordered_json sweepLineJson(const eval::SweepSpec& spec, const encounters::Encounter& encounter,
+                                     const eval::SweepRecord& record);
+
 /// The JSON lines of one encounter's records, each with a trailing newline (an eval::EncounterText).
 eval::EncounterText encounterJsonLines(const eval::SweepSpec& spec);
 
