@@ -1,6 +1,7 @@
 // deconflict replay DIR --encounter I [--strategy S] [--out OUT]: rebuilds encounter I of a sweep from (seed, index),
 // writes it as a scenario YAML that `deconflict run` loads, re-flies it with the sweep's integration (d_min must
-// match the sweep's record exactly) and flies it once more with the standard simulator (trace.csv, summary.json);
+// match the sweep's record exactly; an `--equipage all` encounter is flown again with every aircraft equipped, its
+// line the sweep's byte for byte) and flies it once more with the standard simulator (trace.csv, summary.json);
 // with --report, writes that run's report.html beside them (linked from the sweep's page).
 #include "commands.hpp"
 #include "option_checks.hpp"
@@ -10,6 +11,7 @@
 #include <deconflict/io/format.hpp>
 #include <deconflict/io/output_dir.hpp>
 #include <deconflict/io/summary.hpp>
+#include <deconflict/io/sweep_replay.hpp>
 #include <deconflict/io/world.hpp>
 #include <deconflict/report/report.hpp>
 #include <deconflict/strategies/registry.hpp>
@@ -36,17 +38,6 @@ nlohmann::ordered_json readJson(const std::filesystem::path& p) {
   std::ifstream f(p);
   if (!f) throw std::runtime_error("cannot open " + p.string() + " (is it a sweep output directory?)");
   return nlohmann::ordered_json::parse(f);
-}
-
-// The sweep's JSON line of (index, strategy); null if absent.
-nlohmann::ordered_json findRecord(const std::filesystem::path& jsonl, std::uint64_t index, const std::string& strategy) {
-  std::ifstream f(jsonl);
-  std::string line;
-  const std::string prefix = "{\"index\":" + std::to_string(index) + ",\"strategy\":\"" + strategy + "\"";
-  while (std::getline(f, line)) {
-    if (line.compare(0, prefix.size(), prefix) == 0) return nlohmann::ordered_json::parse(line);
-  }
-  return nullptr;
 }
 
 void replay(const ReplayOptions& o) {
@@ -81,15 +72,27 @@ void replay(const ReplayOptions& o) {
 
   std::printf("encounter %llu of seed %llu, strategy %s: wrote %s\n", static_cast<unsigned long long>(o.encounter),
               static_cast<unsigned long long>(seed), strategy.c_str(), yaml.string().c_str());
-  std::printf("  d_min %.9f m at %.6f s (sweep integration, from the YAML)\n", replayed.d_min_m, replayed.t_d_min_s);
+  const bool every_aircraft = summary.contains("equipage");  // --equipage all: the YAML's flight is the ownship's alone
+  std::printf("  d_min %.9f m at %.6f s (sweep integration, from the YAML%s)\n", replayed.d_min_m, replayed.t_d_min_s,
+              every_aircraft ? ", the ownship alone equipped" : "");
   bool exact = replayed.d_min_m == direct.d_min_m;
-  const auto record = findRecord(dir / "encounters.jsonl", o.encounter, strategy);
-  if (!record.is_null()) {
-    const double recorded = record["d_min_m"].get<double>();
+  const std::string line = io::sweepLineOf(dir, o.encounter, strategy);
+  if (!line.empty() && !every_aircraft) {
+    const double recorded = nlohmann::ordered_json::parse(line)["d_min_m"].get<double>();
     const double rounded = io::round6(replayed.d_min_m);  // as the sweep wrote it
     std::printf("  sweep record: d_min %.6f m -> %s\n", recorded, rounded == recorded ? "reproduced exactly" : "DIFFERS");
     exact = exact && rounded == recorded;
-  } else {
+  }
+  if (!line.empty() && every_aircraft) {
+    // Flown again as the sweep flew it, every aircraft equipped (io::replaySweepLine): its line, byte for byte.
+    const io::SweepLineReplay all = io::replaySweepLine(dir, o.encounter, strategy);
+    std::printf("  every aircraft equipped (equipage %s): d_min %.6f m, %u of %u equipped pairs lost -> line %s\n",
+                summary["equipage"].get<std::string>().c_str(), io::round6(all.record.outcome.d_min_m),
+                all.record.equipped_pair_losses, all.record.equipped_pairs,
+                all.reproduced() ? "reproduced byte for byte" : "DIFFERS");
+    exact = exact && all.reproduced();
+  }
+  if (line.empty()) {
     std::printf("  (no record of this encounter and strategy in %s)\n", (dir / "encounters.jsonl").string().c_str());
   }
   // The standard simulator (RK4 at the YAML's dt, distances sampled every dt): trace and summary for the report.
@@ -102,7 +105,7 @@ void replay(const ReplayOptions& o) {
     report::writeReport({out}, out / "report.html", options);
     std::printf("  wrote %s\n", (out / "report.html").string().c_str());
   }
-  if (!exact) throw std::runtime_error("the replay did not reproduce the sweep's d_min");
+  if (!exact) throw std::runtime_error("the replay did not reproduce the sweep's record");
 }
 
 const CommandRegistrar reg{61, [](CLI::App& root) {

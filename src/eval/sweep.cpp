@@ -116,6 +116,18 @@ encounters::Encounter sweepEncounter(const SweepSpec& spec, std::uint64_t index,
   return e;
 }
 
+SweepRecord sweepRecord(const SweepSpec& spec, std::uint64_t index, std::size_t k, encounters::Encounter* encounter) {
+  // Each strategy's flight reads only its own name, parameters and maker: the spec cut down to strategy k flies it
+  // as the whole spec does.
+  SweepSpec one = spec;
+  one.strategies = {spec.strategies.at(k)};
+  std::vector<SweepRecord> records;
+  encounters::Encounter e = sweepEncounter(one, index, records);
+  records.front().strategy = static_cast<std::uint32_t>(k);
+  if (encounter != nullptr) *encounter = std::move(e);
+  return records.front();
+}
+
 SweepSlice runSweep(const SweepSpec& spec, std::uint64_t first, std::uint64_t last, int threads,
                     const EncounterText& text, const SweepProgress& progress, const SweepControl& control) {
   if (threads < 1) detail::throwPrecondition("eval::runSweep", "threads = " + std::to_string(threads) + " must be >= 1");

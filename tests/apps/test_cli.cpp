@@ -219,6 +219,28 @@ TEST(Cli, ReadmeScenarioExampleRuns) {
   EXPECT_NE(o.text.find("loss of separation: no"), std::string::npos) << o.text;
 }
 
+// replay of an `--equipage own,all` sweep with a right-of-way rule flies each encounter again with every aircraft
+// equipped, as the sweep flew it: its line is the sweep's byte for byte (the equipped pairs, `own` included).
+TEST(Cli, ReplayOfAnEveryAircraftEquippedSweepReproducesItsLineByteForByte) {
+  const fs::path dir = scratch("replay-all");
+  const std::string model = std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/encounters/default.yaml";
+  const Output sw = shell(kCli + " sweep --model " + model + " --encounters 8 --seed 6 --strategy es,orca " +
+                          "--equipage own,all --right-of-way rules-of-the-air --out " + (dir / "sweep").string());
+  ASSERT_EQ(sw.status, 0) << sw.text;
+  int replayed = 0;
+  for (const std::string strategy : {"es", "orca", "none"}) {
+    for (const std::string index : {"0", "3", "7"}) {
+      const Output r = shell(kCli + " replay " + (dir / "sweep").string() + " --encounter " + index + " --strategy " +
+                             strategy + " --out " + (dir / ("replay-" + index + "-" + strategy)).string());
+      EXPECT_EQ(r.status, 0) << r.text;
+      EXPECT_NE(r.text.find("every aircraft equipped (equipage own,all)"), std::string::npos) << r.text;
+      EXPECT_NE(r.text.find("-> line reproduced byte for byte"), std::string::npos) << r.text;
+      ++replayed;
+    }
+  }
+  EXPECT_EQ(replayed, 9);
+}
+
 // One engine: `run --integration sweep` on a replayed encounter gives its sweep line's numbers exactly, for every
 // strategy.
 TEST(Cli, RunWithTheSweepIntegrationReproducesASweepLine) {

@@ -400,5 +400,35 @@ TEST(ReciprocalOutcome, EquippedPairsAreMeasuredAgainstTheChosenVolume) {
   EXPECT_GT(differ, 0);            // the volume, not the sphere, decided
 }
 
+// replay's flight of one record (eval::sweepRecord: the encounter with one strategy of the spec) is the sweep's
+// record of it, line for line, for every equipage, with and without a right-of-way rule.
+TEST(SweepRecord, OneStrategyFlownAloneIsTheSweepsRecordOfIt) {
+  int compared = 0, with_pairs = 0;
+  for (const char* equipage : {"own", "all", "own,all"}) {
+    for (const char* rule : {"", "rules-of-the-air"}) {
+      SweepSpec spec;
+      spec.model = defaultModel();
+      spec.seed = 8;
+      spec.encounters = 6;
+      spec.strategies = {"es", "orca", "none"};
+      spec.right_of_way = rule;
+      io::parseEquipage(equipage, spec, "--equipage");
+      const SweepSlice slice = runSweep(spec, 0, spec.encounters, 1);
+      for (const SweepRecord& r : slice.records) {
+        encounters::Encounter e;
+        const SweepRecord again = sweepRecord(spec, r.index, r.strategy, &e);
+        EXPECT_EQ(io::sweepLineJson(spec, e, again).dump(),
+                  io::sweepLineJson(spec, encounters::generateEncounter(spec.model, spec.seed, r.index), r).dump())
+            << equipage << " " << rule << " " << r.index << " " << r.strategy;
+        ++compared;
+        with_pairs += again.equipped_pair_losses > 0 || again.equipped_pairs > 0 ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 3 * 2 * 6 * 3);
+  EXPECT_GT(with_pairs, 0);
+  EXPECT_THROW((void)sweepRecord(SweepSpec{}, 0, 0), std::out_of_range);
+}
+
 }  // namespace
 }  // namespace deconflict::eval

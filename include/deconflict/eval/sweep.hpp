@@ -159,6 +159,11 @@ void checkSweepSpec(const SweepSpec& spec);
 /// the spec's order. Returns the encounter.
 encounters::Encounter sweepEncounter(const SweepSpec& spec, std::uint64_t index, std::vector<SweepRecord>& records);
 
+/// Encounter `index` flown with strategy `k` of the spec alone, as sweepEncounter flies it among the others (its
+/// equipage, right of way and model): the record the sweep keeps of it, and the encounter. `replay` of a sweep's
+/// encounter. Throws std::out_of_range on a bad k.
+SweepRecord sweepRecord(const SweepSpec& spec, std::uint64_t index, std::size_t k, encounters::Encounter* encounter = nullptr);
+
 /// Text kept per encounter beside its records (io's JSON lines): appends to `out`. Called on worker threads, one
 /// encounter at a time per call; must not touch shared state.
 using EncounterText =
