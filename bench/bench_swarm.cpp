@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -97,9 +98,23 @@ void swarmSample(benchmark::State& st, const char* strategy) {
 
 void BM_SwarmSample(benchmark::State& st) { swarmSample(st, "es"); }
 BENCHMARK(BM_SwarmSample)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseManualTime();
-// es-robust, the target's 10,000 aircraft (docs/swarm.md section 6.4).
+// es-robust (docs/swarm.md section 6.4). Its target's 10,000 aircraft need about 6.3 GB (0.65 MB of tracker per
+// aircraft at 8 neighbours), more than `make bench` may take of a small machine: /10000 is registered only when the
+// environment asks for it, DECONFLICT_BENCH_LARGE=1 (docs/performance.md).
 void BM_SwarmSampleRobust(benchmark::State& st) { swarmSample(st, "es-robust"); }
-BENCHMARK(BM_SwarmSampleRobust)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseManualTime();
+BENCHMARK(BM_SwarmSampleRobust)->Arg(1000)->Unit(benchmark::kMillisecond)->UseManualTime();
+bool largeBenchmarksAsked() {
+  const char* v = std::getenv("DECONFLICT_BENCH_LARGE");
+  return v != nullptr && *v != '\0' && std::string_view(v) != "0";
+}
+[[maybe_unused]] const bool kLargeRegistered = [] {
+  if (largeBenchmarksAsked())
+    benchmark::RegisterBenchmark("BM_SwarmSampleRobust", BM_SwarmSampleRobust)
+        ->Arg(10000)
+        ->Unit(benchmark::kMillisecond)
+        ->UseManualTime();
+  return true;
+}();
 
 // The index alone: build over N points, then one radius query per point (counting what it finds).
 void BM_SwarmIndexGrid(benchmark::State& st) {
