@@ -10,6 +10,7 @@
 #include <deconflict/types.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -35,25 +36,48 @@ class SpatialGrid {
         for (int dz = -1; dz <= 1; ++dz) {
           const Cell q{c[0] + dx, c[1] + dy, c[2] + dz};
           const std::size_t b = bucketOf(q);
+          // The bucket's entries are contiguous (cell, point, index): a scan reads one run of memory.
           for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) {
-            const std::uint32_t j = order_[k];
-            if (cell_[j] != q) continue;
-            const double d2 = (points_[j] - p).squaredNorm();
-            if (d2 <= r2) visit(j, d2);
+            const Entry& e = entries_[k];
+            if (e.cell[0] != q[0] || e.cell[1] != q[1] || e.cell[2] != q[2]) continue;
+            const double d2 = (e.point - p).squaredNorm();
+            if (d2 <= r2) visit(e.index, d2);
           }
         }
   }
 
  private:
   using Cell = std::array<std::int64_t, 3>;
-  Cell cellOf(const Vec3& p) const noexcept;
-  std::size_t bucketOf(const Cell& c) const noexcept;
+  // A point of the index as its bucket holds it, in bucket order: its cell, a copy of its position, its number.
+  struct Entry {
+    Cell cell;
+    Vec3 point;
+    std::uint32_t index;
+  };
+  // Cell coordinates are clamped here: positions are bounded (far below 1e15 m), so a clamp only guards the cast
+  // against a non-finite or absurd coordinate, which then shares the outermost cell.
+  static constexpr double kCellCoordinateBound = 1e15;
+  Cell cellOf(const Vec3& p) const noexcept {
+    Cell c;
+    for (int i = 0; i < 3; ++i) {
+      double x = std::floor(p[i] / cell_m_);
+      if (!(x > -kCellCoordinateBound)) x = -kCellCoordinateBound;  // NaN too
+      if (x > kCellCoordinateBound) x = kCellCoordinateBound;
+      c[static_cast<std::size_t>(i)] = static_cast<std::int64_t>(x);
+    }
+    return c;
+  }
+  std::size_t bucketOf(const Cell& c) const noexcept {
+    // The classic spatial hash of Teschner et al. (2003): three large primes, xor.
+    const auto h = static_cast<std::uint64_t>(c[0]) * 73856093ULL ^ static_cast<std::uint64_t>(c[1]) * 19349663ULL ^
+                   static_cast<std::uint64_t>(c[2]) * 83492791ULL;
+    return static_cast<std::size_t>((h ^ (h >> 29)) & mask_);
+  }
 
   double cell_m_ = 1.0;
-  std::span<const Vec3> points_;
   std::vector<Cell> cell_;
-  std::vector<std::uint32_t> start_;  // bucket b holds order_[start_[b], start_[b + 1])
-  std::vector<std::uint32_t> order_;
+  std::vector<std::uint32_t> start_;  // bucket b holds entries_[start_[b], start_[b + 1])
+  std::vector<Entry> entries_;
   std::size_t mask_ = 0;
 };
 
