@@ -31,9 +31,20 @@ class SpatialGrid {
   void forEachWithin(const Vec3& p, double r_m, Visit&& visit) const noexcept {
     const double r2 = r_m * r_m;
     const Cell c = cellOf(p);
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
+    // Case: a radius well inside the cell (the pair pass's reach among cells sized for the neighbour radius). A
+    // neighbouring cell whose face is farther from p than r holds no point within r: it is not probed. The margin
+    // covers the cell assignment's rounding (floor of p / cell, about 1e-16 relative), so the points visited are
+    // exactly those of a probe of all 27 cells, in the same order.
+    std::array<int, 3> lo{-1, -1, -1}, hi{1, 1, 1};
+    for (std::size_t i = 0; i < 3; ++i) {
+      const double margin = 1e-9 * (std::abs(p[static_cast<Eigen::Index>(i)]) + cell_m_) + 1e-6;
+      const double below = p[static_cast<Eigen::Index>(i)] - static_cast<double>(c[i]) * cell_m_;
+      if (below > r_m + margin) lo[i] = 0;
+      if (cell_m_ - below > r_m + margin) hi[i] = 0;
+    }
+    for (int dx = lo[0]; dx <= hi[0]; ++dx)
+      for (int dy = lo[1]; dy <= hi[1]; ++dy)
+        for (int dz = lo[2]; dz <= hi[2]; ++dz) {
           const Cell q{c[0] + dx, c[1] + dy, c[2] + dz};
           const std::size_t b = bucketOf(q);
           // The bucket's entries are contiguous (cell, point, index): a scan reads one run of memory.
