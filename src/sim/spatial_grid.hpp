@@ -3,10 +3,11 @@
 // table, rebuilt from scratch at every observed node (cheaper and simpler than updating it, as RVO2-3D's k-d tree).
 //
 // Build: each aircraft's cell (floor(p / cell)) is hashed to one of B buckets (B a power of two >= 2 N); a counting
-// sort puts the aircraft of each bucket together in increasing index order. O(N), no allocation once sized.
-// Query (radius r <= cell): the 27 cells around the query point, each cell's bucket scanned for the aircraft whose
-// cell it is (two cells sharing a bucket do not make duplicates), every aircraft within r visited once, in a fixed
-// order: the same visits on any thread. Why a grid and not a k-d tree (nanoflann): docs/swarm.md section 2.
+// sort puts the aircraft of each bucket together in increasing index order, each as an entry (cell, position,
+// number) so that a bucket is one run of memory. O(N), no allocation once sized.
+// Query (radius r <= cell): the 27 cells around the query point but those whose face is beyond r (a small radius
+// probes 1 to 8), each cell's bucket scanned for the aircraft whose cell it is (two cells sharing a bucket do not
+// make duplicates), every aircraft within r visited once, in a fixed order: the same visits on any thread. Why a grid and not a k-d tree (nanoflann): docs/swarm.md section 2.
 #include <deconflict/types.hpp>
 
 #include <array>
