@@ -137,7 +137,9 @@ struct ReciprocalOutcome {
 };
 /// Flies the encounter through the traffic engine with every aircraft equipped: `pilots[0]` the ownship's, then one
 /// per intruder of `equipped_intruders` (reciprocalIntruders), every one seeing the others through the scenario's
-/// sensing. Near collision: below `near_fraction` r_safe. Deterministic. Throws PreconditionError on mismatched
+/// sensing. The pairs are measured against the scenario's well-clear volume as the ownship is: the sphere by their
+/// continuous d_min (a loss below r_safe, a near collision below `near_fraction` r_safe), a cylinder or do365 by
+/// sim::TrafficVolumeObserver (a loss at a least ratio below 1, a near collision inside the NMAC cylinder). Deterministic. Throws PreconditionError on mismatched
 /// sizes or an invalid scenario.
 ReciprocalOutcome flyReciprocal(const sim::Scenario& scenario, std::span<const sim::AircraftSpec> equipped_intruders,
                                 std::span<sim::Pilot* const> pilots, const sim::IntegrationPolicy& policy,
@@ -156,6 +158,11 @@ void checkSweepSpec(const SweepSpec& spec);
 /// Generates encounter `index` and flies it with every strategy of the spec, appending one record per strategy in
 /// the spec's order. Returns the encounter.
 encounters::Encounter sweepEncounter(const SweepSpec& spec, std::uint64_t index, std::vector<SweepRecord>& records);
+
+/// Encounter `index` flown with strategy `k` of the spec alone, as sweepEncounter flies it among the others (its
+/// equipage, right of way and model): the record the sweep keeps of it, and the encounter. `replay` of a sweep's
+/// encounter. Throws std::out_of_range on a bad k.
+SweepRecord sweepRecord(const SweepSpec& spec, std::uint64_t index, std::size_t k, encounters::Encounter* encounter = nullptr);
 
 /// Text kept per encounter beside its records (io's JSON lines): appends to `out`. Called on worker threads, one
 /// encounter at a time per call; must not touch shared state.
