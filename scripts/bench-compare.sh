@@ -44,6 +44,11 @@ flags=(-DCMAKE_BUILD_TYPE=Release -DDECONFLICT_BENCHMARKS=ON -DDECONFLICT_TESTS=
 cache=${BENCH_COMPARE_CACHE:-${TMPDIR:-/tmp}/deconflict-bench-compare}
 tree=$cache/$rev/src
 old_bin=$tree/build/bin/deconflict_bench
+# Two calls for the same REV at once (two worktrees of one machine) would remove each other's scratch tree: the
+# second waits here until the first has built it.
+mkdir -p "$cache"
+exec 9>"$cache/${rev}.lock"
+flock 9
 if [[ ! -x $old_bin || -e $tree/.git ]]; then
   if [[ -e $tree/.git ]]; then git worktree remove --force "$tree" 2>/dev/null || true; fi
   rm -rf "$cache/$rev"
@@ -62,6 +67,7 @@ if [[ ! -x $old_bin || -e $tree/.git ]]; then
   git worktree prune
   trap - EXIT
 fi
+flock -u 9
 
 # ---- the working tree's program ------------------------------------------------------------------------------------
 if [[ ! -f $build/CMakeCache.txt ]]; then
