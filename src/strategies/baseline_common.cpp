@@ -113,6 +113,35 @@ void ParamReader::finish() const {
   }
 }
 
+core::WellClearVolume strategyVolume(const StrategyContext& context, double factor) {
+  if (context.well_clear.kind == core::VolumeKind::kSphere) return context.well_clear;
+  const core::WellClearVolume v = context.well_clear.scaled(factor);
+  v.validate();
+  return v;
+}
+
+SurrogateMap surrogateAgainst(const core::WellClearVolume& volume, const Vec3& intruder_mps,
+                              double own_speed_max_mps) noexcept {
+  SurrogateMap m;
+  if (volume.kind == core::VolumeKind::kSphere) {
+    m.radius_m = m.horizontal_m = m.vertical_m = volume.radius_m;
+    return m;
+  }
+  double d = volume.dthr_m, z = volume.zthr_m;
+  if (volume.kind == core::VolumeKind::kDo365) {
+    const double v_h = std::hypot(intruder_mps.x(), intruder_mps.y()) + own_speed_max_mps;
+    const double v_z = std::abs(intruder_mps.z()) + own_speed_max_mps;
+    const double stretch = volume.tthr_s * v_h;
+    d = 0.5 * (stretch + std::sqrt(stretch * stretch + 4.0 * volume.dmod_m * volume.dmod_m));
+    z = std::max(volume.zthr_m, v_z * volume.tcoa_s);
+  }
+  m.horizontal_m = d;
+  m.vertical_m = z;
+  m.scale = d / z;
+  m.radius_m = std::sqrt(2.0) * d;
+  return m;
+}
+
 void checkInput(const char* function, const core::StrategyInput& input, std::size_t max_intruders) {
   requireFinite(function, "t_s", input.t_s);
   requireFinite(function, "own.position_m", input.own.position_m);

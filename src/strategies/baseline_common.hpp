@@ -3,6 +3,7 @@
 // conversion of a desired velocity into the heading / elevation / speed the model flies.
 #include <deconflict/core/geometry.hpp>
 #include <deconflict/core/right_of_way.hpp>
+#include <deconflict/core/well_clear.hpp>
 #include <deconflict/strategies/baselines.hpp>
 
 #include <Eigen/Geometry>
@@ -50,6 +51,40 @@ class ParamReader {
   std::string strategy_;
   std::vector<std::string> known_;
 };
+
+/// The chosen well-clear volume as the baselines avoid it (docs/design.md, "The baselines and the well-clear
+/// volume"): a static cylinder that holds every state the volume calls violated, then the ellipsoid that holds the
+/// cylinder, which the map T = diag(1, 1, s) turns into a sphere. Relative motion is linear, so a baseline runs its
+/// sphere geometry on (T r, T v) with the sphere's radius and takes a velocity or acceleration back with T^-1.
+///   - sphere: T the identity; each strategy keeps its sphere code and radius as they were (every output keeps its
+///     bytes).
+///   - cylinder (DTHR, ZTHR): itself.
+///   - do365 (DMOD, HMD, ZTHR, TTHR, TCOA): violated at a time needs |s_z| <= max(ZTHR, |v_z| TCOA) and either
+///     r <= DMOD or r^2 - DMOD^2 <= TTHR (-s_h . v_h) <= TTHR r |v_h|, so r <= D(V) = (TTHR V + sqrt(TTHR^2 V^2 +
+///     4 DMOD^2)) / 2 while |v_h| <= V: the cylinder (D(V_h), max(ZTHR, V_z TCOA)) with V_h and V_z bounds of the
+///     relative horizontal and vertical speeds (the intruder's own plus the ownship's largest). HMD only narrows
+///     the volume, so it does not enter. (The cylinder of max(DMOD, HMD) alone is not enough: tau_mod calls a state
+///     violated from its horizontal closest approach ahead, which may come when the altitudes have parted.)
+///   - the ellipsoid: semi-axes sqrt2 (D, D, Z), the smallest of the cylinder's own aspect that holds it (its rim
+///     (D, Z) is on it); s = D / Z, and in T-space a sphere of radius sqrt2 D.
+/// Every distance of the volume is taken times `factor` (a strategy's radius over r_safe: FFTC's A_t / r_safe).
+/// No allocation.
+struct SurrogateMap {
+  double radius_m = 0.0;      ///< the sphere's radius in T-space
+  double scale = 1.0;         ///< s of T = diag(1, 1, s)
+  double horizontal_m = 0.0;  ///< the cylinder's radius and half-height (for strategies that use them directly)
+  double vertical_m = 0.0;
+  Vec3 to(const Vec3& x) const noexcept { return {x.x(), x.y(), scale * x.z()}; }
+  Vec3 from(const Vec3& x) const noexcept { return {x.x(), x.y(), x.z() / scale}; }
+};
+/// The strategy's volume: the chosen one (StrategyContext::well_clear) with its distances times `factor` (a
+/// strategy's radius over r_safe), validated. The sphere stays the sphere (its strategies keep their own code).
+core::WellClearVolume strategyVolume(const StrategyContext& context, double factor);
+/// The map and radius of a cylinder or do365 `volume` (a strategy's, above) against an intruder of velocity
+/// `intruder_mps` when the ownship flies at most `own_speed_max_mps` (do365's bounds V_h and V_z; the cylinder's
+/// map is the same for every intruder). For the sphere: the identity and its radius.
+SurrogateMap surrogateAgainst(const core::WellClearVolume& volume, const Vec3& intruder_mps,
+                              double own_speed_max_mps) noexcept;
 
 /// Throws PreconditionError on non-finite input or more intruders than the buffers hold.
 void checkInput(const char* function, const core::StrategyInput& input, std::size_t max_intruders);

@@ -63,7 +63,8 @@ DapfStrategy::DapfStrategy(const StrategyContext& context)
       t_sam_s_(context.guidance.t_sam_s),
       a_max_mps2_(params_.a_max_mps2 > 0.0 ? params_.a_max_mps2 : context.limits.acceleration_max_mps2),
       lookahead_s_(context.guidance.avoidance.lookahead_s),
-      max_intruders_(context.max_intruders) {
+      max_intruders_(context.max_intruders),
+      volume_(detail::strategyVolume(context, 1.0)) {
   params_.a_max_mps2 = a_max_mps2_;  // params() reports the value in use
 }
 
@@ -76,7 +77,18 @@ core::StrategyOutput DapfStrategy::decide(const core::StrategyInput& input) {
   bool active = false;
   for (const core::IntruderState& b : input.intruders) {
     if (!detail::withinLookahead(b.position_m - p, b.velocity_mps - v, lookahead_s_)) continue;  // not yet a conflict
-    const Vec3 f = dapfRepulsion(params_, r_safe_m_, a_max_mps2_, p, v, b);
+    // Another volume than the sphere: the field of the sphere in T-space (baseline_common.hpp, SurrogateMap), its
+    // force taken back with T^-1 as an acceleration is.
+    Vec3 f;
+    if (volume_.kind == core::VolumeKind::kSphere) {
+      f = dapfRepulsion(params_, r_safe_m_, a_max_mps2_, p, v, b);
+    } else {
+      const detail::SurrogateMap m = detail::surrogateAgainst(volume_, b.velocity_mps, limits_.speed_max_mps);
+      core::IntruderState b_t = b;
+      b_t.position_m = m.to(b.position_m);
+      b_t.velocity_mps = m.to(b.velocity_mps);
+      f = m.from(dapfRepulsion(params_, m.radius_m, a_max_mps2_, m.to(p), m.to(v), b_t));
+    }
     if (f.squaredNorm() > 0.0) active = true;
     f_rep += f;
   }

@@ -99,6 +99,8 @@ FftcStrategy::FftcStrategy(const StrategyContext& context)
                                            : context.plan.speed() * context.limits.turn_rate_max_rad_s),
       radius_m_(params_.radius_m > 0.0 ? params_.radius_m : context.guidance.avoidance.alertThreshold()),
       lookahead_s_(context.guidance.avoidance.lookahead_s),
+      speed_max_mps_(context.limits.speed_max_mps),
+      volume_(detail::strategyVolume(context, radius_m_ / context.guidance.avoidance.r_safe_m)),
       track_(context.max_intruders) {
   // params() reports the values in use, derived ones included.
   params_.a_max_mps2 = a_max_mps2_;
@@ -110,6 +112,7 @@ core::StrategyOutput FftcStrategy::decide(const core::StrategyInput& input) {
   const Vec3& p_a = input.own.position_m;
   const Vec3& v_a = input.own.velocity_mps;
   const double R = radius_m_;
+  const bool sphere = volume_.kind == core::VolumeKind::kSphere;
   const double filter = params_.reference_filter_s > 0.0 ? std::exp(-t_sam_s_ / params_.reference_filter_s) : 0.0;
 
   // Every intruder's plane, observer and reference derivative are updated each sample, so they are warm when
@@ -121,20 +124,26 @@ core::StrategyOutput FftcStrategy::decide(const core::StrategyInput& input) {
   for (std::size_t i = 0; i < input.intruders.size(); ++i) {
     const core::IntruderState& b = input.intruders[i];
     Track& tr = track_[i];
-    const CollisionPlane c = collisionPlane(b.position_m - p_a, b.velocity_mps - v_a, v_a);
+    // Another volume than the sphere: the sphere's geometry in T-space (baseline_common.hpp, SurrogateMap), where
+    // the intruder's velocities are taken too; the acceleration along e_l is taken back with T^-1. The sphere's
+    // map is the identity (x 1 and / 1 are exact: its outputs keep their bytes) with the cone radius R.
+    const detail::SurrogateMap m = sphere ? detail::SurrogateMap{.radius_m = R, .scale = 1.0, .horizontal_m = R, .vertical_m = R}
+                                          : detail::surrogateAgainst(volume_, b.velocity_mps, speed_max_mps_);
+    const CollisionPlane c = collisionPlane(m.to(b.position_m - p_a), m.to(b.velocity_mps - v_a), m.to(v_a));
     const double r = std::max(c.r, detail::kTinyDistance);
     const double lambda_rate = c.v_l / r;
+    const double R_i = m.radius_m;
 
     // Observer: the intruder's acceleration along e_l, sampled from its velocities.
     if (tr.seen) {
-      tr.observer.update(measuredDisturbance(c, tr.previous_velocity_mps, b.velocity_mps, t_sam_s_), params_.l_1_s,
-                         t_sam_s_);
+      tr.observer.update(measuredDisturbance(c, m.to(tr.previous_velocity_mps), m.to(b.velocity_mps), t_sam_s_),
+                         params_.l_1_s, t_sam_s_);
     }
     tr.previous_velocity_mps = b.velocity_mps;
 
     // Reference: the cone boundary on the side V leans to (sigma = +1 with our e_l).
-    const double root = std::sqrt(std::max(r * r - R * R, kInsideFloor * kInsideFloor * r * r));
-    const double ref_rate = std::abs(c.v_r) * R / (r * root);
+    const double root = std::sqrt(std::max(r * r - R_i * R_i, kInsideFloor * kInsideFloor * r * r));
+    const double ref_rate = std::abs(c.v_r) * R_i / (r * root);
     if (tr.seen) {
       const double raw = (ref_rate - tr.previous_ref_rate_rad_s) / t_sam_s_;
       tr.ref_accel_rad_s2 = filter * tr.ref_accel_rad_s2 + (1.0 - filter) * raw;
@@ -144,7 +153,7 @@ core::StrategyOutput FftcStrategy::decide(const core::StrategyInput& input) {
 
     // Active from a conflict within the lookahead until the range opens.
     const double miss = c.speed > detail::kTinySpeed ? r * std::abs(c.v_l) / c.speed : r;
-    if (c.v_r < 0.0 && miss < R && detail::withinLookahead(b.position_m - p_a, b.velocity_mps - v_a, lookahead_s_))
+    if (c.v_r < 0.0 && miss < R_i && detail::withinLookahead(b.position_m - p_a, b.velocity_mps - v_a, lookahead_s_))
       tr.active = true;
     if (c.v_r >= 0.0) tr.active = false;
     if (!tr.active) continue;
@@ -157,7 +166,7 @@ core::StrategyOutput FftcStrategy::decide(const core::StrategyInput& input) {
       u = tr.observer.d_hat_mps2 - 2.0 * c.v_r * lambda_rate - r * tr.ref_accel_rad_s2 +
           r * (params_.k1_1_s * s + params_.k2 * powSign(s, params_.alpha));
       u = std::clamp(u, -a_max_mps2_, a_max_mps2_);
-      e_l_controlled = c.e_l;
+      e_l_controlled = m.from(c.e_l);
     }
   }
 

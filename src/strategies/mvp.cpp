@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace deconflict::strategies {
 
@@ -48,12 +49,12 @@ ParameterList MvpParams::list() const {
           {"horizontal_only", horizontal_only},     {"return_gain_1_s", return_gain_1_s}};
 }
 
-Vec3 mvpResolution(const MvpParams& p, double r_safe_m, const core::OwnshipState& own,
-                   const core::IntruderState& intruder) noexcept {
-  const double pz = r_safe_m * p.resolution_factor;
-  const double hpz = pz;  // the sphere's vertical zone
-  const Vec3 drel = intruder.position_m - own.position_m;
-  const Vec3 vrel = intruder.velocity_mps - own.velocity_mps;
+namespace {
+// BlueSky's resolution of one pair with the protected zone's radius `pz` and half-height `hpz` (its rpz and hpz,
+// each the detection zone's times resolution_factor) and the time the pair would enter the detection zone
+// (`t_los_raw`, -1 if never; the vertical term's).
+Vec3 resolve(const MvpParams& p, double pz, double hpz, double t_los_raw, const Vec3& drel, const Vec3& vrel,
+             const core::OwnshipState& own) noexcept {
   Vec3 dv = Vec3::Zero();
 
   // Horizontal, as BlueSky: horizontal closest approach and horizontal distances.
@@ -90,7 +91,6 @@ Vec3 mvpResolution(const MvpParams& p, double r_safe_m, const core::OwnshipState
 
   if (!p.horizontal_only) {
     // Vertical, as BlueSky.
-    const double t_los_raw = entryTime(drel, vrel, r_safe_m);
     const double t_los = std::max(t_los_raw >= 0.0 ? t_los_raw : abs_t, kMinTime);
     double i_v = hpz;
     double t_sol_v = t_los;
@@ -105,6 +105,25 @@ Vec3 mvpResolution(const MvpParams& p, double r_safe_m, const core::OwnshipState
   }
   return dv;
 }
+}  // namespace
+
+Vec3 mvpResolution(const MvpParams& p, double r_safe_m, const core::OwnshipState& own,
+                   const core::IntruderState& intruder) noexcept {
+  const double pz = r_safe_m * p.resolution_factor;
+  const Vec3 drel = intruder.position_m - own.position_m;
+  const Vec3 vrel = intruder.velocity_mps - own.velocity_mps;
+  // The sphere's vertical zone is its radius; the vertical term's entry time is the sphere's.
+  return resolve(p, pz, pz, p.horizontal_only ? -1.0 : entryTime(drel, vrel, r_safe_m), drel, vrel, own);
+}
+
+Vec3 mvpResolution(const MvpParams& p, const core::WellClearVolume& zone, const core::OwnshipState& own,
+                   const core::IntruderState& intruder) noexcept {
+  const Vec3 drel = intruder.position_m - own.position_m;
+  const Vec3 vrel = intruder.velocity_mps - own.velocity_mps;
+  const std::optional<double> t_los = zone.entryTime(drel, vrel, std::numeric_limits<double>::infinity());
+  return resolve(p, zone.dthr_m * p.resolution_factor, zone.zthr_m * p.resolution_factor, t_los ? *t_los : -1.0,
+                 drel, vrel, own);
+}
 
 MvpStrategy::MvpStrategy(const StrategyContext& context)
     : params_(MvpParams::fromContext(context)),
@@ -112,6 +131,7 @@ MvpStrategy::MvpStrategy(const StrategyContext& context)
       limits_(context.limits),
       r_safe_m_(context.guidance.avoidance.r_safe_m),
       t_sam_s_(context.guidance.t_sam_s),
+      volume_(detail::strategyVolume(context, 1.0)),
       active_(context.max_intruders, 0) {}
 
 core::StrategyOutput MvpStrategy::decide(const core::StrategyInput& input) {
@@ -128,15 +148,25 @@ core::StrategyOutput MvpStrategy::decide(const core::StrategyInput& input) {
     const double v_sq = vrel.squaredNorm();
     const double t_cpa = v_sq > detail::kTinySpeed * detail::kTinySpeed ? -drel.dot(vrel) / v_sq : 0.0;
     const double miss = (drel + vrel * std::max(t_cpa, 0.0)).norm();
-    const bool in_zone = dist < r_safe_m_;
+    // Another volume than the sphere: BlueSky's own zone, a cylinder (baseline_common.hpp, SurrogateMap: the
+    // cylinder itself, or the one that holds do365's states), detected by its exact entry time.
+    const bool sphere = volume_.kind == core::VolumeKind::kSphere;
+    core::WellClearVolume zone;
+    if (!sphere) {
+      const detail::SurrogateMap m = detail::surrogateAgainst(volume_, b.velocity_mps, limits_.speed_max_mps);
+      zone = core::WellClearVolume::cylinder(m.horizontal_m, m.vertical_m);
+    }
+    const bool in_zone = sphere ? dist < r_safe_m_ : zone.violated(drel, vrel);
     inside = inside || in_zone;
     // State-based detection: a loss of separation ahead within the look-ahead, or one already happening.
-    if (in_zone || (t_cpa > 0.0 && t_cpa <= params_.lookahead_s && miss < r_safe_m_)) active_[i] = 1;
+    const bool ahead = sphere ? t_cpa > 0.0 && t_cpa <= params_.lookahead_s && miss < r_safe_m_
+                              : zone.entryTime(drel, vrel, params_.lookahead_s).has_value();
+    if (in_zone || ahead) active_[i] = 1;
     // Resume: past closest approach and out of the zone.
     if (active_[i] != 0 && t_cpa < 0.0 && !in_zone) active_[i] = 0;
     if (active_[i] == 0) continue;
     any = true;
-    dv += mvpResolution(params_, r_safe_m_, input.own, b);
+    dv += sphere ? mvpResolution(params_, r_safe_m_, input.own, b) : mvpResolution(params_, zone, input.own, b);
   }
   if (!any) return detail::followPlan(plan_, input.t_s, t_sam_s_, input, params_.return_gain_1_s, &limits_);
 

@@ -238,7 +238,8 @@ OrcaStrategy::OrcaStrategy(const StrategyContext& context)
                          : context.max_intruders),
       planes_(context.max_intruders),
       scratch_(context.max_intruders),
-      neighbors_(context.max_intruders) {
+      neighbors_(context.max_intruders),
+      volume_(detail::strategyVolume(context, radius_m_ / context.guidance.avoidance.r_safe_m)) {
   // params() reports the values in use, derived ones included.
   params_.radius_m = radius_m_;
   params_.max_speed_mps = max_speed_mps_;
@@ -274,10 +275,23 @@ core::StrategyOutput OrcaStrategy::decide(const core::StrategyInput& input) {
       --k;
     }
   }
+  bool inside = false;
   for (std::size_t j = 0; j < n; ++j) {
     const core::IntruderState& b = input.intruders[neighbors_[j].second];
-    planes_[j] = orcaHalfSpace(b.position_m - p_a, v_a, v_a - b.velocity_mps, radius_m_, params_.time_horizon_s, t_sam_s_,
-                               params_.responsibility);
+    if (volume_.kind == core::VolumeKind::kSphere) {
+      planes_[j] = orcaHalfSpace(b.position_m - p_a, v_a, v_a - b.velocity_mps, radius_m_, params_.time_horizon_s,
+                                 t_sam_s_, params_.responsibility);
+      inside = inside || neighbors_[j].first <= radius_m_ * radius_m_;
+      continue;
+    }
+    // Another volume: the sphere's half-space in T-space (baseline_common.hpp, SurrogateMap), taken back. A half-space
+    // (T v - q) . n >= 0 of T-space velocities is (v - T^-1 q) . (T n) >= 0 of ours (T is diagonal).
+    const detail::SurrogateMap m = detail::surrogateAgainst(volume_, b.velocity_mps, max_speed_mps_);
+    const Vec3 p_t = m.to(b.position_m - p_a);
+    const OrcaPlane t = orcaHalfSpace(p_t, m.to(v_a), m.to(v_a - b.velocity_mps), m.radius_m, params_.time_horizon_s,
+                                      t_sam_s_, params_.responsibility);
+    planes_[j] = {m.from(t.point), m.to(t.normal).normalized()};
+    inside = inside || p_t.squaredNorm() <= m.radius_m * m.radius_m;
   }
 
   Vec3 preferred = plan_.returnVelocity(input.t_s, t_sam_s_, p_a, params_.return_gain_1_s);
@@ -296,8 +310,14 @@ core::StrategyOutput OrcaStrategy::decide(const core::StrategyInput& input) {
                                                                             : core::Mode::kHorizontal;
     if (!feasible) out.status = core::Status::kInfeasible;
   }
-  for (std::size_t j = 0; j < n; ++j)
-    if (neighbors_[j].first <= radius_m_ * radius_m_) out.status = core::Status::kInside;
+  if (volume_.kind != core::VolumeKind::kSphere && out.status == core::Status::kOk) {
+    // The velocity flown (its speed within the model's limits) must keep every half-space, or the answer is not ok.
+    // 1e-9 m/s is the LP's round-off (above); over the horizon it is well under the 1e-6 m of the property.
+    const Vec3 flown = velocityFrom(out.speed_mps, out.heading_rad, out.elevation_rad);
+    for (std::size_t j = 0; j < n; ++j)
+      if (planes_[j].normal.dot(planes_[j].point - flown) > 1e-9) out.status = core::Status::kInfeasible;
+  }
+  if (inside) out.status = core::Status::kInside;
   return out;
 }
 

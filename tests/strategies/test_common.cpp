@@ -111,9 +111,11 @@ TEST(EveryStrategy, PlannedPositionIsThePlannedSamplesPositionBitForBit) {
   EXPECT_EQ(checked, static_cast<int>(strategyNames().size()) * 60 * 4);
 }
 
-void expectNoAllocation(const char* name) {
+void expectNoAllocation(const char* name, const core::WellClearVolume& volume = core::WellClearVolume::sphere(556.0)) {
   {
-    auto s = makeStrategy(name, testing::context(Vec3::Zero(), Vec3(51.5, 0, 0), 3));
+    StrategyContext c = testing::context(Vec3::Zero(), Vec3(51.5, 0, 0), 3);
+    c.well_clear = volume;
+    auto s = makeStrategy(name, c);
     const std::vector<core::IntruderState> b{{Vec3(3000, 100, 0), Vec3(-51.5, 0, 0)},
                                              {Vec3(2000, -1500, 0), Vec3(0, 51.5, 0)},
                                              {Vec3(-500, 2500, 100), Vec3(10, -50, -1)}};
@@ -122,12 +124,19 @@ void expectNoAllocation(const char* name) {
     g_counting = true;
     for (int k = 1; k < 20; ++k) (void)s->decide(testing::input(k, Vec3(51.5 * k, 0, 0), Vec3(51.5, 0, 0), b));
     g_counting = false;
-    EXPECT_EQ(g_allocations.load(), 0) << name;
+    EXPECT_EQ(g_allocations.load(), 0) << name << " against " << core::toString(volume.kind);
   }
 }
 
 TEST(EveryBaseline, DecideDoesNotAllocate) {
   for (const char* name : {"fftc", "dapf", "orca", "mvp", "none"}) expectNoAllocation(name);
+}
+
+TEST(EveryBaseline, DecideDoesNotAllocateAgainstACylinderOrDo365) {
+  for (const char* name : {"fftc", "dapf", "orca", "mvp"}) {
+    expectNoAllocation(name, core::WellClearVolume::cylinder(900.0, 150.0));
+    expectNoAllocation(name, core::WellClearVolume::do365());
+  }
 }
 
 TEST(EveryStrategy, EsDecideDoesNotAllocate) { expectNoAllocation("es"); }

@@ -22,52 +22,8 @@ namespace deconflict::strategies {
 namespace {
 
 const std::string kSource = DECONFLICT_SOURCE_DIR;
-
-// Random states of general 3-D geometry: an ownship at the origin (40-60 m/s, any heading, elevation within
-// 5 deg) and 1-3 intruders 1.5-4 km away on courses towards its path ahead (a miss of up to 300 m at 20-50 s), each
-// straight, turning (up to 5 deg/s) or accelerating (up to 1 m/s^2). The strategy sees three reports of them (at
-// t = 0, 1, 2 s, the ownship flying straight), so every motion is identified when it decides at t = 2 s.
-struct RandomState {
-  StrategyContext context;
-  std::vector<std::vector<core::IntruderState>> reports;  // per time
-  std::vector<core::StrategyInput> inputs;
-};
-
-RandomState randomState(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  RandomState r;
-  const double speed = 40.0 + 20.0 * u(rng);
-  const Vec3 v = velocityFrom(speed, kPi * (2.0 * u(rng) - 1.0), degToRad(5.0) * (2.0 * u(rng) - 1.0));
-  const int n = 1 + static_cast<int>(3.0 * u(rng));
-  r.context = testing::context(Vec3::Zero(), v, static_cast<std::size_t>(n));
-  r.context.guidance.avoidance.r_safe_m = 300.0 + 300.0 * u(rng);
-  r.context.guidance.avoidance.c_r = 0.03 * u(rng);
-  std::vector<model::IntruderMotion> motions;
-  for (int i = 0; i < n; ++i) {
-    const double t_ca = 20.0 + 30.0 * u(rng);
-    const Vec3 target = v * t_ca + Vec3(300.0 * (2.0 * u(rng) - 1.0), 300.0 * (2.0 * u(rng) - 1.0), 100.0 * (2.0 * u(rng) - 1.0));
-    model::IntruderMotion m;
-    const double range = 1500.0 + 2500.0 * u(rng);
-    const Vec3 dir = velocityFrom(1.0, kPi * (2.0 * u(rng) - 1.0), degToRad(8.0) * (2.0 * u(rng) - 1.0));
-    m.position_m = target + dir * range;
-    m.velocity_mps = (target - m.position_m) / t_ca;
-    const double kind = u(rng);
-    if (kind < 0.33) m.heading_rate_rad_s = degToRad(5.0) * (2.0 * u(rng) - 1.0);
-    else if (kind < 0.66) m.acceleration_knots_mps2 = {Vec3(2.0 * u(rng) - 1.0, 2.0 * u(rng) - 1.0, 0.0)};
-    motions.push_back(m);
-  }
-  r.reports.resize(3);
-  for (int k = 0; k < 3; ++k) {
-    for (int i = 0; i < n; ++i) {
-      core::IntruderState s;
-      motions[static_cast<std::size_t>(i)].stateAt(k, s.position_m, s.velocity_mps);
-      s.id = i;
-      r.reports[static_cast<std::size_t>(k)].push_back(s);
-    }
-  }
-  for (int k = 0; k < 3; ++k) r.inputs.push_back(testing::input(k, v * k, v, r.reports[static_cast<std::size_t>(k)]));
-  return r;
-}
+using testing::RandomState;
+using testing::randomState;
 
 // The exact property of es-robust: a command that needed a change (not the reference itself) and is clear keeps
 // the worst intruder model's tube at exactly A_t: its margin is in [0, 1e-6] m on the predicted geometry. Over

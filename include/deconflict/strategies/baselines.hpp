@@ -14,6 +14,7 @@
 /// sources have no recovery phase; this is the "back to the plan" of docs/baselines.md section 1, the same for all four.
 
 #include <deconflict/core/plan.hpp>
+#include <deconflict/core/well_clear.hpp>
 #include <deconflict/model/fixed_wing.hpp>
 #include <deconflict/strategies/strategy.hpp>
 
@@ -83,6 +84,8 @@ class FftcStrategy final : public Strategy {
   double a_max_mps2_;
   double radius_m_;
   double lookahead_s_;  // avoidance.lookahead_s (0: unlimited)
+  double speed_max_mps_;
+  core::WellClearVolume volume_;  // the chosen volume, distances times R / r_safe (the sphere: the cone of R)
   std::vector<Track> track_;
 };
 
@@ -131,6 +134,7 @@ class DapfStrategy final : public Strategy {
   double a_max_mps2_;
   double lookahead_s_;  // avoidance.lookahead_s (0: unlimited)
   std::size_t max_intruders_;
+  core::WellClearVolume volume_;  // the chosen volume (the sphere: r_safe's, the field as it was)
   Vec3 previous_velocity_mps_ = Vec3::Zero();
   bool has_previous_ = false;
 };
@@ -192,6 +196,7 @@ class OrcaStrategy final : public Strategy {
   std::vector<OrcaPlane> planes_;
   std::vector<OrcaPlane> scratch_;
   std::vector<std::pair<double, std::size_t>> neighbors_;
+  core::WellClearVolume volume_;  // the chosen volume, distances times radius / r_safe (the sphere: radius_m_)
 };
 
 // ----------------------------------------------------------------------------------------------------------- MVP
@@ -209,6 +214,10 @@ struct MvpParams {
 /// BlueSky's MVP velocity change of one pair (to be subtracted from the ownship velocity), with the 10 m
 /// head-on guard. `r_safe_m` is the detection zone; the resolution zone is r_safe x resolution_factor.
 Vec3 mvpResolution(const MvpParams& p, double r_safe_m, const core::OwnshipState& own,
+                   const core::IntruderState& intruder) noexcept;
+/// The same against a cylinder `zone` (BlueSky's own protected zone: rpz = dthr, hpz = zthr, each times
+/// resolution_factor), the vertical term's entry time the cylinder's.
+Vec3 mvpResolution(const MvpParams& p, const core::WellClearVolume& zone, const core::OwnshipState& own,
                    const core::IntruderState& intruder) noexcept;
 
 class MvpStrategy final : public Strategy {
@@ -228,6 +237,7 @@ class MvpStrategy final : public Strategy {
   model::FixedWingLimits limits_;
   double r_safe_m_;
   double t_sam_s_;
+  core::WellClearVolume volume_;  // the chosen volume (the sphere: r_safe's, the sphere's zone as it was)
   std::vector<char> active_;
 };
 
