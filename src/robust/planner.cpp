@@ -8,6 +8,7 @@
 #include <optional>
 #include <limits>
 #include <string>
+#include <utility>
 
 namespace deconflict::robust {
 
@@ -21,6 +22,11 @@ constexpr double kOppositeMarginRad = 1e-6;
 // A cubic Hermite curve strays from the chord of its end positions by at most 4/27 of the interval times each end
 // velocity (the extrema of the h10 and h11 basis functions), 0.3 ds for both together.
 constexpr double kHermiteVelocityWeight = 0.3;
+// The volume test between nodes (volumeMargin): points of the first scan of a node interval, and the time the golden
+// section closes in to (a margin's slope is at most the relative speed, ~300 m/s: 1e-9 s is 0.3 micrometres).
+constexpr int kVolumeScan = 16;
+constexpr int kVolumeWindowScan = 64;  // do365's window of its time test: 1/64 of a node interval
+constexpr double kVolumeTimeTolerance = 1e-9;
 // Two intruder models whose predicted paths end within this of each other are one member of the set: a CT with a
 // vanishing turn rate, or a CA with a vanishing acceleration, is the CV line again.
 constexpr double kSameModelPathM = 0.5;
@@ -131,7 +137,8 @@ double Planner::volumeMarginAt(const Vec3& own_p, const Vec3& own_v, const Vec3&
 }
 
 double Planner::volumeMargin(const SampledPath& path, double s_from) const noexcept {
-  // Case: no pruning and no curve between the nodes: the node test over every prediction.
+  // Case: no pruning and no cache (the sphere's): every prediction's nodes, then, between them, every node interval
+  // whose margin could come below the least so far, searched on the Hermite curves.
   double m = kInfinity;
   binding_s_ = 0.0;
   const double ds = path.ds();
@@ -145,6 +152,114 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
         m = mk;
         binding_s_ = static_cast<double>(k) * ds;
         binding_prediction_ = i;
+      }
+    }
+  }
+  // Between the nodes. On node interval [j, j + 1] both paths are cubic Hermite curves, so the relative position
+  // is one cubic in the fraction x: s(x) = p0 + x (v0 + x (c2 + x c3)) (intruder less ownship, as the margin's). The
+  // margin moves by at most L ds over the interval, L bounding |ds/dt| (the cubic's derivative, termwise), the
+  // tube's growth and, for do365, the growth of D: D^2 = dmod^2 + TTHR (-s_h . v_h), whose derivative is
+  // -(|v_h|^2 + s_h . a_h) <= |s| |a| (a the cubic's second derivative, termwise), so dD/dt <= TTHR |s| |a| / (2 DMOD).
+  // The bound uses each node's margin with D at its largest (HMD's switch ignored), so a jump of D between the
+  // nodes cannot hide. An interval whose bound (g0 + g1 - L ds) / 2 is below the least margin so far is scanned at
+  // kVolumeScan points and the best refined by golden section to kVolumeTimeTolerance.
+  core::WellClearVolume widest = alert_volume_;
+  widest.hmd_m = kInfinity;
+  const auto widestAt = [&](const Vec3& s, const Vec3& v, double tube) {
+    const core::WellClearVolume::Thresholds t = widest.thresholds(s, v);
+    return std::max(std::hypot(s.x(), s.y()) - tube - t.horizontal_m, std::abs(s.z()) - tube - t.vertical_m);
+  };
+  const bool do365 = alert_volume_.kind == core::VolumeKind::kDo365;
+  for (std::size_t i = 0; i < count_; ++i) {
+    const IntruderPrediction& b = predictions_[i];
+    const std::size_t n = std::min(path.nodes(), b.path.nodes());
+    for (std::size_t k = k0 + 1; k < n; ++k) {
+      const std::size_t j = k - 1;
+      const Vec3 p0 = b.path.position(j) - path.position(j), v0 = ds * (b.path.velocity(j) - path.velocity(j));
+      const Vec3 p1 = b.path.position(k) - path.position(k), v1 = ds * (b.path.velocity(k) - path.velocity(k));
+      const Vec3 c2 = 3.0 * (p1 - p0) - 2.0 * v0 - v1, c3 = 2.0 * (p0 - p1) + v0 + v1;
+      double lipschitz = (v0.norm() + 2.0 * c2.norm() + 3.0 * c3.norm()) / ds +
+                         std::max(b.tube[j].rate_mps, b.tube[k].rate_mps);
+      if (do365) {
+        const double reach = p0.norm() + v0.norm() + c2.norm() + c3.norm();
+        lipschitz += alert_volume_.tthr_s * reach * (2.0 * c2.norm() + 6.0 * c3.norm()) / (ds * ds) /
+                     (2.0 * alert_volume_.dmod_m);
+      }
+      const double g0 = widestAt(p0, v0 / ds, b.tube[j].r_m), g1 = widestAt(p1, v1 / ds, b.tube[k].r_m);
+      if (!(0.5 * (g0 + g1 - lipschitz * ds) < m)) continue;
+      const double s_j = static_cast<double>(j) * ds;
+      const auto marginAt = [&](double x) noexcept {
+        const Vec3 sx = p0 + x * (v0 + x * (c2 + x * c3));
+        const Vec3 vx = (v0 + x * (2.0 * c2 + 3.0 * x * c3)) / ds;
+        const double tube = tubeRadius(b.tube_params, *b.estimate, b.model, s_j + x * ds).r_m;
+        return volumeMarginAt(Vec3::Zero(), Vec3::Zero(), sx, vx, tube);
+      };
+      double best_x = 0.0, best = kInfinity;
+      for (int q = 1; q < kVolumeScan; ++q) {
+        const double x = static_cast<double>(q) / kVolumeScan;
+        const double g = marginAt(x);
+        if (g < best) {
+          best = g;
+          best_x = x;
+        }
+      }
+      // Golden section about the best point of the scan.
+      double lo = std::max(0.0, best_x - 1.0 / kVolumeScan), hi = std::min(1.0, best_x + 1.0 / kVolumeScan);
+      constexpr double kGolden = 0.6180339887498949;
+      double a = hi - kGolden * (hi - lo), c = lo + kGolden * (hi - lo);
+      double ga = marginAt(a), gc = marginAt(c);
+      while ((hi - lo) * ds > kVolumeTimeTolerance) {
+        if (ga < gc) {
+          hi = c;
+          c = a;
+          gc = ga;
+          a = hi - kGolden * (hi - lo);
+          ga = marginAt(a);
+        } else {
+          lo = a;
+          a = c;
+          ga = gc;
+          c = lo + kGolden * (hi - lo);
+          gc = marginAt(c);
+        }
+      }
+      for (const auto& [x, g] : {std::pair{a, ga}, std::pair{c, gc}, std::pair{best_x, best}}) {
+        if (g < m) {
+          m = g;
+          binding_s_ = s_j + x * ds;
+          binding_prediction_ = i;
+        }
+      }
+      if (!do365) continue;
+      // do365's D jumps where the miss distance crosses HMD while closing (its time test switches on): the margin
+      // is least at such an edge, on its inside, when the window is narrower than the scan above. The window's
+      // edges are found by bisection between kVolumeWindowScan points and the margin taken just inside each.
+      const auto inWindow = [&](double x) noexcept {
+        const Vec3 sx = p0 + x * (v0 + x * (c2 + x * c3));
+        const Vec3 vx = v0 + x * (2.0 * c2 + 3.0 * x * c3);
+        const double sv = sx.x() * vx.x() + sx.y() * vx.y(), vv = vx.x() * vx.x() + vx.y() * vx.y();
+        if (!(sv < 0.0)) return false;
+        const double t = -sv / vv;
+        return std::hypot(sx.x() + t * vx.x(), sx.y() + t * vx.y()) <= alert_volume_.hmd_m;
+      };
+      bool prev_in = inWindow(0.0);
+      for (int q = 1; q <= kVolumeWindowScan; ++q) {
+        double x_out = static_cast<double>(q - 1) / kVolumeWindowScan, x_in = static_cast<double>(q) / kVolumeWindowScan;
+        const bool in = inWindow(x_in);
+        if (in != prev_in) {
+          if (prev_in) std::swap(x_out, x_in);
+          while (std::abs(x_in - x_out) * ds > kVolumeTimeTolerance) {
+            const double mid = 0.5 * (x_in + x_out);
+            (inWindow(mid) ? x_in : x_out) = mid;
+          }
+          const double g = marginAt(x_in);
+          if (g < m) {
+            m = g;
+            binding_s_ = s_j + x_in * ds;
+            binding_prediction_ = i;
+          }
+        }
+        prev_in = in;
       }
     }
   }
