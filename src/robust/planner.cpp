@@ -27,6 +27,7 @@ constexpr double kHermiteVelocityWeight = 0.3;
 constexpr int kVolumeScan = 16;
 constexpr int kVolumeWindowScan = 64;  // do365's window of its time test: 1/64 of a node interval
 constexpr double kVolumeTimeTolerance = 1e-9;
+constexpr double kVolumeExactBelowM = 1.0;  // margins below this are exact between the nodes (volumeMargin)
 // Two intruder models whose predicted paths end within this of each other are one member of the set: a CT with a
 // vanishing turn rate, or a CA with a vanishing acceleration, is the CV line again.
 constexpr double kSameModelPathM = 0.5;
@@ -156,19 +157,15 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
     }
   }
   // Between the nodes. On node interval [j, j + 1] both paths are cubic Hermite curves, so the relative position
-  // is one cubic in the fraction x: s(x) = p0 + x (v0 + x (c2 + x c3)) (intruder less ownship, as the margin's). The
-  // margin moves by at most L ds over the interval, L bounding |ds/dt| (the cubic's derivative, termwise), the
-  // tube's growth and, for do365, the growth of D: D^2 = dmod^2 + TTHR (-s_h . v_h), whose derivative is
-  // -(|v_h|^2 + s_h . a_h) <= |s| |a| (a the cubic's second derivative, termwise), so dD/dt <= TTHR |s| |a| / (2 DMOD).
-  // The bound uses each node's margin with D at its largest (HMD's switch ignored), so a jump of D between the
-  // nodes cannot hide. An interval whose bound (g0 + g1 - L ds) / 2 is below the least margin so far is scanned at
-  // kVolumeScan points and the best refined by golden section to kVolumeTimeTolerance.
-  core::WellClearVolume widest = alert_volume_;
-  widest.hmd_m = kInfinity;
-  const auto widestAt = [&](const Vec3& s, const Vec3& v, double tube) {
-    const core::WellClearVolume::Thresholds t = widest.thresholds(s, v);
-    return std::max(std::hypot(s.x(), s.y()) - tube - t.horizontal_m, std::abs(s.z()) - tube - t.vertical_m);
-  };
+  // is one cubic in the fraction x: s(x) = p0 + x (v0 + x (c2 + x c3)) (intruder less ownship, as the margin's). A
+  // cylinder's margin moves by at most L ds over the interval, L bounding |ds/dt| (the cubic's derivative, termwise)
+  // plus the tube's growth, so it is >= (g0 + g1 - L ds) / 2 there. do365's D moves with the relative velocity and
+  // jumps where HMD's test switches, so its bound takes each part's least over the interval against the largest
+  // thresholds it can have there. An interval whose bound is below the least margin so far and below
+  // kVolumeExactBelowM is scanned at kVolumeScan points and the best refined by golden section to
+  // kVolumeTimeTolerance. So, as clearance() is below its cutoff, the margin is exact below kVolumeExactBelowM and
+  // otherwise the least at the nodes, which is then >= that: every sign is right, and the values the boundary
+  // resolution converges on are exact.
   const bool do365 = alert_volume_.kind == core::VolumeKind::kDo365;
   for (std::size_t i = 0; i < count_; ++i) {
     const IntruderPrediction& b = predictions_[i];
@@ -178,15 +175,30 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
       const Vec3 p0 = b.path.position(j) - path.position(j), v0 = ds * (b.path.velocity(j) - path.velocity(j));
       const Vec3 p1 = b.path.position(k) - path.position(k), v1 = ds * (b.path.velocity(k) - path.velocity(k));
       const Vec3 c2 = 3.0 * (p1 - p0) - 2.0 * v0 - v1, c3 = 2.0 * (p0 - p1) + v0 + v1;
-      double lipschitz = (v0.norm() + 2.0 * c2.norm() + 3.0 * c3.norm()) / ds +
-                         std::max(b.tube[j].rate_mps, b.tube[k].rate_mps);
-      if (do365) {
-        const double reach = p0.norm() + v0.norm() + c2.norm() + c3.norm();
-        lipschitz += alert_volume_.tthr_s * reach * (2.0 * c2.norm() + 6.0 * c3.norm()) / (ds * ds) /
-                     (2.0 * alert_volume_.dmod_m);
+      const double speed = (v0.norm() + 2.0 * c2.norm() + 3.0 * c3.norm()) / ds;  // bounds |ds/dt| on the interval
+      const double tube_rate = std::max(b.tube[j].rate_mps, b.tube[k].rate_mps);
+      double bound;
+      if (!do365) {
+        const double g0 = volumeMarginAt(Vec3::Zero(), Vec3::Zero(), p0, v0 / ds, b.tube[j].r_m);
+        const double g1 = volumeMarginAt(Vec3::Zero(), Vec3::Zero(), p1, v1 / ds, b.tube[k].r_m);
+        bound = 0.5 * (g0 + g1 - (speed + tube_rate) * ds);
+      } else {
+        // Each part from its least over the interval with the largest thresholds there: D^2 <= DMOD^2 +
+        // TTHR max(-s_h . v_h) (HMD's switch ignored), whose derivative -(|v_h|^2 + s_h . a_h) is at most |s| |a|
+        // (a the cubic's second derivative, termwise), and Z <= max(ZTHR, |v_z| TCOA).
+        const double reach = 0.5 * speed * ds;
+        const double s_max = std::max(p0.norm(), p1.norm()) + reach;
+        const double accel = (2.0 * c2.norm() + 6.0 * c3.norm()) / (ds * ds);
+        const double closing = std::max({0.0, -(p0.x() * v0.x() + p0.y() * v0.y()) / ds, -(p1.x() * v1.x() + p1.y() * v1.y()) / ds}) +
+                               0.5 * s_max * accel * ds;
+        const double tube = std::max(b.tube[j].r_m, b.tube[k].r_m) + 0.5 * tube_rate * ds;
+        const double d_max = std::sqrt(alert_volume_.dmod_m * alert_volume_.dmod_m + alert_volume_.tthr_s * closing);
+        const double z_max = std::max(alert_volume_.zthr_m, speed * alert_volume_.tcoa_s);
+        const double r_min = std::min(std::hypot(p0.x(), p0.y()), std::hypot(p1.x(), p1.y())) - reach;
+        const double z_min = std::min(std::abs(p0.z()), std::abs(p1.z())) - reach;
+        bound = std::max(r_min - tube - d_max, z_min - tube - z_max);
       }
-      const double g0 = widestAt(p0, v0 / ds, b.tube[j].r_m), g1 = widestAt(p1, v1 / ds, b.tube[k].r_m);
-      if (!(0.5 * (g0 + g1 - lipschitz * ds) < m)) continue;
+      if (!(bound < std::min(m, kVolumeExactBelowM))) continue;
       const double s_j = static_cast<double>(j) * ds;
       const auto marginAt = [&](double x) noexcept {
         const Vec3 sx = p0 + x * (v0 + x * (c2 + x * c3));
