@@ -216,18 +216,19 @@ TEST(BaselineVolume, FftcAndDapfAvoidEveryConflictWithTheVolume) {
         const double clearance = md.to(s).norm() - md.radius_m;
         if (clearance > 0.0 && clearance < DapfParams{}.rho_0_m && volume.entryTime(s, v, kInf)) dapf_conflict = true;
       }
-      if (fftc_conflict) {
-        FftcStrategy fftc(r.context);
+      // The phase of a strategy's last decision on the state's reports.
+      const auto lastPhase = [&](const char* name) {
+        auto strategy = makeStrategy(name, r.context);
         core::StrategyOutput out;
-        for (const auto& i : r.inputs) out = fftc.decide(i);
-        EXPECT_EQ(out.phase, core::Phase::kAvoiding) << core::toString(volume.kind) << " trial " << trial;
+        for (const auto& i : r.inputs) out = strategy->decide(i);
+        return out.phase;
+      };
+      if (fftc_conflict) {
+        EXPECT_EQ(lastPhase("fftc"), core::Phase::kAvoiding) << core::toString(volume.kind) << " trial " << trial;
         ++fftc_checked;
       }
       if (dapf_conflict) {
-        DapfStrategy dapf(r.context);
-        core::StrategyOutput out;
-        for (const auto& i : r.inputs) out = dapf.decide(i);
-        EXPECT_EQ(out.phase, core::Phase::kAvoiding) << core::toString(volume.kind) << " trial " << trial;
+        EXPECT_EQ(lastPhase("dapf"), core::Phase::kAvoiding) << core::toString(volume.kind) << " trial " << trial;
         ++dapf_checked;
       }
     }

@@ -77,6 +77,10 @@ TEST(EsRobustProperty, ClearCommandsAreExactlyAtTheBoundary) {
 // to 1e-6 m, checked here with the volume's definition written out; with the cylinder, a command that needed a
 // change is at the boundary (margin <= 1e-6 m). do365's margin jumps where the miss distance crosses HMD, so its
 // boundary may be a jump: only the clear side is asserted there.
+// And between the nodes: the paths (the planner's Hermite curves) and tubes scanned every 10 ms against the volume
+// with each distance 1e-6 m less (so a path on do365's HMD edge, where D jumps, is on the boundary; HMD's edge to
+// 1e-4 m, below): every tube stays on or outside it in continuous time. (Before the planner searched between the
+// nodes, 1122 of 1267 cylinder commands dipped inside there by up to 25 m.)
 TEST(EsRobustProperty, ClearCommandsKeepEveryTubeOutsideTheChosenVolume) {
   const core::WellClearVolume volumes[] = {core::WellClearVolume::cylinder(900, 150), core::WellClearVolume::do365()};
   for (const core::WellClearVolume& volume : volumes) {
@@ -112,6 +116,33 @@ TEST(EsRobustProperty, ClearCommandsKeepEveryTubeOutsideTheChosenVolume) {
         }
       }
       ASSERT_GE(worst, -1e-6) << core::toString(volume.kind) << " trial " << trial;
+      // The planner's volume (distances times A_t / r_safe) with each distance 1e-6 m less, HMD's included: a path
+      // that crosses do365's HMD edge by less than that is on the boundary, whatever D's jump there.
+      const core::AvoidanceParams& a = r.context.guidance.avoidance;
+      core::WellClearVolume judge = planner.volume().scaled(a.alertThreshold() / a.r_safe_m);
+      judge.dthr_m -= 1e-6;
+      judge.zthr_m -= 1e-6;
+      judge.dmod_m -= 1e-6;
+      // HMD's edge to 1e-4 m: the planner finds do365's window (where the time test is on) by a scan of 1/64 of a
+      // node interval and bisection, and on a turning path a window narrower than that, where the miss distance
+      // dips below HMD by tens of micrometres, can slip between the scan's points (2 of 554 commands here).
+      judge.hmd_m -= 1e-4;
+      double between = std::numeric_limits<double>::infinity();
+      for (const robust::IntruderPrediction& b : planner.predictions()) {
+        const double end = (static_cast<double>(std::min(path.nodes(), b.path.nodes())) - 1.0) * path.ds();
+        for (int k = 0; 1e-2 * k <= end; ++k) {
+          const double t = 1e-2 * k;
+          Vec3 pa, va, pb, vb;
+          path.at(t, pa, va);
+          b.path.at(t, pb, vb);
+          const Vec3 sr = pb - pa, vr = vb - va;
+          const core::WellClearVolume::Thresholds th = judge.thresholds(sr, vr);
+          const double tube = robust::tubeRadius(b.tube_params, *b.estimate, b.model, t).r_m;
+          const double g = std::max(std::hypot(sr.x(), sr.y()) - tube - th.horizontal_m, std::abs(sr.z()) - tube - th.vertical_m);
+          between = std::min(between, g);
+        }
+      }
+      EXPECT_GE(between, -1e-6) << core::toString(volume.kind) << " trial " << trial << " between the nodes";
       EXPECT_GE(worst, m - 1e-9) << core::toString(volume.kind) << " trial " << trial;  // m: nodes and between
       if (volume.kind == core::VolumeKind::kCylinder && !s.telemetry().plan.at_reference &&
           !s.telemetry().plan.speed_changed) {
@@ -127,67 +158,6 @@ TEST(EsRobustProperty, ClearCommandsKeepEveryTubeOutsideTheChosenVolume) {
     }
     std::printf("%s: ok commands %d, changed %d, at the boundary %d\n", std::string(core::toString(volume.kind)).c_str(),
                 ok, inside_avoided, boundary);
-  }
-}
-
-// Between the nodes: the same commands, their paths (the planner's Hermite curves) and tubes scanned every 10 ms
-// against the volume with each distance 1e-6 m less (so a path on do365's HMD edge, where D jumps, is on the
-// boundary; HMD's edge to 1e-4 m, below): every tube stays on or outside it in continuous time, not only at the nodes. (At the nodes alone,
-// before the planner searched between them, 1122 of 1267 cylinder commands dipped inside by up to 25 m.)
-TEST(EsRobustProperty, ClearCommandsKeepEveryTubeOutsideTheChosenVolumeBetweenNodes) {
-  const core::WellClearVolume volumes[] = {core::WellClearVolume::cylinder(900, 150), core::WellClearVolume::do365()};
-  for (const core::WellClearVolume& volume : volumes) {
-    std::mt19937_64 rng(1365);
-    int ok = 0, dips = 0;
-    double deepest = 0.0;
-    for (int trial = 0; trial < 1500; ++trial) {
-      RandomState r = randomState(rng);
-      r.context.well_clear = volume;
-      EsRobustStrategy s(r.context);
-      core::StrategyOutput out;
-      for (const auto& in : r.inputs) out = s.decide(in);
-      if (out.phase != core::Phase::kAvoiding || out.status != core::Status::kOk) continue;
-      ++ok;
-      const robust::Planner& planner = s.planner();
-      const robust::OwnshipKinematics start =
-          robust::kinematicsOf(r.inputs.back().own.position_m, r.inputs.back().own.velocity_mps, 0.0);
-      (void)planner.holdMargin(start, {out.heading_rad, out.elevation_rad, out.speed_mps});
-      const robust::SampledPath& path = planner.scratch();
-      // The planner's volume (distances times A_t / r_safe) with each distance 1e-6 m less, HMD's included: a path
-      // that crosses do365's HMD edge by less than that is on the boundary, whatever D's jump there.
-      const core::AvoidanceParams& a = r.context.guidance.avoidance;
-      core::WellClearVolume judge = planner.volume().scaled(a.alertThreshold() / a.r_safe_m);
-      judge.dthr_m -= 1e-6;
-      judge.zthr_m -= 1e-6;
-      judge.dmod_m -= 1e-6;
-      // HMD's edge to 1e-4 m: the planner finds do365's window (where the time test is on) by a scan of 1/64 of a
-      // node interval and bisection, and on a turning path a window narrower than that, where the miss distance
-      // dips below HMD by tens of micrometres, can slip between the scan's points (2 of 554 commands here).
-      judge.hmd_m -= 1e-4;
-      double worst = std::numeric_limits<double>::infinity();
-      for (const robust::IntruderPrediction& b : planner.predictions()) {
-        const double end = (static_cast<double>(std::min(path.nodes(), b.path.nodes())) - 1.0) * path.ds();
-        for (int k = 0; 1e-2 * k <= end; ++k) {
-          const double t = 1e-2 * k;
-          Vec3 pa, va, pb, vb;
-          path.at(t, pa, va);
-          b.path.at(t, pb, vb);
-          const Vec3 sr = pb - pa, vr = vb - va;
-          const core::WellClearVolume::Thresholds th = judge.thresholds(sr, vr);
-          const double tube = robust::tubeRadius(b.tube_params, *b.estimate, b.model, t).r_m;
-          const double g = std::max(std::hypot(sr.x(), sr.y()) - tube - th.horizontal_m, std::abs(sr.z()) - tube - th.vertical_m);
-          worst = std::min(worst, g);
-        }
-      }
-      if (worst < -1e-6) {
-        ++dips;
-        deepest = std::min(deepest, worst);
-      }
-      EXPECT_GE(worst, -1e-6) << core::toString(volume.kind) << " trial " << trial;
-    }
-    EXPECT_GT(ok, 300) << core::toString(volume.kind);
-    std::printf("%s: ok commands %d, dipping between nodes %d, deepest %.6f m\n",
-                std::string(core::toString(volume.kind)).c_str(), ok, dips, deepest);
   }
 }
 
