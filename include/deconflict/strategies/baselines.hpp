@@ -9,6 +9,11 @@
 /// A parameter whose default is 0 = "derived" (from the model limits or the avoidance block) is resolved at
 /// construction; params() and parameters() report the value in use.
 ///
+/// The volume they avoid: StrategyContext::well_clear. The sphere (the default) is each one's own geometry, as it
+/// always was; a cylinder or do365 is replaced by a surrogate that holds it (a cylinder, then the ellipsoid that
+/// turns into a sphere under T = diag(1, 1, s)), in whose space each runs its sphere geometry (docs/design.md, "The
+/// baselines and the well-clear volume"; FFTC's and ORCA's radius_m scale the volume's distances by radius / r_safe).
+///
 /// Shared simplification: outside their avoidance logic the baselines fly the plan with a proportional pull back
 /// to the planned position, v = v_plan(t + t_sam) + k_return (p_plan(t) - p) (core::PlannedPath::returnVelocity). The
 /// sources have no recovery phase; this is the "back to the plan" of docs/baselines.md section 1, the same for all four.
@@ -200,7 +205,8 @@ class OrcaStrategy final : public Strategy {
 };
 
 // ----------------------------------------------------------------------------------------------------------- MVP
-/// Modified Voltage Potential as in BlueSky (published algorithm, our code), against the safety sphere.
+/// Modified Voltage Potential as in BlueSky (published algorithm, our code), against the safety sphere, or against
+/// the chosen volume's surrogate cylinder (BlueSky's own zone shape: rpz and hpz).
 struct MvpParams {
   double resolution_factor = 1.05;  ///< R_m = H_m = r_safe x this
   double lookahead_s = 300.0;       ///< conflict detection horizon (BlueSky default)
