@@ -22,52 +22,8 @@ namespace deconflict::strategies {
 namespace {
 
 const std::string kSource = DECONFLICT_SOURCE_DIR;
-
-// Random states of general 3-D geometry: an ownship at the origin (40-60 m/s, any heading, elevation within
-// 5 deg) and 1-3 intruders 1.5-4 km away on courses towards its path ahead (a miss of up to 300 m at 20-50 s), each
-// straight, turning (up to 5 deg/s) or accelerating (up to 1 m/s^2). The strategy sees three reports of them (at
-// t = 0, 1, 2 s, the ownship flying straight), so every motion is identified when it decides at t = 2 s.
-struct RandomState {
-  StrategyContext context;
-  std::vector<std::vector<core::IntruderState>> reports;  // per time
-  std::vector<core::StrategyInput> inputs;
-};
-
-RandomState randomState(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  RandomState r;
-  const double speed = 40.0 + 20.0 * u(rng);
-  const Vec3 v = velocityFrom(speed, kPi * (2.0 * u(rng) - 1.0), degToRad(5.0) * (2.0 * u(rng) - 1.0));
-  const int n = 1 + static_cast<int>(3.0 * u(rng));
-  r.context = testing::context(Vec3::Zero(), v, static_cast<std::size_t>(n));
-  r.context.guidance.avoidance.r_safe_m = 300.0 + 300.0 * u(rng);
-  r.context.guidance.avoidance.c_r = 0.03 * u(rng);
-  std::vector<model::IntruderMotion> motions;
-  for (int i = 0; i < n; ++i) {
-    const double t_ca = 20.0 + 30.0 * u(rng);
-    const Vec3 target = v * t_ca + Vec3(300.0 * (2.0 * u(rng) - 1.0), 300.0 * (2.0 * u(rng) - 1.0), 100.0 * (2.0 * u(rng) - 1.0));
-    model::IntruderMotion m;
-    const double range = 1500.0 + 2500.0 * u(rng);
-    const Vec3 dir = velocityFrom(1.0, kPi * (2.0 * u(rng) - 1.0), degToRad(8.0) * (2.0 * u(rng) - 1.0));
-    m.position_m = target + dir * range;
-    m.velocity_mps = (target - m.position_m) / t_ca;
-    const double kind = u(rng);
-    if (kind < 0.33) m.heading_rate_rad_s = degToRad(5.0) * (2.0 * u(rng) - 1.0);
-    else if (kind < 0.66) m.acceleration_knots_mps2 = {Vec3(2.0 * u(rng) - 1.0, 2.0 * u(rng) - 1.0, 0.0)};
-    motions.push_back(m);
-  }
-  r.reports.resize(3);
-  for (int k = 0; k < 3; ++k) {
-    for (int i = 0; i < n; ++i) {
-      core::IntruderState s;
-      motions[static_cast<std::size_t>(i)].stateAt(k, s.position_m, s.velocity_mps);
-      s.id = i;
-      r.reports[static_cast<std::size_t>(k)].push_back(s);
-    }
-  }
-  for (int k = 0; k < 3; ++k) r.inputs.push_back(testing::input(k, v * k, v, r.reports[static_cast<std::size_t>(k)]));
-  return r;
-}
+using testing::RandomState;
+using testing::randomState;
 
 // The exact property of es-robust: a command that needed a change (not the reference itself) and is clear keeps
 // the worst intruder model's tube at exactly A_t: its margin is in [0, 1e-6] m on the predicted geometry. Over
@@ -121,6 +77,10 @@ TEST(EsRobustProperty, ClearCommandsAreExactlyAtTheBoundary) {
 // to 1e-6 m, checked here with the volume's definition written out; with the cylinder, a command that needed a
 // change is at the boundary (margin <= 1e-6 m). do365's margin jumps where the miss distance crosses HMD, so its
 // boundary may be a jump: only the clear side is asserted there.
+// And between the nodes: the paths (the planner's Hermite curves) and tubes scanned every 10 ms against the volume
+// with each distance 1e-6 m less (so a path on do365's HMD edge, where D jumps, is on the boundary; HMD's edge to
+// 1e-4 m, below): every tube stays on or outside it in continuous time. (Before the planner searched between the
+// nodes, 1122 of 1267 cylinder commands dipped inside there by up to 25 m.)
 TEST(EsRobustProperty, ClearCommandsKeepEveryTubeOutsideTheChosenVolume) {
   const core::WellClearVolume volumes[] = {core::WellClearVolume::cylinder(900, 150), core::WellClearVolume::do365()};
   for (const core::WellClearVolume& volume : volumes) {
@@ -156,7 +116,34 @@ TEST(EsRobustProperty, ClearCommandsKeepEveryTubeOutsideTheChosenVolume) {
         }
       }
       ASSERT_GE(worst, -1e-6) << core::toString(volume.kind) << " trial " << trial;
-      EXPECT_NEAR(worst, m, 1e-9) << core::toString(volume.kind) << " trial " << trial;
+      // The planner's volume (distances times A_t / r_safe) with each distance 1e-6 m less, HMD's included: a path
+      // that crosses do365's HMD edge by less than that is on the boundary, whatever D's jump there.
+      const core::AvoidanceParams& a = r.context.guidance.avoidance;
+      core::WellClearVolume judge = planner.volume().scaled(a.alertThreshold() / a.r_safe_m);
+      judge.dthr_m -= 1e-6;
+      judge.zthr_m -= 1e-6;
+      judge.dmod_m -= 1e-6;
+      // HMD's edge to 1e-4 m: the planner finds do365's window (where the time test is on) by a scan of 1/64 of a
+      // node interval and bisection, and on a turning path a window narrower than that, where the miss distance
+      // dips below HMD by tens of micrometres, can slip between the scan's points (2 of 554 commands here).
+      judge.hmd_m -= 1e-4;
+      double between = std::numeric_limits<double>::infinity();
+      for (const robust::IntruderPrediction& b : planner.predictions()) {
+        const double end = (static_cast<double>(std::min(path.nodes(), b.path.nodes())) - 1.0) * path.ds();
+        for (int k = 0; 1e-2 * k <= end; ++k) {
+          const double t = 1e-2 * k;
+          Vec3 pa, va, pb, vb;
+          path.at(t, pa, va);
+          b.path.at(t, pb, vb);
+          const Vec3 sr = pb - pa, vr = vb - va;
+          const core::WellClearVolume::Thresholds th = judge.thresholds(sr, vr);
+          const double tube = robust::tubeRadius(b.tube_params, *b.estimate, b.model, t).r_m;
+          const double g = std::max(std::hypot(sr.x(), sr.y()) - tube - th.horizontal_m, std::abs(sr.z()) - tube - th.vertical_m);
+          between = std::min(between, g);
+        }
+      }
+      EXPECT_GE(between, -1e-6) << core::toString(volume.kind) << " trial " << trial << " between the nodes";
+      EXPECT_GE(worst, m - 1e-9) << core::toString(volume.kind) << " trial " << trial;  // m: nodes and between
       if (volume.kind == core::VolumeKind::kCylinder && !s.telemetry().plan.at_reference &&
           !s.telemetry().plan.speed_changed) {
         ++boundary;

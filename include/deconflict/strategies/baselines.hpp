@@ -9,11 +9,17 @@
 /// A parameter whose default is 0 = "derived" (from the model limits or the avoidance block) is resolved at
 /// construction; params() and parameters() report the value in use.
 ///
+/// The volume they avoid: StrategyContext::well_clear. The sphere (the default) is each one's own geometry, as it
+/// always was; a cylinder or do365 is replaced by a surrogate that holds it (a cylinder, then the ellipsoid that
+/// turns into a sphere under T = diag(1, 1, s)), in whose space each runs its sphere geometry (docs/design.md, "The
+/// baselines and the well-clear volume"; FFTC's and ORCA's radius_m scale the volume's distances by radius / r_safe).
+///
 /// Shared simplification: outside their avoidance logic the baselines fly the plan with a proportional pull back
 /// to the planned position, v = v_plan(t + t_sam) + k_return (p_plan(t) - p) (core::PlannedPath::returnVelocity). The
 /// sources have no recovery phase; this is the "back to the plan" of docs/baselines.md section 1, the same for all four.
 
 #include <deconflict/core/plan.hpp>
+#include <deconflict/core/well_clear.hpp>
 #include <deconflict/model/fixed_wing.hpp>
 #include <deconflict/strategies/strategy.hpp>
 
@@ -83,6 +89,8 @@ class FftcStrategy final : public Strategy {
   double a_max_mps2_;
   double radius_m_;
   double lookahead_s_;  // avoidance.lookahead_s (0: unlimited)
+  double speed_max_mps_;
+  core::WellClearVolume volume_;  // the chosen volume, distances times R / r_safe (the sphere: the cone of R)
   std::vector<Track> track_;
 };
 
@@ -131,6 +139,7 @@ class DapfStrategy final : public Strategy {
   double a_max_mps2_;
   double lookahead_s_;  // avoidance.lookahead_s (0: unlimited)
   std::size_t max_intruders_;
+  core::WellClearVolume volume_;  // the chosen volume (the sphere: r_safe's, the field as it was)
   Vec3 previous_velocity_mps_ = Vec3::Zero();
   bool has_previous_ = false;
 };
@@ -192,10 +201,12 @@ class OrcaStrategy final : public Strategy {
   std::vector<OrcaPlane> planes_;
   std::vector<OrcaPlane> scratch_;
   std::vector<std::pair<double, std::size_t>> neighbors_;
+  core::WellClearVolume volume_;  // the chosen volume, distances times radius / r_safe (the sphere: radius_m_)
 };
 
 // ----------------------------------------------------------------------------------------------------------- MVP
-/// Modified Voltage Potential as in BlueSky (published algorithm, our code), against the safety sphere.
+/// Modified Voltage Potential as in BlueSky (published algorithm, our code), against the safety sphere, or against
+/// the chosen volume's surrogate cylinder (BlueSky's own zone shape: rpz and hpz).
 struct MvpParams {
   double resolution_factor = 1.05;  ///< R_m = H_m = r_safe x this
   double lookahead_s = 300.0;       ///< conflict detection horizon (BlueSky default)
@@ -209,6 +220,10 @@ struct MvpParams {
 /// BlueSky's MVP velocity change of one pair (to be subtracted from the ownship velocity), with the 10 m
 /// head-on guard. `r_safe_m` is the detection zone; the resolution zone is r_safe x resolution_factor.
 Vec3 mvpResolution(const MvpParams& p, double r_safe_m, const core::OwnshipState& own,
+                   const core::IntruderState& intruder) noexcept;
+/// The same against a cylinder `zone` (BlueSky's own protected zone: rpz = dthr, hpz = zthr, each times
+/// resolution_factor), the vertical term's entry time the cylinder's.
+Vec3 mvpResolution(const MvpParams& p, const core::WellClearVolume& zone, const core::OwnshipState& own,
                    const core::IntruderState& intruder) noexcept;
 
 class MvpStrategy final : public Strategy {
@@ -228,6 +243,7 @@ class MvpStrategy final : public Strategy {
   model::FixedWingLimits limits_;
   double r_safe_m_;
   double t_sam_s_;
+  core::WellClearVolume volume_;  // the chosen volume (the sphere: r_safe's, the sphere's zone as it was)
   std::vector<char> active_;
 };
 
