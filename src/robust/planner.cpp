@@ -85,6 +85,7 @@ Planner::Planner(const PlannerParams& params, const TubeParams& tube, const mode
   cache_p_.resize(nodes_);
   cache_v_.resize(nodes_);
   cache_bound_.assign(predictions_.size(), -kInfinity);
+  misfits_.resize(std::max<std::size_t>(1, max_intruders));
 }
 
 void Planner::predict(std::span<const MotionEstimate> estimates) {
@@ -92,18 +93,49 @@ void Planner::predict(std::span<const MotionEstimate> estimates) {
   binding_prediction_ = 0;
   cache_valid_ = false;
   std::fill(cache_bound_.begin(), cache_bound_.end(), -kInfinity);
+  if (estimates.size() > misfits_.size()) {
+    detail::throwPrecondition("Planner::predict", "more than " + std::to_string(misfits_.size()) + " intruders");
+  }
   for (std::size_t i = 0; i < estimates.size(); ++i) {
-    const MotionEstimate& e = estimates[i];
+    // An intruder seen manoeuvring (docs/robust.md, "An intruder that reacts"). The windowed fit's weights say
+    // which model explains the reports of the window, not which future comes: an aircraft seen turning or
+    // accelerating may end its manoeuvre at any moment (an equipped one does, once its own conflict is resolved)
+    // or keep it. So once the fit has a manoeuvre to offer (two reports), every model is a member of the set; on
+    // a straight flight the CT and CA paths are the CV line and collapse into it (kSameModelPathM). The filter's
+    // probabilities are predictions already (its switching is in them) and keep model_weight_min.
+    const bool every_model = !estimates[i].filtered && estimates[i].reports >= 2;
+    // What no model of the fit explains (its acceleration sigma, the residual over the window) is an acceleration
+    // departing from the model's: it is taken into the tube's deviation bound, a_h and a_v raised by k sigma_a with
+    // the velocity departure still bounded by dv_h and dv_v, rather than as an estimate error growing with s^2
+    // without bound (tens of kilometres at the horizon behind an intruder that reacts, which left no command clear).
+    const MotionEstimate* source = &estimates[i];
+    TubeParams tube = tube_;
+    const bool misfit = !source->filtered && source->acceleration_sigma_mps2 > 0.0;
+    if (misfit) {
+      misfits_[i] = *source;
+      const double departure = tube_.sigma_scale * source->acceleration_sigma_mps2;
+      misfits_[i].acceleration_sigma_mps2 = 0.0;
+      tube.horizontal_acceleration_mps2 += departure;
+      tube.vertical_acceleration_mps2 += departure;
+      source = &misfits_[i];
+    }
+    const MotionEstimate& e = *source;
     const std::size_t first = count_;
     for (std::size_t m = 0; m < kMotionModels; ++m) {
-      if (e.weight[m] < params_.model_weight_min) continue;
+      if (e.weight[m] < params_.model_weight_min && !every_model) continue;
       if (count_ == predictions_.size()) {
         detail::throwPrecondition("Planner::predict", "more than " + std::to_string(predictions_.size() / kMotionModels) +
                                                           " intruders");
       }
       IntruderPrediction& p = predictions_[count_];
       p.intruder = static_cast<int>(i);
-      predictIntruder(e, static_cast<MotionModel>(m), tube_, tables_, nodes_, p);
+      predictIntruder(e, static_cast<MotionModel>(m), tube, tables_, nodes_, p);
+      if (misfit) {
+        // The nodes from the one tube formula (the shared tables hold tube_'s deviation): what clearance() takes
+        // between them.
+        for (std::size_t k = 0; k < nodes_; ++k)
+          p.tube[k] = tubeRadius(tube, e, static_cast<MotionModel>(m), static_cast<double>(k) * ds_);
+      }
       bool duplicate = false;
       for (std::size_t j = first; j < count_; ++j) {
         duplicate = duplicate || (predictions_[j].path.position(nodes_ - 1) - p.path.position(nodes_ - 1)).norm() < kSameModelPathM;

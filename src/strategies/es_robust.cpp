@@ -229,11 +229,22 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
   const robust::PlanResult r = planner_.solve(start, {way_back.heading_rad, way_back.elevation_rad, own_air.norm()},
                                               lock, was_avoiding ? &telemetry_.plan : nullptr);
   // The way back is taken only once its first command is itself clear (nothing to change from it) and its whole
-  // path is clear by the hysteresis margin.
-  if (was_avoiding && r.at_reference && wayBackClear(params_.hysteresis_m)) {
-    core::StrategyOutput back = way_back;
-    back.phase = phase_;
-    return back;
+  // path is clear by the hysteresis margin, at this decision and at the one before, and its margin, at the rate it
+  // moved since, is still clear at the next: the set of an intruder seen manoeuvring turns with it (the line it
+  // flies if it ends its turn now is another line a sample later), so a way back clear at one decision can be in
+  // conflict at the next, and leaving on the first would flip the episode off and on.
+  if (was_avoiding && r.at_reference) {
+    const bool clear = wayBackClear(params_.hysteresis_m);
+    const double m = telemetry_.return_margin_m, before = way_back_margin_before_;
+    way_back_margin_before_ = m;
+    if (clear && before >= params_.hysteresis_m && m + (m - before) >= 0.0) {
+      core::StrategyOutput back = way_back;
+      back.phase = phase_;
+      return back;
+    }
+    phase_ = core::Phase::kAvoiding;  // wayBackClear moved it on for a way back taken
+  } else {
+    way_back_margin_before_ = std::numeric_limits<double>::quiet_NaN();
   }
   telemetry_.plan = r;
   // The sides are locked once every intruder's motion is identified (kReportsToLock reports: enough to tell a

@@ -69,7 +69,11 @@ class Planner {
   Planner(const PlannerParams& params, const TubeParams& tube, const model::FixedWingLimits& limits, double t_sam_s,
           double alert_m, std::size_t max_intruders, double persistence_s);
 
-  /// Rebuilds the set of intruder predictions from the tracker's estimates.
+  /// Rebuilds the set of intruder predictions from the tracker's estimates. With the windowed fit (exact reports), an
+  /// intruder with two reports or more has every motion model in the set (its manoeuvre may end or go on), and the
+  /// fit's acceleration sigma raises its tube's deviation bound (a_h, a_v) instead of growing with s^2; filtered
+  /// estimates keep model_weight_min and their tube as tubeRadius gives it. Throws PreconditionError beyond the
+  /// capacity.
   void predict(std::span<const MotionEstimate> estimates);
   std::span<const IntruderPrediction> predictions() const noexcept { return {predictions_.data(), count_}; }
 
@@ -135,6 +139,8 @@ class Planner {
   std::size_t nodes_ = 0;
   NodeTables tables_;
   std::vector<IntruderPrediction> predictions_;
+  // Per intruder: its estimate with the fit's misfit taken into the tube (predict()); the predictions point here.
+  std::vector<MotionEstimate> misfits_;
   std::size_t count_ = 0;
   mutable SampledPath scratch_;
   // margin()'s pruning: the last path evaluated and each prediction's lower bound on its clearance.

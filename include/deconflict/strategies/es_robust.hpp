@@ -11,8 +11,8 @@
 ///   - recovery is the plan-tracking law, started only when its predicted path is clear of every tube by the
 ///     hysteresis margin, and abandoned (back to avoidance) only when it is predicted in conflict.
 ///
-/// Phases: nominal (tracking the plan) -> avoiding (a held command) -> recovering (tracking the re-timed plan) ->
-/// nominal once back on the plan. The side lock is set by the episode's first manoeuvre on each axis.
+/// Phases: nominal (tracking the plan) -> avoiding (a held command) -> recovering (tracking the re-timed plan, taken
+/// once it is predicted clear by the hysteresis at two decisions in a row and not closing to a conflict by the next) -> nominal once back on the plan. The side lock is set by the episode's first manoeuvre on each axis.
 
 #include <deconflict/core/right_of_way.hpp>
 #include <deconflict/robust/planner.hpp>
@@ -90,6 +90,8 @@ class EsRobustStrategy final : public Strategy {
   robust::Planner planner_;
   core::Phase phase_ = core::Phase::kNominal;
   core::SideLock lock_;
+  // The way back's margin at the last avoiding decision (NaN: not predicted there).
+  double way_back_margin_before_ = std::numeric_limits<double>::quiet_NaN();
   int own_number_ = 0;          // StrategyContext::aircraft_number, the right-of-way rule's identity
   double plan_offset_s_ = 0.0;  // plan time = t - offset: the tracking law's re-timing at the last decision
   double law_plan_t_s_ = std::numeric_limits<double>::quiet_NaN();  // the tracking law's last plan time
