@@ -97,7 +97,7 @@ void Planner::predict(std::span<const MotionEstimate> estimates) {
     detail::throwPrecondition("Planner::predict", "more than " + std::to_string(misfits_.size()) + " intruders");
   }
   for (std::size_t i = 0; i < estimates.size(); ++i) {
-    // An intruder seen manoeuvring (docs/robust.md, "An intruder that reacts"). The windowed fit's weights say
+    // An intruder seen manoeuvring (docs/swarm.md section 8.2). The windowed fit's weights say
     // which model explains the reports of the window, not which future comes: an aircraft seen turning or
     // accelerating may end its manoeuvre at any moment (an equipped one does, once its own conflict is resolved)
     // or keep it. So once the fit has a manoeuvre to offer (two reports), every model is a member of the set; on

@@ -1,4 +1,4 @@
-// The planner's set of an intruder seen manoeuvring (docs/robust.md, "An intruder that reacts"): with the windowed
+// The planner's set of an intruder seen manoeuvring (docs/swarm.md section 8.2): with the windowed
 // fit every motion model is a member (the manoeuvre may end now or go on), and what no model explains raises the
 // tube's deviation bound instead of growing with s^2; the tube's nodes are the one tube formula's.
 #include <deconflict/model/fixed_wing.hpp>

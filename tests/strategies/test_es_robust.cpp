@@ -219,7 +219,7 @@ TEST(EsRobustRegression, NoEpisodeFlipsOnConsecutiveSamples) {
 // The paper's seven cases under es-robust: no loss of separation, commands within limits, and the closest
 // approaches of this version (golden values; a change of es-robust that moves them must say why). Moved by 0.001
 // to 0.1 m (case 2 not at all) when an intruder seen manoeuvring got every motion model in its set, its fit's misfit
-// a raised deviation bound, and the way back its second clear decision (docs/robust.md, "An intruder that reacts").
+// a raised deviation bound, and the way back its second clear decision (docs/swarm.md section 8.2).
 TEST(EsRobustRegression, PaperCases) {
   const double golden[7] = {561.783493, 561.858024, 561.772577, 454.564233, 454.667771, 468.141699, 556.240879};
   for (int c = 1; c <= 7; ++c) {

@@ -1,6 +1,6 @@
 // es-robust against es-robust: encounters of the default model flown with every aircraft equipped (sweep
 // --equipage all) that es-robust lost before its set took an intruder's manoeuvre as one that may end or go on
-// (docs/robust.md, "An intruder that reacts"; docs/safety.md, "Every aircraft equipped").
+// (docs/swarm.md section 8.2; docs/safety.md, "Every aircraft equipped").
 #include <deconflict/eval/sweep.hpp>
 #include <deconflict/io/encounter_model.hpp>
 
