@@ -97,12 +97,12 @@ void Planner::predict(std::span<const MotionEstimate> estimates) {
     detail::throwPrecondition("Planner::predict", "more than " + std::to_string(misfits_.size()) + " intruders");
   }
   for (std::size_t i = 0; i < estimates.size(); ++i) {
-    // An intruder seen manoeuvring (docs/swarm.md section 8.2). The windowed fit's weights say
-    // which model explains the reports of the window, not which future comes: an aircraft seen turning or
-    // accelerating may end its manoeuvre at any moment (an equipped one does, once its own conflict is resolved)
-    // or keep it. So once the fit has a manoeuvre to offer (two reports), every model is a member of the set; on
-    // a straight flight the CT and CA paths are the CV line and collapse into it (kSameModelPathM). The filter's
-    // probabilities are predictions already (its switching is in them) and keep model_weight_min.
+    // An intruder seen manoeuvring (docs/swarm.md section 8.2). The windowed fit's weights say which model explains
+    // the reports of the window, not which future comes: an aircraft seen turning or accelerating may end its
+    // manoeuvre at any moment (an equipped one does, once its own conflict is resolved) or keep it. So once the fit
+    // has a manoeuvre to offer (two reports), every model is a member of the set; on a straight flight the CT and CA
+    // paths are the CV line and collapse into it (kSameModelPathM). The filter's probabilities are predictions
+    // already (its switching is in them) and keep model_weight_min.
     const bool every_model = !estimates[i].filtered && estimates[i].reports >= 2;
     // What no model of the fit explains (its acceleration sigma, the residual over the window) is an acceleration
     // departing from the model's: it is taken into the tube's deviation bound, a_h and a_v raised by k sigma_a with

@@ -12,7 +12,8 @@
 ///     hysteresis margin, and abandoned (back to avoidance) only when it is predicted in conflict.
 ///
 /// Phases: nominal (tracking the plan) -> avoiding (a held command) -> recovering (tracking the re-timed plan, taken
-/// once it is predicted clear by the hysteresis at two decisions in a row and not closing to a conflict by the next) -> nominal once back on the plan. The side lock is set by the episode's first manoeuvre on each axis.
+/// once it is predicted clear by the hysteresis at two decisions in a row and not closing to a conflict by the
+/// next) -> nominal once back on the plan. The side lock is set by the episode's first manoeuvre on each axis.
 
 #include <deconflict/core/right_of_way.hpp>
 #include <deconflict/robust/planner.hpp>
