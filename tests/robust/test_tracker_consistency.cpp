@@ -33,6 +33,27 @@ constexpr double kTruthStepS = 0.1;
 constexpr double kEvalS = 40.0;  // the decision the NEES is taken at (the track settled)
 constexpr int kRuns = 1000;
 
+/// A report of the truth (p, v) described at `described` as sensing `s` gives it, with its stated sigmas: the position
+/// error is `correlated` (per axis, in sigmas) when given, else white (three normal draws); then the velocity's three.
+core::IntruderState report(const sim::Sensing& s, const Vec3& p, const Vec3& v, double described,
+                           const std::array<double, 3>* correlated, std::mt19937_64& rng,
+                           std::normal_distribution<double>& n01) {
+  const double per_km = s.position_sigma_per_km_m * p.norm() / 1000.0;
+  const double sh = s.position_sigma_h_m + per_km, sv = s.position_sigma_v_m + per_km;
+  core::IntruderState r;
+  r.id = 0;
+  r.time_s = described;
+  r.position_m = correlated != nullptr ? Vec3(p + Vec3(sh * (*correlated)[0], sh * (*correlated)[1], sv * (*correlated)[2]))
+                                       : Vec3(p + Vec3(sh * n01(rng), sh * n01(rng), sv * n01(rng)));
+  r.velocity_mps = v + Vec3(s.velocity_sigma_h_mps * n01(rng), s.velocity_sigma_h_mps * n01(rng),
+                            s.velocity_sigma_v_mps * n01(rng));
+  r.position_sigma_h_m = sh;
+  r.position_sigma_v_m = sv;
+  r.velocity_sigma_h_mps = s.velocity_sigma_h_mps;
+  r.velocity_sigma_v_mps = s.velocity_sigma_v_mps;
+  return r;
+}
+
 // Wilson-Hilferty: the chi-square quantile of dof d at the standard normal quantile z.
 double chi2Quantile(double d, double z) {
   const double c = 2.0 / (9.0 * d);
@@ -142,19 +163,7 @@ std::array<Nees, 3> runPreset(const std::string& name, bool turn) {
         if (described < 0.0 || u01(rng) < s.dropout_probability) continue;
         const auto& xt = history[static_cast<std::size_t>(std::lround(described / kTruthStepS))];
         const Vec3 p(xt[0](0), xt[1](0), xt[2](0)), v(xt[0](1), xt[1](1), xt[2](1));
-        const double per_km = s.position_sigma_per_km_m * p.norm() / 1000.0;
-        const double sh = s.position_sigma_h_m + per_km, sv = s.position_sigma_v_m + per_km;
-        held = core::IntruderState{};
-        held.id = 0;
-        held.time_s = described;
-        held.position_m = p + Vec3(sh * error[0], sh * error[1], sv * error[2]);
-        if (s.position_correlation_s == 0.0) held.position_m = p + Vec3(sh * n01(rng), sh * n01(rng), sv * n01(rng));
-        held.velocity_mps = v + Vec3(s.velocity_sigma_h_mps * n01(rng), s.velocity_sigma_h_mps * n01(rng),
-                                     s.velocity_sigma_v_mps * n01(rng));
-        held.position_sigma_h_m = sh;
-        held.position_sigma_v_m = sv;
-        held.velocity_sigma_h_mps = s.velocity_sigma_h_mps;
-        held.velocity_sigma_v_mps = s.velocity_sigma_v_mps;
+        held = report(s, p, v, described, s.position_correlation_s > 0.0 ? &error : nullptr, rng, n01);
         have = true;
       }
       if (have && t - held.time_s > s.validity_s) have = false;
@@ -275,18 +284,7 @@ TubeWidths straightTrackTubes(const std::string& name, int seen_s) {
         next += period;
         if (described < 0.0) continue;
         const Vec3 p(3000.0 - 50.0 * described, 0.0, 500.0), v(-50.0, 0.0, 0.0);
-        const double per_km = s.position_sigma_per_km_m * p.norm() / 1000.0;
-        const double sh = s.position_sigma_h_m + per_km, sv = s.position_sigma_v_m + per_km;
-        held = core::IntruderState{};
-        held.id = 0;
-        held.time_s = described;
-        held.position_m = p + Vec3(sh * n01(rng), sh * n01(rng), sv * n01(rng));
-        held.velocity_mps = v + Vec3(s.velocity_sigma_h_mps * n01(rng), s.velocity_sigma_h_mps * n01(rng),
-                                     s.velocity_sigma_v_mps * n01(rng));
-        held.position_sigma_h_m = sh;
-        held.position_sigma_v_m = sv;
-        held.velocity_sigma_h_mps = s.velocity_sigma_h_mps;
-        held.velocity_sigma_v_mps = s.velocity_sigma_v_mps;
+        held = report(s, p, v, described, nullptr, rng, n01);
         have = true;
       }
       tracker.update(t, have ? std::vector{held} : std::vector<core::IntruderState>{});
