@@ -1,6 +1,7 @@
 // es-robust's tracks against the truth, decision by decision (eval/track_log.hpp).
 #include <deconflict/eval/track_log.hpp>
 
+#include <deconflict/robust/planner.hpp>
 #include <deconflict/robust/prediction.hpp>
 
 #include <algorithm>
@@ -86,11 +87,16 @@ std::vector<IntruderTrackLog> TrackLogObserver::finish(const std::vector<double>
     const auto best = static_cast<std::size_t>(std::max_element(e.weight.begin(), e.weight.end()) - e.weight.begin());
     double best_error = kNaN, best_radius = kNaN;
     bool inside = false;
+    // The planner's set and each member's tube, by the planner's own rule.
+    robust::TubeParams tube = tube_;
+    robust::MotionEstimate adjusted;
+    const robust::MotionEstimate& member = robust::memberTube(e, tube, adjusted);
     for (std::size_t m = 0; m < robust::kMotionModels; ++m) {
-      if (m != best && e.weight[m] < weight_min_) continue;
+      const auto model = static_cast<robust::MotionModel>(m);
+      if (m != best && !robust::inPredictionSet(e, model, weight_min_)) continue;
       Vec3 p, pv;
-      robust::predictState(e, static_cast<robust::MotionModel>(m), s, p, pv);
-      const double error = (p - truth).norm(), radius = robust::tubeRadius(tube_, e, s).r_m;
+      robust::predictState(member, model, s, p, pv);
+      const double error = (p - truth).norm(), radius = robust::tubeRadius(tube, member, model, s).r_m;
       inside = inside || error <= radius;
       if (m == best) {
         best_error = error;

@@ -95,6 +95,20 @@ Planner::Planner(const PlannerParams& params, const TubeParams& tube, const mode
   misfits_.resize(std::max<std::size_t>(1, max_intruders));
 }
 
+bool inPredictionSet(const MotionEstimate& e, MotionModel m, double weight_min) noexcept {
+  return !(e.weight[static_cast<std::size_t>(m)] < weight_min) || (!e.filtered && e.reports >= 2);
+}
+
+const MotionEstimate& memberTube(const MotionEstimate& e, TubeParams& tube, MotionEstimate& adjusted) noexcept {
+  if (e.filtered || !(e.acceleration_sigma_mps2 > 0.0)) return e;
+  adjusted = e;
+  const double departure = tube.sigma_scale * e.acceleration_sigma_mps2;
+  adjusted.acceleration_sigma_mps2 = 0.0;
+  tube.horizontal_acceleration_mps2 += departure;
+  tube.vertical_acceleration_mps2 += departure;
+  return adjusted;
+}
+
 void Planner::predict(std::span<const MotionEstimate> estimates) {
   count_ = 0;
   binding_prediction_ = 0;
@@ -110,26 +124,17 @@ void Planner::predict(std::span<const MotionEstimate> estimates) {
     // has a manoeuvre to offer (two reports), every model is a member of the set; on a straight flight the CT and CA
     // paths are the CV line and collapse into it (kSameModelPathM). The filter's probabilities are predictions
     // already (its switching is in them) and keep model_weight_min.
-    const bool every_model = !estimates[i].filtered && estimates[i].reports >= 2;
-    // What no model of the fit explains (its acceleration sigma, the residual over the window) is an acceleration
-    // departing from the model's: it is taken into the tube's deviation bound, a_h and a_v raised by k sigma_a with
-    // the velocity departure still bounded by dv_h and dv_v, rather than as an estimate error growing with s^2
-    // without bound (tens of kilometres at the horizon behind an intruder that reacts, which left no command clear).
-    const MotionEstimate* source = &estimates[i];
+    // (inPredictionSet.) What no model of the fit explains (its acceleration sigma, the residual over the window) is
+    // an acceleration departing from the model's: it is taken into the tube's deviation bound, a_h and a_v raised by
+    // k sigma_a with the velocity departure still bounded by dv_h and dv_v, rather than as an estimate error growing
+    // with s^2 without bound (tens of kilometres at the horizon behind an intruder that reacts, which left no command
+    // clear). (memberTube.)
     TubeParams tube = tube_;
-    const bool misfit = !source->filtered && source->acceleration_sigma_mps2 > 0.0;
-    if (misfit) {
-      misfits_[i] = *source;
-      const double departure = tube_.sigma_scale * source->acceleration_sigma_mps2;
-      misfits_[i].acceleration_sigma_mps2 = 0.0;
-      tube.horizontal_acceleration_mps2 += departure;
-      tube.vertical_acceleration_mps2 += departure;
-      source = &misfits_[i];
-    }
-    const MotionEstimate& e = *source;
+    const MotionEstimate& e = memberTube(estimates[i], tube, misfits_[i]);
+    const bool misfit = &e != &estimates[i];
     const std::size_t first = count_;
     for (std::size_t m = 0; m < kMotionModels; ++m) {
-      if (e.weight[m] < params_.model_weight_min && !every_model) continue;
+      if (!inPredictionSet(e, static_cast<MotionModel>(m), params_.model_weight_min)) continue;
       if (count_ == predictions_.size()) {
         detail::throwPrecondition("Planner::predict", "more than " + std::to_string(predictions_.size() / kMotionModels) +
                                                           " intruders");

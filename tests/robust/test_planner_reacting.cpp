@@ -138,7 +138,16 @@ TEST(PlannerTube, AMisfitRaisesTheDeviationBoundAndTheTubeStaysBounded) {
     if (e.acceleration_sigma_mps2 <= 0.0) continue;
     ++misfits;
     const double departure = tube.sigma_scale * e.acceleration_sigma_mps2;
+    // The rule the planner applies is the one others (the track log) call: inPredictionSet and memberTube.
+    TubeParams member_tube = tube;
+    MotionEstimate adjusted;
+    const MotionEstimate& member = memberTube(e, member_tube, adjusted);
+    ASSERT_NE(&member, &e);
     for (const IntruderPrediction& p : planner.predictions()) {
+      ASSERT_TRUE(inPredictionSet(e, p.model, PlannerParams{}.model_weight_min));
+      ASSERT_EQ(member_tube.horizontal_acceleration_mps2, p.tube_params.horizontal_acceleration_mps2);
+      ASSERT_EQ(member_tube.vertical_acceleration_mps2, p.tube_params.vertical_acceleration_mps2);
+      ASSERT_EQ(member.acceleration_sigma_mps2, p.estimate->acceleration_sigma_mps2);
       ASSERT_EQ(p.estimate->acceleration_sigma_mps2, 0.0);
       ASSERT_DOUBLE_EQ(p.tube_params.horizontal_acceleration_mps2, tube.horizontal_acceleration_mps2 + departure);
       ASSERT_DOUBLE_EQ(p.tube_params.vertical_acceleration_mps2, tube.vertical_acceleration_mps2 + departure);

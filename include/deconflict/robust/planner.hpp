@@ -61,6 +61,14 @@ struct PlanResult {
   double boundary_slope = 0.0;
 };
 
+/// The prediction set's rule (Planner::predict, docs/swarm.md section 8.2): model m of `e` is a member when its
+/// weight is not below `weight_min`, and always for the windowed fit (exact reports) with two reports or more.
+bool inPredictionSet(const MotionEstimate& e, MotionModel m, double weight_min) noexcept;
+/// The tube the members of `e` are predicted with, into `tube` (the strategy's on entry): for the windowed fit, its
+/// acceleration sigma (times sigma_scale) raises the deviation bound (a_h, a_v) and is taken out of `adjusted`, which
+/// is returned; otherwise `tube` and `e` as they are. No allocation.
+const MotionEstimate& memberTube(const MotionEstimate& e, TubeParams& tube, MotionEstimate& adjusted) noexcept;
+
 /// The predictions of one decision and the searches over them.
 class Planner {
  public:
