@@ -209,9 +209,8 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
     const std::size_t n = std::min(path.nodes(), b.path.nodes());
     for (std::size_t k = k0 + 1; k < n; ++k) {
       const std::size_t j = k - 1;
-      const Vec3 p0 = b.path.position(j) - path.position(j), v0 = ds * (b.path.velocity(j) - path.velocity(j));
-      const Vec3 p1 = b.path.position(k) - path.position(k), v1 = ds * (b.path.velocity(k) - path.velocity(k));
-      const Vec3 c2 = 3.0 * (p1 - p0) - 2.0 * v0 - v1, c3 = 2.0 * (p0 - p1) + v0 + v1;
+      const RelativeCubic rel = relativeCubic(path, b.path, j);
+      const Vec3 &p0 = rel.p0, &v0 = rel.v0, &p1 = rel.p1, &v1 = rel.v1, &c2 = rel.c2, &c3 = rel.c3;
       const double speed = (v0.norm() + 2.0 * c2.norm() + 3.0 * c3.norm()) / ds;  // bounds |ds/dt| on the interval
       const double tube_rate = std::max(b.tube[j].rate_mps, b.tube[k].rate_mps);
       double bound;
@@ -238,8 +237,8 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
       if (!(bound < std::min(m, kVolumeExactBelowM))) continue;
       const double s_j = static_cast<double>(j) * ds;
       const auto marginAt = [&](double x) noexcept {
-        const Vec3 sx = p0 + x * (v0 + x * (c2 + x * c3));
-        const Vec3 vx = (v0 + x * (2.0 * c2 + 3.0 * x * c3)) / ds;
+        const Vec3 sx = rel.position(x);
+        const Vec3 vx = rel.derivative(x) / ds;
         const double tube = tubeRadius(b.tube_params, *b.estimate, b.model, s_j + x * ds).r_m;
         return volumeMarginAt(Vec3::Zero(), Vec3::Zero(), sx, vx, tube);
       };
@@ -284,8 +283,8 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
       // is least at such an edge, on its inside, when the window is narrower than the scan above. The window's
       // edges are found by bisection between kVolumeWindowScan points and the margin taken just inside each.
       const auto inWindow = [&](double x) noexcept {
-        const Vec3 sx = p0 + x * (v0 + x * (c2 + x * c3));
-        const Vec3 vx = v0 + x * (2.0 * c2 + 3.0 * x * c3);
+        const Vec3 sx = rel.position(x);
+        const Vec3 vx = rel.derivative(x);
         const double sv = sx.x() * vx.x() + sx.y() * vx.y(), vv = vx.x() * vx.x() + vx.y() * vx.y();
         if (!(sv < 0.0)) return false;
         const double t = -sv / vv;

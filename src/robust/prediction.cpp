@@ -315,18 +315,16 @@ Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double 
       if (prev.g < 0.0 && cur.g > 0.0 &&
           std::min(prev.f, cur.f) + prev.g / prev.d * (s - s_prev) < std::min(best.value_m, cutoff_m)) {
         // Inside a node interval (s_from aside, which starts one) both paths are cubic Hermite curves, so their
-        // difference is one cubic in the fraction x of the interval: c0 + x (c1 + x (c2 + x c3)).
+        // difference is one cubic in the fraction x of the interval (its sign does not matter here).
         const std::size_t j = k - 1;
         const double h = ds;
         const double s_j = static_cast<double>(j) * ds;
-        const Vec3 p0 = own.position(j) - b.path.position(j), v0 = h * (own.velocity(j) - b.path.velocity(j));
-        const Vec3 p1 = own.position(k) - b.path.position(k), v1 = h * (own.velocity(k) - b.path.velocity(k));
-        const Vec3 c2 = 3.0 * (p1 - p0) - 2.0 * v0 - v1, c3 = 2.0 * (p0 - p1) + v0 + v1;
+        const RelativeCubic rel = relativeCubic(own, b.path, j);
         core::illinois(
             [&](double u) noexcept {
               const double x = (u - s_j) / h;
-              const Vec3 dp = p0 + x * (v0 + x * (c2 + x * c3));
-              const Vec3 dv = (v0 + x * (2.0 * c2 + 3.0 * x * c3)) / h;
+              const Vec3 dp = rel.position(x);
+              const Vec3 dv = rel.derivative(x) / h;
               const TubeRadius r = tubeRadius(b.tube_params, *b.estimate, b.model, u);
               const double d = dp.norm();
               const double f = d - r.r_m;

@@ -83,6 +83,28 @@ class SampledPath {
   std::size_t n_ = 0;
 };
 
+/// The position of `b` relative to `own` (b less own) on node interval [j, j + 1], where both paths are cubic
+/// Hermite curves: one cubic in the fraction x of the interval, with the node velocities scaled by ds. The same
+/// relative motion with `own` and `b` swapped is this one negated, exactly.
+struct RelativeCubic {
+  Vec3 p0, v0, p1, v1;  ///< the relative position and ds times the relative velocity at the interval's two nodes
+  Vec3 c2, c3;          ///< position(x) = p0 + x (v0 + x (c2 + x c3))
+  Vec3 position(double x) const noexcept { return p0 + x * (v0 + x * (c2 + x * c3)); }
+  /// d position / dx: ds times the relative velocity.
+  Vec3 derivative(double x) const noexcept { return v0 + x * (2.0 * c2 + 3.0 * x * c3); }
+};
+inline RelativeCubic relativeCubic(const SampledPath& own, const SampledPath& b, std::size_t j) noexcept {
+  const double ds = own.ds();
+  RelativeCubic c;
+  c.p0 = b.position(j) - own.position(j);
+  c.v0 = ds * (b.velocity(j) - own.velocity(j));
+  c.p1 = b.position(j + 1) - own.position(j + 1);
+  c.v1 = ds * (b.velocity(j + 1) - own.velocity(j + 1));
+  c.c2 = 3.0 * (c.p1 - c.p0) - 2.0 * c.v0 - c.v1;
+  c.c3 = 2.0 * (c.p0 - c.p1) + c.v0 + c.v1;
+  return c;
+}
+
 /// What depends only on the look-ahead of a node, shared by every prediction of a decision.
 struct NodeTables {
   std::vector<double> ca_position;     ///< tau^2 (x + expm1(-x)), x = s_k / tau: CA's displacement per unit a0
