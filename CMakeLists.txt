@@ -58,6 +58,10 @@ endif()
 # Warnings for the code of this repository only; never exported.
 add_library(deconflict_options INTERFACE)
 target_compile_options(deconflict_options INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${DECONFLICT_WERROR}>:-Werror>)
+# GCC 12 at -O2 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329) wherever the io and eval
+# code builds messages, keys and Markdown by concatenation; the one switch for it is here, not a pragma in each file.
+target_compile_options(deconflict_options INTERFACE
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_GREATER_EQUAL:$<CXX_COMPILER_VERSION>,12>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
 
 # One static library per layer, dependencies pointing down (docs/architecture.md):
 #   core <- model <- sim <- {robust, encounters} <- strategies <- eval <- io <- report <- apps

@@ -1,10 +1,4 @@
 // A scenario's traffic flown through the traffic engine, and its summary (include/deconflict/eval/traffic.hpp).
-// GCC 12 at -O2 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329); the pair ordering keys here are
-// string concatenation.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wrestrict"
-#endif
-
 #include <deconflict/eval/traffic.hpp>
 
 #include <deconflict/strategies/registry.hpp>

@@ -1,10 +1,4 @@
 // The swarm workloads (include/deconflict/eval/workloads.hpp).
-// GCC 12 at -O2 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329); the error messages and ids here are
-// string concatenation.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wrestrict"
-#endif
-
 #include <deconflict/eval/workloads.hpp>
 
 #include <deconflict/sim/random.hpp>

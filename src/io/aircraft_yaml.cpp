@@ -1,11 +1,5 @@
 // A scenario's `aircraft:` list and `traffic:` block (docs/swarm.md section 3): every aircraft equipped or scripted.
 // Each entry is checked as it is read, so an error names the line of the offending key.
-// GCC 12 at -O2 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329); the error messages here are
-// string concatenation.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wrestrict"
-#endif
-
 #include "yaml_reader.hpp"
 
 #include <deconflict/io/scenario.hpp>

@@ -4,11 +4,6 @@
 #include <deconflict/eval/paper.hpp>
 #include <deconflict/io/format.hpp>
 
-// GCC 12 at -O2 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329).
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wrestrict"
-#endif
-
 #include <array>
 #include <cctype>
 #include <cstdio>

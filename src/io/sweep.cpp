@@ -9,12 +9,6 @@
 #include <deconflict/io/world.hpp>
 #include <deconflict/strategies/registry.hpp>
 
-// GCC 12 at -O2 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329); the Markdown builder
-// below is all string concatenation.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wrestrict"
-#endif
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>

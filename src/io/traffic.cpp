@@ -1,10 +1,4 @@
 // The outputs of a traffic flight and the aircraft: file of a workload (include/deconflict/io/traffic.hpp).
-// GCC 12 at -O2 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329); the YAML and CSV builders here are
-// string concatenation.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wrestrict"
-#endif
-
 #include <deconflict/io/traffic.hpp>
 
 #include <deconflict/eval/sweep.hpp>

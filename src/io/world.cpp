@@ -5,12 +5,6 @@
 #include "detail.hpp"
 #include "sensing_fields.hpp"
 
-// GCC 12 at -O2 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329); the Markdown and YAML
-// builders here are string concatenation.
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
-#pragma GCC diagnostic ignored "-Wrestrict"
-#endif
-
 #include <cstdio>
 #include <stdexcept>
 #include <string>
