@@ -477,36 +477,45 @@ void arc(Vec3& p, Vec3& u, double a, double v_h, double v_z, double h) noexcept 
 
 }  // namespace
 
-// The lagged predictor's state: the heading as its horizontal unit vector, the bank, the elevation (the lag's state
-// with T_theta > 0), the speed; the trigonometry of the elevation kept with it.
-struct OwnshipPredictor::LaggedState {
-  Vec3 p;
-  Vec3 u;
-  double bank;
-  double theta;
-  double cos_theta;
-  double sin_theta;
-  double speed;
-  // Caches of one call: the bank limit for the smallest horizontal speed it was computed for, the tan of the last bank.
-  double bank_max_for = -1.0;
-  double bank_max = 0.0;
-  double tan_for = std::numeric_limits<double>::quiet_NaN();
-  double tan_bank = 0.0;
-};
-
 OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double t_sam_s, std::size_t nodes,
                                    std::size_t stride)
     : limits_(limits), t_sam_s_(t_sam_s), stride_(stride) {
-  (void)nodes;
   if (limits.t_phi_s > 0.0) {
     lag_mid_[0] = std::exp(-0.25 * t_sam_s / limits.t_phi_s);
     lag_mid_[1] = std::exp(-0.75 * t_sam_s / limits.t_phi_s);
     lag_end_ = std::exp(-t_sam_s / limits.t_phi_s);
   }
+  if (!(limits.t_phi_s > 0.0 || limits.t_theta_s > 0.0)) return;
+  const std::size_t samples = nodes > 0 ? (nodes - 1) * stride : 0;
+  for (Prefix& p : prefix_) p.samples.resize(samples);
+  // The lag's linear response (laggedSample with tan, atan, sin and cos to first order, the arc's length to second),
+  // carried as the coefficients of r0 and y0. Per sample: the bank command q r (r the heading error at the start,
+  // q = V_h / (g t)), each half-sample's bank q (r + (y - r) L_j) turns by a = (h / t) (r + (y - r) L_j) and moves
+  // V_h h (a / 2 - r) across and V_h h (1 - r^2 / 2 + a r / 2 - a^2 / 6) along; then y = r + (y - r) L_end.
+  tail_.resize(samples + 1);
+  const double t = t_sam_s, h = 0.5 * t;
+  double r[2] = {1.0, 0.0}, y[2] = {0.0, 1.0}, x[2] = {0.0, 0.0};
+  double q_rr = 0.0, q_ry = 0.0, q_yy = 0.0;
+  tail_[0] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  for (std::size_t k = 1; k <= samples; ++k) {
+    const double rs[2] = {r[0], r[1]};
+    for (int j = 0; j < 2; ++j) {
+      double a[2];
+      for (int i = 0; i < 2; ++i) a[i] = (h / t) * (rs[i] + (y[i] - rs[i]) * lag_mid_[j]);
+      for (int i = 0; i < 2; ++i) x[i] += h * (0.5 * a[i] - r[i]);
+      // The quadratic form r^2 / 2 - a r / 2 + a^2 / 6 in (r0, y0).
+      q_rr += h * (0.5 * r[0] * r[0] - 0.5 * a[0] * r[0] + a[0] * a[0] / 6.0);
+      q_ry += h * (r[0] * r[1] - 0.5 * (a[0] * r[1] + a[1] * r[0]) + a[0] * a[1] / 3.0);
+      q_yy += h * (0.5 * r[1] * r[1] - 0.5 * a[1] * r[1] + a[1] * a[1] / 6.0);
+      for (int i = 0; i < 2; ++i) r[i] -= a[i];
+    }
+    for (int i = 0; i < 2; ++i) y[i] = rs[i] + (y[i] - rs[i]) * lag_end_;
+    tail_[k] = {r[0], r[1], x[0], x[1], q_rr, q_ry, q_yy};
+  }
 }
 
 Vec3 OwnshipPredictor::laggedSample(LaggedState& x, double& remaining_rad, double theta_c, double cos_theta_c,
-                                    double speed_c) const noexcept {
+                                    double speed_c, double* flown) const noexcept {
   // The commands of model::FixedWing::setCommand, as in step().
   const model::FixedWingLimits& lim = limits_;
   const double t = t_sam_s_;
@@ -551,6 +560,7 @@ Vec3 OwnshipPredictor::laggedSample(LaggedState& x, double& remaining_rad, doubl
     const double a = kGravity * x.tan_bank / vh * h;
     arc(x.p, x.u, a, vh, speed * sin_theta, h);
     remaining_rad -= a;
+    if (flown != nullptr) flown[j] = a;
   }
   x.bank = lim.t_phi_s > 0.0 ? bank_c + (x.bank - bank_c) * lag_end_ : bank_c;
   if (!steady) {
@@ -651,18 +661,11 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
     out.position(i / stride_) = p;
     out.velocity(i / stride_) = v;
   };
-  std::size_t i = 1;
   if (lim.t_phi_s > 0.0 || lim.t_theta_s > 0.0) {
-    // Lagged responses: the general model a sample at a time (laggedSample), the remaining turn carried.
-    LaggedState x = laggedStateOf(s);
-    double remaining = wrapAngle(c.heading_rad - s.heading_rad);
-    const double cos_theta_c = std::cos(theta_c);
-    for (; i <= samples; ++i) {
-      const Vec3 v_end = laggedSample(x, remaining, theta_c, cos_theta_c, speed_c);
-      emit(i, x.p, v_end);
-    }
+    laggedHold(start, c, nodes, out);
     return;
   }
+  std::size_t i = 1;
   const double g_tan_bank_max = kGravity * std::tan(lim.bank_max_rad);
   // While the elevation or the speed is still moving: a sample at a time (idealSample).
   Vec3 v = s.velocity_mps;
@@ -704,6 +707,96 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
   for (std::size_t j = (i + stride_ - 1) / stride_; j < nodes; ++j) {
     out.position(j) = p + v * (static_cast<double>(j * stride_ - (i - 1)) * t);
     out.velocity(j) = v;
+  }
+}
+
+namespace {
+bool sameStart(const OwnshipKinematics& a, const OwnshipKinematics& b) noexcept {
+  return a.position_m == b.position_m && a.speed_mps == b.speed_mps && a.heading_rad == b.heading_rad &&
+         a.elevation_rad == b.elevation_rad && a.bank_rad == b.bank_rad && a.velocity_mps == b.velocity_mps;
+}
+}  // namespace
+
+void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldCommand& c, std::size_t nodes,
+                                  SampledPath& out) const noexcept {
+  // The general model a sample at a time (laggedSample), the remaining turn carried, in three phases: the samples
+  // turning at the rate limit (from the prefix cache, bit for bit what laggedSample flies), the samples stepped,
+  // and the tail once the heading error and the bank are small (the lag's linear response, tail_).
+  const model::FixedWingLimits& lim = limits_;
+  const double t = t_sam_s_;
+  const double theta_c = std::clamp(c.elevation_rad, -lim.dive_max_rad, lim.climb_max_rad);
+  const double speed_c = std::clamp(c.speed_mps, lim.speed_min_mps, lim.speed_max_mps);
+  const double cos_theta_c = std::cos(theta_c);
+  const std::size_t samples = (nodes - 1) * stride_;
+  auto emit = [&](std::size_t i, const Vec3& p, const Vec3& v) {
+    if (i % stride_ != 0) return;
+    out.position(i / stride_) = p;
+    out.velocity(i / stride_) = v;
+  };
+  LaggedState x = laggedStateOf(start);
+  double remaining = wrapAngle(c.heading_rad - start.heading_rad);
+  std::size_t i = 1;
+  // 1. At the rate limit: laggedSample depends on the remaining turn only through its clipped rate, so while that is
+  // at the limit every held heading this way flies the same samples.
+  const double rate = lim.turn_rate_max_rad_s;
+  const double turn0 = std::clamp(remaining / t, -rate, rate);
+  if ((turn0 == rate || turn0 == -rate) && samples <= prefix_[0].samples.size()) {
+    Prefix& pre = prefix_[turn0 > 0.0 ? 1 : 0];
+    if (!(sameStart(pre.start, start) && pre.theta_c == theta_c && pre.speed_c == speed_c && pre.turn == turn0)) {
+      pre.start = start;
+      pre.theta_c = theta_c;
+      pre.speed_c = speed_c;
+      pre.turn = turn0;
+      pre.count = 0;
+    }
+    for (; i <= samples && std::clamp(remaining / t, -rate, rate) == turn0; ++i) {
+      PrefixSample& ps = pre.samples[i - 1];
+      if (i > pre.count) {  // flown here for the first time
+        ps.v_end = laggedSample(x, remaining, theta_c, cos_theta_c, speed_c, ps.flown);
+        ps.x = x;
+        pre.count = i;
+      } else {
+        x = ps.x;
+        remaining -= ps.flown[0];
+        remaining -= ps.flown[1];
+      }
+      emit(i, x.p, ps.v_end);
+    }
+  }
+  // 2. Stepped until the tail's linear response holds: the elevation and speed at their commands, the heading error
+  // and the bank (and their counterparts q r and y = bank / q) within kLaggedTailRad.
+  const double v_h = speed_c * cos_theta_c;
+  const double q = v_h / (kGravity * t);
+  const double r_scale = std::max(1.0, q), b_scale = std::max(1.0, 1.0 / q);
+  const bool tail = samples < tail_.size() && v_h > 0.0;
+  for (; i <= samples; ++i) {
+    if (tail && x.speed == speed_c && x.theta == theta_c && std::abs(remaining) * r_scale <= kLaggedTailRad &&
+        std::abs(x.bank) * b_scale <= kLaggedTailRad) {
+      break;
+    }
+    const Vec3 v_end = laggedSample(x, remaining, theta_c, cos_theta_c, speed_c);
+    emit(i, x.p, v_end);
+  }
+  if (i > samples) return;
+  // 3. The tail from sample i - 1, in the frame of the target heading: u_T = u turned by r0, n_T = u_T turned left.
+  const double r0 = remaining, y0 = x.bank / q;
+  const double r2 = r0 * r0;
+  const double cos_r0 = 1.0 - r2 * (0.5 - r2 / 24.0), sin_r0 = r0 * (1.0 - r2 / 6.0);  // exact to round-off here
+  const Vec3 u_t(cos_r0 * x.u.x() - sin_r0 * x.u.y(), sin_r0 * x.u.x() + cos_r0 * x.u.y(), 0.0);
+  const Vec3 n_t(-u_t.y(), u_t.x(), 0.0);
+  const double v_z = x.speed * x.sin_theta;
+  const std::size_t first = i - 1;
+  for (std::size_t j = (i + stride_ - 1) / stride_; j < nodes; ++j) {
+    const std::size_t k = j * stride_ - first;
+    const TailRow& row = tail_[k];
+    const double dt = static_cast<double>(k) * t;
+    const double along = dt - (row.q_rr * r2 + row.q_ry * r0 * y0 + row.q_yy * y0 * y0);
+    const double across = row.x_r * r0 + row.x_y * y0;
+    const double r = row.r_r * r0 + row.r_y * y0;
+    out.position(j) = x.p + v_h * (along * u_t + across * n_t) + Vec3(0.0, 0.0, v_z * dt);
+    // The heading error r is within kLaggedTailRad: cos and sin by their series to round-off.
+    const double cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r / 6.0);
+    out.velocity(j) = v_h * (cos_r * u_t - sin_r * n_t) + Vec3(0.0, 0.0, v_z);
   }
 }
 

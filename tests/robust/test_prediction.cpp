@@ -215,6 +215,110 @@ TEST(OwnshipPredictor, LaggedHoldMatchesTheGeneralStep) {
   EXPECT_LT(worst, 1e-6);
 }
 
+// A predictor built for fewer nodes than a path has flies that path a sample at a time throughout (no prefix cache,
+// no closed-form tail): the reference for the two tests below, the lagged hold as it was before either.
+OwnshipPredictor steppedReference(const model::FixedWingLimits& limits, double t_sam_s, std::size_t stride) {
+  return OwnshipPredictor(limits, t_sam_s, 1, stride);
+}
+
+// The lagged hold's closed-form tail (the lag's linear response once the heading error and the bank are below
+// kLaggedTailRad) against the same hold flown a sample at a time, over seeded states: bank and elevation lags, sample
+// times and strides, speeds, banks, winds, turns large, small, near zero and none, elevation and speed changes.
+TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst_p = 0.0, worst_v = 0.0;
+  int checked = 0, differing = 0;
+  struct Case {
+    double t_phi, t_theta, t_sam;
+    std::size_t stride;
+  };
+  for (const Case& cs : {Case{0.5, 0.0, 1.0, 1}, Case{0.2, 0.0, 1.0, 1}, Case{1.5, 0.0, 1.0, 1}, Case{0.5, 0.4, 1.0, 1},
+                         Case{0.0, 0.4, 1.0, 1}, Case{0.5, 0.0, 0.5, 2}, Case{1.0, 0.3, 0.25, 4}}) {
+    model::FixedWingLimits limits;
+    limits.t_phi_s = cs.t_phi;
+    limits.t_theta_s = cs.t_theta;
+    const std::size_t nodes = 61;
+    OwnshipPredictor fast(limits, cs.t_sam, nodes, cs.stride);
+    const OwnshipPredictor reference = steppedReference(limits, cs.t_sam, cs.stride);
+    const double ds = cs.t_sam * static_cast<double>(cs.stride);
+    for (int trial = 0; trial < 600; ++trial) {
+      const Vec3 v0 = velocityFrom(limits.speed_min_mps + (limits.speed_max_mps - limits.speed_min_mps) * 0.5 * (u(rng) + 1.0),
+                                   kPi * u(rng), degToRad(5.0) * u(rng));
+      const double bank0 = trial % 5 == 0 ? 0.0 : degToRad(40.0) * u(rng);
+      double turn = 0.0;
+      switch (trial % 6) {
+        case 0: turn = kPi * u(rng); break;
+        case 1: turn = degToRad(2.0) * u(rng); break;
+        case 2: turn = 1e-6 * u(rng); break;
+        case 3: turn = 0.0; break;
+        case 4: turn = limits.turn_rate_max_rad_s * cs.t_sam * (1.0 + 1e-9 * u(rng)); break;  // at the limit's edge
+        default: turn = degToRad(30.0) * u(rng); break;
+      }
+      const bool level = trial % 3 != 0;
+      const HoldCommand c{headingOf(v0) + turn, level ? elevationOf(v0) : degToRad(20.0) * u(rng),
+                          trial % 4 == 0 ? v0.norm() + 15.0 * u(rng) : v0.norm()};
+      const OwnshipKinematics s = kinematicsOf(Vec3(1000.0 * u(rng), 1000.0 * u(rng), 50.0 * u(rng)), v0, bank0);
+      const Vec3 wind = trial % 2 == 0 ? Vec3(15.0 * u(rng), 15.0 * u(rng), 0.0) : Vec3(Vec3::Zero());
+      fast.setWind(wind);
+      SampledPath got(nodes, ds), want(nodes, ds);
+      fast.hold(s, c, nodes, got);
+      OwnshipPredictor windy = reference;
+      windy.setWind(wind);
+      windy.hold(s, c, nodes, want);
+      bool differs = false;
+      for (std::size_t k = 0; k < nodes; ++k) {
+        const double dp = (got.position(k) - want.position(k)).norm(), dv = (got.velocity(k) - want.velocity(k)).norm();
+        worst_p = std::max(worst_p, dp);
+        worst_v = std::max(worst_v, dv);
+        differs = differs || dp > 0.0 || dv > 0.0;
+        ++checked;
+      }
+      if (differs) ++differing;
+    }
+  }
+  EXPECT_EQ(checked, 7 * 600 * 61);
+  // The tail was taken (its round-off differs from the stepped one) in most holds.
+  EXPECT_GT(differing, 7 * 600 / 2);
+  // Measured: 1.7e-8 m and 5.8e-9 m/s (the cubic terms of tan and atan that the linear response leaves out).
+  EXPECT_LT(worst_p, 1e-7) << "worst position " << worst_p;
+  EXPECT_LT(worst_v, 1e-8) << "worst velocity " << worst_v;
+}
+
+// The turn at the rate limit is flown once per start, elevation, speed and side, and replayed for every held
+// heading beyond it: bit for bit the path a fresh predictor flies, whatever the order of the commands.
+TEST(OwnshipPredictor, LaggedPrefixCacheKeepsTheBytes) {
+  std::mt19937_64 rng(32);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  model::FixedWingLimits limits;
+  limits.t_phi_s = 0.5;
+  limits.t_theta_s = 0.2;
+  OwnshipPredictor warm(limits, 1.0, 61, 1);
+  int checked = 0, replayed = 0;
+  for (int start = 0; start < 100; ++start) {
+    const Vec3 v0 = velocityFrom(45.0 + 10.0 * u(rng), kPi * u(rng), degToRad(3.0) * u(rng));
+    const OwnshipKinematics s = kinematicsOf(Vec3(100.0 * u(rng), 100.0 * u(rng), 0.0), v0, degToRad(30.0) * u(rng));
+    // A search's sequence: headings either way, small and large, some repeated, elevations and speeds interleaved.
+    for (int n = 0; n < 40; ++n) {
+      const double turn = n % 7 == 0 ? 0.0 : kPi * u(rng);
+      const HoldCommand c{headingOf(v0) + turn, n % 5 == 0 ? degToRad(10.0) * u(rng) : elevationOf(v0),
+                          n % 9 == 0 ? v0.norm() + 5.0 : v0.norm()};
+      SampledPath got(61, 1.0), want(61, 1.0);
+      warm.hold(s, c, 61, got);
+      const OwnshipPredictor cold(limits, 1.0, 61, 1);
+      cold.hold(s, c, 61, want);
+      for (std::size_t k = 0; k < 61; ++k) {
+        ASSERT_EQ(got.position(k), want.position(k)) << "start " << start << " command " << n << " node " << k;
+        ASSERT_EQ(got.velocity(k), want.velocity(k)) << "start " << start << " command " << n << " node " << k;
+      }
+      ++checked;
+      if (std::abs(turn) > 2.0 * limits.turn_rate_max_rad_s) ++replayed;
+    }
+  }
+  EXPECT_EQ(checked, 4000);
+  EXPECT_GT(replayed, 2000);
+}
+
 // The lagged predictor against model::FixedWing with the same lags (RK4 at 10 ms).
 TEST(OwnshipPredictor, LaggedHoldMatchesTheFixedWingModel) {
   model::FixedWingLimits limits;

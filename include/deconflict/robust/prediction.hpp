@@ -205,13 +205,62 @@ class OwnshipPredictor {
 
   const model::FixedWingLimits& limits() const noexcept { return limits_; }
 
+  /// A lagged hold's path closes on its heading geometrically; once its heading error and bank are below
+  /// kLaggedTailRad (and the elevation and speed have reached their commands) the rest is the lag's linear response
+  /// in closed form (to second order along the track). Over thousands of seeded states it lies within 1e-7 m and
+  /// 1e-8 m/s of the sample-at-a-time path (OwnshipPredictor.LaggedTailMatchesTheSteppedPath). A lagged path of more
+  /// nodes than the constructor's is flown a sample at a time throughout.
+  static constexpr double kLaggedTailRad = 1e-3;
+
  private:
-  struct LaggedState;
+  // The lagged predictor's state: the heading as its horizontal unit vector, the bank, the elevation (the lag's
+  // state with T_theta > 0), the speed; the trigonometry of the elevation kept with it.
+  struct LaggedState {
+    Vec3 p;
+    Vec3 u;
+    double bank;
+    double theta;
+    double cos_theta;
+    double sin_theta;
+    double speed;
+    // Caches of one call: the bank limit for the smallest horizontal speed it was computed for, the tan of the last
+    // bank.
+    double bank_max_for = -1.0;
+    double bank_max = 0.0;
+    double tan_for = std::numeric_limits<double>::quiet_NaN();
+    double tan_bank = 0.0;
+  };
   static LaggedState laggedStateOf(const OwnshipKinematics& k) noexcept;
   // One sample of the lagged model towards a turn of `remaining_rad` (reduced by the turn flown), an elevation and
-  // a speed command; returns the velocity at its end.
-  Vec3 laggedSample(LaggedState& x, double& remaining_rad, double theta_c, double cos_theta_c,
-                    double speed_c) const noexcept;
+  // a speed command; returns the velocity at its end. `flown`, when given, receives the two half-samples' turns.
+  Vec3 laggedSample(LaggedState& x, double& remaining_rad, double theta_c, double cos_theta_c, double speed_c,
+                    double* flown = nullptr) const noexcept;
+  // The lagged hold: the cached turn at the limit (prefix_), the samples stepped, the tail in closed form.
+  void laggedHold(const OwnshipKinematics& start, const HoldCommand& c, std::size_t nodes, SampledPath& out) const noexcept;
+
+  // The lag's linear response, per sample k after the tail begins at heading error r0 and bank b0 (y0 = b0 / q,
+  // q = V_h / (g t_sam)): the heading error r_k = r_r r0 + r_y y0, the distance across the target heading
+  // V_h (x_r r0 + x_y y0) and along it V_h (k t_sam - q_rr r0^2 - q_ry r0 y0 - q_yy y0^2).
+  struct TailRow {
+    double r_r, r_y, x_r, x_y, q_rr, q_ry, q_yy;
+  };
+  std::vector<TailRow> tail_;  // k = 0 .. (nodes - 1) * stride
+
+  // The samples turning at the rate limit from one start, towards one elevation and speed, one way: the same for
+  // every held heading that far away (the turn command is clipped at the limit), so the heading searches fly them
+  // once. A cache of one call sequence: a predictor is used by one thread.
+  struct PrefixSample {
+    LaggedState x;       // after the sample
+    double flown[2];     // its half-samples' turns (the remaining turn is reduced by them in turn)
+    Vec3 v_end;
+  };
+  struct Prefix {
+    OwnshipKinematics start;
+    double theta_c = 0.0, speed_c = 0.0, turn = 0.0;  // turn: the clipped turn rate, +-rate limit
+    std::size_t count = 0;                            // valid samples
+    std::vector<PrefixSample> samples;                // preallocated to (nodes - 1) * stride
+  };
+  mutable Prefix prefix_[2];  // turning right, left
 
   model::FixedWingLimits limits_;
   double t_sam_s_ = 1.0;
