@@ -729,9 +729,13 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   const double cos_theta_c = std::cos(theta_c);
   const std::size_t samples = (nodes - 1) * stride_;
   auto emit = [&](std::size_t i, const Vec3& p, const Vec3& v) {
-    if (i % stride_ != 0) return;
-    out.position(i / stride_) = p;
-    out.velocity(i / stride_) = v;
+    if (stride_ == 1) {
+      out.position(i) = p;
+      out.velocity(i) = v;
+    } else if (i % stride_ == 0) {
+      out.position(i / stride_) = p;
+      out.velocity(i / stride_) = v;
+    }
   };
   LaggedState x = laggedStateOf(start);
   double remaining = wrapAngle(c.heading_rad - start.heading_rad);
@@ -781,22 +785,28 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   // 3. The tail from sample i - 1, in the frame of the target heading: u_T = u turned by r0, n_T = u_T turned left.
   const double r0 = remaining, y0 = x.bank / q;
   const double r2 = r0 * r0;
-  const double cos_r0 = 1.0 - r2 * (0.5 - r2 / 24.0), sin_r0 = r0 * (1.0 - r2 / 6.0);  // exact to round-off here
-  const Vec3 u_t(cos_r0 * x.u.x() - sin_r0 * x.u.y(), sin_r0 * x.u.x() + cos_r0 * x.u.y(), 0.0);
-  const Vec3 n_t(-u_t.y(), u_t.x(), 0.0);
+  const double cos_r0 = 1.0 - r2 * (0.5 - r2 * (1.0 / 24.0)), sin_r0 = r0 * (1.0 - r2 * (1.0 / 6.0));  // to round-off here
+  // The target heading's unit vector and its left normal, times V_h.
+  const double ux = v_h * (cos_r0 * x.u.x() - sin_r0 * x.u.y()), uy = v_h * (sin_r0 * x.u.x() + cos_r0 * x.u.y());
   const double v_z = x.speed * x.sin_theta;
+  const double ry = r0 * y0, y2 = y0 * y0;
+  const double px = x.p.x(), py = x.p.y(), pz = x.p.z();
   const std::size_t first = i - 1;
+  // Locals and raw pointers: the stores cannot then be taken to alias the state or the tables' addresses.
+  Vec3* const pos = out.positions().data();
+  Vec3* const vel = out.velocities().data();
+  const TailRow* const rows = tail_.data();
   for (std::size_t j = (i + stride_ - 1) / stride_; j < nodes; ++j) {
     const std::size_t k = j * stride_ - first;
-    const TailRow& row = tail_[k];
+    const TailRow& row = rows[k];
     const double dt = static_cast<double>(k) * t;
-    const double along = dt - (row.q_rr * r2 + row.q_ry * r0 * y0 + row.q_yy * y0 * y0);
+    const double along = dt - (row.q_rr * r2 + row.q_ry * ry + row.q_yy * y2);
     const double across = row.x_r * r0 + row.x_y * y0;
     const double r = row.r_r * r0 + row.r_y * y0;
-    out.position(j) = x.p + v_h * (along * u_t + across * n_t) + Vec3(0.0, 0.0, v_z * dt);
+    pos[j] = Vec3(px + (along * ux - across * uy), py + (along * uy + across * ux), pz + v_z * dt);
     // The heading error r is within kLaggedTailRad: cos and sin by their series to round-off.
-    const double cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r / 6.0);
-    out.velocity(j) = v_h * (cos_r * u_t - sin_r * n_t) + Vec3(0.0, 0.0, v_z);
+    const double cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r * (1.0 / 6.0));
+    vel[j] = Vec3(cos_r * ux + sin_r * uy, cos_r * uy - sin_r * ux, v_z);
   }
 }
 
