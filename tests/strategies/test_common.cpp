@@ -111,10 +111,12 @@ TEST(EveryStrategy, PlannedPositionIsThePlannedSamplesPositionBitForBit) {
   EXPECT_EQ(checked, static_cast<int>(strategyNames().size()) * 60 * 4);
 }
 
-void expectNoAllocation(const char* name, const core::WellClearVolume& volume = core::WellClearVolume::sphere(556.0)) {
+void expectNoAllocation(const char* name, const core::WellClearVolume& volume = core::WellClearVolume::sphere(556.0),
+                        double t_phi_s = 0.0) {
   {
     StrategyContext c = testing::context(Vec3::Zero(), Vec3(51.5, 0, 0), 3);
     c.well_clear = volume;
+    c.limits.t_phi_s = t_phi_s;
     auto s = makeStrategy(name, c);
     const std::vector<core::IntruderState> b{{Vec3(3000, 100, 0), Vec3(-51.5, 0, 0)},
                                              {Vec3(2000, -1500, 0), Vec3(0, 51.5, 0)},
@@ -142,6 +144,11 @@ TEST(EveryBaseline, DecideDoesNotAllocateAgainstACylinderOrDo365) {
 TEST(EveryStrategy, EsDecideDoesNotAllocate) { expectNoAllocation("es"); }
 
 TEST(EveryStrategy, EsRobustDecideDoesNotAllocate) { expectNoAllocation("es-robust"); }
+
+// A lagged airframe: the ownship predictor's prefix cache and closed-form tail are sized when it is built.
+TEST(EveryStrategy, EsRobustDecideWithALaggedBankDoesNotAllocate) {
+  expectNoAllocation("es-robust", core::WellClearVolume::sphere(556.0), 0.5);
+}
 
 // The bands of run --bands, computed at every decision (sim::BandsObserver): every dimension, both manoeuvres, with
 // three intruders in conflict at every level, without a heap allocation once built.
