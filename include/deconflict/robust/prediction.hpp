@@ -175,7 +175,9 @@ struct OwnshipKinematics {
 };
 
 /// The ownship flown in the head with the fixed-wing model's rules (model::FixedWing::setCommand, ideal or lagged
-/// response), one command per t_sam.
+/// response), one command per t_sam. With a lagged response hold() keeps the turn at the rate limit of its last
+/// start (a cache sized when the predictor is built): the paths are the same whatever the order of the calls, but
+/// one predictor serves one thread at a time.
 class OwnshipPredictor {
  public:
   OwnshipPredictor() = default;
