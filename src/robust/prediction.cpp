@@ -374,6 +374,17 @@ ArcState arcStateOf(const OwnshipKinematics& k) noexcept {
           .cos_theta = std::cos(k.elevation_rad)};
 }
 
+// Sample i of a held path ends at node i / stride when it is a multiple of the stride (stride 1 without a modulo).
+void emitSample(SampledPath& out, std::size_t stride, std::size_t i, const Vec3& p, const Vec3& v) noexcept {
+  if (stride == 1) {
+    out.position(i) = p;
+    out.velocity(i) = v;
+  } else if (i % stride == 0) {
+    out.position(i / stride) = p;
+    out.velocity(i / stride) = v;
+  }
+}
+
 // `target` when within `max_step` of `from` (exactly: the hold's steady phase starts on equality), else a step towards.
 double approach(double from, double target, double max_step) noexcept {
   if (std::abs(target - from) <= max_step) return target;
@@ -655,12 +666,7 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
   const double speed_c = std::clamp(c.speed_mps, lim.speed_min_mps, lim.speed_max_mps);
   const double t = t_sam_s_;
   const std::size_t samples = (nodes - 1) * stride_;
-  // Sample i ends at node i / stride when it is a multiple of the stride.
-  auto emit = [&](std::size_t i, const Vec3& p, const Vec3& v) {
-    if (i % stride_ != 0) return;
-    out.position(i / stride_) = p;
-    out.velocity(i / stride_) = v;
-  };
+  auto emit = [&](std::size_t i, const Vec3& p, const Vec3& v) { emitSample(out, stride_, i, p, v); };
   if (lim.t_phi_s > 0.0 || lim.t_theta_s > 0.0) {
     laggedHold(start, c, nodes, out);
     return;
@@ -728,15 +734,7 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   const double speed_c = std::clamp(c.speed_mps, lim.speed_min_mps, lim.speed_max_mps);
   const double cos_theta_c = std::cos(theta_c);
   const std::size_t samples = (nodes - 1) * stride_;
-  auto emit = [&](std::size_t i, const Vec3& p, const Vec3& v) {
-    if (stride_ == 1) {
-      out.position(i) = p;
-      out.velocity(i) = v;
-    } else if (i % stride_ == 0) {
-      out.position(i / stride_) = p;
-      out.velocity(i / stride_) = v;
-    }
-  };
+  auto emit = [&](std::size_t i, const Vec3& p, const Vec3& v) { emitSample(out, stride_, i, p, v); };
   LaggedState x = laggedStateOf(start);
   double remaining = wrapAngle(c.heading_rad - start.heading_rad);
   std::size_t i = 1;
