@@ -2,6 +2,8 @@
 // along it, and the edges as the test's own boundary (a scan, then bisection of each change).
 #include <deconflict/core/bands.hpp>
 
+#include "root_scan.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -125,16 +127,13 @@ void speedTangencies(double sx, double sy, double vx, double vy, double ex, doub
   quadraticRoots(se * se - r2, -2.0 * s0 * se + 2.0 * r2 * (vx * ex + vy * ey), s0 * s0 - r2 * (vx * vx + vy * vy), add);
 }
 
-// Whether a dimension's instantaneous edges have a closed form for every volume of the params: the do365 HMD test
-// with hmd_m > dmod_m adds the vanishing of the tau_mod set alone (a quartic in the track or the speed), the sphere's
-// cone in the track is a quartic in the angle too, and DO-365's time to co-altitude on the altitude's two-piece path
-// is left to the scan.
+// Whether a dimension's instantaneous edges have a closed form for every volume of the params: all but DO-365's time
+// to co-altitude on the altitude's two-piece path, which is left to the scan. (The quartics, the sphere's cone in the
+// track and the vanishing of the tau_mod set alone when hmd_m > dmod_m, are solved by internal::trigQuadraticRoots
+// and internal::polynomialRootsIn.)
 bool hasClosedForm(const BandsParams& p, BandDimension dim) noexcept {
   for (int k = 0; k <= p.level_count; ++k) {
     const WellClearVolume& w = k < p.level_count ? p.levels[static_cast<std::size_t>(k)].volume : p.recovery_volume;
-    const bool horizontal_dim = dim == BandDimension::kHorizontalDirection || dim == BandDimension::kHorizontalSpeed;
-    if (w.kind == VolumeKind::kDo365 && w.hmd_m > w.dmod_m && horizontal_dim) return false;
-    if (w.kind == VolumeKind::kSphere && dim == BandDimension::kHorizontalDirection) return false;
     if (w.kind == VolumeKind::kDo365 && w.tcoa_s > 0.0 && dim == BandDimension::kAltitude) return false;
   }
   return true;
@@ -144,7 +143,7 @@ bool hasClosedForm(const BandsParams& p, BandDimension dim) noexcept {
 // change of `dim`; `vertical_rate` is the rate an altitude is flown to.
 template <typename Add>
 void closedFormEdges(BandDimension dim, const WellClearVolume& w, const OwnshipState& own, const IntruderState& b,
-                     double horizon, double vertical_rate, Add&& add) {
+                     double horizon, double vertical_rate, const std::array<double, 2>& range, Add&& add) {
   const Vec3 s = b.position_m - own.position_m;
   const Vec3& v0 = own.velocity_mps;
   const Vec3 vrel = b.velocity_mps - v0;
@@ -176,10 +175,27 @@ void closedFormEdges(BandDimension dim, const WellClearVolume& w, const OwnshipS
         // The 3-D interval's tangency (the speed only: in the track a quartic, left to the scan, which these values
         // seed), its entry at H, no relative motion.
         const double wz = vrel.z(), kk = s.squaredNorm() - w.radius_m * w.radius_m;
+        const double p0 = sx * vbx + sy * vby + sz * wz;
         if (kk > 0.0 && dim == BandDimension::kHorizontalSpeed) {
-          const double p0 = sx * vbx + sy * vby + sz * wz, qe = sx * e.x() + sy * e.y();
+          const double qe = sx * e.x() + sy * e.y();
           quadraticRoots(qe * qe - kk, -2.0 * p0 * qe + 2.0 * kk * (vbx * e.x() + vby * e.y()),
                          p0 * p0 - kk * (vbx * vbx + vby * vby + wz * wz), add);
+        }
+        if (kk > 0.0 && dim == BandDimension::kHorizontalDirection) {
+          // The same tangency in the track: s . w = p0 - g (s_x cos + s_y sin) and |w|^2 = |v_b,h|^2 + g^2 + w_z^2
+          // - 2 g (v_b,x cos + v_b,y sin), so (s . w)^2 - |w|^2 (|s|^2 - R^2) is a trigonometric quadratic.
+          // Its roots refined on the same function as R^2 |w|^2 - |s x w|^2 in long double: no cancellation between
+          // two terms of size (|s| |w|)^2, so a root next to a double one (a sliver of a band) is held to ~1e-11 rad.
+          const internal::TrigQuadratic ww{vbx * vbx + vby * vby + g * g + wz * wz, -2.0 * g * vbx, -2.0 * g * vby, 0.0, 0.0};
+          const long double r2 = static_cast<long double>(w.radius_m) * w.radius_m;
+          const auto exact = [&](double theta) {
+            const long double wx = vbx - static_cast<long double>(g) * std::cos(static_cast<long double>(theta));
+            const long double wy = vby - static_cast<long double>(g) * std::sin(static_cast<long double>(theta));
+            const long double wzl = wz, sxl = sx, syl = sy, szl = sz;
+            const long double cx = syl * wzl - szl * wy, cy = szl * wx - sxl * wzl, cz = sxl * wy - syl * wx;
+            return static_cast<double>(r2 * (wx * wx + wy * wy + wzl * wzl) - (cx * cx + cy * cy + cz * cz));
+          };
+          internal::trigQuadraticRoots(internal::squareOfTrigLinear(p0, -g * sx, -g * sy) + (-kk) * ww, exact, add);
         }
         if (finite_horizon) onConic(rangeAt(sx, sy, horizon, w.radius_m * w.radius_m - (sz + wz * horizon) * (sz + wz * horizon)));
         onConic({1.0, 0.0, 0.0, wz * wz - kMinRelativeSpeedSq});
@@ -203,6 +219,45 @@ void closedFormEdges(BandDimension dim, const WellClearVolume& w, const OwnshipS
         }
       }
       if (w.kind == VolumeKind::kDo365 && w.tthr_s > 0.0) onConic({0.0, w.tthr_s * sx, w.tthr_s * sy, sx * sx + sy * sy - radius * radius});
+      if (w.kind == VolumeKind::kDo365 && w.hmd_m > w.dmod_m && w.tthr_s > 0.0) {
+        // With HMD > DMOD the tau_mod set can vanish on its own: where its quadratic's discriminant is 0,
+        //   (s . w)^2 + (TTHR^2 / 4) |w|^2 |w|^2 + (DMOD^2 - |s|^2) |w|^2 = 0   (horizontal parts),
+        // with s . w and |w|^2 linear in (cos, sin) of the track (a trigonometric quadratic) and, in the speed,
+        // linear and quadratic in x (a quartic).
+        const double ss = sx * sx + sy * sy, quarter = 0.25 * w.tthr_s * w.tthr_s, left = w.dmod_m * w.dmod_m - ss;
+        const double sv0 = sx * vbx + sy * vby, vv0 = vbx * vbx + vby * vby;
+        // The same function from w itself, in long double (roots next to a double one, as for the sphere).
+        const auto exactAt = [&](long double wx, long double wy) {
+          const long double sv = sx * wx + sy * wy, vv = wx * wx + wy * wy;
+          return static_cast<double>(sv * sv + static_cast<long double>(quarter) * vv * vv +
+                                     (static_cast<long double>(w.dmod_m) * w.dmod_m - (static_cast<long double>(sx) * sx + static_cast<long double>(sy) * sy)) * vv);
+        };
+        if (dim == BandDimension::kHorizontalDirection) {
+          const internal::TrigQuadratic vv{vv0 + g * g, -2.0 * g * vbx, -2.0 * g * vby, 0.0, 0.0};
+          internal::trigQuadraticRoots(
+              internal::squareOfTrigLinear(sv0, -g * sx, -g * sy) + quarter * internal::squareOfTrigLinear(vv.a0, vv.a1, vv.b1) + left * vv,
+              [&](double theta) {
+                return exactAt(vbx - static_cast<long double>(g) * std::cos(static_cast<long double>(theta)),
+                               vby - static_cast<long double>(g) * std::sin(static_cast<long double>(theta)));
+              },
+              add);
+        } else {
+          // In y = x - x_c (x_c the middle of the range, so that the coefficients stay small where the roots are):
+          // s . w = a - q y, |w|^2 = m + n y + y^2.
+          const double xc = 0.5 * (range[0] + range[1]);
+          const double q = sx * e.x() + sy * e.y(), ev = -2.0 * (vbx * e.x() + vby * e.y());
+          const double a = sv0 - q * xc, m = vv0 + ev * xc + xc * xc, n = ev + 2.0 * xc;
+          const std::array<double, 5> c{a * a + quarter * m * m + left * m, -2.0 * a * q + quarter * 2.0 * m * n + left * n,
+                                        q * q + quarter * (n * n + 2.0 * m) + left, quarter * 2.0 * n, quarter};
+          internal::polynomialRootsIn(
+              c, range[0] - xc, range[1] - xc,
+              [&](double y) {
+                const long double x = static_cast<long double>(xc) + y;
+                return exactAt(vbx - x * e.x(), vby - x * e.y());
+              },
+              [&](double y) { add(xc + y); });
+        }
+      }
       return;
     }
     case BandDimension::kVerticalSpeed: {
@@ -723,7 +778,7 @@ BandList BandsSolver::compute(BandDimension dim, Manoeuvre man, const OwnshipSta
         const auto ks = static_cast<std::size_t>(k);
         const WellClearVolume& w = k < params_.level_count ? params_.levels[ks].volume : params_.recovery_volume;
         const double horizon = k < params_.level_count ? std::min(params_.levels[ks].time_s, params_.lookahead_s) : params_.lookahead_s;
-        closedFormEdges(dim, w, own, b, horizon, params_.vertical_rate_mps, [&](double x) {
+        closedFormEdges(dim, w, own, b, horizon, params_.vertical_rate_mps, r, [&](double x) {
           if (dim == BandDimension::kHorizontalDirection) x = wrapAngle(x);
           if (x > r[0] && x < r[1]) add(x);
         });

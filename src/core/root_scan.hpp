@@ -12,8 +12,15 @@
 // the bracket.
 //
 // Header only: the scan runs inside the decision's hot path, and its callers' sample functions must inline into it.
+#include <deconflict/core/roots.hpp>
+
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <complex>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -181,6 +188,160 @@ double polishRoot(const F& f, double x, const RootScanLimits& limits) noexcept {
     p = next != p ? next : std::nextafter(p, std::copysign(std::numeric_limits<double>::infinity(), step));
   }
   return std::isnan(clear) ? x : clear;
+}
+
+// ---- Every real root of a low-degree polynomial or trigonometric polynomial (the bands' quartics) ----------------
+// Certified isolation: between two consecutive critical points a function is monotone, so each of its roots lies
+// alone in one such piece where the ends differ in sign, and nothing can be missed there; each is then refined by
+// Illinois (roots.hpp) to a bracket of a few ulps. The critical points are the roots of the derivative, which for a
+// polynomial of degree <= 4, or a trigonometric polynomial of degree <= 2 (a polynomial of degree 4 in z = e^{i x}),
+// are the eigenvalues of a companion matrix: all of them are taken as piece ends, real or not (a point that is not a
+// critical point only splits a monotone piece in two). A root at a critical point itself (a tangency, a double root)
+// is found when the value there is exactly 0, and otherwise lies within the round-off of that critical point: where
+// f's extremum is within round-off of 0, a root pair closer than that is a touching point the callers merge.
+
+// The roots of c[0] + c[1] z + ... + c[4] z^4 (complex coefficients): the eigenvalues of its companion matrix, the
+// trailing coefficients that are exactly 0 and the leading ones below 1e-14 of the largest dropped first (a root
+// dropped from the top is beyond 1e13 times the others: outside every range the callers look in). Fixed-size
+// matrices: no allocation. Returns how many roots it wrote.
+inline std::size_t polynomialRoots(std::array<std::complex<double>, 5> c, std::array<std::complex<double>, 4>& roots) noexcept {
+  double largest = 0.0;
+  for (const std::complex<double>& x : c) largest = std::max(largest, std::abs(x));
+  if (!(largest > 0.0) || !std::isfinite(largest)) return 0;
+  int hi = 4;
+  while (hi > 0 && std::abs(c[static_cast<std::size_t>(hi)]) <= 1e-14 * largest) --hi;
+  std::size_t n = 0;
+  int lo = 0;
+  while (lo < hi && c[static_cast<std::size_t>(lo)] == 0.0) {
+    roots[n++] = 0.0;
+    ++lo;
+  }
+  const int degree = hi - lo;
+  if (degree <= 0) return n;
+  if (degree == 1) {
+    roots[n++] = -c[static_cast<std::size_t>(lo)] / c[static_cast<std::size_t>(hi)];
+    return n;
+  }
+  Eigen::Matrix4cd companion = Eigen::Matrix4cd::Zero();
+  for (int k = 0; k < degree; ++k) {
+    companion(0, k) = -c[static_cast<std::size_t>(hi - 1 - k)] / c[static_cast<std::size_t>(hi)];
+    if (k + 1 < degree) companion(k + 1, k) = 1.0;
+  }
+  // The unused rows and columns of a smaller degree are a zero block: its eigenvalues 0 are not roots.
+  Eigen::ComplexEigenSolver<Eigen::Matrix4cd> solver;
+  if (degree == 4) {
+    solver.compute(companion, false);
+    for (int k = 0; k < 4; ++k) roots[n++] = solver.eigenvalues()[k];
+    return n;
+  }
+  Eigen::ComplexEigenSolver<Eigen::Matrix3cd> small;
+  small.compute(companion.topLeftCorner<3, 3>(), false);
+  if (degree == 3) {
+    for (int k = 0; k < 3; ++k) roots[n++] = small.eigenvalues()[k];
+    return n;
+  }
+  // degree 2: the stable formula.
+  const std::complex<double> a = c[static_cast<std::size_t>(hi)], b = c[static_cast<std::size_t>(hi - 1)],
+                             cc = c[static_cast<std::size_t>(lo)];
+  const std::complex<double> disc = std::sqrt(b * b - 4.0 * a * cc);
+  const std::complex<double> q = -0.5 * (std::real(std::conj(b) * disc) >= 0.0 ? b + disc : b - disc);
+  roots[n++] = q / a;
+  if (q != 0.0) roots[n++] = cc / q;
+  return n;
+}
+
+// The roots of f on [x[0], x[n-1]], f monotone between consecutive points of the sorted x (values fx), handed to
+// `add` in increasing order; a point where f is exactly 0 is a root.
+template <class F, class Add>
+void rootsOfMonotonePieces(const F& f, const double* x, const double* fx, std::size_t n, Add&& add) {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (fx[i] == 0.0) {
+      add(x[i]);
+      continue;
+    }
+    if (i + 1 == n || fx[i + 1] == 0.0 || (fx[i] < 0.0) == (fx[i + 1] < 0.0)) continue;
+    Bracket b = fx[i] < 0.0 ? Bracket{x[i], fx[i], x[i + 1], fx[i + 1]} : Bracket{x[i + 1], fx[i + 1], x[i], fx[i]};
+    b = illinois(f, b, [](const Bracket& k) {
+      return std::fabs(k.x_pos - k.x_neg) <= 4.0 * std::numeric_limits<double>::epsilon() * std::max(std::fabs(k.x_pos), 1.0);
+    }, 200);
+    add(b.f_pos == 0.0 ? b.x_pos : 0.5 * (b.x_neg + b.x_pos));
+  }
+}
+
+// Sorts x[0, n) in place (insertion: n <= 6; std::sort here trips g++ 12's -Warray-bounds).
+inline void sortFew(std::array<double, 6>& x, std::size_t n) noexcept {
+  for (std::size_t i = 1; i < n && i < x.size(); ++i)
+    for (std::size_t j = i; j > 0 && x[j] < x[j - 1]; --j) std::swap(x[j], x[j - 1]);
+}
+
+// f(x) = a0 + a1 cos x + b1 sin x + a2 cos 2x + b2 sin 2x.
+struct TrigQuadratic {
+  double a0 = 0.0, a1 = 0.0, b1 = 0.0, a2 = 0.0, b2 = 0.0;
+  double operator()(double x) const noexcept {
+    return a0 + a1 * std::cos(x) + b1 * std::sin(x) + a2 * std::cos(2.0 * x) + b2 * std::sin(2.0 * x);
+  }
+  TrigQuadratic derivative() const noexcept { return {0.0, b1, -a1, 2.0 * b2, -2.0 * a2}; }
+  // z^2 f with cos kx = (z^k + z^-k) / 2, sin kx = (z^k - z^-k) / 2i: its roots on the unit circle are f's.
+  std::array<std::complex<double>, 5> polynomial() const noexcept {
+    using C = std::complex<double>;
+    return {C(a2, b2) * 0.5, C(a1, b1) * 0.5, C(a0, 0.0), C(a1, -b1) * 0.5, C(a2, -b2) * 0.5};
+  }
+};
+// (A + B cos x + C sin x)^2 as a TrigQuadratic.
+inline TrigQuadratic squareOfTrigLinear(double a, double b, double c) noexcept {
+  return {a * a + 0.5 * (b * b + c * c), 2.0 * a * b, 2.0 * a * c, 0.5 * (b * b - c * c), b * c};
+}
+inline TrigQuadratic operator+(const TrigQuadratic& p, const TrigQuadratic& q) noexcept {
+  return {p.a0 + q.a0, p.a1 + q.a1, p.b1 + q.b1, p.a2 + q.a2, p.b2 + q.b2};
+}
+inline TrigQuadratic operator*(double k, const TrigQuadratic& p) noexcept { return {k * p.a0, k * p.a1, k * p.b1, k * p.a2, k * p.b2}; }
+
+// Every root of f in [-pi, pi] (once each; -pi and pi are both looked at), in increasing order. The critical points
+// come from f's coefficients; the pieces' signs and the refinement from `exact`, the same function evaluated as
+// accurately as the caller can (near a double root a root moves by the error of f over f', and coefficients summed
+// from large terms lose more than a direct evaluation).
+template <class Exact, class Add>
+void trigQuadraticRoots(const TrigQuadratic& f, const Exact& exact, Add&& add) {
+  constexpr double kPi = 3.14159265358979323846;
+  std::array<double, 6> x{};
+  std::array<double, 6> fx{};
+  std::size_t n = 0;
+  x[n++] = -kPi;
+  std::array<std::complex<double>, 4> z{};
+  const std::size_t critical = polynomialRoots(f.derivative().polynomial(), z);
+  for (std::size_t k = 0; k < critical; ++k)
+    if (z[k] != 0.0) x[n++] = std::arg(z[k]);  // in [-pi, pi]
+  x[n++] = kPi;
+  sortFew(x, n);
+  for (std::size_t k = 0; k < n; ++k) fx[k] = exact(x[k]);
+  rootsOfMonotonePieces(exact, x.data(), fx.data(), n, add);
+}
+template <class Add>
+void trigQuadraticRoots(const TrigQuadratic& f, Add&& add) {
+  trigQuadraticRoots(f, f, add);
+}
+
+// Every root in [lo, hi] of the real polynomial c[0] + c[1] x + ... + c[4] x^4, in increasing order; `exact` as for
+// trigQuadraticRoots.
+template <class Exact, class Add>
+void polynomialRootsIn(const std::array<double, 5>& c, double lo, double hi, const Exact& f, Add&& add) {
+  std::array<double, 6> x{};
+  std::array<double, 6> fx{};
+  std::size_t n = 0;
+  x[n++] = lo;
+  std::array<std::complex<double>, 4> z{};
+  const std::size_t critical = polynomialRoots({c[1], 2.0 * c[2], 3.0 * c[3], 4.0 * c[4], 0.0}, z);
+  for (std::size_t k = 0; k < critical; ++k)
+    if (z[k].real() > lo && z[k].real() < hi) x[n++] = z[k].real();
+  x[n++] = hi;
+  sortFew(x, n);
+  for (std::size_t k = 0; k < n; ++k) fx[k] = f(x[k]);
+  rootsOfMonotonePieces(f, x.data(), fx.data(), n, add);
+}
+
+template <class Add>
+void polynomialRootsIn(const std::array<double, 5>& c, double lo, double hi, Add&& add) {
+  polynomialRootsIn(c, lo, hi, [&](double x) { return (((c[4] * x + c[3]) * x + c[2]) * x + c[1]) * x + c[0]; }, add);
 }
 
 }  // namespace deconflict::core::internal

@@ -322,8 +322,9 @@ TEST(BandsProperty, InstantaneousEdgesAgreeWithBruteForceSampling) {
 
 TEST(BandsProperty, ClosedFormEdgesAgreeWithScanAndBisection) {
   // The closed-form edges against the numerical method they replaced (the scan, then bisection to 1e-10), over
-  // thousands of seeded states, for DO-365B's levels, cylinders and spheres: the same regions in the same order, the
-  // edges within 1e-8. Counted per dimension, so that no dimension passes vacuously.
+  // thousands of seeded states, for DO-365B's levels, cylinders, spheres (the track a quartic) and DO-365 with
+  // HMD > DMOD (the track and the speed quartics): the same regions in the same order, the edges within 1e-9.
+  // Counted per dimension, so that no dimension passes vacuously.
   std::mt19937_64 rng(1965);
   std::vector<BandsParams> sets{BandsParams::fromAlerting(AlertingParams::do365b())};
   BandsParams cylinders = BandsParams::fromAlerting(AlertingParams::do365b());
@@ -334,12 +335,16 @@ TEST(BandsProperty, ClosedFormEdgesAgreeWithScanAndBisection) {
   BandsParams spheres = cylinders;
   for (int k = 0; k < 3; ++k) spheres.levels[static_cast<std::size_t>(k)].volume = WellClearVolume::sphere(600.0 + 300.0 * k);
   sets.push_back(spheres);
+  // DO-365 with HMD above DMOD (the tau_mod set can vanish on its own: a quartic in the track and in the speed).
+  BandsParams wide_hmd = BandsParams::fromAlerting(AlertingParams::do365b());
+  for (int k = 0; k < 3; ++k) wide_hmd.levels[static_cast<std::size_t>(k)].volume.hmd_m *= 1.5 + 0.5 * k;
+  sets.push_back(wide_hmd);
   std::array<int, 4> edges{};
   for (const BandsParams& p : sets) {
     BandsParams numerical = p;
     numerical.closed_form_edges = false;
     BandsSolver closed(p, 3), scanned(numerical, 3);
-    for (int k = 0; k < 800; ++k) {
+    for (int k = 0; k < 600; ++k) {
       const State s = randomState(rng);
       for (std::size_t d = 0; d < kBandDimensions.size(); ++d) {
         const BandDimension dim = kBandDimensions[d];
@@ -349,15 +354,15 @@ TEST(BandsProperty, ClosedFormEdgesAgreeWithScanAndBisection) {
         ASSERT_EQ(copy.size(), b.size()) << "state " << k << ' ' << toString(dim);
         for (std::size_t j = 0; j < b.size(); ++j) {
           EXPECT_EQ(copy[j].region, b[j].region) << "state " << k << ' ' << toString(dim) << " band " << j;
-          EXPECT_NEAR(copy[j].lower, b[j].lower, 1e-8) << "state " << k << ' ' << toString(dim) << " band " << j;
-          EXPECT_NEAR(copy[j].upper, b[j].upper, 1e-8) << "state " << k << ' ' << toString(dim) << " band " << j;
+          EXPECT_NEAR(copy[j].lower, b[j].lower, 1e-9) << "state " << k << ' ' << toString(dim) << " band " << j;
+          EXPECT_NEAR(copy[j].upper, b[j].upper, 1e-9) << "state " << k << ' ' << toString(dim) << " band " << j;
         }
         edges[d] += static_cast<int>(b.size()) - 1;
       }
       if (::testing::Test::HasFailure()) return;
     }
   }
-  for (std::size_t d = 0; d < edges.size(); ++d) EXPECT_GT(edges[d], 800) << toString(kBandDimensions[d]);
+  for (std::size_t d = 0; d < edges.size(); ++d) EXPECT_GT(edges[d], 1500) << toString(kBandDimensions[d]);
 }
 
 TEST(BandsProperty, KinematicEdgesAgreeWithBruteForceSampling) {
