@@ -25,6 +25,10 @@ constexpr double kSameAltitude_m = 1e-6;
 constexpr double kSeedOffset_rad = 1e-9;
 // An upper bound on the closed-form edges of one intruder and one volume (closedFormEdges; about 30 at most).
 constexpr std::size_t kCandidatesPerVolume = 64;
+// The certified scan's shortest step (rad, m/s or m): next to an edge its radius shrinks with the distance to it,
+// and below this it steps uncertified, so an interval narrower than this could go unseen (as one narrower than
+// 4 kSeedOffset_rad is a touching point anyway).
+constexpr double kCertifiedFloor = kSeedOffset_rad;
 
 void requirePositive(const std::string& field, double x, bool infinity_allowed = false) {
   if (!(infinity_allowed && x == kInf)) requireFinite(kValidate, field.c_str(), x);
@@ -415,7 +419,7 @@ Vec3 chordVelocity(BandDimension dim, const Start& st, double rate, double ts, d
 // The ownship's path for one value, as segments handed to `visit` (which returns true to stop), up to `horizon`.
 // Kinematic changes are chords of `step` with exact end points (chordVelocity). With `prefixes` (the left/decrease
 // and right/increase tables), the full chords a table holds are not flown again: the path starts after them and
-// `skipped` is handed their conflict bits.
+// `skipped` is handed the table and how many of its chords were skipped (their conflict bits and margins).
 template <typename Visit, typename Skipped>
 void forEachSegment(const BandsParams& p, BandDimension dim, Manoeuvre man, const OwnshipState& own, double value,
                     double horizon, const Start& st, Visit&& visit, const std::array<BandChordPrefix, 2>* prefixes,
@@ -434,7 +438,7 @@ void forEachSegment(const BandsParams& p, BandDimension dim, Manoeuvre man, cons
       if (k > 0) {
         t = table.t[k];
         pos = table.pos[k];
-        skipped(table.bits[k]);
+        skipped(table, k);
       }
     }
     while (t < c.duration && t < horizon) {
@@ -499,6 +503,118 @@ void forEachSegment(const BandsParams& p, BandDimension dim, Manoeuvre man, cons
       }
       straight(level);
       return;
+    }
+  }
+}
+
+// ---- The certified kinematic scan (docs/design.md section 4.12) ---------------------------------------------------
+// Along a kinematic path the edges have no closed form, but where every test is positional (it depends on where the
+// ownship is, not on how fast it moves) two facts give a certificate: (1) the ownship's position at any time moves
+// at most L |dx| when the value moves by dx within one family of paths (pathLipschitz), and (2) the least distance
+// by which a path stays out of a volume, or the depth by which it goes in (positionalMargin), changes by at most the
+// displacement. So no bit can change within |margin| / L of a value, and a scan that steps by that radius cannot step
+// over a change; the changes it brackets are then bisected on the exact test as the fixed scan's are.
+
+// Whether every volume's test is positional along this dimension's kinematic paths: the sphere's and the cylinder's
+// always; DO-365's (with TCOA 0) where the manoeuvre keeps the horizontal velocity (vertical speed, altitude), so
+// that its horizontal sets, which do depend on the velocity (tau_mod, HMD), are the same for every value.
+bool positionalTests(const BandsParams& p, BandDimension dim) noexcept {
+  const bool keeps_horizontal = dim == BandDimension::kVerticalSpeed || dim == BandDimension::kAltitude;
+  for (int k = 0; k <= p.level_count; ++k) {
+    const WellClearVolume& w = k < p.level_count ? p.levels[static_cast<std::size_t>(k)].volume : p.recovery_volume;
+    if (w.kind == VolumeKind::kDo365 && !(keeps_horizontal && w.tcoa_s == 0.0)) return false;
+  }
+  return true;
+}
+
+// L (m per rad, per m/s or per m): how far the ownship's position at any time within `horizon` moves per unit of the
+// value, within one family of kinematic paths (the turn the same way round; a climb, a descent, or neither). The
+// longer turn (change) ends where the line after the shorter one is at that time plus what the line's new direction
+// or speed moves it by: the chords' end points lie on the exact turn, so d(end point)/dx equals the line's velocity
+// times d(duration)/dx and cancels, leaving g (t - t_end) per rad of direction (t - t_end per m/s of speed) on the
+// line, and on the last, partial chord at most 0.53 g dt (dt / 2): within g (horizon + dt), resp. horizon + dt. An
+// altitude moves only the level-off, by itself: 1 m per m.
+double pathLipschitz(const BandsParams& p, BandDimension dim, double g0, double horizon) noexcept {
+  switch (dim) {
+    case BandDimension::kHorizontalDirection: return g0 * (horizon + p.kinematic_step_s);
+    case BandDimension::kHorizontalSpeed:
+    case BandDimension::kVerticalSpeed: return horizon + p.kinematic_step_s;
+    case BandDimension::kAltitude: return 1.0;
+  }
+  return kInf;
+}
+
+// min over t in [lo, hi] (lo finite) of |s_z + v_z t| - ZTHR.
+double verticalMarginOver(double sz, double vz, double lo, double hi, double zthr) noexcept {
+  if (vz != 0.0) {
+    const double t_co = -sz / vz;
+    if (t_co >= lo && t_co <= hi) return -zthr;
+  }
+  double least = std::abs(sz + vz * lo);
+  if (std::isfinite(hi)) least = std::min(least, std::abs(sz + vz * hi));
+  return least - zthr;
+}
+
+// The positional margin (m) of one piece of path against one volume: > 0 the least distance by which it stays out
+// (a displacement of the ownship by less keeps it out), <= 0 minus the depth it goes in (a displacement by less
+// keeps it in). s, v relative (intruder - ownship) at the piece's start, over [0, window]. vertical_only: only
+// vertical displacements happen (the horizontal path is the same for every value), so the cylinder's and DO-365's
+// horizontal sets are fixed and the margin is the vertical one over them.
+// Relative motion below the tests' own thresholds (kMinRelativeSpeedSq, kMinVerticalSpeed_mps) is none here too, so
+// that the margin and the test agree on which side of a boundary a path is.
+double positionalMargin(const WellClearVolume& w, const Vec3& s, const Vec3& v_in, double window, bool vertical_only) noexcept {
+  if (w.kind == VolumeKind::kSphere) {
+    const double vv = v_in.squaredNorm();
+    const double t = vv >= kMinRelativeSpeedSq ? std::clamp(-s.dot(v_in) / vv, 0.0, window) : 0.0;
+    return (s + v_in * t).norm() - w.radius_m;
+  }
+  const bool horizontal_motion = v_in.x() * v_in.x() + v_in.y() * v_in.y() >= kMinRelativeSpeedSq;
+  const Vec3 v(horizontal_motion ? v_in.x() : 0.0, horizontal_motion ? v_in.y() : 0.0,
+               std::abs(v_in.z()) >= kMinVerticalSpeed_mps ? v_in.z() : 0.0);
+  const double sz = s.z(), vz = v.z();
+  if (vertical_only) {
+    double least = kInf;
+    for (const TimeInterval& h : w.horizontalTimes(s, v_in)) {
+      const double lo = std::max(h.lo, 0.0), hi = std::min(h.hi, window);
+      if (lo <= hi) least = std::min(least, verticalMarginOver(sz, vz, lo, hi, w.zthr_m));
+    }
+    return least;
+  }
+  // The cylinder in 3-D: min over t of max(r(t) - DTHR, |s_z(t)| - ZTHR), the larger of two convex functions, is at
+  // an end, at either one's own minimum, or where they cross: r(t) = +-(s_z + v_z t) + DTHR - ZTHR, squared a
+  // quadratic in t. Each candidate is evaluated, so extra ones are harmless.
+  const double sx = s.x(), sy = s.y(), vx = v.x(), vy = v.y();
+  const double vv = vx * vx + vy * vy, sv = sx * vx + sy * vy, ss = sx * sx + sy * sy;
+  double least = kInf;
+  auto at = [&](double t) {
+    if (!(t >= 0.0 && t <= window) || !std::isfinite(t)) return;
+    least = std::min(least, std::max(std::hypot(sx + vx * t, sy + vy * t) - w.dthr_m, std::abs(sz + vz * t) - w.zthr_m));
+  };
+  at(0.0);
+  at(window);
+  if (vv > 0.0) at(std::clamp(-sv / vv, 0.0, window));
+  if (vz != 0.0) at(std::clamp(-sz / vz, 0.0, window));
+  for (const double sign : {-1.0, 1.0}) {
+    const double alpha = sign * sz + w.dthr_m - w.zthr_m, beta = sign * vz;
+    quadraticRoots(vv - beta * beta, 2.0 * (sv - alpha * beta), ss - alpha * alpha, at);
+  }
+  return least;
+}
+
+using Margins = std::array<double, kMaxAlertLevels + 1>;
+// Lowers each volume's margin (levels, then recovery) to that of one piece of path (from t0 for `duration` at v_own
+// from p) against every intruder, within each volume's horizon.
+void lowerMargins(const std::array<WellClearVolume, kMaxAlertLevels + 1>& volumes,
+                  const std::array<double, kMaxAlertLevels + 1>& horizons, int levels, double t0, double duration,
+                  const Vec3& p, const Vec3& v_own, std::span<const IntruderState> intruders, bool vertical_only,
+                  Margins& margin) noexcept {
+  for (const IntruderState& b : intruders) {
+    const Vec3 s = b.position_m + b.velocity_mps * t0 - p;
+    const Vec3 v = b.velocity_mps - v_own;
+    for (int k = 0; k <= levels; ++k) {
+      const auto ks = static_cast<std::size_t>(k);
+      if (horizons[ks] <= t0) continue;
+      margin[ks] = std::min(margin[ks], positionalMargin(volumes[ks], s, v, std::min(duration, horizons[ks] - t0), vertical_only));
     }
   }
 }
@@ -584,11 +700,17 @@ void BandsParams::validate() const {
 BandsSolver::BandsSolver(const BandsParams& params, std::size_t max_intruders)
     : params_(params), max_intruders_(max_intruders) {
   params_.validate();
-  for (const BandDimension dim : kBandDimensions) closed_form_[static_cast<std::size_t>(dim)] = params_.closed_form_edges && hasClosedForm(params_, dim);
   for (int k = 0; k <= params_.level_count; ++k) {
     const auto ks = static_cast<std::size_t>(k);
     horizons_[ks] = k < params_.level_count ? std::min(params_.levels[ks].time_s, params_.lookahead_s) : params_.lookahead_s;
+    volumes_[ks] = k < params_.level_count ? params_.levels[ks].volume : params_.recovery_volume;
     longest_ = std::max(longest_, horizons_[ks]);
+  }
+  for (const BandDimension dim : kBandDimensions) {
+    const auto d = static_cast<std::size_t>(dim);
+    closed_form_[d] = params_.closed_form_edges && hasClosedForm(params_, dim);
+    // The certificate's radius is the margin over g (horizon + dt): an unlimited lookahead gives none.
+    certified_[d] = params_.closed_form_edges && std::isfinite(longest_) && positionalTests(params_, dim);
   }
   auto volumeOf = [&](int k) -> const WellClearVolume& {
     return k < params_.level_count ? params_.levels[static_cast<std::size_t>(k)].volume : params_.recovery_volume;
@@ -609,6 +731,7 @@ BandsSolver::BandsSolver(const BandsParams& params, std::size_t max_intruders)
     table.t.reserve(chords);
     table.pos.reserve(chords);
     table.bits.reserve(chords);
+    table.margins.reserve(chords);
   }
   std::size_t points = 0;
   for (const BandDimension dim : kBandDimensions) {
@@ -681,7 +804,7 @@ std::uint8_t BandsSolver::conflictMask(BandDimension dim, Manoeuvre man, const O
         mask = segmentBits(seg.t0, seg.duration, seg.p, seg.v, intruders, mask);
         return mask == all;
       },
-      prefixes, [&](std::uint8_t bits) { mask |= bits; });
+      prefixes, [&](const BandChordPrefix& table, std::size_t k) { mask |= table.bits[k]; });
   return mask;
 }
 
@@ -710,20 +833,100 @@ void BandsSolver::buildPrefixes(BandDimension dim, const OwnshipState& own, cons
     double t = 0.0;
     Vec3 pos = own.position_m;
     std::uint8_t bits = 0;
+    Margins margins;
+    margins.fill(kInf);
+    const bool margins_wanted = certified_[static_cast<std::size_t>(dim)];
     table.t.push_back(t);
     table.pos.push_back(pos);
     table.bits.push_back(bits);
+    table.margins.push_back(margins);
     // Full chords only (a last, shorter one belongs to one value), as many as the tables were sized for.
     while (t < c.duration && t < longest_ && c.duration - t >= dt && table.t.size() < table.t.capacity()) {
       const Vec3 chord = chordVelocity(dim, st, c.rate, t, dt);
       bits = segmentBits(t, dt, pos, chord, intruders, bits);
+      if (margins_wanted) {
+        lowerMargins(volumes_, horizons_, params_.level_count, t, dt, pos, chord, intruders,
+                     dim == BandDimension::kVerticalSpeed, margins);
+      }
       pos += chord * dt;
       t += dt;
       table.t.push_back(t);
       table.pos.push_back(pos);
       table.bits.push_back(bits);
+      table.margins.push_back(margins);
     }
   }
+}
+
+BandsSolver::CertifiedSample BandsSolver::certifiedSample(BandDimension dim, const OwnshipState& own,
+                                                         std::span<const IntruderState> intruders, double value,
+                                                         const BandPathStart& start) const noexcept {
+  const int levels = params_.level_count;
+  const bool vertical_only = dim == BandDimension::kVerticalSpeed || dim == BandDimension::kAltitude;
+  Margins margin;
+  margin.fill(kInf);
+  std::uint8_t mask = 0;
+  const bool shared_chords = dim != BandDimension::kAltitude;  // compute() has built the tables
+  forEachSegment(
+      params_, dim, Manoeuvre::kKinematic, own, value, longest_, start,
+      [&](const Segment& seg) {
+        mask = segmentBits(seg.t0, seg.duration, seg.p, seg.v, intruders, mask);
+        lowerMargins(volumes_, horizons_, levels, seg.t0, seg.duration, seg.p, seg.v, intruders, vertical_only, margin);
+        return false;
+      },
+      shared_chords ? &prefixes_ : nullptr,
+      [&](const BandChordPrefix& table, std::size_t k) {
+        mask |= table.bits[k];
+        for (std::size_t j = 0; j < margin.size(); ++j) margin[j] = std::min(margin[j], table.margins[k][j]);
+      });
+  double radius = kInf;
+  for (int k = 0; k <= levels; ++k) {
+    const std::uint8_t bit = k < levels ? static_cast<std::uint8_t>(1u << k) : kRecoveryBit;
+    const double m = margin[static_cast<std::size_t>(k)];
+    // The exact test and the margin disagree only by round-off at a boundary: no certificate there.
+    if (((mask & bit) != 0) != (m <= 0.0)) return {mask, 0.0};
+    // A bit depends on the path up to its own horizon only.
+    const double lipschitz = pathLipschitz(params_, dim, start.g0, horizons_[static_cast<std::size_t>(k)]);
+    if (lipschitz > 0.0) radius = std::min(radius, std::abs(m) / lipschitz);
+  }
+  return {mask, radius};
+}
+
+bool BandsSolver::certifiedScan(BandDimension dim, const OwnshipState& own, std::span<const IntruderState> intruders,
+                                const BandPathStart& start) {
+  const std::array<double, 2> r = range(dim, own);
+  // The values at which the family of paths changes (the turn the other way round; a climb, no climb, a descent):
+  // the path jumps there, so a certificate stops at them, and the next piece starts just after.
+  std::array<double, 4> breaks{};
+  std::size_t nb = 0;
+  breaks[nb++] = r[0];
+  if (dim == BandDimension::kHorizontalDirection) {
+    const double flip = wrapAngle(start.h0 + kPi);
+    if (flip > r[0] && flip < r[1]) breaks[nb++] = flip;
+  }
+  if (dim == BandDimension::kAltitude) {
+    for (const double dz : {-kSameAltitude_m, kSameAltitude_m})
+      if (own.position_m.z() + dz > r[0] && own.position_m.z() + dz < r[1]) breaks[nb++] = own.position_m.z() + dz;
+  }
+  breaks[nb++] = r[1];
+  points_.clear();
+  masks_.clear();
+  for (std::size_t i = 0; i + 1 < nb; ++i) {
+    double x = i == 0 ? breaks[0] : std::min(breaks[i] + kCertifiedFloor, breaks[i + 1]);
+    CertifiedSample e = certifiedSample(dim, own, intruders, x, start);
+    points_.push_back(x);
+    masks_.push_back(e.mask);
+    while (x < breaks[i + 1]) {
+      // The buffers were sized for the fixed scan: a certified scan that would need more points (many edges
+      // approached in steps of the floor) leaves the dimension to the fixed scan instead of allocating.
+      if (points_.size() + 1 >= points_.capacity()) return false;
+      x = std::min(breaks[i + 1], x + std::max(e.radius, kCertifiedFloor));
+      e = certifiedSample(dim, own, intruders, x, start);
+      points_.push_back(x);
+      masks_.push_back(e.mask);
+    }
+  }
+  return true;
 }
 
 namespace {
@@ -792,20 +995,25 @@ BandList BandsSolver::compute(BandDimension dim, Manoeuvre man, const OwnshipSta
     // Closed form: the edges are the candidates; each interval between two takes its middle's region below.
     forEachClosedFormEdge([&](double x) { edges_.push_back(x); });
   } else {
-    // The scan, then each change of each bit refined to the test's boundary. The scan's points: the grid, and for
-    // an instantaneous manoeuvre the values either side of each closed-form edge there is, so that an interval
-    // between two of them is seen however narrow.
-    points_.clear();
-    for (std::size_t i = 0; i <= n; ++i) points_.push_back(at(i));
-    if (man == Manoeuvre::kInstantaneous) {
-      forEachClosedFormEdge([&](double x) {
-        for (const double side : {-1.0, 1.0})
-          if (x + side * kSeedOffset_rad > r[0] && x + side * kSeedOffset_rad < r[1]) points_.push_back(x + side * kSeedOffset_rad);
-      });
-      std::sort(points_.begin(), points_.end());
+    // The scan, then each change of each bit refined to the test's boundary. The scan's points: for a kinematic
+    // manoeuvre whose tests are positional the certified scan's; otherwise the grid, and for an instantaneous
+    // manoeuvre the values either side of each closed-form edge there is, so that an interval between two of them
+    // is seen however narrow.
+    const bool certified = man == Manoeuvre::kKinematic && certified_[static_cast<std::size_t>(dim)] &&
+                           certifiedScan(dim, own, intruders, start);
+    if (!certified) {
+      points_.clear();
+      for (std::size_t i = 0; i <= n; ++i) points_.push_back(at(i));
+      if (man == Manoeuvre::kInstantaneous) {
+        forEachClosedFormEdge([&](double x) {
+          for (const double side : {-1.0, 1.0})
+            if (x + side * kSeedOffset_rad > r[0] && x + side * kSeedOffset_rad < r[1]) points_.push_back(x + side * kSeedOffset_rad);
+        });
+        std::sort(points_.begin(), points_.end());
+      }
+      masks_.clear();
+      for (const double x : points_) masks_.push_back(mask(x));
     }
-    masks_.clear();
-    for (const double x : points_) masks_.push_back(mask(x));
     for (std::size_t i = 0; i + 1 < points_.size(); ++i) {
       const std::uint8_t changed = masks_[i] ^ masks_[i + 1];
       for (std::uint8_t bit = 1; bit != 0 && bit <= kRecoveryBit; bit = static_cast<std::uint8_t>(bit << 1)) {

@@ -377,6 +377,76 @@ TEST(BandsProperty, KinematicEdgesAgreeWithBruteForceSampling) {
   EXPECT_GT(edges, 300);
 }
 
+// DO-365B's alerting times with cylinders or spheres instead (every test positional: the certified kinematic scan
+// on every dimension).
+BandsParams positionalLevels(bool spheres) {
+  BandsParams p = BandsParams::fromAlerting(AlertingParams::do365b());
+  const double dthr[3]{1500.0, 1200.0, 800.0}, zthr[3]{250.0, 150.0, 120.0};
+  for (std::size_t k = 0; k < 3; ++k)
+    p.levels[k].volume = spheres ? WellClearVolume::sphere(dthr[k]) : WellClearVolume::cylinder(dthr[k], zthr[k]);
+  return p;
+}
+
+TEST(BandsProperty, CertifiedKinematicEdgesAgreeWithBruteForceSampling) {
+  // The certified scan (cylinders and spheres on every dimension; DO-365's on the vertical speed and the altitude,
+  // in KinematicEdgesAgreeWithBruteForceSampling) against the brute force, 1e-6 either side of every edge and on
+  // random samples, over 1600 seeded states.
+  std::mt19937_64 rng(1919);
+  int edges = 0;
+  for (const bool spheres : {false, true}) {
+    BandsSolver solver(positionalLevels(spheres), 3);
+    for (int k = 0; k < 800; ++k) {
+      const State s = randomState(rng);
+      for (const BandDimension dim : kBandDimensions) edges += checkAgainstBruteForce(solver, dim, Manoeuvre::kKinematic, s, 10, rng);
+      if (::testing::Test::HasFailure()) return;
+    }
+  }
+  EXPECT_GT(edges, 3000);
+}
+
+TEST(BandsKinematic, NarrowTrackBandTheFixedScanMissesIsFound) {
+  // A still intruder in a 2 m cylinder, placed on the line the ownship flies after turning left (10 deg/s, the
+  // default) to a track midway between two points of the fixed 0.05 deg scan: the conflicting tracks are those whose
+  // line passes within 2 m of it, 6000 m on, a band about 2 * 2 / 6000 = 6.7e-4 rad wide, narrower than the scan
+  // step (8.7e-4 rad) and centred between two of its points. The fixed scan sees no conflict; the certified scan
+  // finds the band around that track.
+  BandsParams p;
+  p.level_count = 1;
+  p.levels[0] = {WellClearVolume::cylinder(2.0, 30.0), 300.0};
+  p.lookahead_s = 300.0;
+  // A recovery volume inside the level's, so that its own (wider, 0.05 rad) band does not hand the fixed scan an
+  // interval whose middle falls in the narrow one (with DO-365's NMAC cylinder it reports that whole interval near).
+  p.recovery_volume = WellClearVolume::cylinder(1.0, 30.0);
+  const double g = 50.0, omega = p.turn_rate_rad_s, rho = g / omega;
+  const auto n = static_cast<int>(std::ceil(2 * kPi / p.step_direction_rad));
+  const int i = static_cast<int>(std::floor((kPi + 0.6) / (2 * kPi) * n));
+  const double theta = -kPi + 2 * kPi * (i + 0.5) / n;  // midway between scan points i and i + 1
+  // The turn's end (the chords' end points lie on the circle about (0, rho)), then 6000 m along the new track.
+  const Vec3 end(rho * std::sin(theta), rho - rho * std::cos(theta), 1000.0);
+  const OwnshipState own{{0, 0, 1000}, {g, 0, 0}};
+  const IntruderState b{.position_m = end + 6000.0 * Vec3(std::cos(theta), std::sin(theta), 0.0), .velocity_mps = {0, 0, 0}};
+  BandsSolver certified(p, 1);
+  p.closed_form_edges = false;
+  BandsSolver fixed(p, 1);
+  const BandList scanned = fixed.compute(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, std::span(&b, 1));
+  ASSERT_EQ(scanned.size(), 1u);
+  EXPECT_EQ(scanned[0].region, BandRegion::kNone);
+  EXPECT_EQ(certified.regionOf(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, std::span(&b, 1), theta), BandRegion::kNear);
+  const BandList bands = certified.compute(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, std::span(&b, 1));
+  ASSERT_EQ(bands.size(), 3u);
+  EXPECT_EQ(bands[1].region, BandRegion::kNear);
+  EXPECT_LT(bands[1].lower, theta);
+  EXPECT_GT(bands[1].upper, theta);
+  EXPECT_NEAR(bands[1].upper - bands[1].lower, 2.0 * 2.0 / 6000.0, 1e-4);
+  EXPECT_LT(bands[1].upper - bands[1].lower, p.step_direction_rad);
+  // Its edges are the test's: 1e-9 inside is near, 1e-9 outside none.
+  for (const double e : {bands[1].lower, bands[1].upper}) {
+    const double inward = e == bands[1].lower ? 1.0 : -1.0;
+    EXPECT_EQ(certified.regionOf(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, std::span(&b, 1), e + inward * 1e-9), BandRegion::kNear);
+    EXPECT_EQ(certified.regionOf(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, std::span(&b, 1), e - inward * 1e-9), BandRegion::kNone);
+  }
+}
+
 TEST(BandsProperty, DenseGridBetweenScanPointsFindsNoMissedInterval) {
   // The brute force on a grid offset by half the solver's step, in every dimension: an interval narrower than the
   // step, missed by the scan, would be caught here.

@@ -106,8 +106,9 @@ struct BandsParams {
   double step_vertical_speed_mps = 0.05;
   double step_altitude_m = 1.0;
   double edge_tolerance = 1e-10;
-  /// Instantaneous edges in closed form where they have one (the default); false: every edge by the scan and
-  /// bisection, the numerical method the closed forms are tested against.
+  /// Instantaneous edges in closed form where they have one and kinematic edges by the certified scan where it
+  /// applies (the default); false: every edge by the fixed scan and bisection, the numerical method both are tested
+  /// against.
   bool closed_form_edges = true;
 
   /// The alert levels' volumes and alerting times (DO-365B's by default: preventive far, corrective mid, warning
@@ -132,15 +133,18 @@ struct BandPathStart {
 
 /// BandsSolver's internal table (public only so that its implementation file can name it): the full chords of one direction of kinematic change (a left or right turn, a speed or vertical-speed increase or
 /// decrease) for one decision state: the same for every value whose change lasts longer, so a scan flies them once.
-/// After k chords: the time t[k], the position pos[k] and the OR of the chords' conflict bits bits[k] (k = 0: none).
+/// After k chords: the time t[k], the position pos[k], the OR of the chords' conflict bits bits[k] (k = 0: none)
+/// and, for the certified scan, the least of their positional margins per level and recovery margins[k].
 struct BandChordPrefix {
   std::vector<double> t;
   std::vector<Vec3> pos;
   std::vector<std::uint8_t> bits;
+  std::vector<std::array<double, kMaxAlertLevels + 1>> margins;
   void clear() noexcept {
     t.clear();
     pos.clear();
     bits.clear();
+    margins.clear();
   }
 };
 
@@ -178,10 +182,25 @@ class BandsSolver {
                            std::span<const IntruderState> intruders, std::uint8_t known) const noexcept;
   void buildPrefixes(BandDimension dimension, const OwnshipState& own, const BandPathStart& start,
                      std::span<const IntruderState> intruders);
+  /// The certified scan's sample (docs/design.md section 4.12): the conflict bits of one value's kinematic path
+  /// and a radius (in the dimension's unit) within which no bit can change.
+  struct CertifiedSample {
+    std::uint8_t mask = 0;
+    double radius = 0.0;
+  };
+  CertifiedSample certifiedSample(BandDimension dimension, const OwnshipState& own,
+                                  std::span<const IntruderState> intruders, double value,
+                                  const BandPathStart& start) const noexcept;
+  /// The scan points of the certified scan over the dimension's range (into points_ and masks_); false when they
+  /// would not fit the buffers (the fixed scan is used then).
+  bool certifiedScan(BandDimension dimension, const OwnshipState& own, std::span<const IntruderState> intruders,
+                     const BandPathStart& start);
 
   BandsParams params_;
   std::size_t max_intruders_;
   std::array<bool, kBandDimensions.size()> closed_form_{};  ///< per dimension: instantaneous edges in closed form
+  std::array<bool, kBandDimensions.size()> certified_{};    ///< per dimension: kinematic edges by the certified scan
+  std::array<WellClearVolume, kMaxAlertLevels + 1> volumes_{};  ///< per level, then recovery
   std::array<double, kMaxAlertLevels + 1> horizons_{};      ///< per level, then recovery: min(time, lookahead)
   double longest_ = 0.0;
   std::array<int, kMaxAlertLevels + 1> horizontal_twin_{};  ///< the first volume with the same horizontal test
