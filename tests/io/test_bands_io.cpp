@@ -1,14 +1,22 @@
 // Bands at the edges: decide --bands's JSON shape (a contract), its headings in the project's convention, bands.csv's
-// header and rows as read back, and run --bands writing it (and nothing else changing without it).
+// header and rows as read back, run --bands writing it (and nothing else changing without it), and the paper cases'
+// bands by the solver's methods against the fixed scan.
 #include <deconflict/io/bands_csv.hpp>
 #include <deconflict/io/daa.hpp>
 #include <deconflict/io/decide.hpp>
+#include <deconflict/io/scenario.hpp>
 #include <deconflict/io/summary.hpp>
+#include <deconflict/eval/flight.hpp>
+#include <deconflict/sim/bands_observer.hpp>
+#include <deconflict/strategies/registry.hpp>
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -148,6 +156,59 @@ TEST(RunBands, WritesBandsCsvPerDecisionAndLeavesTheTraceAsItWas) {
   // A later run without --bands into the same directory removes the stale file.
   (void)runScenario(loaded, "es", with, std::nullopt, false);
   EXPECT_FALSE(fs::exists(with / "bands.csv"));
+}
+
+
+// Every band of every decision of a flight, as written.
+struct Recorded {
+  double t_s;
+  core::BandDimension dimension;
+  core::Manoeuvre manoeuvre;
+  std::vector<core::Band> bands;
+};
+class RecordBands final : public sim::BandsSink {
+ public:
+  void write(double t_s, core::BandDimension d, core::Manoeuvre m, core::BandList b) override {
+    rows.push_back({t_s, d, m, std::vector<core::Band>(b.begin(), b.end())});
+  }
+  std::vector<Recorded> rows;
+};
+
+TEST(BandsPaperCase, NewEdgesAgreeWithTheFixedScanOnPaperCases1And3) {
+  // run --bands's bands of paper cases 1 and 3 (DO-365B's levels) by the solver's methods (closed forms, the
+  // certified kinematic scan where it applies) and by the fixed scan and bisection everywhere (the method before
+  // them): the same regions in the same order at every decision, every edge within 1e-9. The largest difference is
+  // printed (docs/performance.md quotes it).
+  for (const char* name : {"case1", "case3"}) {
+    const LoadedScenario loaded = loadScenario(std::string(DECONFLICT_SOURCE_DIR) + "/scenarios/paper/" + name + ".yaml");
+    const sim::Scenario& s = loaded.scenario;
+    core::BandsParams params = sim::bandsParamsFor(s.alerting, s.limits, s.ownship.velocity_mps.norm());
+    RecordBands now, fixed;
+    sim::BandsObserver a(params, s.intruders.size(), now);
+    params.closed_form_edges = false;
+    sim::BandsObserver b(params, s.intruders.size(), fixed);
+    auto es = strategies::makeStrategy("es", s);
+    sim::Observer* extra[] = {&a, &b};
+    eval::flyScenario(s, *es, nullptr, s.fixedStepPolicy(), extra);
+    ASSERT_EQ(now.rows.size(), fixed.rows.size());
+    ASSERT_GT(now.rows.size(), 100u);
+    double largest = 0.0;
+    std::size_t edges = 0;
+    for (std::size_t i = 0; i < now.rows.size(); ++i) {
+      const Recorded& x = now.rows[i];
+      const Recorded& y = fixed.rows[i];
+      ASSERT_EQ(x.bands.size(), y.bands.size()) << name << " t " << x.t_s << ' ' << core::toString(x.dimension) << ' '
+                                                << core::toString(x.manoeuvre);
+      for (std::size_t j = 0; j < x.bands.size(); ++j) {
+        EXPECT_EQ(x.bands[j].region, y.bands[j].region) << name << " t " << x.t_s;
+        largest = std::max({largest, std::abs(x.bands[j].lower - y.bands[j].lower), std::abs(x.bands[j].upper - y.bands[j].upper)});
+      }
+      edges += x.bands.size() - 1;
+    }
+    EXPECT_LT(largest, 1e-9) << name;
+    EXPECT_GT(edges, 200u) << name;
+    std::printf("%s: %zu band lists, %zu edges, largest edge difference %.3g\n", name, now.rows.size(), edges, largest);
+  }
 }
 
 }  // namespace

@@ -30,15 +30,19 @@
 /// Edges: for an instantaneous manoeuvre, in closed form wherever the geometry allows: every value at which an end
 /// of one of WellClearVolume::violationTimes's sets can cross another's (or 0, or the level's horizon), a set can
 /// appear or vanish (a tangency), or a test switch form, solved per intruder and volume (a linear or quadratic
-/// equation in the value, two angles for the track), and each interval between two consecutive values takes its
-/// middle's region. Elsewhere (kinematic paths; the track against a sphere and the track and speed against a DO-365
-/// volume with hmd_m > dmod_m, quartics; the altitude against DO-365 with tcoa_s > 0) each level's conflict test is
-/// evaluated on a scan of the dimension (step_*), the closed-form values that exist seed it 1e-9 either side, and
-/// every change between two scan points is refined by bisection of the exact test to edge_tolerance (1e-10 rad, m/s
-/// or m). Either way an edge is the conflict test's own boundary, not a grid point; an interval of at most 4e-9 (a
-/// line exactly tangent to a threshold) is a touching point and joins its neighbour. A scan could miss an interval
-/// narrower than its step that no seed brackets; at the default steps (0.05 deg, 0.05 m/s, 1 m) the tests find none
-/// in a dense grid between the scan points. docs/design.md section 4.12 lists the closed forms.
+/// equation in the value, two angles for the track; the track against a sphere and the track and speed against a
+/// DO-365 volume with hmd_m > dmod_m are quartics, their roots isolated between the critical points), and each
+/// interval between two consecutive values takes its middle's region. For a kinematic manoeuvre whose tests are all
+/// positional (spheres and cylinders; DO-365 with tcoa_s 0 for the vertical speed and the altitude) and a finite
+/// lookahead, a certified scan: from each value it steps by the least positional margin of the path over a bound on
+/// how far the path moves per unit value, so no change can be stepped over (a floor of 1e-9 next to an edge). Elsewhere
+/// (the kinematic track and speed against DO-365, an unlimited kinematic lookahead, the altitude against DO-365 with
+/// tcoa_s > 0) each level's conflict test is evaluated on a fixed scan of the dimension (step_*), the closed-form
+/// values that exist seed it 1e-9 either side. Every change between two scan points is refined by bisection of the
+/// exact test to edge_tolerance (1e-10 rad, m/s or m). Either way an edge is the conflict test's own boundary, not a
+/// grid point; an interval of at most 4e-9 (a line exactly tangent to a threshold) is a touching point and joins its
+/// neighbour. The fixed scan can miss an interval narrower than its step that no seed brackets.
+/// docs/design.md section 4.12 gives the closed forms and the certificate.
 ///
 /// Simplifications: intruders fly on at constant velocity; no wind; no sensor-uncertainty widening; DAIDALUS's
 /// recovery bands search the shortest recovery time with shrinking volumes, ours use one fixed recovery volume.
