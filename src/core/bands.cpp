@@ -532,7 +532,7 @@ bool positionalTests(const BandsParams& p, BandDimension dim) noexcept {
 // longer turn (change) ends where the line after the shorter one is at that time plus what the line's new direction
 // or speed moves it by: the chords' end points lie on the exact turn, so d(end point)/dx equals the line's velocity
 // times d(duration)/dx and cancels, leaving g (t - t_end) per rad of direction (t - t_end per m/s of speed) on the
-// line, and on the last, partial chord at most 0.53 g dt (dt / 2): within g (horizon + dt), resp. horizon + dt. An
+// line, and on the last, partial chord at most 0.56 g dt (dt / 2): within g (horizon + dt), resp. horizon + dt. An
 // altitude moves only the level-off, by itself: 1 m per m.
 double pathLipschitz(const BandsParams& p, BandDimension dim, double g0, double horizon) noexcept {
   switch (dim) {
