@@ -212,16 +212,24 @@ WellClearVolume::Thresholds WellClearVolume::thresholds(const Vec3& s, const Vec
     case VolumeKind::kCylinder: return {dthr_m, zthr_m};
     case VolumeKind::kDo365: {
       const double sv = s.x() * v.x() + s.y() * v.y();
-      double d2 = dmod_m * dmod_m;
+      bool time_test = false;
       if (sv < 0.0) {  // closing (so v_h is not zero): the time test holds with HMD, and stretches DMOD
         const double vv = v.x() * v.x() + v.y() * v.y();
         const double t_cpa = -sv / vv;
-        if (std::hypot(s.x() + t_cpa * v.x(), s.y() + t_cpa * v.y()) <= hmd_m) d2 += tthr_s * -sv;
+        time_test = std::hypot(s.x() + t_cpa * v.x(), s.y() + t_cpa * v.y()) <= hmd_m;
       }
-      return {std::sqrt(d2), s.z() * v.z() <= 0.0 ? std::max(zthr_m, std::abs(v.z()) * tcoa_s) : zthr_m};
+      return do365Thresholds(s, v, time_test, s.z() * v.z() <= 0.0);
     }
   }
   return {0.0, 0.0};
+}
+
+WellClearVolume::Thresholds WellClearVolume::do365Thresholds(const Vec3& s, const Vec3& v, bool time_test,
+                                                             bool closing_vertically) const noexcept {
+  const double sv = s.x() * v.x() + s.y() * v.y();
+  double d2 = dmod_m * dmod_m;
+  if (time_test) d2 += tthr_s * std::max(0.0, -sv);
+  return {std::sqrt(d2), closing_vertically ? std::max(zthr_m, std::abs(v.z()) * tcoa_s) : zthr_m};
 }
 
 double WellClearVolume::ratio(const Vec3& s, const Vec3& v) const noexcept {

@@ -1,6 +1,7 @@
 // The decision of es-robust (include/deconflict/robust/planner.hpp).
 #include <deconflict/robust/planner.hpp>
 
+#include <deconflict/core/polynomial.hpp>
 #include <deconflict/core/roots.hpp>
 
 #include <algorithm>
@@ -25,7 +26,6 @@ constexpr double kHermiteVelocityWeight = 0.3;
 // The volume test between nodes (volumeMargin): points of the first scan of a node interval, and the time the golden
 // section closes in to (a margin's slope is at most the relative speed, ~300 m/s: 1e-9 s is 0.3 micrometres).
 constexpr int kVolumeScan = 16;
-constexpr int kVolumeWindowScan = 64;  // do365's window of its time test: 1/64 of a node interval
 constexpr double kVolumeTimeTolerance = 1e-9;
 constexpr double kVolumeExactBelowM = 1.0;  // margins below this are exact between the nodes (volumeMargin)
 // Two intruder models whose predicted paths end within this of each other are one member of the set: a CT with a
@@ -42,6 +42,111 @@ constexpr double kProbeOvershoot = 1.5;
 // offsets round the best.
 constexpr int kBestEffortHeadings = 6;  // offsets k * 30 deg, k = -6 .. 6
 constexpr double kBestEffortHeadingStepRad = degToRad(30.0);
+
+
+// The least of f over the piece [lo, hi] of a node interval (ds long), reported to record(x, f(x)): f at 15 points
+// inside, then a golden section about the least of them, to kVolumeTimeTolerance. f is continuous on the piece.
+template <class F, class Record>
+void leastOnPiece(double lo, double hi, double ds, const F& f, const Record& record) noexcept {
+  const double w = hi - lo;
+  double best_x = lo, best = kInfinity;
+  for (int q = 1; q < kVolumeScan; ++q) {
+    const double x = lo + w * static_cast<double>(q) / kVolumeScan;
+    const double g = f(x);
+    if (g < best) {
+      best = g;
+      best_x = x;
+    }
+  }
+  double a_lo = std::max(lo, best_x - w / kVolumeScan), a_hi = std::min(hi, best_x + w / kVolumeScan);
+  constexpr double kGolden = 0.6180339887498949;
+  double a = a_hi - kGolden * (a_hi - a_lo), c = a_lo + kGolden * (a_hi - a_lo);
+  double ga = f(a), gc = f(c);
+  while ((a_hi - a_lo) * ds > kVolumeTimeTolerance) {
+    if (ga < gc) {
+      a_hi = c;
+      c = a;
+      gc = ga;
+      a = a_hi - kGolden * (a_hi - a_lo);
+      ga = f(a);
+    } else {
+      a_lo = a;
+      a = c;
+      ga = gc;
+      c = a_lo + kGolden * (a_hi - a_lo);
+      gc = f(c);
+    }
+  }
+  record(a, ga);
+  record(c, gc);
+  record(best_x, best);
+}
+
+// The points of a node interval (its fraction x, in (0, 1)) where do365's tests switch on the relative cubic, as
+// roots of polynomials in x (core/polynomial.hpp), ascending: the closing test s_h . v_h < 0 (p_closing, degree
+// 5), the miss-distance test |s_h x v_h| <= HMD |v_h| (p_miss = (s_h x s_h')^2 - HMD^2 |s_h'|^2 <= 0, degree 8;
+// ds cancels) and, with a TCOA, the vertical closing test s_z v_z <= 0 (p_vertical, degree 5). The time test is on
+// where the first two hold. Each switch to within kVolumeTimeTolerance, however narrow the window between two.
+struct Do365Switches {
+  enum Kind { kClosing, kMissDistance, kVertical };
+  static constexpr int kCapacity = 3 * core::kMaxPolynomialDegree;
+  core::Polynomial p_closing, p_miss, p_vertical;
+  bool vertical = false;  // with a TCOA (else Z is ZTHR whichever way)
+  std::array<double, kCapacity> x{};
+  std::array<Kind, kCapacity> kind{};
+  int count = 0;
+  bool timeTest(double u) const noexcept { return p_closing(u) < 0.0 && p_miss(u) <= 0.0; }
+  bool closingVertically(double u) const noexcept { return !vertical || p_vertical(u) <= 0.0; }
+};
+
+Do365Switches do365Switches(const RelativeCubic& rel, const core::WellClearVolume& volume, double ds) noexcept {
+  Do365Switches sw;
+  // s(x) = a0 + a1 x + a2 x^2 + a3 x^3 per axis, s'(x) = a1 + 2 a2 x + 3 a3 x^2.
+  const Vec3 a[4] = {rel.p0, rel.v0, rel.c2, rel.c3};
+  auto cubic = [&](int axis) {
+    core::Polynomial p;
+    p.degree = 3;
+    for (std::size_t k = 0; k < 4; ++k) p.c[k] = a[k][axis];
+    return p;
+  };
+  auto derivative = [&](int axis) {
+    core::Polynomial p;
+    p.degree = 2;
+    for (std::size_t k = 0; k < 3; ++k) p.c[k] = static_cast<double>(k + 1) * a[k + 1][axis];
+    return p;
+  };
+  const core::Polynomial sx = cubic(0), sy = cubic(1), dx = derivative(0), dy = derivative(1);
+  sw.p_closing = sx * dx + sy * dy;
+  // s_h x s_h' = sum over i < j of (j - i) (a_i x a_j) x^(i + j - 1): degree 4 (a3 x 3 a3 vanishes).
+  auto cross = [&](std::size_t i, std::size_t j) { return a[i].x() * a[j].y() - a[i].y() * a[j].x(); };
+  core::Polynomial c;
+  c.degree = 4;
+  c.c = {cross(0, 1), 2.0 * cross(0, 2), 3.0 * cross(0, 3) + cross(1, 2), 2.0 * cross(1, 3), cross(2, 3)};
+  sw.p_miss = c * c - (volume.hmd_m * volume.hmd_m) * (dx * dx + dy * dy);
+  sw.vertical = volume.tcoa_s > 0.0;
+  if (sw.vertical) sw.p_vertical = cubic(2) * derivative(2);
+  const double tolerance = kVolumeTimeTolerance / ds;
+  std::array<double, core::kMaxPolynomialDegree> roots;
+  auto add = [&](const core::Polynomial& p, const std::array<double, core::kMaxPolynomialDegree + 1>& bern, Do365Switches::Kind k) {
+    const int n = core::signChangesInUnitInterval(p, bern, tolerance, roots);
+    for (int r = 0; r < n; ++r) {
+      // Insertion into the ascending list.
+      int q = sw.count++;
+      for (; q > 0 && sw.x[static_cast<std::size_t>(q - 1)] > roots[static_cast<std::size_t>(r)]; --q) {
+        sw.x[static_cast<std::size_t>(q)] = sw.x[static_cast<std::size_t>(q - 1)];
+        sw.kind[static_cast<std::size_t>(q)] = sw.kind[static_cast<std::size_t>(q - 1)];
+      }
+      sw.x[static_cast<std::size_t>(q)] = roots[static_cast<std::size_t>(r)];
+      sw.kind[static_cast<std::size_t>(q)] = k;
+    }
+  };
+  const auto b_closing = core::bernstein(sw.p_closing);
+  add(sw.p_closing, b_closing, Do365Switches::kClosing);
+  // Where the ownship is not closing anywhere on the interval, the miss distance does not matter.
+  if (!core::nonNegativeOnUnitInterval(b_closing, sw.p_closing.degree)) add(sw.p_miss, core::bernstein(sw.p_miss), Do365Switches::kMissDistance);
+  if (sw.vertical) add(sw.p_vertical, core::bernstein(sw.p_vertical), Do365Switches::kVertical);
+  return sw;
+}
 
 }  // namespace
 
@@ -236,78 +341,48 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
       }
       if (!(bound < std::min(m, kVolumeExactBelowM))) continue;
       const double s_j = static_cast<double>(j) * ds;
-      const auto marginAt = [&](double x) noexcept {
-        const Vec3 sx = rel.position(x);
-        const Vec3 vx = rel.derivative(x) / ds;
-        const double tube = tubeRadius(b.tube_params, *b.estimate, b.model, s_j + x * ds).r_m;
-        return volumeMarginAt(Vec3::Zero(), Vec3::Zero(), sx, vx, tube);
-      };
-      double best_x = 0.0, best = kInfinity;
-      for (int q = 1; q < kVolumeScan; ++q) {
-        const double x = static_cast<double>(q) / kVolumeScan;
-        const double g = marginAt(x);
-        if (g < best) {
-          best = g;
-          best_x = x;
-        }
-      }
-      // Golden section about the best point of the scan.
-      double lo = std::max(0.0, best_x - 1.0 / kVolumeScan), hi = std::min(1.0, best_x + 1.0 / kVolumeScan);
-      constexpr double kGolden = 0.6180339887498949;
-      double a = hi - kGolden * (hi - lo), c = lo + kGolden * (hi - lo);
-      double ga = marginAt(a), gc = marginAt(c);
-      while ((hi - lo) * ds > kVolumeTimeTolerance) {
-        if (ga < gc) {
-          hi = c;
-          c = a;
-          gc = ga;
-          a = hi - kGolden * (hi - lo);
-          ga = marginAt(a);
-        } else {
-          lo = a;
-          a = c;
-          ga = gc;
-          c = lo + kGolden * (hi - lo);
-          gc = marginAt(c);
-        }
-      }
-      for (const auto& [x, g] : {std::pair{a, ga}, std::pair{c, gc}, std::pair{best_x, best}}) {
+      const auto record = [&](double x, double g) noexcept {
         if (g < m) {
           m = g;
           binding_s_ = s_j + x * ds;
           binding_prediction_ = i;
         }
-      }
-      if (!do365) continue;
-      // do365's D jumps where the miss distance crosses HMD while closing (its time test switches on): the margin
-      // is least at such an edge, on its inside, when the window is narrower than the scan above. The window's
-      // edges are found by bisection between kVolumeWindowScan points and the margin taken just inside each.
-      const auto inWindow = [&](double x) noexcept {
-        const Vec3 sx = rel.position(x);
-        const Vec3 vx = rel.derivative(x);
-        const double sv = sx.x() * vx.x() + sx.y() * vx.y(), vv = vx.x() * vx.x() + vx.y() * vx.y();
-        if (!(sv < 0.0)) return false;
-        const double t = -sv / vv;
-        return std::hypot(sx.x() + t * vx.x(), sx.y() + t * vx.y()) <= alert_volume_.hmd_m;
       };
-      bool prev_in = inWindow(0.0);
-      for (int q = 1; q <= kVolumeWindowScan; ++q) {
-        double x_out = static_cast<double>(q - 1) / kVolumeWindowScan, x_in = static_cast<double>(q) / kVolumeWindowScan;
-        const bool in = inWindow(x_in);
-        if (in != prev_in) {
-          if (prev_in) std::swap(x_out, x_in);
-          while (std::abs(x_in - x_out) * ds > kVolumeTimeTolerance) {
-            const double mid = 0.5 * (x_in + x_out);
-            (inWindow(mid) ? x_in : x_out) = mid;
-          }
-          const double g = marginAt(x_in);
-          if (g < m) {
-            m = g;
-            binding_s_ = s_j + x_in * ds;
-            binding_prediction_ = i;
-          }
+      if (!do365) {
+        leastOnPiece(0.0, 1.0, ds, [&](double x) noexcept {
+          const Vec3 sx = rel.position(x);
+          const Vec3 vx = rel.derivative(x) / ds;
+          const double tube = tubeRadius(b.tube_params, *b.estimate, b.model, s_j + x * ds).r_m;
+          return volumeMarginAt(Vec3::Zero(), Vec3::Zero(), sx, vx, tube);
+        }, record);
+        continue;
+      }
+      // do365's thresholds switch where its tests do (Do365Switches): between two switches they are smooth, so each
+      // piece is searched as a cylinder's interval is, with the switches held as at its middle; at a switch the
+      // margin is taken with both tests on (the closed side of each: the miss distance at HMD is within it), the
+      // least of its two sides.
+      const Do365Switches sw = do365Switches(rel, alert_volume_, ds);
+      const auto marginIn = [&](double x, bool time_test, bool closing_vertically) noexcept {
+        const Vec3 sx = rel.position(x);
+        const Vec3 vx = rel.derivative(x) / ds;
+        const double tube = tubeRadius(b.tube_params, *b.estimate, b.model, s_j + x * ds).r_m;
+        const core::WellClearVolume::Thresholds t = alert_volume_.do365Thresholds(sx, vx, time_test, closing_vertically);
+        return std::max(std::hypot(sx.x(), sx.y()) - tube - t.horizontal_m, std::abs(sx.z()) - tube - t.vertical_m);
+      };
+      double lo = 0.0;
+      for (int q = 0; q <= sw.count; ++q) {
+        const double hi = q < sw.count ? sw.x[static_cast<std::size_t>(q)] : 1.0;
+        if (hi > lo) {
+          const double mid = 0.5 * (lo + hi);
+          const bool time_test = sw.timeTest(mid), closing_vertically = sw.closingVertically(mid);
+          leastOnPiece(lo, hi, ds, [&](double x) noexcept { return marginIn(x, time_test, closing_vertically); }, record);
         }
-        prev_in = in;
+        if (q < sw.count) {
+          const Do365Switches::Kind kind = sw.kind[static_cast<std::size_t>(q)];
+          record(hi, marginIn(hi, sw.timeTest(hi) || (kind == Do365Switches::kMissDistance && sw.p_closing(hi) < 0.0),
+                              sw.closingVertically(hi) || kind == Do365Switches::kVertical));
+        }
+        lo = hi;
       }
     }
   }
@@ -383,16 +458,31 @@ template <class MarginOf>
 core::Bracket Planner::resolveBoundary(MarginOf&& margin_of, double a, double ma, double b, double mb,
                                        int& evaluations) const noexcept {
   // The boundary between a (ma < 0) and b (mb >= 0), kept on the clear side.
-  return core::illinois(
-      [&](double x) noexcept {
-        ++evaluations;
-        return margin_of(x);
-      },
-      core::Bracket{a, ma, b, mb},
-      [](const core::Bracket& r) noexcept {
-        return r.f_pos <= kBoundaryToleranceM || std::abs(r.x_pos - r.x_neg) <= 1e-15 * (1.0 + std::abs(r.x_pos));
-      },
-      kMaxRootIterations);
+  const auto f = [&](double x) noexcept {
+    ++evaluations;
+    return margin_of(x);
+  };
+  const auto done = [](const core::Bracket& r) noexcept {
+    return r.f_pos <= kBoundaryToleranceM || std::abs(r.x_pos - r.x_neg) <= 1e-15 * (1.0 + std::abs(r.x_pos));
+  };
+  core::Bracket r = core::illinois(f, core::Bracket{a, ma, b, mb}, done, kMaxRootIterations);
+  // Where the margin jumps (do365's, when a window of its time test appears) the secant keeps landing beside the
+  // jump and Illinois can end its iterations with the bracket still wide (1e-12 rad, a 340 m jump): bisection
+  // closes it, so that a clear command always has a command in conflict within the tolerance on the reference's
+  // side. (A continuous margin, the sphere's and the cylinder's, never gets here.)
+  for (int it = 0; it < kMaxRootIterations && !done(r); ++it) {
+    const double mid = 0.5 * (r.x_neg + r.x_pos);
+    if (mid == r.x_neg || mid == r.x_pos) break;
+    const double fm = f(mid);
+    if (fm < 0.0) {
+      r.x_neg = mid;
+      r.f_neg = fm;
+    } else {
+      r.x_pos = mid;
+      r.f_pos = fm;
+    }
+  }
+  return r;
 }
 
 template <class MarginOf>

@@ -74,19 +74,24 @@ TEST(EsRobustProperty, ClearCommandsAreExactlyAtTheBoundary) {
 
 // The exact property against a well-clear volume other than the sphere: a command answered ok leaves every intruder
 // model's tube, at every node of the predicted paths, on or outside the volume (its distances times A_t / r_safe)
-// to 1e-6 m, checked here with the volume's definition written out; with the cylinder, a command that needed a
-// change is at the boundary (margin <= 1e-6 m). do365's margin jumps where the miss distance crosses HMD, so its
-// boundary may be a jump: only the clear side is asserted there.
+// to 1e-6 m, checked here with the volume's definition written out. A command that needed a change is at the
+// boundary: its margin is <= 1e-6 m, or (do365, whose margin jumps where a window of its time test appears) a
+// manoeuvre within the search's final bracket of it, towards the reference, is in conflict (docs/design.md,
+// "es-robust and the well-clear volume").
 // And between the nodes: the paths (the planner's Hermite curves) and tubes scanned every 10 ms against the volume
-// with each distance 1e-6 m less (so a path on do365's HMD edge, where D jumps, is on the boundary; HMD's edge to
-// 1e-4 m, below): every tube stays on or outside it in continuous time. (Before the planner searched between the
-// nodes, 1122 of 1267 cylinder commands dipped inside there by up to 25 m.)
+// with each distance 1e-6 m less, HMD's included (a path on do365's HMD edge, where D jumps, is on the boundary):
+// every tube stays on or outside it in continuous time. 3000 states against do365 (a third of the intruders
+// turning). (Before the planner searched between the nodes, 1122 of 1267 cylinder commands dipped inside there by
+// up to 25 m; while it found do365's windows by a scan of 1/64 of a node interval, 2 of 564 do365 commands of the
+// first 1500 states crossed HMD's edge inside windows narrower than that, by 25 and 169 m of margin, and this test
+// failed on them.)
 TEST(EsRobustProperty, ClearCommandsKeepEveryTubeOutsideTheChosenVolume) {
   const core::WellClearVolume volumes[] = {core::WellClearVolume::cylinder(900, 150), core::WellClearVolume::do365()};
   for (const core::WellClearVolume& volume : volumes) {
     std::mt19937_64 rng(1365);
-    int ok = 0, boundary = 0, inside_avoided = 0;
-    for (int trial = 0; trial < 1500; ++trial) {
+    int ok = 0, boundary = 0, inside_avoided = 0, jumps = 0;
+    const int trials = volume.kind == core::VolumeKind::kDo365 ? 3000 : 1500;
+    for (int trial = 0; trial < trials; ++trial) {
       RandomState r = randomState(rng);
       r.context.well_clear = volume;
       EsRobustStrategy s(r.context);
@@ -123,10 +128,7 @@ TEST(EsRobustProperty, ClearCommandsKeepEveryTubeOutsideTheChosenVolume) {
       judge.dthr_m -= 1e-6;
       judge.zthr_m -= 1e-6;
       judge.dmod_m -= 1e-6;
-      // HMD's edge to 1e-4 m: the planner finds do365's window (where the time test is on) by a scan of 1/64 of a
-      // node interval and bisection, and on a turning path a window narrower than that, where the miss distance
-      // dips below HMD by tens of micrometres, can slip between the scan's points (2 of 554 commands here).
-      judge.hmd_m -= 1e-4;
+      judge.hmd_m -= 1e-6;
       double between = std::numeric_limits<double>::infinity();
       for (const robust::IntruderPrediction& b : planner.predictions()) {
         const double end = (static_cast<double>(std::min(path.nodes(), b.path.nodes())) - 1.0) * path.ds();
@@ -144,20 +146,35 @@ TEST(EsRobustProperty, ClearCommandsKeepEveryTubeOutsideTheChosenVolume) {
       }
       EXPECT_GE(between, -1e-6) << core::toString(volume.kind) << " trial " << trial << " between the nodes";
       EXPECT_GE(worst, m - 1e-9) << core::toString(volume.kind) << " trial " << trial;  // m: nodes and between
-      if (volume.kind == core::VolumeKind::kCylinder && !s.telemetry().plan.at_reference &&
-          !s.telemetry().plan.speed_changed) {
+      const robust::PlanResult& plan = s.telemetry().plan;
+      if (!plan.at_reference && !plan.speed_changed) {
         ++boundary;
-        EXPECT_LE(m, 1e-6) << "trial " << trial;
+        if (volume.kind == core::VolumeKind::kCylinder || m <= 1e-6) {
+          EXPECT_LE(m, 1e-6) << "trial " << trial;
+        } else {
+          // do365 only: its margin jumps where a window of its time test appears on a tube's path (the miss distance
+          // touching HMD while closing, D growing by TTHR's term there), so the boundary may be such a jump. The
+          // search's bracket then closes to 1e-15 (1 + |x|) of its parameter x (the heading offset, or the elevation):
+          // within that of the command, on the side of the reference, a manoeuvre is in conflict. The command is the
+          // first clear one, never one past a clear gap.
+          bool in_conflict = false;
+          for (int k = 1; k <= 16 && !in_conflict; ++k) {
+            robust::HoldCommand less{out.heading_rad, out.elevation_rad, out.speed_mps};
+            if (plan.mode == core::Mode::kVertical) less.elevation_rad -= plan.side_vertical * 5e-16 * k;
+            else less.heading_rad -= plan.side_horizontal * 5e-16 * k;
+            in_conflict = planner.holdMargin(start, less) < 0.0;
+          }
+          EXPECT_TRUE(in_conflict) << "trial " << trial << " margin " << m << " mode " << static_cast<int>(plan.mode);
+          ++jumps;
+        }
       }
       inside_avoided += s.telemetry().plan.at_reference ? 0 : 1;
     }
     EXPECT_GT(ok, 300) << core::toString(volume.kind);  // vacuity guards
     EXPECT_GT(inside_avoided, 200) << core::toString(volume.kind);
-    if (volume.kind == core::VolumeKind::kCylinder) {
-      EXPECT_GT(boundary, 200);
-    }
-    std::printf("%s: ok commands %d, changed %d, at the boundary %d\n", std::string(core::toString(volume.kind)).c_str(),
-                ok, inside_avoided, boundary);
+    EXPECT_GT(boundary, 200) << core::toString(volume.kind);
+    std::printf("%s: ok commands %d, changed %d, at the boundary %d (of which at a jump of the margin %d)\n",
+                std::string(core::toString(volume.kind)).c_str(), ok, inside_avoided, boundary, jumps);
   }
 }
 

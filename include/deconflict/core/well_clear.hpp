@@ -109,6 +109,11 @@ struct WellClearVolume {
     double vertical_m = 0.0;
   };
   Thresholds thresholds(const Vec3& s_m, const Vec3& v_mps) const noexcept;
+  /// do365's thresholds with its two switches given rather than tested: `time_test` (closing with the miss distance
+  /// <= hmd_m: D^2 = dmod^2 + tthr max(0, -s_h . v_h), else dmod) and `closing_vertically` (s_z v_z <= 0: Z =
+  /// max(zthr, |v_z| tcoa), else zthr). thresholds() is this with the switches as s and v set them; es-robust's
+  /// test between nodes sets them from where it found them to switch (robust/planner.cpp).
+  Thresholds do365Thresholds(const Vec3& s_m, const Vec3& v_mps, bool time_test, bool closing_vertically) const noexcept;
   /// The normalised range of s with relative velocity v (above). Inputs finite (not checked: a hot path).
   double ratio(const Vec3& s_m, const Vec3& v_mps) const noexcept;
   /// The same volume with its distances (radius, dthr, zthr, dmod, hmd) times `factor` (> 0) and its times kept:
