@@ -44,19 +44,55 @@ constexpr int kBestEffortHeadings = 6;  // offsets k * 30 deg, k = -6 .. 6
 constexpr double kBestEffortHeadingStepRad = degToRad(30.0);
 
 
-// The least of f over the piece [lo, hi] of a node interval (ds long), reported to record(x, f(x)): f at 15 points
-// inside, then a golden section about the least of them, to kVolumeTimeTolerance. f is continuous on the piece.
+// |s_h|. Not std::hypot: its care for overflow costs a sixth of a do365 sweep, and the volume's distances are
+// metres (the two differ by an ulp).
+inline double horizontalRange(const Vec3& s) noexcept { return std::sqrt(s.x() * s.x() + s.y() * s.y()); }
+
+// The least of f over the piece [lo, hi] of a node interval (ds long), reported to record(x, f(x)): f on the 15
+// points inside that split the piece in 16, then a golden section about the least of them, to kVolumeTimeTolerance.
+// f is continuous on the piece, f(lo) = g_lo and f(hi) = g_hi, and f moves by at most `rate` per second, so between
+// two points u, w it is >= (f(u) + f(w) - rate |w - u| ds) / 2. The caller needs the least exactly only below
+// `cutoff`: the 15 points are taken as a tree of halvings (8, then 4 and 12, ...), and a cell whose bound is at or
+// above the cutoff is not split further; with no cell left below it the section is skipped. Where nothing is cut
+// off this is the plain scan of the 15 points.
 template <class F, class Record>
-void leastOnPiece(double lo, double hi, double ds, const F& f, const Record& record) noexcept {
+void leastOnPiece(double lo, double hi, double g_lo, double g_hi, double ds, double rate, double cutoff, const F& f,
+                  const Record& record) noexcept {
   const double w = hi - lo;
+  const double h = w * ds / kVolumeScan;  // seconds per grid step
+  double g[kVolumeScan + 1];
+  g[0] = g_lo;
+  g[kVolumeScan] = g_hi;
+  struct Cell {
+    int i, k;
+  };
+  Cell stack[8];
+  int top = 0;
+  stack[top++] = {0, kVolumeScan};
   double best_x = lo, best = kInfinity;
-  for (int q = 1; q < kVolumeScan; ++q) {
-    const double x = lo + w * static_cast<double>(q) / kVolumeScan;
-    const double g = f(x);
-    if (g < best) {
-      best = g;
-      best_x = x;
+  int best_q = kVolumeScan;  // ties go to the lower grid point, as the plain scan's
+  bool open = false;  // a cell of the finest grid whose bound is below the cutoff
+  while (top > 0) {
+    const Cell c = stack[--top];
+    if (!(0.5 * (g[c.i] + g[c.k] - rate * (c.k - c.i) * h) < cutoff)) continue;
+    if (c.k - c.i == 1) {
+      open = true;
+      continue;
     }
+    const int q = (c.i + c.k) / 2;
+    const double x = lo + w * static_cast<double>(q) / kVolumeScan;
+    g[q] = f(x);
+    if (g[q] < best || (g[q] == best && q < best_q)) {
+      best = g[q];
+      best_x = x;
+      best_q = q;
+    }
+    stack[top++] = {q, c.k};
+    stack[top++] = {c.i, q};
+  }
+  if (!open) {
+    if (best < kInfinity) record(best_x, best);
+    return;
   }
   double a_lo = std::max(lo, best_x - w / kVolumeScan), a_hi = std::min(hi, best_x + w / kVolumeScan);
   constexpr double kGolden = 0.6180339887498949;
@@ -276,7 +312,7 @@ double Planner::volumeMarginAt(const Vec3& own_p, const Vec3& own_v, const Vec3&
                                double tube_r_m) const noexcept {
   const Vec3 s = b_p - own_p, v = b_v - own_v;
   const core::WellClearVolume::Thresholds t = alert_volume_.thresholds(s, v);
-  return std::max(std::hypot(s.x(), s.y()) - tube_r_m - t.horizontal_m, std::abs(s.z()) - tube_r_m - t.vertical_m);
+  return std::max(horizontalRange(s) - tube_r_m - t.horizontal_m, std::abs(s.z()) - tube_r_m - t.vertical_m);
 }
 
 double Planner::volumeMargin(const SampledPath& path, double s_from) const noexcept {
@@ -319,6 +355,9 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
       const double speed = (v0.norm() + 2.0 * c2.norm() + 3.0 * c3.norm()) / ds;  // bounds |ds/dt| on the interval
       const double tube_rate = std::max(b.tube[j].rate_mps, b.tube[k].rate_mps);
       double bound;
+      // do365: |s| and |d^2 s / dt^2| on the interval (the cubic's second derivative, termwise).
+      const double s_max = std::max(p0.norm(), p1.norm()) + 0.5 * speed * ds;
+      const double accel = (2.0 * c2.norm() + 6.0 * c3.norm()) / (ds * ds);
       if (!do365) {
         const double g0 = volumeMarginAt(Vec3::Zero(), Vec3::Zero(), p0, v0 / ds, b.tube[j].r_m);
         const double g1 = volumeMarginAt(Vec3::Zero(), Vec3::Zero(), p1, v1 / ds, b.tube[k].r_m);
@@ -328,19 +367,18 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
         // TTHR max(-s_h . v_h) (HMD's switch ignored), whose derivative -(|v_h|^2 + s_h . a_h) is at most |s| |a|
         // (a the cubic's second derivative, termwise), and Z <= max(ZTHR, |v_z| TCOA).
         const double reach = 0.5 * speed * ds;
-        const double s_max = std::max(p0.norm(), p1.norm()) + reach;
-        const double accel = (2.0 * c2.norm() + 6.0 * c3.norm()) / (ds * ds);
         const double closing = std::max({0.0, -(p0.x() * v0.x() + p0.y() * v0.y()) / ds, -(p1.x() * v1.x() + p1.y() * v1.y()) / ds}) +
                                0.5 * s_max * accel * ds;
         const double tube = std::max(b.tube[j].r_m, b.tube[k].r_m) + 0.5 * tube_rate * ds;
         const double d_max = std::sqrt(alert_volume_.dmod_m * alert_volume_.dmod_m + alert_volume_.tthr_s * closing);
         const double z_max = std::max(alert_volume_.zthr_m, speed * alert_volume_.tcoa_s);
-        const double r_min = std::min(std::hypot(p0.x(), p0.y()), std::hypot(p1.x(), p1.y())) - reach;
+        const double r_min = std::min(horizontalRange(p0), horizontalRange(p1)) - reach;
         const double z_min = std::min(std::abs(p0.z()), std::abs(p1.z())) - reach;
         bound = std::max(r_min - tube - d_max, z_min - tube - z_max);
       }
       if (!(bound < std::min(m, kVolumeExactBelowM))) continue;
       const double s_j = static_cast<double>(j) * ds;
+      const double cutoff = std::min(m, kVolumeExactBelowM);
       const auto record = [&](double x, double g) noexcept {
         if (g < m) {
           m = g;
@@ -349,12 +387,13 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
         }
       };
       if (!do365) {
-        leastOnPiece(0.0, 1.0, ds, [&](double x) noexcept {
+        const auto marginOf = [&](double x) noexcept {
           const Vec3 sx = rel.position(x);
           const Vec3 vx = rel.derivative(x) / ds;
           const double tube = tubeRadius(b.tube_params, *b.estimate, b.model, s_j + x * ds).r_m;
           return volumeMarginAt(Vec3::Zero(), Vec3::Zero(), sx, vx, tube);
-        }, record);
+        };
+        leastOnPiece(0.0, 1.0, marginOf(0.0), marginOf(1.0), ds, speed + tube_rate, cutoff, marginOf, record);
         continue;
       }
       // do365's thresholds switch where its tests do (Do365Switches): between two switches they are smooth, so each
@@ -367,7 +406,14 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
         const Vec3 vx = rel.derivative(x) / ds;
         const double tube = tubeRadius(b.tube_params, *b.estimate, b.model, s_j + x * ds).r_m;
         const core::WellClearVolume::Thresholds t = alert_volume_.do365Thresholds(sx, vx, time_test, closing_vertically);
-        return std::max(std::hypot(sx.x(), sx.y()) - tube - t.horizontal_m, std::abs(sx.z()) - tube - t.vertical_m);
+        return std::max(horizontalRange(sx) - tube - t.horizontal_m, std::abs(sx.z()) - tube - t.vertical_m);
+      };
+      // Each piece's margin moves by at most the relative speed and the tube's growth per second plus, with the
+      // time test on, D's: dD/dt = -TTHR d(s_h . v_h)/dt / (2 D), |d(s_h . v_h)/dt| = ||v_h|^2 + s_h . a_h| <=
+      // speed^2 + |s| |a|, D >= DMOD; with a TCOA, Z's: TCOA |a| (leastOnPiece's pruning).
+      const auto rateOf = [&](bool time_test) noexcept {
+        const double rate = speed + tube_rate + alert_volume_.tcoa_s * accel;
+        return time_test ? rate + alert_volume_.tthr_s * (speed * speed + s_max * accel) / (2.0 * alert_volume_.dmod_m) : rate;
       };
       double lo = 0.0;
       for (int q = 0; q <= sw.count; ++q) {
@@ -375,7 +421,8 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
         if (hi > lo) {
           const double mid = 0.5 * (lo + hi);
           const bool time_test = sw.timeTest(mid), closing_vertically = sw.closingVertically(mid);
-          leastOnPiece(lo, hi, ds, [&](double x) noexcept { return marginIn(x, time_test, closing_vertically); }, record);
+          const auto f = [&](double x) noexcept { return marginIn(x, time_test, closing_vertically); };
+          leastOnPiece(lo, hi, f(lo), f(hi), ds, rateOf(time_test), cutoff, f, record);
         }
         if (q < sw.count) {
           const Do365Switches::Kind kind = sw.kind[static_cast<std::size_t>(q)];
