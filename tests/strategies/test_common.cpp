@@ -143,6 +143,12 @@ TEST(EveryStrategy, EsDecideDoesNotAllocate) { expectNoAllocation("es"); }
 
 TEST(EveryStrategy, EsRobustDecideDoesNotAllocate) { expectNoAllocation("es-robust"); }
 
+// Its volume test between the nodes (do365's switches as polynomial roots, the pieces' searches) included.
+TEST(EveryStrategy, EsRobustDecideDoesNotAllocateAgainstACylinderOrDo365) {
+  expectNoAllocation("es-robust", core::WellClearVolume::cylinder(900.0, 150.0));
+  expectNoAllocation("es-robust", core::WellClearVolume::do365());
+}
+
 // The bands of run --bands, computed at every decision (sim::BandsObserver): every dimension, both manoeuvres, with
 // three intruders in conflict at every level, without a heap allocation once built.
 TEST(BandsObserver, OnDecisionDoesNotAllocate) {

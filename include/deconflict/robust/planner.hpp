@@ -111,8 +111,9 @@ class Planner {
   /// default, is the test above: the clearance to each tube against A_t, on the Hermite curves. A cylinder or do365
   /// is taken with its distances times A_t / r_safe (`inflation`, 1 + c_r) and widened by the tube's radius: at
   /// every node k of the paths the margin is volumeMarginAt of the ownship's and the intruder model's states there,
-  /// and a path's margin is the least over the nodes (from s_from's) and the set. Throws PreconditionError on an
-  /// invalid volume or an inflation not finite and >= 1.
+  /// and a path's margin is the least over the nodes (from s_from's), the Hermite curves between them (do365's
+  /// switches found as polynomial roots there: docs/design.md, "Who avoids which volume") and the set. Throws
+  /// PreconditionError on an invalid volume or an inflation not finite and >= 1.
   void setVolume(const core::WellClearVolume& volume, double inflation);
   const core::WellClearVolume& volume() const noexcept { return volume_; }
   /// The margin of one node against the inflated volume, in metres: max(r - tube - D, |s_z| - tube - Z) with D and
