@@ -17,6 +17,8 @@
 namespace deconflict::report {
 
 namespace {
+// The page's fillers: only a build with Plotly to embed renders a page (renderPage).
+#if DECONFLICT_HAVE_PLOTLY
 std::string escapeHtml(const std::string& s) {
   std::string out;
   for (const char c : s) {
@@ -68,6 +70,7 @@ std::string fillTemplate(std::string_view tpl, const std::vector<std::pair<std::
   out.append(tpl.substr(from));
   return out;
 }
+#endif
 }  // namespace
 
 std::string renderPage(const Page& page, const nlohmann::json& data, const std::string& title) {
