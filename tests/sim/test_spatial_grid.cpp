@@ -1,5 +1,6 @@
 // The traffic engine's neighbour index: every query visits exactly the points within its radius, once each, whatever
-// the radius against the cell (the probes a small radius skips hold none of them), on cell boundaries too.
+// the radius against the cell (the probes a small radius skips hold none of them), on cell boundaries too, and in
+// the same order whether the grid lays its cells out in their box or hashes them.
 #include "spatial_grid.hpp"
 
 #include <deconflict/sim/random.hpp>
@@ -7,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -15,7 +17,7 @@ namespace {
 
 TEST(SpatialGrid, EveryQueryVisitsExactlyThePointsWithinItsRadiusOnceOnCellBoundariesToo) {
   CounterRng rng(31, 7);
-  std::size_t checked = 0, visited = 0, small = 0;
+  std::size_t checked = 0, visited = 0, small = 0, hashed = 0;
   for (int trial = 0; trial < 60; ++trial) {
     const double cell = rng.uniform(50.0, 3000.0);
     const std::size_t n = 400;
@@ -29,8 +31,12 @@ TEST(SpatialGrid, EveryQueryVisitsExactlyThePointsWithinItsRadiusOnceOnCellBound
           if (rng.uniform(0, 1) < 0.6) p[i] = std::round(p[i] / cell) * cell;
       points.push_back(p);
     }
+    // Every third trial, one point far away: the box of the cells no longer fits the table, which is then hashed.
+    if (trial % 3 == 0) points.back() = Vec3(1e7, -1e7, 5e4);
     SpatialGrid grid(n);
     grid.build(points, cell);
+    EXPECT_EQ(grid.boxed(), trial % 3 != 0);
+    hashed += grid.boxed() ? 0 : 1;
     for (std::size_t q = 0; q < 200; ++q) {
       // Queries from the points themselves and from anywhere; radii from a hundredth of the cell to the cell, and a
       // point exactly at the radius along an axis.
@@ -57,6 +63,63 @@ TEST(SpatialGrid, EveryQueryVisitsExactlyThePointsWithinItsRadiusOnceOnCellBound
   EXPECT_EQ(checked, 12000u);
   EXPECT_GT(visited, 20000u);  // not vacuous: queries find points
   EXPECT_GT(small, 4000u);     // radii well inside the cell, whose queries skip cells
+  EXPECT_EQ(hashed, 20u);
+}
+
+TEST(SpatialGrid, TheVisitOrderIsTheSameWhetherTheCellsAreLaidOutOrHashed) {
+  // The same points indexed twice, the second time with one more point far away (so that the cells are hashed):
+  // every query near the others visits the same points in the same order (the engine's events follow that order).
+  CounterRng rng(5, 11);
+  std::size_t compared = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const double cell = rng.uniform(100.0, 2000.0);
+    std::vector<Vec3> points;
+    for (std::size_t j = 0; j < 600; ++j)
+      points.emplace_back(rng.uniform(-8, 8) * cell, rng.uniform(-8, 8) * cell, rng.uniform(-0.5, 0.5) * cell);
+    SpatialGrid boxed(points.size());
+    boxed.build(points, cell);
+    std::vector<Vec3> with_far = points;
+    with_far.emplace_back(-9e6, 9e6, -3e4);
+    SpatialGrid hashed(with_far.size());
+    hashed.build(with_far, cell);
+    ASSERT_TRUE(boxed.boxed());
+    ASSERT_FALSE(hashed.boxed());
+    for (std::size_t q = 0; q < points.size(); ++q) {
+      const double r = q % 4 == 0 ? cell : rng.uniform(0.05, 1.0) * cell;
+      std::vector<std::uint32_t> a, b;
+      boxed.forEachWithin(points[q], r, [&](std::uint32_t j, double) { a.push_back(j); });
+      hashed.forEachWithin(points[q], r, [&](std::uint32_t j, double) { b.push_back(j); });
+      EXPECT_EQ(a, b) << "trial " << trial << " query " << q;
+      compared += a.size();
+    }
+  }
+  EXPECT_GT(compared, 20000u);
+}
+
+TEST(SpatialGrid, QueriesOutsideTheBoxAndNonFinitePointsAreAnswered) {
+  // A query from outside the box of the points finds those within its radius (the box's edge cells), none beyond;
+  // a non-finite point is never within any radius, and its cell makes the grid hash.
+  const double cell = 500.0;
+  const std::vector<Vec3> points{Vec3(0.0, 0.0, 0.0), Vec3(499.0, 0.0, 0.0), Vec3(1200.0, 300.0, 0.0)};
+  SpatialGrid grid(points.size());
+  grid.build(points, cell);
+  ASSERT_TRUE(grid.boxed());
+  std::vector<std::uint32_t> got;
+  grid.forEachWithin(Vec3(-400.0, 0.0, 0.0), 450.0, [&](std::uint32_t j, double) { got.push_back(j); });
+  EXPECT_EQ(got, (std::vector<std::uint32_t>{0}));
+  got.clear();
+  grid.forEachWithin(Vec3(1500.0, 300.0, 200.0), 500.0, [&](std::uint32_t j, double) { got.push_back(j); });
+  EXPECT_EQ(got, (std::vector<std::uint32_t>{2}));
+  got.clear();
+  grid.forEachWithin(Vec3(5e6, 0.0, 0.0), 500.0, [&](std::uint32_t j, double) { got.push_back(j); });
+  EXPECT_TRUE(got.empty());
+  const std::vector<Vec3> with_nan{points[0], Vec3(std::nan(""), 0.0, 0.0), points[1]};
+  SpatialGrid g2(with_nan.size());
+  g2.build(with_nan, cell);
+  EXPECT_FALSE(g2.boxed());
+  got.clear();
+  g2.forEachWithin(Vec3(10.0, 0.0, 0.0), 500.0, [&](std::uint32_t j, double) { got.push_back(j); });
+  EXPECT_EQ(got, (std::vector<std::uint32_t>{0, 2}));
 }
 
 TEST(SpatialGrid, APointAtExactlyTheRadiusAcrossACellFaceIsVisited) {
