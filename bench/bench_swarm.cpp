@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <cstdlib>
 #include <memory>
 #include <string>
@@ -46,8 +47,16 @@ struct Flows {
   }
 };
 
+// The CPU time of every thread of the process (the flight's TBB workers included).
+double processCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 // One sample: every aircraft decides (its own instance of `strategy`), moves, and every pair within 2 km is observed.
-void swarmSample(benchmark::State& st, const char* strategy) {
+// `threads`: Traffic::threads (0: TBB's default arena, the machine's cores).
+void swarmSample(benchmark::State& st, const char* strategy, int threads = 0) {
   const auto n = static_cast<std::size_t>(st.range(0));
   // es-robust keeps a silent track for its tracker's drop time: room for the neighbours of that many decisions, as
   // makeStrategies builds it in a swarm.
@@ -59,7 +68,7 @@ void swarmSample(benchmark::State& st, const char* strategy) {
   std::vector<sim::EquippedAircraft> equipped(n);
   const double samples = 5.0;
   std::size_t decisions = 0;
-  double flown_s = 0.0;
+  double flown_s = 0.0, flown_cpu_s = 0.0;
   for (auto _ : st) {
     pilots.clear();
     for (std::size_t i = 0; i < n; ++i) {
@@ -80,24 +89,33 @@ void swarmSample(benchmark::State& st, const char* strategy) {
     t.duration_s = samples;
     t.conflict_range_m = kConflictRangeM;
     t.max_neighbours = kMaxNeighbours;
+    t.threads = threads;
     sim::TrafficSeparationObserver separation(n, 150.0, 150.0);
     sim::TrafficObserver* observers[] = {&separation};
     // Only the flight is timed (building 100,000 strategies is not a sample).
+    const double cpu_start = processCpuSeconds();
     const auto start = std::chrono::steady_clock::now();
     sim::flyTraffic(t, sim::IntegrationPolicy::perSample(1.0, {}), observers);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    flown_cpu_s += processCpuSeconds() - cpu_start;
     st.SetIterationTime(s / samples);  // per sample
     flown_s += s;
     benchmark::DoNotOptimize(separation.overall().d_m);
     decisions += n * static_cast<std::size_t>(samples);
   }
+  // Wall and CPU (every thread) per aircraft-sample: decision, neighbour search, move and pairs, all in.
   st.counters["agent_decision_us"] = flown_s / static_cast<double>(decisions) * 1e6;
+  st.counters["agent_decision_cpu_us"] = flown_cpu_s / static_cast<double>(decisions) * 1e6;
   st.counters["sim_s_per_wall_s"] = samples * static_cast<double>(st.iterations()) / flown_s;
   st.SetLabel(std::string(strategy) + ", flows at 1 per km^3 in a 300 m band, 2 km conflict range, 8 neighbours, 5 samples per iteration");
 }
 
 void BM_SwarmSample(benchmark::State& st) { swarmSample(st, "es"); }
 BENCHMARK(BM_SwarmSample)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond)->UseManualTime();
+// The same on an arena of a given number of threads (BM_SwarmSampleThreads/N/threads): what one thread costs, and
+// what a second adds.
+void BM_SwarmSampleThreads(benchmark::State& st) { swarmSample(st, "es", static_cast<int>(st.range(1))); }
+BENCHMARK(BM_SwarmSampleThreads)->Args({10000, 1})->Args({10000, 2})->Unit(benchmark::kMillisecond)->UseManualTime();
 // es-robust (docs/swarm.md section 6.4). Its target's 10,000 aircraft need about 6.3 GB (0.65 MB of tracker per
 // aircraft at 8 neighbours), more than `make bench` may take of a small machine: /10000 is registered only when the
 // environment asks for it, DECONFLICT_BENCH_LARGE=1 (docs/performance.md).
