@@ -16,6 +16,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #if DECONFLICT_HAVE_TBB
@@ -43,6 +44,11 @@ constexpr double kSpeedMargin = 1.25;
 // the same neighbours (the same squared distances tested against the same radius), without building the index at
 // each sample (27 cells probed per query and a counting sort per build cost more than a few dozen distances).
 constexpr std::size_t kScanNeighboursUpTo = 32;
+// The pair pass works in chunks of this many aircraft (its unit of work on threads; any size gives the same events).
+constexpr std::size_t kPairChunk = 256;
+// Room for this many pair events per aircraft of a chunk and node before the chunk's list grows, allocating (pairs
+// within the pair range are few: as the separation observer's table, it grows only past 2 per aircraft).
+constexpr std::size_t kPairEventsPerAircraft = 2;
 
 // R . V_rel: its sign is the sign of the range rate.
 double rangeRateTimesRange(const Vec3& own_p, const Vec3& own_v, const Vec3& b_p, const Vec3& b_v) noexcept {
@@ -200,8 +206,15 @@ class TrafficRun {
   bool present(std::size_t a, double t) const noexcept { return a < e_ || !intermittent_ || scripted(a).presentAt(t); }
 
  private:
+  // Whether the flight decides and moves on TBB threads (Traffic::parallel_from, Traffic::threads).
+  bool onThreads() const noexcept;
+  // body(i) for i in [0, count), on the flight's threads when it runs on threads.
   template <class Body>
-  void forEachEquipped(Body&& body);
+  void forEach(std::size_t count, Body&& body);
+  template <class Body>
+  void forEachEquipped(Body&& body) {
+    forEach(e_, std::forward<Body>(body));
+  }
   Mover mover(std::size_t a) const noexcept {
     return a < e_ ? Mover{&starts_[a], nullptr} : Mover{nullptr, &scripted(a).motion};
   }
@@ -230,6 +243,7 @@ class TrafficRun {
   std::vector<Vec3> position_, velocity_, previous_position_, previous_velocity_;
   std::vector<Agent> agents_;
   std::optional<spatial::SpatialGrid> grid_;
+  std::vector<std::vector<PairView>> pair_events_;  // on threads: per chunk of kPairChunk aircraft (pairs())
 #if DECONFLICT_HAVE_TBB
   std::optional<tbb::task_arena> arena_;  // Traffic::threads > 1
 #endif
@@ -329,6 +343,10 @@ TrafficRun::TrafficRun(const Traffic& traffic, const IntegrationPolicy& policy,
     }
   }
   if (pair_range_m_ > 0.0 || (max_radius_m_ > 0.0 && !scanNeighbours())) grid_.emplace(n_);
+  if (pair_range_m_ > 0.0 && onThreads()) {
+    pair_events_.resize((n_ + kPairChunk - 1) / kPairChunk);
+    for (std::vector<PairView>& events : pair_events_) events.reserve(kPairEventsPerAircraft * std::min(n_, kPairChunk));
+  }
   if (traffic.threads < 0) {
     detail::throwPrecondition(kFn, "threads = " + std::to_string(traffic.threads) + " must be >= 0");
   }
@@ -338,12 +356,20 @@ TrafficRun::TrafficRun(const Traffic& traffic, const IntegrationPolicy& policy,
   previous_t_ = traffic.t0_s;
 }
 
-template <class Body>
-void TrafficRun::forEachEquipped(Body&& body) {
+bool TrafficRun::onThreads() const noexcept {
 #if DECONFLICT_HAVE_TBB
-  if (e_ >= std::max<std::size_t>(traffic_.parallel_from, 2) && traffic_.threads != 1) {
+  return e_ >= std::max<std::size_t>(traffic_.parallel_from, 2) && traffic_.threads != 1;
+#else
+  return false;
+#endif
+}
+
+template <class Body>
+void TrafficRun::forEach(std::size_t count, Body&& body) {
+#if DECONFLICT_HAVE_TBB
+  if (onThreads() && count > 1) {
     auto all = [&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, e_), [&](const tbb::blocked_range<std::size_t>& r) {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t v = r.begin(); v != r.end(); ++v) body(v);
       });
     };
@@ -355,14 +381,14 @@ void TrafficRun::forEachEquipped(Body&& body) {
     return;
   }
 #endif
-  for (std::size_t v = 0; v < e_; ++v) body(v);
+  for (std::size_t v = 0; v < count; ++v) body(v);
 }
 
 void TrafficRun::snapshot(double t) {
-  for (std::size_t v = 0; v < e_; ++v) {
+  forEachEquipped([&](std::size_t v) {
     position_[v] = models_[v].state().position_m;
     velocity_[v] = models_[v].groundVelocity();
-  }
+  });
   core::IntruderState b;
   for (std::size_t a = e_; a < n_; ++a) {
     trueIntruderState(scripted(a).motion, wind_, t, b);
@@ -475,35 +501,47 @@ void TrafficRun::decide(std::size_t v, double t, long sample) {
 }
 
 // Every pair closer than the pair range, at this node and at a closest approach since the last one, through the
-// index: a pair that came that close in the interval is within range + 2 v_max dt now.
+// index: a pair that came that close in the interval is within range + 2 v_max dt now. On threads, the pairs of each
+// chunk of aircraft (a fixed split, the same for any thread count) are found into the chunk's own list, and the
+// observers then hear them chunk by chunk: the order of one pass over a, b, which is how they hear them otherwise.
 void TrafficRun::pairs(double t, bool first, double reach_m) {
-  for (std::size_t a = 0; a < n_; ++a) {
-    if (!present(a, t)) continue;
-    grid_->forEachWithin(position_[a], reach_m, [&](std::uint32_t b, double d2) {
-      if (b <= a || !present(b, t)) return;
-      const PairKind kind = b < e_ ? PairKind::kEquippedEquipped
-                                   : (a < e_ ? PairKind::kEquippedScripted : PairKind::kScriptedScripted);
-      const int ia = static_cast<int>(a), ib = static_cast<int>(b);
-      if (!first) {
-        const double g0 = rangeRateTimesRange(previous_position_[a], previous_velocity_[a], previous_position_[b],
-                                              previous_velocity_[b]);
-        const double g1 = rangeRateTimesRange(position_[a], velocity_[a], position_[b], velocity_[b]);
-        if (g0 < 0.0 && g1 > 0.0 && present(a, previous_t_) && present(b, previous_t_)) {
-          const Approach c =
-              refineApproach(mover(a), mover(b), policy_.step_s, previous_t_, t - previous_t_, wind_, g0, g1);
-          if (c.distance_m < pair_range_m_) {
-            const PairView view{ia, ib, kind, previous_t_ + c.u, c.distance_m, true};
-            for (TrafficObserver* o : observers_) o->onPair(view);
+  const auto pass = [&](std::size_t from, std::size_t to, auto&& emit) {
+    for (std::size_t a = from; a < to; ++a) {
+      if (!present(a, t)) continue;
+      grid_->forEachWithin(position_[a], reach_m, [&](std::uint32_t b, double d2) {
+        if (b <= a || !present(b, t)) return;
+        const PairKind kind = b < e_ ? PairKind::kEquippedEquipped
+                                     : (a < e_ ? PairKind::kEquippedScripted : PairKind::kScriptedScripted);
+        const int ia = static_cast<int>(a), ib = static_cast<int>(b);
+        if (!first) {
+          const double g0 = rangeRateTimesRange(previous_position_[a], previous_velocity_[a], previous_position_[b],
+                                                previous_velocity_[b]);
+          const double g1 = rangeRateTimesRange(position_[a], velocity_[a], position_[b], velocity_[b]);
+          if (g0 < 0.0 && g1 > 0.0 && present(a, previous_t_) && present(b, previous_t_)) {
+            const Approach c =
+                refineApproach(mover(a), mover(b), policy_.step_s, previous_t_, t - previous_t_, wind_, g0, g1);
+            if (c.distance_m < pair_range_m_) emit(PairView{ia, ib, kind, previous_t_ + c.u, c.distance_m, true});
           }
         }
-      }
-      const double d = std::sqrt(d2);
-      if (d < pair_range_m_) {
-        const PairView view{ia, ib, kind, t, d, false};
-        for (TrafficObserver* o : observers_) o->onPair(view);
-      }
-    });
+        const double d = std::sqrt(d2);
+        if (d < pair_range_m_) emit(PairView{ia, ib, kind, t, d, false});
+      });
+    }
+  };
+  const auto notify = [&](const PairView& view) {
+    for (TrafficObserver* o : observers_) o->onPair(view);
+  };
+  if (!onThreads()) {
+    pass(0, n_, notify);
+    return;
   }
+  forEach(pair_events_.size(), [&](std::size_t chunk) {
+    std::vector<PairView>& out = pair_events_[chunk];
+    out.clear();
+    pass(chunk * kPairChunk, std::min(n_, (chunk + 1) * kPairChunk), [&](const PairView& view) { out.push_back(view); });
+  });
+  for (const std::vector<PairView>& events : pair_events_)
+    for (const PairView& view : events) notify(view);
 }
 
 void TrafficRun::run() {
@@ -568,7 +606,7 @@ void TrafficRun::run() {
         view.final = final;
         for (TrafficObserver* o : observers_) o->onTrafficNode(view);
       }
-      std::copy(models_.begin(), models_.end(), starts_.begin());
+      forEachEquipped([&](std::size_t v) { starts_[v] = models_[v]; });
       std::swap(position_, previous_position_);
       std::swap(velocity_, previous_velocity_);
       view.position_m = position_;  // the swap moved the buffers

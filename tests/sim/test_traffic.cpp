@@ -12,6 +12,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -345,6 +346,8 @@ TEST(TrafficVolumeObserver, EveryEquippedPairIsMeasuredAsTheOwnshipsVolumeObserv
 }
 
 TEST(Traffic, SameBytesForAnyThreadCount) {
+  // Positions, decisions and every pair event in the order the observers hear them (the pair pass runs on threads
+  // in chunks of aircraft: 300 aircraft make two chunks, and events in both).
   auto run = [](int threads) {
     RandomTraffic r(7, 300);
     Traffic t = traffic(r.equipped, r.scripted, 20.0);
@@ -355,9 +358,16 @@ TEST(Traffic, SameBytesForAnyThreadCount) {
     TrafficRecorder rec(300.0);
     TrafficObserver* obs[] = {&rec};
     flyTraffic(t, IntegrationPolicy::perSample(1.0, {}), obs);
-    return std::make_pair(rec.positions, rec.decisions);
+    std::vector<std::tuple<int, int, int, double, double, bool>> pairs;
+    for (const PairView& p : rec.pairs)
+      pairs.emplace_back(p.a, p.b, static_cast<int>(p.kind), p.t_s, p.distance_m, p.approach);
+    return std::make_tuple(rec.positions, rec.decisions, pairs);
   };
   const auto one = run(1);
+  const auto& pairs = std::get<2>(one);
+  EXPECT_GT(pairs.size(), 100u);  // not vacuous
+  EXPECT_TRUE(std::any_of(pairs.begin(), pairs.end(), [](const auto& p) { return std::get<5>(p); }));
+  EXPECT_TRUE(std::any_of(pairs.begin(), pairs.end(), [](const auto& p) { return std::get<0>(p) >= 256; }));
   EXPECT_EQ(run(2), one);
   EXPECT_EQ(run(0), one);
 }
