@@ -184,9 +184,8 @@ struct Agent {
   bool tell_air_velocity = false;
   std::unique_ptr<EngineTruth> truth_source;
   std::unique_ptr<Sensor> sensor;         // null: the truth is seen
-  Neighbour* near = nullptr;              // room for `cap` (TrafficRun::near_room_), scratch of a decision
-  core::IntruderState* seen = nullptr;    // room for `cap` (TrafficRun::seen_room_): the neighbours' true states, in
-                                          // its others ids, read by its decision's observers
+  std::vector<Neighbour> near;            // capacity: its neighbour cap
+  std::vector<core::IntruderState> seen;  // the neighbours' true states, in its others ids
   core::StrategyInput input;
   // Its own observers' view (only when it has observers): every other aircraft.
   std::vector<core::IntruderState> all;
@@ -243,8 +242,6 @@ class TrafficRun {
   std::vector<std::uint32_t> neighbour_counts_;
   std::vector<Vec3> position_, velocity_, previous_position_, previous_velocity_;
   std::vector<Agent> agents_;
-  std::vector<Neighbour> near_room_;            // cap per equipped aircraft
-  std::vector<core::IntruderState> seen_room_;  // cap per equipped aircraft
   std::optional<spatial::SpatialGrid> grid_;
   std::vector<std::vector<PairView>> pair_events_;  // on threads: per chunk of kPairChunk aircraft (pairs())
 #if DECONFLICT_HAVE_TBB
@@ -315,9 +312,6 @@ TrafficRun::TrafficRun(const Traffic& traffic, const IntegrationPolicy& policy,
 
   const std::size_t others = n_ == 0 ? 0 : n_ - 1;
   const std::size_t cap = traffic.max_neighbours == 0 ? others : std::min(traffic.max_neighbours, others);
-  // Every aircraft's neighbour lists in two blocks (two allocations, not two per aircraft).
-  near_room_.resize(e_ * cap);
-  seen_room_.resize(e_ * cap);
   agents_.resize(e_);
   for (std::size_t v = 0; v < e_; ++v) {
     const EquippedAircraft& q = traffic.equipped[v];
@@ -334,8 +328,8 @@ TrafficRun::TrafficRun(const Traffic& traffic, const IntegrationPolicy& policy,
     // The airframe's own velocity differs from what the pilot is told of it under wind or a navigation error.
     g.tell_air_velocity = wind_ != nullptr || sensed;
     g.cap = cap;
-    g.near = near_room_.data() + v * cap;
-    g.seen = seen_room_.data() + v * cap;
+    g.near.reserve(cap);
+    g.seen.reserve(cap);
     if (!q.observers.empty()) {
       g.all.resize(others);
       g.distance.assign(others, 0.0);
@@ -442,24 +436,23 @@ void TrafficRun::decide(std::size_t v, double t, long sample) {
   Agent& g = agents_[v];
   const Vec3& p = position_[v];
   const std::size_t cap = g.cap;
-  Neighbour* const near = g.near;
-  std::size_t count = 0;
+  g.near.clear();
   if (g.radius_m == 0.0) {
-    for (std::size_t a = 0; a < n_ && count < cap; ++a)
-      if (a != v && present(a, t)) near[count++] = {static_cast<std::uint32_t>(a), 0.0};
+    for (std::size_t a = 0; a < n_ && g.near.size() < cap; ++a)
+      if (a != v && present(a, t)) g.near.push_back({static_cast<std::uint32_t>(a), 0.0});
   } else {
     // The nearest `cap` within the radius: a max-heap on "nearer" once full (the nearest `cap` under a total order
     // are one set, whatever the order they are offered in).
     const auto offer = [&](std::uint32_t a, double d2) {
       if (a == v || cap == 0 || !present(a, t)) return;
       const Neighbour x{a, d2};
-      if (count < cap) {
-        near[count++] = x;
-        if (count == cap) std::make_heap(near, near + count, nearer);
-      } else if (nearer(x, near[0])) {
-        std::pop_heap(near, near + count, nearer);
-        near[count - 1] = x;
-        std::push_heap(near, near + count, nearer);
+      if (g.near.size() < cap) {
+        g.near.push_back(x);
+        if (g.near.size() == cap) std::make_heap(g.near.begin(), g.near.end(), nearer);
+      } else if (nearer(x, g.near.front())) {
+        std::pop_heap(g.near.begin(), g.near.end(), nearer);
+        g.near.back() = x;
+        std::push_heap(g.near.begin(), g.near.end(), nearer);
       }
     };
     if (scanNeighbours()) {
@@ -472,20 +465,20 @@ void TrafficRun::decide(std::size_t v, double t, long sample) {
     } else {
       grid_->forEachWithin(p, g.radius_m, offer);
     }
-    std::sort(near, near + count, [](const Neighbour& x, const Neighbour& y) { return x.index < y.index; });
+    std::sort(g.near.begin(), g.near.end(),
+              [](const Neighbour& x, const Neighbour& y) { return x.index < y.index; });
   }
-  neighbour_counts_[v] = static_cast<std::uint32_t>(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    const Neighbour& x = near[i];
-    core::IntruderState& b = g.seen[i];
-    b = core::IntruderState{};
+  neighbour_counts_[v] = static_cast<std::uint32_t>(g.near.size());
+  g.seen.clear();
+  for (const Neighbour& x : g.near) {
+    core::IntruderState b;
     b.position_m = position_[x.index];
     b.velocity_mps = velocity_[x.index];
     b.id = othersId(x.index, v);
     // A recorded intruder's report states the accuracy its record carried (.daa SUM columns); NaN otherwise.
     if (x.index >= e_ && !scripted(x.index).record_uncertainty.empty()) statedAccuracy(scripted(x.index), t, b);
+    g.seen.push_back(b);
   }
-  const std::span<const core::IntruderState> seen(g.seen, count);
 
   model::FixedWing& own = models_[v];
   const model::FixedWingState& a = own.state();
@@ -495,11 +488,11 @@ void TrafficRun::decide(std::size_t v, double t, long sample) {
   input.bank_rad = a.bank_rad;
   if (g.sensor) {
     input.own = g.sensor->navigation(sample, p, velocity_[v]);
-    input.intruders = g.sensor->observe(t, p, seen);
+    input.intruders = g.sensor->observe(t, p, g.seen);
   } else {
     input.own.position_m = p;
     input.own.velocity_mps = velocity_[v];
-    input.intruders = seen;
+    input.intruders = g.seen;
   }
   if (g.tell_air_velocity) input.air_velocity_mps = a.velocity();
   decisions_[v] = traffic_.equipped[v].pilot->decide(input);
