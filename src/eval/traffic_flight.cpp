@@ -10,12 +10,17 @@
 #include <deconflict/strategies/registry.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
-#include <memory>
 #include <numeric>
 #include <string>
 #include <vector>
+
+#if DECONFLICT_HAVE_TBB
+#include <tbb/cache_aligned_allocator.h>
+#include <tbb/enumerable_thread_specific.h>
+#endif
 
 namespace deconflict::eval {
 
@@ -31,27 +36,62 @@ constexpr double kNmacFraction = 0.1;
 // keeps its aircraft apart, narrow enough to keep the pairs few.
 constexpr double kDefaultPairRange = 4.0;
 
-using Histogram = std::array<std::uint32_t, kBins>;  // 1.3 kB per aircraft; 4e9 decisions per aircraft at most
+using Histogram = std::array<std::uint32_t, kBins>;  // 1.3 kB per thread; 4e9 decisions per thread at most
 using MergedHistogram = std::array<std::uint64_t, kBins>;
 
-// A strategy whose decisions are timed (their wall time into a histogram, allocation-free).
+// The decision times of a flight: one histogram per thread that decides, summed at the end (a sum does not depend
+// on which thread counted what). One per thread rather than one per aircraft: the bin counted is then in the
+// deciding thread's cache, not in a 1.3 kB table of the aircraft's own.
+class DecisionTimes {
+ public:
+  Histogram& local() {
+#if DECONFLICT_HAVE_TBB
+    return per_thread_.local();
+#else
+    return one_;
+#endif
+  }
+  MergedHistogram merged() const {
+    MergedHistogram m{};
+    const auto add = [&](const Histogram& h) {
+      for (std::size_t b = 0; b < kBins; ++b) m[b] += h[b];
+    };
+#if DECONFLICT_HAVE_TBB
+    for (const Histogram& h : per_thread_) add(h);
+#else
+    add(one_);
+#endif
+    return m;
+  }
+
+ private:
+#if DECONFLICT_HAVE_TBB
+  tbb::enumerable_thread_specific<Histogram, tbb::cache_aligned_allocator<Histogram>, tbb::ets_key_per_instance>
+      per_thread_{Histogram{}};
+#else
+  Histogram one_{};
+#endif
+};
+
+// A strategy whose decisions are timed (their wall time into the deciding thread's histogram; allocation-free once
+// each thread has its histogram).
 class TimedPilot final : public sim::Pilot {
  public:
-  explicit TimedPilot(sim::Pilot& inner) : inner_(inner) {}
+  TimedPilot(sim::Pilot& inner, DecisionTimes& times) : inner_(inner), times_(times) {}
   core::StrategyOutput decide(const core::StrategyInput& input) override {
     const auto start = std::chrono::steady_clock::now();
     core::StrategyOutput out = inner_.decide(input);
     const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count();
     const double bin = std::floor(kBinsPerOctave * std::log2(std::max(ns, 1.0)));
-    ++histogram[static_cast<std::size_t>(std::clamp(bin, 0.0, static_cast<double>(kBins - 1)))];
+    ++times_.local()[static_cast<std::size_t>(std::clamp(bin, 0.0, static_cast<double>(kBins - 1)))];
     return out;
   }
   core::PlanSample plannedAt(double t_s) const noexcept override { return inner_.plannedAt(t_s); }
   bool readsTruth() const noexcept override { return inner_.readsTruth(); }
-  Histogram histogram{};
 
  private:
   sim::Pilot& inner_;
+  DecisionTimes& times_;
 };
 
 // The q-quantile of the merged histograms, in microseconds (the geometric middle of its bin).
@@ -71,9 +111,12 @@ double quantileUs(const MergedHistogram& h, double q) {
 class Progress final : public sim::TrafficObserver {
  public:
   Progress(std::vector<AircraftOutcome>& outcomes, const std::vector<std::size_t>& listed,
-           std::vector<core::PlannedPath> plans, std::vector<double> arrival_radius, const TrafficFlightOptions& o)
-      : outcomes_(outcomes), listed_(listed), plans_(std::move(plans)), radius_(std::move(arrival_radius)),
-        options_(o), previous_(listed.size(), Vec3::Zero()), end_t_(listed.size(), 0.0) {
+           const std::vector<core::PlannedPath>& plans, std::vector<double> arrival_radius, const TrafficFlightOptions& o)
+      : outcomes_(outcomes), listed_(listed), radius_(std::move(arrival_radius)), options_(o),
+        previous_(listed.size(), Vec3::Zero()), end_t_(listed.size(), 0.0) {
+    // Each route's end, read at every node: kept here rather than behind each plan's route pointer.
+    ends_.reserve(plans.size());
+    for (const core::PlannedPath& plan : plans) ends_.push_back(plan.routeEnd());
     const std::size_t n = listed.size();
     aircraft_every_ = o.trace_max_aircraft == 0 ? n + 1 : std::max<std::size_t>(1, (n + o.trace_max_aircraft - 1) / o.trace_max_aircraft);
   }
@@ -84,7 +127,7 @@ class Progress final : public sim::TrafficObserver {
       if (!first_ && !out.arrived) out.flown_m += (p - previous_[a]).norm();
       previous_[a] = p;
       if (!out.arrived) end_t_[a] = v.t_s;
-      if (out.has_destination && !out.arrived && (p - plans_[a].routeEnd()).norm() <= radius_[a]) {
+      if (out.has_destination && !out.arrived && (p - ends_[a]).norm() <= radius_[a]) {
         out.arrived = true;
         out.arrival_s = v.t_s;
       }
@@ -112,7 +155,7 @@ class Progress final : public sim::TrafficObserver {
  private:
   std::vector<AircraftOutcome>& outcomes_;
   const std::vector<std::size_t>& listed_;  // engine index -> place in the aircraft: list
-  std::vector<core::PlannedPath> plans_;
+  std::vector<Vec3> ends_;  // per equipped aircraft, its route's end
   std::vector<double> radius_;
   const TrafficFlightOptions& options_;
   std::vector<Vec3> previous_;
@@ -157,7 +200,9 @@ TrafficSummary flyScenarioTraffic(const sim::Scenario& scenario, const TrafficFl
     if (list[i].scripted) listed.push_back(i);
 
   const model::WindField wind = scenario.windField();
-  std::vector<std::unique_ptr<TimedPilot>> timed;
+  DecisionTimes times;
+  std::vector<TimedPilot> timed;  // contiguous: the engine holds pointers into it, so it is never reallocated
+  timed.reserve(equipped);
   std::vector<sim::EquippedAircraft> flying;
   std::vector<sim::IntruderSpec> scripted;
   std::vector<core::PlannedPath> plans;
@@ -173,14 +218,14 @@ TrafficSummary flyScenarioTraffic(const sim::Scenario& scenario, const TrafficFl
       scripted.push_back({.id = a.id, .motion = a.motion, .present_s = {}, .record_uncertainty = {}});
       continue;
     }
-    timed.push_back(std::make_unique<TimedPilot>(*strategies[k]));
+    timed.emplace_back(*strategies[k], times);
     sim::EquippedAircraft e;
     e.initial.position_m = a.own.position_m;
     e.initial.speed_mps = a.own.velocity_mps.norm();
     e.initial.heading_rad = headingOf(a.own.velocity_mps);
     e.initial.elevation_rad = elevationOf(a.own.velocity_mps);
     e.limits = a.limits;
-    e.pilot = timed.back().get();
+    e.pilot = &timed.back();
     e.sensing = &scenario.sensing;
     flying.push_back(e);
     plans.push_back(a.plan());
@@ -238,13 +283,12 @@ TrafficSummary flyScenarioTraffic(const sim::Scenario& scenario, const TrafficFl
     return std::make_pair(x.first_s, x.a + "\n" + x.b) < std::make_pair(y.first_s, y.a + "\n" + y.b);
   });
 
-  MergedHistogram merged{};
+  const MergedHistogram merged = times.merged();
   double extra_d = 0.0, extra_t = 0.0;
   for (std::size_t k = 0; k < list.size(); ++k) {
     AircraftOutcome& out = sum.outcomes[listed[k]];
     out.d_min_m = separation.aircraftDMin(k);
     if (k >= equipped) continue;
-    for (std::size_t b = 0; b < kBins; ++b) merged[b] += timed[k]->histogram[b];
     out.flight_s = progress.flownUntil(k);
     sum.flight_hours += out.flight_s / 3600.0;  // the flight starts at t = 0
     if (out.has_destination) out.route_s = plans[k].routeDuration();
