@@ -1,12 +1,14 @@
 // The planner's set of an intruder seen manoeuvring (docs/swarm.md section 8.2): with the windowed
 // fit every motion model is a member (the manoeuvre may end now or go on), and what no model explains raises the
-// tube's deviation bound instead of growing with s^2; the tube's nodes are the one tube formula's.
+// tube's deviation bound instead of growing with s^2, at least to a reaction's within the decision period at the
+// airframe's limits (section 8.3); the tube's nodes are the one tube formula's.
 #include <deconflict/model/fixed_wing.hpp>
 #include <deconflict/robust/planner.hpp>
 #include <deconflict/robust/tracker.hpp>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <random>
@@ -112,17 +114,61 @@ TEST(PlannerSet, FilteredEstimatesKeepTheWeightFloor) {
   EXPECT_EQ(n[2], 0);
 }
 
+// A reaction within one decision period at the limits of the airframe the planner knows (its own: makePlanner's
+// model::FixedWingLimits{}), at the intruder's speed (docs/swarm.md section 8.3).
+struct Reaction {
+  double horizontal_mps2, vertical_mps2;
+};
+Reaction reactionOf(const MotionEstimate& e) {
+  const model::FixedWingLimits lim;
+  const double v = e.velocity_mps.norm();
+  return {std::hypot(std::min(v * lim.turn_rate_max_rad_s, kGravity * std::tan(lim.bank_max_rad)), lim.acceleration_max_mps2),
+          v * lim.elevation_rate_max_rad_s};
+}
+
+// An intruder whose motion a model explains (straight, a steady turn, a steady acceleration, seen without error) is
+// not seen changing its manoeuvre: its members keep the strategy's tube, whatever the airframe can do. Scripted
+// intruders of steady motions keep the prediction they had.
+TEST(PlannerTube, AnIntruderSeenInASteadyMotionKeepsTheStrategysTube) {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const TubeParams tube;
+  const model::FixedWingLimits airframe;
+  int members = 0;
+  for (int draw = 0; draw < 500; ++draw) {
+    const double speed = 30.0 + 50.0 * u(rng);
+    const Vec3 v0 = velocityFrom(speed, kPi * (2.0 * u(rng) - 1.0), degToRad(10.0) * (2.0 * u(rng) - 1.0));
+    const double rate = draw % 2 == 0 ? 0.0 : degToRad(10.0) * (2.0 * u(rng) - 1.0);
+    const Tracker tracker = trackOf(Vec3(4000.0 * u(rng), 4000.0 * u(rng), 1000.0), v0, -10.0, rate);
+    const MotionEstimate& e = tracker.estimates()[0];
+    ASSERT_EQ(e.acceleration_sigma_mps2, 0.0) << "draw " << draw;
+    TubeParams member_tube = tube;
+    MotionEstimate adjusted;
+    ASSERT_EQ(&memberTube(e, member_tube, adjusted, &airframe), &e);
+    Planner planner = makePlanner(1);
+    planner.predict(tracker.estimates());
+    for (const IntruderPrediction& p : planner.predictions()) {
+      ++members;
+      ASSERT_EQ(p.tube_params.horizontal_acceleration_mps2, tube.horizontal_acceleration_mps2) << "draw " << draw;
+      ASSERT_EQ(p.tube_params.vertical_acceleration_mps2, tube.vertical_acceleration_mps2);
+    }
+  }
+  EXPECT_GE(members, 500);
+}
+
 // Over thousands of seeded intruders that start or stop a turn of up to 10 deg/s (the limit an avoiding UAV turns
 // at) inside the fit's window: no model explains the window, the fit has an acceleration sigma, and the set takes
 // it as a raised deviation bound. Every member's estimate has no acceleration sigma left, its tube parameters carry
-// a_h + k sigma_a and a_v + k sigma_a, its nodes are tubeRadius of those (what clearance() takes between nodes),
+// a_h + k sigma_a and a_v + k sigma_a, or a reaction's at the airframe's limits where that is more (its velocity
+// departure bounds dv_h and dv_v unchanged), its nodes are tubeRadius of those (what clearance() takes between nodes),
 // and the tube grows at most linearly, by dv_h + dv_v + k sigma_v per second, after the first: bounded, where the
 // old k sigma_a s^2 / 2 reached kilometres. Vacuity: most draws must have a misfit.
 TEST(PlannerTube, AMisfitRaisesTheDeviationBoundAndTheTubeStaysBounded) {
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const TubeParams tube;
-  int misfits = 0;
+  const model::FixedWingLimits airframe;  // makePlanner's
+  int misfits = 0, reacting = 0;
   double widest_m = 0.0, unbounded_m = 0.0;
   constexpr int kDraws = 2000;
   for (int draw = 0; draw < kDraws; ++draw) {
@@ -138,10 +184,11 @@ TEST(PlannerTube, AMisfitRaisesTheDeviationBoundAndTheTubeStaysBounded) {
     if (e.acceleration_sigma_mps2 <= 0.0) continue;
     ++misfits;
     const double departure = tube.sigma_scale * e.acceleration_sigma_mps2;
+    const Reaction reaction = reactionOf(e);
     // The rule the planner applies is the one others (the track log) call: inPredictionSet and memberTube.
     TubeParams member_tube = tube;
     MotionEstimate adjusted;
-    const MotionEstimate& member = memberTube(e, member_tube, adjusted);
+    const MotionEstimate& member = memberTube(e, member_tube, adjusted, &airframe);
     ASSERT_NE(&member, &e);
     for (const IntruderPrediction& p : planner.predictions()) {
       ASSERT_TRUE(inPredictionSet(e, p.model, PlannerParams{}.model_weight_min));
@@ -149,8 +196,13 @@ TEST(PlannerTube, AMisfitRaisesTheDeviationBoundAndTheTubeStaysBounded) {
       ASSERT_EQ(member_tube.vertical_acceleration_mps2, p.tube_params.vertical_acceleration_mps2);
       ASSERT_EQ(member.acceleration_sigma_mps2, p.estimate->acceleration_sigma_mps2);
       ASSERT_EQ(p.estimate->acceleration_sigma_mps2, 0.0);
-      ASSERT_DOUBLE_EQ(p.tube_params.horizontal_acceleration_mps2, tube.horizontal_acceleration_mps2 + departure);
-      ASSERT_DOUBLE_EQ(p.tube_params.vertical_acceleration_mps2, tube.vertical_acceleration_mps2 + departure);
+      ASSERT_DOUBLE_EQ(p.tube_params.horizontal_acceleration_mps2,
+                       std::max(tube.horizontal_acceleration_mps2 + departure, reaction.horizontal_mps2));
+      ASSERT_DOUBLE_EQ(p.tube_params.vertical_acceleration_mps2,
+                       std::max(tube.vertical_acceleration_mps2 + departure, reaction.vertical_mps2));
+      reacting += p.tube_params.horizontal_acceleration_mps2 > tube.horizontal_acceleration_mps2 + departure;
+      ASSERT_EQ(p.tube_params.horizontal_velocity_mps, tube.horizontal_velocity_mps);
+      ASSERT_EQ(p.tube_params.vertical_velocity_mps, tube.vertical_velocity_mps);
       const double rate_bound = tube.horizontal_velocity_mps + tube.vertical_velocity_mps +
                                 p.tube_params.sigma_scale * p.estimate->velocity_sigma_mps;
       for (std::size_t k = 0; k < p.path.nodes(); ++k) {
@@ -168,6 +220,7 @@ TEST(PlannerTube, AMisfitRaisesTheDeviationBoundAndTheTubeStaysBounded) {
     unbounded_m = std::max(unbounded_m, 0.5 * departure * h * h);
   }
   EXPECT_GT(misfits, kDraws / 2);
+  EXPECT_GT(reacting, misfits / 2);  // mostly the reaction, not the misfit's sigma, sets a_h
   // What the set now needs at the horizon against what the s^2 growth asked for.
   EXPECT_LT(widest_m, 1000.0);
   EXPECT_GT(unbounded_m, 4.0 * widest_m) << widest_m;
