@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -20,7 +21,14 @@ const std::string kSource = DECONFLICT_SOURCE_DIR;
 // an intruder flies when it ends its turn. None is lost with the ownship alone equipped.
 constexpr std::uint64_t kLostBefore[] = {45, 135, 139, 215, 222, 258, 278, 315, 351, 416, 485, 527, 663, 719, 1008, 1252};
 
-TEST(EsRobustReciprocal, EncountersLostWithEveryAircraftEquippedAreKeptApart) {
+// Seed 1 of the default model again, two aircraft each, lost with every aircraft equipped after the fix above and
+// kept apart with the ownship alone (the 100,000-encounter sweep of docs/swarm.md section 8.1): shallow losses, d_min
+// 0.990 to 0.9995 r_safe at c_r of 0 to 0.5 %, where both aircraft resolved to the edge of their prediction of the
+// other at the same sample and the other's own change carried it a few metres past; kept apart since an intruder
+// seen changing its manoeuvre may change it again within the decision period at the airframe's limits (section 8.3).
+constexpr std::uint64_t kLostAtTheEdge[] = {811, 3946, 5966, 7293, 15819, 16966, 23578, 33806, 52862, 68391, 90953, 97902};
+
+void expectKeptApart(std::span<const std::uint64_t> indices) {
   eval::SweepSpec spec;
   spec.model = io::loadEncounterModel(kSource + "/scenarios/encounters/default.yaml");
   spec.seed = 1;
@@ -28,7 +36,7 @@ TEST(EsRobustReciprocal, EncountersLostWithEveryAircraftEquippedAreKeptApart) {
   spec.strategies = {"es-robust"};
   spec.equipage = eval::Equipage::kAll;
   spec.with_own = true;
-  for (const std::uint64_t index : kLostBefore) {
+  for (const std::uint64_t index : indices) {
     std::vector<eval::SweepRecord> records;
     (void)eval::sweepEncounter(spec, index, records);
     ASSERT_EQ(records.size(), 1U);
@@ -38,6 +46,12 @@ TEST(EsRobustReciprocal, EncountersLostWithEveryAircraftEquippedAreKeptApart) {
     EXPECT_EQ(r.equipped_pair_losses, 0U) << "encounter " << index << " of " << r.equipped_pairs << " pairs";
     EXPECT_FALSE(r.own_loss_of_separation) << "encounter " << index << " flown with the ownship alone equipped";
   }
+}
+
+TEST(EsRobustReciprocal, EncountersLostWithEveryAircraftEquippedAreKeptApart) { expectKeptApart(kLostBefore); }
+
+TEST(EsRobustReciprocal, TwoAircraftResolvingToTheEdgeOfEachOthersPredictionAtOneSampleKeepApart) {
+  expectKeptApart(kLostAtTheEdge);
 }
 
 }  // namespace
