@@ -18,6 +18,9 @@ constexpr double kSigmaRangeM = 2500.0;
 // Standard errors by which an estimated wind must exceed zero to be used (three: a still-air mean of 3-D
 // navigation noise passes about 3 % of the time).
 constexpr double kWindSignificance = 3.0;
+// Two planned velocities of a route within this of each other are one leg's (a route's legs keep their velocity
+// vector bit for bit; far below any speed).
+constexpr double kSameLegMps = 1e-9;
 
 }  // namespace
 
@@ -151,6 +154,35 @@ core::StrategyOutput EsRobustStrategy::track(const robust::TrackingCommand& c, c
   return out;
 }
 
+bool EsRobustStrategy::directCourse(const Vec3& position_m, const Vec3& velocity_mps, double plan_t_s,
+                                    Vec3& course_mps) noexcept {
+  if (!plan_.isRoute() || destination_reached_) return false;
+  const Vec3 to_end = plan_.routeEnd() - position_m;
+  const double speed = velocity_mps.norm();
+  // Case: within one decision's flight of the destination. Sampled every t_sam along a course through it, the
+  // aircraft is there at some sample; from now on the route goes on along its last leg (PlannedPath::route).
+  if (to_end.norm() <= speed * t_sam_s_) {
+    destination_reached_ = true;
+    return false;
+  }
+  // Case: not on the last leg yet (the abeam point's planned velocity is not the last leg's): the route's law.
+  const Vec3 last_leg = plan_.at(plan_.routeDuration() + t_sam_s_).velocity_mps;
+  if ((plan_.at(plan_t_s).velocity_mps - last_leg).norm() > kSameLegMps) return false;
+  // Case: the destination inside the turn circle on its side. No turn reaches it (a pursuit of it would orbit it);
+  // the route's law flies on until the destination is out of that circle, then the course turns back to it.
+  const double speed_h = std::hypot(velocity_mps.x(), velocity_mps.y());
+  const double rate = std::min(limits_.turn_rate_max_rad_s, kGravity * std::tan(limits_.bank_max_rad) / std::max(speed_h, 1e-9));
+  if (speed_h > 0.0 && rate > 0.0) {
+    const double radius = speed_h / rate;
+    const Eigen::Vector2d d(to_end.x(), to_end.y()), along(velocity_mps.x() / speed_h, velocity_mps.y() / speed_h);
+    const Eigen::Vector2d side = (along.x() * d.y() - along.y() * d.x() >= 0.0 ? 1.0 : -1.0) * Eigen::Vector2d(-along.y(), along.x());
+    if ((d - radius * side).norm() < radius) return false;
+  }
+  // Case: the direct course, at the plan's speed, its elevation within the climb and dive limits (track()).
+  course_mps = to_end * (plan_.speed() / to_end.norm());
+  return true;
+}
+
 core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) {
   detail::checkInput("EsRobustStrategy::decide", input, max_intruders_);
   // Intruders without an id (-1) are tracked by their place in the list.
@@ -184,16 +216,24 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
   law_t_s_ = t;
   const double plan_t = law.plan_t_s;
   plan_offset_s_ = t - plan_t;
-  const core::StrategyOutput way_back = track(law, out);
+  // On a route's last leg until its destination is reached, the way back is the direct course to the destination
+  // (directCourse), held: what it is predicted as (holdMargin) is what it flies.
+  robust::TrackingCommand law_or_direct = law;
+  const bool direct = directCourse(input.own.position_m, input.own.velocity_mps, plan_t, law_or_direct.velocity_mps);
+  const core::StrategyOutput way_back = track(law_or_direct, out);
   // Leaves avoidance (hysteresis: clear by hysteresis_m) or stays out of it (clear at all) when the tracking law's
   // predicted path is clear.
   auto wayBackClear = [&](double needed) {
-    telemetry_.return_margin_m = planner_.trackMargin(start, plan_, plan_t, params_.track_lookahead_s);
+    telemetry_.return_margin_m =
+        direct ? planner_.holdMargin(start, {way_back.heading_rad, way_back.elevation_rad, own_air.norm()})
+               : planner_.trackMargin(start, plan_, plan_t, params_.track_lookahead_s);
     if (telemetry_.return_margin_m < needed) return false;
     if (phase_ != core::Phase::kNominal) {
       const core::PlanSample here = plan_.at(plan_t);
-      const bool back = (here.position_m - input.own.position_m).norm() < params_.on_plan_m &&
-                        std::abs(wrapAngle(here.heading_rad - headingOf(input.own.velocity_mps))) < params_.on_plan_heading_rad;
+      const double heading = headingOf(input.own.velocity_mps);
+      const bool back = direct ? std::abs(wrapAngle(headingOf(law_or_direct.velocity_mps) - heading)) < params_.on_plan_heading_rad
+                               : (here.position_m - input.own.position_m).norm() < params_.on_plan_m &&
+                                     std::abs(wrapAngle(here.heading_rad - heading)) < params_.on_plan_heading_rad;
       phase_ = back ? core::Phase::kNominal : core::Phase::kRecovering;
     }
     return true;

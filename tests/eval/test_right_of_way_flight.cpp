@@ -54,25 +54,40 @@ TEST(RightOfWayFlight, TwoEquippedAircraftHeadOnBothTurnRight) {
   }
 }
 
-// es-robust without a rule loses the exact swap of two aircraft (docs/swarm.md 6.2: both pick the same sense of a
-// vertical or horizontal side in a mirror); with the rules of the air it keeps them apart and both arrive. The id
-// rule pairs only the vertical senses, the horizontal resolutions still mirror: since the set of an intruder seen
-// manoeuvring holds every motion model (docs/swarm.md 8.2) the vertical complement alone leaves the pair 2.8 m inside
-// r_safe (147.2 m of 150 m), no near collision, both arriving: it is the rules of the air that settle the swap.
+// The exact swap of two aircraft. es-robust without a rule lost it (docs/swarm.md 6.2: both picked the same sense of a
+// vertical or horizontal side in a mirror; with the tube of section 8.3 alone, by 0.4 m); the id rule, which pairs
+// only the vertical senses, left it 2.8 m inside r_safe. Since a route's destination is flown to (section 6.2.2:
+// the way back is the direct course, the reference the avoidance departs from), the two aircraft resolve to the same
+// side in their own frames with or without a rule (each turns right), 193.9 m apart, and both arrive; the rules of
+// the air give the same flight.
 TEST(RightOfWayFlight, TheMirrorSymmetricPairNoLongerMirrorsIntoALoss) {
   TrafficFlightOptions o;
   o.strategy = "es-robust";
-  const sim::Scenario bare = headOnPair("es-robust", "");
-  EXPECT_GE(flyScenarioTraffic(bare, o, sweepPolicy(bare)).los_pairs, 1u);
-  const sim::Scenario s = headOnPair("es-robust", "rules-of-the-air");
-  const TrafficSummary t = flyScenarioTraffic(s, o, sweepPolicy(s));
-  EXPECT_EQ(t.los_pairs, 0u);
-  EXPECT_EQ(t.arrived, 2u);
-  const sim::Scenario by_id = headOnPair("es-robust", "id");
-  const TrafficSummary i = flyScenarioTraffic(by_id, o, sweepPolicy(by_id));
-  EXPECT_EQ(i.nmac_pairs, 0u);
-  EXPECT_GT(i.min_separation_m, 0.95 * by_id.guidance.avoidance.r_safe_m);
-  EXPECT_EQ(i.arrived, 2u);
+  for (const std::string rule : {"", "id", "rules-of-the-air"}) {
+    const sim::Scenario s = headOnPair("es-robust", rule);
+    const TrafficSummary t = flyScenarioTraffic(s, o, sweepPolicy(s));
+    EXPECT_EQ(t.los_pairs, 0u) << rule;
+    EXPECT_GT(t.min_separation_m, 1.2 * s.guidance.avoidance.r_safe_m) << rule;
+    EXPECT_EQ(t.arrived, 2u) << rule;
+  }
+}
+
+// The symmetric swaps of sixteen aircraft (docs/swarm.md 6.2.2), es-robust with the rules of the air: no loss of
+// separation and every aircraft arrives, on the circle and on the sphere. Before a route's destination was flown to
+// (EsRobustStrategy::directCourse), 12 to 14 of 16 arrived on the circle: those an avoidance carried past their
+// antipode took the way back along the route's extension and flew on away from it.
+TEST(RightOfWayFlight, SixteenAircraftSwappingWithTheRulesOfTheAirAllArrive) {
+  for (const std::string workload : {"circle", "sphere"}) {
+    WorkloadParams p;
+    p.agents = 16;
+    sim::Scenario s = makeWorkload(workload, p);
+    s.strategy_params["es-robust"]["right_of_way"] = std::string("rules-of-the-air");
+    TrafficFlightOptions o;
+    o.strategy = "es-robust";
+    const TrafficSummary t = flyScenarioTraffic(s, o, sweepPolicy(s));
+    EXPECT_EQ(t.los_pairs, 0u) << workload;
+    EXPECT_EQ(t.arrived, 16u) << workload;
+  }
 }
 
 // The rule is a parameter of es and es-robust alone, named in their parameters only when set; any other word is

@@ -1,11 +1,16 @@
 // es-robust against es-robust: encounters of the default model flown with every aircraft equipped (sweep
 // --equipage all) that es-robust lost before its set took an intruder's manoeuvre as one that may end or go on
-// (docs/swarm.md section 8.2; docs/safety.md, "Every aircraft equipped").
+// (docs/swarm.md section 8.2; docs/safety.md, "Every aircraft equipped"), and the destination of a route flown to
+// after an avoidance that carried the aircraft past it (docs/swarm.md section 6.2.2: the symmetric swaps).
+#include "test_support.hpp"
 #include <deconflict/eval/sweep.hpp>
 #include <deconflict/io/encounter_model.hpp>
+#include <deconflict/model/fixed_wing.hpp>
+#include <deconflict/strategies/es_robust.hpp>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <span>
 #include <string>
 #include <vector>
@@ -52,6 +57,45 @@ TEST(EsRobustReciprocal, EncountersLostWithEveryAircraftEquippedAreKeptApart) { 
 
 TEST(EsRobustReciprocal, TwoAircraftResolvingToTheEdgeOfEachOthersPredictionAtOneSampleKeepApart) {
   expectKeptApart(kLostAtTheEdge);
+}
+
+// Flies es-robust alone (no traffic) from `start` heading east at 50 m/s, its plan the route from the origin to
+// (2000, 0) at 1000 m, through model::FixedWing (ideal response, 10 ms steps) for 120 s; the least distance to the
+// destination over the flight.
+double closestToDestination(const Vec3& start) {
+  const Vec3 destination(2000.0, 0.0, 1000.0);
+  StrategyContext c = testing::context(Vec3(0.0, 0.0, 1000.0), Vec3(50.0, 0.0, 0.0), 1);
+  c.plan = core::PlannedPath::route(Vec3(0.0, 0.0, 1000.0), {destination}, 50.0);
+  EsRobustStrategy s(c);
+  model::FixedWingState x0;
+  x0.position_m = start;
+  x0.speed_mps = 50.0;
+  model::FixedWing uav(c.limits, 1.0, x0);
+  double closest = (start - destination).norm();
+  for (int k = 0; k < 120; ++k) {
+    core::StrategyInput in = testing::input(k, uav.state().position_m, uav.groundVelocity(), {});
+    in.bank_rad = uav.state().bank_rad;
+    const core::StrategyOutput out = s.decide(in);
+    uav.setCommand(out.heading_rad, out.elevation_rad, out.speed_mps);
+    for (int j = 0; j < 100; ++j) {
+      uav.step(0.01);
+      closest = std::min(closest, (uav.state().position_m - destination).norm());
+    }
+  }
+  return closest;
+}
+
+// An aircraft abeam of its destination or past it, off its last leg (where an avoidance leaves it), flies to the
+// destination: within one decision's flight of it (50 m), or over it. Before, its way back was the route's law, which
+// past the last waypoint follows the last leg on (core::PlannedPath::route) and never came nearer than where it
+// started, 400 m off. Where the destination lies inside the turn circle on its side (170 m ahead and to the right at
+// a 286 m turn radius) the aircraft flies on until it is out, then turns back to it, rather than orbiting it.
+TEST(EsRobustDestination, AnAircraftCarriedPastItsDestinationTurnsBackToIt) {
+  EXPECT_LT(closestToDestination(Vec3(2300.0, 400.0, 1000.0)), 50.0);   // past it, 400 m to the left
+  EXPECT_LT(closestToDestination(Vec3(2000.0, -600.0, 1000.0)), 50.0);  // abeam, 600 m to the right
+  EXPECT_LT(closestToDestination(Vec3(1900.0, 150.0, 1000.0)), 50.0);   // inside the right turn circle
+  // On the last leg, not displaced: the route is flown as before, over the destination.
+  EXPECT_LT(closestToDestination(Vec3(500.0, 0.0, 1000.0)), 1.0);
 }
 
 }  // namespace

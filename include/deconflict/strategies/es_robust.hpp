@@ -80,6 +80,13 @@ class EsRobustStrategy final : public Strategy {
   // air velocity over the decisions so far (a constant wind; gusts and navigation noise average out), used once it
   // stands out of the navigation noise.
   Vec3 windOf(const core::StrategyInput& input) noexcept;
+  // A route's destination is flown to, not past: on the route's last leg (the abeam point at plan_t_s on it), until
+  // the aircraft has come within one decision's flight of the destination, the way back is the direct course to it
+  // (into course_mps, ground velocity at the plan's speed; true), except while the destination lies inside the
+  // turn circle on its side (still air), where the route's law flies on until it is out. False: the route's law.
+  // Without this an aircraft that passes its destination while avoiding takes its way back along the route's
+  // extension past the last waypoint and never arrives (docs/swarm.md section 6.2.2).
+  bool directCourse(const Vec3& position_m, const Vec3& velocity_mps, double plan_t_s, Vec3& course_mps) noexcept;
 
   EsRobustParams params_;
   core::PlannedPath plan_;
@@ -93,6 +100,7 @@ class EsRobustStrategy final : public Strategy {
   core::SideLock lock_;
   // The way back's margin at the last avoiding decision (NaN: not predicted there).
   double way_back_margin_before_ = std::numeric_limits<double>::quiet_NaN();
+  bool destination_reached_ = false;  // directCourse: within one decision's flight of the route's destination
   int own_number_ = 0;          // StrategyContext::aircraft_number, the right-of-way rule's identity
   double plan_offset_s_ = 0.0;  // plan time = t - offset: the tracking law's re-timing at the last decision
   double law_plan_t_s_ = std::numeric_limits<double>::quiet_NaN();  // the tracking law's last plan time
