@@ -206,9 +206,12 @@ TEST(EsRobustRegression, NoEpisodeFlipsOnConsecutiveSamples) {
 // The paper's seven cases under es-robust: no loss of separation, commands within limits, and the closest
 // approaches of this version (golden values; a change of es-robust that moves them must say why). Moved by 0.001
 // to 0.1 m (case 2 not at all) when an intruder seen manoeuvring got every motion model in its set, its fit's misfit
-// a raised deviation bound, and the way back its second clear decision (docs/swarm.md section 8.2).
+// a raised deviation bound, and the way back its second clear decision (docs/swarm.md section 8.2). Moved by +5.7
+// to +7.8 m (cases 1, 4 to 7; 2 and 3 not at all) when that raised bound became at least a reaction's within the
+// decision period at the airframe's limits (section 8.3): the paper's intruders change their manoeuvre in the fit's
+// window, so their tube grows by a few metres near the ownship.
 TEST(EsRobustRegression, PaperCases) {
-  const double golden[7] = {561.783493, 561.858024, 561.772577, 454.564233, 454.667771, 468.141699, 556.240879};
+  const double golden[7] = {567.482762, 561.858024, 561.772577, 460.879626, 462.421603, 475.397606, 561.990905};
   for (int c = 1; c <= 7; ++c) {
     const io::LoadedScenario loaded = io::loadScenario(kSource + "/scenarios/paper/case" + std::to_string(c) + ".yaml");
     auto s = makeStrategy("es-robust", loaded.scenario);
