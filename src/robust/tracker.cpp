@@ -255,6 +255,10 @@ void clampTurnRate(TurnVector& h, double a_max) noexcept {
   h(kTw) = std::clamp(h(kTw), -bound, bound);
 }
 
+// The factor that scales a variance `var` (and its row and column: a congruence, which keeps a covariance positive
+// semi-definite) down to `cap`; 1 when it is within it.
+double capRatio(double var, double cap) noexcept { return var > cap ? std::sqrt(cap / var) : 1.0; }
+
 }  // namespace
 
 void TrackerParams::validate() const {
@@ -310,7 +314,8 @@ Tracker::Tracker(const TrackerParams& params, std::size_t capacity) : params_(pa
   a_max_h_ = kGravityMps2 * std::tan(params_.manoeuvre_bank_rad);
   const double unmodelled[2] = {params_.unmodelled_acceleration_h_mps2, params_.unmodelled_acceleration_v_mps2};
   for (int k = 0; k < 2; ++k) {
-    jerk_density_[k] = 2.0 * manoeuvreAccelerationVariance(params_, k == 1) / params_.acceleration_persistence_s;
+    manoeuvre_var_[k] = manoeuvreAccelerationVariance(params_, k == 1);
+    jerk_density_[k] = 2.0 * manoeuvre_var_[k] / params_.acceleration_persistence_s;
     unmodelled_var_[k] = unmodelled[k] * unmodelled[k] * kUnmodelledTimeS;
   }
   turn_density_ = turnAccelerationDensity(params_);
@@ -653,6 +658,7 @@ void Tracker::fit(const Track& track, MotionEstimate& e) const noexcept {
 
 void Tracker::filterStart(Imm& f, const Report& r) const noexcept {
   f.t_s = r.t_s;
+  f.start_s = r.t_s;
   f.mu = mode_prior_;  // the stated prior: not manoeuvring with non_manoeuvring_probability
   const bool correlated = params_.position_correlation_s > 0.0;
   for (std::size_t m = 0; m < kMotionModels; ++m) {
@@ -813,6 +819,25 @@ void Tracker::filterStep(Imm& f, const Report& r) const noexcept {
   f.t_s = r.t_s;
 }
 
+double Tracker::manoeuvreCap(bool vertical, double tracked_s) const noexcept {
+  return manoeuvre_var_[vertical ? 1 : 0] * -std::expm1(-2.0 * tracked_s / params_.acceleration_persistence_s);
+}
+
+void Tracker::capManoeuvre(Imm& f, double tracked_s) const noexcept {
+  constexpr std::size_t kCa = 2;
+  for (std::size_t k = 0; k < 3; ++k) {
+    Eigen::Matrix4d& P = f.P[kCa][k];
+    const double r = capRatio(P(2, 2), manoeuvreCap(k == 2, tracked_s));
+    P.row(2) *= r;
+    P.col(2) *= r;
+  }
+  // CT's turn rate: the same acceleration across the track, over |v_h|^2.
+  const double v2 = std::max(f.turn_x(2) * f.turn_x(2) + f.turn_x(3) * f.turn_x(3), kTurnSpeedMinMps * kTurnSpeedMinMps);
+  const double r = capRatio(f.turn_P(kTw, kTw), manoeuvreCap(false, tracked_s) / v2);
+  f.turn_P.row(kTw) *= r;
+  f.turn_P.col(kTw) *= r;
+}
+
 void Tracker::filterEstimate(const Track& track, double t_s, MotionEstimate& e) const noexcept {
   const double age = t_s - track.imm.t_s;
   e = MotionEstimate{};
@@ -825,8 +850,14 @@ void Tracker::filterEstimate(const Track& track, double t_s, MotionEstimate& e) 
   constexpr std::size_t kCv = 0, kCt = 1, kCa = 2;
   // The filter predicted from its newest report to the update, as a step would before the next report: the
   // models mixed by the switching over the age, each predicted (a turn entered since the report is in CT's state).
+  // The manoeuvre the estimate holds (tracker.hpp, "Young tracks"): CA's acceleration and CT's turn rate no more
+  // uncertain than a manoeuvre begun since first sight can have made them, capped at the newest report (so that the
+  // prediction over the age does not carry the prior's acceleration into the velocity) and again at the update.
+  e.tracked_s = t_s - track.imm.start_s;
+  Imm capped = track.imm;
+  capManoeuvre(capped, track.imm.t_s - track.imm.start_s);
   Imm f;
-  filterPredict(track.imm, age, {0.0, 0.0, 0.0}, f);
+  filterPredict(capped, age, {0.0, 0.0, 0.0}, f);
   e.weight = f.mu;
   std::array<std::array<Eigen::Vector4d, 3>, kMotionModels>& x = f.x;
   std::array<std::array<Eigen::Matrix4d, 3>, kMotionModels>& P = f.P;
@@ -851,12 +882,17 @@ void Tracker::filterEstimate(const Track& track, double t_s, MotionEstimate& e) 
   for (std::size_t j = 0; j < kMotionModels; ++j) {
     for (std::size_t k = 0; k < 3; ++k) {
       const Eigen::Matrix4d& Q = P[j][k];
-      e.spread[j][k] = {Q(0, 0) + nav_p2, Q(0, 1), Q(1, 1) + nav_v2, Q(0, 2), Q(1, 2), Q(2, 2)};
+      MotionEstimate::Spread& q = e.spread[j][k];
+      q = {Q(0, 0) + nav_p2, Q(0, 1), Q(1, 1) + nav_v2, Q(0, 2), Q(1, 2), Q(2, 2)};
+      const double r = capRatio(q.aa, manoeuvreCap(k == 2, e.tracked_s));
+      q.pa *= r;
+      q.va *= r;
+      q.aa *= r * r;
       if (j == kCv) {
-        pp = std::max(pp, e.spread[j][k].pp);
-        vv = std::max(vv, e.spread[j][k].vv);
+        pp = std::max(pp, q.pp);
+        vv = std::max(vv, q.vv);
       }
-      if (j == kCa) aa = std::max(aa, Q(2, 2));
+      if (j == kCa) aa = std::max(aa, q.aa);
     }
   }
   e.position_sigma_m = std::sqrt(pp);

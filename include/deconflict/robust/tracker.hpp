@@ -144,6 +144,8 @@ struct MotionEstimate {
   };
   std::array<std::array<Spread, 3>, kMotionModels> spread{};
   double turn_rate_sigma_rad_s = 0.0;  ///< CT's turn-rate 1-sigma (the filter: its state's own)
+  /// The filter: how long it has had the track at the update (its first report to the update's time).
+  double tracked_s = 0.0;
 };
 
 /// Tracks of up to `capacity` intruders.
@@ -179,6 +181,7 @@ class Tracker {
   // The filter's state per model and axis: [p, v, a, b] (b: the report's correlated position error; 0 when white).
   struct Imm {
     double t_s = 0.0;
+    double start_s = 0.0;  // the first report's time (the track's first sight by the filter)
     std::array<double, kMotionModels> mu{};
     std::array<std::array<Eigen::Vector4d, 3>, kMotionModels> x{};
     std::array<std::array<Eigen::Matrix4d, 3>, kMotionModels> P{};
@@ -205,6 +208,12 @@ class Tracker {
   // The filter's prediction over dt (the models mixed by the switching, each predicted; out.mu the predicted
   // probabilities), the correlated errors' stationary variances per axis `bias_var` (0: not grown).
   void filterPredict(const Imm& f, double dt, const std::array<double, 3>& bias_var, Imm& out) const noexcept;
+  // The variance of a manoeuvre's acceleration (per horizontal axis, or vertically) that one begun `tracked_s`
+  // after first sight can have built: Singer's sigma_m^2 (1 - exp(-2 tracked_s / tau)).
+  double manoeuvreCap(bool vertical, double tracked_s) const noexcept;
+  // CA's acceleration and CT's turn rate (its cross-track acceleration over |v_h|^2) capped at manoeuvreCap, their
+  // rows and columns scaled.
+  void capManoeuvre(Imm& f, double tracked_s) const noexcept;
   // The estimate at t_s from the filter's state.
   void filterEstimate(const Track& track, double t_s, MotionEstimate& out) const noexcept;
 
@@ -214,7 +223,7 @@ class Tracker {
   std::size_t live_ = 0;
   double last_t_ = -std::numeric_limits<double>::infinity();
   // The filter's constants from the params (per horizontal axis [0] and vertically [1]).
-  std::array<double, 2> unmodelled_var_{}, jerk_density_{};
+  std::array<double, 2> unmodelled_var_{}, jerk_density_{}, manoeuvre_var_{};
   double turn_density_ = 0.0;  // CT's cross-track acceleration walk (turnAccelerationDensity)
   std::array<double, kMotionModels> mode_prior_{};  // the models' prior: P_0, (1 - P_0) / 2 each
   double a_max_h_ = 0.0;  // the manoeuvre's acceleration bound, g tan(manoeuvre_bank): CT's turn rate is within a_max / V
