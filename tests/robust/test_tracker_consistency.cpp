@@ -21,6 +21,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
+#include <numbers>
 #include <array>
 #include <random>
 #include <string>
@@ -315,6 +317,81 @@ TEST(TrackerTubes, ASettledStraightTrackHasATurnTubeNearlyAsNarrowAsItsStraightO
       }
     }
   }
+}
+
+// A young track's manoeuvre (tracker.hpp, "Young tracks"): at every update of seeded tracks at each preset, flying
+// straight, turning at 3 deg/s or accelerating along the track at 1 m/s^2, CT's and CA's acceleration variance per
+// axis (the spread the tube grows from) is within what a manoeuvre begun since first sight can have built, Singer's
+// sigma_m^2 (1 - exp(-2 T / tau)), T = tracked_s the time since the first report's; the spread stays positive
+// semi-definite; on the filter's first sight at the update's own time (no latency) it is 0, so CT's and CA's tubes are
+// CV's (perfect sensing's one-report fit is CV alone); settled (40 s) the cap does not bind, so nothing changes there
+// (TrackerTubes above: the same widths as before the cap). Without the cap the first update of every noisy track has
+// sigma_m^2 = 5.3 m^2/s^4 there and the test fails.
+TEST(TrackerYoung, AYoungTracksManoeuvreIsNoMoreUncertainThanOneBegunSinceFirstSight) {
+  const TrackerParams tp;
+  const double tau = tp.acceleration_persistence_s;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int checked = 0, capped_at_first_sight = 0, settled_free = 0;
+  for (const char* name : {"adsb-good", "radar", "adsb-poor", "adsb-good-correlated"}) {
+    const sim::Sensing s = *sim::sensingPreset(name);
+    TrackerParams p = tp;
+    p.position_correlation_s = s.position_correlation_s;
+    const double period = s.updatePeriod(1.0);
+    for (int run = 0; run < 60; ++run) {
+      const int kind = run % 3;  // straight, turning, accelerating
+      Tracker tracker(p, 1);
+      // Half the runs without latency and in phase with the updates: the first report describes the update's time.
+      const bool no_latency = run % 2 == 0;
+      const double latency = no_latency ? 0.0 : s.latency_s;
+      double next = no_latency ? 1.0 : std::floor(u01(rng) * period * 10.0) / 10.0;
+      double first = std::numeric_limits<double>::quiet_NaN();
+      for (int d = 1; d <= 40; ++d) {
+        const double t = d;
+        std::vector<core::IntruderState> seen;
+        while (next <= t + 1e-9) {
+          const double described = next - latency;
+          next += period;
+          if (described < 0.0) continue;
+          const double w = kind == 1 ? 3.0 * std::numbers::pi / 180.0 : 0.0;
+          const double a = kind == 2 ? 1.0 : 0.0;
+          const double speed = 50.0 + a * described;
+          const Vec3 v(-speed * std::cos(w * described), -speed * std::sin(w * described), 0.0);
+          const Vec3 p0 = w > 0.0 ? Vec3(3000.0 - 50.0 * std::sin(w * described) / w,
+                                         -50.0 * (1.0 - std::cos(w * described)) / w, 500.0)
+                                  : Vec3(3000.0 - 50.0 * described - 0.5 * a * described * described, 0.0, 500.0);
+          seen.assign(1, report(s, p0, v, described, nullptr, rng, n01));  // the newest of the update's
+        }
+        if (std::isnan(first) && !seen.empty()) first = seen[0].time_s;
+        tracker.update(t, seen);
+        const MotionEstimate* e = tracker.find(0);
+        if (e == nullptr) continue;
+        ASSERT_TRUE(e->filtered) << name;
+        ASSERT_NEAR(e->tracked_s, t - first, 1e-12) << name << " run " << run << " at " << t;
+        for (std::size_t m : {std::size_t{1}, std::size_t{2}}) {
+          for (std::size_t k = 0; k < 3; ++k) {
+            const MotionEstimate::Spread& q = e->spread[m][k];
+            const double cap = manoeuvreAccelerationVariance(p, k == 2) * -std::expm1(-2.0 * e->tracked_s / tau);
+            ASSERT_LE(q.aa, cap * (1.0 + 1e-12) + 1e-15) << name << " model " << m << " axis " << k << " at " << t;
+            Eigen::Matrix3d S;
+            S << q.pp, q.pv, q.pa, q.pv, q.vv, q.va, q.pa, q.va, q.aa;
+            const double least = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(S).eigenvalues().minCoeff();
+            ASSERT_GE(least, -1e-9 * S.norm()) << name << " model " << m << " axis " << k << " at " << t;
+            if (e->tracked_s == 0.0) {
+              ASSERT_EQ(q.aa, 0.0);
+              ++capped_at_first_sight;
+            }
+            if (e->tracked_s >= 39.0 && q.aa < 0.5 * cap) ++settled_free;
+            ++checked;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(capped_at_first_sight, 4 * 30 * 6);  // every run without latency: its first update, 2 models x 3 axes
+  EXPECT_GT(settled_free, 100);
+  EXPECT_GT(checked, 50000);
 }
 
 }  // namespace
