@@ -26,6 +26,16 @@
 ///     that age). The cross-axis covariance of CV's and CA's axes, and of CT's horizontal with its vertical, is
 ///     dropped (each block is kept; CT's horizontal is handed on per axis).
 ///
+/// Young tracks: the filter's own posterior about a manoeuvre under way at first sight is the prior's (sigma_m per
+/// axis for CA's acceleration, sigma_m / |v_h| for CT's turn rate) until the reports show otherwise. The estimate
+/// handed to the predictor holds no more of it than a manoeuvre begun since first sight can have built, Singer's
+/// sigma_m^2 (1 - exp(-2 T / tau)) per axis with T = MotionEstimate::tracked_s (CA's acceleration and CT's turn rate
+/// capped at the newest report, before the prediction to the update, and the spread again at the update; their rows
+/// scaled, so the spread stays a covariance): what is beyond it is about a manoeuvre begun before first sight, which
+/// the tube treats as it treats one begun after the decision (a settled track's tube holds neither; perfect sensing's
+/// one-report fit is CV alone), the next reports showing it. The filter's own state keeps its posterior (the next
+/// report is filtered from it); settled tracks (T of tens of seconds) are not changed.
+///
 /// Model plausibility: the fit's weighted residual sum of squares of each model over the window, turned into a
 /// weight exp(-chi2 / 2) with a penalty of one unit of chi2 per fitted parameter beyond CV's (an AIC-like
 /// preference for the simpler model), normalised, residuals floored at `sigma_floor`; the filter's mode
