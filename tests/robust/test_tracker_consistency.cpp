@@ -236,9 +236,12 @@ TEST_P(Consistency, TurnRateNeesIsInTheChiSquareBandAndFailsAtTwiceOrHalfTheVari
   ASSERT_GT(ok.turn_runs, kRuns * 18 / 10);  // about a quarter of 8 kRuns ends in CT (its prior, (1 - P_0) / 2)
   if (GetParam() == "adsb-poor") {
     // Not met: with 2-s reports 1.2 s late CT's turn rate is overconfident, its mean NEES 1.20 of 1 over these
-    // 2,061 runs against the band's upper end 1.06 (docs/robust.md section 2.2). Asserted as it is: above the band,
-    // and by less than 25 % of its upper end, so that a change for the worse fails (and one into the band asks for
-    // the band).
+    // 2,061 runs against the band's upper end 1.06 (docs/robust.md section 2.2). Located, not removed: it is the
+    // turns entered in the last 5 s before the decision (306 runs at 3-4, those entered from CA 6.3) and ten runs
+    // at 25-151 (a quarter of the sum: CT's turn rate near 0 at a few mrad/s of sigma while the truth entered the
+    // turn from CA at 0.03-0.12 rad/s); settled turns are underconfident (0.70-0.78). Asserted as it is: above the
+    // band, and by less than 25 % of its upper end, so that a change for the worse fails (and one into the band asks
+    // for the band).
     const double hi = chi2Quantile(static_cast<double>(ok.turn_runs), 1.959963984540054);
     EXPECT_LT(ok.turn, 1.25 * hi) << "mean turn-rate NEES " << ok.turn / ok.turn_runs;
     EXPECT_GT(ok.turn, hi) << "mean turn-rate NEES " << ok.turn / ok.turn_runs << ": in the band now, assert the band";
