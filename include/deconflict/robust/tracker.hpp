@@ -26,6 +26,16 @@
 ///     that age). The cross-axis covariance of CV's and CA's axes, and of CT's horizontal with its vertical, is
 ///     dropped (each block is kept; CT's horizontal is handed on per axis).
 ///
+/// Young tracks: the filter's own posterior about a manoeuvre under way at first sight is the prior's (sigma_m per
+/// axis for CA's acceleration, sigma_m / |v_h| for CT's turn rate) until the reports show otherwise. The estimate
+/// handed to the predictor holds no more of it than a manoeuvre begun since first sight can have built, Singer's
+/// sigma_m^2 (1 - exp(-2 T / tau)) per axis with T = MotionEstimate::tracked_s (CA's acceleration and CT's turn rate
+/// capped at the newest report, before the prediction to the update, and the spread again at the update; their rows
+/// scaled, so the spread stays a covariance): what is beyond it is about a manoeuvre begun before first sight, which
+/// the tube treats as it treats one begun after the decision (a settled track's tube holds neither; perfect sensing's
+/// one-report fit is CV alone), the next reports showing it. The filter's own state keeps its posterior (the next
+/// report is filtered from it); settled tracks (T of tens of seconds) are not changed.
+///
 /// Model plausibility: the fit's weighted residual sum of squares of each model over the window, turned into a
 /// weight exp(-chi2 / 2) with a penalty of one unit of chi2 per fitted parameter beyond CV's (an AIC-like
 /// preference for the simpler model), normalised, residuals floored at `sigma_floor`; the filter's mode
@@ -144,6 +154,8 @@ struct MotionEstimate {
   };
   std::array<std::array<Spread, 3>, kMotionModels> spread{};
   double turn_rate_sigma_rad_s = 0.0;  ///< CT's turn-rate 1-sigma (the filter: its state's own)
+  /// The filter: how long it has had the track at the update (its first report to the update's time).
+  double tracked_s = 0.0;
 };
 
 /// Tracks of up to `capacity` intruders.
@@ -179,6 +191,7 @@ class Tracker {
   // The filter's state per model and axis: [p, v, a, b] (b: the report's correlated position error; 0 when white).
   struct Imm {
     double t_s = 0.0;
+    double start_s = 0.0;  // the first report's time (the track's first sight by the filter)
     std::array<double, kMotionModels> mu{};
     std::array<std::array<Eigen::Vector4d, 3>, kMotionModels> x{};
     std::array<std::array<Eigen::Matrix4d, 3>, kMotionModels> P{};
@@ -205,6 +218,12 @@ class Tracker {
   // The filter's prediction over dt (the models mixed by the switching, each predicted; out.mu the predicted
   // probabilities), the correlated errors' stationary variances per axis `bias_var` (0: not grown).
   void filterPredict(const Imm& f, double dt, const std::array<double, 3>& bias_var, Imm& out) const noexcept;
+  // The variance of a manoeuvre's acceleration (per horizontal axis, or vertically) that one begun `tracked_s`
+  // after first sight can have built: Singer's sigma_m^2 (1 - exp(-2 tracked_s / tau)).
+  double manoeuvreCap(bool vertical, double tracked_s) const noexcept;
+  // CA's acceleration and CT's turn rate (its cross-track acceleration over |v_h|^2) capped at manoeuvreCap, their
+  // rows and columns scaled.
+  void capManoeuvre(Imm& f, double tracked_s) const noexcept;
   // The estimate at t_s from the filter's state.
   void filterEstimate(const Track& track, double t_s, MotionEstimate& out) const noexcept;
 
@@ -214,7 +233,7 @@ class Tracker {
   std::size_t live_ = 0;
   double last_t_ = -std::numeric_limits<double>::infinity();
   // The filter's constants from the params (per horizontal axis [0] and vertically [1]).
-  std::array<double, 2> unmodelled_var_{}, jerk_density_{};
+  std::array<double, 2> unmodelled_var_{}, jerk_density_{}, manoeuvre_var_{};
   double turn_density_ = 0.0;  // CT's cross-track acceleration walk (turnAccelerationDensity)
   std::array<double, kMotionModels> mode_prior_{};  // the models' prior: P_0, (1 - P_0) / 2 each
   double a_max_h_ = 0.0;  // the manoeuvre's acceleration bound, g tan(manoeuvre_bank): CT's turn rate is within a_max / V
