@@ -90,7 +90,7 @@ std::vector<IntruderTrackLog> TrackLogObserver::finish(const std::vector<double>
     // The planner's set and each member's tube, by the planner's own rule.
     robust::TubeParams tube = tube_;
     robust::MotionEstimate adjusted;
-    const robust::MotionEstimate& member = robust::memberTube(e, tube, adjusted);
+    const robust::MotionEstimate& member = robust::memberTube(e, tube, adjusted, strategy_->planner().predictor().limits());
     for (std::size_t m = 0; m < robust::kMotionModels; ++m) {
       const auto model = static_cast<robust::MotionModel>(m);
       if (m != best && !robust::inPredictionSet(e, model, weight_min_)) continue;

@@ -241,26 +241,24 @@ bool inPredictionSet(const MotionEstimate& e, MotionModel m, double weight_min) 
 }
 
 const MotionEstimate& memberTube(const MotionEstimate& e, TubeParams& tube, MotionEstimate& adjusted,
-                                 const model::FixedWingLimits* airframe) noexcept {
+                                 const model::FixedWingLimits& airframe) noexcept {
   if (e.filtered || !(e.acceleration_sigma_mps2 > 0.0)) return e;
   adjusted = e;
   const double departure = tube.sigma_scale * e.acceleration_sigma_mps2;
   adjusted.acceleration_sigma_mps2 = 0.0;
   tube.horizontal_acceleration_mps2 += departure;
   tube.vertical_acceleration_mps2 += departure;
-  if (airframe != nullptr) {
-    // An intruder seen changing its manoeuvre (the misfit) decides again at this sample as the ownship does, and
-    // what it chooses is seen only at the next: within the decision period its acceleration may depart from any
-    // model's by what its airframe can do (the ownship's class, the one the strategy knows), a turn at the turn
-    // rate or bank limit with the along-track acceleration limit, and a pull-up or push-over at the elevation rate
-    // limit, at its speed. The velocity departure stays bounded by dv_h and dv_v: the bound is reached within the
-    // period instead of after dv / a seconds.
-    const double speed = e.velocity_mps.norm();
-    const double lateral = std::min(speed * airframe->turn_rate_max_rad_s, kGravity * std::tan(airframe->bank_max_rad));
-    tube.horizontal_acceleration_mps2 =
-        std::max(tube.horizontal_acceleration_mps2, std::hypot(lateral, airframe->acceleration_max_mps2));
-    tube.vertical_acceleration_mps2 = std::max(tube.vertical_acceleration_mps2, speed * airframe->elevation_rate_max_rad_s);
-  }
+  // An intruder seen changing its manoeuvre (the misfit) decides again at this sample as the ownship does, and
+  // what it chooses is seen only at the next: within the decision period its acceleration may depart from any
+  // model's by what its airframe can do (the ownship's class, the one the strategy knows), a turn at the turn
+  // rate or bank limit with the along-track acceleration limit, and a pull-up or push-over at the elevation rate
+  // limit, at its speed. The velocity departure stays bounded by dv_h and dv_v: the bound is reached within the
+  // period instead of after dv / a seconds.
+  const double speed = e.velocity_mps.norm();
+  const double lateral = std::min(speed * airframe.turn_rate_max_rad_s, kGravity * std::tan(airframe.bank_max_rad));
+  tube.horizontal_acceleration_mps2 =
+      std::max(tube.horizontal_acceleration_mps2, std::hypot(lateral, airframe.acceleration_max_mps2));
+  tube.vertical_acceleration_mps2 = std::max(tube.vertical_acceleration_mps2, speed * airframe.elevation_rate_max_rad_s);
   return adjusted;
 }
 
@@ -287,7 +285,7 @@ void Planner::predict(std::span<const MotionEstimate> estimates) {
     // (docs/swarm.md section 8.3): an equipped intruder that resolves to the edge of its prediction of the ownship
     // at the same sample moves a few metres past the ownship's prediction of it otherwise. (memberTube.)
     TubeParams tube = tube_;
-    const MotionEstimate& e = memberTube(estimates[i], tube, misfits_[i], &predictor_.limits());
+    const MotionEstimate& e = memberTube(estimates[i], tube, misfits_[i], predictor_.limits());
     const bool misfit = &e != &estimates[i];
     const std::size_t first = count_;
     for (std::size_t m = 0; m < kMotionModels; ++m) {

@@ -144,7 +144,7 @@ TEST(PlannerTube, AnIntruderSeenInASteadyMotionKeepsTheStrategysTube) {
     ASSERT_EQ(e.acceleration_sigma_mps2, 0.0) << "draw " << draw;
     TubeParams member_tube = tube;
     MotionEstimate adjusted;
-    ASSERT_EQ(&memberTube(e, member_tube, adjusted, &airframe), &e);
+    ASSERT_EQ(&memberTube(e, member_tube, adjusted, airframe), &e);
     Planner planner = makePlanner(1);
     planner.predict(tracker.estimates());
     for (const IntruderPrediction& p : planner.predictions()) {
@@ -188,7 +188,7 @@ TEST(PlannerTube, AMisfitRaisesTheDeviationBoundAndTheTubeStaysBounded) {
     // The rule the planner applies is the one others (the track log) call: inPredictionSet and memberTube.
     TubeParams member_tube = tube;
     MotionEstimate adjusted;
-    const MotionEstimate& member = memberTube(e, member_tube, adjusted, &airframe);
+    const MotionEstimate& member = memberTube(e, member_tube, adjusted, airframe);
     ASSERT_NE(&member, &e);
     for (const IntruderPrediction& p : planner.predictions()) {
       ASSERT_TRUE(inPredictionSet(e, p.model, PlannerParams{}.model_weight_min));

@@ -66,12 +66,12 @@ struct PlanResult {
 bool inPredictionSet(const MotionEstimate& e, MotionModel m, double weight_min) noexcept;
 /// The tube the members of `e` are predicted with, into `tube` (the strategy's on entry): for the windowed fit, its
 /// acceleration sigma (times sigma_scale) raises the deviation bound (a_h, a_v) and is taken out of `adjusted`, which
-/// is returned; otherwise `tube` and `e` as they are. With `airframe` (the planner passes the ownship's limits, the
-/// intruder class it knows), a misfit's a_h and a_v are at least a reaction's within one decision period at that
+/// is returned; otherwise `tube` and `e` as they are. `airframe` is the intruder class the strategy knows (the planner
+/// and the track log pass the ownship's limits): a misfit's a_h and a_v are at least a reaction's within one decision period at that
 /// airframe's limits and the intruder's speed V: hypot(min(V turn_rate_max, g tan bank_max), acceleration_max) and
 /// V elevation_rate_max (docs/swarm.md section 8.3). No allocation.
 const MotionEstimate& memberTube(const MotionEstimate& e, TubeParams& tube, MotionEstimate& adjusted,
-                                 const model::FixedWingLimits* airframe = nullptr) noexcept;
+                                 const model::FixedWingLimits& airframe) noexcept;
 
 /// The predictions of one decision and the searches over them.
 class Planner {
