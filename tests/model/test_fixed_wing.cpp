@@ -6,24 +6,11 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
+#include "../support/allocation_counter.hpp"
+
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <string>
 #include <vector>
-
-// Counts heap allocations so that the no-allocation contract of step() and setCommand() can be checked.
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace deconflict::model {
 namespace {
@@ -290,12 +277,14 @@ TEST(FixedWing, StepAndCommandDoNotAllocate) {
   FixedWingLimits limits;
   limits.t_phi_s = 0.2;
   FixedWing uav(limits, kTSam, levelState(50.0));
-  const long before = g_allocations.load();
+  g_allocations = 0;
+  g_counting = true;
   for (int k = 0; k < 5; ++k) {
     uav.setCommand(uav.state().heading_rad + 0.05, 0.05, 55.0);
     flySample(uav);
   }
-  EXPECT_EQ(g_allocations.load(), before);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
 }
 
 TEST(RecordedMotion, IntruderStateAndPlanSamplesDoNotAllocate) {
@@ -309,12 +298,14 @@ TEST(RecordedMotion, IntruderStateAndPlanSamplesDoNotAllocate) {
   const core::PlannedPath copy = plan;  // shares the records
   Vec3 p, v;
   double sum = 0.0;
-  const long before = g_allocations.load();
+  g_allocations = 0;
+  g_counting = true;
   for (double t = -1.0; t < 22.0; t += 0.01) {
     motion.stateAt(t, p, v);
     sum += p.x() + motion.accelerationAt(t).y() + copy.at(t).position_m.y() + copy.headingRateAt(t);
   }
-  EXPECT_EQ(g_allocations.load(), before);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_TRUE(std::isfinite(sum));
 }
 

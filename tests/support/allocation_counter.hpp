@@ -1,0 +1,8 @@
+// Counting heap allocations in a test binary: the operator new of tests/support/allocation_counter.cpp, linked into
+// the test binaries that assert "allocates nothing" (tests/CMakeLists.txt), counts while `g_counting` is set.
+#pragma once
+
+#include <atomic>
+
+extern std::atomic<bool> g_counting;
+extern std::atomic<long> g_allocations;
