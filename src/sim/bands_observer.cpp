@@ -18,7 +18,7 @@ core::BandsParams bandsParamsFor(const core::AlertingParams& alerting, const mod
   p.speed_max_mps = limits.speed_max_mps;
   p.vertical_speed_max_mps = limits.speed_max_mps * std::sin(limits.climb_max_rad);
   p.vertical_rate_mps = limits.speed_min_mps * std::sin(limits.climb_max_rad);
-  p.turn_rate_rad_s = std::min(limits.turn_rate_max_rad_s, kGravity * std::tan(limits.bank_max_rad) / speed_mps);
+  p.turn_rate_rad_s = limits.turnRateMaxAt(speed_mps);
   p.horizontal_accel_mps2 = limits.acceleration_max_mps2;
   p.vertical_accel_mps2 = speed_mps * limits.elevation_rate_max_rad_s;
   return p;

@@ -171,7 +171,7 @@ bool EsRobustStrategy::directCourse(const Vec3& position_m, const Vec3& velocity
   // Case: the destination inside the turn circle on its side. No turn reaches it (a pursuit of it would orbit it);
   // the route's law flies on until the destination is out of that circle, then the course turns back to it.
   const double speed_h = std::hypot(velocity_mps.x(), velocity_mps.y());
-  const double rate = speed_h > 0.0 ? std::min(limits_.turn_rate_max_rad_s, kGravity * std::tan(limits_.bank_max_rad) / speed_h) : 0.0;
+  const double rate = speed_h > 0.0 ? limits_.turnRateMaxAt(speed_h) : 0.0;
   if (rate > 0.0) {
     const double radius = speed_h / rate;
     const Eigen::Vector2d d(to_end.x(), to_end.y()), along(velocity_mps.x() / speed_h, velocity_mps.y() / speed_h);

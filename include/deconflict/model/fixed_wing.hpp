@@ -12,6 +12,7 @@
 #include <deconflict/model/wind.hpp>
 #include <deconflict/types.hpp>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -31,6 +32,11 @@ struct FixedWingLimits {
   double t_theta_s = 0.0;                 ///< elevation time constant; 0 = ideal response
   /// Throws PreconditionError naming the field, its value and the rule.
   void validate() const;
+  /// The turn rate the airframe can hold at horizontal speed `speed_h_mps` (> 0): the rate limit, or the bank
+  /// limit's g tan(bank_max) / V_h where that is lower.
+  double turnRateMaxAt(double speed_h_mps) const noexcept {
+    return std::min(turn_rate_max_rad_s, kGravity * std::tan(bank_max_rad) / speed_h_mps);
+  }
 };
 
 struct FixedWingState {
