@@ -195,7 +195,7 @@ double missRate(const Coverage& c, std::size_t scale) {
 // of filtered tracks, each checked 5-60 s ahead) the set's tube misses the true intruder position within a factor
 // of two of its budget alpha (4.55 % at k = 2); twice as wide it misses less than alpha / 2, half as wide more than
 // 2 alpha. Measured (main at 1b63056): misses 5.7 / 3.1 / 4.8 / 5.8 % at adsb-good / adsb-poor / radar /
-// adsb-good-correlated, 1.1 / 0.1 / 0.5 / 1.1 % twice as wide, 27 % half as wide (docs/safety.md, "Path deviation
+// adsb-good-correlated, 1.1 / 0.1 / 0.5 / 1.1 % twice as wide, 27-29 % half as wide (docs/safety.md, "Path deviation
 // and nuisance under noisy sensing, one factor at a time"). The band is the property es-robust relies on: a tube
 // at nominal coverage, neither swallowing candidates nor letting real positions out.
 TEST_P(TubeCoverage, MissesWithinAFactorTwoOfItsBudgetAndNotWhenTwiceOrHalfAsWide) {
