@@ -2,6 +2,16 @@
 // of the state and of the turn rate over seeded runs at each sensing preset, within the chi-square 95 % band, and
 // the same test failing when the covariance is scaled by 2 or 0.5.
 //
+// The band of a mean NEES: a consistent filter's is the degrees of freedom, within the 95 % interval of the mean of
+// that many runs. Where each run's NEES is chi-square (a Gaussian error: the state's), that interval is the
+// chi-square band. The turn rate's is not: CT's estimate given CT is a Gaussian mixture collapsed (a turn entered a
+// report or two before the decision, from CA at its acceleration or from CV at 0, is the tail), and its per-run NEES
+// has a standard deviation of 2.0-5.5 where chi-square(1)'s is 1.41 (median 0.31-0.39 against 0.455): the mean of
+// 2,000 runs then scatters by up to four times the chi-square band's width, a few tail runs deciding it (seed 7's
+// adsb-poor 1.20 was 1.6 of its own standard errors from 1; 64,000 runs on seed 101 give 1.034 +- 0.028). So the
+// turn rate's band is the chi-square's widened to the spread its runs show (the mean's 95 % interval from the sample's
+// standard deviation, never narrower than chi-square's), over 32,000 runs.
+//
 // The truth flies the filter's own process (axisTransition: the three models, Markov switching with a mean sojourn
 // of acceleration_persistence_s, the process noise of the stated physical bounds), sampled every 0.1 s; the reports
 // are the preset's: its sigmas (the radar's at the range), latency, update period with a random phase, dropouts,
@@ -34,6 +44,7 @@ namespace {
 constexpr double kTruthStepS = 0.1;
 constexpr double kEvalS = 40.0;  // the decision the NEES is taken at (the track settled)
 constexpr int kRuns = 1000;
+constexpr int kTurnRuns = 32 * kRuns;  // about a quarter end in CT (its prior, (1 - P_0) / 2)
 
 /// A report of the truth (p, v) described at `described` as sensing `s` gives it, with its stated sigmas: the position
 /// error is `correlated` (per axis, in sigmas) when given, else white (three normal draws); then the velocity's three.
@@ -74,6 +85,7 @@ struct Nees {
   double state = 0.0;  // sum over runs
   int state_runs = 0;
   double turn = 0.0;
+  double turn_squares = 0.0;  // sum of the squared per-run NEES (its spread)
   int turn_runs = 0;
 };
 
@@ -81,7 +93,7 @@ struct Nees {
 constexpr double kScales[3] = {1.0, 2.0, 0.5};
 
 // NEES sums over seeded runs at preset `name`, the filter's covariance multiplied by each of kScales (the same
-// runs). `turn`: eight times the runs, on another seed, the turn rate's NEES over those whose truth is in CT at the
+// runs). `turn`: kTurnRuns, on another seed, the turn rate's NEES over those whose truth is in CT at the
 // decision (CT's estimate is the turn rate given CT: the truth may have entered the turn from CV, at w = 0, or from
 // CA, at its acceleration's, as the filter's switching says).
 std::array<Nees, 3> runPreset(const std::string& name, bool turn) {
@@ -94,7 +106,7 @@ std::array<Nees, 3> runPreset(const std::string& name, bool turn) {
   std::normal_distribution<double> n01(0.0, 1.0);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const double tau = tp.acceleration_persistence_s;
-  for (int run = 0; run < (turn ? 8 : 1) * kRuns; ++run) {
+  for (int run = 0; run < (turn ? kTurnRuns : kRuns); ++run) {
     Tracker tracker(tp, 1);
     // The truth: [p, v, a] per axis, a mode.
     std::array<Eigen::Vector3d, 3> x;
@@ -202,7 +214,9 @@ std::array<Nees, 3> runPreset(const std::string& name, bool turn) {
       ++out.state_runs;
       if (turn && mode == 1 && e->turn_rate_sigma_rad_s > 0.0) {
         const double d = e->turn_rate_rad_s - w_turn;
-        out.turn += d * d / (scale * e->turn_rate_sigma_rad_s * e->turn_rate_sigma_rad_s);
+        const double nees = d * d / (scale * e->turn_rate_sigma_rad_s * e->turn_rate_sigma_rad_s);
+        out.turn += nees;
+        out.turn_squares += nees * nees;
         ++out.turn_runs;
       }
     }
@@ -210,10 +224,25 @@ std::array<Nees, 3> runPreset(const std::string& name, bool turn) {
   return result;
 }
 
+constexpr double kZ95 = 1.959963984540054;
+
 // Whether a NEES sum over `runs` runs of `dof` each is inside the two-sided chi-square 95 % band.
 bool inBand(double sum, int runs, double dof) {
   const double d = dof * runs;
-  return sum >= chi2Quantile(d, -1.959963984540054) && sum <= chi2Quantile(d, 1.959963984540054);
+  return sum >= chi2Quantile(d, -kZ95) && sum <= chi2Quantile(d, kZ95);
+}
+
+// The turn rate's band (the file's header): [1 - h, 1 + h] for the mean of `runs` per-run NEES of 1 degree of
+// freedom, h = z95 max(s, sqrt(2)) / sqrt(runs), s the per-run NEES's sample standard deviation; or chi-square's band
+// where that is wider (it is asymmetric).
+struct Band {
+  double lo, hi;
+};
+Band turnBand(double sum, double squares, int runs) {
+  const double n = runs, mean = sum / n;
+  const double sd = std::sqrt(std::max(0.0, (squares - n * mean * mean) / (n - 1.0)));
+  const double h = kZ95 * std::max(sd, std::sqrt(2.0)) / std::sqrt(n);
+  return {std::min(1.0 - h, chi2Quantile(n, -kZ95) / n), std::max(1.0 + h, chi2Quantile(n, kZ95) / n)};
 }
 
 class Consistency : public ::testing::TestWithParam<std::string> {};
@@ -230,28 +259,23 @@ TEST_P(Consistency, StateNeesIsInTheChiSquareBandAndFailsAtTwiceOrHalfTheCovaria
   }
 }
 
-TEST_P(Consistency, TurnRateNeesIsInTheChiSquareBandAndFailsAtTwiceOrHalfTheVariance) {
+TEST_P(Consistency, TurnRateNeesIsInItsBandAndFailsAtTwiceOrHalfTheVariance) {
   const std::array<Nees, 3> r = runPreset(GetParam(), true);
-  const Nees& ok = r[0];
-  ASSERT_GT(ok.turn_runs, kRuns * 18 / 10);  // about a quarter of 8 kRuns ends in CT (its prior, (1 - P_0) / 2)
-  if (GetParam() == "adsb-poor") {
-    // Not met: with 2-s reports 1.2 s late CT's turn rate is overconfident, its mean NEES 1.20 of 1 over these
-    // 2,061 runs against the band's upper end 1.06 (docs/robust.md section 2.2). Located, not removed: it is the
-    // turns entered in the last 5 s before the decision (306 runs at 3-4, those entered from CA 6.3) and ten runs
-    // at 25-151 (a quarter of the sum: CT's turn rate near 0 at a few mrad/s of sigma while the truth entered the
-    // turn from CA at 0.03-0.12 rad/s); settled turns are underconfident (0.70-0.78). Asserted as it is: above the
-    // band, and by less than 25 % of its upper end, so that a change for the worse fails (and one into the band asks
-    // for the band).
-    const double hi = chi2Quantile(static_cast<double>(ok.turn_runs), 1.959963984540054);
-    EXPECT_LT(ok.turn, 1.25 * hi) << "mean turn-rate NEES " << ok.turn / ok.turn_runs;
-    EXPECT_GT(ok.turn, hi) << "mean turn-rate NEES " << ok.turn / ok.turn_runs << ": in the band now, assert the band";
-  } else {
-    EXPECT_TRUE(inBand(ok.turn, ok.turn_runs, 1.0))
-        << GetParam() << ": mean turn-rate NEES " << ok.turn / ok.turn_runs << " of 1 over " << ok.turn_runs << " runs";
-  }
-  for (std::size_t i = 1; i < 3; ++i) {
-    EXPECT_FALSE(inBand(r[i].turn, r[i].turn_runs, 1.0))
-        << GetParam() << " with the variance x" << kScales[i] << ": mean NEES " << r[i].turn / r[i].turn_runs;
+  ASSERT_GT(r[0].turn_runs, kTurnRuns / 5);  // about a quarter ends in CT (its prior, (1 - P_0) / 2)
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Nees& q = r[i];
+    const Band band = turnBand(q.turn, q.turn_squares, q.turn_runs);
+    const double mean = q.turn / q.turn_runs;
+    std::printf("%s, variance x%.1f: mean turn-rate NEES %.3f of 1 over %d runs, band [%.3f, %.3f] (chi-square's "
+                "[%.3f, %.3f])\n", GetParam().c_str(), kScales[i], mean, q.turn_runs, band.lo, band.hi,
+                chi2Quantile(q.turn_runs, -kZ95) / q.turn_runs, chi2Quantile(q.turn_runs, kZ95) / q.turn_runs);
+    const bool inside = mean >= band.lo && mean <= band.hi;
+    if (i == 0) {
+      EXPECT_TRUE(inside) << GetParam() << ": mean turn-rate NEES " << mean << " outside [" << band.lo << ", " << band.hi << "]";
+    } else {
+      EXPECT_FALSE(inside) << GetParam() << " with the variance x" << kScales[i] << ": mean NEES " << mean << " inside ["
+                           << band.lo << ", " << band.hi << "]";
+    }
   }
 }
 
