@@ -6,11 +6,11 @@
 // that many runs. Where each run's NEES is chi-square (a Gaussian error: the state's), that interval is the
 // chi-square band. The turn rate's is not: CT's estimate given CT is a Gaussian mixture collapsed (a turn entered a
 // report or two before the decision, from CA at its acceleration or from CV at 0, is the tail), and its per-run NEES
-// has a standard deviation of 2.0-5.5 where chi-square(1)'s is 1.41 (median 0.31-0.39 against 0.455): the mean of
-// 2,000 runs then scatters by up to four times the chi-square band's width, a few tail runs deciding it (seed 7's
-// adsb-poor 1.20 was 1.6 of its own standard errors from 1; 64,000 runs on seed 101 give 1.034 +- 0.028). So the
-// turn rate's band is the chi-square's widened to the spread its runs show (the mean's 95 % interval from the sample's
-// standard deviation, never narrower than chi-square's), over 32,000 runs.
+// has a standard deviation of 1.9-3.6 where chi-square(1)'s is 1.41 (the test prints it): the mean of 2,000 runs then
+// scatters by up to four times the chi-square band's width, a few tail runs deciding it (the 8,000 runs' first 2,061
+// at adsb-poor gave 1.20, 1.6 of its own standard errors from 1; all of them 1.01). So the turn rate's band is the
+// chi-square's widened to the spread its runs show (the mean's 95 % interval from the sample's standard deviation,
+// never narrower than chi-square's), over 32,000 runs.
 //
 // The truth flies the filter's own process (axisTransition: the three models, Markov switching with a mean sojourn
 // of acceleration_persistence_s, the process noise of the stated physical bounds), sampled every 0.1 s; the reports
@@ -251,6 +251,8 @@ TEST_P(Consistency, StateNeesIsInTheChiSquareBandAndFailsAtTwiceOrHalfTheCovaria
   const std::array<Nees, 3> r = runPreset(GetParam(), false);
   const Nees& ok = r[0];
   ASSERT_GT(ok.state_runs, kRuns * 9 / 10);
+  std::printf("%s: mean state NEES %.3f of 6 over %d runs (x2: %.3f, x0.5: %.3f)\n", GetParam().c_str(),
+              ok.state / ok.state_runs, ok.state_runs, r[1].state / r[1].state_runs, r[2].state / r[2].state_runs);
   EXPECT_TRUE(inBand(ok.state, ok.state_runs, 6.0))
       << GetParam() << ": mean NEES " << ok.state / ok.state_runs << " of 6 over " << ok.state_runs << " runs";
   for (std::size_t i = 1; i < 3; ++i) {
@@ -266,8 +268,9 @@ TEST_P(Consistency, TurnRateNeesIsInItsBandAndFailsAtTwiceOrHalfTheVariance) {
     const Nees& q = r[i];
     const Band band = turnBand(q.turn, q.turn_squares, q.turn_runs);
     const double mean = q.turn / q.turn_runs;
-    std::printf("%s, variance x%.1f: mean turn-rate NEES %.3f of 1 over %d runs, band [%.3f, %.3f] (chi-square's "
-                "[%.3f, %.3f])\n", GetParam().c_str(), kScales[i], mean, q.turn_runs, band.lo, band.hi,
+    const double sd = std::sqrt(std::max(0.0, (q.turn_squares - q.turn_runs * mean * mean) / (q.turn_runs - 1.0)));
+    std::printf("%s, variance x%.1f: mean turn-rate NEES %.3f of 1 (per-run sd %.2f) over %d runs, band [%.3f, %.3f] "
+                "(chi-square's [%.3f, %.3f])\n", GetParam().c_str(), kScales[i], mean, sd, q.turn_runs, band.lo, band.hi,
                 chi2Quantile(q.turn_runs, -kZ95) / q.turn_runs, chi2Quantile(q.turn_runs, kZ95) / q.turn_runs);
     const bool inside = mean >= band.lo && mean <= band.hi;
     if (i == 0) {
