@@ -236,13 +236,14 @@ bool inBand(double sum, int runs, double dof) {
 // freedom, h = z95 max(s, sqrt(2)) / sqrt(runs), s the per-run NEES's sample standard deviation; or chi-square's band
 // where that is wider (it is asymmetric).
 struct Band {
+  double mean, sd;  // of the per-run NEES
   double lo, hi;
 };
 Band turnBand(double sum, double squares, int runs) {
   const double n = runs, mean = sum / n;
   const double sd = std::sqrt(std::max(0.0, (squares - n * mean * mean) / (n - 1.0)));
   const double h = kZ95 * std::max(sd, std::sqrt(2.0)) / std::sqrt(n);
-  return {std::min(1.0 - h, chi2Quantile(n, -kZ95) / n), std::max(1.0 + h, chi2Quantile(n, kZ95) / n)};
+  return {mean, sd, std::min(1.0 - h, chi2Quantile(n, -kZ95) / n), std::max(1.0 + h, chi2Quantile(n, kZ95) / n)};
 }
 
 class Consistency : public ::testing::TestWithParam<std::string> {};
@@ -267,8 +268,7 @@ TEST_P(Consistency, TurnRateNeesIsInItsBandAndFailsAtTwiceOrHalfTheVariance) {
   for (std::size_t i = 0; i < 3; ++i) {
     const Nees& q = r[i];
     const Band band = turnBand(q.turn, q.turn_squares, q.turn_runs);
-    const double mean = q.turn / q.turn_runs;
-    const double sd = std::sqrt(std::max(0.0, (q.turn_squares - q.turn_runs * mean * mean) / (q.turn_runs - 1.0)));
+    const double mean = band.mean, sd = band.sd;
     std::printf("%s, variance x%.1f: mean turn-rate NEES %.3f of 1 (per-run sd %.2f) over %d runs, band [%.3f, %.3f] "
                 "(chi-square's [%.3f, %.3f])\n", GetParam().c_str(), kScales[i], mean, sd, q.turn_runs, band.lo, band.hi,
                 chi2Quantile(q.turn_runs, -kZ95) / q.turn_runs, chi2Quantile(q.turn_runs, kZ95) / q.turn_runs);
