@@ -134,7 +134,7 @@ void speedTangencies(double sx, double sy, double vx, double vy, double ex, doub
 // Whether a dimension's instantaneous edges have a closed form for every volume of the params: all but DO-365's time
 // to co-altitude on the altitude's two-piece path, which is left to the scan. (The quartics, the sphere's cone in the
 // track and the vanishing of the tau_mod set alone when hmd_m > dmod_m, are solved by internal::trigQuadraticRoots
-// and internal::polynomialRootsIn.)
+// and realRootsIn, core/polynomial.hpp.)
 bool hasClosedForm(const BandsParams& p, BandDimension dim) noexcept {
   for (int k = 0; k <= p.level_count; ++k) {
     const WellClearVolume& w = k < p.level_count ? p.levels[static_cast<std::size_t>(k)].volume : p.recovery_volume;
@@ -251,10 +251,10 @@ void closedFormEdges(BandDimension dim, const WellClearVolume& w, const OwnshipS
           const double xc = 0.5 * (range[0] + range[1]);
           const double q = sx * e.x() + sy * e.y(), ev = -2.0 * (vbx * e.x() + vby * e.y());
           const double a = sv0 - q * xc, m = vv0 + ev * xc + xc * xc, n = ev + 2.0 * xc;
-          const std::array<double, 5> c{a * a + quarter * m * m + left * m, -2.0 * a * q + quarter * 2.0 * m * n + left * n,
-                                        q * q + quarter * (n * n + 2.0 * m) + left, quarter * 2.0 * n, quarter};
-          internal::polynomialRootsIn(
-              c, range[0] - xc, range[1] - xc,
+          const Polynomial quartic{{a * a + quarter * m * m + left * m, -2.0 * a * q + quarter * 2.0 * m * n + left * n,
+                                    q * q + quarter * (n * n + 2.0 * m) + left, quarter * 2.0 * n, quarter}, 4};
+          realRootsIn(
+              quartic, range[0] - xc, range[1] - xc,
               [&](double y) {
                 const long double x = static_cast<long double>(xc) + y;
                 return exactAt(vbx - x * e.x(), vby - x * e.y());

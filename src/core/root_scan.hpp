@@ -12,6 +12,7 @@
 // the bracket.
 //
 // Header only: the scan runs inside the decision's hot path, and its callers' sample functions must inline into it.
+#include <deconflict/core/polynomial.hpp>
 #include <deconflict/core/roots.hpp>
 
 #include <Eigen/Eigenvalues>
@@ -190,15 +191,18 @@ double polishRoot(const F& f, double x, const RootScanLimits& limits) noexcept {
   return std::isnan(clear) ? x : clear;
 }
 
-// ---- Every real root of a low-degree polynomial or trigonometric polynomial (the bands' quartics) ----------------
+// ---- Every real root of a trigonometric polynomial of degree <= 2 (the bands' track quartics) -------------------
 // Certified isolation: between two consecutive critical points a function is monotone, so each of its roots lies
 // alone in one such piece where the ends differ in sign, and nothing can be missed there; each is then refined by
-// Illinois (roots.hpp) to a bracket of a few ulps. The critical points are the roots of the derivative, which for a
-// polynomial of degree <= 4, or a trigonometric polynomial of degree <= 2 (a polynomial of degree 4 in z = e^{i x}),
-// are the eigenvalues of a companion matrix: all of them are taken as piece ends, real or not (a point that is not a
-// critical point only splits a monotone piece in two). A root at a critical point itself (a tangency, a double root)
-// is found when the value there is exactly 0, and otherwise lies within the round-off of that critical point: where
-// f's extremum is within round-off of 0, a root pair closer than that is a touching point the callers merge.
+// Illinois (core::rootsOfMonotonePieces, core/polynomial.hpp) to a bracket of a few ulps. The critical points are the
+// roots of the derivative, a trigonometric polynomial of degree <= 2 too, i.e. a polynomial of degree 4 in
+// z = e^{i x} whose roots on the unit circle are wanted: the eigenvalues of its companion matrix, all of them taken
+// as piece ends, on the circle or not (a point that is not a critical point only splits a monotone piece in two).
+// A root at a critical point itself (a tangency, a double root) is found when the value there is exactly 0, and
+// otherwise lies within the round-off of that critical point: where f's extremum is within round-off of 0, a root
+// pair closer than that is a touching point the callers merge. Real polynomials are not solved here: their one
+// isolator is core/polynomial.hpp's (Bernstein form; realRootsIn with an accurate evaluator, as the bands' speed
+// quartic uses it), and polynomialRoots below serves the trigonometric form alone.
 
 // The roots of c[0] + c[1] z + ... + c[4] z^4 (complex coefficients): the eigenvalues of its companion matrix, the
 // trailing coefficients that are exactly 0 and the leading ones below 1e-14 of the largest dropped first (a root
@@ -248,24 +252,6 @@ inline std::size_t polynomialRoots(std::array<std::complex<double>, 5> c, std::a
   roots[n++] = q / a;
   if (q != 0.0) roots[n++] = cc / q;
   return n;
-}
-
-// The roots of f on [x[0], x[n-1]], f monotone between consecutive points of the sorted x (values fx), handed to
-// `add` in increasing order; a point where f is exactly 0 is a root.
-template <class F, class Add>
-void rootsOfMonotonePieces(const F& f, const double* x, const double* fx, std::size_t n, Add&& add) {
-  for (std::size_t i = 0; i < n; ++i) {
-    if (fx[i] == 0.0) {
-      add(x[i]);
-      continue;
-    }
-    if (i + 1 == n || fx[i + 1] == 0.0 || (fx[i] < 0.0) == (fx[i + 1] < 0.0)) continue;
-    Bracket b = fx[i] < 0.0 ? Bracket{x[i], fx[i], x[i + 1], fx[i + 1]} : Bracket{x[i + 1], fx[i + 1], x[i], fx[i]};
-    b = illinois(f, b, [](const Bracket& k) {
-      return std::fabs(k.x_pos - k.x_neg) <= 4.0 * std::numeric_limits<double>::epsilon() * std::max(std::fabs(k.x_pos), 1.0);
-    }, 200);
-    add(b.f_pos == 0.0 ? b.x_pos : 0.5 * (b.x_neg + b.x_pos));
-  }
 }
 
 // Sorts x[0, n) in place (insertion: n <= 6; std::sort here trips g++ 12's -Warray-bounds).
@@ -319,29 +305,6 @@ void trigQuadraticRoots(const TrigQuadratic& f, const Exact& exact, Add&& add) {
 template <class Add>
 void trigQuadraticRoots(const TrigQuadratic& f, Add&& add) {
   trigQuadraticRoots(f, f, add);
-}
-
-// Every root in [lo, hi] of the real polynomial c[0] + c[1] x + ... + c[4] x^4, in increasing order; `exact` as for
-// trigQuadraticRoots.
-template <class Exact, class Add>
-void polynomialRootsIn(const std::array<double, 5>& c, double lo, double hi, const Exact& f, Add&& add) {
-  std::array<double, 6> x{};
-  std::array<double, 6> fx{};
-  std::size_t n = 0;
-  x[n++] = lo;
-  std::array<std::complex<double>, 4> z{};
-  const std::size_t critical = polynomialRoots({c[1], 2.0 * c[2], 3.0 * c[3], 4.0 * c[4], 0.0}, z);
-  for (std::size_t k = 0; k < critical; ++k)
-    if (z[k].real() > lo && z[k].real() < hi) x[n++] = z[k].real();
-  x[n++] = hi;
-  sortFew(x, n);
-  for (std::size_t k = 0; k < n; ++k) fx[k] = f(x[k]);
-  rootsOfMonotonePieces(f, x.data(), fx.data(), n, add);
-}
-
-template <class Add>
-void polynomialRootsIn(const std::array<double, 5>& c, double lo, double hi, Add&& add) {
-  polynomialRootsIn(c, lo, hi, [&](double x) { return (((c[4] * x + c[3]) * x + c[2]) * x + c[1]) * x + c[0]; }, add);
 }
 
 }  // namespace deconflict::core::internal

@@ -145,13 +145,7 @@ Do365Switches do365Switches(const RelativeCubic& rel, const core::WellClearVolum
     for (std::size_t k = 0; k < 4; ++k) p.c[k] = a[k][axis];
     return p;
   };
-  auto derivative = [&](int axis) {
-    core::Polynomial p;
-    p.degree = 2;
-    for (std::size_t k = 0; k < 3; ++k) p.c[k] = static_cast<double>(k + 1) * a[k + 1][axis];
-    return p;
-  };
-  const core::Polynomial sx = cubic(0), sy = cubic(1), dx = derivative(0), dy = derivative(1);
+  const core::Polynomial sx = cubic(0), sy = cubic(1), dx = core::derivative(sx), dy = core::derivative(sy);
   sw.p_closing = sx * dx + sy * dy;
   // s_h x s_h' = sum over i < j of (j - i) (a_i x a_j) x^(i + j - 1): degree 4 (a3 x 3 a3 vanishes).
   auto cross = [&](std::size_t i, std::size_t j) { return a[i].x() * a[j].y() - a[i].y() * a[j].x(); };
@@ -160,7 +154,10 @@ Do365Switches do365Switches(const RelativeCubic& rel, const core::WellClearVolum
   c.c = {cross(0, 1), 2.0 * cross(0, 2), 3.0 * cross(0, 3) + cross(1, 2), 2.0 * cross(1, 3), cross(2, 3)};
   sw.p_miss = c * c - (volume.hmd_m * volume.hmd_m) * (dx * dx + dy * dy);
   sw.vertical = volume.tcoa_s > 0.0;
-  if (sw.vertical) sw.p_vertical = cubic(2) * derivative(2);
+  if (sw.vertical) {
+    const core::Polynomial sz = cubic(2);
+    sw.p_vertical = sz * core::derivative(sz);
+  }
   const double tolerance = kVolumeTimeTolerance / ds;
   std::array<double, core::kMaxPolynomialDegree> roots;
   auto add = [&](const core::Polynomial& p, const std::array<double, core::kMaxPolynomialDegree + 1>& bern, Do365Switches::Kind k) {

@@ -1,6 +1,7 @@
-// The bands' quartics in closed form (docs/design.md section 4.12): the root helpers on polynomials with known roots
-// (simple, double, clustered), and the sphere's track edges and DO-365's HMD > DMOD edges against the scan and
-// bisection they replaced, on seeded states built next to a tangency (a band that just appears).
+// The bands' quartics in closed form (docs/design.md section 4.12): the trigonometric root helper on polynomials with
+// known roots (simple, double; the real polynomials' isolator, realRootsIn, is tested in test_polynomial.cpp), and
+// the sphere's track edges and DO-365's HMD > DMOD edges against the scan and bisection they replaced, on seeded
+// states built next to a tangency (a band that just appears).
 #include <deconflict/core/bands.hpp>
 
 #include "root_scan.hpp"
@@ -15,7 +16,6 @@
 namespace deconflict::core {
 namespace {
 
-using internal::polynomialRootsIn;
 using internal::TrigQuadratic;
 using internal::trigQuadraticRoots;
 
@@ -60,20 +60,6 @@ TEST(BandsQuartic, TrigQuadraticOfDegreeOneAndZero) {
   EXPECT_NEAR(r[0], kPi / 6, 1e-14);
   EXPECT_NEAR(r[1], 5 * kPi / 6, 1e-14);
   EXPECT_TRUE(trigRoots({1.0, 0.0, 0.0, 0.0, 0.0}).empty());
-}
-
-TEST(BandsQuartic, PolynomialRootsInARangeIncludingClusteredOnes) {
-  // (x - 50)(x - 50.01)(x - 80)(x + 3): the two near 50 0.01 apart (closer, the pair is inside the round-off of the
-  // monomial coefficients: sqrt(eps |f| / f'') is 1e-6 here), -3 outside [40, 110].
-  const double r1 = 50.0, r2 = 50.01, r3 = 80.0, r4 = -3.0;
-  const double e1 = r1 + r2 + r3 + r4, e2 = r1 * r2 + r1 * r3 + r1 * r4 + r2 * r3 + r2 * r4 + r3 * r4;
-  const double e3 = r1 * r2 * r3 + r1 * r2 * r4 + r1 * r3 * r4 + r2 * r3 * r4, e4 = r1 * r2 * r3 * r4;
-  std::vector<double> out;
-  polynomialRootsIn({e4, -e3, e2, -e1, 1.0}, 40.0, 110.0, [&](double x) { out.push_back(x); });
-  ASSERT_EQ(out.size(), 3u);
-  EXPECT_NEAR(out[0], r1, 1e-9);
-  EXPECT_NEAR(out[1], r2, 1e-9);
-  EXPECT_NEAR(out[2], r3, 1e-9);
 }
 
 // One level of `volume`, unlimited lookahead.

@@ -1,9 +1,15 @@
 #pragma once
 /// @file polynomial.hpp
-/// Polynomials of low degree in one variable, of fixed capacity (no allocation), and where they change sign on the
-/// unit interval. es-robust's do365 test between the nodes of its paths (robust/planner.cpp) finds there, on each
-/// node interval's relative cubic, the times DO-365's tests switch: the closing test (s_h . v_h, degree 5), the
-/// miss-distance test against HMD ((s_h x v_h)^2 - HMD^2 |v_h|^2, degree 8) and the vertical closing test (degree 5).
+/// Polynomials of low degree in one variable, of fixed capacity (no allocation), and their real roots: the one real
+/// root isolator of the project (Bernstein form, Descartes' rule of signs, de Casteljau halving). Two entry points:
+/// - signChangesInUnitInterval: where p changes sign on (0, 1), every decision taken on p's coefficients. es-robust's
+///   do365 test between the nodes of its paths (robust/planner.cpp) finds there, on each node interval's relative
+///   cubic, the times DO-365's tests switch: the closing test (s_h . v_h, degree 5), the miss-distance test against
+///   HMD ((s_h x v_h)^2 - HMD^2 |v_h|^2, degree 8) and the vertical closing test (degree 5).
+/// - realRootsIn: every root of p on [lo, hi], the signs and the refinement taken on an evaluator of the same function
+///   that the caller has more accurately than p's coefficients (the bands' DO-365 speed quartic, core/bands.cpp).
+/// (A trigonometric polynomial's roots are on the unit circle of a complex polynomial: those are found from its
+/// companion matrix, src/core/root_scan.hpp's trigQuadraticRoots, the only user of that form.)
 ///
 /// The sign changes are isolated, not scanned for: the polynomial in Bernstein form on [lo, hi] has as many roots
 /// there as its coefficients have sign variations, less an even number (Descartes' rule for the Bernstein basis), so
@@ -13,10 +19,21 @@
 /// the tolerance, or a double root that round-off left touching 0). So every sign change is found, however narrow
 /// the interval between two of them, unless the polynomial's excursion there is below the round-off of its
 /// coefficients (two roots closer than ~1e-7 of the interval; a double root may be reported or not).
+///
+/// Near a double root the coefficients are not enough: a sliver (two roots a little either side of a minimum that
+/// just reaches below 0) can be shallower than their round-off, and a root beside a double one moves by that
+/// round-off over the slope there, which is small (the bands' edges came out 1e-8 rad off that way). realRootsIn
+/// therefore isolates the critical points instead, the sign changes of p' (simple where p has a double root, so
+/// well placed from the coefficients), and decides p's roots on the monotone pieces between them by the caller's
+/// evaluator: a sliver is found wherever the evaluator sees p below 0 at its minimum, each root is refined on the
+/// evaluator, and a touching point (the evaluator exactly 0 at a critical point) is one root.
 #include <deconflict/core/roots.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <limits>
 
 namespace deconflict::core {
 
@@ -61,6 +78,29 @@ inline Polynomial operator*(const Polynomial& a, const Polynomial& b) noexcept {
     }
   }
   return r;
+}
+
+/// p'.
+inline Polynomial derivative(const Polynomial& p) noexcept {
+  Polynomial r;
+  r.degree = p.degree > 0 ? p.degree - 1 : 0;
+  for (std::size_t k = 0; k < static_cast<std::size_t>(p.degree); ++k) r.c[k] = static_cast<double>(k + 1) * p.c[k + 1];
+  return r;
+}
+
+/// q(x) = p(lo + (hi - lo) x): p on [lo, hi] as a polynomial on [0, 1] (Taylor shift by lo, then the scaling).
+inline Polynomial onInterval(const Polynomial& p, double lo, double hi) noexcept {
+  Polynomial q = p;
+  const int n = p.degree;
+  for (int i = 0; i < n; ++i)
+    for (int k = n - 1; k >= i; --k) q.c[static_cast<std::size_t>(k)] += lo * q.c[static_cast<std::size_t>(k + 1)];
+  const double w = hi - lo;
+  double scale = 1.0;
+  for (int k = 0; k <= n; ++k) {
+    q.c[static_cast<std::size_t>(k)] *= scale;
+    scale *= w;
+  }
+  return q;
 }
 
 /// p's coefficients in the Bernstein basis of degree p.degree on [0, 1]: p(x) = sum b_i C(n, i) x^i (1 - x)^(n - i).
@@ -165,6 +205,54 @@ inline int signChangesInUnitInterval(const Polynomial& p, const std::array<doubl
     stack[top++] = left;
   }
   return count;
+}
+
+/// The roots of f on [x[0], x[n-1]], f monotone between consecutive points of the ascending x (values fx), handed to
+/// `add` in increasing order; a point where f is exactly 0 is a root. Each is narrowed by Illinois to a bracket of a
+/// few ulps. (realRootsIn's pieces; src/core/root_scan.hpp's trigonometric quartics use them too.)
+template <class F, class Add>
+void rootsOfMonotonePieces(const F& f, const double* x, const double* fx, std::size_t n, Add&& add) {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (fx[i] == 0.0) {
+      add(x[i]);
+      continue;
+    }
+    if (i + 1 == n || fx[i + 1] == 0.0 || (fx[i] < 0.0) == (fx[i + 1] < 0.0)) continue;
+    Bracket b = fx[i] < 0.0 ? Bracket{x[i], fx[i], x[i + 1], fx[i + 1]} : Bracket{x[i + 1], fx[i + 1], x[i], fx[i]};
+    b = illinois(f, b, [](const Bracket& k) {
+      return std::fabs(k.x_pos - k.x_neg) <= 4.0 * std::numeric_limits<double>::epsilon() * std::max(std::fabs(k.x_pos), 1.0);
+    }, 200);
+    add(b.f_pos == 0.0 ? b.x_pos : 0.5 * (b.x_neg + b.x_pos));
+  }
+}
+
+/// Every root of p in [lo, hi] (lo < hi, finite), in increasing order, handed to `add`; `exact` is the same function
+/// as p, evaluated as accurately as the caller can (see the top of this file: near a double root it decides). The
+/// critical points are p''s sign changes on (lo, hi) (signChangesInUnitInterval, to a few ulps of the interval); p's
+/// roots are then those of the monotone pieces between lo, the critical points and hi, on `exact`. No allocation.
+template <class Exact, class Add>
+void realRootsIn(const Polynomial& p, double lo, double hi, const Exact& exact, Add&& add) {
+  // In x in [0, 1]: a critical point to 8 ulps of 1, far inside any sliver the evaluator can resolve.
+  constexpr double kCriticalTolerance = 8.0 * std::numeric_limits<double>::epsilon();
+  const Polynomial dq = derivative(onInterval(p, lo, hi));
+  std::array<double, kMaxPolynomialDegree> critical;
+  const int nc = dq.degree > 0 ? signChangesInUnitInterval(dq, bernstein(dq), kCriticalTolerance, critical) : 0;
+  std::array<double, kMaxPolynomialDegree + 2> x{};
+  std::array<double, kMaxPolynomialDegree + 2> fx{};
+  std::size_t n = 0;
+  x[n++] = lo;
+  for (int k = 0; k < nc; ++k) {
+    const double at = lo + (hi - lo) * critical[static_cast<std::size_t>(k)];
+    if (at > x[n - 1] && at < hi) x[n++] = at;  // ascending already; the mapping may round two onto one
+  }
+  x[n++] = hi;
+  for (std::size_t k = 0; k < n; ++k) fx[k] = exact(x[k]);
+  rootsOfMonotonePieces(exact, x.data(), fx.data(), n, add);
+}
+/// The same with p itself as the evaluator.
+template <class Add>
+void realRootsIn(const Polynomial& p, double lo, double hi, Add&& add) {
+  realRootsIn(p, lo, hi, p, add);
 }
 
 }  // namespace deconflict::core
