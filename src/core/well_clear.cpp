@@ -206,6 +206,18 @@ bool WellClearVolume::sameHorizontalTest(const WellClearVolume& o) const noexcep
   return false;
 }
 
+namespace {
+
+// do365's thresholds (do365Thresholds) from s_h . v_h, which thresholds() has already.
+WellClearVolume::Thresholds do365ThresholdsOf(const WellClearVolume& w, double sv, double vz, bool time_test,
+                                              bool closing_vertically) noexcept {
+  double d2 = w.dmod_m * w.dmod_m;
+  if (time_test) d2 += w.tthr_s * std::max(0.0, -sv);
+  return {std::sqrt(d2), closing_vertically ? std::max(w.zthr_m, std::abs(vz) * w.tcoa_s) : w.zthr_m};
+}
+
+}  // namespace
+
 WellClearVolume::Thresholds WellClearVolume::thresholds(const Vec3& s, const Vec3& v) const noexcept {
   switch (kind) {
     case VolumeKind::kSphere: return {radius_m, radius_m};
@@ -214,11 +226,13 @@ WellClearVolume::Thresholds WellClearVolume::thresholds(const Vec3& s, const Vec
       const double sv = s.x() * v.x() + s.y() * v.y();
       bool time_test = false;
       if (sv < 0.0) {  // closing (so v_h is not zero): the time test holds with HMD, and stretches DMOD
+        // The miss distance against HMD compared squared (es-robust's node margins call this: a hot path).
         const double vv = v.x() * v.x() + v.y() * v.y();
         const double t_cpa = -sv / vv;
-        time_test = std::hypot(s.x() + t_cpa * v.x(), s.y() + t_cpa * v.y()) <= hmd_m;
+        const double mx = s.x() + t_cpa * v.x(), my = s.y() + t_cpa * v.y();
+        time_test = mx * mx + my * my <= hmd_m * hmd_m;
       }
-      return do365Thresholds(s, v, time_test, s.z() * v.z() <= 0.0);
+      return do365ThresholdsOf(*this, sv, v.z(), time_test, s.z() * v.z() <= 0.0);
     }
   }
   return {0.0, 0.0};
@@ -226,10 +240,7 @@ WellClearVolume::Thresholds WellClearVolume::thresholds(const Vec3& s, const Vec
 
 WellClearVolume::Thresholds WellClearVolume::do365Thresholds(const Vec3& s, const Vec3& v, bool time_test,
                                                              bool closing_vertically) const noexcept {
-  const double sv = s.x() * v.x() + s.y() * v.y();
-  double d2 = dmod_m * dmod_m;
-  if (time_test) d2 += tthr_s * std::max(0.0, -sv);
-  return {std::sqrt(d2), closing_vertically ? std::max(zthr_m, std::abs(v.z()) * tcoa_s) : zthr_m};
+  return do365ThresholdsOf(*this, s.x() * v.x() + s.y() * v.y(), v.z(), time_test, closing_vertically);
 }
 
 double WellClearVolume::ratio(const Vec3& s, const Vec3& v) const noexcept {

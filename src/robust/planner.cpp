@@ -359,16 +359,25 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
   for (std::size_t i = 0; i < count_; ++i) {
     const IntruderPrediction& b = predictions_[i];
     const std::size_t n = std::min(path.nodes(), b.path.nodes());
+    // do365: what the bound takes from each node, carried from an interval's end to the next one's start (the same
+    // relative position and velocity: relativeCubic's p1 of one is p0 of the next, bit for bit).
+    struct NodeTerms {
+      double range, horizontal, vertical, closing;
+    };
+    const auto termsOf = [&](const Vec3& p, const Vec3& v) noexcept {
+      return NodeTerms{p.norm(), horizontalRange(p), std::abs(p.z()), -(p.x() * v.x() + p.y() * v.y()) / ds};
+    };
+    NodeTerms start{};
+    bool start_valid = false;
     for (std::size_t k = k0 + 1; k < n; ++k) {
       const std::size_t j = k - 1;
       const RelativeCubic rel = relativeCubic(path, b.path, j);
       const Vec3 &p0 = rel.p0, &v0 = rel.v0, &p1 = rel.p1, &v1 = rel.v1, &c2 = rel.c2, &c3 = rel.c3;
-      const double speed = (v0.norm() + 2.0 * c2.norm() + 3.0 * c3.norm()) / ds;  // bounds |ds/dt| on the interval
+      const double c2_norm = c2.norm(), c3_norm = c3.norm();
+      const double speed = (v0.norm() + 2.0 * c2_norm + 3.0 * c3_norm) / ds;  // bounds |ds/dt| on the interval
       const double tube_rate = std::max(b.tube[j].rate_mps, b.tube[k].rate_mps);
       double bound;
-      // do365: |s| and |d^2 s / dt^2| on the interval (the cubic's second derivative, termwise).
-      const double s_max = std::max(p0.norm(), p1.norm()) + 0.5 * speed * ds;
-      const double accel = (2.0 * c2.norm() + 6.0 * c3.norm()) / (ds * ds);
+      double s_max = 0.0, accel = 0.0;  // do365: |s| and |d^2 s / dt^2| on the interval (the latter termwise)
       if (!do365) {
         const double g0 = volumeMarginAt(Vec3::Zero(), Vec3::Zero(), p0, v0 / ds, b.tube[j].r_m);
         const double g1 = volumeMarginAt(Vec3::Zero(), Vec3::Zero(), p1, v1 / ds, b.tube[k].r_m);
@@ -376,16 +385,23 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
       } else {
         // Each part from its least over the interval with the largest thresholds there: D^2 <= DMOD^2 +
         // TTHR max(-s_h . v_h) (HMD's switch ignored), whose derivative -(|v_h|^2 + s_h . a_h) is at most |s| |a|
-        // (a the cubic's second derivative, termwise), and Z <= max(ZTHR, |v_z| TCOA).
+        // (a the cubic's second derivative, termwise), and Z <= max(ZTHR, |v_z| TCOA). The vertical part first: an
+        // interval it puts above the cutoff is pruned whatever the horizontal one (the bound is their larger).
+        const NodeTerms t0 = start_valid ? start : termsOf(p0, v0), t1 = termsOf(p1, v1);
+        start = t1;
+        start_valid = true;
         const double reach = 0.5 * speed * ds;
-        const double closing = std::max({0.0, -(p0.x() * v0.x() + p0.y() * v0.y()) / ds, -(p1.x() * v1.x() + p1.y() * v1.y()) / ds}) +
-                               0.5 * s_max * accel * ds;
         const double tube = std::max(b.tube[j].r_m, b.tube[k].r_m) + 0.5 * tube_rate * ds;
-        const double d_max = std::sqrt(alert_volume_.dmod_m * alert_volume_.dmod_m + alert_volume_.tthr_s * closing);
         const double z_max = std::max(alert_volume_.zthr_m, speed * alert_volume_.tcoa_s);
-        const double r_min = std::min(horizontalRange(p0), horizontalRange(p1)) - reach;
-        const double z_min = std::min(std::abs(p0.z()), std::abs(p1.z())) - reach;
-        bound = std::max(r_min - tube - d_max, z_min - tube - z_max);
+        const double z_min = std::min(t0.vertical, t1.vertical) - reach;
+        const double vertical = z_min - tube - z_max;
+        if (vertical >= std::min(m, kVolumeExactBelowM)) continue;
+        s_max = std::max(t0.range, t1.range) + 0.5 * speed * ds;
+        accel = (2.0 * c2_norm + 6.0 * c3_norm) / (ds * ds);
+        const double closing = std::max({0.0, t0.closing, t1.closing}) + 0.5 * s_max * accel * ds;
+        const double d_max = std::sqrt(alert_volume_.dmod_m * alert_volume_.dmod_m + alert_volume_.tthr_s * closing);
+        const double r_min = std::min(t0.horizontal, t1.horizontal) - reach;
+        bound = std::max(r_min - tube - d_max, vertical);
       }
       if (!(bound < std::min(m, kVolumeExactBelowM))) continue;
       const double s_j = static_cast<double>(j) * ds;
