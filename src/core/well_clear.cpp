@@ -208,12 +208,17 @@ bool WellClearVolume::sameHorizontalTest(const WellClearVolume& o) const noexcep
 
 namespace {
 
+// do365's Z: max(ZTHR, |v_z| TCOA) when closing vertically, else ZTHR.
+double do365Vertical(const WellClearVolume& w, double vz, bool closing_vertically) noexcept {
+  return closing_vertically ? std::max(w.zthr_m, std::abs(vz) * w.tcoa_s) : w.zthr_m;
+}
+
 // do365's thresholds (do365Thresholds) from s_h . v_h, which thresholds() has already.
 WellClearVolume::Thresholds do365ThresholdsOf(const WellClearVolume& w, double sv, double vz, bool time_test,
                                               bool closing_vertically) noexcept {
   double d2 = w.dmod_m * w.dmod_m;
   if (time_test) d2 += w.tthr_s * std::max(0.0, -sv);
-  return {std::sqrt(d2), closing_vertically ? std::max(w.zthr_m, std::abs(vz) * w.tcoa_s) : w.zthr_m};
+  return {std::sqrt(d2), do365Vertical(w, vz, closing_vertically)};
 }
 
 }  // namespace
@@ -236,6 +241,15 @@ WellClearVolume::Thresholds WellClearVolume::thresholds(const Vec3& s, const Vec
     }
   }
   return {0.0, 0.0};
+}
+
+double WellClearVolume::verticalThreshold(const Vec3& s, const Vec3& v) const noexcept {
+  switch (kind) {
+    case VolumeKind::kSphere: return radius_m;
+    case VolumeKind::kCylinder: return zthr_m;
+    case VolumeKind::kDo365: return do365Vertical(*this, v.z(), s.z() * v.z() <= 0.0);
+  }
+  return 0.0;
 }
 
 WellClearVolume::Thresholds WellClearVolume::do365Thresholds(const Vec3& s, const Vec3& v, bool time_test,

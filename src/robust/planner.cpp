@@ -337,6 +337,10 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
     const IntruderPrediction& b = predictions_[i];
     const std::size_t n = std::min(path.nodes(), b.path.nodes());
     for (std::size_t k = k0; k < n; ++k) {
+      // The margin is the larger of its horizontal and vertical parts: a node whose vertical part alone is at or
+      // above the least so far cannot become it, and the horizontal part is not computed there.
+      const Vec3 s = b.path.position(k) - path.position(k), v = b.path.velocity(k) - path.velocity(k);
+      if (std::abs(s.z()) - b.tube[k].r_m - alert_volume_.verticalThreshold(s, v) >= m) continue;
       const double mk = volumeMarginAt(path.position(k), path.velocity(k), b.path.position(k), b.path.velocity(k), b.tube[k].r_m);
       if (mk < m) {
         m = mk;
@@ -356,16 +360,34 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
   // otherwise the least at the nodes, which is then >= that: every sign is right, and the values the boundary
   // resolution converges on are exact.
   const bool do365 = alert_volume_.kind == core::VolumeKind::kDo365;
+  // Most intervals are pruned, so the bound is taken in steps, each cheaper one first, and an interval is pruned at
+  // the first step whose bound is >= the cutoff: each step's bound is <= the next one's, operation by operation
+  // (rounding is monotone), so the same intervals are searched as with the last step alone. The first step bounds
+  // the speed by the vectors' 1-norms (no square root): each is >= the 2-norm, and the factor covers the round-off of
+  // both (a few ulps), as long as no square overflows.
+  constexpr double kNormRoundOff = 1.0 + 1e-12;
+  constexpr double kNormOverflow = 1e150;
+  const auto oneNorm = [](const Vec3& x) noexcept { return kNormRoundOff * (std::abs(x.x()) + std::abs(x.y()) + std::abs(x.z())); };
   for (std::size_t i = 0; i < count_; ++i) {
     const IntruderPrediction& b = predictions_[i];
     const std::size_t n = std::min(path.nodes(), b.path.nodes());
-    // do365: what the bound takes from each node, carried from an interval's end to the next one's start (the same
-    // relative position and velocity: relativeCubic's p1 of one is p0 of the next, bit for bit).
+    // What the bound takes from each node, carried from an interval's end to the next one's start (the same relative
+    // position and velocity: relativeCubic's p1 of one is p0 of the next, bit for bit). The norms only once asked.
     struct NodeTerms {
-      double range, horizontal, vertical, closing;
+      double vertical, closing;     // |s_z|, -(s_h . v_h); do365's
+      double range, horizontal;     // |s|, |s_h|; do365's, when `norms`
+      bool norms;
+      double margin;                // the cylinder's margin at the node, when `has_margin`
+      bool has_margin;
     };
     const auto termsOf = [&](const Vec3& p, const Vec3& v) noexcept {
-      return NodeTerms{p.norm(), horizontalRange(p), std::abs(p.z()), -(p.x() * v.x() + p.y() * v.y()) / ds};
+      return NodeTerms{std::abs(p.z()), -(p.x() * v.x() + p.y() * v.y()) / ds, 0.0, 0.0, false, 0.0, false};
+    };
+    const auto withNorms = [&](NodeTerms& t, const Vec3& p) noexcept {
+      if (t.norms) return;
+      t.range = p.norm();
+      t.horizontal = horizontalRange(p);
+      t.norms = true;
     };
     NodeTerms start{};
     bool start_valid = false;
@@ -373,29 +395,47 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
       const std::size_t j = k - 1;
       const RelativeCubic rel = relativeCubic(path, b.path, j);
       const Vec3 &p0 = rel.p0, &v0 = rel.v0, &p1 = rel.p1, &v1 = rel.v1, &c2 = rel.c2, &c3 = rel.c3;
-      const double c2_norm = c2.norm(), c3_norm = c3.norm();
-      const double speed = (v0.norm() + 2.0 * c2_norm + 3.0 * c3_norm) / ds;  // bounds |ds/dt| on the interval
+      NodeTerms t0 = start_valid ? start : termsOf(p0, v0), t1 = termsOf(p1, v1);
+      start_valid = true;
+      struct Carry {  // hands t1, with whatever it has by then, to the next interval however this one ends
+        NodeTerms& to;
+        const NodeTerms& from;
+        ~Carry() { to = from; }
+      } carry{start, t1};
       const double tube_rate = std::max(b.tube[j].rate_mps, b.tube[k].rate_mps);
+      const double cutoff_now = std::min(m, kVolumeExactBelowM);
+      const double speed_ub = (oneNorm(v0) + 2.0 * oneNorm(c2) + 3.0 * oneNorm(c3)) / ds;
+      const bool ub_valid = speed_ub < kNormOverflow;
       double bound;
-      double s_max = 0.0, accel = 0.0;  // do365: |s| and |d^2 s / dt^2| on the interval (the latter termwise)
+      double s_max = 0.0, accel = 0.0, speed = 0.0;  // do365: |s| and |d^2 s / dt^2| on the interval (termwise)
       if (!do365) {
-        const double g0 = volumeMarginAt(Vec3::Zero(), Vec3::Zero(), p0, v0 / ds, b.tube[j].r_m);
-        const double g1 = volumeMarginAt(Vec3::Zero(), Vec3::Zero(), p1, v1 / ds, b.tube[k].r_m);
-        bound = 0.5 * (g0 + g1 - (speed + tube_rate) * ds);
+        // The cylinder's margin is >= its vertical part at each node: with the speed's bound first.
+        const double zthr = alert_volume_.zthr_m;
+        if (ub_valid && 0.5 * ((t0.vertical - b.tube[j].r_m - zthr) + (t1.vertical - b.tube[k].r_m - zthr) -
+                               (speed_ub + tube_rate) * ds) >= cutoff_now) continue;
+        if (!t0.has_margin) t0 = {t0.vertical, t0.closing, 0.0, 0.0, false, volumeMarginAt(Vec3::Zero(), Vec3::Zero(), p0, v0 / ds, b.tube[j].r_m), true};
+        t1.margin = volumeMarginAt(Vec3::Zero(), Vec3::Zero(), p1, v1 / ds, b.tube[k].r_m);
+        t1.has_margin = true;
+        if (ub_valid && 0.5 * (t0.margin + t1.margin - (speed_ub + tube_rate) * ds) >= cutoff_now) continue;
+        speed = (v0.norm() + 2.0 * c2.norm() + 3.0 * c3.norm()) / ds;  // bounds |ds/dt| on the interval
+        bound = 0.5 * (t0.margin + t1.margin - (speed + tube_rate) * ds);
       } else {
         // Each part from its least over the interval with the largest thresholds there: D^2 <= DMOD^2 +
         // TTHR max(-s_h . v_h) (HMD's switch ignored), whose derivative -(|v_h|^2 + s_h . a_h) is at most |s| |a|
         // (a the cubic's second derivative, termwise), and Z <= max(ZTHR, |v_z| TCOA). The vertical part first: an
         // interval it puts above the cutoff is pruned whatever the horizontal one (the bound is their larger).
-        const NodeTerms t0 = start_valid ? start : termsOf(p0, v0), t1 = termsOf(p1, v1);
-        start = t1;
-        start_valid = true;
-        const double reach = 0.5 * speed * ds;
         const double tube = std::max(b.tube[j].r_m, b.tube[k].r_m) + 0.5 * tube_rate * ds;
-        const double z_max = std::max(alert_volume_.zthr_m, speed * alert_volume_.tcoa_s);
-        const double z_min = std::min(t0.vertical, t1.vertical) - reach;
-        const double vertical = z_min - tube - z_max;
-        if (vertical >= std::min(m, kVolumeExactBelowM)) continue;
+        const auto verticalFor = [&](double v) noexcept {
+          return std::min(t0.vertical, t1.vertical) - 0.5 * v * ds - tube - std::max(alert_volume_.zthr_m, v * alert_volume_.tcoa_s);
+        };
+        if (ub_valid && verticalFor(speed_ub) >= cutoff_now) continue;
+        const double c2_norm = c2.norm(), c3_norm = c3.norm();
+        speed = (v0.norm() + 2.0 * c2_norm + 3.0 * c3_norm) / ds;  // bounds |ds/dt| on the interval
+        const double vertical = verticalFor(speed);
+        if (vertical >= cutoff_now) continue;
+        withNorms(t0, p0);
+        withNorms(t1, p1);
+        const double reach = 0.5 * speed * ds;
         s_max = std::max(t0.range, t1.range) + 0.5 * speed * ds;
         accel = (2.0 * c2_norm + 6.0 * c3_norm) / (ds * ds);
         const double closing = std::max({0.0, t0.closing, t1.closing}) + 0.5 * s_max * accel * ds;

@@ -126,6 +126,27 @@ TEST(WellClearVolumeProperty, RatioAtMostOneExactlyWhenViolated) {
   EXPECT_GT(outside, 10000);
 }
 
+// verticalThreshold is thresholds().vertical_m bit for bit (es-robust prunes on it before the horizontal part), for
+// every kind, closing and opening vertically, with and without a TCOA.
+TEST(WellClearVolumeProperty, VerticalThresholdIsTheThresholdsOwn) {
+  std::mt19937_64 rng(365);
+  const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  WellClearVolume tcoa = WellClearVolume::do365();
+  tcoa.tcoa_s = 20.0;
+  const WellClearVolume volumes[] = {WellClearVolume::sphere(556), WellClearVolume::cylinder(900, 150),
+                                     WellClearVolume::do365(), WellClearVolume::do365NonCooperative(), tcoa};
+  int stretched = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const Vec3 s(u(-4000, 4000), u(-4000, 4000), u(-400, 400));
+    const Vec3 v(u(-150, 150), u(-150, 150), u(-15, 15));
+    for (const WellClearVolume& w : volumes) {
+      ASSERT_EQ(w.verticalThreshold(s, v), w.thresholds(s, v).vertical_m) << toString(w.kind) << " state " << i;
+      stretched += w.verticalThreshold(s, v) > w.zthr_m && w.kind == VolumeKind::kDo365 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(stretched, 500);  // the TCOA's |v_z| TCOA was exercised
+}
+
 TEST(WellClearVolume, RatioHandValues) {
   // 500 ft above, level: the do365 ratio is 500 / 450, the sphere's 152.4 / 556, the cylinder's max of the two parts.
   EXPECT_NEAR(WellClearVolume::do365().ratio({0, 0, 500 * kFoot}, {-100, 0, 0}), 500.0 / 450.0, 1e-12);

@@ -109,6 +109,8 @@ struct WellClearVolume {
     double vertical_m = 0.0;
   };
   Thresholds thresholds(const Vec3& s_m, const Vec3& v_mps) const noexcept;
+  /// thresholds(s, v).vertical_m alone, without the horizontal part's work (es-robust prunes on it first).
+  double verticalThreshold(const Vec3& s_m, const Vec3& v_mps) const noexcept;
   /// do365's thresholds with its two switches given rather than tested: `time_test` (closing with the miss distance
   /// <= hmd_m: D^2 = dmod^2 + tthr max(0, -s_h . v_h), else dmod) and `closing_vertically` (s_z v_z <= 0: Z =
   /// max(zthr, |v_z| tcoa), else zthr). thresholds() is this with the switches as s and v set them; es-robust's
