@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -101,15 +102,21 @@ TEST(WellClearVolumeProperty, EntryTimeAgreesWithDenseSamplingOfTheViolationTest
 }
 
 
+// One volume of each kind and variant: the sphere, a cylinder, DO-365's cooperative and non-cooperative ones, and
+// DO-365 with a TCOA.
+std::array<WellClearVolume, 5> everyKind() {
+  WellClearVolume tcoa = WellClearVolume::do365();
+  tcoa.tcoa_s = 20.0;
+  return {WellClearVolume::sphere(556), WellClearVolume::cylinder(900, 150), WellClearVolume::do365(),
+          WellClearVolume::do365NonCooperative(), tcoa};
+}
+
 // The normalised range is <= 1 exactly when the volume is violated (to round-off at the boundary), for every kind,
 // over thousands of seeded states, and it is the hand value in the regimes it is defined by.
 TEST(WellClearVolumeProperty, RatioAtMostOneExactlyWhenViolated) {
   std::mt19937_64 rng(1919);
   const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
-  WellClearVolume tcoa = WellClearVolume::do365();
-  tcoa.tcoa_s = 20.0;
-  const WellClearVolume volumes[] = {WellClearVolume::sphere(556), WellClearVolume::cylinder(900, 150),
-                                     WellClearVolume::do365(), WellClearVolume::do365NonCooperative(), tcoa};
+  const std::array<WellClearVolume, 5> volumes = everyKind();
   int inside = 0, outside = 0;
   for (int i = 0; i < 5000; ++i) {
     const Vec3 s(u(-4000, 4000), u(-4000, 4000), u(-400, 400));
@@ -131,10 +138,7 @@ TEST(WellClearVolumeProperty, RatioAtMostOneExactlyWhenViolated) {
 TEST(WellClearVolumeProperty, VerticalThresholdIsTheThresholdsOwn) {
   std::mt19937_64 rng(365);
   const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
-  WellClearVolume tcoa = WellClearVolume::do365();
-  tcoa.tcoa_s = 20.0;
-  const WellClearVolume volumes[] = {WellClearVolume::sphere(556), WellClearVolume::cylinder(900, 150),
-                                     WellClearVolume::do365(), WellClearVolume::do365NonCooperative(), tcoa};
+  const std::array<WellClearVolume, 5> volumes = everyKind();
   int stretched = 0;
   for (int i = 0; i < 5000; ++i) {
     const Vec3 s(u(-4000, 4000), u(-4000, 4000), u(-400, 400));
