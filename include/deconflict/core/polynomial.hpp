@@ -103,22 +103,40 @@ inline Polynomial onInterval(const Polynomial& p, double lo, double hi) noexcept
   return q;
 }
 
+namespace polynomial_detail {
+// C(i, k) / C(n, k) for every degree n <= kMaxPolynomialDegree and k <= i <= n: the weights of the monomial
+// coefficients in the Bernstein ones (bernstein()), tabled once at compile time with the same operations that would
+// otherwise run in every conversion (es-robust converts two polynomials per node interval it searches).
+struct BernsteinWeights {
+  double w[kMaxPolynomialDegree + 1][kMaxPolynomialDegree + 1][kMaxPolynomialDegree + 1]{};
+  constexpr BernsteinWeights() {
+    for (int n = 0; n <= kMaxPolynomialDegree; ++n) {
+      double binom_n[kMaxPolynomialDegree + 1]{};  // C(n, k)
+      binom_n[0] = 1.0;
+      for (int k = 1; k <= n; ++k) binom_n[k] = binom_n[k - 1] * (n - k + 1) / k;
+      for (int i = 0; i <= n; ++i) {
+        double binom_i = 1.0;  // C(i, k)
+        for (int k = 0; k <= i; ++k) {
+          w[n][i][k] = binom_i / binom_n[k];
+          binom_i = binom_i * (i - k) / (k + 1);
+        }
+      }
+    }
+  }
+};
+inline constexpr BernsteinWeights kBernsteinWeights{};
+}  // namespace polynomial_detail
+
 /// p's coefficients in the Bernstein basis of degree p.degree on [0, 1]: p(x) = sum b_i C(n, i) x^i (1 - x)^(n - i).
 /// b_0 = p(0), b_n = p(1), and p lies between the least and the largest b_i on [0, 1].
 inline std::array<double, kMaxPolynomialDegree + 1> bernstein(const Polynomial& p) noexcept {
   // b_i = sum_{k <= i} C(i, k) / C(n, k) a_k.
-  const int n = p.degree;
+  const int n = p.degree < 0 ? 0 : (p.degree > kMaxPolynomialDegree ? kMaxPolynomialDegree : p.degree);
+  const auto& w = polynomial_detail::kBernsteinWeights.w[n];
   std::array<double, kMaxPolynomialDegree + 1> b{};
-  double binom_n[kMaxPolynomialDegree + 1];  // C(n, k)
-  binom_n[0] = 1.0;
-  for (int k = 1; k <= n; ++k) binom_n[k] = binom_n[k - 1] * (n - k + 1) / k;
   for (int i = 0; i <= n; ++i) {
-    double binom_i = 1.0;  // C(i, k)
     double sum = 0.0;
-    for (int k = 0; k <= i; ++k) {
-      sum += binom_i / binom_n[k] * p.c[static_cast<std::size_t>(k)];
-      binom_i = binom_i * (i - k) / (k + 1);
-    }
+    for (int k = 0; k <= i; ++k) sum += w[i][k] * p.c[static_cast<std::size_t>(k)];
     b[static_cast<std::size_t>(i)] = sum;
   }
   return b;
