@@ -67,6 +67,8 @@ EsRobustParams EsRobustParams::fromContext(const StrategyContext& context) {
   r.readPositive("on_plan_m", p.on_plan_m);
   r.readPositive("on_plan_heading_rad", p.on_plan_heading_rad);
   r.readRightOfWay("right_of_way", p.right_of_way);
+  r.readWholeNonNegative("crowd_intruders", p.crowd_intruders);
+  r.readNonNegative("crowd_horizon_s", p.crowd_horizon_s);
   r.finish();
   try {
     p.planner.validate();
@@ -104,8 +106,29 @@ ParameterList EsRobustParams::list() const {
           {"on_plan_heading_rad", on_plan_heading_rad}};
   // Only when set: the summaries of es-robust without a rule keep their bytes.
   if (right_of_way != core::RightOfWay::kNone) list.emplace_back("right_of_way", std::string(core::toString(right_of_way)));
+  // Likewise only when not their defaults: every summary of es-robust keeps its bytes.
+  const EsRobustParams defaults;
+  if (crowd_intruders != defaults.crowd_intruders) list.emplace_back("crowd_intruders", crowd_intruders);
+  if (crowd_horizon_s != defaults.crowd_horizon_s) list.emplace_back("crowd_horizon_s", crowd_horizon_s);
   return list;
 }
+
+namespace {
+// The planner's parameters over the crowd's look-ahead (EsRobustParams::crowd_horizon_s): the time to reverse course
+// at the turn rate the airframe holds at the plan's speed, in whole decision periods, plus one; never above horizon_s.
+robust::PlannerParams crowdPlannerParams(const EsRobustParams& p, const StrategyContext& context) {
+  robust::PlannerParams q = p.planner;
+  double h = p.crowd_horizon_s;
+  if (h == 0.0) {
+    const double t_sam = context.guidance.t_sam_s;
+    const double v = std::clamp(context.plan.speed(), context.limits.speed_min_mps, context.limits.speed_max_mps);
+    const double rate = v > 0.0 ? context.limits.turnRateMaxAt(v) : context.limits.turn_rate_max_rad_s;
+    h = rate > 0.0 && t_sam > 0.0 ? (std::ceil(kPi / rate / t_sam) + 1.0) * t_sam : q.horizon_s;
+  }
+  q.horizon_s = std::min(q.horizon_s, h);
+  return q;
+}
+}  // namespace
 
 EsRobustStrategy::EsRobustStrategy(const StrategyContext& context)
     : params_(EsRobustParams::fromContext(context)),
@@ -116,7 +139,9 @@ EsRobustStrategy::EsRobustStrategy(const StrategyContext& context)
       numbered_(max_intruders_),
       tracker_(params_.tracker, max_intruders_),
       planner_(params_.planner, params_.tube, context.limits, context.guidance.t_sam_s,
-               context.guidance.avoidance.alertThreshold(), max_intruders_, params_.tracker.acceleration_persistence_s) {
+               context.guidance.avoidance.alertThreshold(), max_intruders_, params_.tracker.acceleration_persistence_s),
+      crowd_planner_(crowdPlannerParams(params_, context), params_.tube, context.limits, context.guidance.t_sam_s,
+                     context.guidance.avoidance.alertThreshold(), max_intruders_, params_.tracker.acceleration_persistence_s) {
   limits_.validate();
   wind_given_mps_ = context.wind_estimate_mps;
   own_number_ = context.aircraft_number;
@@ -124,6 +149,7 @@ EsRobustStrategy::EsRobustStrategy(const StrategyContext& context)
   if (context.well_clear.kind != core::VolumeKind::kSphere) {
     const core::AvoidanceParams& a = context.guidance.avoidance;
     planner_.setVolume(context.well_clear, a.alertThreshold() / a.r_safe_m);
+    crowd_planner_.setVolume(context.well_clear, a.alertThreshold() / a.r_safe_m);
   }
 }
 
@@ -195,11 +221,15 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
     reports = std::span<const core::IntruderState>(numbered_.data(), reports.size());
   }
   tracker_.update(input.t_s, reports);
-  planner_.predict(tracker_.estimates());
+  // A crowd is resolved over its short look-ahead (EsRobustParams::crowd_intruders).
+  const bool crowd = params_.crowd_intruders > 0 && input.intruders.size() >= static_cast<std::size_t>(params_.crowd_intruders);
+  robust::Planner& planner = crowd ? crowd_planner_ : planner_;
+  last_crowd_ = crowd;
+  planner.predict(tracker_.estimates());
   // The ownship predicted through the air mass: its ground position, its velocity through the air (the ground
   // velocity less the wind), the paths carried over the ground by the wind.
   wind_mps_ = windOf(input);
-  planner_.setWind(wind_mps_);
+  planner.setWind(wind_mps_);
   const Vec3 own_air = wind_mps_.isZero(0.0) ? input.own.velocity_mps : Vec3(input.own.velocity_mps - wind_mps_);
   const robust::OwnshipKinematics start = robust::kinematicsOf(input.own.position_m, own_air, input.bank_rad);
 
@@ -225,8 +255,8 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
   // predicted path is clear.
   auto wayBackClear = [&](double needed) {
     telemetry_.return_margin_m =
-        direct ? planner_.holdMargin(start, {way_back.heading_rad, way_back.elevation_rad, own_air.norm()})
-               : planner_.trackMargin(start, plan_, plan_t, params_.track_lookahead_s);
+        direct ? planner.holdMargin(start, {way_back.heading_rad, way_back.elevation_rad, own_air.norm()})
+               : planner.trackMargin(start, plan_, plan_t, params_.track_lookahead_s);
     if (telemetry_.return_margin_m < needed) return false;
     if (phase_ != core::Phase::kNominal) {
       const core::PlanSample here = plan_.at(plan_t);
@@ -266,7 +296,7 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
       if (lock.vertical == 0) lock.vertical = sides.vertical;
     }
   }
-  const robust::PlanResult r = planner_.solve(start, {way_back.heading_rad, way_back.elevation_rad, own_air.norm()},
+  const robust::PlanResult r = planner.solve(start, {way_back.heading_rad, way_back.elevation_rad, own_air.norm()},
                                               lock, was_avoiding ? &telemetry_.plan : nullptr);
   // The way back is taken only once its first command is itself clear (nothing to change from it) and its whole
   // path is clear by the hysteresis margin, at this decision and at the one before, and its margin, at the rate it

@@ -41,6 +41,16 @@ struct EsRobustParams {
   /// sides it prefers against the nearest intruder shown are the ones the search keeps to (the planner's locked
   /// side, with its fallback to the other heading side). Listed by list() only when not none.
   core::RightOfWay right_of_way = core::RightOfWay::kNone;
+  /// In a crowd, the look-ahead is short (docs/swarm.md section 6.2.3): at a decision that shows at least
+  /// `crowd_intruders` intruders (0: never), conflicts are detected and resolved over `crowd_horizon_s` instead of
+  /// the planner's horizon_s. Each of those intruders reacts to the others within a decision period, so its
+  /// predicted tube beyond the time the ownship needs to resolve any geometry is a conflict that will not be there
+  /// when it comes; resolving against it keeps the whole crowd avoiding. The default 4 is one more than the
+  /// encounters of the sweep's model (1 to 3 intruders), over which the 60 s look-ahead was validated (safety.md).
+  int crowd_intruders = 4;
+  /// 0: the time to reverse course at the airframe's turn rate at the plan's speed, pi / turnRateMaxAt(V), rounded up
+  /// to whole decision periods, plus one decision period (19 s at 50 m/s and 10 deg/s); never above horizon_s.
+  double crowd_horizon_s = 0.0;
   /// Reads `strategy_params.es-robust` (SI keys, listed by list()); throws std::invalid_argument naming a bad or
   /// unknown key.
   static EsRobustParams fromContext(const StrategyContext& context);
@@ -71,7 +81,8 @@ class EsRobustStrategy final : public Strategy {
 
   const EsRobustParams& params() const noexcept { return params_; }
   const robust::Tracker& tracker() const noexcept { return tracker_; }
-  const robust::Planner& planner() const noexcept { return planner_; }
+  /// The planner of the last decision (the crowd's look-ahead's when it showed a crowd).
+  const robust::Planner& planner() const noexcept { return last_crowd_ ? crowd_planner_ : planner_; }
   const EsRobustTelemetry& telemetry() const noexcept { return telemetry_; }
 
  private:
@@ -96,6 +107,8 @@ class EsRobustStrategy final : public Strategy {
   std::vector<core::IntruderState> numbered_;  // the reports with an id for each intruder that has none
   robust::Tracker tracker_;
   robust::Planner planner_;
+  robust::Planner crowd_planner_;  // the same planner over the crowd's look-ahead (EsRobustParams::crowd_intruders)
+  bool last_crowd_ = false;        // the last decision used crowd_planner_
   core::Phase phase_ = core::Phase::kNominal;
   core::SideLock lock_;
   // The way back's margin at the last avoiding decision (NaN: not predicted there).
