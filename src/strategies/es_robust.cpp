@@ -139,17 +139,23 @@ EsRobustStrategy::EsRobustStrategy(const StrategyContext& context)
       numbered_(max_intruders_),
       tracker_(params_.tracker, max_intruders_),
       planner_(params_.planner, params_.tube, context.limits, context.guidance.t_sam_s,
-               context.guidance.avoidance.alertThreshold(), max_intruders_, params_.tracker.acceleration_persistence_s),
-      crowd_planner_(crowdPlannerParams(params_, context), params_.tube, context.limits, context.guidance.t_sam_s,
-                     context.guidance.avoidance.alertThreshold(), max_intruders_, params_.tracker.acceleration_persistence_s) {
+               context.guidance.avoidance.alertThreshold(), max_intruders_, params_.tracker.acceleration_persistence_s) {
   limits_.validate();
+  // The crowd's planner only for an instance that can be shown a crowd (a sweep's ownship, with at most 3
+  // intruders, has none: nothing of it changes).
+  has_crowd_planner_ = params_.crowd_intruders > 0 && max_intruders_ >= static_cast<std::size_t>(params_.crowd_intruders);
+  if (has_crowd_planner_) {
+    crowd_planner_ = robust::Planner(crowdPlannerParams(params_, context), params_.tube, context.limits, context.guidance.t_sam_s,
+                                     context.guidance.avoidance.alertThreshold(), max_intruders_,
+                                     params_.tracker.acceleration_persistence_s);
+  }
   wind_given_mps_ = context.wind_estimate_mps;
   own_number_ = context.aircraft_number;
   // A cylinder or do365 replaces the sphere of A_t in the tube test, with its distances times A_t / r_safe.
   if (context.well_clear.kind != core::VolumeKind::kSphere) {
     const core::AvoidanceParams& a = context.guidance.avoidance;
     planner_.setVolume(context.well_clear, a.alertThreshold() / a.r_safe_m);
-    crowd_planner_.setVolume(context.well_clear, a.alertThreshold() / a.r_safe_m);
+    if (has_crowd_planner_) crowd_planner_.setVolume(context.well_clear, a.alertThreshold() / a.r_safe_m);
   }
 }
 
@@ -222,7 +228,7 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
   }
   tracker_.update(input.t_s, reports);
   // A crowd is resolved over its short look-ahead (EsRobustParams::crowd_intruders).
-  const bool crowd = params_.crowd_intruders > 0 && input.intruders.size() >= static_cast<std::size_t>(params_.crowd_intruders);
+  const bool crowd = has_crowd_planner_ && input.intruders.size() >= static_cast<std::size_t>(params_.crowd_intruders);
   robust::Planner& planner = crowd ? crowd_planner_ : planner_;
   last_crowd_ = crowd;
   planner.predict(tracker_.estimates());

@@ -108,7 +108,8 @@ class EsRobustStrategy final : public Strategy {
   robust::Tracker tracker_;
   robust::Planner planner_;
   robust::Planner crowd_planner_;  // the same planner over the crowd's look-ahead (EsRobustParams::crowd_intruders)
-  bool last_crowd_ = false;        // the last decision used crowd_planner_
+  bool has_crowd_planner_ = false;  // built when max_intruders can reach crowd_intruders
+  bool last_crowd_ = false;         // the last decision used crowd_planner_
   core::Phase phase_ = core::Phase::kNominal;
   core::SideLock lock_;
   // The way back's margin at the last avoiding decision (NaN: not predicted there).
