@@ -72,10 +72,12 @@ TEST(RightOfWayFlight, TheMirrorSymmetricPairNoLongerMirrorsIntoALoss) {
   }
 }
 
-// The symmetric swaps of sixteen aircraft (docs/swarm.md 6.2.2), es-robust with the rules of the air: no loss of
-// separation and every aircraft arrives, on the circle and on the sphere. Before a route's destination was flown to
-// (EsRobustStrategy::directCourse), 12 to 14 of 16 arrived on the circle: those an avoidance carried past their
-// antipode took the way back along the route's extension and flew on away from it.
+// The symmetric swaps of sixteen aircraft (docs/swarm.md 6.2.2 and 6.2.3), es-robust with the rules of the air: no
+// loss of separation, every aircraft arrives, the last within 1.3 x its straight-line time, on the circle and on the
+// sphere. Before a route's destination was flown to (EsRobustStrategy::directCourse), 12 to 14 of 16 arrived on the
+// circle: those an avoidance carried past their antipode took the way back along the route's extension and flew on
+// away from it. Before the crowd's short look-ahead (EsRobustParams::crowd_intruders) the circle finished at
+// 2.025 x and the sphere at 1.375 x: the aircraft avoided tubes a minute ahead in most of their samples.
 TEST(RightOfWayFlight, SixteenAircraftSwappingWithTheRulesOfTheAirAllArrive) {
   for (const std::string workload : {"circle", "sphere"}) {
     WorkloadParams p;
@@ -86,7 +88,9 @@ TEST(RightOfWayFlight, SixteenAircraftSwappingWithTheRulesOfTheAirAllArrive) {
     o.strategy = "es-robust";
     const TrafficSummary t = flyScenarioTraffic(s, o, sweepPolicy(s));
     EXPECT_EQ(t.los_pairs, 0u) << workload;
+    EXPECT_EQ(t.nmac_pairs, 0u) << workload;
     EXPECT_EQ(t.arrived, 16u) << workload;
+    EXPECT_LE(t.max_arrival_ratio, 1.3) << workload;
   }
 }
 
