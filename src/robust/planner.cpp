@@ -457,6 +457,7 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   // is a lower bound now. A prediction whose bound is above the smallest clearance so far cannot be the binding
   // one and is not evaluated; the others are, and give the new bounds.
   // With one prediction there is nothing to prune (the first is always evaluated), and nothing is cached.
+  // The path is kept for the next call as its distance is taken, in one pass.
   const std::size_t n = path.nodes();
   const bool pruning = count_ > 1;
   double shift = kInfinity;
@@ -465,9 +466,18 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
     for (std::size_t k = 0; k < n; ++k) {
       dp = std::max(dp, (path.position(k) - cache_p_[k]).squaredNorm());
       dv = std::max(dv, (path.velocity(k) - cache_v_[k]).squaredNorm());
+      cache_p_[k] = path.position(k);
+      cache_v_[k] = path.velocity(k);
     }
     shift = std::sqrt(dp) + kHermiteVelocityWeight * path.ds() * std::sqrt(dv);
+  } else if (pruning) {
+    for (std::size_t k = 0; k < n; ++k) {
+      cache_p_[k] = path.position(k);
+      cache_v_[k] = path.velocity(k);
+    }
   }
+  // The path's bounds for clearance()'s pruning of node blocks, once for every prediction.
+  own_bounds_.build(path);
   // The prediction that bound the last path first: its clearance is then the cutoff the others are pruned with.
   double m = kInfinity;
   binding_s_ = 0.0;
@@ -480,7 +490,7 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
       cache_bound_[i] = bound;
       continue;
     }
-    const Clearance c = clearance(path, predictions_[i], s_from, m);
+    const Clearance c = clearance(path, own_bounds_, predictions_[i], s_from, m);
     // Exact below m; at or above it, known only to be >= m (a lower bound for the next path).
     cache_bound_[i] = std::min(c.value_m, m);
     if (c.value_m < m) {
@@ -491,10 +501,6 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   }
   binding_prediction_ = binding;
   if (!pruning) return m - alert_m_;
-  for (std::size_t k = 0; k < n; ++k) {
-    cache_p_[k] = path.position(k);
-    cache_v_[k] = path.velocity(k);
-  }
   cache_valid_ = true;
   cache_s_from_ = s_from;
   cache_nodes_ = n;

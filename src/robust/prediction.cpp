@@ -4,6 +4,8 @@
 
 #include <deconflict/core/roots.hpp>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <numbers>
 #include <cmath>
@@ -184,6 +186,7 @@ void SampledPath::at(double s, Vec3& position_m, Vec3& velocity_mps) const noexc
 }
 
 void NodeTables::build(std::size_t nodes, double ds_s, double persistence_s, const TubeParams& tube) {
+  this->tube = tube;
   ca_position.resize(nodes);
   ca_velocity.resize(nodes);
   deviation.resize(nodes);
@@ -201,8 +204,10 @@ void NodeTables::build(std::size_t nodes, double ds_s, double persistence_s, con
   }
 }
 
-void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& tube, const NodeTables& tables,
-                     std::size_t nodes, IntruderPrediction& out) noexcept {
+namespace {
+
+void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube, const NodeTables& tables,
+                 std::size_t nodes, IntruderPrediction& out) noexcept {
   out.model = m;
   out.estimate = &e;
   out.tube_params = tube;
@@ -214,6 +219,7 @@ void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& t
         out.path.position(k) = e.position_m + e.velocity_mps * (static_cast<double>(k) * ds);
         out.path.velocity(k) = e.velocity_mps;
       }
+      out.path.setLine(0, e.position_m.cwiseAbs().maxCoeff() + e.velocity_mps.cwiseAbs().maxCoeff() * out.path.horizon());
       break;
     case MotionModel::kConstantTurn: {
       const Vec3 v0(e.horizontal_speed_mps * std::cos(e.heading_rad), e.horizontal_speed_mps * std::sin(e.heading_rad),
@@ -250,6 +256,101 @@ void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& t
   }
 }
 
+}  // namespace
+
+// ---- bounds over blocks of node intervals (clearance's pruning) ---------------------------------------------------
+
+namespace {
+
+// The larger of `bound` and `x`, NaN kept from either: a bound that has met a NaN prunes nothing.
+double upper(double bound, double x) noexcept { return std::isnan(bound) || x <= bound ? bound : x; }
+
+// An upper bound of tubeRadius(tube, e, m, s) over s in [s_a, s_b], 0 <= s_a <= s_b; +infinity where k < 0 (not a
+// tube the planner makes). Each part is a sum of terms each of which is a coefficient times a function of s that is
+// non-negative and non-decreasing for s >= 0 (s, s^2, Singer's c(s) = tau^2 (x + e^-x - 1), s c(s), c(s)^2, and the
+// deviation bound, deviationTube), so each term is at most the larger of its values at the two ends; the filter's
+// worst axis is at most the worst of the axes' bounds. `table_dev`: the tables' deviation at s_b where its tube's
+// deviation is this one's, else NaN (then computed).
+double tubeBound(const TubeParams& tube, const MotionEstimate& e, MotionModel m, double s_a, double s_b,
+                 double table_dev) noexcept {
+  const double k = tube.sigma_scale;
+  if (!(k >= 0.0)) return kInfinity;
+  if (e.filtered) {
+    double c_a, c_b, dc;
+    accelerationFactor(m, s_a, e.acceleration_persistence_s, c_a, dc);
+    accelerationFactor(m, s_b, e.acceleration_persistence_s, c_b, dc);
+    double var = 0.0;  // filteredSigma's: the worst axis, at least 0
+    for (const MotionEstimate::Spread& q : e.spread[static_cast<std::size_t>(m)]) {
+      const double v = q.pp + std::max(2.0 * s_a * q.pv, 2.0 * s_b * q.pv) + std::max(s_a * s_a * q.vv, s_b * s_b * q.vv) +
+                       std::max(2.0 * c_a * q.pa, 2.0 * c_b * q.pa) + std::max(2.0 * s_a * c_a * q.va, 2.0 * s_b * c_b * q.va) +
+                       std::max(c_a * c_a * q.aa, c_b * c_b * q.aa);
+      var = upper(var, v);
+    }
+    return (std::isnan(table_dev) ? deviationTube(tube, s_b).r_m : table_dev) + k * std::sqrt(var);
+  }
+  const double dev = std::isnan(table_dev) || e.age_s > 0.0 ? deviationTube(tube, e.age_s > 0.0 ? e.age_s + s_b : s_b).r_m
+                                                            : table_dev;
+  return dev + k * (e.position_sigma_m + std::max(e.velocity_sigma_mps * s_a, e.velocity_sigma_mps * s_b) +
+                    std::max(0.5 * e.acceleration_sigma_mps2 * s_a * s_a, 0.5 * e.acceleration_sigma_mps2 * s_b * s_b));
+}
+
+}  // namespace
+
+std::size_t PathBounds::blockSize(std::size_t nodes) noexcept {
+  constexpr std::size_t kIntervals = 8;
+  const std::size_t intervals = nodes > 1 ? nodes - 1 : 0;
+  return std::max(kIntervals, (intervals + kMaxBlocks - 1) / kMaxBlocks);
+}
+
+void PathBounds::build(const SampledPath& p) noexcept {
+  // On an interval the curve is p0 + x V0 + x^2 c2 + x^3 c3 (V = ds v), so P''(x) = 2 c2 + 6 c3 x is affine in x and
+  // its norm, convex, is largest at an end: |6 (p1 - p0) - 4 V0 - 2 V1| at x = 0, |2 V0 + 4 V1 - 6 (p1 - p0)| at 1.
+  const std::size_t n = p.nodes();
+  const std::size_t intervals = n > 1 ? n - 1 : 0;
+  block = blockSize(n);
+  blocks = (intervals + block - 1) / block;
+  // On the producer's line (SampledPath::setLine) both are 6 |p1 - p0 - V|, V the line's: zero but for the nodes'
+  // round-off, each within 2 eps of its terms' magnitude M per coordinate, so at most 6 sqrt(3) 4 eps M < 1e-14 M.
+  const std::size_t line = std::min(p.lineFrom(), intervals);  // intervals from here on lie on the line
+  const double line_bend = 1e-13 * p.lineMagnitude();
+  const double ds = p.ds();
+  for (std::size_t c = 0; c < blocks; ++c) {
+    // The largest square without a branch (std::max drops a NaN; their sum keeps it, and a NaN bend prunes nothing).
+    double sq = 0.0, sum = 0.0;
+    const std::size_t end = std::min((c + 1) * block, intervals);
+    for (std::size_t j = c * block; j < std::min(end, line); ++j) {
+      const Vec3 d = 6.0 * (p.position(j + 1) - p.position(j));
+      const Vec3 v0 = ds * p.velocity(j), v1 = ds * p.velocity(j + 1);
+      const double q0 = (d - 4.0 * v0 - 2.0 * v1).squaredNorm(), q1 = (2.0 * v0 + 4.0 * v1 - d).squaredNorm();
+      sq = std::max(sq, std::max(q0, q1));
+      sum += q0 + q1;
+    }
+    bend[c] = std::isnan(sum) ? sum : std::sqrt(sq);
+    if (end > line) bend[c] = upper(bend[c], line_bend);
+  }
+}
+
+void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& tube, const NodeTables& tables,
+                     std::size_t nodes, IntruderPrediction& out) noexcept {
+  predictPath(e, m, tube, tables, nodes, out);
+  // The bounds: the path's bend, and per block the tube's bound between the nodes and the node tubes themselves.
+  PathBounds& pb = out.bounds;
+  pb.build(out.path);
+  const double ds = out.path.ds();
+  const TubeParams& tt = tables.tube;
+  const TubeParams& ot = out.tube_params;
+  const bool tabled = tt.horizontal_acceleration_mps2 == ot.horizontal_acceleration_mps2 &&
+                      tt.vertical_acceleration_mps2 == ot.vertical_acceleration_mps2 &&
+                      tt.horizontal_velocity_mps == ot.horizontal_velocity_mps && tt.vertical_velocity_mps == ot.vertical_velocity_mps;
+  for (std::size_t c = 0; c < pb.blocks; ++c) {
+    const std::size_t a = c * pb.block, z = std::min(a + pb.block, nodes - 1);
+    double t = tubeBound(ot, e, m, static_cast<double>(a) * ds, static_cast<double>(z) * ds,
+                         tabled ? tables.deviation[z].r_m : std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t k = a; k <= z; ++k) t = upper(t, out.tube[k].r_m);
+    pb.tube[c] = t;
+  }
+}
+
 // ---- clearance ----------------------------------------------------------------------------------------------------
 
 namespace {
@@ -276,9 +377,46 @@ inline Sample sampleNode(const SampledPath& own, const IntruderPrediction& b, st
   return {d - b.tube[k].r_m, dp.dot(own.velocity(k) - b.path.velocity(k)) - b.tube[k].rate_mps * d, d};
 }
 
+// Whether |P_b(s) - P_a(s)| - r(s) is at or above `floor_m` over block `c` of node intervals, s in [s_a, s_z] (nodes
+// a and z), on the Hermite curves, and so every value clearance() samples there (nodes and the refinement's points):
+// a sufficient test. The relative position R(s) = P_b(s) - P_a(s) is C^1 and piecewise cubic; its departure from the
+// chord L(s) through R(s_a) and R(s_z), e = R - L, vanishes at both ends, so e(s) = -int G(s, t) e''(t) dt with G >=
+// 0 the linear interpolation's Green function, int G dt = (s - s_a)(s_z - s) / 2 <= (s_z - s_a)^2 / 8: |e(s)| <= (s_z
+// - s_a)^2 / 8 sup |R''| <= (z - a)^2 / 8 (bend_a + bend_b), the bends in ds^2 units (PathBounds). So |R(s)| >= the
+// chord's least distance from 0 less that, and r(s) <= the tube's bound of the block: the test is whether that
+// distance is at least floor_m + bend + tube (+ round-off), in squares, without a division or a square root.
+bool blockAbove(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, std::size_t c,
+                std::size_t a, std::size_t z, double floor_m) noexcept {
+  const Vec3 ra = b.path.position(a) - own.position(a), rz = b.path.position(z) - own.position(z);
+  const double w = static_cast<double>(z - a);
+  const double bend = (own_bounds.bend[c] + b.bounds.bend[c]) * (0.125 * w * w);
+  const double tube = b.bounds.tube[c];
+  // Round-off, against the exact values and against what the sampling computes: the sum below is of three terms
+  // each within a few ulps (1e-12 of them is some 10,000 ulps); a micrometre covers the positions' own round-off
+  // (that of coordinates below 1e8 m is under 1e-7 m); and the squared distances below are within 20 eps of the
+  // larger end's square, far inside 1e-12 of the ends' squares.
+  const double need = floor_m + bend + tube + (1e-6 + 1e-12 * (std::abs(floor_m) + bend + tube));
+  if (!(need > 0.0)) return need <= 0.0;  // every distance is >= 0 (NaN: false)
+  const double ra2 = ra.squaredNorm(), rz2 = rz.squaredNorm();
+  const double need2 = need * need + 1e-12 * (ra2 + rz2);
+  const Vec3 d = rz - ra;
+  // The chord's nearest point to 0: its start where the chord runs away from 0 there, its end where it still closes
+  // at the end, else inside, at distance |ra x d| / |d| (the cross product: no cancellation of large squares; a
+  // sign above taken wrongly by round-off moves the distance by a relative eps^2).
+  if (ra.dot(d) >= 0.0) return ra2 >= need2;
+  if (rz.dot(d) <= 0.0) return rz2 >= need2;
+  return ra.cross(d).squaredNorm() >= need2 * d.squaredNorm();
+}
+
 }  // namespace
 
 Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double s_from, double cutoff_m) noexcept {
+  static const PathBounds kNone{};
+  return clearance(own, kNone, b, s_from, cutoff_m);
+}
+
+Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, double s_from,
+                    double cutoff_m) noexcept {
   const std::size_t n = std::min(own.nodes(), b.path.nodes());
   Clearance best;
   if (n == 0) return best;
@@ -297,12 +435,21 @@ Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double 
     best = {prev.f, 0.0};
     k0 = 1;
   }
-  // The nodes a block at a time: first every node's sample, a loop without branches whose square roots overlap,
-  // then the scan over them (cheaper than skipping nodes, which made each depend on the last).
-  constexpr std::size_t kBlock = 32;
-  Sample block[kBlock];
-  for (std::size_t first = k0; first < n; first += kBlock) {
-    const std::size_t count = std::min(kBlock, n - first);
+  // The blocks of node intervals (PathBounds) in order. A block whose floor is at or above the least clearance so far,
+  // or the cutoff, is not sampled: every value the sampling and the refinement would take there is at or above
+  // that, so it could neither lower the least below the cutoff nor change what is refined elsewhere (the test
+  // below compares with the smaller of the two, which such values leave as it is). So the answer is the same,
+  // bit for bit, whenever it is below the cutoff, and at or above the cutoff otherwise.
+  // Then each node's sample, a loop without branches whose square roots overlap, then the scan over them (cheaper
+  // than skipping single nodes, which made each depend on the last).
+  constexpr std::size_t kChunk = 32;
+  const bool bounded = own_bounds.block > 0 && own_bounds.block == b.bounds.block && n > 1 &&
+                       own_bounds.blocks * own_bounds.block >= n - 1 && b.bounds.blocks * b.bounds.block >= n - 1;
+  const std::size_t per_block = bounded ? own_bounds.block : kChunk;
+  Sample block[kChunk];
+  // The nodes first .. last (prev the sample at s_prev, the node or s_from before first).
+  const auto scan = [&](std::size_t first, std::size_t last) noexcept {
+    const std::size_t count = last + 1 - first;
     for (std::size_t i = 0; i < count; ++i) block[i] = sampleNode(own, b, first + i);
     for (std::size_t i = 0; i < count; ++i) {
       const std::size_t k = first + i;
@@ -338,6 +485,21 @@ Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double 
       prev = cur;
       s_prev = s;
     }
+  };
+  bool have_prev = true;  // prev is the sample at s_prev, the start of the block's next node interval
+  for (std::size_t c = (k0 - 1) / per_block, a = c * per_block; a + 1 < n; ++c, a += per_block) {
+    // Block c: node intervals a .. z - 1, of which the first to take ends at node max(k0, a + 1).
+    const std::size_t z = std::min(a + per_block, n - 1);
+    if (bounded && blockAbove(own, own_bounds, b, c, a, z, std::min(best.value_m, cutoff_m))) {
+      have_prev = false;
+      continue;
+    }
+    if (!have_prev) {  // the block before was not sampled: its last node starts this one's first interval
+      prev = sampleNode(own, b, a);
+      s_prev = static_cast<double>(a) * ds;
+      have_prev = true;
+    }
+    for (std::size_t first = std::max(k0, a + 1); first <= z; first += kChunk) scan(first, std::min(first + kChunk - 1, z));
   }
   return best;
 }
@@ -646,12 +808,13 @@ void OwnshipPredictor::hold(const OwnshipKinematics& start, const HoldCommand& c
                             SampledPath& out) const noexcept {
   holdAir(start, c, nodes, out);
   if (wind_.isZero(0.0)) return;
-  // The air-mass path carried by the wind.
+  // The air-mass path carried by the wind (a line stays a line, its terms larger by the wind's drift).
   const double ds = static_cast<double>(stride_) * t_sam_s_;
   for (std::size_t k = 0; k < out.nodes(); ++k) {
     out.position(k) += wind_ * (static_cast<double>(k) * ds);
     out.velocity(k) += wind_;
   }
+  out.setLine(out.lineFrom(), out.lineMagnitude() + wind_.cwiseAbs().maxCoeff() * out.horizon());
 }
 
 void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand& c, std::size_t nodes,
@@ -709,11 +872,13 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
     heading = wrapAngle(heading + w * t);
     emit(i, p, v);
   }
-  // The rest is a straight line: p is the state of sample i - 1.
+  // The rest is a straight line: p is the state of sample i - 1 (a node, on the line too, when at a node's sample).
   for (std::size_t j = (i + stride_ - 1) / stride_; j < nodes; ++j) {
     out.position(j) = p + v * (static_cast<double>(j * stride_ - (i - 1)) * t);
     out.velocity(j) = v;
   }
+  out.setLine((i - 1) % stride_ == 0 ? (i - 1) / stride_ : (i + stride_ - 1) / stride_,
+              p.cwiseAbs().maxCoeff() + v.cwiseAbs().maxCoeff() * static_cast<double>(samples) * t);
 }
 
 namespace {

@@ -2,12 +2,15 @@
 // against the fixed-wing model it stands for.
 #include <deconflict/model/fixed_wing.hpp>
 #include <deconflict/model/intruder_motion.hpp>
+#include <deconflict/robust/planner.hpp>
 #include <deconflict/robust/prediction.hpp>
+#include <deconflict/robust/tracker.hpp>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -146,6 +149,162 @@ TEST(Clearance, CutoffKeepsTheValueExactBelowIt) {
   // 3000 m closing at 100 m/s, 400 m apart at 30 s; the tube still grows there (5 m/s), so the minimum of
   // |dP| - r comes where the range rate 1e4 (s - 30) / d catches up with it: s - 30 = 5 d / 1e4 = 0.2 s.
   EXPECT_NEAR(exact.s, 30.2, 0.03);
+}
+
+// clearance() with PathBounds against clearance() without, on the same arguments: the same value and time, bit for
+// bit, whenever the value is below the cutoff, and at or above the cutoff otherwise. Returns the comparisons made;
+// `broken` counts those that fail when the bounds are made wrong on purpose (the bends and tubes taken as zero).
+struct PruneCheck {
+  int compared = 0;
+  int broken = 0;
+};
+void expectPrunedEqualsPlain(const SampledPath& own, const IntruderPrediction& b, double s_from, double cutoff,
+                             PruneCheck& check, const char* what, int trial) {
+  PathBounds ob;
+  ob.build(own);
+  const Clearance plain = clearance(own, b, s_from, cutoff);
+  const Clearance pruned = clearance(own, ob, b, s_from, cutoff);
+  if (plain.value_m < cutoff) {
+    EXPECT_EQ(pruned.value_m, plain.value_m) << what << " trial " << trial << " s_from " << s_from << " cutoff " << cutoff;
+    EXPECT_EQ(pruned.s, plain.s) << what << " trial " << trial << " s_from " << s_from << " cutoff " << cutoff;
+  } else {
+    EXPECT_GE(pruned.value_m, cutoff) << what << " trial " << trial << " s_from " << s_from;
+  }
+  ++check.compared;
+  // The same with bounds that claim too much: a path of no bend and a tube of no width.
+  PathBounds wrong = ob;
+  wrong.bend.fill(0.0);
+  IntruderPrediction thin = b;
+  thin.bounds.bend.fill(0.0);
+  thin.bounds.tube.fill(0.0);
+  const Clearance bad = clearance(own, wrong, thin, s_from, cutoff);
+  if (plain.value_m < cutoff ? (bad.value_m != plain.value_m || bad.s != plain.s) : bad.value_m < cutoff) ++check.broken;
+}
+
+// Over seeded held paths (turns, climbs, speed changes, lines, winds, coordinates far from the origin) against every
+// model of seeded estimates (the exact fit with and without sigmas and age, the filter's covariances, tubes raised
+// as a misfit's), from seeded look-aheads and with cutoffs below, at and above the clearance.
+TEST(Clearance, PrunedBlocksKeepTheBytes) {
+  std::mt19937_64 rng(18);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
+  const model::FixedWingLimits limits;
+  NodeTables tables;
+  const TubeParams strategy_tube;
+  tables.build(61, 1.0, 20.0, strategy_tube);
+  PruneCheck check;
+  for (int trial = 0; trial < 1500; ++trial) {
+    OwnshipPredictor predictor(limits, 1.0, 61, 1);
+    if (trial % 4 == 1) predictor.setWind(Vec3(15.0 * u(rng), 15.0 * u(rng), 0.0));
+    const Vec3 origin = trial % 5 == 2 ? Vec3(3e5 * u(rng), 3e5 * u(rng), 2000.0) : Vec3::Zero();
+    const double speed = 45.0 + 10.0 * u(rng);
+    const OwnshipKinematics own = kinematicsOf(origin + Vec3(200.0 * u(rng), 200.0 * u(rng), 50.0 * u(rng)),
+                                               velocityFrom(speed, kPi * u(rng), degToRad(3.0) * u(rng) * (trial % 2)), 0.0);
+    const HoldCommand c{own.heading_rad + (trial % 3 == 0 ? 0.0 : kPi * u(rng)),
+                        trial % 3 == 1 ? degToRad(15.0) * u(rng) : own.elevation_rad,
+                        trial % 7 == 3 ? speed + 10.0 * u(rng) : speed};
+    SampledPath path(61, 1.0);
+    predictor.hold(own, c, 61, path);
+    MotionEstimate e = straightEstimate(own.position_m + Vec3(4000.0 * u(rng), 4000.0 * u(rng), 300.0 * u(rng)),
+                                        Vec3(70.0 * u(rng), 70.0 * u(rng), 4.0 * u(rng)));
+    e.turn_rate_rad_s = degToRad(6.0) * u(rng);
+    e.acceleration_mps2 = Vec3(2.0 * u(rng), 2.0 * u(rng), 0.3 * u(rng));
+    e.ca_velocity_mps = e.velocity_mps;
+    e.weight = {0.2 + pos(rng), pos(rng), pos(rng)};
+    TubeParams tube = strategy_tube;
+    switch (trial % 4) {
+      case 0:
+        break;
+      case 1:  // the exact fit's sigmas and an age
+        e.position_sigma_m = 5.0 * pos(rng);
+        e.velocity_sigma_mps = pos(rng);
+        e.acceleration_sigma_mps2 = 0.3 * pos(rng);
+        e.age_s = 2.0 * pos(rng);
+        break;
+      case 2:  // a misfit's raised deviation bound
+        tube.horizontal_acceleration_mps2 = 6.0 * pos(rng);
+        tube.vertical_acceleration_mps2 = 3.0 * pos(rng);
+        break;
+      default: {  // the filter: covariances of p, v, a per axis from random factors, positive semi-definite
+        e.filtered = true;
+        for (auto& model : e.spread) {
+          for (MotionEstimate::Spread& q : model) {
+            const double a1 = 30.0 * u(rng), a2 = 3.0 * u(rng), a3 = 0.5 * u(rng), b2 = 2.0 * u(rng), b3 = 0.3 * u(rng), c3 = 0.4 * u(rng);
+            // [p v a] = L z with L lower triangular: the covariance L L^T.
+            q.pp = a1 * a1;
+            q.pv = a1 * a2;
+            q.pa = a1 * a3;
+            q.vv = a2 * a2 + b2 * b2;
+            q.va = a2 * a3 + b2 * b3;
+            q.aa = a3 * a3 + b3 * b3 + c3 * c3;
+          }
+        }
+        break;
+      }
+    }
+    for (std::size_t m = 0; m < kMotionModels; ++m) {
+      IntruderPrediction b;
+      b.path = SampledPath(61, 1.0);
+      b.tube.resize(61);
+      predictIntruder(e, static_cast<MotionModel>(m), tube, tables, 61, b);
+      const double exact = clearance(path, b).value_m;
+      const double s_from = trial % 3 == 2 ? 60.0 * pos(rng) : (trial % 5 == 0 ? std::floor(20.0 * pos(rng)) : 0.0);
+      for (const double cutoff : {std::numeric_limits<double>::infinity(), exact, exact + 1.0, exact - 50.0,
+                                  exact + 500.0 * pos(rng), exact + 1e-9}) {
+        expectPrunedEqualsPlain(path, b, s_from, cutoff, check, "model", trial);
+      }
+    }
+  }
+  EXPECT_EQ(check.compared, 1500 * 3 * 6);
+  // The check has teeth: bounds claiming too little bend and tube change the answers.
+  EXPECT_GT(check.broken, 100);
+}
+
+// The same on the planner's own predictions (Planner::predict: the misfit's tubes rewritten from the one formula)
+// of intruders seen turning, accelerating and flying straight, against the planner's held paths.
+TEST(Clearance, PrunedBlocksKeepTheBytesOnThePlannersSet) {
+  std::mt19937_64 rng(1818);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
+  PruneCheck check;
+  for (int trial = 0; trial < 300; ++trial) {
+    Planner planner(PlannerParams{}, TubeParams{}, model::FixedWingLimits{}, 1.0, 500.0, 2, 20.0);
+    Tracker tracker(TrackerParams{}, 2);
+    const Vec3 p0(3000.0 * u(rng), 3000.0 * u(rng), 100.0 * u(rng)), v0(60.0 * u(rng), 60.0 * u(rng), 2.0 * u(rng));
+    const Vec3 q0(3000.0 * u(rng), 3000.0 * u(rng), 100.0 * u(rng)), w0(60.0 * u(rng), 60.0 * u(rng), 0.0);
+    const double rate = degToRad(8.0) * u(rng), accel = 1.5 * u(rng);
+    const int reports = 1 + trial % 5;
+    for (int k = 0; k < reports; ++k) {
+      // One intruder turning from the third report on, one accelerating along its track.
+      const double t = k, tt = std::max(0.0, t - 2.0);
+      const double h = headingOf(v0) + rate * tt, vh = std::hypot(v0.x(), v0.y());
+      const Vec3 turn_p = p0 + v0 * std::min(t, 2.0) +
+                          (rate != 0.0 ? Vec3(vh / rate * (std::sin(h) - std::sin(headingOf(v0))),
+                                              vh / rate * (std::cos(headingOf(v0)) - std::cos(h)), v0.z() * tt)
+                                       : Vec3(v0 * tt));
+      const Vec3 dir = w0.norm() > 0.0 ? Vec3(w0.normalized()) : Vec3(1, 0, 0);
+      std::vector<core::IntruderState> s(2);
+      s[0].id = 0;
+      s[0].position_m = turn_p;
+      s[0].velocity_mps = Vec3(vh * std::cos(h), vh * std::sin(h), v0.z());
+      s[1].id = 1;
+      s[1].position_m = q0 + w0 * t + 0.5 * accel * t * t * dir;
+      s[1].velocity_mps = w0 + accel * t * dir;
+      tracker.update(t, s);
+    }
+    planner.predict(tracker.estimates());
+    const OwnshipKinematics own = kinematicsOf(Vec3(100.0 * u(rng), 100.0 * u(rng), 0.0), velocityFrom(50.0, kPi * u(rng), 0.0), 0.0);
+    for (int command = 0; command < 4; ++command) {
+      planner.holdMargin(own, {own.heading_rad + kPi * u(rng), degToRad(10.0) * u(rng) * (command % 2), 50.0});
+      const SampledPath& path = planner.scratch();
+      for (const IntruderPrediction& b : planner.predictions()) {
+        const double exact = clearance(path, b).value_m;
+        for (const double cutoff : {std::numeric_limits<double>::infinity(), exact, exact + 1.0, exact - 50.0}) {
+          expectPrunedEqualsPlain(path, b, 0.0, cutoff, check, "planner", trial);
+        }
+      }
+    }
+  }
+  EXPECT_GT(check.compared, 300 * 4 * 2 * 4);
+  EXPECT_GT(check.broken, 20);
 }
 
 // The largest distance, over `trials` seeded states and held commands, between the predictor's held path and

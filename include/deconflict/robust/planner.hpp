@@ -162,6 +162,7 @@ class Planner {
   mutable bool cache_valid_ = false;
   mutable double cache_s_from_ = 0.0;
   mutable std::size_t cache_nodes_ = 0;
+  mutable PathBounds own_bounds_;  // margin()'s path's, for clearance()'s pruning
   mutable double binding_s_ = 0.0;  // look-ahead of the worst clearance of the last margin()
   mutable std::size_t binding_prediction_ = 0;  // the prediction that gave it (margin() starts there)
   mutable double boundary_slope_ = 0.0;         // of the last boundary smallestClear resolved

@@ -20,6 +20,7 @@
 #include <deconflict/model/fixed_wing.hpp>
 #include <deconflict/robust/tracker.hpp>
 
+#include <array>
 #include <cstddef>
 #include <limits>
 #include <span>
@@ -63,7 +64,11 @@ class SampledPath {
  public:
   SampledPath() = default;
   SampledPath(std::size_t capacity, double ds_s);
-  void resize(std::size_t nodes) noexcept { n_ = nodes; }
+  /// Also forgets the line (setLine): a path refilled says again what it knows.
+  void resize(std::size_t nodes) noexcept {
+    n_ = nodes;
+    line_from_ = std::numeric_limits<std::size_t>::max();
+  }
   std::size_t nodes() const noexcept { return n_; }
   std::size_t capacity() const noexcept { return p_.size(); }
   double ds() const noexcept { return ds_; }
@@ -77,10 +82,24 @@ class SampledPath {
   /// Position and velocity at s in [0, horizon] (clamped) on the Hermite interpolant.
   void at(double s, Vec3& position_m, Vec3& velocity_mps) const noexcept;
 
+  /// What the producer knows of its nodes, for PathBounds: the nodes from `from` on lie on one line, each with the
+  /// same velocity v and at a position computed as p + v (k - from) ds (its producer's rounding: a few additions and
+  /// products) from terms no larger than `magnitude_m` in any coordinate. A node written afterwards voids it (call
+  /// resize or setLine again).
+  void setLine(std::size_t from, double magnitude_m) noexcept {
+    line_from_ = from;
+    line_magnitude_m_ = magnitude_m;
+  }
+  /// The first node of the line; nodes() or more when there is none.
+  std::size_t lineFrom() const noexcept { return line_from_; }
+  double lineMagnitude() const noexcept { return line_magnitude_m_; }
+
  private:
   std::vector<Vec3> p_, v_;
   double ds_ = 1.0;
   std::size_t n_ = 0;
+  std::size_t line_from_ = std::numeric_limits<std::size_t>::max();
+  double line_magnitude_m_ = 0.0;
 };
 
 /// The position of `b` relative to `own` (b less own) on node interval [j, j + 1], where both paths are cubic
@@ -110,7 +129,25 @@ struct NodeTables {
   std::vector<double> ca_position;     ///< tau^2 (x + expm1(-x)), x = s_k / tau: CA's displacement per unit a0
   std::vector<double> ca_velocity;     ///< -tau expm1(-x): CA's velocity change per unit a0
   std::vector<TubeRadius> deviation;   ///< deviationRadius(s_k) and its rate
+  TubeParams tube;                     ///< the tube `deviation` is of
   void build(std::size_t nodes, double ds_s, double persistence_s, const TubeParams& tube);
+};
+
+/// Bounds of a path over blocks of its node intervals, for clearance()'s pruning (docs/robust.md section 3.3):
+/// block b holds intervals [b B, (b + 1) B] (B = `block`, the last block shorter). Per block, the largest
+/// |d^2 P / dx^2| of the Hermite curve on its intervals (x the fraction of an interval: ds^2 times the acceleration
+/// of the curve), and for an intruder's prediction an upper bound of its tube radius there. Fixed capacity (B grows
+/// with the nodes so that kMaxBlocks always suffice): building allocates nothing.
+struct PathBounds {
+  static constexpr std::size_t kMaxBlocks = 64;
+  std::size_t block = 0;   ///< node intervals per block; 0: no bounds (clearance prunes nothing)
+  std::size_t blocks = 0;  ///< blocks covering the path's nodes
+  std::array<double, kMaxBlocks> bend{};  ///< per block: sup over x of |P''(x)| on its intervals
+  std::array<double, kMaxBlocks> tube{};  ///< per block: >= every tube radius there (predictions only)
+  /// B for a path of `nodes` nodes: 8 intervals, more once 64 blocks of 8 do not cover them.
+  static std::size_t blockSize(std::size_t nodes) noexcept;
+  /// `block`, `blocks` and `bend` of path `p` (tube left as it is).
+  void build(const SampledPath& p) noexcept;
 };
 
 /// An intruder model's prediction: the path and the tube radius at each node.
@@ -121,9 +158,12 @@ struct IntruderPrediction {
   std::vector<TubeRadius> tube;      ///< per node
   const MotionEstimate* estimate = nullptr;
   TubeParams tube_params;
+  /// The path's bounds, and per block a bound of tubeRadius(tube_params, *estimate, model, s) on it and of the
+  /// node tubes there (predictIntruder fills them; a node tube rewritten later must be that function at the node).
+  PathBounds bounds;
 };
 /// Fills `out` (capacity >= nodes) with model `m` of estimate `e` over `nodes` nodes (the tables built for the
-/// same nodes, tube and CA persistence).
+/// same nodes, tube and CA persistence), its bounds included.
 void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& tube, const NodeTables& tables,
                      std::size_t nodes, IntruderPrediction& out) noexcept;
 
@@ -138,6 +178,12 @@ struct Clearance {
 /// come below it are not refined).
 Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double s_from = 0.0,
                     double cutoff_m = std::numeric_limits<double>::infinity()) noexcept;
+/// The same, the bytes of it, faster: a block of node intervals (PathBounds) whose lower bound of the clearance (the
+/// relative path's chord, less what its bend can take off it, less the tube's bound) is at or above the least
+/// clearance found so far, or the cutoff, is not sampled. `own_bounds` built from `own` (PathBounds::build); with
+/// bounds of other block sizes nothing is pruned.
+Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b,
+                    double s_from = 0.0, double cutoff_m = std::numeric_limits<double>::infinity()) noexcept;
 /// The minimum's time to this moves its value by under f'' dt^2 / 2 ~ 1e-9 m (f'' ~ V_rel^2 / d ~ 20 m/s^2).
 inline constexpr double kClearanceTimeTolerance = 1e-5;
 
