@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <numbers>
+#include <optional>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -318,12 +319,18 @@ void PathBounds::build(const SampledPath& p) noexcept {
     // The largest square without a branch (std::max drops a NaN; their sum keeps it, and a NaN bend prunes nothing).
     double sq = 0.0, sum = 0.0;
     const std::size_t end = std::min((c + 1) * block, intervals);
-    for (std::size_t j = c * block; j < std::min(end, line); ++j) {
-      const Vec3 d = 6.0 * (p.position(j + 1) - p.position(j));
-      const Vec3 v0 = ds * p.velocity(j), v1 = ds * p.velocity(j + 1);
-      const double q0 = (d - 4.0 * v0 - 2.0 * v1).squaredNorm(), q1 = (2.0 * v0 + 4.0 * v1 - d).squaredNorm();
-      sq = std::max(sq, std::max(q0, q1));
-      sum += q0 + q1;
+    const std::size_t first = c * block, last = std::min(end, line);
+    if (first < last) {
+      Vec3 p0 = p.position(first), v0 = ds * p.velocity(first);
+      for (std::size_t j = first; j < last; ++j) {
+        const Vec3 p1 = p.position(j + 1), v1 = ds * p.velocity(j + 1);
+        const Vec3 d = 6.0 * (p1 - p0);
+        const double q0 = (d - 4.0 * v0 - 2.0 * v1).squaredNorm(), q1 = (2.0 * v0 + 4.0 * v1 - d).squaredNorm();
+        sq = std::max(sq, std::max(q0, q1));
+        sum += q0 + q1;
+        p0 = p1;
+        v0 = v1;
+      }
     }
     bend[c] = std::isnan(sum) ? sum : std::sqrt(sq);
     if (end > line) bend[c] = upper(bend[c], line_bend);
@@ -658,8 +665,11 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
     lag_mid_[1] = std::exp(-0.75 * t_sam_s / limits.t_phi_s);
     lag_end_ = std::exp(-t_sam_s / limits.t_phi_s);
   }
-  if (!(limits.t_phi_s > 0.0 || limits.t_theta_s > 0.0)) return;
   const std::size_t samples = nodes > 0 ? (nodes - 1) * stride : 0;
+  if (!(limits.t_phi_s > 0.0 || limits.t_theta_s > 0.0)) {
+    for (IdealPrefix& p : ideal_prefix_) p.samples.resize(samples);
+    return;
+  }
   for (Prefix& p : prefix_) p.samples.resize(samples);
   // The lag's linear response (laggedSample with tan, atan, sin and cos to first order, the arc's length to second),
   // carried as the coefficients of r0 and y0. Per sample: the bank command q r (r the heading error at the start,
@@ -857,18 +867,47 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
   // not clipped below the rate limit, so the flown rate is the commanded one), carried by rotations.
   const double v_h = speed_c * std::cos(theta_c);
   const double rate_max = std::min(lim.turn_rate_max_rad_s, g_tan_bank_max / v_h);
-  // The samples at the full rate share one step.
+  // The samples at the full rate share one step. From a start at its elevation and speed they are the same for every
+  // held heading this way that far off: kept (ideal_prefix_) and replayed, the same bits.
   const double full = remainingSign(c.heading_rad - heading) * rate_max;
-  const core::HelixStep full_step(full, t);
+  IdealPrefix* pre = nullptr;
+  if (i == 1 && samples <= ideal_prefix_[0].samples.size()) {
+    pre = &ideal_prefix_[full > 0.0 ? 1 : 0];
+    if (!(pre->p0 == p && pre->v0 == v && pre->heading0 == heading && pre->full == full)) {
+      pre->p0 = p;
+      pre->v0 = v;
+      pre->heading0 = heading;
+      pre->full = full;
+      pre->count = 0;
+    }
+  }
+  std::optional<core::HelixStep> full_step;  // built when a full-rate sample is first flown here
+  bool on_prefix = pre != nullptr;            // every sample so far at the full rate
   for (; i <= samples; ++i) {
     const double remaining = wrapAngle(c.heading_rad - heading);
     if (std::abs(remaining) < kReachedHeadingRad) break;
     const double w = std::clamp(remaining / t, -rate_max, rate_max);
     if (w == full) {
-      full_step.apply(p, v);
-    } else {
-      core::HelixStep(w, t).apply(p, v);
+      if (on_prefix && pre->count >= i) {  // sample i from the kept state i - 1: kept too
+        const IdealSample& k = pre->samples[i - 1];
+        p = k.p;
+        v = k.v;
+        heading = k.heading;
+        emit(i, p, v);
+        continue;
+      }
+      if (!full_step) full_step.emplace(full, t);
+      full_step->apply(p, v);
+      heading = wrapAngle(heading + w * t);
+      if (on_prefix && pre->count + 1 == i) {
+        pre->samples[i - 1] = {p, v, heading};
+        pre->count = i;
+      }
+      emit(i, p, v);
+      continue;
     }
+    on_prefix = false;
+    core::HelixStep(w, t).apply(p, v);
     heading = wrapAngle(heading + w * t);
     emit(i, p, v);
   }

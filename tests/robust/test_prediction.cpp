@@ -478,6 +478,46 @@ TEST(OwnshipPredictor, LaggedPrefixCacheKeepsTheBytes) {
   EXPECT_GT(replayed, 2000);
 }
 
+// The ideal response's turn at the full rate is kept per start and side and replayed (ideal_prefix_): the same
+// bytes as a predictor that has flown nothing before, over a search's sequence of commands from each start, and
+// the line after the turn marked as the producer computed it (SampledPath::setLine).
+TEST(OwnshipPredictor, IdealPrefixCacheKeepsTheBytes) {
+  std::mt19937_64 rng(33);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const model::FixedWingLimits limits;
+  OwnshipPredictor warm(limits, 1.0, 61, 1);
+  int checked = 0, lines = 0;
+  for (int start = 0; start < 100; ++start) {
+    const Vec3 v0 = velocityFrom(45.0 + 10.0 * u(rng), kPi * u(rng), degToRad(3.0) * u(rng) * (start % 2));
+    const OwnshipKinematics s = kinematicsOf(Vec3(100.0 * u(rng), 100.0 * u(rng), 0.0), v0, 0.0);
+    if (start % 3 == 1) warm.setWind(Vec3(10.0 * u(rng), 10.0 * u(rng), 0.0));
+    for (int n = 0; n < 40; ++n) {
+      const double turn = n % 7 == 0 ? 0.0 : kPi * u(rng);
+      const HoldCommand c{headingOf(v0) + turn, n % 5 == 0 ? degToRad(10.0) * u(rng) : elevationOf(v0),
+                          n % 9 == 0 ? v0.norm() + 5.0 : v0.norm()};
+      SampledPath got(61, 1.0), want(61, 1.0);
+      warm.hold(s, c, 61, got);
+      OwnshipPredictor cold(limits, 1.0, 61, 1);
+      cold.setWind(warm.wind());
+      cold.hold(s, c, 61, want);
+      for (std::size_t k = 0; k < 61; ++k) {
+        ASSERT_EQ(got.position(k), want.position(k)) << "start " << start << " command " << n << " node " << k;
+        ASSERT_EQ(got.velocity(k), want.velocity(k)) << "start " << start << " command " << n << " node " << k;
+      }
+      // The marked line: one velocity, positions on it to round-off of its terms' magnitude.
+      for (std::size_t k = got.lineFrom(); k + 1 < 61; ++k) {
+        ASSERT_EQ(got.velocity(k + 1), got.velocity(k)) << "start " << start << " command " << n << " node " << k;
+        ASSERT_LE((got.position(k + 1) - got.position(k) - got.velocity(k)).cwiseAbs().maxCoeff(), 1e-14 * got.lineMagnitude());
+      }
+      lines += got.lineFrom() < 60 ? 1 : 0;
+      ++checked;
+    }
+    warm.setWind(Vec3::Zero());
+  }
+  EXPECT_EQ(checked, 4000);
+  EXPECT_GT(lines, 3000);
+}
+
 // The lagged predictor against model::FixedWing with the same lags (RK4 at 10 ms).
 TEST(OwnshipPredictor, LaggedHoldMatchesTheFixedWingModel) {
   model::FixedWingLimits limits;

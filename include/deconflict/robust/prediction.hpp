@@ -309,6 +309,20 @@ class OwnshipPredictor {
     std::vector<PrefixSample> samples;                // preallocated to (nodes - 1) * stride
   };
   mutable Prefix prefix_[2];  // turning right, left
+  // The ideal response's turn at the full rate from a start already at its elevation and speed: every held heading
+  // further than the samples flown so far flies the same samples (full_step from the same state), so the heading
+  // searches fly them once. Per side; a cache of one call sequence, as prefix_.
+  struct IdealSample {
+    Vec3 p, v;
+    double heading;
+  };
+  struct IdealPrefix {
+    Vec3 p0 = Vec3::Zero(), v0 = Vec3::Zero();
+    double heading0 = 0.0, full = 0.0;
+    std::size_t count = 0;
+    std::vector<IdealSample> samples;  // preallocated to (nodes - 1) * stride
+  };
+  mutable IdealPrefix ideal_prefix_[2];
 
   model::FixedWingLimits limits_;
   double t_sam_s_ = 1.0;
