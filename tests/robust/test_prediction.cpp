@@ -446,51 +446,20 @@ TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
 
 // The turn at the rate limit is flown once per start, elevation, speed and side, and replayed for every held
 // heading beyond it: bit for bit the path a fresh predictor flies, whatever the order of the commands.
-TEST(OwnshipPredictor, LaggedPrefixCacheKeepsTheBytes) {
-  std::mt19937_64 rng(32);
+// A search's sequence of holds from each of 100 seeded starts (headings either way, small and large, some repeated,
+// elevations and speeds interleaved), flown by one predictor throughout (its caches warm) and by a fresh one each
+// time: ASSERTs the same bytes, and calls check(path, turn) on each path the warm one flew. With `ideal`, level
+// starts every other time, no bank, and a seeded wind every third start.
+template <class Check>
+void expectWarmFliesAsCold(const model::FixedWingLimits& limits, std::uint64_t seed, bool ideal, Check&& check) {
+  std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  model::FixedWingLimits limits;
-  limits.t_phi_s = 0.5;
-  limits.t_theta_s = 0.2;
   OwnshipPredictor warm(limits, 1.0, 61, 1);
-  int checked = 0, replayed = 0;
   for (int start = 0; start < 100; ++start) {
-    const Vec3 v0 = velocityFrom(45.0 + 10.0 * u(rng), kPi * u(rng), degToRad(3.0) * u(rng));
-    const OwnshipKinematics s = kinematicsOf(Vec3(100.0 * u(rng), 100.0 * u(rng), 0.0), v0, degToRad(30.0) * u(rng));
-    // A search's sequence: headings either way, small and large, some repeated, elevations and speeds interleaved.
-    for (int n = 0; n < 40; ++n) {
-      const double turn = n % 7 == 0 ? 0.0 : kPi * u(rng);
-      const HoldCommand c{headingOf(v0) + turn, n % 5 == 0 ? degToRad(10.0) * u(rng) : elevationOf(v0),
-                          n % 9 == 0 ? v0.norm() + 5.0 : v0.norm()};
-      SampledPath got(61, 1.0), want(61, 1.0);
-      warm.hold(s, c, 61, got);
-      const OwnshipPredictor cold(limits, 1.0, 61, 1);
-      cold.hold(s, c, 61, want);
-      for (std::size_t k = 0; k < 61; ++k) {
-        ASSERT_EQ(got.position(k), want.position(k)) << "start " << start << " command " << n << " node " << k;
-        ASSERT_EQ(got.velocity(k), want.velocity(k)) << "start " << start << " command " << n << " node " << k;
-      }
-      ++checked;
-      if (std::abs(turn) > 2.0 * limits.turn_rate_max_rad_s) ++replayed;
-    }
-  }
-  EXPECT_EQ(checked, 4000);
-  EXPECT_GT(replayed, 2000);
-}
-
-// The ideal response's turn at the full rate is kept per start and side and replayed (ideal_prefix_): the same
-// bytes as a predictor that has flown nothing before, over a search's sequence of commands from each start, and
-// the line after the turn marked as the producer computed it (SampledPath::setLine).
-TEST(OwnshipPredictor, IdealPrefixCacheKeepsTheBytes) {
-  std::mt19937_64 rng(33);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const model::FixedWingLimits limits;
-  OwnshipPredictor warm(limits, 1.0, 61, 1);
-  int checked = 0, lines = 0;
-  for (int start = 0; start < 100; ++start) {
-    const Vec3 v0 = velocityFrom(45.0 + 10.0 * u(rng), kPi * u(rng), degToRad(3.0) * u(rng) * (start % 2));
-    const OwnshipKinematics s = kinematicsOf(Vec3(100.0 * u(rng), 100.0 * u(rng), 0.0), v0, 0.0);
-    if (start % 3 == 1) warm.setWind(Vec3(10.0 * u(rng), 10.0 * u(rng), 0.0));
+    const Vec3 v0 = velocityFrom(45.0 + 10.0 * u(rng), kPi * u(rng), degToRad(3.0) * u(rng) * (ideal ? start % 2 : 1));
+    const OwnshipKinematics s =
+        kinematicsOf(Vec3(100.0 * u(rng), 100.0 * u(rng), 0.0), v0, ideal ? 0.0 : degToRad(30.0) * u(rng));
+    warm.setWind(ideal && start % 3 == 1 ? Vec3(10.0 * u(rng), 10.0 * u(rng), 0.0) : Vec3(Vec3::Zero()));
     for (int n = 0; n < 40; ++n) {
       const double turn = n % 7 == 0 ? 0.0 : kPi * u(rng);
       const HoldCommand c{headingOf(v0) + turn, n % 5 == 0 ? degToRad(10.0) * u(rng) : elevationOf(v0),
@@ -504,16 +473,38 @@ TEST(OwnshipPredictor, IdealPrefixCacheKeepsTheBytes) {
         ASSERT_EQ(got.position(k), want.position(k)) << "start " << start << " command " << n << " node " << k;
         ASSERT_EQ(got.velocity(k), want.velocity(k)) << "start " << start << " command " << n << " node " << k;
       }
-      // The marked line: one velocity, positions on it to round-off of its terms' magnitude.
-      for (std::size_t k = got.lineFrom(); k + 1 < 61; ++k) {
-        ASSERT_EQ(got.velocity(k + 1), got.velocity(k)) << "start " << start << " command " << n << " node " << k;
-        ASSERT_LE((got.position(k + 1) - got.position(k) - got.velocity(k)).cwiseAbs().maxCoeff(), 1e-14 * got.lineMagnitude());
-      }
-      lines += got.lineFrom() < 60 ? 1 : 0;
-      ++checked;
+      check(got, turn);
     }
-    warm.setWind(Vec3::Zero());
   }
+}
+
+TEST(OwnshipPredictor, LaggedPrefixCacheKeepsTheBytes) {
+  model::FixedWingLimits limits;
+  limits.t_phi_s = 0.5;
+  limits.t_theta_s = 0.2;
+  int checked = 0, replayed = 0;
+  expectWarmFliesAsCold(limits, 32, false, [&](const SampledPath&, double turn) {
+    ++checked;
+    if (std::abs(turn) > 2.0 * limits.turn_rate_max_rad_s) ++replayed;
+  });
+  EXPECT_EQ(checked, 4000);
+  EXPECT_GT(replayed, 2000);
+}
+
+// The ideal response's turn at the full rate is kept per start and side and replayed (ideal_prefix_): the same
+// bytes as a predictor that has flown nothing before, and the line after the turn marked as the producer computed
+// it (SampledPath::setLine): one velocity, each node one velocity's step from the last to round-off.
+TEST(OwnshipPredictor, IdealPrefixCacheKeepsTheBytes) {
+  const model::FixedWingLimits limits;
+  int checked = 0, lines = 0;
+  expectWarmFliesAsCold(limits, 33, true, [&](const SampledPath& got, double) {
+    for (std::size_t k = got.lineFrom(); k + 1 < 61; ++k) {
+      ASSERT_EQ(got.velocity(k + 1), got.velocity(k)) << "node " << k;
+      ASSERT_LE((got.position(k + 1) - got.position(k) - got.velocity(k)).cwiseAbs().maxCoeff(), 1e-14 * got.lineMagnitude());
+    }
+    lines += got.lineFrom() < 60 ? 1 : 0;
+    ++checked;
+  });
   EXPECT_EQ(checked, 4000);
   EXPECT_GT(lines, 3000);
 }
