@@ -483,8 +483,8 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   binding_s_ = 0.0;
   // Below count_: predict() resets it, and margin() stores only indices below count_.
   std::size_t binding = binding_prediction_;
-  for (std::size_t j = 0; j < count_; ++j) {
-    const std::size_t i = (binding_prediction_ + j) % count_;
+  // From the binding one round the set (one modulo, not one per prediction).
+  for (std::size_t j = 0, i = count_ > 0 ? binding_prediction_ % count_ : 0; j < count_; ++j, i = i + 1 == count_ ? 0 : i + 1) {
     const double bound = cache_bound_[i] - shift;
     if (bound >= m) {
       cache_bound_[i] = bound;

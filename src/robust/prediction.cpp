@@ -494,7 +494,7 @@ Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const 
     }
   };
   bool have_prev = true;  // prev is the sample at s_prev, the start of the block's next node interval
-  for (std::size_t c = (k0 - 1) / per_block, a = c * per_block; a + 1 < n; ++c, a += per_block) {
+  for (std::size_t c = k0 == 1 ? 0 : (k0 - 1) / per_block, a = c * per_block; a + 1 < n; ++c, a += per_block) {
     // Block c: node intervals a .. z - 1, of which the first to take ends at node max(k0, a + 1).
     const std::size_t z = std::min(a + per_block, n - 1);
     if (bounded && blockAbove(own, own_bounds, b, c, a, z, std::min(best.value_m, cutoff_m))) {
