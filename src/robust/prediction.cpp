@@ -311,9 +311,10 @@ void PathBounds::build(const SampledPath& p) noexcept {
   block = blockSize(n);
   blocks = (intervals + block - 1) / block;
   // On the producer's line (SampledPath::setLine) both are 6 |p1 - p0 - V|, V the line's: zero but for the nodes'
-  // round-off, each within 2 eps of its terms' magnitude M per coordinate, so at most 6 sqrt(3) 4 eps M < 1e-14 M.
+  // round-off, each within 2 eps of its terms' magnitude M per coordinate, so at most 6 sqrt(3) 4 eps M < 1e-14 M;
+  // near a line, the producer's bound of them besides.
   const std::size_t line = std::min(p.lineFrom(), intervals);  // intervals from here on lie on the line
-  const double line_bend = 1e-13 * p.lineMagnitude();
+  const double line_bend = p.lineBend() + 1e-13 * p.lineMagnitude();
   const double ds = p.ds();
   for (std::size_t c = 0; c < blocks; ++c) {
     // The largest square without a branch (std::max drops a NaN; their sum keeps it, and a NaN bend prunes nothing).
@@ -695,6 +696,12 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
     for (int i = 0; i < 2; ++i) y[i] = rs[i] + (y[i] - rs[i]) * lag_end_;
     tail_[k] = {r[0], r[1], x[0], x[1], q_rr, q_ry, q_yy};
   }
+  for (const TailRow& row : tail_) {
+    TailRow& m = tail_max_;
+    m = {std::max(m.r_r, std::abs(row.r_r)), std::max(m.r_y, std::abs(row.r_y)), std::max(m.x_r, std::abs(row.x_r)),
+         std::max(m.x_y, std::abs(row.x_y)), std::max(m.q_rr, std::abs(row.q_rr)), std::max(m.q_ry, std::abs(row.q_ry)),
+         std::max(m.q_yy, std::abs(row.q_yy))};
+  }
 }
 
 Vec3 OwnshipPredictor::laggedSample(LaggedState& x, double& remaining_rad, double theta_c, double cos_theta_c,
@@ -824,7 +831,7 @@ void OwnshipPredictor::hold(const OwnshipKinematics& start, const HoldCommand& c
     out.position(k) += wind_ * (static_cast<double>(k) * ds);
     out.velocity(k) += wind_;
   }
-  out.setLine(out.lineFrom(), out.lineMagnitude() + wind_.cwiseAbs().maxCoeff() * out.horizon());
+  out.setLine(out.lineFrom(), out.lineMagnitude() + wind_.cwiseAbs().maxCoeff() * out.horizon(), out.lineBend());
 }
 
 void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand& c, std::size_t nodes,
@@ -1010,6 +1017,18 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
     const double cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r * (1.0 / 6.0));
     vel[j] = Vec3(cos_r * ux + sin_r * uy, cos_r * uy - sin_r * ux, v_z);
   }
+  // For PathBounds: the tail is the line P + (ux, uy, v_z) dt off by e = (-Q ux - A uy, -Q uy + A ux, 0) in position
+  // (Q = the along shortfall's quadratic form, A = across) and by f = ((cos_r - 1) ux + sin_r uy, ...) in velocity,
+  // the line's part of a bend vanishing: each bend is at most 12 max|e| + 6 ds max|f|, |e| <= (|Q| + |A|) U, |f| <=
+  // (r^2 / 2 + |r|) U (U = |ux| + |uy|), and |Q|, |A|, |r| at most the rows' largest coefficients times |r0|, |y0|.
+  const TailRow& m = tail_max_;
+  const double ar = std::abs(r0), ay = std::abs(y0), u = std::abs(ux) + std::abs(uy);
+  const double q_max = m.q_rr * r2 + m.q_ry * ar * ay + m.q_yy * y2, a_max = m.x_r * ar + m.x_y * ay,
+               r_max = m.r_r * ar + m.r_y * ay;
+  const double ds = static_cast<double>(stride_) * t;
+  out.setLine((i + stride_ - 1) / stride_,
+              x.p.cwiseAbs().maxCoeff() + (u + std::abs(v_z)) * static_cast<double>(samples) * t + (q_max + a_max) * u,
+              12.0 * (q_max + a_max) * u + 6.0 * ds * (0.5 * r_max * r_max + r_max) * u);
 }
 
 Vec3 airCommand(const Vec3& ground_mps, const Vec3& wind_mps, double airspeed_mps) noexcept {

@@ -181,7 +181,7 @@ void expectPrunedEqualsPlain(const SampledPath& own, const IntruderPrediction& b
   if (plain.value_m < cutoff ? (bad.value_m != plain.value_m || bad.s != plain.s) : bad.value_m < cutoff) ++check.broken;
 }
 
-// Over seeded held paths (turns, climbs, speed changes, lines, winds, coordinates far from the origin) against every
+// Over seeded held paths (turns, climbs, speed changes, lines, lagged tails, winds, coordinates far from the origin) against every
 // model of seeded estimates (the exact fit with and without sigmas and age, the filter's covariances, tubes raised
 // as a misfit's), from seeded look-aheads and with cutoffs below, at and above the clearance.
 TEST(Clearance, PrunedBlocksKeepTheBytes) {
@@ -192,8 +192,11 @@ TEST(Clearance, PrunedBlocksKeepTheBytes) {
   const TubeParams strategy_tube;
   tables.build(61, 1.0, 20.0, strategy_tube);
   PruneCheck check;
+  model::FixedWingLimits lagged = limits;
+  lagged.t_phi_s = 0.5;
+  lagged.t_theta_s = 0.2;
   for (int trial = 0; trial < 1500; ++trial) {
-    OwnshipPredictor predictor(limits, 1.0, 61, 1);
+    OwnshipPredictor predictor(trial % 6 == 5 ? lagged : limits, 1.0, 61, 1);  // the lag's tail near its line
     if (trial % 4 == 1) predictor.setWind(Vec3(15.0 * u(rng), 15.0 * u(rng), 0.0));
     const Vec3 origin = trial % 5 == 2 ? Vec3(3e5 * u(rng), 3e5 * u(rng), 2000.0) : Vec3::Zero();
     const double speed = 45.0 + 10.0 * u(rng);
@@ -482,13 +485,22 @@ TEST(OwnshipPredictor, LaggedPrefixCacheKeepsTheBytes) {
   model::FixedWingLimits limits;
   limits.t_phi_s = 0.5;
   limits.t_theta_s = 0.2;
-  int checked = 0, replayed = 0;
-  expectWarmFliesAsCold(limits, 32, false, [&](const SampledPath&, double turn) {
+  int checked = 0, replayed = 0, tails = 0;
+  expectWarmFliesAsCold(limits, 32, false, [&](const SampledPath& got, double turn) {
     ++checked;
     if (std::abs(turn) > 2.0 * limits.turn_rate_max_rad_s) ++replayed;
+    // The tail in closed form is marked near a line: its bends within the bound it states.
+    for (std::size_t k = got.lineFrom(); k < 60; ++k) {
+      const Vec3 d = 6.0 * (got.position(k + 1) - got.position(k)), v0 = got.velocity(k), v1 = got.velocity(k + 1);
+      const double bound = got.lineBend() + 1e-13 * got.lineMagnitude();
+      ASSERT_LE((d - 4.0 * v0 - 2.0 * v1).norm(), bound) << "node " << k;
+      ASSERT_LE((2.0 * v0 + 4.0 * v1 - d).norm(), bound) << "node " << k;
+    }
+    tails += got.lineFrom() < 60 ? 1 : 0;
   });
   EXPECT_EQ(checked, 4000);
   EXPECT_GT(replayed, 2000);
+  EXPECT_GT(tails, 1000);
 }
 
 // The ideal response's turn at the full rate is kept per start and side and replayed (ideal_prefix_): the same
@@ -498,7 +510,7 @@ TEST(OwnshipPredictor, IdealPrefixCacheKeepsTheBytes) {
   const model::FixedWingLimits limits;
   int checked = 0, lines = 0;
   expectWarmFliesAsCold(limits, 33, true, [&](const SampledPath& got, double) {
-    for (std::size_t k = got.lineFrom(); k + 1 < 61; ++k) {
+    for (std::size_t k = got.lineFrom(); k < 60; ++k) {
       ASSERT_EQ(got.velocity(k + 1), got.velocity(k)) << "node " << k;
       ASSERT_LE((got.position(k + 1) - got.position(k) - got.velocity(k)).cwiseAbs().maxCoeff(), 1e-14 * got.lineMagnitude());
     }

@@ -84,15 +84,18 @@ class SampledPath {
 
   /// What the producer knows of its nodes, for PathBounds: the nodes from `from` on lie on one line, each with the
   /// same velocity v and at a position computed as p + v (k - from) ds (its producer's rounding: a few additions and
-  /// products) from terms no larger than `magnitude_m` in any coordinate. A node written afterwards voids it (call
-  /// resize or setLine again).
-  void setLine(std::size_t from, double magnitude_m) noexcept {
+  /// products) from terms no larger than `magnitude_m` in any coordinate; or, with `bend_m` > 0, near such a line,
+  /// so that on each interval from `from` on |6 (p1 - p0) - 4 V0 - 2 V1| and |2 V0 + 4 V1 - 6 (p1 - p0)| (V = ds v)
+  /// are at most bend_m but for that round-off. A node written afterwards voids it (call resize or setLine again).
+  void setLine(std::size_t from, double magnitude_m, double bend_m = 0.0) noexcept {
     line_from_ = from;
     line_magnitude_m_ = magnitude_m;
+    line_bend_m_ = bend_m;
   }
   /// The first node of the line; nodes() or more when there is none.
   std::size_t lineFrom() const noexcept { return line_from_; }
   double lineMagnitude() const noexcept { return line_magnitude_m_; }
+  double lineBend() const noexcept { return line_bend_m_; }
 
  private:
   std::vector<Vec3> p_, v_;
@@ -100,6 +103,7 @@ class SampledPath {
   std::size_t n_ = 0;
   std::size_t line_from_ = std::numeric_limits<std::size_t>::max();
   double line_magnitude_m_ = 0.0;
+  double line_bend_m_ = 0.0;
 };
 
 /// The position of `b` relative to `own` (b less own) on node interval [j, j + 1], where both paths are cubic
@@ -293,6 +297,7 @@ class OwnshipPredictor {
     double r_r, r_y, x_r, x_y, q_rr, q_ry, q_yy;
   };
   std::vector<TailRow> tail_;  // k = 0 .. (nodes - 1) * stride
+  TailRow tail_max_{};         // the largest |coefficient| of each over the rows (the tail's bend bound)
 
   // The samples turning at the rate limit from one start, towards one elevation and speed, one way: the same for
   // every held heading that far away (the turn command is clipped at the limit), so the heading searches fly them
