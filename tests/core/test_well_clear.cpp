@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -101,15 +102,21 @@ TEST(WellClearVolumeProperty, EntryTimeAgreesWithDenseSamplingOfTheViolationTest
 }
 
 
+// One volume of each kind and variant: the sphere, a cylinder, DO-365's cooperative and non-cooperative ones, and
+// DO-365 with a TCOA.
+std::array<WellClearVolume, 5> everyKind() {
+  WellClearVolume tcoa = WellClearVolume::do365();
+  tcoa.tcoa_s = 20.0;
+  return {WellClearVolume::sphere(556), WellClearVolume::cylinder(900, 150), WellClearVolume::do365(),
+          WellClearVolume::do365NonCooperative(), tcoa};
+}
+
 // The normalised range is <= 1 exactly when the volume is violated (to round-off at the boundary), for every kind,
 // over thousands of seeded states, and it is the hand value in the regimes it is defined by.
 TEST(WellClearVolumeProperty, RatioAtMostOneExactlyWhenViolated) {
   std::mt19937_64 rng(1919);
   const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
-  WellClearVolume tcoa = WellClearVolume::do365();
-  tcoa.tcoa_s = 20.0;
-  const WellClearVolume volumes[] = {WellClearVolume::sphere(556), WellClearVolume::cylinder(900, 150),
-                                     WellClearVolume::do365(), WellClearVolume::do365NonCooperative(), tcoa};
+  const std::array<WellClearVolume, 5> volumes = everyKind();
   int inside = 0, outside = 0;
   for (int i = 0; i < 5000; ++i) {
     const Vec3 s(u(-4000, 4000), u(-4000, 4000), u(-400, 400));
@@ -124,6 +131,24 @@ TEST(WellClearVolumeProperty, RatioAtMostOneExactlyWhenViolated) {
   }
   EXPECT_GT(inside, 500);  // vacuity guard: both answers occur (about 900 and 24000 of 25000)
   EXPECT_GT(outside, 10000);
+}
+
+// verticalThreshold is thresholds().vertical_m bit for bit (es-robust prunes on it before the horizontal part), for
+// every kind, closing and opening vertically, with and without a TCOA.
+TEST(WellClearVolumeProperty, VerticalThresholdIsTheThresholdsOwn) {
+  std::mt19937_64 rng(365);
+  const auto u = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  const std::array<WellClearVolume, 5> volumes = everyKind();
+  int stretched = 0;
+  for (int i = 0; i < 5000; ++i) {
+    const Vec3 s(u(-4000, 4000), u(-4000, 4000), u(-400, 400));
+    const Vec3 v(u(-150, 150), u(-150, 150), u(-15, 15));
+    for (const WellClearVolume& w : volumes) {
+      ASSERT_EQ(w.verticalThreshold(s, v), w.thresholds(s, v).vertical_m) << toString(w.kind) << " state " << i;
+      stretched += w.verticalThreshold(s, v) > w.zthr_m && w.kind == VolumeKind::kDo365 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(stretched, 500);  // the TCOA's |v_z| TCOA was exercised
 }
 
 TEST(WellClearVolume, RatioHandValues) {
