@@ -510,6 +510,7 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   // is a lower bound now. A prediction whose bound is above the smallest clearance so far cannot be the binding
   // one and is not evaluated; the others are, and give the new bounds.
   // With one prediction there is nothing to prune (the first is always evaluated), and nothing is cached.
+  // The path is kept for the next call as its distance is taken, in one pass.
   const std::size_t n = path.nodes();
   const bool pruning = count_ > 1;
   double shift = kInfinity;
@@ -518,22 +519,31 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
     for (std::size_t k = 0; k < n; ++k) {
       dp = std::max(dp, (path.position(k) - cache_p_[k]).squaredNorm());
       dv = std::max(dv, (path.velocity(k) - cache_v_[k]).squaredNorm());
+      cache_p_[k] = path.position(k);
+      cache_v_[k] = path.velocity(k);
     }
     shift = std::sqrt(dp) + kHermiteVelocityWeight * path.ds() * std::sqrt(dv);
+  } else if (pruning) {
+    for (std::size_t k = 0; k < n; ++k) {
+      cache_p_[k] = path.position(k);
+      cache_v_[k] = path.velocity(k);
+    }
   }
+  // The path's bounds for clearance()'s pruning of node blocks, once for every prediction.
+  own_bounds_.build(path);
   // The prediction that bound the last path first: its clearance is then the cutoff the others are pruned with.
   double m = kInfinity;
   binding_s_ = 0.0;
   // Below count_: predict() resets it, and margin() stores only indices below count_.
   std::size_t binding = binding_prediction_;
-  for (std::size_t j = 0; j < count_; ++j) {
-    const std::size_t i = (binding_prediction_ + j) % count_;
+  // From the binding one round the set (one modulo, not one per prediction).
+  for (std::size_t j = 0, i = count_ > 0 ? binding_prediction_ % count_ : 0; j < count_; ++j, i = i + 1 == count_ ? 0 : i + 1) {
     const double bound = cache_bound_[i] - shift;
     if (bound >= m) {
       cache_bound_[i] = bound;
       continue;
     }
-    const Clearance c = clearance(path, predictions_[i], s_from, m);
+    const Clearance c = clearance(path, own_bounds_, predictions_[i], s_from, m);
     // Exact below m; at or above it, known only to be >= m (a lower bound for the next path).
     cache_bound_[i] = std::min(c.value_m, m);
     if (c.value_m < m) {
@@ -544,10 +554,6 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   }
   binding_prediction_ = binding;
   if (!pruning) return m - alert_m_;
-  for (std::size_t k = 0; k < n; ++k) {
-    cache_p_[k] = path.position(k);
-    cache_v_[k] = path.velocity(k);
-  }
   cache_valid_ = true;
   cache_s_from_ = s_from;
   cache_nodes_ = n;
