@@ -555,6 +555,30 @@ double verticalMarginOver(double sz, double vz, double lo, double hi, double zth
   return least - zthr;
 }
 
+// A cylinder's margin (m) along c + v t, t in [0, window] (window finite): min over t of max(|c_h + v_h t| - radius,
+// |s_z + v_z t| - zthr), the larger of two convex functions, which is at an end, at either one's own minimum, or
+// where they cross: |c_h + v_h t| = +-(s_z + v_z t) + radius - zthr, squared a quadratic in t. Each candidate is
+// evaluated, so extra ones are harmless. The margin moves by at most the displacement of the point c + v t (both
+// parts are distances less a constant), and along the line by at most max(|v_h|, |v_z|) per second.
+double cylinderMargin(double sx, double sy, double vx, double vy, double sz, double vz, double radius, double zthr,
+                      double window) noexcept {
+  const double vv = vx * vx + vy * vy, sv = sx * vx + sy * vy, ss = sx * sx + sy * sy;
+  double least = kInf;
+  auto at = [&](double t) {
+    if (!(t >= 0.0 && t <= window) || !std::isfinite(t)) return;
+    least = std::min(least, std::max(std::hypot(sx + vx * t, sy + vy * t) - radius, std::abs(sz + vz * t) - zthr));
+  };
+  at(0.0);
+  at(window);
+  if (vv > 0.0) at(std::clamp(-sv / vv, 0.0, window));
+  if (vz != 0.0) at(std::clamp(-sz / vz, 0.0, window));
+  for (const double sign : {-1.0, 1.0}) {
+    const double alpha = sign * sz + radius - zthr, beta = sign * vz;
+    quadraticRoots(vv - beta * beta, 2.0 * (sv - alpha * beta), ss - alpha * alpha, at);
+  }
+  return least;
+}
+
 // The positional margin (m) of one piece of path against one volume: > 0 the least distance by which it stays out
 // (a displacement of the ownship by less keeps it out), <= 0 minus the depth it goes in (a displacement by less
 // keeps it in). s, v relative (intruder - ownship) at the piece's start, over [0, window]. vertical_only: only
@@ -580,25 +604,7 @@ double positionalMargin(const WellClearVolume& w, const Vec3& s, const Vec3& v_i
     }
     return least;
   }
-  // The cylinder in 3-D: min over t of max(r(t) - DTHR, |s_z(t)| - ZTHR), the larger of two convex functions, is at
-  // an end, at either one's own minimum, or where they cross: r(t) = +-(s_z + v_z t) + DTHR - ZTHR, squared a
-  // quadratic in t. Each candidate is evaluated, so extra ones are harmless.
-  const double sx = s.x(), sy = s.y(), vx = v.x(), vy = v.y();
-  const double vv = vx * vx + vy * vy, sv = sx * vx + sy * vy, ss = sx * sx + sy * sy;
-  double least = kInf;
-  auto at = [&](double t) {
-    if (!(t >= 0.0 && t <= window) || !std::isfinite(t)) return;
-    least = std::min(least, std::max(std::hypot(sx + vx * t, sy + vy * t) - w.dthr_m, std::abs(sz + vz * t) - w.zthr_m));
-  };
-  at(0.0);
-  at(window);
-  if (vv > 0.0) at(std::clamp(-sv / vv, 0.0, window));
-  if (vz != 0.0) at(std::clamp(-sz / vz, 0.0, window));
-  for (const double sign : {-1.0, 1.0}) {
-    const double alpha = sign * sz + w.dthr_m - w.zthr_m, beta = sign * vz;
-    quadraticRoots(vv - beta * beta, 2.0 * (sv - alpha * beta), ss - alpha * alpha, at);
-  }
-  return least;
+  return cylinderMargin(s.x(), s.y(), v.x(), v.y(), sz, vz, w.dthr_m, w.zthr_m, window);
 }
 
 using Margins = std::array<double, kMaxAlertLevels + 1>;
@@ -617,6 +623,102 @@ void lowerMargins(const std::array<WellClearVolume, kMaxAlertLevels + 1>& volume
       margin[ks] = std::min(margin[ks], positionalMargin(volumes[ks], s, v, std::min(duration, horizons[ks] - t0), vertical_only));
     }
   }
+}
+
+// ---- The certificate of a kinematic path's tail (the track and the speed against DO-365) ---------------------------
+// DO-365's horizontal test depends on the relative velocity (tau_mod, the HMD, closing), so a position that moves
+// little can still change its test when its velocity turns: the positional margin above bounds nothing. But the
+// path of a value x whose change lasts D(x) is k = floor(D / dt) full chords, which every value of the same cell
+// (the same k, the same family) shares and whose bits are therefore fixed there, then a tail of two pieces: the
+// last, partial chord (from the fixed t_k and p_k, for d = D - t_k at the chord velocity c) and the line after it
+// (from t_k + d at the final velocity V). Within a cell every quantity of the tail is a smooth function of x with
+// bounded derivatives (TailRates), and the DO-365 test of a piece is the sign of a margin built from distances
+// (tailMargin), so the margin, divided by its bound, moves by at most |dx|: the same certified scan, stopped at
+// the cells' ends and where the line's start crosses a horizon (there a piece's window appears or vanishes).
+
+// How fast one piece of a tail moves per unit of the value (rad or m/s), within a cell:
+//   lq: its relative positions at a fixed time (the line's: the value's direction or speed over the time since the
+//       turn's end, the chord end moving along the line and cancelling; the partial chord's: |dc/dx| over d <= dt);
+//   lw: its relative velocity (the line's: g per rad, 1 per m/s; the chord's: |dc/dx| <= g / 2 per rad, since
+//       c = g (e^{i phi} - 1) / (i phi) over the turn phi has |dc/dphi| = g |int_0^1 s e^{i phi s} ds| <= g / 2;
+//       1 / 2 per m/s, its mean speed moving by half the change);
+//   lend: its moving end in time (the chord's end, the line's start: d(t_k + d)/dx = 1 / rate);
+//   own_max: a bound of the ownship's speed over the cell (3-D), so that |w| <= |v_b| + own_max.
+struct TailRates {
+  double lq_const = 0.0, lq_per_s = 0.0, lw = 0.0, lend = 0.0, own_max = 0.0;
+  bool line = false;
+};
+TailRates tailRates(const BandsParams& p, BandDimension dim, const BandPathStart& st, bool line) noexcept {
+  const double dt = p.kinematic_step_s, vz = st.v0.z();
+  if (dim == BandDimension::kHorizontalDirection) {
+    const double g = st.g0;
+    return line ? TailRates{0.0, g, g, 1.0 / p.turn_rate_rad_s, std::hypot(g, vz), true}
+                : TailRates{0.5 * g * dt, 0.0, 0.5 * g, 1.0 / p.turn_rate_rad_s, std::hypot(g, vz), false};
+  }
+  const double g = std::max(st.g0, p.speed_max_mps);
+  return line ? TailRates{0.0, 1.0, 1.0, 1.0 / p.horizontal_accel_mps2, std::hypot(g, vz), true}
+              : TailRates{0.5 * dt, 0.0, 0.5, 1.0 / p.horizontal_accel_mps2, std::hypot(g, vz), false};
+}
+
+// The margin of one tail piece against one volume in the value's unit (the margin in metres over its bound per
+// unit value, so that it moves by at most |dx|), and the reach within which that bound holds. s, v relative at
+// the piece's start, over [0, window]; `horizon` the volume's (lq grows with it).
+//   positional volumes (sphere, cylinder): the positional margin over lq + |w|max lend (the displacement at a fixed
+//   time, and the window's moving end times the speed along the piece);
+//   DO-365 (tcoa_s 0): horizontally violated exactly when r <= DMOD, or the line's miss distance <= HMD and
+//   r^2 + TTHR s . w <= DMOD^2 (the tau_mod ball |s + TTHR w / 2| <= R, R^2 = DMOD^2 + TTHR^2 |w|^2 / 4, is the
+//   tau_mod test's set with the closing condition dropped: where s . w >= 0 it lies inside the DMOD disc). So
+//   min(disc, max(hmd, ball)), each a margin in metres over its own bound, the disc's and the ball's as cylinders
+//   with ZTHR (the ball's centre and radius move by TTHR |dw| / 2 each: + TTHR lw), the HMD's |s_h x w_h| / |w_h|
+//   - HMD, which moves by |ds| + |s| |dw| / |w|: with |w_h| >= |w_h(x)| / 2 over the reach |w_h(x)| / (2 lw),
+//   2 lq_ref + 2 |s_h| lw / |w_h| (lq_ref the piece's start, the line's moving at |w| lend).
+struct TailMargin {
+  double margin = kInf;  ///< in the value's unit
+  double reach = kInf;
+};
+// The least distance (m) from the origin of c + v t over t in [lo, hi] (finite, lo <= hi), horizontal parts.
+double leastRange(double cx, double cy, double vx, double vy, double lo, double hi) noexcept {
+  const double vv = vx * vx + vy * vy;
+  const double t = vv > 0.0 ? std::clamp(-(cx * vx + cy * vy) / vv, lo, hi) : lo;
+  return std::hypot(cx + vx * t, cy + vy * t);
+}
+
+TailMargin tailMargin(const WellClearVolume& w, const Vec3& s, const Vec3& v_in, double window, double horizon,
+                      const TailRates& r, double intruder_speed) noexcept {
+  const double wmax = intruder_speed + r.own_max;
+  const double lq = r.lq_const + r.lq_per_s * horizon;
+  const double l_disc = lq + wmax * r.lend;
+  if (w.kind == VolumeKind::kSphere) return {positionalMargin(w, s, v_in, window, false) / l_disc, kInf};
+  // The vertical set, the same times for every value (the vertical speed is kept): the window within it.
+  const TimeInterval vertical = w.verticalTimes(s, v_in);
+  const double lo = std::max(vertical.lo, 0.0), hi = std::min(vertical.hi, window);
+  if (!(lo <= hi)) return {kInf, kInf};
+  if (w.kind == VolumeKind::kCylinder) return {(leastRange(s.x(), s.y(), v_in.x(), v_in.y(), lo, hi) - w.dthr_m) / l_disc, kInf};
+  const double vh = std::hypot(v_in.x(), v_in.y());
+  // Near no relative motion the test switches form (the tau_mod part is dropped): no certificate there.
+  if (!(vh >= 2.0 * std::sqrt(kMinRelativeSpeedSq))) return {0.0, 0.0};
+  const double disc = (leastRange(s.x(), s.y(), v_in.x(), v_in.y(), lo, hi) - w.dmod_m) / l_disc;
+  const double half = 0.5 * w.tthr_s;
+  const double big_r = std::sqrt(w.dmod_m * w.dmod_m + half * half * vh * vh);
+  const double ball = (leastRange(s.x() + half * v_in.x(), s.y() + half * v_in.y(), v_in.x(), v_in.y(), lo, hi) - big_r) /
+                      (l_disc + w.tthr_s * r.lw);
+  const double sh = std::hypot(s.x(), s.y());
+  const double lq_ref = r.line ? wmax * r.lend : 0.0;
+  // Over the reach vh / (4 lw): |w_h| >= 3 vh / 4 and |s_h| <= sh + lq_ref vh / (4 lw).
+  const double l_hmd = lq_ref + (sh + lq_ref * vh / (4.0 * r.lw)) * r.lw / (0.75 * vh);
+  const double hmd = (std::abs(s.x() * v_in.y() - s.y() * v_in.x()) / vh - w.hmd_m) / l_hmd;
+  return {std::min(disc, std::max(hmd, ball)), vh / (4.0 * r.lw)};
+}
+
+// Whether the tail's certificate applies to this dimension: the track or the speed with some DO-365 volume (any
+// tcoa_s: the vertical speed is kept, so DO-365's vertical set is the same times for every value).
+bool tailTests(const BandsParams& p, BandDimension dim) noexcept {
+  if (dim != BandDimension::kHorizontalDirection && dim != BandDimension::kHorizontalSpeed) return false;
+  for (int k = 0; k <= p.level_count; ++k) {
+    const WellClearVolume& w = k < p.level_count ? p.levels[static_cast<std::size_t>(k)].volume : p.recovery_volume;
+    if (w.kind == VolumeKind::kDo365) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -710,7 +812,8 @@ BandsSolver::BandsSolver(const BandsParams& params, std::size_t max_intruders)
     const auto d = static_cast<std::size_t>(dim);
     closed_form_[d] = params_.closed_form_edges && hasClosedForm(params_, dim);
     // The certificate's radius is the margin over g (horizon + dt): an unlimited lookahead gives none.
-    certified_[d] = params_.closed_form_edges && std::isfinite(longest_) && positionalTests(params_, dim);
+    tail_[d] = tailTests(params_, dim);
+    certified_[d] = params_.closed_form_edges && std::isfinite(longest_) && (positionalTests(params_, dim) || tail_[d]);
   }
   auto volumeOf = [&](int k) -> const WellClearVolume& {
     return k < params_.level_count ? params_.levels[static_cast<std::size_t>(k)].volume : params_.recovery_volume;
@@ -733,6 +836,8 @@ BandsSolver::BandsSolver(const BandsParams& params, std::size_t max_intruders)
     table.bits.reserve(chords);
     table.margins.reserve(chords);
   }
+  // The certified scan's breaks: the cells' ends either way, each horizon either way, the family changes, the ends.
+  breaks_.reserve(2 * chords + 2 * static_cast<std::size_t>(params_.level_count + 1) * (1 + 2 * max_intruders) + 8);
   std::size_t points = 0;
   for (const BandDimension dim : kBandDimensions) {
     const std::array<double, 2> r = range(dim, OwnshipState{});
@@ -835,7 +940,7 @@ void BandsSolver::buildPrefixes(BandDimension dim, const OwnshipState& own, cons
     std::uint8_t bits = 0;
     Margins margins;
     margins.fill(kInf);
-    const bool margins_wanted = certified_[static_cast<std::size_t>(dim)];
+    const bool margins_wanted = certified_[static_cast<std::size_t>(dim)] && !tail_[static_cast<std::size_t>(dim)];
     table.t.push_back(t);
     table.pos.push_back(pos);
     table.bits.push_back(bits);
@@ -858,69 +963,145 @@ void BandsSolver::buildPrefixes(BandDimension dim, const OwnshipState& own, cons
   }
 }
 
-BandsSolver::CertifiedSample BandsSolver::certifiedSample(BandDimension dim, const OwnshipState& own,
-                                                         std::span<const IntruderState> intruders, double value,
-                                                         const BandPathStart& start) const noexcept {
+BandCertificate BandsSolver::certifiedSample(BandDimension dim, const OwnshipState& own,
+                                             std::span<const IntruderState> intruders, double value,
+                                             const BandPathStart& start) const noexcept {
   const int levels = params_.level_count;
-  const bool vertical_only = dim == BandDimension::kVerticalSpeed || dim == BandDimension::kAltitude;
-  Margins margin;
-  margin.fill(kInf);
-  std::uint8_t mask = 0;
-  const bool shared_chords = dim != BandDimension::kAltitude;  // compute() has built the tables
-  forEachSegment(
-      params_, dim, Manoeuvre::kKinematic, own, value, longest_, start,
-      [&](const Segment& seg) {
-        mask = segmentBits(seg.t0, seg.duration, seg.p, seg.v, intruders, mask);
-        lowerMargins(volumes_, horizons_, levels, seg.t0, seg.duration, seg.p, seg.v, intruders, vertical_only, margin);
-        return false;
-      },
-      shared_chords ? &prefixes_ : nullptr,
-      [&](const BandChordPrefix& table, std::size_t k) {
-        mask |= table.bits[k];
-        for (std::size_t j = 0; j < margin.size(); ++j) margin[j] = std::min(margin[j], table.margins[k][j]);
-      });
-  double radius = kInf;
-  for (int k = 0; k <= levels; ++k) {
-    const std::uint8_t bit = k < levels ? static_cast<std::uint8_t>(1u << k) : kRecoveryBit;
-    const double m = margin[static_cast<std::size_t>(k)];
-    // The exact test and the margin disagree only by round-off at a boundary: no certificate there.
-    if (((mask & bit) != 0) != (m <= 0.0)) return {mask, 0.0};
-    // A bit depends on the path up to its own horizon only.
-    const double lipschitz = pathLipschitz(params_, dim, start.g0, horizons_[static_cast<std::size_t>(k)]);
-    if (lipschitz > 0.0) radius = std::min(radius, std::abs(m) / lipschitz);
+  BandCertificate out;
+  out.margin.fill(kInf);
+  out.reach.fill(kInf);
+  std::uint8_t mask = 0, fixed = 0;
+  if (tail_[static_cast<std::size_t>(dim)]) {
+    // The shared full chords' bits are fixed over the cell; the tail's margins bound the rest.
+    forEachSegment(
+        params_, dim, Manoeuvre::kKinematic, own, value, longest_, start,
+        [&](const Segment& seg) {
+          mask = segmentBits(seg.t0, seg.duration, seg.p, seg.v, intruders, mask);
+          const TailRates rates = tailRates(params_, dim, start, std::isinf(seg.duration));
+          for (const IntruderState& b : intruders) {
+            const Vec3 s = b.position_m + b.velocity_mps * seg.t0 - seg.p;
+            const Vec3 v = b.velocity_mps - seg.v;
+            for (int k = 0; k <= levels; ++k) {
+              const auto ks = static_cast<std::size_t>(k);
+              if (horizons_[ks] <= seg.t0) continue;
+              const TailMargin m = tailMargin(volumes_[ks], s, v, std::min(seg.duration, horizons_[ks] - seg.t0),
+                                              horizons_[ks], rates, b.velocity_mps.norm());
+              out.margin[ks] = std::min(out.margin[ks], m.margin);
+              out.reach[ks] = std::min(out.reach[ks], m.reach);
+            }
+          }
+          return false;
+        },
+        &prefixes_, [&](const BandChordPrefix& table, std::size_t k) { fixed |= table.bits[k]; });
+  } else {
+    Margins margin;
+    margin.fill(kInf);
+    const bool vertical_only = dim == BandDimension::kVerticalSpeed || dim == BandDimension::kAltitude;
+    const bool shared_chords = dim != BandDimension::kAltitude;  // compute() has built the tables
+    forEachSegment(
+        params_, dim, Manoeuvre::kKinematic, own, value, longest_, start,
+        [&](const Segment& seg) {
+          mask = segmentBits(seg.t0, seg.duration, seg.p, seg.v, intruders, mask);
+          lowerMargins(volumes_, horizons_, levels, seg.t0, seg.duration, seg.p, seg.v, intruders, vertical_only, margin);
+          return false;
+        },
+        shared_chords ? &prefixes_ : nullptr,
+        [&](const BandChordPrefix& table, std::size_t k) {
+          mask |= table.bits[k];
+          for (std::size_t j = 0; j < margin.size(); ++j) margin[j] = std::min(margin[j], table.margins[k][j]);
+        });
+    for (int k = 0; k <= levels; ++k) {
+      const auto ks = static_cast<std::size_t>(k);
+      // A bit depends on the path up to its own horizon only.
+      const double lipschitz = pathLipschitz(params_, dim, start.g0, horizons_[ks]);
+      out.margin[ks] = lipschitz > 0.0 ? margin[ks] / lipschitz : (margin[ks] <= 0.0 ? -kInf : kInf);
+    }
   }
-  return {mask, radius};
+  out.mask = static_cast<std::uint8_t>(mask | fixed);
+  out.radius = kInf;
+  for (int k = 0; k <= levels; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    const std::uint8_t bit = k < levels ? static_cast<std::uint8_t>(1u << k) : kRecoveryBit;
+    if (fixed & bit) {
+      out.margin[ks] = -kInf;
+      out.reach[ks] = kInf;
+      continue;
+    }
+    const double m = out.margin[ks];
+    // The exact test and the margin disagree only by round-off at a boundary: no certificate there.
+    if (((mask & bit) != 0) != (m <= 0.0)) out.radius = 0.0;
+    out.radius = std::min(out.radius, std::min(std::abs(m), out.reach[ks]));
+  }
+  return out;
+}
+
+bool BandsSolver::certifiedBreaks(BandDimension dim, const OwnshipState& own, std::span<const IntruderState> intruders,
+                                  const BandPathStart& start) {
+  const std::array<double, 2> r = range(dim, own);
+  breaks_.clear();
+  auto add = [&](double x) {
+    if (dim == BandDimension::kHorizontalDirection) x = wrapAngle(x);
+    if (x > r[0] && x < r[1] && breaks_.size() + 2 < breaks_.capacity()) breaks_.push_back(x);
+  };
+  // The values at which the family of paths changes (the turn the other way round; a climb, no climb, a descent):
+  // the path jumps there.
+  if (dim == BandDimension::kHorizontalDirection) add(start.h0 + kPi);
+  if (dim == BandDimension::kAltitude) {
+    for (const double dz : {-kSameAltitude_m, kSameAltitude_m}) add(own.position_m.z() + dz);
+  }
+  if (tail_[static_cast<std::size_t>(dim)]) {
+    // The cells' ends (a whole number of chords), the values whose change ends at a horizon, and no change.
+    const bool track = dim == BandDimension::kHorizontalDirection;
+    const double x0 = track ? start.h0 : start.g0;
+    const double rate = track ? params_.turn_rate_rad_s : params_.horizontal_accel_mps2;
+    const double span = track ? kPi : std::max(std::abs(r[1] - x0), std::abs(x0 - r[0]));
+    add(x0);
+    for (const double sign : {-1.0, 1.0}) {
+      for (std::size_t k = 1; static_cast<double>(k) * rate * params_.kinematic_step_s < span; ++k) {
+        if (breaks_.size() + 2 >= breaks_.capacity()) return false;
+        add(x0 + sign * static_cast<double>(k) * rate * params_.kinematic_step_s);
+      }
+      // The times at which a piece's window can appear or vanish: each horizon, and each end of a DO-365 volume's
+      // vertical set (the same times for every value of the dimension).
+      auto addTime = [&](double t) {
+        if (t > 0.0 && t * rate < span) add(x0 + sign * t * rate);
+      };
+      for (int k = 0; k <= params_.level_count; ++k) {
+        const auto ks = static_cast<std::size_t>(k);
+        addTime(horizons_[ks]);
+        if (volumes_[ks].kind == VolumeKind::kSphere) continue;
+        for (const IntruderState& b : intruders) {
+          const TimeInterval vertical = volumes_[ks].verticalTimes(b.position_m - own.position_m, b.velocity_mps - own.velocity_mps);
+          if (breaks_.size() + 4 >= breaks_.capacity()) return false;
+          addTime(vertical.lo);
+          addTime(vertical.hi);
+        }
+      }
+    }
+  }
+  breaks_.push_back(r[0]);
+  breaks_.push_back(r[1]);
+  std::sort(breaks_.begin(), breaks_.end());
+  breaks_.erase(std::unique(breaks_.begin(), breaks_.end()), breaks_.end());
+  return true;
 }
 
 bool BandsSolver::certifiedScan(BandDimension dim, const OwnshipState& own, std::span<const IntruderState> intruders,
                                 const BandPathStart& start) {
-  const std::array<double, 2> r = range(dim, own);
-  // The values at which the family of paths changes (the turn the other way round; a climb, no climb, a descent):
-  // the path jumps there, so a certificate stops at them, and the next piece starts just after.
-  std::array<double, 4> breaks{};
-  std::size_t nb = 0;
-  breaks[nb++] = r[0];
-  if (dim == BandDimension::kHorizontalDirection) {
-    const double flip = wrapAngle(start.h0 + kPi);
-    if (flip > r[0] && flip < r[1]) breaks[nb++] = flip;
-  }
-  if (dim == BandDimension::kAltitude) {
-    for (const double dz : {-kSameAltitude_m, kSameAltitude_m})
-      if (own.position_m.z() + dz > r[0] && own.position_m.z() + dz < r[1]) breaks[nb++] = own.position_m.z() + dz;
-  }
-  breaks[nb++] = r[1];
+  if (!certifiedBreaks(dim, own, intruders, start)) return false;
   points_.clear();
   masks_.clear();
-  for (std::size_t i = 0; i + 1 < nb; ++i) {
-    double x = i == 0 ? breaks[0] : std::min(breaks[i] + kCertifiedFloor, breaks[i + 1]);
-    CertifiedSample e = certifiedSample(dim, own, intruders, x, start);
+  // Each piece between two breaks on its own: the next piece starts just after its break.
+  for (std::size_t i = 0; i + 1 < breaks_.size(); ++i) {
+    double x = i == 0 ? breaks_[0] : std::min(breaks_[i] + kCertifiedFloor, breaks_[i + 1]);
+    BandCertificate e = certifiedSample(dim, own, intruders, x, start);
     points_.push_back(x);
     masks_.push_back(e.mask);
-    while (x < breaks[i + 1]) {
+    while (x < breaks_[i + 1]) {
       // The buffers were sized for the fixed scan: a certified scan that would need more points (many edges
       // approached in steps of the floor) leaves the dimension to the fixed scan instead of allocating.
       if (points_.size() + 1 >= points_.capacity()) return false;
-      x = std::min(breaks[i + 1], x + std::max(e.radius, kCertifiedFloor));
+      x = std::min(breaks_[i + 1], x + std::max(e.radius, kCertifiedFloor));
       e = certifiedSample(dim, own, intruders, x, start);
       points_.push_back(x);
       masks_.push_back(e.mask);
@@ -1065,6 +1246,22 @@ BandList BandsSolver::compute(BandDimension dim, Manoeuvre man, const OwnshipSta
   }
   bands_.resize(out);
   return {bands_.data(), bands_.size()};
+}
+
+std::optional<BandCertificate> BandsSolver::certificate(BandDimension dim, const OwnshipState& own,
+                                                        std::span<const IntruderState> intruders, double value) {
+  checkInput(own, intruders, max_intruders_);
+  requireFinite("BandsSolver::certificate", "value", value);
+  if (!certified_[static_cast<std::size_t>(dim)]) return std::nullopt;
+  const BandPathStart start(own.velocity_mps);
+  if (dim != BandDimension::kAltitude) buildPrefixes(dim, own, start, intruders);
+  if (!certifiedBreaks(dim, own, intruders, start)) return std::nullopt;
+  BandCertificate c = certifiedSample(dim, own, intruders, value, start);
+  const auto next = std::upper_bound(breaks_.begin(), breaks_.end(), value);
+  const double to_break = next == breaks_.end() ? 0.0 : *next - value;
+  for (double& reach : c.reach) reach = std::min(reach, to_break);
+  c.radius = std::min(c.radius, to_break);
+  return c;
 }
 
 }  // namespace deconflict::core

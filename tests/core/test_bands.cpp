@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -498,6 +499,138 @@ TEST(BandsProperty, EsCommandLiesOnAnEdgeOfItsOwnHeadingBand) {
     ++checked;
   }
   EXPECT_GT(checked, 500);
+}
+
+}  // namespace
+}  // namespace deconflict::core
+
+namespace deconflict::core {
+namespace {
+
+// ---- The track and the speed against DO-365, kinematic (the certificate of the path's tail) ----------------------
+
+// DO-365B's levels, and variants: HMD above DMOD, the non-cooperative volume (TTHR 0), a TCOA (the fixed scan's).
+std::vector<BandsParams> do365Sets(bool with_tcoa) {
+  std::vector<BandsParams> sets{BandsParams::fromAlerting(AlertingParams::do365b())};
+  BandsParams wide = sets[0];
+  for (std::size_t k = 0; k < 3; ++k) wide.levels[k].volume.hmd_m *= 1.5 + 0.5 * static_cast<double>(k);
+  sets.push_back(wide);
+  BandsParams nc = sets[0];
+  for (std::size_t k = 0; k < 3; ++k) nc.levels[k].volume = WellClearVolume::do365NonCooperative();
+  sets.push_back(nc);
+  if (with_tcoa) {
+    BandsParams tcoa = sets[0];
+    for (std::size_t k = 0; k < 3; ++k) tcoa.levels[k].volume.tcoa_s = 10.0 + 5.0 * static_cast<double>(k);
+    sets.push_back(tcoa);
+  }
+  return sets;
+}
+
+TEST(BandsDo365, KinematicTrackAndSpeedEdgesAgreeWithDenseBruteForce) {
+  // The certified scan of the kinematic track and speed against DO-365 (TCOA 0: DO-365B's, HMD > DMOD, the
+  // non-cooperative volume) and the fixed scan with TCOA > 0, against the brute force: 1e-6 either side of every
+  // edge and 200 random samples per dimension, over 2400 seeded states.
+  std::mt19937_64 rng(3650);
+  std::array<int, 2> edges{};
+  for (const BandsParams& p : do365Sets(true)) {
+    BandsSolver solver(p, 3);
+    for (int k = 0; k < 600; ++k) {
+      const State s = randomState(rng);
+      for (std::size_t d = 0; d < 2; ++d)
+        edges[d] += checkAgainstBruteForce(solver, kBandDimensions[d], Manoeuvre::kKinematic, s, 200, rng);
+      if (::testing::Test::HasFailure()) return;
+    }
+  }
+  EXPECT_GT(edges[0], 2000);
+  EXPECT_GT(edges[1], 1000);
+}
+
+TEST(BandsDo365, NarrowKinematicTrackBandTheFixedScanMissesIsFound) {
+  // A still intruder and a DO-365 volume of DMOD = HMD = 2 m (TTHR 35 s, TCOA 0), placed on the line the ownship
+  // flies after turning left (10 deg/s) to a track midway between two points of the fixed 0.05 deg scan: the
+  // conflicting tracks are those whose line misses it by at most HMD, 6000 m on (the tau_mod test holds from
+  // r ~ TTHR g = 1750 m, well within the 300 s), a band about 2 * 2 / 6000 = 6.7e-4 rad wide, narrower than the
+  // scan step (8.7e-4 rad) and centred between two of its points. The fixed scan sees no conflict; the certified
+  // scan of the path's tail finds the band, its edges the test's own to 1e-9.
+  BandsParams p;
+  p.level_count = 1;
+  WellClearVolume w = WellClearVolume::do365();
+  w.dmod_m = w.hmd_m = 2.0;
+  w.zthr_m = 30.0;
+  p.levels[0] = {w, 300.0};
+  p.lookahead_s = 300.0;
+  p.recovery_volume = WellClearVolume::cylinder(1.0, 30.0);  // inside the level's (as in BandsKinematic's twin)
+  const double g = 50.0, omega = p.turn_rate_rad_s, rho = g / omega;
+  const auto n = static_cast<int>(std::ceil(2 * kPi / p.step_direction_rad));
+  const int i = static_cast<int>(std::floor((kPi + 0.6) / (2 * kPi) * n));
+  const double theta = -kPi + 2 * kPi * (i + 0.5) / n;  // midway between scan points i and i + 1
+  const Vec3 end(rho * std::sin(theta), rho - rho * std::cos(theta), 1000.0);
+  const OwnshipState own{{0, 0, 1000}, {g, 0, 0}};
+  const IntruderState b{.position_m = end + 6000.0 * Vec3(std::cos(theta), std::sin(theta), 0.0), .velocity_mps = {0, 0, 0}};
+  const auto one = std::span(&b, 1);
+  BandsSolver certified(p, 1);
+  p.closed_form_edges = false;
+  BandsSolver fixed(p, 1);
+  const BandList scanned = fixed.compute(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, one);
+  ASSERT_EQ(scanned.size(), 1u);
+  EXPECT_EQ(scanned[0].region, BandRegion::kNone);
+  EXPECT_EQ(certified.regionOf(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, one, theta), BandRegion::kNear);
+  const BandList bands = certified.compute(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, one);
+  ASSERT_EQ(bands.size(), 3u);
+  EXPECT_EQ(bands[1].region, BandRegion::kNear);
+  EXPECT_LT(bands[1].lower, theta);
+  EXPECT_GT(bands[1].upper, theta);
+  EXPECT_NEAR(bands[1].upper - bands[1].lower, 2.0 * 2.0 / 6000.0, 1e-4);
+  EXPECT_LT(bands[1].upper - bands[1].lower, p.step_direction_rad);
+  for (const double e : {bands[1].lower, bands[1].upper}) {
+    const double inward = e == bands[1].lower ? 1.0 : -1.0;
+    EXPECT_EQ(certified.regionOf(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, one, e + inward * 1e-9), BandRegion::kNear);
+    EXPECT_EQ(certified.regionOf(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, one, e - inward * 1e-9), BandRegion::kNone);
+  }
+}
+
+TEST(BandsDo365, CertificateMarginMovesByAtMostTheValue) {
+  // The certificate itself, on the states of the brute-force test: from a random value a, at 40 values b up to its
+  // reach (within one piece of the scan), every level's margin (in the value's unit, its bound per unit value
+  // divided out) moves by at most |b - a|, and within the radius no bit changes. Every certified dimension; the
+  // kinematic track and speed against DO-365 (TCOA 0 and > 0) are the tail's certificate, the others the positional
+  // one. A bound too small by 2 (a margin twice too steep) fails here.
+  std::mt19937_64 rng(4121);
+  std::array<long, 4> checked{};
+  for (const BandsParams& p : do365Sets(true)) {
+    BandsSolver solver(p, 3);
+    for (int k = 0; k < 150; ++k) {
+      const State s = randomState(rng);
+      for (std::size_t d = 0; d < kBandDimensions.size(); ++d) {
+        const BandDimension dim = kBandDimensions[d];
+        const auto range = solver.range(dim, s.own);
+        const double a = std::uniform_real_distribution<double>(range[0], range[1])(rng);
+        const std::optional<BandCertificate> ca = solver.certificate(dim, s.own, s.intruders, a);
+        if (!ca) continue;
+        double reach = 0.0;
+        for (const double r : ca->reach) reach = std::max(reach, std::min(r, 0.25 * (range[1] - range[0])));
+        // Short of the break by the scan's floor: where a piece's window appears or vanishes the test can jump,
+        // at the break to the round-off of the break's own value (the scan samples the break itself).
+        if (!(reach > 2e-9)) continue;
+        for (int j = 1; j <= 40; ++j) {
+          const double b = a + (reach - 1e-9) * j / 40.0;
+          const std::optional<BandCertificate> cb = solver.certificate(dim, s.own, s.intruders, b);
+          ASSERT_TRUE(cb.has_value());
+          for (std::size_t l = 0; l < ca->margin.size(); ++l) {
+            if (!(b - a < ca->reach[l]) || !std::isfinite(ca->margin[l]) || !std::isfinite(cb->margin[l])) continue;
+            EXPECT_LE(std::abs(cb->margin[l] - ca->margin[l]), (b - a) * (1.0 + 1e-9) + 1e-12)
+                << toString(dim) << " state " << k << " level " << l << " a " << a << " b " << b;
+            ++checked[d];
+          }
+          if (b - a < ca->radius) {
+            EXPECT_EQ(cb->mask, ca->mask) << toString(dim) << " state " << k << " a " << a << " b " << b;
+          }
+        }
+        if (::testing::Test::HasFailure()) return;
+      }
+    }
+  }
+  for (std::size_t d = 0; d < checked.size(); ++d) EXPECT_GT(checked[d], 5000) << toString(kBandDimensions[d]);
 }
 
 }  // namespace

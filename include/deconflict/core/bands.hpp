@@ -55,6 +55,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -152,6 +153,20 @@ struct BandChordPrefix {
   }
 };
 
+/// The certified kinematic scan's certificate at one value (docs/design.md section 4.12): the conflict bits of the
+/// value's kinematic path and, per level (then recovery), a signed margin in the dimension's unit (rad, m/s or m),
+/// <= 0 exactly when the level's bit is set, that moves by at most |dx| when the value moves by dx < reach (within
+/// one piece of the scan: no break of the scan lies between), so that no bit can change within |margin| of the
+/// value. A bit fixed over the whole piece (set by chords every value of the piece shares) has margin -infinity and
+/// reach the piece's end. radius: the least of min(|margin|, reach) over the levels, 0 when the margin and the
+/// exact test disagree (round-off at a boundary).
+struct BandCertificate {
+  std::uint8_t mask = 0;
+  double radius = 0.0;
+  std::array<double, kMaxAlertLevels + 1> margin{};
+  std::array<double, kMaxAlertLevels + 1> reach{};
+};
+
 /// The bands of one dimension, lowest value first, adjacent ranges of different regions, covering the dimension.
 using BandList = std::span<const Band>;
 
@@ -177,6 +192,12 @@ class BandsSolver {
 
   const BandsParams& params() const noexcept { return params_; }
 
+  /// The certified kinematic scan's certificate at one value (for the tests of the certificate itself): nullopt
+  /// where the dimension has no certified scan for these params (an unlimited lookahead; DO-365 with tcoa_s > 0 on
+  /// the track or the speed). reach is clipped to the next break of the scan above the value. Inputs as compute().
+  std::optional<BandCertificate> certificate(BandDimension dimension, const OwnshipState& own,
+                                             std::span<const IntruderState> intruders, double value);
+
  private:
   std::uint8_t conflictMask(BandDimension dimension, Manoeuvre manoeuvre, const OwnshipState& own,
                             std::span<const IntruderState> intruders, double value, const BandPathStart& start,
@@ -187,14 +208,15 @@ class BandsSolver {
   void buildPrefixes(BandDimension dimension, const OwnshipState& own, const BandPathStart& start,
                      std::span<const IntruderState> intruders);
   /// The certified scan's sample (docs/design.md section 4.12): the conflict bits of one value's kinematic path
-  /// and a radius (in the dimension's unit) within which no bit can change.
-  struct CertifiedSample {
-    std::uint8_t mask = 0;
-    double radius = 0.0;
-  };
-  CertifiedSample certifiedSample(BandDimension dimension, const OwnshipState& own,
+  /// and a radius (in the dimension's unit) within which no bit can change; reach not clipped to the breaks.
+  BandCertificate certifiedSample(BandDimension dimension, const OwnshipState& own,
                                   std::span<const IntruderState> intruders, double value,
                                   const BandPathStart& start) const noexcept;
+  /// The values at which the certified scan's pieces end (into breaks_, sorted, the range's ends included): where
+  /// the family of paths changes and, for the scan of the path's tail (velocity-dependent tests), where the number
+  /// of full chords or the horizon's place on the path changes. False when they would not fit the buffer.
+  bool certifiedBreaks(BandDimension dimension, const OwnshipState& own, std::span<const IntruderState> intruders,
+                       const BandPathStart& start);
   /// The scan points of the certified scan over the dimension's range (into points_ and masks_); false when they
   /// would not fit the buffers (the fixed scan is used then).
   bool certifiedScan(BandDimension dimension, const OwnshipState& own, std::span<const IntruderState> intruders,
@@ -204,11 +226,15 @@ class BandsSolver {
   std::size_t max_intruders_;
   std::array<bool, kBandDimensions.size()> closed_form_{};  ///< per dimension: instantaneous edges in closed form
   std::array<bool, kBandDimensions.size()> certified_{};    ///< per dimension: kinematic edges by the certified scan
+  /// per dimension: the certificate of the path's tail (the track and the speed against DO-365: tests that depend
+  /// on the relative velocity), rather than of the whole path's positional margin
+  std::array<bool, kBandDimensions.size()> tail_{};
   std::array<WellClearVolume, kMaxAlertLevels + 1> volumes_{};  ///< per level, then recovery
   std::array<double, kMaxAlertLevels + 1> horizons_{};      ///< per level, then recovery: min(time, lookahead)
   double longest_ = 0.0;
   std::array<int, kMaxAlertLevels + 1> horizontal_twin_{};  ///< the first volume with the same horizontal test
   std::array<BandChordPrefix, 2> prefixes_;         ///< decrease (left), increase (right)
+  std::vector<double> breaks_;
   std::vector<double> points_;
   std::vector<std::uint8_t> masks_;
   std::vector<double> edges_;
