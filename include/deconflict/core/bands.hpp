@@ -35,9 +35,12 @@
 /// interval between two consecutive values takes its middle's region. For a kinematic manoeuvre whose tests are all
 /// positional (spheres and cylinders; DO-365 with tcoa_s 0 for the vertical speed and the altitude) and a finite
 /// lookahead, a certified scan: from each value it steps by the least positional margin of the path over a bound on
-/// how far the path moves per unit value, so no change can be stepped over (a floor of 1e-9 next to an edge). Elsewhere
-/// (the kinematic track and speed against DO-365, an unlimited kinematic lookahead, the altitude against DO-365 with
-/// tcoa_s > 0) each level's conflict test is evaluated on a fixed scan of the dimension (step_*), the closed-form
+/// how far the path moves per unit value, so no change can be stepped over (a floor of 1e-9 next to an edge). For the
+/// kinematic track and speed against DO-365 (any tcoa_s), whose tests depend on the relative velocity, the same scan
+/// with the certificate of the path's tail: the full chords a cell of values shares fix their bits, and the partial
+/// chord and the line after it move smoothly with the value within the cell. Elsewhere (an unlimited kinematic
+/// lookahead; against DO-365 with tcoa_s > 0 the altitude and the kinematic vertical speed; a certified scan that
+/// outgrows its buffers) each level's conflict test is evaluated on a fixed scan of the dimension (step_*), the closed-form
 /// values that exist seed it 1e-9 either side. Every change between two scan points is refined by bisection of the
 /// exact test to edge_tolerance (1e-10 rad, m/s or m). Either way an edge is the conflict test's own boundary, not a
 /// grid point; an interval of at most 4e-9 (a line exactly tangent to a threshold) is a touching point and joins its
