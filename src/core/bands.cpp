@@ -544,15 +544,24 @@ double pathLipschitz(const BandsParams& p, BandDimension dim, double g0, double 
   return kInf;
 }
 
-// min over t in [lo, hi] (lo finite) of |s_z + v_z t| - ZTHR.
-double verticalMarginOver(double sz, double vz, double lo, double hi, double zthr) noexcept {
+// min over t in [lo, hi] (lo finite) of the vertical margin at s_z(t) = s_z + v_z t: |s_z(t)| - ZTHR and, with a
+// TCOA (DO-365's time to co-altitude), the least of that and max(sigma s_z(t), -sigma s_z(t) - |v_z| TCOA), sigma the
+// sign of v_z, which is <= 0 exactly when s_z(t) .. s_z(t) + v_z TCOA holds 0 (co-altitude within TCOA ahead). Both
+// are convex in t (the second a max of two lines, least at s_z(t) = -v_z TCOA / 2), and both move by at most the
+// change of s_z(t), plus TCOA times that of v_z.
+double verticalMarginOver(double sz, double vz, double lo, double hi, double zthr, double tcoa) noexcept {
+  double least = kInf;
   if (vz != 0.0) {
     const double t_co = -sz / vz;
-    if (t_co >= lo && t_co <= hi) return -zthr;
+    if (t_co >= lo && t_co <= hi) least = -zthr;
+    if (tcoa > 0.0) {
+      const double at = sz + vz * std::clamp(t_co - 0.5 * tcoa, lo, hi), sigma = vz > 0.0 ? 1.0 : -1.0;
+      least = std::min(least, std::max(sigma * at, -sigma * at - std::abs(vz) * tcoa));
+    }
   }
-  double least = std::abs(sz + vz * lo);
-  if (std::isfinite(hi)) least = std::min(least, std::abs(sz + vz * hi));
-  return least - zthr;
+  double ends = std::abs(sz + vz * lo);
+  if (std::isfinite(hi)) ends = std::min(ends, std::abs(sz + vz * hi));
+  return std::min(least, ends - zthr);
 }
 
 // A cylinder's margin (m) along c + v t, t in [0, window] (window finite): min over t of max(|c_h + v_h t| - radius,
@@ -600,7 +609,7 @@ double positionalMargin(const WellClearVolume& w, const Vec3& s, const Vec3& v_i
     double least = kInf;
     for (const TimeInterval& h : w.horizontalTimes(s, v_in)) {
       const double lo = std::max(h.lo, 0.0), hi = std::min(h.hi, window);
-      if (lo <= hi) least = std::min(least, verticalMarginOver(sz, vz, lo, hi, w.zthr_m));
+      if (lo <= hi) least = std::min(least, verticalMarginOver(sz, vz, lo, hi, w.zthr_m, w.kind == VolumeKind::kDo365 ? w.tcoa_s : 0.0));
     }
     return least;
   }
@@ -710,6 +719,21 @@ TailMargin tailMargin(const WellClearVolume& w, const Vec3& s, const Vec3& v_in,
   return {std::min(disc, std::max(hmd, ball)), vh / (4.0 * r.lw)};
 }
 
+// Whether the altitude's tests are DO-365's with a TCOA (and otherwise positional): its manoeuvres keep the horizontal
+// velocity, and every piece of an altitude's path has a velocity that is the same for every value of its family (the
+// climb towards the rate, at the rate, level): only the level-off time moves, so the vertical margin with its TCOA
+// part (verticalMarginOver) moves by the level-off's displacement plus the speed along a piece times how far its end
+// moves, over |v_z| of the piece cut there (certifiedSample).
+bool verticalTcoaTests(const BandsParams& p, BandDimension dim) noexcept {
+  if (dim != BandDimension::kAltitude) return false;
+  bool any = false;
+  for (int k = 0; k <= p.level_count; ++k) {
+    const WellClearVolume& w = k < p.level_count ? p.levels[static_cast<std::size_t>(k)].volume : p.recovery_volume;
+    any = any || (w.kind == VolumeKind::kDo365 && w.tcoa_s > 0.0);
+  }
+  return any;
+}
+
 // Whether the tail's certificate applies to this dimension: the track or the speed with some DO-365 volume (any
 // tcoa_s: the vertical speed is kept, so DO-365's vertical set is the same times for every value).
 bool tailTests(const BandsParams& p, BandDimension dim) noexcept {
@@ -813,7 +837,9 @@ BandsSolver::BandsSolver(const BandsParams& params, std::size_t max_intruders)
     closed_form_[d] = params_.closed_form_edges && hasClosedForm(params_, dim);
     // The certificate's radius is the margin over g (horizon + dt): an unlimited lookahead gives none.
     tail_[d] = tailTests(params_, dim);
-    certified_[d] = params_.closed_form_edges && std::isfinite(longest_) && (positionalTests(params_, dim) || tail_[d]);
+    vertical_tcoa_[d] = verticalTcoaTests(params_, dim);
+    certified_[d] = params_.closed_form_edges && std::isfinite(longest_) &&
+                    (positionalTests(params_, dim) || tail_[d] || vertical_tcoa_[d]);
   }
   auto volumeOf = [&](int k) -> const WellClearVolume& {
     return k < params_.level_count ? params_.levels[static_cast<std::size_t>(k)].volume : params_.recovery_volume;
@@ -837,7 +863,7 @@ BandsSolver::BandsSolver(const BandsParams& params, std::size_t max_intruders)
     table.margins.reserve(chords);
   }
   // The certified scan's breaks: the cells' ends either way, each horizon either way, the family changes, the ends.
-  breaks_.reserve(2 * chords + 2 * static_cast<std::size_t>(params_.level_count + 1) * (1 + 2 * max_intruders) + 8);
+  breaks_.reserve(4 * chords + 2 * static_cast<std::size_t>(params_.level_count + 1) * (1 + 4 * max_intruders) + 8);
   std::size_t points = 0;
   for (const BandDimension dim : kBandDimensions) {
     const std::array<double, 2> r = range(dim, OwnshipState{});
@@ -963,7 +989,7 @@ void BandsSolver::buildPrefixes(BandDimension dim, const OwnshipState& own, cons
   }
 }
 
-BandCertificate BandsSolver::certifiedSample(BandDimension dim, const OwnshipState& own,
+BandCertificate BandsSolver::certifiedSample(BandDimension dim, Manoeuvre man, const OwnshipState& own,
                                              std::span<const IntruderState> intruders, double value,
                                              const BandPathStart& start) const noexcept {
   const int levels = params_.level_count;
@@ -993,13 +1019,54 @@ BandCertificate BandsSolver::certifiedSample(BandDimension dim, const OwnshipSta
           return false;
         },
         &prefixes_, [&](const BandChordPrefix& table, std::size_t k) { fixed |= table.bits[k]; });
+  } else if (vertical_tcoa_[static_cast<std::size_t>(dim)]) {
+    // The altitude with a TCOA (verticalTcoaTests): per piece its vertical margin over its own bound, 1 m per m for
+    // the level flight (the level-off moves it by the change) plus, for the piece the level-off cuts and the level
+    // flight after it, the speed along the piece times 1 / |v_z| of the cut piece (how far their shared end moves
+    // per m); a piece flown whole before the cut does not move (its bits are fixed here, between two breaks).
+    double cut_vz = kInf;
+    std::size_t pieces = 0, cut = 0;
+    auto none = [](const BandChordPrefix&, std::size_t) {};
+    forEachSegment(
+        params_, dim, man, own, value, longest_, start,
+        [&](const Segment& seg) {
+          if (std::isfinite(seg.duration)) {
+            cut_vz = std::abs(seg.v.z());
+            cut = pieces;
+          }
+          ++pieces;
+          return false;
+        },
+        nullptr, none);
+    std::size_t i = 0;
+    forEachSegment(
+        params_, dim, man, own, value, longest_, start,
+        [&](const Segment& seg) {
+          mask = segmentBits(seg.t0, seg.duration, seg.p, seg.v, intruders, mask);
+          const bool level = !std::isfinite(seg.duration), moving_end = level || i == cut;
+          ++i;
+          for (const IntruderState& b : intruders) {
+            const Vec3 s = b.position_m + b.velocity_mps * seg.t0 - seg.p;
+            const Vec3 v = b.velocity_mps - seg.v;
+            for (int k = 0; k <= levels; ++k) {
+              const auto ks = static_cast<std::size_t>(k);
+              if (horizons_[ks] <= seg.t0) continue;
+              const double m = positionalMargin(volumes_[ks], s, v, std::min(seg.duration, horizons_[ks] - seg.t0), true);
+              const double along = volumes_[ks].kind == VolumeKind::kSphere ? v.norm() : std::abs(v.z());
+              const double l = (level ? 1.0 : 0.0) + (moving_end && std::isfinite(cut_vz) ? along / cut_vz : 0.0);
+              out.margin[ks] = std::min(out.margin[ks], l > 0.0 ? m / l : (m <= 0.0 ? -kInf : kInf));
+            }
+          }
+          return false;
+        },
+        nullptr, none);
   } else {
     Margins margin;
     margin.fill(kInf);
     const bool vertical_only = dim == BandDimension::kVerticalSpeed || dim == BandDimension::kAltitude;
     const bool shared_chords = dim != BandDimension::kAltitude;  // compute() has built the tables
     forEachSegment(
-        params_, dim, Manoeuvre::kKinematic, own, value, longest_, start,
+        params_, dim, man, own, value, longest_, start,
         [&](const Segment& seg) {
           mask = segmentBits(seg.t0, seg.duration, seg.p, seg.v, intruders, mask);
           lowerMargins(volumes_, horizons_, levels, seg.t0, seg.duration, seg.p, seg.v, intruders, vertical_only, margin);
@@ -1035,8 +1102,8 @@ BandCertificate BandsSolver::certifiedSample(BandDimension dim, const OwnshipSta
   return out;
 }
 
-bool BandsSolver::certifiedBreaks(BandDimension dim, const OwnshipState& own, std::span<const IntruderState> intruders,
-                                  const BandPathStart& start) {
+bool BandsSolver::certifiedBreaks(BandDimension dim, Manoeuvre man, const OwnshipState& own,
+                                  std::span<const IntruderState> intruders, const BandPathStart& start) {
   const std::array<double, 2> r = range(dim, own);
   breaks_.clear();
   auto add = [&](double x) {
@@ -1079,6 +1146,44 @@ bool BandsSolver::certifiedBreaks(BandDimension dim, const OwnshipState& own, st
       }
     }
   }
+  if (vertical_tcoa_[static_cast<std::size_t>(dim)]) {
+    // The altitudes at which the level-off moves to another piece of the climb (the pieces' starts) or meets a
+    // time at which a piece's window appears or vanishes (each horizon, each end of a horizontal set, the same
+    // times for every value): on each side the climb to the range's end, piece by piece.
+    for (const double target : {r[0], r[1]}) {
+      std::array<Segment, 64> pieces{};
+      std::size_t np = 0;
+      bool fits = true;
+      forEachSegment(
+          params_, dim, man, own, target, longest_, start,
+          [&](const Segment& seg) {
+            if (np == pieces.size()) fits = false;
+            else pieces[np++] = seg;
+            return !fits;
+          },
+          nullptr, [](const BandChordPrefix&, std::size_t) {});
+      if (!fits) return false;
+      auto altitudeAt = [&](double t) {
+        for (std::size_t i = 0; i < np; ++i) {
+          const Segment& seg = pieces[i];
+          if (t >= seg.t0 && t <= seg.t0 + seg.duration && std::isfinite(seg.duration)) add(seg.p.z() + seg.v.z() * (t - seg.t0));
+        }
+      };
+      for (std::size_t i = 1; i < np; ++i) add(pieces[i].p.z());
+      for (int k = 0; k <= params_.level_count; ++k) {
+        const auto ks = static_cast<std::size_t>(k);
+        altitudeAt(horizons_[ks]);
+        if (volumes_[ks].kind == VolumeKind::kSphere) continue;
+        for (const IntruderState& b : intruders) {
+          if (breaks_.size() + 8 >= breaks_.capacity()) return false;
+          for (const TimeInterval& h : volumes_[ks].horizontalTimes(b.position_m - own.position_m, b.velocity_mps - own.velocity_mps)) {
+            altitudeAt(h.lo);
+            altitudeAt(h.hi);
+          }
+        }
+      }
+    }
+  }
   breaks_.push_back(r[0]);
   breaks_.push_back(r[1]);
   std::sort(breaks_.begin(), breaks_.end());
@@ -1086,15 +1191,15 @@ bool BandsSolver::certifiedBreaks(BandDimension dim, const OwnshipState& own, st
   return true;
 }
 
-bool BandsSolver::certifiedScan(BandDimension dim, const OwnshipState& own, std::span<const IntruderState> intruders,
-                                const BandPathStart& start) {
-  if (!certifiedBreaks(dim, own, intruders, start)) return false;
+bool BandsSolver::certifiedScan(BandDimension dim, Manoeuvre man, const OwnshipState& own,
+                                std::span<const IntruderState> intruders, const BandPathStart& start) {
+  if (!certifiedBreaks(dim, man, own, intruders, start)) return false;
   points_.clear();
   masks_.clear();
   // Each piece between two breaks on its own: the next piece starts just after its break.
   for (std::size_t i = 0; i + 1 < breaks_.size(); ++i) {
     double x = i == 0 ? breaks_[0] : std::min(breaks_[i] + kCertifiedFloor, breaks_[i + 1]);
-    BandCertificate e = certifiedSample(dim, own, intruders, x, start);
+    BandCertificate e = certifiedSample(dim, man, own, intruders, x, start);
     points_.push_back(x);
     masks_.push_back(e.mask);
     while (x < breaks_[i + 1]) {
@@ -1102,7 +1207,7 @@ bool BandsSolver::certifiedScan(BandDimension dim, const OwnshipState& own, std:
       // approached in steps of the floor) leaves the dimension to the fixed scan instead of allocating.
       if (points_.size() + 1 >= points_.capacity()) return false;
       x = std::min(breaks_[i + 1], x + std::max(e.radius, kCertifiedFloor));
-      e = certifiedSample(dim, own, intruders, x, start);
+      e = certifiedSample(dim, man, own, intruders, x, start);
       points_.push_back(x);
       masks_.push_back(e.mask);
     }
@@ -1180,8 +1285,10 @@ BandList BandsSolver::compute(BandDimension dim, Manoeuvre man, const OwnshipSta
     // manoeuvre whose tests are positional the certified scan's; otherwise the grid, and for an instantaneous
     // manoeuvre the values either side of each closed-form edge there is, so that an interval between two of them
     // is seen however narrow.
-    const bool certified = man == Manoeuvre::kKinematic && certified_[static_cast<std::size_t>(dim)] &&
-                           certifiedScan(dim, own, intruders, start);
+    // (An instantaneous altitude without a closed form, against DO-365 with a TCOA, takes the certified scan too.)
+    const auto d = static_cast<std::size_t>(dim);
+    const bool certified = (man == Manoeuvre::kKinematic || vertical_tcoa_[d]) && certified_[d] &&
+                           certifiedScan(dim, man, own, intruders, start);
     if (!certified) {
       points_.clear();
       for (std::size_t i = 0; i <= n; ++i) points_.push_back(at(i));
@@ -1255,8 +1362,8 @@ std::optional<BandCertificate> BandsSolver::certificate(BandDimension dim, const
   if (!certified_[static_cast<std::size_t>(dim)]) return std::nullopt;
   const BandPathStart start(own.velocity_mps);
   if (dim != BandDimension::kAltitude) buildPrefixes(dim, own, start, intruders);
-  if (!certifiedBreaks(dim, own, intruders, start)) return std::nullopt;
-  BandCertificate c = certifiedSample(dim, own, intruders, value, start);
+  if (!certifiedBreaks(dim, Manoeuvre::kKinematic, own, intruders, start)) return std::nullopt;
+  BandCertificate c = certifiedSample(dim, Manoeuvre::kKinematic, own, intruders, value, start);
   const auto next = std::upper_bound(breaks_.begin(), breaks_.end(), value);
   const double to_break = next == breaks_.end() ? 0.0 : *next - value;
   for (double& reach : c.reach) reach = std::min(reach, to_break);

@@ -545,6 +545,65 @@ TEST(BandsDo365, KinematicTrackAndSpeedEdgesAgreeWithDenseBruteForce) {
   EXPECT_GT(edges[1], 1000);
 }
 
+TEST(BandsDo365, AltitudeWithTcoaEdgesAgreeWithDenseBruteForce) {
+  // The altitude against DO-365 with a TCOA (10-20 s: the time to co-altitude depends on the vertical speed, which
+  // jumps at the level-off), instantaneous and kinematic, by the certified scan with the vertical margin's TCOA
+  // part, against the brute force: 1e-6 either side of every edge and 200 random samples, over 1200 seeded states.
+  std::mt19937_64 rng(1036);
+  const BandsParams p = do365Sets(true).back();
+  ASSERT_GT(p.levels[0].volume.tcoa_s, 0.0);
+  BandsSolver solver(p, 3);
+  std::array<int, 2> edges{};
+  for (int k = 0; k < 1200; ++k) {
+    const State s = randomState(rng);
+    edges[0] += checkAgainstBruteForce(solver, BandDimension::kAltitude, Manoeuvre::kInstantaneous, s, 200, rng);
+    edges[1] += checkAgainstBruteForce(solver, BandDimension::kAltitude, Manoeuvre::kKinematic, s, 200, rng);
+    if (::testing::Test::HasFailure()) return;
+  }
+  EXPECT_GT(edges[0], 500);
+  EXPECT_GT(edges[1], 500);
+}
+
+TEST(BandsDo365, NarrowAltitudeBandWithTcoaTheFixedScanMissesIsFound) {
+  // DO-365 with TCOA 20 s and ZTHR 0.2 m (no closed form: the TCOA test depends on the vertical speed), a level
+  // intruder 50.5 m above, head-on with a 1000 m miss: the horizontal test holds from about 16 s, after any climb
+  // to within +-60 m, so an altitude conflicts exactly when the ownship levels off within 0.2 m of the intruder's:
+  // a band [1050.3, 1050.7] m, centred between two points of the fixed 1 m scan, which sees none kinematic. The
+  // certified scan finds it, instantaneous and kinematic, its edges the test's own to 1e-9.
+  BandsParams p;
+  p.level_count = 1;
+  WellClearVolume w = WellClearVolume::do365();
+  w.zthr_m = 0.2;
+  w.tcoa_s = 20.0;
+  p.levels[0] = {w, 100.0};
+  p.lookahead_s = 100.0;
+  const OwnshipState own{{0, 0, 1000}, {50, 0, 0}};
+  const IntruderState b{.position_m = {5000, 1000, 1050.5}, .velocity_mps = {-50, 0, 0}};
+  const auto one = std::span(&b, 1);
+  BandsSolver certified(p, 1);
+  p.closed_form_edges = false;
+  BandsSolver fixed(p, 1);
+  for (const Manoeuvre man : {Manoeuvre::kInstantaneous, Manoeuvre::kKinematic}) {
+    // (The instantaneous fixed scan is seeded 1e-9 either side of the closed-form values of TCOA 0, which bracket
+    // this band; the kinematic one has no seeds.)
+    if (man == Manoeuvre::kKinematic) {
+      const BandList scanned = fixed.compute(BandDimension::kAltitude, man, own, one);
+      ASSERT_EQ(scanned.size(), 1u);
+      EXPECT_EQ(scanned[0].region, BandRegion::kNone);
+    }
+    const BandList bands = certified.compute(BandDimension::kAltitude, man, own, one);
+    ASSERT_EQ(bands.size(), 3u) << toString(man);
+    EXPECT_EQ(bands[1].region, BandRegion::kNear);
+    EXPECT_NEAR(bands[1].lower, 1050.3, 1e-9) << toString(man);
+    EXPECT_NEAR(bands[1].upper, 1050.7, 1e-9) << toString(man);
+    for (const double e : {bands[1].lower, bands[1].upper}) {
+      const double inward = e == bands[1].lower ? 1.0 : -1.0;
+      EXPECT_EQ(certified.regionOf(BandDimension::kAltitude, man, own, one, e + inward * 1e-9), BandRegion::kNear);
+      EXPECT_EQ(certified.regionOf(BandDimension::kAltitude, man, own, one, e - inward * 1e-9), BandRegion::kNone);
+    }
+  }
+}
+
 TEST(BandsDo365, NarrowKinematicTrackBandTheFixedScanMissesIsFound) {
   // A still intruder and a DO-365 volume of DMOD = HMD = 2 m (TTHR 35 s, TCOA 0), placed on the line the ownship
   // flies after turning left (10 deg/s) to a track midway between two points of the fixed 0.05 deg scan: the

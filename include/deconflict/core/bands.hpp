@@ -212,18 +212,18 @@ class BandsSolver {
                      std::span<const IntruderState> intruders);
   /// The certified scan's sample (docs/design.md section 4.12): the conflict bits of one value's kinematic path
   /// and a radius (in the dimension's unit) within which no bit can change; reach not clipped to the breaks.
-  BandCertificate certifiedSample(BandDimension dimension, const OwnshipState& own,
+  BandCertificate certifiedSample(BandDimension dimension, Manoeuvre manoeuvre, const OwnshipState& own,
                                   std::span<const IntruderState> intruders, double value,
                                   const BandPathStart& start) const noexcept;
   /// The values at which the certified scan's pieces end (into breaks_, sorted, the range's ends included): where
   /// the family of paths changes and, for the scan of the path's tail (velocity-dependent tests), where the number
   /// of full chords or the horizon's place on the path changes. False when they would not fit the buffer.
-  bool certifiedBreaks(BandDimension dimension, const OwnshipState& own, std::span<const IntruderState> intruders,
-                       const BandPathStart& start);
+  bool certifiedBreaks(BandDimension dimension, Manoeuvre manoeuvre, const OwnshipState& own,
+                       std::span<const IntruderState> intruders, const BandPathStart& start);
   /// The scan points of the certified scan over the dimension's range (into points_ and masks_); false when they
   /// would not fit the buffers (the fixed scan is used then).
-  bool certifiedScan(BandDimension dimension, const OwnshipState& own, std::span<const IntruderState> intruders,
-                     const BandPathStart& start);
+  bool certifiedScan(BandDimension dimension, Manoeuvre manoeuvre, const OwnshipState& own,
+                     std::span<const IntruderState> intruders, const BandPathStart& start);
 
   BandsParams params_;
   std::size_t max_intruders_;
@@ -232,6 +232,9 @@ class BandsSolver {
   /// per dimension: the certificate of the path's tail (the track and the speed against DO-365: tests that depend
   /// on the relative velocity), rather than of the whole path's positional margin
   std::array<bool, kBandDimensions.size()> tail_{};
+  /// per dimension: the altitude against DO-365 with a TCOA (the certified scan with the vertical margin's TCOA part,
+  /// instantaneous too)
+  std::array<bool, kBandDimensions.size()> vertical_tcoa_{};
   std::array<WellClearVolume, kMaxAlertLevels + 1> volumes_{};  ///< per level, then recovery
   std::array<double, kMaxAlertLevels + 1> horizons_{};      ///< per level, then recovery: min(time, lookahead)
   double longest_ = 0.0;
