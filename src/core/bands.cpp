@@ -664,6 +664,11 @@ TailRates tailRates(const BandsParams& p, BandDimension dim, const BandPathStart
     return line ? TailRates{0.0, g, g, 1.0 / p.turn_rate_rad_s, std::hypot(g, vz), true}
                 : TailRates{0.5 * g * dt, 0.0, 0.5 * g, 1.0 / p.turn_rate_rad_s, std::hypot(g, vz), false};
   }
+  if (dim == BandDimension::kVerticalSpeed) {
+    const double own = std::hypot(st.g0, std::max(std::abs(vz), p.vertical_speed_max_mps));
+    return line ? TailRates{0.0, 1.0, 1.0, 1.0 / p.vertical_accel_mps2, own, true}
+                : TailRates{0.5 * dt, 0.0, 0.5, 1.0 / p.vertical_accel_mps2, own, false};
+  }
   const double g = std::max(st.g0, p.speed_max_mps);
   return line ? TailRates{0.0, 1.0, 1.0, 1.0 / p.horizontal_accel_mps2, std::hypot(g, vz), true}
               : TailRates{0.5 * dt, 0.0, 0.5, 1.0 / p.horizontal_accel_mps2, std::hypot(g, vz), false};
@@ -693,10 +698,16 @@ double leastRange(double cx, double cy, double vx, double vy, double lo, double 
 }
 
 TailMargin tailMargin(const WellClearVolume& w, const Vec3& s, const Vec3& v_in, double window, double horizon,
-                      const TailRates& r, double intruder_speed) noexcept {
+                      const TailRates& r, double intruder_speed, bool vertical_speed) noexcept {
   const double wmax = intruder_speed + r.own_max;
   const double lq = r.lq_const + r.lq_per_s * horizon;
   const double l_disc = lq + wmax * r.lend;
+  if (vertical_speed) {
+    // The vertical speed: the horizontal sets are fixed (the horizontal velocity is kept), and the vertical margin
+    // over them, with DO-365's TCOA part, moves by the vertical displacement plus TCOA |dw_z| (verticalMarginOver).
+    const double tcoa = w.kind == VolumeKind::kDo365 ? w.tcoa_s : 0.0;
+    return {positionalMargin(w, s, v_in, window, true) / (l_disc + tcoa * r.lw), kInf};
+  }
   if (w.kind == VolumeKind::kSphere) return {positionalMargin(w, s, v_in, window, false) / l_disc, kInf};
   // The vertical set, the same times for every value (the vertical speed is kept): the window within it.
   const TimeInterval vertical = w.verticalTimes(s, v_in);
@@ -735,12 +746,15 @@ bool verticalTcoaTests(const BandsParams& p, BandDimension dim) noexcept {
 }
 
 // Whether the tail's certificate applies to this dimension: the track or the speed with some DO-365 volume (any
-// tcoa_s: the vertical speed is kept, so DO-365's vertical set is the same times for every value).
+// tcoa_s: the vertical speed is kept, so DO-365's vertical set is the same times for every value); the vertical
+// speed with a DO-365 volume with a TCOA (whose co-altitude test depends on the vertical speed; the horizontal sets
+// are the same times for every value).
 bool tailTests(const BandsParams& p, BandDimension dim) noexcept {
-  if (dim != BandDimension::kHorizontalDirection && dim != BandDimension::kHorizontalSpeed) return false;
+  const bool horizontal = dim == BandDimension::kHorizontalDirection || dim == BandDimension::kHorizontalSpeed;
+  if (!horizontal && dim != BandDimension::kVerticalSpeed) return false;
   for (int k = 0; k <= p.level_count; ++k) {
     const WellClearVolume& w = k < p.level_count ? p.levels[static_cast<std::size_t>(k)].volume : p.recovery_volume;
-    if (w.kind == VolumeKind::kDo365) return true;
+    if (w.kind == VolumeKind::kDo365 && (horizontal || w.tcoa_s > 0.0)) return true;
   }
   return false;
 }
@@ -1011,7 +1025,8 @@ BandCertificate BandsSolver::certifiedSample(BandDimension dim, Manoeuvre man, c
               const auto ks = static_cast<std::size_t>(k);
               if (horizons_[ks] <= seg.t0) continue;
               const TailMargin m = tailMargin(volumes_[ks], s, v, std::min(seg.duration, horizons_[ks] - seg.t0),
-                                              horizons_[ks], rates, b.velocity_mps.norm());
+                                              horizons_[ks], rates, b.velocity_mps.norm(),
+                                              dim == BandDimension::kVerticalSpeed);
               out.margin[ks] = std::min(out.margin[ks], m.margin);
               out.reach[ks] = std::min(out.reach[ks], m.reach);
             }
@@ -1118,9 +1133,9 @@ bool BandsSolver::certifiedBreaks(BandDimension dim, Manoeuvre man, const Ownshi
   }
   if (tail_[static_cast<std::size_t>(dim)]) {
     // The cells' ends (a whole number of chords), the values whose change ends at a horizon, and no change.
-    const bool track = dim == BandDimension::kHorizontalDirection;
-    const double x0 = track ? start.h0 : start.g0;
-    const double rate = track ? params_.turn_rate_rad_s : params_.horizontal_accel_mps2;
+    const bool track = dim == BandDimension::kHorizontalDirection, vertical = dim == BandDimension::kVerticalSpeed;
+    const double x0 = track ? start.h0 : vertical ? start.v0.z() : start.g0;
+    const double rate = track ? params_.turn_rate_rad_s : vertical ? params_.vertical_accel_mps2 : params_.horizontal_accel_mps2;
     const double span = track ? kPi : std::max(std::abs(r[1] - x0), std::abs(x0 - r[0]));
     add(x0);
     for (const double sign : {-1.0, 1.0}) {
@@ -1128,8 +1143,8 @@ bool BandsSolver::certifiedBreaks(BandDimension dim, Manoeuvre man, const Ownshi
         if (breaks_.size() + 2 >= breaks_.capacity()) return false;
         add(x0 + sign * static_cast<double>(k) * rate * params_.kinematic_step_s);
       }
-      // The times at which a piece's window can appear or vanish: each horizon, and each end of a DO-365 volume's
-      // vertical set (the same times for every value of the dimension).
+      // The times at which a piece's window can appear or vanish: each horizon, and each end of a cylinder's or a
+      // DO-365 volume's vertical set (the vertical speed: horizontal sets), the same times for every value.
       auto addTime = [&](double t) {
         if (t > 0.0 && t * rate < span) add(x0 + sign * t * rate);
       };
@@ -1138,10 +1153,18 @@ bool BandsSolver::certifiedBreaks(BandDimension dim, Manoeuvre man, const Ownshi
         addTime(horizons_[ks]);
         if (volumes_[ks].kind == VolumeKind::kSphere) continue;
         for (const IntruderState& b : intruders) {
-          const TimeInterval vertical = volumes_[ks].verticalTimes(b.position_m - own.position_m, b.velocity_mps - own.velocity_mps);
-          if (breaks_.size() + 4 >= breaks_.capacity()) return false;
-          addTime(vertical.lo);
-          addTime(vertical.hi);
+          const Vec3 s0 = b.position_m - own.position_m, v0 = b.velocity_mps - own.velocity_mps;
+          if (breaks_.size() + 6 >= breaks_.capacity()) return false;
+          if (vertical) {
+            for (const TimeInterval& h : volumes_[ks].horizontalTimes(s0, v0)) {
+              addTime(h.lo);
+              addTime(h.hi);
+            }
+          } else {
+            const TimeInterval v = volumes_[ks].verticalTimes(s0, v0);
+            addTime(v.lo);
+            addTime(v.hi);
+          }
         }
       }
     }

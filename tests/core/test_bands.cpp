@@ -405,6 +405,16 @@ TEST(BandsProperty, CertifiedKinematicEdgesAgreeWithBruteForceSampling) {
   EXPECT_GT(edges, 3000);
 }
 
+// A near band's edges are the test's own: 1e-9 inside is near, 1e-9 outside none.
+void expectNearBandEdgesAreTheTests(const BandsSolver& solver, BandDimension dim, Manoeuvre man, const OwnshipState& own,
+                                    std::span<const IntruderState> intruders, const Band& band) {
+  for (const double e : {band.lower, band.upper}) {
+    const double inward = e == band.lower ? 1.0 : -1.0;
+    EXPECT_EQ(solver.regionOf(dim, man, own, intruders, e + inward * 1e-9), BandRegion::kNear) << toString(dim) << " edge " << e;
+    EXPECT_EQ(solver.regionOf(dim, man, own, intruders, e - inward * 1e-9), BandRegion::kNone) << toString(dim) << " edge " << e;
+  }
+}
+
 TEST(BandsKinematic, NarrowTrackBandTheFixedScanMissesIsFound) {
   // A still intruder in a 2 m cylinder, placed on the line the ownship flies after turning left (10 deg/s, the
   // default) to a track midway between two points of the fixed 0.05 deg scan: the conflicting tracks are those whose
@@ -440,12 +450,7 @@ TEST(BandsKinematic, NarrowTrackBandTheFixedScanMissesIsFound) {
   EXPECT_GT(bands[1].upper, theta);
   EXPECT_NEAR(bands[1].upper - bands[1].lower, 2.0 * 2.0 / 6000.0, 1e-4);
   EXPECT_LT(bands[1].upper - bands[1].lower, p.step_direction_rad);
-  // Its edges are the test's: 1e-9 inside is near, 1e-9 outside none.
-  for (const double e : {bands[1].lower, bands[1].upper}) {
-    const double inward = e == bands[1].lower ? 1.0 : -1.0;
-    EXPECT_EQ(certified.regionOf(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, std::span(&b, 1), e + inward * 1e-9), BandRegion::kNear);
-    EXPECT_EQ(certified.regionOf(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, std::span(&b, 1), e - inward * 1e-9), BandRegion::kNone);
-  }
+  expectNearBandEdgesAreTheTests(certified, BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, std::span(&b, 1), bands[1]);
 }
 
 TEST(BandsProperty, DenseGridBetweenScanPointsFindsNoMissedInterval) {
@@ -527,9 +532,9 @@ std::vector<BandsParams> do365Sets(bool with_tcoa) {
 }
 
 TEST(BandsDo365, KinematicTrackAndSpeedEdgesAgreeWithDenseBruteForce) {
-  // The certified scan of the kinematic track and speed against DO-365 (TCOA 0: DO-365B's, HMD > DMOD, the
-  // non-cooperative volume) and the fixed scan with TCOA > 0, against the brute force: 1e-6 either side of every
-  // edge and 200 random samples per dimension, over 2400 seeded states.
+  // The certified scan of the kinematic track and speed against DO-365 (the tail's certificate: DO-365B's, HMD >
+  // DMOD, the non-cooperative volume, TCOA 10-20 s), against the brute force: 1e-6 either side of every edge and 200
+  // random samples per dimension, over 2400 seeded states (the old fixed scan fails on the TCOA states).
   std::mt19937_64 rng(3650);
   std::array<int, 2> edges{};
   for (const BandsParams& p : do365Sets(true)) {
@@ -545,23 +550,24 @@ TEST(BandsDo365, KinematicTrackAndSpeedEdgesAgreeWithDenseBruteForce) {
   EXPECT_GT(edges[1], 1000);
 }
 
-TEST(BandsDo365, AltitudeWithTcoaEdgesAgreeWithDenseBruteForce) {
-  // The altitude against DO-365 with a TCOA (10-20 s: the time to co-altitude depends on the vertical speed, which
-  // jumps at the level-off), instantaneous and kinematic, by the certified scan with the vertical margin's TCOA
-  // part, against the brute force: 1e-6 either side of every edge and 200 random samples, over 1200 seeded states.
+TEST(BandsDo365, VerticalDimensionsWithTcoaEdgesAgreeWithDenseBruteForce) {
+  // Against DO-365 with a TCOA (10-20 s: the time to co-altitude depends on the vertical speed, which jumps at the
+  // level-off and on the last chord): the altitude, instantaneous and kinematic, by the certified scan with the
+  // vertical margin's TCOA part, and the kinematic vertical speed by the tail's certificate, against the brute
+  // force: 1e-6 either side of every edge and 200 random samples, over 1200 seeded states.
   std::mt19937_64 rng(1036);
   const BandsParams p = do365Sets(true).back();
   ASSERT_GT(p.levels[0].volume.tcoa_s, 0.0);
   BandsSolver solver(p, 3);
-  std::array<int, 2> edges{};
+  std::array<int, 3> edges{};
   for (int k = 0; k < 1200; ++k) {
     const State s = randomState(rng);
     edges[0] += checkAgainstBruteForce(solver, BandDimension::kAltitude, Manoeuvre::kInstantaneous, s, 200, rng);
     edges[1] += checkAgainstBruteForce(solver, BandDimension::kAltitude, Manoeuvre::kKinematic, s, 200, rng);
+    edges[2] += checkAgainstBruteForce(solver, BandDimension::kVerticalSpeed, Manoeuvre::kKinematic, s, 200, rng);
     if (::testing::Test::HasFailure()) return;
   }
-  EXPECT_GT(edges[0], 500);
-  EXPECT_GT(edges[1], 500);
+  for (const int e : edges) EXPECT_GT(e, 500);
 }
 
 TEST(BandsDo365, NarrowAltitudeBandWithTcoaTheFixedScanMissesIsFound) {
@@ -596,11 +602,7 @@ TEST(BandsDo365, NarrowAltitudeBandWithTcoaTheFixedScanMissesIsFound) {
     EXPECT_EQ(bands[1].region, BandRegion::kNear);
     EXPECT_NEAR(bands[1].lower, 1050.3, 1e-9) << toString(man);
     EXPECT_NEAR(bands[1].upper, 1050.7, 1e-9) << toString(man);
-    for (const double e : {bands[1].lower, bands[1].upper}) {
-      const double inward = e == bands[1].lower ? 1.0 : -1.0;
-      EXPECT_EQ(certified.regionOf(BandDimension::kAltitude, man, own, one, e + inward * 1e-9), BandRegion::kNear);
-      EXPECT_EQ(certified.regionOf(BandDimension::kAltitude, man, own, one, e - inward * 1e-9), BandRegion::kNone);
-    }
+    expectNearBandEdgesAreTheTests(certified, BandDimension::kAltitude, man, own, one, bands[1]);
   }
 }
 
@@ -641,11 +643,7 @@ TEST(BandsDo365, NarrowKinematicTrackBandTheFixedScanMissesIsFound) {
   EXPECT_GT(bands[1].upper, theta);
   EXPECT_NEAR(bands[1].upper - bands[1].lower, 2.0 * 2.0 / 6000.0, 1e-4);
   EXPECT_LT(bands[1].upper - bands[1].lower, p.step_direction_rad);
-  for (const double e : {bands[1].lower, bands[1].upper}) {
-    const double inward = e == bands[1].lower ? 1.0 : -1.0;
-    EXPECT_EQ(certified.regionOf(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, one, e + inward * 1e-9), BandRegion::kNear);
-    EXPECT_EQ(certified.regionOf(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, one, e - inward * 1e-9), BandRegion::kNone);
-  }
+  expectNearBandEdgesAreTheTests(certified, BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, one, bands[1]);
 }
 
 TEST(BandsDo365, CertificateMarginMovesByAtMostTheValue) {

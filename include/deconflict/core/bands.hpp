@@ -40,8 +40,8 @@
 /// with the certificate of the path's tail: the full chords a cell of values shares fix their bits, and the partial
 /// chord and the line after it move smoothly with the value within the cell. The altitude against DO-365 with tcoa_s
 /// > 0 (no closed form), instantaneous and kinematic, takes the certified scan with a vertical margin that has the
-/// TCOA's part. Elsewhere (an unlimited kinematic lookahead; the kinematic vertical speed against DO-365 with tcoa_s
-/// > 0; a certified scan that outgrows its buffers) each level's conflict test is evaluated on a fixed scan of the dimension (step_*), the closed-form
+/// TCOA's part, the kinematic vertical speed against it the tail's certificate with that margin. Elsewhere (an
+/// unlimited kinematic lookahead; a certified scan that outgrows its buffers) each level's conflict test is evaluated on a fixed scan of the dimension (step_*), the closed-form
 /// values that exist seed it 1e-9 either side. Every change between two scan points is refined by bisection of the
 /// exact test to edge_tolerance (1e-10 rad, m/s or m). Either way an edge is the conflict test's own boundary, not a
 /// grid point; an interval of at most 4e-9 (a line exactly tangent to a threshold) is a touching point and joins its
