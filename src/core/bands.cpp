@@ -617,21 +617,30 @@ double positionalMargin(const WellClearVolume& w, const Vec3& s, const Vec3& v_i
 }
 
 using Margins = std::array<double, kMaxAlertLevels + 1>;
-// Lowers each volume's margin (levels, then recovery) to that of one piece of path (from t0 for `duration` at v_own
-// from p) against every intruder, within each volume's horizon.
-void lowerMargins(const std::array<WellClearVolume, kMaxAlertLevels + 1>& volumes,
-                  const std::array<double, kMaxAlertLevels + 1>& horizons, int levels, double t0, double duration,
-                  const Vec3& p, const Vec3& v_own, std::span<const IntruderState> intruders, bool vertical_only,
-                  Margins& margin) noexcept {
+// Calls f(k, intruder, s, v, window) for one piece of path (from t0 for `duration` at v_own from p), every intruder
+// and every volume k (levels, then recovery) whose horizon lies beyond t0: s, v relative at the piece's start, the
+// window the piece's time within that horizon.
+template <typename F>
+void forEachPieceTest(const std::array<double, kMaxAlertLevels + 1>& horizons, int levels, double t0, double duration,
+                      const Vec3& p, const Vec3& v_own, std::span<const IntruderState> intruders, F&& f) {
   for (const IntruderState& b : intruders) {
     const Vec3 s = b.position_m + b.velocity_mps * t0 - p;
     const Vec3 v = b.velocity_mps - v_own;
     for (int k = 0; k <= levels; ++k) {
       const auto ks = static_cast<std::size_t>(k);
-      if (horizons[ks] <= t0) continue;
-      margin[ks] = std::min(margin[ks], positionalMargin(volumes[ks], s, v, std::min(duration, horizons[ks] - t0), vertical_only));
+      if (horizons[ks] > t0) f(ks, b, s, v, std::min(duration, horizons[ks] - t0));
     }
   }
+}
+// Lowers each volume's margin (levels, then recovery) to that of one piece of path against every intruder.
+void lowerMargins(const std::array<WellClearVolume, kMaxAlertLevels + 1>& volumes,
+                  const std::array<double, kMaxAlertLevels + 1>& horizons, int levels, double t0, double duration,
+                  const Vec3& p, const Vec3& v_own, std::span<const IntruderState> intruders, bool vertical_only,
+                  Margins& margin) noexcept {
+  forEachPieceTest(horizons, levels, t0, duration, p, v_own, intruders,
+                   [&](std::size_t k, const IntruderState&, const Vec3& s, const Vec3& v, double window) {
+                     margin[k] = std::min(margin[k], positionalMargin(volumes[k], s, v, window, vertical_only));
+                   });
 }
 
 // ---- The certificate of a kinematic path's tail (the track and the speed against DO-365) ---------------------------
@@ -1018,19 +1027,13 @@ BandCertificate BandsSolver::certifiedSample(BandDimension dim, Manoeuvre man, c
         [&](const Segment& seg) {
           mask = segmentBits(seg.t0, seg.duration, seg.p, seg.v, intruders, mask);
           const TailRates rates = tailRates(params_, dim, start, std::isinf(seg.duration));
-          for (const IntruderState& b : intruders) {
-            const Vec3 s = b.position_m + b.velocity_mps * seg.t0 - seg.p;
-            const Vec3 v = b.velocity_mps - seg.v;
-            for (int k = 0; k <= levels; ++k) {
-              const auto ks = static_cast<std::size_t>(k);
-              if (horizons_[ks] <= seg.t0) continue;
-              const TailMargin m = tailMargin(volumes_[ks], s, v, std::min(seg.duration, horizons_[ks] - seg.t0),
-                                              horizons_[ks], rates, b.velocity_mps.norm(),
-                                              dim == BandDimension::kVerticalSpeed);
-              out.margin[ks] = std::min(out.margin[ks], m.margin);
-              out.reach[ks] = std::min(out.reach[ks], m.reach);
-            }
-          }
+          forEachPieceTest(horizons_, levels, seg.t0, seg.duration, seg.p, seg.v, intruders,
+                           [&](std::size_t k, const IntruderState& b, const Vec3& s, const Vec3& v, double window) {
+                             const TailMargin m = tailMargin(volumes_[k], s, v, window, horizons_[k], rates, b.velocity_mps.norm(),
+                                                             dim == BandDimension::kVerticalSpeed);
+                             out.margin[k] = std::min(out.margin[k], m.margin);
+                             out.reach[k] = std::min(out.reach[k], m.reach);
+                           });
           return false;
         },
         &prefixes_, [&](const BandChordPrefix& table, std::size_t k) { fixed |= table.bits[k]; });
@@ -1060,18 +1063,13 @@ BandCertificate BandsSolver::certifiedSample(BandDimension dim, Manoeuvre man, c
           mask = segmentBits(seg.t0, seg.duration, seg.p, seg.v, intruders, mask);
           const bool level = !std::isfinite(seg.duration), moving_end = level || i == cut;
           ++i;
-          for (const IntruderState& b : intruders) {
-            const Vec3 s = b.position_m + b.velocity_mps * seg.t0 - seg.p;
-            const Vec3 v = b.velocity_mps - seg.v;
-            for (int k = 0; k <= levels; ++k) {
-              const auto ks = static_cast<std::size_t>(k);
-              if (horizons_[ks] <= seg.t0) continue;
-              const double m = positionalMargin(volumes_[ks], s, v, std::min(seg.duration, horizons_[ks] - seg.t0), true);
-              const double along = volumes_[ks].kind == VolumeKind::kSphere ? v.norm() : std::abs(v.z());
-              const double l = (level ? 1.0 : 0.0) + (moving_end && std::isfinite(cut_vz) ? along / cut_vz : 0.0);
-              out.margin[ks] = std::min(out.margin[ks], l > 0.0 ? m / l : (m <= 0.0 ? -kInf : kInf));
-            }
-          }
+          forEachPieceTest(horizons_, levels, seg.t0, seg.duration, seg.p, seg.v, intruders,
+                           [&](std::size_t k, const IntruderState&, const Vec3& s, const Vec3& v, double window) {
+                             const double m = positionalMargin(volumes_[k], s, v, window, true);
+                             const double along = volumes_[k].kind == VolumeKind::kSphere ? v.norm() : std::abs(v.z());
+                             const double l = (level ? 1.0 : 0.0) + (moving_end && std::isfinite(cut_vz) ? along / cut_vz : 0.0);
+                             out.margin[k] = std::min(out.margin[k], l > 0.0 ? m / l : (m <= 0.0 ? -kInf : kInf));
+                           });
           return false;
         },
         nullptr, none);
