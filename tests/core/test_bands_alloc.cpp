@@ -1,6 +1,6 @@
 // Bands allocate nothing once the solver is built, on the paths DO-365B's levels (the observer's no-allocation test,
 // tests/strategies) do not take: the quartics (a sphere's track, DO-365 with HMD > DMOD) and the certified
-// kinematic scan of every dimension (spheres, cylinders).
+// kinematic scan of every dimension (spheres, cylinders; DO-365's track and speed tails; DO-365 with a TCOA).
 #include <deconflict/core/bands.hpp>
 
 #include <gtest/gtest.h>
@@ -24,6 +24,10 @@ TEST(BandsAllocation, QuarticsAndTheCertifiedScanAllocateNothing) {
     }
     sets.push_back(p);
   }
+  // DO-365 with a TCOA: the altitude's and the vertical speed's certified scans with the TCOA margin.
+  BandsParams tcoa = BandsParams::fromAlerting(AlertingParams::do365b());
+  for (std::size_t k = 0; k < 3; ++k) tcoa.levels[k].volume.tcoa_s = 15.0;
+  sets.push_back(tcoa);
   const OwnshipState own{{0, 0, 1000}, {51.5, 0, 0}};
   const std::vector<IntruderState> traffic{{Vec3(3000, 100, 1000), Vec3(-51.5, 0, 0)},
                                            {Vec3(2000, -1500, 1000), Vec3(0, 51.5, 0)},
@@ -38,9 +42,9 @@ TEST(BandsAllocation, QuarticsAndTheCertifiedScanAllocateNothing) {
     for (const Manoeuvre man : {Manoeuvre::kInstantaneous, Manoeuvre::kKinematic})
       for (const BandDimension dim : kBandDimensions) bands += solver.compute(dim, man, own, traffic).size();
     g_counting = false;
-    EXPECT_EQ(g_allocations.load(), 0) << toString(p.levels[0].volume.kind);
+    EXPECT_EQ(g_allocations.load(), 0) << toString(p.levels[0].volume.kind) << " tcoa " << p.levels[0].volume.tcoa_s;
   }
-  EXPECT_GT(bands, 3u * 8u * 2u);  // not vacuous: conflicts split the dimensions
+  EXPECT_GT(bands, 4u * 8u * 2u);  // not vacuous: conflicts split the dimensions
 }
 
 }  // namespace
