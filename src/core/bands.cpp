@@ -29,6 +29,9 @@ constexpr std::size_t kCandidatesPerVolume = 64;
 // and below this it steps uncertified, so an interval narrower than this could go unseen (as one narrower than
 // 4 kSeedOffset_rad is a touching point anyway).
 constexpr double kCertifiedFloor = kSeedOffset_rad;
+// The certified scan's work bound, in fixed scans of the longest dimension (BandsSolver::certifiedFallbacks counts
+// the scans that reach it).
+constexpr std::size_t kCertifiedBudgetScans = 64;
 
 void requirePositive(const std::string& field, double x, bool infinity_allowed = false) {
   if (!(infinity_allowed && x == kInf)) requireFinite(kValidate, field.c_str(), x);
@@ -897,6 +900,9 @@ BandsSolver::BandsSolver(const BandsParams& params, std::size_t max_intruders)
   // the scan twice where the scan is kept.
   const std::size_t seeds = max_intruders * static_cast<std::size_t>(params_.level_count + 1) * 2 * kCandidatesPerVolume;
   points_.reserve(points + seeds);
+  // The certified scan's samples: as many as 64 fixed scans of the longest dimension (a margin that stays small
+  // over a long range makes many; docs/design.md section 4.12).
+  certified_budget_ = kCertifiedBudgetScans * points;
   masks_.reserve(points + seeds);
   // Every scan interval holds at most one change per bit (level_count levels and recovery), plus the two ends.
   const std::size_t edges = (points + seeds) * static_cast<std::size_t>(params_.level_count + 1) + 2;
@@ -1217,21 +1223,47 @@ bool BandsSolver::certifiedScan(BandDimension dim, Manoeuvre man, const OwnshipS
   if (!certifiedBreaks(dim, man, own, intruders, start)) return false;
   points_.clear();
   masks_.clear();
+  // Only the samples either side of a change of the mask are kept: compute() bisects between consecutive points
+  // whose masks differ, and between two samples of the same mask with none different between them there is
+  // nothing to bisect. So the points kept are at most two per change (bounded by the edges, not by the samples,
+  // which a margin that stays small over a long range makes many), and the edges are those of every sample kept.
+  bool last_kept = false;
+  double last_x = 0.0;
+  std::uint8_t last_mask = 0;
+  auto record = [&](double x, std::uint8_t m) {
+    if (points_.size() + 2 >= points_.capacity()) return false;
+    if (points_.empty() || m != masks_.back()) {
+      if (!points_.empty() && !last_kept) {
+        points_.push_back(last_x);
+        masks_.push_back(last_mask);
+      }
+      points_.push_back(x);
+      masks_.push_back(m);
+      last_kept = true;
+    } else {
+      last_kept = false;
+    }
+    last_x = x;
+    last_mask = m;
+    return true;
+  };
+  std::size_t samples = 0;
   // Each piece between two breaks on its own: the next piece starts just after its break.
   for (std::size_t i = 0; i + 1 < breaks_.size(); ++i) {
     double x = i == 0 ? breaks_[0] : std::min(breaks_[i] + kCertifiedFloor, breaks_[i + 1]);
     BandCertificate e = certifiedSample(dim, man, own, intruders, x, start);
-    points_.push_back(x);
-    masks_.push_back(e.mask);
+    if (!record(x, e.mask)) return false;
     while (x < breaks_[i + 1]) {
-      // The buffers were sized for the fixed scan: a certified scan that would need more points (many edges
-      // approached in steps of the floor) leaves the dimension to the fixed scan instead of allocating.
-      if (points_.size() + 1 >= points_.capacity()) return false;
+      // The work is bounded: past the budget the dimension takes the fixed scan (counted in certifiedFallbacks).
+      if (++samples > certified_budget_) return false;
       x = std::min(breaks_[i + 1], x + std::max(e.radius, kCertifiedFloor));
       e = certifiedSample(dim, man, own, intruders, x, start);
-      points_.push_back(x);
-      masks_.push_back(e.mask);
+      if (!record(x, e.mask)) return false;
     }
+  }
+  if (!last_kept) {
+    points_.push_back(last_x);
+    masks_.push_back(last_mask);
   }
   return true;
 }
@@ -1308,8 +1340,11 @@ BandList BandsSolver::compute(BandDimension dim, Manoeuvre man, const OwnshipSta
     // is seen however narrow.
     // (An instantaneous altitude without a closed form, against DO-365 with a TCOA, takes the certified scan too.)
     const auto d = static_cast<std::size_t>(dim);
-    const bool certified = (man == Manoeuvre::kKinematic || vertical_tcoa_[d]) && certified_[d] &&
-                           certifiedScan(dim, man, own, intruders, start);
+    const bool wanted = (man == Manoeuvre::kKinematic || vertical_tcoa_[d]) && certified_[d];
+    const bool certified = wanted && certifiedScan(dim, man, own, intruders, start);
+    // A certified scan that could not be done (its breaks outgrew their buffer, or its samples the budget) is
+    // counted, never silent.
+    if (wanted && !certified) ++certified_fallbacks_;
     if (!certified) {
       points_.clear();
       for (std::size_t i = 0; i <= n; ++i) points_.push_back(at(i));

@@ -376,6 +376,9 @@ TEST(BandsProperty, KinematicEdgesAgreeWithBruteForceSampling) {
     if (::testing::Test::HasFailure()) break;
   }
   EXPECT_GT(edges, 300);
+  // Every certified scan was done (none fell back to the fixed scan; one did, on an altitude, before the scan kept
+  // only the samples either side of a change).
+  EXPECT_EQ(solver.certifiedFallbacks(), 0u);
 }
 
 // DO-365B's alerting times with cylinders or spheres instead (every test positional: the certified kinematic scan
@@ -401,6 +404,9 @@ TEST(BandsProperty, CertifiedKinematicEdgesAgreeWithBruteForceSampling) {
       for (const BandDimension dim : kBandDimensions) edges += checkAgainstBruteForce(solver, dim, Manoeuvre::kKinematic, s, 10, rng);
       if (::testing::Test::HasFailure()) return;
     }
+    // Every certified scan was done (67 of the 6400 fell back before the scan kept only the samples either side of
+    // a change: margins that stay small over a long range).
+    EXPECT_EQ(solver.certifiedFallbacks(), 0u) << (spheres ? "spheres" : "cylinders");
   }
   EXPECT_GT(edges, 3000);
 }
@@ -479,6 +485,7 @@ TEST(BandsProperty, DenseGridBetweenScanPointsFindsNoMissedInterval) {
     if (::testing::Test::HasFailure()) break;
   }
   EXPECT_GT(checked, 120L * 11000);
+  EXPECT_EQ(solver.certifiedFallbacks(), 0u);
 }
 
 TEST(BandsProperty, EsCommandLiesOnAnEdgeOfItsOwnHeadingBand) {
@@ -545,6 +552,9 @@ TEST(BandsDo365, KinematicTrackAndSpeedEdgesAgreeWithDenseBruteForce) {
         edges[d] += checkAgainstBruteForce(solver, kBandDimensions[d], Manoeuvre::kKinematic, s, 200, rng);
       if (::testing::Test::HasFailure()) return;
     }
+    // Every certified scan was done: none fell back to the fixed scan (2 of the 4800 did before the scan kept only
+    // the samples either side of a change: a full chord's end on a level's boundary, a margin ~0 over a range).
+    EXPECT_EQ(solver.certifiedFallbacks(), 0u);
   }
   EXPECT_GT(edges[0], 2000);
   EXPECT_GT(edges[1], 1000);
@@ -567,6 +577,7 @@ TEST(BandsDo365, VerticalDimensionsWithTcoaEdgesAgreeWithDenseBruteForce) {
     edges[2] += checkAgainstBruteForce(solver, BandDimension::kVerticalSpeed, Manoeuvre::kKinematic, s, 200, rng);
     if (::testing::Test::HasFailure()) return;
   }
+  EXPECT_EQ(solver.certifiedFallbacks(), 0u);  // one altitude fell back before (see above)
   for (const int e : edges) EXPECT_GT(e, 500);
 }
 

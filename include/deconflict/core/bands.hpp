@@ -202,6 +202,10 @@ class BandsSolver {
   std::optional<BandCertificate> certificate(BandDimension dimension, const OwnshipState& own,
                                              std::span<const IntruderState> intruders, double value);
 
+  /// How many of compute()'s certified scans (since construction) could not be done within the buffers and took the
+  /// fixed scan instead (docs/design.md section 4.12): a diagnostic the tests hold at 0 over their seeded states.
+  std::size_t certifiedFallbacks() const noexcept { return certified_fallbacks_; }
+
  private:
   std::uint8_t conflictMask(BandDimension dimension, Manoeuvre manoeuvre, const OwnshipState& own,
                             std::span<const IntruderState> intruders, double value, const BandPathStart& start,
@@ -247,6 +251,8 @@ class BandsSolver {
   std::vector<double> edges_;
   std::vector<std::uint8_t> interval_masks_;
   std::vector<Band> bands_;
+  std::size_t certified_budget_ = 0;     ///< the certified scan's most samples
+  std::size_t certified_fallbacks_ = 0;  ///< certifiedFallbacks()
 };
 
 }  // namespace deconflict::core
