@@ -41,7 +41,8 @@
 /// chord and the line after it move smoothly with the value within the cell. The altitude against DO-365 with tcoa_s
 /// > 0 (no closed form), instantaneous and kinematic, takes the certified scan with a vertical margin that has the
 /// TCOA's part, the kinematic vertical speed against it the tail's certificate with that margin. Elsewhere (an
-/// unlimited kinematic lookahead; a certified scan that outgrows its buffers) each level's conflict test is evaluated on a fixed scan of the dimension (step_*), the closed-form
+/// unlimited kinematic lookahead; a certified scan past its work budget, counted by certifiedFallbacks()) each level's
+/// conflict test is evaluated on a fixed scan of the dimension (step_*), the closed-form
 /// values that exist seed it 1e-9 either side. Every change between two scan points is refined by bisection of the
 /// exact test to edge_tolerance (1e-10 rad, m/s or m). Either way an edge is the conflict test's own boundary, not a
 /// grid point; an interval of at most 4e-9 (a line exactly tangent to a threshold) is a touching point and joins its
@@ -225,8 +226,9 @@ class BandsSolver {
   /// of full chords or the horizon's place on the path changes. False when they would not fit the buffer.
   bool certifiedBreaks(BandDimension dimension, Manoeuvre manoeuvre, const OwnshipState& own,
                        std::span<const IntruderState> intruders, const BandPathStart& start);
-  /// The scan points of the certified scan over the dimension's range (into points_ and masks_); false when they
-  /// would not fit the buffers (the fixed scan is used then).
+  /// The scan points of the certified scan over the dimension's range (into points_ and masks_: only the samples
+  /// either side of a change of the mask); false past the work budget or when they would not fit the buffers (the
+  /// fixed scan is used then, counted in certifiedFallbacks()).
   bool certifiedScan(BandDimension dimension, Manoeuvre manoeuvre, const OwnshipState& own,
                      std::span<const IntruderState> intruders, const BandPathStart& start);
 
