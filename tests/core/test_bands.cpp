@@ -411,6 +411,25 @@ TEST(BandsProperty, CertifiedKinematicEdgesAgreeWithBruteForceSampling) {
   EXPECT_GT(edges, 3000);
 }
 
+TEST(BandsProperty, CertifiedScanPastItsBudgetIsCountedAndTheFixedScanAnswers) {
+  // The ownship 1e-7 m outside the preventive cylinder of a still intruder: every path starts there, so every
+  // value's margin is at most 1e-7 m and the certified scan steps by its 1e-9 floor over the whole track range. It
+  // reaches its work budget, is counted, and the fixed scan answers (its edges the test's own, against the brute
+  // force).
+  BandsSolver solver(positionalLevels(false), 1);
+  State s;
+  s.own.position_m = {0, 0, 1000};
+  s.own.velocity_mps = {0, 60, 0};
+  IntruderState b;
+  b.position_m = {1500.0000001, 0, 1000};
+  b.velocity_mps = {0, 0, 0};
+  s.intruders.push_back(b);
+  ASSERT_EQ(solver.certifiedFallbacks(), 0u);
+  std::mt19937_64 rng(7);
+  EXPECT_GT(checkAgainstBruteForce(solver, BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, s, 200, rng), 0);
+  EXPECT_EQ(solver.certifiedFallbacks(), 1u);
+}
+
 // A near band's edges are the test's own: 1e-9 inside is near, 1e-9 outside none.
 void expectNearBandEdgesAreTheTests(const BandsSolver& solver, BandDimension dim, Manoeuvre man, const OwnshipState& own,
                                     std::span<const IntruderState> intruders, const Band& band) {
