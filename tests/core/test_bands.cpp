@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -375,6 +376,9 @@ TEST(BandsProperty, KinematicEdgesAgreeWithBruteForceSampling) {
     if (::testing::Test::HasFailure()) break;
   }
   EXPECT_GT(edges, 300);
+  // Every certified scan was done (none fell back to the fixed scan; one did, on an altitude, before the scan kept
+  // only the samples either side of a change).
+  EXPECT_EQ(solver.certifiedFallbacks(), 0u);
 }
 
 // DO-365B's alerting times with cylinders or spheres instead (every test positional: the certified kinematic scan
@@ -400,8 +404,40 @@ TEST(BandsProperty, CertifiedKinematicEdgesAgreeWithBruteForceSampling) {
       for (const BandDimension dim : kBandDimensions) edges += checkAgainstBruteForce(solver, dim, Manoeuvre::kKinematic, s, 10, rng);
       if (::testing::Test::HasFailure()) return;
     }
+    // Every certified scan was done (67 of the 6400 fell back before the scan kept only the samples either side of
+    // a change: margins that stay small over a long range).
+    EXPECT_EQ(solver.certifiedFallbacks(), 0u) << (spheres ? "spheres" : "cylinders");
   }
   EXPECT_GT(edges, 3000);
+}
+
+TEST(BandsProperty, CertifiedScanPastItsBudgetIsCountedAndTheFixedScanAnswers) {
+  // The ownship 1e-7 m outside the preventive cylinder of a still intruder: every path starts there, so every
+  // value's margin is at most 1e-7 m and the certified scan steps by its 1e-9 floor over the whole track range. It
+  // reaches its work budget, is counted, and the fixed scan answers (its edges the test's own, against the brute
+  // force).
+  BandsSolver solver(positionalLevels(false), 1);
+  State s;
+  s.own.position_m = {0, 0, 1000};
+  s.own.velocity_mps = {0, 60, 0};
+  IntruderState b;
+  b.position_m = {1500.0000001, 0, 1000};
+  b.velocity_mps = {0, 0, 0};
+  s.intruders.push_back(b);
+  ASSERT_EQ(solver.certifiedFallbacks(), 0u);
+  std::mt19937_64 rng(7);
+  EXPECT_GT(checkAgainstBruteForce(solver, BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, s, 200, rng), 0);
+  EXPECT_EQ(solver.certifiedFallbacks(), 1u);
+}
+
+// A near band's edges are the test's own: 1e-9 inside is near, 1e-9 outside none.
+void expectNearBandEdgesAreTheTests(const BandsSolver& solver, BandDimension dim, Manoeuvre man, const OwnshipState& own,
+                                    std::span<const IntruderState> intruders, const Band& band) {
+  for (const double e : {band.lower, band.upper}) {
+    const double inward = e == band.lower ? 1.0 : -1.0;
+    EXPECT_EQ(solver.regionOf(dim, man, own, intruders, e + inward * 1e-9), BandRegion::kNear) << toString(dim) << " edge " << e;
+    EXPECT_EQ(solver.regionOf(dim, man, own, intruders, e - inward * 1e-9), BandRegion::kNone) << toString(dim) << " edge " << e;
+  }
 }
 
 TEST(BandsKinematic, NarrowTrackBandTheFixedScanMissesIsFound) {
@@ -439,12 +475,7 @@ TEST(BandsKinematic, NarrowTrackBandTheFixedScanMissesIsFound) {
   EXPECT_GT(bands[1].upper, theta);
   EXPECT_NEAR(bands[1].upper - bands[1].lower, 2.0 * 2.0 / 6000.0, 1e-4);
   EXPECT_LT(bands[1].upper - bands[1].lower, p.step_direction_rad);
-  // Its edges are the test's: 1e-9 inside is near, 1e-9 outside none.
-  for (const double e : {bands[1].lower, bands[1].upper}) {
-    const double inward = e == bands[1].lower ? 1.0 : -1.0;
-    EXPECT_EQ(certified.regionOf(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, std::span(&b, 1), e + inward * 1e-9), BandRegion::kNear);
-    EXPECT_EQ(certified.regionOf(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, std::span(&b, 1), e - inward * 1e-9), BandRegion::kNone);
-  }
+  expectNearBandEdgesAreTheTests(certified, BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, std::span(&b, 1), bands[1]);
 }
 
 TEST(BandsProperty, DenseGridBetweenScanPointsFindsNoMissedInterval) {
@@ -473,6 +504,7 @@ TEST(BandsProperty, DenseGridBetweenScanPointsFindsNoMissedInterval) {
     if (::testing::Test::HasFailure()) break;
   }
   EXPECT_GT(checked, 120L * 11000);
+  EXPECT_EQ(solver.certifiedFallbacks(), 0u);
 }
 
 TEST(BandsProperty, EsCommandLiesOnAnEdgeOfItsOwnHeadingBand) {
@@ -498,6 +530,194 @@ TEST(BandsProperty, EsCommandLiesOnAnEdgeOfItsOwnHeadingBand) {
     ++checked;
   }
   EXPECT_GT(checked, 500);
+}
+
+}  // namespace
+}  // namespace deconflict::core
+
+namespace deconflict::core {
+namespace {
+
+// ---- The track and the speed against DO-365, kinematic (the certificate of the path's tail) ----------------------
+
+// DO-365B's levels, and variants: HMD above DMOD, the non-cooperative volume (TTHR 0), a TCOA (the fixed scan's).
+std::vector<BandsParams> do365Sets(bool with_tcoa) {
+  std::vector<BandsParams> sets{BandsParams::fromAlerting(AlertingParams::do365b())};
+  BandsParams wide = sets[0];
+  for (std::size_t k = 0; k < 3; ++k) wide.levels[k].volume.hmd_m *= 1.5 + 0.5 * static_cast<double>(k);
+  sets.push_back(wide);
+  BandsParams nc = sets[0];
+  for (std::size_t k = 0; k < 3; ++k) nc.levels[k].volume = WellClearVolume::do365NonCooperative();
+  sets.push_back(nc);
+  if (with_tcoa) {
+    BandsParams tcoa = sets[0];
+    for (std::size_t k = 0; k < 3; ++k) tcoa.levels[k].volume.tcoa_s = 10.0 + 5.0 * static_cast<double>(k);
+    sets.push_back(tcoa);
+  }
+  return sets;
+}
+
+TEST(BandsDo365, KinematicTrackAndSpeedEdgesAgreeWithDenseBruteForce) {
+  // The certified scan of the kinematic track and speed against DO-365 (the tail's certificate: DO-365B's, HMD >
+  // DMOD, the non-cooperative volume, TCOA 10-20 s), against the brute force: 1e-6 either side of every edge and 200
+  // random samples per dimension, over 2400 seeded states (the old fixed scan fails on the TCOA states).
+  std::mt19937_64 rng(3650);
+  std::array<int, 2> edges{};
+  for (const BandsParams& p : do365Sets(true)) {
+    BandsSolver solver(p, 3);
+    for (int k = 0; k < 600; ++k) {
+      const State s = randomState(rng);
+      for (std::size_t d = 0; d < 2; ++d)
+        edges[d] += checkAgainstBruteForce(solver, kBandDimensions[d], Manoeuvre::kKinematic, s, 200, rng);
+      if (::testing::Test::HasFailure()) return;
+    }
+    // Every certified scan was done: none fell back to the fixed scan (2 of the 4800 did before the scan kept only
+    // the samples either side of a change: a full chord's end on a level's boundary, a margin ~0 over a range).
+    EXPECT_EQ(solver.certifiedFallbacks(), 0u);
+  }
+  EXPECT_GT(edges[0], 2000);
+  EXPECT_GT(edges[1], 1000);
+}
+
+TEST(BandsDo365, VerticalDimensionsWithTcoaEdgesAgreeWithDenseBruteForce) {
+  // Against DO-365 with a TCOA (10-20 s: the time to co-altitude depends on the vertical speed, which jumps at the
+  // level-off and on the last chord): the altitude, instantaneous and kinematic, by the certified scan with the
+  // vertical margin's TCOA part, and the kinematic vertical speed by the tail's certificate, against the brute
+  // force: 1e-6 either side of every edge and 200 random samples, over 1200 seeded states.
+  std::mt19937_64 rng(1036);
+  const BandsParams p = do365Sets(true).back();
+  ASSERT_GT(p.levels[0].volume.tcoa_s, 0.0);
+  BandsSolver solver(p, 3);
+  std::array<int, 3> edges{};
+  for (int k = 0; k < 1200; ++k) {
+    const State s = randomState(rng);
+    edges[0] += checkAgainstBruteForce(solver, BandDimension::kAltitude, Manoeuvre::kInstantaneous, s, 200, rng);
+    edges[1] += checkAgainstBruteForce(solver, BandDimension::kAltitude, Manoeuvre::kKinematic, s, 200, rng);
+    edges[2] += checkAgainstBruteForce(solver, BandDimension::kVerticalSpeed, Manoeuvre::kKinematic, s, 200, rng);
+    if (::testing::Test::HasFailure()) return;
+  }
+  EXPECT_EQ(solver.certifiedFallbacks(), 0u);  // one altitude fell back before (see above)
+  for (const int e : edges) EXPECT_GT(e, 500);
+}
+
+TEST(BandsDo365, NarrowAltitudeBandWithTcoaTheFixedScanMissesIsFound) {
+  // DO-365 with TCOA 20 s and ZTHR 0.2 m (no closed form: the TCOA test depends on the vertical speed), a level
+  // intruder 50.5 m above, head-on with a 1000 m miss: the horizontal test holds from about 16 s, after any climb
+  // to within +-60 m, so an altitude conflicts exactly when the ownship levels off within 0.2 m of the intruder's:
+  // a band [1050.3, 1050.7] m, centred between two points of the fixed 1 m scan, which sees none kinematic. The
+  // certified scan finds it, instantaneous and kinematic, its edges the test's own to 1e-9.
+  BandsParams p;
+  p.level_count = 1;
+  WellClearVolume w = WellClearVolume::do365();
+  w.zthr_m = 0.2;
+  w.tcoa_s = 20.0;
+  p.levels[0] = {w, 100.0};
+  p.lookahead_s = 100.0;
+  const OwnshipState own{{0, 0, 1000}, {50, 0, 0}};
+  const IntruderState b{.position_m = {5000, 1000, 1050.5}, .velocity_mps = {-50, 0, 0}};
+  const auto one = std::span(&b, 1);
+  BandsSolver certified(p, 1);
+  p.closed_form_edges = false;
+  BandsSolver fixed(p, 1);
+  for (const Manoeuvre man : {Manoeuvre::kInstantaneous, Manoeuvre::kKinematic}) {
+    // (The instantaneous fixed scan is seeded 1e-9 either side of the closed-form values of TCOA 0, which bracket
+    // this band; the kinematic one has no seeds.)
+    if (man == Manoeuvre::kKinematic) {
+      const BandList scanned = fixed.compute(BandDimension::kAltitude, man, own, one);
+      ASSERT_EQ(scanned.size(), 1u);
+      EXPECT_EQ(scanned[0].region, BandRegion::kNone);
+    }
+    const BandList bands = certified.compute(BandDimension::kAltitude, man, own, one);
+    ASSERT_EQ(bands.size(), 3u) << toString(man);
+    EXPECT_EQ(bands[1].region, BandRegion::kNear);
+    EXPECT_NEAR(bands[1].lower, 1050.3, 1e-9) << toString(man);
+    EXPECT_NEAR(bands[1].upper, 1050.7, 1e-9) << toString(man);
+    expectNearBandEdgesAreTheTests(certified, BandDimension::kAltitude, man, own, one, bands[1]);
+  }
+}
+
+TEST(BandsDo365, NarrowKinematicTrackBandTheFixedScanMissesIsFound) {
+  // A still intruder and a DO-365 volume of DMOD = HMD = 2 m (TTHR 35 s, TCOA 0), placed on the line the ownship
+  // flies after turning left (10 deg/s) to a track midway between two points of the fixed 0.05 deg scan: the
+  // conflicting tracks are those whose line misses it by at most HMD, 6000 m on (the tau_mod test holds from
+  // r ~ TTHR g = 1750 m, well within the 300 s), a band about 2 * 2 / 6000 = 6.7e-4 rad wide, narrower than the
+  // scan step (8.7e-4 rad) and centred between two of its points. The fixed scan sees no conflict; the certified
+  // scan of the path's tail finds the band, its edges the test's own to 1e-9.
+  BandsParams p;
+  p.level_count = 1;
+  WellClearVolume w = WellClearVolume::do365();
+  w.dmod_m = w.hmd_m = 2.0;
+  w.zthr_m = 30.0;
+  p.levels[0] = {w, 300.0};
+  p.lookahead_s = 300.0;
+  p.recovery_volume = WellClearVolume::cylinder(1.0, 30.0);  // inside the level's (as in BandsKinematic's twin)
+  const double g = 50.0, omega = p.turn_rate_rad_s, rho = g / omega;
+  const auto n = static_cast<int>(std::ceil(2 * kPi / p.step_direction_rad));
+  const int i = static_cast<int>(std::floor((kPi + 0.6) / (2 * kPi) * n));
+  const double theta = -kPi + 2 * kPi * (i + 0.5) / n;  // midway between scan points i and i + 1
+  const Vec3 end(rho * std::sin(theta), rho - rho * std::cos(theta), 1000.0);
+  const OwnshipState own{{0, 0, 1000}, {g, 0, 0}};
+  const IntruderState b{.position_m = end + 6000.0 * Vec3(std::cos(theta), std::sin(theta), 0.0), .velocity_mps = {0, 0, 0}};
+  const auto one = std::span(&b, 1);
+  BandsSolver certified(p, 1);
+  p.closed_form_edges = false;
+  BandsSolver fixed(p, 1);
+  const BandList scanned = fixed.compute(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, one);
+  ASSERT_EQ(scanned.size(), 1u);
+  EXPECT_EQ(scanned[0].region, BandRegion::kNone);
+  EXPECT_EQ(certified.regionOf(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, one, theta), BandRegion::kNear);
+  const BandList bands = certified.compute(BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, one);
+  ASSERT_EQ(bands.size(), 3u);
+  EXPECT_EQ(bands[1].region, BandRegion::kNear);
+  EXPECT_LT(bands[1].lower, theta);
+  EXPECT_GT(bands[1].upper, theta);
+  EXPECT_NEAR(bands[1].upper - bands[1].lower, 2.0 * 2.0 / 6000.0, 1e-4);
+  EXPECT_LT(bands[1].upper - bands[1].lower, p.step_direction_rad);
+  expectNearBandEdgesAreTheTests(certified, BandDimension::kHorizontalDirection, Manoeuvre::kKinematic, own, one, bands[1]);
+}
+
+TEST(BandsDo365, CertificateMarginMovesByAtMostTheValue) {
+  // The certificate itself, on the states of the brute-force test: from a random value a, at 40 values b up to its
+  // reach (within one piece of the scan), every level's margin (in the value's unit, its bound per unit value
+  // divided out) moves by at most |b - a|, and within the radius no bit changes. Every certified dimension; the
+  // kinematic track and speed against DO-365 (TCOA 0 and > 0) are the tail's certificate, the others the positional
+  // one. A bound too small by 2 (a margin twice too steep) fails here.
+  std::mt19937_64 rng(4121);
+  std::array<long, 4> checked{};
+  for (const BandsParams& p : do365Sets(true)) {
+    BandsSolver solver(p, 3);
+    for (int k = 0; k < 150; ++k) {
+      const State s = randomState(rng);
+      for (std::size_t d = 0; d < kBandDimensions.size(); ++d) {
+        const BandDimension dim = kBandDimensions[d];
+        const auto range = solver.range(dim, s.own);
+        const double a = std::uniform_real_distribution<double>(range[0], range[1])(rng);
+        const std::optional<BandCertificate> ca = solver.certificate(dim, s.own, s.intruders, a);
+        if (!ca) continue;
+        double reach = 0.0;
+        for (const double r : ca->reach) reach = std::max(reach, std::min(r, 0.25 * (range[1] - range[0])));
+        // Short of the break by the scan's floor: where a piece's window appears or vanishes the test can jump,
+        // at the break to the round-off of the break's own value (the scan samples the break itself).
+        if (!(reach > 2e-9)) continue;
+        for (int j = 1; j <= 40; ++j) {
+          const double b = a + (reach - 1e-9) * j / 40.0;
+          const std::optional<BandCertificate> cb = solver.certificate(dim, s.own, s.intruders, b);
+          ASSERT_TRUE(cb.has_value());
+          for (std::size_t l = 0; l < ca->margin.size(); ++l) {
+            if (!(b - a < ca->reach[l]) || !std::isfinite(ca->margin[l]) || !std::isfinite(cb->margin[l])) continue;
+            EXPECT_LE(std::abs(cb->margin[l] - ca->margin[l]), (b - a) * (1.0 + 1e-9) + 1e-12)
+                << toString(dim) << " state " << k << " level " << l << " a " << a << " b " << b;
+            ++checked[d];
+          }
+          if (b - a < ca->radius) {
+            EXPECT_EQ(cb->mask, ca->mask) << toString(dim) << " state " << k << " a " << a << " b " << b;
+          }
+        }
+        if (::testing::Test::HasFailure()) return;
+      }
+    }
+  }
+  for (std::size_t d = 0; d < checked.size(); ++d) EXPECT_GT(checked[d], 5000) << toString(kBandDimensions[d]);
 }
 
 }  // namespace
