@@ -16,6 +16,10 @@ namespace deconflict::robust {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// The nodes s_k = k ds of a look-ahead: k = 0 up to the first node at or past it.
+std::size_t nodesWithin(double horizon_s, double ds) noexcept {
+  return static_cast<std::size_t>(std::ceil(horizon_s / ds - 1e-9)) + 1;
+}
 constexpr int kMaxRootIterations = 100;
 // How far short of the heading opposite the current one a side's offsets stop: a micro-radian, far below any
 // command's resolution, far above the round-off of the wrap.
@@ -218,7 +222,9 @@ Planner::Planner(const PlannerParams& params, const TubeParams& tube, const mode
                                              " must be a whole multiple of t_sam_s = " + detail::str(t_sam_s));
   }
   ds_ = params_.node_spacing_s;
-  nodes_ = static_cast<std::size_t>(std::ceil(params_.horizon_s / ds_ - 1e-9)) + 1;
+  max_nodes_ = nodesWithin(params_.horizon_s, ds_);
+  nodes_ = max_nodes_;
+  horizon_s_ = params_.horizon_s;
   predictor_ = OwnshipPredictor(limits, t_sam_s, nodes_, static_cast<std::size_t>(stride));
   predictions_.resize(std::max<std::size_t>(1, max_intruders) * kMotionModels);
   for (IntruderPrediction& p : predictions_) {
@@ -231,6 +237,14 @@ Planner::Planner(const PlannerParams& params, const TubeParams& tube, const mode
   cache_v_.resize(nodes_);
   cache_bound_.assign(predictions_.size(), -kInfinity);
   misfits_.resize(std::max<std::size_t>(1, max_intruders));
+}
+
+void Planner::setHorizon(double horizon_s) {
+  if (!(std::isfinite(horizon_s) && horizon_s > 0.0)) {
+    detail::throwPrecondition("Planner::setHorizon", "horizon_s = " + detail::str(horizon_s) + " must be finite and > 0");
+  }
+  horizon_s_ = std::min(horizon_s, params_.horizon_s);
+  nodes_ = std::min(max_nodes_, nodesWithin(horizon_s_, ds_));
 }
 
 bool inPredictionSet(const MotionEstimate& e, MotionModel m, double weight_min) noexcept {
@@ -718,7 +732,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
 
   // A change of heading or elevation by dx moves the held path's point at look-ahead s by at most V s dx, so the
   // margin's slope in either angle is at most V times the horizon (and in speed, the horizon).
-  const double lipschitz_angle = std::max(start.speed_mps, lim.speed_max_mps) * params_.horizon_s;
+  const double lipschitz_angle = std::max(start.speed_mps, lim.speed_max_mps) * horizon_s_;
   // A held heading is reached the short way round from the current one, so the path jumps from a turn one way to a
   // turn the other where the target passes the heading opposite the current one. A side's offsets stop short of
   // that point (or of pi): within them the held path, and so the margin, moves continuously with the offset.
@@ -837,7 +851,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   // 4. Speed within the limits, the heading and elevation kept; then speed with the heading.
   for (double target : {lim.speed_min_mps, lim.speed_max_mps}) {
     double x, m;
-    if (smallestClear([&](double v) { return holdMargin(start, {g0, th0, v}, s_from); }, v0, target, kSpeedStepMps, params_.horizon_s, std::nullopt, 0.0, x, m, ev)) {
+    if (smallestClear([&](double v) { return holdMargin(start, {g0, th0, v}, s_from); }, v0, target, kSpeedStepMps, horizon_s_, std::nullopt, 0.0, x, m, ev)) {
       r.command = {g0, th0, x};
       r.mode = core::Mode::kNone;
       r.margin_m = m;

@@ -114,19 +114,17 @@ ParameterList EsRobustParams::list() const {
 }
 
 namespace {
-// The planner's parameters over the crowd's look-ahead (EsRobustParams::crowd_horizon_s): the time to reverse course
-// at the turn rate the airframe holds at the plan's speed, in whole decision periods, plus one; never above horizon_s.
-robust::PlannerParams crowdPlannerParams(const EsRobustParams& p, const StrategyContext& context) {
-  robust::PlannerParams q = p.planner;
+// The crowd's look-ahead (EsRobustParams::crowd_horizon_s): the time to reverse course at the turn rate the airframe
+// holds at the plan's speed, in whole decision periods, plus one; never above horizon_s.
+double crowdHorizon(const EsRobustParams& p, const StrategyContext& context) {
   double h = p.crowd_horizon_s;
   if (h == 0.0) {
     const double t_sam = context.guidance.t_sam_s;
     const double v = std::clamp(context.plan.speed(), context.limits.speed_min_mps, context.limits.speed_max_mps);
     const double rate = v > 0.0 ? context.limits.turnRateMaxAt(v) : context.limits.turn_rate_max_rad_s;
-    h = rate > 0.0 && t_sam > 0.0 ? (std::ceil(kPi / rate / t_sam) + 1.0) * t_sam : q.horizon_s;
+    h = rate > 0.0 && t_sam > 0.0 ? (std::ceil(kPi / rate / t_sam) + 1.0) * t_sam : p.planner.horizon_s;
   }
-  q.horizon_s = std::min(q.horizon_s, h);
-  return q;
+  return std::min(p.planner.horizon_s, h);
 }
 }  // namespace
 
@@ -141,21 +139,13 @@ EsRobustStrategy::EsRobustStrategy(const StrategyContext& context)
       planner_(params_.planner, params_.tube, context.limits, context.guidance.t_sam_s,
                context.guidance.avoidance.alertThreshold(), max_intruders_, params_.tracker.acceleration_persistence_s) {
   limits_.validate();
-  // The crowd's planner only for an instance that can be shown a crowd (a sweep's ownship, with at most 3
-  // intruders, has none: nothing of it changes).
-  has_crowd_planner_ = params_.crowd_intruders > 0 && max_intruders_ >= static_cast<std::size_t>(params_.crowd_intruders);
-  if (has_crowd_planner_) {
-    crowd_planner_ = robust::Planner(crowdPlannerParams(params_, context), params_.tube, context.limits, context.guidance.t_sam_s,
-                                     context.guidance.avoidance.alertThreshold(), max_intruders_,
-                                     params_.tracker.acceleration_persistence_s);
-  }
+  crowd_horizon_s_ = crowdHorizon(params_, context);
   wind_given_mps_ = context.wind_estimate_mps;
   own_number_ = context.aircraft_number;
   // A cylinder or do365 replaces the sphere of A_t in the tube test, with its distances times A_t / r_safe.
   if (context.well_clear.kind != core::VolumeKind::kSphere) {
     const core::AvoidanceParams& a = context.guidance.avoidance;
     planner_.setVolume(context.well_clear, a.alertThreshold() / a.r_safe_m);
-    if (has_crowd_planner_) crowd_planner_.setVolume(context.well_clear, a.alertThreshold() / a.r_safe_m);
   }
 }
 
@@ -227,15 +217,14 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
     reports = std::span<const core::IntruderState>(numbered_.data(), reports.size());
   }
   tracker_.update(input.t_s, reports);
-  // A crowd is resolved over its short look-ahead (EsRobustParams::crowd_intruders).
-  const bool crowd = has_crowd_planner_ && input.intruders.size() >= static_cast<std::size_t>(params_.crowd_intruders);
-  robust::Planner& planner = crowd ? crowd_planner_ : planner_;
-  last_crowd_ = crowd;
-  planner.predict(tracker_.estimates());
+  // A crowd is resolved over its short look-ahead (EsRobustParams::crowd_intruders), by the same planner.
+  const bool crowd = params_.crowd_intruders > 0 && input.intruders.size() >= static_cast<std::size_t>(params_.crowd_intruders);
+  planner_.setHorizon(crowd ? crowd_horizon_s_ : params_.planner.horizon_s);
+  planner_.predict(tracker_.estimates());
   // The ownship predicted through the air mass: its ground position, its velocity through the air (the ground
   // velocity less the wind), the paths carried over the ground by the wind.
   wind_mps_ = windOf(input);
-  planner.setWind(wind_mps_);
+  planner_.setWind(wind_mps_);
   const Vec3 own_air = wind_mps_.isZero(0.0) ? input.own.velocity_mps : Vec3(input.own.velocity_mps - wind_mps_);
   const robust::OwnshipKinematics start = robust::kinematicsOf(input.own.position_m, own_air, input.bank_rad);
 
@@ -261,8 +250,8 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
   // predicted path is clear.
   auto wayBackClear = [&](double needed) {
     telemetry_.return_margin_m =
-        direct ? planner.holdMargin(start, {way_back.heading_rad, way_back.elevation_rad, own_air.norm()})
-               : planner.trackMargin(start, plan_, plan_t, params_.track_lookahead_s);
+        direct ? planner_.holdMargin(start, {way_back.heading_rad, way_back.elevation_rad, own_air.norm()})
+               : planner_.trackMargin(start, plan_, plan_t, params_.track_lookahead_s);
     if (telemetry_.return_margin_m < needed) return false;
     if (phase_ != core::Phase::kNominal) {
       const core::PlanSample here = plan_.at(plan_t);
@@ -302,7 +291,7 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
       if (lock.vertical == 0) lock.vertical = sides.vertical;
     }
   }
-  const robust::PlanResult r = planner.solve(start, {way_back.heading_rad, way_back.elevation_rad, own_air.norm()},
+  const robust::PlanResult r = planner_.solve(start, {way_back.heading_rad, way_back.elevation_rad, own_air.norm()},
                                               lock, was_avoiding ? &telemetry_.plan : nullptr);
   // The way back is taken only once its first command is itself clear (nothing to change from it) and its whole
   // path is clear by the hysteresis margin, at this decision and at the one before, and its margin, at the rate it

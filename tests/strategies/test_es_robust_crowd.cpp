@@ -1,11 +1,16 @@
 // es-robust's look-ahead in a crowd (EsRobustParams::crowd_intruders, docs/swarm.md section 6.2.3): the time to
 // reverse course plus a decision, used only from crowd_intruders intruders shown. What it does to the symmetric
 // swaps: RightOfWayFlight.SixteenAircraftSwappingWithTheRulesOfTheAirAllArrive.
+#include <deconflict/robust/planner.hpp>
+#include <deconflict/robust/tracker.hpp>
 #include <deconflict/strategies/es_robust.hpp>
+#include <deconflict/types.hpp>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -57,7 +62,7 @@ TEST(EsRobustCrowd, TheCrowdsLookAheadIsTheTimeToReverseCourseFromCrowdIntruders
     EsRobustStrategy s(ctx);
     const core::StrategyInput in = inputWith(intruders, c.shown);
     (void)s.decide(in);
-    EXPECT_DOUBLE_EQ(s.planner().params().horizon_s, c.horizon_s) << c.speed_mps << " " << c.shown << " " << c.crowd_intruders;
+    EXPECT_DOUBLE_EQ(s.planner().horizon(), c.horizon_s) << c.speed_mps << " " << c.shown << " " << c.crowd_intruders;
   }
   EXPECT_GT(at100, 19.0);
   // A given crowd look-ahead is taken, never beyond horizon_s.
@@ -65,11 +70,11 @@ TEST(EsRobustCrowd, TheCrowdsLookAheadIsTheTimeToReverseCourseFromCrowdIntruders
   ctx.strategy_params["es-robust"]["crowd_horizon_s"] = 30.0;
   EsRobustStrategy given(ctx);
   (void)given.decide(inputWith(intruders, 6));
-  EXPECT_DOUBLE_EQ(given.planner().params().horizon_s, 30.0);
+  EXPECT_DOUBLE_EQ(given.planner().horizon(), 30.0);
   ctx.strategy_params["es-robust"]["crowd_horizon_s"] = 90.0;
   EsRobustStrategy capped(ctx);
   (void)capped.decide(inputWith(intruders, 6));
-  EXPECT_DOUBLE_EQ(capped.planner().params().horizon_s, 60.0);
+  EXPECT_DOUBLE_EQ(capped.planner().horizon(), 60.0);
 }
 
 // The defaults are not listed (every es-robust summary keeps its bytes); set, they are; a bad value is named.
@@ -95,6 +100,104 @@ TEST(EsRobustCrowd, TheCrowdParametersAreListedWhenSetAndABadOneIsNamed) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("crowd_horizon_s"), std::string::npos) << e.what();
   }
+}
+
+// The crowd's look-ahead is the one planner's (Planner::setHorizon), no second planner: over seeded crowds (4 to 8
+// intruders tracked from exact reports, a random ownship) a planner of horizon_s 60 s shortened to h searches bit for
+// bit as one constructed with horizon_s h, after a decision over its whole horizon and back to it after, in a sphere
+// and a cylinder.
+TEST(EsRobustCrowd, AShortenedPlannerSearchesAsOneBuiltWithThatHorizon) {
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const model::FixedWingLimits lim;
+  const core::WellClearVolume cylinder = core::WellClearVolume::cylinder(1200.0, 140.0);
+  int checked = 0, avoiding = 0;
+  for (int trial = 0; trial < 240; ++trial) {
+    const double h = trial % 3 == 0 ? 19.0 : (trial % 3 == 1 ? 33.5 : 5.0);
+    robust::PlannerParams short_params;
+    short_params.horizon_s = h;
+    const std::size_t n = 4 + static_cast<std::size_t>(trial % 5);
+    robust::Planner whole(robust::PlannerParams{}, robust::TubeParams{}, lim, 1.0, 500.0, n, 20.0);
+    robust::Planner built(short_params, robust::TubeParams{}, lim, 1.0, 500.0, n, 20.0);
+    if (trial % 2 == 1) {
+      whole.setVolume(cylinder, 1.2);
+      built.setVolume(cylinder, 1.2);
+    }
+    robust::Tracker tracker(robust::TrackerParams{}, n);
+    std::vector<core::IntruderState> b(n);
+    std::vector<Vec3> p0(n), v0(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      p0[i] = Vec3(2500.0 * u(rng), 2500.0 * u(rng), 1000.0 + 150.0 * u(rng));
+      const double heading = kPi * u(rng);
+      v0[i] = Vec3(50.0 * std::cos(heading), 50.0 * std::sin(heading), 2.0 * u(rng));
+    }
+    for (int k = 0; k < 3; ++k) {
+      for (std::size_t i = 0; i < n; ++i) {
+        b[i].id = static_cast<int>(i);
+        b[i].position_m = p0[i] + v0[i] * static_cast<double>(k);
+        b[i].velocity_mps = v0[i];
+      }
+      tracker.update(k, std::span<const core::IntruderState>(b.data(), n));
+    }
+    const double heading = kPi * u(rng);
+    const Vec3 own_v(50.0 * std::cos(heading), 50.0 * std::sin(heading), 0.0);
+    const robust::OwnshipKinematics start = robust::kinematicsOf(Vec3(200.0 * u(rng), 200.0 * u(rng), 1000.0), own_v, 0.0);
+    const robust::HoldCommand reference{heading, 0.0, 50.0};
+    // A decision over the whole horizon first (its caches then hold a longer path's).
+    whole.predict(tracker.estimates());
+    const robust::PlanResult full = whole.solve(start, reference, {});
+    whole.setHorizon(h);
+    ASSERT_DOUBLE_EQ(whole.horizon(), h);
+    ASSERT_EQ(whole.nodes(), built.nodes());
+    whole.predict(tracker.estimates());
+    built.predict(tracker.estimates());
+    ASSERT_EQ(whole.predictions().size(), built.predictions().size());
+    const double m_whole = whole.holdMargin(start, reference), m_built = built.holdMargin(start, reference);
+    EXPECT_TRUE(m_whole == m_built || (std::isnan(m_whole) && std::isnan(m_built))) << trial << " " << m_whole << " " << m_built;
+    const robust::PlanResult a = whole.solve(start, reference, {}), c = built.solve(start, reference, {});
+    EXPECT_EQ(a.command.heading_rad, c.command.heading_rad) << trial;
+    EXPECT_EQ(a.command.elevation_rad, c.command.elevation_rad) << trial;
+    EXPECT_EQ(a.command.speed_mps, c.command.speed_mps) << trial;
+    EXPECT_EQ(a.margin_m, c.margin_m) << trial;
+    EXPECT_EQ(a.mode, c.mode) << trial;
+    EXPECT_EQ(a.status, c.status) << trial;
+    EXPECT_EQ(a.evaluations, c.evaluations) << trial;
+    EXPECT_EQ(a.boundary_slope, c.boundary_slope) << trial;
+    // And back: the whole horizon searches as before the shortening.
+    whole.setHorizon(whole.params().horizon_s);
+    whole.predict(tracker.estimates());
+    const robust::PlanResult again = whole.solve(start, reference, {});
+    EXPECT_EQ(again.command.heading_rad, full.command.heading_rad) << trial;
+    EXPECT_EQ(again.margin_m, full.margin_m) << trial;
+    EXPECT_EQ(again.evaluations, full.evaluations) << trial;
+    ++checked;
+    avoiding += a.at_reference ? 0 : 1;
+  }
+  EXPECT_EQ(checked, 240);
+  EXPECT_GT(avoiding, 40);  // the searches, not only the reference, were compared
+}
+
+// setHorizon takes any finite positive look-ahead, capped at horizon_s; anything else throws with the value.
+TEST(EsRobustCrowd, ThePlannersHorizonIsCappedAndABadOneThrows) {
+  robust::Planner planner(robust::PlannerParams{}, robust::TubeParams{}, model::FixedWingLimits{}, 1.0, 500.0, 4, 20.0);
+  EXPECT_EQ(planner.nodes(), 61u);
+  planner.setHorizon(19.0);
+  EXPECT_DOUBLE_EQ(planner.horizon(), 19.0);
+  EXPECT_EQ(planner.nodes(), 20u);
+  planner.setHorizon(0.5);
+  EXPECT_EQ(planner.nodes(), 2u);
+  planner.setHorizon(600.0);
+  EXPECT_DOUBLE_EQ(planner.horizon(), 60.0);
+  EXPECT_EQ(planner.nodes(), 61u);
+  for (double bad : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    try {
+      planner.setHorizon(bad);
+      ADD_FAILURE() << "horizon " << bad << " was taken";
+    } catch (const PreconditionError& e) {
+      EXPECT_NE(std::string(e.what()).find("horizon_s = "), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_DOUBLE_EQ(planner.horizon(), 60.0);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 /// to kBoundaryToleranceM, on the clear side, whenever a change was needed.
 ///
 /// Allocation: buffers are sized at construction (max intruders x models, horizon nodes); decide allocates nothing.
+/// The look-ahead can be shortened per decision (setHorizon) within those buffers.
 
 #include <deconflict/core/avoidance.hpp>
 #include <deconflict/core/roots.hpp>
@@ -105,6 +106,15 @@ class Planner {
   PlanResult solve(const OwnshipKinematics& start, const HoldCommand& reference, core::SideLock lock,
                    const PlanResult* previous = nullptr) const noexcept;
 
+  /// The look-ahead of predict, margin, holdMargin, trackMargin and solve from the next predict() on: the nodes within
+  /// min(horizon_s, params().horizon_s), the node buffers the constructor sized being reused (nothing allocated;
+  /// params().horizon_s gives the whole horizon back). A search over it is the one a planner constructed with that
+  /// horizon_s makes, bit for bit. Call predict() after it: until then the predictions are those of the look-ahead
+  /// they were made over. Throws PreconditionError unless horizon_s is finite and > 0.
+  void setHorizon(double horizon_s);
+  /// The look-ahead in use (setHorizon; params().horizon_s at construction).
+  double horizon() const noexcept { return horizon_s_; }
+
   const SampledPath& scratch() const noexcept { return scratch_; }
   std::size_t nodes() const noexcept { return nodes_; }
   const OwnshipPredictor& predictor() const noexcept { return predictor_; }
@@ -149,7 +159,9 @@ class Planner {
   double t_sam_s_ = 1.0;
   double ds_ = 1.0;
   double alert_m_ = 0.0;
-  std::size_t nodes_ = 0;
+  double horizon_s_ = 0.0;     // the look-ahead in use (setHorizon), <= params_.horizon_s
+  std::size_t nodes_ = 0;      // the nodes within it
+  std::size_t max_nodes_ = 0;  // within params_.horizon_s: the buffers' size
   NodeTables tables_;
   std::vector<IntruderPrediction> predictions_;
   // Per intruder: its estimate with the fit's misfit taken into the tube (predict()); the predictions point here.

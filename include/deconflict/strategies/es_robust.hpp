@@ -81,8 +81,8 @@ class EsRobustStrategy final : public Strategy {
 
   const EsRobustParams& params() const noexcept { return params_; }
   const robust::Tracker& tracker() const noexcept { return tracker_; }
-  /// The planner of the last decision (the crowd's look-ahead's when it showed a crowd).
-  const robust::Planner& planner() const noexcept { return last_crowd_ ? crowd_planner_ : planner_; }
+  /// The planner; its horizon() is the look-ahead of the last decision (the crowd's when it showed a crowd).
+  const robust::Planner& planner() const noexcept { return planner_; }
   const EsRobustTelemetry& telemetry() const noexcept { return telemetry_; }
 
  private:
@@ -107,9 +107,7 @@ class EsRobustStrategy final : public Strategy {
   std::vector<core::IntruderState> numbered_;  // the reports with an id for each intruder that has none
   robust::Tracker tracker_;
   robust::Planner planner_;
-  robust::Planner crowd_planner_;  // the same planner over the crowd's look-ahead (EsRobustParams::crowd_intruders)
-  bool has_crowd_planner_ = false;  // built when max_intruders can reach crowd_intruders
-  bool last_crowd_ = false;         // the last decision used crowd_planner_
+  double crowd_horizon_s_ = 0.0;  // the planner's look-ahead at a decision showing a crowd (EsRobustParams::crowd_intruders)
   core::Phase phase_ = core::Phase::kNominal;
   core::SideLock lock_;
   // The way back's margin at the last avoiding decision (NaN: not predicted there).
