@@ -94,6 +94,27 @@ TEST(RightOfWayFlight, SixteenAircraftSwappingWithTheRulesOfTheAirAllArrive) {
   }
 }
 
+// The smaller symmetric swaps, 2, 4 and 8 aircraft on the circle and on the sphere (docs/swarm.md 6.2.3: below the
+// crowd's 4 intruders at N = 2 and 4, with it at 8), es-robust with the rules of the air: no loss of separation,
+// every aircraft arrives, the last within 1.3 x its straight-line time (measured 0.975 to 1.000 on 6.2.3's code).
+TEST(RightOfWayFlight, SmallSwapsWithTheRulesOfTheAirKeepApartAndArriveInTime) {
+  for (const std::string workload : {"circle", "sphere"}) {
+    for (const int n : {2, 4, 8}) {
+      WorkloadParams p;
+      p.agents = n;
+      sim::Scenario s = makeWorkload(workload, p);
+      s.strategy_params["es-robust"]["right_of_way"] = std::string("rules-of-the-air");
+      TrafficFlightOptions o;
+      o.strategy = "es-robust";
+      const TrafficSummary t = flyScenarioTraffic(s, o, sweepPolicy(s));
+      EXPECT_EQ(t.los_pairs, 0u) << workload << " " << n;
+      EXPECT_GT(t.min_separation_m, s.guidance.avoidance.r_safe_m) << workload << " " << n;
+      EXPECT_EQ(t.arrived, static_cast<std::size_t>(n)) << workload << " " << n;
+      EXPECT_LE(t.max_arrival_ratio, 1.3) << workload << " " << n;
+    }
+  }
+}
+
 // The rule is a parameter of es and es-robust alone, named in their parameters only when set; any other word is
 // refused naming the key, and a strategy without the rule refuses the key.
 TEST(RightOfWayFlight, TheRuleIsADocumentedParameterAndABadOneIsNamed) {
