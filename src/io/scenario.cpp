@@ -231,7 +231,10 @@ void readOwnshipFields(const Reader& r, const Map& m, const model::FixedWingLimi
   const double speed = own.velocity_mps.norm();
   r.check(speed > 0.0, vel, "speed must be > 0, got 0");
   const std::string limits_where = limits_value ? "limits" : "the default limits";
-  r.check(speed >= lim.speed_min_mps && speed <= lim.speed_max_mps, vel,
+  // A file states a velocity to its writer's decimals (io writes 6, the swarm's scenario.yaml among them), so a
+  // speed within kWrittenSpeedTolerance_mps of a limit is that limit written out, not a speed outside the envelope.
+  constexpr double kWrittenSpeedTolerance_mps = 1e-6;
+  r.check(speed >= lim.speed_min_mps - kWrittenSpeedTolerance_mps && speed <= lim.speed_max_mps + kWrittenSpeedTolerance_mps, vel,
           "speed " + num(speed) + " m/s is outside [speed_min_mps, speed_max_mps] = [" + num(lim.speed_min_mps) +
               ", " + num(lim.speed_max_mps) + "] of " + limits_where);
   const double elevation = elevationOf(own.velocity_mps);

@@ -267,6 +267,18 @@ TEST(LoadScenario, AircraftListErrorsNameFileLineAndKey) {
               "");
 }
 
+// A speed at a limit, written with 6 decimals (as the swarm's scenario.yaml does: `swarm circle --speed-mps 40`),
+// reads back a few 1e-7 m/s off the limit; it is the limit, and loads. A millimetre per second off is outside.
+TEST(LoadScenario, ASpeedAtALimitWrittenToSixDecimalsLoads) {
+  const std::string at_floor = replaced(kAircraft, "    velocity_mps: [-50, 0, 0]\n", "    velocity_mps: [-28.284271, -28.284271, 0.000000]\n");
+  const LoadedScenario l = loadScenarioText(at_floor, "floor.yaml");
+  EXPECT_LT(l.scenario.aircraft[1].own.velocity_mps.norm(), 40.0);
+  expectError(replaced(kAircraft, "    velocity_mps: [-50, 0, 0]\n", "    velocity_mps: [-39.999, 0, 0]\n"), 24,
+              "aircraft[1].velocity_mps", "speed 39.999 m/s is outside [speed_min_mps, speed_max_mps] = [40, 110]");
+  expectError(replaced(kAircraft, "    velocity_mps: [-50, 0, 0]\n", "    velocity_mps: [-110.001, 0, 0]\n"), 24,
+              "aircraft[1].velocity_mps", "speed 110.001 m/s is outside");
+}
+
 // ---- well_clear: and alerting: ----
 
 TEST(LoadScenario, WellClearBlockChoosesTheVolumeWithDo365sDefaults) {
