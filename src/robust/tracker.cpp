@@ -7,9 +7,11 @@
 #include <Eigen/Cholesky>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <variant>
 
 namespace deconflict::robust {
 
@@ -388,6 +390,7 @@ void Tracker::update(double t_s, std::span<const core::IntruderState> reports) {
     ++kept;
   }
   live_ = kept;
+  Imm work;  // the filter of the track at hand, unpacked
   for (const core::IntruderState& r : reports) {
     std::size_t k = 0;
     while (k < live_ && tracks_[k].id != r.id) ++k;
@@ -439,24 +442,26 @@ void Tracker::update(double t_s, std::span<const core::IntruderState> reports) {
       bool ok = tr.filtering && noisy;
       for (std::size_t a = j + 1; ok && a-- > 0;) ok = tr.ring[slot(a)].sigma_p > 0.0 || tr.ring[slot(a)].sigma_v > 0.0;
       if (ok) {
-        tr.imm = tr.after[slot(j + 1)];
+        unpack(tr.after[slot(j + 1)], work);
         for (std::size_t a = j + 1; a-- > 0;) {
-          filterStep(tr.imm, tr.ring[slot(a)]);
-          tr.after[slot(a)] = tr.imm;
+          filterStep(work, tr.ring[slot(a)]);
+          pack(work, tr.after[slot(a)]);
         }
       }
       continue;
     }
+    const std::size_t before = tr.head;
     tr.head = (tr.head + 1) % cap;
     tr.ring[tr.head] = report;
     tr.count = std::min(tr.count + 1, cap);
     if (noisy) {
       if (tr.filtering && tr.count > 1) {
-        filterStep(tr.imm, report);
+        unpack(tr.after[before], work);
+        filterStep(work, report);
+        pack(work, tr.after[tr.head]);
       } else {
-        filterStart(tr.imm, report);
+        tr.after[tr.head] = report;  // filterStart(report), kept as the report (pack)
       }
-      tr.after[tr.head] = tr.imm;
     }
     tr.filtering = noisy;
   }
@@ -819,6 +824,61 @@ void Tracker::filterStep(Imm& f, const Report& r) const noexcept {
   f.t_s = r.t_s;
 }
 
+void Tracker::pack(const Imm& f, PackedImm& out) const noexcept {
+  constexpr std::size_t kCt = 1;
+  std::array<double, kPackedImm>& d = out.emplace<0>();
+  std::size_t n = 0;
+  d[n++] = f.t_s;
+  d[n++] = f.start_s;
+  for (double mu : f.mu) d[n++] = mu;
+  const auto upper = [&](const auto& P) {
+    for (Eigen::Index i = 0; i < P.rows(); ++i)
+      for (Eigen::Index j = i; j < P.cols(); ++j) {
+        assert(P(i, j) == P(j, i) || std::isnan(P(i, j)));  // the filter's covariances are exactly symmetric
+        d[n++] = P(i, j);
+      }
+  };
+  for (std::size_t m = 0; m < kMotionModels; ++m) {
+    for (std::size_t k = m == kCt ? 2 : 0; k < 3; ++k) {
+      for (Eigen::Index i = 0; i < 4; ++i) d[n++] = f.x[m][k](i);
+      upper(f.P[m][k]);
+    }
+  }
+  for (Eigen::Index i = 0; i < 7; ++i) d[n++] = f.turn_x(i);
+  upper(f.turn_P);
+  assert(n == kPackedImm);
+}
+
+void Tracker::unpack(const PackedImm& in, Imm& f) const noexcept {
+  constexpr std::size_t kCt = 1;
+  if (const Report* start = std::get_if<Report>(&in)) {
+    filterStart(f, *start);
+    return;
+  }
+  const std::array<double, kPackedImm>& d = std::get<0>(in);
+  std::size_t n = 0;
+  f.t_s = d[n++];
+  f.start_s = d[n++];
+  for (double& mu : f.mu) mu = d[n++];
+  const auto upper = [&](auto& P) {
+    for (Eigen::Index i = 0; i < P.rows(); ++i)
+      for (Eigen::Index j = i; j < P.cols(); ++j) P(i, j) = P(j, i) = d[n++];
+  };
+  for (std::size_t m = 0; m < kMotionModels; ++m) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      if (m == kCt && k < 2) {  // not kept: never read (see PackedImm)
+        f.x[m][k].setZero();
+        f.P[m][k].setZero();
+        continue;
+      }
+      for (Eigen::Index i = 0; i < 4; ++i) f.x[m][k](i) = d[n++];
+      upper(f.P[m][k]);
+    }
+  }
+  for (Eigen::Index i = 0; i < 7; ++i) f.turn_x(i) = d[n++];
+  upper(f.turn_P);
+}
+
 double Tracker::manoeuvreCap(bool vertical, double tracked_s) const noexcept {
   return manoeuvre_var_[vertical ? 1 : 0] * -std::expm1(-2.0 * tracked_s / params_.acceleration_persistence_s);
 }
@@ -839,10 +899,12 @@ void Tracker::capManoeuvre(Imm& f, double tracked_s) const noexcept {
 }
 
 void Tracker::filterEstimate(const Track& track, double t_s, MotionEstimate& e) const noexcept {
-  const double age = t_s - track.imm.t_s;
+  Imm imm;
+  unpack(track.after[track.head], imm);
+  const double age = t_s - imm.t_s;
   e = MotionEstimate{};
   e.id = track.id;
-  e.t_s = track.imm.t_s;
+  e.t_s = imm.t_s;
   e.age_s = age;
   e.reports = static_cast<int>(track.count);
   e.filtered = true;
@@ -853,9 +915,9 @@ void Tracker::filterEstimate(const Track& track, double t_s, MotionEstimate& e) 
   // The manoeuvre the estimate holds (tracker.hpp, "Young tracks"): CA's acceleration and CT's turn rate no more
   // uncertain than a manoeuvre begun since first sight can have made them, capped at the newest report (so that the
   // prediction over the age does not carry the prior's acceleration into the velocity) and again at the update.
-  e.tracked_s = t_s - track.imm.start_s;
-  Imm capped = track.imm;
-  capManoeuvre(capped, track.imm.t_s - track.imm.start_s);
+  e.tracked_s = t_s - imm.start_s;
+  Imm& capped = imm;
+  capManoeuvre(capped, imm.t_s - imm.start_s);
   Imm f;
   filterPredict(capped, age, {0.0, 0.0, 0.0}, f);
   e.weight = f.mu;

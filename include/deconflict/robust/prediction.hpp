@@ -141,14 +141,17 @@ struct NodeTables {
 /// block b holds intervals [b B, (b + 1) B] (B = `block`, the last block shorter). Per block, the largest
 /// |d^2 P / dx^2| of the Hermite curve on its intervals (x the fraction of an interval: ds^2 times the acceleration
 /// of the curve), and for an intruder's prediction an upper bound of its tube radius there. Fixed capacity (B grows
-/// with the nodes so that kMaxBlocks always suffice): building allocates nothing.
+/// with the nodes so that kMaxBlocks always suffice): building allocates nothing. 16 blocks of 8 cover 128 intervals,
+/// the default 60 s look-ahead's 60 with room; a longer one has longer blocks (pruning less, the same clearance).
+/// Every prediction slot of a planner holds one (docs/swarm.md section 6.5: 64 blocks cost 0.2 MB per es-robust
+/// aircraft at 16 neighbours).
 struct PathBounds {
-  static constexpr std::size_t kMaxBlocks = 64;
+  static constexpr std::size_t kMaxBlocks = 16;
   std::size_t block = 0;   ///< node intervals per block; 0: no bounds (clearance prunes nothing)
   std::size_t blocks = 0;  ///< blocks covering the path's nodes
   std::array<double, kMaxBlocks> bend{};  ///< per block: sup over x of |P''(x)| on its intervals
   std::array<double, kMaxBlocks> tube{};  ///< per block: >= every tube radius there (predictions only)
-  /// B for a path of `nodes` nodes: 8 intervals, more once 64 blocks of 8 do not cover them.
+  /// B for a path of `nodes` nodes: 8 intervals, more once kMaxBlocks blocks of 8 do not cover them.
   static std::size_t blockSize(std::size_t nodes) noexcept;
   /// `block`, `blocks` and `bend` of path `p` (tube left as it is).
   void build(const SampledPath& p) noexcept;

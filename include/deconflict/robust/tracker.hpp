@@ -70,6 +70,7 @@
 #include <cstddef>
 #include <limits>
 #include <span>
+#include <variant>
 #include <vector>
 
 namespace deconflict::robust {
@@ -200,16 +201,29 @@ class Tracker {
     Eigen::Matrix<double, 7, 1> turn_x = Eigen::Matrix<double, 7, 1>::Zero();
     Eigen::Matrix<double, 7, 7> turn_P = Eigen::Matrix<double, 7, 7>::Zero();
   };
+  // An Imm as a track keeps it (docs/swarm.md section 6.5): the filter's state after a report, in 138 doubles
+  // instead of an Imm's 241, every value the filter reads kept bit for bit. Kept: t_s, start_s, mu; CV's and CA's
+  // [p, v, a, b] per axis and CT's vertical one with the upper triangles of their covariances (every covariance the
+  // filter keeps is exactly symmetric: filterStep stores 0.5 (P + P^T), filterStart sets both halves); CT's turn_x
+  // and its covariance's upper triangle. Not kept: x[CT][0..1] and P[CT][0..1], which the filter never reads from a
+  // kept state (filterPredict and filterEstimate rebuild them from turn_x by fromTurn), unpacked as zeros. A state
+  // filterStart made (whose turn covariance J B J^T need not be exactly symmetric) is kept as the report it was
+  // started on, and unpacked by starting on it again.
+  static constexpr std::size_t kPackedImm = 5 + 3 * 3 * 14 - 2 * 14 + 7 + 28;
+  using PackedImm = std::variant<std::array<double, kPackedImm>, Report>;
   struct Track {
     int id = -1;
     double last_s = 0.0;
     std::size_t count = 0;  // reports held (<= window)
     std::size_t head = 0;   // index of the newest in the ring
-    bool filtering = false;  // the filter holds the newest report (it was noisy)
+    bool filtering = false;  // the filter holds the newest report (it was noisy): its state is after[head]
     std::vector<Report> ring;
-    std::vector<Imm> after;  // the filter's state after each ring report (the state an older report restarts from)
-    Imm imm;
+    // The filter's state after each ring report (the state an older report restarts from), packed. While filtering,
+    // after[head] is the filter's current state.
+    std::vector<PackedImm> after;
   };
+  void pack(const Imm& f, PackedImm& out) const noexcept;
+  void unpack(const PackedImm& in, Imm& f) const noexcept;
   void fit(const Track& track, MotionEstimate& out) const noexcept;
   static void carry(MotionEstimate& e, double age_s) noexcept;
   // The filter: started on a report, or moved to it and updated by it.
@@ -224,7 +238,7 @@ class Tracker {
   // CA's acceleration and CT's turn rate (its cross-track acceleration over |v_h|^2) capped at manoeuvreCap, their
   // rows and columns scaled.
   void capManoeuvre(Imm& f, double tracked_s) const noexcept;
-  // The estimate at t_s from the filter's state.
+  // The estimate at t_s from the filter's state (after[head]).
   void filterEstimate(const Track& track, double t_s, MotionEstimate& out) const noexcept;
 
   TrackerParams params_;

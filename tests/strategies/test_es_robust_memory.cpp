@@ -1,0 +1,76 @@
+// What an es-robust aircraft takes (docs/swarm.md section 6.5): the heap its instance asks for when it is built, by
+// component, at the track capacity a swarm gives it (tracksForNeighbours(K, 1 s, 5 s) for K neighbours shown). The
+// figures are the bytes operator new is asked for (tests/support/allocation_counter.hpp), not the allocator's
+// rounding; printed, and bounded so that a buffer that grows shows here.
+#include "test_support.hpp"
+
+#include <deconflict/robust/planner.hpp>
+#include <deconflict/robust/tracker.hpp>
+#include <deconflict/strategies/es_robust.hpp>
+
+#include <gtest/gtest.h>
+
+#include "../support/allocation_counter.hpp"
+
+#include <cstdio>
+#include <memory>
+
+namespace deconflict::strategies {
+namespace {
+
+struct Heap {
+  long bytes = 0;
+  long allocations = 0;
+};
+
+template <class Build>
+Heap heapOf(Build&& build) {
+  g_allocated_bytes = 0;
+  g_allocations = 0;
+  g_counting = true;
+  auto built = build();
+  g_counting = false;
+  (void)built;
+  return {g_allocated_bytes.load(), g_allocations.load()};
+}
+
+struct Parts {
+  Heap tracker, planner, instance;
+};
+
+Parts partsFor(std::size_t neighbours) {
+  const std::size_t tracks = tracksForNeighbours(neighbours, 1.0, robust::TrackerParams{}.drop_after_s);
+  StrategyContext c = testing::context(Vec3::Zero(), Vec3(50.0, 0.0, 0.0), tracks);
+  const EsRobustParams p = EsRobustParams::fromContext(c);
+  Parts parts;
+  parts.tracker = heapOf([&] { return std::make_unique<robust::Tracker>(p.tracker, tracks); });
+  parts.planner = heapOf([&] {
+    return std::make_unique<robust::Planner>(p.planner, p.tube, c.limits, c.guidance.t_sam_s,
+                                             c.guidance.avoidance.alertThreshold(), tracks,
+                                             p.tracker.acceleration_persistence_s);
+  });
+  parts.instance = heapOf([&] { return makeStrategy("es-robust", c); });
+  std::printf("es-robust, %zu neighbours (%zu track slots): tracker %ld B in %ld allocations (%.0f B per slot), "
+              "planner %ld B in %ld (%.0f B per prediction slot), instance %ld B in %ld, the rest %ld B\n",
+              neighbours, tracks, parts.tracker.bytes, parts.tracker.allocations,
+              static_cast<double>(parts.tracker.bytes) / static_cast<double>(tracks), parts.planner.bytes,
+              parts.planner.allocations, static_cast<double>(parts.planner.bytes) / static_cast<double>(3 * tracks),
+              parts.instance.bytes, parts.instance.allocations,
+              parts.instance.bytes - parts.tracker.bytes - parts.planner.bytes);
+  return parts;
+}
+
+// Nothing of an instance grows with the swarm: it is its tracks and their predictions, linear in the neighbours.
+TEST(EsRobustMemory, AnAircraftIsItsTracksAndTheirPredictions) {
+  const Parts k8 = partsFor(8), k16 = partsFor(16);
+  EXPECT_GT(k16.tracker.bytes, k8.tracker.bytes);
+  // Linear in the track slots: twice the slots, twice the bytes but for what does not depend on them (< 32 kB).
+  EXPECT_LT(std::abs(k16.instance.bytes - 2 * k8.instance.bytes), 32 * 1024);
+  EXPECT_LT(k16.instance.bytes - k16.tracker.bytes - k16.planner.bytes, 64 * 1024);
+  // The figures of docs/swarm.md section 6.5 at the default 16 neighbours (96 track slots).
+  EXPECT_LE(k16.tracker.bytes, 10'000'000);
+  EXPECT_LE(k16.instance.bytes, 10'000'000);
+}
+
+}  // namespace
+}  // namespace deconflict::strategies
