@@ -68,8 +68,8 @@ TEST(EsRobustMemory, AnAircraftIsItsTracksAndTheirPredictions) {
   EXPECT_LT(std::abs(k16.instance.bytes - 2 * k8.instance.bytes), 32 * 1024);
   EXPECT_LT(k16.instance.bytes - k16.tracker.bytes - k16.planner.bytes, 64 * 1024);
   // The figures of docs/swarm.md section 6.5 at the default 16 neighbours (96 track slots).
-  EXPECT_LE(k16.tracker.bytes, 10'000'000);
-  EXPECT_LE(k16.instance.bytes, 10'000'000);
+  EXPECT_LE(k16.tracker.bytes, 710'000);  // 688,400 B (main at 7b2bec1: 1,270,544)
+  EXPECT_LE(k16.instance.bytes, 2'100'000);  // 2,039,502 B (main: 2,843,598)
 }
 
 }  // namespace
