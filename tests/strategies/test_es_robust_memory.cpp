@@ -13,6 +13,7 @@
 #include "../support/allocation_counter.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 namespace deconflict::strategies {
