@@ -656,6 +656,60 @@ void arc(Vec3& p, Vec3& u, double a, double v_h, double v_z, double h) noexcept 
   u = Vec3(c * ux - s * uy, s * ux + c * uy, 0.0);
 }
 
+// The lagged sample once the elevation and speed have reached their commands (laggedHold's stepped phase, 98 % of
+// its samples): the same rules as laggedSample's, with what does not move taken out of the sample. The horizontal
+// speed V_h is fixed, so the bank command atan(q r) (r the remaining turn, q = V_h / (g t_sam)) and each half-sample's
+// turn h g tan(bank) / V_h take one multiplication each by constants of the hold, where laggedSample divides by t_sam,
+// g and V_h: the chain from one sample's remaining turn to the next one's (the sample's cost: its multiplications
+// and libm calls wait on each other) is an atan, a tan and four operations. The same path to round-off (another
+// rounding of q r and of the turn: OwnshipPredictor.LaggedSteadySamplesMatchTheGeneralSample, 1e-9 m and 1e-12 rad).
+struct SteadyLag {
+  double q;         // V_h / (g t_sam): the bank command's tan per radian of remaining turn
+  double q_max;     // the turn-rate limit's q r
+  double bank_max;  // the bank limit at V_h
+  double k;         // h g / V_h: a half-sample's turn per tan of its bank
+  double l0, l1, l_end;  // the lag's exponentials at the half-samples' mid-points and at t_sam
+  double v_h, v_z, h;
+};
+
+// sin(a) / a and (1 - cos a) / a of an arc's angle: by their series to round-off up to kArcSeries (to a^10 and a^9:
+// the next terms are under 3e-21 and 5e-19 relative there; to a^4 and a^5 below kTinyAngle), else by sin and cos.
+void arcFactors(double a, double& S, double& C) noexcept {
+  const double a2 = a * a;
+  if (std::abs(a) < kTinyAngle) {
+    S = 1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0));
+    C = a * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0)));
+  } else if (std::abs(a) <= kArcSeries) {
+    S = 1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0 - a2 * (1.0 / 362880.0 - a2 * (1.0 / 39916800.0)))));
+    C = a * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0 - a2 * (1.0 / 3628800.0)))));
+  } else {
+    S = std::sin(a) / a;
+    C = (1.0 - std::cos(a)) / a;
+  }
+}
+
+// One steady sample from (p, u, bank): the remaining turn reduced by the turn flown; returns the velocity at the end.
+// Its two arcs (angles a0, a1) as one displacement: with (S_j, C_j) their factors and (c0, s0) the first one's
+// rotation, the second arc's S_1 u' + C_1 n' is (S_1 c0 - C_1 s0) u + (S_1 s0 + C_1 c0) n, and the heading turns by
+// the product of the two rotations.
+Vec3 steadyLagSample(const SteadyLag& s, Vec3& p, Vec3& u, double& bank, double& remaining_rad) noexcept {
+  const double bank_c = std::clamp(atanOf(std::clamp(remaining_rad * s.q, -s.q_max, s.q_max)), -s.bank_max, s.bank_max);
+  const double d = bank - bank_c;
+  const double a0 = s.k * tanOf(bank_c + d * s.l0), a1 = s.k * tanOf(bank_c + d * s.l1);
+  remaining_rad -= a0 + a1;
+  bank = bank_c + d * s.l_end;
+  double S0, C0, S1, C1;
+  arcFactors(a0, S0, C0);
+  arcFactors(a1, S1, C1);
+  const double c0 = 1.0 - a0 * C0, s0 = a0 * S0, c1 = 1.0 - a1 * C1, s1 = a1 * S1;
+  const double along = s.v_h * s.h * (S0 + S1 * c0 - C1 * s0), across = s.v_h * s.h * (C0 + S1 * s0 + C1 * c0);
+  const double c = c0 * c1 - s0 * s1, sn = s0 * c1 + c0 * s1;  // cos and sin of a0 + a1
+  const double ux = u.x(), uy = u.y();
+  p += Vec3(along * ux - across * uy, along * uy + across * ux, 2.0 * s.h * s.v_z);
+  u = Vec3(c * ux - sn * uy, sn * ux + c * uy, 0.0);
+  return {s.v_h * u.x(), s.v_h * u.y(), s.v_z};
+}
+
 }  // namespace
 
 OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double t_sam_s, std::size_t nodes,
@@ -981,14 +1035,48 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   const double v_h = speed_c * cos_theta_c;
   const double q = v_h / (kGravity * t);
   const double r_scale = std::max(1.0, q), b_scale = std::max(1.0, 1.0 / q);
+  // The steady samples (elevation and speed reached) by steadyLagSample, on a predictor built for the path's nodes
+  // (as the tail: a longer path is laggedSample's throughout, the reference the tests hold these to).
   const bool tail = samples < tail_.size() && v_h > 0.0;
+  std::optional<SteadyLag> lag;
   for (; i <= samples; ++i) {
-    if (tail && x.speed == speed_c && x.theta == theta_c && std::abs(remaining) * r_scale <= kLaggedTailRad &&
-        std::abs(x.bank) * b_scale <= kLaggedTailRad) {
+    const bool steady = x.speed == speed_c && x.theta == theta_c;
+    if (tail && steady && std::abs(remaining) * r_scale <= kLaggedTailRad && std::abs(x.bank) * b_scale <= kLaggedTailRad) {
       break;
     }
-    const Vec3 v_end = laggedSample(x, remaining, theta_c, cos_theta_c, speed_c);
-    emit(i, x.p, v_end);
+    if (!(tail && steady)) {
+      const Vec3 v_end = laggedSample(x, remaining, theta_c, cos_theta_c, speed_c);
+      emit(i, x.p, v_end);
+      continue;
+    }
+    if (!lag) {
+      // laggedSample's bank limit at V_h: its smallest horizontal speed is V_h once steady (x.cos_theta is
+      // cos_theta_c's bits: the cos of the same elevation).
+      const bool lagged = lim.t_phi_s > 0.0;
+      lag = SteadyLag{.q = q,
+                      .q_max = lim.turn_rate_max_rad_s * v_h / kGravity,
+                      .bank_max = std::min(lim.bank_max_rad, std::atan(lim.turn_rate_max_rad_s * v_h / kGravity)),
+                      .k = 0.5 * t * kGravity / v_h,
+                      .l0 = lagged ? lag_mid_[0] : 0.0,
+                      .l1 = lagged ? lag_mid_[1] : 0.0,
+                      .l_end = lagged ? lag_end_ : 0.0,
+                      .v_h = v_h,
+                      .v_z = x.speed * x.sin_theta,
+                      .h = 0.5 * t};
+    }
+    // Locals the loop's stores cannot alias.
+    Vec3 p = x.p, u = x.u;
+    double bank = x.bank, rem = remaining;
+    for (; i <= samples; ++i) {
+      if (std::abs(rem) * r_scale <= kLaggedTailRad && std::abs(bank) * b_scale <= kLaggedTailRad) break;
+      const Vec3 v_end = steadyLagSample(*lag, p, u, bank, rem);
+      emit(i, p, v_end);
+    }
+    x.p = p;
+    x.u = u;
+    x.bank = bank;
+    remaining = rem;
+    break;
   }
   if (i > samples) return;
   // 3. The tail from sample i - 1, in the frame of the target heading: u_T = u turned by r0, n_T = u_T turned left.

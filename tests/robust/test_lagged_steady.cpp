@@ -1,0 +1,109 @@
+// The lagged hold's steady samples (the elevation and speed at their commands, before the closed-form tail) against
+// the general lagged sample they stand for: the same path to round-off.
+#include <deconflict/model/fixed_wing.hpp>
+#include <deconflict/robust/prediction.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+namespace deconflict::robust {
+namespace {
+
+// The sample from which a hold flown by `reference.step` could be in the closed-form tail: its state before it is at
+// the elevation and speed commanded (within 1e-9 rad: the elevation lag is snapped there) with the heading error
+// and bank within twice kLaggedTailRad (the step flies the predictor's path to 1e-9 rad, so the predictor cannot
+// have begun its tail earlier). Samples before it are the predictor's stepped ones.
+std::size_t tailCannotBeginBefore(const OwnshipPredictor& reference, OwnshipKinematics s, const HoldCommand& c,
+                                  double t_sam_s, std::size_t samples) {
+  const model::FixedWingLimits& lim = reference.limits();
+  const double theta_c = std::clamp(c.elevation_rad, -lim.dive_max_rad, lim.climb_max_rad);
+  const double speed_c = std::clamp(c.speed_mps, lim.speed_min_mps, lim.speed_max_mps);
+  const double q = speed_c * std::cos(theta_c) / (kGravity * t_sam_s);
+  const double bound = 2.0 * OwnshipPredictor::kLaggedTailRad;
+  for (std::size_t i = 1; i <= samples; ++i) {
+    const bool steady = std::abs(s.speed_mps - speed_c) <= 1e-9 && std::abs(s.elevation_rad - theta_c) <= 1e-9;
+    if (steady && std::abs(wrapAngle(c.heading_rad - s.heading_rad)) * std::max(1.0, q) <= bound &&
+        std::abs(s.bank_rad) * std::max(1.0, 1.0 / q) <= bound) {
+      return i;
+    }
+    s = reference.step(s, c);
+  }
+  return samples + 1;
+}
+
+// Over 4,200 seeded holds (bank and elevation lags, three sample times and strides, speeds over the envelope, turns
+// large, small, at the rate limit's edge, near zero and none, elevation and speed changes), the nodes flown before
+// the tail can begin lie within 1e-9 m and 1e-11 m/s of the same hold flown by the general lagged sample
+// throughout (a predictor built for fewer nodes); the heading of the velocity within 1e-12 rad.
+TEST(OwnshipPredictor, LaggedSteadySamplesMatchTheGeneralSample) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst_p = 0.0, worst_v = 0.0, worst_heading = 0.0;
+  int holds = 0, compared = 0, differing = 0;
+  struct Case {
+    double t_phi, t_theta, t_sam;
+    std::size_t stride;
+  };
+  for (const Case& cs : {Case{0.5, 0.0, 1.0, 1}, Case{0.2, 0.0, 1.0, 1}, Case{1.5, 0.0, 1.0, 1}, Case{0.5, 0.4, 1.0, 1},
+                         Case{0.0, 0.4, 1.0, 1}, Case{0.5, 0.0, 0.5, 2}, Case{1.0, 0.3, 0.25, 4}}) {
+    model::FixedWingLimits limits;
+    limits.t_phi_s = cs.t_phi;
+    limits.t_theta_s = cs.t_theta;
+    const std::size_t nodes = 61, samples = (nodes - 1) * cs.stride;
+    const double ds = cs.t_sam * static_cast<double>(cs.stride);
+    const OwnshipPredictor fast(limits, cs.t_sam, nodes, cs.stride);
+    const OwnshipPredictor reference(limits, cs.t_sam, 1, cs.stride);  // laggedSample throughout, no tail
+    for (int trial = 0; trial < 600; ++trial) {
+      const Vec3 v0 = velocityFrom(limits.speed_min_mps + (limits.speed_max_mps - limits.speed_min_mps) * 0.5 * (u(rng) + 1.0),
+                                   kPi * u(rng), degToRad(5.0) * u(rng));
+      const double bank0 = trial % 5 == 0 ? 0.0 : degToRad(40.0) * u(rng);
+      double turn = 0.0;
+      switch (trial % 6) {
+        case 0: turn = kPi * u(rng); break;
+        case 1: turn = degToRad(2.0) * u(rng); break;
+        case 2: turn = 1e-6 * u(rng); break;
+        case 3: turn = 0.0; break;
+        case 4: turn = limits.turn_rate_max_rad_s * cs.t_sam * (1.0 + 1e-9 * u(rng)); break;  // at the limit's edge
+        default: turn = degToRad(30.0) * u(rng); break;
+      }
+      const bool level = trial % 3 != 0;
+      const HoldCommand c{headingOf(v0) + turn, level ? elevationOf(v0) : degToRad(20.0) * u(rng),
+                          trial % 4 == 0 ? v0.norm() + 15.0 * u(rng) : v0.norm()};
+      const OwnshipKinematics s = kinematicsOf(Vec3(1000.0 * u(rng), 1000.0 * u(rng), 50.0 * u(rng)), v0, bank0);
+      SampledPath got(nodes, ds), want(nodes, ds);
+      fast.hold(s, c, nodes, got);
+      reference.hold(s, c, nodes, want);
+      const std::size_t tail = tailCannotBeginBefore(reference, s, c, cs.t_sam, samples);
+      bool differs = false;
+      for (std::size_t k = 0; k * cs.stride < tail && k < nodes; ++k) {
+        const double dp = (got.position(k) - want.position(k)).norm(), dv = (got.velocity(k) - want.velocity(k)).norm();
+        const Vec3 a = got.velocity(k), b = want.velocity(k);
+        const double dh = std::abs(std::atan2(a.x() * b.y() - a.y() * b.x(), a.x() * b.x() + a.y() * b.y()));
+        worst_p = std::max(worst_p, dp);
+        worst_v = std::max(worst_v, dv);
+        worst_heading = std::max(worst_heading, dh);
+        differs = differs || dp > 0.0 || dv > 0.0;
+        ++compared;
+      }
+      ++holds;
+      if (differs) ++differing;
+    }
+  }
+  EXPECT_EQ(holds, 7 * 600);
+  // Most of a 60-node hold is before its tail, and the steady samples were taken (their round-off differs) in a
+  // good part of the holds.
+  EXPECT_GT(compared, 7 * 600 * 10);
+  EXPECT_GT(differing, 7 * 600 / 4);
+  EXPECT_LT(worst_p, 1e-9) << "worst position " << worst_p;
+  EXPECT_LT(worst_v, 1e-11) << "worst velocity " << worst_v;
+  EXPECT_LT(worst_heading, 1e-12) << "worst heading " << worst_heading;
+  std::printf("compared %d nodes of %d holds (%d differing): worst %.3g m, %.3g m/s, %.3g rad\n", compared, holds,
+              differing, worst_p, worst_v, worst_heading);
+}
+
+}  // namespace
+}  // namespace deconflict::robust
