@@ -688,14 +688,38 @@ void arcFactors(double a, double& S, double& C) noexcept {
   }
 }
 
+// tan and atan for the steady samples, by their series up to kSteadySeries (tan to x^13, atan to x^15: the next
+// terms are under 2e-17 and 6e-18 relative there), else libm's. Each series is evaluated by Estrin's scheme (its
+// pairs of terms at once, then pairs of pairs): the sample's chain from one remaining turn to the next waits on an
+// atan and a tan, and Horner's rule would make it wait on every term in turn.
+constexpr double kSteadySeries = 0.1;
+
+double steadyTan(double x) noexcept {
+  if (std::abs(x) > kSteadySeries) return std::tan(x);
+  // x (1 + z/3 + 2z^2/15 + 17z^3/315 + 62z^4/2835 + 1382z^5/155925 + 21844z^6/6081075), z = x^2
+  const double z = x * x, z2 = z * z, z4 = z2 * z2;
+  const double p01 = 1.0 + z * (1.0 / 3.0), p23 = 2.0 / 15.0 + z * (17.0 / 315.0),
+               p45 = 62.0 / 2835.0 + z * (1382.0 / 155925.0);
+  return x * ((p01 + z2 * p23) + z4 * (p45 + z2 * (21844.0 / 6081075.0)));
+}
+
+double steadyAtan(double x) noexcept {
+  if (std::abs(x) > kSteadySeries) return std::atan(x);
+  // x (1 - z/3 + z^2/5 - z^3/7 + z^4/9 - z^5/11 + z^6/13 - z^7/15), z = x^2
+  const double z = x * x, z2 = z * z, z4 = z2 * z2;
+  const double p01 = 1.0 - z * (1.0 / 3.0), p23 = 1.0 / 5.0 - z * (1.0 / 7.0), p45 = 1.0 / 9.0 - z * (1.0 / 11.0),
+               p67 = 1.0 / 13.0 - z * (1.0 / 15.0);
+  return x * ((p01 + z2 * p23) + z4 * (p45 + z2 * p67));
+}
+
 // One steady sample from (p, u, bank): the remaining turn reduced by the turn flown; returns the velocity at the end.
 // Its two arcs (angles a0, a1) as one displacement: with (S_j, C_j) their factors and (c0, s0) the first one's
 // rotation, the second arc's S_1 u' + C_1 n' is (S_1 c0 - C_1 s0) u + (S_1 s0 + C_1 c0) n, and the heading turns by
 // the product of the two rotations.
 Vec3 steadyLagSample(const SteadyLag& s, Vec3& p, Vec3& u, double& bank, double& remaining_rad) noexcept {
-  const double bank_c = std::clamp(atanOf(std::clamp(remaining_rad * s.q, -s.q_max, s.q_max)), -s.bank_max, s.bank_max);
+  const double bank_c = std::clamp(steadyAtan(std::clamp(remaining_rad * s.q, -s.q_max, s.q_max)), -s.bank_max, s.bank_max);
   const double d = bank - bank_c;
-  const double a0 = s.k * tanOf(bank_c + d * s.l0), a1 = s.k * tanOf(bank_c + d * s.l1);
+  const double a0 = s.k * steadyTan(bank_c + d * s.l0), a1 = s.k * steadyTan(bank_c + d * s.l1);
   remaining_rad -= a0 + a1;
   bank = bank_c + d * s.l_end;
   double S0, C0, S1, C1;
