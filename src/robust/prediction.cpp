@@ -672,6 +672,23 @@ struct SteadyLag {
   double v_h, v_z, h;
 };
 
+// The constants of the steady samples at horizontal speed v_h > 0 and climb rate v_z; lag_mid and lag_end are the
+// predictor's exponentials (unused without a bank lag). The bank limit is laggedSample's at that speed.
+SteadyLag steadyLagOf(const model::FixedWingLimits& lim, const double (&lag_mid)[2], double lag_end, double t,
+                      double v_h, double v_z) noexcept {
+  const bool lagged = lim.t_phi_s > 0.0;
+  return {.q = v_h / (kGravity * t),
+          .q_max = lim.turn_rate_max_rad_s * v_h / kGravity,
+          .bank_max = std::min(lim.bank_max_rad, std::atan(lim.turn_rate_max_rad_s * v_h / kGravity)),
+          .k = 0.5 * t * kGravity / v_h,
+          .l0 = lagged ? lag_mid[0] : 0.0,
+          .l1 = lagged ? lag_mid[1] : 0.0,
+          .l_end = lagged ? lag_end : 0.0,
+          .v_h = v_h,
+          .v_z = v_z,
+          .h = 0.5 * t};
+}
+
 // sin(a) / a and (1 - cos a) / a of an arc's angle: by their series to round-off up to kArcSeries (to a^10 and a^9:
 // the next terms are under 3e-21 and 5e-19 relative there; to a^4 and a^5 below kTinyAngle), else by sin and cos.
 void arcFactors(double a, double& S, double& C) noexcept {
@@ -1062,7 +1079,6 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   // The steady samples (elevation and speed reached) by steadyLagSample, on a predictor built for the path's nodes
   // (as the tail: a longer path is laggedSample's throughout, the reference the tests hold these to).
   const bool tail = samples < tail_.size() && v_h > 0.0;
-  std::optional<SteadyLag> lag;
   for (; i <= samples; ++i) {
     const bool steady = x.speed == speed_c && x.theta == theta_c;
     if (tail && steady && std::abs(remaining) * r_scale <= kLaggedTailRad && std::abs(x.bank) * b_scale <= kLaggedTailRad) {
@@ -1073,27 +1089,15 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
       emit(i, x.p, v_end);
       continue;
     }
-    if (!lag) {
-      // laggedSample's bank limit at V_h: its smallest horizontal speed is V_h once steady (x.cos_theta is
-      // cos_theta_c's bits: the cos of the same elevation).
-      const bool lagged = lim.t_phi_s > 0.0;
-      lag = SteadyLag{.q = q,
-                      .q_max = lim.turn_rate_max_rad_s * v_h / kGravity,
-                      .bank_max = std::min(lim.bank_max_rad, std::atan(lim.turn_rate_max_rad_s * v_h / kGravity)),
-                      .k = 0.5 * t * kGravity / v_h,
-                      .l0 = lagged ? lag_mid_[0] : 0.0,
-                      .l1 = lagged ? lag_mid_[1] : 0.0,
-                      .l_end = lagged ? lag_end_ : 0.0,
-                      .v_h = v_h,
-                      .v_z = x.speed * x.sin_theta,
-                      .h = 0.5 * t};
-    }
+    // laggedSample's bank limit at V_h: its smallest horizontal speed is V_h once steady (x.cos_theta is
+    // cos_theta_c's bits: the cos of the same elevation). q is the tail's.
+    const SteadyLag lag = steadyLagOf(lim, lag_mid_, lag_end_, t, v_h, x.speed * x.sin_theta);
     // Locals the loop's stores cannot alias.
     Vec3 p = x.p, u = x.u;
     double bank = x.bank, rem = remaining;
     for (; i <= samples; ++i) {
       if (std::abs(rem) * r_scale <= kLaggedTailRad && std::abs(bank) * b_scale <= kLaggedTailRad) break;
-      const Vec3 v_end = steadyLagSample(*lag, p, u, bank, rem);
+      const Vec3 v_end = steadyLagSample(lag, p, u, bank, rem);
       emit(i, p, v_end);
     }
     x.p = p;
@@ -1207,6 +1211,11 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
     // response is (onPlan), with the bank within kOnPlanRad of the one the law commands, the lag has nothing left
     // to add that the ideal response's cut-off would not also drop: the rest is the plan's.
     LaggedState x = laggedStateOf(start);
+    // Samples at the commanded elevation and speed by steadyLagSample, as in laggedHold (its constants for the
+    // elevation last commanded), on a predictor built for the path's nodes.
+    const bool steady_samples = samples < tail_.size();
+    SteadyLag lag{};
+    double lag_theta = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t k = 1; k <= samples; ++k) {
       const TrackingCommand cmd = trackingCommand(plan, ground(x.p, k - 1), tau, at_tau, t, lookahead_s);
       tau = cmd.plan_t_s + t;
@@ -1218,7 +1227,18 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
       const double theta_c = d.z() == 0.0 ? 0.0 : std::clamp(std::atan2(d.z(), d_h), -lim.dive_max_rad, lim.climb_max_rad);
       const double cos_theta_c = d.z() == 0.0 ? 1.0 : std::cos(theta_c);
       const double bank_before = x.bank;
-      const Vec3 v_end = groundVelocity(laggedSample(x, turn, theta_c, cos_theta_c, speed_c));
+      Vec3 v_air;
+      const double v_h = speed_c * cos_theta_c;
+      if (steady_samples && x.speed == speed_c && x.theta == theta_c && v_h > 0.0) {
+        if (!(lag_theta == theta_c)) {
+          lag = steadyLagOf(lim, lag_mid_, lag_end_, t, v_h, x.speed * x.sin_theta);
+          lag_theta = theta_c;
+        }
+        v_air = steadyLagSample(lag, x.p, x.u, x.bank, turn);
+      } else {
+        v_air = laggedSample(x, turn, theta_c, cos_theta_c, speed_c);
+      }
+      const Vec3 v_end = groundVelocity(v_air);
       const Vec3 p_end = ground(x.p, k);
       if (k % stride_ == 0) {
         out.position(k / stride_) = p_end;

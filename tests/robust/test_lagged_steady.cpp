@@ -1,5 +1,6 @@
 // The lagged hold's steady samples (the elevation and speed at their commands, before the closed-form tail) against
 // the general lagged sample they stand for: the same path to round-off.
+#include <deconflict/core/plan.hpp>
 #include <deconflict/model/fixed_wing.hpp>
 #include <deconflict/robust/prediction.hpp>
 
@@ -8,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 namespace deconflict::robust {
@@ -103,6 +105,61 @@ TEST(OwnshipPredictor, LaggedSteadySamplesMatchTheGeneralSample) {
   EXPECT_LT(worst_heading, 1e-12) << "worst heading " << worst_heading;
   std::printf("compared %d nodes of %d holds (%d differing): worst %.3g m, %.3g m/s, %.3g rad\n", compared, holds,
               differing, worst_p, worst_v, worst_heading);
+}
+
+// The tracking law's lagged path flies its samples at the commanded elevation and speed the same way. The law
+// feeds the position back into the command, which amplifies round-off: the reference itself moves by up to 2e-8 m
+// when its start moves by one ulp. Over 2,000 seeded tracks (level plans, where the law commands the level flight
+// the ownship is at, and climbing ones; winds; banked starts off the plan), every node lies within 1e-8 m and
+// 1e-9 m/s of the same track flown by the general lagged sample throughout, and no farther than the reference's
+// own one-ulp change.
+TEST(OwnshipPredictor, LaggedSteadyTrackMatchesTheGeneralSample) {
+  std::mt19937_64 rng(78);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst_p = 0.0, worst_v = 0.0, worst_ulp = 0.0;
+  int tracks = 0, differing = 0;
+  for (const double t_phi : {0.5, 0.2, 1.5}) {
+    model::FixedWingLimits limits;
+    limits.t_phi_s = t_phi;
+    OwnshipPredictor fast(limits, 1.0, 61, 1);
+    OwnshipPredictor reference(limits, 1.0, 1, 1);  // laggedSample throughout
+    for (int trial = 0; trial < 2000 / 3 + 1; ++trial) {
+      const bool level = trial % 3 != 0;
+      const core::PlannedPath plan(Vec3::Zero(), velocityFrom(30.0 + 20.0 * u(rng), kPi * u(rng), level ? 0.0 : degToRad(3.0) * u(rng)),
+                                   trial % 4 == 0 ? 0.0 : degToRad(2.0) * u(rng));
+      const core::PlanSample at = plan.at(0.0);
+      const Vec3 v0 = velocityFrom(plan.speed(), headingOf(at.velocity_mps) + 0.5 * u(rng), 0.0);
+      const OwnshipKinematics s = kinematicsOf(at.position_m + Vec3(300.0 * u(rng), 300.0 * u(rng), level ? 0.0 : 50.0 * u(rng)), v0,
+                                               degToRad(30.0) * u(rng));
+      const Vec3 wind = trial % 2 == 0 ? Vec3(10.0 * u(rng), 10.0 * u(rng), 0.0) : Vec3(Vec3::Zero());
+      fast.setWind(wind);
+      reference.setWind(wind);
+      SampledPath got(61, 1.0), want(61, 1.0), moved(61, 1.0);
+      fast.track(s, plan, 0.0, 2.5, 61, got);
+      reference.track(s, plan, 0.0, 2.5, 61, want);
+      OwnshipKinematics s_ulp = s;  // the start one ulp away in x and y
+      s_ulp.position_m.x() = std::nextafter(s.position_m.x(), std::numeric_limits<double>::infinity());
+      s_ulp.position_m.y() = std::nextafter(s.position_m.y(), std::numeric_limits<double>::infinity());
+      reference.track(s_ulp, plan, 0.0, 2.5, 61, moved);
+      bool differs = false;
+      for (std::size_t k = 0; k < 61; ++k) {
+        const double dp = (got.position(k) - want.position(k)).norm(), dv = (got.velocity(k) - want.velocity(k)).norm();
+        worst_p = std::max(worst_p, dp);
+        worst_v = std::max(worst_v, dv);
+        worst_ulp = std::max(worst_ulp, (moved.position(k) - want.position(k)).norm());
+        differs = differs || dp > 0.0 || dv > 0.0;
+      }
+      ++tracks;
+      if (differs) ++differing;
+    }
+  }
+  EXPECT_EQ(tracks, 3 * (2000 / 3 + 1));
+  EXPECT_GT(differing, tracks / 4);  // the steady samples were flown
+  EXPECT_LT(worst_p, 1e-8) << "worst position " << worst_p;
+  EXPECT_LT(worst_v, 1e-9) << "worst velocity " << worst_v;
+  EXPECT_LE(worst_p, worst_ulp) << "the reference's one-ulp change " << worst_ulp;
+  std::printf("%d tracks (%d differing): worst %.3g m, %.3g m/s; the reference's one-ulp change %.3g m\n", tracks,
+              differing, worst_p, worst_v, worst_ulp);
 }
 
 }  // namespace
