@@ -4,6 +4,8 @@
 #include <deconflict/model/fixed_wing.hpp>
 #include <deconflict/robust/prediction.hpp>
 
+#include "seeded_lagged_holds.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -37,45 +39,24 @@ std::size_t tailCannotBeginBefore(const OwnshipPredictor& reference, OwnshipKine
   return samples + 1;
 }
 
-// Over 4,200 seeded holds (bank and elevation lags, three sample times and strides, speeds over the envelope, turns
-// large, small, at the rate limit's edge, near zero and none, elevation and speed changes), the nodes flown before
-// the tail can begin lie within 1e-9 m and 1e-11 m/s of the same hold flown by the general lagged sample
-// throughout (a predictor built for fewer nodes); the heading of the velocity within 1e-12 rad.
+// Over 4,200 seeded holds (seeded_lagged_holds.hpp: bank and elevation lags, three sample times and strides, speeds
+// over the envelope, winds, turns large, small, at the rate limit's edge, near zero and none, elevation and speed
+// changes), the nodes flown before the tail can begin lie within 1e-9 m and 1e-11 m/s of the same hold flown by the
+// general lagged sample throughout (a predictor built for fewer nodes); the heading of the velocity within 1e-12 rad.
 TEST(OwnshipPredictor, LaggedSteadySamplesMatchTheGeneralSample) {
   std::mt19937_64 rng(77);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   double worst_p = 0.0, worst_v = 0.0, worst_heading = 0.0;
   int holds = 0, compared = 0, differing = 0;
-  struct Case {
-    double t_phi, t_theta, t_sam;
-    std::size_t stride;
-  };
-  for (const Case& cs : {Case{0.5, 0.0, 1.0, 1}, Case{0.2, 0.0, 1.0, 1}, Case{1.5, 0.0, 1.0, 1}, Case{0.5, 0.4, 1.0, 1},
-                         Case{0.0, 0.4, 1.0, 1}, Case{0.5, 0.0, 0.5, 2}, Case{1.0, 0.3, 0.25, 4}}) {
-    model::FixedWingLimits limits;
-    limits.t_phi_s = cs.t_phi;
-    limits.t_theta_s = cs.t_theta;
+  for (const test_holds::LaggedCase& cs : test_holds::kLaggedCases) {
+    const model::FixedWingLimits limits = test_holds::laggedLimits(cs);
     const std::size_t nodes = 61, samples = (nodes - 1) * cs.stride;
     const double ds = cs.t_sam * static_cast<double>(cs.stride);
-    const OwnshipPredictor fast(limits, cs.t_sam, nodes, cs.stride);
-    const OwnshipPredictor reference(limits, cs.t_sam, 1, cs.stride);  // laggedSample throughout, no tail
+    OwnshipPredictor fast(limits, cs.t_sam, nodes, cs.stride);
+    OwnshipPredictor reference(limits, cs.t_sam, 1, cs.stride);  // laggedSample throughout, no tail
     for (int trial = 0; trial < 600; ++trial) {
-      const Vec3 v0 = velocityFrom(limits.speed_min_mps + (limits.speed_max_mps - limits.speed_min_mps) * 0.5 * (u(rng) + 1.0),
-                                   kPi * u(rng), degToRad(5.0) * u(rng));
-      const double bank0 = trial % 5 == 0 ? 0.0 : degToRad(40.0) * u(rng);
-      double turn = 0.0;
-      switch (trial % 6) {
-        case 0: turn = kPi * u(rng); break;
-        case 1: turn = degToRad(2.0) * u(rng); break;
-        case 2: turn = 1e-6 * u(rng); break;
-        case 3: turn = 0.0; break;
-        case 4: turn = limits.turn_rate_max_rad_s * cs.t_sam * (1.0 + 1e-9 * u(rng)); break;  // at the limit's edge
-        default: turn = degToRad(30.0) * u(rng); break;
-      }
-      const bool level = trial % 3 != 0;
-      const HoldCommand c{headingOf(v0) + turn, level ? elevationOf(v0) : degToRad(20.0) * u(rng),
-                          trial % 4 == 0 ? v0.norm() + 15.0 * u(rng) : v0.norm()};
-      const OwnshipKinematics s = kinematicsOf(Vec3(1000.0 * u(rng), 1000.0 * u(rng), 50.0 * u(rng)), v0, bank0);
+      const auto [s, c, wind] = test_holds::seededHold(rng, limits, cs.t_sam, trial);
+      fast.setWind(wind);
+      reference.setWind(wind);
       SampledPath got(nodes, ds), want(nodes, ds);
       fast.hold(s, c, nodes, got);
       reference.hold(s, c, nodes, want);

@@ -6,6 +6,8 @@
 #include <deconflict/robust/prediction.hpp>
 #include <deconflict/robust/tracker.hpp>
 
+#include "seeded_lagged_holds.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -388,40 +390,16 @@ OwnshipPredictor steppedReference(const model::FixedWingLimits& limits, double t
 // times and strides, speeds, banks, winds, turns large, small, near zero and none, elevation and speed changes.
 TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
   std::mt19937_64 rng(31);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   double worst_p = 0.0, worst_v = 0.0;
   int checked = 0, differing = 0;
-  struct Case {
-    double t_phi, t_theta, t_sam;
-    std::size_t stride;
-  };
-  for (const Case& cs : {Case{0.5, 0.0, 1.0, 1}, Case{0.2, 0.0, 1.0, 1}, Case{1.5, 0.0, 1.0, 1}, Case{0.5, 0.4, 1.0, 1},
-                         Case{0.0, 0.4, 1.0, 1}, Case{0.5, 0.0, 0.5, 2}, Case{1.0, 0.3, 0.25, 4}}) {
-    model::FixedWingLimits limits;
-    limits.t_phi_s = cs.t_phi;
-    limits.t_theta_s = cs.t_theta;
+  for (const test_holds::LaggedCase& cs : test_holds::kLaggedCases) {
+    const model::FixedWingLimits limits = test_holds::laggedLimits(cs);
     const std::size_t nodes = 61;
     OwnshipPredictor fast(limits, cs.t_sam, nodes, cs.stride);
     const OwnshipPredictor reference = steppedReference(limits, cs.t_sam, cs.stride);
     const double ds = cs.t_sam * static_cast<double>(cs.stride);
     for (int trial = 0; trial < 600; ++trial) {
-      const Vec3 v0 = velocityFrom(limits.speed_min_mps + (limits.speed_max_mps - limits.speed_min_mps) * 0.5 * (u(rng) + 1.0),
-                                   kPi * u(rng), degToRad(5.0) * u(rng));
-      const double bank0 = trial % 5 == 0 ? 0.0 : degToRad(40.0) * u(rng);
-      double turn = 0.0;
-      switch (trial % 6) {
-        case 0: turn = kPi * u(rng); break;
-        case 1: turn = degToRad(2.0) * u(rng); break;
-        case 2: turn = 1e-6 * u(rng); break;
-        case 3: turn = 0.0; break;
-        case 4: turn = limits.turn_rate_max_rad_s * cs.t_sam * (1.0 + 1e-9 * u(rng)); break;  // at the limit's edge
-        default: turn = degToRad(30.0) * u(rng); break;
-      }
-      const bool level = trial % 3 != 0;
-      const HoldCommand c{headingOf(v0) + turn, level ? elevationOf(v0) : degToRad(20.0) * u(rng),
-                          trial % 4 == 0 ? v0.norm() + 15.0 * u(rng) : v0.norm()};
-      const OwnshipKinematics s = kinematicsOf(Vec3(1000.0 * u(rng), 1000.0 * u(rng), 50.0 * u(rng)), v0, bank0);
-      const Vec3 wind = trial % 2 == 0 ? Vec3(15.0 * u(rng), 15.0 * u(rng), 0.0) : Vec3(Vec3::Zero());
+      const auto [s, c, wind] = test_holds::seededHold(rng, limits, cs.t_sam, trial);
       fast.setWind(wind);
       SampledPath got(nodes, ds), want(nodes, ds);
       fast.hold(s, c, nodes, got);
