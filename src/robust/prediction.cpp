@@ -1032,8 +1032,9 @@ bool sameStart(const OwnshipKinematics& a, const OwnshipKinematics& b) noexcept 
 void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldCommand& c, std::size_t nodes,
                                   SampledPath& out) const noexcept {
   // The general model a sample at a time (laggedSample), the remaining turn carried, in three phases: the samples
-  // turning at the rate limit (from the prefix cache, bit for bit what laggedSample flies), the samples stepped,
-  // and the tail once the heading error and the bank are small (the lag's linear response, tail_).
+  // turning at the rate limit (from the prefix cache, bit for bit what laggedSample flies), the samples stepped
+  // (steadyLagSample once the elevation and speed are reached), and the tail once the heading error and the bank are
+  // small (the lag's linear response, tail_).
   const model::FixedWingLimits& lim = limits_;
   const double t = t_sam_s_;
   const double theta_c = std::clamp(c.elevation_rad, -lim.dive_max_rad, lim.climb_max_rad);

@@ -287,7 +287,8 @@ class OwnshipPredictor {
   // a speed command; returns the velocity at its end. `flown`, when given, receives the two half-samples' turns.
   Vec3 laggedSample(LaggedState& x, double& remaining_rad, double theta_c, double cos_theta_c, double speed_c,
                     double* flown = nullptr) const noexcept;
-  // The lagged hold: the cached turn at the limit (prefix_), the samples stepped, the tail in closed form.
+  // The lagged hold: the cached turn at the limit (prefix_), the samples stepped (once the elevation and speed are
+  // reached, by a sample with the hold's constants taken out: the same path to round-off), the tail in closed form.
   void laggedHold(const OwnshipKinematics& start, const HoldCommand& c, std::size_t nodes, SampledPath& out) const noexcept;
 
   // The lag's linear response, per sample k after the tail begins at heading error r0 and bank b0 (y0 = b0 / q,
