@@ -1122,7 +1122,27 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   Vec3* const pos = out.positions().data();
   Vec3* const vel = out.velocities().data();
   const TailRow* const rows = tail_.data();
-  for (std::size_t j = (i + stride_ - 1) / stride_; j < nodes; ++j) {
+  // Two nodes at a time in the lanes of an Array2d, each lane the scalar loop's arithmetic in its order (the same
+  // bits); the last node, if odd, by the scalar loop.
+  std::size_t j = (i + stride_ - 1) / stride_;
+  for (; j + 1 < nodes; j += 2) {
+    using A2 = Eigen::Array2d;
+    const std::size_t ka = j * stride_ - first, kb = ka + stride_;
+    const TailRow& a = rows[ka];
+    const TailRow& b = rows[kb];
+    const A2 dt = A2(static_cast<double>(ka), static_cast<double>(kb)) * t;
+    const A2 along = dt - (A2(a.q_rr, b.q_rr) * r2 + A2(a.q_ry, b.q_ry) * ry + A2(a.q_yy, b.q_yy) * y2);
+    const A2 across = A2(a.x_r, b.x_r) * r0 + A2(a.x_y, b.x_y) * y0;
+    const A2 r = A2(a.r_r, b.r_r) * r0 + A2(a.r_y, b.r_y) * y0;
+    const A2 x = px + (along * ux - across * uy), y = py + (along * uy + across * ux), z = pz + v_z * dt;
+    const A2 cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r * (1.0 / 6.0));
+    const A2 vx = cos_r * ux + sin_r * uy, vy = cos_r * uy - sin_r * ux;
+    pos[j] = Vec3(x[0], y[0], z[0]);
+    pos[j + 1] = Vec3(x[1], y[1], z[1]);
+    vel[j] = Vec3(vx[0], vy[0], v_z);
+    vel[j + 1] = Vec3(vx[1], vy[1], v_z);
+  }
+  for (; j < nodes; ++j) {
     const std::size_t k = j * stride_ - first;
     const TailRow& row = rows[k];
     const double dt = static_cast<double>(k) * t;
