@@ -656,6 +656,101 @@ void arc(Vec3& p, Vec3& u, double a, double v_h, double v_z, double h) noexcept 
   u = Vec3(c * ux - s * uy, s * ux + c * uy, 0.0);
 }
 
+// The lagged sample once the elevation and speed have reached their commands (laggedHold's stepped phase, 98 % of
+// its samples): the same rules as laggedSample's, with what does not move taken out of the sample. The horizontal
+// speed V_h is fixed, so the bank command atan(q r) (r the remaining turn, q = V_h / (g t_sam)) and each half-sample's
+// turn h g tan(bank) / V_h take one multiplication each by constants of the hold, where laggedSample divides by t_sam,
+// g and V_h: the chain from one sample's remaining turn to the next one's (the sample's cost: its multiplications
+// and libm calls wait on each other) is an atan, a tan and four operations. The same path to round-off (another
+// rounding of q r and of the turn: OwnshipPredictor.LaggedSteadySamplesMatchTheGeneralSample, 1e-9 m and 1e-12 rad).
+struct SteadyLag {
+  double q;         // V_h / (g t_sam): the bank command's tan per radian of remaining turn
+  double q_max;     // the turn-rate limit's q r
+  double bank_max;  // the bank limit at V_h
+  double k;         // h g / V_h: a half-sample's turn per tan of its bank
+  double l0, l1, l_end;  // the lag's exponentials at the half-samples' mid-points and at t_sam
+  double v_h, v_z, h;
+};
+
+// The constants of the steady samples at horizontal speed v_h > 0 and climb rate v_z; lag_mid and lag_end are the
+// predictor's exponentials (unused without a bank lag). The bank limit is laggedSample's at that speed.
+SteadyLag steadyLagOf(const model::FixedWingLimits& lim, const double (&lag_mid)[2], double lag_end, double t,
+                      double v_h, double v_z) noexcept {
+  const bool lagged = lim.t_phi_s > 0.0;
+  return {.q = v_h / (kGravity * t),
+          .q_max = lim.turn_rate_max_rad_s * v_h / kGravity,
+          .bank_max = std::min(lim.bank_max_rad, std::atan(lim.turn_rate_max_rad_s * v_h / kGravity)),
+          .k = 0.5 * t * kGravity / v_h,
+          .l0 = lagged ? lag_mid[0] : 0.0,
+          .l1 = lagged ? lag_mid[1] : 0.0,
+          .l_end = lagged ? lag_end : 0.0,
+          .v_h = v_h,
+          .v_z = v_z,
+          .h = 0.5 * t};
+}
+
+// sin(a) / a and (1 - cos a) / a of an arc's angle: by their series to round-off up to kArcSeries (to a^10 and a^9:
+// the next terms are under 3e-21 and 5e-19 relative there; to a^4 and a^5 below kTinyAngle), else by sin and cos.
+void arcFactors(double a, double& S, double& C) noexcept {
+  const double a2 = a * a;
+  if (std::abs(a) < kTinyAngle) {
+    S = 1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0));
+    C = a * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0)));
+  } else if (std::abs(a) <= kArcSeries) {
+    S = 1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0 - a2 * (1.0 / 362880.0 - a2 * (1.0 / 39916800.0)))));
+    C = a * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0 - a2 * (1.0 / 3628800.0)))));
+  } else {
+    S = std::sin(a) / a;
+    C = (1.0 - std::cos(a)) / a;
+  }
+}
+
+// tan and atan for the steady samples, by their series up to kSteadySeries (tan to x^13, atan to x^15: the next
+// terms are under 2e-17 and 6e-18 relative there), else libm's. Each series is evaluated by Estrin's scheme (its
+// pairs of terms at once, then pairs of pairs): the sample's chain from one remaining turn to the next waits on an
+// atan and a tan, and Horner's rule would make it wait on every term in turn.
+constexpr double kSteadySeries = 0.1;
+
+double steadyTan(double x) noexcept {
+  if (std::abs(x) > kSteadySeries) return std::tan(x);
+  // x (1 + z/3 + 2z^2/15 + 17z^3/315 + 62z^4/2835 + 1382z^5/155925 + 21844z^6/6081075), z = x^2
+  const double z = x * x, z2 = z * z, z4 = z2 * z2;
+  const double p01 = 1.0 + z * (1.0 / 3.0), p23 = 2.0 / 15.0 + z * (17.0 / 315.0),
+               p45 = 62.0 / 2835.0 + z * (1382.0 / 155925.0);
+  return x * ((p01 + z2 * p23) + z4 * (p45 + z2 * (21844.0 / 6081075.0)));
+}
+
+double steadyAtan(double x) noexcept {
+  if (std::abs(x) > kSteadySeries) return std::atan(x);
+  // x (1 - z/3 + z^2/5 - z^3/7 + z^4/9 - z^5/11 + z^6/13 - z^7/15), z = x^2
+  const double z = x * x, z2 = z * z, z4 = z2 * z2;
+  const double p01 = 1.0 - z * (1.0 / 3.0), p23 = 1.0 / 5.0 - z * (1.0 / 7.0), p45 = 1.0 / 9.0 - z * (1.0 / 11.0),
+               p67 = 1.0 / 13.0 - z * (1.0 / 15.0);
+  return x * ((p01 + z2 * p23) + z4 * (p45 + z2 * p67));
+}
+
+// One steady sample from (p, u, bank): the remaining turn reduced by the turn flown; returns the velocity at the end.
+// Its two arcs (angles a0, a1) as one displacement: with (S_j, C_j) their factors and (c0, s0) the first one's
+// rotation, the second arc's S_1 u' + C_1 n' is (S_1 c0 - C_1 s0) u + (S_1 s0 + C_1 c0) n, and the heading turns by
+// the product of the two rotations.
+Vec3 steadyLagSample(const SteadyLag& s, Vec3& p, Vec3& u, double& bank, double& remaining_rad) noexcept {
+  const double bank_c = std::clamp(steadyAtan(std::clamp(remaining_rad * s.q, -s.q_max, s.q_max)), -s.bank_max, s.bank_max);
+  const double d = bank - bank_c;
+  const double a0 = s.k * steadyTan(bank_c + d * s.l0), a1 = s.k * steadyTan(bank_c + d * s.l1);
+  remaining_rad -= a0 + a1;
+  bank = bank_c + d * s.l_end;
+  double S0, C0, S1, C1;
+  arcFactors(a0, S0, C0);
+  arcFactors(a1, S1, C1);
+  const double c0 = 1.0 - a0 * C0, s0 = a0 * S0, c1 = 1.0 - a1 * C1, s1 = a1 * S1;
+  const double along = s.v_h * s.h * (S0 + S1 * c0 - C1 * s0), across = s.v_h * s.h * (C0 + S1 * s0 + C1 * c0);
+  const double c = c0 * c1 - s0 * s1, sn = s0 * c1 + c0 * s1;  // cos and sin of a0 + a1
+  const double ux = u.x(), uy = u.y();
+  p += Vec3(along * ux - across * uy, along * uy + across * ux, 2.0 * s.h * s.v_z);
+  u = Vec3(c * ux - sn * uy, sn * ux + c * uy, 0.0);
+  return {s.v_h * u.x(), s.v_h * u.y(), s.v_z};
+}
+
 }  // namespace
 
 OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double t_sam_s, std::size_t nodes,
@@ -937,8 +1032,9 @@ bool sameStart(const OwnshipKinematics& a, const OwnshipKinematics& b) noexcept 
 void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldCommand& c, std::size_t nodes,
                                   SampledPath& out) const noexcept {
   // The general model a sample at a time (laggedSample), the remaining turn carried, in three phases: the samples
-  // turning at the rate limit (from the prefix cache, bit for bit what laggedSample flies), the samples stepped,
-  // and the tail once the heading error and the bank are small (the lag's linear response, tail_).
+  // turning at the rate limit (from the prefix cache, bit for bit what laggedSample flies), the samples stepped
+  // (steadyLagSample once the elevation and speed are reached), and the tail once the heading error and the bank are
+  // small (the lag's linear response, tail_).
   const model::FixedWingLimits& lim = limits_;
   const double t = t_sam_s_;
   const double theta_c = std::clamp(c.elevation_rad, -lim.dive_max_rad, lim.climb_max_rad);
@@ -981,14 +1077,35 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   const double v_h = speed_c * cos_theta_c;
   const double q = v_h / (kGravity * t);
   const double r_scale = std::max(1.0, q), b_scale = std::max(1.0, 1.0 / q);
+  // The steady samples (elevation and speed reached) by steadyLagSample, on a predictor built for the path's nodes
+  // (as the tail: a longer path is laggedSample's throughout, the reference the tests hold these to).
   const bool tail = samples < tail_.size() && v_h > 0.0;
   for (; i <= samples; ++i) {
-    if (tail && x.speed == speed_c && x.theta == theta_c && std::abs(remaining) * r_scale <= kLaggedTailRad &&
-        std::abs(x.bank) * b_scale <= kLaggedTailRad) {
+    const bool steady = x.speed == speed_c && x.theta == theta_c;
+    if (tail && steady && std::abs(remaining) * r_scale <= kLaggedTailRad && std::abs(x.bank) * b_scale <= kLaggedTailRad) {
       break;
     }
-    const Vec3 v_end = laggedSample(x, remaining, theta_c, cos_theta_c, speed_c);
-    emit(i, x.p, v_end);
+    if (!(tail && steady)) {
+      const Vec3 v_end = laggedSample(x, remaining, theta_c, cos_theta_c, speed_c);
+      emit(i, x.p, v_end);
+      continue;
+    }
+    // laggedSample's bank limit at V_h: its smallest horizontal speed is V_h once steady (x.cos_theta is
+    // cos_theta_c's bits: the cos of the same elevation). q is the tail's.
+    const SteadyLag lag = steadyLagOf(lim, lag_mid_, lag_end_, t, v_h, x.speed * x.sin_theta);
+    // Locals the loop's stores cannot alias.
+    Vec3 p = x.p, u = x.u;
+    double bank = x.bank, rem = remaining;
+    for (; i <= samples; ++i) {
+      if (std::abs(rem) * r_scale <= kLaggedTailRad && std::abs(bank) * b_scale <= kLaggedTailRad) break;
+      const Vec3 v_end = steadyLagSample(lag, p, u, bank, rem);
+      emit(i, p, v_end);
+    }
+    x.p = p;
+    x.u = u;
+    x.bank = bank;
+    remaining = rem;
+    break;
   }
   if (i > samples) return;
   // 3. The tail from sample i - 1, in the frame of the target heading: u_T = u turned by r0, n_T = u_T turned left.
@@ -1005,7 +1122,27 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   Vec3* const pos = out.positions().data();
   Vec3* const vel = out.velocities().data();
   const TailRow* const rows = tail_.data();
-  for (std::size_t j = (i + stride_ - 1) / stride_; j < nodes; ++j) {
+  // Two nodes at a time in the lanes of an Array2d, each lane the scalar loop's arithmetic in its order (the same
+  // bits); the last node, if odd, by the scalar loop.
+  std::size_t j = (i + stride_ - 1) / stride_;
+  for (; j + 1 < nodes; j += 2) {
+    using A2 = Eigen::Array2d;
+    const std::size_t ka = j * stride_ - first, kb = ka + stride_;
+    const TailRow& a = rows[ka];
+    const TailRow& b = rows[kb];
+    const A2 dt = A2(static_cast<double>(ka), static_cast<double>(kb)) * t;
+    const A2 along = dt - (A2(a.q_rr, b.q_rr) * r2 + A2(a.q_ry, b.q_ry) * ry + A2(a.q_yy, b.q_yy) * y2);
+    const A2 across = A2(a.x_r, b.x_r) * r0 + A2(a.x_y, b.x_y) * y0;
+    const A2 r = A2(a.r_r, b.r_r) * r0 + A2(a.r_y, b.r_y) * y0;
+    const A2 x = px + (along * ux - across * uy), y = py + (along * uy + across * ux), z = pz + v_z * dt;
+    const A2 cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r * (1.0 / 6.0));
+    const A2 vx = cos_r * ux + sin_r * uy, vy = cos_r * uy - sin_r * ux;
+    pos[j] = Vec3(x[0], y[0], z[0]);
+    pos[j + 1] = Vec3(x[1], y[1], z[1]);
+    vel[j] = Vec3(vx[0], vy[0], v_z);
+    vel[j + 1] = Vec3(vx[1], vy[1], v_z);
+  }
+  for (; j < nodes; ++j) {
     const std::size_t k = j * stride_ - first;
     const TailRow& row = rows[k];
     const double dt = static_cast<double>(k) * t;
@@ -1095,6 +1232,11 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
     // response is (onPlan), with the bank within kOnPlanRad of the one the law commands, the lag has nothing left
     // to add that the ideal response's cut-off would not also drop: the rest is the plan's.
     LaggedState x = laggedStateOf(start);
+    // Samples at the commanded elevation and speed by steadyLagSample, as in laggedHold (its constants for the
+    // elevation last commanded), on a predictor built for the path's nodes.
+    const bool steady_samples = samples < tail_.size();
+    SteadyLag lag{};
+    double lag_theta = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t k = 1; k <= samples; ++k) {
       const TrackingCommand cmd = trackingCommand(plan, ground(x.p, k - 1), tau, at_tau, t, lookahead_s);
       tau = cmd.plan_t_s + t;
@@ -1106,7 +1248,18 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
       const double theta_c = d.z() == 0.0 ? 0.0 : std::clamp(std::atan2(d.z(), d_h), -lim.dive_max_rad, lim.climb_max_rad);
       const double cos_theta_c = d.z() == 0.0 ? 1.0 : std::cos(theta_c);
       const double bank_before = x.bank;
-      const Vec3 v_end = groundVelocity(laggedSample(x, turn, theta_c, cos_theta_c, speed_c));
+      Vec3 v_air;
+      const double v_h = speed_c * cos_theta_c;
+      if (steady_samples && x.speed == speed_c && x.theta == theta_c && v_h > 0.0) {
+        if (!(lag_theta == theta_c)) {
+          lag = steadyLagOf(lim, lag_mid_, lag_end_, t, v_h, x.speed * x.sin_theta);
+          lag_theta = theta_c;
+        }
+        v_air = steadyLagSample(lag, x.p, x.u, x.bank, turn);
+      } else {
+        v_air = laggedSample(x, turn, theta_c, cos_theta_c, speed_c);
+      }
+      const Vec3 v_end = groundVelocity(v_air);
       const Vec3 p_end = ground(x.p, k);
       if (k % stride_ == 0) {
         out.position(k / stride_) = p_end;
