@@ -15,6 +15,7 @@
 #include <deconflict/io/encounter_model.hpp>
 #include <deconflict/io/output_dir.hpp>
 #include <deconflict/io/scenario.hpp>
+#include <deconflict/io/strategy_params.hpp>
 #include <deconflict/io/summary.hpp>
 #include <deconflict/io/sweep.hpp>
 #include <deconflict/io/trace_csv.hpp>
@@ -72,10 +73,12 @@ void refuseTakenName(const std::string& name, const std::vector<std::string>& ot
 
 // The directory guard of the CLI (io::guardOutputDirectory), its refusal naming Python's keyword.
 constexpr const char* kForce = "force=True";
+// How errors name the wrapper's strategy_params= (each entry spelt STRATEGY.KEY=VALUE, as --strategy-param takes it).
+constexpr const char* kStrategyParams = "strategy_params";
 
 py::tuple run(py::handle scenario, py::handle strategy, py::handle out, bool with_report, const std::string& integration,
               std::optional<double> r_safe_m, std::optional<double> c_r, py::handle settings, bool force,
-              bool with_bands) {
+              bool with_bands, const std::vector<std::string>& strategy_params) {
   if (integration != "fixed" && integration != "sweep")
     throw py::value_error("integration: expected \"fixed\" or \"sweep\", got \"" + integration + "\"");
   if (with_report && out.is_none()) throw py::value_error("report=True needs out=DIR (the report is DIR/report.html)");
@@ -84,7 +87,10 @@ py::tuple run(py::handle scenario, py::handle strategy, py::handle out, bool wit
   if (!settings.is_none()) daa.settings = std::filesystem::path(fspath(settings));
   daa.r_safe_m = r_safe_m;
   daa.c_r = c_r;
-  const io::LoadedScenario loaded = loadScenario(scenario, daa);
+  io::LoadedScenario loaded = loadScenario(scenario, daa);
+  // strategy_params={...} over the file's, as `run --strategy-param` (the wrapper spells each entry as its text).
+  eval::overlayStrategyParams(loaded.scenario.strategy_params,
+                              io::readStrategyParamOptions(strategy_params, kStrategyParams, loaded.scenario));
   const sim::Scenario& s = loaded.scenario;
   std::unique_ptr<strategies::Strategy> flown;
   if (strategy.is_none() || py::isinstance<py::str>(strategy)) {
@@ -227,7 +233,8 @@ py::dict arrivalColumns(const eval::TrafficSummary& s) {
 }
 
 py::tuple swarm(const std::string& workload, std::size_t agents, const std::string& strategy, std::uint64_t seed,
-                py::handle out, int threads, bool force, std::size_t trace_max_aircraft, const py::dict& params) {
+                py::handle out, int threads, bool force, std::size_t trace_max_aircraft, const py::dict& params,
+                const std::vector<std::string>& strategy_params) {
   eval::WorkloadParams p;
   p.agents = agents;
   p.seed = seed;
@@ -260,6 +267,8 @@ py::tuple swarm(const std::string& workload, std::size_t agents, const std::stri
   options.flight.trace_max_aircraft = trace_max_aircraft;
   options.force = force;
   options.force_option = kForce;
+  options.strategy_params = strategy_params;
+  options.strategy_params_option = kStrategyParams;
   std::optional<io::SwarmRun> r;
   {
     py::gil_scoped_release nogil;
@@ -270,7 +279,8 @@ py::tuple swarm(const std::string& workload, std::size_t agents, const std::stri
 }
 
 py::tuple sweep(py::handle model, std::uint64_t encounters, std::uint64_t seed, py::handle strategies, int threads,
-                py::handle out, bool progress, bool force, const std::string& equipage, const std::string& right_of_way) {
+                py::handle out, bool progress, bool force, const std::string& equipage, const std::string& right_of_way,
+                const std::vector<std::string>& strategy_params) {
   eval::SweepSpec spec;
   spec.model_file = fspath(model);
   spec.encounters = encounters;
@@ -335,6 +345,7 @@ py::tuple sweep(py::handle model, std::uint64_t encounters, std::uint64_t seed, 
   {
     py::gil_scoped_release nogil;
     spec.model = io::loadEncounterModel(spec.model_file);
+    spec.strategy_params = io::sweepStrategyParams(spec, strategy_params, kStrategyParams, "right_of_way");
     // With out=DIR the directory is written block by block as the CLI's sweep writes it (io::SweepDirectory), so
     // that Ctrl-C leaves the encounters done, a summary marked incomplete and the checkpoint `--resume` reads.
     std::optional<io::SweepDirectory> files;
@@ -514,14 +525,15 @@ PYBIND11_MODULE(_deconflict, m) {
 
   m.def("run", &run, "scenario"_a, "strategy"_a = py::none(), "out"_a = py::none(), "report"_a = false,
         "integration"_a = "fixed", "r_safe_m"_a = py::none(), "c_r"_a = py::none(), "settings"_a = py::none(),
-        "force"_a = false, "bands"_a = false);
+        "force"_a = false, "bands"_a = false, "strategy_params"_a = std::vector<std::string>());
   m.def("sweep", &sweep, "model"_a, "encounters"_a, "seed"_a, "strategies"_a, "threads"_a, "out"_a = py::none(),
-        "progress"_a = false, "force"_a = false, "equipage"_a = "own", "right_of_way"_a = "");
+        "progress"_a = false, "force"_a = false, "equipage"_a = "own", "right_of_way"_a = "",
+        "strategy_params"_a = std::vector<std::string>());
   m.def("decide", &decide, "ownship"_a, "intruders"_a, "params"_a = py::none(), "bands"_a = false);
   m.def("bands", &bands, "ownship"_a, "intruders"_a, "params"_a = py::none());
   m.def("read_bands", &readBands, "run_dir"_a);
   m.def("swarm", &swarm, "workload"_a, "agents"_a, "strategy"_a, "seed"_a, "out"_a, "threads"_a, "force"_a,
-        "trace_max_aircraft"_a, "params"_a);
+        "trace_max_aircraft"_a, "params"_a, "strategy_params"_a = std::vector<std::string>());
   m.def("strategy_names", [] {
     std::vector<std::string> names;
     for (std::string_view n : strategies::strategyNames()) names.emplace_back(n);

@@ -35,6 +35,7 @@ struct DegradeOptions {
   std::uint64_t seed = 1;
   std::string strategies = "es,es-robust,mvp,clairvoyant";
   std::string levels = "perfect,adsb-good,adsb-poor,radar";
+  std::vector<std::string> strategy_params;  // --strategy-param
   std::optional<double> wind_mps, gust_sigma_h_mps, gust_sigma_v_mps, gust_tau_s, t_phi_s, t_theta_s;
   int threads = 1;
   std::string out = "out/degrade";
@@ -60,12 +61,14 @@ void degrade(const DegradeOptions& o) {
   if (o.t_theta_s) limits.t_theta_s = *o.t_theta_s;
   for (const std::string& name : io::nameList(o.levels, "--levels"))
     spec.levels.push_back({name, io::sensingPresetOrThrow(name), wind, limits});
-  // Bad names fail before the directory is looked at (runDegrade checks the levels and the sweep again).
+  // Bad names and parameters fail before the directory is looked at (runDegrade checks the levels and the sweep
+  // again); the parameters are checked against the first level's encounters.
   eval::SweepSpec names;
-  names.model = spec.model;
+  names.model = eval::levelModel(spec, 0);
   names.seed = spec.seed;
   names.encounters = spec.encounters;
   names.strategies = spec.strategies;
+  spec.strategy_params = names.strategy_params = io::sweepStrategyParams(names, o.strategy_params, "--strategy-param", "--right-of-way");
   eval::checkSweepSpec(names);
   eval::DegradeResult done;
   if (o.resume) done = io::readDegradeProgress(o.out, spec);  // the levels an interrupted run finished
@@ -122,6 +125,7 @@ const CommandRegistrar reg{62, [](CLI::App& root) {
       ->check(nonNegativeNumber(false, kDurationBound));
   sub->add_option("--t-theta-s", opts->t_theta_s, "Elevation time constant T_theta, s")
       ->check(nonNegativeNumber(false, kDurationBound));
+  addStrategyParamOption(sub, opts->strategy_params);
   sub->add_option("--threads", opts->threads, "Worker threads (TBB)")->check(threadCount())->capture_default_str();
   sub->add_option("--out", opts->out, "Output directory")->capture_default_str();
   sub->add_flag("--force", opts->force, "Write into DIR even if it holds another run's, sweep's or command's outputs");

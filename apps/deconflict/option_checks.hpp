@@ -12,8 +12,21 @@
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 namespace deconflict::app {
+
+/// `--strategy-param STRATEGY.KEY=VALUE`, repeatable, one entry per occurrence, as every command that flies a
+/// strategy takes it (read and checked by io::readStrategyParamOptions once the command has its scenario).
+inline CLI::Option* addStrategyParamOption(CLI::App* sub, std::vector<std::string>& texts) {
+  return sub
+      ->add_option("--strategy-param", texts,
+                   "STRATEGY.KEY=VALUE, repeatable: a strategy parameter over the file's strategy_params and the "
+                   "strategy's defaults (e.g. es-robust.tube_sigma_scale=1.5; a number, true / false or a word; "
+                   "docs/safety.md, \"Strategy parameters\")")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
 
 /// A whole number in [minimum, 2^64 - 1]: digits only (no sign, no exponent, no fraction).
 inline CLI::Validator wholeNumber(std::uint64_t minimum = 0) {

@@ -44,16 +44,15 @@ void replay(const ReplayOptions& o) {
   const std::filesystem::path dir(o.dir);
   io::requireOutputsOf(dir, "deconflict sweep", "replay", io::kReplayWants);
   const auto summary = readJson(dir / "summary.json");
-  encounters::EncounterModel model = io::loadEncounterModel(dir / "encounter_model.yaml");
-  // A sweep run with --sensing flew the model with that preset in place of its own sensing block.
-  if (summary.contains("sensing") && summary["sensing"].value("source", std::string("model")) == "--sensing")
-    model.sensing = io::sensingPresetOrThrow(summary["sensing"]["preset"].get<std::string>());
-  const std::uint64_t seed = summary["seed"].get<std::uint64_t>();
+  // The sweep's model (its sensing preset in place of the file's, with --sensing) and its strategy parameters
+  // (--right-of-way, the model's strategy_params, --strategy-param's over them): the YAML flies as the sweep flew.
+  const eval::SweepSpec spec = io::sweepSpecOfDirectory(dir);
+  const std::uint64_t seed = spec.seed;
   const std::string strategy =
       o.strategy.empty() ? summary["strategies"][0].get<std::string>() : o.strategy;
   const std::filesystem::path out =
       o.out.empty() ? dir / ("replay-" + std::to_string(o.encounter) + "-" + strategy) : std::filesystem::path(o.out);
-  const encounters::Encounter e = encounters::generateEncounter(model, seed, o.encounter);
+  const encounters::Encounter e = eval::generateSweepEncounter(spec, o.encounter);
   try {
     (void)strategies::makeStrategy(strategy, e.scenario);  // a bad name stops here, before anything is written
   } catch (const std::invalid_argument& bad) {

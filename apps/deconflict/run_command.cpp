@@ -6,6 +6,7 @@
 #include <deconflict/io/daa.hpp>
 #include <deconflict/io/format.hpp>
 #include <deconflict/io/output_dir.hpp>
+#include <deconflict/io/strategy_params.hpp>
 #include <deconflict/io/summary.hpp>
 #include <deconflict/io/traffic.hpp>
 #include <deconflict/report/report.hpp>
@@ -14,6 +15,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace deconflict::app {
 namespace {
@@ -27,6 +29,7 @@ struct RunOptions {
   io::DaaRunOptions daa;  // for a .daa file: --settings, --r-safe-m, --c-r
   bool force = false;
   bool bands = false;  // --bands: also DIR/bands.csv
+  std::vector<std::string> strategy_params;  // --strategy-param, over the file's strategy_params
 };
 
 // A value with its unit, or a word for a null one ("recovery start none", not "recovery start - s").
@@ -35,7 +38,9 @@ std::string withUnit(const nlohmann::ordered_json& value, const char* unit, cons
 }
 
 void run(const RunOptions& o) {
-  const io::LoadedScenario loaded = io::loadRunFile(o.scenario, o.daa);  // a bad file stops here, nothing written
+  io::LoadedScenario loaded = io::loadRunFile(o.scenario, o.daa);  // a bad file stops here, nothing written
+  eval::overlayStrategyParams(loaded.scenario.strategy_params,
+                              io::readStrategyParamOptions(o.strategy_params, "--strategy-param", loaded.scenario));
   for (const std::string& w : loaded.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   // An aircraft: list's one equipped aircraft may name its own strategy; --strategy goes over both.
   std::string own_strategy;
@@ -122,6 +127,7 @@ const CommandRegistrar reg{10, [](CLI::App& root) {
                 "Also write DIR/bands.csv: the track, speed, vertical-speed and altitude bands of every decision, "
                 "instantaneous and kinematic (docs/design.md section 4.12)");
   sub->add_flag("--force", opts->force, "Write into DIR even if it holds another run's or sweep's outputs");
+  addStrategyParamOption(sub, opts->strategy_params);
   sub->add_option("--r-safe-m", opts->daa.r_safe_m, ".daa only: the safety radius (default 556 m)")
       ->check(nonNegativeNumber(true, kSafetyRadiusBound));
   sub->add_option("--c-r", opts->daa.c_r, ".daa only: the alert threshold's c_r (default 0.01)")

@@ -1,6 +1,7 @@
 // deconflict swarm WORKLOAD [--agents N] [--strategy S] [--seed K] [--out DIR] [...]: a generated swarm written as an
 // aircraft: scenario (DIR/scenario.yaml, flyable again with `run`) and flown: DIR/summary.json, pairs.csv, trace.csv.
 #include "commands.hpp"
+#include "option_checks.hpp"
 
 #include <deconflict/eval/workloads.hpp>
 #include <deconflict/io/format.hpp>
@@ -9,6 +10,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace deconflict::app {
 namespace {
@@ -21,6 +23,7 @@ struct SwarmOptions {
   int threads = 1;
   std::size_t trace_max_aircraft = 1000;
   bool force = false;
+  std::vector<std::string> strategy_params;  // --strategy-param
 };
 
 void swarm(const SwarmOptions& o) {
@@ -31,6 +34,7 @@ void swarm(const SwarmOptions& o) {
   options.tool = "deconflict swarm";
   options.flight.threads = o.threads;
   options.flight.trace_max_aircraft = o.trace_max_aircraft;
+  options.strategy_params = o.strategy_params;
   const eval::TrafficSummary s = io::runSwarm(o.workload, o.params, o.strategy, out, options).summary;
   std::printf("swarm %s: %zu aircraft, strategy %s, seed %llu\n", o.workload.c_str(), s.aircraft, s.strategy.c_str(),
               static_cast<unsigned long long>(o.params.seed));
@@ -77,6 +81,7 @@ const CommandRegistrar reg{75, [](CLI::App& root) {
   sub->add_option("--right-of-way", o->params.right_of_way,
                   "Right-of-way rule of the strategy (es, es-robust; docs/swarm.md): none, rules-of-the-air or id")
       ->check(CLI::IsMember({"none", "rules-of-the-air", "id"}));
+  addStrategyParamOption(sub, o->strategy_params);
   sub->add_option("--threads", o->threads, "Threads over aircraft within a sample (same bytes for any)")
       ->check(CLI::Range(1, 1024))->capture_default_str();
   sub->add_option("--trace-max-aircraft", o->trace_max_aircraft, "Trace at most this many aircraft (every k-th)")

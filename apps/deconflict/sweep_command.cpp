@@ -106,6 +106,7 @@ const CommandRegistrar reg{60, [](CLI::App& root) {
                   "Right-of-way rule of es and es-robust (docs/swarm.md): none, rules-of-the-air or id; not given: "
                   "their default")
       ->check(CLI::IsMember({"none", "rules-of-the-air", "id"}));
+  addStrategyParamOption(sub, o.strategy_params);
   sub->add_option("--resume", o.resume,
                   "Finish the interrupted sweep in DIR with its own settings (other options may be left out; given, "
                   "they must agree)")

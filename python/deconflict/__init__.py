@@ -103,8 +103,37 @@ def _number_or_none(name, value):
     return value
 
 
+def _strategy_param_texts(strategy_params):
+    """strategy_params={"es-robust": {"tube_sigma_scale": 1.5}} as the CLI's --strategy-param texts
+    ("es-robust.tube_sigma_scale=1.5"), read and checked by the same code; None: none."""
+    if strategy_params is None:
+        return []
+    if not isinstance(strategy_params, dict):
+        raise TypeError(f"strategy_params: expected a dict of strategy name to a dict of parameters, got "
+                        f"{strategy_params!r}")
+    texts = []
+    for name, params in strategy_params.items():
+        if not isinstance(name, str) or not isinstance(params, dict):
+            raise TypeError(f"strategy_params: expected a strategy name and a dict of parameters, got {name!r}: "
+                            f"{params!r}")
+        for key, value in params.items():
+            if not isinstance(key, str):
+                raise TypeError(f"strategy_params[{name!r}]: expected a parameter name, got {key!r}")
+            if isinstance(value, bool):
+                text = "true" if value else "false"
+            elif isinstance(value, numbers.Real):
+                text = repr(float(value))
+            elif isinstance(value, str):
+                text = value
+            else:
+                raise TypeError(f"strategy_params[{name!r}][{key!r}]: expected a number, True / False or a word, "
+                                f"got {value!r}")
+            texts.append(f"{name}.{key}={text}")
+    return texts
+
+
 def run(scenario, strategy=None, *, out=None, report=False, integration="fixed", r_safe_m=None, c_r=None,
-        settings=None, force=False, bands=False):
+        settings=None, force=False, bands=False, strategy_params=None):
     """Flies one scenario as `deconflict run` does; returns RunResult(summary, trace).
 
     scenario: a scenario YAML, a .daa file, or a dict with a scenario YAML's keys. strategy: a name (default: the
@@ -113,19 +142,22 @@ def run(scenario, strategy=None, *, out=None, report=False, integration="fixed",
     integration: "fixed" (RK4 at dt_s) or "sweep" (the sweep's). r_safe_m, c_r, settings (a YAML file): for .daa
     files, as --r-safe-m, --c-r, --settings. force: write into out even if it holds another run's or sweep's outputs
     (refused otherwise, as `deconflict run` refuses without --force). bands: also write out/bands.csv, as
-    `deconflict run --bands` (read it with read_bands). Raises ScenarioError "file:line: key: what" on a bad
-    scenario.
+    `deconflict run --bands` (read it with read_bands). strategy_params: {"es-robust": {"tube_sigma_scale": 1.5}}
+    over the file's strategy_params, as `--strategy-param` (values: numbers, True / False, words). Raises
+    ScenarioError "file:line: key: what" on a bad scenario, ValueError "strategy_params STRATEGY.KEY=VALUE: what" on
+    a bad parameter.
     """
     if not isinstance(integration, str):
         raise TypeError(f"integration: expected \"fixed\" or \"sweep\", got {integration!r}")
     summary, trace = _deconflict.run(scenario, strategy, out, _flag("report", report), integration,
                                      _number_or_none("r_safe_m", r_safe_m), _number_or_none("c_r", c_r), settings,
-                                     _flag("force", force), _flag("bands", bands))
+                                     _flag("force", force), _flag("bands", bands),
+                                     _strategy_param_texts(strategy_params))
     return RunResult(summary, trace)
 
 
 def swarm(workload, *, agents=16, strategy="es-robust", seed=1, out=None, threads=1, force=False,
-          trace_max_aircraft=1000, **params):
+          trace_max_aircraft=1000, strategy_params=None, **params):
     """A generated swarm flown as `deconflict swarm` flies it (docs/swarm.md); returns SwarmResult(summary, trace,
     losses, arrivals), each table a dict of numpy columns.
 
@@ -133,12 +165,12 @@ def swarm(workload, *, agents=16, strategy="es-robust", seed=1, out=None, thread
     CLI's options (speed_mps, altitude_m, r_safe_m, radius_m, density_per_km3, band_m, length_m, width_m, flows,
     duration_s, conflict_range_m, max_neighbours). out: also write out/scenario.yaml, summary.json, pairs.csv,
     arrivals.csv and trace.csv; force: even if out holds another run's outputs (refused otherwise, as the CLI refuses
-    without --force). trace_max_aircraft: as --trace-max-aircraft (every k-th aircraft beyond it). Raises ValueError
-    on an unknown workload or parameter.
+    without --force). trace_max_aircraft: as --trace-max-aircraft (every k-th aircraft beyond it). strategy_params:
+    as run's, over the workload's (`--strategy-param`). Raises ValueError on an unknown workload or parameter.
     """
     trace_max_aircraft = _whole_number("trace_max_aircraft", trace_max_aircraft, 0)
     return SwarmResult(*_deconflict.swarm(workload, agents, strategy, seed, out, threads, _flag("force", force),
-                                          trace_max_aircraft, params))
+                                          trace_max_aircraft, params, _strategy_param_texts(strategy_params)))
 
 
 def report(run_dirs, out, title=""):
@@ -177,7 +209,7 @@ def _structured(columns):
 
 
 def sweep(model=None, *, encounters=1000, seed=1, strategies=("es", "none"), threads=1, out=None, progress=False,
-          force=False, equipage="own", right_of_way=None):
+          force=False, equipage="own", right_of_way=None, strategy_params=None):
     """The Monte Carlo sweep of `deconflict sweep`; returns SweepResult(records, summary, intruders).
 
     model: an encounter-model YAML (default: scenarios/encounters/default.yaml, found as default_model() finds it).
@@ -191,6 +223,9 @@ def sweep(model=None, *, encounters=1000, seed=1, strategies=("es", "none"), thr
     ownship alone), "all" (every intruder too; the records then carry the equipped pairs and the summary
     equipped_pairs, as the CLI's), "own,all" (all, with own flown on the same encounters). right_of_way: es's and
     es-robust's rule, as `--right-of-way` ("none", "rules-of-the-air", "id"; None: their default).
+    strategy_params: {"es-robust": {"tube_sigma_scale": 1.5}} over the model's strategy_params in every encounter,
+    as `--strategy-param` (the summary's strategy_params says what was flown); ValueError
+    "strategy_params STRATEGY.KEY=VALUE: what" on a bad one, before anything is flown or written.
     records holds every scalar of an encounters.jsonl line under its name (modes_horizontal for the modes' counts,
     NaN or "" for null), intruders the per-intruder fields with the record's index and strategy.
     """
@@ -204,5 +239,6 @@ def sweep(model=None, *, encounters=1000, seed=1, strategies=("es", "none"), thr
                                         _whole_number("seed", seed, 0), strategies,
                                         _whole_number("threads", threads, 1, 1024), out, _flag("progress", progress),
                                         _flag("force", force), _text("equipage", equipage),
-                                        "" if right_of_way is None else _text("right_of_way", right_of_way))
+                                        "" if right_of_way is None else _text("right_of_way", right_of_way),
+                                        _strategy_param_texts(strategy_params))
     return SweepResult(_structured(tables.get("", {})), summary, _structured(tables.get("intruders", {})))

@@ -252,6 +252,7 @@ Encounter generateEncounter(const EncounterModel& model, std::uint64_t seed, std
   s.well_clear = model.well_clear;
   s.nmac = model.nmac;
   s.alerting = model.alerting;
+  s.strategy_params = model.strategy_params;
   s.guidance.t_sam_s = model.t_sam_s;
   s.guidance.avoidance.lookahead_s = model.lookahead_s;
   s.guidance.avoidance.r_safe_m = draw(rng, model.r_safe_m);

@@ -36,6 +36,7 @@ DegradeResult runDegrade(const DegradeSpec& spec, int threads,
     sweep.seed = spec.seed;
     sweep.encounters = spec.encounters;
     sweep.strategies = spec.strategies;
+    sweep.strategy_params = spec.strategy_params;
     const SweepProgress report = progress ? SweepProgress([&](std::uint64_t done, std::uint64_t total) {
       progress(l, done, total);
     })

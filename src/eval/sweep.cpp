@@ -35,14 +35,26 @@ std::unique_ptr<strategies::Strategy> makeSweepStrategy(const SweepSpec& spec, s
 
 bool takesRightOfWay(std::string_view strategy) noexcept { return strategy == "es" || strategy == "es-robust"; }
 
-namespace {
-// The sweep's right-of-way rule into the encounter's strategy parameters, for the strategies that take one.
-void applyRightOfWay(const SweepSpec& spec, sim::Scenario& scenario) {
-  if (spec.right_of_way.empty()) return;
-  for (const std::string& name : spec.strategies)
-    if (takesRightOfWay(name)) scenario.strategy_params[name]["right_of_way"] = spec.right_of_way;
+void overlayStrategyParams(sim::StrategyParams& base, const sim::StrategyParams& over) {
+  for (const auto& [name, keys] : over)
+    for (const auto& [key, value] : keys) base[name][key] = value;
 }
-}  // namespace
+
+sim::StrategyParams sweepOverrides(const SweepSpec& spec) {
+  sim::StrategyParams over;
+  if (!spec.right_of_way.empty())
+    for (const std::string& name : spec.strategies)
+      if (takesRightOfWay(name)) over[name]["right_of_way"] = spec.right_of_way;
+  overlayStrategyParams(over, spec.strategy_params);
+  return over;
+}
+
+encounters::Encounter generateSweepEncounter(const SweepSpec& spec, std::uint64_t index) {
+  encounters::Encounter e = encounters::generateEncounter(spec.model, spec.seed, index);
+  if (!spec.right_of_way.empty() || !spec.strategy_params.empty())
+    overlayStrategyParams(e.scenario.strategy_params, sweepOverrides(spec));
+  return e;
+}
 
 void checkSweepSpec(const SweepSpec& spec) {
   if (spec.strategies.empty()) throw std::invalid_argument("sweep: no strategy named");
@@ -63,14 +75,12 @@ void checkSweepSpec(const SweepSpec& spec) {
   if (spec.with_own && spec.equipage != Equipage::kAll)
     throw std::invalid_argument("sweep: with_own (--equipage own,all) needs the equipage all");
   // Unknown names and bad parameters fail here, before any encounter is flown.
-  encounters::Encounter e = encounters::generateEncounter(spec.model, spec.seed, 0);
-  applyRightOfWay(spec, e.scenario);
+  const encounters::Encounter e = generateSweepEncounter(spec, 0);
   for (std::size_t k = 0; k < spec.strategies.size(); ++k) (void)makeSweepStrategy(spec, k, e.scenario);
 }
 
 encounters::Encounter sweepEncounter(const SweepSpec& spec, std::uint64_t index, std::vector<SweepRecord>& records) {
-  encounters::Encounter e = encounters::generateEncounter(spec.model, spec.seed, index);
-  applyRightOfWay(spec, e.scenario);
+  encounters::Encounter e = generateSweepEncounter(spec, index);
   const model::WindField wind = e.scenario.windField();  // once for every strategy's flight
   const bool all = spec.equipage == Equipage::kAll;
   std::vector<sim::AircraftSpec> equipped;

@@ -1,6 +1,7 @@
 // degrade.json and degrade.md (include/deconflict/io/degrade.hpp).
 #include <deconflict/io/degrade.hpp>
 #include <deconflict/io/format.hpp>
+#include <deconflict/io/strategy_params.hpp>
 #include <deconflict/io/sweep.hpp>
 #include <deconflict/io/world.hpp>
 
@@ -52,6 +53,12 @@ ojson degradeJson(const eval::DegradeSpec& spec, const eval::DegradeResult& resu
   j["seed"] = spec.seed;
   j["encounters"] = spec.encounters;
   j["strategies"] = spec.strategies;
+  // What every encounter flew with over the strategies' defaults (absent: none): the model's, --strategy-param's
+  // over them.
+  if (sim::StrategyParams flown = spec.model.strategy_params; !spec.strategy_params.empty() || !flown.empty()) {
+    eval::overlayStrategyParams(flown, spec.strategy_params);
+    j["strategy_params"] = strategyParamsJson(flown);
+  }
   // Losses and near collisions against the model's volume, which a volume other than the sphere names (a sphere
   // degrade keeps its bytes).
   appendVolumeDefinitions(j, spec.model);
@@ -114,7 +121,7 @@ eval::DegradeResult readDegradeProgress(const std::filesystem::path& dir, const 
     for (const char* key : {"results", "complete", "levels_done"}) o->erase(key);
   if (recorded != asked)
     throw std::runtime_error("degrade --resume: " + file.string() + " was flown with other options (model, seed, "
-                             "encounters, strategies, levels, wind or lags); give the interrupted run's options");
+                             "encounters, strategies, strategy parameters, levels, wind or lags); give the interrupted run's options");
   eval::DegradeResult done;
   done.levels_done = j.at("levels_done").get<std::size_t>();
   for (const auto& r : j.at("results")) {
@@ -150,7 +157,9 @@ std::string degradeMarkdown(const ojson& j) {
         (j.contains("loss_of_separation_definition") ? j["loss_of_separation_definition"].get<std::string>() +
                                                            "; near collision: " + j["r_collision"].get<std::string>()
                                                      : std::string("d_min < r_safe")) +
-        ", on the true states; 95 % Wilson intervals.\n\n";
+        ", on the true states; 95 % Wilson intervals." +
+        strategyParamsNote(j) +
+        "\n\n";
   md += "| level | sensing | position sigma h / v m | velocity sigma h / v m/s | latency s | update s | dropouts | "
         "range m | wind | T_phi s | T_theta s |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& l : j["levels"]) {

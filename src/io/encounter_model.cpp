@@ -1,6 +1,7 @@
 // Encounter-model YAML -> encounters::EncounterModel, and an encounter -> scenario YAML. Errors name the file,
 // the line and the key, as the scenario loader's do.
 #include <deconflict/io/encounter_model.hpp>
+#include <deconflict/io/strategy_params.hpp>
 #include <deconflict/io/world.hpp>
 
 #include "yaml_reader.hpp"
@@ -72,7 +73,8 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
   const Node top{root, "", 1};
   const Map t(r, top,
               {"name", "description", "duration_s", "t_sam_s", "r_safe_m", "c_r", "r_collision_fraction", "ownship",
-               "intruders", "motion", "limits", "sensing", "wind", "well_clear", "alerting", "lookahead_s"});
+               "intruders", "motion", "limits", "sensing", "wind", "well_clear", "alerting", "lookahead_s",
+               "strategy_params"});
   if (auto* e = t.find("name")) {
     m.name = r.string(*e);
   }
@@ -150,11 +152,18 @@ EncounterModel loadEncounterModel(const std::filesystem::path& path) {
   if (auto* e = t.find("wind")) yaml::readWind(r, *e, m.wind);
   if (auto* e = t.find("well_clear")) yaml::readWellClear(r, *e, m.well_clear, m.nmac);
   if (auto* e = t.find("alerting")) yaml::readAlerting(r, *e, m.alerting);
+  if (auto* e = t.find("strategy_params")) yaml::readStrategyParams(r, *e, m.strategy_params);
   try {
     m.validate();
   } catch (const std::invalid_argument& ex) {
     // The rules that tie several keys together (speed ranges inside their limits, t_ca inside the run, ...).
     r.fail(top, ex.what());
+  }
+  // Each parameter checked by its strategy, built for the model's first encounter, before anything is flown.
+  if (auto* e = t.find("strategy_params")) {
+    EncounterModel without = m;  // each key checked alone, not beside the others being checked
+    without.strategy_params.clear();
+    yaml::checkStrategyParams(r, *e, m.strategy_params, encounters::generateEncounter(without, 0, 0).scenario);
   }
   return m;
 }
@@ -206,6 +215,7 @@ nlohmann::ordered_json encounterModelJson(const EncounterModel& m) {
     j["well_clear"] = w;
   }
   if (!(m.alerting == core::AlertingParams::do365b())) j["alerting"] = alertingJson(m.alerting);
+  if (!m.strategy_params.empty()) j["strategy_params"] = strategyParamsJson(m.strategy_params);
   return j;
 }
 
@@ -256,7 +266,7 @@ std::string encounterScenarioYaml(const encounters::Encounter& e, const std::str
   }
   // The world the model flies it in, when it is not the still, perfectly seen one (nothing is written then).
   y << limitsYaml(s.limits) << sensingYaml(s.sensing) << windYaml(s.wind) << wellClearYaml(s.well_clear, s.nmac)
-    << alertingYaml(s.alerting);
+    << alertingYaml(s.alerting) << strategyParamsYaml(s.strategy_params);
   return y.str();
 }
 

@@ -198,6 +198,15 @@ bool isWord(const std::string& s) {
 }
 }  // namespace
 
+sim::ParameterValue parameterValue(const Reader& r, const Value& v) {
+  // A flag may be given as true / false; whether the key takes one is the strategy's to say (checkStrategy).
+  // A word that is not a number is a choice (right_of_way: rules-of-the-air); whether the key takes one is the
+  // strategy's to say too (a number's key refuses it, naming it).
+  if (r.isBoolean(v)) return r.boolean(v);
+  if (v.node.IsScalar() && isWord(v.node.Scalar())) return r.string(v);
+  return r.number(v);
+}
+
 void readStrategyParams(const Reader& r, const Value& v, sim::StrategyParams& out) {
   if (!v.node.IsMap()) r.fail(v, "expected a mapping of strategy name to parameters, got " + kindOf(v.node));
   std::set<std::string> seen;
@@ -211,12 +220,7 @@ void readStrategyParams(const Reader& r, const Value& v, sim::StrategyParams& ou
       const std::string key = p->first.IsScalar() ? p->first.Scalar() : "?";
       const Value pv{p->second, join(sv.path, key), lineOf(p->first, sv.line)};
       r.check(params.find(key) == params.end(), pv, "duplicate key");
-      // A flag may be given as true / false; whether the key takes one is the strategy's to say (checkStrategy).
-      // A word that is not a number is a choice (right_of_way: rules-of-the-air); whether the key takes one is the
-      // strategy's to say too (a number's key refuses it, naming it).
-      if (r.isBoolean(pv)) params[key] = r.boolean(pv);
-      else if (pv.node.IsScalar() && isWord(pv.node.Scalar())) params[key] = r.string(pv);
-      else params[key] = r.number(pv);
+      params[key] = parameterValue(r, pv);
     }
   }
 }

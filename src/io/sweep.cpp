@@ -6,6 +6,7 @@
 #include <deconflict/eval/sweep_summary.hpp>
 #include <deconflict/io/encounter_model.hpp>
 #include <deconflict/io/format.hpp>
+#include <deconflict/io/strategy_params.hpp>
 #include <deconflict/io/world.hpp>
 #include <deconflict/strategies/registry.hpp>
 
@@ -230,6 +231,11 @@ ordered_json sweepSummaryJson(const eval::SweepSpec& spec, const std::vector<Swe
   j["strategies"] = spec.strategies;
   // Who flew the strategies: absent for `own` (the sweep's bytes as they always were), else `all` or `own,all`.
   if (!spec.right_of_way.empty()) j["right_of_way"] = spec.right_of_way;  // absent: each strategy's default
+  // What every encounter flew with over the strategies' defaults: the model's, `--strategy-param`'s over them.
+  if (sim::StrategyParams flown = spec.model.strategy_params; !spec.strategy_params.empty() || !flown.empty()) {
+    eval::overlayStrategyParams(flown, spec.strategy_params);
+    j["strategy_params"] = strategyParamsJson(flown);
+  }
   if (spec.equipage != eval::Equipage::kOwn) {
     j["equipage"] = equipageText(spec);
     j["equipage_note"] =
@@ -383,7 +389,9 @@ std::string sweepSummaryMarkdown(const ordered_json& j) {
         (sphere ? "d_min < " + fmt(j["model"]["r_collision_fraction"], 2) + " r_safe"
                 : j["r_collision"].get<std::string>() + "; loss of separation: " +
                       j["loss_of_separation_definition"].get<std::string>()) +
-        "." + (j.contains("right_of_way") ? " Right of way of es and es-robust: `" + j["right_of_way"].get<std::string>() + "`." : std::string()) + "\n\n";
+        "." + (j.contains("right_of_way") ? " Right of way of es and es-robust: `" + j["right_of_way"].get<std::string>() + "`." : std::string()) +
+        strategyParamsNote(j) +
+        "\n\n";
   md += "| strategy | provenance | loss of separation | near collision | induced loss | risk ratio vs none [95 %] | " +
         ratio_title + " p01 | p05 | p50 |\n";
   md += "|---|---|---|---|---|---|---|---|---|\n";
@@ -518,6 +526,7 @@ ordered_json sweepSettingsJson(const eval::SweepSpec& spec) {
   if (!spec.sensing_override.empty()) j["sensing_override"] = spec.sensing_override;  // `--sensing`
   if (spec.equipage != eval::Equipage::kOwn) j["equipage"] = equipageText(spec);     // absent: own
   if (!spec.right_of_way.empty()) j["right_of_way"] = spec.right_of_way;             // `--right-of-way`
+  if (!spec.strategy_params.empty()) j["strategy_params"] = strategyParamsJson(spec.strategy_params);  // `--strategy-param`
   return j;
 }
 
@@ -606,6 +615,8 @@ SweepCheckpoint SweepDirectory::read(const fs::path& dir) {
     c.spec.sensing_override = settings.value("sensing_override", std::string());
     parseEquipage(settings.value("equipage", std::string("own")), c.spec, "settings.equipage");
     c.spec.right_of_way = settings.value("right_of_way", std::string());
+    if (settings.contains("strategy_params"))
+      c.spec.strategy_params = strategyParamsOfJson(settings["strategy_params"], (dir / kState).string() + ": settings.strategy_params");
     c.done = j.at("encounters_done").get<std::uint64_t>();
     c.jsonl_bytes = j.at("jsonl_bytes").get<std::uintmax_t>();
     c.records_bytes = j.at("records_bytes").get<std::uintmax_t>();

@@ -6,6 +6,7 @@
 #include <deconflict/io/encounter_model.hpp>
 #include <deconflict/io/output_dir.hpp>
 #include <deconflict/io/scenario.hpp>
+#include <deconflict/io/strategy_params.hpp>
 #include <deconflict/io/world.hpp>
 
 #include <filesystem>
@@ -48,6 +49,14 @@ void requireAgreement(const SweepOptions& o, const eval::SweepSpec& spec) {
   }
   if (!o.right_of_way.empty() && o.right_of_way != spec.right_of_way)
     disagree("--right-of-way", o.right_of_way, "right of way (" + (spec.right_of_way.empty() ? "none given" : spec.right_of_way) + ")");
+  if (!o.strategy_params.empty()) {
+    if (sweepStrategyParams(spec, o.strategy_params, "--strategy-param", "--right-of-way") != spec.strategy_params) {
+      std::string given;
+      for (const std::string& t : o.strategy_params) given += (given.empty() ? "" : " ") + t;
+      disagree("--strategy-param", given,
+               "strategy parameters (" + (spec.strategy_params.empty() ? "none given" : strategyParamsText(spec.strategy_params)) + ")");
+    }
+  }
   if (o.given_out && std::filesystem::weakly_canonical(o.out) != std::filesystem::weakly_canonical(o.resume))
     disagree("--out", o.out, "directory");
 }
@@ -66,6 +75,7 @@ eval::SweepSpec specOf(const SweepOptions& o) {
   spec.strategies = eval::withReference(nameList(o.strategy, "--strategy"));
   parseEquipage(o.equipage, spec, "--equipage");
   spec.right_of_way = o.right_of_way;
+  spec.strategy_params = sweepStrategyParams(spec, o.strategy_params, "--strategy-param", "--right-of-way");
   return spec;
 }
 
@@ -88,6 +98,17 @@ void checkNameList(const std::vector<std::string>& names, const std::string& opt
   for (std::size_t i = 0; i < names.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (names[i] == names[j]) throw std::invalid_argument(option + ": " + names[i] + " is named twice");
+}
+
+sim::StrategyParams sweepStrategyParams(const eval::SweepSpec& spec, std::span<const std::string> texts,
+                                        const std::string& option, const std::string& right_of_way_option) {
+  if (texts.empty()) return {};
+  eval::SweepSpec without = spec;  // the right-of-way rule and the model's parameters, not those being read
+  without.strategy_params.clear();
+  const sim::StrategyParams params =
+      readStrategyParamOptions(texts, option, eval::generateSweepEncounter(without, 0).scenario);
+  refuseRightOfWayConflict(params, spec.right_of_way, option, right_of_way_option);
+  return params;
 }
 
 OpenedSweep openSweep(const SweepOptions& options, bool write) {

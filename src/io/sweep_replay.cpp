@@ -2,6 +2,7 @@
 #include <deconflict/io/sweep_replay.hpp>
 
 #include <deconflict/io/encounter_model.hpp>
+#include <deconflict/io/strategy_params.hpp>
 #include <deconflict/io/sweep.hpp>
 #include <deconflict/io/world.hpp>
 
@@ -27,6 +28,8 @@ eval::SweepSpec sweepSpecOfDirectory(const std::filesystem::path& dir) {
     spec.encounters = s.at("encounters").get<std::uint64_t>();
     spec.strategies = s.at("strategies").get<std::vector<std::string>>();
     spec.right_of_way = s.value("right_of_way", std::string());
+    // The parameters flown (the model's with --strategy-param's over them) over the model's again: the same.
+    if (s.contains("strategy_params")) spec.strategy_params = strategyParamsOfJson(s["strategy_params"], file.string() + ": strategy_params");
     parseEquipage(s.value("equipage", std::string("own")), spec, file.string() + ": equipage");
     spec.model = loadEncounterModel(dir / "encounter_model.yaml");
     // A sweep run with --sensing flew the model with that preset in place of its own sensing block.

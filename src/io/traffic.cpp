@@ -4,6 +4,7 @@
 #include <deconflict/eval/sweep.hpp>
 #include <deconflict/io/format.hpp>
 #include <deconflict/io/output_dir.hpp>
+#include <deconflict/io/strategy_params.hpp>
 
 #include <cstdio>
 #include <fstream>
@@ -107,6 +108,8 @@ ojson trafficSummaryJson(const LoadedScenario& loaded, const eval::TrafficSummar
   j["conflict_range_m"] = roundedJson(loaded.scenario.traffic.conflict_range_m);
   j["max_neighbours"] = loaded.scenario.traffic.max_neighbours;
   j["seed"] = loaded.scenario.seed;
+  // The strategies' parameters over their defaults (the file's, a command line's over them); absent: none.
+  if (!loaded.scenario.strategy_params.empty()) j["strategy_params"] = strategyParamsJson(loaded.scenario.strategy_params);
   ojson not_arrived = ojson::array();
   for (const eval::AircraftOutcome& o : s.outcomes)
     if (o.has_destination && !o.arrived) not_arrived.push_back(o.id);
@@ -131,13 +134,7 @@ std::string aircraftScenarioYaml(const sim::Scenario& s, const std::string& stra
        "\nseed: " + std::to_string(s.seed) + "\nstrategy: " + strategy + "\navoidance:\n  r_safe_m: " +
        fixed(a0.r_safe_m, 6) + "\n  c_r: " + fixed(a0.c_r, 6) + "\ntraffic:\n  conflict_range_m: " +
        fixed(s.traffic.conflict_range_m, 6) + "\n  max_neighbours: " + std::to_string(s.traffic.max_neighbours) + "\n";
-  if (!s.strategy_params.empty()) {
-    y += "strategy_params:\n";
-    for (const auto& [name, params] : s.strategy_params) {
-      y += "  " + name + ":\n";
-      for (const auto& [key, value] : params) y += "    " + key + ": " + parameterJson(value, ParameterTypes::kKept).dump() + "\n";
-    }
-  }
+  y += strategyParamsYaml(s.strategy_params);
   y += "aircraft:\n";
   for (const sim::AircraftSpec& a : s.aircraft) {
     y += "  - id: " + a.id + "\n";
@@ -208,6 +205,12 @@ SwarmRun runSwarm(std::string_view workload, const eval::WorkloadParams& params,
                   const std::filesystem::path& out_dir, TrafficRunOptions options) {
   sim::Scenario generated = eval::makeWorkload(workload, params);
   if (!params.right_of_way.empty()) generated.strategy_params[strategy]["right_of_way"] = params.right_of_way;
+  if (!options.strategy_params.empty()) {
+    const sim::StrategyParams given =
+        readStrategyParamOptions(options.strategy_params, options.strategy_params_option, generated);
+    refuseRightOfWayConflict(given, params.right_of_way, options.strategy_params_option, options.right_of_way_option);
+    eval::overlayStrategyParams(generated.strategy_params, given);
+  }
   // The file is the scenario: what is flown is read back from it, so that `run DIR/scenario.yaml` flies the same.
   const std::string yaml = aircraftScenarioYaml(generated, strategy,
                                                 "deconflict swarm " + std::string(workload) + " --agents " +

@@ -258,8 +258,15 @@ void readWellClear(const Reader& r, const Value& v, core::WellClearVolume& volum
 void readAlerting(const Reader& r, const Value& v, core::AlertingParams& out);
 /// `avoidance:` into `g`; r_safe_m and c_r are required when `radius_required` (a scenario), optional otherwise.
 void readAvoidance(const Reader& r, const Value& v, core::GuidanceParams& g, bool radius_required);
-/// `strategy_params:`, strategy name to parameter name to a number or true / false.
+/// A strategy parameter's value as a file or a command line gives it: true / false a flag, a word that is not a
+/// number (a letter first) a choice, anything else a number (Reader::number's rules).
+sim::ParameterValue parameterValue(const Reader& r, const Value& v);
+/// `strategy_params:`, strategy name to parameter name to a value (parameterValue).
 void readStrategyParams(const Reader& r, const Value& v, sim::StrategyParams& out);
+/// Checks a `strategy_params:` block read by readStrategyParams, key by key at each key's line (the strategy
+/// built for `probe` with the key over probe's strategy_params: strategyParamProblem), then every strategy with
+/// the whole block; fails "FILE:LINE: strategy_params.NAME.KEY: what" (an unknown strategy at its name's line).
+void checkStrategyParams(const Reader& r, const Value& v, const sim::StrategyParams& params, const sim::Scenario& probe);
 /// The ownship keys of `m` (id, position_m, velocity_mps, heading_rate_rad_s) into `own`, the speed, elevation and
 /// heading rate checked against `lim` (named "limits" when `limits_value`, else "the default limits").
 void readOwnshipFields(const Reader& r, const Map& m, const model::FixedWingLimits& lim, const Value* limits_value,

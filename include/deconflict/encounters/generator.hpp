@@ -105,6 +105,9 @@ struct EncounterModel {
   core::WellClearVolume well_clear;
   core::WellClearVolume nmac = core::WellClearVolume::nmac();
   core::AlertingParams alerting = core::AlertingParams::do365b();
+  /// Every encounter's strategy parameters (`strategy_params:`, as a scenario's; empty: each strategy's defaults).
+  /// A sweep's `--strategy-param` goes over them (eval::SweepSpec::strategy_params).
+  sim::StrategyParams strategy_params;
 
   /// Throws PreconditionError naming the field, its value and the rule.
   void validate() const;

@@ -35,6 +35,8 @@ struct DegradeSpec {
   std::uint64_t encounters = 0;
   std::vector<std::string> strategies;
   std::vector<DegradeLevel> levels;
+  /// `degrade --strategy-param`: over the model's strategy_params at every level (SweepSpec::strategy_params).
+  sim::StrategyParams strategy_params;
 };
 
 /// One strategy at one level.

@@ -108,10 +108,19 @@ struct SweepSpec {
   /// `sweep --right-of-way`: the rule es and es-robust fly with (strategy_params.<name>.right_of_way of every
   /// encounter; core/right_of_way.hpp); empty: their default (none). The other strategies have no such rule.
   std::string right_of_way;
+  /// `sweep --strategy-param` (io::readStrategyParamOptions): parameters over the model's strategy_params in every
+  /// encounter, after the right-of-way rule; empty: the model's (every existing sweep's bytes).
+  sim::StrategyParams strategy_params;
 };
 
 /// The strategies `sweep --right-of-way` reaches: those that take a right_of_way parameter.
 bool takesRightOfWay(std::string_view strategy) noexcept;
+
+/// `over`'s parameters in place of, or beside, `base`'s, strategy by strategy and key by key.
+void overlayStrategyParams(sim::StrategyParams& base, const sim::StrategyParams& over);
+/// What the spec puts over an encounter's strategy parameters (the model's): the right-of-way rule of the
+/// strategies that take one (takesRightOfWay), then strategy_params.
+sim::StrategyParams sweepOverrides(const SweepSpec& spec);
 
 /// The equipped intruders of an encounter under Equipage::kAll, in scenario order: each starts where its scripted
 /// motion is at t0, with the velocity through the air it has there, and plans that motion: a recorded plan
@@ -154,6 +163,10 @@ std::unique_ptr<strategies::Strategy> makeSweepStrategy(const SweepSpec& spec, s
 /// Throws std::invalid_argument unless the spec names at least one strategy, every one known (built for encounter
 /// 0, so a bad name or parameter fails before anything is flown), and at least one encounter.
 void checkSweepSpec(const SweepSpec& spec);
+
+/// Encounter `index` of the spec as its strategies fly it: generated from the model, with the spec's overrides
+/// (sweepOverrides) over its strategy parameters.
+encounters::Encounter generateSweepEncounter(const SweepSpec& spec, std::uint64_t index);
 
 /// Generates encounter `index` and flies it with every strategy of the spec, appending one record per strategy in
 /// the spec's order. Returns the encounter.

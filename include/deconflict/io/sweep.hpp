@@ -140,6 +140,7 @@ struct SweepOptions {
   std::string sensing;               ///< a sensing preset replacing the model's; empty: the model's (and not given)
   std::string equipage = "own";      ///< who flies the strategies: own, all or own,all (eval::Equipage)
   std::string right_of_way;          ///< es and es-robust's right-of-way rule; empty: their default
+  std::vector<std::string> strategy_params;  ///< `--strategy-param` texts, STRATEGY.KEY=VALUE (readStrategyParamOptions)
   std::string out = "out/sweep";     ///< a new sweep's directory
   std::string resume;                ///< the interrupted sweep's directory, to finish; empty: a new sweep into `out`
   bool force = false;                ///< a new sweep may write into a directory holding another run's outputs
@@ -167,12 +168,21 @@ struct OpenedSweep {
 /// - options.resume set: the interrupted sweep there (SweepDirectory::read, and with `write` resume). Throws
 ///   std::runtime_error "sweep --resume DIR: OPTION VALUE disagrees with the sweep's RECORDED (options may be left
 ///   out: the directory has them)" for the first given option that disagrees with the directory, in the order
-///   --encounters, --seed, --strategy, --model, --sensing, --equipage, --out: strategies compared as names, models as their
+///   --encounters, --seed, --strategy, --model, --sensing, --equipage, --right-of-way, --strategy-param, --out:
+///   strategies compared as names, strategy parameters as values, models as their
 ///   settings, directories as canonical paths.
-/// - Else a new sweep: the model loaded, the sensing preset in place of its own, the spec checked
+/// - Else a new sweep: the model loaded, the sensing preset in place of its own, the strategy parameters read
+///   (sweepStrategyParams), the spec checked
 ///   (eval::checkSweepSpec) before the directory is touched; with `write` the directory guarded
 ///   (guardOutputDirectory, options.force) and created. Throws std::runtime_error when no model is given and the
 ///   default one is not found.
 OpenedSweep openSweep(const SweepOptions& options, bool write);
+
+/// The `--strategy-param` texts of a sweep (`option` as the front end spells it) read and checked against the spec's
+/// encounter 0 with its right-of-way rule (readStrategyParamOptions), for spec.strategy_params. Throws
+/// std::invalid_argument as that does, and "OPTION S.right_of_way=V disagrees with RULE_OPTION R" when both set
+/// a strategy's rule.
+sim::StrategyParams sweepStrategyParams(const eval::SweepSpec& spec, std::span<const std::string> texts,
+                                        const std::string& option, const std::string& right_of_way_option);
 
 }  // namespace deconflict::io

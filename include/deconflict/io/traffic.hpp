@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace deconflict::io {
 
@@ -40,6 +41,11 @@ struct TrafficRunOptions {
   /// spells that.
   bool force = false;
   std::string force_option = "--force";
+  /// runSwarm: `--strategy-param` texts over the workload's parameters (io::readStrategyParamOptions, checked against
+  /// the generated scenario), and how the front end spells that option and the right-of-way one.
+  std::vector<std::string> strategy_params;
+  std::string strategy_params_option = "--strategy-param";
+  std::string right_of_way_option = "--right-of-way";
 };
 
 /// Flies the scenario's traffic and writes summary.json, pairs.csv, arrivals.csv and trace.csv into `out_dir` (created). Returns
