@@ -23,7 +23,7 @@ inline CLI::Option* addStrategyParamOption(CLI::App* sub, std::vector<std::strin
       ->add_option("--strategy-param", texts,
                    "STRATEGY.KEY=VALUE, repeatable: a strategy parameter over the file's strategy_params and the "
                    "strategy's defaults (e.g. es-robust.tube_sigma_scale=1.5; a number, true / false or a word; "
-                   "docs/safety.md, \"Strategy parameters\")")
+                   "docs/design.md section 7)")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }

@@ -1,5 +1,5 @@
 // `--strategy-param STRATEGY.KEY=VALUE` on every command that flies a strategy, and `strategy_params:` in encounter
-// model files (docs/safety.md, "Strategy parameters"), through the real executable: the override reaches the
+// model files (docs/design.md section 7), through the real executable: the override reaches the
 // strategy (the flight differs from the default's and is the model file's byte for byte), the command line goes
 // over the file, the summaries say what was flown, replay flies it again exactly, and a bad entry names the option
 // and the text as given with nothing written.

@@ -3,7 +3,7 @@
 /// Strategy parameters given on a command line (`--strategy-param STRATEGY.KEY=VALUE`, repeatable: sweep, degrade,
 /// swarm, run) or by the Python bindings (`strategy_params={"es-robust": {...}}`), read as a scenario's or an
 /// encounter model's `strategy_params:` block reads its values, and checked by the strategy they name before
-/// anything is flown. Precedence (docs/safety.md, "Strategy parameters"): the command line's over the file's
+/// anything is flown. Precedence (docs/design.md section 7): the command line's over the file's
 /// (scenario or encounter model), the file's over each strategy's defaults.
 
 #include <deconflict/sim/scenario.hpp>
