@@ -15,10 +15,11 @@ set(asset_files ${web_dir}/report.html ${web_dir}/report.js ${web_dir}/report.cs
 # The sweep and degrade pages (sweep_page.cpp).
 list(APPEND asset_args kSweepHtml=${web_dir}/sweep.html kSweepJs=${web_dir}/sweep.js kSweepCss=${web_dir}/sweep.css)
 list(APPEND asset_files ${web_dir}/sweep.html ${web_dir}/sweep.js ${web_dir}/sweep.css)
-# The swarm page (swarm_page.cpp, in sweep.html), and web/page.js: what every page shares (its status, error
-# plumbing and helpers).
-list(APPEND asset_args kSwarmJs=${web_dir}/swarm.js kSwarmCss=${web_dir}/swarm.css kPageJs=${web_dir}/page.js)
-list(APPEND asset_files ${web_dir}/swarm.js ${web_dir}/swarm.css ${web_dir}/page.js)
+# The swarm page (swarm_page.cpp, in sweep.html), and what every page shares: web/page.js (its status, error
+# plumbing and helpers) and web/page_head.html (the document's head and the page header's title).
+list(APPEND asset_args kSwarmJs=${web_dir}/swarm.js kSwarmCss=${web_dir}/swarm.css kPageJs=${web_dir}/page.js
+                       kPageHeadHtml=${web_dir}/page_head.html)
+list(APPEND asset_files ${web_dir}/swarm.js ${web_dir}/swarm.css ${web_dir}/page.js ${web_dir}/page_head.html)
 if(EXISTS "${DECONFLICT_PLOTLY_JS}")
   list(APPEND asset_args kPlotlyJs=${DECONFLICT_PLOTLY_JS})
   list(APPEND asset_files ${DECONFLICT_PLOTLY_JS})

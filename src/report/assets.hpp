@@ -13,6 +13,7 @@ extern const std::string_view kSweepCss;      // web/sweep.css
 extern const std::string_view kSwarmJs;       // web/swarm.js
 extern const std::string_view kSwarmCss;      // web/swarm.css
 extern const std::string_view kPageJs;        // web/page.js: every page's status object and error plumbing
+extern const std::string_view kPageHeadHtml;  // web/page_head.html: every page's head, to its header's title
 #if DECONFLICT_HAVE_PLOTLY
 extern const std::string_view kPlotlyJs;  // node_modules/plotly.js-dist-min/plotly.min.js
 #endif

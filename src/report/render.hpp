@@ -16,7 +16,8 @@ struct Page {
   std::string_view snapshot = {};  ///< web/snapshot.js where the template has its marker (the run report)
 };
 
-/// The template filled: title (HTML-escaped), CSS, Plotly, web/page.js (every template has its marker), the data
+/// The template filled: its first line, <!--DECONFLICT:HEAD-->, by web/page_head.html (every page's head), then the
+/// title (HTML-escaped), CSS, Plotly, web/page.js (every template has its marker), the data
 /// (escaped for a <script> element) and the script.
 /// Throws std::runtime_error when this build has no Plotly to embed.
 std::string renderPage(const Page& page, const nlohmann::json& data, const std::string& title);

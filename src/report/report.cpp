@@ -97,7 +97,8 @@ std::string renderPage(const Page& page, const nlohmann::json& data, const std::
                                                                       {"DECONFLICT:DATA", escaped},
                                                                       {"/*DECONFLICT:SCRIPT*/", script}};
   if (!page.snapshot.empty()) fills.emplace_back("/*DECONFLICT:SNAPSHOT*/", snapshot);
-  return fillTemplate(page.html, fills);
+  // Every page's head is one file (web/page_head.html), in place of the template's first line; then the fills.
+  return fillTemplate(fillTemplate(page.html, {{"<!--DECONFLICT:HEAD-->\n", assets::kPageHeadHtml}}), fills);
 #else
   (void)page;
   (void)data;
