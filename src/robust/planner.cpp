@@ -297,7 +297,6 @@ void Planner::predict(std::span<const MotionEstimate> estimates) {
     // at the same sample moves a few metres past the ownship's prediction of it otherwise. (memberTube.)
     TubeParams tube = tube_;
     const MotionEstimate& e = memberTube(estimates[i], tube, misfits_[i], predictor_.limits());
-    const bool misfit = &e != &estimates[i];
     const std::size_t first = count_;
     for (std::size_t m = 0; m < kMotionModels; ++m) {
       if (!inPredictionSet(e, static_cast<MotionModel>(m), params_.model_weight_min)) continue;
@@ -307,13 +306,8 @@ void Planner::predict(std::span<const MotionEstimate> estimates) {
       }
       IntruderPrediction& p = predictions_[count_];
       p.intruder = static_cast<int>(i);
-      predictIntruder(e, static_cast<MotionModel>(m), tube, tables_, nodes_, p);
-      if (misfit) {
-        // The nodes from the one tube formula (the shared tables hold tube_'s deviation): what clearance() takes
-        // between them.
-        for (std::size_t k = 0; k < nodes_; ++k)
-          p.tube[k] = tubeRadius(tube, e, static_cast<MotionModel>(m), static_cast<double>(k) * ds_);
-      }
+      // The intruder's first member is its siblings' (the exact fit's tube is every model's: computed once).
+      predictIntruder(e, static_cast<MotionModel>(m), tube, tables_, nodes_, p, count_ > first ? &predictions_[first] : nullptr);
       bool duplicate = false;
       for (std::size_t j = first; j < count_; ++j) {
         duplicate = duplicate || (predictions_[j].path.position(nodes_ - 1) - p.path.position(nodes_ - 1)).norm() < kSameModelPathM;

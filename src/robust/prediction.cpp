@@ -203,12 +203,51 @@ void NodeTables::build(std::size_t nodes, double ds_s, double persistence_s, con
     const double r = std::sqrt(rh * rh + rv * rv);
     deviation[k] = {r, r > 0.0 ? (rh * dh + rv * dv) / r : 0.0};
   }
+  // The CA path's bend per unit a0 on each node interval (PathBounds::buildScaled): its nodes are p + V s_k + C_k a0
+  // with velocities V + D_k a0 (C, D the two tables above), so PathBounds::build's two end terms are a0 times these,
+  // but for the nodes' round-off.
+  ca_bend.resize(nodes > 1 ? nodes - 1 : 0);
+  for (std::size_t j = 0; j + 1 < nodes; ++j) {
+    const double dc = 6.0 * (ca_position[j + 1] - ca_position[j]);
+    const double v0 = ds_s * ca_velocity[j], v1 = ds_s * ca_velocity[j + 1];
+    ca_bend[j] = std::max(std::abs(dc - 4.0 * v0 - 2.0 * v1), std::abs(2.0 * v0 + 4.0 * v1 - dc));
+  }
 }
 
 namespace {
 
+// The bend bound of a helix sampled by core::sampleHelix from (start, v0) (SampledPath::setLine, PathBounds::build),
+// from its first interval alone. sampleHelix steps p += k R_h v (R_h = [ch -sh; sh ch] on the horizontal, dt v_z
+// up) and v = R v (R = [c -s; s c], v_z kept), the same k, ch, sh, c, s at every step. On interval j, with V = ds v
+// and the stored nodes taken exactly, p_{j+1} - p_j = fl(k R_h v_j) + the addition's rounding and V_{j+1} = ds
+// fl(R v_j), so build's two end terms are M0 v_j and M1 v_j (M0 = 6 k R_h - 4 ds I - 2 ds R, M1 = 2 ds I + 4 ds R -
+// 6 k R_h on the horizontal; 6 dt v_z - 4 ds v_z - 2 ds v_z = 0 up) plus round-off. Each M is a I + b J (J the
+// quarter turn), for which |M x| = sqrt(a^2 + b^2) |x| for every x: the terms are |M0| |v_jh| and |M1| |v_jh| on
+// every interval. |v_jh| grows from |v_0h| by at most |R| + 3 eps <= 1 + 8 eps per step (c^2 + s^2 = (ch^2 +
+// sh^2)^2 to a few eps, ch and sh a rounded cosine and sine), so by under 1e-14 per node for any horizon. The
+// round-off beside: the addition's (eps of the positions, <= magnitude = |start| + |v0| (horizon + ds) in any
+// coordinate), the step's and the velocity's (a few eps of ds |v|) and build's own evaluation (tens of eps of ds
+// |v|), 6 sqrt(3) 30 eps (magnitude) < 1e-13 magnitude, taken twice: once measured on interval 0 against |M| |v_0h|,
+// once on interval j. A NaN anywhere makes the bound NaN (prunes nothing).
+void setHelixBend(const Vec3& start, const Vec3& v0, SampledPath& path) noexcept {
+  const double ds = path.ds();
+  const Vec3 d = 6.0 * (path.position(1) - path.position(0));
+  const Vec3 w0 = ds * path.velocity(0), w1 = ds * path.velocity(1);
+  const double first = std::max((d - 4.0 * w0 - 2.0 * w1).norm(), (2.0 * w0 + 4.0 * w1 - d).norm());
+  const double magnitude = start.cwiseAbs().maxCoeff() + v0.norm() * (path.horizon() + ds);
+  const double growth = 1.0 + 1e-12 + 1e-14 * static_cast<double>(path.nodes());
+  path.setLine(0, magnitude, (first + 1e-13 * magnitude) * growth);
+}
+
+// Whether two tubes have the same deviation bound (deviationTube), so that NodeTables' is both's.
+bool sameDeviation(const TubeParams& a, const TubeParams& b) noexcept {
+  return a.horizontal_acceleration_mps2 == b.horizontal_acceleration_mps2 &&
+         a.vertical_acceleration_mps2 == b.vertical_acceleration_mps2 &&
+         a.horizontal_velocity_mps == b.horizontal_velocity_mps && a.vertical_velocity_mps == b.vertical_velocity_mps;
+}
+
 void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube, const NodeTables& tables,
-                 std::size_t nodes, IntruderPrediction& out) noexcept {
+                 std::size_t nodes, IntruderPrediction& out, const IntruderPrediction* same_tube) noexcept {
   out.model = m;
   out.estimate = &e;
   out.tube_params = tube;
@@ -225,7 +264,9 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
     case MotionModel::kConstantTurn: {
       const Vec3 v0(e.horizontal_speed_mps * std::cos(e.heading_rad), e.horizontal_speed_mps * std::sin(e.heading_rad),
                     e.climb_rate_mps);
-      core::sampleHelix(e.position_m + e.ct_offset_m, v0, e.turn_rate_rad_s, ds, out.path.positions(), out.path.velocities());
+      const Vec3 start = e.position_m + e.ct_offset_m;
+      core::sampleHelix(start, v0, e.turn_rate_rad_s, ds, out.path.positions(), out.path.velocities());
+      if (nodes >= 2) setHelixBend(start, v0, out.path);
       break;
     }
     case MotionModel::kConstantAcceleration:
@@ -249,9 +290,17 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
     }
     return;
   }
+  // The exact fit's tube does not depend on the model: a sibling's (another model of the same estimate and tube)
+  // is this one's, bit for bit.
+  if (same_tube != nullptr) {
+    std::copy_n(same_tube->tube.begin(), nodes, out.tube.begin());
+    return;
+  }
+  // tubeRadius's terms in its order (the same bits), the deviation from the tables where they hold this tube's.
+  const bool tabled = sameDeviation(tables.tube, tube) && !(e.age_s > 0.0);
   for (std::size_t j = 0; j < nodes; ++j) {
     const double s = static_cast<double>(j) * ds;
-    const TubeRadius dev = e.age_s > 0.0 ? deviationTube(tube, e.age_s + s) : tables.deviation[j];
+    const TubeRadius dev = tabled ? tables.deviation[j] : deviationTube(tube, e.age_s > 0.0 ? e.age_s + s : s);
     out.tube[j] = {dev.r_m + k * (e.position_sigma_m + e.velocity_sigma_mps * s + 0.5 * e.acceleration_sigma_mps2 * s * s),
                    dev.rate_mps + k * (e.velocity_sigma_mps + e.acceleration_sigma_mps2 * s)};
   }
@@ -338,18 +387,49 @@ void PathBounds::build(const SampledPath& p) noexcept {
   }
 }
 
+void PathBounds::buildScaled(std::size_t nodes, std::span<const double> interval_bend, double scale,
+                             double magnitude_m) noexcept {
+  // The producer's terms are scale times interval_bend[j] exactly, but for the nodes' round-off (tens of eps of
+  // terms no larger than magnitude_m) and that of interval_bend itself (a few eps of the terms it cancels, at most
+  // magnitude_m / scale): 1e-13 magnitude_m covers both; 1e-12 relative, the rounding of the product. NaN is kept.
+  const std::size_t intervals = nodes > 1 ? nodes - 1 : 0;
+  block = blockSize(nodes);
+  blocks = (intervals + block - 1) / block;
+  for (std::size_t c = 0; c < blocks; ++c) {
+    double most = 0.0;
+    const std::size_t end = std::min((c + 1) * block, intervals);
+    for (std::size_t j = c * block; j < end; ++j) most = std::max(most, interval_bend[j]);
+    bend[c] = scale * most * (1.0 + 1e-12) + 1e-13 * magnitude_m;
+  }
+}
+
 void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& tube, const NodeTables& tables,
-                     std::size_t nodes, IntruderPrediction& out) noexcept {
-  predictPath(e, m, tube, tables, nodes, out);
+                     std::size_t nodes, IntruderPrediction& out, const IntruderPrediction* sibling) noexcept {
+  // A sibling's tube is this one's where the tube does not depend on the model (the exact fit's: tubeRadius and
+  // tubeBound read no model there) and it was made of the same estimate, tube and nodes.
+  const bool same_tube = sibling != nullptr && sibling != &out && !e.filtered && sibling->estimate == &e &&
+                         sibling->model != m && sibling->path.nodes() == nodes && sameDeviation(sibling->tube_params, tube) &&
+                         sibling->tube_params.sigma_scale == tube.sigma_scale;
+  predictPath(e, m, tube, tables, nodes, out, same_tube ? sibling : nullptr);
   // The bounds: the path's bend, and per block the tube's bound between the nodes and the node tubes themselves.
   PathBounds& pb = out.bounds;
-  pb.build(out.path);
+  if (m == MotionModel::kConstantAcceleration) {
+    // The CA nodes p + V s_k + C_k a0 (predictPath): their terms' largest coordinates bound the round-off.
+    const double magnitude = (e.position_m + e.ca_offset_m).cwiseAbs().maxCoeff() +
+                             e.ca_velocity_mps.cwiseAbs().maxCoeff() * (out.path.horizon() + out.path.ds()) +
+                             e.acceleration_mps2.cwiseAbs().maxCoeff() *
+                                 (nodes > 0 ? tables.ca_position[nodes - 1] + out.path.ds() * tables.ca_velocity[nodes - 1] : 0.0);
+    pb.buildScaled(nodes, tables.ca_bend, e.acceleration_mps2.norm(), magnitude);
+  } else {
+    pb.build(out.path);
+  }
+  if (same_tube) {
+    std::copy_n(sibling->bounds.tube.begin(), pb.blocks, pb.tube.begin());
+    return;
+  }
   const double ds = out.path.ds();
-  const TubeParams& tt = tables.tube;
   const TubeParams& ot = out.tube_params;
-  const bool tabled = tt.horizontal_acceleration_mps2 == ot.horizontal_acceleration_mps2 &&
-                      tt.vertical_acceleration_mps2 == ot.vertical_acceleration_mps2 &&
-                      tt.horizontal_velocity_mps == ot.horizontal_velocity_mps && tt.vertical_velocity_mps == ot.vertical_velocity_mps;
+  const bool tabled = sameDeviation(tables.tube, ot);
   for (std::size_t c = 0; c < pb.blocks; ++c) {
     const std::size_t a = c * pb.block, z = std::min(a + pb.block, nodes - 1);
     double t = tubeBound(ot, e, m, static_cast<double>(a) * ds, static_cast<double>(z) * ds,

@@ -134,6 +134,9 @@ struct NodeTables {
   std::vector<double> ca_velocity;     ///< -tau expm1(-x): CA's velocity change per unit a0
   std::vector<TubeRadius> deviation;   ///< deviationRadius(s_k) and its rate
   TubeParams tube;                     ///< the tube `deviation` is of
+  /// Per node interval j: max(|6 (C1 - C0) - 4 ds D0 - 2 ds D1|, |2 ds D0 + 4 ds D1 - 6 (C1 - C0)|), C and D
+  /// ca_position and ca_velocity at j and j + 1: the CA path's bend per unit a0 (PathBounds::buildScaled).
+  std::vector<double> ca_bend;
   void build(std::size_t nodes, double ds_s, double persistence_s, const TubeParams& tube);
 };
 
@@ -152,6 +155,10 @@ struct PathBounds {
   static std::size_t blockSize(std::size_t nodes) noexcept;
   /// `block`, `blocks` and `bend` of path `p` (tube left as it is).
   void build(const SampledPath& p) noexcept;
+  /// The same for a path of `nodes` nodes whose two end terms of build on interval j are `scale` times
+  /// interval_bend[j] but for the round-off of nodes made of terms no larger than magnitude_m in any coordinate (the
+  /// CA prediction: NodeTables::ca_bend, scale |a0|), without reading the path.
+  void buildScaled(std::size_t nodes, std::span<const double> interval_bend, double scale, double magnitude_m) noexcept;
 };
 
 /// An intruder model's prediction: the path and the tube radius at each node.
@@ -167,9 +174,11 @@ struct IntruderPrediction {
   PathBounds bounds;
 };
 /// Fills `out` (capacity >= nodes) with model `m` of estimate `e` over `nodes` nodes (the tables built for the
-/// same nodes, tube and CA persistence), its bounds included.
+/// same nodes and CA persistence), its bounds included. `sibling`: another model's prediction this function made of
+/// the same estimate (unchanged since) and tube; where the tube does not depend on the model (the exact fit's) its
+/// node tubes and tube bounds are copied, the same bits as computing them.
 void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& tube, const NodeTables& tables,
-                     std::size_t nodes, IntruderPrediction& out) noexcept;
+                     std::size_t nodes, IntruderPrediction& out, const IntruderPrediction* sibling = nullptr) noexcept;
 
 /// The closest point of an ownship path to an intruder's tube: value = min over s of |P_a - P_b| - r.
 struct Clearance {
