@@ -518,25 +518,23 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   // is a lower bound now. A prediction whose bound is above the smallest clearance so far cannot be the binding
   // one and is not evaluated; the others are, and give the new bounds.
   // With one prediction there is nothing to prune (the first is always evaluated), and nothing is cached.
-  // The path is kept for the next call as its distance is taken, in one pass.
+  // The distance is taken only once a prediction could be pruned by it (its bound at or above the smallest
+  // clearance so far: subtracting a distance >= 0 can only lower a bound), which is the same test: below the smallest
+  // so far, bound - shift is below it for every shift (NaN aside, which prunes nothing either way; an invalid cache
+  // is an infinite shift).
   const std::size_t n = path.nodes();
   const bool pruning = count_ > 1;
-  double shift = kInfinity;
-  if (pruning && cache_valid_ && cache_s_from_ == s_from && cache_nodes_ == n) {
+  const bool cached = pruning && cache_valid_ && cache_s_from_ == s_from && cache_nodes_ == n;
+  double shift = std::numeric_limits<double>::quiet_NaN();  // not yet taken
+  const auto shiftOf = [&]() noexcept {
+    if (!cached) return kInfinity;
     double dp = 0.0, dv = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
       dp = std::max(dp, (path.position(k) - cache_p_[k]).squaredNorm());
       dv = std::max(dv, (path.velocity(k) - cache_v_[k]).squaredNorm());
-      cache_p_[k] = path.position(k);
-      cache_v_[k] = path.velocity(k);
     }
-    shift = std::sqrt(dp) + kHermiteVelocityWeight * path.ds() * std::sqrt(dv);
-  } else if (pruning) {
-    for (std::size_t k = 0; k < n; ++k) {
-      cache_p_[k] = path.position(k);
-      cache_v_[k] = path.velocity(k);
-    }
-  }
+    return std::sqrt(dp) + kHermiteVelocityWeight * path.ds() * std::sqrt(dv);
+  };
   // The path's bounds for clearance()'s pruning of node blocks, once for every prediction.
   own_bounds_.build(path);
   // The prediction that bound the last path first: its clearance is then the cutoff the others are pruned with.
@@ -546,10 +544,13 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   std::size_t binding = binding_prediction_;
   // From the binding one round the set (one modulo, not one per prediction).
   for (std::size_t j = 0, i = count_ > 0 ? binding_prediction_ % count_ : 0; j < count_; ++j, i = i + 1 == count_ ? 0 : i + 1) {
-    const double bound = cache_bound_[i] - shift;
-    if (bound >= m) {
-      cache_bound_[i] = bound;
-      continue;
+    if (cache_bound_[i] >= m) {
+      if (std::isnan(shift)) shift = shiftOf();
+      const double bound = cache_bound_[i] - shift;
+      if (bound >= m) {
+        cache_bound_[i] = bound;
+        continue;
+      }
     }
     const Clearance c = clearance(path, own_bounds_, predictions_[i], s_from, m);
     // Exact below m; at or above it, known only to be >= m (a lower bound for the next path).
@@ -562,6 +563,12 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   }
   binding_prediction_ = binding;
   if (!pruning) return m - alert_m_;
+  // The path is kept for the next call.
+  if (n > 0) {  // as doubles: a path's nodes are contiguous Vec3s (SampledPath's vectors), three doubles each
+    static_assert(sizeof(Vec3) == 3 * sizeof(double));
+    std::copy_n(path.position(0).data(), 3 * n, cache_p_[0].data());
+    std::copy_n(path.velocity(0).data(), 3 * n, cache_v_[0].data());
+  }
   cache_valid_ = true;
   cache_s_from_ = s_from;
   cache_nodes_ = n;
