@@ -24,11 +24,6 @@ HelixStep::HelixStep(double w, double dt) noexcept : dt_(dt) {
   k_ = dt * sinc(half);
 }
 
-void HelixStep::apply(Vec3& p, Vec3& v) const noexcept {
-  p += Vec3(k_ * (ch_ * v.x() - sh_ * v.y()), k_ * (sh_ * v.x() + ch_ * v.y()), dt_ * v.z());
-  v = Vec3(c_ * v.x() - s_ * v.y(), s_ * v.x() + c_ * v.y(), v.z());
-}
-
 Vec3 helixDisplacement(const Vec3& v, double w, double dt) noexcept {
   Vec3 p = Vec3::Zero(), u = v;
   HelixStep(w, dt).apply(p, u);
