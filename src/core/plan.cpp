@@ -15,14 +15,48 @@ Vec3 turnedHorizontally(const Vec3& v, double angle) noexcept {
   return {c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()};
 }
 
-HelixStep::HelixStep(double w, double dt) noexcept : dt_(dt) {
+namespace {
+
+// HelixStep's coefficients and step with internal linkage, so that sampleHelix's loop has them inline (the library
+// is built -fPIC: a call to the public apply() stays a call, and the state then goes through memory at every node).
+struct Helix {
+  double ch, sh, c, s, k, dt;
+};
+
+Helix helixOf(double w, double dt) noexcept {
   const double half = 0.5 * w * dt;
-  ch_ = std::cos(half);
-  sh_ = std::sin(half);
-  c_ = ch_ * ch_ - sh_ * sh_;
-  s_ = 2.0 * sh_ * ch_;
-  k_ = dt * sinc(half);
+  Helix h;
+  h.ch = std::cos(half);
+  h.sh = std::sin(half);
+  h.c = h.ch * h.ch - h.sh * h.sh;
+  h.s = 2.0 * h.sh * h.ch;
+  h.k = dt * sinc(half);
+  h.dt = dt;
+  return h;
 }
+
+// p += Vec3(...), v = Vec3(...) in that order, each result built in registers and stored whole (a temporary built
+// in memory a coordinate at a time and read back as a pair stalls the store forwarding).
+inline void stepHelix(const Helix& h, Vec3& p, Vec3& v) noexcept {
+  const double vx = v.x(), vy = v.y(), vz = v.z();
+  const Vec3 p1(p.x() + h.k * (h.ch * vx - h.sh * vy), p.y() + h.k * (h.sh * vx + h.ch * vy), p.z() + h.dt * vz);
+  p = p1;
+  v = Vec3(h.c * vx - h.s * vy, h.s * vx + h.c * vy, vz);
+}
+
+}  // namespace
+
+HelixStep::HelixStep(double w, double dt) noexcept {
+  const Helix h = helixOf(w, dt);
+  ch_ = h.ch;
+  sh_ = h.sh;
+  c_ = h.c;
+  s_ = h.s;
+  k_ = h.k;
+  dt_ = h.dt;
+}
+
+void HelixStep::apply(Vec3& p, Vec3& v) const noexcept { stepHelix({ch_, sh_, c_, s_, k_, dt_}, p, v); }
 
 Vec3 helixDisplacement(const Vec3& v, double w, double dt) noexcept {
   Vec3 p = Vec3::Zero(), u = v;
@@ -34,12 +68,12 @@ void sampleHelix(const Vec3& p0, const Vec3& v0, double w, double ds, std::span<
                  std::span<Vec3> velocities) noexcept {
   const std::size_t n = std::min(positions.size(), velocities.size());
   if (n == 0) return;
-  const HelixStep step(w, ds);
+  const Helix h = helixOf(w, ds);  // HelixStep(w, ds), inline
   Vec3 p = p0, v = v0;
   positions[0] = p;
   velocities[0] = v;
   for (std::size_t j = 1; j < n; ++j) {
-    step.apply(p, v);
+    stepHelix(h, p, v);
     positions[j] = p;
     velocities[j] = v;
   }

@@ -30,13 +30,7 @@ struct PlanSample {
 class HelixStep {
  public:
   HelixStep(double turn_rate_rad_s, double dt_s) noexcept;
-  /// Inline: the samplers' loops (sampleHelix, the predictors' arcs) run it once per node.
-  void apply(Vec3& position_m, Vec3& velocity_mps) const noexcept {
-    position_m += Vec3(k_ * (ch_ * velocity_mps.x() - sh_ * velocity_mps.y()),
-                       k_ * (sh_ * velocity_mps.x() + ch_ * velocity_mps.y()), dt_ * velocity_mps.z());
-    velocity_mps = Vec3(c_ * velocity_mps.x() - s_ * velocity_mps.y(), s_ * velocity_mps.x() + c_ * velocity_mps.y(),
-                        velocity_mps.z());
-  }
+  void apply(Vec3& position_m, Vec3& velocity_mps) const noexcept;
 
  private:
   double ch_, sh_, c_, s_, k_, dt_;
