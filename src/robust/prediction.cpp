@@ -78,7 +78,7 @@ double deviationRadius(const TubeParams& tube, double s) noexcept {
 namespace {
 
 // The deviation part of the tube s after the report (the motion may have departed from the model since then).
-TubeRadius deviationTube(const TubeParams& tube, double s) noexcept {
+inline TubeRadius deviationTube(const TubeParams& tube, double s) noexcept {
   double rh, dh, rv, dv;
   axisDeviation(tube.horizontal_acceleration_mps2, tube.horizontal_velocity_mps, s, rh, dh);
   axisDeviation(tube.vertical_acceleration_mps2, tube.vertical_velocity_mps, s, rv, dv);
@@ -142,7 +142,11 @@ double allocatedSigmaScale(double sigma_scale, double probability) noexcept {
   return k;
 }
 
-TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, MotionModel m, double s) noexcept {
+namespace {
+
+// tubeRadius with internal linkage, for clearance()'s refinement to have it inline (the library is built -fPIC: a
+// call to the public function stays a call).
+inline TubeRadius tubeAt(const TubeParams& tube, const MotionEstimate& e, MotionModel m, double s) noexcept {
   const double k = tube.sigma_scale;
   if (e.filtered) {
     // The filter's covariance already holds the departure up to the update: the deviation bound runs from it.
@@ -159,6 +163,12 @@ TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, MotionMod
   r.r_m += k * (e.position_sigma_m + e.velocity_sigma_mps * s + 0.5 * e.acceleration_sigma_mps2 * s * s);
   r.rate_mps += k * (e.velocity_sigma_mps + e.acceleration_sigma_mps2 * s);
   return r;
+}
+
+}  // namespace
+
+TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, MotionModel m, double s) noexcept {
+  return tubeAt(tube, e, m, s);
 }
 
 TubeRadius tubeRadius(const TubeParams& tube, const MotionEstimate& e, double s) noexcept {
@@ -453,7 +463,7 @@ Sample sampleAt(const SampledPath& own, const IntruderPrediction& b, double s) n
   Vec3 pa, va, pb, vb;
   own.at(s, pa, va);
   b.path.at(s, pb, vb);
-  const TubeRadius r = tubeRadius(b.tube_params, *b.estimate, b.model, s);
+  const TubeRadius r = tubeAt(b.tube_params, *b.estimate, b.model, s);
   const Vec3 dp = pa - pb;
   const double d = dp.norm();
   return {d - r.r_m, dp.dot(va - vb) - r.rate_mps * d, d};
@@ -560,7 +570,7 @@ Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const 
               const double x = (u - s_j) / h;
               const Vec3 dp = rel.position(x);
               const Vec3 dv = rel.derivative(x) / h;
-              const TubeRadius r = tubeRadius(b.tube_params, *b.estimate, b.model, u);
+              const TubeRadius r = tubeAt(b.tube_params, *b.estimate, b.model, u);
               const double d = dp.norm();
               const double f = d - r.r_m;
               if (f < best.value_m) best = {f, u};
