@@ -1,0 +1,158 @@
+// The bounds clearance() prunes with, where predictIntruder makes them without reading every node (the CT helix's
+// bend from its first interval, the CA path's from NodeTables::ca_bend), and the node tubes the planner's set shares
+// between an intruder's models: each against what it stands for, computed plainly, over seeded estimates.
+#include <deconflict/model/fixed_wing.hpp>
+#include <deconflict/robust/planner.hpp>
+#include <deconflict/robust/prediction.hpp>
+#include <deconflict/robust/tracker.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace deconflict::robust {
+namespace {
+
+// PathBounds::build of the path with what its producer said of it forgotten (SampledPath::resize): the bend of every
+// interval computed from its nodes.
+PathBounds plainBounds(const SampledPath& p) {
+  SampledPath plain = p;
+  plain.resize(p.nodes());
+  PathBounds b;
+  b.build(plain);
+  return b;
+}
+
+// Over seeded CT and CA estimates (turn rates from none through 1e-9 rad/s to 30 deg/s, accelerations from none to
+// 20 m/s^2, climbs, speeds to 300 m/s, coordinates to 3e5 m out, horizons and node spacings of the planner's range),
+// the bend predictIntruder gives each block is at least the plain one (so it bounds the Hermite curve's P'') and
+// within a micrometre and a part in 1e9 of it (so it prunes as much). Fails if either closed form drops a term.
+TEST(PredictionBounds, ClosedFormBendsBoundThePlainOnes) {
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
+  int compared = 0, turning = 0, accelerating = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const double ds = trial % 5 == 4 ? 2.0 : (trial % 7 == 6 ? 0.5 : 1.0);
+    const std::size_t nodes = trial % 3 == 0 ? 61 : static_cast<std::size_t>(2 + (trial * 37) % 400);
+    NodeTables tables;
+    tables.build(nodes, ds, trial % 2 == 0 ? 20.0 : 5.0 + 60.0 * pos(rng), TubeParams{});
+    MotionEstimate e;
+    const Vec3 far = trial % 4 == 1 ? Vec3(3e5 * u(rng), 3e5 * u(rng), 3000.0) : Vec3::Zero();
+    e.position_m = far + Vec3(5000.0 * u(rng), 5000.0 * u(rng), 300.0 * u(rng));
+    const double speed = trial % 6 == 5 ? 300.0 * pos(rng) : 20.0 + 60.0 * pos(rng);
+    e.heading_rad = kPi * u(rng);
+    e.horizontal_speed_mps = speed;
+    e.climb_rate_mps = trial % 3 == 1 ? 10.0 * u(rng) : 0.0;
+    e.velocity_mps = Vec3(speed * std::cos(e.heading_rad), speed * std::sin(e.heading_rad), e.climb_rate_mps);
+    e.ct_offset_m = Vec3(3.0 * u(rng), 3.0 * u(rng), 0.5 * u(rng));
+    e.ca_offset_m = Vec3(3.0 * u(rng), 3.0 * u(rng), 0.5 * u(rng));
+    e.ca_velocity_mps = e.velocity_mps + Vec3(u(rng), u(rng), 0.2 * u(rng));
+    const double rates[] = {0.0, 1e-9, 1e-5, degToRad(3.0), degToRad(30.0)};
+    e.turn_rate_rad_s = rates[trial % 5] * u(rng);
+    const double accels[] = {0.0, 1e-6, 0.5, 3.0, 20.0};
+    e.acceleration_mps2 = accels[(trial / 5) % 5] * Vec3(u(rng), u(rng), 0.3 * u(rng));
+    e.reports = 5;
+    for (const MotionModel m : {MotionModel::kConstantTurn, MotionModel::kConstantAcceleration}) {
+      IntruderPrediction b;
+      b.path = SampledPath(nodes, ds);
+      b.tube.resize(nodes);
+      predictIntruder(e, m, TubeParams{}, tables, nodes, b);
+      const PathBounds plain = plainBounds(b.path);
+      ASSERT_EQ(b.bounds.block, plain.block);
+      ASSERT_EQ(b.bounds.blocks, plain.blocks);
+      for (std::size_t c = 0; c < plain.blocks; ++c) {
+        EXPECT_GE(b.bounds.bend[c], plain.bend[c]) << "trial " << trial << " model " << static_cast<int>(m) << " block " << c;
+        EXPECT_LE(b.bounds.bend[c], plain.bend[c] * (1.0 + 1e-9) + 1e-6) << "trial " << trial << " model " << static_cast<int>(m);
+        ++compared;
+        if (plain.bend[c] > 1e-3) ++(m == MotionModel::kConstantTurn ? turning : accelerating);
+      }
+    }
+  }
+  // Not vacuous: bends well above round-off on both kinds.
+  EXPECT_GT(compared, 30000);
+  EXPECT_GT(turning, 5000);
+  EXPECT_GT(accelerating, 5000);
+}
+
+// A NaN in an estimate makes its bend NaN, which prunes nothing (blockAbove's tests are false on NaN).
+TEST(PredictionBounds, NanEstimateBendsAreNan) {
+  NodeTables tables;
+  tables.build(61, 1.0, 20.0, TubeParams{});
+  MotionEstimate e;
+  e.horizontal_speed_mps = 50.0;
+  e.velocity_mps = Vec3(50.0, 0.0, 0.0);
+  e.ca_velocity_mps = e.velocity_mps;
+  e.turn_rate_rad_s = std::numeric_limits<double>::quiet_NaN();
+  e.acceleration_mps2 = Vec3(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0);
+  for (const MotionModel m : {MotionModel::kConstantTurn, MotionModel::kConstantAcceleration}) {
+    IntruderPrediction b;
+    b.path = SampledPath(61, 1.0);
+    b.tube.resize(61);
+    predictIntruder(e, m, TubeParams{}, tables, 61, b);
+    for (std::size_t c = 0; c < b.bounds.blocks; ++c) EXPECT_TRUE(std::isnan(b.bounds.bend[c])) << static_cast<int>(m);
+  }
+}
+
+// The planner's set (Planner::predict): an intruder's models share one tube where it does not depend on the model
+// (the windowed fit's, the misfit's raised deviation bound included), computed once; every node tube is still
+// tubeRadius of its own prediction at the node, bit for bit, and every block's tube bound at least tubeRadius on a
+// fine grid of the block. Over intruders seen turning, accelerating and flying straight, one to five reports.
+TEST(PredictionBounds, PlannersNodeTubesAreTheTubeFormula) {
+  std::mt19937_64 rng(66);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int nodes_checked = 0, shared = 0, misfits = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    Planner planner(PlannerParams{}, TubeParams{}, model::FixedWingLimits{}, 1.0, 500.0, 2, 20.0);
+    Tracker tracker(TrackerParams{}, 2);
+    const Vec3 p0(3000.0 * u(rng), 3000.0 * u(rng), 100.0 * u(rng)), v0(60.0 * u(rng), 60.0 * u(rng), 2.0 * u(rng));
+    const double rate = degToRad(8.0) * u(rng), accel = 1.5 * u(rng);
+    const int reports = 1 + trial % 5;
+    for (int k = 0; k < reports; ++k) {
+      // One intruder turning from the third report on (a misfit of the window), one accelerating along its track.
+      const double t = k, tt = std::max(0.0, t - 2.0);
+      const double h = headingOf(v0) + rate * tt, vh = std::hypot(v0.x(), v0.y());
+      const Vec3 turn_p = p0 + v0 * std::min(t, 2.0) +
+                          (rate != 0.0 ? Vec3(vh / rate * (std::sin(h) - std::sin(headingOf(v0))),
+                                              vh / rate * (std::cos(headingOf(v0)) - std::cos(h)), v0.z() * tt)
+                                       : Vec3(v0 * tt));
+      std::vector<core::IntruderState> s(2);
+      s[0].id = 0;
+      s[0].position_m = turn_p;
+      s[0].velocity_mps = Vec3(vh * std::cos(h), vh * std::sin(h), v0.z());
+      s[1].id = 1;
+      s[1].position_m = -p0 + v0 * t + 0.5 * accel * t * t * Vec3(1, 0, 0);
+      s[1].velocity_mps = v0 + accel * t * Vec3(1, 0, 0);
+      tracker.update(t, s);
+    }
+    planner.predict(tracker.estimates());
+    const auto set = planner.predictions();
+    for (std::size_t i = 0; i < set.size(); ++i) {
+      const IntruderPrediction& b = set[i];
+      if (i > 0 && set[i - 1].intruder == b.intruder) ++shared;
+      if (b.tube_params.horizontal_acceleration_mps2 != TubeParams{}.horizontal_acceleration_mps2) ++misfits;
+      for (std::size_t k = 0; k < planner.nodes(); ++k) {
+        const TubeRadius r = tubeRadius(b.tube_params, *b.estimate, b.model, static_cast<double>(k) * b.path.ds());
+        ASSERT_EQ(b.tube[k].r_m, r.r_m) << "trial " << trial << " prediction " << i << " node " << k;
+        ASSERT_EQ(b.tube[k].rate_mps, r.rate_mps) << "trial " << trial << " prediction " << i << " node " << k;
+        ++nodes_checked;
+      }
+      for (std::size_t c = 0; c < b.bounds.blocks; ++c) {
+        const std::size_t a = c * b.bounds.block, z = std::min(a + b.bounds.block, planner.nodes() - 1);
+        for (int q = 0; q <= 64; ++q) {
+          const double s = (static_cast<double>(a) + static_cast<double>(z - a) * q / 64.0) * b.path.ds();
+          ASSERT_GE(b.bounds.tube[c], tubeRadius(b.tube_params, *b.estimate, b.model, s).r_m) << "trial " << trial << " block " << c;
+        }
+      }
+    }
+  }
+  EXPECT_GT(nodes_checked, 400 * 61);
+  EXPECT_GT(shared, 400);   // models sharing their intruder's tube
+  EXPECT_GT(misfits, 100);  // with the misfit's raised deviation bound
+}
+
+}  // namespace
+}  // namespace deconflict::robust
