@@ -304,6 +304,13 @@ void Planner::predict(std::span<const MotionEstimate> estimates) {
         detail::throwPrecondition("Planner::predict", "more than " + std::to_string(predictions_.size() / kMotionModels) +
                                                           " intruders");
       }
+      // A member that provably ends within kSameModelPathM of an earlier one (the test below) is not made at all.
+      bool ends_near = false;
+      for (std::size_t j = first; j < count_ && !ends_near; ++j) {
+        ends_near = endsWithin(e, static_cast<MotionModel>(m), tables_, nodes_, ds_, predictions_[j].path.position(nodes_ - 1),
+                               kSameModelPathM);
+      }
+      if (ends_near) continue;
       IntruderPrediction& p = predictions_[count_];
       p.intruder = static_cast<int>(i);
       // The intruder's first member is its siblings' (the exact fit's tube is every model's: computed once).

@@ -249,6 +249,21 @@ void setHelixBend(const Vec3& start, const Vec3& v0, SampledPath& path) noexcept
   path.setLine(0, magnitude, (first + 1e-13 * magnitude) * growth);
 }
 
+// The CA path's node k (predictPath's, and endsWithin's, the same bits).
+inline Vec3 caPosition(const MotionEstimate& e, const NodeTables& tables, std::size_t k, double ds) noexcept {
+  return e.position_m + e.ca_offset_m + e.ca_velocity_mps * (static_cast<double>(k) * ds) + tables.ca_position[k] * e.acceleration_mps2;
+}
+
+// The CV path's node k.
+inline Vec3 cvPosition(const MotionEstimate& e, std::size_t k, double ds) noexcept {
+  return e.position_m + e.velocity_mps * (static_cast<double>(k) * ds);
+}
+
+// The CT path's initial velocity (sampleHelix's v0).
+Vec3 ctVelocity(const MotionEstimate& e) noexcept {
+  return {e.horizontal_speed_mps * std::cos(e.heading_rad), e.horizontal_speed_mps * std::sin(e.heading_rad), e.climb_rate_mps};
+}
+
 // Whether two tubes have the same deviation bound (deviationTube), so that NodeTables' is both's.
 bool sameDeviation(const TubeParams& a, const TubeParams& b) noexcept {
   return a.horizontal_acceleration_mps2 == b.horizontal_acceleration_mps2 &&
@@ -266,14 +281,13 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
   switch (m) {
     case MotionModel::kConstantVelocity:
       for (std::size_t k = 0; k < nodes; ++k) {
-        out.path.position(k) = e.position_m + e.velocity_mps * (static_cast<double>(k) * ds);
+        out.path.position(k) = cvPosition(e, k, ds);
         out.path.velocity(k) = e.velocity_mps;
       }
       out.path.setLine(0, e.position_m.cwiseAbs().maxCoeff() + e.velocity_mps.cwiseAbs().maxCoeff() * out.path.horizon());
       break;
     case MotionModel::kConstantTurn: {
-      const Vec3 v0(e.horizontal_speed_mps * std::cos(e.heading_rad), e.horizontal_speed_mps * std::sin(e.heading_rad),
-                    e.climb_rate_mps);
+      const Vec3 v0 = ctVelocity(e);
       const Vec3 start = e.position_m + e.ct_offset_m;
       core::sampleHelix(start, v0, e.turn_rate_rad_s, ds, out.path.positions(), out.path.velocities());
       if (nodes >= 2) setHelixBend(start, v0, out.path);
@@ -281,8 +295,7 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
     }
     case MotionModel::kConstantAcceleration:
       for (std::size_t k = 0; k < nodes; ++k) {
-        out.path.position(k) = e.position_m + e.ca_offset_m + e.ca_velocity_mps * (static_cast<double>(k) * ds) +
-                               tables.ca_position[k] * e.acceleration_mps2;
+        out.path.position(k) = caPosition(e, tables, k, ds);
         out.path.velocity(k) = e.ca_velocity_mps + tables.ca_velocity[k] * e.acceleration_mps2;
       }
       break;
@@ -317,6 +330,34 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
 }
 
 }  // namespace
+
+bool endsWithin(const MotionEstimate& e, MotionModel m, const NodeTables& tables, std::size_t nodes, double ds_s,
+                const Vec3& point_m, double distance_m) noexcept {
+  if (nodes == 0) return false;
+  const std::size_t last = nodes - 1;
+  switch (m) {
+    case MotionModel::kConstantVelocity:  // the end node itself, as predictPath computes it
+      return (point_m - cvPosition(e, last, ds_s)).norm() < distance_m;
+    case MotionModel::kConstantAcceleration:
+      return (point_m - caPosition(e, tables, last, ds_s)).norm() < distance_m;
+    case MotionModel::kConstantTurn: {
+      // sampleHelix's last node P from (start, v0) at T = last ds: an exact helix strays from its tangent line by
+      // |int (R(w t) - I) v0_h dt| <= int 2 |sin(w t / 2)| |v0_h| dt <= |w| |v0_h| T^2 / 2 (vertically it is the line),
+      // and the recurrence's steps are the helix's exact chords (k = ds sinc(w ds / 2)) but for their coefficients'
+      // and additions' rounding: a few eps per step of |P| and of |v0| ds, and the angle's drift, T |v0| n eps, all
+      // far inside 1e-9 (1 + |start| + |v0| T). So |P - point| is below the distance when |start + v0 T - point|,
+      // plus those, is (each term rounded by a few eps of itself, inside the slack too).
+      const Vec3 v0 = ctVelocity(e);
+      const Vec3 start = e.position_m + e.ct_offset_m;
+      const double t = static_cast<double>(last) * ds_s;
+      const double speed = v0.norm(), horizontal = std::hypot(v0.x(), v0.y());
+      const double stray = std::abs(e.turn_rate_rad_s) * horizontal * t * t / 2.0;
+      const double slack = 1e-9 * (1.0 + start.cwiseAbs().maxCoeff() + speed * t);
+      return (start + v0 * t - point_m).norm() + stray + slack < distance_m;
+    }
+  }
+  return false;
+}
 
 // ---- bounds over blocks of node intervals (clearance's pruning) ---------------------------------------------------
 

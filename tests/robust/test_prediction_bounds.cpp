@@ -97,6 +97,66 @@ TEST(PredictionBounds, NanEstimateBendsAreNan) {
   }
 }
 
+// endsWithin is true only where the path predictIntruder makes ends strictly within the distance of the point (the
+// planner drops such a member without making it): over seeded estimates whose CT and CA paths end near the CV line's
+// end (turn rates and accelerations from none to a few times the threshold's, coordinates to 3e5 m out, horizons
+// of 2 to 400 nodes), against the built path's end, with the planner's own comparison. It must also prove most of
+// the near ones (the turn's stray is what it may not leave out: where the tangent line alone is within the distance
+// and the helix is not, it must say false).
+TEST(PredictionBounds, EndsWithinOnlyWhereTheBuiltPathDoes) {
+  std::mt19937_64 rng(606);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
+  int proven = 0, near = 0, line_near_helix_far = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double ds = trial % 5 == 4 ? 2.0 : 1.0;
+    const std::size_t nodes = trial % 3 == 0 ? 61 : static_cast<std::size_t>(2 + (trial * 37) % 400);
+    NodeTables tables;
+    tables.build(nodes, ds, 20.0, TubeParams{});
+    MotionEstimate e;
+    const Vec3 far = trial % 4 == 1 ? Vec3(3e5 * u(rng), 3e5 * u(rng), 3000.0) : Vec3::Zero();
+    e.position_m = far + Vec3(5000.0 * u(rng), 5000.0 * u(rng), 300.0 * u(rng));
+    const double speed = 20.0 + 60.0 * pos(rng);
+    e.heading_rad = kPi * u(rng);
+    e.horizontal_speed_mps = speed;
+    e.climb_rate_mps = trial % 3 == 1 ? 5.0 * u(rng) : 0.0;
+    e.velocity_mps = Vec3(speed * std::cos(e.heading_rad), speed * std::sin(e.heading_rad), e.climb_rate_mps);
+    e.ct_offset_m = trial % 2 == 0 ? Vec3(Vec3::Zero()) : Vec3(0.2 * u(rng), 0.2 * u(rng), 0.05 * u(rng));
+    e.ca_offset_m = e.ct_offset_m;
+    e.ca_velocity_mps = e.velocity_mps;
+    const double horizon = static_cast<double>(nodes - 1) * ds;
+    // Turn rates and accelerations about those that move the end by the planner's 0.5 m.
+    const double scale = std::pow(10.0, 2.0 * u(rng));
+    e.turn_rate_rad_s = trial % 7 == 0 ? 0.0 : scale * u(rng) / (speed * horizon * horizon + 1.0);
+    e.acceleration_mps2 = trial % 7 == 0 ? Vec3(Vec3::Zero()) : Vec3((scale / (tables.ca_position[nodes - 1] + 1.0)) * Vec3(u(rng), u(rng), 0.2 * u(rng)));
+    IntruderPrediction cv;
+    cv.path = SampledPath(nodes, ds);
+    cv.tube.resize(nodes);
+    predictIntruder(e, MotionModel::kConstantVelocity, TubeParams{}, tables, nodes, cv);
+    const Vec3& point = cv.path.position(nodes - 1);
+    EXPECT_TRUE(endsWithin(e, MotionModel::kConstantVelocity, tables, nodes, ds, point, 0.5)) << "trial " << trial;
+    for (const MotionModel m : {MotionModel::kConstantTurn, MotionModel::kConstantAcceleration}) {
+      IntruderPrediction b;
+      b.path = SampledPath(nodes, ds);
+      b.tube.resize(nodes);
+      predictIntruder(e, m, TubeParams{}, tables, nodes, b);
+      const bool within = (point - b.path.position(nodes - 1)).norm() < 0.5;  // Planner::predict's test
+      const bool claimed = endsWithin(e, m, tables, nodes, ds, point, 0.5);
+      if (claimed) {
+        EXPECT_TRUE(within) << "trial " << trial << " model " << static_cast<int>(m);
+      }
+      if (within) ++near;
+      if (claimed) ++proven;
+      if (m == MotionModel::kConstantTurn && !within) {
+        const Vec3 v0(speed * std::cos(e.heading_rad), speed * std::sin(e.heading_rad), e.climb_rate_mps);
+        if ((e.position_m + e.ct_offset_m + v0 * horizon - point).norm() < 0.5) ++line_near_helix_far;
+      }
+    }
+  }
+  EXPECT_GT(near, 5000);
+  EXPECT_GT(proven, near / 2);            // most of the near ones need not be built
+  EXPECT_GT(line_near_helix_far, 1000);   // cases where leaving the stray out would claim a far path near
+}
+
 // The planner's set (Planner::predict): an intruder's models share one tube where it does not depend on the model
 // (the windowed fit's, the misfit's raised deviation bound included), computed once; every node tube is still
 // tubeRadius of its own prediction at the node, bit for bit, and every block's tube bound at least tubeRadius on a

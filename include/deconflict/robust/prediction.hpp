@@ -180,6 +180,13 @@ struct IntruderPrediction {
 void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& tube, const NodeTables& tables,
                      std::size_t nodes, IntruderPrediction& out, const IntruderPrediction* sibling = nullptr) noexcept;
 
+/// Whether the path predictIntruder would give model `m` of `e` over `nodes` nodes (ds_s apart) ends strictly within
+/// distance_m of point_m, without building it: true only when it does (CV and CA from their end node's own formula,
+/// the same bits; CT from the tangent line with a bound of the turn's stray and the recurrence's round-off), so a
+/// path the caller would drop for ending there need not be made. False when not proven.
+bool endsWithin(const MotionEstimate& e, MotionModel m, const NodeTables& tables, std::size_t nodes, double ds_s,
+                const Vec3& point_m, double distance_m) noexcept;
+
 /// The closest point of an ownship path to an intruder's tube: value = min over s of |P_a - P_b| - r.
 struct Clearance {
   double value_m = std::numeric_limits<double>::infinity();
