@@ -1,6 +1,7 @@
 // The bounds clearance() prunes with, where predictIntruder makes them without reading every node (the CT helix's
 // bend from its first interval, the CA path's from NodeTables::ca_bend), and the node tubes the planner's set shares
 // between an intruder's models: each against what it stands for, computed plainly, over seeded estimates.
+#include <deconflict/core/plan.hpp>
 #include <deconflict/model/fixed_wing.hpp>
 #include <deconflict/robust/planner.hpp>
 #include <deconflict/robust/prediction.hpp>
@@ -170,19 +171,16 @@ TEST(PredictionBounds, PlannersNodeTubesAreTheTubeFormula) {
     Tracker tracker(TrackerParams{}, 2);
     const Vec3 p0(3000.0 * u(rng), 3000.0 * u(rng), 100.0 * u(rng)), v0(60.0 * u(rng), 60.0 * u(rng), 2.0 * u(rng));
     const double rate = degToRad(8.0) * u(rng), accel = 1.5 * u(rng);
+    // One intruder turning from the third report on (a misfit of the window), one accelerating along +x.
+    const core::PlannedPath straight(p0, v0, 0.0), turning(p0 + 2.0 * v0, v0, rate);
     const int reports = 1 + trial % 5;
     for (int k = 0; k < reports; ++k) {
-      // One intruder turning from the third report on (a misfit of the window), one accelerating along its track.
-      const double t = k, tt = std::max(0.0, t - 2.0);
-      const double h = headingOf(v0) + rate * tt, vh = std::hypot(v0.x(), v0.y());
-      const Vec3 turn_p = p0 + v0 * std::min(t, 2.0) +
-                          (rate != 0.0 ? Vec3(vh / rate * (std::sin(h) - std::sin(headingOf(v0))),
-                                              vh / rate * (std::cos(headingOf(v0)) - std::cos(h)), v0.z() * tt)
-                                       : Vec3(v0 * tt));
+      const double t = k;
+      const core::PlanSample turn = t <= 2.0 ? straight.at(t) : turning.at(t - 2.0);
       std::vector<core::IntruderState> s(2);
       s[0].id = 0;
-      s[0].position_m = turn_p;
-      s[0].velocity_mps = Vec3(vh * std::cos(h), vh * std::sin(h), v0.z());
+      s[0].position_m = turn.position_m;
+      s[0].velocity_mps = turn.velocity_mps;
       s[1].id = 1;
       s[1].position_m = -p0 + v0 * t + 0.5 * accel * t * t * Vec3(1, 0, 0);
       s[1].velocity_mps = v0 + accel * t * Vec3(1, 0, 0);
