@@ -422,7 +422,7 @@ void Tracker::update(double t_s, std::span<const core::IntruderState> reports) {
                         axis3(rph, rpv),
                         axis3(params_.position_correlation_s > 0.0 ? 0.0 : rph, params_.position_correlation_s > 0.0 ? 0.0 : rpv),
                         axis3(rvh, rvv)};
-    const bool noisy = report.sigma_p > 0.0 || report.sigma_v > 0.0;
+    const bool noisy = isNoisy(report);
     const std::size_t cap = tr.ring.size();
     auto slot = [&](std::size_t age) { return (tr.head + cap - age) % cap; };
     if (tr.count > 0 && !(described_s > tr.ring[tr.head].t_s)) {
@@ -431,6 +431,11 @@ void Tracker::update(double t_s, std::span<const core::IntruderState> reports) {
       std::size_t j = 0;
       while (j < tr.count && tr.ring[slot(j)].t_s > described_s) ++j;
       if (j == 0 || j == tr.count || tr.ring[slot(j)].t_s == described_s) continue;
+      // The filter's state after the report just before the new one (age j now, j + 1 after the shift), read before
+      // the shift: with the ring full and j = window - 1 the shift drops that report and its slot. It has a state
+      // only when it was noisy (an exact report has none: the next noisy one starts the filter).
+      bool chained = isNoisy(tr.ring[slot(j)]);
+      if (chained) unpack(tr.after[slot(j)], work);
       for (std::size_t a = 0; a < j; ++a) {
         tr.ring[(slot(a) + 1) % cap] = tr.ring[slot(a)];
         tr.after[(slot(a) + 1) % cap] = tr.after[slot(a)];
@@ -438,15 +443,23 @@ void Tracker::update(double t_s, std::span<const core::IntruderState> reports) {
       tr.head = (tr.head + 1) % cap;
       tr.count = std::min(tr.count + 1, cap);
       tr.ring[slot(j)] = report;
-      // Re-filter from the state after report j + 1 (unmoved), through the new one and every newer one.
-      bool ok = tr.filtering && noisy;
-      for (std::size_t a = j + 1; ok && a-- > 0;) ok = tr.ring[slot(a)].sigma_p > 0.0 || tr.ring[slot(a)].sigma_v > 0.0;
-      if (ok) {
-        unpack(tr.after[slot(j + 1)], work);
-        for (std::size_t a = j + 1; a-- > 0;) {
-          filterStep(work, tr.ring[slot(a)]);
-          pack(work, tr.after[slot(a)]);
+      // Re-filter through the new report and every newer one as they would have been filtered in time order: a noisy
+      // report steps the filter on from the one before it when that one was noisy, else starts it; an exact one ends
+      // the run.
+      for (std::size_t a = j + 1; a-- > 0;) {
+        const Report& q = tr.ring[slot(a)];
+        if (!isNoisy(q)) {
+          chained = false;
+          continue;
         }
+        if (chained) {
+          filterStep(work, q);
+          pack(work, tr.after[slot(a)]);
+        } else {
+          filterStart(work, q);
+          tr.after[slot(a)] = q;  // filterStart(q), kept as the report (pack)
+        }
+        chained = true;
       }
       continue;
     }

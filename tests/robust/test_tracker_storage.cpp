@@ -1,7 +1,9 @@
 // The tracker's storage (docs/swarm.md section 6.5): what it keeps of each track is packed, and every estimate it
 // hands out is the one of the unpacked filter, bit for bit: a seeded stream of exact, noisy, held, late and stale
 // reports of several intruders, every field of every estimate hashed, against the hash of the tracker before its
-// storage was packed (main at 7b2bec1).
+// storage was packed (main at 7b2bec1), with the late-report path's fix (test_tracker_late_reports.cpp) applied to it
+// in the same way (its hash before the fix: 98086775621021151; these streams put late reports just before the
+// oldest held of a full ring, where the fix changes the estimate).
 #include <deconflict/model/intruder_motion.hpp>
 #include <deconflict/robust/tracker.hpp>
 
@@ -133,7 +135,7 @@ std::uint64_t streamHash(std::uint64_t seed) {
 TEST(TrackerStorage, EveryEstimateIsTheUnpackedFiltersBitForBit) {
   Fnv all;
   for (std::uint64_t seed = 1; seed <= 60; ++seed) all.i(static_cast<long>(streamHash(seed)));
-  EXPECT_EQ(all.h, 98086775621021151u) << "hash of 60 streams (main at 7b2bec1: 98086775621021151)";
+  EXPECT_EQ(all.h, 677276779157237258u) << "hash of 60 streams (main at 7b2bec1 with the late-report fix: 677276779157237258)";
 }
 
 }  // namespace

@@ -226,6 +226,8 @@ class Tracker {
   void unpack(const PackedImm& in, Imm& f) const noexcept;
   void fit(const Track& track, MotionEstimate& out) const noexcept;
   static void carry(MotionEstimate& e, double age_s) noexcept;
+  // A report the filter takes (a sigma > 0); an exact one goes to the fit and ends the filter's run.
+  static bool isNoisy(const Report& r) noexcept { return r.sigma_p > 0.0 || r.sigma_v > 0.0; }
   // The filter: started on a report, or moved to it and updated by it.
   void filterStart(Imm& f, const Report& r) const noexcept;
   void filterStep(Imm& f, const Report& r) const noexcept;
