@@ -1,10 +1,13 @@
-// The tracker's late-report path (include/deconflict/robust/tracker.hpp, "Report times"; docs/robust.md section 2.3):
-// a report older than the track's newest, put in its place in the history, gives the estimate the same reports give
-// delivered in time order. The reference is a second tracker fed the reports the first one kept, each at the time it
-// describes, then asked at the first one's update time; over seeded random streams (delays, drops, held reports,
-// exact and noisy reports mixed, rings full and not) and one stream per defect found in the path.
+// The tracker's late-report path (include/deconflict/robust/tracker.hpp, "Report times"; docs/robust.md section
+// 2.2, "Reports at their own time"): a report older than the track's newest, put in its place in the history, gives
+// the estimate the same reports give delivered in time order. The reference is a second tracker fed the reports the
+// first one kept, each at the time it describes, then asked at the first one's update time; over seeded random
+// streams (delays, drops, held reports, exact and noisy reports mixed, rings full and not) and one stream per defect
+// found in the path (each fails on main at dda1082).
 #include <deconflict/model/intruder_motion.hpp>
 #include <deconflict/robust/tracker.hpp>
+
+#include "noisy_report.hpp"
 
 #include <gtest/gtest.h>
 
@@ -202,15 +205,7 @@ std::string streamDifference(std::uint64_t seed, int& inserted) {
         if (u(rng) < exact_share) {
           s = exactReport(s);
         } else {
-          const double sp = 5.0 + 30.0 * u(rng), sv = 0.5 + 2.0 * u(rng);
-          s.position_m += sp * Vec3(n(rng), n(rng), n(rng));
-          s.velocity_mps += sv * Vec3(n(rng), n(rng), n(rng));
-          if (u(rng) < 0.7) {
-            s.position_sigma_h_m = sp;
-            s.position_sigma_v_m = 0.7 * sp;
-            s.velocity_sigma_h_mps = sv;
-            s.velocity_sigma_v_mps = 0.7 * sv;
-          }
+          addReportNoise(rng, u, n, s);
         }
         previous = s;
         has_previous = true;

@@ -7,6 +7,8 @@
 #include <deconflict/model/intruder_motion.hpp>
 #include <deconflict/robust/tracker.hpp>
 
+#include "noisy_report.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -109,17 +111,7 @@ std::uint64_t streamHash(std::uint64_t seed) {
         truth[ui].stateAt(when, s.position_m, s.velocity_mps);
         s.id = 10 + i;
         s.time_s = when == t && u(rng) < 0.5 ? std::numeric_limits<double>::quiet_NaN() : when;
-        if (!exact) {
-          const double sp = 5.0 + 30.0 * u(rng), sv = 0.5 + 2.0 * u(rng);
-          s.position_m += sp * Vec3(n(rng), n(rng), n(rng));
-          s.velocity_mps += sv * Vec3(n(rng), n(rng), n(rng));
-          if (u(rng) < 0.7) {
-            s.position_sigma_h_m = sp;
-            s.position_sigma_v_m = 0.7 * sp;
-            s.velocity_sigma_h_mps = sv;
-            s.velocity_sigma_v_mps = 0.7 * sv;
-          }
-        }
+        if (!exact) addReportNoise(rng, u, n, s);
         previous[ui] = s;
         has_previous[ui] = true;
       }

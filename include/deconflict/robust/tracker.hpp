@@ -49,8 +49,9 @@
 /// earlier than the decision when the sensor has latency, and a report that is held between rare updates comes
 /// again, unchanged, at the following decisions: it adds nothing (its track stays alive). A report older than the
 /// track's newest is put in its place (the fit's window stays in time order; the filter re-runs from its state after
-/// the newest report before it); one older than every report held, or older than max_age_s at its update, is stale
-/// and adds nothing. The fit's estimate is carried from its newest report to the update's time along each model
+/// the newest report before it, or starts on the late report when that one was exact, through every newer report as
+/// time order would have: the estimate is the one of the same reports in time order); one older than every report
+/// held, or older than max_age_s at its update, is stale and adds nothing. The fit's estimate is carried from its newest report to the update's time along each model
 /// (age_s), its sigmas growing with it; the filter's is each model predicted there (its covariance growing by the
 /// process noise), so that a prediction starts at the decision (with perfect sensing age_s = 0).
 ///
