@@ -1,9 +1,13 @@
 // The tracker's storage (docs/swarm.md section 6.5): what it keeps of each track is packed, and every estimate it
 // hands out is the one of the unpacked filter, bit for bit: a seeded stream of exact, noisy, held, late and stale
 // reports of several intruders, every field of every estimate hashed, against the hash of the tracker before its
-// storage was packed (main at 7b2bec1).
+// storage was packed (main at 7b2bec1), with the late-report path's fix (test_tracker_late_reports.cpp) applied to it
+// in the same way (its hash before the fix: 98086775621021151; these streams put late reports just before the
+// oldest held of a full ring, where the fix changes the estimate).
 #include <deconflict/model/intruder_motion.hpp>
 #include <deconflict/robust/tracker.hpp>
+
+#include "noisy_report.hpp"
 
 #include <gtest/gtest.h>
 
@@ -107,17 +111,7 @@ std::uint64_t streamHash(std::uint64_t seed) {
         truth[ui].stateAt(when, s.position_m, s.velocity_mps);
         s.id = 10 + i;
         s.time_s = when == t && u(rng) < 0.5 ? std::numeric_limits<double>::quiet_NaN() : when;
-        if (!exact) {
-          const double sp = 5.0 + 30.0 * u(rng), sv = 0.5 + 2.0 * u(rng);
-          s.position_m += sp * Vec3(n(rng), n(rng), n(rng));
-          s.velocity_mps += sv * Vec3(n(rng), n(rng), n(rng));
-          if (u(rng) < 0.7) {
-            s.position_sigma_h_m = sp;
-            s.position_sigma_v_m = 0.7 * sp;
-            s.velocity_sigma_h_mps = sv;
-            s.velocity_sigma_v_mps = 0.7 * sv;
-          }
-        }
+        if (!exact) addReportNoise(rng, u, n, s);
         previous[ui] = s;
         has_previous[ui] = true;
       }
@@ -133,7 +127,7 @@ std::uint64_t streamHash(std::uint64_t seed) {
 TEST(TrackerStorage, EveryEstimateIsTheUnpackedFiltersBitForBit) {
   Fnv all;
   for (std::uint64_t seed = 1; seed <= 60; ++seed) all.i(static_cast<long>(streamHash(seed)));
-  EXPECT_EQ(all.h, 98086775621021151u) << "hash of 60 streams (main at 7b2bec1: 98086775621021151)";
+  EXPECT_EQ(all.h, 677276779157237258u) << "hash of 60 streams (main at 7b2bec1 with the late-report fix: 677276779157237258)";
 }
 
 }  // namespace

@@ -49,8 +49,9 @@
 /// earlier than the decision when the sensor has latency, and a report that is held between rare updates comes
 /// again, unchanged, at the following decisions: it adds nothing (its track stays alive). A report older than the
 /// track's newest is put in its place (the fit's window stays in time order; the filter re-runs from its state after
-/// the newest report before it); one older than every report held, or older than max_age_s at its update, is stale
-/// and adds nothing. The fit's estimate is carried from its newest report to the update's time along each model
+/// the newest report before it, or starts on the late report when that one was exact, through every newer report as
+/// time order would have: the estimate is the one of the same reports in time order); one older than every report
+/// held, or older than max_age_s at its update, is stale and adds nothing. The fit's estimate is carried from its newest report to the update's time along each model
 /// (age_s), its sigmas growing with it; the filter's is each model predicted there (its covariance growing by the
 /// process noise), so that a prediction starts at the decision (with perfect sensing age_s = 0).
 ///
@@ -226,6 +227,8 @@ class Tracker {
   void unpack(const PackedImm& in, Imm& f) const noexcept;
   void fit(const Track& track, MotionEstimate& out) const noexcept;
   static void carry(MotionEstimate& e, double age_s) noexcept;
+  // A report the filter takes (a sigma > 0); an exact one goes to the fit and ends the filter's run.
+  static bool isNoisy(const Report& r) noexcept { return r.sigma_p > 0.0 || r.sigma_v > 0.0; }
   // The filter: started on a report, or moved to it and updated by it.
   void filterStart(Imm& f, const Report& r) const noexcept;
   void filterStep(Imm& f, const Report& r) const noexcept;
