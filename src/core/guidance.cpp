@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace deconflict::core {
 
@@ -35,11 +36,14 @@ Guidance::Guidance(const GuidanceParams& params, const PlannedPath& plan, std::s
   params_.validate();
 }
 
-GuidanceOutput Guidance::nominal(double t_s, const OwnshipState& own, GuidanceOutput out) const noexcept {
+GuidanceOutput Guidance::nominal(double t_s, const OwnshipState& own, GuidanceOutput out) noexcept {
   const double plan_t = t_s - plan_offset_s_;
   out.phase = Phase::kNominal;
   out.stage = RecoveryStage::kNone;
   out.plan_time_s = plan_t;
+  // A route whose time ran out before its destination was reached (re-timed after a recovery that ended off it): the
+  // destination, not the route's extension. One sample's grace: an aircraft on its plan reaches it by then.
+  if (plan_t > goalEnd() + params_.t_sam_s) return toDestination(own, out);
   if (params_.track_lookahead_s > 0.0) {
     const Vec3 d = plan_.returnVelocity(plan_t, params_.t_sam_s, own.position_m, 1.0 / params_.track_lookahead_s);
     out.heading_rad = headingOf(d);
@@ -73,6 +77,11 @@ GuidanceOutput Guidance::update(double t_s, const OwnshipState& own, std::span<c
     detail::throwPrecondition("Guidance::update", std::to_string(intruders.size()) + " intruders exceed max_intruders = " +
                                                       std::to_string(assessments_.size()));
   const AvoidanceParams& ap = params_.avoidance;
+  // Sampled every t_sam along a course through its destination, a route's aircraft is within V t_sam of it at some
+  // sample; from then on the route goes on along its last leg (PlannedPath::route).
+  if (plan_.isRoute() && !destination_reached_ &&
+      (plan_.routeEnd() - own.position_m).norm() <= own.velocity_mps.norm() * params_.t_sam_s)
+    destination_reached_ = true;
   Decision d = decide(own, intruders, ap, lock_, assessments_, priority_);
   if (right_of_way_ != RightOfWay::kNone && d.conflict && d.most_urgent >= 0 && (lock_.horizontal == 0 || lock_.vertical == 0)) {
     // The rule's sides against the most urgent intruder, where the episode has not locked one yet.
@@ -149,7 +158,7 @@ GuidanceOutput Guidance::update(double t_s, const OwnshipState& own, std::span<c
     phase_ = Phase::kRecovering;
     stage_ = RecoveryStage::kBypass;
     recovery_start_plan_s_ = t_s - plan_offset_s_;
-    bypass_goal_ = plan_.at(recovery_start_plan_s_).position_m;
+    bypass_goal_ = plan_.at(std::min(recovery_start_plan_s_, goalEnd())).position_m;
     goal_index_ = -1;
   }
 
@@ -177,12 +186,17 @@ GuidanceOutput Guidance::recover(double t_s, const OwnshipState& own, std::span<
   if (stage_ == RecoveryStage::kApproach) {
     if (goal_index_ >= 0 && (plan_.at(goal_plan_s_).position_m - own.position_m).dot(own.velocity_mps) <= 0.0)
       goal_index_ = -1;  // the goal fell behind: select again
+    const double end = goalEnd();
     if (goal_index_ < 0) {
-      const int count = static_cast<int>(std::floor(params_.recovery_horizon_s / params_.t_sam_s)) + 1;
-      goal_index_ = selectApproachGoal(own, plan_, recovery_start_plan_s_, params_.t_sam_s, count,
-                                       params_.turn_rate_max_rad_s, ap.climb_max_rad, ap.dive_max_rad);
+      // The grid's points up to the horizon, and on a route up to its destination (none when recovery starts past it).
+      const double span_s = std::min(params_.recovery_horizon_s, end - recovery_start_plan_s_);
+      const int count = span_s >= 0.0 ? static_cast<int>(std::floor(span_s / params_.t_sam_s)) + 1 : 0;
+      goal_index_ = count > 0 ? selectApproachGoal(own, plan_, recovery_start_plan_s_, params_.t_sam_s, count,
+                                                   params_.turn_rate_max_rad_s, ap.climb_max_rad, ap.dive_max_rad)
+                              : -1;
       goal_plan_s_ = recovery_start_plan_s_ + goal_index_ * params_.t_sam_s;
     }
+    if (goal_index_ < 0 && std::isfinite(end)) return toDestination(own, out);
     if (goal_index_ < 0) {
       // No planned point is ahead and reachable within the horizon: steer at the plan one sample ahead and
       // select again next sample.
@@ -220,6 +234,27 @@ GuidanceOutput Guidance::recover(double t_s, const OwnshipState& own, std::span<
   out.stage = stage_;
   out.heading_rad = goal.heading_rad;
   out.elevation_rad = goal.elevation_rad;
+  return out;
+}
+
+double Guidance::goalEnd() const noexcept {
+  return plan_.isRoute() && !destination_reached_ ? plan_.routeDuration() : std::numeric_limits<double>::infinity();
+}
+
+GuidanceOutput Guidance::toDestination(const OwnshipState& own, GuidanceOutput out) noexcept {
+  // Straight at the destination: a turn at it at the maximum rate passes within its depth inside the turn circle of
+  // it. Once it lies deeper than one decision's flight (V t_sam, where it counts as reached) inside the circle (a
+  // pursuit of it would orbit it), straight on until it is out of the circle; then the turn at it (a decision's
+  // turn moves the circle by up to V t_sam, so without the hysteresis the two would alternate and orbit it).
+  const AvoidanceParams& ap = params_.avoidance;
+  const Vec3 d = plan_.routeEnd() - own.position_m;
+  const double depth = turnCircleDepth(own, plan_.routeEnd(), params_.turn_rate_max_rad_s);
+  if (depth > own.velocity_mps.norm() * params_.t_sam_s) leaving_turn_circle_ = true;
+  if (!(depth > 0.0)) leaving_turn_circle_ = false;
+  const Vec3& course = leaving_turn_circle_ ? own.velocity_mps : d;
+  out.stage = stage_;
+  out.heading_rad = headingOf(course);
+  out.elevation_rad = std::clamp(elevationOf(course), -ap.dive_max_rad, ap.climb_max_rad);
   return out;
 }
 

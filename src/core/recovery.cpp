@@ -94,16 +94,21 @@ class GoalReach {
       depth_m = -along / speed_;
       return false;
     }
-    // Outside both minimum-radius turn circles (centres r_min to the left and to the right); tested before the
-    // elevation, whose atan2 is the dearer test.
-    const Eigen::Vector2d p(d.x(), d.y());
-    const double to_left = (p - r_min_ * left_).norm(), to_right = (p + r_min_ * left_).norm();
-    if (!(to_left > r_min_ && to_right > r_min_)) {
-      depth_m = r_min_ - std::min(to_left, to_right);
+    // Outside both minimum-radius turn circles; tested before the elevation, whose atan2 is the dearer test.
+    const double inside_m = turnCircleDepth(d);
+    if (!(inside_m < 0.0)) {
+      depth_m = inside_m;
       return false;
     }
     const double elevation = elevationOf(d);
     return !(elevation > climb_max_ || elevation < -dive_max_);
+  }
+  // How deep the point at `d` from the ownship lies inside the nearer of its two minimum-radius turn circles
+  // (centres r_min to the left and to the right, horizontally): > 0 inside, <= 0 on or outside both.
+  double turnCircleDepth(const Vec3& d) const noexcept {
+    const Eigen::Vector2d p(d.x(), d.y());
+    const double to_left = (p - r_min_ * left_).norm(), to_right = (p + r_min_ * left_).norm();
+    return r_min_ - std::min(to_left, to_right);
   }
 
  private:
@@ -119,6 +124,10 @@ class GoalReach {
 bool isReachableGoal(const OwnshipState& own, const Vec3& point_m, double turn_rate_max_rad_s,
                      double climb_max_rad, double dive_max_rad) noexcept {
   return GoalReach(own, turn_rate_max_rad_s, climb_max_rad, dive_max_rad)(point_m);
+}
+
+double turnCircleDepth(const OwnshipState& own, const Vec3& point_m, double turn_rate_max_rad_s) noexcept {
+  return GoalReach(own, turn_rate_max_rad_s, 0.0, 0.0).turnCircleDepth(point_m - own.position_m);
 }
 
 int selectApproachGoal(const OwnshipState& own, const PlannedPath& plan, double t0_s, double t_sam_s, int count,

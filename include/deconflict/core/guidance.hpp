@@ -88,9 +88,14 @@ class Guidance {
   std::span<const int> priority() const noexcept { return {priority_.data(), priority_count_}; }
 
  private:
-  GuidanceOutput nominal(double t_s, const OwnshipState& own, GuidanceOutput out) const noexcept;
+  GuidanceOutput nominal(double t_s, const OwnshipState& own, GuidanceOutput out) noexcept;
   GuidanceOutput recover(double t_s, const OwnshipState& own, std::span<const IntruderState> intruders,
                          GuidanceOutput out);
+  // The last plan time recovery may aim at: a route's destination until it is reached (the route's extension past
+  // its last waypoint is no goal), else unbounded.
+  double goalEnd() const noexcept;
+  // Recovery's way to a route's destination when no point of the route is ahead and reachable.
+  GuidanceOutput toDestination(const OwnshipState& own, GuidanceOutput out) noexcept;
 
   GuidanceParams params_;
   PlannedPath plan_;
@@ -110,6 +115,8 @@ class Guidance {
   double goal_plan_s_ = 0.0;
   double arrival_s_ = 0.0;          // estimated sim time at the stage-2 goal
   double previous_relative_speed_ = -1.0;
+  bool destination_reached_ = false;  // a route: once within one decision's flight (V t_sam) of its last waypoint
+  bool leaving_turn_circle_ = false;  // toDestination: flying straight on until the destination is out of the circle
 };
 
 }  // namespace deconflict::core

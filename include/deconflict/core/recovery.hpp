@@ -33,6 +33,11 @@ std::optional<BypassCommand> bypassCommand(const OwnshipState& own, const Vec3& 
 bool isReachableGoal(const OwnshipState& own, const Vec3& point_m, double turn_rate_max_rad_s,
                      double climb_max_rad, double dive_max_rad) noexcept;
 
+/// How deep `point` lies inside the nearer of the ownship's two minimum-radius turn circles (horizontally; radius
+/// V_h / turn_rate_max, left and right of its heading): > 0 inside (no turn flies through it, a pursuit of it orbits
+/// it), <= 0 on or outside both (a turn at it at the maximum rate passes within that depth of it or through it).
+double turnCircleDepth(const OwnshipState& own, const Vec3& point_m, double turn_rate_max_rad_s) noexcept;
+
 /// Stage 2: index n >= 0 of the nearest candidate among plan.at(t0 + n t_sam), n = 0..count-1, or -1.
 int selectApproachGoal(const OwnshipState& own, const PlannedPath& plan, double t0_s, double t_sam_s, int count,
                        double turn_rate_max_rad_s, double climb_max_rad, double dive_max_rad) noexcept;
