@@ -1,6 +1,8 @@
 // The Table 4 state machine: nominal -> avoiding -> holding -> recovering -> nominal.
 #include <deconflict/core/guidance.hpp>
 
+#include "kinematic_ownship.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,20 +18,7 @@ GuidanceParams paperParams() {
   return p;
 }
 
-// A crude kinematic ownship for exercising the state machine without the model layer: each sample the heading
-// and elevation move towards the command by at most the rate limits, then it flies straight for t_sam.
-struct Kinematic {
-  Vec3 p;
-  double speed, heading, elevation;
-  void fly(const GuidanceOutput& c, double t_sam) {
-    const double dh = std::clamp(wrapAngle(c.heading_rad - heading), -degToRad(10) * t_sam, degToRad(10) * t_sam);
-    const double de = std::clamp(c.elevation_rad - elevation, -degToRad(15) * t_sam, degToRad(15) * t_sam);
-    heading = wrapAngle(heading + dh);
-    elevation += de;
-    p += velocityFrom(speed, heading, elevation) * t_sam;
-  }
-  OwnshipState state() const { return {p, velocityFrom(speed, heading, elevation)}; }
-};
+using test::Kinematic;
 
 TEST(Guidance, NominalAimsAtThePlanOneSampleAhead) {
   const PlannedPath plan({0, 0, 0}, {0, 50, 0}, -0.05);

@@ -2,6 +2,8 @@
 // the last waypoint, so an aircraft that avoided near its destination still arrives (docs/design.md section 4.8).
 #include <deconflict/core/guidance.hpp>
 
+#include "kinematic_ownship.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,20 +14,7 @@
 namespace deconflict::core {
 namespace {
 
-// The crude kinematic ownship of test_guidance.cpp: the heading and elevation move towards the command by at most
-// 10 and 15 deg/s, then it flies straight for t_sam.
-struct Kinematic {
-  Vec3 p;
-  double speed, heading, elevation;
-  void fly(const GuidanceOutput& c, double t_sam) {
-    const double dh = std::clamp(wrapAngle(c.heading_rad - heading), -degToRad(10) * t_sam, degToRad(10) * t_sam);
-    const double de = std::clamp(c.elevation_rad - elevation, -degToRad(15) * t_sam, degToRad(15) * t_sam);
-    heading = wrapAngle(heading + dh);
-    elevation += de;
-    p += velocityFrom(speed, heading, elevation) * t_sam;
-  }
-  OwnshipState state() const { return {p, velocityFrom(speed, heading, elevation)}; }
-};
+using test::Kinematic;
 
 GuidanceParams swarmParams() {
   GuidanceParams g;
