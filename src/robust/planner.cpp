@@ -212,7 +212,7 @@ void PlannerParams::validate() const {
 }
 
 Planner::Planner(const PlannerParams& params, const TubeParams& tube, const model::FixedWingLimits& limits,
-                 double t_sam_s, double alert_m, std::size_t max_intruders, double persistence_s)
+                 double t_sam_s, double alert_m, std::size_t max_intruders, double persistence_s, Workspace workspace)
     : params_(params), tube_(tube), t_sam_s_(t_sam_s), alert_m_(alert_m) {
   params_.validate();
   tube_.validate();
@@ -226,17 +226,44 @@ Planner::Planner(const PlannerParams& params, const TubeParams& tube, const mode
   nodes_ = max_nodes_;
   horizon_s_ = params_.horizon_s;
   predictor_ = OwnshipPredictor(limits, t_sam_s, nodes_, static_cast<std::size_t>(stride));
-  predictions_.resize(std::max<std::size_t>(1, max_intruders) * kMotionModels);
-  for (IntruderPrediction& p : predictions_) {
-    p.path = SampledPath(nodes_, ds_);
-    p.tube.resize(nodes_);
-  }
+  max_intruders_ = std::max<std::size_t>(1, max_intruders);
+  shared_ = workspace == Workspace::kThread;
+  if (!shared_) own_.reserve(max_intruders_ * kMotionModels, max_intruders_, nodes_, ds_);
   scratch_ = SampledPath(nodes_, ds_);
   tables_.build(nodes_, ds_, persistence_s, tube_);
-  cache_p_.resize(nodes_);
-  cache_v_.resize(nodes_);
-  cache_bound_.assign(predictions_.size(), -kInfinity);
-  misfits_.resize(std::max<std::size_t>(1, max_intruders));
+}
+
+void PlannerWorkspace::reserve(std::size_t slots, std::size_t intruders, std::size_t nodes, double ds_s) {
+  const bool respaced = !predictions_.empty() && predictions_.front().path.ds() != ds_s;
+  if (respaced || (!predictions_.empty() && predictions_.front().path.capacity() < nodes)) {
+    // Every path again, at the larger of the capacities asked for.
+    const std::size_t capacity = std::max(nodes, respaced ? std::size_t{0} : predictions_.front().path.capacity());
+    for (IntruderPrediction& p : predictions_) {
+      p.path = SampledPath(capacity, ds_s);
+      p.tube.resize(capacity);
+    }
+    cache_p_.resize(std::max(cache_p_.size(), capacity));
+    cache_v_.resize(std::max(cache_v_.size(), capacity));
+  }
+  const std::size_t capacity = predictions_.empty() ? nodes : predictions_.front().path.capacity();
+  if (predictions_.size() < slots) {
+    const std::size_t from = predictions_.size();
+    predictions_.resize(slots);
+    for (std::size_t i = from; i < slots; ++i) {
+      predictions_[i].path = SampledPath(capacity, ds_s);
+      predictions_[i].tube.resize(capacity);
+    }
+  }
+  if (cache_p_.size() < capacity) cache_p_.resize(capacity);
+  if (cache_v_.size() < capacity) cache_v_.resize(capacity);
+  if (cache_bound_.size() < slots) cache_bound_.resize(slots, -kInfinity);
+  if (misfits_.size() < intruders) misfits_.resize(intruders);
+}
+
+PlannerWorkspace& Planner::ws() const noexcept {
+  if (!shared_) return own_;
+  thread_local PlannerWorkspace workspace;
+  return workspace;
 }
 
 void Planner::setHorizon(double horizon_s) {
@@ -277,10 +304,13 @@ void Planner::predict(std::span<const MotionEstimate> estimates) {
   count_ = 0;
   binding_prediction_ = 0;
   cache_valid_ = false;
-  std::fill(cache_bound_.begin(), cache_bound_.end(), -kInfinity);
-  if (estimates.size() > misfits_.size()) {
-    detail::throwPrecondition("Planner::predict", "more than " + std::to_string(misfits_.size()) + " intruders");
+  if (estimates.size() > max_intruders_) {
+    detail::throwPrecondition("Planner::predict", "more than " + std::to_string(max_intruders_) + " intruders");
   }
+  PlannerWorkspace& w = ws();
+  if (shared_) w.reserve(max_intruders_ * kMotionModels, max_intruders_, max_nodes_, ds_);
+  w.holder_ = this;
+  std::fill_n(w.cache_bound_.begin(), max_intruders_ * kMotionModels, -kInfinity);
   for (std::size_t i = 0; i < estimates.size(); ++i) {
     // An intruder seen manoeuvring (docs/swarm.md section 8.2). The windowed fit's weights say which model explains
     // the reports of the window, not which future comes: an aircraft seen turning or accelerating may end its
@@ -296,28 +326,28 @@ void Planner::predict(std::span<const MotionEstimate> estimates) {
     // (docs/swarm.md section 8.3): an equipped intruder that resolves to the edge of its prediction of the ownship
     // at the same sample moves a few metres past the ownship's prediction of it otherwise. (memberTube.)
     TubeParams tube = tube_;
-    const MotionEstimate& e = memberTube(estimates[i], tube, misfits_[i], predictor_.limits());
+    const MotionEstimate& e = memberTube(estimates[i], tube, w.misfits_[i], predictor_.limits());
     const std::size_t first = count_;
     for (std::size_t m = 0; m < kMotionModels; ++m) {
       if (!inPredictionSet(e, static_cast<MotionModel>(m), params_.model_weight_min)) continue;
-      if (count_ == predictions_.size()) {
-        detail::throwPrecondition("Planner::predict", "more than " + std::to_string(predictions_.size() / kMotionModels) +
+      if (count_ == max_intruders_ * kMotionModels) {
+        detail::throwPrecondition("Planner::predict", "more than " + std::to_string(max_intruders_) +
                                                           " intruders");
       }
       // A member that provably ends within kSameModelPathM of an earlier one (the test below) is not made at all.
       bool ends_near = false;
       for (std::size_t j = first; j < count_ && !ends_near; ++j) {
-        ends_near = endsWithin(e, static_cast<MotionModel>(m), tables_, nodes_, ds_, predictions_[j].path.position(nodes_ - 1),
+        ends_near = endsWithin(e, static_cast<MotionModel>(m), tables_, nodes_, ds_, w.predictions_[j].path.position(nodes_ - 1),
                                kSameModelPathM);
       }
       if (ends_near) continue;
-      IntruderPrediction& p = predictions_[count_];
+      IntruderPrediction& p = w.predictions_[count_];
       p.intruder = static_cast<int>(i);
       // The intruder's first member is its siblings' (the exact fit's tube is every model's: computed once).
-      predictIntruder(e, static_cast<MotionModel>(m), tube, tables_, nodes_, p, count_ > first ? &predictions_[first] : nullptr);
+      predictIntruder(e, static_cast<MotionModel>(m), tube, tables_, nodes_, p, count_ > first ? &w.predictions_[first] : nullptr);
       bool duplicate = false;
       for (std::size_t j = first; j < count_; ++j) {
-        duplicate = duplicate || (predictions_[j].path.position(nodes_ - 1) - p.path.position(nodes_ - 1)).norm() < kSameModelPathM;
+        duplicate = duplicate || (w.predictions_[j].path.position(nodes_ - 1) - p.path.position(nodes_ - 1)).norm() < kSameModelPathM;
       }
       if (!duplicate) ++count_;
     }
@@ -342,6 +372,7 @@ double Planner::volumeMarginAt(const Vec3& own_p, const Vec3& own_v, const Vec3&
 }
 
 double Planner::volumeMargin(const SampledPath& path, double s_from) const noexcept {
+  const PlannerWorkspace& w = ws();
   // Case: no pruning and no cache (the sphere's): every prediction's nodes, then, between them, every node interval
   // whose margin could come below the least so far, searched on the Hermite curves.
   double m = kInfinity;
@@ -349,7 +380,7 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
   const double ds = path.ds();
   const std::size_t k0 = s_from > 0.0 ? static_cast<std::size_t>(std::ceil(s_from / ds - 1e-12)) : 0;
   for (std::size_t i = 0; i < count_; ++i) {
-    const IntruderPrediction& b = predictions_[i];
+    const IntruderPrediction& b = w.predictions_[i];
     const std::size_t n = std::min(path.nodes(), b.path.nodes());
     for (std::size_t k = k0; k < n; ++k) {
       // The margin is the larger of its horizontal and vertical parts: a node whose vertical part alone is at or
@@ -384,7 +415,7 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
   constexpr double kNormOverflow = 1e150;
   const auto oneNorm = [](const Vec3& x) noexcept { return kNormRoundOff * (std::abs(x.x()) + std::abs(x.y()) + std::abs(x.z())); };
   for (std::size_t i = 0; i < count_; ++i) {
-    const IntruderPrediction& b = predictions_[i];
+    const IntruderPrediction& b = w.predictions_[i];
     const std::size_t n = std::min(path.nodes(), b.path.nodes());
     // What the bound takes from each node, carried from an interval's end to the next one's start (the same relative
     // position and velocity: relativeCubic's p1 of one is p0 of the next, bit for bit). The norms only once asked.
@@ -520,6 +551,7 @@ double Planner::volumeMargin(const SampledPath& path, double s_from) const noexc
 
 double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   if (volume_.kind != core::VolumeKind::kSphere) return volumeMargin(path, s_from);
+  PlannerWorkspace& w = ws();
   // Clearances move by no more than the path does: each prediction's lower bound from the last path evaluated,
   // minus how far this path is from it (on the Hermite curve: the nodes' distance plus 0.3 ds times the velocities'),
   // is a lower bound now. A prediction whose bound is above the smallest clearance so far cannot be the binding
@@ -537,8 +569,8 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
     if (!cached) return kInfinity;
     double dp = 0.0, dv = 0.0;
     for (std::size_t k = 0; k < n; ++k) {
-      dp = std::max(dp, (path.position(k) - cache_p_[k]).squaredNorm());
-      dv = std::max(dv, (path.velocity(k) - cache_v_[k]).squaredNorm());
+      dp = std::max(dp, (path.position(k) - w.cache_p_[k]).squaredNorm());
+      dv = std::max(dv, (path.velocity(k) - w.cache_v_[k]).squaredNorm());
     }
     return std::sqrt(dp) + kHermiteVelocityWeight * path.ds() * std::sqrt(dv);
   };
@@ -551,17 +583,17 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   std::size_t binding = binding_prediction_;
   // From the binding one round the set (one modulo, not one per prediction).
   for (std::size_t j = 0, i = count_ > 0 ? binding_prediction_ % count_ : 0; j < count_; ++j, i = i + 1 == count_ ? 0 : i + 1) {
-    if (cache_bound_[i] >= m) {
+    if (w.cache_bound_[i] >= m) {
       if (std::isnan(shift)) shift = shiftOf();
-      const double bound = cache_bound_[i] - shift;
+      const double bound = w.cache_bound_[i] - shift;
       if (bound >= m) {
-        cache_bound_[i] = bound;
+        w.cache_bound_[i] = bound;
         continue;
       }
     }
-    const Clearance c = clearance(path, own_bounds_, predictions_[i], s_from, m);
+    const Clearance c = clearance(path, own_bounds_, w.predictions_[i], s_from, m);
     // Exact below m; at or above it, known only to be >= m (a lower bound for the next path).
-    cache_bound_[i] = std::min(c.value_m, m);
+    w.cache_bound_[i] = std::min(c.value_m, m);
     if (c.value_m < m) {
       m = c.value_m;
       binding_s_ = c.s;
@@ -573,8 +605,8 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   // The path is kept for the next call.
   if (n > 0) {  // as doubles: a path's nodes are contiguous Vec3s (SampledPath's vectors), three doubles each
     static_assert(sizeof(Vec3) == 3 * sizeof(double));
-    std::copy_n(path.position(0).data(), 3 * n, cache_p_[0].data());
-    std::copy_n(path.velocity(0).data(), 3 * n, cache_v_[0].data());
+    std::copy_n(path.position(0).data(), 3 * n, w.cache_p_[0].data());
+    std::copy_n(path.velocity(0).data(), 3 * n, w.cache_v_[0].data());
   }
   cache_valid_ = true;
   cache_s_from_ = s_from;
@@ -714,19 +746,20 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   } budget{budget_left_};
   budget_left_ = params_.max_evaluations;
   best_seen_ = {{}, -kInfinity};
+  const PlannerWorkspace& w = ws();
 
   // Already within A_t of a tube: no command changes the present and none is clear; the best effort opens the
   // clearance from one sample on.
   double now = kInfinity;
   for (std::size_t i = 0; i < count_; ++i) {
-    now = std::min(now, (start.position_m - predictions_[i].path.position(0)).norm() - predictions_[i].tube[0].r_m);
+    now = std::min(now, (start.position_m - w.predictions_[i].path.position(0)).norm() - w.predictions_[i].tube[0].r_m);
   }
   // A cylinder or do365: inside its inflated volume now (the sphere's test above is then not the one).
   bool inside = now < alert_m_;
   if (volume_.kind != core::VolumeKind::kSphere) {
     inside = false;
     for (std::size_t i = 0; i < count_; ++i) {
-      const IntruderPrediction& b = predictions_[i];
+      const IntruderPrediction& b = w.predictions_[i];
       inside = inside || volumeMarginAt(start.position_m, start.velocity_mps, b.path.position(0), b.path.velocity(0),
                                         b.tube[0].r_m) < 0.0;
     }

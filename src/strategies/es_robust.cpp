@@ -137,7 +137,8 @@ EsRobustStrategy::EsRobustStrategy(const StrategyContext& context)
       numbered_(max_intruders_),
       tracker_(params_.tracker, max_intruders_),
       planner_(params_.planner, params_.tube, context.limits, context.guidance.t_sam_s,
-               context.guidance.avoidance.alertThreshold(), max_intruders_, params_.tracker.acceleration_persistence_s) {
+               context.guidance.avoidance.alertThreshold(), max_intruders_, params_.tracker.acceleration_persistence_s,
+               robust::Planner::Workspace::kThread) {
   limits_.validate();
   crowd_horizon_s_ = crowdHorizon(params_, context);
   wind_given_mps_ = context.wind_estimate_mps;

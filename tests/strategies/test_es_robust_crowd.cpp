@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -100,6 +101,89 @@ TEST(EsRobustCrowd, TheCrowdParametersAreListedWhenSetAndABadOneIsNamed) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("crowd_horizon_s"), std::string::npos) << e.what();
   }
+}
+
+// The predictions of a decision in the thread's workspace (Planner::Workspace::kThread, docs/swarm.md section 6.5),
+// shared with other planners of the thread that predict between its decisions (other capacities, horizons, node
+// spacings, so the workspace grows and is re-spaced under it): over seeded crowds, every search and margin is the
+// bits of a planner with a workspace of its own, and predictions() is empty once another planner has predicted.
+TEST(EsRobustCrowd, AThreadsWorkspaceSearchesAsAPlannerOfItsOwn) {
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const model::FixedWingLimits lim;
+  const core::WellClearVolume cylinder = core::WellClearVolume::cylinder(1200.0, 140.0);
+  int checked = 0, avoiding = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    robust::PlannerParams params, other_params;
+    params.horizon_s = trial % 3 == 0 ? 60.0 : (trial % 3 == 1 ? 19.0 : 33.5);
+    params.node_spacing_s = trial % 4 == 3 ? 2.0 : 1.0;
+    other_params.horizon_s = trial % 5 == 0 ? 90.0 : 45.0;
+    other_params.node_spacing_s = trial % 7 == 0 ? 2.0 : 1.0;
+    const std::size_t n = 2 + static_cast<std::size_t>(trial % 7);
+    const std::size_t other_n = 1 + static_cast<std::size_t>((5 * trial) % 11);
+    robust::Planner own(params, robust::TubeParams{}, lim, 1.0, 500.0, n, 20.0);
+    robust::Planner shared(params, robust::TubeParams{}, lim, 1.0, 500.0, n, 20.0, robust::Planner::Workspace::kThread);
+    robust::Planner other(other_params, robust::TubeParams{}, lim, 1.0, 500.0, other_n, 20.0,
+                          robust::Planner::Workspace::kThread);
+    ASSERT_EQ(shared.workspace(), robust::Planner::Workspace::kThread);
+    ASSERT_EQ(own.workspace(), robust::Planner::Workspace::kOwn);
+    if (trial % 2 == 1) {
+      own.setVolume(cylinder, 1.2);
+      shared.setVolume(cylinder, 1.2);
+    }
+    robust::Tracker tracker(robust::TrackerParams{}, n), other_tracker(robust::TrackerParams{}, other_n);
+    std::vector<core::IntruderState> b(std::max(n, other_n));
+    const auto track = [&](robust::Tracker& t, std::size_t count) {
+      std::vector<Vec3> p0(count), v0(count);
+      for (std::size_t i = 0; i < count; ++i) {
+        p0[i] = Vec3(2500.0 * u(rng), 2500.0 * u(rng), 1000.0 + 150.0 * u(rng));
+        const double heading = kPi * u(rng);
+        v0[i] = Vec3(50.0 * std::cos(heading), 50.0 * std::sin(heading), 2.0 * u(rng));
+      }
+      for (int k = 0; k < 3; ++k) {
+        for (std::size_t i = 0; i < count; ++i) {
+          b[i].id = static_cast<int>(i);
+          // A turn for some (the fit's CT and CA members then differ from the CV line).
+          const double turn = i % 2 == 0 ? 0.0 : 0.05 * static_cast<double>(k * k);
+          b[i].position_m = p0[i] + v0[i] * static_cast<double>(k) + Vec3(0.0, 40.0 * turn, 0.0);
+          b[i].velocity_mps = v0[i];
+        }
+        t.update(k, std::span<const core::IntruderState>(b.data(), count));
+      }
+    };
+    track(tracker, n);
+    track(other_tracker, other_n);
+    const double heading = kPi * u(rng);
+    const Vec3 own_v(50.0 * std::cos(heading), 50.0 * std::sin(heading), 0.0);
+    const robust::OwnshipKinematics start = robust::kinematicsOf(Vec3(200.0 * u(rng), 200.0 * u(rng), 1000.0), own_v, 0.0);
+    const robust::HoldCommand reference{heading, 0.0, 50.0};
+    const robust::HoldCommand other_reference{heading + 1.0, 0.0, 50.0};
+    // Another planner's decision first, then this one's, then the other's again and this one's once more.
+    for (int round = 0; round < 2; ++round) {
+      other.predict(other_tracker.estimates());
+      (void)other.solve(start, other_reference, {});
+      EXPECT_TRUE(shared.predictions().empty() || round == 0) << trial;
+      own.predict(tracker.estimates());
+      shared.predict(tracker.estimates());
+      EXPECT_TRUE(other.predictions().empty()) << trial;
+      ASSERT_EQ(own.predictions().size(), shared.predictions().size()) << trial;
+      const double m_own = own.holdMargin(start, reference), m_shared = shared.holdMargin(start, reference);
+      EXPECT_TRUE(m_own == m_shared || (std::isnan(m_own) && std::isnan(m_shared))) << trial << " " << m_own << " " << m_shared;
+      const robust::PlanResult a = own.solve(start, reference, {}), c = shared.solve(start, reference, {});
+      EXPECT_EQ(a.command.heading_rad, c.command.heading_rad) << trial;
+      EXPECT_EQ(a.command.elevation_rad, c.command.elevation_rad) << trial;
+      EXPECT_EQ(a.command.speed_mps, c.command.speed_mps) << trial;
+      EXPECT_EQ(a.margin_m, c.margin_m) << trial;
+      EXPECT_EQ(a.mode, c.mode) << trial;
+      EXPECT_EQ(a.status, c.status) << trial;
+      EXPECT_EQ(a.evaluations, c.evaluations) << trial;
+      EXPECT_EQ(a.boundary_slope, c.boundary_slope) << trial;
+      ++checked;
+      avoiding += a.at_reference ? 0 : 1;
+    }
+  }
+  EXPECT_EQ(checked, 240);
+  EXPECT_GT(avoiding, 30);  // the searches ran, not only the reference's margin
 }
 
 // The crowd's look-ahead is the one planner's (Planner::setHorizon), no second planner: over seeded crowds (4 to 8

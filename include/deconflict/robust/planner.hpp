@@ -9,7 +9,10 @@
 /// to kBoundaryToleranceM, on the clear side, whenever a change was needed.
 ///
 /// Allocation: buffers are sized at construction (max intruders x models, horizon nodes); decide allocates nothing.
-/// The look-ahead can be shortened per decision (setHorizon) within those buffers.
+/// The look-ahead can be shortened per decision (setHorizon) within those buffers. The predictions of a decision
+/// (PlannerWorkspace) live in the planner, or with Workspace::kThread in one workspace per thread that every such
+/// planner of the thread shares: nothing in them is read across decisions (predict() rebuilds them all), so a swarm
+/// keeps one set per thread instead of one per aircraft (docs/swarm.md section 6.5).
 
 #include <deconflict/core/avoidance.hpp>
 #include <deconflict/core/roots.hpp>
@@ -74,13 +77,42 @@ bool inPredictionSet(const MotionEstimate& e, MotionModel m, double weight_min) 
 const MotionEstimate& memberTube(const MotionEstimate& e, TubeParams& tube, MotionEstimate& adjusted,
                                  const model::FixedWingLimits& airframe) noexcept;
 
+class Planner;
+
+/// The buffers one decision's predictions live in: per prediction slot its path, node tubes and bounds, per intruder
+/// the estimate with its misfit taken into the tube, and margin()'s pruning cache. A planner's predict() fills it
+/// whole; nothing in it survives to the next decision.
+class PlannerWorkspace {
+ public:
+  /// Room for `slots` predictions of `nodes` nodes ds_s apart and `intruders` estimates: allocates only when it has
+  /// less (or paths of another node spacing), so a workspace is the largest capacity it has been asked for.
+  void reserve(std::size_t slots, std::size_t intruders, std::size_t nodes, double ds_s);
+  /// The planner whose predictions it holds (the last to predict() in it), nullptr before any.
+  const Planner* holder() const noexcept { return holder_; }
+
+ private:
+  friend class Planner;
+  std::vector<IntruderPrediction> predictions_;
+  std::vector<MotionEstimate> misfits_;
+  std::vector<Vec3> cache_p_, cache_v_;  // margin()'s pruning: the last path evaluated
+  std::vector<double> cache_bound_;      // and each prediction's lower bound on its clearance
+  const Planner* holder_ = nullptr;
+};
+
 /// The predictions of one decision and the searches over them.
 class Planner {
  public:
+  /// Where the predictions of a decision live: kOwn, in the planner (sized at construction); kThread, in the
+  /// calling thread's workspace, shared by every kThread planner of that thread and sized at a predict() to the
+  /// largest capacity it has seen (the first decision of a planner larger than any before on the thread allocates,
+  /// the next ones nothing). With kThread, predictions() and the margins and searches read the predictions of the
+  /// last predict() of any kThread planner on the calling thread: call them within the decision that predicted
+  /// (predictions() is empty once another planner has predicted there since).
+  enum class Workspace { kOwn, kThread };
   Planner() = default;
   /// `persistence_s`: the tracker's CA persistence (TrackerParams::acceleration_persistence_s).
   Planner(const PlannerParams& params, const TubeParams& tube, const model::FixedWingLimits& limits, double t_sam_s,
-          double alert_m, std::size_t max_intruders, double persistence_s);
+          double alert_m, std::size_t max_intruders, double persistence_s, Workspace workspace = Workspace::kOwn);
 
   /// Rebuilds the set of intruder predictions from the tracker's estimates. With the windowed fit (exact reports), an
   /// intruder with two reports or more has every motion model in the set (its manoeuvre may end or go on), and the
@@ -88,7 +120,11 @@ class Planner {
   /// estimates keep model_weight_min and their tube as tubeRadius gives it. Throws PreconditionError beyond the
   /// capacity.
   void predict(std::span<const MotionEstimate> estimates);
-  std::span<const IntruderPrediction> predictions() const noexcept { return {predictions_.data(), count_}; }
+  std::span<const IntruderPrediction> predictions() const noexcept {
+    if (ws().holder_ != this) return {};
+    return {ws().predictions_.data(), count_};
+  }
+  Workspace workspace() const noexcept { return shared_ ? Workspace::kThread : Workspace::kOwn; }
 
   /// Worst margin (clearance - A_t) of a path over the set, from look-ahead s_from; +infinity with no intruder.
   double margin(const SampledPath& path, double s_from = 0.0) const noexcept;
@@ -163,14 +199,14 @@ class Planner {
   std::size_t nodes_ = 0;      // the nodes within it
   std::size_t max_nodes_ = 0;  // within params_.horizon_s: the buffers' size
   NodeTables tables_;
-  std::vector<IntruderPrediction> predictions_;
-  // Per intruder: its estimate with the fit's misfit taken into the tube (predict()); the predictions point here.
-  std::vector<MotionEstimate> misfits_;
+  // The predictions, the misfit estimates they point to and margin()'s cache (PlannerWorkspace): own_, or the
+  // thread's with shared_.
+  PlannerWorkspace& ws() const noexcept;
+  mutable PlannerWorkspace own_;
+  bool shared_ = false;
+  std::size_t max_intruders_ = 0;  // the capacity: intruders, and kMotionModels prediction slots each
   std::size_t count_ = 0;
   mutable SampledPath scratch_;
-  // margin()'s pruning: the last path evaluated and each prediction's lower bound on its clearance.
-  mutable std::vector<Vec3> cache_p_, cache_v_;
-  mutable std::vector<double> cache_bound_;
   mutable bool cache_valid_ = false;
   mutable double cache_s_from_ = 0.0;
   mutable std::size_t cache_nodes_ = 0;

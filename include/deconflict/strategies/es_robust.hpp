@@ -82,6 +82,8 @@ class EsRobustStrategy final : public Strategy {
   const EsRobustParams& params() const noexcept { return params_; }
   const robust::Tracker& tracker() const noexcept { return tracker_; }
   /// The planner; its horizon() is the look-ahead of the last decision (the crowd's when it showed a crowd).
+  /// Its predictions live in the thread's workspace (robust::Planner::Workspace::kThread): read them after a decide()
+  /// on the same thread, before another es-robust instance decides there.
   const robust::Planner& planner() const noexcept { return planner_; }
   const EsRobustTelemetry& telemetry() const noexcept { return telemetry_; }
 
