@@ -87,8 +87,8 @@ TEST(EsRobustMemory, AnAircraftIsItsTracksAndTheirPredictions) {
   EXPECT_LT(k16.instance.bytes - k16.tracker.bytes - k16.planner.bytes, 64 * 1024);
   // The figures of docs/swarm.md section 6.5 at the default 16 neighbours (96 track slots).
   EXPECT_LE(k16.tracker.bytes, 710'000);  // 688,400 B (main at 7b2bec1: 1,270,544)
-  EXPECT_LE(k16.instance.bytes, 740'000);  // 714,606 B (main f4f5384: 2,039,502)
-  EXPECT_LE(k16.workspace.bytes, 1'360'000);  // 1,325,424 B per thread (in the instance at f4f5384)
+  EXPECT_LE(k16.instance.bytes, 740'000);  // 714,606 B (mem6 b99f800: 2,039,502)
+  EXPECT_LE(k16.workspace.bytes, 1'360'000);  // 1,325,424 B per thread (in every instance before mem7)
 }
 
 // A planner with a workspace of its own holds exactly what the shared one moves out of the aircraft.
