@@ -103,6 +103,46 @@ TEST(EsRobustCrowd, TheCrowdParametersAreListedWhenSetAndABadOneIsNamed) {
   }
 }
 
+// `n` intruders within 2.5 km at 50 m/s, tracked from three exact reports 1 s apart: on straight lines, or with
+// `drifting` every second one drifting sideways faster and faster (the fit's CT and CA members then part from CV).
+void trackCrowd(std::mt19937_64& rng, robust::Tracker& tracker, std::size_t n, bool drifting = false) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<core::IntruderState> b(n);
+  std::vector<Vec3> p0(n), v0(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    p0[i] = Vec3(2500.0 * u(rng), 2500.0 * u(rng), 1000.0 + 150.0 * u(rng));
+    const double heading = kPi * u(rng);
+    v0[i] = Vec3(50.0 * std::cos(heading), 50.0 * std::sin(heading), 2.0 * u(rng));
+  }
+  for (int k = 0; k < 3; ++k) {
+    for (std::size_t i = 0; i < n; ++i) {
+      b[i].id = static_cast<int>(i);
+      const double drift = drifting && i % 2 == 1 ? 2.0 * static_cast<double>(k * k) : 0.0;
+      b[i].position_m = p0[i] + v0[i] * static_cast<double>(k) + Vec3(0.0, drift, 0.0);
+      b[i].velocity_mps = v0[i];
+    }
+    tracker.update(k, std::span<const core::IntruderState>(b.data(), n));
+  }
+}
+
+// Two planners that predicted the same estimates search bit for bit alike from `start`; the first's result.
+robust::PlanResult expectSameSearch(const robust::Planner& x, const robust::Planner& y, const robust::OwnshipKinematics& start,
+                                    const robust::HoldCommand& reference, int trial) {
+  EXPECT_EQ(x.predictions().size(), y.predictions().size()) << trial;
+  const double m_x = x.holdMargin(start, reference), m_y = y.holdMargin(start, reference);
+  EXPECT_TRUE(m_x == m_y || (std::isnan(m_x) && std::isnan(m_y))) << trial << " " << m_x << " " << m_y;
+  const robust::PlanResult a = x.solve(start, reference, {}), c = y.solve(start, reference, {});
+  EXPECT_EQ(a.command.heading_rad, c.command.heading_rad) << trial;
+  EXPECT_EQ(a.command.elevation_rad, c.command.elevation_rad) << trial;
+  EXPECT_EQ(a.command.speed_mps, c.command.speed_mps) << trial;
+  EXPECT_EQ(a.margin_m, c.margin_m) << trial;
+  EXPECT_EQ(a.mode, c.mode) << trial;
+  EXPECT_EQ(a.status, c.status) << trial;
+  EXPECT_EQ(a.evaluations, c.evaluations) << trial;
+  EXPECT_EQ(a.boundary_slope, c.boundary_slope) << trial;
+  return a;
+}
+
 // The predictions of a decision in the thread's workspace (Planner::Workspace::kThread, docs/swarm.md section 6.5),
 // shared with other planners of the thread that predict between its decisions (other capacities, horizons, node
 // spacings, so the workspace grows and is re-spaced under it): over seeded crowds, every search and margin is the
@@ -132,27 +172,8 @@ TEST(EsRobustCrowd, AThreadsWorkspaceSearchesAsAPlannerOfItsOwn) {
       shared.setVolume(cylinder, 1.2);
     }
     robust::Tracker tracker(robust::TrackerParams{}, n), other_tracker(robust::TrackerParams{}, other_n);
-    std::vector<core::IntruderState> b(std::max(n, other_n));
-    const auto track = [&](robust::Tracker& t, std::size_t count) {
-      std::vector<Vec3> p0(count), v0(count);
-      for (std::size_t i = 0; i < count; ++i) {
-        p0[i] = Vec3(2500.0 * u(rng), 2500.0 * u(rng), 1000.0 + 150.0 * u(rng));
-        const double heading = kPi * u(rng);
-        v0[i] = Vec3(50.0 * std::cos(heading), 50.0 * std::sin(heading), 2.0 * u(rng));
-      }
-      for (int k = 0; k < 3; ++k) {
-        for (std::size_t i = 0; i < count; ++i) {
-          b[i].id = static_cast<int>(i);
-          // A turn for some (the fit's CT and CA members then differ from the CV line).
-          const double turn = i % 2 == 0 ? 0.0 : 0.05 * static_cast<double>(k * k);
-          b[i].position_m = p0[i] + v0[i] * static_cast<double>(k) + Vec3(0.0, 40.0 * turn, 0.0);
-          b[i].velocity_mps = v0[i];
-        }
-        t.update(k, std::span<const core::IntruderState>(b.data(), count));
-      }
-    };
-    track(tracker, n);
-    track(other_tracker, other_n);
+    trackCrowd(rng, tracker, n, true);
+    trackCrowd(rng, other_tracker, other_n, true);
     const double heading = kPi * u(rng);
     const Vec3 own_v(50.0 * std::cos(heading), 50.0 * std::sin(heading), 0.0);
     const robust::OwnshipKinematics start = robust::kinematicsOf(Vec3(200.0 * u(rng), 200.0 * u(rng), 1000.0), own_v, 0.0);
@@ -166,18 +187,7 @@ TEST(EsRobustCrowd, AThreadsWorkspaceSearchesAsAPlannerOfItsOwn) {
       own.predict(tracker.estimates());
       shared.predict(tracker.estimates());
       EXPECT_TRUE(other.predictions().empty()) << trial;
-      ASSERT_EQ(own.predictions().size(), shared.predictions().size()) << trial;
-      const double m_own = own.holdMargin(start, reference), m_shared = shared.holdMargin(start, reference);
-      EXPECT_TRUE(m_own == m_shared || (std::isnan(m_own) && std::isnan(m_shared))) << trial << " " << m_own << " " << m_shared;
-      const robust::PlanResult a = own.solve(start, reference, {}), c = shared.solve(start, reference, {});
-      EXPECT_EQ(a.command.heading_rad, c.command.heading_rad) << trial;
-      EXPECT_EQ(a.command.elevation_rad, c.command.elevation_rad) << trial;
-      EXPECT_EQ(a.command.speed_mps, c.command.speed_mps) << trial;
-      EXPECT_EQ(a.margin_m, c.margin_m) << trial;
-      EXPECT_EQ(a.mode, c.mode) << trial;
-      EXPECT_EQ(a.status, c.status) << trial;
-      EXPECT_EQ(a.evaluations, c.evaluations) << trial;
-      EXPECT_EQ(a.boundary_slope, c.boundary_slope) << trial;
+      const robust::PlanResult a = expectSameSearch(own, shared, start, reference, trial);
       ++checked;
       avoiding += a.at_reference ? 0 : 1;
     }
@@ -208,21 +218,7 @@ TEST(EsRobustCrowd, AShortenedPlannerSearchesAsOneBuiltWithThatHorizon) {
       built.setVolume(cylinder, 1.2);
     }
     robust::Tracker tracker(robust::TrackerParams{}, n);
-    std::vector<core::IntruderState> b(n);
-    std::vector<Vec3> p0(n), v0(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      p0[i] = Vec3(2500.0 * u(rng), 2500.0 * u(rng), 1000.0 + 150.0 * u(rng));
-      const double heading = kPi * u(rng);
-      v0[i] = Vec3(50.0 * std::cos(heading), 50.0 * std::sin(heading), 2.0 * u(rng));
-    }
-    for (int k = 0; k < 3; ++k) {
-      for (std::size_t i = 0; i < n; ++i) {
-        b[i].id = static_cast<int>(i);
-        b[i].position_m = p0[i] + v0[i] * static_cast<double>(k);
-        b[i].velocity_mps = v0[i];
-      }
-      tracker.update(k, std::span<const core::IntruderState>(b.data(), n));
-    }
+    trackCrowd(rng, tracker, n);
     const double heading = kPi * u(rng);
     const Vec3 own_v(50.0 * std::cos(heading), 50.0 * std::sin(heading), 0.0);
     const robust::OwnshipKinematics start = robust::kinematicsOf(Vec3(200.0 * u(rng), 200.0 * u(rng), 1000.0), own_v, 0.0);
@@ -235,18 +231,7 @@ TEST(EsRobustCrowd, AShortenedPlannerSearchesAsOneBuiltWithThatHorizon) {
     ASSERT_EQ(whole.nodes(), built.nodes());
     whole.predict(tracker.estimates());
     built.predict(tracker.estimates());
-    ASSERT_EQ(whole.predictions().size(), built.predictions().size());
-    const double m_whole = whole.holdMargin(start, reference), m_built = built.holdMargin(start, reference);
-    EXPECT_TRUE(m_whole == m_built || (std::isnan(m_whole) && std::isnan(m_built))) << trial << " " << m_whole << " " << m_built;
-    const robust::PlanResult a = whole.solve(start, reference, {}), c = built.solve(start, reference, {});
-    EXPECT_EQ(a.command.heading_rad, c.command.heading_rad) << trial;
-    EXPECT_EQ(a.command.elevation_rad, c.command.elevation_rad) << trial;
-    EXPECT_EQ(a.command.speed_mps, c.command.speed_mps) << trial;
-    EXPECT_EQ(a.margin_m, c.margin_m) << trial;
-    EXPECT_EQ(a.mode, c.mode) << trial;
-    EXPECT_EQ(a.status, c.status) << trial;
-    EXPECT_EQ(a.evaluations, c.evaluations) << trial;
-    EXPECT_EQ(a.boundary_slope, c.boundary_slope) << trial;
+    const robust::PlanResult a = expectSameSearch(whole, built, start, reference, trial);
     // And back: the whole horizon searches as before the shortening.
     whole.setHorizon(whole.params().horizon_s);
     whole.predict(tracker.estimates());
