@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -102,6 +103,99 @@ TEST(EsRobustCrowd, TheCrowdParametersAreListedWhenSetAndABadOneIsNamed) {
   }
 }
 
+// `n` intruders within 2.5 km at 50 m/s, tracked from three exact reports 1 s apart: on straight lines, or with
+// `drifting` every second one drifting sideways faster and faster (the fit's CT and CA members then part from CV).
+void trackCrowd(std::mt19937_64& rng, robust::Tracker& tracker, std::size_t n, bool drifting = false) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<core::IntruderState> b(n);
+  std::vector<Vec3> p0(n), v0(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    p0[i] = Vec3(2500.0 * u(rng), 2500.0 * u(rng), 1000.0 + 150.0 * u(rng));
+    const double heading = kPi * u(rng);
+    v0[i] = Vec3(50.0 * std::cos(heading), 50.0 * std::sin(heading), 2.0 * u(rng));
+  }
+  for (int k = 0; k < 3; ++k) {
+    for (std::size_t i = 0; i < n; ++i) {
+      b[i].id = static_cast<int>(i);
+      const double drift = drifting && i % 2 == 1 ? 2.0 * static_cast<double>(k * k) : 0.0;
+      b[i].position_m = p0[i] + v0[i] * static_cast<double>(k) + Vec3(0.0, drift, 0.0);
+      b[i].velocity_mps = v0[i];
+    }
+    tracker.update(k, std::span<const core::IntruderState>(b.data(), n));
+  }
+}
+
+// Two planners that predicted the same estimates search bit for bit alike from `start`; the first's result.
+robust::PlanResult expectSameSearch(const robust::Planner& x, const robust::Planner& y, const robust::OwnshipKinematics& start,
+                                    const robust::HoldCommand& reference, int trial) {
+  EXPECT_EQ(x.predictions().size(), y.predictions().size()) << trial;
+  const double m_x = x.holdMargin(start, reference), m_y = y.holdMargin(start, reference);
+  EXPECT_TRUE(m_x == m_y || (std::isnan(m_x) && std::isnan(m_y))) << trial << " " << m_x << " " << m_y;
+  const robust::PlanResult a = x.solve(start, reference, {}), c = y.solve(start, reference, {});
+  EXPECT_EQ(a.command.heading_rad, c.command.heading_rad) << trial;
+  EXPECT_EQ(a.command.elevation_rad, c.command.elevation_rad) << trial;
+  EXPECT_EQ(a.command.speed_mps, c.command.speed_mps) << trial;
+  EXPECT_EQ(a.margin_m, c.margin_m) << trial;
+  EXPECT_EQ(a.mode, c.mode) << trial;
+  EXPECT_EQ(a.status, c.status) << trial;
+  EXPECT_EQ(a.evaluations, c.evaluations) << trial;
+  EXPECT_EQ(a.boundary_slope, c.boundary_slope) << trial;
+  return a;
+}
+
+// The predictions of a decision in the thread's workspace (Planner::Workspace::kThread, docs/swarm.md section 6.5),
+// shared with other planners of the thread that predict between its decisions (other capacities, horizons, node
+// spacings, so the workspace grows and is re-spaced under it): over seeded crowds, every search and margin is the
+// bits of a planner with a workspace of its own, and predictions() is empty once another planner has predicted.
+TEST(EsRobustCrowd, AThreadsWorkspaceSearchesAsAPlannerOfItsOwn) {
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const model::FixedWingLimits lim;
+  const core::WellClearVolume cylinder = core::WellClearVolume::cylinder(1200.0, 140.0);
+  int checked = 0, avoiding = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    robust::PlannerParams params, other_params;
+    params.horizon_s = trial % 3 == 0 ? 60.0 : (trial % 3 == 1 ? 19.0 : 33.5);
+    params.node_spacing_s = trial % 4 == 3 ? 2.0 : 1.0;
+    other_params.horizon_s = trial % 5 == 0 ? 90.0 : 45.0;
+    other_params.node_spacing_s = trial % 7 == 0 ? 2.0 : 1.0;
+    const std::size_t n = 2 + static_cast<std::size_t>(trial % 7);
+    const std::size_t other_n = 1 + static_cast<std::size_t>((5 * trial) % 11);
+    robust::Planner own(params, robust::TubeParams{}, lim, 1.0, 500.0, n, 20.0);
+    robust::Planner shared(params, robust::TubeParams{}, lim, 1.0, 500.0, n, 20.0, robust::Planner::Workspace::kThread);
+    robust::Planner other(other_params, robust::TubeParams{}, lim, 1.0, 500.0, other_n, 20.0,
+                          robust::Planner::Workspace::kThread);
+    ASSERT_EQ(shared.workspace(), robust::Planner::Workspace::kThread);
+    ASSERT_EQ(own.workspace(), robust::Planner::Workspace::kOwn);
+    if (trial % 2 == 1) {
+      own.setVolume(cylinder, 1.2);
+      shared.setVolume(cylinder, 1.2);
+    }
+    robust::Tracker tracker(robust::TrackerParams{}, n), other_tracker(robust::TrackerParams{}, other_n);
+    trackCrowd(rng, tracker, n, true);
+    trackCrowd(rng, other_tracker, other_n, true);
+    const double heading = kPi * u(rng);
+    const Vec3 own_v(50.0 * std::cos(heading), 50.0 * std::sin(heading), 0.0);
+    const robust::OwnshipKinematics start = robust::kinematicsOf(Vec3(200.0 * u(rng), 200.0 * u(rng), 1000.0), own_v, 0.0);
+    const robust::HoldCommand reference{heading, 0.0, 50.0};
+    const robust::HoldCommand other_reference{heading + 1.0, 0.0, 50.0};
+    // Another planner's decision first, then this one's, then the other's again and this one's once more.
+    for (int round = 0; round < 2; ++round) {
+      other.predict(other_tracker.estimates());
+      (void)other.solve(start, other_reference, {});
+      EXPECT_TRUE(shared.predictions().empty() || round == 0) << trial;
+      own.predict(tracker.estimates());
+      shared.predict(tracker.estimates());
+      EXPECT_TRUE(other.predictions().empty()) << trial;
+      const robust::PlanResult a = expectSameSearch(own, shared, start, reference, trial);
+      ++checked;
+      avoiding += a.at_reference ? 0 : 1;
+    }
+  }
+  EXPECT_EQ(checked, 240);
+  EXPECT_GT(avoiding, 30);  // the searches ran, not only the reference's margin
+}
+
 // The crowd's look-ahead is the one planner's (Planner::setHorizon), no second planner: over seeded crowds (4 to 8
 // intruders tracked from exact reports, a random ownship) a planner of horizon_s 60 s shortened to h searches bit for
 // bit as one constructed with horizon_s h, after a decision over its whole horizon and back to it after, in a sphere
@@ -124,21 +218,7 @@ TEST(EsRobustCrowd, AShortenedPlannerSearchesAsOneBuiltWithThatHorizon) {
       built.setVolume(cylinder, 1.2);
     }
     robust::Tracker tracker(robust::TrackerParams{}, n);
-    std::vector<core::IntruderState> b(n);
-    std::vector<Vec3> p0(n), v0(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      p0[i] = Vec3(2500.0 * u(rng), 2500.0 * u(rng), 1000.0 + 150.0 * u(rng));
-      const double heading = kPi * u(rng);
-      v0[i] = Vec3(50.0 * std::cos(heading), 50.0 * std::sin(heading), 2.0 * u(rng));
-    }
-    for (int k = 0; k < 3; ++k) {
-      for (std::size_t i = 0; i < n; ++i) {
-        b[i].id = static_cast<int>(i);
-        b[i].position_m = p0[i] + v0[i] * static_cast<double>(k);
-        b[i].velocity_mps = v0[i];
-      }
-      tracker.update(k, std::span<const core::IntruderState>(b.data(), n));
-    }
+    trackCrowd(rng, tracker, n);
     const double heading = kPi * u(rng);
     const Vec3 own_v(50.0 * std::cos(heading), 50.0 * std::sin(heading), 0.0);
     const robust::OwnshipKinematics start = robust::kinematicsOf(Vec3(200.0 * u(rng), 200.0 * u(rng), 1000.0), own_v, 0.0);
@@ -151,18 +231,7 @@ TEST(EsRobustCrowd, AShortenedPlannerSearchesAsOneBuiltWithThatHorizon) {
     ASSERT_EQ(whole.nodes(), built.nodes());
     whole.predict(tracker.estimates());
     built.predict(tracker.estimates());
-    ASSERT_EQ(whole.predictions().size(), built.predictions().size());
-    const double m_whole = whole.holdMargin(start, reference), m_built = built.holdMargin(start, reference);
-    EXPECT_TRUE(m_whole == m_built || (std::isnan(m_whole) && std::isnan(m_built))) << trial << " " << m_whole << " " << m_built;
-    const robust::PlanResult a = whole.solve(start, reference, {}), c = built.solve(start, reference, {});
-    EXPECT_EQ(a.command.heading_rad, c.command.heading_rad) << trial;
-    EXPECT_EQ(a.command.elevation_rad, c.command.elevation_rad) << trial;
-    EXPECT_EQ(a.command.speed_mps, c.command.speed_mps) << trial;
-    EXPECT_EQ(a.margin_m, c.margin_m) << trial;
-    EXPECT_EQ(a.mode, c.mode) << trial;
-    EXPECT_EQ(a.status, c.status) << trial;
-    EXPECT_EQ(a.evaluations, c.evaluations) << trial;
-    EXPECT_EQ(a.boundary_slope, c.boundary_slope) << trial;
+    const robust::PlanResult a = expectSameSearch(whole, built, start, reference, trial);
     // And back: the whole horizon searches as before the shortening.
     whole.setHorizon(whole.params().horizon_s);
     whole.predict(tracker.estimates());
