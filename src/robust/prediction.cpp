@@ -94,7 +94,7 @@ namespace {
 // [p, v, a]): the position error p + v s + a c(s), c = 0 for CV (no acceleration), Singer's tau^2 (x + e^-x - 1)
 // for CT and CA (an acceleration error persists as long as its model: CA's fades with tau, a turn is left after a
 // mean sojourn of tau, the filter's switching); the variance of the worst axis. `c` and `dc` (its rate) are passed by the node loop, which has them tabled.
-TubeRadius filteredSigma(const MotionEstimate& e, MotionModel m, double k_sigma, double s, double c, double dc) noexcept {
+inline TubeRadius filteredSigma(const MotionEstimate& e, MotionModel m, double k_sigma, double s, double c, double dc) noexcept {
   double var = 0.0, dvar = 0.0;
   for (const MotionEstimate::Spread& q : e.spread[static_cast<std::size_t>(m)]) {
     const double v = q.pp + 2.0 * s * q.pv + s * s * q.vv + 2.0 * c * q.pa + 2.0 * s * c * q.va + c * c * q.aa;

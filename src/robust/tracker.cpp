@@ -182,18 +182,18 @@ void turnPredict(TurnVector& h, TurnMatrix& P, double dt, double q_u, double q_n
   const double vx = h(2), vy = h(3), w = h(kTw);
   const double wt = w * dt, dt2 = dt * dt, dt3 = dt2 * dt;
   double sw, cw, dsw, dcw;  // sin(w dt) / w, (1 - cos(w dt)) / w, and their derivatives in w
+  const double s = std::sin(wt), c = std::cos(wt);  // once: the calls are not merged (errno)
   if (std::abs(wt) < 1e-4) {
     sw = dt * (1.0 - wt * wt / 6.0);
     cw = dt * wt / 2.0 * (1.0 - wt * wt / 12.0);
     dsw = -w * dt3 / 3.0;
     dcw = dt2 / 2.0 * (1.0 - wt * wt / 4.0);
   } else {
-    sw = std::sin(wt) / w;
-    cw = (1.0 - std::cos(wt)) / w;
-    dsw = (dt * std::cos(wt) - sw) / w;
-    dcw = (dt * std::sin(wt) - cw) / w;
+    sw = s / w;
+    cw = (1.0 - c) / w;
+    dsw = (dt * c - sw) / w;
+    dcw = (dt * s - cw) / w;
   }
-  const double s = std::sin(wt), c = std::cos(wt);
   const double vx1 = c * vx - s * vy, vy1 = s * vx + c * vy;
   TurnMatrix F = TurnMatrix::Identity();
   F(0, 2) = sw;
@@ -898,15 +898,16 @@ double Tracker::manoeuvreCap(bool vertical, double tracked_s) const noexcept {
 
 void Tracker::capManoeuvre(Imm& f, double tracked_s) const noexcept {
   constexpr std::size_t kCa = 2;
+  const double cap[2] = {manoeuvreCap(false, tracked_s), manoeuvreCap(true, tracked_s)};  // horizontal, vertical
   for (std::size_t k = 0; k < 3; ++k) {
     Eigen::Matrix4d& P = f.P[kCa][k];
-    const double r = capRatio(P(2, 2), manoeuvreCap(k == 2, tracked_s));
+    const double r = capRatio(P(2, 2), cap[k == 2 ? 1 : 0]);
     P.row(2) *= r;
     P.col(2) *= r;
   }
   // CT's turn rate: the same acceleration across the track, over |v_h|^2.
   const double v2 = std::max(f.turn_x(2) * f.turn_x(2) + f.turn_x(3) * f.turn_x(3), kTurnSpeedMinMps * kTurnSpeedMinMps);
-  const double r = capRatio(f.turn_P(kTw, kTw), manoeuvreCap(false, tracked_s) / v2);
+  const double r = capRatio(f.turn_P(kTw, kTw), cap[0] / v2);
   f.turn_P.row(kTw) *= r;
   f.turn_P.col(kTw) *= r;
 }
@@ -954,12 +955,13 @@ void Tracker::filterEstimate(const Track& track, double t_s, MotionEstimate& e) 
   const double nav_p2 = params_.nav_position_sigma_m * params_.nav_position_sigma_m;
   const double nav_v2 = params_.nav_velocity_sigma_mps * params_.nav_velocity_sigma_mps;
   double pp = 0.0, vv = 0.0, aa = 0.0;
+  const double cap[2] = {manoeuvreCap(false, e.tracked_s), manoeuvreCap(true, e.tracked_s)};  // horizontal, vertical
   for (std::size_t j = 0; j < kMotionModels; ++j) {
     for (std::size_t k = 0; k < 3; ++k) {
       const Eigen::Matrix4d& Q = P[j][k];
       MotionEstimate::Spread& q = e.spread[j][k];
       q = {Q(0, 0) + nav_p2, Q(0, 1), Q(1, 1) + nav_v2, Q(0, 2), Q(1, 2), Q(2, 2)};
-      const double r = capRatio(q.aa, manoeuvreCap(k == 2, e.tracked_s));
+      const double r = capRatio(q.aa, cap[k == 2 ? 1 : 0]);
       q.pa *= r;
       q.va *= r;
       q.aa *= r * r;
