@@ -59,7 +59,8 @@ struct AxisModel {
   Eigen::Matrix4d F;
   Eigen::Matrix4d Q;
 };
-AxisModel axisModel(MotionModel m, bool vertical, double dt, double w, double tau, double unmodelled_var,
+// `em1` is expm1(-dt / tau), CA's fade over the step (its caller's, once for every axis).
+AxisModel axisModel(MotionModel m, bool vertical, double dt, double w, double tau, double em1, double unmodelled_var,
                     double jerk_density, double bias_phi, double bias_var) noexcept {
   AxisModel am{Eigen::Matrix4d::Identity(), Eigen::Matrix4d::Zero()};
   Eigen::Matrix4d& F = am.F;
@@ -98,7 +99,7 @@ AxisModel axisModel(MotionModel m, bool vertical, double dt, double w, double ta
     }
     case MotionModel::kConstantAcceleration: {
       // Singer: a fades with tau; p and v integrate it exactly.
-      const double x = dt / tau, em1 = std::expm1(-x);
+      const double x = dt / tau;
       F(0, 1) = dt;
       F(0, 2) = tau * tau * (x + em1);
       F(1, 2) = -tau * em1;
@@ -329,7 +330,8 @@ AxisTransition axisTransition(const TrackerParams& params, MotionModel m, bool v
   const double a_max = kGravityMps2 * std::tan(params.manoeuvre_bank_rad) * (vertical ? 0.5 : 1.0);
   const double sigma_m2 = a_max * a_max * (1.0 - params.non_manoeuvring_probability) / 3.0;
   const double u = vertical ? params.unmodelled_acceleration_v_mps2 : params.unmodelled_acceleration_h_mps2;
-  const AxisModel am = axisModel(m, vertical, dt_s, w, params.acceleration_persistence_s, u * u * kUnmodelledTimeS,
+  const double tau = params.acceleration_persistence_s;
+  const AxisModel am = axisModel(m, vertical, dt_s, w, tau, std::expm1(-(dt_s / tau)), u * u * kUnmodelledTimeS,
                                  2.0 * sigma_m2 / params.acceleration_persistence_s, 0.0, 0.0);
   return {am.F.topLeftCorner<3, 3>(), am.Q.topLeftCorner<3, 3>()};
 }
@@ -740,6 +742,7 @@ void Tracker::filterPredict(const Imm& f, double dt, const std::array<double, 3>
   // Mixing: each model starts from the mixture the switching gives it, in its own space.
   const bool correlated = params_.position_correlation_s > 0.0;
   const double bias_phi = correlated ? std::exp(-dt / params_.position_correlation_s) : 0.0;
+  const double ca_em1 = std::expm1(-(dt / tau));
   for (std::size_t j = 0; j < kMotionModels; ++j) {
     const MotionModel m = static_cast<MotionModel>(j);
     for (std::size_t k = 0; k < 3; ++k) {
@@ -752,7 +755,7 @@ void Tracker::filterPredict(const Imm& f, double dt, const std::array<double, 3>
         P0 += mix(i, j) * (Ps[i][k] + d * d.transpose());
       }
       const std::size_t h = k < 2 ? 0 : 1;
-      const AxisModel am = axisModel(m, k == 2, dt, 0.0, tau, unmodelled_var_[h], jerk_density_[h], bias_phi, bias_var[k]);
+      const AxisModel am = axisModel(m, k == 2, dt, 0.0, tau, ca_em1, unmodelled_var_[h], jerk_density_[h], bias_phi, bias_var[k]);
       out.x[j][k] = am.F * x0;
       out.P[j][k] = am.F * P0 * am.F.transpose() + am.Q;
     }
