@@ -141,17 +141,41 @@ void toTurn(const Eigen::Vector4d& ex, const Eigen::Matrix4d& Px, const Eigen::V
   const double vx = ex(1), vy = ey(1), ax = ex(2), ay = ey(2);
   const double v2 = vx * vx + vy * vy;
   double w = 0.0;
-  Eigen::Matrix<double, 7, 8> J = Eigen::Matrix<double, 7, 8>::Zero();
-  J(0, 0) = J(1, 4) = J(2, 1) = J(3, 5) = J(5, 3) = J(6, 7) = 1.0;
+  double jw[8] = {};  // J's w row: w's derivatives in [x's p, v, a, b, y's p, v, a, b]
   if (v2 > kTurnSpeedMinMps * kTurnSpeedMinMps) {
     const double bound = a_max / std::sqrt(v2);
     w = std::clamp((vx * ay - vy * ax) / v2, -bound, bound);
-    J(kTw, 1) = (ay - 2.0 * vx * w) / v2;
-    J(kTw, 2) = -vy / v2;
-    J(kTw, 5) = (-ax - 2.0 * vy * w) / v2;
-    J(kTw, 6) = vx / v2;
+    jw[1] = (ay - 2.0 * vx * w) / v2;
+    jw[2] = -vy / v2;
+    jw[5] = (-ax - 2.0 * vy * w) / v2;
+    jw[6] = vx / v2;
   }
   h << ex(0), ey(0), vx, vy, w, ex(3), ey(3);
+  constexpr int kFrom[7] = {0, 4, 1, 5, -1, 3, 7};  // the per-axis index each of CT's but w is
+  if (Px.allFinite() && Py.allFinite() && std::isfinite(jw[1]) && std::isfinite(jw[2]) && std::isfinite(jw[5]) &&
+      std::isfinite(jw[6])) {
+    // J B J^T below written out over J's nonzero terms, with Eigen's bits (fromTurn's note): its product kernel sums
+    // in index order from +0, and every sum but w's variance has at most two nonzero terms (B is block-diagonal).
+    const auto b = [&](int r, int c) { return r < 4 ? (c < 4 ? Px(r, c) : 0.0) : (c >= 4 ? Py(r - 4, c - 4) : 0.0); };
+    double T[7][8];  // J B, row by row
+    for (int c = 0; c < 8; ++c) {
+      for (int r = 0; r < 7; ++r)
+        if (r != kTw) T[r][c] = 0.0 + b(kFrom[r], c);
+      T[kTw][c] = c < 4 ? 0.0 + jw[1] * b(1, c) + jw[2] * b(2, c) : 0.0 + jw[5] * b(5, c) + jw[6] * b(6, c);
+    }
+    for (int r = 0; r < 7; ++r) {
+      const double* t = T[r];
+      for (int c = 0; c < 7; ++c)
+        if (c != kTw) P(r, c) = 0.0 + t[kFrom[c]];
+      if (r != kTw) P(r, kTw) = kFrom[r] < 4 ? 0.0 + t[1] * jw[1] + t[2] * jw[2] : 0.0 + t[5] * jw[5] + t[6] * jw[6];
+    }
+    const double* t = T[kTw];
+    P(kTw, kTw) = 0.0 + t[1] * jw[1] + t[2] * jw[2] + t[5] * jw[5] + t[6] * jw[6];
+    return;
+  }
+  Eigen::Matrix<double, 7, 8> J = Eigen::Matrix<double, 7, 8>::Zero();
+  J(0, 0) = J(1, 4) = J(2, 1) = J(3, 5) = J(5, 3) = J(6, 7) = 1.0;
+  for (Eigen::Index k = 0; k < 8; ++k) J(kTw, k) = jw[k];
   Eigen::Matrix<double, 8, 8> B = Eigen::Matrix<double, 8, 8>::Zero();
   B.topLeftCorner<4, 4>() = Px;
   B.bottomRightCorner<4, 4>() = Py;
@@ -164,6 +188,36 @@ void fromTurn(const TurnVector& h, const TurnMatrix& P, Eigen::Vector4d& ex, Eig
   const double vx = h(2), vy = h(3), w = h(kTw);
   ex << h(0), vx, -w * vy, h(5);
   ey << h(1), vy, w * vx, h(6);
+  if (P.allFinite() && std::isfinite(vx) && std::isfinite(vy) && std::isfinite(w)) {
+    // J P J^T below written out over J's nonzero terms, with Eigen's bits: its product kernel sums J's zero terms
+    // too, from +0, which with finite operands only turns a -0 into +0 (the `0.0 +`); every sum has at most two
+    // nonzero terms, so its order is immaterial. (A NaN or infinity spreads through the zero terms: the product then.)
+    const double mw = -w, mvy = -vy;
+    double T[8][7];  // J P, row by row
+    for (Eigen::Index c = 0; c < 7; ++c) {
+      T[0][c] = 0.0 + P(0, c);
+      T[1][c] = 0.0 + P(2, c);
+      T[2][c] = 0.0 + mw * P(3, c) + mvy * P(4, c);
+      T[3][c] = 0.0 + P(5, c);
+      T[4][c] = 0.0 + P(1, c);
+      T[5][c] = 0.0 + P(3, c);
+      T[6][c] = 0.0 + w * P(2, c) + vx * P(4, c);
+      T[7][c] = 0.0 + P(6, c);
+    }
+    for (Eigen::Index r = 0; r < 4; ++r) {
+      const double* t = T[r];
+      Px(r, 0) = 0.0 + t[0];
+      Px(r, 1) = 0.0 + t[2];
+      Px(r, 2) = 0.0 + t[3] * mw + t[4] * mvy;
+      Px(r, 3) = 0.0 + t[5];
+      const double* u = T[r + 4];
+      Py(r, 0) = 0.0 + u[1];
+      Py(r, 1) = 0.0 + u[3];
+      Py(r, 2) = 0.0 + u[2] * w + u[4] * vx;
+      Py(r, 3) = 0.0 + u[6];
+    }
+    return;
+  }
   Eigen::Matrix<double, 8, 7> J = Eigen::Matrix<double, 8, 7>::Zero();
   J(0, 0) = J(1, 2) = J(3, 5) = 1.0;
   J(2, 3) = -w;
