@@ -234,18 +234,19 @@ Planner::Planner(const PlannerParams& params, const TubeParams& tube, const mode
 }
 
 void PlannerWorkspace::reserve(std::size_t slots, std::size_t intruders, std::size_t nodes, double ds_s) {
-  const bool respaced = !predictions_.empty() && predictions_.front().path.ds() != ds_s;
-  if (respaced || (!predictions_.empty() && predictions_.front().path.capacity() < nodes)) {
-    // Every path again, at the larger of the capacities asked for.
-    const std::size_t capacity = std::max(nodes, respaced ? std::size_t{0} : predictions_.front().path.capacity());
-    for (IntruderPrediction& p : predictions_) {
-      p.path = SampledPath(capacity, ds_s);
-      p.tube.resize(capacity);
+  // Paths of another node spacing are made again at `nodes`; of the same spacing, at the larger capacity asked for.
+  std::size_t capacity = nodes;
+  if (!predictions_.empty()) {
+    const SampledPath& first = predictions_.front().path;
+    const bool respaced = first.ds() != ds_s;
+    if (!respaced) capacity = std::max(capacity, first.capacity());
+    if (respaced || first.capacity() < nodes) {
+      for (IntruderPrediction& p : predictions_) {
+        p.path = SampledPath(capacity, ds_s);
+        p.tube.resize(capacity);
+      }
     }
-    cache_p_.resize(std::max(cache_p_.size(), capacity));
-    cache_v_.resize(std::max(cache_v_.size(), capacity));
   }
-  const std::size_t capacity = predictions_.empty() ? nodes : predictions_.front().path.capacity();
   if (predictions_.size() < slots) {
     const std::size_t from = predictions_.size();
     predictions_.resize(slots);
