@@ -241,6 +241,16 @@ void readOwnshipFields(const Reader& r, const Map& m, const model::FixedWingLimi
   r.check(speed >= lim.speed_min_mps - kWrittenSpeedTolerance_mps && speed <= lim.speed_max_mps + kWrittenSpeedTolerance_mps, vel,
           "speed " + num(speed) + " m/s is outside [speed_min_mps, speed_max_mps] = [" + num(lim.speed_min_mps) +
               ", " + num(lim.speed_max_mps) + "] of " + limits_where);
+  // ... and is loaded as that limit, so that the scenario's own check (sim::Scenario::validate) and the model see a
+  // speed inside the envelope: the direction kept, the norm put on the limit (a last ulp or two of rounding
+  // stepped over, towards the inside).
+  const double limit = std::clamp(speed, lim.speed_min_mps, lim.speed_max_mps);
+  if (limit != speed) {
+    own.velocity_mps *= limit / speed;
+    const double inward = limit == lim.speed_min_mps ? 2.0 : 0.0;
+    for (int i = 0; i < 4 && (own.velocity_mps.norm() < lim.speed_min_mps || own.velocity_mps.norm() > lim.speed_max_mps); ++i)
+      own.velocity_mps *= std::nextafter(1.0, inward);
+  }
   const double elevation = elevationOf(own.velocity_mps);
   r.check(elevation <= lim.climb_max_rad && -elevation <= lim.dive_max_rad, vel,
           "elevation " + num(radToDeg(elevation)) + " deg is outside [-dive_max_deg, climb_max_deg] = [" +

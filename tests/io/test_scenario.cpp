@@ -272,7 +272,21 @@ TEST(LoadScenario, AircraftListErrorsNameFileLineAndKey) {
 TEST(LoadScenario, ASpeedAtALimitWrittenToSixDecimalsLoads) {
   const std::string at_floor = replaced(kAircraft, "    velocity_mps: [-50, 0, 0]\n", "    velocity_mps: [-28.284271, -28.284271, 0.000000]\n");
   const LoadedScenario l = loadScenarioText(at_floor, "floor.yaml");
-  EXPECT_LT(l.scenario.aircraft[1].own.velocity_mps.norm(), 40.0);
+  // Loaded on the limit, in the direction written: the scenario's own check passes.
+  const Vec3 v = l.scenario.aircraft[1].own.velocity_mps;
+  EXPECT_GE(v.norm(), 40.0);
+  EXPECT_NEAR(v.norm(), 40.0, 1e-12);
+  EXPECT_NEAR(v.x(), v.y(), 1e-12);
+  EXPECT_NO_THROW(l.scenario.validate());
+  // The first aircraft, the ownship's slot that sim::Scenario::validate checks against the envelope: a speed just
+  // below the floor, as `swarm sphere --agents 48 --speed-mps 40` wrote it (its flight stopped with
+  // "|ownship.velocity_mps| = 39.999999783919527 must be within [...]"), and one just above its ceiling of 60 m/s.
+  for (const char* written : {"    velocity_mps: [39.999999, 0.000000, -0.130000]\n", "    velocity_mps: [60.0000009, 0, 0]\n"}) {
+    const LoadedScenario first = loadScenarioText(replaced(kAircraft, "    velocity_mps: [50, 0, 0]\n", written), "first.yaml");
+    const double speed = first.scenario.aircraft[0].own.velocity_mps.norm();
+    EXPECT_TRUE(speed >= 40.0 && speed <= 60.0) << written << " loads at " << speed;
+    EXPECT_NO_THROW(first.scenario.validate()) << written;
+  }
   expectError(replaced(kAircraft, "    velocity_mps: [-50, 0, 0]\n", "    velocity_mps: [-39.999, 0, 0]\n"), 24,
               "aircraft[1].velocity_mps", "speed 39.999 m/s is outside [speed_min_mps, speed_max_mps] = [40, 110]");
   expectError(replaced(kAircraft, "    velocity_mps: [-50, 0, 0]\n", "    velocity_mps: [-110.001, 0, 0]\n"), 24,
