@@ -993,4 +993,169 @@ PlanResult Planner::bestEffort(const OwnshipKinematics& start, const HoldCommand
   return r;
 }
 
+// Deciding later (docs/robust.md section 4.7).
+
+void Planner::setDeferral(double defer_s) {
+  if (!(std::isfinite(defer_s) && defer_s >= 0.0 && defer_s < params_.horizon_s)) {
+    detail::throwPrecondition("Planner::setDeferral", "defer_s = " + detail::str(defer_s) + " must be finite, >= 0 and below horizon_s = " +
+                                                          detail::str(params_.horizon_s));
+  }
+  defer_nodes_ = static_cast<std::size_t>(std::ceil(defer_s / ds_ - 1e-9));
+  defer_p_.assign(defer_nodes_ + 1, Vec3::Zero());
+  defer_v_.assign(defer_nodes_ + 1, Vec3::Zero());
+}
+
+void Planner::deferredStart(const OwnshipKinematics& start, const HoldCommand& way_back) const noexcept {
+  // The way back's command held a sample at a time, through the air mass: the ground position drifts with the wind
+  // (the starts of hold() are ground positions with air velocities).
+  const Vec3& wind = predictor_.wind();
+  const long stride = std::lround(ds_ / t_sam_s_);
+  OwnshipKinematics s = start;
+  defer_p_[0] = s.position_m;
+  defer_v_[0] = s.velocity_mps + wind;
+  for (std::size_t k = 1; k <= defer_nodes_; ++k) {
+    for (long j = 0; j < stride; ++j) {
+      s = predictor_.step(s, way_back);
+      s.position_m += wind * t_sam_s_;
+    }
+    defer_p_[k] = s.position_m;
+    defer_v_[k] = s.velocity_mps + wind;
+  }
+  defer_start_ = s;
+}
+
+double Planner::deferredHoldMargin(const HoldCommand& c) const noexcept {
+  --budget_left_;  // as holdMargin: the searches stop scanning once it is spent
+  // c held from the deferral's end over the rest of the look-ahead, its nodes moved on by the prefix's (a line of
+  // the hold is the same line from a later node), the prefix before them.
+  const std::size_t n = defer_nodes_;
+  predictor_.hold(defer_start_, c, nodes_ - n, scratch_);
+  const std::size_t line = scratch_.lineFrom();
+  const double magnitude = scratch_.lineMagnitude(), bend = scratch_.lineBend();
+  scratch_.resize(nodes_);
+  for (std::size_t k = nodes_; k-- > n;) {
+    scratch_.position(k) = scratch_.position(k - n);
+    scratch_.velocity(k) = scratch_.velocity(k - n);
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    scratch_.position(k) = defer_p_[k];
+    scratch_.velocity(k) = defer_v_[k];
+  }
+  if (line < nodes_ - n) scratch_.setLine(line + n, magnitude, bend);
+  return margin(scratch_);
+}
+
+double Planner::deferredMargin(const OwnshipKinematics& start, const HoldCommand& way_back, const HoldCommand& c) const noexcept {
+  if (defer_nodes_ == 0 || defer_nodes_ + 1 >= nodes_) return holdMargin(start, c);
+  deferredStart(start, way_back);
+  return deferredHoldMargin(c);
+}
+
+PlanResult Planner::solveDeferred(const OwnshipKinematics& start, const HoldCommand& way_back, core::SideLock lock,
+                                  const PlanResult* previous) const noexcept {
+  PlanResult r;
+  r.status = core::Status::kInfeasible;
+  // Nothing to defer over: no deferral, or a look-ahead no longer than it.
+  if (defer_nodes_ == 0 || defer_nodes_ + 1 >= nodes_) return r;
+  struct Budget {  // this search's, as solve's
+    int& left;
+    ~Budget() { left = std::numeric_limits<int>::max(); }
+  } budget{budget_left_};
+  budget_left_ = params_.max_evaluations;
+  deferredStart(start, way_back);
+  const model::FixedWingLimits& lim = predictor_.limits();
+  const double g0 = way_back.heading_rad;
+  const double th0 = std::clamp(way_back.elevation_rad, -lim.dive_max_rad, lim.climb_max_rad);
+  const double v0 = std::clamp(way_back.speed_mps, lim.speed_min_mps, lim.speed_max_mps);
+  int ev = 0;
+  // The way back itself from the deferral's end. A conflict it has within the deferral is every composite path's:
+  // then nothing can wait.
+  const double m0 = deferredHoldMargin({g0, th0, v0});
+  ++ev;
+  r.evaluations = ev;
+  if (m0 < 0.0 && binding_s_ <= deferral()) return r;
+  if (m0 >= 0.0) {
+    r.command = {g0, th0, v0};
+    r.mode = core::Mode::kHorizontal;
+    r.status = core::Status::kOk;
+    r.margin_m = m0;
+    r.at_reference = true;
+    return r;
+  }
+  // As solve's heading search: a held heading is reached the short way round from the deferred start's heading, so
+  // a side's offsets stop short of the heading opposite it (within them the path moves continuously with the offset).
+  const double lipschitz_angle = std::max(defer_start_.speed_mps, lim.speed_max_mps) * horizon_s_;
+  auto reach = [&](int side) {
+    const double opposite = std::fmod(side * (defer_start_.heading_rad - g0) + 3.0 * kPi, 2.0 * kPi);
+    return std::min(kPi, (opposite > 0.0 ? opposite : 2.0 * kPi) - kOppositeMarginRad);
+  };
+  const bool hinted = previous != nullptr && previous->status == core::Status::kOk;
+  // 1. Heading, on the locked side or either, the smallest offset.
+  {
+    double best_x = kInfinity, best_m = 0.0, best_slope = 0.0;
+    int best_side = 0;
+    for (int side : {1, -1}) {
+      if (lock.horizontal != 0 && side != lock.horizontal) continue;
+      std::optional<double> hint;
+      if (hinted && previous->mode == core::Mode::kHorizontal && previous->side_horizontal == side) {
+        hint = side * wrapAngle(previous->command.heading_rad - g0);
+      }
+      double x, m;
+      boundary_slope_ = 0.0;
+      if (!smallestClear([&](double d) { return deferredHoldMargin({wrapAngle(g0 + side * d), th0, v0}); }, 0.0, reach(side),
+                         params_.heading_step_rad, lipschitz_angle, hint, hint ? previous->boundary_slope : 0.0, x, m, ev))
+        continue;
+      if (x < best_x) {
+        best_x = x;
+        best_m = m;
+        best_slope = boundary_slope_;
+        best_side = side;
+      }
+    }
+    if (std::isfinite(best_x)) {
+      r.command = {wrapAngle(g0 + best_side * best_x), th0, v0};
+      r.mode = core::Mode::kHorizontal;
+      r.status = core::Status::kOk;
+      r.margin_m = best_m;
+      r.boundary_slope = best_slope;
+      r.side_horizontal = best_x > 0.0 ? best_side : 0;
+      r.at_reference = best_x == 0.0;
+      r.evaluations = ev;
+      return r;
+    }
+  }
+  // 2. Elevation, on the locked side or either.
+  {
+    double best = kInfinity, best_x = th0, best_m = 0.0, best_slope = 0.0;
+    int best_side = 0;
+    for (int side : {1, -1}) {
+      if (lock.vertical != 0 && side != lock.vertical) continue;
+      const double target = side > 0 ? lim.climb_max_rad : -lim.dive_max_rad;
+      std::optional<double> hint;
+      if (hinted && previous->mode == core::Mode::kVertical && previous->side_vertical == side) hint = previous->command.elevation_rad;
+      double x, m;
+      boundary_slope_ = 0.0;
+      if (smallestClear([&](double th) { return deferredHoldMargin({g0, th, v0}); }, th0, target, params_.elevation_step_rad,
+                        lipschitz_angle, hint, hint ? previous->boundary_slope : 0.0, x, m, ev) &&
+          std::abs(x - th0) < best) {
+        best = std::abs(x - th0);
+        best_x = x;
+        best_m = m;
+        best_slope = boundary_slope_;
+        best_side = side;
+      }
+    }
+    if (std::isfinite(best)) {
+      r.command = {g0, best_x, v0};
+      r.mode = core::Mode::kVertical;
+      r.status = core::Status::kOk;
+      r.margin_m = best_m;
+      r.boundary_slope = best_slope;
+      r.side_vertical = best_side;
+    }
+  }
+  r.evaluations = ev;
+  return r;
+}
+
 }  // namespace deconflict::robust

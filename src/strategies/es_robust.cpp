@@ -69,7 +69,14 @@ EsRobustParams EsRobustParams::fromContext(const StrategyContext& context) {
   r.readRightOfWay("right_of_way", p.right_of_way);
   r.readWholeNonNegative("crowd_intruders", p.crowd_intruders);
   r.readNonNegative("crowd_horizon_s", p.crowd_horizon_s);
+  r.readWholeNonNegative("defer_periods", p.defer_periods);
   r.finish();
+  // The deferral is within the look-ahead (its resolution needs some of it left).
+  const double defer_s = p.defer_periods * context.guidance.t_sam_s;
+  if (!(defer_s < p.planner.horizon_s)) {
+    throw std::invalid_argument("strategy_params.es-robust: defer_periods = " + std::to_string(p.defer_periods) + " (" +
+                                deconflict::detail::str(defer_s) + " s) must be below horizon_s = " + deconflict::detail::str(p.planner.horizon_s));
+  }
   try {
     p.planner.validate();
     p.tracker.validate();
@@ -110,6 +117,7 @@ ParameterList EsRobustParams::list() const {
   const EsRobustParams defaults;
   if (crowd_intruders != defaults.crowd_intruders) list.emplace_back("crowd_intruders", crowd_intruders);
   if (crowd_horizon_s != defaults.crowd_horizon_s) list.emplace_back("crowd_horizon_s", crowd_horizon_s);
+  if (defer_periods != defaults.defer_periods) list.emplace_back("defer_periods", defer_periods);
   return list;
 }
 
@@ -141,6 +149,7 @@ EsRobustStrategy::EsRobustStrategy(const StrategyContext& context)
                robust::Planner::Workspace::kThread) {
   limits_.validate();
   crowd_horizon_s_ = crowdHorizon(params_, context);
+  planner_.setDeferral(params_.defer_periods * t_sam_s_);
   wind_given_mps_ = context.wind_estimate_mps;
   own_number_ = context.aircraft_number;
   // A cylinder or do365 replaces the sphere of A_t in the tube test, with its distances times A_t / r_safe.
@@ -232,6 +241,8 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
   core::StrategyOutput out;
   const double t = input.t_s;
   telemetry_.return_margin_m = std::numeric_limits<double>::quiet_NaN();  // set when the way back is predicted
+  const bool deferred_before = deferred_before_;
+  deferred_before_ = telemetry_.deferred = false;
 
   const bool was_avoiding = phase_ == core::Phase::kAvoiding;
   // The way back: the plan-tracking law, its plan time re-timed to the point abeam the ownship.
@@ -269,6 +280,23 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
     if (wayBackClear(0.0)) {
       out.phase = phase_;
       return way_back;
+    }
+    // Deciding later: the way back is flown at this decision if a resolution is still clear from the deferral's end
+    // (the way back's command held until then), against this decision's set, on the episode's sides (free out of
+    // an episode). The next decision takes it again with a report more and a look-ahead shorter: the tubes 30-60 s
+    // ahead are widest, and an intruder that passes clear is then seen to.
+    if (planner_.deferral() > 0.0) {
+      const core::SideLock sides = phase_ == core::Phase::kNominal ? core::SideLock{} : lock_;
+      const robust::HoldCommand held{way_back.heading_rad, way_back.elevation_rad, way_back.speed_mps};
+      const robust::PlanResult* before = deferred_before ? &telemetry_.deferred_plan : nullptr;
+      telemetry_.deferred_plan = planner_.solveDeferred(start, held, sides, before);
+      if (telemetry_.deferred_plan.status == core::Status::kOk) {
+        deferred_before_ = telemetry_.deferred = true;
+        core::StrategyOutput held = way_back;
+        held.phase = phase_;
+        held.conflict = true;  // alerting: a conflict predicted, its manoeuvre deferred
+        return held;
+      }
     }
     if (phase_ == core::Phase::kNominal) lock_ = {};  // a new episode
     phase_ = core::Phase::kAvoiding;

@@ -172,7 +172,35 @@ class Planner {
   double volumeMarginAt(const Vec3& own_p, const Vec3& own_v, const Vec3& b_p, const Vec3& b_v, double tube_r_m) const noexcept;
   const PlannerParams& params() const noexcept { return params_; }
 
+  /// Deciding later (docs/robust.md section 4.7). The deferral D: flying the way back for D before the resolution
+  /// starts, D = `defer_s` rounded up to whole node spacings (0: no deferral). Sizes the deferral's buffers (call it
+  /// when the planner is built, not per decision). Throws PreconditionError unless defer_s is finite, >= 0 and below
+  /// params().horizon_s.
+  void setDeferral(double defer_s);
+  /// The deferral in use (setDeferral), whole node spacings.
+  double deferral() const noexcept { return static_cast<double>(defer_nodes_) * ds_; }
+  /// Margin over the set of one composite path: `way_back` held from `start` for the deferral (the model a sample
+  /// at a time, OwnshipPredictor::step: what the ownship flies until the decision after it when it holds the way
+  /// back's command), then `c` held from there (OwnshipPredictor::hold) to the horizon; the path is left in
+  /// scratch(). With no deferral, holdMargin(start, c).
+  double deferredMargin(const OwnshipKinematics& start, const HoldCommand& way_back, const HoldCommand& c) const noexcept;
+  /// Whether the resolution can wait: the smallest clear change from `way_back` started at the deferral's end,
+  /// against this decision's set, over composite paths (deferredMargin): the heading on the lock's side (both
+  /// when free), then the elevation (Table 1's first two searches), resolved to the boundary as solve's are, within
+  /// params().max_evaluations. Status kOk with the command found (at_reference: the way back's own command, held
+  /// from the deferral's end, is clear); kInfeasible when none is clear (or the way back for the deferral is itself
+  /// in conflict, or there is no deferral). `previous`: the last decision's deferred result, its boundary tracked
+  /// from where it was.
+  PlanResult solveDeferred(const OwnshipKinematics& start, const HoldCommand& way_back, core::SideLock lock,
+                           const PlanResult* previous = nullptr) const noexcept;
+
  private:
+  // The deferral's composite paths: the way back's nodes up to the deferral (the prefix) and the state it ends in.
+  void deferredStart(const OwnshipKinematics& start, const HoldCommand& way_back) const noexcept;
+  double deferredHoldMargin(const HoldCommand& c) const noexcept;
+  std::size_t defer_nodes_ = 0;
+  mutable std::vector<Vec3> defer_p_, defer_v_;  // the prefix's nodes, 0 .. defer_nodes_
+  mutable OwnshipKinematics defer_start_;
   // The smallest change of one parameter (heading offset, elevation, speed) from `from` towards `to` whose margin is
   // >= 0, resolved to the boundary; false when none in [from, to] is clear. `hint`: the last decision's value, with
   // `hint_slope` its boundary's |d margin / dx| (0: unknown); a resolved boundary leaves its own in boundary_slope_.

@@ -51,6 +51,12 @@ struct EsRobustParams {
   /// 0: the time to reverse course at the airframe's turn rate at the plan's speed, pi / turnRateMaxAt(V), rounded up
   /// to whole decision periods, plus one decision period (19 s at 50 m/s and 10 deg/s); never above horizon_s.
   double crowd_horizon_s = 0.0;
+  /// Deciding later (docs/robust.md section 4.7), in whole decision periods (0: never). Out of avoidance, when the
+  /// way back's predicted path is in conflict, the way back is still flown at this decision if, against this
+  /// decision's prediction set, flying its command for `defer_periods` decision periods and then a resolution from
+  /// there (Planner::solveDeferred) is clear: the decision is taken again at the next sample, with a report more and
+  /// a look-ahead shorter. Listed by list() only when not its default.
+  int defer_periods = 0;
   /// Reads `strategy_params.es-robust` (SI keys, listed by list()); throws std::invalid_argument naming a bad or
   /// unknown key.
   static EsRobustParams fromContext(const StrategyContext& context);
@@ -63,6 +69,10 @@ struct EsRobustTelemetry {
   /// avoiding it is predicted only once the reference itself is clear).
   double return_margin_m = 0.0;
   robust::PlanResult plan;        ///< the search's result during avoidance
+  /// Whether this decision deferred the manoeuvre (flew the way back in conflict: EsRobustParams::defer_periods),
+  /// and the deferred resolution it relied on (Planner::solveDeferred's result) when the deferral was tried.
+  bool deferred = false;
+  robust::PlanResult deferred_plan;
 };
 
 class EsRobustStrategy final : public Strategy {
@@ -114,6 +124,7 @@ class EsRobustStrategy final : public Strategy {
   core::SideLock lock_;
   // The way back's margin at the last avoiding decision (NaN: not predicted there).
   double way_back_margin_before_ = std::numeric_limits<double>::quiet_NaN();
+  bool deferred_before_ = false;  // the last decision deferred (telemetry_.deferred_plan is its resolution)
   bool destination_reached_ = false;  // directCourse: within one decision's flight of the route's destination
   int own_number_ = 0;          // StrategyContext::aircraft_number, the right-of-way rule's identity
   double plan_offset_s_ = 0.0;  // plan time = t - offset: the tracking law's re-timing at the last decision
