@@ -993,7 +993,7 @@ PlanResult Planner::bestEffort(const OwnshipKinematics& start, const HoldCommand
   return r;
 }
 
-// Deciding later (docs/robust.md section 4.7).
+// Deciding later (docs/robust.md section 4, "Deciding later").
 
 void Planner::setDeferral(double defer_s) {
   if (!(std::isfinite(defer_s) && defer_s >= 0.0 && defer_s < params_.horizon_s)) {

@@ -284,8 +284,10 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
     // Deciding later: the way back is flown at this decision if a resolution is still clear from the deferral's end
     // (the way back's command held until then), against this decision's set, on the episode's sides (free out of
     // an episode). The next decision takes it again with a report more and a look-ahead shorter: the tubes 30-60 s
-    // ahead are widest, and an intruder that passes clear is then seen to.
-    if (planner_.deferral() > 0.0) {
+    // ahead are widest, and an intruder that passes clear is then seen to. Not in a crowd: there every intruder
+    // reacts to the others within a decision period, so the set the deferral was clear against is not the one the
+    // deferral ends in.
+    if (planner_.deferral() > 0.0 && !crowd) {
       const core::SideLock sides = phase_ == core::Phase::kNominal ? core::SideLock{} : lock_;
       const robust::HoldCommand held{way_back.heading_rad, way_back.elevation_rad, way_back.speed_mps};
       const robust::PlanResult* before = deferred_before ? &telemetry_.deferred_plan : nullptr;

@@ -1,5 +1,6 @@
-// es-robust deciding later (EsRobustParams::defer_periods, robust::Planner::solveDeferred; docs/robust.md section
-// 4.7): a manoeuvre is deferred only while a resolution from the deferral's end is clear against the decision's set.
+// es-robust deciding later (EsRobustParams::defer_periods, robust::Planner::solveDeferred; docs/robust.md section 4,
+// "Deciding later"): a manoeuvre is deferred only while a resolution from the deferral's end is clear against the
+// decision's set.
 #include "test_support.hpp"
 
 #include <deconflict/encounters/generator.hpp>

@@ -172,10 +172,10 @@ class Planner {
   double volumeMarginAt(const Vec3& own_p, const Vec3& own_v, const Vec3& b_p, const Vec3& b_v, double tube_r_m) const noexcept;
   const PlannerParams& params() const noexcept { return params_; }
 
-  /// Deciding later (docs/robust.md section 4.7). The deferral D: flying the way back for D before the resolution
-  /// starts, D = `defer_s` rounded up to whole node spacings (0: no deferral). Sizes the deferral's buffers (call it
-  /// when the planner is built, not per decision). Throws PreconditionError unless defer_s is finite, >= 0 and below
-  /// params().horizon_s.
+  /// Deciding later (docs/robust.md section 4, "Deciding later"). The deferral D: flying the way back for D before
+  /// the resolution starts, D = `defer_s` rounded up to whole node spacings (0: no deferral). Sizes the deferral's
+  /// buffers (call it when the planner is built, not per decision). Throws PreconditionError unless defer_s is
+  /// finite, >= 0 and below params().horizon_s.
   void setDeferral(double defer_s);
   /// The deferral in use (setDeferral), whole node spacings.
   double deferral() const noexcept { return static_cast<double>(defer_nodes_) * ds_; }

@@ -51,11 +51,11 @@ struct EsRobustParams {
   /// 0: the time to reverse course at the airframe's turn rate at the plan's speed, pi / turnRateMaxAt(V), rounded up
   /// to whole decision periods, plus one decision period (19 s at 50 m/s and 10 deg/s); never above horizon_s.
   double crowd_horizon_s = 0.0;
-  /// Deciding later (docs/robust.md section 4.7), in whole decision periods (0: never). Out of avoidance, when the
-  /// way back's predicted path is in conflict, the way back is still flown at this decision if, against this
-  /// decision's prediction set, flying its command for `defer_periods` decision periods and then a resolution from
-  /// there (Planner::solveDeferred) is clear: the decision is taken again at the next sample, with a report more and
-  /// a look-ahead shorter. Listed by list() only when not its default.
+  /// Deciding later (docs/robust.md section 4, "Deciding later"), in whole decision periods (0: never). Out of
+  /// avoidance, when the way back's predicted path is in conflict, the way back is still flown at this decision if,
+  /// against this decision's prediction set, flying its command for `defer_periods` decision periods and then a
+  /// resolution from there (Planner::solveDeferred) is clear: the decision is taken again at the next sample, with
+  /// a report more and a look-ahead shorter. Listed by list() only when not its default.
   int defer_periods = 0;
   /// Reads `strategy_params.es-robust` (SI keys, listed by list()); throws std::invalid_argument naming a bad or
   /// unknown key.
