@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/allocation_counter.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -167,6 +169,43 @@ TEST(EsRobustDeferral, ConstantVelocityIntrudersAreStillMissedByTheThreshold) {
   std::printf("constant-velocity encounters: %d of 300 deferred a manoeuvre; least d_min / r_safe %.4f\n", deferred_encounters, worst);
   EXPECT_GE(worst, 1.0);
   EXPECT_GT(deferred_encounters, 100);
+}
+
+// The deferral's buffers are sized when the strategy is built: its decisions, deferring and not, allocate nothing
+// (ideal and lagged airframes, the sphere and do365).
+TEST(EsRobustDeferral, DeferringDecisionsDoNotAllocate) {
+  for (const double t_phi : {0.0, 0.5}) {
+    for (const core::WellClearVolume& volume : {core::WellClearVolume::sphere(556.0), core::WellClearVolume::do365()}) {
+      StrategyContext c = testing::context(Vec3::Zero(), Vec3(51.5, 0, 0), 3);
+      c.well_clear = volume;
+      c.limits.t_phi_s = t_phi;
+      c.strategy_params["es-robust"]["defer_periods"] = 2.0;
+      EsRobustStrategy s(c);
+      const std::vector<core::IntruderState> b{{Vec3(5000, 100, 0), Vec3(-51.5, 0, 0), 1},
+                                               {Vec3(3500, -2500, 0), Vec3(0, 51.5, 0), 2},
+                                               {Vec3(-500, 2500, 100), Vec3(10, -50, -1), 3}};
+      const auto reports = [&](int k) {
+        std::vector<core::IntruderState> r = b;
+        for (core::IntruderState& x : r) x.position_m += x.velocity_mps * k;
+        return r;
+      };
+      std::vector<std::vector<core::IntruderState>> inputs;
+      for (int k = 0; k < 40; ++k) inputs.push_back(reports(k));
+      (void)s.decide(testing::input(0.0, Vec3::Zero(), Vec3(51.5, 0, 0), inputs[0]));
+      int deferred = 0, avoiding = 0;
+      g_allocations = 0;
+      g_counting = true;
+      for (int k = 1; k < 40; ++k) {
+        const core::StrategyOutput out = s.decide(testing::input(k, Vec3(51.5 * k, 0, 0), Vec3(51.5, 0, 0), inputs[static_cast<std::size_t>(k)]));
+        deferred += s.telemetry().deferred ? 1 : 0;
+        avoiding += out.phase == core::Phase::kAvoiding ? 1 : 0;
+      }
+      g_counting = false;
+      EXPECT_EQ(g_allocations.load(), 0) << "t_phi " << t_phi << " " << core::toString(volume.kind);
+      EXPECT_GT(deferred, 3) << "t_phi " << t_phi << " " << core::toString(volume.kind);
+      EXPECT_GT(avoiding, 0) << "t_phi " << t_phi << " " << core::toString(volume.kind);
+    }
+  }
 }
 
 TEST(EsRobustDeferral, TheParameterIsListedWhenSetAndABadOneIsNamed) {
