@@ -1063,6 +1063,17 @@ PlanResult Planner::solveDeferred(const OwnshipKinematics& start, const HoldComm
   } budget{budget_left_};
   budget_left_ = params_.max_evaluations;
   deferredStart(start, way_back);
+  // The last decision's resolution, if it is still clear from this deferral's end: the question is whether one
+  // is, not which is the smallest (the decision that manoeuvres searches for that).
+  if (previous != nullptr && previous->status == core::Status::kOk && !previous->at_reference) {
+    const double m = deferredHoldMargin(previous->command);
+    if (m >= 0.0) {
+      r = *previous;
+      r.margin_m = m;
+      r.evaluations = 1;
+      return r;
+    }
+  }
   const model::FixedWingLimits& lim = predictor_.limits();
   const double g0 = way_back.heading_rad;
   const double th0 = std::clamp(way_back.elevation_rad, -lim.dive_max_rad, lim.climb_max_rad);
@@ -1090,69 +1101,53 @@ PlanResult Planner::solveDeferred(const OwnshipKinematics& start, const HoldComm
     return std::min(kPi, (opposite > 0.0 ? opposite : 2.0 * kPi) - kOppositeMarginRad);
   };
   const bool hinted = previous != nullptr && previous->status == core::Status::kOk;
-  // 1. Heading, on the locked side or either, the smallest offset.
-  {
-    double best_x = kInfinity, best_m = 0.0, best_slope = 0.0;
-    int best_side = 0;
-    for (int side : {1, -1}) {
-      if (lock.horizontal != 0 && side != lock.horizontal) continue;
-      std::optional<double> hint;
-      if (hinted && previous->mode == core::Mode::kHorizontal && previous->side_horizontal == side) {
-        hint = side * wrapAngle(previous->command.heading_rad - g0);
-      }
-      double x, m;
-      boundary_slope_ = 0.0;
-      if (!smallestClear([&](double d) { return deferredHoldMargin({wrapAngle(g0 + side * d), th0, v0}); }, 0.0, reach(side),
-                         params_.heading_step_rad, lipschitz_angle, hint, hint ? previous->boundary_slope : 0.0, x, m, ev))
-        continue;
-      if (x < best_x) {
-        best_x = x;
-        best_m = m;
-        best_slope = boundary_slope_;
-        best_side = side;
-      }
+  // The question is whether a resolution is clear, so the first side found clear answers it: the last decision's
+  // side first, else left before right (or the locked side alone).
+  const auto sidesOf = [&](int locked, int last) {
+    const int first = locked != 0 ? locked : (last != 0 ? last : 1);
+    return std::array<int, 2>{first, locked != 0 ? 0 : -first};
+  };
+  // 1. Heading, elevation and speed kept.
+  for (int side : sidesOf(lock.horizontal, hinted && previous->mode == core::Mode::kHorizontal ? previous->side_horizontal : 0)) {
+    if (side == 0) continue;
+    std::optional<double> hint;
+    if (hinted && previous->mode == core::Mode::kHorizontal && previous->side_horizontal == side) {
+      hint = side * wrapAngle(previous->command.heading_rad - g0);
     }
-    if (std::isfinite(best_x)) {
-      r.command = {wrapAngle(g0 + best_side * best_x), th0, v0};
-      r.mode = core::Mode::kHorizontal;
-      r.status = core::Status::kOk;
-      r.margin_m = best_m;
-      r.boundary_slope = best_slope;
-      r.side_horizontal = best_x > 0.0 ? best_side : 0;
-      r.at_reference = best_x == 0.0;
-      r.evaluations = ev;
-      return r;
-    }
+    double x, m;
+    boundary_slope_ = 0.0;
+    if (!smallestClear([&](double d) { return deferredHoldMargin({wrapAngle(g0 + side * d), th0, v0}); }, 0.0, reach(side),
+                       params_.heading_step_rad, lipschitz_angle, hint, hint ? previous->boundary_slope : 0.0, x, m, ev))
+      continue;
+    r.command = {wrapAngle(g0 + side * x), th0, v0};
+    r.mode = core::Mode::kHorizontal;
+    r.status = core::Status::kOk;
+    r.margin_m = m;
+    r.boundary_slope = boundary_slope_;
+    r.side_horizontal = x > 0.0 ? side : 0;
+    r.at_reference = x == 0.0;
+    r.evaluations = ev;
+    return r;
   }
-  // 2. Elevation, on the locked side or either.
-  {
-    double best = kInfinity, best_x = th0, best_m = 0.0, best_slope = 0.0;
-    int best_side = 0;
-    for (int side : {1, -1}) {
-      if (lock.vertical != 0 && side != lock.vertical) continue;
-      const double target = side > 0 ? lim.climb_max_rad : -lim.dive_max_rad;
-      std::optional<double> hint;
-      if (hinted && previous->mode == core::Mode::kVertical && previous->side_vertical == side) hint = previous->command.elevation_rad;
-      double x, m;
-      boundary_slope_ = 0.0;
-      if (smallestClear([&](double th) { return deferredHoldMargin({g0, th, v0}); }, th0, target, params_.elevation_step_rad,
-                        lipschitz_angle, hint, hint ? previous->boundary_slope : 0.0, x, m, ev) &&
-          std::abs(x - th0) < best) {
-        best = std::abs(x - th0);
-        best_x = x;
-        best_m = m;
-        best_slope = boundary_slope_;
-        best_side = side;
-      }
-    }
-    if (std::isfinite(best)) {
-      r.command = {g0, best_x, v0};
-      r.mode = core::Mode::kVertical;
-      r.status = core::Status::kOk;
-      r.margin_m = best_m;
-      r.boundary_slope = best_slope;
-      r.side_vertical = best_side;
-    }
+  // 2. Elevation, heading and speed kept.
+  for (int side : sidesOf(lock.vertical, hinted && previous->mode == core::Mode::kVertical ? previous->side_vertical : 0)) {
+    if (side == 0) continue;
+    const double target = side > 0 ? lim.climb_max_rad : -lim.dive_max_rad;
+    std::optional<double> hint;
+    if (hinted && previous->mode == core::Mode::kVertical && previous->side_vertical == side) hint = previous->command.elevation_rad;
+    double x, m;
+    boundary_slope_ = 0.0;
+    if (!smallestClear([&](double th) { return deferredHoldMargin({g0, th, v0}); }, th0, target, params_.elevation_step_rad,
+                       lipschitz_angle, hint, hint ? previous->boundary_slope : 0.0, x, m, ev))
+      continue;
+    r.command = {g0, x, v0};
+    r.mode = core::Mode::kVertical;
+    r.status = core::Status::kOk;
+    r.margin_m = m;
+    r.boundary_slope = boundary_slope_;
+    r.side_vertical = side;
+    r.evaluations = ev;
+    return r;
   }
   r.evaluations = ev;
   return r;

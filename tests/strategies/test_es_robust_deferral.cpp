@@ -63,7 +63,7 @@ double compositeMargin(const robust::Planner& planner, const robust::OwnshipKine
 TEST(EsRobustDeferral, ADeferredResolutionIsClearFromTheDeferralsEnd) {
   for (const int periods : {1, 2}) {
     std::mt19937_64 rng(71 + static_cast<unsigned>(periods));
-    int deferred = 0, refused = 0, changes = 0, prefix_matters = 0;
+    int deferred = 0, refused = 0, changes = 0, kept = 0, prefix_matters = 0;
     for (int trial = 0; trial < 3000; ++trial) {
       RandomState r = randomState(rng);
       r.context.strategy_params["es-robust"]["defer_periods"] = static_cast<double>(periods);
@@ -89,16 +89,21 @@ TEST(EsRobustDeferral, ADeferredResolutionIsClearFromTheDeferralsEnd) {
       const double m = compositeMargin(s.planner(), start, way_back, c, static_cast<std::size_t>(periods));
       EXPECT_GE(m, 0.0) << "trial " << trial;
       EXPECT_NEAR(s.planner().deferredMargin(start, way_back, c), m, 1e-6) << "trial " << trial;
-      if (!tm.deferred_plan.at_reference) {
+      // A change the search resolved at this decision is at the boundary; the last decision's, kept while clear
+      // (one evaluation), is clear.
+      if (!tm.deferred_plan.at_reference && tm.deferred_plan.evaluations > 1) {
         ++changes;
         EXPECT_LE(m, 1e-6) << "trial " << trial;
       }
+      kept += tm.deferred_plan.evaluations == 1 && !tm.deferred_plan.at_reference ? 1 : 0;
       prefix_matters += std::abs(s.planner().holdMargin(start, c) - m) > 1.0 ? 1 : 0;
     }
-    std::printf("defer %d period(s): %d deferred (%d on a change), %d refused, %d where the prefix moves the margin by > 1 m\n",
-                periods, deferred, changes, refused, prefix_matters);
+    std::printf("defer %d period(s): %d deferred (%d on a change resolved, %d on the last one's kept), %d refused, %d where "
+                "the prefix moves the margin by > 1 m\n",
+                periods, deferred, changes, kept, refused, prefix_matters);
     EXPECT_GT(deferred, 300) << periods;
     EXPECT_GT(changes, 200) << periods;
+    EXPECT_GT(kept, 200) << periods;
     EXPECT_GT(refused, 50) << periods;
     EXPECT_GT(prefix_matters, deferred / 2) << periods;
   }

@@ -184,13 +184,15 @@ class Planner {
   /// back's command), then `c` held from there (OwnshipPredictor::hold) to the horizon; the path is left in
   /// scratch(). With no deferral, holdMargin(start, c).
   double deferredMargin(const OwnshipKinematics& start, const HoldCommand& way_back, const HoldCommand& c) const noexcept;
-  /// Whether the resolution can wait: the smallest clear change from `way_back` started at the deferral's end,
-  /// against this decision's set, over composite paths (deferredMargin): the heading on the lock's side (both
-  /// when free), then the elevation (Table 1's first two searches), resolved to the boundary as solve's are, within
-  /// params().max_evaluations. Status kOk with the command found (at_reference: the way back's own command, held
-  /// from the deferral's end, is clear); kInfeasible when none is clear (or the way back for the deferral is itself
-  /// in conflict, or there is no deferral). `previous`: the last decision's deferred result, its boundary tracked
-  /// from where it was.
+  /// Whether the resolution can wait: a clear change from `way_back` started at the deferral's end, against this
+  /// decision's set, over composite paths (deferredMargin). The heading (elevation and speed kept), then the
+  /// elevation (heading and speed kept), Table 1's first two searches, each on the locked side or, free, on the
+  /// last decision's side first and then the other: the first clear one found answers, resolved to the boundary as
+  /// solve's are, within params().max_evaluations. Status kOk with the command found (at_reference: the way back's
+  /// own command, held from the deferral's end, is clear); kInfeasible when none is clear (or the way back for the
+  /// deferral is itself in conflict, or there is no deferral). `previous`: the last decision's deferred result:
+  /// when it is a change and still clear from this deferral's end it is the answer (one evaluation; its margin now
+  /// in margin_m), else its boundary is tracked from where it was.
   PlanResult solveDeferred(const OwnshipKinematics& start, const HoldCommand& way_back, core::SideLock lock,
                            const PlanResult* previous = nullptr) const noexcept;
 
