@@ -216,6 +216,7 @@ TEST(EsRobustDeferral, DeferringDecisionsDoNotAllocate) {
 TEST(EsRobustDeferral, TheParameterIsListedWhenSetAndABadOneIsNamed) {
   StrategyContext c = testing::context();
   EXPECT_EQ(EsRobustStrategy(c).planner().deferral(), 0.0);
+  for (const auto& [name, value] : EsRobustStrategy(c).parameters()) EXPECT_NE(name, "defer_periods");  // the bytes of every summary kept
   c.strategy_params["es-robust"]["defer_periods"] = 2.0;
   const EsRobustStrategy s(c);
   EXPECT_EQ(s.planner().deferral(), 2.0);
