@@ -294,10 +294,10 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
       telemetry_.deferred_plan = planner_.solveDeferred(start, held, sides, before);
       if (telemetry_.deferred_plan.status == core::Status::kOk) {
         deferred_before_ = telemetry_.deferred = true;
-        core::StrategyOutput held = way_back;
-        held.phase = phase_;
-        held.conflict = true;  // alerting: a conflict predicted, its manoeuvre deferred
-        return held;
+        core::StrategyOutput flown = way_back;
+        flown.phase = phase_;
+        flown.conflict = true;  // alerting: a conflict predicted, its manoeuvre deferred
+        return flown;
       }
     }
     if (phase_ == core::Phase::kNominal) lock_ = {};  // a new episode
