@@ -895,6 +895,7 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
   const std::size_t samples = nodes > 0 ? (nodes - 1) * stride : 0;
   if (!(limits.t_phi_s > 0.0 || limits.t_theta_s > 0.0)) {
     for (IdealPrefix& p : ideal_prefix_) p.samples.resize(samples);
+    for (std::vector<MovingSample>& side : moving_prefix_.samples) side.resize(samples);
     return;
   }
   for (Prefix& p : prefix_) p.samples.resize(samples);
@@ -1084,16 +1085,72 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
   double heading = s.heading_rad;
   Vec3 p = s.position_m;
   if (s.elevation_rad != theta_c || s.speed_mps != speed_c) {
-    ArcState x = arcStateOf(s);
+    // From the kept start and samples where they are this path's (moving_prefix_): the samples while every one so far
+    // turned at the limit on one side, each flown by idealSample from the same state with the same clipped turn.
+    MovingPrefix* mp = samples <= moving_prefix_.samples[0].size() ? &moving_prefix_ : nullptr;
+    const auto arcOf = [](const MovingSample& m) noexcept {
+      return ArcState{.p = m.p, .u = m.u, .speed = m.speed, .theta = m.theta, .cos_theta = m.cos_theta};
+    };
+    const auto keptOf = [](const ArcState& a, const Vec3& v_end) noexcept {
+      return MovingSample{a.p, a.u, v_end, a.speed, a.theta, a.cos_theta, std::numeric_limits<double>::quiet_NaN()};
+    };
+    ArcState x;
+    double cos_theta_c;
+    if (mp != nullptr && mp->valid && mp->p0 == s.position_m && mp->heading0 == s.heading_rad && mp->speed0 == s.speed_mps &&
+        mp->theta0 == s.elevation_rad && mp->theta_c == theta_c && mp->speed_c == speed_c) {
+      x = arcOf(mp->start);
+      cos_theta_c = mp->cos_theta_c;
+    } else {
+      x = arcStateOf(s);
+      cos_theta_c = std::cos(theta_c);
+      if (mp != nullptr) {
+        mp->p0 = s.position_m;
+        mp->heading0 = s.heading_rad;
+        mp->speed0 = s.speed_mps;
+        mp->theta0 = s.elevation_rad;
+        mp->theta_c = theta_c;
+        mp->speed_c = speed_c;
+        mp->valid = true;
+        mp->start = keptOf(x, Vec3::Zero());
+        mp->cos_theta_c = cos_theta_c;
+        mp->count[0] = mp->count[1] = 0;
+      }
+    }
     const Vec3 d(std::cos(c.heading_rad), std::sin(c.heading_rad), 0.0);
-    const double cos_theta_c = std::cos(theta_c);
+    int side = -1;  // the side every sample so far turned at the limit on (0: left, 1: right); -1 before the first
     for (; i <= samples && (x.theta != theta_c || x.speed != speed_c); ++i) {
       const double turn = std::atan2(x.u.x() * d.y() - x.u.y() * d.x(), x.u.x() * d.x() + x.u.y() * d.y());
-      v = idealSample(x, turn, theta_c, cos_theta_c, speed_c, lim, t, g_tan_bank_max);
+      // idealSample's clipped rate: at the limit, the sample does not depend on `turn` beyond its side.
+      const double rate = std::clamp(turn / t, -lim.turn_rate_max_rad_s, lim.turn_rate_max_rad_s);
+      const int at_limit = rate == lim.turn_rate_max_rad_s ? 1 : (rate == -lim.turn_rate_max_rad_s ? 0 : -2);
+      if (mp != nullptr && side != -2 && at_limit >= 0 && (side == -1 || side == at_limit)) {
+        side = at_limit;
+        std::size_t& count = mp->count[static_cast<std::size_t>(side)];
+        MovingSample& kept = mp->samples[static_cast<std::size_t>(side)][i - 1];
+        if (count >= i) {
+          x = arcOf(kept);
+          v = kept.v;
+        } else {
+          v = idealSample(x, turn, theta_c, cos_theta_c, speed_c, lim, t, g_tan_bank_max);
+          if (count + 1 == i) {
+            kept = keptOf(x, v);
+            count = i;
+          }
+        }
+      } else {
+        side = -2;  // off the kept samples from here on
+        v = idealSample(x, turn, theta_c, cos_theta_c, speed_c, lim, t, g_tan_bank_max);
+      }
       emit(i, x.p, v);
     }
     p = x.p;
-    heading = std::atan2(x.u.y(), x.u.x());
+    if (side >= 0 && i > 1 && mp->count[static_cast<std::size_t>(side)] >= i - 1) {  // the last sample is a kept one
+      MovingSample& last = mp->samples[static_cast<std::size_t>(side)][i - 2];
+      if (std::isnan(last.heading)) last.heading = std::atan2(x.u.y(), x.u.x());
+      heading = last.heading;
+    } else {
+      heading = std::atan2(x.u.y(), x.u.x());
+    }
     if (i > samples) return;
   }
   // Then the turn at constant speed and elevation: every sample an exact arc at the commanded rate (its bank is
@@ -1103,15 +1160,18 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
   // The samples at the full rate share one step. From a start at its elevation and speed they are the same for every
   // held heading this way that far off: kept (ideal_prefix_) and replayed, the same bits.
   const double full = remainingSign(c.heading_rad - heading) * rate_max;
+  // (After the elevation and speed moved, from the sample they reached their commands at: the same for every held
+  // heading from the same start towards the same elevation and speed.)
   IdealPrefix* pre = nullptr;
-  if (i == 1 && samples <= ideal_prefix_[0].samples.size()) {
+  if (samples <= ideal_prefix_[0].samples.size()) {
     pre = &ideal_prefix_[full > 0.0 ? 1 : 0];
-    if (!(pre->p0 == p && pre->v0 == v && pre->heading0 == heading && pre->full == full)) {
+    if (!(pre->p0 == p && pre->v0 == v && pre->heading0 == heading && pre->full == full && pre->first == i)) {
       pre->p0 = p;
       pre->v0 = v;
       pre->heading0 = heading;
       pre->full = full;
-      pre->count = 0;
+      pre->first = i;
+      pre->count = i - 1;
     }
   }
   std::optional<core::HelixStep> full_step;  // built when a full-rate sample is first flown here

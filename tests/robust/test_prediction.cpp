@@ -499,6 +499,50 @@ TEST(OwnshipPredictor, IdealPrefixCacheKeepsTheBytes) {
   EXPECT_GT(lines, 3000);
 }
 
+// While the elevation or the speed still moves, the samples turning at the rate limit one way are kept per start, side
+// and elevation and speed commands (moving_prefix_), and so is the full-rate turn that follows them (ideal_prefix_
+// from the sample the commands are reached at): a predictor that has flown the heading searches of many starts flies
+// every held path as one that has flown nothing, bit for bit. The commands share each start's elevation and speed
+// (as a heading search does) or change them (as the elevation and speed searches do), with headings near the
+// current one (turns below the limit), far on either side, and across the opposite heading.
+TEST(OwnshipPredictor, IdealMovingPrefixCacheKeepsTheBytes) {
+  const model::FixedWingLimits limits;
+  std::mt19937_64 rng(34);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  OwnshipPredictor warm(limits, 1.0, 61, 1);
+  int checked = 0, moving = 0;
+  for (int start = 0; start < 200; ++start) {
+    const Vec3 v0 = velocityFrom(45.0 + 10.0 * u(rng), kPi * u(rng), degToRad(5.0) * u(rng));
+    const OwnshipKinematics s = kinematicsOf(Vec3(100.0 * u(rng), 100.0 * u(rng), 0.0), v0, 0.0);
+    warm.setWind(start % 4 == 1 ? Vec3(10.0 * u(rng), 10.0 * u(rng), 0.0) : Vec3(Vec3::Zero()));
+    double theta_c = start % 3 == 0 ? elevationOf(v0) : degToRad(15.0) * u(rng);
+    double speed_c = start % 3 == 1 ? v0.norm() : v0.norm() + 8.0 * u(rng);
+    for (int n = 0; n < 30; ++n) {
+      if (n % 10 == 9) {  // another elevation or speed command from the same start
+        theta_c = degToRad(15.0) * u(rng);
+        speed_c = v0.norm() + 8.0 * u(rng);
+      }
+      const double turn = n % 6 == 0 ? degToRad(3.0) * u(rng) : (n % 6 == 1 ? kPi : kPi * u(rng));
+      const HoldCommand c{headingOf(v0) + turn, theta_c, speed_c};
+      SampledPath got(61, 1.0), want(61, 1.0);
+      warm.hold(s, c, 61, got);
+      OwnshipPredictor cold(limits, 1.0, 61, 1);
+      cold.setWind(warm.wind());
+      cold.hold(s, c, 61, want);
+      for (std::size_t k = 0; k < 61; ++k) {
+        ASSERT_EQ(got.position(k), want.position(k)) << "start " << start << " command " << n << " node " << k;
+        ASSERT_EQ(got.velocity(k), want.velocity(k)) << "start " << start << " command " << n << " node " << k;
+      }
+      ASSERT_EQ(got.lineFrom(), want.lineFrom()) << "start " << start << " command " << n;
+      ASSERT_EQ(got.lineMagnitude(), want.lineMagnitude()) << "start " << start << " command " << n;
+      moving += theta_c != elevationOf(v0) || speed_c != v0.norm() ? 1 : 0;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 6000);
+  EXPECT_GT(moving, 4000);
+}
+
 // The lagged predictor against model::FixedWing with the same lags (RK4 at 10 ms).
 TEST(OwnshipPredictor, LaggedHoldMatchesTheFixedWingModel) {
   model::FixedWingLimits limits;

@@ -344,10 +344,31 @@ class OwnshipPredictor {
   struct IdealPrefix {
     Vec3 p0 = Vec3::Zero(), v0 = Vec3::Zero();
     double heading0 = 0.0, full = 0.0;
-    std::size_t count = 0;
-    std::vector<IdealSample> samples;  // preallocated to (nodes - 1) * stride
+    std::size_t first = 1;             // the first sample at the full rate (after the elevation and speed moved)
+    std::size_t count = 0;             // samples first .. count valid
+    std::vector<IdealSample> samples;  // preallocated to (nodes - 1) * stride, sample i at i - 1
   };
   mutable IdealPrefix ideal_prefix_[2];
+  // The ideal response while the elevation or the speed still moves towards its command (holdAir's first phase): the
+  // elevation and speed of every sample depend on the start and the two commands alone, and a sample whose turn is
+  // clipped at the rate limit on one side does not depend on the held heading either. So from one start towards one
+  // elevation and speed, the start's state and every held heading's samples while they turn at the limit one way are
+  // the same: kept per side and replayed, the same bits. A cache of one call sequence, as prefix_.
+  struct MovingSample {
+    Vec3 p, u, v;  // idealSample's state after the sample (p, u, speed, theta, cos_theta) and its end velocity
+    double speed, theta, cos_theta;
+    double heading;  // atan2 of u, once asked (NaN before)
+  };
+  struct MovingPrefix {
+    Vec3 p0 = Vec3::Zero();
+    double heading0 = 0.0, speed0 = 0.0, theta0 = 0.0, theta_c = 0.0, speed_c = 0.0;
+    bool valid = false;
+    MovingSample start{};    // the start's state (u and cos_theta its trigonometry)
+    double cos_theta_c = 0.0;
+    std::size_t count[2] = {0, 0};        // valid samples per side (turning left at the limit, right)
+    std::vector<MovingSample> samples[2];  // preallocated to (nodes - 1) * stride
+  };
+  mutable MovingPrefix moving_prefix_;
 
   model::FixedWingLimits limits_;
   double t_sam_s_ = 1.0;
