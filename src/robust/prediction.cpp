@@ -7,6 +7,8 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <numbers>
 #include <optional>
 #include <cmath>
@@ -664,7 +666,8 @@ struct ArcState {
   Vec3 u;  // (cos heading, sin heading, 0)
   double speed;
   double theta;
-  double cos_theta;
+  double cos_theta;  // cos and sin of theta, the same bits
+  double sin_theta;
 };
 
 ArcState arcStateOf(const OwnshipKinematics& k) noexcept {
@@ -672,8 +675,12 @@ ArcState arcStateOf(const OwnshipKinematics& k) noexcept {
           .u = Vec3(std::cos(k.heading_rad), std::sin(k.heading_rad), 0.0),
           .speed = k.speed_mps,
           .theta = k.elevation_rad,
-          .cos_theta = std::cos(k.elevation_rad)};
+          .cos_theta = std::cos(k.elevation_rad),
+          .sin_theta = std::sin(k.elevation_rad)};
 }
+
+// Whether a and b are the same bits (then a function of them is too).
+bool sameBits(double a, double b) noexcept { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
 // Sample i of a held path ends at node i / stride when it is a multiple of the stride (stride 1 without a modulo).
 void emitSample(SampledPath& out, std::size_t stride, std::size_t i, const Vec3& p, const Vec3& v) noexcept {
@@ -697,7 +704,8 @@ double approach(double from, double target, double max_step) noexcept {
 // the bank limit and by the limit rate's bank at the smallest horizontal speed the sample can reach
 // (`cos_theta_c`: cos of the clamped elevation command); the elevation and the speed move at their rates towards
 // their commands. Each half of the sample is an arc turning at g tan(bank) / V_h at its mid-point elevation and speed,
-// so that no angle is needed but the elevation's. Returns the velocity at the end.
+// so that no angle is needed but the elevation's: its cos and sin are the state's where the elevation is the state's
+// (reached, or not moving), computed otherwise. Returns the velocity at the end.
 Vec3 idealSample(ArcState& x, double turn_rad, double theta_c, double cos_theta_c, double speed_c,
                  const model::FixedWingLimits& lim, double t, double g_tan_bank_max) noexcept {
   const double theta_end = approach(x.theta, theta_c, lim.elevation_rate_max_rad_s * t);
@@ -712,16 +720,20 @@ Vec3 idealSample(ArcState& x, double turn_rad, double theta_c, double cos_theta_
   const double h = 0.5 * t;
   for (const double f : {0.25, 0.75}) {
     const double theta = x.theta + f * (theta_end - x.theta), speed = x.speed + f * (speed_end - x.speed);
-    const double v_h = speed * std::cos(theta);
-    Vec3 v(v_h * x.u.x(), v_h * x.u.y(), speed * std::sin(theta));
+    const bool same = sameBits(theta, x.theta);
+    const double v_h = speed * (same ? x.cos_theta : std::cos(theta));
+    Vec3 v(v_h * x.u.x(), v_h * x.u.y(), speed * (same ? x.sin_theta : std::sin(theta)));
     core::HelixStep(g_tan_bank / v_h, h).apply(x.p, v);
     x.u = Vec3(v.x(), v.y(), 0.0) / v_h;
   }
+  if (!sameBits(theta_end, x.theta)) {
+    x.cos_theta = std::cos(theta_end);
+    x.sin_theta = std::sin(theta_end);
+  }
   x.theta = theta_end;
   x.speed = speed_end;
-  x.cos_theta = std::cos(theta_end);
   const double vh_end = x.speed * x.cos_theta;
-  return {vh_end * x.u.x(), vh_end * x.u.y(), x.speed * std::sin(theta_end)};
+  return {vh_end * x.u.x(), vh_end * x.u.y(), x.speed * x.sin_theta};
 }
 
 // ---- the lagged response, fast ----
@@ -1089,10 +1101,10 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
     // turned at the limit on one side, each flown by idealSample from the same state with the same clipped turn.
     MovingPrefix* mp = samples <= moving_prefix_.samples[0].size() ? &moving_prefix_ : nullptr;
     const auto arcOf = [](const MovingSample& m) noexcept {
-      return ArcState{.p = m.p, .u = m.u, .speed = m.speed, .theta = m.theta, .cos_theta = m.cos_theta};
+      return ArcState{.p = m.p, .u = m.u, .speed = m.speed, .theta = m.theta, .cos_theta = m.cos_theta, .sin_theta = m.sin_theta};
     };
     const auto keptOf = [](const ArcState& a, const Vec3& v_end) noexcept {
-      return MovingSample{a.p, a.u, v_end, a.speed, a.theta, a.cos_theta, std::numeric_limits<double>::quiet_NaN()};
+      return MovingSample{a.p, a.u, v_end, a.speed, a.theta, a.cos_theta, a.sin_theta, std::numeric_limits<double>::quiet_NaN()};
     };
     ArcState x;
     double cos_theta_c;

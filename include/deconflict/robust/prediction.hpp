@@ -356,7 +356,7 @@ class OwnshipPredictor {
   // the same: kept per side and replayed, the same bits. A cache of one call sequence, as prefix_.
   struct MovingSample {
     Vec3 p, u, v;  // idealSample's state after the sample (p, u, speed, theta, cos_theta) and its end velocity
-    double speed, theta, cos_theta;
+    double speed, theta, cos_theta, sin_theta;
     double heading;  // atan2 of u, once asked (NaN before)
   };
   struct MovingPrefix {
