@@ -40,13 +40,13 @@ double towards(double from, double target, double rate, double elapsed) noexcept
   return from;
 }
 
-// One axis of the deviation bound: a s^2 / 2 up to s = dv / a, then dv (s - dv / (2 a)); and its rate.
-void axisDeviation(double a, double dv, double s, double& r, double& rate) noexcept {
+// One axis of the deviation bound: a s^2 / 2 up to s = dv / a, then dv (s - dv / (2 a)); and its rate. `t` is dv / a
+// (DeviationBound's, computed once for every s).
+void axisDeviation(double a, double dv, double t, double s, double& r, double& rate) noexcept {
   if (!(a > 0.0) || !(dv > 0.0)) {
     r = rate = 0.0;
     return;
   }
-  const double t = dv / a;
   if (s <= t) {
     r = 0.5 * a * s * s;
     rate = a * s;
@@ -55,6 +55,23 @@ void axisDeviation(double a, double dv, double s, double& r, double& rate) noexc
     rate = dv;
   }
 }
+
+// The deviation part of the tube s after the report (the motion may have departed from the model since then),
+// sqrt(r_h^2 + r_v^2), and its rate; a tube's constants taken once for the nodes of a path.
+struct DeviationBound {
+  double a_h, dv_h, t_h, a_v, dv_v, t_v;
+  explicit DeviationBound(const TubeParams& tube) noexcept
+      : a_h(tube.horizontal_acceleration_mps2), dv_h(tube.horizontal_velocity_mps), t_h(reach(a_h, dv_h)),
+        a_v(tube.vertical_acceleration_mps2), dv_v(tube.vertical_velocity_mps), t_v(reach(a_v, dv_v)) {}
+  static double reach(double a, double dv) noexcept { return a > 0.0 && dv > 0.0 ? dv / a : 0.0; }
+  TubeRadius at(double s) const noexcept {
+    double rh, dh, rv, dv;
+    axisDeviation(a_h, dv_h, t_h, s, rh, dh);
+    axisDeviation(a_v, dv_v, t_v, s, rv, dv);
+    const double dev = std::sqrt(rh * rh + rv * rv);
+    return {dev, dev > 0.0 ? (rh * dh + rv * dv) / dev : 0.0};
+  }
+};
 
 }  // namespace
 
@@ -70,25 +87,13 @@ void TubeParams::validate() const {
   }
 }
 
-double deviationRadius(const TubeParams& tube, double s) noexcept {
-  double rh, dh, rv, dv;
-  axisDeviation(tube.horizontal_acceleration_mps2, tube.horizontal_velocity_mps, s, rh, dh);
-  axisDeviation(tube.vertical_acceleration_mps2, tube.vertical_velocity_mps, s, rv, dv);
-  return std::sqrt(rh * rh + rv * rv);
-}
-
 namespace {
 
-// The deviation part of the tube s after the report (the motion may have departed from the model since then).
-inline TubeRadius deviationTube(const TubeParams& tube, double s) noexcept {
-  double rh, dh, rv, dv;
-  axisDeviation(tube.horizontal_acceleration_mps2, tube.horizontal_velocity_mps, s, rh, dh);
-  axisDeviation(tube.vertical_acceleration_mps2, tube.vertical_velocity_mps, s, rv, dv);
-  const double dev = std::sqrt(rh * rh + rv * rv);
-  return {dev, dev > 0.0 ? (rh * dh + rv * dv) / dev : 0.0};
-}
+inline TubeRadius deviationTube(const TubeParams& tube, double s) noexcept { return DeviationBound(tube).at(s); }
 
 }  // namespace
+
+double deviationRadius(const TubeParams& tube, double s) noexcept { return deviationTube(tube, s).r_m; }
 
 namespace {
 
@@ -203,17 +208,14 @@ void NodeTables::build(std::size_t nodes, double ds_s, double persistence_s, con
   ca_position.resize(nodes);
   ca_velocity.resize(nodes);
   deviation.resize(nodes);
+  const DeviationBound bound(tube);
   for (std::size_t k = 0; k < nodes; ++k) {
     const double s = static_cast<double>(k) * ds_s;
     const double x = s / persistence_s;
     const double em1 = std::expm1(-x);
     ca_position[k] = persistence_s * persistence_s * (x + em1);
     ca_velocity[k] = -persistence_s * em1;
-    double rh, dh, rv, dv;
-    axisDeviation(tube.horizontal_acceleration_mps2, tube.horizontal_velocity_mps, s, rh, dh);
-    axisDeviation(tube.vertical_acceleration_mps2, tube.vertical_velocity_mps, s, rv, dv);
-    const double r = std::sqrt(rh * rh + rv * rv);
-    deviation[k] = {r, r > 0.0 ? (rh * dh + rv * dv) / r : 0.0};
+    deviation[k] = bound.at(s);
   }
   // The CA path's bend per unit a0 on each node interval (PathBounds::buildScaled): its nodes are p + V s_k + C_k a0
   // with velocities V + D_k a0 (C, D the two tables above), so PathBounds::build's two end terms are a0 times these,
@@ -323,9 +325,10 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
   }
   // tubeRadius's terms in its order (the same bits), the deviation from the tables where they hold this tube's.
   const bool tabled = sameDeviation(tables.tube, tube) && !(e.age_s > 0.0);
+  const DeviationBound bound(tube);
   for (std::size_t j = 0; j < nodes; ++j) {
     const double s = static_cast<double>(j) * ds;
-    const TubeRadius dev = tabled ? tables.deviation[j] : deviationTube(tube, e.age_s > 0.0 ? e.age_s + s : s);
+    const TubeRadius dev = tabled ? tables.deviation[j] : bound.at(e.age_s > 0.0 ? e.age_s + s : s);
     out.tube[j] = {dev.r_m + k * (e.position_sigma_m + e.velocity_sigma_mps * s + 0.5 * e.acceleration_sigma_mps2 * s * s),
                    dev.rate_mps + k * (e.velocity_sigma_mps + e.acceleration_sigma_mps2 * s)};
   }
@@ -718,12 +721,20 @@ Vec3 idealSample(ArcState& x, double turn_rad, double theta_c, double cos_theta_
   const double g_tan_bank = std::clamp(turn * v_h_start, -g_tan_max, g_tan_max);
   // Two half-sample arcs, each at its mid-point elevation and speed (both move linearly over the sample).
   const double h = 0.5 * t;
+  // The second half's arc is the first's where its rate is the same bits (elevation and speed steady): built once.
+  std::optional<core::HelixStep> arc;
+  double arc_rate = 0.0;
   for (const double f : {0.25, 0.75}) {
     const double theta = x.theta + f * (theta_end - x.theta), speed = x.speed + f * (speed_end - x.speed);
     const bool same = sameBits(theta, x.theta);
     const double v_h = speed * (same ? x.cos_theta : std::cos(theta));
     Vec3 v(v_h * x.u.x(), v_h * x.u.y(), speed * (same ? x.sin_theta : std::sin(theta)));
-    core::HelixStep(g_tan_bank / v_h, h).apply(x.p, v);
+    const double rate = g_tan_bank / v_h;
+    if (!arc || !sameBits(rate, arc_rate)) {
+      arc.emplace(rate, h);
+      arc_rate = rate;
+    }
+    arc->apply(x.p, v);
     x.u = Vec3(v.x(), v.y(), 0.0) / v_h;
   }
   if (!sameBits(theta_end, x.theta)) {
