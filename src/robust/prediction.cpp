@@ -243,14 +243,23 @@ namespace {
 // coordinate), the step's and the velocity's (a few eps of ds |v|) and build's own evaluation (tens of eps of ds
 // |v|), 6 sqrt(3) 30 eps (magnitude) < 1e-13 magnitude, taken twice: once measured on interval 0 against |M| |v_0h|,
 // once on interval j. A NaN anywhere makes the bound NaN (prunes nothing).
-void setHelixBend(const Vec3& start, const Vec3& v0, SampledPath& path) noexcept {
+// The same for a helix of one step per node interval from node `from` (start, v0 its node), measured on interval `from`:
+// the bound and the magnitude.
+struct HelixBend {
+  double magnitude, bend;
+};
+HelixBend helixBend(const Vec3& start, const Vec3& v0, const SampledPath& path, std::size_t from) noexcept {
   const double ds = path.ds();
-  const Vec3 d = 6.0 * (path.position(1) - path.position(0));
-  const Vec3 w0 = ds * path.velocity(0), w1 = ds * path.velocity(1);
+  const Vec3 d = 6.0 * (path.position(from + 1) - path.position(from));
+  const Vec3 w0 = ds * path.velocity(from), w1 = ds * path.velocity(from + 1);
   const double first = std::max((d - 4.0 * w0 - 2.0 * w1).norm(), (2.0 * w0 + 4.0 * w1 - d).norm());
   const double magnitude = start.cwiseAbs().maxCoeff() + v0.norm() * (path.horizon() + ds);
   const double growth = 1.0 + 1e-12 + 1e-14 * static_cast<double>(path.nodes());
-  path.setLine(0, magnitude, (first + 1e-13 * magnitude) * growth);
+  return {magnitude, (first + 1e-13 * magnitude) * growth};
+}
+void setHelixBend(const Vec3& start, const Vec3& v0, SampledPath& path) noexcept {
+  const HelixBend h = helixBend(start, v0, path, 0);
+  path.setLine(0, h.magnitude, h.bend);
 }
 
 // The CA path's node k (predictPath's, and endsWithin's, the same bits).
@@ -420,13 +429,15 @@ void PathBounds::build(const SampledPath& p) noexcept {
   // near a line, the producer's bound of them besides.
   const std::size_t line = std::min(p.lineFrom(), intervals);  // intervals from here on lie on the line
   const double line_bend = p.lineBend() + 1e-13 * p.lineMagnitude();
+  // The producer's helix (SampledPath::setHelix), the same way: its intervals are not measured.
+  const std::size_t helix_from = std::min(p.helixFrom(), line), helix_to = std::min(p.helixTo(), line);
+  const double helix_bend = p.helixBend() + 1e-13 * p.helixMagnitude();
   const double ds = p.ds();
   for (std::size_t c = 0; c < blocks; ++c) {
     // The largest square without a branch (std::max drops a NaN; their sum keeps it, and a NaN bend prunes nothing).
     double sq = 0.0, sum = 0.0;
-    const std::size_t end = std::min((c + 1) * block, intervals);
-    const std::size_t first = c * block, last = std::min(end, line);
-    if (first < last) {
+    const auto measure = [&](std::size_t first, std::size_t last) noexcept {
+      if (first >= last) return;
       Vec3 p0 = p.position(first), v0 = ds * p.velocity(first);
       for (std::size_t j = first; j < last; ++j) {
         const Vec3 p1 = p.position(j + 1), v1 = ds * p.velocity(j + 1);
@@ -437,8 +448,18 @@ void PathBounds::build(const SampledPath& p) noexcept {
         p0 = p1;
         v0 = v1;
       }
+    };
+    const std::size_t end = std::min((c + 1) * block, intervals);
+    const std::size_t first = c * block, last = std::min(end, line);
+    const bool helix = helix_from < helix_to && std::max(first, helix_from) < std::min(last, helix_to);
+    if (helix) {
+      measure(first, std::min(last, helix_from));
+      measure(std::max(first, helix_to), last);
+    } else {
+      measure(first, last);
     }
     bend[c] = std::isnan(sum) ? sum : std::sqrt(sq);
+    if (helix) bend[c] = upper(bend[c], helix_bend);
     if (end > line) bend[c] = upper(bend[c], line_bend);
   }
 }
@@ -1082,6 +1103,8 @@ void OwnshipPredictor::hold(const OwnshipKinematics& start, const HoldCommand& c
     out.velocity(k) += wind_;
   }
   out.setLine(out.lineFrom(), out.lineMagnitude() + wind_.cwiseAbs().maxCoeff() * out.horizon(), out.lineBend());
+  // A helix's terms the same (the drift adds 6 w ds - 4 w ds - 2 w ds = 0 to each end term, but for round-off).
+  out.setHelix(out.helixFrom(), out.helixTo(), out.helixMagnitude() + wind_.cwiseAbs().maxCoeff() * out.horizon(), out.helixBend());
 }
 
 void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand& c, std::size_t nodes,
@@ -1199,6 +1222,11 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
   }
   std::optional<core::HelixStep> full_step;  // built when a full-rate sample is first flown here
   bool on_prefix = pre != nullptr;            // every sample so far at the full rate
+  // The full-rate samples first_full .. i - 1 (they come first, one after another): one HelixStep each from the state
+  // before, the state each started from being the node before (stride 1), so that their node intervals are a
+  // sampleHelix path's (SampledPath::setHelix; the bound from the first, as setHelixBend's).
+  const std::size_t first_full = i;
+  Vec3 helix_p0 = p, helix_v0 = v;
   for (; i <= samples; ++i) {
     const double remaining = wrapAngle(c.heading_rad - heading);
     if (std::abs(remaining) < kReachedHeadingRad) break;
@@ -1223,9 +1251,21 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
       continue;
     }
     on_prefix = false;
+    break;
+  }
+  // The full-rate run ends at sample i - 1 (i: the first sample not at the full rate, or past the path).
+  const std::size_t full_end = i;
+  for (; i <= samples; ++i) {
+    const double remaining = wrapAngle(c.heading_rad - heading);
+    if (std::abs(remaining) < kReachedHeadingRad) break;
+    const double w = std::clamp(remaining / t, -rate_max, rate_max);
     core::HelixStep(w, t).apply(p, v);
     heading = wrapAngle(heading + w * t);
     emit(i, p, v);
+  }
+  if (stride_ == 1 && full_end >= first_full + 2) {
+    const HelixBend h = helixBend(helix_p0, helix_v0, out, first_full - 1);
+    out.setHelix(first_full - 1, full_end - 1, h.magnitude, h.bend);
   }
   // The rest is a straight line: p is the state of sample i - 1 (a node, on the line too, when at a node's sample).
   for (std::size_t j = (i + stride_ - 1) / stride_; j < nodes; ++j) {

@@ -543,6 +543,44 @@ TEST(OwnshipPredictor, IdealMovingPrefixCacheKeepsTheBytes) {
   EXPECT_GT(moving, 4000);
 }
 
+// The held path's turn at the full rate is marked as a helix (SampledPath::setHelix): on every interval it marks, both
+// end terms of PathBounds::build within the bound it states; and the bounds built with it at or above those built
+// by measuring every interval (the mark dropped). Starts with the elevation or speed still moving, winds, coordinates
+// 3e5 m out.
+TEST(OwnshipPredictor, HeldTurnsHelixBendBoundsTheirIntervals) {
+  const model::FixedWingLimits limits;
+  std::mt19937_64 rng(35);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  OwnshipPredictor predictor(limits, 1.0, 61, 1);
+  int marked = 0, intervals = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    predictor.setWind(trial % 3 == 1 ? Vec3(15.0 * u(rng), 15.0 * u(rng), 0.0) : Vec3(Vec3::Zero()));
+    const Vec3 origin = trial % 5 == 2 ? Vec3(3e5 * u(rng), 3e5 * u(rng), 2000.0) : Vec3::Zero();
+    const Vec3 v0 = velocityFrom(45.0 + 10.0 * u(rng), kPi * u(rng), degToRad(5.0) * u(rng) * (trial % 2));
+    const OwnshipKinematics s = kinematicsOf(origin + Vec3(100.0 * u(rng), 100.0 * u(rng), 0.0), v0, 0.0);
+    const HoldCommand c{headingOf(v0) + kPi * u(rng), trial % 4 == 0 ? degToRad(15.0) * u(rng) : elevationOf(v0),
+                        trial % 6 == 0 ? v0.norm() + 8.0 * u(rng) : v0.norm()};
+    SampledPath path(61, 1.0);
+    predictor.hold(s, c, 61, path);
+    if (path.helixFrom() >= path.helixTo()) continue;
+    ++marked;
+    const double bound = path.helixBend() + 1e-13 * path.helixMagnitude();
+    for (std::size_t j = path.helixFrom(); j < path.helixTo(); ++j) {
+      const Vec3 d = 6.0 * (path.position(j + 1) - path.position(j)), w0 = path.velocity(j), w1 = path.velocity(j + 1);
+      ASSERT_LE((d - 4.0 * w0 - 2.0 * w1).norm(), bound) << "trial " << trial << " interval " << j;
+      ASSERT_LE((2.0 * w0 + 4.0 * w1 - d).norm(), bound) << "trial " << trial << " interval " << j;
+      ++intervals;
+    }
+    PathBounds with, without;
+    with.build(path);
+    path.setHelix(0, 0, 0.0, 0.0);
+    without.build(path);
+    for (std::size_t b = 0; b < with.blocks; ++b) ASSERT_GE(with.bend[b], without.bend[b]) << "trial " << trial << " block " << b;
+  }
+  EXPECT_GT(marked, 2000);
+  EXPECT_GT(intervals, 10000);
+}
+
 // The lagged predictor against model::FixedWing with the same lags (RK4 at 10 ms).
 TEST(OwnshipPredictor, LaggedHoldMatchesTheFixedWingModel) {
   model::FixedWingLimits limits;

@@ -68,6 +68,7 @@ class SampledPath {
   void resize(std::size_t nodes) noexcept {
     n_ = nodes;
     line_from_ = std::numeric_limits<std::size_t>::max();
+    helix_from_ = helix_to_ = 0;
   }
   std::size_t nodes() const noexcept { return n_; }
   std::size_t capacity() const noexcept { return p_.size(); }
@@ -96,6 +97,19 @@ class SampledPath {
   std::size_t lineFrom() const noexcept { return line_from_; }
   double lineMagnitude() const noexcept { return line_magnitude_m_; }
   double lineBend() const noexcept { return line_bend_m_; }
+  /// The same for node intervals from .. to - 1 (before the line): on each, the two end terms of setLine are at most
+  /// bend_m but for the round-off of nodes made of terms no larger than magnitude_m (a turn flown by one
+  /// core::HelixStep per interval: OwnshipPredictor::hold). Voided as the line is.
+  void setHelix(std::size_t from, std::size_t to, double magnitude_m, double bend_m) noexcept {
+    helix_from_ = from;
+    helix_to_ = to;
+    helix_magnitude_m_ = magnitude_m;
+    helix_bend_m_ = bend_m;
+  }
+  std::size_t helixFrom() const noexcept { return helix_from_; }
+  std::size_t helixTo() const noexcept { return helix_to_; }  ///< helixFrom() or less: none
+  double helixMagnitude() const noexcept { return helix_magnitude_m_; }
+  double helixBend() const noexcept { return helix_bend_m_; }
 
  private:
   std::vector<Vec3> p_, v_;
@@ -104,6 +118,9 @@ class SampledPath {
   std::size_t line_from_ = std::numeric_limits<std::size_t>::max();
   double line_magnitude_m_ = 0.0;
   double line_bend_m_ = 0.0;
+  std::size_t helix_from_ = 0, helix_to_ = 0;
+  double helix_magnitude_m_ = 0.0;
+  double helix_bend_m_ = 0.0;
 };
 
 /// The position of `b` relative to `own` (b less own) on node interval [j, j + 1], where both paths are cubic
