@@ -939,7 +939,7 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
   const std::size_t samples = nodes > 0 ? (nodes - 1) * stride : 0;
   if (!(limits.t_phi_s > 0.0 || limits.t_theta_s > 0.0)) {
     for (IdealPrefix& p : ideal_prefix_) p.samples.resize(samples);
-    for (std::vector<MovingSample>& side : moving_prefix_.samples) side.resize(samples);
+    for (std::vector<MovingSample>& side : moving_prefix_.samples) side.resize(std::min(samples, kMovingSamplesKept));
     return;
   }
   for (Prefix& p : prefix_) p.samples.resize(samples);
@@ -1133,7 +1133,7 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
   if (s.elevation_rad != theta_c || s.speed_mps != speed_c) {
     // From the kept start and samples where they are this path's (moving_prefix_): the samples while every one so far
     // turned at the limit on one side, each flown by idealSample from the same state with the same clipped turn.
-    MovingPrefix* mp = samples <= moving_prefix_.samples[0].size() ? &moving_prefix_ : nullptr;
+    MovingPrefix* mp = moving_prefix_.samples[0].empty() ? nullptr : &moving_prefix_;
     const auto arcOf = [](const MovingSample& m) noexcept {
       return ArcState{.p = m.p, .u = m.u, .speed = m.speed, .theta = m.theta, .cos_theta = m.cos_theta, .sin_theta = m.sin_theta};
     };
@@ -1169,7 +1169,7 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
       // idealSample's clipped rate: at the limit, the sample does not depend on `turn` beyond its side.
       const double rate = std::clamp(turn / t, -lim.turn_rate_max_rad_s, lim.turn_rate_max_rad_s);
       const int at_limit = rate == lim.turn_rate_max_rad_s ? 1 : (rate == -lim.turn_rate_max_rad_s ? 0 : -2);
-      if (mp != nullptr && side != -2 && at_limit >= 0 && (side == -1 || side == at_limit)) {
+      if (mp != nullptr && side != -2 && at_limit >= 0 && (side == -1 || side == at_limit) && i <= mp->samples[0].size()) {
         side = at_limit;
         std::size_t& count = mp->count[static_cast<std::size_t>(side)];
         MovingSample& kept = mp->samples[static_cast<std::size_t>(side)][i - 1];

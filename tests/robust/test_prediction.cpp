@@ -506,21 +506,26 @@ TEST(OwnshipPredictor, IdealPrefixCacheKeepsTheBytes) {
 // (as a heading search does) or change them (as the elevation and speed searches do), with headings near the
 // current one (turns below the limit), far on either side, and across the opposite heading.
 TEST(OwnshipPredictor, IdealMovingPrefixCacheKeepsTheBytes) {
-  const model::FixedWingLimits limits;
+  // The default airframe, and one slow to change speed, whose speed changes last longer than the samples kept.
+  model::FixedWingLimits slow_limits;
+  slow_limits.acceleration_max_mps2 = 0.5;
+  const model::FixedWingLimits default_limits;
   std::mt19937_64 rng(34);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  OwnshipPredictor warm(limits, 1.0, 61, 1);
+  OwnshipPredictor warm_default(default_limits, 1.0, 61, 1), warm_slow(slow_limits, 1.0, 61, 1);
   int checked = 0, moving = 0;
   for (int start = 0; start < 200; ++start) {
+    const model::FixedWingLimits& limits = start % 2 == 0 ? default_limits : slow_limits;
+    OwnshipPredictor& warm = start % 2 == 0 ? warm_default : warm_slow;
     const Vec3 v0 = velocityFrom(45.0 + 10.0 * u(rng), kPi * u(rng), degToRad(5.0) * u(rng));
     const OwnshipKinematics s = kinematicsOf(Vec3(100.0 * u(rng), 100.0 * u(rng), 0.0), v0, 0.0);
     warm.setWind(start % 4 == 1 ? Vec3(10.0 * u(rng), 10.0 * u(rng), 0.0) : Vec3(Vec3::Zero()));
     double theta_c = start % 3 == 0 ? elevationOf(v0) : degToRad(15.0) * u(rng);
     double speed_c = start % 3 == 1 ? v0.norm() : v0.norm() + 8.0 * u(rng);
     for (int n = 0; n < 30; ++n) {
-      if (n % 10 == 9) {  // another elevation or speed command from the same start
+      if (n % 10 == 9) {  // another elevation or speed command from the same start, some longer than the samples kept
         theta_c = degToRad(15.0) * u(rng);
-        speed_c = v0.norm() + 8.0 * u(rng);
+        speed_c = v0.norm() + (n == 19 ? 30.0 : 8.0) * u(rng);
       }
       const double turn = n % 6 == 0 ? degToRad(3.0) * u(rng) : (n % 6 == 1 ? kPi : kPi * u(rng));
       const HoldCommand c{headingOf(v0) + turn, theta_c, speed_c};

@@ -383,8 +383,11 @@ class OwnshipPredictor {
     MovingSample start{};    // the start's state (u and cos_theta its trigonometry)
     double cos_theta_c = 0.0;
     std::size_t count[2] = {0, 0};        // valid samples per side (turning left at the limit, right)
-    std::vector<MovingSample> samples[2];  // preallocated to (nodes - 1) * stride
+    std::vector<MovingSample> samples[2];  // the first kMovingSamplesKept (or (nodes - 1) * stride), preallocated
   };
+  // The elevation and speed reach their commands within a few samples (a 10 m/s change at 2 m/s^2 takes 5): the
+  // first this many are kept, the rest of a longer change flown (the memory of a predictor per swarm aircraft).
+  static constexpr std::size_t kMovingSamplesKept = 16;
   mutable MovingPrefix moving_prefix_;
 
   model::FixedWingLimits limits_;
