@@ -425,6 +425,25 @@ TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
   EXPECT_LT(worst_v, 1e-8) << "worst velocity " << worst_v;
 }
 
+// `warm`'s held path of `c` from `s` (into `got`) against that of a predictor that has flown nothing: the same nodes
+// and marks, bit for bit.
+void expectHoldFliesAsCold(const OwnshipPredictor& warm, const model::FixedWingLimits& limits, const OwnshipKinematics& s,
+                           const HoldCommand& c, SampledPath& got, int start, int n) {
+  SampledPath want(61, 1.0);
+  warm.hold(s, c, 61, got);
+  OwnshipPredictor cold(limits, 1.0, 61, 1);
+  cold.setWind(warm.wind());
+  cold.hold(s, c, 61, want);
+  for (std::size_t k = 0; k < 61; ++k) {
+    ASSERT_EQ(got.position(k), want.position(k)) << "start " << start << " command " << n << " node " << k;
+    ASSERT_EQ(got.velocity(k), want.velocity(k)) << "start " << start << " command " << n << " node " << k;
+  }
+  ASSERT_EQ(got.lineFrom(), want.lineFrom()) << "start " << start << " command " << n;
+  ASSERT_EQ(got.lineMagnitude(), want.lineMagnitude()) << "start " << start << " command " << n;
+  ASSERT_EQ(got.helixFrom(), want.helixFrom()) << "start " << start << " command " << n;
+  ASSERT_EQ(got.helixTo(), want.helixTo()) << "start " << start << " command " << n;
+}
+
 // The turn at the rate limit is flown once per start, elevation, speed and side, and replayed for every held
 // heading beyond it: bit for bit the path a fresh predictor flies, whatever the order of the commands.
 // A search's sequence of holds from each of 100 seeded starts (headings either way, small and large, some repeated,
@@ -445,15 +464,8 @@ void expectWarmFliesAsCold(const model::FixedWingLimits& limits, std::uint64_t s
       const double turn = n % 7 == 0 ? 0.0 : kPi * u(rng);
       const HoldCommand c{headingOf(v0) + turn, n % 5 == 0 ? degToRad(10.0) * u(rng) : elevationOf(v0),
                           n % 9 == 0 ? v0.norm() + 5.0 : v0.norm()};
-      SampledPath got(61, 1.0), want(61, 1.0);
-      warm.hold(s, c, 61, got);
-      OwnshipPredictor cold(limits, 1.0, 61, 1);
-      cold.setWind(warm.wind());
-      cold.hold(s, c, 61, want);
-      for (std::size_t k = 0; k < 61; ++k) {
-        ASSERT_EQ(got.position(k), want.position(k)) << "start " << start << " command " << n << " node " << k;
-        ASSERT_EQ(got.velocity(k), want.velocity(k)) << "start " << start << " command " << n << " node " << k;
-      }
+      SampledPath got(61, 1.0);
+      expectHoldFliesAsCold(warm, limits, s, c, got, start, n);
       check(got, turn);
     }
   }
@@ -529,17 +541,8 @@ TEST(OwnshipPredictor, IdealMovingPrefixCacheKeepsTheBytes) {
       }
       const double turn = n % 6 == 0 ? degToRad(3.0) * u(rng) : (n % 6 == 1 ? kPi : kPi * u(rng));
       const HoldCommand c{headingOf(v0) + turn, theta_c, speed_c};
-      SampledPath got(61, 1.0), want(61, 1.0);
-      warm.hold(s, c, 61, got);
-      OwnshipPredictor cold(limits, 1.0, 61, 1);
-      cold.setWind(warm.wind());
-      cold.hold(s, c, 61, want);
-      for (std::size_t k = 0; k < 61; ++k) {
-        ASSERT_EQ(got.position(k), want.position(k)) << "start " << start << " command " << n << " node " << k;
-        ASSERT_EQ(got.velocity(k), want.velocity(k)) << "start " << start << " command " << n << " node " << k;
-      }
-      ASSERT_EQ(got.lineFrom(), want.lineFrom()) << "start " << start << " command " << n;
-      ASSERT_EQ(got.lineMagnitude(), want.lineMagnitude()) << "start " << start << " command " << n;
+      SampledPath got(61, 1.0);
+      expectHoldFliesAsCold(warm, limits, s, c, got, start, n);
       moving += theta_c != elevationOf(v0) || speed_c != v0.norm() ? 1 : 0;
       ++checked;
     }
