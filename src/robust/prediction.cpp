@@ -7,6 +7,8 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <numbers>
 #include <optional>
 #include <cmath>
@@ -38,13 +40,13 @@ double towards(double from, double target, double rate, double elapsed) noexcept
   return from;
 }
 
-// One axis of the deviation bound: a s^2 / 2 up to s = dv / a, then dv (s - dv / (2 a)); and its rate.
-void axisDeviation(double a, double dv, double s, double& r, double& rate) noexcept {
+// One axis of the deviation bound: a s^2 / 2 up to s = dv / a, then dv (s - dv / (2 a)); and its rate. `t` is dv / a
+// (DeviationBound's, computed once for every s).
+void axisDeviation(double a, double dv, double t, double s, double& r, double& rate) noexcept {
   if (!(a > 0.0) || !(dv > 0.0)) {
     r = rate = 0.0;
     return;
   }
-  const double t = dv / a;
   if (s <= t) {
     r = 0.5 * a * s * s;
     rate = a * s;
@@ -53,6 +55,23 @@ void axisDeviation(double a, double dv, double s, double& r, double& rate) noexc
     rate = dv;
   }
 }
+
+// The deviation part of the tube s after the report (the motion may have departed from the model since then),
+// sqrt(r_h^2 + r_v^2), and its rate; a tube's constants taken once for the nodes of a path.
+struct DeviationBound {
+  double a_h, dv_h, t_h, a_v, dv_v, t_v;
+  explicit DeviationBound(const TubeParams& tube) noexcept
+      : a_h(tube.horizontal_acceleration_mps2), dv_h(tube.horizontal_velocity_mps), t_h(reach(a_h, dv_h)),
+        a_v(tube.vertical_acceleration_mps2), dv_v(tube.vertical_velocity_mps), t_v(reach(a_v, dv_v)) {}
+  static double reach(double a, double dv) noexcept { return a > 0.0 && dv > 0.0 ? dv / a : 0.0; }
+  TubeRadius at(double s) const noexcept {
+    double rh, dh, rv, dv;
+    axisDeviation(a_h, dv_h, t_h, s, rh, dh);
+    axisDeviation(a_v, dv_v, t_v, s, rv, dv);
+    const double dev = std::sqrt(rh * rh + rv * rv);
+    return {dev, dev > 0.0 ? (rh * dh + rv * dv) / dev : 0.0};
+  }
+};
 
 }  // namespace
 
@@ -68,25 +87,13 @@ void TubeParams::validate() const {
   }
 }
 
-double deviationRadius(const TubeParams& tube, double s) noexcept {
-  double rh, dh, rv, dv;
-  axisDeviation(tube.horizontal_acceleration_mps2, tube.horizontal_velocity_mps, s, rh, dh);
-  axisDeviation(tube.vertical_acceleration_mps2, tube.vertical_velocity_mps, s, rv, dv);
-  return std::sqrt(rh * rh + rv * rv);
-}
-
 namespace {
 
-// The deviation part of the tube s after the report (the motion may have departed from the model since then).
-inline TubeRadius deviationTube(const TubeParams& tube, double s) noexcept {
-  double rh, dh, rv, dv;
-  axisDeviation(tube.horizontal_acceleration_mps2, tube.horizontal_velocity_mps, s, rh, dh);
-  axisDeviation(tube.vertical_acceleration_mps2, tube.vertical_velocity_mps, s, rv, dv);
-  const double dev = std::sqrt(rh * rh + rv * rv);
-  return {dev, dev > 0.0 ? (rh * dh + rv * dv) / dev : 0.0};
-}
+inline TubeRadius deviationTube(const TubeParams& tube, double s) noexcept { return DeviationBound(tube).at(s); }
 
 }  // namespace
+
+double deviationRadius(const TubeParams& tube, double s) noexcept { return deviationTube(tube, s).r_m; }
 
 namespace {
 
@@ -201,17 +208,14 @@ void NodeTables::build(std::size_t nodes, double ds_s, double persistence_s, con
   ca_position.resize(nodes);
   ca_velocity.resize(nodes);
   deviation.resize(nodes);
+  const DeviationBound bound(tube);
   for (std::size_t k = 0; k < nodes; ++k) {
     const double s = static_cast<double>(k) * ds_s;
     const double x = s / persistence_s;
     const double em1 = std::expm1(-x);
     ca_position[k] = persistence_s * persistence_s * (x + em1);
     ca_velocity[k] = -persistence_s * em1;
-    double rh, dh, rv, dv;
-    axisDeviation(tube.horizontal_acceleration_mps2, tube.horizontal_velocity_mps, s, rh, dh);
-    axisDeviation(tube.vertical_acceleration_mps2, tube.vertical_velocity_mps, s, rv, dv);
-    const double r = std::sqrt(rh * rh + rv * rv);
-    deviation[k] = {r, r > 0.0 ? (rh * dh + rv * dv) / r : 0.0};
+    deviation[k] = bound.at(s);
   }
   // The CA path's bend per unit a0 on each node interval (PathBounds::buildScaled): its nodes are p + V s_k + C_k a0
   // with velocities V + D_k a0 (C, D the two tables above), so PathBounds::build's two end terms are a0 times these,
@@ -239,14 +243,23 @@ namespace {
 // coordinate), the step's and the velocity's (a few eps of ds |v|) and build's own evaluation (tens of eps of ds
 // |v|), 6 sqrt(3) 30 eps (magnitude) < 1e-13 magnitude, taken twice: once measured on interval 0 against |M| |v_0h|,
 // once on interval j. A NaN anywhere makes the bound NaN (prunes nothing).
-void setHelixBend(const Vec3& start, const Vec3& v0, SampledPath& path) noexcept {
+// The same for a helix of one step per node interval from node `from` (start, v0 its node), measured on interval `from`:
+// the bound and the magnitude.
+struct HelixBend {
+  double magnitude, bend;
+};
+HelixBend helixBend(const Vec3& start, const Vec3& v0, const SampledPath& path, std::size_t from) noexcept {
   const double ds = path.ds();
-  const Vec3 d = 6.0 * (path.position(1) - path.position(0));
-  const Vec3 w0 = ds * path.velocity(0), w1 = ds * path.velocity(1);
+  const Vec3 d = 6.0 * (path.position(from + 1) - path.position(from));
+  const Vec3 w0 = ds * path.velocity(from), w1 = ds * path.velocity(from + 1);
   const double first = std::max((d - 4.0 * w0 - 2.0 * w1).norm(), (2.0 * w0 + 4.0 * w1 - d).norm());
   const double magnitude = start.cwiseAbs().maxCoeff() + v0.norm() * (path.horizon() + ds);
   const double growth = 1.0 + 1e-12 + 1e-14 * static_cast<double>(path.nodes());
-  path.setLine(0, magnitude, (first + 1e-13 * magnitude) * growth);
+  return {magnitude, (first + 1e-13 * magnitude) * growth};
+}
+void setHelixBend(const Vec3& start, const Vec3& v0, SampledPath& path) noexcept {
+  const HelixBend h = helixBend(start, v0, path, 0);
+  path.setLine(0, h.magnitude, h.bend);
 }
 
 // The CA path's node k (predictPath's, and endsWithin's, the same bits).
@@ -321,9 +334,10 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
   }
   // tubeRadius's terms in its order (the same bits), the deviation from the tables where they hold this tube's.
   const bool tabled = sameDeviation(tables.tube, tube) && !(e.age_s > 0.0);
+  const DeviationBound bound(tube);
   for (std::size_t j = 0; j < nodes; ++j) {
     const double s = static_cast<double>(j) * ds;
-    const TubeRadius dev = tabled ? tables.deviation[j] : deviationTube(tube, e.age_s > 0.0 ? e.age_s + s : s);
+    const TubeRadius dev = tabled ? tables.deviation[j] : bound.at(e.age_s > 0.0 ? e.age_s + s : s);
     out.tube[j] = {dev.r_m + k * (e.position_sigma_m + e.velocity_sigma_mps * s + 0.5 * e.acceleration_sigma_mps2 * s * s),
                    dev.rate_mps + k * (e.velocity_sigma_mps + e.acceleration_sigma_mps2 * s)};
   }
@@ -415,13 +429,15 @@ void PathBounds::build(const SampledPath& p) noexcept {
   // near a line, the producer's bound of them besides.
   const std::size_t line = std::min(p.lineFrom(), intervals);  // intervals from here on lie on the line
   const double line_bend = p.lineBend() + 1e-13 * p.lineMagnitude();
+  // The producer's helix (SampledPath::setHelix), the same way: its intervals are not measured.
+  const std::size_t helix_from = std::min(p.helixFrom(), line), helix_to = std::min(p.helixTo(), line);
+  const double helix_bend = p.helixBend() + 1e-13 * p.helixMagnitude();
   const double ds = p.ds();
   for (std::size_t c = 0; c < blocks; ++c) {
     // The largest square without a branch (std::max drops a NaN; their sum keeps it, and a NaN bend prunes nothing).
     double sq = 0.0, sum = 0.0;
-    const std::size_t end = std::min((c + 1) * block, intervals);
-    const std::size_t first = c * block, last = std::min(end, line);
-    if (first < last) {
+    const auto measure = [&](std::size_t first, std::size_t last) noexcept {
+      if (first >= last) return;
       Vec3 p0 = p.position(first), v0 = ds * p.velocity(first);
       for (std::size_t j = first; j < last; ++j) {
         const Vec3 p1 = p.position(j + 1), v1 = ds * p.velocity(j + 1);
@@ -432,8 +448,18 @@ void PathBounds::build(const SampledPath& p) noexcept {
         p0 = p1;
         v0 = v1;
       }
+    };
+    const std::size_t end = std::min((c + 1) * block, intervals);
+    const std::size_t first = c * block, last = std::min(end, line);
+    const bool helix = helix_from < helix_to && std::max(first, helix_from) < std::min(last, helix_to);
+    if (helix) {
+      measure(first, std::min(last, helix_from));
+      measure(std::max(first, helix_to), last);
+    } else {
+      measure(first, last);
     }
     bend[c] = std::isnan(sum) ? sum : std::sqrt(sq);
+    if (helix) bend[c] = upper(bend[c], helix_bend);
     if (end > line) bend[c] = upper(bend[c], line_bend);
   }
 }
@@ -664,7 +690,8 @@ struct ArcState {
   Vec3 u;  // (cos heading, sin heading, 0)
   double speed;
   double theta;
-  double cos_theta;
+  double cos_theta;  // cos and sin of theta, the same bits
+  double sin_theta;
 };
 
 ArcState arcStateOf(const OwnshipKinematics& k) noexcept {
@@ -672,8 +699,12 @@ ArcState arcStateOf(const OwnshipKinematics& k) noexcept {
           .u = Vec3(std::cos(k.heading_rad), std::sin(k.heading_rad), 0.0),
           .speed = k.speed_mps,
           .theta = k.elevation_rad,
-          .cos_theta = std::cos(k.elevation_rad)};
+          .cos_theta = std::cos(k.elevation_rad),
+          .sin_theta = std::sin(k.elevation_rad)};
 }
+
+// Whether a and b are the same bits (then a function of them is too).
+bool sameBits(double a, double b) noexcept { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
 // Sample i of a held path ends at node i / stride when it is a multiple of the stride (stride 1 without a modulo).
 void emitSample(SampledPath& out, std::size_t stride, std::size_t i, const Vec3& p, const Vec3& v) noexcept {
@@ -697,7 +728,8 @@ double approach(double from, double target, double max_step) noexcept {
 // the bank limit and by the limit rate's bank at the smallest horizontal speed the sample can reach
 // (`cos_theta_c`: cos of the clamped elevation command); the elevation and the speed move at their rates towards
 // their commands. Each half of the sample is an arc turning at g tan(bank) / V_h at its mid-point elevation and speed,
-// so that no angle is needed but the elevation's. Returns the velocity at the end.
+// so that no angle is needed but the elevation's: its cos and sin are the state's where the elevation is the state's
+// (reached, or not moving), computed otherwise. Returns the velocity at the end.
 Vec3 idealSample(ArcState& x, double turn_rad, double theta_c, double cos_theta_c, double speed_c,
                  const model::FixedWingLimits& lim, double t, double g_tan_bank_max) noexcept {
   const double theta_end = approach(x.theta, theta_c, lim.elevation_rate_max_rad_s * t);
@@ -710,18 +742,30 @@ Vec3 idealSample(ArcState& x, double turn_rad, double theta_c, double cos_theta_
   const double g_tan_bank = std::clamp(turn * v_h_start, -g_tan_max, g_tan_max);
   // Two half-sample arcs, each at its mid-point elevation and speed (both move linearly over the sample).
   const double h = 0.5 * t;
+  // The second half's arc is the first's where its rate is the same bits (elevation and speed steady): built once.
+  std::optional<core::HelixStep> arc;
+  double arc_rate = 0.0;
   for (const double f : {0.25, 0.75}) {
     const double theta = x.theta + f * (theta_end - x.theta), speed = x.speed + f * (speed_end - x.speed);
-    const double v_h = speed * std::cos(theta);
-    Vec3 v(v_h * x.u.x(), v_h * x.u.y(), speed * std::sin(theta));
-    core::HelixStep(g_tan_bank / v_h, h).apply(x.p, v);
+    const bool same = sameBits(theta, x.theta);
+    const double v_h = speed * (same ? x.cos_theta : std::cos(theta));
+    Vec3 v(v_h * x.u.x(), v_h * x.u.y(), speed * (same ? x.sin_theta : std::sin(theta)));
+    const double rate = g_tan_bank / v_h;
+    if (!arc || !sameBits(rate, arc_rate)) {
+      arc.emplace(rate, h);
+      arc_rate = rate;
+    }
+    arc->apply(x.p, v);
     x.u = Vec3(v.x(), v.y(), 0.0) / v_h;
+  }
+  if (!sameBits(theta_end, x.theta)) {
+    x.cos_theta = std::cos(theta_end);
+    x.sin_theta = std::sin(theta_end);
   }
   x.theta = theta_end;
   x.speed = speed_end;
-  x.cos_theta = std::cos(theta_end);
   const double vh_end = x.speed * x.cos_theta;
-  return {vh_end * x.u.x(), vh_end * x.u.y(), x.speed * std::sin(theta_end)};
+  return {vh_end * x.u.x(), vh_end * x.u.y(), x.speed * x.sin_theta};
 }
 
 // ---- the lagged response, fast ----
@@ -895,6 +939,7 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
   const std::size_t samples = nodes > 0 ? (nodes - 1) * stride : 0;
   if (!(limits.t_phi_s > 0.0 || limits.t_theta_s > 0.0)) {
     for (IdealPrefix& p : ideal_prefix_) p.samples.resize(samples);
+    for (std::vector<MovingSample>& side : moving_prefix_.samples) side.resize(std::min(samples, kMovingSamplesKept));
     return;
   }
   for (Prefix& p : prefix_) p.samples.resize(samples);
@@ -1058,6 +1103,8 @@ void OwnshipPredictor::hold(const OwnshipKinematics& start, const HoldCommand& c
     out.velocity(k) += wind_;
   }
   out.setLine(out.lineFrom(), out.lineMagnitude() + wind_.cwiseAbs().maxCoeff() * out.horizon(), out.lineBend());
+  // A helix's terms the same (the drift adds 6 w ds - 4 w ds - 2 w ds = 0 to each end term, but for round-off).
+  out.setHelix(out.helixFrom(), out.helixTo(), out.helixMagnitude() + wind_.cwiseAbs().maxCoeff() * out.horizon(), out.helixBend());
 }
 
 void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand& c, std::size_t nodes,
@@ -1084,16 +1131,72 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
   double heading = s.heading_rad;
   Vec3 p = s.position_m;
   if (s.elevation_rad != theta_c || s.speed_mps != speed_c) {
-    ArcState x = arcStateOf(s);
+    // From the kept start and samples where they are this path's (moving_prefix_): the samples while every one so far
+    // turned at the limit on one side, each flown by idealSample from the same state with the same clipped turn.
+    MovingPrefix* mp = moving_prefix_.samples[0].empty() ? nullptr : &moving_prefix_;
+    const auto arcOf = [](const MovingSample& m) noexcept {
+      return ArcState{.p = m.p, .u = m.u, .speed = m.speed, .theta = m.theta, .cos_theta = m.cos_theta, .sin_theta = m.sin_theta};
+    };
+    const auto keptOf = [](const ArcState& a, const Vec3& v_end) noexcept {
+      return MovingSample{a.p, a.u, v_end, a.speed, a.theta, a.cos_theta, a.sin_theta, std::numeric_limits<double>::quiet_NaN()};
+    };
+    ArcState x;
+    double cos_theta_c;
+    if (mp != nullptr && mp->valid && mp->p0 == s.position_m && mp->heading0 == s.heading_rad && mp->speed0 == s.speed_mps &&
+        mp->theta0 == s.elevation_rad && mp->theta_c == theta_c && mp->speed_c == speed_c) {
+      x = arcOf(mp->start);
+      cos_theta_c = mp->cos_theta_c;
+    } else {
+      x = arcStateOf(s);
+      cos_theta_c = std::cos(theta_c);
+      if (mp != nullptr) {
+        mp->p0 = s.position_m;
+        mp->heading0 = s.heading_rad;
+        mp->speed0 = s.speed_mps;
+        mp->theta0 = s.elevation_rad;
+        mp->theta_c = theta_c;
+        mp->speed_c = speed_c;
+        mp->valid = true;
+        mp->start = keptOf(x, Vec3::Zero());
+        mp->cos_theta_c = cos_theta_c;
+        mp->count[0] = mp->count[1] = 0;
+      }
+    }
     const Vec3 d(std::cos(c.heading_rad), std::sin(c.heading_rad), 0.0);
-    const double cos_theta_c = std::cos(theta_c);
+    int side = -1;  // the side every sample so far turned at the limit on (0: left, 1: right); -1 before the first
     for (; i <= samples && (x.theta != theta_c || x.speed != speed_c); ++i) {
       const double turn = std::atan2(x.u.x() * d.y() - x.u.y() * d.x(), x.u.x() * d.x() + x.u.y() * d.y());
-      v = idealSample(x, turn, theta_c, cos_theta_c, speed_c, lim, t, g_tan_bank_max);
+      // idealSample's clipped rate: at the limit, the sample does not depend on `turn` beyond its side.
+      const double rate = std::clamp(turn / t, -lim.turn_rate_max_rad_s, lim.turn_rate_max_rad_s);
+      const int at_limit = rate == lim.turn_rate_max_rad_s ? 1 : (rate == -lim.turn_rate_max_rad_s ? 0 : -2);
+      if (mp != nullptr && side != -2 && at_limit >= 0 && (side == -1 || side == at_limit) && i <= mp->samples[0].size()) {
+        side = at_limit;
+        std::size_t& count = mp->count[static_cast<std::size_t>(side)];
+        MovingSample& kept = mp->samples[static_cast<std::size_t>(side)][i - 1];
+        if (count >= i) {
+          x = arcOf(kept);
+          v = kept.v;
+        } else {
+          v = idealSample(x, turn, theta_c, cos_theta_c, speed_c, lim, t, g_tan_bank_max);
+          if (count + 1 == i) {
+            kept = keptOf(x, v);
+            count = i;
+          }
+        }
+      } else {
+        side = -2;  // off the kept samples from here on
+        v = idealSample(x, turn, theta_c, cos_theta_c, speed_c, lim, t, g_tan_bank_max);
+      }
       emit(i, x.p, v);
     }
     p = x.p;
-    heading = std::atan2(x.u.y(), x.u.x());
+    if (side >= 0 && i > 1 && mp->count[static_cast<std::size_t>(side)] >= i - 1) {  // the last sample is a kept one
+      MovingSample& last = mp->samples[static_cast<std::size_t>(side)][i - 2];
+      if (std::isnan(last.heading)) last.heading = std::atan2(x.u.y(), x.u.x());
+      heading = last.heading;
+    } else {
+      heading = std::atan2(x.u.y(), x.u.x());
+    }
     if (i > samples) return;
   }
   // Then the turn at constant speed and elevation: every sample an exact arc at the commanded rate (its bank is
@@ -1103,19 +1206,27 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
   // The samples at the full rate share one step. From a start at its elevation and speed they are the same for every
   // held heading this way that far off: kept (ideal_prefix_) and replayed, the same bits.
   const double full = remainingSign(c.heading_rad - heading) * rate_max;
+  // (After the elevation and speed moved, from the sample they reached their commands at: the same for every held
+  // heading from the same start towards the same elevation and speed.)
   IdealPrefix* pre = nullptr;
-  if (i == 1 && samples <= ideal_prefix_[0].samples.size()) {
+  if (samples <= ideal_prefix_[0].samples.size()) {
     pre = &ideal_prefix_[full > 0.0 ? 1 : 0];
-    if (!(pre->p0 == p && pre->v0 == v && pre->heading0 == heading && pre->full == full)) {
+    if (!(pre->p0 == p && pre->v0 == v && pre->heading0 == heading && pre->full == full && pre->first == i)) {
       pre->p0 = p;
       pre->v0 = v;
       pre->heading0 = heading;
       pre->full = full;
-      pre->count = 0;
+      pre->first = i;
+      pre->count = i - 1;
     }
   }
   std::optional<core::HelixStep> full_step;  // built when a full-rate sample is first flown here
   bool on_prefix = pre != nullptr;            // every sample so far at the full rate
+  // The full-rate samples first_full .. i - 1 (they come first, one after another): one HelixStep each from the state
+  // before, the state each started from being the node before (stride 1), so that their node intervals are a
+  // sampleHelix path's (SampledPath::setHelix; the bound from the first, as setHelixBend's).
+  const std::size_t first_full = i;
+  Vec3 helix_p0 = p, helix_v0 = v;
   for (; i <= samples; ++i) {
     const double remaining = wrapAngle(c.heading_rad - heading);
     if (std::abs(remaining) < kReachedHeadingRad) break;
@@ -1140,9 +1251,21 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
       continue;
     }
     on_prefix = false;
+    break;
+  }
+  // The full-rate run ends at sample i - 1 (i: the first sample not at the full rate, or past the path).
+  const std::size_t full_end = i;
+  for (; i <= samples; ++i) {
+    const double remaining = wrapAngle(c.heading_rad - heading);
+    if (std::abs(remaining) < kReachedHeadingRad) break;
+    const double w = std::clamp(remaining / t, -rate_max, rate_max);
     core::HelixStep(w, t).apply(p, v);
     heading = wrapAngle(heading + w * t);
     emit(i, p, v);
+  }
+  if (stride_ == 1 && full_end >= first_full + 2) {
+    const HelixBend h = helixBend(helix_p0, helix_v0, out, first_full - 1);
+    out.setHelix(first_full - 1, full_end - 1, h.magnitude, h.bend);
   }
   // The rest is a straight line: p is the state of sample i - 1 (a node, on the line too, when at a node's sample).
   for (std::size_t j = (i + stride_ - 1) / stride_; j < nodes; ++j) {

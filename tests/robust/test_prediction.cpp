@@ -425,6 +425,25 @@ TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
   EXPECT_LT(worst_v, 1e-8) << "worst velocity " << worst_v;
 }
 
+// `warm`'s held path of `c` from `s` (into `got`) against that of a predictor that has flown nothing: the same nodes
+// and marks, bit for bit.
+void expectHoldFliesAsCold(const OwnshipPredictor& warm, const model::FixedWingLimits& limits, const OwnshipKinematics& s,
+                           const HoldCommand& c, SampledPath& got, int start, int n) {
+  SampledPath want(61, 1.0);
+  warm.hold(s, c, 61, got);
+  OwnshipPredictor cold(limits, 1.0, 61, 1);
+  cold.setWind(warm.wind());
+  cold.hold(s, c, 61, want);
+  for (std::size_t k = 0; k < 61; ++k) {
+    ASSERT_EQ(got.position(k), want.position(k)) << "start " << start << " command " << n << " node " << k;
+    ASSERT_EQ(got.velocity(k), want.velocity(k)) << "start " << start << " command " << n << " node " << k;
+  }
+  ASSERT_EQ(got.lineFrom(), want.lineFrom()) << "start " << start << " command " << n;
+  ASSERT_EQ(got.lineMagnitude(), want.lineMagnitude()) << "start " << start << " command " << n;
+  ASSERT_EQ(got.helixFrom(), want.helixFrom()) << "start " << start << " command " << n;
+  ASSERT_EQ(got.helixTo(), want.helixTo()) << "start " << start << " command " << n;
+}
+
 // The turn at the rate limit is flown once per start, elevation, speed and side, and replayed for every held
 // heading beyond it: bit for bit the path a fresh predictor flies, whatever the order of the commands.
 // A search's sequence of holds from each of 100 seeded starts (headings either way, small and large, some repeated,
@@ -445,15 +464,8 @@ void expectWarmFliesAsCold(const model::FixedWingLimits& limits, std::uint64_t s
       const double turn = n % 7 == 0 ? 0.0 : kPi * u(rng);
       const HoldCommand c{headingOf(v0) + turn, n % 5 == 0 ? degToRad(10.0) * u(rng) : elevationOf(v0),
                           n % 9 == 0 ? v0.norm() + 5.0 : v0.norm()};
-      SampledPath got(61, 1.0), want(61, 1.0);
-      warm.hold(s, c, 61, got);
-      OwnshipPredictor cold(limits, 1.0, 61, 1);
-      cold.setWind(warm.wind());
-      cold.hold(s, c, 61, want);
-      for (std::size_t k = 0; k < 61; ++k) {
-        ASSERT_EQ(got.position(k), want.position(k)) << "start " << start << " command " << n << " node " << k;
-        ASSERT_EQ(got.velocity(k), want.velocity(k)) << "start " << start << " command " << n << " node " << k;
-      }
+      SampledPath got(61, 1.0);
+      expectHoldFliesAsCold(warm, limits, s, c, got, start, n);
       check(got, turn);
     }
   }
@@ -497,6 +509,84 @@ TEST(OwnshipPredictor, IdealPrefixCacheKeepsTheBytes) {
   });
   EXPECT_EQ(checked, 4000);
   EXPECT_GT(lines, 3000);
+}
+
+// While the elevation or the speed still moves, the samples turning at the rate limit one way are kept per start, side
+// and elevation and speed commands (moving_prefix_), and so is the full-rate turn that follows them (ideal_prefix_
+// from the sample the commands are reached at): a predictor that has flown the heading searches of many starts flies
+// every held path as one that has flown nothing, bit for bit. The commands share each start's elevation and speed
+// (as a heading search does) or change them (as the elevation and speed searches do), with headings near the
+// current one (turns below the limit), far on either side, and across the opposite heading.
+TEST(OwnshipPredictor, IdealMovingPrefixCacheKeepsTheBytes) {
+  // The default airframe, and one slow to change speed, whose speed changes last longer than the samples kept.
+  model::FixedWingLimits slow_limits;
+  slow_limits.acceleration_max_mps2 = 0.5;
+  const model::FixedWingLimits default_limits;
+  std::mt19937_64 rng(34);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  OwnshipPredictor warm_default(default_limits, 1.0, 61, 1), warm_slow(slow_limits, 1.0, 61, 1);
+  int checked = 0, moving = 0;
+  for (int start = 0; start < 200; ++start) {
+    const model::FixedWingLimits& limits = start % 2 == 0 ? default_limits : slow_limits;
+    OwnshipPredictor& warm = start % 2 == 0 ? warm_default : warm_slow;
+    const Vec3 v0 = velocityFrom(45.0 + 10.0 * u(rng), kPi * u(rng), degToRad(5.0) * u(rng));
+    const OwnshipKinematics s = kinematicsOf(Vec3(100.0 * u(rng), 100.0 * u(rng), 0.0), v0, 0.0);
+    warm.setWind(start % 4 == 1 ? Vec3(10.0 * u(rng), 10.0 * u(rng), 0.0) : Vec3(Vec3::Zero()));
+    double theta_c = start % 3 == 0 ? elevationOf(v0) : degToRad(15.0) * u(rng);
+    double speed_c = start % 3 == 1 ? v0.norm() : v0.norm() + 8.0 * u(rng);
+    for (int n = 0; n < 30; ++n) {
+      if (n % 10 == 9) {  // another elevation or speed command from the same start, some longer than the samples kept
+        theta_c = degToRad(15.0) * u(rng);
+        speed_c = v0.norm() + (n == 19 ? 30.0 : 8.0) * u(rng);
+      }
+      const double turn = n % 6 == 0 ? degToRad(3.0) * u(rng) : (n % 6 == 1 ? kPi : kPi * u(rng));
+      const HoldCommand c{headingOf(v0) + turn, theta_c, speed_c};
+      SampledPath got(61, 1.0);
+      expectHoldFliesAsCold(warm, limits, s, c, got, start, n);
+      moving += theta_c != elevationOf(v0) || speed_c != v0.norm() ? 1 : 0;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 6000);
+  EXPECT_GT(moving, 4000);
+}
+
+// The held path's turn at the full rate is marked as a helix (SampledPath::setHelix): on every interval it marks, both
+// end terms of PathBounds::build within the bound it states; and the bounds built with it at or above those built
+// by measuring every interval (the mark dropped). Starts with the elevation or speed still moving, winds, coordinates
+// 3e5 m out.
+TEST(OwnshipPredictor, HeldTurnsHelixBendBoundsTheirIntervals) {
+  const model::FixedWingLimits limits;
+  std::mt19937_64 rng(35);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  OwnshipPredictor predictor(limits, 1.0, 61, 1);
+  int marked = 0, intervals = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    predictor.setWind(trial % 3 == 1 ? Vec3(15.0 * u(rng), 15.0 * u(rng), 0.0) : Vec3(Vec3::Zero()));
+    const Vec3 origin = trial % 5 == 2 ? Vec3(3e5 * u(rng), 3e5 * u(rng), 2000.0) : Vec3::Zero();
+    const Vec3 v0 = velocityFrom(45.0 + 10.0 * u(rng), kPi * u(rng), degToRad(5.0) * u(rng) * (trial % 2));
+    const OwnshipKinematics s = kinematicsOf(origin + Vec3(100.0 * u(rng), 100.0 * u(rng), 0.0), v0, 0.0);
+    const HoldCommand c{headingOf(v0) + kPi * u(rng), trial % 4 == 0 ? degToRad(15.0) * u(rng) : elevationOf(v0),
+                        trial % 6 == 0 ? v0.norm() + 8.0 * u(rng) : v0.norm()};
+    SampledPath path(61, 1.0);
+    predictor.hold(s, c, 61, path);
+    if (path.helixFrom() >= path.helixTo()) continue;
+    ++marked;
+    const double bound = path.helixBend() + 1e-13 * path.helixMagnitude();
+    for (std::size_t j = path.helixFrom(); j < path.helixTo(); ++j) {
+      const Vec3 d = 6.0 * (path.position(j + 1) - path.position(j)), w0 = path.velocity(j), w1 = path.velocity(j + 1);
+      ASSERT_LE((d - 4.0 * w0 - 2.0 * w1).norm(), bound) << "trial " << trial << " interval " << j;
+      ASSERT_LE((2.0 * w0 + 4.0 * w1 - d).norm(), bound) << "trial " << trial << " interval " << j;
+      ++intervals;
+    }
+    PathBounds with, without;
+    with.build(path);
+    path.setHelix(0, 0, 0.0, 0.0);
+    without.build(path);
+    for (std::size_t b = 0; b < with.blocks; ++b) ASSERT_GE(with.bend[b], without.bend[b]) << "trial " << trial << " block " << b;
+  }
+  EXPECT_GT(marked, 2000);
+  EXPECT_GT(intervals, 10000);
 }
 
 // The lagged predictor against model::FixedWing with the same lags (RK4 at 10 ms).

@@ -68,6 +68,7 @@ class SampledPath {
   void resize(std::size_t nodes) noexcept {
     n_ = nodes;
     line_from_ = std::numeric_limits<std::size_t>::max();
+    helix_from_ = helix_to_ = 0;
   }
   std::size_t nodes() const noexcept { return n_; }
   std::size_t capacity() const noexcept { return p_.size(); }
@@ -96,6 +97,19 @@ class SampledPath {
   std::size_t lineFrom() const noexcept { return line_from_; }
   double lineMagnitude() const noexcept { return line_magnitude_m_; }
   double lineBend() const noexcept { return line_bend_m_; }
+  /// The same for node intervals from .. to - 1 (before the line): on each, the two end terms of setLine are at most
+  /// bend_m but for the round-off of nodes made of terms no larger than magnitude_m (a turn flown by one
+  /// core::HelixStep per interval: OwnshipPredictor::hold). Voided as the line is.
+  void setHelix(std::size_t from, std::size_t to, double magnitude_m, double bend_m) noexcept {
+    helix_from_ = from;
+    helix_to_ = to;
+    helix_magnitude_m_ = magnitude_m;
+    helix_bend_m_ = bend_m;
+  }
+  std::size_t helixFrom() const noexcept { return helix_from_; }
+  std::size_t helixTo() const noexcept { return helix_to_; }  ///< helixFrom() or less: none
+  double helixMagnitude() const noexcept { return helix_magnitude_m_; }
+  double helixBend() const noexcept { return helix_bend_m_; }
 
  private:
   std::vector<Vec3> p_, v_;
@@ -104,6 +118,9 @@ class SampledPath {
   std::size_t line_from_ = std::numeric_limits<std::size_t>::max();
   double line_magnitude_m_ = 0.0;
   double line_bend_m_ = 0.0;
+  std::size_t helix_from_ = 0, helix_to_ = 0;
+  double helix_magnitude_m_ = 0.0;
+  double helix_bend_m_ = 0.0;
 };
 
 /// The position of `b` relative to `own` (b less own) on node interval [j, j + 1], where both paths are cubic
@@ -344,10 +361,34 @@ class OwnshipPredictor {
   struct IdealPrefix {
     Vec3 p0 = Vec3::Zero(), v0 = Vec3::Zero();
     double heading0 = 0.0, full = 0.0;
-    std::size_t count = 0;
-    std::vector<IdealSample> samples;  // preallocated to (nodes - 1) * stride
+    std::size_t first = 1;             // the first sample at the full rate (after the elevation and speed moved)
+    std::size_t count = 0;             // samples first .. count valid
+    std::vector<IdealSample> samples;  // preallocated to (nodes - 1) * stride, sample i at i - 1
   };
   mutable IdealPrefix ideal_prefix_[2];
+  // The ideal response while the elevation or the speed still moves towards its command (holdAir's first phase): the
+  // elevation and speed of every sample depend on the start and the two commands alone, and a sample whose turn is
+  // clipped at the rate limit on one side does not depend on the held heading either. So from one start towards one
+  // elevation and speed, the start's state and every held heading's samples while they turn at the limit one way are
+  // the same: kept per side and replayed, the same bits. A cache of one call sequence, as prefix_.
+  struct MovingSample {
+    Vec3 p, u, v;  // idealSample's state after the sample (p, u, speed, theta, cos_theta) and its end velocity
+    double speed, theta, cos_theta, sin_theta;
+    double heading;  // atan2 of u, once asked (NaN before)
+  };
+  struct MovingPrefix {
+    Vec3 p0 = Vec3::Zero();
+    double heading0 = 0.0, speed0 = 0.0, theta0 = 0.0, theta_c = 0.0, speed_c = 0.0;
+    bool valid = false;
+    MovingSample start{};    // the start's state (u and cos_theta its trigonometry)
+    double cos_theta_c = 0.0;
+    std::size_t count[2] = {0, 0};        // valid samples per side (turning left at the limit, right)
+    std::vector<MovingSample> samples[2];  // the first kMovingSamplesKept (or (nodes - 1) * stride), preallocated
+  };
+  // The elevation and speed reach their commands within a few samples (a 10 m/s change at 2 m/s^2 takes 5): the
+  // first this many are kept, the rest of a longer change flown (the memory of a predictor per swarm aircraft).
+  static constexpr std::size_t kMovingSamplesKept = 16;
+  mutable MovingPrefix moving_prefix_;
 
   model::FixedWingLimits limits_;
   double t_sam_s_ = 1.0;
