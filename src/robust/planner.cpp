@@ -733,7 +733,7 @@ bool Planner::smallestClear(MarginOf&& margin_of, double from, double to, double
 }
 
 PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& reference, core::SideLock lock,
-                          const PlanResult* previous) const noexcept {
+                          const PlanResult* previous, int prefer_vertical) const noexcept {
   const model::FixedWingLimits& lim = predictor_.limits();
   const double g0 = reference.heading_rad;
   const double th0 = std::clamp(reference.elevation_rad, -lim.dive_max_rad, lim.climb_max_rad);
@@ -784,6 +784,8 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   };
   const int h_sides[2] = {lock.horizontal != 0 ? lock.horizontal : 1, lock.horizontal != 0 ? 0 : -1};
   const int v_sides[2] = {lock.vertical != 0 ? lock.vertical : 1, lock.vertical != 0 ? 0 : -1};
+  const int preferred = prefer_vertical > 0 ? 1 : (prefer_vertical < 0 ? -1 : 0);
+  double heading_x = kInfinity;  // the heading resolution's angle, when step 1 found one off the reference and preferred != 0
 
   // 1. Heading, the elevation and speed kept. Free to choose (the episode's first manoeuvre), the side is the one
   // whose resolution takes the ownship least far off: the distance 2 sin(d / 2) V s between it and the reference
@@ -822,16 +824,35 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
       r.side_horizontal = best_x > 0.0 ? best_side : 0;
       r.at_reference = best_x == 0.0;
       r.evaluations = ev;
-      return r;
+      if (preferred == 0 || best_x == 0.0) return r;
+      heading_x = best_x;
     }
   }
-  // 2. Elevation, the heading and speed kept.
+  // 2. Elevation, the heading and speed kept; with a preferred side, on it only. After a heading resolution, only a
+  // change whose size weighted by its time to undo is below the heading's angle (the search stops there), else the
+  // heading stands.
   {
     double best = kInfinity, best_x = th0, best_m = 0.0, best_slope = 0.0;
     int best_side = 0;
-    for (int side : v_sides) {
+    // The time to undo a change on a side: the rate at which it builds against the rate back at the opposite limit.
+    auto undoWeight = [&](int side) {
+      const double opposite = side > 0 ? -lim.dive_max_rad : lim.climb_max_rad;
+      const double spare = std::abs(std::sin(opposite) - std::sin(th0));
+      return spare > 0.0 ? std::abs(std::sin(opposite)) / spare : kInfinity;
+    };
+    const bool after_heading = std::isfinite(heading_x);
+    const int preferred_sides[2] = {preferred, 0};
+    for (int side : preferred != 0 ? preferred_sides : v_sides) {
       if (side == 0) continue;
-      const double target = side > 0 ? lim.climb_max_rad : -lim.dive_max_rad;
+      double target = side > 0 ? lim.climb_max_rad : -lim.dive_max_rad;
+      double weight = 1.0;
+      if (after_heading) {
+        weight = undoWeight(side);
+        const double cap = heading_x / weight;
+        if (!(cap > 0.0)) continue;
+        target = th0 + side * std::min(std::abs(target - th0), cap);
+        if (target == th0) continue;
+      }
       double x, m;
       std::optional<double> hint;
       if (previous != nullptr && previous->mode == core::Mode::kVertical && previous->status != core::Status::kInfeasible &&
@@ -841,20 +862,26 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
       boundary_slope_ = 0.0;
       if (smallestClear([&](double th) { return holdMargin(start, {g0, th, v0}, s_from); }, th0, target, params_.elevation_step_rad,
                         lipschitz_angle, hint, hint ? previous->boundary_slope : 0.0, x, m, ev) &&
-          std::abs(x - th0) < best) {
-        best = std::abs(x - th0);
+          weight * std::abs(x - th0) < best) {
+        best = weight * std::abs(x - th0);
         best_slope = boundary_slope_;
         best_x = x;
         best_m = m;
         best_side = side;
       }
     }
-    if (std::isfinite(best)) {
+    if (std::isfinite(best) && !(best >= heading_x)) {
       r.command = {g0, best_x, v0};
       r.mode = core::Mode::kVertical;
       r.margin_m = best_m;
       r.boundary_slope = best_slope;
       r.side_vertical = best_side;
+      r.side_horizontal = 0;
+      r.at_reference = false;
+      r.evaluations = ev;
+      return r;
+    }
+    if (after_heading) {
       r.evaluations = ev;
       return r;
     }

@@ -275,9 +275,14 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
   }
 
   // Avoiding: the smallest clear change on the episode's sides, from the way back's command.
+  // In a crowd under a rule, the vertical side preferred (Planner::solve) is the rule's sense against the nearest
+  // intruder shown now, taken again at every decision (the episode's locked one where the rule gives none): in a
+  // crowd the intruders change under the episode's lock (docs/swarm.md 6.2.6).
   core::SideLock lock = lock_;
-  if (params_.right_of_way != core::RightOfWay::kNone && (lock.horizontal == 0 || lock.vertical == 0)) {
-    // The rule's sides against the nearest intruder shown, where the episode has locked none yet.
+  const bool ruled = params_.right_of_way != core::RightOfWay::kNone;
+  int prefer_vertical = 0;
+  if (ruled && (lock.horizontal == 0 || lock.vertical == 0 || crowd)) {
+    // The rule's sides against the nearest intruder shown, where the episode has locked none yet (and in a crowd).
     const core::IntruderState* nearest = nullptr;
     for (const core::IntruderState& b : input.intruders) {
       if (nearest == nullptr || (b.position_m - input.own.position_m).squaredNorm() <
@@ -290,10 +295,12 @@ core::StrategyOutput EsRobustStrategy::decide(const core::StrategyInput& input) 
                                 nearest->position_m, nearest->velocity_mps, core::trafficNumberOf(own_number_, nearest->id));
       if (lock.horizontal == 0) lock.horizontal = sides.horizontal;
       if (lock.vertical == 0) lock.vertical = sides.vertical;
+      if (crowd) prefer_vertical = sides.vertical;
     }
   }
+  if (ruled && crowd && prefer_vertical == 0) prefer_vertical = lock.vertical;
   const robust::PlanResult r = planner_.solve(start, {way_back.heading_rad, way_back.elevation_rad, own_air.norm()},
-                                              lock, was_avoiding ? &telemetry_.plan : nullptr);
+                                              lock, was_avoiding ? &telemetry_.plan : nullptr, prefer_vertical);
   // The way back is taken only once its first command is itself clear (nothing to change from it) and its whole
   // path is clear by the hysteresis margin, at this decision and at the one before, and its margin, at the rate it
   // moved since, is still clear at the next: the set of an intruder seen manoeuvring turns with it (the line it

@@ -139,8 +139,13 @@ class Planner {
   /// the chosen command is the clear one nearest to it, so a manoeuvre shrinks back as the conflict eases.
   /// `previous`: the last decision's result, if the last decision was an avoidance one; its boundary is tracked
   /// from where it was (the scan from the reference runs when it has moved by more than a scan step).
+  /// `prefer_vertical` (0: Table 1's order; otherwise its sign, a vertical side): after a heading resolution on the
+  /// locked side, an elevation resolution on that side is taken instead when its change, weighted by its time to
+  /// undo (|sin th_opp| / |sin th_opp - sin th_0|, th_opp the opposite limit), is smaller than the heading's angle;
+  /// with no heading clear on the locked side, Table 1's elevation step searches that side only (es-robust in a
+  /// crowd under a right-of-way rule: the rule's sense against the nearest intruder, docs/swarm.md 6.2.6).
   PlanResult solve(const OwnshipKinematics& start, const HoldCommand& reference, core::SideLock lock,
-                   const PlanResult* previous = nullptr) const noexcept;
+                   const PlanResult* previous = nullptr, int prefer_vertical = 0) const noexcept;
 
   /// The look-ahead of predict, margin, holdMargin, trackMargin and solve from the next predict() on: the nodes within
   /// min(horizon_s, params().horizon_s), the node buffers the constructor sized being reused (nothing allocated;
