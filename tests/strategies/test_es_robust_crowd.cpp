@@ -246,6 +246,68 @@ TEST(EsRobustCrowd, AShortenedPlannerSearchesAsOneBuiltWithThatHorizon) {
   EXPECT_GT(avoiding, 40);  // the searches, not only the reference, were compared
 }
 
+// Planner::solve's preferred vertical side (es-robust in a crowd under a rule, docs/swarm.md 6.2.7), over seeded
+// crowds: 0 is Table 1's order bit for bit; with +1 or -1 a reference that is clear stays the result, an elevation
+// resolution is on the preferred side and clear, and one that replaces a heading resolution is smaller, weighted by
+// its time to undo, than the heading's angle; otherwise the heading resolution stands.
+TEST(EsRobustCrowd, APreferredVerticalSideReplacesAHeadingOnlyWithASmallerWeightedClimbOrDive) {
+  std::mt19937_64 rng(20261226);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const model::FixedWingLimits lim;
+  int replaced = 0, kept = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const std::size_t n = 2 + static_cast<std::size_t>(trial % 7);
+    robust::Planner planner(robust::PlannerParams{}, robust::TubeParams{}, lim, 1.0, 500.0, n, 20.0);
+    robust::Tracker tracker(robust::TrackerParams{}, n);
+    trackCrowd(rng, tracker, n, trial % 2 == 1);
+    planner.predict(tracker.estimates());
+    const double heading = kPi * u(rng);
+    const Vec3 own_v(50.0 * std::cos(heading), 50.0 * std::sin(heading), 0.0);
+    const robust::OwnshipKinematics start = robust::kinematicsOf(Vec3(200.0 * u(rng), 200.0 * u(rng), 1000.0), own_v, 0.0);
+    const double th0 = 0.4 * u(rng);
+    const robust::HoldCommand reference{heading, th0, 50.0};
+    const core::SideLock lock{trial % 3 - 1, (trial / 3) % 3 - 1};
+    const robust::PlanResult plain = planner.solve(start, reference, lock);
+    const robust::PlanResult zero = planner.solve(start, reference, lock, nullptr, 0);
+    EXPECT_EQ(zero.command.heading_rad, plain.command.heading_rad) << trial;
+    EXPECT_EQ(zero.command.elevation_rad, plain.command.elevation_rad) << trial;
+    EXPECT_EQ(zero.evaluations, plain.evaluations) << trial;
+    for (const int side : {1, -1}) {
+      const robust::PlanResult r = planner.solve(start, reference, lock, nullptr, side);
+      if (plain.at_reference) {
+        EXPECT_TRUE(r.at_reference) << trial;
+        EXPECT_EQ(r.command.heading_rad, plain.command.heading_rad) << trial;
+        continue;
+      }
+      if (r.mode == core::Mode::kVertical) {
+        EXPECT_EQ(r.side_vertical, side) << trial;
+        EXPECT_EQ(r.side_horizontal, 0) << trial;
+        EXPECT_FALSE(r.at_reference) << trial;
+        EXPECT_EQ(r.command.heading_rad, reference.heading_rad) << trial;
+        EXPECT_GE(r.margin_m, 0.0) << trial;
+        EXPECT_LE(r.margin_m, 1e-6) << trial;
+      }
+      if (plain.mode != core::Mode::kHorizontal || plain.speed_changed || plain.side_horizontal == 0 ||
+          (lock.horizontal != 0 && plain.side_horizontal != lock.horizontal))
+        continue;  // not step 1's heading resolution
+      const double angle = std::abs(wrapAngle(plain.command.heading_rad - reference.heading_rad));
+      if (r.mode == core::Mode::kVertical) {
+        const double opposite = side > 0 ? -lim.dive_max_rad : lim.climb_max_rad;
+        const double weight = std::abs(std::sin(opposite)) / std::abs(std::sin(opposite) - std::sin(th0));
+        EXPECT_LT(weight * std::abs(r.command.elevation_rad - th0), angle * (1.0 + 1e-12)) << trial;
+        ++replaced;
+      } else {
+        EXPECT_EQ(r.command.heading_rad, plain.command.heading_rad) << trial;
+        EXPECT_EQ(r.command.elevation_rad, plain.command.elevation_rad) << trial;
+        EXPECT_EQ(r.side_horizontal, plain.side_horizontal) << trial;
+        ++kept;
+      }
+    }
+  }
+  EXPECT_GT(replaced, 10);  // both outcomes were met
+  EXPECT_GT(kept, 10);
+}
+
 // setHorizon takes any finite positive look-ahead, capped at horizon_s; anything else throws with the value.
 TEST(EsRobustCrowd, ThePlannersHorizonIsCappedAndABadOneThrows) {
   robust::Planner planner(robust::PlannerParams{}, robust::TubeParams{}, model::FixedWingLimits{}, 1.0, 500.0, 4, 20.0);
