@@ -140,6 +140,31 @@ TEST(EveryStrategy, EsRobustDecideDoesNotAllocateAgainstACylinderOrDo365) {
   expectNoAllocation("es-robust", core::WellClearVolume::do365());
 }
 
+// In a crowd (crowd_intruders = 4 shown) under a right-of-way rule: the rule's sides against the nearest intruder at
+// every decision and the planner's preferred vertical side (docs/swarm.md 6.2.7), without a heap allocation.
+TEST(EveryStrategy, EsRobustDecideInACrowdUnderARuleDoesNotAllocate) {
+  StrategyContext c = testing::context(Vec3::Zero(), Vec3(51.5, 0, 0), 5);
+  c.strategy_params["es-robust"]["right_of_way"] = std::string("rules-of-the-air");
+  auto s = makeStrategy("es-robust", c);
+  std::vector<core::IntruderState> b{{Vec3(3000, 100, 0), Vec3(-51.5, 0, 0)},
+                                     {Vec3(2000, -1500, 0), Vec3(0, 51.5, 0)},
+                                     {Vec3(-500, 2500, 100), Vec3(10, -50, -1)},
+                                     {Vec3(2500, 1200, -50), Vec3(-40, -25, 0)},
+                                     {Vec3(3500, -300, 30), Vec3(-50, 5, 0)}};
+  for (std::size_t i = 0; i < b.size(); ++i) b[i].id = static_cast<int>(i);
+  (void)s->decide(testing::input(0.0, Vec3::Zero(), Vec3(51.5, 0, 0), b));
+  g_allocations = 0;
+  g_counting = true;
+  int avoiding = 0;
+  for (int k = 1; k < 20; ++k) {
+    const core::StrategyOutput out = s->decide(testing::input(k, Vec3(51.5 * k, 0, 0), Vec3(51.5, 0, 0), b));
+    avoiding += out.phase == core::Phase::kAvoiding ? 1 : 0;
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_GT(avoiding, 5);  // not vacuous: the crowd's avoidance ran
+}
+
 // The bands of run --bands, computed at every decision (sim::BandsObserver): every dimension, both manoeuvres, with
 // three intruders in conflict at every level, without a heap allocation once built.
 TEST(BandsObserver, OnDecisionDoesNotAllocate) {
