@@ -24,6 +24,14 @@ constexpr int kMaxRootIterations = 100;
 // How far short of the heading opposite the current one a side's offsets stop: a micro-radian, far below any
 // command's resolution, far above the round-off of the wrap.
 constexpr double kOppositeMarginRad = 1e-6;
+// A held heading is reached the short way round from the current one (`heading_rad`), so the path jumps from a turn
+// one way to a turn the other where the target passes the heading opposite the current one. The offsets from
+// `reference_rad` on `side` stop short of that point (or of pi): within them the held path, and so the margin, moves
+// continuously with the offset.
+double headingReach(double heading_rad, double reference_rad, int side) noexcept {
+  const double opposite = std::fmod(side * (heading_rad - reference_rad) + 3.0 * kPi, 2.0 * kPi);  // in [0, 2 pi)
+  return std::min(kPi, (opposite > 0.0 ? opposite : 2.0 * kPi) - kOppositeMarginRad);
+}
 // A cubic Hermite curve strays from the chord of its end positions by at most 4/27 of the interval times each end
 // velocity (the extrema of the h10 and h11 basis functions), 0.3 ds for both together.
 constexpr double kHermiteVelocityWeight = 0.3;
@@ -775,13 +783,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
   // A change of heading or elevation by dx moves the held path's point at look-ahead s by at most V s dx, so the
   // margin's slope in either angle is at most V times the horizon (and in speed, the horizon).
   const double lipschitz_angle = std::max(start.speed_mps, lim.speed_max_mps) * horizon_s_;
-  // A held heading is reached the short way round from the current one, so the path jumps from a turn one way to a
-  // turn the other where the target passes the heading opposite the current one. A side's offsets stop short of
-  // that point (or of pi): within them the held path, and so the margin, moves continuously with the offset.
-  auto reach = [&](int side) {
-    const double opposite = std::fmod(side * (start.heading_rad - g0) + 3.0 * kPi, 2.0 * kPi);  // in [0, 2 pi)
-    return std::min(kPi, (opposite > 0.0 ? opposite : 2.0 * kPi) - kOppositeMarginRad);
-  };
+  auto reach = [&](int side) { return headingReach(start.heading_rad, g0, side); };
   const int h_sides[2] = {lock.horizontal != 0 ? lock.horizontal : 1, lock.horizontal != 0 ? 0 : -1};
   const int v_sides[2] = {lock.vertical != 0 ? lock.vertical : 1, lock.vertical != 0 ? 0 : -1};
   const int preferred = prefer_vertical > 0 ? 1 : (prefer_vertical < 0 ? -1 : 0);
@@ -1120,13 +1122,9 @@ PlanResult Planner::solveDeferred(const OwnshipKinematics& start, const HoldComm
     r.at_reference = true;
     return r;
   }
-  // As solve's heading search: a held heading is reached the short way round from the deferred start's heading, so
-  // a side's offsets stop short of the heading opposite it (within them the path moves continuously with the offset).
+  // As solve's heading search, from the deferred start's heading.
   const double lipschitz_angle = std::max(defer_start_.speed_mps, lim.speed_max_mps) * horizon_s_;
-  auto reach = [&](int side) {
-    const double opposite = std::fmod(side * (defer_start_.heading_rad - g0) + 3.0 * kPi, 2.0 * kPi);
-    return std::min(kPi, (opposite > 0.0 ? opposite : 2.0 * kPi) - kOppositeMarginRad);
-  };
+  auto reach = [&](int side) { return headingReach(defer_start_.heading_rad, g0, side); };
   const bool hinted = previous != nullptr && previous->status == core::Status::kOk;
   // The question is whether a resolution is clear, so the first side found clear answers it: the last decision's
   // side first, else left before right (or the locked side alone).
