@@ -32,6 +32,19 @@ double headingReach(double heading_rad, double reference_rad, int side) noexcept
   const double opposite = std::fmod(side * (heading_rad - reference_rad) + 3.0 * kPi, 2.0 * kPi);  // in [0, 2 pi)
   return std::min(kPi, (opposite > 0.0 ? opposite : 2.0 * kPi) - kOppositeMarginRad);
 }
+// A heading resolution found by a search: `x` radians on `side` of the reference `g0`, the elevation `th0` and
+// speed `v0` kept, its margin and boundary slope; `evaluations` paths evaluated so far.
+void setHeadingResult(PlanResult& r, double g0, double th0, double v0, int side, double x, double margin_m, double slope,
+                      int evaluations) noexcept {
+  r.command = {wrapAngle(g0 + side * x), th0, v0};
+  r.mode = core::Mode::kHorizontal;
+  r.status = core::Status::kOk;
+  r.margin_m = margin_m;
+  r.boundary_slope = slope;
+  r.side_horizontal = x > 0.0 ? side : 0;
+  r.at_reference = x == 0.0;
+  r.evaluations = evaluations;
+}
 // A cubic Hermite curve strays from the chord of its end positions by at most 4/27 of the interval times each end
 // velocity (the extrema of the h10 and h11 basis functions), 0.3 ds for both together.
 constexpr double kHermiteVelocityWeight = 0.3;
@@ -819,13 +832,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
       }
     }
     if (std::isfinite(best)) {
-      r.command = {wrapAngle(g0 + best_side * best_x), th0, v0};
-      r.mode = core::Mode::kHorizontal;
-      r.margin_m = best_m;
-      r.boundary_slope = best_slope;
-      r.side_horizontal = best_x > 0.0 ? best_side : 0;
-      r.at_reference = best_x == 0.0;
-      r.evaluations = ev;
+      setHeadingResult(r, g0, th0, v0, best_side, best_x, best_m, best_slope, ev);
       if (preferred == 0 || best_x == 0.0) return r;
       heading_x = best_x;
     }
@@ -1144,14 +1151,7 @@ PlanResult Planner::solveDeferred(const OwnshipKinematics& start, const HoldComm
     if (!smallestClear([&](double d) { return deferredHoldMargin({wrapAngle(g0 + side * d), th0, v0}); }, 0.0, reach(side),
                        params_.heading_step_rad, lipschitz_angle, hint, hint ? previous->boundary_slope : 0.0, x, m, ev))
       continue;
-    r.command = {wrapAngle(g0 + side * x), th0, v0};
-    r.mode = core::Mode::kHorizontal;
-    r.status = core::Status::kOk;
-    r.margin_m = m;
-    r.boundary_slope = boundary_slope_;
-    r.side_horizontal = x > 0.0 ? side : 0;
-    r.at_reference = x == 0.0;
-    r.evaluations = ev;
+    setHeadingResult(r, g0, th0, v0, side, x, m, boundary_slope_, ev);
     return r;
   }
   // 2. Elevation, heading and speed kept.
