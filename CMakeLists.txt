@@ -10,6 +10,16 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(DECONFLICT_WERROR "Treat warnings as errors (CI builds)" OFF)
+# Compile through ccache where it is installed (scripts/install-deps.sh installs it) and no launcher is given: the
+# test that builds the libraries again without the optional dependencies (tests/install) then compiles only the
+# sources those change, instead of every source a second time.
+option(DECONFLICT_CCACHE "Compile through ccache when it is installed" ON)
+if(DECONFLICT_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(DECONFLICT_CCACHE_PROGRAM ccache)
+  if(DECONFLICT_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${DECONFLICT_CCACHE_PROGRAM})
+  endif()
+endif()
 # What the library does not need; each is on here (and in the Makefile), and the library and the CLI configure and
 # build with all five off (tests/install: BuildWithoutOptionalDependencies).
 option(DECONFLICT_TESTS "Build the tests (GoogleTest)" ON)

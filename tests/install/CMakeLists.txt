@@ -1,5 +1,6 @@
 # The library as others get it: installed and found with find_package, and built without the optional
-# dependencies. Both configure and build other trees, so they take a while.
+# dependencies. Both configure and build other trees; the second compiles through ccache where it is installed
+# (DECONFLICT_CCACHE), so only the sources the missing options change are compiled again.
 add_test(NAME Install.FindPackageBuildsAndRunsTheExamples
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DPYTHON=$<$<BOOL:${DECONFLICT_PYTHON}>:${Python3_EXECUTABLE}>
