@@ -8,6 +8,6 @@ add_test(NAME Install.FindPackageBuildsAndRunsTheExamples
 add_test(NAME Install.BuildsWithoutOptionalDependencies
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DWERROR=${DECONFLICT_WERROR}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/minimal_build.cmake)
+                 -DPIC=$<BOOL:${CMAKE_POSITION_INDEPENDENT_CODE}> -P ${CMAKE_CURRENT_SOURCE_DIR}/minimal_build.cmake)
 set_tests_properties(Install.FindPackageBuildsAndRunsTheExamples Install.BuildsWithoutOptionalDependencies
                      PROPERTIES TIMEOUT 1800 PROCESSORS 2 LABELS install)
