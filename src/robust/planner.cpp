@@ -279,6 +279,7 @@ void PlannerWorkspace::reserve(std::size_t slots, std::size_t intruders, std::si
   if (cache_p_.size() < capacity) cache_p_.resize(capacity);
   if (cache_v_.size() < capacity) cache_v_.resize(capacity);
   if (cache_bound_.size() < slots) cache_bound_.resize(slots, -kInfinity);
+  if (hint_s_.size() < slots) hint_s_.resize(slots, std::numeric_limits<double>::quiet_NaN());
   if (misfits_.size() < intruders) misfits_.resize(intruders);
 }
 
@@ -613,10 +614,12 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
         continue;
       }
     }
-    const Clearance c = clearance(path, own_bounds_, w.predictions_[i], s_from, m);
+    // From where its minimum was the last time it was found (the same bits from any hint: clearance()).
+    const Clearance c = clearance(path, own_bounds_, w.predictions_[i], s_from, m, w.hint_s_[i]);
     // Exact below m; at or above it, known only to be >= m (a lower bound for the next path).
     w.cache_bound_[i] = std::min(c.value_m, m);
     if (c.value_m < m) {
+      w.hint_s_[i] = c.s;
       m = c.value_m;
       binding_s_ = c.s;
       binding = i;

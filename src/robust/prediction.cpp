@@ -580,11 +580,17 @@ Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double 
   return clearance(own, kNone, b, s_from, cutoff_m);
 }
 
-Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, double s_from,
-                    double cutoff_m) noexcept {
+namespace {
+
+// clearance() with an upper bound of the answer (`upper_m`, a node's value, or infinity for none): blocks whose floor is
+// above it are not sampled, and local minima are refined as clearance() would refine them. Returns false where that
+// cannot be told from what was sampled (then clearance() is called without the bound); see clearance(..., hint_s).
+bool clearanceBelow(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, double s_from,
+                    double cutoff_m, double upper_m, Clearance& out) noexcept {
   const std::size_t n = std::min(own.nodes(), b.path.nodes());
   Clearance best;
-  if (n == 0) return best;
+  out = best;
+  if (n == 0) return true;
   const double ds = own.ds();
   std::size_t k0 = 0;
   Sample prev{};
@@ -600,6 +606,11 @@ Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const 
     best = {prev.f, 0.0};
     k0 = 1;
   }
+  // The bound's strict successor prunes the blocks whose every value is above it (a value equal to the answer before
+  // the answer's own place would be the answer); below it the blocks are pruned as without it.
+  const bool bounded_above = upper_m < kInfinity;
+  const double upper_plus = bounded_above ? std::nextafter(upper_m, kInfinity) : kInfinity;
+  bool told = true;
   // The blocks of node intervals (PathBounds) in order. A block whose floor is at or above the least clearance so far,
   // or the cutoff, is not sampled: every value the sampling and the refinement would take there is at or above
   // that, so it could neither lower the least below the cutoff nor change what is refined elsewhere (the test
@@ -624,8 +635,12 @@ Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const 
       // A local minimum inside (s_prev, s). Between nodes f falls below the lower end by at most its slope there
       // (g / |dP|) times the interval (f' grows through the minimum): only such an interval can hold a new best,
       // and only one that can come below the caller's cutoff needs it exactly.
+      // With an upper bound, while the least so far is above it the least clearance() would have here is not known
+      // (it could be lower, by values of blocks above the bound not sampled here): the minimum is then refined whenever
+      // clearance() could refine it, that is below the cutoff, and must stay above the bound to be told apart.
+      const bool unknown = bounded_above && best.value_m > upper_m;
       if (prev.g < 0.0 && cur.g > 0.0 &&
-          std::min(prev.f, cur.f) + prev.g / prev.d * (s - s_prev) < std::min(best.value_m, cutoff_m)) {
+          std::min(prev.f, cur.f) + prev.g / prev.d * (s - s_prev) < (unknown ? cutoff_m : std::min(best.value_m, cutoff_m))) {
         // Inside a node interval (s_from aside, which starts one) both paths are cubic Hermite curves, so their
         // difference is one cubic in the fraction x of the interval (its sign does not matter here).
         const std::size_t j = k - 1;
@@ -640,6 +655,7 @@ Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const 
               const TubeRadius r = tubeAt(b.tube_params, *b.estimate, b.model, u);
               const double d = dp.norm();
               const double f = d - r.r_m;
+              if (unknown && f <= upper_m) told = false;
               if (f < best.value_m) best = {f, u};
               return dp.dot(dv) - r.rate_mps * d;
             },
@@ -655,7 +671,7 @@ Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const 
   for (std::size_t c = k0 == 1 ? 0 : (k0 - 1) / per_block, a = c * per_block; a + 1 < n; ++c, a += per_block) {
     // Block c: node intervals a .. z - 1, of which the first to take ends at node max(k0, a + 1).
     const std::size_t z = std::min(a + per_block, n - 1);
-    if (bounded && blockAbove(own, own_bounds, b, c, a, z, std::min(best.value_m, cutoff_m))) {
+    if (bounded && blockAbove(own, own_bounds, b, c, a, z, std::min(std::min(best.value_m, cutoff_m), upper_plus))) {
       have_prev = false;
       continue;
     }
@@ -665,8 +681,47 @@ Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const 
       have_prev = true;
     }
     for (std::size_t first = std::max(k0, a + 1); first <= z; first += kChunk) scan(first, std::min(first + kChunk - 1, z));
+    if (!told) return false;
   }
-  return best;
+  out = best;
+  return true;
+}
+
+}  // namespace
+
+Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, double s_from,
+                    double cutoff_m) noexcept {
+  Clearance c;
+  clearanceBelow(own, own_bounds, b, s_from, cutoff_m, kInfinity, c);
+  return c;
+}
+
+Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, double s_from,
+                    double cutoff_m, double hint_s) noexcept {
+  // The bound: the least of the two nodes about the hint, each as clearance() samples it. Every node from the first
+  // after s_from on is at or above clearance()'s answer when that is below the cutoff (sampled, or in a block whose
+  // floor is at or above the least so far), so the bound is one where it matters; at or above the cutoff it is
+  // not used.
+  const std::size_t n = std::min(own.nodes(), b.path.nodes());
+  double ceiling = kInfinity;
+  if (n > 1 && hint_s >= 0.0 && hint_s <= own.horizon() && own_bounds.block > 0) {
+    const double ds = own.ds();
+    std::size_t k0 = 1;
+    if (s_from > 0.0) {
+      k0 = std::min(static_cast<std::size_t>(std::ceil(s_from / ds - 1e-12)), n - 1);
+      if (static_cast<double>(k0) * ds <= std::min(s_from, static_cast<double>(n - 1) * ds)) ++k0;
+    }
+    if (k0 <= n - 1) {
+      const std::size_t k = std::clamp(static_cast<std::size_t>(hint_s / ds), k0, n - 1);
+      ceiling = sampleNode(own, b, k).f;
+      if (k + 1 < n) ceiling = std::min(ceiling, sampleNode(own, b, k + 1).f);
+      if (!(ceiling < cutoff_m)) ceiling = kInfinity;  // NaN too
+    }
+  }
+  Clearance c;
+  if (ceiling < kInfinity && clearanceBelow(own, own_bounds, b, s_from, cutoff_m, ceiling, c)) return c;
+  clearanceBelow(own, own_bounds, b, s_from, cutoff_m, kInfinity, c);
+  return c;
 }
 
 // ---- the ownship in the head --------------------------------------------------------------------------------------

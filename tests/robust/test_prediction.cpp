@@ -159,6 +159,8 @@ TEST(Clearance, CutoffKeepsTheValueExactBelowIt) {
 struct PruneCheck {
   int compared = 0;
   int broken = 0;
+  int hinted = 0;         // hinted calls compared
+  int hinted_broken = 0;  // of those with the wrong bounds, answers changed
 };
 void expectPrunedEqualsPlain(const SampledPath& own, const IntruderPrediction& b, double s_from, double cutoff,
                              PruneCheck& check, const char* what, int trial) {
@@ -181,6 +183,23 @@ void expectPrunedEqualsPlain(const SampledPath& own, const IntruderPrediction& b
   thin.bounds.tube.fill(0.0);
   const Clearance bad = clearance(own, wrong, thin, s_from, cutoff);
   if (plain.value_m < cutoff ? (bad.value_m != plain.value_m || bad.s != plain.s) : bad.value_m < cutoff) ++check.broken;
+  // With a hint of where the minimum is (clearance(..., hint_s)): at the minimum itself (the tightest upper bound), a
+  // node either side and further off, anywhere, and hints that are none (NaN, negative, past the path): the same
+  // bits every time.
+  const double ds = own.ds(), nan = std::numeric_limits<double>::quiet_NaN();
+  for (const double hint : {plain.s, plain.s + ds, plain.s - ds, plain.s + 0.5 * ds, plain.s + 7.0 * ds, plain.s - 9.0 * ds,
+                            s_from, 0.0, own.horizon(), 0.37 * own.horizon(), nan, -1.0, own.horizon() + 5.0}) {
+    const Clearance hinted = clearance(own, ob, b, s_from, cutoff, hint);
+    if (plain.value_m < cutoff) {
+      EXPECT_EQ(hinted.value_m, plain.value_m) << what << " trial " << trial << " s_from " << s_from << " cutoff " << cutoff << " hint " << hint;
+      EXPECT_EQ(hinted.s, plain.s) << what << " trial " << trial << " s_from " << s_from << " cutoff " << cutoff << " hint " << hint;
+    } else {
+      EXPECT_GE(hinted.value_m, cutoff) << what << " trial " << trial << " s_from " << s_from << " hint " << hint;
+    }
+    ++check.hinted;
+    const Clearance bad_hinted = clearance(own, wrong, thin, s_from, cutoff, hint);
+    if (plain.value_m < cutoff ? (bad_hinted.value_m != bad.value_m || bad_hinted.s != bad.s) : false) ++check.hinted_broken;
+  }
 }
 
 // Over seeded held paths (turns, climbs, speed changes, lines, lagged tails, winds, coordinates far from the origin) against every
@@ -260,8 +279,11 @@ TEST(Clearance, PrunedBlocksKeepTheBytes) {
     }
   }
   EXPECT_EQ(check.compared, 1500 * 3 * 6);
-  // The check has teeth: bounds claiming too little bend and tube change the answers.
+  EXPECT_EQ(check.hinted, 1500 * 3 * 6 * 13);
+  // The check has teeth: bounds claiming too little bend and tube change the answers, and with a hint (whose bound
+  // prunes blocks the least so far does not) they change them further.
   EXPECT_GT(check.broken, 100);
+  EXPECT_GT(check.hinted_broken, 100);
 }
 
 // The same on the planner's own predictions (Planner::predict: the misfit's tubes rewritten from the one formula)

@@ -224,6 +224,13 @@ Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double 
 /// bounds of other block sizes nothing is pruned.
 Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b,
                     double s_from = 0.0, double cutoff_m = std::numeric_limits<double>::infinity()) noexcept;
+/// The same bits again, with `hint_s` a look-ahead near which the minimum is expected (the last one found against
+/// this prediction): the least of the two nodes about it bounds the answer from above, and the blocks whose floor is
+/// above that bound are not sampled either. Where the refinement of a local minimum could differ from clearance()'s
+/// for not knowing the values of those blocks, clearance() is taken. Any hint (NaN, outside the path) gives the same
+/// answer; a good one costs less.
+Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, double s_from,
+                    double cutoff_m, double hint_s) noexcept;
 /// The minimum's time to this moves its value by under f'' dt^2 / 2 ~ 1e-9 m (f'' ~ V_rel^2 / d ~ 20 m/s^2).
 inline constexpr double kClearanceTimeTolerance = 1e-5;
 
