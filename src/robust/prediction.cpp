@@ -1323,9 +1323,13 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
     out.setHelix(first_full - 1, full_end - 1, h.magnitude, h.bend);
   }
   // The rest is a straight line: p is the state of sample i - 1 (a node, on the line too, when at a node's sample).
-  for (std::size_t j = (i + stride_ - 1) / stride_; j < nodes; ++j) {
-    out.position(j) = p + v * (static_cast<double>(j * stride_ - (i - 1)) * t);
-    out.velocity(j) = v;
+  // (Through the nodes' own pointers, held in registers: the same products and sums.)
+  Vec3* const positions = out.positions().data();
+  Vec3* const velocities = out.velocities().data();
+  const std::size_t stride = stride_, from = i - 1;
+  for (std::size_t j = (i + stride - 1) / stride; j < nodes; ++j) {
+    positions[j] = p + v * (static_cast<double>(j * stride - from) * t);
+    velocities[j] = v;
   }
   out.setLine((i - 1) % stride_ == 0 ? (i - 1) / stride_ : (i + stride_ - 1) / stride_,
               p.cwiseAbs().maxCoeff() + v.cwiseAbs().maxCoeff() * static_cast<double>(samples) * t);
