@@ -263,13 +263,21 @@ void setHelixBend(const Vec3& start, const Vec3& v0, SampledPath& path) noexcept
 }
 
 // The CA path's node k (predictPath's, and endsWithin's, the same bits).
+// (From its terms, base = position + ca_offset, for predictPath's node loop to hold them in registers: the same sums.)
+inline Vec3 caPosition(const Vec3& base, const Vec3& velocity, const Vec3& acceleration, const double* ca_position,
+                       std::size_t k, double ds) noexcept {
+  return base + velocity * (static_cast<double>(k) * ds) + ca_position[k] * acceleration;
+}
 inline Vec3 caPosition(const MotionEstimate& e, const NodeTables& tables, std::size_t k, double ds) noexcept {
-  return e.position_m + e.ca_offset_m + e.ca_velocity_mps * (static_cast<double>(k) * ds) + tables.ca_position[k] * e.acceleration_mps2;
+  return caPosition(e.position_m + e.ca_offset_m, e.ca_velocity_mps, e.acceleration_mps2, tables.ca_position.data(), k, ds);
 }
 
 // The CV path's node k.
+inline Vec3 cvPosition(const Vec3& position, const Vec3& velocity, std::size_t k, double ds) noexcept {
+  return position + velocity * (static_cast<double>(k) * ds);
+}
 inline Vec3 cvPosition(const MotionEstimate& e, std::size_t k, double ds) noexcept {
-  return e.position_m + e.velocity_mps * (static_cast<double>(k) * ds);
+  return cvPosition(e.position_m, e.velocity_mps, k, ds);
 }
 
 // The CT path's initial velocity (sampleHelix's v0).
@@ -292,13 +300,18 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
   out.path.resize(nodes);
   const double ds = out.path.ds();
   switch (m) {
-    case MotionModel::kConstantVelocity:
+    case MotionModel::kConstantVelocity: {
+      // (The terms and the nodes' pointers in registers: the nodes' stores could alias the estimate otherwise.)
+      const Vec3 p0 = e.position_m, v0 = e.velocity_mps;
+      Vec3* const positions = out.path.positions().data();
+      Vec3* const velocities = out.path.velocities().data();
       for (std::size_t k = 0; k < nodes; ++k) {
-        out.path.position(k) = cvPosition(e, k, ds);
-        out.path.velocity(k) = e.velocity_mps;
+        positions[k] = cvPosition(p0, v0, k, ds);
+        velocities[k] = v0;
       }
       out.path.setLine(0, e.position_m.cwiseAbs().maxCoeff() + e.velocity_mps.cwiseAbs().maxCoeff() * out.path.horizon());
       break;
+    }
     case MotionModel::kConstantTurn: {
       const Vec3 v0 = ctVelocity(e);
       const Vec3 start = e.position_m + e.ct_offset_m;
@@ -306,12 +319,18 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
       if (nodes >= 2) setHelixBend(start, v0, out.path);
       break;
     }
-    case MotionModel::kConstantAcceleration:
+    case MotionModel::kConstantAcceleration: {
+      const Vec3 base = e.position_m + e.ca_offset_m, v0 = e.ca_velocity_mps, a0 = e.acceleration_mps2;
+      const double* const ca_position = tables.ca_position.data();
+      const double* const ca_velocity = tables.ca_velocity.data();
+      Vec3* const positions = out.path.positions().data();
+      Vec3* const velocities = out.path.velocities().data();
       for (std::size_t k = 0; k < nodes; ++k) {
-        out.path.position(k) = caPosition(e, tables, k, ds);
-        out.path.velocity(k) = e.ca_velocity_mps + tables.ca_velocity[k] * e.acceleration_mps2;
+        positions[k] = caPosition(base, v0, a0, ca_position, k, ds);
+        velocities[k] = v0 + ca_velocity[k] * a0;
       }
       break;
+    }
   }
   if (e.filtered) out.tube_params.sigma_scale = allocatedSigmaScale(tube.sigma_scale, e.weight[static_cast<std::size_t>(m)]);
   const double k = out.tube_params.sigma_scale;
@@ -335,11 +354,16 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
   // tubeRadius's terms in its order (the same bits), the deviation from the tables where they hold this tube's.
   const bool tabled = sameDeviation(tables.tube, tube) && !(e.age_s > 0.0);
   const DeviationBound bound(tube);
+  // (The estimate's terms held in registers: the node tubes' stores could alias them otherwise.)
+  const double sigma_p = e.position_sigma_m, sigma_v = e.velocity_sigma_mps, sigma_a = e.acceleration_sigma_mps2;
+  const double age = e.age_s;
+  const bool aged = age > 0.0;
+  TubeRadius* const node_tube = out.tube.data();
+  const TubeRadius* const deviation = tables.deviation.data();
   for (std::size_t j = 0; j < nodes; ++j) {
     const double s = static_cast<double>(j) * ds;
-    const TubeRadius dev = tabled ? tables.deviation[j] : bound.at(e.age_s > 0.0 ? e.age_s + s : s);
-    out.tube[j] = {dev.r_m + k * (e.position_sigma_m + e.velocity_sigma_mps * s + 0.5 * e.acceleration_sigma_mps2 * s * s),
-                   dev.rate_mps + k * (e.velocity_sigma_mps + e.acceleration_sigma_mps2 * s)};
+    const TubeRadius dev = tabled ? deviation[j] : bound.at(aged ? age + s : s);
+    node_tube[j] = {dev.r_m + k * (sigma_p + sigma_v * s + 0.5 * sigma_a * s * s), dev.rate_mps + k * (sigma_v + sigma_a * s)};
   }
 }
 
