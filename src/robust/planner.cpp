@@ -279,7 +279,6 @@ void PlannerWorkspace::reserve(std::size_t slots, std::size_t intruders, std::si
   if (cache_p_.size() < capacity) cache_p_.resize(capacity);
   if (cache_v_.size() < capacity) cache_v_.resize(capacity);
   if (cache_bound_.size() < slots) cache_bound_.resize(slots, -kInfinity);
-  if (hint_s_.size() < slots) hint_s_.resize(slots, std::numeric_limits<double>::quiet_NaN());
   if (misfits_.size() < intruders) misfits_.resize(intruders);
 }
 
@@ -601,6 +600,9 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   own_bounds_.build(path);
   // The prediction that bound the last path first: its clearance is then the cutoff the others are pruned with.
   double m = kInfinity;
+  // Where that one's clearance was least: clearance()'s hint for it (any look-ahead gives the same bits; this one, of
+  // the last path or the last decision, is near the minimum).
+  const double hint_s = binding_s_;
   binding_s_ = 0.0;
   // Below count_: predict() resets it, and margin() stores only indices below count_.
   std::size_t binding = binding_prediction_;
@@ -614,12 +616,13 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
         continue;
       }
     }
-    // From where its minimum was the last time it was found (the same bits from any hint: clearance()).
-    const Clearance c = clearance(path, own_bounds_, w.predictions_[i], s_from, m, w.hint_s_[i]);
+    // The first with the hint. The others are cut off by its value, which a node's seldom undercuts (in a swarm, 4 %
+    // of them): for them a hint's two nodes would cost more than they save.
+    const Clearance c = j == 0 ? clearance(path, own_bounds_, w.predictions_[i], s_from, m, hint_s)
+                               : clearance(path, own_bounds_, w.predictions_[i], s_from, m);
     // Exact below m; at or above it, known only to be >= m (a lower bound for the next path).
     w.cache_bound_[i] = std::min(c.value_m, m);
     if (c.value_m < m) {
-      w.hint_s_[i] = c.s;
       m = c.value_m;
       binding_s_ = c.s;
       binding = i;

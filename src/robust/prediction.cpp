@@ -574,7 +574,7 @@ inline Sample sampleNode(const SampledPath& own, const IntruderPrediction& b, st
 // - s_a)^2 / 8 sup |R''| <= (z - a)^2 / 8 (bend_a + bend_b), the bends in ds^2 units (PathBounds). So |R(s)| >= the
 // chord's least distance from 0 less that, and r(s) <= the tube's bound of the block: the test is whether that
 // distance is at least floor_m + bend + tube (+ round-off), in squares, without a division or a square root.
-bool blockAbove(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, std::size_t c,
+[[gnu::always_inline]] inline bool blockAbove(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, std::size_t c,
                 std::size_t a, std::size_t z, double floor_m) noexcept {
   const Vec3 ra = b.path.position(a) - own.position(a), rz = b.path.position(z) - own.position(z);
   const double w = static_cast<double>(z - a);
@@ -609,6 +609,8 @@ namespace {
 // clearance() with an upper bound of the answer (`upper_m`, a node's value, or infinity for none): blocks whose floor is
 // above it are not sampled, and local minima are refined as clearance() would refine them. Returns false where that
 // cannot be told from what was sampled (then clearance() is called without the bound); see clearance(..., hint_s).
+// (Made twice: without the bound, kBounded false, it is the plain loop.)
+template <bool kBounded>
 bool clearanceBelow(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, double s_from,
                     double cutoff_m, double upper_m, Clearance& out) noexcept {
   const std::size_t n = std::min(own.nodes(), b.path.nodes());
@@ -632,7 +634,7 @@ bool clearanceBelow(const SampledPath& own, const PathBounds& own_bounds, const 
   }
   // The bound's strict successor prunes the blocks whose every value is above it (a value equal to the answer before
   // the answer's own place would be the answer); below it the blocks are pruned as without it.
-  const bool bounded_above = upper_m < kInfinity;
+  const bool bounded_above = kBounded && upper_m < kInfinity;
   const double upper_plus = bounded_above ? std::nextafter(upper_m, kInfinity) : kInfinity;
   bool told = true;
   // The blocks of node intervals (PathBounds) in order. A block whose floor is at or above the least clearance so far,
@@ -705,7 +707,7 @@ bool clearanceBelow(const SampledPath& own, const PathBounds& own_bounds, const 
       have_prev = true;
     }
     for (std::size_t first = std::max(k0, a + 1); first <= z; first += kChunk) scan(first, std::min(first + kChunk - 1, z));
-    if (!told) return false;
+    if (kBounded && !told) return false;
   }
   out = best;
   return true;
@@ -716,7 +718,7 @@ bool clearanceBelow(const SampledPath& own, const PathBounds& own_bounds, const 
 Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, double s_from,
                     double cutoff_m) noexcept {
   Clearance c;
-  clearanceBelow(own, own_bounds, b, s_from, cutoff_m, kInfinity, c);
+  clearanceBelow<false>(own, own_bounds, b, s_from, cutoff_m, kInfinity, c);
   return c;
 }
 
@@ -743,8 +745,8 @@ Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const 
     }
   }
   Clearance c;
-  if (ceiling < kInfinity && clearanceBelow(own, own_bounds, b, s_from, cutoff_m, ceiling, c)) return c;
-  clearanceBelow(own, own_bounds, b, s_from, cutoff_m, kInfinity, c);
+  if (ceiling < kInfinity && clearanceBelow<true>(own, own_bounds, b, s_from, cutoff_m, ceiling, c)) return c;
+  clearanceBelow<false>(own, own_bounds, b, s_from, cutoff_m, kInfinity, c);
   return c;
 }
 

@@ -96,7 +96,6 @@ class PlannerWorkspace {
   std::vector<MotionEstimate> misfits_;
   std::vector<Vec3> cache_p_, cache_v_;  // margin()'s pruning: the last path evaluated
   std::vector<double> cache_bound_;      // and each prediction's lower bound on its clearance
-  std::vector<double> hint_s_;           // and where its clearance was least when last found (NaN: not yet)
   const Planner* holder_ = nullptr;
 };
 
