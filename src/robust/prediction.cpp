@@ -263,13 +263,21 @@ void setHelixBend(const Vec3& start, const Vec3& v0, SampledPath& path) noexcept
 }
 
 // The CA path's node k (predictPath's, and endsWithin's, the same bits).
+// (From its terms, base = position + ca_offset, for predictPath's node loop to hold them in registers: the same sums.)
+inline Vec3 caPosition(const Vec3& base, const Vec3& velocity, const Vec3& acceleration, const double* ca_position,
+                       std::size_t k, double ds) noexcept {
+  return base + velocity * (static_cast<double>(k) * ds) + ca_position[k] * acceleration;
+}
 inline Vec3 caPosition(const MotionEstimate& e, const NodeTables& tables, std::size_t k, double ds) noexcept {
-  return e.position_m + e.ca_offset_m + e.ca_velocity_mps * (static_cast<double>(k) * ds) + tables.ca_position[k] * e.acceleration_mps2;
+  return caPosition(e.position_m + e.ca_offset_m, e.ca_velocity_mps, e.acceleration_mps2, tables.ca_position.data(), k, ds);
 }
 
 // The CV path's node k.
+inline Vec3 cvPosition(const Vec3& position, const Vec3& velocity, std::size_t k, double ds) noexcept {
+  return position + velocity * (static_cast<double>(k) * ds);
+}
 inline Vec3 cvPosition(const MotionEstimate& e, std::size_t k, double ds) noexcept {
-  return e.position_m + e.velocity_mps * (static_cast<double>(k) * ds);
+  return cvPosition(e.position_m, e.velocity_mps, k, ds);
 }
 
 // The CT path's initial velocity (sampleHelix's v0).
@@ -292,13 +300,18 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
   out.path.resize(nodes);
   const double ds = out.path.ds();
   switch (m) {
-    case MotionModel::kConstantVelocity:
+    case MotionModel::kConstantVelocity: {
+      // (The terms and the nodes' pointers in registers: the nodes' stores could alias the estimate otherwise.)
+      const Vec3 p0 = e.position_m, v0 = e.velocity_mps;
+      Vec3* const positions = out.path.positions().data();
+      Vec3* const velocities = out.path.velocities().data();
       for (std::size_t k = 0; k < nodes; ++k) {
-        out.path.position(k) = cvPosition(e, k, ds);
-        out.path.velocity(k) = e.velocity_mps;
+        positions[k] = cvPosition(p0, v0, k, ds);
+        velocities[k] = v0;
       }
       out.path.setLine(0, e.position_m.cwiseAbs().maxCoeff() + e.velocity_mps.cwiseAbs().maxCoeff() * out.path.horizon());
       break;
+    }
     case MotionModel::kConstantTurn: {
       const Vec3 v0 = ctVelocity(e);
       const Vec3 start = e.position_m + e.ct_offset_m;
@@ -306,12 +319,18 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
       if (nodes >= 2) setHelixBend(start, v0, out.path);
       break;
     }
-    case MotionModel::kConstantAcceleration:
+    case MotionModel::kConstantAcceleration: {
+      const Vec3 base = e.position_m + e.ca_offset_m, v0 = e.ca_velocity_mps, a0 = e.acceleration_mps2;
+      const double* const ca_position = tables.ca_position.data();
+      const double* const ca_velocity = tables.ca_velocity.data();
+      Vec3* const positions = out.path.positions().data();
+      Vec3* const velocities = out.path.velocities().data();
       for (std::size_t k = 0; k < nodes; ++k) {
-        out.path.position(k) = caPosition(e, tables, k, ds);
-        out.path.velocity(k) = e.ca_velocity_mps + tables.ca_velocity[k] * e.acceleration_mps2;
+        positions[k] = caPosition(base, v0, a0, ca_position, k, ds);
+        velocities[k] = v0 + ca_velocity[k] * a0;
       }
       break;
+    }
   }
   if (e.filtered) out.tube_params.sigma_scale = allocatedSigmaScale(tube.sigma_scale, e.weight[static_cast<std::size_t>(m)]);
   const double k = out.tube_params.sigma_scale;
@@ -335,11 +354,16 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
   // tubeRadius's terms in its order (the same bits), the deviation from the tables where they hold this tube's.
   const bool tabled = sameDeviation(tables.tube, tube) && !(e.age_s > 0.0);
   const DeviationBound bound(tube);
+  // (The estimate's terms held in registers: the node tubes' stores could alias them otherwise.)
+  const double sigma_p = e.position_sigma_m, sigma_v = e.velocity_sigma_mps, sigma_a = e.acceleration_sigma_mps2;
+  const double age = e.age_s;
+  const bool aged = age > 0.0;
+  TubeRadius* const node_tube = out.tube.data();
+  const TubeRadius* const deviation = tables.deviation.data();
   for (std::size_t j = 0; j < nodes; ++j) {
     const double s = static_cast<double>(j) * ds;
-    const TubeRadius dev = tabled ? tables.deviation[j] : bound.at(e.age_s > 0.0 ? e.age_s + s : s);
-    out.tube[j] = {dev.r_m + k * (e.position_sigma_m + e.velocity_sigma_mps * s + 0.5 * e.acceleration_sigma_mps2 * s * s),
-                   dev.rate_mps + k * (e.velocity_sigma_mps + e.acceleration_sigma_mps2 * s)};
+    const TubeRadius dev = tabled ? deviation[j] : bound.at(aged ? age + s : s);
+    node_tube[j] = {dev.r_m + k * (sigma_p + sigma_v * s + 0.5 * sigma_a * s * s), dev.rate_mps + k * (sigma_v + sigma_a * s)};
   }
 }
 
@@ -550,7 +574,7 @@ inline Sample sampleNode(const SampledPath& own, const IntruderPrediction& b, st
 // - s_a)^2 / 8 sup |R''| <= (z - a)^2 / 8 (bend_a + bend_b), the bends in ds^2 units (PathBounds). So |R(s)| >= the
 // chord's least distance from 0 less that, and r(s) <= the tube's bound of the block: the test is whether that
 // distance is at least floor_m + bend + tube (+ round-off), in squares, without a division or a square root.
-bool blockAbove(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, std::size_t c,
+[[gnu::always_inline]] inline bool blockAbove(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, std::size_t c,
                 std::size_t a, std::size_t z, double floor_m) noexcept {
   const Vec3 ra = b.path.position(a) - own.position(a), rz = b.path.position(z) - own.position(z);
   const double w = static_cast<double>(z - a);
@@ -580,11 +604,19 @@ Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double 
   return clearance(own, kNone, b, s_from, cutoff_m);
 }
 
-Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, double s_from,
-                    double cutoff_m) noexcept {
+namespace {
+
+// clearance() with an upper bound of the answer (`upper_m`, a node's value, or infinity for none): blocks whose floor is
+// above it are not sampled, and local minima are refined as clearance() would refine them. Returns false where that
+// cannot be told from what was sampled (then clearance() is called without the bound); see clearance(..., hint_s).
+// (Made twice: without the bound, kBounded false, it is the plain loop.)
+template <bool kBounded>
+bool clearanceBelow(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, double s_from,
+                    double cutoff_m, double upper_m, Clearance& out) noexcept {
   const std::size_t n = std::min(own.nodes(), b.path.nodes());
   Clearance best;
-  if (n == 0) return best;
+  out = best;
+  if (n == 0) return true;
   const double ds = own.ds();
   std::size_t k0 = 0;
   Sample prev{};
@@ -600,6 +632,11 @@ Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const 
     best = {prev.f, 0.0};
     k0 = 1;
   }
+  // The bound's strict successor prunes the blocks whose every value is above it (a value equal to the answer before
+  // the answer's own place would be the answer); below it the blocks are pruned as without it.
+  const bool bounded_above = kBounded && upper_m < kInfinity;
+  const double upper_plus = bounded_above ? std::nextafter(upper_m, kInfinity) : kInfinity;
+  bool told = true;
   // The blocks of node intervals (PathBounds) in order. A block whose floor is at or above the least clearance so far,
   // or the cutoff, is not sampled: every value the sampling and the refinement would take there is at or above
   // that, so it could neither lower the least below the cutoff nor change what is refined elsewhere (the test
@@ -624,8 +661,12 @@ Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const 
       // A local minimum inside (s_prev, s). Between nodes f falls below the lower end by at most its slope there
       // (g / |dP|) times the interval (f' grows through the minimum): only such an interval can hold a new best,
       // and only one that can come below the caller's cutoff needs it exactly.
+      // With an upper bound, while the least so far is above it the least clearance() would have here is not known
+      // (it could be lower, by values of blocks above the bound not sampled here): the minimum is then refined whenever
+      // clearance() could refine it, that is below the cutoff, and must stay above the bound to be told apart.
+      const bool unknown = bounded_above && best.value_m > upper_m;
       if (prev.g < 0.0 && cur.g > 0.0 &&
-          std::min(prev.f, cur.f) + prev.g / prev.d * (s - s_prev) < std::min(best.value_m, cutoff_m)) {
+          std::min(prev.f, cur.f) + prev.g / prev.d * (s - s_prev) < (unknown ? cutoff_m : std::min(best.value_m, cutoff_m))) {
         // Inside a node interval (s_from aside, which starts one) both paths are cubic Hermite curves, so their
         // difference is one cubic in the fraction x of the interval (its sign does not matter here).
         const std::size_t j = k - 1;
@@ -640,6 +681,7 @@ Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const 
               const TubeRadius r = tubeAt(b.tube_params, *b.estimate, b.model, u);
               const double d = dp.norm();
               const double f = d - r.r_m;
+              if (unknown && f <= upper_m) told = false;
               if (f < best.value_m) best = {f, u};
               return dp.dot(dv) - r.rate_mps * d;
             },
@@ -655,7 +697,7 @@ Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const 
   for (std::size_t c = k0 == 1 ? 0 : (k0 - 1) / per_block, a = c * per_block; a + 1 < n; ++c, a += per_block) {
     // Block c: node intervals a .. z - 1, of which the first to take ends at node max(k0, a + 1).
     const std::size_t z = std::min(a + per_block, n - 1);
-    if (bounded && blockAbove(own, own_bounds, b, c, a, z, std::min(best.value_m, cutoff_m))) {
+    if (bounded && blockAbove(own, own_bounds, b, c, a, z, std::min(std::min(best.value_m, cutoff_m), upper_plus))) {
       have_prev = false;
       continue;
     }
@@ -665,8 +707,47 @@ Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const 
       have_prev = true;
     }
     for (std::size_t first = std::max(k0, a + 1); first <= z; first += kChunk) scan(first, std::min(first + kChunk - 1, z));
+    if (kBounded && !told) return false;
   }
-  return best;
+  out = best;
+  return true;
+}
+
+}  // namespace
+
+Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, double s_from,
+                    double cutoff_m) noexcept {
+  Clearance c;
+  clearanceBelow<false>(own, own_bounds, b, s_from, cutoff_m, kInfinity, c);
+  return c;
+}
+
+Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, double s_from,
+                    double cutoff_m, double hint_s) noexcept {
+  // The bound: the least of the two nodes about the hint, each as clearance() samples it. Every node from the first
+  // after s_from on is at or above clearance()'s answer when that is below the cutoff (sampled, or in a block whose
+  // floor is at or above the least so far), so the bound is one where it matters; at or above the cutoff it is
+  // not used.
+  const std::size_t n = std::min(own.nodes(), b.path.nodes());
+  double ceiling = kInfinity;
+  if (n > 1 && hint_s >= 0.0 && hint_s <= own.horizon() && own_bounds.block > 0) {
+    const double ds = own.ds();
+    std::size_t k0 = 1;
+    if (s_from > 0.0) {
+      k0 = std::min(static_cast<std::size_t>(std::ceil(s_from / ds - 1e-12)), n - 1);
+      if (static_cast<double>(k0) * ds <= std::min(s_from, static_cast<double>(n - 1) * ds)) ++k0;
+    }
+    if (k0 <= n - 1) {
+      const std::size_t k = std::clamp(static_cast<std::size_t>(hint_s / ds), k0, n - 1);
+      ceiling = sampleNode(own, b, k).f;
+      if (k + 1 < n) ceiling = std::min(ceiling, sampleNode(own, b, k + 1).f);
+      if (!(ceiling < cutoff_m)) ceiling = kInfinity;  // NaN too
+    }
+  }
+  Clearance c;
+  if (ceiling < kInfinity && clearanceBelow<true>(own, own_bounds, b, s_from, cutoff_m, ceiling, c)) return c;
+  clearanceBelow<false>(own, own_bounds, b, s_from, cutoff_m, kInfinity, c);
+  return c;
 }
 
 // ---- the ownship in the head --------------------------------------------------------------------------------------
@@ -1268,9 +1349,13 @@ void OwnshipPredictor::holdAir(const OwnshipKinematics& start, const HoldCommand
     out.setHelix(first_full - 1, full_end - 1, h.magnitude, h.bend);
   }
   // The rest is a straight line: p is the state of sample i - 1 (a node, on the line too, when at a node's sample).
-  for (std::size_t j = (i + stride_ - 1) / stride_; j < nodes; ++j) {
-    out.position(j) = p + v * (static_cast<double>(j * stride_ - (i - 1)) * t);
-    out.velocity(j) = v;
+  // (Through the nodes' own pointers, held in registers: the same products and sums.)
+  Vec3* const positions = out.positions().data();
+  Vec3* const velocities = out.velocities().data();
+  const std::size_t stride = stride_, from = i - 1;
+  for (std::size_t j = (i + stride - 1) / stride; j < nodes; ++j) {
+    positions[j] = p + v * (static_cast<double>(j * stride - from) * t);
+    velocities[j] = v;
   }
   out.setLine((i - 1) % stride_ == 0 ? (i - 1) / stride_ : (i + stride_ - 1) / stride_,
               p.cwiseAbs().maxCoeff() + v.cwiseAbs().maxCoeff() * static_cast<double>(samples) * t);
