@@ -334,6 +334,52 @@ TEST(Clearance, PrunedBlocksKeepTheBytesOnThePlannersSet) {
   EXPECT_GT(check.broken, 20);
 }
 
+// The hint's guard: clearance(..., hint_s) calls clearance() again without its bound when a local minimum refined
+// between two nodes comes at or below the bound while every node sampled before is above it (then the least it
+// found is not told from what the bound let it skip). An intruder crosses the ownship's line head-on at 150 m/s
+// between nodes 13 and 14, 5 to 60 m abeam, its tube growing with an acceleration sigma so that at the horizon's
+// last node, the hint's, the clearance comes between the crossing's refined minimum and its nodes. The hinted
+// answer must be the plain one bit for bit; taken out, the guard gives the horizon's node instead in those cases.
+TEST(Clearance, AHintWhoseBoundACrossingBetweenNodesGoesUnderGivesThePlainAnswer) {
+  const model::FixedWingLimits limits;
+  NodeTables tables;
+  const TubeParams tube;
+  tables.build(61, 1.0, 20.0, tube);
+  OwnshipPredictor predictor(limits, 1.0, 61, 1);
+  const OwnshipKinematics own = kinematicsOf(Vec3::Zero(), velocityFrom(50.0, 0.0, 0.0), 0.0);
+  SampledPath path(61, 1.0);
+  predictor.hold(own, HoldCommand{0.0, 0.0, 50.0}, 61, path);
+  PathBounds ob;
+  ob.build(path);
+  int compared = 0, guarded = 0;
+  for (const double abeam : {5.0, 20.0, 40.0, 60.0}) {
+    for (const double phase : {0.3, 0.5, 0.7}) {
+      for (int i = 0; i <= 400; ++i) {
+        const double t_cross = 13.0 + phase;
+        MotionEstimate e = straightEstimate(Vec3(150.0 * t_cross, abeam, 0.0), Vec3(-100.0, 0.0, 0.0));
+        e.acceleration_sigma_mps2 = 1.6 + 0.002 * i;
+        IntruderPrediction b;
+        b.path = SampledPath(61, 1.0);
+        b.tube.resize(61);
+        predictIntruder(e, MotionModel::kConstantVelocity, tube, tables, 61, b);
+        const Clearance plain = clearance(path, b);
+        const Clearance hinted = clearance(path, ob, b, 0.0, std::numeric_limits<double>::infinity(), path.horizon());
+        EXPECT_EQ(hinted.value_m, plain.value_m) << "abeam " << abeam << " phase " << phase << " i " << i;
+        EXPECT_EQ(hinted.s, plain.s) << "abeam " << abeam << " phase " << phase << " i " << i;
+        ++compared;
+        // The guard's case, told from outside: the hint's node (the last) above the answer, the nodes up to the
+        // crossing all above the hint's.
+        const auto node = [&](std::size_t k) { return (path.position(k) - b.path.position(k)).norm() - b.tube[k].r_m; };
+        bool above = true;
+        for (std::size_t k = 0; k <= 14; ++k) above = above && node(k) > node(60);
+        if (above && plain.value_m < node(60) && plain.s > 13.0 && plain.s < 14.0) ++guarded;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 4 * 3 * 401);
+  EXPECT_GT(guarded, 30);
+}
+
 // The largest distance, over `trials` seeded states and held commands, between the predictor's held path and
 // model::FixedWing with the same limits (RK4 at 10 ms) after each of 60 samples.
 double worstAgainstTheFixedWingModel(const model::FixedWingLimits& limits, std::uint64_t seed, int trials) {
