@@ -292,25 +292,15 @@ TEST(EveryBaseline, MoreIntrudersThanBuffersIsAPreconditionError) {
 TEST(Parameters, UnknownKeyNamesItAndTheKnownOnes) {
   StrategyContext c = testing::context();
   c.strategy_params["orca"]["time_horizon"] = 30.0;
-  try {
-    (void)makeStrategy("orca", c);
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("'time_horizon'"), std::string::npos) << what;
-    EXPECT_NE(what.find("time_horizon_s"), std::string::npos) << what;
-  }
+  const std::string what = testing::invalidArgumentMessage([&] { (void)makeStrategy("orca", c); });
+  EXPECT_NE(what.find("'time_horizon'"), std::string::npos) << what;
+  EXPECT_NE(what.find("time_horizon_s"), std::string::npos) << what;
 }
 
 TEST(Parameters, BadValueNamesKeyValueAndRule) {
   StrategyContext c = testing::context();
   c.strategy_params["fftc"]["alpha"] = 1.5;
-  try {
-    (void)makeStrategy("fftc", c);
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "strategy_params.fftc.alpha = 1.5 must be in (0, 1)");
-  }
+  EXPECT_EQ(testing::invalidArgumentMessage([&] { (void)makeStrategy("fftc", c); }), "strategy_params.fftc.alpha = 1.5 must be in (0, 1)");
   c = testing::context();
   c.strategy_params["mvp"]["heading_only"] = 2.0;
   EXPECT_THROW((void)makeStrategy("mvp", c), std::invalid_argument);
@@ -349,20 +339,10 @@ TEST(Parameters, CountsAndFlagsAreTyped) {
 
   c = testing::context();
   c.strategy_params["orca"]["max_neighbors"] = 2.5;
-  try {
-    (void)makeStrategy("orca", c);
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "strategy_params.orca.max_neighbors = 2.5 must be a whole number >= 0");
-  }
+  EXPECT_EQ(testing::invalidArgumentMessage([&] { (void)makeStrategy("orca", c); }), "strategy_params.orca.max_neighbors = 2.5 must be a whole number >= 0");
   c = testing::context();
   c.strategy_params["orca"]["time_horizon_s"] = true;  // a flag where a number belongs
-  try {
-    (void)makeStrategy("orca", c);
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "strategy_params.orca.time_horizon_s = true must be a number");
-  }
+  EXPECT_EQ(testing::invalidArgumentMessage([&] { (void)makeStrategy("orca", c); }), "strategy_params.orca.time_horizon_s = true must be a number");
 }
 
 TEST(MvpStrategy, HeadingOnlyKeepsTheSpeed) {

@@ -315,12 +315,8 @@ TEST(EsRobustParameters, OverridesAreValidatedAndListed) {
   EXPECT_EQ(s.params().tube.horizontal_acceleration_mps2, 1.0);
   EXPECT_EQ(s.parameters().front().first, "horizon_s");
   c.strategy_params["es-robust"]["horizon"] = 45.0;
-  try {
-    (void)EsRobustStrategy(c);
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("'horizon'"), std::string::npos) << e.what();
-  }
+  const std::string what = testing::invalidArgumentMessage([&] { (void)EsRobustStrategy(c); });
+  EXPECT_NE(what.find("'horizon'"), std::string::npos) << what;
   c = testing::context();
   c.strategy_params["es-robust"]["tracker_window"] = 1.0;
   EXPECT_THROW((void)EsRobustStrategy(c), std::invalid_argument);

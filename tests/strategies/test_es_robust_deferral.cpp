@@ -224,12 +224,8 @@ TEST(EsRobustDeferral, TheParameterIsListedWhenSetAndABadOneIsNamed) {
   for (const auto& [name, value] : s.parameters()) listed = listed || name == "defer_periods";
   EXPECT_TRUE(listed);
   c.strategy_params["es-robust"]["defer_periods"] = 60.0;
-  try {
-    (void)EsRobustStrategy(c);
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("defer_periods = 60 (60 s) must be below horizon_s = 60"), std::string::npos) << e.what();
-  }
+  const std::string what = testing::invalidArgumentMessage([&] { (void)EsRobustStrategy(c); });
+  EXPECT_NE(what.find("defer_periods = 60 (60 s) must be below horizon_s = 60"), std::string::npos) << what;
   c.strategy_params["es-robust"]["defer_periods"] = 1.5;
   EXPECT_THROW((void)EsRobustStrategy(c), std::invalid_argument);
 }

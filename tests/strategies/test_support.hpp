@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace deconflict::strategies::testing {
@@ -29,6 +31,18 @@ inline core::StrategyInput input(double t, const Vec3& p, const Vec3& v, std::sp
   in.own.velocity_mps = v;
   in.intruders = b;
   return in;
+}
+
+// The message of the std::invalid_argument `f` throws, "" when it throws none (so that an expected message fails);
+// any other exception passes through and fails the test.
+template <class F>
+std::string invalidArgumentMessage(F&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return {};
 }
 
 inline bool finite(const core::StrategyOutput& o) {
