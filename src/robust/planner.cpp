@@ -45,6 +45,19 @@ void setHeadingResult(PlanResult& r, double g0, double th0, double v0, int side,
   r.at_reference = x == 0.0;
   r.evaluations = evaluations;
 }
+// An elevation resolution found by a search: `th` on vertical `side`, the heading `g0` and speed `v0` kept.
+void setElevationResult(PlanResult& r, double g0, double v0, int side, double th, double margin_m, double slope,
+                        int evaluations) noexcept {
+  r.command = {g0, th, v0};
+  r.mode = core::Mode::kVertical;
+  r.status = core::Status::kOk;
+  r.margin_m = margin_m;
+  r.boundary_slope = slope;
+  r.side_vertical = side;
+  r.side_horizontal = 0;
+  r.at_reference = false;
+  r.evaluations = evaluations;
+}
 // A cubic Hermite curve strays from the chord of its end positions by at most 4/27 of the interval times each end
 // velocity (the extrema of the h10 and h11 basis functions), 0.3 ds for both together.
 constexpr double kHermiteVelocityWeight = 0.3;
@@ -886,14 +899,7 @@ PlanResult Planner::solve(const OwnshipKinematics& start, const HoldCommand& ref
       }
     }
     if (std::isfinite(best) && !(best >= heading_x)) {
-      r.command = {g0, best_x, v0};
-      r.mode = core::Mode::kVertical;
-      r.margin_m = best_m;
-      r.boundary_slope = best_slope;
-      r.side_vertical = best_side;
-      r.side_horizontal = 0;
-      r.at_reference = false;
-      r.evaluations = ev;
+      setElevationResult(r, g0, v0, best_side, best_x, best_m, best_slope, ev);
       return r;
     }
     if (after_heading) {
@@ -1171,13 +1177,7 @@ PlanResult Planner::solveDeferred(const OwnshipKinematics& start, const HoldComm
     if (!smallestClear([&](double th) { return deferredHoldMargin({g0, th, v0}); }, th0, target, params_.elevation_step_rad,
                        lipschitz_angle, hint, hint ? previous->boundary_slope : 0.0, x, m, ev))
       continue;
-    r.command = {g0, x, v0};
-    r.mode = core::Mode::kVertical;
-    r.status = core::Status::kOk;
-    r.margin_m = m;
-    r.boundary_slope = boundary_slope_;
-    r.side_vertical = side;
-    r.evaluations = ev;
+    setElevationResult(r, g0, v0, side, x, m, boundary_slope_, ev);
     return r;
   }
   r.evaluations = ev;
