@@ -606,6 +606,14 @@ Clearance clearance(const SampledPath& own, const IntruderPrediction& b, double 
 
 namespace {
 
+// The first node clearance() samples after its start, of n >= 1 nodes ds apart: node 1 from s_from <= 0 (node 0 the
+// start), else the first node after s_from, clamped to the last (s_from on a node: that node is the start).
+std::size_t firstNodeAfter(double s_from, double ds, std::size_t n) noexcept {
+  if (!(s_from > 0.0)) return 1;
+  const std::size_t k = std::min(static_cast<std::size_t>(std::ceil(s_from / ds - 1e-12)), n - 1);
+  return static_cast<double>(k) * ds <= std::min(s_from, static_cast<double>(n - 1) * ds) ? k + 1 : k;
+}
+
 // clearance() with an upper bound of the answer (`upper_m`, a node's value, or infinity for none): blocks whose floor is
 // above it are not sampled, and local minima are refined as clearance() would refine them. Returns false where that
 // cannot be told from what was sampled (then clearance() is called without the bound); see clearance(..., hint_s).
@@ -618,19 +626,16 @@ bool clearanceBelow(const SampledPath& own, const PathBounds& own_bounds, const 
   out = best;
   if (n == 0) return true;
   const double ds = own.ds();
-  std::size_t k0 = 0;
+  const std::size_t k0 = firstNodeAfter(s_from, ds, n);
   Sample prev{};
   double s_prev = 0.0;
   if (s_from > 0.0) {
-    k0 = std::min(static_cast<std::size_t>(std::ceil(s_from / ds - 1e-12)), n - 1);
     s_prev = std::min(s_from, static_cast<double>(n - 1) * ds);
     prev = sampleAt(own, b, s_prev);
     best = {prev.f, s_prev};
-    if (static_cast<double>(k0) * ds <= s_prev) ++k0;  // s_from is a node: it has been taken
   } else {
     prev = sampleNode(own, b, 0);
     best = {prev.f, 0.0};
-    k0 = 1;
   }
   // The bound's strict successor prunes the blocks whose every value is above it (a value equal to the answer before
   // the answer's own place would be the answer); below it the blocks are pruned as without it.
@@ -732,11 +737,7 @@ Clearance clearance(const SampledPath& own, const PathBounds& own_bounds, const 
   double ceiling = kInfinity;
   if (n > 1 && hint_s >= 0.0 && hint_s <= own.horizon() && own_bounds.block > 0) {
     const double ds = own.ds();
-    std::size_t k0 = 1;
-    if (s_from > 0.0) {
-      k0 = std::min(static_cast<std::size_t>(std::ceil(s_from / ds - 1e-12)), n - 1);
-      if (static_cast<double>(k0) * ds <= std::min(s_from, static_cast<double>(n - 1) * ds)) ++k0;
-    }
+    const std::size_t k0 = firstNodeAfter(s_from, ds, n);
     if (k0 <= n - 1) {
       const std::size_t k = std::clamp(static_cast<std::size_t>(hint_s / ds), k0, n - 1);
       ceiling = sampleNode(own, b, k).f;
