@@ -948,7 +948,7 @@ SteadyLag steadyLagOf(const model::FixedWingLimits& lim, const double (&lag_mid)
 
 // sin(a) / a and (1 - cos a) / a of an arc's angle: by their series to round-off up to kArcSeries (to a^10 and a^9:
 // the next terms are under 3e-21 and 5e-19 relative there; to a^4 and a^5 below kTinyAngle), else by sin and cos.
-void arcFactors(double a, double& S, double& C) noexcept {
+[[gnu::always_inline]] inline void arcFactors(double a, double& S, double& C) noexcept {
   const double a2 = a * a;
   if (std::abs(a) < kTinyAngle) {
     S = 1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0));
@@ -968,7 +968,7 @@ void arcFactors(double a, double& S, double& C) noexcept {
 // atan and a tan, and Horner's rule would make it wait on every term in turn.
 constexpr double kSteadySeries = 0.1;
 
-double steadyTan(double x) noexcept {
+[[gnu::always_inline]] inline double steadyTan(double x) noexcept {
   if (std::abs(x) > kSteadySeries) return std::tan(x);
   // x (1 + z/3 + 2z^2/15 + 17z^3/315 + 62z^4/2835 + 1382z^5/155925 + 21844z^6/6081075), z = x^2
   const double z = x * x, z2 = z * z, z4 = z2 * z2;
@@ -977,7 +977,7 @@ double steadyTan(double x) noexcept {
   return x * ((p01 + z2 * p23) + z4 * (p45 + z2 * (21844.0 / 6081075.0)));
 }
 
-double steadyAtan(double x) noexcept {
+[[gnu::always_inline]] inline double steadyAtan(double x) noexcept {
   if (std::abs(x) > kSteadySeries) return std::atan(x);
   // x (1 - z/3 + z^2/5 - z^3/7 + z^4/9 - z^5/11 + z^6/13 - z^7/15), z = x^2
   const double z = x * x, z2 = z * z, z4 = z2 * z2;
@@ -989,8 +989,11 @@ double steadyAtan(double x) noexcept {
 // One steady sample from (p, u, bank): the remaining turn reduced by the turn flown; returns the velocity at the end.
 // Its two arcs (angles a0, a1) as one displacement: with (S_j, C_j) their factors and (c0, s0) the first one's
 // rotation, the second arc's S_1 u' + C_1 n' is (S_1 c0 - C_1 s0) u + (S_1 s0 + C_1 c0) n, and the heading turns by
-// the product of the two rotations.
-Vec3 steadyLagSample(const SteadyLag& s, Vec3& p, Vec3& u, double& bank, double& remaining_rad) noexcept {
+// the product of the two rotations. Inlined with its series and arc factors (always_inline: with two callers GCC
+// calls it, and the remaining turn and the bank then go through memory, a store and a load on the sample's chain,
+// once per call and once per arc factor; inlined the same arithmetic runs in registers, the same bits).
+[[gnu::always_inline]] inline Vec3 steadyLagSample(const SteadyLag& s, Vec3& p, Vec3& u, double& bank,
+                                                   double& remaining_rad) noexcept {
   const double bank_c = std::clamp(steadyAtan(std::clamp(remaining_rad * s.q, -s.q_max, s.q_max)), -s.bank_max, s.bank_max);
   const double d = bank - bank_c;
   const double a0 = s.k * steadyTan(bank_c + d * s.l0), a1 = s.k * steadyTan(bank_c + d * s.l1);
