@@ -917,15 +917,19 @@ void arc(Vec3& p, Vec3& u, double a, double v_h, double v_z, double h) noexcept 
 // its samples): the same rules as laggedSample's, with what does not move taken out of the sample. The horizontal
 // speed V_h is fixed, so the bank command atan(q r) (r the remaining turn, q = V_h / (g t_sam)) and each half-sample's
 // turn h g tan(bank) / V_h take one multiplication each by constants of the hold, where laggedSample divides by t_sam,
-// g and V_h: the chain from one sample's remaining turn to the next one's (the sample's cost: its multiplications
-// and libm calls wait on each other) is an atan, a tan and four operations. The same path to round-off (another
-// rounding of q r and of the turn: OwnshipPredictor.LaggedSteadySamplesMatchTheGeneralSample, 1e-9 m and 1e-12 rad).
+// g and V_h. The sample's cost is the chain from one sample's bank command to the next one's (its multiplications and
+// libm calls wait on each other; the arcs and the position hang off it): q r is carried beside r and reduced by
+// q a = tan(bank) / 2 per half-sample (q k = 1/2 exactly), so that the chain is the clamped atan, the half-sample's
+// bank (bank_c (1 - L) + bank L, bank L known before bank_c), its tan's series with x / 2 scaled beside x^2, and
+// two subtractions; r itself is reduced by the turns off it. The same path to round-off (another rounding of q r, of
+// the turn and of the bank: OwnshipPredictor.LaggedSteadySamplesMatchTheGeneralSample, 1e-9 m and 1e-12 rad).
 struct SteadyLag {
   double q;         // V_h / (g t_sam): the bank command's tan per radian of remaining turn
   double q_max;     // the turn-rate limit's q r
   double bank_max;  // the bank limit at V_h
   double k;         // h g / V_h: a half-sample's turn per tan of its bank
   double l0, l1, l_end;  // the lag's exponentials at the half-samples' mid-points and at t_sam
+  double m0, m1;         // 1 - l0, 1 - l1
   double v_h, v_z, h;
 };
 
@@ -941,6 +945,8 @@ SteadyLag steadyLagOf(const model::FixedWingLimits& lim, const double (&lag_mid)
           .l0 = lagged ? lag_mid[0] : 0.0,
           .l1 = lagged ? lag_mid[1] : 0.0,
           .l_end = lagged ? lag_end : 0.0,
+          .m0 = lagged ? 1.0 - lag_mid[0] : 1.0,
+          .m1 = lagged ? 1.0 - lag_mid[1] : 1.0,
           .v_h = v_h,
           .v_z = v_z,
           .h = 0.5 * t};
@@ -968,13 +974,22 @@ SteadyLag steadyLagOf(const model::FixedWingLimits& lim, const double (&lag_mid)
 // atan and a tan, and Horner's rule would make it wait on every term in turn.
 constexpr double kSteadySeries = 0.1;
 
-[[gnu::always_inline]] inline double steadyTan(double x) noexcept {
-  if (std::abs(x) > kSteadySeries) return std::tan(x);
+// c tan(x) and d tan(x) at once: the series' x (...) with x scaled first (c x and d x beside x^2, not after the sum:
+// the steady sample's chain waits on d tan(x)).
+[[gnu::always_inline]] inline void steadyTan(double x, double c, double d, double& ct, double& dt) noexcept {
+  if (std::abs(x) > kSteadySeries) {
+    const double t = std::tan(x);
+    ct = c * t;
+    dt = d * t;
+    return;
+  }
   // x (1 + z/3 + 2z^2/15 + 17z^3/315 + 62z^4/2835 + 1382z^5/155925 + 21844z^6/6081075), z = x^2
   const double z = x * x, z2 = z * z, z4 = z2 * z2;
   const double p01 = 1.0 + z * (1.0 / 3.0), p23 = 2.0 / 15.0 + z * (17.0 / 315.0),
                p45 = 62.0 / 2835.0 + z * (1382.0 / 155925.0);
-  return x * ((p01 + z2 * p23) + z4 * (p45 + z2 * (21844.0 / 6081075.0)));
+  const double poly = (p01 + z2 * p23) + z4 * (p45 + z2 * (21844.0 / 6081075.0));
+  ct = (c * x) * poly;
+  dt = (d * x) * poly;
 }
 
 [[gnu::always_inline]] inline double steadyAtan(double x) noexcept {
@@ -986,19 +1001,22 @@ constexpr double kSteadySeries = 0.1;
   return x * ((p01 + z2 * p23) + z4 * (p45 + z2 * p67));
 }
 
-// One steady sample from (p, u, bank): the remaining turn reduced by the turn flown; returns the velocity at the end.
+// One steady sample from (p, u, bank): the remaining turn and qr (q times it, carried by the caller: laggedHold
+// starts it at q r) reduced by the turn flown; returns the velocity at the end.
 // Its two arcs (angles a0, a1) as one displacement: with (S_j, C_j) their factors and (c0, s0) the first one's
 // rotation, the second arc's S_1 u' + C_1 n' is (S_1 c0 - C_1 s0) u + (S_1 s0 + C_1 c0) n, and the heading turns by
 // the product of the two rotations. Inlined with its series and arc factors (always_inline: with two callers GCC
 // calls it, and the remaining turn and the bank then go through memory, a store and a load on the sample's chain,
 // once per call and once per arc factor; inlined the same arithmetic runs in registers, the same bits).
 [[gnu::always_inline]] inline Vec3 steadyLagSample(const SteadyLag& s, Vec3& p, Vec3& u, double& bank,
-                                                   double& remaining_rad) noexcept {
-  const double bank_c = std::clamp(steadyAtan(std::clamp(remaining_rad * s.q, -s.q_max, s.q_max)), -s.bank_max, s.bank_max);
-  const double d = bank - bank_c;
-  const double a0 = s.k * steadyTan(bank_c + d * s.l0), a1 = s.k * steadyTan(bank_c + d * s.l1);
+                                                   double& remaining_rad, double& qr) noexcept {
+  const double bank_c = std::clamp(steadyAtan(std::clamp(qr, -s.q_max, s.q_max)), -s.bank_max, s.bank_max);
+  double a0, a1, x0, x1;
+  steadyTan(bank_c * s.m0 + bank * s.l0, s.k, 0.5, a0, x0);
+  steadyTan(bank_c * s.m1 + bank * s.l1, s.k, 0.5, a1, x1);
   remaining_rad -= a0 + a1;
-  bank = bank_c + d * s.l_end;
+  qr -= x0 + x1;
+  bank = bank_c + (bank - bank_c) * s.l_end;
   double S0, C0, S1, C1;
   arcFactors(a0, S0, C0);
   arcFactors(a1, S1, C1);
@@ -1438,10 +1456,10 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
     const SteadyLag lag = steadyLagOf(lim, lag_mid_, lag_end_, t, v_h, x.speed * x.sin_theta);
     // Locals the loop's stores cannot alias.
     Vec3 p = x.p, u = x.u;
-    double bank = x.bank, rem = remaining;
+    double bank = x.bank, rem = remaining, qr = remaining * lag.q;
     for (; i <= samples; ++i) {
       if (std::abs(rem) * r_scale <= kLaggedTailRad && std::abs(bank) * b_scale <= kLaggedTailRad) break;
-      const Vec3 v_end = steadyLagSample(lag, p, u, bank, rem);
+      const Vec3 v_end = steadyLagSample(lag, p, u, bank, rem, qr);
       emit(i, p, v_end);
     }
     x.p = p;
@@ -1598,7 +1616,8 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
           lag = steadyLagOf(lim, lag_mid_, lag_end_, t, v_h, x.speed * x.sin_theta);
           lag_theta = theta_c;
         }
-        v_air = steadyLagSample(lag, x.p, x.u, x.bank, turn);
+        double qr = turn * lag.q;
+        v_air = steadyLagSample(lag, x.p, x.u, x.bank, turn, qr);
       } else {
         v_air = laggedSample(x, turn, theta_c, cos_theta_c, speed_c);
       }
