@@ -1050,11 +1050,11 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
   // carried as the coefficients of r0 and y0. Per sample: the bank command q r (r the heading error at the start,
   // q = V_h / (g t)), each half-sample's bank q (r + (y - r) L_j) turns by a = (h / t) (r + (y - r) L_j) and moves
   // V_h h (a / 2 - r) across and V_h h (1 - r^2 / 2 + a r / 2 - a^2 / 6) along; then y = r + (y - r) L_end.
-  tail_.resize(samples + 1);
+  std::vector<TailRow> rows(samples + 1);
   const double t = t_sam_s, h = 0.5 * t;
   double r[2] = {1.0, 0.0}, y[2] = {0.0, 1.0}, x[2] = {0.0, 0.0};
   double q_rr = 0.0, q_ry = 0.0, q_yy = 0.0;
-  tail_[0] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  rows[0] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   for (std::size_t k = 1; k <= samples; ++k) {
     const double rs[2] = {r[0], r[1]};
     for (int j = 0; j < 2; ++j) {
@@ -1068,9 +1068,18 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
       for (int i = 0; i < 2; ++i) r[i] -= a[i];
     }
     for (int i = 0; i < 2; ++i) y[i] = rs[i] + (y[i] - rs[i]) * lag_end_;
-    tail_[k] = {r[0], r[1], x[0], x[1], q_rr, q_ry, q_yy};
+    rows[k] = {r[0], r[1], x[0], x[1], q_rr, q_ry, q_yy};
   }
-  for (const TailRow& row : tail_) {
+  tail_.resize(samples + 1);
+  for (std::size_t k = 0; k <= samples; ++k) {
+    const TailRow& a = rows[k];
+    const TailRow b = k + stride <= samples ? rows[k + stride] : TailRow{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    const double dt_b = k + stride <= samples ? static_cast<double>(k + stride) * t : 0.0;
+    using A2 = Eigen::Array2d;
+    tail_[k] = {A2(a.r_r, b.r_r), A2(a.r_y, b.r_y), A2(a.x_r, b.x_r), A2(a.x_y, b.x_y), A2(a.q_rr, b.q_rr),
+                A2(a.q_ry, b.q_ry), A2(a.q_yy, b.q_yy), A2(static_cast<double>(k) * t, dt_b)};
+  }
+  for (const TailRow& row : rows) {
     TailRow& m = tail_max_;
     m = {std::max(m.r_r, std::abs(row.r_r)), std::max(m.r_y, std::abs(row.r_y)), std::max(m.x_r, std::abs(row.x_r)),
          std::max(m.x_y, std::abs(row.x_y)), std::max(m.q_rr, std::abs(row.q_rr)), std::max(m.q_ry, std::abs(row.q_ry)),
@@ -1482,19 +1491,17 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   // Locals and raw pointers: the stores cannot then be taken to alias the state or the tables' addresses.
   Vec3* const pos = out.positions().data();
   Vec3* const vel = out.velocities().data();
-  const TailRow* const rows = tail_.data();
+  const TailPair* const rows = tail_.data();
   // Two nodes at a time in the lanes of an Array2d, each lane the scalar loop's arithmetic in its order (the same
   // bits); the last node, if odd, by the scalar loop.
   std::size_t j = (i + stride_ - 1) / stride_;
   for (; j + 1 < nodes; j += 2) {
     using A2 = Eigen::Array2d;
-    const std::size_t ka = j * stride_ - first, kb = ka + stride_;
-    const TailRow& a = rows[ka];
-    const TailRow& b = rows[kb];
-    const A2 dt = A2(static_cast<double>(ka), static_cast<double>(kb)) * t;
-    const A2 along = dt - (A2(a.q_rr, b.q_rr) * r2 + A2(a.q_ry, b.q_ry) * ry + A2(a.q_yy, b.q_yy) * y2);
-    const A2 across = A2(a.x_r, b.x_r) * r0 + A2(a.x_y, b.x_y) * y0;
-    const A2 r = A2(a.r_r, b.r_r) * r0 + A2(a.r_y, b.r_y) * y0;
+    const TailPair& a = rows[j * stride_ - first];  // the rows of nodes j and j + 1
+    const A2& dt = a.dt;
+    const A2 along = dt - (a.q_rr * r2 + a.q_ry * ry + a.q_yy * y2);
+    const A2 across = a.x_r * r0 + a.x_y * y0;
+    const A2 r = a.r_r * r0 + a.r_y * y0;
     const A2 x = px + (along * ux - across * uy), y = py + (along * uy + across * ux), z = pz + v_z * dt;
     const A2 cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r * (1.0 / 6.0));
     const A2 vx = cos_r * ux + sin_r * uy, vy = cos_r * uy - sin_r * ux;
@@ -1505,11 +1512,11 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   }
   for (; j < nodes; ++j) {
     const std::size_t k = j * stride_ - first;
-    const TailRow& row = rows[k];
-    const double dt = static_cast<double>(k) * t;
-    const double along = dt - (row.q_rr * r2 + row.q_ry * ry + row.q_yy * y2);
-    const double across = row.x_r * r0 + row.x_y * y0;
-    const double r = row.r_r * r0 + row.r_y * y0;
+    const TailPair& row = rows[k];  // lane 0
+    const double dt = row.dt[0];
+    const double along = dt - (row.q_rr[0] * r2 + row.q_ry[0] * ry + row.q_yy[0] * y2);
+    const double across = row.x_r[0] * r0 + row.x_y[0] * y0;
+    const double r = row.r_r[0] * r0 + row.r_y[0] * y0;
     pos[j] = Vec3(px + (along * ux - across * uy), py + (along * uy + across * ux), pz + v_z * dt);
     // The heading error r is within kLaggedTailRad: cos and sin by their series to round-off.
     const double cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r * (1.0 / 6.0));

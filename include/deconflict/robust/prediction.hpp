@@ -340,8 +340,13 @@ class OwnshipPredictor {
   struct TailRow {
     double r_r, r_y, x_r, x_y, q_rr, q_ry, q_yy;
   };
-  std::vector<TailRow> tail_;  // k = 0 .. (nodes - 1) * stride
-  TailRow tail_max_{};         // the largest |coefficient| of each over the rows (the tail's bend bound)
+  // Row k beside row k + stride (zeros past the last), each coefficient a pair, and k t_sam beside (k + stride)
+  // t_sam: laggedHold computes two nodes at a time in the lanes of an Array2d, and loads each pair whole.
+  struct TailPair {
+    Eigen::Array2d r_r, r_y, x_r, x_y, q_rr, q_ry, q_yy, dt;
+  };
+  std::vector<TailPair> tail_;  // k = 0 .. (nodes - 1) * stride
+  TailRow tail_max_{};          // the largest |coefficient| of each over the rows (the tail's bend bound)
 
   // The samples turning at the rate limit from one start, towards one elevation and speed, one way: the same for
   // every held heading that far away (the turn command is clipped at the limit), so the heading searches fly them
