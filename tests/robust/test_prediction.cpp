@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <vector>
@@ -491,6 +492,55 @@ TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
   // Measured: 1.7e-8 m and 5.8e-9 m/s (the cubic terms of tan and atan that the linear response leaves out).
   EXPECT_LT(worst_p, 1e-7) << "worst position " << worst_p;
   EXPECT_LT(worst_v, 1e-8) << "worst velocity " << worst_v;
+}
+
+// The tail's table pairs row k with row k + stride (two nodes a stride apart per lane pair, the last node alone when
+// their count is odd): at odd strides (3, 5, which the seeded cases do not have) and for paths of fewer nodes than
+// the predictor was built for, of either parity, every node lies within the tail's bounds of the path flown a sample
+// at a time, and a shorter path's nodes are the longer one's, bit for bit.
+TEST(OwnshipPredictor, LaggedTailPairsHoldAtOddStridesAndShorterPaths) {
+  std::mt19937_64 rng(53);
+  double worst_p = 0.0, worst_v = 0.0;
+  int checked = 0, differing = 0;
+  const test_holds::LaggedCase cases[] = {{0.5, 0.0, 0.5, 3}, {0.5, 0.3, 0.2, 5}, {1.0, 0.0, 1.0, 3}};
+  for (const test_holds::LaggedCase& cs : cases) {
+    const model::FixedWingLimits limits = test_holds::laggedLimits(cs);
+    const std::size_t built = 61;
+    OwnshipPredictor fast(limits, cs.t_sam, built, cs.stride);
+    const OwnshipPredictor reference = steppedReference(limits, cs.t_sam, cs.stride);
+    const double ds = cs.t_sam * static_cast<double>(cs.stride);
+    for (int trial = 0; trial < 300; ++trial) {
+      const auto [s, c, wind] = test_holds::seededHold(rng, limits, cs.t_sam, trial);
+      fast.setWind(wind);
+      OwnshipPredictor windy = reference;
+      windy.setWind(wind);
+      SampledPath full(built, ds), want(built, ds);
+      fast.hold(s, c, built, full);
+      windy.hold(s, c, built, want);
+      bool differs = false;
+      for (std::size_t k = 0; k < built; ++k) {
+        const double dp = (full.position(k) - want.position(k)).norm(), dv = (full.velocity(k) - want.velocity(k)).norm();
+        worst_p = std::max(worst_p, dp);
+        worst_v = std::max(worst_v, dv);
+        differs = differs || dp > 0.0 || dv > 0.0;
+        ++checked;
+      }
+      if (differs) ++differing;
+      for (const std::size_t nodes : {std::size_t{40}, std::size_t{41}}) {
+        SampledPath got(built, ds);
+        fast.hold(s, c, nodes, got);
+        for (std::size_t k = 0; k < nodes; ++k) {
+          EXPECT_EQ(got.position(k), full.position(k)) << "trial " << trial << " nodes " << nodes << " node " << k;
+          EXPECT_EQ(got.velocity(k), full.velocity(k)) << "trial " << trial << " nodes " << nodes << " node " << k;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, 3 * 300 * 61);
+  EXPECT_GT(differing, 3 * 300 / 2);  // the tail was taken in most holds
+  EXPECT_LT(worst_p, 1e-7) << "worst position " << worst_p;
+  EXPECT_LT(worst_v, 1e-8) << "worst velocity " << worst_v;
+  std::printf("odd strides: worst %.3g m, %.3g m/s over %d holds\n", worst_p, worst_v, 3 * 300);
 }
 
 // `warm`'s held path of `c` from `s` (into `got`) against that of a predictor that has flown nothing: the same nodes
