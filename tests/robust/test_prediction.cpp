@@ -454,13 +454,37 @@ OwnshipPredictor steppedReference(const model::FixedWingLimits& limits, double t
   return OwnshipPredictor(limits, t_sam_s, 1, stride);
 }
 
+// The worst distances of held paths from the same holds flown a sample at a time, and how many differ at all.
+struct SteppedComparison {
+  double worst_p = 0.0, worst_v = 0.0;
+  int checked = 0, differing = 0;
+  // `fast`'s held path of `h` over `nodes` nodes (into `got`) against `reference`'s, in h's wind.
+  void add(OwnshipPredictor& fast, const OwnshipPredictor& reference, const test_holds::SeededHold& h, std::size_t nodes,
+           SampledPath& got) {
+    fast.setWind(h.wind);
+    fast.hold(h.start, h.command, nodes, got);
+    OwnshipPredictor windy = reference;
+    windy.setWind(h.wind);
+    SampledPath want(nodes, got.ds());
+    windy.hold(h.start, h.command, nodes, want);
+    bool differs = false;
+    for (std::size_t k = 0; k < nodes; ++k) {
+      const double dp = (got.position(k) - want.position(k)).norm(), dv = (got.velocity(k) - want.velocity(k)).norm();
+      worst_p = std::max(worst_p, dp);
+      worst_v = std::max(worst_v, dv);
+      differs = differs || dp > 0.0 || dv > 0.0;
+      ++checked;
+    }
+    if (differs) ++differing;
+  }
+};
+
 // The lagged hold's closed-form tail (the lag's linear response once the heading error and the bank are below
 // kLaggedTailRad) against the same hold flown a sample at a time, over seeded states: bank and elevation lags, sample
 // times and strides, speeds, banks, winds, turns large, small, near zero and none, elevation and speed changes.
 TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
   std::mt19937_64 rng(31);
-  double worst_p = 0.0, worst_v = 0.0;
-  int checked = 0, differing = 0;
+  SteppedComparison cmp;
   for (const test_holds::LaggedCase& cs : test_holds::kLaggedCases) {
     const model::FixedWingLimits limits = test_holds::laggedLimits(cs);
     const std::size_t nodes = 61;
@@ -468,30 +492,16 @@ TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
     const OwnshipPredictor reference = steppedReference(limits, cs.t_sam, cs.stride);
     const double ds = cs.t_sam * static_cast<double>(cs.stride);
     for (int trial = 0; trial < 600; ++trial) {
-      const auto [s, c, wind] = test_holds::seededHold(rng, limits, cs.t_sam, trial);
-      fast.setWind(wind);
-      SampledPath got(nodes, ds), want(nodes, ds);
-      fast.hold(s, c, nodes, got);
-      OwnshipPredictor windy = reference;
-      windy.setWind(wind);
-      windy.hold(s, c, nodes, want);
-      bool differs = false;
-      for (std::size_t k = 0; k < nodes; ++k) {
-        const double dp = (got.position(k) - want.position(k)).norm(), dv = (got.velocity(k) - want.velocity(k)).norm();
-        worst_p = std::max(worst_p, dp);
-        worst_v = std::max(worst_v, dv);
-        differs = differs || dp > 0.0 || dv > 0.0;
-        ++checked;
-      }
-      if (differs) ++differing;
+      SampledPath got(nodes, ds);
+      cmp.add(fast, reference, test_holds::seededHold(rng, limits, cs.t_sam, trial), nodes, got);
     }
   }
-  EXPECT_EQ(checked, 7 * 600 * 61);
+  EXPECT_EQ(cmp.checked, 7 * 600 * 61);
   // The tail was taken (its round-off differs from the stepped one) in most holds.
-  EXPECT_GT(differing, 7 * 600 / 2);
+  EXPECT_GT(cmp.differing, 7 * 600 / 2);
   // Measured: 1.7e-8 m and 5.8e-9 m/s (the cubic terms of tan and atan that the linear response leaves out).
-  EXPECT_LT(worst_p, 1e-7) << "worst position " << worst_p;
-  EXPECT_LT(worst_v, 1e-8) << "worst velocity " << worst_v;
+  EXPECT_LT(cmp.worst_p, 1e-7) << "worst position " << cmp.worst_p;
+  EXPECT_LT(cmp.worst_v, 1e-8) << "worst velocity " << cmp.worst_v;
 }
 
 // The tail's table pairs row k with row k + stride (two nodes a stride apart per lane pair, the last node alone when
@@ -500,8 +510,7 @@ TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
 // at a time, and a shorter path's nodes are the longer one's, bit for bit.
 TEST(OwnshipPredictor, LaggedTailPairsHoldAtOddStridesAndShorterPaths) {
   std::mt19937_64 rng(53);
-  double worst_p = 0.0, worst_v = 0.0;
-  int checked = 0, differing = 0;
+  SteppedComparison cmp;
   const test_holds::LaggedCase cases[] = {{0.5, 0.0, 0.5, 3}, {0.5, 0.3, 0.2, 5}, {1.0, 0.0, 1.0, 3}};
   for (const test_holds::LaggedCase& cs : cases) {
     const model::FixedWingLimits limits = test_holds::laggedLimits(cs);
@@ -510,25 +519,12 @@ TEST(OwnshipPredictor, LaggedTailPairsHoldAtOddStridesAndShorterPaths) {
     const OwnshipPredictor reference = steppedReference(limits, cs.t_sam, cs.stride);
     const double ds = cs.t_sam * static_cast<double>(cs.stride);
     for (int trial = 0; trial < 300; ++trial) {
-      const auto [s, c, wind] = test_holds::seededHold(rng, limits, cs.t_sam, trial);
-      fast.setWind(wind);
-      OwnshipPredictor windy = reference;
-      windy.setWind(wind);
-      SampledPath full(built, ds), want(built, ds);
-      fast.hold(s, c, built, full);
-      windy.hold(s, c, built, want);
-      bool differs = false;
-      for (std::size_t k = 0; k < built; ++k) {
-        const double dp = (full.position(k) - want.position(k)).norm(), dv = (full.velocity(k) - want.velocity(k)).norm();
-        worst_p = std::max(worst_p, dp);
-        worst_v = std::max(worst_v, dv);
-        differs = differs || dp > 0.0 || dv > 0.0;
-        ++checked;
-      }
-      if (differs) ++differing;
+      const test_holds::SeededHold h = test_holds::seededHold(rng, limits, cs.t_sam, trial);
+      SampledPath full(built, ds);
+      cmp.add(fast, reference, h, built, full);
       for (const std::size_t nodes : {std::size_t{40}, std::size_t{41}}) {
         SampledPath got(built, ds);
-        fast.hold(s, c, nodes, got);
+        fast.hold(h.start, h.command, nodes, got);
         for (std::size_t k = 0; k < nodes; ++k) {
           EXPECT_EQ(got.position(k), full.position(k)) << "trial " << trial << " nodes " << nodes << " node " << k;
           EXPECT_EQ(got.velocity(k), full.velocity(k)) << "trial " << trial << " nodes " << nodes << " node " << k;
@@ -536,11 +532,11 @@ TEST(OwnshipPredictor, LaggedTailPairsHoldAtOddStridesAndShorterPaths) {
       }
     }
   }
-  EXPECT_EQ(checked, 3 * 300 * 61);
-  EXPECT_GT(differing, 3 * 300 / 2);  // the tail was taken in most holds
-  EXPECT_LT(worst_p, 1e-7) << "worst position " << worst_p;
-  EXPECT_LT(worst_v, 1e-8) << "worst velocity " << worst_v;
-  std::printf("odd strides: worst %.3g m, %.3g m/s over %d holds\n", worst_p, worst_v, 3 * 300);
+  EXPECT_EQ(cmp.checked, 3 * 300 * 61);
+  EXPECT_GT(cmp.differing, 3 * 300 / 2);  // the tail was taken in most holds
+  EXPECT_LT(cmp.worst_p, 1e-7) << "worst position " << cmp.worst_p;
+  EXPECT_LT(cmp.worst_v, 1e-8) << "worst velocity " << cmp.worst_v;
+  std::printf("odd strides: worst %.3g m, %.3g m/s over %d holds\n", cmp.worst_p, cmp.worst_v, 3 * 300);
 }
 
 // `warm`'s held path of `c` from `s` (into `got`) against that of a predictor that has flown nothing: the same nodes
