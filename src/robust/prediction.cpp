@@ -579,9 +579,11 @@ inline Sample sampleNode(const SampledPath& own, const IntruderPrediction& b, st
 // - s_a)^2 / 8 sup |R''| <= (z - a)^2 / 8 (bend_a + bend_b), the bends in ds^2 units (PathBounds). So |R(s)| >= the
 // chord's least distance from 0 less that, and r(s) <= the tube's bound of the block: the test is whether that
 // distance is at least floor_m + bend + tube (+ round-off), in squares, without a division or a square root.
-[[gnu::always_inline]] inline bool blockAbove(const SampledPath& own, const PathBounds& own_bounds, const IntruderPrediction& b, std::size_t c,
-                std::size_t a, std::size_t z, double floor_m) noexcept {
-  const Vec3 ra = b.path.position(a) - own.position(a), rz = b.path.position(z) - own.position(z);
+// `ra` and `rz`: R at nodes a and z (b's position less own's), with their squared norms (the loop carries a block's
+// end to the next block's start).
+[[gnu::always_inline]] inline bool blockAbove(const PathBounds& own_bounds, const IntruderPrediction& b, std::size_t c,
+                                              std::size_t a, std::size_t z, const Vec3& ra, double ra2, const Vec3& rz,
+                                              double rz2, double floor_m) noexcept {
   const double w = static_cast<double>(z - a);
   const double bend = (own_bounds.bend[c] + b.bounds.bend[c]) * (0.125 * w * w);
   const double tube = b.bounds.tube[c];
@@ -591,7 +593,6 @@ inline Sample sampleNode(const SampledPath& own, const IntruderPrediction& b, st
   // larger end's square, far inside 1e-12 of the ends' squares.
   const double need = floor_m + bend + tube + (1e-6 + 1e-12 * (std::abs(floor_m) + bend + tube));
   if (!(need > 0.0)) return need <= 0.0;  // every distance is >= 0 (NaN: false)
-  const double ra2 = ra.squaredNorm(), rz2 = rz.squaredNorm();
   const double need2 = need * need + 1e-12 * (ra2 + rz2);
   const Vec3 d = rz - ra;
   // The chord's nearest point to 0: its start where the chord runs away from 0 there, its end where it still closes
@@ -704,12 +705,28 @@ bool clearanceBelow(const SampledPath& own, const PathBounds& own_bounds, const 
     }
   };
   bool have_prev = true;  // prev is the sample at s_prev, the start of the block's next node interval
-  for (std::size_t c = k0 == 1 ? 0 : (k0 - 1) / per_block, a = c * per_block; a + 1 < n; ++c, a += per_block) {
+  const std::size_t c0 = k0 == 1 ? 0 : (k0 - 1) / per_block;
+  // The relative position at the block's first node and its square (the last block's end).
+  Vec3 r_a = Vec3::Zero();
+  double r_a2 = 0.0;
+  if (bounded && c0 * per_block + 1 < n) {
+    r_a = b.path.position(c0 * per_block) - own.position(c0 * per_block);
+    r_a2 = r_a.squaredNorm();
+  }
+  for (std::size_t c = c0, a = c * per_block; a + 1 < n; ++c, a += per_block) {
     // Block c: node intervals a .. z - 1, of which the first to take ends at node max(k0, a + 1).
     const std::size_t z = std::min(a + per_block, n - 1);
-    if (bounded && blockAbove(own, own_bounds, b, c, a, z, std::min(std::min(best.value_m, cutoff_m), upper_plus))) {
-      have_prev = false;
-      continue;
+    if (bounded) {
+      const Vec3 r_z = b.path.position(z) - own.position(z);
+      const double r_z2 = r_z.squaredNorm();
+      const bool above = blockAbove(own_bounds, b, c, a, z, r_a, r_a2, r_z, r_z2,
+                                    std::min(std::min(best.value_m, cutoff_m), upper_plus));
+      r_a = r_z;
+      r_a2 = r_z2;
+      if (above) {
+        have_prev = false;
+        continue;
+      }
     }
     if (!have_prev) {  // the block before was not sampled: its last node starts this one's first interval
       prev = sampleNode(own, b, a);
