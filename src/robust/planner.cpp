@@ -600,14 +600,28 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   const bool pruning = count_ > 1;
   const bool cached = pruning && cache_valid_ && cache_s_from_ == s_from && cache_nodes_ == n;
   double shift = std::numeric_limits<double>::quiet_NaN();  // not yet taken
+  // From node `line` on both paths are on their producers' exact lines (SampledPath::setLine, no bend): there each
+  // path's velocities are one vector (the same bits) and its positions p + v (k - from) ds but for their rounding (a
+  // few eps of the line's magnitude per coordinate), so the exact difference of the positions is affine in k and its
+  // norm, convex, is largest at an end of that run: the two ends' distances, plus the rounding of the nodes of both
+  // (1e-13 of the magnitudes: hundreds of eps), bound every node's there.
+  const std::size_t line = std::max(path.lineBend() == 0.0 ? path.lineFrom() : n, cache_line_from_);
   const auto shiftOf = [&]() noexcept {
     if (!cached) return kInfinity;
     double dp = 0.0, dv = 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t measured = std::min(line, n);
+    for (std::size_t k = 0; k < measured; ++k) {
       dp = std::max(dp, (path.position(k) - w.cache_p_[k]).squaredNorm());
       dv = std::max(dv, (path.velocity(k) - w.cache_v_[k]).squaredNorm());
     }
-    return std::sqrt(dp) + kHermiteVelocityWeight * path.ds() * std::sqrt(dv);
+    double rounding = 0.0;
+    if (measured < n) {
+      dp = std::max(dp, (path.position(measured) - w.cache_p_[measured]).squaredNorm());
+      dp = std::max(dp, (path.position(n - 1) - w.cache_p_[n - 1]).squaredNorm());
+      dv = std::max(dv, (path.velocity(measured) - w.cache_v_[measured]).squaredNorm());
+      rounding = 1e-13 * (path.lineMagnitude() + cache_line_magnitude_);
+    }
+    return std::sqrt(dp) + rounding + kHermiteVelocityWeight * path.ds() * std::sqrt(dv);
   };
   // The path's bounds for clearance()'s pruning of node blocks, once for every prediction.
   own_bounds_.build(path);
@@ -652,6 +666,8 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   cache_valid_ = true;
   cache_s_from_ = s_from;
   cache_nodes_ = n;
+  cache_line_from_ = path.lineBend() == 0.0 ? path.lineFrom() : n;
+  cache_line_magnitude_ = path.lineMagnitude();
   return m - alert_m_;
 }
 

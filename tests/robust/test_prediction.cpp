@@ -286,6 +286,33 @@ TEST(Clearance, PrunedBlocksKeepTheBytes) {
   EXPECT_GT(check.hinted_broken, 100);
 }
 
+// Two intruders seen over `reports` seconds by `tracker`, one turning from the third report on, one accelerating along
+// its track, from seeded states.
+void reportTurningAndAccelerating(std::mt19937_64& rng, int reports, Tracker& tracker) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Vec3 p0(3000.0 * u(rng), 3000.0 * u(rng), 100.0 * u(rng)), v0(60.0 * u(rng), 60.0 * u(rng), 2.0 * u(rng));
+  const Vec3 q0(3000.0 * u(rng), 3000.0 * u(rng), 100.0 * u(rng)), w0(60.0 * u(rng), 60.0 * u(rng), 0.0);
+  const double rate = degToRad(8.0) * u(rng), accel = 1.5 * u(rng);
+  for (int k = 0; k < reports; ++k) {
+    // One intruder turning from the third report on, one accelerating along its track.
+    const double t = k, tt = std::max(0.0, t - 2.0);
+    const double h = headingOf(v0) + rate * tt, vh = std::hypot(v0.x(), v0.y());
+    const Vec3 turn_p = p0 + v0 * std::min(t, 2.0) +
+                        (rate != 0.0 ? Vec3(vh / rate * (std::sin(h) - std::sin(headingOf(v0))),
+                                            vh / rate * (std::cos(headingOf(v0)) - std::cos(h)), v0.z() * tt)
+                                     : Vec3(v0 * tt));
+    const Vec3 dir = w0.norm() > 0.0 ? Vec3(w0.normalized()) : Vec3(1, 0, 0);
+    std::vector<core::IntruderState> s(2);
+    s[0].id = 0;
+    s[0].position_m = turn_p;
+    s[0].velocity_mps = Vec3(vh * std::cos(h), vh * std::sin(h), v0.z());
+    s[1].id = 1;
+    s[1].position_m = q0 + w0 * t + 0.5 * accel * t * t * dir;
+    s[1].velocity_mps = w0 + accel * t * dir;
+    tracker.update(t, s);
+  }
+}
+
 // The same on the planner's own predictions (Planner::predict: the misfit's tubes rewritten from the one formula)
 // of intruders seen turning, accelerating and flying straight, against the planner's held paths.
 TEST(Clearance, PrunedBlocksKeepTheBytesOnThePlannersSet) {
@@ -295,28 +322,7 @@ TEST(Clearance, PrunedBlocksKeepTheBytesOnThePlannersSet) {
   for (int trial = 0; trial < 300; ++trial) {
     Planner planner(PlannerParams{}, TubeParams{}, model::FixedWingLimits{}, 1.0, 500.0, 2, 20.0);
     Tracker tracker(TrackerParams{}, 2);
-    const Vec3 p0(3000.0 * u(rng), 3000.0 * u(rng), 100.0 * u(rng)), v0(60.0 * u(rng), 60.0 * u(rng), 2.0 * u(rng));
-    const Vec3 q0(3000.0 * u(rng), 3000.0 * u(rng), 100.0 * u(rng)), w0(60.0 * u(rng), 60.0 * u(rng), 0.0);
-    const double rate = degToRad(8.0) * u(rng), accel = 1.5 * u(rng);
-    const int reports = 1 + trial % 5;
-    for (int k = 0; k < reports; ++k) {
-      // One intruder turning from the third report on, one accelerating along its track.
-      const double t = k, tt = std::max(0.0, t - 2.0);
-      const double h = headingOf(v0) + rate * tt, vh = std::hypot(v0.x(), v0.y());
-      const Vec3 turn_p = p0 + v0 * std::min(t, 2.0) +
-                          (rate != 0.0 ? Vec3(vh / rate * (std::sin(h) - std::sin(headingOf(v0))),
-                                              vh / rate * (std::cos(headingOf(v0)) - std::cos(h)), v0.z() * tt)
-                                       : Vec3(v0 * tt));
-      const Vec3 dir = w0.norm() > 0.0 ? Vec3(w0.normalized()) : Vec3(1, 0, 0);
-      std::vector<core::IntruderState> s(2);
-      s[0].id = 0;
-      s[0].position_m = turn_p;
-      s[0].velocity_mps = Vec3(vh * std::cos(h), vh * std::sin(h), v0.z());
-      s[1].id = 1;
-      s[1].position_m = q0 + w0 * t + 0.5 * accel * t * t * dir;
-      s[1].velocity_mps = w0 + accel * t * dir;
-      tracker.update(t, s);
-    }
+    reportTurningAndAccelerating(rng, 1 + trial % 5, tracker);
     planner.predict(tracker.estimates());
     const OwnshipKinematics own = kinematicsOf(Vec3(100.0 * u(rng), 100.0 * u(rng), 0.0), velocityFrom(50.0, kPi * u(rng), 0.0), 0.0);
     for (int command = 0; command < 4; ++command) {
@@ -332,6 +338,42 @@ TEST(Clearance, PrunedBlocksKeepTheBytesOnThePlannersSet) {
   }
   EXPECT_GT(check.compared, 300 * 4 * 2 * 4);
   EXPECT_GT(check.broken, 20);
+}
+
+// margin() skips a prediction whose clearance against the last path evaluated, less how far this path lies from that
+// one (its nodes' distance and velocities'), is at or above the least so far: on the nodes where both paths are on
+// their producers' exact lines that distance is taken from the run's two ends (the difference of two lines is affine
+// along it). Over seeded searches (held headings walked in small steps and jumps from one start, elevation and speed
+// commands, ideal and lagged airframes, whose tails are near a line and not on one, with and without wind) every
+// margin equals the least plain clearance over the set, bit for bit. With the run's far end left out of the distance
+// (a bound too small where two lines part) it fails at the first trial. (The lagged tails, taken as lines, would be
+// off by centimetres: these seeds do not tell that apart, so margin() keeps them out by their bend.)
+TEST(PlannerMargin, PredictionsSkippedByTheLastPathKeepTheBytes) {
+  std::mt19937_64 rng(1919);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int compared = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    model::FixedWingLimits limits;
+    if (trial % 4 == 3) limits.t_phi_s = 0.5;
+    Planner planner(PlannerParams{}, TubeParams{}, limits, 1.0, 500.0, 2, 20.0);
+    if (trial % 3 == 2) planner.setWind(Vec3(8.0 * u(rng), 8.0 * u(rng), 0.0));
+    Tracker tracker(TrackerParams{}, 2);
+    reportTurningAndAccelerating(rng, 2 + trial % 4, tracker);
+    planner.predict(tracker.estimates());
+    const OwnshipKinematics own = kinematicsOf(Vec3(100.0 * u(rng), 100.0 * u(rng), 0.0), velocityFrom(50.0, kPi * u(rng), 0.0), 0.0);
+    double heading = own.heading_rad + kPi * u(rng);
+    for (int command = 0; command < 40; ++command) {
+      heading += command % 10 == 9 ? kPi * u(rng) : degToRad(3.0) * u(rng);
+      const HoldCommand c{heading, command % 7 == 3 ? degToRad(5.0) * u(rng) : own.elevation_rad,
+                          command % 5 == 4 ? 50.0 + 10.0 * u(rng) : own.speed_mps};
+      const double m = planner.holdMargin(own, c);
+      double least = std::numeric_limits<double>::infinity();
+      for (const IntruderPrediction& b : planner.predictions()) least = std::min(least, clearance(planner.scratch(), b).value_m);
+      ASSERT_EQ(m, least - planner.alert()) << "trial " << trial << " command " << command;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 200 * 40);
 }
 
 // The hint's guard: clearance(..., hint_s) calls clearance() again without its bound when a local minimum refined

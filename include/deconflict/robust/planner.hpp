@@ -245,6 +245,10 @@ class Planner {
   mutable bool cache_valid_ = false;
   mutable double cache_s_from_ = 0.0;
   mutable std::size_t cache_nodes_ = 0;
+  // The cached path's exact line (SampledPath::setLine without a bend): its first node (cache_nodes_ or more: none)
+  // and magnitude.
+  mutable std::size_t cache_line_from_ = 0;
+  mutable double cache_line_magnitude_ = 0.0;
   mutable PathBounds own_bounds_;  // margin()'s path's, for clearance()'s pruning
   mutable double binding_s_ = 0.0;  // look-ahead of the worst clearance of the last margin()
   mutable std::size_t binding_prediction_ = 0;  // the prediction that gave it (margin() starts there)
