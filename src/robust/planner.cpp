@@ -606,20 +606,34 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   // norm, convex, is largest at an end of that run: the two ends' distances, plus the rounding of the nodes of both
   // (1e-13 of the magnitudes: hundreds of eps), bound every node's there.
   const std::size_t line = std::max(path.lineBend() == 0.0 ? path.lineFrom() : n, cache_line_from_);
+  // The cached path is kept up to its line's first node (the copy below); a node past it is that node plus the line's
+  // velocity times the look-ahead since, which lies within the same rounding of the line as the node itself (1e-13 of
+  // the line's magnitude covers both), its velocity the line's own bits.
+  const std::size_t stored = cache_line_from_ < n ? cache_line_from_ + 1 : n;
+  const auto cachedPosition = [&](std::size_t k) noexcept -> Vec3 {
+    if (k < stored) return w.cache_p_[k];
+    const std::size_t from = stored - 1;
+    return w.cache_p_[from] + w.cache_v_[from] * (static_cast<double>(k - from) * path.ds());
+  };
   const auto shiftOf = [&]() noexcept {
     if (!cached) return kInfinity;
     double dp = 0.0, dv = 0.0;
     const std::size_t measured = std::min(line, n);
-    for (std::size_t k = 0; k < measured; ++k) {
+    const std::size_t kept = std::min(measured, stored);
+    for (std::size_t k = 0; k < kept; ++k) {
       dp = std::max(dp, (path.position(k) - w.cache_p_[k]).squaredNorm());
       dv = std::max(dv, (path.velocity(k) - w.cache_v_[k]).squaredNorm());
     }
-    double rounding = 0.0;
+    for (std::size_t k = kept; k < measured; ++k) {  // the cached line's nodes, this path's off its line
+      dp = std::max(dp, (path.position(k) - cachedPosition(k)).squaredNorm());
+      dv = std::max(dv, (path.velocity(k) - w.cache_v_[stored - 1]).squaredNorm());
+    }
+    double rounding = stored < n ? 1e-13 * cache_line_magnitude_ : 0.0;
     if (measured < n) {
-      dp = std::max(dp, (path.position(measured) - w.cache_p_[measured]).squaredNorm());
-      dp = std::max(dp, (path.position(n - 1) - w.cache_p_[n - 1]).squaredNorm());
-      dv = std::max(dv, (path.velocity(measured) - w.cache_v_[measured]).squaredNorm());
-      rounding = 1e-13 * (path.lineMagnitude() + cache_line_magnitude_);
+      dp = std::max(dp, (path.position(measured) - cachedPosition(measured)).squaredNorm());
+      dp = std::max(dp, (path.position(n - 1) - cachedPosition(n - 1)).squaredNorm());
+      dv = std::max(dv, (path.velocity(measured) - w.cache_v_[std::min(measured, stored - 1)]).squaredNorm());
+      rounding += 1e-13 * (path.lineMagnitude() + cache_line_magnitude_);
     }
     return std::sqrt(dp) + rounding + kHermiteVelocityWeight * path.ds() * std::sqrt(dv);
   };
@@ -657,17 +671,18 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   }
   binding_prediction_ = binding;
   if (!pruning) return m - alert_m_;
-  // The path is kept for the next call.
-  if (n > 0) {  // as doubles: a path's nodes are contiguous Vec3s (SampledPath's vectors), three doubles each
-    static_assert(sizeof(Vec3) == 3 * sizeof(double));
-    std::copy_n(path.position(0).data(), 3 * n, w.cache_p_[0].data());
-    std::copy_n(path.velocity(0).data(), 3 * n, w.cache_v_[0].data());
-  }
+  // The path is kept for the next call, up to its exact line's first node (the rest is that line).
   cache_valid_ = true;
   cache_s_from_ = s_from;
   cache_nodes_ = n;
   cache_line_from_ = path.lineBend() == 0.0 ? path.lineFrom() : n;
   cache_line_magnitude_ = path.lineMagnitude();
+  const std::size_t keep = cache_line_from_ < n ? cache_line_from_ + 1 : n;
+  if (keep > 0) {  // as doubles: a path's nodes are contiguous Vec3s (SampledPath's vectors), three doubles each
+    static_assert(sizeof(Vec3) == 3 * sizeof(double));
+    std::copy_n(path.position(0).data(), 3 * keep, w.cache_p_[0].data());
+    std::copy_n(path.velocity(0).data(), 3 * keep, w.cache_v_[0].data());
+  }
   return m - alert_m_;
 }
 

@@ -346,8 +346,9 @@ TEST(Clearance, PrunedBlocksKeepTheBytesOnThePlannersSet) {
 // along it). Over seeded searches (held headings walked in small steps and jumps from one start, elevation and speed
 // commands, ideal and lagged airframes, whose tails are near a line and not on one, with and without wind) every
 // margin equals the least plain clearance over the set, bit for bit. With the run's far end left out of the distance
-// (a bound too small where two lines part) it fails at the first trial. (The lagged tails, taken as lines, would be
-// off by centimetres: these seeds do not tell that apart, so margin() keeps them out by their bend.)
+// (a bound too small where two lines part), or the cached path's tail read back as this path's, it fails at the first
+// trial. (The lagged tails, taken as lines, would be off by centimetres: these seeds do not tell that apart, so
+// margin() keeps them out by their bend.)
 TEST(PlannerMargin, PredictionsSkippedByTheLastPathKeepTheBytes) {
   std::mt19937_64 rng(1919);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -374,6 +375,50 @@ TEST(PlannerMargin, PredictionsSkippedByTheLastPathKeepTheBytes) {
     }
   }
   EXPECT_EQ(compared, 200 * 40);
+}
+
+// The same in a crowd of straight intruders whose closest approaches lie within metres of each other, so that the
+// least moves from one to another as the held heading is walked in small steps (each held path's straight tail starts
+// at another node, and the cached path past its own tail's start is read back from that node and the tail's velocity).
+// It fails, as the test above does, with the cached tail's nodes read as this path's (no distance counted there).
+TEST(PlannerMargin, PredictionsSkippedByTheLastPathKeepTheBytesInACrowd) {
+  std::mt19937_64 rng(2020);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  constexpr int kIntruders = 6;
+  int compared = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    Planner planner(PlannerParams{}, TubeParams{}, model::FixedWingLimits{}, 1.0, 500.0, kIntruders, 20.0);
+    if (trial % 2 == 1) planner.setWind(Vec3(6.0 * u(rng), 6.0 * u(rng), 0.0));
+    Tracker tracker(TrackerParams{}, kIntruders);
+    // Crossing the ownship's track from the south at 20 to 40 s, 300 to 400 m ahead of where it will be.
+    std::vector<core::IntruderState> s(kIntruders);
+    const double t_ca = 20.0 + 20.0 * (0.5 + 0.5 * u(rng));
+    for (int i = 0; i < kIntruders; ++i) {
+      const double speed = 40.0 + 5.0 * u(rng);
+      const Vec3 v(5.0 * u(rng), speed, 0.5 * u(rng));
+      const Vec3 meet(50.0 * t_ca + 350.0 + 50.0 * u(rng) + 20.0 * i, 30.0 * u(rng), 20.0 * u(rng));
+      s[static_cast<std::size_t>(i)].id = i;
+      s[static_cast<std::size_t>(i)].velocity_mps = v;
+      s[static_cast<std::size_t>(i)].position_m = meet - v * t_ca;
+    }
+    for (int k = 0; k < 3; ++k) {
+      std::vector<core::IntruderState> now = s;
+      for (core::IntruderState& x : now) x.position_m += x.velocity_mps * static_cast<double>(k);
+      tracker.update(static_cast<double>(k), now);
+    }
+    planner.predict(tracker.estimates());
+    const OwnshipKinematics own = kinematicsOf(Vec3(150.0, 0.0, 0.0), velocityFrom(50.0, 0.0, 0.0), 0.0);
+    double heading = degToRad(30.0) * u(rng);
+    for (int command = 0; command < 60; ++command) {
+      heading += command % 15 == 14 ? degToRad(60.0) * u(rng) : degToRad(1.0) * u(rng);
+      const double m = planner.holdMargin(own, {heading, 0.0, own.speed_mps});
+      double least = std::numeric_limits<double>::infinity();
+      for (const IntruderPrediction& b : planner.predictions()) least = std::min(least, clearance(planner.scratch(), b).value_m);
+      ASSERT_EQ(m, least - planner.alert()) << "trial " << trial << " command " << command;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 100 * 60);
 }
 
 // The hint's guard: clearance(..., hint_s) calls clearance() again without its bound when a local minimum refined
