@@ -341,6 +341,16 @@ TEST(Clearance, PrunedBlocksKeepTheBytesOnThePlannersSet) {
   EXPECT_GT(check.broken, 20);
 }
 
+// A held command's margin against the least plain clearance() over the planner's set, bit for bit.
+::testing::AssertionResult marginIsTheLeastClearance(const Planner& planner, const OwnshipKinematics& own, const HoldCommand& c) {
+  const double m = planner.holdMargin(own, c);
+  double least = std::numeric_limits<double>::infinity();
+  for (const IntruderPrediction& b : planner.predictions()) least = std::min(least, clearance(planner.scratch(), b).value_m);
+  if (m == least - planner.alert()) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "margin " << m << " against the least clearance less the alert "
+                                     << least - planner.alert();
+}
+
 // margin() skips a prediction whose clearance against the last path evaluated, less how far this path lies from that
 // one (its nodes' distance and velocities'), is at or above the least so far: on the nodes where both paths are on
 // their producers' exact lines that distance is taken from the run's two ends (the difference of two lines is affine
@@ -368,10 +378,7 @@ TEST(PlannerMargin, PredictionsSkippedByTheLastPathKeepTheBytes) {
       heading += command % 10 == 9 ? kPi * u(rng) : degToRad(3.0) * u(rng);
       const HoldCommand c{heading, command % 7 == 3 ? degToRad(5.0) * u(rng) : own.elevation_rad,
                           command % 5 == 4 ? 50.0 + 10.0 * u(rng) : own.speed_mps};
-      const double m = planner.holdMargin(own, c);
-      double least = std::numeric_limits<double>::infinity();
-      for (const IntruderPrediction& b : planner.predictions()) least = std::min(least, clearance(planner.scratch(), b).value_m);
-      ASSERT_EQ(m, least - planner.alert()) << "trial " << trial << " command " << command;
+      ASSERT_TRUE(marginIsTheLeastClearance(planner, own, c)) << "trial " << trial << " command " << command;
       ++compared;
     }
   }
@@ -412,10 +419,8 @@ TEST(PlannerMargin, PredictionsSkippedByTheLastPathKeepTheBytesInACrowd) {
     double heading = degToRad(30.0) * u(rng);
     for (int command = 0; command < 60; ++command) {
       heading += command % 15 == 14 ? degToRad(60.0) * u(rng) : degToRad(1.0) * u(rng);
-      const double m = planner.holdMargin(own, {heading, 0.0, own.speed_mps});
-      double least = std::numeric_limits<double>::infinity();
-      for (const IntruderPrediction& b : planner.predictions()) least = std::min(least, clearance(planner.scratch(), b).value_m);
-      ASSERT_EQ(m, least - planner.alert()) << "trial " << trial << " command " << command;
+      ASSERT_TRUE(marginIsTheLeastClearance(planner, own, {heading, 0.0, own.speed_mps}))
+          << "trial " << trial << " command " << command;
       ++compared;
     }
   }
