@@ -1617,6 +1617,23 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
     return (here.position_m - p).norm() < kOnPlanM &&
            v.dot(here.velocity_mps) > std::cos(kOnPlanRad) * v.norm() * here.velocity_mps.norm();
   };
+  // The law's command for sample k, flown from p_air with horizontal heading u (the plan time of the command carried
+  // in tau and at_tau): the turn from u to the commanded air velocity's heading (none when that is vertical), and its
+  // elevation within the limits with that elevation's cos (level flight on a level plan, d_z = 0, needs no elevation
+  // arithmetic).
+  struct LawSample {
+    double turn, theta_c, cos_theta_c;
+  };
+  auto lawSample = [&](const Vec3& p_air, const Vec3& u, std::size_t k) __attribute__((always_inline)) {
+    const TrackingCommand cmd = trackingCommand(plan, ground(p_air, k - 1), tau, at_tau, t, lookahead_s);
+    tau = cmd.plan_t_s + t;
+    at_tau = cmd.ahead;
+    const Vec3 d = airOf(cmd.velocity_mps);
+    const double d_h = std::sqrt(d.x() * d.x() + d.y() * d.y());
+    const double turn = d_h > 0.0 ? std::atan2(u.x() * d.y() - u.y() * d.x(), u.x() * d.x() + u.y() * d.y()) : 0.0;
+    const double theta_c = d.z() == 0.0 ? 0.0 : std::clamp(std::atan2(d.z(), d_h), -lim.dive_max_rad, lim.climb_max_rad);
+    return LawSample{turn, theta_c, d.z() == 0.0 ? 1.0 : std::cos(theta_c)};
+  };
   if (lim.t_phi_s > 0.0 || lim.t_theta_s > 0.0) {
     // Lagged responses: the general model a sample at a time (laggedSample). Converged onto the plan as the ideal
     // response is (onPlan), with the bank within kOnPlanRad of the one the law commands, the lag has nothing left
@@ -1628,15 +1645,9 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
     SteadyLag lag{};
     double lag_theta = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t k = 1; k <= samples; ++k) {
-      const TrackingCommand cmd = trackingCommand(plan, ground(x.p, k - 1), tau, at_tau, t, lookahead_s);
-      tau = cmd.plan_t_s + t;
-      at_tau = cmd.ahead;
-      const Vec3 d = airOf(cmd.velocity_mps);
-      const double d_h = std::sqrt(d.x() * d.x() + d.y() * d.y());
-      const Vec3& u = x.u;
-      double turn = d_h > 0.0 ? std::atan2(u.x() * d.y() - u.y() * d.x(), u.x() * d.x() + u.y() * d.y()) : 0.0;
-      const double theta_c = d.z() == 0.0 ? 0.0 : std::clamp(std::atan2(d.z(), d_h), -lim.dive_max_rad, lim.climb_max_rad);
-      const double cos_theta_c = d.z() == 0.0 ? 1.0 : std::cos(theta_c);
+      const LawSample law = lawSample(x.p, x.u, k);
+      double turn = law.turn;
+      const double theta_c = law.theta_c, cos_theta_c = law.cos_theta_c;
       const double bank_before = x.bank;
       Vec3 v_air;
       const double v_h = speed_c * cos_theta_c;
@@ -1670,17 +1681,9 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
   ArcState x = arcStateOf(start);
   const double g_tan_bank_max = kGravity * std::tan(lim.bank_max_rad);
   for (std::size_t k = 1; k <= samples; ++k) {
-    const TrackingCommand cmd = trackingCommand(plan, ground(x.p, k - 1), tau, at_tau, t, lookahead_s);
-    tau = cmd.plan_t_s + t;
-    at_tau = cmd.ahead;
-    const Vec3 d = airOf(cmd.velocity_mps);
-    const double d_h = std::sqrt(d.x() * d.x() + d.y() * d.y());
-    const Vec3& u = x.u;
-    const double turn = d_h > 0.0 ? std::atan2(u.x() * d.y() - u.y() * d.x(), u.x() * d.x() + u.y() * d.y()) : 0.0;
-    // Level flight on a level plan (d_z = 0) needs no elevation arithmetic.
-    const double theta_c = d.z() == 0.0 ? 0.0 : std::clamp(std::atan2(d.z(), d_h), -lim.dive_max_rad, lim.climb_max_rad);
-    const double cos_theta_c = d.z() == 0.0 ? 1.0 : std::cos(theta_c);
-    const Vec3 v_end = groundVelocity(idealSample(x, turn, theta_c, cos_theta_c, speed_c, lim, t, g_tan_bank_max));
+    const LawSample law = lawSample(x.p, x.u, k);
+    const Vec3 v_end =
+        groundVelocity(idealSample(x, law.turn, law.theta_c, law.cos_theta_c, speed_c, lim, t, g_tan_bank_max));
     const Vec3 p_end = ground(x.p, k);
     if (k % stride_ == 0) {
       out.position(k / stride_) = p_end;
