@@ -203,6 +203,17 @@ void SampledPath::at(double s, Vec3& position_m, Vec3& velocity_mps) const noexc
   velocity_mps = (d00 / ds_) * p_[k] + d10 * v_[k] + (d01 / ds_) * p_[k + 1] + d11 * v_[k + 1];
 }
 
+namespace {
+
+// The largest of `bends` and 0 (buildScaled's per block, and NodeTables' table of it: the same value).
+double largestBend(std::span<const double> bends) noexcept {
+  double most = 0.0;
+  for (const double x : bends) most = std::max(most, x);
+  return most;
+}
+
+}  // namespace
+
 void NodeTables::build(std::size_t nodes, double ds_s, double persistence_s, const TubeParams& tube) {
   this->tube = tube;
   ca_position.resize(nodes);
@@ -225,6 +236,11 @@ void NodeTables::build(std::size_t nodes, double ds_s, double persistence_s, con
     const double dc = 6.0 * (ca_position[j + 1] - ca_position[j]);
     const double v0 = ds_s * ca_velocity[j], v1 = ds_s * ca_velocity[j + 1];
     ca_bend[j] = std::max(std::abs(dc - 4.0 * v0 - 2.0 * v1), std::abs(2.0 * v0 + 4.0 * v1 - dc));
+  }
+  const std::size_t block = PathBounds::blockSize(nodes);
+  ca_bend_block.assign((ca_bend.size() + block - 1) / block, 0.0);
+  for (std::size_t c = 0; c < ca_bend_block.size(); ++c) {
+    ca_bend_block[c] = largestBend(std::span<const double>(ca_bend).subspan(c * block, std::min(block, ca_bend.size() - c * block)));
   }
 }
 
@@ -494,17 +510,21 @@ void PathBounds::build(const SampledPath& p) noexcept {
 }
 
 void PathBounds::buildScaled(std::size_t nodes, std::span<const double> interval_bend, double scale,
-                             double magnitude_m) noexcept {
+                             double magnitude_m, std::span<const double> block_most) noexcept {
   // The producer's terms are scale times interval_bend[j] exactly, but for the nodes' round-off (tens of eps of
   // terms no larger than magnitude_m) and that of interval_bend itself (a few eps of the terms it cancels, at most
   // magnitude_m / scale): 1e-13 magnitude_m covers both; 1e-12 relative, the rounding of the product. NaN is kept.
   const std::size_t intervals = nodes > 1 ? nodes - 1 : 0;
   block = blockSize(nodes);
   blocks = (intervals + block - 1) / block;
+  // block_most's blocks are these where it has this block size: a block of whole blocks here, or the last of both.
+  const std::size_t tabled_intervals = interval_bend.size();
+  const bool tabled = block == blockSize(tabled_intervals + 1) && block_most.size() == (tabled_intervals + block - 1) / block;
   for (std::size_t c = 0; c < blocks; ++c) {
-    double most = 0.0;
     const std::size_t end = std::min((c + 1) * block, intervals);
-    for (std::size_t j = c * block; j < end; ++j) most = std::max(most, interval_bend[j]);
+    const double most = tabled && (end == (c + 1) * block || intervals == tabled_intervals)
+                            ? block_most[c]
+                            : largestBend(interval_bend.subspan(c * block, end - c * block));
     bend[c] = scale * most * (1.0 + 1e-12) + 1e-13 * magnitude_m;
   }
 }
@@ -525,7 +545,7 @@ void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& t
                              e.ca_velocity_mps.cwiseAbs().maxCoeff() * (out.path.horizon() + out.path.ds()) +
                              e.acceleration_mps2.cwiseAbs().maxCoeff() *
                                  (nodes > 0 ? tables.ca_position[nodes - 1] + out.path.ds() * tables.ca_velocity[nodes - 1] : 0.0);
-    pb.buildScaled(nodes, tables.ca_bend, e.acceleration_mps2.norm(), magnitude);
+    pb.buildScaled(nodes, tables.ca_bend, e.acceleration_mps2.norm(), magnitude, tables.ca_bend_block);
   } else {
     pb.build(out.path);
   }

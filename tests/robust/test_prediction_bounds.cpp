@@ -13,6 +13,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <span>
+#include <utility>
 #include <vector>
 
 namespace deconflict::robust {
@@ -77,6 +79,45 @@ TEST(PredictionBounds, ClosedFormBendsBoundThePlainOnes) {
   EXPECT_GT(compared, 30000);
   EXPECT_GT(turning, 5000);
   EXPECT_GT(accelerating, 5000);
+}
+
+// PathBounds::buildScaled reads a block's largest interval bend from the table made once (NodeTables::ca_bend_block)
+// where that block is the same intervals, and measures it otherwise: the same bits as measuring every block, for
+// the tables' own node count and every shorter path (Planner::setHorizon's), with the tables' CA bends and with a
+// ramp whose largest in a block is its last interval (CA's fade, so a block cut short keeps its largest: only the ramp
+// tells a partial block read from the table). Fails if a block cut short, or one of another block size, is read
+// from the table.
+TEST(PredictionBounds, TabledBlockBendsAreTheMeasuredOnes) {
+  int compared = 0, tabled = 0;
+  for (const std::size_t table_nodes : {std::size_t{2}, std::size_t{17}, std::size_t{61}, std::size_t{62}, std::size_t{130},
+                                        std::size_t{200}}) {
+    NodeTables tables;
+    tables.build(table_nodes, 1.0, 20.0, TubeParams{});
+    // The ramp and its block maxima as NodeTables makes them (the largest of each block of blockSize(table_nodes)).
+    std::vector<double> ramp(table_nodes - 1);
+    for (std::size_t j = 0; j < ramp.size(); ++j) ramp[j] = 0.25 * static_cast<double>(j + 1);
+    const std::size_t block = PathBounds::blockSize(table_nodes);
+    std::vector<double> ramp_most((ramp.size() + block - 1) / block, 0.0);
+    for (std::size_t j = 0; j < ramp.size(); ++j) ramp_most[j / block] = std::max(ramp_most[j / block], ramp[j]);
+    ASSERT_EQ(tables.ca_bend_block.size(), ramp_most.size());
+    for (std::size_t nodes = 0; nodes <= table_nodes; ++nodes) {
+      for (const auto& [bends, most] : {std::pair{std::span<const double>(tables.ca_bend), std::span<const double>(tables.ca_bend_block)},
+                                        std::pair{std::span<const double>(ramp), std::span<const double>(ramp_most)}}) {
+        PathBounds fast, measured;
+        fast.buildScaled(nodes, bends, 3.5, 2e4, most);
+        measured.buildScaled(nodes, bends, 3.5, 2e4);
+        ASSERT_EQ(fast.block, measured.block);
+        ASSERT_EQ(fast.blocks, measured.blocks);
+        for (std::size_t c = 0; c < measured.blocks; ++c) {
+          ASSERT_EQ(fast.bend[c], measured.bend[c]) << "tables of " << table_nodes << " nodes, " << nodes << " nodes, block " << c;
+          ++compared;
+        }
+        tabled += fast.block == block ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(compared, 1000);
+  EXPECT_GT(tabled, 250);
 }
 
 // A NaN in an estimate makes its bend NaN, which prunes nothing (blockAbove's tests are false on NaN).

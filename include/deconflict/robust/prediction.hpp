@@ -154,6 +154,9 @@ struct NodeTables {
   /// Per node interval j: max(|6 (C1 - C0) - 4 ds D0 - 2 ds D1|, |2 ds D0 + 4 ds D1 - 6 (C1 - C0)|), C and D
   /// ca_position and ca_velocity at j and j + 1: the CA path's bend per unit a0 (PathBounds::buildScaled).
   std::vector<double> ca_bend;
+  /// Per block of PathBounds::blockSize(nodes) intervals, the largest ca_bend there (at least 0): buildScaled's, once
+  /// for every CA prediction of the tables' nodes (or fewer, for the blocks they leave whole).
+  std::vector<double> ca_bend_block;
   void build(std::size_t nodes, double ds_s, double persistence_s, const TubeParams& tube);
 };
 
@@ -177,8 +180,11 @@ struct PathBounds {
   void build(const SampledPath& p) noexcept;
   /// The same for a path of `nodes` nodes whose two end terms of build on interval j are `scale` times
   /// interval_bend[j] but for the round-off of nodes made of terms no larger than magnitude_m in any coordinate (the
-  /// CA prediction: NodeTables::ca_bend, scale |a0|), without reading the path.
-  void buildScaled(std::size_t nodes, std::span<const double> interval_bend, double scale, double magnitude_m) noexcept;
+  /// CA prediction: NodeTables::ca_bend, scale |a0|), without reading the path. `block_most`: the largest of
+  /// interval_bend (and 0) over each block of blockSize(interval_bend.size() + 1) intervals (NodeTables::ca_bend_block),
+  /// read for the blocks that are the same intervals here (empty: every block measured).
+  void buildScaled(std::size_t nodes, std::span<const double> interval_bend, double scale, double magnitude_m,
+                   std::span<const double> block_most = {}) noexcept;
 };
 
 /// An intruder model's prediction: the path and the tube radius at each node.
