@@ -1169,6 +1169,59 @@ Vec3 OwnshipPredictor::laggedSample(LaggedState& x, double& remaining_rad, doubl
   return {vh_end * x.u.x(), vh_end * x.u.y(), x.speed * x.sin_theta};
 }
 
+Vec3 OwnshipPredictor::climbingSample(LaggedState& x, double& remaining_rad, double theta_c,
+                                      double cos_theta_c) const noexcept {
+  // laggedSample's commands and half-samples at x.speed == speed_c (its speed terms drop out) without an elevation
+  // lag. Per sample laggedSample takes the cos and sin of three elevations (the half-samples' and the end's) and,
+  // the smallest horizontal speed moving with the elevation, an atan for the bank limit; here the elevations'
+  // trigonometry is the state's turned through the elevation flown (its arc factors: series, no libm call, for
+  // the law's small steps), and the bank limit min(bank_max, atan(w V_h,min / g)) clamps the command's tan before
+  // its atan (atan is increasing: the same clamp). The bank's tan and atan are the steady sample's. The same sample
+  // to round-off (OwnshipPredictor.LaggedClimbingSamplesMatchTheGeneralSample).
+  const model::FixedWingLimits& lim = limits_;
+  const double t = t_sam_s_, h = 0.5 * t;
+  const double speed = x.speed;
+  const double v_h = speed * x.cos_theta;
+  const double turn = std::clamp(remaining_rad / t, -lim.turn_rate_max_rad_s, lim.turn_rate_max_rad_s);
+  const double tan_max = lim.turn_rate_max_rad_s * (speed * std::min(x.cos_theta, cos_theta_c)) / kGravity;
+  const double bank_c = std::clamp(steadyAtan(std::clamp(turn * v_h / kGravity, -tan_max, tan_max)), -lim.bank_max_rad,
+                                   lim.bank_max_rad);
+  const double theta_rate =
+      std::clamp((theta_c - x.theta) / t, -lim.elevation_rate_max_rad_s, lim.elevation_rate_max_rad_s);
+  const double theta0 = x.theta, cos0 = x.cos_theta, sin0 = x.sin_theta;
+  // cos and sin of theta = theta0 + e: cos0 - e (cos0 C + sin0 S) and sin0 - e (sin0 C - cos0 S), S = sin(e) / e and
+  // C = (1 - cos e) / e.
+  auto trigOf = [&](double theta, double& cos_theta, double& sin_theta) {
+    const double e = theta - theta0;
+    double S, C;
+    arcFactors(e, S, C);
+    cos_theta = cos0 - e * (cos0 * C + sin0 * S);
+    sin_theta = sin0 - e * (sin0 * C - cos0 * S);
+  };
+  const bool lagged = lim.t_phi_s > 0.0;
+  for (int j = 0; j < 2; ++j) {
+    double cos_theta, sin_theta;
+    trigOf(towards(theta0, theta_c, theta_rate, (j + 0.5) * h), cos_theta, sin_theta);
+    const double bank = lagged ? bank_c + (x.bank - bank_c) * lag_mid_[j] : bank_c;
+    double g_tan, unused;
+    steadyTan(bank, kGravity, 0.0, g_tan, unused);
+    const double vh = speed * cos_theta;
+    const double a = g_tan / vh * h;
+    arc(x.p, x.u, a, vh, speed * sin_theta, h);
+    remaining_rad -= a;
+  }
+  x.bank = lagged ? bank_c + (x.bank - bank_c) * lag_end_ : bank_c;
+  x.theta = towards(theta0, theta_c, theta_rate, t);
+  if (x.theta == theta_c) {  // reached: the command's cos, as laggedSample's (the steady samples' V_h is built on it)
+    x.cos_theta = cos_theta_c;
+    x.sin_theta = std::sin(theta_c);
+  } else {
+    trigOf(x.theta, x.cos_theta, x.sin_theta);
+  }
+  const double vh_end = speed * x.cos_theta;
+  return {vh_end * x.u.x(), vh_end * x.u.y(), speed * x.sin_theta};
+}
+
 OwnshipPredictor::LaggedState OwnshipPredictor::laggedStateOf(const OwnshipKinematics& k) noexcept {
   return {.p = k.position_m,
           .u = Vec3(std::cos(k.heading_rad), std::sin(k.heading_rad), 0.0),
@@ -1478,7 +1531,10 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
       break;
     }
     if (!(tail && steady)) {
-      const Vec3 v_end = laggedSample(x, remaining, theta_c, cos_theta_c, speed_c);
+      // The elevation moving at the commanded speed without an elevation lag: the climbing sample, as the track's.
+      const bool climbing = tail && x.speed == speed_c && !(lim.t_theta_s > 0.0);
+      const Vec3 v_end = climbing ? climbingSample(x, remaining, theta_c, cos_theta_c)
+                                  : laggedSample(x, remaining, theta_c, cos_theta_c, speed_c);
       emit(i, x.p, v_end);
       continue;
     }
@@ -1658,6 +1714,9 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
         }
         double qr = turn * lag.q;
         v_air = steadyLagSample(lag, x.p, x.u, x.bank, turn, qr);
+      } else if (steady_samples && x.speed == speed_c && !(lim.t_theta_s > 0.0) && v_h > 0.0) {
+        // The elevation moving towards the law's command (which moves each sample on a climbing plan).
+        v_air = climbingSample(x, turn, theta_c, cos_theta_c);
       } else {
         v_air = laggedSample(x, turn, theta_c, cos_theta_c, speed_c);
       }

@@ -143,5 +143,60 @@ TEST(OwnshipPredictor, LaggedSteadyTrackMatchesTheGeneralSample) {
               differing, worst_p, worst_v, worst_ulp);
 }
 
+// On a climbing plan the law's elevation command moves every sample, so the samples at the plan's speed are the
+// climbing sample's (the elevation's trigonometry turned through the elevation flown, the bank limit on the
+// command's tan). Over 1,500 seeded climbing and descending tracks (plans up to 10 degrees, starts up to 6 degrees
+// off the plan's elevation and 300 m off its position, banked, in winds and not), every node lies within 1e-8 m and
+// 1e-9 m/s of the same track flown by the general lagged sample throughout, and no farther than the reference's own
+// one-ulp change.
+TEST(OwnshipPredictor, LaggedClimbingSamplesMatchTheGeneralSample) {
+  std::mt19937_64 rng(79);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst_p = 0.0, worst_v = 0.0, worst_ulp = 0.0;
+  int tracks = 0, differing = 0;
+  for (const double t_phi : {0.5, 0.2, 1.5}) {
+    model::FixedWingLimits limits;
+    limits.t_phi_s = t_phi;
+    OwnshipPredictor fast(limits, 1.0, 61, 1);
+    OwnshipPredictor reference(limits, 1.0, 1, 1);  // laggedSample throughout
+    for (int trial = 0; trial < 500; ++trial) {
+      const double gamma = degToRad(10.0) * u(rng);
+      const core::PlannedPath plan(Vec3::Zero(), velocityFrom(45.0 + 10.0 * u(rng), kPi * u(rng), gamma),
+                                   trial % 3 == 0 ? 0.0 : degToRad(2.0) * u(rng));
+      const core::PlanSample at = plan.at(0.0);
+      const Vec3 v0 = velocityFrom(plan.speed(), headingOf(at.velocity_mps) + 0.5 * u(rng), gamma + degToRad(6.0) * u(rng));
+      const OwnshipKinematics s =
+          kinematicsOf(at.position_m + Vec3(300.0 * u(rng), 300.0 * u(rng), 50.0 * u(rng)), v0, degToRad(30.0) * u(rng));
+      const Vec3 wind = trial % 2 == 0 ? Vec3(10.0 * u(rng), 10.0 * u(rng), 0.0) : Vec3(Vec3::Zero());
+      fast.setWind(wind);
+      reference.setWind(wind);
+      SampledPath got(61, 1.0), want(61, 1.0), moved(61, 1.0);
+      fast.track(s, plan, 0.0, 2.5, 61, got);
+      reference.track(s, plan, 0.0, 2.5, 61, want);
+      OwnshipKinematics s_ulp = s;  // the start one ulp away in x and y
+      s_ulp.position_m.x() = std::nextafter(s.position_m.x(), std::numeric_limits<double>::infinity());
+      s_ulp.position_m.y() = std::nextafter(s.position_m.y(), std::numeric_limits<double>::infinity());
+      reference.track(s_ulp, plan, 0.0, 2.5, 61, moved);
+      bool differs = false;
+      for (std::size_t k = 0; k < 61; ++k) {
+        const double dp = (got.position(k) - want.position(k)).norm(), dv = (got.velocity(k) - want.velocity(k)).norm();
+        worst_p = std::max(worst_p, dp);
+        worst_v = std::max(worst_v, dv);
+        worst_ulp = std::max(worst_ulp, (moved.position(k) - want.position(k)).norm());
+        differs = differs || dp > 0.0 || dv > 0.0;
+      }
+      ++tracks;
+      if (differs) ++differing;
+    }
+  }
+  EXPECT_EQ(tracks, 3 * 500);
+  EXPECT_GT(differing, tracks * 9 / 10);  // the climbing samples were flown
+  EXPECT_LT(worst_p, 1e-8) << "worst position " << worst_p;
+  EXPECT_LT(worst_v, 1e-9) << "worst velocity " << worst_v;
+  EXPECT_LE(worst_p, worst_ulp) << "the reference's one-ulp change " << worst_ulp;
+  std::printf("%d climbing tracks (%d differing): worst %.3g m, %.3g m/s; the reference's one-ulp change %.3g m\n",
+              tracks, differing, worst_p, worst_v, worst_ulp);
+}
+
 }  // namespace
 }  // namespace deconflict::robust

@@ -330,6 +330,10 @@ class OwnshipPredictor {
   // a speed command; returns the velocity at its end. `flown`, when given, receives the two half-samples' turns.
   Vec3 laggedSample(LaggedState& x, double& remaining_rad, double theta_c, double cos_theta_c, double speed_c,
                     double* flown = nullptr) const noexcept;
+  // laggedSample at a reached speed with the elevation moving towards its command and no elevation lag (the
+  // tracking law's samples on a climbing plan): the same rules, the elevation's trigonometry carried from the
+  // state's by the rotation through the elevation flown, the bank limit applied to the command's tan.
+  Vec3 climbingSample(LaggedState& x, double& remaining_rad, double theta_c, double cos_theta_c) const noexcept;
   // The lagged hold: the cached turn at the limit (prefix_), the samples stepped (once the elevation and speed are
   // reached, by a sample with the hold's constants taken out: the same path to round-off), the tail in closed form.
   void laggedHold(const OwnshipKinematics& start, const HoldCommand& c, std::size_t nodes, SampledPath& out) const noexcept;
