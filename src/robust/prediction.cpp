@@ -974,6 +974,10 @@ SteadyLag steadyLagOf(const model::FixedWingLimits& lim, const double (&lag_mid)
           .h = 0.5 * t};
 }
 
+// Below this the steady sample's series are shorter: tan and atan to x^7 (the next terms are under 2.2e-18 and
+// 1.2e-17 relative), the arc factors to a^6 and a^7 (the bank's decay towards the tail).
+constexpr double kSteadyShortSeries = 0.01;
+
 // sin(a) / a and (1 - cos a) / a of an arc's angle: by their series to round-off up to kArcSeries (to a^10 and a^9:
 // the next terms are under 3e-21 and 5e-19 relative there; to a^4 and a^5 below kTinyAngle), else by sin and cos.
 [[gnu::always_inline]] inline void arcFactors(double a, double& S, double& C) noexcept {
@@ -981,6 +985,9 @@ SteadyLag steadyLagOf(const model::FixedWingLimits& lim, const double (&lag_mid)
   if (std::abs(a) < kTinyAngle) {
     S = 1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0));
     C = a * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0)));
+  } else if (std::abs(a) < kSteadyShortSeries) {  // to a^6 and a^7: the next terms are under 3e-22 and 3e-19
+    S = 1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0)));
+    C = a * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0))));
   } else if (std::abs(a) <= kArcSeries) {
     S = 1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0 - a2 * (1.0 / 362880.0 - a2 * (1.0 / 39916800.0)))));
     C = a * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0 - a2 * (1.0 / 3628800.0)))));
@@ -1005,8 +1012,15 @@ constexpr double kSteadySeries = 0.1;
     dt = d * t;
     return;
   }
+  const double z = x * x, z2 = z * z;
+  if (std::abs(x) < kSteadyShortSeries) {  // x (1 + z/3 + 2z^2/15 + 17z^3/315): two levels fewer on the chain
+    const double poly = (1.0 + z * (1.0 / 3.0)) + z2 * (2.0 / 15.0 + z * (17.0 / 315.0));
+    ct = (c * x) * poly;
+    dt = (d * x) * poly;
+    return;
+  }
   // x (1 + z/3 + 2z^2/15 + 17z^3/315 + 62z^4/2835 + 1382z^5/155925 + 21844z^6/6081075), z = x^2
-  const double z = x * x, z2 = z * z, z4 = z2 * z2;
+  const double z4 = z2 * z2;
   const double p01 = 1.0 + z * (1.0 / 3.0), p23 = 2.0 / 15.0 + z * (17.0 / 315.0),
                p45 = 62.0 / 2835.0 + z * (1382.0 / 155925.0);
   const double poly = (p01 + z2 * p23) + z4 * (p45 + z2 * (21844.0 / 6081075.0));
@@ -1016,8 +1030,10 @@ constexpr double kSteadySeries = 0.1;
 
 [[gnu::always_inline]] inline double steadyAtan(double x) noexcept {
   if (std::abs(x) > kSteadySeries) return std::atan(x);
+  const double z = x * x, z2 = z * z;
+  if (std::abs(x) < kSteadyShortSeries) return x * ((1.0 - z * (1.0 / 3.0)) + z2 * (1.0 / 5.0 - z * (1.0 / 7.0)));
   // x (1 - z/3 + z^2/5 - z^3/7 + z^4/9 - z^5/11 + z^6/13 - z^7/15), z = x^2
-  const double z = x * x, z2 = z * z, z4 = z2 * z2;
+  const double z4 = z2 * z2;
   const double p01 = 1.0 - z * (1.0 / 3.0), p23 = 1.0 / 5.0 - z * (1.0 / 7.0), p45 = 1.0 / 9.0 - z * (1.0 / 11.0),
                p67 = 1.0 / 13.0 - z * (1.0 / 15.0);
   return x * ((p01 + z2 * p23) + z4 * (p45 + z2 * p67));
