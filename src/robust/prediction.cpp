@@ -949,6 +949,7 @@ struct SteadyLag {
   double q;         // V_h / (g t_sam): the bank command's tan per radian of remaining turn
   double q_max;     // the turn-rate limit's q r
   double bank_max;  // the bank limit at V_h
+  double q_free;    // below this |q r| neither of the bank command's clamps can bind
   double k;         // h g / V_h: a half-sample's turn per tan of its bank
   double l0, l1, l_end;  // the lag's exponentials at the half-samples' mid-points and at t_sam
   double m0, m1;         // 1 - l0, 1 - l1
@@ -960,9 +961,15 @@ struct SteadyLag {
 SteadyLag steadyLagOf(const model::FixedWingLimits& lim, const double (&lag_mid)[2], double lag_end, double t,
                       double v_h, double v_z) noexcept {
   const bool lagged = lim.t_phi_s > 0.0;
+  const double q_max = lim.turn_rate_max_rad_s * v_h / kGravity, atan_q = std::atan(q_max);
+  // The bank command atan(q r) within the turn-rate limit's atan(q_max) and the bank limit: below q_max, or below
+  // tan(bank_max) where that binds, with a margin of 1e-12 relative (far above the series' and libm's roundings),
+  // the clamps are identities.
+  const double q_free = (atan_q <= lim.bank_max_rad ? q_max : std::min(q_max, std::tan(lim.bank_max_rad))) * (1.0 - 1e-12);
   return {.q = v_h / (kGravity * t),
-          .q_max = lim.turn_rate_max_rad_s * v_h / kGravity,
-          .bank_max = std::min(lim.bank_max_rad, std::atan(lim.turn_rate_max_rad_s * v_h / kGravity)),
+          .q_max = q_max,
+          .bank_max = std::min(lim.bank_max_rad, atan_q),
+          .q_free = q_free,
           .k = 0.5 * t * kGravity / v_h,
           .l0 = lagged ? lag_mid[0] : 0.0,
           .l1 = lagged ? lag_mid[1] : 0.0,
@@ -1048,7 +1055,10 @@ constexpr double kSteadySeries = 0.1;
 // once per call and once per arc factor; inlined the same arithmetic runs in registers, the same bits).
 [[gnu::always_inline]] inline Vec3 steadyLagSample(const SteadyLag& s, Vec3& p, Vec3& u, double& bank,
                                                    double& remaining_rad, double& qr) noexcept {
-  const double bank_c = std::clamp(steadyAtan(std::clamp(qr, -s.q_max, s.q_max)), -s.bank_max, s.bank_max);
+  // The clamps off the sample's chain where they cannot bind (a predicted branch; the same bits either way).
+  const double bank_c = std::abs(qr) <= s.q_free
+                            ? steadyAtan(qr)
+                            : std::clamp(steadyAtan(std::clamp(qr, -s.q_max, s.q_max)), -s.bank_max, s.bank_max);
   double a0, a1, x0, x1;
   steadyTan(bank_c * s.m0 + bank * s.l0, s.k, 0.5, a0, x0);
   steadyTan(bank_c * s.m1 + bank * s.l1, s.k, 0.5, a1, x1);
