@@ -913,8 +913,10 @@ double atanOf(double x) noexcept {
 }
 
 // An arc of angle a over h at horizontal speed v_h from unit heading u: the horizontal displacement
-// v_h h (S u + C n), n = u turned left, S = sin(a) / a, C = (1 - cos a) / a, and u turned by a.
-void arc(Vec3& p, Vec3& u, double a, double v_h, double v_z, double h) noexcept {
+// v_h h (S u + C n), n = u turned left, S = sin(a) / a, C = (1 - cos a) / a, and u turned by a. Inlined
+// (always_inline: with two callers, laggedSample and climbingSample, GCC calls it, and the position and heading then
+// go through memory twice a sample; BM_OwnshipHoldScanLaggedStepped was 8 % slower so).
+[[gnu::always_inline]] inline void arc(Vec3& p, Vec3& u, double a, double v_h, double v_z, double h) noexcept {
   double S, C;
   if (std::abs(a) < kTinyAngle) {
     const double a2 = a * a;
