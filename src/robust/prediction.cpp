@@ -933,8 +933,10 @@ double atanOf(double x) noexcept {
 }
 
 // An arc of angle a over h at horizontal speed v_h from unit heading u: the horizontal displacement
-// v_h h (S u + C n), n = u turned left, S = sin(a) / a, C = (1 - cos a) / a, and u turned by a.
-void arc(Vec3& p, Vec3& u, double a, double v_h, double v_z, double h) noexcept {
+// v_h h (S u + C n), n = u turned left, S = sin(a) / a, C = (1 - cos a) / a, and u turned by a. Inlined
+// (always_inline: with two callers, laggedSample and climbingSample, GCC calls it, and the position and heading then
+// go through memory twice a sample; BM_OwnshipHoldScanLaggedStepped was 8 % slower so).
+[[gnu::always_inline]] inline void arc(Vec3& p, Vec3& u, double a, double v_h, double v_z, double h) noexcept {
   double S, C;
   if (std::abs(a) < kTinyAngle) {
     const double a2 = a * a;
@@ -969,6 +971,7 @@ struct SteadyLag {
   double q;         // V_h / (g t_sam): the bank command's tan per radian of remaining turn
   double q_max;     // the turn-rate limit's q r
   double bank_max;  // the bank limit at V_h
+  double q_free;    // below this |q r| neither of the bank command's clamps can bind
   double k;         // h g / V_h: a half-sample's turn per tan of its bank
   double l0, l1, l_end;  // the lag's exponentials at the half-samples' mid-points and at t_sam
   double m0, m1;         // 1 - l0, 1 - l1
@@ -980,9 +983,15 @@ struct SteadyLag {
 SteadyLag steadyLagOf(const model::FixedWingLimits& lim, const double (&lag_mid)[2], double lag_end, double t,
                       double v_h, double v_z) noexcept {
   const bool lagged = lim.t_phi_s > 0.0;
+  const double q_max = lim.turn_rate_max_rad_s * v_h / kGravity, atan_q = std::atan(q_max);
+  // The bank command atan(q r) within the turn-rate limit's atan(q_max) and the bank limit: below q_max, or below
+  // tan(bank_max) where that binds, with a margin of 1e-12 relative (far above the series' and libm's roundings),
+  // the clamps are identities.
+  const double q_free = (atan_q <= lim.bank_max_rad ? q_max : std::min(q_max, std::tan(lim.bank_max_rad))) * (1.0 - 1e-12);
   return {.q = v_h / (kGravity * t),
-          .q_max = lim.turn_rate_max_rad_s * v_h / kGravity,
-          .bank_max = std::min(lim.bank_max_rad, std::atan(lim.turn_rate_max_rad_s * v_h / kGravity)),
+          .q_max = q_max,
+          .bank_max = std::min(lim.bank_max_rad, atan_q),
+          .q_free = q_free,
           .k = 0.5 * t * kGravity / v_h,
           .l0 = lagged ? lag_mid[0] : 0.0,
           .l1 = lagged ? lag_mid[1] : 0.0,
@@ -994,6 +1003,10 @@ SteadyLag steadyLagOf(const model::FixedWingLimits& lim, const double (&lag_mid)
           .h = 0.5 * t};
 }
 
+// Below this the steady sample's series are shorter: tan and atan to x^7 (the next terms are under 2.2e-18 and
+// 1.2e-17 relative), the arc factors to a^6 and a^7 (the bank's decay towards the tail).
+constexpr double kSteadyShortSeries = 0.01;
+
 // sin(a) / a and (1 - cos a) / a of an arc's angle: by their series to round-off up to kArcSeries (to a^10 and a^9:
 // the next terms are under 3e-21 and 5e-19 relative there; to a^4 and a^5 below kTinyAngle), else by sin and cos.
 [[gnu::always_inline]] inline void arcFactors(double a, double& S, double& C) noexcept {
@@ -1001,6 +1014,9 @@ SteadyLag steadyLagOf(const model::FixedWingLimits& lim, const double (&lag_mid)
   if (std::abs(a) < kTinyAngle) {
     S = 1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0));
     C = a * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0)));
+  } else if (std::abs(a) < kSteadyShortSeries) {  // to a^6 and a^7: the next terms are under 3e-22 and 3e-19
+    S = 1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0)));
+    C = a * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0))));
   } else if (std::abs(a) <= kArcSeries) {
     S = 1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0 - a2 * (1.0 / 362880.0 - a2 * (1.0 / 39916800.0)))));
     C = a * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0 - a2 * (1.0 / 3628800.0)))));
@@ -1025,8 +1041,15 @@ constexpr double kSteadySeries = 0.1;
     dt = d * t;
     return;
   }
+  const double z = x * x, z2 = z * z;
+  if (std::abs(x) < kSteadyShortSeries) {  // x (1 + z/3 + 2z^2/15 + 17z^3/315): two levels fewer on the chain
+    const double poly = (1.0 + z * (1.0 / 3.0)) + z2 * (2.0 / 15.0 + z * (17.0 / 315.0));
+    ct = (c * x) * poly;
+    dt = (d * x) * poly;
+    return;
+  }
   // x (1 + z/3 + 2z^2/15 + 17z^3/315 + 62z^4/2835 + 1382z^5/155925 + 21844z^6/6081075), z = x^2
-  const double z = x * x, z2 = z * z, z4 = z2 * z2;
+  const double z4 = z2 * z2;
   const double p01 = 1.0 + z * (1.0 / 3.0), p23 = 2.0 / 15.0 + z * (17.0 / 315.0),
                p45 = 62.0 / 2835.0 + z * (1382.0 / 155925.0);
   const double poly = (p01 + z2 * p23) + z4 * (p45 + z2 * (21844.0 / 6081075.0));
@@ -1036,8 +1059,10 @@ constexpr double kSteadySeries = 0.1;
 
 [[gnu::always_inline]] inline double steadyAtan(double x) noexcept {
   if (std::abs(x) > kSteadySeries) return std::atan(x);
+  const double z = x * x, z2 = z * z;
+  if (std::abs(x) < kSteadyShortSeries) return x * ((1.0 - z * (1.0 / 3.0)) + z2 * (1.0 / 5.0 - z * (1.0 / 7.0)));
   // x (1 - z/3 + z^2/5 - z^3/7 + z^4/9 - z^5/11 + z^6/13 - z^7/15), z = x^2
-  const double z = x * x, z2 = z * z, z4 = z2 * z2;
+  const double z4 = z2 * z2;
   const double p01 = 1.0 - z * (1.0 / 3.0), p23 = 1.0 / 5.0 - z * (1.0 / 7.0), p45 = 1.0 / 9.0 - z * (1.0 / 11.0),
                p67 = 1.0 / 13.0 - z * (1.0 / 15.0);
   return x * ((p01 + z2 * p23) + z4 * (p45 + z2 * p67));
@@ -1052,7 +1077,10 @@ constexpr double kSteadySeries = 0.1;
 // once per call and once per arc factor; inlined the same arithmetic runs in registers, the same bits).
 [[gnu::always_inline]] inline Vec3 steadyLagSample(const SteadyLag& s, Vec3& p, Vec3& u, double& bank,
                                                    double& remaining_rad, double& qr) noexcept {
-  const double bank_c = std::clamp(steadyAtan(std::clamp(qr, -s.q_max, s.q_max)), -s.bank_max, s.bank_max);
+  // The clamps off the sample's chain where they cannot bind (a predicted branch; the same bits either way).
+  const double bank_c = std::abs(qr) <= s.q_free
+                            ? steadyAtan(qr)
+                            : std::clamp(steadyAtan(std::clamp(qr, -s.q_max, s.q_max)), -s.bank_max, s.bank_max);
   double a0, a1, x0, x1;
   steadyTan(bank_c * s.m0 + bank * s.l0, s.k, 0.5, a0, x0);
   steadyTan(bank_c * s.m1 + bank * s.l1, s.k, 0.5, a1, x1);
@@ -1187,6 +1215,59 @@ Vec3 OwnshipPredictor::laggedSample(LaggedState& x, double& remaining_rad, doubl
   }
   const double vh_end = x.speed * x.cos_theta;
   return {vh_end * x.u.x(), vh_end * x.u.y(), x.speed * x.sin_theta};
+}
+
+Vec3 OwnshipPredictor::climbingSample(LaggedState& x, double& remaining_rad, double theta_c,
+                                      double cos_theta_c) const noexcept {
+  // laggedSample's commands and half-samples at x.speed == speed_c (its speed terms drop out) without an elevation
+  // lag. Per sample laggedSample takes the cos and sin of three elevations (the half-samples' and the end's) and,
+  // the smallest horizontal speed moving with the elevation, an atan for the bank limit; here the elevations'
+  // trigonometry is the state's turned through the elevation flown (its arc factors: series, no libm call, for
+  // the law's small steps), and the bank limit min(bank_max, atan(w V_h,min / g)) clamps the command's tan before
+  // its atan (atan is increasing: the same clamp). The bank's tan and atan are the steady sample's. The same sample
+  // to round-off (OwnshipPredictor.LaggedClimbingSamplesMatchTheGeneralSample).
+  const model::FixedWingLimits& lim = limits_;
+  const double t = t_sam_s_, h = 0.5 * t;
+  const double speed = x.speed;
+  const double v_h = speed * x.cos_theta;
+  const double turn = std::clamp(remaining_rad / t, -lim.turn_rate_max_rad_s, lim.turn_rate_max_rad_s);
+  const double tan_max = lim.turn_rate_max_rad_s * (speed * std::min(x.cos_theta, cos_theta_c)) / kGravity;
+  const double bank_c = std::clamp(steadyAtan(std::clamp(turn * v_h / kGravity, -tan_max, tan_max)), -lim.bank_max_rad,
+                                   lim.bank_max_rad);
+  const double theta_rate =
+      std::clamp((theta_c - x.theta) / t, -lim.elevation_rate_max_rad_s, lim.elevation_rate_max_rad_s);
+  const double theta0 = x.theta, cos0 = x.cos_theta, sin0 = x.sin_theta;
+  // cos and sin of theta = theta0 + e: cos0 - e (cos0 C + sin0 S) and sin0 - e (sin0 C - cos0 S), S = sin(e) / e and
+  // C = (1 - cos e) / e.
+  auto trigOf = [&](double theta, double& cos_theta, double& sin_theta) {
+    const double e = theta - theta0;
+    double S, C;
+    arcFactors(e, S, C);
+    cos_theta = cos0 - e * (cos0 * C + sin0 * S);
+    sin_theta = sin0 - e * (sin0 * C - cos0 * S);
+  };
+  const bool lagged = lim.t_phi_s > 0.0;
+  for (int j = 0; j < 2; ++j) {
+    double cos_theta, sin_theta;
+    trigOf(towards(theta0, theta_c, theta_rate, (j + 0.5) * h), cos_theta, sin_theta);
+    const double bank = lagged ? bank_c + (x.bank - bank_c) * lag_mid_[j] : bank_c;
+    double g_tan, unused;
+    steadyTan(bank, kGravity, 0.0, g_tan, unused);
+    const double vh = speed * cos_theta;
+    const double a = g_tan / vh * h;
+    arc(x.p, x.u, a, vh, speed * sin_theta, h);
+    remaining_rad -= a;
+  }
+  x.bank = lagged ? bank_c + (x.bank - bank_c) * lag_end_ : bank_c;
+  x.theta = towards(theta0, theta_c, theta_rate, t);
+  if (x.theta == theta_c) {  // reached: the command's cos, as laggedSample's (the steady samples' V_h is built on it)
+    x.cos_theta = cos_theta_c;
+    x.sin_theta = std::sin(theta_c);
+  } else {
+    trigOf(x.theta, x.cos_theta, x.sin_theta);
+  }
+  const double vh_end = speed * x.cos_theta;
+  return {vh_end * x.u.x(), vh_end * x.u.y(), speed * x.sin_theta};
 }
 
 OwnshipPredictor::LaggedState OwnshipPredictor::laggedStateOf(const OwnshipKinematics& k) noexcept {
@@ -1498,7 +1579,10 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
       break;
     }
     if (!(tail && steady)) {
-      const Vec3 v_end = laggedSample(x, remaining, theta_c, cos_theta_c, speed_c);
+      // The elevation moving at the commanded speed without an elevation lag: the climbing sample, as the track's.
+      const bool climbing = tail && x.speed == speed_c && !(lim.t_theta_s > 0.0);
+      const Vec3 v_end = climbing ? climbingSample(x, remaining, theta_c, cos_theta_c)
+                                  : laggedSample(x, remaining, theta_c, cos_theta_c, speed_c);
       emit(i, x.p, v_end);
       continue;
     }
@@ -1678,6 +1762,9 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
         }
         double qr = turn * lag.q;
         v_air = steadyLagSample(lag, x.p, x.u, x.bank, turn, qr);
+      } else if (steady_samples && x.speed == speed_c && !(lim.t_theta_s > 0.0) && v_h > 0.0) {
+        // The elevation moving towards the law's command (which moves each sample on a climbing plan).
+        v_air = climbingSample(x, turn, theta_c, cos_theta_c);
       } else {
         v_air = laggedSample(x, turn, theta_c, cos_theta_c, speed_c);
       }
