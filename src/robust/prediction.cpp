@@ -640,6 +640,36 @@ std::size_t firstNodeAfter(double s_from, double ds, std::size_t n) noexcept {
   return static_cast<double>(k) * ds <= std::min(s_from, static_cast<double>(n - 1) * ds) ? k + 1 : k;
 }
 
+// The refinement of a local minimum inside node interval j (`bracket`: its ends' s and g, g < 0 at the first),
+// lowering `best` by the values it takes; true where one of them is at or below `upper_m` while `unknown` (see
+// clearanceBelow). Out of line and shared by both clearanceBelow's: it runs for a few intervals of a call, and inline
+// its code (the tube, Illinois) sat between the block loop's hot parts, twice, crowding them out of the
+// instruction cache.
+[[gnu::noinline]] bool refineMinimum(const SampledPath& own, const IntruderPrediction& b, std::size_t j,
+                                     const core::Bracket& bracket, bool unknown, double upper_m, Clearance& best) noexcept {
+  // Inside a node interval (s_from aside, which starts one) both paths are cubic Hermite curves, so their
+  // difference is one cubic in the fraction x of the interval (its sign does not matter here).
+  const double h = own.ds();
+  const double s_j = static_cast<double>(j) * h;
+  const RelativeCubic rel = relativeCubic(own, b.path, j);
+  bool reached = false;
+  core::illinois(
+      [&](double u) noexcept {
+        const double x = (u - s_j) / h;
+        const Vec3 dp = rel.position(x);
+        const Vec3 dv = rel.derivative(x) / h;
+        const TubeRadius r = tubeAt(b.tube_params, *b.estimate, b.model, u);
+        const double d = dp.norm();
+        const double f = d - r.r_m;
+        if (unknown && f <= upper_m) reached = true;
+        if (f < best.value_m) best = {f, u};
+        return dp.dot(dv) - r.rate_mps * d;
+      },
+      bracket, [](const core::Bracket& r) noexcept { return r.x_pos - r.x_neg <= kClearanceTimeTolerance; },
+      kMaxRootIterations);
+  return reached;
+}
+
 // clearance() with an upper bound of the answer (`upper_m`, a node's value, or infinity for none): blocks whose floor is
 // above it are not sampled, and local minima are refined as clearance() would refine them. Returns false where that
 // cannot be told from what was sampled (then clearance() is called without the bound); see clearance(..., hint_s).
@@ -698,27 +728,7 @@ bool clearanceBelow(const SampledPath& own, const PathBounds& own_bounds, const 
       const bool unknown = bounded_above && best.value_m > upper_m;
       if (prev.g < 0.0 && cur.g > 0.0 &&
           std::min(prev.f, cur.f) + prev.g / prev.d * (s - s_prev) < (unknown ? cutoff_m : std::min(best.value_m, cutoff_m))) {
-        // Inside a node interval (s_from aside, which starts one) both paths are cubic Hermite curves, so their
-        // difference is one cubic in the fraction x of the interval (its sign does not matter here).
-        const std::size_t j = k - 1;
-        const double h = ds;
-        const double s_j = static_cast<double>(j) * ds;
-        const RelativeCubic rel = relativeCubic(own, b.path, j);
-        core::illinois(
-            [&](double u) noexcept {
-              const double x = (u - s_j) / h;
-              const Vec3 dp = rel.position(x);
-              const Vec3 dv = rel.derivative(x) / h;
-              const TubeRadius r = tubeAt(b.tube_params, *b.estimate, b.model, u);
-              const double d = dp.norm();
-              const double f = d - r.r_m;
-              if (unknown && f <= upper_m) told = false;
-              if (f < best.value_m) best = {f, u};
-              return dp.dot(dv) - r.rate_mps * d;
-            },
-            core::Bracket{s_prev, prev.g, s, cur.g},
-            [](const core::Bracket& r) noexcept { return r.x_pos - r.x_neg <= kClearanceTimeTolerance; },
-            kMaxRootIterations);
+        if (refineMinimum(own, b, k - 1, core::Bracket{s_prev, prev.g, s, cur.g}, unknown, upper_m, best)) told = false;
       }
       prev = cur;
       s_prev = s;
