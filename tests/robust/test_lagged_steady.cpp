@@ -88,6 +88,55 @@ TEST(OwnshipPredictor, LaggedSteadySamplesMatchTheGeneralSample) {
               differing, worst_p, worst_v, worst_heading);
 }
 
+// A tracking start drawn for trial `trial`: the plan, the ownship's start and the wind.
+struct TrackCase {
+  core::PlannedPath plan;
+  OwnshipKinematics start;
+  Vec3 wind;
+};
+
+// What a set of seeded tracks flown by the predictor differs from the same tracks flown by the general lagged sample
+// throughout (a predictor built for one node): the worst node distance and velocity, and the reference's own change
+// when its start moves by one ulp in x and y.
+struct TrackComparison {
+  double worst_p = 0.0, worst_v = 0.0, worst_ulp = 0.0;
+  int tracks = 0, differing = 0;
+};
+
+template <typename Draw>
+TrackComparison compareTracksWithTheGeneralSample(int trials_per_lag, Draw draw) {
+  TrackComparison r;
+  for (const double t_phi : {0.5, 0.2, 1.5}) {
+    model::FixedWingLimits limits;
+    limits.t_phi_s = t_phi;
+    OwnshipPredictor fast(limits, 1.0, 61, 1);
+    OwnshipPredictor reference(limits, 1.0, 1, 1);  // laggedSample throughout
+    for (int trial = 0; trial < trials_per_lag; ++trial) {
+      const TrackCase tc = draw(trial);
+      fast.setWind(tc.wind);
+      reference.setWind(tc.wind);
+      SampledPath got(61, 1.0), want(61, 1.0), moved(61, 1.0);
+      fast.track(tc.start, tc.plan, 0.0, 2.5, 61, got);
+      reference.track(tc.start, tc.plan, 0.0, 2.5, 61, want);
+      OwnshipKinematics s_ulp = tc.start;  // the start one ulp away in x and y
+      s_ulp.position_m.x() = std::nextafter(s_ulp.position_m.x(), std::numeric_limits<double>::infinity());
+      s_ulp.position_m.y() = std::nextafter(s_ulp.position_m.y(), std::numeric_limits<double>::infinity());
+      reference.track(s_ulp, tc.plan, 0.0, 2.5, 61, moved);
+      bool differs = false;
+      for (std::size_t k = 0; k < 61; ++k) {
+        const double dp = (got.position(k) - want.position(k)).norm(), dv = (got.velocity(k) - want.velocity(k)).norm();
+        r.worst_p = std::max(r.worst_p, dp);
+        r.worst_v = std::max(r.worst_v, dv);
+        r.worst_ulp = std::max(r.worst_ulp, (moved.position(k) - want.position(k)).norm());
+        differs = differs || dp > 0.0 || dv > 0.0;
+      }
+      ++r.tracks;
+      if (differs) ++r.differing;
+    }
+  }
+  return r;
+}
+
 // The tracking law's lagged path flies its samples at the commanded elevation and speed the same way. The law
 // feeds the position back into the command, which amplifies round-off: the reference itself moves by up to 2e-8 m
 // when its start moves by one ulp. Over 2,000 seeded tracks (level plans, where the law commands the level flight
@@ -97,50 +146,24 @@ TEST(OwnshipPredictor, LaggedSteadySamplesMatchTheGeneralSample) {
 TEST(OwnshipPredictor, LaggedSteadyTrackMatchesTheGeneralSample) {
   std::mt19937_64 rng(78);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  double worst_p = 0.0, worst_v = 0.0, worst_ulp = 0.0;
-  int tracks = 0, differing = 0;
-  for (const double t_phi : {0.5, 0.2, 1.5}) {
-    model::FixedWingLimits limits;
-    limits.t_phi_s = t_phi;
-    OwnshipPredictor fast(limits, 1.0, 61, 1);
-    OwnshipPredictor reference(limits, 1.0, 1, 1);  // laggedSample throughout
-    for (int trial = 0; trial < 2000 / 3 + 1; ++trial) {
-      const bool level = trial % 3 != 0;
-      const core::PlannedPath plan(Vec3::Zero(), velocityFrom(30.0 + 20.0 * u(rng), kPi * u(rng), level ? 0.0 : degToRad(3.0) * u(rng)),
-                                   trial % 4 == 0 ? 0.0 : degToRad(2.0) * u(rng));
-      const core::PlanSample at = plan.at(0.0);
-      const Vec3 v0 = velocityFrom(plan.speed(), headingOf(at.velocity_mps) + 0.5 * u(rng), 0.0);
-      const OwnshipKinematics s = kinematicsOf(at.position_m + Vec3(300.0 * u(rng), 300.0 * u(rng), level ? 0.0 : 50.0 * u(rng)), v0,
-                                               degToRad(30.0) * u(rng));
-      const Vec3 wind = trial % 2 == 0 ? Vec3(10.0 * u(rng), 10.0 * u(rng), 0.0) : Vec3(Vec3::Zero());
-      fast.setWind(wind);
-      reference.setWind(wind);
-      SampledPath got(61, 1.0), want(61, 1.0), moved(61, 1.0);
-      fast.track(s, plan, 0.0, 2.5, 61, got);
-      reference.track(s, plan, 0.0, 2.5, 61, want);
-      OwnshipKinematics s_ulp = s;  // the start one ulp away in x and y
-      s_ulp.position_m.x() = std::nextafter(s.position_m.x(), std::numeric_limits<double>::infinity());
-      s_ulp.position_m.y() = std::nextafter(s.position_m.y(), std::numeric_limits<double>::infinity());
-      reference.track(s_ulp, plan, 0.0, 2.5, 61, moved);
-      bool differs = false;
-      for (std::size_t k = 0; k < 61; ++k) {
-        const double dp = (got.position(k) - want.position(k)).norm(), dv = (got.velocity(k) - want.velocity(k)).norm();
-        worst_p = std::max(worst_p, dp);
-        worst_v = std::max(worst_v, dv);
-        worst_ulp = std::max(worst_ulp, (moved.position(k) - want.position(k)).norm());
-        differs = differs || dp > 0.0 || dv > 0.0;
-      }
-      ++tracks;
-      if (differs) ++differing;
-    }
-  }
-  EXPECT_EQ(tracks, 3 * (2000 / 3 + 1));
-  EXPECT_GT(differing, tracks / 4);  // the steady samples were flown
-  EXPECT_LT(worst_p, 1e-8) << "worst position " << worst_p;
-  EXPECT_LT(worst_v, 1e-9) << "worst velocity " << worst_v;
-  EXPECT_LE(worst_p, worst_ulp) << "the reference's one-ulp change " << worst_ulp;
-  std::printf("%d tracks (%d differing): worst %.3g m, %.3g m/s; the reference's one-ulp change %.3g m\n", tracks,
-              differing, worst_p, worst_v, worst_ulp);
+  const TrackComparison r = compareTracksWithTheGeneralSample(2000 / 3 + 1, [&](int trial) {
+    const bool level = trial % 3 != 0;
+    const core::PlannedPath plan(Vec3::Zero(), velocityFrom(30.0 + 20.0 * u(rng), kPi * u(rng), level ? 0.0 : degToRad(3.0) * u(rng)),
+                                 trial % 4 == 0 ? 0.0 : degToRad(2.0) * u(rng));
+    const core::PlanSample at = plan.at(0.0);
+    const Vec3 v0 = velocityFrom(plan.speed(), headingOf(at.velocity_mps) + 0.5 * u(rng), 0.0);
+    const OwnshipKinematics s = kinematicsOf(at.position_m + Vec3(300.0 * u(rng), 300.0 * u(rng), level ? 0.0 : 50.0 * u(rng)), v0,
+                                             degToRad(30.0) * u(rng));
+    const Vec3 wind = trial % 2 == 0 ? Vec3(10.0 * u(rng), 10.0 * u(rng), 0.0) : Vec3(Vec3::Zero());
+    return TrackCase{plan, s, wind};
+  });
+  EXPECT_EQ(r.tracks, 3 * (2000 / 3 + 1));
+  EXPECT_GT(r.differing, r.tracks / 4);  // the steady samples were flown
+  EXPECT_LT(r.worst_p, 1e-8) << "worst position " << r.worst_p;
+  EXPECT_LT(r.worst_v, 1e-9) << "worst velocity " << r.worst_v;
+  EXPECT_LE(r.worst_p, r.worst_ulp) << "the reference's one-ulp change " << r.worst_ulp;
+  std::printf("%d tracks (%d differing): worst %.3g m, %.3g m/s; the reference's one-ulp change %.3g m\n", r.tracks,
+              r.differing, r.worst_p, r.worst_v, r.worst_ulp);
 }
 
 // On a climbing plan the law's elevation command moves every sample, so the samples at the plan's speed are the
@@ -152,50 +175,24 @@ TEST(OwnshipPredictor, LaggedSteadyTrackMatchesTheGeneralSample) {
 TEST(OwnshipPredictor, LaggedClimbingSamplesMatchTheGeneralSample) {
   std::mt19937_64 rng(79);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  double worst_p = 0.0, worst_v = 0.0, worst_ulp = 0.0;
-  int tracks = 0, differing = 0;
-  for (const double t_phi : {0.5, 0.2, 1.5}) {
-    model::FixedWingLimits limits;
-    limits.t_phi_s = t_phi;
-    OwnshipPredictor fast(limits, 1.0, 61, 1);
-    OwnshipPredictor reference(limits, 1.0, 1, 1);  // laggedSample throughout
-    for (int trial = 0; trial < 500; ++trial) {
-      const double gamma = degToRad(10.0) * u(rng);
-      const core::PlannedPath plan(Vec3::Zero(), velocityFrom(45.0 + 10.0 * u(rng), kPi * u(rng), gamma),
-                                   trial % 3 == 0 ? 0.0 : degToRad(2.0) * u(rng));
-      const core::PlanSample at = plan.at(0.0);
-      const Vec3 v0 = velocityFrom(plan.speed(), headingOf(at.velocity_mps) + 0.5 * u(rng), gamma + degToRad(6.0) * u(rng));
-      const OwnshipKinematics s =
-          kinematicsOf(at.position_m + Vec3(300.0 * u(rng), 300.0 * u(rng), 50.0 * u(rng)), v0, degToRad(30.0) * u(rng));
-      const Vec3 wind = trial % 2 == 0 ? Vec3(10.0 * u(rng), 10.0 * u(rng), 0.0) : Vec3(Vec3::Zero());
-      fast.setWind(wind);
-      reference.setWind(wind);
-      SampledPath got(61, 1.0), want(61, 1.0), moved(61, 1.0);
-      fast.track(s, plan, 0.0, 2.5, 61, got);
-      reference.track(s, plan, 0.0, 2.5, 61, want);
-      OwnshipKinematics s_ulp = s;  // the start one ulp away in x and y
-      s_ulp.position_m.x() = std::nextafter(s.position_m.x(), std::numeric_limits<double>::infinity());
-      s_ulp.position_m.y() = std::nextafter(s.position_m.y(), std::numeric_limits<double>::infinity());
-      reference.track(s_ulp, plan, 0.0, 2.5, 61, moved);
-      bool differs = false;
-      for (std::size_t k = 0; k < 61; ++k) {
-        const double dp = (got.position(k) - want.position(k)).norm(), dv = (got.velocity(k) - want.velocity(k)).norm();
-        worst_p = std::max(worst_p, dp);
-        worst_v = std::max(worst_v, dv);
-        worst_ulp = std::max(worst_ulp, (moved.position(k) - want.position(k)).norm());
-        differs = differs || dp > 0.0 || dv > 0.0;
-      }
-      ++tracks;
-      if (differs) ++differing;
-    }
-  }
-  EXPECT_EQ(tracks, 3 * 500);
-  EXPECT_GT(differing, tracks * 9 / 10);  // the climbing samples were flown
-  EXPECT_LT(worst_p, 1e-8) << "worst position " << worst_p;
-  EXPECT_LT(worst_v, 1e-9) << "worst velocity " << worst_v;
-  EXPECT_LE(worst_p, worst_ulp) << "the reference's one-ulp change " << worst_ulp;
+  const TrackComparison r = compareTracksWithTheGeneralSample(500, [&](int trial) {
+    const double gamma = degToRad(10.0) * u(rng);
+    const core::PlannedPath plan(Vec3::Zero(), velocityFrom(45.0 + 10.0 * u(rng), kPi * u(rng), gamma),
+                                 trial % 3 == 0 ? 0.0 : degToRad(2.0) * u(rng));
+    const core::PlanSample at = plan.at(0.0);
+    const Vec3 v0 = velocityFrom(plan.speed(), headingOf(at.velocity_mps) + 0.5 * u(rng), gamma + degToRad(6.0) * u(rng));
+    const OwnshipKinematics s =
+        kinematicsOf(at.position_m + Vec3(300.0 * u(rng), 300.0 * u(rng), 50.0 * u(rng)), v0, degToRad(30.0) * u(rng));
+    const Vec3 wind = trial % 2 == 0 ? Vec3(10.0 * u(rng), 10.0 * u(rng), 0.0) : Vec3(Vec3::Zero());
+    return TrackCase{plan, s, wind};
+  });
+  EXPECT_EQ(r.tracks, 3 * 500);
+  EXPECT_GT(r.differing, r.tracks * 9 / 10);  // the climbing samples were flown
+  EXPECT_LT(r.worst_p, 1e-8) << "worst position " << r.worst_p;
+  EXPECT_LT(r.worst_v, 1e-9) << "worst velocity " << r.worst_v;
+  EXPECT_LE(r.worst_p, r.worst_ulp) << "the reference's one-ulp change " << r.worst_ulp;
   std::printf("%d climbing tracks (%d differing): worst %.3g m, %.3g m/s; the reference's one-ulp change %.3g m\n",
-              tracks, differing, worst_p, worst_v, worst_ulp);
+              r.tracks, r.differing, r.worst_p, r.worst_v, r.worst_ulp);
 }
 
 }  // namespace
