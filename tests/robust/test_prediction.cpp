@@ -432,7 +432,9 @@ TEST(PlannerMargin, PredictionsSkippedByTheLastPathKeepTheBytesInACrowd) {
 // found is not told from what the bound let it skip). An intruder crosses the ownship's line head-on at 150 m/s
 // between nodes 13 and 14, 5 to 60 m abeam, its tube growing with an acceleration sigma so that at the horizon's
 // last node, the hint's, the clearance comes between the crossing's refined minimum and its nodes. The hinted
-// answer must be the plain one bit for bit; taken out, the guard gives the horizon's node instead in those cases.
+// answer must be the plain one bit for bit. (These cases give the plain answer with the guard taken out as well,
+// measured: the plain loop refines the crossing's interval too and finds the same minimum. The case the guard is
+// for, an interval the bounded loop refines and the plain one does not, is not among them.)
 TEST(Clearance, AHintWhoseBoundACrossingBetweenNodesGoesUnderGivesThePlainAnswer) {
   const model::FixedWingLimits limits;
   NodeTables tables;
