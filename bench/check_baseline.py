@@ -8,6 +8,11 @@ BENCH_JSON is Google Benchmark's JSON output (`make bench` writes build/bench.js
 median CPU time per iteration over its repetitions. Timings are not tests: a slower benchmark is a warning on
 stdout and the exit status is 0; only an unreadable file is an error (status 2). The baseline is refreshed on
 purpose, after a change meant to move it, with --write on a run of an otherwise idle machine.
+
+Where the run and the baseline both state their processors' clock (Google Benchmark's mhz_per_cpu) and the two
+differ, the baseline is scaled by baseline MHz / run MHz before the comparison, and a note says so: a virtual
+machine given another clock moves every benchmark by that ratio, untouched code too (2,596 MHz against 2,096 MHz
+made BM_ClosestApproach 23 % slower), which would otherwise hide a change under, or fake one over, the threshold.
 """
 import json
 import statistics
@@ -79,20 +84,29 @@ def main(argv):
             f.write("\n")
         print(f"check_baseline.py: {len(now)} benchmarks recorded in {baseline_path}")
         return 0
-    baseline = read_json(baseline_path).get("cpu_time_ns")
+    recorded = read_json(baseline_path)
+    baseline = recorded.get("cpu_time_ns")
     if not isinstance(baseline, dict):
         fail(f"{baseline_path}: no cpu_time_ns object (write it with --write)")
+    clock = 1.0
+    base_mhz, now_mhz = recorded.get("mhz_per_cpu"), bench.get("context", {}).get("mhz_per_cpu")
+    if isinstance(base_mhz, (int, float)) and isinstance(now_mhz, (int, float)) and base_mhz > 0 and now_mhz > 0 \
+            and base_mhz != now_mhz:
+        clock = base_mhz / now_mhz
+        print(f"note: the baseline ran at {base_mhz:g} MHz, this run at {now_mhz:g} MHz: the baseline's times are "
+              f"scaled by {clock:.4f}")
     slower, compared = [], 0
     for name, ns in now.items():
         base = baseline.get(name)
         if not isinstance(base, (int, float)) or base <= 0:
             continue
+        base *= clock
         compared += 1
         if ns > (1.0 + THRESHOLD) * base:
             slower.append((ns / base, name, base, ns))
     for ratio, name, base, ns in sorted(slower, reverse=True):
         print(f"warning: {name} is {100 * (ratio - 1):.0f} % slower than {baseline_path}: "
-              f"{show(ns)} against {show(base)}")
+              f"{show(ns)} against {show(base)}" + (f" (recorded {show(base / clock)})" if clock != 1.0 else ""))
     missing = sorted(set(now) - set(baseline))
     if missing:
         print(f"note: {len(missing)} benchmarks have no baseline: {', '.join(missing)}")
