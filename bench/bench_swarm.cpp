@@ -54,8 +54,33 @@ double processCpuSeconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+// The wall clock and the process's CPU time at every node of a flight.
+class NodeClock final : public sim::TrafficObserver {
+ public:
+  explicit NodeClock(std::size_t nodes) {
+    wall_.reserve(nodes);
+    cpu_s_.reserve(nodes);
+  }
+  void onTrafficNode(const sim::TrafficNodeView&) override {
+    wall_.push_back(std::chrono::steady_clock::now());
+    cpu_s_.push_back(processCpuSeconds());
+  }
+  const std::vector<std::chrono::steady_clock::time_point>& wall() const noexcept { return wall_; }
+  const std::vector<double>& cpuSeconds() const noexcept { return cpu_s_; }
+
+ private:
+  std::vector<std::chrono::steady_clock::time_point> wall_;
+  std::vector<double> cpu_s_;
+};
+
 // One sample: every aircraft decides (its own instance of `strategy`), moves, and every pair within 2 km is observed.
 // `threads`: Traffic::threads (0: TBB's default arena, the machine's cores).
+//
+// The time per sample is a running flight's: from the first node (sample 0, its decisions and pairs done) to the
+// final one, over the samples after the first. That interval holds their 4 rounds of decisions and 5 of moves and
+// pairs (the final node's), so a sample is counted with one move and pairs too many. The flight's start, its state
+// built and touched for the first time and sample 0 flown, is `start_ms`: on a host whose page faults are dear it is
+// most of a 5-sample flight (docs/swarm.md section 6.4).
 void swarmSample(benchmark::State& st, const char* strategy, int threads = 0) {
   const auto n = static_cast<std::size_t>(st.range(0));
   // es-robust keeps a silent track for its tracker's drop time: room for the neighbours of that many decisions, as
@@ -68,7 +93,7 @@ void swarmSample(benchmark::State& st, const char* strategy, int threads = 0) {
   std::vector<sim::EquippedAircraft> equipped(n);
   const double samples = 5.0;
   std::size_t decisions = 0;
-  double flown_s = 0.0, flown_cpu_s = 0.0;
+  double flown_s = 0.0, flown_cpu_s = 0.0, start_s = 0.0;
   for (auto _ : st) {
     pilots.clear();
     for (std::size_t i = 0; i < n; ++i) {
@@ -91,22 +116,26 @@ void swarmSample(benchmark::State& st, const char* strategy, int threads = 0) {
     t.max_neighbours = kMaxNeighbours;
     t.threads = threads;
     sim::TrafficSeparationObserver separation(n, 150.0, 150.0);
-    sim::TrafficObserver* observers[] = {&separation};
+    NodeClock clock(static_cast<std::size_t>(samples) + 1);
+    sim::TrafficObserver* observers[] = {&separation, &clock};
     // Only the flight is timed (building 100,000 strategies is not a sample).
-    const double cpu_start = processCpuSeconds();
     const auto start = std::chrono::steady_clock::now();
     sim::flyTraffic(t, sim::IntegrationPolicy::perSample(1.0, {}), observers);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    flown_cpu_s += processCpuSeconds() - cpu_start;
-    st.SetIterationTime(s / samples);  // per sample
+    const std::chrono::steady_clock::time_point first = clock.wall().front();
+    const double s = std::chrono::duration<double>(clock.wall().back() - first).count();
+    flown_cpu_s += clock.cpuSeconds().back() - clock.cpuSeconds().front();
+    st.SetIterationTime(s / (samples - 1.0));  // per sample after the first
     flown_s += s;
+    start_s += std::chrono::duration<double>(first - start).count();
     benchmark::DoNotOptimize(separation.overall().d_m);
-    decisions += n * static_cast<std::size_t>(samples);
+    decisions += n * static_cast<std::size_t>(samples - 1.0);
   }
-  // Wall and CPU (every thread) per aircraft-sample: decision, neighbour search, move and pairs, all in.
+  // Wall and CPU (every thread) per aircraft-sample of a running flight: decision, neighbour search, move and pairs,
+  // all in (the final node's pairs too).
   st.counters["agent_decision_us"] = flown_s / static_cast<double>(decisions) * 1e6;
   st.counters["agent_decision_cpu_us"] = flown_cpu_s / static_cast<double>(decisions) * 1e6;
-  st.counters["sim_s_per_wall_s"] = samples * static_cast<double>(st.iterations()) / flown_s;
+  st.counters["sim_s_per_wall_s"] = (samples - 1.0) * static_cast<double>(st.iterations()) / flown_s;
+  st.counters["start_ms"] = start_s / static_cast<double>(st.iterations()) * 1e3;
   st.SetLabel(std::string(strategy) + ", flows at 1 per km^3 in a 300 m band, 2 km conflict range, 8 neighbours, 5 samples per iteration");
 }
 
