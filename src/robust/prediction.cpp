@@ -920,8 +920,8 @@ Vec3 idealSample(ArcState& x, double turn_rad, double theta_c, double cos_theta_
 constexpr double kLagReachedRad = 1e-12;
 // Below this |x| the series of tan and atan to x^11 are exact to round-off (the next term is under 1e-22 x).
 constexpr double kSmallAngleSeries = 0.02;
-// Below this |angle| of an arc's rotation the series of sin(a) / a and (1 - cos a) / a to a^12 are exact to
-// round-off (the next term is under 1e-26).
+// Below this |angle| of an arc's rotation the series of sin(a) / a and (1 - cos a) / a to a^10 and a^9 are exact to
+// round-off (arcFactors).
 constexpr double kArcSeries = 0.1;
 // Below this the same series to x^5 suffice (the next terms are under 1e-20 x): the lag's oscillation about a
 // reached heading.
@@ -940,31 +940,6 @@ double atanOf(double x) noexcept {
   const double x2 = x * x;
   if (std::abs(x) < kTinyAngle) return x * (1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0)));
   return x * (1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0 - x2 * (1.0 / 7.0 - x2 * (1.0 / 9.0 - x2 * (1.0 / 11.0))))));
-}
-
-// An arc of angle a over h at horizontal speed v_h from unit heading u: the horizontal displacement
-// v_h h (S u + C n), n = u turned left, S = sin(a) / a, C = (1 - cos a) / a, and u turned by a. Inlined
-// (always_inline: with two callers, laggedSample and climbingSample, GCC calls it, and the position and heading then
-// go through memory twice a sample; BM_OwnshipHoldScanLaggedStepped was 8 % slower so).
-[[gnu::always_inline]] inline void arc(Vec3& p, Vec3& u, double a, double v_h, double v_z, double h) noexcept {
-  double S, C;
-  if (std::abs(a) < kTinyAngle) {
-    const double a2 = a * a;
-    S = 1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0));
-    C = a * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0)));
-  } else if (std::abs(a) <= kArcSeries) {
-    const double a2 = a * a;
-    S = 1.0 - a2 * (1.0 / 6.0 - a2 * (1.0 / 120.0 - a2 * (1.0 / 5040.0 - a2 * (1.0 / 362880.0 - a2 * (1.0 / 39916800.0 - a2 * (1.0 / 6227020800.0))))));
-    C = a * (0.5 - a2 * (1.0 / 24.0 - a2 * (1.0 / 720.0 - a2 * (1.0 / 40320.0 - a2 * (1.0 / 3628800.0 - a2 * (1.0 / 479001600.0 - a2 * (1.0 / 87178291200.0)))))));
-  } else {
-    S = std::sin(a) / a;
-    C = (1.0 - std::cos(a)) / a;
-  }
-  const double ux = u.x(), uy = u.y();
-  const double k = v_h * h;
-  p += Vec3(k * (S * ux - C * uy), k * (S * uy + C * ux), v_z * h);
-  const double c = 1.0 - a * C, s = a * S;  // cos a, sin a
-  u = Vec3(c * ux - s * uy, s * ux + c * uy, 0.0);
 }
 
 // The lagged sample once the elevation and speed have reached their commands (laggedHold's stepped phase, 98 % of
@@ -1034,6 +1009,20 @@ constexpr double kSteadyShortSeries = 0.01;
     S = std::sin(a) / a;
     C = (1.0 - std::cos(a)) / a;
   }
+}
+
+// An arc of angle a over h at horizontal speed v_h from unit heading u: the horizontal displacement
+// v_h h (S u + C n), n = u turned left, S = sin(a) / a, C = (1 - cos a) / a, and u turned by a. Inlined
+// (always_inline: with two callers, laggedSample and climbingSample, GCC calls it, and the position and heading then
+// go through memory twice a sample; BM_OwnshipHoldScanLaggedStepped was 8 % slower so).
+[[gnu::always_inline]] inline void arc(Vec3& p, Vec3& u, double a, double v_h, double v_z, double h) noexcept {
+  double S, C;
+  arcFactors(a, S, C);
+  const double ux = u.x(), uy = u.y();
+  const double k = v_h * h;
+  p += Vec3(k * (S * ux - C * uy), k * (S * uy + C * ux), v_z * h);
+  const double c = 1.0 - a * C, s = a * S;  // cos a, sin a
+  u = Vec3(c * ux - s * uy, s * ux + c * uy, 0.0);
 }
 
 // tan and atan for the steady samples, by their series up to kSteadySeries (tan to x^13, atan to x^15: the next
