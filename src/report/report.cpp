@@ -33,18 +33,30 @@ std::string escapeHtml(const std::string& s) {
   return out;
 }
 
-// Inside <script>, only "</script" (and "<!--" followed by "<script") can end the element early.
+// Inside <script>, only "</script" (and "<!--" followed by "<script") can end the element early; the HTML tokenizer
+// matches the tag's name without regard to case. The text is copied a run at a time between the "</" found (Plotly
+// alone is 3.6 MB, copied for every page: character by character it was a tenth of a 60-encounter degrade's
+// instructions).
 std::string escapeScript(std::string_view js) {
   std::string out;
   out.reserve(js.size());
-  for (std::size_t i = 0; i < js.size(); ++i) {
-    if (js[i] == '<' && i + 1 < js.size() && js[i + 1] == '/' && js.substr(i + 2, 6) == "script") {
-      out += "<\\/";
-      ++i;
-    } else {
-      out += js[i];
+  const auto closes = [&](std::size_t at) {
+    constexpr std::string_view kTag = "script";
+    if (js.size() - at < kTag.size()) return false;
+    for (std::size_t j = 0; j < kTag.size(); ++j) {
+      const char c = js[at + j];
+      if ((c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c) != kTag[j]) return false;
     }
+    return true;
+  };
+  std::size_t from = 0;
+  for (std::size_t at = js.find("</"); at != std::string_view::npos; at = js.find("</", at + 2)) {
+    if (!closes(at + 2)) continue;
+    out.append(js.substr(from, at - from));
+    out += "<\\/";
+    from = at + 2;
   }
+  out.append(js.substr(from));
   return out;
 }
 

@@ -1,6 +1,7 @@
 // Reports of real runs: flown through the io layer from a fixture scenario and from paper case 6 (600 s), then
 // written, read back and checked for what the page needs, determinism, self-containment and size.
 #include "page_data.hpp"
+#include "render.hpp"
 #include "trace.hpp"
 
 #include "test_support.hpp"
@@ -136,6 +137,22 @@ TEST(Report, TitleAndDataAreEscaped) {
   const std::string html = readFile(root / "r.html");
   EXPECT_THAT(html, HasSubstr("&lt;/script&gt;&lt;b&gt;x &amp; y&lt;/b&gt;"));
   EXPECT_THAT(html, ::testing::Not(HasSubstr("</script><b>")));  // the data element cannot be closed by the title
+}
+
+// A page's scripts cannot close their element early: every "</script", in any case (the HTML tokenizer matches an
+// end tag's name without regard to case), becomes "<\/script"; every other "</" is left as it is.
+TEST(Report, EmbeddedScriptsCannotCloseTheirElementInAnyCase) {
+  ASSERT_TRUE(kHavePlotly) << kNoPlotly;
+  const std::string tpl =
+      "<!--DECONFLICT:HEAD-->\n<title><!--DECONFLICT:TITLE--></title><style>/*DECONFLICT:CSS*/</style>"
+      "<script>/*DECONFLICT:PLOTLY*/</script><script>/*DECONFLICT:PAGE*/</script>"
+      "<script type=\"application/json\">DECONFLICT:DATA</script><script>/*DECONFLICT:SCRIPT*/</script>";
+  const std::string script = "a='</script>';b='</SCRIPT >';c='</ScRiPt';d='</scrip';e='<//script';f='</</script';g='</scr";
+  const std::string html = renderPage({tpl, "", script}, nlohmann::json::object(), "t");
+  const std::size_t at = html.rfind("<script>a=");
+  ASSERT_NE(at, std::string::npos);  // (not the whole page in a message: Plotly is 3.6 MB)
+  EXPECT_EQ(html.substr(at), "<script>a='<\\/script>';b='<\\/SCRIPT >';c='<\\/ScRiPt';d='</scrip';e='<//script';"
+                             "f='</<\\/script';g='</scr</script>");
 }
 
 TEST(Report, LongRunStaysUnderTenMegabytes) {
