@@ -1098,6 +1098,29 @@ constexpr double kSteadySeries = 0.1;
   return {s.v_h * u.x(), s.v_h * u.y(), s.v_z};
 }
 
+// The tail's cubic terms: coefficients of m = (r0^3, r0^2 y0, r0 y0^2, y0^3).
+using Cubic = std::array<double, 4>;
+
+// The cubic form of the product of three linear forms a, b, c in (r0, y0) (each its coefficients of r0 and y0).
+Cubic cubicOf(const double (&a)[2], const double (&b)[2], const double (&c)[2]) noexcept {
+  return {a[0] * b[0] * c[0], a[0] * b[0] * c[1] + a[0] * b[1] * c[0] + a[1] * b[0] * c[0],
+          a[0] * b[1] * c[1] + a[1] * b[0] * c[1] + a[1] * b[1] * c[0], a[1] * b[1] * c[1]};
+}
+
+// x a + y b, coefficient by coefficient.
+Cubic combine(double x, const Cubic& a, double y, const Cubic& b) noexcept {
+  return {x * a[0] + y * b[0], x * a[1] + y * b[1], x * a[2] + y * b[2], x * a[3] + y * b[3]};
+}
+
+[[gnu::always_inline]] inline double dot(const Cubic& c, const Cubic& m) noexcept {
+  return (c[0] * m[0] + c[1] * m[1]) + (c[2] * m[2] + c[3] * m[3]);
+}
+
+// The tail's cubic rows are carried until the lag's linear response has decayed to this (every coefficient of the
+// heading error's and y's): the cubic forcing still to come is then about its cube, 1e-4 of the cubic terms, and
+// the rest of the response is the linear one from the shifted start.
+constexpr double kTailCubicDecay = 0.05;
+
 }  // namespace
 
 OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double t_sam_s, std::size_t nodes,
@@ -1124,11 +1147,28 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
   double r[2] = {1.0, 0.0}, y[2] = {0.0, 1.0}, x[2] = {0.0, 0.0};
   double q_rr = 0.0, q_ry = 0.0, q_yy = 0.0;
   rows[0] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  // The cubic terms beside them while they are forced (tail_cubic_'s rows), with q^2 taken out: r's and y's are all
+  // of order q^2 (the command atan(q r) / q = r - q^2 r^3 / 3, a half-sample's turn (h / t) tan(q w) / q =
+  // (h / t) (w + q^2 w^3 / 3), w = the half-sample's bank / q), the across's also of order 1 (the arc's sin phi =
+  // phi - phi^3 / 6 over phi = a s / h - r: h (a^3 / 4 - a^2 r + 3 a r^2 / 2 - r^3) / 6 less per half-sample).
+  TailCubic c{};
+  tail_cubic_.assign(1, c);
+  bool forced = true;
   for (std::size_t k = 1; k <= samples; ++k) {
     const double rs[2] = {r[0], r[1]};
+    const Cubic cmd = combine(1.0, c.r, -1.0 / 3.0, cubicOf(rs, rs, rs));  // of atan(q r) / q
     for (int j = 0; j < 2; ++j) {
       double a[2];
       for (int i = 0; i < 2; ++i) a[i] = (h / t) * (rs[i] + (y[i] - rs[i]) * lag_mid_[j]);
+      if (forced) {
+        const double w[2] = {2.0 * a[0], 2.0 * a[1]};
+        const Cubic ca = combine(h / t, combine(1.0 - lag_mid_[j], cmd, lag_mid_[j], c.y), h / (3.0 * t), cubicOf(w, w, w));
+        const Cubic phi3 = combine(1.0, combine(0.25, cubicOf(a, a, a), -1.0, cubicOf(a, a, r)), 1.0,
+                                   combine(1.5, cubicOf(a, r, r), -1.0, cubicOf(r, r, r)));
+        c.x0 = combine(1.0, c.x0, -h / 6.0, phi3);
+        c.x2 = combine(1.0, c.x2, h, combine(0.5, ca, -1.0, c.r));
+        c.r = combine(1.0, c.r, -1.0, ca);
+      }
       for (int i = 0; i < 2; ++i) x[i] += h * (0.5 * a[i] - r[i]);
       // The quadratic form r^2 / 2 - a r / 2 + a^2 / 6 in (r0, y0).
       q_rr += h * (0.5 * r[0] * r[0] - 0.5 * a[0] * r[0] + a[0] * a[0] / 6.0);
@@ -1138,6 +1178,24 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
     }
     for (int i = 0; i < 2; ++i) y[i] = rs[i] + (y[i] - rs[i]) * lag_end_;
     rows[k] = {r[0], r[1], x[0], x[1], q_rr, q_ry, q_yy};
+    if (!forced) continue;
+    c.y = combine(1.0 - lag_end_, cmd, lag_end_, c.y);
+    // Decayed, with M = the linear response's matrix ((r, y) of (r0, y0)) well away from singular: the linear
+    // response from the start shifted by delta = M^-1 (c.r, c.y) is the response with the cubic terms from here on
+    // (M delta = those terms, then both evolve by the same linear map), its across off by x - X delta (X = the
+    // across's row).
+    const double det = r[0] * y[1] - r[1] * y[0];
+    const double decay = std::max({std::abs(r[0]), std::abs(r[1]), std::abs(y[0]), std::abs(y[1])});
+    if (decay <= kTailCubicDecay && std::abs(det) >= 0.01 * decay * decay && det != 0.0) {
+      TailCubic& d = tail_shift_;
+      d.r = combine(y[1] / det, c.r, -r[1] / det, c.y);
+      d.y = combine(-y[0] / det, c.r, r[0] / det, c.y);
+      d.x0 = c.x0;
+      d.x2 = combine(1.0, c.x2, -1.0, combine(x[0], d.r, x[1], d.y));
+      forced = false;
+      continue;
+    }
+    tail_cubic_.push_back(c);
   }
   tail_.resize(samples + 1);
   for (std::size_t k = 0; k <= samples; ++k) {
@@ -1153,6 +1211,24 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
     m = {std::max(m.r_r, std::abs(row.r_r)), std::max(m.r_y, std::abs(row.r_y)), std::max(m.x_r, std::abs(row.x_r)),
          std::max(m.x_y, std::abs(row.x_y)), std::max(m.q_rr, std::abs(row.q_rr)), std::max(m.q_ry, std::abs(row.q_ry)),
          std::max(m.q_yy, std::abs(row.q_yy))};
+  }
+  // The cubic terms' largest coefficients over every row: tail_cubic_'s, then the shifted start's (r: R delta,
+  // across: X delta + the across's offset).
+  auto keep = [](Cubic& m, const Cubic& c) {
+    for (std::size_t n = 0; n < 4; ++n) m[n] = std::max(m[n], std::abs(c[n]));
+  };
+  TailCubic& cm = tail_cubic_max_;
+  for (std::size_t k = 0; k <= samples; ++k) {
+    if (k < tail_cubic_.size()) {
+      keep(cm.r, tail_cubic_[k].r);
+      keep(cm.x0, tail_cubic_[k].x0);
+      keep(cm.x2, tail_cubic_[k].x2);
+      continue;
+    }
+    const TailCubic& d = tail_shift_;
+    keep(cm.r, combine(rows[k].r_r, d.r, rows[k].r_y, d.y));
+    keep(cm.x0, d.x0);
+    keep(cm.x2, combine(1.0, d.x2, 1.0, combine(rows[k].x_r, d.r, rows[k].x_y, d.y)));
   }
 }
 
@@ -1611,22 +1687,47 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   const double ux = v_h * (cos_r0 * x.u.x() - sin_r0 * x.u.y()), uy = v_h * (sin_r0 * x.u.x() + cos_r0 * x.u.y());
   const double v_z = x.speed * x.sin_theta;
   const double ry = r0 * y0, y2 = y0 * y0;
-  const double px = x.p.x(), py = x.p.y(), pz = x.p.z();
+  // The cubic terms' monomials, and those times q^2.
+  const double q2 = q * q;
+  const Cubic m{r2 * r0, r2 * y0, r0 * y2, y2 * y0}, mq{q2 * m[0], q2 * m[1], q2 * m[2], q2 * m[3]};
   const std::size_t first = i - 1;
   // Locals and raw pointers: the stores cannot then be taken to alias the state or the tables' addresses.
   Vec3* const pos = out.positions().data();
   Vec3* const vel = out.velocities().data();
   const TailPair* const rows = tail_.data();
+  // Node j from its along and across distances and heading error (within kLaggedTailRad: cos and sin by their
+  // series to round-off), the tail's line from (px, py).
+  auto node = [&](std::size_t j, double px, double py, double dt, double along, double across, double r) {
+    pos[j] = Vec3(px + (along * ux - across * uy), py + (along * uy + across * ux), x.p.z() + v_z * dt);
+    const double cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r * (1.0 / 6.0));
+    vel[j] = Vec3(cos_r * ux + sin_r * uy, cos_r * uy - sin_r * ux, v_z);
+  };
+  // The first nodes with the cubic terms, one at a time.
+  std::size_t j = (i + stride_ - 1) / stride_;
+  for (; j < nodes && j * stride_ - first < tail_cubic_.size(); ++j) {
+    const std::size_t k = j * stride_ - first;
+    const TailPair& row = rows[k];  // lane 0
+    const TailCubic& c = tail_cubic_[k];
+    const double dt = row.dt[0];
+    const double along = dt - (row.q_rr[0] * r2 + row.q_ry[0] * ry + row.q_yy[0] * y2);
+    const double across = (row.x_r[0] * r0 + row.x_y[0] * y0) + (dot(c.x0, m) + dot(c.x2, mq));
+    const double r = (row.r_r[0] * r0 + row.r_y[0] * y0) + dot(c.r, mq);
+    node(j, x.p.x(), x.p.y(), dt, along, across, r);
+  }
+  // The rest by the linear rows from the shifted start, the line moved across by the offset (along, the shortfall's
+  // quadratic form of the start itself).
+  const TailCubic& shift = tail_shift_;
+  const double rs = r0 + dot(shift.r, mq), ys = y0 + dot(shift.y, mq), off = dot(shift.x0, m) + dot(shift.x2, mq);
+  const double px = x.p.x() - off * uy, py = x.p.y() + off * ux, pz = x.p.z();
   // Two nodes at a time in the lanes of an Array2d, each lane the scalar loop's arithmetic in its order (the same
   // bits); the last node, if odd, by the scalar loop.
-  std::size_t j = (i + stride_ - 1) / stride_;
   for (; j + 1 < nodes; j += 2) {
     using A2 = Eigen::Array2d;
     const TailPair& a = rows[j * stride_ - first];  // the rows of nodes j and j + 1
     const A2& dt = a.dt;
     const A2 along = dt - (a.q_rr * r2 + a.q_ry * ry + a.q_yy * y2);
-    const A2 across = a.x_r * r0 + a.x_y * y0;
-    const A2 r = a.r_r * r0 + a.r_y * y0;
+    const A2 across = a.x_r * rs + a.x_y * ys;
+    const A2 r = a.r_r * rs + a.r_y * ys;
     const A2 x = px + (along * ux - across * uy), y = py + (along * uy + across * ux), z = pz + v_z * dt;
     const A2 cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r * (1.0 / 6.0));
     const A2 vx = cos_r * ux + sin_r * uy, vy = cos_r * uy - sin_r * ux;
@@ -1636,25 +1737,24 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
     vel[j + 1] = Vec3(vx[1], vy[1], v_z);
   }
   for (; j < nodes; ++j) {
-    const std::size_t k = j * stride_ - first;
-    const TailPair& row = rows[k];  // lane 0
+    const TailPair& row = rows[j * stride_ - first];  // lane 0
     const double dt = row.dt[0];
-    const double along = dt - (row.q_rr[0] * r2 + row.q_ry[0] * ry + row.q_yy[0] * y2);
-    const double across = row.x_r[0] * r0 + row.x_y[0] * y0;
-    const double r = row.r_r[0] * r0 + row.r_y[0] * y0;
-    pos[j] = Vec3(px + (along * ux - across * uy), py + (along * uy + across * ux), pz + v_z * dt);
-    // The heading error r is within kLaggedTailRad: cos and sin by their series to round-off.
-    const double cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r * (1.0 / 6.0));
-    vel[j] = Vec3(cos_r * ux + sin_r * uy, cos_r * uy - sin_r * ux, v_z);
+    node(j, px, py, dt, dt - (row.q_rr[0] * r2 + row.q_ry[0] * ry + row.q_yy[0] * y2), row.x_r[0] * rs + row.x_y[0] * ys,
+         row.r_r[0] * rs + row.r_y[0] * ys);
   }
   // For PathBounds: the tail is the line P + (ux, uy, v_z) dt off by e = (-Q ux - A uy, -Q uy + A ux, 0) in position
   // (Q = the along shortfall's quadratic form, A = across) and by f = ((cos_r - 1) ux + sin_r uy, ...) in velocity,
   // the line's part of a bend vanishing: each bend is at most 12 max|e| + 6 ds max|f|, |e| <= (|Q| + |A|) U, |f| <=
-  // (r^2 / 2 + |r|) U (U = |ux| + |uy|), and |Q|, |A|, |r| at most the rows' largest coefficients times |r0|, |y0|.
-  const TailRow& m = tail_max_;
+  // (r^2 / 2 + |r|) U (U = |ux| + |uy|), and |Q|, |A|, |r| at most the rows' largest coefficients times |r0|, |y0|
+  // and the cubic monomials (those of the shifted start's nodes too: A, r as functions of (r0, y0)).
+  const TailRow& mx = tail_max_;
+  const TailCubic& cm = tail_cubic_max_;
   const double ar = std::abs(r0), ay = std::abs(y0), u = std::abs(ux) + std::abs(uy);
-  const double q_max = m.q_rr * r2 + m.q_ry * ar * ay + m.q_yy * y2, a_max = m.x_r * ar + m.x_y * ay,
-               r_max = m.r_r * ar + m.r_y * ay;
+  const Cubic am{std::abs(m[0]), std::abs(m[1]), std::abs(m[2]), std::abs(m[3])},
+      amq{std::abs(mq[0]), std::abs(mq[1]), std::abs(mq[2]), std::abs(mq[3])};
+  const double q_max = mx.q_rr * r2 + mx.q_ry * ar * ay + mx.q_yy * y2,
+               a_max = mx.x_r * ar + mx.x_y * ay + (dot(cm.x0, am) + dot(cm.x2, amq)),
+               r_max = mx.r_r * ar + mx.r_y * ay + dot(cm.r, amq);
   const double ds = static_cast<double>(stride_) * t;
   out.setLine((i + stride_ - 1) / stride_,
               x.p.cwiseAbs().maxCoeff() + (u + std::abs(v_z)) * static_cast<double>(samples) * t + (q_max + a_max) * u,

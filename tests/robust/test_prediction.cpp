@@ -593,9 +593,11 @@ TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
   EXPECT_EQ(cmp.checked, 7 * 600 * 61);
   // The tail was taken (its round-off differs from the stepped one) in most holds.
   EXPECT_GT(cmp.differing, 7 * 600 / 2);
-  // Measured: 1.7e-8 m and 5.8e-9 m/s (the cubic terms of tan and atan that the linear response leaves out).
+  // Measured: 1.6e-8 m and 7.1e-10 m/s (the terms of fourth order along the track that the tail leaves out).
   EXPECT_LT(cmp.worst_p, 1e-7) << "worst position " << cmp.worst_p;
   EXPECT_LT(cmp.worst_v, 1e-8) << "worst velocity " << cmp.worst_v;
+  std::printf("seeded tails: worst %.3g m, %.3g m/s over %d holds (%d differing)\n", cmp.worst_p, cmp.worst_v, 7 * 600,
+              cmp.differing);
 }
 
 // The tail's table pairs row k with row k + stride (two nodes a stride apart per lane pair, the last node alone when

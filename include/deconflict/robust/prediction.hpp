@@ -307,11 +307,12 @@ class OwnshipPredictor {
   const model::FixedWingLimits& limits() const noexcept { return limits_; }
 
   /// A lagged hold's path closes on its heading geometrically; once its heading error and bank are below
-  /// kLaggedTailRad (and the elevation and speed have reached their commands) the rest is the lag's linear response
-  /// in closed form (to second order along the track). Over thousands of seeded states it lies within 1e-7 m and
-  /// 1e-8 m/s of the sample-at-a-time path (OwnshipPredictor.LaggedTailMatchesTheSteppedPath). A lagged path of more
-  /// nodes than the constructor's is flown a sample at a time throughout.
-  static constexpr double kLaggedTailRad = 1e-3;
+  /// kLaggedTailRad (and the elevation and speed have reached their commands) the rest is the lag's response in
+  /// closed form (to third order in the heading error and bank, to second order along the track). Over thousands of
+  /// seeded states it lies within 1e-7 m and 1e-8 m/s of the sample-at-a-time path
+  /// (OwnshipPredictor.LaggedTailMatchesTheSteppedPath). A lagged path of more nodes than the constructor's is flown
+  /// a sample at a time throughout.
+  static constexpr double kLaggedTailRad = 1e-2;
 
  private:
   // The lagged predictor's state: the heading as its horizontal unit vector, the bank, the elevation (the lag's
@@ -357,6 +358,16 @@ class OwnshipPredictor {
   };
   std::vector<TailPair> tail_;  // k = 0 .. (nodes - 1) * stride
   TailRow tail_max_{};          // the largest |coefficient| of each over the rows (the tail's bend bound)
+  // The tail's cubic terms (of atan, tan and the arcs' sines) in m = (r0^3, r0^2 y0, r0 y0^2, y0^3): on the first
+  // rows (tail_cubic_, while the cubic forcing has not decayed) r_k gains q^2 r . m and the across x0 . m + q^2 x2 . m.
+  // From row tail_cubic_.size() on, the linear rows flown from the start shifted by q^2 (r . m, y . m) of
+  // tail_shift_ give the same response (the forcing since spent), the across moved by x0 . m + q^2 x2 . m.
+  struct TailCubic {
+    std::array<double, 4> r, y, x0, x2;
+  };
+  std::vector<TailCubic> tail_cubic_;
+  TailCubic tail_shift_{};
+  TailCubic tail_cubic_max_{};  // the largest |coefficient| of the cubic terms over every row (the bend bound)
 
   // The samples turning at the rate limit from one start, towards one elevation and speed, one way: the same for
   // every held heading that far away (the turn command is clipped at the limit), so the heading searches fly them
