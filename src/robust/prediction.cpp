@@ -1212,23 +1212,46 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
          std::max(m.x_y, std::abs(row.x_y)), std::max(m.q_rr, std::abs(row.q_rr)), std::max(m.q_ry, std::abs(row.q_ry)),
          std::max(m.q_yy, std::abs(row.q_yy))};
   }
-  // The cubic terms' largest coefficients over every row: tail_cubic_'s, then the shifted start's (r: R delta,
-  // across: X delta + the across's offset).
+  // The cubic terms of every row, as functions of (r0, y0): tail_cubic_'s, then the shifted start's (r: R delta,
+  // across: X delta + the across's offset); their largest coefficients.
+  std::vector<TailCubic> cubic(samples + 1);
   auto keep = [](Cubic& m, const Cubic& c) {
     for (std::size_t n = 0; n < 4; ++n) m[n] = std::max(m[n], std::abs(c[n]));
   };
   TailCubic& cm = tail_cubic_max_;
   for (std::size_t k = 0; k <= samples; ++k) {
-    if (k < tail_cubic_.size()) {
-      keep(cm.r, tail_cubic_[k].r);
-      keep(cm.x0, tail_cubic_[k].x0);
-      keep(cm.x2, tail_cubic_[k].x2);
-      continue;
-    }
     const TailCubic& d = tail_shift_;
-    keep(cm.r, combine(rows[k].r_r, d.r, rows[k].r_y, d.y));
-    keep(cm.x0, d.x0);
-    keep(cm.x2, combine(1.0, d.x2, 1.0, combine(rows[k].x_r, d.r, rows[k].x_y, d.y)));
+    cubic[k] = k < tail_cubic_.size()
+                   ? tail_cubic_[k]
+                   : TailCubic{.r = combine(rows[k].r_r, d.r, rows[k].r_y, d.y),
+                               .y = {},
+                               .x0 = d.x0,
+                               .x2 = combine(1.0, d.x2, 1.0, combine(rows[k].x_r, d.r, rows[k].x_y, d.y))};
+    keep(cm.r, cubic[k].r);
+    keep(cm.x0, cubic[k].x0);
+    keep(cm.x2, cubic[k].x2);
+  }
+  // A bend's parts on the tail's interval from row k to row k + stride (ds = stride t), over V_h, with the nodes'
+  // velocities V_h (cos r, -sin r) (cos r = 1 - r^2 / 2, sin r = r - r^3 / 6: laggedHold's series) in the frame of
+  // the target heading: along -6 (Q1 - Q0) + ds (w0 r0^2 + w1 r1^2), across 6 (A1 - A0) + ds (w0 sin r0 + w1 sin r1),
+  // (w0, w1) = (2, 1) and (4, 2) at the interval's start, (1, 2) and (2, 4) at its end. Their linear, quadratic and
+  // cubic forms' largest coefficients; laggedHold bounds the rest (the r^3 and the cubic terms' part of r^2).
+  const double ds = static_cast<double>(stride) * t;
+  TailBend& bm = tail_bend_max_;
+  for (std::size_t k = 0; k + stride <= samples; ++k) {
+    const TailRow &a = rows[k], &b = rows[k + stride];
+    const TailCubic &ca = cubic[k], &cb = cubic[k + stride];
+    for (const double w0 : {1.0, 2.0}) {
+      const double w1 = 3.0 - w0;
+      auto most = [](double& m, double c) { m = std::max(m, std::abs(c)); };
+      most(bm.q_rr, -6.0 * (b.q_rr - a.q_rr) + ds * (w0 * a.r_r * a.r_r + w1 * b.r_r * b.r_r));
+      most(bm.q_ry, -6.0 * (b.q_ry - a.q_ry) + ds * 2.0 * (w0 * a.r_r * a.r_y + w1 * b.r_r * b.r_y));
+      most(bm.q_yy, -6.0 * (b.q_yy - a.q_yy) + ds * (w0 * a.r_y * a.r_y + w1 * b.r_y * b.r_y));
+      most(bm.x_r, 6.0 * (b.x_r - a.x_r) + 2.0 * ds * (w0 * a.r_r + w1 * b.r_r));
+      most(bm.x_y, 6.0 * (b.x_y - a.x_y) + 2.0 * ds * (w0 * a.r_y + w1 * b.r_y));
+      keep(bm.x0, combine(6.0, cb.x0, -6.0, ca.x0));
+      keep(bm.x2, combine(1.0, combine(6.0, cb.x2, -6.0, ca.x2), 2.0 * ds, combine(w0, ca.r, w1, cb.r)));
+    }
   }
 }
 
@@ -1742,23 +1765,27 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
     node(j, px, py, dt, dt - (row.q_rr[0] * r2 + row.q_ry[0] * ry + row.q_yy[0] * y2), row.x_r[0] * rs + row.x_y[0] * ys,
          row.r_r[0] * rs + row.r_y[0] * ys);
   }
-  // For PathBounds: the tail is the line P + (ux, uy, v_z) dt off by e = (-Q ux - A uy, -Q uy + A ux, 0) in position
-  // (Q = the along shortfall's quadratic form, A = across) and by f = ((cos_r - 1) ux + sin_r uy, ...) in velocity,
-  // the line's part of a bend vanishing: each bend is at most 12 max|e| + 6 ds max|f|, |e| <= (|Q| + |A|) U, |f| <=
-  // (r^2 / 2 + |r|) U (U = |ux| + |uy|), and |Q|, |A|, |r| at most the rows' largest coefficients times |r0|, |y0|
-  // and the cubic monomials (those of the shifted start's nodes too: A, r as functions of (r0, y0)).
+  // For PathBounds: the tail is the line P + (ux, uy, v_z) dt (its magnitude bounding the nodes' terms) off by
+  // (|Q| + |A|) U at most in position (Q = the along shortfall's quadratic form, A = across, U = |ux| + |uy|, |Q|,
+  // |A| at most the rows' largest coefficients times |r0|, |y0| and the cubic monomials, the shifted start's nodes'
+  // too: A as a function of (r0, y0)); the bends, the line's part vanishing, at most U times the largest parts
+  // along and across (tail_bend_max_) and the series' rest: across ds (4 + 2) |r|^3 / 6, along ds (2 + 1) times
+  // r^2's part past the square of r's linear form, 2 |r_lin| |r_cubic| + r_cubic^2.
   const TailRow& mx = tail_max_;
   const TailCubic& cm = tail_cubic_max_;
+  const TailBend& bm = tail_bend_max_;
   const double ar = std::abs(r0), ay = std::abs(y0), u = std::abs(ux) + std::abs(uy);
   const Cubic am{std::abs(m[0]), std::abs(m[1]), std::abs(m[2]), std::abs(m[3])},
       amq{std::abs(mq[0]), std::abs(mq[1]), std::abs(mq[2]), std::abs(mq[3])};
   const double q_max = mx.q_rr * r2 + mx.q_ry * ar * ay + mx.q_yy * y2,
-               a_max = mx.x_r * ar + mx.x_y * ay + (dot(cm.x0, am) + dot(cm.x2, amq)),
-               r_max = mx.r_r * ar + mx.r_y * ay + dot(cm.r, amq);
+               a_max = mx.x_r * ar + mx.x_y * ay + (dot(cm.x0, am) + dot(cm.x2, amq));
+  const double r_lin = mx.r_r * ar + mx.r_y * ay, r_cubic = dot(cm.r, amq), r_max = r_lin + r_cubic;
   const double ds = static_cast<double>(stride_) * t;
+  const double across = bm.x_r * ar + bm.x_y * ay + (dot(bm.x0, am) + dot(bm.x2, amq)) + ds * r_max * r_max * r_max,
+               along = bm.q_rr * r2 + bm.q_ry * ar * ay + bm.q_yy * y2 + 3.0 * ds * (2.0 * r_lin + r_cubic) * r_cubic;
   out.setLine((i + stride_ - 1) / stride_,
               x.p.cwiseAbs().maxCoeff() + (u + std::abs(v_z)) * static_cast<double>(samples) * t + (q_max + a_max) * u,
-              12.0 * (q_max + a_max) * u + 6.0 * ds * (0.5 * r_max * r_max + r_max) * u);
+              (along + across) * u);
 }
 
 Vec3 airCommand(const Vec3& ground_mps, const Vec3& wind_mps, double airspeed_mps) noexcept {

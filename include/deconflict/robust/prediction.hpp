@@ -368,6 +368,15 @@ class OwnshipPredictor {
   std::vector<TailCubic> tail_cubic_;
   TailCubic tail_shift_{};
   TailCubic tail_cubic_max_{};  // the largest |coefficient| of the cubic terms over every row (the bend bound)
+  // The largest |coefficient| over the tail's node intervals of a bend's parts along and across the target heading
+  // (PathBounds' two end terms, less the terms of the heading error's series past its square and cube): across, a
+  // linear form and a cubic one of order 1 and q^2; along, a quadratic form.
+  struct TailBend {
+    double x_r, x_y;
+    std::array<double, 4> x0, x2;
+    double q_rr, q_ry, q_yy;
+  };
+  TailBend tail_bend_max_{};
 
   // The samples turning at the rate limit from one start, towards one elevation and speed, one way: the same for
   // every held heading that far away (the turn command is clipped at the limit), so the heading searches fly them
