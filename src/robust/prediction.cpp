@@ -964,19 +964,24 @@ struct SteadyLag {
 };
 
 // The constants of the steady samples at horizontal speed v_h > 0 and climb rate v_z; lag_mid and lag_end are the
-// predictor's exponentials (unused without a bank lag). The bank limit is laggedSample's at that speed.
+// predictor's exponentials (unused without a bank lag). The bank limit is laggedSample's at that speed. `at` keeps
+// the limits of the last V_h (V_h, q_max, bank_max, q_free): a search's holds share one speed, and their atan and tan
+// were a hold's largest cost after its samples.
 SteadyLag steadyLagOf(const model::FixedWingLimits& lim, const double (&lag_mid)[2], double lag_end, double t,
-                      double v_h, double v_z) noexcept {
+                      double v_h, double v_z, std::array<double, 4>& at) noexcept {
   const bool lagged = lim.t_phi_s > 0.0;
-  const double q_max = lim.turn_rate_max_rad_s * v_h / kGravity, atan_q = std::atan(q_max);
-  // The bank command atan(q r) within the turn-rate limit's atan(q_max) and the bank limit: below q_max, or below
-  // tan(bank_max) where that binds, with a margin of 1e-12 relative (far above the series' and libm's roundings),
-  // the clamps are identities.
-  const double q_free = (atan_q <= lim.bank_max_rad ? q_max : std::min(q_max, std::tan(lim.bank_max_rad))) * (1.0 - 1e-12);
+  if (!(at[0] == v_h)) {
+    const double q_max = lim.turn_rate_max_rad_s * v_h / kGravity, atan_q = std::atan(q_max);
+    // The bank command atan(q r) within the turn-rate limit's atan(q_max) and the bank limit: below q_max, or below
+    // tan(bank_max) where that binds, with a margin of 1e-12 relative (far above the series' and libm's roundings),
+    // the clamps are identities.
+    const double q_free = (atan_q <= lim.bank_max_rad ? q_max : std::min(q_max, std::tan(lim.bank_max_rad))) * (1.0 - 1e-12);
+    at = {v_h, q_max, std::min(lim.bank_max_rad, atan_q), q_free};
+  }
   return {.q = v_h / (kGravity * t),
-          .q_max = q_max,
-          .bank_max = std::min(lim.bank_max_rad, atan_q),
-          .q_free = q_free,
+          .q_max = at[1],
+          .bank_max = at[2],
+          .q_free = at[3],
           .k = 0.5 * t * kGravity / v_h,
           .l0 = lagged ? lag_mid[0] : 0.0,
           .l1 = lagged ? lag_mid[1] : 0.0,
@@ -1686,7 +1691,7 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
     }
     // laggedSample's bank limit at V_h: its smallest horizontal speed is V_h once steady (x.cos_theta is
     // cos_theta_c's bits: the cos of the same elevation). q is the tail's.
-    const SteadyLag lag = steadyLagOf(lim, lag_mid_, lag_end_, t, v_h, x.speed * x.sin_theta);
+    const SteadyLag lag = steadyLagOf(lim, lag_mid_, lag_end_, t, v_h, x.speed * x.sin_theta, steady_limits_);
     // Locals the loop's stores cannot alias.
     Vec3 p = x.p, u = x.u;
     double bank = x.bank, rem = remaining, qr = remaining * lag.q;
@@ -1883,7 +1888,7 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
       const double v_h = speed_c * cos_theta_c;
       if (steady_samples && x.speed == speed_c && x.theta == theta_c && v_h > 0.0) {
         if (!(lag_theta == theta_c)) {
-          lag = steadyLagOf(lim, lag_mid_, lag_end_, t, v_h, x.speed * x.sin_theta);
+          lag = steadyLagOf(lim, lag_mid_, lag_end_, t, v_h, x.speed * x.sin_theta, steady_limits_);
           lag_theta = theta_c;
         }
         double qr = turn * lag.q;

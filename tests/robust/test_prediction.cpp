@@ -600,6 +600,46 @@ TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
               cmp.differing);
 }
 
+// The tail's cubic terms (of the bank command's atan, the half-samples' tan and the arcs' sines) and the shifted start
+// that carries them past its first rows: holds that begin in the tail (steady, their heading error and bank just inside
+// kLaggedTailRad, where the cubic terms are largest) lie within 3e-8 m and 2e-9 m/s of the same holds flown a sample
+// at a time, at every node, over the seeded cases' lags, sample times and strides, speeds, headings and winds. The
+// linear response alone misses them by about a micrometre.
+TEST(OwnshipPredictor, LaggedTailCubicTermsMatchTheSteppedPath) {
+  std::mt19937_64 rng(91);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  SteppedComparison cmp;
+  int from_the_start = 0;
+  for (const test_holds::LaggedCase& cs : test_holds::kLaggedCases) {
+    const model::FixedWingLimits limits = test_holds::laggedLimits(cs);
+    const std::size_t nodes = 61;
+    OwnshipPredictor fast(limits, cs.t_sam, nodes, cs.stride);
+    const OwnshipPredictor reference = steppedReference(limits, cs.t_sam, cs.stride);
+    const double ds = cs.t_sam * static_cast<double>(cs.stride);
+    for (int trial = 0; trial < 300; ++trial) {
+      const double speed = limits.speed_min_mps + (limits.speed_max_mps - limits.speed_min_mps) * 0.5 * (u(rng) + 1.0);
+      const Vec3 v0 = velocityFrom(speed, kPi * u(rng), degToRad(5.0) * u(rng));
+      const double q = std::hypot(v0.x(), v0.y()) / (kGravity * cs.t_sam);
+      // Each within 0.6-0.99 of the hand-over, either sign.
+      auto near = [&](double most) { return most * (0.6 + 0.39 * std::abs(u(rng))) * (u(rng) < 0.0 ? -1.0 : 1.0); };
+      const double r0 = near(OwnshipPredictor::kLaggedTailRad / std::max(1.0, q));
+      const double bank0 = near(OwnshipPredictor::kLaggedTailRad / std::max(1.0, 1.0 / q));
+      const test_holds::SeededHold h{kinematicsOf(Vec3(1000.0 * u(rng), 1000.0 * u(rng), 50.0 * u(rng)), v0, bank0),
+                                     HoldCommand{headingOf(v0) + r0, elevationOf(v0), v0.norm()},
+                                     trial % 2 == 0 ? Vec3(15.0 * u(rng), 15.0 * u(rng), 0.0) : Vec3(Vec3::Zero())};
+      SampledPath got(nodes, ds);
+      cmp.add(fast, reference, h, nodes, got);
+      from_the_start += got.lineFrom() == 1 ? 1 : 0;  // the tail from the start's sample on: its line from node 1
+    }
+  }
+  EXPECT_EQ(cmp.checked, 7 * 300 * 61);
+  EXPECT_EQ(from_the_start, 7 * 300);  // every hold was the tail throughout
+  // Measured: 1.4e-8 m and 6.3e-10 m/s (the terms of fourth order along the track that the tail leaves out).
+  EXPECT_LT(cmp.worst_p, 3e-8) << "worst position " << cmp.worst_p;
+  EXPECT_LT(cmp.worst_v, 2e-9) << "worst velocity " << cmp.worst_v;
+  std::printf("tails from the start: worst %.3g m, %.3g m/s over %d holds\n", cmp.worst_p, cmp.worst_v, 7 * 300);
+}
+
 // The tail's table pairs row k with row k + stride (two nodes a stride apart per lane pair, the last node alone when
 // their count is odd): at odd strides (3, 5, which the seeded cases do not have) and for paths of fewer nodes than
 // the predictor was built for, of either parity, every node lies within the tail's bounds of the path flown a sample

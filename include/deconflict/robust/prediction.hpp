@@ -377,6 +377,9 @@ class OwnshipPredictor {
     double q_rr, q_ry, q_yy;
   };
   TailBend tail_bend_max_{};
+  // The steady samples' limits at the horizontal speed last asked for (V_h, q_max, bank_max, q_free; steadyLagOf):
+  // a cache of one call sequence, as prefix_.
+  mutable std::array<double, 4> steady_limits_{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0, 0.0};
 
   // The samples turning at the rate limit from one start, towards one elevation and speed, one way: the same for
   // every held heading that far away (the turn command is clipped at the limit), so the heading searches fly them
