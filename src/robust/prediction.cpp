@@ -1121,10 +1121,12 @@ Cubic combine(double x, const Cubic& a, double y, const Cubic& b) noexcept {
   return (c[0] * m[0] + c[1] * m[1]) + (c[2] * m[2] + c[3] * m[3]);
 }
 
-// The tail's cubic rows are carried until the lag's linear response has decayed to this (every coefficient of the
-// heading error's and y's): the cubic forcing still to come is then about its cube, 1e-4 of the cubic terms, and
-// the rest of the response is the linear one from the shifted start.
-constexpr double kTailCubicDecay = 0.05;
+// The tail's cubic rows are carried until the cubic forcing still to come, about the cube of the lag's linear
+// response d (its largest coefficient of the heading error's and y's) over the response's persistence 1 / (1 - rho)
+// (rho the sample map's spectral radius: the forcing's effect lasts that many samples), is below this: d about 0.07
+// at the default lag (6 rows), less for a slower one. Measured: the tail's velocity within 1e-9 m/s of the path
+// flown a sample at a time from the hand-over (OwnshipPredictor.LaggedTailCubicTermsMatchTheSteppedPath).
+constexpr double kTailCubicForcing = 2e-3;
 
 }  // namespace
 
@@ -1159,6 +1161,7 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
   TailCubic c{};
   tail_cubic_.assign(1, c);
   bool forced = true;
+  double rho = 1.0;
   for (std::size_t k = 1; k <= samples; ++k) {
     const double rs[2] = {r[0], r[1]};
     const Cubic cmd = combine(1.0, c.r, -1.0 / 3.0, cubicOf(rs, rs, rs));  // of atan(q r) / q
@@ -1191,7 +1194,11 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
     // across's row).
     const double det = r[0] * y[1] - r[1] * y[0];
     const double decay = std::max({std::abs(r[0]), std::abs(r[1]), std::abs(y[0]), std::abs(y[1])});
-    if (decay <= kTailCubicDecay && std::abs(det) >= 0.01 * decay * decay && det != 0.0) {
+    if (k == 1) {  // the sample map M's spectral radius
+      const double tr = r[0] + y[1], disc = 0.25 * tr * tr - det;
+      rho = disc < 0.0 ? std::sqrt(det) : 0.5 * std::abs(tr) + std::sqrt(disc);
+    }
+    if (decay * decay * decay <= kTailCubicForcing * (1.0 - rho) && std::abs(det) >= 0.01 * decay * decay && det != 0.0) {
       TailCubic& d = tail_shift_;
       d.r = combine(y[1] / det, c.r, -r[1] / det, c.y);
       d.y = combine(-y[0] / det, c.r, r[0] / det, c.y);

@@ -593,7 +593,7 @@ TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
   EXPECT_EQ(cmp.checked, 7 * 600 * 61);
   // The tail was taken (its round-off differs from the stepped one) in most holds.
   EXPECT_GT(cmp.differing, 7 * 600 / 2);
-  // Measured: 1.6e-8 m and 7.1e-10 m/s (the terms of fourth order along the track that the tail leaves out).
+  // Measured: 1.6e-8 m and 9.3e-10 m/s (the terms of fourth order along the track that the tail leaves out).
   EXPECT_LT(cmp.worst_p, 1e-7) << "worst position " << cmp.worst_p;
   EXPECT_LT(cmp.worst_v, 1e-8) << "worst velocity " << cmp.worst_v;
   std::printf("seeded tails: worst %.3g m, %.3g m/s over %d holds (%d differing)\n", cmp.worst_p, cmp.worst_v, 7 * 600,
@@ -634,7 +634,8 @@ TEST(OwnshipPredictor, LaggedTailCubicTermsMatchTheSteppedPath) {
   }
   EXPECT_EQ(cmp.checked, 7 * 300 * 61);
   EXPECT_EQ(from_the_start, 7 * 300);  // every hold was the tail throughout
-  // Measured: 1.4e-8 m and 6.3e-10 m/s (the terms of fourth order along the track that the tail leaves out).
+  // Measured: 1.4e-8 m and 9.7e-10 m/s (the terms of fourth order along the track that the tail leaves out, and the
+  // cubic forcing after its cubic rows).
   EXPECT_LT(cmp.worst_p, 3e-8) << "worst position " << cmp.worst_p;
   EXPECT_LT(cmp.worst_v, 2e-9) << "worst velocity " << cmp.worst_v;
   std::printf("tails from the start: worst %.3g m, %.3g m/s over %d holds\n", cmp.worst_p, cmp.worst_v, 7 * 300);
