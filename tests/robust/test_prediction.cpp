@@ -551,6 +551,7 @@ OwnshipPredictor steppedReference(const model::FixedWingLimits& limits, double t
 // The worst distances of held paths from the same holds flown a sample at a time, and how many differ at all.
 struct SteppedComparison {
   double worst_p = 0.0, worst_v = 0.0;
+  double worst_across = 0.0;  // of the position, across the commanded heading
   int checked = 0, differing = 0;
   // `fast`'s held path of `h` over `nodes` nodes (into `got`) against `reference`'s, in h's wind.
   void add(OwnshipPredictor& fast, const OwnshipPredictor& reference, const test_holds::SeededHold& h, std::size_t nodes,
@@ -566,6 +567,8 @@ struct SteppedComparison {
       const double dp = (got.position(k) - want.position(k)).norm(), dv = (got.velocity(k) - want.velocity(k)).norm();
       worst_p = std::max(worst_p, dp);
       worst_v = std::max(worst_v, dv);
+      const Vec3 n(-std::sin(h.command.heading_rad), std::cos(h.command.heading_rad), 0.0);
+      worst_across = std::max(worst_across, std::abs((got.position(k) - want.position(k)).dot(n)));
       differs = differs || dp > 0.0 || dv > 0.0;
       ++checked;
     }
@@ -638,7 +641,9 @@ TEST(OwnshipPredictor, LaggedTailCubicTermsMatchTheSteppedPath) {
   // cubic forcing after its cubic rows).
   EXPECT_LT(cmp.worst_p, 3e-8) << "worst position " << cmp.worst_p;
   EXPECT_LT(cmp.worst_v, 2e-9) << "worst velocity " << cmp.worst_v;
-  std::printf("tails from the start: worst %.3g m, %.3g m/s over %d holds\n", cmp.worst_p, cmp.worst_v, 7 * 300);
+  EXPECT_LT(cmp.worst_across, 5e-9) << "worst across " << cmp.worst_across;
+  std::printf("tails from the start: worst %.3g m (%.3g m across), %.3g m/s over %d holds\n", cmp.worst_p,
+              cmp.worst_across, cmp.worst_v, 7 * 300);
 }
 
 // The tail's table pairs row k with row k + stride (two nodes a stride apart per lane pair, the last node alone when
