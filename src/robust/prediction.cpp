@@ -1154,12 +1154,12 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
   double r[2] = {1.0, 0.0}, y[2] = {0.0, 1.0}, x[2] = {0.0, 0.0};
   double q_rr = 0.0, q_ry = 0.0, q_yy = 0.0;
   rows[0] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  // The cubic terms beside them while they are forced (tail_cubic_'s rows), with q^2 taken out: r's and y's are all
+  // The cubic terms beside them while they are forced (the first rows, tail_cubic_), with q^2 taken out: r's and y's are all
   // of order q^2 (the command atan(q r) / q = r - q^2 r^3 / 3, a half-sample's turn (h / t) tan(q w) / q =
   // (h / t) (w + q^2 w^3 / 3), w = the half-sample's bank / q), the across's also of order 1 (the arc's sin phi =
   // phi - phi^3 / 6 over phi = a s / h - r: h (a^3 / 4 - a^2 r + 3 a r^2 / 2 - r^3) / 6 less per half-sample).
   TailCubic c{};
-  tail_cubic_.assign(1, c);
+  std::vector<TailCubic> first_rows(1, c);
   bool forced = true;
   double rho = 1.0;
   for (std::size_t k = 1; k <= samples; ++k) {
@@ -1207,7 +1207,7 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
       forced = false;
       continue;
     }
-    tail_cubic_.push_back(c);
+    first_rows.push_back(c);
   }
   tail_.resize(samples + 1);
   for (std::size_t k = 0; k <= samples; ++k) {
@@ -1224,7 +1224,7 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
          std::max(m.x_y, std::abs(row.x_y)), std::max(m.q_rr, std::abs(row.q_rr)), std::max(m.q_ry, std::abs(row.q_ry)),
          std::max(m.q_yy, std::abs(row.q_yy))};
   }
-  // The cubic terms of every row, as functions of (r0, y0): tail_cubic_'s, then the shifted start's (r: R delta,
+  // The cubic terms of every row, as functions of (r0, y0): the first rows', then the shifted start's (r: R delta,
   // across: X delta + the across's offset); their largest coefficients.
   std::vector<TailCubic> cubic(samples + 1);
   auto keep = [](Cubic& m, const Cubic& c) {
@@ -1233,8 +1233,8 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
   TailCubic& cm = tail_cubic_max_;
   for (std::size_t k = 0; k <= samples; ++k) {
     const TailCubic& d = tail_shift_;
-    cubic[k] = k < tail_cubic_.size()
-                   ? tail_cubic_[k]
+    cubic[k] = k < first_rows.size()
+                   ? first_rows[k]
                    : TailCubic{.r = combine(rows[k].r_r, d.r, rows[k].r_y, d.y),
                                .y = {},
                                .x0 = d.x0,
@@ -1242,6 +1242,16 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
     keep(cm.r, cubic[k].r);
     keep(cm.x0, cubic[k].x0);
     keep(cm.x2, cubic[k].x2);
+  }
+  tail_cubic_.resize(first_rows.size());
+  for (std::size_t k = 0; k < first_rows.size(); ++k) {
+    const TailCubic& a = cubic[k];
+    const TailCubic b = k + stride <= samples ? cubic[k + stride] : TailCubic{};
+    for (std::size_t n = 0; n < 4; ++n) {
+      tail_cubic_[k].r[n] = Eigen::Array2d(a.r[n], b.r[n]);
+      tail_cubic_[k].x0[n] = Eigen::Array2d(a.x0[n], b.x0[n]);
+      tail_cubic_[k].x2[n] = Eigen::Array2d(a.x2[n], b.x2[n]);
+    }
   }
   // A bend's parts on the tail's interval from row k to row k + stride (ds = stride t), over V_h, with the nodes'
   // velocities V_h (cos r, -sin r) (cos r = 1 - r^2 / 2, sin r = r - r^3 / 6: laggedHold's series) in the frame of
@@ -1730,46 +1740,53 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   Vec3* const pos = out.positions().data();
   Vec3* const vel = out.velocities().data();
   const TailPair* const rows = tail_.data();
-  // Node j from its along and across distances and heading error (within kLaggedTailRad: cos and sin by their
-  // series to round-off), the tail's line from (px, py).
-  auto node = [&](std::size_t j, double px, double py, double dt, double along, double across, double r) {
-    pos[j] = Vec3(px + (along * ux - across * uy), py + (along * uy + across * ux), x.p.z() + v_z * dt);
-    const double cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r * (1.0 / 6.0));
-    vel[j] = Vec3(cos_r * ux + sin_r * uy, cos_r * uy - sin_r * ux, v_z);
-  };
-  // The first nodes with the cubic terms, one at a time.
-  std::size_t j = (i + stride_ - 1) / stride_;
-  for (; j < nodes && j * stride_ - first < tail_cubic_.size(); ++j) {
-    const std::size_t k = j * stride_ - first;
-    const TailPair& row = rows[k];  // lane 0
-    const TailCubic& c = tail_cubic_[k];
-    const double dt = row.dt[0];
-    const double along = dt - (row.q_rr[0] * r2 + row.q_ry[0] * ry + row.q_yy[0] * y2);
-    const double across = (row.x_r[0] * r0 + row.x_y[0] * y0) + (dot(c.x0, m) + dot(c.x2, mq));
-    const double r = (row.r_r[0] * r0 + row.r_y[0] * y0) + dot(c.r, mq);
-    node(j, x.p.x(), x.p.y(), dt, along, across, r);
-  }
-  // The rest by the linear rows from the shifted start, the line moved across by the offset (along, the shortfall's
-  // quadratic form of the start itself).
-  const TailCubic& shift = tail_shift_;
-  const double rs = r0 + dot(shift.r, mq), ys = y0 + dot(shift.y, mq), off = dot(shift.x0, m) + dot(shift.x2, mq);
-  const double px = x.p.x() - off * uy, py = x.p.y() + off * ux, pz = x.p.z();
-  // Two nodes at a time in the lanes of an Array2d, each lane the scalar loop's arithmetic in its order (the same
-  // bits); the last node, if odd, by the scalar loop.
-  for (; j + 1 < nodes; j += 2) {
-    using A2 = Eigen::Array2d;
-    const TailPair& a = rows[j * stride_ - first];  // the rows of nodes j and j + 1
-    const A2& dt = a.dt;
-    const A2 along = dt - (a.q_rr * r2 + a.q_ry * ry + a.q_yy * y2);
-    const A2 across = a.x_r * rs + a.x_y * ys;
-    const A2 r = a.r_r * rs + a.r_y * ys;
-    const A2 x = px + (along * ux - across * uy), y = py + (along * uy + across * ux), z = pz + v_z * dt;
+  // Nodes j and j + 1 (lanes 0 and 1) from their along and across distances and heading errors (within
+  // kLaggedTailRad: cos and sin by their series to round-off), the tail's line from (px, py); node j alone from lane 0,
+  // the same arithmetic (the same bits).
+  using A2 = Eigen::Array2d;
+  const double p0x = x.p.x(), p0y = x.p.y(), x_p_z = x.p.z();
+  auto two = [&](std::size_t j, double px, double py, const A2& dt, const A2& along, const A2& across, const A2& r) {
+    const A2 x = px + (along * ux - across * uy), y = py + (along * uy + across * ux), z = x_p_z + v_z * dt;
     const A2 cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r * (1.0 / 6.0));
     const A2 vx = cos_r * ux + sin_r * uy, vy = cos_r * uy - sin_r * ux;
     pos[j] = Vec3(x[0], y[0], z[0]);
     pos[j + 1] = Vec3(x[1], y[1], z[1]);
     vel[j] = Vec3(vx[0], vy[0], v_z);
     vel[j + 1] = Vec3(vx[1], vy[1], v_z);
+  };
+  auto node = [&](std::size_t j, double px, double py, double dt, double along, double across, double r) {
+    pos[j] = Vec3(px + (along * ux - across * uy), py + (along * uy + across * ux), x_p_z + v_z * dt);
+    const double cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r * (1.0 / 6.0));
+    vel[j] = Vec3(cos_r * ux + sin_r * uy, cos_r * uy - sin_r * ux, v_z);
+  };
+  auto dot2 = [](const std::array<A2, 4>& c, const Cubic& m) -> A2 {
+    return (c[0] * m[0] + c[1] * m[1]) + (c[2] * m[2] + c[3] * m[3]);
+  };
+  // The first nodes with the cubic terms (a pair whose second row is past the first rows: that row's shifted start
+  // as cubic terms).
+  const std::size_t cubic_rows = tail_cubic_.size();
+  std::size_t j = (i + stride_ - 1) / stride_;
+  for (; j < nodes && j * stride_ - first < cubic_rows; j += 2) {
+    const std::size_t k = j * stride_ - first;
+    const TailPair& a = rows[k];  // the rows of nodes j and j + 1
+    const TailCubicPair& c = tail_cubic_[k];
+    const A2 along = a.dt - (a.q_rr * r2 + a.q_ry * ry + a.q_yy * y2);
+    const A2 across = (a.x_r * r0 + a.x_y * y0) + (dot2(c.x0, m) + dot2(c.x2, mq));
+    const A2 r = (a.r_r * r0 + a.r_y * y0) + dot2(c.r, mq);
+    if (j + 1 < nodes) {
+      two(j, p0x, p0y, a.dt, along, across, r);
+    } else {
+      node(j, p0x, p0y, a.dt[0], along[0], across[0], r[0]);
+    }
+  }
+  // The rest by the linear rows from the shifted start, the line moved across by the offset (along, the shortfall's
+  // quadratic form of the start itself), two nodes at a time, the last, if odd, alone.
+  const TailCubic& shift = tail_shift_;
+  const double rs = r0 + dot(shift.r, mq), ys = y0 + dot(shift.y, mq), off = dot(shift.x0, m) + dot(shift.x2, mq);
+  const double px = p0x - off * uy, py = p0y + off * ux;
+  for (; j + 1 < nodes; j += 2) {
+    const TailPair& a = rows[j * stride_ - first];  // the rows of nodes j and j + 1
+    two(j, px, py, a.dt, a.dt - (a.q_rr * r2 + a.q_ry * ry + a.q_yy * y2), a.x_r * rs + a.x_y * ys, a.r_r * rs + a.r_y * ys);
   }
   for (; j < nodes; ++j) {
     const TailPair& row = rows[j * stride_ - first];  // lane 0

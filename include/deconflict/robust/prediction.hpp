@@ -365,7 +365,13 @@ class OwnshipPredictor {
   struct TailCubic {
     std::array<double, 4> r, y, x0, x2;
   };
-  std::vector<TailCubic> tail_cubic_;
+  // Row k's cubic terms beside row k + stride's (the shifted start's as cubic terms where that row is past the first
+  // ones, zeros past the last), for k below the count of the first rows: laggedHold computes their nodes two at a
+  // time too.
+  struct TailCubicPair {
+    std::array<Eigen::Array2d, 4> r, x0, x2;
+  };
+  std::vector<TailCubicPair> tail_cubic_;
   TailCubic tail_shift_{};
   TailCubic tail_cubic_max_{};  // the largest |coefficient| of the cubic terms over every row (the bend bound)
   // The largest |coefficient| over the tail's node intervals of a bend's parts along and across the target heading
