@@ -1145,6 +1145,29 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
     return;
   }
   for (Prefix& p : prefix_) p.samples.resize(samples);
+  // The tail's tables below depend on the lag's exponentials, t_sam, the samples and the stride only. A sweep builds
+  // a planner, and so a predictor, per encounter, all alike, and building them was most of a lagged predictor's
+  // construction (about 50 k instructions): the last ones built on this thread are kept and copied.
+  struct Tables {
+    std::array<double, 6> key{std::numeric_limits<double>::quiet_NaN()};  // none yet
+    std::vector<TailPair> tail;
+    std::vector<TailCubicPair> cubic;
+    TailCubic shift, cubic_max;
+    TailRow max;
+    TailBend bend_max;
+  };
+  static thread_local Tables built;
+  const std::array<double, 6> key{lag_mid_[0], lag_mid_[1], lag_end_, t_sam_s, static_cast<double>(samples),
+                                  static_cast<double>(stride)};
+  if (key == built.key) {
+    tail_ = built.tail;
+    tail_cubic_ = built.cubic;
+    tail_shift_ = built.shift;
+    tail_cubic_max_ = built.cubic_max;
+    tail_max_ = built.max;
+    tail_bend_max_ = built.bend_max;
+    return;
+  }
   // The lag's linear response (laggedSample with tan, atan, sin and cos to first order, the arc's length to second),
   // carried as the coefficients of r0 and y0. Per sample: the bank command q r (r the heading error at the start,
   // q = V_h / (g t)), each half-sample's bank q (r + (y - r) L_j) turns by a = (h / t) (r + (y - r) L_j) and moves
@@ -1275,6 +1298,7 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
       keep(bm.x2, combine(1.0, combine(6.0, cb.x2, -6.0, ca.x2), 2.0 * ds, combine(w0, ca.r, w1, cb.r)));
     }
   }
+  built = {key, tail_, tail_cubic_, tail_shift_, tail_cubic_max_, tail_max_, tail_bend_max_};
 }
 
 Vec3 OwnshipPredictor::laggedSample(LaggedState& x, double& remaining_rad, double theta_c, double cos_theta_c,
