@@ -964,19 +964,24 @@ struct SteadyLag {
 };
 
 // The constants of the steady samples at horizontal speed v_h > 0 and climb rate v_z; lag_mid and lag_end are the
-// predictor's exponentials (unused without a bank lag). The bank limit is laggedSample's at that speed.
+// predictor's exponentials (unused without a bank lag). The bank limit is laggedSample's at that speed. `at` keeps
+// the limits of the last V_h (V_h, q_max, bank_max, q_free): a search's holds share one speed, and their atan and tan
+// were a hold's largest cost after its samples.
 SteadyLag steadyLagOf(const model::FixedWingLimits& lim, const double (&lag_mid)[2], double lag_end, double t,
-                      double v_h, double v_z) noexcept {
+                      double v_h, double v_z, std::array<double, 4>& at) noexcept {
   const bool lagged = lim.t_phi_s > 0.0;
-  const double q_max = lim.turn_rate_max_rad_s * v_h / kGravity, atan_q = std::atan(q_max);
-  // The bank command atan(q r) within the turn-rate limit's atan(q_max) and the bank limit: below q_max, or below
-  // tan(bank_max) where that binds, with a margin of 1e-12 relative (far above the series' and libm's roundings),
-  // the clamps are identities.
-  const double q_free = (atan_q <= lim.bank_max_rad ? q_max : std::min(q_max, std::tan(lim.bank_max_rad))) * (1.0 - 1e-12);
+  if (!(at[0] == v_h)) {
+    const double q_max = lim.turn_rate_max_rad_s * v_h / kGravity, atan_q = std::atan(q_max);
+    // The bank command atan(q r) within the turn-rate limit's atan(q_max) and the bank limit: below q_max, or below
+    // tan(bank_max) where that binds, with a margin of 1e-12 relative (far above the series' and libm's roundings),
+    // the clamps are identities.
+    const double q_free = (atan_q <= lim.bank_max_rad ? q_max : std::min(q_max, std::tan(lim.bank_max_rad))) * (1.0 - 1e-12);
+    at = {v_h, q_max, std::min(lim.bank_max_rad, atan_q), q_free};
+  }
   return {.q = v_h / (kGravity * t),
-          .q_max = q_max,
-          .bank_max = std::min(lim.bank_max_rad, atan_q),
-          .q_free = q_free,
+          .q_max = at[1],
+          .bank_max = at[2],
+          .q_free = at[3],
           .k = 0.5 * t * kGravity / v_h,
           .l0 = lagged ? lag_mid[0] : 0.0,
           .l1 = lagged ? lag_mid[1] : 0.0,
@@ -1098,6 +1103,31 @@ constexpr double kSteadySeries = 0.1;
   return {s.v_h * u.x(), s.v_h * u.y(), s.v_z};
 }
 
+// The tail's cubic terms: coefficients of m = (r0^3, r0^2 y0, r0 y0^2, y0^3).
+using Cubic = std::array<double, 4>;
+
+// The cubic form of the product of three linear forms a, b, c in (r0, y0) (each its coefficients of r0 and y0).
+Cubic cubicOf(const double (&a)[2], const double (&b)[2], const double (&c)[2]) noexcept {
+  return {a[0] * b[0] * c[0], a[0] * b[0] * c[1] + a[0] * b[1] * c[0] + a[1] * b[0] * c[0],
+          a[0] * b[1] * c[1] + a[1] * b[0] * c[1] + a[1] * b[1] * c[0], a[1] * b[1] * c[1]};
+}
+
+// x a + y b, coefficient by coefficient.
+Cubic combine(double x, const Cubic& a, double y, const Cubic& b) noexcept {
+  return {x * a[0] + y * b[0], x * a[1] + y * b[1], x * a[2] + y * b[2], x * a[3] + y * b[3]};
+}
+
+[[gnu::always_inline]] inline double dot(const Cubic& c, const Cubic& m) noexcept {
+  return (c[0] * m[0] + c[1] * m[1]) + (c[2] * m[2] + c[3] * m[3]);
+}
+
+// The tail's cubic rows are carried until the cubic forcing still to come, about the cube of the lag's linear
+// response d (its largest coefficient of the heading error's and y's) over the response's persistence 1 / (1 - rho)
+// (rho the sample map's spectral radius: the forcing's effect lasts that many samples), is below this: d about 0.07
+// at the default lag (6 rows), less for a slower one. Measured: the tail's velocity within 1e-9 m/s of the path
+// flown a sample at a time from the hand-over (OwnshipPredictor.LaggedTailCubicTermsMatchTheSteppedPath).
+constexpr double kTailCubicForcing = 2e-3;
+
 }  // namespace
 
 OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double t_sam_s, std::size_t nodes,
@@ -1115,6 +1145,29 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
     return;
   }
   for (Prefix& p : prefix_) p.samples.resize(samples);
+  // The tail's tables below depend on the lag's exponentials, t_sam, the samples and the stride only. A sweep builds
+  // a planner, and so a predictor, per encounter, all alike, and building them was most of a lagged predictor's
+  // construction (about 50 k instructions): the last ones built on this thread are kept and copied.
+  struct Tables {
+    std::array<double, 6> key{std::numeric_limits<double>::quiet_NaN()};  // none yet
+    std::vector<TailPair> tail;
+    std::vector<TailCubicPair> cubic;
+    TailCubic shift, cubic_max;
+    TailRow max;
+    TailBend bend_max;
+  };
+  static thread_local Tables built;
+  const std::array<double, 6> key{lag_mid_[0], lag_mid_[1], lag_end_, t_sam_s, static_cast<double>(samples),
+                                  static_cast<double>(stride)};
+  if (key == built.key) {
+    tail_ = built.tail;
+    tail_cubic_ = built.cubic;
+    tail_shift_ = built.shift;
+    tail_cubic_max_ = built.cubic_max;
+    tail_max_ = built.max;
+    tail_bend_max_ = built.bend_max;
+    return;
+  }
   // The lag's linear response (laggedSample with tan, atan, sin and cos to first order, the arc's length to second),
   // carried as the coefficients of r0 and y0. Per sample: the bank command q r (r the heading error at the start,
   // q = V_h / (g t)), each half-sample's bank q (r + (y - r) L_j) turns by a = (h / t) (r + (y - r) L_j) and moves
@@ -1124,11 +1177,29 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
   double r[2] = {1.0, 0.0}, y[2] = {0.0, 1.0}, x[2] = {0.0, 0.0};
   double q_rr = 0.0, q_ry = 0.0, q_yy = 0.0;
   rows[0] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  // The cubic terms beside them while they are forced (the first rows, tail_cubic_), with q^2 taken out: r's and y's are all
+  // of order q^2 (the command atan(q r) / q = r - q^2 r^3 / 3, a half-sample's turn (h / t) tan(q w) / q =
+  // (h / t) (w + q^2 w^3 / 3), w = the half-sample's bank / q), the across's also of order 1 (the arc's sin phi =
+  // phi - phi^3 / 6 over phi = a s / h - r: h (a^3 / 4 - a^2 r + 3 a r^2 / 2 - r^3) / 6 less per half-sample).
+  TailCubic c{};
+  std::vector<TailCubic> first_rows(1, c);
+  bool forced = true;
+  double rho = 1.0;
   for (std::size_t k = 1; k <= samples; ++k) {
     const double rs[2] = {r[0], r[1]};
+    const Cubic cmd = combine(1.0, c.r, -1.0 / 3.0, cubicOf(rs, rs, rs));  // of atan(q r) / q
     for (int j = 0; j < 2; ++j) {
       double a[2];
       for (int i = 0; i < 2; ++i) a[i] = (h / t) * (rs[i] + (y[i] - rs[i]) * lag_mid_[j]);
+      if (forced) {
+        const double w[2] = {2.0 * a[0], 2.0 * a[1]};
+        const Cubic ca = combine(h / t, combine(1.0 - lag_mid_[j], cmd, lag_mid_[j], c.y), h / (3.0 * t), cubicOf(w, w, w));
+        const Cubic phi3 = combine(1.0, combine(0.25, cubicOf(a, a, a), -1.0, cubicOf(a, a, r)), 1.0,
+                                   combine(1.5, cubicOf(a, r, r), -1.0, cubicOf(r, r, r)));
+        c.x0 = combine(1.0, c.x0, -h / 6.0, phi3);
+        c.x2 = combine(1.0, c.x2, h, combine(0.5, ca, -1.0, c.r));
+        c.r = combine(1.0, c.r, -1.0, ca);
+      }
       for (int i = 0; i < 2; ++i) x[i] += h * (0.5 * a[i] - r[i]);
       // The quadratic form r^2 / 2 - a r / 2 + a^2 / 6 in (r0, y0).
       q_rr += h * (0.5 * r[0] * r[0] - 0.5 * a[0] * r[0] + a[0] * a[0] / 6.0);
@@ -1138,6 +1209,28 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
     }
     for (int i = 0; i < 2; ++i) y[i] = rs[i] + (y[i] - rs[i]) * lag_end_;
     rows[k] = {r[0], r[1], x[0], x[1], q_rr, q_ry, q_yy};
+    if (!forced) continue;
+    c.y = combine(1.0 - lag_end_, cmd, lag_end_, c.y);
+    // Decayed, with M = the linear response's matrix ((r, y) of (r0, y0)) well away from singular: the linear
+    // response from the start shifted by delta = M^-1 (c.r, c.y) is the response with the cubic terms from here on
+    // (M delta = those terms, then both evolve by the same linear map), its across off by x - X delta (X = the
+    // across's row).
+    const double det = r[0] * y[1] - r[1] * y[0];
+    const double decay = std::max({std::abs(r[0]), std::abs(r[1]), std::abs(y[0]), std::abs(y[1])});
+    if (k == 1) {  // the sample map M's spectral radius
+      const double tr = r[0] + y[1], disc = 0.25 * tr * tr - det;
+      rho = disc < 0.0 ? std::sqrt(det) : 0.5 * std::abs(tr) + std::sqrt(disc);
+    }
+    if (decay * decay * decay <= kTailCubicForcing * (1.0 - rho) && std::abs(det) >= 0.01 * decay * decay && det != 0.0) {
+      TailCubic& d = tail_shift_;
+      d.r = combine(y[1] / det, c.r, -r[1] / det, c.y);
+      d.y = combine(-y[0] / det, c.r, r[0] / det, c.y);
+      d.x0 = c.x0;
+      d.x2 = combine(1.0, c.x2, -1.0, combine(x[0], d.r, x[1], d.y));
+      forced = false;
+      continue;
+    }
+    first_rows.push_back(c);
   }
   tail_.resize(samples + 1);
   for (std::size_t k = 0; k <= samples; ++k) {
@@ -1154,6 +1247,58 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
          std::max(m.x_y, std::abs(row.x_y)), std::max(m.q_rr, std::abs(row.q_rr)), std::max(m.q_ry, std::abs(row.q_ry)),
          std::max(m.q_yy, std::abs(row.q_yy))};
   }
+  // The cubic terms of every row, as functions of (r0, y0): the first rows', then the shifted start's (r: R delta,
+  // across: X delta + the across's offset); their largest coefficients.
+  std::vector<TailCubic> cubic(samples + 1);
+  auto keep = [](Cubic& m, const Cubic& c) {
+    for (std::size_t n = 0; n < 4; ++n) m[n] = std::max(m[n], std::abs(c[n]));
+  };
+  TailCubic& cm = tail_cubic_max_;
+  for (std::size_t k = 0; k <= samples; ++k) {
+    const TailCubic& d = tail_shift_;
+    cubic[k] = k < first_rows.size()
+                   ? first_rows[k]
+                   : TailCubic{.r = combine(rows[k].r_r, d.r, rows[k].r_y, d.y),
+                               .y = {},
+                               .x0 = d.x0,
+                               .x2 = combine(1.0, d.x2, 1.0, combine(rows[k].x_r, d.r, rows[k].x_y, d.y))};
+    keep(cm.r, cubic[k].r);
+    keep(cm.x0, cubic[k].x0);
+    keep(cm.x2, cubic[k].x2);
+  }
+  tail_cubic_.resize(first_rows.size());
+  for (std::size_t k = 0; k < first_rows.size(); ++k) {
+    const TailCubic& a = cubic[k];
+    const TailCubic b = k + stride <= samples ? cubic[k + stride] : TailCubic{};
+    for (std::size_t n = 0; n < 4; ++n) {
+      tail_cubic_[k].r[n] = Eigen::Array2d(a.r[n], b.r[n]);
+      tail_cubic_[k].x0[n] = Eigen::Array2d(a.x0[n], b.x0[n]);
+      tail_cubic_[k].x2[n] = Eigen::Array2d(a.x2[n], b.x2[n]);
+    }
+  }
+  // A bend's parts on the tail's interval from row k to row k + stride (ds = stride t), over V_h, with the nodes'
+  // velocities V_h (cos r, -sin r) (cos r = 1 - r^2 / 2, sin r = r - r^3 / 6: laggedHold's series) in the frame of
+  // the target heading: along -6 (Q1 - Q0) + ds (w0 r0^2 + w1 r1^2), across 6 (A1 - A0) + ds (w0 sin r0 + w1 sin r1),
+  // (w0, w1) = (2, 1) and (4, 2) at the interval's start, (1, 2) and (2, 4) at its end. Their linear, quadratic and
+  // cubic forms' largest coefficients; laggedHold bounds the rest (the r^3 and the cubic terms' part of r^2).
+  const double ds = static_cast<double>(stride) * t;
+  TailBend& bm = tail_bend_max_;
+  for (std::size_t k = 0; k + stride <= samples; ++k) {
+    const TailRow &a = rows[k], &b = rows[k + stride];
+    const TailCubic &ca = cubic[k], &cb = cubic[k + stride];
+    for (const double w0 : {1.0, 2.0}) {
+      const double w1 = 3.0 - w0;
+      auto most = [](double& m, double c) { m = std::max(m, std::abs(c)); };
+      most(bm.q_rr, -6.0 * (b.q_rr - a.q_rr) + ds * (w0 * a.r_r * a.r_r + w1 * b.r_r * b.r_r));
+      most(bm.q_ry, -6.0 * (b.q_ry - a.q_ry) + ds * 2.0 * (w0 * a.r_r * a.r_y + w1 * b.r_r * b.r_y));
+      most(bm.q_yy, -6.0 * (b.q_yy - a.q_yy) + ds * (w0 * a.r_y * a.r_y + w1 * b.r_y * b.r_y));
+      most(bm.x_r, 6.0 * (b.x_r - a.x_r) + 2.0 * ds * (w0 * a.r_r + w1 * b.r_r));
+      most(bm.x_y, 6.0 * (b.x_y - a.x_y) + 2.0 * ds * (w0 * a.r_y + w1 * b.r_y));
+      keep(bm.x0, combine(6.0, cb.x0, -6.0, ca.x0));
+      keep(bm.x2, combine(1.0, combine(6.0, cb.x2, -6.0, ca.x2), 2.0 * ds, combine(w0, ca.r, w1, cb.r)));
+    }
+  }
+  built = {key, tail_, tail_cubic_, tail_shift_, tail_cubic_max_, tail_max_, tail_bend_max_};
 }
 
 Vec3 OwnshipPredictor::laggedSample(LaggedState& x, double& remaining_rad, double theta_c, double cos_theta_c,
@@ -1587,7 +1732,7 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
     }
     // laggedSample's bank limit at V_h: its smallest horizontal speed is V_h once steady (x.cos_theta is
     // cos_theta_c's bits: the cos of the same elevation). q is the tail's.
-    const SteadyLag lag = steadyLagOf(lim, lag_mid_, lag_end_, t, v_h, x.speed * x.sin_theta);
+    const SteadyLag lag = steadyLagOf(lim, lag_mid_, lag_end_, t, v_h, x.speed * x.sin_theta, steady_limits_);
     // Locals the loop's stores cannot alias.
     Vec3 p = x.p, u = x.u;
     double bank = x.bank, rem = remaining, qr = remaining * lag.q;
@@ -1611,54 +1756,89 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   const double ux = v_h * (cos_r0 * x.u.x() - sin_r0 * x.u.y()), uy = v_h * (sin_r0 * x.u.x() + cos_r0 * x.u.y());
   const double v_z = x.speed * x.sin_theta;
   const double ry = r0 * y0, y2 = y0 * y0;
-  const double px = x.p.x(), py = x.p.y(), pz = x.p.z();
+  // The cubic terms' monomials, and those times q^2.
+  const double q2 = q * q;
+  const Cubic m{r2 * r0, r2 * y0, r0 * y2, y2 * y0}, mq{q2 * m[0], q2 * m[1], q2 * m[2], q2 * m[3]};
   const std::size_t first = i - 1;
   // Locals and raw pointers: the stores cannot then be taken to alias the state or the tables' addresses.
   Vec3* const pos = out.positions().data();
   Vec3* const vel = out.velocities().data();
   const TailPair* const rows = tail_.data();
-  // Two nodes at a time in the lanes of an Array2d, each lane the scalar loop's arithmetic in its order (the same
-  // bits); the last node, if odd, by the scalar loop.
-  std::size_t j = (i + stride_ - 1) / stride_;
-  for (; j + 1 < nodes; j += 2) {
-    using A2 = Eigen::Array2d;
-    const TailPair& a = rows[j * stride_ - first];  // the rows of nodes j and j + 1
-    const A2& dt = a.dt;
-    const A2 along = dt - (a.q_rr * r2 + a.q_ry * ry + a.q_yy * y2);
-    const A2 across = a.x_r * r0 + a.x_y * y0;
-    const A2 r = a.r_r * r0 + a.r_y * y0;
-    const A2 x = px + (along * ux - across * uy), y = py + (along * uy + across * ux), z = pz + v_z * dt;
+  // Nodes j and j + 1 (lanes 0 and 1) from their along and across distances and heading errors (within
+  // kLaggedTailRad: cos and sin by their series to round-off), the tail's line from (px, py); node j alone from lane 0,
+  // the same arithmetic (the same bits).
+  using A2 = Eigen::Array2d;
+  const double p0x = x.p.x(), p0y = x.p.y(), x_p_z = x.p.z();
+  auto two = [&](std::size_t j, double px, double py, const A2& dt, const A2& along, const A2& across, const A2& r) {
+    const A2 x = px + (along * ux - across * uy), y = py + (along * uy + across * ux), z = x_p_z + v_z * dt;
     const A2 cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r * (1.0 / 6.0));
     const A2 vx = cos_r * ux + sin_r * uy, vy = cos_r * uy - sin_r * ux;
     pos[j] = Vec3(x[0], y[0], z[0]);
     pos[j + 1] = Vec3(x[1], y[1], z[1]);
     vel[j] = Vec3(vx[0], vy[0], v_z);
     vel[j + 1] = Vec3(vx[1], vy[1], v_z);
-  }
-  for (; j < nodes; ++j) {
-    const std::size_t k = j * stride_ - first;
-    const TailPair& row = rows[k];  // lane 0
-    const double dt = row.dt[0];
-    const double along = dt - (row.q_rr[0] * r2 + row.q_ry[0] * ry + row.q_yy[0] * y2);
-    const double across = row.x_r[0] * r0 + row.x_y[0] * y0;
-    const double r = row.r_r[0] * r0 + row.r_y[0] * y0;
-    pos[j] = Vec3(px + (along * ux - across * uy), py + (along * uy + across * ux), pz + v_z * dt);
-    // The heading error r is within kLaggedTailRad: cos and sin by their series to round-off.
+  };
+  auto node = [&](std::size_t j, double px, double py, double dt, double along, double across, double r) {
+    pos[j] = Vec3(px + (along * ux - across * uy), py + (along * uy + across * ux), x_p_z + v_z * dt);
     const double cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r * (1.0 / 6.0));
     vel[j] = Vec3(cos_r * ux + sin_r * uy, cos_r * uy - sin_r * ux, v_z);
+  };
+  auto dot2 = [](const std::array<A2, 4>& c, const Cubic& m) -> A2 {
+    return (c[0] * m[0] + c[1] * m[1]) + (c[2] * m[2] + c[3] * m[3]);
+  };
+  // The first nodes with the cubic terms (a pair whose second row is past the first rows: that row's shifted start
+  // as cubic terms).
+  const std::size_t cubic_rows = tail_cubic_.size();
+  std::size_t j = (i + stride_ - 1) / stride_;
+  for (; j < nodes && j * stride_ - first < cubic_rows; j += 2) {
+    const std::size_t k = j * stride_ - first;
+    const TailPair& a = rows[k];  // the rows of nodes j and j + 1
+    const TailCubicPair& c = tail_cubic_[k];
+    const A2 along = a.dt - (a.q_rr * r2 + a.q_ry * ry + a.q_yy * y2);
+    const A2 across = (a.x_r * r0 + a.x_y * y0) + (dot2(c.x0, m) + dot2(c.x2, mq));
+    const A2 r = (a.r_r * r0 + a.r_y * y0) + dot2(c.r, mq);
+    if (j + 1 < nodes) {
+      two(j, p0x, p0y, a.dt, along, across, r);
+    } else {
+      node(j, p0x, p0y, a.dt[0], along[0], across[0], r[0]);
+    }
   }
-  // For PathBounds: the tail is the line P + (ux, uy, v_z) dt off by e = (-Q ux - A uy, -Q uy + A ux, 0) in position
-  // (Q = the along shortfall's quadratic form, A = across) and by f = ((cos_r - 1) ux + sin_r uy, ...) in velocity,
-  // the line's part of a bend vanishing: each bend is at most 12 max|e| + 6 ds max|f|, |e| <= (|Q| + |A|) U, |f| <=
-  // (r^2 / 2 + |r|) U (U = |ux| + |uy|), and |Q|, |A|, |r| at most the rows' largest coefficients times |r0|, |y0|.
-  const TailRow& m = tail_max_;
+  // The rest by the linear rows from the shifted start, the line moved across by the offset (along, the shortfall's
+  // quadratic form of the start itself), two nodes at a time, the last, if odd, alone.
+  const TailCubic& shift = tail_shift_;
+  const double rs = r0 + dot(shift.r, mq), ys = y0 + dot(shift.y, mq), off = dot(shift.x0, m) + dot(shift.x2, mq);
+  const double px = p0x - off * uy, py = p0y + off * ux;
+  for (; j + 1 < nodes; j += 2) {
+    const TailPair& a = rows[j * stride_ - first];  // the rows of nodes j and j + 1
+    two(j, px, py, a.dt, a.dt - (a.q_rr * r2 + a.q_ry * ry + a.q_yy * y2), a.x_r * rs + a.x_y * ys, a.r_r * rs + a.r_y * ys);
+  }
+  for (; j < nodes; ++j) {
+    const TailPair& row = rows[j * stride_ - first];  // lane 0
+    const double dt = row.dt[0];
+    node(j, px, py, dt, dt - (row.q_rr[0] * r2 + row.q_ry[0] * ry + row.q_yy[0] * y2), row.x_r[0] * rs + row.x_y[0] * ys,
+         row.r_r[0] * rs + row.r_y[0] * ys);
+  }
+  // For PathBounds: the tail is the line P + (ux, uy, v_z) dt (its magnitude bounding the nodes' terms) off by
+  // (|Q| + |A|) U at most in position (Q = the along shortfall's quadratic form, A = across, U = |ux| + |uy|, |Q|,
+  // |A| at most the rows' largest coefficients times |r0|, |y0| and the cubic monomials, the shifted start's nodes'
+  // too: A as a function of (r0, y0)); the bends, the line's part vanishing, at most U times the largest parts
+  // along and across (tail_bend_max_) and the series' rest: across ds (4 + 2) |r|^3 / 6, along ds (2 + 1) times
+  // r^2's part past the square of r's linear form, 2 |r_lin| |r_cubic| + r_cubic^2.
+  const TailRow& mx = tail_max_;
+  const TailCubic& cm = tail_cubic_max_;
+  const TailBend& bm = tail_bend_max_;
   const double ar = std::abs(r0), ay = std::abs(y0), u = std::abs(ux) + std::abs(uy);
-  const double q_max = m.q_rr * r2 + m.q_ry * ar * ay + m.q_yy * y2, a_max = m.x_r * ar + m.x_y * ay,
-               r_max = m.r_r * ar + m.r_y * ay;
+  const Cubic am{std::abs(m[0]), std::abs(m[1]), std::abs(m[2]), std::abs(m[3])},
+      amq{std::abs(mq[0]), std::abs(mq[1]), std::abs(mq[2]), std::abs(mq[3])};
+  const double q_max = mx.q_rr * r2 + mx.q_ry * ar * ay + mx.q_yy * y2,
+               a_max = mx.x_r * ar + mx.x_y * ay + (dot(cm.x0, am) + dot(cm.x2, amq));
+  const double r_lin = mx.r_r * ar + mx.r_y * ay, r_cubic = dot(cm.r, amq), r_max = r_lin + r_cubic;
   const double ds = static_cast<double>(stride_) * t;
+  const double across = bm.x_r * ar + bm.x_y * ay + (dot(bm.x0, am) + dot(bm.x2, amq)) + ds * r_max * r_max * r_max,
+               along = bm.q_rr * r2 + bm.q_ry * ar * ay + bm.q_yy * y2 + 3.0 * ds * (2.0 * r_lin + r_cubic) * r_cubic;
   out.setLine((i + stride_ - 1) / stride_,
               x.p.cwiseAbs().maxCoeff() + (u + std::abs(v_z)) * static_cast<double>(samples) * t + (q_max + a_max) * u,
-              12.0 * (q_max + a_max) * u + 6.0 * ds * (0.5 * r_max * r_max + r_max) * u);
+              (along + across) * u);
 }
 
 Vec3 airCommand(const Vec3& ground_mps, const Vec3& wind_mps, double airspeed_mps) noexcept {
@@ -1756,7 +1936,7 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
       const double v_h = speed_c * cos_theta_c;
       if (steady_samples && x.speed == speed_c && x.theta == theta_c && v_h > 0.0) {
         if (!(lag_theta == theta_c)) {
-          lag = steadyLagOf(lim, lag_mid_, lag_end_, t, v_h, x.speed * x.sin_theta);
+          lag = steadyLagOf(lim, lag_mid_, lag_end_, t, v_h, x.speed * x.sin_theta, steady_limits_);
           lag_theta = theta_c;
         }
         double qr = turn * lag.q;

@@ -551,6 +551,7 @@ OwnshipPredictor steppedReference(const model::FixedWingLimits& limits, double t
 // The worst distances of held paths from the same holds flown a sample at a time, and how many differ at all.
 struct SteppedComparison {
   double worst_p = 0.0, worst_v = 0.0;
+  double worst_across = 0.0;  // of the position, across the commanded heading
   int checked = 0, differing = 0;
   // `fast`'s held path of `h` over `nodes` nodes (into `got`) against `reference`'s, in h's wind.
   void add(OwnshipPredictor& fast, const OwnshipPredictor& reference, const test_holds::SeededHold& h, std::size_t nodes,
@@ -566,6 +567,8 @@ struct SteppedComparison {
       const double dp = (got.position(k) - want.position(k)).norm(), dv = (got.velocity(k) - want.velocity(k)).norm();
       worst_p = std::max(worst_p, dp);
       worst_v = std::max(worst_v, dv);
+      const Vec3 n(-std::sin(h.command.heading_rad), std::cos(h.command.heading_rad), 0.0);
+      worst_across = std::max(worst_across, std::abs((got.position(k) - want.position(k)).dot(n)));
       differs = differs || dp > 0.0 || dv > 0.0;
       ++checked;
     }
@@ -593,9 +596,54 @@ TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
   EXPECT_EQ(cmp.checked, 7 * 600 * 61);
   // The tail was taken (its round-off differs from the stepped one) in most holds.
   EXPECT_GT(cmp.differing, 7 * 600 / 2);
-  // Measured: 1.7e-8 m and 5.8e-9 m/s (the cubic terms of tan and atan that the linear response leaves out).
+  // Measured: 1.6e-8 m and 9.3e-10 m/s (the terms of fourth order along the track that the tail leaves out).
   EXPECT_LT(cmp.worst_p, 1e-7) << "worst position " << cmp.worst_p;
   EXPECT_LT(cmp.worst_v, 1e-8) << "worst velocity " << cmp.worst_v;
+  std::printf("seeded tails: worst %.3g m, %.3g m/s over %d holds (%d differing)\n", cmp.worst_p, cmp.worst_v, 7 * 600,
+              cmp.differing);
+}
+
+// The tail's cubic terms (of the bank command's atan, the half-samples' tan and the arcs' sines) and the shifted start
+// that carries them past its first rows: holds that begin in the tail (steady, their heading error and bank just inside
+// kLaggedTailRad, where the cubic terms are largest) lie within 3e-8 m and 2e-9 m/s of the same holds flown a sample
+// at a time, at every node, over the seeded cases' lags, sample times and strides, speeds, headings and winds. The
+// linear response alone misses them by about a micrometre.
+TEST(OwnshipPredictor, LaggedTailCubicTermsMatchTheSteppedPath) {
+  std::mt19937_64 rng(91);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  SteppedComparison cmp;
+  int from_the_start = 0;
+  for (const test_holds::LaggedCase& cs : test_holds::kLaggedCases) {
+    const model::FixedWingLimits limits = test_holds::laggedLimits(cs);
+    const std::size_t nodes = 61;
+    OwnshipPredictor fast(limits, cs.t_sam, nodes, cs.stride);
+    const OwnshipPredictor reference = steppedReference(limits, cs.t_sam, cs.stride);
+    const double ds = cs.t_sam * static_cast<double>(cs.stride);
+    for (int trial = 0; trial < 300; ++trial) {
+      const double speed = limits.speed_min_mps + (limits.speed_max_mps - limits.speed_min_mps) * 0.5 * (u(rng) + 1.0);
+      const Vec3 v0 = velocityFrom(speed, kPi * u(rng), degToRad(5.0) * u(rng));
+      const double q = std::hypot(v0.x(), v0.y()) / (kGravity * cs.t_sam);
+      // Each within 0.6-0.99 of the hand-over, either sign.
+      auto near = [&](double most) { return most * (0.6 + 0.39 * std::abs(u(rng))) * (u(rng) < 0.0 ? -1.0 : 1.0); };
+      const double r0 = near(OwnshipPredictor::kLaggedTailRad / std::max(1.0, q));
+      const double bank0 = near(OwnshipPredictor::kLaggedTailRad / std::max(1.0, 1.0 / q));
+      const test_holds::SeededHold h{kinematicsOf(Vec3(1000.0 * u(rng), 1000.0 * u(rng), 50.0 * u(rng)), v0, bank0),
+                                     HoldCommand{headingOf(v0) + r0, elevationOf(v0), v0.norm()},
+                                     trial % 2 == 0 ? Vec3(15.0 * u(rng), 15.0 * u(rng), 0.0) : Vec3(Vec3::Zero())};
+      SampledPath got(nodes, ds);
+      cmp.add(fast, reference, h, nodes, got);
+      from_the_start += got.lineFrom() == 1 ? 1 : 0;  // the tail from the start's sample on: its line from node 1
+    }
+  }
+  EXPECT_EQ(cmp.checked, 7 * 300 * 61);
+  EXPECT_EQ(from_the_start, 7 * 300);  // every hold was the tail throughout
+  // Measured: 1.4e-8 m and 9.7e-10 m/s (the terms of fourth order along the track that the tail leaves out, and the
+  // cubic forcing after its cubic rows).
+  EXPECT_LT(cmp.worst_p, 3e-8) << "worst position " << cmp.worst_p;
+  EXPECT_LT(cmp.worst_v, 2e-9) << "worst velocity " << cmp.worst_v;
+  EXPECT_LT(cmp.worst_across, 5e-9) << "worst across " << cmp.worst_across;
+  std::printf("tails from the start: worst %.3g m (%.3g m across), %.3g m/s over %d holds\n", cmp.worst_p,
+              cmp.worst_across, cmp.worst_v, 7 * 300);
 }
 
 // The tail's table pairs row k with row k + stride (two nodes a stride apart per lane pair, the last node alone when
