@@ -548,6 +548,18 @@ OwnshipPredictor steppedReference(const model::FixedWingLimits& limits, double t
   return OwnshipPredictor(limits, t_sam_s, 1, stride);
 }
 
+// A lag case's predictor of `nodes` nodes beside its stepped reference, and its node spacing.
+struct LaggedPredictors {
+  model::FixedWingLimits limits;
+  OwnshipPredictor fast, reference;
+  double ds;
+  LaggedPredictors(const test_holds::LaggedCase& cs, std::size_t nodes)
+      : limits(test_holds::laggedLimits(cs)),
+        fast(limits, cs.t_sam, nodes, cs.stride),
+        reference(steppedReference(limits, cs.t_sam, cs.stride)),
+        ds(cs.t_sam * static_cast<double>(cs.stride)) {}
+};
+
 // The worst distances of held paths from the same holds flown a sample at a time, and how many differ at all.
 struct SteppedComparison {
   double worst_p = 0.0, worst_v = 0.0;
@@ -583,14 +595,11 @@ TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
   std::mt19937_64 rng(31);
   SteppedComparison cmp;
   for (const test_holds::LaggedCase& cs : test_holds::kLaggedCases) {
-    const model::FixedWingLimits limits = test_holds::laggedLimits(cs);
     const std::size_t nodes = 61;
-    OwnshipPredictor fast(limits, cs.t_sam, nodes, cs.stride);
-    const OwnshipPredictor reference = steppedReference(limits, cs.t_sam, cs.stride);
-    const double ds = cs.t_sam * static_cast<double>(cs.stride);
+    LaggedPredictors lp(cs, nodes);
     for (int trial = 0; trial < 600; ++trial) {
-      SampledPath got(nodes, ds);
-      cmp.add(fast, reference, test_holds::seededHold(rng, limits, cs.t_sam, trial), nodes, got);
+      SampledPath got(nodes, lp.ds);
+      cmp.add(lp.fast, lp.reference, test_holds::seededHold(rng, lp.limits, cs.t_sam, trial), nodes, got);
     }
   }
   EXPECT_EQ(cmp.checked, 7 * 600 * 61);
@@ -614,11 +623,9 @@ TEST(OwnshipPredictor, LaggedTailCubicTermsMatchTheSteppedPath) {
   SteppedComparison cmp;
   int from_the_start = 0;
   for (const test_holds::LaggedCase& cs : test_holds::kLaggedCases) {
-    const model::FixedWingLimits limits = test_holds::laggedLimits(cs);
     const std::size_t nodes = 61;
-    OwnshipPredictor fast(limits, cs.t_sam, nodes, cs.stride);
-    const OwnshipPredictor reference = steppedReference(limits, cs.t_sam, cs.stride);
-    const double ds = cs.t_sam * static_cast<double>(cs.stride);
+    LaggedPredictors lp(cs, nodes);
+    const model::FixedWingLimits& limits = lp.limits;
     for (int trial = 0; trial < 300; ++trial) {
       const double speed = limits.speed_min_mps + (limits.speed_max_mps - limits.speed_min_mps) * 0.5 * (u(rng) + 1.0);
       const Vec3 v0 = velocityFrom(speed, kPi * u(rng), degToRad(5.0) * u(rng));
@@ -630,8 +637,8 @@ TEST(OwnshipPredictor, LaggedTailCubicTermsMatchTheSteppedPath) {
       const test_holds::SeededHold h{kinematicsOf(Vec3(1000.0 * u(rng), 1000.0 * u(rng), 50.0 * u(rng)), v0, bank0),
                                      HoldCommand{headingOf(v0) + r0, elevationOf(v0), v0.norm()},
                                      trial % 2 == 0 ? Vec3(15.0 * u(rng), 15.0 * u(rng), 0.0) : Vec3(Vec3::Zero())};
-      SampledPath got(nodes, ds);
-      cmp.add(fast, reference, h, nodes, got);
+      SampledPath got(nodes, lp.ds);
+      cmp.add(lp.fast, lp.reference, h, nodes, got);
       from_the_start += got.lineFrom() == 1 ? 1 : 0;  // the tail from the start's sample on: its line from node 1
     }
   }
@@ -655,15 +662,15 @@ TEST(OwnshipPredictor, LaggedTailPairsHoldAtOddStridesAndShorterPaths) {
   SteppedComparison cmp;
   const test_holds::LaggedCase cases[] = {{0.5, 0.0, 0.5, 3}, {0.5, 0.3, 0.2, 5}, {1.0, 0.0, 1.0, 3}};
   for (const test_holds::LaggedCase& cs : cases) {
-    const model::FixedWingLimits limits = test_holds::laggedLimits(cs);
     const std::size_t built = 61;
-    OwnshipPredictor fast(limits, cs.t_sam, built, cs.stride);
-    const OwnshipPredictor reference = steppedReference(limits, cs.t_sam, cs.stride);
-    const double ds = cs.t_sam * static_cast<double>(cs.stride);
+    LaggedPredictors lp(cs, built);
+    const model::FixedWingLimits& limits = lp.limits;
+    OwnshipPredictor& fast = lp.fast;
+    const double ds = lp.ds;
     for (int trial = 0; trial < 300; ++trial) {
       const test_holds::SeededHold h = test_holds::seededHold(rng, limits, cs.t_sam, trial);
       SampledPath full(built, ds);
-      cmp.add(fast, reference, h, built, full);
+      cmp.add(fast, lp.reference, h, built, full);
       for (const std::size_t nodes : {std::size_t{40}, std::size_t{41}}) {
         SampledPath got(built, ds);
         fast.hold(h.start, h.command, nodes, got);
