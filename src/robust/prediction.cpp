@@ -1117,7 +1117,10 @@ Cubic combine(double x, const Cubic& a, double y, const Cubic& b) noexcept {
   return {x * a[0] + y * b[0], x * a[1] + y * b[1], x * a[2] + y * b[2], x * a[3] + y * b[3]};
 }
 
-[[gnu::always_inline]] inline double dot(const Cubic& c, const Cubic& m) noexcept {
+// A cubic form's value at the monomials m; T: double, or Eigen::Array2d for two rows at a time (each lane the same
+// arithmetic in the same order).
+template <class T>
+[[gnu::always_inline]] inline T dot(const std::array<T, 4>& c, const Cubic& m) noexcept {
   return (c[0] * m[0] + c[1] * m[1]) + (c[2] * m[2] + c[3] * m[3]);
 }
 
@@ -1148,24 +1151,15 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
   // The tail's tables below depend on the lag's exponentials, t_sam, the samples and the stride only. A sweep builds
   // a planner, and so a predictor, per encounter, all alike, and building them was most of a lagged predictor's
   // construction (about 50 k instructions): the last ones built on this thread are kept and copied.
-  struct Tables {
+  struct Built {
     std::array<double, 6> key{std::numeric_limits<double>::quiet_NaN()};  // none yet
-    std::vector<TailPair> tail;
-    std::vector<TailCubicPair> cubic;
-    TailCubic shift, cubic_max;
-    TailRow max;
-    TailBend bend_max;
+    TailTables tables;
   };
-  static thread_local Tables built;
+  static thread_local Built built;
   const std::array<double, 6> key{lag_mid_[0], lag_mid_[1], lag_end_, t_sam_s, static_cast<double>(samples),
                                   static_cast<double>(stride)};
   if (key == built.key) {
-    tail_ = built.tail;
-    tail_cubic_ = built.cubic;
-    tail_shift_ = built.shift;
-    tail_cubic_max_ = built.cubic_max;
-    tail_max_ = built.max;
-    tail_bend_max_ = built.bend_max;
+    tail_ = built.tables;
     return;
   }
   // The lag's linear response (laggedSample with tan, atan, sin and cos to first order, the arc's length to second),
@@ -1177,7 +1171,7 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
   double r[2] = {1.0, 0.0}, y[2] = {0.0, 1.0}, x[2] = {0.0, 0.0};
   double q_rr = 0.0, q_ry = 0.0, q_yy = 0.0;
   rows[0] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  // The cubic terms beside them while they are forced (the first rows, tail_cubic_), with q^2 taken out: r's and y's are all
+  // The cubic terms beside them while they are forced (the first rows, tail_.cubic), with q^2 taken out: r's and y's are all
   // of order q^2 (the command atan(q r) / q = r - q^2 r^3 / 3, a half-sample's turn (h / t) tan(q w) / q =
   // (h / t) (w + q^2 w^3 / 3), w = the half-sample's bank / q), the across's also of order 1 (the arc's sin phi =
   // phi - phi^3 / 6 over phi = a s / h - r: h (a^3 / 4 - a^2 r + 3 a r^2 / 2 - r^3) / 6 less per half-sample).
@@ -1222,7 +1216,7 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
       rho = disc < 0.0 ? std::sqrt(det) : 0.5 * std::abs(tr) + std::sqrt(disc);
     }
     if (decay * decay * decay <= kTailCubicForcing * (1.0 - rho) && std::abs(det) >= 0.01 * decay * decay && det != 0.0) {
-      TailCubic& d = tail_shift_;
+      TailCubic& d = tail_.shift;
       d.r = combine(y[1] / det, c.r, -r[1] / det, c.y);
       d.y = combine(-y[0] / det, c.r, r[0] / det, c.y);
       d.x0 = c.x0;
@@ -1232,17 +1226,17 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
     }
     first_rows.push_back(c);
   }
-  tail_.resize(samples + 1);
+  tail_.rows.resize(samples + 1);
   for (std::size_t k = 0; k <= samples; ++k) {
     const TailRow& a = rows[k];
     const TailRow b = k + stride <= samples ? rows[k + stride] : TailRow{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     const double dt_b = k + stride <= samples ? static_cast<double>(k + stride) * t : 0.0;
     using A2 = Eigen::Array2d;
-    tail_[k] = {A2(a.r_r, b.r_r), A2(a.r_y, b.r_y), A2(a.x_r, b.x_r), A2(a.x_y, b.x_y), A2(a.q_rr, b.q_rr),
+    tail_.rows[k] = {A2(a.r_r, b.r_r), A2(a.r_y, b.r_y), A2(a.x_r, b.x_r), A2(a.x_y, b.x_y), A2(a.q_rr, b.q_rr),
                 A2(a.q_ry, b.q_ry), A2(a.q_yy, b.q_yy), A2(static_cast<double>(k) * t, dt_b)};
   }
   for (const TailRow& row : rows) {
-    TailRow& m = tail_max_;
+    TailRow& m = tail_.max;
     m = {std::max(m.r_r, std::abs(row.r_r)), std::max(m.r_y, std::abs(row.r_y)), std::max(m.x_r, std::abs(row.x_r)),
          std::max(m.x_y, std::abs(row.x_y)), std::max(m.q_rr, std::abs(row.q_rr)), std::max(m.q_ry, std::abs(row.q_ry)),
          std::max(m.q_yy, std::abs(row.q_yy))};
@@ -1253,9 +1247,9 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
   auto keep = [](Cubic& m, const Cubic& c) {
     for (std::size_t n = 0; n < 4; ++n) m[n] = std::max(m[n], std::abs(c[n]));
   };
-  TailCubic& cm = tail_cubic_max_;
+  TailCubic& cm = tail_.cubic_max;
   for (std::size_t k = 0; k <= samples; ++k) {
-    const TailCubic& d = tail_shift_;
+    const TailCubic& d = tail_.shift;
     cubic[k] = k < first_rows.size()
                    ? first_rows[k]
                    : TailCubic{.r = combine(rows[k].r_r, d.r, rows[k].r_y, d.y),
@@ -1266,14 +1260,14 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
     keep(cm.x0, cubic[k].x0);
     keep(cm.x2, cubic[k].x2);
   }
-  tail_cubic_.resize(first_rows.size());
+  tail_.cubic.resize(first_rows.size());
   for (std::size_t k = 0; k < first_rows.size(); ++k) {
     const TailCubic& a = cubic[k];
     const TailCubic b = k + stride <= samples ? cubic[k + stride] : TailCubic{};
     for (std::size_t n = 0; n < 4; ++n) {
-      tail_cubic_[k].r[n] = Eigen::Array2d(a.r[n], b.r[n]);
-      tail_cubic_[k].x0[n] = Eigen::Array2d(a.x0[n], b.x0[n]);
-      tail_cubic_[k].x2[n] = Eigen::Array2d(a.x2[n], b.x2[n]);
+      tail_.cubic[k].r[n] = Eigen::Array2d(a.r[n], b.r[n]);
+      tail_.cubic[k].x0[n] = Eigen::Array2d(a.x0[n], b.x0[n]);
+      tail_.cubic[k].x2[n] = Eigen::Array2d(a.x2[n], b.x2[n]);
     }
   }
   // A bend's parts on the tail's interval from row k to row k + stride (ds = stride t), over V_h, with the nodes'
@@ -1282,7 +1276,7 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
   // (w0, w1) = (2, 1) and (4, 2) at the interval's start, (1, 2) and (2, 4) at its end. Their linear, quadratic and
   // cubic forms' largest coefficients; laggedHold bounds the rest (the r^3 and the cubic terms' part of r^2).
   const double ds = static_cast<double>(stride) * t;
-  TailBend& bm = tail_bend_max_;
+  TailBend& bm = tail_.bend_max;
   for (std::size_t k = 0; k + stride <= samples; ++k) {
     const TailRow &a = rows[k], &b = rows[k + stride];
     const TailCubic &ca = cubic[k], &cb = cubic[k + stride];
@@ -1298,7 +1292,7 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
       keep(bm.x2, combine(1.0, combine(6.0, cb.x2, -6.0, ca.x2), 2.0 * ds, combine(w0, ca.r, w1, cb.r)));
     }
   }
-  built = {key, tail_, tail_cubic_, tail_shift_, tail_cubic_max_, tail_max_, tail_bend_max_};
+  built = {key, tail_};
 }
 
 Vec3 OwnshipPredictor::laggedSample(LaggedState& x, double& remaining_rad, double theta_c, double cos_theta_c,
@@ -1716,7 +1710,7 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   const double r_scale = std::max(1.0, q), b_scale = std::max(1.0, 1.0 / q);
   // The steady samples (elevation and speed reached) by steadyLagSample, on a predictor built for the path's nodes
   // (as the tail: a longer path is laggedSample's throughout, the reference the tests hold these to).
-  const bool tail = samples < tail_.size() && v_h > 0.0;
+  const bool tail = samples < tail_.rows.size() && v_h > 0.0;
   for (; i <= samples; ++i) {
     const bool steady = x.speed == speed_c && x.theta == theta_c;
     if (tail && steady && std::abs(remaining) * r_scale <= kLaggedTailRad && std::abs(x.bank) * b_scale <= kLaggedTailRad) {
@@ -1763,7 +1757,7 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   // Locals and raw pointers: the stores cannot then be taken to alias the state or the tables' addresses.
   Vec3* const pos = out.positions().data();
   Vec3* const vel = out.velocities().data();
-  const TailPair* const rows = tail_.data();
+  const TailPair* const rows = tail_.rows.data();
   // Nodes j and j + 1 (lanes 0 and 1) from their along and across distances and heading errors (within
   // kLaggedTailRad: cos and sin by their series to round-off), the tail's line from (px, py); node j alone from lane 0,
   // the same arithmetic (the same bits).
@@ -1783,20 +1777,17 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
     const double cos_r = 1.0 - 0.5 * r * r, sin_r = r * (1.0 - r * r * (1.0 / 6.0));
     vel[j] = Vec3(cos_r * ux + sin_r * uy, cos_r * uy - sin_r * ux, v_z);
   };
-  auto dot2 = [](const std::array<A2, 4>& c, const Cubic& m) -> A2 {
-    return (c[0] * m[0] + c[1] * m[1]) + (c[2] * m[2] + c[3] * m[3]);
-  };
   // The first nodes with the cubic terms (a pair whose second row is past the first rows: that row's shifted start
   // as cubic terms).
-  const std::size_t cubic_rows = tail_cubic_.size();
+  const std::size_t cubic_rows = tail_.cubic.size();
   std::size_t j = (i + stride_ - 1) / stride_;
   for (; j < nodes && j * stride_ - first < cubic_rows; j += 2) {
     const std::size_t k = j * stride_ - first;
     const TailPair& a = rows[k];  // the rows of nodes j and j + 1
-    const TailCubicPair& c = tail_cubic_[k];
+    const TailCubicPair& c = tail_.cubic[k];
     const A2 along = a.dt - (a.q_rr * r2 + a.q_ry * ry + a.q_yy * y2);
-    const A2 across = (a.x_r * r0 + a.x_y * y0) + (dot2(c.x0, m) + dot2(c.x2, mq));
-    const A2 r = (a.r_r * r0 + a.r_y * y0) + dot2(c.r, mq);
+    const A2 across = (a.x_r * r0 + a.x_y * y0) + (dot(c.x0, m) + dot(c.x2, mq));
+    const A2 r = (a.r_r * r0 + a.r_y * y0) + dot(c.r, mq);
     if (j + 1 < nodes) {
       two(j, p0x, p0y, a.dt, along, across, r);
     } else {
@@ -1805,7 +1796,7 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   }
   // The rest by the linear rows from the shifted start, the line moved across by the offset (along, the shortfall's
   // quadratic form of the start itself), two nodes at a time, the last, if odd, alone.
-  const TailCubic& shift = tail_shift_;
+  const TailCubic& shift = tail_.shift;
   const double rs = r0 + dot(shift.r, mq), ys = y0 + dot(shift.y, mq), off = dot(shift.x0, m) + dot(shift.x2, mq);
   const double px = p0x - off * uy, py = p0y + off * ux;
   for (; j + 1 < nodes; j += 2) {
@@ -1822,11 +1813,11 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   // (|Q| + |A|) U at most in position (Q = the along shortfall's quadratic form, A = across, U = |ux| + |uy|, |Q|,
   // |A| at most the rows' largest coefficients times |r0|, |y0| and the cubic monomials, the shifted start's nodes'
   // too: A as a function of (r0, y0)); the bends, the line's part vanishing, at most U times the largest parts
-  // along and across (tail_bend_max_) and the series' rest: across ds (4 + 2) |r|^3 / 6, along ds (2 + 1) times
+  // along and across (tail_.bend_max) and the series' rest: across ds (4 + 2) |r|^3 / 6, along ds (2 + 1) times
   // r^2's part past the square of r's linear form, 2 |r_lin| |r_cubic| + r_cubic^2.
-  const TailRow& mx = tail_max_;
-  const TailCubic& cm = tail_cubic_max_;
-  const TailBend& bm = tail_bend_max_;
+  const TailRow& mx = tail_.max;
+  const TailCubic& cm = tail_.cubic_max;
+  const TailBend& bm = tail_.bend_max;
   const double ar = std::abs(r0), ay = std::abs(y0), u = std::abs(ux) + std::abs(uy);
   const Cubic am{std::abs(m[0]), std::abs(m[1]), std::abs(m[2]), std::abs(m[3])},
       amq{std::abs(mq[0]), std::abs(mq[1]), std::abs(mq[2]), std::abs(mq[3])};
@@ -1924,7 +1915,7 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
     LaggedState x = laggedStateOf(start);
     // Samples at the commanded elevation and speed by steadyLagSample, as in laggedHold (its constants for the
     // elevation last commanded), on a predictor built for the path's nodes.
-    const bool steady_samples = samples < tail_.size();
+    const bool steady_samples = samples < tail_.rows.size();
     SteadyLag lag{};
     double lag_theta = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t k = 1; k <= samples; ++k) {

@@ -356,12 +356,10 @@ class OwnshipPredictor {
   struct TailPair {
     Eigen::Array2d r_r, r_y, x_r, x_y, q_rr, q_ry, q_yy, dt;
   };
-  std::vector<TailPair> tail_;  // k = 0 .. (nodes - 1) * stride
-  TailRow tail_max_{};          // the largest |coefficient| of each over the rows (the tail's bend bound)
   // The tail's cubic terms (of atan, tan and the arcs' sines) in m = (r0^3, r0^2 y0, r0 y0^2, y0^3): on the first
-  // rows (tail_cubic_, while the cubic forcing has not decayed) r_k gains q^2 r . m and the across x0 . m + q^2 x2 . m.
-  // From row tail_cubic_.size() on, the linear rows flown from the start shifted by q^2 (r . m, y . m) of
-  // tail_shift_ give the same response (the forcing since spent), the across moved by x0 . m + q^2 x2 . m.
+  // rows (TailTables::cubic, while the cubic forcing has not decayed) r_k gains q^2 r . m and the across x0 . m +
+  // q^2 x2 . m. From row cubic.size() on, the linear rows flown from the start shifted by q^2 (r . m, y . m) of
+  // TailTables::shift give the same response (the forcing since spent), the across moved by x0 . m + q^2 x2 . m.
   struct TailCubic {
     std::array<double, 4> r, y, x0, x2;
   };
@@ -371,9 +369,6 @@ class OwnshipPredictor {
   struct TailCubicPair {
     std::array<Eigen::Array2d, 4> r, x0, x2;
   };
-  std::vector<TailCubicPair> tail_cubic_;
-  TailCubic tail_shift_{};
-  TailCubic tail_cubic_max_{};  // the largest |coefficient| of the cubic terms over every row (the bend bound)
   // The largest |coefficient| over the tail's node intervals of a bend's parts along and across the target heading
   // (PathBounds' two end terms, less the terms of the heading error's series past its square and cube): across, a
   // linear form and a cubic one of order 1 and q^2; along, a quadratic form.
@@ -382,7 +377,16 @@ class OwnshipPredictor {
     std::array<double, 4> x0, x2;
     double q_rr, q_ry, q_yy;
   };
-  TailBend tail_bend_max_{};
+  // The tail's tables: the constructor's, from the lag's exponentials, t_sam, the samples and the stride alone.
+  struct TailTables {
+    std::vector<TailPair> rows;        // k = 0 .. (nodes - 1) * stride
+    TailRow max{};                     // the largest |coefficient| of each over the rows (the tail's bend bound)
+    std::vector<TailCubicPair> cubic;  // the first rows' cubic terms
+    TailCubic shift{};                 // the start's shift that carries them past the first rows
+    TailCubic cubic_max{};             // the largest |coefficient| of the cubic terms over every row (the bend bound)
+    TailBend bend_max{};
+  };
+  TailTables tail_;
   // The steady samples' limits at the horizontal speed last asked for (V_h, q_max, bank_max, q_free; steadyLagOf):
   // a cache of one call sequence, as prefix_.
   mutable std::array<double, 4> steady_limits_{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0, 0.0};
