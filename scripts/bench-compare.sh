@@ -3,7 +3,8 @@
 #
 # REV's benchmark program is built in a scratch `git worktree` under a temporary directory (Release, ccache when it
 # is installed) and kept with its source tree, by commit, in $BENCH_COMPARE_CACHE for the next call; the working tree's is built in
-# $BUILD (default build, configured as `make configure` does if it is not). Then the two programs take turns for
+# $BUILD (default build; configured as REV's if it is not, and a warning where it is configured otherwise, as make's
+# build/ is). Then the two programs take turns for
 # $ROUNDS rounds (default 3), each run $REPS repetitions (default 3) of every benchmark FILTER selects (a Google
 # Benchmark regex, default all). The order flips every round (REV, new; new, REV; ...) so that a slow spell of
 # the machine falls on both. It prints, per benchmark, the median CPU time per iteration over all repetitions of
@@ -15,7 +16,7 @@
 set -euo pipefail
 
 if [[ $# -lt 1 || $# -gt 2 || "$1" == -h || "$1" == --help ]]; then
-  sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'
   exit 2
 fi
 rev_arg=$1
@@ -73,6 +74,16 @@ flock -u 9
 if [[ ! -f $build/CMakeCache.txt ]]; then
   cmake -S . -B "$build" "${flags[@]}" >/dev/null
 fi
+# The two programs should differ in code only: a $BUILD configured otherwise than REV's (make's build/ has Python,
+# so position-independent code, and MPI) moves the timings by itself, by a per cent or two here.
+for f in "${flags[@]}"; do
+  [[ $f =~ ^-D(CMAKE_BUILD_TYPE|DECONFLICT_PYTHON|DECONFLICT_MPI|DECONFLICT_TBB)=(.*)$ ]] || continue
+  have=$(grep -m1 "^${BASH_REMATCH[1]}:" "$build/CMakeCache.txt" | cut -d= -f2- || true)
+  if [[ ${have^^} != "${BASH_REMATCH[2]^^}" ]]; then
+    echo "bench-compare.sh: warning: $build has ${BASH_REMATCH[1]}=${have:-unset}, REV's build ${BASH_REMATCH[2]}:" \
+      "the programs differ in build as well as code (configure a BUILD with ${flags[*]:0:6})" >&2
+  fi
+done
 echo "bench-compare.sh: building the working tree's deconflict_bench in $build" >&2
 nice -n 5 cmake --build "$build" -j "$jobs" --target deconflict_bench >/dev/null
 new_bin=$build/bin/deconflict_bench
