@@ -600,23 +600,31 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   const bool pruning = count_ > 1;
   const bool cached = pruning && cache_valid_ && cache_s_from_ == s_from && cache_nodes_ == n;
   double shift = std::numeric_limits<double>::quiet_NaN();  // not yet taken
-  // From node `line` on both paths are on their producers' exact lines (SampledPath::setLine, no bend): there each
-  // path's velocities are one vector (the same bits) and its positions p + v (k - from) ds but for their rounding (a
-  // few eps of the line's magnitude per coordinate), so the exact difference of the positions is affine in k and its
-  // norm, convex, is largest at an end of that run: the two ends' distances, plus the rounding of the nodes of both
-  // (1e-13 of the magnitudes: hundreds of eps), bound every node's there.
-  const std::size_t line = std::max(path.lineBend() == 0.0 ? path.lineFrom() : n, cache_line_from_);
-  // The cached path is kept up to its line's first node (the copy below); a node past it is that node plus the line's
-  // velocity times the look-ahead since, which lies within the same rounding of the line as the node itself (1e-13 of
-  // the line's magnitude covers both), its velocity the line's own bits.
+  // From node `line` on both paths are near their producers' lines (SampledPath::lineDeviation): there each path's
+  // velocities are within e_v of one vector and its positions within e_p of a line a + b k (an exact line, with no
+  // bend, has e = 0: one velocity, the same bits, and positions p + v (k - from) ds) but for their rounding (a few eps
+  // of the line's magnitude per coordinate). The difference of the two lines is affine in k and its norm, convex, is
+  // largest at an end of that run: the two ends' distances, plus twice the deviations of both (once at the end, once
+  // at the node) and the rounding of the nodes of both (1e-13 of the magnitudes: hundreds of eps), bound every
+  // node's there.
+  const std::size_t own_line = path.lineDeviation() < kInfinity ? path.lineFrom() : n;
+  const std::size_t line = std::max(own_line, cache_line_from_);
+  // The cached path is kept up to its line's first node (the copy below); a node past it is read as that node plus
+  // the line's velocity times the look-ahead since, which lies within the same rounding of the line as the node
+  // itself (1e-13 of the line's magnitude covers both), its velocity the line's own bits. Near a line that velocity
+  // is the chord's from the line's first node to the last (cache_line_v_), the node read within twice the deviation
+  // of the cached one (the line through the two ends is within the deviation of the one they are near), and the first
+  // node's velocity within twice the velocity deviation of the cached one's.
   const std::size_t stored = cache_line_from_ < n ? cache_line_from_ + 1 : n;
-  const auto cachedPosition = [&](std::size_t k) noexcept -> Vec3 {
-    if (k < stored) return w.cache_p_[k];
-    const std::size_t from = stored - 1;
-    return w.cache_p_[from] + w.cache_v_[from] * (static_cast<double>(k - from) * path.ds());
-  };
   const auto shiftOf = [&]() noexcept {
     if (!cached) return kInfinity;
+    const bool near = cache_line_deviation_m_ > 0.0 || cache_line_deviation_mps_ > 0.0;
+    const Vec3& line_v = near ? cache_line_v_ : w.cache_v_[stored - 1];
+    const auto cachedPosition = [&](std::size_t k) noexcept -> Vec3 {
+      if (k < stored) return w.cache_p_[k];
+      const std::size_t from = stored - 1;
+      return w.cache_p_[from] + line_v * (static_cast<double>(k - from) * path.ds());
+    };
     double dp = 0.0, dv = 0.0;
     const std::size_t measured = std::min(line, n);
     const std::size_t kept = std::min(measured, stored);
@@ -628,14 +636,21 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
       dp = std::max(dp, (path.position(k) - cachedPosition(k)).squaredNorm());
       dv = std::max(dv, (path.velocity(k) - w.cache_v_[stored - 1]).squaredNorm());
     }
-    double rounding = stored < n ? 1e-13 * cache_line_magnitude_ : 0.0;
+    double rounding = 0.0, deviation = 0.0, velocity_deviation = 0.0;
+    if (stored < n) {
+      rounding = 1e-13 * cache_line_magnitude_;
+      deviation = 2.0 * cache_line_deviation_m_;
+      velocity_deviation = 2.0 * cache_line_deviation_mps_;
+    }
     if (measured < n) {
       dp = std::max(dp, (path.position(measured) - cachedPosition(measured)).squaredNorm());
       dp = std::max(dp, (path.position(n - 1) - cachedPosition(n - 1)).squaredNorm());
       dv = std::max(dv, (path.velocity(measured) - w.cache_v_[std::min(measured, stored - 1)]).squaredNorm());
       rounding += 1e-13 * (path.lineMagnitude() + cache_line_magnitude_);
+      deviation += 2.0 * path.lineDeviation();
+      velocity_deviation += 2.0 * path.lineVelocityDeviation();
     }
-    return std::sqrt(dp) + rounding + kHermiteVelocityWeight * path.ds() * std::sqrt(dv);
+    return std::sqrt(dp) + (rounding + deviation) + kHermiteVelocityWeight * path.ds() * (std::sqrt(dv) + velocity_deviation);
   };
   // The path's bounds for clearance()'s pruning of node blocks, once for every prediction.
   own_bounds_.build(path);
@@ -671,12 +686,17 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   }
   binding_prediction_ = binding;
   if (!pruning) return m - alert_m_;
-  // The path is kept for the next call, up to its exact line's first node (the rest is that line).
+  // The path is kept for the next call, up to its line's first node (the rest is that line, or near it).
   cache_valid_ = true;
   cache_s_from_ = s_from;
   cache_nodes_ = n;
-  cache_line_from_ = path.lineBend() == 0.0 ? path.lineFrom() : n;
+  cache_line_from_ = own_line;
   cache_line_magnitude_ = path.lineMagnitude();
+  cache_line_deviation_m_ = path.lineDeviation();
+  cache_line_deviation_mps_ = path.lineVelocityDeviation();
+  if ((cache_line_deviation_m_ > 0.0 || cache_line_deviation_mps_ > 0.0) && own_line < n && n - own_line > 1) {
+    cache_line_v_ = (path.position(n - 1) - path.position(own_line)) / (static_cast<double>(n - 1 - own_line) * path.ds());
+  }
   const std::size_t keep = cache_line_from_ < n ? cache_line_from_ + 1 : n;
   if (keep > 0) {  // as doubles: a path's nodes are contiguous Vec3s (SampledPath's vectors), three doubles each
     static_assert(sizeof(Vec3) == 3 * sizeof(double));
@@ -1111,6 +1131,7 @@ double Planner::deferredHoldMargin(const HoldCommand& c) const noexcept {
   predictor_.hold(defer_start_, c, nodes_ - n, scratch_);
   const std::size_t line = scratch_.lineFrom();
   const double magnitude = scratch_.lineMagnitude(), bend = scratch_.lineBend();
+  const double deviation = scratch_.lineDeviation(), velocity_deviation = scratch_.lineVelocityDeviation();
   scratch_.resize(nodes_);
   for (std::size_t k = nodes_; k-- > n;) {
     scratch_.position(k) = scratch_.position(k - n);
@@ -1120,7 +1141,10 @@ double Planner::deferredHoldMargin(const HoldCommand& c) const noexcept {
     scratch_.position(k) = defer_p_[k];
     scratch_.velocity(k) = defer_v_[k];
   }
-  if (line < nodes_ - n) scratch_.setLine(line + n, magnitude, bend);
+  if (line < nodes_ - n) {
+    scratch_.setLine(line + n, magnitude, bend);
+    scratch_.setLineDeviation(deviation, velocity_deviation);
+  }
   return margin(scratch_);
 }
 

@@ -1270,6 +1270,32 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
       tail_.cubic[k].x2[n] = Eigen::Array2d(a.x2[n], b.x2[n]);
     }
   }
+  // SampledPath::setLineDeviation: the tail's response closes on the target heading geometrically (rho a sample), its
+  // nodes on one line (the last row's shortfall along and offset across) and its velocities on the heading's. Each
+  // coefficient's largest departure over the tail's rows (from row 1) from the last row's, r's from 0, the cubic terms'
+  // too (every row's as functions of (r0, y0)); laggedHold bounds each node's departure by them at its start.
+  {
+    const TailRow& last = rows[samples];
+    const TailCubic& last_c = cubic[samples];
+    TailRow& d = tail_.near;
+    TailCubic& dc = tail_.near_cubic;
+    auto most = [](double& m, double c) { m = std::max(m, std::abs(c)); };
+    for (std::size_t k = 1; k <= samples; ++k) {
+      const TailRow& a = rows[k];
+      most(d.r_r, a.r_r);
+      most(d.r_y, a.r_y);
+      most(d.x_r, a.x_r - last.x_r);
+      most(d.x_y, a.x_y - last.x_y);
+      most(d.q_rr, a.q_rr - last.q_rr);
+      most(d.q_ry, a.q_ry - last.q_ry);
+      most(d.q_yy, a.q_yy - last.q_yy);
+      for (std::size_t n = 0; n < 4; ++n) {
+        most(dc.r[n], cubic[k].r[n]);
+        most(dc.x0[n], cubic[k].x0[n] - last_c.x0[n]);
+        most(dc.x2[n], cubic[k].x2[n] - last_c.x2[n]);
+      }
+    }
+  }
   // A bend's parts on the tail's interval from row k to row k + stride (ds = stride t), over V_h, with the nodes'
   // velocities V_h (cos r, -sin r) (cos r = 1 - r^2 / 2, sin r = r - r^3 / 6: laggedHold's series) in the frame of
   // the target heading: along -6 (Q1 - Q0) + ds (w0 r0^2 + w1 r1^2), across 6 (A1 - A0) + ds (w0 sin r0 + w1 sin r1),
@@ -1475,7 +1501,10 @@ void OwnshipPredictor::hold(const OwnshipKinematics& start, const HoldCommand& c
     out.position(k) += wind_ * (static_cast<double>(k) * ds);
     out.velocity(k) += wind_;
   }
+  const double deviation = out.lineDeviation(), velocity_deviation = out.lineVelocityDeviation();
   out.setLine(out.lineFrom(), out.lineMagnitude() + wind_.cwiseAbs().maxCoeff() * out.horizon(), out.lineBend());
+  // As near one line as it was (the drift is affine in the node, one vector in the velocity).
+  out.setLineDeviation(deviation, velocity_deviation);
   // A helix's terms the same (the drift adds 6 w ds - 4 w ds - 2 w ds = 0 to each end term, but for round-off).
   out.setHelix(out.helixFrom(), out.helixTo(), out.helixMagnitude() + wind_.cwiseAbs().maxCoeff() * out.horizon(), out.helixBend());
 }
@@ -1830,6 +1859,16 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   out.setLine((i + stride_ - 1) / stride_,
               x.p.cwiseAbs().maxCoeff() + (u + std::abs(v_z)) * static_cast<double>(samples) * t + (q_max + a_max) * u,
               (along + across) * u);
+  // For Planner::margin, the same run near one line: U = (ux, uy) and N = U turned left, the nodes are
+  // P + U dt - Q U + A N (z apart: a line), each within V_h (|Q - Q_S| + |A - A_S|) of the line P + U dt - Q_S U + A_S N,
+  // S the last row (Q and A as functions of (r0, y0), the cubic terms' too: their departures from row S's at most
+  // tail_.near's and near_cubic's forms); the velocities cos r U - sin r N within V_h (|r| + r^2 / 2) of U. u bounds
+  // V_h.
+  const TailRow& d = tail_.near;
+  const TailCubic& dc = tail_.near_cubic;
+  const double r_near = d.r_r * ar + d.r_y * ay + dot(dc.r, amq);
+  out.setLineDeviation((d.q_rr * r2 + d.q_ry * ar * ay + d.q_yy * y2 + d.x_r * ar + d.x_y * ay + (dot(dc.x0, am) + dot(dc.x2, amq))) * u,
+                  (r_near + 0.5 * r_near * r_near) * u);
 }
 
 Vec3 airCommand(const Vec3& ground_mps, const Vec3& wind_mps, double airspeed_mps) noexcept {

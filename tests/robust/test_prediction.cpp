@@ -688,6 +688,54 @@ TEST(OwnshipPredictor, LaggedTailPairsHoldAtOddStridesAndShorterPaths) {
   std::printf("odd strides: worst %.3g m, %.3g m/s over %d holds\n", cmp.worst_p, cmp.worst_v, 3 * 300);
 }
 
+// How near the tail is to one line (SampledPath::setLineDeviation), which Planner::margin's distances between paths
+// rest on: every node of the tail lies within the deviation it states of the line the tail closes on, and every
+// velocity within its velocity deviation of that line's. That line is read off the same hold flown by a predictor of
+// 400 more nodes: its last node and velocity, where the tail has closed on it to round-off. Over the seeded lags,
+// sample times, strides, speeds, turns and winds, the bounds must hold to the round-off of the nodes' magnitudes; the
+// largest departures come within a factor of two of them (measured: 0.997 and 1.000 of them: both are attained near
+// the tail's first node).
+TEST(OwnshipPredictor, LaggedTailLiesWithinItsDeviationOfOneLine) {
+  std::mt19937_64 rng(97);
+  int near_lines = 0, checked = 0;
+  double worst_p = 0.0, worst_v = 0.0;  // departures over the bounds, where the bounds are above the round-off
+  for (const test_holds::LaggedCase& cs : test_holds::kLaggedCases) {
+    const std::size_t nodes = 61, longer = nodes + 400;
+    const model::FixedWingLimits limits = test_holds::laggedLimits(cs);
+    const double ds = cs.t_sam * static_cast<double>(cs.stride);
+    OwnshipPredictor fast(limits, cs.t_sam, nodes, cs.stride), far(limits, cs.t_sam, longer, cs.stride);
+    for (int trial = 0; trial < 600; ++trial) {
+      const test_holds::SeededHold h = test_holds::seededHold(rng, limits, cs.t_sam, trial);
+      fast.setWind(h.wind);
+      far.setWind(h.wind);
+      SampledPath got(nodes, ds), line(longer, ds);
+      fast.hold(h.start, h.command, nodes, got);
+      far.hold(h.start, h.command, longer, line);
+      if (got.lineFrom() >= nodes) continue;
+      ++near_lines;
+      ASSERT_LT(line.lineFrom(), longer);
+      const Vec3 end = line.position(longer - 1), v = line.velocity(longer - 1);
+      const double rounding = 1e-13 * (got.lineMagnitude() + line.lineMagnitude());
+      const double e_p = got.lineDeviation(), e_v = got.lineVelocityDeviation();
+      for (std::size_t k = got.lineFrom(); k < nodes; ++k) {
+        const double dp = (got.position(k) - (end + v * (static_cast<double>(k) - static_cast<double>(longer - 1)) * ds)).norm();
+        const double dv = (got.velocity(k) - v).norm();
+        ASSERT_LE(dp, e_p + rounding) << "case t_phi " << cs.t_phi << " trial " << trial << " node " << k;
+        ASSERT_LE(dv, e_v + rounding) << "case t_phi " << cs.t_phi << " trial " << trial << " node " << k;
+        if (e_p > 1e3 * rounding) worst_p = std::max(worst_p, dp / e_p);
+        if (e_v > 1e3 * rounding) worst_v = std::max(worst_v, dv / e_v);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(near_lines, 7 * 600 / 4);
+  EXPECT_GT(checked, 7 * 600 * 5);
+  EXPECT_GT(worst_p, 0.5);  // the bounds are not loose by more than a factor 2
+  EXPECT_GT(worst_v, 0.5);
+  std::printf("tails near a line: %d holds, %d nodes, worst departures %.3g and %.3g of their bounds\n", near_lines, checked,
+              worst_p, worst_v);
+}
+
 // `warm`'s held path of `c` from `s` (into `got`) against that of a predictor that has flown nothing: the same nodes
 // and marks, bit for bit.
 void expectHoldFliesAsCold(const OwnshipPredictor& warm, const model::FixedWingLimits& limits, const OwnshipKinematics& s,

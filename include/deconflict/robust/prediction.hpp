@@ -92,11 +92,23 @@ class SampledPath {
     line_from_ = from;
     line_magnitude_m_ = magnitude_m;
     line_bend_m_ = bend_m;
+    const double deviation = bend_m == 0.0 ? 0.0 : std::numeric_limits<double>::infinity();
+    setLineDeviation(deviation, deviation);
   }
   /// The first node of the line; nodes() or more when there is none.
   std::size_t lineFrom() const noexcept { return line_from_; }
   double lineMagnitude() const noexcept { return line_magnitude_m_; }
   double lineBend() const noexcept { return line_bend_m_; }
+  /// How near the line's nodes are to one line, which Planner::margin measures two paths' distance by: within
+  /// position_m of one line a + b k and their velocities within velocity_mps of one vector, in norm, but for the
+  /// round-off of the line's magnitude. setLine makes both 0 for an exact line (no bend) and infinite (not known)
+  /// for one that bends; its producer may bound them after it.
+  void setLineDeviation(double position_m, double velocity_mps) noexcept {
+    line_deviation_m_ = position_m;
+    line_deviation_mps_ = velocity_mps;
+  }
+  double lineDeviation() const noexcept { return line_deviation_m_; }
+  double lineVelocityDeviation() const noexcept { return line_deviation_mps_; }
   /// The same for node intervals from .. to - 1 (before the line): on each, the two end terms of setLine are at most
   /// bend_m but for the round-off of nodes made of terms no larger than magnitude_m (a turn flown by one
   /// core::HelixStep per interval: OwnshipPredictor::hold). Voided as the line is.
@@ -118,6 +130,7 @@ class SampledPath {
   std::size_t line_from_ = std::numeric_limits<std::size_t>::max();
   double line_magnitude_m_ = 0.0;
   double line_bend_m_ = 0.0;
+  double line_deviation_m_ = 0.0, line_deviation_mps_ = 0.0;
   std::size_t helix_from_ = 0, helix_to_ = 0;
   double helix_magnitude_m_ = 0.0;
   double helix_bend_m_ = 0.0;
@@ -385,6 +398,10 @@ class OwnshipPredictor {
     TailCubic shift{};                 // the start's shift that carries them past the first rows
     TailCubic cubic_max{};             // the largest |coefficient| of the cubic terms over every row (the bend bound)
     TailBend bend_max{};
+    // The tail's deviation from one line (SampledPath::setLineDeviation): each coefficient's largest departure over
+    // the rows from the last row's (r's from 0), the cubic terms' too.
+    TailRow near{};
+    TailCubic near_cubic{};
   };
   TailTables tail_;
   // The steady samples' limits at the horizontal speed last asked for (V_h, q_max, bank_max, q_free; steadyLagOf):
