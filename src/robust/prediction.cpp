@@ -1381,6 +1381,16 @@ Vec3 OwnshipPredictor::laggedSample(LaggedState& x, double& remaining_rad, doubl
   return {vh_end * x.u.x(), vh_end * x.u.y(), x.speed * x.sin_theta};
 }
 
+namespace {
+
+// Where climbingSample flies laggedSample's rules: at the commanded speed, with no elevation lag (the elevation, moving
+// or reached, then follows the command at its rate limit). laggedHold's and track's test of it.
+bool climbingSampleApplies(double speed, double speed_c, const model::FixedWingLimits& lim) noexcept {
+  return speed == speed_c && !(lim.t_theta_s > 0.0);
+}
+
+}  // namespace
+
 Vec3 OwnshipPredictor::climbingSample(LaggedState& x, double& remaining_rad, double theta_c,
                                       double cos_theta_c) const noexcept {
   // laggedSample's commands and half-samples at x.speed == speed_c (its speed terms drop out) without an elevation
@@ -1747,7 +1757,7 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
     }
     if (!(tail && steady)) {
       // The elevation moving at the commanded speed without an elevation lag: the climbing sample, as the track's.
-      const bool climbing = tail && x.speed == speed_c && !(lim.t_theta_s > 0.0);
+      const bool climbing = tail && climbingSampleApplies(x.speed, speed_c, lim);
       const Vec3 v_end = climbing ? climbingSample(x, remaining, theta_c, cos_theta_c)
                                   : laggedSample(x, remaining, theta_c, cos_theta_c, speed_c);
       emit(i, x.p, v_end);
@@ -1971,7 +1981,7 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
         }
         double qr = turn * lag.q;
         v_air = steadyLagSample(lag, x.p, x.u, x.bank, turn, qr);
-      } else if (steady_samples && x.speed == speed_c && !(lim.t_theta_s > 0.0) && v_h > 0.0) {
+      } else if (steady_samples && climbingSampleApplies(x.speed, speed_c, lim) && v_h > 0.0) {
         // The elevation moving towards the law's command (which moves each sample on a climbing plan).
         v_air = climbingSample(x, turn, theta_c, cos_theta_c);
       } else {
