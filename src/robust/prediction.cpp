@@ -1743,10 +1743,13 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
     }
   }
   // 2. Stepped until the tail's linear response holds: the elevation and speed at their commands, the heading error
-  // and the bank (and their counterparts q r and y = bank / q) within kLaggedTailRad.
+  // and the bank (and their counterparts q r and y = bank / q) within kLaggedTailRad. The heading error within half
+  // of it at least: the terms the tail leaves out along the track (r^4 / 24) grow with r itself, and at long samples
+  // (t_sam above V_h / (2 g), q below 2) r's share would be kLaggedTailRad whole (measured at t_sam 4 s: 1.06e-7 m;
+  // OwnshipPredictor.LaggedTailAtLongSamplesMatchesTheSteppedPath).
   const double v_h = speed_c * cos_theta_c;
   const double q = v_h / (kGravity * t);
-  const double r_scale = std::max(1.0, q), b_scale = std::max(1.0, 1.0 / q);
+  const double r_scale = std::max(2.0, q), b_scale = std::max(1.0, 1.0 / q);
   // The steady samples (elevation and speed reached) by steadyLagSample, on a predictor built for the path's nodes
   // (as the tail: a longer path is laggedSample's throughout, the reference the tests hold these to).
   const bool tail = samples < tail_.rows.size() && v_h > 0.0;

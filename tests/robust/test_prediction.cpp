@@ -688,6 +688,30 @@ TEST(OwnshipPredictor, LaggedTailPairsHoldAtOddStridesAndShorterPaths) {
   std::printf("odd strides: worst %.3g m, %.3g m/s over %d holds\n", cmp.worst_p, cmp.worst_v, 3 * 300);
 }
 
+// Long samples (t_sam 2 to 5 s, as long as V_h / g and longer, so that q = V_h / (g t_sam) is 2 or less): the tail's
+// heading error at the hand-over is then kLaggedTailRad / max(2, q), where the terms it leaves out along the track
+// (r^4 / 24, fourth order) would grow with the heading error itself. Seeded holds, as the tests above, within 1e-7 m
+// and 1e-8 m/s of the path flown a sample at a time.
+TEST(OwnshipPredictor, LaggedTailAtLongSamplesMatchesTheSteppedPath) {
+  std::mt19937_64 rng(101);
+  SteppedComparison cmp;
+  const test_holds::LaggedCase cases[] = {{0.5, 0.0, 2.0, 1}, {1.5, 0.0, 4.0, 1}, {1.0, 0.0, 5.0, 1}};
+  for (const test_holds::LaggedCase& cs : cases) {
+    const std::size_t nodes = 31;
+    LaggedPredictors lp(cs, nodes);
+    for (int trial = 0; trial < 600; ++trial) {
+      SampledPath got(nodes, lp.ds);
+      cmp.add(lp.fast, lp.reference, test_holds::seededHold(rng, lp.limits, cs.t_sam, trial), nodes, got);
+    }
+  }
+  EXPECT_EQ(cmp.checked, 3 * 600 * 31);
+  EXPECT_GT(cmp.differing, 3 * 600 / 2);
+  EXPECT_LT(cmp.worst_p, 1e-7) << "worst position " << cmp.worst_p;
+  EXPECT_LT(cmp.worst_v, 1e-8) << "worst velocity " << cmp.worst_v;
+  std::printf("long samples: worst %.3g m, %.3g m/s over %d holds (%d differing)\n", cmp.worst_p, cmp.worst_v, 3 * 600,
+              cmp.differing);
+}
+
 // How near the tail is to one line (SampledPath::setLineDeviation), which Planner::margin's distances between paths
 // rest on: every node of the tail lies within the deviation it states of the line the tail closes on, and every
 // velocity within its velocity deviation of that line's. That line is read off the same hold flown by a predictor of
