@@ -605,8 +605,8 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   // bend, has e = 0: one velocity, the same bits, and positions p + v (k - from) ds) but for their rounding (a few eps
   // of the line's magnitude per coordinate). The difference of the two lines is affine in k and its norm, convex, is
   // largest at an end of that run: the two ends' distances, plus twice the deviations of both (once at the end, once
-  // at the node) and the rounding of the nodes of both (1e-13 of the magnitudes: hundreds of eps), bound every
-  // node's there.
+  // at the node; slackOf) and the rounding of the nodes of both (1e-13 of the magnitudes: hundreds of eps), bound
+  // every node's there.
   const std::size_t own_line = path.lineDeviation() < kInfinity ? path.lineFrom() : n;
   const std::size_t line = std::max(own_line, cache_line_from_);
   // The cached path is kept up to its line's first node (the copy below); a node past it is read as that node plus
@@ -616,10 +616,13 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   // of the cached one (the line through the two ends is within the deviation of the one they are near), and the first
   // node's velocity within twice the velocity deviation of the cached one's.
   const std::size_t stored = cache_line_from_ < n ? cache_line_from_ + 1 : n;
+  // The deviations' part of the distance on the Hermite curve, counted twice (0 on an exact line).
+  const auto slackOf = [](const SampledPath& p) noexcept {
+    return 2.0 * (p.lineDeviation() + kHermiteVelocityWeight * p.ds() * p.lineVelocityDeviation());
+  };
   const auto shiftOf = [&]() noexcept {
     if (!cached) return kInfinity;
-    const bool near = cache_line_deviation_m_ > 0.0 || cache_line_deviation_mps_ > 0.0;
-    const Vec3& line_v = near ? cache_line_v_ : w.cache_v_[stored - 1];
+    const Vec3& line_v = cache_line_slack_m_ > 0.0 ? cache_line_v_ : w.cache_v_[stored - 1];
     const auto cachedPosition = [&](std::size_t k) noexcept -> Vec3 {
       if (k < stored) return w.cache_p_[k];
       const std::size_t from = stored - 1;
@@ -636,21 +639,19 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
       dp = std::max(dp, (path.position(k) - cachedPosition(k)).squaredNorm());
       dv = std::max(dv, (path.velocity(k) - w.cache_v_[stored - 1]).squaredNorm());
     }
-    double rounding = 0.0, deviation = 0.0, velocity_deviation = 0.0;
+    double rounding = 0.0, slack = 0.0;
     if (stored < n) {
       rounding = 1e-13 * cache_line_magnitude_;
-      deviation = 2.0 * cache_line_deviation_m_;
-      velocity_deviation = 2.0 * cache_line_deviation_mps_;
+      slack = cache_line_slack_m_;
     }
     if (measured < n) {
       dp = std::max(dp, (path.position(measured) - cachedPosition(measured)).squaredNorm());
       dp = std::max(dp, (path.position(n - 1) - cachedPosition(n - 1)).squaredNorm());
       dv = std::max(dv, (path.velocity(measured) - w.cache_v_[std::min(measured, stored - 1)]).squaredNorm());
       rounding += 1e-13 * (path.lineMagnitude() + cache_line_magnitude_);
-      deviation += 2.0 * path.lineDeviation();
-      velocity_deviation += 2.0 * path.lineVelocityDeviation();
+      slack += slackOf(path);
     }
-    return std::sqrt(dp) + (rounding + deviation) + kHermiteVelocityWeight * path.ds() * (std::sqrt(dv) + velocity_deviation);
+    return std::sqrt(dp) + (rounding + slack) + kHermiteVelocityWeight * path.ds() * std::sqrt(dv);
   };
   // The path's bounds for clearance()'s pruning of node blocks, once for every prediction.
   own_bounds_.build(path);
@@ -692,9 +693,8 @@ double Planner::margin(const SampledPath& path, double s_from) const noexcept {
   cache_nodes_ = n;
   cache_line_from_ = own_line;
   cache_line_magnitude_ = path.lineMagnitude();
-  cache_line_deviation_m_ = path.lineDeviation();
-  cache_line_deviation_mps_ = path.lineVelocityDeviation();
-  if ((cache_line_deviation_m_ > 0.0 || cache_line_deviation_mps_ > 0.0) && own_line < n && n - own_line > 1) {
+  cache_line_slack_m_ = own_line < n ? slackOf(path) : 0.0;
+  if (cache_line_slack_m_ > 0.0 && n - own_line > 1) {
     cache_line_v_ = (path.position(n - 1) - path.position(own_line)) / (static_cast<double>(n - 1 - own_line) * path.ds());
   }
   const std::size_t keep = cache_line_from_ < n ? cache_line_from_ + 1 : n;

@@ -246,11 +246,11 @@ class Planner {
   mutable double cache_s_from_ = 0.0;
   mutable std::size_t cache_nodes_ = 0;
   // The cached path's line, exact or near one (SampledPath::lineDeviation): its first node (cache_nodes_ or more:
-  // none), magnitude, deviations (0 on an exact line) and, near a line, the chord's velocity from its first node to
-  // its last (an exact line's is its nodes').
+  // none), magnitude, deviations' slack in margin()'s distance (0 on an exact line) and, near a line, the chord's
+  // velocity from its first node to its last (an exact line's is its nodes').
   mutable std::size_t cache_line_from_ = 0;
   mutable double cache_line_magnitude_ = 0.0;
-  mutable double cache_line_deviation_m_ = 0.0, cache_line_deviation_mps_ = 0.0;
+  mutable double cache_line_slack_m_ = 0.0;
   mutable Vec3 cache_line_v_ = Vec3::Zero();
   mutable PathBounds own_bounds_;  // margin()'s path's, for clearance()'s pruning
   mutable double binding_s_ = 0.0;  // look-ahead of the worst clearance of the last margin()
