@@ -1035,14 +1035,28 @@ constexpr double kSteadyShortSeries = 0.01;
 // pairs of terms at once, then pairs of pairs): the sample's chain from one remaining turn to the next waits on an
 // atan and a tan, and Horner's rule would make it wait on every term in turn.
 constexpr double kSteadySeries = 0.1;
+// tan's series further, to x^23, up to this (a bank of 17 degrees); libm's above.
+constexpr double kSteadyTanSeries = 0.3;
 
 // c tan(x) and d tan(x) at once: the series' x (...) with x scaled first (c x and d x beside x^2, not after the sum:
 // the steady sample's chain waits on d tan(x)).
 [[gnu::always_inline]] inline void steadyTan(double x, double c, double d, double& ct, double& dt) noexcept {
   if (std::abs(x) > kSteadySeries) {
-    const double t = std::tan(x);
-    ct = c * t;
-    dt = d * t;
+    if (std::abs(x) > kSteadyTanSeries) {
+      const double t = std::tan(x);
+      ct = c * t;
+      dt = d * t;
+      return;
+    }
+    // To x^23 (the rest is under 8e-18 relative at 0.3), by Estrin's scheme in z = x^2 to z^8.
+    const double z = x * x, z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+    const double p01 = 1.0 + z * (1.0 / 3.0), p23 = 2.0 / 15.0 + z * (17.0 / 315.0),
+                 p45 = 62.0 / 2835.0 + z * (1382.0 / 155925.0), p67 = 21844.0 / 6081075.0 + z * (929569.0 / 638512875.0),
+                 p89 = 6404582.0 / 10854718875.0 + z * (443861162.0 / 1856156927625.0),
+                 p1011 = 18888466084.0 / 194896477400625.0 + z * (113927491862.0 / 2900518163668125.0);
+    const double poly = ((p01 + z2 * p23) + z4 * (p45 + z2 * p67)) + z8 * (p89 + z2 * p1011);
+    ct = (c * x) * poly;
+    dt = (d * x) * poly;
     return;
   }
   const double z = x * x, z2 = z * z;
