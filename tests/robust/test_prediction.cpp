@@ -717,8 +717,8 @@ TEST(OwnshipPredictor, LaggedTailAtLongSamplesMatchesTheSteppedPath) {
 // velocity within its velocity deviation of that line's. That line is read off the same hold flown by a predictor of
 // 400 more nodes: its last node and velocity, where the tail has closed on it to round-off. Over the seeded lags,
 // sample times, strides, speeds, turns and winds, the bounds must hold to the round-off of the nodes' magnitudes; the
-// largest departures come within a factor of two of them (measured: 0.997 and 1.000 of them: both are attained near
-// the tail's first node).
+// largest departures come within a factor of two of them (measured: 0.997 and 1.000 of them), so that a bound half as
+// large fails.
 TEST(OwnshipPredictor, LaggedTailLiesWithinItsDeviationOfOneLine) {
   std::mt19937_64 rng(97);
   int near_lines = 0, checked = 0;
