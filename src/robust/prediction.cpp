@@ -1035,14 +1035,28 @@ constexpr double kSteadyShortSeries = 0.01;
 // pairs of terms at once, then pairs of pairs): the sample's chain from one remaining turn to the next waits on an
 // atan and a tan, and Horner's rule would make it wait on every term in turn.
 constexpr double kSteadySeries = 0.1;
+// tan's series further, to x^23, up to this (a bank of 17 degrees); libm's above.
+constexpr double kSteadyTanSeries = 0.3;
 
 // c tan(x) and d tan(x) at once: the series' x (...) with x scaled first (c x and d x beside x^2, not after the sum:
 // the steady sample's chain waits on d tan(x)).
 [[gnu::always_inline]] inline void steadyTan(double x, double c, double d, double& ct, double& dt) noexcept {
   if (std::abs(x) > kSteadySeries) {
-    const double t = std::tan(x);
-    ct = c * t;
-    dt = d * t;
+    if (std::abs(x) > kSteadyTanSeries) {
+      const double t = std::tan(x);
+      ct = c * t;
+      dt = d * t;
+      return;
+    }
+    // To x^23 (the rest is under 8e-18 relative at 0.3), by Estrin's scheme in z = x^2 to z^8.
+    const double z = x * x, z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+    const double p01 = 1.0 + z * (1.0 / 3.0), p23 = 2.0 / 15.0 + z * (17.0 / 315.0),
+                 p45 = 62.0 / 2835.0 + z * (1382.0 / 155925.0), p67 = 21844.0 / 6081075.0 + z * (929569.0 / 638512875.0),
+                 p89 = 6404582.0 / 10854718875.0 + z * (443861162.0 / 1856156927625.0),
+                 p1011 = 18888466084.0 / 194896477400625.0 + z * (113927491862.0 / 2900518163668125.0);
+    const double poly = ((p01 + z2 * p23) + z4 * (p45 + z2 * p67)) + z8 * (p89 + z2 * p1011);
+    ct = (c * x) * poly;
+    dt = (d * x) * poly;
     return;
   }
   const double z = x * x, z2 = z * z;
@@ -1270,6 +1284,32 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
       tail_.cubic[k].x2[n] = Eigen::Array2d(a.x2[n], b.x2[n]);
     }
   }
+  // SampledPath::setLineDeviation: the tail's response closes on the target heading geometrically (rho a sample), its
+  // nodes on one line (the last row's shortfall along and offset across) and its velocities on the heading's. Each
+  // coefficient's largest departure over the tail's rows (from row 1) from the last row's, r's from 0, the cubic terms'
+  // too (every row's as functions of (r0, y0)); laggedHold bounds each node's departure by them at its start.
+  {
+    const TailRow& last = rows[samples];
+    const TailCubic& last_c = cubic[samples];
+    TailRow& d = tail_.near;
+    TailCubic& dc = tail_.near_cubic;
+    auto most = [](double& m, double c) { m = std::max(m, std::abs(c)); };
+    for (std::size_t k = 1; k <= samples; ++k) {
+      const TailRow& a = rows[k];
+      most(d.r_r, a.r_r);
+      most(d.r_y, a.r_y);
+      most(d.x_r, a.x_r - last.x_r);
+      most(d.x_y, a.x_y - last.x_y);
+      most(d.q_rr, a.q_rr - last.q_rr);
+      most(d.q_ry, a.q_ry - last.q_ry);
+      most(d.q_yy, a.q_yy - last.q_yy);
+      for (std::size_t n = 0; n < 4; ++n) {
+        most(dc.r[n], cubic[k].r[n]);
+        most(dc.x0[n], cubic[k].x0[n] - last_c.x0[n]);
+        most(dc.x2[n], cubic[k].x2[n] - last_c.x2[n]);
+      }
+    }
+  }
   // A bend's parts on the tail's interval from row k to row k + stride (ds = stride t), over V_h, with the nodes'
   // velocities V_h (cos r, -sin r) (cos r = 1 - r^2 / 2, sin r = r - r^3 / 6: laggedHold's series) in the frame of
   // the target heading: along -6 (Q1 - Q0) + ds (w0 r0^2 + w1 r1^2), across 6 (A1 - A0) + ds (w0 sin r0 + w1 sin r1),
@@ -1354,6 +1394,16 @@ Vec3 OwnshipPredictor::laggedSample(LaggedState& x, double& remaining_rad, doubl
   const double vh_end = x.speed * x.cos_theta;
   return {vh_end * x.u.x(), vh_end * x.u.y(), x.speed * x.sin_theta};
 }
+
+namespace {
+
+// Where climbingSample flies laggedSample's rules: at the commanded speed, with no elevation lag (the elevation, moving
+// or reached, then follows the command at its rate limit). laggedHold's and track's test of it.
+bool climbingSampleApplies(double speed, double speed_c, const model::FixedWingLimits& lim) noexcept {
+  return speed == speed_c && !(lim.t_theta_s > 0.0);
+}
+
+}  // namespace
 
 Vec3 OwnshipPredictor::climbingSample(LaggedState& x, double& remaining_rad, double theta_c,
                                       double cos_theta_c) const noexcept {
@@ -1475,7 +1525,10 @@ void OwnshipPredictor::hold(const OwnshipKinematics& start, const HoldCommand& c
     out.position(k) += wind_ * (static_cast<double>(k) * ds);
     out.velocity(k) += wind_;
   }
+  const double deviation = out.lineDeviation(), velocity_deviation = out.lineVelocityDeviation();
   out.setLine(out.lineFrom(), out.lineMagnitude() + wind_.cwiseAbs().maxCoeff() * out.horizon(), out.lineBend());
+  // As near one line as it was (the drift is affine in the node, one vector in the velocity).
+  out.setLineDeviation(deviation, velocity_deviation);
   // A helix's terms the same (the drift adds 6 w ds - 4 w ds - 2 w ds = 0 to each end term, but for round-off).
   out.setHelix(out.helixFrom(), out.helixTo(), out.helixMagnitude() + wind_.cwiseAbs().maxCoeff() * out.horizon(), out.helixBend());
 }
@@ -1704,10 +1757,13 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
     }
   }
   // 2. Stepped until the tail's linear response holds: the elevation and speed at their commands, the heading error
-  // and the bank (and their counterparts q r and y = bank / q) within kLaggedTailRad.
+  // and the bank (and their counterparts q r and y = bank / q) within kLaggedTailRad. The heading error within half
+  // of it at least: the terms the tail leaves out along the track (r^4 / 24) grow with r itself, and at long samples
+  // (t_sam above V_h / (2 g), q below 2) r's share would be kLaggedTailRad whole (measured at t_sam 4 s: 1.06e-7 m;
+  // OwnshipPredictor.LaggedTailAtLongSamplesMatchesTheSteppedPath).
   const double v_h = speed_c * cos_theta_c;
   const double q = v_h / (kGravity * t);
-  const double r_scale = std::max(1.0, q), b_scale = std::max(1.0, 1.0 / q);
+  const double r_scale = std::max(2.0, q), b_scale = std::max(1.0, 1.0 / q);
   // The steady samples (elevation and speed reached) by steadyLagSample, on a predictor built for the path's nodes
   // (as the tail: a longer path is laggedSample's throughout, the reference the tests hold these to).
   const bool tail = samples < tail_.rows.size() && v_h > 0.0;
@@ -1718,7 +1774,7 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
     }
     if (!(tail && steady)) {
       // The elevation moving at the commanded speed without an elevation lag: the climbing sample, as the track's.
-      const bool climbing = tail && x.speed == speed_c && !(lim.t_theta_s > 0.0);
+      const bool climbing = tail && climbingSampleApplies(x.speed, speed_c, lim);
       const Vec3 v_end = climbing ? climbingSample(x, remaining, theta_c, cos_theta_c)
                                   : laggedSample(x, remaining, theta_c, cos_theta_c, speed_c);
       emit(i, x.p, v_end);
@@ -1830,6 +1886,16 @@ void OwnshipPredictor::laggedHold(const OwnshipKinematics& start, const HoldComm
   out.setLine((i + stride_ - 1) / stride_,
               x.p.cwiseAbs().maxCoeff() + (u + std::abs(v_z)) * static_cast<double>(samples) * t + (q_max + a_max) * u,
               (along + across) * u);
+  // For Planner::margin, the same run near one line: U = (ux, uy) and N = U turned left, the nodes are
+  // P + U dt - Q U + A N (z apart: a line), each within V_h (|Q - Q_S| + |A - A_S|) of the line P + U dt - Q_S U + A_S N,
+  // S the last row (Q and A as functions of (r0, y0), the cubic terms' too: their departures from row S's at most
+  // tail_.near's and near_cubic's forms); the velocities cos r U - sin r N within V_h (|r| + r^2 / 2) of U. u bounds
+  // V_h.
+  const TailRow& d = tail_.near;
+  const TailCubic& dc = tail_.near_cubic;
+  const double r_near = d.r_r * ar + d.r_y * ay + dot(dc.r, amq);
+  out.setLineDeviation((d.q_rr * r2 + d.q_ry * ar * ay + d.q_yy * y2 + d.x_r * ar + d.x_y * ay + (dot(dc.x0, am) + dot(dc.x2, amq))) * u,
+                  (r_near + 0.5 * r_near * r_near) * u);
 }
 
 Vec3 airCommand(const Vec3& ground_mps, const Vec3& wind_mps, double airspeed_mps) noexcept {
@@ -1932,7 +1998,7 @@ void OwnshipPredictor::track(const OwnshipKinematics& start, const core::Planned
         }
         double qr = turn * lag.q;
         v_air = steadyLagSample(lag, x.p, x.u, x.bank, turn, qr);
-      } else if (steady_samples && x.speed == speed_c && !(lim.t_theta_s > 0.0) && v_h > 0.0) {
+      } else if (steady_samples && climbingSampleApplies(x.speed, speed_c, lim) && v_h > 0.0) {
         // The elevation moving towards the law's command (which moves each sample on a climbing plan).
         v_air = climbingSample(x, turn, theta_c, cos_theta_c);
       } else {
