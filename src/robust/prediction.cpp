@@ -205,6 +205,9 @@ void SampledPath::at(double s, Vec3& position_m, Vec3& velocity_mps) const noexc
 
 namespace {
 
+// The larger of `bound` and `x`, NaN kept from either: a bound that has met a NaN prunes nothing.
+double upper(double bound, double x) noexcept { return std::isnan(bound) || x <= bound ? bound : x; }
+
 // The largest of `bends` and 0 (buildScaled's per block, and NodeTables' table of it: the same value).
 double largestBend(std::span<const double> bends) noexcept {
   double most = 0.0;
@@ -241,6 +244,11 @@ void NodeTables::build(std::size_t nodes, double ds_s, double persistence_s, con
   ca_bend_block.assign((ca_bend.size() + block - 1) / block, 0.0);
   for (std::size_t c = 0; c < ca_bend_block.size(); ++c) {
     ca_bend_block[c] = largestBend(std::span<const double>(ca_bend).subspan(c * block, std::min(block, ca_bend.size() - c * block)));
+  }
+  // predictIntruder's blocks: nodes c block .. min((c + 1) block, nodes - 1), as many as ca_bend_block's.
+  deviation_block.assign(ca_bend_block.size(), 0.0);
+  for (std::size_t c = 0; c < deviation_block.size(); ++c) {
+    for (std::size_t k = c * block, z = std::min(k + block, nodes - 1); k <= z; ++k) deviation_block[c] = upper(deviation_block[c], deviation[k].r_m);
   }
 }
 
@@ -308,7 +316,8 @@ bool sameDeviation(const TubeParams& a, const TubeParams& b) noexcept {
          a.horizontal_velocity_mps == b.horizontal_velocity_mps && a.vertical_velocity_mps == b.vertical_velocity_mps;
 }
 
-void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube, const NodeTables& tables,
+// Returns whether the node tubes are the tables' deviation, bit for bit (predictIntruder: then so are their bounds).
+bool predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube, const NodeTables& tables,
                  std::size_t nodes, IntruderPrediction& out, const IntruderPrediction* same_tube) noexcept {
   out.model = m;
   out.estimate = &e;
@@ -359,13 +368,13 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
       const TubeRadius u = filteredSigma(e, m, k, s, c, dc);
       out.tube[j] = {tables.deviation[j].r_m + u.r_m, tables.deviation[j].rate_mps + u.rate_mps};
     }
-    return;
+    return false;
   }
   // The exact fit's tube does not depend on the model: a sibling's (another model of the same estimate and tube)
   // is this one's, bit for bit.
   if (same_tube != nullptr) {
     std::copy_n(same_tube->tube.begin(), nodes, out.tube.begin());
-    return;
+    return false;
   }
   // tubeRadius's terms in its order (the same bits), the deviation from the tables where they hold this tube's.
   const bool tabled = sameDeviation(tables.tube, tube) && !(e.age_s > 0.0);
@@ -374,6 +383,13 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
   const double sigma_p = e.position_sigma_m, sigma_v = e.velocity_sigma_mps, sigma_a = e.acceleration_sigma_mps2;
   const double age = e.age_s;
   const bool aged = age > 0.0;
+  // With exact reports (no sigma, k finite) the terms below add a zero to the tables' deviation and its rate, which
+  // are never -0 (a square root and a quotient of non-negative terms, or 0): the node tubes are the tables', bit for
+  // bit.
+  if (tabled && sigma_p == 0.0 && sigma_v == 0.0 && sigma_a == 0.0 && std::isfinite(k)) {
+    std::copy_n(tables.deviation.begin(), nodes, out.tube.begin());
+    return true;
+  }
   TubeRadius* const node_tube = out.tube.data();
   const TubeRadius* const deviation = tables.deviation.data();
   for (std::size_t j = 0; j < nodes; ++j) {
@@ -381,6 +397,7 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
     const TubeRadius dev = tabled ? deviation[j] : bound.at(aged ? age + s : s);
     node_tube[j] = {dev.r_m + k * (sigma_p + sigma_v * s + 0.5 * sigma_a * s * s), dev.rate_mps + k * (sigma_v + sigma_a * s)};
   }
+  return false;
 }
 
 }  // namespace
@@ -416,9 +433,6 @@ bool endsWithin(const MotionEstimate& e, MotionModel m, const NodeTables& tables
 // ---- bounds over blocks of node intervals (clearance's pruning) ---------------------------------------------------
 
 namespace {
-
-// The larger of `bound` and `x`, NaN kept from either: a bound that has met a NaN prunes nothing.
-double upper(double bound, double x) noexcept { return std::isnan(bound) || x <= bound ? bound : x; }
 
 // An upper bound of tubeRadius(tube, e, m, s) over s in [s_a, s_b], 0 <= s_a <= s_b; +infinity where k < 0 (not a
 // tube the planner makes). Each part is a sum of terms each of which is a coefficient times a function of s that is
@@ -536,7 +550,7 @@ void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& t
   const bool same_tube = sibling != nullptr && sibling != &out && !e.filtered && sibling->estimate == &e &&
                          sibling->model != m && sibling->path.nodes() == nodes && sameDeviation(sibling->tube_params, tube) &&
                          sibling->tube_params.sigma_scale == tube.sigma_scale;
-  predictPath(e, m, tube, tables, nodes, out, same_tube ? sibling : nullptr);
+  const bool tabled_tubes = predictPath(e, m, tube, tables, nodes, out, same_tube ? sibling : nullptr);
   // The bounds: the path's bend, and per block the tube's bound between the nodes and the node tubes themselves.
   PathBounds& pb = out.bounds;
   if (m == MotionModel::kConstantAcceleration) {
@@ -556,11 +570,19 @@ void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& t
   const double ds = out.path.ds();
   const TubeParams& ot = out.tube_params;
   const bool tabled = sameDeviation(tables.tube, ot);
+  // Where the node tubes are the tables' deviation, their largest in a block is the tables' where the block is the
+  // same nodes (upper of the same values; they are >= 0, so the tables' start from 0 changes nothing).
+  const std::size_t table_nodes = tables.deviation.size();
+  const bool same_blocks = tabled_tubes && pb.block == PathBounds::blockSize(table_nodes);
   for (std::size_t c = 0; c < pb.blocks; ++c) {
     const std::size_t a = c * pb.block, z = std::min(a + pb.block, nodes - 1);
     double t = tubeBound(ot, e, m, static_cast<double>(a) * ds, static_cast<double>(z) * ds,
                          tabled ? tables.deviation[z].r_m : std::numeric_limits<double>::quiet_NaN());
-    for (std::size_t k = a; k <= z; ++k) t = upper(t, out.tube[k].r_m);
+    if (same_blocks && (z == a + pb.block || nodes == table_nodes)) {
+      t = upper(t, tables.deviation_block[c]);
+    } else {
+      for (std::size_t k = a; k <= z; ++k) t = upper(t, out.tube[k].r_m);
+    }
     pb.tube[c] = t;
   }
 }

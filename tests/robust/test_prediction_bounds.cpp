@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -251,6 +253,81 @@ TEST(PredictionBounds, PlannersNodeTubesAreTheTubeFormula) {
   EXPECT_GT(nodes_checked, 400 * 61);
   EXPECT_GT(shared, 400);   // models sharing their intruder's tube
   EXPECT_GT(misfits, 100);  // with the misfit's raised deviation bound
+}
+
+// NodeTables::deviation_block is the largest deviation of each block's nodes, its first and last included, for
+// node counts about the block sizes and a deviation bound that turns linear inside the horizon (t = dv / a = 4 s).
+// Fails if a block's end node is left out or the blocks are shifted.
+TEST(PredictionBounds, DeviationBlocksAreTheirNodesLargest) {
+  TubeParams tube;
+  tube.horizontal_acceleration_mps2 = 2.5;
+  tube.horizontal_velocity_mps = 10.0;
+  int compared = 0;
+  for (const std::size_t nodes : {std::size_t{2}, std::size_t{9}, std::size_t{10}, std::size_t{61}, std::size_t{130}, std::size_t{200}}) {
+    NodeTables tables;
+    tables.build(nodes, 0.5, 20.0, tube);
+    const std::size_t block = PathBounds::blockSize(nodes);
+    ASSERT_EQ(tables.deviation_block.size(), tables.ca_bend_block.size());
+    for (std::size_t c = 0; c < tables.deviation_block.size(); ++c) {
+      double most = 0.0;
+      for (std::size_t k = c * block; k <= std::min((c + 1) * block, nodes - 1); ++k) most = std::max(most, tables.deviation[k].r_m);
+      ASSERT_EQ(tables.deviation_block[c], most) << nodes << " nodes, block " << c;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 20);
+}
+
+// With exact reports (no sigma) predictIntruder takes the node tubes from NodeTables' deviation and a block's
+// largest node tube from NodeTables::deviation_block: the same bits, node tubes and block bounds, as with tables of
+// another deviation bound, which hold nothing of this tube (each node's deviation computed then), for each model,
+// tube and node count up to the tables'. Fails if the copy or the block table is off by a node or a block.
+TEST(PredictionBounds, ExactReportTubesFromTheTablesAreTheComputedOnes) {
+  TubeParams switching;  // the deviation's a s^2 / 2 part ends at 2 s
+  switching.horizontal_acceleration_mps2 = 2.5;
+  switching.horizontal_velocity_mps = 5.0;
+  TubeParams still;  // no vertical deviation
+  still.vertical_acceleration_mps2 = 0.0;
+  int compared = 0;
+  for (const TubeParams& tube : {TubeParams{}, switching, still}) {
+    TubeParams other = tube;
+    other.horizontal_velocity_mps += 1.0;
+    for (const std::size_t table_nodes : {std::size_t{2}, std::size_t{17}, std::size_t{61}, std::size_t{62}}) {
+      NodeTables tables, unrelated;
+      tables.build(table_nodes, 1.0, 20.0, tube);
+      unrelated.build(table_nodes, 1.0, 20.0, other);
+      MotionEstimate e;
+      e.position_m = Vec3(1200.0, -300.0, 50.0);
+      e.velocity_mps = Vec3(-40.0, 25.0, 1.0);
+      e.horizontal_speed_mps = std::hypot(-40.0, 25.0);
+      e.heading_rad = std::atan2(25.0, -40.0);
+      e.climb_rate_mps = 1.0;
+      e.turn_rate_rad_s = 0.05;
+      e.ca_velocity_mps = e.velocity_mps;
+      e.acceleration_mps2 = Vec3(0.5, -0.25, 0.0);
+      for (std::size_t nodes = 0; nodes <= table_nodes; ++nodes) {
+        for (std::size_t m = 0; m < kMotionModels; ++m) {
+          IntruderPrediction fast, computed;
+          for (IntruderPrediction* b : {&fast, &computed}) {
+            b->path = SampledPath(table_nodes, 1.0);
+            b->tube.resize(table_nodes);
+          }
+          predictIntruder(e, static_cast<MotionModel>(m), tube, tables, nodes, fast);
+          predictIntruder(e, static_cast<MotionModel>(m), tube, unrelated, nodes, computed);
+          for (std::size_t k = 0; k < nodes; ++k) {
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(fast.tube[k].r_m), std::bit_cast<std::uint64_t>(computed.tube[k].r_m)) << nodes << " nodes, node " << k;
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(fast.tube[k].rate_mps), std::bit_cast<std::uint64_t>(computed.tube[k].rate_mps)) << nodes << " nodes, node " << k;
+          }
+          ASSERT_EQ(fast.bounds.blocks, computed.bounds.blocks);
+          for (std::size_t c = 0; c < fast.bounds.blocks; ++c) {
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(fast.bounds.tube[c]), std::bit_cast<std::uint64_t>(computed.bounds.tube[c])) << nodes << " nodes, block " << c;
+            ++compared;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 500);
 }
 
 }  // namespace

@@ -157,6 +157,9 @@ struct NodeTables {
   /// Per block of PathBounds::blockSize(nodes) intervals, the largest ca_bend there (at least 0): buildScaled's, once
   /// for every CA prediction of the tables' nodes (or fewer, for the blocks they leave whole).
   std::vector<double> ca_bend_block;
+  /// Per block of PathBounds::blockSize(nodes) intervals, the largest deviation[k].r_m of its nodes (NaN if one is):
+  /// predictIntruder's tube bound of a block where the node tubes are `deviation` (exact reports).
+  std::vector<double> deviation_block;
   void build(std::size_t nodes, double ds_s, double persistence_s, const TubeParams& tube);
 };
 
