@@ -622,12 +622,11 @@ inline Sample sampleNode(const SampledPath& own, const IntruderPrediction& b, st
 // chord's least distance from 0 less that, and r(s) <= the tube's bound of the block: the test is whether that
 // distance is at least floor_m + bend + tube (+ round-off), in squares, without a division or a square root.
 // `ra` and `rz`: R at nodes a and z (b's position less own's), with their squared norms (the loop carries a block's
-// end to the next block's start).
+// end to the next block's start); `scale`: (z - a)^2 / 8 (the loop's, the same for every block but the last).
 [[gnu::always_inline]] inline bool blockAbove(const PathBounds& own_bounds, const IntruderPrediction& b, std::size_t c,
-                                              std::size_t a, std::size_t z, const Vec3& ra, double ra2, const Vec3& rz,
-                                              double rz2, double floor_m) noexcept {
-  const double w = static_cast<double>(z - a);
-  const double bend = (own_bounds.bend[c] + b.bounds.bend[c]) * (0.125 * w * w);
+                                              double scale, const Vec3& ra, double ra2, const Vec3& rz, double rz2,
+                                              double floor_m) noexcept {
+  const double bend = (own_bounds.bend[c] + b.bounds.bend[c]) * scale;
   const double tube = b.bounds.tube[c];
   // Round-off, against the exact values and against what the sampling computes: the sum below is of three terms
   // each within a few ulps (1e-12 of them is some 10,000 ulps); a micrometre covers the positions' own round-off
@@ -765,13 +764,18 @@ bool clearanceBelow(const SampledPath& own, const PathBounds& own_bounds, const 
     r_a = b.path.position(c0 * per_block) - own.position(c0 * per_block);
     r_a2 = r_a.squaredNorm();
   }
+  const auto scaleOf = [](std::size_t intervals) noexcept {
+    const double w = static_cast<double>(intervals);
+    return 0.125 * w * w;
+  };
+  const double full_scale = scaleOf(per_block);
   for (std::size_t c = c0, a = c * per_block; a + 1 < n; ++c, a += per_block) {
     // Block c: node intervals a .. z - 1, of which the first to take ends at node max(k0, a + 1).
     const std::size_t z = std::min(a + per_block, n - 1);
     if (bounded) {
       const Vec3 r_z = b.path.position(z) - own.position(z);
       const double r_z2 = r_z.squaredNorm();
-      const bool above = blockAbove(own_bounds, b, c, a, z, r_a, r_a2, r_z, r_z2,
+      const bool above = blockAbove(own_bounds, b, c, z == a + per_block ? full_scale : scaleOf(z - a), r_a, r_a2, r_z, r_z2,
                                     std::min(std::min(best.value_m, cutoff_m), upper_plus));
       r_a = r_z;
       r_a2 = r_z2;
