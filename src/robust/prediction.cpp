@@ -663,22 +663,19 @@ std::size_t firstNodeAfter(double s_from, double ds, std::size_t n) noexcept {
 
 // The refinement of a local minimum inside node interval j (`bracket`: its ends' s and g, g < 0 at the first),
 // lowering `best` by the values it takes; true where one of them is at or below `upper_m` while `unknown` (see
-// clearanceBelow). Out of line and shared by both clearanceBelow's: it runs for a few intervals of a call, and inline
-// its code (the tube, Illinois) sat between the block loop's hot parts, twice, crowding them out of the
-// instruction cache.
-[[gnu::noinline]] bool refineMinimum(const SampledPath& own, const IntruderPrediction& b, std::size_t j,
-                                     const core::Bracket& bracket, bool unknown, double upper_m, Clearance& best) noexcept {
-  // Inside a node interval (s_from aside, which starts one) both paths are cubic Hermite curves, so their
-  // difference is one cubic in the fraction x of the interval (its sign does not matter here).
-  const double h = own.ds();
+// clearanceBelow). kUnitStep: ds is 1 s (the planner's nodes), where dividing by it is the identity, bit for bit,
+// and the quotient (u - s_j) / ds, on each iteration's chain of latencies (about 75 cycles: the point, the cubic, its
+// norm's square root, the secant's division), is left out.
+template <bool kUnitStep>
+[[gnu::always_inline]] inline bool refineIn(const RelativeCubic& rel, double h, const IntruderPrediction& b, std::size_t j,
+                                            const core::Bracket& bracket, bool unknown, double upper_m, Clearance& best) noexcept {
   const double s_j = static_cast<double>(j) * h;
-  const RelativeCubic rel = relativeCubic(own, b.path, j);
   bool reached = false;
   core::illinois(
       [&](double u) noexcept {
-        const double x = (u - s_j) / h;
+        const double x = kUnitStep ? u - s_j : (u - s_j) / h;
         const Vec3 dp = rel.position(x);
-        const Vec3 dv = rel.derivative(x) / h;
+        const Vec3 dv = kUnitStep ? rel.derivative(x) : Vec3(rel.derivative(x) / h);
         const TubeRadius r = tubeAt(b.tube_params, *b.estimate, b.model, u);
         const double d = dp.norm();
         const double f = d - r.r_m;
@@ -689,6 +686,18 @@ std::size_t firstNodeAfter(double s_from, double ds, std::size_t n) noexcept {
       bracket, [](const core::Bracket& r) noexcept { return r.x_pos - r.x_neg <= kClearanceTimeTolerance; },
       kMaxRootIterations);
   return reached;
+}
+
+// refineIn, out of line and shared by both clearanceBelow's: it runs for a few intervals of a call, and inline its
+// code (the tube, Illinois) sat between the block loop's hot parts, twice, crowding them out of the instruction cache.
+[[gnu::noinline]] bool refineMinimum(const SampledPath& own, const IntruderPrediction& b, std::size_t j,
+                                     const core::Bracket& bracket, bool unknown, double upper_m, Clearance& best) noexcept {
+  // Inside a node interval (s_from aside, which starts one) both paths are cubic Hermite curves, so their
+  // difference is one cubic in the fraction x of the interval (its sign does not matter here).
+  const RelativeCubic rel = relativeCubic(own, b.path, j);
+  const double h = own.ds();
+  if (h == 1.0) return refineIn<true>(rel, h, b, j, bracket, unknown, upper_m, best);
+  return refineIn<false>(rel, h, b, j, bracket, unknown, upper_m, best);
 }
 
 // clearance() with an upper bound of the answer (`upper_m`, a node's value, or infinity for none): blocks whose floor is

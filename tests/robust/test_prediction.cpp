@@ -133,6 +133,53 @@ TEST(Clearance, EqualsABruteForceMinimumOfThePredictedGeometry) {
   EXPECT_EQ(checked, 20 * 3 + 480);
 }
 
+// The same at node spacings other than the planner's 1 s (the refinement's point is (s - s_j) / ds of its interval,
+// which at 1 s it takes without the division): half a second and two seconds, over a 30 s horizon. Fails if a
+// spacing's refinement takes the fraction of another.
+TEST(Clearance, EqualsABruteForceMinimumAtOtherNodeSpacings) {
+  std::mt19937_64 rng(98);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const model::FixedWingLimits limits;
+  const TubeParams tube;
+  int checked = 0;
+  for (const double ds : {0.5, 2.0}) {
+    const std::size_t nodes = static_cast<std::size_t>(std::lround(30.0 / ds)) + 1;
+    const OwnshipPredictor predictor(limits, ds, nodes, 1);
+    NodeTables tables;
+    tables.build(nodes, ds, 20.0, tube);
+    for (int trial = 0; trial < 40; ++trial) {
+      const OwnshipKinematics own = kinematicsOf(Vec3::Zero(), velocityFrom(50.0, 0.0, 0.0), 0.0);
+      SampledPath path(nodes, ds);
+      predictor.hold(own, {degToRad(60.0) * u(rng), degToRad(10.0) * u(rng), 50.0}, nodes, path);
+      MotionEstimate e = straightEstimate(Vec3(1500.0 + 500.0 * u(rng), 800.0 * u(rng), 100.0 * u(rng)),
+                                          Vec3(-60.0 + 20.0 * u(rng), 30.0 * u(rng), 3.0 * u(rng)));
+      e.turn_rate_rad_s = degToRad(4.0) * u(rng);
+      e.acceleration_mps2 = Vec3(u(rng), u(rng), 0.2 * u(rng));
+      e.acceleration_persistence_s = 20.0;
+      for (std::size_t m = 0; m < kMotionModels; ++m) {
+        IntruderPrediction b;
+        b.path = SampledPath(nodes, ds);
+        b.tube.resize(nodes);
+        predictIntruder(e, static_cast<MotionModel>(m), tube, tables, nodes, b);
+        const Clearance c = clearance(path, b);
+        double brute = std::numeric_limits<double>::infinity();
+        for (int k = 0; k <= 30000; ++k) {
+          const double s = k * 1e-3;
+          Vec3 pa, va, pb, vb;
+          path.at(s, pa, va);
+          b.path.at(s, pb, vb);
+          brute = std::min(brute, (pa - pb).norm() - tubeRadius(tube, e, s).r_m);
+        }
+        EXPECT_LE(c.value_m, brute + 1e-7) << "ds " << ds << " trial " << trial << " model " << m;
+        EXPECT_GE(c.value_m, brute - 1e-4) << "ds " << ds << " trial " << trial << " model " << m;
+        ++checked;
+        if (trial >= 10) break;  // every model for 10 trials, CV for the rest
+      }
+    }
+  }
+  EXPECT_EQ(checked, 2 * (10 * 3 + 30));
+}
+
 // With a cutoff the value is exact below it and only a lower bound above it.
 TEST(Clearance, CutoffKeepsTheValueExactBelowIt) {
   const model::FixedWingLimits limits;
