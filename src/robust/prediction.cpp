@@ -383,10 +383,11 @@ bool predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
   const double sigma_p = e.position_sigma_m, sigma_v = e.velocity_sigma_mps, sigma_a = e.acceleration_sigma_mps2;
   const double age = e.age_s;
   const bool aged = age > 0.0;
-  // With exact reports (no sigma, k finite) the terms below add a zero to the tables' deviation and its rate, which
-  // are never -0 (a square root and a quotient of non-negative terms, or 0): the node tubes are the tables', bit for
-  // bit.
-  if (tabled && sigma_p == 0.0 && sigma_v == 0.0 && sigma_a == 0.0 && std::isfinite(k)) {
+  // With exact reports (no sigma, k finite) the terms below add a zero to the deviation and its rate, which are
+  // never -0 (a square root and a quotient of non-negative terms, or 0): the node tubes are the deviation, bit for
+  // bit, the tables' where they hold this tube's (a misfit's raised bound is computed).
+  const bool exact = sigma_p == 0.0 && sigma_v == 0.0 && sigma_a == 0.0 && std::isfinite(k);
+  if (tabled && exact) {
     std::copy_n(tables.deviation.begin(), nodes, out.tube.begin());
     return true;
   }
@@ -395,7 +396,9 @@ bool predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
   for (std::size_t j = 0; j < nodes; ++j) {
     const double s = static_cast<double>(j) * ds;
     const TubeRadius dev = tabled ? deviation[j] : bound.at(aged ? age + s : s);
-    node_tube[j] = {dev.r_m + k * (sigma_p + sigma_v * s + 0.5 * sigma_a * s * s), dev.rate_mps + k * (sigma_v + sigma_a * s)};
+    node_tube[j] = exact ? dev
+                         : TubeRadius{dev.r_m + k * (sigma_p + sigma_v * s + 0.5 * sigma_a * s * s),
+                                      dev.rate_mps + k * (sigma_v + sigma_a * s)};
   }
   return false;
 }
