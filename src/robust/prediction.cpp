@@ -468,10 +468,25 @@ double tubeBound(const TubeParams& tube, const MotionEstimate& e, MotionModel m,
 
 }  // namespace
 
+namespace {
+
+constexpr std::size_t kBlockIntervals = 8;  // PathBounds::blockSize's least, the planner's paths' (up to 128 intervals)
+
+// The blocks of `block` intervals that hold `intervals` (the last one short), and the block holding interval
+// `interval`: for the usual block of 8 by a shift (an integer division's latency sat at the start of every
+// PathBounds::build and clearance() call).
+std::size_t blocksOf(std::size_t intervals, std::size_t block) noexcept {
+  return block == kBlockIntervals ? (intervals + kBlockIntervals - 1) / kBlockIntervals : (intervals + block - 1) / block;
+}
+std::size_t blockOf(std::size_t interval, std::size_t block) noexcept {
+  return block == kBlockIntervals ? interval / kBlockIntervals : interval / block;
+}
+
+}  // namespace
+
 std::size_t PathBounds::blockSize(std::size_t nodes) noexcept {
-  constexpr std::size_t kIntervals = 8;
   const std::size_t intervals = nodes > 1 ? nodes - 1 : 0;
-  return std::max(kIntervals, (intervals + kMaxBlocks - 1) / kMaxBlocks);
+  return std::max(kBlockIntervals, (intervals + kMaxBlocks - 1) / kMaxBlocks);
 }
 
 void PathBounds::build(const SampledPath& p) noexcept {
@@ -480,7 +495,7 @@ void PathBounds::build(const SampledPath& p) noexcept {
   const std::size_t n = p.nodes();
   const std::size_t intervals = n > 1 ? n - 1 : 0;
   block = blockSize(n);
-  blocks = (intervals + block - 1) / block;
+  blocks = blocksOf(intervals, block);
   // On the producer's line (SampledPath::setLine) both are 6 |p1 - p0 - V|, V the line's: zero but for the nodes'
   // round-off, each within 2 eps of its terms' magnitude M per coordinate, so at most 6 sqrt(3) 4 eps M < 1e-14 M;
   // near a line, the producer's bound of them besides.
@@ -492,7 +507,7 @@ void PathBounds::build(const SampledPath& p) noexcept {
   const double ds = p.ds();
   // The blocks wholly on the line (most of a held path's: 84 % of the blocks over the benchmark's encounters) measure
   // nothing: their bend is the line's, as the loop below would take it (upper of a measured 0 and line_bend).
-  const std::size_t measured_blocks = std::min(blocks, (line + block - 1) / block);
+  const std::size_t measured_blocks = std::min(blocks, blocksOf(line, block));
   std::fill(bend.begin() + static_cast<std::ptrdiff_t>(measured_blocks), bend.begin() + static_cast<std::ptrdiff_t>(blocks),
             upper(0.0, line_bend));
   for (std::size_t c = 0; c < measured_blocks; ++c) {
@@ -533,7 +548,7 @@ void PathBounds::buildScaled(std::size_t nodes, std::span<const double> interval
   // magnitude_m / scale): 1e-13 magnitude_m covers both; 1e-12 relative, the rounding of the product. NaN is kept.
   const std::size_t intervals = nodes > 1 ? nodes - 1 : 0;
   block = blockSize(nodes);
-  blocks = (intervals + block - 1) / block;
+  blocks = blocksOf(intervals, block);
   // block_most's blocks are these where it has this block size: a block of whole blocks here, or the last of both.
   const std::size_t tabled_intervals = interval_bend.size();
   const bool tabled = block == blockSize(tabled_intervals + 1) && block_most.size() == (tabled_intervals + block - 1) / block;
@@ -768,7 +783,7 @@ bool clearanceBelow(const SampledPath& own, const PathBounds& own_bounds, const 
     }
   };
   bool have_prev = true;  // prev is the sample at s_prev, the start of the block's next node interval
-  const std::size_t c0 = k0 == 1 ? 0 : (k0 - 1) / per_block;
+  const std::size_t c0 = blockOf(k0 - 1, per_block);  // k0 >= 1
   // The relative position at the block's first node and its square (the last block's end).
   Vec3 r_a = Vec3::Zero();
   double r_a2 = 0.0;

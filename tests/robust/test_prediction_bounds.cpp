@@ -330,5 +330,33 @@ TEST(PredictionBounds, ExactReportTubesFromTheTablesAreTheComputedOnes) {
   EXPECT_GT(compared, 500);
 }
 
+// PathBounds::build's and buildScaled's blocks cover a path's intervals with none to spare, for every node count up
+// to the largest the blocks hold (block sizes 8 and more): clearance() prunes only where they do. Fails if a last,
+// short block is dropped or one too many is counted.
+TEST(PredictionBounds, BlocksCoverTheIntervalsExactly) {
+  int compared = 0;
+  for (std::size_t nodes = 0; nodes <= 8 * PathBounds::kMaxBlocks * 3 + 1; ++nodes) {
+    SampledPath path(std::max<std::size_t>(nodes, 1), 1.0);
+    path.resize(nodes);
+    for (std::size_t k = 0; k < nodes; ++k) {
+      path.position(k) = Vec3(static_cast<double>(k), 0.0, 0.0);
+      path.velocity(k) = Vec3(1.0, 0.0, 0.0);
+    }
+    const std::vector<double> bends(nodes > 1 ? nodes - 1 : 0, 1.0);
+    PathBounds built, scaled;
+    built.build(path);
+    scaled.buildScaled(nodes, bends, 1.0, 1.0);
+    const std::size_t intervals = nodes > 1 ? nodes - 1 : 0;
+    for (const PathBounds* b : {&built, &scaled}) {
+      ASSERT_EQ(b->block, PathBounds::blockSize(nodes));
+      ASSERT_GE(b->blocks * b->block, intervals) << nodes << " nodes";
+      ASSERT_LT(b->blocks == 0 ? 0 : (b->blocks - 1) * b->block, intervals == 0 ? 1 : intervals) << nodes << " nodes";
+      ASSERT_LE(b->blocks, PathBounds::kMaxBlocks);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 700);
+}
+
 }  // namespace
 }  // namespace deconflict::robust
