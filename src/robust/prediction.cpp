@@ -205,6 +205,9 @@ void SampledPath::at(double s, Vec3& position_m, Vec3& velocity_mps) const noexc
 
 namespace {
 
+// The larger of `bound` and `x`, NaN kept from either: a bound that has met a NaN prunes nothing.
+double upper(double bound, double x) noexcept { return std::isnan(bound) || x <= bound ? bound : x; }
+
 // The largest of `bends` and 0 (buildScaled's per block, and NodeTables' table of it: the same value).
 double largestBend(std::span<const double> bends) noexcept {
   double most = 0.0;
@@ -241,6 +244,11 @@ void NodeTables::build(std::size_t nodes, double ds_s, double persistence_s, con
   ca_bend_block.assign((ca_bend.size() + block - 1) / block, 0.0);
   for (std::size_t c = 0; c < ca_bend_block.size(); ++c) {
     ca_bend_block[c] = largestBend(std::span<const double>(ca_bend).subspan(c * block, std::min(block, ca_bend.size() - c * block)));
+  }
+  // predictIntruder's blocks: nodes c block .. min((c + 1) block, nodes - 1), as many as ca_bend_block's.
+  deviation_block.assign(ca_bend_block.size(), 0.0);
+  for (std::size_t c = 0; c < deviation_block.size(); ++c) {
+    for (std::size_t k = c * block, z = std::min(k + block, nodes - 1); k <= z; ++k) deviation_block[c] = upper(deviation_block[c], deviation[k].r_m);
   }
 }
 
@@ -308,7 +316,8 @@ bool sameDeviation(const TubeParams& a, const TubeParams& b) noexcept {
          a.horizontal_velocity_mps == b.horizontal_velocity_mps && a.vertical_velocity_mps == b.vertical_velocity_mps;
 }
 
-void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube, const NodeTables& tables,
+// Returns whether the node tubes are the tables' deviation, bit for bit (predictIntruder: then so are their bounds).
+bool predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube, const NodeTables& tables,
                  std::size_t nodes, IntruderPrediction& out, const IntruderPrediction* same_tube) noexcept {
   out.model = m;
   out.estimate = &e;
@@ -359,13 +368,13 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
       const TubeRadius u = filteredSigma(e, m, k, s, c, dc);
       out.tube[j] = {tables.deviation[j].r_m + u.r_m, tables.deviation[j].rate_mps + u.rate_mps};
     }
-    return;
+    return false;
   }
   // The exact fit's tube does not depend on the model: a sibling's (another model of the same estimate and tube)
   // is this one's, bit for bit.
   if (same_tube != nullptr) {
     std::copy_n(same_tube->tube.begin(), nodes, out.tube.begin());
-    return;
+    return false;
   }
   // tubeRadius's terms in its order (the same bits), the deviation from the tables where they hold this tube's.
   const bool tabled = sameDeviation(tables.tube, tube) && !(e.age_s > 0.0);
@@ -374,13 +383,24 @@ void predictPath(const MotionEstimate& e, MotionModel m, const TubeParams& tube,
   const double sigma_p = e.position_sigma_m, sigma_v = e.velocity_sigma_mps, sigma_a = e.acceleration_sigma_mps2;
   const double age = e.age_s;
   const bool aged = age > 0.0;
+  // With exact reports (no sigma, k finite) the terms below add a zero to the deviation and its rate, which are
+  // never -0 (a square root and a quotient of non-negative terms, or 0): the node tubes are the deviation, bit for
+  // bit, the tables' where they hold this tube's (a misfit's raised bound is computed).
+  const bool exact = sigma_p == 0.0 && sigma_v == 0.0 && sigma_a == 0.0 && std::isfinite(k);
+  if (tabled && exact) {
+    std::copy_n(tables.deviation.begin(), nodes, out.tube.begin());
+    return true;
+  }
   TubeRadius* const node_tube = out.tube.data();
   const TubeRadius* const deviation = tables.deviation.data();
   for (std::size_t j = 0; j < nodes; ++j) {
     const double s = static_cast<double>(j) * ds;
     const TubeRadius dev = tabled ? deviation[j] : bound.at(aged ? age + s : s);
-    node_tube[j] = {dev.r_m + k * (sigma_p + sigma_v * s + 0.5 * sigma_a * s * s), dev.rate_mps + k * (sigma_v + sigma_a * s)};
+    node_tube[j] = exact ? dev
+                         : TubeRadius{dev.r_m + k * (sigma_p + sigma_v * s + 0.5 * sigma_a * s * s),
+                                      dev.rate_mps + k * (sigma_v + sigma_a * s)};
   }
+  return false;
 }
 
 }  // namespace
@@ -417,9 +437,6 @@ bool endsWithin(const MotionEstimate& e, MotionModel m, const NodeTables& tables
 
 namespace {
 
-// The larger of `bound` and `x`, NaN kept from either: a bound that has met a NaN prunes nothing.
-double upper(double bound, double x) noexcept { return std::isnan(bound) || x <= bound ? bound : x; }
-
 // An upper bound of tubeRadius(tube, e, m, s) over s in [s_a, s_b], 0 <= s_a <= s_b; +infinity where k < 0 (not a
 // tube the planner makes). Each part is a sum of terms each of which is a coefficient times a function of s that is
 // non-negative and non-decreasing for s >= 0 (s, s^2, Singer's c(s) = tau^2 (x + e^-x - 1), s c(s), c(s)^2, and the
@@ -451,10 +468,25 @@ double tubeBound(const TubeParams& tube, const MotionEstimate& e, MotionModel m,
 
 }  // namespace
 
+namespace {
+
+constexpr std::size_t kBlockIntervals = 8;  // PathBounds::blockSize's least, the planner's paths' (up to 128 intervals)
+
+// The blocks of `block` intervals that hold `intervals` (the last one short), and the block holding interval
+// `interval`: for the usual block of 8 by a shift (an integer division's latency sat at the start of every
+// PathBounds::build and clearance() call).
+std::size_t blocksOf(std::size_t intervals, std::size_t block) noexcept {
+  return block == kBlockIntervals ? (intervals + kBlockIntervals - 1) / kBlockIntervals : (intervals + block - 1) / block;
+}
+std::size_t blockOf(std::size_t interval, std::size_t block) noexcept {
+  return block == kBlockIntervals ? interval / kBlockIntervals : interval / block;
+}
+
+}  // namespace
+
 std::size_t PathBounds::blockSize(std::size_t nodes) noexcept {
-  constexpr std::size_t kIntervals = 8;
   const std::size_t intervals = nodes > 1 ? nodes - 1 : 0;
-  return std::max(kIntervals, (intervals + kMaxBlocks - 1) / kMaxBlocks);
+  return std::max(kBlockIntervals, (intervals + kMaxBlocks - 1) / kMaxBlocks);
 }
 
 void PathBounds::build(const SampledPath& p) noexcept {
@@ -463,7 +495,7 @@ void PathBounds::build(const SampledPath& p) noexcept {
   const std::size_t n = p.nodes();
   const std::size_t intervals = n > 1 ? n - 1 : 0;
   block = blockSize(n);
-  blocks = (intervals + block - 1) / block;
+  blocks = blocksOf(intervals, block);
   // On the producer's line (SampledPath::setLine) both are 6 |p1 - p0 - V|, V the line's: zero but for the nodes'
   // round-off, each within 2 eps of its terms' magnitude M per coordinate, so at most 6 sqrt(3) 4 eps M < 1e-14 M;
   // near a line, the producer's bound of them besides.
@@ -475,7 +507,7 @@ void PathBounds::build(const SampledPath& p) noexcept {
   const double ds = p.ds();
   // The blocks wholly on the line (most of a held path's: 84 % of the blocks over the benchmark's encounters) measure
   // nothing: their bend is the line's, as the loop below would take it (upper of a measured 0 and line_bend).
-  const std::size_t measured_blocks = std::min(blocks, (line + block - 1) / block);
+  const std::size_t measured_blocks = std::min(blocks, blocksOf(line, block));
   std::fill(bend.begin() + static_cast<std::ptrdiff_t>(measured_blocks), bend.begin() + static_cast<std::ptrdiff_t>(blocks),
             upper(0.0, line_bend));
   for (std::size_t c = 0; c < measured_blocks; ++c) {
@@ -516,7 +548,7 @@ void PathBounds::buildScaled(std::size_t nodes, std::span<const double> interval
   // magnitude_m / scale): 1e-13 magnitude_m covers both; 1e-12 relative, the rounding of the product. NaN is kept.
   const std::size_t intervals = nodes > 1 ? nodes - 1 : 0;
   block = blockSize(nodes);
-  blocks = (intervals + block - 1) / block;
+  blocks = blocksOf(intervals, block);
   // block_most's blocks are these where it has this block size: a block of whole blocks here, or the last of both.
   const std::size_t tabled_intervals = interval_bend.size();
   const bool tabled = block == blockSize(tabled_intervals + 1) && block_most.size() == (tabled_intervals + block - 1) / block;
@@ -536,7 +568,7 @@ void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& t
   const bool same_tube = sibling != nullptr && sibling != &out && !e.filtered && sibling->estimate == &e &&
                          sibling->model != m && sibling->path.nodes() == nodes && sameDeviation(sibling->tube_params, tube) &&
                          sibling->tube_params.sigma_scale == tube.sigma_scale;
-  predictPath(e, m, tube, tables, nodes, out, same_tube ? sibling : nullptr);
+  const bool tabled_tubes = predictPath(e, m, tube, tables, nodes, out, same_tube ? sibling : nullptr);
   // The bounds: the path's bend, and per block the tube's bound between the nodes and the node tubes themselves.
   PathBounds& pb = out.bounds;
   if (m == MotionModel::kConstantAcceleration) {
@@ -556,11 +588,19 @@ void predictIntruder(const MotionEstimate& e, MotionModel m, const TubeParams& t
   const double ds = out.path.ds();
   const TubeParams& ot = out.tube_params;
   const bool tabled = sameDeviation(tables.tube, ot);
+  // Where the node tubes are the tables' deviation, their largest in a block is the tables' where the block is the
+  // same nodes (upper of the same values; they are >= 0, so the tables' start from 0 changes nothing).
+  const std::size_t table_nodes = tables.deviation.size();
+  const bool same_blocks = tabled_tubes && pb.block == PathBounds::blockSize(table_nodes);
   for (std::size_t c = 0; c < pb.blocks; ++c) {
     const std::size_t a = c * pb.block, z = std::min(a + pb.block, nodes - 1);
     double t = tubeBound(ot, e, m, static_cast<double>(a) * ds, static_cast<double>(z) * ds,
                          tabled ? tables.deviation[z].r_m : std::numeric_limits<double>::quiet_NaN());
-    for (std::size_t k = a; k <= z; ++k) t = upper(t, out.tube[k].r_m);
+    if (same_blocks && (z == a + pb.block || nodes == table_nodes)) {
+      t = upper(t, tables.deviation_block[c]);
+    } else {
+      for (std::size_t k = a; k <= z; ++k) t = upper(t, out.tube[k].r_m);
+    }
     pb.tube[c] = t;
   }
 }
@@ -600,12 +640,11 @@ inline Sample sampleNode(const SampledPath& own, const IntruderPrediction& b, st
 // chord's least distance from 0 less that, and r(s) <= the tube's bound of the block: the test is whether that
 // distance is at least floor_m + bend + tube (+ round-off), in squares, without a division or a square root.
 // `ra` and `rz`: R at nodes a and z (b's position less own's), with their squared norms (the loop carries a block's
-// end to the next block's start).
+// end to the next block's start); `scale`: (z - a)^2 / 8 (the loop's, the same for every block but the last).
 [[gnu::always_inline]] inline bool blockAbove(const PathBounds& own_bounds, const IntruderPrediction& b, std::size_t c,
-                                              std::size_t a, std::size_t z, const Vec3& ra, double ra2, const Vec3& rz,
-                                              double rz2, double floor_m) noexcept {
-  const double w = static_cast<double>(z - a);
-  const double bend = (own_bounds.bend[c] + b.bounds.bend[c]) * (0.125 * w * w);
+                                              double scale, const Vec3& ra, double ra2, const Vec3& rz, double rz2,
+                                              double floor_m) noexcept {
+  const double bend = (own_bounds.bend[c] + b.bounds.bend[c]) * scale;
   const double tube = b.bounds.tube[c];
   // Round-off, against the exact values and against what the sampling computes: the sum below is of three terms
   // each within a few ulps (1e-12 of them is some 10,000 ulps); a micrometre covers the positions' own round-off
@@ -642,22 +681,19 @@ std::size_t firstNodeAfter(double s_from, double ds, std::size_t n) noexcept {
 
 // The refinement of a local minimum inside node interval j (`bracket`: its ends' s and g, g < 0 at the first),
 // lowering `best` by the values it takes; true where one of them is at or below `upper_m` while `unknown` (see
-// clearanceBelow). Out of line and shared by both clearanceBelow's: it runs for a few intervals of a call, and inline
-// its code (the tube, Illinois) sat between the block loop's hot parts, twice, crowding them out of the
-// instruction cache.
-[[gnu::noinline]] bool refineMinimum(const SampledPath& own, const IntruderPrediction& b, std::size_t j,
-                                     const core::Bracket& bracket, bool unknown, double upper_m, Clearance& best) noexcept {
-  // Inside a node interval (s_from aside, which starts one) both paths are cubic Hermite curves, so their
-  // difference is one cubic in the fraction x of the interval (its sign does not matter here).
-  const double h = own.ds();
+// clearanceBelow). kUnitStep: ds is 1 s (the planner's nodes), where dividing by it is the identity, bit for bit,
+// and the quotient (u - s_j) / ds, on each iteration's chain of latencies (about 75 cycles: the point, the cubic, its
+// norm's square root, the secant's division), is left out.
+template <bool kUnitStep>
+[[gnu::always_inline]] inline bool refineIn(const RelativeCubic& rel, double h, const IntruderPrediction& b, std::size_t j,
+                                            const core::Bracket& bracket, bool unknown, double upper_m, Clearance& best) noexcept {
   const double s_j = static_cast<double>(j) * h;
-  const RelativeCubic rel = relativeCubic(own, b.path, j);
   bool reached = false;
   core::illinois(
       [&](double u) noexcept {
-        const double x = (u - s_j) / h;
+        const double x = kUnitStep ? u - s_j : (u - s_j) / h;
         const Vec3 dp = rel.position(x);
-        const Vec3 dv = rel.derivative(x) / h;
+        const Vec3 dv = kUnitStep ? rel.derivative(x) : Vec3(rel.derivative(x) / h);
         const TubeRadius r = tubeAt(b.tube_params, *b.estimate, b.model, u);
         const double d = dp.norm();
         const double f = d - r.r_m;
@@ -668,6 +704,18 @@ std::size_t firstNodeAfter(double s_from, double ds, std::size_t n) noexcept {
       bracket, [](const core::Bracket& r) noexcept { return r.x_pos - r.x_neg <= kClearanceTimeTolerance; },
       kMaxRootIterations);
   return reached;
+}
+
+// refineIn, out of line and shared by both clearanceBelow's: it runs for a few intervals of a call, and inline its
+// code (the tube, Illinois) sat between the block loop's hot parts, twice, crowding them out of the instruction cache.
+[[gnu::noinline]] bool refineMinimum(const SampledPath& own, const IntruderPrediction& b, std::size_t j,
+                                     const core::Bracket& bracket, bool unknown, double upper_m, Clearance& best) noexcept {
+  // Inside a node interval (s_from aside, which starts one) both paths are cubic Hermite curves, so their
+  // difference is one cubic in the fraction x of the interval (its sign does not matter here).
+  const RelativeCubic rel = relativeCubic(own, b.path, j);
+  const double h = own.ds();
+  if (h == 1.0) return refineIn<true>(rel, h, b, j, bracket, unknown, upper_m, best);
+  return refineIn<false>(rel, h, b, j, bracket, unknown, upper_m, best);
 }
 
 // clearance() with an upper bound of the answer (`upper_m`, a node's value, or infinity for none): blocks whose floor is
@@ -735,7 +783,7 @@ bool clearanceBelow(const SampledPath& own, const PathBounds& own_bounds, const 
     }
   };
   bool have_prev = true;  // prev is the sample at s_prev, the start of the block's next node interval
-  const std::size_t c0 = k0 == 1 ? 0 : (k0 - 1) / per_block;
+  const std::size_t c0 = blockOf(k0 - 1, per_block);  // k0 >= 1
   // The relative position at the block's first node and its square (the last block's end).
   Vec3 r_a = Vec3::Zero();
   double r_a2 = 0.0;
@@ -743,13 +791,18 @@ bool clearanceBelow(const SampledPath& own, const PathBounds& own_bounds, const 
     r_a = b.path.position(c0 * per_block) - own.position(c0 * per_block);
     r_a2 = r_a.squaredNorm();
   }
+  const auto scaleOf = [](std::size_t intervals) noexcept {
+    const double w = static_cast<double>(intervals);
+    return 0.125 * w * w;
+  };
+  const double full_scale = scaleOf(per_block);
   for (std::size_t c = c0, a = c * per_block; a + 1 < n; ++c, a += per_block) {
     // Block c: node intervals a .. z - 1, of which the first to take ends at node max(k0, a + 1).
     const std::size_t z = std::min(a + per_block, n - 1);
     if (bounded) {
       const Vec3 r_z = b.path.position(z) - own.position(z);
       const double r_z2 = r_z.squaredNorm();
-      const bool above = blockAbove(own_bounds, b, c, a, z, r_a, r_a2, r_z, r_z2,
+      const bool above = blockAbove(own_bounds, b, c, z == a + per_block ? full_scale : scaleOf(z - a), r_a, r_a2, r_z, r_z2,
                                     std::min(std::min(best.value_m, cutoff_m), upper_plus));
       r_a = r_z;
       r_a2 = r_z2;
