@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <span>
 #include <vector>
 
 namespace deconflict::robust {
@@ -635,20 +636,27 @@ struct SteppedComparison {
   }
 };
 
-// The lagged hold's closed-form tail (the lag's linear response once the heading error and the bank are below
-// kLaggedTailRad) against the same hold flown a sample at a time, over seeded states: bank and elevation lags, sample
-// times and strides, speeds, banks, winds, turns large, small, near zero and none, elevation and speed changes.
-TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
-  std::mt19937_64 rng(31);
+// `trials` seeded holds per case (test_holds::seededHold, one generator seeded with `seed` over the cases in turn), each
+// flown by the fast predictor and a sample at a time, compared node by node.
+SteppedComparison compareSeededHolds(std::span<const test_holds::LaggedCase> cases, std::size_t nodes, int trials,
+                                     std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
   SteppedComparison cmp;
-  for (const test_holds::LaggedCase& cs : test_holds::kLaggedCases) {
-    const std::size_t nodes = 61;
+  for (const test_holds::LaggedCase& cs : cases) {
     LaggedPredictors lp(cs, nodes);
-    for (int trial = 0; trial < 600; ++trial) {
+    for (int trial = 0; trial < trials; ++trial) {
       SampledPath got(nodes, lp.ds);
       cmp.add(lp.fast, lp.reference, test_holds::seededHold(rng, lp.limits, cs.t_sam, trial), nodes, got);
     }
   }
+  return cmp;
+}
+
+// The lagged hold's closed-form tail (the lag's linear response once the heading error and the bank are below
+// kLaggedTailRad) against the same hold flown a sample at a time, over seeded states: bank and elevation lags, sample
+// times and strides, speeds, banks, winds, turns large, small, near zero and none, elevation and speed changes.
+TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
+  const SteppedComparison cmp = compareSeededHolds(test_holds::kLaggedCases, 61, 600, 31);
   EXPECT_EQ(cmp.checked, 7 * 600 * 61);
   // The tail was taken (its round-off differs from the stepped one) in most holds.
   EXPECT_GT(cmp.differing, 7 * 600 / 2);
@@ -740,17 +748,8 @@ TEST(OwnshipPredictor, LaggedTailPairsHoldAtOddStridesAndShorterPaths) {
 // (r^4 / 24, fourth order) would grow with the heading error itself. Seeded holds, as the tests above, within 1e-7 m
 // and 1e-8 m/s of the path flown a sample at a time.
 TEST(OwnshipPredictor, LaggedTailAtLongSamplesMatchesTheSteppedPath) {
-  std::mt19937_64 rng(101);
-  SteppedComparison cmp;
   const test_holds::LaggedCase cases[] = {{0.5, 0.0, 2.0, 1}, {1.5, 0.0, 4.0, 1}, {1.0, 0.0, 5.0, 1}};
-  for (const test_holds::LaggedCase& cs : cases) {
-    const std::size_t nodes = 31;
-    LaggedPredictors lp(cs, nodes);
-    for (int trial = 0; trial < 600; ++trial) {
-      SampledPath got(nodes, lp.ds);
-      cmp.add(lp.fast, lp.reference, test_holds::seededHold(rng, lp.limits, cs.t_sam, trial), nodes, got);
-    }
-  }
+  const SteppedComparison cmp = compareSeededHolds(cases, 31, 600, 101);
   EXPECT_EQ(cmp.checked, 3 * 600 * 31);
   EXPECT_GT(cmp.differing, 3 * 600 / 2);
   EXPECT_LT(cmp.worst_p, 1e-7) << "worst position " << cmp.worst_p;
