@@ -652,19 +652,22 @@ SteppedComparison compareSeededHolds(std::span<const test_holds::LaggedCase> cas
   return cmp;
 }
 
+// What every stepped comparison asserts: each of `holds` holds compared at its `nodes` nodes, the tail taken (its
+// round-off differs from the stepped one) in most of them, every node within `p_bound` m and `v_bound` m/s.
+void expectWithin(const SteppedComparison& cmp, const char* what, int holds, std::size_t nodes, double p_bound, double v_bound) {
+  EXPECT_EQ(cmp.checked, holds * static_cast<int>(nodes)) << what;
+  EXPECT_GT(cmp.differing, holds / 2) << what;
+  EXPECT_LT(cmp.worst_p, p_bound) << what << ": worst position " << cmp.worst_p;
+  EXPECT_LT(cmp.worst_v, v_bound) << what << ": worst velocity " << cmp.worst_v;
+  std::printf("%s: worst %.3g m, %.3g m/s over %d holds (%d differing)\n", what, cmp.worst_p, cmp.worst_v, holds, cmp.differing);
+}
+
 // The lagged hold's closed-form tail (the lag's linear response once the heading error and the bank are below
 // kLaggedTailRad) against the same hold flown a sample at a time, over seeded states: bank and elevation lags, sample
 // times and strides, speeds, banks, winds, turns large, small, near zero and none, elevation and speed changes.
 TEST(OwnshipPredictor, LaggedTailMatchesTheSteppedPath) {
-  const SteppedComparison cmp = compareSeededHolds(test_holds::kLaggedCases, 61, 600, 31);
-  EXPECT_EQ(cmp.checked, 7 * 600 * 61);
-  // The tail was taken (its round-off differs from the stepped one) in most holds.
-  EXPECT_GT(cmp.differing, 7 * 600 / 2);
   // Measured: 1.6e-8 m and 9.3e-10 m/s (the terms of fourth order along the track that the tail leaves out).
-  EXPECT_LT(cmp.worst_p, 1e-7) << "worst position " << cmp.worst_p;
-  EXPECT_LT(cmp.worst_v, 1e-8) << "worst velocity " << cmp.worst_v;
-  std::printf("seeded tails: worst %.3g m, %.3g m/s over %d holds (%d differing)\n", cmp.worst_p, cmp.worst_v, 7 * 600,
-              cmp.differing);
+  expectWithin(compareSeededHolds(test_holds::kLaggedCases, 61, 600, 31), "seeded tails", 7 * 600, 61, 1e-7, 1e-8);
 }
 
 // The tail's cubic terms (of the bank command's atan, the half-samples' tan and the arcs' sines) and the shifted start
@@ -736,11 +739,7 @@ TEST(OwnshipPredictor, LaggedTailPairsHoldAtOddStridesAndShorterPaths) {
       }
     }
   }
-  EXPECT_EQ(cmp.checked, 3 * 300 * 61);
-  EXPECT_GT(cmp.differing, 3 * 300 / 2);  // the tail was taken in most holds
-  EXPECT_LT(cmp.worst_p, 1e-7) << "worst position " << cmp.worst_p;
-  EXPECT_LT(cmp.worst_v, 1e-8) << "worst velocity " << cmp.worst_v;
-  std::printf("odd strides: worst %.3g m, %.3g m/s over %d holds\n", cmp.worst_p, cmp.worst_v, 3 * 300);
+  expectWithin(cmp, "odd strides", 3 * 300, 61, 1e-7, 1e-8);
 }
 
 // Long samples (t_sam 2 to 5 s, as long as V_h / g and longer, so that q = V_h / (g t_sam) is 2 or less): the tail's
@@ -749,13 +748,7 @@ TEST(OwnshipPredictor, LaggedTailPairsHoldAtOddStridesAndShorterPaths) {
 // and 1e-8 m/s of the path flown a sample at a time.
 TEST(OwnshipPredictor, LaggedTailAtLongSamplesMatchesTheSteppedPath) {
   const test_holds::LaggedCase cases[] = {{0.5, 0.0, 2.0, 1}, {1.5, 0.0, 4.0, 1}, {1.0, 0.0, 5.0, 1}};
-  const SteppedComparison cmp = compareSeededHolds(cases, 31, 600, 101);
-  EXPECT_EQ(cmp.checked, 3 * 600 * 31);
-  EXPECT_GT(cmp.differing, 3 * 600 / 2);
-  EXPECT_LT(cmp.worst_p, 1e-7) << "worst position " << cmp.worst_p;
-  EXPECT_LT(cmp.worst_v, 1e-8) << "worst velocity " << cmp.worst_v;
-  std::printf("long samples: worst %.3g m, %.3g m/s over %d holds (%d differing)\n", cmp.worst_p, cmp.worst_v, 3 * 600,
-              cmp.differing);
+  expectWithin(compareSeededHolds(cases, 31, 600, 101), "long samples", 3 * 600, 31, 1e-7, 1e-8);
 }
 
 // How near the tail is to one line (SampledPath::setLineDeviation), which Planner::margin's distances between paths
