@@ -89,49 +89,67 @@ TEST(Tube, RadiusGrowsQuadraticallyThenLinearly) {
   EXPECT_DOUBLE_EQ(r.rate_mps, 5.0 + 2.0 * 1.0);
 }
 
-// The clearance is the minimum of |P_a - P_b| - r over the predicted geometry (the Hermite curves): a dense scan
-// of that geometry never finds a smaller value, and none is more than the scan's resolution above it, over random
-// crossing geometries.
-TEST(Clearance, EqualsABruteForceMinimumOfThePredictedGeometry) {
-  std::mt19937_64 rng(99);
+// The least of |P_a - P_b| - r over the predicted geometry (the Hermite curves) by a scan at 1 ms from 0 to
+// `horizon_ms`.
+double scannedClearance(const SampledPath& own, const IntruderPrediction& b, const TubeParams& tube, const MotionEstimate& e,
+                        int horizon_ms) {
+  double least = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= horizon_ms; ++k) {
+    const double s = k * 1e-3;
+    Vec3 pa, va, pb, vb;
+    own.at(s, pa, va);
+    b.path.at(s, pb, vb);
+    least = std::min(least, (pa - pb).norm() - tubeRadius(tube, e, s).r_m);
+  }
+  return least;
+}
+
+// Seeded crossings for the brute-force clearance tests, nodes `ds` apart: the ownship from the origin at 50 m/s holding
+// a random heading and climb change, an intruder from (x +- dx, +- dy) at 40-80 m/s towards it with a random turn
+// and acceleration. Each of `trials` compares every model's clearance (CV's alone from trial `all_models` on: the
+// dense scan is slow) with the 1 ms scan of its geometry over the whole horizon; returns how many were compared.
+int compareWithScans(std::mt19937_64& rng, double ds, std::size_t nodes, double x, double dx, double dy, int trials,
+                     int all_models) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const model::FixedWingLimits limits;
-  const OwnshipPredictor predictor(limits, 1.0, 61, 1);
+  const OwnshipPredictor predictor(limits, ds, nodes, 1);
   NodeTables tables;
   const TubeParams tube;
-  tables.build(61, 1.0, 20.0, tube);
+  tables.build(nodes, ds, 20.0, tube);
+  const int horizon_ms = static_cast<int>(std::lround(static_cast<double>(nodes - 1) * ds * 1e3));
   int checked = 0;
-  for (int trial = 0; trial < 500; ++trial) {
+  for (int trial = 0; trial < trials; ++trial) {
     const OwnshipKinematics own = kinematicsOf(Vec3::Zero(), velocityFrom(50.0, 0.0, 0.0), 0.0);
-    SampledPath path(61, 1.0);
-    predictor.hold(own, {degToRad(60.0) * u(rng), degToRad(10.0) * u(rng), 50.0}, 61, path);
-    MotionEstimate e = straightEstimate(Vec3(2500.0 + 1000.0 * u(rng), 1500.0 * u(rng), 100.0 * u(rng)),
+    SampledPath path(nodes, ds);
+    predictor.hold(own, {degToRad(60.0) * u(rng), degToRad(10.0) * u(rng), 50.0}, nodes, path);
+    MotionEstimate e = straightEstimate(Vec3(x + dx * u(rng), dy * u(rng), 100.0 * u(rng)),
                                         Vec3(-60.0 + 20.0 * u(rng), 30.0 * u(rng), 3.0 * u(rng)));
     e.turn_rate_rad_s = degToRad(4.0) * u(rng);
     e.acceleration_mps2 = Vec3(u(rng), u(rng), 0.2 * u(rng));
     e.acceleration_persistence_s = 20.0;
     for (std::size_t m = 0; m < kMotionModels; ++m) {
       IntruderPrediction b;
-      b.path = SampledPath(61, 1.0);
-      b.tube.resize(61);
-      predictIntruder(e, static_cast<MotionModel>(m), tube, tables, 61, b);
+      b.path = SampledPath(nodes, ds);
+      b.tube.resize(nodes);
+      predictIntruder(e, static_cast<MotionModel>(m), tube, tables, nodes, b);
       const Clearance c = clearance(path, b);
-      double brute = std::numeric_limits<double>::infinity();
-      for (int k = 0; k <= 60000; ++k) {
-        const double s = k * 1e-3;
-        Vec3 pa, va, pb, vb;
-        path.at(s, pa, va);
-        b.path.at(s, pb, vb);
-        brute = std::min(brute, (pa - pb).norm() - tubeRadius(tube, e, s).r_m);
-      }
-      EXPECT_LE(c.value_m, brute + 1e-7) << "trial " << trial << " model " << m;
+      const double brute = scannedClearance(path, b, tube, e, horizon_ms);
+      EXPECT_LE(c.value_m, brute + 1e-7) << "ds " << ds << " trial " << trial << " model " << m;
       // The scan's 1 ms grid overshoots a minimum by under f'' (0.5 ms)^2 / 2, micrometres.
-      EXPECT_GE(c.value_m, brute - 1e-4) << "trial " << trial << " model " << m;
+      EXPECT_GE(c.value_m, brute - 1e-4) << "ds " << ds << " trial " << trial << " model " << m;
       ++checked;
-      if (trial >= 20) break;  // the dense scan is slow: every model for 20 trials, CV for the rest
+      if (trial >= all_models) break;
     }
   }
-  EXPECT_EQ(checked, 20 * 3 + 480);
+  return checked;
+}
+
+// The clearance is the minimum of |P_a - P_b| - r over the predicted geometry (the Hermite curves): a dense scan
+// of that geometry never finds a smaller value, and none is more than the scan's resolution above it, over random
+// crossing geometries.
+TEST(Clearance, EqualsABruteForceMinimumOfThePredictedGeometry) {
+  std::mt19937_64 rng(99);
+  EXPECT_EQ(compareWithScans(rng, 1.0, 61, 2500.0, 1000.0, 1500.0, 500, 20), 20 * 3 + 480);
 }
 
 // The same at node spacings other than the planner's 1 s (the refinement's point is (s - s_j) / ds of its interval,
@@ -139,44 +157,10 @@ TEST(Clearance, EqualsABruteForceMinimumOfThePredictedGeometry) {
 // spacing's refinement takes the fraction of another.
 TEST(Clearance, EqualsABruteForceMinimumAtOtherNodeSpacings) {
   std::mt19937_64 rng(98);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const model::FixedWingLimits limits;
-  const TubeParams tube;
   int checked = 0;
   for (const double ds : {0.5, 2.0}) {
     const std::size_t nodes = static_cast<std::size_t>(std::lround(30.0 / ds)) + 1;
-    const OwnshipPredictor predictor(limits, ds, nodes, 1);
-    NodeTables tables;
-    tables.build(nodes, ds, 20.0, tube);
-    for (int trial = 0; trial < 40; ++trial) {
-      const OwnshipKinematics own = kinematicsOf(Vec3::Zero(), velocityFrom(50.0, 0.0, 0.0), 0.0);
-      SampledPath path(nodes, ds);
-      predictor.hold(own, {degToRad(60.0) * u(rng), degToRad(10.0) * u(rng), 50.0}, nodes, path);
-      MotionEstimate e = straightEstimate(Vec3(1500.0 + 500.0 * u(rng), 800.0 * u(rng), 100.0 * u(rng)),
-                                          Vec3(-60.0 + 20.0 * u(rng), 30.0 * u(rng), 3.0 * u(rng)));
-      e.turn_rate_rad_s = degToRad(4.0) * u(rng);
-      e.acceleration_mps2 = Vec3(u(rng), u(rng), 0.2 * u(rng));
-      e.acceleration_persistence_s = 20.0;
-      for (std::size_t m = 0; m < kMotionModels; ++m) {
-        IntruderPrediction b;
-        b.path = SampledPath(nodes, ds);
-        b.tube.resize(nodes);
-        predictIntruder(e, static_cast<MotionModel>(m), tube, tables, nodes, b);
-        const Clearance c = clearance(path, b);
-        double brute = std::numeric_limits<double>::infinity();
-        for (int k = 0; k <= 30000; ++k) {
-          const double s = k * 1e-3;
-          Vec3 pa, va, pb, vb;
-          path.at(s, pa, va);
-          b.path.at(s, pb, vb);
-          brute = std::min(brute, (pa - pb).norm() - tubeRadius(tube, e, s).r_m);
-        }
-        EXPECT_LE(c.value_m, brute + 1e-7) << "ds " << ds << " trial " << trial << " model " << m;
-        EXPECT_GE(c.value_m, brute - 1e-4) << "ds " << ds << " trial " << trial << " model " << m;
-        ++checked;
-        if (trial >= 10) break;  // every model for 10 trials, CV for the rest
-      }
-    }
+    checked += compareWithScans(rng, ds, nodes, 1500.0, 500.0, 800.0, 40, 10);
   }
   EXPECT_EQ(checked, 2 * (10 * 3 + 30));
 }
