@@ -1302,18 +1302,25 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
     tail_.rows[k] = {A2(a.r_r, b.r_r), A2(a.r_y, b.r_y), A2(a.x_r, b.x_r), A2(a.x_y, b.x_y), A2(a.q_rr, b.q_rr),
                 A2(a.q_ry, b.q_ry), A2(a.q_yy, b.q_yy), A2(static_cast<double>(k) * t, dt_b)};
   }
+  // The tables' largest |coefficients| (the bend bounds' and the line deviation's), one coefficient or a cubic form's
+  // four at a time.
+  const auto most = [](double& m, double c) { m = std::max(m, std::abs(c)); };
+  const auto keep = [&most](Cubic& m, const Cubic& c) {
+    for (std::size_t n = 0; n < 4; ++n) most(m[n], c[n]);
+  };
   for (const TailRow& row : rows) {
     TailRow& m = tail_.max;
-    m = {std::max(m.r_r, std::abs(row.r_r)), std::max(m.r_y, std::abs(row.r_y)), std::max(m.x_r, std::abs(row.x_r)),
-         std::max(m.x_y, std::abs(row.x_y)), std::max(m.q_rr, std::abs(row.q_rr)), std::max(m.q_ry, std::abs(row.q_ry)),
-         std::max(m.q_yy, std::abs(row.q_yy))};
+    most(m.r_r, row.r_r);
+    most(m.r_y, row.r_y);
+    most(m.x_r, row.x_r);
+    most(m.x_y, row.x_y);
+    most(m.q_rr, row.q_rr);
+    most(m.q_ry, row.q_ry);
+    most(m.q_yy, row.q_yy);
   }
   // The cubic terms of every row, as functions of (r0, y0): the first rows', then the shifted start's (r: R delta,
   // across: X delta + the across's offset); their largest coefficients.
   std::vector<TailCubic> cubic(samples + 1);
-  auto keep = [](Cubic& m, const Cubic& c) {
-    for (std::size_t n = 0; n < 4; ++n) m[n] = std::max(m[n], std::abs(c[n]));
-  };
   TailCubic& cm = tail_.cubic_max;
   for (std::size_t k = 0; k <= samples; ++k) {
     const TailCubic& d = tail_.shift;
@@ -1346,7 +1353,6 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
     const TailCubic& last_c = cubic[samples];
     TailRow& d = tail_.near;
     TailCubic& dc = tail_.near_cubic;
-    auto most = [](double& m, double c) { m = std::max(m, std::abs(c)); };
     for (std::size_t k = 1; k <= samples; ++k) {
       const TailRow& a = rows[k];
       most(d.r_r, a.r_r);
@@ -1375,7 +1381,6 @@ OwnshipPredictor::OwnshipPredictor(const model::FixedWingLimits& limits, double 
     const TailCubic &ca = cubic[k], &cb = cubic[k + stride];
     for (const double w0 : {1.0, 2.0}) {
       const double w1 = 3.0 - w0;
-      auto most = [](double& m, double c) { m = std::max(m, std::abs(c)); };
       most(bm.q_rr, -6.0 * (b.q_rr - a.q_rr) + ds * (w0 * a.r_r * a.r_r + w1 * b.r_r * b.r_r));
       most(bm.q_ry, -6.0 * (b.q_ry - a.q_ry) + ds * 2.0 * (w0 * a.r_r * a.r_y + w1 * b.r_r * b.r_y));
       most(bm.q_yy, -6.0 * (b.q_yy - a.q_yy) + ds * (w0 * a.r_y * a.r_y + w1 * b.r_y * b.r_y));
