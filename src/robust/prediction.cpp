@@ -208,6 +208,18 @@ namespace {
 // The larger of `bound` and `x`, NaN kept from either: a bound that has met a NaN prunes nothing.
 double upper(double bound, double x) noexcept { return std::isnan(bound) || x <= bound ? bound : x; }
 
+constexpr std::size_t kBlockIntervals = 8;  // PathBounds::blockSize's least, the planner's paths' (up to 128 intervals)
+
+// The blocks of `block` intervals that hold `intervals` (the last one short), and the block holding interval
+// `interval`: for the usual block of 8 by a shift (an integer division's latency sat at the start of every
+// PathBounds::build and clearance() call).
+std::size_t blocksOf(std::size_t intervals, std::size_t block) noexcept {
+  return block == kBlockIntervals ? (intervals + kBlockIntervals - 1) / kBlockIntervals : (intervals + block - 1) / block;
+}
+std::size_t blockOf(std::size_t interval, std::size_t block) noexcept {
+  return block == kBlockIntervals ? interval / kBlockIntervals : interval / block;
+}
+
 // The largest of `bends` and 0 (buildScaled's per block, and NodeTables' table of it: the same value).
 double largestBend(std::span<const double> bends) noexcept {
   double most = 0.0;
@@ -241,7 +253,7 @@ void NodeTables::build(std::size_t nodes, double ds_s, double persistence_s, con
     ca_bend[j] = std::max(std::abs(dc - 4.0 * v0 - 2.0 * v1), std::abs(2.0 * v0 + 4.0 * v1 - dc));
   }
   const std::size_t block = PathBounds::blockSize(nodes);
-  ca_bend_block.assign((ca_bend.size() + block - 1) / block, 0.0);
+  ca_bend_block.assign(blocksOf(ca_bend.size(), block), 0.0);
   for (std::size_t c = 0; c < ca_bend_block.size(); ++c) {
     ca_bend_block[c] = largestBend(std::span<const double>(ca_bend).subspan(c * block, std::min(block, ca_bend.size() - c * block)));
   }
@@ -468,22 +480,6 @@ double tubeBound(const TubeParams& tube, const MotionEstimate& e, MotionModel m,
 
 }  // namespace
 
-namespace {
-
-constexpr std::size_t kBlockIntervals = 8;  // PathBounds::blockSize's least, the planner's paths' (up to 128 intervals)
-
-// The blocks of `block` intervals that hold `intervals` (the last one short), and the block holding interval
-// `interval`: for the usual block of 8 by a shift (an integer division's latency sat at the start of every
-// PathBounds::build and clearance() call).
-std::size_t blocksOf(std::size_t intervals, std::size_t block) noexcept {
-  return block == kBlockIntervals ? (intervals + kBlockIntervals - 1) / kBlockIntervals : (intervals + block - 1) / block;
-}
-std::size_t blockOf(std::size_t interval, std::size_t block) noexcept {
-  return block == kBlockIntervals ? interval / kBlockIntervals : interval / block;
-}
-
-}  // namespace
-
 std::size_t PathBounds::blockSize(std::size_t nodes) noexcept {
   const std::size_t intervals = nodes > 1 ? nodes - 1 : 0;
   return std::max(kBlockIntervals, (intervals + kMaxBlocks - 1) / kMaxBlocks);
@@ -551,7 +547,7 @@ void PathBounds::buildScaled(std::size_t nodes, std::span<const double> interval
   blocks = blocksOf(intervals, block);
   // block_most's blocks are these where it has this block size: a block of whole blocks here, or the last of both.
   const std::size_t tabled_intervals = interval_bend.size();
-  const bool tabled = block == blockSize(tabled_intervals + 1) && block_most.size() == (tabled_intervals + block - 1) / block;
+  const bool tabled = block == blockSize(tabled_intervals + 1) && block_most.size() == blocksOf(tabled_intervals, block);
   for (std::size_t c = 0; c < blocks; ++c) {
     const std::size_t end = std::min((c + 1) * block, intervals);
     const double most = tabled && (end == (c + 1) * block || intervals == tabled_intervals)
