@@ -86,12 +86,17 @@ std::unique_ptr<Strategy> makeStrategy(std::string_view name, const sim::Scenari
 
 namespace deconflict::strategies {
 
-std::size_t tracksForNeighbours(std::size_t neighbours, double t_sam_s, double drop_after_s) {
+std::size_t tracksForNeighbours(std::size_t neighbours, double t_sam_s, double drop_after_s, std::size_t others) {
   if (!(t_sam_s > 0.0 && drop_after_s >= 0.0 && std::isfinite(drop_after_s))) {
     throw std::invalid_argument("tracksForNeighbours: t_sam_s = " + std::to_string(t_sam_s) +
                                 " and drop_after_s = " + std::to_string(drop_after_s) + " must be > 0 and >= 0");
   }
-  return neighbours * (static_cast<std::size_t>(std::ceil(drop_after_s / t_sam_s)) + 1);
+  // In doubles first: a drop time of years (an absurd update period times five) would overflow the product, and no
+  // tracker can hold more tracks than there are other aircraft to track.
+  const double decisions = std::ceil(drop_after_s / t_sam_s) + 1.0;
+  const double tracks = static_cast<double>(neighbours) * decisions;
+  if (!(tracks < std::min(static_cast<double>(others), 0x1p53))) return others;  // below 2^53 the product is exact
+  return neighbours * static_cast<std::size_t>(decisions);
 }
 
 StrategyContext contextForAircraft(const sim::Scenario& s, const sim::AircraftSpec& a, std::size_t max_intruders,
@@ -146,7 +151,10 @@ std::vector<std::unique_ptr<Strategy>> makeStrategies(const sim::Scenario& s, st
     }
     StrategyContext c = contextForAircraft(s, a, shown, number++);
     if (name == "es-robust" && s.traffic.max_neighbours != 0) {
-      if (!tracks) tracks = tracksForNeighbours(shown, s.t_sam_s, EsRobustParams::fromContext(c).tracker.drop_after_s);
+      if (!tracks) {
+        tracks = tracksForNeighbours(shown, s.t_sam_s, EsRobustParams::fromContext(c).tracker.drop_after_s,
+                                     s.aircraft.size() - 1);
+      }
       c.max_intruders = *tracks;
     }
     out.push_back(makeStrategy(name, c));

@@ -283,12 +283,47 @@ TEST(Registry, OneStrategyInstancePerEquippedAircraftWithRoomForItsTracks) {
 
 // es-robust drops a silent track after five of the sensor's update periods, and a traffic flight sizes its tracks by
 // that time: with reports every 2 s (adsb-poor) a track is kept 10 s, so 3 neighbours shown at a time, each replaced
-// every decision, leave 3 * 11 tracks alive at once, beyond the 3 * 6 a 5-s drop time would have room for.
+// every decision, leave 3 * 11 tracks alive at once, beyond the 3 * 6 a 5-s drop time would have room for (40
+// aircraft: 39 others to be shown, each under its own id).
 TEST(Registry, TracksAreSizedByTheSensorsDropTime) {
   sim::Scenario s;
   s.guidance = testing::context().guidance;
   s.traffic.max_neighbours = 3;
   s.sensing = *sim::sensingPreset("adsb-poor");
+  for (int i = 0; i < 40; ++i) {
+    sim::AircraftSpec a;
+    a.id = "u" + std::to_string(i);
+    a.own.position_m = Vec3(1000.0 * i, 0, 0);
+    a.own.velocity_mps = Vec3(0, 50, 0);
+    s.aircraft.push_back(a);
+  }
+  s.ownship = s.aircraft[0].own;
+  const auto pilots = makeStrategies(s, "es-robust");
+  ASSERT_EQ(pilots.size(), 40u);
+  // Three fresh ids per decision, far enough not to matter, for 12 s: up to 33 live tracks at once.
+  int id = 0;
+  for (int k = 0; k <= 12; ++k) {
+    const double t = k;
+    std::vector<core::IntruderState> b;
+    for (int j = 0; j < 3; ++j) b.push_back({Vec3(8000.0 + 100.0 * j, 8000.0, 0.0), Vec3(0, 50, 0), id++});
+    EXPECT_NO_THROW((void)pilots[0]->decide(testing::input(t, Vec3(0, 50 * t, 0), Vec3(0, 50, 0), b))) << "t = " << t;
+  }
+}
+
+// However long a silent track is kept, a tracker needs no more tracks than the flight has other aircraft: a sensor
+// reporting once in 30 years keeps es-robust's tracks for 150 years, and the five aircraft below get room for four
+// tracks each, not 3 * 4.7e9 (which no allocator could give).
+TEST(Registry, TracksAreNeverMoreThanTheOtherAircraft) {
+  EXPECT_EQ(tracksForNeighbours(3, 1.0, 5.0, 100), 18u);
+  EXPECT_EQ(tracksForNeighbours(3, 1.0, 5.0, 18), 18u);
+  EXPECT_EQ(tracksForNeighbours(3, 1.0, 5.0, 17), 17u);
+  EXPECT_EQ(tracksForNeighbours(3, 1.0, 1e300, 4), 4u);
+  EXPECT_EQ(tracksForNeighbours(3, 1e-300, 5.0, 7), 7u);
+  sim::Scenario s;
+  s.guidance = testing::context().guidance;
+  s.traffic.max_neighbours = 3;
+  s.sensing = *sim::sensingPreset("adsb-poor");
+  s.sensing.update_period_s = 1e9;
   for (int i = 0; i < 5; ++i) {
     sim::AircraftSpec a;
     a.id = "u" + std::to_string(i);
@@ -299,12 +334,11 @@ TEST(Registry, TracksAreSizedByTheSensorsDropTime) {
   s.ownship = s.aircraft[0].own;
   const auto pilots = makeStrategies(s, "es-robust");
   ASSERT_EQ(pilots.size(), 5u);
-  // Three fresh ids per decision, far enough not to matter, for 12 s: up to 33 live tracks at once.
-  int id = 0;
-  for (int k = 0; k <= 12; ++k) {
+  // The four others, each decision, are room enough.
+  for (int k = 0; k <= 3; ++k) {
     const double t = k;
     std::vector<core::IntruderState> b;
-    for (int j = 0; j < 3; ++j) b.push_back({Vec3(8000.0 + 100.0 * j, 8000.0, 0.0), Vec3(0, 50, 0), id++});
+    for (int j = 1; j < 5; ++j) b.push_back({Vec3(8000.0 + 100.0 * j, 8000.0, 0.0), Vec3(0, 50, 0), j});
     EXPECT_NO_THROW((void)pilots[0]->decide(testing::input(t, Vec3(0, 50 * t, 0), Vec3(0, 50, 0), b))) << "t = " << t;
   }
 }

@@ -5,6 +5,8 @@
 #include <deconflict/sim/scenario.hpp>
 #include <deconflict/strategies/strategy.hpp>
 
+#include <cstddef>
+#include <limits>
 #include <memory>
 #include <string_view>
 #include <vector>
@@ -21,8 +23,10 @@ StrategyContext contextFor(const sim::Scenario& scenario);
 /// How many intruders the strategy of an aircraft that is shown at most `neighbours` at a time (sim::Traffic's
 /// max_neighbours) must be built for: a tracker keeps a silent track for `drop_after_s` (es-robust's
 /// tracker_drop_after_s, by default five of the sensor's update periods: EsRobustParams::fromContext), so it may hold
-/// the neighbours of ceil(drop_after_s / t_sam) + 1 decisions at once.
-std::size_t tracksForNeighbours(std::size_t neighbours, double t_sam_s, double drop_after_s);
+/// the neighbours of ceil(drop_after_s / t_sam) + 1 decisions at once; never more than `others`, the other aircraft
+/// of the flight (each has one id, so one track), however long the drop time.
+std::size_t tracksForNeighbours(std::size_t neighbours, double t_sam_s, double drop_after_s,
+                                std::size_t others = std::numeric_limits<std::size_t>::max());
 
 /// The context of one equipped aircraft of a scenario's `aircraft:` list: its own plan and limits, the scenario's
 /// guidance, parameters, sensing and wind estimate, and room for `max_intruders` intruders. No intruder truth: the
