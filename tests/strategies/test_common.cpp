@@ -281,16 +281,13 @@ TEST(Registry, OneStrategyInstancePerEquippedAircraftWithRoomForItsTracks) {
   EXPECT_EQ(makeStrategies(s, "clairvoyant").size(), 1u);
 }
 
-// es-robust drops a silent track after five of the sensor's update periods, and a traffic flight sizes its tracks by
-// that time: with reports every 2 s (adsb-poor) a track is kept 10 s, so 3 neighbours shown at a time, each replaced
-// every decision, leave 3 * 11 tracks alive at once, beyond the 3 * 6 a 5-s drop time would have room for (40
-// aircraft: 39 others to be shown, each under its own id).
-TEST(Registry, TracksAreSizedByTheSensorsDropTime) {
+// `aircraft` equipped aircraft 1 km apart, all northbound, each shown at most 3 neighbours at a time by `sensing`.
+sim::Scenario lineAbreast(int aircraft, const sim::Sensing& sensing) {
   sim::Scenario s;
   s.guidance = testing::context().guidance;
   s.traffic.max_neighbours = 3;
-  s.sensing = *sim::sensingPreset("adsb-poor");
-  for (int i = 0; i < 40; ++i) {
+  s.sensing = sensing;
+  for (int i = 0; i < aircraft; ++i) {
     sim::AircraftSpec a;
     a.id = "u" + std::to_string(i);
     a.own.position_m = Vec3(1000.0 * i, 0, 0);
@@ -298,49 +295,46 @@ TEST(Registry, TracksAreSizedByTheSensorsDropTime) {
     s.aircraft.push_back(a);
   }
   s.ownship = s.aircraft[0].own;
-  const auto pilots = makeStrategies(s, "es-robust");
-  ASSERT_EQ(pilots.size(), 40u);
-  // Three fresh ids per decision, far enough not to matter, for 12 s: up to 33 live tracks at once.
-  int id = 0;
-  for (int k = 0; k <= 12; ++k) {
-    const double t = k;
-    std::vector<core::IntruderState> b;
-    for (int j = 0; j < 3; ++j) b.push_back({Vec3(8000.0 + 100.0 * j, 8000.0, 0.0), Vec3(0, 50, 0), id++});
-    EXPECT_NO_THROW((void)pilots[0]->decide(testing::input(t, Vec3(0, 50 * t, 0), Vec3(0, 50, 0), b))) << "t = " << t;
+  return s;
+}
+
+// The first aircraft's decision at time t (it flies north at 50 m/s from the origin) among far intruders of these ids.
+::testing::AssertionResult decidesAmong(Strategy& pilot, double t, const std::vector<int>& ids) {
+  std::vector<core::IntruderState> b;
+  for (const int id : ids) b.push_back({Vec3(8000.0 + 100.0 * static_cast<double>(b.size()), 8000.0, 0.0), Vec3(0, 50, 0), id});
+  try {
+    (void)pilot.decide(testing::input(t, Vec3(0, 50 * t, 0), Vec3(0, 50, 0), b));
+  } catch (const std::exception& e) {
+    return ::testing::AssertionFailure() << "t = " << t << ": " << e.what();
   }
+  return ::testing::AssertionSuccess();
+}
+
+// es-robust drops a silent track after five of the sensor's update periods, and a traffic flight sizes its tracks by
+// that time: with reports every 2 s (adsb-poor) a track is kept 10 s, so 3 neighbours shown at a time, each replaced
+// every decision, leave 3 * 11 tracks alive at once, beyond the 3 * 6 a 5-s drop time would have room for (40
+// aircraft: 39 others to be shown, each under its own id).
+TEST(Registry, TracksAreSizedByTheSensorsDropTime) {
+  const auto pilots = makeStrategies(lineAbreast(40, *sim::sensingPreset("adsb-poor")), "es-robust");
+  ASSERT_EQ(pilots.size(), 40u);
+  // Three fresh ids per decision for 12 s: up to 33 live tracks at once.
+  for (int k = 0; k <= 12; ++k) EXPECT_TRUE(decidesAmong(*pilots[0], k, {3 * k, 3 * k + 1, 3 * k + 2}));
 }
 
 // However long a silent track is kept, a tracker needs no more tracks than the flight has other aircraft: a sensor
-// reporting once in 30 years keeps es-robust's tracks for 150 years, and the five aircraft below get room for four
-// tracks each, not 3 * 4.7e9 (which no allocator could give).
+// reporting once in 32 years keeps es-robust's tracks for 160 years, and each of the five aircraft below gets room for
+// its four others, not for 3 * (5e9 + 1) tracks (which no allocator could give).
 TEST(Registry, TracksAreNeverMoreThanTheOtherAircraft) {
   EXPECT_EQ(tracksForNeighbours(3, 1.0, 5.0, 100), 18u);
   EXPECT_EQ(tracksForNeighbours(3, 1.0, 5.0, 18), 18u);
   EXPECT_EQ(tracksForNeighbours(3, 1.0, 5.0, 17), 17u);
   EXPECT_EQ(tracksForNeighbours(3, 1.0, 1e300, 4), 4u);
   EXPECT_EQ(tracksForNeighbours(3, 1e-300, 5.0, 7), 7u);
-  sim::Scenario s;
-  s.guidance = testing::context().guidance;
-  s.traffic.max_neighbours = 3;
-  s.sensing = *sim::sensingPreset("adsb-poor");
-  s.sensing.update_period_s = 1e9;
-  for (int i = 0; i < 5; ++i) {
-    sim::AircraftSpec a;
-    a.id = "u" + std::to_string(i);
-    a.own.position_m = Vec3(1000.0 * i, 0, 0);
-    a.own.velocity_mps = Vec3(0, 50, 0);
-    s.aircraft.push_back(a);
-  }
-  s.ownship = s.aircraft[0].own;
-  const auto pilots = makeStrategies(s, "es-robust");
+  sim::Sensing sensing = *sim::sensingPreset("adsb-poor");
+  sensing.update_period_s = 1e9;
+  const auto pilots = makeStrategies(lineAbreast(5, sensing), "es-robust");
   ASSERT_EQ(pilots.size(), 5u);
-  // The four others, each decision, are room enough.
-  for (int k = 0; k <= 3; ++k) {
-    const double t = k;
-    std::vector<core::IntruderState> b;
-    for (int j = 1; j < 5; ++j) b.push_back({Vec3(8000.0 + 100.0 * j, 8000.0, 0.0), Vec3(0, 50, 0), j});
-    EXPECT_NO_THROW((void)pilots[0]->decide(testing::input(t, Vec3(0, 50 * t, 0), Vec3(0, 50, 0), b))) << "t = " << t;
-  }
+  for (int k = 0; k <= 3; ++k) EXPECT_TRUE(decidesAmong(*pilots[0], k, {0, 1, 2, 3}));
 }
 
 TEST(EveryBaseline, MoreIntrudersThanBuffersIsAPreconditionError) {
