@@ -141,7 +141,7 @@ const CommandRegistrar reg{10, [](CLI::App& root) {
   sub->add_option("--duration-s", opts->daa.duration_s,
                   ".daa only: fly this long (default: the file's span); past the last record the recorded traffic "
                   "goes on along its last state")
-      ->check(CLI::PositiveNumber);
+      ->check(nonNegativeNumber(true, kDurationBound));
   sub->add_flag("--replay-ownship", opts->daa.replay_ownship,
                 ".daa only: the ownship flies its recorded track whatever the strategy commands (with --strategy "
                 "none, d_min is the recorded encounter's)");

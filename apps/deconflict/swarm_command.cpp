@@ -59,32 +59,39 @@ const CommandRegistrar reg{75, [](CLI::App& root) {
       ->check(CLI::IsMember({"circle", "sphere", "flows", "corridor", "merge"}));
   sub->add_option("--agents", o->params.agents, "Number of aircraft")->check(CLI::Range(2, 1 << 30))->capture_default_str();
   sub->add_option("--strategy", o->strategy, "Strategy every aircraft flies")->capture_default_str();
-  sub->add_option("--seed", o->params.seed, "Seed of the workload's random draws and of the sensing")->capture_default_str();
+  sub->add_option("--seed", o->params.seed, "Seed of the workload's random draws and of the sensing")
+      ->check(wholeNumber())
+      ->capture_default_str();
   sub->add_option("--out", o->out, "Output directory (default: out/swarm-WORKLOAD-N)");
-  sub->add_option("--speed-mps", o->params.speed_mps, "Cruise speed")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--altitude-m", o->params.altitude_m, "Altitude (flows, corridor: the band's floor)")->capture_default_str();
-  sub->add_option("--r-safe-m", o->params.r_safe_m, "Safety radius")->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_option("--speed-mps", o->params.speed_mps, "Cruise speed")->check(nonNegativeNumber(true, kSpeedBound))->capture_default_str();
+  sub->add_option("--altitude-m", o->params.altitude_m, "Altitude (flows, corridor: the band's floor)")
+      ->check(finiteNumber(kPositionBound))
+      ->capture_default_str();
+  sub->add_option("--r-safe-m", o->params.r_safe_m, "Safety radius")->check(nonNegativeNumber(true, kSafetyRadiusBound))->capture_default_str();
   sub->add_option("--radius-m", o->params.radius_m, "circle, sphere, merge: the radius (0: 4 r_safe between neighbours, >= 2 km)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(nonNegativeNumber(false, kPositionBound))->capture_default_str();
   sub->add_option("--density-per-km3", o->params.density_per_km3, "flows: aircraft per km^3")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(nonNegativeNumber(true, kDensityBound))->capture_default_str();
   sub->add_option("--band-m", o->params.band_m, "flows, corridor: depth of the altitude band")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--length-m", o->params.length_m, "corridor: its length")->check(CLI::PositiveNumber)->capture_default_str();
-  sub->add_option("--width-m", o->params.width_m, "corridor: its width")->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(nonNegativeNumber(true, kPositionBound))->capture_default_str();
+  sub->add_option("--length-m", o->params.length_m, "corridor: its length")->check(nonNegativeNumber(true, kPositionBound))->capture_default_str();
+  sub->add_option("--width-m", o->params.width_m, "corridor: its width")->check(nonNegativeNumber(false, kPositionBound))->capture_default_str();
   sub->add_option("--flows", o->params.flows, "merge: number of converging streams")->check(CLI::Range(2, 360))->capture_default_str();
   sub->add_option("--duration-s", o->params.duration_s, "Time limit (0: the workload's, 1.3 x the longest straight-line time + 60 s; flows 600 s)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(nonNegativeNumber(false, kDurationBound))->capture_default_str();
   sub->add_option("--conflict-range-m", o->params.conflict_range_m, "Neighbours each aircraft decides about (perfect sensing)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  sub->add_option("--max-neighbours", o->params.max_neighbours, "At most this many, the nearest (0: no cap)")->capture_default_str();
+      ->check(nonNegativeNumber(false, kPositionBound))->capture_default_str();
+  sub->add_option("--max-neighbours", o->params.max_neighbours, "At most this many, the nearest (0: no cap)")
+      ->check(wholeNumber())
+      ->capture_default_str();
   sub->add_option("--right-of-way", o->params.right_of_way,
                   "Right-of-way rule of the strategy (es, es-robust; docs/swarm.md): none, rules-of-the-air or id")
       ->check(CLI::IsMember({"none", "rules-of-the-air", "id"}));
   addStrategyParamOption(sub, o->strategy_params);
   sub->add_option("--threads", o->threads, "Threads over aircraft within a sample (same bytes for any)")
-      ->check(CLI::Range(1, 1024))->capture_default_str();
+      ->check(threadCount())->capture_default_str();
   sub->add_option("--trace-max-aircraft", o->trace_max_aircraft, "Trace at most this many aircraft (every k-th)")
+      ->check(wholeNumber())
       ->capture_default_str();
   sub->add_flag("--force", o->force, "Write into DIR even if it holds another run's outputs");
   sub->footer("Example: deconflict swarm circle --agents 16 --strategy es-robust --out out/circle16");

@@ -46,6 +46,9 @@ inline constexpr Bound kAccelerationBound{100.0, "acceleration", "m/s^2"};
 /// A turn rate (a planned or intruder heading rate): 2 pi rad/s, a full turn every second.
 inline constexpr Bound kTurnRateBound{2.0 * kPi, "turn rate", "rad/s"};
 
+/// A traffic density (the swarm's flows): 1e6 aircraft per km^3, one in every 10-m cube, wingtip to wingtip.
+inline constexpr Bound kDensityBound{1e6, "density", "per km^3"};
+
 /// True when |x| <= b.max (false for NaN).
 inline bool within(const Bound& b, double x) noexcept { return std::abs(x) <= b.max; }
 /// True when |v| <= b.max (false for a non-finite or overflowing v).

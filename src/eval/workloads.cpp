@@ -94,6 +94,7 @@ sim::Scenario makeWorkload(std::string_view name, const WorkloadParams& p) {
     longest_m = 2.0 * r;
   } else if (name == "flows") {
     require(std::isfinite(p.density_per_km3) && p.density_per_km3 > 0.0, "density_per_km3 must be > 0");
+    require(within(kDensityBound, p.density_per_km3), "density_per_km3: " + beyond(kDensityBound, p.density_per_km3));
     require(std::isfinite(p.band_m) && p.band_m > 0.0, "band_m must be > 0");
     const double side = 1000.0 * std::sqrt(static_cast<double>(n) / p.density_per_km3 / (p.band_m / 1000.0));
     const double limit = p.duration_s > 0.0 ? p.duration_s : 600.0;

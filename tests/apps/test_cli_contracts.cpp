@@ -28,6 +28,7 @@ TEST(CliContracts, BadNumbersAreRefusedNamingTheOptionAsTyped) {
   const fs::path out = scratch("bad-numbers");
   const std::string sweep = kCli + " sweep --model " + kModel + " --strategy none --out " + out.string();
   const std::string degrade = kCli + " degrade --model " + kModel + " --strategy none --levels perfect --out " + out.string();
+  const std::string swarm = kCli + " swarm circle --agents 4 --strategy es --out " + out.string();
   const std::vector<std::pair<std::string, std::string>> cases = {
       {sweep + " --encounters 3 --seed -1", "--seed: must be a whole number >= 0, got -1"},
       {sweep + " --encounters 3 --seed 18446744073709551616", "--seed: must be a whole number >= 0 and <= 18446744073709551615"},
@@ -51,6 +52,22 @@ TEST(CliContracts, BadNumbersAreRefusedNamingTheOptionAsTyped) {
       {kCli + " run " + DECONFLICT_SOURCE_DIR + "/scenarios/daa/head_on.daa --c-r 11 --out " + out.string(),
        "--c-r: c_r 11 exceeds the bound 10"},
       {kCli + " replay " + kScenarios + " --encounter -1", "--encounter: must be a whole number >= 0, got -1"},
+      {kCli + " run " + DECONFLICT_SOURCE_DIR + "/scenarios/daa/head_on.daa --duration-s 0 --out " + out.string(),
+       "--duration-s: must be a finite number > 0, got 0"},
+      // swarm's: once "-1" flew seed 18446744073709551615 and no neighbour cap, a NaN altitude was
+      // "Scenario::validate: ownship.position_m = (2000, 0, nan) is not finite", and a density of 0 was refused with
+      // the largest double written out in full.
+      {swarm + " --seed -1", "--seed: must be a whole number >= 0, got -1"},
+      {swarm + " --max-neighbours -1", "--max-neighbours: must be a whole number >= 0, got -1"},
+      {swarm + " --trace-max-aircraft -2", "--trace-max-aircraft: must be a whole number >= 0, got -2"},
+      {swarm + " --threads 0", "--threads: must be a whole number in [1, 1024], got 0"},
+      {swarm + " --altitude-m nan", "--altitude-m: must be a finite number, got nan"},
+      {swarm + " --altitude-m -2e7", "--altitude-m: distance from the origin 2e+07 m exceeds the bound 1e+07 m"},
+      {swarm + " --radius-m 1e300", "--radius-m: distance from the origin 1e+300 m exceeds the bound 1e+07 m"},
+      {swarm + " --speed-mps 1e9", "--speed-mps: speed 1e+09 m/s exceeds the bound 1000 m/s"},
+      {swarm + " --r-safe-m inf", "--r-safe-m: must be a finite number > 0, got inf"},
+      {swarm + " --density-per-km3 0", "--density-per-km3: must be a finite number > 0, got 0"},
+      {swarm + " --duration-s 1e300", "--duration-s: duration 1e+300 s exceeds the bound 1e+06 s"},
   };
   for (const auto& [command, message] : cases) {
     const Output o = shell(command);

@@ -112,6 +112,16 @@ TEST(Workloads, EveryWorkloadBuildsValidatesAndReadsBackFromItsFile) {
   WorkloadParams one;
   one.agents = 1;
   EXPECT_THROW(makeWorkload("circle", one), std::invalid_argument);
+  // A density past one aircraft per 10-m cube is refused by name, as the CLI refuses it (the Python call takes
+  // this path).
+  WorkloadParams packed;
+  packed.density_per_km3 = 1e7;
+  try {
+    (void)makeWorkload("flows", packed);
+    ADD_FAILURE() << "flows at 1e7 per km^3 was built";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "swarm workload: density_per_km3: density 1e+07 per km^3 exceeds the bound 1e+06 per km^3");
+  }
 }
 
 TEST(Workloads, SameSeedSameTrafficOtherSeedOther) {
