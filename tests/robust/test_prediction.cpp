@@ -19,6 +19,7 @@
 #include <random>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace deconflict::robust {
@@ -603,6 +604,68 @@ TEST(PlannerMargin, PredictionsSkippedByTheLastPathKeepTheBytesInACrowd) {
     }
   }
   EXPECT_EQ(compared, 100 * 60);
+}
+
+// The slack of that distance for paths near a line and not on one (SampledPath::lineDeviation; slackOf and the cached
+// path's cache_line_slack_m_ in Planner::margin). A lagged airframe's (t_phi = 1.5 s) holds from one point banked
+// 0.3 degrees left and right, the headings 0.0025 degrees apart, are near their lines from node 1 on; their distance
+// bulges to 23.5 cm at 4.1 s, inside the run, while the nodes before it, its two ends and the velocities there (what
+// margin() measures) put them 6.5 cm apart: the slack, 15 cm for each path, covers the rest. An intruder head-on
+// passes 50 m abeam there, on the side the second path moves to (its clearance drops by the bulge); another, behind
+// and receding, is least at the start, which the paths share, and its clearance is walked across the first's drop in
+// 81 steps. The second margin, taken with the first path cached (the cache holds whatever path came last, whatever
+// its start: a decision's holds and its deferred holds share it), must be the least plain clearance every time. With
+// both slack terms of the shift set to 0 (the rounding kept) 57 of the 81 margins are up to 17 cm too large; with
+// either one alone set to 0, 6 or 7 of them, up to 2 cm.
+TEST(PlannerMargin, PredictionsSkippedNearALineKeepTheBytes) {
+  model::FixedWingLimits limits;
+  limits.t_phi_s = 1.5;
+  Planner planner(PlannerParams{}, TubeParams{}, limits, 1.0, 500.0, 2, 20.0);
+  const double speed = 45.0;
+  const OwnshipKinematics left = kinematicsOf(Vec3::Zero(), velocityFrom(speed, 0.0, 0.0), degToRad(-0.3));
+  const OwnshipKinematics right = kinematicsOf(Vec3::Zero(), velocityFrom(speed, 0.0, 0.0), degToRad(0.3));
+  const HoldCommand first{0.0, 0.0, speed}, second{degToRad(-0.0025), 0.0, speed};
+  SampledPath p1(61, 1.0), p2(61, 1.0);
+  planner.predictor().hold(left, first, 61, p1);
+  planner.predictor().hold(right, second, 61, p2);
+  // Both tails near a line, not on one, from the same node (the run whose two ends margin() measures).
+  ASSERT_EQ(p1.lineFrom(), 1u);
+  ASSERT_EQ(p2.lineFrom(), 1u);
+  double slack = 0.0;  // the larger path's (slackOf)
+  for (const SampledPath* p : {&p1, &p2}) {
+    EXPECT_GT(p->lineDeviation(), 0.0);
+    EXPECT_LT(p->lineDeviation(), 0.1);
+    slack = std::max(slack, 2.0 * (p->lineDeviation() + 0.3 * p->ds() * p->lineVelocityDeviation()));
+  }
+  Vec3 bulge_p, bulge_v;
+  p1.at(4.1, bulge_p, bulge_v);
+  const Vec3 head_on(-45.0, 0.0, 0.0);
+  const MotionEstimate abeam = straightEstimate(bulge_p + Vec3(0.0, 50.0, 0.0) - head_on * 4.1, head_on);
+  const auto clearances = [&](double behind_m) {
+    const std::vector<MotionEstimate> estimates{abeam, straightEstimate(Vec3(-behind_m, 0.0, 0.0), head_on)};
+    planner.predict(estimates);
+    EXPECT_EQ(planner.predictions().size(), 2u);
+    std::vector<std::pair<double, double>> c;
+    for (const IntruderPrediction& b : planner.predictions()) c.emplace_back(clearance(p1, b).value_m, clearance(p2, b).value_m);
+    return c;
+  };
+  // The receding one's clearance is its distance at the start less its tube there: from a probe.
+  const auto probe = clearances(100.0);
+  const double tube0 = 100.0 - probe[1].first, before = probe[0].first, after = probe[0].second;
+  EXPECT_EQ(probe[1].first, probe[1].second);
+  // The drop is more than margin() measures plus one path's slack: the nodes up to the run's first and its last, 0.3
+  // ds (kHermiteVelocityWeight) times the velocities' distance up to the run's first.
+  double measured_p = (p2.position(60) - p1.position(60)).norm(), measured_v = 0.0;
+  for (std::size_t k = 0; k <= 1; ++k) {
+    measured_p = std::max(measured_p, (p2.position(k) - p1.position(k)).norm());
+    measured_v = std::max(measured_v, (p2.velocity(k) - p1.velocity(k)).norm());
+  }
+  EXPECT_GT(before - after, measured_p + 0.3 * measured_v + slack + 0.01);
+  for (int j = 0; j <= 80; ++j) {
+    const auto c = clearances(tube0 + after + (before - after) * j / 80.0);
+    ASSERT_EQ(planner.holdMargin(left, first), std::min(c[0].first, c[1].first) - planner.alert()) << "step " << j;
+    EXPECT_TRUE(marginIsTheLeastClearance(planner, right, second)) << "step " << j;
+  }
 }
 
 // The hint's guard: clearance(..., hint_s) calls clearance() again without its bound when a local minimum refined
