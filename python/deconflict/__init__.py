@@ -169,7 +169,16 @@ def swarm(workload, *, agents=16, strategy="es-robust", seed=1, out=None, thread
     as run's, over the workload's (`--strategy-param`). Raises ValueError on an unknown workload or parameter.
     """
     trace_max_aircraft = _whole_number("trace_max_aircraft", trace_max_aircraft, 0)
-    return SwarmResult(*_deconflict.swarm(workload, agents, strategy, seed, out, threads, _flag("force", force),
+    # The counts as whole numbers, the others as numbers, named as written here (the library checks each value's
+    # range and bound, naming the parameter; pybind11 would dump the C++ signature).
+    for key, value in params.items():
+        if key in ("flows", "max_neighbours"):
+            params[key] = _whole_number(key, value, 0)
+        elif isinstance(value, bool) or not isinstance(value, numbers.Real):
+            raise TypeError(f"{key}: expected a number, got {value!r}")
+    return SwarmResult(*_deconflict.swarm(_text("workload", workload), _whole_number("agents", agents, 2, 2**30),
+                                          _text("strategy", strategy), _whole_number("seed", seed, 0), out,
+                                          _whole_number("threads", threads, 1, 1024), _flag("force", force),
                                           trace_max_aircraft, params, _strategy_param_texts(strategy_params)))
 
 

@@ -1,6 +1,8 @@
 // The swarm workloads (include/deconflict/eval/workloads.hpp).
 #include <deconflict/eval/workloads.hpp>
 
+#include <deconflict/bounds.hpp>
+
 #include <deconflict/sim/random.hpp>
 
 #include <algorithm>
@@ -23,6 +25,15 @@ constexpr double kClimbFraction = 0.8;
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("swarm workload: " + what);
+}
+
+// A parameter: finite, > 0 when `strictly` (else >= 0, or any sign when `signed_`), within its physical bound;
+// named as WorkloadParams and Python's swarm() name it ("swarm workload: speed_mps = nan must be a finite number > 0").
+void requireNumber(const char* name, double x, const Bound& bound, bool strictly, bool signed_ = false) {
+  const char* rule = signed_ ? "a finite number" : strictly ? "a finite number > 0" : "a finite number >= 0";
+  const bool ok = std::isfinite(x) && (signed_ || (strictly ? x > 0.0 : x >= 0.0));
+  require(ok, std::string(name) + " = " + detail::shortest(x) + " must be " + rule);
+  require(within(bound, x), std::string(name) + ": " + beyond(bound, std::abs(x)));
 }
 
 sim::AircraftSpec routed(std::size_t i, const Vec3& start, std::vector<Vec3> waypoints, double speed_mps,
@@ -48,9 +59,16 @@ std::vector<std::string_view> workloadNames() { return {"circle", "sphere", "flo
 
 sim::Scenario makeWorkload(std::string_view name, const WorkloadParams& p) {
   require(p.agents >= 2, "agents = " + std::to_string(p.agents) + " must be >= 2");
-  require(std::isfinite(p.speed_mps) && p.speed_mps > 0.0, "speed_mps must be > 0");
-  require(std::isfinite(p.r_safe_m) && p.r_safe_m > 0.0, "r_safe_m must be > 0");
-  require(std::isfinite(p.duration_s) && p.duration_s >= 0.0, "duration_s must be >= 0");
+  requireNumber("speed_mps", p.speed_mps, kSpeedBound, true);
+  requireNumber("altitude_m", p.altitude_m, kPositionBound, false, true);
+  requireNumber("r_safe_m", p.r_safe_m, kSafetyRadiusBound, true);
+  requireNumber("radius_m", p.radius_m, kPositionBound, false);
+  requireNumber("density_per_km3", p.density_per_km3, kDensityBound, true);
+  requireNumber("band_m", p.band_m, kPositionBound, true);
+  requireNumber("length_m", p.length_m, kPositionBound, true);
+  requireNumber("width_m", p.width_m, kPositionBound, false);
+  requireNumber("duration_s", p.duration_s, kDurationBound, false);
+  requireNumber("conflict_range_m", p.conflict_range_m, kPositionBound, false);
   sim::Scenario s;
   s.name = "swarm-" + std::string(name) + "-" + std::to_string(p.agents);
   s.t_sam_s = 1.0;
@@ -93,9 +111,6 @@ sim::Scenario makeWorkload(std::string_view name, const WorkloadParams& p) {
     }
     longest_m = 2.0 * r;
   } else if (name == "flows") {
-    require(std::isfinite(p.density_per_km3) && p.density_per_km3 > 0.0, "density_per_km3 must be > 0");
-    require(within(kDensityBound, p.density_per_km3), "density_per_km3: " + beyond(kDensityBound, p.density_per_km3));
-    require(std::isfinite(p.band_m) && p.band_m > 0.0, "band_m must be > 0");
     const double side = 1000.0 * std::sqrt(static_cast<double>(n) / p.density_per_km3 / (p.band_m / 1000.0));
     const double limit = p.duration_s > 0.0 ? p.duration_s : 600.0;
     const double reach = p.speed_mps * (limit - kTimeSlack_s) / kTimeFactor;
@@ -116,8 +131,6 @@ sim::Scenario makeWorkload(std::string_view name, const WorkloadParams& p) {
     longest_m = reach;
     s.duration_s = limit;
   } else if (name == "corridor") {
-    require(std::isfinite(p.length_m) && p.length_m > 0.0 && std::isfinite(p.width_m) && p.width_m >= 0.0,
-            "length_m must be > 0 and width_m >= 0");
     for (std::size_t i = 0; i < n; ++i) {
       const bool east = i % 2 == 0;
       // Each flow starts spread over the first half of its way, laterally and vertically at random in the corridor.

@@ -68,3 +68,26 @@ def test_report_of_swarm_runs_is_the_swarm_page(deconflict, tmp_path):
     assert '"kind":"swarm"' in html
     assert html == (tmp_path / "cli.html").read_text()
     assert page == str(tmp_path / "study.html")
+
+
+# Once seed=-1 and max_neighbours=-1 dumped pybind11's C++ signature, threads=0 and 2000 flew, and a NaN altitude or
+# a 1e9 m/s speed was refused by "Scenario::validate: ownship.position_m = ..." (a library function, not the argument).
+@pytest.mark.parametrize("kwargs, error, message", [
+    (dict(seed=-1), ValueError, r"seed: must be a whole number in \[0, "),
+    (dict(seed=2.5), TypeError, "seed: expected a whole number, got 2.5"),
+    (dict(threads=0), ValueError, r"threads: must be a whole number in \[1, 1024\], got 0"),
+    (dict(threads=2000), ValueError, r"threads: must be a whole number in \[1, 1024\], got 2000"),
+    (dict(agents=1), ValueError, r"agents: must be a whole number in \[2, "),
+    (dict(max_neighbours=-1), ValueError, r"max_neighbours: must be a whole number in \[0, "),
+    (dict(radius_m="far"), TypeError, "radius_m: expected a number, got 'far'"),
+    (dict(altitude_m=float("nan")), ValueError, "swarm workload: altitude_m = nan must be a finite number"),
+    (dict(speed_mps=1e9), ValueError, "swarm workload: speed_mps: speed 1e\\+09 m/s exceeds the bound 1000 m/s"),
+    (dict(r_safe_m=0.0), ValueError, "swarm workload: r_safe_m = 0 must be a finite number > 0"),
+    (dict(duration_s=-1.0), ValueError, "swarm workload: duration_s = -1 must be a finite number >= 0"),
+])
+def test_swarm_refuses_bad_numbers_naming_the_argument(deconflict, kwargs, error, message):
+    args = dict(agents=4, strategy="none")
+    args.update(kwargs)
+    with pytest.raises(error, match=message) as caught:
+        deconflict.swarm("circle", **args)
+    assert "::" not in str(caught.value)
